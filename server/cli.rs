@@ -1,0 +1,204 @@
+//! Command-line interface: `hplsv serve`, `hplsv plan`, `hplsv openapi`. `main.rs` only parses
+//! and calls `run`.
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::http::{self, AppState, HttpConfig};
+use crate::model::{ModelRegistry, runtime};
+use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "hplsv",
+    version,
+    about = "Socially aware path planning with a learned social value (HPLSV)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the HTTP server.
+    Serve(ServeArgs),
+    /// Plan one scene file and print the plan as JSON (the same code path as POST /v1/plan).
+    Plan(PlanArgs),
+    /// Print the OpenAPI document (as committed in openapi/openapi.json).
+    Openapi,
+}
+
+/// Where models and ONNX Runtime come from.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// Directory of model cards (*.json) and their ONNX files.
+    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
+    pub models_dir: PathBuf,
+    /// Path of libonnxruntime.so; default: $ORT_DYLIB_PATH, else .ort/libonnxruntime.so (installed by scripts/setup-ort.sh).
+    #[arg(long, env = "HPLSV_ORT_DYLIB")]
+    pub ort_dylib: Option<PathBuf>,
+}
+
+/// Limits on what one plan may ask for.
+#[derive(Debug, Args)]
+pub struct LimitArgs {
+    /// Largest map a plan may use, in cells.
+    #[arg(long, env = "HPLSV_MAX_CELLS", default_value_t = Limits::default().max_cells)]
+    pub max_cells: usize,
+    /// Most people a scene may hold.
+    #[arg(long, env = "HPLSV_MAX_PEOPLE", default_value_t = Limits::default().max_people)]
+    pub max_people: usize,
+    /// Highest params.max_expansions a request may set.
+    #[arg(long, env = "HPLSV_MAX_EXPANSIONS_LIMIT", default_value_t = Limits::default().max_expansions)]
+    pub max_expansions_limit: u64,
+    /// Highest params.timeout_ms a request may set.
+    #[arg(long, env = "HPLSV_MAX_TIMEOUT_MS", default_value_t = Limits::default().max_timeout_ms)]
+    pub max_timeout_ms: u64,
+}
+
+impl LimitArgs {
+    fn limits(&self) -> Limits {
+        Limits {
+            max_cells: self.max_cells,
+            max_people: self.max_people,
+            max_expansions: self.max_expansions_limit,
+            max_timeout_ms: self.max_timeout_ms,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// Address to listen on (port 0 picks a free port; the chosen address is printed).
+    #[arg(long, env = "HPLSV_ADDR", default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+    /// Directory of the static page served at /.
+    #[arg(long, env = "HPLSV_FRONTEND_DIR", default_value = "frontend")]
+    pub frontend_dir: PathBuf,
+    /// Largest request body, bytes.
+    #[arg(long, env = "HPLSV_MAX_BODY_BYTES", default_value_t = HttpConfig::default().max_body_bytes)]
+    pub max_body_bytes: usize,
+    /// Longest a plan request may take, ms, including the wait for a planning slot.
+    #[arg(long, env = "HPLSV_REQUEST_TIMEOUT_MS", default_value_t = 30_000)]
+    pub request_timeout_ms: u64,
+    /// Plans running at once (default: the number of cores).
+    #[arg(long, env = "HPLSV_MAX_CONCURRENT_PLANS")]
+    pub max_concurrent_plans: Option<usize>,
+    #[command(flatten)]
+    pub models: ModelArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Scene file: a JSON plan request (map, start, goal, people and optionally planner, model, params).
+    pub scene: PathBuf,
+    /// Planner, overriding the file's: astar, proxemic, oracle or hplsv.
+    #[arg(long, value_parser = parse_planner)]
+    pub planner: Option<PlannerKind>,
+    /// Model id for hplsv, overriding the file's.
+    #[arg(long)]
+    pub model: Option<String>,
+    /// Social weight w, overriding the file's.
+    #[arg(long)]
+    pub w: Option<f64>,
+    /// Include the per-cell cost map in the output.
+    #[arg(long)]
+    pub cost_map: bool,
+    #[command(flatten)]
+    pub models: ModelArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+fn parse_planner(s: &str) -> Result<PlannerKind, String> {
+    PlannerKind::ALL
+        .into_iter()
+        .find(|p| p.name() == s)
+        .ok_or_else(|| format!("unknown planner {s:?} (astar, proxemic, oracle, hplsv)"))
+}
+
+fn registry(args: &ModelArgs) -> ModelRegistry {
+    let dylib = runtime::resolve_dylib(args.ort_dylib.as_deref());
+    let rt = runtime::init(&dylib);
+    if let Some(why) = rt.unavailable_reason() {
+        tracing::warn!(
+            reason = why,
+            "ONNX Runtime unavailable: planner hplsv is off until `{}` is run; the other planners work",
+            crate::model::SETUP_COMMAND
+        );
+    }
+    ModelRegistry::open(&args.models_dir, rt)
+}
+
+fn init_tracing(default: &str) {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
+
+/// Runs a parsed command. Errors come back as one line for the caller to print.
+pub fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Serve(a) => {
+            init_tracing("info,tower_http=info");
+            let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
+            let defaults = HttpConfig::default();
+            let config = HttpConfig {
+                max_body_bytes: a.max_body_bytes,
+                request_timeout: Duration::from_millis(a.request_timeout_ms),
+                max_concurrent_plans: a
+                    .max_concurrent_plans
+                    .unwrap_or(defaults.max_concurrent_plans),
+                frontend_dir: Some(a.frontend_dir),
+            };
+            let state = AppState::new(service, config);
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .enable_all()
+                .build()
+                .map_err(|e| format!("cannot start the async runtime: {e}"))?;
+            rt.block_on(http::serve(a.addr, state))
+                .map_err(|e| format!("cannot serve on {}: {e}", a.addr))
+        }
+        Command::Plan(a) => {
+            init_tracing("warn");
+            let bytes = std::fs::read(&a.scene)
+                .map_err(|e| format!("cannot read {}: {e}", a.scene.display()))?;
+            let mut req: PlanRequest = http::extract::parse_json(&bytes)
+                .map_err(|e| format!("{}: {}", a.scene.display(), e.detail))?;
+            if let Some(p) = a.planner {
+                req.planner = p;
+            }
+            if a.model.is_some() {
+                req.model = a.model.clone();
+            }
+            if a.w.is_some() {
+                req.params.w = a.w;
+            }
+            req.include_cost_map |= a.cost_map;
+            let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
+            let res = service.plan(&req).map_err(|e| {
+                let api = http::ApiError::from(e);
+                format!("{}: {}", a.scene.display(), api.detail)
+            })?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&res).expect("a plan serialises")
+            );
+            Ok(())
+        }
+        Command::Openapi => {
+            print!("{}", http::openapi::document_json());
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! `ApiJson`: a JSON body extractor whose rejections are problem+json and name the offending field.
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{FromRequest, Request};
+use axum::http::{StatusCode, header};
+use serde::de::DeserializeOwned;
+
+use super::error::ApiError;
+
+/// A JSON request body. Malformed JSON is a 400; well-formed JSON of the wrong shape is a 422
+/// naming the field; a body over the size limit is a 413.
+pub struct ApiJson<T>(pub T);
+
+impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        if let Some(ct) = req.headers().get(header::CONTENT_TYPE) {
+            let ct = ct.to_str().unwrap_or("").to_ascii_lowercase();
+            let essence = ct.split(';').next().unwrap_or("").trim();
+            // curl without -H sends form encoding; accept it as JSON rather than fail a quick try
+            let ok = essence == "application/json"
+                || essence.ends_with("+json")
+                || essence == "application/x-www-form-urlencoded";
+            if !ok {
+                return Err(ApiError::new(
+                    StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                    "unsupported-media-type",
+                    "Unsupported media type",
+                    format!("expected application/json, got {essence}"),
+                ));
+            }
+        }
+        let bytes = Bytes::from_request(req, state).await.map_err(|e| match e {
+            BytesRejection::FailedToBufferBody(inner)
+                if inner.status() == StatusCode::PAYLOAD_TOO_LARGE =>
+            {
+                ApiError::too_large(
+                    "the request body exceeds the configured size limit (see --max-body-bytes)",
+                )
+            }
+            other => ApiError::bad_json(other.body_text()),
+        })?;
+        parse_json(&bytes).map(ApiJson)
+    }
+}
+
+/// Parses JSON with the same error rules as the HTTP API (used by the CLI too).
+pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        json_error(path, &inner)
+    })?;
+    de.end().map_err(|e| json_error(String::new(), &e))?;
+    Ok(value)
+}
+
+fn json_error(path: String, e: &serde_json::Error) -> ApiError {
+    use serde_json::error::Category;
+    let msg = e.to_string();
+    // "number out of range" is how serde_json meets 1e999: a value problem, not a syntax one
+    if msg.contains("number out of range") {
+        let field = if path == "." { String::new() } else { path };
+        return ApiError::invalid(field.clone(), format!("{field}: must be a finite number"));
+    }
+    match e.classify() {
+        Category::Data => {
+            let mut field = if path == "." { String::new() } else { path };
+            if let Some(name) = msg
+                .strip_prefix("missing field `")
+                .and_then(|r| r.split('`').next())
+            {
+                field = if field.is_empty() {
+                    name.to_string()
+                } else {
+                    format!("{field}.{name}")
+                };
+            }
+            let detail = if field.is_empty() {
+                msg
+            } else {
+                format!("{field}: {msg}")
+            };
+            ApiError::invalid(field, detail)
+        }
+        Category::Syntax | Category::Eof | Category::Io => {
+            ApiError::bad_json(format!("malformed JSON: {msg}"))
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! `GET /healthz` (the process is up) and `GET /readyz` (what it can serve now).
+
+use axum::Json;
+use axum::extract::State;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use super::AppState;
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(healthz))
+        .routes(routes!(readyz))
+}
+
+/// Liveness.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct Health {
+    /// Always `ok` while the process serves requests.
+    #[schema(example = "ok")]
+    pub status: String,
+}
+
+/// Readiness and what is degraded.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct Ready {
+    /// `ready` when every planner can run; `degraded` when hplsv cannot (no runtime or no model)
+    /// while astar, proxemic and oracle still serve.
+    #[schema(example = "ready")]
+    pub status: String,
+    /// Whether ONNX Runtime is loaded.
+    #[schema(example = true)]
+    pub onnx_runtime: bool,
+    /// Why ONNX Runtime is not loaded, with the command that installs it.
+    #[schema(example = json!(null))]
+    pub onnx_runtime_detail: Option<String>,
+    /// Models that can run now.
+    #[schema(example = 1)]
+    pub models_available: usize,
+    /// Model cards refused at load.
+    #[schema(example = 0)]
+    pub models_refused: usize,
+}
+
+/// Liveness probe.
+#[utoipa::path(get, path = "/healthz", tag = "health", responses((status = 200, description = "Alive", body = Health)))]
+async fn healthz() -> Json<Health> {
+    Json(Health {
+        status: "ok".into(),
+    })
+}
+
+/// Readiness probe. Answers 200 whenever plans can be served; `status` says whether hplsv can.
+#[utoipa::path(get, path = "/readyz", tag = "health", responses((status = 200, description = "Ready or degraded", body = Ready)))]
+async fn readyz(State(st): State<AppState>) -> Json<Ready> {
+    let reg = st.planner.registry();
+    let available = reg.list().iter().filter(|m| m.is_available()).count();
+    let rt = reg.runtime();
+    Json(Ready {
+        status: if rt.is_ready() && available > 0 {
+            "ready"
+        } else {
+            "degraded"
+        }
+        .into(),
+        onnx_runtime: rt.is_ready(),
+        onnx_runtime_detail: rt.unavailable_reason().map(|r| {
+            tracing::debug!(reason = r, "runtime unavailable");
+            format!(
+                "ONNX Runtime is not loaded; run `{}`",
+                crate::model::SETUP_COMMAND
+            )
+        }),
+        models_available: available,
+        models_refused: reg.refused().len(),
+    })
+}

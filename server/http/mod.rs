@@ -1,0 +1,148 @@
+//! The HTTP API: one module per resource, each exposing a router, joined with one `AppState`.
+
+pub mod error;
+pub mod extract;
+pub mod health;
+pub mod models;
+pub mod openapi;
+pub mod plan;
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Router;
+use axum::extract::DefaultBodyLimit;
+use axum::http::{StatusCode, Uri};
+use tokio::sync::Semaphore;
+use tower_http::services::ServeDir;
+use tower_http::trace::TraceLayer;
+use utoipa_axum::router::OpenApiRouter;
+
+use crate::planner::PlanService;
+pub use error::{ApiError, Problem};
+
+/// Server settings that are not planning limits.
+#[derive(Debug, Clone)]
+pub struct HttpConfig {
+    /// Largest request body, bytes.
+    pub max_body_bytes: usize,
+    /// Longest a plan request may take, including waiting for a planning slot.
+    pub request_timeout: Duration,
+    /// Plans running at once; more wait for a slot.
+    pub max_concurrent_plans: usize,
+    /// Directory of the static page served at `/`, if any.
+    pub frontend_dir: Option<PathBuf>,
+}
+
+impl Default for HttpConfig {
+    fn default() -> Self {
+        HttpConfig {
+            max_body_bytes: 32 << 20,
+            request_timeout: Duration::from_secs(30),
+            max_concurrent_plans: std::thread::available_parallelism().map_or(2, |n| n.get()),
+            frontend_dir: None,
+        }
+    }
+}
+
+/// Shared state of every handler.
+#[derive(Clone)]
+pub struct AppState {
+    pub planner: Arc<PlanService>,
+    pub config: Arc<HttpConfig>,
+    /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing.
+    pub plan_slots: Arc<Semaphore>,
+}
+
+impl AppState {
+    pub fn new(planner: PlanService, config: HttpConfig) -> Self {
+        let slots = config.max_concurrent_plans.max(1);
+        AppState {
+            planner: Arc::new(planner),
+            config: Arc::new(config),
+            plan_slots: Arc::new(Semaphore::new(slots)),
+        }
+    }
+}
+
+/// The routes with their OpenAPI description.
+pub fn api_router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::with_openapi(openapi::base())
+        .merge(plan::router())
+        .merge(models::router())
+        .merge(health::router())
+}
+
+async fn not_found(uri: Uri) -> ApiError {
+    ApiError::not_found(format!("no resource at {}", uri.path()))
+}
+
+async fn method_not_allowed() -> ApiError {
+    ApiError::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method-not-allowed",
+        "Method not allowed",
+        "this resource does not support that method",
+    )
+}
+
+/// The whole application: API, OpenAPI document, static page, fallbacks and layers.
+pub fn app(state: AppState) -> Router {
+    let (router, doc) = api_router().split_for_parts();
+    let doc = Arc::new(doc);
+    let mut router = router
+        .route(
+            "/openapi.json",
+            axum::routing::get(move || {
+                let doc = doc.clone();
+                async move { axum::Json(doc.as_ref().clone()) }
+            }),
+        )
+        .method_not_allowed_fallback(method_not_allowed);
+    router = match &state.config.frontend_dir {
+        Some(dir) if dir.is_dir() => router.fallback_service(
+            ServeDir::new(dir).fallback(axum::routing::any(not_found).with_state(())),
+        ),
+        _ => router.fallback(not_found),
+    };
+    router
+        .layer(DefaultBodyLimit::max(state.config.max_body_bytes))
+        .layer(TraceLayer::new_for_http())
+        .with_state(state)
+}
+
+/// Binds `addr`, prints the address it listens on, and serves until Ctrl-C or SIGTERM.
+pub async fn serve(addr: SocketAddr, state: AppState) -> std::io::Result<()> {
+    let listener = tokio::net::TcpListener::bind(addr).await?;
+    let local = listener.local_addr()?;
+    // the e2e tests and scripts read this line to find the port when binding port 0
+    println!("hplsv listening on http://{local}");
+    tracing::info!(%local, "listening");
+    axum::serve(listener, app(state))
+        .with_graceful_shutdown(shutdown_signal())
+        .await
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+    tracing::info!("shutting down");
+}

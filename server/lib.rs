@@ -1,0 +1,17 @@
+//! hplsv: Heuristic Planning with Learned Social Value — socially aware A* on a heading lattice.
+//!
+//! The planning core (`scene`, `grid`, `lattice`, `scenario`, `search`, `social`, `model`, `nn`)
+//! knows nothing of HTTP; `planner` ties it into one request/response code path used by the
+//! CLI and by the `http` modules.
+
+pub mod cli;
+pub mod grid;
+pub mod http;
+pub mod lattice;
+pub mod model;
+pub mod nn;
+pub mod planner;
+pub mod scenario;
+pub mod scene;
+pub mod search;
+pub mod social;

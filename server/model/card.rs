@@ -1,0 +1,133 @@
+//! The model card: what a model is, what it expects, and how it was trained and evaluated.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::ModelError;
+use crate::lattice::ACTION_NAMES;
+use crate::scenario;
+
+/// The feature layout a model was trained on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"layout": "queue-ego", "version": 1, "dim": 24, "slots": 5}))]
+pub struct FeatureSpec {
+    /// Layout name; must match the scenario's layout in this build.
+    #[schema(example = "queue-ego")]
+    pub layout: String,
+    /// Layout version; must match this build's.
+    #[schema(example = 1)]
+    pub version: u32,
+    /// Values per state, D (the ONNX input's second dimension).
+    #[schema(example = 24)]
+    pub dim: usize,
+    /// Person slots, K.
+    #[schema(example = 5)]
+    pub slots: usize,
+}
+
+/// A model card (`models/<id>.json`), stored next to its ONNX file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ModelCard {
+    /// Model id, used in `model` of a plan request and in `/v1/models/{id}`.
+    #[schema(example = "queue-v1")]
+    pub id: String,
+    /// The social scenario the model was trained for.
+    #[schema(example = "queue")]
+    pub scenario: String,
+    /// Free text for people.
+    #[serde(default)]
+    #[schema(example = "Q_s of a DQN trained on random queues")]
+    pub description: String,
+    /// ONNX file name, relative to the card.
+    #[schema(example = "queue-v1.onnx")]
+    pub onnx: String,
+    /// Feature layout of the input.
+    pub features: FeatureSpec,
+    /// Action order of the output columns.
+    #[schema(example = json!(["forward", "backward", "turn_left", "turn_right"]))]
+    pub actions: Vec<String>,
+    /// Social penalty per zone step used in training; Q̂_s = clamp(1 + Q_s/k_s, 0, 1).
+    #[schema(example = 1.0)]
+    pub k_s: f64,
+    /// Default weight of the social objective.
+    #[schema(example = 10.0)]
+    pub w: f64,
+    /// Default confidence threshold of the social heuristic.
+    #[schema(example = 0.5)]
+    pub k_thresh: f64,
+    /// Discount factor used in training.
+    #[schema(example = 0.97)]
+    pub gamma: f64,
+    /// Q_s is evaluated only on states within this distance (m) of the scenario's zone; it is
+    /// taken as 0 farther away, where the model saw no social cost in training.
+    #[schema(example = 4.0)]
+    pub horizon_m: f64,
+    /// How the model was trained (config, seed, wall time, steps, learning curve).
+    #[serde(default)]
+    #[schema(value_type = Object, example = json!({"steps": 100000, "seed": 1}))]
+    pub training: serde_json::Value,
+    /// Evaluation figures.
+    #[serde(default)]
+    #[schema(value_type = Object, example = json!({"cut_rate": 0.01}))]
+    pub evaluation: serde_json::Value,
+}
+
+impl ModelCard {
+    /// Checks the card against this build's scenario, feature layout and action order.
+    pub fn validate(&self, file: &str) -> Result<(), ModelError> {
+        let bad = |message: String| ModelError::Card {
+            file: file.to_string(),
+            message,
+        };
+        if self.id.is_empty()
+            || !self
+                .id
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
+            return Err(bad(format!(
+                "id {:?} must be non-empty [A-Za-z0-9._-]",
+                self.id
+            )));
+        }
+        if self.onnx.contains('/') || self.onnx.contains('\\') || self.onnx.starts_with('.') {
+            return Err(bad(format!(
+                "onnx {:?} must be a plain file name",
+                self.onnx
+            )));
+        }
+        let sc = scenario::by_name(&self.scenario)
+            .ok_or_else(|| bad(format!("unknown scenario {:?}", self.scenario)))?;
+        let l = sc.layout();
+        let f = &self.features;
+        if f.layout != l.name || f.version != l.version || f.dim != l.dim || f.slots != l.slots {
+            return Err(bad(format!(
+                "feature layout {} v{} (D={}, K={}) does not match this build's {} v{} (D={}, K={})",
+                f.layout, f.version, f.dim, f.slots, l.name, l.version, l.dim, l.slots
+            )));
+        }
+        if self.actions != ACTION_NAMES {
+            return Err(bad(format!(
+                "actions {:?} must be {:?}",
+                self.actions, ACTION_NAMES
+            )));
+        }
+        let num = |name: &str, v: f64, ok: bool| {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(bad(format!("{name} = {v} is out of range")))
+            }
+        };
+        num("k_s", self.k_s, self.k_s > 0.0)?;
+        num("w", self.w, self.w >= 0.0)?;
+        num(
+            "k_thresh",
+            self.k_thresh,
+            (0.0..=1.0).contains(&self.k_thresh),
+        )?;
+        num("gamma", self.gamma, (0.0..1.0).contains(&self.gamma))?;
+        num("horizon_m", self.horizon_m, self.horizon_m > 0.0)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,354 @@
+//! The models directory: cards and ONNX files checked against the model contract, with one
+//! ONNX session per model behind a lock (`Session::run` takes `&mut self`).
+
+use std::collections::BTreeMap;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, RwLock};
+
+use ort::session::Session;
+use ort::session::builder::GraphOptimizationLevel;
+use ort::value::{TensorElementType, TensorRef, ValueType};
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use super::{ModelCard, ModelError, QsModel, Runtime};
+use crate::lattice::ACTIONS;
+use crate::nn::{INPUT_NAME, OUTPUT_NAME};
+
+/// Rows per ONNX call: large enough to amortise the call, small enough to bound memory.
+const BATCH_ROWS: usize = 16_384;
+
+/// A model whose card was accepted.
+pub struct Model {
+    pub card: ModelCard,
+    /// Hash of the ONNX bytes, so caches never mix two versions of one id.
+    pub revision: u64,
+    session: Option<Mutex<Session>>,
+}
+
+impl std::fmt::Debug for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Model")
+            .field("id", &self.card.id)
+            .field("revision", &self.revision)
+            .field("has_session", &self.session.is_some())
+            .finish()
+    }
+}
+
+fn ort_err(id: &str, e: impl std::fmt::Display) -> ModelError {
+    ModelError::Ort {
+        id: id.to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn tensor_dims(vt: &ValueType) -> Option<(TensorElementType, Vec<i64>)> {
+    match vt {
+        ValueType::Tensor { ty, shape, .. } => Some((*ty, shape.to_vec())),
+        _ => None,
+    }
+}
+
+impl Model {
+    /// Loads the card at `card_path` and its ONNX file; with a ready runtime, also opens a
+    /// session and checks the tensor names, types and shapes against the contract.
+    pub fn load(card_path: &Path, runtime: &Runtime) -> Result<Model, ModelError> {
+        let file = card_path.display().to_string();
+        let text = std::fs::read_to_string(card_path).map_err(|e| ModelError::Card {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        let card: ModelCard = serde_json::from_str(&text).map_err(|e| ModelError::Card {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        card.validate(&file)?;
+        let onnx_path = card_path.with_file_name(&card.onnx);
+        let bytes = std::fs::read(&onnx_path).map_err(|e| ModelError::Io {
+            id: card.id.clone(),
+            file: onnx_path.display().to_string(),
+            source: e,
+        })?;
+        Self::from_bytes(card, &bytes, runtime)
+    }
+
+    /// A model from a card and ONNX bytes already in memory.
+    pub fn from_bytes(
+        card: ModelCard,
+        bytes: &[u8],
+        runtime: &Runtime,
+    ) -> Result<Model, ModelError> {
+        let mut h = DefaultHasher::new();
+        bytes.hash(&mut h);
+        let revision = h.finish();
+        let session = match runtime {
+            Runtime::Ready(env) => Some(Mutex::new(open_session(&card, bytes, env)?)),
+            Runtime::Unavailable(_) => None,
+        };
+        Ok(Model {
+            card,
+            revision,
+            session,
+        })
+    }
+
+    pub fn is_available(&self) -> bool {
+        self.session.is_some()
+    }
+}
+
+fn open_session(
+    card: &ModelCard,
+    bytes: &[u8],
+    env: &ort::environment::Environment,
+) -> Result<Session, ModelError> {
+    let id = card.id.as_str();
+    let mut builder = Session::builder(env)
+        .map_err(|e| ort_err(id, e))?
+        .with_optimization_level(GraphOptimizationLevel::Level3)
+        .map_err(|e| ort_err(id, e))?
+        // planning already runs one search per core; inference threads would only contend
+        .with_intra_threads(1)
+        .map_err(|e| ort_err(id, e))?;
+    let mut session = builder
+        .commit_from_memory(bytes)
+        .map_err(|e| ort_err(id, e))?;
+    let contract = |message: String| ModelError::Contract {
+        id: id.to_string(),
+        message,
+    };
+    let d = card.features.dim as i64;
+    let [input] = session.inputs() else {
+        return Err(contract(format!(
+            "expected exactly one input `{INPUT_NAME}`, found {}",
+            session.inputs().len()
+        )));
+    };
+    let [output] = session.outputs() else {
+        return Err(contract(format!(
+            "expected exactly one output `{OUTPUT_NAME}`, found {}",
+            session.outputs().len()
+        )));
+    };
+    if input.name() != INPUT_NAME || output.name() != OUTPUT_NAME {
+        return Err(contract(format!(
+            "tensors are `{}` → `{}`, expected `{INPUT_NAME}` → `{OUTPUT_NAME}`",
+            input.name(),
+            output.name()
+        )));
+    }
+    for (what, vt, width) in [
+        ("input", input.dtype(), d),
+        ("output", output.dtype(), ACTIONS as i64),
+    ] {
+        match tensor_dims(vt) {
+            Some((TensorElementType::Float32, dims))
+                if dims.len() == 2 && (dims[1] == width || dims[1] < 0) => {}
+            other => {
+                return Err(contract(format!(
+                    "{what} must be f32 [N, {width}], found {other:?}"
+                )));
+            }
+        }
+    }
+    // the declared shapes may be symbolic: check what a real run gives
+    let probe = vec![0.0f32; 2 * card.features.dim];
+    let out = run_batch(&mut session, id, &probe, 2, card.features.dim);
+    match out {
+        Ok(v) if v.len() == 2 * ACTIONS => Ok(session),
+        Ok(v) => Err(contract(format!(
+            "a 2-row batch gave {} values, expected {}",
+            v.len(),
+            2 * ACTIONS
+        ))),
+        Err(ModelError::Ort { message, .. }) => {
+            Err(contract(format!("a 2-row probe batch failed: {message}")))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+fn run_batch(
+    session: &mut Session,
+    id: &str,
+    obs: &[f32],
+    rows: usize,
+    dim: usize,
+) -> Result<Vec<f32>, ModelError> {
+    let input = TensorRef::from_array_view(([rows, dim], obs)).map_err(|e| ort_err(id, e))?;
+    let outputs = session
+        .run(ort::inputs![INPUT_NAME => input])
+        .map_err(|e| ort_err(id, e))?;
+    let (shape, data) = outputs[OUTPUT_NAME]
+        .try_extract_tensor::<f32>()
+        .map_err(|e| ort_err(id, e))?;
+    if shape.len() != 2 || shape[0] != rows as i64 || shape[1] != ACTIONS as i64 {
+        return Err(ModelError::Contract {
+            id: id.to_string(),
+            message: format!(
+                "output shape {:?}, expected [{rows}, {ACTIONS}]",
+                &shape[..]
+            ),
+        });
+    }
+    Ok(data.to_vec())
+}
+
+impl QsModel for Model {
+    fn q_values(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
+        let id = self.card.id.as_str();
+        let Some(session) = &self.session else {
+            return Err(ModelError::RuntimeUnavailable("not loaded".into()));
+        };
+        let dim = self.card.features.dim;
+        let mut out = Vec::with_capacity(rows * ACTIONS);
+        for start in (0..rows).step_by(BATCH_ROWS) {
+            let n = BATCH_ROWS.min(rows - start);
+            let chunk = &obs[start * dim..(start + n) * dim];
+            // a poisoned lock only means another inference panicked; the session itself is intact
+            let mut s = session.lock().unwrap_or_else(|p| p.into_inner());
+            out.extend(run_batch(&mut s, id, chunk, n, dim)?);
+        }
+        Ok(out)
+    }
+}
+
+/// A card that was found but not accepted.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Refusal {
+    /// The card file.
+    #[schema(example = "bad.json")]
+    pub file: String,
+    /// Why it was refused.
+    #[schema(example = "feature layout queue-ego v0 does not match")]
+    pub error: String,
+}
+
+/// The models of the models directory, by id.
+pub struct ModelRegistry {
+    dir: PathBuf,
+    runtime: Runtime,
+    models: RwLock<BTreeMap<String, Arc<Model>>>,
+    refused: RwLock<Vec<Refusal>>,
+}
+
+impl ModelRegistry {
+    /// Opens `dir` and loads every `*.json` card in it. Cards that fail are logged and
+    /// listed as refused; they never stop the others from loading.
+    pub fn open(dir: impl Into<PathBuf>, runtime: Runtime) -> Self {
+        let reg = ModelRegistry {
+            dir: dir.into(),
+            runtime,
+            models: RwLock::default(),
+            refused: RwLock::default(),
+        };
+        reg.rescan();
+        reg
+    }
+
+    /// A registry with no directory, for tests and tools that insert models directly.
+    pub fn empty(runtime: Runtime) -> Self {
+        ModelRegistry {
+            dir: PathBuf::new(),
+            runtime,
+            models: RwLock::default(),
+            refused: RwLock::default(),
+        }
+    }
+
+    pub fn runtime(&self) -> &Runtime {
+        &self.runtime
+    }
+
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Loads cards that are not loaded yet (a model id, once loaded, is immutable).
+    pub fn rescan(&self) {
+        let mut entries: Vec<PathBuf> = match std::fs::read_dir(&self.dir) {
+            Ok(rd) => rd
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                .collect(),
+            Err(e) => {
+                if !self.dir.as_os_str().is_empty() {
+                    tracing::warn!(dir = %self.dir.display(), error = %e, "cannot read the models directory");
+                }
+                return;
+            }
+        };
+        entries.sort();
+        let mut refused = Vec::new();
+        for path in entries {
+            let file = path
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            match Model::load(&path, &self.runtime) {
+                Ok(m) => {
+                    let id = m.card.id.clone();
+                    let mut models = self.models.write().unwrap_or_else(|p| p.into_inner());
+                    if !models.contains_key(&id) {
+                        tracing::info!(model = %id, available = m.is_available(), "model loaded");
+                        models.insert(id, Arc::new(m));
+                    }
+                }
+                Err(e) => {
+                    tracing::error!(file = %file, error = %e, "model refused");
+                    refused.push(Refusal {
+                        file,
+                        error: e.to_string(),
+                    });
+                }
+            }
+        }
+        *self.refused.write().unwrap_or_else(|p| p.into_inner()) = refused;
+    }
+
+    pub fn insert(&self, model: Model) -> Arc<Model> {
+        let m = Arc::new(model);
+        self.models
+            .write()
+            .unwrap_or_else(|p| p.into_inner())
+            .insert(m.card.id.clone(), m.clone());
+        m
+    }
+
+    pub fn get(&self, id: &str) -> Option<Arc<Model>> {
+        self.models
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .get(id)
+            .cloned()
+    }
+
+    /// All accepted models, by id.
+    pub fn list(&self) -> Vec<Arc<Model>> {
+        self.models
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .values()
+            .cloned()
+            .collect()
+    }
+
+    pub fn refused(&self) -> Vec<Refusal> {
+        self.refused
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
+    }
+
+    /// The model used when a request names none: the first id in order.
+    pub fn default_model(&self) -> Option<Arc<Model>> {
+        self.models
+            .read()
+            .unwrap_or_else(|p| p.into_inner())
+            .values()
+            .next()
+            .cloned()
+    }
+}

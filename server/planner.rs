@@ -1,0 +1,747 @@
+//! One plan request → one plan response: validation, the cost-map cache, the search and the
+//! summary figures. The CLI and the HTTP API both call `PlanService::plan`.
+
+use std::num::NonZeroUsize;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use lru::LruCache;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::grid::{Grid, Vec2};
+use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
+use crate::model::{Model, ModelError, ModelRegistry};
+use crate::scenario::{self, ScenarioParams, SocialScene};
+use crate::scene::{DEFAULT_PERSON_RADIUS, Goal, MapSpec, Person, Pose, Scene, SceneError};
+use crate::search::{
+    DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
+    SearchParams, SearchResult, astar,
+};
+use crate::social::hplsv::Hplsv;
+use crate::social::oracle::Oracle;
+use crate::social::proxemic::{Proxemic, ProxemicParams};
+use crate::social::{BuildInput, CostProvider, ProviderError, SocialCostMap, count_violations};
+
+/// Default social weight of the oracle: high enough that any detour a queue allows beats
+/// entering the zone, while a start inside the zone still finds its way out.
+pub const DEFAULT_W_ORACLE: f64 = 100.0;
+/// Default social weight of the proxemic baseline.
+pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
+
+/// Which social cost the planner adds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[schema(example = "hplsv")]
+pub enum PlannerKind {
+    /// Plain A*, c_s = 0 (the paper's "traditional A*").
+    Astar,
+    /// ROS ProxemicLayer Gaussians around people.
+    Proxemic,
+    /// The known queue cost: 1 per transition into the queue zone.
+    Oracle,
+    /// The learned social value Q_s of an ONNX model (the paper's method).
+    #[default]
+    Hplsv,
+}
+
+impl PlannerKind {
+    pub const ALL: [PlannerKind; 4] = [
+        PlannerKind::Astar,
+        PlannerKind::Proxemic,
+        PlannerKind::Oracle,
+        PlannerKind::Hplsv,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Astar => "astar",
+            PlannerKind::Proxemic => "proxemic",
+            PlannerKind::Oracle => "oracle",
+            PlannerKind::Hplsv => "hplsv",
+        }
+    }
+}
+
+/// Optional knobs of one plan; every one has a documented default.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5}))]
+pub struct PlanParams {
+    /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
+    #[schema(example = 10.0)]
+    pub w: Option<f64>,
+    /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
+    /// hplsv; off for the other planners.
+    #[schema(example = 0.5)]
+    pub k_thresh: Option<f64>,
+    /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
+    #[schema(example = 1.0)]
+    pub k_s: Option<f64>,
+    /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
+    #[schema(example = 0.01)]
+    pub turn_cost: Option<f64>,
+    /// People block cells whose centres are within this distance, metres. Default 0.25.
+    #[schema(example = 0.25)]
+    pub person_radius: Option<f64>,
+    /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
+    #[schema(example = 1000000)]
+    pub max_expansions: Option<u64>,
+    /// Search time cap in ms; a search that reaches it ends with reason `limit`. Default 5000.
+    #[schema(example = 2000)]
+    pub timeout_ms: Option<u64>,
+    /// Queue: largest gap between consecutive members, metres. Default 2.5.
+    #[schema(example = 2.5)]
+    pub link_distance: Option<f64>,
+    /// Queue zone margin around the queue polyline, metres. Default max(0.5, resolution).
+    #[schema(example = 0.5)]
+    pub margin: Option<f64>,
+    /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
+    #[schema(example = 0.25)]
+    pub entry_half_width: Option<f64>,
+    /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
+    #[schema(example = 0.303)]
+    pub proxemic_amplitude: Option<f64>,
+    /// Proxemic Gaussian variance, m². Default 0.25.
+    #[schema(example = 0.25)]
+    pub proxemic_covariance: Option<f64>,
+    /// Proxemic cutoff, normalised. Default 10/254.
+    #[schema(example = 0.039)]
+    pub proxemic_cutoff: Option<f64>,
+    /// Proxemic front elongation factor. Default 1 (people standing still).
+    #[schema(example = 1.0)]
+    pub proxemic_factor: Option<f64>,
+}
+
+/// A plan request: a scene plus the planner to use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PlanRequest {
+    /// The occupancy map.
+    pub map: MapSpec,
+    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
+    pub start: Pose,
+    /// Goal position and optional heading.
+    pub goal: Goal,
+    /// People in the scene; each is an obstacle for every planner.
+    #[serde(default)]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.5708}, {"x": 15.5, "y": 19.5, "yaw": 1.5708}]))]
+    pub people: Vec<Person>,
+    /// Whether unknown cells (−1) are traversable. Default true.
+    #[serde(default = "default_true")]
+    #[schema(example = true)]
+    pub allow_unknown: bool,
+    /// Planner: astar, proxemic, oracle or hplsv (default).
+    #[serde(default)]
+    pub planner: PlannerKind,
+    /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "queue-v1")]
+    pub model: Option<String>,
+    /// Optional knobs.
+    #[serde(default)]
+    pub params: PlanParams,
+    /// Also return the per-cell social cost map.
+    #[serde(default)]
+    #[schema(example = false)]
+    pub include_cost_map: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+impl PlanRequest {
+    /// A request for `scene` with everything else at its default.
+    pub fn from_scene(scene: Scene, planner: PlannerKind) -> Self {
+        PlanRequest {
+            map: scene.map,
+            start: scene.start,
+            goal: scene.goal,
+            people: scene.people,
+            allow_unknown: scene.allow_unknown,
+            planner,
+            model: None,
+            params: PlanParams::default(),
+            include_cost_map: false,
+        }
+    }
+
+    pub fn scene(&self) -> Scene {
+        Scene {
+            map: self.map.clone(),
+            start: self.start,
+            goal: self.goal,
+            people: self.people.clone(),
+            allow_unknown: self.allow_unknown,
+        }
+    }
+}
+
+/// Why a search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[schema(example = "reached")]
+pub enum Reason {
+    /// The goal was reached.
+    Reached,
+    /// `max_expansions` or `timeout_ms` ran out first.
+    Limit,
+    /// No path exists.
+    Unreachable,
+}
+
+/// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
+/// the forward/backward moves into it from free neighbouring states (turns enter no cell).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"width": 2, "height": 1, "data": [0.0, 1.0]}))]
+pub struct CostMapOut {
+    /// Width in cells.
+    #[schema(example = 30)]
+    pub width: u32,
+    /// Height in cells.
+    #[schema(example = 30)]
+    pub height: u32,
+    /// Costs in [0, 1], row-major from the bottom row like `map.data`.
+    #[schema(example = json!([0.0, 1.0]))]
+    pub data: Vec<f32>,
+}
+
+/// How the scene was read as a queue.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5}))]
+pub struct QueueOut {
+    /// Indices into `people` of the queue members, nearest the goal first; everyone else is a bystander.
+    #[schema(example = json!([0, 1]))]
+    pub members: Vec<usize>,
+    /// Zone margin used, metres.
+    #[schema(example = 1.0)]
+    pub margin: f64,
+    /// Entry slot half width used, metres.
+    #[schema(example = 0.5)]
+    pub entry_half_width: f64,
+}
+
+/// The parameters the plan actually used, after defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "max_expansions": 8000000, "timeout_ms": 5000}))]
+pub struct ParamsUsed {
+    /// Social weight.
+    #[schema(example = 10.0)]
+    pub w: f64,
+    /// Social heuristic threshold, or null when off.
+    #[schema(example = 0.5)]
+    pub k_thresh: Option<f64>,
+    /// Turn cost, metres.
+    #[schema(example = 0.01)]
+    pub turn_cost: f64,
+    /// Person blocking radius, metres.
+    #[schema(example = 0.25)]
+    pub person_radius: f64,
+    /// Expansion cap.
+    #[schema(example = 8000000)]
+    pub max_expansions: u64,
+    /// Search time cap, ms.
+    #[schema(example = 5000)]
+    pub timeout_ms: u64,
+}
+
+/// A plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PlanResponse {
+    /// Whether a path to the goal was found.
+    #[schema(example = true)]
+    pub found: bool,
+    /// Why the search ended.
+    pub reason: Reason,
+    /// The planner used.
+    pub planner: PlannerKind,
+    /// The model used (hplsv only).
+    #[schema(example = "queue-v1")]
+    pub model: Option<String>,
+    /// One pose per lattice state from start to goal: the cell centre and the heading.
+    /// Consecutive poses differ by exactly one action.
+    #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.5708}, {"x": 15.5, "y": 14.5, "yaw": 1.5708}]))]
+    pub path: Vec<Pose>,
+    /// Path length in metres (moves only).
+    #[schema(example = 12.07)]
+    pub length_m: f64,
+    /// g_s at the goal: the summed social cost c_s along the path (unweighted).
+    #[schema(example = 0.0)]
+    pub social_cost: f64,
+    /// Path states whose cell centre lies in the queue zone (the goal cell excepted).
+    #[schema(example = 0)]
+    pub queue_violations: usize,
+    /// States expanded by the search.
+    #[schema(example = 2310)]
+    pub expanded: u64,
+    /// Total planning time, ms.
+    #[schema(example = 1.9)]
+    pub timing_ms: f64,
+    /// Time spent building (or fetching) the social cost map, ms.
+    #[schema(example = 0.2)]
+    pub cost_map_ms: f64,
+    /// Time spent in the search, ms.
+    #[schema(example = 1.5)]
+    pub search_ms: f64,
+    /// Whether the social cost map came from the cache.
+    #[schema(example = true)]
+    pub cost_map_cached: bool,
+    /// The queue as read from the scene.
+    pub queue: QueueOut,
+    /// Parameters after defaults.
+    pub params: ParamsUsed,
+    /// The per-cell social cost map, with `include_cost_map`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_map: Option<CostMapOut>,
+}
+
+/// Configurable limits on what one plan may ask for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest map, in cells.
+    pub max_cells: usize,
+    /// Most people in a scene.
+    pub max_people: usize,
+    /// Highest `max_expansions` a request may set.
+    pub max_expansions: u64,
+    /// Highest `timeout_ms` a request may set.
+    pub max_timeout_ms: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_cells: 4_194_304,
+            max_people: 256,
+            max_expansions: 50_000_000,
+            max_timeout_ms: 30_000,
+        }
+    }
+}
+
+/// Why a plan could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("{field}: {message}")]
+    TooLarge { field: String, message: String },
+    #[error("unknown model {0:?}")]
+    UnknownModel(String),
+    #[error("no model is installed for planner hplsv; train one or use another planner")]
+    NoModel,
+    #[error(transparent)]
+    Model(ModelError),
+}
+
+impl From<ProviderError> for PlanError {
+    fn from(e: ProviderError) -> Self {
+        match e {
+            ProviderError::Model(m) => PlanError::Model(m),
+        }
+    }
+}
+
+fn param(
+    field: &str,
+    v: Option<f64>,
+    ok: impl Fn(f64) -> bool,
+    what: &str,
+) -> Result<Option<f64>, SceneError> {
+    match v {
+        Some(x) if !x.is_finite() || !ok(x) => Err(SceneError::new(
+            format!("params.{field}"),
+            format!("must be {what}"),
+        )),
+        other => Ok(other),
+    }
+}
+
+fn nonneg(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {
+    param(field, v, |x| x >= 0.0, "a finite number ≥ 0")
+}
+
+fn positive(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {
+    param(field, v, |x| x > 0.0, "a finite number > 0")
+}
+
+/// Cost maps by (provider, model, goal, people, map geometry, parameters), bounded in bytes.
+struct CostCache {
+    entries: LruCache<Vec<u8>, Arc<SocialCostMap>>,
+    bytes: usize,
+    max_bytes: usize,
+}
+
+impl CostCache {
+    fn get(&mut self, key: &[u8]) -> Option<Arc<SocialCostMap>> {
+        self.entries.get(key).cloned()
+    }
+
+    fn put(&mut self, key: Vec<u8>, map: Arc<SocialCostMap>) {
+        if map.bytes() > self.max_bytes {
+            return;
+        }
+        self.bytes += map.bytes();
+        if let Some((_, old)) = self.entries.push(key, map) {
+            self.bytes -= old.bytes();
+        }
+        while self.bytes > self.max_bytes {
+            match self.entries.pop_lru() {
+                Some((_, old)) => self.bytes -= old.bytes(),
+                None => break,
+            }
+        }
+    }
+}
+
+/// The planning service: models, the cost-map cache and reusable search contexts.
+pub struct PlanService {
+    registry: Arc<ModelRegistry>,
+    cache: Mutex<CostCache>,
+    contexts: Mutex<Vec<SearchContext>>,
+    limits: Limits,
+}
+
+struct Chosen {
+    provider: Option<Box<dyn CostProvider>>,
+    model: Option<Arc<Model>>,
+    w: f64,
+    k_thresh: Option<f64>,
+}
+
+fn put_f64(key: &mut Vec<u8>, v: f64) {
+    key.extend_from_slice(&v.to_bits().to_le_bytes());
+}
+
+impl PlanService {
+    pub fn new(registry: Arc<ModelRegistry>, limits: Limits) -> Self {
+        PlanService {
+            registry,
+            cache: Mutex::new(CostCache {
+                entries: LruCache::new(NonZeroUsize::new(256).expect("non-zero")),
+                bytes: 0,
+                max_bytes: 512 << 20,
+            }),
+            contexts: Mutex::new(Vec::new()),
+            limits,
+        }
+    }
+
+    pub fn registry(&self) -> &Arc<ModelRegistry> {
+        &self.registry
+    }
+
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    fn choose(&self, req: &PlanRequest) -> Result<Chosen, PlanError> {
+        let p = &req.params;
+        let w = nonneg("w", p.w)?;
+        let k_thresh = nonneg("k_thresh", p.k_thresh)?;
+        Ok(match req.planner {
+            PlannerKind::Astar => Chosen {
+                provider: None,
+                model: None,
+                w: w.unwrap_or(0.0),
+                k_thresh,
+            },
+            PlannerKind::Oracle => Chosen {
+                provider: Some(Box::new(Oracle)),
+                model: None,
+                w: w.unwrap_or(DEFAULT_W_ORACLE),
+                k_thresh,
+            },
+            PlannerKind::Proxemic => {
+                let d = ProxemicParams::default();
+                let params = ProxemicParams {
+                    amplitude: positive("proxemic_amplitude", p.proxemic_amplitude)?
+                        .unwrap_or(d.amplitude),
+                    covariance: positive("proxemic_covariance", p.proxemic_covariance)?
+                        .unwrap_or(d.covariance),
+                    cutoff: positive("proxemic_cutoff", p.proxemic_cutoff)?.unwrap_or(d.cutoff),
+                    factor: positive("proxemic_factor", p.proxemic_factor)?.unwrap_or(d.factor),
+                };
+                Chosen {
+                    provider: Some(Box::new(Proxemic { params })),
+                    model: None,
+                    w: w.unwrap_or(DEFAULT_W_PROXEMIC),
+                    k_thresh,
+                }
+            }
+            PlannerKind::Hplsv => {
+                let model = match &req.model {
+                    Some(id) => self
+                        .registry
+                        .get(id)
+                        .ok_or_else(|| PlanError::UnknownModel(id.clone()))?,
+                    None => self.registry.default_model().ok_or(PlanError::NoModel)?,
+                };
+                if !model.is_available() {
+                    let why = self
+                        .registry
+                        .runtime()
+                        .unavailable_reason()
+                        .unwrap_or("the model has no session")
+                        .to_string();
+                    return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
+                }
+                let card = &model.card;
+                let k_s = positive("k_s", p.k_s)?.unwrap_or(card.k_s);
+                Chosen {
+                    provider: Some(Box::new(Hplsv {
+                        model: model.clone(),
+                        model_key: format!("{}@{:016x}", card.id, model.revision),
+                        k_s,
+                        horizon_m: card.horizon_m,
+                        feature_dim: card.features.dim,
+                    })),
+                    w: w.unwrap_or(card.w),
+                    k_thresh: Some(k_thresh.unwrap_or(card.k_thresh)),
+                    model: Some(model),
+                }
+            }
+        })
+    }
+
+    /// Plans one request. CPU-bound: call it off the async runtime.
+    pub fn plan(&self, req: &PlanRequest) -> Result<PlanResponse, PlanError> {
+        let t0 = Instant::now();
+        let scene = req.scene();
+        scene.validate_numbers()?;
+        let cells = req.map.width as u64 * req.map.height as u64;
+        if cells > self.limits.max_cells as u64 {
+            return Err(PlanError::TooLarge {
+                field: "map".into(),
+                message: format!(
+                    "{cells} cells exceed the limit of {}",
+                    self.limits.max_cells
+                ),
+            });
+        }
+        if req.people.len() > self.limits.max_people {
+            return Err(PlanError::TooLarge {
+                field: "people".into(),
+                message: format!(
+                    "{} people exceed the limit of {}",
+                    req.people.len(),
+                    self.limits.max_people
+                ),
+            });
+        }
+        let p = &req.params;
+        let turn_cost = nonneg("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
+        let person_radius =
+            nonneg("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+        let sp = ScenarioParams {
+            link_distance: nonneg("link_distance", p.link_distance)?,
+            margin: nonneg("margin", p.margin)?,
+            entry_half_width: nonneg("entry_half_width", p.entry_half_width)?,
+        };
+        let max_expansions = p.max_expansions.unwrap_or(DEFAULT_MAX_EXPANSIONS);
+        if max_expansions > self.limits.max_expansions {
+            return Err(SceneError::new(
+                "params.max_expansions",
+                format!("must be ≤ {}", self.limits.max_expansions),
+            )
+            .into());
+        }
+        let timeout_ms = p.timeout_ms.unwrap_or(DEFAULT_TIMEOUT_MS);
+        if timeout_ms > self.limits.max_timeout_ms {
+            return Err(SceneError::new(
+                "params.timeout_ms",
+                format!("must be ≤ {}", self.limits.max_timeout_ms),
+            )
+            .into());
+        }
+        let chosen = self.choose(req)?;
+        let grid = Grid::build(&scene, person_radius)?;
+        let geo = grid.geometry;
+        let goal_cell = geo
+            .cell_at(req.goal.x, req.goal.y)
+            .expect("checked by Grid::build");
+        let start_cell = geo
+            .cell_at(req.start.x, req.start.y)
+            .expect("checked by Grid::build");
+        let goal_pt = Vec2::new(req.goal.x, req.goal.y);
+        let queue_sc =
+            scenario::by_name(scenario::queue::NAME).expect("queue scenario is built in");
+        let social = queue_sc.analyse(goal_pt, &req.people, &geo, &sp);
+
+        let t_map = Instant::now();
+        let (map, cached) = match &chosen.provider {
+            Some(provider) => {
+                let (m, c) = self.cost_map(
+                    provider.as_ref(),
+                    &geo,
+                    goal_pt,
+                    goal_cell,
+                    &req.people,
+                    social.as_ref(),
+                    &sp,
+                )?;
+                (Some(m), c)
+            }
+            None => (None, false),
+        };
+        let cost_map_ms = t_map.elapsed().as_secs_f64() * 1e3;
+
+        let lattice = Lattice::new(&grid, turn_cost);
+        let start = State {
+            i: start_cell.0,
+            j: start_cell.1,
+            h: heading_of(req.start.yaw),
+        };
+        let goal = GoalSpec {
+            i: goal_cell.0,
+            j: goal_cell.1,
+            heading: req.goal.yaw.map(heading_of),
+        };
+        let params = SearchParams {
+            w: chosen.w,
+            k_thresh: chosen.k_thresh,
+            max_expansions,
+            timeout: Duration::from_millis(timeout_ms),
+        };
+        let t_search = Instant::now();
+        let result = self.search(&lattice, start, goal, map.as_deref(), &params);
+        let search_ms = t_search.elapsed().as_secs_f64() * 1e3;
+
+        let queue_violations = count_violations(&geo, social.as_ref(), goal_cell, &result.path);
+        let cost_map = req.include_cost_map.then(|| CostMapOut {
+            width: req.map.width,
+            height: req.map.height,
+            data: match &map {
+                Some(m) => m.entering_costs(&geo, grid.blocked()),
+                None => vec![0.0; geo.cells()],
+            },
+        });
+        let path = result
+            .path
+            .iter()
+            .map(|s| {
+                let c = geo.center(s.i, s.j);
+                Pose {
+                    x: c.x,
+                    y: c.y,
+                    yaw: yaw_of(s.h),
+                }
+            })
+            .collect();
+        let members = social.members();
+        let res = geo.resolution;
+        Ok(PlanResponse {
+            found: result.outcome == Outcome::Reached,
+            reason: match result.outcome {
+                Outcome::Reached => Reason::Reached,
+                Outcome::Limit => Reason::Limit,
+                Outcome::Unreachable => Reason::Unreachable,
+            },
+            planner: req.planner,
+            model: chosen.model.as_ref().map(|m| m.card.id.clone()),
+            path,
+            length_m: result.length,
+            social_cost: result.social_cost,
+            queue_violations,
+            expanded: result.expanded,
+            timing_ms: t0.elapsed().as_secs_f64() * 1e3,
+            cost_map_ms,
+            search_ms,
+            cost_map_cached: cached,
+            queue: QueueOut {
+                members,
+                margin: sp
+                    .margin
+                    .unwrap_or_else(|| scenario::queue::default_margin(res)),
+                entry_half_width: sp
+                    .entry_half_width
+                    .unwrap_or_else(|| scenario::queue::default_entry_half_width(res)),
+            },
+            params: ParamsUsed {
+                w: chosen.w,
+                k_thresh: chosen.k_thresh,
+                turn_cost,
+                person_radius,
+                max_expansions,
+                timeout_ms,
+            },
+            cost_map,
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn cost_map(
+        &self,
+        provider: &dyn CostProvider,
+        geo: &crate::grid::Geometry,
+        goal: Vec2,
+        goal_cell: (usize, usize),
+        people: &[Person],
+        social: &dyn SocialScene,
+        sp: &ScenarioParams,
+    ) -> Result<(Arc<SocialCostMap>, bool), PlanError> {
+        // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
+        let mut key = Vec::with_capacity(128 + people.len() * 24);
+        provider.cache_key(&mut key);
+        key.push(0);
+        key.extend_from_slice(&(geo.width as u64).to_le_bytes());
+        key.extend_from_slice(&(geo.height as u64).to_le_bytes());
+        for v in [geo.resolution, geo.origin.x, geo.origin.y, goal.x, goal.y] {
+            put_f64(&mut key, v);
+        }
+        for v in [sp.link_distance, sp.margin, sp.entry_half_width] {
+            put_f64(&mut key, v.unwrap_or(f64::NAN));
+        }
+        for p in people {
+            for v in [p.x, p.y, p.yaw] {
+                put_f64(&mut key, v);
+            }
+        }
+        if let Some(m) = self
+            .cache
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .get(&key)
+        {
+            return Ok((m, true));
+        }
+        let map = Arc::new(provider.build(&BuildInput {
+            geometry: geo,
+            goal,
+            goal_cell,
+            people,
+            social,
+        })?);
+        self.cache
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .put(key, map.clone());
+        Ok((map, false))
+    }
+
+    fn search(
+        &self,
+        lattice: &Lattice<'_>,
+        start: State,
+        goal: GoalSpec,
+        map: Option<&SocialCostMap>,
+        params: &SearchParams,
+    ) -> SearchResult {
+        let mut ctx = self
+            .contexts
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .pop()
+            .unwrap_or_default();
+        let result = match map {
+            Some(m) => astar(&mut ctx, lattice, start, goal, m, params),
+            None => astar(&mut ctx, lattice, start, goal, &NoSocial, params),
+        };
+        let mut pool = self.contexts.lock().unwrap_or_else(|p| p.into_inner());
+        // keep a context per concurrent search, not one per request ever seen
+        if pool.len() < 4 {
+            pool.push(ctx);
+        }
+        result
+    }
+}

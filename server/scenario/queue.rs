@@ -1,0 +1,265 @@
+//! The queue scenario: who is in the queue, the queue zone (virtual obstacle) and the
+//! ego-centric state features of paper eq. 3. One implementation for planner, trainer and evaluator.
+
+use std::f64::consts::PI;
+
+use super::{FeatureLayout, Scenario, ScenarioParams, SocialScene};
+use crate::grid::{Geometry, Vec2};
+use crate::scene::Person;
+
+pub const NAME: &str = "queue";
+/// Default maximum gap between consecutive queue members, metres.
+pub const DEFAULT_LINK_DISTANCE: f64 = 2.5;
+/// Number of person slots in the feature vector (queues of up to this many people are seen whole).
+pub const SLOTS: usize = 5;
+/// Features before the person slots: resolution, goal distance, sin and cos of goal angle.
+pub const HEAD: usize = 4;
+/// Values per person slot: presence, distance, sin and cos of the bearing.
+pub const PER_SLOT: usize = 4;
+pub const LAYOUT: FeatureLayout = FeatureLayout {
+    name: "queue-ego",
+    version: 1,
+    dim: HEAD + SLOTS * PER_SLOT,
+    slots: SLOTS,
+};
+
+/// The queue zone's default margin for a resolution: max(0.5 m, r), the paper's 0.5 m box.
+pub fn default_margin(resolution: f64) -> f64 {
+    resolution.max(0.5)
+}
+
+/// The default half width of the entry slot behind the goal: max(0.25 m, r/2).
+pub fn default_entry_half_width(resolution: f64) -> f64 {
+    (resolution / 2.0).max(0.25)
+}
+
+/// Orders people into the queue that ends at `goal`: p1 is the person nearest the goal, then
+/// each next one the remaining person nearest the previous, while the gap is ≤ `link_distance`.
+/// Returns indices into `people`, in queue order; the rest are bystanders.
+pub fn queue_chain(goal: Vec2, people: &[Vec2], link_distance: f64) -> Vec<usize> {
+    let mut left: Vec<usize> = (0..people.len()).collect();
+    let mut chain = Vec::new();
+    let mut at = goal;
+    while !left.is_empty() {
+        // nearest remaining person, ties to the lower index, so the order is deterministic
+        let (k, d) = left
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| (k, (people[p] - at).norm()))
+            .fold((usize::MAX, f64::INFINITY), |best, cur| {
+                if cur.1 < best.1 { cur } else { best }
+            });
+        if d > link_distance {
+            break;
+        }
+        let p = left.remove(k);
+        chain.push(p);
+        at = people[p];
+    }
+    chain
+}
+
+/// The queue zone: every point within `margin` of the polyline goal–p1–…–pn, minus the entry
+/// slot behind the goal. Empty when nobody is queueing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QueueZone {
+    /// goal, then the queue members in order.
+    pub polyline: Vec<Vec2>,
+    pub margin: f64,
+    pub entry_half_width: f64,
+    /// unit(p1 − goal), or zero when the queue is empty.
+    pub u: Vec2,
+    /// u rotated by +90°.
+    pub v: Vec2,
+}
+
+fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    };
+    (p - (a + ab * t)).norm()
+}
+
+impl QueueZone {
+    pub fn new(goal: Vec2, members: &[Vec2], margin: f64, entry_half_width: f64) -> Self {
+        let mut polyline = vec![goal];
+        polyline.extend_from_slice(members);
+        let (u, v) = match members.first() {
+            Some(&p1) if (p1 - goal).norm() > 0.0 => {
+                let u = (p1 - goal).normalize();
+                (u, Vec2::new(-u.y, u.x))
+            }
+            _ => (Vec2::zeros(), Vec2::zeros()),
+        };
+        QueueZone {
+            polyline,
+            margin,
+            entry_half_width,
+            u,
+            v,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.polyline.len() < 2
+    }
+
+    /// Whether a world point is inside the zone.
+    pub fn contains(&self, p: Vec2) -> bool {
+        if self.is_empty() {
+            return false;
+        }
+        let near = self
+            .polyline
+            .windows(2)
+            .any(|w| dist_to_segment(p, w[0], w[1]) <= self.margin);
+        if !near {
+            return false;
+        }
+        let d = p - self.polyline[0];
+        let in_slot = d.dot(&self.u) < 0.0 && d.dot(&self.v).abs() <= self.entry_half_width;
+        !in_slot
+    }
+
+    pub fn bounds(&self) -> Option<(Vec2, Vec2)> {
+        if self.is_empty() {
+            return None;
+        }
+        let mut lo = self.polyline[0];
+        let mut hi = lo;
+        for p in &self.polyline {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let m = Vec2::new(self.margin, self.margin);
+        Some((lo - m, hi + m))
+    }
+}
+
+/// A scene read as a queue: the members in order and their zone.
+#[derive(Debug, Clone)]
+pub struct Queue {
+    pub goal: Vec2,
+    /// Queue members in order, nearest the goal first.
+    pub members: Vec<Vec2>,
+    /// Indices of the members in the scene's `people`.
+    pub member_ids: Vec<usize>,
+    pub zone: QueueZone,
+}
+
+impl Queue {
+    pub fn new(goal: Vec2, people: &[Person], resolution: f64, params: &ScenarioParams) -> Self {
+        let pts: Vec<Vec2> = people.iter().map(|p| Vec2::new(p.x, p.y)).collect();
+        let link = params.link_distance.unwrap_or(DEFAULT_LINK_DISTANCE);
+        let member_ids = queue_chain(goal, &pts, link);
+        let members: Vec<Vec2> = member_ids.iter().map(|&k| pts[k]).collect();
+        let zone = QueueZone::new(
+            goal,
+            &members,
+            params.margin.unwrap_or_else(|| default_margin(resolution)),
+            params
+                .entry_half_width
+                .unwrap_or_else(|| default_entry_half_width(resolution)),
+        );
+        Queue {
+            goal,
+            members,
+            member_ids,
+            zone,
+        }
+    }
+}
+
+fn wrap(a: f64) -> f64 {
+    let mut a = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// Distance and (sin, cos) of the bearing of `target` seen from `pos` facing `yaw`.
+fn polar(pos: Vec2, yaw: f64, target: Vec2) -> (f32, f32, f32) {
+    let d = target - pos;
+    let dist = d.norm();
+    if dist == 0.0 {
+        return (0.0, 0.0, 1.0);
+    }
+    let bearing = wrap(d.y.atan2(d.x) - yaw);
+    (dist as f32, bearing.sin() as f32, bearing.cos() as f32)
+}
+
+/// Writes the `queue-ego` v1 features (see `docs/model-contract.md`):
+/// `[r, d_g, sin θ_g, cos θ_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k]`,
+/// distances in metres, bearings relative to the agent's heading, slots in queue order,
+/// absent slots all zero.
+pub fn write_features(
+    pos: Vec2,
+    yaw: f64,
+    resolution: f64,
+    goal: Vec2,
+    members: &[Vec2],
+    out: &mut [f32],
+) {
+    debug_assert_eq!(out.len(), LAYOUT.dim);
+    out.fill(0.0);
+    out[0] = resolution as f32;
+    let (d, s, c) = polar(pos, yaw, goal);
+    out[1] = d;
+    out[2] = s;
+    out[3] = c;
+    for (k, &m) in members.iter().take(SLOTS).enumerate() {
+        let o = HEAD + k * PER_SLOT;
+        let (d, s, c) = polar(pos, yaw, m);
+        out[o] = 1.0;
+        out[o + 1] = d;
+        out[o + 2] = s;
+        out[o + 3] = c;
+    }
+}
+
+impl SocialScene for Queue {
+    fn violates(&self, p: Vec2) -> bool {
+        self.zone.contains(p)
+    }
+
+    fn bounds(&self) -> Option<(Vec2, Vec2)> {
+        self.zone.bounds()
+    }
+
+    fn features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        write_features(pos, yaw, resolution, self.goal, &self.members, out);
+    }
+
+    fn members(&self) -> Vec<usize> {
+        self.member_ids.clone()
+    }
+}
+
+/// The queue-joining scenario of the paper.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct QueueScenario;
+
+impl Scenario for QueueScenario {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn layout(&self) -> FeatureLayout {
+        LAYOUT
+    }
+
+    fn analyse(
+        &self,
+        goal: Vec2,
+        people: &[Person],
+        geometry: &Geometry,
+        params: &ScenarioParams,
+    ) -> Box<dyn SocialScene> {
+        Box::new(Queue::new(goal, people, geometry.resolution, params))
+    }
+}

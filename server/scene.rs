@@ -1,0 +1,201 @@
+//! The JSON scene (map, start, goal, people) in metres and radians, ROS conventions, and its validation.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// A world position in metres (map frame).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 0.0, "y": 0.0}))]
+pub struct Point {
+    /// x in metres, map frame.
+    #[schema(example = 0.0)]
+    pub x: f64,
+    /// y in metres, map frame.
+    #[schema(example = 0.0)]
+    pub y: f64,
+}
+
+/// A world pose: position in metres, yaw in radians counter-clockwise from +x.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 3.5, "y": 3.5, "yaw": 0.0}))]
+pub struct Pose {
+    /// x in metres, map frame.
+    #[schema(example = 3.5)]
+    pub x: f64,
+    /// y in metres, map frame.
+    #[schema(example = 3.5)]
+    pub y: f64,
+    /// Heading in radians, counter-clockwise from +x (ROS REP 103).
+    #[schema(example = 0.0)]
+    pub yaw: f64,
+}
+
+/// The goal: a position and, optionally, the heading the robot must end in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 15.5, "y": 15.5}))]
+pub struct Goal {
+    /// x in metres, map frame.
+    #[schema(example = 15.5)]
+    pub x: f64,
+    /// y in metres, map frame.
+    #[schema(example = 15.5)]
+    pub y: f64,
+    /// Optional final heading in radians; when given, the goal is reached only in the lattice
+    /// heading nearest to it, otherwise in any heading.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = 1.5708)]
+    pub yaw: Option<f64>,
+}
+
+/// A person: position and the direction they face.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.5708, "id": "p1"}))]
+pub struct Person {
+    /// x in metres, map frame.
+    #[schema(example = 15.5)]
+    pub x: f64,
+    /// y in metres, map frame.
+    #[schema(example = 17.5)]
+    pub y: f64,
+    /// The direction the person faces, radians counter-clockwise from +x.
+    #[schema(example = 1.5708)]
+    pub yaw: f64,
+    /// Optional caller-chosen identifier, echoed back in nothing but kept for the caller's bookkeeping.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "p1")]
+    pub id: Option<String>,
+}
+
+/// Occupancy map, laid out as ROS nav_msgs/OccupancyGrid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"width": 30, "height": 30, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}}))]
+pub struct MapSpec {
+    /// Width in cells (along x).
+    #[schema(example = 30, minimum = 1)]
+    pub width: u32,
+    /// Height in cells (along y).
+    #[schema(example = 30, minimum = 1)]
+    pub height: u32,
+    /// Cell size in metres per cell; must be > 0.
+    #[schema(example = 1.0)]
+    pub resolution: f64,
+    /// World position of the lower-left corner of cell (0,0). Cell (i, j) has its centre at
+    /// origin + ((i+0.5)·r, (j+0.5)·r).
+    #[serde(default = "Point::zero")]
+    pub origin: Point,
+    /// Optional occupancy, row-major from the bottom row (index i + j·width): −1 unknown,
+    /// 0..100 occupancy, ≥ 65 is an obstacle. Absent means an all-free map.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = json!(null))]
+    pub data: Option<Vec<i8>>,
+}
+
+impl Point {
+    fn zero() -> Self {
+        Point { x: 0.0, y: 0.0 }
+    }
+}
+
+/// A scene: the map, the robot's start, its goal and the people around it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Scene {
+    /// The occupancy map.
+    pub map: MapSpec,
+    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
+    pub start: Pose,
+    /// Goal position and optional heading.
+    pub goal: Goal,
+    /// People in the scene; every person is a physical obstacle for every planner.
+    #[serde(default)]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.5708}, {"x": 15.5, "y": 19.5, "yaw": 1.5708}]))]
+    pub people: Vec<Person>,
+    /// Whether unknown cells (−1) are traversable. Default true.
+    #[serde(default = "default_true")]
+    #[schema(example = true)]
+    pub allow_unknown: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// Occupancy value from which a cell is an obstacle (nav2's default occupied threshold 0.65).
+pub const OCCUPIED_THRESHOLD: i8 = 65;
+/// Default radius within which a person blocks cells, metres.
+pub const DEFAULT_PERSON_RADIUS: f64 = 0.25;
+
+/// A scene that failed validation: which field, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct SceneError {
+    /// Dotted path of the offending field, e.g. `start.x` or `map.data`.
+    pub field: String,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl SceneError {
+    pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
+        SceneError {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::new(field, "must be a finite number"))
+    }
+}
+
+impl Scene {
+    /// Checks everything that does not need the grid: finite numbers, positive resolution,
+    /// data length. Geometry checks (start/goal on the map and free) happen in `Grid::build`.
+    pub fn validate_numbers(&self) -> Result<(), SceneError> {
+        let m = &self.map;
+        if m.width == 0 {
+            return Err(SceneError::new("map.width", "must be at least 1"));
+        }
+        if m.height == 0 {
+            return Err(SceneError::new("map.height", "must be at least 1"));
+        }
+        finite("map.resolution", m.resolution)?;
+        if m.resolution <= 0.0 {
+            return Err(SceneError::new("map.resolution", "must be > 0"));
+        }
+        finite("map.origin.x", m.origin.x)?;
+        finite("map.origin.y", m.origin.y)?;
+        if let Some(d) = &m.data {
+            let cells = m.width as u64 * m.height as u64;
+            if d.len() as u64 != cells {
+                return Err(SceneError::new(
+                    "map.data",
+                    format!("has {} values but width·height is {}", d.len(), cells),
+                ));
+            }
+            if let Some(k) = d.iter().position(|&v| !(-1..=100).contains(&v)) {
+                return Err(SceneError::new(
+                    format!("map.data[{k}]"),
+                    "must be −1 (unknown) or 0..100",
+                ));
+            }
+        }
+        finite("start.x", self.start.x)?;
+        finite("start.y", self.start.y)?;
+        finite("start.yaw", self.start.yaw)?;
+        finite("goal.x", self.goal.x)?;
+        finite("goal.y", self.goal.y)?;
+        if let Some(y) = self.goal.yaw {
+            finite("goal.yaw", y)?;
+        }
+        for (k, p) in self.people.iter().enumerate() {
+            finite(&format!("people[{k}].x"), p.x)?;
+            finite(&format!("people[{k}].y"), p.y)?;
+            finite(&format!("people[{k}].yaw"), p.yaw)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,201 @@
+//! Social cost providers (one trait for all): each turns a scene into a table of c_s per
+//! (state, action) over the region where it can be non-zero, which the search then reads.
+
+pub mod hplsv;
+pub mod oracle;
+pub mod proxemic;
+
+use crate::grid::{Geometry, Vec2};
+use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply};
+use crate::scenario::SocialScene;
+use crate::scene::Person;
+use crate::search::TransitionCost;
+
+/// A rectangle of cells [i0, i0+w) × [j0, j0+h).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CellRect {
+    pub i0: usize,
+    pub j0: usize,
+    pub w: usize,
+    pub h: usize,
+}
+
+impl CellRect {
+    pub fn cells(&self) -> usize {
+        self.w * self.h
+    }
+
+    /// The cells whose centres may lie in the world box [lo, hi], padded by `pad` cells and
+    /// clipped to the map.
+    pub fn covering(geo: &Geometry, lo: Vec2, hi: Vec2, pad: usize) -> CellRect {
+        let r = geo.resolution;
+        let to_i = |x: f64, o: f64, n: usize| -> i64 {
+            (((x - o) / r).floor() as i64).clamp(-1, n as i64)
+        };
+        let i0 = (to_i(lo.x, geo.origin.x, geo.width) - pad as i64).max(0);
+        let j0 = (to_i(lo.y, geo.origin.y, geo.height) - pad as i64).max(0);
+        let i1 = (to_i(hi.x, geo.origin.x, geo.width) + pad as i64).min(geo.width as i64 - 1);
+        let j1 = (to_i(hi.y, geo.origin.y, geo.height) + pad as i64).min(geo.height as i64 - 1);
+        if i1 < i0 || j1 < j0 {
+            return CellRect::default();
+        }
+        CellRect {
+            i0: i0 as usize,
+            j0: j0 as usize,
+            w: (i1 - i0 + 1) as usize,
+            h: (j1 - j0 + 1) as usize,
+        }
+    }
+
+    #[inline]
+    pub fn local(&self, i: usize, j: usize) -> Option<usize> {
+        let (li, lj) = (i.wrapping_sub(self.i0), j.wrapping_sub(self.j0));
+        if li < self.w && lj < self.h {
+            Some(li + lj * self.w)
+        } else {
+            None
+        }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.h).flat_map(move |lj| (0..self.w).map(move |li| (self.i0 + li, self.j0 + lj)))
+    }
+}
+
+/// c_s for every (state, action) in a region; zero outside it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SocialCostMap {
+    pub region: CellRect,
+    /// `((local cell)·8 + h)·4 + a`
+    pub costs: Vec<f32>,
+}
+
+impl SocialCostMap {
+    pub fn empty() -> Self {
+        Self::default()
+    }
+
+    pub fn new(region: CellRect) -> Self {
+        SocialCostMap {
+            region,
+            costs: vec![0.0; region.cells() * HEADINGS * ACTIONS],
+        }
+    }
+
+    #[inline]
+    pub fn slot(&mut self, local_cell: usize, h: usize) -> &mut [f32] {
+        let o = (local_cell * HEADINGS + h) * ACTIONS;
+        &mut self.costs[o..o + ACTIONS]
+    }
+
+    /// A table where every transition costs what entering its destination cell costs.
+    pub fn from_cell_costs(
+        geo: &Geometry,
+        region: CellRect,
+        cell_cost: impl Fn(usize, usize) -> f32,
+    ) -> Self {
+        let mut map = SocialCostMap::new(region);
+        for (local, (i, j)) in region.iter().enumerate() {
+            for h in 0..HEADINGS {
+                let s = State { i, j, h };
+                for a in Action::ALL {
+                    if let Some(n) = apply(s, a, geo.width, geo.height) {
+                        map.slot(local, h)[a.index()] = cell_cost(n.i, n.j);
+                    }
+                }
+            }
+        }
+        map
+    }
+
+    /// Bytes held, for the cache's accounting.
+    pub fn bytes(&self) -> usize {
+        self.costs.len() * std::mem::size_of::<f32>()
+    }
+
+    /// The per-cell cost of entering each cell: the maximum c_s over the forward/backward moves
+    /// into it from free neighbouring states (turns do not enter a cell). Blocked cells are 0.
+    pub fn entering_costs(&self, geo: &Geometry, blocked: &[bool]) -> Vec<f32> {
+        let mut out = vec![0.0f32; geo.cells()];
+        for (local, (i, j)) in self.region.iter().enumerate() {
+            if blocked[geo.index(i, j)] {
+                continue;
+            }
+            for h in 0..HEADINGS {
+                let s = State { i, j, h };
+                let o = (local * HEADINGS + h) * ACTIONS;
+                for a in [Action::Forward, Action::Backward] {
+                    if let Some(n) = apply(s, a, geo.width, geo.height) {
+                        let d = geo.index(n.i, n.j);
+                        if !blocked[d] {
+                            out[d] = out[d].max(self.costs[o + a.index()]);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+impl TransitionCost for SocialCostMap {
+    #[inline]
+    fn cost(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
+        match self.region.local(i, j) {
+            Some(l) => self.costs[(l * HEADINGS + h) * ACTIONS + a],
+            None => 0.0,
+        }
+    }
+    fn is_zero(&self) -> bool {
+        self.region.cells() == 0
+    }
+}
+
+/// Everything a provider may read to build its table.
+pub struct BuildInput<'a> {
+    pub geometry: &'a Geometry,
+    pub goal: Vec2,
+    /// The goal cell, which never counts as a violation.
+    pub goal_cell: (usize, usize),
+    pub people: &'a [Person],
+    /// The scenario's reading of the scene (the queue and its zone).
+    pub social: &'a dyn SocialScene,
+}
+
+/// Errors a provider can meet while building.
+#[derive(Debug, thiserror::Error)]
+pub enum ProviderError {
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
+}
+
+/// A social cost provider: builds the c_s table of a scene. Expensive, so results are cached.
+pub trait CostProvider: Send + Sync {
+    fn name(&self) -> &'static str;
+    /// Bytes that identify everything besides the scene that the table depends on.
+    fn cache_key(&self, key: &mut Vec<u8>);
+    fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError>;
+}
+
+/// The zone test of a path state: its cell centre lies in the scenario's zone and it is not the goal cell.
+pub fn violates_at(
+    input_geo: &Geometry,
+    social: &dyn SocialScene,
+    goal_cell: (usize, usize),
+    i: usize,
+    j: usize,
+) -> bool {
+    (i, j) != goal_cell && social.violates(input_geo.center(i, j))
+}
+
+/// How many path states violate the scenario's zone (paper's queue cut count).
+pub fn count_violations(
+    geo: &Geometry,
+    social: &dyn SocialScene,
+    goal_cell: (usize, usize),
+    path: &[State],
+) -> usize {
+    path.iter()
+        .filter(|s| violates_at(geo, social, goal_cell, s.i, s.j))
+        .count()
+}

@@ -1,0 +1,127 @@
+//! The proxemic baseline: ROS social_navigation_layers' ProxemicLayer Gaussian around each person.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
+use crate::grid::Vec2;
+use crate::scene::Person;
+
+/// ProxemicLayer parameters, with costs normalised so that 1.0 is lethal (254).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProxemicParams {
+    /// Peak cost at the person (ProxemicLayer `amplitude` 77 of 254).
+    pub amplitude: f64,
+    /// Gaussian variance in m² (`covariance`).
+    pub covariance: f64,
+    /// Costs below this are dropped (`cutoff` 10 of 254).
+    pub cutoff: f64,
+    /// Front elongation: varx = covariance·factor in the front half-plane. ProxemicLayer
+    /// computes 1 + |velocity|·factor, which is 1 for people standing still.
+    pub factor: f64,
+}
+
+impl Default for ProxemicParams {
+    fn default() -> Self {
+        ProxemicParams {
+            amplitude: 77.0 / 254.0,
+            covariance: 0.25,
+            cutoff: 10.0 / 254.0,
+            factor: 1.0,
+        }
+    }
+}
+
+fn gaussian(d: Vec2, a: f64, varx: f64, vary: f64, skew: f64) -> f64 {
+    let h = d.norm();
+    let angle = d.y.atan2(d.x);
+    let mx = (angle - skew).cos() * h;
+    let my = (angle - skew).sin() * h;
+    a * (-(mx * mx / (2.0 * varx) + my * my / (2.0 * vary))).exp()
+}
+
+fn shortest_angular_distance(from: f64, to: f64) -> f64 {
+    let d = (to - from + PI).rem_euclid(2.0 * PI) - PI;
+    if d < -PI { d + 2.0 * PI } else { d }
+}
+
+impl ProxemicParams {
+    /// The cost one person puts at world point p, as ProxemicLayer::updateCosts computes it.
+    pub fn cost(&self, person: &Person, p: Vec2) -> f64 {
+        let d = p - Vec2::new(person.x, person.y);
+        let ma = d.y.atan2(d.x);
+        let diff = shortest_angular_distance(person.yaw, ma);
+        let a = if diff.abs() < FRAC_PI_2 {
+            gaussian(
+                d,
+                self.amplitude,
+                self.covariance * self.factor,
+                self.covariance,
+                person.yaw,
+            )
+        } else {
+            gaussian(d, self.amplitude, self.covariance, self.covariance, 0.0)
+        };
+        if a < self.cutoff { 0.0 } else { a }
+    }
+
+    /// Distance beyond which the cost is below the cutoff (ProxemicLayer::get_radius).
+    pub fn radius(&self) -> f64 {
+        let var = self.covariance * self.factor.max(1.0);
+        (-2.0 * var * (self.cutoff / self.amplitude).ln())
+            .max(0.0)
+            .sqrt()
+    }
+}
+
+/// The proxemic provider: c_s of a transition is the cost of its destination cell, the
+/// maximum over people of their Gaussians.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Proxemic {
+    pub params: ProxemicParams,
+}
+
+impl CostProvider for Proxemic {
+    fn name(&self) -> &'static str {
+        "proxemic"
+    }
+
+    fn cache_key(&self, key: &mut Vec<u8>) {
+        key.extend_from_slice(b"proxemic");
+        for v in [
+            self.params.amplitude,
+            self.params.covariance,
+            self.params.cutoff,
+            self.params.factor,
+        ] {
+            key.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+    }
+
+    fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError> {
+        if input.people.is_empty() {
+            return Ok(SocialCostMap::empty());
+        }
+        let geo = input.geometry;
+        let rad = self.params.radius();
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = -lo;
+        for p in input.people {
+            lo = lo.inf(&Vec2::new(p.x - rad, p.y - rad));
+            hi = hi.sup(&Vec2::new(p.x + rad, p.y + rad));
+        }
+        let inner = CellRect::covering(geo, lo, hi, 0);
+        let mut cell = vec![0.0f32; inner.cells()];
+        for (k, (i, j)) in inner.iter().enumerate() {
+            let c = geo.center(i, j);
+            cell[k] = input
+                .people
+                .iter()
+                .map(|p| self.params.cost(p, c))
+                .fold(0.0, f64::max) as f32;
+        }
+        let region = CellRect::covering(geo, lo, hi, 1);
+        Ok(SocialCostMap::from_cell_costs(geo, region, |i, j| {
+            inner.local(i, j).map_or(0.0, |k| cell[k])
+        }))
+    }
+}

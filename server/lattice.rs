@@ -99,7 +99,7 @@ pub fn yaw_of(h: usize) -> f64 {
 /// Length in cells of a forward/backward step along heading h (1 or √2).
 #[inline]
 pub fn step_cells(h: usize) -> f64 {
-    if h % 2 == 0 {
+    if h.is_multiple_of(2) {
         1.0
     } else {
         std::f64::consts::SQRT_2

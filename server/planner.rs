@@ -124,7 +124,7 @@ pub struct PlanRequest {
     pub goal: Goal,
     /// People in the scene; each is an obstacle for every planner.
     #[serde(default)]
-    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.5708}, {"x": 15.5, "y": 19.5, "yaw": 1.5708}]))]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
     pub people: Vec<Person>,
     /// Whether unknown cells (−1) are traversable. Default true.
     #[serde(default = "default_true")]
@@ -260,7 +260,7 @@ pub struct PlanResponse {
     pub model: Option<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
     /// Consecutive poses differ by exactly one action.
-    #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.5708}, {"x": 15.5, "y": 14.5, "yaw": 1.5708}]))]
+    #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.57}, {"x": 15.5, "y": 14.5, "yaw": 1.57}]))]
     pub path: Vec<Pose>,
     /// Path length in metres (moves only).
     #[schema(example = 12.07)]

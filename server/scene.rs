@@ -43,13 +43,13 @@ pub struct Goal {
     /// Optional final heading in radians; when given, the goal is reached only in the lattice
     /// heading nearest to it, otherwise in any heading.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = 1.5708)]
+    #[schema(example = 1.57)]
     pub yaw: Option<f64>,
 }
 
 /// A person: position and the direction they face.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.5708, "id": "p1"}))]
+#[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.57, "id": "p1"}))]
 pub struct Person {
     /// x in metres, map frame.
     #[schema(example = 15.5)]
@@ -58,7 +58,7 @@ pub struct Person {
     #[schema(example = 17.5)]
     pub y: f64,
     /// The direction the person faces, radians counter-clockwise from +x.
-    #[schema(example = 1.5708)]
+    #[schema(example = 1.57)]
     pub yaw: f64,
     /// Optional caller-chosen identifier, echoed back in nothing but kept for the caller's bookkeeping.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -107,7 +107,7 @@ pub struct Scene {
     pub goal: Goal,
     /// People in the scene; every person is a physical obstacle for every planner.
     #[serde(default)]
-    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.5708}, {"x": 15.5, "y": 19.5, "yaw": 1.5708}]))]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
     pub people: Vec<Person>,
     /// Whether unknown cells (−1) are traversable. Default true.
     #[serde(default = "default_true")]

@@ -50,6 +50,11 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
 pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ApiError> {
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        // a shape error inside malformed JSON is still malformed JSON: check syntax first
+        // (only on this error path, so good bodies are parsed once)
+        if let Err(syntax) = serde_json::from_slice::<serde::de::IgnoredAny>(bytes) {
+            return json_error(String::new(), &syntax);
+        }
         let path = e.path().to_string();
         let inner = e.into_inner();
         json_error(path, &inner)

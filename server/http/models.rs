@@ -30,8 +30,10 @@ pub struct ModelInfo {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModelList {
     /// Accepted models, by id; the first is hplsv's default.
+    #[schema(example = json!([]))]
     pub models: Vec<ModelInfo>,
     /// Cards found in the models directory but refused, with the reason.
+    #[schema(example = json!([{"file": "old.json", "error": "feature layout queue-ego v0 does not match"}]))]
     pub refused: Vec<Refusal>,
 }
 

@@ -26,7 +26,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         "map": {"width": 30, "height": 30, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}},
         "start": {"x": 2.5, "y": 2.5, "yaw": 0.0},
         "goal": {"x": 15.5, "y": 15.5},
-        "people": [{"x": 15.5, "y": 17.5, "yaw": 1.5708}, {"x": 15.5, "y": 19.5, "yaw": 1.5708}],
+        "people": [{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}],
         "planner": "oracle"
     })),
     responses(

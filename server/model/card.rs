@@ -64,11 +64,11 @@ pub struct ModelCard {
     pub horizon_m: f64,
     /// How the model was trained (config, seed, wall time, steps, learning curve).
     #[serde(default)]
-    #[schema(value_type = Object, example = json!({"steps": 100000, "seed": 1}))]
+    #[schema(schema_with = training_schema)]
     pub training: serde_json::Value,
     /// Evaluation figures.
     #[serde(default)]
-    #[schema(value_type = Object, example = json!({"cut_rate": 0.01}))]
+    #[schema(schema_with = evaluation_schema)]
     pub evaluation: serde_json::Value,
 }
 
@@ -130,4 +130,25 @@ impl ModelCard {
         num("horizon_m", self.horizon_m, self.horizon_m > 0.0)?;
         Ok(())
     }
+}
+
+fn free_object(description: &str, example: serde_json::Value) -> utoipa::openapi::Object {
+    utoipa::openapi::ObjectBuilder::new()
+        .description(Some(description))
+        .examples([example])
+        .build()
+}
+
+fn training_schema() -> utoipa::openapi::Object {
+    free_object(
+        "How the model was trained (config, seed, wall time, steps, learning curve).",
+        serde_json::json!({"steps": 100000, "seed": 1, "wall_time_s": 95.0}),
+    )
+}
+
+fn evaluation_schema() -> utoipa::openapi::Object {
+    free_object(
+        "Evaluation figures.",
+        serde_json::json!({"cut_rate": 0.01, "length_vs_oracle": 1.02}),
+    )
 }

@@ -80,6 +80,7 @@ impl Model {
         bytes: &[u8],
         runtime: &Runtime,
     ) -> Result<Model, ModelError> {
+        card.validate(&format!("{}.json", card.id))?;
         let mut h = DefaultHasher::new();
         bytes.hash(&mut h);
         let revision = h.finish();
@@ -291,9 +292,9 @@ impl ModelRegistry {
                 Ok(m) => {
                     let id = m.card.id.clone();
                     let mut models = self.models.write().unwrap_or_else(|p| p.into_inner());
-                    if !models.contains_key(&id) {
-                        tracing::info!(model = %id, available = m.is_available(), "model loaded");
-                        models.insert(id, Arc::new(m));
+                    if let std::collections::btree_map::Entry::Vacant(slot) = models.entry(id) {
+                        tracing::info!(model = %slot.key(), available = m.is_available(), "model loaded");
+                        slot.insert(Arc::new(m));
                     }
                 }
                 Err(e) => {

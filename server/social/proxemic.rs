@@ -125,3 +125,46 @@ impl CostProvider for Proxemic {
         }))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn person(yaw: f64) -> Person {
+        Person {
+            x: 1.0,
+            y: 2.0,
+            yaw,
+            id: None,
+        }
+    }
+
+    #[test]
+    fn matches_the_proxemic_layer_formula() {
+        let p = ProxemicParams::default();
+        let a = 77.0 / 254.0;
+        // at the person: the amplitude
+        assert!((p.cost(&person(0.0), Vec2::new(1.0, 2.0)) - a).abs() < 1e-12);
+        // 0.5 m away, standing still: round Gaussian with variance 0.25
+        let expect = a * (-(0.25f64) / (2.0 * 0.25)).exp();
+        for d in [
+            Vec2::new(0.5, 0.0),
+            Vec2::new(0.0, -0.5),
+            Vec2::new(-0.5, 0.0),
+        ] {
+            assert!((p.cost(&person(0.3), Vec2::new(1.0, 2.0) + d) - expect).abs() < 1e-12);
+        }
+        // below the cutoff: zero
+        assert_eq!(p.cost(&person(0.0), Vec2::new(3.0, 2.0)), 0.0);
+        // a moving person's factor stretches the front only
+        let fast = ProxemicParams { factor: 3.0, ..p };
+        let front = fast.cost(&person(0.0), Vec2::new(1.8, 2.0));
+        let back = fast.cost(&person(0.0), Vec2::new(0.2, 2.0));
+        assert!(front > back);
+        assert!((front - a * (-(0.64f64) / (2.0 * 0.75)).exp()).abs() < 1e-12);
+        assert!((back - a * (-(0.64f64) / (2.0 * 0.25)).exp()).abs() < 1e-12);
+        // radius is where the cost falls to the cutoff
+        let r = p.radius();
+        assert!((p.amplitude * (-(r * r) / (2.0 * 0.25)).exp() - p.cutoff).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,400 @@
+//! Every status code of the HTTP API, through `oneshot` on the app.
+
+mod common;
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode, header};
+use common::{demo_json, ort, state_with, temp_dir, write_test_model};
+use hplsv::http::{HttpConfig, app};
+use hplsv::model::{ModelRegistry, Runtime};
+use hplsv::planner::Limits;
+use http_body_util::BodyExt;
+use serde_json::{Value, json};
+use tower::ServiceExt;
+
+fn no_runtime() -> Runtime {
+    Runtime::Unavailable("library missing (test)".into())
+}
+
+fn plain_app() -> axum::Router {
+    app(state_with(
+        ModelRegistry::empty(no_runtime()),
+        Limits::default(),
+        HttpConfig::default(),
+    ))
+}
+
+async fn call(
+    app: axum::Router,
+    method: &str,
+    uri: &str,
+    body: Option<String>,
+    content_type: Option<&str>,
+) -> (StatusCode, String, Value) {
+    let mut req = Request::builder().method(method).uri(uri);
+    if let Some(ct) = content_type {
+        req = req.header(header::CONTENT_TYPE, ct);
+    }
+    let req = req
+        .body(body.map(Body::from).unwrap_or_else(Body::empty))
+        .unwrap();
+    let res = app.oneshot(req).await.unwrap();
+    let status = res.status();
+    let ct = res
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .map(|v| v.to_str().unwrap().to_string())
+        .unwrap_or_default();
+    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    let v = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
+    (status, ct, v)
+}
+
+async fn post_plan(app: axum::Router, body: Value) -> (StatusCode, String, Value) {
+    call(
+        app,
+        "POST",
+        "/v1/plan",
+        Some(body.to_string()),
+        Some("application/json"),
+    )
+    .await
+}
+
+fn assert_problem(
+    status: StatusCode,
+    ct: &str,
+    v: &Value,
+    expect: StatusCode,
+    field: Option<&str>,
+) {
+    assert_eq!(status, expect, "{v}");
+    assert_eq!(ct, "application/problem+json");
+    assert_eq!(v["status"], expect.as_u16());
+    assert!(
+        v["type"]
+            .as_str()
+            .unwrap()
+            .starts_with("urn:hplsv:problem:")
+    );
+    assert!(!v["title"].as_str().unwrap().is_empty());
+    assert!(!v["detail"].as_str().unwrap().is_empty());
+    if let Some(f) = field {
+        assert_eq!(v["field"], f, "{v}");
+    }
+}
+
+#[tokio::test]
+async fn plan_ok() {
+    let (s, ct, v) = post_plan(plain_app(), demo_json()).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(ct, "application/json");
+    assert_eq!(v["found"], true);
+    assert_eq!(v["reason"], "reached");
+    assert_eq!(v["planner"], "oracle");
+    assert_eq!(v["queue_violations"], 0);
+    assert_eq!(v["path"][0], json!({"x": 2.5, "y": 2.5, "yaw": 0.0}));
+    assert!(v["length_m"].as_f64().unwrap() > 18.0);
+    assert!(v.get("cost_map").is_none());
+    assert_eq!(v["queue"]["members"], json!([0, 1]));
+}
+
+#[tokio::test]
+async fn plan_with_cost_map_and_curl_style_content_type() {
+    let mut body = demo_json();
+    body["include_cost_map"] = json!(true);
+    let (s, _, v) = call(
+        plain_app(),
+        "POST",
+        "/v1/plan",
+        Some(body.to_string()),
+        Some("application/x-www-form-urlencoded"),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let data = v["cost_map"]["data"].as_array().unwrap();
+    assert_eq!(data.len(), 900);
+    // the oracle's map: 1 exactly in the free zone cells
+    assert_eq!(data.iter().filter(|x| x.as_f64() == Some(1.0)).count(), 13);
+}
+
+#[tokio::test]
+async fn unreachable_and_limit_are_200_with_a_reason() {
+    let mut body = demo_json();
+    body["params"] = json!({"max_expansions": 10});
+    let (s, _, v) = post_plan(plain_app(), body).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["found"], false);
+    assert_eq!(v["reason"], "limit");
+    let mut body = demo_json();
+    let mut data = vec![0i8; 900];
+    for i in 0..30 {
+        data[i + 10 * 30] = 100; // a wall across row 10
+    }
+    body["map"]["data"] = json!(data);
+    let (s, _, v) = post_plan(plain_app(), body).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["reason"], "unreachable");
+    assert_eq!(v["path"], json!([]));
+}
+
+#[tokio::test]
+async fn malformed_json_is_400() {
+    for body in ["{\"map\":", "not json", "{} trailing", ""] {
+        let (s, ct, v) = call(
+            plain_app(),
+            "POST",
+            "/v1/plan",
+            Some(body.into()),
+            Some("application/json"),
+        )
+        .await;
+        assert_problem(s, &ct, &v, StatusCode::BAD_REQUEST, None);
+    }
+}
+
+#[tokio::test]
+async fn bad_scenes_are_422_and_name_the_field() {
+    type Edit = Box<dyn Fn(&mut Value)>;
+    let cases: Vec<(Edit, &str)> = vec![
+        (Box::new(|b| b["start"]["x"] = json!(-3.0)), "start"),
+        (
+            Box::new(|b| b["goal"] = json!({"x": 99.0, "y": 1.0})),
+            "goal",
+        ),
+        (
+            Box::new(|b| b["start"] = json!({"x": 15.5, "y": 17.5, "yaw": 0.0})),
+            "start",
+        ), // on a person
+        (
+            Box::new(|b| b["map"]["resolution"] = json!(0.0)),
+            "map.resolution",
+        ),
+        (
+            Box::new(|b| b["map"]["resolution"] = json!(-1.0)),
+            "map.resolution",
+        ),
+        (
+            Box::new(|b| b["map"]["data"] = json!([0, 0, 0])),
+            "map.data",
+        ),
+        (Box::new(|b| b["map"]["width"] = json!("wide")), "map.width"),
+        (Box::new(|b| b["planner"] = json!("dijkstra")), "planner"),
+        (
+            Box::new(|b| {
+                b.as_object_mut().unwrap().remove("goal");
+            }),
+            "goal",
+        ),
+        (Box::new(|b| b["params"] = json!({"w": -1.0})), "params.w"),
+        (
+            Box::new(|b| b["params"] = json!({"turn_cost": -0.1})),
+            "params.turn_cost",
+        ),
+        (
+            Box::new(|b| b["params"] = json!({"wieght": 1.0})),
+            "params.wieght",
+        ),
+        (
+            Box::new(|b| b["people"][1]["yaw"] = json!(null)),
+            "people[1].yaw",
+        ),
+    ];
+    for (edit, field) in cases {
+        let mut body = demo_json();
+        edit(&mut body);
+        let (s, ct, v) = post_plan(plain_app(), body).await;
+        assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some(field));
+    }
+    // infinite numbers cannot be written in JSON except as an overflow: still the field's fault
+    let text = demo_json().to_string().replace("\"x\":2.5", "\"x\":1e999");
+    let (s, ct, v) = call(
+        plain_app(),
+        "POST",
+        "/v1/plan",
+        Some(text),
+        Some("application/json"),
+    )
+    .await;
+    assert_problem(
+        s,
+        &ct,
+        &v,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        Some("start.x"),
+    );
+    // goal in an obstacle cell
+    let mut body = demo_json();
+    let mut data = vec![0i8; 900];
+    data[15 + 15 * 30] = 100;
+    body["map"]["data"] = json!(data);
+    let (s, ct, v) = post_plan(plain_app(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some("goal"));
+    // unknown cells refused on request
+    let mut body = demo_json();
+    let mut data = vec![0i8; 900];
+    data[2 + 2 * 30] = -1;
+    body["map"]["data"] = json!(data);
+    body["allow_unknown"] = json!(false);
+    let (s, ct, v) = post_plan(plain_app(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some("start"));
+}
+
+#[tokio::test]
+async fn unsupported_media_type_is_415() {
+    let (s, ct, v) = call(
+        plain_app(),
+        "POST",
+        "/v1/plan",
+        Some(demo_json().to_string()),
+        Some("text/plain"),
+    )
+    .await;
+    assert_problem(s, &ct, &v, StatusCode::UNSUPPORTED_MEDIA_TYPE, None);
+}
+
+#[tokio::test]
+async fn over_the_limits_is_413() {
+    let small_body = HttpConfig {
+        max_body_bytes: 200,
+        ..HttpConfig::default()
+    };
+    let a = app(state_with(
+        ModelRegistry::empty(no_runtime()),
+        Limits::default(),
+        small_body,
+    ));
+    let (s, ct, v) = post_plan(a, demo_json()).await;
+    assert_problem(s, &ct, &v, StatusCode::PAYLOAD_TOO_LARGE, None);
+
+    let small_map = Limits {
+        max_cells: 100,
+        ..Limits::default()
+    };
+    let a = app(state_with(
+        ModelRegistry::empty(no_runtime()),
+        small_map,
+        HttpConfig::default(),
+    ));
+    let (s, ct, v) = post_plan(a, demo_json()).await;
+    assert_problem(s, &ct, &v, StatusCode::PAYLOAD_TOO_LARGE, Some("map"));
+
+    let few_people = Limits {
+        max_people: 1,
+        ..Limits::default()
+    };
+    let a = app(state_with(
+        ModelRegistry::empty(no_runtime()),
+        few_people,
+        HttpConfig::default(),
+    ));
+    let (s, ct, v) = post_plan(a, demo_json()).await;
+    assert_problem(s, &ct, &v, StatusCode::PAYLOAD_TOO_LARGE, Some("people"));
+}
+
+#[tokio::test]
+async fn unknown_model_is_404_and_unknown_route_too() {
+    let dir = temp_dir("api404");
+    write_test_model(&dir, "seeded", 3);
+    let a = app(state_with(
+        ModelRegistry::open(&dir, ort()),
+        Limits::default(),
+        HttpConfig::default(),
+    ));
+    let mut body = demo_json();
+    body["planner"] = json!("hplsv");
+    body["model"] = json!("no-such-model");
+    let (s, ct, v) = post_plan(a.clone(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, Some("model"));
+    let (s, ct, v) = call(a.clone(), "GET", "/v1/models/no-such-model", None, None).await;
+    assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);
+    let (s, ct, v) = call(a.clone(), "GET", "/v1/nothing", None, None).await;
+    assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);
+    // and the model that exists plans
+    let mut body = demo_json();
+    body["planner"] = json!("hplsv");
+    let (s, _, v) = post_plan(a, body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["model"], "seeded");
+}
+
+#[tokio::test]
+async fn wrong_method_is_405() {
+    let (s, ct, v) = call(plain_app(), "GET", "/v1/plan", None, None).await;
+    assert_problem(s, &ct, &v, StatusCode::METHOD_NOT_ALLOWED, None);
+}
+
+#[tokio::test]
+async fn runtime_unavailable_is_503_and_other_planners_keep_working() {
+    let dir = temp_dir("api503");
+    write_test_model(&dir, "seeded", 3);
+    // the cards load, but without ONNX Runtime no model can run
+    let a = app(state_with(
+        ModelRegistry::open(&dir, no_runtime()),
+        Limits::default(),
+        HttpConfig::default(),
+    ));
+    let mut body = demo_json();
+    body["planner"] = json!("hplsv");
+    let (s, ct, v) = post_plan(a.clone(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::SERVICE_UNAVAILABLE, None);
+    let detail = v["detail"].as_str().unwrap();
+    assert!(detail.contains("scripts/setup-ort.sh"), "{detail}");
+    assert!(
+        !detail.contains("library missing (test)"),
+        "internal detail leaked: {detail}"
+    );
+    for planner in ["astar", "proxemic", "oracle"] {
+        let mut body = demo_json();
+        body["planner"] = json!(planner);
+        let (s, _, v) = post_plan(a.clone(), body).await;
+        assert_eq!(s, StatusCode::OK, "{planner}: {v}");
+    }
+    let (s, _, v) = call(a.clone(), "GET", "/v1/models", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["models"][0]["available"], false);
+    let (s, _, v) = call(a.clone(), "GET", "/readyz", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["status"], "degraded");
+    assert_eq!(v["onnx_runtime"], false);
+    // no model installed at all
+    let mut body = demo_json();
+    body["planner"] = json!("hplsv");
+    let (s, ct, v) = post_plan(plain_app(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::SERVICE_UNAVAILABLE, None);
+}
+
+#[tokio::test]
+async fn models_health_and_openapi() {
+    let dir = temp_dir("apimodels");
+    write_test_model(&dir, "b-model", 1);
+    write_test_model(&dir, "a-model", 2);
+    let a = app(state_with(
+        ModelRegistry::open(&dir, ort()),
+        Limits::default(),
+        HttpConfig::default(),
+    ));
+    let (s, _, v) = call(a.clone(), "GET", "/v1/models", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    let ids: Vec<&str> = v["models"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["card"]["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, vec!["a-model", "b-model"]);
+    let (s, _, v) = call(a.clone(), "GET", "/v1/models/b-model", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["card"]["features"]["dim"], 24);
+    assert_eq!(v["available"], true);
+    let (s, _, v) = call(a.clone(), "GET", "/healthz", None, None).await;
+    assert_eq!((s, v), (StatusCode::OK, json!({"status": "ok"})));
+    let (s, _, v) = call(a.clone(), "GET", "/readyz", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["status"], "ready");
+    assert_eq!(v["models_available"], 2);
+    let (s, _, v) = call(a, "GET", "/openapi.json", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["openapi"], "3.1.0");
+    assert!(v["paths"]["/v1/plan"]["post"].is_object());
+}

@@ -1,0 +1,65 @@
+//! The `hplsv plan` command: the same code path as the API, with one-line errors.
+
+mod common;
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn hplsv(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_hplsv"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("ORT_DYLIB_PATH", common::ort_dylib())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn plans_the_shipped_demo_scene() {
+    for planner in ["astar", "proxemic", "oracle"] {
+        let (code, out, err) = hplsv(&["plan", "examples/demo-30x30.json", "--planner", planner]);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["found"], true);
+        assert_eq!(v["planner"], planner);
+        let last = v["path"].as_array().unwrap().last().unwrap().clone();
+        assert_eq!(
+            (last["x"].as_f64(), last["y"].as_f64()),
+            (Some(15.5), Some(15.5))
+        );
+    }
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let dir = common::temp_dir("cli");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"map": {"width": 10, "height": 10, "resolution": 0}, "start": {"x": 1, "y": 1, "yaw": 0}, "goal": {"x": 5, "y": 5}}"#).unwrap();
+    let (code, out, err) = hplsv(&["plan", bad.to_str().unwrap(), "--planner", "astar"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("map.resolution"), "{err}");
+
+    let (code, _, err) = hplsv(&["plan", "does-not-exist.json"]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("cannot read"), "{err}");
+
+    let (code, _, err) = hplsv(&["plan", "examples/demo-30x30.json", "--planner", "dijkstra"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown planner"), "{err}");
+}
+
+#[test]
+fn openapi_command_prints_the_committed_document() {
+    let (code, out, _) = hplsv(&["openapi"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, include_str!("../openapi/openapi.json"));
+}

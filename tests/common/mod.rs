@@ -1,0 +1,134 @@
+//! Helpers shared by the integration tests: scenes, ONNX Runtime, test models and the app.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use hplsv::http::{AppState, HttpConfig};
+use hplsv::model::{ModelCard, ModelRegistry, Runtime, runtime};
+use hplsv::nn::Mlp;
+use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+use hplsv::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+use serde_json::json;
+
+pub const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
+
+/// The paper's demo: 30×30 at 1 m, goal at the centre cell (15, 15), two people above it
+/// with one free cell between each, all facing +y (towards the head of the queue).
+pub fn demo_scene(start: (f64, f64)) -> Scene {
+    Scene {
+        map: MapSpec {
+            width: 30,
+            height: 30,
+            resolution: 1.0,
+            origin: Point { x: 0.0, y: 0.0 },
+            data: None,
+        },
+        start: Pose {
+            x: start.0,
+            y: start.1,
+            yaw: 0.0,
+        },
+        goal: Goal {
+            x: 15.5,
+            y: 15.5,
+            yaw: None,
+        },
+        people: vec![
+            Person {
+                x: 15.5,
+                y: 17.5,
+                yaw: HALF_PI,
+                id: None,
+            },
+            Person {
+                x: 15.5,
+                y: 19.5,
+                yaw: HALF_PI,
+                id: None,
+            },
+        ],
+        allow_unknown: true,
+    }
+}
+
+pub fn demo_json() -> serde_json::Value {
+    serde_json::to_value(PlanRequest::from_scene(
+        demo_scene((2.5, 2.5)),
+        PlannerKind::Oracle,
+    ))
+    .unwrap()
+}
+
+/// The library the setup script installs, or $ORT_DYLIB_PATH.
+pub fn ort_dylib() -> PathBuf {
+    match std::env::var_os("ORT_DYLIB_PATH") {
+        Some(p) if !p.is_empty() => PathBuf::from(p),
+        _ => Path::new(env!("CARGO_MANIFEST_DIR")).join(runtime::DEFAULT_DYLIB),
+    }
+}
+
+/// ONNX Runtime for tests that need it; fails loudly (these tests must run, not skip).
+pub fn ort() -> Runtime {
+    let rt = runtime::init(&ort_dylib());
+    if let Some(why) = rt.unavailable_reason() {
+        panic!("ONNX Runtime is needed by this test: {why}; run scripts/setup-ort.sh first");
+    }
+    rt
+}
+
+/// Layer widths of the test network: the contract's D inputs, 4 outputs.
+pub fn test_widths() -> Vec<usize> {
+    vec![hplsv::scenario::queue::LAYOUT.dim, 32, 32, 4]
+}
+
+pub fn card(id: &str, onnx: &str) -> ModelCard {
+    let l = hplsv::scenario::queue::LAYOUT;
+    serde_json::from_value(json!({
+        "id": id,
+        "scenario": "queue",
+        "description": "test network with seeded weights (not trained)",
+        "onnx": onnx,
+        "features": {"layout": l.name, "version": l.version, "dim": l.dim, "slots": l.slots},
+        "actions": ["forward", "backward", "turn_left", "turn_right"],
+        "k_s": 1.0,
+        "w": 10.0,
+        "k_thresh": 0.5,
+        "gamma": 0.97,
+        "horizon_m": 3.0,
+        "training": {"kind": "none: seeded weights for tests"},
+        "evaluation": {}
+    }))
+    .unwrap()
+}
+
+/// Writes a seeded test network and its card into `dir`; returns the network.
+pub fn write_test_model(dir: &Path, id: &str, seed: u64) -> Mlp {
+    let mlp = Mlp::seeded(&test_widths(), seed);
+    let onnx = format!("{id}.onnx");
+    std::fs::write(dir.join(&onnx), mlp.to_onnx("hplsv-tests")).unwrap();
+    std::fs::write(
+        dir.join(format!("{id}.json")),
+        serde_json::to_vec_pretty(&card(id, &onnx)).unwrap(),
+    )
+    .unwrap();
+    mlp
+}
+
+/// A fresh temporary directory under the target dir.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+        "{name}-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .as_nanos()
+    ));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+pub fn state_with(registry: ModelRegistry, limits: Limits, config: HttpConfig) -> AppState {
+    AppState::new(PlanService::new(Arc::new(registry), limits), config)
+}

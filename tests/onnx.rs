@@ -1,0 +1,197 @@
+//! The ONNX path: networks written by our own exporter give, through ort, the values the Rust
+//! forward pass computes; cards and tensors that break the contract are refused.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::{card, demo_scene, ort, temp_dir, test_widths, write_test_model};
+use hplsv::grid::{Geometry, Vec2};
+use hplsv::model::{Model, ModelError, ModelRegistry, QsModel};
+use hplsv::nn::Mlp;
+use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+use hplsv::scenario::ScenarioParams;
+use hplsv::scenario::queue::{LAYOUT, Queue};
+use hplsv::social::hplsv::{Hplsv, cost_from_q};
+use hplsv::social::{BuildInput, CostProvider};
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+#[test]
+fn ort_matches_the_rust_forward_pass() {
+    let rt = ort();
+    let mlp = Mlp::seeded(&test_widths(), 42);
+    let model = Model::from_bytes(card("t", "t.onnx"), &mlp.to_onnx("test"), &rt).unwrap();
+    let mut rng = StdRng::seed_from_u64(1);
+    // more rows than one ONNX batch, so chunking is exercised
+    let rows = 20_000;
+    let obs: Vec<f32> = (0..rows * LAYOUT.dim)
+        .map(|_| rng.random_range(-5.0..5.0))
+        .collect();
+    let ort_q = model.q_values(&obs, rows).unwrap();
+    let rust_q = mlp.forward(&obs, rows);
+    assert_eq!(ort_q.len(), rows * 4);
+    let worst = ort_q
+        .iter()
+        .zip(&rust_q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-5, "largest difference {worst}");
+    // and the values are not trivially zero
+    assert!(rust_q.iter().any(|v| v.abs() > 0.1));
+}
+
+#[test]
+fn known_weights_give_known_values() {
+    let rt = ort();
+    // one hidden unit: h = relu(x0 − x1), q = [h, −h, 2h + 1, 0]
+    let mut mlp = Mlp::seeded(&[LAYOUT.dim, 1, 4], 0);
+    mlp.layers[0].w.fill(0.0);
+    mlp.layers[0].w[(0, 0)] = 1.0;
+    mlp.layers[0].w[(0, 1)] = -1.0;
+    mlp.layers[0].b.fill(0.0);
+    mlp.layers[1].w.copy_from_slice(&[1.0, -1.0, 2.0, 0.0]);
+    mlp.layers[1].b.copy_from_slice(&[0.0, 0.0, 1.0, 0.0]);
+    let model = Model::from_bytes(card("k", "k.onnx"), &mlp.to_onnx("test"), &rt).unwrap();
+    let mut obs = vec![0.0f32; 2 * LAYOUT.dim];
+    obs[0] = 3.0;
+    obs[1] = 1.0; // h = 2
+    obs[LAYOUT.dim] = 1.0;
+    obs[LAYOUT.dim + 1] = 4.0; // h = 0
+    let q = model.q_values(&obs, 2).unwrap();
+    assert_eq!(q, vec![2.0, -2.0, 5.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(cost_from_q(-0.25, 1.0), 0.25);
+    assert_eq!(cost_from_q(-3.0, 1.0), 1.0);
+    assert_eq!(cost_from_q(0.5, 1.0), 0.0);
+    assert_eq!(cost_from_q(-1.0, 2.0), 0.5);
+}
+
+#[test]
+fn contract_breaches_are_refused() {
+    let rt = ort();
+    // a card that disagrees with this build's feature layout
+    let mut c = card("bad", "bad.onnx");
+    c.features.dim = LAYOUT.dim - 1;
+    let mlp = Mlp::seeded(&test_widths(), 1);
+    match Model::from_bytes(c, &mlp.to_onnx("t"), &rt) {
+        Err(ModelError::Card { message, .. }) => {
+            assert!(message.contains("feature layout"), "{message}")
+        }
+        other => panic!("expected a card error, got {other:?}"),
+    }
+    let mut c2 = card("bad2", "bad2.onnx");
+    c2.actions.swap(0, 1);
+    assert!(c2.validate("bad2.json").is_err());
+
+    // a network with 3 outputs instead of 4
+    let three = Mlp::seeded(&[LAYOUT.dim, 8, 3], 1);
+    match Model::from_bytes(card("three", "x.onnx"), &three.to_onnx("t"), &rt) {
+        Err(ModelError::Contract { message, .. }) => {
+            assert!(message.contains("output"), "{message}")
+        }
+        other => panic!("expected a contract error, got {other:?}"),
+    }
+    // a network that takes 10 inputs
+    let narrow = Mlp::seeded(&[10, 8, 4], 1);
+    match Model::from_bytes(card("narrow", "x.onnx"), &narrow.to_onnx("t"), &rt) {
+        Err(ModelError::Contract { message, .. }) => {
+            assert!(message.contains("input"), "{message}")
+        }
+        other => panic!("expected a contract error, got {other:?}"),
+    }
+    // not ONNX at all
+    assert!(Model::from_bytes(card("junk", "x.onnx"), b"not a model", &rt).is_err());
+}
+
+#[test]
+fn registry_loads_good_cards_and_lists_refused_ones() {
+    let rt = ort();
+    let dir = temp_dir("registry");
+    write_test_model(&dir, "good", 5);
+    let mut bad = card("bad", "good.onnx");
+    bad.features.version = 99;
+    std::fs::write(dir.join("bad.json"), serde_json::to_vec(&bad).unwrap()).unwrap();
+    std::fs::write(dir.join("broken.json"), b"{ not json").unwrap();
+    std::fs::write(
+        dir.join("orphan.json"),
+        serde_json::to_vec(&card("orphan", "missing.onnx")).unwrap(),
+    )
+    .unwrap();
+    let reg = ModelRegistry::open(&dir, rt);
+    let ids: Vec<String> = reg.list().iter().map(|m| m.card.id.clone()).collect();
+    assert_eq!(ids, vec!["good"]);
+    assert!(reg.get("good").unwrap().is_available());
+    let refused: Vec<String> = reg.refused().iter().map(|r| r.file.clone()).collect();
+    assert_eq!(refused, vec!["bad.json", "broken.json", "orphan.json"]);
+    assert!(reg.refused()[0].error.contains("feature layout"));
+}
+
+#[test]
+fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
+    let rt = ort();
+    let mlp = Mlp::seeded(&test_widths(), 9);
+    let model = Arc::new(Model::from_bytes(card("m", "m.onnx"), &mlp.to_onnx("t"), &rt).unwrap());
+    let scene = demo_scene((2.5, 2.5));
+    let geo = Geometry {
+        width: 30,
+        height: 30,
+        resolution: 1.0,
+        origin: Vec2::zeros(),
+    };
+    let goal = Vec2::new(15.5, 15.5);
+    let q = Queue::new(goal, &scene.people, 1.0, &ScenarioParams::default());
+    let input = BuildInput {
+        geometry: &geo,
+        goal,
+        goal_cell: (15, 15),
+        people: &scene.people,
+        social: &q,
+    };
+    let provider = |m: Arc<dyn QsModel>| Hplsv {
+        model: m,
+        model_key: "m".into(),
+        k_s: 1.0,
+        horizon_m: 3.0,
+        feature_dim: LAYOUT.dim,
+    };
+    let via_ort = provider(model).build(&input).unwrap();
+    let via_rust = provider(Arc::new(mlp)).build(&input).unwrap();
+    assert_eq!(via_ort.region, via_rust.region);
+    assert!(via_ort.region.cells() > 0);
+    let worst = via_ort
+        .costs
+        .iter()
+        .zip(&via_rust.costs)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-5, "largest difference {worst}");
+}
+
+#[test]
+fn hplsv_plans_through_the_service_and_caches_the_cost_map() {
+    let rt = ort();
+    let dir = temp_dir("svc");
+    write_test_model(&dir, "seeded", 11);
+    let svc = PlanService::new(Arc::new(ModelRegistry::open(&dir, rt)), Limits::default());
+    let mut req = PlanRequest::from_scene(demo_scene((2.5, 2.5)), PlannerKind::Hplsv);
+    req.include_cost_map = true;
+    let a = svc.plan(&req).unwrap();
+    assert!(a.found);
+    assert_eq!(a.model.as_deref(), Some("seeded"));
+    assert!(!a.cost_map_cached);
+    assert_eq!(a.params.w, 10.0);
+    assert_eq!(a.params.k_thresh, Some(0.5));
+    let cm = a.cost_map.as_ref().unwrap();
+    assert_eq!(cm.data.len(), 900);
+    assert!(cm.data.iter().all(|v| (0.0..=1.0).contains(v)));
+    // a replan from a new start reuses the cost map
+    req.start.x = 27.5;
+    let b = svc.plan(&req).unwrap();
+    assert!(b.cost_map_cached);
+    assert_eq!(a.cost_map, b.cost_map);
+    // an unknown model is named
+    req.model = Some("nope".into());
+    assert!(matches!(
+        svc.plan(&req),
+        Err(hplsv::planner::PlanError::UnknownModel(_))
+    ));
+}

@@ -1,0 +1,72 @@
+//! The committed OpenAPI document is the generated one, and documents every schema and field.
+
+use serde_json::Value;
+
+const COMMITTED: &str = include_str!("../openapi/openapi.json");
+
+#[test]
+fn committed_document_matches_the_code() {
+    let generated = hplsv::http::openapi::document_json();
+    if generated != COMMITTED {
+        panic!(
+            "openapi/openapi.json is stale; regenerate it with\n    cargo run -q -- openapi > openapi/openapi.json"
+        );
+    }
+}
+
+fn walk_properties(name: &str, schema: &Value, missing: &mut Vec<String>) {
+    if let Some(props) = schema.get("properties").and_then(Value::as_object) {
+        for (field, s) in props {
+            let documented = |k: &str| {
+                s.get(k).is_some()
+                    || s.get("allOf")
+                        .or_else(|| s.get("oneOf"))
+                        .and_then(Value::as_array)
+                        .is_some_and(|v| v.iter().any(|x| x.get(k).is_some()))
+            };
+            // a field that is a $ref takes its description and example from the referenced schema
+            let is_ref = s.get("$ref").is_some()
+                || s.get("oneOf")
+                    .and_then(Value::as_array)
+                    .is_some_and(|v| v.iter().any(|x| x.get("$ref").is_some()))
+                || s.get("allOf").is_some();
+            if !is_ref && !documented("description") {
+                missing.push(format!("{name}.{field}: description"));
+            }
+            if !is_ref && !documented("example") && !documented("examples") {
+                missing.push(format!("{name}.{field}: example"));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_schema_and_field_has_a_description_and_an_example() {
+    let doc: Value = serde_json::from_str(COMMITTED).unwrap();
+    let schemas = doc["components"]["schemas"].as_object().unwrap();
+    let mut missing = Vec::new();
+    for (name, s) in schemas {
+        let has = |k: &str| s.get(k).is_some();
+        if !has("description") {
+            missing.push(format!("{name}: description"));
+        }
+        if !has("example")
+            && !has("examples")
+            && s.get("properties").is_none()
+            && s.get("enum").is_none()
+            && s.get("oneOf").is_none()
+        {
+            missing.push(format!("{name}: example"));
+        }
+        walk_properties(name, s, &mut missing);
+    }
+    assert!(missing.is_empty(), "undocumented: {missing:#?}");
+    for (path, ops) in doc["paths"].as_object().unwrap() {
+        for (method, op) in ops.as_object().unwrap() {
+            assert!(
+                op.get("summary").is_some() || op.get("description").is_some(),
+                "{method} {path} has no summary"
+            );
+        }
+    }
+}

@@ -1,11 +1,11 @@
 //! A* over the heading lattice, minimising f = g_n + h_n + w·(g_s + h_s), on dense per-state
 //! arrays that are reused across searches (no hash map per node, no allocation per expansion).
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+use dary_heap::QuaternaryHeap as BinaryHeap;
+use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 
-use crate::lattice::{ACTIONS, Action, HEADINGS, Lattice, State, apply, step_cells};
+use crate::lattice::{ACTIONS, Action, DIRS, HEADINGS, Lattice, State, step_cells};
 
 /// Default cap on expansions: enough for a 1000×1000 map's whole lattice.
 pub const DEFAULT_MAX_EXPANSIONS: u64 = 8_000_000;
@@ -44,13 +44,6 @@ pub struct GoalSpec {
     pub j: usize,
     /// `Some(h)`: only heading h counts as reached.
     pub heading: Option<usize>,
-}
-
-impl GoalSpec {
-    #[inline]
-    fn reached(&self, s: State) -> bool {
-        s.i == self.i && s.j == self.j && self.heading.is_none_or(|h| h == s.h)
-    }
 }
 
 /// Search knobs.
@@ -102,44 +95,33 @@ pub struct SearchResult {
     pub expanded: u64,
 }
 
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    f: f64,
-    g: f64,
-    s: u32,
-}
-
-impl PartialEq for Node {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Node {}
-impl PartialOrd for Node {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Node {
-    /// Max-heap order: lowest f first; on ties the deeper node (larger g), then the lower state id.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f)
-            .then(self.g.total_cmp(&o.g))
-            .then(o.s.cmp(&self.s))
-    }
-}
-
 const NO_PARENT: u32 = u32::MAX;
 
-/// Per-state arrays for one search at a time, reused across searches. A generation stamp marks
-/// which entries belong to the current search, so nothing is cleared between searches.
+/// The heap key of an open node, ordered as one integer: f first (non-negative f64 bits order
+/// like the values), then the larger g (nodes deeper along a path first), then the lower state
+/// id, so that ties break the same way on every run.
+#[inline]
+fn key(f: f64, g: f64, s: u32) -> Reverse<u128> {
+    let tie = u32::MAX - (g as f32).to_bits();
+    Reverse(((f.to_bits() as u128) << 64) | ((tie as u128) << 32) | s as u128)
+}
+
+/// One lattice state's search record; one cache line holds four.
+#[derive(Debug, Clone, Copy, Default)]
+struct Slot {
+    g: f64,
+    parent: u32,
+    /// 2·generation: seen in this search; 2·generation + 1: closed.
+    stamp: u32,
+}
+
+/// Per-state records for one search at a time, reused across searches. A generation stamp marks
+/// which records belong to the current search, so nothing is cleared between searches.
 #[derive(Debug, Default)]
 pub struct SearchContext {
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    stamp: Vec<u32>,
+    slots: Vec<Slot>,
     generation: u32,
-    heap: BinaryHeap<Node>,
+    heap: BinaryHeap<Reverse<u128>>,
 }
 
 impl SearchContext {
@@ -149,18 +131,16 @@ impl SearchContext {
 
     /// Capacity in states.
     pub fn capacity(&self) -> usize {
-        self.g.len()
+        self.slots.len()
     }
 
     fn prepare(&mut self, states: usize) {
-        if self.g.len() < states {
-            self.g.resize(states, 0.0);
-            self.parent.resize(states, NO_PARENT);
-            self.stamp.resize(states, 0);
+        if self.slots.len() < states {
+            self.slots.resize(states, Slot::default());
         }
-        // stamps are 2·gen (seen) and 2·gen+1 (closed); restart before they wrap
+        // restart the stamps before they wrap
         if self.generation >= u32::MAX / 2 - 1 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.slots.iter_mut().for_each(|s| s.stamp = 0);
             self.generation = 0;
         }
         self.generation += 1;
@@ -187,7 +167,8 @@ pub fn astar<C: TransitionCost>(
     let turn_cost = lattice.turn_cost;
     let use_social = !social.is_zero() && params.w > 0.0;
     let w = params.w;
-    let k_thresh = params.k_thresh;
+    let k_thresh = params.k_thresh.unwrap_or(f64::INFINITY);
+    let blocked = lattice.grid.blocked();
     let (gi, gj) = (goal.i as f64, goal.j as f64);
     // h_n in metres: Euclidean distance between cell centres
     let h_n = |i: usize, j: usize| -> f64 {
@@ -195,30 +176,35 @@ pub fn astar<C: TransitionCost>(
         let dj = j as f64 - gj;
         (di * di + dj * dj).sqrt() * res
     };
+    let step_len: [f64; HEADINGS] = std::array::from_fn(|h| step_cells(h) * res);
     let deadline = Instant::now() + params.timeout;
+    let slots = &mut ctx.slots[..n_states];
+    let heap = &mut ctx.heap;
 
     let s0 = start.id(width);
-    ctx.g[s0] = 0.0;
-    ctx.parent[s0] = NO_PARENT;
-    ctx.stamp[s0] = seen;
-    ctx.heap.push(Node {
-        f: h_n(start.i, start.j),
+    slots[s0] = Slot {
         g: 0.0,
-        s: s0 as u32,
-    });
+        parent: NO_PARENT,
+        stamp: seen,
+    };
+    heap.push(key(h_n(start.i, start.j), 0.0, s0 as u32));
     let mut expanded: u64 = 0;
     let mut outcome = Outcome::Unreachable;
     let mut end = NO_PARENT;
 
-    while let Some(Node { g, s, .. }) = ctx.heap.pop() {
-        let sid = s as usize;
-        if ctx.stamp[sid] == closed || g > ctx.g[sid] {
+    while let Some(Reverse(k)) = heap.pop() {
+        let sid = k as u32 as usize;
+        let slot = slots[sid];
+        // lazy deletion: a state is expanded once, with the best g known for it
+        if slot.stamp == closed {
             continue;
         }
-        let st = State::from_id(sid, width);
-        if goal.reached(st) {
+        let cell = sid / HEADINGS;
+        let h = sid % HEADINGS;
+        let (i, j) = (cell % width, cell / width);
+        if i == goal.i && j == goal.j && goal.heading.is_none_or(|gh| gh == h) {
             outcome = Outcome::Reached;
-            end = s;
+            end = sid as u32;
             break;
         }
         if expanded >= params.max_expansions
@@ -227,47 +213,63 @@ pub fn astar<C: TransitionCost>(
             outcome = Outcome::Limit;
             break;
         }
-        ctx.stamp[sid] = closed;
+        slots[sid].stamp = closed;
         expanded += 1;
-        for a in Action::ALL {
-            let Some(n) = apply(st, a, width, height) else {
-                continue;
-            };
-            let nid = n.id(width);
-            if a.is_move() && lattice.grid.is_blocked(nid / HEADINGS) {
-                continue;
-            }
-            let st_n = ctx.stamp[nid];
-            if st_n == closed {
-                continue;
-            }
-            let nav = if a.is_move() {
-                step_cells(st.h) * res
-            } else {
-                turn_cost
-            };
-            let (c, hs) = if use_social {
-                let c = social.cost(st.i, st.j, st.h, a.index()) as f64;
-                let hs = match k_thresh {
-                    Some(k) if c > k => c,
-                    _ => 0.0,
-                };
-                (c, hs)
-            } else {
-                (0.0, 0.0)
-            };
-            let ng = g + nav + w * c;
-            if st_n != seen || ng < ctx.g[nid] {
-                ctx.g[nid] = ng;
-                ctx.parent[nid] = s;
-                ctx.stamp[nid] = seen;
-                ctx.heap.push(Node {
-                    f: ng + h_n(n.i, n.j) + w * hs,
-                    g: ng,
-                    s: nid as u32,
-                });
-            }
+        let g = slot.g;
+        let (di, dj) = DIRS[h];
+        let here = cell * HEADINGS;
+        // the two turns stay in this cell: one heuristic value serves both
+        let h_here = h_n(i, j);
+        // a macro rather than a closure, so the hot loop is one function for the optimiser
+        macro_rules! relax {
+            ($a:expr, $nid:expr, $nav:expr, $hn:expr) => {{
+                let (a, nid, nav, hn): (Action, usize, f64, f64) = ($a, $nid, $nav, $hn);
+                let ns = slots[nid];
+                if ns.stamp != closed {
+                    let (c, hs) = if use_social {
+                        let c = social.cost(i, j, h, a.index()) as f64;
+                        (c, if c > k_thresh { c } else { 0.0 })
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let ng = g + nav + w * c;
+                    if ns.stamp != seen || ng < ns.g {
+                        slots[nid] = Slot {
+                            g: ng,
+                            parent: sid as u32,
+                            stamp: seen,
+                        };
+                        heap.push(key(ng + hn + w * hs, ng, nid as u32));
+                    }
+                }
+            }};
         }
+        for (a, sign) in [(Action::Forward, 1), (Action::Backward, -1)] {
+            let ni = i.wrapping_add_signed((di * sign) as isize);
+            let nj = j.wrapping_add_signed((dj * sign) as isize);
+            // wrapping turns −1 into usize::MAX, so one comparison checks both ends
+            if ni >= width || nj >= height || blocked[ni + nj * width] {
+                continue;
+            }
+            relax!(
+                a,
+                (ni + nj * width) * HEADINGS + h,
+                step_len[h],
+                h_n(ni, nj)
+            );
+        }
+        relax!(
+            Action::TurnLeft,
+            here + (h + 1) % HEADINGS,
+            turn_cost,
+            h_here
+        );
+        relax!(
+            Action::TurnRight,
+            here + (h + HEADINGS - 1) % HEADINGS,
+            turn_cost,
+            h_here
+        );
     }
 
     let mut path = Vec::new();
@@ -276,10 +278,10 @@ pub fn astar<C: TransitionCost>(
         let mut at = end;
         while at != NO_PARENT {
             path.push(State::from_id(at as usize, width));
-            at = ctx.parent[at as usize];
+            at = slots[at as usize].parent;
         }
         path.reverse();
-        cost = ctx.g[end as usize];
+        cost = slots[end as usize].g;
         for win in path.windows(2) {
             let a = lattice
                 .action_between(win[0], win[1])

@@ -216,6 +216,7 @@ pub fn astar<C: TransitionCost>(
         slots[sid].stamp = closed;
         expanded += 1;
         let g = slot.g;
+        let f_here = f64::from_bits((k >> 64) as u64);
         let (di, dj) = DIRS[h];
         let here = cell * HEADINGS;
         // the two turns stay in this cell: one heuristic value serves both
@@ -239,7 +240,9 @@ pub fn astar<C: TransitionCost>(
                             parent: sid as u32,
                             stamp: seen,
                         };
-                        heap.push(key(ng + hn + w * hs, ng, nid as u32));
+                        // pathmax: a child's f is never below its parent's. With a consistent heuristic
+                // (plain A*) this changes nothing; the social heuristic need not be consistent.
+                heap.push(key((ng + hn + w * hs).max(f_here), ng, nid as u32));
                     }
                 }
             }};

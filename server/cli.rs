@@ -185,7 +185,15 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 req.params.w = a.w;
             }
             req.include_cost_map |= a.cost_map;
-            let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
+            // only hplsv needs models and ONNX Runtime; the other planners start instantly
+            let models = if req.planner == PlannerKind::Hplsv {
+                registry(&a.models)
+            } else {
+                ModelRegistry::empty(crate::model::Runtime::Unavailable(
+                    "not loaded for this planner".into(),
+                ))
+            };
+            let service = PlanService::new(Arc::new(models), a.limits.limits());
             let res = service.plan(&req).map_err(|e| {
                 let api = http::ApiError::from(e);
                 format!("{}: {}", a.scene.display(), api.detail)

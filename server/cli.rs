@@ -29,6 +29,8 @@ pub enum Command {
     Serve(ServeArgs),
     /// Plan one scene file and print the plan as JSON (the same code path as POST /v1/plan).
     Plan(PlanArgs),
+    /// Train a queue model (DQN) and write its ONNX file and card into the models directory.
+    Train(TrainArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
     Openapi,
 }
@@ -117,6 +119,28 @@ pub struct PlanArgs {
     pub limits: LimitArgs,
 }
 
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training config (TOML); every field has a default, see models/queue-v1.toml.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override the config's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override the config's number of environment steps.
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Override the config's model id.
+    #[arg(long)]
+    pub id: Option<String>,
+    /// Where to write the model.
+    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
+    pub out: PathBuf,
+    /// Path of libonnxruntime.so, for the evaluation written into the card.
+    #[arg(long, env = "HPLSV_ORT_DYLIB")]
+    pub ort_dylib: Option<PathBuf>,
+}
+
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
     PlannerKind::ALL
         .into_iter()
@@ -203,6 +227,10 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 serde_json::to_string_pretty(&res).expect("a plan serialises")
             );
             Ok(())
+        }
+        Command::Train(a) => {
+            init_tracing("warn");
+            crate::learn::cli::train(a)
         }
         Command::Openapi => {
             print!("{}", http::openapi::document_json());

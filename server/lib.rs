@@ -8,6 +8,7 @@ pub mod cli;
 pub mod grid;
 pub mod http;
 pub mod lattice;
+pub mod learn;
 pub mod model;
 pub mod nn;
 pub mod planner;

@@ -198,3 +198,217 @@ fn value_info(name: &str, width: usize) -> ValueInfoProto {
         ..Default::default()
     }
 }
+
+/// What a training forward pass keeps for the backward pass.
+pub struct Cache {
+    /// The input of each layer (columns are samples).
+    inputs: Vec<DMatrix<f32>>,
+    /// Pre-activations of the hidden layers.
+    pre: Vec<DMatrix<f32>>,
+}
+
+fn add_bias(y: &mut DMatrix<f32>, b: &DVector<f32>) {
+    for mut col in y.column_iter_mut() {
+        col += b;
+    }
+}
+
+impl Mlp {
+    /// Forward pass on a D × B matrix of B samples; returns outputs × B.
+    pub fn forward_cols(&self, x: &DMatrix<f32>) -> DMatrix<f32> {
+        let last = self.layers.len() - 1;
+        let mut cur = x.clone();
+        for (k, l) in self.layers.iter().enumerate() {
+            let mut y = &l.w * &cur;
+            add_bias(&mut y, &l.b);
+            if k < last {
+                y.apply(|v| *v = v.max(0.0));
+            }
+            cur = y;
+        }
+        cur
+    }
+
+    /// Forward pass that keeps what `backward` needs.
+    pub fn forward_train(&self, x: DMatrix<f32>) -> (DMatrix<f32>, Cache) {
+        let last = self.layers.len() - 1;
+        let mut inputs = Vec::with_capacity(self.layers.len());
+        let mut pre = Vec::with_capacity(last);
+        let mut cur = x;
+        for (k, l) in self.layers.iter().enumerate() {
+            let mut y = &l.w * &cur;
+            add_bias(&mut y, &l.b);
+            inputs.push(cur);
+            if k < last {
+                pre.push(y.clone());
+                y.apply(|v| *v = v.max(0.0));
+            }
+            cur = y;
+        }
+        (cur, Cache { inputs, pre })
+    }
+
+    /// Gradients of the loss with respect to every weight, given dL/d(output).
+    pub fn backward(&self, cache: &Cache, dout: DMatrix<f32>) -> Vec<Dense> {
+        let n = self.layers.len();
+        let mut grads: Vec<Dense> = Vec::with_capacity(n);
+        let mut delta = dout;
+        for k in (0..n).rev() {
+            let l = &self.layers[k];
+            let dw = &delta * cache.inputs[k].transpose();
+            let db = delta.column_sum();
+            if k > 0 {
+                let mut d_in = l.w.transpose() * &delta;
+                let z = &cache.pre[k - 1];
+                d_in.zip_apply(z, |d, z| {
+                    if z <= 0.0 {
+                        *d = 0.0
+                    }
+                });
+                delta = d_in;
+            }
+            grads.push(Dense { w: dw, b: db });
+        }
+        grads.reverse();
+        grads
+    }
+
+    /// A network of the same shape with every weight zero (Adam's moments, gradient sums).
+    pub fn zeros_like(&self) -> Mlp {
+        Mlp {
+            layers: self
+                .layers
+                .iter()
+                .map(|l| Dense {
+                    w: DMatrix::zeros(l.w.nrows(), l.w.ncols()),
+                    b: DVector::zeros(l.b.len()),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The Adam optimiser (Kingma & Ba), with optional global gradient-norm clipping.
+#[derive(Debug, Clone)]
+pub struct Adam {
+    pub lr: f32,
+    pub beta1: f32,
+    pub beta2: f32,
+    pub eps: f32,
+    pub clip_norm: Option<f32>,
+    t: i32,
+    m: Mlp,
+    v: Mlp,
+}
+
+impl Adam {
+    pub fn new(net: &Mlp, lr: f32, clip_norm: Option<f32>) -> Self {
+        Adam {
+            lr,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+            clip_norm,
+            t: 0,
+            m: net.zeros_like(),
+            v: net.zeros_like(),
+        }
+    }
+
+    /// Applies one update of `grads` to `net`; returns the gradient norm before clipping.
+    pub fn step(&mut self, net: &mut Mlp, grads: &[Dense]) -> f32 {
+        let norm = grads
+            .iter()
+            .map(|g| g.w.norm_squared() + g.b.norm_squared())
+            .sum::<f32>()
+            .sqrt();
+        let scale = match self.clip_norm {
+            Some(c) if norm > c => c / norm,
+            _ => 1.0,
+        };
+        self.t += 1;
+        let (b1, b2) = (self.beta1, self.beta2);
+        let c1 = 1.0 - b1.powi(self.t);
+        let c2 = 1.0 - b2.powi(self.t);
+        let lr = self.lr;
+        let eps = self.eps;
+        let upd = |p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32]| {
+            for k in 0..p.len() {
+                let gk = g[k] * scale;
+                m[k] = b1 * m[k] + (1.0 - b1) * gk;
+                v[k] = b2 * v[k] + (1.0 - b2) * gk * gk;
+                p[k] -= lr * (m[k] / c1) / ((v[k] / c2).sqrt() + eps);
+            }
+        };
+        for (((l, g), m), v) in net
+            .layers
+            .iter_mut()
+            .zip(grads)
+            .zip(self.m.layers.iter_mut())
+            .zip(self.v.layers.iter_mut())
+        {
+            upd(
+                l.w.as_mut_slice(),
+                g.w.as_slice(),
+                m.w.as_mut_slice(),
+                v.w.as_mut_slice(),
+            );
+            upd(
+                l.b.as_mut_slice(),
+                g.b.as_slice(),
+                m.b.as_mut_slice(),
+                v.b.as_mut_slice(),
+            );
+        }
+        norm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Backprop against central finite differences of a squared loss.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let net = Mlp::seeded(&[3, 5, 4, 2], 3);
+        let x = DMatrix::from_fn(3, 4, |r, c| (r as f32 - 1.0) * 0.7 + c as f32 * 0.3);
+        let loss = |n: &Mlp| -> f32 { n.forward_cols(&x).iter().map(|v| 0.5 * v * v).sum() };
+        let (out, cache) = net.forward_train(x.clone());
+        let grads = net.backward(&cache, out.clone());
+        let h = 1e-3;
+        for (k, g) in grads.iter().enumerate() {
+            for idx in 0..g.w.len() {
+                let mut p = net.clone();
+                p.layers[k].w.as_mut_slice()[idx] += h;
+                let mut m = net.clone();
+                m.layers[k].w.as_mut_slice()[idx] -= h;
+                let num = (loss(&p) - loss(&m)) / (2.0 * h);
+                let ana = g.w.as_slice()[idx];
+                assert!(
+                    (num - ana).abs() < 2e-2 * (1.0 + num.abs()),
+                    "layer {k} w[{idx}]: {num} vs {ana}"
+                );
+            }
+        }
+        // and the batch forward equals the row-major one
+        let rows: Vec<f32> = x.as_slice().to_vec();
+        assert_eq!(net.forward(&rows, 4), out.as_slice().to_vec());
+    }
+
+    #[test]
+    fn adam_fits_a_line() {
+        let mut net = Mlp::seeded(&[1, 16, 1], 1);
+        let mut opt = Adam::new(&net, 1e-2, Some(10.0));
+        let x = DMatrix::from_fn(1, 32, |_, c| c as f32 / 16.0 - 1.0);
+        let y = x.map(|v| 3.0 * v - 0.5);
+        for _ in 0..2000 {
+            let (out, cache) = net.forward_train(x.clone());
+            let d = (&out - &y) / 32.0;
+            let g = net.backward(&cache, d);
+            opt.step(&mut net, &g);
+        }
+        let err = (net.forward_cols(&x) - &y).abs().max();
+        assert!(err < 0.05, "max error {err}");
+    }
+}

@@ -195,9 +195,11 @@ fn features_are_ego_centric() {
     assert_eq!(a[0], 0.5);
     assert!((a[1] - 2.0).abs() < 1e-6); // goal 2 m ahead
     assert!(a[2].abs() < 1e-6 && (a[3] - 1.0).abs() < 1e-6);
-    assert_eq!(a[4], 1.0);
-    assert!((a[5] - 5f32.sqrt()).abs() < 1e-6);
-    assert_eq!(&a[12..], &[0.0; 12]); // empty slots
+    assert!((a[4] - 2.0).abs() < 1e-6 && a[5].abs() < 1e-6); // ego x ahead, y left
+    assert_eq!(a[6], 1.0);
+    assert!((a[7] - 5f32.sqrt()).abs() < 1e-6);
+    assert!((a[10] - 2.0).abs() < 1e-6 && (a[11] - 1.0).abs() < 1e-6); // p1 2 m ahead, 1 m left
+    assert_eq!(&a[18..], &[0.0; 18]); // empty slots
 
     // the same scene rotated by 90° and moved: identical features
     let rot = |p: Vec2| Vec2::new(-p.y + 10.0, p.x - 3.0);

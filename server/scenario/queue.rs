@@ -12,13 +12,16 @@ pub const NAME: &str = "queue";
 pub const DEFAULT_LINK_DISTANCE: f64 = 2.5;
 /// Number of person slots in the feature vector (queues of up to this many people are seen whole).
 pub const SLOTS: usize = 5;
-/// Features before the person slots: resolution, goal distance, sin and cos of goal angle.
-pub const HEAD: usize = 4;
-/// Values per person slot: presence, distance, sin and cos of the bearing.
-pub const PER_SLOT: usize = 4;
+/// Features before the person slots: resolution, then the goal's distance, sin and cos of its
+/// bearing, and its ego-frame x (ahead) and y (left).
+pub const HEAD: usize = 6;
+/// Values per person slot: presence, distance, sin and cos of the bearing, ego-frame x and y.
+pub const PER_SLOT: usize = 6;
+/// v2 added the ego-frame Cartesian coordinates: the same information as the polar pair, but a
+/// small ReLU network needs them to tell where a step lands relative to the queue.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: "queue-ego",
-    version: 1,
+    version: 2,
     dim: HEAD + SLOTS * PER_SLOT,
     slots: SLOTS,
 };
@@ -182,21 +185,27 @@ fn wrap(a: f64) -> f64 {
     a
 }
 
-/// Distance and (sin, cos) of the bearing of `target` seen from `pos` facing `yaw`.
-fn polar(pos: Vec2, yaw: f64, target: Vec2) -> (f32, f32, f32) {
+/// Distance, sin and cos of the bearing, and ego-frame x (ahead), y (left) of `target` seen
+/// from `pos` facing `yaw`.
+fn ego(pos: Vec2, yaw: f64, target: Vec2, out: &mut [f32]) {
     let d = target - pos;
     let dist = d.norm();
-    if dist == 0.0 {
-        return (0.0, 0.0, 1.0);
-    }
-    let bearing = wrap(d.y.atan2(d.x) - yaw);
-    (dist as f32, bearing.sin() as f32, bearing.cos() as f32)
+    let (s, c) = if dist == 0.0 {
+        (0.0, 1.0)
+    } else {
+        wrap(d.y.atan2(d.x) - yaw).sin_cos()
+    };
+    out[0] = dist as f32;
+    out[1] = s as f32;
+    out[2] = c as f32;
+    out[3] = (dist * c) as f32;
+    out[4] = (dist * s) as f32;
 }
 
-/// Writes the `queue-ego` v1 features (see `docs/model-contract.md`):
-/// `[r, d_g, sin θ_g, cos θ_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k]`,
-/// distances in metres, bearings relative to the agent's heading, slots in queue order,
-/// absent slots all zero.
+/// Writes the `queue-ego` v2 features (see `docs/model-contract.md`):
+/// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
+/// x_k, y_k]`, distances in metres, bearings relative to the agent's heading, x ahead and y to
+/// the left of the agent, slots in queue order, absent slots all zero.
 pub fn write_features(
     pos: Vec2,
     yaw: f64,
@@ -208,17 +217,11 @@ pub fn write_features(
     debug_assert_eq!(out.len(), LAYOUT.dim);
     out.fill(0.0);
     out[0] = resolution as f32;
-    let (d, s, c) = polar(pos, yaw, goal);
-    out[1] = d;
-    out[2] = s;
-    out[3] = c;
+    ego(pos, yaw, goal, &mut out[1..HEAD]);
     for (k, &m) in members.iter().take(SLOTS).enumerate() {
         let o = HEAD + k * PER_SLOT;
-        let (d, s, c) = polar(pos, yaw, m);
         out[o] = 1.0;
-        out[o + 1] = d;
-        out[o + 2] = s;
-        out[o + 3] = c;
+        ego(pos, yaw, m, &mut out[o + 1..o + PER_SLOT]);
     }
 }
 

@@ -1,0 +1,97 @@
+//! `hplsv train` and `hplsv eval`: progress bars and summaries around the learning library.
+
+use std::sync::atomic::AtomicBool;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::train::{TrainConfig, card, train as run_training, write_model};
+use crate::cli::TrainArgs;
+
+/// Loads the config with the command-line overrides applied.
+pub fn load_config(a: &TrainArgs) -> Result<TrainConfig, String> {
+    let mut cfg = match &a.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            TrainConfig::from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))?
+        }
+        None => TrainConfig::default(),
+    };
+    if let Some(s) = a.seed {
+        cfg.seed = s;
+    }
+    if let Some(s) = a.steps {
+        cfg.steps = s;
+    }
+    if let Some(id) = &a.id {
+        cfg.id = id.clone();
+    }
+    cfg.validate().map_err(|e| format!("invalid config: {e}"))?;
+    Ok(cfg)
+}
+
+pub fn train(a: TrainArgs) -> Result<(), String> {
+    let cfg = load_config(&a)?;
+    let bar = ProgressBar::new(cfg.steps as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} steps {msg} [{elapsed_precise}, eta {eta}]",
+        )
+        .expect("a valid template"),
+    );
+    let cancel = AtomicBool::new(false);
+    let trained = run_training(&cfg, &cancel, &mut |p| {
+        bar.set_position(p.step as u64);
+        bar.set_message(format!(
+            "ε {:.2} return {:.2} zone steps/ep {:.2} loss {:.4}",
+            p.epsilon, p.mean_return, p.social_penalty, p.loss
+        ));
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let onnx = trained.q_s.to_onnx("hplsv train");
+    let evaluation = super::eval::card_evaluation(&cfg, &onnx, a.ort_dylib.as_deref());
+    let card = card(&cfg, &trained, evaluation);
+    write_model(&a.out, &card, &onnx)
+        .map_err(|e| format!("cannot write the model into {}: {e}", a.out.display()))?;
+    let last = trained
+        .curve
+        .last()
+        .cloned()
+        .unwrap_or_else(|| super::train::CurvePoint {
+            step: 0,
+            episodes: 0,
+            mean_return: 0.0,
+            social_penalty: 0.0,
+        });
+    println!(
+        "trained {} in {:.1} s: {} steps ({:.0} steps/s), {} updates ({:.0}/s), {} episodes; last 50 episodes: return {:.2}, zone steps {:.2}",
+        cfg.id,
+        trained.wall_s,
+        trained.steps,
+        trained.steps_per_s,
+        trained.updates,
+        trained.updates_per_s,
+        trained.episodes,
+        last.mean_return,
+        last.social_penalty
+    );
+    let (ok, zone, ret) = super::train::greedy_rollouts(&trained.q_t, &cfg, 200, cfg.seed ^ 0xe7a1);
+    println!(
+        "greedy Q_T policy on 200 fresh episodes: goal reached {:.1} %, zone steps/episode {:.2}, return {:.2}",
+        ok * 100.0,
+        zone,
+        ret
+    );
+    println!(
+        "evaluation: {}",
+        serde_json::to_string(&card.evaluation).unwrap_or_default()
+    );
+    println!(
+        "wrote {}/{}.json and {}",
+        a.out.display(),
+        cfg.id,
+        card.onnx
+    );
+    Ok(())
+}

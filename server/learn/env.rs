@@ -1,0 +1,181 @@
+//! The episodic gridmap environment: the shared motion model, queue zone and features, with the
+//! paper's rewards r_n = k_g at the goal, else d_{t−1} − d_t − k_r (d in cells), and r_s = −k_s
+//! in the zone.
+
+use serde::{Deserialize, Serialize};
+
+use crate::grid::{Grid, Vec2};
+use crate::lattice::{Action, Lattice, State, heading_of, yaw_of};
+use crate::scenario::queue::{LAYOUT, Queue};
+use crate::scenario::{ScenarioParams, SocialScene};
+use crate::scene::{DEFAULT_PERSON_RADIUS, Scene, SceneError};
+use crate::social::violates_at;
+
+/// Reward constants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Rewards {
+    /// Reward for reaching the goal.
+    pub k_g: f32,
+    /// Cost per step, so that shorter episodes pay more.
+    pub k_r: f32,
+    /// Social penalty per step whose destination lies in the queue zone.
+    pub k_s: f32,
+}
+
+impl Default for Rewards {
+    fn default() -> Self {
+        Rewards {
+            k_g: 10.0,
+            k_r: 0.05,
+            k_s: 1.0,
+        }
+    }
+}
+
+/// A scene made ready for episodes: its grid, queue and zone cells.
+#[derive(Debug, Clone)]
+pub struct EnvScene {
+    pub scene: Scene,
+    pub grid: Grid,
+    pub queue: Queue,
+    pub goal: Vec2,
+    pub goal_cell: (usize, usize),
+    /// Per cell: whether a state there violates the zone (the goal cell never does).
+    pub zone: Vec<bool>,
+}
+
+impl EnvScene {
+    pub fn new(scene: Scene) -> Result<EnvScene, SceneError> {
+        scene.validate_numbers()?;
+        let grid = Grid::build(&scene, DEFAULT_PERSON_RADIUS)?;
+        let geo = grid.geometry;
+        let goal = Vec2::new(scene.goal.x, scene.goal.y);
+        let goal_cell = geo.cell_at(goal.x, goal.y).expect("checked by Grid::build");
+        let queue = Queue::new(
+            goal,
+            &scene.people,
+            geo.resolution,
+            &ScenarioParams::default(),
+        );
+        let zone = (0..geo.cells())
+            .map(|c| {
+                let (i, j) = geo.ij(c);
+                violates_at(&geo, &queue, goal_cell, i, j)
+            })
+            .collect();
+        Ok(EnvScene {
+            scene,
+            grid,
+            queue,
+            goal,
+            goal_cell,
+            zone,
+        })
+    }
+
+    pub fn in_zone(&self, s: State) -> bool {
+        self.zone[self.grid.geometry.index(s.i, s.j)]
+    }
+
+    pub fn is_free(&self, i: usize, j: usize) -> bool {
+        !self.grid.is_blocked(self.grid.geometry.index(i, j))
+    }
+
+    /// The lattice state of the scene's start pose.
+    pub fn start_state(&self) -> State {
+        let g = self.grid.geometry;
+        let (i, j) = g
+            .cell_at(self.scene.start.x, self.scene.start.y)
+            .expect("checked by Grid::build");
+        State {
+            i,
+            j,
+            h: heading_of(self.scene.start.yaw),
+        }
+    }
+
+    /// Ego-centric features of a state (the shared `queue-ego` layout).
+    pub fn features(&self, s: State, out: &mut [f32]) {
+        let geo = &self.grid.geometry;
+        self.queue
+            .features(geo.center(s.i, s.j), yaw_of(s.h), geo.resolution, out);
+    }
+
+    /// Distance to the goal in cells (metres over the resolution), so that a step's progress,
+    /// and with it every reward, has the same scale at every resolution.
+    fn goal_distance(&self, s: State) -> f32 {
+        let g = &self.grid.geometry;
+        ((g.center(s.i, s.j) - self.goal).norm() / g.resolution) as f32
+    }
+}
+
+/// What one step gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    pub state: State,
+    /// Navigation reward r_n.
+    pub r_n: f32,
+    /// Social reward r_s (0 or −k_s).
+    pub r_s: f32,
+    /// The goal was reached: the episode ends and nothing is bootstrapped.
+    pub terminal: bool,
+    /// The step limit was reached: the episode ends, but the value is bootstrapped.
+    pub truncated: bool,
+}
+
+/// One episode in one scene.
+#[derive(Debug, Clone)]
+pub struct Env<'s> {
+    pub scene: &'s EnvScene,
+    pub state: State,
+    pub t: usize,
+    pub max_steps: usize,
+    pub rewards: Rewards,
+    lattice: Lattice<'s>,
+}
+
+impl<'s> Env<'s> {
+    pub fn new(scene: &'s EnvScene, start: State, max_steps: usize, rewards: Rewards) -> Self {
+        Env {
+            scene,
+            state: start,
+            t: 0,
+            max_steps,
+            rewards,
+            lattice: Lattice::new(&scene.grid, 0.0),
+        }
+    }
+
+    pub fn observe(&self, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT.dim);
+        self.scene.features(self.state, out);
+    }
+
+    /// Takes an action. A move into a blocked cell or off the map leaves the pose unchanged
+    /// and still counts as a step.
+    pub fn step(&mut self, a: Action) -> Step {
+        let d_prev = self.scene.goal_distance(self.state);
+        let next = self.lattice.step(self.state, a).unwrap_or(self.state);
+        self.state = next;
+        self.t += 1;
+        let reached = (next.i, next.j) == self.scene.goal_cell;
+        let r_n = if reached {
+            self.rewards.k_g
+        } else {
+            d_prev - self.scene.goal_distance(next) - self.rewards.k_r
+        };
+        let r_s = if self.scene.in_zone(next) {
+            -self.rewards.k_s
+        } else {
+            0.0
+        };
+        Step {
+            state: next,
+            r_n,
+            r_s,
+            terminal: reached,
+            truncated: !reached && self.t >= self.max_steps,
+        }
+    }
+}

@@ -1,0 +1,303 @@
+//! Evaluation: every planner on seeded scene sets that mirror the paper's experiments (the
+//! 30×30 demo, a 100×100 map, 0.2 m continuous scenes) plus rotated and bent queues and a
+//! walled room, each from many starts; a table per set and planner.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use rand::{Rng, SeedableRng, rngs::StdRng};
+use serde::{Deserialize, Serialize};
+
+use super::env::EnvScene;
+use super::scenes::{
+    SceneConfig, demo_scene, queue_people, random_scene, random_start, with_start,
+};
+use super::train::TrainConfig;
+use crate::grid::Vec2;
+use crate::model::{Model, ModelRegistry, Runtime, runtime};
+use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+use crate::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+
+/// A named list of scenes, each with its start.
+#[derive(Debug, Clone)]
+pub struct EvalSet {
+    pub name: String,
+    pub scenes: Vec<Scene>,
+}
+
+fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene> {
+    let Ok(env) = EnvScene::new(scene.clone()) else {
+        return Vec::new();
+    };
+    (0..n)
+        .filter_map(|_| random_start(rng, &env, near, 3.0))
+        .map(|s| with_start(scene.clone(), s))
+        .collect()
+}
+
+/// A queue of `people` (relative to the goal) at `goal` on an empty `w`×`h` map at `res`.
+fn queue_scene(
+    w: u32,
+    h: u32,
+    res: f64,
+    goal: Vec2,
+    people: &[(Vec2, f64)],
+    data: Option<Vec<i8>>,
+) -> Scene {
+    Scene {
+        map: MapSpec {
+            width: w,
+            height: h,
+            resolution: res,
+            origin: Point { x: 0.0, y: 0.0 },
+            data,
+        },
+        start: Pose {
+            x: goal.x,
+            y: goal.y,
+            yaw: 0.0,
+        },
+        goal: Goal {
+            x: goal.x,
+            y: goal.y,
+            yaw: None,
+        },
+        people: people
+            .iter()
+            .map(|(p, yaw)| Person {
+                x: goal.x + p.x,
+                y: goal.y + p.y,
+                yaw: *yaw,
+                id: None,
+            })
+            .collect(),
+        allow_unknown: true,
+    }
+}
+
+/// The evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.
+pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut out = Vec::new();
+
+    // the paper's demo from many starts
+    out.push(EvalSet {
+        name: "demo 30×30".into(),
+        scenes: starts_for(&mut rng, demo_scene(), per, 0.6),
+    });
+
+    // the paper's generalisation map: the same queue on a 100×100 map at 1 m
+    let up = std::f64::consts::FRAC_PI_2;
+    let demo_people = [(Vec2::new(0.0, 2.0), up), (Vec2::new(0.0, 4.0), up)];
+    let big = queue_scene(100, 100, 1.0, Vec2::new(50.5, 50.5), &demo_people, None);
+    out.push(EvalSet {
+        name: "100×100".into(),
+        scenes: starts_for(&mut rng, big, per, 0.3),
+    });
+
+    // 0.2 m continuous scenes, ~6×6 m
+    let cont = SceneConfig {
+        resolutions: vec![0.2],
+        window_m: [6.0, 7.0],
+        wall_prob: 0.0,
+        bend_deg: 10.0,
+        ..SceneConfig::default()
+    };
+    let mut scenes = Vec::new();
+    for _ in 0..per.div_ceil(5) {
+        let sc = random_scene(&mut rng, &cont);
+        scenes.extend(starts_for(&mut rng, sc, 5, 0.7));
+    }
+    out.push(EvalSet {
+        name: "continuous 0.2 m".into(),
+        scenes,
+    });
+
+    // the demo queue rotated, at 0.25 m
+    let mut scenes = Vec::new();
+    for k in 0..8 {
+        let th = k as f64 * std::f64::consts::FRAC_PI_4 + 0.3;
+        let people: Vec<(Vec2, f64)> = (1..=3)
+            .map(|n| (Vec2::new(th.cos(), th.sin()) * (0.9 * n as f64), th))
+            .collect();
+        let s = queue_scene(32, 32, 0.25, Vec2::new(4.1, 3.9), &people, None);
+        scenes.extend(starts_for(&mut rng, s, per.div_ceil(8), 0.7));
+    }
+    out.push(EvalSet {
+        name: "rotated queues".into(),
+        scenes,
+    });
+
+    // bent queues, 4–5 people
+    let mut scenes = Vec::new();
+    for _ in 0..per.div_ceil(5) {
+        let dir = rng.random_range(0.0..std::f64::consts::TAU);
+        let n = rng.random_range(4..=5);
+        let people = queue_people(&mut rng, n, dir, [0.7, 1.0], 0.1, 35.0);
+        let s = queue_scene(50, 50, 0.2, Vec2::new(5.0, 5.0), &people, None);
+        scenes.extend(starts_for(&mut rng, s, 5, 0.7));
+    }
+    out.push(EvalSet {
+        name: "bent queues".into(),
+        scenes,
+    });
+
+    // a walled room with a door, the queue along one wall
+    let (w, h, res) = (40usize, 30usize, 0.2);
+    let mut data = vec![0i8; w * h];
+    for i in 0..w {
+        data[i] = 100;
+        data[i + (h - 1) * w] = 100;
+    }
+    for j in 0..h {
+        data[j * w] = 100;
+        data[w - 1 + j * w] = 100;
+    }
+    for j in 12..18 {
+        data[j * w] = 0; // the door on the left wall
+    }
+    let people: Vec<(Vec2, f64)> = (1..=3)
+        .map(|n| (Vec2::new(0.9 * n as f64, 0.0), 0.0))
+        .collect();
+    let room = queue_scene(
+        w as u32,
+        h as u32,
+        res,
+        Vec2::new(2.5, 1.1),
+        &people,
+        Some(data),
+    );
+    out.push(EvalSet {
+        name: "walled room".into(),
+        scenes: starts_for(&mut rng, room, per, 0.6),
+    });
+    out
+}
+
+/// One row of the table: a planner on a set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    pub set: String,
+    pub planner: String,
+    pub cases: usize,
+    /// Share of cases with a path, %.
+    pub found_pct: f64,
+    /// Share of found paths that enter the queue zone, %.
+    pub cut_pct: f64,
+    /// Mean path length over the oracle's, on cases both found.
+    pub length_vs_oracle: f64,
+    /// Cases where the oracle found a path and this planner did not.
+    pub missed_vs_oracle: usize,
+    pub mean_expanded: f64,
+    pub mean_ms: f64,
+}
+
+/// Plans every case of every set with every planner.
+pub fn evaluate(
+    service: &PlanService,
+    sets: &[EvalSet],
+    planners: &[PlannerKind],
+    model: Option<&str>,
+) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for set in sets {
+        let runs: Vec<Vec<Option<crate::planner::PlanResponse>>> = planners
+            .iter()
+            .map(|&p| {
+                set.scenes
+                    .iter()
+                    .map(|s| {
+                        let mut req = PlanRequest::from_scene(s.clone(), p);
+                        req.model = model.map(str::to_string);
+                        service.plan(&req).ok()
+                    })
+                    .collect()
+            })
+            .collect();
+        let oracle = planners.iter().position(|&p| p == PlannerKind::Oracle);
+        for (k, &p) in planners.iter().enumerate() {
+            let r = &runs[k];
+            let n = r.len().max(1) as f64;
+            let found: Vec<&crate::planner::PlanResponse> =
+                r.iter().flatten().filter(|x| x.found).collect();
+            let nf = found.len().max(1) as f64;
+            let (mut ratio, mut nr, mut missed) = (0.0, 0usize, 0usize);
+            if let Some(o) = oracle {
+                for (mine, theirs) in r.iter().zip(&runs[o]) {
+                    match (mine, theirs) {
+                        (Some(m), Some(t)) if m.found && t.found && t.length_m > 0.0 => {
+                            ratio += m.length_m / t.length_m;
+                            nr += 1;
+                        }
+                        (m, Some(t)) if t.found && !m.as_ref().is_some_and(|m| m.found) => {
+                            missed += 1
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            rows.push(Row {
+                set: set.name.clone(),
+                planner: p.name().into(),
+                cases: r.len(),
+                found_pct: 100.0 * found.len() as f64 / n,
+                cut_pct: 100.0 * found.iter().filter(|x| x.queue_violations > 0).count() as f64
+                    / nf,
+                length_vs_oracle: if nr > 0 { ratio / nr as f64 } else { f64::NAN },
+                missed_vs_oracle: missed,
+                mean_expanded: found.iter().map(|x| x.expanded as f64).sum::<f64>() / nf,
+                mean_ms: found.iter().map(|x| x.timing_ms).sum::<f64>() / nf,
+            });
+        }
+    }
+    rows
+}
+
+/// The rows as a Markdown table.
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| set | planner | cases | found % | cut % | length vs oracle | missed vs oracle | expansions | plan ms |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.1} | {:.1} | {:.3} | {} | {:.0} | {:.2} |\n",
+            r.set,
+            r.planner,
+            r.cases,
+            r.found_pct,
+            r.cut_pct,
+            r.length_vs_oracle,
+            r.missed_vs_oracle,
+            r.mean_expanded,
+            r.mean_ms
+        ));
+    }
+    s
+}
+
+/// A service with one model from ONNX bytes (for evaluating a model that is not installed).
+pub fn service_with(
+    card: crate::model::ModelCard,
+    onnx: &[u8],
+    rt: &Runtime,
+) -> Result<PlanService, String> {
+    let reg = ModelRegistry::empty(rt.clone());
+    reg.insert(Model::from_bytes(card, onnx, rt).map_err(|e| e.to_string())?);
+    Ok(PlanService::new(Arc::new(reg), Limits::default()))
+}
+
+/// The evaluation recorded in a fresh model's card: a seeded subset of every set.
+pub fn card_evaluation(cfg: &TrainConfig, onnx: &[u8], dylib: Option<&Path>) -> serde_json::Value {
+    let rt = runtime::init(&runtime::resolve_dylib(dylib));
+    if let Some(why) = rt.unavailable_reason() {
+        return serde_json::json!({"skipped": format!("ONNX Runtime unavailable: {why}")});
+    }
+    let mut card = crate::learn::train::placeholder_card(cfg);
+    card.onnx = "memory".into();
+    let svc = match service_with(card, onnx, &rt) {
+        Ok(s) => s,
+        Err(e) => return serde_json::json!({"skipped": e}),
+    };
+    let rows = evaluate(&svc, &sets(7, 40), &PlannerKind::ALL, Some(&cfg.id));
+    serde_json::json!({"command": "hplsv eval (seed 7, 40 cases per set)", "rows": rows})
+}

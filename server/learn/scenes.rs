@@ -1,0 +1,313 @@
+//! Seeded scene generators for training and evaluation: the paper's demo, and random
+//! continuous queue scenes (2–5 people, any direction, jitter and bends, optional walls).
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use rand::{Rng, rngs::StdRng};
+use serde::{Deserialize, Serialize};
+
+use super::env::EnvScene;
+use crate::grid::Vec2;
+use crate::lattice::{HEADINGS, State, yaw_of};
+use crate::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+
+/// What scenes training episodes see.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneConfig {
+    /// Share of episodes on the paper's 30×30 demo; the rest are random queues.
+    pub demo_fraction: f64,
+    /// The first this many demo episodes start at the bottom left, as in the paper.
+    pub demo_fixed_start_episodes: u64,
+    /// Resolutions (m/cell) drawn uniformly for random scenes.
+    pub resolutions: Vec<f64>,
+    /// Side of a random scene's window, metres (uniform in [min, max]).
+    pub window_m: [f64; 2],
+    /// Cells per side are clamped to this range.
+    pub cells: [usize; 2],
+    /// Queue length range (people).
+    pub queue_len: [usize; 2],
+    /// Spacing between consecutive people, metres.
+    pub spacing_m: [f64; 2],
+    /// Lateral jitter of each person, metres.
+    pub lateral_jitter_m: f64,
+    /// Largest bend between consecutive queue links, degrees.
+    pub bend_deg: f64,
+    /// Probability that a random scene has a wall.
+    pub wall_prob: f64,
+    /// Probability that a start is drawn within `near_m` of the queue zone.
+    pub near_start_prob: f64,
+    pub near_m: f64,
+}
+
+impl Default for SceneConfig {
+    fn default() -> Self {
+        SceneConfig {
+            demo_fraction: 0.1,
+            demo_fixed_start_episodes: 20,
+            resolutions: vec![0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0],
+            window_m: [6.0, 10.0],
+            cells: [16, 64],
+            queue_len: [2, 5],
+            spacing_m: [0.6, 1.2],
+            lateral_jitter_m: 0.15,
+            bend_deg: 20.0,
+            // the features carry no obstacles, so walls only teach Q_T to bump into what it
+            // cannot see; evaluation still has walled scenes
+            wall_prob: 0.0,
+            near_start_prob: 0.8,
+            near_m: 3.0,
+        }
+    }
+}
+
+/// The paper's demo: 30×30 at 1 m, goal at the centre, two people above it with one free cell
+/// between each, facing the head of the queue (+y); start at the bottom left.
+pub fn demo_scene() -> Scene {
+    let person = |y: f64| Person {
+        x: 15.5,
+        y,
+        yaw: FRAC_PI_2,
+        id: None,
+    };
+    Scene {
+        map: MapSpec {
+            width: 30,
+            height: 30,
+            resolution: 1.0,
+            origin: Point { x: 0.0, y: 0.0 },
+            data: None,
+        },
+        start: Pose {
+            x: 1.5,
+            y: 1.5,
+            yaw: 0.0,
+        },
+        goal: Goal {
+            x: 15.5,
+            y: 15.5,
+            yaw: None,
+        },
+        people: vec![person(17.5), person(19.5)],
+        allow_unknown: true,
+    }
+}
+
+fn uniform(rng: &mut StdRng, r: [f64; 2]) -> f64 {
+    if r[1] > r[0] {
+        rng.random_range(r[0]..r[1])
+    } else {
+        r[0]
+    }
+}
+
+/// People of a queue that ends at the origin, heading along `dir` with bends and jitter.
+pub fn queue_people(
+    rng: &mut StdRng,
+    n: usize,
+    dir: f64,
+    spacing: [f64; 2],
+    jitter: f64,
+    bend_deg: f64,
+) -> Vec<(Vec2, f64)> {
+    let mut at = Vec2::zeros();
+    let mut heading = dir;
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let s = uniform(rng, spacing);
+        at += Vec2::new(heading.cos(), heading.sin()) * s;
+        let side = Vec2::new(-heading.sin(), heading.cos()) * rng.random_range(-jitter..=jitter);
+        out.push((at + side, heading + rng.random_range(-0.3..=0.3)));
+        heading += rng.random_range(-bend_deg..=bend_deg).to_radians();
+    }
+    out
+}
+
+/// A random queue scene on a `cells.0`×`cells.1` map at `res`, with an optional wall.
+pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
+    let res = cfg.resolutions[rng.random_range(0..cfg.resolutions.len())];
+    let side = |rng: &mut StdRng| {
+        ((uniform(rng, cfg.window_m) / res).round() as usize).clamp(cfg.cells[0], cfg.cells[1])
+    };
+    let (w, h) = (side(rng), side(rng));
+    let (wm, hm) = (w as f64 * res, h as f64 * res);
+    let n = rng.random_range(cfg.queue_len[0]..=cfg.queue_len[1]);
+    let margin = 0.6f64.max(res * 1.5);
+    let dir = rng.random_range(0.0..2.0 * PI);
+    // place the queue so all of it fits; drop people from its end until it does
+    let mut people = queue_people(
+        rng,
+        n,
+        dir,
+        cfg.spacing_m,
+        cfg.lateral_jitter_m,
+        cfg.bend_deg,
+    );
+    let goal = loop {
+        let (mut lo, mut hi) = (Vec2::zeros(), Vec2::zeros());
+        for (p, _) in &people {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let (x0, x1) = (margin - lo.x, wm - margin - hi.x);
+        let (y0, y1) = (margin - lo.y, hm - margin - hi.y);
+        if x1 > x0 && y1 > y0 {
+            break Vec2::new(rng.random_range(x0..x1), rng.random_range(y0..y1));
+        }
+        if people.len() <= 1 {
+            break Vec2::new(wm / 2.0, hm / 2.0);
+        }
+        people.pop();
+    };
+    let persons: Vec<Person> = people
+        .iter()
+        .map(|(p, yaw)| Person {
+            x: goal.x + p.x,
+            y: goal.y + p.y,
+            yaw: *yaw,
+            id: None,
+        })
+        .collect();
+    let mut data = None;
+    if rng.random_bool(cfg.wall_prob) {
+        data = Some(wall(rng, w, h, res, goal, &persons));
+    }
+    Scene {
+        map: MapSpec {
+            width: w as u32,
+            height: h as u32,
+            resolution: res,
+            origin: Point { x: 0.0, y: 0.0 },
+            data,
+        },
+        // a placeholder start on the goal, which is never blocked; samplers pick the real one
+        start: Pose {
+            x: goal.x,
+            y: goal.y,
+            yaw: 0.0,
+        },
+        goal: Goal {
+            x: goal.x,
+            y: goal.y,
+            yaw: None,
+        },
+        people: persons,
+        allow_unknown: true,
+    }
+}
+
+/// A straight wall across the map with a 1.5 m gap, kept 1 m clear of the goal and the people.
+fn wall(rng: &mut StdRng, w: usize, h: usize, res: f64, goal: Vec2, people: &[Person]) -> Vec<i8> {
+    let mut data = vec![0i8; w * h];
+    let vertical = rng.random_bool(0.5);
+    let (len, across) = if vertical { (h, w) } else { (w, h) };
+    let at = rng.random_range(0..across);
+    let gap = ((1.5 / res).ceil() as usize).max(2);
+    let gap_at = rng.random_range(0..len.saturating_sub(gap).max(1));
+    let keep_clear: Vec<Vec2> = std::iter::once(goal)
+        .chain(people.iter().map(|p| Vec2::new(p.x, p.y)))
+        .collect();
+    for k in 0..len {
+        if (gap_at..gap_at + gap).contains(&k) {
+            continue;
+        }
+        let (i, j) = if vertical { (at, k) } else { (k, at) };
+        let c = Vec2::new((i as f64 + 0.5) * res, (j as f64 + 0.5) * res);
+        if keep_clear.iter().any(|p| (p - c).norm() < 1.0) {
+            continue;
+        }
+        data[i + j * w] = 100;
+    }
+    data
+}
+
+/// A random free start outside the zone: near the zone with probability `near_prob`.
+pub fn random_start(
+    rng: &mut StdRng,
+    scene: &EnvScene,
+    near_prob: f64,
+    near_m: f64,
+) -> Option<State> {
+    let geo = scene.grid.geometry;
+    let near = rng.random_bool(near_prob);
+    let bounds = scene.queue.zone.bounds();
+    for _ in 0..200 {
+        let (i, j) = match (near, bounds) {
+            (true, Some((lo, hi))) => {
+                let p = Vec2::new(
+                    rng.random_range(lo.x - near_m..hi.x + near_m),
+                    rng.random_range(lo.y - near_m..hi.y + near_m),
+                );
+                match geo.cell_at(p.x, p.y) {
+                    Some(c) => c,
+                    None => continue,
+                }
+            }
+            _ => (
+                rng.random_range(0..geo.width),
+                rng.random_range(0..geo.height),
+            ),
+        };
+        let s = State {
+            i,
+            j,
+            h: rng.random_range(0..HEADINGS),
+        };
+        if scene.is_free(i, j) && !scene.in_zone(s) && (i, j) != scene.goal_cell {
+            return Some(s);
+        }
+    }
+    None
+}
+
+/// Sets a scene's start to a lattice state.
+pub fn with_start(mut scene: Scene, s: State) -> Scene {
+    let r = scene.map.resolution;
+    scene.start = Pose {
+        x: scene.map.origin.x + (s.i as f64 + 0.5) * r,
+        y: scene.map.origin.y + (s.j as f64 + 0.5) * r,
+        yaw: yaw_of(s.h),
+    };
+    scene
+}
+
+/// Draws training episodes: a scene and a start.
+pub struct SceneSampler {
+    pub cfg: SceneConfig,
+    demo: EnvScene,
+    demo_episodes: u64,
+}
+
+impl SceneSampler {
+    pub fn new(cfg: SceneConfig) -> Self {
+        SceneSampler {
+            cfg,
+            demo: EnvScene::new(demo_scene()).expect("the demo scene is valid"),
+            demo_episodes: 0,
+        }
+    }
+
+    /// The next episode's scene and start.
+    pub fn sample(&mut self, rng: &mut StdRng) -> (EnvScene, State) {
+        if rng.random_bool(self.cfg.demo_fraction) {
+            self.demo_episodes += 1;
+            let start = if self.demo_episodes <= self.cfg.demo_fixed_start_episodes {
+                self.demo.start_state()
+            } else {
+                random_start(rng, &self.demo, self.cfg.near_start_prob, self.cfg.near_m)
+                    .unwrap_or_else(|| self.demo.start_state())
+            };
+            return (self.demo.clone(), start);
+        }
+        loop {
+            let scene = random_scene(rng, &self.cfg);
+            let Ok(env) = EnvScene::new(scene) else {
+                continue;
+            };
+            if let Some(start) = random_start(rng, &env, self.cfg.near_start_prob, self.cfg.near_m)
+            {
+                return (env, start);
+            }
+        }
+    }
+}

@@ -1,0 +1,487 @@
+//! A training run: config (TOML), the episode loop with progress and cancellation, and the
+//! export of Q_s as an ONNX model with its card, written atomically into a models directory.
+
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use rand::{SeedableRng, rngs::StdRng};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::dqn::{Dqn, DqnConfig, Losses};
+use super::env::{Env, Rewards};
+use super::scenes::{SceneConfig, SceneSampler};
+use crate::lattice::Action;
+use crate::model::{FeatureSpec, ModelCard};
+use crate::nn::Mlp;
+use crate::scenario::queue::{LAYOUT, NAME};
+
+/// Planner defaults written into the model card.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CardDefaults {
+    pub w: f64,
+    pub k_thresh: f64,
+    pub horizon_m: f64,
+}
+
+impl Default for CardDefaults {
+    fn default() -> Self {
+        CardDefaults {
+            w: 10.0,
+            k_thresh: 0.5,
+            horizon_m: 3.0,
+        }
+    }
+}
+
+/// Everything a training run depends on. The same config and seed give the same model bytes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// Id of the model to write.
+    pub id: String,
+    pub description: String,
+    pub seed: u64,
+    /// Environment steps.
+    pub steps: usize,
+    /// Step limit of one episode (a truncation, which bootstraps).
+    pub max_episode_steps: usize,
+    pub rewards: Rewards,
+    pub scenes: SceneConfig,
+    pub dqn: DqnConfig,
+    pub card: CardDefaults,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        TrainConfig {
+            id: "queue-model".into(),
+            description: "Q_s of a DQN trained on the queue scenario".into(),
+            seed: 1,
+            steps: 100_000,
+            max_episode_steps: 200,
+            rewards: Rewards::default(),
+            scenes: SceneConfig::default(),
+            dqn: DqnConfig::default(),
+            card: CardDefaults::default(),
+        }
+    }
+}
+
+/// Why a config is refused.
+#[derive(Debug, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct ConfigError {
+    pub field: String,
+    pub message: String,
+}
+
+impl TrainConfig {
+    pub fn from_toml(text: &str) -> Result<TrainConfig, String> {
+        toml::from_str(text).map_err(|e| e.to_string().replace('\n', " "))
+    }
+
+    /// Checks ranges, so that a bad config fails before any training.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
+        if self.id.is_empty()
+            || !self
+                .id
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
+            return bad("id", "must be non-empty [A-Za-z0-9._-]");
+        }
+        if self.steps == 0 || self.steps > 50_000_000 {
+            return bad("steps", "must be in 1..=50,000,000");
+        }
+        if self.max_episode_steps == 0 {
+            return bad("max_episode_steps", "must be ≥ 1");
+        }
+        let d = &self.dqn;
+        if d.hidden.is_empty() || d.hidden.iter().any(|&h| h == 0 || h > 1024) {
+            return bad(
+                "dqn.hidden",
+                "needs 1..=1024 units per layer and at least one layer",
+            );
+        }
+        if !(d.lr > 0.0 && d.lr < 1.0) {
+            return bad("dqn.lr", "must be in (0, 1)");
+        }
+        if !(0.0..1.0).contains(&d.gamma) {
+            return bad("dqn.gamma", "must be in [0, 1)");
+        }
+        if d.batch == 0 || d.batch > 4096 {
+            return bad("dqn.batch", "must be in 1..=4096");
+        }
+        if d.buffer < d.batch || d.buffer > 5_000_000 {
+            return bad("dqn.buffer", "must be ≥ batch and ≤ 5,000,000");
+        }
+        if d.train_every == 0 || d.target_every == 0 {
+            return bad(
+                "dqn.train_every",
+                "train_every and target_every must be ≥ 1",
+            );
+        }
+        if !(self.rewards.k_s > 0.0) {
+            return bad("rewards.k_s", "must be > 0");
+        }
+        let s = &self.scenes;
+        if s.resolutions.is_empty() || s.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r)) {
+            return bad("scenes.resolutions", "needs values in 0.01..=5 m");
+        }
+        if s.cells[0] < 4 || s.cells[1] < s.cells[0] || s.cells[1] > 512 {
+            return bad(
+                "scenes.cells",
+                "must be [min, max] with 4 ≤ min ≤ max ≤ 512",
+            );
+        }
+        if s.queue_len[0] < 1 || s.queue_len[1] < s.queue_len[0] {
+            return bad("scenes.queue_len", "must be [min, max] with 1 ≤ min ≤ max");
+        }
+        if !(0.0..=1.0).contains(&s.demo_fraction)
+            || !(0.0..=1.0).contains(&s.wall_prob)
+            || !(0.0..=1.0).contains(&s.near_start_prob)
+        {
+            return bad("scenes", "probabilities must be in [0, 1]");
+        }
+        if !(self.card.w >= 0.0
+            && (0.0..=1.0).contains(&self.card.k_thresh)
+            && self.card.horizon_m > 0.0)
+        {
+            return bad("card", "needs w ≥ 0, k_thresh in [0, 1] and horizon_m > 0");
+        }
+        Ok(())
+    }
+}
+
+/// Live progress of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"step": 5000, "total_steps": 100000, "episodes": 80, "epsilon": 0.9, "mean_return": 3.2, "social_penalty": 0.4, "loss": 0.05, "elapsed_s": 4.1, "eta_s": 78.0, "steps_per_s": 1220.0}))]
+pub struct Progress {
+    /// Environment steps done.
+    #[schema(example = 5000)]
+    pub step: usize,
+    /// Environment steps in the run.
+    #[schema(example = 100000)]
+    pub total_steps: usize,
+    /// Episodes finished.
+    #[schema(example = 80)]
+    pub episodes: usize,
+    /// Current exploration rate.
+    #[schema(example = 0.9)]
+    pub epsilon: f32,
+    /// Mean return (r_n + r_s) of the last 50 episodes.
+    #[schema(example = 3.2)]
+    pub mean_return: f32,
+    /// Mean social penalty per episode (number of zone steps) of the last 50 episodes.
+    #[schema(example = 0.4)]
+    pub social_penalty: f32,
+    /// Mean Huber loss of Q_T over the last updates.
+    #[schema(example = 0.05)]
+    pub loss: f32,
+    /// Mean Huber loss of Q_s over the last updates.
+    #[schema(example = 0.01)]
+    pub loss_s: f32,
+    /// Seconds since the start.
+    #[schema(example = 4.1)]
+    pub elapsed_s: f64,
+    /// Estimated seconds to the end.
+    #[schema(example = 78.0)]
+    pub eta_s: f64,
+    /// Environment steps per second so far.
+    #[schema(example = 1220.0)]
+    pub steps_per_s: f64,
+}
+
+/// One point of the learning curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"step": 5000, "episodes": 80, "mean_return": 3.2, "social_penalty": 0.4}))]
+pub struct CurvePoint {
+    /// Environment step.
+    #[schema(example = 5000)]
+    pub step: usize,
+    /// Episodes finished.
+    #[schema(example = 80)]
+    pub episodes: usize,
+    /// Mean return of the last 50 episodes.
+    #[schema(example = 3.2)]
+    pub mean_return: f32,
+    /// Mean zone steps per episode of the last 50 episodes.
+    #[schema(example = 0.4)]
+    pub social_penalty: f32,
+}
+
+/// What a finished run produced.
+pub struct Trained {
+    pub q_s: Mlp,
+    pub q_t: Mlp,
+    pub q_n: Option<Mlp>,
+    pub curve: Vec<CurvePoint>,
+    pub steps: usize,
+    pub episodes: usize,
+    pub updates: u64,
+    pub wall_s: f64,
+    pub steps_per_s: f64,
+    pub updates_per_s: f64,
+}
+
+/// Why a run ended without a model.
+#[derive(Debug, thiserror::Error)]
+pub enum TrainError {
+    #[error("invalid config: {0}")]
+    Config(#[from] ConfigError),
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// Trains on the config. Calls `on_progress` about every `cfg.steps / 200` steps and at the end;
+/// stops with `Cancelled` soon after `cancel` is set.
+pub fn train(
+    cfg: &TrainConfig,
+    cancel: &AtomicBool,
+    on_progress: &mut dyn FnMut(&Progress),
+) -> Result<Trained, TrainError> {
+    cfg.validate()?;
+    let t0 = Instant::now();
+    let mut rng = StdRng::seed_from_u64(cfg.seed);
+    let mut sampler = SceneSampler::new(cfg.scenes.clone());
+    let mut dqn = Dqn::new(LAYOUT.dim, cfg.dqn.clone(), cfg.seed);
+    let dim = LAYOUT.dim;
+    let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
+    let report_every = (cfg.steps / 200).max(100);
+    let mut recent: std::collections::VecDeque<(f32, f32)> = Default::default();
+    let mut curve = Vec::new();
+    let mut losses = (0.0f32, 0.0f32, 0u32);
+    let mut step = 0usize;
+    let mut episodes = 0usize;
+    let mut last = Progress::default();
+    let mut emit = |step: usize,
+                    episodes: usize,
+                    eps: f32,
+                    recent: &std::collections::VecDeque<(f32, f32)>,
+                    losses: &mut (f32, f32, u32),
+                    curve: &mut Vec<CurvePoint>| {
+        let n = recent.len().max(1) as f32;
+        let mean_return = recent.iter().map(|r| r.0).sum::<f32>() / n;
+        let social_penalty = recent.iter().map(|r| r.1).sum::<f32>() / n;
+        let elapsed = t0.elapsed().as_secs_f64();
+        let sps = step as f64 / elapsed.max(1e-9);
+        let p = Progress {
+            step,
+            total_steps: cfg.steps,
+            episodes,
+            epsilon: eps,
+            mean_return,
+            social_penalty,
+            loss: if losses.2 > 0 {
+                losses.0 / losses.2 as f32
+            } else {
+                0.0
+            },
+            loss_s: if losses.2 > 0 {
+                losses.1 / losses.2 as f32
+            } else {
+                0.0
+            },
+            elapsed_s: elapsed,
+            eta_s: (cfg.steps - step) as f64 / sps.max(1e-9),
+            steps_per_s: sps,
+        };
+        *losses = (0.0, 0.0, 0);
+        curve.push(CurvePoint {
+            step,
+            episodes,
+            mean_return,
+            social_penalty,
+        });
+        on_progress(&p);
+        p
+    };
+    'run: while step < cfg.steps {
+        let (scene, start) = sampler.sample(&mut rng);
+        let mut env = Env::new(&scene, start, cfg.max_episode_steps, cfg.rewards);
+        env.observe(&mut obs);
+        let (mut ret, mut pen) = (0.0f32, 0.0f32);
+        loop {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(TrainError::Cancelled);
+            }
+            let eps = dqn.epsilon(step);
+            let a = dqn.act(&obs, eps);
+            let st = env.step(Action::ALL[a]);
+            env.observe(&mut next);
+            dqn.replay.push(&obs, a, st.r_n, st.r_s, &next, st.terminal);
+            ret += st.r_n + st.r_s;
+            if st.r_s < 0.0 {
+                pen += 1.0;
+            }
+            step += 1;
+            if step > cfg.dqn.warmup && step % cfg.dqn.train_every == 0 {
+                let Losses { q_t, q_s, .. } = dqn.update();
+                losses.0 += q_t;
+                losses.1 += q_s;
+                losses.2 += 1;
+            }
+            if step % report_every == 0 {
+                last = emit(step, episodes, eps, &recent, &mut losses, &mut curve);
+            }
+            if st.terminal || st.truncated {
+                break;
+            }
+            if step >= cfg.steps {
+                break 'run;
+            }
+            std::mem::swap(&mut obs, &mut next);
+        }
+        episodes += 1;
+        recent.push_back((ret, pen));
+        if recent.len() > 50 {
+            recent.pop_front();
+        }
+    }
+    if last.step != step {
+        emit(
+            step,
+            episodes,
+            dqn.epsilon(step),
+            &recent,
+            &mut losses,
+            &mut curve,
+        );
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(Trained {
+        q_s: dqn.q_s.online.clone(),
+        q_t: dqn.q_t.online.clone(),
+        q_n: dqn.q_n.as_ref().map(|n| n.online.clone()),
+        curve,
+        steps: step,
+        episodes,
+        updates: dqn.updates,
+        wall_s: wall,
+        steps_per_s: step as f64 / wall,
+        updates_per_s: dqn.updates as f64 / wall,
+    })
+}
+
+/// The model card of a finished run.
+pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> ModelCard {
+    let summary: Vec<&CurvePoint> = t
+        .curve
+        .iter()
+        .step_by((t.curve.len() / 20).max(1))
+        .chain(t.curve.last())
+        .collect();
+    ModelCard {
+        id: cfg.id.clone(),
+        scenario: NAME.into(),
+        description: cfg.description.clone(),
+        onnx: format!("{}.onnx", cfg.id),
+        features: FeatureSpec {
+            layout: LAYOUT.name.into(),
+            version: LAYOUT.version,
+            dim: LAYOUT.dim,
+            slots: LAYOUT.slots,
+        },
+        actions: crate::lattice::ACTION_NAMES
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        k_s: cfg.rewards.k_s as f64,
+        w: cfg.card.w,
+        k_thresh: cfg.card.k_thresh,
+        gamma: cfg.dqn.gamma as f64,
+        horizon_m: cfg.card.horizon_m,
+        training: serde_json::json!({
+            "algorithm": "DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap",
+            "config": cfg,
+            "seed": cfg.seed,
+            "steps": t.steps,
+            "episodes": t.episodes,
+            "updates": t.updates,
+            "wall_time_s": (t.wall_s * 10.0).round() / 10.0,
+            "env_steps_per_s": t.steps_per_s.round(),
+            "updates_per_s": t.updates_per_s.round(),
+            "learning_curve": summary,
+        }),
+        evaluation,
+    }
+}
+
+/// Writes `<id>.onnx` and `<id>.json` into `dir` atomically: each goes to a temporary file that
+/// is renamed into place, the card last, so a reader sees either no model or a whole one.
+pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let put = |name: &str, bytes: &[u8]| -> std::io::Result<()> {
+        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+        std::fs::write(&tmp, bytes)?;
+        std::fs::File::open(&tmp)?.sync_all()?;
+        std::fs::rename(&tmp, dir.join(name))
+    };
+    put(&card.onnx, onnx)?;
+    let mut text = serde_json::to_vec_pretty(card).expect("a card serialises");
+    text.push(b'\n');
+    put(&format!("{}.json", card.id), &text)
+}
+
+/// A card for `cfg` before training figures exist (for evaluating a model in memory).
+pub fn placeholder_card(cfg: &TrainConfig) -> ModelCard {
+    let t = Trained {
+        q_s: Mlp { layers: Vec::new() },
+        q_t: Mlp { layers: Vec::new() },
+        q_n: None,
+        curve: Vec::new(),
+        steps: 0,
+        episodes: 0,
+        updates: 0,
+        wall_s: 0.0,
+        steps_per_s: 0.0,
+        updates_per_s: 0.0,
+    };
+    card(cfg, &t, serde_json::json!({}))
+}
+
+/// How the greedy Q_T policy does on `n` fresh episodes: (share reaching the goal, mean zone
+/// steps per episode, mean return).
+pub fn greedy_rollouts(q_t: &Mlp, cfg: &TrainConfig, n: usize, seed: u64) -> (f64, f64, f64) {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut sampler = SceneSampler::new(SceneConfig {
+        demo_fixed_start_episodes: 0,
+        ..cfg.scenes.clone()
+    });
+    let mut obs = vec![0.0f32; LAYOUT.dim];
+    let (mut reached, mut zone, mut ret) = (0usize, 0usize, 0.0f64);
+    for _ in 0..n {
+        let (scene, start) = sampler.sample(&mut rng);
+        let mut env = Env::new(&scene, start, cfg.max_episode_steps, cfg.rewards);
+        loop {
+            env.observe(&mut obs);
+            let q = q_t.forward(&obs, 1);
+            let a = (0..4).fold(0, |b, k| if q[k] > q[b] { k } else { b });
+            let st = env.step(Action::ALL[a]);
+            ret += (st.r_n + st.r_s) as f64;
+            if st.r_s < 0.0 {
+                zone += 1;
+            }
+            if st.terminal {
+                reached += 1;
+            }
+            if st.terminal || st.truncated {
+                break;
+            }
+        }
+    }
+    (
+        reached as f64 / n as f64,
+        zone as f64 / n as f64,
+        ret / n as f64,
+    )
+}

@@ -1,0 +1,313 @@
+//! The learning half: rewards and termination, replay and targets, determinism, export.
+
+mod common;
+
+use std::sync::atomic::AtomicBool;
+
+use hplsv::lattice::{Action, State};
+use hplsv::learn::dqn::{Batch, Dqn, DqnConfig, Replay, targets};
+use hplsv::learn::env::{Env, EnvScene, Rewards};
+use hplsv::learn::scenes::{SceneConfig, SceneSampler, demo_scene};
+use hplsv::learn::train::{TrainConfig, train, write_model};
+use hplsv::model::{Model, QsModel};
+use nalgebra::DMatrix;
+use rand::{SeedableRng, rngs::StdRng};
+
+fn demo() -> EnvScene {
+    EnvScene::new(demo_scene()).unwrap()
+}
+
+#[test]
+fn rewards_and_termination() {
+    let scene = demo();
+    let r = Rewards {
+        k_g: 10.0,
+        k_r: 0.05,
+        k_s: 1.0,
+    };
+    let at = |i, j, h| State { i, j, h };
+    // (start, action, expected state, r_n, r_s, terminal)
+    let table = [
+        // a free step towards the goal along +y: progress 1 m minus k_r
+        (
+            at(15, 10, 2),
+            Action::Forward,
+            at(15, 11, 2),
+            1.0 - 0.05,
+            0.0,
+            false,
+        ),
+        // backing away from the goal: −1 m minus k_r
+        (
+            at(15, 10, 2),
+            Action::Backward,
+            at(15, 9, 2),
+            -1.0 - 0.05,
+            0.0,
+            false,
+        ),
+        // a turn makes no progress and costs k_r
+        (
+            at(15, 10, 2),
+            Action::TurnLeft,
+            at(15, 10, 3),
+            -0.05,
+            0.0,
+            false,
+        ),
+        (
+            at(15, 10, 2),
+            Action::TurnRight,
+            at(15, 10, 1),
+            -0.05,
+            0.0,
+            false,
+        ),
+        // into the zone beside the goal: penalised
+        (
+            at(13, 16, 0),
+            Action::Forward,
+            at(14, 16, 0),
+            5f32.sqrt() - 2f32.sqrt() - 0.05,
+            -1.0,
+            false,
+        ),
+        // into a person (15, 17): blocked, the pose stays, and staying in the zone is penalised
+        (
+            at(14, 17, 0),
+            Action::Forward,
+            at(14, 17, 0),
+            -0.05,
+            -1.0,
+            false,
+        ),
+        // off the map: blocked, a step all the same
+        (at(0, 0, 4), Action::Forward, at(0, 0, 4), -0.05, 0.0, false),
+        // through the entry slot into the goal cell: k_g, not penalised, terminal
+        (
+            at(15, 14, 2),
+            Action::Forward,
+            at(15, 15, 2),
+            10.0,
+            0.0,
+            true,
+        ),
+    ];
+    for (s, a, expect, rn, rs, term) in table {
+        let mut env = Env::new(&scene, s, 100, r);
+        let st = env.step(a);
+        assert_eq!(st.state, expect, "{s:?} {a:?}");
+        assert!(
+            (st.r_n - rn).abs() < 1e-4,
+            "{s:?} {a:?}: r_n {} vs {rn}",
+            st.r_n
+        );
+        assert_eq!(st.r_s, rs, "{s:?} {a:?}");
+        assert_eq!(st.terminal, term);
+        assert!(!st.truncated);
+    }
+    // the step limit truncates (and is not terminal)
+    let mut env = Env::new(&scene, at(2, 2, 0), 3, r);
+    let steps: Vec<_> = (0..3).map(|_| env.step(Action::TurnLeft)).collect();
+    assert!(!steps[1].truncated && steps[2].truncated && !steps[2].terminal);
+}
+
+#[test]
+fn replay_is_a_ring_and_samples_what_was_stored() {
+    let mut r = Replay::new(2, 3);
+    for k in 0..5 {
+        let v = k as f32;
+        r.push(&[v, v], k % 4, v, -v, &[v + 0.5, v + 0.5], k == 4);
+    }
+    assert_eq!(r.len(), 3);
+    let b = r.sample(&mut StdRng::seed_from_u64(1), 50);
+    for c in 0..50 {
+        let v = b.obs[(0, c)];
+        assert!(
+            [2.0, 3.0, 4.0].contains(&v),
+            "old entries were overwritten: {v}"
+        );
+        assert_eq!(b.next_obs[(1, c)], v + 0.5);
+        assert_eq!(b.r_n[c], v);
+        assert_eq!(b.r_s[c], -v);
+        assert_eq!(b.action[c], v as usize % 4);
+        assert_eq!(b.done[c], if v == 4.0 { 1.0 } else { 0.0 });
+    }
+}
+
+#[test]
+fn q_s_bootstraps_on_q_t_greedy_action_not_its_own_max() {
+    // one transition; in s′, Q_T prefers action 2, while Q_s would be highest at action 0
+    let b = Batch {
+        obs: DMatrix::zeros(1, 2),
+        next_obs: DMatrix::zeros(1, 2),
+        action: vec![0, 0],
+        r_n: vec![0.5, 0.5],
+        r_s: vec![-1.0, -1.0],
+        done: vec![0.0, 1.0],
+    };
+    let qt_online = DMatrix::from_column_slice(4, 2, &[0.0, 1.0, 3.0, 2.0, 0.0, 1.0, 3.0, 2.0]);
+    let qt_target = DMatrix::from_column_slice(4, 2, &[9.0, 9.0, 4.0, 9.0, 9.0, 9.0, 4.0, 9.0]);
+    let qs_target =
+        DMatrix::from_column_slice(4, 2, &[0.0, -0.5, -2.0, -0.1, 0.0, -0.5, -2.0, -0.1]);
+    let qn_target = DMatrix::from_column_slice(4, 2, &[7.0, 7.0, 6.0, 7.0, 7.0, 7.0, 6.0, 7.0]);
+    let t = targets(
+        &b,
+        0.9,
+        &qt_online,
+        &qt_target,
+        &qs_target,
+        Some(&qn_target),
+    );
+    assert_eq!(t.greedy, vec![2, 2]);
+    // Q_s: −1 + 0.9·Q_s⁻(s′, 2) = −1 − 1.8, not −1 + 0.9·max = −1
+    assert!((t.q_s[0] - (-2.8)).abs() < 1e-6);
+    assert!((t.q_t[0] - (-0.5 + 0.9 * 4.0)).abs() < 1e-6);
+    assert!((t.q_n[0] - (0.5 + 0.9 * 6.0)).abs() < 1e-6);
+    // a terminal transition bootstraps nothing
+    assert_eq!((t.q_s[1], t.q_t[1], t.q_n[1]), (-1.0, -0.5, 0.5));
+}
+
+#[test]
+fn target_networks_follow_every_target_every_updates() {
+    let cfg = DqnConfig {
+        hidden: vec![8],
+        batch: 4,
+        buffer: 16,
+        target_every: 3,
+        ..DqnConfig::default()
+    };
+    let mut d = Dqn::new(3, cfg, 1);
+    for k in 0..16 {
+        let v = k as f32 / 16.0;
+        d.replay
+            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false);
+    }
+    let before = d.q_t.target.clone();
+    d.update();
+    d.update();
+    assert_eq!(
+        d.q_t.target, before,
+        "the target moved before target_every updates"
+    );
+    assert_ne!(d.q_t.online, before);
+    d.update();
+    assert_eq!(d.q_t.target, d.q_t.online);
+    assert_eq!(d.q_s.target, d.q_s.online);
+}
+
+fn tiny(seed: u64) -> TrainConfig {
+    TrainConfig {
+        id: "tiny".into(),
+        seed,
+        steps: 3_000,
+        scenes: SceneConfig {
+            cells: [12, 24],
+            ..SceneConfig::default()
+        },
+        dqn: DqnConfig {
+            hidden: vec![16],
+            warmup: 200,
+            buffer: 2_000,
+            learn_q_n: true,
+            ..DqnConfig::default()
+        },
+        ..TrainConfig::default()
+    }
+}
+
+#[test]
+fn same_config_and_seed_give_the_same_model_bytes() {
+    let cancel = AtomicBool::new(false);
+    let a = train(&tiny(5), &cancel, &mut |_| {}).unwrap();
+    let b = train(&tiny(5), &cancel, &mut |_| {}).unwrap();
+    let c = train(&tiny(6), &cancel, &mut |_| {}).unwrap();
+    assert_eq!(a.q_s.to_onnx("t"), b.q_s.to_onnx("t"));
+    assert_ne!(a.q_s.to_onnx("t"), c.q_s.to_onnx("t"));
+    assert_eq!(a.steps, 3_000);
+    assert!(a.updates > 0 && a.episodes > 0);
+}
+
+#[test]
+fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
+    let mut cfg = tiny(2);
+    cfg.steps = 20_000;
+    cfg.dqn.hidden = vec![32, 32];
+    let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
+    let qn = t.q_n.unwrap();
+    // states an episode visits
+    let mut sampler = SceneSampler::new(cfg.scenes.clone());
+    let mut rng = StdRng::seed_from_u64(99);
+    let mut obs = Vec::new();
+    for _ in 0..20 {
+        let (scene, start) = sampler.sample(&mut rng);
+        let mut env = Env::new(&scene, start, 30, cfg.rewards);
+        for k in 0..30 {
+            let mut o = vec![0.0; hplsv::scenario::queue::LAYOUT.dim];
+            env.observe(&mut o);
+            obs.extend(o);
+            env.step(Action::ALL[k % 4]);
+        }
+    }
+    let rows = obs.len() / hplsv::scenario::queue::LAYOUT.dim;
+    let (qt, qs, qn) = (
+        t.q_t.forward(&obs, rows),
+        t.q_s.forward(&obs, rows),
+        qn.forward(&obs, rows),
+    );
+    let mean_abs = |v: &[f32]| v.iter().map(|x| x.abs()).sum::<f32>() / v.len() as f32;
+    let gap: Vec<f32> = (0..qt.len()).map(|k| qn[k] + qs[k] - qt[k]).collect();
+    // three separately trained approximators: the decomposition holds up to their error
+    assert!(
+        mean_abs(&gap) < 0.25 * mean_abs(&qt).max(1.0),
+        "mean |Q_n + Q_s − Q_T| = {} vs mean |Q_T| = {}",
+        mean_abs(&gap),
+        mean_abs(&qt)
+    );
+}
+
+#[test]
+fn exported_model_round_trips_through_ort_and_is_written_atomically() {
+    let rt = common::ort();
+    let cfg = tiny(3);
+    let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
+    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({"note": "test"}));
+    let dir = common::temp_dir("export");
+    let onnx = t.q_s.to_onnx("test");
+    write_model(&dir, &card, &onnx).unwrap();
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 2, "temporary files left behind: {names:?}");
+    let m = Model::load(&dir.join("tiny.json"), &rt).unwrap();
+    assert_eq!(m.card.training["steps"], 3_000);
+    let obs: Vec<f32> = (0..10 * hplsv::scenario::queue::LAYOUT.dim)
+        .map(|k| (k % 7) as f32 * 0.3 - 1.0)
+        .collect();
+    let a = m.q_values(&obs, 10).unwrap();
+    let b = t.q_s.forward(&obs, 10);
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
+}
+
+#[test]
+fn bad_configs_are_refused_before_training() {
+    for toml in [
+        "steps = 0",
+        "[dqn]\ngamma = 1.5",
+        "[scenes]\nresolutions = []",
+        "id = \"a b\"",
+        "nonsense = 1",
+    ] {
+        let r = TrainConfig::from_toml(toml)
+            .map_err(|e| e)
+            .and_then(|c| c.validate().map_err(|e| e.to_string()));
+        assert!(r.is_err(), "{toml} was accepted");
+    }
+    assert!(
+        TrainConfig::from_toml("steps = 10")
+            .unwrap()
+            .validate()
+            .is_ok()
+    );
+}

@@ -91,6 +91,9 @@ pub struct ServeArgs {
     /// Plans running at once (default: the number of cores).
     #[arg(long, env = "HPLSV_MAX_CONCURRENT_PLANS")]
     pub max_concurrent_plans: Option<usize>,
+    /// Training jobs running at once; a further POST /v1/train is a 409.
+    #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = 1)]
+    pub max_training_jobs: usize,
     #[command(flatten)]
     pub models: ModelArgs,
     #[command(flatten)]
@@ -184,6 +187,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     .max_concurrent_plans
                     .unwrap_or(defaults.max_concurrent_plans),
                 frontend_dir: Some(a.frontend_dir),
+                max_training_jobs: a.max_training_jobs,
             };
             let state = AppState::new(service, config);
             let rt = tokio::runtime::Builder::new_multi_thread()

@@ -273,6 +273,15 @@ impl Mlp {
         grads
     }
 
+    /// The network that takes raw inputs x where this one takes x ⊙ `scale`.
+    pub fn fold_input_scale(&self, scale: &[f32]) -> Mlp {
+        let mut m = self.clone();
+        for (c, &s) in scale.iter().enumerate() {
+            m.layers[0].w.column_mut(c).scale_mut(s);
+        }
+        m
+    }
+
     /// A network of the same shape with every weight zero (Adam's moments, gradient sums).
     pub fn zeros_like(&self) -> Mlp {
         Mlp {

@@ -299,9 +299,7 @@ fn bad_configs_are_refused_before_training() {
         "id = \"a b\"",
         "nonsense = 1",
     ] {
-        let r = TrainConfig::from_toml(toml)
-            .map_err(|e| e)
-            .and_then(|c| c.validate().map_err(|e| e.to_string()));
+        let r = TrainConfig::from_toml(toml).and_then(|c| c.validate().map_err(|e| e.to_string()));
         assert!(r.is_err(), "{toml} was accepted");
     }
     assert!(
@@ -310,4 +308,17 @@ fn bad_configs_are_refused_before_training() {
             .validate()
             .is_ok()
     );
+}
+
+#[test]
+fn folding_the_input_scale_gives_the_same_outputs_on_raw_features() {
+    let net = hplsv::nn::Mlp::seeded(&[hplsv::scenario::queue::LAYOUT.dim, 8, 4], 1);
+    let scale = hplsv::scenario::queue::feature_scale();
+    let raw: Vec<f32> = (0..hplsv::scenario::queue::LAYOUT.dim)
+        .map(|k| k as f32 * 0.37 - 3.0)
+        .collect();
+    let scaled: Vec<f32> = raw.iter().zip(&scale).map(|(x, s)| x * s).collect();
+    let a = net.forward(&scaled, 1);
+    let b = net.fold_input_scale(&scale).forward(&raw, 1);
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
 }

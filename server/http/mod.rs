@@ -6,6 +6,7 @@ pub mod health;
 pub mod models;
 pub mod openapi;
 pub mod plan;
+pub mod train;
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -20,6 +21,7 @@ use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
 
+use crate::learn::jobs::JobManager;
 use crate::planner::PlanService;
 pub use error::{ApiError, Problem};
 
@@ -34,6 +36,8 @@ pub struct HttpConfig {
     pub max_concurrent_plans: usize,
     /// Directory of the static page served at `/`, if any.
     pub frontend_dir: Option<PathBuf>,
+    /// Training jobs running at once; a further POST /v1/train is a 409.
+    pub max_training_jobs: usize,
 }
 
 impl Default for HttpConfig {
@@ -43,6 +47,7 @@ impl Default for HttpConfig {
             request_timeout: Duration::from_secs(30),
             max_concurrent_plans: std::thread::available_parallelism().map_or(2, |n| n.get()),
             frontend_dir: None,
+            max_training_jobs: 1,
         }
     }
 }
@@ -54,15 +59,24 @@ pub struct AppState {
     pub config: Arc<HttpConfig>,
     /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing.
     pub plan_slots: Arc<Semaphore>,
+    /// Training jobs.
+    pub jobs: Arc<JobManager>,
 }
 
 impl AppState {
+    /// State whose training jobs write into the registry's models directory.
     pub fn new(planner: PlanService, config: HttpConfig) -> Self {
+        let jobs = JobManager::open(
+            planner.registry().clone(),
+            planner.registry().dir().to_path_buf(),
+            config.max_training_jobs,
+        );
         let slots = config.max_concurrent_plans.max(1);
         AppState {
             planner: Arc::new(planner),
             config: Arc::new(config),
             plan_slots: Arc::new(Semaphore::new(slots)),
+            jobs: Arc::new(jobs),
         }
     }
 }
@@ -72,6 +86,7 @@ pub fn api_router() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(openapi::base())
         .merge(plan::router())
         .merge(models::router())
+        .merge(train::router())
         .merge(health::router())
 }
 

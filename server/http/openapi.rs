@@ -14,6 +14,7 @@ Errors are RFC 9457 application/problem+json.",
     tags(
         (name = "plan", description = "Path planning"),
         (name = "models", description = "Learned social value models"),
+        (name = "train", description = "Training jobs"),
         (name = "health", description = "Probes"),
     ),
     components(schemas(super::error::Problem))

@@ -58,7 +58,7 @@ pub fn train(a: TrainArgs) -> Result<(), String> {
         .curve
         .last()
         .cloned()
-        .unwrap_or_else(|| super::train::CurvePoint {
+        .unwrap_or(super::train::CurvePoint {
             step: 0,
             episodes: 0,
             mean_return: 0.0,

@@ -46,10 +46,10 @@ impl Default for DqnConfig {
             buffer: 50_000,
             warmup: 1_000,
             train_every: 2,
-            target_every: 250,
+            target_every: 500,
             eps_start: 1.0,
             eps_end: 0.1,
-            eps_decay_steps: 40_000,
+            eps_decay_steps: 100_000,
             huber: 1.0,
             clip_norm: 10.0,
             learn_q_n: false,
@@ -337,7 +337,7 @@ impl Dqn {
             l.q_n = n.fit(&b.obs, &b.action, &y.q_n, h);
         }
         self.updates += 1;
-        if self.updates % self.cfg.target_every as u64 == 0 {
+        if self.updates.is_multiple_of(self.cfg.target_every as u64) {
             self.q_t.sync();
             self.q_s.sync();
             if let Some(n) = &mut self.q_n {

@@ -28,7 +28,8 @@ impl Default for Rewards {
         Rewards {
             k_g: 10.0,
             k_r: 0.05,
-            k_s: 1.0,
+            // large enough that walking round a queue beats cutting it for Q_T at γ = 0.95
+            k_s: 5.0,
         }
     }
 }

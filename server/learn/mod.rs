@@ -5,5 +5,6 @@ pub mod cli;
 pub mod dqn;
 pub mod env;
 pub mod eval;
+pub mod jobs;
 pub mod scenes;
 pub mod train;

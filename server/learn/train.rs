@@ -60,8 +60,8 @@ impl Default for TrainConfig {
             id: "queue-model".into(),
             description: "Q_s of a DQN trained on the queue scenario".into(),
             seed: 1,
-            steps: 100_000,
-            max_episode_steps: 200,
+            steps: 300_000,
+            max_episode_steps: 150,
             rewards: Rewards::default(),
             scenes: SceneConfig::default(),
             dqn: DqnConfig::default(),
@@ -130,7 +130,7 @@ impl TrainConfig {
                 "train_every and target_every must be ≥ 1",
             );
         }
-        if !(self.rewards.k_s > 0.0) {
+        if self.rewards.k_s.is_nan() || self.rewards.k_s <= 0.0 {
             return bad("rewards.k_s", "must be > 0");
         }
         let s = &self.scenes;
@@ -255,7 +255,9 @@ pub fn train(
     let mut sampler = SceneSampler::new(cfg.scenes.clone());
     let mut dqn = Dqn::new(LAYOUT.dim, cfg.dqn.clone(), cfg.seed);
     let dim = LAYOUT.dim;
+    let scale = crate::scenario::queue::feature_scale();
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
+    let scaled = |v: &mut [f32]| v.iter_mut().zip(&scale).for_each(|(x, s)| *x *= s);
     let report_every = (cfg.steps / 200).max(100);
     let mut recent: std::collections::VecDeque<(f32, f32)> = Default::default();
     let mut curve = Vec::new();
@@ -309,6 +311,7 @@ pub fn train(
         let (scene, start) = sampler.sample(&mut rng);
         let mut env = Env::new(&scene, start, cfg.max_episode_steps, cfg.rewards);
         env.observe(&mut obs);
+        scaled(&mut obs);
         let (mut ret, mut pen) = (0.0f32, 0.0f32);
         loop {
             if cancel.load(Ordering::Relaxed) {
@@ -318,19 +321,20 @@ pub fn train(
             let a = dqn.act(&obs, eps);
             let st = env.step(Action::ALL[a]);
             env.observe(&mut next);
+            scaled(&mut next);
             dqn.replay.push(&obs, a, st.r_n, st.r_s, &next, st.terminal);
             ret += st.r_n + st.r_s;
             if st.r_s < 0.0 {
                 pen += 1.0;
             }
             step += 1;
-            if step > cfg.dqn.warmup && step % cfg.dqn.train_every == 0 {
+            if step > cfg.dqn.warmup && step.is_multiple_of(cfg.dqn.train_every) {
                 let Losses { q_t, q_s, .. } = dqn.update();
                 losses.0 += q_t;
                 losses.1 += q_s;
                 losses.2 += 1;
             }
-            if step % report_every == 0 {
+            if step.is_multiple_of(report_every) {
                 last = emit(step, episodes, eps, &recent, &mut losses, &mut curve);
             }
             if st.terminal || st.truncated {
@@ -359,9 +363,10 @@ pub fn train(
     }
     let wall = t0.elapsed().as_secs_f64();
     Ok(Trained {
-        q_s: dqn.q_s.online.clone(),
-        q_t: dqn.q_t.online.clone(),
-        q_n: dqn.q_n.as_ref().map(|n| n.online.clone()),
+        // the networks learned on scaled features; the exported ones take raw features
+        q_s: dqn.q_s.online.fold_input_scale(&scale),
+        q_t: dqn.q_t.online.fold_input_scale(&scale),
+        q_n: dqn.q_n.as_ref().map(|n| n.online.fold_input_scale(&scale)),
         curve,
         steps: step,
         episodes,

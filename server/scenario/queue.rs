@@ -202,6 +202,22 @@ fn ego(pos: Vec2, yaw: f64, target: Vec2, out: &mut [f32]) {
     out[4] = (dist * s) as f32;
 }
 
+/// A per-feature scale that brings the metre-valued features (distances, x, y) near unit size
+/// for training; trainers fold it into the first layer on export, so models take raw features.
+pub fn feature_scale() -> Vec<f32> {
+    let mut s = vec![1.0f32; LAYOUT.dim];
+    let metres = |o: usize, s: &mut Vec<f32>| {
+        for k in [o, o + 3, o + 4] {
+            s[k] = 0.25;
+        }
+    };
+    metres(1, &mut s);
+    for k in 0..SLOTS {
+        metres(HEAD + k * PER_SLOT + 1, &mut s);
+    }
+    s
+}
+
 /// Writes the `queue-ego` v2 features (see `docs/model-contract.md`):
 /// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
 /// x_k, y_k]`, distances in metres, bearings relative to the agent's heading, x ahead and y to

@@ -1,0 +1,252 @@
+//! `/v1/train`: start a training job (202 + Location), follow it (JSON or Server-Sent Events),
+//! cancel it. Training runs on its own thread; plans keep being answered meanwhile.
+
+use std::convert::Infallible;
+use std::time::Duration;
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{IntoResponse, Response};
+use futures_util::Stream;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use super::AppState;
+use super::error::{ApiError, Problem};
+use super::extract::ApiJson;
+use crate::learn::jobs::{JobError, JobStatus};
+use crate::learn::train::TrainConfig;
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(start_job, list_jobs))
+        .routes(routes!(get_job, cancel_job))
+        .routes(routes!(job_events))
+}
+
+/// A training request.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"scenario": "queue", "seed": 3, "config": {"steps": 20000}}))]
+pub struct TrainRequest {
+    /// The social scenario to train; `queue` is the one there is.
+    #[schema(example = "queue")]
+    pub scenario: String,
+    /// Seed of the run (overrides `config.seed`); the same config and seed give the same model.
+    #[serde(default)]
+    #[schema(example = 3)]
+    pub seed: Option<u64>,
+    /// Overrides of the training config (the fields of `models/*.toml`: `steps`,
+    /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
+    /// fields are a 422. Without `id`, the model is named `queue-<job id>`.
+    #[serde(default)]
+    #[schema(schema_with = config_schema)]
+    pub config: Option<serde_json::Value>,
+}
+
+/// The training jobs this server knows.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct JobList {
+    /// Jobs by id, oldest first.
+    #[schema(example = json!([]))]
+    pub jobs: Vec<JobStatus>,
+}
+
+fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) if slot.is_object() && v.is_object() => merge(slot, v),
+                    _ => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+/// The config a request asks for: defaults, then the request's overrides, checked.
+pub fn config_of(req: &TrainRequest) -> Result<(TrainConfig, bool), ApiError> {
+    if req.scenario != crate::scenario::queue::NAME {
+        return Err(ApiError::invalid(
+            "scenario",
+            format!(
+                "unknown scenario {:?}; the one there is is \"queue\"",
+                req.scenario
+            ),
+        ));
+    }
+    let mut base =
+        serde_json::to_value(TrainConfig::default()).expect("the default config serialises");
+    let mut id_given = false;
+    if let Some(over) = &req.config {
+        if !over.is_object() {
+            return Err(ApiError::invalid("config", "config: must be an object"));
+        }
+        id_given = over.get("id").is_some();
+        merge(&mut base, over.clone());
+    }
+    let mut cfg: TrainConfig = serde_path_to_error::deserialize(base).map_err(|e| {
+        let field = format!("config.{}", e.path());
+        ApiError::invalid(field.clone(), format!("{field}: {}", e.into_inner()))
+    })?;
+    if let Some(seed) = req.seed {
+        cfg.seed = seed;
+    }
+    cfg.validate()
+        .map_err(|e| ApiError::invalid(format!("config.{}", e.field), format!("config.{e}")))?;
+    Ok((cfg, id_given))
+}
+
+impl From<JobError> for ApiError {
+    fn from(e: JobError) -> Self {
+        match e {
+            JobError::NotFound(_) => ApiError::not_found(e.to_string()),
+            JobError::Busy(..) | JobError::ModelExists(_) | JobError::Finished(_) => {
+                ApiError::new(StatusCode::CONFLICT, "conflict", "Conflict", e.to_string())
+            }
+            JobError::Io(err) => ApiError::internal("cannot record a training job", err),
+        }
+    }
+}
+
+/// Start a training job.
+///
+/// Answers 202 at once with the job and a `Location` to follow it; the model shows up in
+/// `/v1/models` when the job succeeds.
+#[utoipa::path(
+    post,
+    path = "/v1/train",
+    tag = "train",
+    request_body = TrainRequest,
+    responses(
+        (status = 202, description = "Started", body = JobStatus, headers(("location" = String, description = "URL of the job"))),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "Another job is running, or the model id exists", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Bad scenario or config; `field` names it", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn start_job(
+    State(st): State<AppState>,
+    ApiJson(req): ApiJson<TrainRequest>,
+) -> Result<Response, ApiError> {
+    let (cfg, id_given) = config_of(&req)?;
+    let status = st.jobs.start(cfg, id_given)?;
+    let location = format!("/v1/train/{}", status.id);
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, location)],
+        Json(status),
+    )
+        .into_response())
+}
+
+/// List training jobs.
+#[utoipa::path(get, path = "/v1/train", tag = "train", responses((status = 200, description = "Jobs", body = JobList)))]
+async fn list_jobs(State(st): State<AppState>) -> Json<JobList> {
+    Json(JobList {
+        jobs: st.jobs.list(),
+    })
+}
+
+/// Get a job's state and progress.
+#[utoipa::path(
+    get,
+    path = "/v1/train/{job}",
+    tag = "train",
+    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    responses(
+        (status = 200, description = "The job", body = JobStatus),
+        (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_job(
+    State(st): State<AppState>,
+    Path(job): Path<String>,
+) -> Result<Json<JobStatus>, ApiError> {
+    let rx = st
+        .jobs
+        .get(&job)
+        .ok_or_else(|| ApiError::from(JobError::NotFound(job)))?;
+    let s = rx.borrow().clone();
+    Ok(Json(s))
+}
+
+/// Cancel a running job.
+#[utoipa::path(
+    delete,
+    path = "/v1/train/{job}",
+    tag = "train",
+    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    responses(
+        (status = 202, description = "Cancelling; the job ends as `cancelled`", body = JobStatus),
+        (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "The job has already finished", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn cancel_job(
+    State(st): State<AppState>,
+    Path(job): Path<String>,
+) -> Result<(StatusCode, Json<JobStatus>), ApiError> {
+    Ok((StatusCode::ACCEPTED, Json(st.jobs.cancel(&job)?)))
+}
+
+/// Follow a job as Server-Sent Events.
+///
+/// One `progress` event (data: the job, with only the newest curve point) now and on every
+/// change; the stream ends after the job's final state.
+#[utoipa::path(
+    get,
+    path = "/v1/train/{job}/events",
+    tag = "train",
+    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    responses(
+        (status = 200, description = "text/event-stream of `progress` events whose data is a JobStatus", content_type = "text/event-stream", body = JobStatus),
+        (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn job_events(
+    State(st): State<AppState>,
+    Path(job): Path<String>,
+) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+    let rx = st
+        .jobs
+        .get(&job)
+        .ok_or_else(|| ApiError::from(JobError::NotFound(job)))?;
+    let stream =
+        futures_util::stream::unfold((rx, true, false), |(mut rx, first, done)| async move {
+            if done {
+                return None;
+            }
+            let mut closed = false;
+            if !first {
+                closed = rx.changed().await.is_err();
+            }
+            let mut s = rx.borrow_and_update().clone();
+            if s.curve.len() > 1 {
+                s.curve.drain(..s.curve.len() - 1);
+            }
+            let fin = s.state.is_final() || closed;
+            let ev = Event::default()
+                .event("progress")
+                .json_data(&s)
+                .unwrap_or_else(|_| Event::default().event("progress"));
+            Some((Ok(ev), (rx, false, fin)))
+        });
+    Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
+}
+
+fn config_schema() -> utoipa::openapi::Object {
+    utoipa::openapi::ObjectBuilder::new()
+        .description(Some(
+            "Overrides of the training config (the fields of models/*.toml: steps, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
+        ))
+        .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
+        .build()
+}

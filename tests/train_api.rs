@@ -1,0 +1,231 @@
+//! The training API lifecycle through `oneshot`: start, progress, SSE, finish, model listed and
+//! usable; cancel; conflicts; bad configs; restarts.
+
+mod common;
+
+use axum::body::Body;
+use axum::http::{Request, StatusCode, header};
+use common::{demo_json, ort, state_with, temp_dir};
+use hplsv::http::{HttpConfig, app};
+use hplsv::learn::jobs::{JobManager, JobState};
+use hplsv::model::ModelRegistry;
+use hplsv::planner::Limits;
+use http_body_util::BodyExt;
+use serde_json::{Value, json};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use tower::ServiceExt;
+
+fn tiny(steps: usize) -> Value {
+    json!({
+        "steps": steps,
+        "scenes": {"cells": [12, 20]},
+        "dqn": {"hidden": [16], "warmup": 200, "buffer": 2000}
+    })
+}
+
+async fn call(
+    app: &axum::Router,
+    method: &str,
+    uri: &str,
+    body: Option<Value>,
+) -> (StatusCode, Option<String>, String) {
+    let mut req = Request::builder().method(method).uri(uri);
+    if body.is_some() {
+        req = req.header(header::CONTENT_TYPE, "application/json");
+    }
+    let req = req
+        .body(
+            body.map(|b| Body::from(b.to_string()))
+                .unwrap_or_else(Body::empty),
+        )
+        .unwrap();
+    let res = app.clone().oneshot(req).await.unwrap();
+    let status = res.status();
+    let loc = res
+        .headers()
+        .get(header::LOCATION)
+        .map(|v| v.to_str().unwrap().to_string());
+    let text =
+        String::from_utf8(res.into_body().collect().await.unwrap().to_bytes().to_vec()).unwrap();
+    (status, loc, text)
+}
+
+async fn wait_final(app: &axum::Router, loc: &str) -> Value {
+    let t0 = Instant::now();
+    loop {
+        let (s, _, text) = call(app, "GET", loc, None).await;
+        assert_eq!(s, StatusCode::OK);
+        let v: Value = serde_json::from_str(&text).unwrap();
+        if v["state"] != "running" {
+            return v;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "job did not finish"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn train_lifecycle() {
+    let dir = temp_dir("train-api");
+    let app = app(state_with(
+        ModelRegistry::open(&dir, ort()),
+        Limits::default(),
+        HttpConfig::default(),
+    ));
+
+    // bad requests
+    for (body, field) in [
+        (json!({"scenario": "conversation"}), "scenario"),
+        (
+            json!({"scenario": "queue", "config": {"steps": 0}}),
+            "config.steps",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"dqn": {"gamma": 2.0}}}),
+            "config.dqn.gamma",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"dqn": {"gama": 0.9}}}),
+            "config.dqn.gama",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"steps": "many"}}),
+            "config.steps",
+        ),
+    ] {
+        let (s, _, text) = call(&app, "POST", "/v1/train", Some(body)).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{text}");
+        let v: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["field"], field, "{text}");
+    }
+
+    // start, and a second one is refused while it runs
+    let (s, loc, text) = call(
+        &app,
+        "POST",
+        "/v1/train",
+        Some(json!({"scenario": "queue", "seed": 4, "config": tiny(4000)})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED, "{text}");
+    let loc = loc.expect("a Location header");
+    let started: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        loc,
+        format!("/v1/train/{}", started["id"].as_str().unwrap())
+    );
+    assert_eq!(started["state"], "running");
+    let (s, _, _) = call(
+        &app,
+        "POST",
+        "/v1/train",
+        Some(json!({"scenario": "queue", "config": tiny(1000)})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CONFLICT);
+
+    // the event stream: progress events, ending with the final state
+    let (s, _, sse) = call(&app, "GET", &format!("{loc}/events"), None).await;
+    assert_eq!(s, StatusCode::OK);
+    let events: Vec<Value> = sse
+        .lines()
+        .filter_map(|l| l.strip_prefix("data: ").or_else(|| l.strip_prefix("data:")))
+        .map(|d| serde_json::from_str(d).unwrap())
+        .collect();
+    assert!(events.len() >= 2, "{sse}");
+    assert!(sse.contains("event: progress"));
+    let last = events.last().unwrap();
+    assert_eq!(last["state"], "succeeded", "{last}");
+    let steps: Vec<u64> = events
+        .iter()
+        .map(|e| e["progress"]["step"].as_u64().unwrap())
+        .collect();
+    assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
+    assert_eq!(*steps.last().unwrap(), 4000);
+
+    let done = wait_final(&app, &loc).await;
+    assert_eq!(done["state"], "succeeded");
+    assert!(done["curve"].as_array().unwrap().len() > 2);
+    let model_id = done["model_id"].as_str().unwrap().to_string();
+
+    // the model is listed and plans, with no restart
+    let (s, _, text) = call(&app, "GET", &format!("/v1/models/{model_id}"), None).await;
+    assert_eq!(s, StatusCode::OK, "{text}");
+    let card: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(card["card"]["training"]["steps"], 4000);
+    assert_eq!(card["card"]["training"]["seed"], 4);
+    let mut plan = demo_json();
+    plan["planner"] = json!("hplsv");
+    plan["model"] = json!(model_id);
+    let (s, _, text) = call(&app, "POST", "/v1/plan", Some(plan)).await;
+    assert_eq!(s, StatusCode::OK, "{text}");
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["model"], model_id);
+
+    // cancel a long job
+    let (s, loc2, _) = call(
+        &app,
+        "POST",
+        "/v1/train",
+        Some(json!({"scenario": "queue", "config": tiny(5_000_000)})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::ACCEPTED);
+    let loc2 = loc2.unwrap();
+    let (s, _, _) = call(&app, "DELETE", &loc2, None).await;
+    assert_eq!(s, StatusCode::ACCEPTED);
+    let v = wait_final(&app, &loc2).await;
+    assert_eq!(v["state"], "cancelled");
+    let (s, _, _) = call(&app, "DELETE", &loc2, None).await;
+    assert_eq!(s, StatusCode::CONFLICT);
+    let (s, _, _) = call(&app, "GET", "/v1/train/job-nope", None).await;
+    assert_eq!(s, StatusCode::NOT_FOUND);
+
+    // a model id that exists is a conflict
+    let (s, _, _) = call(
+        &app,
+        "POST",
+        "/v1/train",
+        Some(json!({"scenario": "queue", "config": {"id": model_id, "steps": 10}})),
+    )
+    .await;
+    assert_eq!(s, StatusCode::CONFLICT);
+    let (s, _, text) = call(&app, "GET", "/v1/train", None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(
+        serde_json::from_str::<Value>(&text).unwrap()["jobs"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+
+    // after a restart: finished jobs and models are still there; a job that was running is interrupted
+    let running = dir.join(".jobs").join("job-0-0.json");
+    let mut st: Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            dir.join(".jobs")
+                .join(format!("{}.json", done["id"].as_str().unwrap())),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    st["id"] = json!("job-0-0");
+    st["state"] = json!("running");
+    std::fs::write(&running, st.to_string()).unwrap();
+    let reg = Arc::new(ModelRegistry::open(&dir, ort()));
+    assert!(reg.get(&model_id).is_some());
+    let jobs = JobManager::open(reg, dir.clone(), 1);
+    let states: Vec<(String, JobState)> =
+        jobs.list().into_iter().map(|j| (j.id, j.state)).collect();
+    assert!(
+        states.contains(&("job-0-0".into(), JobState::Interrupted)),
+        "{states:?}"
+    );
+    assert!(states.iter().any(|(_, s)| *s == JobState::Succeeded));
+    assert!(states.iter().any(|(_, s)| *s == JobState::Cancelled));
+}

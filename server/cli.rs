@@ -31,6 +31,8 @@ pub enum Command {
     Plan(PlanArgs),
     /// Train a queue model (DQN) and write its ONNX file and card into the models directory.
     Train(TrainArgs),
+    /// Evaluate astar, proxemic, oracle and hplsv on the seeded evaluation sets.
+    Eval(EvalArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
     Openapi,
 }
@@ -144,6 +146,30 @@ pub struct TrainArgs {
     pub ort_dylib: Option<PathBuf>,
 }
 
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Model id for hplsv (default: the first installed).
+    #[arg(long)]
+    pub model: Option<String>,
+    /// Seed of the evaluation sets.
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+    /// Cases per set.
+    #[arg(long, default_value_t = 100)]
+    pub per_set: usize,
+    /// Override hplsv's w.
+    #[arg(long)]
+    pub w: Option<f64>,
+    /// Override hplsv's k_thresh.
+    #[arg(long)]
+    pub k_thresh: Option<f64>,
+    /// Also write the table as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub models: ModelArgs,
+}
+
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
     PlannerKind::ALL
         .into_iter()
@@ -235,6 +261,34 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Train(a) => {
             init_tracing("warn");
             crate::learn::cli::train(a)
+        }
+        Command::Eval(a) => {
+            init_tracing("warn");
+            let service = PlanService::new(Arc::new(registry(&a.models)), Limits::default());
+            let params = crate::planner::PlanParams {
+                w: a.w,
+                k_thresh: a.k_thresh,
+                ..Default::default()
+            };
+            let mut planners = PlannerKind::ALL.to_vec();
+            if service.registry().default_model().is_none() && a.model.is_none() {
+                eprintln!("hplsv: no model installed; evaluating astar, proxemic and oracle only");
+                planners.retain(|&p| p != PlannerKind::Hplsv);
+            }
+            let sets = crate::learn::eval::sets(a.seed, a.per_set);
+            let rows = crate::learn::eval::evaluate(
+                &service,
+                &sets,
+                &planners,
+                a.model.as_deref(),
+                &params,
+            );
+            print!("{}", crate::learn::eval::markdown(&rows));
+            if let Some(p) = &a.json {
+                std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            Ok(())
         }
         Command::Openapi => {
             print!("{}", http::openapi::document_json());

@@ -198,6 +198,7 @@ pub fn evaluate(
     sets: &[EvalSet],
     planners: &[PlannerKind],
     model: Option<&str>,
+    hplsv_params: &crate::planner::PlanParams,
 ) -> Vec<Row> {
     let mut rows = Vec::new();
     for set in sets {
@@ -208,7 +209,10 @@ pub fn evaluate(
                     .iter()
                     .map(|s| {
                         let mut req = PlanRequest::from_scene(s.clone(), p);
-                        req.model = model.map(str::to_string);
+                        if p == PlannerKind::Hplsv {
+                            req.model = model.map(str::to_string);
+                            req.params = hplsv_params.clone();
+                        }
                         service.plan(&req).ok()
                     })
                     .collect()
@@ -298,6 +302,12 @@ pub fn card_evaluation(cfg: &TrainConfig, onnx: &[u8], dylib: Option<&Path>) -> 
         Ok(s) => s,
         Err(e) => return serde_json::json!({"skipped": e}),
     };
-    let rows = evaluate(&svc, &sets(7, 40), &PlannerKind::ALL, Some(&cfg.id));
+    let rows = evaluate(
+        &svc,
+        &sets(7, 40),
+        &PlannerKind::ALL,
+        Some(&cfg.id),
+        &Default::default(),
+    );
     serde_json::json!({"command": "hplsv eval (seed 7, 40 cases per set)", "rows": rows})
 }

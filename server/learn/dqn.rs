@@ -41,7 +41,7 @@ impl Default for DqnConfig {
         DqnConfig {
             hidden: vec![64, 64],
             lr: 1e-3,
-            gamma: 0.95,
+            gamma: 0.85,
             batch: 64,
             buffer: 50_000,
             warmup: 1_000,
@@ -49,7 +49,7 @@ impl Default for DqnConfig {
             target_every: 500,
             eps_start: 1.0,
             eps_end: 0.1,
-            eps_decay_steps: 100_000,
+            eps_decay_steps: 150_000,
             huber: 1.0,
             clip_norm: 10.0,
             learn_q_n: false,

@@ -26,10 +26,11 @@ pub struct Rewards {
 impl Default for Rewards {
     fn default() -> Self {
         Rewards {
-            k_g: 10.0,
+            // small next to k_s: with a large goal reward a discounted Q_T prefers cutting a short
+            // stretch of zone to a detour, and that policy's Q_s marks the whole queue's surroundings
+            k_g: 2.0,
             k_r: 0.05,
-            // large enough that walking round a queue beats cutting it for Q_T at γ = 0.95
-            k_s: 5.0,
+            k_s: 2.0,
         }
     }
 }

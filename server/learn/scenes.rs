@@ -43,7 +43,7 @@ pub struct SceneConfig {
 impl Default for SceneConfig {
     fn default() -> Self {
         SceneConfig {
-            demo_fraction: 0.1,
+            demo_fraction: 0.2,
             demo_fixed_start_episodes: 20,
             resolutions: vec![0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0],
             window_m: [6.0, 10.0],
@@ -56,7 +56,7 @@ impl Default for SceneConfig {
             // cannot see; evaluation still has walled scenes
             wall_prob: 0.0,
             near_start_prob: 0.8,
-            near_m: 3.0,
+            near_m: 2.0,
         }
     }
 }

@@ -60,7 +60,7 @@ impl Default for TrainConfig {
             id: "queue-model".into(),
             description: "Q_s of a DQN trained on the queue scenario".into(),
             seed: 1,
-            steps: 300_000,
+            steps: 400_000,
             max_episode_steps: 150,
             rewards: Rewards::default(),
             scenes: SceneConfig::default(),

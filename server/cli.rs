@@ -166,6 +166,9 @@ pub struct EvalArgs {
     /// Also write the table as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also draw the paper's figures as PNG files into this directory.
+    #[arg(long)]
+    pub figures: Option<PathBuf>,
     #[command(flatten)]
     pub models: ModelArgs,
 }
@@ -284,6 +287,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 &params,
             );
             print!("{}", crate::learn::eval::markdown(&rows));
+            if let Some(dir) = &a.figures {
+                let names =
+                    crate::learn::figures::write_figures(&service, a.model.as_deref(), dir)?;
+                eprintln!("wrote {} into {}", names.join(", "), dir.display());
+            }
             if let Some(p) = &a.json {
                 std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
                     .map_err(|e| format!("cannot write {}: {e}", p.display()))?;

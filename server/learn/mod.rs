@@ -5,6 +5,7 @@ pub mod cli;
 pub mod dqn;
 pub mod env;
 pub mod eval;
+pub mod figures;
 pub mod jobs;
 pub mod scenes;
 pub mod train;

@@ -12,7 +12,7 @@ use hplsv::model::{ModelCard, ModelRegistry, Runtime, runtime};
 use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 use hplsv::scenario::queue::LAYOUT;
-use hplsv::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+use hplsv::scene::{Pose, Scene};
 use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar};
 use ordered_float::OrderedFloat;
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -141,34 +141,17 @@ fn bench_plain(name: &str, g: &Grid, budget: Duration) {
 
 fn queue_scene(w: u32, h: u32, res: f64, start: (f64, f64)) -> Scene {
     let (cx, cy) = (w as f64 * res / 2.0, h as f64 * res / 2.0);
-    let people = (1..=4)
-        .map(|k| Person {
-            x: cx,
-            y: cy + k as f64 * 0.8,
-            yaw: std::f64::consts::FRAC_PI_2,
-            id: None,
-        })
+    let people: Vec<(Vec2, f64)> = (1..=4)
+        .map(|k| (Vec2::new(0.0, k as f64 * 0.8), std::f64::consts::FRAC_PI_2))
         .collect();
+    let scene = hplsv::learn::scenes::queue_scene(w, h, res, Vec2::new(cx, cy), &people, None);
     Scene {
-        map: MapSpec {
-            width: w,
-            height: h,
-            resolution: res,
-            origin: Point { x: 0.0, y: 0.0 },
-            data: None,
-        },
         start: Pose {
             x: start.0,
             y: start.1,
             yaw: 0.0,
         },
-        goal: Goal {
-            x: cx,
-            y: cy,
-            yaw: None,
-        },
-        people,
-        allow_unknown: true,
+        ..scene
     }
 }
 

@@ -10,13 +10,13 @@ use serde::{Deserialize, Serialize};
 
 use super::env::EnvScene;
 use super::scenes::{
-    SceneConfig, demo_scene, queue_people, random_scene, random_start, with_start,
+    SceneConfig, demo_scene, queue_people, queue_scene, random_scene, random_start, with_start,
 };
 use super::train::TrainConfig;
 use crate::grid::Vec2;
 use crate::model::{Model, ModelRegistry, Runtime, runtime};
 use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
-use crate::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+use crate::scene::Scene;
 
 /// A named list of scenes, each with its start.
 #[derive(Debug, Clone)]
@@ -33,46 +33,6 @@ fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene>
         .filter_map(|_| random_start(rng, &env, near, 3.0))
         .map(|s| with_start(scene.clone(), s))
         .collect()
-}
-
-/// A queue of `people` (relative to the goal) at `goal` on an empty `w`×`h` map at `res`.
-fn queue_scene(
-    w: u32,
-    h: u32,
-    res: f64,
-    goal: Vec2,
-    people: &[(Vec2, f64)],
-    data: Option<Vec<i8>>,
-) -> Scene {
-    Scene {
-        map: MapSpec {
-            width: w,
-            height: h,
-            resolution: res,
-            origin: Point { x: 0.0, y: 0.0 },
-            data,
-        },
-        start: Pose {
-            x: goal.x,
-            y: goal.y,
-            yaw: 0.0,
-        },
-        goal: Goal {
-            x: goal.x,
-            y: goal.y,
-            yaw: None,
-        },
-        people: people
-            .iter()
-            .map(|(p, yaw)| Person {
-                x: goal.x + p.x,
-                y: goal.y + p.y,
-                yaw: *yaw,
-                id: None,
-            })
-            .collect(),
-        allow_unknown: true,
-    }
 }
 
 /// The evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.

@@ -168,19 +168,30 @@ pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
             id: None,
         })
         .collect();
-    let mut data = None;
-    if rng.random_bool(cfg.wall_prob) {
-        data = Some(wall(rng, w, h, res, goal, &persons));
-    }
+    let data = rng
+        .random_bool(cfg.wall_prob)
+        .then(|| wall(rng, w, h, res, goal, &persons));
+    queue_scene(w as u32, h as u32, res, goal, &people, data)
+}
+
+/// A queue of `people` (offsets from the goal, and yaws) at `goal` on a `w`×`h` map at `res`,
+/// its start a placeholder on the goal (never blocked) for samplers to replace.
+pub fn queue_scene(
+    w: u32,
+    h: u32,
+    res: f64,
+    goal: Vec2,
+    people: &[(Vec2, f64)],
+    data: Option<Vec<i8>>,
+) -> Scene {
     Scene {
         map: MapSpec {
-            width: w as u32,
-            height: h as u32,
+            width: w,
+            height: h,
             resolution: res,
             origin: Point { x: 0.0, y: 0.0 },
             data,
         },
-        // a placeholder start on the goal, which is never blocked; samplers pick the real one
         start: Pose {
             x: goal.x,
             y: goal.y,
@@ -191,7 +202,15 @@ pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
             y: goal.y,
             yaw: None,
         },
-        people: persons,
+        people: people
+            .iter()
+            .map(|(p, yaw)| Person {
+                x: goal.x + p.x,
+                y: goal.y + p.y,
+                yaw: *yaw,
+                id: None,
+            })
+            .collect(),
         allow_unknown: true,
     }
 }

@@ -8,7 +8,7 @@ use hplsv::http::{AppState, HttpConfig};
 use hplsv::model::{ModelCard, ModelRegistry, Runtime, runtime};
 use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
-use hplsv::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+use hplsv::scene::{Pose, Scene};
 use serde_json::json;
 
 pub const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
@@ -16,40 +16,13 @@ pub const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 /// The paper's demo: 30×30 at 1 m, goal at the centre cell (15, 15), two people above it
 /// with one free cell between each, all facing +y (towards the head of the queue).
 pub fn demo_scene(start: (f64, f64)) -> Scene {
-    Scene {
-        map: MapSpec {
-            width: 30,
-            height: 30,
-            resolution: 1.0,
-            origin: Point { x: 0.0, y: 0.0 },
-            data: None,
-        },
-        start: Pose {
-            x: start.0,
-            y: start.1,
-            yaw: 0.0,
-        },
-        goal: Goal {
-            x: 15.5,
-            y: 15.5,
-            yaw: None,
-        },
-        people: vec![
-            Person {
-                x: 15.5,
-                y: 17.5,
-                yaw: HALF_PI,
-                id: None,
-            },
-            Person {
-                x: 15.5,
-                y: 19.5,
-                yaw: HALF_PI,
-                id: None,
-            },
-        ],
-        allow_unknown: true,
-    }
+    let mut s = hplsv::learn::scenes::demo_scene();
+    s.start = Pose {
+        x: start.0,
+        y: start.1,
+        yaw: 0.0,
+    };
+    s
 }
 
 pub fn demo_json() -> serde_json::Value {

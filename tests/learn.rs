@@ -117,7 +117,15 @@ fn replay_is_a_ring_and_samples_what_was_stored() {
     let mut r = Replay::new(2, 3);
     for k in 0..5 {
         let v = k as f32;
-        r.push(&[v, v], k % 4, v, -v, &[v + 0.5, v + 0.5], k == 4);
+        r.push(
+            &[v, v],
+            k % 4,
+            v,
+            -v,
+            &[v + 0.5, v + 0.5],
+            k == 4,
+            0.5 + v / 10.0,
+        );
     }
     assert_eq!(r.len(), 3);
     let b = r.sample(&mut StdRng::seed_from_u64(1), 50);
@@ -132,6 +140,7 @@ fn replay_is_a_ring_and_samples_what_was_stored() {
         assert_eq!(b.r_s[c], -v);
         assert_eq!(b.action[c], v as usize % 4);
         assert_eq!(b.done[c], if v == 4.0 { 1.0 } else { 0.0 });
+        assert_eq!(b.discount[c], 0.5 + v / 10.0);
     }
 }
 
@@ -145,20 +154,14 @@ fn q_s_bootstraps_on_q_t_greedy_action_not_its_own_max() {
         r_n: vec![0.5, 0.5],
         r_s: vec![-1.0, -1.0],
         done: vec![0.0, 1.0],
+        discount: vec![0.9, 0.9],
     };
     let qt_online = DMatrix::from_column_slice(4, 2, &[0.0, 1.0, 3.0, 2.0, 0.0, 1.0, 3.0, 2.0]);
     let qt_target = DMatrix::from_column_slice(4, 2, &[9.0, 9.0, 4.0, 9.0, 9.0, 9.0, 4.0, 9.0]);
     let qs_target =
         DMatrix::from_column_slice(4, 2, &[0.0, -0.5, -2.0, -0.1, 0.0, -0.5, -2.0, -0.1]);
     let qn_target = DMatrix::from_column_slice(4, 2, &[7.0, 7.0, 6.0, 7.0, 7.0, 7.0, 6.0, 7.0]);
-    let t = targets(
-        &b,
-        0.9,
-        &qt_online,
-        &qt_target,
-        &qs_target,
-        Some(&qn_target),
-    );
+    let t = targets(&b, &qt_online, &qt_target, &qs_target, Some(&qn_target));
     assert_eq!(t.greedy, vec![2, 2]);
     // Q_s: −1 + 0.9·Q_s⁻(s′, 2) = −1 − 1.8, not −1 + 0.9·max = −1
     assert!((t.q_s[0] - (-2.8)).abs() < 1e-6);
@@ -181,7 +184,7 @@ fn target_networks_follow_every_target_every_updates() {
     for k in 0..16 {
         let v = k as f32 / 16.0;
         d.replay
-            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false);
+            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false, 0.9);
     }
     let before = d.q_t.target.clone();
     d.update();

@@ -34,6 +34,9 @@ pub struct DqnConfig {
     pub clip_norm: f32,
     /// Also learn Q_n on r_n the same way (a sanity check: Q_n + Q_s ≈ Q_T).
     pub learn_q_n: bool,
+    /// Read `gamma` as a discount per metre travelled: a step at resolution r is discounted by
+    /// gamma^r, so the horizon is the same distance at every resolution.
+    pub discount_per_metre: bool,
 }
 
 impl Default for DqnConfig {
@@ -53,6 +56,7 @@ impl Default for DqnConfig {
             huber: 1.0,
             clip_norm: 10.0,
             learn_q_n: false,
+            discount_per_metre: false,
         }
     }
 }
@@ -71,6 +75,8 @@ pub struct Replay {
     r_s: Vec<f32>,
     /// 1 for a terminal transition (goal reached), 0 otherwise (time-limit truncations bootstrap).
     done: Vec<f32>,
+    /// The discount of each transition.
+    discount: Vec<f32>,
 }
 
 /// A sampled minibatch, one column per transition.
@@ -82,6 +88,7 @@ pub struct Batch {
     pub r_n: Vec<f32>,
     pub r_s: Vec<f32>,
     pub done: Vec<f32>,
+    pub discount: Vec<f32>,
 }
 
 impl Replay {
@@ -97,6 +104,7 @@ impl Replay {
             r_n: vec![0.0; cap],
             r_s: vec![0.0; cap],
             done: vec![0.0; cap],
+            discount: vec![0.0; cap],
         }
     }
 
@@ -117,6 +125,7 @@ impl Replay {
         r_s: f32,
         next_obs: &[f32],
         terminal: bool,
+        discount: f32,
     ) {
         let k = self.next;
         let d = self.dim;
@@ -126,6 +135,7 @@ impl Replay {
         self.r_n[k] = r_n;
         self.r_s[k] = r_s;
         self.done[k] = if terminal { 1.0 } else { 0.0 };
+        self.discount[k] = discount;
         self.next = (self.next + 1) % self.cap;
         self.len = (self.len + 1).min(self.cap);
     }
@@ -150,6 +160,7 @@ impl Replay {
             r_n: idx.iter().map(|&k| self.r_n[k]).collect(),
             r_s: idx.iter().map(|&k| self.r_s[k]).collect(),
             done: idx.iter().map(|&k| self.done[k]).collect(),
+            discount: idx.iter().map(|&k| self.discount[k]).collect(),
         }
     }
 }
@@ -180,12 +191,12 @@ pub struct Targets {
 }
 
 /// y_T = r_n + r_s + γ(1−done)·Q_T⁻(s′, a*), y_s = r_s + γ(1−done)·Q_s⁻(s′, a*) and
-/// y_n = r_n + γ(1−done)·Q_n⁻(s′, a*), with a* = argmax_a Q_T(s′, a) of the online Q_T.
+/// y_n = r_n + γ(1−done)·Q_n⁻(s′, a*), with a* = argmax_a Q_T(s′, a) of the online Q_T and γ
+/// each transition's discount.
 /// Q_s bootstraps on Q_T's choice, not its own max: it must estimate the social cost of the
 /// navigation policy, not of a policy that only avoids people.
 pub fn targets(
     b: &Batch,
-    gamma: f32,
     qt_online_next: &DMatrix<f32>,
     qt_target_next: &DMatrix<f32>,
     qs_target_next: &DMatrix<f32>,
@@ -201,7 +212,7 @@ pub fn targets(
     };
     for c in 0..n {
         let a = t.greedy[c];
-        let keep = gamma * (1.0 - b.done[c]);
+        let keep = b.discount[c] * (1.0 - b.done[c]);
         t.q_t
             .push(b.r_n[c] + b.r_s[c] + keep * qt_target_next[(a, c)]);
         t.q_s.push(b.r_s[c] + keep * qs_target_next[(a, c)]);
@@ -326,7 +337,7 @@ impl Dqn {
             .q_n
             .as_ref()
             .map(|n| n.target.forward_cols(&b.next_obs));
-        let y = targets(&b, self.cfg.gamma, &qt_on, &qt_tg, &qs_tg, qn_tg.as_ref());
+        let y = targets(&b, &qt_on, &qt_tg, &qs_tg, qn_tg.as_ref());
         let h = self.cfg.huber;
         let mut l = Losses {
             q_t: self.q_t.fit(&b.obs, &b.action, &y.q_t, h),

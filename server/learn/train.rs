@@ -322,7 +322,13 @@ pub fn train(
             let st = env.step(Action::ALL[a]);
             env.observe(&mut next);
             scaled(&mut next);
-            dqn.replay.push(&obs, a, st.r_n, st.r_s, &next, st.terminal);
+            let discount = if cfg.dqn.discount_per_metre {
+                cfg.dqn.gamma.powf(scene.grid.geometry.resolution as f32)
+            } else {
+                cfg.dqn.gamma
+            };
+            dqn.replay
+                .push(&obs, a, st.r_n, st.r_s, &next, st.terminal, discount);
             ret += st.r_n + st.r_s;
             if st.r_s < 0.0 {
                 pen += 1.0;

@@ -159,19 +159,11 @@ pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         }
         people.pop();
     };
-    let persons: Vec<Person> = people
-        .iter()
-        .map(|(p, yaw)| Person {
-            x: goal.x + p.x,
-            y: goal.y + p.y,
-            yaw: *yaw,
-            id: None,
-        })
-        .collect();
-    let data = rng
-        .random_bool(cfg.wall_prob)
-        .then(|| wall(rng, w, h, res, goal, &persons));
-    queue_scene(w as u32, h as u32, res, goal, &people, data)
+    let mut scene = queue_scene(w as u32, h as u32, res, goal, &people, None);
+    if rng.random_bool(cfg.wall_prob) {
+        scene.map.data = Some(wall(rng, w, h, res, goal, &scene.people));
+    }
+    scene
 }
 
 /// A queue of `people` (offsets from the goal, and yaws) at `goal` on a `w`×`h` map at `res`,

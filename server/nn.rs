@@ -282,6 +282,14 @@ impl Mlp {
         m
     }
 
+    /// Moves every weight a fraction `tau` of the way towards `other`'s (a Polyak average).
+    pub fn ema_toward(&mut self, other: &Mlp, tau: f32) {
+        for (a, b) in self.layers.iter_mut().zip(&other.layers) {
+            a.w.zip_apply(&b.w, |x, y| *x += tau * (y - *x));
+            a.b.zip_apply(&b.b, |x, y| *x += tau * (y - *x));
+        }
+    }
+
     /// A network of the same shape with every weight zero (Adam's moments, gradient sums).
     pub fn zeros_like(&self) -> Mlp {
         Mlp {

@@ -199,7 +199,32 @@ fn features_are_ego_centric() {
     assert_eq!(a[6], 1.0);
     assert!((a[7] - 5f32.sqrt()).abs() < 1e-6);
     assert!((a[10] - 2.0).abs() < 1e-6 && (a[11] - 1.0).abs() < 1e-6); // p1 2 m ahead, 1 m left
-    assert_eq!(&a[18..], &[0.0; 18]); // empty slots
+    assert_eq!(&a[18..36], &[0.0; 18]); // empty slots
+    // the line block: the polyline's nearest point is the goal, 2 m ahead; the queue axis and
+    // the nearest segment both point to the agent's left
+    let line = &a[36..44];
+    let want = [1.0, 2.0, 2.0, 0.0, 0.0, 1.0, 0.0, 1.0];
+    for (x, y) in line.iter().zip(want) {
+        assert!((x - y).abs() < 1e-6, "line block {line:?}");
+    }
+    // the queue frame: step 0.5 m; the agent is 2 m along v (= −x) from the goal; a forward
+    // move goes −0.5 m along v
+    let qf = &a[44..49];
+    let want = [0.5, 0.0, 2.0, 0.0, -0.5];
+    for (x, y) in qf.iter().zip(want) {
+        assert!((x - y).abs() < 1e-6, "queue-frame block {qf:?}");
+    }
+    let mut diag = vec![0.0f32; queue::LAYOUT.dim];
+    q.features(
+        Vec2::new(0.0, 0.0),
+        std::f64::consts::FRAC_PI_4,
+        0.5,
+        &mut diag,
+    );
+    assert!(
+        (diag[44] - 0.5 * 2f32.sqrt()).abs() < 1e-6,
+        "a diagonal move is r√2 long"
+    );
 
     // the same scene rotated by 90° and moved: identical features
     let rot = |p: Vec2| Vec2::new(-p.y + 10.0, p.x - 3.0);

@@ -1,5 +1,5 @@
-//! The shipped queue model: it loads under the contract, records how it was made, and plans
-//! every evaluation case the oracle can, cutting the queue far less often than plain A*.
+//! The shipped queue model: it loads under the contract, records how it was made, plans every
+//! evaluation case the oracle can, and keeps to the cut-rate bound of 2 % on every set.
 
 mod common;
 
@@ -16,8 +16,8 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
     let reg = ModelRegistry::open(&dir, common::ort());
     assert!(reg.refused().is_empty(), "{:?}", reg.refused());
     let m = reg
-        .get("queue-v1")
-        .expect("models/queue-v1.json is shipped");
+        .get("queue-v2")
+        .expect("models/queue-v2.json is shipped");
     assert!(m.is_available());
     let t = &m.card.training;
     for k in [
@@ -41,7 +41,7 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
         &svc,
         &sets(11, 10),
         &[PlannerKind::Astar, PlannerKind::Oracle, PlannerKind::Hplsv],
-        Some("queue-v1"),
+        Some("queue-v2"),
         &Default::default(),
     );
     let (mut cut_astar, mut cut_hplsv) = (0.0, 0.0);
@@ -65,4 +65,33 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
         cut_hplsv * 3.0 < cut_astar,
         "hplsv cut rate summed over sets {cut_hplsv} vs astar {cut_astar}"
     );
+}
+
+/// The bound: on the evaluation's seeded sets (seed 7, as in docs/results.md), the
+/// shipped model cuts the queue in at most 2 % of the found paths of every set, and finds a
+/// path wherever the oracle does.
+#[test]
+fn shipped_model_meets_the_cut_rate_bound_on_the_seeded_evaluation_sets() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let reg = ModelRegistry::open(&dir, common::ort());
+    let svc = PlanService::new(Arc::new(reg), Limits::default());
+    let rows = evaluate(
+        &svc,
+        &sets(7, 40),
+        &[PlannerKind::Oracle, PlannerKind::Hplsv],
+        Some("queue-v2"),
+        &Default::default(),
+    );
+    let hplsv: Vec<_> = rows.iter().filter(|r| r.planner == "hplsv").collect();
+    assert_eq!(hplsv.len(), 6, "one row per set");
+    for r in hplsv {
+        assert!(r.cases >= 40, "{}: {} cases", r.set, r.cases);
+        assert!(
+            r.cut_pct <= 2.0,
+            "{}: hplsv cuts the queue on {:.1} % of its paths",
+            r.set,
+            r.cut_pct
+        );
+        assert_eq!(r.missed_vs_oracle, 0, "{}: hplsv missed a path", r.set);
+    }
 }

@@ -37,6 +37,15 @@ pub struct DqnConfig {
     /// Read `gamma` as a discount per metre travelled: a step at resolution r is discounted by
     /// gamma^r, so the horizon is the same distance at every resolution.
     pub discount_per_metre: bool,
+    /// Store the transitions of every action from each visited state, not only the taken one
+    /// (the environment is deterministic and known): the planner queries Q_s for every action
+    /// near the queue, and the moves that would enter the zone are the ones a policy avoids.
+    pub all_actions: bool,
+    /// Step size of a Polyak average of each network's weights, updated after every gradient
+    /// step; the average, not the last iterate, is what training returns. 0 turns it off.
+    /// The last iterate carries the noise of its last few hundred minibatches, and the planner
+    /// reads the cost map's edges, where that noise shows.
+    pub polyak: f32,
 }
 
 impl Default for DqnConfig {
@@ -57,6 +66,8 @@ impl Default for DqnConfig {
             clip_norm: 10.0,
             learn_q_n: false,
             discount_per_metre: false,
+            all_actions: false,
+            polyak: 0.0,
         }
     }
 }
@@ -228,6 +239,9 @@ pub fn targets(
 pub struct Learned {
     pub online: Mlp,
     pub target: Mlp,
+    /// The Polyak average of `online`, when `polyak` > 0.
+    pub average: Option<Mlp>,
+    polyak: f32,
     opt: Adam,
 }
 
@@ -235,9 +249,16 @@ impl Learned {
     fn new(net: Mlp, cfg: &DqnConfig) -> Self {
         Learned {
             target: net.clone(),
+            average: (cfg.polyak > 0.0).then(|| net.clone()),
+            polyak: cfg.polyak,
             opt: Adam::new(&net, cfg.lr, Some(cfg.clip_norm)),
             online: net,
         }
+    }
+
+    /// The network training hands out: the Polyak average when there is one.
+    pub fn result(&self) -> &Mlp {
+        self.average.as_ref().unwrap_or(&self.online)
     }
 
     /// One Huber-loss gradient step on Q(s, a) towards `y`; returns the mean loss.
@@ -257,6 +278,9 @@ impl Learned {
         }
         let g = self.online.backward(&cache, grad);
         self.opt.step(&mut self.online, &g);
+        if let Some(avg) = &mut self.average {
+            avg.ema_toward(&self.online, self.polyak);
+        }
         loss / n as f32
     }
 

@@ -154,6 +154,11 @@ impl<'s> Env<'s> {
         self.scene.features(self.state, out);
     }
 
+    /// What taking `a` would give, without taking it.
+    pub fn peek(&self, a: Action) -> Step {
+        self.clone().step(a)
+    }
+
     /// Takes an action. A move into a blocked cell or off the map leaves the pose unchanged
     /// and still counts as a step.
     pub fn step(&mut self, a: Action) -> Step {

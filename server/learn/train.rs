@@ -130,6 +130,9 @@ impl TrainConfig {
                 "train_every and target_every must be ≥ 1",
             );
         }
+        if !(0.0..1.0).contains(&d.polyak) {
+            return bad("dqn.polyak", "must be in [0, 1)");
+        }
         if self.rewards.k_s.is_nan() || self.rewards.k_s <= 0.0 {
             return bad("rewards.k_s", "must be > 0");
         }
@@ -319,14 +322,26 @@ pub fn train(
             }
             let eps = dqn.epsilon(step);
             let a = dqn.act(&obs, eps);
-            let st = env.step(Action::ALL[a]);
-            env.observe(&mut next);
-            scaled(&mut next);
             let discount = if cfg.dqn.discount_per_metre {
                 cfg.dqn.gamma.powf(scene.grid.geometry.resolution as f32)
             } else {
                 cfg.dqn.gamma
             };
+            if cfg.dqn.all_actions {
+                for (b, &act) in Action::ALL.iter().enumerate() {
+                    if b == a {
+                        continue;
+                    }
+                    let st = env.peek(act);
+                    scene.features(st.state, &mut next);
+                    scaled(&mut next);
+                    dqn.replay
+                        .push(&obs, b, st.r_n, st.r_s, &next, st.terminal, discount);
+                }
+            }
+            let st = env.step(Action::ALL[a]);
+            env.observe(&mut next);
+            scaled(&mut next);
             dqn.replay
                 .push(&obs, a, st.r_n, st.r_s, &next, st.terminal, discount);
             ret += st.r_n + st.r_s;
@@ -370,9 +385,12 @@ pub fn train(
     let wall = t0.elapsed().as_secs_f64();
     Ok(Trained {
         // the networks learned on scaled features; the exported ones take raw features
-        q_s: dqn.q_s.online.fold_input_scale(&scale),
-        q_t: dqn.q_t.online.fold_input_scale(&scale),
-        q_n: dqn.q_n.as_ref().map(|n| n.online.fold_input_scale(&scale)),
+        q_s: dqn.q_s.result().fold_input_scale(&scale),
+        q_t: dqn.q_t.result().fold_input_scale(&scale),
+        q_n: dqn
+            .q_n
+            .as_ref()
+            .map(|n| n.result().fold_input_scale(&scale)),
         curve,
         steps: step,
         episodes,

@@ -17,12 +17,25 @@ pub const SLOTS: usize = 5;
 pub const HEAD: usize = 6;
 /// Values per person slot: presence, distance, sin and cos of the bearing, ego-frame x and y.
 pub const PER_SLOT: usize = 6;
+/// Values of the queue-line block after the slots: presence, then the nearest point of the
+/// polyline goal–p1–…–pn (distance, ego x, ego y), the queue axis u = unit(p1 − goal) and the
+/// direction of the nearest segment, each as ego-frame (cos, sin).
+pub const LINE: usize = 8;
+/// Values of the queue-frame block after the line block: the length of a forward move, the
+/// agent's position relative to the goal along u and v, and the forward move's displacement
+/// along u and v. In this frame the entry slot is a box, and where a forward (or backward)
+/// move lands is a sum (or difference) of inputs.
+pub const QFRAME: usize = 5;
 /// v2 added the ego-frame Cartesian coordinates: the same information as the polar pair, but a
 /// small ReLU network needs them to tell where a step lands relative to the queue.
+/// v3 added the queue-line block: the distance to a polyline is a min over segments of a
+/// piecewise function of both endpoints, which a small network learns only roughly from the
+/// endpoints alone, and roughly is not enough at 0.1–0.2 m cells; and the queue-frame block,
+/// with the length of a move, which the ego-centric features cannot tell apart on a diagonal.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: "queue-ego",
-    version: 2,
-    dim: HEAD + SLOTS * PER_SLOT,
+    version: 3,
+    dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME,
     slots: SLOTS,
 };
 
@@ -76,7 +89,8 @@ pub struct QueueZone {
     pub v: Vec2,
 }
 
-fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+/// The point of segment ab nearest p.
+fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 == 0.0 {
@@ -84,7 +98,11 @@ fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     } else {
         ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
     };
-    (p - (a + ab * t)).norm()
+    a + ab * t
+}
+
+fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    (p - nearest_on_segment(p, a, b)).norm()
 }
 
 impl QueueZone {
@@ -215,13 +233,22 @@ pub fn feature_scale() -> Vec<f32> {
     for k in 0..SLOTS {
         metres(HEAD + k * PER_SLOT + 1, &mut s);
     }
+    // the line block's distance, x and y are metres next to each other
+    let o = HEAD + SLOTS * PER_SLOT;
+    s[o + 1..o + 4].fill(0.25);
+    let o = o + LINE;
+    for k in [o + 1, o + 2] {
+        s[k] = 0.25;
+    }
     s
 }
 
-/// Writes the `queue-ego` v2 features (see `docs/model-contract.md`):
+/// Writes the `queue-ego` v3 features (see `docs/model-contract.md`):
 /// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
-/// x_k, y_k]`, distances in metres, bearings relative to the agent's heading, x ahead and y to
-/// the left of the agent, slots in queue order, absent slots all zero.
+/// x_k, y_k, then the line block: present, d_l, x_l, y_l, cos θ_u, sin θ_u, cos θ_seg,
+/// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v]`, distances in metres, bearings relative to the agent's heading, x ahead and y to
+/// the left of the agent, slots in queue order, absent slots all zero, the line block all zero
+/// when nobody queues. The line block reads the whole queue, beyond the first five.
 pub fn write_features(
     pos: Vec2,
     yaw: f64,
@@ -239,6 +266,54 @@ pub fn write_features(
         out[o] = 1.0;
         ego(pos, yaw, m, &mut out[o + 1..o + PER_SLOT]);
     }
+    let Some(&p1) = members.first() else {
+        return;
+    };
+    // nearest point of the polyline, and the segment it lies on
+    let mut best = (f64::INFINITY, goal, goal, p1);
+    let mut a = goal;
+    for &b in members {
+        let n = nearest_on_segment(pos, a, b);
+        let d = (pos - n).norm();
+        if d < best.0 {
+            best = (d, n, a, b);
+        }
+        a = b;
+    }
+    let (dist, n, a, b) = best;
+    let (s, c) = yaw.sin_cos();
+    let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
+    let unit = |w: Vec2| {
+        if w.norm() > 0.0 {
+            w.normalize()
+        } else {
+            Vec2::new(1.0, 0.0)
+        }
+    };
+    let o = HEAD + SLOTS * PER_SLOT;
+    let rel = to_ego(n - pos);
+    let axis = to_ego(unit(p1 - goal));
+    let seg = to_ego(unit(b - a));
+    out[o] = 1.0;
+    out[o + 1] = dist as f32;
+    out[o + 2] = rel.x as f32;
+    out[o + 3] = rel.y as f32;
+    out[o + 4] = axis.x as f32;
+    out[o + 5] = axis.y as f32;
+    out[o + 6] = seg.x as f32;
+    out[o + 7] = seg.y as f32;
+    let o = o + LINE;
+    let u = unit(p1 - goal);
+    let v = Vec2::new(-u.y, u.x);
+    let d = pos - goal;
+    // a lattice move goes to the neighbouring cell: r along an axis, r√2 on a diagonal
+    let step = resolution / c.abs().max(s.abs());
+    let fwd = Vec2::new(c, s) * step;
+    out[o] = step as f32;
+    out[o + 1] = d.dot(&u) as f32;
+    out[o + 2] = d.dot(&v) as f32;
+    out[o + 3] = fwd.dot(&u) as f32;
+    out[o + 4] = fwd.dot(&v) as f32;
 }
 
 impl SocialScene for Queue {

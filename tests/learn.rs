@@ -199,6 +199,95 @@ fn target_networks_follow_every_target_every_updates() {
     assert_eq!(d.q_s.target, d.q_s.online);
 }
 
+#[test]
+fn all_actions_stores_every_action_from_the_visited_state_and_takes_one() {
+    let scene = demo();
+    let start = State { i: 15, j: 14, h: 2 }; // just below the goal, facing up
+    let dim = hplsv::scenario::queue::LAYOUT.dim;
+    let scale = hplsv::scenario::queue::feature_scale();
+    let mut obs = vec![0.0f32; dim];
+    let mut next = vec![0.0f32; dim];
+    for (all, stored) in [(false, 1usize), (true, 4)] {
+        let mut env = Env::new(&scene, start, 100, Rewards::default());
+        env.observe(&mut obs);
+        let expected: Vec<_> = Action::ALL.iter().map(|&a| env.peek(a)).collect();
+        assert_eq!(env.state, start, "peek leaves the episode where it was");
+        let mut replay = Replay::new(dim, 16);
+        let taken = 1; // backward, away from the goal
+        let st = hplsv::learn::train::record_step(
+            &mut replay,
+            &mut env,
+            &obs,
+            taken,
+            0.5,
+            all,
+            &scale,
+            &mut next,
+        );
+        assert_eq!(replay.len(), stored);
+        assert_eq!(st, expected[taken]);
+        assert_eq!(
+            env.state, expected[taken].state,
+            "only the taken action moves"
+        );
+        assert_eq!(env.t, 1);
+        let b = replay.sample(&mut StdRng::seed_from_u64(3), 64);
+        let mut seen = [false; 4];
+        for c in 0..64 {
+            let a = b.action[c];
+            seen[a] = true;
+            assert_eq!(b.r_n[c], expected[a].r_n, "action {a}");
+            assert_eq!(b.r_s[c], expected[a].r_s, "action {a}");
+            assert_eq!(b.done[c], if expected[a].terminal { 1.0 } else { 0.0 });
+        }
+        assert_eq!(seen.iter().filter(|&&x| x).count(), stored);
+    }
+}
+
+#[test]
+fn the_polyak_average_trails_the_online_weights_and_is_what_training_returns() {
+    let cfg = DqnConfig {
+        hidden: vec![8],
+        batch: 4,
+        buffer: 16,
+        polyak: 0.1,
+        ..DqnConfig::default()
+    };
+    let mut d = Dqn::new(3, cfg, 1);
+    for k in 0..16 {
+        let v = k as f32 / 16.0;
+        d.replay
+            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false, 0.9);
+    }
+    let start = d.q_s.online.clone();
+    d.update();
+    let avg = d.q_s.average.clone().expect("polyak > 0 keeps an average");
+    // one step: avg = 0.9·start + 0.1·online, layer by layer
+    for ((a, s), o) in avg
+        .layers
+        .iter()
+        .zip(&start.layers)
+        .zip(&d.q_s.online.layers)
+    {
+        let want = &s.w * 0.9 + &o.w * 0.1;
+        assert!((&a.w - want).amax() < 1e-6);
+    }
+    assert_ne!(&avg, &d.q_s.online);
+    assert_eq!(d.q_s.result(), &avg);
+    let off = Dqn::new(
+        3,
+        DqnConfig {
+            polyak: 0.0,
+            hidden: vec![8],
+            buffer: 16,
+            ..DqnConfig::default()
+        },
+        1,
+    );
+    assert!(off.q_s.average.is_none());
+    assert_eq!(off.q_s.result(), &off.q_s.online);
+}
+
 fn tiny(seed: u64) -> TrainConfig {
     TrainConfig {
         id: "tiny".into(),
@@ -236,6 +325,11 @@ fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
     let mut cfg = tiny(2);
     cfg.steps = 20_000;
     cfg.dqn.hidden = vec![32, 32];
+    // a long horizon, so that the values are large next to the per-step fitting noise of
+    // three separately trained networks (with the shipped γ = 0.5, |Q_T| ≈ 0.8)
+    cfg.dqn.gamma = 0.85;
+    // four transitions per step: the same 2,000 steps of history as `tiny` had before
+    cfg.dqn.buffer = 8_000;
     let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
     let qn = t.q_n.unwrap();
     // states an episode visits

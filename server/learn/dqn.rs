@@ -53,9 +53,10 @@ impl Default for DqnConfig {
         DqnConfig {
             hidden: vec![64, 64],
             lr: 1e-3,
-            gamma: 0.85,
+            // the shipped model's settings (models/queue-v2.toml, where the why is)
+            gamma: 0.5,
             batch: 64,
-            buffer: 50_000,
+            buffer: 200_000,
             warmup: 1_000,
             train_every: 2,
             target_every: 500,
@@ -66,8 +67,8 @@ impl Default for DqnConfig {
             clip_norm: 10.0,
             learn_q_n: false,
             discount_per_metre: false,
-            all_actions: false,
-            polyak: 0.0,
+            all_actions: true,
+            polyak: 0.002,
         }
     }
 }

@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use super::env::EnvScene;
 use super::scenes::{
-    SceneConfig, demo_scene, queue_people, queue_scene, random_scene, random_start, with_start,
+    SceneConfig, demo_scene, queue_people, queue_scene, random_scene, random_start, walled_room,
+    with_start,
 };
 use super::train::TrainConfig;
 use crate::grid::Vec2;
@@ -103,30 +104,7 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     });
 
     // a walled room with a door, the queue along one wall
-    let (w, h, res) = (40usize, 30usize, 0.2);
-    let mut data = vec![0i8; w * h];
-    for i in 0..w {
-        data[i] = 100;
-        data[i + (h - 1) * w] = 100;
-    }
-    for j in 0..h {
-        data[j * w] = 100;
-        data[w - 1 + j * w] = 100;
-    }
-    for j in 12..18 {
-        data[j * w] = 0; // the door on the left wall
-    }
-    let people: Vec<(Vec2, f64)> = (1..=3)
-        .map(|n| (Vec2::new(0.9 * n as f64, 0.0), 0.0))
-        .collect();
-    let room = queue_scene(
-        w as u32,
-        h as u32,
-        res,
-        Vec2::new(2.5, 1.1),
-        &people,
-        Some(data),
-    );
+    let room = walled_room();
     out.push(EvalSet {
         name: "walled room".into(),
         scenes: starts_for(&mut rng, room, per, 0.6),
@@ -252,13 +230,17 @@ pub fn service_with(
 
 /// The evaluation recorded in a fresh model's card: a seeded subset of every set.
 pub fn card_evaluation(cfg: &TrainConfig, onnx: &[u8], dylib: Option<&Path>) -> serde_json::Value {
-    let rt = runtime::init(&runtime::resolve_dylib(dylib));
+    card_evaluation_with(cfg, onnx, &runtime::init(&runtime::resolve_dylib(dylib)))
+}
+
+/// [`card_evaluation`] with a runtime already at hand (the server's).
+pub fn card_evaluation_with(cfg: &TrainConfig, onnx: &[u8], rt: &Runtime) -> serde_json::Value {
     if let Some(why) = rt.unavailable_reason() {
         return serde_json::json!({"skipped": format!("ONNX Runtime unavailable: {why}")});
     }
     let mut card = crate::learn::train::placeholder_card(cfg);
     card.onnx = "memory".into();
-    let svc = match service_with(card, onnx, &rt) {
+    let svc = match service_with(card, onnx, rt) {
         Ok(s) => s,
         Err(e) => return serde_json::json!({"skipped": e}),
     };

@@ -252,7 +252,10 @@ impl JobManager {
         let outcome = match result {
             Ok(t) => {
                 let onnx = t.q_s.to_onnx("hplsv train");
-                let evaluation = serde_json::json!({"note": "trained through POST /v1/train; run hplsv eval for the full table"});
+                // planning only, about a second: the card then carries the same table as a
+                // model trained by `hplsv train`
+                let evaluation =
+                    super::eval::card_evaluation_with(&cfg, &onnx, self.registry.runtime());
                 let card = card(&cfg, &t, evaluation);
                 match write_model(&self.models_dir, &card, &onnx) {
                     Ok(()) => {

@@ -232,6 +232,36 @@ fn wall(rng: &mut StdRng, w: usize, h: usize, res: f64, goal: Vec2, people: &[Pe
     data
 }
 
+/// An 8×6 m room at 0.2 m cells, walled, with a door on the left wall and a queue of three
+/// along the bottom wall (the evaluation's walled room, and a page preset). The start is the
+/// goal; callers set their own.
+pub fn walled_room() -> Scene {
+    let (w, h, res) = (40usize, 30usize, 0.2);
+    let mut data = vec![0i8; w * h];
+    for i in 0..w {
+        data[i] = 100;
+        data[i + (h - 1) * w] = 100;
+    }
+    for j in 0..h {
+        data[j * w] = 100;
+        data[w - 1 + j * w] = 100;
+    }
+    for j in 12..18 {
+        data[j * w] = 0; // the door on the left wall
+    }
+    let people: Vec<(Vec2, f64)> = (1..=3)
+        .map(|n| (Vec2::new(0.9 * n as f64, 0.0), 0.0))
+        .collect();
+    queue_scene(
+        w as u32,
+        h as u32,
+        res,
+        Vec2::new(2.5, 1.1),
+        &people,
+        Some(data),
+    )
+}
+
 /// A random free start outside the zone: near the zone with probability `near_prob`.
 pub fn random_start(
     rng: &mut StdRng,

@@ -9,8 +9,8 @@ use rand::{SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::dqn::{Dqn, DqnConfig, Losses};
-use super::env::{Env, Rewards};
+use super::dqn::{Dqn, DqnConfig, Losses, Replay};
+use super::env::{Env, Rewards, Step};
 use super::scenes::{SceneConfig, SceneSampler};
 use crate::lattice::Action;
 use crate::model::{FeatureSpec, ModelCard};
@@ -29,7 +29,7 @@ pub struct CardDefaults {
 impl Default for CardDefaults {
     fn default() -> Self {
         CardDefaults {
-            w: 10.0,
+            w: 3.0,
             k_thresh: 0.5,
             horizon_m: 3.0,
         }
@@ -245,6 +245,42 @@ pub enum TrainError {
     Cancelled,
 }
 
+fn scale_features(v: &mut [f32], scale: &[f32]) {
+    v.iter_mut().zip(scale).for_each(|(x, s)| *x *= s);
+}
+
+/// Takes action `a` in `env` and stores its transition from `obs` (scaled features) in the
+/// replay; with `all_actions`, first stores what each other action would have given from the
+/// same state. Leaves the scaled features of the new state in `next` and returns the step.
+#[allow(clippy::too_many_arguments)]
+pub fn record_step(
+    replay: &mut Replay,
+    env: &mut Env<'_>,
+    obs: &[f32],
+    a: usize,
+    discount: f32,
+    all_actions: bool,
+    scale: &[f32],
+    next: &mut [f32],
+) -> Step {
+    if all_actions {
+        for (b, &act) in Action::ALL.iter().enumerate() {
+            if b == a {
+                continue;
+            }
+            let st = env.peek(act);
+            env.scene.features(st.state, next);
+            scale_features(next, scale);
+            replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, discount);
+        }
+    }
+    let st = env.step(Action::ALL[a]);
+    env.observe(next);
+    scale_features(next, scale);
+    replay.push(obs, a, st.r_n, st.r_s, next, st.terminal, discount);
+    st
+}
+
 /// Trains on the config. Calls `on_progress` about every `cfg.steps / 200` steps and at the end;
 /// stops with `Cancelled` soon after `cancel` is set.
 pub fn train(
@@ -260,7 +296,7 @@ pub fn train(
     let dim = LAYOUT.dim;
     let scale = crate::scenario::queue::feature_scale();
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
-    let scaled = |v: &mut [f32]| v.iter_mut().zip(&scale).for_each(|(x, s)| *x *= s);
+    let scaled = |v: &mut [f32]| scale_features(v, &scale);
     let report_every = (cfg.steps / 200).max(100);
     let mut recent: std::collections::VecDeque<(f32, f32)> = Default::default();
     let mut curve = Vec::new();
@@ -327,23 +363,16 @@ pub fn train(
             } else {
                 cfg.dqn.gamma
             };
-            if cfg.dqn.all_actions {
-                for (b, &act) in Action::ALL.iter().enumerate() {
-                    if b == a {
-                        continue;
-                    }
-                    let st = env.peek(act);
-                    scene.features(st.state, &mut next);
-                    scaled(&mut next);
-                    dqn.replay
-                        .push(&obs, b, st.r_n, st.r_s, &next, st.terminal, discount);
-                }
-            }
-            let st = env.step(Action::ALL[a]);
-            env.observe(&mut next);
-            scaled(&mut next);
-            dqn.replay
-                .push(&obs, a, st.r_n, st.r_s, &next, st.terminal, discount);
+            let st = record_step(
+                &mut dqn.replay,
+                &mut env,
+                &obs,
+                a,
+                discount,
+                cfg.dqn.all_actions,
+                &scale,
+                &mut next,
+            );
             ret += st.r_n + st.r_s;
             if st.r_s < 0.0 {
                 pen += 1.0;

@@ -12,6 +12,7 @@ pub mod learn;
 pub mod model;
 pub mod nn;
 pub mod planner;
+pub mod presets;
 pub mod scenario;
 pub mod scene;
 pub mod search;

@@ -135,7 +135,7 @@ pub struct PlanRequest {
     pub planner: PlannerKind,
     /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "queue-v1")]
+    #[schema(example = "queue-v2")]
     pub model: Option<String>,
     /// Optional knobs.
     #[serde(default)]
@@ -208,7 +208,7 @@ pub struct CostMapOut {
 
 /// How the scene was read as a queue.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5}))]
+#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5, "zone_cells": [464, 465]}))]
 pub struct QueueOut {
     /// Indices into `people` of the queue members, nearest the goal first; everyone else is a bystander.
     #[schema(example = json!([0, 1]))]
@@ -219,6 +219,10 @@ pub struct QueueOut {
     /// Entry slot half width used, metres.
     #[schema(example = 0.5)]
     pub entry_half_width: f64,
+    /// The queue zone as cells: indices `i + j·width` (like `map.data`) of the cells whose
+    /// centre lies in the zone, the goal cell excepted: the cells `queue_violations` counts.
+    #[schema(example = json!([464, 465]))]
+    pub zone_cells: Vec<u32>,
 }
 
 /// The parameters the plan actually used, after defaults.
@@ -256,7 +260,7 @@ pub struct PlanResponse {
     /// The planner used.
     pub planner: PlannerKind,
     /// The model used (hplsv only).
-    #[schema(example = "queue-v1")]
+    #[schema(example = "queue-v2")]
     pub model: Option<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
     /// Consecutive poses differ by exactly one action.
@@ -293,6 +297,22 @@ pub struct PlanResponse {
     /// The per-cell social cost map, with `include_cost_map`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cost_map: Option<CostMapOut>,
+}
+
+/// The cells of the map that violate the scenario's zone, as `map.data` indices.
+fn zone_cells(
+    geo: &crate::grid::Geometry,
+    social: &dyn crate::scenario::SocialScene,
+    goal_cell: (usize, usize),
+) -> Vec<u32> {
+    let Some((lo, hi)) = social.bounds() else {
+        return Vec::new();
+    };
+    crate::social::CellRect::covering(geo, lo, hi, 1)
+        .iter()
+        .filter(|&(i, j)| crate::social::violates_at(geo, social, goal_cell, i, j))
+        .map(|(i, j)| geo.index(i, j) as u32)
+        .collect()
 }
 
 /// Configurable limits on what one plan may ask for.
@@ -629,6 +649,7 @@ impl PlanService {
             })
             .collect();
         let members = social.members();
+        let zone_cells = zone_cells(&geo, social.as_ref(), goal_cell);
         let res = geo.resolution;
         Ok(PlanResponse {
             found: result.outcome == Outcome::Reached,
@@ -656,6 +677,7 @@ impl PlanService {
                 entry_half_width: sp
                     .entry_half_width
                     .unwrap_or_else(|| scenario::queue::default_entry_half_width(res)),
+                zone_cells,
             },
             params: ParamsUsed {
                 w: chosen.w,

@@ -401,3 +401,80 @@ async fn models_health_and_openapi() {
     assert_eq!(v["openapi"], "3.1.0");
     assert!(v["paths"]["/v1/plan"]["post"].is_object());
 }
+
+#[tokio::test]
+async fn example_scenes_are_listed_and_each_plans_as_it_is() {
+    let (s, ct, v) = call(plain_app(), "GET", "/v1/scenes", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(ct, "application/json");
+    let names: Vec<&str> = v["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "demo",
+            "demo-rotated",
+            "map-100",
+            "continuous",
+            "walled-room"
+        ]
+    );
+    for name in names {
+        let (s, _, scene) = call(
+            plain_app(),
+            "GET",
+            &format!("/v1/scenes/{name}"),
+            None,
+            None,
+        )
+        .await;
+        assert_eq!(s, StatusCode::OK, "{name}");
+        assert!(scene["people"].as_array().unwrap().len() >= 2, "{name}");
+        // a preset is a plan request once a planner is added: plain A* cuts, the oracle not
+        let mut astar = scene.clone();
+        astar["planner"] = json!("astar");
+        let (s, _, a) = post_plan(plain_app(), astar).await;
+        assert_eq!(s, StatusCode::OK, "{name}: {a}");
+        let mut oracle = scene.clone();
+        oracle["planner"] = json!("oracle");
+        let (_, _, o) = post_plan(plain_app(), oracle).await;
+        assert_eq!(a["found"], true, "{name}");
+        assert_eq!(o["found"], true, "{name}");
+        assert!(
+            a["queue_violations"].as_u64().unwrap() > 0,
+            "{name}: astar cuts"
+        );
+        assert_eq!(o["queue_violations"], 0, "{name}: the oracle does not");
+        // the zone cells are the cells the violations count
+        let zone: Vec<u64> = o["queue"]["zone_cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_u64().unwrap())
+            .collect();
+        assert!(!zone.is_empty(), "{name}");
+        let w = scene["map"]["width"].as_u64().unwrap();
+        let res = scene["map"]["resolution"].as_f64().unwrap();
+        let on_zone = a["path"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| {
+                let i = (p["x"].as_f64().unwrap() / res).floor() as u64;
+                let j = (p["y"].as_f64().unwrap() / res).floor() as u64;
+                zone.contains(&(i + j * w))
+            })
+            .count();
+        assert_eq!(
+            on_zone as u64,
+            a["queue_violations"].as_u64().unwrap(),
+            "{name}"
+        );
+    }
+    let (s, ct, v) = call(plain_app(), "GET", "/v1/scenes/nope", None, None).await;
+    assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);
+}

@@ -6,6 +6,7 @@ pub mod health;
 pub mod models;
 pub mod openapi;
 pub mod plan;
+pub mod scenes;
 pub mod train;
 
 use std::net::SocketAddr;
@@ -86,6 +87,7 @@ pub fn api_router() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(openapi::base())
         .merge(plan::router())
         .merge(models::router())
+        .merge(scenes::router())
         .merge(train::router())
         .merge(health::router())
 }

@@ -15,6 +15,7 @@ Errors are RFC 9457 application/problem+json.",
         (name = "plan", description = "Path planning"),
         (name = "models", description = "Learned social value models"),
         (name = "train", description = "Training jobs"),
+        (name = "scenes", description = "Example scenes"),
         (name = "health", description = "Probes"),
     ),
     components(schemas(super::error::Problem))

@@ -1,0 +1,107 @@
+// api.js — the page's only way to the server: the routes of /openapi.json, with RFC 9457
+// problem+json errors turned into ApiError.
+
+/** An error answer from the API, or a network failure (status 0). */
+export class ApiError extends Error {
+  constructor({ status = 0, title = 'Network error', detail = '', field = null, type = 'about:blank' }) {
+    super(detail ? `${title}: ${detail}` : title);
+    this.status = status;
+    this.title = title;
+    this.detail = detail;
+    this.field = field;
+    this.type = type;
+  }
+
+  /** One line for people: what failed and, when the API names it, which field. */
+  describe() {
+    const code = this.status ? `${this.status} ` : '';
+    const field = this.field ? ` (field ${this.field})` : '';
+    return `${code}${this.title}${this.detail ? ' — ' + this.detail : ''}${field}`;
+  }
+}
+
+async function request(method, path, body) {
+  const init = { method, headers: { accept: 'application/json, application/problem+json' } };
+  if (body !== undefined) {
+    init.headers['content-type'] = 'application/json';
+    init.body = JSON.stringify(body);
+  }
+  let res;
+  try {
+    res = await fetch(path, init);
+  } catch (e) {
+    throw new ApiError({ title: 'Cannot reach the server', detail: String(e.message || e) });
+  }
+  const text = await res.text();
+  let data = null;
+  if (text) {
+    try {
+      data = JSON.parse(text);
+    } catch {
+      data = null;
+    }
+  }
+  if (!res.ok) {
+    if (data && typeof data === 'object' && data.title) {
+      throw new ApiError({ status: res.status, ...data });
+    }
+    throw new ApiError({ status: res.status, title: res.statusText || 'Error', detail: text.slice(0, 200) });
+  }
+  return { data, headers: res.headers, status: res.status };
+}
+
+export const api = {
+  ready: async () => (await request('GET', '/readyz')).data,
+  scenes: async () => (await request('GET', '/v1/scenes')).data.scenes,
+  scene: async (name) => (await request('GET', `/v1/scenes/${encodeURIComponent(name)}`)).data,
+  plan: async (req) => (await request('POST', '/v1/plan', req)).data,
+  models: async () => (await request('GET', '/v1/models')).data,
+  model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
+  startTraining: async (body) => {
+    const r = await request('POST', '/v1/train', body);
+    return { job: r.data, location: r.headers.get('location') };
+  },
+  job: async (id) => (await request('GET', `/v1/train/${encodeURIComponent(id)}`)).data,
+  cancelJob: async (id) => (await request('DELETE', `/v1/train/${encodeURIComponent(id)}`)).data,
+
+  /**
+   * Follows a job's Server-Sent Events; calls onProgress(job) for every `progress` event and
+   * onEnd(job) once the job is no longer running. Returns a function that stops following.
+   */
+  follow(id, onProgress, onEnd, onError) {
+    const es = new EventSource(`/v1/train/${encodeURIComponent(id)}/events`);
+    let last = null;
+    let ended = false;
+    const end = (job) => {
+      if (ended) return;
+      ended = true;
+      es.close();
+      onEnd(job);
+    };
+    es.addEventListener('progress', (ev) => {
+      last = JSON.parse(ev.data);
+      onProgress(last);
+      if (last.state !== 'running') end(last);
+    });
+    es.onerror = async () => {
+      // the stream ends after the final state; anything else is a lost connection
+      if (ended) return;
+      es.close();
+      try {
+        const job = await api.job(id);
+        if (job.state !== 'running') {
+          onProgress(job);
+          end(job);
+          return;
+        }
+        onError(new ApiError({ title: 'Lost the progress stream', detail: 'the job is still running; reload to follow it again' }));
+      } catch (e) {
+        onError(e);
+      }
+    };
+    return () => {
+      ended = true;
+      es.close();
+    };
+  },
+};

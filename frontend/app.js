@@ -1,0 +1,655 @@
+// app.js — wires the page: controls → scene store → plans from the API → drawing. State lives
+// in scene.js, HTTP in api.js, canvas work in draw.js and plot.js.
+
+import { api, ApiError } from './api.js';
+import { SceneStore } from './scene.js';
+import { Renderer, PLANNERS, COLOURS, drawColourScale } from './draw.js';
+import { drawCurve } from './plot.js';
+
+const $ = (id) => document.getElementById(id);
+const store = new SceneStore();
+const renderer = new Renderer($('scene-canvas'));
+
+const ui = {
+  plans: {}, // planner → response
+  planErrors: {}, // planner → ApiError
+  zone: null,
+  costMap: null,
+  costMapPlanner: null,
+  selected: null,
+  tool: 'start',
+  models: [],
+  cards: {},
+  job: null,
+  stopFollow: null,
+  planSeq: 0,
+  planning: false,
+  params: { w: null, k_thresh: null }, // null: the model card's
+};
+
+function showError(el, err) {
+  if (!err) {
+    el.hidden = true;
+    el.textContent = '';
+    return;
+  }
+  el.hidden = false;
+  el.textContent = err instanceof ApiError ? err.describe() : String(err.message || err);
+}
+
+// ---------------------------------------------------------------- drawing
+
+function redraw() {
+  if (!store.scene) return;
+  const showCost = $('show-cost').checked;
+  const only = $('cost-path-only').checked && showCost;
+  const plans = only ? { [$('cost-planner').value]: ui.plans[$('cost-planner').value] } : ui.plans;
+  renderer.draw({
+    scene: store.scene,
+    plans,
+    zone: ui.zone,
+    costMap: showCost ? ui.costMap : null,
+    showZone: $('show-zone').checked,
+    showCostMap: showCost,
+    selected: ui.selected,
+  });
+  $('cost-legend').hidden = !showCost;
+  $('cost-legend-planner').textContent = showCost
+    ? ui.costMap ? `(${ui.costMapPlanner}, max c_s over the moves into each cell)` : '(plan to see it)'
+    : '';
+  const legend = $('path-legend');
+  legend.replaceChildren(
+    ...PLANNERS.filter((p) => plans[p]).map((p) => {
+      const s = document.createElement('span');
+      s.className = 'key';
+      s.innerHTML = `<span class="swatch path" style="background:${COLOURS[p]}"></span>${p}`;
+      return s;
+    }),
+  );
+}
+
+function refit() {
+  if (!store.scene) return;
+  renderer.fit(store.map);
+  redraw();
+}
+
+// ---------------------------------------------------------------- planning
+
+function selectedPlanners() {
+  return [...document.querySelectorAll('input[name=planner]:checked')].map((e) => e.value);
+}
+
+function requestFor(planner) {
+  const req = { ...store.toJSON(), planner };
+  if (planner === 'hplsv') {
+    const model = $('model').value;
+    if (model) req.model = model;
+    const params = {};
+    if (ui.params.w != null) params.w = ui.params.w;
+    if (ui.params.k_thresh != null) params.k_thresh = ui.params.k_thresh;
+    req.params = params;
+  }
+  if (planner === $('cost-planner').value && $('show-cost').checked) req.include_cost_map = true;
+  return req;
+}
+
+async function planAll() {
+  if (!store.scene) return;
+  const seq = ++ui.planSeq;
+  const planners = selectedPlanners();
+  ui.planning = true;
+  $('plan').disabled = true;
+  const results = await Promise.all(
+    planners.map((p) => api.plan(requestFor(p)).then((r) => ({ p, r }), (e) => ({ p, e }))),
+  );
+  $('plan').disabled = false;
+  if (seq !== ui.planSeq) return; // a newer plan is on its way
+  ui.planning = false;
+  ui.plans = {};
+  ui.planErrors = {};
+  for (const { p, r, e } of results) {
+    if (e) ui.planErrors[p] = e;
+    else ui.plans[p] = r;
+  }
+  const any = results.find((x) => x.r);
+  if (any) ui.zone = any.r.queue.zone_cells;
+  const cp = $('cost-planner').value;
+  if (ui.plans[cp] && ui.plans[cp].cost_map) {
+    ui.costMap = ui.plans[cp].cost_map;
+    ui.costMapPlanner = cp;
+  } else if ($('show-cost').checked) {
+    ui.costMap = null;
+  }
+  const errs = Object.entries(ui.planErrors).map(([p, e]) => [p, e instanceof ApiError ? e.describe() : e.message]);
+  const same = errs.length > 1 && errs.every(([, m]) => m === errs[0][1]);
+  const text = same ? `${errs.map(([p]) => p).join(', ')}: ${errs[0][1]}` : errs.map(([p, m]) => `${p}: ${m}`).join('\n');
+  showError($('plan-error'), errs.length ? new Error(text) : null);
+  renderResults();
+  redraw();
+}
+
+let timer = null;
+function planSoon() {
+  if (!$('live').checked) return;
+  clearTimeout(timer);
+  timer = setTimeout(planAll, 250);
+}
+
+function renderResults() {
+  const body = $('results').querySelector('tbody');
+  body.replaceChildren(
+    ...PLANNERS.filter((p) => ui.plans[p] || ui.planErrors[p]).map((p) => {
+      const tr = document.createElement('tr');
+      tr.dataset.planner = p;
+      const r = ui.plans[p];
+      const cells = r
+        ? [
+            r.found ? 'yes' : `no (${r.reason})`,
+            r.found ? r.length_m.toFixed(2) : '–',
+            String(r.queue_violations),
+            r.social_cost.toFixed(2),
+            String(r.expanded),
+            r.timing_ms.toFixed(2),
+          ]
+        : ['error', '–', '–', '–', '–', '–'];
+      tr.innerHTML = `<th scope="row"><span class="dot" style="--c:${COLOURS[p]}"></span>${p}${r && r.model ? ` <span class="small">(${r.model})</span>` : ''}</th>`;
+      cells.forEach((c, k) => {
+        const td = document.createElement('td');
+        td.textContent = c;
+        if (k === 2 && r && r.queue_violations > 0) td.className = 'bad';
+        tr.appendChild(td);
+      });
+      return tr;
+    }),
+  );
+}
+
+// ---------------------------------------------------------------- scene controls
+
+function syncSceneControls() {
+  const m = store.map;
+  $('map-width').value = m.width;
+  $('map-height').value = m.height;
+  $('map-res').value = m.resolution;
+  $('start-yaw').value = Math.round((store.scene.start.yaw * 180) / Math.PI);
+  renderPeople();
+}
+
+function renderPeople() {
+  const people = store.scene.people;
+  $('people-count').textContent = people.length;
+  const body = $('people').querySelector('tbody');
+  body.replaceChildren(
+    ...people.map((p, k) => {
+      const tr = document.createElement('tr');
+      const num = (v, step, label, onChange) => {
+        const td = document.createElement('td');
+        const input = document.createElement('input');
+        input.type = 'number';
+        input.step = step;
+        input.value = v;
+        input.setAttribute('aria-label', `person ${k + 1} ${label}`);
+        input.addEventListener('change', () => {
+          const x = Number(input.value);
+          if (Number.isFinite(x)) onChange(x);
+        });
+        td.appendChild(input);
+        return td;
+      };
+      const th = document.createElement('th');
+      th.scope = 'row';
+      th.textContent = String(k + 1);
+      const del = document.createElement('td');
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.textContent = '✕';
+      b.setAttribute('aria-label', `delete person ${k + 1}`);
+      b.addEventListener('click', () => {
+        ui.selected = null;
+        store.deletePerson(k);
+      });
+      del.appendChild(b);
+      tr.append(
+        th,
+        num(p.x.toFixed(2), 'any', 'x', (x) => store.movePerson(k, x, store.scene.people[k].y)),
+        num(p.y.toFixed(2), 'any', 'y', (y) => store.movePerson(k, store.scene.people[k].x, y)),
+        num(Math.round((p.yaw * 180) / Math.PI), '15', 'facing', (d) => store.rotatePerson(k, (d * Math.PI) / 180)),
+        del,
+      );
+      return tr;
+    }),
+  );
+}
+
+const HINTS = {
+  start: 'Tool: set the start. Click on the map; the heading is set below.',
+  goal: 'Tool: set the goal. Click on the map.',
+  person: 'Tool: drag a person to move them; select one and drag the orange handle to turn them.',
+  add: 'Tool: click to add a person, facing the goal.',
+  delete: 'Tool: click a person to delete them.',
+  paint: 'Tool: click or drag to paint obstacle cells.',
+  erase: 'Tool: click or drag to erase obstacle cells.',
+};
+
+let drag = null;
+
+function pointer(ev) {
+  const r = $('scene-canvas').getBoundingClientRect();
+  const px = ev.clientX - r.left;
+  const py = ev.clientY - r.top;
+  return { px, py, ...renderer.toWorld(px, py) };
+}
+
+function onDown(ev) {
+  if (!store.scene) return;
+  const p = pointer(ev);
+  const cell = store.cellAt(p.x, p.y);
+  const hit = renderer.hit(store.scene, p.px, p.py, ui.selected);
+  $('scene-canvas').setPointerCapture(ev.pointerId);
+  switch (ui.tool) {
+    case 'start':
+      if (cell) {
+        const c = store.centre(cell.i, cell.j);
+        store.setStart(c.x, c.y);
+      }
+      break;
+    case 'goal':
+      if (cell) {
+        const c = store.centre(cell.i, cell.j);
+        store.setGoal(c.x, c.y);
+      }
+      break;
+    case 'person':
+      if (hit) {
+        ui.selected = hit.index;
+        drag = hit;
+        redraw();
+      } else if (ui.selected != null) {
+        ui.selected = null;
+        redraw();
+      }
+      break;
+    case 'add':
+      if (cell) {
+        const g = store.scene.goal;
+        ui.selected = store.addPerson(p.x, p.y, Math.atan2(p.y - g.y, p.x - g.x));
+      }
+      break;
+    case 'delete':
+      if (hit && hit.kind === 'person') {
+        ui.selected = null;
+        store.deletePerson(hit.index);
+      }
+      break;
+    case 'paint':
+    case 'erase':
+      if (cell) {
+        drag = { kind: ui.tool };
+        store.paint(cell.i, cell.j, ui.tool === 'paint');
+      }
+      break;
+  }
+}
+
+function onMove(ev) {
+  if (!drag || !store.scene) return;
+  const p = pointer(ev);
+  if (drag.kind === 'person') {
+    store.movePerson(drag.index, p.x, p.y);
+  } else if (drag.kind === 'handle') {
+    const q = store.scene.people[drag.index];
+    store.rotatePerson(drag.index, Math.atan2(p.y - q.y, p.x - q.x));
+  } else if (drag.kind === 'paint' || drag.kind === 'erase') {
+    const cell = store.cellAt(p.x, p.y);
+    if (cell) store.paint(cell.i, cell.j, drag.kind === 'paint');
+  }
+}
+
+function onUp() {
+  drag = null;
+}
+
+// ---------------------------------------------------------------- models
+
+async function loadModels(pick) {
+  try {
+    const list = await api.models();
+    ui.models = list.models;
+    const sel = $('model');
+    const keep = pick || sel.value;
+    sel.replaceChildren(
+      ...list.models.map((m) => {
+        const o = document.createElement('option');
+        o.value = m.card.id;
+        o.textContent = m.available ? m.card.id : `${m.card.id} (unavailable)`;
+        return o;
+      }),
+    );
+    if (!list.models.length) {
+      const o = document.createElement('option');
+      o.value = '';
+      o.textContent = 'no model installed';
+      sel.appendChild(o);
+    }
+    if (keep && list.models.some((m) => m.card.id === keep)) sel.value = keep;
+    showError($('model-error'), null);
+    await showCard();
+  } catch (e) {
+    showError($('model-error'), e);
+  }
+}
+
+function card() {
+  const m = ui.models.find((x) => x.card.id === $('model').value);
+  return m ? m.card : null;
+}
+
+function syncParamControls() {
+  const c = card();
+  const w = ui.params.w ?? (c ? c.w : 10);
+  const k = ui.params.k_thresh ?? (c ? c.k_thresh : 0.5);
+  $('w').value = w;
+  $('k-thresh').value = k;
+  $('w-out').textContent = `${Number(w).toFixed(1)}${ui.params.w == null ? ' (card)' : ''}`;
+  $('k-thresh-out').textContent = `${Number(k).toFixed(2)}${ui.params.k_thresh == null ? ' (card)' : ''}`;
+}
+
+async function showCard() {
+  syncParamControls();
+  const el = $('card');
+  const c = card();
+  if (!c) {
+    el.replaceChildren();
+    return;
+  }
+  const t = c.training || {};
+  const rows = (c.evaluation && c.evaluation.rows) || [];
+  const fmt = (v, d = 0) => (typeof v === 'number' ? v.toLocaleString('en', { maximumFractionDigits: d }) : '–');
+  el.innerHTML = `
+    <p class="small">${escapeHtml(c.description || '')}</p>
+    <h3>Training</h3>
+    <table aria-label="Training figures"><tbody>
+      <tr><th scope="row">environment steps</th><td>${fmt(t.steps)}</td></tr>
+      <tr><th scope="row">episodes</th><td>${fmt(t.episodes)}</td></tr>
+      <tr><th scope="row">wall time</th><td>${fmt(t.wall_time_s, 1)} s</td></tr>
+      <tr><th scope="row">steps / s</th><td>${fmt(t.env_steps_per_s)}</td></tr>
+      <tr><th scope="row">updates / s</th><td>${fmt(t.updates_per_s)}</td></tr>
+      <tr><th scope="row">seed</th><td>${fmt(t.seed)}</td></tr>
+      <tr><th scope="row">defaults</th><td>w ${c.w}, k<sub>thresh</sub> ${c.k_thresh}, k<sub>s</sub> ${c.k_s}</td></tr>
+    </tbody></table>
+    <canvas class="curve" id="card-curve" aria-label="Learning curve of ${escapeHtml(c.id)}"></canvas>
+    <h3>Evaluation ${c.evaluation && c.evaluation.command ? `<span class="small">(${escapeHtml(c.evaluation.command)})</span>` : ''}</h3>
+    ${rows.length ? `<div class="scroll"><table aria-label="Evaluation"><thead><tr><th scope="col">set</th><th scope="col">planner</th><th scope="col">cut %</th><th scope="col">length vs oracle</th><th scope="col">found %</th></tr></thead><tbody>
+      ${rows.map((r) => `<tr><td>${escapeHtml(r.set)}</td><td>${escapeHtml(r.planner)}</td><td>${fmt(r.cut_pct, 1)}</td><td>${fmt(r.length_vs_oracle, 3)}</td><td>${fmt(r.found_pct, 1)}</td></tr>`).join('')}
+    </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
+  drawCurve($('card-curve'), t.learning_curve || [], [
+    { key: 'mean_return', label: 'return / episode', colour: '#1f77b4' },
+    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d62728' },
+  ], t.steps);
+}
+
+function escapeHtml(s) {
+  return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);
+}
+
+// ---------------------------------------------------------------- training
+
+function renderJob(job) {
+  ui.job = job;
+  const p = job.progress;
+  const frac = p.total_steps ? p.step / p.total_steps : 0;
+  $('train-progress').value = job.state === 'succeeded' ? 1 : frac;
+  const eta = job.state === 'running' ? `, ETA ${Math.ceil(p.eta_s)} s` : '';
+  $('train-status').textContent =
+    `Job ${job.id} (${job.model_id}): ${job.state} — step ${p.step.toLocaleString('en')} / ${p.total_steps.toLocaleString('en')}` +
+    `, ${p.episodes} episodes, ε ${p.epsilon.toFixed(2)}, return ${p.mean_return.toFixed(2)}, zone steps ${p.social_penalty.toFixed(2)}, loss ${p.loss.toFixed(4)}${eta}` +
+    (job.error ? ` — ${job.error}` : '');
+  drawCurve($('train-curve'), ui.curve, [
+    { key: 'mean_return', label: 'return / episode', colour: '#1f77b4' },
+    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d62728' },
+  ], p.total_steps);
+  $('train-cancel').disabled = job.state !== 'running';
+  $('train-start').disabled = job.state === 'running';
+}
+
+async function startTraining(ev) {
+  ev.preventDefault();
+  showError($('train-error'), null);
+  $('train-use').hidden = true;
+  const steps = Number($('train-steps').value);
+  const seed = Number($('train-seed').value);
+  const body = { scenario: $('train-scenario').value, seed, config: { steps } };
+  try {
+    const { job } = await api.startTraining(body);
+    ui.curve = [...(job.curve || [])];
+    renderJob(job);
+    followJob(job.id);
+  } catch (e) {
+    showError($('train-error'), e);
+  }
+}
+
+function followJob(id) {
+  if (ui.stopFollow) ui.stopFollow();
+  ui.stopFollow = api.follow(
+    id,
+    (job) => {
+      for (const pt of job.curve || []) {
+        if (!ui.curve.length || ui.curve[ui.curve.length - 1].step < pt.step) ui.curve.push(pt);
+      }
+      renderJob(job);
+    },
+    async (job) => {
+      ui.stopFollow = null;
+      renderJob(job);
+      if (job.state === 'succeeded') {
+        await loadModels();
+        const b = $('train-use');
+        b.hidden = false;
+        b.textContent = `Use the new model ${job.model_id}`;
+      } else if (job.state === 'failed') {
+        showError($('train-error'), new Error(`training failed: ${job.error || 'unknown error'}`));
+      }
+    },
+    (e) => showError($('train-error'), e),
+  );
+}
+
+async function cancelTraining() {
+  if (!ui.job) return;
+  try {
+    renderJob(await api.cancelJob(ui.job.id));
+  } catch (e) {
+    showError($('train-error'), e);
+  }
+}
+
+// ---------------------------------------------------------------- presets, import, export
+
+async function loadPreset(name) {
+  try {
+    const s = await api.scene(name);
+    ui.selected = null;
+    ui.plans = {};
+    ui.costMap = null;
+    ui.zone = null;
+    ui.planErrors = {};
+    renderResults();
+    store.load(s, 'preset');
+    showError($('scene-error'), null);
+  } catch (e) {
+    showError($('scene-error'), e);
+  }
+}
+
+async function loadPresetList() {
+  try {
+    const list = await api.scenes();
+    const sel = $('preset');
+    sel.replaceChildren(
+      ...list.map((p) => {
+        const o = document.createElement('option');
+        o.value = p.name;
+        o.textContent = p.title;
+        o.dataset.description = p.description;
+        return o;
+      }),
+    );
+    $('preset-about').textContent = list[0] ? list[0].description : '';
+    return list;
+  } catch (e) {
+    showError($('scene-error'), e);
+    return [];
+  }
+}
+
+function exportScene() {
+  const blob = new Blob([JSON.stringify(store.toJSON(), null, 2)], { type: 'application/json' });
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = 'scene.json';
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+async function importScene(file) {
+  try {
+    const text = await file.text();
+    let data;
+    try {
+      data = JSON.parse(text);
+    } catch (e) {
+      throw new Error(`${file.name} is not JSON: ${e.message}`);
+    }
+    ui.selected = null;
+    ui.plans = {};
+    ui.costMap = null;
+    ui.zone = null;
+    ui.planErrors = {};
+    renderResults();
+    store.load(data, 'import');
+    showError($('scene-error'), null);
+  } catch (e) {
+    showError($('scene-error'), new Error(`Cannot import ${file.name}: ${e.message}`));
+  }
+}
+
+// ---------------------------------------------------------------- start up
+
+function bind() {
+  store.subscribe((scene, why) => {
+    if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load') refit();
+    else redraw();
+    syncSceneControls();
+    planSoon();
+  });
+  const c = $('scene-canvas');
+  c.addEventListener('pointerdown', onDown);
+  c.addEventListener('pointermove', onMove);
+  c.addEventListener('pointerup', onUp);
+  c.addEventListener('pointercancel', onUp);
+  for (const r of document.querySelectorAll('input[name=tool]')) {
+    r.addEventListener('change', () => {
+      ui.tool = r.value;
+      $('hint').textContent = HINTS[ui.tool];
+    });
+  }
+  $('preset').addEventListener('change', () => {
+    const o = $('preset').selectedOptions[0];
+    $('preset-about').textContent = o ? o.dataset.description : '';
+  });
+  $('load-preset').addEventListener('click', () => loadPreset($('preset').value));
+  $('start-yaw').addEventListener('change', () => {
+    const d = Number($('start-yaw').value);
+    if (Number.isFinite(d)) store.setStart(store.scene.start.x, store.scene.start.y, (d * Math.PI) / 180);
+  });
+  $('size-form').addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    const w = Number($('map-width').value);
+    const h = Number($('map-height').value);
+    const r = Number($('map-res').value);
+    if (!(Number.isInteger(w) && Number.isInteger(h) && w >= 2 && h >= 2 && r > 0)) {
+      showError($('size-error'), new Error('width and height must be whole numbers ≥ 2 and the resolution > 0'));
+      return;
+    }
+    showError($('size-error'), null);
+    store.resize(w, h, r);
+  });
+  $('add-person').addEventListener('click', () => {
+    const g = store.scene.goal;
+    const r = store.map.resolution;
+    ui.selected = store.addPerson(g.x + 2 * Math.max(r, 0.5), g.y, 0);
+  });
+  $('export').addEventListener('click', exportScene);
+  $('import').addEventListener('change', () => {
+    const f = $('import').files[0];
+    if (f) importScene(f);
+    $('import').value = '';
+  });
+  $('plan').addEventListener('click', planAll);
+  for (const id of ['show-zone', 'cost-path-only']) $(id).addEventListener('change', redraw);
+  $('show-cost').addEventListener('change', () => {
+    redraw();
+    if ($('show-cost').checked) planAll();
+  });
+  $('cost-planner').addEventListener('change', () => {
+    ui.costMap = null;
+    if ($('show-cost').checked) planAll();
+    else redraw();
+  });
+  for (const e of document.querySelectorAll('input[name=planner]')) e.addEventListener('change', planSoon);
+  $('model').addEventListener('change', async () => {
+    ui.params = { w: null, k_thresh: null };
+    await showCard();
+    planSoon();
+  });
+  $('w').addEventListener('input', () => {
+    ui.params.w = Number($('w').value);
+    syncParamControls();
+    planSoon();
+  });
+  $('k-thresh').addEventListener('input', () => {
+    ui.params.k_thresh = Number($('k-thresh').value);
+    syncParamControls();
+    planSoon();
+  });
+  $('reset-params').addEventListener('click', () => {
+    ui.params = { w: null, k_thresh: null };
+    syncParamControls();
+    planSoon();
+  });
+  $('train-form').addEventListener('submit', startTraining);
+  $('train-cancel').addEventListener('click', cancelTraining);
+  $('train-use').addEventListener('click', async () => {
+    if (!ui.job) return;
+    $('model').value = ui.job.model_id;
+    ui.params = { w: null, k_thresh: null };
+    await showCard();
+    planAll();
+  });
+  let resizeTimer = null;
+  window.addEventListener('resize', () => {
+    clearTimeout(resizeTimer);
+    resizeTimer = setTimeout(refit, 100);
+  });
+}
+
+async function main() {
+  bind();
+  drawColourScale($('cost-scale'));
+  ui.curve = [];
+  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / episode', colour: '#1f77b4' }], 0);
+  api
+    .ready()
+    .then((r) => ($('server-status').textContent = `server ${r.status}`))
+    .catch((e) => ($('server-status').textContent = e instanceof ApiError ? `server: ${e.describe()}` : 'server unreachable'));
+  await loadModels();
+  const presets = await loadPresetList();
+  if (presets.length) await loadPreset(presets[0].name);
+  // for the console and the browser tests: the scene, the drawing and the page state
+  window.hplsv = { store, renderer, ui, planAll };
+  document.body.dataset.ready = 'true';
+}
+
+main();

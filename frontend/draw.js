@@ -1,0 +1,332 @@
+// draw.js — canvas drawing of a scene, its queue zone, a cost map and plans; world ↔ canvas
+// coordinates and hit tests for the editor. Knows nothing of HTTP or page controls.
+
+export const PLANNERS = ['astar', 'proxemic', 'oracle', 'hplsv'];
+
+/** One colour per planner, used by paths, legend and table alike. */
+export const COLOURS = {
+  astar: '#d62728',
+  proxemic: '#9467bd',
+  oracle: '#2ca02c',
+  hplsv: '#1f77b4',
+};
+
+const PERSON = '#6b4f2a';
+const ZONE = 'rgba(230, 80, 40, 0.28)';
+const ZONE_EDGE = 'rgba(200, 60, 20, 0.9)';
+
+/** The cost map's colour scale: white (0) through yellow and orange to black (1). */
+const STOPS = [
+  [0.0, [255, 255, 255]],
+  [0.25, [255, 237, 160]],
+  [0.5, [253, 141, 60]],
+  [0.75, [189, 0, 38]],
+  [1.0, [20, 0, 10]],
+];
+
+export function costColour(c) {
+  const v = Math.min(1, Math.max(0, c));
+  for (let k = 1; k < STOPS.length; k++) {
+    const [t1, c1] = STOPS[k];
+    const [t0, c0] = STOPS[k - 1];
+    if (v <= t1) {
+      const f = (v - t0) / (t1 - t0);
+      return c0.map((x, n) => Math.round(x + f * (c1[n] - x)));
+    }
+  }
+  return STOPS[STOPS.length - 1][1];
+}
+
+/** Paints the colour scale into a small canvas, 0 on the left and 1 on the right. */
+export function drawColourScale(canvas) {
+  const ctx = canvas.getContext('2d');
+  const { width, height } = canvas;
+  for (let x = 0; x < width; x++) {
+    const [r, g, b] = costColour(x / (width - 1));
+    ctx.fillStyle = `rgb(${r},${g},${b})`;
+    ctx.fillRect(x, 0, 1, height);
+  }
+  ctx.strokeStyle = '#888';
+  ctx.strokeRect(0.5, 0.5, width - 1, height - 1);
+}
+
+export class Renderer {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.scale = 1; // pixels per metre
+    this.pad = 8;
+  }
+
+  /** Sizes the canvas to its box and the map to the canvas. */
+  fit(map) {
+    const box = this.canvas.parentElement.getBoundingClientRect();
+    const dpr = window.devicePixelRatio || 1;
+    const w = Math.max(200, Math.floor(box.width));
+    const wm = map.width * map.resolution;
+    const hm = map.height * map.resolution;
+    const maxH = Math.max(240, window.innerHeight - 140);
+    this.scale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
+    const cw = Math.ceil(wm * this.scale + 2 * this.pad);
+    const ch = Math.ceil(hm * this.scale + 2 * this.pad);
+    this.canvas.style.width = `${cw}px`;
+    this.canvas.style.height = `${ch}px`;
+    this.canvas.width = Math.round(cw * dpr);
+    this.canvas.height = Math.round(ch * dpr);
+    this.ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    this.map = map;
+    this.cssHeight = ch;
+  }
+
+  /** World (metres, y up) to canvas pixels (y down). */
+  toCanvas(x, y) {
+    const m = this.map;
+    return {
+      x: this.pad + (x - m.origin.x) * this.scale,
+      y: this.cssHeight - this.pad - (y - m.origin.y) * this.scale,
+    };
+  }
+
+  toWorld(px, py) {
+    const m = this.map;
+    return {
+      x: m.origin.x + (px - this.pad) / this.scale,
+      y: m.origin.y + (this.cssHeight - this.pad - py) / this.scale,
+    };
+  }
+
+  /** Pixel rectangle of cell (i, j). */
+  cellRect(i, j) {
+    const m = this.map;
+    const s = m.resolution * this.scale;
+    const p = this.toCanvas(m.origin.x + i * m.resolution, m.origin.y + (j + 1) * m.resolution);
+    return [p.x, p.y, s, s];
+  }
+
+  personRadius() {
+    return Math.max(0.25 * this.scale, 5);
+  }
+
+  /** Where the rotation handle of a person is drawn. */
+  handleOf(p) {
+    const c = this.toCanvas(p.x, p.y);
+    const len = this.personRadius() * 2.6;
+    return { x: c.x + Math.cos(p.yaw) * len, y: c.y - Math.sin(p.yaw) * len };
+  }
+
+  /** What is under canvas point (px, py): a person's handle, a person, or nothing. */
+  hit(scene, px, py, selected) {
+    const r = this.personRadius();
+    if (selected != null && scene.people[selected]) {
+      const h = this.handleOf(scene.people[selected]);
+      if (Math.hypot(px - h.x, py - h.y) <= Math.max(7, r * 0.6)) return { kind: 'handle', index: selected };
+    }
+    for (let k = scene.people.length - 1; k >= 0; k--) {
+      const c = this.toCanvas(scene.people[k].x, scene.people[k].y);
+      if (Math.hypot(px - c.x, py - c.y) <= r + 3) return { kind: 'person', index: k };
+    }
+    return null;
+  }
+
+  /**
+   * Draws everything. `view`: { scene, plans: {planner: response}, zone: [cell indices] | null,
+   * costMap: {width, height, data} | null, showZone, showCostMap, selected }.
+   */
+  draw(view) {
+    const { scene } = view;
+    const ctx = this.ctx;
+    const m = scene.map;
+    const cell = m.resolution * this.scale;
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    ctx.fillStyle = '#fff';
+    const o = this.toCanvas(m.origin.x, m.origin.y + m.height * m.resolution);
+    ctx.fillRect(o.x, o.y, m.width * cell, m.height * cell);
+
+    if (view.showCostMap && view.costMap && view.costMap.width === m.width && view.costMap.height === m.height) {
+      this.drawCostMap(view.costMap);
+    }
+    this.drawObstacles(m, cell);
+    // over a cost map the zone is an outline only, so the map stays readable
+    if (view.showZone && view.zone) this.drawZone(view.zone, m, !view.showCostMap);
+    if (cell >= 6) this.drawGridLines(m, cell);
+    ctx.strokeStyle = '#444';
+    ctx.lineWidth = 1;
+    ctx.strokeRect(o.x, o.y, m.width * cell, m.height * cell);
+
+    for (const name of PLANNERS) {
+      const p = view.plans[name];
+      if (p && p.found && p.path.length) this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
+    }
+    scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
+    this.drawGoal(scene.goal);
+    this.drawStart(scene.start);
+  }
+
+  drawCostMap(cm) {
+    const ctx = this.ctx;
+    for (let j = 0; j < cm.height; j++) {
+      for (let i = 0; i < cm.width; i++) {
+        const c = cm.data[i + j * cm.width];
+        if (c <= 0.004) continue;
+        const [r, g, b] = costColour(c);
+        ctx.fillStyle = `rgb(${r},${g},${b})`;
+        const [x, y, s] = this.cellRect(i, j);
+        ctx.fillRect(x, y, s + 0.5, s + 0.5);
+      }
+    }
+  }
+
+  drawObstacles(m, cell) {
+    if (!m.data) return;
+    const ctx = this.ctx;
+    for (let j = 0; j < m.height; j++) {
+      for (let i = 0; i < m.width; i++) {
+        const v = m.data[i + j * m.width];
+        if (v === 0) continue;
+        ctx.fillStyle = v < 0 ? '#c9d3dd' : v >= 65 ? '#2b2f36' : '#8a9099';
+        const [x, y] = this.cellRect(i, j);
+        ctx.fillRect(x, y, cell + 0.5, cell + 0.5);
+      }
+    }
+  }
+
+  drawZone(cells, m, fill) {
+    const ctx = this.ctx;
+    ctx.fillStyle = ZONE;
+    for (const k of fill ? cells : []) {
+      const [x, y, s] = this.cellRect(k % m.width, Math.floor(k / m.width));
+      ctx.fillRect(x, y, s, s);
+    }
+    // outline: the cell edges between zone and non-zone cells
+    const inZone = new Set(cells);
+    ctx.strokeStyle = ZONE_EDGE;
+    ctx.lineWidth = 1.5;
+    ctx.beginPath();
+    for (const k of cells) {
+      const i = k % m.width;
+      const j = Math.floor(k / m.width);
+      const [x, y, s] = this.cellRect(i, j);
+      if (!inZone.has(k - 1) || i === 0) { ctx.moveTo(x, y); ctx.lineTo(x, y + s); }
+      if (!inZone.has(k + 1) || i === m.width - 1) { ctx.moveTo(x + s, y); ctx.lineTo(x + s, y + s); }
+      if (!inZone.has(k + m.width)) { ctx.moveTo(x, y); ctx.lineTo(x + s, y); }
+      if (!inZone.has(k - m.width)) { ctx.moveTo(x, y + s); ctx.lineTo(x + s, y + s); }
+    }
+    ctx.stroke();
+  }
+
+  drawGridLines(m, cell) {
+    const ctx = this.ctx;
+    ctx.strokeStyle = 'rgba(0,0,0,0.08)';
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    const o = this.toCanvas(m.origin.x, m.origin.y);
+    for (let i = 1; i < m.width; i++) {
+      const x = Math.round(o.x + i * cell) + 0.5;
+      ctx.moveTo(x, o.y);
+      ctx.lineTo(x, o.y - m.height * cell);
+    }
+    for (let j = 1; j < m.height; j++) {
+      const y = Math.round(o.y - j * cell) + 0.5;
+      ctx.moveTo(o.x, y);
+      ctx.lineTo(o.x + m.width * cell, y);
+    }
+    ctx.stroke();
+  }
+
+  drawPath(path, colour, k) {
+    const ctx = this.ctx;
+    // each planner's path is shifted sideways by its own few pixels, so overlapping paths
+    // show as parallel lines
+    const off = (k - 1.5) * 2.5;
+    const pts = path.map((p) => this.toCanvas(p.x, p.y));
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = 2.5;
+    ctx.lineJoin = 'round';
+    ctx.lineCap = 'round';
+    ctx.beginPath();
+    pts.forEach((c, n) => {
+      const a = pts[Math.max(0, n - 1)];
+      const b = pts[Math.min(pts.length - 1, n + 1)];
+      const len = Math.hypot(b.x - a.x, b.y - a.y) || 1;
+      const x = c.x + (-(b.y - a.y) / len) * off;
+      const y = c.y + ((b.x - a.x) / len) * off;
+      if (n === 0) ctx.moveTo(x, y);
+      else ctx.lineTo(x, y);
+    });
+    ctx.stroke();
+  }
+
+  drawArrow(c, yaw, len, colour, width) {
+    const ctx = this.ctx;
+    const tip = { x: c.x + Math.cos(yaw) * len, y: c.y - Math.sin(yaw) * len };
+    ctx.strokeStyle = colour;
+    ctx.fillStyle = colour;
+    ctx.lineWidth = width;
+    ctx.beginPath();
+    ctx.moveTo(c.x, c.y);
+    ctx.lineTo(tip.x, tip.y);
+    ctx.stroke();
+    const h = Math.max(5, len * 0.35);
+    ctx.beginPath();
+    ctx.moveTo(tip.x, tip.y);
+    ctx.lineTo(tip.x - h * Math.cos(yaw - 0.5), tip.y + h * Math.sin(yaw - 0.5));
+    ctx.lineTo(tip.x - h * Math.cos(yaw + 0.5), tip.y + h * Math.sin(yaw + 0.5));
+    ctx.closePath();
+    ctx.fill();
+  }
+
+  drawPerson(p, selected) {
+    const ctx = this.ctx;
+    const c = this.toCanvas(p.x, p.y);
+    const r = this.personRadius();
+    ctx.fillStyle = PERSON;
+    ctx.beginPath();
+    ctx.arc(c.x, c.y, r, 0, 2 * Math.PI);
+    ctx.fill();
+    this.drawArrow(c, p.yaw, r * 2, PERSON, Math.max(2, r * 0.35));
+    if (selected) {
+      ctx.strokeStyle = '#f0a500';
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.arc(c.x, c.y, r + 3, 0, 2 * Math.PI);
+      ctx.stroke();
+      const h = this.handleOf(p);
+      ctx.fillStyle = '#f0a500';
+      ctx.beginPath();
+      ctx.arc(h.x, h.y, Math.max(5, r * 0.45), 0, 2 * Math.PI);
+      ctx.fill();
+    }
+  }
+
+  drawGoal(g) {
+    const ctx = this.ctx;
+    const c = this.toCanvas(g.x, g.y);
+    const r = Math.max(6, this.scale * 0.3);
+    ctx.fillStyle = '#19a974';
+    ctx.strokeStyle = '#0b5e3f';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    for (let k = 0; k < 10; k++) {
+      const a = -Math.PI / 2 + (k * Math.PI) / 5;
+      const rr = k % 2 ? r * 0.45 : r;
+      ctx.lineTo(c.x + rr * Math.cos(a), c.y + rr * Math.sin(a));
+    }
+    ctx.closePath();
+    ctx.fill();
+    ctx.stroke();
+  }
+
+  drawStart(s) {
+    const ctx = this.ctx;
+    const c = this.toCanvas(s.x, s.y);
+    const r = Math.max(6, this.scale * 0.3);
+    ctx.fillStyle = '#00a6d6';
+    ctx.strokeStyle = '#005f7a';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.arc(c.x, c.y, r, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.stroke();
+    this.drawArrow(c, s.yaw, r * 2.2, '#005f7a', 2.5);
+  }
+}

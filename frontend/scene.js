@@ -1,0 +1,176 @@
+// scene.js — the edited scene, in the API's own format (the fields of a /v1/plan request), with
+// the edits the page makes and change notifications. No drawing and no HTTP here.
+
+const OCCUPIED = 100;
+
+function clone(x) {
+  return JSON.parse(JSON.stringify(x));
+}
+
+/** Checks that `s` has the shape of an API scene; throws an Error naming the first bad field. */
+export function checkScene(s) {
+  const fail = (field, msg) => {
+    throw new Error(`${field}: ${msg}`);
+  };
+  const num = (v) => typeof v === 'number' && Number.isFinite(v);
+  if (!s || typeof s !== 'object') fail('scene', 'must be a JSON object');
+  const m = s.map;
+  if (!m || typeof m !== 'object') fail('map', 'is missing');
+  if (!Number.isInteger(m.width) || m.width < 1) fail('map.width', 'must be a positive integer');
+  if (!Number.isInteger(m.height) || m.height < 1) fail('map.height', 'must be a positive integer');
+  if (!num(m.resolution) || m.resolution <= 0) fail('map.resolution', 'must be a positive number');
+  if (m.origin !== undefined && !(num(m.origin.x) && num(m.origin.y))) fail('map.origin', 'needs numbers x and y');
+  if (m.data != null) {
+    if (!Array.isArray(m.data) || m.data.length !== m.width * m.height) {
+      fail('map.data', `must hold width × height = ${m.width * m.height} values`);
+    }
+  }
+  for (const k of ['start', 'goal']) {
+    if (!s[k] || !num(s[k].x) || !num(s[k].y)) fail(k, 'needs numbers x and y');
+  }
+  if (s.people !== undefined && !Array.isArray(s.people)) fail('people', 'must be a list');
+  (s.people || []).forEach((p, i) => {
+    if (!p || !num(p.x) || !num(p.y)) fail(`people[${i}]`, 'needs numbers x and y');
+  });
+}
+
+/** Keeps only the scene fields of a plan request or a scene, with defaults filled in. */
+export function normalise(s) {
+  checkScene(s);
+  const m = s.map;
+  return {
+    map: {
+      width: m.width,
+      height: m.height,
+      resolution: m.resolution,
+      origin: m.origin ? { x: m.origin.x, y: m.origin.y } : { x: 0, y: 0 },
+      data: m.data ? m.data.slice() : null,
+    },
+    start: { x: s.start.x, y: s.start.y, yaw: s.start.yaw ?? 0 },
+    goal: s.goal.yaw == null ? { x: s.goal.x, y: s.goal.y } : { x: s.goal.x, y: s.goal.y, yaw: s.goal.yaw },
+    people: (s.people || []).map((p) => ({ x: p.x, y: p.y, yaw: p.yaw ?? 0, ...(p.id ? { id: p.id } : {}) })),
+    allow_unknown: s.allow_unknown ?? true,
+  };
+}
+
+export class SceneStore {
+  constructor() {
+    this.scene = null;
+    this.listeners = new Set();
+  }
+
+  /** Calls fn(scene, why) after every change. */
+  subscribe(fn) {
+    this.listeners.add(fn);
+    return () => this.listeners.delete(fn);
+  }
+
+  emit(why) {
+    for (const fn of this.listeners) fn(this.scene, why);
+  }
+
+  load(scene, why = 'load') {
+    this.scene = normalise(scene);
+    this.emit(why);
+  }
+
+  /** The scene as the API takes it (a copy). */
+  toJSON() {
+    const s = clone(this.scene);
+    if (!s.map.data) delete s.map.data;
+    return s;
+  }
+
+  get map() {
+    return this.scene.map;
+  }
+
+  /** The cell (i, j) that holds world point (x, y), or null off the map. */
+  cellAt(x, y) {
+    const m = this.map;
+    const i = Math.floor((x - m.origin.x) / m.resolution);
+    const j = Math.floor((y - m.origin.y) / m.resolution);
+    if (i < 0 || j < 0 || i >= m.width || j >= m.height) return null;
+    return { i, j };
+  }
+
+  /** The centre of cell (i, j) in world coordinates. */
+  centre(i, j) {
+    const m = this.map;
+    return { x: m.origin.x + (i + 0.5) * m.resolution, y: m.origin.y + (j + 0.5) * m.resolution };
+  }
+
+  occupied(i, j) {
+    const d = this.map.data;
+    return d ? d[i + j * this.map.width] : 0;
+  }
+
+  setStart(x, y, yaw) {
+    this.scene.start = { x, y, yaw: yaw ?? this.scene.start.yaw };
+    this.emit('start');
+  }
+
+  setGoal(x, y) {
+    this.scene.goal = { ...this.scene.goal, x, y };
+    this.emit('goal');
+  }
+
+  movePerson(k, x, y) {
+    Object.assign(this.scene.people[k], { x, y });
+    this.emit('person');
+  }
+
+  rotatePerson(k, yaw) {
+    this.scene.people[k].yaw = yaw;
+    this.emit('person');
+  }
+
+  addPerson(x, y, yaw = 0) {
+    this.scene.people.push({ x, y, yaw });
+    this.emit('person');
+    return this.scene.people.length - 1;
+  }
+
+  deletePerson(k) {
+    this.scene.people.splice(k, 1);
+    this.emit('person');
+  }
+
+  /** Sets cell (i, j) to occupied or free; returns whether anything changed. */
+  paint(i, j, occupied, emit = true) {
+    const m = this.map;
+    if (!m.data) {
+      if (!occupied) return false;
+      m.data = new Array(m.width * m.height).fill(0);
+    }
+    const k = i + j * m.width;
+    const v = occupied ? OCCUPIED : 0;
+    if (m.data[k] === v) return false;
+    m.data[k] = v;
+    if (emit) this.emit('paint');
+    return true;
+  }
+
+  /**
+   * Changes the map's size and resolution, keeping obstacles at the same world positions where
+   * the new grid overlaps the old, and the origin fixed.
+   */
+  resize(width, height, resolution) {
+    const old = this.map;
+    let data = null;
+    if (old.data) {
+      data = new Array(width * height).fill(0);
+      for (let j = 0; j < height; j++) {
+        for (let i = 0; i < width; i++) {
+          const x = (i + 0.5) * resolution;
+          const y = (j + 0.5) * resolution;
+          const oi = Math.floor(x / old.resolution);
+          const oj = Math.floor(y / old.resolution);
+          if (oi < old.width && oj < old.height) data[i + j * width] = old.data[oi + oj * old.width];
+        }
+      }
+    }
+    this.scene.map = { ...old, width, height, resolution, data };
+    this.emit('resize');
+  }
+}

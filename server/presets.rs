@@ -1,0 +1,148 @@
+//! Named example scenes in the API's own format (the page's presets, `GET /v1/scenes`): the
+//! paper's demo, the demo rotated, the 100×100 map, a 0.2 m continuous scene and a walled room.
+//! Built by the same scene builders as training and evaluation.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use crate::grid::Vec2;
+use crate::learn::scenes::{demo_scene, queue_scene, walled_room};
+use crate::scene::{Pose, Scene};
+
+/// A preset's name and what it shows.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct PresetInfo {
+    /// Name, for `GET /v1/scenes/{name}`.
+    #[schema(example = "demo")]
+    pub name: &'static str,
+    /// One-line title.
+    #[schema(example = "The paper's 30×30 demo")]
+    pub title: &'static str,
+    /// What the scene shows.
+    #[schema(example = "Two people queue above the goal at 1 m cells.")]
+    pub description: &'static str,
+}
+
+const PRESETS: [PresetInfo; 5] = [
+    PresetInfo {
+        name: "demo",
+        title: "The paper's 30×30 demo",
+        description: "Two people queue above the goal at 1 m cells, as in the paper's Figure 1; the start is at the top left, where the shortest path cuts the queue.",
+    },
+    PresetInfo {
+        name: "demo-rotated",
+        title: "The demo, rotated",
+        description: "The demo queue turned by 135°: the queue stands down and to the left of the goal, its entry slot opens to the top right.",
+    },
+    PresetInfo {
+        name: "map-100",
+        title: "100×100 map",
+        description: "The demo queue in the middle of a 100×100 map at 1 m, as in the paper's Figure 2a, with the start far beyond its end.",
+    },
+    PresetInfo {
+        name: "continuous",
+        title: "0.2 m continuous scene",
+        description: "Four people queueing diagonally with uneven spacing in a 6.4 m window at 0.2 m cells.",
+    },
+    PresetInfo {
+        name: "walled-room",
+        title: "Walled room",
+        description: "An 8×6 m room at 0.2 m cells with a door on the left; the queue stands along the bottom wall.",
+    },
+];
+
+/// Every preset, in the page's order.
+pub fn list() -> &'static [PresetInfo] {
+    &PRESETS
+}
+
+fn rotated_demo() -> Scene {
+    let mut s = demo_scene();
+    let c = Vec2::new(s.goal.x, s.goal.y);
+    let th = 0.75 * PI;
+    let (sn, cs) = th.sin_cos();
+    for p in &mut s.people {
+        let d = Vec2::new(p.x, p.y) - c;
+        p.x = c.x + cs * d.x - sn * d.y;
+        p.y = c.y + sn * d.x + cs * d.y;
+        p.yaw += th;
+    }
+    // the queue now stands down and to the left of the goal, its entry slot opens towards the
+    // top right; start beyond the queue's far end, where the shortest path runs along it
+    s.start = Pose {
+        x: 2.5,
+        y: 2.5,
+        yaw: FRAC_PI_2,
+    };
+    s
+}
+
+fn map_100() -> Scene {
+    let up = FRAC_PI_2;
+    let mut s = queue_scene(
+        100,
+        100,
+        1.0,
+        Vec2::new(50.5, 50.5),
+        &[(Vec2::new(0.0, 2.0), up), (Vec2::new(0.0, 4.0), up)],
+        None,
+    );
+    // above the queue's far end, 45 m away: plain A* walks straight down along the queue
+    s.start = Pose {
+        x: 45.5,
+        y: 95.5,
+        yaw: -FRAC_PI_2,
+    };
+    s
+}
+
+fn continuous() -> Scene {
+    let dir = 0.8f64;
+    let (u, v) = (
+        Vec2::new(dir.cos(), dir.sin()),
+        Vec2::new(-dir.sin(), dir.cos()),
+    );
+    let people: Vec<(Vec2, f64)> = [(0.8, 0.05), (1.75, -0.08), (2.6, 0.1), (3.5, 0.0)]
+        .iter()
+        .map(|&(along, side)| (u * along + v * side, dir + PI))
+        .collect();
+    let mut s = queue_scene(32, 32, 0.2, Vec2::new(1.9, 1.7), &people, None);
+    s.start = Pose {
+        x: 5.9,
+        y: 2.1,
+        yaw: PI,
+    };
+    s
+}
+
+fn room() -> Scene {
+    let mut s = walled_room();
+    s.start = Pose {
+        x: 6.5,
+        y: 4.5,
+        yaw: PI,
+    };
+    s
+}
+
+/// The preset scene of that name.
+pub fn scene(name: &str) -> Option<Scene> {
+    Some(match name {
+        "demo" => {
+            let mut s = demo_scene();
+            s.start = Pose {
+                x: 1.5,
+                y: 28.5,
+                yaw: 0.0,
+            };
+            s
+        }
+        "demo-rotated" => rotated_demo(),
+        "map-100" => map_100(),
+        "continuous" => continuous(),
+        "walled-room" => room(),
+        _ => return None,
+    })
+}

@@ -1,0 +1,234 @@
+// End-to-end tests of the page (frontend/) in Debian's chromium, driven by playwright-core,
+// against a real hplsv server started here with a copy of the shipped models.
+// Screenshots of the main states go to $HPLSV_SCREENSHOTS (default: target/screenshots).
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const bin = process.env.HPLSV_BIN || path.join(root, 'target/debug/hplsv');
+const shots = process.env.HPLSV_SCREENSHOTS || path.join(root, 'target/screenshots');
+const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+
+let server;
+let base;
+let browser;
+let page;
+let tmp;
+const consoleErrors = [];
+
+async function startServer() {
+  tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hplsv-browser-'));
+  const models = path.join(tmp, 'models');
+  fs.mkdirSync(models);
+  for (const f of fs.readdirSync(path.join(root, 'models'))) {
+    if (f.endsWith('.json') || f.endsWith('.onnx')) fs.copyFileSync(path.join(root, 'models', f), path.join(models, f));
+  }
+  server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--frontend-dir', path.join(root, 'frontend')], {
+    cwd: root,
+    stdio: ['ignore', 'pipe', 'pipe'],
+    env: { ...process.env, RUST_LOG: process.env.RUST_LOG || 'warn' },
+  });
+  let stderr = '';
+  server.stderr.on('data', (d) => (stderr += d));
+  base = await new Promise((resolve, reject) => {
+    let out = '';
+    const t = setTimeout(() => reject(new Error(`server did not start: ${stderr}`)), 30000);
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/listening on (http:\/\/\S+)/);
+      if (m) {
+        clearTimeout(t);
+        resolve(m[1]);
+      }
+    });
+    server.on('exit', (code) => reject(new Error(`server exited (${code}): ${stderr}`)));
+  });
+}
+
+async function shot(name) {
+  fs.mkdirSync(shots, { recursive: true });
+  await page.screenshot({ path: path.join(shots, `${name}.png`), fullPage: true });
+}
+
+/** Pixels of the scene canvas close to an RGB colour. */
+async function pixelsNear(hex, tol = 40) {
+  return page.evaluate(
+    ([hex, tol]) => {
+      const c = document.getElementById('scene-canvas');
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const r = parseInt(hex.slice(1, 3), 16);
+      const g = parseInt(hex.slice(3, 5), 16);
+      const b = parseInt(hex.slice(5, 7), 16);
+      let n = 0;
+      for (let k = 0; k < d.length; k += 4) {
+        if (Math.abs(d[k] - r) + Math.abs(d[k + 1] - g) + Math.abs(d[k + 2] - b) < tol) n++;
+      }
+      return n;
+    },
+    [hex, tol],
+  );
+}
+
+async function rows() {
+  return page.$$eval('#results tbody tr', (trs) =>
+    Object.fromEntries(trs.map((tr) => [tr.dataset.planner, [...tr.querySelectorAll('td')].map((td) => td.textContent)])),
+  );
+}
+
+/** Clicks Plan and waits until that plan (not an earlier one) is in the table. */
+async function planAndWait() {
+  const seq = await page.evaluate(() => window.hplsv.ui.planSeq);
+  await page.click('#plan');
+  await page.waitForFunction((seq) => window.hplsv.ui.planSeq > seq && !window.hplsv.ui.planning, seq);
+  await page.waitForFunction(() => document.querySelectorAll('#results tbody tr').length === 4);
+}
+
+before(async () => {
+  await startServer();
+  browser = await chromium.launch({
+    executablePath: chromiumPath,
+    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--disable-quic'],
+  });
+  page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  page.on('console', (m) => m.type() === 'error' && consoleErrors.push(m.text()));
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) server.kill('SIGTERM');
+  if (tmp) fs.rmSync(tmp, { recursive: true, force: true });
+});
+
+test('the page loads with the presets, the models and the first scene', async () => {
+  await page.goto(base + '/');
+  await page.waitForSelector('body[data-ready=true]');
+  const presets = await page.$$eval('#preset option', (os) => os.map((o) => o.value));
+  assert.deepEqual(presets, ['demo', 'demo-rotated', 'map-100', 'continuous', 'walled-room']);
+  const models = await page.$$eval('#model option', (os) => os.map((o) => o.value));
+  assert.ok(models.length >= 1 && models[0] !== '', `models: ${models}`);
+  assert.match(await page.textContent('#card'), /environment steps/);
+  assert.ok((await pixelsNear('#6b4f2a')) > 20, 'people are drawn');
+  assert.deepEqual(consoleErrors, [], `console errors: ${consoleErrors}`);
+  await shot('01-loaded');
+});
+
+test('the demo preset plans with all four planners: astar cuts the queue, oracle does not', async () => {
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30 && window.hplsv.store.scene.people.length === 2);
+  await planAndWait();
+  const r = await rows();
+  assert.deepEqual(Object.keys(r).sort(), ['astar', 'hplsv', 'oracle', 'proxemic']);
+  for (const p of Object.keys(r)) assert.equal(r[p][0], 'yes', `${p} found a path`);
+  assert.ok(Number(r.astar[2]) > 0, `astar violates the queue: ${r.astar}`);
+  assert.equal(Number(r.oracle[2]), 0, `oracle does not: ${r.oracle}`);
+  assert.equal(Number(r.hplsv[2]), 0, `hplsv does not: ${r.hplsv}`);
+  // each path is drawn in its colour
+  for (const [name, colour] of [['astar', '#d62728'], ['oracle', '#2ca02c'], ['hplsv', '#1f77b4']]) {
+    assert.ok((await pixelsNear(colour, 30)) > 30, `${name}'s path is drawn`);
+  }
+  assert.equal(await page.locator('#path-legend .key').count(), 4);
+  assert.ok((await pixelsNear('#e6a08a', 60)) > 50, 'the queue zone is drawn');
+  await shot('02-demo-plans');
+});
+
+test('the cost map can be toggled on and off', async () => {
+  const darkBefore = await pixelsNear('#14000a', 30);
+  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);
+  await page.check('#show-cost');
+  await costPlan;
+  await page.waitForFunction(() => window.hplsv.ui.costMap !== null);
+  await page.waitForTimeout(100);
+  assert.ok(await page.isVisible('#cost-legend'));
+  const darkOn = await pixelsNear('#14000a', 30);
+  assert.ok(darkOn > darkBefore + 100, `dark cost cells appear: ${darkBefore} → ${darkOn}`);
+  await page.check('#cost-path-only');
+  await shot('03-cost-map');
+  assert.ok((await pixelsNear('#d62728', 30)) < 5, 'only the hplsv path on top of its cost map');
+  await page.uncheck('#cost-path-only');
+  await page.uncheck('#show-cost');
+  assert.ok(!(await page.isVisible('#cost-legend')));
+  assert.ok((await pixelsNear('#14000a', 30)) < darkOn / 4, 'the cost map is hidden again');
+});
+
+test('moving a person re-plans', async () => {
+  await page.check('input[name=tool][value=person]');
+  const before = await rows();
+  const from = await page.evaluate(() => {
+    const { store, renderer } = window.hplsv;
+    const p = store.scene.people[1];
+    const c = renderer.toCanvas(p.x, p.y);
+    const r = document.getElementById('scene-canvas').getBoundingClientRect();
+    const to = renderer.toCanvas(p.x + 6, p.y - 2);
+    return { x: r.left + c.x, y: r.top + c.y, tx: r.left + to.x, ty: r.top + to.y, px: p.x };
+  });
+  const replanned = page.waitForResponse((res) => res.url().endsWith('/v1/plan'));
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move((from.x + from.tx) / 2, (from.y + from.ty) / 2, { steps: 4 });
+  await page.mouse.move(from.tx, from.ty, { steps: 4 });
+  await page.mouse.up();
+  await replanned;
+  await page.waitForFunction((px) => Math.abs(window.hplsv.store.scene.people[1].x - px - 6) < 0.6, from.px);
+  await page.waitForFunction((b) => JSON.stringify([...document.querySelectorAll('#results tbody tr')].map((tr) => [...tr.querySelectorAll('td')].map((td) => td.textContent))) !== b, JSON.stringify(Object.values(before)));
+  const after = await rows();
+  assert.notDeepEqual(after, before, 'the table shows the new plans');
+  await shot('04-person-moved');
+});
+
+test('a tiny training job runs to the end and its model can be picked', async () => {
+  await page.fill('#train-steps', '3000');
+  await page.fill('#train-seed', '5');
+  await page.click('#train-start');
+  await page.waitForSelector('#train-status:has-text("running")', { timeout: 20000 });
+  await page.waitForSelector('#train-use:not([hidden])', { timeout: 180000 });
+  const status = await page.textContent('#train-status');
+  assert.match(status, /succeeded/);
+  assert.equal(await page.$eval('#train-progress', (p) => p.value), 1);
+  const id = await page.evaluate(() => window.hplsv.ui.job.model_id);
+  assert.ok((await page.$$eval('#model option', (os) => os.map((o) => o.value))).includes(id));
+  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().model === id);
+  await page.click('#train-use');
+  await planned;
+  assert.equal(await page.$eval('#model', (s) => s.value), id);
+  await page.waitForFunction((id) => document.querySelector('#results tbody tr[data-planner=hplsv]')?.textContent.includes(id), id);
+  await shot('05-trained');
+});
+
+test('API errors are shown next to what caused them', async () => {
+  // a training request the API refuses (422, field steps)
+  await page.fill('#train-steps', '0');
+  await page.click('#train-start');
+  await page.waitForSelector('#train-error:not([hidden])');
+  assert.match(await page.textContent('#train-error'), /422.*steps/s);
+  // a start inside an obstacle: every plan is refused (422, field start)
+  await page.check('input[name=tool][value=paint]');
+  const at = await page.evaluate(() => {
+    const { store, renderer } = window.hplsv;
+    const s = store.scene.start;
+    const c = renderer.toCanvas(s.x, s.y);
+    const r = document.getElementById('scene-canvas').getBoundingClientRect();
+    return { x: r.left + c.x, y: r.top + c.y };
+  });
+  await page.mouse.click(at.x, at.y);
+  await page.waitForSelector('#plan-error:not([hidden])');
+  assert.match(await page.textContent('#plan-error'), /422.*field start/s);
+  await shot('06-api-error');
+});
+
+test('the page fits a narrow screen', async () => {
+  await page.setViewportSize({ width: 420, height: 900 });
+  await page.waitForTimeout(300);
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 1, `no horizontal scrolling (${overflow}px too wide)`);
+  await shot('07-narrow');
+  assert.deepEqual(consoleErrors.filter((e) => !/status of 422/.test(e)), []);
+});

@@ -172,7 +172,12 @@ function syncSceneControls() {
   $('map-width').value = m.width;
   $('map-height').value = m.height;
   $('map-res').value = m.resolution;
-  $('start-yaw').value = Math.round((store.scene.start.yaw * 180) / Math.PI);
+  const { start, goal } = store.scene;
+  $('start-x').value = start.x.toFixed(2);
+  $('start-y').value = start.y.toFixed(2);
+  $('start-yaw').value = Math.round((start.yaw * 180) / Math.PI);
+  $('goal-x').value = goal.x.toFixed(2);
+  $('goal-y').value = goal.y.toFixed(2);
   renderPeople();
 }
 
@@ -458,10 +463,18 @@ function followJob(id) {
 
 async function cancelTraining() {
   if (!ui.job) return;
+  const id = ui.job.id;
+  $('train-cancel').disabled = true;
   try {
-    renderJob(await api.cancelJob(ui.job.id));
+    // the DELETE answers "running" (cancelling); the final state comes by the event stream,
+    // possibly before this answer, so the answer must not overwrite it
+    await api.cancelJob(id);
+    if (ui.job.id === id && ui.job.state === 'running') {
+      $('train-status').textContent += ' — cancelling…';
+    }
   } catch (e) {
     showError($('train-error'), e);
+    if (ui.job.state === 'running') $('train-cancel').disabled = false;
   }
 }
 
@@ -560,6 +573,18 @@ function bind() {
     $('preset-about').textContent = o ? o.dataset.description : '';
   });
   $('load-preset').addEventListener('click', () => loadPreset($('preset').value));
+  // start and goal from the keyboard; the server says what is wrong with a bad pose
+  $('pose-form').addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    const v = ['start-x', 'start-y', 'start-yaw', 'goal-x', 'goal-y'].map((id) => Number($(id).value));
+    if (!v.every(Number.isFinite)) {
+      showError($('scene-error'), new Error('start and goal need numbers'));
+      return;
+    }
+    showError($('scene-error'), null);
+    store.setStart(v[0], v[1], (v[2] * Math.PI) / 180);
+    store.setGoal(v[3], v[4]);
+  });
   $('start-yaw').addEventListener('change', () => {
     const d = Number($('start-yaw').value);
     if (Number.isFinite(d)) store.setStart(store.scene.start.x, store.scene.start.y, (d * Math.PI) / 180);

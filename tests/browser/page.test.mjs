@@ -203,6 +203,44 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   await shot('05-trained');
 });
 
+test('a running job can be cancelled', async () => {
+  await page.fill('#train-steps', '2000000');
+  await page.click('#train-start');
+  await page.waitForSelector('#train-status:has-text("running")', { timeout: 20000 });
+  await page.click('#train-cancel');
+  await page.waitForSelector('#train-status:has-text("cancelled")', { timeout: 30000 });
+  assert.ok(await page.isDisabled('#train-cancel'));
+  assert.ok(await page.isEnabled('#train-start'));
+});
+
+test('a scene exported as JSON imports back unchanged, and a broken file is refused in words', async () => {
+  await page.selectOption('#preset', 'walled-room');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 40);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+  const file = path.join(tmp, 'scene.json');
+  await download.saveAs(file);
+  const exported = JSON.parse(fs.readFileSync(file, 'utf8'));
+  assert.equal(exported.map.data.length, 40 * 30);
+  assert.equal(exported.people.length, 3);
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await page.setInputFiles('#import', file);
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 40);
+  assert.deepEqual(await page.evaluate(() => window.hplsv.store.toJSON()), exported);
+  await planAndWait();
+  assert.equal((await rows()).oracle[0], 'yes');
+  await page.setInputFiles('#import', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"map": {"width": 3}') });
+  await page.waitForSelector('#scene-error:not([hidden])');
+  assert.match(await page.textContent('#scene-error'), /broken\.json/);
+  // nothing changed
+  assert.deepEqual(await page.evaluate(() => window.hplsv.store.toJSON()), exported);
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+});
+
 test('API errors are shown next to what caused them', async () => {
   // a training request the API refuses (422, field steps)
   await page.fill('#train-steps', '0');

@@ -208,9 +208,9 @@ fn features_are_ego_centric() {
         assert!((x - y).abs() < 1e-6, "line block {line:?}");
     }
     // the queue frame: step 0.5 m; the agent is 2 m along v (= −x) from the goal; a forward
-    // move goes −0.5 m along v
-    let qf = &a[44..49];
-    let want = [0.5, 0.0, 2.0, 0.0, -0.5];
+    // move goes −0.5 m along v; 2 − 0.5 m outside the band, 2 − 0.25 m beside the slot
+    let qf = &a[44..51];
+    let want = [0.5, 0.0, 2.0, 0.0, -0.5, 1.5, 1.75];
     for (x, y) in qf.iter().zip(want) {
         assert!((x - y).abs() < 1e-6, "queue-frame block {qf:?}");
     }

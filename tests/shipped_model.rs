@@ -16,8 +16,8 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
     let reg = ModelRegistry::open(&dir, common::ort());
     assert!(reg.refused().is_empty(), "{:?}", reg.refused());
     let m = reg
-        .get("queue-v2")
-        .expect("models/queue-v2.json is shipped");
+        .get("queue-v3")
+        .expect("models/queue-v3.json is shipped");
     assert!(m.is_available());
     let t = &m.card.training;
     for k in [
@@ -41,7 +41,7 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
         &svc,
         &sets(11, 10),
         &[PlannerKind::Astar, PlannerKind::Oracle, PlannerKind::Hplsv],
-        Some("queue-v2"),
+        Some("queue-v3"),
         &Default::default(),
     );
     let (mut cut_astar, mut cut_hplsv) = (0.0, 0.0);
@@ -79,7 +79,7 @@ fn shipped_model_meets_the_cut_rate_bound_on_the_seeded_evaluation_sets() {
         &svc,
         &sets(7, 40),
         &[PlannerKind::Oracle, PlannerKind::Hplsv],
-        Some("queue-v2"),
+        Some("queue-v3"),
         &Default::default(),
     );
     let hplsv: Vec<_> = rows.iter().filter(|r| r.planner == "hplsv").collect();

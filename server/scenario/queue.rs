@@ -22,19 +22,23 @@ pub const PER_SLOT: usize = 6;
 /// direction of the nearest segment, each as ego-frame (cos, sin).
 pub const LINE: usize = 8;
 /// Values of the queue-frame block after the line block: the length of a forward move, the
-/// agent's position relative to the goal along u and v, and the forward move's displacement
-/// along u and v. In this frame the entry slot is a box, and where a forward (or backward)
-/// move lands is a sum (or difference) of inputs.
-pub const QFRAME: usize = 5;
+/// agent's position relative to the goal along u and v, the forward move's displacement along
+/// u and v, and where the agent is relative to the zone's edges: the distance to the polyline
+/// minus the margin (≤ 0 within the band), and max(u, |v| − slot half width) (≤ 0 in the
+/// entry slot). In this frame the entry slot is a box, and where a forward (or backward) move
+/// lands is a sum (or difference) of inputs.
+pub const QFRAME: usize = 7;
 /// v2 added the ego-frame Cartesian coordinates: the same information as the polar pair, but a
 /// small ReLU network needs them to tell where a step lands relative to the queue.
 /// v3 added the queue-line block: the distance to a polyline is a min over segments of a
 /// piecewise function of both endpoints, which a small network learns only roughly from the
 /// endpoints alone, and roughly is not enough at 0.1–0.2 m cells; and the queue-frame block,
 /// with the length of a move, which the ego-centric features cannot tell apart on a diagonal.
+/// v4 added the two edge distances: the zone's edges at the entry slot are 0.25 m from the
+/// goal, and a cell centre a few centimetres inside them was priced like one outside.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: "queue-ego",
-    version: 3,
+    version: 4,
     dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME,
     slots: SLOTS,
 };
@@ -240,21 +244,27 @@ pub fn feature_scale() -> Vec<f32> {
     for k in [o + 1, o + 2] {
         s[k] = 0.25;
     }
+    // the edge distances matter at centimetres: stretch them
+    s[o + 5] = 4.0;
+    s[o + 6] = 4.0;
     s
 }
 
-/// Writes the `queue-ego` v3 features (see `docs/model-contract.md`):
+/// Writes the `queue-ego` v4 features (see `docs/model-contract.md`):
 /// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
 /// x_k, y_k, then the line block: present, d_l, x_l, y_l, cos θ_u, sin θ_u, cos θ_seg,
-/// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v]`, distances in metres, bearings relative to the agent's heading, x ahead and y to
-/// the left of the agent, slots in queue order, absent slots all zero, the line block all zero
-/// when nobody queues. The line block reads the whole queue, beyond the first five.
+/// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v, band, slot]`, distances
+/// in metres, bearings relative to the agent's heading, x ahead and y to the left of the agent,
+/// slots in queue order, absent slots all zero, the line and queue-frame blocks all zero when
+/// nobody queues. The line block reads the whole queue, beyond the first five. `zone` is the
+/// zone's (margin, entry slot half width).
 pub fn write_features(
     pos: Vec2,
     yaw: f64,
     resolution: f64,
     goal: Vec2,
     members: &[Vec2],
+    zone: (f64, f64),
     out: &mut [f32],
 ) {
     debug_assert_eq!(out.len(), LAYOUT.dim);
@@ -314,6 +324,10 @@ pub fn write_features(
     out[o + 2] = d.dot(&v) as f32;
     out[o + 3] = fwd.dot(&u) as f32;
     out[o + 4] = fwd.dot(&v) as f32;
+    // the zone's own edges, so that a model follows a request's `margin` and `entry_half_width`
+    let (margin, half) = zone;
+    out[o + 5] = (dist - margin) as f32;
+    out[o + 6] = d.dot(&u).max(d.dot(&v).abs() - half) as f32;
 }
 
 impl SocialScene for Queue {
@@ -326,7 +340,15 @@ impl SocialScene for Queue {
     }
 
     fn features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
-        write_features(pos, yaw, resolution, self.goal, &self.members, out);
+        write_features(
+            pos,
+            yaw,
+            resolution,
+            self.goal,
+            &self.members,
+            (self.zone.margin, self.zone.entry_half_width),
+            out,
+        );
     }
 
     fn members(&self) -> Vec<usize> {

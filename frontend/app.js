@@ -2,7 +2,7 @@
 // in scene.js, HTTP in api.js, canvas work in draw.js and plot.js.
 
 import { api, ApiError } from './api.js';
-import { SceneStore } from './scene.js';
+import { SceneStore, checkScene } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, drawColourScale } from './draw.js';
 import { drawCurve } from './plot.js';
 
@@ -480,17 +480,23 @@ async function cancelTraining() {
 
 // ---------------------------------------------------------------- presets, import, export
 
+/** Swaps in a whole new scene: what was planned for the old one goes. A bad scene throws
+ * before anything changes. */
+function replaceScene(scene, why) {
+  checkScene(scene);
+  ui.selected = null;
+  ui.plans = {};
+  ui.costMap = null;
+  ui.zone = null;
+  ui.planErrors = {};
+  renderResults();
+  store.load(scene, why);
+  showError($('scene-error'), null);
+}
+
 async function loadPreset(name) {
   try {
-    const s = await api.scene(name);
-    ui.selected = null;
-    ui.plans = {};
-    ui.costMap = null;
-    ui.zone = null;
-    ui.planErrors = {};
-    renderResults();
-    store.load(s, 'preset');
-    showError($('scene-error'), null);
+    replaceScene(await api.scene(name), 'preset');
   } catch (e) {
     showError($('scene-error'), e);
   }
@@ -535,14 +541,7 @@ async function importScene(file) {
     } catch (e) {
       throw new Error(`${file.name} is not JSON: ${e.message}`);
     }
-    ui.selected = null;
-    ui.plans = {};
-    ui.costMap = null;
-    ui.zone = null;
-    ui.planErrors = {};
-    renderResults();
-    store.load(data, 'import');
-    showError($('scene-error'), null);
+    replaceScene(data, 'import');
   } catch (e) {
     showError($('scene-error'), new Error(`Cannot import ${file.name}: ${e.message}`));
   }

@@ -171,6 +171,17 @@ fn q_s_bootstraps_on_q_t_greedy_action_not_its_own_max() {
     assert_eq!((t.q_s[1], t.q_t[1], t.q_n[1]), (-1.0, -0.5, 0.5));
 }
 
+/// A 3-feature agent with 16 made-up transitions in its replay.
+fn filled_dqn(cfg: DqnConfig) -> Dqn {
+    let mut d = Dqn::new(3, cfg, 1);
+    for k in 0..16 {
+        let v = k as f32 / 16.0;
+        d.replay
+            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false, 0.9);
+    }
+    d
+}
+
 #[test]
 fn target_networks_follow_every_target_every_updates() {
     let cfg = DqnConfig {
@@ -180,12 +191,7 @@ fn target_networks_follow_every_target_every_updates() {
         target_every: 3,
         ..DqnConfig::default()
     };
-    let mut d = Dqn::new(3, cfg, 1);
-    for k in 0..16 {
-        let v = k as f32 / 16.0;
-        d.replay
-            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false, 0.9);
-    }
+    let mut d = filled_dqn(cfg);
     let before = d.q_t.target.clone();
     d.update();
     d.update();
@@ -253,12 +259,7 @@ fn the_polyak_average_trails_the_online_weights_and_is_what_training_returns() {
         polyak: 0.1,
         ..DqnConfig::default()
     };
-    let mut d = Dqn::new(3, cfg, 1);
-    for k in 0..16 {
-        let v = k as f32 / 16.0;
-        d.replay
-            .push(&[v, 1.0 - v, 0.5], k % 4, v, -v, &[v, v, v], false, 0.9);
-    }
+    let mut d = filled_dqn(cfg);
     let start = d.q_s.online.clone();
     d.update();
     let avg = d.q_s.average.clone().expect("polyak > 0 keeps an average");

@@ -25,37 +25,62 @@ pub struct PresetInfo {
     pub description: &'static str,
 }
 
-const PRESETS: [PresetInfo; 5] = [
-    PresetInfo {
-        name: "demo",
-        title: "The paper's 30×30 demo",
-        description: "Two people queue above the goal at 1 m cells, as in the paper's Figure 1; the start is at the top left, where the shortest path cuts the queue.",
-    },
-    PresetInfo {
-        name: "demo-rotated",
-        title: "The demo, rotated",
-        description: "The demo queue turned by 135°: the queue stands down and to the left of the goal, its entry slot opens to the top right.",
-    },
-    PresetInfo {
-        name: "map-100",
-        title: "100×100 map",
-        description: "The demo queue in the middle of a 100×100 map at 1 m, as in the paper's Figure 2a, with the start far beyond its end.",
-    },
-    PresetInfo {
-        name: "continuous",
-        title: "0.2 m continuous scene",
-        description: "Four people queueing diagonally with uneven spacing in a 6.4 m window at 0.2 m cells.",
-    },
-    PresetInfo {
-        name: "walled-room",
-        title: "Walled room",
-        description: "An 8×6 m room at 0.2 m cells with a door on the left; the queue stands along the bottom wall.",
-    },
+const PRESETS: [(PresetInfo, fn() -> Scene); 5] = [
+    (
+        PresetInfo {
+            name: "demo",
+            title: "The paper's 30×30 demo",
+            description: "Two people queue above the goal at 1 m cells, as in the paper's Figure 1; the start is at the top left, where the shortest path cuts the queue.",
+        },
+        demo,
+    ),
+    (
+        PresetInfo {
+            name: "demo-rotated",
+            title: "The demo, rotated",
+            description: "The demo queue turned by 135°: the queue stands down and to the left of the goal, its entry slot opens to the top right.",
+        },
+        rotated_demo,
+    ),
+    (
+        PresetInfo {
+            name: "map-100",
+            title: "100×100 map",
+            description: "The demo queue in the middle of a 100×100 map at 1 m, as in the paper's Figure 2a, with the start far beyond its end.",
+        },
+        map_100,
+    ),
+    (
+        PresetInfo {
+            name: "continuous",
+            title: "0.2 m continuous scene",
+            description: "Four people queueing diagonally with uneven spacing in a 6.4 m window at 0.2 m cells.",
+        },
+        continuous,
+    ),
+    (
+        PresetInfo {
+            name: "walled-room",
+            title: "Walled room",
+            description: "An 8×6 m room at 0.2 m cells with a door on the left; the queue stands along the bottom wall.",
+        },
+        room,
+    ),
 ];
 
 /// Every preset, in the page's order.
-pub fn list() -> &'static [PresetInfo] {
-    &PRESETS
+pub fn list() -> Vec<PresetInfo> {
+    PRESETS.iter().map(|(info, _)| info.clone()).collect()
+}
+
+fn demo() -> Scene {
+    let mut s = demo_scene();
+    s.start = Pose {
+        x: 1.5,
+        y: 28.5,
+        yaw: 0.0,
+    };
+    s
 }
 
 fn rotated_demo() -> Scene {
@@ -129,20 +154,8 @@ fn room() -> Scene {
 
 /// The preset scene of that name.
 pub fn scene(name: &str) -> Option<Scene> {
-    Some(match name {
-        "demo" => {
-            let mut s = demo_scene();
-            s.start = Pose {
-                x: 1.5,
-                y: 28.5,
-                yaw: 0.0,
-            };
-            s
-        }
-        "demo-rotated" => rotated_demo(),
-        "map-100" => map_100(),
-        "continuous" => continuous(),
-        "walled-room" => room(),
-        _ => return None,
-    })
+    PRESETS
+        .iter()
+        .find(|(info, _)| info.name == name)
+        .map(|(_, build)| build())
 }

@@ -35,7 +35,7 @@ pub struct SceneList {
 )]
 async fn list_scenes() -> Json<SceneList> {
     Json(SceneList {
-        scenes: presets::list().to_vec(),
+        scenes: presets::list(),
     })
 }
 

@@ -195,3 +195,64 @@ fn hplsv_plans_through_the_service_and_caches_the_cost_map() {
         Err(hplsv::planner::PlanError::UnknownModel(_))
     ));
 }
+
+/// A model that says every action leads into the zone: Q_s = −k_s everywhere.
+struct AlwaysCuts;
+
+impl QsModel for AlwaysCuts {
+    fn q_values(&self, _obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
+        Ok(vec![-1.0; rows * 4])
+    }
+}
+
+#[test]
+fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
+    use hplsv::lattice::{Action, HEADINGS, State, apply};
+    use hplsv::search::TransitionCost;
+    let scene = demo_scene((2.5, 2.5));
+    let geo = Geometry {
+        width: 30,
+        height: 30,
+        resolution: 1.0,
+        origin: Vec2::zeros(),
+    };
+    let goal = Vec2::new(15.5, 15.5);
+    let q = Queue::new(goal, &scene.people, 1.0, &ScenarioParams::default());
+    let input = BuildInput {
+        geometry: &geo,
+        goal,
+        goal_cell: (15, 15),
+        people: &scene.people,
+        social: &q,
+    };
+    let map = Hplsv {
+        model: Arc::new(AlwaysCuts),
+        model_key: "cuts".into(),
+        k_s: 1.0,
+        horizon_m: 3.0,
+        feature_dim: LAYOUT.dim,
+    }
+    .build(&input)
+    .unwrap();
+    let (mut into_goal, mut elsewhere) = (0, 0);
+    for (i, j) in map.region.iter() {
+        for h in 0..HEADINGS {
+            for a in Action::ALL {
+                let Some(n) = apply(State { i, j, h }, a, geo.width, geo.height) else {
+                    continue;
+                };
+                let c = map.cost(i, j, h, a.index());
+                if (n.i, n.j) == (15, 15) {
+                    assert_eq!(c, 0.0, "{a:?} from ({i},{j},{h})");
+                    into_goal += 1;
+                } else {
+                    assert_eq!(c, 1.0, "{a:?} from ({i},{j},{h})");
+                    elsewhere += 1;
+                }
+            }
+        }
+    }
+    // 8 neighbours' forward/backward moves that land on the goal, and the goal's own turns
+    assert_eq!(into_goal, 8 * 2 + HEADINGS * 2);
+    assert!(elsewhere > 1000);
+}

@@ -4,8 +4,8 @@
 use std::sync::Arc;
 
 use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
-use crate::grid::Vec2;
-use crate::lattice::{ACTIONS, HEADINGS, yaw_of};
+use crate::grid::{Geometry, Vec2};
+use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
 
 /// c_s from Q_s: Q̂_s = clamp(1 + Q_s/k_s, 0, 1) is 1 minus the expected discounted number
@@ -13,6 +13,31 @@ use crate::model::QsModel;
 #[inline]
 pub fn cost_from_q(q: f32, k_s: f32) -> f32 {
     1.0 - (1.0 + q / k_s).clamp(0.0, 1.0)
+}
+
+/// Sets c_s = 0 on every transition that ends in the goal cell. Reaching the goal ends the
+/// episode and the goal cell never violates the zone, so the value Q_s is trained towards there
+/// is exactly r_s = 0; the network only approximates it, and at fine resolutions its blur over
+/// the zone right beside the goal charged the last step 0.1–0.2, enough to make short plans
+/// loop rather than enter.
+fn zero_into_goal(map: &mut SocialCostMap, geo: &Geometry, goal_cell: (usize, usize)) {
+    let (gi, gj) = goal_cell;
+    for j in gj.saturating_sub(1)..=(gj + 1).min(geo.height - 1) {
+        for i in gi.saturating_sub(1)..=(gi + 1).min(geo.width - 1) {
+            let Some(local) = map.region.local(i, j) else {
+                continue;
+            };
+            for h in 0..HEADINGS {
+                let s = State { i, j, h };
+                let costs = map.slot(local, h);
+                for a in Action::ALL {
+                    if apply(s, a, geo.width, geo.height).is_some_and(|n| (n.i, n.j) == goal_cell) {
+                        costs[a.index()] = 0.0;
+                    }
+                }
+            }
+        }
+    }
 }
 
 pub struct Hplsv {
@@ -66,6 +91,7 @@ impl CostProvider for Hplsv {
             *c = cost_from_q(qv, k_s);
         }
         debug_assert_eq!(map.costs.len(), rows * ACTIONS);
+        zero_into_goal(&mut map, geo, input.goal_cell);
         Ok(map)
     }
 }

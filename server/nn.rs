@@ -69,10 +69,8 @@ impl Mlp {
         let mut x = DMatrix::from_column_slice(d, rows, obs);
         let last = self.layers.len() - 1;
         for (k, l) in self.layers.iter().enumerate() {
-            let mut y = &l.w * &x;
-            for mut col in y.column_iter_mut() {
-                col += &l.b;
-            }
+            let mut y = matmul(&l.w, false, &x, false);
+            add_bias(&mut y, &l.b);
             if k < last {
                 y.apply(|v| *v = v.max(0.0));
             }
@@ -207,6 +205,49 @@ pub struct Cache {
     pre: Vec<DMatrix<f32>>,
 }
 
+/// op(a) · op(b), where op transposes when asked, by one `sgemm` on strided views. nalgebra's `*`
+/// runs a scalar loop when a side is ≤ 5 (the 4-action output layer, both ways) and copies every
+/// `.transpose()`; those were a quarter of a training update.
+fn matmul(a: &DMatrix<f32>, ta: bool, b: &DMatrix<f32>, tb: bool) -> DMatrix<f32> {
+    // column-major: (r, c) at r + c·nrows
+    let view = |m: &DMatrix<f32>, t: bool| {
+        let (rs, cs) = (1isize, m.nrows() as isize);
+        if t {
+            (m.ncols(), m.nrows(), cs, rs)
+        } else {
+            (m.nrows(), m.ncols(), rs, cs)
+        }
+    };
+    let (m, k, rsa, csa) = view(a, ta);
+    let (k2, n, rsb, csb) = view(b, tb);
+    assert_eq!(k, k2, "matmul: inner dimensions differ");
+    let mut c = DMatrix::<f32>::zeros(m, n);
+    if m == 0 || n == 0 {
+        return c;
+    }
+    // SAFETY: the pointers and strides describe the three matrices' own buffers, which hold
+    // m×k, k×n and m×n elements, and `c` is not aliased
+    unsafe {
+        matrixmultiply::sgemm(
+            m,
+            k,
+            n,
+            1.0,
+            a.as_ptr(),
+            rsa,
+            csa,
+            b.as_ptr(),
+            rsb,
+            csb,
+            0.0,
+            c.as_mut_ptr(),
+            1,
+            m as isize,
+        );
+    }
+    c
+}
+
 fn add_bias(y: &mut DMatrix<f32>, b: &DVector<f32>) {
     for mut col in y.column_iter_mut() {
         col += b;
@@ -219,7 +260,7 @@ impl Mlp {
         let last = self.layers.len() - 1;
         let mut cur = x.clone();
         for (k, l) in self.layers.iter().enumerate() {
-            let mut y = &l.w * &cur;
+            let mut y = matmul(&l.w, false, &cur, false);
             add_bias(&mut y, &l.b);
             if k < last {
                 y.apply(|v| *v = v.max(0.0));
@@ -236,7 +277,7 @@ impl Mlp {
         let mut pre = Vec::with_capacity(last);
         let mut cur = x;
         for (k, l) in self.layers.iter().enumerate() {
-            let mut y = &l.w * &cur;
+            let mut y = matmul(&l.w, false, &cur, false);
             add_bias(&mut y, &l.b);
             inputs.push(cur);
             if k < last {
@@ -255,10 +296,10 @@ impl Mlp {
         let mut delta = dout;
         for k in (0..n).rev() {
             let l = &self.layers[k];
-            let dw = &delta * cache.inputs[k].transpose();
+            let dw = matmul(&delta, false, &cache.inputs[k], true);
             let db = delta.column_sum();
             if k > 0 {
-                let mut d_in = l.w.transpose() * &delta;
+                let mut d_in = matmul(&l.w, true, &delta, false);
                 let z = &cache.pre[k - 1];
                 d_in.zip_apply(z, |d, z| {
                     if z <= 0.0 {
@@ -347,14 +388,19 @@ impl Adam {
         let (b1, b2) = (self.beta1, self.beta2);
         let c1 = 1.0 - b1.powi(self.t);
         let c2 = 1.0 - b2.powi(self.t);
-        let lr = self.lr;
-        let eps = self.eps;
+        let (lr, eps) = (self.lr, self.eps);
+        let (inv_c1, inv_c2) = (1.0 / c1, 1.0 / c2);
+        // The moments of weights whose gradient is always 0 (inputs that are 0 in every sample,
+        // such as absent person slots) decay geometrically into subnormal floats, and x86 takes
+        // a ~100-cycle assist on each of those: Adam was 40 % of an update. Flushing them to 0
+        // changes nothing measurable (they are below 1.2e-38) and keeps the loop packed.
+        let flush = |x: f32| if x.abs() < f32::MIN_POSITIVE { 0.0 } else { x };
         let upd = |p: &mut [f32], g: &[f32], m: &mut [f32], v: &mut [f32]| {
-            for k in 0..p.len() {
-                let gk = g[k] * scale;
-                m[k] = b1 * m[k] + (1.0 - b1) * gk;
-                v[k] = b2 * v[k] + (1.0 - b2) * gk * gk;
-                p[k] -= lr * (m[k] / c1) / ((v[k] / c2).sqrt() + eps);
+            for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+                let g = flush(g * scale);
+                *m = flush(b1 * *m + (1.0 - b1) * g);
+                *v = flush(b2 * *v + (1.0 - b2) * g * g);
+                *p -= lr * (*m * inv_c1) / ((*v * inv_c2).sqrt() + eps);
             }
         };
         for (((l, g), m), v) in net

@@ -214,6 +214,38 @@ fn features_are_ego_centric() {
     for (x, y) in qf.iter().zip(want) {
         assert!((x - y).abs() < 1e-6, "queue-frame block {qf:?}");
     }
+    // the moves block: the same edge distances where a forward and a backward move land,
+    // squashed by tanh(d / 0.1 m). Beside the queue, a forward move lands 0.2 m inside the band
+    // and 0.05 m beside the slot; a backward one lands far outside.
+    let moves = |pos: Vec2, yaw: f64| {
+        let mut f = vec![0.0f32; queue::LAYOUT.dim];
+        q.features(pos, yaw, 0.5, &mut f);
+        f[51..55].to_vec()
+    };
+    let t = |d: f64| (d / queue::MOVES_EDGE_M).tanh() as f32;
+    let cases = [
+        (
+            Vec2::new(1.2, 0.0),
+            0.0,
+            [t(-0.2), t(0.05), t(0.8), t(1.05)],
+        ),
+        // from below the goal, facing it: forward lands on the band's edge inside the slot
+        (
+            Vec2::new(2.0, -1.0),
+            HALF_PI,
+            [t(0.0), t(-0.25), t(1.0), t(-0.25)],
+        ),
+    ];
+    for (pos, yaw, want) in cases {
+        let got = moves(pos, yaw);
+        for (x, y) in got.iter().zip(want) {
+            assert!(
+                (x - y).abs() < 1e-5,
+                "moves block at {pos:?}: {got:?} vs {want:?}"
+            );
+        }
+    }
+    assert_eq!(queue::LAYOUT.dim, 55);
     let mut diag = vec![0.0f32; queue::LAYOUT.dim];
     q.features(
         Vec2::new(0.0, 0.0),

@@ -1,6 +1,7 @@
 //! Evaluation: every planner on seeded scene sets that mirror the paper's experiments (the
-//! 30×30 demo, a 100×100 map, 0.2 m continuous scenes) plus rotated and bent queues and a
-//! walled room, each from many starts; a table per set and planner.
+//! 30×30 demo, a 100×100 map, 0.2 m continuous scenes) plus rotated and bent queues, a walled
+//! room and continuous scenes at both ends of the 0.1–1 m range, each from many starts; a table
+//! per set and planner.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -109,6 +110,29 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
         name: "walled room".into(),
         scenes: starts_for(&mut rng, room, per, 0.6),
     });
+
+    // the ends of the resolution range one model serves: 0.1 m cells, and 0.5–1 m cells
+    for (name, resolutions, window_m) in [
+        ("continuous 0.1 m", vec![0.1], [5.0, 6.0]),
+        ("continuous 0.5–1 m", vec![0.5, 0.75, 1.0], [12.0, 20.0]),
+    ] {
+        let cfg = SceneConfig {
+            resolutions,
+            window_m,
+            wall_prob: 0.0,
+            bend_deg: 10.0,
+            ..SceneConfig::default()
+        };
+        let mut scenes = Vec::new();
+        for _ in 0..per.div_ceil(5) {
+            let sc = random_scene(&mut rng, &cfg);
+            scenes.extend(starts_for(&mut rng, sc, 5, 0.7));
+        }
+        out.push(EvalSet {
+            name: name.into(),
+            scenes,
+        });
+    }
     out
 }
 

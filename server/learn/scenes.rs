@@ -19,7 +19,8 @@ pub struct SceneConfig {
     pub demo_fraction: f64,
     /// The first this many demo episodes start at the bottom left, as in the paper.
     pub demo_fixed_start_episodes: u64,
-    /// Resolutions (m/cell) drawn uniformly for random scenes.
+    /// Resolutions (m/cell) for random scenes, each entry drawn equally often (so a value
+    /// listed twice comes up twice as often).
     pub resolutions: Vec<f64>,
     /// Side of a random scene's window, metres (uniform in [min, max]).
     pub window_m: [f64; 2],
@@ -45,7 +46,11 @@ impl Default for SceneConfig {
         SceneConfig {
             demo_fraction: 0.2,
             demo_fixed_start_episodes: 20,
-            resolutions: vec![0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.75, 1.0],
+            // coarse scenes have few cells, so their episodes are short and give few
+            // transitions: at uniform odds 0.75–1 m models cut 2–6 % of coarse paths
+            resolutions: vec![
+                0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.5, 0.75, 0.75, 0.75, 1.0, 1.0, 1.0,
+            ],
             window_m: [6.0, 10.0],
             cells: [16, 64],
             queue_len: [2, 5],

@@ -29,7 +29,7 @@ pub struct CardDefaults {
 impl Default for CardDefaults {
     fn default() -> Self {
         CardDefaults {
-            w: 3.0,
+            w: 5.0,
             k_thresh: 0.5,
             horizon_m: 3.0,
         }
@@ -60,7 +60,7 @@ impl Default for TrainConfig {
             id: "queue-model".into(),
             description: "Q_s of a DQN trained on the queue scenario".into(),
             seed: 1,
-            steps: 400_000,
+            steps: 500_000,
             max_episode_steps: 150,
             rewards: Rewards::default(),
             scenes: SceneConfig::default(),

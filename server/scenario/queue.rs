@@ -28,6 +28,15 @@ pub const LINE: usize = 8;
 /// entry slot). In this frame the entry slot is a box, and where a forward (or backward) move
 /// lands is a sum (or difference) of inputs.
 pub const QFRAME: usize = 7;
+/// Values of the moves block after the queue-frame block: the same two edge distances (band,
+/// slot) at the point a forward move lands on, then at the point a backward move lands on, each
+/// as tanh(d / `MOVES_EDGE_M`).
+pub const MOVES: usize = 4;
+/// The length scale of the moves block: tanh is steep within a few centimetres of an edge, where
+/// a cell centre is in or out of the zone by a hair, and flat a few cells away, where the exact
+/// distance says nothing about the move (a linear feature that is steep enough at the edge is
+/// metres large at 1 m cells and swamps a small network).
+pub const MOVES_EDGE_M: f64 = 0.1;
 /// v2 added the ego-frame Cartesian coordinates: the same information as the polar pair, but a
 /// small ReLU network needs them to tell where a step lands relative to the queue.
 /// v3 added the queue-line block: the distance to a polyline is a min over segments of a
@@ -36,10 +45,14 @@ pub const QFRAME: usize = 7;
 /// with the length of a move, which the ego-centric features cannot tell apart on a diagonal.
 /// v4 added the two edge distances: the zone's edges at the entry slot are 0.25 m from the
 /// goal, and a cell centre a few centimetres inside them was priced like one outside.
+/// v5 added the moves block: Q_s(s, a) turns on where the move lands, and the edge distances of
+/// a landing point are a min over segments and a max of |v|, which the network had to rebuild
+/// from the agent's own distances and the step; it did so to within a cell, and at 0.2 m cells
+/// next to the slot that blur cost 5–10 % of path length.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: "queue-ego",
-    version: 4,
-    dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME,
+    version: 5,
+    dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME + MOVES,
     slots: SLOTS,
 };
 
@@ -250,10 +263,11 @@ pub fn feature_scale() -> Vec<f32> {
     s
 }
 
-/// Writes the `queue-ego` v4 features (see `docs/model-contract.md`):
+/// Writes the `queue-ego` v5 features (see `docs/model-contract.md`):
 /// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
 /// x_k, y_k, then the line block: present, d_l, x_l, y_l, cos θ_u, sin θ_u, cos θ_seg,
-/// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v, band, slot]`, distances
+/// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v, band, slot, then the
+/// moves block: band and slot where a forward move lands, then a backward one, squashed]`, distances
 /// in metres, bearings relative to the agent's heading, x ahead and y to the left of the agent,
 /// slots in queue order, absent slots all zero, the line and queue-frame blocks all zero when
 /// nobody queues. The line block reads the whole queue, beyond the first five. `zone` is the
@@ -291,6 +305,15 @@ pub fn write_features(
         a = b;
     }
     let (dist, n, a, b) = best;
+    let polyline_dist = |p: Vec2| {
+        let mut a = goal;
+        let mut d = f64::INFINITY;
+        for &b in members {
+            d = d.min(dist_to_segment(p, a, b));
+            a = b;
+        }
+        d
+    };
     let (s, c) = yaw.sin_cos();
     let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
     let unit = |w: Vec2| {
@@ -326,8 +349,15 @@ pub fn write_features(
     out[o + 4] = fwd.dot(&v) as f32;
     // the zone's own edges, so that a model follows a request's `margin` and `entry_half_width`
     let (margin, half) = zone;
+    let slot = |d: Vec2| d.dot(&u).max(d.dot(&v).abs() - half);
     out[o + 5] = (dist - margin) as f32;
-    out[o + 6] = d.dot(&u).max(d.dot(&v).abs() - half) as f32;
+    out[o + 6] = slot(d) as f32;
+    let o = o + QFRAME;
+    let squash = |d: f64| (d / MOVES_EDGE_M).tanh() as f32;
+    for (k, land) in [pos + fwd, pos - fwd].into_iter().enumerate() {
+        out[o + 2 * k] = squash(polyline_dist(land) - margin);
+        out[o + 2 * k + 1] = squash(slot(land - goal));
+    }
 }
 
 impl SocialScene for Queue {

@@ -81,14 +81,16 @@ impl Mlp {
 
     /// The network as an ONNX model (opset 17): Gemm/Relu nodes, weights as initializers.
     pub fn to_onnx(&self, producer: &str) -> Vec<u8> {
-        let mut graph = GraphProto {
-            name: "q_s".into(),
-            ..Default::default()
-        };
-        let mut prev = INPUT_NAME.to_string();
+        min_ensemble_onnx(std::slice::from_ref(self), producer)
+    }
+
+    /// Appends this network's Gemm/Relu nodes to `graph`, reading `input` and writing `output`,
+    /// with every name prefixed by `prefix`.
+    fn push_nodes(&self, graph: &mut GraphProto, prefix: &str, input: &str, output: &str) {
+        let mut prev = input.to_string();
         let last = self.layers.len() - 1;
         for (k, l) in self.layers.iter().enumerate() {
-            let (wn, bn) = (format!("W{k}"), format!("b{k}"));
+            let (wn, bn) = (format!("{prefix}W{k}"), format!("{prefix}b{k}"));
             // row-major out × in, as Gemm with transB = 1 expects
             let mut wdata = Vec::with_capacity(l.w.len());
             for r in 0..l.w.nrows() {
@@ -103,13 +105,13 @@ impl Mlp {
                 .initializer
                 .push(tensor(&bn, &[l.b.len() as i64], l.b.as_slice().to_vec()));
             let out = if k == last {
-                OUTPUT_NAME.to_string()
+                output.to_string()
             } else {
-                format!("h{k}")
+                format!("{prefix}h{k}")
             };
             let mut gemm = NodeProto {
                 op_type: "Gemm".into(),
-                name: format!("gemm{k}"),
+                name: format!("{prefix}gemm{k}"),
                 input: vec![prev.clone(), wn, bn],
                 output: vec![out.clone()],
                 ..Default::default()
@@ -124,10 +126,10 @@ impl Mlp {
             graph.node.push(gemm);
             prev = out;
             if k < last {
-                let relu_out = format!("r{k}");
+                let relu_out = format!("{prefix}r{k}");
                 graph.node.push(NodeProto {
                     op_type: "Relu".into(),
-                    name: format!("relu{k}"),
+                    name: format!("{prefix}relu{k}"),
                     input: vec![prev.clone()],
                     output: vec![relu_out.clone()],
                     ..Default::default()
@@ -135,25 +137,69 @@ impl Mlp {
                 prev = relu_out;
             }
         }
-        graph.input.push(value_info(INPUT_NAME, self.input_dim()));
-        graph
-            .output
-            .push(value_info(OUTPUT_NAME, self.output_dim()));
-        let model = ModelProto {
-            ir_version: 8,
-            producer_name: producer.into(),
-            graph: Some(graph).into(),
-            opset_import: vec![OperatorSetIdProto {
-                domain: String::new(),
-                version: 17,
-                ..Default::default()
-            }],
-            ..Default::default()
-        };
-        model
-            .write_to_bytes()
-            .expect("an in-memory ONNX model always serialises")
     }
+}
+
+/// The elementwise minimum of the members' outputs: what the ONNX model of
+/// [`min_ensemble_onnx`] computes.
+pub fn min_forward(members: &[Mlp], obs: &[f32], rows: usize) -> Vec<f32> {
+    let mut out = members[0].forward(obs, rows);
+    for m in &members[1..] {
+        for (o, v) in out.iter_mut().zip(m.forward(obs, rows)) {
+            *o = o.min(v);
+        }
+    }
+    out
+}
+
+/// Networks with the same input and output widths as one ONNX model (opset 17) whose output is
+/// their elementwise minimum (a `Min` node over one Gemm/Relu branch per member). For Q_s, whose
+/// values are ≤ 0, the minimum is the most pessimistic member: a move is cheap only when every
+/// member says so. One member gives exactly [`Mlp::to_onnx`]'s graph.
+pub fn min_ensemble_onnx(members: &[Mlp], producer: &str) -> Vec<u8> {
+    assert!(!members.is_empty(), "an ensemble needs a member");
+    let mut graph = GraphProto {
+        name: "q_s".into(),
+        ..Default::default()
+    };
+    if let [only] = members {
+        only.push_nodes(&mut graph, "", INPUT_NAME, OUTPUT_NAME);
+    } else {
+        let mut outs = Vec::with_capacity(members.len());
+        for (k, m) in members.iter().enumerate() {
+            let prefix = format!("m{k}_");
+            let out = format!("{prefix}q");
+            m.push_nodes(&mut graph, &prefix, INPUT_NAME, &out);
+            outs.push(out);
+        }
+        graph.node.push(NodeProto {
+            op_type: "Min".into(),
+            name: "min".into(),
+            input: outs,
+            output: vec![OUTPUT_NAME.into()],
+            ..Default::default()
+        });
+    }
+    graph
+        .input
+        .push(value_info(INPUT_NAME, members[0].input_dim()));
+    graph
+        .output
+        .push(value_info(OUTPUT_NAME, members[0].output_dim()));
+    let model = ModelProto {
+        ir_version: 8,
+        producer_name: producer.into(),
+        graph: Some(graph).into(),
+        opset_import: vec![OperatorSetIdProto {
+            domain: String::new(),
+            version: 17,
+            ..Default::default()
+        }],
+        ..Default::default()
+    };
+    model
+        .write_to_bytes()
+        .expect("an in-memory ONNX model always serialises")
 }
 
 fn tensor(name: &str, dims: &[i64], data: Vec<f32>) -> TensorProto {

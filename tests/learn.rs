@@ -389,12 +389,54 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
 }
 
 #[test]
+fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
+    let rt = common::ort();
+    let mut cfg = tiny(4);
+    cfg.ensemble = 2;
+    let cancel = AtomicBool::new(false);
+    let t = train(&cfg, &cancel, &mut |_| {}).unwrap();
+    assert_eq!(t.q_s_members.len(), 2);
+    // member k is exactly the single run with seed + k, whichever thread it ran on
+    let solo = |seed| train(&tiny(seed), &cancel, &mut |_| {}).unwrap().q_s;
+    assert_eq!(t.q_s_members[0], solo(4));
+    assert_eq!(t.q_s_members[1], solo(5));
+    assert_eq!(t.q_s, t.q_s_members[0]);
+    assert_eq!(
+        t.onnx("t"),
+        train(&cfg, &cancel, &mut |_| {}).unwrap().onnx("t")
+    );
+    // the exported graph computes the elementwise minimum, through ort
+    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({}));
+    assert_eq!(
+        card.training["ensemble"]["seeds"],
+        serde_json::json!([4, 5])
+    );
+    let dir = common::temp_dir("ensemble");
+    write_model(&dir, &card, &t.onnx("test")).unwrap();
+    let m = Model::load(&dir.join("tiny.json"), &rt).unwrap();
+    let rows = 50;
+    let obs: Vec<f32> = (0..rows * hplsv::scenario::queue::LAYOUT.dim)
+        .map(|k| (k % 11) as f32 * 0.37 - 1.5)
+        .collect();
+    let via_ort = m.q_values(&obs, rows).unwrap();
+    let want = hplsv::nn::min_forward(&t.q_s_members, &obs, rows);
+    assert!(via_ort.iter().zip(&want).all(|(x, y)| (x - y).abs() < 1e-5));
+    // and it is not just one member: each is above the minimum somewhere
+    for member in &t.q_s_members {
+        let q = member.forward(&obs, rows);
+        assert!(q.iter().zip(&want).any(|(x, y)| x - y > 1e-4));
+    }
+}
+
+#[test]
 fn bad_configs_are_refused_before_training() {
     for toml in [
         "steps = 0",
         "[dqn]\ngamma = 1.5",
         "[scenes]\nresolutions = []",
         "id = \"a b\"",
+        "ensemble = 0",
+        "ensemble = 9",
         "nonsense = 1",
     ] {
         let r = TrainConfig::from_toml(toml).and_then(|c| c.validate().map_err(|e| e.to_string()));

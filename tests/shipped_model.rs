@@ -17,8 +17,8 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
     let reg = ModelRegistry::open(&dir, common::ort());
     assert!(reg.refused().is_empty(), "{:?}", reg.refused());
     let m = reg
-        .get("queue-v4")
-        .expect("models/queue-v4.json is shipped");
+        .get("queue-v5")
+        .expect("models/queue-v5.json is shipped");
     assert!(m.is_available());
     let t = &m.card.training;
     for k in [
@@ -42,7 +42,7 @@ fn shipped_model_loads_and_beats_plain_astar_on_a_seeded_subset() {
         &svc,
         &sets(11, 10),
         &[PlannerKind::Astar, PlannerKind::Oracle, PlannerKind::Hplsv],
-        Some("queue-v4"),
+        Some("queue-v5"),
         &Default::default(),
     );
     let (mut cut_astar, mut cut_hplsv) = (0.0, 0.0);
@@ -80,7 +80,7 @@ fn shipped_model_meets_the_cut_rate_and_length_bounds_on_the_seeded_evaluation_s
         &svc,
         &sets(7, 100),
         &[PlannerKind::Oracle, PlannerKind::Hplsv],
-        Some("queue-v4"),
+        Some("queue-v5"),
         &Default::default(),
     );
     let hplsv: Vec<_> = rows.iter().filter(|r| r.planner == "hplsv").collect();

@@ -39,7 +39,7 @@ pub struct TrainRequest {
     #[serde(default)]
     #[schema(example = 3)]
     pub seed: Option<u64>,
-    /// Overrides of the training config (the fields of `models/*.toml`: `steps`,
+    /// Overrides of the training config (the fields of `models/*.toml`: `steps`, `ensemble`,
     /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
     /// fields are a 422. Without `id`, the model is named `queue-<job id>`.
     #[serde(default)]
@@ -245,7 +245,7 @@ async fn job_events(
 fn config_schema() -> utoipa::openapi::Object {
     utoipa::openapi::ObjectBuilder::new()
         .description(Some(
-            "Overrides of the training config (the fields of models/*.toml: steps, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
+            "Overrides of the training config (the fields of models/*.toml: steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
         ))
         .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
         .build()

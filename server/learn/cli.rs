@@ -49,7 +49,7 @@ pub fn train(a: TrainArgs) -> Result<(), String> {
     })
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
-    let onnx = trained.q_s.to_onnx("hplsv train");
+    let onnx = trained.onnx("hplsv train");
     let evaluation = super::eval::card_evaluation(&cfg, &onnx, a.ort_dylib.as_deref());
     let card = card(&cfg, &trained, evaluation);
     write_model(&a.out, &card, &onnx)

@@ -53,7 +53,7 @@ impl Default for DqnConfig {
         DqnConfig {
             hidden: vec![64, 64],
             lr: 1e-3,
-            // the shipped model's settings (models/queue-v4.toml, where the why is)
+            // the shipped model's settings (models/queue-v5.toml, where the why is)
             gamma: 0.5,
             batch: 64,
             buffer: 200_000,

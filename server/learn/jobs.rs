@@ -251,7 +251,7 @@ impl JobManager {
         });
         let outcome = match result {
             Ok(t) => {
-                let onnx = t.q_s.to_onnx("hplsv train");
+                let onnx = t.onnx("hplsv train");
                 // planning only, about a second: the card then carries the same table as a
                 // model trained by `hplsv train`
                 let evaluation =

@@ -44,7 +44,10 @@ pub struct TrainConfig {
     pub id: String,
     pub description: String,
     pub seed: u64,
-    /// Environment steps.
+    /// Networks trained, member k with seed `seed + k`, each on its own thread; the exported
+    /// Q_s is their elementwise minimum (a move is cheap only when every member says so).
+    pub ensemble: usize,
+    /// Environment steps (of each member).
     pub steps: usize,
     /// Step limit of one episode (a truncation, which bootstraps).
     pub max_episode_steps: usize,
@@ -60,6 +63,8 @@ impl Default for TrainConfig {
             id: "queue-model".into(),
             description: "Q_s of a DQN trained on the queue scenario".into(),
             seed: 1,
+            // one by default, so that a training job leaves the other core to planning
+            ensemble: 1,
             steps: 500_000,
             max_episode_steps: 150,
             rewards: Rewards::default(),
@@ -98,6 +103,9 @@ impl TrainConfig {
                 .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
         {
             return bad("id", "must be non-empty [A-Za-z0-9._-]");
+        }
+        if self.ensemble == 0 || self.ensemble > 4 {
+            return bad("ensemble", "must be in 1..=4");
         }
         if self.steps == 0 || self.steps > 50_000_000 {
             return bad("steps", "must be in 1..=50,000,000");
@@ -224,7 +232,10 @@ pub struct CurvePoint {
 
 /// What a finished run produced.
 pub struct Trained {
+    /// Q_s of the first member.
     pub q_s: Mlp,
+    /// Q_s of every member, the first first: what [`Trained::onnx`] exports.
+    pub q_s_members: Vec<Mlp>,
     pub q_t: Mlp,
     pub q_n: Option<Mlp>,
     pub curve: Vec<CurvePoint>,
@@ -234,6 +245,14 @@ pub struct Trained {
     pub wall_s: f64,
     pub steps_per_s: f64,
     pub updates_per_s: f64,
+}
+
+impl Trained {
+    /// The exported model: the members' Q_s and their elementwise minimum, as one ONNX graph
+    /// (a single network when there is one member).
+    pub fn onnx(&self, producer: &str) -> Vec<u8> {
+        crate::nn::min_ensemble_onnx(&self.q_s_members, producer)
+    }
 }
 
 /// Why a run ended without a model.
@@ -281,14 +300,54 @@ pub fn record_step(
     st
 }
 
-/// Trains on the config. Calls `on_progress` about every `cfg.steps / 200` steps and at the end;
-/// stops with `Cancelled` soon after `cancel` is set.
+/// Trains on the config: `cfg.ensemble` members, member k with seed `cfg.seed + k` on a thread of
+/// its own. Calls `on_progress` with the first member's progress about every `cfg.steps / 200`
+/// steps and at the end; stops with `Cancelled` soon after `cancel` is set. The Q_T, Q_n and
+/// learning curve returned are the first member's; episodes, updates and rates count all.
 pub fn train(
     cfg: &TrainConfig,
     cancel: &AtomicBool,
     on_progress: &mut dyn FnMut(&Progress),
 ) -> Result<Trained, TrainError> {
     cfg.validate()?;
+    let t0 = Instant::now();
+    let (first, rest) = std::thread::scope(|s| {
+        let others: Vec<_> = (1..cfg.ensemble)
+            .map(|k| {
+                let member = TrainConfig {
+                    seed: cfg.seed.wrapping_add(k as u64),
+                    ..cfg.clone()
+                };
+                s.spawn(move || train_member(&member, cancel, &mut |_| {}))
+            })
+            .collect();
+        let first = train_member(cfg, cancel, on_progress);
+        let rest: Vec<_> = others
+            .into_iter()
+            .map(|h| h.join().expect("a training member panicked"))
+            .collect();
+        (first, rest)
+    });
+    let mut t = first?;
+    for other in rest {
+        let o = other?;
+        t.episodes += o.episodes;
+        t.updates += o.updates;
+        t.q_s_members.push(o.q_s);
+    }
+    if cfg.ensemble > 1 {
+        t.wall_s = t0.elapsed().as_secs_f64();
+        t.steps_per_s = (t.steps * cfg.ensemble) as f64 / t.wall_s;
+        t.updates_per_s = t.updates as f64 / t.wall_s;
+    }
+    Ok(t)
+}
+
+fn train_member(
+    cfg: &TrainConfig,
+    cancel: &AtomicBool,
+    on_progress: &mut dyn FnMut(&Progress),
+) -> Result<Trained, TrainError> {
     let t0 = Instant::now();
     let mut rng = StdRng::seed_from_u64(cfg.seed);
     let mut sampler = SceneSampler::new(cfg.scenes.clone());
@@ -412,9 +471,11 @@ pub fn train(
         );
     }
     let wall = t0.elapsed().as_secs_f64();
+    // the networks learned on scaled features; the exported ones take raw features
+    let q_s = dqn.q_s.result().fold_input_scale(&scale);
     Ok(Trained {
-        // the networks learned on scaled features; the exported ones take raw features
-        q_s: dqn.q_s.result().fold_input_scale(&scale),
+        q_s_members: vec![q_s.clone()],
+        q_s,
         q_t: dqn.q_t.result().fold_input_scale(&scale),
         q_n: dqn
             .q_n
@@ -462,6 +523,13 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
             "algorithm": "DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap",
             "config": cfg,
             "seed": cfg.seed,
+            "ensemble": {
+                "members": t.q_s_members.len(),
+                "seeds": (0..t.q_s_members.len() as u64)
+                    .map(|k| cfg.seed.wrapping_add(k))
+                    .collect::<Vec<_>>(),
+                "export": "elementwise minimum of the members' Q_s",
+            },
             "steps": t.steps,
             "episodes": t.episodes,
             "updates": t.updates,
@@ -494,6 +562,7 @@ pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result
 pub fn placeholder_card(cfg: &TrainConfig) -> ModelCard {
     let t = Trained {
         q_s: Mlp { layers: Vec::new() },
+        q_s_members: Vec::new(),
         q_t: Mlp { layers: Vec::new() },
         q_n: None,
         curve: Vec::new(),

@@ -125,11 +125,8 @@ fn registry_loads_good_cards_and_lists_refused_ones() {
     assert!(reg.refused()[0].error.contains("feature layout"));
 }
 
-#[test]
-fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
-    let rt = ort();
-    let mlp = Mlp::seeded(&test_widths(), 9);
-    let model = Arc::new(Model::from_bytes(card("m", "m.onnx"), &mlp.to_onnx("t"), &rt).unwrap());
+/// Calls `f` with the build input of the paper's demo (30×30 at 1 m, goal in cell (15, 15)).
+fn with_demo_input<R>(f: impl FnOnce(&BuildInput<'_>) -> R) -> R {
     let scene = demo_scene((2.5, 2.5));
     let geo = Geometry {
         width: 30,
@@ -139,13 +136,20 @@ fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
     };
     let goal = Vec2::new(15.5, 15.5);
     let q = Queue::new(goal, &scene.people, 1.0, &ScenarioParams::default());
-    let input = BuildInput {
+    f(&BuildInput {
         geometry: &geo,
         goal,
         goal_cell: (15, 15),
         people: &scene.people,
         social: &q,
-    };
+    })
+}
+
+#[test]
+fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
+    let rt = ort();
+    let mlp = Mlp::seeded(&test_widths(), 9);
+    let model = Arc::new(Model::from_bytes(card("m", "m.onnx"), &mlp.to_onnx("t"), &rt).unwrap());
     let provider = |m: Arc<dyn QsModel>| Hplsv {
         model: m,
         model_key: "m".into(),
@@ -153,8 +157,12 @@ fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
         horizon_m: 3.0,
         feature_dim: LAYOUT.dim,
     };
-    let via_ort = provider(model).build(&input).unwrap();
-    let via_rust = provider(Arc::new(mlp)).build(&input).unwrap();
+    let (via_ort, via_rust) = with_demo_input(|input| {
+        (
+            provider(model).build(input).unwrap(),
+            provider(Arc::new(mlp)).build(input).unwrap(),
+        )
+    });
     assert_eq!(via_ort.region, via_rust.region);
     assert!(via_ort.region.cells() > 0);
     let worst = via_ort
@@ -209,36 +217,22 @@ impl QsModel for AlwaysCuts {
 fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
     use hplsv::lattice::{Action, HEADINGS, State, apply};
     use hplsv::search::TransitionCost;
-    let scene = demo_scene((2.5, 2.5));
-    let geo = Geometry {
-        width: 30,
-        height: 30,
-        resolution: 1.0,
-        origin: Vec2::zeros(),
-    };
-    let goal = Vec2::new(15.5, 15.5);
-    let q = Queue::new(goal, &scene.people, 1.0, &ScenarioParams::default());
-    let input = BuildInput {
-        geometry: &geo,
-        goal,
-        goal_cell: (15, 15),
-        people: &scene.people,
-        social: &q,
-    };
-    let map = Hplsv {
-        model: Arc::new(AlwaysCuts),
-        model_key: "cuts".into(),
-        k_s: 1.0,
-        horizon_m: 3.0,
-        feature_dim: LAYOUT.dim,
-    }
-    .build(&input)
-    .unwrap();
+    let map = with_demo_input(|input| {
+        Hplsv {
+            model: Arc::new(AlwaysCuts),
+            model_key: "cuts".into(),
+            k_s: 1.0,
+            horizon_m: 3.0,
+            feature_dim: LAYOUT.dim,
+        }
+        .build(input)
+        .unwrap()
+    });
     let (mut into_goal, mut elsewhere) = (0, 0);
     for (i, j) in map.region.iter() {
         for h in 0..HEADINGS {
             for a in Action::ALL {
-                let Some(n) = apply(State { i, j, h }, a, geo.width, geo.height) else {
+                let Some(n) = apply(State { i, j, h }, a, 30, 30) else {
                     continue;
                 };
                 let c = map.cost(i, j, h, a.index());

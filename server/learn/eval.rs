@@ -37,6 +37,32 @@ fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene>
         .collect()
 }
 
+/// Random continuous scenes (slightly bent queues, no walls) at `resolutions`, five starts each.
+fn continuous_set(
+    rng: &mut StdRng,
+    name: &str,
+    resolutions: Vec<f64>,
+    window_m: [f64; 2],
+    per: usize,
+) -> EvalSet {
+    let cfg = SceneConfig {
+        resolutions,
+        window_m,
+        wall_prob: 0.0,
+        bend_deg: 10.0,
+        ..SceneConfig::default()
+    };
+    let mut scenes = Vec::new();
+    for _ in 0..per.div_ceil(5) {
+        let sc = random_scene(rng, &cfg);
+        scenes.extend(starts_for(rng, sc, 5, 0.7));
+    }
+    EvalSet {
+        name: name.into(),
+        scenes,
+    }
+}
+
 /// The evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.
 pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     let mut rng = StdRng::seed_from_u64(seed);
@@ -58,22 +84,13 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     });
 
     // 0.2 m continuous scenes, ~6×6 m
-    let cont = SceneConfig {
-        resolutions: vec![0.2],
-        window_m: [6.0, 7.0],
-        wall_prob: 0.0,
-        bend_deg: 10.0,
-        ..SceneConfig::default()
-    };
-    let mut scenes = Vec::new();
-    for _ in 0..per.div_ceil(5) {
-        let sc = random_scene(&mut rng, &cont);
-        scenes.extend(starts_for(&mut rng, sc, 5, 0.7));
-    }
-    out.push(EvalSet {
-        name: "continuous 0.2 m".into(),
-        scenes,
-    });
+    out.push(continuous_set(
+        &mut rng,
+        "continuous 0.2 m",
+        vec![0.2],
+        [6.0, 7.0],
+        per,
+    ));
 
     // the demo queue rotated, at 0.25 m
     let mut scenes = Vec::new();
@@ -112,27 +129,20 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     });
 
     // the ends of the resolution range one model serves: 0.1 m cells, and 0.5–1 m cells
-    for (name, resolutions, window_m) in [
-        ("continuous 0.1 m", vec![0.1], [5.0, 6.0]),
-        ("continuous 0.5–1 m", vec![0.5, 0.75, 1.0], [12.0, 20.0]),
-    ] {
-        let cfg = SceneConfig {
-            resolutions,
-            window_m,
-            wall_prob: 0.0,
-            bend_deg: 10.0,
-            ..SceneConfig::default()
-        };
-        let mut scenes = Vec::new();
-        for _ in 0..per.div_ceil(5) {
-            let sc = random_scene(&mut rng, &cfg);
-            scenes.extend(starts_for(&mut rng, sc, 5, 0.7));
-        }
-        out.push(EvalSet {
-            name: name.into(),
-            scenes,
-        });
-    }
+    out.push(continuous_set(
+        &mut rng,
+        "continuous 0.1 m",
+        vec![0.1],
+        [5.0, 6.0],
+        per,
+    ));
+    out.push(continuous_set(
+        &mut rng,
+        "continuous 0.5–1 m",
+        vec![0.5, 0.75, 1.0],
+        [12.0, 20.0],
+        per,
+    ));
     out
 }
 

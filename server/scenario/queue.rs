@@ -48,7 +48,7 @@ pub const MOVES_EDGE_M: f64 = 0.1;
 /// v5 added the moves block: Q_s(s, a) turns on where the move lands, and the edge distances of
 /// a landing point are a min over segments and a max of |v|, which the network had to rebuild
 /// from the agent's own distances and the step; it did so to within a cell, and at 0.2 m cells
-/// next to the slot that blur cost 5–10 % of path length.
+/// next to the slot that blur cost 2–7 % of path length.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: "queue-ego",
     version: 5,
@@ -267,8 +267,8 @@ pub fn feature_scale() -> Vec<f32> {
 /// `[r, d_g, sin θ_g, cos θ_g, x_g, y_g, then per slot k < 5: present, d_k, sin θ_k, cos θ_k,
 /// x_k, y_k, then the line block: present, d_l, x_l, y_l, cos θ_u, sin θ_u, cos θ_seg,
 /// sin θ_seg, then the queue-frame block: step, u, v, step_u, step_v, band, slot, then the
-/// moves block: band and slot where a forward move lands, then a backward one, squashed]`, distances
-/// in metres, bearings relative to the agent's heading, x ahead and y to the left of the agent,
+/// moves block: band and slot where a forward move lands, then a backward one, squashed]`,
+/// distances in metres, bearings relative to the agent's heading, x ahead and y to the left of the agent,
 /// slots in queue order, absent slots all zero, the line and queue-frame blocks all zero when
 /// nobody queues. The line block reads the whole queue, beyond the first five. `zone` is the
 /// zone's (margin, entry slot half width).

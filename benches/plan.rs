@@ -210,6 +210,9 @@ fn bench_social(budget: Duration) {
     }
 }
 
+/// Cold hplsv planning (the cost map built on every run) against plain A*, with a seeded network
+/// of the contract's shape and with the shipped model (`models/`, the default model), whose
+/// ensemble runs one inference per member.
 fn bench_cold(budget: Duration) {
     let rt = runtime::init(&runtime::resolve_dylib(None));
     let Some(model) = seeded_model(&rt) else {
@@ -218,11 +221,26 @@ fn bench_cold(budget: Duration) {
         );
         return;
     };
-    let reg = ModelRegistry::empty(rt);
+    let reg = ModelRegistry::empty(rt.clone());
     reg.insert(model);
+    let label = format!("seeded {}→64→64→4 network", LAYOUT.dim);
+    cold_row(&label, reg, None, budget);
+    let shipped = ModelRegistry::open(concat!(env!("CARGO_MANIFEST_DIR"), "/models"), rt);
+    match shipped.default_model() {
+        Some(m) => {
+            let id = m.card.id.clone();
+            cold_row(&format!("shipped {id}"), shipped, Some(id), budget);
+        }
+        None => println!("| cold hplsv, shipped model | skipped: no model in models/ | | | |"),
+    }
+}
+
+fn cold_row(label: &str, reg: ModelRegistry, model: Option<String>, budget: Duration) {
     let svc = PlanService::new(Arc::new(reg), Limits::default());
     let mut rng = StdRng::seed_from_u64(1);
-    let base = PlanRequest::from_scene(queue_scene(100, 100, 0.1, (5.0, 0.5)), PlannerKind::Hplsv);
+    let mut base =
+        PlanRequest::from_scene(queue_scene(100, 100, 0.1, (5.0, 0.5)), PlannerKind::Hplsv);
+    base.model = model;
     let plain = PlanRequest {
         planner: PlannerKind::Astar,
         ..base.clone()
@@ -248,12 +266,13 @@ fn bench_cold(budget: Duration) {
     );
     let r = last.unwrap();
     println!(
-        "| cold hplsv (inference included) vs plain A*, 100×100 | {:.2} ms | {:.2} ms | {:.2}× | last run: cost map {:.2} ms, search {:.2} ms |",
+        "| cold hplsv ({label}, inference included) vs plain A*, 100×100 | {:.2} ms | {:.2} ms | {:.2}× | last run: cost map {:.2} ms, search {:.2} ms, violations {} |",
         a.median() * 1e3,
         b.median() * 1e3,
         a.median() / b.median(),
         r.cost_map_ms,
-        r.search_ms
+        r.search_ms,
+        r.queue_violations
     );
 }
 

@@ -287,6 +287,19 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 &params,
             );
             print!("{}", crate::learn::eval::markdown(&rows));
+            let model = match &a.model {
+                Some(id) => service.registry().get(id),
+                None => service.registry().default_model(),
+            };
+            if let Some(m) = model.filter(|m| m.is_available()) {
+                let provider = crate::social::hplsv::Hplsv::for_model(&m, m.card.k_s);
+                let pricing = crate::learn::eval::entry_pricing(&provider, &sets)?;
+                println!(
+                    "\nhplsv ({}): how it prices the moves into the zone",
+                    m.card.id
+                );
+                print!("{}", crate::learn::eval::pricing_markdown(&pricing));
+            }
             if let Some(dir) = &a.figures {
                 let names =
                     crate::learn::figures::write_figures(&service, a.model.as_deref(), dir)?;

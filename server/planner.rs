@@ -509,13 +509,7 @@ impl PlanService {
                 let card = &model.card;
                 let k_s = positive("k_s", p.k_s)?.unwrap_or(card.k_s);
                 Chosen {
-                    provider: Some(Box::new(Hplsv {
-                        model: model.clone(),
-                        model_key: format!("{}@{:016x}", card.id, model.revision),
-                        k_s,
-                        horizon_m: card.horizon_m,
-                        feature_dim: card.features.dim,
-                    })),
+                    provider: Some(Box::new(Hplsv::for_model(&model, k_s))),
                     w: w.unwrap_or(card.w),
                     k_thresh: Some(k_thresh.unwrap_or(card.k_thresh)),
                     model: Some(model),

@@ -462,3 +462,48 @@ fn folding_the_input_scale_gives_the_same_outputs_on_raw_features() {
     let b = net.fold_input_scale(&scale).forward(&raw, 1);
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
 }
+
+/// A provider that prices nothing.
+struct Free;
+
+impl hplsv::social::CostProvider for Free {
+    fn name(&self) -> &'static str {
+        "free"
+    }
+    fn cache_key(&self, key: &mut Vec<u8>) {
+        key.extend_from_slice(b"free");
+    }
+    fn build(
+        &self,
+        _: &hplsv::social::BuildInput<'_>,
+    ) -> Result<hplsv::social::SocialCostMap, hplsv::social::ProviderError> {
+        Ok(hplsv::social::SocialCostMap::empty())
+    }
+}
+
+#[test]
+fn entry_pricing_counts_the_moves_into_the_zone_and_how_they_are_priced() {
+    use hplsv::learn::eval::{entry_pricing, sets};
+    let sets = sets(7, 5);
+    let oracle = entry_pricing(&hplsv::social::oracle::Oracle, &sets).unwrap();
+    let free = entry_pricing(&Free, &sets).unwrap();
+    let res: Vec<f64> = oracle.iter().map(|r| r.resolution).collect();
+    // every resolution of the sets, coarse and fine, in order
+    assert_eq!(res.first(), Some(&0.1));
+    assert_eq!(res.last(), Some(&1.0));
+    assert!(res.windows(2).all(|w| w[0] < w[1]), "{res:?}");
+    for (o, f) in oracle.iter().zip(&free) {
+        // the same moves, whatever the provider
+        assert_eq!((o.resolution, o.moves), (f.resolution, f.moves));
+        assert!(o.moves > 0);
+        // the oracle prices every one of them at 1; a provider that prices nothing, at 0
+        assert_eq!(
+            (o.below_half_pct, o.below_fifth_pct, o.mean_cost),
+            (0.0, 0.0, 1.0)
+        );
+        assert_eq!(
+            (f.below_half_pct, f.below_fifth_pct, f.mean_cost),
+            (100.0, 100.0, 0.0)
+        );
+    }
+}

@@ -251,6 +251,112 @@ pub fn markdown(rows: &[Row]) -> String {
     s
 }
 
+/// How a provider prices the moves that enter the queue zone, at one resolution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PricingRow {
+    /// Map resolution, m/cell.
+    pub resolution: f64,
+    /// Forward/backward moves from a free cell outside the zone into a free zone cell.
+    pub moves: usize,
+    /// Share of them priced c_s < 0.5, %.
+    pub below_half_pct: f64,
+    /// Share of them priced c_s < 0.2, %.
+    pub below_fifth_pct: f64,
+    pub mean_cost: f64,
+}
+
+/// How `provider` prices every move into the queue zone (the goal cell excepted) on the distinct
+/// scenes of `sets`, by resolution. A perfect Q_s prices them all at 1; the planner is only
+/// tempted into the zone where one is priced low, so this reads a model's weak spots without
+/// depending on which starts the sets happen to have.
+pub fn entry_pricing(
+    provider: &dyn crate::social::CostProvider,
+    sets: &[EvalSet],
+) -> Result<Vec<PricingRow>, String> {
+    use crate::lattice::{Action, HEADINGS, State, apply};
+    use crate::search::TransitionCost;
+    use crate::social::{BuildInput, violates_at};
+    // resolution in µm (a sortable key) → (moves, < 0.5, < 0.2, sum of c_s)
+    let mut by_res: std::collections::BTreeMap<u64, (usize, usize, usize, f64)> =
+        Default::default();
+    let queue = crate::scenario::by_name(crate::scenario::queue::NAME).expect("built in");
+    let mut last: Option<&Scene> = None;
+    for scene in sets.iter().flat_map(|s| &s.scenes) {
+        // the sets give each scene several starts in a row; the table is the same for all
+        if last
+            .is_some_and(|l| l.map == scene.map && l.people == scene.people && l.goal == scene.goal)
+        {
+            continue;
+        }
+        last = Some(scene);
+        let grid = crate::grid::Grid::build(scene, crate::scene::DEFAULT_PERSON_RADIUS)
+            .map_err(|e| e.to_string())?;
+        let geo = grid.geometry;
+        let goal = Vec2::new(scene.goal.x, scene.goal.y);
+        let goal_cell = geo.cell_at(goal.x, goal.y).ok_or("goal off the map")?;
+        let social = queue.analyse(goal, &scene.people, &geo, &Default::default());
+        let map = provider
+            .build(&BuildInput {
+                geometry: &geo,
+                goal,
+                goal_cell,
+                people: &scene.people,
+                social: social.as_ref(),
+            })
+            .map_err(|e| e.to_string())?;
+        let in_zone = |i, j| violates_at(&geo, social.as_ref(), goal_cell, i, j);
+        let free = |i, j| !grid.is_blocked(geo.index(i, j));
+        let e = by_res
+            .entry((geo.resolution * 1e6).round() as u64)
+            .or_default();
+        for (i, j) in map.region.iter() {
+            if !free(i, j) || in_zone(i, j) {
+                continue;
+            }
+            for h in 0..HEADINGS {
+                for a in [Action::Forward, Action::Backward] {
+                    let Some(n) = apply(State { i, j, h }, a, geo.width, geo.height) else {
+                        continue;
+                    };
+                    if !free(n.i, n.j) || !in_zone(n.i, n.j) {
+                        continue;
+                    }
+                    let c = map.cost(i, j, h, a.index());
+                    e.0 += 1;
+                    e.1 += usize::from(c < 0.5);
+                    e.2 += usize::from(c < 0.2);
+                    e.3 += f64::from(c);
+                }
+            }
+        }
+    }
+    Ok(by_res
+        .into_iter()
+        .filter(|(_, e)| e.0 > 0)
+        .map(|(r, (n, half, fifth, sum))| PricingRow {
+            resolution: r as f64 / 1e6,
+            moves: n,
+            below_half_pct: 100.0 * half as f64 / n as f64,
+            below_fifth_pct: 100.0 * fifth as f64 / n as f64,
+            mean_cost: sum / n as f64,
+        })
+        .collect())
+}
+
+/// The pricing rows as a Markdown table.
+pub fn pricing_markdown(rows: &[PricingRow]) -> String {
+    let mut s = String::from(
+        "| resolution (m) | moves into the zone | priced < 0.5 % | priced < 0.2 % | mean c_s |\n|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {:.2} | {:.2} | {:.3} |\n",
+            r.resolution, r.moves, r.below_half_pct, r.below_fifth_pct, r.mean_cost
+        ));
+    }
+    s
+}
+
 /// A service with one model from ONNX bytes (for evaluating a model that is not installed).
 pub fn service_with(
     card: crate::model::ModelCard,

@@ -49,6 +49,20 @@ pub struct Hplsv {
     pub feature_dim: usize,
 }
 
+impl Hplsv {
+    /// The provider of an installed model, with the card's horizon and `k_s`.
+    pub fn for_model(model: &Arc<crate::model::Model>, k_s: f64) -> Hplsv {
+        let card = &model.card;
+        Hplsv {
+            model: model.clone(),
+            model_key: format!("{}@{:016x}", card.id, model.revision),
+            k_s,
+            horizon_m: card.horizon_m,
+            feature_dim: card.features.dim,
+        }
+    }
+}
+
 impl CostProvider for Hplsv {
     fn name(&self) -> &'static str {
         "hplsv"

@@ -315,8 +315,8 @@ fn same_config_and_seed_give_the_same_model_bytes() {
     let a = train(&tiny(5), &cancel, &mut |_| {}).unwrap();
     let b = train(&tiny(5), &cancel, &mut |_| {}).unwrap();
     let c = train(&tiny(6), &cancel, &mut |_| {}).unwrap();
-    assert_eq!(a.q_s.to_onnx("t"), b.q_s.to_onnx("t"));
-    assert_ne!(a.q_s.to_onnx("t"), c.q_s.to_onnx("t"));
+    assert_eq!(a.q_s().to_onnx("t"), b.q_s().to_onnx("t"));
+    assert_ne!(a.q_s().to_onnx("t"), c.q_s().to_onnx("t"));
     assert_eq!(a.steps, 3_000);
     assert!(a.updates > 0 && a.episodes > 0);
 }
@@ -332,7 +332,7 @@ fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
     // four transitions per step: the same 2,000 steps of history as `tiny` had before
     cfg.dqn.buffer = 8_000;
     let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
-    let qn = t.q_n.unwrap();
+    let qn = t.q_n.as_ref().unwrap();
     // states an episode visits
     let mut sampler = SceneSampler::new(cfg.scenes.clone());
     let mut rng = StdRng::seed_from_u64(99);
@@ -350,7 +350,7 @@ fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
     let rows = obs.len() / hplsv::scenario::queue::LAYOUT.dim;
     let (qt, qs, qn) = (
         t.q_t.forward(&obs, rows),
-        t.q_s.forward(&obs, rows),
+        t.q_s().forward(&obs, rows),
         qn.forward(&obs, rows),
     );
     let mean_abs = |v: &[f32]| v.iter().map(|x| x.abs()).sum::<f32>() / v.len() as f32;
@@ -371,7 +371,7 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
     let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
     let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({"note": "test"}));
     let dir = common::temp_dir("export");
-    let onnx = t.q_s.to_onnx("test");
+    let onnx = t.q_s().to_onnx("test");
     write_model(&dir, &card, &onnx).unwrap();
     let names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
@@ -384,7 +384,7 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
         .map(|k| (k % 7) as f32 * 0.3 - 1.0)
         .collect();
     let a = m.q_values(&obs, 10).unwrap();
-    let b = t.q_s.forward(&obs, 10);
+    let b = t.q_s().forward(&obs, 10);
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
 }
 
@@ -397,10 +397,15 @@ fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
     let t = train(&cfg, &cancel, &mut |_| {}).unwrap();
     assert_eq!(t.q_s_members.len(), 2);
     // member k is exactly the single run with seed + k, whichever thread it ran on
-    let solo = |seed| train(&tiny(seed), &cancel, &mut |_| {}).unwrap().q_s;
+    let solo = |seed| {
+        train(&tiny(seed), &cancel, &mut |_| {})
+            .unwrap()
+            .q_s()
+            .clone()
+    };
     assert_eq!(t.q_s_members[0], solo(4));
     assert_eq!(t.q_s_members[1], solo(5));
-    assert_eq!(t.q_s, t.q_s_members[0]);
+    assert_eq!(t.q_s(), &t.q_s_members[0]);
     assert_eq!(
         t.onnx("t"),
         train(&cfg, &cancel, &mut |_| {}).unwrap().onnx("t")

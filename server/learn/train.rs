@@ -232,8 +232,6 @@ pub struct CurvePoint {
 
 /// What a finished run produced.
 pub struct Trained {
-    /// Q_s of the first member.
-    pub q_s: Mlp,
     /// Q_s of every member, the first first: what [`Trained::onnx`] exports.
     pub q_s_members: Vec<Mlp>,
     pub q_t: Mlp,
@@ -248,6 +246,11 @@ pub struct Trained {
 }
 
 impl Trained {
+    /// Q_s of the first member (the only one without an ensemble).
+    pub fn q_s(&self) -> &Mlp {
+        &self.q_s_members[0]
+    }
+
     /// The exported model: the members' Q_s and their elementwise minimum, as one ONNX graph
     /// (a single network when there is one member).
     pub fn onnx(&self, producer: &str) -> Vec<u8> {
@@ -333,7 +336,7 @@ pub fn train(
         let o = other?;
         t.episodes += o.episodes;
         t.updates += o.updates;
-        t.q_s_members.push(o.q_s);
+        t.q_s_members.extend(o.q_s_members);
     }
     if cfg.ensemble > 1 {
         t.wall_s = t0.elapsed().as_secs_f64();
@@ -472,10 +475,8 @@ fn train_member(
     }
     let wall = t0.elapsed().as_secs_f64();
     // the networks learned on scaled features; the exported ones take raw features
-    let q_s = dqn.q_s.result().fold_input_scale(&scale);
     Ok(Trained {
-        q_s_members: vec![q_s.clone()],
-        q_s,
+        q_s_members: vec![dqn.q_s.result().fold_input_scale(&scale)],
         q_t: dqn.q_t.result().fold_input_scale(&scale),
         q_n: dqn
             .q_n
@@ -561,7 +562,6 @@ pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result
 /// A card for `cfg` before training figures exist (for evaluating a model in memory).
 pub fn placeholder_card(cfg: &TrainConfig) -> ModelCard {
     let t = Trained {
-        q_s: Mlp { layers: Vec::new() },
         q_s_members: Vec::new(),
         q_t: Mlp { layers: Vec::new() },
         q_n: None,

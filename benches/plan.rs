@@ -6,12 +6,12 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use hplsv::features::LAYOUT;
 use hplsv::grid::{Geometry, Grid, Vec2};
 use hplsv::lattice::{Action, Lattice, State};
 use hplsv::model::{ModelCard, ModelRegistry, Runtime, runtime};
 use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
-use hplsv::scenario::queue::LAYOUT;
 use hplsv::scene::{Pose, Scene};
 use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar};
 use ordered_float::OrderedFloat;

@@ -1,10 +1,12 @@
 //! hplsv: Heuristic Planning with Learned Social Value — socially aware A* on a heading lattice.
 //!
-//! The planning core (`scene`, `grid`, `lattice`, `scenario`, `search`, `social`, `model`, `nn`)
+//! The planning core (`scene`, `grid`, `lattice`, `features`, `scenario`, `search`, `social`, `model`,
+//! `nn`)
 //! knows nothing of HTTP; `planner` ties it into one request/response code path used by the
 //! CLI and by the `http` modules.
 
 pub mod cli;
+pub mod features;
 pub mod grid;
 pub mod http;
 pub mod lattice;

@@ -135,7 +135,7 @@ pub struct PlanRequest {
     pub planner: PlannerKind,
     /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "queue-v5")]
+    #[schema(example = "queue-v6")]
     pub model: Option<String>,
     /// Optional knobs.
     #[serde(default)]
@@ -260,7 +260,7 @@ pub struct PlanResponse {
     /// The planner used.
     pub planner: PlannerKind,
     /// The model used (hplsv only).
-    #[schema(example = "queue-v5")]
+    #[schema(example = "queue-v6")]
     pub model: Option<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
     /// Consecutive poses differ by exactly one action.
@@ -705,8 +705,11 @@ impl PlanService {
         for v in [geo.resolution, geo.origin.x, geo.origin.y, goal.x, goal.y] {
             put_f64(&mut key, v);
         }
-        for v in [sp.link_distance, sp.margin, sp.entry_half_width] {
-            put_f64(&mut key, v.unwrap_or(f64::NAN));
+        // the zone's parameters only key the tables that are built from the zone
+        if provider.reads_zone() {
+            for v in [sp.link_distance, sp.margin, sp.entry_half_width] {
+                put_f64(&mut key, v.unwrap_or(f64::NAN));
+            }
         }
         for p in people {
             for v in [p.x, p.y, p.yaw] {

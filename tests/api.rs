@@ -385,10 +385,7 @@ async fn models_health_and_openapi() {
     assert_eq!(ids, vec!["a-model", "b-model"]);
     let (s, _, v) = call(a.clone(), "GET", "/v1/models/b-model", None, None).await;
     assert_eq!(s, StatusCode::OK);
-    assert_eq!(
-        v["card"]["features"]["dim"],
-        hplsv::scenario::queue::LAYOUT.dim
-    );
+    assert_eq!(v["card"]["features"]["dim"], hplsv::features::LAYOUT.dim);
     assert_eq!(v["available"], true);
     let (s, _, v) = call(a.clone(), "GET", "/healthz", None, None).await;
     assert_eq!((s, v), (StatusCode::OK, json!({"status": "ok"})));

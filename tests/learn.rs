@@ -4,6 +4,7 @@ mod common;
 
 use std::sync::atomic::AtomicBool;
 
+use hplsv::features::Layout;
 use hplsv::lattice::{Action, State};
 use hplsv::learn::dqn::{Batch, Dqn, DqnConfig, Replay, targets};
 use hplsv::learn::env::{Env, EnvScene, Rewards};
@@ -94,7 +95,7 @@ fn rewards_and_termination() {
         ),
     ];
     for (s, a, expect, rn, rs, term) in table {
-        let mut env = Env::new(&scene, s, 100, r);
+        let mut env = Env::new(&scene, s, 100, r, Layout::PeopleEgo);
         let st = env.step(a);
         assert_eq!(st.state, expect, "{s:?} {a:?}");
         assert!(
@@ -107,7 +108,7 @@ fn rewards_and_termination() {
         assert!(!st.truncated);
     }
     // the step limit truncates (and is not terminal)
-    let mut env = Env::new(&scene, at(2, 2, 0), 3, r);
+    let mut env = Env::new(&scene, at(2, 2, 0), 3, r, Layout::PeopleEgo);
     let steps: Vec<_> = (0..3).map(|_| env.step(Action::TurnLeft)).collect();
     assert!(!steps[1].truncated && steps[2].truncated && !steps[2].terminal);
 }
@@ -209,12 +210,12 @@ fn target_networks_follow_every_target_every_updates() {
 fn all_actions_stores_every_action_from_the_visited_state_and_takes_one() {
     let scene = demo();
     let start = State { i: 15, j: 14, h: 2 }; // just below the goal, facing up
-    let dim = hplsv::scenario::queue::LAYOUT.dim;
-    let scale = hplsv::scenario::queue::feature_scale();
+    let dim = hplsv::features::LAYOUT.dim;
+    let scale = hplsv::features::feature_scale();
     let mut obs = vec![0.0f32; dim];
     let mut next = vec![0.0f32; dim];
     for (all, stored) in [(false, 1usize), (true, 4)] {
-        let mut env = Env::new(&scene, start, 100, Rewards::default());
+        let mut env = Env::new(&scene, start, 100, Rewards::default(), Layout::PeopleEgo);
         env.observe(&mut obs);
         let expected: Vec<_> = Action::ALL.iter().map(|&a| env.peek(a)).collect();
         assert_eq!(env.state, start, "peek leaves the episode where it was");
@@ -339,15 +340,15 @@ fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
     let mut obs = Vec::new();
     for _ in 0..20 {
         let (scene, start) = sampler.sample(&mut rng);
-        let mut env = Env::new(&scene, start, 30, cfg.rewards);
+        let mut env = Env::new(&scene, start, 30, cfg.rewards, cfg.features);
         for k in 0..30 {
-            let mut o = vec![0.0; hplsv::scenario::queue::LAYOUT.dim];
+            let mut o = vec![0.0; hplsv::features::LAYOUT.dim];
             env.observe(&mut o);
             obs.extend(o);
             env.step(Action::ALL[k % 4]);
         }
     }
-    let rows = obs.len() / hplsv::scenario::queue::LAYOUT.dim;
+    let rows = obs.len() / hplsv::features::LAYOUT.dim;
     let (qt, qs, qn) = (
         t.q_t.forward(&obs, rows),
         t.q_s().forward(&obs, rows),
@@ -380,7 +381,7 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
     assert_eq!(names.len(), 2, "temporary files left behind: {names:?}");
     let m = Model::load(&dir.join("tiny.json"), &rt).unwrap();
     assert_eq!(m.card.training["steps"], 3_000);
-    let obs: Vec<f32> = (0..10 * hplsv::scenario::queue::LAYOUT.dim)
+    let obs: Vec<f32> = (0..10 * hplsv::features::LAYOUT.dim)
         .map(|k| (k % 7) as f32 * 0.3 - 1.0)
         .collect();
     let a = m.q_values(&obs, 10).unwrap();
@@ -420,7 +421,7 @@ fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
     write_model(&dir, &card, &t.onnx("test")).unwrap();
     let m = Model::load(&dir.join("tiny.json"), &rt).unwrap();
     let rows = 50;
-    let obs: Vec<f32> = (0..rows * hplsv::scenario::queue::LAYOUT.dim)
+    let obs: Vec<f32> = (0..rows * hplsv::features::LAYOUT.dim)
         .map(|k| (k % 11) as f32 * 0.37 - 1.5)
         .collect();
     let via_ort = m.q_values(&obs, rows).unwrap();
@@ -457,9 +458,9 @@ fn bad_configs_are_refused_before_training() {
 
 #[test]
 fn folding_the_input_scale_gives_the_same_outputs_on_raw_features() {
-    let net = hplsv::nn::Mlp::seeded(&[hplsv::scenario::queue::LAYOUT.dim, 8, 4], 1);
-    let scale = hplsv::scenario::queue::feature_scale();
-    let raw: Vec<f32> = (0..hplsv::scenario::queue::LAYOUT.dim)
+    let net = hplsv::nn::Mlp::seeded(&[hplsv::features::LAYOUT.dim, 8, 4], 1);
+    let scale = hplsv::features::feature_scale();
+    let raw: Vec<f32> = (0..hplsv::features::LAYOUT.dim)
         .map(|k| k as f32 * 0.37 - 3.0)
         .collect();
     let scaled: Vec<f32> = raw.iter().zip(&scale).map(|(x, s)| x * s).collect();
@@ -494,9 +495,12 @@ fn entry_pricing_counts_the_moves_into_the_zone_and_how_they_are_priced() {
     let free = entry_pricing(&Free, &sets).unwrap();
     let res: Vec<f64> = oracle.iter().map(|r| r.resolution).collect();
     // every resolution of the sets, coarse and fine, in order
-    assert_eq!(res.first(), Some(&0.1));
+    assert_eq!(res.first(), Some(&0.05));
     assert_eq!(res.last(), Some(&1.0));
     assert!(res.windows(2).all(|w| w[0] < w[1]), "{res:?}");
+    // one row per resolution for both, so the loop below runs over every resolution
+    assert_eq!(free.len(), oracle.len());
+    assert!(oracle.len() >= 5, "{res:?}");
     for (o, f) in oracle.iter().zip(&free) {
         // the same moves, whatever the provider
         assert_eq!((o.resolution, o.moves), (f.resolution, f.moves));

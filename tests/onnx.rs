@@ -6,12 +6,13 @@ mod common;
 use std::sync::Arc;
 
 use common::{card, demo_scene, ort, temp_dir, test_widths, write_test_model};
+use hplsv::features::{LAYOUT, Layout};
 use hplsv::grid::{Geometry, Vec2};
 use hplsv::model::{Model, ModelError, ModelRegistry, QsModel};
 use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 use hplsv::scenario::ScenarioParams;
-use hplsv::scenario::queue::{LAYOUT, Queue};
+use hplsv::scenario::queue::Queue;
 use hplsv::social::hplsv::{Hplsv, cost_from_q};
 use hplsv::social::{BuildInput, CostProvider};
 use rand::{Rng, SeedableRng, rngs::StdRng};
@@ -156,6 +157,7 @@ fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
         k_s: 1.0,
         horizon_m: 3.0,
         feature_dim: LAYOUT.dim,
+        layout: Layout::PeopleEgo,
     };
     let (via_ort, via_rust) = with_demo_input(|input| {
         (
@@ -224,6 +226,7 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
             k_s: 1.0,
             horizon_m: 3.0,
             feature_dim: LAYOUT.dim,
+            layout: Layout::PeopleEgo,
         }
         .build(input)
         .unwrap()

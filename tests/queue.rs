@@ -191,7 +191,7 @@ fn features_are_ego_centric() {
     let goal = Vec2::new(2.0, 0.0);
     let q = Queue::new(goal, &people, 0.5, &ScenarioParams::default());
     let mut a = vec![0.0f32; queue::LAYOUT.dim];
-    q.features(Vec2::new(0.0, 0.0), 0.0, 0.5, &mut a);
+    q.zone_features(Vec2::new(0.0, 0.0), 0.0, 0.5, &mut a);
     assert_eq!(a[0], 0.5);
     assert!((a[1] - 2.0).abs() < 1e-6); // goal 2 m ahead
     assert!(a[2].abs() < 1e-6 && (a[3] - 1.0).abs() < 1e-6);
@@ -219,7 +219,7 @@ fn features_are_ego_centric() {
     // and 0.05 m beside the slot; a backward one lands far outside.
     let moves = |pos: Vec2, yaw: f64| {
         let mut f = vec![0.0f32; queue::LAYOUT.dim];
-        q.features(pos, yaw, 0.5, &mut f);
+        q.zone_features(pos, yaw, 0.5, &mut f);
         f[51..55].to_vec()
     };
     let t = |d: f64| (d / queue::MOVES_EDGE_M).tanh() as f32;
@@ -247,7 +247,7 @@ fn features_are_ego_centric() {
     }
     assert_eq!(queue::LAYOUT.dim, 55);
     let mut diag = vec![0.0f32; queue::LAYOUT.dim];
-    q.features(
+    q.zone_features(
         Vec2::new(0.0, 0.0),
         std::f64::consts::FRAC_PI_4,
         0.5,
@@ -274,7 +274,7 @@ fn features_are_ego_centric() {
         .collect();
     let qr = Queue::new(rot(goal), &people_r, 0.5, &ScenarioParams::default());
     let mut b = vec![0.0f32; queue::LAYOUT.dim];
-    qr.features(rot(Vec2::zeros()), HALF_PI, 0.5, &mut b);
+    qr.zone_features(rot(Vec2::zeros()), HALF_PI, 0.5, &mut b);
     for (x, y) in a.iter().zip(&b) {
         assert!((x - y).abs() < 1e-5, "{a:?} vs {b:?}");
     }

@@ -33,7 +33,7 @@ pub struct ModelList {
     #[schema(example = json!([]))]
     pub models: Vec<ModelInfo>,
     /// Cards found in the models directory but refused, with the reason.
-    #[schema(example = json!([{"file": "old.json", "error": "feature layout queue-ego v0 does not match"}]))]
+    #[schema(example = json!([{"file": "old.json", "error": "feature layout people-ego v0 does not match"}]))]
     pub refused: Vec<Refusal>,
 }
 
@@ -64,7 +64,7 @@ async fn list_models(State(st): State<AppState>) -> Json<ModelList> {
     get,
     path = "/v1/models/{id}",
     tag = "models",
-    params(("id" = String, Path, description = "Model id", example = "queue-v5")),
+    params(("id" = String, Path, description = "Model id", example = "queue-v6")),
     responses(
         (status = 200, description = "The model card", body = ModelInfo),
         (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),

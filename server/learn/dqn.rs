@@ -51,18 +51,18 @@ pub struct DqnConfig {
 impl Default for DqnConfig {
     fn default() -> Self {
         DqnConfig {
-            hidden: vec![64, 64],
+            // the shipped model's settings (models/queue-v6.toml, where the why is)
+            hidden: vec![128, 128],
             lr: 1e-3,
-            // the shipped model's settings (models/queue-v5.toml, where the why is)
-            gamma: 0.5,
+            gamma: 0.3,
             batch: 64,
-            buffer: 200_000,
+            buffer: 300_000,
             warmup: 1_000,
             train_every: 2,
             target_every: 500,
             eps_start: 1.0,
             eps_end: 0.1,
-            eps_decay_steps: 150_000,
+            eps_decay_steps: 300_000,
             huber: 1.0,
             clip_norm: 10.0,
             learn_q_n: false,

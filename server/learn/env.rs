@@ -1,12 +1,14 @@
 //! The episodic gridmap environment: the shared motion model, queue zone and features, with the
 //! paper's rewards r_n = k_g at the goal, else d_{t−1} − d_t − k_r (d in cells), and r_s = −k_s
-//! in the zone.
+//! in the zone. The zone is the reward's virtual obstacle; the agent observes only the goal and
+//! the people (`crate::features`).
 
 use serde::{Deserialize, Serialize};
 
+use crate::features::{Layout, PeopleEgo};
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{Action, Lattice, State, heading_of, yaw_of};
-use crate::scenario::queue::{LAYOUT, Queue};
+use crate::scenario::queue::Queue;
 use crate::scenario::{ScenarioParams, SocialScene};
 use crate::scene::{DEFAULT_PERSON_RADIUS, Scene, SceneError};
 use crate::social::violates_at;
@@ -41,6 +43,8 @@ pub struct EnvScene {
     pub scene: Scene,
     pub grid: Grid,
     pub queue: Queue,
+    /// The goal and the people as the features read them.
+    pub people: PeopleEgo,
     pub goal: Vec2,
     pub goal_cell: (usize, usize),
     /// Per cell: whether a state there violates the zone (the goal cell never does).
@@ -67,6 +71,7 @@ impl EnvScene {
             })
             .collect();
         Ok(EnvScene {
+            people: PeopleEgo::new(goal, &scene.people),
             scene,
             grid,
             queue,
@@ -97,11 +102,15 @@ impl EnvScene {
         }
     }
 
-    /// Ego-centric features of a state (the shared `queue-ego` layout).
-    pub fn features(&self, s: State, out: &mut [f32]) {
+    /// The features of a state in `layout`: the planner's own, from the goal and the people
+    /// (or, for the zone-reading ablation only, from the queue zone).
+    pub fn features(&self, layout: Layout, s: State, out: &mut [f32]) {
         let geo = &self.grid.geometry;
-        self.queue
-            .features(geo.center(s.i, s.j), yaw_of(s.h), geo.resolution, out);
+        let (pos, yaw) = (geo.center(s.i, s.j), yaw_of(s.h));
+        match layout {
+            Layout::PeopleEgo => self.people.write(pos, yaw, geo.resolution, out),
+            Layout::QueueZone => self.queue.zone_features(pos, yaw, geo.resolution, out),
+        }
     }
 
     /// Distance to the goal in cells (metres over the resolution), so that a step's progress,
@@ -134,24 +143,33 @@ pub struct Env<'s> {
     pub t: usize,
     pub max_steps: usize,
     pub rewards: Rewards,
+    /// The features `observe` writes.
+    pub layout: Layout,
     lattice: Lattice<'s>,
 }
 
 impl<'s> Env<'s> {
-    pub fn new(scene: &'s EnvScene, start: State, max_steps: usize, rewards: Rewards) -> Self {
+    pub fn new(
+        scene: &'s EnvScene,
+        start: State,
+        max_steps: usize,
+        rewards: Rewards,
+        layout: Layout,
+    ) -> Self {
         Env {
             scene,
             state: start,
             t: 0,
             max_steps,
             rewards,
+            layout,
             lattice: Lattice::new(&scene.grid, 0.0),
         }
     }
 
     pub fn observe(&self, out: &mut [f32]) {
-        debug_assert_eq!(out.len(), LAYOUT.dim);
-        self.scene.features(self.state, out);
+        debug_assert_eq!(out.len(), self.layout.spec().dim);
+        self.scene.features(self.layout, self.state, out);
     }
 
     /// What taking `a` would give, without taking it.

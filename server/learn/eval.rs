@@ -37,10 +37,11 @@ fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene>
         .collect()
 }
 
-/// Random continuous scenes (slightly bent queues, no walls) at `resolutions`, five starts each.
-fn continuous_set(
+/// Random scenes of `cfg` (slightly bent queues) at `resolutions`, five starts each.
+fn scene_set(
     rng: &mut StdRng,
     name: &str,
+    cfg: SceneConfig,
     resolutions: Vec<f64>,
     window_m: [f64; 2],
     per: usize,
@@ -48,9 +49,8 @@ fn continuous_set(
     let cfg = SceneConfig {
         resolutions,
         window_m,
-        wall_prob: 0.0,
         bend_deg: 10.0,
-        ..SceneConfig::default()
+        ..cfg
     };
     let mut scenes = Vec::new();
     for _ in 0..per.div_ceil(5) {
@@ -62,6 +62,20 @@ fn continuous_set(
         scenes,
     }
 }
+
+/// Random continuous plain queues (no walls, nobody else) at `resolutions`, five starts each.
+fn continuous_set(
+    rng: &mut StdRng,
+    name: &str,
+    resolutions: Vec<f64>,
+    window_m: [f64; 2],
+    per: usize,
+) -> EvalSet {
+    scene_set(rng, name, SceneConfig::plain(), resolutions, window_m, per)
+}
+
+/// The name of the evaluation set where nobody queues (hplsv is held to astar's lengths there).
+pub const NO_QUEUE_SET: &str = "nobody queueing";
 
 /// The evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.
 pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
@@ -143,6 +157,107 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
         [12.0, 20.0],
         per,
     ));
+
+    // what a model that sees only people has to tell apart: who queues and who does not
+    let plain = SceneConfig::plain();
+    out.push(scene_set(
+        &mut rng,
+        "bystanders",
+        SceneConfig {
+            bystanders: [2, 4],
+            bystander_m: [1.0, 3.0],
+            ..plain.clone()
+        },
+        vec![0.1, 0.2, 0.5],
+        [7.0, 9.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "long queues",
+        SceneConfig {
+            queue_len: [8, 12],
+            spacing_m: [0.6, 1.0],
+            ..plain.clone()
+        },
+        vec![0.2, 0.25],
+        [11.0, 14.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "any facing",
+        SceneConfig {
+            facing_random_prob: 1.0,
+            ..plain.clone()
+        },
+        vec![0.2],
+        [6.0, 7.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        NO_QUEUE_SET,
+        SceneConfig {
+            no_queue_prob: 1.0,
+            ..plain.clone()
+        },
+        vec![0.1, 0.2, 0.5],
+        [7.0, 9.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "tight spacing 0.5 m",
+        SceneConfig {
+            spacing_m: [0.5, 0.55],
+            lateral_jitter_m: 0.05,
+            ..plain.clone()
+        },
+        vec![0.1],
+        [5.0, 6.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "loose spacing",
+        SceneConfig {
+            spacing_m: [1.4, 2.0],
+            ..plain.clone()
+        },
+        vec![0.2],
+        [8.0, 10.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "corridor 0.1 m",
+        SceneConfig {
+            corridor_prob: 1.0,
+            ..plain.clone()
+        },
+        vec![0.1],
+        [6.0, 7.0],
+        per,
+    ));
+    out.push(continuous_set(
+        &mut rng,
+        "continuous 0.05 m",
+        vec![0.05],
+        [4.0, 5.0],
+        per,
+    ));
+    out.push(scene_set(
+        &mut rng,
+        "origin far from 0",
+        SceneConfig {
+            origin_m: 200.0,
+            ..plain
+        },
+        vec![0.2],
+        [6.0, 7.0],
+        per,
+    ));
     out
 }
 
@@ -160,6 +275,11 @@ pub struct Row {
     pub length_vs_oracle: f64,
     /// Cases where the oracle found a path and this planner did not.
     pub missed_vs_oracle: usize,
+    /// Mean path length over plain A*'s, on cases both found.
+    pub length_vs_astar: f64,
+    /// Mean expansions over the oracle's, on cases both found: whether the social heuristic
+    /// narrows the search as much as the exact cost does.
+    pub expanded_vs_oracle: f64,
     pub mean_expanded: f64,
     pub mean_ms: f64,
 }
@@ -191,27 +311,39 @@ pub fn evaluate(
             })
             .collect();
         let oracle = planners.iter().position(|&p| p == PlannerKind::Oracle);
+        let astar = planners.iter().position(|&p| p == PlannerKind::Astar);
+        // mean of mine/theirs over the cases both found, of a figure of a plan
+        let ratio_to = |mine: &[Option<crate::planner::PlanResponse>],
+                        theirs: Option<usize>,
+                        fig: fn(&crate::planner::PlanResponse) -> f64| {
+            let Some(t) = theirs else { return f64::NAN };
+            let (mut sum, mut n) = (0.0, 0usize);
+            for (m, t) in mine.iter().zip(&runs[t]) {
+                if let (Some(m), Some(t)) = (m, t)
+                    && m.found
+                    && t.found
+                    && fig(t) > 0.0
+                {
+                    sum += fig(m) / fig(t);
+                    n += 1;
+                }
+            }
+            if n > 0 { sum / n as f64 } else { f64::NAN }
+        };
         for (k, &p) in planners.iter().enumerate() {
             let r = &runs[k];
             let n = r.len().max(1) as f64;
             let found: Vec<&crate::planner::PlanResponse> =
                 r.iter().flatten().filter(|x| x.found).collect();
             let nf = found.len().max(1) as f64;
-            let (mut ratio, mut nr, mut missed) = (0.0, 0usize, 0usize);
-            if let Some(o) = oracle {
-                for (mine, theirs) in r.iter().zip(&runs[o]) {
-                    match (mine, theirs) {
-                        (Some(m), Some(t)) if m.found && t.found && t.length_m > 0.0 => {
-                            ratio += m.length_m / t.length_m;
-                            nr += 1;
-                        }
-                        (m, Some(t)) if t.found && !m.as_ref().is_some_and(|m| m.found) => {
-                            missed += 1
-                        }
-                        _ => {}
-                    }
-                }
-            }
+            let missed = oracle.map_or(0, |o| {
+                r.iter()
+                    .zip(&runs[o])
+                    .filter(|(m, t)| {
+                        t.as_ref().is_some_and(|t| t.found) && !m.as_ref().is_some_and(|m| m.found)
+                    })
+                    .count()
+            });
             rows.push(Row {
                 set: set.name.clone(),
                 planner: p.name().into(),
@@ -219,8 +351,10 @@ pub fn evaluate(
                 found_pct: 100.0 * found.len() as f64 / n,
                 cut_pct: 100.0 * found.iter().filter(|x| x.queue_violations > 0).count() as f64
                     / nf,
-                length_vs_oracle: if nr > 0 { ratio / nr as f64 } else { f64::NAN },
+                length_vs_oracle: ratio_to(r, oracle, |x| x.length_m),
                 missed_vs_oracle: missed,
+                length_vs_astar: ratio_to(r, astar, |x| x.length_m),
+                expanded_vs_oracle: ratio_to(r, oracle, |x| x.expanded as f64),
                 mean_expanded: found.iter().map(|x| x.expanded as f64).sum::<f64>() / nf,
                 mean_ms: found.iter().map(|x| x.timing_ms).sum::<f64>() / nf,
             });
@@ -232,19 +366,21 @@ pub fn evaluate(
 /// The rows as a Markdown table.
 pub fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| set | planner | cases | found % | cut % | length vs oracle | missed vs oracle | expansions | plan ms |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| set | planner | cases | found % | cut % | length vs oracle | length vs astar | missed vs oracle | expansions | expansions vs oracle | plan ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {} | {} | {:.1} | {:.1} | {:.3} | {} | {:.0} | {:.2} |\n",
+            "| {} | {} | {} | {:.1} | {:.1} | {:.3} | {:.3} | {} | {:.0} | {:.2} | {:.2} |\n",
             r.set,
             r.planner,
             r.cases,
             r.found_pct,
             r.cut_pct,
             r.length_vs_oracle,
+            r.length_vs_astar,
             r.missed_vs_oracle,
             r.mean_expanded,
+            r.expanded_vs_oracle,
             r.mean_ms
         ));
     }
@@ -309,7 +445,12 @@ pub fn entry_pricing(
         let e = by_res
             .entry((geo.resolution * 1e6).round() as u64)
             .or_default();
-        for (i, j) in map.region.iter() {
+        // the cells round the zone, not the provider's region: the moves counted are the same
+        // whatever the provider (one that prices nothing has no region at all)
+        let Some((lo, hi)) = social.bounds() else {
+            continue;
+        };
+        for (i, j) in crate::social::CellRect::covering(&geo, lo, hi, 2).iter() {
             if !free(i, j) || in_zone(i, j) {
                 continue;
             }

@@ -1,5 +1,6 @@
 //! Seeded scene generators for training and evaluation: the paper's demo, and random
-//! continuous queue scenes (2–5 people, any direction, jitter and bends, optional walls).
+//! continuous queue scenes (any direction, jitter and bends, bystanders, people facing any way,
+//! nobody queueing, walls and corridors, 0.05–1 m cells, any map origin).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -11,7 +12,10 @@ use crate::grid::Vec2;
 use crate::lattice::{HEADINGS, State, yaw_of};
 use crate::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
 
-/// What scenes training episodes see.
+/// What scenes training episodes see. Since a model sees only the goal and the people, the
+/// scenes hold everything evaluation holds: bystanders near the queue, queues longer than the
+/// feature slots, people facing any way, nobody queueing, tight and loose spacing, walls and
+/// corridors, 0.05–1 m cells and maps whose origin is not 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SceneConfig {
@@ -34,32 +38,72 @@ pub struct SceneConfig {
     pub lateral_jitter_m: f64,
     /// Largest bend between consecutive queue links, degrees.
     pub bend_deg: f64,
-    /// Probability that a random scene has a wall.
+    /// Probability that nobody queues: people stand about, none near the goal.
+    pub no_queue_prob: f64,
+    /// Bystanders (people not in the queue, facing anywhere) next to a queue, [min, max].
+    pub bystanders: [usize; 2],
+    /// How far from the queue (its members, the goal or its end) bystanders stand, metres.
+    pub bystander_m: [f64; 2],
+    /// Probability that the queue's people face random directions.
+    pub facing_random_prob: f64,
+    /// Probability that they face the head of the queue (else away from it, as in the paper's
+    /// demo), with jitter.
+    pub facing_head_prob: f64,
+    /// Probability that a random scene has a wall with a gap.
     pub wall_prob: f64,
-    /// Probability that a start is drawn within `near_m` of the queue zone.
+    /// Probability that the queue stands in a corridor (two walls along it, each with a door).
+    pub corridor_prob: f64,
+    /// The map's origin is drawn in [−origin_m, origin_m]² (0 keeps it at 0).
+    pub origin_m: f64,
+    /// Probability that a start is drawn within `near_m` of the queue zone (or, with nobody
+    /// queueing, of the people).
     pub near_start_prob: f64,
     pub near_m: f64,
+}
+
+impl SceneConfig {
+    /// Plain queues, as the first evaluation sets have them: 2–5 people 0.6–1.2 m apart facing
+    /// away from the head, nobody else, no walls, origin 0.
+    pub fn plain() -> SceneConfig {
+        SceneConfig {
+            queue_len: [2, 5],
+            spacing_m: [0.6, 1.2],
+            no_queue_prob: 0.0,
+            bystanders: [0, 0],
+            facing_random_prob: 0.0,
+            facing_head_prob: 0.0,
+            wall_prob: 0.0,
+            corridor_prob: 0.0,
+            origin_m: 0.0,
+            ..SceneConfig::default()
+        }
+    }
 }
 
 impl Default for SceneConfig {
     fn default() -> Self {
         SceneConfig {
-            demo_fraction: 0.2,
+            demo_fraction: 0.1,
             demo_fixed_start_episodes: 20,
             // coarse scenes have few cells, so their episodes are short and give few
             // transitions: at uniform odds 0.75–1 m models cut 2–6 % of coarse paths
             resolutions: vec![
-                0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.5, 0.75, 0.75, 0.75, 1.0, 1.0, 1.0,
+                0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.5, 0.75, 0.75, 0.75, 1.0, 1.0, 1.0,
             ],
             window_m: [6.0, 10.0],
-            cells: [16, 64],
-            queue_len: [2, 5],
-            spacing_m: [0.6, 1.2],
+            cells: [16, 128],
+            queue_len: [1, 9],
+            spacing_m: [0.5, 2.2],
             lateral_jitter_m: 0.15,
             bend_deg: 20.0,
-            // the features carry no obstacles, so walls only teach Q_T to bump into what it
-            // cannot see; evaluation still has walled scenes
-            wall_prob: 0.0,
+            no_queue_prob: 0.1,
+            bystanders: [0, 3],
+            bystander_m: [1.0, 3.5],
+            facing_random_prob: 0.25,
+            facing_head_prob: 0.4,
+            wall_prob: 0.15,
+            corridor_prob: 0.1,
+            origin_m: 30.0,
             near_start_prob: 0.8,
             near_m: 2.0,
         }
@@ -106,7 +150,8 @@ fn uniform(rng: &mut StdRng, r: [f64; 2]) -> f64 {
     }
 }
 
-/// People of a queue that ends at the origin, heading along `dir` with bends and jitter.
+/// People of a queue that ends at the origin, heading along `dir` with bends and jitter, each
+/// facing along the queue (away from its head, as in the paper's demo) with ±0.3 rad of jitter.
 pub fn queue_people(
     rng: &mut StdRng,
     n: usize,
@@ -128,18 +173,48 @@ pub fn queue_people(
     out
 }
 
-/// A random queue scene on a `cells.0`×`cells.1` map at `res`, with an optional wall.
-pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
-    let res = cfg.resolutions[rng.random_range(0..cfg.resolutions.len())];
-    let side = |rng: &mut StdRng| {
-        ((uniform(rng, cfg.window_m) / res).round() as usize).clamp(cfg.cells[0], cfg.cells[1])
-    };
-    let (w, h) = (side(rng), side(rng));
-    let (wm, hm) = (w as f64 * res, h as f64 * res);
+/// People standing about near `around` (offsets from the goal), each `dist` metres (uniform)
+/// from a random one of them and at least 0.6 m from every person already placed and from the
+/// goal, facing anywhere. Fewer than `n` when there is no room.
+pub fn bystanders(
+    rng: &mut StdRng,
+    n: usize,
+    around: &[Vec2],
+    dist: [f64; 2],
+    placed: &[(Vec2, f64)],
+) -> Vec<(Vec2, f64)> {
+    let mut out: Vec<(Vec2, f64)> = Vec::with_capacity(n);
+    for _ in 0..n {
+        for _ in 0..50 {
+            let base = around[rng.random_range(0..around.len())];
+            let th = rng.random_range(0.0..2.0 * PI);
+            let p = base + Vec2::new(th.cos(), th.sin()) * uniform(rng, dist);
+            let clear = p.norm() >= 0.6
+                && placed
+                    .iter()
+                    .chain(&out)
+                    .all(|(q, _)| (p - q).norm() >= 0.6);
+            if clear {
+                out.push((p, rng.random_range(-PI..PI)));
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The queue, bystanders and facings of one random scene, as offsets from the goal.
+fn random_people(rng: &mut StdRng, cfg: &SceneConfig, dir: f64) -> Vec<(Vec2, f64)> {
+    if rng.random_bool(cfg.no_queue_prob) {
+        // nobody queues: everybody stands clear of the goal, beyond any link a queue would have
+        let n = rng.random_range(1..=4);
+        let far = [
+            crate::scenario::queue::DEFAULT_LINK_DISTANCE + 0.3,
+            crate::scenario::queue::DEFAULT_LINK_DISTANCE + 3.5,
+        ];
+        return bystanders(rng, n, &[Vec2::zeros()], far, &[]);
+    }
     let n = rng.random_range(cfg.queue_len[0]..=cfg.queue_len[1]);
-    let margin = 0.6f64.max(res * 1.5);
-    let dir = rng.random_range(0.0..2.0 * PI);
-    // place the queue so all of it fits; drop people from its end until it does
     let mut people = queue_people(
         rng,
         n,
@@ -148,6 +223,49 @@ pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         cfg.lateral_jitter_m,
         cfg.bend_deg,
     );
+    match rng.random_range(0.0..1.0) {
+        x if x < cfg.facing_random_prob => people
+            .iter_mut()
+            .for_each(|p| p.1 = rng.random_range(-PI..PI)),
+        x if x < cfg.facing_random_prob + cfg.facing_head_prob => {
+            people.iter_mut().for_each(|p| p.1 += PI)
+        }
+        _ => {}
+    }
+    let k = rng.random_range(cfg.bystanders[0]..=cfg.bystanders[1]);
+    if k > 0 {
+        let mut around: Vec<Vec2> = people.iter().map(|p| p.0).collect();
+        around.push(Vec2::zeros());
+        // the end of the queue, where a newcomer joins, is where a bystander confuses most
+        if let (Some(a), Some(b)) = (people.last(), people.len().checked_sub(2)) {
+            let prev = people[b].0;
+            around.push(a.0 + (a.0 - prev).normalize() * 1.0);
+        }
+        let extra = bystanders(rng, k, &around, cfg.bystander_m, &people);
+        people.extend(extra);
+    }
+    people
+}
+
+/// A random queue scene on a `cells.0`×`cells.1` map at `res`, with an optional wall or
+/// corridor, bystanders, and an origin anywhere.
+pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
+    let res = cfg.resolutions[rng.random_range(0..cfg.resolutions.len())];
+    let side = |rng: &mut StdRng| {
+        ((uniform(rng, cfg.window_m) / res).round() as usize).clamp(cfg.cells[0], cfg.cells[1])
+    };
+    let (w, h) = (side(rng), side(rng));
+    let (wm, hm) = (w as f64 * res, h as f64 * res);
+    let corridor = rng.random_bool(cfg.corridor_prob);
+    // a corridor runs along a map axis, and so does its queue (give or take a bend)
+    let dir = if corridor {
+        rng.random_range(0..4) as f64 * FRAC_PI_2
+    } else {
+        rng.random_range(0.0..2.0 * PI)
+    };
+    let margin = 0.6f64.max(res * 1.5);
+    let mut people = random_people(rng, cfg, dir);
+    // place the scene so all of it fits; drop people from its end until it does
     let goal = loop {
         let (mut lo, mut hi) = (Vec2::zeros(), Vec2::zeros());
         for (p, _) in &people {
@@ -165,10 +283,58 @@ pub fn random_scene(rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         people.pop();
     };
     let mut scene = queue_scene(w as u32, h as u32, res, goal, &people, None);
-    if rng.random_bool(cfg.wall_prob) {
+    if corridor {
+        scene.map.data = Some(corridor_walls(rng, w, h, res, goal, dir));
+    } else if rng.random_bool(cfg.wall_prob) {
         scene.map.data = Some(wall(rng, w, h, res, goal, &scene.people));
     }
+    let o = Vec2::new(
+        rng.random_range(-cfg.origin_m..=cfg.origin_m),
+        rng.random_range(-cfg.origin_m..=cfg.origin_m),
+    );
+    shift(scene, o)
+}
+
+/// The same scene with its map's origin, and everything on it, moved by `o`.
+pub fn shift(mut scene: Scene, o: Vec2) -> Scene {
+    scene.map.origin.x += o.x;
+    scene.map.origin.y += o.y;
+    scene.start.x += o.x;
+    scene.start.y += o.y;
+    scene.goal.x += o.x;
+    scene.goal.y += o.y;
+    for p in &mut scene.people {
+        p.x += o.x;
+        p.y += o.y;
+    }
     scene
+}
+
+/// Two walls along a map axis through the goal (`dir` a multiple of 90°), 0.8–1.3 m either side
+/// of the queue's line, each with a 1.2 m door somewhere, on a map at origin 0.
+fn corridor_walls(rng: &mut StdRng, w: usize, h: usize, res: f64, goal: Vec2, dir: f64) -> Vec<i8> {
+    let mut data = vec![0i8; w * h];
+    let along_x = dir.cos().abs() > 0.5;
+    let (len, across, centre) = if along_x {
+        (w, h, goal.y)
+    } else {
+        (h, w, goal.x)
+    };
+    let door = ((1.2 / res).ceil() as usize).max(2);
+    for side in [-1.0, 1.0] {
+        let off = centre + side * rng.random_range(0.8..1.3);
+        let at = (off / res).floor();
+        if at < 0.0 || at >= across as f64 {
+            continue;
+        }
+        let at = at as usize;
+        let door_at = rng.random_range(0..len.saturating_sub(door).max(1));
+        for k in (0..len).filter(|k| !(door_at..door_at + door).contains(k)) {
+            let (i, j) = if along_x { (k, at) } else { (at, k) };
+            data[i + j * w] = 100;
+        }
+    }
+    data
 }
 
 /// A queue of `people` (offsets from the goal, and yaws) at `goal` on a `w`×`h` map at `res`,
@@ -276,7 +442,11 @@ pub fn random_start(
 ) -> Option<State> {
     let geo = scene.grid.geometry;
     let near = rng.random_bool(near_prob);
-    let bounds = scene.queue.zone.bounds();
+    let bounds = scene
+        .queue
+        .zone
+        .bounds()
+        .or_else(|| scene.people.has_people().then(|| scene.people.bounds()));
     for _ in 0..200 {
         let (i, j) = match (near, bounds) {
             (true, Some((lo, hi))) => {

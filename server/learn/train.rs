@@ -12,10 +12,11 @@ use utoipa::ToSchema;
 use super::dqn::{Dqn, DqnConfig, Losses, Replay};
 use super::env::{Env, Rewards, Step};
 use super::scenes::{SceneConfig, SceneSampler};
+use crate::features::Layout;
 use crate::lattice::Action;
 use crate::model::{FeatureSpec, ModelCard};
 use crate::nn::Mlp;
-use crate::scenario::queue::{LAYOUT, NAME};
+use crate::scenario::queue::NAME;
 
 /// Planner defaults written into the model card.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,7 +32,7 @@ impl Default for CardDefaults {
         CardDefaults {
             w: 5.0,
             k_thresh: 0.5,
-            horizon_m: 3.0,
+            horizon_m: 2.0,
         }
     }
 }
@@ -44,6 +45,10 @@ pub struct TrainConfig {
     pub id: String,
     pub description: String,
     pub seed: u64,
+    /// The feature layout the networks read: `people-ego` (the goal and the people; every
+    /// learned model) or `queue-ego` (reads the zone: only for the ablation that measures what
+    /// reading the answer gives).
+    pub features: Layout,
     /// Networks trained, member k with seed `seed + k`, each on its own thread; the exported
     /// Q_s is their elementwise minimum (a move is cheap only when every member says so).
     pub ensemble: usize,
@@ -61,11 +66,14 @@ impl Default for TrainConfig {
     fn default() -> Self {
         TrainConfig {
             id: "queue-model".into(),
-            description: "Q_s of a DQN trained on the queue scenario".into(),
+            description:
+                "Q_s of a DQN that sees the goal and the people, trained on the queue scenario"
+                    .into(),
             seed: 1,
+            features: Layout::PeopleEgo,
             // one by default, so that a training job leaves the other core to planning
             ensemble: 1,
-            steps: 500_000,
+            steps: 1_200_000,
             max_episode_steps: 150,
             rewards: Rewards::default(),
             scenes: SceneConfig::default(),
@@ -267,6 +275,14 @@ pub enum TrainError {
     Cancelled,
 }
 
+/// The training scale of a layout's features (folded into the first layer on export).
+pub fn feature_scale(layout: Layout) -> Vec<f32> {
+    match layout {
+        Layout::PeopleEgo => crate::features::feature_scale(),
+        Layout::QueueZone => crate::scenario::queue::feature_scale(),
+    }
+}
+
 fn scale_features(v: &mut [f32], scale: &[f32]) {
     v.iter_mut().zip(scale).for_each(|(x, s)| *x *= s);
 }
@@ -291,7 +307,7 @@ pub fn record_step(
                 continue;
             }
             let st = env.peek(act);
-            env.scene.features(st.state, next);
+            env.scene.features(env.layout, st.state, next);
             scale_features(next, scale);
             replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, discount);
         }
@@ -354,9 +370,10 @@ fn train_member(
     let t0 = Instant::now();
     let mut rng = StdRng::seed_from_u64(cfg.seed);
     let mut sampler = SceneSampler::new(cfg.scenes.clone());
-    let mut dqn = Dqn::new(LAYOUT.dim, cfg.dqn.clone(), cfg.seed);
-    let dim = LAYOUT.dim;
-    let scale = crate::scenario::queue::feature_scale();
+    let layout = cfg.features.spec();
+    let mut dqn = Dqn::new(layout.dim, cfg.dqn.clone(), cfg.seed);
+    let dim = layout.dim;
+    let scale = feature_scale(cfg.features);
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
     let scaled = |v: &mut [f32]| scale_features(v, &scale);
     let report_every = (cfg.steps / 200).max(100);
@@ -410,7 +427,13 @@ fn train_member(
     };
     'run: while step < cfg.steps {
         let (scene, start) = sampler.sample(&mut rng);
-        let mut env = Env::new(&scene, start, cfg.max_episode_steps, cfg.rewards);
+        let mut env = Env::new(
+            &scene,
+            start,
+            cfg.max_episode_steps,
+            cfg.rewards,
+            cfg.features,
+        );
         env.observe(&mut obs);
         scaled(&mut obs);
         let (mut ret, mut pen) = (0.0f32, 0.0f32);
@@ -505,11 +528,14 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         scenario: NAME.into(),
         description: cfg.description.clone(),
         onnx: format!("{}.onnx", cfg.id),
-        features: FeatureSpec {
-            layout: LAYOUT.name.into(),
-            version: LAYOUT.version,
-            dim: LAYOUT.dim,
-            slots: LAYOUT.slots,
+        features: {
+            let l = cfg.features.spec();
+            FeatureSpec {
+                layout: l.name.into(),
+                version: l.version,
+                dim: l.dim,
+                slots: l.slots,
+            }
         },
         actions: crate::lattice::ACTION_NAMES
             .iter()
@@ -584,11 +610,17 @@ pub fn greedy_rollouts(q_t: &Mlp, cfg: &TrainConfig, n: usize, seed: u64) -> (f6
         demo_fixed_start_episodes: 0,
         ..cfg.scenes.clone()
     });
-    let mut obs = vec![0.0f32; LAYOUT.dim];
+    let mut obs = vec![0.0f32; cfg.features.spec().dim];
     let (mut reached, mut zone, mut ret) = (0usize, 0usize, 0.0f64);
     for _ in 0..n {
         let (scene, start) = sampler.sample(&mut rng);
-        let mut env = Env::new(&scene, start, cfg.max_episode_steps, cfg.rewards);
+        let mut env = Env::new(
+            &scene,
+            start,
+            cfg.max_episode_steps,
+            cfg.rewards,
+            cfg.features,
+        );
         loop {
             env.observe(&mut obs);
             let q = q_t.forward(&obs, 1);

@@ -4,24 +4,25 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::ModelError;
+use crate::features::Layout;
 use crate::lattice::ACTION_NAMES;
 use crate::scenario;
 
 /// The feature layout a model was trained on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"layout": "queue-ego", "version": 1, "dim": 24, "slots": 5}))]
+#[schema(example = json!({"layout": "people-ego", "version": 1, "dim": 128, "slots": 8}))]
 pub struct FeatureSpec {
-    /// Layout name; must match the scenario's layout in this build.
-    #[schema(example = "queue-ego")]
+    /// Layout name: `people-ego` (what a robot sees), or `queue-ego` (the zone-reading ablation).
+    #[schema(example = "people-ego")]
     pub layout: String,
     /// Layout version; must match this build's.
     #[schema(example = 1)]
     pub version: u32,
     /// Values per state, D (the ONNX input's second dimension).
-    #[schema(example = 24)]
+    #[schema(example = 128)]
     pub dim: usize,
     /// Person slots, K.
-    #[schema(example = 5)]
+    #[schema(example = 8)]
     pub slots: usize,
 }
 
@@ -29,7 +30,7 @@ pub struct FeatureSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ModelCard {
     /// Model id, used in `model` of a plan request and in `/v1/models/{id}`.
-    #[schema(example = "queue-v5")]
+    #[schema(example = "queue-v6")]
     pub id: String,
     /// The social scenario the model was trained for.
     #[schema(example = "queue")]
@@ -39,7 +40,7 @@ pub struct ModelCard {
     #[schema(example = "Q_s of a DQN trained on random queues")]
     pub description: String,
     /// ONNX file name, relative to the card.
-    #[schema(example = "queue-v5.onnx")]
+    #[schema(example = "queue-v6.onnx")]
     pub onnx: String,
     /// Feature layout of the input.
     pub features: FeatureSpec,
@@ -73,6 +74,11 @@ pub struct ModelCard {
 }
 
 impl ModelCard {
+    /// The card's feature layout (valid cards only name known ones).
+    pub fn layout(&self) -> Layout {
+        Layout::by_name(&self.features.layout).unwrap_or_default()
+    }
+
     /// Checks the card against this build's scenario, feature layout and action order.
     pub fn validate(&self, file: &str) -> Result<(), ModelError> {
         let bad = |message: String| ModelError::Card {
@@ -96,11 +102,19 @@ impl ModelCard {
                 self.onnx
             )));
         }
-        let sc = scenario::by_name(&self.scenario)
+        scenario::by_name(&self.scenario)
             .ok_or_else(|| bad(format!("unknown scenario {:?}", self.scenario)))?;
-        let l = sc.layout();
         let f = &self.features;
-        if f.layout != l.name || f.version != l.version || f.dim != l.dim || f.slots != l.slots {
+        let Some(layout) = Layout::by_name(&f.layout) else {
+            return Err(bad(format!(
+                "unknown feature layout {:?} (this build computes {} and the ablation {})",
+                f.layout,
+                Layout::PeopleEgo.spec().name,
+                Layout::QueueZone.spec().name
+            )));
+        };
+        let l = layout.spec();
+        if f.version != l.version || f.dim != l.dim || f.slots != l.slots {
             return Err(bad(format!(
                 "feature layout {} v{} (D={}, K={}) does not match this build's {} v{} (D={}, K={})",
                 f.layout, f.version, f.dim, f.slots, l.name, l.version, l.dim, l.slots

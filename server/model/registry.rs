@@ -223,7 +223,7 @@ pub struct Refusal {
     #[schema(example = "bad.json")]
     pub file: String,
     /// Why it was refused.
-    #[schema(example = "feature layout queue-ego v0 does not match")]
+    #[schema(example = "feature layout people-ego v0 does not match")]
     pub error: String,
 }
 

@@ -1,9 +1,12 @@
-//! The queue scenario: who is in the queue, the queue zone (virtual obstacle) and the
-//! ego-centric state features of paper eq. 3. One implementation for planner, trainer and evaluator.
+//! The queue scenario: who is in the queue and the queue zone (virtual obstacle), one
+//! implementation for the oracle, the trainer's reward and the evaluator; and the `queue-ego` v5
+//! features of the zone-reading ablation, which contain the zone's edges and so are never the
+//! input of a learned model (that is `crate::features`).
 
 use std::f64::consts::PI;
 
-use super::{FeatureLayout, Scenario, ScenarioParams, SocialScene};
+use super::{Scenario, ScenarioParams, SocialScene};
+use crate::features::FeatureLayout;
 use crate::grid::{Geometry, Vec2};
 use crate::scene::Person;
 
@@ -369,7 +372,7 @@ impl SocialScene for Queue {
         self.zone.bounds()
     }
 
-    fn features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+    fn zone_features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         write_features(
             pos,
             yaw,
@@ -393,10 +396,6 @@ pub struct QueueScenario;
 impl Scenario for QueueScenario {
     fn name(&self) -> &'static str {
         NAME
-    }
-
-    fn layout(&self) -> FeatureLayout {
-        LAYOUT
     }
 
     fn analyse(

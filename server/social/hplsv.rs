@@ -1,9 +1,12 @@
 //! The HPLSV provider (paper §3.4): c_s(s) = 1 − Q̂_s(s⁻, a_{s⁻→s}) from a learned Q_s model,
-//! evaluated in large batches over the states near the scenario's zone.
+//! evaluated in large batches over the states near the goal and the people. The model's rows are
+//! written from the goal and the people alone (`crate::features`); only the zone-reading ablation
+//! layout reads the scenario's zone.
 
 use std::sync::Arc;
 
 use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
+use crate::features::{Layout, PeopleEgo};
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
@@ -47,6 +50,8 @@ pub struct Hplsv {
     pub k_s: f64,
     pub horizon_m: f64,
     pub feature_dim: usize,
+    /// What the model's rows are written from.
+    pub layout: Layout,
 }
 
 impl Hplsv {
@@ -59,6 +64,7 @@ impl Hplsv {
             k_s,
             horizon_m: card.horizon_m,
             feature_dim: card.features.dim,
+            layout: card.layout(),
         }
     }
 }
@@ -76,11 +82,33 @@ impl CostProvider for Hplsv {
         key.extend_from_slice(&self.horizon_m.to_bits().to_le_bytes());
     }
 
+    fn reads_zone(&self) -> bool {
+        self.layout.reads_zone()
+    }
+
     fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError> {
-        let Some((lo, hi)) = input.social.bounds() else {
-            return Ok(SocialCostMap::empty());
-        };
         let geo = input.geometry;
+        // what the rows are written from: the goal and the people, or (the ablation only) the
+        // scenario's zone; and the region around them where c_s can be non-zero
+        let people;
+        let (lo, hi, write): (Vec2, Vec2, &dyn Fn(Vec2, f64, &mut [f32])) = match self.layout {
+            Layout::PeopleEgo => {
+                people = PeopleEgo::new(input.goal, input.people);
+                let (lo, hi) = people.bounds();
+                (lo, hi, &|p, yaw, out| {
+                    people.write(p, yaw, geo.resolution, out)
+                })
+            }
+            Layout::QueueZone => {
+                let Some((lo, hi)) = input.social.bounds() else {
+                    return Ok(SocialCostMap::empty());
+                };
+                let social = input.social;
+                (lo, hi, &move |p, yaw, out| {
+                    social.zone_features(p, yaw, geo.resolution, out)
+                })
+            }
+        };
         let hz = Vec2::new(self.horizon_m, self.horizon_m);
         let region = CellRect::covering(geo, lo - hz, hi + hz, 1);
         let dim = self.feature_dim;
@@ -90,12 +118,7 @@ impl CostProvider for Hplsv {
             let pos = geo.center(i, j);
             for h in 0..HEADINGS {
                 let row = local * HEADINGS + h;
-                input.social.features(
-                    pos,
-                    yaw_of(h),
-                    geo.resolution,
-                    &mut obs[row * dim..(row + 1) * dim],
-                );
+                write(pos, yaw_of(h), &mut obs[row * dim..(row + 1) * dim]);
             }
         }
         let q = self.model.q_values(&obs, rows)?;

@@ -174,6 +174,11 @@ pub trait CostProvider: Send + Sync {
     fn name(&self) -> &'static str;
     /// Bytes that identify everything besides the scene that the table depends on.
     fn cache_key(&self, key: &mut Vec<u8>);
+    /// Whether the table depends on the scenario's zone (and so on its parameters). Only the
+    /// zone's own providers (the oracle, the zone-reading ablation) do; a learned model does not.
+    fn reads_zone(&self) -> bool {
+        true
+    }
     fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError>;
 }
 

@@ -96,6 +96,9 @@ impl CostProvider for Proxemic {
             key.extend_from_slice(&v.to_bits().to_le_bytes());
         }
     }
+    fn reads_zone(&self) -> bool {
+        false
+    }
 
     fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError> {
         if input.people.is_empty() {

@@ -52,11 +52,11 @@ pub fn ort() -> Runtime {
 
 /// Layer widths of the test network: the contract's D inputs, 4 outputs.
 pub fn test_widths() -> Vec<usize> {
-    vec![hplsv::scenario::queue::LAYOUT.dim, 32, 32, 4]
+    vec![hplsv::features::LAYOUT.dim, 32, 32, 4]
 }
 
 pub fn card(id: &str, onnx: &str) -> ModelCard {
-    let l = hplsv::scenario::queue::LAYOUT;
+    let l = hplsv::features::LAYOUT;
     serde_json::from_value(json!({
         "id": id,
         "scenario": "queue",

@@ -1,0 +1,343 @@
+//! The `people-ego` feature layout: what a robot can see of a scene — its own pose, the map
+//! resolution, the goal and the people's poses — written as one ego-centric row per state.
+//!
+//! Nothing here knows of any social norm: no zone, no margin, no slot width, no link distance,
+//! no queue membership. Those exist only in the scenarios' rewards and oracles
+//! (`server/scenario/`); a learned model has to infer from the people's geometry where the social
+//! cost lies. The only orderings are by distance from the goal and from the agent, and the only
+//! structure is each person's nearest neighbour among the people nearer the goal (or the goal
+//! itself): generic geometry that any norm about people and a goal can use.
+
+use crate::grid::Vec2;
+use crate::scene::Person;
+
+/// A description of a model's input vector: name, version and width.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FeatureLayout {
+    pub name: &'static str,
+    pub version: u32,
+    /// Number of f32 values per state (the ONNX input's second dimension).
+    pub dim: usize,
+    /// Number of person slots.
+    pub slots: usize,
+}
+
+/// Layout name, in model cards.
+pub const NAME: &str = "people-ego";
+/// Person slots for the people nearest the goal, in that order.
+pub const GOAL_SLOTS: usize = 5;
+/// Person slots for the people nearest the agent among the others, nearest first: a queue
+/// longer than `GOAL_SLOTS` is still seen where the agent meets it.
+pub const AGENT_SLOTS: usize = 3;
+/// All person slots.
+pub const SLOTS: usize = GOAL_SLOTS + AGENT_SLOTS;
+/// Values before the slots (see [`PeopleEgo::write`]): the goal block, then the nearest block.
+pub const HEAD: usize = GOAL_BLOCK + NEAREST_BLOCK;
+/// The goal block: the agent, the goal and the goal frame.
+pub const GOAL_BLOCK: usize = 16;
+/// The nearest block: for the agent and each landing point, the nearest segment
+/// person–predecessor over everybody (its distance, gap and rank) and the nearest person's
+/// distance. The nearest of several segments is a minimum a small network can only approximate,
+/// and whether a move enters the space between people turns on it to the centimetre.
+pub const NEAREST_BLOCK: usize = 12;
+/// Values per person slot (see [`write`]).
+pub const PER_SLOT: usize = 14;
+/// Distances to people and segments are clipped here (metres): a model needs them near people,
+/// and raw tens of metres on a large map only make its inputs larger than anything it saw.
+pub const CLIP_M: f64 = 8.0;
+/// Distances from the agent and its landing points to segments between people are clipped
+/// here (metres): where a move lands relative to the space between people matters to the
+/// centimetre up close, and not at all a few metres away, so these are stretched for training
+/// and a far value would swamp them.
+pub const NEAR_M: f64 = 2.0;
+/// The goal-frame coordinates of the agent and its landing points are clamped to ±this (metres),
+/// for the same reason.
+pub const FRAME_M: f64 = 3.0;
+
+/// The layout this module writes.
+pub const LAYOUT: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 1,
+    dim: HEAD + SLOTS * PER_SLOT,
+    slots: SLOTS,
+};
+
+/// One person as the features see them: ordered by distance from the goal, with the nearest
+/// point among the goal and the people before them in that order (their predecessor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Seen {
+    pos: Vec2,
+    /// Unit vector of the direction they face.
+    facing: Vec2,
+    pred: Vec2,
+    /// Distance to `pred`.
+    gap: f64,
+    /// Position in the order by distance from the goal (0 = nearest the goal).
+    rank: usize,
+}
+
+/// A scene read for features: the goal and the people, prepared once per scene so that each row
+/// costs only what depends on the agent. Built from the goal and the people alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeopleEgo {
+    goal: Vec2,
+    /// People ordered by distance from the goal (ties by their index in the scene).
+    seen: Vec<Seen>,
+    /// unit(p1 − goal) for the person p1 nearest the goal; x̂ when nobody is there.
+    u: Vec2,
+}
+
+impl PeopleEgo {
+    /// Reads the goal and the people. This is everything the features depend on besides the
+    /// agent's pose and the resolution.
+    pub fn new(goal: Vec2, people: &[Person]) -> PeopleEgo {
+        let mut order: Vec<(f64, usize, Vec2, f64)> = people
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let pos = Vec2::new(p.x, p.y);
+                ((pos - goal).norm(), k, pos, p.yaw)
+            })
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut seen: Vec<Seen> = Vec::with_capacity(order.len());
+        for (rank, &(d_goal, _, pos, yaw)) in order.iter().enumerate() {
+            // the nearest of the goal and everybody nearer the goal; ties to the goal, then to
+            // the person nearer the goal, so the result does not depend on the scene's order
+            let (mut pred, mut gap) = (goal, d_goal);
+            for s in &seen {
+                let d = (pos - s.pos).norm();
+                if d < gap {
+                    (pred, gap) = (s.pos, d);
+                }
+            }
+            seen.push(Seen {
+                pos,
+                facing: Vec2::new(yaw.cos(), yaw.sin()),
+                pred,
+                gap,
+                rank,
+            });
+        }
+        let u = match seen.first() {
+            Some(s) if s.gap > 0.0 => (s.pos - goal) / s.gap,
+            _ => Vec2::new(1.0, 0.0),
+        };
+        PeopleEgo { goal, seen, u }
+    }
+
+    /// Writes the row of an agent at `pos` facing `yaw` (a lattice heading) on a map of
+    /// `resolution` into `out` (`out.len() == LAYOUT.dim`):
+    ///
+    /// head: `[r, step, d_g, x_g, y_g, sin θ_g, cos θ_g, then in the goal frame (u = unit(p1 −
+    /// goal), v = u turned +90°) the agent's (u, v), the forward landing point's (u, v) and the
+    /// backward one's (u, v), then the landing points' distances to the goal, then 0.1 × the
+    /// number of people, then for the agent, the forward and the backward landing point: the
+    /// distance to the nearest segment person–predecessor over everybody, that segment's gap,
+    /// 0.1 × its person's rank, and the distance to the nearest person]` (the nearest block is
+    /// all zero when nobody is there);
+    ///
+    /// per slot: `[present, x, y, d, cos and sin of their facing relative to the agent's heading,
+    /// cos of the angle between their facing and the direction to their predecessor, gap to the
+    /// predecessor, the predecessor's x and y, the distance from the agent to the segment
+    /// person–predecessor, the same from the forward and from the backward landing point,
+    /// 0.1 × rank]`.
+    ///
+    /// Positions are in the agent's frame (x ahead, y to the left), metres; distances are clipped
+    /// at [`CLIP_M`]; absent slots are all zero. A forward move lands `step` ahead: the
+    /// neighbouring cell's centre, r on an axis heading and r√2 on a diagonal.
+    pub fn write(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT.dim);
+        out.fill(0.0);
+        let (s, c) = yaw.sin_cos();
+        let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
+        let step = resolution / c.abs().max(s.abs());
+        let fwd = pos + Vec2::new(c, s) * step;
+        let bwd = pos - Vec2::new(c, s) * step;
+        let clip = |d: f64| d.min(CLIP_M) as f32;
+
+        let g = to_ego(self.goal - pos);
+        let dg = g.norm();
+        out[0] = resolution as f32;
+        out[1] = step as f32;
+        out[2] = clip(dg);
+        out[3] = g.x as f32;
+        out[4] = g.y as f32;
+        let (sg, cg) = if dg > 0.0 {
+            (g.y / dg, g.x / dg)
+        } else {
+            (0.0, 1.0)
+        };
+        out[5] = sg as f32;
+        out[6] = cg as f32;
+        let v = Vec2::new(-self.u.y, self.u.x);
+        for (k, p) in [pos, fwd, bwd].into_iter().enumerate() {
+            let d = p - self.goal;
+            out[7 + 2 * k] = d.dot(&self.u).clamp(-FRAME_M, FRAME_M) as f32;
+            out[8 + 2 * k] = d.dot(&v).clamp(-FRAME_M, FRAME_M) as f32;
+        }
+        out[13] = clip((fwd - self.goal).norm());
+        out[14] = clip((bwd - self.goal).norm());
+        out[15] = 0.1 * self.seen.len() as f32;
+        for (k, p) in [pos, fwd, bwd].into_iter().enumerate() {
+            let o = GOAL_BLOCK + 4 * k;
+            // (segment distance, gap, rank) of the nearest segment, and the nearest person
+            let mut seg = (f64::INFINITY, 0.0, 0usize);
+            let mut person = f64::INFINITY;
+            for q in &self.seen {
+                let d = dist_to_segment(p, q.pred, q.pos);
+                if d < seg.0 {
+                    seg = (d, q.gap, q.rank);
+                }
+                person = person.min((p - q.pos).norm());
+            }
+            if self.seen.is_empty() {
+                continue;
+            }
+            out[o] = seg.0.min(NEAR_M) as f32;
+            out[o + 1] = clip(seg.1);
+            out[o + 2] = 0.1 * seg.2 as f32;
+            out[o + 3] = clip(person);
+        }
+
+        let mut write_slot = |slot: usize, p: &Seen| {
+            let o = HEAD + slot * PER_SLOT;
+            let e = to_ego(p.pos - pos);
+            let facing = to_ego(p.facing);
+            let to_pred = p.pred - p.pos;
+            out[o] = 1.0;
+            out[o + 1] = e.x as f32;
+            out[o + 2] = e.y as f32;
+            out[o + 3] = clip(e.norm());
+            out[o + 4] = facing.x as f32;
+            out[o + 5] = facing.y as f32;
+            out[o + 6] = if p.gap > 0.0 {
+                (p.facing.dot(&to_pred) / p.gap) as f32
+            } else {
+                0.0
+            };
+            out[o + 7] = clip(p.gap);
+            let pe = to_ego(p.pred - pos);
+            out[o + 8] = pe.x as f32;
+            out[o + 9] = pe.y as f32;
+            let near = |q: Vec2| dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
+            out[o + 10] = near(pos);
+            out[o + 11] = near(fwd);
+            out[o + 12] = near(bwd);
+            out[o + 13] = 0.1 * p.rank as f32;
+        };
+        for (slot, p) in self.seen.iter().take(GOAL_SLOTS).enumerate() {
+            write_slot(slot, p);
+        }
+        // the agent-nearest of the rest, nearest first (ties to the one nearer the goal)
+        let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
+        let mut near: [(f64, usize); AGENT_SLOTS] = [(f64::INFINITY, usize::MAX); AGENT_SLOTS];
+        for (k, p) in rest.iter().enumerate() {
+            let d = (p.pos - pos).norm_squared();
+            if d < near[AGENT_SLOTS - 1].0 {
+                let mut at = AGENT_SLOTS - 1;
+                while at > 0 && d < near[at - 1].0 {
+                    near[at] = near[at - 1];
+                    at -= 1;
+                }
+                near[at] = (d, k);
+            }
+        }
+        for (slot, &(_, k)) in near.iter().enumerate() {
+            if let Some(p) = rest.get(k) {
+                write_slot(GOAL_SLOTS + slot, p);
+            }
+        }
+    }
+
+    /// The world box that holds the goal and every person.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = self.goal;
+        let mut hi = lo;
+        for p in &self.seen {
+            lo = lo.inf(&p.pos);
+            hi = hi.sup(&p.pos);
+        }
+        (lo, hi)
+    }
+
+    /// Whether anybody is in the scene.
+    pub fn has_people(&self) -> bool {
+        !self.seen.is_empty()
+    }
+}
+
+/// Distance from p to the segment ab.
+pub fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    };
+    (p - (a + ab * t)).norm()
+}
+
+/// A per-feature scale that brings the inputs near unit size for training (trainers fold it into
+/// the first layer on export, so models take raw features): far distances and positions × 0.25;
+/// everything near the agent — the goal-frame coordinates of the agent and its landing points,
+/// and the segment distances — stretched × 2, where centimetres matter.
+pub fn feature_scale() -> Vec<f32> {
+    let mut s = vec![1.0f32; LAYOUT.dim];
+    for k in [2, 3, 4, 13, 14] {
+        s[k] = 0.25;
+    }
+    // the goal frame of the agent and its landing points, and the nearest segments' distances,
+    // decide a move to the centimetre: stretched, so that a sharp edge needs no huge weights
+    for k in 7..13 {
+        s[k] = 3.0;
+    }
+    for k in 0..3 {
+        s[GOAL_BLOCK + 4 * k] = 6.0;
+        s[GOAL_BLOCK + 4 * k + 1] = 0.5;
+    }
+    for slot in 0..SLOTS {
+        let o = HEAD + slot * PER_SLOT;
+        for k in [1, 2, 3, 7, 8, 9] {
+            s[o + k] = 0.25;
+        }
+        for k in [10, 11, 12] {
+            s[o + k] = 6.0;
+        }
+    }
+    s
+}
+
+/// The feature layouts this build computes, as a model card names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum Layout {
+    /// `people-ego` v1: the agent, the resolution, the goal and the people. Learned models use it.
+    #[default]
+    #[serde(rename = "people-ego")]
+    PeopleEgo,
+    /// `queue-ego` v5: reads the queue zone's own edges (`server/scenario/queue.rs`). Kept only
+    /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
+    #[serde(rename = "queue-ego")]
+    QueueZone,
+}
+
+impl Layout {
+    pub fn spec(self) -> FeatureLayout {
+        match self {
+            Layout::PeopleEgo => LAYOUT,
+            Layout::QueueZone => crate::scenario::queue::LAYOUT,
+        }
+    }
+
+    pub fn by_name(name: &str) -> Option<Layout> {
+        [Layout::PeopleEgo, Layout::QueueZone]
+            .into_iter()
+            .find(|l| l.spec().name == name)
+    }
+
+    /// Whether the layout reads a scenario's zone (the ablation), not only what a robot sees.
+    pub fn reads_zone(self) -> bool {
+        self == Layout::QueueZone
+    }
+}

@@ -1,0 +1,261 @@
+//! The `people-ego` features: their values on a hand-checked scene, their independence of the
+//! map's frame, and the leakage guards — nothing of a scenario's zone reaches a learned model.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+use hplsv::features::{HEAD, LAYOUT, PER_SLOT, PeopleEgo};
+use hplsv::grid::Vec2;
+use hplsv::scene::Person;
+use proptest::prelude::*;
+
+fn person(x: f64, y: f64, yaw: f64) -> Person {
+    Person {
+        x,
+        y,
+        yaw,
+        id: None,
+    }
+}
+
+fn row(seen: &PeopleEgo, pos: Vec2, yaw: f64, r: f64) -> Vec<f32> {
+    let mut out = vec![f32::NAN; LAYOUT.dim];
+    seen.write(pos, yaw, r, &mut out);
+    out
+}
+
+fn close(got: &[f32], want: &[f64], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}");
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (f64::from(*g) - w).abs() < 1e-5,
+            "{what}[{k}]: {got:?} vs {want:?}"
+        );
+    }
+}
+
+/// A queue of two above the goal (facing away from it, as in the paper's demo) and a bystander
+/// off to the side, seen by an agent left of the goal facing +x at 0.5 m cells.
+#[test]
+fn values_on_a_hand_checked_scene() {
+    let goal = Vec2::new(2.0, 0.0);
+    let people = [
+        person(2.0, 2.0, FRAC_PI_2), // second from the goal, 2 m
+        person(2.0, 1.0, FRAC_PI_2), // nearest the goal, 1 m
+        person(5.0, 0.0, PI),        // 3 m from the goal, nearest to the goal itself
+    ];
+    let seen = PeopleEgo::new(goal, &people);
+    let f = row(&seen, Vec2::new(0.0, 0.0), 0.0, 0.5);
+    assert_eq!(f.len(), LAYOUT.dim);
+    // head: r, step, the goal 2 m ahead; u = +y, so the agent is at (u, v) = (0, 2) from the goal
+    // (v = −x); a forward move lands at v = 1.5, a backward one at v = 2.5
+    close(
+        &f[..hplsv::features::GOAL_BLOCK],
+        &[
+            0.5, 0.5, 2.0, 2.0, 0.0, 0.0, 1.0, 0.0, 2.0, 0.0, 1.5, 0.0, 2.5, 1.5, 2.5, 0.3,
+        ],
+        "goal block",
+    );
+    // the nearest block: from the agent, the forward and the backward landing point, the nearest
+    // segment is goal–(2, 1) (tied with goal–(5, 0), the one nearer the goal wins): 2, 1.5 and
+    // 2.5 m away (clipped at 2), gap 1, rank 0; the nearest person is (2, 1)
+    let d = |x: f64| (x * x + 1.0).sqrt();
+    close(
+        &f[hplsv::features::GOAL_BLOCK..HEAD],
+        &[
+            2.0,
+            1.0,
+            0.0,
+            d(2.0),
+            1.5,
+            1.0,
+            0.0,
+            d(1.5),
+            2.0,
+            1.0,
+            0.0,
+            d(2.5),
+        ],
+        "nearest block",
+    );
+    // slot 0: the person 1 m above the goal: 2 m ahead and 1 m left, facing left (+90°
+    // relative to the agent), facing away from their predecessor (the goal) → cos = −1; gap 1;
+    // the predecessor (the goal) 2 m ahead; the segment goal–person is 2 m from the agent,
+    // 1.5 m from the forward landing point and 2.5 m (clipped at 2) from the backward one; rank 0
+    let s0 = &f[HEAD..HEAD + PER_SLOT];
+    close(
+        s0,
+        &[
+            1.0,
+            2.0,
+            1.0,
+            5f64.sqrt(),
+            0.0,
+            1.0,
+            -1.0,
+            1.0,
+            2.0,
+            0.0,
+            2.0,
+            1.5,
+            2.0,
+            0.0,
+        ],
+        "slot 0",
+    );
+    // slot 1: the person 2 m above the goal; their predecessor is the person 1 m above it
+    let s1 = &f[HEAD + PER_SLOT..HEAD + 2 * PER_SLOT];
+    assert_eq!(s1[0], 1.0);
+    close(&s1[7..10], &[1.0, 2.0, 1.0], "slot 1 gap and predecessor");
+    assert!((s1[13] - 0.1).abs() < 1e-6, "rank 1");
+    // slot 2: the bystander 3 m right of the goal, facing the goal (their predecessor): cos = 1
+    let s2 = &f[HEAD + 2 * PER_SLOT..HEAD + 3 * PER_SLOT];
+    close(&s2[..4], &[1.0, 5.0, 0.0, 5.0], "slot 2 position");
+    close(&s2[6..8], &[1.0, 3.0], "slot 2 facing and gap");
+    // nobody else: the other slots are all zero
+    assert!(f[HEAD + 3 * PER_SLOT..].iter().all(|&x| x == 0.0));
+
+    // a diagonal heading moves r√2 to the neighbouring cell's centre
+    let d = row(&seen, Vec2::new(0.0, 0.0), FRAC_PI_4, 0.5);
+    assert!((d[1] - 0.5 * 2f32.sqrt()).abs() < 1e-6);
+}
+
+#[test]
+fn a_queue_longer_than_the_goal_slots_is_seen_where_the_agent_meets_it() {
+    let goal = Vec2::new(0.0, 0.0);
+    let people: Vec<Person> = (1..=9).map(|k| person(0.0, k as f64, FRAC_PI_2)).collect();
+    let seen = PeopleEgo::new(goal, &people);
+    // an agent beside the 8th person: the agent slots hold the 8th, then the 7th or 9th
+    let f = row(&seen, Vec2::new(1.0, 8.0), PI, 0.2);
+    let slot = |k: usize| &f[HEAD + k * PER_SLOT..HEAD + (k + 1) * PER_SLOT];
+    for k in 0..hplsv::features::GOAL_SLOTS {
+        assert_eq!(slot(k)[0], 1.0);
+        assert!((slot(k)[13] - 0.1 * k as f32).abs() < 1e-6, "goal slot {k}");
+    }
+    let first_agent_slot = slot(hplsv::features::GOAL_SLOTS);
+    assert_eq!(first_agent_slot[0], 1.0);
+    assert!(
+        (first_agent_slot[13] - 0.7).abs() < 1e-6,
+        "the nearest of the rest is the 8th (rank 7)"
+    );
+    assert!((first_agent_slot[3] - 1.0).abs() < 1e-6);
+}
+
+fn arb_people() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
+    prop::collection::vec((-6.0..6.0f64, -6.0..6.0f64, -PI..PI), 0..12)
+}
+
+proptest! {
+    /// The features are ego-centric: rotating and moving the whole scene — the map's frame —
+    /// changes nothing (to float rounding).
+    #[test]
+    fn features_do_not_depend_on_the_map_frame(
+        people in arb_people(),
+        gx in -3.0..3.0f64, gy in -3.0..3.0f64,
+        ax in -6.0..6.0f64, ay in -6.0..6.0f64, h in 0usize..8,
+        r in prop::sample::select(vec![0.05, 0.1, 0.2, 0.5, 1.0]),
+        turn in 0usize..4, dx in -50.0..50.0f64, dy in -50.0..50.0f64,
+    ) {
+        // a quarter turn keeps lattice headings lattice headings
+        let th = turn as f64 * FRAC_PI_2;
+        let rot = |p: Vec2| {
+            let (s, c) = th.sin_cos();
+            Vec2::new(c * p.x - s * p.y + dx, s * p.x + c * p.y + dy)
+        };
+        let ps: Vec<Person> = people.iter().map(|&(x, y, yaw)| person(x, y, yaw)).collect();
+        let moved: Vec<Person> = people
+            .iter()
+            .map(|&(x, y, yaw)| {
+                let p = rot(Vec2::new(x, y));
+                person(p.x, p.y, yaw + th)
+            })
+            .collect();
+        let yaw = h as f64 * FRAC_PI_4;
+        let a = row(&PeopleEgo::new(Vec2::new(gx, gy), &ps), Vec2::new(ax, ay), yaw, r);
+        let b = row(
+            &PeopleEgo::new(rot(Vec2::new(gx, gy)), &moved),
+            rot(Vec2::new(ax, ay)),
+            yaw + th,
+            r,
+        );
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            prop_assert!(x.is_finite());
+            prop_assert!((x - y).abs() < 2e-4, "feature {}: {} vs {}", k, x, y);
+        }
+    }
+
+    /// Leakage guard (a): the features are bit-identical whatever the queue zone's parameters —
+    /// they are built from the goal and the people only, so the zone cannot reach them. (For the
+    /// zone-reading ablation, `queue-ego` v5, the same change moves the features; see below.)
+    #[test]
+    fn features_are_bit_identical_when_the_zone_parameters_change(
+        people in arb_people(),
+        ax in -6.0..6.0f64, ay in -6.0..6.0f64, h in 0usize..8,
+        margin in 0.3..1.5f64, half in 0.1..0.8f64, link in 0.5..4.0f64,
+    ) {
+        use hplsv::scenario::{self, ScenarioParams};
+        let ps: Vec<Person> = people.iter().map(|&(x, y, yaw)| person(x, y, yaw)).collect();
+        let goal = Vec2::new(0.3, -0.2);
+        let geo = hplsv::grid::Geometry {
+            width: 100, height: 100, resolution: 0.2, origin: Vec2::new(-10.0, -10.0),
+        };
+        let queue = scenario::by_name("queue").unwrap();
+        let pos = Vec2::new(ax, ay);
+        let yaw = h as f64 * FRAC_PI_4;
+        // what the planner and the trainer write for a learned model, next to each zone
+        let write = |sp: &ScenarioParams| {
+            let _zone = queue.analyse(goal, &ps, &geo, sp);
+            row(&PeopleEgo::new(goal, &ps), pos, yaw, 0.2)
+        };
+        let a = write(&ScenarioParams::default());
+        let b = write(&ScenarioParams {
+            link_distance: Some(link),
+            margin: Some(margin),
+            entry_half_width: Some(half),
+        });
+        prop_assert_eq!(
+            a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+    }
+}
+
+/// The ablation layout does read the zone: the same change of parameters moves its features. So
+/// the guard above is a real test: it would fail on `queue-ego` v5.
+#[test]
+fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
+    use hplsv::scenario::{self, ScenarioParams};
+    let people = [person(0.0, 1.0, FRAC_PI_2), person(0.0, 2.0, FRAC_PI_2)];
+    let goal = Vec2::zeros();
+    let geo = hplsv::grid::Geometry {
+        width: 50,
+        height: 50,
+        resolution: 0.2,
+        origin: Vec2::new(-5.0, -5.0),
+    };
+    let queue = scenario::by_name("queue").unwrap();
+    let v5 = |sp: &ScenarioParams| {
+        let zone = queue.analyse(goal, &people, &geo, sp);
+        let mut out = vec![0.0f32; hplsv::scenario::queue::LAYOUT.dim];
+        zone.zone_features(Vec2::new(1.0, 0.5), 0.0, 0.2, &mut out);
+        out
+    };
+    let wide = ScenarioParams {
+        margin: Some(0.9),
+        entry_half_width: Some(0.6),
+        link_distance: None,
+    };
+    assert_ne!(v5(&ScenarioParams::default()), v5(&wide));
+}
+
+/// Leakage guard (c): the feature function's inputs are the goal and the people (then the
+/// agent's pose and the resolution); no zone, scenario or parameter type appears in them. This
+/// fails to compile if either signature gains an argument.
+#[test]
+fn the_feature_function_takes_the_goal_the_people_and_the_agent_only() {
+    let new: fn(Vec2, &[Person]) -> PeopleEgo = PeopleEgo::new;
+    let write: fn(&PeopleEgo, Vec2, f64, f64, &mut [f32]) = PeopleEgo::write;
+    let seen = new(Vec2::zeros(), &[person(0.0, 1.0, 0.0)]);
+    let mut out = vec![0.0f32; LAYOUT.dim];
+    write(&seen, Vec2::new(1.0, 1.0), 0.0, 0.1, &mut out);
+    assert_eq!(out[HEAD], 1.0, "the person fills slot 0");
+}

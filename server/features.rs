@@ -54,6 +54,12 @@ pub const NEAR_M: f64 = 2.0;
 /// for the same reason.
 pub const FRAME_M: f64 = 3.0;
 
+/// Two distances within this (metres) are a tie, broken by the order of the people (nearer the
+/// goal first). Ties are common — a point nearest a person is as near every segment that ends
+/// at them — and without a tolerance the last bits of rounding would pick between them, so the
+/// features of a rotated scene would not be those of the scene.
+const TIE_M: f64 = 1e-9;
+
 /// The layout this module writes.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
     name: NAME,
@@ -83,7 +89,8 @@ pub struct PeopleEgo {
     goal: Vec2,
     /// People ordered by distance from the goal (ties by their index in the scene).
     seen: Vec<Seen>,
-    /// unit(p1 − goal) for the person p1 nearest the goal; x̂ when nobody is there.
+    /// unit(p1 − goal) for the person p1 nearest the goal (x̂ when nobody is there, and then
+    /// unused).
     u: Vec2,
 }
 
@@ -99,7 +106,9 @@ impl PeopleEgo {
                 ((pos - goal).norm(), k, pos, p.yaw)
             })
             .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        // by distance from the goal in steps of TIE_M (a total order), ties by the index in the
+        // scene
+        order.sort_by_key(|&(d, k, _, _)| ((d / TIE_M).round() as i64, k));
         let mut seen: Vec<Seen> = Vec::with_capacity(order.len());
         for (rank, &(d_goal, _, pos, yaw)) in order.iter().enumerate() {
             // the nearest of the goal and everybody nearer the goal; ties to the goal, then to
@@ -107,7 +116,7 @@ impl PeopleEgo {
             let (mut pred, mut gap) = (goal, d_goal);
             for s in &seen {
                 let d = (pos - s.pos).norm();
-                if d < gap {
+                if d < gap - TIE_M {
                     (pred, gap) = (s.pos, d);
                 }
             }
@@ -130,18 +139,18 @@ impl PeopleEgo {
     /// `resolution` into `out` (`out.len() == LAYOUT.dim`):
     ///
     /// head: `[r, step, d_g, x_g, y_g, sin θ_g, cos θ_g, then in the goal frame (u = unit(p1 −
-    /// goal), v = u turned +90°) the agent's (u, v), the forward landing point's (u, v) and the
+    /// goal), v = u turned +90°; all zero with nobody there) the agent's (u, v), the forward landing point's (u, v) and the
     /// backward one's (u, v), then the landing points' distances to the goal, then 0.1 × the
     /// number of people, then for the agent, the forward and the backward landing point: the
     /// distance to the nearest segment person–predecessor over everybody, that segment's gap,
-    /// 0.1 × its person's rank, and the distance to the nearest person]` (the nearest block is
+    /// 0.1 × its person's rank (capped at 1), and the distance to the nearest person]` (the nearest block is
     /// all zero when nobody is there);
     ///
     /// per slot: `[present, x, y, d, cos and sin of their facing relative to the agent's heading,
     /// cos of the angle between their facing and the direction to their predecessor, gap to the
     /// predecessor, the predecessor's x and y, the distance from the agent to the segment
     /// person–predecessor, the same from the forward and from the backward landing point,
-    /// 0.1 × rank]`.
+    /// 0.1 × rank, capped at 1]`.
     ///
     /// Positions are in the agent's frame (x ahead, y to the left), metres; distances are clipped
     /// at [`CLIP_M`]; absent slots are all zero. A forward move lands `step` ahead: the
@@ -171,7 +180,12 @@ impl PeopleEgo {
         out[5] = sg as f32;
         out[6] = cg as f32;
         let v = Vec2::new(-self.u.y, self.u.x);
-        for (k, p) in [pos, fwd, bwd].into_iter().enumerate() {
+        // with nobody there the goal frame has no axis: all zero, like the nearest block
+        for (k, p) in [pos, fwd, bwd]
+            .into_iter()
+            .enumerate()
+            .filter(|_| self.has_people())
+        {
             let d = p - self.goal;
             out[7 + 2 * k] = d.dot(&self.u).clamp(-FRAME_M, FRAME_M) as f32;
             out[8 + 2 * k] = d.dot(&v).clamp(-FRAME_M, FRAME_M) as f32;
@@ -186,7 +200,7 @@ impl PeopleEgo {
             let mut person = f64::INFINITY;
             for q in &self.seen {
                 let d = dist_to_segment(p, q.pred, q.pos);
-                if d < seg.0 {
+                if d < seg.0 - TIE_M {
                     seg = (d, q.gap, q.rank);
                 }
                 person = person.min((p - q.pos).norm());
@@ -196,7 +210,7 @@ impl PeopleEgo {
             }
             out[o] = seg.0.min(NEAR_M) as f32;
             out[o + 1] = clip(seg.1);
-            out[o + 2] = 0.1 * seg.2 as f32;
+            out[o + 2] = rank_feature(seg.2);
             out[o + 3] = clip(person);
         }
 
@@ -224,7 +238,7 @@ impl PeopleEgo {
             out[o + 10] = near(pos);
             out[o + 11] = near(fwd);
             out[o + 12] = near(bwd);
-            out[o + 13] = 0.1 * p.rank as f32;
+            out[o + 13] = rank_feature(p.rank);
         };
         for (slot, p) in self.seen.iter().take(GOAL_SLOTS).enumerate() {
             write_slot(slot, p);
@@ -233,10 +247,10 @@ impl PeopleEgo {
         let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
         let mut near: [(f64, usize); AGENT_SLOTS] = [(f64::INFINITY, usize::MAX); AGENT_SLOTS];
         for (k, p) in rest.iter().enumerate() {
-            let d = (p.pos - pos).norm_squared();
-            if d < near[AGENT_SLOTS - 1].0 {
+            let d = (p.pos - pos).norm();
+            if d < near[AGENT_SLOTS - 1].0 - TIE_M {
                 let mut at = AGENT_SLOTS - 1;
-                while at > 0 && d < near[at - 1].0 {
+                while at > 0 && d < near[at - 1].0 - TIE_M {
                     near[at] = near[at - 1];
                     at -= 1;
                 }
@@ -267,6 +281,13 @@ impl PeopleEgo {
     }
 }
 
+/// 0.1 × a rank in the order by distance from the goal, capped at 1: past the tenth person
+/// the exact place in the order says little, and a longer queue than training had must not
+/// give inputs larger than any it saw.
+fn rank_feature(rank: usize) -> f32 {
+    0.1 * rank.min(10) as f32
+}
+
 /// Distance from p to the segment ab.
 pub fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     let ab = b - a;
@@ -290,9 +311,7 @@ pub fn feature_scale() -> Vec<f32> {
     }
     // the goal frame of the agent and its landing points, and the nearest segments' distances,
     // decide a move to the centimetre: stretched, so that a sharp edge needs no huge weights
-    for k in 7..13 {
-        s[k] = 3.0;
-    }
+    s[7..13].fill(3.0);
     for k in 0..3 {
         s[GOAL_BLOCK + 4 * k] = 6.0;
         s[GOAL_BLOCK + 4 * k + 1] = 0.5;

@@ -43,6 +43,9 @@ fn zero_into_goal(map: &mut SocialCostMap, geo: &Geometry, goal_cell: (usize, us
     }
 }
 
+/// Writes the feature row of an agent at a position facing a yaw.
+type RowWriter<'a> = &'a dyn Fn(Vec2, f64, &mut [f32]);
+
 pub struct Hplsv {
     pub model: Arc<dyn QsModel>,
     /// Identifies the model and its version in cache keys.
@@ -91,7 +94,7 @@ impl CostProvider for Hplsv {
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
         let people;
-        let (lo, hi, write): (Vec2, Vec2, &dyn Fn(Vec2, f64, &mut [f32])) = match self.layout {
+        let (lo, hi, write): (Vec2, Vec2, RowWriter<'_>) = match self.layout {
             Layout::PeopleEgo => {
                 people = PeopleEgo::new(input.goal, input.people);
                 let (lo, hi) = people.bounds();

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Merges `hplsv eval --json` outputs into the tables of docs/results.md.
 
-Usage: results_table.py MODEL.json [ABLATION.json ...]
+Usage: results_table.py MODEL.json [LABEL=OTHER.json ...]
 The first file gives every planner's rows (astar, proxemic, oracle, hplsv with the shipped
-model); each further file adds its hplsv rows under the name `hplsv (<file stem>)`, e.g. the
-zone-reading ablation. Prints one Markdown table per set group and a summary of hplsv's rows.
+model); each further file adds its hplsv rows under LABEL, e.g. the zone-reading ablation.
+Prints one Markdown table, the planners of each set together.
 """
 import json
 import sys
@@ -26,10 +26,11 @@ def fmt(x, digits):
 
 def main(argv):
     if len(argv) < 2:
-        sys.exit("usage: results_table.py MODEL.json [ABLATION.json ...]")
+        sys.exit("usage: results_table.py MODEL.json [LABEL=OTHER.json ...]")
     rows = load(argv[1])
     for extra in argv[2:]:
-        rows += load(extra, f"ablation {Path(extra).stem}")
+        label, _, path = extra.partition("=")
+        rows += load(path, label)
     order = ["astar", "proxemic", "oracle", "hplsv"]
     sets = list(dict.fromkeys(r["set"] for r in rows))
     print("| set | planner | cases | found % | cut % | length vs oracle | length vs astar"

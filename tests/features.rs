@@ -145,6 +145,12 @@ fn arb_people() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
     /// The features are ego-centric: rotating and moving the whole scene — the map's frame —
     /// changes nothing (to float rounding).
     #[test]

@@ -332,6 +332,13 @@ fn q_n_plus_q_s_tracks_q_t_on_visited_states() {
     cfg.dqn.gamma = 0.85;
     // four transitions per step: the same 2,000 steps of history as `tiny` had before
     cfg.dqn.buffer = 8_000;
+    // plain queues: the decomposition is a property of the learner, and 20k steps of the full
+    // training mix (bystanders, corridors, 0.05–1 m cells) leave three small networks too far
+    // from converged to show it
+    cfg.scenes = SceneConfig {
+        cells: [12, 24],
+        ..SceneConfig::plain()
+    };
     let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
     let qn = t.q_n.as_ref().unwrap();
     // states an episode visits

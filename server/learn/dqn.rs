@@ -51,7 +51,7 @@ pub struct DqnConfig {
 impl Default for DqnConfig {
     fn default() -> Self {
         DqnConfig {
-            // the shipped model's settings (models/queue-v6.toml, where the why is)
+            // the shipped model's settings (models/queue-v7.toml, where the why is)
             hidden: vec![128, 128],
             lr: 1e-3,
             gamma: 0.3,

@@ -8,7 +8,7 @@
 //! structure is each person's nearest neighbour among the people nearer the goal (or the goal
 //! itself): generic geometry that any norm about people and a goal can use.
 
-use crate::grid::Vec2;
+use crate::grid::{Vec2, dist_to_segment};
 use crate::scene::Person;
 
 /// A description of a model's input vector: name, version and width.
@@ -286,18 +286,6 @@ impl PeopleEgo {
 /// give inputs larger than any it saw.
 fn rank_feature(rank: usize) -> f32 {
     0.1 * rank.min(10) as f32
-}
-
-/// Distance from p to the segment ab.
-pub fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 == 0.0 {
-        0.0
-    } else {
-        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    };
-    (p - (a + ab * t)).norm()
 }
 
 /// A per-feature scale that brings the inputs near unit size for training (trainers fold it into

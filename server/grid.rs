@@ -7,6 +7,23 @@ use crate::scene::{OCCUPIED_THRESHOLD, Scene, SceneError};
 /// World position in metres.
 pub type Vec2 = Vector2<f64>;
 
+/// The point of segment ab nearest p (a when the segment is a point).
+pub fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    };
+    a + ab * t
+}
+
+/// Distance from p to the segment ab.
+pub fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    (p - nearest_on_segment(p, a, b)).norm()
+}
+
 /// Map geometry: size, resolution and origin. Everything that maps cells to the world.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use super::{Scenario, ScenarioParams, SocialScene};
 use crate::features::FeatureLayout;
-use crate::grid::{Geometry, Vec2};
+use crate::grid::{Geometry, Vec2, dist_to_segment, nearest_on_segment};
 use crate::scene::Person;
 
 pub const NAME: &str = "queue";
@@ -107,22 +107,6 @@ pub struct QueueZone {
     pub u: Vec2,
     /// u rotated by +90°.
     pub v: Vec2,
-}
-
-/// The point of segment ab nearest p.
-fn nearest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> Vec2 {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 == 0.0 {
-        0.0
-    } else {
-        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
-    };
-    a + ab * t
-}
-
-fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
-    (p - nearest_on_segment(p, a, b)).norm()
 }
 
 impl QueueZone {

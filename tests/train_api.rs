@@ -96,6 +96,15 @@ async fn train_lifecycle() {
             json!({"scenario": "queue", "config": {"steps": "many"}}),
             "config.steps",
         ),
+        // the zone-reading ablation layout is not installed over HTTP
+        (
+            json!({"scenario": "queue", "config": {"features": "queue-ego"}}),
+            "config.features",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"features": "zone"}}),
+            "config.features",
+        ),
     ] {
         let (s, _, text) = call(&app, "POST", "/v1/train", Some(body)).await;
         assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{text}");

@@ -101,6 +101,14 @@ pub fn config_of(req: &TrainRequest) -> Result<(TrainConfig, bool), ApiError> {
     }
     cfg.validate()
         .map_err(|e| ApiError::invalid(format!("config.{}", e.field), format!("config.{e}")))?;
+    // a model that reads the zone reads the answer: it is an ablation for the CLI's measurements,
+    // never something to install into the models every request plans with
+    if cfg.features.reads_zone() {
+        return Err(ApiError::invalid(
+            "config.features",
+            "config.features: the zone-reading layout queue-ego is an ablation for `hplsv train`; models trained over HTTP read people-ego",
+        ));
+    }
     Ok((cfg, id_given))
 }
 
@@ -245,7 +253,7 @@ async fn job_events(
 fn config_schema() -> utoipa::openapi::Object {
     utoipa::openapi::ObjectBuilder::new()
         .description(Some(
-            "Overrides of the training config (the fields of models/*.toml: steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
+            "Overrides of the training config (the fields of models/*.toml: features (people-ego only over HTTP), steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
         ))
         .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
         .build()

@@ -126,7 +126,7 @@ pub struct PlanArgs {
 
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Training config (TOML); every field has a default, see models/queue-v7.toml.
+    /// Training config (TOML); every field has a default, see models/queue-v8.toml.
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Override the config's seed.

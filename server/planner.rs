@@ -135,7 +135,7 @@ pub struct PlanRequest {
     pub planner: PlannerKind,
     /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "queue-v7")]
+    #[schema(example = "queue-v8")]
     pub model: Option<String>,
     /// Optional knobs.
     #[serde(default)]
@@ -260,7 +260,7 @@ pub struct PlanResponse {
     /// The planner used.
     pub planner: PlannerKind,
     /// The model used (hplsv only).
-    #[schema(example = "queue-v7")]
+    #[schema(example = "queue-v8")]
     pub model: Option<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
     /// Consecutive poses differ by exactly one action.

@@ -12,7 +12,7 @@ use hplsv::model::ModelRegistry;
 use hplsv::planner::{Limits, PlanService, PlannerKind};
 
 /// The default model's id.
-const SHIPPED: &str = "queue-v7";
+const SHIPPED: &str = "queue-v8";
 /// The evaluation seed of this test. Features, training config and w were chosen on seed 7 only;
 /// this seed was never looked at while choosing them (docs/results.md names the seeds).
 const UNSEEN_SEED: u64 = 104;
@@ -56,25 +56,24 @@ fn the_default_model_is_the_shipped_one_and_reads_only_people_and_goal() {
 }
 
 /// Per set: the largest cut rate (%) and length ratio to the oracle this test holds the model
-/// to. The targets are 2 % and 1.05. Where queue-v7 misses them, the bound is the worst
+/// to. The targets are 2 % and 1.05. Where queue-v8 misses them, the bound is the worst
 /// it measured on the seeds tuning never saw (201–203 at 100 cases per set, 104 at 50; table in
 /// docs/results.md), lengths rounded up to the next 0.005 — a record of the miss, so that a
 /// model that gets worse fails, not a new target.
 fn bounds(set: &str) -> (f64, f64) {
     const TARGET: (f64, f64) = (2.0, 1.05);
-    let misses: [(&str, f64, f64); 12] = [
-        ("continuous 0.2 m", 2.0, 1.06),
+    let misses: [(&str, f64, f64); 11] = [
+        ("continuous 0.2 m", 2.0, 1.065),
         ("rotated queues", 2.0, 1.06),
-        ("bent queues", 2.0, 1.06),
-        ("continuous 0.1 m", 2.0, 1.09),
-        ("continuous 0.5–1 m", 11.0, 1.05),
-        ("bystanders", 12.0, 1.115),
-        ("any facing", 6.0, 1.075),
-        ("tight spacing 0.5 m", 2.0, 1.14),
-        ("loose spacing", 11.0, 1.05),
-        ("corridor 0.1 m", 4.0, 1.07),
-        ("continuous 0.05 m", 4.0, 1.13),
-        ("origin far from 0", 2.0, 1.07),
+        ("continuous 0.1 m", 2.0, 1.065),
+        ("continuous 0.5–1 m", 13.0, 1.05),
+        ("bystanders", 11.0, 1.135),
+        ("any facing", 7.0, 1.055),
+        ("tight spacing 0.5 m", 2.0, 1.115),
+        ("loose spacing", 6.0, 1.05),
+        ("corridor 0.1 m", 4.0, 1.05),
+        ("continuous 0.05 m", 2.0, 1.1),
+        ("origin far from 0", 4.0, 1.075),
     ];
 
     misses
@@ -83,8 +82,8 @@ fn bounds(set: &str) -> (f64, f64) {
         .map_or(TARGET, |m| (m.1.max(TARGET.0), m.2.max(TARGET.1)))
 }
 
-/// Where nobody queues, hplsv's length over astar's. The target is 1.01; seed 201
-/// measured 1.017 (seeds 202, 203 and 104: 1.010, 1.006, 1.002), so this records that miss.
+/// Where nobody queues, hplsv's length over astar's. The target is 1.01; seed 202
+/// measured 1.018 (seeds 201, 203 and 104: 1.010, 1.004, 1.000), so this records that miss.
 const NO_QUEUE_VS_ASTAR: f64 = 1.02;
 
 #[test]

@@ -64,7 +64,7 @@ async fn list_models(State(st): State<AppState>) -> Json<ModelList> {
     get,
     path = "/v1/models/{id}",
     tag = "models",
-    params(("id" = String, Path, description = "Model id", example = "queue-v7")),
+    params(("id" = String, Path, description = "Model id", example = "queue-v8")),
     responses(
         (status = 200, description = "The model card", body = ModelInfo),
         (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),

@@ -51,10 +51,10 @@ pub struct DqnConfig {
 impl Default for DqnConfig {
     fn default() -> Self {
         DqnConfig {
-            // the shipped model's settings (models/queue-v7.toml, where the why is)
+            // the shipped model's settings (models/queue-v8.toml, where the why is)
             hidden: vec![128, 128],
             lr: 1e-3,
-            gamma: 0.3,
+            gamma: 0.2,
             batch: 64,
             buffer: 300_000,
             warmup: 1_000,

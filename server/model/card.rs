@@ -30,7 +30,7 @@ pub struct FeatureSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ModelCard {
     /// Model id, used in `model` of a plan request and in `/v1/models/{id}`.
-    #[schema(example = "queue-v7")]
+    #[schema(example = "queue-v8")]
     pub id: String,
     /// The social scenario the model was trained for.
     #[schema(example = "queue")]
@@ -40,7 +40,7 @@ pub struct ModelCard {
     #[schema(example = "Q_s of a DQN trained on random queues")]
     pub description: String,
     /// ONNX file name, relative to the card.
-    #[schema(example = "queue-v7.onnx")]
+    #[schema(example = "queue-v8.onnx")]
     pub onnx: String,
     /// Feature layout of the input.
     pub features: FeatureSpec,

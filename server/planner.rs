@@ -69,52 +69,53 @@ impl PlannerKind {
 #[schema(example = json!({"w": 10.0, "k_thresh": 0.5}))]
 pub struct PlanParams {
     /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
-    #[schema(example = 10.0)]
+    #[schema(example = 10.0, minimum = 0.0, maximum = 1.0e6)]
     pub w: Option<f64>,
     /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
     /// hplsv; off for the other planners.
-    #[schema(example = 0.5)]
+    #[schema(example = 0.5, minimum = 0.0, maximum = 1.0)]
     pub k_thresh: Option<f64>,
     /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
-    #[schema(example = 1.0)]
+    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 1000.0)]
     pub k_s: Option<f64>,
     /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
-    #[schema(example = 0.01)]
+    #[schema(example = 0.01, minimum = 0.0, maximum = 100.0)]
     pub turn_cost: Option<f64>,
     /// People block cells whose centres are within this distance, metres. Default 0.25.
-    #[schema(example = 0.25)]
+    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
     pub person_radius: Option<f64>,
     /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
-    #[schema(example = 1000000)]
+    #[schema(example = 1000000, minimum = 1, maximum = 50000000)]
     pub max_expansions: Option<u64>,
     /// Search time cap in ms; a search that reaches it ends with reason `limit`. Default 5000.
-    #[schema(example = 2000)]
+    #[schema(example = 2000, minimum = 1, maximum = 30000)]
     pub timeout_ms: Option<u64>,
     /// Queue: largest gap between consecutive members, metres. Default 2.5.
-    #[schema(example = 2.5)]
+    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
     pub link_distance: Option<f64>,
     /// Queue zone margin around the queue polyline, metres. Default max(0.5, resolution).
-    #[schema(example = 0.5)]
+    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
     pub margin: Option<f64>,
     /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
-    #[schema(example = 0.25)]
+    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
     pub entry_half_width: Option<f64>,
     /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
-    #[schema(example = 0.303)]
+    #[schema(example = 0.303, exclusive_minimum = 0.0, maximum = 1.0)]
     pub proxemic_amplitude: Option<f64>,
     /// Proxemic Gaussian variance, m². Default 0.25.
-    #[schema(example = 0.25)]
+    #[schema(example = 0.25, exclusive_minimum = 0.0, maximum = 100.0)]
     pub proxemic_covariance: Option<f64>,
     /// Proxemic cutoff, normalised. Default 10/254.
-    #[schema(example = 0.039)]
+    #[schema(example = 0.039, exclusive_minimum = 0.0, maximum = 1.0)]
     pub proxemic_cutoff: Option<f64>,
     /// Proxemic front elongation factor. Default 1 (people standing still).
-    #[schema(example = 1.0)]
+    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 100.0)]
     pub proxemic_factor: Option<f64>,
 }
 
 /// A plan request: a scene plus the planner to use.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PlanRequest {
     /// The occupancy map.
     pub map: MapSpec,
@@ -377,12 +378,24 @@ fn param(
     }
 }
 
-fn nonneg(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {
-    param(field, v, |x| x >= 0.0, "a finite number ≥ 0")
+/// A parameter in [0, max].
+fn nonneg(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
+    param(
+        field,
+        v,
+        |x| (0.0..=max).contains(&x),
+        &format!("a number from 0 to {max}"),
+    )
 }
 
-fn positive(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {
-    param(field, v, |x| x > 0.0, "a finite number > 0")
+/// A parameter in (0, max].
+fn positive(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
+    param(
+        field,
+        v,
+        |x| x > 0.0 && x <= max,
+        &format!("a number > 0 and ≤ {max}"),
+    )
 }
 
 /// Cost maps by (provider, model, goal, people, map geometry, parameters), bounded in bytes.
@@ -457,8 +470,20 @@ impl PlanService {
 
     fn choose(&self, req: &PlanRequest) -> Result<Chosen, PlanError> {
         let p = &req.params;
-        let w = nonneg("w", p.w)?;
-        let k_thresh = nonneg("k_thresh", p.k_thresh)?;
+        let w = nonneg("w", p.w, 1.0e6)?;
+        let k_thresh = nonneg("k_thresh", p.k_thresh, 1.0)?;
+        // every knob is checked whichever planner reads it: a bad value is an error, not
+        // something that waits to bite when the planner changes
+        let d = ProxemicParams::default();
+        let params = ProxemicParams {
+            amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
+                .unwrap_or(d.amplitude),
+            covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
+                .unwrap_or(d.covariance),
+            cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
+            factor: positive("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
+        };
+        let k_s = positive("k_s", p.k_s, 1000.0)?;
         Ok(match req.planner {
             PlannerKind::Astar => Chosen {
                 provider: None,
@@ -472,23 +497,12 @@ impl PlanService {
                 w: w.unwrap_or(DEFAULT_W_ORACLE),
                 k_thresh,
             },
-            PlannerKind::Proxemic => {
-                let d = ProxemicParams::default();
-                let params = ProxemicParams {
-                    amplitude: positive("proxemic_amplitude", p.proxemic_amplitude)?
-                        .unwrap_or(d.amplitude),
-                    covariance: positive("proxemic_covariance", p.proxemic_covariance)?
-                        .unwrap_or(d.covariance),
-                    cutoff: positive("proxemic_cutoff", p.proxemic_cutoff)?.unwrap_or(d.cutoff),
-                    factor: positive("proxemic_factor", p.proxemic_factor)?.unwrap_or(d.factor),
-                };
-                Chosen {
-                    provider: Some(Box::new(Proxemic { params })),
-                    model: None,
-                    w: w.unwrap_or(DEFAULT_W_PROXEMIC),
-                    k_thresh,
-                }
-            }
+            PlannerKind::Proxemic => Chosen {
+                provider: Some(Box::new(Proxemic { params })),
+                model: None,
+                w: w.unwrap_or(DEFAULT_W_PROXEMIC),
+                k_thresh,
+            },
             PlannerKind::Hplsv => {
                 let model = match &req.model {
                     Some(id) => self
@@ -507,7 +521,7 @@ impl PlanService {
                     return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
                 }
                 let card = &model.card;
-                let k_s = positive("k_s", p.k_s)?.unwrap_or(card.k_s);
+                let k_s = k_s.unwrap_or(card.k_s);
                 Chosen {
                     provider: Some(Box::new(Hplsv::for_model(&model, k_s))),
                     w: w.unwrap_or(card.w),
@@ -544,27 +558,31 @@ impl PlanService {
             });
         }
         let p = &req.params;
-        let turn_cost = nonneg("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
+        let turn_cost = nonneg("turn_cost", p.turn_cost, 100.0)?.unwrap_or(DEFAULT_TURN_COST);
         let person_radius =
-            nonneg("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+            nonneg("person_radius", p.person_radius, 10.0)?.unwrap_or(DEFAULT_PERSON_RADIUS);
         let sp = ScenarioParams {
-            link_distance: nonneg("link_distance", p.link_distance)?,
-            margin: nonneg("margin", p.margin)?,
-            entry_half_width: nonneg("entry_half_width", p.entry_half_width)?,
+            link_distance: nonneg("link_distance", p.link_distance, 100.0)?,
+            margin: nonneg("margin", p.margin, 100.0)?,
+            entry_half_width: nonneg("entry_half_width", p.entry_half_width, 100.0)?,
         };
-        let max_expansions = p.max_expansions.unwrap_or(DEFAULT_MAX_EXPANSIONS);
-        if max_expansions > self.limits.max_expansions {
+        let max_expansions = p
+            .max_expansions
+            .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
+        if max_expansions == 0 || max_expansions > self.limits.max_expansions {
             return Err(SceneError::new(
                 "params.max_expansions",
-                format!("must be ≤ {}", self.limits.max_expansions),
+                format!("must be from 1 to {}", self.limits.max_expansions),
             )
             .into());
         }
-        let timeout_ms = p.timeout_ms.unwrap_or(DEFAULT_TIMEOUT_MS);
-        if timeout_ms > self.limits.max_timeout_ms {
+        let timeout_ms = p
+            .timeout_ms
+            .unwrap_or(DEFAULT_TIMEOUT_MS.min(self.limits.max_timeout_ms));
+        if timeout_ms == 0 || timeout_ms > self.limits.max_timeout_ms {
             return Err(SceneError::new(
                 "params.timeout_ms",
-                format!("must be ≤ {}", self.limits.max_timeout_ms),
+                format!("must be from 1 to {}", self.limits.max_timeout_ms),
             )
             .into());
         }

@@ -3,101 +3,147 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-/// A world position in metres (map frame).
+/// Largest |coordinate| of any position, metres: far beyond any building, small enough that
+/// cell arithmetic stays exact in f64.
+pub const MAX_COORD_M: f64 = 1.0e6;
+/// Largest |yaw|, radians (any angle is accepted modulo 2π; this only refuses nonsense).
+pub const MAX_YAW_RAD: f64 = 100.0;
+/// Finest and coarsest map resolution, metres per cell.
+pub const MIN_RESOLUTION_M: f64 = 1.0e-3;
+pub const MAX_RESOLUTION_M: f64 = 100.0;
+/// Largest map side, cells (the cell limit bounds the product too).
+pub const MAX_SIDE_CELLS: u32 = 1 << 20;
+/// Longest person id, bytes.
+pub const MAX_ID_BYTES: usize = 128;
+
+/// The map's origin: the world pose of the lower-left corner of cell (0, 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"x": 0.0, "y": 0.0}))]
-pub struct Point {
+pub struct Origin {
     /// x in metres, map frame.
-    #[schema(example = 0.0)]
+    #[schema(example = 0.0, minimum = -1.0e6, maximum = 1.0e6)]
     pub x: f64,
     /// y in metres, map frame.
-    #[schema(example = 0.0)]
+    #[schema(example = 0.0, minimum = -1.0e6, maximum = 1.0e6)]
     pub y: f64,
+    /// Rotation of the map about its origin, radians (ROS map_server's third origin value).
+    /// Rotated maps are not supported yet: only 0 is accepted, anything else is a 422 rather
+    /// than silently planning in the wrong frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.0, minimum = 0.0, maximum = 0.0)]
+    pub yaw: Option<f64>,
+}
+
+impl Origin {
+    pub fn at(x: f64, y: f64) -> Self {
+        Origin { x, y, yaw: None }
+    }
 }
 
 /// A world pose: position in metres, yaw in radians counter-clockwise from +x.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"x": 3.5, "y": 3.5, "yaw": 0.0}))]
 pub struct Pose {
     /// x in metres, map frame.
-    #[schema(example = 3.5)]
+    #[schema(example = 3.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub x: f64,
     /// y in metres, map frame.
-    #[schema(example = 3.5)]
+    #[schema(example = 3.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub y: f64,
     /// Heading in radians, counter-clockwise from +x (ROS REP 103).
-    #[schema(example = 0.0)]
+    #[schema(example = 0.0, minimum = -100.0, maximum = 100.0)]
     pub yaw: f64,
 }
 
 /// The goal: a position and, optionally, the heading the robot must end in.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"x": 15.5, "y": 15.5}))]
 pub struct Goal {
     /// x in metres, map frame.
-    #[schema(example = 15.5)]
+    #[schema(example = 15.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub x: f64,
     /// y in metres, map frame.
-    #[schema(example = 15.5)]
+    #[schema(example = 15.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub y: f64,
     /// Optional final heading in radians; when given, the goal is reached only in the lattice
     /// heading nearest to it, otherwise in any heading.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = 1.57)]
+    #[schema(example = 1.57, minimum = -100.0, maximum = 100.0)]
     pub yaw: Option<f64>,
 }
 
 /// A person: position and the direction they face.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.57, "id": "p1"}))]
 pub struct Person {
     /// x in metres, map frame.
-    #[schema(example = 15.5)]
+    #[schema(example = 15.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub x: f64,
     /// y in metres, map frame.
-    #[schema(example = 17.5)]
+    #[schema(example = 17.5, minimum = -1.0e6, maximum = 1.0e6)]
     pub y: f64,
     /// The direction the person faces, radians counter-clockwise from +x.
-    #[schema(example = 1.57)]
+    #[schema(example = 1.57, minimum = -100.0, maximum = 100.0)]
     pub yaw: f64,
     /// Optional caller-chosen identifier, echoed back in nothing but kept for the caller's bookkeeping.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "p1")]
+    #[schema(example = "p1", max_length = 128)]
     pub id: Option<String>,
 }
 
 /// Occupancy map, laid out as ROS nav_msgs/OccupancyGrid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(example = json!({"width": 30, "height": 30, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}}))]
 pub struct MapSpec {
     /// Width in cells (along x).
-    #[schema(example = 30, minimum = 1)]
+    #[schema(example = 30, minimum = 1, maximum = 1048576)]
     pub width: u32,
     /// Height in cells (along y).
-    #[schema(example = 30, minimum = 1)]
+    #[schema(example = 30, minimum = 1, maximum = 1048576)]
     pub height: u32,
-    /// Cell size in metres per cell; must be > 0.
-    #[schema(example = 1.0)]
+    /// Cell size in metres per cell, 0.001 to 100.
+    #[schema(example = 1.0, minimum = 0.001, maximum = 100.0)]
     pub resolution: f64,
     /// World position of the lower-left corner of cell (0,0). Cell (i, j) has its centre at
     /// origin + ((i+0.5)·r, (j+0.5)·r).
-    #[serde(default = "Point::zero")]
-    pub origin: Point,
+    #[serde(default = "Origin::zero")]
+    pub origin: Origin,
     /// Optional occupancy, row-major from the bottom row (index i + j·width): −1 unknown,
     /// 0..100 occupancy, ≥ 65 is an obstacle. Absent means an all-free map.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = json!(null))]
+    #[schema(example = json!(null), schema_with = occupancy_schema)]
     pub data: Option<Vec<i8>>,
 }
 
-impl Point {
+fn occupancy_schema() -> utoipa::openapi::schema::Array {
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, SchemaFormat, Type};
+    use utoipa::openapi::{KnownFormat, Required};
+    let _ = Required::False;
+    ArrayBuilder::new()
+        .items(
+            ObjectBuilder::new()
+                .schema_type(Type::Integer)
+                .format(Some(SchemaFormat::KnownFormat(KnownFormat::Int32)))
+                .minimum(Some(-1))
+                .maximum(Some(100)),
+        )
+        .build()
+}
+
+impl Origin {
     fn zero() -> Self {
-        Point { x: 0.0, y: 0.0 }
+        Origin::at(0.0, 0.0)
     }
 }
 
 /// A scene: the map, the robot's start, its goal and the people around it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Scene {
     /// The occupancy map.
     pub map: MapSpec,
@@ -151,6 +197,26 @@ fn finite(field: &str, v: f64) -> Result<(), SceneError> {
     }
 }
 
+fn within(field: &str, v: f64, bound: f64, unit: &str) -> Result<(), SceneError> {
+    finite(field, v)?;
+    if v.abs() <= bound {
+        Ok(())
+    } else {
+        Err(SceneError::new(
+            field,
+            format!("must be between −{bound} and {bound} {unit}"),
+        ))
+    }
+}
+
+fn coord(field: &str, v: f64) -> Result<(), SceneError> {
+    within(field, v, MAX_COORD_M, "m")
+}
+
+fn yaw(field: &str, v: f64) -> Result<(), SceneError> {
+    within(field, v, MAX_YAW_RAD, "rad")
+}
+
 impl Scene {
     /// Checks everything that does not need the grid: finite numbers, positive resolution,
     /// data length. Geometry checks (start/goal on the map and free) happen in `Grid::build`.
@@ -162,12 +228,32 @@ impl Scene {
         if m.height == 0 {
             return Err(SceneError::new("map.height", "must be at least 1"));
         }
-        finite("map.resolution", m.resolution)?;
-        if m.resolution <= 0.0 {
-            return Err(SceneError::new("map.resolution", "must be > 0"));
+        for (field, side) in [("map.width", m.width), ("map.height", m.height)] {
+            if side > MAX_SIDE_CELLS {
+                return Err(SceneError::new(
+                    field,
+                    format!("must be at most {MAX_SIDE_CELLS}"),
+                ));
+            }
         }
-        finite("map.origin.x", m.origin.x)?;
-        finite("map.origin.y", m.origin.y)?;
+        finite("map.resolution", m.resolution)?;
+        if !(MIN_RESOLUTION_M..=MAX_RESOLUTION_M).contains(&m.resolution) {
+            return Err(SceneError::new(
+                "map.resolution",
+                format!("must be between {MIN_RESOLUTION_M} and {MAX_RESOLUTION_M} m per cell"),
+            ));
+        }
+        coord("map.origin.x", m.origin.x)?;
+        coord("map.origin.y", m.origin.y)?;
+        if let Some(y) = m.origin.yaw {
+            finite("map.origin.yaw", y)?;
+            if y != 0.0 {
+                return Err(SceneError::new(
+                    "map.origin.yaw",
+                    "rotated maps are not supported: give the map in a frame whose axes are the grid's (origin yaw 0)",
+                ));
+            }
+        }
         if let Some(d) = &m.data {
             let cells = m.width as u64 * m.height as u64;
             if d.len() as u64 != cells {
@@ -183,18 +269,24 @@ impl Scene {
                 ));
             }
         }
-        finite("start.x", self.start.x)?;
-        finite("start.y", self.start.y)?;
-        finite("start.yaw", self.start.yaw)?;
-        finite("goal.x", self.goal.x)?;
-        finite("goal.y", self.goal.y)?;
+        coord("start.x", self.start.x)?;
+        coord("start.y", self.start.y)?;
+        yaw("start.yaw", self.start.yaw)?;
+        coord("goal.x", self.goal.x)?;
+        coord("goal.y", self.goal.y)?;
         if let Some(y) = self.goal.yaw {
-            finite("goal.yaw", y)?;
+            yaw("goal.yaw", y)?;
         }
         for (k, p) in self.people.iter().enumerate() {
-            finite(&format!("people[{k}].x"), p.x)?;
-            finite(&format!("people[{k}].y"), p.y)?;
-            finite(&format!("people[{k}].yaw"), p.yaw)?;
+            coord(&format!("people[{k}].x"), p.x)?;
+            coord(&format!("people[{k}].y"), p.y)?;
+            yaw(&format!("people[{k}].yaw"), p.yaw)?;
+            if p.id.as_ref().is_some_and(|id| id.len() > MAX_ID_BYTES) {
+                return Err(SceneError::new(
+                    format!("people[{k}].id"),
+                    format!("must be at most {MAX_ID_BYTES} bytes"),
+                ));
+            }
         }
         Ok(())
     }

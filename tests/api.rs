@@ -100,7 +100,7 @@ async fn plan_ok() {
 }
 
 #[tokio::test]
-async fn plan_with_cost_map_and_curl_style_content_type() {
+async fn plan_with_cost_map() {
     let mut body = demo_json();
     body["include_cost_map"] = json!(true);
     let (s, _, v) = call(
@@ -108,7 +108,7 @@ async fn plan_with_cost_map_and_curl_style_content_type() {
         "POST",
         "/v1/plan",
         Some(body.to_string()),
-        Some("application/x-www-form-urlencoded"),
+        Some("application/json; charset=utf-8"),
     )
     .await;
     assert_eq!(s, StatusCode::OK, "{v}");
@@ -241,16 +241,89 @@ async fn bad_scenes_are_422_and_name_the_field() {
 }
 
 #[tokio::test]
-async fn unsupported_media_type_is_415() {
-    let (s, ct, v) = call(
-        plain_app(),
-        "POST",
-        "/v1/plan",
-        Some(demo_json().to_string()),
+async fn only_json_bodies_are_read() {
+    // form encoding is what a cross-site form sends without a preflight; no type at all is a
+    // bare `curl -d`: neither is read as JSON
+    let cases = [
         Some("text/plain"),
-    )
-    .await;
-    assert_problem(s, &ct, &v, StatusCode::UNSUPPORTED_MEDIA_TYPE, None);
+        Some("application/x-www-form-urlencoded"),
+        Some("multipart/form-data; boundary=x"),
+        None,
+    ];
+    for ct_sent in cases {
+        let (s, ct, v) = call(
+            plain_app(),
+            "POST",
+            "/v1/plan",
+            Some(demo_json().to_string()),
+            ct_sent,
+        )
+        .await;
+        assert_problem(s, &ct, &v, StatusCode::UNSUPPORTED_MEDIA_TYPE, None);
+        assert!(
+            v["detail"].as_str().unwrap().contains("application/json"),
+            "{ct_sent:?}: {v}"
+        );
+    }
+}
+
+#[tokio::test]
+async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
+    // (edit of the demo body, the field the 422 must name)
+    type Edit = fn(&mut Value);
+    let cases: Vec<(Edit, &str)> = vec![
+        (|b| b["peopel"] = json!([]), "peopel"),
+        (|b| b["map"]["orign"] = json!({"x": 0, "y": 0}), "map.orign"),
+        (|b| b["map"]["origin"]["z"] = json!(0), "map.origin.z"),
+        (|b| b["map"]["origin"]["yaw"] = json!(0.5), "map.origin.yaw"),
+        (|b| b["start"]["theta"] = json!(0), "start.theta"),
+        (|b| b["goal"]["z"] = json!(0), "goal.z"),
+        (|b| b["people"][0]["vx"] = json!(0), "people[0].vx"),
+        (|b| b["params"]["wieght"] = json!(1), "params.wieght"),
+        (
+            |b| b["params"]["person_radius"] = json!(1e154),
+            "params.person_radius",
+        ),
+        (|b| b["params"]["w"] = json!(1e7), "params.w"),
+        (|b| b["params"]["k_thresh"] = json!(2), "params.k_thresh"),
+        (
+            |b| b["params"]["turn_cost"] = json!(1e300),
+            "params.turn_cost",
+        ),
+        (|b| b["params"]["margin"] = json!(1e9), "params.margin"),
+        (
+            |b| b["params"]["proxemic_amplitude"] = json!(3),
+            "params.proxemic_amplitude",
+        ),
+        (
+            |b| b["params"]["max_expansions"] = json!(0),
+            "params.max_expansions",
+        ),
+        (
+            |b| b["params"]["timeout_ms"] = json!(0),
+            "params.timeout_ms",
+        ),
+        (|b| b["map"]["resolution"] = json!(1e308), "map.resolution"),
+        (|b| b["map"]["resolution"] = json!(1e-9), "map.resolution"),
+        (|b| b["map"]["origin"]["x"] = json!(1e12), "map.origin.x"),
+        (|b| b["start"]["yaw"] = json!(1e9), "start.yaw"),
+        (
+            |b| b["people"][0]["id"] = json!("x".repeat(200)),
+            "people[0].id",
+        ),
+    ];
+    assert!(!cases.is_empty());
+    for (edit, field) in cases {
+        let mut body = demo_json();
+        edit(&mut body);
+        let (s, ct, v) = post_plan(plain_app(), body).await;
+        assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some(field));
+    }
+    // origin yaw 0 (a ROS map_server origin [x, y, 0]) is the unrotated map and plans
+    let mut body = demo_json();
+    body["map"]["origin"]["yaw"] = json!(0.0);
+    let (s, _, v) = post_plan(plain_app(), body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
 }
 
 #[tokio::test]

@@ -16,21 +16,29 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        if let Some(ct) = req.headers().get(header::CONTENT_TYPE) {
-            let ct = ct.to_str().unwrap_or("").to_ascii_lowercase();
-            let essence = ct.split(';').next().unwrap_or("").trim();
-            // curl without -H sends form encoding; accept it as JSON rather than fail a quick try
-            let ok = essence == "application/json"
-                || essence.ends_with("+json")
-                || essence == "application/x-www-form-urlencoded";
-            if !ok {
-                return Err(ApiError::new(
-                    StatusCode::UNSUPPORTED_MEDIA_TYPE,
-                    "unsupported-media-type",
-                    "Unsupported media type",
-                    format!("expected application/json, got {essence}"),
-                ));
-            }
+        // JSON only, and said so: form encoding (or no type at all) is what a cross-site form or
+        // a bare `curl -d` sends, and reading it as JSON would let any web page post here
+        // without a CORS preflight
+        let essence = req
+            .headers()
+            .get(header::CONTENT_TYPE)
+            .map(|ct| {
+                let ct = ct.to_str().unwrap_or("").to_ascii_lowercase();
+                ct.split(';').next().unwrap_or("").trim().to_string()
+            })
+            .unwrap_or_default();
+        if !(essence == "application/json" || essence.ends_with("+json")) {
+            let got = if essence.is_empty() {
+                "no content type".to_string()
+            } else {
+                essence
+            };
+            return Err(ApiError::new(
+                StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported-media-type",
+                "Unsupported media type",
+                format!("expected content-type application/json, got {got}"),
+            ));
         }
         let bytes = Bytes::from_request(req, state).await.map_err(|e| match e {
             BytesRejection::FailedToBufferBody(inner)
@@ -74,6 +82,8 @@ fn json_error(path: String, e: &serde_json::Error) -> ApiError {
     match e.classify() {
         Category::Data => {
             let mut field = if path == "." { String::new() } else { path };
+            // serde names a missing field only in its message (the path stops at the object
+            // holding it); an unknown one is already the path's last segment
             if let Some(name) = msg
                 .strip_prefix("missing field `")
                 .and_then(|r| r.split('`').next())

@@ -252,7 +252,7 @@ pub fn write_figures(
             width: 30,
             height: 30,
             resolution: 0.2,
-            origin: crate::scene::Point { x: 0.0, y: 0.0 },
+            origin: crate::scene::Origin::at(0.0, 0.0),
             data: None,
         },
         start: crate::scene::Pose {

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::env::EnvScene;
 use crate::grid::Vec2;
 use crate::lattice::{HEADINGS, State, yaw_of};
-use crate::scene::{Goal, MapSpec, Person, Point, Pose, Scene};
+use crate::scene::{Goal, MapSpec, Origin, Person, Pose, Scene};
 
 /// What scenes training episodes see. Since a model sees only the goal and the people, the
 /// scenes hold everything evaluation holds: bystanders near the queue, queues longer than the
@@ -124,7 +124,7 @@ pub fn demo_scene() -> Scene {
             width: 30,
             height: 30,
             resolution: 1.0,
-            origin: Point { x: 0.0, y: 0.0 },
+            origin: Origin::at(0.0, 0.0),
             data: None,
         },
         start: Pose {
@@ -352,7 +352,7 @@ pub fn queue_scene(
             width: w,
             height: h,
             resolution: res,
-            origin: Point { x: 0.0, y: 0.0 },
+            origin: Origin::at(0.0, 0.0),
             data,
         },
         start: Pose {

@@ -63,6 +63,10 @@ pub struct LimitArgs {
     /// Highest params.timeout_ms a request may set.
     #[arg(long, env = "HPLSV_MAX_TIMEOUT_MS", default_value_t = Limits::default().max_timeout_ms)]
     pub max_timeout_ms: u64,
+    /// Most cells a social cost table may cover (128 bytes each); a scene whose people and goal
+    /// span more is a 413.
+    #[arg(long, env = "HPLSV_MAX_SOCIAL_CELLS", default_value_t = Limits::default().max_social_cells)]
+    pub max_social_cells: usize,
 }
 
 impl LimitArgs {
@@ -72,6 +76,7 @@ impl LimitArgs {
             max_people: self.max_people,
             max_expansions: self.max_expansions_limit,
             max_timeout_ms: self.max_timeout_ms,
+            max_social_cells: self.max_social_cells,
         }
     }
 }
@@ -96,6 +101,9 @@ pub struct ServeArgs {
     /// Training jobs running at once; a further POST /v1/train is a 409.
     #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = 1)]
     pub max_training_jobs: usize,
+    /// Memory the social cost-map cache may hold, MiB.
+    #[arg(long, env = "HPLSV_COST_CACHE_MIB", default_value_t = crate::planner::DEFAULT_CACHE_BYTES >> 20)]
+    pub cost_cache_mib: usize,
     #[command(flatten)]
     pub models: ModelArgs,
     #[command(flatten)]
@@ -207,7 +215,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Serve(a) => {
             init_tracing("info,tower_http=info");
-            let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
+            let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits())
+                .with_cache_bytes(a.cost_cache_mib << 20);
             let defaults = HttpConfig::default();
             let config = HttpConfig {
                 max_body_bytes: a.max_body_bytes,

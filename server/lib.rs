@@ -5,6 +5,7 @@
 //! knows nothing of HTTP; `planner` ties it into one request/response code path used by the
 //! CLI and by the `http` modules.
 
+pub mod cancel;
 pub mod cli;
 pub mod features;
 pub mod grid;

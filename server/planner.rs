@@ -2,6 +2,7 @@
 //! summary figures. The CLI and the HTTP API both call `PlanService::plan`.
 
 use std::num::NonZeroUsize;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -9,6 +10,7 @@ use lru::LruCache;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::cancel::Cancel;
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
 use crate::model::{Model, ModelError, ModelRegistry};
@@ -21,7 +23,9 @@ use crate::search::{
 use crate::social::hplsv::Hplsv;
 use crate::social::oracle::Oracle;
 use crate::social::proxemic::{Proxemic, ProxemicParams};
-use crate::social::{BuildInput, CostProvider, ProviderError, SocialCostMap, count_violations};
+use crate::social::{
+    BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap, count_violations,
+};
 
 /// Default social weight of the oracle: high enough that any detour a queue allows beats
 /// entering the zone, while a start inside the zone still finds its way out.
@@ -327,6 +331,8 @@ pub struct Limits {
     pub max_expansions: u64,
     /// Highest `timeout_ms` a request may set.
     pub max_timeout_ms: u64,
+    /// Most cells a social cost table may cover (128 bytes each); a larger region is a 413.
+    pub max_social_cells: usize,
 }
 
 impl Default for Limits {
@@ -336,6 +342,7 @@ impl Default for Limits {
             max_people: 256,
             max_expansions: 50_000_000,
             max_timeout_ms: 30_000,
+            max_social_cells: 1 << 20,
         }
     }
 }
@@ -353,15 +360,30 @@ pub enum PlanError {
     NoModel,
     #[error(transparent)]
     Model(ModelError),
+    /// The caller cancelled the plan, or its deadline passed, before it finished.
+    #[error("the plan was cancelled before it finished")]
+    Cancelled,
 }
 
 impl From<ProviderError> for PlanError {
     fn from(e: ProviderError) -> Self {
         match e {
             ProviderError::Model(m) => PlanError::Model(m),
+            e @ ProviderError::RegionTooLarge { .. } => PlanError::TooLarge {
+                field: "people".into(),
+                message: e.to_string(),
+            },
+            ProviderError::Cancelled => PlanError::Cancelled,
         }
     }
 }
+
+/// Default budget of the cost-map cache.
+pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
+
+/// Search contexts above this many bytes are freed after use rather than pooled: a 2048² map's
+/// context is 512 MB, and one such request should not pin that memory for good.
+const POOLED_CONTEXT_MAX_BYTES: usize = 160 << 20;
 
 fn param(
     field: &str,
@@ -432,7 +454,21 @@ pub struct PlanService {
     registry: Arc<ModelRegistry>,
     cache: Mutex<CostCache>,
     contexts: Mutex<Vec<SearchContext>>,
+    /// Most contexts kept for reuse: one per search that can run at once.
+    max_pooled_contexts: usize,
     limits: Limits,
+    /// Plans computing now, and the most there have been at once.
+    running: AtomicUsize,
+    running_peak: AtomicUsize,
+}
+
+/// Counts a plan as running while it lives.
+struct Running<'a>(&'a AtomicUsize);
+
+impl Drop for Running<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::Relaxed);
+    }
 }
 
 struct Chosen {
@@ -453,11 +489,38 @@ impl PlanService {
             cache: Mutex::new(CostCache {
                 entries: LruCache::new(NonZeroUsize::new(256).expect("non-zero")),
                 bytes: 0,
-                max_bytes: 512 << 20,
+                max_bytes: DEFAULT_CACHE_BYTES,
             }),
             contexts: Mutex::new(Vec::new()),
+            max_pooled_contexts: 4,
             limits,
+            running: AtomicUsize::new(0),
+            running_peak: AtomicUsize::new(0),
         }
+    }
+
+    /// Plans computing now, and the most that ever ran at once (so a load test can check that
+    /// abandoned plans never outnumber the slots).
+    pub fn running(&self) -> (usize, usize) {
+        (
+            self.running.load(Ordering::Relaxed),
+            self.running_peak.load(Ordering::Relaxed),
+        )
+    }
+
+    /// Caps the cost-map cache at `bytes`.
+    pub fn with_cache_bytes(self, bytes: usize) -> Self {
+        self.cache
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .max_bytes = bytes;
+        self
+    }
+
+    /// Keeps at most `n` search contexts for reuse: the number of plans that run at once.
+    pub fn with_pooled_contexts(mut self, n: usize) -> Self {
+        self.max_pooled_contexts = n.max(1);
+        self
     }
 
     pub fn registry(&self) -> &Arc<ModelRegistry> {
@@ -534,6 +597,15 @@ impl PlanService {
 
     /// Plans one request. CPU-bound: call it off the async runtime.
     pub fn plan(&self, req: &PlanRequest) -> Result<PlanResponse, PlanError> {
+        self.plan_with(req, &Cancel::new())
+    }
+
+    /// Plans one request, stopping with `PlanError::Cancelled` soon after `cancel` fires (the
+    /// search checks it every 1024 expansions, cost-map building once per inference batch).
+    pub fn plan_with(&self, req: &PlanRequest, cancel: &Cancel) -> Result<PlanResponse, PlanError> {
+        let now = self.running.fetch_add(1, Ordering::Relaxed) + 1;
+        self.running_peak.fetch_max(now, Ordering::Relaxed);
+        let _running = Running(&self.running);
         let t0 = Instant::now();
         let scene = req.scene();
         scene.validate_numbers()?;
@@ -611,6 +683,7 @@ impl PlanService {
                     &req.people,
                     social.as_ref(),
                     &sp,
+                    cancel,
                 )?;
                 (Some(m), c)
             }
@@ -634,10 +707,14 @@ impl PlanService {
             k_thresh: chosen.k_thresh,
             max_expansions,
             timeout: Duration::from_millis(timeout_ms),
+            cancel: cancel.clone(),
         };
         let t_search = Instant::now();
         let result = self.search(&lattice, start, goal, map.as_deref(), &params);
         let search_ms = t_search.elapsed().as_secs_f64() * 1e3;
+        if result.outcome == Outcome::Cancelled {
+            return Err(PlanError::Cancelled);
+        }
 
         let queue_violations = count_violations(&geo, social.as_ref(), goal_cell, &result.path);
         let cost_map = req.include_cost_map.then(|| CostMapOut {
@@ -669,6 +746,7 @@ impl PlanService {
                 Outcome::Reached => Reason::Reached,
                 Outcome::Limit => Reason::Limit,
                 Outcome::Unreachable => Reason::Unreachable,
+                Outcome::Cancelled => unreachable!("returned as an error above"),
             },
             planner: req.planner,
             model: chosen.model.as_ref().map(|m| m.card.id.clone()),
@@ -713,6 +791,7 @@ impl PlanService {
         people: &[Person],
         social: &dyn SocialScene,
         sp: &ScenarioParams,
+        cancel: &Cancel,
     ) -> Result<(Arc<SocialCostMap>, bool), PlanError> {
         // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
         let mut key = Vec::with_capacity(128 + people.len() * 24);
@@ -748,6 +827,10 @@ impl PlanService {
             goal_cell,
             people,
             social,
+            limits: BuildLimits {
+                max_region_cells: self.limits.max_social_cells,
+                cancel: cancel.clone(),
+            },
         })?);
         self.cache
             .lock()
@@ -775,8 +858,9 @@ impl PlanService {
             None => astar(&mut ctx, lattice, start, goal, &NoSocial, params),
         };
         let mut pool = self.contexts.lock().unwrap_or_else(|p| p.into_inner());
-        // keep a context per concurrent search, not one per request ever seen
-        if pool.len() < 4 {
+        // keep a context per concurrent search, not one per request ever seen, and none so big
+        // that keeping it would hold a huge map's memory after its request
+        if pool.len() < self.max_pooled_contexts && ctx.bytes() <= POOLED_CONTEXT_MAX_BYTES {
             pool.push(ctx);
         }
         result

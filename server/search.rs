@@ -5,6 +5,7 @@ use dary_heap::QuaternaryHeap as BinaryHeap;
 use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 
+use crate::cancel::Cancel;
 use crate::lattice::{ACTIONS, Action, DIRS, HEADINGS, Lattice, State, step_cells};
 
 /// Default cap on expansions: enough for a 1000×1000 map's whole lattice.
@@ -47,7 +48,7 @@ pub struct GoalSpec {
 }
 
 /// Search knobs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SearchParams {
     /// Weight of the social part of the objective.
     pub w: f64,
@@ -55,6 +56,8 @@ pub struct SearchParams {
     pub k_thresh: Option<f64>,
     pub max_expansions: u64,
     pub timeout: Duration,
+    /// Stops the search (outcome `Cancelled`) when whoever waits for it has gone.
+    pub cancel: Cancel,
 }
 
 impl Default for SearchParams {
@@ -64,6 +67,7 @@ impl Default for SearchParams {
             k_thresh: None,
             max_expansions: DEFAULT_MAX_EXPANSIONS,
             timeout: Duration::from_millis(DEFAULT_TIMEOUT_MS),
+            cancel: Cancel::new(),
         }
     }
 }
@@ -76,6 +80,8 @@ pub enum Outcome {
     Limit,
     /// Every reachable state was expanded without reaching the goal.
     Unreachable,
+    /// The caller cancelled the search (its request timed out or went away).
+    Cancelled,
 }
 
 /// What a search returns.
@@ -132,6 +138,12 @@ impl SearchContext {
     /// Capacity in states.
     pub fn capacity(&self) -> usize {
         self.slots.len()
+    }
+
+    /// Bytes held: the per-state records (16 bytes per state, 8 states per cell) and the heap.
+    pub fn bytes(&self) -> usize {
+        self.slots.capacity() * std::mem::size_of::<Slot>()
+            + self.heap.capacity() * std::mem::size_of::<Reverse<u128>>()
     }
 
     fn prepare(&mut self, states: usize) {
@@ -207,11 +219,20 @@ pub fn astar<C: TransitionCost>(
             end = sid as u32;
             break;
         }
-        if expanded >= params.max_expansions
-            || (expanded & 1023 == 0 && expanded > 0 && Instant::now() >= deadline)
-        {
+        if expanded >= params.max_expansions {
             outcome = Outcome::Limit;
             break;
+        }
+        // one clock read per 1024 expansions: about 0.1 ms of search between checks
+        if expanded & 1023 == 0 && expanded > 0 {
+            if params.cancel.is_cancelled() {
+                outcome = Outcome::Cancelled;
+                break;
+            }
+            if Instant::now() >= deadline {
+                outcome = Outcome::Limit;
+                break;
+            }
         }
         slots[sid].stamp = closed;
         expanded += 1;

@@ -22,6 +22,10 @@ impl Drop for Server {
 }
 
 fn start(models_dir: &std::path::Path) -> Server {
+    start_with(models_dir, &[])
+}
+
+fn start_with(models_dir: &std::path::Path, extra: &[&str]) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_hplsv"))
         .args([
             "serve",
@@ -30,6 +34,7 @@ fn start(models_dir: &std::path::Path) -> Server {
             "--frontend-dir",
             "/nonexistent",
         ])
+        .args(extra)
         .arg("--models-dir")
         .arg(models_dir)
         .env("ORT_DYLIB_PATH", ort_dylib())
@@ -153,4 +158,133 @@ fn real_server_plans_reports_errors_and_stops_on_sigterm() {
         );
         std::thread::sleep(Duration::from_millis(50));
     }
+}
+
+/// A `side`² free map at 5 cm with a wall across the middle, open only at the far end: plain A*
+/// floods most of it, so the search outlives a short request timeout.
+fn walled_plan(side: usize) -> String {
+    let mut data = vec!["0"; side * side];
+    for cell in data.iter_mut().skip((side / 2) * side).take(side - 2) {
+        *cell = "100";
+    }
+    format!(
+        r#"{{"map":{{"width":{side},"height":{side},"resolution":0.05,"data":[{}]}},"start":{{"x":0.5,"y":0.5,"yaw":0}},"goal":{{"x":0.5,"y":{}}},"planner":"astar","params":{{"timeout_ms":30000,"max_expansions":50000000}}}}"#,
+        data.join(","),
+        side as f64 * 0.05 - 0.5
+    )
+}
+
+/// The server's resident and peak resident memory, MiB, from /proc.
+fn rss_mib(pid: u32) -> (u64, u64) {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let field = |name: &str| -> u64 {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|v| v.split_whitespace().next())
+            .and_then(|v| v.parse::<u64>().ok())
+            .unwrap_or_else(|| panic!("no {name} in /proc/{pid}/status"))
+            / 1024
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}
+
+#[test]
+fn a_timed_out_plan_stops_and_frees_its_slot() {
+    let dir = temp_dir("e2e-timeout");
+    let srv = start_with(
+        &dir,
+        &["--request-timeout-ms", "400", "--max-concurrent-plans", "1"],
+    );
+    let a = agent();
+    let big = walled_plan(1024);
+    let t0 = Instant::now();
+    let (s, ct, v) = post(&a, &format!("{}/v1/plan", srv.base), big.clone());
+    let first = t0.elapsed();
+    assert_eq!(s, 503, "{v}");
+    assert_eq!(ct, "application/problem+json");
+    assert!(first < Duration::from_secs(3), "the timeout took {first:?}");
+    // the abandoned search itself has stopped, not only its request: within ~50 ms of the
+    // deadline (checked every 1024 expansions), well before its seconds of flooding would end
+    std::thread::sleep(Duration::from_millis(200));
+    let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
+    assert_eq!(
+        ready["plans_running"], 0,
+        "still searching after its 503: {ready}"
+    );
+    // without cancellation the abandoned search would hold the only slot for seconds more
+    let t1 = Instant::now();
+    let (s, _, v) = post(
+        &a,
+        &format!("{}/v1/plan", srv.base),
+        demo_json().to_string(),
+    );
+    let second = t1.elapsed();
+    assert_eq!(s, 200, "{v}");
+    assert!(
+        second < Duration::from_millis(1500),
+        "the next plan waited {second:?} behind an abandoned one"
+    );
+    let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
+    assert_eq!(ready["plans_running"], 0, "{ready}");
+    assert_eq!(ready["plans_running_peak"], 1, "{ready}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_burst_of_huge_maps_stays_within_the_slots_and_the_memory_bound() {
+    let dir = temp_dir("e2e-burst");
+    let srv = start_with(
+        &dir,
+        &[
+            "--request-timeout-ms",
+            "1500",
+            "--max-concurrent-plans",
+            "2",
+        ],
+    );
+    let body = std::sync::Arc::new(walled_plan(2048));
+    let url = format!("{}/v1/plan", srv.base);
+    let clients = 16;
+    let threads: Vec<_> = (0..clients)
+        .map(|_| {
+            let (body, url) = (body.clone(), url.clone());
+            std::thread::spawn(move || {
+                let a = agent();
+                (0..2)
+                    .map(|_| {
+                        // a request not admitted in time is answered and closed before its body
+                        // is read: the client may see that as a send error
+                        match a
+                            .post(&url)
+                            .header("content-type", "application/json")
+                            .send(body.as_str())
+                        {
+                            Ok(r) => r.status().as_u16(),
+                            Err(_) => 0,
+                        }
+                    })
+                    .collect::<Vec<u16>>()
+            })
+        })
+        .collect();
+    let statuses: Vec<u16> = threads
+        .into_iter()
+        .flat_map(|t| t.join().unwrap())
+        .collect();
+    assert_eq!(statuses.len(), 2 * clients);
+    assert!(statuses.iter().all(|&s| s == 503 || s == 0), "{statuses:?}");
+    assert!(statuses.contains(&503), "{statuses:?}");
+    std::thread::sleep(Duration::from_millis(500));
+    let (_, ready) = get(&agent(), &format!("{}/readyz", srv.base));
+    assert_eq!(ready["plans_running"], 0, "{ready}");
+    assert!(
+        ready["plans_running_peak"].as_u64().unwrap() <= 2,
+        "{ready}"
+    );
+    let (rss, peak) = rss_mib(srv.child.id());
+    // the documented bound with these settings (docs/operations.md): 2 GiB
+    assert!(peak <= 2048, "peak RSS {peak} MiB");
+    assert!(rss <= 512, "RSS after the burst {rss} MiB");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -143,6 +143,7 @@ fn with_demo_input<R>(f: impl FnOnce(&BuildInput<'_>) -> R) -> R {
         goal_cell: (15, 15),
         people: &scene.people,
         social: &q,
+        limits: Default::default(),
     })
 }
 

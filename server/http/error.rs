@@ -157,6 +157,9 @@ impl From<PlanError> for ApiError {
                 ))
             }
             PlanError::Model(e) => ApiError::internal("model inference failed", e),
+            PlanError::Cancelled => ApiError::unavailable(
+                "the plan did not finish within the request time limit (see --request-timeout-ms)",
+            ),
         }
     }
 }

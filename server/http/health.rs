@@ -41,6 +41,12 @@ pub struct Ready {
     /// Model cards refused at load.
     #[schema(example = 0)]
     pub models_refused: usize,
+    /// Plans computing now (never more than the planning slots).
+    #[schema(example = 0)]
+    pub plans_running: usize,
+    /// The most plans that have computed at once since the server started.
+    #[schema(example = 2)]
+    pub plans_running_peak: usize,
 }
 
 /// Liveness probe.
@@ -74,5 +80,7 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
         }),
         models_available: available,
         models_refused: reg.refused().len(),
+        plans_running: st.planner.running().0,
+        plans_running_peak: st.planner.running().1,
     })
 }

@@ -60,6 +60,9 @@ pub struct AppState {
     pub config: Arc<HttpConfig>,
     /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing.
     pub plan_slots: Arc<Semaphore>,
+    /// Plan requests whose bodies may be read and held at once (twice the slots): the rest
+    /// wait unread, which bounds the memory a burst of large maps takes.
+    pub plan_admission: Arc<Semaphore>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
 }
@@ -74,9 +77,10 @@ impl AppState {
         );
         let slots = config.max_concurrent_plans.max(1);
         AppState {
-            planner: Arc::new(planner),
+            planner: Arc::new(planner.with_pooled_contexts(slots)),
             config: Arc::new(config),
             plan_slots: Arc::new(Semaphore::new(slots)),
+            plan_admission: Arc::new(Semaphore::new(2 * slots)),
             jobs: Arc::new(jobs),
         }
     }

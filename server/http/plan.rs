@@ -1,12 +1,15 @@
 //! `POST /v1/plan`: plan a path through a scene with one of the four planners.
 
+use std::time::Instant;
+
 use axum::Json;
-use axum::extract::State;
+use axum::extract::{FromRequest, Request, State};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
 use super::error::{ApiError, Problem};
 use super::extract::ApiJson;
+use crate::cancel::Cancel;
 use crate::planner::{PlanRequest, PlanResponse};
 
 pub fn router() -> OpenApiRouter<AppState> {
@@ -39,29 +42,48 @@ pub fn router() -> OpenApiRouter<AppState> {
         (status = 503, description = "ONNX Runtime unavailable, no model installed, or the request timed out", body = Problem, content_type = "application/problem+json"),
     )
 )]
-async fn plan(
-    State(st): State<AppState>,
-    ApiJson(req): ApiJson<PlanRequest>,
-) -> Result<Json<PlanResponse>, ApiError> {
+async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanResponse>, ApiError> {
     let timeout = st.config.request_timeout;
+    let cancel = Cancel::until(Instant::now() + timeout);
+    // dropping this future (the timeout below, or the client going away) cancels the work
+    let guard = cancel.on_drop();
     let work = async {
-        let _slot = st
+        // admission before the body is read: requests beyond it wait with their bodies unread
+        // (in the socket, not in memory), so a burst of large maps holds at most this many
+        let _admitted = st
+            .plan_admission
+            .clone()
+            .acquire_owned()
+            .await
+            .map_err(|e| ApiError::internal("plan admission closed", e))?;
+        let ApiJson(body) = ApiJson::<PlanRequest>::from_request(req, &st).await?;
+        let slot = st
             .plan_slots
             .clone()
             .acquire_owned()
             .await
             .map_err(|e| ApiError::internal("planning slots closed", e))?;
         let svc = st.planner.clone();
-        tokio::task::spawn_blocking(move || svc.plan(&req))
-            .await
-            .map_err(|e| ApiError::internal("planning task failed", e))?
-            .map_err(ApiError::from)
+        let token = cancel.clone();
+        // the slot moves into the blocking task and is released only when the search really
+        // ends, so abandoned searches can never outnumber the slots
+        tokio::task::spawn_blocking(move || {
+            let _slot = slot;
+            svc.plan_with(&body, &token)
+        })
+        .await
+        .map_err(|e| ApiError::internal("planning task failed", e))?
+        .map_err(ApiError::from)
     };
-    match tokio::time::timeout(timeout, work).await {
+    let res = match tokio::time::timeout(timeout, work).await {
         Ok(res) => res.map(Json),
         Err(_) => Err(ApiError::unavailable(format!(
             "the plan did not finish within the request time limit of {} ms",
             timeout.as_millis()
         ))),
+    };
+    if res.is_ok() {
+        guard.disarm();
     }
+    res
 }

@@ -438,6 +438,7 @@ pub fn entry_pricing(
                 goal_cell,
                 people: &scene.people,
                 social: social.as_ref(),
+                limits: Default::default(),
             })
             .map_err(|e| e.to_string())?;
         let in_zone = |i, j| violates_at(&geo, social.as_ref(), goal_cell, i, j);

@@ -43,6 +43,9 @@ fn zero_into_goal(map: &mut SocialCostMap, geo: &Geometry, goal_cell: (usize, us
     }
 }
 
+/// Cells whose rows are written and inferred together: 16,384 rows, ~9 MB of features at D = 140.
+const BATCH_CELLS: usize = 2048;
+
 /// Writes the feature row of an agent at a position facing a yaw.
 type RowWriter<'a> = &'a dyn Fn(Vec2, f64, &mut [f32]);
 
@@ -114,23 +117,33 @@ impl CostProvider for Hplsv {
         };
         let hz = Vec2::new(self.horizon_m, self.horizon_m);
         let region = CellRect::covering(geo, lo - hz, hi + hz, 1);
+        input.limits.check_region(region)?;
         let dim = self.feature_dim;
-        let rows = region.cells() * HEADINGS;
-        let mut obs = vec![0.0f32; rows * dim];
-        for (local, (i, j)) in region.iter().enumerate() {
-            let pos = geo.center(i, j);
-            for h in 0..HEADINGS {
-                let row = local * HEADINGS + h;
-                write(pos, yaw_of(h), &mut obs[row * dim..(row + 1) * dim]);
-            }
-        }
-        let q = self.model.q_values(&obs, rows)?;
         let k_s = self.k_s as f32;
         let mut map = SocialCostMap::new(region);
-        for (c, &qv) in map.costs.iter_mut().zip(&q) {
-            *c = cost_from_q(qv, k_s);
+        // rows are written and inferred a batch of cells at a time, so the feature matrix never
+        // exists whole (a long queue on a large map would be gigabytes) and a cancelled request
+        // stops after at most one batch
+        let cells: Vec<(usize, usize)> = region.iter().collect();
+        let mut obs = vec![0.0f32; BATCH_CELLS.min(cells.len()) * HEADINGS * dim];
+        for (b, batch) in cells.chunks(BATCH_CELLS).enumerate() {
+            if input.limits.cancel.is_cancelled() {
+                return Err(ProviderError::Cancelled);
+            }
+            let rows = batch.len() * HEADINGS;
+            for (k, &(i, j)) in batch.iter().enumerate() {
+                let pos = geo.center(i, j);
+                for h in 0..HEADINGS {
+                    let row = k * HEADINGS + h;
+                    write(pos, yaw_of(h), &mut obs[row * dim..(row + 1) * dim]);
+                }
+            }
+            let q = self.model.q_values(&obs[..rows * dim], rows)?;
+            let first = b * BATCH_CELLS * HEADINGS * ACTIONS;
+            for (c, &qv) in map.costs[first..first + rows * ACTIONS].iter_mut().zip(&q) {
+                *c = cost_from_q(qv, k_s);
+            }
         }
-        debug_assert_eq!(map.costs.len(), rows * ACTIONS);
         zero_into_goal(&mut map, geo, input.goal_cell);
         Ok(map)
     }

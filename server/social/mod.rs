@@ -5,6 +5,7 @@ pub mod hplsv;
 pub mod oracle;
 pub mod proxemic;
 
+use crate::cancel::Cancel;
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply};
 use crate::scenario::SocialScene;
@@ -160,6 +161,37 @@ pub struct BuildInput<'a> {
     pub people: &'a [Person],
     /// The scenario's reading of the scene (the queue and its zone).
     pub social: &'a dyn SocialScene,
+    /// How much a build may do, and when to stop.
+    pub limits: BuildLimits,
+}
+
+/// Bounds on one build: the most cells its table may cover, and a token that stops it.
+#[derive(Debug, Clone)]
+pub struct BuildLimits {
+    pub max_region_cells: usize,
+    pub cancel: Cancel,
+}
+
+impl Default for BuildLimits {
+    fn default() -> Self {
+        BuildLimits {
+            max_region_cells: usize::MAX,
+            cancel: Cancel::new(),
+        }
+    }
+}
+
+impl BuildLimits {
+    /// Refuses a region over the limit before anything is allocated for it.
+    pub fn check_region(&self, region: CellRect) -> Result<(), ProviderError> {
+        if region.cells() > self.max_region_cells {
+            return Err(ProviderError::RegionTooLarge {
+                cells: region.cells(),
+                limit: self.max_region_cells,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Errors a provider can meet while building.
@@ -167,6 +199,12 @@ pub struct BuildInput<'a> {
 pub enum ProviderError {
     #[error(transparent)]
     Model(#[from] crate::model::ModelError),
+    #[error(
+        "the social cost region covers {cells} cells, over the limit of {limit}: the people and the goal are spread too far apart for this resolution"
+    )]
+    RegionTooLarge { cells: usize, limit: usize },
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// A social cost provider: builds the c_s table of a scene. Expensive, so results are cached.

@@ -23,6 +23,7 @@ impl CostProvider for Oracle {
         let geo = input.geometry;
         // one cell of padding: the states next to the zone are the ones whose moves enter it
         let region = CellRect::covering(geo, lo, hi, 1);
+        input.limits.check_region(region)?;
         let inner = CellRect::covering(geo, lo, hi, 0);
         let mut zone = vec![false; inner.cells()];
         for (k, (i, j)) in inner.iter().enumerate() {

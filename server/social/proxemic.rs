@@ -113,8 +113,14 @@ impl CostProvider for Proxemic {
             hi = hi.sup(&Vec2::new(p.x + rad, p.y + rad));
         }
         let inner = CellRect::covering(geo, lo, hi, 0);
+        let region = CellRect::covering(geo, lo, hi, 1);
+        input.limits.check_region(region)?;
         let mut cell = vec![0.0f32; inner.cells()];
         for (k, (i, j)) in inner.iter().enumerate() {
+            // every person is read for every cell: check for cancellation once per row
+            if i == inner.i0 && input.limits.cancel.is_cancelled() {
+                return Err(ProviderError::Cancelled);
+            }
             let c = geo.center(i, j);
             cell[k] = input
                 .people
@@ -122,7 +128,6 @@ impl CostProvider for Proxemic {
                 .map(|p| self.params.cost(p, c))
                 .fold(0.0, f64::max) as f32;
         }
-        let region = CellRect::covering(geo, lo, hi, 1);
         Ok(SocialCostMap::from_cell_costs(geo, region, |i, j| {
             inner.local(i, j).map_or(0.0, |k| cell[k])
         }))

@@ -222,7 +222,8 @@ fn bench_cold(budget: Duration) {
         return;
     };
     let reg = ModelRegistry::empty(rt.clone());
-    reg.insert(model);
+    let id = reg.insert(model).card.id.clone();
+    reg.set_default(&id).expect("the model was just inserted");
     let label = format!("seeded {}→64→64→4 network", LAYOUT.dim);
     cold_row(&label, reg, None, budget);
     let shipped = ModelRegistry::open(concat!(env!("CARGO_MANIFEST_DIR"), "/models"), rt);

@@ -8,7 +8,10 @@ use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::http::serve::ConnLimits;
 use crate::http::{self, AppState, HttpConfig};
+use crate::learn::jobs::JobLimits;
+use crate::learn::train::TrainCaps;
 use crate::model::{ModelRegistry, runtime};
 use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 
@@ -33,6 +36,8 @@ pub enum Command {
     Train(TrainArgs),
     /// Evaluate astar, proxemic, oracle and hplsv on the seeded evaluation sets.
     Eval(EvalArgs),
+    /// List the installed models, pin the default, or delete a candidate.
+    Models(crate::model::cli::ModelsArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
     Openapi,
 }
@@ -46,6 +51,9 @@ pub struct ModelArgs {
     /// Path of libonnxruntime.so; default: $ORT_DYLIB_PATH, else .ort/libonnxruntime.so (installed by scripts/setup-ort.sh).
     #[arg(long, env = "HPLSV_ORT_DYLIB")]
     pub ort_dylib: Option<PathBuf>,
+    /// Model hplsv plans with when a request names none; default: the id in <models-dir>/DEFAULT.
+    #[arg(long, env = "HPLSV_DEFAULT_MODEL")]
+    pub default_model: Option<String>,
 }
 
 /// Limits on what one plan may ask for.
@@ -99,8 +107,36 @@ pub struct ServeArgs {
     #[arg(long, env = "HPLSV_MAX_CONCURRENT_PLANS")]
     pub max_concurrent_plans: Option<usize>,
     /// Training jobs running at once; a further POST /v1/train is a 409.
-    #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = 1)]
+    #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = JobLimits::default().max_running)]
     pub max_training_jobs: usize,
+    /// Training job records kept; the oldest finished ones are pruned.
+    #[arg(long, env = "HPLSV_MAX_KEPT_JOBS", default_value_t = JobLimits::default().max_kept_jobs)]
+    pub max_kept_jobs: usize,
+    /// Candidate models (all but the default, stored or training); POST /v1/train is a 409 beyond.
+    #[arg(long, env = "HPLSV_MAX_CANDIDATES", default_value_t = JobLimits::default().max_candidates)]
+    pub max_candidates: usize,
+    /// Bytes the models directory may hold before POST /v1/train is refused (507).
+    #[arg(long, env = "HPLSV_MODELS_DISK_BUDGET", default_value_t = JobLimits::default().disk_budget_bytes)]
+    pub models_disk_budget: u64,
+    /// Highest `steps` a training request may ask for.
+    #[arg(long, env = "HPLSV_MAX_TRAIN_STEPS", default_value_t = TrainCaps::default().max_steps)]
+    pub max_train_steps: usize,
+    /// Bearer token that training, cancelling, promoting and deleting require. Without it, only
+    /// clients on this machine (loopback) may do those; planning and reads are always open.
+    #[arg(long, env = "HPLSV_ADMIN_TOKEN", hide_env_values = true)]
+    pub admin_token: Option<String>,
+    /// Connections open at once; more wait in the listen backlog.
+    #[arg(long, env = "HPLSV_MAX_CONNECTIONS", default_value_t = ConnLimits::default().max_connections)]
+    pub max_connections: usize,
+    /// A request's headers must arrive within this many ms; idle keep-alive connections close after it too.
+    #[arg(long, env = "HPLSV_HEADER_TIMEOUT_MS", default_value_t = 10_000)]
+    pub header_timeout_ms: u64,
+    /// A request's body must arrive whole within this many ms (a slower upload is a 408).
+    #[arg(long, env = "HPLSV_BODY_TIMEOUT_MS", default_value_t = 30_000)]
+    pub body_timeout_ms: u64,
+    /// Close each connection after one request instead of keeping it alive.
+    #[arg(long, env = "HPLSV_NO_KEEP_ALIVE")]
+    pub no_keep_alive: bool,
     /// Memory the social cost-map cache may hold, MiB.
     #[arg(long, env = "HPLSV_COST_CACHE_MIB", default_value_t = crate::planner::DEFAULT_CACHE_BYTES >> 20)]
     pub cost_cache_mib: usize,
@@ -156,7 +192,7 @@ pub struct TrainArgs {
 
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Model id for hplsv (default: the first installed).
+    /// Model id for hplsv (default: the default model).
     #[arg(long)]
     pub model: Option<String>,
     /// Seed of the evaluation sets.
@@ -188,7 +224,7 @@ fn parse_planner(s: &str) -> Result<PlannerKind, String> {
         .ok_or_else(|| format!("unknown planner {s:?} (astar, proxemic, oracle, hplsv)"))
 }
 
-fn registry(args: &ModelArgs) -> ModelRegistry {
+pub fn registry(args: &ModelArgs) -> ModelRegistry {
     let dylib = runtime::resolve_dylib(args.ort_dylib.as_deref());
     let rt = runtime::init(&dylib);
     if let Some(why) = rt.unavailable_reason() {
@@ -198,7 +234,7 @@ fn registry(args: &ModelArgs) -> ModelRegistry {
             crate::model::SETUP_COMMAND
         );
     }
-    ModelRegistry::open(&args.models_dir, rt)
+    ModelRegistry::open_with_default(&args.models_dir, rt, args.default_model.clone())
 }
 
 fn init_tracing(default: &str) {
@@ -225,8 +261,37 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     .max_concurrent_plans
                     .unwrap_or(defaults.max_concurrent_plans),
                 frontend_dir: Some(a.frontend_dir),
-                max_training_jobs: a.max_training_jobs,
+                jobs: JobLimits {
+                    max_running: a.max_training_jobs,
+                    max_kept_jobs: a.max_kept_jobs,
+                    max_candidates: a.max_candidates,
+                    disk_budget_bytes: a.models_disk_budget,
+                },
+                train_caps: TrainCaps {
+                    max_steps: a.max_train_steps,
+                    ..TrainCaps::default()
+                },
+                admin_token: a.admin_token.clone(),
+                connections: ConnLimits {
+                    max_connections: a.max_connections,
+                    header_timeout: Duration::from_millis(a.header_timeout_ms.max(1)),
+                    keep_alive: !a.no_keep_alive,
+                    ..ConnLimits::default()
+                },
+                body_timeout: Duration::from_millis(a.body_timeout_ms.max(1)),
             };
+            match &a.admin_token {
+                Some(t) if t.trim().is_empty() => {
+                    return Err("--admin-token must not be empty".into());
+                }
+                Some(t) if t.len() < 16 => tracing::warn!(
+                    "the admin token is shorter than 16 characters; use a long random one"
+                ),
+                Some(_) => tracing::info!("mutating routes require the admin bearer token"),
+                None => tracing::warn!(
+                    "no --admin-token: training, cancelling, promoting and deleting models are allowed only from loopback clients (and from anything a reverse proxy on this machine forwards)"
+                ),
+            }
             let state = AppState::new(service, config);
             let rt = tokio::runtime::Builder::new_multi_thread()
                 .enable_all()
@@ -319,6 +384,10 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             }
             Ok(())
+        }
+        Command::Models(a) => {
+            init_tracing("warn");
+            crate::model::cli::run(a)
         }
         Command::Openapi => {
             print!("{}", http::openapi::document_json());

@@ -121,10 +121,14 @@ pub struct MapSpec {
 }
 
 fn occupancy_schema() -> utoipa::openapi::schema::Array {
-    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, SchemaFormat, Type};
-    use utoipa::openapi::{KnownFormat, Required};
-    let _ = Required::False;
+    use utoipa::openapi::KnownFormat;
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, SchemaFormat, SchemaType, Type};
     ArrayBuilder::new()
+        .schema_type(SchemaType::from_iter([Type::Array, Type::Null]))
+        .description(Some(
+            "Optional occupancy, row-major from the bottom row (index i + j·width): −1 unknown, 0..100 occupancy, ≥ 65 is an obstacle. Absent means an all-free map.",
+        ))
+        .examples([serde_json::json!([0, 0, 100, -1])])
         .items(
             ObjectBuilder::new()
                 .schema_type(Type::Integer)

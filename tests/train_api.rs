@@ -5,9 +5,9 @@ mod common;
 
 use axum::body::Body;
 use axum::http::{Request, StatusCode, header};
-use common::{demo_json, ort, state_with, temp_dir};
-use hplsv::http::{HttpConfig, app};
-use hplsv::learn::jobs::{JobManager, JobState};
+use common::{demo_json, local_app, ort, state_with, temp_dir};
+use hplsv::http::HttpConfig;
+use hplsv::learn::jobs::{JobLimits, JobManager, JobState};
 use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
 use http_body_util::BodyExt;
@@ -71,7 +71,7 @@ async fn wait_final(app: &axum::Router, loc: &str) -> Value {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn train_lifecycle() {
     let dir = temp_dir("train-api");
-    let app = app(state_with(
+    let app = local_app(state_with(
         ModelRegistry::open(&dir, ort()),
         Limits::default(),
         HttpConfig::default(),
@@ -167,6 +167,11 @@ async fn train_lifecycle() {
     let card: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(card["card"]["training"]["steps"], 4000);
     assert_eq!(card["card"]["training"]["seed"], 4);
+    // installed as a candidate, with the hash of what was written; never the default by itself
+    assert_eq!(card["default"], false, "{card}");
+    assert_eq!(card["card"]["onnx_sha256"], card["sha256"], "{card}");
+    let (s, _, _) = call(&app, "GET", "/v1/models/default", None).await;
+    assert_eq!(s, StatusCode::NOT_FOUND);
     let mut plan = demo_json();
     plan["planner"] = json!("hplsv");
     plan["model"] = json!(model_id);
@@ -180,7 +185,7 @@ async fn train_lifecycle() {
         &app,
         "POST",
         "/v1/train",
-        Some(json!({"scenario": "queue", "config": tiny(5_000_000)})),
+        Some(json!({"scenario": "queue", "config": tiny(1_900_000)})),
     )
     .await;
     assert_eq!(s, StatusCode::ACCEPTED);
@@ -228,7 +233,7 @@ async fn train_lifecycle() {
     std::fs::write(&running, st.to_string()).unwrap();
     let reg = Arc::new(ModelRegistry::open(&dir, ort()));
     assert!(reg.get(&model_id).is_some());
-    let jobs = JobManager::open(reg, dir.clone(), 1);
+    let jobs = JobManager::open(reg, dir.clone(), JobLimits::default());
     let states: Vec<(String, JobState)> =
         jobs.list().into_iter().map(|j| (j.id, j.state)).collect();
     assert!(

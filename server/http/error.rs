@@ -20,7 +20,7 @@ pub struct Problem {
     #[schema(example = "Invalid scene")]
     pub title: String,
     /// The HTTP status code.
-    #[schema(example = 422)]
+    #[schema(example = 422, minimum = 100, maximum = 599)]
     pub status: u16,
     /// What went wrong with this request, in words.
     #[schema(example = "start: is off the map")]
@@ -42,6 +42,16 @@ pub struct ApiError {
 }
 
 impl ApiError {
+    /// A 401 that names the Bearer scheme (RFC 6750), sent with `WWW-Authenticate`.
+    pub fn unauthorized(detail: impl Into<String>) -> Self {
+        Self::new(
+            StatusCode::UNAUTHORIZED,
+            "unauthorized",
+            "Unauthorized",
+            detail,
+        )
+    }
+
     pub fn new(
         status: StatusCode,
         kind: &'static str,
@@ -133,6 +143,12 @@ impl IntoResponse for ApiError {
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/problem+json"),
         );
+        if self.status == StatusCode::UNAUTHORIZED {
+            res.headers_mut().insert(
+                header::WWW_AUTHENTICATE,
+                HeaderValue::from_static("Bearer realm=\"hplsv\""),
+            );
+        }
         res
     }
 }

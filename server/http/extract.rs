@@ -6,16 +6,17 @@ use axum::extract::{FromRequest, Request};
 use axum::http::{StatusCode, header};
 use serde::de::DeserializeOwned;
 
+use super::AppState;
 use super::error::ApiError;
 
 /// A JSON request body. Malformed JSON is a 400; well-formed JSON of the wrong shape is a 422
 /// naming the field; a body over the size limit is a 413.
 pub struct ApiJson<T>(pub T);
 
-impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
+impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         // JSON only, and said so: form encoding (or no type at all) is what a cross-site form or
         // a bare `curl -d` sends, and reading it as JSON would let any web page post here
         // without a CORS preflight
@@ -40,7 +41,23 @@ impl<S: Send + Sync, T: DeserializeOwned> FromRequest<S> for ApiJson<T> {
                 format!("expected content-type application/json, got {got}"),
             ));
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|e| match e {
+        // the whole body within the body timeout: a client trickling bytes holds a connection
+        // and a buffer, so it gets a deadline rather than the server's patience
+        let limit = state.config.body_timeout;
+        let read = tokio::time::timeout(limit, Bytes::from_request(req, state))
+            .await
+            .map_err(|_| {
+                ApiError::new(
+                    StatusCode::REQUEST_TIMEOUT,
+                    "body-timeout",
+                    "Request body timeout",
+                    format!(
+                        "the request body did not arrive within {} ms (see --body-timeout-ms)",
+                        limit.as_millis()
+                    ),
+                )
+            })?;
+        let bytes = read.map_err(|e| match e {
             BytesRejection::FailedToBufferBody(inner)
                 if inner.status() == StatusCode::PAYLOAD_TOO_LARGE =>
             {

@@ -25,8 +25,9 @@ pub struct Health {
 /// Readiness and what is degraded.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct Ready {
-    /// `ready` when every planner can run; `degraded` when hplsv cannot (no runtime or no model)
-    /// while astar, proxemic and oracle still serve.
+    /// `ready` when every planner can run and models can be trained; `degraded` when hplsv
+    /// cannot (no runtime, or no default model) or the models directory is gone, while astar,
+    /// proxemic and oracle still serve.
     #[schema(example = "ready")]
     pub status: String,
     /// Whether ONNX Runtime is loaded.
@@ -35,6 +36,12 @@ pub struct Ready {
     /// Why ONNX Runtime is not loaded, with the command that installs it.
     #[schema(example = json!(null))]
     pub onnx_runtime_detail: Option<String>,
+    /// The default model's id, if one is set and installed.
+    #[schema(example = "queue-v8")]
+    pub default_model: Option<String>,
+    /// Whether the models directory is there (training writes into it).
+    #[schema(example = true)]
+    pub models_dir: bool,
     /// Models that can run now.
     #[schema(example = 1)]
     pub models_available: usize,
@@ -63,8 +70,13 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
     let reg = st.planner.registry();
     let available = reg.list().iter().filter(|m| m.is_available()).count();
     let rt = reg.runtime();
+    let default_model = reg
+        .default_model()
+        .filter(|m| m.is_available())
+        .map(|m| m.card.id.clone());
+    let dir_ok = reg.check_dir().is_ok();
     Json(Ready {
-        status: if rt.is_ready() && available > 0 {
+        status: if rt.is_ready() && default_model.is_some() && dir_ok {
             "ready"
         } else {
             "degraded"
@@ -78,6 +90,8 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
                 crate::model::SETUP_COMMAND
             )
         }),
+        default_model,
+        models_dir: dir_ok,
         models_available: available,
         models_refused: reg.refused().len(),
         plans_running: st.planner.running().0,

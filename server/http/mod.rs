@@ -1,5 +1,6 @@
 //! The HTTP API: one module per resource, each exposing a router, joined with one `AppState`.
 
+pub mod auth;
 pub mod error;
 pub mod extract;
 pub mod health;
@@ -7,6 +8,7 @@ pub mod models;
 pub mod openapi;
 pub mod plan;
 pub mod scenes;
+pub mod serve;
 pub mod train;
 
 use std::net::SocketAddr;
@@ -22,7 +24,8 @@ use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 use utoipa_axum::router::OpenApiRouter;
 
-use crate::learn::jobs::JobManager;
+use crate::learn::jobs::{JobLimits, JobManager};
+use crate::learn::train::TrainCaps;
 use crate::planner::PlanService;
 pub use error::{ApiError, Problem};
 
@@ -37,8 +40,16 @@ pub struct HttpConfig {
     pub max_concurrent_plans: usize,
     /// Directory of the static page served at `/`, if any.
     pub frontend_dir: Option<PathBuf>,
-    /// Training jobs running at once; a further POST /v1/train is a 409.
-    pub max_training_jobs: usize,
+    /// Quotas of training jobs (running, kept, candidate models, disk).
+    pub jobs: JobLimits,
+    /// Caps on the config a training request may ask for.
+    pub train_caps: TrainCaps,
+    /// Bearer token that mutating routes require; without one, only loopback clients may write.
+    pub admin_token: Option<String>,
+    /// Connection limits of the listener.
+    pub connections: serve::ConnLimits,
+    /// A request body must arrive whole within this long.
+    pub body_timeout: Duration,
 }
 
 impl Default for HttpConfig {
@@ -48,7 +59,11 @@ impl Default for HttpConfig {
             request_timeout: Duration::from_secs(30),
             max_concurrent_plans: std::thread::available_parallelism().map_or(2, |n| n.get()),
             frontend_dir: None,
-            max_training_jobs: 1,
+            jobs: JobLimits::default(),
+            train_caps: TrainCaps::default(),
+            admin_token: None,
+            connections: serve::ConnLimits::default(),
+            body_timeout: Duration::from_secs(30),
         }
     }
 }
@@ -73,7 +88,7 @@ impl AppState {
         let jobs = JobManager::open(
             planner.registry().clone(),
             planner.registry().dir().to_path_buf(),
-            config.max_training_jobs,
+            config.jobs,
         );
         let slots = config.max_concurrent_plans.max(1);
         AppState {
@@ -141,9 +156,9 @@ pub async fn serve(addr: SocketAddr, state: AppState) -> std::io::Result<()> {
     // the e2e tests and scripts read this line to find the port when binding port 0
     println!("hplsv listening on http://{local}");
     tracing::info!(%local, "listening");
-    axum::serve(listener, app(state))
-        .with_graceful_shutdown(shutdown_signal())
-        .await
+    let limits = state.config.connections;
+    serve::serve_with(listener, app(state), limits, shutdown_signal()).await;
+    Ok(())
 }
 
 async fn shutdown_signal() {

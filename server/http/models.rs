@@ -1,35 +1,61 @@
-//! `GET /v1/models` and `GET /v1/models/{id}`: the model cards of the installed models.
+//! `/v1/models`: the installed models' cards, which one is the default (`GET`/`PUT
+//! /v1/models/default`), and deleting a candidate (`DELETE /v1/models/{id}`). A trained model
+//! arrives as a candidate; only an authorised PUT makes it what everyone plans with.
 
 use axum::Json;
 use axum::extract::{Path, State};
+use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
+use super::auth::Admin;
 use super::error::{ApiError, Problem};
-use crate::model::{Model, ModelCard, Refusal};
+use super::extract::ApiJson;
+use crate::model::{Model, ModelCard, ModelRegistry, Refusal, RegistryError};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(list_models))
-        .routes(routes!(get_model))
+        .routes(routes!(get_default, set_default))
+        .routes(routes!(get_model, delete_model))
 }
 
-/// A model card and whether the model can run now.
+/// A model card, its role and whether the model can run now.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct ModelInfo {
     /// Whether planner hplsv can use the model now (false while ONNX Runtime is unavailable).
     #[schema(example = true)]
     pub available: bool,
+    /// Whether this is the default model, used when a plan names none; the others are
+    /// candidates, used only by requests that name them.
+    #[schema(example = true)]
+    pub default: bool,
+    /// SHA-256 of the ONNX file as loaded, hex.
+    #[schema(example = "e4b2f66673f069f2ac0c774d51d2e838452a4e147034414f8570cb4a7f06394e")]
+    pub sha256: String,
     /// The model card.
     pub card: ModelCard,
+}
+
+/// Which model to make the default.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"id": "queue-v8"}))]
+pub struct DefaultModel {
+    /// An installed model's id.
+    #[schema(example = "queue-v8")]
+    pub id: String,
 }
 
 /// The installed models.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModelList {
-    /// Accepted models, by id; the first is hplsv's default.
+    /// The default model's id, if one is set.
+    #[schema(example = "queue-v8")]
+    pub default: Option<String>,
+    /// Accepted models, by id.
     #[schema(example = json!([]))]
     pub models: Vec<ModelInfo>,
     /// Cards found in the models directory but refused, with the reason.
@@ -37,10 +63,25 @@ pub struct ModelList {
     pub refused: Vec<Refusal>,
 }
 
-fn info(m: &Model) -> ModelInfo {
+fn info(reg: &ModelRegistry, m: &Model) -> ModelInfo {
     ModelInfo {
         available: m.is_available(),
+        default: reg.default_id().as_deref() == Some(m.card.id.as_str()),
+        sha256: m.sha256.clone(),
         card: m.card.clone(),
+    }
+}
+
+impl From<RegistryError> for ApiError {
+    fn from(e: RegistryError) -> Self {
+        match e {
+            RegistryError::Unknown(_) => ApiError::not_found(e.to_string()),
+            RegistryError::IsDefault(_) => {
+                ApiError::new(StatusCode::CONFLICT, "conflict", "Conflict", e.to_string())
+            }
+            RegistryError::NoDirectory(_) => ApiError::unavailable(e.to_string()),
+            RegistryError::Io(err) => ApiError::internal("cannot change the models directory", err),
+        }
     }
 }
 
@@ -54,7 +95,8 @@ fn info(m: &Model) -> ModelInfo {
 async fn list_models(State(st): State<AppState>) -> Json<ModelList> {
     let reg = st.planner.registry();
     Json(ModelList {
-        models: reg.list().iter().map(|m| info(m)).collect(),
+        default: reg.default_id(),
+        models: reg.list().iter().map(|m| info(reg, m)).collect(),
         refused: reg.refused(),
     })
 }
@@ -74,9 +116,86 @@ async fn get_model(
     State(st): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<ModelInfo>, ApiError> {
-    st.planner
-        .registry()
-        .get(&id)
-        .map(|m| Json(info(&m)))
+    let reg = st.planner.registry();
+    reg.get(&id)
+        .map(|m| Json(info(reg, &m)))
         .ok_or_else(|| ApiError::not_found(format!("no model with id {id:?}")))
+}
+
+/// Get the default model.
+#[utoipa::path(
+    get,
+    path = "/v1/models/default",
+    tag = "models",
+    responses(
+        (status = 200, description = "The default model", body = ModelInfo),
+        (status = 404, description = "No default model is set", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_default(State(st): State<AppState>) -> Result<Json<ModelInfo>, ApiError> {
+    let reg = st.planner.registry();
+    reg.default_model()
+        .map(|m| Json(info(reg, &m)))
+        .ok_or_else(|| {
+            ApiError::not_found("no default model is set; PUT /v1/models/default to set one")
+        })
+}
+
+/// Make a model the default.
+///
+/// From now on, plans that name no model use it, for every client, and it stays the default
+/// after a restart (unless the server is started with `--default-model`). Authorised.
+#[utoipa::path(
+    put,
+    path = "/v1/models/default",
+    tag = "models",
+    request_body = DefaultModel,
+    security((), ("bearer" = [])),
+    responses(
+        (status = 200, description = "The new default model", body = ModelInfo),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
+        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body over the size limit", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Body of the wrong shape", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn set_default(
+    State(st): State<AppState>,
+    _: Admin,
+    ApiJson(req): ApiJson<DefaultModel>,
+) -> Result<Json<ModelInfo>, ApiError> {
+    let reg = st.planner.registry();
+    let m = reg.set_default(&req.id)?;
+    Ok(Json(info(reg, &m)))
+}
+
+/// Delete a model.
+///
+/// Removes its card and ONNX file. The default model cannot be deleted. Authorised.
+#[utoipa::path(
+    delete,
+    path = "/v1/models/{id}",
+    tag = "models",
+    params(("id" = String, Path, description = "Model id", example = "queue-job-3f2a")),
+    security((), ("bearer" = [])),
+    responses(
+        (status = 204, description = "Deleted"),
+        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
+        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "The model is the default", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn delete_model(
+    State(st): State<AppState>,
+    _: Admin,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    st.planner.registry().remove(&id)?;
+    Ok(StatusCode::NO_CONTENT)
 }

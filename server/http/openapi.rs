@@ -1,6 +1,22 @@
 //! The OpenAPI 3.1 document, generated from the handlers and types (committed as `openapi/openapi.json`).
 
-use utoipa::OpenApi;
+use utoipa::openapi::security::{Http, HttpAuthScheme, SecurityScheme};
+use utoipa::{Modify, OpenApi};
+
+/// The admin bearer token of the mutating routes (optional for loopback clients of a server
+/// started without `--admin-token`, hence `security: [{}, {bearer: []}]` on each).
+struct BearerScheme;
+
+impl Modify for BearerScheme {
+    fn modify(&self, doc: &mut utoipa::openapi::OpenApi) {
+        let components = doc.components.get_or_insert_with(Default::default);
+        let mut http = Http::new(HttpAuthScheme::Bearer);
+        http.description = Some(
+            "The server's --admin-token. Required by mutating routes when the server has one; without one, only loopback clients may call them.".into(),
+        );
+        components.add_security_scheme("bearer", SecurityScheme::Http(http));
+    }
+}
 
 #[derive(OpenApi)]
 #[openapi(
@@ -18,7 +34,8 @@ Errors are RFC 9457 application/problem+json.",
         (name = "scenes", description = "Example scenes"),
         (name = "health", description = "Probes"),
     ),
-    components(schemas(super::error::Problem))
+    components(schemas(super::error::Problem)),
+    modifiers(&BearerScheme)
 )]
 struct ApiDoc;
 

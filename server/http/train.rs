@@ -15,10 +15,11 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
+use super::auth::Admin;
 use super::error::{ApiError, Problem};
 use super::extract::ApiJson;
 use crate::learn::jobs::{JobError, JobStatus};
-use crate::learn::train::TrainConfig;
+use crate::learn::train::{TrainCaps, TrainConfig};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
@@ -71,8 +72,9 @@ fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
     }
 }
 
-/// The config a request asks for: defaults, then the request's overrides, checked.
-pub fn config_of(req: &TrainRequest) -> Result<(TrainConfig, bool), ApiError> {
+/// The config a request asks for: defaults, then the request's overrides, checked against
+/// what any config may be and then against this server's caps.
+pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, bool), ApiError> {
     if req.scenario != crate::scenario::queue::NAME {
         return Err(ApiError::invalid(
             "scenario",
@@ -100,6 +102,7 @@ pub fn config_of(req: &TrainRequest) -> Result<(TrainConfig, bool), ApiError> {
         cfg.seed = seed;
     }
     cfg.validate()
+        .and_then(|()| caps.check(&cfg))
         .map_err(|e| ApiError::invalid(format!("config.{}", e.field), format!("config.{e}")))?;
     // a model that reads the zone reads the answer: it is an ablation for the CLI's measurements,
     // never something to install into the models every request plans with
@@ -119,6 +122,16 @@ impl From<JobError> for ApiError {
             JobError::Busy(..) | JobError::ModelExists(_) | JobError::Finished(_) => {
                 ApiError::new(StatusCode::CONFLICT, "conflict", "Conflict", e.to_string())
             }
+            JobError::TooManyCandidates(..) => {
+                ApiError::new(StatusCode::CONFLICT, "conflict", "Conflict", e.to_string())
+            }
+            JobError::DiskBudget(..) => ApiError::new(
+                StatusCode::INSUFFICIENT_STORAGE,
+                "insufficient-storage",
+                "Insufficient storage",
+                e.to_string(),
+            ),
+            JobError::NoDirectory(_) => ApiError::unavailable(e.to_string()),
             JobError::Io(err) => ApiError::internal("cannot record a training job", err),
         }
     }
@@ -133,18 +146,26 @@ impl From<JobError> for ApiError {
     path = "/v1/train",
     tag = "train",
     request_body = TrainRequest,
+    security((), ("bearer" = [])),
     responses(
         (status = 202, description = "Started", body = JobStatus, headers(("location" = String, description = "URL of the job"))),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 409, description = "Another job is running, or the model id exists", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "Bad scenario or config; `field` names it", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
+        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "Another job is running, the model id exists, or the candidate quota is full", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body over the size limit", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Bad scenario or config, or a config over this server's caps; `field` names it", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),
+        (status = 507, description = "The models directory is over its disk budget", body = Problem, content_type = "application/problem+json"),
     )
 )]
 async fn start_job(
     State(st): State<AppState>,
+    _: Admin,
     ApiJson(req): ApiJson<TrainRequest>,
 ) -> Result<Response, ApiError> {
-    let (cfg, id_given) = config_of(&req)?;
+    let (cfg, id_given) = config_of(&req, &st.config.train_caps)?;
     let status = st.jobs.start(cfg, id_given)?;
     let location = format!("/v1/train/{}", status.id);
     Ok((
@@ -168,7 +189,7 @@ async fn list_jobs(State(st): State<AppState>) -> Json<JobList> {
     get,
     path = "/v1/train/{job}",
     tag = "train",
-    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
     responses(
         (status = 200, description = "The job", body = JobStatus),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
@@ -191,15 +212,19 @@ async fn get_job(
     delete,
     path = "/v1/train/{job}",
     tag = "train",
-    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
+    security((), ("bearer" = [])),
     responses(
         (status = 202, description = "Cancelling; the job ends as `cancelled`", body = JobStatus),
+        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
+        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The job has already finished", body = Problem, content_type = "application/problem+json"),
     )
 )]
 async fn cancel_job(
     State(st): State<AppState>,
+    _: Admin,
     Path(job): Path<String>,
 ) -> Result<(StatusCode, Json<JobStatus>), ApiError> {
     Ok((StatusCode::ACCEPTED, Json(st.jobs.cancel(&job)?)))
@@ -213,9 +238,9 @@ async fn cancel_job(
     get,
     path = "/v1/train/{job}/events",
     tag = "train",
-    params(("job" = String, Path, description = "Job id", example = "job-1765590000-1")),
+    params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
     responses(
-        (status = 200, description = "text/event-stream of `progress` events whose data is a JobStatus", content_type = "text/event-stream", body = JobStatus),
+        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = String),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
     )
 )]

@@ -506,7 +506,9 @@ pub fn service_with(
     rt: &Runtime,
 ) -> Result<PlanService, String> {
     let reg = ModelRegistry::empty(rt.clone());
+    let id = card.id.clone();
     reg.insert(Model::from_bytes(card, onnx, rt).map_err(|e| e.to_string())?);
+    reg.set_default(&id).map_err(|e| e.to_string())?;
     Ok(PlanService::new(Arc::new(reg), Limits::default()))
 }
 

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{SystemTime, UNIX_EPOCH};
 
@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 use tokio::sync::watch;
 use utoipa::ToSchema;
 
-use super::train::{CurvePoint, Progress, TrainConfig, TrainError, card, train, write_model};
+use super::train::{
+    CurvePoint, Progress, TrainConfig, TrainError, Trained, card, panic_message, train, write_model,
+};
 use crate::model::ModelRegistry;
 
 /// Where a job is.
@@ -41,8 +43,8 @@ impl JobState {
 /// A training job as the API shows it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct JobStatus {
-    /// Job id.
-    #[schema(example = "job-1765590000-1")]
+    /// Job id: random, so that it cannot be guessed.
+    #[schema(example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")]
     pub id: String,
     /// Where the job is.
     pub state: JobState,
@@ -52,8 +54,8 @@ pub struct JobStatus {
     /// Seed of the run.
     #[schema(example = 1)]
     pub seed: u64,
-    /// Id of the model the job writes.
-    #[schema(example = "queue-job-1765590000-1")]
+    /// Id of the model the job writes; it is installed as a candidate, never as the default.
+    #[schema(example = "queue-job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")]
     pub model_id: String,
     /// Latest progress.
     pub progress: Progress,
@@ -76,11 +78,47 @@ struct Job {
     cancel: AtomicBool,
 }
 
+/// Quotas of the job manager.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JobLimits {
+    /// Jobs training at once; a further start is a 409.
+    pub max_running: usize,
+    /// Job records kept; starting one more prunes the oldest finished ones.
+    pub max_kept_jobs: usize,
+    /// Models other than the default (installed or being trained); a further start is a 409.
+    pub max_candidates: usize,
+    /// Bytes the models directory may hold before a start is refused (507).
+    pub disk_budget_bytes: u64,
+}
+
+impl Default for JobLimits {
+    fn default() -> Self {
+        JobLimits {
+            max_running: 1,
+            max_kept_jobs: 64,
+            max_candidates: 16,
+            disk_budget_bytes: 1 << 30,
+        }
+    }
+}
+
+/// What a job runs: `train`, or in tests a stand-in that fails on purpose.
+pub type Trainer =
+    fn(&TrainConfig, &AtomicBool, &mut dyn FnMut(&Progress)) -> Result<Trained, TrainError>;
+
 /// Why a job cannot be started or changed.
 #[derive(Debug, thiserror::Error)]
 pub enum JobError {
     #[error("{0} training job(s) already running; the limit is {1}")]
     Busy(usize, usize),
+    #[error(
+        "{0} candidate models are stored or training, the limit is {1}: delete one (DELETE /v1/models/{{id}}) first"
+    )]
+    TooManyCandidates(usize, usize),
+    #[error("the models directory holds {0} bytes, over its budget of {1}: delete a model first")]
+    DiskBudget(u64, u64),
+    #[error("the models directory {0} is missing or not a directory")]
+    NoDirectory(String),
     #[error("a model with id {0:?} already exists")]
     ModelExists(String),
     #[error("no training job {0:?}")]
@@ -102,23 +140,72 @@ pub struct JobManager {
     registry: Arc<ModelRegistry>,
     models_dir: PathBuf,
     jobs_dir: PathBuf,
-    max_running: usize,
+    limits: JobLimits,
     jobs: Mutex<BTreeMap<String, Arc<Job>>>,
-    counter: AtomicU64,
+    trainer: Trainer,
+}
+
+/// A random job id: 128 bits, so ids cannot be guessed (or cancelled by anyone who guesses).
+fn new_job_id() -> String {
+    format!("job-{:032x}", rand::random::<u128>())
+}
+
+/// Bytes of the files in `dir` and one level below (the models and the job records).
+fn dir_bytes(dir: &std::path::Path) -> u64 {
+    let mut total = 0;
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            match e.metadata() {
+                Ok(m) if m.is_dir() => total += dir_bytes_flat(&e.path()),
+                Ok(m) => total += m.len(),
+                Err(_) => {}
+            }
+        }
+    }
+    total
+}
+
+fn dir_bytes_flat(dir: &std::path::Path) -> u64 {
+    std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.flatten()
+                .filter_map(|e| e.metadata().ok())
+                .filter(|m| m.is_file())
+                .map(|m| m.len())
+                .sum()
+        })
+        .unwrap_or(0)
+}
+
+/// Lowers the calling thread's scheduling priority (Linux nice 19, inherited by the threads it
+/// starts), so that training takes the CPU only when planning leaves it idle.
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority with who = 0 changes only the calling thread; it takes no pointers
+    unsafe {
+        let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
+        if libc::setpriority(libc::PRIO_PROCESS, tid, 19) != 0 {
+            tracing::debug!("cannot lower the training thread's priority");
+        }
+    }
 }
 
 impl JobManager {
     /// Loads the jobs recorded in `<models>/.jobs/`; those still marked running were cut off by
     /// a restart and become interrupted.
-    pub fn open(registry: Arc<ModelRegistry>, models_dir: PathBuf, max_running: usize) -> Self {
+    pub fn open(registry: Arc<ModelRegistry>, models_dir: PathBuf, limits: JobLimits) -> Self {
         let jobs_dir = models_dir.join(".jobs");
         let m = JobManager {
             registry,
             models_dir,
             jobs_dir,
-            max_running: max_running.max(1),
+            limits: JobLimits {
+                max_running: limits.max_running.max(1),
+                max_kept_jobs: limits.max_kept_jobs.max(1),
+                ..limits
+            },
             jobs: Mutex::default(),
-            counter: AtomicU64::new(0),
+            trainer: train,
         };
         if let Ok(rd) = std::fs::read_dir(&m.jobs_dir) {
             for e in rd.flatten() {
@@ -130,7 +217,10 @@ impl JobManager {
                 };
                 if st.state == JobState::Running {
                     st.state = JobState::Interrupted;
-                    st.error = Some("the server stopped while this job was running".into());
+                    st.error = Some(format!(
+                        "the server stopped while this job was running; its progress is as of the last save, at step {}",
+                        st.progress.step
+                    ));
                     st.finished_at = Some(now());
                     let _ = m.persist(&st);
                 }
@@ -147,8 +237,19 @@ impl JobManager {
         m
     }
 
+    /// Runs jobs with `trainer` instead of `train` (for tests of failing runs).
+    #[doc(hidden)]
+    pub fn with_trainer(mut self, trainer: Trainer) -> Self {
+        self.trainer = trainer;
+        self
+    }
+
     fn persist(&self, st: &JobStatus) -> std::io::Result<()> {
-        std::fs::create_dir_all(&self.jobs_dir)?;
+        // the jobs directory, never the models directory: one that vanished stays vanished
+        // (and reported) rather than silently recreated empty
+        if !self.jobs_dir.is_dir() {
+            std::fs::create_dir(&self.jobs_dir)?;
+        }
         let tmp = self.jobs_dir.join(format!(".{}.tmp", st.id));
         std::fs::write(
             &tmp,
@@ -174,30 +275,56 @@ impl JobManager {
             .collect()
     }
 
-    /// Starts a job for a validated config. Its model id defaults to `queue-<job id>`.
+    /// Starts a job for a validated config. Its model id defaults to `queue-<job id>`. The
+    /// checks and the insertion happen under one lock, so concurrent starts cannot overrun the
+    /// limits.
     pub fn start(
         self: &Arc<Self>,
         mut cfg: TrainConfig,
         id_given: bool,
     ) -> Result<JobStatus, JobError> {
-        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
+        let mut jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
         let running = jobs
             .values()
             .filter(|j| j.status.borrow().state == JobState::Running)
             .count();
-        if running >= self.max_running {
-            return Err(JobError::Busy(running, self.max_running));
+        if running >= self.limits.max_running {
+            return Err(JobError::Busy(running, self.limits.max_running));
         }
-        let n = self.counter.fetch_add(1, Ordering::Relaxed) + 1;
-        let id = format!("job-{}-{n}", now() as u64);
+        if !self.models_dir.is_dir() {
+            return Err(JobError::NoDirectory(self.models_dir.display().to_string()));
+        }
+        let default = self.registry.default_id();
+        let candidates = self
+            .registry
+            .list()
+            .iter()
+            .filter(|m| default.as_deref() != Some(m.card.id.as_str()))
+            .count()
+            + running;
+        if candidates >= self.limits.max_candidates {
+            return Err(JobError::TooManyCandidates(
+                candidates,
+                self.limits.max_candidates,
+            ));
+        }
+        let used = dir_bytes(&self.models_dir);
+        if used >= self.limits.disk_budget_bytes {
+            return Err(JobError::DiskBudget(used, self.limits.disk_budget_bytes));
+        }
+        let id = new_job_id();
         if !id_given {
             cfg.id = format!("queue-{id}");
         }
         if self.registry.get(&cfg.id).is_some()
             || self.models_dir.join(format!("{}.json", cfg.id)).exists()
+            || jobs.values().any(|j| {
+                j.status.borrow().model_id == cfg.id && !j.status.borrow().state.is_final()
+            })
         {
             return Err(JobError::ModelExists(cfg.id));
         }
+        self.prune(&mut jobs);
         let st = JobStatus {
             id: id.clone(),
             state: JobState::Running,
@@ -219,11 +346,8 @@ impl JobManager {
             status: tx,
             cancel: AtomicBool::new(false),
         });
+        jobs.insert(id.clone(), job.clone());
         drop(jobs);
-        self.jobs
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .insert(id.clone(), job.clone());
         let me = self.clone();
         std::thread::Builder::new()
             .name(format!("train-{id}"))
@@ -232,9 +356,27 @@ impl JobManager {
         Ok(st)
     }
 
+    /// Drops the oldest finished jobs (record and all) so that one more fits the quota.
+    fn prune(&self, jobs: &mut BTreeMap<String, Arc<Job>>) {
+        let mut finished: Vec<(f64, String)> = jobs
+            .iter()
+            .filter(|(_, j)| j.status.borrow().state.is_final())
+            .map(|(id, j)| (j.status.borrow().created_at, id.clone()))
+            .collect();
+        finished.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let excess = (jobs.len() + 1).saturating_sub(self.limits.max_kept_jobs);
+        for (_, id) in finished.into_iter().take(excess) {
+            jobs.remove(&id);
+            let _ = std::fs::remove_file(self.jobs_dir.join(format!("{id}.json")));
+            tracing::info!(job = %id, "pruned an old finished job");
+        }
+    }
+
     fn run(&self, job: Arc<Job>, cfg: TrainConfig) {
+        lower_priority();
         let mut last_persist = std::time::Instant::now();
-        let result = train(&cfg, &job.cancel, &mut |p| {
+        let trainer = self.trainer;
+        let mut on_progress = |p: &Progress| {
             job.status.send_modify(|s| {
                 s.progress = p.clone();
                 s.curve.push(CurvePoint {
@@ -244,12 +386,22 @@ impl JobManager {
                     social_penalty: p.social_penalty,
                 });
             });
-            if last_persist.elapsed().as_secs() >= 5 {
+            if last_persist.elapsed().as_secs() >= 1 {
                 let _ = self.persist(&job.status.borrow());
                 last_persist = std::time::Instant::now();
             }
-        });
+        };
+        // `train` already turns a member's panic into an error; this catches the rest, so that
+        // no failure leaves the job running for ever and every later start a 409
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            trainer(&cfg, &job.cancel, &mut on_progress)
+        }))
+        .unwrap_or_else(|p| Err(TrainError::Panicked(panic_message(p.as_ref()))));
         let outcome = match result {
+            Ok(_) if !self.models_dir.is_dir() => Err(format!(
+                "the models directory {} is missing; the model was not written",
+                self.models_dir.display()
+            )),
             Ok(t) => {
                 let onnx = t.onnx("hplsv train");
                 // planning only, about a second: the card then carries the same table as a

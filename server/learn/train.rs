@@ -162,20 +162,149 @@ impl TrainConfig {
                 "must be [min, max] with 4 ≤ min ≤ max ≤ 512",
             );
         }
-        if s.queue_len[0] < 1 || s.queue_len[1] < s.queue_len[0] {
-            return bad("scenes.queue_len", "must be [min, max] with 1 ≤ min ≤ max");
+        if s.queue_len[0] < 1 || s.queue_len[1] < s.queue_len[0] || s.queue_len[1] > 64 {
+            return bad(
+                "scenes.queue_len",
+                "must be [min, max] with 1 ≤ min ≤ max ≤ 64",
+            );
         }
-        if !(0.0..=1.0).contains(&s.demo_fraction)
-            || !(0.0..=1.0).contains(&s.wall_prob)
-            || !(0.0..=1.0).contains(&s.near_start_prob)
-        {
-            return bad("scenes", "probabilities must be in [0, 1]");
+        if s.bystanders[1] < s.bystanders[0] || s.bystanders[1] > 32 {
+            return bad(
+                "scenes.bystanders",
+                "must be [min, max] with min ≤ max ≤ 32",
+            );
+        }
+        for (field, p) in [
+            ("scenes.demo_fraction", s.demo_fraction),
+            ("scenes.wall_prob", s.wall_prob),
+            ("scenes.near_start_prob", s.near_start_prob),
+            ("scenes.no_queue_prob", s.no_queue_prob),
+            ("scenes.facing_random_prob", s.facing_random_prob),
+            ("scenes.facing_head_prob", s.facing_head_prob),
+            ("scenes.corridor_prob", s.corridor_prob),
+        ] {
+            if !(0.0..=1.0).contains(&p) {
+                return bad(field, "is a probability: must be in [0, 1]");
+            }
+        }
+        for (field, r, lo, hi) in [
+            ("scenes.window_m", s.window_m, 1.0, 200.0),
+            ("scenes.spacing_m", s.spacing_m, 0.1, 10.0),
+            ("scenes.bystander_m", s.bystander_m, 0.0, 50.0),
+        ] {
+            if !(r[0] >= lo && r[1] >= r[0] && r[1] <= hi) {
+                return bad(
+                    field,
+                    &format!("must be [min, max] with {lo} ≤ min ≤ max ≤ {hi}"),
+                );
+            }
+        }
+        for (field, v, hi) in [
+            ("scenes.lateral_jitter_m", s.lateral_jitter_m, 5.0),
+            ("scenes.bend_deg", s.bend_deg, 180.0),
+            ("scenes.origin_m", s.origin_m, 1000.0),
+            ("scenes.near_m", s.near_m, 100.0),
+        ] {
+            if !(0.0..=hi).contains(&v) {
+                return bad(field, &format!("must be in [0, {hi}]"));
+            }
+        }
+        for (field, v) in [
+            ("rewards.k_g", self.rewards.k_g),
+            ("rewards.k_r", self.rewards.k_r),
+        ] {
+            if !(v.is_finite() && v.abs() <= 1000.0) {
+                return bad(field, "must be a number in [−1000, 1000]");
+            }
+        }
+        if self.rewards.k_s > 1000.0 {
+            return bad("rewards.k_s", "must be ≤ 1000");
+        }
+        for (field, v) in [("dqn.eps_start", d.eps_start), ("dqn.eps_end", d.eps_end)] {
+            if !(0.0..=1.0).contains(&v) {
+                return bad(field, "must be in [0, 1]");
+            }
+        }
+        let in_range =
+            d.huber > 0.0 && d.huber <= 1000.0 && d.clip_norm > 0.0 && d.clip_norm <= 1e6;
+        if !in_range {
+            return bad(
+                "dqn.huber",
+                "huber must be in (0, 1000] and clip_norm in (0, 1e6]",
+            );
+        }
+        if self.max_episode_steps > 100_000 {
+            return bad("max_episode_steps", "must be ≤ 100,000");
         }
         if !(self.card.w >= 0.0
             && (0.0..=1.0).contains(&self.card.k_thresh)
             && self.card.horizon_m > 0.0)
         {
             return bad("card", "needs w ≥ 0, k_thresh in [0, 1] and horizon_m > 0");
+        }
+        Ok(())
+    }
+}
+
+/// What a training request over HTTP may ask for, beyond what any config may (`validate`): a
+/// job shares the machine with planning, so its size is the operator's to bound. The CLI has
+/// no caps: whoever runs it owns the machine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrainCaps {
+    pub max_steps: usize,
+    pub max_hidden_units: usize,
+    pub max_layers: usize,
+    pub max_buffer: usize,
+    pub max_batch: usize,
+    pub max_episode_steps: usize,
+    pub max_ensemble: usize,
+}
+
+impl Default for TrainCaps {
+    fn default() -> Self {
+        TrainCaps {
+            // the shipped recipe (1.2M steps, 128×128, buffer 300k) fits with room to spare
+            max_steps: 2_000_000,
+            max_hidden_units: 256,
+            max_layers: 3,
+            max_buffer: 1_000_000,
+            max_batch: 512,
+            max_episode_steps: 1_000,
+            max_ensemble: 2,
+        }
+    }
+}
+
+impl TrainCaps {
+    /// The first field over a cap, named as in the config.
+    pub fn check(&self, cfg: &TrainConfig) -> Result<(), ConfigError> {
+        let over = |field: &str, cap: usize| {
+            Err(ConfigError {
+                field: field.into(),
+                message: format!("is over this server's cap of {cap}"),
+            })
+        };
+        if cfg.steps > self.max_steps {
+            return over("steps", self.max_steps);
+        }
+        if cfg.ensemble > self.max_ensemble {
+            return over("ensemble", self.max_ensemble);
+        }
+        if cfg.max_episode_steps > self.max_episode_steps {
+            return over("max_episode_steps", self.max_episode_steps);
+        }
+        let d = &cfg.dqn;
+        if d.hidden.len() > self.max_layers {
+            return over("dqn.hidden", self.max_layers);
+        }
+        if let Some(k) = d.hidden.iter().position(|&h| h > self.max_hidden_units) {
+            return over(&format!("dqn.hidden[{k}]"), self.max_hidden_units);
+        }
+        if d.buffer > self.max_buffer {
+            return over("dqn.buffer", self.max_buffer);
+        }
+        if d.batch > self.max_batch {
+            return over("dqn.batch", self.max_batch);
         }
         Ok(())
     }
@@ -273,6 +402,17 @@ pub enum TrainError {
     Config(#[from] ConfigError),
     #[error("cancelled")]
     Cancelled,
+    #[error("a training member failed: {0}")]
+    Panicked(String),
+}
+
+/// The message of a panic payload (what `panic!` was given, when it was a string).
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "panicked".into())
 }
 
 /// The training scale of a layout's features (folded into the first layer on export).
@@ -330,6 +470,15 @@ pub fn train(
 ) -> Result<Trained, TrainError> {
     cfg.validate()?;
     let t0 = Instant::now();
+    // a member that panics stops the others (through `stop`) and fails the run with its
+    // message, rather than unwinding through the job and leaving it "running" for ever
+    let stop = AtomicBool::new(false);
+    let stopper = |k: usize, payload: Box<dyn std::any::Any + Send>| {
+        stop.store(true, Ordering::Relaxed);
+        format!("member {k}: {}", panic_message(payload.as_ref()))
+    };
+    let watched = &stop;
+    let either = move || cancel.load(Ordering::Relaxed) || watched.load(Ordering::Relaxed);
     let (first, rest) = std::thread::scope(|s| {
         let others: Vec<_> = (1..cfg.ensemble)
             .map(|k| {
@@ -337,19 +486,35 @@ pub fn train(
                     seed: cfg.seed.wrapping_add(k as u64),
                     ..cfg.clone()
                 };
-                s.spawn(move || train_member(&member, cancel, &mut |_| {}))
+                let stopper = &stopper;
+                let either = &either;
+                s.spawn(move || {
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        train_member(&member, &either, &mut |_| {})
+                    }))
+                    .map_err(|p| stopper(k, p))
+                })
             })
             .collect();
-        let first = train_member(cfg, cancel, on_progress);
+        let first = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            train_member(cfg, &either, on_progress)
+        }))
+        .map_err(|p| stopper(0, p));
         let rest: Vec<_> = others
             .into_iter()
-            .map(|h| h.join().expect("a training member panicked"))
+            .map(|h| h.join().unwrap_or_else(|p| Err(stopper(usize::MAX, p))))
             .collect();
         (first, rest)
     });
-    let mut t = first?;
+    if let Some(msg) = std::iter::once(&first)
+        .chain(&rest)
+        .find_map(|r| r.as_ref().err())
+    {
+        return Err(TrainError::Panicked(msg.clone()));
+    }
+    let mut t = first.expect("checked above")?;
     for other in rest {
-        let o = other?;
+        let o = other.expect("checked above")?;
         t.episodes += o.episodes;
         t.updates += o.updates;
         t.q_s_members.extend(o.q_s_members);
@@ -364,7 +529,7 @@ pub fn train(
 
 fn train_member(
     cfg: &TrainConfig,
-    cancel: &AtomicBool,
+    cancel: &dyn Fn() -> bool,
     on_progress: &mut dyn FnMut(&Progress),
 ) -> Result<Trained, TrainError> {
     let t0 = Instant::now();
@@ -438,7 +603,7 @@ fn train_member(
         scaled(&mut obs);
         let (mut ret, mut pen) = (0.0f32, 0.0f32);
         loop {
-            if cancel.load(Ordering::Relaxed) {
+            if cancel() {
                 return Err(TrainError::Cancelled);
             }
             let eps = dqn.epsilon(step);
@@ -528,6 +693,8 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         scenario: NAME.into(),
         description: cfg.description.clone(),
         onnx: format!("{}.onnx", cfg.id),
+        // set by write_model from the bytes it writes
+        onnx_sha256: None,
         features: {
             let l = cfg.features.spec();
             FeatureSpec {
@@ -572,6 +739,9 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
 /// Writes `<id>.onnx` and `<id>.json` into `dir` atomically: each goes to a temporary file that
 /// is renamed into place, the card last, so a reader sees either no model or a whole one.
 pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result<()> {
+    let mut card = card.clone();
+    card.onnx_sha256 = Some(crate::model::sha256_hex(onnx));
+    let card = &card;
     std::fs::create_dir_all(dir)?;
     let put = |name: &str, bytes: &[u8]| -> std::io::Result<()> {
         let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));

@@ -42,6 +42,10 @@ pub struct ModelCard {
     /// ONNX file name, relative to the card.
     #[schema(example = "queue-v8.onnx")]
     pub onnx: String,
+    /// SHA-256 of the ONNX file, hex; a file that does not match is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "9f2c…")]
+    pub onnx_sha256: Option<String>,
     /// Feature layout of the input.
     pub features: FeatureSpec,
     /// Action order of the output columns.
@@ -95,6 +99,11 @@ impl ModelCard {
                 "id {:?} must be non-empty [A-Za-z0-9._-]",
                 self.id
             )));
+        }
+        if self.id == "default" {
+            return Err(bad(
+                "id \"default\" is reserved (it names the default model in the API)".into(),
+            ));
         }
         if self.onnx.contains('/') || self.onnx.contains('\\') || self.onnx.starts_with('.') {
             return Err(bad(format!(

@@ -2,11 +2,12 @@
 //! registry of models found in the models directory.
 
 pub mod card;
+pub mod cli;
 pub mod registry;
 pub mod runtime;
 
 pub use card::{FeatureSpec, ModelCard};
-pub use registry::{Model, ModelRegistry, Refusal};
+pub use registry::{DEFAULT_FILE, Model, ModelRegistry, Refusal, RegistryError, sha256_hex};
 pub use runtime::Runtime;
 
 /// The command that provisions ONNX Runtime, named in every error about it.

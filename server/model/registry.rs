@@ -1,8 +1,7 @@
 //! The models directory: cards and ONNX files checked against the model contract, with one
 //! ONNX session per model behind a lock (`Session::run` takes `&mut self`).
 
-use std::collections::BTreeMap;
-use std::hash::{DefaultHasher, Hash, Hasher};
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, RwLock};
 
@@ -10,6 +9,7 @@ use ort::session::Session;
 use ort::session::builder::GraphOptimizationLevel;
 use ort::value::{TensorElementType, TensorRef, ValueType};
 use serde::Serialize;
+use sha2::{Digest, Sha256};
 use utoipa::ToSchema;
 
 use super::{ModelCard, ModelError, QsModel, Runtime};
@@ -19,10 +19,20 @@ use crate::nn::{INPUT_NAME, OUTPUT_NAME};
 /// Rows per ONNX call: large enough to amortise the call, small enough to bound memory.
 const BATCH_ROWS: usize = 16_384;
 
+/// The file in the models directory that names the default model: one line, a model id.
+pub const DEFAULT_FILE: &str = "DEFAULT";
+
+/// The SHA-256 of ONNX bytes, as lowercase hex (what cards record in `onnx_sha256`).
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    format!("{:x}", Sha256::digest(bytes))
+}
+
 /// A model whose card was accepted.
 pub struct Model {
     pub card: ModelCard,
-    /// Hash of the ONNX bytes, so caches never mix two versions of one id.
+    /// SHA-256 of the ONNX bytes, hex.
+    pub sha256: String,
+    /// The hash's first 8 bytes, so caches never mix two versions of one id.
     pub revision: u64,
     session: Option<Mutex<Session>>,
 }
@@ -80,16 +90,28 @@ impl Model {
         bytes: &[u8],
         runtime: &Runtime,
     ) -> Result<Model, ModelError> {
-        card.validate(&format!("{}.json", card.id))?;
-        let mut h = DefaultHasher::new();
-        bytes.hash(&mut h);
-        let revision = h.finish();
+        let file = format!("{}.json", card.id);
+        card.validate(&file)?;
+        let sha256 = sha256_hex(bytes);
+        if let Some(want) = &card.onnx_sha256
+            && !want.eq_ignore_ascii_case(&sha256)
+        {
+            return Err(ModelError::Card {
+                file,
+                message: format!(
+                    "{} has SHA-256 {sha256}, but the card records {want}: the file was changed or belongs to another card",
+                    card.onnx
+                ),
+            });
+        }
+        let revision = u64::from_str_radix(&sha256[..16], 16).expect("hex digits");
         let session = match runtime {
             Runtime::Ready(env) => Some(Mutex::new(open_session(&card, bytes, env)?)),
             Runtime::Unavailable(_) => None,
         };
         Ok(Model {
             card,
+            sha256,
             revision,
             session,
         })
@@ -227,25 +249,79 @@ pub struct Refusal {
     pub error: String,
 }
 
-/// The models of the models directory, by id.
+/// Why the registry refused a change.
+#[derive(Debug, thiserror::Error)]
+pub enum RegistryError {
+    #[error("no model with id {0:?}")]
+    Unknown(String),
+    #[error("model {0:?} is the default; make another model the default first")]
+    IsDefault(String),
+    #[error("the models directory {0} is missing or not a directory")]
+    NoDirectory(String),
+    #[error("cannot change the models directory: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// The models of the models directory, by id, and which one is the default.
 pub struct ModelRegistry {
     dir: PathBuf,
     runtime: Runtime,
     models: RwLock<BTreeMap<String, Arc<Model>>>,
-    refused: RwLock<Vec<Refusal>>,
+    /// Card files already loaded, so a rescan only reads new ones.
+    loaded_files: RwLock<BTreeSet<String>>,
+    refused: RwLock<BTreeMap<String, Refusal>>,
+    /// The model hplsv plans with when a request names none. Set explicitly (the
+    /// `--default-model` flag, the DEFAULT file, `PUT /v1/models/default`), never implied.
+    default_id: RwLock<Option<String>>,
+}
+
+fn read<T>(l: &RwLock<T>) -> std::sync::RwLockReadGuard<'_, T> {
+    // a poisoned lock only means a reader panicked; the data is whole
+    l.read().unwrap_or_else(|p| p.into_inner())
+}
+
+fn write<T>(l: &RwLock<T>) -> std::sync::RwLockWriteGuard<'_, T> {
+    l.write().unwrap_or_else(|p| p.into_inner())
 }
 
 impl ModelRegistry {
-    /// Opens `dir` and loads every `*.json` card in it. Cards that fail are logged and
-    /// listed as refused; they never stop the others from loading.
+    /// Opens `dir`, loads every `*.json` card in it, and takes the default from the DEFAULT
+    /// file. Cards that fail are logged and listed as refused; they never stop the others.
     pub fn open(dir: impl Into<PathBuf>, runtime: Runtime) -> Self {
+        Self::open_with_default(dir, runtime, None)
+    }
+
+    /// Like `open`, with `default` (when given) overriding the DEFAULT file.
+    pub fn open_with_default(
+        dir: impl Into<PathBuf>,
+        runtime: Runtime,
+        default: Option<String>,
+    ) -> Self {
         let reg = ModelRegistry {
             dir: dir.into(),
-            runtime,
-            models: RwLock::default(),
-            refused: RwLock::default(),
+            ..Self::empty(runtime)
         };
         reg.rescan();
+        let chosen = default.or_else(|| {
+            std::fs::read_to_string(reg.dir.join(DEFAULT_FILE))
+                .ok()
+                .map(|t| t.trim().to_string())
+                .filter(|t| !t.is_empty())
+        });
+        match chosen {
+            Some(id) if reg.get(&id).is_some() => {
+                tracing::info!(model = %id, "default model");
+                *write(&reg.default_id) = Some(id);
+            }
+            Some(id) => tracing::error!(
+                model = %id,
+                "the default model is not installed (or was refused); hplsv answers 503 until one is set"
+            ),
+            None => tracing::warn!(
+                dir = %reg.dir.display(),
+                "no default model: write its id into {DEFAULT_FILE} or pass --default-model"
+            ),
+        }
         reg
     }
 
@@ -255,7 +331,9 @@ impl ModelRegistry {
             dir: PathBuf::new(),
             runtime,
             models: RwLock::default(),
+            loaded_files: RwLock::default(),
             refused: RwLock::default(),
+            default_id: RwLock::default(),
         }
     }
 
@@ -267,7 +345,17 @@ impl ModelRegistry {
         &self.dir
     }
 
-    /// Loads cards that are not loaded yet (a model id, once loaded, is immutable).
+    /// Whether the models directory is there to read and write.
+    pub fn check_dir(&self) -> Result<(), RegistryError> {
+        if self.dir.as_os_str().is_empty() || self.dir.is_dir() {
+            Ok(())
+        } else {
+            Err(RegistryError::NoDirectory(self.dir.display().to_string()))
+        }
+    }
+
+    /// Loads cards that are not loaded yet (a model id, once loaded, is immutable). Earlier
+    /// refusals stay listed until their file is gone or loads.
     pub fn rescan(&self) {
         let mut entries: Vec<PathBuf> = match std::fs::read_dir(&self.dir) {
             Ok(rd) => rd
@@ -282,74 +370,118 @@ impl ModelRegistry {
             }
         };
         entries.sort();
-        let mut refused = Vec::new();
+        let names: BTreeSet<String> = entries
+            .iter()
+            .filter_map(|p| p.file_name().map(|f| f.to_string_lossy().into_owned()))
+            .collect();
+        write(&self.refused).retain(|f, _| names.contains(f));
         for path in entries {
             let file = path
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default();
+            if read(&self.loaded_files).contains(&file) {
+                continue;
+            }
             match Model::load(&path, &self.runtime) {
                 Ok(m) => {
                     let id = m.card.id.clone();
-                    let mut models = self.models.write().unwrap_or_else(|p| p.into_inner());
+                    let mut models = write(&self.models);
                     if let std::collections::btree_map::Entry::Vacant(slot) = models.entry(id) {
                         tracing::info!(model = %slot.key(), available = m.is_available(), "model loaded");
                         slot.insert(Arc::new(m));
                     }
+                    write(&self.loaded_files).insert(file.clone());
+                    write(&self.refused).remove(&file);
                 }
                 Err(e) => {
                     tracing::error!(file = %file, error = %e, "model refused");
-                    refused.push(Refusal {
-                        file,
-                        error: e.to_string(),
-                    });
+                    write(&self.refused).insert(
+                        file.clone(),
+                        Refusal {
+                            file,
+                            error: e.to_string(),
+                        },
+                    );
                 }
             }
         }
-        *self.refused.write().unwrap_or_else(|p| p.into_inner()) = refused;
     }
 
     pub fn insert(&self, model: Model) -> Arc<Model> {
         let m = Arc::new(model);
-        self.models
-            .write()
-            .unwrap_or_else(|p| p.into_inner())
-            .insert(m.card.id.clone(), m.clone());
+        write(&self.models).insert(m.card.id.clone(), m.clone());
         m
     }
 
     pub fn get(&self, id: &str) -> Option<Arc<Model>> {
-        self.models
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .get(id)
-            .cloned()
+        read(&self.models).get(id).cloned()
     }
 
     /// All accepted models, by id.
     pub fn list(&self) -> Vec<Arc<Model>> {
-        self.models
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .values()
-            .cloned()
-            .collect()
+        read(&self.models).values().cloned().collect()
     }
 
     pub fn refused(&self) -> Vec<Refusal> {
-        self.refused
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .clone()
+        read(&self.refused).values().cloned().collect()
     }
 
-    /// The model used when a request names none: the first id in order.
+    /// The id of the default model, if one is set.
+    pub fn default_id(&self) -> Option<String> {
+        read(&self.default_id).clone()
+    }
+
+    /// The model used when a request names none: the pinned default, if set.
     pub fn default_model(&self) -> Option<Arc<Model>> {
-        self.models
-            .read()
-            .unwrap_or_else(|p| p.into_inner())
-            .values()
-            .next()
-            .cloned()
+        self.default_id().and_then(|id| self.get(&id))
+    }
+
+    /// Makes `id` the default, for every request from now on and (with a directory) after a
+    /// restart: the DEFAULT file is replaced atomically.
+    pub fn set_default(&self, id: &str) -> Result<Arc<Model>, RegistryError> {
+        let m = self
+            .get(id)
+            .ok_or_else(|| RegistryError::Unknown(id.to_string()))?;
+        let mut current = write(&self.default_id);
+        if !self.dir.as_os_str().is_empty() {
+            self.check_dir()?;
+            let tmp = self
+                .dir
+                .join(format!(".{DEFAULT_FILE}.tmp-{}", std::process::id()));
+            std::fs::write(&tmp, format!("{id}\n"))?;
+            std::fs::rename(&tmp, self.dir.join(DEFAULT_FILE))?;
+        }
+        tracing::info!(model = %id, previous = ?current.as_deref(), "default model set");
+        *current = Some(id.to_string());
+        Ok(m)
+    }
+
+    /// Removes a model that is not the default: from the registry, and its card and ONNX file
+    /// from the directory (the card first, so a crash in between leaves no loadable half).
+    pub fn remove(&self, id: &str) -> Result<(), RegistryError> {
+        let default = read(&self.default_id);
+        if default.as_deref() == Some(id) {
+            return Err(RegistryError::IsDefault(id.to_string()));
+        }
+        let m = self
+            .get(id)
+            .ok_or_else(|| RegistryError::Unknown(id.to_string()))?;
+        if !self.dir.as_os_str().is_empty() {
+            self.check_dir()?;
+            let card_file = format!("{id}.json");
+            let card_path = self.dir.join(&card_file);
+            if card_path.exists() {
+                std::fs::remove_file(&card_path)?;
+            }
+            let onnx = self.dir.join(&m.card.onnx);
+            if onnx.exists() {
+                std::fs::remove_file(&onnx)?;
+            }
+            write(&self.loaded_files).remove(&card_file);
+        }
+        write(&self.models).remove(id);
+        tracing::info!(model = %id, "model deleted");
+        Ok(())
     }
 }

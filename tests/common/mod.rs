@@ -85,6 +85,11 @@ pub fn write_test_model(dir: &Path, id: &str, seed: u64) -> Mlp {
         serde_json::to_vec_pretty(&card(id, &onnx)).unwrap(),
     )
     .unwrap();
+    // the first model written is pinned as the default, as a user setting up a directory would
+    let default = dir.join(hplsv::model::DEFAULT_FILE);
+    if !default.exists() {
+        std::fs::write(default, format!("{id}\n")).unwrap();
+    }
     mlp
 }
 
@@ -104,4 +109,12 @@ pub fn temp_dir(name: &str) -> PathBuf {
 
 pub fn state_with(registry: ModelRegistry, limits: Limits, config: HttpConfig) -> AppState {
     AppState::new(PlanService::new(Arc::new(registry), limits), config)
+}
+
+/// The app as a client on this machine (loopback) sees it: with no admin token, the mutating
+/// routes are open to such clients only.
+pub fn local_app(state: AppState) -> axum::Router {
+    hplsv::http::app(state).layer(axum::extract::connect_info::MockConnectInfo(
+        std::net::SocketAddr::from(([127, 0, 0, 1], 40000)),
+    ))
 }

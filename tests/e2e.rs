@@ -288,3 +288,108 @@ fn a_burst_of_huge_maps_stays_within_the_slots_and_the_memory_bound() {
     assert!(rss <= 512, "RSS after the burst {rss} MiB");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn host_port(base: &str) -> String {
+    base.trim_start_matches("http://").to_string()
+}
+
+#[test]
+fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
+    let dir = temp_dir("e2e-conn");
+    let srv = start_with(
+        &dir,
+        &[
+            "--header-timeout-ms",
+            "500",
+            "--body-timeout-ms",
+            "500",
+            "--max-connections",
+            "2",
+        ],
+    );
+    let addr = host_port(&srv.base);
+
+    // a request head trickled in: the connection is closed once the header deadline passes
+    let mut slow = TcpStream::connect(&addr).unwrap();
+    slow.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    slow.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")
+        .unwrap();
+    let t0 = Instant::now();
+    let mut buf = Vec::new();
+    let _ = slow.read_to_end(&mut buf);
+    let cut = t0.elapsed();
+    assert!(
+        cut >= Duration::from_millis(300) && cut < Duration::from_secs(3),
+        "closed after {cut:?}"
+    );
+
+    // a body that stops arriving: 408 with a problem, within the body deadline
+    let mut trickle = TcpStream::connect(&addr).unwrap();
+    trickle
+        .set_read_timeout(Some(Duration::from_secs(5)))
+        .unwrap();
+    trickle
+        .write_all(b"POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 1000\r\n\r\n{\"map\":")
+        .unwrap();
+    let t0 = Instant::now();
+    let mut head = [0u8; 512];
+    let n = trickle.read(&mut head).unwrap();
+    let text = String::from_utf8_lossy(&head[..n]);
+    assert!(text.starts_with("HTTP/1.1 408"), "{text}");
+    assert!(text.contains("application/problem+json"), "{text}");
+    assert!(t0.elapsed() < Duration::from_secs(3));
+    drop(trickle);
+
+    // two idle connections take both slots: a third client waits until the header deadline
+    // frees one, and is then served
+    std::thread::sleep(Duration::from_millis(300));
+    let idle: Vec<TcpStream> = (0..2).map(|_| TcpStream::connect(&addr).unwrap()).collect();
+    std::thread::sleep(Duration::from_millis(100));
+    let t0 = Instant::now();
+    let (s, _) = get(&agent(), &format!("{}/healthz", srv.base));
+    let waited = t0.elapsed();
+    assert_eq!(s, 200);
+    assert!(
+        waited >= Duration::from_millis(200),
+        "served at once ({waited:?}) although both connection slots were taken"
+    );
+    assert!(waited < Duration::from_secs(3), "waited {waited:?}");
+    drop(idle);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_trained_model_never_becomes_the_default_by_itself() {
+    let dir = temp_dir("e2e-pin");
+    write_test_model(&dir, "pinned", 1);
+    let srv = start(&dir);
+    let a = agent();
+    let body = json!({"scenario": "queue", "config": {"steps": 300, "scenes": {"cells": [12, 20]},
+        "dqn": {"hidden": [16], "warmup": 100, "buffer": 1000}, "card": {"w": 0.0}}});
+    let (s, _, job) = post(&a, &format!("{}/v1/train", srv.base), body.to_string());
+    assert_eq!(s, 202, "{job}");
+    let t0 = Instant::now();
+    let done = loop {
+        let (_, v) = get(
+            &a,
+            &format!("{}/v1/train/{}", srv.base, job["id"].as_str().unwrap()),
+        );
+        if v["state"] != "running" {
+            break v;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(120));
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert_eq!(done["state"], "succeeded", "{done}");
+    let (_, models) = get(&a, &format!("{}/v1/models", srv.base));
+    assert_eq!(models["default"], "pinned", "{models}");
+    assert_eq!(models["models"].as_array().unwrap().len(), 2);
+    let mut plan = demo_json();
+    plan["planner"] = json!("hplsv");
+    let (s, _, v) = post(&a, &format!("{}/v1/plan", srv.base), plan.to_string());
+    assert_eq!(s, 200, "{v}");
+    assert_eq!(v["model"], "pinned");
+    let _ = std::fs::remove_dir_all(&dir);
+}

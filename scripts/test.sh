@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every check and test of the project: formatting, lints, unit, integration and
-# end-to-end tests, and the page in headless chromium. Installs what it needs first (ONNX
-# Runtime from PyPI, chromium from Debian, playwright-core from npm).
+# end-to-end tests, a Schemathesis run against the OpenAPI document, and the page in headless
+# chromium. Installs what it needs first (ONNX Runtime and Schemathesis from PyPI, chromium from
+# Debian, playwright-core from npm).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,9 +16,12 @@ cargo clippy --all-targets --locked -- -D warnings
 echo "== cargo test (benches are built by clippy above and run with cargo bench)"
 cargo test --locked
 
+cargo build --locked --bin hplsv
+echo "== schemathesis: every operation fuzzed against the OpenAPI document, all checks"
+HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/schemathesis.sh
+
 echo "== browser tests (Debian chromium + playwright-core against a real server)"
 ./scripts/setup-browser.sh
-cargo build --locked --bin hplsv
 HPLSV_BIN="$PWD/target/debug/hplsv" HPLSV_SCREENSHOTS="$PWD/target/screenshots" \
   node --test --test-concurrency=1 tests/browser/page.test.mjs
 echo "== screenshots of the page: target/screenshots/"

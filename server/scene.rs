@@ -128,7 +128,8 @@ fn occupancy_schema() -> utoipa::openapi::schema::Array {
         .description(Some(
             "Optional occupancy, row-major from the bottom row (index i + j·width): −1 unknown, 0..100 occupancy, ≥ 65 is an obstacle. Absent means an all-free map.",
         ))
-        .examples([serde_json::json!([0, 0, 100, -1])])
+        // null: a valid example must fit the example map's 30×30, too long to show here
+        .examples([serde_json::Value::Null])
         .items(
             ObjectBuilder::new()
                 .schema_type(Type::Integer)

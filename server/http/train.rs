@@ -48,6 +48,18 @@ pub struct TrainRequest {
     pub config: Option<serde_json::Value>,
 }
 
+/// One Server-Sent Event of `GET /v1/train/{job}/events`, as an event-stream parser yields it.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"event": "progress", "data": "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"}))]
+pub struct ProgressEvent {
+    /// The event type: always `progress`.
+    #[schema(example = "progress")]
+    pub event: String,
+    /// The job as JSON: a `JobStatus` whose `curve` holds only the newest point.
+    #[schema(content_media_type = "application/json", example = "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}")]
+    pub data: String,
+}
+
 /// The training jobs this server knows.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct JobList {
@@ -240,7 +252,7 @@ async fn cancel_job(
     tag = "train",
     params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
     responses(
-        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = String),
+        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = ProgressEvent),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
     )
 )]

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Fuzzes every operation of a real server against its own OpenAPI document with Schemathesis
+# (pinned, pip-installed into .tools/st), all checks on; fails on any failure or on fewer than
+# MIN_CASES generated requests. The server runs on loopback with a scratch copy of models/ and
+# a small training cap, so the fuzzer's training jobs stay short and nothing shipped changes.
+#   HPLSV_BIN=target/debug/hplsv scripts/schemathesis.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+ST_VERSION="${ST_VERSION:-4.32.5}"
+MIN_CASES="${MIN_CASES:-1000}"
+bin="${HPLSV_BIN:-target/debug/hplsv}"
+venv=.tools/st
+if [ ! -x "$venv/bin/st" ] || [ "$("$venv/bin/st" --version 2>/dev/null)" != "st, version $ST_VERSION" ]; then
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check "schemathesis==$ST_VERSION"
+fi
+
+work=$(mktemp -d)
+server_pid=
+cleanup() {
+  [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+mkdir "$work/models"
+cp models/*.json models/*.onnx models/DEFAULT "$work/models/"
+"$bin" serve --addr 127.0.0.1:0 --models-dir "$work/models" --frontend-dir frontend \
+  --max-train-steps 20000 >"$work/stdout" 2>"$work/server.log" &
+server_pid=$!
+for _ in $(seq 100); do
+  grep -q "listening on" "$work/stdout" 2>/dev/null && break
+  sleep 0.1
+done
+base=$(sed -n 's/^hplsv listening on //p' "$work/stdout")
+[ -n "$base" ] || { echo "schemathesis.sh: the server did not start" >&2; cat "$work/server.log" >&2; exit 1; }
+
+# a fixed seed: the same cases on every run, so a failure reproduces
+"$venv/bin/st" run "$base/openapi.json" --checks all --max-examples 80 --workers 2 \
+  --seed 20261213 --no-color | tee "$work/st.out"
+cases=$(sed -n 's/^ *\([0-9][0-9]*\) generated.*/\1/p' "$work/st.out" | tail -n 1)
+if [ -z "$cases" ] || [ "$cases" -lt "$MIN_CASES" ]; then
+  echo "schemathesis.sh: only ${cases:-0} requests generated; at least $MIN_CASES are required" >&2
+  exit 1
+fi
+if grep -q "panicked" "$work/server.log"; then
+  echo "schemathesis.sh: the server panicked:" >&2
+  grep -B2 -A8 "panicked" "$work/server.log" >&2
+  exit 1
+fi
+echo "schemathesis.sh: $cases requests, no failures"

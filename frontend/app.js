@@ -323,14 +323,21 @@ async function loadModels(pick) {
     ui.models = list.models;
     const sel = $('model');
     const keep = pick || sel.value;
+    // the default first, then the candidates; a candidate picked here is sent by name with
+    // this page's plans only, so it changes nothing for anyone else
+    const ordered = [...list.models].sort((a, b) => (b.default === true) - (a.default === true));
     sel.replaceChildren(
-      ...list.models.map((m) => {
+      ...ordered.map((m) => {
         const o = document.createElement('option');
         o.value = m.card.id;
-        o.textContent = m.available ? m.card.id : `${m.card.id} (unavailable)`;
+        const role = m.default ? 'default' : 'candidate';
+        o.textContent = `${m.card.id} (${m.available ? role : `${role}, unavailable`})`;
         return o;
       }),
     );
+    $('model-role').textContent = list.default
+      ? `Default for everyone: ${list.default}. Picking a candidate changes only the plans of this page.`
+      : 'No default model is set: pick one to plan with hplsv.';
     if (!list.models.length) {
       const o = document.createElement('option');
       o.value = '';

@@ -28,7 +28,7 @@ async function startServer() {
   const models = path.join(tmp, 'models');
   fs.mkdirSync(models);
   for (const f of fs.readdirSync(path.join(root, 'models'))) {
-    if (f.endsWith('.json') || f.endsWith('.onnx')) fs.copyFileSync(path.join(root, 'models', f), path.join(models, f));
+    if (f.endsWith('.json') || f.endsWith('.onnx') || f === 'DEFAULT') fs.copyFileSync(path.join(root, 'models', f), path.join(models, f));
   }
   server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--frontend-dir', path.join(root, 'frontend')], {
     cwd: root,
@@ -114,6 +114,11 @@ test('the page loads with the presets, the models and the first scene', async ()
   assert.deepEqual(presets, ['demo', 'demo-rotated', 'map-100', 'continuous', 'walled-room']);
   const models = await page.$$eval('#model option', (os) => os.map((o) => o.value));
   assert.ok(models.length >= 1 && models[0] !== '', `models: ${models}`);
+  // the pinned default comes first, is selected and is labelled as such
+  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim();
+  assert.equal(await page.$eval('#model', (s) => s.value), pinned);
+  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), /\(default\)/);
+  assert.match(await page.$eval('#model-role', (p) => p.textContent), new RegExp(`Default for everyone: ${pinned}`));
   assert.match(await page.textContent('#card'), /environment steps/);
   assert.ok((await pixelsNear('#6b4f2a')) > 20, 'people are drawn');
   assert.deepEqual(consoleErrors, [], `console errors: ${consoleErrors}`);
@@ -199,6 +204,11 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   await page.click('#train-use');
   await planned;
   assert.equal(await page.$eval('#model', (s) => s.value), id);
+  // the new model is a candidate: picking it here leaves everyone's default where it was
+  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), /\(candidate\)/);
+  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim();
+  const list = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
+  assert.equal(list.default, pinned);
   await page.waitForFunction((id) => document.querySelector('#results tbody tr[data-planner=hplsv]')?.textContent.includes(id), id);
   await shot('05-trained');
 });

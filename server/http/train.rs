@@ -56,7 +56,10 @@ pub struct ProgressEvent {
     #[schema(example = "progress")]
     pub event: String,
     /// The job as JSON: a `JobStatus` whose `curve` holds only the newest point.
-    #[schema(content_media_type = "application/json", example = "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}")]
+    #[schema(
+        content_media_type = "application/json",
+        example = "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"
+    )]
     pub data: String,
 }
 

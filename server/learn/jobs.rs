@@ -177,15 +177,32 @@ fn dir_bytes_flat(dir: &std::path::Path) -> u64 {
         .unwrap_or(0)
 }
 
-/// Lowers the calling thread's scheduling priority (Linux nice 19, inherited by the threads it
-/// starts), so that training takes the CPU only when planning leaves it idle.
+/// Puts the calling thread (and the member threads it starts, which inherit both) on every core
+/// but the first and in Linux's SCHED_IDLE class: it runs only on CPU time nothing else wants,
+/// and a waking plan preempts it at once. Nice 19 alone left plan p99 at 6.8× idle; SCHED_IDLE
+/// alone at 2.3–3.3×.
 fn lower_priority() {
     #[cfg(target_os = "linux")]
-    // SAFETY: setpriority with who = 0 changes only the calling thread; it takes no pointers
+    // SAFETY: the calls take the calling thread (pid 0 = self, or its tid from gettid) and a
+    // valid cpu_set_t / sched_param on the stack; they change only scheduling attributes
     unsafe {
-        let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
-        if libc::setpriority(libc::PRIO_PROCESS, tid, 19) != 0 {
-            tracing::debug!("cannot lower the training thread's priority");
+        // every core but the first: training never runs where the accept loop and a plan can
+        // always find a CPU without preempting it (measured: the tail of a plan is mostly the
+        // wake-ups that must preempt a busy core, whatever the training thread's priority)
+        let n = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if n > 1 {
+            let mut set: libc::cpu_set_t = std::mem::zeroed();
+            for c in 1..n {
+                libc::CPU_SET(c, &mut set);
+            }
+            libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
+        }
+        let param = libc::sched_param { sched_priority: 0 };
+        if libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) != 0 {
+            let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
+            if libc::setpriority(libc::PRIO_PROCESS, tid, 19) != 0 {
+                tracing::debug!("cannot lower the training thread's priority");
+            }
         }
     }
 }

@@ -63,3 +63,37 @@ fn openapi_command_prints_the_committed_document() {
     assert_eq!(code, 0);
     assert_eq!(out, include_str!("../openapi/openapi.json"));
 }
+
+#[test]
+fn models_lists_pins_and_deletes_offline() {
+    let dir = common::temp_dir("cli-models");
+    common::write_test_model(&dir, "first", 1);
+    common::write_test_model(&dir, "second", 2);
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = hplsv(&["models", "list", "--models-dir", d]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<Vec<&str>> = out.lines().map(|l| l.split('\t').collect()).collect();
+    assert_eq!(rows.len(), 2, "{out}");
+    assert_eq!(rows[0][..2], ["first", "default"]);
+    assert_eq!(rows[1][..2], ["second", "candidate"]);
+    assert_eq!(rows[0][2].len(), 64, "a SHA-256 in hex: {out}");
+
+    let (code, _, err) = hplsv(&["models", "delete", "first", "--models-dir", d]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("hplsv: ") && err.contains("default"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let (code, _, err) = hplsv(&["models", "set-default", "second", "--models-dir", d]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = hplsv(&["models", "delete", "first", "--models-dir", d]);
+    assert_eq!(code, 0, "{err}");
+    let (_, out, _) = hplsv(&["models", "list", "--models-dir", d]);
+    assert_eq!(out.lines().count(), 1);
+    assert!(out.starts_with("second\tdefault\t"), "{out}");
+    let (code, _, err) = hplsv(&["models", "set-default", "nope", "--models-dir", d]);
+    assert_eq!(code, 2);
+    assert!(err.contains("nope"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -10,30 +10,35 @@ use crate::cli::{ModelArgs, registry};
 pub struct ModelsArgs {
     #[command(subcommand)]
     pub action: ModelsAction,
-    #[command(flatten)]
-    pub models: ModelArgs,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum ModelsAction {
     /// Print each model: id, default or candidate, SHA-256 of its ONNX file; then refused cards.
-    List,
+    List {
+        #[command(flatten)]
+        models: ModelArgs,
+    },
     /// Make a model the default (writes <models-dir>/DEFAULT).
     SetDefault {
         /// The model id.
         id: String,
+        #[command(flatten)]
+        models: ModelArgs,
     },
     /// Delete a model's card and ONNX file; the default cannot be deleted.
     Delete {
         /// The model id.
         id: String,
+        #[command(flatten)]
+        models: ModelArgs,
     },
 }
 
 pub fn run(a: ModelsArgs) -> Result<(), String> {
-    let reg = registry(&a.models);
     match a.action {
-        ModelsAction::List => {
+        ModelsAction::List { models } => {
+            let reg = registry(&models);
             let default = reg.default_id();
             for m in reg.list() {
                 let role = if default.as_deref() == Some(m.card.id.as_str()) {
@@ -48,12 +53,14 @@ pub fn run(a: ModelsArgs) -> Result<(), String> {
             }
             Ok(())
         }
-        ModelsAction::SetDefault { id } => {
+        ModelsAction::SetDefault { id, models } => {
+            let reg = registry(&models);
             reg.set_default(&id).map_err(|e| e.to_string())?;
             println!("{id} is the default model");
             Ok(())
         }
-        ModelsAction::Delete { id } => {
+        ModelsAction::Delete { id, models } => {
+            let reg = registry(&models);
             reg.remove(&id).map_err(|e| e.to_string())?;
             println!("deleted {id}");
             Ok(())

@@ -13,6 +13,18 @@ use subtle::ConstantTimeEq;
 use super::AppState;
 use super::error::ApiError;
 
+/// The answers of the `Admin` check, for each mutating route's OpenAPI responses.
+#[derive(utoipa::IntoResponses)]
+#[allow(dead_code)] // only its OpenAPI description is used
+pub enum AuthProblems {
+    /// A token is configured and the request has none, or a wrong one.
+    #[response(status = 401, content_type = "application/problem+json")]
+    Unauthorized(super::error::Problem),
+    /// No token is configured and the client is not on loopback.
+    #[response(status = 403, content_type = "application/problem+json")]
+    Forbidden(super::error::Problem),
+}
+
 /// Proof that the request may mutate shared state.
 #[derive(Debug, Clone, Copy)]
 pub struct Admin;

@@ -9,6 +9,25 @@ use serde::de::DeserializeOwned;
 use super::AppState;
 use super::error::ApiError;
 
+/// The answers of `ApiJson` before a handler runs, for each JSON route's OpenAPI responses
+/// (422, whose meaning differs per route, each route declares itself).
+#[derive(utoipa::IntoResponses)]
+#[allow(dead_code)] // only its OpenAPI description is used
+pub enum JsonBodyProblems {
+    /// Malformed JSON.
+    #[response(status = 400, content_type = "application/problem+json")]
+    Malformed(super::error::Problem),
+    /// The body did not arrive within the body timeout.
+    #[response(status = 408, content_type = "application/problem+json")]
+    Slow(super::error::Problem),
+    /// The body is over the size limit.
+    #[response(status = 413, content_type = "application/problem+json")]
+    TooLarge(super::error::Problem),
+    /// The body is not application/json.
+    #[response(status = 415, content_type = "application/problem+json")]
+    NotJson(super::error::Problem),
+}
+
 /// A JSON request body. Malformed JSON is a 400; well-formed JSON of the wrong shape is a 422
 /// naming the field; a body over the size limit is a 413.
 pub struct ApiJson<T>(pub T);

@@ -10,9 +10,9 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
-use super::auth::Admin;
+use super::auth::{Admin, AuthProblems};
 use super::error::{ApiError, Problem};
-use super::extract::ApiJson;
+use super::extract::{ApiJson, JsonBodyProblems};
 use crate::model::{Model, ModelCard, ModelRegistry, Refusal, RegistryError};
 
 pub fn router() -> OpenApiRouter<AppState> {
@@ -153,12 +153,9 @@ async fn get_default(State(st): State<AppState>) -> Result<Json<ModelInfo>, ApiE
     security((), ("bearer" = [])),
     responses(
         (status = 200, description = "The new default model", body = ModelInfo),
-        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
-        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        JsonBodyProblems,
+        AuthProblems,
         (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Body over the size limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Body is not JSON", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Body of the wrong shape", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),
     )
@@ -184,8 +181,7 @@ async fn set_default(
     security((), ("bearer" = [])),
     responses(
         (status = 204, description = "Deleted"),
-        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
-        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        AuthProblems,
         (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The model is the default", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),

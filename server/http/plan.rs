@@ -36,10 +36,11 @@ pub fn router() -> OpenApiRouter<AppState> {
         (status = 200, description = "The plan; `found` says whether the goal was reached", body = PlanResponse),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "Unknown model", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Body, map or people over the limits", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 408, description = "The body did not arrive within the body timeout", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body, map, people or social cost region over the limits", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Body is not application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Invalid scene or parameters; `field` names the offender", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "ONNX Runtime unavailable, no model installed, or the request timed out", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "ONNX Runtime unavailable, no default model, or the request timed out", body = Problem, content_type = "application/problem+json"),
     )
 )]
 async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanResponse>, ApiError> {

@@ -15,9 +15,9 @@ use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
-use super::auth::Admin;
+use super::auth::{Admin, AuthProblems};
 use super::error::{ApiError, Problem};
-use super::extract::ApiJson;
+use super::extract::{ApiJson, JsonBodyProblems};
 use crate::learn::jobs::{JobError, JobStatus};
 use crate::learn::train::{TrainCaps, TrainConfig};
 
@@ -164,12 +164,9 @@ impl From<JobError> for ApiError {
     security((), ("bearer" = [])),
     responses(
         (status = 202, description = "Started", body = JobStatus, headers(("location" = String, description = "URL of the job"))),
-        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
-        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        JsonBodyProblems,
+        AuthProblems,
         (status = 409, description = "Another job is running, the model id exists, or the candidate quota is full", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "Body over the size limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "Body is not JSON", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Bad scenario or config, or a config over this server's caps; `field` names it", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "The models directory is missing", body = Problem, content_type = "application/problem+json"),
         (status = 507, description = "The models directory is over its disk budget", body = Problem, content_type = "application/problem+json"),
@@ -231,8 +228,7 @@ async fn get_job(
     security((), ("bearer" = [])),
     responses(
         (status = 202, description = "Cancelling; the job ends as `cancelled`", body = JobStatus),
-        (status = 401, description = "A token is configured and the request has none, or a wrong one", body = Problem, content_type = "application/problem+json"),
-        (status = 403, description = "No token is configured and the client is not on loopback", body = Problem, content_type = "application/problem+json"),
+        AuthProblems,
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The job has already finished", body = Problem, content_type = "application/problem+json"),
     )

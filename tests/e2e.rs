@@ -393,3 +393,36 @@ fn a_trained_model_never_becomes_the_default_by_itself() {
     assert_eq!(v["model"], "pinned");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn slow_small_uploads_do_not_hold_up_other_plans() {
+    use std::io::Write;
+    use std::net::TcpStream;
+    let dir = temp_dir("e2e-trickle");
+    let srv = start_with(&dir, &["--max-concurrent-plans", "1"]);
+    let addr = host_port(&srv.base);
+    // more stalled uploads than there are plan slots: each declares a small body and stops
+    let stalled: Vec<TcpStream> = (0..8)
+        .map(|_| {
+            let mut s = TcpStream::connect(&addr).unwrap();
+            s.write_all(b"POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 400\r\n\r\n{\"map\":")
+                .unwrap();
+            s
+        })
+        .collect();
+    std::thread::sleep(Duration::from_millis(200));
+    let t0 = Instant::now();
+    let (s, _, v) = post(
+        &agent(),
+        &format!("{}/v1/plan", srv.base),
+        demo_json().to_string(),
+    );
+    assert_eq!(s, 200, "{v}");
+    assert!(
+        t0.elapsed() < Duration::from_secs(2),
+        "a plan waited {:?} behind stalled uploads",
+        t0.elapsed()
+    );
+    drop(stalled);
+    let _ = std::fs::remove_dir_all(&dir);
+}

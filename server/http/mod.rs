@@ -68,6 +68,11 @@ impl Default for HttpConfig {
     }
 }
 
+/// The plan body budget, KiB: four bodies of the largest size.
+pub fn body_budget_kib(max_body_bytes: usize) -> usize {
+    (4 * max_body_bytes).div_ceil(1024).max(1)
+}
+
 /// Shared state of every handler.
 #[derive(Clone)]
 pub struct AppState {
@@ -75,9 +80,10 @@ pub struct AppState {
     pub config: Arc<HttpConfig>,
     /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing.
     pub plan_slots: Arc<Semaphore>,
-    /// Plan requests whose bodies may be read and held at once (twice the slots): the rest
-    /// wait unread, which bounds the memory a burst of large maps takes.
-    pub plan_admission: Arc<Semaphore>,
+    /// KiB of plan request bodies that may be read and held at once (4 × the body limit), by
+    /// declared length: the rest wait unread, which bounds the memory a burst of large maps
+    /// takes, while small requests (and slow clients declaring small bodies) barely use it.
+    pub plan_body_budget: Arc<Semaphore>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
 }
@@ -91,11 +97,12 @@ impl AppState {
             config.jobs,
         );
         let slots = config.max_concurrent_plans.max(1);
+        let budget = body_budget_kib(config.max_body_bytes);
         AppState {
             planner: Arc::new(planner.with_pooled_contexts(slots)),
             config: Arc::new(config),
             plan_slots: Arc::new(Semaphore::new(slots)),
-            plan_admission: Arc::new(Semaphore::new(2 * slots)),
+            plan_body_budget: Arc::new(Semaphore::new(budget)),
             jobs: Arc::new(jobs),
         }
     }

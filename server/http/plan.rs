@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use axum::Json;
 use axum::extract::{FromRequest, Request, State};
+use axum::http::header;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
@@ -49,12 +50,22 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
     // dropping this future (the timeout below, or the client going away) cancels the work
     let guard = cancel.on_drop();
     let work = async {
-        // admission before the body is read: requests beyond it wait with their bodies unread
-        // (in the socket, not in memory), so a burst of large maps holds at most this many
+        // admission before the body is read, by its declared size (the limit when it declares
+        // none): requests beyond the budget wait with their bodies unread (in the socket, not in
+        // memory), so a burst of large maps holds at most the budget
+        let max = st.config.max_body_bytes;
+        let declared = req
+            .headers()
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
+            .map_or(max, |n| n.min(max));
+        let kib = declared
+            .div_ceil(1024)
+            .clamp(1, super::body_budget_kib(max)) as u32;
         let _admitted = st
-            .plan_admission
+            .plan_body_budget
             .clone()
-            .acquire_owned()
+            .acquire_many_owned(kib)
             .await
             .map_err(|e| ApiError::internal("plan admission closed", e))?;
         let ApiJson(body) = ApiJson::<PlanRequest>::from_request(req, &st).await?;

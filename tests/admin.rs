@@ -331,6 +331,7 @@ async fn training_configs_over_the_caps_are_422_naming_the_field() {
         ),
         (json!({"rewards": {"k_g": 1e30}}), "config.rewards.k_g"),
         (json!({"stepz": 10}), "config.stepz"),
+        (json!({"id": "default"}), "config.id"),
     ];
     for (config, field) in cases {
         let (s, v, _) = call(

@@ -325,6 +325,23 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
         "closed after {cut:?}"
     );
 
+    // an idle keep-alive connection is closed after the same deadline
+    let mut idle = TcpStream::connect(&addr).unwrap();
+    idle.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    idle.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
+        .unwrap();
+    let mut first = [0u8; 256];
+    let n = idle.read(&mut first).unwrap();
+    assert!(first[..n].starts_with(b"HTTP/1.1 200"));
+    let t0 = Instant::now();
+    let mut rest = Vec::new();
+    let _ = idle.read_to_end(&mut rest);
+    assert!(
+        t0.elapsed() < Duration::from_secs(3),
+        "idle keep-alive open for {:?}",
+        t0.elapsed()
+    );
+
     // a body that stops arriving: 408 with a problem, within the body deadline
     let mut trickle = TcpStream::connect(&addr).unwrap();
     trickle

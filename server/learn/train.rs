@@ -112,6 +112,12 @@ impl TrainConfig {
         {
             return bad("id", "must be non-empty [A-Za-z0-9._-]");
         }
+        if self.id == "default" {
+            return bad(
+                "id",
+                "\"default\" is reserved: it names the default model in the API",
+            );
+        }
         if self.ensemble == 0 || self.ensemble > 4 {
             return bad("ensemble", "must be in 1..=4");
         }

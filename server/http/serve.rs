@@ -3,7 +3,6 @@
 //! ends idle keep-alive connections), bounded header size — with each connection's peer address
 //! for the loopback check, and graceful shutdown.
 
-use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -112,9 +111,4 @@ pub async fn serve_with(
             tracing::warn!("connections still open 30 s after shutdown began; closing");
         }
     }
-}
-
-/// The address a client connected from, for code that has the request's extensions.
-pub fn peer(ext: &axum::http::Extensions) -> Option<SocketAddr> {
-    ext.get::<ConnectInfo<SocketAddr>>().map(|c| c.0)
 }

@@ -8,18 +8,15 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use axum::body::Body;
 use axum::extract::connect_info::MockConnectInfo;
-use axum::http::{Request, StatusCode, header};
+use axum::http::{StatusCode, header};
 use common::{demo_json, local_app, ort, state_with, temp_dir, write_test_model};
 use hplsv::http::{HttpConfig, app};
 use hplsv::learn::jobs::{JobLimits, JobManager, JobState};
 use hplsv::learn::train::{Progress, TrainConfig, TrainError, Trained};
 use hplsv::model::{DEFAULT_FILE, ModelRegistry};
 use hplsv::planner::Limits;
-use http_body_util::BodyExt;
 use serde_json::{Value, json};
-use tower::ServiceExt;
 
 const TOKEN: &str = "s3cret-token-for-tests-0123456789";
 
@@ -30,23 +27,7 @@ async fn call(
     body: Option<Value>,
     bearer: Option<&str>,
 ) -> (StatusCode, Value, axum::http::HeaderMap) {
-    let mut req = Request::builder().method(method).uri(uri);
-    if body.is_some() {
-        req = req.header(header::CONTENT_TYPE, "application/json");
-    }
-    if let Some(t) = bearer {
-        req = req.header(header::AUTHORIZATION, format!("Bearer {t}"));
-    }
-    let req = req
-        .body(
-            body.map(|b| Body::from(b.to_string()))
-                .unwrap_or_else(Body::empty),
-        )
-        .unwrap();
-    let res = app.clone().oneshot(req).await.unwrap();
-    let status = res.status();
-    let headers = res.headers().clone();
-    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    let (status, headers, bytes) = common::send(app, method, uri, body.as_ref(), bearer).await;
     (
         status,
         serde_json::from_slice(&bytes).unwrap_or(Value::Null),

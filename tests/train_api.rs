@@ -3,18 +3,15 @@
 
 mod common;
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::{StatusCode, header};
 use common::{demo_json, local_app, ort, state_with, temp_dir};
 use hplsv::http::HttpConfig;
 use hplsv::learn::jobs::{JobLimits, JobManager, JobState};
 use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
-use http_body_util::BodyExt;
 use serde_json::{Value, json};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-use tower::ServiceExt;
 
 fn tiny(steps: usize) -> Value {
     json!({
@@ -30,25 +27,11 @@ async fn call(
     uri: &str,
     body: Option<Value>,
 ) -> (StatusCode, Option<String>, String) {
-    let mut req = Request::builder().method(method).uri(uri);
-    if body.is_some() {
-        req = req.header(header::CONTENT_TYPE, "application/json");
-    }
-    let req = req
-        .body(
-            body.map(|b| Body::from(b.to_string()))
-                .unwrap_or_else(Body::empty),
-        )
-        .unwrap();
-    let res = app.clone().oneshot(req).await.unwrap();
-    let status = res.status();
-    let loc = res
-        .headers()
+    let (status, headers, bytes) = common::send(app, method, uri, body.as_ref(), None).await;
+    let loc = headers
         .get(header::LOCATION)
         .map(|v| v.to_str().unwrap().to_string());
-    let text =
-        String::from_utf8(res.into_body().collect().await.unwrap().to_bytes().to_vec()).unwrap();
-    (status, loc, text)
+    (status, loc, String::from_utf8(bytes).unwrap())
 }
 
 async fn wait_final(app: &axum::Router, loc: &str) -> Value {

@@ -5,27 +5,17 @@
 
 mod common;
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use common::{ort, state_with};
 use hplsv::http::{HttpConfig, app};
 use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
-use http_body_util::BodyExt;
 use serde_json::{Value, json};
 use std::path::Path;
-use tower::ServiceExt;
 
 async fn plan(app: &axum::Router, body: &Value) -> Value {
-    let req = Request::builder()
-        .method("POST")
-        .uri("/v1/plan")
-        .header(header::CONTENT_TYPE, "application/json")
-        .body(Body::from(body.to_string()))
-        .unwrap();
-    let res = app.clone().oneshot(req).await.unwrap();
-    assert_eq!(res.status(), StatusCode::OK);
-    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    let (status, _, bytes) = common::send(app, "POST", "/v1/plan", Some(body), None).await;
+    assert_eq!(status, StatusCode::OK);
     serde_json::from_slice(&bytes).unwrap()
 }
 

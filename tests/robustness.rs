@@ -3,17 +3,14 @@
 
 mod common;
 
-use axum::body::Body;
-use axum::http::{Request, StatusCode, header};
+use axum::http::StatusCode;
 use common::{local_app, ort, state_with, temp_dir, write_test_model};
 use hplsv::http::HttpConfig;
 use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
-use http_body_util::BodyExt;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use serde_json::{Value, json};
-use tower::ServiceExt;
 
 /// Numbers as a hostile client sends them: ordinary, edge and absurd.
 fn number() -> impl Strategy<Value = f64> {
@@ -150,15 +147,7 @@ fn plan(body: &Value) -> (StatusCode, Value) {
     }
     APP.with(|(rt, app)| {
         rt.block_on(async {
-            let req = Request::builder()
-                .method("POST")
-                .uri("/v1/plan")
-                .header(header::CONTENT_TYPE, "application/json")
-                .body(Body::from(body.to_string()))
-                .unwrap();
-            let res = app.clone().oneshot(req).await.unwrap();
-            let s = res.status();
-            let b = res.into_body().collect().await.unwrap().to_bytes();
+            let (s, _, b) = common::send(app, "POST", "/v1/plan", Some(body), None).await;
             (
                 s,
                 serde_json::from_slice::<Value>(&b).unwrap_or(Value::Null),

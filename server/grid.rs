@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use crate::scene::{OCCUPIED_THRESHOLD, Scene, SceneError};
+use crate::scene::{OCCUPIED_THRESHOLD, SceneError, SceneRef};
 
 /// World position in metres.
 pub type Vec2 = Vector2<f64>;
@@ -85,8 +85,8 @@ impl Grid {
     /// Builds the grid of a validated scene: obstacles from `map.data`, then people, each
     /// blocking their own cell and every cell whose centre is within `person_radius` of them.
     /// The goal cell is never blocked by a person.
-    pub fn build(scene: &Scene, person_radius: f64) -> Result<Grid, SceneError> {
-        let m = &scene.map;
+    pub fn build(scene: SceneRef<'_>, person_radius: f64) -> Result<Grid, SceneError> {
+        let m = scene.map;
         let geometry = Geometry {
             width: m.width as usize,
             height: m.height as usize,
@@ -109,7 +109,7 @@ impl Grid {
         }
         let r = geometry.resolution;
         let reach = (person_radius / r).ceil() as i64 + 1;
-        for p in &scene.people {
+        for p in scene.people {
             let centre = Vec2::new(p.x, p.y);
             if let Some((pi, pj)) = geometry.cell_at(p.x, p.y) {
                 blocked[geometry.index(pi, pj)] = true;

@@ -15,7 +15,9 @@ use crate::grid::{Grid, Vec2};
 use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
 use crate::model::{Model, ModelError, ModelRegistry};
 use crate::scenario::{self, ScenarioParams, SocialScene};
-use crate::scene::{DEFAULT_PERSON_RADIUS, Goal, MapSpec, Person, Pose, Scene, SceneError};
+use crate::scene::{
+    DEFAULT_PERSON_RADIUS, Goal, MapSpec, Person, Pose, Scene, SceneError, SceneRef,
+};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
@@ -171,6 +173,18 @@ impl PlanRequest {
         }
     }
 
+    /// The request's scene as a borrowed view (no copy of the map).
+    pub fn view(&self) -> SceneRef<'_> {
+        SceneRef {
+            map: &self.map,
+            start: self.start,
+            goal: self.goal,
+            people: &self.people,
+            allow_unknown: self.allow_unknown,
+        }
+    }
+
+    /// The request's scene, copied.
     pub fn scene(&self) -> Scene {
         Scene {
             map: self.map.clone(),
@@ -607,7 +621,8 @@ impl PlanService {
         self.running_peak.fetch_max(now, Ordering::Relaxed);
         let _running = Running(&self.running);
         let t0 = Instant::now();
-        let scene = req.scene();
+        // a view, not `req.scene()`: a 2048² map's data is not copied per request
+        let scene = req.view();
         scene.validate_numbers()?;
         let cells = req.map.width as u64 * req.map.height as u64;
         if cells > self.limits.max_cells as u64 {
@@ -659,7 +674,7 @@ impl PlanService {
             .into());
         }
         let chosen = self.choose(req)?;
-        let grid = Grid::build(&scene, person_radius)?;
+        let grid = Grid::build(scene, person_radius)?;
         let geo = grid.geometry;
         let goal_cell = geo
             .cell_at(req.goal.x, req.goal.y)

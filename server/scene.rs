@@ -222,11 +222,40 @@ fn yaw(field: &str, v: f64) -> Result<(), SceneError> {
     within(field, v, MAX_YAW_RAD, "rad")
 }
 
+/// A borrowed scene: what validation and the grid read, without copying the map (a plan
+/// request holds its scene's parts and is planned through this view).
+#[derive(Debug, Clone, Copy)]
+pub struct SceneRef<'a> {
+    pub map: &'a MapSpec,
+    pub start: Pose,
+    pub goal: Goal,
+    pub people: &'a [Person],
+    pub allow_unknown: bool,
+}
+
 impl Scene {
+    /// The scene as a borrowed view.
+    pub fn view(&self) -> SceneRef<'_> {
+        SceneRef {
+            map: &self.map,
+            start: self.start,
+            goal: self.goal,
+            people: &self.people,
+            allow_unknown: self.allow_unknown,
+        }
+    }
+
+    /// See [`SceneRef::validate_numbers`].
+    pub fn validate_numbers(&self) -> Result<(), SceneError> {
+        self.view().validate_numbers()
+    }
+}
+
+impl SceneRef<'_> {
     /// Checks everything that does not need the grid: finite numbers, positive resolution,
     /// data length. Geometry checks (start/goal on the map and free) happen in `Grid::build`.
     pub fn validate_numbers(&self) -> Result<(), SceneError> {
-        let m = &self.map;
+        let m = self.map;
         if m.width == 0 {
             return Err(SceneError::new("map.width", "must be at least 1"));
         }

@@ -54,7 +54,7 @@ pub struct EnvScene {
 impl EnvScene {
     pub fn new(scene: Scene) -> Result<EnvScene, SceneError> {
         scene.validate_numbers()?;
-        let grid = Grid::build(&scene, DEFAULT_PERSON_RADIUS)?;
+        let grid = Grid::build(scene.view(), DEFAULT_PERSON_RADIUS)?;
         let geo = grid.geometry;
         let goal = Vec2::new(scene.goal.x, scene.goal.y);
         let goal_cell = geo.cell_at(goal.x, goal.y).expect("checked by Grid::build");

@@ -425,7 +425,7 @@ pub fn entry_pricing(
             continue;
         }
         last = Some(scene);
-        let grid = crate::grid::Grid::build(scene, crate::scene::DEFAULT_PERSON_RADIUS)
+        let grid = crate::grid::Grid::build(scene.view(), crate::scene::DEFAULT_PERSON_RADIUS)
             .map_err(|e| e.to_string())?;
         let geo = grid.geometry;
         let goal = Vec2::new(scene.goal.x, scene.goal.y);

@@ -83,7 +83,7 @@ pub fn panel(
     show_zone: bool,
     cell_px: usize,
 ) -> Canvas {
-    let grid = Grid::build(scene, DEFAULT_PERSON_RADIUS).expect("a planned scene is valid");
+    let grid = Grid::build(scene.view(), DEFAULT_PERSON_RADIUS).expect("a planned scene is valid");
     let g = grid.geometry;
     let mut c = Canvas::new(g.width * cell_px, g.height * cell_px, [255, 255, 255]);
     let r = g.resolution;

@@ -10,9 +10,11 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::http::serve::ConnLimits;
 use crate::http::{self, AppState, HttpConfig};
+use crate::learn::cli::TrainArgs;
 use crate::learn::jobs::JobLimits;
 use crate::learn::train::TrainCaps;
-use crate::model::{ModelRegistry, runtime};
+use crate::model::ModelRegistry;
+use crate::model::cli::{ModelArgs, registry};
 use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 
 #[derive(Debug, Parser)]
@@ -40,20 +42,6 @@ pub enum Command {
     Models(crate::model::cli::ModelsArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
     Openapi,
-}
-
-/// Where models and ONNX Runtime come from.
-#[derive(Debug, Args)]
-pub struct ModelArgs {
-    /// Directory of model cards (*.json) and their ONNX files.
-    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
-    pub models_dir: PathBuf,
-    /// Path of libonnxruntime.so; default: $ORT_DYLIB_PATH, else .ort/libonnxruntime.so (installed by scripts/setup-ort.sh).
-    #[arg(long, env = "HPLSV_ORT_DYLIB")]
-    pub ort_dylib: Option<PathBuf>,
-    /// Model hplsv plans with when a request names none; default: the id in <models-dir>/DEFAULT.
-    #[arg(long, env = "HPLSV_DEFAULT_MODEL")]
-    pub default_model: Option<String>,
 }
 
 /// Limits on what one plan may ask for.
@@ -169,28 +157,6 @@ pub struct PlanArgs {
 }
 
 #[derive(Debug, Args)]
-pub struct TrainArgs {
-    /// Training config (TOML); every field has a default, see models/queue-v8.toml.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override the config's seed.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Override the config's number of environment steps.
-    #[arg(long)]
-    pub steps: Option<usize>,
-    /// Override the config's model id.
-    #[arg(long)]
-    pub id: Option<String>,
-    /// Where to write the model.
-    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
-    pub out: PathBuf,
-    /// Path of libonnxruntime.so, for the evaluation written into the card.
-    #[arg(long, env = "HPLSV_ORT_DYLIB")]
-    pub ort_dylib: Option<PathBuf>,
-}
-
-#[derive(Debug, Args)]
 pub struct EvalArgs {
     /// Model id for hplsv (default: the default model).
     #[arg(long)]
@@ -222,19 +188,6 @@ fn parse_planner(s: &str) -> Result<PlannerKind, String> {
         .into_iter()
         .find(|p| p.name() == s)
         .ok_or_else(|| format!("unknown planner {s:?} (astar, proxemic, oracle, hplsv)"))
-}
-
-pub fn registry(args: &ModelArgs) -> ModelRegistry {
-    let dylib = runtime::resolve_dylib(args.ort_dylib.as_deref());
-    let rt = runtime::init(&dylib);
-    if let Some(why) = rt.unavailable_reason() {
-        tracing::warn!(
-            reason = why,
-            "ONNX Runtime unavailable: planner hplsv is off until `{}` is run; the other planners work",
-            crate::model::SETUP_COMMAND
-        );
-    }
-    ModelRegistry::open_with_default(&args.models_dir, rt, args.default_model.clone())
 }
 
 fn init_tracing(default: &str) {

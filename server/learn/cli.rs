@@ -5,7 +5,31 @@ use std::sync::atomic::AtomicBool;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::train::{TrainConfig, card, train as run_training, write_model};
-use crate::cli::TrainArgs;
+use std::path::PathBuf;
+
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training config (TOML); every field has a default, see models/queue-v8.toml.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override the config's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override the config's number of environment steps.
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Override the config's model id.
+    #[arg(long)]
+    pub id: Option<String>,
+    /// Where to write the model.
+    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
+    pub out: PathBuf,
+    /// Path of libonnxruntime.so, for the evaluation written into the card.
+    #[arg(long, env = "HPLSV_ORT_DYLIB")]
+    pub ort_dylib: Option<PathBuf>,
+}
 
 /// Loads the config with the command-line overrides applied.
 pub fn load_config(a: &TrainArgs) -> Result<TrainConfig, String> {

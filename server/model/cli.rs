@@ -1,10 +1,41 @@
+//! The command line's model arguments (`--models-dir`, `--ort-dylib`, `--default-model`) and
 //! `hplsv models`: list the models of a models directory, pin the default, delete a candidate —
 //! the offline counterparts of `GET /v1/models`, `PUT /v1/models/default` and
 //! `DELETE /v1/models/{id}` (a running server reads the DEFAULT file only when it starts).
 
+use std::path::PathBuf;
+
 use clap::{Args, Subcommand};
 
-use crate::cli::{ModelArgs, registry};
+use super::{ModelRegistry, runtime};
+
+/// Where models and ONNX Runtime come from.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// Directory of model cards (*.json) and their ONNX files.
+    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
+    pub models_dir: PathBuf,
+    /// Path of libonnxruntime.so; default: $ORT_DYLIB_PATH, else .ort/libonnxruntime.so (installed by scripts/setup-ort.sh).
+    #[arg(long, env = "HPLSV_ORT_DYLIB")]
+    pub ort_dylib: Option<PathBuf>,
+    /// Model hplsv plans with when a request names none; default: the id in <models-dir>/DEFAULT.
+    #[arg(long, env = "HPLSV_DEFAULT_MODEL")]
+    pub default_model: Option<String>,
+}
+
+/// Opens the models directory with ONNX Runtime, logging (not failing) when the runtime is missing.
+pub fn registry(args: &ModelArgs) -> ModelRegistry {
+    let dylib = runtime::resolve_dylib(args.ort_dylib.as_deref());
+    let rt = runtime::init(&dylib);
+    if let Some(why) = rt.unavailable_reason() {
+        tracing::warn!(
+            reason = why,
+            "ONNX Runtime unavailable: planner hplsv is off until `{}` is run; the other planners work",
+            crate::model::SETUP_COMMAND
+        );
+    }
+    ModelRegistry::open_with_default(&args.models_dir, rt, args.default_model.clone())
+}
 
 #[derive(Debug, Args)]
 pub struct ModelsArgs {

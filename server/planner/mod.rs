@@ -1,23 +1,25 @@
 //! One plan request → one plan response: validation, the cost-map cache, the search and the
-//! summary figures. The CLI and the HTTP API both call `PlanService::plan`.
+//! summary figures. The CLI and the HTTP API both call `PlanService::plan`. The API types are in
+//! `api`, the knobs' range checks in `params`, the cache in `cache`.
 
-use std::num::NonZeroUsize;
+mod api;
+mod cache;
+mod params;
+
+pub use api::*;
+use cache::{CostCache, put_f64};
+use params::{nonneg, positive};
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-
-use lru::LruCache;
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
 use crate::cancel::Cancel;
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
 use crate::model::{Model, ModelError, ModelRegistry};
 use crate::scenario::{self, ScenarioParams, SocialScene};
-use crate::scene::{
-    DEFAULT_PERSON_RADIUS, Goal, MapSpec, Person, Pose, Scene, SceneError, SceneRef,
-};
+use crate::scene::{DEFAULT_PERSON_RADIUS, Person, Pose, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
@@ -34,289 +36,6 @@ use crate::social::{
 pub const DEFAULT_W_ORACLE: f64 = 100.0;
 /// Default social weight of the proxemic baseline.
 pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
-
-/// Which social cost the planner adds.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-#[schema(example = "hplsv")]
-pub enum PlannerKind {
-    /// Plain A*, c_s = 0 (the paper's "traditional A*").
-    Astar,
-    /// ROS ProxemicLayer Gaussians around people.
-    Proxemic,
-    /// The known queue cost: 1 per transition into the queue zone.
-    Oracle,
-    /// The learned social value Q_s of an ONNX model (the paper's method).
-    #[default]
-    Hplsv,
-}
-
-impl PlannerKind {
-    pub const ALL: [PlannerKind; 4] = [
-        PlannerKind::Astar,
-        PlannerKind::Proxemic,
-        PlannerKind::Oracle,
-        PlannerKind::Hplsv,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerKind::Astar => "astar",
-            PlannerKind::Proxemic => "proxemic",
-            PlannerKind::Oracle => "oracle",
-            PlannerKind::Hplsv => "hplsv",
-        }
-    }
-}
-
-/// Optional knobs of one plan; every one has a documented default.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-#[schema(example = json!({"w": 10.0, "k_thresh": 0.5}))]
-pub struct PlanParams {
-    /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
-    #[schema(example = 10.0, minimum = 0.0, maximum = 1.0e6)]
-    pub w: Option<f64>,
-    /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
-    /// hplsv; off for the other planners.
-    #[schema(example = 0.5, minimum = 0.0, maximum = 1.0)]
-    pub k_thresh: Option<f64>,
-    /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
-    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 1000.0)]
-    pub k_s: Option<f64>,
-    /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
-    #[schema(example = 0.01, minimum = 0.0, maximum = 100.0)]
-    pub turn_cost: Option<f64>,
-    /// People block cells whose centres are within this distance, metres. Default 0.25.
-    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
-    pub person_radius: Option<f64>,
-    /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
-    #[schema(example = 1000000, minimum = 1, maximum = 50000000)]
-    pub max_expansions: Option<u64>,
-    /// Search time cap in ms; a search that reaches it ends with reason `limit`. Default 5000.
-    #[schema(example = 2000, minimum = 1, maximum = 30000)]
-    pub timeout_ms: Option<u64>,
-    /// Queue: largest gap between consecutive members, metres. Default 2.5.
-    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
-    pub link_distance: Option<f64>,
-    /// Queue zone margin around the queue polyline, metres. Default max(0.5, resolution).
-    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
-    pub margin: Option<f64>,
-    /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
-    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
-    pub entry_half_width: Option<f64>,
-    /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
-    #[schema(example = 0.303, exclusive_minimum = 0.0, maximum = 1.0)]
-    pub proxemic_amplitude: Option<f64>,
-    /// Proxemic Gaussian variance, m². Default 0.25.
-    #[schema(example = 0.25, exclusive_minimum = 0.0, maximum = 100.0)]
-    pub proxemic_covariance: Option<f64>,
-    /// Proxemic cutoff, normalised. Default 10/254.
-    #[schema(example = 0.039, exclusive_minimum = 0.0, maximum = 1.0)]
-    pub proxemic_cutoff: Option<f64>,
-    /// Proxemic front elongation factor. Default 1 (people standing still).
-    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 100.0)]
-    pub proxemic_factor: Option<f64>,
-}
-
-/// A plan request: a scene plus the planner to use.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct PlanRequest {
-    /// The occupancy map.
-    pub map: MapSpec,
-    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
-    pub start: Pose,
-    /// Goal position and optional heading.
-    pub goal: Goal,
-    /// People in the scene; each is an obstacle for every planner.
-    #[serde(default)]
-    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
-    pub people: Vec<Person>,
-    /// Whether unknown cells (−1) are traversable. Default true.
-    #[serde(default = "default_true")]
-    #[schema(example = true)]
-    pub allow_unknown: bool,
-    /// Planner: astar, proxemic, oracle or hplsv (default).
-    #[serde(default)]
-    pub planner: PlannerKind,
-    /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "queue-v8")]
-    pub model: Option<String>,
-    /// Optional knobs.
-    #[serde(default)]
-    pub params: PlanParams,
-    /// Also return the per-cell social cost map.
-    #[serde(default)]
-    #[schema(example = false)]
-    pub include_cost_map: bool,
-}
-
-fn default_true() -> bool {
-    true
-}
-
-impl PlanRequest {
-    /// A request for `scene` with everything else at its default.
-    pub fn from_scene(scene: Scene, planner: PlannerKind) -> Self {
-        PlanRequest {
-            map: scene.map,
-            start: scene.start,
-            goal: scene.goal,
-            people: scene.people,
-            allow_unknown: scene.allow_unknown,
-            planner,
-            model: None,
-            params: PlanParams::default(),
-            include_cost_map: false,
-        }
-    }
-
-    /// The request's scene as a borrowed view (no copy of the map).
-    pub fn view(&self) -> SceneRef<'_> {
-        SceneRef {
-            map: &self.map,
-            start: self.start,
-            goal: self.goal,
-            people: &self.people,
-            allow_unknown: self.allow_unknown,
-        }
-    }
-
-    /// The request's scene, copied.
-    pub fn scene(&self) -> Scene {
-        Scene {
-            map: self.map.clone(),
-            start: self.start,
-            goal: self.goal,
-            people: self.people.clone(),
-            allow_unknown: self.allow_unknown,
-        }
-    }
-}
-
-/// Why a search ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-#[schema(example = "reached")]
-pub enum Reason {
-    /// The goal was reached.
-    Reached,
-    /// `max_expansions` or `timeout_ms` ran out first.
-    Limit,
-    /// No path exists.
-    Unreachable,
-}
-
-/// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
-/// the forward/backward moves into it from free neighbouring states (turns enter no cell).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"width": 2, "height": 1, "data": [0.0, 1.0]}))]
-pub struct CostMapOut {
-    /// Width in cells.
-    #[schema(example = 30)]
-    pub width: u32,
-    /// Height in cells.
-    #[schema(example = 30)]
-    pub height: u32,
-    /// Costs in [0, 1], row-major from the bottom row like `map.data`.
-    #[schema(example = json!([0.0, 1.0]))]
-    pub data: Vec<f32>,
-}
-
-/// How the scene was read as a queue.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5, "zone_cells": [464, 465]}))]
-pub struct QueueOut {
-    /// Indices into `people` of the queue members, nearest the goal first; everyone else is a bystander.
-    #[schema(example = json!([0, 1]))]
-    pub members: Vec<usize>,
-    /// Zone margin used, metres.
-    #[schema(example = 1.0)]
-    pub margin: f64,
-    /// Entry slot half width used, metres.
-    #[schema(example = 0.5)]
-    pub entry_half_width: f64,
-    /// The queue zone as cells: indices `i + j·width` (like `map.data`) of the cells whose
-    /// centre lies in the zone, the goal cell excepted: the cells `queue_violations` counts.
-    #[schema(example = json!([464, 465]))]
-    pub zone_cells: Vec<u32>,
-}
-
-/// The parameters the plan actually used, after defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "max_expansions": 8000000, "timeout_ms": 5000}))]
-pub struct ParamsUsed {
-    /// Social weight.
-    #[schema(example = 10.0)]
-    pub w: f64,
-    /// Social heuristic threshold, or null when off.
-    #[schema(example = 0.5)]
-    pub k_thresh: Option<f64>,
-    /// Turn cost, metres.
-    #[schema(example = 0.01)]
-    pub turn_cost: f64,
-    /// Person blocking radius, metres.
-    #[schema(example = 0.25)]
-    pub person_radius: f64,
-    /// Expansion cap.
-    #[schema(example = 8000000)]
-    pub max_expansions: u64,
-    /// Search time cap, ms.
-    #[schema(example = 5000)]
-    pub timeout_ms: u64,
-}
-
-/// A plan.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct PlanResponse {
-    /// Whether a path to the goal was found.
-    #[schema(example = true)]
-    pub found: bool,
-    /// Why the search ended.
-    pub reason: Reason,
-    /// The planner used.
-    pub planner: PlannerKind,
-    /// The model used (hplsv only).
-    #[schema(example = "queue-v8")]
-    pub model: Option<String>,
-    /// One pose per lattice state from start to goal: the cell centre and the heading.
-    /// Consecutive poses differ by exactly one action.
-    #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.57}, {"x": 15.5, "y": 14.5, "yaw": 1.57}]))]
-    pub path: Vec<Pose>,
-    /// Path length in metres (moves only).
-    #[schema(example = 12.07)]
-    pub length_m: f64,
-    /// g_s at the goal: the summed social cost c_s along the path (unweighted).
-    #[schema(example = 0.0)]
-    pub social_cost: f64,
-    /// Path states whose cell centre lies in the queue zone (the goal cell excepted).
-    #[schema(example = 0)]
-    pub queue_violations: usize,
-    /// States expanded by the search.
-    #[schema(example = 2310)]
-    pub expanded: u64,
-    /// Total planning time, ms.
-    #[schema(example = 1.9)]
-    pub timing_ms: f64,
-    /// Time spent building (or fetching) the social cost map, ms.
-    #[schema(example = 0.2)]
-    pub cost_map_ms: f64,
-    /// Time spent in the search, ms.
-    #[schema(example = 1.5)]
-    pub search_ms: f64,
-    /// Whether the social cost map came from the cache.
-    #[schema(example = true)]
-    pub cost_map_cached: bool,
-    /// The queue as read from the scene.
-    pub queue: QueueOut,
-    /// Parameters after defaults.
-    pub params: ParamsUsed,
-    /// The per-cell social cost map, with `include_cost_map`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cost_map: Option<CostMapOut>,
-}
 
 /// The cells of the map that violate the scenario's zone, as `map.data` indices.
 fn zone_cells(
@@ -399,70 +118,6 @@ pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
 /// context is 512 MB, and one such request should not pin that memory for good.
 const POOLED_CONTEXT_MAX_BYTES: usize = 160 << 20;
 
-fn param(
-    field: &str,
-    v: Option<f64>,
-    ok: impl Fn(f64) -> bool,
-    what: &str,
-) -> Result<Option<f64>, SceneError> {
-    match v {
-        Some(x) if !x.is_finite() || !ok(x) => Err(SceneError::new(
-            format!("params.{field}"),
-            format!("must be {what}"),
-        )),
-        other => Ok(other),
-    }
-}
-
-/// A parameter in [0, max].
-fn nonneg(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
-    param(
-        field,
-        v,
-        |x| (0.0..=max).contains(&x),
-        &format!("a number from 0 to {max}"),
-    )
-}
-
-/// A parameter in (0, max].
-fn positive(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
-    param(
-        field,
-        v,
-        |x| x > 0.0 && x <= max,
-        &format!("a number > 0 and ≤ {max}"),
-    )
-}
-
-/// Cost maps by (provider, model, goal, people, map geometry, parameters), bounded in bytes.
-struct CostCache {
-    entries: LruCache<Vec<u8>, Arc<SocialCostMap>>,
-    bytes: usize,
-    max_bytes: usize,
-}
-
-impl CostCache {
-    fn get(&mut self, key: &[u8]) -> Option<Arc<SocialCostMap>> {
-        self.entries.get(key).cloned()
-    }
-
-    fn put(&mut self, key: Vec<u8>, map: Arc<SocialCostMap>) {
-        if map.bytes() > self.max_bytes {
-            return;
-        }
-        self.bytes += map.bytes();
-        if let Some((_, old)) = self.entries.push(key, map) {
-            self.bytes -= old.bytes();
-        }
-        while self.bytes > self.max_bytes {
-            match self.entries.pop_lru() {
-                Some((_, old)) => self.bytes -= old.bytes(),
-                None => break,
-            }
-        }
-    }
-}
-
 /// The planning service: models, the cost-map cache and reusable search contexts.
 pub struct PlanService {
     registry: Arc<ModelRegistry>,
@@ -492,19 +147,11 @@ struct Chosen {
     k_thresh: Option<f64>,
 }
 
-fn put_f64(key: &mut Vec<u8>, v: f64) {
-    key.extend_from_slice(&v.to_bits().to_le_bytes());
-}
-
 impl PlanService {
     pub fn new(registry: Arc<ModelRegistry>, limits: Limits) -> Self {
         PlanService {
             registry,
-            cache: Mutex::new(CostCache {
-                entries: LruCache::new(NonZeroUsize::new(256).expect("non-zero")),
-                bytes: 0,
-                max_bytes: DEFAULT_CACHE_BYTES,
-            }),
+            cache: Mutex::new(CostCache::new(DEFAULT_CACHE_BYTES)),
             contexts: Mutex::new(Vec::new()),
             max_pooled_contexts: 4,
             limits,
@@ -527,7 +174,7 @@ impl PlanService {
         self.cache
             .lock()
             .unwrap_or_else(|p| p.into_inner())
-            .max_bytes = bytes;
+            .set_max_bytes(bytes);
         self
     }
 

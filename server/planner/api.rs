@@ -1,0 +1,290 @@
+//! The API types of a plan: the request (a scene plus the planner and its knobs) and the
+//! response (the path, its figures, the queue as read, the parameters used, the cost map).
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::scene::{Goal, MapSpec, Person, Pose, Scene, SceneRef};
+
+/// Which social cost the planner adds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[schema(example = "hplsv")]
+pub enum PlannerKind {
+    /// Plain A*, c_s = 0 (the paper's "traditional A*").
+    Astar,
+    /// ROS ProxemicLayer Gaussians around people.
+    Proxemic,
+    /// The known queue cost: 1 per transition into the queue zone.
+    Oracle,
+    /// The learned social value Q_s of an ONNX model (the paper's method).
+    #[default]
+    Hplsv,
+}
+
+impl PlannerKind {
+    pub const ALL: [PlannerKind; 4] = [
+        PlannerKind::Astar,
+        PlannerKind::Proxemic,
+        PlannerKind::Oracle,
+        PlannerKind::Hplsv,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Astar => "astar",
+            PlannerKind::Proxemic => "proxemic",
+            PlannerKind::Oracle => "oracle",
+            PlannerKind::Hplsv => "hplsv",
+        }
+    }
+}
+
+/// Optional knobs of one plan; every one has a documented default.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5}))]
+pub struct PlanParams {
+    /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
+    #[schema(example = 10.0, minimum = 0.0, maximum = 1.0e6)]
+    pub w: Option<f64>,
+    /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
+    /// hplsv; off for the other planners.
+    #[schema(example = 0.5, minimum = 0.0, maximum = 1.0)]
+    pub k_thresh: Option<f64>,
+    /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
+    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 1000.0)]
+    pub k_s: Option<f64>,
+    /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
+    #[schema(example = 0.01, minimum = 0.0, maximum = 100.0)]
+    pub turn_cost: Option<f64>,
+    /// People block cells whose centres are within this distance, metres. Default 0.25.
+    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
+    pub person_radius: Option<f64>,
+    /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
+    #[schema(example = 1000000, minimum = 1, maximum = 50000000)]
+    pub max_expansions: Option<u64>,
+    /// Search time cap in ms; a search that reaches it ends with reason `limit`. Default 5000.
+    #[schema(example = 2000, minimum = 1, maximum = 30000)]
+    pub timeout_ms: Option<u64>,
+    /// Queue: largest gap between consecutive members, metres. Default 2.5.
+    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
+    pub link_distance: Option<f64>,
+    /// Queue zone margin around the queue polyline, metres. Default max(0.5, resolution).
+    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
+    pub margin: Option<f64>,
+    /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
+    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
+    pub entry_half_width: Option<f64>,
+    /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
+    #[schema(example = 0.303, exclusive_minimum = 0.0, maximum = 1.0)]
+    pub proxemic_amplitude: Option<f64>,
+    /// Proxemic Gaussian variance, m². Default 0.25.
+    #[schema(example = 0.25, exclusive_minimum = 0.0, maximum = 100.0)]
+    pub proxemic_covariance: Option<f64>,
+    /// Proxemic cutoff, normalised. Default 10/254.
+    #[schema(example = 0.039, exclusive_minimum = 0.0, maximum = 1.0)]
+    pub proxemic_cutoff: Option<f64>,
+    /// Proxemic front elongation factor. Default 1 (people standing still).
+    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 100.0)]
+    pub proxemic_factor: Option<f64>,
+}
+
+/// A plan request: a scene plus the planner to use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlanRequest {
+    /// The occupancy map.
+    pub map: MapSpec,
+    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
+    pub start: Pose,
+    /// Goal position and optional heading.
+    pub goal: Goal,
+    /// People in the scene; each is an obstacle for every planner.
+    #[serde(default)]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
+    pub people: Vec<Person>,
+    /// Whether unknown cells (−1) are traversable. Default true.
+    #[serde(default = "default_true")]
+    #[schema(example = true)]
+    pub allow_unknown: bool,
+    /// Planner: astar, proxemic, oracle or hplsv (default).
+    #[serde(default)]
+    pub planner: PlannerKind,
+    /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "queue-v8")]
+    pub model: Option<String>,
+    /// Optional knobs.
+    #[serde(default)]
+    pub params: PlanParams,
+    /// Also return the per-cell social cost map.
+    #[serde(default)]
+    #[schema(example = false)]
+    pub include_cost_map: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+impl PlanRequest {
+    /// A request for `scene` with everything else at its default.
+    pub fn from_scene(scene: Scene, planner: PlannerKind) -> Self {
+        PlanRequest {
+            map: scene.map,
+            start: scene.start,
+            goal: scene.goal,
+            people: scene.people,
+            allow_unknown: scene.allow_unknown,
+            planner,
+            model: None,
+            params: PlanParams::default(),
+            include_cost_map: false,
+        }
+    }
+
+    /// The request's scene as a borrowed view (no copy of the map).
+    pub fn view(&self) -> SceneRef<'_> {
+        SceneRef {
+            map: &self.map,
+            start: self.start,
+            goal: self.goal,
+            people: &self.people,
+            allow_unknown: self.allow_unknown,
+        }
+    }
+
+    /// The request's scene, copied.
+    pub fn scene(&self) -> Scene {
+        Scene {
+            map: self.map.clone(),
+            start: self.start,
+            goal: self.goal,
+            people: self.people.clone(),
+            allow_unknown: self.allow_unknown,
+        }
+    }
+}
+
+/// Why a search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+#[schema(example = "reached")]
+pub enum Reason {
+    /// The goal was reached.
+    Reached,
+    /// `max_expansions` or `timeout_ms` ran out first.
+    Limit,
+    /// No path exists.
+    Unreachable,
+}
+
+/// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
+/// the forward/backward moves into it from free neighbouring states (turns enter no cell).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"width": 2, "height": 1, "data": [0.0, 1.0]}))]
+pub struct CostMapOut {
+    /// Width in cells.
+    #[schema(example = 30)]
+    pub width: u32,
+    /// Height in cells.
+    #[schema(example = 30)]
+    pub height: u32,
+    /// Costs in [0, 1], row-major from the bottom row like `map.data`.
+    #[schema(example = json!([0.0, 1.0]))]
+    pub data: Vec<f32>,
+}
+
+/// How the scene was read as a queue.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5, "zone_cells": [464, 465]}))]
+pub struct QueueOut {
+    /// Indices into `people` of the queue members, nearest the goal first; everyone else is a bystander.
+    #[schema(example = json!([0, 1]))]
+    pub members: Vec<usize>,
+    /// Zone margin used, metres.
+    #[schema(example = 1.0)]
+    pub margin: f64,
+    /// Entry slot half width used, metres.
+    #[schema(example = 0.5)]
+    pub entry_half_width: f64,
+    /// The queue zone as cells: indices `i + j·width` (like `map.data`) of the cells whose
+    /// centre lies in the zone, the goal cell excepted: the cells `queue_violations` counts.
+    #[schema(example = json!([464, 465]))]
+    pub zone_cells: Vec<u32>,
+}
+
+/// The parameters the plan actually used, after defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "max_expansions": 8000000, "timeout_ms": 5000}))]
+pub struct ParamsUsed {
+    /// Social weight.
+    #[schema(example = 10.0)]
+    pub w: f64,
+    /// Social heuristic threshold, or null when off.
+    #[schema(example = 0.5)]
+    pub k_thresh: Option<f64>,
+    /// Turn cost, metres.
+    #[schema(example = 0.01)]
+    pub turn_cost: f64,
+    /// Person blocking radius, metres.
+    #[schema(example = 0.25)]
+    pub person_radius: f64,
+    /// Expansion cap.
+    #[schema(example = 8000000)]
+    pub max_expansions: u64,
+    /// Search time cap, ms.
+    #[schema(example = 5000)]
+    pub timeout_ms: u64,
+}
+
+/// A plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PlanResponse {
+    /// Whether a path to the goal was found.
+    #[schema(example = true)]
+    pub found: bool,
+    /// Why the search ended.
+    pub reason: Reason,
+    /// The planner used.
+    pub planner: PlannerKind,
+    /// The model used (hplsv only).
+    #[schema(example = "queue-v8")]
+    pub model: Option<String>,
+    /// One pose per lattice state from start to goal: the cell centre and the heading.
+    /// Consecutive poses differ by exactly one action.
+    #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.57}, {"x": 15.5, "y": 14.5, "yaw": 1.57}]))]
+    pub path: Vec<Pose>,
+    /// Path length in metres (moves only).
+    #[schema(example = 12.07)]
+    pub length_m: f64,
+    /// g_s at the goal: the summed social cost c_s along the path (unweighted).
+    #[schema(example = 0.0)]
+    pub social_cost: f64,
+    /// Path states whose cell centre lies in the queue zone (the goal cell excepted).
+    #[schema(example = 0)]
+    pub queue_violations: usize,
+    /// States expanded by the search.
+    #[schema(example = 2310)]
+    pub expanded: u64,
+    /// Total planning time, ms.
+    #[schema(example = 1.9)]
+    pub timing_ms: f64,
+    /// Time spent building (or fetching) the social cost map, ms.
+    #[schema(example = 0.2)]
+    pub cost_map_ms: f64,
+    /// Time spent in the search, ms.
+    #[schema(example = 1.5)]
+    pub search_ms: f64,
+    /// Whether the social cost map came from the cache.
+    #[schema(example = true)]
+    pub cost_map_cached: bool,
+    /// The queue as read from the scene.
+    pub queue: QueueOut,
+    /// Parameters after defaults.
+    pub params: ParamsUsed,
+    /// The per-cell social cost map, with `include_cost_map`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_map: Option<CostMapOut>,
+}

@@ -9,6 +9,14 @@ use std::time::{Duration, Instant};
 use common::{demo_json, ort_dylib, temp_dir, write_test_model};
 use serde_json::{Value, json};
 
+/// Tests that time the server, or that load the whole machine, take this lock: a timing
+/// assertion must not share the two CI cores with a burst of 2048² searches.
+static MACHINE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn machine() -> std::sync::MutexGuard<'static, ()> {
+    MACHINE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
 struct Server {
     child: Child,
     base: String,
@@ -191,27 +199,37 @@ fn rss_mib(pid: u32) -> (u64, u64) {
 
 #[test]
 fn a_timed_out_plan_stops_and_frees_its_slot() {
+    let _machine = machine();
     let dir = temp_dir("e2e-timeout");
     let srv = start_with(
         &dir,
-        &["--request-timeout-ms", "400", "--max-concurrent-plans", "1"],
+        &["--request-timeout-ms", "800", "--max-concurrent-plans", "1"],
     );
     let a = agent();
-    let big = walled_plan(1024);
+    // left alone, this flood takes ~6 s in the test build (3 s at 1536², 1.2 s at 1024²)
+    let big = walled_plan(2048);
     let t0 = Instant::now();
     let (s, ct, v) = post(&a, &format!("{}/v1/plan", srv.base), big.clone());
     let first = t0.elapsed();
     assert_eq!(s, 503, "{v}");
     assert_eq!(ct, "application/problem+json");
     assert!(first < Duration::from_secs(3), "the timeout took {first:?}");
-    // the abandoned search itself has stopped, not only its request: within ~50 ms of the
-    // deadline (checked every 1024 expansions), well before its seconds of flooding would end
-    std::thread::sleep(Duration::from_millis(200));
-    let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
-    assert_eq!(
-        ready["plans_running"], 0,
-        "still searching after its 503: {ready}"
-    );
+    // the abandoned search itself has stopped, not only its request: soon after the deadline
+    // (checked every 1024 expansions), well before its seconds of flooding would end
+    loop {
+        let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
+        // the search did start: the 503 is not a body that timed out before planning
+        assert_eq!(ready["plans_running_peak"], 1, "{ready}");
+        if ready["plans_running"] == 0 {
+            break;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_millis(2500),
+            "still searching {:?} after the request began: {ready}",
+            t0.elapsed()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
     // without cancellation the abandoned search would hold the only slot for seconds more
     let t1 = Instant::now();
     let (s, _, v) = post(
@@ -233,6 +251,7 @@ fn a_timed_out_plan_stops_and_frees_its_slot() {
 
 #[test]
 fn a_burst_of_huge_maps_stays_within_the_slots_and_the_memory_bound() {
+    let _machine = machine();
     let dir = temp_dir("e2e-burst");
     let srv = start_with(
         &dir,
@@ -415,6 +434,7 @@ fn a_trained_model_never_becomes_the_default_by_itself() {
 fn slow_small_uploads_do_not_hold_up_other_plans() {
     use std::io::Write;
     use std::net::TcpStream;
+    let _machine = machine();
     let dir = temp_dir("e2e-trickle");
     let srv = start_with(&dir, &["--max-concurrent-plans", "1"]);
     let addr = host_port(&srv.base);

@@ -204,8 +204,8 @@ fn bench_social(budget: Duration) {
             rs.expanded,
             rp.expanded,
             (a.median() / rs.expanded as f64) / (b.median() / rp.expanded as f64),
-            rs.queue_violations,
-            rp.queue_violations,
+            rs.violations,
+            rp.violations,
         );
     }
 }
@@ -273,7 +273,7 @@ fn cold_row(label: &str, reg: ModelRegistry, model: Option<String>, budget: Dura
         a.median() / b.median(),
         r.cost_map_ms,
         r.search_ms,
-        r.queue_violations
+        r.violations
     );
 }
 

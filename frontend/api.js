@@ -53,6 +53,7 @@ async function request(method, path, body) {
 export const api = {
   ready: async () => (await request('GET', '/readyz')).data,
   scenes: async () => (await request('GET', '/v1/scenes')).data.scenes,
+  scenarios: async () => (await request('GET', '/v1/scenarios')).data.scenarios,
   scene: async (name) => (await request('GET', `/v1/scenes/${encodeURIComponent(name)}`)).data,
   plan: async (req) => (await request('POST', '/v1/plan', req)).data,
   models: async () => (await request('GET', '/v1/models')).data,

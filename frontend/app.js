@@ -3,7 +3,7 @@
 
 import { api, ApiError } from './api.js';
 import { SceneStore, checkScene } from './scene.js';
-import { Renderer, PLANNERS, COLOURS, drawColourScale } from './draw.js';
+import { Renderer, PLANNERS, COLOURS, drawColourScale, zoneStyle } from './draw.js';
 import { drawCurve } from './plot.js';
 
 const $ = (id) => document.getElementById(id);
@@ -13,7 +13,7 @@ const renderer = new Renderer($('scene-canvas'));
 const ui = {
   plans: {}, // planner → response
   planErrors: {}, // planner → ApiError
-  zone: null,
+  zones: null,
   costMap: null,
   costMapPlanner: null,
   selected: null,
@@ -47,7 +47,7 @@ function redraw() {
   renderer.draw({
     scene: store.scene,
     plans,
-    zone: ui.zone,
+    zones: ui.zones,
     costMap: showCost ? ui.costMap : null,
     showZone: $('show-zone').checked,
     showCostMap: showCost,
@@ -94,6 +94,21 @@ function requestFor(planner) {
   return req;
 }
 
+/** The cost map to show: the whole one, or one layer's own (when the planner prices it apart). */
+function layerCostMap(r, layer) {
+  const whole = r.cost_map;
+  if (!layer) return whole;
+  const l = (r.layers || []).find((x) => x.scenario === layer);
+  if (!l || !l.cost_map) return whole;
+  return { width: whole.width, height: whole.height, data: l.cost_map };
+}
+
+/** Violations, with the scenarios that have any: "3 (queue 1, groups 2)". */
+function violationText(r) {
+  const per = (r.layers || []).filter((l) => l.violations > 0).map((l) => `${l.scenario} ${l.violations}`);
+  return per.length > 1 ? `${r.violations} (${per.join(', ')})` : per.length === 1 ? `${r.violations} (${per[0].split(' ')[0]})` : String(r.violations);
+}
+
 async function planAll() {
   if (!store.scene) return;
   const seq = ++ui.planSeq;
@@ -113,10 +128,10 @@ async function planAll() {
     else ui.plans[p] = r;
   }
   const any = results.find((x) => x.r);
-  if (any) ui.zone = any.r.queue.zone_cells;
+  if (any) ui.zones = any.r.layers;
   const cp = $('cost-planner').value;
   if (ui.plans[cp] && ui.plans[cp].cost_map) {
-    ui.costMap = ui.plans[cp].cost_map;
+    ui.costMap = layerCostMap(ui.plans[cp], $('cost-layer').value);
     ui.costMapPlanner = cp;
   } else if ($('show-cost').checked) {
     ui.costMap = null;
@@ -147,17 +162,17 @@ function renderResults() {
         ? [
             r.found ? 'yes' : `no (${r.reason})`,
             r.found ? r.length_m.toFixed(2) : '–',
-            String(r.queue_violations),
+            violationText(r),
             r.social_cost.toFixed(2),
             String(r.expanded),
             r.timing_ms.toFixed(2),
           ]
         : ['error', '–', '–', '–', '–', '–'];
-      tr.innerHTML = `<th scope="row"><span class="dot" style="--c:${COLOURS[p]}"></span>${p}${r && r.model ? ` <span class="small">(${r.model})</span>` : ''}</th>`;
+      tr.innerHTML = `<th scope="row"><span class="dot" style="--c:${COLOURS[p]}"></span>${p}${r && r.models && r.models.length ? ` <span class="small">(${r.models.join(' + ')})</span>` : ''}</th>`;
       cells.forEach((c, k) => {
         const td = document.createElement('td');
         td.textContent = c;
-        if (k === 2 && r && r.queue_violations > 0) td.className = 'bad';
+        if (k === 2 && r && r.violations > 0) td.className = 'bad';
         tr.appendChild(td);
       });
       return tr;
@@ -321,22 +336,29 @@ async function loadModels(pick) {
   try {
     const list = await api.models();
     ui.models = list.models;
+    ui.firstDefault = list.default;
     const sel = $('model');
     const keep = pick || sel.value;
     // the default first, then the candidates; a candidate picked here is sent by name with
     // this page's plans only, so it changes nothing for anyone else
     const ordered = [...list.models].sort((a, b) => (b.default === true) - (a.default === true));
+    const defaults = Object.entries(list.defaults || {});
+    // no model named: the server prices each scenario present with that scenario's default
+    const layered = document.createElement('option');
+    layered.value = '';
+    layered.textContent = `each scenario's default (${defaults.map(([s, id]) => `${s}: ${id}`).join(', ') || 'none set'})`;
     sel.replaceChildren(
+      layered,
       ...ordered.map((m) => {
         const o = document.createElement('option');
         o.value = m.card.id;
-        const role = m.default ? 'default' : 'candidate';
-        o.textContent = `${m.card.id} (${m.available ? role : `${role}, unavailable`})`;
+        const role = m.default ? `default for ${m.default_for.join(', ')}` : 'candidate';
+        o.textContent = `${m.card.id} [${m.scenarios.join('+')}] (${m.available ? role : `${role}, unavailable`})`;
         return o;
       }),
     );
     $('model-role').textContent = list.default
-      ? `Default for everyone: ${list.default}. Picking a candidate changes only the plans of this page.`
+      ? `Defaults for everyone: ${defaults.map(([s, id]) => `${s} → ${id}`).join(', ')}. Picking one model (a candidate, or one default for every layer) changes only the plans of this page.`
       : 'No default model is set: pick one to plan with hplsv.';
     if (!list.models.length) {
       const o = document.createElement('option');
@@ -353,7 +375,9 @@ async function loadModels(pick) {
 }
 
 function card() {
-  const m = ui.models.find((x) => x.card.id === $('model').value);
+  // with each scenario's default, the card shown is the first default's
+  const id = $('model').value || ui.firstDefault;
+  const m = ui.models.find((x) => x.card.id === id);
   return m ? m.card : null;
 }
 
@@ -494,7 +518,7 @@ function replaceScene(scene, why) {
   ui.selected = null;
   ui.plans = {};
   ui.costMap = null;
-  ui.zone = null;
+  ui.zones = null;
   ui.planErrors = {};
   renderResults();
   store.load(scene, why);
@@ -504,6 +528,41 @@ function replaceScene(scene, why) {
 async function loadPreset(name) {
   try {
     replaceScene(await api.scene(name), 'preset');
+  } catch (e) {
+    showError($('scene-error'), e);
+  }
+}
+
+/** Fills the cost-layer picker from the server's scenarios. */
+async function loadScenarios() {
+  try {
+    const list = await api.scenarios();
+    const sel = $('cost-layer');
+    const train = $('train-scenario');
+    train.replaceChildren();
+    // one legend key per scenario, in its zone colours
+    const key = document.querySelector('.key .swatch.zone')?.parentElement;
+    if (key) {
+      key.replaceWith(
+        ...list.map((s) => {
+          const k = document.createElement('span');
+          k.className = 'key';
+          const [fill, edge] = zoneStyle(s.name);
+          k.innerHTML = `<span class="swatch" style="background:${fill};outline:1px solid ${edge}"></span>${s.name} zone`;
+          return k;
+        }),
+      );
+    }
+    for (const s of list) {
+      const t = document.createElement('option');
+      t.value = s.name;
+      t.textContent = s.name;
+      train.appendChild(t);
+      const o = document.createElement('option');
+      o.value = s.name;
+      o.textContent = `${s.name} only`;
+      sel.appendChild(o);
+    }
   } catch (e) {
     showError($('scene-error'), e);
   }
@@ -624,6 +683,11 @@ function bind() {
     redraw();
     if ($('show-cost').checked) planAll();
   });
+  $('cost-layer').addEventListener('change', () => {
+    const cp = $('cost-planner').value;
+    if (ui.plans[cp] && ui.plans[cp].cost_map) ui.costMap = layerCostMap(ui.plans[cp], $('cost-layer').value);
+    redraw();
+  });
   $('cost-planner').addEventListener('change', () => {
     ui.costMap = null;
     if ($('show-cost').checked) planAll();
@@ -676,7 +740,7 @@ async function main() {
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
     .catch((e) => ($('server-status').textContent = e instanceof ApiError ? `server: ${e.describe()}` : 'server unreachable'));
   await loadModels();
-  const presets = await loadPresetList();
+  const [presets] = await Promise.all([loadPresetList(), loadScenarios()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
   window.hplsv = { store, renderer, ui, planAll };

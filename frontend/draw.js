@@ -12,8 +12,19 @@ export const COLOURS = {
 };
 
 const PERSON = '#6b4f2a';
-const ZONE = 'rgba(230, 80, 40, 0.28)';
-const ZONE_EDGE = 'rgba(200, 60, 20, 0.9)';
+/**
+ * Each scenario's zone colours (fill, edge): one line per scenario. A scenario the page does not
+ * know yet is drawn in grey, so a new server-side scenario still shows.
+ */
+export const ZONE_STYLES = {
+  queue: ['rgba(230, 80, 40, 0.28)', 'rgba(200, 60, 20, 0.9)'],
+  groups: ['rgba(150, 60, 200, 0.25)', 'rgba(110, 40, 170, 0.9)'],
+};
+const ZONE_OTHER = ['rgba(90, 90, 90, 0.22)', 'rgba(60, 60, 60, 0.9)'];
+/** The fill and edge colours of a scenario's zone. */
+export function zoneStyle(scenario) {
+  return ZONE_STYLES[scenario] || ZONE_OTHER;
+}
 
 /** The cost map's colour scale: white (0) through yellow and orange to black (1). */
 const STOPS = [
@@ -129,7 +140,8 @@ export class Renderer {
   }
 
   /**
-   * Draws everything. `view`: { scene, plans: {planner: response}, zone: [cell indices] | null,
+   * Draws everything. `view`: { scene, plans: {planner: response}, zones: [{scenario,
+   * zone_cells}] | null (a plan's `layers`),
    * costMap: {width, height, data} | null, showZone, showCostMap, selected }.
    */
   draw(view) {
@@ -147,7 +159,9 @@ export class Renderer {
     }
     this.drawObstacles(m, cell);
     // over a cost map the zone is an outline only, so the map stays readable
-    if (view.showZone && view.zone) this.drawZone(view.zone, m, !view.showCostMap);
+    if (view.showZone && view.zones) {
+      for (const z of view.zones) this.drawZone(z.zone_cells, m, !view.showCostMap, zoneStyle(z.scenario));
+    }
     if (cell >= 6) this.drawGridLines(m, cell);
     ctx.strokeStyle = '#444';
     ctx.lineWidth = 1;
@@ -190,16 +204,17 @@ export class Renderer {
     }
   }
 
-  drawZone(cells, m, fill) {
+  drawZone(cells, m, fill, [fillColour, edgeColour]) {
+    if (!cells.length) return;
     const ctx = this.ctx;
-    ctx.fillStyle = ZONE;
+    ctx.fillStyle = fillColour;
     for (const k of fill ? cells : []) {
       const [x, y, s] = this.cellRect(k % m.width, Math.floor(k / m.width));
       ctx.fillRect(x, y, s, s);
     }
     // outline: the cell edges between zone and non-zone cells
     const inZone = new Set(cells);
-    ctx.strokeStyle = ZONE_EDGE;
+    ctx.strokeStyle = edgeColour;
     ctx.lineWidth = 1.5;
     ctx.beginPath();
     for (const k of cells) {
@@ -284,6 +299,25 @@ export class Renderer {
     ctx.arc(c.x, c.y, r, 0, 2 * Math.PI);
     ctx.fill();
     this.drawArrow(c, p.yaw, r * 2, PERSON, Math.max(2, r * 0.35));
+    // a walker's velocity: where they will be in 2 s, dashed
+    const vx = p.vx || 0;
+    const vy = p.vy || 0;
+    if (Math.hypot(vx, vy) > 0.05) {
+      const e = this.toCanvas(p.x + 2 * vx, p.y + 2 * vy);
+      ctx.save();
+      ctx.setLineDash([4, 3]);
+      ctx.strokeStyle = PERSON;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.moveTo(c.x, c.y);
+      ctx.lineTo(e.x, e.y);
+      ctx.stroke();
+      ctx.restore();
+      ctx.beginPath();
+      ctx.arc(e.x, e.y, Math.max(2, r * 0.3), 0, 2 * Math.PI);
+      ctx.fillStyle = PERSON;
+      ctx.fill();
+    }
     if (selected) {
       ctx.strokeStyle = '#f0a500';
       ctx.lineWidth = 2;

@@ -167,6 +167,12 @@ pub struct EvalArgs {
     /// Cases per set.
     #[arg(long, default_value_t = 100)]
     pub per_set: usize,
+    /// Only this scenario's sets (default: every scenario's).
+    #[arg(long)]
+    pub scenario: Option<String>,
+    /// Planners to run, comma-separated (default: all four).
+    #[arg(long, value_delimiter = ',', value_parser = parse_planner)]
+    pub planners: Vec<PlannerKind>,
     /// Override hplsv's w.
     #[arg(long)]
     pub w: Option<f64>,
@@ -300,12 +306,24 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 k_thresh: a.k_thresh,
                 ..Default::default()
             };
-            let mut planners = PlannerKind::ALL.to_vec();
+            let mut planners = if a.planners.is_empty() {
+                PlannerKind::ALL.to_vec()
+            } else {
+                a.planners.clone()
+            };
+            if let Some(s) = &a.scenario
+                && crate::scenario::by_name(s).is_none()
+            {
+                return Err(format!(
+                    "unknown scenario {s:?} (there are {})",
+                    crate::scenario::names().join(", ")
+                ));
+            }
             if service.registry().default_model().is_none() && a.model.is_none() {
                 eprintln!("hplsv: no model installed; evaluating astar, proxemic and oracle only");
                 planners.retain(|&p| p != PlannerKind::Hplsv);
             }
-            let sets = crate::learn::eval::sets(a.seed, a.per_set);
+            let sets = crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref());
             let rows = crate::learn::eval::evaluate(
                 &service,
                 &sets,

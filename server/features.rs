@@ -68,6 +68,24 @@ pub const LAYOUT: FeatureLayout = FeatureLayout {
     slots: SLOTS,
 };
 
+/// v2 values per person slot, after the whole v1 row (see [`PeopleEgo::write_v2`]).
+pub const PER_SLOT_V2: usize = 9;
+
+/// `people-ego` v2: v1, then each slot's velocity and where the agent stands in that person's
+/// own frame. For people walking by and talking groups: both norms lie ahead of a person (their
+/// path, the o-space they face), and "ahead of whom" is a rotation by each person's heading that
+/// a small network only approximates from the ego-frame positions and facings.
+pub const LAYOUT_V2: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 2,
+    dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2,
+    slots: SLOTS,
+};
+
+/// Speeds (m/s) above which a person's own frame follows their velocity, not their facing:
+/// the same threshold the scenarios use for who is walking.
+const MOVING_MPS: f64 = crate::scenario::STANDING_MAX_SPEED;
+
 /// One person as the features see them: ordered by distance from the goal, with the nearest
 /// point among the goal and the people before them in that order (their predecessor).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +98,11 @@ struct Seen {
     gap: f64,
     /// Position in the order by distance from the goal (0 = nearest the goal).
     rank: usize,
+    /// Velocity, m/s, world frame.
+    vel: Vec2,
+    /// Unit vector of the person's own frame's x axis: their velocity's direction when they
+    /// walk, else their facing.
+    heading: Vec2,
 }
 
 /// A scene read for features: the goal and the people, prepared once per scene so that each row
@@ -110,7 +133,14 @@ impl PeopleEgo {
         // scene
         order.sort_by_key(|&(d, k, _, _)| ((d / TIE_M).round() as i64, k));
         let mut seen: Vec<Seen> = Vec::with_capacity(order.len());
-        for (rank, &(d_goal, _, pos, yaw)) in order.iter().enumerate() {
+        for (rank, &(d_goal, k, pos, yaw)) in order.iter().enumerate() {
+            let vel = people[k].velocity();
+            let facing = Vec2::new(yaw.cos(), yaw.sin());
+            let heading = if vel.norm() > MOVING_MPS {
+                vel.normalize()
+            } else {
+                facing
+            };
             // the nearest of the goal and everybody nearer the goal; ties to the goal, then to
             // the person nearer the goal, so the result does not depend on the scene's order
             let (mut pred, mut gap) = (goal, d_goal);
@@ -122,10 +152,12 @@ impl PeopleEgo {
             }
             seen.push(Seen {
                 pos,
-                facing: Vec2::new(yaw.cos(), yaw.sin()),
+                facing,
                 pred,
                 gap,
                 rank,
+                vel,
+                heading,
             });
         }
         let u = match seen.first() {
@@ -157,6 +189,52 @@ impl PeopleEgo {
     /// neighbouring cell's centre, r on an axis heading and r√2 on a diagonal.
     pub fn write(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         debug_assert_eq!(out.len(), LAYOUT.dim);
+        self.write_v1(pos, yaw, resolution, out);
+    }
+
+    /// Writes the `people-ego` v2 row: the v1 row, then per slot (the same people in the same
+    /// slots) `[vx, vy in the agent's frame, speed, then the agent's, the forward landing
+    /// point's and the backward one's position in the person's own frame (x along their
+    /// velocity when they walk, else along their facing; y to their left), each clamped to
+    /// ±CLIP_M]`; absent slots all zero.
+    pub fn write_v2(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT_V2.dim);
+        let (v1, extra) = out.split_at_mut(LAYOUT.dim);
+        let slots = self.write_v1(pos, yaw, resolution, v1);
+        extra.fill(0.0);
+        let (s, c) = yaw.sin_cos();
+        let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
+        let step = resolution / c.abs().max(s.abs());
+        let fwd = pos + Vec2::new(c, s) * step;
+        let bwd = pos - Vec2::new(c, s) * step;
+        let clamp = |v: f64| v.clamp(-CLIP_M, CLIP_M) as f32;
+        for (slot, p) in slots.iter().enumerate() {
+            let Some(p) = p.map(|k| &self.seen[k]) else {
+                continue;
+            };
+            let o = slot * PER_SLOT_V2;
+            let v = to_ego(p.vel);
+            extra[o] = v.x as f32;
+            extra[o + 1] = v.y as f32;
+            extra[o + 2] = p.vel.norm() as f32;
+            let (hx, hy) = (p.heading.x, p.heading.y);
+            for (k, q) in [pos, fwd, bwd].into_iter().enumerate() {
+                let d = q - p.pos;
+                extra[o + 3 + 2 * k] = clamp(hx * d.x + hy * d.y);
+                extra[o + 4 + 2 * k] = clamp(-hy * d.x + hx * d.y);
+            }
+        }
+    }
+
+    /// Writes the v1 row and returns which person (index into `seen`) is in each slot.
+    fn write_v1(
+        &self,
+        pos: Vec2,
+        yaw: f64,
+        resolution: f64,
+        out: &mut [f32],
+    ) -> [Option<usize>; SLOTS] {
+        let mut slots = [None; SLOTS];
         out.fill(0.0);
         let (s, c) = yaw.sin_cos();
         let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
@@ -242,6 +320,7 @@ impl PeopleEgo {
         };
         for (slot, p) in self.seen.iter().take(GOAL_SLOTS).enumerate() {
             write_slot(slot, p);
+            slots[slot] = Some(slot);
         }
         // the agent-nearest of the rest, nearest first (ties to the one nearer the goal)
         let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
@@ -260,8 +339,10 @@ impl PeopleEgo {
         for (slot, &(_, k)) in near.iter().enumerate() {
             if let Some(p) = rest.get(k) {
                 write_slot(GOAL_SLOTS + slot, p);
+                slots[GOAL_SLOTS + slot] = Some(GOAL_SLOTS + k);
             }
         }
+        slots
     }
 
     /// The world box that holds the goal and every person.
@@ -316,13 +397,30 @@ pub fn feature_scale() -> Vec<f32> {
     s
 }
 
+/// The training scale of the v2 layout: v1's, then the velocities as they are and the
+/// person-frame positions × 0.5 (metres near a person matter, far ones are clamped).
+pub fn feature_scale_v2() -> Vec<f32> {
+    let mut s = feature_scale();
+    s.resize(LAYOUT_V2.dim, 1.0);
+    for slot in 0..SLOTS {
+        let o = LAYOUT.dim + slot * PER_SLOT_V2;
+        s[o + 3..o + 9].fill(0.5);
+    }
+    s
+}
+
 /// The feature layouts this build computes, as a model card names them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Layout {
-    /// `people-ego` v1: the agent, the resolution, the goal and the people. Learned models use it.
+    /// `people-ego` v1: the agent, the resolution, the goal and the people's poses. The queue
+    /// model reads it.
     #[default]
     #[serde(rename = "people-ego")]
     PeopleEgo,
+    /// `people-ego` v2: v1 plus the people's velocities and the agent in each person's frame.
+    /// The group, walker and mixed models read it.
+    #[serde(rename = "people-ego-v2")]
+    PeopleEgoV2,
     /// `queue-ego` v5: reads the queue zone's own edges (`server/scenario/queue.rs`). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
@@ -333,14 +431,23 @@ impl Layout {
     pub fn spec(self) -> FeatureLayout {
         match self {
             Layout::PeopleEgo => LAYOUT,
+            Layout::PeopleEgoV2 => LAYOUT_V2,
             Layout::QueueZone => crate::scenario::queue::LAYOUT,
         }
     }
 
-    pub fn by_name(name: &str) -> Option<Layout> {
+    /// The layout of a card's name and version.
+    pub fn find(name: &str, version: u32) -> Option<Layout> {
+        [Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::QueueZone]
+            .into_iter()
+            .find(|l| l.spec().name == name && l.spec().version == version)
+    }
+
+    /// Whether any layout of this build has that name (of whatever version).
+    pub fn known_name(name: &str) -> bool {
         [Layout::PeopleEgo, Layout::QueueZone]
             .into_iter()
-            .find(|l| l.spec().name == name)
+            .any(|l| l.spec().name == name)
     }
 
     /// Whether the layout reads a scenario's zone (the ablation), not only what a robot sees.

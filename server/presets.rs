@@ -1,6 +1,7 @@
-//! Named example scenes in the API's own format (the page's presets, `GET /v1/scenes`): the
-//! paper's demo, the demo rotated, the 100×100 map, a 0.2 m continuous scene and a walled room.
-//! Built by the same scene builders as training and evaluation.
+//! Named example scenes in the API's own format (the page's presets, `GET /v1/scenes`): every
+//! scenario's own, and the queue's — the paper's demo, the demo rotated, the 100×100 map, a
+//! 0.2 m continuous scene and a walled room. Built by the same scene builders as training and
+//! evaluation.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -9,6 +10,7 @@ use utoipa::ToSchema;
 
 use crate::grid::Vec2;
 use crate::learn::scenes::{demo_scene, queue_scene, walled_room};
+use crate::scenario::Preset;
 use crate::scene::{Pose, Scene};
 
 /// A preset's name and what it shows.
@@ -23,54 +25,66 @@ pub struct PresetInfo {
     /// What the scene shows.
     #[schema(example = "Two people queue above the goal at 1 m cells.")]
     pub description: &'static str,
+    /// The scenario whose norm the scene shows.
+    #[schema(example = "queue")]
+    pub scenario: &'static str,
 }
 
-const PRESETS: [(PresetInfo, fn() -> Scene); 5] = [
-    (
-        PresetInfo {
+/// The queue's example scenes.
+pub fn queue_presets() -> Vec<Preset> {
+    vec![
+        Preset {
             name: "demo",
             title: "The paper's 30×30 demo",
             description: "Two people queue above the goal at 1 m cells, as in the paper's Figure 1; the start is at the top left, where the shortest path cuts the queue.",
+            build: demo,
         },
-        demo,
-    ),
-    (
-        PresetInfo {
+        Preset {
             name: "demo-rotated",
             title: "The demo, rotated",
             description: "The demo queue turned by 135°: the queue stands down and to the left of the goal, its entry slot opens to the top right.",
+            build: rotated_demo,
         },
-        rotated_demo,
-    ),
-    (
-        PresetInfo {
+        Preset {
             name: "map-100",
             title: "100×100 map",
             description: "The demo queue in the middle of a 100×100 map at 1 m, as in the paper's Figure 2a, with the start far beyond its end.",
+            build: map_100,
         },
-        map_100,
-    ),
-    (
-        PresetInfo {
+        Preset {
             name: "continuous",
             title: "0.2 m continuous scene",
             description: "Four people queueing diagonally with uneven spacing in a 6.4 m window at 0.2 m cells.",
+            build: continuous,
         },
-        continuous,
-    ),
-    (
-        PresetInfo {
+        Preset {
             name: "walled-room",
             title: "Walled room",
             description: "An 8×6 m room at 0.2 m cells with a door on the left; the queue stands along the bottom wall.",
+            build: room,
         },
-        room,
-    ),
-];
+    ]
+}
+
+/// Every preset with its scenario, scenario by scenario in layer order.
+fn all() -> Vec<(&'static str, Preset)> {
+    crate::scenario::all()
+        .iter()
+        .flat_map(|s| s.presets().into_iter().map(move |p| (s.name(), p)))
+        .collect()
+}
 
 /// Every preset, in the page's order.
 pub fn list() -> Vec<PresetInfo> {
-    PRESETS.iter().map(|(info, _)| info.clone()).collect()
+    all()
+        .into_iter()
+        .map(|(scenario, p)| PresetInfo {
+            name: p.name,
+            title: p.title,
+            description: p.description,
+            scenario,
+        })
+        .collect()
 }
 
 fn demo() -> Scene {
@@ -154,8 +168,8 @@ fn room() -> Scene {
 
 /// The preset scene of that name.
 pub fn scene(name: &str) -> Option<Scene> {
-    PRESETS
-        .iter()
-        .find(|(info, _)| info.name == name)
-        .map(|(_, build)| build())
+    all()
+        .into_iter()
+        .find(|(_, p)| p.name == name)
+        .map(|(_, p)| (p.build)())
 }

@@ -75,7 +75,10 @@ pub struct Goal {
     pub yaw: Option<f64>,
 }
 
-/// A person: position and the direction they face.
+/// Largest |velocity component| of a person, m/s: faster than anyone runs indoors.
+pub const MAX_SPEED_MPS: f64 = 10.0;
+
+/// A person: position, the direction they face and, optionally, their velocity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.57, "id": "p1"}))]
@@ -89,10 +92,48 @@ pub struct Person {
     /// The direction the person faces, radians counter-clockwise from +x.
     #[schema(example = 1.57, minimum = -100.0, maximum = 100.0)]
     pub yaw: f64,
+    /// Velocity along x, m/s, map frame (a tracker's estimate). Default 0: standing.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    #[schema(example = 0.0, minimum = -10.0, maximum = 10.0)]
+    pub vx: f64,
+    /// Velocity along y, m/s, map frame. Default 0: standing.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    #[schema(example = 0.0, minimum = -10.0, maximum = 10.0)]
+    pub vy: f64,
     /// Optional caller-chosen identifier, echoed back in nothing but kept for the caller's bookkeeping.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(example = "p1", max_length = 128)]
     pub id: Option<String>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Person {
+    /// A person standing at (x, y) facing `yaw`.
+    pub fn at(x: f64, y: f64, yaw: f64) -> Person {
+        Person {
+            x,
+            y,
+            yaw,
+            vx: 0.0,
+            vy: 0.0,
+            id: None,
+        }
+    }
+
+    pub fn position(&self) -> crate::grid::Vec2 {
+        crate::grid::Vec2::new(self.x, self.y)
+    }
+
+    pub fn velocity(&self) -> crate::grid::Vec2 {
+        crate::grid::Vec2::new(self.vx, self.vy)
+    }
+
+    pub fn speed(&self) -> f64 {
+        self.vx.hypot(self.vy)
+    }
 }
 
 /// Occupancy map, laid out as ROS nav_msgs/OccupancyGrid.
@@ -315,6 +356,8 @@ impl SceneRef<'_> {
             coord(&format!("people[{k}].x"), p.x)?;
             coord(&format!("people[{k}].y"), p.y)?;
             yaw(&format!("people[{k}].yaw"), p.yaw)?;
+            within(&format!("people[{k}].vx"), p.vx, MAX_SPEED_MPS, "m/s")?;
+            within(&format!("people[{k}].vy"), p.vy, MAX_SPEED_MPS, "m/s")?;
             if p.id.as_ref().is_some_and(|id| id.len() > MAX_ID_BYTES) {
                 return Err(SceneError::new(
                     format!("people[{k}].id"),

@@ -92,11 +92,11 @@ async fn plan_ok() {
     assert_eq!(v["found"], true);
     assert_eq!(v["reason"], "reached");
     assert_eq!(v["planner"], "oracle");
-    assert_eq!(v["queue_violations"], 0);
+    assert_eq!(v["violations"], 0);
     assert_eq!(v["path"][0], json!({"x": 2.5, "y": 2.5, "yaw": 0.0}));
     assert!(v["length_m"].as_f64().unwrap() > 18.0);
     assert!(v.get("cost_map").is_none());
-    assert_eq!(v["queue"]["members"], json!([0, 1]));
+    assert_eq!(v["layers"][0]["members"], json!([0, 1]));
 }
 
 #[tokio::test]
@@ -278,7 +278,16 @@ async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
         (|b| b["map"]["origin"]["yaw"] = json!(0.5), "map.origin.yaw"),
         (|b| b["start"]["theta"] = json!(0), "start.theta"),
         (|b| b["goal"]["z"] = json!(0), "goal.z"),
-        (|b| b["people"][0]["vx"] = json!(0), "people[0].vx"),
+        (|b| b["people"][0]["vz"] = json!(0), "people[0].vz"),
+        (|b| b["people"][0]["vx"] = json!(50), "people[0].vx"),
+        (
+            |b| b["params"]["layers"] = json!(["queue", "crowds"]),
+            "params.layers[1]",
+        ),
+        (
+            |b| b["params"]["groups"] = json!({"stirde": 1}),
+            "params.groups",
+        ),
         (|b| b["params"]["wieght"] = json!(1), "params.wieght"),
         (
             |b| b["params"]["person_radius"] = json!(1e154),
@@ -290,7 +299,10 @@ async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
             |b| b["params"]["turn_cost"] = json!(1e300),
             "params.turn_cost",
         ),
-        (|b| b["params"]["margin"] = json!(1e9), "params.margin"),
+        (
+            |b| b["params"]["queue"] = json!({"margin": 1e9}),
+            "params.queue.margin",
+        ),
         (
             |b| b["params"]["proxemic_amplitude"] = json!(3),
             "params.proxemic_amplitude",
@@ -490,7 +502,9 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
             "demo-rotated",
             "map-100",
             "continuous",
-            "walled-room"
+            "walled-room",
+            "group-circle",
+            "lobby"
         ]
     );
     for name in names {
@@ -514,16 +528,14 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
         let (_, _, o) = post_plan(plain_app(), oracle).await;
         assert_eq!(a["found"], true, "{name}");
         assert_eq!(o["found"], true, "{name}");
-        assert!(
-            a["queue_violations"].as_u64().unwrap() > 0,
-            "{name}: astar cuts"
-        );
-        assert_eq!(o["queue_violations"], 0, "{name}: the oracle does not");
-        // the zone cells are the cells the violations count
-        let zone: Vec<u64> = o["queue"]["zone_cells"]
+        assert!(a["violations"].as_u64().unwrap() > 0, "{name}: astar cuts");
+        assert_eq!(o["violations"], 0, "{name}: the oracle does not");
+        // the zone cells (of every layer) are the cells the violations count
+        let zone: Vec<u64> = o["layers"]
             .as_array()
             .unwrap()
             .iter()
+            .flat_map(|l| l["zone_cells"].as_array().unwrap())
             .map(|c| c.as_u64().unwrap())
             .collect();
         assert!(!zone.is_empty(), "{name}");
@@ -539,11 +551,7 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
                 zone.contains(&(i + j * w))
             })
             .count();
-        assert_eq!(
-            on_zone as u64,
-            a["queue_violations"].as_u64().unwrap(),
-            "{name}"
-        );
+        assert_eq!(on_zone as u64, a["violations"].as_u64().unwrap(), "{name}");
     }
     let (s, ct, v) = call(plain_app(), "GET", "/v1/scenes/nope", None, None).await;
     assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);

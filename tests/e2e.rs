@@ -124,10 +124,10 @@ fn real_server_plans_reports_errors_and_stops_on_sigterm() {
         assert_eq!(ct, "application/json");
         assert_eq!(v["found"], true);
         if planner == "astar" {
-            assert!(v["queue_violations"].as_u64().unwrap() > 0);
+            assert!(v["violations"].as_u64().unwrap() > 0);
         }
         if planner == "oracle" {
-            assert_eq!(v["queue_violations"], 0);
+            assert_eq!(v["violations"], 0);
         }
     }
 

@@ -9,12 +9,7 @@ use hplsv::scene::Person;
 use proptest::prelude::*;
 
 fn person(x: f64, y: f64, yaw: f64) -> Person {
-    Person {
-        x,
-        y,
-        yaw,
-        id: None,
-    }
+    Person::at(x, y, yaw)
 }
 
 fn row(seen: &PeopleEgo, pos: Vec2, yaw: f64, r: f64) -> Vec<f32> {
@@ -198,18 +193,17 @@ proptest! {
         ax in -6.0..6.0f64, ay in -6.0..6.0f64, h in 0usize..8,
         margin in 0.3..1.5f64, half in 0.1..0.8f64, link in 0.5..4.0f64,
     ) {
-        use hplsv::scenario::{self, ScenarioParams};
+        use hplsv::scenario::queue::{Queue, QueueParams as ScenarioParams};
         let ps: Vec<Person> = people.iter().map(|&(x, y, yaw)| person(x, y, yaw)).collect();
         let goal = Vec2::new(0.3, -0.2);
         let geo = hplsv::grid::Geometry {
             width: 100, height: 100, resolution: 0.2, origin: Vec2::new(-10.0, -10.0),
         };
-        let queue = scenario::by_name("queue").unwrap();
         let pos = Vec2::new(ax, ay);
         let yaw = h as f64 * FRAC_PI_4;
         // what the planner and the trainer write for a learned model, next to each zone
         let write = |sp: &ScenarioParams| {
-            let _zone = queue.analyse(goal, &ps, &geo, sp);
+            let _zone = Queue::new(goal, &ps, geo.resolution, sp);
             row(&PeopleEgo::new(goal, &ps), pos, yaw, 0.2)
         };
         let a = write(&ScenarioParams::default());
@@ -229,7 +223,7 @@ proptest! {
 /// the guard above is a real test: it would fail on `queue-ego` v5.
 #[test]
 fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
-    use hplsv::scenario::{self, ScenarioParams};
+    use hplsv::scenario::queue::{Queue, QueueParams as ScenarioParams};
     let people = [person(0.0, 1.0, FRAC_PI_2), person(0.0, 2.0, FRAC_PI_2)];
     let goal = Vec2::zeros();
     let geo = hplsv::grid::Geometry {
@@ -238,9 +232,8 @@ fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
         resolution: 0.2,
         origin: Vec2::new(-5.0, -5.0),
     };
-    let queue = scenario::by_name("queue").unwrap();
     let v5 = |sp: &ScenarioParams| {
-        let zone = queue.analyse(goal, &people, &geo, sp);
+        let zone = Queue::new(goal, &people, geo.resolution, sp);
         let mut out = vec![0.0f32; hplsv::scenario::queue::LAYOUT.dim];
         zone.zone_features(Vec2::new(1.0, 0.5), 0.0, 0.2, &mut out);
         out

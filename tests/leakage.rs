@@ -1,6 +1,6 @@
 //! Leakage guard (b), over HTTP: the default model's plans do not follow the queue zone's
 //! parameters. A request that changes only `margin`, `entry_half_width` and `link_distance`
-//! changes what the zone counts (`queue_violations`, `queue.zone_cells`), never hplsv's path or
+//! changes what the zone counts (`violations`, `queue.zone_cells`), never hplsv's path or
 //! its social cost. The zone-reading ablation fails the same check, so the check can fail.
 
 mod common;
@@ -58,7 +58,8 @@ fn requests(model: Option<&str>) -> Vec<Value> {
 }
 
 fn with_zone(mut r: Value, margin: f64, half: f64, link: f64) -> Value {
-    r["params"] = json!({"margin": margin, "entry_half_width": half, "link_distance": link});
+    r["params"] =
+        json!({"queue": {"margin": margin, "entry_half_width": half, "link_distance": link}});
     r
 }
 
@@ -75,8 +76,8 @@ async fn changes(app: &axum::Router, model: Option<&str>) -> (usize, usize) {
             if other["path"] != base["path"] || other["social_cost"] != base["social_cost"] {
                 moved += 1;
             }
-            if other["queue_violations"] != base["queue_violations"]
-                || other["queue"]["zone_cells"] != base["queue"]["zone_cells"]
+            if other["violations"] != base["violations"]
+                || other["layers"][0]["zone_cells"] != base["layers"][0]["zone_cells"]
             {
                 counted += 1;
             }

@@ -8,8 +8,9 @@ use common::{HALF_PI, demo_scene};
 use hplsv::grid::{Geometry, Vec2};
 use hplsv::model::{ModelRegistry, Runtime};
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+use hplsv::scenario::SocialScene;
+use hplsv::scenario::queue::QueueParams as ScenarioParams;
 use hplsv::scenario::queue::{self, Queue, QueueZone, queue_chain};
-use hplsv::scenario::{ScenarioParams, SocialScene};
 use hplsv::scene::Person;
 
 fn service() -> PlanService {
@@ -134,10 +135,7 @@ fn oracle_never_enters_the_zone_from_any_free_start_on_the_demo() {
             }
             let r = plan(&svc, (c.x, c.y), PlannerKind::Oracle);
             assert!(r.found, "no path from ({i}, {j})");
-            assert_eq!(
-                r.queue_violations, 0,
-                "oracle cut the queue from ({i}, {j})"
-            );
+            assert_eq!(r.violations, 0, "oracle cut the queue from ({i}, {j})");
             let last = r.path.last().unwrap();
             assert_eq!((last.x, last.y), (15.5, 15.5));
             starts += 1;
@@ -159,17 +157,17 @@ fn astar_cuts_the_queue_from_above_and_beside() {
         let r = plan(&svc, start, PlannerKind::Astar);
         assert!(r.found);
         assert!(
-            r.queue_violations > 0,
+            r.violations > 0,
             "astar from {start:?} did not cut: {:?}",
             r.path
         );
         let o = plan(&svc, start, PlannerKind::Oracle);
-        assert_eq!(o.queue_violations, 0);
+        assert_eq!(o.violations, 0);
         assert!(o.length_m > r.length_m, "the detour is longer than the cut");
     }
     // from below, everyone walks straight in through the slot
     let r = plan(&svc, (15.5, 5.5), PlannerKind::Astar);
-    assert_eq!(r.queue_violations, 0);
+    assert_eq!(r.violations, 0);
 }
 
 #[test]
@@ -179,12 +177,16 @@ fn features_are_ego_centric() {
             x: 2.0,
             y: 1.0,
             yaw: HALF_PI,
+            vx: 0.0,
+            vy: 0.0,
             id: None,
         },
         Person {
             x: 2.0,
             y: 2.0,
             yaw: HALF_PI,
+            vx: 0.0,
+            vy: 0.0,
             id: None,
         },
     ];
@@ -268,6 +270,8 @@ fn features_are_ego_centric() {
                 x: r.x,
                 y: r.y,
                 yaw: p.yaw + HALF_PI,
+                vx: 0.0,
+                vy: 0.0,
                 id: None,
             }
         })

@@ -49,9 +49,11 @@ fn params() -> impl Strategy<Value = Value> {
         "k_s",
         "turn_cost",
         "person_radius",
-        "link_distance",
-        "margin",
-        "entry_half_width",
+        "queue.link_distance",
+        "queue.margin",
+        "queue.entry_half_width",
+        "groups.stride",
+        "groups.pair_distance",
         "proxemic_amplitude",
         "proxemic_covariance",
         "proxemic_cutoff",
@@ -65,7 +67,16 @@ fn params() -> impl Strategy<Value = Value> {
         .prop_map(move |(kv, exp, ms)| {
             let mut p = serde_json::Map::new();
             for (k, v) in kv {
-                p.insert(names[k].into(), json!(v));
+                // a scenario's knobs are the object params.<scenario>
+                match names[k].split_once('.') {
+                    Some((sc, field)) => {
+                        let o = p.entry(sc).or_insert_with(|| json!({}));
+                        o[field] = json!(v);
+                    }
+                    None => {
+                        p.insert(names[k].into(), json!(v));
+                    }
+                }
             }
             if let Some(e) = exp {
                 p.insert("max_expansions".into(), json!(e));

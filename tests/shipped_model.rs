@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use hplsv::features::Layout;
-use hplsv::learn::eval::{NO_QUEUE_SET, evaluate, sets};
+use hplsv::learn::eval::{NO_QUEUE_SET, evaluate, queue_sets};
 use hplsv::model::ModelRegistry;
 use hplsv::planner::{Limits, PlanService, PlannerKind};
 
@@ -92,7 +92,7 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
     let per_set = 50;
     let rows = evaluate(
         &svc,
-        &sets(UNSEEN_SEED, per_set),
+        &queue_sets(UNSEEN_SEED, per_set),
         &[PlannerKind::Astar, PlannerKind::Oracle, PlannerKind::Hplsv],
         None,
         &Default::default(),

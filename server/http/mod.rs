@@ -7,6 +7,7 @@ pub mod health;
 pub mod models;
 pub mod openapi;
 pub mod plan;
+pub mod scenarios;
 pub mod scenes;
 pub mod serve;
 pub mod train;
@@ -114,6 +115,7 @@ pub fn api_router() -> OpenApiRouter<AppState> {
         .merge(plan::router())
         .merge(models::router())
         .merge(scenes::router())
+        .merge(scenarios::router())
         .merge(train::router())
         .merge(health::router())
 }
@@ -133,7 +135,8 @@ async fn method_not_allowed() -> ApiError {
 
 /// The whole application: API, OpenAPI document, static page, fallbacks and layers.
 pub fn app(state: AppState) -> Router {
-    let (router, doc) = api_router().split_for_parts();
+    let (router, mut doc) = api_router().split_for_parts();
+    openapi::add_scenario_params(&mut doc);
     let doc = Arc::new(doc);
     let mut router = router
         .route(

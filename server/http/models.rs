@@ -28,10 +28,16 @@ pub struct ModelInfo {
     /// Whether planner hplsv can use the model now (false while ONNX Runtime is unavailable).
     #[schema(example = true)]
     pub available: bool,
-    /// Whether this is the default model, used when a plan names none; the others are
-    /// candidates, used only by requests that name them.
+    /// Whether this is a default model, used when a plan names none (for the scenarios in
+    /// `default_for`); the others are candidates, used only by requests that name them.
     #[schema(example = true)]
     pub default: bool,
+    /// The scenarios this model is the default of.
+    #[schema(example = json!(["queue"]))]
+    pub default_for: Vec<String>,
+    /// The scenarios the model prices (its card's `scenario`, split at `+`).
+    #[schema(example = json!(["queue"]))]
+    pub scenarios: Vec<String>,
     /// SHA-256 of the ONNX file as loaded, hex.
     #[schema(example = "e4b2f66673f069f2ac0c774d51d2e838452a4e147034414f8570cb4a7f06394e")]
     pub sha256: String,
@@ -52,9 +58,13 @@ pub struct DefaultModel {
 /// The installed models.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModelList {
-    /// The default model's id, if one is set.
+    /// The first default model's id (the default of scenes where no scenario is present), if
+    /// one is set.
     #[schema(example = "queue-v8")]
     pub default: Option<String>,
+    /// Each scenario's default model: hplsv prices each scenario present in a scene with it.
+    #[schema(example = json!({"queue": "queue-v8", "groups": "groups-v1"}))]
+    pub defaults: std::collections::BTreeMap<String, String>,
     /// Accepted models, by id.
     #[schema(example = json!([]))]
     pub models: Vec<ModelInfo>,
@@ -64,9 +74,17 @@ pub struct ModelList {
 }
 
 fn info(reg: &ModelRegistry, m: &Model) -> ModelInfo {
+    let default_for: Vec<String> = reg
+        .defaults_by_scenario()
+        .into_iter()
+        .filter(|(_, id)| *id == m.card.id)
+        .map(|(s, _)| s)
+        .collect();
     ModelInfo {
         available: m.is_available(),
-        default: reg.default_id().as_deref() == Some(m.card.id.as_str()),
+        default: reg.default_ids().contains(&m.card.id),
+        default_for,
+        scenarios: m.card.scenarios().iter().map(|s| s.to_string()).collect(),
         sha256: m.sha256.clone(),
         card: m.card.clone(),
     }
@@ -96,6 +114,7 @@ async fn list_models(State(st): State<AppState>) -> Json<ModelList> {
     let reg = st.planner.registry();
     Json(ModelList {
         default: reg.default_id(),
+        defaults: reg.defaults_by_scenario(),
         models: reg.list().iter().map(|m| info(reg, m)).collect(),
         refused: reg.refused(),
     })

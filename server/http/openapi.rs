@@ -46,7 +46,39 @@ pub fn base() -> utoipa::openapi::OpenApi {
 
 /// The full generated document, as committed under `openapi/`.
 pub fn document() -> utoipa::openapi::OpenApi {
-    super::api_router().split_for_parts().1
+    let mut doc = super::api_router().split_for_parts().1;
+    add_scenario_params(&mut doc);
+    doc
+}
+
+/// `PlanParams` collects each scenario's `params.<name>` in a map, so that unknown fields are
+/// refused by name; the document gives each registered scenario's own typed schema there and
+/// no other field.
+pub fn add_scenario_params(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::schema::{AdditionalProperties, Schema};
+    use utoipa::openapi::{Ref, RefOr};
+    let Some(components) = doc.components.as_mut() else {
+        return;
+    };
+    for s in crate::scenario::all() {
+        let name = format!("{}Params", scenario_type_name(s.name()));
+        components.schemas.insert(name.clone(), s.params_schema());
+        if let Some(RefOr::T(Schema::Object(o))) = components.schemas.get_mut("PlanParams") {
+            o.properties.insert(
+                s.name().to_string(),
+                RefOr::Ref(Ref::from_schema_name(name.clone())),
+            );
+            o.additional_properties = Some(Box::new(AdditionalProperties::FreeForm(false)));
+        }
+    }
+}
+
+/// `queue` → `Queue`: the component name of a scenario's parameters.
+fn scenario_type_name(name: &str) -> String {
+    let mut c = name.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
 }
 
 /// The document as pretty JSON with a trailing newline, exactly as committed.

@@ -33,7 +33,8 @@ pub fn router() -> OpenApiRouter<AppState> {
 #[serde(deny_unknown_fields)]
 #[schema(example = json!({"scenario": "queue", "seed": 3, "config": {"steps": 20000}}))]
 pub struct TrainRequest {
-    /// The social scenario to train; `queue` is the one there is.
+    /// The social scenario to train (see `GET /v1/scenarios`), or several joined by `+` for one
+    /// model of several norms, e.g. `queue+groups`.
     #[schema(example = "queue")]
     pub scenario: String,
     /// Seed of the run (overrides `config.seed`); the same config and seed give the same model.
@@ -42,7 +43,7 @@ pub struct TrainRequest {
     pub seed: Option<u64>,
     /// Overrides of the training config (the fields of `models/*.toml`: `steps`, `ensemble`,
     /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
-    /// fields are a 422. Without `id`, the model is named `queue-<job id>`.
+    /// fields are a 422. Without `id`, the model is named `<scenario>-<job id>`.
     #[serde(default)]
     #[schema(schema_with = config_schema)]
     pub config: Option<serde_json::Value>,
@@ -90,23 +91,41 @@ fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
 /// The config a request asks for: defaults, then the request's overrides, checked against
 /// what any config may be and then against this server's caps.
 pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, bool), ApiError> {
-    if req.scenario != crate::scenario::queue::NAME {
+    // one scenario, or several joined by `+` (one model of several norms)
+    let scenarios: Vec<String> = req.scenario.split('+').map(str::to_string).collect();
+    if let Some(bad) = scenarios
+        .iter()
+        .find(|s| crate::scenario::by_name(s).is_none())
+    {
         return Err(ApiError::invalid(
             "scenario",
             format!(
-                "unknown scenario {:?}; the one there is is \"queue\"",
-                req.scenario
+                "unknown scenario {bad:?}; there are {} (several may be joined by +)",
+                crate::scenario::names().join(", ")
             ),
         ));
     }
-    let mut base =
-        serde_json::to_value(TrainConfig::default()).expect("the default config serialises");
+    let mut default = TrainConfig {
+        scenarios,
+        ..TrainConfig::default()
+    };
+    // the queue model reads poses only; every other norm needs the people's velocities too
+    if default.scenarios != [crate::scenario::queue::NAME] {
+        default.features = crate::features::Layout::PeopleEgoV2;
+    }
+    let mut base = serde_json::to_value(default).expect("the default config serialises");
     let mut id_given = false;
     if let Some(over) = &req.config {
         if !over.is_object() {
             return Err(ApiError::invalid("config", "config: must be an object"));
         }
         id_given = over.get("id").is_some();
+        if over.get("scenarios").is_some() {
+            return Err(ApiError::invalid(
+                "config.scenarios",
+                "config.scenarios: name the scenarios in `scenario` (joined by + for several)",
+            ));
+        }
         merge(&mut base, over.clone());
     }
     let mut cfg: TrainConfig = serde_path_to_error::deserialize(base).map_err(|e| {
@@ -289,7 +308,7 @@ async fn job_events(
 fn config_schema() -> utoipa::openapi::Object {
     utoipa::openapi::ObjectBuilder::new()
         .description(Some(
-            "Overrides of the training config (the fields of models/*.toml: features (people-ego only over HTTP), steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named queue-<job id>.",
+            "Overrides of the training config (the fields of models/*.toml: features (people-ego or people-ego-v2 over HTTP; v2 by default for any scenario but the queue), scenarios, steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.",
         ))
         .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
         .build()

@@ -9,7 +9,7 @@ use crate::features::{Layout, PeopleEgo};
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{Action, Lattice, State, heading_of, yaw_of};
 use crate::scenario::queue::Queue;
-use crate::scenario::{ScenarioParams, SocialScene};
+use crate::scenario::{Layers, SceneInput, SocialScene};
 use crate::scene::{DEFAULT_PERSON_RADIUS, Scene, SceneError};
 use crate::social::violates_at;
 
@@ -37,12 +37,13 @@ impl Default for Rewards {
     }
 }
 
-/// A scene made ready for episodes: its grid, queue and zone cells.
-#[derive(Debug, Clone)]
+/// A scene made ready for episodes: its grid, the layers its reward reads and their zone cells.
+#[derive(Clone)]
 pub struct EnvScene {
     pub scene: Scene,
     pub grid: Grid,
-    pub queue: Queue,
+    /// The scenarios whose zones are the reward's virtual obstacles.
+    pub layers: std::sync::Arc<Layers>,
     /// The goal and the people as the features read them.
     pub people: PeopleEgo,
     pub goal: Vec2,
@@ -51,34 +52,63 @@ pub struct EnvScene {
     pub zone: Vec<bool>,
 }
 
+impl std::fmt::Debug for EnvScene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EnvScene")
+            .field("scene", &self.scene)
+            .field("layers", &self.layer_names())
+            .finish_non_exhaustive()
+    }
+}
+
 impl EnvScene {
+    /// The scene with the queue's layer alone (the paper's scenario).
     pub fn new(scene: Scene) -> Result<EnvScene, SceneError> {
+        EnvScene::with_layers(scene, &[crate::scenario::queue::NAME])
+    }
+
+    /// The scene with the named scenarios' layers, each at its defaults.
+    pub fn with_layers(scene: Scene, layers: &[&str]) -> Result<EnvScene, SceneError> {
         scene.validate_numbers()?;
         let grid = Grid::build(scene.view(), DEFAULT_PERSON_RADIUS)?;
         let geo = grid.geometry;
         let goal = Vec2::new(scene.goal.x, scene.goal.y);
         let goal_cell = geo.cell_at(goal.x, goal.y).expect("checked by Grid::build");
-        let queue = Queue::new(
-            goal,
-            &scene.people,
-            geo.resolution,
-            &ScenarioParams::default(),
+        let layers = Layers::only(
+            &SceneInput {
+                goal,
+                people: &scene.people,
+                geometry: &geo,
+            },
+            layers,
         );
-        let zone = (0..geo.cells())
-            .map(|c| {
-                let (i, j) = geo.ij(c);
-                violates_at(&geo, &queue, goal_cell, i, j)
-            })
-            .collect();
+        let mut zone = vec![false; geo.cells()];
+        if let Some((lo, hi)) = layers.bounds() {
+            for (i, j) in crate::social::CellRect::covering(&geo, lo, hi, 1).iter() {
+                zone[geo.index(i, j)] = violates_at(&geo, &layers, goal_cell, i, j);
+            }
+        }
         Ok(EnvScene {
             people: PeopleEgo::new(goal, &scene.people),
             scene,
             grid,
-            queue,
+            layers: std::sync::Arc::new(layers),
             goal,
             goal_cell,
             zone,
         })
+    }
+
+    /// The names of the layers the reward reads.
+    pub fn layer_names(&self) -> Vec<&'static str> {
+        self.layers.layers.iter().map(|l| l.scenario()).collect()
+    }
+
+    /// The queue layer, when the reward reads it.
+    pub fn queue(&self) -> Option<&Queue> {
+        self.layers
+            .layer(crate::scenario::queue::NAME)
+            .and_then(|l| l.as_any().downcast_ref::<Queue>())
     }
 
     pub fn in_zone(&self, s: State) -> bool {
@@ -109,7 +139,11 @@ impl EnvScene {
         let (pos, yaw) = (geo.center(s.i, s.j), yaw_of(s.h));
         match layout {
             Layout::PeopleEgo => self.people.write(pos, yaw, geo.resolution, out),
-            Layout::QueueZone => self.queue.zone_features(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgoV2 => self.people.write_v2(pos, yaw, geo.resolution, out),
+            Layout::QueueZone => match self.queue() {
+                Some(q) => q.zone_features(pos, yaw, geo.resolution, out),
+                None => out.fill(0.0),
+            },
         }
     }
 

@@ -18,13 +18,26 @@ use super::train::TrainConfig;
 use crate::grid::Vec2;
 use crate::model::{Model, ModelRegistry, Runtime, runtime};
 use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+use crate::scenario::SocialScene;
 use crate::scene::Scene;
 
-/// A named list of scenes, each with its start.
-#[derive(Debug, Clone)]
-pub struct EvalSet {
-    pub name: String,
-    pub scenes: Vec<Scene>,
+pub use crate::scenario::EvalSet;
+
+/// `n` random starts outside the zone of `layers` in `scene`, within about `near`·3 m of it.
+pub fn starts_for_layers(
+    rng: &mut StdRng,
+    scene: Scene,
+    n: usize,
+    near: f64,
+    layers: &[&str],
+) -> Vec<Scene> {
+    let Ok(env) = EnvScene::with_layers(scene.clone(), layers) else {
+        return Vec::new();
+    };
+    (0..n)
+        .filter_map(|_| random_start(rng, &env, near, 3.0))
+        .map(|s| with_start(scene.clone(), s))
+        .collect()
 }
 
 fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene> {
@@ -59,6 +72,7 @@ fn scene_set(
     }
     EvalSet {
         name: name.into(),
+        layers: vec![QUEUE],
         scenes,
     }
 }
@@ -77,14 +91,32 @@ fn continuous_set(
 /// The name of the evaluation set where nobody queues (hplsv is held to astar's lengths there).
 pub const NO_QUEUE_SET: &str = "nobody queueing";
 
-/// The evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.
+const QUEUE: &str = crate::scenario::queue::NAME;
+
+/// Every scenario's evaluation sets, `per` starts (or scenes × starts) each, all seeded by
+/// `seed`, scenario by scenario in layer order; `only` keeps those of one scenario.
+pub fn sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
+    crate::scenario::all()
+        .iter()
+        .filter(|s| only.is_none_or(|o| o == s.name()))
+        .flat_map(|s| s.eval_sets(seed, per))
+        .collect()
+}
+
+/// Every scenario's evaluation sets.
 pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
+    sets_of(seed, per, None)
+}
+
+/// The queue's evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`.
+pub fn queue_sets(seed: u64, per: usize) -> Vec<EvalSet> {
     let mut rng = StdRng::seed_from_u64(seed);
     let mut out = Vec::new();
 
     // the paper's demo from many starts
     out.push(EvalSet {
         name: "demo 30×30".into(),
+        layers: vec![QUEUE],
         scenes: starts_for(&mut rng, demo_scene(), per, 0.6),
     });
 
@@ -94,6 +126,7 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     let big = queue_scene(100, 100, 1.0, Vec2::new(50.5, 50.5), &demo_people, None);
     out.push(EvalSet {
         name: "100×100".into(),
+        layers: vec![QUEUE],
         scenes: starts_for(&mut rng, big, per, 0.3),
     });
 
@@ -118,6 +151,7 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     }
     out.push(EvalSet {
         name: "rotated queues".into(),
+        layers: vec![QUEUE],
         scenes,
     });
 
@@ -132,6 +166,7 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     }
     out.push(EvalSet {
         name: "bent queues".into(),
+        layers: vec![QUEUE],
         scenes,
     });
 
@@ -139,6 +174,7 @@ pub fn sets(seed: u64, per: usize) -> Vec<EvalSet> {
     let room = walled_room();
     out.push(EvalSet {
         name: "walled room".into(),
+        layers: vec![QUEUE],
         scenes: starts_for(&mut rng, room, per, 0.6),
     });
 
@@ -269,7 +305,7 @@ pub struct Row {
     pub cases: usize,
     /// Share of cases with a path, %.
     pub found_pct: f64,
-    /// Share of found paths that enter the queue zone, %.
+    /// Share of found paths that enter the zone of any of the set's layers, %.
     pub cut_pct: f64,
     /// Mean path length over the oracle's, on cases both found.
     pub length_vs_oracle: f64,
@@ -305,6 +341,9 @@ pub fn evaluate(
                             req.model = model.map(str::to_string);
                             req.params = hplsv_params.clone();
                         }
+                        // the set's own layers judge it, and the planners apply those alone
+                        req.params.layers =
+                            Some(set.layers.iter().map(|l| l.to_string()).collect());
                         service.plan(&req).ok()
                     })
                     .collect()
@@ -349,8 +388,7 @@ pub fn evaluate(
                 planner: p.name().into(),
                 cases: r.len(),
                 found_pct: 100.0 * found.len() as f64 / n,
-                cut_pct: 100.0 * found.iter().filter(|x| x.queue_violations > 0).count() as f64
-                    / nf,
+                cut_pct: 100.0 * found.iter().filter(|x| x.violations > 0).count() as f64 / nf,
                 length_vs_oracle: ratio_to(r, oracle, |x| x.length_m),
                 missed_vs_oracle: missed,
                 length_vs_astar: ratio_to(r, astar, |x| x.length_m),
@@ -415,9 +453,11 @@ pub fn entry_pricing(
     // resolution in µm (a sortable key) → (moves, < 0.5, < 0.2, sum of c_s)
     let mut by_res: std::collections::BTreeMap<u64, (usize, usize, usize, f64)> =
         Default::default();
-    let queue = crate::scenario::by_name(crate::scenario::queue::NAME).expect("built in");
     let mut last: Option<&Scene> = None;
-    for scene in sets.iter().flat_map(|s| &s.scenes) {
+    for (set, scene) in sets
+        .iter()
+        .flat_map(|s| s.scenes.iter().map(move |c| (s, c)))
+    {
         // the sets give each scene several starts in a row; the table is the same for all
         if last
             .is_some_and(|l| l.map == scene.map && l.people == scene.people && l.goal == scene.goal)
@@ -430,18 +470,25 @@ pub fn entry_pricing(
         let geo = grid.geometry;
         let goal = Vec2::new(scene.goal.x, scene.goal.y);
         let goal_cell = geo.cell_at(goal.x, goal.y).ok_or("goal off the map")?;
-        let social = queue.analyse(goal, &scene.people, &geo, &Default::default());
+        let social = crate::scenario::Layers::only(
+            &crate::scenario::SceneInput {
+                goal,
+                people: &scene.people,
+                geometry: &geo,
+            },
+            &set.layers,
+        );
         let map = provider
             .build(&BuildInput {
                 geometry: &geo,
                 goal,
                 goal_cell,
                 people: &scene.people,
-                social: social.as_ref(),
+                social: &social,
                 limits: Default::default(),
             })
             .map_err(|e| e.to_string())?;
-        let in_zone = |i, j| violates_at(&geo, social.as_ref(), goal_cell, i, j);
+        let in_zone = |i, j| violates_at(&geo, &social, goal_cell, i, j);
         let free = |i, j| !grid.is_blocked(geo.index(i, j));
         let e = by_res
             .entry((geo.resolution * 1e6).round() as u64)
@@ -528,9 +575,15 @@ pub fn card_evaluation_with(cfg: &TrainConfig, onnx: &[u8], rt: &Runtime) -> ser
         Ok(s) => s,
         Err(e) => return serde_json::json!({"skipped": e}),
     };
+    // the sets of the scenarios the model was trained on
+    let sets: Vec<EvalSet> = cfg
+        .scenario_names()
+        .into_iter()
+        .flat_map(|s| sets_of(7, 40, Some(s)))
+        .collect();
     let rows = evaluate(
         &svc,
-        &sets(7, 40),
+        &sets,
         &PlannerKind::ALL,
         Some(&cfg.id),
         &Default::default(),

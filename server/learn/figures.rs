@@ -231,12 +231,16 @@ pub fn write_figures(
             x: 50.5,
             y: 52.5,
             yaw: up,
+            vx: 0.0,
+            vy: 0.0,
             id: None,
         },
         crate::scene::Person {
             x: 50.5,
             y: 54.5,
             yaw: up,
+            vx: 0.0,
+            vy: 0.0,
             id: None,
         },
     ];
@@ -270,6 +274,8 @@ pub fn write_figures(
                 x: g.0 + th.cos() * 0.9 * k as f64,
                 y: g.1 + th.sin() * 0.9 * k as f64,
                 yaw: th,
+                vx: 0.0,
+                vy: 0.0,
                 id: None,
             })
             .collect(),

@@ -292,7 +292,7 @@ impl JobManager {
             .collect()
     }
 
-    /// Starts a job for a validated config. Its model id defaults to `queue-<job id>`. The
+    /// Starts a job for a validated config. Its model id defaults to `<scenarios>-<job id>` (e.g. `queue-job-…`). The
     /// checks and the insertion happen under one lock, so concurrent starts cannot overrun the
     /// limits.
     pub fn start(
@@ -331,7 +331,7 @@ impl JobManager {
         }
         let id = new_job_id();
         if !id_given {
-            cfg.id = format!("queue-{id}");
+            cfg.id = format!("{}-{id}", cfg.scenarios.join("-"));
         }
         if self.registry.get(&cfg.id).is_some()
             || self.models_dir.join(format!("{}.json", cfg.id)).exists()
@@ -345,7 +345,7 @@ impl JobManager {
         let st = JobStatus {
             id: id.clone(),
             state: JobState::Running,
-            scenario: crate::scenario::queue::NAME.into(),
+            scenario: cfg.scenarios.join("+"),
             seed: cfg.seed,
             model_id: cfg.id.clone(),
             progress: Progress {

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::env::EnvScene;
 use crate::grid::Vec2;
 use crate::lattice::{HEADINGS, State, yaw_of};
+use crate::scenario::SocialScene;
 use crate::scene::{Goal, MapSpec, Origin, Person, Pose, Scene};
 
 /// What scenes training episodes see. Since a model sees only the goal and the people, the
@@ -113,12 +114,7 @@ impl Default for SceneConfig {
 /// The paper's demo: 30×30 at 1 m, goal at the centre, two people above it with one free cell
 /// between each, facing the head of the queue (+y); start at the bottom left.
 pub fn demo_scene() -> Scene {
-    let person = |y: f64| Person {
-        x: 15.5,
-        y,
-        yaw: FRAC_PI_2,
-        id: None,
-    };
+    let person = |y: f64| Person::at(15.5, y, FRAC_PI_2);
     Scene {
         map: MapSpec {
             width: 30,
@@ -142,7 +138,7 @@ pub fn demo_scene() -> Scene {
     }
 }
 
-fn uniform(rng: &mut StdRng, r: [f64; 2]) -> f64 {
+pub fn uniform(rng: &mut StdRng, r: [f64; 2]) -> f64 {
     if r[1] > r[0] {
         rng.random_range(r[0]..r[1])
     } else {
@@ -371,6 +367,8 @@ pub fn queue_scene(
                 x: goal.x + p.x,
                 y: goal.y + p.y,
                 yaw: *yaw,
+                vx: 0.0,
+                vy: 0.0,
                 id: None,
             })
             .collect(),
@@ -379,7 +377,14 @@ pub fn queue_scene(
 }
 
 /// A straight wall across the map with a 1.5 m gap, kept 1 m clear of the goal and the people.
-fn wall(rng: &mut StdRng, w: usize, h: usize, res: f64, goal: Vec2, people: &[Person]) -> Vec<i8> {
+pub fn wall(
+    rng: &mut StdRng,
+    w: usize,
+    h: usize,
+    res: f64,
+    goal: Vec2,
+    people: &[Person],
+) -> Vec<i8> {
     let mut data = vec![0i8; w * h];
     let vertical = rng.random_bool(0.5);
     let (len, across) = if vertical { (h, w) } else { (w, h) };
@@ -443,8 +448,7 @@ pub fn random_start(
     let geo = scene.grid.geometry;
     let near = rng.random_bool(near_prob);
     let bounds = scene
-        .queue
-        .zone
+        .layers
         .bounds()
         .or_else(|| scene.people.has_people().then(|| scene.people.bounds()));
     for _ in 0..200 {
@@ -487,25 +491,43 @@ pub fn with_start(mut scene: Scene, s: State) -> Scene {
     scene
 }
 
-/// Draws training episodes: a scene and a start.
+/// Draws training episodes: a scene and a start. Each episode's scene comes from one of the
+/// trained scenarios' generators (equally often); its reward reads every trained scenario's zone.
 pub struct SceneSampler {
     pub cfg: SceneConfig,
+    scenarios: Vec<&'static dyn crate::scenario::Scenario>,
+    layers: Vec<&'static str>,
     demo: EnvScene,
     demo_episodes: u64,
 }
 
 impl SceneSampler {
+    /// The queue's sampler (the paper's scenario).
     pub fn new(cfg: SceneConfig) -> Self {
+        SceneSampler::for_scenarios(cfg, &[crate::scenario::queue::NAME])
+    }
+
+    /// A sampler over the named scenarios (registered ones; unknown names are skipped).
+    pub fn for_scenarios(cfg: SceneConfig, names: &[&str]) -> Self {
+        let scenarios: Vec<&'static dyn crate::scenario::Scenario> = names
+            .iter()
+            .filter_map(|n| crate::scenario::by_name(n))
+            .collect();
+        let layers: Vec<&'static str> = scenarios.iter().map(|s| s.name()).collect();
         SceneSampler {
             cfg,
-            demo: EnvScene::new(demo_scene()).expect("the demo scene is valid"),
+            demo: EnvScene::with_layers(demo_scene(), &layers).expect("the demo scene is valid"),
+            scenarios,
+            layers,
             demo_episodes: 0,
         }
     }
 
     /// The next episode's scene and start.
     pub fn sample(&mut self, rng: &mut StdRng) -> (EnvScene, State) {
-        if rng.random_bool(self.cfg.demo_fraction) {
+        // the paper's demo is a queue scene: drawn only when the queue is trained on
+        let queue = self.layers.contains(&crate::scenario::queue::NAME);
+        if queue && rng.random_bool(self.cfg.demo_fraction / self.scenarios.len() as f64) {
             self.demo_episodes += 1;
             let start = if self.demo_episodes <= self.cfg.demo_fixed_start_episodes {
                 self.demo.start_state()
@@ -516,8 +538,14 @@ impl SceneSampler {
             return (self.demo.clone(), start);
         }
         loop {
-            let scene = random_scene(rng, &self.cfg);
-            let Ok(env) = EnvScene::new(scene) else {
+            // one scenario draws nothing here, so a queue run's random stream is what it was
+            // before scenarios were plugins (the shipped model's bytes are reproducible)
+            let scenario = match self.scenarios.len() {
+                1 => self.scenarios[0],
+                n => self.scenarios[rng.random_range(0..n)],
+            };
+            let scene = scenario.random_scene(rng, &self.cfg);
+            let Ok(env) = EnvScene::with_layers(scene, &self.layers) else {
                 continue;
             };
             if let Some(start) = random_start(rng, &env, self.cfg.near_start_prob, self.cfg.near_m)

@@ -45,6 +45,10 @@ pub struct TrainConfig {
     pub id: String,
     pub description: String,
     pub seed: u64,
+    /// The scenarios trained on: each episode draws one of them (equally often) for its
+    /// scene, and the reward's virtual obstacle is the union of all their zones. One name for
+    /// a per-scenario model; several for one model of several norms.
+    pub scenarios: Vec<String>,
     /// The feature layout the networks read: `people-ego` (the goal and the people; every
     /// learned model) or `queue-ego` (reads the zone: only for the ablation that measures what
     /// reading the answer gives).
@@ -70,6 +74,7 @@ impl Default for TrainConfig {
                 "Q_s of a DQN that sees the goal and the people, trained on the queue scenario"
                     .into(),
             seed: 1,
+            scenarios: vec![NAME.to_string()],
             features: Layout::PeopleEgo,
             // one by default, so that a training job leaves the other core to planning
             ensemble: 1,
@@ -96,6 +101,14 @@ impl TrainConfig {
         toml::from_str(text).map_err(|e| e.to_string().replace('\n', " "))
     }
 
+    /// The registered names of `scenarios` (validated configs name only registered ones).
+    pub fn scenario_names(&self) -> Vec<&'static str> {
+        self.scenarios
+            .iter()
+            .filter_map(|s| crate::scenario::by_name(s).map(|s| s.name()))
+            .collect()
+    }
+
     /// Checks ranges, so that a bad config fails before any training.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let bad = |field: &str, message: &str| {
@@ -104,6 +117,23 @@ impl TrainConfig {
                 message: message.into(),
             })
         };
+        if self.scenarios.is_empty() {
+            return bad("scenarios", "must name at least one scenario");
+        }
+        for (k, s) in self.scenarios.iter().enumerate() {
+            if crate::scenario::by_name(s).is_none() {
+                return bad(
+                    &format!("scenarios[{k}]"),
+                    &format!(
+                        "unknown scenario {s:?}; there are {}",
+                        crate::scenario::names().join(", ")
+                    ),
+                );
+            }
+            if self.scenarios[..k].contains(s) {
+                return bad(&format!("scenarios[{k}]"), "is named twice");
+            }
+        }
         if self.id.is_empty()
             || !self
                 .id
@@ -425,6 +455,7 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 pub fn feature_scale(layout: Layout) -> Vec<f32> {
     match layout {
         Layout::PeopleEgo => crate::features::feature_scale(),
+        Layout::PeopleEgoV2 => crate::features::feature_scale_v2(),
         Layout::QueueZone => crate::scenario::queue::feature_scale(),
     }
 }
@@ -540,7 +571,7 @@ fn train_member(
 ) -> Result<Trained, TrainError> {
     let t0 = Instant::now();
     let mut rng = StdRng::seed_from_u64(cfg.seed);
-    let mut sampler = SceneSampler::new(cfg.scenes.clone());
+    let mut sampler = SceneSampler::for_scenarios(cfg.scenes.clone(), &cfg.scenario_names());
     let layout = cfg.features.spec();
     let mut dqn = Dqn::new(layout.dim, cfg.dqn.clone(), cfg.seed);
     let dim = layout.dim;
@@ -696,7 +727,7 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         .collect();
     ModelCard {
         id: cfg.id.clone(),
-        scenario: NAME.into(),
+        scenario: cfg.scenarios.join("+"),
         description: cfg.description.clone(),
         onnx: format!("{}.onnx", cfg.id),
         // set by write_model from the bytes it writes
@@ -782,10 +813,13 @@ pub fn placeholder_card(cfg: &TrainConfig) -> ModelCard {
 /// steps per episode, mean return).
 pub fn greedy_rollouts(q_t: &Mlp, cfg: &TrainConfig, n: usize, seed: u64) -> (f64, f64, f64) {
     let mut rng = StdRng::seed_from_u64(seed);
-    let mut sampler = SceneSampler::new(SceneConfig {
-        demo_fixed_start_episodes: 0,
-        ..cfg.scenes.clone()
-    });
+    let mut sampler = SceneSampler::for_scenarios(
+        SceneConfig {
+            demo_fixed_start_episodes: 0,
+            ..cfg.scenes.clone()
+        },
+        &cfg.scenario_names(),
+    );
     let mut obs = vec![0.0f32; cfg.features.spec().dim];
     let (mut reached, mut zone, mut ret) = (0usize, 0usize, 0.0f64);
     for _ in 0..n {

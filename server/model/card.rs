@@ -32,7 +32,8 @@ pub struct ModelCard {
     /// Model id, used in `model` of a plan request and in `/v1/models/{id}`.
     #[schema(example = "queue-v8")]
     pub id: String,
-    /// The social scenario the model was trained for.
+    /// The social scenario the model was trained for, or several joined by `+` (a model trained
+    /// on a mixture of them, e.g. `queue+groups+walkers`): the layers it prices.
     #[schema(example = "queue")]
     pub scenario: String,
     /// Free text for people.
@@ -80,7 +81,12 @@ pub struct ModelCard {
 impl ModelCard {
     /// The card's feature layout (valid cards only name known ones).
     pub fn layout(&self) -> Layout {
-        Layout::by_name(&self.features.layout).unwrap_or_default()
+        Layout::find(&self.features.layout, self.features.version).unwrap_or_default()
+    }
+
+    /// The scenarios the model prices.
+    pub fn scenarios(&self) -> Vec<&str> {
+        self.scenario.split('+').collect()
     }
 
     /// Checks the card against this build's scenario, feature layout and action order.
@@ -111,19 +117,31 @@ impl ModelCard {
                 self.onnx
             )));
         }
-        scenario::by_name(&self.scenario)
-            .ok_or_else(|| bad(format!("unknown scenario {:?}", self.scenario)))?;
+        for name in self.scenarios() {
+            scenario::by_name(name).ok_or_else(|| {
+                bad(format!(
+                    "unknown scenario {name:?} (this build has {})",
+                    scenario::names().join(", ")
+                ))
+            })?;
+        }
         let f = &self.features;
-        let Some(layout) = Layout::by_name(&f.layout) else {
+        if !Layout::known_name(&f.layout) {
             return Err(bad(format!(
-                "unknown feature layout {:?} (this build computes {} and the ablation {})",
+                "unknown feature layout {:?} (this build computes {} v1 and v2, and the ablation {})",
                 f.layout,
                 Layout::PeopleEgo.spec().name,
                 Layout::QueueZone.spec().name
             )));
+        }
+        let Some(layout) = Layout::find(&f.layout, f.version) else {
+            return Err(bad(format!(
+                "feature layout {} v{} is not one this build computes",
+                f.layout, f.version
+            )));
         };
         let l = layout.spec();
-        if f.version != l.version || f.dim != l.dim || f.slots != l.slots {
+        if f.dim != l.dim || f.slots != l.slots {
             return Err(bad(format!(
                 "feature layout {} v{} (D={}, K={}) does not match this build's {} v{} (D={}, K={})",
                 f.layout, f.version, f.dim, f.slots, l.name, l.version, l.dim, l.slots

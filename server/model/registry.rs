@@ -270,9 +270,11 @@ pub struct ModelRegistry {
     /// Card files already loaded, so a rescan only reads new ones.
     loaded_files: RwLock<BTreeSet<String>>,
     refused: RwLock<BTreeMap<String, Refusal>>,
-    /// The model hplsv plans with when a request names none. Set explicitly (the
+    /// The models hplsv plans with when a request names none, one line of the DEFAULT file
+    /// each: every scenario's default is the first of them whose card covers it, and the first
+    /// is the default of scenes where no scenario is present. Set explicitly (the
     /// `--default-model` flag, the DEFAULT file, `PUT /v1/models/default`), never implied.
-    default_id: RwLock<Option<String>>,
+    default_ids: RwLock<Vec<String>>,
 }
 
 fn read<T>(l: &RwLock<T>) -> std::sync::RwLockReadGuard<'_, T> {
@@ -302,26 +304,36 @@ impl ModelRegistry {
             ..Self::empty(runtime)
         };
         reg.rescan();
-        let chosen = default.or_else(|| {
-            std::fs::read_to_string(reg.dir.join(DEFAULT_FILE))
-                .ok()
-                .map(|t| t.trim().to_string())
-                .filter(|t| !t.is_empty())
-        });
-        match chosen {
-            Some(id) if reg.get(&id).is_some() => {
+        let chosen = default.or_else(|| std::fs::read_to_string(reg.dir.join(DEFAULT_FILE)).ok());
+        // one id per line (or comma-separated on the command line); blank lines and # comments
+        let ids: Vec<String> = chosen
+            .iter()
+            .flat_map(|t| t.lines())
+            .map(|l| l.split('#').next().unwrap_or("").trim())
+            .flat_map(|l| l.split(','))
+            .map(str::trim)
+            .filter(|t| !t.is_empty())
+            .map(str::to_string)
+            .collect();
+        let mut kept = Vec::new();
+        for id in ids {
+            if reg.get(&id).is_some() {
                 tracing::info!(model = %id, "default model");
-                *write(&reg.default_id) = Some(id);
+                kept.push(id);
+            } else {
+                tracing::error!(
+                    model = %id,
+                    "a default model is not installed (or was refused); its scenarios have no default until one is set"
+                );
             }
-            Some(id) => tracing::error!(
-                model = %id,
-                "the default model is not installed (or was refused); hplsv answers 503 until one is set"
-            ),
-            None => tracing::warn!(
+        }
+        if kept.is_empty() {
+            tracing::warn!(
                 dir = %reg.dir.display(),
                 "no default model: write its id into {DEFAULT_FILE} or pass --default-model"
-            ),
+            );
         }
+        *write(&reg.default_ids) = kept;
         reg
     }
 
@@ -333,7 +345,7 @@ impl ModelRegistry {
             models: RwLock::default(),
             loaded_files: RwLock::default(),
             refused: RwLock::default(),
-            default_id: RwLock::default(),
+            default_ids: RwLock::default(),
         }
     }
 
@@ -427,9 +439,33 @@ impl ModelRegistry {
         read(&self.refused).values().cloned().collect()
     }
 
-    /// The id of the default model, if one is set.
+    /// The id of the default model (the first default), if one is set.
     pub fn default_id(&self) -> Option<String> {
-        read(&self.default_id).clone()
+        read(&self.default_ids).first().cloned()
+    }
+
+    /// Every default model's id, in the DEFAULT file's order.
+    pub fn default_ids(&self) -> Vec<String> {
+        read(&self.default_ids).clone()
+    }
+
+    /// The default model of a scenario: the first default whose card covers it.
+    pub fn default_for(&self, scenario: &str) -> Option<String> {
+        read(&self.default_ids)
+            .iter()
+            .find(|id| {
+                self.get(id)
+                    .is_some_and(|m| m.card.scenarios().contains(&scenario))
+            })
+            .cloned()
+    }
+
+    /// Each scenario with a default model, and that model's id.
+    pub fn defaults_by_scenario(&self) -> BTreeMap<String, String> {
+        crate::scenario::names()
+            .into_iter()
+            .filter_map(|s| self.default_for(s).map(|id| (s.to_string(), id)))
+            .collect()
     }
 
     /// The model used when a request names none: the pinned default, if set.
@@ -437,31 +473,53 @@ impl ModelRegistry {
         self.default_id().and_then(|id| self.get(&id))
     }
 
-    /// Makes `id` the default, for every request from now on and (with a directory) after a
-    /// restart: the DEFAULT file is replaced atomically.
+    /// Makes `id` the default of its card's scenarios, for every request from now on and
+    /// (with a directory) after a restart: the DEFAULT file is replaced atomically. A default
+    /// that covers any of the same scenarios is replaced in its place; otherwise `id` is added.
     pub fn set_default(&self, id: &str) -> Result<Arc<Model>, RegistryError> {
         let m = self
             .get(id)
             .ok_or_else(|| RegistryError::Unknown(id.to_string()))?;
-        let mut current = write(&self.default_id);
+        let mut current = write(&self.default_ids);
+        let covers = m.card.scenarios();
+        let mut next: Vec<String> = Vec::with_capacity(current.len() + 1);
+        let mut placed = false;
+        for old in current.iter() {
+            let overlaps = old == id
+                || self
+                    .get(old)
+                    .is_none_or(|o| o.card.scenarios().iter().any(|s| covers.contains(s)));
+            if !overlaps {
+                next.push(old.clone());
+            } else if !placed {
+                next.push(id.to_string());
+                placed = true;
+            }
+        }
+        if !placed {
+            next.push(id.to_string());
+        }
         if !self.dir.as_os_str().is_empty() {
             self.check_dir()?;
             let tmp = self
                 .dir
                 .join(format!(".{DEFAULT_FILE}.tmp-{}", std::process::id()));
-            std::fs::write(&tmp, format!("{id}\n"))?;
+            std::fs::write(
+                &tmp,
+                next.iter().map(|l| format!("{l}\n")).collect::<String>(),
+            )?;
             std::fs::rename(&tmp, self.dir.join(DEFAULT_FILE))?;
         }
-        tracing::info!(model = %id, previous = ?current.as_deref(), "default model set");
-        *current = Some(id.to_string());
+        tracing::info!(model = %id, previous = ?*current, now = ?next, "default model set");
+        *current = next;
         Ok(m)
     }
 
     /// Removes a model that is not the default: from the registry, and its card and ONNX file
     /// from the directory (the card first, so a crash in between leaves no loadable half).
     pub fn remove(&self, id: &str) -> Result<(), RegistryError> {
-        let default = read(&self.default_id);
-        if default.as_deref() == Some(id) {
+        let default = read(&self.default_ids);
+        if default.iter().any(|d| d == id) {
             return Err(RegistryError::IsDefault(id.to_string()));
         }
         let m = self

@@ -1,5 +1,5 @@
 //! The API types of a plan: the request (a scene plus the planner and its knobs) and the
-//! response (the path, its figures, the queue as read, the parameters used, the cost map).
+//! response (the path, its figures, each scenario's reading, the parameters used, the cost map).
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
@@ -40,10 +40,10 @@ impl PlannerKind {
     }
 }
 
-/// Optional knobs of one plan; every one has a documented default.
+/// Optional knobs of one plan; every one has a documented default. Each scenario's own knobs
+/// are the object `params.<scenario>` (e.g. `params.queue.margin`); any other field is a 422.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-#[schema(example = json!({"w": 10.0, "k_thresh": 0.5}))]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "queue": {"margin": 0.5}}))]
 pub struct PlanParams {
     /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
     #[schema(example = 10.0, minimum = 0.0, maximum = 1.0e6)]
@@ -67,15 +67,6 @@ pub struct PlanParams {
     /// Search time cap in ms; a search that reaches it ends with reason `limit`. Default 5000.
     #[schema(example = 2000, minimum = 1, maximum = 30000)]
     pub timeout_ms: Option<u64>,
-    /// Queue: largest gap between consecutive members, metres. Default 2.5.
-    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
-    pub link_distance: Option<f64>,
-    /// Queue zone margin around the queue polyline, metres. Default max(0.5, resolution).
-    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
-    pub margin: Option<f64>,
-    /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
-    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
-    pub entry_half_width: Option<f64>,
     /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
     #[schema(example = 0.303, exclusive_minimum = 0.0, maximum = 1.0)]
     pub proxemic_amplitude: Option<f64>,
@@ -85,9 +76,20 @@ pub struct PlanParams {
     /// Proxemic cutoff, normalised. Default 10/254.
     #[schema(example = 0.039, exclusive_minimum = 0.0, maximum = 1.0)]
     pub proxemic_cutoff: Option<f64>,
-    /// Proxemic front elongation factor. Default 1 (people standing still).
-    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 100.0)]
+    /// Proxemic velocity factor (ROS ProxemicLayer `factor`): in front of a moving person the
+    /// Gaussian's variance along their velocity is covariance·(1 + |v|·factor). Default 5.
+    #[schema(example = 5.0, minimum = 0.0, maximum = 100.0)]
     pub proxemic_factor: Option<f64>,
+    /// The scenarios whose layers apply, in any order. Default: every registered one (see
+    /// `GET /v1/scenarios`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = json!(["queue", "groups"]))]
+    pub layers: Option<Vec<String>>,
+    /// `params.<scenario>`: each scenario's knobs, typed by its own schema. Collected here so
+    /// that a field that is neither a knob above nor a registered scenario is refused by name.
+    #[serde(flatten)]
+    #[schema(ignore)]
+    pub scenarios: crate::scenario::LayerParams,
 }
 
 /// A plan request: a scene plus the planner to use.
@@ -196,23 +198,41 @@ pub struct CostMapOut {
     pub data: Vec<f32>,
 }
 
-/// How the scene was read as a queue.
+fn layer_params_schema() -> utoipa::openapi::Object {
+    utoipa::openapi::ObjectBuilder::new()
+        .description(Some(
+            "The scenario's parameters after defaults (its `params.<scenario>` fields), and what it read (e.g. the groups found).",
+        ))
+        .examples([serde_json::json!({"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5})])
+        .build()
+}
+
+/// How one scenario read the scene: who it involves, its zone and the path's violations of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"members": [0, 1], "margin": 1.0, "entry_half_width": 0.5, "zone_cells": [464, 465]}))]
-pub struct QueueOut {
-    /// Indices into `people` of the queue members, nearest the goal first; everyone else is a bystander.
+#[schema(example = json!({"scenario": "queue", "members": [0, 1], "violations": 0, "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}))]
+pub struct LayerOut {
+    /// The scenario.
+    #[schema(example = "queue")]
+    pub scenario: String,
+    /// Indices into `people` of those it involves: queue members nearest the goal first,
+    /// group members, walkers.
     #[schema(example = json!([0, 1]))]
     pub members: Vec<usize>,
-    /// Zone margin used, metres.
-    #[schema(example = 1.0)]
-    pub margin: f64,
-    /// Entry slot half width used, metres.
-    #[schema(example = 0.5)]
-    pub entry_half_width: f64,
-    /// The queue zone as cells: indices `i + j·width` (like `map.data`) of the cells whose
-    /// centre lies in the zone, the goal cell excepted: the cells `queue_violations` counts.
+    /// Path states whose cell centre lies in this scenario's zone (the goal cell excepted).
+    #[schema(example = 0)]
+    pub violations: usize,
+    /// The zone as cells: indices `i + j·width` (like `map.data`) of the cells whose centre
+    /// lies in it, the goal cell excepted: the cells `violations` counts.
     #[schema(example = json!([464, 465]))]
     pub zone_cells: Vec<u32>,
+    /// The scenario's parameters after defaults.
+    #[schema(schema_with = layer_params_schema)]
+    pub params: serde_json::Value,
+    /// This layer's own per-cell social cost, with `include_cost_map` and a planner that
+    /// prices layers apart (oracle, and hplsv with one model per scenario).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = json!(null))]
+    pub cost_map: Option<Vec<f32>>,
 }
 
 /// The parameters the plan actually used, after defaults.
@@ -249,9 +269,13 @@ pub struct PlanResponse {
     pub reason: Reason,
     /// The planner used.
     pub planner: PlannerKind,
-    /// The model used (hplsv only).
+    /// The model used (hplsv only): the first of `models`.
     #[schema(example = "queue-v8")]
     pub model: Option<String>,
+    /// Every model used (hplsv only): one per scenario present, or the one named.
+    #[serde(default)]
+    #[schema(example = json!(["queue-v8"]))]
+    pub models: Vec<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
     /// Consecutive poses differ by exactly one action.
     #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.57}, {"x": 15.5, "y": 14.5, "yaw": 1.57}]))]
@@ -262,9 +286,9 @@ pub struct PlanResponse {
     /// g_s at the goal: the summed social cost c_s along the path (unweighted).
     #[schema(example = 0.0)]
     pub social_cost: f64,
-    /// Path states whose cell centre lies in the queue zone (the goal cell excepted).
+    /// Path states whose cell centre lies in the zone of any layer (the goal cell excepted).
     #[schema(example = 0)]
-    pub queue_violations: usize,
+    pub violations: usize,
     /// States expanded by the search.
     #[schema(example = 2310)]
     pub expanded: u64,
@@ -280,8 +304,9 @@ pub struct PlanResponse {
     /// Whether the social cost map came from the cache.
     #[schema(example = true)]
     pub cost_map_cached: bool,
-    /// The queue as read from the scene.
-    pub queue: QueueOut,
+    /// Each applied scenario's reading of the scene, in layer order.
+    #[schema(example = json!([{"scenario": "queue", "members": [0, 1], "violations": 0, "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}]))]
+    pub layers: Vec<LayerOut>,
     /// Parameters after defaults.
     pub params: ParamsUsed,
     /// The per-cell social cost map, with `include_cost_map`.

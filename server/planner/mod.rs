@@ -18,8 +18,8 @@ use crate::cancel::Cancel;
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
 use crate::model::{Model, ModelError, ModelRegistry};
-use crate::scenario::{self, ScenarioParams, SocialScene};
-use crate::scene::{DEFAULT_PERSON_RADIUS, Person, Pose, SceneError};
+use crate::scenario::{Layers, SceneInput, SocialScene};
+use crate::scene::{DEFAULT_PERSON_RADIUS, Pose, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
@@ -51,6 +51,14 @@ fn zone_cells(
         .filter(|&(i, j)| crate::social::violates_at(geo, social, goal_cell, i, j))
         .map(|(i, j)| geo.index(i, j) as u32)
         .collect()
+}
+
+/// The planner knobs of a request, checked.
+struct Knobs {
+    w: Option<f64>,
+    k_thresh: Option<f64>,
+    k_s: Option<f64>,
+    proxemic: ProxemicParams,
 }
 
 /// Configurable limits on what one plan may ask for.
@@ -140,9 +148,17 @@ impl Drop for Running<'_> {
     }
 }
 
+/// One social cost a plan adds: a provider and the layers it prices (`None`: all of them,
+/// as one — proxemic reads people, not layers).
+struct Part {
+    provider: Box<dyn CostProvider>,
+    layers: Option<Vec<usize>>,
+}
+
 struct Chosen {
-    provider: Option<Box<dyn CostProvider>>,
-    model: Option<Arc<Model>>,
+    /// The costs to combine (max per transition); empty for plain A*.
+    parts: Vec<Part>,
+    models: Vec<Arc<Model>>,
     w: f64,
     k_thresh: Option<f64>,
 }
@@ -192,65 +208,132 @@ impl PlanService {
         &self.limits
     }
 
-    fn choose(&self, req: &PlanRequest) -> Result<Chosen, PlanError> {
+    /// Checks the planner knobs before any work is done.
+    fn knobs(&self, req: &PlanRequest) -> Result<Knobs, PlanError> {
         let p = &req.params;
-        let w = nonneg("w", p.w, 1.0e6)?;
-        let k_thresh = nonneg("k_thresh", p.k_thresh, 1.0)?;
         // every knob is checked whichever planner reads it: a bad value is an error, not
         // something that waits to bite when the planner changes
         let d = ProxemicParams::default();
-        let params = ProxemicParams {
-            amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
-                .unwrap_or(d.amplitude),
-            covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
-                .unwrap_or(d.covariance),
-            cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
-            factor: positive("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
+        Ok(Knobs {
+            w: nonneg("w", p.w, 1.0e6)?,
+            k_thresh: nonneg("k_thresh", p.k_thresh, 1.0)?,
+            k_s: positive("k_s", p.k_s, 1000.0)?,
+            proxemic: ProxemicParams {
+                amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
+                    .unwrap_or(d.amplitude),
+                covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
+                    .unwrap_or(d.covariance),
+                cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
+                factor: nonneg("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
+            },
+        })
+    }
+
+    fn model(&self, id: Option<&str>) -> Result<Arc<Model>, PlanError> {
+        let model = match id {
+            Some(id) => self
+                .registry
+                .get(id)
+                .ok_or_else(|| PlanError::UnknownModel(id.to_string()))?,
+            None => self.registry.default_model().ok_or(PlanError::NoModel)?,
         };
-        let k_s = positive("k_s", p.k_s, 1000.0)?;
+        if !model.is_available() {
+            let why = self
+                .registry
+                .runtime()
+                .unavailable_reason()
+                .unwrap_or("the model has no session")
+                .to_string();
+            return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
+        }
+        Ok(model)
+    }
+
+    /// The costs a planner adds for a scene read into `layers`. hplsv without a named model
+    /// uses, for each scenario present, that scenario's default model (one model that covers
+    /// several scenarios prices them all), and the default model when none is present.
+    fn choose(
+        &self,
+        req: &PlanRequest,
+        knobs: &Knobs,
+        layers: &Layers,
+    ) -> Result<Chosen, PlanError> {
+        let (w, k_thresh) = (knobs.w, knobs.k_thresh);
         Ok(match req.planner {
             PlannerKind::Astar => Chosen {
-                provider: None,
-                model: None,
+                parts: Vec::new(),
+                models: Vec::new(),
                 w: w.unwrap_or(0.0),
                 k_thresh,
             },
             PlannerKind::Oracle => Chosen {
-                provider: Some(Box::new(Oracle)),
-                model: None,
+                // one part per layer: each layer's cost map is its own zone
+                parts: (0..layers.layers.len())
+                    .map(|k| Part {
+                        provider: Box::new(Oracle),
+                        layers: Some(vec![k]),
+                    })
+                    .collect(),
+                models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_ORACLE),
                 k_thresh,
             },
             PlannerKind::Proxemic => Chosen {
-                provider: Some(Box::new(Proxemic { params })),
-                model: None,
+                parts: vec![Part {
+                    provider: Box::new(Proxemic {
+                        params: knobs.proxemic,
+                    }),
+                    layers: None,
+                }],
+                models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_PROXEMIC),
                 k_thresh,
             },
             PlannerKind::Hplsv => {
-                let model = match &req.model {
-                    Some(id) => self
-                        .registry
-                        .get(id)
-                        .ok_or_else(|| PlanError::UnknownModel(id.clone()))?,
-                    None => self.registry.default_model().ok_or(PlanError::NoModel)?,
-                };
-                if !model.is_available() {
-                    let why = self
-                        .registry
-                        .runtime()
-                        .unavailable_reason()
-                        .unwrap_or("the model has no session")
-                        .to_string();
-                    return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
+                // (model, the layers it prices)
+                let mut picked: Vec<(Arc<Model>, Option<Vec<usize>>)> = Vec::new();
+                if let Some(id) = &req.model {
+                    picked.push((self.model(Some(id))?, None));
+                } else {
+                    for (k, layer) in layers.layers.iter().enumerate() {
+                        if layer.bounds().is_none() {
+                            continue;
+                        }
+                        let Some(id) = self.registry.default_for(layer.scenario()) else {
+                            continue;
+                        };
+                        let model = self.model(Some(&id))?;
+                        match picked.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &model)) {
+                            Some((_, Some(ks))) => ks.push(k),
+                            _ => picked.push((model, Some(vec![k]))),
+                        }
+                    }
+                    if picked.is_empty() {
+                        picked.push((self.model(None)?, None));
+                    }
                 }
-                let card = &model.card;
-                let k_s = k_s.unwrap_or(card.k_s);
+                let k_s = knobs.k_s;
+                // one weight for the combined cost: the largest any card asks for, and the
+                // lowest threshold, so that no layer is priced below what its model was tuned to
+                let w =
+                    w.unwrap_or_else(|| picked.iter().map(|(m, _)| m.card.w).fold(0.0, f64::max));
+                let k_thresh = k_thresh.unwrap_or_else(|| {
+                    picked
+                        .iter()
+                        .map(|(m, _)| m.card.k_thresh)
+                        .fold(f64::INFINITY, f64::min)
+                });
                 Chosen {
-                    provider: Some(Box::new(Hplsv::for_model(&model, k_s))),
-                    w: w.unwrap_or(card.w),
-                    k_thresh: Some(k_thresh.unwrap_or(card.k_thresh)),
-                    model: Some(model),
+                    parts: picked
+                        .iter()
+                        .map(|(m, ks)| Part {
+                            provider: Box::new(Hplsv::for_model(m, k_s.unwrap_or(m.card.k_s))),
+                            layers: ks.clone(),
+                        })
+                        .collect(),
+                    models: picked.into_iter().map(|(m, _)| m).collect(),
+                    w,
+                    k_thresh: Some(k_thresh),
                 }
             }
         })
@@ -295,11 +378,6 @@ impl PlanService {
         let turn_cost = nonneg("turn_cost", p.turn_cost, 100.0)?.unwrap_or(DEFAULT_TURN_COST);
         let person_radius =
             nonneg("person_radius", p.person_radius, 10.0)?.unwrap_or(DEFAULT_PERSON_RADIUS);
-        let sp = ScenarioParams {
-            link_distance: nonneg("link_distance", p.link_distance, 100.0)?,
-            margin: nonneg("margin", p.margin, 100.0)?,
-            entry_half_width: nonneg("entry_half_width", p.entry_half_width, 100.0)?,
-        };
         let max_expansions = p
             .max_expansions
             .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
@@ -320,7 +398,7 @@ impl PlanService {
             )
             .into());
         }
-        let chosen = self.choose(req)?;
+        let knobs = self.knobs(req)?;
         let grid = Grid::build(scene, person_radius)?;
         let geo = grid.geometry;
         let goal_cell = geo
@@ -330,26 +408,48 @@ impl PlanService {
             .cell_at(req.start.x, req.start.y)
             .expect("checked by Grid::build");
         let goal_pt = Vec2::new(req.goal.x, req.goal.y);
-        let queue_sc =
-            scenario::by_name(scenario::queue::NAME).expect("queue scenario is built in");
-        let social = queue_sc.analyse(goal_pt, &req.people, &geo, &sp);
+        let input = SceneInput {
+            goal: goal_pt,
+            people: &req.people,
+            geometry: &geo,
+        };
+        let layers = Layers::analyse(&input, p.layers.as_deref(), &p.scenarios)?;
+        let chosen = self.choose(req, &knobs, &layers)?;
 
         let t_map = Instant::now();
-        let (map, cached) = match &chosen.provider {
-            Some(provider) => {
-                let (m, c) = self.cost_map(
-                    provider.as_ref(),
+        let mut parts = Vec::with_capacity(chosen.parts.len());
+        let mut cached = !chosen.parts.is_empty();
+        for part in &chosen.parts {
+            let (m, c) = match &part.layers {
+                Some(ks) => {
+                    let sub = layers.subset(ks);
+                    self.cost_map(
+                        part.provider.as_ref(),
+                        &geo,
+                        goal_cell,
+                        &input,
+                        &sub,
+                        cancel,
+                    )?
+                }
+                None => self.cost_map(
+                    part.provider.as_ref(),
                     &geo,
-                    goal_pt,
                     goal_cell,
-                    &req.people,
-                    social.as_ref(),
-                    &sp,
+                    &input,
+                    &layers,
                     cancel,
-                )?;
-                (Some(m), c)
-            }
-            None => (None, false),
+                )?,
+            };
+            cached &= c;
+            parts.push(m);
+        }
+        let map: Option<Arc<SocialCostMap>> = match parts.len() {
+            0 => None,
+            1 => Some(parts[0].clone()),
+            _ => Some(Arc::new(SocialCostMap::max_of(
+                &parts.iter().map(|m| m.as_ref()).collect::<Vec<_>>(),
+            ))),
         };
         let cost_map_ms = t_map.elapsed().as_secs_f64() * 1e3;
 
@@ -378,7 +478,7 @@ impl PlanService {
             return Err(PlanError::Cancelled);
         }
 
-        let queue_violations = count_violations(&geo, social.as_ref(), goal_cell, &result.path);
+        let violations = count_violations(&geo, &layers, goal_cell, &result.path);
         let cost_map = req.include_cost_map.then(|| CostMapOut {
             width: req.map.width,
             height: req.map.height,
@@ -399,9 +499,32 @@ impl PlanService {
                 }
             })
             .collect();
-        let members = social.members();
-        let zone_cells = zone_cells(&geo, social.as_ref(), goal_cell);
-        let res = geo.resolution;
+        let layer_out = layers
+            .layers
+            .iter()
+            .enumerate()
+            .map(|(k, l)| LayerOut {
+                scenario: l.scenario().to_string(),
+                members: l.members(),
+                violations: count_violations(&geo, l.as_ref(), goal_cell, &result.path),
+                zone_cells: zone_cells(&geo, l.as_ref(), goal_cell),
+                params: l.params_used(),
+                // a layer's own cost, where a part prices it alone or with others
+                cost_map: req
+                    .include_cost_map
+                    .then(|| {
+                        chosen
+                            .parts
+                            .iter()
+                            .zip(&parts)
+                            .find(|(part, _)| {
+                                part.layers.as_ref().is_some_and(|ks| ks.contains(&k))
+                            })
+                            .map(|(_, m)| m.entering_costs(&geo, grid.blocked()))
+                    })
+                    .flatten(),
+            })
+            .collect();
         Ok(PlanResponse {
             found: result.outcome == Outcome::Reached,
             reason: match result.outcome {
@@ -411,26 +534,18 @@ impl PlanService {
                 Outcome::Cancelled => unreachable!("returned as an error above"),
             },
             planner: req.planner,
-            model: chosen.model.as_ref().map(|m| m.card.id.clone()),
+            model: chosen.models.first().map(|m| m.card.id.clone()),
+            models: chosen.models.iter().map(|m| m.card.id.clone()).collect(),
             path,
             length_m: result.length,
             social_cost: result.social_cost,
-            queue_violations,
+            violations,
             expanded: result.expanded,
             timing_ms: t0.elapsed().as_secs_f64() * 1e3,
             cost_map_ms,
             search_ms,
             cost_map_cached: cached,
-            queue: QueueOut {
-                members,
-                margin: sp
-                    .margin
-                    .unwrap_or_else(|| scenario::queue::default_margin(res)),
-                entry_half_width: sp
-                    .entry_half_width
-                    .unwrap_or_else(|| scenario::queue::default_entry_half_width(res)),
-                zone_cells,
-            },
+            layers: layer_out,
             params: ParamsUsed {
                 w: chosen.w,
                 k_thresh: chosen.k_thresh,
@@ -443,35 +558,39 @@ impl PlanService {
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// One part's cost map, from the cache or built. The key is what the provider says it
+    /// depends on, the geometry, the goal and the people, and — for the providers that read
+    /// zones — the layers' parameters after defaults.
     fn cost_map(
         &self,
         provider: &dyn CostProvider,
         geo: &crate::grid::Geometry,
-        goal: Vec2,
         goal_cell: (usize, usize),
-        people: &[Person],
-        social: &dyn SocialScene,
-        sp: &ScenarioParams,
+        input: &SceneInput<'_>,
+        layers: &Layers,
         cancel: &Cancel,
     ) -> Result<(Arc<SocialCostMap>, bool), PlanError> {
         // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
-        let mut key = Vec::with_capacity(128 + people.len() * 24);
+        let mut key = Vec::with_capacity(128 + input.people.len() * 40);
         provider.cache_key(&mut key);
         key.push(0);
         key.extend_from_slice(&(geo.width as u64).to_le_bytes());
         key.extend_from_slice(&(geo.height as u64).to_le_bytes());
-        for v in [geo.resolution, geo.origin.x, geo.origin.y, goal.x, goal.y] {
+        for v in [
+            geo.resolution,
+            geo.origin.x,
+            geo.origin.y,
+            input.goal.x,
+            input.goal.y,
+        ] {
             put_f64(&mut key, v);
         }
-        // the zone's parameters only key the tables that are built from the zone
+        // the zones' parameters only key the tables that are built from the zones
         if provider.reads_zone() {
-            for v in [sp.link_distance, sp.margin, sp.entry_half_width] {
-                put_f64(&mut key, v.unwrap_or(f64::NAN));
-            }
+            key.extend_from_slice(layers.params_used().to_string().as_bytes());
         }
-        for p in people {
-            for v in [p.x, p.y, p.yaw] {
+        for p in input.people {
+            for v in [p.x, p.y, p.yaw, p.vx, p.vy] {
                 put_f64(&mut key, v);
             }
         }
@@ -485,10 +604,10 @@ impl PlanService {
         }
         let map = Arc::new(provider.build(&BuildInput {
             geometry: geo,
-            goal,
+            goal: input.goal,
             goal_cell,
-            people,
-            social,
+            people: input.people,
+            social: layers,
             limits: BuildLimits {
                 max_region_cells: self.limits.max_social_cells,
                 cancel: cancel.clone(),

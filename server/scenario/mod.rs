@@ -1,54 +1,261 @@
-//! Social scenarios as pluggable units: each one says which states break its norm (the zone the
-//! oracle and the trainer's reward use). How a state is described to a learned model is not a
-//! scenario's business: `crate::features` reads only the goal and the people.
+//! Social scenarios as plugins, layered like Nav2's costmap layers: each scenario is one module
+//! that says which states break its norm (the zone: the virtual obstacle of its reward, and its
+//! oracle), with its typed parameters, its scene generator, its evaluation sets, its example
+//! scenes and its violation report. A scene is read by every registered scenario at once, and
+//! the layers combine: a state violates the scene when it violates any layer.
 //!
-//! The planner and the cost providers only see the `Scenario`/`SocialScene` traits; a new
-//! scenario (conversation groups, passers-by) is a new implementation, not a branch in the search.
+//! How a state is described to a learned model is not a scenario's business: `crate::features`
+//! reads only the goal and the people. Adding a scenario is its module and one line in
+//! [`all`].
 
+pub mod groups;
 pub mod queue;
 
-use crate::grid::{Geometry, Vec2};
-use crate::scene::Person;
+use std::any::Any;
+use std::collections::BTreeMap;
 
-/// One scenario's reading of a concrete scene.
+use rand::rngs::StdRng;
+
+use crate::grid::{Geometry, Vec2};
+use crate::learn::scenes::SceneConfig;
+use crate::scene::{Person, Scene, SceneError};
+
+/// Every registered scenario, in layer order. The one registration line of a new scenario.
+pub fn all() -> &'static [&'static dyn Scenario] {
+    &[&queue::QueueScenario, &groups::GroupScenario]
+}
+
+/// Looks a scenario up by name.
+pub fn by_name(name: &str) -> Option<&'static dyn Scenario> {
+    all().iter().copied().find(|s| s.name() == name)
+}
+
+/// The registered scenarios' names, in layer order.
+pub fn names() -> Vec<&'static str> {
+    all().iter().map(|s| s.name()).collect()
+}
+
+/// People moving faster than this (m/s) are walking: they neither queue nor stand in a group.
+pub const STANDING_MAX_SPEED: f64 = 0.2;
+
+/// What a scenario reads of a scene: the goal, the people and the map's geometry.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneInput<'a> {
+    pub goal: Vec2,
+    pub people: &'a [Person],
+    pub geometry: &'a Geometry,
+}
+
+/// One scenario's reading of a concrete scene: its zone and who it involves.
 pub trait SocialScene: Send + Sync {
+    /// The scenario's name.
+    fn scenario(&self) -> &'static str;
     /// Whether a world point lies where the scenario's norm is broken (the virtual obstacle).
     fn violates(&self, p: Vec2) -> bool;
     /// Axis-aligned world box (min, max) outside of which `violates` is always false;
     /// `None` when nothing is ever violated.
     fn bounds(&self) -> Option<(Vec2, Vec2)>;
-    /// Writes the zone-reading ablation's features (`queue-ego` v5) of an agent at `pos` facing
-    /// `yaw` into `out`. They contain the zone's own edges, so a model on them reads the answer:
-    /// kept to measure that upper bound, never the input of a learned model (`crate::features`).
-    fn zone_features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]);
-    /// Indices into the scene's `people` of those the scenario involves, in its order.
+    /// Indices into the scene's `people` of those the scenario involves (queue members in
+    /// order, group members, walkers).
     fn members(&self) -> Vec<usize>;
+    /// The parameters this reading used, after defaults, as the response reports them.
+    fn params_used(&self) -> serde_json::Value;
+    /// For downcasting to the scenario's own type (the zone-reading ablation reads the queue).
+    fn as_any(&self) -> &dyn Any;
 }
 
-/// A social scenario: its name, and how it reads a scene into its zone.
+/// An example scene a scenario offers (the page's presets, `GET /v1/scenes`).
+#[derive(Debug, Clone)]
+pub struct Preset {
+    pub name: &'static str,
+    pub title: &'static str,
+    pub description: &'static str,
+    pub build: fn() -> Scene,
+}
+
+/// A named list of scenes, each with its start, and the scenarios that judge it.
+#[derive(Debug, Clone)]
+pub struct EvalSet {
+    pub name: String,
+    /// The layers whose zones count as violations on this set (and that the planners apply).
+    pub layers: Vec<&'static str>,
+    pub scenes: Vec<Scene>,
+}
+
+/// A social scenario.
 pub trait Scenario: Send + Sync {
+    /// Its name: the key of `params.<name>`, of model cards' `scenario` and of reports.
     fn name(&self) -> &'static str;
+    /// One line on the norm.
+    fn description(&self) -> &'static str;
+    /// The OpenAPI schema of `params.<name>`.
+    fn params_schema(&self) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>;
+    /// Reads a scene under this scenario with its `params.<name>` (None: every default).
+    /// Bad parameters are an error naming the field, e.g. `params.queue.margin`.
     fn analyse(
         &self,
-        goal: Vec2,
-        people: &[Person],
-        geometry: &Geometry,
-        params: &ScenarioParams,
-    ) -> Box<dyn SocialScene>;
+        input: &SceneInput<'_>,
+        params: Option<&serde_json::Value>,
+    ) -> Result<Box<dyn SocialScene>, SceneError>;
+    /// A random training scene of this norm (start to be drawn by the sampler). `cfg` holds the
+    /// knobs every generator shares (resolutions, window, walls, origin) and the queue's own.
+    fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene;
+    /// The evaluation sets of this norm, drawn from `seed`, about `per` scenes each.
+    fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet>;
+    /// Example scenes.
+    fn presets(&self) -> Vec<Preset>;
 }
 
-/// Scenario knobs a request may set; `None` means the scenario's documented default.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ScenarioParams {
-    pub link_distance: Option<f64>,
-    pub margin: Option<f64>,
-    pub entry_half_width: Option<f64>,
+/// Parses a scenario's `params.<name>` object into its typed parameters (unknown fields are
+/// errors), naming the field on failure.
+pub fn parse_params<T: serde::de::DeserializeOwned + Default>(
+    name: &str,
+    params: Option<&serde_json::Value>,
+) -> Result<T, SceneError> {
+    match params {
+        None | Some(serde_json::Value::Null) => Ok(T::default()),
+        Some(v) => serde_json::from_value(v.clone())
+            .map_err(|e| SceneError::new(format!("params.{name}"), e.to_string())),
+    }
 }
 
-/// Looks a scenario up by name.
-pub fn by_name(name: &str) -> Option<&'static dyn Scenario> {
-    match name {
-        queue::NAME => Some(&queue::QueueScenario),
-        _ => None,
+/// A non-negative finite parameter no larger than `max`, or its default.
+pub fn param(
+    scenario: &str,
+    field: &str,
+    v: Option<f64>,
+    max: f64,
+) -> Result<Option<f64>, SceneError> {
+    match v {
+        Some(x) if !x.is_finite() || !(0.0..=max).contains(&x) => Err(SceneError::new(
+            format!("params.{scenario}.{field}"),
+            format!("must be a number from 0 to {max}"),
+        )),
+        v => Ok(v),
+    }
+}
+
+/// Every scenario's `params.<name>`, as a request sends them.
+pub type LayerParams = BTreeMap<String, serde_json::Value>;
+
+/// A scene read by several scenarios at once: the combined zone is the union of the layers'.
+pub struct Layers {
+    pub layers: Vec<std::sync::Arc<dyn SocialScene>>,
+}
+
+impl Layers {
+    /// Reads a scene with the named scenarios (`None`: every registered one), each with its own
+    /// parameters. A parameter object for a scenario that is not registered is an error.
+    pub fn analyse(
+        input: &SceneInput<'_>,
+        which: Option<&[String]>,
+        params: &LayerParams,
+    ) -> Result<Layers, SceneError> {
+        if let Some(k) = params.keys().find(|k| by_name(k).is_none()) {
+            return Err(SceneError::new(
+                format!("params.{k}"),
+                format!(
+                    "unknown field: not a planner knob nor a scenario ({})",
+                    names().join(", ")
+                ),
+            ));
+        }
+        let chosen: Vec<&'static dyn Scenario> = match which {
+            None => all().to_vec(),
+            Some(names) => names
+                .iter()
+                .enumerate()
+                .map(|(k, n)| {
+                    by_name(n).ok_or_else(|| {
+                        SceneError::new(
+                            format!("params.layers[{k}]"),
+                            format!(
+                                "unknown scenario {n:?}; there are {}",
+                                self::names().join(", ")
+                            ),
+                        )
+                    })
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        let layers = chosen
+            .into_iter()
+            .map(|s| {
+                s.analyse(input, params.get(s.name()))
+                    .map(std::sync::Arc::from)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Layers { layers })
+    }
+
+    /// Every registered scenario with its defaults.
+    pub fn defaults(input: &SceneInput<'_>) -> Layers {
+        Layers::analyse(input, None, &LayerParams::new()).expect("defaults are valid")
+    }
+
+    /// Only the named scenarios, with their defaults.
+    pub fn only(input: &SceneInput<'_>, names: &[&str]) -> Layers {
+        let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        Layers::analyse(input, Some(&names), &LayerParams::new()).expect("registered scenarios")
+    }
+
+    /// The layers at these indices.
+    pub fn subset(&self, indices: &[usize]) -> Layers {
+        Layers {
+            layers: indices.iter().map(|&k| self.layers[k].clone()).collect(),
+        }
+    }
+
+    /// The layer of a scenario, if it was read.
+    pub fn layer(&self, name: &str) -> Option<&dyn SocialScene> {
+        self.layers
+            .iter()
+            .find(|l| l.scenario() == name)
+            .map(|l| l.as_ref())
+    }
+
+    /// The layers whose zone is not empty: the scenarios present in the scene.
+    pub fn present(&self) -> impl Iterator<Item = &dyn SocialScene> {
+        self.layers
+            .iter()
+            .filter(|l| l.bounds().is_some())
+            .map(|l| l.as_ref())
+    }
+}
+
+impl SocialScene for Layers {
+    fn scenario(&self) -> &'static str {
+        "layers"
+    }
+
+    fn violates(&self, p: Vec2) -> bool {
+        self.layers.iter().any(|l| l.violates(p))
+    }
+
+    fn bounds(&self) -> Option<(Vec2, Vec2)> {
+        self.layers
+            .iter()
+            .filter_map(|l| l.bounds())
+            .reduce(|(lo, hi), (l2, h2)| (lo.inf(&l2), hi.sup(&h2)))
+    }
+
+    fn members(&self) -> Vec<usize> {
+        let mut m: Vec<usize> = self.layers.iter().flat_map(|l| l.members()).collect();
+        m.sort_unstable();
+        m.dedup();
+        m
+    }
+
+    fn params_used(&self) -> serde_json::Value {
+        serde_json::Value::Object(
+            self.layers
+                .iter()
+                .map(|l| (l.scenario().to_string(), l.params_used()))
+                .collect(),
+        )
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }

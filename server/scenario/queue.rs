@@ -5,9 +5,12 @@
 
 use std::f64::consts::PI;
 
-use super::{Scenario, ScenarioParams, SocialScene};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::{EvalSet, Preset, Scenario, SceneInput, SocialScene, param, parse_params};
 use crate::features::FeatureLayout;
-use crate::grid::{Geometry, Vec2, dist_to_segment, nearest_on_segment};
+use crate::grid::{Vec2, dist_to_segment, nearest_on_segment};
 use crate::scene::Person;
 
 pub const NAME: &str = "queue";
@@ -58,6 +61,32 @@ pub const LAYOUT: FeatureLayout = FeatureLayout {
     dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME + MOVES,
     slots: SLOTS,
 };
+
+/// The queue's knobs, `params.queue` in a plan request; `None` means the documented default.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"margin": 0.5}))]
+pub struct QueueParams {
+    /// Largest gap between consecutive members, metres. Default 2.5.
+    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
+    pub link_distance: Option<f64>,
+    /// Zone margin around the queue polyline, metres. Default max(0.5, resolution).
+    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
+    pub margin: Option<f64>,
+    /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
+    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
+    pub entry_half_width: Option<f64>,
+}
+
+impl QueueParams {
+    fn checked(self) -> Result<QueueParams, crate::scene::SceneError> {
+        Ok(QueueParams {
+            link_distance: param(NAME, "link_distance", self.link_distance, 100.0)?,
+            margin: param(NAME, "margin", self.margin, 100.0)?,
+            entry_half_width: param(NAME, "entry_half_width", self.entry_half_width, 100.0)?,
+        })
+    }
+}
 
 /// The queue zone's default margin for a resolution: max(0.5 m, r), the paper's 0.5 m box.
 pub fn default_margin(resolution: f64) -> f64 {
@@ -174,13 +203,23 @@ pub struct Queue {
     /// Indices of the members in the scene's `people`.
     pub member_ids: Vec<usize>,
     pub zone: QueueZone,
+    /// The link distance used.
+    pub link_distance: f64,
 }
 
 impl Queue {
-    pub fn new(goal: Vec2, people: &[Person], resolution: f64, params: &ScenarioParams) -> Self {
+    pub fn new(goal: Vec2, people: &[Person], resolution: f64, params: &QueueParams) -> Self {
+        // people walking by do not queue: the chain is built over those standing
+        let standing: Vec<usize> = (0..people.len())
+            .filter(|&k| people[k].speed() <= super::STANDING_MAX_SPEED)
+            .collect();
         let pts: Vec<Vec2> = people.iter().map(|p| Vec2::new(p.x, p.y)).collect();
         let link = params.link_distance.unwrap_or(DEFAULT_LINK_DISTANCE);
-        let member_ids = queue_chain(goal, &pts, link);
+        let candidates: Vec<Vec2> = standing.iter().map(|&k| pts[k]).collect();
+        let member_ids: Vec<usize> = queue_chain(goal, &candidates, link)
+            .into_iter()
+            .map(|k| standing[k])
+            .collect();
         let members: Vec<Vec2> = member_ids.iter().map(|&k| pts[k]).collect();
         let zone = QueueZone::new(
             goal,
@@ -195,6 +234,7 @@ impl Queue {
             members,
             member_ids,
             zone,
+            link_distance: link,
         }
     }
 }
@@ -347,16 +387,11 @@ pub fn write_features(
     }
 }
 
-impl SocialScene for Queue {
-    fn violates(&self, p: Vec2) -> bool {
-        self.zone.contains(p)
-    }
-
-    fn bounds(&self) -> Option<(Vec2, Vec2)> {
-        self.zone.bounds()
-    }
-
-    fn zone_features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+impl Queue {
+    /// Writes the zone-reading ablation's features (`queue-ego` v5) of an agent at `pos` facing
+    /// `yaw` into `out`. They contain the zone's own edges, so a model on them reads the answer:
+    /// kept to measure that upper bound, never the input of a learned model (`crate::features`).
+    pub fn zone_features(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         write_features(
             pos,
             yaw,
@@ -367,9 +402,35 @@ impl SocialScene for Queue {
             out,
         );
     }
+}
+
+impl SocialScene for Queue {
+    fn scenario(&self) -> &'static str {
+        NAME
+    }
+
+    fn violates(&self, p: Vec2) -> bool {
+        self.zone.contains(p)
+    }
+
+    fn bounds(&self) -> Option<(Vec2, Vec2)> {
+        self.zone.bounds()
+    }
 
     fn members(&self) -> Vec<usize> {
         self.member_ids.clone()
+    }
+
+    fn params_used(&self) -> serde_json::Value {
+        serde_json::json!({
+            "link_distance": self.link_distance,
+            "margin": self.zone.margin,
+            "entry_half_width": self.zone.entry_half_width,
+        })
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 
@@ -382,13 +443,41 @@ impl Scenario for QueueScenario {
         NAME
     }
 
+    fn description(&self) -> &'static str {
+        "Join a queue at its end: the band around the line from the goal through the people queueing for it, except the entry slot behind the goal"
+    }
+
+    fn params_schema(&self) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        <QueueParams as utoipa::PartialSchema>::schema()
+    }
+
     fn analyse(
         &self,
-        goal: Vec2,
-        people: &[Person],
-        geometry: &Geometry,
-        params: &ScenarioParams,
-    ) -> Box<dyn SocialScene> {
-        Box::new(Queue::new(goal, people, geometry.resolution, params))
+        input: &SceneInput<'_>,
+        params: Option<&serde_json::Value>,
+    ) -> Result<Box<dyn SocialScene>, crate::scene::SceneError> {
+        let p = parse_params::<QueueParams>(NAME, params)?.checked()?;
+        Ok(Box::new(Queue::new(
+            input.goal,
+            input.people,
+            input.geometry.resolution,
+            &p,
+        )))
+    }
+
+    fn random_scene(
+        &self,
+        rng: &mut rand::rngs::StdRng,
+        cfg: &crate::learn::scenes::SceneConfig,
+    ) -> crate::scene::Scene {
+        crate::learn::scenes::random_scene(rng, cfg)
+    }
+
+    fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
+        crate::learn::eval::queue_sets(seed, per)
+    }
+
+    fn presets(&self) -> Vec<Preset> {
+        crate::presets::queue_presets()
     }
 }

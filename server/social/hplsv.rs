@@ -10,6 +10,8 @@ use crate::features::{Layout, PeopleEgo};
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
+use crate::scenario::SocialScene;
+use crate::scenario::queue::Queue;
 
 /// c_s from Q_s: Q̂_s = clamp(1 + Q_s/k_s, 0, 1) is 1 minus the expected discounted number
 /// of zone penalties capped at 1, so c_s = 1 − Q̂_s = clamp(−Q_s/k_s, 0, 1).
@@ -42,6 +44,23 @@ fn zero_into_goal(map: &mut SocialCostMap, geo: &Geometry, goal_cell: (usize, us
         }
     }
 }
+
+/// The queue layer of a scene's layers (or the queue itself).
+fn queue_layer(social: &dyn crate::scenario::SocialScene) -> Option<&Queue> {
+    if let Some(q) = social.as_any().downcast_ref::<Queue>() {
+        return Some(q);
+    }
+    social
+        .as_any()
+        .downcast_ref::<crate::scenario::Layers>()?
+        .layer(crate::scenario::queue::NAME)?
+        .as_any()
+        .downcast_ref::<Queue>()
+}
+
+/// How far ahead (seconds of walking) of each person the v2 region reaches: beyond any
+/// scenario's look-ahead, so that a cost the model puts on a walker's path is not cut off.
+const WALK_AHEAD_S: f64 = 3.0;
 
 /// Cells whose rows are written and inferred together: 16,384 rows, ~9 MB of features at D = 140.
 const BATCH_CELLS: usize = 2048;
@@ -105,13 +124,28 @@ impl CostProvider for Hplsv {
                     people.write(p, yaw, geo.resolution, out)
                 })
             }
+            Layout::PeopleEgoV2 => {
+                people = PeopleEgo::new(input.goal, input.people);
+                let (lo, hi) = people.bounds();
+                // a walker's cost lies ahead of them: the region reaches where they will be
+                let (lo, hi) = input.people.iter().fold((lo, hi), |(lo, hi), p| {
+                    let ahead = p.position() + p.velocity() * WALK_AHEAD_S;
+                    (lo.inf(&ahead), hi.sup(&ahead))
+                });
+                (lo, hi, &|p, yaw, out| {
+                    people.write_v2(p, yaw, geo.resolution, out)
+                })
+            }
             Layout::QueueZone => {
-                let Some((lo, hi)) = input.social.bounds() else {
+                // the ablation reads the queue layer's own zone
+                let Some(queue) = queue_layer(input.social) else {
                     return Ok(SocialCostMap::empty());
                 };
-                let social = input.social;
+                let Some((lo, hi)) = queue.bounds() else {
+                    return Ok(SocialCostMap::empty());
+                };
                 (lo, hi, &move |p, yaw, out| {
-                    social.zone_features(p, yaw, geo.resolution, out)
+                    queue.zone_features(p, yaw, geo.resolution, out)
                 })
             }
         };

@@ -109,6 +109,45 @@ impl SocialCostMap {
         map
     }
 
+    /// The maximum, per transition, of several tables (the layers of one scene), over the
+    /// union of their regions.
+    pub fn max_of(parts: &[&SocialCostMap]) -> SocialCostMap {
+        let nonempty: Vec<&&SocialCostMap> =
+            parts.iter().filter(|m| m.region.cells() > 0).collect();
+        let Some(first) = nonempty.first() else {
+            return SocialCostMap::empty();
+        };
+        let (mut i0, mut j0) = (first.region.i0, first.region.j0);
+        let (mut i1, mut j1) = (i0 + first.region.w, j0 + first.region.h);
+        for m in &nonempty {
+            i0 = i0.min(m.region.i0);
+            j0 = j0.min(m.region.j0);
+            i1 = i1.max(m.region.i0 + m.region.w);
+            j1 = j1.max(m.region.j0 + m.region.h);
+        }
+        let region = CellRect {
+            i0,
+            j0,
+            w: i1 - i0,
+            h: j1 - j0,
+        };
+        let mut out = SocialCostMap::new(region);
+        let per_cell = HEADINGS * ACTIONS;
+        for m in nonempty {
+            for (local, (i, j)) in m.region.iter().enumerate() {
+                let to = region.local(i, j).expect("inside the union") * per_cell;
+                let from = local * per_cell;
+                for (o, &c) in out.costs[to..to + per_cell]
+                    .iter_mut()
+                    .zip(&m.costs[from..from + per_cell])
+                {
+                    *o = o.max(c);
+                }
+            }
+        }
+        out
+    }
+
     /// Bytes held, for the cache's accounting.
     pub fn bytes(&self) -> usize {
         self.costs.len() * std::mem::size_of::<f32>()

@@ -15,8 +15,9 @@ pub struct ProxemicParams {
     pub covariance: f64,
     /// Costs below this are dropped (`cutoff` 10 of 254).
     pub cutoff: f64,
-    /// Front elongation: varx = covariance·factor in the front half-plane. ProxemicLayer
-    /// computes 1 + |velocity|·factor, which is 1 for people standing still.
+    /// Velocity scaling (ProxemicLayer `factor`, default 5): in front of a moving person — the
+    /// half-plane their velocity points into — the variance along the velocity is
+    /// covariance·(1 + |v|·factor). A person standing still gets a round Gaussian.
     pub factor: f64,
 }
 
@@ -26,7 +27,7 @@ impl Default for ProxemicParams {
             amplitude: 77.0 / 254.0,
             covariance: 0.25,
             cutoff: 10.0 / 254.0,
-            factor: 1.0,
+            factor: 5.0,
         }
     }
 }
@@ -45,18 +46,26 @@ fn shortest_angular_distance(from: f64, to: f64) -> f64 {
 }
 
 impl ProxemicParams {
-    /// The cost one person puts at world point p, as ProxemicLayer::updateCosts computes it.
+    /// The front stretch of a person: 1 + |v|·factor, as ProxemicLayer::updateBounds computes it.
+    fn stretch(&self, person: &Person) -> f64 {
+        1.0 + person.speed() * self.factor
+    }
+
+    /// The cost one person puts at world point p, as ProxemicLayer::updateCosts computes it:
+    /// the front is the direction of the person's velocity (ROS reads the angle of the
+    /// velocity, not of the pose).
     pub fn cost(&self, person: &Person, p: Vec2) -> f64 {
         let d = p - Vec2::new(person.x, person.y);
         let ma = d.y.atan2(d.x);
-        let diff = shortest_angular_distance(person.yaw, ma);
+        let angle = person.vy.atan2(person.vx);
+        let diff = shortest_angular_distance(angle, ma);
         let a = if diff.abs() < FRAC_PI_2 {
             gaussian(
                 d,
                 self.amplitude,
-                self.covariance * self.factor,
+                self.covariance * self.stretch(person),
                 self.covariance,
-                person.yaw,
+                angle,
             )
         } else {
             gaussian(d, self.amplitude, self.covariance, self.covariance, 0.0)
@@ -64,9 +73,10 @@ impl ProxemicParams {
         if a < self.cutoff { 0.0 } else { a }
     }
 
-    /// Distance beyond which the cost is below the cutoff (ProxemicLayer::get_radius).
-    pub fn radius(&self) -> f64 {
-        let var = self.covariance * self.factor.max(1.0);
+    /// Distance from `person` beyond which their cost is below the cutoff
+    /// (ProxemicLayer::get_radius with the stretched variance).
+    pub fn radius(&self, person: &Person) -> f64 {
+        let var = self.covariance * self.stretch(person);
         (-2.0 * var * (self.cutoff / self.amplitude).ln())
             .max(0.0)
             .sqrt()
@@ -105,10 +115,10 @@ impl CostProvider for Proxemic {
             return Ok(SocialCostMap::empty());
         }
         let geo = input.geometry;
-        let rad = self.params.radius();
         let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
         let mut hi = -lo;
         for p in input.people {
+            let rad = self.params.radius(p);
             lo = lo.inf(&Vec2::new(p.x - rad, p.y - rad));
             hi = hi.sup(&Vec2::new(p.x + rad, p.y + rad));
         }
@@ -139,12 +149,7 @@ mod tests {
     use super::*;
 
     fn person(yaw: f64) -> Person {
-        Person {
-            x: 1.0,
-            y: 2.0,
-            yaw,
-            id: None,
-        }
+        Person::at(1.0, 2.0, yaw)
     }
 
     #[test]
@@ -164,15 +169,20 @@ mod tests {
         }
         // below the cutoff: zero
         assert_eq!(p.cost(&person(0.0), Vec2::new(3.0, 2.0)), 0.0);
-        // a moving person's factor stretches the front only
-        let fast = ProxemicParams { factor: 3.0, ..p };
-        let front = fast.cost(&person(0.0), Vec2::new(1.8, 2.0));
-        let back = fast.cost(&person(0.0), Vec2::new(0.2, 2.0));
+        // a person walking along +x at 0.4 m/s, facing anywhere: the front (along the
+        // velocity) is stretched by 1 + 0.4·5 = 3, the back is not
+        let walker = Person {
+            vx: 0.4,
+            ..person(2.0)
+        };
+        let front = p.cost(&walker, Vec2::new(1.8, 2.0));
+        let back = p.cost(&walker, Vec2::new(0.2, 2.0));
         assert!(front > back);
         assert!((front - a * (-(0.64f64) / (2.0 * 0.75)).exp()).abs() < 1e-12);
         assert!((back - a * (-(0.64f64) / (2.0 * 0.25)).exp()).abs() < 1e-12);
+        assert!(p.radius(&walker) > p.radius(&person(0.0)));
         // radius is where the cost falls to the cutoff
-        let r = p.radius();
+        let r = p.radius(&person(0.0));
         assert!((p.amplitude * (-(r * r) / (2.0 * 0.25)).exp() - p.cutoff).abs() < 1e-12);
     }
 }

@@ -111,14 +111,18 @@ test('the page loads with the presets, the models and the first scene', async ()
   await page.goto(base + '/');
   await page.waitForSelector('body[data-ready=true]');
   const presets = await page.$$eval('#preset option', (os) => os.map((o) => o.value));
-  assert.deepEqual(presets, ['demo', 'demo-rotated', 'map-100', 'continuous', 'walled-room']);
+  // every scenario's example scenes, in the server's order
+  const listed = await page.evaluate(() => fetch('/v1/scenes').then((r) => r.json()));
+  assert.deepEqual(presets, listed.scenes.map((p) => p.name));
+  for (const name of ['demo', 'walled-room', 'group-circle', 'lobby']) assert.ok(presets.includes(name), name);
   const models = await page.$$eval('#model option', (os) => os.map((o) => o.value));
-  assert.ok(models.length >= 1 && models[0] !== '', `models: ${models}`);
-  // the pinned default comes first, is selected and is labelled as such
-  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim();
-  assert.equal(await page.$eval('#model', (s) => s.value), pinned);
-  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), /\(default\)/);
-  assert.match(await page.$eval('#model-role', (p) => p.textContent), new RegExp(`Default for everyone: ${pinned}`));
+  // first "each scenario's default" (no model named), then the defaults, then candidates
+  assert.ok(models.length >= 2 && models[0] === '' && models[1] !== '', `models: ${models}`);
+  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim().split('\n')[0];
+  assert.equal(await page.$eval('#model', (s) => s.value), '');
+  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), new RegExp(`each scenario's default \\(.*queue: ${pinned}`));
+  assert.match(await page.$eval('#model option[value="' + pinned + '"]', (o) => o.textContent), /\(default for queue\)/);
+  assert.match(await page.$eval('#model-role', (p) => p.textContent), new RegExp(`Defaults for everyone: .*queue → ${pinned}`));
   assert.match(await page.textContent('#card'), /environment steps/);
   assert.ok((await pixelsNear('#6b4f2a')) > 20, 'people are drawn');
   assert.deepEqual(consoleErrors, [], `console errors: ${consoleErrors}`);
@@ -133,9 +137,9 @@ test('the demo preset plans with all four planners: astar cuts the queue, oracle
   const r = await rows();
   assert.deepEqual(Object.keys(r).sort(), ['astar', 'hplsv', 'oracle', 'proxemic']);
   for (const p of Object.keys(r)) assert.equal(r[p][0], 'yes', `${p} found a path`);
-  assert.ok(Number(r.astar[2]) > 0, `astar violates the queue: ${r.astar}`);
-  assert.equal(Number(r.oracle[2]), 0, `oracle does not: ${r.oracle}`);
-  assert.equal(Number(r.hplsv[2]), 0, `hplsv does not: ${r.hplsv}`);
+  assert.ok(parseInt(r.astar[2], 10) > 0, `astar violates the queue: ${r.astar}`);
+  assert.equal(parseInt(r.oracle[2], 10), 0, `oracle does not: ${r.oracle}`);
+  assert.equal(parseInt(r.hplsv[2], 10), 0, `hplsv does not: ${r.hplsv}`);
   // each path is drawn in its colour
   for (const [name, colour] of [['astar', '#d62728'], ['oracle', '#2ca02c'], ['hplsv', '#1f77b4']]) {
     assert.ok((await pixelsNear(colour, 30)) > 30, `${name}'s path is drawn`);
@@ -143,6 +147,28 @@ test('the demo preset plans with all four planners: astar cuts the queue, oracle
   assert.equal(await page.locator('#path-legend .key').count(), 4);
   assert.ok((await pixelsNear('#e6a08a', 60)) > 50, 'the queue zone is drawn');
   await shot('02-demo-plans');
+});
+
+test('the lobby preset draws every scenario zone and says which norm a path breaks', async () => {
+  await page.selectOption('#preset', 'lobby');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.people.length === 5);
+  await planAndWait();
+  const r = await rows();
+  for (const p of Object.keys(r)) assert.equal(r[p][0], 'yes', `${p} found a path`);
+  // plain A* walks between the talking pair: its violations name the groups layer
+  assert.ok(parseInt(r.astar[2], 10) > 0, `astar: ${r.astar}`);
+  assert.match(r.astar[2], /groups/);
+  assert.equal(parseInt(r.oracle[2], 10), 0, `oracle: ${r.oracle}`);
+  // both zones are drawn, each in its own colour
+  assert.ok((await pixelsNear('#e6a08a', 60)) > 50, 'the queue zone is drawn');
+  assert.ok((await pixelsNear('#e5cef1', 20)) > 50, 'the group zone is drawn');
+  const layers = await page.$$eval('#cost-layer option', (os) => os.map((o) => o.value));
+  assert.deepEqual(layers.slice(0, 3), ['', 'queue', 'groups']);
+  await shot('02b-lobby-layers');
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
 });
 
 test('the cost map can be toggled on and off', async () => {
@@ -206,7 +232,7 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   assert.equal(await page.$eval('#model', (s) => s.value), id);
   // the new model is a candidate: picking it here leaves everyone's default where it was
   assert.match(await page.$eval('#model option:checked', (o) => o.textContent), /\(candidate\)/);
-  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim();
+  const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim().split('\n')[0];
   const list = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
   assert.equal(list.default, pinned);
   await page.waitForFunction((id) => document.querySelector('#results tbody tr[data-planner=hplsv]')?.textContent.includes(id), id);

@@ -1,0 +1,338 @@
+//! Scenarios as plugins: the registry, each scenario's zone (table-driven and property tests),
+//! the layers combined, per-scenario violations in a plan, and every scenario's generator,
+//! evaluation sets and presets.
+
+mod common;
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use hplsv::grid::{Geometry, Vec2};
+use hplsv::scenario::groups::{GroupParams, Groups};
+use hplsv::scenario::{self, LayerParams, Layers, SceneInput, SocialScene};
+use hplsv::scene::Person;
+use proptest::prelude::*;
+
+fn geo() -> Geometry {
+    Geometry {
+        width: 200,
+        height: 200,
+        resolution: 0.1,
+        origin: Vec2::new(-10.0, -10.0),
+    }
+}
+
+/// People facing the point `c` from the given angles, at radius `r`.
+fn around(c: Vec2, r: f64, angles: &[f64]) -> Vec<Person> {
+    angles
+        .iter()
+        .map(|&a| {
+            let p = c + Vec2::new(a.cos(), a.sin()) * r;
+            Person::at(p.x, p.y, a + PI)
+        })
+        .collect()
+}
+
+#[test]
+fn every_registered_scenario_is_found_by_name_and_reads_an_empty_scene_as_empty() {
+    let names = scenario::names();
+    assert!(names.len() >= 2, "{names:?}");
+    let g = geo();
+    for name in &names {
+        let s = scenario::by_name(name).unwrap();
+        assert_eq!(s.name(), *name);
+        assert!(!s.description().is_empty());
+        let input = SceneInput {
+            goal: Vec2::zeros(),
+            people: &[],
+            geometry: &g,
+        };
+        let l = s.analyse(&input, None).unwrap();
+        assert_eq!(l.scenario(), *name);
+        assert!(l.bounds().is_none(), "{name}: nobody there, no zone");
+        assert!(l.members().is_empty());
+        // unknown knobs of a scenario are a 422 naming the scenario's object
+        let e = s
+            .analyse(&input, Some(&serde_json::json!({"no_such_knob": 1})))
+            .err()
+            .unwrap();
+        assert_eq!(e.field, format!("params.{name}"), "{e}");
+        assert!(!s.presets().is_empty(), "{name} has example scenes");
+    }
+    assert!(scenario::by_name("crowds").is_none());
+}
+
+#[test]
+fn formations_are_groups_and_their_o_space_is_the_zone() {
+    let c = Vec2::new(1.0, 2.0);
+    // (what, people, members expected)
+    let side_by_side = {
+        // two people facing +y side by side, 0.8 m apart: the o-space is in front of them
+        vec![
+            Person::at(0.6, 1.25, FRAC_PI_2),
+            Person::at(1.4, 1.25, FRAC_PI_2),
+        ]
+    };
+    let cases: Vec<(&str, Vec<Person>, usize)> = vec![
+        ("vis-à-vis", around(c, 0.75, &[0.3, 0.3 + PI]), 2),
+        ("L-shape", around(c, 0.75, &[0.3, 0.3 + FRAC_PI_2]), 2),
+        ("circle of 3", around(c, 0.8, &[0.0, 2.1, 4.2]), 3),
+        (
+            "circle of 5",
+            around(c, 0.95, &[0.0, 1.25, 2.5, 3.75, 5.0]),
+            5,
+        ),
+        ("side by side", side_by_side, 2),
+    ];
+    assert!(!cases.is_empty());
+    for (what, people, n) in cases {
+        let g = Groups::new(&people, &GroupParams::default());
+        assert_eq!(g.groups.len(), 1, "{what}: one group");
+        assert_eq!(g.members().len(), n, "{what}");
+        let centre = g.groups[0].centre;
+        assert!(
+            g.violates(centre),
+            "{what}: the o-space centre is in the zone"
+        );
+        // somebody's back is not: 1 m behind each member
+        for p in &people {
+            let behind = p.position() - Vec2::new(p.yaw.cos(), p.yaw.sin()) * 1.0;
+            assert!(!g.violates(behind), "{what}: behind {p:?}");
+        }
+        let (lo, hi) = g.bounds().unwrap();
+        assert!(lo.x <= centre.x && centre.x <= hi.x && lo.y <= centre.y && centre.y <= hi.y);
+    }
+}
+
+#[test]
+fn people_who_do_not_face_a_shared_space_are_no_group() {
+    let cases: Vec<(&str, Vec<Person>)> = vec![
+        // back to back
+        (
+            "back to back",
+            vec![Person::at(0.0, 0.0, PI), Person::at(0.8, 0.0, 0.0)],
+        ),
+        // a queue: one behind the other, facing the head
+        (
+            "a queue facing its head",
+            vec![
+                Person::at(0.0, 0.9, -FRAC_PI_2),
+                Person::at(0.0, 1.8, -FRAC_PI_2),
+                Person::at(0.0, 2.7, -FRAC_PI_2),
+            ],
+        ),
+        // far apart, facing each other across a hall
+        (
+            "across a hall",
+            vec![Person::at(0.0, 0.0, 0.0), Person::at(6.0, 0.0, PI)],
+        ),
+        // facing each other, but walking (a walker is not in a group)
+        ("walking", {
+            let mut a = Person::at(0.0, 0.0, 0.0);
+            a.vx = 1.0;
+            vec![a, Person::at(1.5, 0.0, PI)]
+        }),
+        ("alone", vec![Person::at(0.0, 0.0, 0.0)]),
+    ];
+    for (what, people) in cases {
+        let g = Groups::new(&people, &GroupParams::default());
+        assert!(g.groups.is_empty(), "{what}: {:?}", g.groups);
+        assert!(g.bounds().is_none(), "{what}");
+    }
+}
+
+#[test]
+fn the_pair_distance_decides_whether_the_space_between_two_members_is_theirs() {
+    // two people vis-à-vis 1.6 m apart: the point between them at the side of the o-space
+    let people = around(Vec2::zeros(), 0.8, &[0.0, PI]);
+    // outside the o-space disc (radius 0.7), 0.1 m from the line between them
+    let near_line = Vec2::new(0.75, 0.1);
+    let with = Groups::new(&people, &GroupParams::default());
+    assert!(with.violates(near_line));
+    let without = Groups::new(
+        &people,
+        &GroupParams {
+            pair_distance: Some(1.0),
+            ..Default::default()
+        },
+    );
+    assert!(
+        !without.violates(near_line),
+        "1.6 m apart, over a 1 m pair distance"
+    );
+    // the o-space itself is still theirs
+    assert!(without.violates(Vec2::zeros()));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Reading a group does not depend on where it stands or which way it is turned: the zone
+    /// of a rotated and shifted circle is the rotated and shifted zone.
+    #[test]
+    fn groups_move_with_the_scene(
+        n in 2usize..=5, r in 0.6..0.95f64, th in -PI..PI, dx in -5.0..5.0f64, dy in -5.0..5.0f64,
+        qx in -2.0..2.0f64, qy in -2.0..2.0f64,
+    ) {
+        let angles: Vec<f64> = (0..n).map(|k| k as f64 * 2.0 * PI / n as f64 + 0.1).collect();
+        let people = around(Vec2::zeros(), r, &angles);
+        let (s, c) = th.sin_cos();
+        let rot = |v: Vec2| Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y) + Vec2::new(dx, dy);
+        let moved: Vec<Person> = people
+            .iter()
+            .map(|p| {
+                let q = rot(p.position());
+                Person::at(q.x, q.y, p.yaw + th)
+            })
+            .collect();
+        let a = Groups::new(&people, &GroupParams::default());
+        let b = Groups::new(&moved, &GroupParams::default());
+        prop_assert_eq!(a.groups.len(), 1);
+        prop_assert_eq!(b.groups.len(), 1);
+        let q = Vec2::new(qx, qy);
+        // away from the zone's edge by more than rounding
+        let edge = (q.norm() - a.groups[0].radius).abs();
+        prop_assume!(edge > 1e-6);
+        prop_assert_eq!(a.violates(q), b.violates(rot(q)));
+    }
+}
+
+#[test]
+fn layers_combine_the_zones_and_refuse_unknown_scenarios() {
+    let g = geo();
+    // a queue of two at the goal and a talking pair 5 m away
+    let mut people = vec![
+        Person::at(0.0, 0.9, -FRAC_PI_2),
+        Person::at(0.0, 1.8, -FRAC_PI_2),
+    ];
+    people.extend(around(Vec2::new(5.0, 0.0), 0.75, &[0.0, PI]));
+    let input = SceneInput {
+        goal: Vec2::zeros(),
+        people: &people,
+        geometry: &g,
+    };
+    let all = Layers::defaults(&input);
+    let names: Vec<&str> = all.layers.iter().map(|l| l.scenario()).collect();
+    assert_eq!(names, scenario::names());
+    let queue = all.layer("queue").unwrap();
+    let groups = all.layer("groups").unwrap();
+    assert_eq!(queue.members(), vec![0, 1]);
+    assert_eq!(groups.members(), vec![2, 3]);
+    let in_queue = Vec2::new(0.0, 1.4);
+    let in_group = Vec2::new(5.0, 0.0);
+    assert!(all.violates(in_queue) && all.violates(in_group));
+    assert!(queue.violates(in_queue) && !queue.violates(in_group));
+    assert!(groups.violates(in_group) && !groups.violates(in_queue));
+    let (lo, hi) = all.bounds().unwrap();
+    assert!(lo.x < 0.0 && hi.x > 5.0);
+    // only the named layers
+    let only = Layers::analyse(&input, Some(&["groups".to_string()]), &LayerParams::new()).unwrap();
+    assert!(!only.violates(in_queue) && only.violates(in_group));
+    // a typo in a layer name or a scenario's knobs is an error naming it
+    let e = Layers::analyse(&input, Some(&["qeue".to_string()]), &LayerParams::new())
+        .err()
+        .unwrap();
+    assert_eq!(e.field, "params.layers[0]");
+    let mut p = LayerParams::new();
+    p.insert("qeue".into(), serde_json::json!({}));
+    assert_eq!(
+        Layers::analyse(&input, None, &p).err().unwrap().field,
+        "params.qeue"
+    );
+}
+
+#[test]
+fn every_scenario_generates_scenes_with_its_norm_and_evaluation_sets_with_cases() {
+    use rand::SeedableRng;
+    let cfg = hplsv::learn::scenes::SceneConfig::default();
+    for s in scenario::all() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let mut with_zone = 0;
+        let n = 30;
+        for _ in 0..n {
+            let scene = s.random_scene(&mut rng, &cfg);
+            let Ok(env) = hplsv::learn::env::EnvScene::with_layers(scene, &[s.name()]) else {
+                continue;
+            };
+            with_zone += usize::from(env.zone.iter().any(|&z| z));
+        }
+        assert!(
+            with_zone * 10 >= n * 7,
+            "{}: only {with_zone} of {n} training scenes have its zone",
+            s.name()
+        );
+        let sets = s.eval_sets(7, 10);
+        assert!(!sets.is_empty(), "{}", s.name());
+        for set in &sets {
+            assert!(set.scenes.len() >= 5, "{}: {}", s.name(), set.name);
+            assert!(set.layers.contains(&s.name()), "{}", set.name);
+        }
+    }
+}
+
+#[tokio::test]
+async fn a_plan_reports_violations_per_scenario() {
+    let app = common::local_app(common::state_with(
+        hplsv::model::ModelRegistry::empty(common::ort()),
+        hplsv::planner::Limits::default(),
+        hplsv::http::HttpConfig::default(),
+    ));
+    let send = |method: &'static str, uri: &'static str, body: Option<serde_json::Value>| {
+        let app = app.clone();
+        async move {
+            let (s, _, b) = common::send(&app, method, uri, body.as_ref(), None).await;
+            (
+                s.as_u16(),
+                serde_json::from_slice::<serde_json::Value>(&b).unwrap(),
+            )
+        }
+    };
+    let (s, scene) = send("GET", "/v1/scenes/lobby", None).await;
+    assert_eq!(s, 200);
+    let mut astar = scene.clone();
+    astar["planner"] = serde_json::json!("astar");
+    let (s, a) = send("POST", "/v1/plan", Some(astar)).await;
+    assert_eq!(s, 200, "{a}");
+    let layers = a["layers"].as_array().unwrap();
+    assert_eq!(layers.len(), scenario::names().len());
+    let per: u64 = layers
+        .iter()
+        .map(|l| l["violations"].as_u64().unwrap())
+        .sum();
+    assert!(per > 0, "plain A* walks through the lobby's pair: {a}");
+    // a state in two zones counts once in the total, once in each layer
+    assert!(a["violations"].as_u64().unwrap() <= per);
+    let groups = layers.iter().find(|l| l["scenario"] == "groups").unwrap();
+    assert!(groups["violations"].as_u64().unwrap() > 0);
+    assert_eq!(groups["members"].as_array().unwrap().len(), 2);
+    // the oracle walks round every zone, and with a cost map shows each layer's own
+    let mut oracle = scene;
+    oracle["planner"] = serde_json::json!("oracle");
+    oracle["include_cost_map"] = serde_json::json!(true);
+    let (s, o) = send("POST", "/v1/plan", Some(oracle)).await;
+    assert_eq!(s, 200, "{o}");
+    assert_eq!(o["violations"], 0);
+    let mut priced = 0;
+    for l in o["layers"].as_array().unwrap() {
+        let cells: std::collections::BTreeSet<u64> = l["zone_cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_u64().unwrap())
+            .collect();
+        let costs = l["cost_map"].as_array().unwrap();
+        // a layer's own map prices its own zone (people's cells are obstacles, priced 0)
+        let ones: Vec<u64> = (0..costs.len() as u64)
+            .filter(|&k| costs[k as usize] == 1.0)
+            .collect();
+        assert!(ones.iter().all(|k| cells.contains(k)), "{}", l["scenario"]);
+        assert!(
+            ones.len() * 10 >= cells.len() * 7,
+            "{}: {} of {}",
+            l["scenario"],
+            ones.len(),
+            cells.len()
+        );
+        priced += ones.len();
+    }
+    assert!(priced > 0);
+}

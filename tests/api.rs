@@ -495,17 +495,15 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
         .iter()
         .map(|p| p["name"].as_str().unwrap())
         .collect();
+    // the queue's presets first, then every other scenario's, in layer order
+    let expected: Vec<&str> = hplsv::scenario::all()
+        .iter()
+        .flat_map(|s| s.presets().into_iter().map(|p| p.name))
+        .collect();
+    assert_eq!(names, expected);
     assert_eq!(
-        names,
-        [
-            "demo",
-            "demo-rotated",
-            "map-100",
-            "continuous",
-            "walled-room",
-            "group-circle",
-            "lobby"
-        ]
+        names[..5],
+        ["demo", "demo-rotated", "map-100", "continuous", "walled-room"]
     );
     for name in names {
         let (s, _, scene) = call(

@@ -503,7 +503,13 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
     assert_eq!(names, expected);
     assert_eq!(
         names[..5],
-        ["demo", "demo-rotated", "map-100", "continuous", "walled-room"]
+        [
+            "demo",
+            "demo-rotated",
+            "map-100",
+            "continuous",
+            "walled-room"
+        ]
     );
     for name in names {
         let (s, _, scene) = call(

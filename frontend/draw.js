@@ -19,6 +19,7 @@ const PERSON = '#6b4f2a';
 export const ZONE_STYLES = {
   queue: ['rgba(230, 80, 40, 0.28)', 'rgba(200, 60, 20, 0.9)'],
   groups: ['rgba(150, 60, 200, 0.25)', 'rgba(110, 40, 170, 0.9)'],
+  walkers: ['rgba(20, 150, 160, 0.25)', 'rgba(10, 110, 120, 0.9)'],
 };
 const ZONE_OTHER = ['rgba(90, 90, 90, 0.22)', 'rgba(60, 60, 60, 0.9)'];
 /** The fill and edge colours of a scenario's zone. */

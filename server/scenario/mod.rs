@@ -10,6 +10,7 @@
 
 pub mod groups;
 pub mod queue;
+pub mod walkers;
 
 use std::any::Any;
 use std::collections::BTreeMap;
@@ -22,7 +23,11 @@ use crate::scene::{Person, Scene, SceneError};
 
 /// Every registered scenario, in layer order. The one registration line of a new scenario.
 pub fn all() -> &'static [&'static dyn Scenario] {
-    &[&queue::QueueScenario, &groups::GroupScenario]
+    &[
+        &queue::QueueScenario,
+        &groups::GroupScenario,
+        &walkers::WalkerScenario,
+    ]
 }
 
 /// Looks a scenario up by name.

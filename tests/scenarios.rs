@@ -336,3 +336,90 @@ async fn a_plan_reports_violations_per_scenario() {
     }
     assert!(priced > 0);
 }
+
+/// Rewrites a test model's card to price other scenarios.
+fn retag(dir: &std::path::Path, id: &str, scenario: &str) {
+    let path = dir.join(format!("{id}.json"));
+    let mut card: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    card["scenario"] = serde_json::json!(scenario);
+    std::fs::write(&path, serde_json::to_vec_pretty(&card).unwrap()).unwrap();
+}
+
+#[test]
+fn each_scenario_has_its_default_and_setting_one_replaces_only_what_it_covers() {
+    use hplsv::model::{DEFAULT_FILE, ModelRegistry};
+    let dir = common::temp_dir("defaults");
+    common::write_test_model(&dir, "q1", 1);
+    common::write_test_model(&dir, "g1", 2);
+    common::write_test_model(&dir, "g2", 3);
+    common::write_test_model(&dir, "all1", 4);
+    retag(&dir, "g1", "groups");
+    retag(&dir, "g2", "groups");
+    retag(&dir, "all1", "queue+groups+walkers");
+    std::fs::write(dir.join(DEFAULT_FILE), "q1\ng1\n# walkers have none yet\n").unwrap();
+    let reg = ModelRegistry::open(&dir, common::ort());
+    assert_eq!(reg.default_ids(), ["q1", "g1"]);
+    assert_eq!(reg.default_id().as_deref(), Some("q1"));
+    assert_eq!(reg.default_for("queue").as_deref(), Some("q1"));
+    assert_eq!(reg.default_for("groups").as_deref(), Some("g1"));
+    assert_eq!(reg.default_for("walkers"), None);
+    // a default cannot be deleted; a candidate can
+    assert!(reg.remove("g1").is_err());
+    // another groups model replaces g1 in its place, the queue's stays
+    reg.set_default("g2").unwrap();
+    assert_eq!(reg.default_ids(), ["q1", "g2"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.join(DEFAULT_FILE)).unwrap(),
+        "q1\ng2\n"
+    );
+    reg.remove("g1").unwrap();
+    // one model of all three norms replaces both, and covers the walkers too
+    reg.set_default("all1").unwrap();
+    assert_eq!(reg.default_ids(), ["all1"]);
+    for s in scenario::names() {
+        assert_eq!(reg.default_for(s).as_deref(), Some("all1"), "{s}");
+    }
+    // and survives a restart
+    let again = ModelRegistry::open(&dir, common::ort());
+    assert_eq!(again.default_ids(), ["all1"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn hplsv_prices_each_scenario_present_with_its_own_default_model() {
+    use hplsv::model::{DEFAULT_FILE, ModelRegistry};
+    use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
+    let dir = common::temp_dir("layered");
+    common::write_test_model(&dir, "q1", 1);
+    common::write_test_model(&dir, "g1", 2);
+    retag(&dir, "g1", "groups");
+    std::fs::write(dir.join(DEFAULT_FILE), "q1\ng1\n").unwrap();
+    let svc = PlanService::new(
+        std::sync::Arc::new(ModelRegistry::open(&dir, common::ort())),
+        Limits::default(),
+    );
+    let scene = |name: &str| hplsv::presets::scene(name).unwrap();
+    let models = |name: &str, model: Option<&str>| {
+        let mut req = PlanRequest::from_scene(scene(name), PlannerKind::Hplsv);
+        req.model = model.map(str::to_string);
+        svc.plan(&req).unwrap().models
+    };
+    // the demo has a queue only; the lobby a queue and a group; a named model prices them all
+    assert_eq!(models("demo", None), ["q1"]);
+    assert_eq!(models("lobby", None), ["q1", "g1"]);
+    assert_eq!(models("lobby", Some("g1")), ["g1"]);
+    // the combined cost is the max of the two models' costs, per transition
+    let cost = |model: Option<&str>| {
+        let mut req = PlanRequest::from_scene(scene("lobby"), PlannerKind::Hplsv);
+        req.model = model.map(str::to_string);
+        req.include_cost_map = true;
+        svc.plan(&req).unwrap().cost_map.unwrap().data
+    };
+    let (both, q, g) = (cost(None), cost(Some("q1")), cost(Some("g1")));
+    assert!(both.iter().any(|&c| c > 0.0));
+    for k in 0..both.len() {
+        assert!((both[k] - q[k].max(g[k])).abs() < 1e-6, "cell {k}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

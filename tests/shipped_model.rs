@@ -136,3 +136,65 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
         }
     }
 }
+
+/// The group and walker defaults (groups-v1, walkers-v1, `people-ego` v2) on seed 104, which no
+/// choice was made on (the recipe is queue-v8's, untuned for them). They miss the 2 %
+/// target on several sets (docs/results.md); this records what they do hold, so that a worse
+/// model fails: every path the oracle finds, at most half of plain A*'s violations summed over
+/// each scenario's sets, and lengths within 1.06 of the oracle's on every set (measured: at most
+/// 1.043).
+#[test]
+fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
+    let reg = registry();
+    for (scenario, id) in [("groups", "groups-v1"), ("walkers", "walkers-v1")] {
+        assert_eq!(reg.default_for(scenario).as_deref(), Some(id));
+        let m = reg.get(id).unwrap();
+        assert_eq!(m.card.layout(), Layout::PeopleEgoV2);
+        assert_eq!(m.card.scenarios(), [scenario]);
+    }
+    let svc = PlanService::new(Arc::new(reg), Limits::default());
+    for scenario in ["groups", "walkers"] {
+        let sets = hplsv::learn::eval::sets_of(UNSEEN_SEED, 50, Some(scenario));
+        assert_eq!(sets.len(), 6, "{scenario}");
+        let rows = evaluate(
+            &svc,
+            &sets,
+            &[PlannerKind::Astar, PlannerKind::Oracle, PlannerKind::Hplsv],
+            None,
+            &Default::default(),
+        );
+        let sum = |p: &str| {
+            rows.iter()
+                .filter(|r| r.planner == p)
+                .map(|r| r.cut_pct)
+                .sum::<f64>()
+        };
+        let (astar, hplsv) = (sum("astar"), sum("hplsv"));
+        assert!(
+            astar > 300.0,
+            "{scenario}: the sets are hard for plain A*: {astar}"
+        );
+        assert!(
+            hplsv * 2.0 <= astar,
+            "{scenario}: hplsv's violations summed over the sets, {hplsv}, against astar's {astar}"
+        );
+        for r in rows.iter().filter(|r| r.planner == "hplsv") {
+            assert!(r.cases >= 25, "{}: {} cases", r.set, r.cases);
+            assert_eq!(r.missed_vs_oracle, 0, "{}", r.set);
+            assert!(
+                r.length_vs_oracle <= 1.06,
+                "{}: {:.3}",
+                r.set,
+                r.length_vs_oracle
+            );
+        }
+        // where one norm's zone hems in another's (a group or a walker beside a queue's end)
+        // even the oracle sometimes has no clean way; alone, each zone can always be avoided
+        for r in rows.iter().filter(|r| r.planner == "oracle") {
+            let single = sets.iter().any(|s| s.name == r.set && s.layers.len() == 1);
+            if single {
+                assert_eq!(r.cut_pct, 0.0, "{}", r.set);
+            }
+        }
+    }
+}

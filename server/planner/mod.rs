@@ -5,6 +5,7 @@
 mod api;
 mod cache;
 mod params;
+mod respond;
 
 pub use api::*;
 use cache::{CostCache, put_f64};
@@ -16,10 +17,10 @@ use std::time::{Duration, Instant};
 
 use crate::cancel::Cancel;
 use crate::grid::{Grid, Vec2};
-use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of, yaw_of};
+use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of};
 use crate::model::{Model, ModelError, ModelRegistry};
 use crate::scenario::{Layers, SceneInput, SocialScene};
-use crate::scene::{DEFAULT_PERSON_RADIUS, Pose, SceneError};
+use crate::scene::{DEFAULT_PERSON_RADIUS, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
@@ -27,9 +28,7 @@ use crate::search::{
 use crate::social::hplsv::Hplsv;
 use crate::social::oracle::Oracle;
 use crate::social::proxemic::{Proxemic, ProxemicParams};
-use crate::social::{
-    BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap, count_violations,
-};
+use crate::social::{BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap};
 
 /// Default social weight of the oracle: high enough that any detour a queue allows beats
 /// entering the zone, while a start inside the zone still finds its way out.
@@ -37,20 +36,66 @@ pub const DEFAULT_W_ORACLE: f64 = 100.0;
 /// Default social weight of the proxemic baseline.
 pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
 
-/// The cells of the map that violate the scenario's zone, as `map.data` indices.
-fn zone_cells(
-    geo: &crate::grid::Geometry,
-    social: &dyn crate::scenario::SocialScene,
+/// What step 1 checked: the search's knobs after defaults, and the planners'.
+struct Checked {
+    turn_cost: f64,
+    person_radius: f64,
+    max_expansions: u64,
+    timeout_ms: u64,
+    knobs: Knobs,
+}
+
+/// Step 2: the scene on its grid, read by the scenarios' layers.
+struct ReadScene<'r> {
+    geo: crate::grid::Geometry,
+    goal: Vec2,
     goal_cell: (usize, usize),
-) -> Vec<u32> {
-    let Some((lo, hi)) = social.bounds() else {
-        return Vec::new();
-    };
-    crate::social::CellRect::covering(geo, lo, hi, 1)
-        .iter()
-        .filter(|&(i, j)| crate::social::violates_at(geo, social, goal_cell, i, j))
-        .map(|(i, j)| geo.index(i, j) as u32)
-        .collect()
+    start_cell: (usize, usize),
+    people: &'r [crate::scene::Person],
+    layers: Layers,
+}
+
+impl<'r> ReadScene<'r> {
+    fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
+        let geo = grid.geometry;
+        let goal_cell = geo
+            .cell_at(req.goal.x, req.goal.y)
+            .expect("checked by Grid::build");
+        let start_cell = geo
+            .cell_at(req.start.x, req.start.y)
+            .expect("checked by Grid::build");
+        let goal = Vec2::new(req.goal.x, req.goal.y);
+        let input = SceneInput {
+            goal,
+            people: &req.people,
+            geometry: &geo,
+        };
+        let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
+        Ok(ReadScene {
+            geo,
+            goal,
+            goal_cell,
+            start_cell,
+            people: &req.people,
+            layers,
+        })
+    }
+
+    fn input(&self) -> SceneInput<'_> {
+        SceneInput {
+            goal: self.goal,
+            people: self.people,
+            geometry: &self.geo,
+        }
+    }
+}
+
+/// Step 4's result: each part's cost map, their max, whether all came from the cache.
+struct Costs {
+    parts: Vec<Arc<SocialCostMap>>,
+    map: Option<Arc<SocialCostMap>>,
+    cached: bool,
+    ms: f64,
 }
 
 /// The planner knobs of a request, checked.
@@ -351,9 +396,38 @@ impl PlanService {
         self.running_peak.fetch_max(now, Ordering::Relaxed);
         let _running = Running(&self.running);
         let t0 = Instant::now();
+        // the steps of a plan, each a function of its own: check, read the scene, choose the
+        // costs, price the scene, search, report
+        let checked = self.check(req)?;
         // a view, not `req.scene()`: a 2048² map's data is not copied per request
-        let scene = req.view();
-        scene.validate_numbers()?;
+        let grid = Grid::build(req.view(), checked.person_radius)?;
+        let scene = ReadScene::new(req, &grid)?;
+        let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
+        let costs = self.social_costs(&chosen, &scene, cancel)?;
+        let t_search = Instant::now();
+        let result = self.search_scene(req, &grid, &scene, &chosen, &checked, &costs, cancel);
+        let search_ms = t_search.elapsed().as_secs_f64() * 1e3;
+        if result.outcome == Outcome::Cancelled {
+            return Err(PlanError::Cancelled);
+        }
+        Ok(respond::response(
+            req,
+            &grid,
+            &scene,
+            &chosen,
+            &checked,
+            &costs,
+            &result,
+            respond::Timing {
+                total_ms: t0.elapsed().as_secs_f64() * 1e3,
+                search_ms,
+            },
+        ))
+    }
+
+    /// Step 1: the request's sizes and knobs, before any work is done.
+    fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
+        req.view().validate_numbers()?;
         let cells = req.map.width as u64 * req.map.height as u64;
         if cells > self.limits.max_cells as u64 {
             return Err(PlanError::TooLarge {
@@ -398,164 +472,91 @@ impl PlanService {
             )
             .into());
         }
-        let knobs = self.knobs(req)?;
-        let grid = Grid::build(scene, person_radius)?;
-        let geo = grid.geometry;
-        let goal_cell = geo
-            .cell_at(req.goal.x, req.goal.y)
-            .expect("checked by Grid::build");
-        let start_cell = geo
-            .cell_at(req.start.x, req.start.y)
-            .expect("checked by Grid::build");
-        let goal_pt = Vec2::new(req.goal.x, req.goal.y);
-        let input = SceneInput {
-            goal: goal_pt,
-            people: &req.people,
-            geometry: &geo,
-        };
-        let layers = Layers::analyse(&input, p.layers.as_deref(), &p.scenarios)?;
-        let chosen = self.choose(req, &knobs, &layers)?;
+        Ok(Checked {
+            turn_cost,
+            person_radius,
+            max_expansions,
+            timeout_ms,
+            knobs: self.knobs(req)?,
+        })
+    }
 
-        let t_map = Instant::now();
+    /// Step 4: every part's cost map (cached per part), and their max.
+    fn social_costs(
+        &self,
+        chosen: &Chosen,
+        scene: &ReadScene<'_>,
+        cancel: &Cancel,
+    ) -> Result<Costs, PlanError> {
+        let t = Instant::now();
         let mut parts = Vec::with_capacity(chosen.parts.len());
         let mut cached = !chosen.parts.is_empty();
         for part in &chosen.parts {
-            let (m, c) = match &part.layers {
+            let sub;
+            let layers = match &part.layers {
                 Some(ks) => {
-                    let sub = layers.subset(ks);
-                    self.cost_map(
-                        part.provider.as_ref(),
-                        &geo,
-                        goal_cell,
-                        &input,
-                        &sub,
-                        cancel,
-                    )?
+                    sub = scene.layers.subset(ks);
+                    &sub
                 }
-                None => self.cost_map(
-                    part.provider.as_ref(),
-                    &geo,
-                    goal_cell,
-                    &input,
-                    &layers,
-                    cancel,
-                )?,
+                None => &scene.layers,
             };
+            let (m, c) = self.cost_map(
+                part.provider.as_ref(),
+                &scene.geo,
+                scene.goal_cell,
+                &scene.input(),
+                layers,
+                cancel,
+            )?;
             cached &= c;
             parts.push(m);
         }
-        let map: Option<Arc<SocialCostMap>> = match parts.len() {
+        let map = match parts.len() {
             0 => None,
             1 => Some(parts[0].clone()),
             _ => Some(Arc::new(SocialCostMap::max_of(
                 &parts.iter().map(|m| m.as_ref()).collect::<Vec<_>>(),
             ))),
         };
-        let cost_map_ms = t_map.elapsed().as_secs_f64() * 1e3;
+        Ok(Costs {
+            parts,
+            map,
+            cached,
+            ms: t.elapsed().as_secs_f64() * 1e3,
+        })
+    }
 
-        let lattice = Lattice::new(&grid, turn_cost);
+    /// Step 5: the search on the lattice with the combined cost.
+    #[allow(clippy::too_many_arguments)]
+    fn search_scene(
+        &self,
+        req: &PlanRequest,
+        grid: &Grid,
+        scene: &ReadScene<'_>,
+        chosen: &Chosen,
+        checked: &Checked,
+        costs: &Costs,
+        cancel: &Cancel,
+    ) -> SearchResult {
+        let lattice = Lattice::new(grid, checked.turn_cost);
         let start = State {
-            i: start_cell.0,
-            j: start_cell.1,
+            i: scene.start_cell.0,
+            j: scene.start_cell.1,
             h: heading_of(req.start.yaw),
         };
         let goal = GoalSpec {
-            i: goal_cell.0,
-            j: goal_cell.1,
+            i: scene.goal_cell.0,
+            j: scene.goal_cell.1,
             heading: req.goal.yaw.map(heading_of),
         };
         let params = SearchParams {
             w: chosen.w,
             k_thresh: chosen.k_thresh,
-            max_expansions,
-            timeout: Duration::from_millis(timeout_ms),
+            max_expansions: checked.max_expansions,
+            timeout: Duration::from_millis(checked.timeout_ms),
             cancel: cancel.clone(),
         };
-        let t_search = Instant::now();
-        let result = self.search(&lattice, start, goal, map.as_deref(), &params);
-        let search_ms = t_search.elapsed().as_secs_f64() * 1e3;
-        if result.outcome == Outcome::Cancelled {
-            return Err(PlanError::Cancelled);
-        }
-
-        let violations = count_violations(&geo, &layers, goal_cell, &result.path);
-        let cost_map = req.include_cost_map.then(|| CostMapOut {
-            width: req.map.width,
-            height: req.map.height,
-            data: match &map {
-                Some(m) => m.entering_costs(&geo, grid.blocked()),
-                None => vec![0.0; geo.cells()],
-            },
-        });
-        let path = result
-            .path
-            .iter()
-            .map(|s| {
-                let c = geo.center(s.i, s.j);
-                Pose {
-                    x: c.x,
-                    y: c.y,
-                    yaw: yaw_of(s.h),
-                }
-            })
-            .collect();
-        let layer_out = layers
-            .layers
-            .iter()
-            .enumerate()
-            .map(|(k, l)| LayerOut {
-                scenario: l.scenario().to_string(),
-                members: l.members(),
-                violations: count_violations(&geo, l.as_ref(), goal_cell, &result.path),
-                zone_cells: zone_cells(&geo, l.as_ref(), goal_cell),
-                params: l.params_used(),
-                // a layer's own cost, where a part prices it alone or with others
-                cost_map: req
-                    .include_cost_map
-                    .then(|| {
-                        chosen
-                            .parts
-                            .iter()
-                            .zip(&parts)
-                            .find(|(part, _)| {
-                                part.layers.as_ref().is_some_and(|ks| ks.contains(&k))
-                            })
-                            .map(|(_, m)| m.entering_costs(&geo, grid.blocked()))
-                    })
-                    .flatten(),
-            })
-            .collect();
-        Ok(PlanResponse {
-            found: result.outcome == Outcome::Reached,
-            reason: match result.outcome {
-                Outcome::Reached => Reason::Reached,
-                Outcome::Limit => Reason::Limit,
-                Outcome::Unreachable => Reason::Unreachable,
-                Outcome::Cancelled => unreachable!("returned as an error above"),
-            },
-            planner: req.planner,
-            model: chosen.models.first().map(|m| m.card.id.clone()),
-            models: chosen.models.iter().map(|m| m.card.id.clone()).collect(),
-            path,
-            length_m: result.length,
-            social_cost: result.social_cost,
-            violations,
-            expanded: result.expanded,
-            timing_ms: t0.elapsed().as_secs_f64() * 1e3,
-            cost_map_ms,
-            search_ms,
-            cost_map_cached: cached,
-            layers: layer_out,
-            params: ParamsUsed {
-                w: chosen.w,
-                k_thresh: chosen.k_thresh,
-                turn_cost,
-                person_radius,
-                max_expansions,
-                timeout_ms,
-            },
-            cost_map,
-        })
+        self.search(&lattice, start, goal, costs.map.as_deref(), &params)
     }
 
     /// One part's cost map, from the cache or built. The key is what the provider says it

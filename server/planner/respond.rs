@@ -1,0 +1,124 @@
+//! Step 6 of a plan: the response — the path as poses, the figures, each layer's reading
+//! (members, violations, zone cells, parameters, its own cost map) and the parameters used.
+
+use super::api::{CostMapOut, LayerOut, ParamsUsed, PlanRequest, PlanResponse, Reason};
+use super::{Checked, Chosen, Costs, ReadScene};
+use crate::grid::Grid;
+use crate::lattice::yaw_of;
+use crate::scene::Pose;
+use crate::search::{Outcome, SearchResult};
+use crate::social::count_violations;
+
+/// How long the plan took, and its search.
+pub(super) struct Timing {
+    pub total_ms: f64,
+    pub search_ms: f64,
+}
+
+/// The cells of the map that violate the scenario's zone, as `map.data` indices.
+fn zone_cells(
+    geo: &crate::grid::Geometry,
+    social: &dyn crate::scenario::SocialScene,
+    goal_cell: (usize, usize),
+) -> Vec<u32> {
+    let Some((lo, hi)) = social.bounds() else {
+        return Vec::new();
+    };
+    crate::social::CellRect::covering(geo, lo, hi, 1)
+        .iter()
+        .filter(|&(i, j)| crate::social::violates_at(geo, social, goal_cell, i, j))
+        .map(|(i, j)| geo.index(i, j) as u32)
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn response(
+    req: &PlanRequest,
+    grid: &Grid,
+    scene: &ReadScene<'_>,
+    chosen: &Chosen,
+    checked: &Checked,
+    costs: &Costs,
+    result: &SearchResult,
+    timing: Timing,
+) -> PlanResponse {
+    let geo = &scene.geo;
+    let goal_cell = scene.goal_cell;
+    let layers = &scene.layers;
+    let violations = count_violations(geo, layers, goal_cell, &result.path);
+    let cost_map = req.include_cost_map.then(|| CostMapOut {
+        width: req.map.width,
+        height: req.map.height,
+        data: match &costs.map {
+            Some(m) => m.entering_costs(geo, grid.blocked()),
+            None => vec![0.0; geo.cells()],
+        },
+    });
+    let path = result
+        .path
+        .iter()
+        .map(|s| {
+            let c = geo.center(s.i, s.j);
+            Pose {
+                x: c.x,
+                y: c.y,
+                yaw: yaw_of(s.h),
+            }
+        })
+        .collect();
+    let layer_out = layers
+        .layers
+        .iter()
+        .enumerate()
+        .map(|(k, l)| LayerOut {
+            scenario: l.scenario().to_string(),
+            members: l.members(),
+            violations: count_violations(geo, l.as_ref(), goal_cell, &result.path),
+            zone_cells: zone_cells(geo, l.as_ref(), goal_cell),
+            params: l.params_used(),
+            // a layer's own cost, where a part prices it (alone or with others)
+            cost_map: req
+                .include_cost_map
+                .then(|| {
+                    chosen
+                        .parts
+                        .iter()
+                        .zip(&costs.parts)
+                        .find(|(part, _)| part.layers.as_ref().is_some_and(|ks| ks.contains(&k)))
+                        .map(|(_, m)| m.entering_costs(geo, grid.blocked()))
+                })
+                .flatten(),
+        })
+        .collect();
+    PlanResponse {
+        found: result.outcome == Outcome::Reached,
+        reason: match result.outcome {
+            Outcome::Reached => Reason::Reached,
+            Outcome::Limit => Reason::Limit,
+            Outcome::Unreachable => Reason::Unreachable,
+            Outcome::Cancelled => unreachable!("a cancelled plan is an error, not a response"),
+        },
+        planner: req.planner,
+        model: chosen.models.first().map(|m| m.card.id.clone()),
+        models: chosen.models.iter().map(|m| m.card.id.clone()).collect(),
+        path,
+        length_m: result.length,
+        social_cost: result.social_cost,
+        violations,
+        expanded: result.expanded,
+        timing_ms: timing.total_ms,
+        cost_map_ms: costs.ms,
+        search_ms: timing.search_ms,
+        cost_map_cached: costs.cached,
+        layers: layer_out,
+        params: ParamsUsed {
+            w: chosen.w,
+            k_thresh: chosen.k_thresh,
+            turn_cost: checked.turn_cost,
+            person_radius: checked.person_radius,
+            max_expansions: checked.max_expansions,
+            timeout_ms: checked.timeout_ms,
+        },
+        cost_map,
+    }
+}

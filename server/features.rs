@@ -82,6 +82,25 @@ pub const LAYOUT_V2: FeatureLayout = FeatureLayout {
     slots: SLOTS,
 };
 
+/// v3's motion block after the v2 row (see [`PeopleEgo::write_v3`]).
+pub const MOTION_BLOCK: usize = 9;
+
+/// `people-ego` v3: v2, then a motion block — for the agent and its landing points, the walker
+/// whose forward ray (where they head, unbounded) passes nearest: that distance, how many
+/// seconds ahead of the walker the point lies, and the walker's speed. Generic kinematics (a
+/// velocity obstacle's terms), no horizon or width of any zone; like v1's nearest block, it
+/// gives a small network the minimum over people it cannot build itself.
+pub const LAYOUT_V3: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 3,
+    dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2 + MOTION_BLOCK,
+    slots: SLOTS,
+};
+
+/// Ray distances are clipped here (metres), times ahead to ±this many seconds.
+const RAY_M: f64 = 2.0;
+const AHEAD_S: f64 = 5.0;
+
 /// Speeds (m/s) above which a person's own frame follows their velocity, not their facing:
 /// the same threshold the scenarios use for who is walking.
 const MOVING_MPS: f64 = crate::scenario::STANDING_MAX_SPEED;
@@ -222,6 +241,40 @@ impl PeopleEgo {
                 let d = q - p.pos;
                 extra[o + 3 + 2 * k] = clamp(hx * d.x + hy * d.y);
                 extra[o + 4 + 2 * k] = clamp(-hy * d.x + hx * d.y);
+            }
+        }
+    }
+
+    /// Writes the `people-ego` v3 row: the v2 row, then for the agent, the forward and the
+    /// backward landing point `[distance to the nearest forward ray of a walking person (m,
+    /// clipped at 2), how far ahead of that person the point is in seconds of their walking
+    /// (clamped to ±5), their speed]`; all zero with nobody walking.
+    pub fn write_v3(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT_V3.dim);
+        let (v2, motion) = out.split_at_mut(LAYOUT_V2.dim);
+        self.write_v2(pos, yaw, resolution, v2);
+        motion.fill(0.0);
+        let (s, c) = yaw.sin_cos();
+        let step = resolution / c.abs().max(s.abs());
+        let fwd = pos + Vec2::new(c, s) * step;
+        let bwd = pos - Vec2::new(c, s) * step;
+        for (k, q) in [pos, fwd, bwd].into_iter().enumerate() {
+            // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
+            let mut best: Option<(f64, f64, f64)> = None;
+            for p in self.seen.iter().filter(|p| p.vel.norm() > MOVING_MPS) {
+                let speed = p.vel.norm();
+                let d = q - p.pos;
+                let along = d.dot(&p.heading);
+                let across = (d - p.heading * along).norm();
+                let ray = if along >= 0.0 { across } else { d.norm() };
+                if best.is_none_or(|b| ray < b.0 - TIE_M) {
+                    best = Some((ray, along / speed, speed));
+                }
+            }
+            if let Some((ray, t, speed)) = best {
+                motion[3 * k] = ray.min(RAY_M) as f32;
+                motion[3 * k + 1] = t.clamp(-AHEAD_S, AHEAD_S) as f32;
+                motion[3 * k + 2] = speed as f32;
             }
         }
     }
@@ -409,6 +462,16 @@ pub fn feature_scale_v2() -> Vec<f32> {
     s
 }
 
+/// The training scale of the v3 layout: v2's, then the ray distances stretched × 6 (they decide
+/// a move to the centimetre, like the segment distances), the times × 0.5, the speeds as they are.
+pub fn feature_scale_v3() -> Vec<f32> {
+    let mut s = feature_scale_v2();
+    for _ in 0..3 {
+        s.extend_from_slice(&[6.0, 0.5, 1.0]);
+    }
+    s
+}
+
 /// The feature layouts this build computes, as a model card names them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Layout {
@@ -421,6 +484,9 @@ pub enum Layout {
     /// The group, walker and mixed models read it.
     #[serde(rename = "people-ego-v2")]
     PeopleEgoV2,
+    /// `people-ego` v3: v2 plus a motion block (the nearest walker's ray).
+    #[serde(rename = "people-ego-v3")]
+    PeopleEgoV3,
     /// `queue-ego` v5: reads the queue zone's own edges (`server/scenario/queue.rs`). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
@@ -432,15 +498,21 @@ impl Layout {
         match self {
             Layout::PeopleEgo => LAYOUT,
             Layout::PeopleEgoV2 => LAYOUT_V2,
+            Layout::PeopleEgoV3 => LAYOUT_V3,
             Layout::QueueZone => crate::scenario::queue::LAYOUT,
         }
     }
 
     /// The layout of a card's name and version.
     pub fn find(name: &str, version: u32) -> Option<Layout> {
-        [Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::QueueZone]
-            .into_iter()
-            .find(|l| l.spec().name == name && l.spec().version == version)
+        [
+            Layout::PeopleEgo,
+            Layout::PeopleEgoV2,
+            Layout::PeopleEgoV3,
+            Layout::QueueZone,
+        ]
+        .into_iter()
+        .find(|l| l.spec().name == name && l.spec().version == version)
     }
 
     /// Whether any layout of this build has that name (of whatever version).

@@ -258,3 +258,40 @@ fn the_feature_function_takes_the_goal_the_people_and_the_agent_only() {
     write(&seen, Vec2::new(1.0, 1.0), 0.0, 0.1, &mut out);
     assert_eq!(out[HEAD], 1.0, "the person fills slot 0");
 }
+
+/// v3's motion block: the nearest walker's forward ray, seconds ahead and speed, from poses and
+/// velocities alone; nothing when nobody walks, and v3 starts with the v2 row.
+#[test]
+fn the_motion_block_reads_the_nearest_walkers_ray() {
+    use hplsv::features::{LAYOUT_V2, LAYOUT_V3};
+    let mut walker = person(0.0, 0.0, 0.0);
+    walker.vx = 1.0;
+    let standing = person(3.0, 3.0, 1.0);
+    let goal = Vec2::new(5.0, 0.0);
+    let seen = PeopleEgo::new(goal, &[walker.clone(), standing.clone()]);
+    let mut v3 = vec![0.0f32; LAYOUT_V3.dim];
+    let mut v2 = vec![0.0f32; LAYOUT_V2.dim];
+    // (agent position, expected ray distance, seconds ahead) for the agent's own triple
+    let cases = [
+        (Vec2::new(2.0, 0.3), 0.3, 2.0),
+        (Vec2::new(4.0, -1.0), 1.0, 4.0),
+        (Vec2::new(-1.0, 0.0), 1.0, -1.0),
+        (Vec2::new(9.0, 0.0), 0.0, 5.0),
+    ];
+    for (pos, ray, ahead) in cases {
+        seen.write_v3(pos, 0.0, 0.1, &mut v3);
+        seen.write_v2(pos, 0.0, 0.1, &mut v2);
+        assert_eq!(&v3[..LAYOUT_V2.dim], &v2[..], "v3 extends v2");
+        let m = &v3[LAYOUT_V2.dim..];
+        assert!((m[0] as f64 - ray).abs() < 1e-5, "{pos:?}: ray {}", m[0]);
+        assert!(
+            (m[1] as f64 - ahead).abs() < 1e-5,
+            "{pos:?}: ahead {}",
+            m[1]
+        );
+        assert!((m[2] - 1.0).abs() < 1e-6, "speed");
+    }
+    let still = PeopleEgo::new(goal, &[standing]);
+    still.write_v3(Vec2::new(2.0, 0.3), 0.0, 0.1, &mut v3);
+    assert!(v3[LAYOUT_V2.dim..].iter().all(|&x| x == 0.0));
+}

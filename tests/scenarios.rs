@@ -423,3 +423,56 @@ fn hplsv_prices_each_scenario_present_with_its_own_default_model() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_training_request_names_any_scenario_or_several_and_gets_their_features() {
+    use hplsv::features::Layout;
+    use hplsv::http::train::{TrainRequest, config_of};
+    use hplsv::learn::train::TrainCaps;
+    let caps = TrainCaps::default();
+    let req = |scenario: &str, config: Option<serde_json::Value>| TrainRequest {
+        scenario: scenario.into(),
+        seed: Some(3),
+        config,
+    };
+    // (scenario, its scenarios, the features a model of them reads by default)
+    let cases = [
+        ("queue", vec!["queue"], Layout::PeopleEgo),
+        ("groups", vec!["groups"], Layout::PeopleEgoV3),
+        ("walkers", vec!["walkers"], Layout::PeopleEgoV3),
+        (
+            "queue+groups+walkers",
+            vec!["queue", "groups", "walkers"],
+            Layout::PeopleEgoV3,
+        ),
+    ];
+    for (scenario, names, layout) in cases {
+        let (cfg, _) = config_of(&req(scenario, None), &caps).unwrap();
+        assert_eq!(cfg.scenarios, names, "{scenario}");
+        assert_eq!(cfg.features, layout, "{scenario}");
+    }
+    // a model of groups may still ask for v2; an unknown scenario, or scenarios given twice, is
+    // a 422 naming the field
+    let (cfg, _) = config_of(
+        &req(
+            "groups",
+            Some(serde_json::json!({"features": "people-ego-v2"})),
+        ),
+        &caps,
+    )
+    .unwrap();
+    assert_eq!(cfg.features, Layout::PeopleEgoV2);
+    for (r, field) in [
+        (req("crowds", None), "scenario"),
+        (req("queue+crowds", None), "scenario"),
+        (
+            req("groups", Some(serde_json::json!({"scenarios": ["queue"]}))),
+            "config.scenarios",
+        ),
+        (req("groups+groups", None), "config.scenarios[1]"),
+    ] {
+        let e = config_of(&r, &caps).err().unwrap();
+        let p = e.problem();
+        assert_eq!(p.field.as_deref(), Some(field), "{}", r.scenario);
+    }
+}

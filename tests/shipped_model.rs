@@ -137,24 +137,31 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
     }
 }
 
-/// The group and walker defaults (groups-v1, walkers-v1, `people-ego` v2) on seed 104, which no
-/// choice was made on (the recipe is queue-v8's, untuned for them). They miss the 2 %
+/// The group and walker defaults (groups-v1 on `people-ego` v2, walkers-v2 on v3) on seed 104,
+/// which no choice was made on (the recipe is queue-v8's; walkers-v2's features were chosen after
+/// walkers-v1's figures on seeds 201–202). They miss the 2 %
 /// target on several sets (docs/results.md); this records what they do hold, so that a worse
-/// model fails: every path the oracle finds, at most half of plain A*'s violations summed over
-/// each scenario's sets, and lengths within 1.06 of the oracle's on every set (measured: at most
-/// 1.043).
+/// model fails: every path the oracle finds, at most half (groups) and a quarter (walkers) of
+/// plain A*'s violations summed over each scenario's sets, and lengths within 1.06 of the
+/// oracle's on every set.
 #[test]
 fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
     let reg = registry();
-    for (scenario, id) in [("groups", "groups-v1"), ("walkers", "walkers-v1")] {
+    for (scenario, id, layout) in [
+        ("groups", "groups-v1", Layout::PeopleEgoV2),
+        ("walkers", "walkers-v2", Layout::PeopleEgoV3),
+    ] {
         assert_eq!(reg.default_for(scenario).as_deref(), Some(id));
         let m = reg.get(id).unwrap();
-        assert_eq!(m.card.layout(), Layout::PeopleEgoV2);
+        assert_eq!(m.card.layout(), layout);
+        assert!(!layout.reads_zone());
         assert_eq!(m.card.scenarios(), [scenario]);
     }
     let svc = PlanService::new(Arc::new(reg), Limits::default());
-    for scenario in ["groups", "walkers"] {
-        let sets = hplsv::learn::eval::sets_of(UNSEEN_SEED, 50, Some(scenario));
+    // (scenario, the largest share of astar's summed violations hplsv may keep)
+    for (scenario, share) in [("groups", 0.5), ("walkers", 0.25)] {
+        // 30 cases per set: the sets' plans at 0.1 m are the slowest of the suite
+        let sets = hplsv::learn::eval::sets_of(UNSEEN_SEED, 30, Some(scenario));
         assert_eq!(sets.len(), 6, "{scenario}");
         let rows = evaluate(
             &svc,
@@ -175,11 +182,11 @@ fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
             "{scenario}: the sets are hard for plain A*: {astar}"
         );
         assert!(
-            hplsv * 2.0 <= astar,
+            hplsv <= share * astar,
             "{scenario}: hplsv's violations summed over the sets, {hplsv}, against astar's {astar}"
         );
         for r in rows.iter().filter(|r| r.planner == "hplsv") {
-            assert!(r.cases >= 25, "{}: {} cases", r.set, r.cases);
+            assert!(r.cases >= 20, "{}: {} cases", r.set, r.cases);
             assert_eq!(r.missed_vs_oracle, 0, "{}", r.set);
             assert!(
                 r.length_vs_oracle <= 1.06,

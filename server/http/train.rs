@@ -109,9 +109,10 @@ pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, b
         scenarios,
         ..TrainConfig::default()
     };
-    // the queue model reads poses only; every other norm needs the people's velocities too
+    // the queue model reads poses only; every other norm needs the people's velocities too (v3:
+    // with the nearest walker's ray, which the walker model needed)
     if default.scenarios != [crate::scenario::queue::NAME] {
-        default.features = crate::features::Layout::PeopleEgoV2;
+        default.features = crate::features::Layout::PeopleEgoV3;
     }
     let mut base = serde_json::to_value(default).expect("the default config serialises");
     let mut id_given = false;
@@ -308,7 +309,7 @@ async fn job_events(
 fn config_schema() -> utoipa::openapi::Object {
     utoipa::openapi::ObjectBuilder::new()
         .description(Some(
-            "Overrides of the training config (the fields of models/*.toml: features (people-ego or people-ego-v2 over HTTP; v2 by default for any scenario but the queue), scenarios, steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.",
+            "Overrides of the training config (the fields of models/*.toml: features (people-ego, people-ego-v2 or people-ego-v3 over HTTP; v3 by default for any scenario but the queue), scenarios, steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.",
         ))
         .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
         .build()

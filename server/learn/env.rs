@@ -140,6 +140,7 @@ impl EnvScene {
         match layout {
             Layout::PeopleEgo => self.people.write(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV2 => self.people.write_v2(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgoV3 => self.people.write_v3(pos, yaw, geo.resolution, out),
             Layout::QueueZone => match self.queue() {
                 Some(q) => q.zone_features(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),

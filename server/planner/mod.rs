@@ -4,12 +4,14 @@
 
 mod api;
 mod cache;
+mod choose;
 mod params;
 mod respond;
 
 pub use api::*;
 use cache::{CostCache, put_f64};
-use params::{nonneg, positive};
+use choose::{Chosen, Knobs};
+use params::nonneg;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -18,16 +20,13 @@ use std::time::{Duration, Instant};
 use crate::cancel::Cancel;
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of};
-use crate::model::{Model, ModelError, ModelRegistry};
+use crate::model::{ModelError, ModelRegistry};
 use crate::scenario::{Layers, SceneInput, SocialScene};
 use crate::scene::{DEFAULT_PERSON_RADIUS, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
 };
-use crate::social::hplsv::Hplsv;
-use crate::social::oracle::Oracle;
-use crate::social::proxemic::{Proxemic, ProxemicParams};
 use crate::social::{BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap};
 
 /// Default social weight of the oracle: high enough that any detour a queue allows beats
@@ -96,14 +95,6 @@ struct Costs {
     map: Option<Arc<SocialCostMap>>,
     cached: bool,
     ms: f64,
-}
-
-/// The planner knobs of a request, checked.
-struct Knobs {
-    w: Option<f64>,
-    k_thresh: Option<f64>,
-    k_s: Option<f64>,
-    proxemic: ProxemicParams,
 }
 
 /// Configurable limits on what one plan may ask for.
@@ -193,21 +184,6 @@ impl Drop for Running<'_> {
     }
 }
 
-/// One social cost a plan adds: a provider and the layers it prices (`None`: all of them,
-/// as one — proxemic reads people, not layers).
-struct Part {
-    provider: Box<dyn CostProvider>,
-    layers: Option<Vec<usize>>,
-}
-
-struct Chosen {
-    /// The costs to combine (max per transition); empty for plain A*.
-    parts: Vec<Part>,
-    models: Vec<Arc<Model>>,
-    w: f64,
-    k_thresh: Option<f64>,
-}
-
 impl PlanService {
     pub fn new(registry: Arc<ModelRegistry>, limits: Limits) -> Self {
         PlanService {
@@ -251,137 +227,6 @@ impl PlanService {
 
     pub fn limits(&self) -> &Limits {
         &self.limits
-    }
-
-    /// Checks the planner knobs before any work is done.
-    fn knobs(&self, req: &PlanRequest) -> Result<Knobs, PlanError> {
-        let p = &req.params;
-        // every knob is checked whichever planner reads it: a bad value is an error, not
-        // something that waits to bite when the planner changes
-        let d = ProxemicParams::default();
-        Ok(Knobs {
-            w: nonneg("w", p.w, 1.0e6)?,
-            k_thresh: nonneg("k_thresh", p.k_thresh, 1.0)?,
-            k_s: positive("k_s", p.k_s, 1000.0)?,
-            proxemic: ProxemicParams {
-                amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
-                    .unwrap_or(d.amplitude),
-                covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
-                    .unwrap_or(d.covariance),
-                cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
-                factor: nonneg("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
-            },
-        })
-    }
-
-    fn model(&self, id: Option<&str>) -> Result<Arc<Model>, PlanError> {
-        let model = match id {
-            Some(id) => self
-                .registry
-                .get(id)
-                .ok_or_else(|| PlanError::UnknownModel(id.to_string()))?,
-            None => self.registry.default_model().ok_or(PlanError::NoModel)?,
-        };
-        if !model.is_available() {
-            let why = self
-                .registry
-                .runtime()
-                .unavailable_reason()
-                .unwrap_or("the model has no session")
-                .to_string();
-            return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
-        }
-        Ok(model)
-    }
-
-    /// The costs a planner adds for a scene read into `layers`. hplsv without a named model
-    /// uses, for each scenario present, that scenario's default model (one model that covers
-    /// several scenarios prices them all), and the default model when none is present.
-    fn choose(
-        &self,
-        req: &PlanRequest,
-        knobs: &Knobs,
-        layers: &Layers,
-    ) -> Result<Chosen, PlanError> {
-        let (w, k_thresh) = (knobs.w, knobs.k_thresh);
-        Ok(match req.planner {
-            PlannerKind::Astar => Chosen {
-                parts: Vec::new(),
-                models: Vec::new(),
-                w: w.unwrap_or(0.0),
-                k_thresh,
-            },
-            PlannerKind::Oracle => Chosen {
-                // one part per layer: each layer's cost map is its own zone
-                parts: (0..layers.layers.len())
-                    .map(|k| Part {
-                        provider: Box::new(Oracle),
-                        layers: Some(vec![k]),
-                    })
-                    .collect(),
-                models: Vec::new(),
-                w: w.unwrap_or(DEFAULT_W_ORACLE),
-                k_thresh,
-            },
-            PlannerKind::Proxemic => Chosen {
-                parts: vec![Part {
-                    provider: Box::new(Proxemic {
-                        params: knobs.proxemic,
-                    }),
-                    layers: None,
-                }],
-                models: Vec::new(),
-                w: w.unwrap_or(DEFAULT_W_PROXEMIC),
-                k_thresh,
-            },
-            PlannerKind::Hplsv => {
-                // (model, the layers it prices)
-                let mut picked: Vec<(Arc<Model>, Option<Vec<usize>>)> = Vec::new();
-                if let Some(id) = &req.model {
-                    picked.push((self.model(Some(id))?, None));
-                } else {
-                    for (k, layer) in layers.layers.iter().enumerate() {
-                        if layer.bounds().is_none() {
-                            continue;
-                        }
-                        let Some(id) = self.registry.default_for(layer.scenario()) else {
-                            continue;
-                        };
-                        let model = self.model(Some(&id))?;
-                        match picked.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &model)) {
-                            Some((_, Some(ks))) => ks.push(k),
-                            _ => picked.push((model, Some(vec![k]))),
-                        }
-                    }
-                    if picked.is_empty() {
-                        picked.push((self.model(None)?, None));
-                    }
-                }
-                let k_s = knobs.k_s;
-                // one weight for the combined cost: the largest any card asks for, and the
-                // lowest threshold, so that no layer is priced below what its model was tuned to
-                let w =
-                    w.unwrap_or_else(|| picked.iter().map(|(m, _)| m.card.w).fold(0.0, f64::max));
-                let k_thresh = k_thresh.unwrap_or_else(|| {
-                    picked
-                        .iter()
-                        .map(|(m, _)| m.card.k_thresh)
-                        .fold(f64::INFINITY, f64::min)
-                });
-                Chosen {
-                    parts: picked
-                        .iter()
-                        .map(|(m, ks)| Part {
-                            provider: Box::new(Hplsv::for_model(m, k_s.unwrap_or(m.card.k_s))),
-                            layers: ks.clone(),
-                        })
-                        .collect(),
-                    models: picked.into_iter().map(|(m, _)| m).collect(),
-                    w,
-                    k_thresh: Some(k_thresh),
-                }
-            }
-        })
     }
 
     /// Plans one request. CPU-bound: call it off the async runtime.
@@ -586,9 +431,10 @@ impl PlanService {
         ] {
             put_f64(&mut key, v);
         }
-        // the zones' parameters only key the tables that are built from the zones
+        // the zones only key the tables that are built from them, each scenario saying what
+        // its zone depends on
         if provider.reads_zone() {
-            key.extend_from_slice(layers.params_used().to_string().as_bytes());
+            layers.cache_key(&mut key);
         }
         for p in input.people {
             for v in [p.x, p.y, p.yaw, p.vx, p.vy] {

@@ -67,6 +67,14 @@ pub trait SocialScene: Send + Sync {
     fn params_used(&self) -> serde_json::Value;
     /// For downcasting to the scenario's own type (the zone-reading ablation reads the queue).
     fn as_any(&self) -> &dyn Any;
+    /// Appends what this reading's zone depends on besides the scene (its parameters after
+    /// defaults) to a cost-map cache key, for the providers that read zones.
+    fn cache_key(&self, key: &mut Vec<u8>) {
+        key.extend_from_slice(self.scenario().as_bytes());
+        key.push(0);
+        key.extend_from_slice(self.params_used().to_string().as_bytes());
+        key.push(0);
+    }
 }
 
 /// An example scene a scenario offers (the page's presets, `GET /v1/scenes`).
@@ -262,5 +270,11 @@ impl SocialScene for Layers {
 
     fn as_any(&self) -> &dyn Any {
         self
+    }
+
+    fn cache_key(&self, key: &mut Vec<u8>) {
+        for l in &self.layers {
+            l.cache_key(key);
+        }
     }
 }

@@ -124,7 +124,7 @@ impl CostProvider for Hplsv {
                     people.write(p, yaw, geo.resolution, out)
                 })
             }
-            Layout::PeopleEgoV2 => {
+            Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
                 people = PeopleEgo::new(input.goal, input.people);
                 let (lo, hi) = people.bounds();
                 // a walker's cost lies ahead of them: the region reaches where they will be
@@ -132,9 +132,15 @@ impl CostProvider for Hplsv {
                     let ahead = p.position() + p.velocity() * WALK_AHEAD_S;
                     (lo.inf(&ahead), hi.sup(&ahead))
                 });
-                (lo, hi, &|p, yaw, out| {
-                    people.write_v2(p, yaw, geo.resolution, out)
-                })
+                if self.layout == Layout::PeopleEgoV3 {
+                    (lo, hi, &|p, yaw, out| {
+                        people.write_v3(p, yaw, geo.resolution, out)
+                    })
+                } else {
+                    (lo, hi, &|p, yaw, out| {
+                        people.write_v2(p, yaw, geo.resolution, out)
+                    })
+                }
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone

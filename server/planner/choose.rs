@@ -1,0 +1,172 @@
+//! Step 3 of a plan: which social costs it adds — the planner's knobs, checked, and the parts
+//! to combine: one oracle per layer, the proxemic layer, or hplsv with each scenario's default
+//! model (or the one named).
+
+use std::sync::Arc;
+
+use super::params::{nonneg, positive};
+use super::{
+    DEFAULT_W_ORACLE, DEFAULT_W_PROXEMIC, PlanError, PlanRequest, PlanService, PlannerKind,
+};
+use crate::model::{Model, ModelError};
+use crate::scenario::Layers;
+use crate::social::CostProvider;
+use crate::social::hplsv::Hplsv;
+use crate::social::oracle::Oracle;
+use crate::social::proxemic::{Proxemic, ProxemicParams};
+
+/// The planner knobs of a request, checked.
+pub(super) struct Knobs {
+    pub w: Option<f64>,
+    pub k_thresh: Option<f64>,
+    pub k_s: Option<f64>,
+    proxemic: ProxemicParams,
+}
+
+/// One social cost a plan adds: a provider and the layers it prices (`None`: all of them,
+/// as one — proxemic reads people, not layers).
+pub(super) struct Part {
+    pub provider: Box<dyn CostProvider>,
+    pub layers: Option<Vec<usize>>,
+}
+
+pub(super) struct Chosen {
+    /// The costs to combine (max per transition); empty for plain A*.
+    pub parts: Vec<Part>,
+    pub models: Vec<Arc<Model>>,
+    pub w: f64,
+    pub k_thresh: Option<f64>,
+}
+
+impl PlanService {
+    /// Checks the planner knobs before any work is done.
+    pub(super) fn knobs(&self, req: &PlanRequest) -> Result<Knobs, PlanError> {
+        let p = &req.params;
+        // every knob is checked whichever planner reads it: a bad value is an error, not
+        // something that waits to bite when the planner changes
+        let d = ProxemicParams::default();
+        Ok(Knobs {
+            w: nonneg("w", p.w, 1.0e6)?,
+            k_thresh: nonneg("k_thresh", p.k_thresh, 1.0)?,
+            k_s: positive("k_s", p.k_s, 1000.0)?,
+            proxemic: ProxemicParams {
+                amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
+                    .unwrap_or(d.amplitude),
+                covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
+                    .unwrap_or(d.covariance),
+                cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
+                factor: nonneg("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
+            },
+        })
+    }
+
+    fn model(&self, id: Option<&str>) -> Result<Arc<Model>, PlanError> {
+        let model = match id {
+            Some(id) => self
+                .registry
+                .get(id)
+                .ok_or_else(|| PlanError::UnknownModel(id.to_string()))?,
+            None => self.registry.default_model().ok_or(PlanError::NoModel)?,
+        };
+        if !model.is_available() {
+            let why = self
+                .registry
+                .runtime()
+                .unavailable_reason()
+                .unwrap_or("the model has no session")
+                .to_string();
+            return Err(PlanError::Model(ModelError::RuntimeUnavailable(why)));
+        }
+        Ok(model)
+    }
+
+    /// The costs a planner adds for a scene read into `layers`. hplsv without a named model
+    /// uses, for each scenario present, that scenario's default model (one model that covers
+    /// several scenarios prices them all), and the default model when none is present.
+    pub(super) fn choose(
+        &self,
+        req: &PlanRequest,
+        knobs: &Knobs,
+        layers: &Layers,
+    ) -> Result<Chosen, PlanError> {
+        let (w, k_thresh) = (knobs.w, knobs.k_thresh);
+        Ok(match req.planner {
+            PlannerKind::Astar => Chosen {
+                parts: Vec::new(),
+                models: Vec::new(),
+                w: w.unwrap_or(0.0),
+                k_thresh,
+            },
+            PlannerKind::Oracle => Chosen {
+                // one part per layer: each layer's cost map is its own zone
+                parts: (0..layers.layers.len())
+                    .map(|k| Part {
+                        provider: Box::new(Oracle),
+                        layers: Some(vec![k]),
+                    })
+                    .collect(),
+                models: Vec::new(),
+                w: w.unwrap_or(DEFAULT_W_ORACLE),
+                k_thresh,
+            },
+            PlannerKind::Proxemic => Chosen {
+                parts: vec![Part {
+                    provider: Box::new(Proxemic {
+                        params: knobs.proxemic,
+                    }),
+                    layers: None,
+                }],
+                models: Vec::new(),
+                w: w.unwrap_or(DEFAULT_W_PROXEMIC),
+                k_thresh,
+            },
+            PlannerKind::Hplsv => {
+                // (model, the layers it prices)
+                let mut picked: Vec<(Arc<Model>, Option<Vec<usize>>)> = Vec::new();
+                if let Some(id) = &req.model {
+                    picked.push((self.model(Some(id))?, None));
+                } else {
+                    for (k, layer) in layers.layers.iter().enumerate() {
+                        if layer.bounds().is_none() {
+                            continue;
+                        }
+                        let Some(id) = self.registry.default_for(layer.scenario()) else {
+                            continue;
+                        };
+                        let model = self.model(Some(&id))?;
+                        match picked.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &model)) {
+                            Some((_, Some(ks))) => ks.push(k),
+                            _ => picked.push((model, Some(vec![k]))),
+                        }
+                    }
+                    if picked.is_empty() {
+                        picked.push((self.model(None)?, None));
+                    }
+                }
+                let k_s = knobs.k_s;
+                // one weight for the combined cost: the largest any card asks for, and the
+                // lowest threshold, so that no layer is priced below what its model was tuned to
+                let w =
+                    w.unwrap_or_else(|| picked.iter().map(|(m, _)| m.card.w).fold(0.0, f64::max));
+                let k_thresh = k_thresh.unwrap_or_else(|| {
+                    picked
+                        .iter()
+                        .map(|(m, _)| m.card.k_thresh)
+                        .fold(f64::INFINITY, f64::min)
+                });
+                Chosen {
+                    parts: picked
+                        .iter()
+                        .map(|(m, ks)| Part {
+                            provider: Box::new(Hplsv::for_model(m, k_s.unwrap_or(m.card.k_s))),
+                            layers: ks.clone(),
+                        })
+                        .collect(),
+                    models: picked.into_iter().map(|(m, _)| m).collect(),
+                    w,
+                    k_thresh: Some(k_thresh),
+                }
+            }
+        })
+    }
+}

@@ -254,7 +254,7 @@ fn cold_row(label: &str, reg: ModelRegistry, model: Option<String>, budget: Dura
             // a new queue position each run: the cost map is never cached
             let mut req = base.clone();
             let dy = rng.random_range(-1.0..1.0);
-            for p in &mut req.people {
+            for p in &mut req.scene.people {
                 p.y += dy;
             }
             let r = svc.plan(&req).unwrap();

@@ -195,7 +195,7 @@ fn hplsv_plans_through_the_service_and_caches_the_cost_map() {
     assert_eq!(cm.data.len(), 900);
     assert!(cm.data.iter().all(|v| (0.0..=1.0).contains(v)));
     // a replan from a new start reuses the cost map
-    req.start.x = 27.5;
+    req.scene.start.x = 27.5;
     let b = svc.plan(&req).unwrap();
     assert!(b.cost_map_cached);
     assert_eq!(a.cost_map, b.cost_map);

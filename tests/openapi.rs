@@ -70,3 +70,44 @@ fn every_schema_and_field_has_a_description_and_an_example() {
         }
     }
 }
+
+/// A plan request is a scene plus options, parsed field by field: the document's `PlanRequest`
+/// lists exactly the fields the parser takes, and a scene's fields are among them.
+#[test]
+fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
+    let doc: Value = serde_json::from_str(COMMITTED).unwrap();
+    let props: Vec<&str> = doc["components"]["schemas"]["PlanRequest"]["properties"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let mut fields = hplsv::planner::PLAN_REQUEST_FIELDS.to_vec();
+    let mut props_sorted = props.clone();
+    props_sorted.sort_unstable();
+    fields.sort_unstable();
+    assert_eq!(props_sorted, fields);
+    let scene = doc["components"]["schemas"]["Scene"]["properties"]
+        .as_object()
+        .unwrap();
+    assert!(!scene.is_empty());
+    for k in scene.keys() {
+        assert!(props.contains(&k.as_str()), "{k}");
+    }
+    // and a request round-trips: what the service serialises, it parses back
+    let scene = hplsv::presets::scene("lobby-rush").unwrap();
+    let mut req =
+        hplsv::planner::PlanRequest::from_scene(scene, hplsv::planner::PlannerKind::Oracle);
+    req.model = Some("m".into());
+    req.include_cost_map = true;
+    req.params.w = Some(3.0);
+    req.params
+        .scenarios
+        .insert("walkers".into(), serde_json::json!({"horizon_s": 1.5}));
+    let text = serde_json::to_string(&req).unwrap();
+    let back: hplsv::planner::PlanRequest = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, req);
+    // a field given twice is refused, not silently overwritten
+    let twice = text.replacen("{", "{\"planner\":\"astar\",", 1);
+    assert!(serde_json::from_str::<hplsv::planner::PlanRequest>(&twice).is_err());
+}

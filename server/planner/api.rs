@@ -92,53 +92,212 @@ pub struct PlanParams {
     pub scenarios: crate::scenario::LayerParams,
 }
 
-/// A plan request: a scene plus the planner to use.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+/// A plan request: a [`Scene`] plus the options of one plan. On the wire the scene's fields and
+/// the options sit side by side in one object (`{"map": …, "start": …, "planner": …}`), exactly
+/// as `GET /v1/scenes/{name}` returns a scene, so a scene becomes a request by adding options.
+///
+/// Deserialised field by field (see the `Deserialize` impl below): `#[serde(flatten)]` would
+/// buffer the whole body, `map.data` included, as untyped values before typing it (tens of bytes
+/// per cell of a 4-million-cell map), and cannot refuse unknown fields.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanRequest {
-    /// The occupancy map.
-    pub map: MapSpec,
-    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
-    pub start: Pose,
-    /// Goal position and optional heading.
-    pub goal: Goal,
-    /// People in the scene; each is an obstacle for every planner.
-    #[serde(default)]
-    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
-    pub people: Vec<Person>,
-    /// Whether unknown cells (−1) are traversable. Default true.
-    #[serde(default = "default_true")]
-    #[schema(example = true)]
-    pub allow_unknown: bool,
+    /// The scene: map, start, goal, people, allow_unknown.
+    #[serde(flatten)]
+    pub scene: Scene,
     /// Planner: astar, proxemic, oracle or hplsv (default).
-    #[serde(default)]
     pub planner: PlannerKind,
-    /// Model id for hplsv; default: the first model in `/v1/models`. Ignored by other planners.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = "queue-v8")]
+    /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
     /// Optional knobs.
-    #[serde(default)]
     pub params: PlanParams,
     /// Also return the per-cell social cost map.
-    #[serde(default)]
-    #[schema(example = false)]
     pub include_cost_map: bool,
 }
 
-fn default_true() -> bool {
-    true
+// The wire schema of `PlanRequest` (its scene's fields and its options in one object), for the
+// OpenAPI document; `tests/openapi.rs` checks its properties against `PLAN_REQUEST_FIELDS`.
+/// A plan request: a scene (map, start, goal, people, allow_unknown) plus the options of one
+/// plan, side by side in one object. Unknown fields are a 422.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = PlanRequest)]
+#[allow(dead_code)]
+pub struct PlanRequestSchema {
+    /// The occupancy map.
+    map: MapSpec,
+    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
+    start: Pose,
+    /// Goal position and optional heading.
+    goal: Goal,
+    /// People in the scene; each is an obstacle for every planner.
+    #[serde(default)]
+    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
+    people: Vec<Person>,
+    /// Whether unknown cells (−1) are traversable. Default true.
+    #[serde(default)]
+    #[schema(example = true)]
+    allow_unknown: bool,
+    /// Planner: astar, proxemic, oracle or hplsv (default).
+    #[serde(default)]
+    planner: PlannerKind,
+    /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+    #[serde(default)]
+    #[schema(example = "queue-v8")]
+    model: Option<String>,
+    /// Optional knobs.
+    #[serde(default)]
+    params: PlanParams,
+    /// Also return the per-cell social cost map.
+    #[serde(default)]
+    #[schema(example = false)]
+    include_cost_map: bool,
+}
+
+/// The fields a plan request may have, scene first.
+pub const PLAN_REQUEST_FIELDS: &[&str] = &[
+    "map",
+    "start",
+    "goal",
+    "people",
+    "allow_unknown",
+    "planner",
+    "model",
+    "params",
+    "include_cost_map",
+];
+
+/// A plan request's field names. An unknown one fails while its key is read, so the error's
+/// path names it (`field: "peopel"`).
+enum Field {
+    Map,
+    Start,
+    Goal,
+    People,
+    AllowUnknown,
+    Planner,
+    Model,
+    Params,
+    IncludeCostMap,
+}
+
+impl<'de> Deserialize<'de> for Field {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Name;
+        impl serde::de::Visitor<'_> for Name {
+            type Value = Field;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a plan request field")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Field, E> {
+                Ok(match v {
+                    "map" => Field::Map,
+                    "start" => Field::Start,
+                    "goal" => Field::Goal,
+                    "people" => Field::People,
+                    "allow_unknown" => Field::AllowUnknown,
+                    "planner" => Field::Planner,
+                    "model" => Field::Model,
+                    "params" => Field::Params,
+                    "include_cost_map" => Field::IncludeCostMap,
+                    other => return Err(E::unknown_field(other, PLAN_REQUEST_FIELDS)),
+                })
+            }
+        }
+        d.deserialize_identifier(Name)
+    }
+}
+
+impl<'de> Deserialize<'de> for PlanRequest {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, MapAccess, Visitor};
+        struct Fields;
+        impl<'de> Visitor<'de> for Fields {
+            type Value = PlanRequest;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a plan request: a scene's fields and the plan's options")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<PlanRequest, A::Error> {
+                fn once<T, E: Error>(
+                    slot: &mut Option<T>,
+                    v: T,
+                    name: &'static str,
+                ) -> Result<(), E> {
+                    if slot.is_some() {
+                        return Err(E::duplicate_field(name));
+                    }
+                    *slot = Some(v);
+                    Ok(())
+                }
+                let (mut map, mut start, mut goal, mut people, mut allow_unknown) =
+                    (None, None, None, None, None);
+                let (mut planner, mut model, mut params, mut include_cost_map) =
+                    (None, None, None, None);
+                while let Some(key) = m.next_key::<Field>()? {
+                    // each value is typed as it is read: map.data goes straight into its i8s
+                    match key {
+                        Field::Map => once(&mut map, m.next_value()?, "map")?,
+                        Field::Start => once(&mut start, m.next_value()?, "start")?,
+                        Field::Goal => once(&mut goal, m.next_value()?, "goal")?,
+                        Field::People => once(&mut people, m.next_value()?, "people")?,
+                        Field::AllowUnknown => {
+                            once(&mut allow_unknown, m.next_value()?, "allow_unknown")?
+                        }
+                        Field::Planner => once(&mut planner, m.next_value()?, "planner")?,
+                        Field::Model => {
+                            once(&mut model, m.next_value::<Option<String>>()?, "model")?
+                        }
+                        Field::Params => once(&mut params, m.next_value()?, "params")?,
+                        Field::IncludeCostMap => {
+                            once(&mut include_cost_map, m.next_value()?, "include_cost_map")?
+                        }
+                    }
+                }
+                Ok(PlanRequest {
+                    scene: Scene {
+                        map: map.ok_or_else(|| A::Error::missing_field("map"))?,
+                        start: start.ok_or_else(|| A::Error::missing_field("start"))?,
+                        goal: goal.ok_or_else(|| A::Error::missing_field("goal"))?,
+                        people: people.unwrap_or_default(),
+                        allow_unknown: allow_unknown.unwrap_or(true),
+                    },
+                    planner: planner.unwrap_or_default(),
+                    model: model.flatten(),
+                    params: params.unwrap_or_default(),
+                    include_cost_map: include_cost_map.unwrap_or(false),
+                })
+            }
+        }
+        d.deserialize_struct("PlanRequest", PLAN_REQUEST_FIELDS, Fields)
+    }
+}
+
+impl utoipa::PartialSchema for PlanRequest {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        <PlanRequestSchema as utoipa::PartialSchema>::schema()
+    }
+}
+
+impl utoipa::ToSchema for PlanRequest {
+    fn name() -> std::borrow::Cow<'static, str> {
+        "PlanRequest".into()
+    }
+
+    fn schemas(
+        schemas: &mut Vec<(
+            String,
+            utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>,
+        )>,
+    ) {
+        <PlanRequestSchema as utoipa::ToSchema>::schemas(schemas)
+    }
 }
 
 impl PlanRequest {
     /// A request for `scene` with everything else at its default.
     pub fn from_scene(scene: Scene, planner: PlannerKind) -> Self {
         PlanRequest {
-            map: scene.map,
-            start: scene.start,
-            goal: scene.goal,
-            people: scene.people,
-            allow_unknown: scene.allow_unknown,
+            scene,
             planner,
             model: None,
             params: PlanParams::default(),
@@ -148,24 +307,7 @@ impl PlanRequest {
 
     /// The request's scene as a borrowed view (no copy of the map).
     pub fn view(&self) -> SceneRef<'_> {
-        SceneRef {
-            map: &self.map,
-            start: self.start,
-            goal: self.goal,
-            people: &self.people,
-            allow_unknown: self.allow_unknown,
-        }
-    }
-
-    /// The request's scene, copied.
-    pub fn scene(&self) -> Scene {
-        Scene {
-            map: self.map.clone(),
-            start: self.start,
-            goal: self.goal,
-            people: self.people.clone(),
-            allow_unknown: self.allow_unknown,
-        }
+        self.scene.view()
     }
 }
 

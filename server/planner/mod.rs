@@ -58,15 +58,15 @@ impl<'r> ReadScene<'r> {
     fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
         let geo = grid.geometry;
         let goal_cell = geo
-            .cell_at(req.goal.x, req.goal.y)
+            .cell_at(req.scene.goal.x, req.scene.goal.y)
             .expect("checked by Grid::build");
         let start_cell = geo
-            .cell_at(req.start.x, req.start.y)
+            .cell_at(req.scene.start.x, req.scene.start.y)
             .expect("checked by Grid::build");
-        let goal = Vec2::new(req.goal.x, req.goal.y);
+        let goal = Vec2::new(req.scene.goal.x, req.scene.goal.y);
         let input = SceneInput {
             goal,
-            people: &req.people,
+            people: &req.scene.people,
             geometry: &geo,
         };
         let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
@@ -75,7 +75,7 @@ impl<'r> ReadScene<'r> {
             goal,
             goal_cell,
             start_cell,
-            people: &req.people,
+            people: &req.scene.people,
             layers,
         })
     }
@@ -244,7 +244,7 @@ impl PlanService {
         // the steps of a plan, each a function of its own: check, read the scene, choose the
         // costs, price the scene, search, report
         let checked = self.check(req)?;
-        // a view, not `req.scene()`: a 2048² map's data is not copied per request
+        // a view, not a copy of the scene: a 2048² map's data is not copied per request
         let grid = Grid::build(req.view(), checked.person_radius)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
@@ -273,26 +273,10 @@ impl PlanService {
     /// Step 1: the request's sizes and knobs, before any work is done.
     fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
         req.view().validate_numbers()?;
-        let cells = req.map.width as u64 * req.map.height as u64;
-        if cells > self.limits.max_cells as u64 {
-            return Err(PlanError::TooLarge {
-                field: "map".into(),
-                message: format!(
-                    "{cells} cells exceed the limit of {}",
-                    self.limits.max_cells
-                ),
-            });
-        }
-        if req.people.len() > self.limits.max_people {
-            return Err(PlanError::TooLarge {
-                field: "people".into(),
-                message: format!(
-                    "{} people exceed the limit of {}",
-                    req.people.len(),
-                    self.limits.max_people
-                ),
-            });
-        }
+        // every value is checked before the sizes: a request with a bad value is told about it
+        // (422), however large its map
+        let knobs = self.knobs(req)?;
+        crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
         let p = &req.params;
         let turn_cost = nonneg("turn_cost", p.turn_cost, 100.0)?.unwrap_or(DEFAULT_TURN_COST);
         let person_radius =
@@ -317,12 +301,32 @@ impl PlanService {
             )
             .into());
         }
+        let cells = req.scene.map.width as u64 * req.scene.map.height as u64;
+        if cells > self.limits.max_cells as u64 {
+            return Err(PlanError::TooLarge {
+                field: "map".into(),
+                message: format!(
+                    "{cells} cells exceed the limit of {}",
+                    self.limits.max_cells
+                ),
+            });
+        }
+        if req.scene.people.len() > self.limits.max_people {
+            return Err(PlanError::TooLarge {
+                field: "people".into(),
+                message: format!(
+                    "{} people exceed the limit of {}",
+                    req.scene.people.len(),
+                    self.limits.max_people
+                ),
+            });
+        }
         Ok(Checked {
             turn_cost,
             person_radius,
             max_expansions,
             timeout_ms,
-            knobs: self.knobs(req)?,
+            knobs,
         })
     }
 
@@ -387,12 +391,12 @@ impl PlanService {
         let start = State {
             i: scene.start_cell.0,
             j: scene.start_cell.1,
-            h: heading_of(req.start.yaw),
+            h: heading_of(req.scene.start.yaw),
         };
         let goal = GoalSpec {
             i: scene.goal_cell.0,
             j: scene.goal_cell.1,
-            heading: req.goal.yaw.map(heading_of),
+            heading: req.scene.goal.yaw.map(heading_of),
         };
         let params = SearchParams {
             w: chosen.w,

@@ -47,8 +47,8 @@ pub(super) fn response(
     let layers = &scene.layers;
     let violations = count_violations(geo, layers, goal_cell, &result.path);
     let cost_map = req.include_cost_map.then(|| CostMapOut {
-        width: req.map.width,
-        height: req.map.height,
+        width: req.scene.map.width,
+        height: req.scene.map.height,
         data: match &costs.map {
             Some(m) => m.entering_costs(geo, grid.blocked()),
             None => vec![0.0; geo.cells()],

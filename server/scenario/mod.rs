@@ -125,8 +125,9 @@ pub fn parse_params<T: serde::de::DeserializeOwned + Default>(
     name: &str,
     params: Option<&serde_json::Value>,
 ) -> Result<T, SceneError> {
+    // null is not an object: the document gives `params.<name>` as one
     match params {
-        None | Some(serde_json::Value::Null) => Ok(T::default()),
+        None => Ok(T::default()),
         Some(v) => serde_json::from_value(v.clone())
             .map_err(|e| SceneError::new(format!("params.{name}"), e.to_string())),
     }
@@ -151,6 +152,49 @@ pub fn param(
 /// Every scenario's `params.<name>`, as a request sends them.
 pub type LayerParams = BTreeMap<String, serde_json::Value>;
 
+/// Checks a request's `params.layers` and every `params.<scenario>` object — of the layers it
+/// applies and of those it does not — before any work: a typo is a 422 whatever else the request
+/// asks for.
+pub fn check_params(which: Option<&[String]>, params: &LayerParams) -> Result<(), SceneError> {
+    if let Some(names) = which {
+        for (k, n) in names.iter().enumerate() {
+            if by_name(n).is_none() {
+                return Err(SceneError::new(
+                    format!("params.layers[{k}]"),
+                    format!(
+                        "unknown scenario {n:?}; there are {}",
+                        self::names().join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    let geometry = Geometry {
+        width: 1,
+        height: 1,
+        resolution: 1.0,
+        origin: Vec2::zeros(),
+    };
+    let empty = SceneInput {
+        goal: Vec2::zeros(),
+        people: &[],
+        geometry: &geometry,
+    };
+    for (k, v) in params {
+        let Some(s) = by_name(k) else {
+            return Err(SceneError::new(
+                format!("params.{k}"),
+                format!(
+                    "unknown field: not a planner knob nor a scenario ({})",
+                    names().join(", ")
+                ),
+            ));
+        };
+        s.analyse(&empty, Some(v))?;
+    }
+    Ok(())
+}
+
 /// A scene read by several scenarios at once: the combined zone is the union of the layers'.
 pub struct Layers {
     pub layers: Vec<std::sync::Arc<dyn SocialScene>>,
@@ -164,15 +208,7 @@ impl Layers {
         which: Option<&[String]>,
         params: &LayerParams,
     ) -> Result<Layers, SceneError> {
-        if let Some(k) = params.keys().find(|k| by_name(k).is_none()) {
-            return Err(SceneError::new(
-                format!("params.{k}"),
-                format!(
-                    "unknown field: not a planner knob nor a scenario ({})",
-                    names().join(", ")
-                ),
-            ));
-        }
+        check_params(which, params)?;
         let chosen: Vec<&'static dyn Scenario> = match which {
             None => all().to_vec(),
             Some(names) => names

@@ -40,6 +40,37 @@ pub fn starts_for_layers(
         .collect()
 }
 
+/// Up to `n` starts for `scene` at the points `draw` gives (20 tries each on average), each free,
+/// off the goal cell and outside the zone of `env`'s layers, with a random lattice heading.
+pub fn starts_at(
+    rng: &mut StdRng,
+    env: &EnvScene,
+    scene: &Scene,
+    n: usize,
+    mut draw: impl FnMut(&mut StdRng) -> Vec2,
+) -> Vec<Scene> {
+    let geo = env.grid.geometry;
+    let mut out = Vec::new();
+    for _ in 0..n * 20 {
+        if out.len() == n {
+            break;
+        }
+        let p = draw(rng);
+        let Some((i, j)) = geo.cell_at(p.x, p.y) else {
+            continue;
+        };
+        let st = crate::lattice::State {
+            i,
+            j,
+            h: rng.random_range(0..crate::lattice::HEADINGS),
+        };
+        if env.is_free(i, j) && !env.in_zone(st) && (i, j) != env.goal_cell {
+            out.push(with_start(scene.clone(), st));
+        }
+    }
+    out
+}
+
 fn starts_for(rng: &mut StdRng, scene: Scene, n: usize, near: f64) -> Vec<Scene> {
     let Ok(env) = EnvScene::new(scene.clone()) else {
         return Vec::new();

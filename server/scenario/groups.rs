@@ -380,7 +380,6 @@ fn group_scene(rng: &mut StdRng, g: GroupScene) -> Scene {
 /// up to 1.2 m to either side), free and outside the zone of `layers`: the straight way to the
 /// goal runs through the group, so each case asks whether a planner walks round it.
 pub fn crossing_starts(rng: &mut StdRng, scene: Scene, n: usize, layers: &[&str]) -> Vec<Scene> {
-    use crate::learn::scenes::with_start;
     let Ok(env) = crate::learn::env::EnvScene::with_layers(scene.clone(), layers) else {
         return Vec::new();
     };
@@ -397,26 +396,10 @@ pub fn crossing_starts(rng: &mut StdRng, scene: Scene, n: usize, layers: &[&str]
     let goal = Vec2::new(scene.goal.x, scene.goal.y);
     let away = (g.centre - goal).normalize();
     let side = Vec2::new(-away.y, away.x);
-    let geo = env.grid.geometry;
-    let mut out = Vec::new();
-    for _ in 0..n * 20 {
-        if out.len() == n {
-            break;
-        }
-        let p = g.centre + away * rng.random_range(1.5..3.5) + side * rng.random_range(-1.2..1.2);
-        let Some((i, j)) = geo.cell_at(p.x, p.y) else {
-            continue;
-        };
-        let st = crate::lattice::State {
-            i,
-            j,
-            h: rng.random_range(0..crate::lattice::HEADINGS),
-        };
-        if env.is_free(i, j) && !env.in_zone(st) && (i, j) != env.goal_cell {
-            out.push(with_start(scene.clone(), st));
-        }
-    }
-    out
+    let centre = g.centre;
+    crate::learn::eval::starts_at(rng, &env, &scene, n, |rng| {
+        centre + away * rng.random_range(1.5..3.5) + side * rng.random_range(-1.2..1.2)
+    })
 }
 
 /// The group scenario.

@@ -14,11 +14,8 @@ use utoipa::ToSchema;
 
 use super::{EvalSet, Preset, Scenario, SceneInput, SocialScene, param, parse_params};
 use crate::grid::{Vec2, dist_to_segment};
-use crate::lattice::{HEADINGS, State};
 use crate::learn::env::EnvScene;
-use crate::learn::scenes::{
-    SceneConfig, queue_people, queue_scene, shift, uniform, wall, with_start,
-};
+use crate::learn::scenes::{SceneConfig, queue_people, queue_scene, shift, uniform, wall};
 use crate::scene::{Person, Pose, Scene, SceneError};
 
 pub const NAME: &str = "walkers";
@@ -248,26 +245,9 @@ fn starts_near(
     let Ok(env) = EnvScene::with_layers(scene.clone(), layers) else {
         return Vec::new();
     };
-    let geo = env.grid.geometry;
-    let mut out = Vec::new();
-    for _ in 0..n * 20 {
-        if out.len() == n {
-            break;
-        }
-        let p = from + Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
-        let Some((i, j)) = geo.cell_at(p.x, p.y) else {
-            continue;
-        };
-        let st = State {
-            i,
-            j,
-            h: rng.random_range(0..HEADINGS),
-        };
-        if env.is_free(i, j) && !env.in_zone(st) && (i, j) != env.goal_cell {
-            out.push(with_start(scene.clone(), st));
-        }
-    }
-    out
+    crate::learn::eval::starts_at(rng, &env, &scene, n, |rng| {
+        from + Vec2::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+    })
 }
 
 /// The walker scenario.

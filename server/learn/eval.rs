@@ -23,23 +23,6 @@ use crate::scene::Scene;
 
 pub use crate::scenario::EvalSet;
 
-/// `n` random starts outside the zone of `layers` in `scene`, within about `near`·3 m of it.
-pub fn starts_for_layers(
-    rng: &mut StdRng,
-    scene: Scene,
-    n: usize,
-    near: f64,
-    layers: &[&str],
-) -> Vec<Scene> {
-    let Ok(env) = EnvScene::with_layers(scene.clone(), layers) else {
-        return Vec::new();
-    };
-    (0..n)
-        .filter_map(|_| random_start(rng, &env, near, 3.0))
-        .map(|s| with_start(scene.clone(), s))
-        .collect()
-}
-
 /// Up to `n` starts for `scene` at the points `draw` gives (20 tries each on average), each free,
 /// off the goal cell and outside the zone of `env`'s layers, with a random lattice heading.
 pub fn starts_at(

@@ -262,14 +262,6 @@ impl Layers {
             .find(|l| l.scenario() == name)
             .map(|l| l.as_ref())
     }
-
-    /// The layers whose zone is not empty: the scenarios present in the scene.
-    pub fn present(&self) -> impl Iterator<Item = &dyn SocialScene> {
-        self.layers
-            .iter()
-            .filter(|l| l.bounds().is_some())
-            .map(|l| l.as_ref())
-    }
 }
 
 impl SocialScene for Layers {

@@ -110,7 +110,7 @@ fn bench_plain(name: &str, g: &Grid, budget: Duration) {
         timeout: Duration::from_secs(600),
         ..Default::default()
     };
-    let ours = astar(&mut ctx, &lat, start, goal, &NoSocial, &params);
+    let ours = astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params);
     assert_eq!(ours.outcome, Outcome::Reached, "{name}: no path");
     let theirs = pathfinding_astar(&lat, start, goal).expect("pathfinding finds the path too");
     assert!(
@@ -122,7 +122,7 @@ fn bench_plain(name: &str, g: &Grid, budget: Duration) {
         budget,
         3,
         || {
-            black_box(astar(&mut ctx, &lat, start, goal, &NoSocial, &params));
+            black_box(astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params));
         },
         || {
             black_box(pathfinding_astar(&lat, start, goal));

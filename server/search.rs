@@ -16,10 +16,16 @@ pub const DEFAULT_TIMEOUT_MS: u64 = 5_000;
 /// The social part of the objective, as seen by the search: the cost c_s of a transition and
 /// the heuristic h_s of the state it leads to.
 pub trait TransitionCost {
-    /// c_s of taking action `a` in state (i, j, h).
-    fn cost(&self, i: usize, j: usize, h: usize, a: usize) -> f32;
+    /// c_s of taking action `a` in state (i, j, h). `&mut`: a table filled on demand fills
+    /// the tile it is asked about (`crate::social::lazy`).
+    fn cost(&mut self, i: usize, j: usize, h: usize, a: usize) -> f32;
     /// Whether this provider adds anything at all; lets plain A* skip the social terms.
     fn is_zero(&self) -> bool {
+        false
+    }
+    /// Whether the costs can no longer be had (their model failed, or filling them was
+    /// cancelled): the search then stops with `Outcome::Cancelled` at its next check.
+    fn stopped(&self) -> bool {
         false
     }
 }
@@ -30,7 +36,7 @@ pub struct NoSocial;
 
 impl TransitionCost for NoSocial {
     #[inline]
-    fn cost(&self, _: usize, _: usize, _: usize, _: usize) -> f32 {
+    fn cost(&mut self, _: usize, _: usize, _: usize, _: usize) -> f32 {
         0.0
     }
     fn is_zero(&self) -> bool {
@@ -166,7 +172,7 @@ pub fn astar<C: TransitionCost>(
     lattice: &Lattice<'_>,
     start: State,
     goal: GoalSpec,
-    social: &C,
+    social: &mut C,
     params: &SearchParams,
 ) -> SearchResult {
     let geo = lattice.grid.geometry;
@@ -225,7 +231,7 @@ pub fn astar<C: TransitionCost>(
         }
         // one clock read per 1024 expansions: about 0.1 ms of search between checks
         if expanded & 1023 == 0 && expanded > 0 {
-            if params.cancel.is_cancelled() {
+            if params.cancel.is_cancelled() || social.stopped() {
                 outcome = Outcome::Cancelled;
                 break;
             }

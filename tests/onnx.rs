@@ -219,7 +219,6 @@ impl QsModel for AlwaysCuts {
 #[test]
 fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
     use hplsv::lattice::{Action, HEADINGS, State, apply};
-    use hplsv::search::TransitionCost;
     let map = with_demo_input(|input| {
         Hplsv {
             model: Arc::new(AlwaysCuts),
@@ -239,7 +238,7 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
                 let Some(n) = apply(State { i, j, h }, a, 30, 30) else {
                     continue;
                 };
-                let c = map.cost(i, j, h, a.index());
+                let c = map.at(i, j, h, a.index());
                 if (n.i, n.j) == (15, 15) {
                     assert_eq!(c, 0.0, "{a:?} from ({i},{j},{h})");
                     into_goal += 1;

@@ -18,9 +18,15 @@ struct RandomSocial {
     costs: Vec<f32>,
 }
 
-impl TransitionCost for RandomSocial {
-    fn cost(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
+impl RandomSocial {
+    fn at(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
         self.costs[((i + j * self.w) * HEADINGS + h) * 4 + a]
+    }
+}
+
+impl TransitionCost for RandomSocial {
+    fn cost(&mut self, i: usize, j: usize, h: usize, a: usize) -> f32 {
+        self.at(i, j, h, a)
     }
 }
 
@@ -154,7 +160,7 @@ fn astar_is_cost_optimal_against_dijkstra() {
                 heading: rng.random_bool(0.5).then_some(goal_s.h),
             };
             let lat = Lattice::new(&grid, turn);
-            let social = RandomSocial {
+            let mut social = RandomSocial {
                 w,
                 costs: (0..w * h * HEADINGS * 4)
                     .map(|_| {
@@ -171,11 +177,11 @@ fn astar_is_cost_optimal_against_dijkstra() {
                 ..Default::default()
             };
             let res_astar = if sw > 0.0 {
-                astar(&mut ctx, &lat, start, goal, &social, &params)
+                astar(&mut ctx, &lat, start, goal, &mut social, &params)
             } else {
-                astar(&mut ctx, &lat, start, goal, &NoSocial, &params)
+                astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params)
             };
-            let sc = |s: State, a: Action| social.cost(s.i, s.j, s.h, a.index()) as f64;
+            let sc = |s: State, a: Action| social.at(s.i, s.j, s.h, a.index()) as f64;
             let expect = dijkstra(&lat, start, goal, &sc, sw);
             match expect {
                 None => assert_eq!(res_astar.outcome, Outcome::Unreachable),
@@ -227,7 +233,7 @@ fn limits_end_the_search() {
         &lat,
         start,
         goal,
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams {
             max_expansions: 50,
             ..Default::default()
@@ -241,7 +247,7 @@ fn limits_end_the_search() {
         &lat,
         start,
         goal,
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams::default(),
     );
     assert_eq!(r.outcome, Outcome::Reached);
@@ -282,7 +288,7 @@ fn walled_off_goal_is_unreachable() {
             j: 5,
             heading: None,
         },
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams::default(),
     );
     assert_eq!(r.outcome, Outcome::Unreachable);
@@ -308,7 +314,7 @@ fn reused_context_gives_identical_results() {
         &lat,
         start,
         goal,
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams::default(),
     );
     for _ in 0..3 {
@@ -318,7 +324,7 @@ fn reused_context_gives_identical_results() {
             &lat,
             other,
             goal,
-            &NoSocial,
+            &mut NoSocial,
             &SearchParams::default(),
         );
     }
@@ -327,7 +333,7 @@ fn reused_context_gives_identical_results() {
         &lat,
         start,
         goal,
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams::default(),
     );
     let c = astar(
@@ -335,7 +341,7 @@ fn reused_context_gives_identical_results() {
         &lat,
         start,
         goal,
-        &NoSocial,
+        &mut NoSocial,
         &SearchParams::default(),
     );
     assert_eq!(a, b);

@@ -20,8 +20,10 @@ pub fn router() -> OpenApiRouter<AppState> {
 /// Plan a path.
 ///
 /// Plans from `start` to `goal` on the heading lattice, minimising
-/// f = g_n + h_n + w·(g_s + h_s) with the chosen planner's social cost. Social cost maps are
-/// cached per scene, so replanning from a new start costs only the search.
+/// f = g_n + h_n + w·(g_s + h_s) with the chosen planner's social cost. A learned cost is
+/// evaluated where the search reads it, a tile of cells at a time (`rows_evaluated` says how
+/// much), and the tiles are cached per scene, so replanning from a new start costs the search
+/// and whatever new ground it covers.
 #[utoipa::path(
     post,
     path = "/v1/plan",

@@ -462,7 +462,6 @@ pub fn entry_pricing(
     sets: &[EvalSet],
 ) -> Result<Vec<PricingRow>, String> {
     use crate::lattice::{Action, HEADINGS, State, apply};
-    use crate::search::TransitionCost;
     use crate::social::{BuildInput, violates_at};
     // resolution in µm (a sortable key) → (moves, < 0.5, < 0.2, sum of c_s)
     let mut by_res: std::collections::BTreeMap<u64, (usize, usize, usize, f64)> =
@@ -524,7 +523,7 @@ pub fn entry_pricing(
                     if !free(n.i, n.j) || !in_zone(n.i, n.j) {
                         continue;
                     }
-                    let c = map.cost(i, j, h, a.index());
+                    let c = map.at(i, j, h, a.index());
                     e.0 += 1;
                     e.1 += usize::from(c < 0.5);
                     e.2 += usize::from(c < 0.2);

@@ -437,15 +437,21 @@ pub struct PlanResponse {
     /// Total planning time, ms.
     #[schema(example = 1.9)]
     pub timing_ms: f64,
-    /// Time spent building (or fetching) the social cost map, ms.
+    /// Time spent on the social cost, ms: preparing (or fetching) its table and filling the
+    /// tiles the search read (a learned cost is evaluated where the search goes, during it).
     #[schema(example = 0.2)]
     pub cost_map_ms: f64,
-    /// Time spent in the search, ms.
+    /// Time spent in the search, less the time filling the social cost's tiles, ms.
     #[schema(example = 1.5)]
     pub search_ms: f64,
-    /// Whether the social cost map came from the cache.
+    /// Whether every social cost the plan read was already in the cache (nothing was evaluated).
     #[schema(example = true)]
     pub cost_map_cached: bool,
+    /// (cell × heading) rows of the learned social cost evaluated for this plan (features written
+    /// and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
+    /// everything came from the cache.
+    #[schema(example = 512)]
+    pub rows_evaluated: u64,
     /// Each applied scenario's reading of the scene, in layer order.
     #[schema(example = json!([{"scenario": "queue", "members": [0, 1], "violations": 0, "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}]))]
     pub layers: Vec<LayerOut>,

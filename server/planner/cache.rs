@@ -1,17 +1,16 @@
-//! The social cost-map cache: tables by a byte key (provider, model, goal, people, map
+//! The social cost-map cache: tables (with the tiles filled so far) by a byte key (provider, model, goal, people, map
 //! geometry and the parameters the provider reads), least recently used first out, bounded in
 //! bytes.
 
 use std::num::NonZeroUsize;
-use std::sync::Arc;
 
 use lru::LruCache;
 
-use crate::social::SocialCostMap;
+use crate::social::lazy::LazyCosts;
 
 /// Cost maps by (provider, model, goal, people, map geometry, parameters), bounded in bytes.
 pub(super) struct CostCache {
-    entries: LruCache<Vec<u8>, Arc<SocialCostMap>>,
+    entries: LruCache<Vec<u8>, LazyCosts>,
     bytes: usize,
     max_bytes: usize,
 }
@@ -31,11 +30,11 @@ impl CostCache {
         self.max_bytes = max_bytes;
     }
 
-    pub(super) fn get(&mut self, key: &[u8]) -> Option<Arc<SocialCostMap>> {
+    pub(super) fn get(&mut self, key: &[u8]) -> Option<LazyCosts> {
         self.entries.get(key).cloned()
     }
 
-    pub(super) fn put(&mut self, key: Vec<u8>, map: Arc<SocialCostMap>) {
+    pub(super) fn put(&mut self, key: Vec<u8>, map: LazyCosts) {
         if map.bytes() > self.max_bytes {
             return;
         }

@@ -27,6 +27,7 @@ use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
     SearchParams, SearchResult, astar,
 };
+use crate::social::lazy::{LazyCosts, PlanCosts};
 use crate::social::{BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap};
 
 /// Default social weight of the oracle: high enough that any detour a queue allows beats
@@ -89,11 +90,21 @@ impl<'r> ReadScene<'r> {
     }
 }
 
-/// Step 4's result: each part's cost map, their max, whether all came from the cache.
+/// Step 4's result: each part's table as the search will read it (from the cache or new) and the
+/// cache key to put it back under.
+struct Prepared {
+    parts: Vec<(LazyCosts, Vec<u8>)>,
+    ms: f64,
+}
+
+/// What the plan's social costs came to: each part's table (whole when the response returns cost
+/// maps), their max (likewise), the rows evaluated and the time spent on them.
 struct Costs {
-    parts: Vec<Arc<SocialCostMap>>,
+    parts: Vec<LazyCosts>,
     map: Option<Arc<SocialCostMap>>,
+    /// Nothing had to be evaluated: every cost the plan read was in the cache.
     cached: bool,
+    rows: u64,
     ms: f64,
 }
 
@@ -248,13 +259,32 @@ impl PlanService {
         let grid = Grid::build(req.view(), checked.person_radius)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
-        let costs = self.social_costs(&chosen, &scene, cancel)?;
+        let prepared = self.social_costs(&chosen, &scene, cancel)?;
+        let (parts, keys): (Vec<LazyCosts>, Vec<Vec<u8>>) = prepared.parts.into_iter().unzip();
+        let mut plan_costs = PlanCosts::new(parts, cancel.clone());
         let t_search = Instant::now();
-        let result = self.search_scene(req, &grid, &scene, &chosen, &checked, &costs, cancel);
-        let search_ms = t_search.elapsed().as_secs_f64() * 1e3;
+        let result = self.search_scene(
+            req,
+            &grid,
+            &scene,
+            &chosen,
+            &checked,
+            &mut plan_costs,
+            cancel,
+        );
+        // the search fills the tiles it reads: that time is the cost map's, not the search's
+        let fill_in_search = plan_costs.fill_time;
+        let search_ms = (t_search.elapsed().saturating_sub(fill_in_search)).as_secs_f64() * 1e3;
+        if let Some(e) = plan_costs.take_error() {
+            return Err(e.into());
+        }
         if result.outcome == Outcome::Cancelled {
             return Err(PlanError::Cancelled);
         }
+        if req.include_cost_map {
+            plan_costs.fill_all()?;
+        }
+        let costs = self.keep_costs(plan_costs, keys, prepared.ms, req.include_cost_map);
         Ok(respond::response(
             req,
             &grid,
@@ -330,16 +360,16 @@ impl PlanService {
         })
     }
 
-    /// Step 4: every part's cost map (cached per part), and their max.
+    /// Step 4: every part's table as the search will read it, from the cache or prepared anew
+    /// (a learned one is filled where the search goes, not here).
     fn social_costs(
         &self,
         chosen: &Chosen,
         scene: &ReadScene<'_>,
         cancel: &Cancel,
-    ) -> Result<Costs, PlanError> {
+    ) -> Result<Prepared, PlanError> {
         let t = Instant::now();
         let mut parts = Vec::with_capacity(chosen.parts.len());
-        let mut cached = !chosen.parts.is_empty();
         for part in &chosen.parts {
             let sub;
             let layers = match &part.layers {
@@ -349,30 +379,56 @@ impl PlanService {
                 }
                 None => &scene.layers,
             };
-            let (m, c) = self.cost_map(
+            parts.push(self.cost_map(
                 part.provider.as_ref(),
                 &scene.geo,
                 scene.goal_cell,
                 &scene.input(),
                 layers,
                 cancel,
-            )?;
-            cached &= c;
-            parts.push(m);
+            )?);
         }
-        let map = match parts.len() {
-            0 => None,
-            1 => Some(parts[0].clone()),
-            _ => Some(Arc::new(SocialCostMap::max_of(
-                &parts.iter().map(|m| m.as_ref()).collect::<Vec<_>>(),
-            ))),
-        };
-        Ok(Costs {
+        Ok(Prepared {
             parts,
-            map,
-            cached,
             ms: t.elapsed().as_secs_f64() * 1e3,
         })
+    }
+
+    /// After the search: the tables that grew go back into the cache (a replan on the same
+    /// scene reads them again); with cost maps asked for, the whole tables and their max.
+    fn keep_costs(
+        &self,
+        plan_costs: PlanCosts,
+        keys: Vec<Vec<u8>>,
+        prepare_ms: f64,
+        whole: bool,
+    ) -> Costs {
+        let (rows, fill) = (plan_costs.rows, plan_costs.fill_time);
+        let mut parts = Vec::with_capacity(keys.len());
+        {
+            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
+            for ((part, grown), key) in plan_costs.into_parts().zip(keys) {
+                if grown {
+                    cache.put(key, part.clone());
+                }
+                parts.push(part);
+            }
+        }
+        let map = match parts.len() {
+            _ if !whole => None,
+            0 => None,
+            1 => Some(parts[0].map().clone()),
+            _ => Some(Arc::new(SocialCostMap::max_of(
+                &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
+            ))),
+        };
+        Costs {
+            cached: rows == 0 && !parts.is_empty(),
+            parts,
+            map,
+            rows,
+            ms: prepare_ms + fill.as_secs_f64() * 1e3,
+        }
     }
 
     /// Step 5: the search on the lattice with the combined cost.
@@ -384,7 +440,7 @@ impl PlanService {
         scene: &ReadScene<'_>,
         chosen: &Chosen,
         checked: &Checked,
-        costs: &Costs,
+        costs: &mut PlanCosts,
         cancel: &Cancel,
     ) -> SearchResult {
         let lattice = Lattice::new(grid, checked.turn_cost);
@@ -405,10 +461,10 @@ impl PlanService {
             timeout: Duration::from_millis(checked.timeout_ms),
             cancel: cancel.clone(),
         };
-        self.search(&lattice, start, goal, costs.map.as_deref(), &params)
+        self.search(&lattice, start, goal, costs, &params)
     }
 
-    /// One part's cost map, from the cache or built. The key is what the provider says it
+    /// One part's table and its cache key, from the cache or prepared. The key is what the provider says it
     /// depends on, the geometry, the goal and the people, and — for the providers that read
     /// zones — the layers' parameters after defaults.
     fn cost_map(
@@ -419,7 +475,7 @@ impl PlanService {
         input: &SceneInput<'_>,
         layers: &Layers,
         cancel: &Cancel,
-    ) -> Result<(Arc<SocialCostMap>, bool), PlanError> {
+    ) -> Result<(LazyCosts, Vec<u8>), PlanError> {
         // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
         let mut key = Vec::with_capacity(128 + input.people.len() * 40);
         provider.cache_key(&mut key);
@@ -451,9 +507,9 @@ impl PlanService {
             .unwrap_or_else(|p| p.into_inner())
             .get(&key)
         {
-            return Ok((m, true));
+            return Ok((m, key));
         }
-        let map = Arc::new(provider.build(&BuildInput {
+        let costs = provider.prepare(&BuildInput {
             geometry: geo,
             goal: input.goal,
             goal_cell,
@@ -463,12 +519,8 @@ impl PlanService {
                 max_region_cells: self.limits.max_social_cells,
                 cancel: cancel.clone(),
             },
-        })?);
-        self.cache
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .put(key, map.clone());
-        Ok((map, false))
+        })?;
+        Ok((costs, key))
     }
 
     fn search(
@@ -476,7 +528,7 @@ impl PlanService {
         lattice: &Lattice<'_>,
         start: State,
         goal: GoalSpec,
-        map: Option<&SocialCostMap>,
+        costs: &mut PlanCosts,
         params: &SearchParams,
     ) -> SearchResult {
         let mut ctx = self
@@ -485,9 +537,10 @@ impl PlanService {
             .unwrap_or_else(|p| p.into_inner())
             .pop()
             .unwrap_or_default();
-        let result = match map {
-            Some(m) => astar(&mut ctx, lattice, start, goal, m, params),
-            None => astar(&mut ctx, lattice, start, goal, &NoSocial, params),
+        let result = if costs.parts().is_empty() {
+            astar(&mut ctx, lattice, start, goal, &mut NoSocial, params)
+        } else {
+            astar(&mut ctx, lattice, start, goal, costs, params)
         };
         let mut pool = self.contexts.lock().unwrap_or_else(|p| p.into_inner());
         // keep a context per concurrent search, not one per request ever seen, and none so big

@@ -85,7 +85,7 @@ pub(super) fn response(
                         .iter()
                         .zip(&costs.parts)
                         .find(|(part, _)| part.layers.as_ref().is_some_and(|ks| ks.contains(&k)))
-                        .map(|(_, m)| m.entering_costs(geo, grid.blocked()))
+                        .map(|(_, m)| m.map().entering_costs(geo, grid.blocked()))
                 })
                 .flatten(),
         })
@@ -110,6 +110,7 @@ pub(super) fn response(
         cost_map_ms: costs.ms,
         search_ms: timing.search_ms,
         cost_map_cached: costs.cached,
+        rows_evaluated: costs.rows,
         layers: layer_out,
         params: ParamsUsed {
             w: chosen.w,

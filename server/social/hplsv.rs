@@ -1,10 +1,12 @@
 //! The HPLSV provider (paper §3.4): c_s(s) = 1 − Q̂_s(s⁻, a_{s⁻→s}) from a learned Q_s model,
-//! evaluated in large batches over the states near the goal and the people. The model's rows are
+//! evaluated a tile at a time, where the search reads it, over the states near the goal and the
+//! people. The model's rows are
 //! written from the goal and the people alone (`crate::features`); only the zone-reading ablation
 //! layout reads the scenario's zone.
 
 use std::sync::Arc;
 
+use super::lazy::{LazyCosts, TileSource, whole};
 use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
 use crate::features::{Layout, PeopleEgo};
 use crate::grid::{Geometry, Vec2};
@@ -20,24 +22,25 @@ pub fn cost_from_q(q: f32, k_s: f32) -> f32 {
     1.0 - (1.0 + q / k_s).clamp(0.0, 1.0)
 }
 
-/// Sets c_s = 0 on every transition that ends in the goal cell. Reaching the goal ends the
+/// Sets c_s = 0 on every transition from the cells of `rect` that ends in the goal cell
+/// (`out` holds `rect`'s costs, cells row-major). Reaching the goal ends the
 /// episode and the goal cell never violates the zone, so the value Q_s is trained towards there
 /// is exactly r_s = 0; the network only approximates it, and at fine resolutions its blur over
 /// the zone right beside the goal charged the last step 0.1–0.2, enough to make short plans
 /// loop rather than enter.
-fn zero_into_goal(map: &mut SocialCostMap, geo: &Geometry, goal_cell: (usize, usize)) {
+fn zero_into_goal(out: &mut [f32], rect: CellRect, geo: &Geometry, goal_cell: (usize, usize)) {
     let (gi, gj) = goal_cell;
     for j in gj.saturating_sub(1)..=(gj + 1).min(geo.height - 1) {
         for i in gi.saturating_sub(1)..=(gi + 1).min(geo.width - 1) {
-            let Some(local) = map.region.local(i, j) else {
+            let Some(local) = rect.local(i, j) else {
                 continue;
             };
             for h in 0..HEADINGS {
                 let s = State { i, j, h };
-                let costs = map.slot(local, h);
+                let o = (local * HEADINGS + h) * ACTIONS;
                 for a in Action::ALL {
                     if apply(s, a, geo.width, geo.height).is_some_and(|n| (n.i, n.j) == goal_cell) {
-                        costs[a.index()] = 0.0;
+                        out[o + a.index()] = 0.0;
                     }
                 }
             }
@@ -61,12 +64,6 @@ fn queue_layer(social: &dyn crate::scenario::SocialScene) -> Option<&Queue> {
 /// How far ahead (seconds of walking) of each person the v2 region reaches: beyond any
 /// scenario's look-ahead, so that a cost the model puts on a walker's path is not cut off.
 const WALK_AHEAD_S: f64 = 3.0;
-
-/// Cells whose rows are written and inferred together: 16,384 rows, ~9 MB of features at D = 140.
-const BATCH_CELLS: usize = 2048;
-
-/// Writes the feature row of an agent at a position facing a yaw.
-type RowWriter<'a> = &'a dyn Fn(Vec2, f64, &mut [f32]);
 
 pub struct Hplsv {
     pub model: Arc<dyn QsModel>,
@@ -112,20 +109,22 @@ impl CostProvider for Hplsv {
     }
 
     fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError> {
+        whole(self.prepare(input)?, input.limits.cancel.clone())
+    }
+
+    /// The region's table, each tile featurised and inferred when the search first reads it.
+    fn prepare(&self, input: &BuildInput<'_>) -> Result<LazyCosts, ProviderError> {
         let geo = input.geometry;
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
-        let people;
-        let (lo, hi, write): (Vec2, Vec2, RowWriter<'_>) = match self.layout {
+        let (lo, hi, rows) = match self.layout {
             Layout::PeopleEgo => {
-                people = PeopleEgo::new(input.goal, input.people);
+                let people = PeopleEgo::new(input.goal, input.people);
                 let (lo, hi) = people.bounds();
-                (lo, hi, &|p, yaw, out| {
-                    people.write(p, yaw, geo.resolution, out)
-                })
+                (lo, hi, Rows::V1(people))
             }
             Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
-                people = PeopleEgo::new(input.goal, input.people);
+                let people = PeopleEgo::new(input.goal, input.people);
                 let (lo, hi) = people.bounds();
                 // a walker's cost lies ahead of them: the region reaches where they will be
                 let (lo, hi) = input.people.iter().fold((lo, hi), |(lo, hi), p| {
@@ -133,58 +132,92 @@ impl CostProvider for Hplsv {
                     (lo.inf(&ahead), hi.sup(&ahead))
                 });
                 if self.layout == Layout::PeopleEgoV3 {
-                    (lo, hi, &|p, yaw, out| {
-                        people.write_v3(p, yaw, geo.resolution, out)
-                    })
+                    (lo, hi, Rows::V3(people))
                 } else {
-                    (lo, hi, &|p, yaw, out| {
-                        people.write_v2(p, yaw, geo.resolution, out)
-                    })
+                    (lo, hi, Rows::V2(people))
                 }
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
                 let Some(queue) = queue_layer(input.social) else {
-                    return Ok(SocialCostMap::empty());
+                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
                 let Some((lo, hi)) = queue.bounds() else {
-                    return Ok(SocialCostMap::empty());
+                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
-                (lo, hi, &move |p, yaw, out| {
-                    queue.zone_features(p, yaw, geo.resolution, out)
-                })
+                (lo, hi, Rows::Zone(queue.clone()))
             }
         };
         let hz = Vec2::new(self.horizon_m, self.horizon_m);
         let region = CellRect::covering(geo, lo - hz, hi + hz, 1);
         input.limits.check_region(region)?;
-        let dim = self.feature_dim;
-        let k_s = self.k_s as f32;
-        let mut map = SocialCostMap::new(region);
-        // rows are written and inferred a batch of cells at a time, so the feature matrix never
-        // exists whole (a long queue on a large map would be gigabytes) and a cancelled request
-        // stops after at most one batch
-        let cells: Vec<(usize, usize)> = region.iter().collect();
-        let mut obs = vec![0.0f32; BATCH_CELLS.min(cells.len()) * HEADINGS * dim];
-        for (b, batch) in cells.chunks(BATCH_CELLS).enumerate() {
-            if input.limits.cancel.is_cancelled() {
-                return Err(ProviderError::Cancelled);
-            }
-            let rows = batch.len() * HEADINGS;
-            for (k, &(i, j)) in batch.iter().enumerate() {
-                let pos = geo.center(i, j);
-                for h in 0..HEADINGS {
-                    let row = k * HEADINGS + h;
-                    write(pos, yaw_of(h), &mut obs[row * dim..(row + 1) * dim]);
-                }
-            }
-            let q = self.model.q_values(&obs[..rows * dim], rows)?;
-            let first = b * BATCH_CELLS * HEADINGS * ACTIONS;
-            for (c, &qv) in map.costs[first..first + rows * ACTIONS].iter_mut().zip(&q) {
-                *c = cost_from_q(qv, k_s);
+        Ok(LazyCosts::on_demand(
+            region,
+            Arc::new(HplsvTiles {
+                model: self.model.clone(),
+                k_s: self.k_s as f32,
+                dim: self.feature_dim,
+                geo: *geo,
+                goal_cell: input.goal_cell,
+                rows,
+            }),
+        ))
+    }
+}
+
+/// What a model's rows are written from.
+enum Rows {
+    V1(PeopleEgo),
+    V2(PeopleEgo),
+    V3(PeopleEgo),
+    /// The ablation: the queue layer's zone.
+    Zone(Queue),
+}
+
+impl Rows {
+    #[inline]
+    fn write(&self, p: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        match self {
+            Rows::V1(e) => e.write(p, yaw, resolution, out),
+            Rows::V2(e) => e.write_v2(p, yaw, resolution, out),
+            Rows::V3(e) => e.write_v3(p, yaw, resolution, out),
+            Rows::Zone(q) => q.zone_features(p, yaw, resolution, out),
+        }
+    }
+}
+
+/// Fills a tile of an hplsv table: its rows written, inferred in one batch, turned into c_s.
+struct HplsvTiles {
+    model: Arc<dyn QsModel>,
+    k_s: f32,
+    dim: usize,
+    geo: Geometry,
+    goal_cell: (usize, usize),
+    rows: Rows,
+}
+
+impl TileSource for HplsvTiles {
+    fn fill(&self, rect: CellRect, out: &mut [f32]) -> Result<(), ProviderError> {
+        let (geo, dim) = (&self.geo, self.dim);
+        let rows = rect.cells() * HEADINGS;
+        let mut obs = vec![0.0f32; rows * dim];
+        for (k, (i, j)) in rect.iter().enumerate() {
+            let pos = geo.center(i, j);
+            for h in 0..HEADINGS {
+                let row = k * HEADINGS + h;
+                self.rows.write(
+                    pos,
+                    yaw_of(h),
+                    geo.resolution,
+                    &mut obs[row * dim..(row + 1) * dim],
+                );
             }
         }
-        zero_into_goal(&mut map, geo, input.goal_cell);
-        Ok(map)
+        let q = self.model.q_values(&obs, rows)?;
+        for (c, &qv) in out.iter_mut().zip(&q) {
+            *c = cost_from_q(qv, self.k_s);
+        }
+        zero_into_goal(out, rect, geo, self.goal_cell);
+        Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! (state, action) over the region where it can be non-zero, which the search then reads.
 
 pub mod hplsv;
+pub mod lazy;
 pub mod oracle;
 pub mod proxemic;
 
@@ -178,13 +179,21 @@ impl SocialCostMap {
     }
 }
 
-impl TransitionCost for SocialCostMap {
+impl SocialCostMap {
+    /// c_s of taking action `a` in state (i, j, h); zero outside the region.
     #[inline]
-    fn cost(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
+    pub fn at(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
         match self.region.local(i, j) {
             Some(l) => self.costs[(l * HEADINGS + h) * ACTIONS + a],
             None => 0.0,
         }
+    }
+}
+
+impl TransitionCost for SocialCostMap {
+    #[inline]
+    fn cost(&mut self, i: usize, j: usize, h: usize, a: usize) -> f32 {
+        self.at(i, j, h, a)
     }
     fn is_zero(&self) -> bool {
         self.region.cells() == 0
@@ -256,7 +265,13 @@ pub trait CostProvider: Send + Sync {
     fn reads_zone(&self) -> bool {
         true
     }
+    /// The whole table.
     fn build(&self, input: &BuildInput<'_>) -> Result<SocialCostMap, ProviderError>;
+    /// The table as the search reads it. Providers whose table is cheap build it whole; a learned
+    /// one fills it a tile at a time where the search goes (`lazy`).
+    fn prepare(&self, input: &BuildInput<'_>) -> Result<lazy::LazyCosts, ProviderError> {
+        Ok(lazy::LazyCosts::complete(self.build(input)?))
+    }
 }
 
 /// The zone test of a path state: its cell centre lies in the scenario's zone and it is not the goal cell.

@@ -6,11 +6,9 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use hplsv::features::LAYOUT;
 use hplsv::grid::{Geometry, Grid, Vec2};
 use hplsv::lattice::{Action, Lattice, State};
-use hplsv::model::{ModelCard, ModelRegistry, Runtime, runtime};
-use hplsv::nn::Mlp;
+use hplsv::model::{ModelRegistry, Runtime, runtime};
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 use hplsv::scene::{Pose, Scene};
 use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar};
@@ -94,6 +92,8 @@ fn pathfinding_astar(lat: &Lattice<'_>, start: State, goal: GoalSpec) -> Option<
     r.map(|(_, c)| c.0)
 }
 
+/// Plain A* against `pathfinding`: with our context reused across runs (how the service runs),
+/// and with a fresh context per run on both sides (what a caller of either crate pays once).
 fn bench_plain(name: &str, g: &Grid, budget: Duration) {
     let lat = Lattice::new(g, 0.01);
     let geo = g.geometry;
@@ -118,25 +118,37 @@ fn bench_plain(name: &str, g: &Grid, budget: Duration) {
         "{name}: path cost {} vs pathfinding {theirs}",
         ours.cost
     );
-    let (a, b) = interleave(
-        budget,
-        3,
-        || {
-            black_box(astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params));
-        },
-        || {
-            black_box(pathfinding_astar(&lat, start, goal));
-        },
-    );
-    println!(
-        "| plain A* {name} | {:.2} ms | pathfinding::astar {:.2} ms | {:.2}× faster | {} expansions, cost {:.3} m, {} runs each |",
-        a.median() * 1e3,
-        b.median() * 1e3,
-        b.median() / a.median(),
-        ours.expanded,
-        ours.cost,
-        a.0.len()
-    );
+    for fresh in [false, true] {
+        let (a, b) = interleave(
+            budget,
+            3,
+            || {
+                if fresh {
+                    let mut ctx = SearchContext::new();
+                    black_box(astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params));
+                } else {
+                    black_box(astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params));
+                }
+            },
+            || {
+                black_box(pathfinding_astar(&lat, start, goal));
+            },
+        );
+        println!(
+            "| plain A* {name}, {} | {:.2} ms | pathfinding::astar {:.2} ms | {:.2}× faster | {} expansions, cost {:.3} m, {} runs each |",
+            if fresh {
+                "fresh context per run"
+            } else {
+                "context reused"
+            },
+            a.median() * 1e3,
+            b.median() * 1e3,
+            b.median() / a.median(),
+            ours.expanded,
+            ours.cost,
+            a.0.len()
+        );
+    }
 }
 
 fn queue_scene(w: u32, h: u32, res: f64, start: (f64, f64)) -> Scene {
@@ -153,19 +165,6 @@ fn queue_scene(w: u32, h: u32, res: f64, start: (f64, f64)) -> Scene {
         },
         ..scene
     }
-}
-
-fn seeded_model(rt: &Runtime) -> Option<hplsv::model::Model> {
-    let l = LAYOUT;
-    let card: ModelCard = serde_json::from_value(serde_json::json!({
-        "id": "bench", "scenario": "queue", "onnx": "bench.onnx",
-        "features": {"layout": l.name, "version": l.version, "dim": l.dim, "slots": l.slots},
-        "actions": ["forward", "backward", "turn_left", "turn_right"],
-        "k_s": 1.0, "w": 10.0, "k_thresh": 0.5, "gamma": 0.97, "horizon_m": 3.0
-    }))
-    .ok()?;
-    let mlp = Mlp::seeded(&[l.dim, 64, 64, 4], 5);
-    hplsv::model::Model::from_bytes(card, &mlp.to_onnx("bench"), rt).ok()
 }
 
 fn bench_social(budget: Duration) {
@@ -210,87 +209,351 @@ fn bench_social(budget: Duration) {
     }
 }
 
-/// Cold hplsv planning (the cost map built on every run) against plain A*, with a seeded network
-/// of the contract's shape and with the shipped model (`models/`, the default model), whose
-/// ensemble runs one inference per member.
-fn bench_cold(budget: Duration) {
+/// The shipped models (`models/`), or `None` without ONNX Runtime.
+fn shipped() -> Option<Arc<ModelRegistry>> {
     let rt = runtime::init(&runtime::resolve_dylib(None));
-    let Some(model) = seeded_model(&rt) else {
+    if !rt.is_ready() {
         println!(
-            "| cold hplsv | skipped: ONNX Runtime unavailable (run scripts/setup-ort.sh) | | | |"
+            "| hplsv rows | skipped: ONNX Runtime unavailable (run scripts/setup-ort.sh) | | | |"
         );
-        return;
-    };
-    let reg = ModelRegistry::empty(rt.clone());
-    let id = reg.insert(model).card.id.clone();
-    reg.set_default(&id).expect("the model was just inserted");
-    let label = format!("seeded {}→64→64→4 network", LAYOUT.dim);
-    cold_row(&label, reg, None, budget);
-    let shipped = ModelRegistry::open(concat!(env!("CARGO_MANIFEST_DIR"), "/models"), rt);
-    match shipped.default_model() {
-        Some(m) => {
-            let id = m.card.id.clone();
-            cold_row(&format!("shipped {id}"), shipped, Some(id), budget);
-        }
-        None => println!("| cold hplsv, shipped model | skipped: no model in models/ | | | |"),
+        return None;
+    }
+    Some(Arc::new(ModelRegistry::open(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/models"),
+        rt,
+    )))
+}
+
+/// A queue of 4, 0.8 m apart, facing its head at the goal, in the middle of a `side`-cell
+/// square map at `res`, with the start 4.5 m beyond the queue's head side (the detour query:
+/// the straight way runs through the queue).
+fn detour_scene(side: u32, res: f64) -> Scene {
+    let c = side as f64 * res / 2.0;
+    queue_scene(side, side, res, (c, c + 4.5))
+}
+
+/// Every person moved by up to `step` metres in a random direction.
+fn jostle(scene: &mut Scene, rng: &mut StdRng, step: f64) {
+    for p in &mut scene.people {
+        let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+        p.x += step * a.cos();
+        p.y += step * a.sin();
     }
 }
 
-fn cold_row(label: &str, reg: ModelRegistry, model: Option<String>, budget: Duration) {
-    let svc = PlanService::new(Arc::new(reg), Limits::default());
-    let mut rng = StdRng::seed_from_u64(1);
-    let mut base =
-        PlanRequest::from_scene(queue_scene(100, 100, 0.1, (5.0, 0.5)), PlannerKind::Hplsv);
-    base.model = model;
-    let plain = PlanRequest {
-        planner: PlannerKind::Astar,
-        ..base.clone()
-    };
-    let mut last = None;
-    let (a, b) = interleave(
-        budget,
-        10,
-        || {
-            // a new queue position each run: the cost map is never cached
-            let mut req = base.clone();
-            let dy = rng.random_range(-1.0..1.0);
-            for p in &mut req.scene.people {
-                p.y += dy;
-            }
+/// Per-planner figures of a run of plans.
+#[derive(Default)]
+struct Run {
+    ms: Vec<f64>,
+    expanded: Vec<f64>,
+    rows: Vec<f64>,
+    violations: usize,
+    found: usize,
+}
+
+impl Run {
+    fn add(&mut self, ms: f64, r: &hplsv::planner::PlanResponse) {
+        self.ms.push(ms);
+        self.expanded.push(r.expanded as f64);
+        self.rows.push(r.rows_evaluated as f64);
+        self.violations += r.violations;
+        self.found += usize::from(r.found);
+    }
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+/// A robot's replan loop: `plans` plans of the same query while every person moves `step`
+/// metres a plan, so the cost-map cache never hits; hplsv, the oracle and plain A* plan each
+/// scene in turn (rotating who goes first), so all three see the same machine.
+fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize, step: f64) {
+    let svc = PlanService::new(reg.clone(), Limits::default());
+    let kinds = [PlannerKind::Hplsv, PlannerKind::Oracle, PlannerKind::Astar];
+    let mut runs: Vec<Run> = kinds.iter().map(|_| Run::default()).collect();
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut scene = base;
+    // one warm-up each: the first plan pays for the search context's pages
+    for k in kinds {
+        svc.plan(&PlanRequest::from_scene(scene.clone(), k))
+            .unwrap();
+    }
+    for n in 0..plans {
+        jostle(&mut scene, &mut rng, step);
+        for o in 0..kinds.len() {
+            let k = (n + o) % kinds.len();
+            let req = PlanRequest::from_scene(scene.clone(), kinds[k]);
+            let t = Instant::now();
             let r = svc.plan(&req).unwrap();
-            assert!(!r.cost_map_cached);
-            last = Some(r);
-        },
-        || {
-            black_box(svc.plan(&plain).unwrap());
-        },
-    );
-    let r = last.unwrap();
+            runs[k].add(t.elapsed().as_secs_f64() * 1e3, &r);
+            if kinds[k] == PlannerKind::Hplsv {
+                assert!(r.rows_evaluated > 0, "a moved scene is never cached");
+            }
+        }
+    }
+    let (h, o) = (&runs[0], &runs[1]);
+    for (k, r) in kinds.iter().zip(&runs) {
+        println!(
+            "| replan, {label}, {k:?} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {} |",
+            median(&r.ms),
+            mean(&r.expanded),
+            mean(&r.rows),
+            median(&r.ms) * 1e6 / mean(&r.expanded),
+            r.found,
+            r.violations,
+        );
+    }
     println!(
-        "| cold hplsv ({label}, inference included) vs plain A*, 100×100 | {:.2} ms | {:.2} ms | {:.2}× | last run: cost map {:.2} ms, search {:.2} ms, violations {} |",
-        a.median() * 1e3,
-        b.median() * 1e3,
-        a.median() / b.median(),
-        r.cost_map_ms,
-        r.search_ms,
-        r.violations
+        "| replan, {label}: hplsv vs oracle | {:.2} ms | {:.2} ms | {:.2}× | expansions {:.2}× the oracle's; {plans} plans, people moving {:.0} cm a plan |",
+        median(&h.ms),
+        median(&o.ms),
+        median(&h.ms) / median(&o.ms),
+        mean(&h.expanded) / mean(&o.expanded),
+        step * 100.0,
     );
 }
 
+/// Cold hplsv (every run a new scene: nothing cached) against plain A* and the oracle on the
+/// same detour query.
+fn bench_cold(reg: &Arc<ModelRegistry>, budget: Duration) {
+    let svc = PlanService::new(reg.clone(), Limits::default());
+    let base = detour_scene(100, 0.1);
+    let mut rng = StdRng::seed_from_u64(1);
+    for other in [PlannerKind::Astar, PlannerKind::Oracle] {
+        let mut last = None;
+        // both sides plan the scene A has just moved
+        let scene = std::cell::RefCell::new(base.clone());
+        let mut other_last = None;
+        let (a, b) = interleave(
+            budget,
+            20,
+            || {
+                jostle(&mut scene.borrow_mut(), &mut rng, 0.05);
+                let r = svc
+                    .plan(&PlanRequest::from_scene(
+                        scene.borrow().clone(),
+                        PlannerKind::Hplsv,
+                    ))
+                    .unwrap();
+                assert!(!r.cost_map_cached);
+                last = Some(r);
+            },
+            || {
+                other_last = Some(
+                    svc.plan(&PlanRequest::from_scene(scene.borrow().clone(), other))
+                        .unwrap(),
+                );
+            },
+        );
+        let (r, p) = (last.unwrap(), other_last.unwrap());
+        println!(
+            "| cold hplsv vs {other:?}, 100×100 at 0.1 m, start beyond the queue head | {:.2} ms | {:.2} ms | {:.2}× | last run: {} vs {} expansions, {} rows evaluated in {:.2} ms, search {:.2} ms, violations {} vs {} |",
+            a.median() * 1e3,
+            b.median() * 1e3,
+            a.median() / b.median(),
+            r.expanded,
+            p.expanded,
+            r.rows_evaluated,
+            r.cost_map_ms,
+            r.search_ms,
+            r.violations,
+            p.violations,
+        );
+    }
+}
+
+/// The physical limit: the default queue model's multiply-adds per row, and this machine's
+/// measured single-precision matrix-product rate at the network's shapes (matrixmultiply's
+/// sgemm, one thread) against what inference achieves through ONNX Runtime.
+fn bench_physical(reg: &Arc<ModelRegistry>) {
+    use hplsv::model::QsModel;
+    let Some(model) = reg.default_for("queue").and_then(|id| reg.get(&id)) else {
+        return;
+    };
+    let t = &model.card.training;
+    let hidden: Vec<usize> = t["config"]["dqn"]["hidden"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_u64())
+                .map(|v| v as usize)
+                .collect()
+        })
+        .unwrap_or_default();
+    let members = t["ensemble"]["members"].as_u64().unwrap_or(1) as usize;
+    let d = model.card.features.dim;
+    let mut widths = vec![d];
+    widths.extend(&hidden);
+    widths.push(4);
+    let macs: usize = members * widths.windows(2).map(|w| w[0] * w[1]).sum::<usize>();
+    // sgemm at the first layer's shape, 128 rows (a tile), repeated
+    let rows = 128;
+    let (k, n) = (d, widths[1]);
+    let a = vec![0.5f32; rows * k];
+    let b = vec![0.25f32; k * n];
+    let mut c = vec![0.0f32; rows * n];
+    let reps = 2000;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        unsafe {
+            matrixmultiply::sgemm(
+                rows,
+                k,
+                n,
+                1.0,
+                a.as_ptr(),
+                k as isize,
+                1,
+                b.as_ptr(),
+                n as isize,
+                1,
+                0.0,
+                c.as_mut_ptr(),
+                n as isize,
+                1,
+            );
+        }
+        black_box(&c);
+    }
+    let gflops = 2.0 * (rows * k * n * reps) as f64 / t0.elapsed().as_secs_f64() / 1e9;
+    let obs = vec![0.1f32; rows * d];
+    let t0 = Instant::now();
+    let reps = 400;
+    for _ in 0..reps {
+        black_box(model.q_values(&obs, rows).unwrap());
+    }
+    let per_row = t0.elapsed().as_secs_f64() / (reps * rows) as f64;
+    let t0 = Instant::now();
+    for _ in 0..reps {
+        black_box(model.q_values_solo(&obs, rows).unwrap());
+    }
+    let per_row_solo = t0.elapsed().as_secs_f64() / (reps * rows) as f64;
+    println!(
+        "| physical limit, {} ({members} × {widths:?}) | {:.0} ns/row (1 thread), {:.0} ns/row (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row: {:.0} ns/row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
+        model.card.id,
+        per_row * 1e9,
+        per_row_solo * 1e9,
+        gflops,
+        per_row / (2.0 * macs as f64 / (gflops * 1e9)),
+        2.0 * macs as f64 / gflops,
+        2.0 * macs as f64 / per_row / 1e9,
+    );
+}
+
+/// In-process throughput on every core: the demo (30×30 at 1 m, two people) planned by
+/// `threads` threads sharing one service for `secs` seconds, warm (the same scene, cached) and with
+/// moving people (each plan's people moved uniformly within ±5 cm of the preset: nothing
+/// cached). `scripts/load.sh` runs the same plans over HTTP and compares.
+fn bench_throughput(reg: &Arc<ModelRegistry>, secs: f64) {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    for planner in [PlannerKind::Astar, PlannerKind::Hplsv] {
+        for moving in [false, true] {
+            let svc = Arc::new(
+                PlanService::new(reg.clone(), Limits::default()).with_pooled_contexts(threads),
+            );
+            let base = hplsv::learn::scenes::demo_scene();
+            let t0 = Instant::now();
+            let counts: Vec<usize> = std::thread::scope(|sc| {
+                let hs: Vec<_> = (0..threads)
+                    .map(|t| {
+                        let (svc, base) = (svc.clone(), base.clone());
+                        sc.spawn(move || {
+                            let mut rng = StdRng::seed_from_u64(t as u64);
+                            let mut n = 0;
+                            while t0.elapsed().as_secs_f64() < secs {
+                                let mut scene = base.clone();
+                                if moving {
+                                    for (p, q) in scene.people.iter_mut().zip(&base.people) {
+                                        p.x = q.x + rng.random_range(-0.05..0.05);
+                                        p.y = q.y + rng.random_range(-0.05..0.05);
+                                    }
+                                }
+                                let r = svc.plan(&PlanRequest::from_scene(scene, planner)).unwrap();
+                                assert!(r.found);
+                                n += 1;
+                            }
+                            n
+                        })
+                    })
+                    .collect();
+                hs.into_iter().map(|h| h.join().unwrap()).collect()
+            });
+            let total: usize = counts.iter().sum();
+            println!(
+                "| in-process throughput, demo 30×30, {planner:?}, {} | {:.0} plans/s | | | {threads} threads, {total} plans in {:.1} s |",
+                if moving { "people moving" } else { "warm" },
+                total as f64 / t0.elapsed().as_secs_f64(),
+                t0.elapsed().as_secs_f64(),
+            );
+        }
+    }
+}
+
 fn main() {
-    // `cargo bench -- quick` for a short run
-    let quick = std::env::args().any(|a| a == "quick");
+    // `cargo bench --bench plan -- quick` for a short run; any other argument picks sections
+    // by name (plain, social, cold, replan, physical, throughput)
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let quick = args.iter().any(|a| a == "quick");
+    let picked: Vec<&String> = args.iter().filter(|a| *a != "quick").collect();
+    let run = |name: &str| picked.is_empty() || picked.iter().any(|p| name.contains(p.as_str()));
     let budget = Duration::from_secs(if quick { 1 } else { 5 });
+    let plans = if quick { 20 } else { 100 };
     println!("| case | ours | baseline | ratio | notes |");
     println!("|---|---|---|---|---|");
-    bench_plain("100×100 free", &grid(100, 100, 0.0, 1), budget);
-    bench_plain("100×100 cluttered (25 %)", &grid(100, 100, 0.25, 2), budget);
-    bench_plain("1000×1000 free", &grid(1000, 1000, 0.0, 3), budget * 4);
-    bench_plain(
-        "1000×1000 cluttered (25 %)",
-        &grid(1000, 1000, 0.25, 4),
-        budget * 4,
-    );
-    bench_social(budget);
-    bench_cold(budget);
+    if run("plain") {
+        bench_plain("100×100 free", &grid(100, 100, 0.0, 1), budget);
+        bench_plain("100×100 cluttered (25 %)", &grid(100, 100, 0.25, 2), budget);
+        bench_plain("1000×1000 free", &grid(1000, 1000, 0.0, 3), budget * 4);
+        bench_plain(
+            "1000×1000 cluttered (25 %)",
+            &grid(1000, 1000, 0.25, 4),
+            budget * 4,
+        );
+    }
+    if run("social") {
+        bench_social(budget);
+    }
+    let Some(reg) = shipped() else { return };
+    if run("cold") {
+        bench_cold(&reg, budget);
+    }
+    if run("replan") {
+        bench_replan(
+            "10×10 m room at 0.1 m",
+            &reg,
+            detour_scene(100, 0.1),
+            plans,
+            0.05,
+        );
+        bench_replan(
+            "20×20 m hall at 0.05 m",
+            &reg,
+            detour_scene(400, 0.05),
+            plans,
+            0.05,
+        );
+        bench_replan(
+            "2048² at 0.05 m (102 m), a queue in the middle",
+            &reg,
+            detour_scene(2048, 0.05),
+            plans,
+            0.05,
+        );
+    }
+    if run("physical") {
+        bench_physical(&reg);
+    }
+    if run("throughput") {
+        bench_throughput(&reg, if quick { 2.0 } else { 8.0 });
+    }
 }

@@ -9,6 +9,7 @@
 //! itself): generic geometry that any norm about people and a goal can use.
 
 use crate::grid::{Vec2, dist_to_segment};
+use crate::lattice::{DIRS, HEADINGS, heading_of, yaw_of};
 use crate::scene::Person;
 
 /// A description of a model's input vector: name, version and width.
@@ -124,6 +125,42 @@ struct Seen {
     heading: Vec2,
 }
 
+/// What a row needs of one point — the agent, or one of its landing points — that does not
+/// depend on the agent's heading; all zero but `goal_dist` with nobody there.
+#[derive(Debug, Clone, Copy, Default)]
+struct PointView {
+    /// Its (u, v) in the goal frame, clamped to ±FRAME_M.
+    frame: [f32; 2],
+    /// Its distance to the goal, clipped.
+    goal_dist: f32,
+    /// The nearest block: segment distance, gap, rank, nearest person.
+    nearest: [f32; 4],
+    /// Per slot: its distance to that person's segment to their predecessor.
+    slot_near: [f32; SLOTS],
+    /// Per slot (v2): its position in that person's own frame.
+    person_frame: [[f32; 2]; SLOTS],
+    /// v3: the nearest walker's ray distance, seconds ahead, speed.
+    motion: [f32; 3],
+}
+
+/// The forward landing point of heading `h` from `pos`: the neighbouring cell's centre, as the
+/// agent's position plus the lattice step (so heading h's backward point is exactly
+/// heading h + 4's forward one).
+#[inline]
+fn landing(pos: Vec2, h: usize, resolution: f64) -> Vec2 {
+    let (di, dj) = DIRS[h];
+    pos + Vec2::new(di as f64 * resolution, dj as f64 * resolution)
+}
+
+/// The row width of `people-ego` version 1, 2 or 3.
+pub fn dim_of(version: u32) -> usize {
+    match version {
+        1 => LAYOUT.dim,
+        2 => LAYOUT_V2.dim,
+        _ => LAYOUT_V3.dim,
+    }
+}
+
 /// A scene read for features: the goal and the people, prepared once per scene so that each row
 /// costs only what depends on the agent. Built from the goal and the people alone.
 #[derive(Debug, Clone, PartialEq)]
@@ -205,10 +242,12 @@ impl PeopleEgo {
     ///
     /// Positions are in the agent's frame (x ahead, y to the left), metres; distances are clipped
     /// at [`CLIP_M`]; absent slots are all zero. A forward move lands `step` ahead: the
-    /// neighbouring cell's centre, r on an axis heading and r√2 on a diagonal.
+    /// neighbouring cell's centre, r on an axis heading and r√2 on a diagonal (computed as the
+    /// agent's position plus the lattice step, so that a backward landing point is exactly the
+    /// forward one of the opposite heading and [`PeopleEgo::write_cell`] computes each point once).
     pub fn write(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         debug_assert_eq!(out.len(), LAYOUT.dim);
-        self.write_v1(pos, yaw, resolution, out);
+        self.write_row(1, pos, yaw, resolution, out);
     }
 
     /// Writes the `people-ego` v2 row: the v1 row, then per slot (the same people in the same
@@ -218,31 +257,7 @@ impl PeopleEgo {
     /// ±CLIP_M]`; absent slots all zero.
     pub fn write_v2(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         debug_assert_eq!(out.len(), LAYOUT_V2.dim);
-        let (v1, extra) = out.split_at_mut(LAYOUT.dim);
-        let slots = self.write_v1(pos, yaw, resolution, v1);
-        extra.fill(0.0);
-        let (s, c) = yaw.sin_cos();
-        let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
-        let step = resolution / c.abs().max(s.abs());
-        let fwd = pos + Vec2::new(c, s) * step;
-        let bwd = pos - Vec2::new(c, s) * step;
-        let clamp = |v: f64| v.clamp(-CLIP_M, CLIP_M) as f32;
-        for (slot, p) in slots.iter().enumerate() {
-            let Some(p) = p.map(|k| &self.seen[k]) else {
-                continue;
-            };
-            let o = slot * PER_SLOT_V2;
-            let v = to_ego(p.vel);
-            extra[o] = v.x as f32;
-            extra[o + 1] = v.y as f32;
-            extra[o + 2] = p.vel.norm() as f32;
-            let (hx, hy) = (p.heading.x, p.heading.y);
-            for (k, q) in [pos, fwd, bwd].into_iter().enumerate() {
-                let d = q - p.pos;
-                extra[o + 3 + 2 * k] = clamp(hx * d.x + hy * d.y);
-                extra[o + 4 + 2 * k] = clamp(-hy * d.x + hx * d.y);
-            }
-        }
+        self.write_row(2, pos, yaw, resolution, out);
     }
 
     /// Writes the `people-ego` v3 row: the v2 row, then for the agent, the forward and the
@@ -251,14 +266,128 @@ impl PeopleEgo {
     /// (clamped to ±5), their speed]`; all zero with nobody walking.
     pub fn write_v3(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         debug_assert_eq!(out.len(), LAYOUT_V3.dim);
-        let (v2, motion) = out.split_at_mut(LAYOUT_V2.dim);
-        self.write_v2(pos, yaw, resolution, v2);
-        motion.fill(0.0);
-        let (s, c) = yaw.sin_cos();
-        let step = resolution / c.abs().max(s.abs());
-        let fwd = pos + Vec2::new(c, s) * step;
-        let bwd = pos - Vec2::new(c, s) * step;
-        for (k, q) in [pos, fwd, bwd].into_iter().enumerate() {
+        self.write_row(3, pos, yaw, resolution, out);
+    }
+
+    /// Writes the rows of all 8 lattice headings of an agent at `pos` (heading h's row at
+    /// `out[h·D..(h+1)·D]`, D the dim of `version` 1, 2 or 3): the same values as 8 calls of
+    /// `write`/`write_v2`/`write_v3` with `yaw_of(h)`, but every point (the agent and its 8
+    /// neighbouring cell centres, each the forward landing point of one heading and the backward
+    /// one of the opposite) is measured against the people once instead of three times a row.
+    pub fn write_cell(&self, version: u32, pos: Vec2, resolution: f64, out: &mut [f32]) {
+        let dim = dim_of(version);
+        debug_assert_eq!(out.len(), HEADINGS * dim);
+        let slots = self.slots_at(pos);
+        let (v2, v3) = (version >= 2, version >= 3);
+        let here = self.view(pos, &slots, v2, v3);
+        let around: [PointView; HEADINGS] =
+            std::array::from_fn(|h| self.view(landing(pos, h, resolution), &slots, v2, v3));
+        for (h, row) in out.chunks_exact_mut(dim).enumerate() {
+            let views = [&here, &around[h], &around[(h + HEADINGS / 2) % HEADINGS]];
+            self.assemble(version, pos, yaw_of(h), resolution, &slots, views, row);
+        }
+    }
+
+    /// One row of `version`: its three points measured, then assembled.
+    fn write_row(&self, version: u32, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        let h = heading_of(yaw);
+        let slots = self.slots_at(pos);
+        let (v2, v3) = (version >= 2, version >= 3);
+        let views = [
+            self.view(pos, &slots, v2, v3),
+            self.view(landing(pos, h, resolution), &slots, v2, v3),
+            self.view(
+                landing(pos, (h + HEADINGS / 2) % HEADINGS, resolution),
+                &slots,
+                v2,
+                v3,
+            ),
+        ];
+        self.assemble(
+            version,
+            pos,
+            yaw,
+            resolution,
+            &slots,
+            [&views[0], &views[1], &views[2]],
+            out,
+        );
+    }
+
+    /// Which person (index into `seen`) is in each slot for an agent at `pos`: the people
+    /// nearest the goal, then the agent-nearest of the rest, nearest first (ties to the one
+    /// nearer the goal).
+    fn slots_at(&self, pos: Vec2) -> [Option<usize>; SLOTS] {
+        let mut slots = [None; SLOTS];
+        for (slot, s) in slots.iter_mut().zip(0..self.seen.len().min(GOAL_SLOTS)) {
+            *slot = Some(s);
+        }
+        let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
+        let mut near: [(f64, usize); AGENT_SLOTS] = [(f64::INFINITY, usize::MAX); AGENT_SLOTS];
+        for (k, p) in rest.iter().enumerate() {
+            let d = (p.pos - pos).norm();
+            if d < near[AGENT_SLOTS - 1].0 - TIE_M {
+                let mut at = AGENT_SLOTS - 1;
+                while at > 0 && d < near[at - 1].0 - TIE_M {
+                    near[at] = near[at - 1];
+                    at -= 1;
+                }
+                near[at] = (d, k);
+            }
+        }
+        for (slot, &(_, k)) in near.iter().enumerate() {
+            if k < rest.len() {
+                slots[GOAL_SLOTS + slot] = Some(GOAL_SLOTS + k);
+            }
+        }
+        slots
+    }
+
+    /// What a row needs of one point (the agent or a landing point), whatever the heading.
+    fn view(&self, q: Vec2, slots: &[Option<usize>; SLOTS], v2: bool, v3: bool) -> PointView {
+        let mut v = PointView {
+            goal_dist: (q - self.goal).norm().min(CLIP_M) as f32,
+            ..PointView::default()
+        };
+        if self.seen.is_empty() {
+            // with nobody there the goal frame has no axis and the nearest block no people
+            return v;
+        }
+        let d = q - self.goal;
+        let axis_v = Vec2::new(-self.u.y, self.u.x);
+        v.frame = [
+            d.dot(&self.u).clamp(-FRAME_M, FRAME_M) as f32,
+            d.dot(&axis_v).clamp(-FRAME_M, FRAME_M) as f32,
+        ];
+        // (segment distance, gap, rank) of the nearest segment, and the nearest person
+        let mut seg = (f64::INFINITY, 0.0, 0usize);
+        let mut person = f64::INFINITY;
+        for p in &self.seen {
+            let d = dist_to_segment(q, p.pred, p.pos);
+            if d < seg.0 - TIE_M {
+                seg = (d, p.gap, p.rank);
+            }
+            person = person.min((q - p.pos).norm());
+        }
+        v.nearest = [
+            seg.0.min(NEAR_M) as f32,
+            seg.1.min(CLIP_M) as f32,
+            rank_feature(seg.2),
+            person.min(CLIP_M) as f32,
+        ];
+        let clamp = |x: f64| x.clamp(-CLIP_M, CLIP_M) as f32;
+        for (slot, k) in slots.iter().enumerate() {
+            let Some(p) = k.map(|k| &self.seen[k]) else {
+                continue;
+            };
+            v.slot_near[slot] = dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
+            if v2 {
+                let d = q - p.pos;
+                let (hx, hy) = (p.heading.x, p.heading.y);
+                v.person_frame[slot] = [clamp(hx * d.x + hy * d.y), clamp(-hy * d.x + hx * d.y)];
+            }
+        }
+        if v3 {
             // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
             let mut best: Option<(f64, f64, f64)> = None;
             for p in self.seen.iter().filter(|p| p.vel.norm() > MOVING_MPS) {
@@ -272,28 +401,33 @@ impl PeopleEgo {
                 }
             }
             if let Some((ray, t, speed)) = best {
-                motion[3 * k] = ray.min(RAY_M) as f32;
-                motion[3 * k + 1] = t.clamp(-AHEAD_S, AHEAD_S) as f32;
-                motion[3 * k + 2] = speed as f32;
+                v.motion = [
+                    ray.min(RAY_M) as f32,
+                    t.clamp(-AHEAD_S, AHEAD_S) as f32,
+                    speed as f32,
+                ];
             }
         }
+        v
     }
 
-    /// Writes the v1 row and returns which person (index into `seen`) is in each slot.
-    fn write_v1(
+    /// Assembles the row of `version` of an agent at `pos` facing `yaw` from its three points'
+    /// views (the agent, the forward and the backward landing point).
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
         &self,
+        version: u32,
         pos: Vec2,
         yaw: f64,
         resolution: f64,
+        slots: &[Option<usize>; SLOTS],
+        views: [&PointView; 3],
         out: &mut [f32],
-    ) -> [Option<usize>; SLOTS] {
-        let mut slots = [None; SLOTS];
+    ) {
         out.fill(0.0);
         let (s, c) = yaw.sin_cos();
         let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
         let step = resolution / c.abs().max(s.abs());
-        let fwd = pos + Vec2::new(c, s) * step;
-        let bwd = pos - Vec2::new(c, s) * step;
         let clip = |d: f64| d.min(CLIP_M) as f32;
 
         let g = to_ego(self.goal - pos);
@@ -310,42 +444,19 @@ impl PeopleEgo {
         };
         out[5] = sg as f32;
         out[6] = cg as f32;
-        let v = Vec2::new(-self.u.y, self.u.x);
-        // with nobody there the goal frame has no axis: all zero, like the nearest block
-        for (k, p) in [pos, fwd, bwd]
-            .into_iter()
-            .enumerate()
-            .filter(|_| self.has_people())
-        {
-            let d = p - self.goal;
-            out[7 + 2 * k] = d.dot(&self.u).clamp(-FRAME_M, FRAME_M) as f32;
-            out[8 + 2 * k] = d.dot(&v).clamp(-FRAME_M, FRAME_M) as f32;
+        for (k, v) in views.iter().enumerate() {
+            out[7 + 2 * k] = v.frame[0];
+            out[8 + 2 * k] = v.frame[1];
+            out[GOAL_BLOCK + 4 * k..GOAL_BLOCK + 4 * k + 4].copy_from_slice(&v.nearest);
         }
-        out[13] = clip((fwd - self.goal).norm());
-        out[14] = clip((bwd - self.goal).norm());
+        out[13] = views[1].goal_dist;
+        out[14] = views[2].goal_dist;
         out[15] = 0.1 * self.seen.len() as f32;
-        for (k, p) in [pos, fwd, bwd].into_iter().enumerate() {
-            let o = GOAL_BLOCK + 4 * k;
-            // (segment distance, gap, rank) of the nearest segment, and the nearest person
-            let mut seg = (f64::INFINITY, 0.0, 0usize);
-            let mut person = f64::INFINITY;
-            for q in &self.seen {
-                let d = dist_to_segment(p, q.pred, q.pos);
-                if d < seg.0 - TIE_M {
-                    seg = (d, q.gap, q.rank);
-                }
-                person = person.min((p - q.pos).norm());
-            }
-            if self.seen.is_empty() {
-                continue;
-            }
-            out[o] = seg.0.min(NEAR_M) as f32;
-            out[o + 1] = clip(seg.1);
-            out[o + 2] = rank_feature(seg.2);
-            out[o + 3] = clip(person);
-        }
 
-        let mut write_slot = |slot: usize, p: &Seen| {
+        for (slot, k) in slots.iter().enumerate() {
+            let Some(p) = k.map(|k| &self.seen[k]) else {
+                continue;
+            };
             let o = HEAD + slot * PER_SLOT;
             let e = to_ego(p.pos - pos);
             let facing = to_ego(p.facing);
@@ -365,37 +476,28 @@ impl PeopleEgo {
             let pe = to_ego(p.pred - pos);
             out[o + 8] = pe.x as f32;
             out[o + 9] = pe.y as f32;
-            let near = |q: Vec2| dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
-            out[o + 10] = near(pos);
-            out[o + 11] = near(fwd);
-            out[o + 12] = near(bwd);
+            for (k, v) in views.iter().enumerate() {
+                out[o + 10 + k] = v.slot_near[slot];
+            }
             out[o + 13] = rank_feature(p.rank);
-        };
-        for (slot, p) in self.seen.iter().take(GOAL_SLOTS).enumerate() {
-            write_slot(slot, p);
-            slots[slot] = Some(slot);
-        }
-        // the agent-nearest of the rest, nearest first (ties to the one nearer the goal)
-        let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
-        let mut near: [(f64, usize); AGENT_SLOTS] = [(f64::INFINITY, usize::MAX); AGENT_SLOTS];
-        for (k, p) in rest.iter().enumerate() {
-            let d = (p.pos - pos).norm();
-            if d < near[AGENT_SLOTS - 1].0 - TIE_M {
-                let mut at = AGENT_SLOTS - 1;
-                while at > 0 && d < near[at - 1].0 - TIE_M {
-                    near[at] = near[at - 1];
-                    at -= 1;
+            if version >= 2 {
+                let o = LAYOUT.dim + slot * PER_SLOT_V2;
+                let vel = to_ego(p.vel);
+                out[o] = vel.x as f32;
+                out[o + 1] = vel.y as f32;
+                out[o + 2] = p.vel.norm() as f32;
+                for (k, v) in views.iter().enumerate() {
+                    out[o + 3 + 2 * k] = v.person_frame[slot][0];
+                    out[o + 4 + 2 * k] = v.person_frame[slot][1];
                 }
-                near[at] = (d, k);
             }
         }
-        for (slot, &(_, k)) in near.iter().enumerate() {
-            if let Some(p) = rest.get(k) {
-                write_slot(GOAL_SLOTS + slot, p);
-                slots[GOAL_SLOTS + slot] = Some(GOAL_SLOTS + k);
+        if version >= 3 {
+            for (k, v) in views.iter().enumerate() {
+                let o = LAYOUT_V2.dim + 3 * k;
+                out[o..o + 3].copy_from_slice(&v.motion);
             }
         }
-        slots
     }
 
     /// The world box that holds the goal and every person.

@@ -295,3 +295,58 @@ fn the_motion_block_reads_the_nearest_walkers_ray() {
     still.write_v3(Vec2::new(2.0, 0.3), 0.0, 0.1, &mut v3);
     assert!(v3[LAYOUT_V2.dim..].iter().all(|&x| x == 0.0));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 128,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The planner writes a cell's 8 rows at once (each point measured once); the trainer writes
+    /// one row at a time. Both are the same features, bit for bit, in every version — walkers
+    /// included, so v2's person frames and v3's motion block are covered.
+    #[test]
+    fn a_cells_rows_at_once_are_the_rows_one_at_a_time(
+        people in arb_people(),
+        speeds in prop::collection::vec((-1.5..1.5f64, -1.5..1.5f64), 12),
+        gx in -3.0..3.0f64, gy in -3.0..3.0f64,
+        ax in -6.0..6.0f64, ay in -6.0..6.0f64,
+        r in prop::sample::select(vec![0.05, 0.1, 0.2, 0.5, 1.0]),
+    ) {
+        use hplsv::features::{LAYOUT_V2, LAYOUT_V3};
+        use hplsv::lattice::yaw_of;
+        let ps: Vec<Person> = people
+            .iter()
+            .zip(&speeds)
+            .enumerate()
+            .map(|(k, (&(x, y, yaw), &(vx, vy)))| {
+                let mut p = person(x, y, yaw);
+                // every other person walks
+                if k % 2 == 1 {
+                    (p.vx, p.vy) = (vx, vy);
+                }
+                p
+            })
+            .collect();
+        let seen = PeopleEgo::new(Vec2::new(gx, gy), &ps);
+        let pos = Vec2::new(ax, ay);
+        for (version, dim) in [(1, LAYOUT.dim), (2, LAYOUT_V2.dim), (3, LAYOUT_V3.dim)] {
+            let mut cell = vec![f32::NAN; 8 * dim];
+            seen.write_cell(version, pos, r, &mut cell);
+            for h in 0..8 {
+                let mut one = vec![f32::NAN; dim];
+                match version {
+                    1 => seen.write(pos, yaw_of(h), r, &mut one),
+                    2 => seen.write_v2(pos, yaw_of(h), r, &mut one),
+                    _ => seen.write_v3(pos, yaw_of(h), r, &mut one),
+                }
+                let got = &cell[h * dim..(h + 1) * dim];
+                prop_assert!(
+                    got.iter().zip(&one).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "v{} heading {}: {:?} vs {:?}", version, h, got, one
+                );
+            }
+        }
+    }
+}

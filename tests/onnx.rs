@@ -253,3 +253,37 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
     assert_eq!(into_goal, 8 * 2 + HEADINGS * 2);
     assert!(elsewhere > 1000);
 }
+
+#[test]
+fn plans_inferring_at_once_get_sessions_of_their_own_and_solo_inference_agrees() {
+    let rt = ort();
+    let mlp = Mlp::seeded(&test_widths(), 21);
+    let model =
+        Arc::new(Model::from_bytes(card("pool", "pool.onnx"), &mlp.to_onnx("t"), &rt).unwrap());
+    assert_eq!(model.sessions_opened(), 1);
+    let rows = 4096;
+    let mut rng = StdRng::seed_from_u64(5);
+    let obs: Vec<f32> = (0..rows * LAYOUT.dim)
+        .map(|_| rng.random_range(-1.0..1.0))
+        .collect();
+    let want = mlp.forward(&obs, rows);
+    // two callers at once, long enough that they overlap: the second opens a session rather
+    // than waiting for the first
+    let together = std::sync::Barrier::new(2);
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| {
+                together.wait();
+                for _ in 0..20 {
+                    let got = model.q_values(&obs, rows).unwrap();
+                    assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-4));
+                }
+            });
+        }
+    });
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert_eq!(model.sessions_opened(), cores.min(2));
+    // the solo session (a thread per core) gives the same values
+    let solo = model.q_values_solo(&obs, rows).unwrap();
+    assert!(solo.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-4));
+}

@@ -5,6 +5,7 @@ pub mod card;
 pub mod cli;
 pub mod registry;
 pub mod runtime;
+mod sessions;
 
 pub use card::{FeatureSpec, ModelCard};
 pub use registry::{DEFAULT_FILE, Model, ModelRegistry, Refusal, RegistryError, sha256_hex};
@@ -37,6 +38,10 @@ pub enum ModelError {
 pub trait QsModel: Send + Sync {
     /// `obs` is `rows × D` row-major; returns `rows × 4` row-major.
     fn q_values(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError>;
+    /// The same, for a caller that runs alone and may use every core.
+    fn q_values_solo(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
+        self.q_values(obs, rows)
+    }
 }
 
 impl QsModel for crate::nn::Mlp {

@@ -1,23 +1,16 @@
-//! The models directory: cards and ONNX files checked against the model contract, with one
-//! ONNX session per model behind a lock (`Session::run` takes `&mut self`).
+//! The models directory: cards and ONNX files checked against the model contract, each model
+//! with its pool of ONNX sessions (`super::sessions`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex, RwLock};
+use std::sync::{Arc, RwLock};
 
-use ort::session::Session;
-use ort::session::builder::GraphOptimizationLevel;
-use ort::value::{TensorElementType, TensorRef, ValueType};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use utoipa::ToSchema;
 
+use super::sessions::Sessions;
 use super::{ModelCard, ModelError, QsModel, Runtime};
-use crate::lattice::ACTIONS;
-use crate::nn::{INPUT_NAME, OUTPUT_NAME};
-
-/// Rows per ONNX call: large enough to amortise the call, small enough to bound memory.
-const BATCH_ROWS: usize = 16_384;
 
 /// The file in the models directory that names the default model: one line, a model id.
 pub const DEFAULT_FILE: &str = "DEFAULT";
@@ -34,7 +27,7 @@ pub struct Model {
     pub sha256: String,
     /// The hash's first 8 bytes, so caches never mix two versions of one id.
     pub revision: u64,
-    session: Option<Mutex<Session>>,
+    sessions: Option<Sessions>,
 }
 
 impl std::fmt::Debug for Model {
@@ -42,22 +35,8 @@ impl std::fmt::Debug for Model {
         f.debug_struct("Model")
             .field("id", &self.card.id)
             .field("revision", &self.revision)
-            .field("has_session", &self.session.is_some())
+            .field("has_session", &self.sessions.is_some())
             .finish()
-    }
-}
-
-fn ort_err(id: &str, e: impl std::fmt::Display) -> ModelError {
-    ModelError::Ort {
-        id: id.to_string(),
-        message: e.to_string(),
-    }
-}
-
-fn tensor_dims(vt: &ValueType) -> Option<(TensorElementType, Vec<i64>)> {
-    match vt {
-        ValueType::Tensor { ty, shape, .. } => Some((*ty, shape.to_vec())),
-        _ => None,
     }
 }
 
@@ -105,136 +84,44 @@ impl Model {
             });
         }
         let revision = u64::from_str_radix(&sha256[..16], 16).expect("hex digits");
-        let session = match runtime {
-            Runtime::Ready(env) => Some(Mutex::new(open_session(&card, bytes, env)?)),
+        let sessions = match runtime {
+            Runtime::Ready(env) => Some(Sessions::open(&card, bytes, env)?),
             Runtime::Unavailable(_) => None,
         };
         Ok(Model {
             card,
             sha256,
             revision,
-            session,
+            sessions,
         })
     }
 
     pub fn is_available(&self) -> bool {
-        self.session.is_some()
+        self.sessions.is_some()
     }
-}
 
-fn open_session(
-    card: &ModelCard,
-    bytes: &[u8],
-    env: &ort::environment::Environment,
-) -> Result<Session, ModelError> {
-    let id = card.id.as_str();
-    let mut builder = Session::builder(env)
-        .map_err(|e| ort_err(id, e))?
-        .with_optimization_level(GraphOptimizationLevel::Level3)
-        .map_err(|e| ort_err(id, e))?
-        // planning already runs one search per core; inference threads would only contend
-        .with_intra_threads(1)
-        .map_err(|e| ort_err(id, e))?;
-    let mut session = builder
-        .commit_from_memory(bytes)
-        .map_err(|e| ort_err(id, e))?;
-    let contract = |message: String| ModelError::Contract {
-        id: id.to_string(),
-        message,
-    };
-    let d = card.features.dim as i64;
-    let [input] = session.inputs() else {
-        return Err(contract(format!(
-            "expected exactly one input `{INPUT_NAME}`, found {}",
-            session.inputs().len()
-        )));
-    };
-    let [output] = session.outputs() else {
-        return Err(contract(format!(
-            "expected exactly one output `{OUTPUT_NAME}`, found {}",
-            session.outputs().len()
-        )));
-    };
-    if input.name() != INPUT_NAME || output.name() != OUTPUT_NAME {
-        return Err(contract(format!(
-            "tensors are `{}` → `{}`, expected `{INPUT_NAME}` → `{OUTPUT_NAME}`",
-            input.name(),
-            output.name()
-        )));
+    /// Single-threaded ONNX sessions opened so far: one per plan that inferred at once.
+    pub fn sessions_opened(&self) -> usize {
+        self.sessions.as_ref().map_or(0, |s| s.opened())
     }
-    for (what, vt, width) in [
-        ("input", input.dtype(), d),
-        ("output", output.dtype(), ACTIONS as i64),
-    ] {
-        match tensor_dims(vt) {
-            Some((TensorElementType::Float32, dims))
-                if dims.len() == 2 && (dims[1] == width || dims[1] < 0) => {}
-            other => {
-                return Err(contract(format!(
-                    "{what} must be f32 [N, {width}], found {other:?}"
-                )));
-            }
-        }
-    }
-    // the declared shapes may be symbolic: check what a real run gives
-    let probe = vec![0.0f32; 2 * card.features.dim];
-    let out = run_batch(&mut session, id, &probe, 2, card.features.dim);
-    match out {
-        Ok(v) if v.len() == 2 * ACTIONS => Ok(session),
-        Ok(v) => Err(contract(format!(
-            "a 2-row batch gave {} values, expected {}",
-            v.len(),
-            2 * ACTIONS
-        ))),
-        Err(ModelError::Ort { message, .. }) => {
-            Err(contract(format!("a 2-row probe batch failed: {message}")))
-        }
-        Err(e) => Err(e),
-    }
-}
-
-fn run_batch(
-    session: &mut Session,
-    id: &str,
-    obs: &[f32],
-    rows: usize,
-    dim: usize,
-) -> Result<Vec<f32>, ModelError> {
-    let input = TensorRef::from_array_view(([rows, dim], obs)).map_err(|e| ort_err(id, e))?;
-    let outputs = session
-        .run(ort::inputs![INPUT_NAME => input])
-        .map_err(|e| ort_err(id, e))?;
-    let (shape, data) = outputs[OUTPUT_NAME]
-        .try_extract_tensor::<f32>()
-        .map_err(|e| ort_err(id, e))?;
-    if shape.len() != 2 || shape[0] != rows as i64 || shape[1] != ACTIONS as i64 {
-        return Err(ModelError::Contract {
-            id: id.to_string(),
-            message: format!(
-                "output shape {:?}, expected [{rows}, {ACTIONS}]",
-                &shape[..]
-            ),
-        });
-    }
-    Ok(data.to_vec())
 }
 
 impl QsModel for Model {
     fn q_values(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
-        let id = self.card.id.as_str();
-        let Some(session) = &self.session else {
-            return Err(ModelError::RuntimeUnavailable("not loaded".into()));
-        };
-        let dim = self.card.features.dim;
-        let mut out = Vec::with_capacity(rows * ACTIONS);
-        for start in (0..rows).step_by(BATCH_ROWS) {
-            let n = BATCH_ROWS.min(rows - start);
-            let chunk = &obs[start * dim..(start + n) * dim];
-            // a poisoned lock only means another inference panicked; the session itself is intact
-            let mut s = session.lock().unwrap_or_else(|p| p.into_inner());
-            out.extend(run_batch(&mut s, id, chunk, n, dim)?);
+        self.sessions(obs, rows, false)
+    }
+
+    fn q_values_solo(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
+        self.sessions(obs, rows, true)
+    }
+}
+
+impl Model {
+    fn sessions(&self, obs: &[f32], rows: usize, solo: bool) -> Result<Vec<f32>, ModelError> {
+        match &self.sessions {
+            Some(s) => s.q_values(&self.card, obs, rows, solo),
+            None => Err(ModelError::RuntimeUnavailable("not loaded".into())),
         }
-        Ok(out)
     }
 }
 

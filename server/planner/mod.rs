@@ -181,8 +181,9 @@ pub struct PlanService {
     /// Most contexts kept for reuse: one per search that can run at once.
     max_pooled_contexts: usize,
     limits: Limits,
-    /// Plans computing now, and the most there have been at once.
-    running: AtomicUsize,
+    /// Plans computing now (shared with their cost tables, which infer on every core while a
+    /// plan runs alone), and the most there have been at once.
+    running: Arc<AtomicUsize>,
     running_peak: AtomicUsize,
 }
 
@@ -203,7 +204,7 @@ impl PlanService {
             contexts: Mutex::new(Vec::new()),
             max_pooled_contexts: 4,
             limits,
-            running: AtomicUsize::new(0),
+            running: Arc::new(AtomicUsize::new(0)),
             running_peak: AtomicUsize::new(0),
         }
     }
@@ -261,7 +262,8 @@ impl PlanService {
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
         let prepared = self.social_costs(&chosen, &scene, cancel)?;
         let (parts, keys): (Vec<LazyCosts>, Vec<Vec<u8>>) = prepared.parts.into_iter().unzip();
-        let mut plan_costs = PlanCosts::new(parts, cancel.clone());
+        let mut plan_costs =
+            PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
         let result = self.search_scene(
             req,

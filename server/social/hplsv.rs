@@ -175,13 +175,19 @@ enum Rows {
 }
 
 impl Rows {
+    /// Writes the rows of the 8 headings of an agent at `pos` (`out` holds 8 rows).
     #[inline]
-    fn write(&self, p: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+    fn write_cell(&self, pos: Vec2, resolution: f64, out: &mut [f32]) {
         match self {
-            Rows::V1(e) => e.write(p, yaw, resolution, out),
-            Rows::V2(e) => e.write_v2(p, yaw, resolution, out),
-            Rows::V3(e) => e.write_v3(p, yaw, resolution, out),
-            Rows::Zone(q) => q.zone_features(p, yaw, resolution, out),
+            Rows::V1(e) => e.write_cell(1, pos, resolution, out),
+            Rows::V2(e) => e.write_cell(2, pos, resolution, out),
+            Rows::V3(e) => e.write_cell(3, pos, resolution, out),
+            Rows::Zone(q) => {
+                let dim = out.len() / HEADINGS;
+                for (h, row) in out.chunks_exact_mut(dim).enumerate() {
+                    q.zone_features(pos, yaw_of(h), resolution, row);
+                }
+            }
         }
     }
 }
@@ -197,23 +203,18 @@ struct HplsvTiles {
 }
 
 impl TileSource for HplsvTiles {
-    fn fill(&self, rect: CellRect, out: &mut [f32]) -> Result<(), ProviderError> {
+    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<(), ProviderError> {
         let (geo, dim) = (&self.geo, self.dim);
         let rows = rect.cells() * HEADINGS;
         let mut obs = vec![0.0f32; rows * dim];
-        for (k, (i, j)) in rect.iter().enumerate() {
-            let pos = geo.center(i, j);
-            for h in 0..HEADINGS {
-                let row = k * HEADINGS + h;
-                self.rows.write(
-                    pos,
-                    yaw_of(h),
-                    geo.resolution,
-                    &mut obs[row * dim..(row + 1) * dim],
-                );
-            }
+        for (cell, (i, j)) in obs.chunks_exact_mut(HEADINGS * dim).zip(rect.iter()) {
+            self.rows.write_cell(geo.center(i, j), geo.resolution, cell);
         }
-        let q = self.model.q_values(&obs, rows)?;
+        let q = if solo {
+            self.model.q_values_solo(&obs, rows)?
+        } else {
+            self.model.q_values(&obs, rows)?
+        };
         for (c, &qv) in out.iter_mut().zip(&q) {
             *c = cost_from_q(qv, self.k_s);
         }

@@ -9,6 +9,7 @@
 //! cache, so a replan on the same scene reads them again and fills only what is new.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use super::{CellRect, ProviderError, SocialCostMap};
@@ -25,9 +26,10 @@ pub const TILE: usize = 4;
 const PER_CELL: usize = HEADINGS * ACTIONS;
 
 /// What fills a tile: writes c_s for every (cell, heading, action) of `rect`, cells in row-major
-/// order within `rect`, into `out` (`rect.cells() · 32` values).
+/// order within `rect`, into `out` (`rect.cells() · 32` values). `solo`: the plan runs alone
+/// and may infer on every core.
 pub trait TileSource: Send + Sync {
-    fn fill(&self, rect: CellRect, out: &mut [f32]) -> Result<(), ProviderError>;
+    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<(), ProviderError>;
 }
 
 /// A provider's table for one scene, some of its tiles filled. Cheap to clone: the table and the
@@ -115,14 +117,19 @@ impl LazyCosts {
 
     /// Fills tile `t`: one batch from the source, copied into the table. Returns the rows
     /// (cell × heading) evaluated.
-    fn fill_tile(&mut self, t: usize, scratch: &mut Vec<f32>) -> Result<u64, ProviderError> {
+    fn fill_tile(
+        &mut self,
+        t: usize,
+        scratch: &mut Vec<f32>,
+        solo: bool,
+    ) -> Result<u64, ProviderError> {
         let Some(source) = self.source.clone() else {
             return Ok(0);
         };
         let rect = self.tile_rect(t);
         scratch.clear();
         scratch.resize(rect.cells() * PER_CELL, 0.0);
-        source.fill(rect, scratch)?;
+        source.fill(rect, scratch, solo)?;
         let map = Arc::make_mut(&mut self.map);
         let region = map.region;
         for lj in 0..rect.h {
@@ -152,6 +159,8 @@ pub struct PlanCosts {
     /// Which parts filled a tile during this plan (and so are worth caching again).
     grown: Vec<bool>,
     cancel: Cancel,
+    /// Plans running in the process: a fill may use every core while this is 1.
+    running: Option<Arc<AtomicUsize>>,
     error: Option<ProviderError>,
     /// (cell × heading) rows evaluated during this plan.
     pub rows: u64,
@@ -166,11 +175,18 @@ impl PlanCosts {
             grown: vec![false; parts.len()],
             parts,
             cancel,
+            running: None,
             error: None,
             rows: 0,
             fill_time: Duration::ZERO,
             scratch: Vec::new(),
         }
+    }
+
+    /// Lets fills infer on every core while `running` (plans in the process) is 1.
+    pub fn with_running(mut self, running: Arc<AtomicUsize>) -> PlanCosts {
+        self.running = Some(running);
+        self
     }
 
     pub fn parts(&self) -> &[LazyCosts] {
@@ -197,7 +213,11 @@ impl PlanCosts {
             return;
         }
         let t0 = Instant::now();
-        match self.parts[k].fill_tile(t, &mut self.scratch) {
+        let solo = self
+            .running
+            .as_ref()
+            .is_some_and(|r| r.load(Ordering::Relaxed) <= 1);
+        match self.parts[k].fill_tile(t, &mut self.scratch, solo) {
             Ok(rows) => {
                 self.rows += rows;
                 self.grown[k] = true;

@@ -1,0 +1,244 @@
+//! A pool of ONNX Runtime sessions per model: single-threaded sessions, one per plan inferring
+//! at once (`Session::run` takes `&mut self`, so one session serialised every plan's inference),
+//! and a session with a thread per core for a plan that runs alone.
+//!
+//! Measured on the 2-core CI machine with queue-v8 (two 128×128 members): one thread infers a
+//! 128-row batch in 0.186 ms, two threads that spin between ops in 0.125 ms, two that sleep in
+//! 0.164 ms (docs/benchmarks.md). Spinning costs nothing when the plan is alone; under load
+//! the single-threaded sessions are used and nothing spins.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex};
+
+use ort::environment::Environment;
+use ort::session::Session;
+use ort::session::builder::GraphOptimizationLevel;
+use ort::value::{TensorElementType, TensorRef, ValueType};
+
+use super::{ModelCard, ModelError};
+use crate::lattice::ACTIONS;
+use crate::nn::{INPUT_NAME, OUTPUT_NAME};
+
+/// Rows per ONNX call: large enough to amortise the call, small enough to bound memory.
+const BATCH_ROWS: usize = 16_384;
+
+/// One model's sessions.
+pub(super) struct Sessions {
+    /// The ONNX bytes and the environment, to open more sessions when plans wait.
+    bytes: Vec<u8>,
+    env: Environment,
+    /// Single-threaded sessions not in use.
+    idle: Mutex<Vec<Session>>,
+    returned: Condvar,
+    /// Single-threaded sessions opened so far, and the most there may be.
+    opened: AtomicUsize,
+    max: usize,
+    /// A session with one thread per core, for a plan that runs alone; none on one core.
+    solo: Option<Mutex<Session>>,
+}
+
+impl Sessions {
+    /// Opens the first session (checking the contract) and the solo one. The pool grows to one
+    /// session per core as plans infer at once.
+    pub(super) fn open(
+        card: &ModelCard,
+        bytes: &[u8],
+        env: &Environment,
+    ) -> Result<Sessions, ModelError> {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let first = open_session(card, bytes, env, 1)?;
+        let solo = if cores > 1 {
+            Some(Mutex::new(open_session(card, bytes, env, cores)?))
+        } else {
+            None
+        };
+        Ok(Sessions {
+            bytes: bytes.to_vec(),
+            env: env.clone(),
+            idle: Mutex::new(vec![first]),
+            returned: Condvar::new(),
+            opened: AtomicUsize::new(1),
+            max: cores,
+            solo,
+        })
+    }
+
+    /// Single-threaded sessions opened so far.
+    pub(super) fn opened(&self) -> usize {
+        self.opened.load(Ordering::Relaxed)
+    }
+
+    /// Q_s of `rows` rows. `solo`: the caller runs alone, so the session with a thread per core
+    /// may be used (when no other caller holds it).
+    pub(super) fn q_values(
+        &self,
+        card: &ModelCard,
+        obs: &[f32],
+        rows: usize,
+        solo: bool,
+    ) -> Result<Vec<f32>, ModelError> {
+        if solo
+            && let Some(m) = &self.solo
+            && let Ok(mut s) = m.try_lock()
+        {
+            return run_all(&mut s, card, obs, rows);
+        }
+        let mut s = self.take(card)?;
+        let out = run_all(&mut s, card, obs, rows);
+        // a poisoned lock only means another inference panicked; the sessions are intact
+        self.idle.lock().unwrap_or_else(|p| p.into_inner()).push(s);
+        self.returned.notify_one();
+        out
+    }
+
+    /// An idle session, a new one while under the limit, or the next one returned.
+    fn take(&self, card: &ModelCard) -> Result<Session, ModelError> {
+        let mut idle = self.idle.lock().unwrap_or_else(|p| p.into_inner());
+        loop {
+            if let Some(s) = idle.pop() {
+                return Ok(s);
+            }
+            if self.opened.load(Ordering::Relaxed) < self.max {
+                self.opened.fetch_add(1, Ordering::Relaxed);
+                drop(idle);
+                return open_session(card, &self.bytes, &self.env, 1).inspect_err(|_| {
+                    self.opened.fetch_sub(1, Ordering::Relaxed);
+                });
+            }
+            idle = self.returned.wait(idle).unwrap_or_else(|p| p.into_inner());
+        }
+    }
+}
+
+/// Runs `rows` rows through `session` in batches of at most [`BATCH_ROWS`].
+fn run_all(
+    session: &mut Session,
+    card: &ModelCard,
+    obs: &[f32],
+    rows: usize,
+) -> Result<Vec<f32>, ModelError> {
+    let dim = card.features.dim;
+    let mut out = Vec::with_capacity(rows * ACTIONS);
+    for start in (0..rows).step_by(BATCH_ROWS) {
+        let n = BATCH_ROWS.min(rows - start);
+        out.extend(run_batch(
+            session,
+            &card.id,
+            &obs[start * dim..(start + n) * dim],
+            n,
+            dim,
+        )?);
+    }
+    Ok(out)
+}
+
+fn ort_err(id: &str, e: impl std::fmt::Display) -> ModelError {
+    ModelError::Ort {
+        id: id.to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn tensor_dims(vt: &ValueType) -> Option<(TensorElementType, Vec<i64>)> {
+    match vt {
+        ValueType::Tensor { ty, shape, .. } => Some((*ty, shape.to_vec())),
+        _ => None,
+    }
+}
+
+fn open_session(
+    card: &ModelCard,
+    bytes: &[u8],
+    env: &Environment,
+    threads: usize,
+) -> Result<Session, ModelError> {
+    let id = card.id.as_str();
+    let mut builder = Session::builder(env)
+        .map_err(|e| ort_err(id, e))?
+        .with_optimization_level(GraphOptimizationLevel::Level3)
+        .map_err(|e| ort_err(id, e))?
+        .with_intra_threads(threads)
+        .map_err(|e| ort_err(id, e))?;
+    let mut session = builder
+        .commit_from_memory(bytes)
+        .map_err(|e| ort_err(id, e))?;
+    let contract = |message: String| ModelError::Contract {
+        id: id.to_string(),
+        message,
+    };
+    let d = card.features.dim as i64;
+    let [input] = session.inputs() else {
+        return Err(contract(format!(
+            "expected exactly one input `{INPUT_NAME}`, found {}",
+            session.inputs().len()
+        )));
+    };
+    let [output] = session.outputs() else {
+        return Err(contract(format!(
+            "expected exactly one output `{OUTPUT_NAME}`, found {}",
+            session.outputs().len()
+        )));
+    };
+    if input.name() != INPUT_NAME || output.name() != OUTPUT_NAME {
+        return Err(contract(format!(
+            "tensors are `{}` → `{}`, expected `{INPUT_NAME}` → `{OUTPUT_NAME}`",
+            input.name(),
+            output.name()
+        )));
+    }
+    for (what, vt, width) in [
+        ("input", input.dtype(), d),
+        ("output", output.dtype(), ACTIONS as i64),
+    ] {
+        match tensor_dims(vt) {
+            Some((TensorElementType::Float32, dims))
+                if dims.len() == 2 && (dims[1] == width || dims[1] < 0) => {}
+            other => {
+                return Err(contract(format!(
+                    "{what} must be f32 [N, {width}], found {other:?}"
+                )));
+            }
+        }
+    }
+    // the declared shapes may be symbolic: check what a real run gives
+    let probe = vec![0.0f32; 2 * card.features.dim];
+    let out = run_batch(&mut session, id, &probe, 2, card.features.dim);
+    match out {
+        Ok(v) if v.len() == 2 * ACTIONS => Ok(session),
+        Ok(v) => Err(contract(format!(
+            "a 2-row batch gave {} values, expected {}",
+            v.len(),
+            2 * ACTIONS
+        ))),
+        Err(ModelError::Ort { message, .. }) => {
+            Err(contract(format!("a 2-row probe batch failed: {message}")))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+fn run_batch(
+    session: &mut Session,
+    id: &str,
+    obs: &[f32],
+    rows: usize,
+    dim: usize,
+) -> Result<Vec<f32>, ModelError> {
+    let input = TensorRef::from_array_view(([rows, dim], obs)).map_err(|e| ort_err(id, e))?;
+    let outputs = session
+        .run(ort::inputs![INPUT_NAME => input])
+        .map_err(|e| ort_err(id, e))?;
+    let (shape, data) = outputs[OUTPUT_NAME]
+        .try_extract_tensor::<f32>()
+        .map_err(|e| ort_err(id, e))?;
+    if shape.len() != 2 || shape[0] != rows as i64 || shape[1] != ACTIONS as i64 {
+        return Err(ModelError::Contract {
+            id: id.to_string(),
+            message: format!(
+                "output shape {:?}, expected [{rows}, {ACTIONS}]",
+                &shape[..]
+            ),
+        });
+    }
+    Ok(data.to_vec())
+}

@@ -224,22 +224,33 @@ fn shipped() -> Option<Arc<ModelRegistry>> {
     )))
 }
 
-/// A queue of 4, 0.8 m apart, facing its head at the goal, in the middle of a `side`-cell
-/// square map at `res`, with the start 4.5 m beyond the queue's head side (the detour query:
-/// the straight way runs through the queue).
+/// A queue of 4, 0.8 m apart, its end at the goal in the middle of a `side`-cell square map at
+/// `res`, with the start 4.5 m from the goal beyond the queue's head (the detour query: the
+/// straight way runs through the queue).
 fn detour_scene(side: u32, res: f64) -> Scene {
     let c = side as f64 * res / 2.0;
     queue_scene(side, side, res, (c, c + 4.5))
 }
 
-/// Every person moved by up to `step` metres in a random direction.
-fn jostle(scene: &mut Scene, rng: &mut StdRng, step: f64) {
-    for p in &mut scene.people {
-        let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+/// Every person steps `step` metres in a random direction, or back towards where they stood in
+/// `base` once they are more than [`DRIFT_M`] from it: people shift about, the scene stays the
+/// scene (a random walk would carry a queue apart over a hundred plans).
+fn jostle(scene: &mut Scene, base: &Scene, rng: &mut StdRng, step: f64) {
+    for (p, q) in scene.people.iter_mut().zip(&base.people) {
+        let (dx, dy) = (p.x - q.x, p.y - q.y);
+        let away = (dx * dx + dy * dy).sqrt();
+        let a: f64 = if away > DRIFT_M {
+            dy.atan2(dx) + std::f64::consts::PI
+        } else {
+            rng.random_range(0.0..std::f64::consts::TAU)
+        };
         p.x += step * a.cos();
         p.y += step * a.sin();
     }
 }
+
+/// How far from where they stood jostled people may wander.
+const DRIFT_M: f64 = 0.2;
 
 /// Per-planner figures of a run of plans.
 #[derive(Default)]
@@ -249,6 +260,8 @@ struct Run {
     rows: Vec<f64>,
     violations: usize,
     found: usize,
+    /// The models each plan used, e.g. `queue-v8` or `queue-v8+groups-v1`, and how often.
+    models: std::collections::BTreeMap<String, usize>,
 }
 
 impl Run {
@@ -258,6 +271,9 @@ impl Run {
         self.rows.push(r.rows_evaluated as f64);
         self.violations += r.violations;
         self.found += usize::from(r.found);
+        if !r.models.is_empty() {
+            *self.models.entry(r.models.join("+")).or_default() += 1;
+        }
     }
 }
 
@@ -279,14 +295,14 @@ fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize
     let kinds = [PlannerKind::Hplsv, PlannerKind::Oracle, PlannerKind::Astar];
     let mut runs: Vec<Run> = kinds.iter().map(|_| Run::default()).collect();
     let mut rng = StdRng::seed_from_u64(7);
-    let mut scene = base;
+    let mut scene = base.clone();
     // one warm-up each: the first plan pays for the search context's pages
     for k in kinds {
         svc.plan(&PlanRequest::from_scene(scene.clone(), k))
             .unwrap();
     }
     for n in 0..plans {
-        jostle(&mut scene, &mut rng, step);
+        jostle(&mut scene, &base, &mut rng, step);
         for o in 0..kinds.len() {
             let k = (n + o) % kinds.len();
             let req = PlanRequest::from_scene(scene.clone(), kinds[k]);
@@ -301,13 +317,18 @@ fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize
     let (h, o) = (&runs[0], &runs[1]);
     for (k, r) in kinds.iter().zip(&runs) {
         println!(
-            "| replan, {label}, {k:?} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {} |",
+            "| replan, {label}, {k:?} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {}{} |",
             median(&r.ms),
             mean(&r.expanded),
             mean(&r.rows),
             median(&r.ms) * 1e6 / mean(&r.expanded),
             r.found,
             r.violations,
+            if r.models.is_empty() {
+                String::new()
+            } else {
+                format!(", models {:?}", r.models)
+            },
         );
     }
     println!(
@@ -335,7 +356,7 @@ fn bench_cold(reg: &Arc<ModelRegistry>, budget: Duration) {
             budget,
             20,
             || {
-                jostle(&mut scene.borrow_mut(), &mut rng, 0.05);
+                jostle(&mut scene.borrow_mut(), &base, &mut rng, 0.05);
                 let r = svc
                     .plan(&PlanRequest::from_scene(
                         scene.borrow().clone(),
@@ -373,10 +394,15 @@ fn bench_cold(reg: &Arc<ModelRegistry>, budget: Duration) {
 /// measured single-precision matrix-product rate at the network's shapes (matrixmultiply's
 /// sgemm, one thread) against what inference achieves through ONNX Runtime.
 fn bench_physical(reg: &Arc<ModelRegistry>) {
+    for scenario in ["queue", "groups", "walkers"] {
+        if let Some(model) = reg.default_for(scenario).and_then(|id| reg.get(&id)) {
+            physical_row(&model);
+        }
+    }
+}
+
+fn physical_row(model: &hplsv::model::Model) {
     use hplsv::model::QsModel;
-    let Some(model) = reg.default_for("queue").and_then(|id| reg.get(&id)) else {
-        return;
-    };
     let t = &model.card.training;
     let hidden: Vec<usize> = t["config"]["dqn"]["hidden"]
         .as_array()
@@ -424,6 +450,11 @@ fn bench_physical(reg: &Arc<ModelRegistry>) {
     }
     let gflops = 2.0 * (rows * k * n * reps) as f64 / t0.elapsed().as_secs_f64() / 1e9;
     let obs = vec![0.1f32; rows * d];
+    // a fresh session's first runs are slow (allocations, thread start-up): warm both up
+    for _ in 0..20 {
+        black_box(model.q_values(&obs, rows).unwrap());
+        black_box(model.q_values_solo(&obs, rows).unwrap());
+    }
     let t0 = Instant::now();
     let reps = 400;
     for _ in 0..reps {
@@ -435,6 +466,27 @@ fn bench_physical(reg: &Arc<ModelRegistry>) {
         black_box(model.q_values_solo(&obs, rows).unwrap());
     }
     let per_row_solo = t0.elapsed().as_secs_f64() / (reps * rows) as f64;
+    // the features of the model's layout, a cell's 8 rows at a time, on the detour scene
+    let scene = detour_scene(100, 0.1);
+    let seen =
+        hplsv::features::PeopleEgo::new(Vec2::new(scene.goal.x, scene.goal.y), &scene.people);
+    let version = model.card.features.version;
+    let mut cell = vec![0.0f32; 8 * d];
+    let cells = 20_000;
+    let t0 = Instant::now();
+    for c in 0..cells {
+        let p = Vec2::new(
+            3.0 + (c % 40) as f64 * 0.1,
+            3.0 + (c / 40 % 70) as f64 * 0.1,
+        );
+        seen.write_cell(version, p, 0.1, &mut cell);
+        black_box(&cell);
+    }
+    let features_ns = t0.elapsed().as_secs_f64() * 1e9 / (cells * 8) as f64;
+    println!(
+        "| features, {} (people-ego v{version}, D = {d}) | {features_ns:.0} ns/row | | | a cell's 8 rows at once, 4 people |",
+        model.card.id
+    );
     println!(
         "| physical limit, {} ({members} × {widths:?}) | {:.0} ns/row (1 thread), {:.0} ns/row (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row: {:.0} ns/row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
         model.card.id,

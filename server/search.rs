@@ -118,8 +118,10 @@ fn key(f: f64, g: f64, s: u32) -> Reverse<u128> {
     Reverse(((f.to_bits() as u128) << 64) | ((tie as u128) << 32) | s as u128)
 }
 
-/// One lattice state's search record; one cache line holds four.
-#[derive(Debug, Clone, Copy, Default)]
+/// One lattice state's search record; one cache line holds four. All zero bytes is an unseen
+/// record (stamp 0 is no search's), so a context's records can come from zeroed pages.
+#[derive(Debug, Clone, Copy, Default, bytemuck::Zeroable)]
+#[repr(C)]
 struct Slot {
     g: f64,
     parent: u32,
@@ -154,7 +156,11 @@ impl SearchContext {
 
     fn prepare(&mut self, states: usize) {
         if self.slots.len() < states {
-            self.slots.resize(states, Slot::default());
+            // zeroed pages from the allocator, not a resize that writes every record: only the
+            // pages the search touches are ever written, so a large map's context costs what the
+            // search visits, not the map (a 2048² map's records are 512 MB)
+            self.slots = bytemuck::zeroed_vec(states);
+            self.generation = 0;
         }
         // restart the stamps before they wrap
         if self.generation >= u32::MAX / 2 - 1 {

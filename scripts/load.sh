@@ -43,12 +43,31 @@ local function body(dx1, dy1, dx2, dy2)
     '"people":[{"x":%.4f,"y":%.4f,"yaw":1.5707963},{"x":%.4f,"y":%.4f,"yaw":1.5707963}],' ..
     '"planner":"%s"}', 15.5 + dx1, 17.5 + dy1, 15.5 + dx2, 19.5 + dy2, planner)
 end
-local fixed = body(0, 0, 0, 0)
+-- requests are formatted up front: formatting one per request in Lua made wrk, not the server,
+-- the bottleneck. Moving people: 40,000 scenes per wrk thread, each thread seeded
+-- apart, more than a run plans (a repeated scene would be a cache hit)
 local function jitter() return math.random() * 0.1 - 0.05 end
-request = function()
-  local b = fixed
-  if moving then b = body(jitter(), jitter(), jitter(), jitter()) end
-  return wrk.format(nil, "/v1/plan", nil, b)
+local reqs = {}
+local threads = 0
+function setup(thread)
+  threads = threads + 1
+  thread:set("id", threads)
+end
+function init(args)
+  math.randomseed((id or 1) * 7919)
+  for i = 1, (moving and 40000 or 0) do
+    reqs[i] = wrk.format(nil, "/v1/plan", nil, body(jitter(), jitter(), jitter(), jitter()))
+  end
+end
+-- warm: one static request, which wrk sends without calling into Lua at all
+wrk.path = "/v1/plan"
+wrk.body = body(0, 0, 0, 0)
+if moving then
+  local n = 0
+  request = function()
+    n = n % #reqs + 1
+    return reqs[n]
+  end
 end
 done = function(summary, latency, requests)
   io.write(string.format("RESULT %.1f %.3f %.3f %d %d\n",

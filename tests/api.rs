@@ -560,3 +560,29 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
     let (s, ct, v) = call(plain_app(), "GET", "/v1/scenes/nope", None, None).await;
     assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);
 }
+
+#[test]
+fn only_plans_bounded_under_a_millisecond_run_on_the_async_workers() {
+    use hplsv::planner::{PlanRequest, PlanService, PlannerKind, SMALL_PLAN_STATES};
+    let svc = PlanService::new(
+        std::sync::Arc::new(ModelRegistry::empty(Runtime::Unavailable("t".into()))),
+        Limits::default(),
+    );
+    let demo = common::demo_scene((2.5, 2.5));
+    assert!(u64::from(demo.map.width * demo.map.height) * 8 <= SMALL_PLAN_STATES);
+    // (map side, planner, small)
+    let cases = [
+        (30, PlannerKind::Astar, true),
+        (30, PlannerKind::Oracle, true),
+        (30, PlannerKind::Proxemic, true),
+        // a learned cost may have to be evaluated: always off the runtime
+        (30, PlannerKind::Hplsv, false),
+        (33, PlannerKind::Astar, false),
+        (100, PlannerKind::Oracle, false),
+    ];
+    for (side, planner, small) in cases {
+        let mut req = PlanRequest::from_scene(demo.clone(), planner);
+        (req.scene.map.width, req.scene.map.height) = (side, side);
+        assert_eq!(svc.is_small(&req), small, "{side}² {planner:?}");
+    }
+}

@@ -79,6 +79,12 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
             .map_err(|e| ApiError::internal("planning slots closed", e))?;
         let svc = st.planner.clone();
         let token = cancel.clone();
+        if svc.is_small(&body) {
+            // a plan that cannot take long runs here: handing it to a blocking thread and back
+            // (two context switches) costs more than the plan
+            let _slot = slot;
+            return svc.plan_with(&body, &token).map_err(ApiError::from);
+        }
         // the slot moves into the blocking task and is released only when the search really
         // ends, so abandoned searches can never outnumber the slots
         tokio::task::spawn_blocking(move || {

@@ -166,6 +166,9 @@ impl From<ProviderError> for PlanError {
     }
 }
 
+/// The largest search space (lattice states) of a plan that may run on an async worker.
+pub const SMALL_PLAN_STATES: u64 = 8_192;
+
 /// Default budget of the cost-map cache.
 pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
 
@@ -239,6 +242,15 @@ impl PlanService {
 
     pub fn limits(&self) -> &Limits {
         &self.limits
+    }
+
+    /// Whether a plan is bounded so tightly that it may run on an async worker: a search space
+    /// of at most [`SMALL_PLAN_STATES`] states and no learned cost to evaluate (the oracle's and
+    /// proxemic's tables are a few microseconds on such a map). At ~100 ns an expansion that is
+    /// under a millisecond, less than the thread hand-off it saves is worth under load.
+    pub fn is_small(&self, req: &PlanRequest) -> bool {
+        let states = req.scene.map.width as u64 * req.scene.map.height as u64 * 8;
+        states <= SMALL_PLAN_STATES && req.planner != PlannerKind::Hplsv
     }
 
     /// Plans one request. CPU-bound: call it off the async runtime.

@@ -291,33 +291,51 @@ fn mean(v: &[f64]) -> f64 {
 /// metres a plan, so the cost-map cache never hits; hplsv, the oracle and plain A* plan each
 /// scene in turn (rotating who goes first), so all three see the same machine.
 fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize, step: f64) {
-    let svc = PlanService::new(reg.clone(), Limits::default());
-    let kinds = [PlannerKind::Hplsv, PlannerKind::Oracle, PlannerKind::Astar];
+    // (name, planner, params.reuse_within_m); the opt-in reuse has a service (a cache) of its
+    // own, so that it never reads a table exact hplsv built for the same scene
+    let kinds: [(&str, PlannerKind, Option<f64>); 4] = [
+        ("hplsv", PlannerKind::Hplsv, None),
+        ("oracle", PlannerKind::Oracle, None),
+        ("astar", PlannerKind::Astar, None),
+        (
+            "hplsv, reuse_within_m 0.1 (opt-in, approximate)",
+            PlannerKind::Hplsv,
+            Some(0.1),
+        ),
+    ];
+    let services: Vec<PlanService> = (0..2)
+        .map(|_| PlanService::new(reg.clone(), Limits::default()))
+        .collect();
+    let svc = |k: usize| &services[usize::from(kinds[k].2.is_some())];
+    let request = |k: usize, scene: &Scene| {
+        let mut req = PlanRequest::from_scene(scene.clone(), kinds[k].1);
+        req.params.reuse_within_m = kinds[k].2;
+        req
+    };
     let mut runs: Vec<Run> = kinds.iter().map(|_| Run::default()).collect();
     let mut rng = StdRng::seed_from_u64(7);
     let mut scene = base.clone();
     // one warm-up each: the first plan pays for the search context's pages
-    for k in kinds {
-        svc.plan(&PlanRequest::from_scene(scene.clone(), k))
-            .unwrap();
+    for k in 0..kinds.len() {
+        svc(k).plan(&request(k, &scene)).unwrap();
     }
     for n in 0..plans {
         jostle(&mut scene, &base, &mut rng, step);
         for o in 0..kinds.len() {
             let k = (n + o) % kinds.len();
-            let req = PlanRequest::from_scene(scene.clone(), kinds[k]);
+            let req = request(k, &scene);
             let t = Instant::now();
-            let r = svc.plan(&req).unwrap();
+            let r = svc(k).plan(&req).unwrap();
             runs[k].add(t.elapsed().as_secs_f64() * 1e3, &r);
-            if kinds[k] == PlannerKind::Hplsv {
+            if kinds[k].1 == PlannerKind::Hplsv && kinds[k].2.is_none() {
                 assert!(r.rows_evaluated > 0, "a moved scene is never cached");
             }
         }
     }
     let (h, o) = (&runs[0], &runs[1]);
-    for (k, r) in kinds.iter().zip(&runs) {
+    for ((name, _, _), r) in kinds.iter().zip(&runs) {
         println!(
-            "| replan, {label}, {k:?} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {}{} |",
+            "| replan, {label}, {name} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {}{} |",
             median(&r.ms),
             mean(&r.expanded),
             mean(&r.rows),

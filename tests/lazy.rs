@@ -254,3 +254,67 @@ fn the_service_caches_the_tiles_a_plan_filled_and_fills_all_for_a_cost_map() {
     let e = svc.plan(&req).unwrap();
     assert!(e.rows_evaluated > 0 && !e.cost_map_cached);
 }
+
+/// A change to a plan request.
+type Change = dyn Fn(&mut PlanRequest);
+
+#[test]
+fn a_table_is_reused_for_people_who_moved_within_the_tolerance_asked_for_and_only_then() {
+    let rt = ort();
+    let dir = temp_dir("lazy-reuse");
+    write_test_model(&dir, "seeded", 12);
+    let svc = PlanService::new(Arc::new(ModelRegistry::open(&dir, rt)), Limits::default());
+    let base = scene(100, 100, 0.1, Vec2::new(5.0, 5.0), 4, (5.0, 9.5));
+    let mut req = PlanRequest::from_scene(base, PlannerKind::Hplsv);
+    req.include_cost_map = true;
+    let a = svc.plan(&req).unwrap();
+    assert!(a.rows_evaluated > 0);
+    assert_eq!(a.cost_map_reused_within_m, None);
+    // one person 3 cm away, another turned by 0.02 rad: within 5 cm
+    let mut moved = req.clone();
+    moved.scene.people[1].x += 0.03;
+    moved.scene.people[2].yaw += 0.02;
+    moved.params.reuse_within_m = Some(0.05);
+    let b = svc.plan(&moved).unwrap();
+    assert_eq!(b.rows_evaluated, 0, "the whole table was reused");
+    let r = b.cost_map_reused_within_m.expect("reused");
+    assert!((r - 0.03).abs() < 1e-9, "{r}");
+    // priced as the people stood: the same table (the map differs only where a moved person's
+    // footprint blocks or frees a cell, and blocked cells show 0)
+    let (ca, cb) = (
+        &a.cost_map.as_ref().unwrap().data,
+        &b.cost_map.as_ref().unwrap().data,
+    );
+    let differ = ca.iter().zip(cb).filter(|(x, y)| x != y).count();
+    assert!(differ <= 20, "{differ} cells differ");
+    assert_eq!(b.params.reuse_within_m, Some(0.05));
+    // (change, why it is not reused)
+    let cases: [(&Change, &str); 4] = [
+        (&|r| r.params.reuse_within_m = None, "off by default"),
+        (
+            &|r| r.scene.people[1].x += 0.06,
+            "moved beyond the tolerance",
+        ),
+        (
+            &|r| r.scene.people[0].yaw += 0.2,
+            "turned beyond the tolerance",
+        ),
+        (
+            &|r| {
+                r.scene.people.pop();
+            },
+            "another number of people",
+        ),
+    ];
+    for (change, why) in cases {
+        let mut other = moved.clone();
+        change(&mut other);
+        let c = svc.plan(&other).unwrap();
+        assert!(c.rows_evaluated > 0, "{why}");
+        assert_eq!(c.cost_map_reused_within_m, None, "{why}");
+    }
+    // a bad tolerance is refused before any work
+    let mut bad = moved.clone();
+    bad.params.reuse_within_m = Some(0.7);
+    assert!(svc.plan(&bad).is_err());
+}

@@ -80,6 +80,15 @@ pub struct PlanParams {
     /// Gaussian's variance along their velocity is covariance·(1 + |v|·factor). Default 5.
     #[schema(example = 5.0, minimum = 0.0, maximum = 100.0)]
     pub proxemic_factor: Option<f64>,
+    /// Lets hplsv reuse a learned cost's table built for people who have since moved a little:
+    /// a table cached for the same map, goal, model and number of people, each of them within
+    /// this many metres of where they are now (their yaw within the same number in radians,
+    /// their velocity within it in m/s), is read instead of a new one being evaluated. The plan
+    /// is then priced for the people where they stood when that table was built;
+    /// `cost_map_reused_within_m` in the response says how far they have moved since. For a
+    /// robot whose perception jitters by centimetres. Default: off (every table is exact).
+    #[schema(example = 0.05, minimum = 0.0, maximum = 0.5)]
+    pub reuse_within_m: Option<f64>,
     /// The scenarios whose layers apply, in any order. Default: every registered one (see
     /// `GET /v1/scenarios`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -399,6 +408,11 @@ pub struct ParamsUsed {
     /// Search time cap, ms.
     #[schema(example = 5000)]
     pub timeout_ms: u64,
+    /// How far people may have moved for a cached learned table to be reused, metres; absent
+    /// when off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.05)]
+    pub reuse_within_m: Option<f64>,
 }
 
 /// A plan.
@@ -447,6 +461,11 @@ pub struct PlanResponse {
     /// Whether every social cost the plan read was already in the cache (nothing was evaluated).
     #[schema(example = true)]
     pub cost_map_cached: bool,
+    /// With `params.reuse_within_m`, when a table built for people elsewhere was reused: the
+    /// farthest any person has moved since, metres. Absent when every table is exact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.03)]
+    pub cost_map_reused_within_m: Option<f64>,
     /// (cell × heading) rows of the learned social cost evaluated for this plan (features written
     /// and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
     /// everything came from the cache.

@@ -42,6 +42,7 @@ struct Checked {
     person_radius: f64,
     max_expansions: u64,
     timeout_ms: u64,
+    reuse_within_m: Option<f64>,
     knobs: Knobs,
 }
 
@@ -94,6 +95,8 @@ impl<'r> ReadScene<'r> {
 /// cache key to put it back under.
 struct Prepared {
     parts: Vec<(LazyCosts, Vec<u8>)>,
+    /// The farthest a person moved since a reused table was built.
+    reused_within_m: Option<f64>,
     ms: f64,
 }
 
@@ -104,6 +107,7 @@ struct Costs {
     map: Option<Arc<SocialCostMap>>,
     /// Nothing had to be evaluated: every cost the plan read was in the cache.
     cached: bool,
+    reused_within_m: Option<f64>,
     rows: u64,
     ms: f64,
 }
@@ -165,6 +169,9 @@ impl From<ProviderError> for PlanError {
         }
     }
 }
+
+/// The most `params.reuse_within_m` may allow: half a metre is already a person in another place.
+const MAX_REUSE_WITHIN_M: f64 = 0.5;
 
 /// The largest search space (lattice states) of a plan that may run on an async worker.
 pub const SMALL_PLAN_STATES: u64 = 8_192;
@@ -272,7 +279,7 @@ impl PlanService {
         let grid = Grid::build(req.view(), checked.person_radius)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
-        let prepared = self.social_costs(&chosen, &scene, cancel)?;
+        let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, cancel)?;
         let (parts, keys): (Vec<LazyCosts>, Vec<Vec<u8>>) = prepared.parts.into_iter().unzip();
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
@@ -298,7 +305,8 @@ impl PlanService {
         if req.include_cost_map {
             plan_costs.fill_all()?;
         }
-        let costs = self.keep_costs(plan_costs, keys, prepared.ms, req.include_cost_map);
+        let mut costs = self.keep_costs(plan_costs, keys, prepared.ms, req.include_cost_map);
+        costs.reused_within_m = prepared.reused_within_m;
         Ok(respond::response(
             req,
             &grid,
@@ -370,6 +378,7 @@ impl PlanService {
             person_radius,
             max_expansions,
             timeout_ms,
+            reuse_within_m: nonneg("reuse_within_m", p.reuse_within_m, MAX_REUSE_WITHIN_M)?,
             knobs,
         })
     }
@@ -380,10 +389,12 @@ impl PlanService {
         &self,
         chosen: &Chosen,
         scene: &ReadScene<'_>,
+        reuse_within_m: Option<f64>,
         cancel: &Cancel,
     ) -> Result<Prepared, PlanError> {
         let t = Instant::now();
         let mut parts = Vec::with_capacity(chosen.parts.len());
+        let mut reused_within_m: Option<f64> = None;
         for part in &chosen.parts {
             let sub;
             let layers = match &part.layers {
@@ -393,17 +404,21 @@ impl PlanService {
                 }
                 None => &scene.layers,
             };
-            parts.push(self.cost_map(
+            let (costs, key, moved) = self.cost_map(
                 part.provider.as_ref(),
-                &scene.geo,
-                scene.goal_cell,
-                &scene.input(),
+                scene,
                 layers,
+                reuse_within_m,
                 cancel,
-            )?);
+            )?;
+            if let Some(m) = moved {
+                reused_within_m = Some(reused_within_m.map_or(m, |r| r.max(m)));
+            }
+            parts.push((costs, key));
         }
         Ok(Prepared {
             parts,
+            reused_within_m,
             ms: t.elapsed().as_secs_f64() * 1e3,
         })
     }
@@ -438,6 +453,7 @@ impl PlanService {
         };
         Costs {
             cached: rows == 0 && !parts.is_empty(),
+            reused_within_m: None,
             parts,
             map,
             rows,
@@ -478,18 +494,21 @@ impl PlanService {
         self.search(&lattice, start, goal, costs, &params)
     }
 
-    /// One part's table and its cache key, from the cache or prepared. The key is what the provider says it
+    /// One part's table and its cache key, from the cache or prepared; with `reuse_within_m`, a
+    /// learned table cached for people that far from the scene's may stand in (its own key is
+    /// returned, so the tiles it grows stay with the scene they were evaluated for), with how far
+    /// they moved. The key is what the provider says it
     /// depends on, the geometry, the goal and the people, and — for the providers that read
     /// zones — the layers' parameters after defaults.
     fn cost_map(
         &self,
         provider: &dyn CostProvider,
-        geo: &crate::grid::Geometry,
-        goal_cell: (usize, usize),
-        input: &SceneInput<'_>,
+        scene: &ReadScene<'_>,
         layers: &Layers,
+        reuse_within_m: Option<f64>,
         cancel: &Cancel,
-    ) -> Result<(LazyCosts, Vec<u8>), PlanError> {
+    ) -> Result<(LazyCosts, Vec<u8>, Option<f64>), PlanError> {
+        let (geo, goal_cell, input) = (&scene.geo, scene.goal_cell, scene.input());
         // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
         let mut key = Vec::with_capacity(128 + input.people.len() * 40);
         provider.cache_key(&mut key);
@@ -510,18 +529,25 @@ impl PlanService {
         if provider.reads_zone() {
             layers.cache_key(&mut key);
         }
+        let people_at = key.len();
         for p in input.people {
             for v in [p.x, p.y, p.yaw, p.vx, p.vy] {
                 put_f64(&mut key, v);
             }
         }
-        if let Some(m) = self
-            .cache
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .get(&key)
         {
-            return Ok((m, key));
+            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
+            if let Some(m) = cache.get(&key) {
+                return Ok((m, key, None));
+            }
+            // only a learned table is worth reusing: the others are rebuilt in microseconds, and
+            // a zone's table must follow its zone
+            if let Some(tol) = reuse_within_m
+                && !provider.reads_zone()
+                && let Some((m, k, moved)) = cache.near(&key[..people_at], input.people, tol)
+            {
+                return Ok((m, k, Some(moved)));
+            }
         }
         let costs = provider.prepare(&BuildInput {
             geometry: geo,
@@ -534,7 +560,7 @@ impl PlanService {
                 cancel: cancel.clone(),
             },
         })?;
-        Ok((costs, key))
+        Ok((costs, key, None))
     }
 
     fn search(

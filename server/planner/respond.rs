@@ -110,6 +110,7 @@ pub(super) fn response(
         cost_map_ms: costs.ms,
         search_ms: timing.search_ms,
         cost_map_cached: costs.cached,
+        cost_map_reused_within_m: costs.reused_within_m,
         rows_evaluated: costs.rows,
         layers: layer_out,
         params: ParamsUsed {
@@ -119,6 +120,7 @@ pub(super) fn response(
             person_radius: checked.person_radius,
             max_expansions: checked.max_expansions,
             timeout_ms: checked.timeout_ms,
+            reuse_within_m: checked.reuse_within_m,
         },
         cost_map,
     }

@@ -216,7 +216,22 @@ pub fn astar<C: TransitionCost>(
     let mut outcome = Outcome::Unreachable;
     let mut end = NO_PARENT;
 
-    while let Some(Reverse(k)) = heap.pop() {
+    // the best child of the last expansion, kept out of the heap: when it is smaller than
+    // everything in the heap (the usual case when a path runs straight on) it is the next state
+    // expanded, and a push and a pop are saved. The states come out in exactly the order the
+    // heap alone would give (keys are a total order), so paths and expansions are unchanged.
+    let mut next: Option<u128> = None;
+    loop {
+        let k = match next.take() {
+            Some(n) => match heap.peek_mut() {
+                Some(mut top) if top.0 < n => std::mem::replace(&mut *top, Reverse(n)).0,
+                _ => n,
+            },
+            None => match heap.pop() {
+                Some(Reverse(k)) => k,
+                None => break,
+            },
+        };
         let sid = k as u32 as usize;
         let slot = slots[sid];
         // lazy deletion: a state is expanded once, with the best g known for it
@@ -275,7 +290,15 @@ pub fn astar<C: TransitionCost>(
                         };
                         // pathmax: a child's f is never below its parent's. With a consistent heuristic
                 // (plain A*) this changes nothing; the social heuristic need not be consistent.
-                heap.push(key((ng + hn + w * hs).max(f_here), ng, nid as u32));
+                let Reverse(child) = key((ng + hn + w * hs).max(f_here), ng, nid as u32);
+                match next {
+                    Some(n) if n <= child => heap.push(Reverse(child)),
+                    Some(n) => {
+                        heap.push(Reverse(n));
+                        next = Some(child);
+                    }
+                    None => next = Some(child),
+                }
                     }
                 }
             }};

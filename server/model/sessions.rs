@@ -2,10 +2,11 @@
 //! at once (`Session::run` takes `&mut self`, so one session serialised every plan's inference),
 //! and a session with a thread per core for a plan that runs alone.
 //!
-//! Measured on the 2-core CI machine with queue-v8 (two 128×128 members): one thread infers a
-//! 128-row batch in 0.186 ms, two threads that spin between ops in 0.125 ms, two that sleep in
-//! 0.164 ms (docs/benchmarks.md). Spinning costs nothing when the plan is alone; under load
-//! the single-threaded sessions are used and nothing spins.
+//! Measured with queue-v8 (two 128×128 members) on this 2-core machine kind: one thread infers
+//! a 128-row batch in 0.18 ms; two threads took 0.125 ms on one day and 0.20 ms on another (two
+//! vCPUs that share a core gain nothing), so the solo session is timed against a single thread
+//! when the model loads and kept only if it is faster. Under load the single-threaded sessions
+//! are used and nothing spins.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Condvar, Mutex};
@@ -33,7 +34,8 @@ pub(super) struct Sessions {
     /// Single-threaded sessions opened so far, and the most there may be.
     opened: AtomicUsize,
     max: usize,
-    /// A session with one thread per core, for a plan that runs alone; none on one core.
+    /// A session with one thread per core, for a plan that runs alone; none on one core or
+    /// where it was not measured faster than one thread.
     solo: Option<Mutex<Session>>,
 }
 
@@ -46,9 +48,16 @@ impl Sessions {
         env: &Environment,
     ) -> Result<Sessions, ModelError> {
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let first = open_session(card, bytes, env, 1)?;
+        let mut first = open_session(card, bytes, env, 1)?;
         let solo = if cores > 1 {
-            Some(Mutex::new(open_session(card, bytes, env, cores)?))
+            let mut solo = open_session(card, bytes, env, cores)?;
+            // kept only where it is measured faster: on two vCPUs that are one core's SMT
+            // siblings the threads share the vector units, and a 128-row batch then ran 10 %
+            // slower on two threads than on one (measured on this CI machine kind)
+            let one = time_batch(&mut first, card)?;
+            let all = time_batch(&mut solo, card)?;
+            tracing::debug!(model = %card.id, one_thread_us = one * 1e6, all_cores_us = all * 1e6, "solo session");
+            (all < 0.9 * one).then(|| Mutex::new(solo))
         } else {
             None
         };
@@ -108,6 +117,21 @@ impl Sessions {
             idle = self.returned.wait(idle).unwrap_or_else(|p| p.into_inner());
         }
     }
+}
+
+/// The fastest of ten runs of a tile-sized batch (128 rows), after three to warm up, seconds.
+fn time_batch(session: &mut Session, card: &ModelCard) -> Result<f64, ModelError> {
+    let rows = 128;
+    let obs = vec![0.0f32; rows * card.features.dim];
+    let mut best = f64::INFINITY;
+    for k in 0..13 {
+        let t = std::time::Instant::now();
+        run_batch(session, &card.id, &obs, rows, card.features.dim)?;
+        if k >= 3 {
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+    }
+    Ok(best)
 }
 
 /// Runs `rows` rows through `session` in batches of at most [`BATCH_ROWS`].

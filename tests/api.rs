@@ -586,3 +586,29 @@ fn only_plans_bounded_under_a_millisecond_run_on_the_async_workers() {
         assert_eq!(svc.is_small(&req), small, "{side}² {planner:?}");
     }
 }
+
+#[tokio::test]
+async fn plan_workers_run_jobs_on_their_own_threads_and_survive_a_panic() {
+    use hplsv::http::workers::Workers;
+    let w = Workers::new(2);
+    let names: Vec<String> = futures_util::future::join_all((0..8).map(|k| {
+        w.run(move || {
+            assert!(k < 8);
+            std::thread::current().name().unwrap_or("").to_string()
+        })
+    }))
+    .await
+    .into_iter()
+    .map(|n| n.expect("ran"))
+    .collect();
+    assert_eq!(names.len(), 8);
+    assert!(
+        names.iter().all(|n| n.starts_with("hplsv-plan-")),
+        "{names:?}"
+    );
+    // a job that panics gives None and takes no worker with it
+    assert_eq!(w.run(|| -> u32 { panic!("injected") }).await, None);
+    for _ in 0..4 {
+        assert_eq!(w.run(|| 7).await, Some(7));
+    }
+}

@@ -11,6 +11,7 @@ pub mod scenarios;
 pub mod scenes;
 pub mod serve;
 pub mod train;
+pub mod workers;
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -87,6 +88,8 @@ pub struct AppState {
     pub plan_body_budget: Arc<Semaphore>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
+    /// The threads plans run on, one per slot.
+    pub plan_workers: Arc<workers::Workers>,
 }
 
 impl AppState {
@@ -105,6 +108,7 @@ impl AppState {
             plan_slots: Arc::new(Semaphore::new(slots)),
             plan_body_budget: Arc::new(Semaphore::new(budget)),
             jobs: Arc::new(jobs),
+            plan_workers: Arc::new(workers::Workers::new(slots)),
         }
     }
 }

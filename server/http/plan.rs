@@ -85,15 +85,16 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
             let _slot = slot;
             return svc.plan_with(&body, &token).map_err(ApiError::from);
         }
-        // the slot moves into the blocking task and is released only when the search really
-        // ends, so abandoned searches can never outnumber the slots
-        tokio::task::spawn_blocking(move || {
-            let _slot = slot;
-            svc.plan_with(&body, &token)
-        })
-        .await
-        .map_err(|e| ApiError::internal("planning task failed", e))?
-        .map_err(ApiError::from)
+        // the slot moves into the job and is released only when the search really ends, so
+        // abandoned searches can never outnumber the slots (nor the workers, one per slot)
+        st.plan_workers
+            .run(move || {
+                let _slot = slot;
+                svc.plan_with(&body, &token)
+            })
+            .await
+            .ok_or_else(|| ApiError::internal("planning task failed", "the plan panicked"))?
+            .map_err(ApiError::from)
     };
     let res = match tokio::time::timeout(timeout, work).await {
         Ok(res) => res.map(Json),

@@ -213,10 +213,14 @@ impl PlanCosts {
             return;
         }
         let t0 = Instant::now();
-        let solo = self
-            .running
-            .as_ref()
-            .is_some_and(|r| r.load(Ordering::Relaxed) <= 1);
+        // every core only for a plan that runs alone and has filled a tile already: the solo
+        // session's threads sleep between plans, and waking them cost a one-tile plan more than
+        // the second thread gave back (0.3 ms against 0.18 on one thread; 0.125 once awake)
+        let solo = self.rows > 0
+            && self
+                .running
+                .as_ref()
+                .is_some_and(|r| r.load(Ordering::Relaxed) <= 1);
         match self.parts[k].fill_tile(t, &mut self.scratch, solo) {
             Ok(rows) => {
                 self.rows += rows;

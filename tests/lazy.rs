@@ -318,3 +318,26 @@ fn a_table_is_reused_for_people_who_moved_within_the_tolerance_asked_for_and_onl
     bad.params.reuse_within_m = Some(0.7);
     assert!(svc.plan(&bad).is_err());
 }
+
+#[test]
+fn cost_map_cached_means_the_tables_came_from_the_cache_for_every_planner() {
+    let svc = PlanService::new(
+        Arc::new(ModelRegistry::empty(hplsv::model::Runtime::Unavailable(
+            "t".into(),
+        ))),
+        Limits::default(),
+    );
+    let base = scene(100, 100, 0.1, Vec2::new(5.0, 5.0), 4, (5.0, 9.5));
+    for planner in [PlannerKind::Oracle, PlannerKind::Proxemic] {
+        let req = PlanRequest::from_scene(base.clone(), planner);
+        let a = svc.plan(&req).unwrap();
+        assert!(!a.cost_map_cached, "{planner:?}: built, not cached");
+        assert_eq!(a.rows_evaluated, 0, "{planner:?} learns nothing");
+        let b = svc.plan(&req).unwrap();
+        assert!(b.cost_map_cached, "{planner:?}: the same scene again");
+    }
+    let a = svc
+        .plan(&PlanRequest::from_scene(base, PlannerKind::Astar))
+        .unwrap();
+    assert!(!a.cost_map_cached, "plain A* has no table");
+}

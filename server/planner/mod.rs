@@ -94,10 +94,22 @@ impl<'r> ReadScene<'r> {
 /// Step 4's result: each part's table as the search will read it (from the cache or new) and the
 /// cache key to put it back under.
 struct Prepared {
-    parts: Vec<(LazyCosts, Vec<u8>)>,
+    /// Each part's table, with its cache key and whether it came from the cache.
+    parts: Vec<(LazyCosts, (Vec<u8>, bool))>,
+    /// Every part's table came from the cache.
+    all_hit: bool,
     /// The farthest a person moved since a reused table was built.
     reused_within_m: Option<f64>,
     ms: f64,
+}
+
+/// One part's table as `cost_map` found it: the table, its cache key, how far the people moved
+/// since it was built (a table reused within `reuse_within_m`), and whether it came from the cache.
+struct Fetched {
+    costs: LazyCosts,
+    key: Vec<u8>,
+    moved: Option<f64>,
+    hit: bool,
 }
 
 /// What the plan's social costs came to: each part's table (whole when the response returns cost
@@ -280,7 +292,8 @@ impl PlanService {
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
         let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, cancel)?;
-        let (parts, keys): (Vec<LazyCosts>, Vec<Vec<u8>>) = prepared.parts.into_iter().unzip();
+        let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
+            prepared.parts.into_iter().unzip();
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
@@ -307,6 +320,8 @@ impl PlanService {
         }
         let mut costs = self.keep_costs(plan_costs, keys, prepared.ms, req.include_cost_map);
         costs.reused_within_m = prepared.reused_within_m;
+        // cached: every table came from the cache and nothing more had to be evaluated
+        costs.cached &= prepared.all_hit;
         Ok(respond::response(
             req,
             &grid,
@@ -395,6 +410,7 @@ impl PlanService {
         let t = Instant::now();
         let mut parts = Vec::with_capacity(chosen.parts.len());
         let mut reused_within_m: Option<f64> = None;
+        let mut all_hit = true;
         for part in &chosen.parts {
             let sub;
             let layers = match &part.layers {
@@ -404,31 +420,33 @@ impl PlanService {
                 }
                 None => &scene.layers,
             };
-            let (costs, key, moved) = self.cost_map(
+            let f = self.cost_map(
                 part.provider.as_ref(),
                 scene,
                 layers,
                 reuse_within_m,
                 cancel,
             )?;
-            if let Some(m) = moved {
+            if let Some(m) = f.moved {
                 reused_within_m = Some(reused_within_m.map_or(m, |r| r.max(m)));
             }
-            parts.push((costs, key));
+            all_hit &= f.hit;
+            parts.push((f.costs, (f.key, f.hit)));
         }
         Ok(Prepared {
+            all_hit: all_hit && !parts.is_empty(),
             parts,
             reused_within_m,
             ms: t.elapsed().as_secs_f64() * 1e3,
         })
     }
 
-    /// After the search: the tables that grew go back into the cache (a replan on the same
+    /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
     /// scene reads them again); with cost maps asked for, the whole tables and their max.
     fn keep_costs(
         &self,
         plan_costs: PlanCosts,
-        keys: Vec<Vec<u8>>,
+        keys: Vec<(Vec<u8>, bool)>,
         prepare_ms: f64,
         whole: bool,
     ) -> Costs {
@@ -436,8 +454,9 @@ impl PlanService {
         let mut parts = Vec::with_capacity(keys.len());
         {
             let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
-            for ((part, grown), key) in plan_costs.into_parts().zip(keys) {
-                if grown {
+            for ((part, grown), (key, hit)) in plan_costs.into_parts().zip(keys) {
+                // a new table, or a cached one that filled tiles: worth keeping
+                if grown || !hit {
                     cache.put(key, part.clone());
                 }
                 parts.push(part);
@@ -507,7 +526,7 @@ impl PlanService {
         layers: &Layers,
         reuse_within_m: Option<f64>,
         cancel: &Cancel,
-    ) -> Result<(LazyCosts, Vec<u8>, Option<f64>), PlanError> {
+    ) -> Result<Fetched, PlanError> {
         let (geo, goal_cell, input) = (&scene.geo, scene.goal_cell, scene.input());
         // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
         let mut key = Vec::with_capacity(128 + input.people.len() * 40);
@@ -538,7 +557,12 @@ impl PlanService {
         {
             let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
             if let Some(m) = cache.get(&key) {
-                return Ok((m, key, None));
+                return Ok(Fetched {
+                    costs: m,
+                    key,
+                    moved: None,
+                    hit: true,
+                });
             }
             // only a learned table is worth reusing: the others are rebuilt in microseconds, and
             // a zone's table must follow its zone
@@ -546,7 +570,12 @@ impl PlanService {
                 && !provider.reads_zone()
                 && let Some((m, k, moved)) = cache.near(&key[..people_at], input.people, tol)
             {
-                return Ok((m, k, Some(moved)));
+                return Ok(Fetched {
+                    costs: m,
+                    key: k,
+                    moved: Some(moved),
+                    hit: true,
+                });
             }
         }
         let costs = provider.prepare(&BuildInput {
@@ -560,7 +589,12 @@ impl PlanService {
                 cancel: cancel.clone(),
             },
         })?;
-        Ok((costs, key, None))
+        Ok(Fetched {
+            costs,
+            key,
+            moved: None,
+            hit: false,
+        })
     }
 
     fn search(

@@ -40,6 +40,8 @@ pub struct LazyCosts {
     /// Per tile, row-major over the region's tiles: whether it is filled.
     done: Arc<Vec<bool>>,
     tiles_w: usize,
+    /// Tiles still to fill: while 0 the search reads the table without looking at `done`.
+    missing: usize,
     /// Fills the tiles; `None` for a table built whole.
     source: Option<Arc<dyn TileSource>>,
 }
@@ -62,6 +64,7 @@ impl LazyCosts {
             map: Arc::new(map),
             done: Arc::new(vec![true; tiles]),
             tiles_w,
+            missing: 0,
             source: None,
         }
     }
@@ -73,6 +76,7 @@ impl LazyCosts {
             map: Arc::new(SocialCostMap::new(region)),
             done: Arc::new(vec![false; tiles]),
             tiles_w,
+            missing: tiles,
             source: Some(source),
         }
     }
@@ -88,7 +92,7 @@ impl LazyCosts {
 
     /// Whether every tile is filled.
     pub fn is_complete(&self) -> bool {
-        self.done.iter().all(|&d| d)
+        self.missing == 0
     }
 
     /// Bytes held, for the cache's accounting.
@@ -140,6 +144,7 @@ impl LazyCosts {
                 .copy_from_slice(&scratch[lj * rect.w * PER_CELL..(lj + 1) * rect.w * PER_CELL]);
         }
         Arc::make_mut(&mut self.done)[t] = true;
+        self.missing -= 1;
         Ok((rect.cells() * HEADINGS) as u64)
     }
 }
@@ -254,9 +259,11 @@ impl PlanCosts {
         let Some(l) = region.local(i, j) else {
             return 0.0;
         };
-        let t = (i - region.i0) / TILE + (j - region.j0) / TILE * p.tiles_w;
-        if !p.done[t] {
-            self.fill(k, t);
+        if p.missing > 0 {
+            let t = (i - region.i0) / TILE + (j - region.j0) / TILE * p.tiles_w;
+            if !p.done[t] {
+                self.fill(k, t);
+            }
         }
         self.parts[k].map.costs[l * PER_CELL + h * ACTIONS + a]
     }

@@ -11,6 +11,8 @@ pub mod features;
 pub mod grid;
 pub mod http;
 pub mod lattice;
+pub mod mapio;
+pub mod maps;
 pub mod learn;
 pub mod model;
 pub mod nn;

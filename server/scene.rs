@@ -16,9 +16,9 @@ pub const MAX_SIDE_CELLS: u32 = 1 << 20;
 /// Longest person id, bytes.
 pub const MAX_ID_BYTES: usize = 128;
 
-/// The map's origin: the world pose of the lower-left corner of cell (0, 0).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+/// The map's origin: the world pose of the lower-left corner of cell (0, 0). Also accepted as
+/// map_server's `[x, y, yaw]` (or `[x, y]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
 #[schema(example = json!({"x": 0.0, "y": 0.0}))]
 pub struct Origin {
     /// x in metres, map frame.
@@ -39,6 +39,75 @@ impl Origin {
     pub fn at(x: f64, y: f64) -> Self {
         Origin { x, y, yaw: None }
     }
+}
+
+/// The object form's fields (unknown ones are refused).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OriginFields {
+    x: f64,
+    y: f64,
+    #[serde(default)]
+    yaw: Option<f64>,
+}
+
+impl<'de> Deserialize<'de> for Origin {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, MapAccess, SeqAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Origin;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an origin: {\"x\": …, \"y\": …} or map_server's [x, y, yaw]")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, m: A) -> Result<Origin, A::Error> {
+                let o = OriginFields::deserialize(serde::de::value::MapAccessDeserializer::new(m))?;
+                Ok(Origin {
+                    x: o.x,
+                    y: o.y,
+                    yaw: o.yaw,
+                })
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut s: A) -> Result<Origin, A::Error> {
+                let x = s
+                    .next_element()?
+                    .ok_or_else(|| A::Error::invalid_length(0, &self))?;
+                let y = s
+                    .next_element()?
+                    .ok_or_else(|| A::Error::invalid_length(1, &self))?;
+                let yaw = s.next_element()?;
+                if s.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(A::Error::invalid_length(4, &self));
+                }
+                Ok(Origin { x, y, yaw })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The array form of an origin in the OpenAPI document.
+fn origin_schema() -> utoipa::openapi::schema::Schema {
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, OneOfBuilder, Ref, Type};
+    OneOfBuilder::new()
+        .item(Ref::from_schema_name("Origin"))
+        .item(
+            ArrayBuilder::new()
+                .description(Some("map_server's [x, y, yaw]: metres, metres, radians (yaw 0)"))
+                .items(
+                    ObjectBuilder::new()
+                        .schema_type(Type::Number)
+                        .minimum(Some(-1.0e6))
+                        .maximum(Some(1.0e6)),
+                )
+                .min_items(Some(2))
+                .max_items(Some(3)),
+        )
+        .description(Some(
+            "World position of the lower-left corner of cell (0,0): an object or map_server's [x, y, yaw]",
+        ))
+        .build()
+        .into()
 }
 
 /// A world pose: position in metres, yaw in radians counter-clockwise from +x.
@@ -153,6 +222,7 @@ pub struct MapSpec {
     /// World position of the lower-left corner of cell (0,0). Cell (i, j) has its centre at
     /// origin + ((i+0.5)·r, (j+0.5)·r).
     #[serde(default = "Origin::zero")]
+    #[schema(schema_with = origin_schema)]
     pub origin: Origin,
     /// Optional occupancy, row-major from the bottom row (index i + j·width): −1 unknown,
     /// 0..100 occupancy, ≥ 65 is an obstacle. Absent means an all-free map.
@@ -184,6 +254,20 @@ fn occupancy_schema() -> utoipa::openapi::schema::Array {
 impl Origin {
     fn zero() -> Self {
         Origin::at(0.0, 0.0)
+    }
+}
+
+impl MapSpec {
+    /// The stand-in for a stored map a request names, until the store supplies it: 0×0, which
+    /// validation refuses, so it can never be planned on.
+    pub fn unresolved() -> MapSpec {
+        MapSpec {
+            width: 0,
+            height: 0,
+            resolution: 1.0,
+            origin: Origin::zero(),
+            data: None,
+        }
     }
 }
 
@@ -367,4 +451,73 @@ impl SceneRef<'_> {
         }
         Ok(())
     }
+}
+
+/// A map given by name: one stored with `PUT /v1/maps/{name}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"name": "lobby"}))]
+pub struct MapRef {
+    /// The stored map's name.
+    #[schema(example = "lobby", min_length = 1, max_length = 64, pattern = "^[A-Za-z0-9][A-Za-z0-9._-]*$")]
+    pub name: String,
+}
+
+/// A scene's `map` as sent: the grid itself, or the name of a stored map.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MapInput {
+    Inline(MapSpec),
+    Named(String),
+}
+
+/// Both forms' fields, read as they come (no buffering of `data`), then sorted into one form.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MapWire {
+    width: Option<u32>,
+    height: Option<u32>,
+    resolution: Option<f64>,
+    origin: Option<Origin>,
+    #[serde(default)]
+    data: Option<Vec<i8>>,
+    name: Option<String>,
+}
+
+impl<'de> Deserialize<'de> for MapInput {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let w = MapWire::deserialize(d)?;
+        if let Some(name) = w.name {
+            if w.width.is_some()
+                || w.height.is_some()
+                || w.resolution.is_some()
+                || w.origin.is_some()
+                || w.data.is_some()
+            {
+                return Err(D::Error::custom(
+                    "a map is either {\"name\": …} (a stored map) or a grid (width, height, resolution, …), not both",
+                ));
+            }
+            return Ok(MapInput::Named(name));
+        }
+        Ok(MapInput::Inline(MapSpec {
+            width: w.width.ok_or_else(|| D::Error::missing_field("width"))?,
+            height: w.height.ok_or_else(|| D::Error::missing_field("height"))?,
+            resolution: w
+                .resolution
+                .ok_or_else(|| D::Error::missing_field("resolution"))?,
+            origin: w.origin.unwrap_or_else(Origin::zero),
+            data: w.data,
+        }))
+    }
+}
+
+/// The schema of a scene's `map`: a grid or a stored map's name.
+#[derive(Serialize, Deserialize, ToSchema)]
+#[serde(untagged)]
+#[allow(dead_code)]
+#[schema(as = MapInput)]
+pub enum MapInputSchema {
+    Inline(MapSpec),
+    Named(MapRef),
 }

@@ -4,7 +4,8 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::scene::{Goal, MapSpec, Person, Pose, Scene, SceneRef};
+pub use super::ros::{OutputFormat, RosOptions};
+use crate::scene::{Goal, MapInput, MapInputSchema, Person, Pose, Scene, SceneRef};
 
 /// Which social cost the planner adds.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
@@ -122,6 +123,15 @@ pub struct PlanRequest {
     pub params: PlanParams,
     /// Also return the per-cell social cost map.
     pub include_cost_map: bool,
+    /// Which shapes the response carries (`nav_msgs` adds ROS-shaped path and grid).
+    pub output: OutputFormat,
+    /// Options of the ROS-shaped output.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ros: Option<RosOptions>,
+    /// When the scene named a stored map (`"map": {"name": …}`): its name, until the map store
+    /// puts the map into `scene.map` (`resolve_map`). A request still naming a map cannot plan.
+    #[serde(skip)]
+    pub map_name: Option<String>,
 }
 
 // The wire schema of `PlanRequest` (its scene's fields and its options in one object), for the
@@ -133,8 +143,8 @@ pub struct PlanRequest {
 #[schema(as = PlanRequest)]
 #[allow(dead_code)]
 pub struct PlanRequestSchema {
-    /// The occupancy map.
-    map: MapSpec,
+    /// The occupancy map, or the name of a stored map (`{"name": "lobby"}`, see `PUT /v1/maps/{name}`).
+    map: MapInputSchema,
     /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
     start: Pose,
     /// Goal position and optional heading.
@@ -161,6 +171,13 @@ pub struct PlanRequestSchema {
     #[serde(default)]
     #[schema(example = false)]
     include_cost_map: bool,
+    /// `poses` (default) or `nav_msgs`: also the path as nav_msgs/Path and, with
+    /// `include_cost_map`, the cost as a nav_msgs/OccupancyGrid in Nav2 cost values.
+    #[serde(default)]
+    output: OutputFormat,
+    /// Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses.
+    #[serde(default)]
+    ros: Option<RosOptions>,
 }
 
 /// The fields a plan request may have, scene first.
@@ -174,6 +191,8 @@ pub const PLAN_REQUEST_FIELDS: &[&str] = &[
     "model",
     "params",
     "include_cost_map",
+    "output",
+    "ros",
 ];
 
 /// A plan request's field names. An unknown one fails while its key is read, so the error's
@@ -188,6 +207,8 @@ enum Field {
     Model,
     Params,
     IncludeCostMap,
+    Output,
+    Ros,
 }
 
 impl<'de> Deserialize<'de> for Field {
@@ -209,6 +230,8 @@ impl<'de> Deserialize<'de> for Field {
                     "model" => Field::Model,
                     "params" => Field::Params,
                     "include_cost_map" => Field::IncludeCostMap,
+                    "output" => Field::Output,
+                    "ros" => Field::Ros,
                     other => return Err(E::unknown_field(other, PLAN_REQUEST_FIELDS)),
                 })
             }
@@ -242,10 +265,11 @@ impl<'de> Deserialize<'de> for PlanRequest {
                     (None, None, None, None, None);
                 let (mut planner, mut model, mut params, mut include_cost_map) =
                     (None, None, None, None);
+                let (mut output, mut ros) = (None, None);
                 while let Some(key) = m.next_key::<Field>()? {
                     // each value is typed as it is read: map.data goes straight into its i8s
                     match key {
-                        Field::Map => once(&mut map, m.next_value()?, "map")?,
+                        Field::Map => once(&mut map, m.next_value::<MapInput>()?, "map")?,
                         Field::Start => once(&mut start, m.next_value()?, "start")?,
                         Field::Goal => once(&mut goal, m.next_value()?, "goal")?,
                         Field::People => once(&mut people, m.next_value()?, "people")?,
@@ -260,11 +284,19 @@ impl<'de> Deserialize<'de> for PlanRequest {
                         Field::IncludeCostMap => {
                             once(&mut include_cost_map, m.next_value()?, "include_cost_map")?
                         }
+                        Field::Output => once(&mut output, m.next_value()?, "output")?,
+                        Field::Ros => {
+                            once(&mut ros, m.next_value::<Option<RosOptions>>()?, "ros")?
+                        }
                     }
                 }
+                let (map, map_name) = match map.ok_or_else(|| A::Error::missing_field("map"))? {
+                    MapInput::Inline(m) => (m, None),
+                    MapInput::Named(n) => (crate::scene::MapSpec::unresolved(), Some(n)),
+                };
                 Ok(PlanRequest {
                     scene: Scene {
-                        map: map.ok_or_else(|| A::Error::missing_field("map"))?,
+                        map,
                         start: start.ok_or_else(|| A::Error::missing_field("start"))?,
                         goal: goal.ok_or_else(|| A::Error::missing_field("goal"))?,
                         people: people.unwrap_or_default(),
@@ -274,6 +306,9 @@ impl<'de> Deserialize<'de> for PlanRequest {
                     model: model.flatten(),
                     params: params.unwrap_or_default(),
                     include_cost_map: include_cost_map.unwrap_or(false),
+                    output: output.unwrap_or_default(),
+                    ros: ros.flatten(),
+                    map_name,
                 })
             }
         }
@@ -311,6 +346,9 @@ impl PlanRequest {
             model: None,
             params: PlanParams::default(),
             include_cost_map: false,
+            output: OutputFormat::Poses,
+            ros: None,
+            map_name: None,
         }
     }
 
@@ -336,7 +374,7 @@ pub enum Reason {
 /// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
 /// the forward/backward moves into it from free neighbouring states (turns enter no cell).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"width": 2, "height": 1, "data": [0.0, 1.0]}))]
+#[schema(example = json!({"width": 2, "height": 1, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}, "data": [0.0, 1.0]}))]
 pub struct CostMapOut {
     /// Width in cells.
     #[schema(example = 30)]
@@ -344,6 +382,11 @@ pub struct CostMapOut {
     /// Height in cells.
     #[schema(example = 30)]
     pub height: u32,
+    /// Metres per cell, as the map's.
+    #[schema(example = 1.0)]
+    pub resolution: f64,
+    /// The map's origin.
+    pub origin: crate::scene::Origin,
     /// Costs in [0, 1], row-major from the bottom row like `map.data`.
     #[schema(example = json!([0.0, 1.0]))]
     pub data: Vec<f32>,
@@ -479,4 +522,8 @@ pub struct PlanResponse {
     /// The per-cell social cost map, with `include_cost_map`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cost_map: Option<CostMapOut>,
+    /// With `output: "nav_msgs"`: the path as nav_msgs/Path and, with `include_cost_map`, the
+    /// cost map as a nav_msgs/OccupancyGrid in Nav2 cost values.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nav_msgs: Option<super::ros::NavMsgsOut>,
 }

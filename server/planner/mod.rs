@@ -7,6 +7,7 @@ mod cache;
 mod choose;
 mod params;
 mod respond;
+pub mod ros;
 
 pub use api::*;
 use cache::{CostCache, put_f64};
@@ -339,7 +340,18 @@ impl PlanService {
 
     /// Step 1: the request's sizes and knobs, before any work is done.
     fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
+        if let Some(name) = &req.map_name {
+            return Err(SceneError::new(
+                "map.name",
+                format!("the stored map {name:?} was not looked up: plan it through the HTTP API (or the CLI's --map)"),
+            )
+            .into());
+        }
         req.view().validate_numbers()?;
+        if let Some(ros) = &req.ros {
+            ros.validate()
+                .map_err(|(field, message)| SceneError::new(field, message))?;
+        }
         // every value is checked before the sizes: a request with a bad value is told about it
         // (422), however large its map
         let knobs = self.knobs(req)?;

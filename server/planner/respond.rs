@@ -49,10 +49,26 @@ pub(super) fn response(
     let cost_map = req.include_cost_map.then(|| CostMapOut {
         width: req.scene.map.width,
         height: req.scene.map.height,
+        resolution: req.scene.map.resolution,
+        origin: req.scene.map.origin,
         data: match &costs.map {
             Some(m) => m.entering_costs(geo, grid.blocked()),
             None => vec![0.0; geo.cells()],
         },
+    });
+    let nav_msgs = (req.output == super::ros::OutputFormat::NavMsgs).then(|| {
+        super::ros::nav_msgs(
+            &req.ros.clone().unwrap_or_default(),
+            &super::ros::NavInput {
+                map: &req.scene.map,
+                geo,
+                grid,
+                start: req.scene.start,
+                goal: req.scene.goal,
+                states: &result.path,
+                costs: cost_map.as_ref().map(|c| c.data.as_slice()),
+            },
+        )
     });
     let path = result
         .path
@@ -123,5 +139,6 @@ pub(super) fn response(
             reuse_within_m: checked.reuse_within_m,
         },
         cost_map,
+        nav_msgs,
     }
 }

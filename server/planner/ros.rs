@@ -1,0 +1,302 @@
+//! ROS-shaped output: the path as nav_msgs/Path JSON (header, stamped poses with quaternions,
+//! first pose the start pose itself) and the cost map as a nav_msgs/OccupancyGrid-shaped object
+//! in Nav2's cost values, so a ROS node can publish a response with a field-for-field copy.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::grid::{Geometry, Grid};
+use crate::lattice::{State, yaw_of};
+use crate::scene::{Goal, MapSpec, Pose};
+
+/// Longest `frame_id`, bytes.
+pub const MAX_FRAME_ID_BYTES: usize = 256;
+/// Nav2's cost values (nav2_costmap_2d/cost_values.hpp).
+pub const LETHAL: u8 = 254;
+pub const NO_INFORMATION: u8 = 255;
+/// Highest social cost value: below INSCRIBED_INFLATED_OBSTACLE (253), so a controller never
+/// reads a social cost as a collision.
+pub const MAX_SOCIAL: u8 = 252;
+
+/// The shapes the response carries.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum OutputFormat {
+    /// `path` as `[{x, y, yaw}]` and `cost_map` as floats (default).
+    #[default]
+    Poses,
+    /// Also `nav_msgs`: the path as nav_msgs/Path and the cost map as an OccupancyGrid.
+    NavMsgs,
+}
+
+/// A ROS time (builtin_interfaces/Time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"sec": 1765670400, "nanosec": 0}))]
+pub struct Time {
+    /// Seconds since the epoch.
+    #[schema(example = 1765670400, minimum = 0, maximum = 4294967295u32)]
+    pub sec: u32,
+    /// Nanoseconds within the second.
+    #[schema(example = 0, minimum = 0, maximum = 999999999)]
+    pub nanosec: u32,
+}
+
+impl Time {
+    fn now() -> Time {
+        let d = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap_or_default();
+        Time {
+            sec: d.as_secs().min(u32::MAX as u64) as u32,
+            nanosec: d.subsec_nanos(),
+        }
+    }
+}
+
+/// Options of the ROS-shaped output (`output: "nav_msgs"`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(example = json!({"frame_id": "map", "turns_in_place": false}))]
+pub struct RosOptions {
+    /// `header.frame_id` of the path and the grid. Default `map`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "map", min_length = 1, max_length = 256)]
+    pub frame_id: Option<String>,
+    /// `header.stamp`. Default: the server's clock when the plan ends.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stamp: Option<Time>,
+    /// Keep the lattice's turn-in-place states as poses. Default false: a pose per move (each
+    /// carrying its heading), the start pose and the goal pose.
+    #[serde(default)]
+    #[schema(example = false)]
+    pub turns_in_place: bool,
+}
+
+impl RosOptions {
+    /// Checks the frame id (a field name for the error, and why).
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if let Some(f) = &self.frame_id
+            && (f.is_empty()
+                || f.len() > MAX_FRAME_ID_BYTES
+                || f.chars().any(|c| c.is_control() || c.is_whitespace()))
+        {
+            return Err((
+                "ros.frame_id",
+                format!(
+                    "must be 1 to {MAX_FRAME_ID_BYTES} bytes without spaces or control characters"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// std_msgs/Header.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Header {
+    pub stamp: Time,
+    #[schema(example = "map")]
+    pub frame_id: String,
+}
+
+/// geometry_msgs/Point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 1.0, "y": 2.0, "z": 0.0}))]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+/// geometry_msgs/Quaternion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}))]
+pub struct Quaternion {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub w: f64,
+}
+
+impl Quaternion {
+    /// The rotation by `yaw` about +z.
+    pub fn from_yaw(yaw: f64) -> Quaternion {
+        let (s, c) = (yaw / 2.0).sin_cos();
+        Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: s,
+            w: c,
+        }
+    }
+
+    /// The yaw of a rotation about +z.
+    pub fn yaw(&self) -> f64 {
+        2.0 * self.z.atan2(self.w)
+    }
+}
+
+/// geometry_msgs/Pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"position": {"x": 1.0, "y": 2.0, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}))]
+pub struct RosPose {
+    pub position: Point,
+    pub orientation: Quaternion,
+}
+
+impl RosPose {
+    pub fn planar(x: f64, y: f64, yaw: f64) -> RosPose {
+        RosPose {
+            position: Point { x, y, z: 0.0 },
+            orientation: Quaternion::from_yaw(yaw),
+        }
+    }
+}
+
+/// geometry_msgs/PoseStamped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PoseStamped {
+    pub header: Header,
+    pub pose: RosPose,
+}
+
+/// nav_msgs/Path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct NavPath {
+    pub header: Header,
+    /// The start pose itself, a pose per move (cell centre, heading), and the goal pose (the
+    /// goal's position, its yaw when given, otherwise the last heading). Empty when no path
+    /// was found.
+    pub poses: Vec<PoseStamped>,
+}
+
+/// nav_msgs/MapMetaData.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct MapMetaData {
+    pub map_load_time: Time,
+    /// Metres per cell.
+    #[schema(example = 0.05)]
+    pub resolution: f32,
+    #[schema(example = 200)]
+    pub width: u32,
+    #[schema(example = 120)]
+    pub height: u32,
+    /// The pose of cell (0, 0)'s lower-left corner.
+    pub origin: RosPose,
+}
+
+/// The social cost as a nav_msgs/OccupancyGrid-shaped object with Nav2 cost values: 0–252 the
+/// social cost (0 none, 252 the most), 254 lethal (obstacles and people), 255 unknown.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct CostGrid {
+    pub header: Header,
+    pub info: MapMetaData,
+    /// Row-major from the bottom row, like `map.data`.
+    #[schema(example = json!([0, 126, 254, 255]))]
+    pub data: Vec<u8>,
+}
+
+/// The ROS-shaped part of a response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct NavMsgsOut {
+    pub path: NavPath,
+    /// With `include_cost_map`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub costmap: Option<CostGrid>,
+}
+
+/// A social cost in [0, 1] as a Nav2 cost value.
+pub fn social_value(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0) * MAX_SOCIAL as f32).round() as u8
+}
+
+/// The path's poses: start pose, a pose per move (and per turn with `turns_in_place`), goal pose.
+pub fn path_poses(
+    geo: &Geometry,
+    start: Pose,
+    goal: Goal,
+    states: &[State],
+    turns_in_place: bool,
+) -> Vec<RosPose> {
+    let Some((last, rest)) = states.split_last() else {
+        return Vec::new();
+    };
+    let mut out = vec![RosPose::planar(start.x, start.y, start.yaw)];
+    if !rest.is_empty() {
+        for w in states[..states.len() - 1].windows(2) {
+            let (prev, s) = (w[0], w[1]);
+            if turns_in_place || (prev.i, prev.j) != (s.i, s.j) {
+                let c = geo.center(s.i, s.j);
+                out.push(RosPose::planar(c.x, c.y, yaw_of(s.h)));
+            }
+        }
+    }
+    out.push(RosPose::planar(
+        goal.x,
+        goal.y,
+        goal.yaw.unwrap_or_else(|| yaw_of(last.h)),
+    ));
+    out
+}
+
+/// Everything `nav_msgs` needs beyond the plan's own figures.
+pub struct NavInput<'a> {
+    pub map: &'a MapSpec,
+    pub geo: &'a Geometry,
+    pub grid: &'a Grid,
+    pub start: Pose,
+    pub goal: Goal,
+    pub states: &'a [State],
+    /// Entering costs per cell, when the cost map was asked for.
+    pub costs: Option<&'a [f32]>,
+}
+
+/// The ROS-shaped output.
+pub fn nav_msgs(opts: &RosOptions, inp: &NavInput<'_>) -> NavMsgsOut {
+    let header = Header {
+        stamp: opts.stamp.unwrap_or_else(Time::now),
+        frame_id: opts.frame_id.clone().unwrap_or_else(|| "map".to_string()),
+    };
+    let poses = path_poses(inp.geo, inp.start, inp.goal, inp.states, opts.turns_in_place)
+        .into_iter()
+        .map(|pose| PoseStamped {
+            header: header.clone(),
+            pose,
+        })
+        .collect();
+    let costmap = inp.costs.map(|costs| {
+        let blocked = inp.grid.blocked();
+        let data = costs
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| {
+                if blocked[k] {
+                    LETHAL
+                } else if inp.map.data.as_ref().is_some_and(|d| d[k] < 0) {
+                    NO_INFORMATION
+                } else {
+                    social_value(c)
+                }
+            })
+            .collect();
+        CostGrid {
+            header: header.clone(),
+            info: MapMetaData {
+                map_load_time: header.stamp,
+                resolution: inp.map.resolution as f32,
+                width: inp.map.width,
+                height: inp.map.height,
+                origin: RosPose::planar(inp.map.origin.x, inp.map.origin.y, 0.0),
+            },
+            data,
+        }
+    });
+    NavMsgsOut {
+        path: NavPath {
+            header,
+            poses,
+        },
+        costmap,
+    }
+}

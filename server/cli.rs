@@ -94,7 +94,8 @@ pub struct ServeArgs {
     /// Plans running at once (default: the number of cores).
     #[arg(long, env = "HPLSV_MAX_CONCURRENT_PLANS")]
     pub max_concurrent_plans: Option<usize>,
-    /// Training jobs running at once; a further POST /v1/train is a 409.
+    /// Training jobs running at once; a further POST /v1/train is a 409. 0: this server does
+    /// not train (a plan replica; POST /v1/train is a 503).
     #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = JobLimits::default().max_running)]
     pub max_training_jobs: usize,
     /// Training job records kept; the oldest finished ones are pruned.
@@ -125,6 +126,25 @@ pub struct ServeArgs {
     /// Close each connection after one request instead of keeping it alive.
     #[arg(long, env = "HPLSV_NO_KEEP_ALIVE")]
     pub no_keep_alive: bool,
+    /// Directory of the map store (PUT /v1/maps); default: `maps` inside the models directory,
+    /// so replicas sharing the models directory share the maps too.
+    #[arg(long, env = "HPLSV_MAPS_DIR")]
+    pub maps_dir: Option<PathBuf>,
+    /// Directory of this server's training job records (default: `.jobs` in the models
+    /// directory). Servers that share a models directory and all train need one each.
+    #[arg(long, env = "HPLSV_JOBS_DIR")]
+    pub jobs_dir: Option<PathBuf>,
+    /// How often to re-read the models directory for models, deletions and default changes made
+    /// by other servers sharing it, ms; 0: never (only this server's own changes are seen).
+    #[arg(long, env = "HPLSV_MODELS_POLL_MS", default_value_t = 2000)]
+    pub models_poll_ms: u64,
+    /// Origins a browser may call the API from (CORS), comma-separated, or `*` for any.
+    /// Default: none (no CORS headers; a preflight is a 405).
+    #[arg(long, env = "HPLSV_CORS_ORIGIN", value_delimiter = ',')]
+    pub cors_origin: Vec<String>,
+    /// Log format on stderr: `text` (coloured only on a terminal) or `json` (one object a line).
+    #[arg(long, env = "HPLSV_LOG_FORMAT", default_value = "text", value_parser = ["text", "json"])]
+    pub log_format: String,
     /// Memory the social cost-map cache may hold, MiB.
     #[arg(long, env = "HPLSV_COST_CACHE_MIB", default_value_t = crate::planner::DEFAULT_CACHE_BYTES >> 20)]
     pub cost_cache_mib: usize,
@@ -206,20 +226,37 @@ fn parse_planner(s: &str) -> Result<PlannerKind, String> {
         .ok_or_else(|| format!("unknown planner {s:?} (astar, proxemic, oracle, hplsv)"))
 }
 
-fn init_tracing(default: &str) {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
-    let _ = tracing_subscriber::fmt()
+/// Logs to stderr at `default` unless RUST_LOG says otherwise. ONNX Runtime's own messages (a
+/// few hundred INFO lines per session) are kept to warnings either way.
+fn init_tracing(default: &str, json: bool) {
+    use std::io::IsTerminal;
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .and_then(|v| tracing_subscriber::EnvFilter::try_new(v).ok())
+        .unwrap_or_else(|| tracing_subscriber::EnvFilter::new(format!("{default},ort=warn")));
+    let builder = tracing_subscriber::fmt()
         .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .try_init();
+        .with_writer(std::io::stderr);
+    let _ = if json {
+        builder
+            .json()
+            .flatten_event(true)
+            .with_current_span(true)
+            .with_span_list(false)
+            .try_init()
+    } else {
+        builder
+            .with_ansi(std::io::stderr().is_terminal())
+            .try_init()
+    };
 }
 
 /// Runs a parsed command. Errors come back as one line for the caller to print.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Serve(a) => {
-            init_tracing("info,tower_http=info");
+            init_tracing("info,tower_http=info", a.log_format == "json");
+            http::ops::cors(&a.cors_origin)?;
             let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits())
                 .with_cache_bytes(a.cost_cache_mib << 20);
             let defaults = HttpConfig::default();
@@ -248,7 +285,21 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     ..ConnLimits::default()
                 },
                 body_timeout: Duration::from_millis(a.body_timeout_ms.max(1)),
+                cors_origins: a.cors_origin.clone(),
+                jobs_dir: a.jobs_dir.clone(),
+                models_poll: (a.models_poll_ms > 0)
+                    .then(|| Duration::from_millis(a.models_poll_ms)),
+                maps_dir: Some(
+                    a.maps_dir
+                        .clone()
+                        .unwrap_or_else(|| service.registry().dir().join("maps")),
+                ),
             };
+            if let Some(dir) = &config.maps_dir {
+                std::fs::create_dir_all(dir).map_err(|e| {
+                    format!("cannot create the maps directory {}: {e}", dir.display())
+                })?;
+            }
             match &a.admin_token {
                 Some(t) if t.trim().is_empty() => {
                     return Err("--admin-token must not be empty".into());
@@ -270,7 +321,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 .map_err(|e| format!("cannot serve on {}: {e}", a.addr))
         }
         Command::Plan(a) => {
-            init_tracing("warn");
+            init_tracing("warn", false);
             let mut bytes = std::fs::read(&a.scene)
                 .map_err(|e| format!("cannot read {}: {e}", a.scene.display()))?;
             let map = match &a.map {
@@ -311,7 +362,9 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 })?;
                 let store = crate::maps::MapStore::open(dir, a.limits.max_cells as u64)
                     .map_err(|e| format!("{}: {e}", dir.display()))?;
-                let (map, _) = store.get(&name).map_err(|e| format!("{}: {e}", dir.display()))?;
+                let (map, _) = store
+                    .get(&name)
+                    .map_err(|e| format!("{}: {e}", dir.display()))?;
                 req.scene.map = (*map).clone();
             }
             if a.nav_msgs {
@@ -347,11 +400,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Train(a) => {
-            init_tracing("warn");
+            init_tracing("warn", false);
             crate::learn::cli::train(a)
         }
         Command::Eval(a) => {
-            init_tracing("warn");
+            init_tracing("warn", false);
             let service = PlanService::new(Arc::new(registry(&a.models)), Limits::default());
             let params = crate::planner::PlanParams {
                 w: a.w,
@@ -409,7 +462,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Models(a) => {
-            init_tracing("warn");
+            init_tracing("warn", false);
             crate::model::cli::run(a)
         }
         Command::Openapi => {

@@ -111,7 +111,10 @@ impl MapMeta {
         let w: YamlWire = serde_saphyr::from_str(yaml).map_err(|e| {
             // the first line says what; the rest is a source excerpt
             let text = e.to_string();
-            meta_err("yaml", text.lines().next().unwrap_or("not valid YAML").to_string())
+            meta_err(
+                "yaml",
+                text.lines().next().unwrap_or("not valid YAML").to_string(),
+            )
         })?;
         if w.image.trim().is_empty() {
             return Err(meta_err("image", "must name the image file"));
@@ -290,7 +293,11 @@ impl MapMeta {
             }
             MapMode::Raw => {
                 let v = (shade * 255.0).round();
-                if (0.0..=100.0).contains(&v) { v as i8 } else { -1 }
+                if (0.0..=100.0).contains(&v) {
+                    v as i8
+                } else {
+                    -1
+                }
             }
         }
     }
@@ -311,10 +318,7 @@ pub fn load(yaml_path: &Path, max_cells: u64) -> Result<MapSpec, MapIoError> {
     let image = if image.is_absolute() {
         image.to_path_buf()
     } else {
-        yaml_path
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join(image)
+        yaml_path.parent().unwrap_or(Path::new(".")).join(image)
     };
     meta.decode(&read(&image)?, max_cells)
 }

@@ -25,7 +25,9 @@ const CACHED_MAPS: usize = 16;
 /// Why a map store operation failed.
 #[derive(Debug, thiserror::Error)]
 pub enum MapStoreError {
-    #[error("map name {0:?} is not valid: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit")]
+    #[error(
+        "map name {0:?} is not valid: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit"
+    )]
     BadName(String),
     #[error("no map named {0:?}")]
     NotFound(String),
@@ -61,12 +63,16 @@ pub struct MapInfo {
 /// A map's cells by kind.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 pub struct CellCounts {
+    /// Cells of occupancy 0.
     #[schema(example = 20000)]
     pub free: u64,
+    /// Cells of occupancy 65 or more (obstacles to every planner).
     #[schema(example = 3500)]
     pub occupied: u64,
+    /// Cells of occupancy −1.
     #[schema(example = 500)]
     pub unknown: u64,
+    /// Cells of occupancy 1 to 64 (traversable; scale mode only).
     #[schema(example = 0)]
     pub other: u64,
 }
@@ -98,10 +104,22 @@ impl CellCounts {
 
 /// A decoded map and the YAML stamp it was read at.
 struct Cached {
-    stamp: (SystemTime, u64),
+    stamp: Stamp,
     map: Arc<MapSpec>,
     info: Arc<MapInfo>,
     used: u64,
+}
+
+/// When a YAML was last written: its inode too, because a write renames a new file over the old
+/// one, and two writes within the file system's clock tick can share an mtime and a size.
+type Stamp = (SystemTime, u64, u64);
+
+fn stamp(m: &std::fs::Metadata) -> std::io::Result<Stamp> {
+    #[cfg(unix)]
+    let ino = std::os::unix::fs::MetadataExt::ino(m);
+    #[cfg(not(unix))]
+    let ino = 0;
+    Ok((m.modified()?, m.len(), ino))
 }
 
 /// Named maps in a directory.
@@ -166,7 +184,7 @@ impl MapStore {
         check_name(name)?;
         let path = self.yaml_path(name);
         let stamp = match std::fs::metadata(&path) {
-            Ok(m) => (m.modified()?, m.len()),
+            Ok(m) => stamp(&m)?,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 return Err(MapStoreError::NotFound(name.to_string()));
             }
@@ -232,6 +250,19 @@ impl MapStore {
             meta,
         };
         Ok((map, info))
+    }
+
+    /// How many maps the directory holds (YAML files with valid names; nothing is decoded).
+    pub fn count(&self) -> usize {
+        std::fs::read_dir(&self.dir).map_or(0, |entries| {
+            entries
+                .filter_map(|e| e.ok()?.file_name().into_string().ok())
+                .filter(|n| {
+                    n.strip_suffix(".yaml")
+                        .is_some_and(|s| check_name(s).is_ok())
+                })
+                .count()
+        })
     }
 
     /// Every readable map, by name. Maps whose files are broken are left out (and logged).

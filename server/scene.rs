@@ -459,7 +459,12 @@ impl SceneRef<'_> {
 #[schema(example = json!({"name": "lobby"}))]
 pub struct MapRef {
     /// The stored map's name.
-    #[schema(example = "lobby", min_length = 1, max_length = 64, pattern = "^[A-Za-z0-9][A-Za-z0-9._-]*$")]
+    #[schema(
+        example = "lobby",
+        min_length = 1,
+        max_length = 64,
+        pattern = "^[A-Za-z0-9][A-Za-z0-9._-]*$"
+    )]
     pub name: String,
 }
 

@@ -463,3 +463,127 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
     drop(stalled);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Replicas: a training server and a plan-only one on one models directory. What one trains,
+/// promotes, deletes or stores (maps) the other serves without a restart.
+#[test]
+fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
+    let dir = temp_dir("e2e-replicas");
+    write_test_model(&dir, "pinned", 1);
+    let trainer = start_with(&dir, &["--models-poll-ms", "200"]);
+    let planner = start_with(
+        &dir,
+        &["--models-poll-ms", "200", "--max-training-jobs", "0"],
+    );
+    let a = agent();
+    let body = json!({"scenario": "queue", "config": {"steps": 300, "scenes": {"cells": [12, 20]},
+        "dqn": {"hidden": [16], "warmup": 100, "buffer": 1000}, "card": {"w": 0.0}}});
+    // the plan replica refuses training, and says where to go
+    let (s, _, p) = post(&a, &format!("{}/v1/train", planner.base), body.to_string());
+    assert_eq!(s, 503, "{p}");
+    assert!(p["detail"].as_str().unwrap().contains("hplsv train"), "{p}");
+
+    let (s, _, job) = post(&a, &format!("{}/v1/train", trainer.base), body.to_string());
+    assert_eq!(s, 202, "{job}");
+    let t0 = Instant::now();
+    let done = loop {
+        let (_, v) = get(
+            &a,
+            &format!("{}/v1/train/{}", trainer.base, job["id"].as_str().unwrap()),
+        );
+        if v["state"] != "running" {
+            break v;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(120));
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert_eq!(done["state"], "succeeded", "{done}");
+    let id = done["model_id"].as_str().unwrap().to_string();
+
+    // the other server picks the new model up by itself
+    let wait_for = |what: &str, ok: &dyn Fn() -> bool| {
+        let t0 = Instant::now();
+        while !ok() {
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "{what} never happened"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    };
+    wait_for("the plan replica lists the new model", &|| {
+        get(&a, &format!("{}/v1/models/{id}", planner.base)).0 == 200
+    });
+    let mut plan = demo_json();
+    plan["planner"] = json!("hplsv");
+    plan["model"] = json!(id);
+    let (s, _, v) = post(&a, &format!("{}/v1/plan", planner.base), plan.to_string());
+    assert_eq!(s, 200, "{v}");
+    assert_eq!(v["model"], json!(id));
+
+    // promoting it on one makes it the default on both
+    let res = a
+        .put(format!("{}/v1/models/default", trainer.base))
+        .header("content-type", "application/json")
+        .send(json!({"id": id}).to_string())
+        .unwrap();
+    assert_eq!(res.status().as_u16(), 200);
+    wait_for("the plan replica takes the new default", &|| {
+        get(&a, &format!("{}/v1/models", planner.base)).1["default"] == json!(id)
+    });
+    plan["model"] = Value::Null;
+    let (_, _, v) = post(&a, &format!("{}/v1/plan", planner.base), plan.to_string());
+    assert_eq!(v["model"], json!(id), "{v}");
+
+    // deleting the old default on one drops it on the other
+    let res = a
+        .delete(format!("{}/v1/models/pinned", trainer.base))
+        .call()
+        .unwrap();
+    assert_eq!(res.status().as_u16(), 204);
+    wait_for("the plan replica drops the deleted model", &|| {
+        get(&a, &format!("{}/v1/models/pinned", planner.base)).0 == 404
+    });
+
+    // a map stored through one plans on the other
+    let pgm = {
+        let mut b = b"P5\n4 4\n255\n".to_vec();
+        b.extend_from_slice(&[254; 16]);
+        b
+    };
+    let yaml = "image: x.pgm\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
+    let boundary = "b0undary";
+    let mut form = Vec::new();
+    for (name, bytes) in [("yaml", yaml.as_bytes()), ("image", &pgm[..])] {
+        form.extend_from_slice(format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}\"\r\n\r\n").as_bytes());
+        form.extend_from_slice(bytes);
+        form.extend_from_slice(b"\r\n");
+    }
+    form.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
+    let res = a
+        .put(format!("{}/v1/maps/tiny", trainer.base))
+        .header(
+            "content-type",
+            format!("multipart/form-data; boundary={boundary}"),
+        )
+        .send(&form[..])
+        .unwrap();
+    assert_eq!(res.status().as_u16(), 201);
+    let scene = json!({"map": {"name": "tiny"}, "start": {"x": 0.5, "y": 0.5, "yaw": 0.0},
+        "goal": {"x": 3.5, "y": 3.5}, "planner": "astar"});
+    let (s, _, v) = post(&a, &format!("{}/v1/plan", planner.base), scene.to_string());
+    assert_eq!(s, 200, "{v}");
+    assert_eq!(v["found"], true);
+
+    // the plan replica's metrics count what it served
+    let mut res = a.get(format!("{}/metrics", planner.base)).call().unwrap();
+    let text = res.body_mut().read_to_string().unwrap();
+    assert!(
+        text.contains(r#"hplsv_plans_total{planner="hplsv",outcome="found"} 2"#),
+        "{text}"
+    );
+    assert!(text.contains(r#"hplsv_plans_total{planner="astar",outcome="found"} 1"#));
+    assert!(text.contains("hplsv_maps_stored 1"), "{text}");
+    drop((trainer, planner));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,8 +4,11 @@ pub mod auth;
 pub mod error;
 pub mod extract;
 pub mod health;
+pub mod maps;
+pub mod metrics;
 pub mod models;
 pub mod openapi;
+pub mod ops;
 pub mod plan;
 pub mod scenarios;
 pub mod scenes;
@@ -52,6 +55,16 @@ pub struct HttpConfig {
     pub connections: serve::ConnLimits,
     /// A request body must arrive whole within this long.
     pub body_timeout: Duration,
+    /// Directory of the map store (default: `maps` inside the models directory).
+    pub maps_dir: Option<PathBuf>,
+    /// Origins allowed by CORS (`*` for any); empty: no CORS.
+    pub cors_origins: Vec<String>,
+    /// Where training job records live (default: `.jobs` in the models directory). Servers
+    /// sharing a models directory that all train need one each.
+    pub jobs_dir: Option<PathBuf>,
+    /// How often the models directory is re-read for models, deletions and default changes
+    /// made by other servers sharing it; `None`: never.
+    pub models_poll: Option<Duration>,
 }
 
 impl Default for HttpConfig {
@@ -66,6 +79,10 @@ impl Default for HttpConfig {
             admin_token: None,
             connections: serve::ConnLimits::default(),
             body_timeout: Duration::from_secs(30),
+            maps_dir: None,
+            cors_origins: Vec::new(),
+            models_poll: Some(Duration::from_secs(2)),
+            jobs_dir: None,
         }
     }
 }
@@ -90,14 +107,34 @@ pub struct AppState {
     pub jobs: Arc<JobManager>,
     /// The threads plans run on, one per slot.
     pub plan_workers: Arc<workers::Workers>,
+    /// Stored maps that scenes name.
+    pub maps: Arc<crate::maps::MapStore>,
+    /// Prometheus metrics.
+    pub metrics: Arc<metrics::Metrics>,
 }
 
 impl AppState {
     /// State whose training jobs write into the registry's models directory.
+    ///
+    /// # Panics
+    /// When the maps directory cannot be created (a server without its store cannot start).
     pub fn new(planner: PlanService, config: HttpConfig) -> Self {
-        let jobs = JobManager::open(
+        let maps_dir = config
+            .maps_dir
+            .clone()
+            .unwrap_or_else(|| planner.registry().dir().join("maps"));
+        let maps = crate::maps::MapStore::open(&maps_dir, planner.limits().max_cells as u64)
+            .unwrap_or_else(|e| {
+                panic!("cannot open the maps directory {}: {e}", maps_dir.display())
+            });
+        let models_dir = planner.registry().dir().to_path_buf();
+        let jobs = JobManager::open_in(
             planner.registry().clone(),
-            planner.registry().dir().to_path_buf(),
+            models_dir.clone(),
+            config
+                .jobs_dir
+                .clone()
+                .unwrap_or_else(|| models_dir.join(".jobs")),
             config.jobs,
         );
         let slots = config.max_concurrent_plans.max(1);
@@ -109,6 +146,8 @@ impl AppState {
             plan_body_budget: Arc::new(Semaphore::new(budget)),
             jobs: Arc::new(jobs),
             plan_workers: Arc::new(workers::Workers::new(slots)),
+            maps: Arc::new(maps),
+            metrics: Arc::new(metrics::Metrics::new()),
         }
     }
 }
@@ -120,8 +159,10 @@ pub fn api_router() -> OpenApiRouter<AppState> {
         .merge(models::router())
         .merge(scenes::router())
         .merge(scenarios::router())
+        .merge(maps::router())
         .merge(train::router())
         .merge(health::router())
+        .merge(metrics::router())
 }
 
 async fn not_found(uri: Uri) -> ApiError {
@@ -138,7 +179,11 @@ async fn method_not_allowed() -> ApiError {
 }
 
 /// The whole application: API, OpenAPI document, static page, fallbacks and layers.
+///
+/// # Panics
+/// When the configured CORS origins are not valid (the CLI checks them first).
 pub fn app(state: AppState) -> Router {
+    let cors = ops::cors(&state.config.cors_origins).unwrap_or_else(|e| panic!("{e}"));
     let (router, mut doc) = api_router().split_for_parts();
     openapi::add_scenario_params(&mut doc);
     let doc = Arc::new(doc);
@@ -157,9 +202,34 @@ pub fn app(state: AppState) -> Router {
         ),
         _ => router.fallback(not_found),
     };
-    router
+    let mut router = router
         .layer(DefaultBodyLimit::max(state.config.max_body_bytes))
-        .layer(TraceLayer::new_for_http())
+        // per route (and the fallback), so the route template is known
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            metrics::track,
+        ));
+    if let Some(cors) = cors {
+        router = router.layer(cors);
+    }
+    // outermost first: the id is settled before the span that logs it opens, and echoed last
+    router
+        .layer(
+            tower::ServiceBuilder::new()
+                .layer(axum::middleware::from_fn(ops::sanitise_request_id))
+                .layer(tower_http::request_id::SetRequestIdLayer::new(
+                    ops::X_REQUEST_ID.clone(),
+                    ops::MakeUuid,
+                ))
+                .layer(
+                    TraceLayer::new_for_http()
+                        .make_span_with(ops::RequestSpan)
+                        .on_response(ops::access_log()),
+                )
+                .layer(tower_http::request_id::PropagateRequestIdLayer::new(
+                    ops::X_REQUEST_ID.clone(),
+                )),
+        )
         .with_state(state)
 }
 
@@ -171,6 +241,19 @@ pub async fn serve(addr: SocketAddr, state: AppState) -> std::io::Result<()> {
     println!("hplsv listening on http://{local}");
     tracing::info!(%local, "listening");
     let limits = state.config.connections;
+    if let Some(every) = state.config.models_poll {
+        let registry = state.planner.registry().clone();
+        tokio::spawn(async move {
+            let mut tick = tokio::time::interval(every);
+            tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+            loop {
+                tick.tick().await;
+                let r = registry.clone();
+                // a directory listing and small reads; a new model's ONNX session opens here too
+                let _ = tokio::task::spawn_blocking(move || r.sync()).await;
+            }
+        });
+    }
     serve::serve_with(listener, app(state), limits, shutdown_signal()).await;
     Ok(())
 }

@@ -32,9 +32,10 @@ Errors are RFC 9457 application/problem+json.",
         (name = "models", description = "Learned social value models"),
         (name = "train", description = "Training jobs"),
         (name = "scenes", description = "Example scenes"),
+        (name = "maps", description = "Stored ROS map_server maps"),
         (name = "health", description = "Probes"),
     ),
-    components(schemas(super::error::Problem)),
+    components(schemas(super::error::Problem, crate::scene::Origin)),
     modifiers(&BearerScheme)
 )]
 struct ApiDoc;

@@ -38,7 +38,7 @@ pub fn router() -> OpenApiRouter<AppState> {
     responses(
         (status = 200, description = "The plan; `found` says whether the goal was reached", body = PlanResponse),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "Unknown model", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "Unknown model, or no stored map of the name the scene gives", body = Problem, content_type = "application/problem+json"),
         (status = 408, description = "The body did not arrive within the body timeout", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "Body, map, people or social cost region over the limits", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Body is not application/json", body = Problem, content_type = "application/problem+json"),
@@ -51,6 +51,7 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
     let cancel = Cancel::until(Instant::now() + timeout);
     // dropping this future (the timeout below, or the client going away) cancels the work
     let guard = cancel.on_drop();
+    let mut planner = None;
     let work = async {
         // admission before the body is read, by its declared size (the limit when it declares
         // none): requests beyond the budget wait with their bodies unread (in the socket, not in
@@ -71,12 +72,18 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
             .await
             .map_err(|e| ApiError::internal("plan admission closed", e))?;
         let ApiJson(body) = ApiJson::<PlanRequest>::from_request(req, &st).await?;
+        planner = Some(body.planner);
+        let body = super::maps::resolve(&st.maps, body).await?;
+        let waited = Instant::now();
         let slot = st
             .plan_slots
             .clone()
             .acquire_owned()
             .await
             .map_err(|e| ApiError::internal("planning slots closed", e))?;
+        st.metrics
+            .slot_wait_seconds
+            .observe(waited.elapsed().as_secs_f64());
         let svc = st.planner.clone();
         let token = cancel.clone();
         if svc.is_small(&body) {
@@ -87,8 +94,11 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
         }
         // the slot moves into the job and is released only when the search really ends, so
         // abandoned searches can never outnumber the slots (nor the workers, one per slot)
+        // the worker logs inside this request's span (its id, method, path)
+        let span = tracing::Span::current();
         st.plan_workers
             .run(move || {
+                let _span = span.enter();
                 let _slot = slot;
                 svc.plan_with(&body, &token)
             })
@@ -105,6 +115,18 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
     };
     if res.is_ok() {
         guard.disarm();
+    }
+    let name = planner.map_or("unknown", |p| p.name());
+    match &res {
+        Ok(r) => st.metrics.plan_answered(name, Ok(&r.0)),
+        Err(e) => st.metrics.plan_answered(
+            name,
+            Err(match e.status.as_u16() {
+                503 => "unavailable",
+                400..=499 => "invalid",
+                _ => "error",
+            }),
+        ),
     }
     res
 }

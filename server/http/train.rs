@@ -166,7 +166,7 @@ impl From<JobError> for ApiError {
                 "Insufficient storage",
                 e.to_string(),
             ),
-            JobError::NoDirectory(_) => ApiError::unavailable(e.to_string()),
+            JobError::NoDirectory(_) | JobError::Disabled => ApiError::unavailable(e.to_string()),
             JobError::Io(err) => ApiError::internal("cannot record a training job", err),
         }
     }

@@ -123,6 +123,10 @@ pub enum JobError {
     ModelExists(String),
     #[error("no training job {0:?}")]
     NotFound(String),
+    #[error(
+        "training is off on this server (--max-training-jobs 0): train on the training server, or with `hplsv train` against the shared models directory"
+    )]
+    Disabled,
     #[error("job {0:?} has already finished")]
     Finished(String),
     #[error("cannot record the job: {0}")]
@@ -212,19 +216,38 @@ impl JobManager {
     /// a restart and become interrupted.
     pub fn open(registry: Arc<ModelRegistry>, models_dir: PathBuf, limits: JobLimits) -> Self {
         let jobs_dir = models_dir.join(".jobs");
+        Self::open_in(registry, models_dir, jobs_dir, limits)
+    }
+
+    /// Like `open`, with the job records in `jobs_dir`: each server that trains needs its own,
+    /// since a server marks the running jobs it finds at start as interrupted.
+    pub fn open_in(
+        registry: Arc<ModelRegistry>,
+        models_dir: PathBuf,
+        jobs_dir: PathBuf,
+        limits: JobLimits,
+    ) -> Self {
         let m = JobManager {
             registry,
             models_dir,
             jobs_dir,
             limits: JobLimits {
-                max_running: limits.max_running.max(1),
+                // 0: a plan-only replica, which refuses training
+                max_running: limits.max_running,
                 max_kept_jobs: limits.max_kept_jobs.max(1),
                 ..limits
             },
             jobs: Mutex::default(),
             trainer: train,
         };
-        if let Ok(rd) = std::fs::read_dir(&m.jobs_dir) {
+        // a server that does not train leaves the records alone: they may be another's, and it
+        // would mark that server's running jobs as interrupted
+        let records = if m.limits.max_running == 0 {
+            None
+        } else {
+            std::fs::read_dir(&m.jobs_dir).ok()
+        };
+        if let Some(rd) = records {
             for e in rd.flatten() {
                 let Ok(text) = std::fs::read_to_string(e.path()) else {
                     continue;
@@ -305,6 +328,9 @@ impl JobManager {
             .values()
             .filter(|j| j.status.borrow().state == JobState::Running)
             .count();
+        if self.limits.max_running == 0 {
+            return Err(JobError::Disabled);
+        }
         if running >= self.limits.max_running {
             return Err(JobError::Busy(running, self.limits.max_running));
         }

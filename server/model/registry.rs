@@ -154,14 +154,44 @@ pub struct ModelRegistry {
     dir: PathBuf,
     runtime: Runtime,
     models: RwLock<BTreeMap<String, Arc<Model>>>,
-    /// Card files already loaded, so a rescan only reads new ones.
-    loaded_files: RwLock<BTreeSet<String>>,
+    /// Card files already loaded, with their model ids, so a rescan only reads new ones and
+    /// a card removed from the directory (by another server) removes its model.
+    loaded_files: RwLock<BTreeMap<String, String>>,
     refused: RwLock<BTreeMap<String, Refusal>>,
+    /// When each refused card was last tried: it is tried again only once it has changed.
+    refused_stamps: RwLock<BTreeMap<String, FileStamp>>,
+    /// The DEFAULT file as last read, unless `--default-model` overrides it: another server's
+    /// change of the default is taken up when it differs.
+    default_text: RwLock<Option<String>>,
     /// The models hplsv plans with when a request names none, one line of the DEFAULT file
     /// each: every scenario's default is the first of them whose card covers it, and the first
     /// is the default of scenes where no scenario is present. Set explicitly (the
     /// `--default-model` flag, the DEFAULT file, `PUT /v1/models/default`), never implied.
     default_ids: RwLock<Vec<String>>,
+}
+
+/// A file's modification time, size and inode: a change (or a replacement by rename) shows.
+type FileStamp = (Option<std::time::SystemTime>, u64, u64);
+
+fn file_stamp(p: &Path) -> Option<FileStamp> {
+    let m = std::fs::metadata(p).ok()?;
+    #[cfg(unix)]
+    let ino = std::os::unix::fs::MetadataExt::ino(&m);
+    #[cfg(not(unix))]
+    let ino = 0;
+    Some((m.modified().ok(), m.len(), ino))
+}
+
+/// The ids of a DEFAULT file (or `--default-model`): one a line or comma-separated, blank lines
+/// and `#` comments ignored.
+fn default_ids_of(text: &str) -> Vec<String> {
+    text.lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .flat_map(|l| l.split(','))
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(str::to_string)
+        .collect()
 }
 
 fn read<T>(l: &RwLock<T>) -> std::sync::RwLockReadGuard<'_, T> {
@@ -191,17 +221,12 @@ impl ModelRegistry {
             ..Self::empty(runtime)
         };
         reg.rescan();
+        let from_file = default.is_none();
         let chosen = default.or_else(|| std::fs::read_to_string(reg.dir.join(DEFAULT_FILE)).ok());
-        // one id per line (or comma-separated on the command line); blank lines and # comments
-        let ids: Vec<String> = chosen
-            .iter()
-            .flat_map(|t| t.lines())
-            .map(|l| l.split('#').next().unwrap_or("").trim())
-            .flat_map(|l| l.split(','))
-            .map(str::trim)
-            .filter(|t| !t.is_empty())
-            .map(str::to_string)
-            .collect();
+        if from_file {
+            *write(&reg.default_text) = Some(chosen.clone().unwrap_or_default());
+        }
+        let ids = default_ids_of(chosen.as_deref().unwrap_or(""));
         let mut kept = Vec::new();
         for id in ids {
             if reg.get(&id).is_some() {
@@ -232,6 +257,8 @@ impl ModelRegistry {
             models: RwLock::default(),
             loaded_files: RwLock::default(),
             refused: RwLock::default(),
+            refused_stamps: RwLock::default(),
+            default_text: RwLock::default(),
             default_ids: RwLock::default(),
         }
     }
@@ -274,26 +301,37 @@ impl ModelRegistry {
             .filter_map(|p| p.file_name().map(|f| f.to_string_lossy().into_owned()))
             .collect();
         write(&self.refused).retain(|f, _| names.contains(f));
+        write(&self.refused_stamps).retain(|f, _| names.contains(f));
         for path in entries {
             let file = path
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            if read(&self.loaded_files).contains(&file) {
+            if read(&self.loaded_files).contains_key(&file) {
+                continue;
+            }
+            let stamp = file_stamp(&path);
+            if stamp.is_some() && read(&self.refused_stamps).get(&file) == stamp.as_ref() {
                 continue;
             }
             match Model::load(&path, &self.runtime) {
                 Ok(m) => {
                     let id = m.card.id.clone();
                     let mut models = write(&self.models);
-                    if let std::collections::btree_map::Entry::Vacant(slot) = models.entry(id) {
+                    if let std::collections::btree_map::Entry::Vacant(slot) =
+                        models.entry(id.clone())
+                    {
                         tracing::info!(model = %slot.key(), available = m.is_available(), "model loaded");
                         slot.insert(Arc::new(m));
                     }
-                    write(&self.loaded_files).insert(file.clone());
+                    write(&self.loaded_files).insert(file.clone(), id);
                     write(&self.refused).remove(&file);
+                    write(&self.refused_stamps).remove(&file);
                 }
                 Err(e) => {
+                    if let Some(st) = stamp {
+                        write(&self.refused_stamps).insert(file.clone(), st);
+                    }
                     tracing::error!(file = %file, error = %e, "model refused");
                     write(&self.refused).insert(
                         file.clone(),
@@ -303,6 +341,53 @@ impl ModelRegistry {
                         },
                     );
                 }
+            }
+        }
+    }
+
+    /// Brings the registry in line with its directory as another server sharing it may have
+    /// changed it: new cards are loaded, models whose cards are gone are dropped, and a changed
+    /// DEFAULT file (unless `--default-model` overrides it) sets the defaults. Cheap when nothing
+    /// changed: a directory listing and one small read.
+    pub fn sync(&self) {
+        if self.dir.as_os_str().is_empty() {
+            return;
+        }
+        self.rescan();
+        let Ok(rd) = std::fs::read_dir(&self.dir) else {
+            return;
+        };
+        let present: BTreeSet<String> = rd
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .collect();
+        let gone: Vec<(String, String)> = read(&self.loaded_files)
+            .iter()
+            .filter(|(f, _)| !present.contains(*f))
+            .map(|(f, id)| (f.clone(), id.clone()))
+            .collect();
+        for (file, id) in gone {
+            write(&self.loaded_files).remove(&file);
+            write(&self.models).remove(&id);
+            tracing::info!(model = %id, "model removed from the directory; dropped");
+        }
+        let Some(last) = read(&self.default_text).clone() else {
+            return;
+        };
+        let now = std::fs::read_to_string(self.dir.join(DEFAULT_FILE)).unwrap_or_default();
+        if now != last {
+            let named = default_ids_of(&now);
+            let ids: Vec<String> = named
+                .iter()
+                .filter(|id| self.get(id).is_some())
+                .cloned()
+                .collect();
+            if *read(&self.default_ids) != ids {
+                tracing::info!(now = ?ids, "the DEFAULT file changed; defaults updated");
+                *write(&self.default_ids) = ids.clone();
+            }
+            // a default whose card is not readable yet is looked for again on the next sync
+            if ids.len() == named.len() {
+                *write(&self.default_text) = Some(now);
             }
         }
     }
@@ -396,6 +481,10 @@ impl ModelRegistry {
                 next.iter().map(|l| format!("{l}\n")).collect::<String>(),
             )?;
             std::fs::rename(&tmp, self.dir.join(DEFAULT_FILE))?;
+            let mut text = write(&self.default_text);
+            if text.is_some() {
+                *text = Some(next.iter().map(|l| format!("{l}\n")).collect());
+            }
         }
         tracing::info!(model = %id, previous = ?*current, now = ?next, "default model set");
         *current = next;

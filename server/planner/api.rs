@@ -285,9 +285,7 @@ impl<'de> Deserialize<'de> for PlanRequest {
                             once(&mut include_cost_map, m.next_value()?, "include_cost_map")?
                         }
                         Field::Output => once(&mut output, m.next_value()?, "output")?,
-                        Field::Ros => {
-                            once(&mut ros, m.next_value::<Option<RosOptions>>()?, "ros")?
-                        }
+                        Field::Ros => once(&mut ros, m.next_value::<Option<RosOptions>>()?, "ros")?,
                     }
                 }
                 let (map, map_name) = match map.ok_or_else(|| A::Error::missing_field("map"))? {

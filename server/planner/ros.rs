@@ -88,6 +88,14 @@ impl RosOptions {
                 ),
             ));
         }
+        if let Some(t) = self.stamp
+            && t.nanosec > 999_999_999
+        {
+            return Err((
+                "ros.stamp.nanosec",
+                "must be below 1,000,000,000".to_string(),
+            ));
+        }
         Ok(())
     }
 }
@@ -96,6 +104,7 @@ impl RosOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Header {
     pub stamp: Time,
+    /// The frame the poses are in.
     #[schema(example = "map")]
     pub frame_id: String,
 }
@@ -104,8 +113,14 @@ pub struct Header {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({"x": 1.0, "y": 2.0, "z": 0.0}))]
 pub struct Point {
+    /// Metres.
+    #[schema(example = 1.0)]
     pub x: f64,
+    /// Metres.
+    #[schema(example = 2.0)]
     pub y: f64,
+    /// Metres (always 0: plans are planar).
+    #[schema(example = 0.0)]
     pub z: f64,
 }
 
@@ -113,9 +128,17 @@ pub struct Point {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}))]
 pub struct Quaternion {
+    /// Always 0 (a rotation about +z).
+    #[schema(example = 0.0)]
     pub x: f64,
+    /// Always 0 (a rotation about +z).
+    #[schema(example = 0.0)]
     pub y: f64,
+    /// sin(yaw / 2).
+    #[schema(example = 0.0)]
     pub z: f64,
+    /// cos(yaw / 2).
+    #[schema(example = 1.0)]
     pub w: f64,
 }
 
@@ -168,6 +191,7 @@ pub struct NavPath {
     /// The start pose itself, a pose per move (cell centre, heading), and the goal pose (the
     /// goal's position, its yaw when given, otherwise the last heading). Empty when no path
     /// was found.
+    #[schema(example = json!([{"header": {"stamp": {"sec": 1765670400, "nanosec": 0}, "frame_id": "map"}, "pose": {"position": {"x": 2.5, "y": 2.5, "z": 0.0}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}}]))]
     pub poses: Vec<PoseStamped>,
 }
 
@@ -178,8 +202,10 @@ pub struct MapMetaData {
     /// Metres per cell.
     #[schema(example = 0.05)]
     pub resolution: f32,
+    /// Cells along x.
     #[schema(example = 200)]
     pub width: u32,
+    /// Cells along y.
     #[schema(example = 120)]
     pub height: u32,
     /// The pose of cell (0, 0)'s lower-left corner.
@@ -258,13 +284,19 @@ pub fn nav_msgs(opts: &RosOptions, inp: &NavInput<'_>) -> NavMsgsOut {
         stamp: opts.stamp.unwrap_or_else(Time::now),
         frame_id: opts.frame_id.clone().unwrap_or_else(|| "map".to_string()),
     };
-    let poses = path_poses(inp.geo, inp.start, inp.goal, inp.states, opts.turns_in_place)
-        .into_iter()
-        .map(|pose| PoseStamped {
-            header: header.clone(),
-            pose,
-        })
-        .collect();
+    let poses = path_poses(
+        inp.geo,
+        inp.start,
+        inp.goal,
+        inp.states,
+        opts.turns_in_place,
+    )
+    .into_iter()
+    .map(|pose| PoseStamped {
+        header: header.clone(),
+        pose,
+    })
+    .collect();
     let costmap = inp.costs.map(|costs| {
         let blocked = inp.grid.blocked();
         let data = costs
@@ -293,10 +325,7 @@ pub fn nav_msgs(opts: &RosOptions, inp: &NavInput<'_>) -> NavMsgsOut {
         }
     });
     NavMsgsOut {
-        path: NavPath {
-            header,
-            poses,
-        },
+        path: NavPath { header, poses },
         costmap,
     }
 }

@@ -1,0 +1,271 @@
+//! `/v1/maps`: the map store over HTTP. `PUT /v1/maps/{name}` takes a map_server YAML and its
+//! PGM/PNG image (multipart, authorised); scenes then say `"map": {"name": …}`.
+
+use std::sync::Arc;
+
+use axum::Json;
+use axum::extract::{Multipart, Path, State};
+use axum::http::StatusCode;
+use serde::Serialize;
+use utoipa::ToSchema;
+use utoipa_axum::{router::OpenApiRouter, routes};
+
+use super::AppState;
+use super::auth::{Admin, AuthProblems};
+use super::error::{ApiError, Problem};
+use crate::mapio::{MAX_YAML_BYTES, MapIoError};
+use crate::maps::{MapInfo, MapStore, MapStoreError};
+use crate::planner::PlanRequest;
+use crate::scene::MapSpec;
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(list_maps))
+        .routes(routes!(get_map, put_map, delete_map))
+        .routes(routes!(get_grid))
+}
+
+/// The stored maps.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct MapList {
+    /// Every readable map, by name.
+    #[schema(example = json!([]))]
+    pub maps: Vec<MapInfo>,
+}
+
+/// A map upload: map_server's two files as multipart/form-data parts.
+#[derive(serde::Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)] // only its OpenAPI description is used
+pub struct MapUpload {
+    /// The map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh,
+    /// mode). Its `image` key is replaced by the stored image's name.
+    #[schema(
+        example = "image: lobby.pgm\nresolution: 0.05\norigin: [-10.0, -10.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"
+    )]
+    yaml: String,
+    /// The PGM or PNG image.
+    #[schema(value_type = String, format = Binary, example = "P5 …")]
+    image: Vec<u8>,
+}
+
+/// Errors of the store as API problems; `context` names the part a field belongs to.
+fn problem(e: MapStoreError, context: &str) -> ApiError {
+    match e {
+        MapStoreError::BadName(_) => ApiError::invalid(format!("{context}name"), e.to_string()),
+        MapStoreError::NotFound(_) => ApiError::not_found(e.to_string()),
+        MapStoreError::Map(MapIoError::Meta { field, message }) => {
+            ApiError::invalid(format!("yaml.{field}"), message)
+        }
+        MapStoreError::Map(MapIoError::Image(m)) => ApiError::invalid("image", m),
+        MapStoreError::Format => ApiError::invalid("image", e.to_string()),
+        MapStoreError::Map(e @ MapIoError::Read { .. }) => {
+            ApiError::internal("cannot read a stored map", e)
+        }
+        MapStoreError::Io(err) => ApiError::internal("map store I/O", err),
+    }
+}
+
+/// Runs store work (file reads, image decoding) off the async runtime.
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    tokio::task::spawn_blocking(f)
+        .await
+        .map_err(|e| ApiError::internal("map store task failed", e))?
+}
+
+/// Puts the stored map a plan request names into it (404 when there is none).
+pub async fn resolve(store: &Arc<MapStore>, mut req: PlanRequest) -> Result<PlanRequest, ApiError> {
+    let Some(name) = req.map_name.take() else {
+        return Ok(req);
+    };
+    let store = store.clone();
+    let map: Arc<MapSpec> = blocking(move || {
+        store
+            .get(&name)
+            .map(|(m, _)| m)
+            .map_err(|e| problem(e, "map."))
+    })
+    .await?;
+    // one copy per plan (a memcpy of the cells); the planner reads the request's own map
+    req.scene.map = (*map).clone();
+    Ok(req)
+}
+
+/// List maps.
+#[utoipa::path(
+    get,
+    path = "/v1/maps",
+    tag = "maps",
+    responses((status = 200, description = "The stored maps", body = MapList))
+)]
+async fn list_maps(State(st): State<AppState>) -> Result<Json<MapList>, ApiError> {
+    let store = st.maps.clone();
+    let maps = blocking(move || Ok(store.list())).await?;
+    Ok(Json(MapList {
+        maps: maps.iter().map(|m| (**m).clone()).collect(),
+    }))
+}
+
+/// Get a map's metadata.
+#[utoipa::path(
+    get,
+    path = "/v1/maps/{name}",
+    tag = "maps",
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    responses(
+        (status = 200, description = "The map's metadata and cell counts", body = MapInfo),
+        (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Not a valid map name", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_map(
+    State(st): State<AppState>,
+    Path(name): Path<String>,
+) -> Result<Json<MapInfo>, ApiError> {
+    let store = st.maps.clone();
+    let info = blocking(move || store.get(&name).map_err(|e| problem(e, ""))).await?;
+    Ok(Json((*info.1).clone()))
+}
+
+/// Get a map's occupancy grid.
+///
+/// The map as a scene's `map` object (width, height, resolution, origin, data from the bottom
+/// row), as decoded from its image.
+#[utoipa::path(
+    get,
+    path = "/v1/maps/{name}/grid",
+    tag = "maps",
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    responses(
+        (status = 200, description = "The occupancy grid", body = MapSpec),
+        (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Not a valid map name", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_grid(
+    State(st): State<AppState>,
+    Path(name): Path<String>,
+) -> Result<Json<MapSpec>, ApiError> {
+    let store = st.maps.clone();
+    let (map, _) = blocking(move || store.get(&name).map_err(|e| problem(e, ""))).await?;
+    Ok(Json((*map).clone()))
+}
+
+/// Reads the two parts of an upload.
+async fn upload(mut form: Multipart) -> Result<(String, Vec<u8>), ApiError> {
+    let (mut yaml, mut image) = (None, None);
+    while let Some(field) = form
+        .next_field()
+        .await
+        .map_err(|e| ApiError::bad_json(format!("malformed multipart body: {e}")))?
+    {
+        let name = field.name().unwrap_or_default().to_string();
+        let bytes = field
+            .bytes()
+            .await
+            .map_err(|e| ApiError::bad_json(format!("malformed multipart body: {e}")))?;
+        let slot = match name.as_str() {
+            "yaml" => &mut yaml,
+            "image" => &mut image,
+            other => {
+                return Err(ApiError::invalid(
+                    other,
+                    "unknown part: an upload has the parts `yaml` and `image`",
+                ));
+            }
+        };
+        if slot.replace(bytes).is_some() {
+            return Err(ApiError::invalid(name, "given twice"));
+        }
+    }
+    let yaml = yaml.ok_or_else(|| ApiError::invalid("yaml", "missing part"))?;
+    let image = image.ok_or_else(|| ApiError::invalid("image", "missing part"))?;
+    if yaml.len() > MAX_YAML_BYTES {
+        return Err(ApiError::invalid(
+            "yaml",
+            format!("is {} bytes; at most {MAX_YAML_BYTES}", yaml.len()),
+        ));
+    }
+    let yaml =
+        String::from_utf8(yaml.to_vec()).map_err(|_| ApiError::invalid("yaml", "is not UTF-8"))?;
+    Ok((yaml, image.to_vec()))
+}
+
+/// Store a map.
+///
+/// Creates or replaces the map `name` from a map_server YAML and its PGM or PNG image, read the
+/// way Nav2's map_server reads them. Both are checked (the image decoded) before anything is
+/// written, so a bad upload changes nothing. Every server sharing the maps directory plans on
+/// the new map from its next request. Authorised.
+#[utoipa::path(
+    put,
+    path = "/v1/maps/{name}",
+    tag = "maps",
+    params(("name" = String, Path, description = "Map name: 1 to 64 of A-Z a-z 0-9 . _ -", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    request_body(content = MapUpload, content_type = "multipart/form-data"),
+    security((), ("bearer" = [])),
+    responses(
+        (status = 200, description = "The map was replaced", body = MapInfo),
+        (status = 201, description = "The map was created", body = MapInfo),
+        (status = 400, description = "Malformed multipart body", body = Problem, content_type = "application/problem+json"),
+        AuthProblems,
+        (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Body is not multipart/form-data", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid name, YAML or image; `field` names the offender", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn put_map(
+    State(st): State<AppState>,
+    _: Admin,
+    Path(name): Path<String>,
+    form: Result<Multipart, axum::extract::multipart::MultipartRejection>,
+) -> Result<(StatusCode, Json<MapInfo>), ApiError> {
+    crate::maps::check_name(&name).map_err(|e| problem(e, ""))?;
+    let form = form.map_err(|e| {
+        ApiError::new(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported-media-type",
+            "Unsupported media type",
+            format!("{e}: send multipart/form-data with the parts `yaml` and `image`"),
+        )
+    })?;
+    let (yaml, image) = upload(form).await?;
+    let store = st.maps.clone();
+    let (info, replaced) =
+        blocking(move || store.put(&name, &yaml, &image).map_err(|e| problem(e, ""))).await?;
+    tracing::info!(map = %info.name, width = info.width, height = info.height, replaced, "map stored");
+    let status = if replaced {
+        StatusCode::OK
+    } else {
+        StatusCode::CREATED
+    };
+    Ok((status, Json((*info).clone())))
+}
+
+/// Delete a map.
+///
+/// Plans that name it are a 404 from then on. Authorised.
+#[utoipa::path(
+    delete,
+    path = "/v1/maps/{name}",
+    tag = "maps",
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    security((), ("bearer" = [])),
+    responses(
+        (status = 204, description = "Deleted"),
+        AuthProblems,
+        (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Not a valid map name", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn delete_map(
+    State(st): State<AppState>,
+    _: Admin,
+    Path(name): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    let store = st.maps.clone();
+    blocking(move || store.delete(&name).map_err(|e| problem(e, ""))).await?;
+    Ok(StatusCode::NO_CONTENT)
+}

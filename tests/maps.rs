@@ -1,0 +1,677 @@
+//! ROS maps in and out: the map_server loader against map_io's rules, the map store (also two
+//! stores on one directory), `PUT/GET/DELETE /v1/maps`, scenes naming a stored map, the
+//! `nav_msgs` output, and `hplsv plan --map`.
+
+mod common;
+
+use axum::http::StatusCode;
+use hplsv::http::HttpConfig;
+use hplsv::mapio::{MapIoError, MapMeta};
+use hplsv::maps::MapStore;
+use hplsv::model::{ModelRegistry, Runtime};
+use hplsv::planner::Limits;
+use serde_json::{Value, json};
+
+const YAML: &str = "image: m.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+/// A binary PGM of `w`×`h` grey levels, top row first.
+fn pgm(w: usize, h: usize, px: &[u8]) -> Vec<u8> {
+    assert_eq!(px.len(), w * h);
+    let mut b = format!("P5\n# test\n{w} {h}\n255\n").into_bytes();
+    b.extend_from_slice(px);
+    b
+}
+
+/// An 8-bit PNG of the given colour type, top row first.
+fn png(w: u32, h: u32, color: png::ColorType, px: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(color);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header().unwrap().write_image_data(px).unwrap();
+    out
+}
+
+fn meta(yaml: &str) -> MapMeta {
+    MapMeta::parse(yaml).unwrap()
+}
+
+#[test]
+fn trinary_thresholds_and_the_bottom_row_first_flip() {
+    // map_saver's levels: 254 free, 0 occupied, 205 unknown; occ = 1 - shade
+    let img = pgm(3, 2, &[254, 0, 205, 0, 254, 254]);
+    let m = meta(YAML).decode(&img, 100).unwrap();
+    assert_eq!((m.width, m.height, m.resolution), (3, 2, 0.5));
+    assert_eq!((m.origin.x, m.origin.y, m.origin.yaw), (-1.0, 2.0, None));
+    // the image's top row is the map's top (second) row
+    assert_eq!(m.data.unwrap(), vec![100, 0, 0, 0, 100, -1]);
+}
+
+#[test]
+fn each_mode_and_negate_reads_pixels_as_map_io_does() {
+    // shade s = v/255; occ = 1 - s (negate 0) or s (negate 1)
+    let levels = [0u8, 51, 128, 204, 255];
+    // (yaml changes, expected per level)
+    let cases: &[(&str, [i8; 5])] = &[
+        // trinary: occ 1, .8, .498, .2, 0 → occupied, occupied, unknown, unknown (.2 ≥ .196), free
+        ("", [100, 100, -1, -1, 0]),
+        // negate: occ 0, .2, .502, .8, 1
+        ("negate: 1", [0, -1, -1, 100, 100]),
+        // scale: between the thresholds scaled to 0..100 (rint), outside as trinary
+        (
+            "mode: scale",
+            [
+                100,
+                100,
+                ((1.0 - 128.0 / 255.0 - 0.196) / (0.65 - 0.196) * 100.0_f64).round_ties_even()
+                    as i8,
+                ((1.0 - 204.0 / 255.0 - 0.196) / (0.65 - 0.196) * 100.0_f64).round_ties_even()
+                    as i8,
+                0,
+            ],
+        ),
+        // raw: the value itself when 0..100, else unknown
+        ("mode: raw", [0, 51, -1, -1, -1]),
+    ];
+    for (change, want) in cases {
+        let yaml = if change.is_empty() {
+            YAML.to_string()
+        } else {
+            let key = change.split(':').next().unwrap();
+            let kept: String = YAML
+                .lines()
+                .filter(|l| !l.starts_with(key))
+                .map(|l| format!("{l}\n"))
+                .collect();
+            format!("{kept}{change}\n")
+        };
+        let m = meta(&yaml).decode(&pgm(5, 1, &levels), 100).unwrap();
+        assert_eq!(&m.data.unwrap()[..], &want[..], "{change:?}");
+    }
+}
+
+#[test]
+fn png_grey_colour_and_alpha_follow_map_io() {
+    // colour: the channels' mean is the shade
+    let rgb = png(2, 1, png::ColorType::Rgb, &[255, 255, 255, 0, 0, 30]);
+    let m = meta(YAML).decode(&rgb, 100).unwrap();
+    assert_eq!(m.data.unwrap(), vec![0, 100]);
+    // trinary averages alpha in: a transparent white pixel is shade 0.75, occ 0.25 → unknown
+    let ga = png(2, 1, png::ColorType::GrayscaleAlpha, &[255, 0, 255, 255]);
+    assert_eq!(
+        meta(YAML).decode(&ga, 100).unwrap().data.unwrap(),
+        vec![-1, 0]
+    );
+    // scale: any transparency is unknown
+    let scale = format!("{YAML}mode: scale\n");
+    let ga = png(2, 1, png::ColorType::GrayscaleAlpha, &[255, 254, 255, 255]);
+    assert_eq!(
+        meta(&scale).decode(&ga, 100).unwrap().data.unwrap(),
+        vec![-1, 0]
+    );
+}
+
+#[test]
+fn bad_metadata_names_the_key() {
+    let cases: &[(&str, &str)] = &[
+        (
+            "resolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n",
+            "yaml",
+        ),
+        (&format!("{YAML}frobnicate: 1\n"), "yaml"),
+        (
+            &YAML.replace("[-1.0, 2.0, 0.0]", "[-1.0, 2.0, 0.3]"),
+            "origin[2]",
+        ),
+        (&YAML.replace("[-1.0, 2.0, 0.0]", "[-1.0, 2.0]"), "origin"),
+        (
+            &YAML.replace("free_thresh: 0.196", "free_thresh: 0.9"),
+            "free_thresh",
+        ),
+        (
+            &YAML.replace("occupied_thresh: 0.65", "occupied_thresh: 1.5"),
+            "occupied_thresh",
+        ),
+        (
+            &YAML.replace("resolution: 0.5", "resolution: 0"),
+            "resolution",
+        ),
+        (&YAML.replace("negate: 0", "negate: 2"), "negate"),
+        (&YAML.replace("image: m.pgm", "image: ''"), "image"),
+        ("image: [", "yaml"),
+    ];
+    for (yaml, field) in cases {
+        match MapMeta::parse(yaml) {
+            Err(MapIoError::Meta { field: f, message }) => {
+                assert_eq!(&f, field, "{yaml:?}: {message}");
+                assert!(!message.is_empty());
+            }
+            other => panic!("{yaml:?}: {other:?}"),
+        }
+    }
+    // negate as a boolean, and mode omitted, are map_server's too
+    let m = meta(&YAML.replace("negate: 0", "negate: true"));
+    assert!(m.negate);
+}
+
+#[test]
+fn bad_images_are_refused_before_any_allocation_of_their_size() {
+    let m = meta(YAML);
+    assert!(matches!(
+        m.decode(b"not an image", 100),
+        Err(MapIoError::Image(_))
+    ));
+    // a header claiming 100000×100000 is refused by its dimensions
+    let huge = b"P5\n100000 100000\n255\n".to_vec();
+    let err = m.decode(&huge, 4_000_000).unwrap_err().to_string();
+    assert!(err.contains("at most"), "{err}");
+    // truncated pixel data
+    let mut short = pgm(4, 4, &[0; 16]);
+    short.truncate(short.len() - 5);
+    assert!(matches!(m.decode(&short, 100), Err(MapIoError::Image(_))));
+}
+
+#[test]
+fn two_stores_on_one_directory_see_each_others_writes() {
+    let dir = common::temp_dir("maps-shared");
+    let a = MapStore::open(&dir, 1 << 20).unwrap();
+    let b = MapStore::open(&dir, 1 << 20).unwrap();
+    assert!(b.get("lobby").is_err());
+    let (info, replaced) = a.put("lobby", YAML, &pgm(2, 1, &[254, 0])).unwrap();
+    assert!(!replaced);
+    assert_eq!(
+        (info.width, info.cells.free, info.cells.occupied),
+        (2, 1, 1)
+    );
+    let (map, _) = b.get("lobby").unwrap();
+    assert_eq!(map.data.as_deref(), Some(&[0i8, 100][..]));
+    // a replacement by one is read by the other (its YAML changed on disk)
+    let (_, replaced) = a.put("lobby", YAML, &pgm(3, 1, &[0, 0, 254])).unwrap();
+    assert!(replaced);
+    let (map, _) = b.get("lobby").unwrap();
+    assert_eq!(map.data.as_deref(), Some(&[100i8, 100, 0][..]));
+    // the old image is gone: one YAML, one image
+    let files = std::fs::read_dir(&dir).unwrap().count();
+    assert_eq!(files, 2);
+    assert_eq!(b.list().len(), 1);
+    a.delete("lobby").unwrap();
+    assert!(b.get("lobby").is_err());
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    // names never leave the directory
+    for bad in ["", "../x", ".hidden", "a/b", "a..b", &"x".repeat(65)] {
+        assert!(a.put(bad, YAML, &pgm(1, 1, &[0])).is_err(), "{bad:?}");
+    }
+}
+
+// ---- HTTP ----
+
+fn app(dir: &std::path::Path, token: Option<&str>) -> axum::Router {
+    let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
+    let config = HttpConfig {
+        maps_dir: Some(dir.to_path_buf()),
+        admin_token: token.map(str::to_string),
+        ..HttpConfig::default()
+    };
+    common::local_app(common::state_with(reg, Limits::default(), config))
+}
+
+/// A multipart body with the given parts (name, file name, bytes).
+fn multipart(parts: &[(&str, &[u8])]) -> (String, Vec<u8>) {
+    let boundary = "hplsv-test-boundary";
+    let mut body = Vec::new();
+    for (name, bytes) in parts {
+        body.extend_from_slice(
+            format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}\"\r\nContent-Type: application/octet-stream\r\n\r\n").as_bytes(),
+        );
+        body.extend_from_slice(bytes);
+        body.extend_from_slice(b"\r\n");
+    }
+    body.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
+    (format!("multipart/form-data; boundary={boundary}"), body)
+}
+
+async fn put(
+    app: &axum::Router,
+    name: &str,
+    parts: &[(&str, &[u8])],
+    bearer: Option<&str>,
+) -> (StatusCode, Value) {
+    use http_body_util::BodyExt;
+    use tower::ServiceExt;
+    let (ct, body) = multipart(parts);
+    let mut req = axum::http::Request::put(format!("/v1/maps/{name}")).header("content-type", ct);
+    if let Some(t) = bearer {
+        req = req.header("authorization", format!("Bearer {t}"));
+    }
+    let res = app
+        .clone()
+        .oneshot(req.body(axum::body::Body::from(body)).unwrap())
+        .await
+        .unwrap();
+    let status = res.status();
+    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    (
+        status,
+        serde_json::from_slice(&bytes).unwrap_or(Value::Null),
+    )
+}
+
+async fn get(
+    app: &axum::Router,
+    method: &str,
+    uri: &str,
+    body: Option<&Value>,
+) -> (StatusCode, Value) {
+    let (s, _, b) = common::send(app, method, uri, body, None).await;
+    (s, serde_json::from_slice(&b).unwrap_or(Value::Null))
+}
+
+/// A 12×12 room at 0.5 m: walls round the edge, a wall across the middle with a gap.
+fn room() -> Vec<u8> {
+    let (w, h) = (12, 12);
+    let mut px = vec![254u8; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            if x == 0 || y == 0 || x == w - 1 || y == h - 1 || (x == 6 && y > 3) {
+                px[y * w + x] = 0;
+            }
+        }
+    }
+    pgm(w, h, &px)
+}
+
+fn scene_on(map: Value) -> Value {
+    json!({
+        "map": map,
+        "start": {"x": 0.25, "y": 3.25, "yaw": 0.0},
+        "goal": {"x": 3.75, "y": 3.25},
+        "planner": "astar",
+    })
+}
+
+#[tokio::test]
+async fn a_stored_map_plans_like_the_same_grid_sent_inline() {
+    let dir = common::temp_dir("maps-http");
+    let app = app(&dir, None);
+    let (s, info) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{info}");
+    assert_eq!(
+        (info["width"].as_u64(), info["height"].as_u64()),
+        (Some(12), Some(12))
+    );
+    assert_eq!(info["meta"]["origin"], json!([-1.0, 2.0, 0.0]));
+
+    let (s, list) = get(&app, "GET", "/v1/maps", None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(list["maps"].as_array().unwrap().len(), 1);
+    let (s, grid) = get(&app, "GET", "/v1/maps/room/grid", None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(grid["data"].as_array().unwrap().len(), 144);
+
+    let (s, named) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "room"}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK, "{named}");
+    let (s, inline) = get(&app, "POST", "/v1/plan", Some(&scene_on(grid))).await;
+    assert_eq!(s, StatusCode::OK, "{inline}");
+    assert_eq!(named["found"], true);
+    assert_eq!(named["path"], inline["path"]);
+    // the wall across the middle is in the way: the path goes round through the gap
+    assert!(
+        named["length_m"].as_f64().unwrap() > 3.6,
+        "{}",
+        named["length_m"]
+    );
+
+    // a bad upload changes nothing: the map still plans the same
+    let (s, p) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", b"junk")],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(p["field"], "image");
+    let bad_yaml = YAML.replace("[-1.0, 2.0, 0.0]", "[-1.0, 2.0, 1.0]");
+    let (s, p) = put(
+        &app,
+        "room",
+        &[("yaml", bad_yaml.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(p["field"], "yaml.origin[2]");
+    let (s, p) = put(&app, "room", &[("yaml", YAML.as_bytes())], None).await;
+    assert_eq!(
+        (s, p["field"].as_str()),
+        (StatusCode::UNPROCESSABLE_ENTITY, Some("image"))
+    );
+    let (s, p) = put(
+        &app,
+        "room",
+        &[
+            ("yaml", YAML.as_bytes()),
+            ("image", &room()),
+            ("extra", b"x"),
+        ],
+        None,
+    )
+    .await;
+    assert_eq!(
+        (s, p["field"].as_str()),
+        (StatusCode::UNPROCESSABLE_ENTITY, Some("extra"))
+    );
+    let (s, again) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "room"}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(again["path"], named["path"]);
+
+    // a replacement is a 200
+    let (s, _) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK);
+
+    // unknown and invalid names; a map that is both a name and a grid
+    let (s, p) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "nope"}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::NOT_FOUND, "{p}");
+    let (s, p) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "../etc"}))),
+    )
+    .await;
+    assert_eq!(
+        (s, p["field"].as_str()),
+        (StatusCode::UNPROCESSABLE_ENTITY, Some("map.name"))
+    );
+    let (s, _) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "room", "width": 3}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    let (s, _) = get(&app, "GET", "/v1/maps/nope", None).await;
+    assert_eq!(s, StatusCode::NOT_FOUND);
+
+    // not multipart: 415
+    let (s, _, _) = common::send(&app, "PUT", "/v1/maps/room", Some(&json!({})), None).await;
+    assert_eq!(s, StatusCode::UNSUPPORTED_MEDIA_TYPE);
+
+    let (s, _) = get(&app, "DELETE", "/v1/maps/room", None).await;
+    assert_eq!(s, StatusCode::NO_CONTENT);
+    let (s, _) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "room"}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::NOT_FOUND);
+}
+
+#[tokio::test]
+async fn map_writes_are_authorised() {
+    let dir = common::temp_dir("maps-auth");
+    let token = "a-long-random-admin-token";
+    let app = app(&dir, Some(token));
+    let parts: &[(&str, &[u8])] = &[("yaml", YAML.as_bytes()), ("image", &room())];
+    let (s, _) = put(&app, "room", parts, None).await;
+    assert_eq!(s, StatusCode::UNAUTHORIZED);
+    let (s, _) = put(&app, "room", parts, Some("wrong-token-wrong-token")).await;
+    assert_eq!(s, StatusCode::UNAUTHORIZED);
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    let (s, _) = put(&app, "room", parts, Some(token)).await;
+    assert_eq!(s, StatusCode::CREATED);
+    let (s, _) = get(&app, "DELETE", "/v1/maps/room", None).await;
+    assert_eq!(s, StatusCode::UNAUTHORIZED);
+}
+
+#[tokio::test]
+async fn nav_msgs_output_is_what_a_ros_node_publishes() {
+    let dir = common::temp_dir("maps-nav");
+    let app = app(&dir, None);
+    let (s, _) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let mut req = scene_on(json!({"name": "room"}));
+    req["start"] = json!({"x": 0.1, "y": 3.3, "yaw": 0.3});
+    req["goal"] = json!({"x": 3.7, "y": 3.2, "yaw": 1.0});
+    req["output"] = json!("nav_msgs");
+    req["include_cost_map"] = json!(true);
+    req["ros"] = json!({"frame_id": "world", "stamp": {"sec": 12, "nanosec": 34}});
+    let (s, r) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    let path = &r["nav_msgs"]["path"];
+    assert_eq!(
+        path["header"],
+        json!({"stamp": {"sec": 12, "nanosec": 34}, "frame_id": "world"})
+    );
+    let poses = path["poses"].as_array().unwrap();
+    assert!(poses.len() >= 3);
+    let yaw = |p: &Value| {
+        let q = &p["pose"]["orientation"];
+        assert_eq!((q["x"].as_f64(), q["y"].as_f64()), (Some(0.0), Some(0.0)));
+        let (z, w) = (q["z"].as_f64().unwrap(), q["w"].as_f64().unwrap());
+        assert!((z * z + w * w - 1.0).abs() < 1e-12);
+        2.0 * z.atan2(w)
+    };
+    // first pose: the start pose itself; last: the goal, in its yaw
+    let first = &poses[0]["pose"]["position"];
+    assert_eq!(
+        (first["x"].as_f64(), first["y"].as_f64()),
+        (Some(0.1), Some(3.3))
+    );
+    assert!((yaw(&poses[0]) - 0.3).abs() < 1e-12);
+    let last = poses.last().unwrap();
+    assert_eq!(
+        (
+            last["pose"]["position"]["x"].as_f64(),
+            last["pose"]["position"]["y"].as_f64()
+        ),
+        (Some(3.7), Some(3.2))
+    );
+    assert!((yaw(last) - 1.0).abs() < 1e-12);
+    // without turns in place, no two consecutive inner poses share a position
+    for w in poses[1..poses.len() - 1].windows(2) {
+        assert_ne!(w[0]["pose"]["position"], w[1]["pose"]["position"]);
+    }
+    for p in poses {
+        assert_eq!(p["header"], path["header"]);
+    }
+    // with them, one pose per lattice state, the first and last replaced by start and goal
+    req["ros"]["turns_in_place"] = json!(true);
+    let (_, r2) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    let n = r2["nav_msgs"]["path"]["poses"].as_array().unwrap().len();
+    assert_eq!(n, r2["path"].as_array().unwrap().len());
+    assert!(n >= poses.len());
+
+    // the grid: Nav2 values, walls lethal, everything else free (astar prices nothing)
+    let grid = &r["nav_msgs"]["costmap"];
+    assert_eq!(grid["info"]["width"], 12);
+    assert_eq!(grid["info"]["resolution"], 0.5);
+    assert_eq!(
+        grid["info"]["origin"]["position"],
+        json!({"x": -1.0, "y": 2.0, "z": 0.0})
+    );
+    let data: Vec<u64> = grid["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(data.len(), 144);
+    assert_eq!(data[0], 254, "a corner is wall");
+    assert_eq!(data[12 + 1], 0, "inside is free");
+    assert_eq!(data.iter().filter(|&&v| v == 254).count(), 44 + 7);
+    // the float map now says where it is
+    assert_eq!(r["cost_map"]["resolution"], 0.5);
+    assert_eq!(r["cost_map"]["origin"], json!({"x": -1.0, "y": 2.0}));
+
+    // bad frame ids are refused by field
+    req["ros"] = json!({"frame_id": "has space"});
+    let (s, p) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    assert_eq!(
+        (s, p["field"].as_str()),
+        (StatusCode::UNPROCESSABLE_ENTITY, Some("ros.frame_id"))
+    );
+    req["ros"] = json!({"frame": "map"});
+    let (s, _) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+}
+
+#[tokio::test]
+async fn social_costs_stay_below_lethal_and_unknown_is_255() {
+    let dir = common::temp_dir("maps-social");
+    let app = app(&dir, None);
+    let mut req = common::demo_json();
+    req["planner"] = json!("oracle");
+    req["output"] = json!("nav_msgs");
+    req["include_cost_map"] = json!(true);
+    // an unknown cell in the corner, away from everything
+    let (w, h) = (
+        req["map"]["width"].as_u64().unwrap() as usize,
+        req["map"]["height"].as_u64().unwrap() as usize,
+    );
+    let mut data = vec![0i64; w * h];
+    data[w * h - 1] = -1;
+    req["map"]["data"] = json!(data);
+    let (s, r) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    assert_eq!(s, StatusCode::OK, "{r}");
+    let grid: Vec<u64> = r["nav_msgs"]["costmap"]["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    let floats: Vec<f64> = r["cost_map"]["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(grid[w * h - 1], 255);
+    let social = grid.iter().filter(|&&v| (1..=252).contains(&v)).count();
+    assert!(social > 0, "the oracle's queue zone is priced");
+    assert!(
+        grid.iter().all(|&v| v <= 252 || v >= 254),
+        "253 is never used"
+    );
+    for (k, (&g, &c)) in grid.iter().zip(&floats).enumerate() {
+        if g <= 252 {
+            assert_eq!(g, (c * 252.0).round() as u64, "cell {k}");
+        }
+    }
+    // people are lethal
+    assert!(grid.iter().filter(|&&v| v == 254).count() >= req["people"].as_array().unwrap().len());
+}
+
+#[test]
+fn origin_may_be_map_servers_array() {
+    let mut v = common::demo_json();
+    v["map"]["origin"] = json!([-2.0, -1.0, 0.0]);
+    let req: hplsv::planner::PlanRequest = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(
+        (req.scene.map.origin.x, req.scene.map.origin.y),
+        (-2.0, -1.0)
+    );
+    v["map"]["origin"] = json!([-2.0, -1.0]);
+    assert!(serde_json::from_value::<hplsv::planner::PlanRequest>(v.clone()).is_ok());
+    for bad in [
+        json!([1.0]),
+        json!([1.0, 2.0, 0.0, 4.0]),
+        json!({"x": 1.0, "y": 2.0, "z": 0.0}),
+    ] {
+        v["map"]["origin"] = bad.clone();
+        assert!(
+            serde_json::from_value::<hplsv::planner::PlanRequest>(v.clone()).is_err(),
+            "{bad}"
+        );
+    }
+}
+
+#[test]
+fn cli_plans_on_a_map_server_map() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_hplsv"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, out, err) = run(&[
+        "plan",
+        "--map",
+        "examples/maps/room.yaml",
+        "examples/maps/room-scene.json",
+        "--planner",
+        "oracle",
+        "--nav-msgs",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let r: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(r["found"], true);
+    assert_eq!(r["violations"], 0);
+    assert_eq!(r["nav_msgs"]["path"]["header"]["frame_id"], "map");
+    let (code, _, err) = run(&[
+        "plan",
+        "--map",
+        "examples/maps/room.yaml",
+        "examples/demo-30x30.json",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("map of its own"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1);
+    let (code, _, err) = run(&[
+        "plan",
+        "--map",
+        "examples/maps/nope.yaml",
+        "examples/maps/room-scene.json",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("cannot read"), "{err}");
+}

@@ -5,6 +5,7 @@
 mod adam;
 mod kernels;
 mod onnx;
+mod onnx_proto;
 
 pub use adam::Adam;
 pub use onnx::{INPUT_NAME, OUTPUT_NAME, min_ensemble_onnx};

@@ -1,13 +1,12 @@
 //! ONNX export of the networks (opset 17): Gemm/Relu per layer, weights as initializers, and a
 //! `Min` node over the members of an ensemble.
 
-use onnx_protobuf::{
-    GraphProto, Message, ModelProto, NodeProto, OperatorSetIdProto, TensorProto, TensorShapeProto,
-    TypeProto, ValueInfoProto,
-    attribute_proto::AttributeType,
-    tensor_proto::DataType,
-    tensor_shape_proto::{Dimension, dimension},
-    type_proto,
+use prost::Message;
+
+use super::onnx_proto::{
+    ATTRIBUTE_INT, AttributeProto, Dimension, DimensionValue, FLOAT, GraphProto, ModelProto,
+    NodeProto, OperatorSetIdProto, TensorProto, TensorShapeProto, TypeProto, TypeProtoTensor,
+    ValueInfoProto,
 };
 
 use super::Mlp;
@@ -55,13 +54,11 @@ impl Mlp {
                 output: vec![out.clone()],
                 ..Default::default()
             };
-            let mut trans_b = onnx_protobuf::AttributeProto {
+            gemm.attribute.push(AttributeProto {
                 name: "transB".into(),
                 i: 1,
-                ..Default::default()
-            };
-            trans_b.type_ = AttributeType::INT.into();
-            gemm.attribute.push(trans_b);
+                r#type: ATTRIBUTE_INT,
+            });
             graph.node.push(gemm);
             prev = out;
             if k < last {
@@ -116,56 +113,40 @@ pub fn min_ensemble_onnx(members: &[Mlp], producer: &str) -> Vec<u8> {
     let model = ModelProto {
         ir_version: 8,
         producer_name: producer.into(),
-        graph: Some(graph).into(),
+        graph: Some(graph),
         opset_import: vec![OperatorSetIdProto {
             domain: String::new(),
             version: 17,
-            ..Default::default()
         }],
-        ..Default::default()
     };
-    model
-        .write_to_bytes()
-        .expect("an in-memory ONNX model always serialises")
+    model.encode_to_vec()
 }
 
 fn tensor(name: &str, dims: &[i64], data: Vec<f32>) -> TensorProto {
     TensorProto {
         name: name.into(),
         dims: dims.to_vec(),
-        data_type: DataType::FLOAT as i32,
+        data_type: FLOAT,
         float_data: data,
-        ..Default::default()
     }
 }
 
 fn value_info(name: &str, width: usize) -> ValueInfoProto {
-    let dims = vec![
+    let dim = vec![
         Dimension {
-            value: Some(dimension::Value::DimParam("N".into())),
-            ..Default::default()
+            value: Some(DimensionValue::DimParam("N".into())),
         },
         Dimension {
-            value: Some(dimension::Value::DimValue(width as i64)),
-            ..Default::default()
+            value: Some(DimensionValue::DimValue(width as i64)),
         },
     ];
-    let tensor_type = type_proto::Tensor {
-        elem_type: DataType::FLOAT as i32,
-        shape: Some(TensorShapeProto {
-            dim: dims,
-            ..Default::default()
-        })
-        .into(),
-        ..Default::default()
-    };
     ValueInfoProto {
         name: name.into(),
-        type_: Some(TypeProto {
-            value: Some(type_proto::Value::TensorType(tensor_type)),
-            ..Default::default()
-        })
-        .into(),
-        ..Default::default()
+        r#type: Some(TypeProto {
+            tensor_type: Some(TypeProtoTensor {
+                elem_type: FLOAT,
+                shape: Some(TensorShapeProto { dim }),
+            }),
+        }),
     }
 }

@@ -20,6 +20,9 @@ cargo build --locked --bin hplsv
 echo "== schemathesis: every operation fuzzed against the OpenAPI document, all checks"
 HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/schemathesis.sh
 
+echo "== replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)"
+HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/replicas.sh
+
 echo "== browser tests (Debian chromium + playwright-core against a real server)"
 ./scripts/setup-browser.sh
 HPLSV_BIN="$PWD/target/debug/hplsv" HPLSV_SCREENSHOTS="$PWD/target/screenshots" \

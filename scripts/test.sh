@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs every check and test of the project: formatting, lints, unit, integration and
 # end-to-end tests, a Schemathesis run against the OpenAPI document, and the page in headless
-# chromium. Installs what it needs first (ONNX Runtime and Schemathesis from PyPI, chromium from
-# Debian, playwright-core from npm).
+# chromium, the generated clients, and the replicas behind nginx. Installs what it needs first
+# (ONNX Runtime, Schemathesis and the client generator from PyPI, chromium and nginx from
+# Debian, playwright-core, Spectral and the TypeScript tools from npm).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,9 @@ cargo test --locked
 cargo build --locked --bin hplsv
 echo "== schemathesis: every operation fuzzed against the OpenAPI document, all checks"
 HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/schemathesis.sh
+
+echo "== clients: Spectral, the TypeScript and Python clients generated from the document and used"
+HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/clients.sh
 
 echo "== replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)"
 HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/replicas.sh

@@ -482,10 +482,19 @@ struct MapWire {
     width: Option<u32>,
     height: Option<u32>,
     resolution: Option<f64>,
+    // absent is the default; null is not an origin
+    #[serde(default, deserialize_with = "present")]
     origin: Option<Origin>,
     #[serde(default)]
     data: Option<Vec<i8>>,
     name: Option<String>,
+}
+
+/// A field that may be absent but, when given, is not null.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
 }
 
 impl<'de> Deserialize<'de> for MapInput {

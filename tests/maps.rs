@@ -554,9 +554,17 @@ async fn nav_msgs_output_is_what_a_ros_node_publishes() {
         (s, p["field"].as_str()),
         (StatusCode::UNPROCESSABLE_ENTITY, Some("ros.frame_id"))
     );
-    req["ros"] = json!({"frame": "map"});
-    let (s, _) = get(&app, "POST", "/v1/plan", Some(&req)).await;
-    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
+    // unknown fields, and the array a derived struct would take, are refused
+    for bad in [
+        json!({"frame": "map"}),
+        json!([null]),
+        json!(null),
+        json!(["map", null, true]),
+    ] {
+        req["ros"] = bad.clone();
+        let (s, _) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{bad}");
+    }
 }
 
 #[tokio::test]

@@ -57,6 +57,9 @@ pub struct Ready {
 }
 
 /// Liveness probe.
+///
+/// 200 while the process serves requests; it reads nothing else, so it answers even while
+/// every planning slot is busy.
 #[utoipa::path(get, path = "/healthz", tag = "health", responses((status = 200, description = "Alive", body = Health)))]
 async fn healthz() -> Json<Health> {
     Json(Health {
@@ -64,7 +67,10 @@ async fn healthz() -> Json<Health> {
     })
 }
 
-/// Readiness probe. Answers 200 whenever plans can be served; `status` says whether hplsv can.
+/// Readiness probe.
+///
+/// Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
+/// loaded and a default model set) or the service is degraded to the other planners.
 #[utoipa::path(get, path = "/readyz", tag = "health", responses((status = 200, description = "Ready or degraded", body = Ready)))]
 async fn readyz(State(st): State<AppState>) -> Json<Ready> {
     let reg = st.planner.registry();

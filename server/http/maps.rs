@@ -94,6 +94,9 @@ pub async fn resolve(store: &Arc<MapStore>, mut req: PlanRequest) -> Result<Plan
 }
 
 /// List maps.
+///
+/// Every stored map with its map_server metadata and cell counts (maps whose files are broken
+/// are left out and logged).
 #[utoipa::path(
     get,
     path = "/v1/maps",
@@ -109,6 +112,8 @@ async fn list_maps(State(st): State<AppState>) -> Result<Json<MapList>, ApiError
 }
 
 /// Get a map's metadata.
+///
+/// Its map_server metadata as stored, its size and its cells by kind.
 #[utoipa::path(
     get,
     path = "/v1/maps/{name}",

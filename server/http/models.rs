@@ -104,6 +104,9 @@ impl From<RegistryError> for ApiError {
 }
 
 /// List models.
+///
+/// Every accepted model with its card, whether it can run now and which scenarios it is the
+/// default of, and every refused card with the reason.
 #[utoipa::path(
     get,
     path = "/v1/models",
@@ -121,6 +124,9 @@ async fn list_models(State(st): State<AppState>) -> Json<ModelList> {
 }
 
 /// Get one model's card.
+///
+/// The card (features, actions, k_s, w, k_thresh, training and evaluation records) and the
+/// model's role.
 #[utoipa::path(
     get,
     path = "/v1/models/{id}",
@@ -142,6 +148,8 @@ async fn get_model(
 }
 
 /// Get the default model.
+///
+/// The first default: what hplsv plans with in a scene where no scenario is present.
 #[utoipa::path(
     get,
     path = "/v1/models/default",

@@ -25,7 +25,11 @@ impl Modify for BearerScheme {
         description = "Heuristic Planning with Learned Social Value: socially aware A* path planning. \
 Scenes are in metres and radians with ROS conventions (REP 103, nav_msgs/OccupancyGrid). \
 Errors are RFC 9457 application/problem+json.",
-        license(name = "MIT OR Apache-2.0")
+        license(name = "MIT OR Apache-2.0", identifier = "MIT OR Apache-2.0"),
+        contact(name = "hplsv developers")
+    ),
+    servers(
+        (url = "http://localhost:8080", description = "`hplsv serve` on its default address")
     ),
     tags(
         (name = "plan", description = "Path planning"),
@@ -35,7 +39,12 @@ Errors are RFC 9457 application/problem+json.",
         (name = "maps", description = "Stored ROS map_server maps"),
         (name = "health", description = "Probes"),
     ),
-    components(schemas(super::error::Problem, crate::scene::Origin)),
+    components(schemas(
+        super::error::Problem,
+        crate::scene::Origin,
+        crate::learn::eval::Row,
+        crate::learn::train::CurvePoint
+    )),
     modifiers(&BearerScheme)
 )]
 struct ApiDoc;
@@ -89,4 +98,46 @@ pub fn document_json() -> String {
         .expect("the OpenAPI document serialises");
     s.push('\n');
     s
+}
+
+/// A schema typed from a value: objects with each key's type (closed, like the
+/// `deny_unknown_fields` structs they come from), arrays of their first item's type, integers
+/// apart from other numbers, and the value itself as the example. For configs whose defaults
+/// are the documentation: the schema cannot drift from the code that fills it.
+pub fn schema_of_value(v: &serde_json::Value) -> utoipa::openapi::schema::Schema {
+    use serde_json::Value;
+    use utoipa::openapi::schema::{
+        AdditionalProperties, ArrayBuilder, ObjectBuilder, Schema, SchemaType, Type,
+    };
+    let leaf = |t: Type| {
+        Schema::Object(
+            ObjectBuilder::new()
+                .schema_type(SchemaType::Type(t))
+                .examples([v.clone()])
+                .build(),
+        )
+    };
+    match v {
+        Value::Null => Schema::Object(ObjectBuilder::new().schema_type(Type::Null).build()),
+        Value::Bool(_) => leaf(Type::Boolean),
+        Value::Number(n) if n.is_f64() => leaf(Type::Number),
+        Value::Number(_) => leaf(Type::Integer),
+        Value::String(_) => leaf(Type::String),
+        Value::Array(items) => {
+            let mut b = ArrayBuilder::new().examples([v.clone()]);
+            if let Some(first) = items.first() {
+                b = b.items(utoipa::openapi::RefOr::T(schema_of_value(first)));
+            }
+            Schema::Array(b.build())
+        }
+        Value::Object(map) => {
+            let mut b = ObjectBuilder::new()
+                .schema_type(Type::Object)
+                .additional_properties(Some(AdditionalProperties::FreeForm(false)));
+            for (k, x) in map {
+                b = b.property(k, schema_of_value(x));
+            }
+            Schema::Object(b.build())
+        }
+    }
 }

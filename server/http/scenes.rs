@@ -22,11 +22,14 @@ pub fn router() -> OpenApiRouter<AppState> {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct SceneList {
     /// Presets, in display order.
-    #[schema(example = json!([{"name": "demo", "title": "The paper's 30×30 demo", "description": "Two people queue above the goal at 1 m cells."}]))]
+    #[schema(example = json!([{"name": "demo", "title": "The paper's 30×30 demo", "description": "Two people queue above the goal at 1 m cells.", "scenario": "queue"}]))]
     pub scenes: Vec<PresetInfo>,
 }
 
 /// List example scenes.
+///
+/// The presets the page offers, each with the scenario it shows; fetch one with
+/// `GET /v1/scenes/{name}`.
 #[utoipa::path(
     get,
     path = "/v1/scenes",

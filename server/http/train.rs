@@ -49,21 +49,6 @@ pub struct TrainRequest {
     pub config: Option<serde_json::Value>,
 }
 
-/// One Server-Sent Event of `GET /v1/train/{job}/events`, as an event-stream parser yields it.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-#[schema(example = json!({"event": "progress", "data": "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"}))]
-pub struct ProgressEvent {
-    /// The event type: always `progress`.
-    #[schema(example = "progress")]
-    pub event: String,
-    /// The job as JSON: a `JobStatus` whose `curve` holds only the newest point.
-    #[schema(
-        content_media_type = "application/json",
-        example = "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"
-    )]
-    pub data: String,
-}
-
 /// The training jobs this server knows.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct JobList {
@@ -209,6 +194,8 @@ async fn start_job(
 }
 
 /// List training jobs.
+///
+/// This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
 #[utoipa::path(get, path = "/v1/train", tag = "train", responses((status = 200, description = "Jobs", body = JobList)))]
 async fn list_jobs(State(st): State<AppState>) -> Json<JobList> {
     Json(JobList {
@@ -217,6 +204,9 @@ async fn list_jobs(State(st): State<AppState>) -> Json<JobList> {
 }
 
 /// Get a job's state and progress.
+///
+/// The job's state, its progress (step, ETA, losses, learning curve) and, once it has
+/// succeeded, the model id it installed.
 #[utoipa::path(
     get,
     path = "/v1/train/{job}",
@@ -240,6 +230,8 @@ async fn get_job(
 }
 
 /// Cancel a running job.
+///
+/// The job stops at its next step and installs nothing. Authorised.
 #[utoipa::path(
     delete,
     path = "/v1/train/{job}",
@@ -271,7 +263,8 @@ async fn cancel_job(
     tag = "train",
     params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
     responses(
-        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = ProgressEvent),
+        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = String,
+            example = "event: progress\ndata: {\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}\n\n"),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
     )
 )]
@@ -306,11 +299,18 @@ async fn job_events(
     Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
 }
 
-fn config_schema() -> utoipa::openapi::Object {
-    utoipa::openapi::ObjectBuilder::new()
-        .description(Some(
-            "Overrides of the training config (the fields of models/*.toml: features (people-ego, people-ego-v2 or people-ego-v3 over HTTP; v3 by default for any scenario but the queue), scenarios, steps, ensemble, max_episode_steps, rewards, scenes, dqn, card, id, description). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.",
-        ))
-        .examples([serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})])
-        .build()
+/// The training config's schema, typed from the default config: every field, its type and its
+/// default (as the example). Fields given override the defaults; unknown fields are a 422.
+pub fn config_schema() -> utoipa::openapi::schema::Schema {
+    use utoipa::openapi::schema::Schema;
+    let default = serde_json::to_value(crate::learn::train::TrainConfig::default())
+        .expect("the default config serialises");
+    let mut schema = super::openapi::schema_of_value(&default);
+    if let Schema::Object(o) = &mut schema {
+        o.description = Some(
+            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
+        );
+        o.examples = vec![serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})];
+    }
+    schema
 }

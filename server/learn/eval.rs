@@ -312,25 +312,42 @@ pub fn queue_sets(seed: u64, per: usize) -> Vec<EvalSet> {
 }
 
 /// One row of the table: a planner on a set.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[schema(as = EvalRow, example = json!({"set": "demo 30×30", "planner": "hplsv", "cases": 40, "found_pct": 100.0, "cut_pct": 0.0, "length_vs_oracle": 1.01, "missed_vs_oracle": 0, "length_vs_astar": 1.15, "expanded_vs_oracle": 1.9, "mean_expanded": 220.0, "mean_ms": 0.4}))]
 pub struct Row {
+    /// The evaluation set.
+    #[schema(example = "demo 30×30")]
     pub set: String,
+    /// The planner.
+    #[schema(example = "hplsv")]
     pub planner: String,
+    /// Cases in the set.
+    #[schema(example = 40)]
     pub cases: usize,
     /// Share of cases with a path, %.
+    #[schema(example = 100.0)]
     pub found_pct: f64,
     /// Share of found paths that enter the zone of any of the set's layers, %.
+    #[schema(example = 0.0)]
     pub cut_pct: f64,
     /// Mean path length over the oracle's, on cases both found.
+    #[schema(example = 1.01)]
     pub length_vs_oracle: f64,
     /// Cases where the oracle found a path and this planner did not.
+    #[schema(example = 0)]
     pub missed_vs_oracle: usize,
     /// Mean path length over plain A*'s, on cases both found.
+    #[schema(example = 1.15)]
     pub length_vs_astar: f64,
     /// Mean expansions over the oracle's, on cases both found: whether the social heuristic
     /// narrows the search as much as the exact cost does.
+    #[schema(example = 1.9)]
     pub expanded_vs_oracle: f64,
+    /// Mean states expanded per case.
+    #[schema(example = 220.0)]
     pub mean_expanded: f64,
+    /// Mean planning time per case, ms.
+    #[schema(example = 0.4)]
     pub mean_ms: f64,
 }
 

@@ -348,7 +348,7 @@ impl TrainCaps {
 
 /// Live progress of a run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"step": 5000, "total_steps": 100000, "episodes": 80, "epsilon": 0.9, "mean_return": 3.2, "social_penalty": 0.4, "loss": 0.05, "elapsed_s": 4.1, "eta_s": 78.0, "steps_per_s": 1220.0}))]
+#[schema(example = json!({"step": 5000, "total_steps": 100000, "episodes": 80, "epsilon": 0.9, "mean_return": 3.2, "social_penalty": 0.4, "loss": 0.05, "loss_s": 0.01, "elapsed_s": 4.1, "eta_s": 78.0, "steps_per_s": 1220.0}))]
 pub struct Progress {
     /// Environment steps done.
     #[schema(example = 5000)]

@@ -173,23 +173,109 @@ impl ModelCard {
     }
 }
 
-fn free_object(description: &str, example: serde_json::Value) -> utoipa::openapi::Object {
-    utoipa::openapi::ObjectBuilder::new()
-        .description(Some(description))
-        .examples([example])
-        .build()
-}
-
-fn training_schema() -> utoipa::openapi::Object {
-    free_object(
-        "How the model was trained (config, seed, wall time, steps, learning curve).",
-        serde_json::json!({"steps": 100000, "seed": 1, "wall_time_s": 95.0}),
+fn number(description: &str, example: serde_json::Value) -> utoipa::openapi::schema::Schema {
+    use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+    let t = if example.is_f64() {
+        Type::Number
+    } else {
+        Type::Integer
+    };
+    Schema::Object(
+        ObjectBuilder::new()
+            .schema_type(t)
+            .description(Some(description))
+            .examples([example])
+            .build(),
     )
 }
 
-fn evaluation_schema() -> utoipa::openapi::Object {
-    free_object(
-        "Evaluation figures.",
-        serde_json::json!({"cut_rate": 0.01, "length_vs_oracle": 1.02}),
+/// The training record a trainer writes (`hplsv train` and `POST /v1/train`). Other keys are
+/// allowed: cards from other trainers (and test cards) record what they did their own way.
+fn training_schema() -> utoipa::openapi::schema::Schema {
+    use serde_json::json;
+    use utoipa::openapi::schema::{
+        AdditionalProperties, ArrayBuilder, ObjectBuilder, Ref, Schema, Type,
+    };
+    let ensemble = ObjectBuilder::new()
+        .schema_type(Type::Object)
+        .description(Some(
+            "The ensemble exported: its members, their seeds, and how they are combined.",
+        ))
+        .property("members", number("Networks trained.", json!(1)))
+        .property(
+            "seeds",
+            ArrayBuilder::new()
+                .description(Some("Each member's seed."))
+                .items(utoipa::openapi::RefOr::T(number("A seed.", json!(1))))
+                .examples([json!([1])]),
+        )
+        .property(
+            "export",
+            ObjectBuilder::new()
+                .schema_type(Type::String)
+                .description(Some("How the members' Q_s are combined."))
+                .examples([json!("elementwise minimum of the members' Q_s")]),
+        )
+        .additional_properties(Some(AdditionalProperties::FreeForm(true)));
+    Schema::Object(
+        ObjectBuilder::new()
+            .schema_type(Type::Object)
+            .description(Some("How the model was trained: the algorithm, the whole config, the seed, the ensemble, steps, wall time and the learning curve. Cards from other trainers may record other keys."))
+            .property(
+                "algorithm",
+                ObjectBuilder::new()
+                    .schema_type(Type::String)
+                    .description(Some("The learning algorithm."))
+                    .examples([json!("DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap")]),
+            )
+            .property("config", crate::http::train::config_schema())
+            .property("seed", number("The run's seed.", json!(1)))
+            .property("ensemble", ensemble)
+            .property("steps", number("Environment steps taken.", json!(1200000)))
+            .property("episodes", number("Episodes run.", json!(21000)))
+            .property("updates", number("Gradient updates.", json!(300000)))
+            .property("wall_time_s", number("Wall time, seconds.", json!(950.5)))
+            .property("env_steps_per_s", number("Environment steps per second.", json!(1263.0)))
+            .property("updates_per_s", number("Gradient updates per second.", json!(316.0)))
+            .property(
+                "learning_curve",
+                ArrayBuilder::new()
+                    .description(Some("The learning curve, thinned."))
+                    .items(Ref::from_schema_name("CurvePoint"))
+                    .examples([json!([{"step": 5000, "episodes": 80, "mean_return": 3.2, "social_penalty": 0.4}])]),
+            )
+            .additional_properties(Some(AdditionalProperties::FreeForm(true)))
+            .examples([json!({"algorithm": "DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap", "seed": 1, "steps": 1200000, "episodes": 21000, "wall_time_s": 950.5})])
+            .build(),
+    )
+}
+
+/// The evaluation a trainer records: the command and the table's rows (`hplsv eval`'s).
+fn evaluation_schema() -> utoipa::openapi::schema::Schema {
+    use serde_json::json;
+    use utoipa::openapi::schema::{
+        AdditionalProperties, ArrayBuilder, ObjectBuilder, Ref, Schema, Type,
+    };
+    Schema::Object(
+        ObjectBuilder::new()
+            .schema_type(Type::Object)
+            .description(Some("The evaluation recorded when the model was made: the command that gives it and its table, a row per planner and set. Empty for models that were not evaluated."))
+            .property(
+                "command",
+                ObjectBuilder::new()
+                    .schema_type(Type::String)
+                    .description(Some("What was run (seed and cases per set)."))
+                    .examples([json!("hplsv eval (seed 7, 40 cases per set)")]),
+            )
+            .property(
+                "rows",
+                ArrayBuilder::new()
+                    .description(Some("A row per planner and set."))
+                    .items(Ref::from_schema_name("EvalRow"))
+                    .examples([json!([{"set": "demo 30×30", "planner": "hplsv", "cases": 40, "found_pct": 100.0, "cut_pct": 0.0, "length_vs_oracle": 1.01, "missed_vs_oracle": 0, "length_vs_astar": 1.15, "expanded_vs_oracle": 1.9, "mean_expanded": 220.0, "mean_ms": 0.4}])]),
+            )
+            .additional_properties(Some(AdditionalProperties::FreeForm(true)))
+            .examples([json!({"command": "hplsv eval (seed 7, 40 cases per set)", "rows": [{"set": "demo 30×30", "planner": "hplsv", "cases": 40, "found_pct": 100.0, "cut_pct": 0.0, "length_vs_oracle": 1.01, "missed_vs_oracle": 0, "length_vs_astar": 1.15, "expanded_vs_oracle": 1.9, "mean_expanded": 220.0, "mean_ms": 0.4}]})])
+            .build(),
     )
 }

@@ -177,7 +177,7 @@ pub struct PlanRequestSchema {
     output: OutputFormat,
     /// Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses.
     #[serde(default)]
-    ros: Option<RosOptions>,
+    ros: RosOptions,
 }
 
 /// The fields a plan request may have, scene first.
@@ -285,7 +285,7 @@ impl<'de> Deserialize<'de> for PlanRequest {
                             once(&mut include_cost_map, m.next_value()?, "include_cost_map")?
                         }
                         Field::Output => once(&mut output, m.next_value()?, "output")?,
-                        Field::Ros => once(&mut ros, m.next_value::<Option<RosOptions>>()?, "ros")?,
+                        Field::Ros => once(&mut ros, m.next_value::<RosOptions>()?, "ros")?,
                     }
                 }
                 let (map, map_name) = match map.ok_or_else(|| A::Error::missing_field("map"))? {
@@ -305,7 +305,7 @@ impl<'de> Deserialize<'de> for PlanRequest {
                     params: params.unwrap_or_default(),
                     include_cost_map: include_cost_map.unwrap_or(false),
                     output: output.unwrap_or_default(),
-                    ros: ros.flatten(),
+                    ros,
                     map_name,
                 })
             }
@@ -396,6 +396,8 @@ fn layer_params_schema() -> utoipa::openapi::Object {
             "The scenario's parameters after defaults (its `params.<scenario>` fields), and what it read (e.g. the groups found).",
         ))
         .examples([serde_json::json!({"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5})])
+        // each scenario's own keys (its `params.<scenario>` schema, plus what it read)
+        .additional_properties(Some(utoipa::openapi::schema::AdditionalProperties::FreeForm(true)))
         .build()
 }
 

@@ -1,0 +1,147 @@
+"""Contains all the data models used in inputs/outputs"""
+
+from .cell_counts import CellCounts
+from .cost_grid import CostGrid
+from .cost_map_out import CostMapOut
+from .curve_point import CurvePoint
+from .default_model import DefaultModel
+from .eval_row import EvalRow
+from .feature_spec import FeatureSpec
+from .goal import Goal
+from .groups_params import GroupsParams
+from .header import Header
+from .health import Health
+from .job_list import JobList
+from .job_state import JobState
+from .job_status import JobStatus
+from .layer_out import LayerOut
+from .layer_out_params import LayerOutParams
+from .map_info import MapInfo
+from .map_list import MapList
+from .map_meta import MapMeta
+from .map_meta_data import MapMetaData
+from .map_mode import MapMode
+from .map_ref import MapRef
+from .map_spec import MapSpec
+from .map_upload import MapUpload
+from .model_card import ModelCard
+from .model_card_evaluation import ModelCardEvaluation
+from .model_card_training import ModelCardTraining
+from .model_card_training_config import ModelCardTrainingConfig
+from .model_card_training_config_card import ModelCardTrainingConfigCard
+from .model_card_training_config_dqn import ModelCardTrainingConfigDqn
+from .model_card_training_config_rewards import ModelCardTrainingConfigRewards
+from .model_card_training_config_scenes import ModelCardTrainingConfigScenes
+from .model_card_training_ensemble import ModelCardTrainingEnsemble
+from .model_info import ModelInfo
+from .model_list import ModelList
+from .model_list_defaults import ModelListDefaults
+from .nav_msgs_out import NavMsgsOut
+from .nav_path import NavPath
+from .origin import Origin
+from .output_format import OutputFormat
+from .params_used import ParamsUsed
+from .person import Person
+from .plan_params import PlanParams
+from .plan_request import PlanRequest
+from .plan_response import PlanResponse
+from .planner_kind import PlannerKind
+from .point import Point
+from .pose import Pose
+from .pose_stamped import PoseStamped
+from .preset_info import PresetInfo
+from .problem import Problem
+from .progress import Progress
+from .quaternion import Quaternion
+from .queue_params import QueueParams
+from .ready import Ready
+from .reason import Reason
+from .refusal import Refusal
+from .ros_options import RosOptions
+from .ros_pose import RosPose
+from .scenario_info import ScenarioInfo
+from .scenario_list import ScenarioList
+from .scene import Scene
+from .scene_list import SceneList
+from .time import Time
+from .train_request import TrainRequest
+from .train_request_config import TrainRequestConfig
+from .train_request_config_card import TrainRequestConfigCard
+from .train_request_config_dqn import TrainRequestConfigDqn
+from .train_request_config_rewards import TrainRequestConfigRewards
+from .train_request_config_scenes import TrainRequestConfigScenes
+from .walkers_params import WalkersParams
+
+__all__ = (
+    "CellCounts",
+    "CostGrid",
+    "CostMapOut",
+    "CurvePoint",
+    "DefaultModel",
+    "EvalRow",
+    "FeatureSpec",
+    "Goal",
+    "GroupsParams",
+    "Header",
+    "Health",
+    "JobList",
+    "JobState",
+    "JobStatus",
+    "LayerOut",
+    "LayerOutParams",
+    "MapInfo",
+    "MapList",
+    "MapMeta",
+    "MapMetaData",
+    "MapMode",
+    "MapRef",
+    "MapSpec",
+    "MapUpload",
+    "ModelCard",
+    "ModelCardEvaluation",
+    "ModelCardTraining",
+    "ModelCardTrainingConfig",
+    "ModelCardTrainingConfigCard",
+    "ModelCardTrainingConfigDqn",
+    "ModelCardTrainingConfigRewards",
+    "ModelCardTrainingConfigScenes",
+    "ModelCardTrainingEnsemble",
+    "ModelInfo",
+    "ModelList",
+    "ModelListDefaults",
+    "NavMsgsOut",
+    "NavPath",
+    "Origin",
+    "OutputFormat",
+    "ParamsUsed",
+    "Person",
+    "PlannerKind",
+    "PlanParams",
+    "PlanRequest",
+    "PlanResponse",
+    "Point",
+    "Pose",
+    "PoseStamped",
+    "PresetInfo",
+    "Problem",
+    "Progress",
+    "Quaternion",
+    "QueueParams",
+    "Ready",
+    "Reason",
+    "Refusal",
+    "RosOptions",
+    "RosPose",
+    "ScenarioInfo",
+    "ScenarioList",
+    "Scene",
+    "SceneList",
+    "Time",
+    "TrainRequest",
+    "TrainRequestConfig",
+    "TrainRequestConfigCard",
+    "TrainRequestConfigDqn",
+    "TrainRequestConfigRewards",
+    "TrainRequestConfigScenes",
+    "WalkersParams",
+)

@@ -1,0 +1,142 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="ParamsUsed")
+
+
+@_attrs_define
+class ParamsUsed:
+    """The parameters the plan actually used, after defaults.
+
+    Example:
+        {'k_thresh': 0.5, 'max_expansions': 8000000, 'person_radius': 0.25, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w':
+            10.0}
+
+    Attributes:
+        w (float): Social weight. Example: 10.0.
+        turn_cost (float): Turn cost, metres. Example: 0.01.
+        person_radius (float): Person blocking radius, metres. Example: 0.25.
+        max_expansions (int): Expansion cap. Example: 8000000.
+        timeout_ms (int): Search time cap, ms. Example: 5000.
+        k_thresh (float | None | Unset): Social heuristic threshold, or null when off. Example: 0.5.
+        reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
+            metres; absent
+            when off. Example: 0.05.
+    """
+
+    w: float
+    turn_cost: float
+    person_radius: float
+    max_expansions: int
+    timeout_ms: int
+    k_thresh: float | None | Unset = UNSET
+    reuse_within_m: float | None | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        w = self.w
+
+        turn_cost = self.turn_cost
+
+        person_radius = self.person_radius
+
+        max_expansions = self.max_expansions
+
+        timeout_ms = self.timeout_ms
+
+        k_thresh: float | None | Unset
+        if isinstance(self.k_thresh, Unset):
+            k_thresh = UNSET
+        else:
+            k_thresh = self.k_thresh
+
+        reuse_within_m: float | None | Unset
+        if isinstance(self.reuse_within_m, Unset):
+            reuse_within_m = UNSET
+        else:
+            reuse_within_m = self.reuse_within_m
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "w": w,
+                "turn_cost": turn_cost,
+                "person_radius": person_radius,
+                "max_expansions": max_expansions,
+                "timeout_ms": timeout_ms,
+            }
+        )
+        if k_thresh is not UNSET:
+            field_dict["k_thresh"] = k_thresh
+        if reuse_within_m is not UNSET:
+            field_dict["reuse_within_m"] = reuse_within_m
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        w = d.pop("w")
+
+        turn_cost = d.pop("turn_cost")
+
+        person_radius = d.pop("person_radius")
+
+        max_expansions = d.pop("max_expansions")
+
+        timeout_ms = d.pop("timeout_ms")
+
+        def _parse_k_thresh(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        k_thresh = _parse_k_thresh(d.pop("k_thresh", UNSET))
+
+        def _parse_reuse_within_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
+
+        params_used = cls(
+            w=w,
+            turn_cost=turn_cost,
+            person_radius=person_radius,
+            max_expansions=max_expansions,
+            timeout_ms=timeout_ms,
+            k_thresh=k_thresh,
+            reuse_within_m=reuse_within_m,
+        )
+
+        params_used.additional_properties = d
+        return params_used
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

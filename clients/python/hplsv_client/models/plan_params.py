@@ -1,0 +1,394 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.groups_params import GroupsParams
+    from ..models.queue_params import QueueParams
+    from ..models.walkers_params import WalkersParams
+
+
+T = TypeVar("T", bound="PlanParams")
+
+
+@_attrs_define
+class PlanParams:
+    """Optional knobs of one plan; every one has a documented default. Each scenario's own knobs
+    are the object `params.<scenario>` (e.g. `params.queue.margin`); any other field is a 422.
+
+        Example:
+            {'k_thresh': 0.5, 'queue': {'margin': 0.5}, 'w': 10.0}
+
+        Attributes:
+            w (float | None | Unset): Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5
+                for proxemic. Example: 10.0.
+            k_thresh (float | None | Unset): Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model
+                card's for
+                hplsv; off for the other planners. Example: 0.5.
+            k_s (float | None | Unset): Penalty per zone step the model was trained with (hplsv only). Default: the model
+                card's. Example: 1.0.
+            turn_cost (float | None | Unset): Cost of one 45° in-place turn, metres of travel. Default 0.01. Example: 0.01.
+            person_radius (float | None | Unset): People block cells whose centres are within this distance, metres. Default
+                0.25. Example: 0.25.
+            max_expansions (int | None | Unset): Expansion cap; a search that reaches it ends with reason `limit`. Default
+                8,000,000. Example: 1000000.
+            timeout_ms (int | None | Unset): Search time cap in ms; a search that reaches it ends with reason `limit`.
+                Default 5000. Example: 2000.
+            proxemic_amplitude (float | None | Unset): Proxemic peak cost, normalised (1 = lethal). Default 77/254. Example:
+                0.303.
+            proxemic_covariance (float | None | Unset): Proxemic Gaussian variance, m². Default 0.25. Example: 0.25.
+            proxemic_cutoff (float | None | Unset): Proxemic cutoff, normalised. Default 10/254. Example: 0.039.
+            proxemic_factor (float | None | Unset): Proxemic velocity factor (ROS ProxemicLayer `factor`): in front of a
+                moving person the
+                Gaussian's variance along their velocity is covariance·(1 + |v|·factor). Default 5. Example: 5.0.
+            reuse_within_m (float | None | Unset): Lets hplsv reuse a learned cost's table built for people who have since
+                moved a little:
+                a table cached for the same map, goal, model and number of people, each of them within
+                this many metres of where they are now (their yaw within the same number in radians,
+                their velocity within it in m/s), is read instead of a new one being evaluated. The plan
+                is then priced for the people where they stood when that table was built;
+                `cost_map_reused_within_m` in the response says how far they have moved since. For a
+                robot whose perception jitters by centimetres. Default: off (every table is exact). Example: 0.05.
+            layers (list[str] | None | Unset): The scenarios whose layers apply, in any order. Default: every registered one
+                (see
+                `GET /v1/scenarios`). Example: ['queue', 'groups'].
+            queue (QueueParams | Unset): The queue's knobs, `params.queue` in a plan request; `None` means the documented
+                default. Example: {'margin': 0.5}.
+            groups (GroupsParams | Unset): The groups' knobs, `params.groups` in a plan request; `None` means the documented
+                default. Example: {'pair_distance': 1.8}.
+            walkers (WalkersParams | Unset): The walkers' knobs, `params.walkers` in a plan request; `None` means the
+                documented default. Example: {'horizon_s': 2.0}.
+    """
+
+    w: float | None | Unset = UNSET
+    k_thresh: float | None | Unset = UNSET
+    k_s: float | None | Unset = UNSET
+    turn_cost: float | None | Unset = UNSET
+    person_radius: float | None | Unset = UNSET
+    max_expansions: int | None | Unset = UNSET
+    timeout_ms: int | None | Unset = UNSET
+    proxemic_amplitude: float | None | Unset = UNSET
+    proxemic_covariance: float | None | Unset = UNSET
+    proxemic_cutoff: float | None | Unset = UNSET
+    proxemic_factor: float | None | Unset = UNSET
+    reuse_within_m: float | None | Unset = UNSET
+    layers: list[str] | None | Unset = UNSET
+    queue: QueueParams | Unset = UNSET
+    groups: GroupsParams | Unset = UNSET
+    walkers: WalkersParams | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        w: float | None | Unset
+        if isinstance(self.w, Unset):
+            w = UNSET
+        else:
+            w = self.w
+
+        k_thresh: float | None | Unset
+        if isinstance(self.k_thresh, Unset):
+            k_thresh = UNSET
+        else:
+            k_thresh = self.k_thresh
+
+        k_s: float | None | Unset
+        if isinstance(self.k_s, Unset):
+            k_s = UNSET
+        else:
+            k_s = self.k_s
+
+        turn_cost: float | None | Unset
+        if isinstance(self.turn_cost, Unset):
+            turn_cost = UNSET
+        else:
+            turn_cost = self.turn_cost
+
+        person_radius: float | None | Unset
+        if isinstance(self.person_radius, Unset):
+            person_radius = UNSET
+        else:
+            person_radius = self.person_radius
+
+        max_expansions: int | None | Unset
+        if isinstance(self.max_expansions, Unset):
+            max_expansions = UNSET
+        else:
+            max_expansions = self.max_expansions
+
+        timeout_ms: int | None | Unset
+        if isinstance(self.timeout_ms, Unset):
+            timeout_ms = UNSET
+        else:
+            timeout_ms = self.timeout_ms
+
+        proxemic_amplitude: float | None | Unset
+        if isinstance(self.proxemic_amplitude, Unset):
+            proxemic_amplitude = UNSET
+        else:
+            proxemic_amplitude = self.proxemic_amplitude
+
+        proxemic_covariance: float | None | Unset
+        if isinstance(self.proxemic_covariance, Unset):
+            proxemic_covariance = UNSET
+        else:
+            proxemic_covariance = self.proxemic_covariance
+
+        proxemic_cutoff: float | None | Unset
+        if isinstance(self.proxemic_cutoff, Unset):
+            proxemic_cutoff = UNSET
+        else:
+            proxemic_cutoff = self.proxemic_cutoff
+
+        proxemic_factor: float | None | Unset
+        if isinstance(self.proxemic_factor, Unset):
+            proxemic_factor = UNSET
+        else:
+            proxemic_factor = self.proxemic_factor
+
+        reuse_within_m: float | None | Unset
+        if isinstance(self.reuse_within_m, Unset):
+            reuse_within_m = UNSET
+        else:
+            reuse_within_m = self.reuse_within_m
+
+        layers: list[str] | None | Unset
+        if isinstance(self.layers, Unset):
+            layers = UNSET
+        elif isinstance(self.layers, list):
+            layers = self.layers
+
+        else:
+            layers = self.layers
+
+        queue: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.queue, Unset):
+            queue = self.queue.to_dict()
+
+        groups: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.groups, Unset):
+            groups = self.groups.to_dict()
+
+        walkers: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.walkers, Unset):
+            walkers = self.walkers.to_dict()
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if w is not UNSET:
+            field_dict["w"] = w
+        if k_thresh is not UNSET:
+            field_dict["k_thresh"] = k_thresh
+        if k_s is not UNSET:
+            field_dict["k_s"] = k_s
+        if turn_cost is not UNSET:
+            field_dict["turn_cost"] = turn_cost
+        if person_radius is not UNSET:
+            field_dict["person_radius"] = person_radius
+        if max_expansions is not UNSET:
+            field_dict["max_expansions"] = max_expansions
+        if timeout_ms is not UNSET:
+            field_dict["timeout_ms"] = timeout_ms
+        if proxemic_amplitude is not UNSET:
+            field_dict["proxemic_amplitude"] = proxemic_amplitude
+        if proxemic_covariance is not UNSET:
+            field_dict["proxemic_covariance"] = proxemic_covariance
+        if proxemic_cutoff is not UNSET:
+            field_dict["proxemic_cutoff"] = proxemic_cutoff
+        if proxemic_factor is not UNSET:
+            field_dict["proxemic_factor"] = proxemic_factor
+        if reuse_within_m is not UNSET:
+            field_dict["reuse_within_m"] = reuse_within_m
+        if layers is not UNSET:
+            field_dict["layers"] = layers
+        if queue is not UNSET:
+            field_dict["queue"] = queue
+        if groups is not UNSET:
+            field_dict["groups"] = groups
+        if walkers is not UNSET:
+            field_dict["walkers"] = walkers
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.groups_params import GroupsParams  # noqa: PLC0415
+        from ..models.queue_params import QueueParams  # noqa: PLC0415
+        from ..models.walkers_params import WalkersParams  # noqa: PLC0415
+
+        d = dict(src_dict)
+
+        def _parse_w(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        w = _parse_w(d.pop("w", UNSET))
+
+        def _parse_k_thresh(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        k_thresh = _parse_k_thresh(d.pop("k_thresh", UNSET))
+
+        def _parse_k_s(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        k_s = _parse_k_s(d.pop("k_s", UNSET))
+
+        def _parse_turn_cost(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        turn_cost = _parse_turn_cost(d.pop("turn_cost", UNSET))
+
+        def _parse_person_radius(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        person_radius = _parse_person_radius(d.pop("person_radius", UNSET))
+
+        def _parse_max_expansions(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_expansions = _parse_max_expansions(d.pop("max_expansions", UNSET))
+
+        def _parse_timeout_ms(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        timeout_ms = _parse_timeout_ms(d.pop("timeout_ms", UNSET))
+
+        def _parse_proxemic_amplitude(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        proxemic_amplitude = _parse_proxemic_amplitude(
+            d.pop("proxemic_amplitude", UNSET)
+        )
+
+        def _parse_proxemic_covariance(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        proxemic_covariance = _parse_proxemic_covariance(
+            d.pop("proxemic_covariance", UNSET)
+        )
+
+        def _parse_proxemic_cutoff(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        proxemic_cutoff = _parse_proxemic_cutoff(d.pop("proxemic_cutoff", UNSET))
+
+        def _parse_proxemic_factor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        proxemic_factor = _parse_proxemic_factor(d.pop("proxemic_factor", UNSET))
+
+        def _parse_reuse_within_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
+
+        def _parse_layers(data: object) -> list[str] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                layers_type_0 = cast(list[str], data)
+
+                return layers_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[str] | None | Unset, data)
+
+        layers = _parse_layers(d.pop("layers", UNSET))
+
+        _queue = d.pop("queue", UNSET)
+        queue: QueueParams | Unset
+        if isinstance(_queue, Unset):
+            queue = UNSET
+        else:
+            queue = QueueParams.from_dict(_queue)
+
+        _groups = d.pop("groups", UNSET)
+        groups: GroupsParams | Unset
+        if isinstance(_groups, Unset):
+            groups = UNSET
+        else:
+            groups = GroupsParams.from_dict(_groups)
+
+        _walkers = d.pop("walkers", UNSET)
+        walkers: WalkersParams | Unset
+        if isinstance(_walkers, Unset):
+            walkers = UNSET
+        else:
+            walkers = WalkersParams.from_dict(_walkers)
+
+        plan_params = cls(
+            w=w,
+            k_thresh=k_thresh,
+            k_s=k_s,
+            turn_cost=turn_cost,
+            person_radius=person_radius,
+            max_expansions=max_expansions,
+            timeout_ms=timeout_ms,
+            proxemic_amplitude=proxemic_amplitude,
+            proxemic_covariance=proxemic_covariance,
+            proxemic_cutoff=proxemic_cutoff,
+            proxemic_factor=proxemic_factor,
+            reuse_within_m=reuse_within_m,
+            layers=layers,
+            queue=queue,
+            groups=groups,
+            walkers=walkers,
+        )
+
+        return plan_params

@@ -1,0 +1,337 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..models.planner_kind import PlannerKind
+from ..models.reason import Reason
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.cost_map_out import CostMapOut
+    from ..models.layer_out import LayerOut
+    from ..models.nav_msgs_out import NavMsgsOut
+    from ..models.params_used import ParamsUsed
+    from ..models.pose import Pose
+
+
+T = TypeVar("T", bound="PlanResponse")
+
+
+@_attrs_define
+class PlanResponse:
+    """A plan.
+
+    Attributes:
+        found (bool): Whether a path to the goal was found. Example: True.
+        reason (Reason): Why a search ended. Example: reached.
+        planner (PlannerKind): Which social cost the planner adds. Example: hplsv.
+        path (list[Pose]): One pose per lattice state from start to goal: the cell centre and the heading.
+            Consecutive poses differ by exactly one action. Example: [{'x': 15.5, 'y': 13.5, 'yaw': 1.57}, {'x': 15.5, 'y':
+            14.5, 'yaw': 1.57}].
+        length_m (float): Path length in metres (moves only). Example: 12.07.
+        social_cost (float): g_s at the goal: the summed social cost c_s along the path (unweighted). Example: 0.0.
+        violations (int): Path states whose cell centre lies in the zone of any layer (the goal cell excepted). Example:
+            0.
+        expanded (int): States expanded by the search. Example: 2310.
+        timing_ms (float): Total planning time, ms. Example: 1.9.
+        cost_map_ms (float): Time spent on the social cost, ms: preparing (or fetching) its table and filling the
+            tiles the search read (a learned cost is evaluated where the search goes, during it). Example: 0.2.
+        search_ms (float): Time spent in the search, less the time filling the social cost's tiles, ms. Example: 1.5.
+        cost_map_cached (bool): Whether every social cost the plan read was already in the cache (nothing was
+            evaluated). Example: True.
+        rows_evaluated (int): (cell × heading) rows of the learned social cost evaluated for this plan (features written
+            and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
+            everything came from the cache. Example: 512.
+        layers (list[LayerOut]): Each applied scenario's reading of the scene, in layer order. Example: [{'members': [0,
+            1], 'params': {'entry_half_width': 0.5, 'link_distance': 2.5, 'margin': 1.0}, 'scenario': 'queue', 'violations':
+            0, 'zone_cells': [464, 465]}].
+        params (ParamsUsed): The parameters the plan actually used, after defaults. Example: {'k_thresh': 0.5,
+            'max_expansions': 8000000, 'person_radius': 0.25, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w': 10.0}.
+        model (None | str | Unset): The model used (hplsv only): the first of `models`. Example: queue-v8.
+        models (list[str] | Unset): Every model used (hplsv only): one per scenario present, or the one named. Example:
+            ['queue-v8'].
+        cost_map_reused_within_m (float | None | Unset): With `params.reuse_within_m`, when a table built for people
+            elsewhere was reused: the
+            farthest any person has moved since, metres. Absent when every table is exact. Example: 0.03.
+        cost_map (CostMapOut | None | Unset):
+        nav_msgs (NavMsgsOut | None | Unset):
+    """
+
+    found: bool
+    reason: Reason
+    planner: PlannerKind
+    path: list[Pose]
+    length_m: float
+    social_cost: float
+    violations: int
+    expanded: int
+    timing_ms: float
+    cost_map_ms: float
+    search_ms: float
+    cost_map_cached: bool
+    rows_evaluated: int
+    layers: list[LayerOut]
+    params: ParamsUsed
+    model: None | str | Unset = UNSET
+    models: list[str] | Unset = UNSET
+    cost_map_reused_within_m: float | None | Unset = UNSET
+    cost_map: CostMapOut | None | Unset = UNSET
+    nav_msgs: NavMsgsOut | None | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.cost_map_out import CostMapOut  # noqa: PLC0415
+        from ..models.nav_msgs_out import NavMsgsOut  # noqa: PLC0415
+
+        found = self.found
+
+        reason = self.reason.value
+
+        planner = self.planner.value
+
+        path = []
+        for path_item_data in self.path:
+            path_item = path_item_data.to_dict()
+            path.append(path_item)
+
+        length_m = self.length_m
+
+        social_cost = self.social_cost
+
+        violations = self.violations
+
+        expanded = self.expanded
+
+        timing_ms = self.timing_ms
+
+        cost_map_ms = self.cost_map_ms
+
+        search_ms = self.search_ms
+
+        cost_map_cached = self.cost_map_cached
+
+        rows_evaluated = self.rows_evaluated
+
+        layers = []
+        for layers_item_data in self.layers:
+            layers_item = layers_item_data.to_dict()
+            layers.append(layers_item)
+
+        params = self.params.to_dict()
+
+        model: None | str | Unset
+        if isinstance(self.model, Unset):
+            model = UNSET
+        else:
+            model = self.model
+
+        models: list[str] | Unset = UNSET
+        if not isinstance(self.models, Unset):
+            models = self.models
+
+        cost_map_reused_within_m: float | None | Unset
+        if isinstance(self.cost_map_reused_within_m, Unset):
+            cost_map_reused_within_m = UNSET
+        else:
+            cost_map_reused_within_m = self.cost_map_reused_within_m
+
+        cost_map: dict[str, Any] | None | Unset
+        if isinstance(self.cost_map, Unset):
+            cost_map = UNSET
+        elif isinstance(self.cost_map, CostMapOut):
+            cost_map = self.cost_map.to_dict()
+        else:
+            cost_map = self.cost_map
+
+        nav_msgs: dict[str, Any] | None | Unset
+        if isinstance(self.nav_msgs, Unset):
+            nav_msgs = UNSET
+        elif isinstance(self.nav_msgs, NavMsgsOut):
+            nav_msgs = self.nav_msgs.to_dict()
+        else:
+            nav_msgs = self.nav_msgs
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "found": found,
+                "reason": reason,
+                "planner": planner,
+                "path": path,
+                "length_m": length_m,
+                "social_cost": social_cost,
+                "violations": violations,
+                "expanded": expanded,
+                "timing_ms": timing_ms,
+                "cost_map_ms": cost_map_ms,
+                "search_ms": search_ms,
+                "cost_map_cached": cost_map_cached,
+                "rows_evaluated": rows_evaluated,
+                "layers": layers,
+                "params": params,
+            }
+        )
+        if model is not UNSET:
+            field_dict["model"] = model
+        if models is not UNSET:
+            field_dict["models"] = models
+        if cost_map_reused_within_m is not UNSET:
+            field_dict["cost_map_reused_within_m"] = cost_map_reused_within_m
+        if cost_map is not UNSET:
+            field_dict["cost_map"] = cost_map
+        if nav_msgs is not UNSET:
+            field_dict["nav_msgs"] = nav_msgs
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.cost_map_out import CostMapOut  # noqa: PLC0415
+        from ..models.layer_out import LayerOut  # noqa: PLC0415
+        from ..models.nav_msgs_out import NavMsgsOut  # noqa: PLC0415
+        from ..models.params_used import ParamsUsed  # noqa: PLC0415
+        from ..models.pose import Pose  # noqa: PLC0415
+
+        d = dict(src_dict)
+        found = d.pop("found")
+
+        reason = Reason(d.pop("reason"))
+
+        planner = PlannerKind(d.pop("planner"))
+
+        path = []
+        _path = d.pop("path")
+        for path_item_data in _path:
+            path_item = Pose.from_dict(path_item_data)
+
+            path.append(path_item)
+
+        length_m = d.pop("length_m")
+
+        social_cost = d.pop("social_cost")
+
+        violations = d.pop("violations")
+
+        expanded = d.pop("expanded")
+
+        timing_ms = d.pop("timing_ms")
+
+        cost_map_ms = d.pop("cost_map_ms")
+
+        search_ms = d.pop("search_ms")
+
+        cost_map_cached = d.pop("cost_map_cached")
+
+        rows_evaluated = d.pop("rows_evaluated")
+
+        layers = []
+        _layers = d.pop("layers")
+        for layers_item_data in _layers:
+            layers_item = LayerOut.from_dict(layers_item_data)
+
+            layers.append(layers_item)
+
+        params = ParamsUsed.from_dict(d.pop("params"))
+
+        def _parse_model(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        model = _parse_model(d.pop("model", UNSET))
+
+        models = cast(list[str], d.pop("models", UNSET))
+
+        def _parse_cost_map_reused_within_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        cost_map_reused_within_m = _parse_cost_map_reused_within_m(
+            d.pop("cost_map_reused_within_m", UNSET)
+        )
+
+        def _parse_cost_map(data: object) -> CostMapOut | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                cost_map_type_1 = CostMapOut.from_dict(data)
+
+                return cost_map_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(CostMapOut | None | Unset, data)
+
+        cost_map = _parse_cost_map(d.pop("cost_map", UNSET))
+
+        def _parse_nav_msgs(data: object) -> NavMsgsOut | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                nav_msgs_type_1 = NavMsgsOut.from_dict(data)
+
+                return nav_msgs_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(NavMsgsOut | None | Unset, data)
+
+        nav_msgs = _parse_nav_msgs(d.pop("nav_msgs", UNSET))
+
+        plan_response = cls(
+            found=found,
+            reason=reason,
+            planner=planner,
+            path=path,
+            length_m=length_m,
+            social_cost=social_cost,
+            violations=violations,
+            expanded=expanded,
+            timing_ms=timing_ms,
+            cost_map_ms=cost_map_ms,
+            search_ms=search_ms,
+            cost_map_cached=cost_map_cached,
+            rows_evaluated=rows_evaluated,
+            layers=layers,
+            params=params,
+            model=model,
+            models=models,
+            cost_map_reused_within_m=cost_map_reused_within_m,
+            cost_map=cost_map,
+            nav_msgs=nav_msgs,
+        )
+
+        plan_response.additional_properties = d
+        return plan_response
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

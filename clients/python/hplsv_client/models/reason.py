@@ -1,0 +1,10 @@
+from enum import StrEnum
+
+
+class Reason(StrEnum):
+    LIMIT = "limit"
+    REACHED = "reached"
+    UNREACHABLE = "unreachable"
+
+    def __str__(self) -> str:
+        return str(self.value)

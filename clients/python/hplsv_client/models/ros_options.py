@@ -1,0 +1,126 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.time import Time
+
+
+T = TypeVar("T", bound="RosOptions")
+
+
+@_attrs_define
+class RosOptions:
+    """Options of the ROS-shaped output (`output: "nav_msgs"`).
+
+    Example:
+        {'frame_id': 'map', 'turns_in_place': False}
+
+    Attributes:
+        frame_id (None | str | Unset): `header.frame_id` of the path and the grid. Default `map`. Example: map.
+        stamp (None | Time | Unset):
+        turns_in_place (bool | Unset): Keep the lattice's turn-in-place states as poses. Default false: a pose per move
+            (each
+            carrying its heading), the start pose and the goal pose. Example: False.
+    """
+
+    frame_id: None | str | Unset = UNSET
+    stamp: None | Time | Unset = UNSET
+    turns_in_place: bool | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.time import Time  # noqa: PLC0415
+
+        frame_id: None | str | Unset
+        if isinstance(self.frame_id, Unset):
+            frame_id = UNSET
+        else:
+            frame_id = self.frame_id
+
+        stamp: dict[str, Any] | None | Unset
+        if isinstance(self.stamp, Unset):
+            stamp = UNSET
+        elif isinstance(self.stamp, Time):
+            stamp = self.stamp.to_dict()
+        else:
+            stamp = self.stamp
+
+        turns_in_place = self.turns_in_place
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({})
+        if frame_id is not UNSET:
+            field_dict["frame_id"] = frame_id
+        if stamp is not UNSET:
+            field_dict["stamp"] = stamp
+        if turns_in_place is not UNSET:
+            field_dict["turns_in_place"] = turns_in_place
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.time import Time  # noqa: PLC0415
+
+        d = dict(src_dict)
+
+        def _parse_frame_id(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        frame_id = _parse_frame_id(d.pop("frame_id", UNSET))
+
+        def _parse_stamp(data: object) -> None | Time | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                stamp_type_1 = Time.from_dict(data)
+
+                return stamp_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | Time | Unset, data)
+
+        stamp = _parse_stamp(d.pop("stamp", UNSET))
+
+        turns_in_place = d.pop("turns_in_place", UNSET)
+
+        ros_options = cls(
+            frame_id=frame_id,
+            stamp=stamp,
+            turns_in_place=turns_in_place,
+        )
+
+        ros_options.additional_properties = d
+        return ros_options
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

@@ -1,0 +1,60 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="TrainRequestConfigCard")
+
+
+@_attrs_define
+class TrainRequestConfigCard:
+    """
+    Attributes:
+        horizon_m (float | Unset):
+        k_thresh (float | Unset):
+        w (float | Unset):
+    """
+
+    horizon_m: float | Unset = UNSET
+    k_thresh: float | Unset = UNSET
+    w: float | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        horizon_m = self.horizon_m
+
+        k_thresh = self.k_thresh
+
+        w = self.w
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if horizon_m is not UNSET:
+            field_dict["horizon_m"] = horizon_m
+        if k_thresh is not UNSET:
+            field_dict["k_thresh"] = k_thresh
+        if w is not UNSET:
+            field_dict["w"] = w
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        horizon_m = d.pop("horizon_m", UNSET)
+
+        k_thresh = d.pop("k_thresh", UNSET)
+
+        w = d.pop("w", UNSET)
+
+        train_request_config_card = cls(
+            horizon_m=horizon_m,
+            k_thresh=k_thresh,
+            w=w,
+        )
+
+        return train_request_config_card

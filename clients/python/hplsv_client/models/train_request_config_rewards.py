@@ -1,0 +1,60 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="TrainRequestConfigRewards")
+
+
+@_attrs_define
+class TrainRequestConfigRewards:
+    """
+    Attributes:
+        k_g (float | Unset):
+        k_r (float | Unset):
+        k_s (float | Unset):
+    """
+
+    k_g: float | Unset = UNSET
+    k_r: float | Unset = UNSET
+    k_s: float | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        k_g = self.k_g
+
+        k_r = self.k_r
+
+        k_s = self.k_s
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if k_g is not UNSET:
+            field_dict["k_g"] = k_g
+        if k_r is not UNSET:
+            field_dict["k_r"] = k_r
+        if k_s is not UNSET:
+            field_dict["k_s"] = k_s
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        k_g = d.pop("k_g", UNSET)
+
+        k_r = d.pop("k_r", UNSET)
+
+        k_s = d.pop("k_s", UNSET)
+
+        train_request_config_rewards = cls(
+            k_g=k_g,
+            k_r=k_r,
+            k_s=k_s,
+        )
+
+        return train_request_config_rewards

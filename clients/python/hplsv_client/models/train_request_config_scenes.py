@@ -1,0 +1,218 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+T = TypeVar("T", bound="TrainRequestConfigScenes")
+
+
+@_attrs_define
+class TrainRequestConfigScenes:
+    """
+    Attributes:
+        bend_deg (float | Unset):
+        bystander_m (list[float] | Unset):
+        bystanders (list[int] | Unset):
+        cells (list[int] | Unset):
+        corridor_prob (float | Unset):
+        demo_fixed_start_episodes (int | Unset):
+        demo_fraction (float | Unset):
+        facing_head_prob (float | Unset):
+        facing_random_prob (float | Unset):
+        lateral_jitter_m (float | Unset):
+        near_m (float | Unset):
+        near_start_prob (float | Unset):
+        no_queue_prob (float | Unset):
+        origin_m (float | Unset):
+        queue_len (list[int] | Unset):
+        resolutions (list[float] | Unset):
+        spacing_m (list[float] | Unset):
+        wall_prob (float | Unset):
+        window_m (list[float] | Unset):
+    """
+
+    bend_deg: float | Unset = UNSET
+    bystander_m: list[float] | Unset = UNSET
+    bystanders: list[int] | Unset = UNSET
+    cells: list[int] | Unset = UNSET
+    corridor_prob: float | Unset = UNSET
+    demo_fixed_start_episodes: int | Unset = UNSET
+    demo_fraction: float | Unset = UNSET
+    facing_head_prob: float | Unset = UNSET
+    facing_random_prob: float | Unset = UNSET
+    lateral_jitter_m: float | Unset = UNSET
+    near_m: float | Unset = UNSET
+    near_start_prob: float | Unset = UNSET
+    no_queue_prob: float | Unset = UNSET
+    origin_m: float | Unset = UNSET
+    queue_len: list[int] | Unset = UNSET
+    resolutions: list[float] | Unset = UNSET
+    spacing_m: list[float] | Unset = UNSET
+    wall_prob: float | Unset = UNSET
+    window_m: list[float] | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        bend_deg = self.bend_deg
+
+        bystander_m: list[float] | Unset = UNSET
+        if not isinstance(self.bystander_m, Unset):
+            bystander_m = self.bystander_m
+
+        bystanders: list[int] | Unset = UNSET
+        if not isinstance(self.bystanders, Unset):
+            bystanders = self.bystanders
+
+        cells: list[int] | Unset = UNSET
+        if not isinstance(self.cells, Unset):
+            cells = self.cells
+
+        corridor_prob = self.corridor_prob
+
+        demo_fixed_start_episodes = self.demo_fixed_start_episodes
+
+        demo_fraction = self.demo_fraction
+
+        facing_head_prob = self.facing_head_prob
+
+        facing_random_prob = self.facing_random_prob
+
+        lateral_jitter_m = self.lateral_jitter_m
+
+        near_m = self.near_m
+
+        near_start_prob = self.near_start_prob
+
+        no_queue_prob = self.no_queue_prob
+
+        origin_m = self.origin_m
+
+        queue_len: list[int] | Unset = UNSET
+        if not isinstance(self.queue_len, Unset):
+            queue_len = self.queue_len
+
+        resolutions: list[float] | Unset = UNSET
+        if not isinstance(self.resolutions, Unset):
+            resolutions = self.resolutions
+
+        spacing_m: list[float] | Unset = UNSET
+        if not isinstance(self.spacing_m, Unset):
+            spacing_m = self.spacing_m
+
+        wall_prob = self.wall_prob
+
+        window_m: list[float] | Unset = UNSET
+        if not isinstance(self.window_m, Unset):
+            window_m = self.window_m
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if bend_deg is not UNSET:
+            field_dict["bend_deg"] = bend_deg
+        if bystander_m is not UNSET:
+            field_dict["bystander_m"] = bystander_m
+        if bystanders is not UNSET:
+            field_dict["bystanders"] = bystanders
+        if cells is not UNSET:
+            field_dict["cells"] = cells
+        if corridor_prob is not UNSET:
+            field_dict["corridor_prob"] = corridor_prob
+        if demo_fixed_start_episodes is not UNSET:
+            field_dict["demo_fixed_start_episodes"] = demo_fixed_start_episodes
+        if demo_fraction is not UNSET:
+            field_dict["demo_fraction"] = demo_fraction
+        if facing_head_prob is not UNSET:
+            field_dict["facing_head_prob"] = facing_head_prob
+        if facing_random_prob is not UNSET:
+            field_dict["facing_random_prob"] = facing_random_prob
+        if lateral_jitter_m is not UNSET:
+            field_dict["lateral_jitter_m"] = lateral_jitter_m
+        if near_m is not UNSET:
+            field_dict["near_m"] = near_m
+        if near_start_prob is not UNSET:
+            field_dict["near_start_prob"] = near_start_prob
+        if no_queue_prob is not UNSET:
+            field_dict["no_queue_prob"] = no_queue_prob
+        if origin_m is not UNSET:
+            field_dict["origin_m"] = origin_m
+        if queue_len is not UNSET:
+            field_dict["queue_len"] = queue_len
+        if resolutions is not UNSET:
+            field_dict["resolutions"] = resolutions
+        if spacing_m is not UNSET:
+            field_dict["spacing_m"] = spacing_m
+        if wall_prob is not UNSET:
+            field_dict["wall_prob"] = wall_prob
+        if window_m is not UNSET:
+            field_dict["window_m"] = window_m
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        bend_deg = d.pop("bend_deg", UNSET)
+
+        bystander_m = cast(list[float], d.pop("bystander_m", UNSET))
+
+        bystanders = cast(list[int], d.pop("bystanders", UNSET))
+
+        cells = cast(list[int], d.pop("cells", UNSET))
+
+        corridor_prob = d.pop("corridor_prob", UNSET)
+
+        demo_fixed_start_episodes = d.pop("demo_fixed_start_episodes", UNSET)
+
+        demo_fraction = d.pop("demo_fraction", UNSET)
+
+        facing_head_prob = d.pop("facing_head_prob", UNSET)
+
+        facing_random_prob = d.pop("facing_random_prob", UNSET)
+
+        lateral_jitter_m = d.pop("lateral_jitter_m", UNSET)
+
+        near_m = d.pop("near_m", UNSET)
+
+        near_start_prob = d.pop("near_start_prob", UNSET)
+
+        no_queue_prob = d.pop("no_queue_prob", UNSET)
+
+        origin_m = d.pop("origin_m", UNSET)
+
+        queue_len = cast(list[int], d.pop("queue_len", UNSET))
+
+        resolutions = cast(list[float], d.pop("resolutions", UNSET))
+
+        spacing_m = cast(list[float], d.pop("spacing_m", UNSET))
+
+        wall_prob = d.pop("wall_prob", UNSET)
+
+        window_m = cast(list[float], d.pop("window_m", UNSET))
+
+        train_request_config_scenes = cls(
+            bend_deg=bend_deg,
+            bystander_m=bystander_m,
+            bystanders=bystanders,
+            cells=cells,
+            corridor_prob=corridor_prob,
+            demo_fixed_start_episodes=demo_fixed_start_episodes,
+            demo_fraction=demo_fraction,
+            facing_head_prob=facing_head_prob,
+            facing_random_prob=facing_random_prob,
+            lateral_jitter_m=lateral_jitter_m,
+            near_m=near_m,
+            near_start_prob=near_start_prob,
+            no_queue_prob=no_queue_prob,
+            origin_m=origin_m,
+            queue_len=queue_len,
+            resolutions=resolutions,
+            spacing_m=spacing_m,
+            wall_prob=wall_prob,
+            window_m=window_m,
+        )
+
+        return train_request_config_scenes

@@ -322,6 +322,16 @@ pub fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Plan(a) => {
             init_tracing("warn", false);
+            if a.scene
+                .extension()
+                .is_some_and(|x| x == "yaml" || x == "yml")
+            {
+                return Err(format!(
+                    "{} looks like a map_server map: plan on it with --map {} SCENE.json (a scene with start, goal and people)",
+                    a.scene.display(),
+                    a.scene.display()
+                ));
+            }
             let mut bytes = std::fs::read(&a.scene)
                 .map_err(|e| format!("cannot read {}: {e}", a.scene.display()))?;
             let map = match &a.map {

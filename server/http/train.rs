@@ -49,6 +49,35 @@ pub struct TrainRequest {
     pub config: Option<serde_json::Value>,
 }
 
+/// One Server-Sent Event of `GET /v1/train/{job}/events`, as an event-stream parser yields it.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({"event": "progress", "data": "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"}))]
+pub struct ProgressEvent {
+    /// The event type: always `progress`.
+    #[schema(example = "progress")]
+    pub event: String,
+    /// The job as JSON: a `JobStatus` whose `curve` holds only the newest point.
+    #[schema(
+        content_media_type = "application/json",
+        example = "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}"
+    )]
+    pub data: String,
+}
+
+/// What `GET /v1/train/{job}/events` carries: each event, as an event-stream parser yields it,
+/// is a `ProgressEvent`; a client that reads the body whole gets the stream as text.
+#[derive(Serialize, ToSchema)]
+#[serde(untagged)]
+#[allow(dead_code)] // only its OpenAPI description is used
+pub enum ProgressStream {
+    Event(ProgressEvent),
+    /// The whole stream as text (`event: progress` / `data: …` lines).
+    #[schema(
+        example = "event: progress\ndata: {\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}\n\n"
+    )]
+    Text(String),
+}
+
 /// The training jobs this server knows.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct JobList {
@@ -263,8 +292,7 @@ async fn cancel_job(
     tag = "train",
     params(("job" = String, Path, description = "Job id", example = "job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54")),
     responses(
-        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = String,
-            example = "event: progress\ndata: {\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}\n\n"),
+        (status = 200, description = "Server-Sent Events: `event: progress` lines whose `data:` is a JobStatus as JSON (with only the newest curve point); the stream ends after the job's final state", content_type = "text/event-stream", body = ProgressStream),
         (status = 404, description = "No such job", body = Problem, content_type = "application/problem+json"),
     )
 )]

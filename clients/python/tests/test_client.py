@@ -18,7 +18,7 @@ from hplsv_client.api.health import metrics, readyz
 from hplsv_client.api.maps import get_map, list_maps
 from hplsv_client.api.models import list_models
 from hplsv_client.api.plan import plan as plan_api
-from hplsv_client.api.train import start_job
+from hplsv_client.api.train import job_events, start_job
 from hplsv_client.models import PlanRequest, PlanResponse, Problem, TrainRequest
 from hplsv_extras import (
     follow_training,
@@ -128,6 +128,9 @@ def test_training_events_stream_until_the_job_ends(server):
     states = [j["state"] for j in follow_training(server, job.id, timeout=120)]
     assert states[-1] == "succeeded", states
     assert len(states) >= 2
+    # the generated call reads the (finished) stream whole, as text
+    text = job_events.sync(client=c, job=job.id)
+    assert isinstance(text, str) and "event: progress" in text and '"state":"succeeded"' in text
     text = metrics.sync(client=c)
     assert 'hplsv_plans_total{planner="oracle",outcome="found"}' in text
 

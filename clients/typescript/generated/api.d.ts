@@ -2152,6 +2152,30 @@ export interface components {
             steps_per_s: number;
         };
         /**
+         * @description One Server-Sent Event of `GET /v1/train/{job}/events`, as an event-stream parser yields it.
+         * @example {
+         *       "data": "{\"id\":\"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54\",\"state\":\"running\"}",
+         *       "event": "progress"
+         *     }
+         */
+        ProgressEvent: {
+            /**
+             * @description The event type: always `progress`.
+             * @example progress
+             */
+            event: string;
+            /**
+             * @description The job as JSON: a `JobStatus` whose `curve` holds only the newest point.
+             * @example {"id":"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54","state":"running"}
+             */
+            data: string;
+        };
+        /**
+         * @description What `GET /v1/train/{job}/events` carries: each event, as an event-stream parser yields it,
+         *     is a `ProgressEvent`; a client that reads the body whole gets the stream as text.
+         */
+        ProgressStream: components["schemas"]["ProgressEvent"] | string;
+        /**
          * @description geometry_msgs/Quaternion.
          * @example {
          *       "w": 1,
@@ -3705,11 +3729,7 @@ export interface operations {
                     [name: string]: unknown;
                 };
                 content: {
-                    /**
-                     * @example event: progress
-                     *     data: {"id":"job-5f0c3a9e2b7d41c8a6e1f09b3d2c7a54","state":"running"}
-                     */
-                    "text/event-stream": string;
+                    "text/event-stream": components["schemas"]["ProgressStream"];
                 };
             };
             /** @description No such job */

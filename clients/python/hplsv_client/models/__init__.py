@@ -52,6 +52,7 @@ from .pose_stamped import PoseStamped
 from .preset_info import PresetInfo
 from .problem import Problem
 from .progress import Progress
+from .progress_event import ProgressEvent
 from .quaternion import Quaternion
 from .queue_params import QueueParams
 from .ready import Ready
@@ -125,6 +126,7 @@ __all__ = (
     "PresetInfo",
     "Problem",
     "Progress",
+    "ProgressEvent",
     "Quaternion",
     "QueueParams",
     "Ready",

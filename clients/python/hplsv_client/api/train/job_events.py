@@ -1,5 +1,5 @@
 from http import HTTPStatus
-from typing import Any
+from typing import Any, cast
 from urllib.parse import quote
 
 import httpx
@@ -7,6 +7,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.problem import Problem
+from ...models.progress_event import ProgressEvent
 from ...types import Response
 
 
@@ -25,9 +26,22 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | str | None:
+) -> Problem | ProgressEvent | str | None:
     if response.status_code == 200:
-        response_200 = response.text
+
+        def _parse_response_200(data: object) -> ProgressEvent | str:
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_progress_stream_type_0 = ProgressEvent.from_dict(data)
+
+                return componentsschemas_progress_stream_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(ProgressEvent | str, data)
+
+        response_200 = _parse_response_200(response.text)
+
         return response_200
 
     if response.status_code == 404:
@@ -43,7 +57,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | str]:
+) -> Response[Problem | ProgressEvent | str]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -56,7 +70,7 @@ def sync_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | str]:
+) -> Response[Problem | ProgressEvent | str]:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -70,7 +84,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | str]
+        Response[Problem | ProgressEvent | str]
     """
 
     kwargs = _get_kwargs(
@@ -88,7 +102,7 @@ def sync(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | str | None:
+) -> Problem | ProgressEvent | str | None:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -102,7 +116,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | str
+        Problem | ProgressEvent | str
     """
 
     return sync_detailed(
@@ -115,7 +129,7 @@ async def asyncio_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | str]:
+) -> Response[Problem | ProgressEvent | str]:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -129,7 +143,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | str]
+        Response[Problem | ProgressEvent | str]
     """
 
     kwargs = _get_kwargs(
@@ -145,7 +159,7 @@ async def asyncio(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | str | None:
+) -> Problem | ProgressEvent | str | None:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -159,7 +173,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | str
+        Problem | ProgressEvent | str
     """
 
     return (

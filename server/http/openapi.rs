@@ -18,6 +18,18 @@ impl Modify for BearerScheme {
     }
 }
 
+/// The training config, one component that the training request and the card's record share.
+struct TrainConfigSchema;
+
+impl Modify for TrainConfigSchema {
+    fn modify(&self, doc: &mut utoipa::openapi::OpenApi) {
+        let components = doc.components.get_or_insert_with(Default::default);
+        components
+            .schemas
+            .insert("TrainConfig".into(), super::train::config_schema().into());
+    }
+}
+
 #[derive(OpenApi)]
 #[openapi(
     info(
@@ -45,7 +57,7 @@ Errors are RFC 9457 application/problem+json.",
         crate::learn::eval::Row,
         crate::learn::train::CurvePoint
     )),
-    modifiers(&BearerScheme)
+    modifiers(&BearerScheme, &TrainConfigSchema)
 )]
 struct ApiDoc;
 
@@ -113,6 +125,7 @@ pub fn schema_of_value(v: &serde_json::Value) -> utoipa::openapi::schema::Schema
         Schema::Object(
             ObjectBuilder::new()
                 .schema_type(SchemaType::Type(t))
+                .description(Some(format!("Default: {v}.")))
                 .examples([v.clone()])
                 .build(),
         )
@@ -124,7 +137,9 @@ pub fn schema_of_value(v: &serde_json::Value) -> utoipa::openapi::schema::Schema
         Value::Number(_) => leaf(Type::Integer),
         Value::String(_) => leaf(Type::String),
         Value::Array(items) => {
-            let mut b = ArrayBuilder::new().examples([v.clone()]);
+            let mut b = ArrayBuilder::new()
+                .description(Some(format!("Default: {v}.")))
+                .examples([v.clone()]);
             if let Some(first) = items.first() {
                 b = b.items(utoipa::openapi::RefOr::T(schema_of_value(first)));
             }
@@ -133,6 +148,7 @@ pub fn schema_of_value(v: &serde_json::Value) -> utoipa::openapi::schema::Schema
         Value::Object(map) => {
             let mut b = ObjectBuilder::new()
                 .schema_type(Type::Object)
+                .examples([v.clone()])
                 .additional_properties(Some(AdditionalProperties::FreeForm(false)));
             for (k, x) in map {
                 b = b.property(k, schema_of_value(x));

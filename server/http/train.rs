@@ -45,7 +45,7 @@ pub struct TrainRequest {
     /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
     /// fields are a 422. Without `id`, the model is named `<scenario>-<job id>`.
     #[serde(default)]
-    #[schema(schema_with = config_schema)]
+    #[schema(schema_with = config_ref)]
     pub config: Option<serde_json::Value>,
 }
 
@@ -327,6 +327,13 @@ async fn job_events(
     Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
 }
 
+/// The `TrainConfig` component, where the request takes it (the card's record refers to it too).
+fn config_ref() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    let mut r = utoipa::openapi::Ref::from_schema_name("TrainConfig");
+    r.description = "Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into();
+    r.into()
+}
+
 /// The training config's schema, typed from the default config: every field, its type and its
 /// default (as the example). Fields given override the defaults; unknown fields are a 422.
 pub fn config_schema() -> utoipa::openapi::schema::Schema {
@@ -334,7 +341,64 @@ pub fn config_schema() -> utoipa::openapi::schema::Schema {
     let default = serde_json::to_value(crate::learn::train::TrainConfig::default())
         .expect("the default config serialises");
     let mut schema = super::openapi::schema_of_value(&default);
+    // what each part is (TrainConfig's own doc comments); the leaves say their defaults
+    const PARTS: &[(&str, &str)] = &[
+        ("id", "Id of the model to write."),
+        ("description", "The model card's description."),
+        (
+            "seed",
+            "Seed of the run; the same config and seed give the same model bytes.",
+        ),
+        (
+            "scenarios",
+            "The scenarios trained on: each episode draws one of them for its scene, and the reward's virtual obstacle is the union of their zones.",
+        ),
+        (
+            "features",
+            "The feature layout the networks read: people-ego, people-ego-v2 or people-ego-v3 (queue-ego, which reads the zone, is an ablation for the CLI only).",
+        ),
+        (
+            "ensemble",
+            "Networks trained, member k with seed seed + k; the exported Q_s is their elementwise minimum.",
+        ),
+        ("steps", "Environment steps of each member."),
+        (
+            "max_episode_steps",
+            "Step limit of one episode (a truncation, which bootstraps).",
+        ),
+        (
+            "rewards",
+            "The reward: k_g for reaching the goal, k_r per step, k_s per step into a zone.",
+        ),
+        (
+            "scenes",
+            "The training scene generator: resolutions, sizes, queue lengths, spacing, walls, bystanders, starts.",
+        ),
+        (
+            "dqn",
+            "The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.",
+        ),
+        (
+            "card",
+            "Defaults written into the model card: w, k_thresh, horizon_m.",
+        ),
+    ];
     if let Schema::Object(o) = &mut schema {
+        for (name, what) in PARTS {
+            if let Some(utoipa::openapi::RefOr::T(p)) = o.properties.get_mut(*name) {
+                match p {
+                    Schema::Object(x) => {
+                        let default = x.description.take().unwrap_or_default();
+                        x.description = Some(format!("{what} {default}").trim().to_string());
+                    }
+                    Schema::Array(x) => {
+                        let default = x.description.take().unwrap_or_default();
+                        x.description = Some(format!("{what} {default}").trim().to_string());
+                    }
+                    _ => {}
+                }
+            }
+        }
         o.description = Some(
             "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
         );

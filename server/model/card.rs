@@ -228,7 +228,7 @@ fn training_schema() -> utoipa::openapi::schema::Schema {
                     .description(Some("The learning algorithm."))
                     .examples([json!("DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap")]),
             )
-            .property("config", crate::http::train::config_schema())
+            .property("config", Ref::from_schema_name("TrainConfig"))
             .property("seed", number("The run's seed.", json!(1)))
             .property("ensemble", ensemble)
             .property("steps", number("Environment steps taken.", json!(1200000)))

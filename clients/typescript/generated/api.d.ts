@@ -1107,185 +1107,7 @@ export interface components {
                  * @example DQN (double-DQN targets); Q_s learned on r_s with Q_T's greedy bootstrap
                  */
                 algorithm?: string;
-                /**
-                 * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
-                 * @example {
-                 *       "dqn": {
-                 *         "hidden": [
-                 *           64,
-                 *           64
-                 *         ]
-                 *       },
-                 *       "steps": 20000
-                 *     }
-                 */
-                config?: {
-                    card?: {
-                        /** @example 2 */
-                        horizon_m?: number;
-                        /** @example 0.5 */
-                        k_thresh?: number;
-                        /** @example 5 */
-                        w?: number;
-                    };
-                    /** @example Q_s of a DQN that sees the goal and the people, trained on the queue scenario */
-                    description?: string;
-                    dqn?: {
-                        /** @example true */
-                        all_actions?: boolean;
-                        /** @example 64 */
-                        batch?: number;
-                        /** @example 300000 */
-                        buffer?: number;
-                        /** @example 10 */
-                        clip_norm?: number;
-                        /** @example false */
-                        discount_per_metre?: boolean;
-                        /** @example 300000 */
-                        eps_decay_steps?: number;
-                        /** @example 0.10000000149011612 */
-                        eps_end?: number;
-                        /** @example 1 */
-                        eps_start?: number;
-                        /** @example 0.20000000298023224 */
-                        gamma?: number;
-                        /**
-                         * @example [
-                         *       128,
-                         *       128
-                         *     ]
-                         */
-                        hidden?: number[];
-                        /** @example 1 */
-                        huber?: number;
-                        /** @example false */
-                        learn_q_n?: boolean;
-                        /** @example 0.0010000000474974513 */
-                        lr?: number;
-                        /** @example 0.0020000000949949026 */
-                        polyak?: number;
-                        /** @example 500 */
-                        target_every?: number;
-                        /** @example 2 */
-                        train_every?: number;
-                        /** @example 1000 */
-                        warmup?: number;
-                    };
-                    /** @example 1 */
-                    ensemble?: number;
-                    /** @example people-ego */
-                    features?: string;
-                    /** @example queue-model */
-                    id?: string;
-                    /** @example 150 */
-                    max_episode_steps?: number;
-                    rewards?: {
-                        /** @example 2 */
-                        k_g?: number;
-                        /** @example 0.05000000074505806 */
-                        k_r?: number;
-                        /** @example 2 */
-                        k_s?: number;
-                    };
-                    /**
-                     * @example [
-                     *       "queue"
-                     *     ]
-                     */
-                    scenarios?: string[];
-                    scenes?: {
-                        /** @example 20 */
-                        bend_deg?: number;
-                        /**
-                         * @example [
-                         *       1,
-                         *       3.5
-                         *     ]
-                         */
-                        bystander_m?: number[];
-                        /**
-                         * @example [
-                         *       0,
-                         *       4
-                         *     ]
-                         */
-                        bystanders?: number[];
-                        /**
-                         * @example [
-                         *       16,
-                         *       128
-                         *     ]
-                         */
-                        cells?: number[];
-                        /** @example 0.1 */
-                        corridor_prob?: number;
-                        /** @example 20 */
-                        demo_fixed_start_episodes?: number;
-                        /** @example 0.1 */
-                        demo_fraction?: number;
-                        /** @example 0.4 */
-                        facing_head_prob?: number;
-                        /** @example 0.25 */
-                        facing_random_prob?: number;
-                        /** @example 0.15 */
-                        lateral_jitter_m?: number;
-                        /** @example 2 */
-                        near_m?: number;
-                        /** @example 0.8 */
-                        near_start_prob?: number;
-                        /** @example 0.1 */
-                        no_queue_prob?: number;
-                        /** @example 30 */
-                        origin_m?: number;
-                        /**
-                         * @example [
-                         *       1,
-                         *       12
-                         *     ]
-                         */
-                        queue_len?: number[];
-                        /**
-                         * @example [
-                         *       0.05,
-                         *       0.1,
-                         *       0.15,
-                         *       0.2,
-                         *       0.25,
-                         *       0.3,
-                         *       0.4,
-                         *       0.5,
-                         *       0.5,
-                         *       0.75,
-                         *       0.75,
-                         *       0.75,
-                         *       1,
-                         *       1,
-                         *       1
-                         *     ]
-                         */
-                        resolutions?: number[];
-                        /**
-                         * @example [
-                         *       0.5,
-                         *       2.2
-                         *     ]
-                         */
-                        spacing_m?: number[];
-                        /** @example 0.15 */
-                        wall_prob?: number;
-                        /**
-                         * @example [
-                         *       6,
-                         *       12
-                         *     ]
-                         */
-                        window_m?: number[];
-                    };
-                    /** @example 1 */
-                    seed?: number;
-                    /** @example 1200000 */
-                    steps?: number;
-                };
+                config?: components["schemas"]["TrainConfig"];
                 /**
                  * @description The run's seed.
                  * @example 1
@@ -2456,6 +2278,416 @@ export interface components {
             nanosec: number;
         };
         /**
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @example {
+         *       "dqn": {
+         *         "hidden": [
+         *           64,
+         *           64
+         *         ]
+         *       },
+         *       "steps": 20000
+         *     }
+         */
+        TrainConfig: {
+            /**
+             * @description Defaults written into the model card: w, k_thresh, horizon_m.
+             * @example {
+             *       "horizon_m": 2,
+             *       "k_thresh": 0.5,
+             *       "w": 5
+             *     }
+             */
+            card?: {
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                horizon_m?: number;
+                /**
+                 * @description Default: 0.5.
+                 * @example 0.5
+                 */
+                k_thresh?: number;
+                /**
+                 * @description Default: 5.0.
+                 * @example 5
+                 */
+                w?: number;
+            };
+            /**
+             * @description The model card's description. Default: "Q_s of a DQN that sees the goal and the people, trained on the queue scenario".
+             * @example Q_s of a DQN that sees the goal and the people, trained on the queue scenario
+             */
+            description?: string;
+            /**
+             * @description The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+             * @example {
+             *       "all_actions": true,
+             *       "batch": 64,
+             *       "buffer": 300000,
+             *       "clip_norm": 10,
+             *       "discount_per_metre": false,
+             *       "eps_decay_steps": 300000,
+             *       "eps_end": 0.10000000149011612,
+             *       "eps_start": 1,
+             *       "gamma": 0.20000000298023224,
+             *       "hidden": [
+             *         128,
+             *         128
+             *       ],
+             *       "huber": 1,
+             *       "learn_q_n": false,
+             *       "lr": 0.0010000000474974513,
+             *       "polyak": 0.0020000000949949026,
+             *       "target_every": 500,
+             *       "train_every": 2,
+             *       "warmup": 1000
+             *     }
+             */
+            dqn?: {
+                /**
+                 * @description Default: true.
+                 * @example true
+                 */
+                all_actions?: boolean;
+                /**
+                 * @description Default: 64.
+                 * @example 64
+                 */
+                batch?: number;
+                /**
+                 * @description Default: 300000.
+                 * @example 300000
+                 */
+                buffer?: number;
+                /**
+                 * @description Default: 10.0.
+                 * @example 10
+                 */
+                clip_norm?: number;
+                /**
+                 * @description Default: false.
+                 * @example false
+                 */
+                discount_per_metre?: boolean;
+                /**
+                 * @description Default: 300000.
+                 * @example 300000
+                 */
+                eps_decay_steps?: number;
+                /**
+                 * @description Default: 0.10000000149011612.
+                 * @example 0.10000000149011612
+                 */
+                eps_end?: number;
+                /**
+                 * @description Default: 1.0.
+                 * @example 1
+                 */
+                eps_start?: number;
+                /**
+                 * @description Default: 0.20000000298023224.
+                 * @example 0.20000000298023224
+                 */
+                gamma?: number;
+                /**
+                 * @description Default: [128,128].
+                 * @example [
+                 *       128,
+                 *       128
+                 *     ]
+                 */
+                hidden?: number[];
+                /**
+                 * @description Default: 1.0.
+                 * @example 1
+                 */
+                huber?: number;
+                /**
+                 * @description Default: false.
+                 * @example false
+                 */
+                learn_q_n?: boolean;
+                /**
+                 * @description Default: 0.0010000000474974513.
+                 * @example 0.0010000000474974513
+                 */
+                lr?: number;
+                /**
+                 * @description Default: 0.0020000000949949026.
+                 * @example 0.0020000000949949026
+                 */
+                polyak?: number;
+                /**
+                 * @description Default: 500.
+                 * @example 500
+                 */
+                target_every?: number;
+                /**
+                 * @description Default: 2.
+                 * @example 2
+                 */
+                train_every?: number;
+                /**
+                 * @description Default: 1000.
+                 * @example 1000
+                 */
+                warmup?: number;
+            };
+            /**
+             * @description Networks trained, member k with seed seed + k; the exported Q_s is their elementwise minimum. Default: 1.
+             * @example 1
+             */
+            ensemble?: number;
+            /**
+             * @description The feature layout the networks read: people-ego, people-ego-v2 or people-ego-v3 (queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @example people-ego
+             */
+            features?: string;
+            /**
+             * @description Id of the model to write. Default: "queue-model".
+             * @example queue-model
+             */
+            id?: string;
+            /**
+             * @description Step limit of one episode (a truncation, which bootstraps). Default: 150.
+             * @example 150
+             */
+            max_episode_steps?: number;
+            /**
+             * @description The reward: k_g for reaching the goal, k_r per step, k_s per step into a zone.
+             * @example {
+             *       "k_g": 2,
+             *       "k_r": 0.05000000074505806,
+             *       "k_s": 2
+             *     }
+             */
+            rewards?: {
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                k_g?: number;
+                /**
+                 * @description Default: 0.05000000074505806.
+                 * @example 0.05000000074505806
+                 */
+                k_r?: number;
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                k_s?: number;
+            };
+            /**
+             * @description The scenarios trained on: each episode draws one of them for its scene, and the reward's virtual obstacle is the union of their zones. Default: ["queue"].
+             * @example [
+             *       "queue"
+             *     ]
+             */
+            scenarios?: string[];
+            /**
+             * @description The training scene generator: resolutions, sizes, queue lengths, spacing, walls, bystanders, starts.
+             * @example {
+             *       "bend_deg": 20,
+             *       "bystander_m": [
+             *         1,
+             *         3.5
+             *       ],
+             *       "bystanders": [
+             *         0,
+             *         4
+             *       ],
+             *       "cells": [
+             *         16,
+             *         128
+             *       ],
+             *       "corridor_prob": 0.1,
+             *       "demo_fixed_start_episodes": 20,
+             *       "demo_fraction": 0.1,
+             *       "facing_head_prob": 0.4,
+             *       "facing_random_prob": 0.25,
+             *       "lateral_jitter_m": 0.15,
+             *       "near_m": 2,
+             *       "near_start_prob": 0.8,
+             *       "no_queue_prob": 0.1,
+             *       "origin_m": 30,
+             *       "queue_len": [
+             *         1,
+             *         12
+             *       ],
+             *       "resolutions": [
+             *         0.05,
+             *         0.1,
+             *         0.15,
+             *         0.2,
+             *         0.25,
+             *         0.3,
+             *         0.4,
+             *         0.5,
+             *         0.5,
+             *         0.75,
+             *         0.75,
+             *         0.75,
+             *         1,
+             *         1,
+             *         1
+             *       ],
+             *       "spacing_m": [
+             *         0.5,
+             *         2.2
+             *       ],
+             *       "wall_prob": 0.15,
+             *       "window_m": [
+             *         6,
+             *         12
+             *       ]
+             *     }
+             */
+            scenes?: {
+                /**
+                 * @description Default: 20.0.
+                 * @example 20
+                 */
+                bend_deg?: number;
+                /**
+                 * @description Default: [1.0,3.5].
+                 * @example [
+                 *       1,
+                 *       3.5
+                 *     ]
+                 */
+                bystander_m?: number[];
+                /**
+                 * @description Default: [0,4].
+                 * @example [
+                 *       0,
+                 *       4
+                 *     ]
+                 */
+                bystanders?: number[];
+                /**
+                 * @description Default: [16,128].
+                 * @example [
+                 *       16,
+                 *       128
+                 *     ]
+                 */
+                cells?: number[];
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                corridor_prob?: number;
+                /**
+                 * @description Default: 20.
+                 * @example 20
+                 */
+                demo_fixed_start_episodes?: number;
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                demo_fraction?: number;
+                /**
+                 * @description Default: 0.4.
+                 * @example 0.4
+                 */
+                facing_head_prob?: number;
+                /**
+                 * @description Default: 0.25.
+                 * @example 0.25
+                 */
+                facing_random_prob?: number;
+                /**
+                 * @description Default: 0.15.
+                 * @example 0.15
+                 */
+                lateral_jitter_m?: number;
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                near_m?: number;
+                /**
+                 * @description Default: 0.8.
+                 * @example 0.8
+                 */
+                near_start_prob?: number;
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                no_queue_prob?: number;
+                /**
+                 * @description Default: 30.0.
+                 * @example 30
+                 */
+                origin_m?: number;
+                /**
+                 * @description Default: [1,12].
+                 * @example [
+                 *       1,
+                 *       12
+                 *     ]
+                 */
+                queue_len?: number[];
+                /**
+                 * @description Default: [0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.5,0.75,0.75,0.75,1.0,1.0,1.0].
+                 * @example [
+                 *       0.05,
+                 *       0.1,
+                 *       0.15,
+                 *       0.2,
+                 *       0.25,
+                 *       0.3,
+                 *       0.4,
+                 *       0.5,
+                 *       0.5,
+                 *       0.75,
+                 *       0.75,
+                 *       0.75,
+                 *       1,
+                 *       1,
+                 *       1
+                 *     ]
+                 */
+                resolutions?: number[];
+                /**
+                 * @description Default: [0.5,2.2].
+                 * @example [
+                 *       0.5,
+                 *       2.2
+                 *     ]
+                 */
+                spacing_m?: number[];
+                /**
+                 * @description Default: 0.15.
+                 * @example 0.15
+                 */
+                wall_prob?: number;
+                /**
+                 * @description Default: [6.0,12.0].
+                 * @example [
+                 *       6,
+                 *       12
+                 *     ]
+                 */
+                window_m?: number[];
+            };
+            /**
+             * @description Seed of the run; the same config and seed give the same model bytes. Default: 1.
+             * @example 1
+             */
+            seed?: number;
+            /**
+             * @description Environment steps of each member. Default: 1200000.
+             * @example 1200000
+             */
+            steps?: number;
+        };
+        /**
          * @description A training request.
          * @example {
          *       "config": {
@@ -2478,185 +2710,8 @@ export interface components {
              * @example 3
              */
             seed?: number | null;
-            /**
-             * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
-             * @example {
-             *       "dqn": {
-             *         "hidden": [
-             *           64,
-             *           64
-             *         ]
-             *       },
-             *       "steps": 20000
-             *     }
-             */
-            config?: {
-                card?: {
-                    /** @example 2 */
-                    horizon_m?: number;
-                    /** @example 0.5 */
-                    k_thresh?: number;
-                    /** @example 5 */
-                    w?: number;
-                };
-                /** @example Q_s of a DQN that sees the goal and the people, trained on the queue scenario */
-                description?: string;
-                dqn?: {
-                    /** @example true */
-                    all_actions?: boolean;
-                    /** @example 64 */
-                    batch?: number;
-                    /** @example 300000 */
-                    buffer?: number;
-                    /** @example 10 */
-                    clip_norm?: number;
-                    /** @example false */
-                    discount_per_metre?: boolean;
-                    /** @example 300000 */
-                    eps_decay_steps?: number;
-                    /** @example 0.10000000149011612 */
-                    eps_end?: number;
-                    /** @example 1 */
-                    eps_start?: number;
-                    /** @example 0.20000000298023224 */
-                    gamma?: number;
-                    /**
-                     * @example [
-                     *       128,
-                     *       128
-                     *     ]
-                     */
-                    hidden?: number[];
-                    /** @example 1 */
-                    huber?: number;
-                    /** @example false */
-                    learn_q_n?: boolean;
-                    /** @example 0.0010000000474974513 */
-                    lr?: number;
-                    /** @example 0.0020000000949949026 */
-                    polyak?: number;
-                    /** @example 500 */
-                    target_every?: number;
-                    /** @example 2 */
-                    train_every?: number;
-                    /** @example 1000 */
-                    warmup?: number;
-                };
-                /** @example 1 */
-                ensemble?: number;
-                /** @example people-ego */
-                features?: string;
-                /** @example queue-model */
-                id?: string;
-                /** @example 150 */
-                max_episode_steps?: number;
-                rewards?: {
-                    /** @example 2 */
-                    k_g?: number;
-                    /** @example 0.05000000074505806 */
-                    k_r?: number;
-                    /** @example 2 */
-                    k_s?: number;
-                };
-                /**
-                 * @example [
-                 *       "queue"
-                 *     ]
-                 */
-                scenarios?: string[];
-                scenes?: {
-                    /** @example 20 */
-                    bend_deg?: number;
-                    /**
-                     * @example [
-                     *       1,
-                     *       3.5
-                     *     ]
-                     */
-                    bystander_m?: number[];
-                    /**
-                     * @example [
-                     *       0,
-                     *       4
-                     *     ]
-                     */
-                    bystanders?: number[];
-                    /**
-                     * @example [
-                     *       16,
-                     *       128
-                     *     ]
-                     */
-                    cells?: number[];
-                    /** @example 0.1 */
-                    corridor_prob?: number;
-                    /** @example 20 */
-                    demo_fixed_start_episodes?: number;
-                    /** @example 0.1 */
-                    demo_fraction?: number;
-                    /** @example 0.4 */
-                    facing_head_prob?: number;
-                    /** @example 0.25 */
-                    facing_random_prob?: number;
-                    /** @example 0.15 */
-                    lateral_jitter_m?: number;
-                    /** @example 2 */
-                    near_m?: number;
-                    /** @example 0.8 */
-                    near_start_prob?: number;
-                    /** @example 0.1 */
-                    no_queue_prob?: number;
-                    /** @example 30 */
-                    origin_m?: number;
-                    /**
-                     * @example [
-                     *       1,
-                     *       12
-                     *     ]
-                     */
-                    queue_len?: number[];
-                    /**
-                     * @example [
-                     *       0.05,
-                     *       0.1,
-                     *       0.15,
-                     *       0.2,
-                     *       0.25,
-                     *       0.3,
-                     *       0.4,
-                     *       0.5,
-                     *       0.5,
-                     *       0.75,
-                     *       0.75,
-                     *       0.75,
-                     *       1,
-                     *       1,
-                     *       1
-                     *     ]
-                     */
-                    resolutions?: number[];
-                    /**
-                     * @example [
-                     *       0.5,
-                     *       2.2
-                     *     ]
-                     */
-                    spacing_m?: number[];
-                    /** @example 0.15 */
-                    wall_prob?: number;
-                    /**
-                     * @example [
-                     *       6,
-                     *       12
-                     *     ]
-                     */
-                    window_m?: number[];
-                };
-                /** @example 1 */
-                seed?: number;
-                /** @example 1200000 */
-                steps?: number;
-            };
+            /** @description Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>. */
+            config?: components["schemas"]["TrainConfig"];
         };
         /**
          * @description The walkers' knobs, `params.walkers` in a plan request; `None` means the documented default.

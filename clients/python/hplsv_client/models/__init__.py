@@ -27,11 +27,6 @@ from .map_upload import MapUpload
 from .model_card import ModelCard
 from .model_card_evaluation import ModelCardEvaluation
 from .model_card_training import ModelCardTraining
-from .model_card_training_config import ModelCardTrainingConfig
-from .model_card_training_config_card import ModelCardTrainingConfigCard
-from .model_card_training_config_dqn import ModelCardTrainingConfigDqn
-from .model_card_training_config_rewards import ModelCardTrainingConfigRewards
-from .model_card_training_config_scenes import ModelCardTrainingConfigScenes
 from .model_card_training_ensemble import ModelCardTrainingEnsemble
 from .model_info import ModelInfo
 from .model_list import ModelList
@@ -65,12 +60,12 @@ from .scenario_list import ScenarioList
 from .scene import Scene
 from .scene_list import SceneList
 from .time import Time
+from .train_config import TrainConfig
+from .train_config_card import TrainConfigCard
+from .train_config_dqn import TrainConfigDqn
+from .train_config_rewards import TrainConfigRewards
+from .train_config_scenes import TrainConfigScenes
 from .train_request import TrainRequest
-from .train_request_config import TrainRequestConfig
-from .train_request_config_card import TrainRequestConfigCard
-from .train_request_config_dqn import TrainRequestConfigDqn
-from .train_request_config_rewards import TrainRequestConfigRewards
-from .train_request_config_scenes import TrainRequestConfigScenes
 from .walkers_params import WalkersParams
 
 __all__ = (
@@ -101,11 +96,6 @@ __all__ = (
     "ModelCard",
     "ModelCardEvaluation",
     "ModelCardTraining",
-    "ModelCardTrainingConfig",
-    "ModelCardTrainingConfigCard",
-    "ModelCardTrainingConfigDqn",
-    "ModelCardTrainingConfigRewards",
-    "ModelCardTrainingConfigScenes",
     "ModelCardTrainingEnsemble",
     "ModelInfo",
     "ModelList",
@@ -139,11 +129,11 @@ __all__ = (
     "Scene",
     "SceneList",
     "Time",
+    "TrainConfig",
+    "TrainConfigCard",
+    "TrainConfigDqn",
+    "TrainConfigRewards",
+    "TrainConfigScenes",
     "TrainRequest",
-    "TrainRequestConfig",
-    "TrainRequestConfigCard",
-    "TrainRequestConfigDqn",
-    "TrainRequestConfigRewards",
-    "TrainRequestConfigScenes",
     "WalkersParams",
 )

@@ -10,8 +10,8 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.curve_point import CurvePoint
-    from ..models.model_card_training_config import ModelCardTrainingConfig
     from ..models.model_card_training_ensemble import ModelCardTrainingEnsemble
+    from ..models.train_config import TrainConfig
 
 
 T = TypeVar("T", bound="ModelCardTraining")
@@ -24,9 +24,9 @@ class ModelCardTraining:
 
         Attributes:
             algorithm (str | Unset): The learning algorithm.
-            config (ModelCardTrainingConfig | Unset): Overrides of the training config (the fields of models/*.toml; each
-                example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any
-                scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+            config (TrainConfig | Unset): Overrides of the training config (the fields of models/*.toml; each example is its
+                default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the
+                queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
             seed (int | Unset): The run's seed.
             ensemble (ModelCardTrainingEnsemble | Unset): The ensemble exported: its members, their seeds, and how they are
                 combined.
@@ -40,7 +40,7 @@ class ModelCardTraining:
     """
 
     algorithm: str | Unset = UNSET
-    config: ModelCardTrainingConfig | Unset = UNSET
+    config: TrainConfig | Unset = UNSET
     seed: int | Unset = UNSET
     ensemble: ModelCardTrainingEnsemble | Unset = UNSET
     steps: int | Unset = UNSET
@@ -115,22 +115,20 @@ class ModelCardTraining:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.curve_point import CurvePoint  # noqa: PLC0415
-        from ..models.model_card_training_config import (
-            ModelCardTrainingConfig,  # noqa: PLC0415
-        )
         from ..models.model_card_training_ensemble import (
             ModelCardTrainingEnsemble,  # noqa: PLC0415
         )
+        from ..models.train_config import TrainConfig  # noqa: PLC0415
 
         d = dict(src_dict)
         algorithm = d.pop("algorithm", UNSET)
 
         _config = d.pop("config", UNSET)
-        config: ModelCardTrainingConfig | Unset
+        config: TrainConfig | Unset
         if isinstance(_config, Unset):
             config = UNSET
         else:
-            config = ModelCardTrainingConfig.from_dict(_config)
+            config = TrainConfig.from_dict(_config)
 
         seed = d.pop("seed", UNSET)
 

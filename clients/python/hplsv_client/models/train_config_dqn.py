@@ -7,30 +7,31 @@ from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
 
-T = TypeVar("T", bound="TrainRequestConfigDqn")
+T = TypeVar("T", bound="TrainConfigDqn")
 
 
 @_attrs_define
-class TrainRequestConfigDqn:
-    """
+class TrainConfigDqn:
+    """The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+
     Attributes:
-        all_actions (bool | Unset):
-        batch (int | Unset):
-        buffer (int | Unset):
-        clip_norm (float | Unset):
-        discount_per_metre (bool | Unset):
-        eps_decay_steps (int | Unset):
-        eps_end (float | Unset):
-        eps_start (float | Unset):
-        gamma (float | Unset):
-        hidden (list[int] | Unset):
-        huber (float | Unset):
-        learn_q_n (bool | Unset):
-        lr (float | Unset):
-        polyak (float | Unset):
-        target_every (int | Unset):
-        train_every (int | Unset):
-        warmup (int | Unset):
+        all_actions (bool | Unset): Default: true.
+        batch (int | Unset): Default: 64.
+        buffer (int | Unset): Default: 300000.
+        clip_norm (float | Unset): Default: 10.0.
+        discount_per_metre (bool | Unset): Default: false.
+        eps_decay_steps (int | Unset): Default: 300000.
+        eps_end (float | Unset): Default: 0.10000000149011612.
+        eps_start (float | Unset): Default: 1.0.
+        gamma (float | Unset): Default: 0.20000000298023224.
+        hidden (list[int] | Unset): Default: [128,128].
+        huber (float | Unset): Default: 1.0.
+        learn_q_n (bool | Unset): Default: false.
+        lr (float | Unset): Default: 0.0010000000474974513.
+        polyak (float | Unset): Default: 0.0020000000949949026.
+        target_every (int | Unset): Default: 500.
+        train_every (int | Unset): Default: 2.
+        warmup (int | Unset): Default: 1000.
     """
 
     all_actions: bool | Unset = UNSET
@@ -165,7 +166,7 @@ class TrainRequestConfigDqn:
 
         warmup = d.pop("warmup", UNSET)
 
-        train_request_config_dqn = cls(
+        train_config_dqn = cls(
             all_actions=all_actions,
             batch=batch,
             buffer=buffer,
@@ -185,4 +186,4 @@ class TrainRequestConfigDqn:
             warmup=warmup,
         )
 
-        return train_request_config_dqn
+        return train_config_dqn

@@ -7,16 +7,17 @@ from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
 
-T = TypeVar("T", bound="ModelCardTrainingConfigRewards")
+T = TypeVar("T", bound="TrainConfigRewards")
 
 
 @_attrs_define
-class ModelCardTrainingConfigRewards:
-    """
+class TrainConfigRewards:
+    """The reward: k_g for reaching the goal, k_r per step, k_s per step into a zone.
+
     Attributes:
-        k_g (float | Unset):
-        k_r (float | Unset):
-        k_s (float | Unset):
+        k_g (float | Unset): Default: 2.0.
+        k_r (float | Unset): Default: 0.05000000074505806.
+        k_s (float | Unset): Default: 2.0.
     """
 
     k_g: float | Unset = UNSET
@@ -51,10 +52,10 @@ class ModelCardTrainingConfigRewards:
 
         k_s = d.pop("k_s", UNSET)
 
-        model_card_training_config_rewards = cls(
+        train_config_rewards = cls(
             k_g=k_g,
             k_r=k_r,
             k_s=k_s,
         )
 
-        return model_card_training_config_rewards
+        return train_config_rewards

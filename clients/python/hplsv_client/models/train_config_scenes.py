@@ -7,32 +7,33 @@ from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
 
-T = TypeVar("T", bound="ModelCardTrainingConfigScenes")
+T = TypeVar("T", bound="TrainConfigScenes")
 
 
 @_attrs_define
-class ModelCardTrainingConfigScenes:
-    """
+class TrainConfigScenes:
+    """The training scene generator: resolutions, sizes, queue lengths, spacing, walls, bystanders, starts.
+
     Attributes:
-        bend_deg (float | Unset):
-        bystander_m (list[float] | Unset):
-        bystanders (list[int] | Unset):
-        cells (list[int] | Unset):
-        corridor_prob (float | Unset):
-        demo_fixed_start_episodes (int | Unset):
-        demo_fraction (float | Unset):
-        facing_head_prob (float | Unset):
-        facing_random_prob (float | Unset):
-        lateral_jitter_m (float | Unset):
-        near_m (float | Unset):
-        near_start_prob (float | Unset):
-        no_queue_prob (float | Unset):
-        origin_m (float | Unset):
-        queue_len (list[int] | Unset):
-        resolutions (list[float] | Unset):
-        spacing_m (list[float] | Unset):
-        wall_prob (float | Unset):
-        window_m (list[float] | Unset):
+        bend_deg (float | Unset): Default: 20.0.
+        bystander_m (list[float] | Unset): Default: [1.0,3.5].
+        bystanders (list[int] | Unset): Default: [0,4].
+        cells (list[int] | Unset): Default: [16,128].
+        corridor_prob (float | Unset): Default: 0.1.
+        demo_fixed_start_episodes (int | Unset): Default: 20.
+        demo_fraction (float | Unset): Default: 0.1.
+        facing_head_prob (float | Unset): Default: 0.4.
+        facing_random_prob (float | Unset): Default: 0.25.
+        lateral_jitter_m (float | Unset): Default: 0.15.
+        near_m (float | Unset): Default: 2.0.
+        near_start_prob (float | Unset): Default: 0.8.
+        no_queue_prob (float | Unset): Default: 0.1.
+        origin_m (float | Unset): Default: 30.0.
+        queue_len (list[int] | Unset): Default: [1,12].
+        resolutions (list[float] | Unset): Default: [0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.5,0.75,0.75,0.75,1.0,1.0,1.0].
+        spacing_m (list[float] | Unset): Default: [0.5,2.2].
+        wall_prob (float | Unset): Default: 0.15.
+        window_m (list[float] | Unset): Default: [6.0,12.0].
     """
 
     bend_deg: float | Unset = UNSET
@@ -193,7 +194,7 @@ class ModelCardTrainingConfigScenes:
 
         window_m = cast(list[float], d.pop("window_m", UNSET))
 
-        model_card_training_config_scenes = cls(
+        train_config_scenes = cls(
             bend_deg=bend_deg,
             bystander_m=bystander_m,
             bystanders=bystanders,
@@ -215,4 +216,4 @@ class ModelCardTrainingConfigScenes:
             window_m=window_m,
         )
 
-        return model_card_training_config_scenes
+        return train_config_scenes

@@ -7,16 +7,17 @@ from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
 
-T = TypeVar("T", bound="TrainRequestConfigCard")
+T = TypeVar("T", bound="TrainConfigCard")
 
 
 @_attrs_define
-class TrainRequestConfigCard:
-    """
+class TrainConfigCard:
+    """Defaults written into the model card: w, k_thresh, horizon_m.
+
     Attributes:
-        horizon_m (float | Unset):
-        k_thresh (float | Unset):
-        w (float | Unset):
+        horizon_m (float | Unset): Default: 2.0.
+        k_thresh (float | Unset): Default: 0.5.
+        w (float | Unset): Default: 5.0.
     """
 
     horizon_m: float | Unset = UNSET
@@ -51,10 +52,10 @@ class TrainRequestConfigCard:
 
         w = d.pop("w", UNSET)
 
-        train_request_config_card = cls(
+        train_config_card = cls(
             horizon_m=horizon_m,
             k_thresh=k_thresh,
             w=w,
         )
 
-        return train_request_config_card
+        return train_config_card

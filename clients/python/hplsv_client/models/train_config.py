@@ -8,48 +8,53 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.model_card_training_config_card import ModelCardTrainingConfigCard
-    from ..models.model_card_training_config_dqn import ModelCardTrainingConfigDqn
-    from ..models.model_card_training_config_rewards import (
-        ModelCardTrainingConfigRewards,
-    )
-    from ..models.model_card_training_config_scenes import ModelCardTrainingConfigScenes
+    from ..models.train_config_card import TrainConfigCard
+    from ..models.train_config_dqn import TrainConfigDqn
+    from ..models.train_config_rewards import TrainConfigRewards
+    from ..models.train_config_scenes import TrainConfigScenes
 
 
-T = TypeVar("T", bound="ModelCardTrainingConfig")
+T = TypeVar("T", bound="TrainConfig")
 
 
 @_attrs_define
-class ModelCardTrainingConfig:
+class TrainConfig:
     """Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego,
     people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422.
     Without id, the model is named <scenario>-<job id>.
 
         Attributes:
-            card (ModelCardTrainingConfigCard | Unset):
-            description (str | Unset):
-            dqn (ModelCardTrainingConfigDqn | Unset):
-            ensemble (int | Unset):
-            features (str | Unset):
-            id (str | Unset):
-            max_episode_steps (int | Unset):
-            rewards (ModelCardTrainingConfigRewards | Unset):
-            scenarios (list[str] | Unset):
-            scenes (ModelCardTrainingConfigScenes | Unset):
-            seed (int | Unset):
-            steps (int | Unset):
+            card (TrainConfigCard | Unset): Defaults written into the model card: w, k_thresh, horizon_m.
+            description (str | Unset): The model card's description. Default: "Q_s of a DQN that sees the goal and the
+                people, trained on the queue scenario".
+            dqn (TrainConfigDqn | Unset): The DQN: hidden widths, learning rate, discount, batch, buffer, exploration,
+                target updates, Polyak averaging.
+            ensemble (int | Unset): Networks trained, member k with seed seed + k; the exported Q_s is their elementwise
+                minimum. Default: 1.
+            features (str | Unset): The feature layout the networks read: people-ego, people-ego-v2 or people-ego-v3 (queue-
+                ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+            id (str | Unset): Id of the model to write. Default: "queue-model".
+            max_episode_steps (int | Unset): Step limit of one episode (a truncation, which bootstraps). Default: 150.
+            rewards (TrainConfigRewards | Unset): The reward: k_g for reaching the goal, k_r per step, k_s per step into a
+                zone.
+            scenarios (list[str] | Unset): The scenarios trained on: each episode draws one of them for its scene, and the
+                reward's virtual obstacle is the union of their zones. Default: ["queue"].
+            scenes (TrainConfigScenes | Unset): The training scene generator: resolutions, sizes, queue lengths, spacing,
+                walls, bystanders, starts.
+            seed (int | Unset): Seed of the run; the same config and seed give the same model bytes. Default: 1.
+            steps (int | Unset): Environment steps of each member. Default: 1200000.
     """
 
-    card: ModelCardTrainingConfigCard | Unset = UNSET
+    card: TrainConfigCard | Unset = UNSET
     description: str | Unset = UNSET
-    dqn: ModelCardTrainingConfigDqn | Unset = UNSET
+    dqn: TrainConfigDqn | Unset = UNSET
     ensemble: int | Unset = UNSET
     features: str | Unset = UNSET
     id: str | Unset = UNSET
     max_episode_steps: int | Unset = UNSET
-    rewards: ModelCardTrainingConfigRewards | Unset = UNSET
+    rewards: TrainConfigRewards | Unset = UNSET
     scenarios: list[str] | Unset = UNSET
-    scenes: ModelCardTrainingConfigScenes | Unset = UNSET
+    scenes: TrainConfigScenes | Unset = UNSET
     seed: int | Unset = UNSET
     steps: int | Unset = UNSET
 
@@ -120,35 +125,27 @@ class ModelCardTrainingConfig:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.model_card_training_config_card import (
-            ModelCardTrainingConfigCard,  # noqa: PLC0415
-        )
-        from ..models.model_card_training_config_dqn import (
-            ModelCardTrainingConfigDqn,  # noqa: PLC0415
-        )
-        from ..models.model_card_training_config_rewards import (
-            ModelCardTrainingConfigRewards,  # noqa: PLC0415
-        )
-        from ..models.model_card_training_config_scenes import (
-            ModelCardTrainingConfigScenes,  # noqa: PLC0415
-        )
+        from ..models.train_config_card import TrainConfigCard  # noqa: PLC0415
+        from ..models.train_config_dqn import TrainConfigDqn  # noqa: PLC0415
+        from ..models.train_config_rewards import TrainConfigRewards  # noqa: PLC0415
+        from ..models.train_config_scenes import TrainConfigScenes  # noqa: PLC0415
 
         d = dict(src_dict)
         _card = d.pop("card", UNSET)
-        card: ModelCardTrainingConfigCard | Unset
+        card: TrainConfigCard | Unset
         if isinstance(_card, Unset):
             card = UNSET
         else:
-            card = ModelCardTrainingConfigCard.from_dict(_card)
+            card = TrainConfigCard.from_dict(_card)
 
         description = d.pop("description", UNSET)
 
         _dqn = d.pop("dqn", UNSET)
-        dqn: ModelCardTrainingConfigDqn | Unset
+        dqn: TrainConfigDqn | Unset
         if isinstance(_dqn, Unset):
             dqn = UNSET
         else:
-            dqn = ModelCardTrainingConfigDqn.from_dict(_dqn)
+            dqn = TrainConfigDqn.from_dict(_dqn)
 
         ensemble = d.pop("ensemble", UNSET)
 
@@ -159,26 +156,26 @@ class ModelCardTrainingConfig:
         max_episode_steps = d.pop("max_episode_steps", UNSET)
 
         _rewards = d.pop("rewards", UNSET)
-        rewards: ModelCardTrainingConfigRewards | Unset
+        rewards: TrainConfigRewards | Unset
         if isinstance(_rewards, Unset):
             rewards = UNSET
         else:
-            rewards = ModelCardTrainingConfigRewards.from_dict(_rewards)
+            rewards = TrainConfigRewards.from_dict(_rewards)
 
         scenarios = cast(list[str], d.pop("scenarios", UNSET))
 
         _scenes = d.pop("scenes", UNSET)
-        scenes: ModelCardTrainingConfigScenes | Unset
+        scenes: TrainConfigScenes | Unset
         if isinstance(_scenes, Unset):
             scenes = UNSET
         else:
-            scenes = ModelCardTrainingConfigScenes.from_dict(_scenes)
+            scenes = TrainConfigScenes.from_dict(_scenes)
 
         seed = d.pop("seed", UNSET)
 
         steps = d.pop("steps", UNSET)
 
-        model_card_training_config = cls(
+        train_config = cls(
             card=card,
             description=description,
             dqn=dqn,
@@ -193,4 +190,4 @@ class ModelCardTrainingConfig:
             steps=steps,
         )
 
-        return model_card_training_config
+        return train_config

@@ -20,8 +20,8 @@ export class ApiError extends Error {
   }
 }
 
-async function request(method, path, body) {
-  const init = { method, headers: { accept: 'application/json, application/problem+json' } };
+async function request(method, path, body, signal) {
+  const init = { method, signal, headers: { accept: 'application/json, application/problem+json' } };
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
@@ -30,6 +30,7 @@ async function request(method, path, body) {
   try {
     res = await fetch(path, init);
   } catch (e) {
+    if (e && e.name === 'AbortError') throw new ApiError({ status: -1, title: 'Superseded', type: 'aborted' });
     throw new ApiError({ title: 'Cannot reach the server', detail: String(e.message || e) });
   }
   const text = await res.text();
@@ -55,7 +56,8 @@ export const api = {
   scenes: async () => (await request('GET', '/v1/scenes')).data.scenes,
   scenarios: async () => (await request('GET', '/v1/scenarios')).data.scenarios,
   scene: async (name) => (await request('GET', `/v1/scenes/${encodeURIComponent(name)}`)).data,
-  plan: async (req) => (await request('POST', '/v1/plan', req)).data,
+  /** A plan; `signal` aborts it (a newer edit supersedes it), rejecting with type `aborted`. */
+  plan: async (req, signal) => (await request('POST', '/v1/plan', req, signal)).data,
   models: async () => (await request('GET', '/v1/models')).data,
   model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
   startTraining: async (body) => {

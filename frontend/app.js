@@ -3,7 +3,7 @@
 
 import { api, ApiError } from './api.js';
 import { SceneStore, checkScene } from './scene.js';
-import { Renderer, PLANNERS, COLOURS, drawColourScale, zoneStyle } from './draw.js';
+import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, zoneStyle } from './draw.js';
 import { drawCurve } from './plot.js';
 
 const $ = (id) => document.getElementById(id);
@@ -24,6 +24,10 @@ const ui = {
   stopFollow: null,
   planSeq: 0,
   planning: false,
+  stale: false, // the scene changed since the plans on screen were made
+  inflight: null, // the AbortController of the plans being made
+  lastPlanAt: 0,
+  timings: [], // edit → redrawn path, ms (the browser test reads them)
   params: { w: null, k_thresh: null }, // null: the model card's
 };
 
@@ -44,16 +48,23 @@ function redraw() {
   const showCost = $('show-cost').checked;
   const only = $('cost-path-only').checked && showCost;
   const plans = only ? { [$('cost-planner').value]: ui.plans[$('cost-planner').value] } : ui.plans;
+  const top = ui.costMap ? ui.costMap.data.reduce((a, b) => (b > a ? b : a), 0) : 0;
   renderer.draw({
     scene: store.scene,
     plans,
     zones: ui.zones,
     costMap: showCost ? ui.costMap : null,
+    costTop: top,
     showZone: $('show-zone').checked,
     showCostMap: showCost,
     selected: ui.selected,
+    stale: ui.stale,
   });
   $('cost-legend').hidden = !showCost;
+  // the scale runs over this planner's own range: its costs are not comparable across planners
+  $('cost-top').textContent = top > 0 ? top.toFixed(top < 0.1 ? 3 : 2) : '1';
+  $('plan-status').textContent = ui.planning ? 'planning…' : ui.stale ? 'paths are for the scene before your edit' : '';
+  $('plan-status').hidden = !ui.planning && !ui.stale;
   $('cost-legend-planner').textContent = showCost
     ? ui.costMap ? `(${ui.costMapPlanner}, max c_s over the moves into each cell)` : '(plan to see it)'
     : '';
@@ -113,14 +124,24 @@ async function planAll() {
   if (!store.scene) return;
   const seq = ++ui.planSeq;
   const planners = selectedPlanners();
+  const editedAt = ui.editedAt || performance.now();
+  ui.editedAt = null;
+  // a newer edit supersedes the plans still on their way: abort them (the server stops too)
+  if (ui.inflight) ui.inflight.abort();
+  const ctl = new AbortController();
+  ui.inflight = ctl;
   ui.planning = true;
-  $('plan').disabled = true;
+  ui.lastPlanAt = performance.now();
   const results = await Promise.all(
-    planners.map((p) => api.plan(requestFor(p)).then((r) => ({ p, r }), (e) => ({ p, e }))),
+    planners.map((p) => api.plan(requestFor(p), ctl.signal).then((r) => ({ p, r }), (e) => ({ p, e }))),
   );
-  $('plan').disabled = false;
   if (seq !== ui.planSeq) return; // a newer plan is on its way
+  ui.inflight = null;
   ui.planning = false;
+  ui.stale = false;
+  // a failure re-checks the server; so does the first success after one, so the header recovers
+  if (results.some(({ e }) => e && (e.status === 0 || e.status >= 500))) checkHealth();
+  else if (ui.healthBad && results.some(({ r }) => r)) checkHealth();
   ui.plans = {};
   ui.planErrors = {};
   for (const { p, r, e } of results) {
@@ -142,13 +163,31 @@ async function planAll() {
   showError($('plan-error'), errs.length ? new Error(text) : null);
   renderResults();
   redraw();
+  ui.timings.push(performance.now() - editedAt);
 }
 
+/** Re-reads /readyz into the header: after a failed request, the header must not say "ready". */
+async function checkHealth() {
+  try {
+    const r = await api.ready();
+    $('server-status').textContent = `server ${r.status}`;
+    ui.healthBad = false;
+  } catch (e) {
+    ui.healthBad = true;
+    $('server-status').textContent = e instanceof ApiError && e.status > 0 ? `server: ${e.describe()}` : 'server unreachable';
+  }
+}
+
+// Live planning: an edit plans at once; while plans are on their way, further edits (a drag)
+// plan at most every PLAN_EVERY_MS, each aborting the one before.
+const PLAN_EVERY_MS = 40;
 let timer = null;
 function planSoon() {
+  if (!ui.editedAt) ui.editedAt = performance.now();
   if (!$('live').checked) return;
   clearTimeout(timer);
-  timer = setTimeout(planAll, 250);
+  const wait = ui.planning ? Math.max(0, PLAN_EVERY_MS - (performance.now() - ui.lastPlanAt)) : 0;
+  timer = setTimeout(planAll, wait);
 }
 
 function renderResults() {
@@ -305,7 +344,7 @@ function onDown(ev) {
     case 'paint':
     case 'erase':
       if (cell) {
-        drag = { kind: ui.tool };
+        drag = { kind: ui.tool, last: cell };
         store.paint(cell.i, cell.j, ui.tool === 'paint');
       }
       break;
@@ -322,7 +361,12 @@ function onMove(ev) {
     store.rotatePerson(drag.index, Math.atan2(p.y - q.y, p.x - q.x));
   } else if (drag.kind === 'paint' || drag.kind === 'erase') {
     const cell = store.cellAt(p.x, p.y);
-    if (cell) store.paint(cell.i, cell.j, drag.kind === 'paint');
+    if (cell) {
+      // every cell between the last pointer event and this one: a fast stroke has no gaps
+      const from = drag.last || cell;
+      store.paintLine(from.i, from.j, cell.i, cell.j, drag.kind === 'paint');
+      drag.last = cell;
+    }
   }
 }
 
@@ -420,8 +464,8 @@ async function showCard() {
       ${rows.map((r) => `<tr><td>${escapeHtml(r.set)}</td><td>${escapeHtml(r.planner)}</td><td>${fmt(r.cut_pct, 1)}</td><td>${fmt(r.length_vs_oracle, 3)}</td><td>${fmt(r.found_pct, 1)}</td></tr>`).join('')}
     </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
   drawCurve($('card-curve'), t.learning_curve || [], [
-    { key: 'mean_return', label: 'return / episode', colour: '#1f77b4' },
-    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d62728' },
+    { key: 'mean_return', label: 'return / episode', colour: '#0072b2' },
+    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d55e00' },
   ], t.steps);
 }
 
@@ -442,8 +486,8 @@ function renderJob(job) {
     `, ${p.episodes} episodes, ε ${p.epsilon.toFixed(2)}, return ${p.mean_return.toFixed(2)}, zone steps ${p.social_penalty.toFixed(2)}, loss ${p.loss.toFixed(4)}${eta}` +
     (job.error ? ` — ${job.error}` : '');
   drawCurve($('train-curve'), ui.curve, [
-    { key: 'mean_return', label: 'return / episode', colour: '#1f77b4' },
-    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d62728' },
+    { key: 'mean_return', label: 'return / episode', colour: '#0072b2' },
+    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d55e00' },
   ], p.total_steps);
   $('train-cancel').disabled = job.state !== 'running';
   $('train-start').disabled = job.state === 'running';
@@ -617,6 +661,8 @@ async function importScene(file) {
 
 function bind() {
   store.subscribe((scene, why) => {
+    // the paths on screen are for the scene before this edit until new ones arrive
+    ui.stale = Object.keys(ui.plans).length > 0;
     if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load') refit();
     else redraw();
     syncSceneControls();
@@ -734,16 +780,16 @@ async function main() {
   bind();
   drawColourScale($('cost-scale'));
   ui.curve = [];
-  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / episode', colour: '#1f77b4' }], 0);
+  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / episode', colour: '#0072b2' }], 0);
   api
     .ready()
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
-    .catch((e) => ($('server-status').textContent = e instanceof ApiError ? `server: ${e.describe()}` : 'server unreachable'));
+    .catch(() => checkHealth());
   await loadModels();
   const [presets] = await Promise.all([loadPresetList(), loadScenarios()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
-  window.hplsv = { store, renderer, ui, planAll };
+  window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour } };
   document.body.dataset.ready = 'true';
 }
 

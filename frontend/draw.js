@@ -4,11 +4,13 @@
 export const PLANNERS = ['astar', 'proxemic', 'oracle', 'hplsv'];
 
 /** One colour per planner, used by paths, legend and table alike. */
+// Okabe & Ito's colour-blind-safe set: told apart with any of the common colour vision
+// deficiencies (red/green was astar/oracle before)
 export const COLOURS = {
-  astar: '#d62728',
-  proxemic: '#9467bd',
-  oracle: '#2ca02c',
-  hplsv: '#1f77b4',
+  astar: '#d55e00',
+  proxemic: '#cc79a7',
+  oracle: '#009e73',
+  hplsv: '#0072b2',
 };
 
 const PERSON = '#6b4f2a';
@@ -27,14 +29,39 @@ export function zoneStyle(scenario) {
   return ZONE_STYLES[scenario] || ZONE_OTHER;
 }
 
-/** The cost map's colour scale: white (0) through yellow and orange to black (1). */
+/** Occupied cells, unknown cells and cells of partial occupancy. */
+export const WALL = '#1d232b';
+export const UNKNOWN = '#c9d3dd';
+export const PARTIAL = '#8a9099';
+
+/**
+ * The cost map's sequential scale: near-white (no cost) through yellow to orange-red (the most).
+ * It ends well above the walls' luminance (contrast ≥ 3:1 against WALL, WCAG AA for graphics),
+ * so a costly cell never reads as a wall; the browser tests check the ratio.
+ */
 const STOPS = [
   [0.0, [255, 255, 255]],
-  [0.25, [255, 237, 160]],
-  [0.5, [253, 141, 60]],
-  [0.75, [189, 0, 38]],
-  [1.0, [20, 0, 10]],
+  [0.25, [254, 232, 160]],
+  [0.5, [253, 174, 97]],
+  [0.75, [244, 109, 67]],
+  [1.0, [215, 48, 39]],
 ];
+
+/** WCAG relative luminance of an sRGB colour ([r, g, b] 0–255 or '#rrggbb'). */
+export function luminance(c) {
+  const rgb = typeof c === 'string' ? [1, 3, 5].map((k) => parseInt(c.slice(k, k + 2), 16)) : c;
+  const [r, g, b] = rgb.map((v) => {
+    const x = v / 255;
+    return x <= 0.03928 ? x / 12.92 : ((x + 0.055) / 1.055) ** 2.4;
+  });
+  return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
+
+/** WCAG contrast ratio of two colours. */
+export function contrast(a, b) {
+  const [la, lb] = [luminance(a), luminance(b)].sort((x, y) => y - x);
+  return (la + 0.05) / (lb + 0.05);
+}
 
 export function costColour(c) {
   const v = Math.min(1, Math.max(0, c));
@@ -156,7 +183,7 @@ export class Renderer {
     ctx.fillRect(o.x, o.y, m.width * cell, m.height * cell);
 
     if (view.showCostMap && view.costMap && view.costMap.width === m.width && view.costMap.height === m.height) {
-      this.drawCostMap(view.costMap);
+      this.drawCostMap(view.costMap, view.costTop);
     }
     this.drawObstacles(m, cell);
     // over a cost map the zone is an outline only, so the map stays readable
@@ -168,22 +195,28 @@ export class Renderer {
     ctx.lineWidth = 1;
     ctx.strokeRect(o.x, o.y, m.width * cell, m.height * cell);
 
+    // paths planned for a scene that has changed since are dimmed until the new ones arrive
+    ctx.save();
+    if (view.stale) ctx.globalAlpha = 0.3;
     for (const name of PLANNERS) {
       const p = view.plans[name];
       if (p && p.found && p.path.length) this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
     }
+    ctx.restore();
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
   }
 
-  drawCostMap(cm) {
+  /** Draws a cost map scaled to its own range (0 to `top`), so a small cost still shows. */
+  drawCostMap(cm, top) {
     const ctx = this.ctx;
+    const span = top > 0 ? top : 1;
     for (let j = 0; j < cm.height; j++) {
       for (let i = 0; i < cm.width; i++) {
         const c = cm.data[i + j * cm.width];
-        if (c <= 0.004) continue;
-        const [r, g, b] = costColour(c);
+        if (c <= 0.004 * span) continue;
+        const [r, g, b] = costColour(c / span);
         ctx.fillStyle = `rgb(${r},${g},${b})`;
         const [x, y, s] = this.cellRect(i, j);
         ctx.fillRect(x, y, s + 0.5, s + 0.5);
@@ -198,7 +231,7 @@ export class Renderer {
       for (let i = 0; i < m.width; i++) {
         const v = m.data[i + j * m.width];
         if (v === 0) continue;
-        ctx.fillStyle = v < 0 ? '#c9d3dd' : v >= 65 ? '#2b2f36' : '#8a9099';
+        ctx.fillStyle = v < 0 ? UNKNOWN : v >= 65 ? WALL : PARTIAL;
         const [x, y] = this.cellRect(i, j);
         ctx.fillRect(x, y, cell + 0.5, cell + 0.5);
       }

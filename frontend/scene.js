@@ -94,6 +94,32 @@ export class SceneStore {
     return { i, j };
   }
 
+  /** Paints every cell on the line from (i0, j0) to (i1, j1) (Bresenham), so a fast stroke
+   * leaves no gaps; emits once. Returns how many cells changed. */
+  paintLine(i0, j0, i1, j1, occupied) {
+    let n = 0;
+    const di = Math.abs(i1 - i0);
+    const dj = -Math.abs(j1 - j0);
+    const si = i0 < i1 ? 1 : -1;
+    const sj = j0 < j1 ? 1 : -1;
+    let err = di + dj;
+    for (let i = i0, j = j0; ; ) {
+      if (this.paint(i, j, occupied, false)) n++;
+      if (i === i1 && j === j1) break;
+      const e2 = 2 * err;
+      if (e2 >= dj) {
+        err += dj;
+        i += si;
+      }
+      if (e2 <= di) {
+        err += di;
+        j += sj;
+      }
+    }
+    if (n) this.emit('paint');
+    return n;
+  }
+
   /** The centre of cell (i, j) in world coordinates. */
   centre(i, j) {
     const m = this.map;
@@ -136,9 +162,21 @@ export class SceneStore {
     this.emit('person');
   }
 
-  /** Sets cell (i, j) to occupied or free; returns whether anything changed. */
+  /** Whether cell (i, j) holds the start, the goal or a person: paint never covers those. */
+  isProtected(i, j) {
+    const at = (p) => {
+      const c = this.cellAt(p.x, p.y);
+      return c && c.i === i && c.j === j;
+    };
+    const sc = this.scene;
+    return at(sc.start) || at(sc.goal) || sc.people.some(at);
+  }
+
+  /** Sets cell (i, j) to occupied or free; returns whether anything changed. Occupying the
+   * start's, the goal's or a person's cell is refused (every plan would be a 422). */
   paint(i, j, occupied, emit = true) {
     const m = this.map;
+    if (occupied && this.isProtected(i, j)) return false;
     if (!m.data) {
       if (!occupied) return false;
       m.data = new Array(m.width * m.height).fill(0);

@@ -82,6 +82,23 @@ async function rows() {
   );
 }
 
+/** The plan error is on screen without scrolling. */
+async function errorInView(what) {
+  const box = await page.locator('#plan-error').boundingBox();
+  const vp = page.viewportSize();
+  assert.ok(box && box.y >= 0 && box.y + box.height <= vp.height && box.x >= 0 && box.x + box.width <= vp.width,
+    `the error is in view at ${what}: ${JSON.stringify(box)} in ${JSON.stringify(vp)}`);
+}
+
+/** The canvas position of a world point. */
+async function screenAt(x, y) {
+  return page.evaluate(([x, y]) => {
+    const c = window.hplsv.renderer.toCanvas(x, y);
+    const r = document.getElementById('scene-canvas').getBoundingClientRect();
+    return { x: r.left + c.x, y: r.top + c.y };
+  }, [x, y]);
+}
+
 /** Clicks Plan and waits until that plan (not an earlier one) is in the table. */
 async function planAndWait() {
   const seq = await page.evaluate(() => window.hplsv.ui.planSeq);
@@ -141,7 +158,7 @@ test('the demo preset plans with all four planners: astar cuts the queue, oracle
   assert.equal(parseInt(r.oracle[2], 10), 0, `oracle does not: ${r.oracle}`);
   assert.equal(parseInt(r.hplsv[2], 10), 0, `hplsv does not: ${r.hplsv}`);
   // each path is drawn in its colour
-  for (const [name, colour] of [['astar', '#d62728'], ['oracle', '#2ca02c'], ['hplsv', '#1f77b4']]) {
+  for (const [name, colour] of [['astar', '#d55e00'], ['oracle', '#009e73'], ['hplsv', '#0072b2']]) {
     assert.ok((await pixelsNear(colour, 30)) > 30, `${name}'s path is drawn`);
   }
   assert.equal(await page.locator('#path-legend .key').count(), 4);
@@ -172,22 +189,22 @@ test('the lobby preset draws every scenario zone and says which norm a path brea
 });
 
 test('the cost map can be toggled on and off', async () => {
-  const darkBefore = await pixelsNear('#14000a', 30);
+  const darkBefore = await pixelsNear('#d73027', 30);
   const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);
   await page.check('#show-cost');
   await costPlan;
   await page.waitForFunction(() => window.hplsv.ui.costMap !== null);
   await page.waitForTimeout(100);
   assert.ok(await page.isVisible('#cost-legend'));
-  const darkOn = await pixelsNear('#14000a', 30);
+  const darkOn = await pixelsNear('#d73027', 30);
   assert.ok(darkOn > darkBefore + 100, `dark cost cells appear: ${darkBefore} → ${darkOn}`);
   await page.check('#cost-path-only');
   await shot('03-cost-map');
-  assert.ok((await pixelsNear('#d62728', 30)) < 5, 'only the hplsv path on top of its cost map');
+  assert.ok((await pixelsNear('#d55e00', 20)) < 5, 'only the hplsv path on top of its cost map');
   await page.uncheck('#cost-path-only');
   await page.uncheck('#show-cost');
   assert.ok(!(await page.isVisible('#cost-legend')));
-  assert.ok((await pixelsNear('#14000a', 30)) < darkOn / 4, 'the cost map is hidden again');
+  assert.ok((await pixelsNear('#d73027', 30)) < darkOn / 4, 'the cost map is hidden again');
 });
 
 test('moving a person re-plans', async () => {
@@ -213,6 +230,150 @@ test('moving a person re-plans', async () => {
   const after = await rows();
   assert.notDeepEqual(after, before, 'the table shows the new plans');
   await shot('04-person-moved');
+});
+
+test('paint never covers the start, the goal or people, and a fast stroke leaves no gaps', async () => {
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30 && !(window.hplsv.store.scene.map.data || []).some((v) => v));
+  await page.check('input[name=tool][value=paint]');
+  const sc = await page.evaluate(() => window.hplsv.store.scene);
+  for (const p of [sc.goal, sc.start, sc.people[0]]) {
+    const at = await screenAt(p.x, p.y);
+    await page.mouse.click(at.x, at.y);
+  }
+  const covered = await page.evaluate(() => {
+    const { store } = window.hplsv;
+    const sc = store.scene;
+    return [sc.goal, sc.start, sc.people[0]].map((p) => {
+      const c = store.cellAt(p.x, p.y);
+      return (sc.map.data || [])[c.i + c.j * sc.map.width] || 0;
+    });
+  });
+  assert.deepEqual(covered, [0, 0, 0], 'the goal, the start and the person stay free');
+  // one fast move from x = 3.5 to 24.5 on row y = 8.5: every cell between is painted
+  const a = await screenAt(3.5, 8.5);
+  const b = await screenAt(24.5, 8.5);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move(b.x, b.y, { steps: 1 });
+  await page.mouse.up();
+  const row = await page.evaluate(() => {
+    const m = window.hplsv.store.scene.map;
+    return Array.from({ length: 22 }, (_, k) => m.data[3 + k + 8 * m.width]);
+  });
+  assert.deepEqual(row, new Array(22).fill(100), `no gaps: ${row}`);
+  await shot('04b-paint-stroke');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => !(window.hplsv.store.scene.map.data || []).some((v) => v));
+});
+
+test('a dragged person re-plans during the drag; superseded plans are aborted; stale paths are dimmed', async () => {
+  await page.check('input[name=tool][value=person]');
+  await planAndWait();
+  const p = await page.evaluate(() => window.hplsv.store.scene.people[1]);
+  const from = await screenAt(p.x, p.y);
+  const aborted = [];
+  const onFail = (r) => r.url().endsWith('/v1/plan') && aborted.push(r.failure());
+  page.on('requestfailed', onFail);
+  let answered = 0;
+  const onRes = (r) => r.url().endsWith('/v1/plan') && answered++;
+  page.on('response', onRes);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  for (let k = 1; k <= 12; k++) {
+    const to = await screenAt(p.x + k * 0.5, p.y - k * 0.2);
+    await page.mouse.move(to.x, to.y);
+    await page.waitForTimeout(15);
+  }
+  await page.waitForFunction(() => !window.hplsv.ui.planning);
+  const duringDrag = answered;
+  await page.mouse.up();
+  page.off('requestfailed', onFail);
+  page.off('response', onRes);
+  assert.ok(duringDrag > 0, 'plans came back while the person was still held');
+  assert.ok(aborted.every((f) => /ABORTED/.test(f.errorText)), `only aborts fail: ${JSON.stringify(aborted)}`);
+  console.log(`drag: ${duringDrag} plans answered during the drag, ${aborted.length} superseded and aborted`);
+  // with live planning off, an edit dims the old paths and says so until Plan
+  await page.uncheck('#live');
+  const hplsvBefore = await pixelsNear('#0072b2', 30);
+  await page.evaluate(() => window.hplsv.store.movePerson(1, window.hplsv.store.scene.people[1].x + 1, window.hplsv.store.scene.people[1].y));
+  await page.waitForSelector('#plan-status:not([hidden])');
+  assert.match(await page.textContent('#plan-status'), /before your edit/);
+  assert.ok((await pixelsNear('#0072b2', 30)) < hplsvBefore / 2, 'stale paths are dimmed');
+  await shot('04c-stale');
+  await planAndWait();
+  assert.ok(await page.isHidden('#plan-status'));
+  await page.check('#live');
+});
+
+test('an edit redraws the paths within 100 ms (median) on the demo and the walled room', async () => {
+  for (const preset of ['demo', 'walled-room']) {
+    await page.selectOption('#preset', preset);
+    await page.click('#load-preset');
+    await page.waitForFunction((w) => window.hplsv.store.scene && !window.hplsv.ui.planning, preset);
+    await page.waitForFunction(() => Object.keys(window.hplsv.ui.plans).length === 4);
+    const times = [];
+    for (let k = 0; k < 11; k++) {
+      const n = await page.evaluate(() => window.hplsv.ui.timings.length);
+      await page.evaluate((k) => {
+        const { store } = window.hplsv;
+        const g = store.scene.goal;
+        const r = store.scene.map.resolution;
+        store.setGoal(g.x + (k % 2 ? r : -r), g.y);
+      }, k);
+      await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n);
+      times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
+    }
+    times.sort((a, b) => a - b);
+    const median = times[Math.floor(times.length / 2)];
+    console.log(`edit → redrawn paths on ${preset}: median ${median.toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over ${times.length} edits (4 planners)`);
+    assert.ok(median <= 100, `${preset}: median ${median} ms`);
+  }
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+});
+
+test('colours: planners told apart by colour-blind users, costs never read as walls, costs ranged per planner', async () => {
+  const c = await page.evaluate(() => {
+    const { COLOURS, WALL, contrast, costColour } = window.hplsv.colours;
+    return {
+      colours: COLOURS,
+      costVsWall: contrast(costColour(1), WALL),
+      halfVsWall: contrast(costColour(0.5), WALL),
+      onWhite: Object.fromEntries(Object.entries(COLOURS).map(([k, v]) => [k, contrast(v, '#ffffff')])),
+    };
+  });
+  // Okabe & Ito's set
+  assert.deepEqual(c.colours, { astar: '#d55e00', proxemic: '#cc79a7', oracle: '#009e73', hplsv: '#0072b2' });
+  assert.ok(c.costVsWall >= 3 && c.halfVsWall >= 3, `cost vs wall contrast ${c.costVsWall.toFixed(2)}, ${c.halfVsWall.toFixed(2)}`);
+  for (const [k, v] of Object.entries(c.onWhite)) assert.ok(v >= 3, `${k} path on white: ${v.toFixed(2)}`);
+  // proxemic's map peaks far below 1: the scale runs to its own top, shown in the legend
+  await page.check('#show-cost');
+  await page.selectOption('#cost-planner', 'proxemic');
+  await page.waitForFunction(() => window.hplsv.ui.costMapPlanner === 'proxemic' && window.hplsv.ui.costMap);
+  await page.waitForTimeout(100);
+  const top = parseFloat(await page.textContent('#cost-top'));
+  assert.ok(top > 0 && top < 0.5, `the legend shows proxemic's range: ${top}`);
+  assert.ok((await pixelsNear('#d73027', 40)) > 10, "proxemic's peak is drawn in the scale's top colour");
+  await shot('03b-proxemic-ranged');
+  await page.uncheck('#show-cost');
+  await page.selectOption('#cost-planner', 'hplsv');
+});
+
+test('a failed request re-checks the server and the header says so', async () => {
+  await page.route('**/v1/plan', (r) => r.abort('connectionrefused'));
+  await page.route('**/readyz', (r) => r.abort('connectionrefused'));
+  await page.click('#plan');
+  await page.waitForFunction(() => /unreachable/.test(document.getElementById('server-status').textContent));
+  await page.waitForSelector('#plan-error:not([hidden])');
+  await errorInView('1280×800, server down');
+  await shot('06b-server-down');
+  await page.unroute('**/v1/plan');
+  await page.unroute('**/readyz');
+  await planAndWait();
+  await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
 });
 
 test('a tiny training job runs to the end and its model can be picked', async () => {
@@ -283,26 +444,35 @@ test('API errors are shown next to what caused them', async () => {
   await page.click('#train-start');
   await page.waitForSelector('#train-error:not([hidden])');
   assert.match(await page.textContent('#train-error'), /422.*steps/s);
-  // a start inside an obstacle: every plan is refused (422, field start)
+  // a start inside an obstacle: every plan is refused (422, field start). Paint never covers
+  // the start, so a wall is painted beside it and the start typed into it.
   await page.check('input[name=tool][value=paint]');
   const at = await page.evaluate(() => {
     const { store, renderer } = window.hplsv;
     const s = store.scene.start;
-    const c = renderer.toCanvas(s.x, s.y);
     const r = document.getElementById('scene-canvas').getBoundingClientRect();
-    return { x: r.left + c.x, y: r.top + c.y };
+    const res = store.scene.map.resolution;
+    const c = renderer.toCanvas(s.x + 3 * res, s.y);
+    return { x: r.left + c.x, y: r.top + c.y, wx: s.x + 3 * res, wy: s.y };
   });
   await page.mouse.click(at.x, at.y);
+  await page.fill('#start-x', String(at.wx));
+  await page.fill('#start-y', String(at.wy));
+  await page.click('#pose-form button[type=submit]');
   await page.waitForSelector('#plan-error:not([hidden])');
   assert.match(await page.textContent('#plan-error'), /422.*field start/s);
+  await errorInView('1280×800');
   await shot('06-api-error');
 });
 
 test('the page fits a narrow screen', async () => {
-  await page.setViewportSize({ width: 420, height: 900 });
+  await page.setViewportSize({ width: 390, height: 844 });
   await page.waitForTimeout(300);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.waitForSelector('#plan-error:not([hidden])');
+  await errorInView('390×844');
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 1, `no horizontal scrolling (${overflow}px too wide)`);
   await shot('07-narrow');
-  assert.deepEqual(consoleErrors.filter((e) => !/status of 422/.test(e)), []);
+  assert.deepEqual(consoleErrors.filter((e) => !/status of 422|ERR_CONNECTION_REFUSED|Failed to fetch/.test(e)), []);
 });

@@ -79,9 +79,10 @@ function redraw() {
   );
 }
 
-function refit() {
+function refit(reset = false) {
   if (!store.scene) return;
-  renderer.fit(store.map);
+  if (reset) renderer.resetView();
+  renderer.fit(store.map, reset);
   redraw();
 }
 
@@ -282,13 +283,14 @@ function renderPeople() {
 }
 
 const HINTS = {
-  start: 'Tool: set the start. Click on the map; the heading is set below.',
-  goal: 'Tool: set the goal. Click on the map.',
-  person: 'Tool: drag a person to move them; select one and drag the orange handle to turn them.',
-  add: 'Tool: click to add a person, facing the goal.',
-  delete: 'Tool: click a person to delete them.',
-  paint: 'Tool: click or drag to paint obstacle cells.',
-  erase: 'Tool: click or drag to erase obstacle cells.',
+  start: 'Tool (S): set the start. Click on the map; the heading is set below.',
+  goal: 'Tool (G): set the goal. Click on the map.',
+  person: 'Tool (M): drag a person to move them; select one and drag the orange handle to turn them. Arrows move the selected person a cell, Shift+arrows turn them.',
+  add: 'Tool (A): click to add a person, facing the goal.',
+  delete: 'Tool (D): click a person to delete them.',
+  paint: 'Tool (P): click or drag to paint obstacle cells (never over the start, the goal or people).',
+  erase: 'Tool (E): click or drag to erase obstacle cells.',
+  pan: 'Tool (V): drag to pan. Wheel or pinch zooms, + − 0 too; Ctrl+Z undoes, Ctrl+Shift+Z redoes.',
 };
 
 let drag = null;
@@ -300,9 +302,25 @@ function pointer(ev) {
   return { px, py, ...renderer.toWorld(px, py) };
 }
 
+// pointers down on the canvas: two make a pinch (zoom about their midpoint)
+const touches = new Map();
+
 function onDown(ev) {
   if (!store.scene) return;
   const p = pointer(ev);
+  touches.set(ev.pointerId, p);
+  if (touches.size === 2) {
+    const [a, b] = [...touches.values()];
+    drag = { kind: 'pinch', dist: Math.hypot(a.px - b.px, a.py - b.py) };
+    return;
+  }
+  // one history entry for the whole gesture (a drag of a person, a paint stroke)
+  ui.gesture = true;
+  ui.gestureRecorded = false;
+  if (ui.tool === 'pan') {
+    drag = { kind: 'pan', px: p.px, py: p.py };
+    return;
+  }
   const cell = store.cellAt(p.x, p.y);
   const hit = renderer.hit(store.scene, p.px, p.py, ui.selected);
   $('scene-canvas').setPointerCapture(ev.pointerId);
@@ -332,7 +350,8 @@ function onDown(ev) {
     case 'add':
       if (cell) {
         const g = store.scene.goal;
-        ui.selected = store.addPerson(p.x, p.y, Math.atan2(p.y - g.y, p.x - g.x));
+        // facing the goal, as the hint says
+        ui.selected = store.addPerson(p.x, p.y, Math.atan2(g.y - p.y, g.x - p.x));
       }
       break;
     case 'delete':
@@ -352,9 +371,26 @@ function onDown(ev) {
 }
 
 function onMove(ev) {
-  if (!drag || !store.scene) return;
+  if (!store.scene) return;
   const p = pointer(ev);
-  if (drag.kind === 'person') {
+  if (touches.has(ev.pointerId)) touches.set(ev.pointerId, p);
+  if (!drag) {
+    showReadout(p);
+    return;
+  }
+  if (drag.kind === 'pinch') {
+    if (touches.size < 2) return;
+    const [a, b] = [...touches.values()];
+    const d = Math.hypot(a.px - b.px, a.py - b.py);
+    renderer.zoomAt((a.px + b.px) / 2, (a.py + b.py) / 2, d / (drag.dist || d));
+    drag.dist = d;
+    redraw();
+  } else if (drag.kind === 'pan') {
+    renderer.panBy(p.px - drag.px, p.py - drag.py);
+    drag.px = p.px;
+    drag.py = p.py;
+    redraw();
+  } else if (drag.kind === 'person') {
     store.movePerson(drag.index, p.x, p.y);
   } else if (drag.kind === 'handle') {
     const q = store.scene.people[drag.index];
@@ -370,8 +406,135 @@ function onMove(ev) {
   }
 }
 
-function onUp() {
+function onUp(ev) {
+  if (ev) touches.delete(ev.pointerId);
   drag = null;
+  if (ui.gesture) {
+    ui.gesture = false;
+    ui.snap = store.scene ? JSON.stringify(store.scene) : null;
+  }
+}
+
+// ---------------------------------------------------------------- view, readout, history, keys
+
+/** The cell, world position, occupancy and each shown cost under the pointer. */
+function showReadout(p) {
+  const cell = store.cellAt(p.x, p.y);
+  if (!cell) {
+    $('readout').textContent = 'off the map';
+    return;
+  }
+  const m = store.map;
+  const k = cell.i + cell.j * m.width;
+  const v = m.data ? m.data[k] : 0;
+  const occ = v < 0 ? 'unknown' : v >= 65 ? `occupied (${v})` : v > 0 ? `occupancy ${v}` : 'free';
+  const costs = [];
+  for (const name of PLANNERS) {
+    const r = ui.plans[name];
+    if (!r || !r.cost_map) continue;
+    costs.push(`${name} ${r.cost_map.data[k].toFixed(3)}`);
+    for (const l of r.layers || []) if (l.cost_map) costs.push(`${name}/${l.scenario} ${l.cost_map[k].toFixed(3)}`);
+  }
+  $('readout').textContent = `cell (${cell.i}, ${cell.j}) · x ${p.x.toFixed(2)} m, y ${p.y.toFixed(2)} m · ${occ}` +
+    (costs.length ? ` · cost ${costs.join(', ')}` : '');
+}
+
+function zoom(factor, at) {
+  const c = $('scene-canvas');
+  const px = at ? at.px : c.clientWidth / 2;
+  const py = at ? at.py : c.clientHeight / 2;
+  renderer.zoomAt(px, py, factor);
+  redraw();
+}
+
+// Undo/redo: the scene before each edit (a whole drag or stroke is one edit). Large maps keep
+// fewer steps: a snapshot holds the whole grid.
+const HISTORY_CELLS = 2_000_000;
+function historyLimit() {
+  const cells = store.scene ? store.map.width * store.map.height : 1;
+  return Math.max(1, Math.min(50, Math.floor(HISTORY_CELLS / cells)));
+}
+
+function recordEdit(why) {
+  if (why === 'preset' || why === 'import' || why === 'load') {
+    ui.undo = [];
+    ui.redo = [];
+    ui.snap = JSON.stringify(store.scene);
+  } else if (why !== 'undo') {
+    if (!ui.gestureRecorded || !ui.gesture) {
+      if (ui.snap) ui.undo.push(ui.snap);
+      if (ui.undo.length > historyLimit()) ui.undo.shift();
+      ui.redo = [];
+    }
+    ui.gestureRecorded = ui.gesture;
+    if (!ui.gesture) ui.snap = JSON.stringify(store.scene);
+  }
+  $('undo').disabled = !ui.undo.length;
+  $('redo').disabled = !ui.redo.length;
+}
+
+function undoRedo(from, to) {
+  if (!from.length) return;
+  to.push(JSON.stringify(store.scene));
+  const scene = JSON.parse(from.pop());
+  const resized = scene.map.width !== store.map.width || scene.map.height !== store.map.height || scene.map.resolution !== store.map.resolution;
+  ui.snap = JSON.stringify(scene);
+  store.load(scene, resized ? 'resize' : 'undo');
+}
+
+function setTool(tool) {
+  const r = document.querySelector(`input[name=tool][value=${tool}]`);
+  if (!r) return;
+  r.checked = true;
+  r.dispatchEvent(new Event('change'));
+}
+
+const TOOL_KEYS = { s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', v: 'pan' };
+
+function onKey(ev) {
+  const t = ev.target;
+  if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
+  const mod = ev.ctrlKey || ev.metaKey;
+  if (mod && ev.key.toLowerCase() === 'z') {
+    ev.preventDefault();
+    if (ev.shiftKey) undoRedo(ui.redo, ui.undo);
+    else undoRedo(ui.undo, ui.redo);
+    return;
+  }
+  if (mod && ev.key.toLowerCase() === 'y') {
+    ev.preventDefault();
+    undoRedo(ui.redo, ui.undo);
+    return;
+  }
+  if (mod || ev.altKey || !store.scene) return;
+  if (TOOL_KEYS[ev.key]) {
+    setTool(TOOL_KEYS[ev.key]);
+  } else if (ev.key === '+' || ev.key === '=') {
+    zoom(1.25);
+  } else if (ev.key === '-') {
+    zoom(0.8);
+  } else if (ev.key === '0') {
+    renderer.resetView();
+    redraw();
+  } else if (ev.key === 'Escape') {
+    ui.selected = null;
+    redraw();
+  } else if (ev.key.startsWith('Arrow') && ui.selected != null && store.scene.people[ui.selected]) {
+    // the selected person: arrows move them a cell, Shift+arrows turn them 15°
+    ev.preventDefault();
+    const q = store.scene.people[ui.selected];
+    const r = store.map.resolution;
+    if (ev.shiftKey) {
+      const turn = ev.key === 'ArrowLeft' || ev.key === 'ArrowUp' ? 1 : -1;
+      store.rotatePerson(ui.selected, q.yaw + (turn * Math.PI) / 12);
+    } else {
+      const d = { ArrowLeft: [-r, 0], ArrowRight: [r, 0], ArrowUp: [0, r], ArrowDown: [0, -r] }[ev.key];
+      store.movePerson(ui.selected, q.x + d[0], q.y + d[1]);
+    }
+  } else {
+    return;
+  }
+  ev.preventDefault();
 }
 
 // ---------------------------------------------------------------- models
@@ -660,10 +823,13 @@ async function importScene(file) {
 // ---------------------------------------------------------------- start up
 
 function bind() {
+  ui.undo = [];
+  ui.redo = [];
   store.subscribe((scene, why) => {
+    recordEdit(why);
     // the paths on screen are for the scene before this edit until new ones arrive
     ui.stale = Object.keys(ui.plans).length > 0;
-    if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load') refit();
+    if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load') refit(why !== 'resize');
     else redraw();
     syncSceneControls();
     planSoon();
@@ -673,6 +839,24 @@ function bind() {
   c.addEventListener('pointermove', onMove);
   c.addEventListener('pointerup', onUp);
   c.addEventListener('pointercancel', onUp);
+  c.addEventListener('pointerleave', () => ($('readout').textContent = ''));
+  c.addEventListener(
+    'wheel',
+    (ev) => {
+      ev.preventDefault();
+      zoom(Math.exp(-ev.deltaY * 0.0015), pointer(ev));
+    },
+    { passive: false },
+  );
+  $('zoom-in').addEventListener('click', () => zoom(1.25));
+  $('zoom-out').addEventListener('click', () => zoom(0.8));
+  $('zoom-fit').addEventListener('click', () => {
+    renderer.resetView();
+    redraw();
+  });
+  $('undo').addEventListener('click', () => undoRedo(ui.undo, ui.redo));
+  $('redo').addEventListener('click', () => undoRedo(ui.redo, ui.undo));
+  document.addEventListener('keydown', onKey);
   for (const r of document.querySelectorAll('input[name=tool]')) {
     r.addEventListener('change', () => {
       ui.tool = r.value;

@@ -95,19 +95,64 @@ export class Renderer {
     this.ctx = canvas.getContext('2d');
     this.scale = 1; // pixels per metre
     this.pad = 8;
+    // the view: a zoom over the fitted scale and a pan, in CSS pixels
+    this.fitScale = 1;
+    this.zoom = 1;
+    this.ox = 0;
+    this.oy = 0;
+  }
+
+  /** Zooms by `factor` about canvas point (px, py), which stays over the same world point. */
+  zoomAt(px, py, factor) {
+    const w = this.toWorld(px, py);
+    this.zoom = Math.min(64, Math.max(1, this.zoom * factor));
+    this.scale = this.fitScale * this.zoom;
+    const c = this.toCanvas(w.x, w.y);
+    this.ox += px - c.x;
+    this.oy += py - c.y;
+    if (this.zoom === 1) this.ox = this.oy = 0;
+  }
+
+  /** Pans the view by (dx, dy) CSS pixels. */
+  panBy(dx, dy) {
+    if (this.zoom === 1) return; // the whole map is in view
+    this.ox += dx;
+    this.oy += dy;
+  }
+
+  /** Back to the whole map. */
+  resetView() {
+    this.zoom = 1;
+    this.ox = this.oy = 0;
+    this.scale = this.fitScale;
   }
 
   /** Sizes the canvas to its box and the map to the canvas. */
-  fit(map) {
+  fit(map, reset = false) {
     const box = this.canvas.parentElement.getBoundingClientRect();
     const dpr = window.devicePixelRatio || 1;
     const w = Math.max(200, Math.floor(box.width));
     const wm = map.width * map.resolution;
     const hm = map.height * map.resolution;
     const maxH = Math.max(240, window.innerHeight - 140);
-    this.scale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
+    this.fitScale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
+    this.scale = this.fitScale;
     const cw = Math.ceil(wm * this.scale + 2 * this.pad);
     const ch = Math.ceil(hm * this.scale + 2 * this.pad);
+    this.cssWidth = cw;
+    // a new map is shown whole; the same map (a window resize, a screenshot) keeps its view
+    const same = this.map && this.map.width === map.width && this.map.height === map.height &&
+      this.map.resolution === map.resolution && this.map.origin.x === map.origin.x && this.map.origin.y === map.origin.y;
+    if (same && this.prevFit && !reset) {
+      const k = this.fitScale / this.prevFit;
+      this.ox *= k;
+      this.oy *= k;
+      this.scale = this.fitScale * this.zoom;
+    } else {
+      this.zoom = 1;
+      this.ox = this.oy = 0;
+    }
+    this.prevFit = this.fitScale;
     this.canvas.style.width = `${cw}px`;
     this.canvas.style.height = `${ch}px`;
     this.canvas.width = Math.round(cw * dpr);
@@ -121,16 +166,16 @@ export class Renderer {
   toCanvas(x, y) {
     const m = this.map;
     return {
-      x: this.pad + (x - m.origin.x) * this.scale,
-      y: this.cssHeight - this.pad - (y - m.origin.y) * this.scale,
+      x: this.pad + this.ox + (x - m.origin.x) * this.scale,
+      y: this.cssHeight - this.pad + this.oy - (y - m.origin.y) * this.scale,
     };
   }
 
   toWorld(px, py) {
     const m = this.map;
     return {
-      x: m.origin.x + (px - this.pad) / this.scale,
-      y: m.origin.y + (this.cssHeight - this.pad - py) / this.scale,
+      x: m.origin.x + (px - this.pad - this.ox) / this.scale,
+      y: m.origin.y + (this.cssHeight - this.pad + this.oy - py) / this.scale,
     };
   }
 
@@ -206,6 +251,35 @@ export class Renderer {
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
+    this.drawScaleBar();
+  }
+
+  /** A scale bar in metres, bottom left: 1, 2 or 5 × 10^k m, about 80 px long. */
+  drawScaleBar() {
+    const ctx = this.ctx;
+    const want = 80 / this.scale;
+    const p10 = 10 ** Math.floor(Math.log10(want));
+    const m = [1, 2, 5, 10].map((f) => f * p10).find((v) => v >= want * 0.6) || p10;
+    const len = m * this.scale;
+    const x = this.pad + 6;
+    const y = this.cssHeight - this.pad - 8;
+    const label = m >= 1 ? `${m} m` : `${Math.round(m * 100)} cm`;
+    ctx.save();
+    ctx.fillStyle = 'rgba(255,255,255,0.85)';
+    ctx.fillRect(x - 4, y - 18, len + 8 + 40, 24);
+    ctx.strokeStyle = '#1d232b';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x, y - 5);
+    ctx.lineTo(x, y);
+    ctx.lineTo(x + len, y);
+    ctx.lineTo(x + len, y - 5);
+    ctx.stroke();
+    ctx.fillStyle = '#1d232b';
+    ctx.font = '12px system-ui, sans-serif';
+    ctx.fillText(label, x + len + 6, y);
+    ctx.restore();
+    this.scaleBar = { metres: m, pixels: len, label };
   }
 
   /** Draws a cost map scaled to its own range (0 to `top`), so a small cost still shows. */

@@ -376,6 +376,109 @@ test('a failed request re-checks the server and the header says so', async () =>
   await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
 });
 
+test('zoom, pan, fit, the scale bar and the hover readout', async () => {
+  await page.selectOption('#preset', 'map-100');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 100);
+  const r0 = await page.evaluate(() => ({ scale: window.hplsv.renderer.scale, bar: window.hplsv.renderer.scaleBar }));
+  assert.ok(r0.bar && r0.bar.pixels > 30, `a scale bar is drawn: ${JSON.stringify(r0.bar)}`);
+  // the wheel zooms about the pointer: the world point under it stays under it
+  const q = await page.evaluate(() => window.hplsv.store.scene.people[0]);
+  const near = await screenAt(q.x, q.y);
+  const at = { x: Math.round(near.x), y: Math.round(near.y) };
+  const w0 = await page.evaluate(([x, y]) => {
+    const r = document.getElementById('scene-canvas').getBoundingClientRect();
+    return window.hplsv.renderer.toWorld(x - r.left, y - r.top);
+  }, [at.x, at.y]);
+  await page.mouse.move(at.x, at.y);
+  for (let k = 0; k < 6; k++) await page.mouse.wheel(0, -240);
+  await page.waitForTimeout(100);
+  const z = await page.evaluate(() => window.hplsv.renderer.zoom);
+  assert.ok(z > 3, `zoomed in ${z}×`);
+  const still = await screenAt(w0.x, w0.y);
+  assert.ok(Math.hypot(still.x - at.x, still.y - at.y) < 1.5, `the point under the pointer stays: ${JSON.stringify([at, still])}`);
+  // markers keep a minimum size, and grow with the zoom
+  const radius = await page.evaluate(() => window.hplsv.renderer.personRadius());
+  assert.ok(radius >= 5);
+  // the readout names the cell, the position and the occupancy
+  await page.mouse.move(still.x + 1, still.y + 1);
+  const text = await page.textContent('#readout');
+  assert.match(text, /cell \(\d+, \d+\) · x [\d.]+ m, y [\d.]+ m · (free|occupied|unknown)/);
+  await shot('08-zoomed');
+  // pan with the pan tool (V), then fit (0)
+  await page.focus('#scene-canvas');
+  await page.keyboard.press('v');
+  assert.ok(await page.isChecked('input[name=tool][value=pan]'));
+  const before = await screenAt(q.x, q.y);
+  await page.mouse.move(before.x, before.y);
+  await page.mouse.down();
+  await page.mouse.move(before.x + 60, before.y + 30, { steps: 3 });
+  await page.mouse.up();
+  const moved = await screenAt(q.x, q.y);
+  assert.ok(Math.abs(moved.x - before.x - 60) < 2 && Math.abs(moved.y - before.y - 30) < 2, 'panned with the drag');
+  await page.keyboard.press('0');
+  assert.equal(await page.evaluate(() => window.hplsv.renderer.zoom), 1);
+  await page.click('#zoom-in');
+  assert.ok((await page.evaluate(() => window.hplsv.renderer.zoom)) > 1);
+  await page.click('#zoom-fit');
+  assert.equal(await page.evaluate(() => window.hplsv.renderer.zoom), 1);
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+});
+
+test('undo and redo edits, keyboard tools, and arrows move the selected person', async () => {
+  await page.waitForFunction(() => document.getElementById('undo').disabled);
+  const start0 = await page.evaluate(() => ({ ...window.hplsv.store.scene.start }));
+  await page.focus('#scene-canvas');
+  await page.keyboard.press('s');
+  assert.ok(await page.isChecked('input[name=tool][value=start]'));
+  const at = await screenAt(5.5, 5.5);
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => window.hplsv.store.scene.start.x === 5.5);
+  // a paint stroke is one edit, however many cells it paints
+  await page.keyboard.press('p');
+  const a = await screenAt(8.5, 3.5);
+  const b = await screenAt(12.5, 3.5);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move(b.x, b.y, { steps: 5 });
+  await page.mouse.up();
+  const painted = () => page.evaluate(() => (window.hplsv.store.scene.map.data || []).filter((v) => v).length);
+  assert.equal(await painted(), 5);
+  await page.keyboard.press('Control+z');
+  assert.equal(await painted(), 0, 'the stroke is undone at once');
+  await page.keyboard.press('Control+z');
+  assert.deepEqual(await page.evaluate(() => ({ ...window.hplsv.store.scene.start })), start0, 'the start is back');
+  await page.keyboard.press('Control+Shift+z');
+  assert.equal(await page.evaluate(() => window.hplsv.store.scene.start.x), 5.5);
+  await page.click('#redo');
+  assert.equal(await painted(), 5);
+  await page.click('#undo');
+  await page.click('#undo');
+  // M selects the tool; a click selects a person; arrows move them a cell, Shift turns them
+  await page.keyboard.press('m');
+  const p = await page.evaluate(() => ({ ...window.hplsv.store.scene.people[0] }));
+  const pp = await screenAt(p.x, p.y);
+  await page.mouse.click(pp.x, pp.y);
+  await page.waitForFunction(() => window.hplsv.ui.selected === 0);
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowUp');
+  await page.keyboard.press('Shift+ArrowLeft');
+  const q = await page.evaluate(() => window.hplsv.store.scene.people[0]);
+  assert.deepEqual([q.x, q.y], [p.x + 1, p.y + 1]);
+  assert.ok(Math.abs(q.yaw - p.yaw - Math.PI / 12) < 1e-9, 'turned 15°');
+  // the added person faces the goal, as the hint says
+  await page.keyboard.press('a');
+  const add = await screenAt(4.5, 15.5);
+  await page.mouse.click(add.x, add.y);
+  const added = await page.evaluate(() => window.hplsv.store.scene.people.at(-1));
+  assert.ok(Math.abs(Math.cos(added.yaw) - 1) < 1e-6, `faces +x, towards the goal at x 15.5: ${added.yaw}`);
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.people.length === 2);
+});
+
 test('a tiny training job runs to the end and its model can be picked', async () => {
   await page.fill('#train-steps', '3000');
   await page.fill('#train-seed', '5');

@@ -627,8 +627,8 @@ async function showCard() {
       ${rows.map((r) => `<tr><td>${escapeHtml(r.set)}</td><td>${escapeHtml(r.planner)}</td><td>${fmt(r.cut_pct, 1)}</td><td>${fmt(r.length_vs_oracle, 3)}</td><td>${fmt(r.found_pct, 1)}</td></tr>`).join('')}
     </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
   drawCurve($('card-curve'), t.learning_curve || [], [
-    { key: 'mean_return', label: 'return / episode', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d55e00' },
+    { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
+    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00' },
   ], t.steps);
 }
 
@@ -649,8 +649,8 @@ function renderJob(job) {
     `, ${p.episodes} episodes, ε ${p.epsilon.toFixed(2)}, return ${p.mean_return.toFixed(2)}, zone steps ${p.social_penalty.toFixed(2)}, loss ${p.loss.toFixed(4)}${eta}` +
     (job.error ? ` — ${job.error}` : '');
   drawCurve($('train-curve'), ui.curve, [
-    { key: 'mean_return', label: 'return / episode', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / episode', colour: '#d55e00' },
+    { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
+    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00' },
   ], p.total_steps);
   $('train-cancel').disabled = job.state !== 'running';
   $('train-start').disabled = job.state === 'running';
@@ -964,7 +964,7 @@ async function main() {
   bind();
   drawColourScale($('cost-scale'));
   ui.curve = [];
-  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / episode', colour: '#0072b2' }], 0);
+  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / ep.', colour: '#0072b2' }], 0);
   api
     .ready()
     .then((r) => ($('server-status').textContent = `server ${r.status}`))

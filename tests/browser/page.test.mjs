@@ -500,6 +500,18 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   const list = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
   assert.equal(list.default, pinned);
   await page.waitForFunction((id) => document.querySelector('#results tbody tr[data-planner=hplsv]')?.textContent.includes(id), id);
+  // the curves have labelled ticks on both axes, a moving average, and no negative zone steps
+  for (const id of ['train-curve', 'card-curve']) {
+    const d = await page.$eval(`#${id}`, (c) => ({ ...c.dataset }));
+    assert.ok(+d.xticks >= 3, `${id}: x ticks ${d.xticks}`);
+    const y = (d.yticks || '').split(',').map(Number);
+    assert.ok(y.length === 2 && y.every((n) => n >= 2), `${id}: y ticks ${d.yticks}`);
+    assert.ok(+d.lo1 >= 0, `${id}: the zone-steps axis starts at ${d.lo1}`);
+  }
+  assert.ok(+(await page.$eval('#card-curve', (c) => c.dataset.smoothing)) >= 1);
+  // a candidate's long id wraps: every figure of the table stays in view
+  const over = await page.$eval('.table-box', (b) => b.scrollWidth - b.clientWidth);
+  assert.ok(over <= 1, `the results table fits its column (${over}px too wide)`);
   await shot('05-trained');
 });
 

@@ -36,8 +36,10 @@ base=$(sed -n 's/^hplsv listening on //p' "$work/stdout")
 [ -n "$base" ] || { echo "schemathesis.sh: the server did not start" >&2; cat "$work/server.log" >&2; exit 1; }
 
 # a fixed seed: the same cases on every run, so a failure reproduces; one worker, because
-# hypothesis's lambda-source parsing races under Python 3.11 threads (an internal error seen once)
-"$venv/bin/st" run "$base/openapi.json" --url "$base" --checks all --max-examples 80 --workers 1 \
+# hypothesis's lambda-source parsing races under Python 3.11 threads (an internal error seen once).
+# use_after_free is excluded (here: `--checks all` overrides the config file): DELETE /v1/train/{job}
+# cancels, and the cancelled job stays readable by design (see schemathesis.toml)
+"$venv/bin/st" run "$base/openapi.json" --url "$base" --checks all --exclude-checks use_after_free --max-examples 80 --workers 1 \
   --seed 20261213 --no-color | tee "$work/st.out"
 cases=$(sed -n 's/^ *\([0-9][0-9]*\) generated.*/\1/p' "$work/st.out" | tail -n 1)
 if [ -z "$cases" ] || [ "$cases" -lt "$MIN_CASES" ]; then

@@ -871,7 +871,9 @@ function bind() {
   // start and goal from the keyboard; the server says what is wrong with a bad pose
   $('pose-form').addEventListener('submit', (ev) => {
     ev.preventDefault();
-    const v = ['start-x', 'start-y', 'start-yaw', 'goal-x', 'goal-y'].map((id) => Number($(id).value));
+    const ids = ['start-x', 'start-y', 'start-yaw', 'goal-x', 'goal-y'];
+    // an empty field is not 0: Number('') would put the start at the origin
+    const v = ids.map((id) => ($(id).value.trim() === '' ? NaN : Number($(id).value)));
     if (!v.every(Number.isFinite)) {
       showError($('scene-error'), new Error('start and goal need numbers'));
       return;

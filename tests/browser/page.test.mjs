@@ -479,6 +479,28 @@ test('undo and redo edits, keyboard tools, and arrows move the selected person',
   await page.waitForFunction(() => window.hplsv.store.scene.people.length === 2);
 });
 
+test('form fields take any valid value, and an empty one is refused, not read as 0', async () => {
+  // a 30° heading and 2,500 training steps are valid entries
+  await page.fill('#start-yaw', '30');
+  assert.ok(await page.$eval('#start-yaw', (e) => e.checkValidity()), '30° is valid');
+  await page.fill('#train-steps', '2500');
+  assert.ok(await page.$eval('#train-steps', (e) => e.checkValidity()), '2500 steps are valid');
+  await page.fill('#train-steps', '20000');
+  const start = await page.evaluate(() => ({ ...window.hplsv.store.scene.start }));
+  await page.fill('#start-x', '');
+  await page.$eval('#pose-form', (f) => f.requestSubmit());
+  await page.waitForTimeout(100);
+  assert.deepEqual(await page.evaluate(() => ({ ...window.hplsv.store.scene.start })), start, 'an empty Start x moves nothing');
+  // set through the form: a 30° heading is kept as typed (the lattice snaps it when planning)
+  await page.fill('#start-x', String(start.x));
+  await page.fill('#start-yaw', '30');
+  await page.$eval('#pose-form', (f) => f.requestSubmit());
+  await page.waitForFunction(() => Math.abs(window.hplsv.store.scene.start.yaw - Math.PI / 6) < 1e-9);
+  await page.fill('#start-yaw', '0');
+  await page.$eval('#pose-form', (f) => f.requestSubmit());
+  await page.waitForFunction(() => window.hplsv.store.scene.start.yaw === 0);
+});
+
 test('a tiny training job runs to the end and its model can be picked', async () => {
   await page.fill('#train-steps', '3000');
   await page.fill('#train-seed', '5');

@@ -283,6 +283,7 @@ function renderPeople() {
 }
 
 const HINTS = {
+  look: 'No tool (L): point at or tap the map to read a cell; on a touch screen a swipe scrolls the page. Pick a tool to edit.',
   start: 'Tool (S): set the start. Click on the map; the heading is set below.',
   goal: 'Tool (G): set the goal. Click on the map.',
   person: 'Tool (M): drag a person to move them; select one and drag the orange handle to turn them. Arrows move the selected person a cell, Shift+arrows turn them.',
@@ -317,6 +318,13 @@ function onDown(ev) {
   // one history entry for the whole gesture (a drag of a person, a paint stroke)
   ui.gesture = true;
   ui.gestureRecorded = false;
+  if (ui.tool === 'look') {
+    // a tap reads the cell (touch screens have no hover); a mouse drag pans. A touch swipe is
+    // the browser's: it scrolls the page (touch-action), so it never edits the scene.
+    showReadout(p);
+    if (ev.pointerType === 'mouse') drag = { kind: 'pan', px: p.px, py: p.py };
+    return;
+  }
   if (ui.tool === 'pan') {
     drag = { kind: 'pan', px: p.px, py: p.py };
     return;
@@ -489,7 +497,7 @@ function setTool(tool) {
   r.dispatchEvent(new Event('change'));
 }
 
-const TOOL_KEYS = { s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', v: 'pan' };
+const TOOL_KEYS = { l: 'look', s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', v: 'pan' };
 
 function onKey(ev) {
   const t = ev.target;
@@ -861,8 +869,12 @@ function bind() {
     r.addEventListener('change', () => {
       ui.tool = r.value;
       $('hint').textContent = HINTS[ui.tool];
+      c.classList.toggle('look', ui.tool === 'look');
     });
   }
+  // on a touch screen no tool is active at first, so the page scrolls past the map
+  if (window.matchMedia('(pointer: coarse)').matches) setTool('look');
+  $('hint').textContent = HINTS[ui.tool];
   $('preset').addEventListener('change', () => {
     const o = $('preset').selectedOptions[0];
     $('preset-about').textContent = o ? o.dataset.description : '';

@@ -145,7 +145,8 @@ fn continuous() -> Scene {
     );
     let people: Vec<(Vec2, f64)> = [(0.8, 0.05), (1.75, -0.08), (2.6, 0.1), (3.5, 0.0)]
         .iter()
-        .map(|&(along, side)| (u * along + v * side, dir + PI))
+        // facing the queue's head, away from the goal (the slot at its end), as in the demo
+        .map(|&(along, side)| (u * along + v * side, dir))
         .collect();
     let mut s = queue_scene(32, 32, 0.2, Vec2::new(1.9, 1.7), &people, None);
     s.start = Pose {
@@ -166,10 +167,85 @@ fn room() -> Scene {
     s
 }
 
-/// The preset scene of that name.
+/// The preset scene of that name. Headings are given in (−π, π], so the page and clients show
+/// −90° rather than 270° or 473°.
 pub fn scene(name: &str) -> Option<Scene> {
     all()
         .into_iter()
         .find(|(_, p)| p.name == name)
-        .map(|(_, p)| (p.build)())
+        .map(|(_, p)| {
+            let mut s = (p.build)();
+            s.start.yaw = wrap(s.start.yaw);
+            for q in &mut s.people {
+                q.yaw = wrap(q.yaw);
+            }
+            s
+        })
+}
+
+/// An angle in (−π, π].
+fn wrap(a: f64) -> f64 {
+    let a = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if a <= -PI { a + 2.0 * PI } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The people queueing in a preset: everyone of a queue preset, and the queue of the lobby
+    /// presets (their first three; the rest talk or walk by).
+    fn queueing(name: &str, s: &Scene) -> usize {
+        match name {
+            "lobby" | "lobby-rush" => 3,
+            _ if list()
+                .iter()
+                .any(|p| p.name == name && p.scenario == "queue") =>
+            {
+                s.people.len()
+            }
+            _ => 0,
+        }
+    }
+
+    #[test]
+    fn every_queue_faces_its_head_away_from_the_goal_as_in_the_demo() {
+        let mut checked = 0;
+        for p in list() {
+            let s = scene(p.name).unwrap();
+            for q in &s.people[..queueing(p.name, &s)] {
+                let away = (q.y - s.goal.y).atan2(q.x - s.goal.x);
+                assert!(
+                    (q.yaw - away).cos() > 0.7,
+                    "{}: the person at ({:.2}, {:.2}) faces {:.0}°, the goal is behind them at {:.0}°",
+                    p.name,
+                    q.x,
+                    q.y,
+                    q.yaw.to_degrees(),
+                    (away + PI).to_degrees()
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 19, "people checked");
+    }
+
+    #[test]
+    fn headings_are_given_in_minus_pi_to_pi() {
+        for p in list() {
+            let s = scene(p.name).unwrap();
+            for yaw in s.people.iter().map(|q| q.yaw).chain([s.start.yaw]) {
+                assert!(yaw > -PI && yaw <= PI, "{}: {yaw}", p.name);
+            }
+        }
+        for (a, want) in [
+            (0.0, 0.0),
+            (PI, PI),
+            (-PI, PI),
+            (3.0 * PI, PI),
+            (-FRAC_PI_2 - 2.0 * PI, -FRAC_PI_2),
+        ] {
+            assert!((wrap(a) - want).abs() < 1e-12, "wrap({a}) = {}", wrap(a));
+        }
+    }
 }

@@ -47,8 +47,9 @@ pub struct SceneConfig {
     pub bystander_m: [f64; 2],
     /// Probability that the queue's people face random directions.
     pub facing_random_prob: f64,
-    /// Probability that they face the head of the queue (else away from it, as in the paper's
-    /// demo), with jitter.
+    /// Probability that they turn round to face the goal, the back of the queue, with jitter;
+    /// else they face the queue's head, away from the goal, as in the paper's demo and the
+    /// presets. (The name is kept from cards already trained: the "head" it meant is the goal.)
     pub facing_head_prob: f64,
     /// Probability that a random scene has a wall with a gap.
     pub wall_prob: f64,

@@ -576,8 +576,9 @@ fn circle_preset() -> Scene {
 
 pub fn lobby_preset() -> Scene {
     let goal = Vec2::new(5.0, 1.0);
+    // the queue faces its head, away from the goal (the slot at its end), as in the paper's demo
     let mut people: Vec<(Vec2, f64)> = (1..=3)
-        .map(|k| (Vec2::new(0.0, 0.9 * k as f64), -FRAC_PI_2))
+        .map(|k| (Vec2::new(0.0, 0.9 * k as f64), FRAC_PI_2))
         .collect();
     // a pair vis-à-vis across the way from the start, beyond a queue's link of the goal
     people.push((Vec2::new(-3.2, -0.5), FRAC_PI_2));

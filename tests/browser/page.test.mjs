@@ -613,3 +613,65 @@ test('the page fits a narrow screen', async () => {
   await shot('07-narrow');
   assert.deepEqual(consoleErrors.filter((e) => !/status of 422|ERR_CONNECTION_REFUSED|Failed to fetch/.test(e)), []);
 });
+
+/** A one-finger swipe on the touch screen from (x, y) by dy, sent as raw touch events so the
+ * browser's own gesture handling (and the canvas's touch-action) decides what it does. */
+async function swipe(p, x, y, dy) {
+  const cdp = await p.context().newCDPSession(p);
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
+  for (let k = 1; k <= 10; k++) {
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x, y: y + (dy * k) / 10 }] });
+    await p.waitForTimeout(16);
+  }
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await cdp.detach();
+}
+
+test('on a phone a swipe over the map scrolls the page until a tool is picked, and the results fit', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
+  const phone = await ctx.newPage();
+  const errors = [];
+  phone.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+  phone.on('pageerror', (e) => errors.push(String(e)));
+  try {
+    await phone.goto(base);
+    await phone.waitForSelector('body[data-ready=true]');
+    await phone.waitForFunction(() => document.querySelectorAll('#results tbody tr').length === 4);
+    // a touch screen starts with no tool, so the page scrolls past the map
+    assert.equal(await phone.$eval('input[name=tool]:checked', (e) => e.value), 'look');
+    assert.equal(await phone.$eval('#scene-canvas', (c) => getComputedStyle(c).touchAction), 'pan-x pan-y');
+    const startBefore = await phone.evaluate(() => ({ ...window.hplsv.store.scene.start }));
+    const box = await phone.locator('#scene-canvas').boundingBox();
+    assert.ok(box.height > 200, `the map is on screen: ${JSON.stringify(box)}`);
+    const cx = box.x + box.width / 2;
+    const cy = box.y + box.height * 0.75;
+    await swipe(phone, cx, cy, -300);
+    await phone.waitForFunction(() => window.scrollY > 100);
+    const scrolled = await phone.evaluate(() => window.scrollY);
+    assert.deepEqual(await phone.evaluate(() => ({ ...window.hplsv.store.scene.start })), startBefore, 'the swipe did not move the start');
+    await phone.screenshot({ path: path.join(shots, '08-phone-scrolled.png') });
+    // with a tool picked the canvas takes the touch: the same swipe edits and does not scroll
+    await phone.evaluate(() => window.scrollTo(0, 0));
+    await phone.tap('input[name=tool][value=start]');
+    assert.equal(await phone.$eval('#scene-canvas', (c) => getComputedStyle(c).touchAction), 'none');
+    await phone.evaluate(() => window.scrollTo(0, 0));
+    await swipe(phone, cx, cy, -300);
+    await phone.waitForTimeout(400);
+    assert.equal(await phone.evaluate(() => window.scrollY), 0, `no scroll with a tool (before: ${scrolled})`);
+    const startAfter = await phone.evaluate(() => ({ ...window.hplsv.store.scene.start }));
+    assert.notDeepEqual(startAfter, startBefore, 'the touch set the start');
+    await phone.waitForFunction(() => !window.hplsv.ui.planning && document.querySelectorAll('#results tbody tr').length === 4);
+    // the results table is not clipped: every column is inside its box and the screen
+    const fit = await phone.evaluate(() => {
+      const b = document.querySelector('.table-box');
+      const t = document.getElementById('results');
+      return { box: b.clientWidth, table: t.scrollWidth, right: t.getBoundingClientRect().right, vw: window.innerWidth };
+    });
+    assert.ok(fit.table <= fit.box + 1 && fit.right <= fit.vw, `the results fit: ${JSON.stringify(fit)}`);
+    await phone.locator('#results').scrollIntoViewIfNeeded();
+    await phone.screenshot({ path: path.join(shots, '09-phone-results.png') });
+    assert.deepEqual(errors, []);
+  } finally {
+    await ctx.close();
+  }
+});

@@ -5,6 +5,7 @@ import { api, ApiError } from './api.js';
 import { SceneStore, checkScene } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, zoneStyle } from './draw.js';
 import { drawCurve } from './plot.js';
+import { optionLabel, renderModelTable } from './models.js';
 
 const $ = (id) => document.getElementById(id);
 const store = new SceneStore();
@@ -567,8 +568,7 @@ async function loadModels(pick) {
       ...ordered.map((m) => {
         const o = document.createElement('option');
         o.value = m.card.id;
-        const role = m.default ? `default for ${m.default_for.join(', ')}` : 'candidate';
-        o.textContent = `${m.card.id} [${m.scenarios.join('+')}] (${m.available ? role : `${role}, unavailable`})`;
+        o.textContent = optionLabel(m);
         return o;
       }),
     );
@@ -582,6 +582,7 @@ async function loadModels(pick) {
       sel.appendChild(o);
     }
     if (keep && list.models.some((m) => m.card.id === keep)) sel.value = keep;
+    ui.orderedModels = ordered;
     showError($('model-error'), null);
     await showCard();
   } catch (e) {
@@ -606,8 +607,17 @@ function syncParamControls() {
   $('k-thresh-out').textContent = `${Number(k).toFixed(2)}${ui.params.k_thresh == null ? ' (card)' : ''}`;
 }
 
+/** Picks a model for this page's plans, as the picker does. */
+async function useModel(id) {
+  $('model').value = id;
+  ui.params = { w: null, k_thresh: null };
+  await showCard();
+  planSoon();
+}
+
 async function showCard() {
   syncParamControls();
+  renderModelTable($('model-table'), ui.orderedModels || [], $('model').value, useModel);
   const el = $('card');
   const c = card();
   if (!c) {
@@ -938,11 +948,7 @@ function bind() {
     else redraw();
   });
   for (const e of document.querySelectorAll('input[name=planner]')) e.addEventListener('change', planSoon);
-  $('model').addEventListener('change', async () => {
-    ui.params = { w: null, k_thresh: null };
-    await showCard();
-    planSoon();
-  });
+  $('model').addEventListener('change', () => useModel($('model').value));
   $('w').addEventListener('input', () => {
     ui.params.w = Number($('w').value);
     syncParamControls();
@@ -960,12 +966,8 @@ function bind() {
   });
   $('train-form').addEventListener('submit', startTraining);
   $('train-cancel').addEventListener('click', cancelTraining);
-  $('train-use').addEventListener('click', async () => {
-    if (!ui.job) return;
-    $('model').value = ui.job.model_id;
-    ui.params = { w: null, k_thresh: null };
-    await showCard();
-    planAll();
+  $('train-use').addEventListener('click', () => {
+    if (ui.job) useModel(ui.job.model_id);
   });
   let resizeTimer = null;
   window.addEventListener('resize', () => {

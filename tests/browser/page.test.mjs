@@ -138,12 +138,61 @@ test('the page loads with the presets, the models and the first scene', async ()
   const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim().split('\n')[0];
   assert.equal(await page.$eval('#model', (s) => s.value), '');
   assert.match(await page.$eval('#model option:checked', (o) => o.textContent), new RegExp(`each scenario's default \\(.*queue: ${pinned}`));
-  assert.match(await page.$eval('#model option[value="' + pinned + '"]', (o) => o.textContent), /\(default for queue\)/);
+  assert.match(await page.$eval('#model option[value="' + pinned + '"]', (o) => o.textContent), / default for queue · /);
   assert.match(await page.$eval('#model-role', (p) => p.textContent), new RegExp(`Defaults for everyone: .*queue → ${pinned}`));
   assert.match(await page.textContent('#card'), /environment steps/);
   assert.ok((await pixelsNear('#6b4f2a')) > 20, 'people are drawn');
   assert.deepEqual(consoleErrors, [], `console errors: ${consoleErrors}`);
   await shot('01-loaded');
+});
+
+test('the model picker shows each model’s role, steps and evaluation before it is used', async () => {
+  const { models } = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
+  const table = await page.$$eval('#model-table tbody tr', (trs) =>
+    trs.map((tr) => ({ id: tr.dataset.model, current: tr.getAttribute('aria-current'), head: tr.querySelector('th').textContent, cells: [...tr.querySelectorAll('td')].map((t) => t.textContent) })));
+  assert.equal(table.length, models.length);
+  assert.ok(models.length >= 3, `${models.length} models`);
+  let evaluated = 0;
+  for (const m of models) {
+    const row = table.find((r) => r.id === m.card.id);
+    assert.ok(row, `${m.card.id} has a row`);
+    // no model picked: the defaults are the ones in use
+    assert.equal(row.current === 'true', m.default === true, `${m.card.id} in use`);
+    const steps = m.card.training.steps;
+    assert.match(row.cells[0], new RegExp(`^${steps >= 1e6 ? +(steps / 1e6).toFixed(2) + 'M' : +(steps / 1e3).toFixed(1) + 'k'}$`), m.card.id);
+    // the figures are the card's: the mean cut % of hplsv and of A* over the same sets
+    const rows = (m.card.evaluation && m.card.evaluation.rows) || [];
+    const mine = rows.filter((r) => r.planner === 'hplsv');
+    if (!mine.length) continue;
+    evaluated++;
+    const sets = new Set(mine.map((r) => r.set));
+    const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
+    const cut = mean(mine.map((r) => r.cut_pct));
+    const astar = mean(rows.filter((r) => r.planner === 'astar' && sets.has(r.set)).map((r) => r.cut_pct));
+    assert.ok(Math.abs(parseFloat(row.cells[1]) - cut) < 0.51, `${m.card.id} cut ${row.cells[1]} vs ${cut}`);
+    assert.ok(Math.abs(parseFloat(row.cells[2]) - astar) < 0.51, `${m.card.id} A* cut ${row.cells[2]} vs ${astar}`);
+    assert.match(row.head, new RegExp(` ${sets.size} sets, ${mine.reduce((a, r) => a + r.cases, 0)} cases$`));
+    assert.match(await page.$eval(`#model option[value="${m.card.id}"]`, (o) => o.textContent), /steps · breaks norms on \d/);
+  }
+  assert.ok(evaluated >= 3, `${evaluated} evaluated models checked`);
+  const fits = async () => {
+    const over = await page.$eval('#model-table', (t) => t.parentElement.scrollWidth - t.parentElement.clientWidth);
+    assert.ok(over <= 1, `the model table fits its panel (${over}px too wide)`);
+  };
+  await fits();
+  // "Use" on a candidate picks it for this page's plans only
+  const cand = models.find((m) => !m.default && m.available);
+  assert.ok(cand, 'a candidate ships');
+  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().model === cand.card.id);
+  await page.click(`#model-table tr[data-model="${cand.card.id}"] button`);
+  await planned;
+  assert.equal(await page.$eval('#model', (s) => s.value), cand.card.id);
+  assert.equal(await page.$eval(`#model-table tr[data-model="${cand.card.id}"]`, (tr) => tr.getAttribute('aria-current')), 'true');
+  assert.equal(await page.$eval('#card-curve', (c) => c.getAttribute('aria-label')), `Learning curve of ${cand.card.id}`);
+  await fits();
+  await shot('01b-models');
+  await page.selectOption('#model', '');
+  await page.waitForFunction(() => !window.hplsv.ui.planning);
 });
 
 test('the demo preset plans with all four planners: astar cuts the queue, oracle does not', async () => {
@@ -517,7 +566,8 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   await planned;
   assert.equal(await page.$eval('#model', (s) => s.value), id);
   // the new model is a candidate: picking it here leaves everyone's default where it was
-  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), /\(candidate\)/);
+  assert.match(await page.$eval('#model option:checked', (o) => o.textContent), / candidate · 3k steps · /);
+  assert.equal(await page.$eval(`#model-table tr[data-model="${id}"] button`, (b) => b.textContent), 'in use');
   const pinned = fs.readFileSync(path.join(root, 'models', 'DEFAULT'), 'utf8').trim().split('\n')[0];
   const list = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
   assert.equal(list.default, pinned);

@@ -276,6 +276,8 @@ function renderPeople() {
         num(p.x.toFixed(2), 'any', 'x', (x) => store.movePerson(k, x, store.scene.people[k].y)),
         num(p.y.toFixed(2), 'any', 'y', (y) => store.movePerson(k, store.scene.people[k].x, y)),
         num(Math.round((p.yaw * 180) / Math.PI), '15', 'facing', (d) => store.rotatePerson(k, (d * Math.PI) / 180)),
+        num(+(p.vx || 0).toFixed(2), 'any', 'velocity x', (vx) => store.setVelocity(k, vx, store.scene.people[k].vy || 0)),
+        num(+(p.vy || 0).toFixed(2), 'any', 'velocity y', (vy) => store.setVelocity(k, store.scene.people[k].vx || 0, vy)),
         del,
       );
       return tr;

@@ -19,7 +19,12 @@ export function checkScene(s) {
   if (!Number.isInteger(m.width) || m.width < 1) fail('map.width', 'must be a positive integer');
   if (!Number.isInteger(m.height) || m.height < 1) fail('map.height', 'must be a positive integer');
   if (!num(m.resolution) || m.resolution <= 0) fail('map.resolution', 'must be a positive number');
-  if (m.origin !== undefined && !(num(m.origin.x) && num(m.origin.y))) fail('map.origin', 'needs numbers x and y');
+  // map_server's [x, y, yaw] is the API's other form of the origin
+  if (Array.isArray(m.origin)) {
+    if (!((m.origin.length === 2 || m.origin.length === 3) && m.origin.every(num))) fail('map.origin', 'needs [x, y, yaw] or {x, y}');
+  } else if (m.origin !== undefined && !(m.origin && num(m.origin.x) && num(m.origin.y))) {
+    fail('map.origin', 'needs numbers x and y');
+  }
   if (m.data != null) {
     if (!Array.isArray(m.data) || m.data.length !== m.width * m.height) {
       fail('map.data', `must hold width × height = ${m.width * m.height} values`);
@@ -31,7 +36,15 @@ export function checkScene(s) {
   if (s.people !== undefined && !Array.isArray(s.people)) fail('people', 'must be a list');
   (s.people || []).forEach((p, i) => {
     if (!p || !num(p.x) || !num(p.y)) fail(`people[${i}]`, 'needs numbers x and y');
+    for (const k of ['yaw', 'vx', 'vy']) if (p[k] != null && !num(p[k])) fail(`people[${i}].${k}`, 'must be a number');
   });
+}
+
+/** {x, y} (and a yaw, for the server to judge) from either form of the origin. */
+function originOf(o) {
+  if (!o) return { x: 0, y: 0 };
+  const [x, y, yaw] = Array.isArray(o) ? o : [o.x, o.y, o.yaw];
+  return yaw ? { x, y, yaw } : { x, y };
 }
 
 /** Keeps only the scene fields of a plan request or a scene, with defaults filled in. */
@@ -43,12 +56,20 @@ export function normalise(s) {
       width: m.width,
       height: m.height,
       resolution: m.resolution,
-      origin: m.origin ? { x: m.origin.x, y: m.origin.y } : { x: 0, y: 0 },
+      origin: originOf(m.origin),
       data: m.data ? m.data.slice() : null,
     },
     start: { x: s.start.x, y: s.start.y, yaw: s.start.yaw ?? 0 },
     goal: s.goal.yaw == null ? { x: s.goal.x, y: s.goal.y } : { x: s.goal.x, y: s.goal.y, yaw: s.goal.yaw },
-    people: (s.people || []).map((p) => ({ x: p.x, y: p.y, yaw: p.yaw ?? 0, ...(p.id ? { id: p.id } : {}) })),
+    // velocities are what the walkers layer reads: a person walking by keeps theirs
+    people: (s.people || []).map((p) => ({
+      x: p.x,
+      y: p.y,
+      yaw: p.yaw ?? 0,
+      ...(p.vx ? { vx: p.vx } : {}),
+      ...(p.vy ? { vy: p.vy } : {}),
+      ...(p.id ? { id: p.id } : {}),
+    })),
     allow_unknown: s.allow_unknown ?? true,
   };
 }
@@ -148,6 +169,16 @@ export class SceneStore {
 
   rotatePerson(k, yaw) {
     this.scene.people[k].yaw = yaw;
+    this.emit('person');
+  }
+
+  /** A person's velocity, m/s in the map frame; 0, 0 stands them still. */
+  setVelocity(k, vx, vy) {
+    const p = this.scene.people[k];
+    delete p.vx;
+    delete p.vy;
+    if (vx) p.vx = vx;
+    if (vy) p.vy = vy;
     this.emit('person');
   }
 

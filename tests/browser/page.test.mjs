@@ -237,6 +237,54 @@ test('the lobby preset draws every scenario zone and says which norm a path brea
   await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
 });
 
+test('every scenario the API reports has its zone drawn on its presets, in its colour, with a legend key', async () => {
+  const { scenarios } = await page.evaluate(() => fetch('/v1/scenarios').then((r) => r.json()));
+  assert.ok(scenarios.length >= 3, `${scenarios.length} scenarios`);
+  const keys = await page.$$eval('#legend .key', (ks) => ks.map((k) => k.textContent.trim()));
+  for (const sc of scenarios) {
+    assert.ok(keys.includes(`${sc.name} zone`), `a legend key for ${sc.name}: ${keys}`);
+    assert.ok(sc.presets.length > 0, `${sc.name} has presets`);
+    for (const name of sc.presets) {
+      await page.selectOption('#preset', name);
+      await page.click('#load-preset');
+      await page.waitForFunction(async (name) => {
+        const want = await fetch(`/v1/scenes/${name}`).then((r) => r.json());
+        return JSON.stringify(window.hplsv.store.scene.people) === JSON.stringify(want.people) && window.hplsv.store.scene.map.width === want.map.width;
+      }, name);
+      await planAndWait();
+      const zone = await page.evaluate(() => (window.hplsv.ui.zones || []).map((z) => [z.scenario, z.zone_cells.length]));
+      const mine = zone.find(([s]) => s === sc.name);
+      assert.ok(mine && mine[1] > 0, `${name}: the plan reports a ${sc.name} zone: ${JSON.stringify(zone)}`);
+      // the zone's fill over white, as drawn (the page's own style for the scenario)
+      const colour = await page.evaluate(async (scenario) => {
+        const { zoneStyle } = await import('/draw.js');
+        const [r, g, b, a] = zoneStyle(scenario)[0].match(/[\d.]+/g).map(Number);
+        const hex = (v) => Math.round(255 * (1 - a) + v * a).toString(16).padStart(2, '0');
+        return `#${hex(r)}${hex(g)}${hex(b)}`;
+      }, sc.name);
+      const n = await pixelsNear(colour, 24);
+      assert.ok(n > 40, `${name}: the ${sc.name} zone is drawn in ${colour} (${n} pixels)`);
+    }
+  }
+  await shot('02c-lobby-rush-zones');
+  // the walker's velocity is theirs to edit: standing still, they have no walkers zone
+  await page.$eval('details', (d) => (d.open = true));
+  assert.equal(await page.inputValue('#people tbody tr:nth-child(6) input[aria-label="person 6 velocity y"]'), '-1.2');
+  const walkers = () => page.evaluate(() => window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length);
+  const before = await walkers();
+  await page.fill('input[aria-label="person 6 velocity y"]', '0');
+  await page.press('input[aria-label="person 6 velocity y"]', 'Enter');
+  await page.waitForFunction(() => !window.hplsv.ui.planning && window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length === 0);
+  assert.equal(await page.evaluate(() => 'vy' in window.hplsv.store.scene.people[5]), false);
+  await page.fill('input[aria-label="person 6 velocity y"]', '-1.2');
+  await page.press('input[aria-label="person 6 velocity y"]', 'Enter');
+  await page.waitForFunction((n) => !window.hplsv.ui.planning && window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length === n, before);
+  await page.$eval('details', (d) => (d.open = false));
+  await page.selectOption('#preset', 'demo');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+});
+
 test('the cost map can be toggled on and off', async () => {
   const darkBefore = await pixelsNear('#d73027', 30);
   const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);

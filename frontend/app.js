@@ -648,7 +648,7 @@ async function showCard() {
     </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
   drawCurve($('card-curve'), t.learning_curve || [], [
     { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00' },
+    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00', text: '#a94400' },
   ], t.steps);
 }
 
@@ -670,7 +670,7 @@ function renderJob(job) {
     (job.error ? ` — ${job.error}` : '');
   drawCurve($('train-curve'), ui.curve, [
     { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00' },
+    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00', text: '#a94400' },
   ], p.total_steps);
   $('train-cancel').disabled = job.state !== 'running';
   $('train-start').disabled = job.state === 'running';

@@ -102,7 +102,8 @@ export function drawCurve(canvas, points, series, totalSteps) {
     const ticks = niceTicks(lo, hi, 5);
     yticks.push(ticks.length);
     ctx.textAlign = n === 0 ? 'right' : 'left';
-    ctx.fillStyle = s.colour;
+    // text in the series' hue, dark enough to read (WCAG AA, 4.5:1 on white): `text` if given
+    ctx.fillStyle = s.text || s.colour;
     for (const t of ticks) {
       if (n === 0) {
         ctx.strokeStyle = '#e3e7eb';
@@ -129,11 +130,13 @@ export function drawCurve(canvas, points, series, totalSteps) {
     const raw = points.map((p) => p[s.key]);
     line(raw, 1, 0.35);
     line(movingAverage(raw, k), 2.2, 1);
-    ctx.fillStyle = s.colour;
+    ctx.fillStyle = s.text || s.colour;
     ctx.textAlign = n === 0 ? 'left' : 'right';
     ctx.fillText(s.label, n === 0 ? L : L + w, T - 5);
     canvas.dataset[`lo${n}`] = String(lo);
   });
   canvas.dataset.yticks = yticks.join(',');
+  // the colours text is drawn in, for the contrast test (the canvas is white)
+  canvas.dataset.textColours = ['#4a5561', ...series.map((s) => s.text || s.colour)].join(',');
   canvas.dataset.smoothing = String(k);
 }

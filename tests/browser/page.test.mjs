@@ -83,11 +83,96 @@ async function rows() {
 }
 
 /** The plan error is on screen without scrolling. */
-async function errorInView(what) {
-  const box = await page.locator('#plan-error').boundingBox();
+async function errorInView(what, sel = '#plan-error') {
+  const box = await page.locator(sel).boundingBox();
   const vp = page.viewportSize();
   assert.ok(box && box.y >= 0 && box.y + box.height <= vp.height && box.x >= 0 && box.x + box.width <= vp.width,
-    `the error is in view at ${what}: ${JSON.stringify(box)} in ${JSON.stringify(vp)}`);
+    `${sel} is in view at ${what}: ${JSON.stringify(box)} in ${JSON.stringify(vp)}`);
+}
+
+/**
+ * WCAG 2.1 AA text contrast (1.4.3) of everything on screen: each visible element with its own
+ * text, and each enabled form control, against the background it is drawn on (the element's
+ * and its ancestors' backgrounds composited); 4.5:1, or 3:1 for large text. Disabled controls
+ * are exempt, as WCAG says. Text drawn on canvases is checked from the colours they report.
+ * Returns the failures, and how many texts were checked.
+ */
+async function contrastFailures() {
+  return page.evaluate(() => {
+    const parse = (c) => {
+      const m = c.match(/rgba?\(([^)]+)\)/);
+      if (!m) return [0, 0, 0, 0];
+      const v = m[1].split(/[,\s/]+/).filter(Boolean).map(Number);
+      return [v[0], v[1], v[2], v.length > 3 ? v[3] : 1];
+    };
+    const over = (top, under) => {
+      const a = top[3];
+      return [0, 1, 2].map((k) => top[k] * a + under[k] * (1 - a)).concat(1);
+    };
+    const lum = ([r, g, b]) => {
+      const f = (v) => ((v /= 255) <= 0.03928 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4);
+      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
+    };
+    const ratio = (a, b) => {
+      const [x, y] = [lum(a), lum(b)].sort((p, q) => q - p);
+      return (x + 0.05) / (y + 0.05);
+    };
+    const background = (el) => {
+      const layers = [];
+      for (let e = el; e; e = e.parentElement) {
+        const c = parse(getComputedStyle(e).backgroundColor);
+        if (c[3] > 0) layers.push(c);
+        if (c[3] >= 1) break;
+      }
+      return layers.reverse().reduce((under, top) => over(top, under), [255, 255, 255, 1]);
+    };
+    const opacity = (el) => {
+      let o = 1;
+      for (let e = el; e; e = e.parentElement) o *= Number(getComputedStyle(e).opacity);
+      return o;
+    };
+    const visible = (el) => {
+      const r = el.getBoundingClientRect();
+      const st = getComputedStyle(el);
+      return r.width > 1 && r.height > 1 && st.visibility === 'visible' && !el.closest('[hidden], details:not([open]) > :not(summary), .sr');
+    };
+    const failures = [];
+    let checked = 0;
+    for (const el of document.body.querySelectorAll('*')) {
+      if (['SCRIPT', 'STYLE', 'CANVAS', 'OPTION', 'PROGRESS'].includes(el.tagName)) continue;
+      const control = ['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA'].includes(el.tagName) && !['radio', 'checkbox', 'range', 'file'].includes(el.type);
+      const ownText = [...el.childNodes].some((n) => n.nodeType === 3 && n.textContent.trim());
+      if (!control && !ownText) continue;
+      if (!visible(el) || el.closest(':disabled')) continue;
+      const st = getComputedStyle(el);
+      const bg = background(el);
+      const fg = parse(st.color);
+      const fgSeen = over([fg[0], fg[1], fg[2], fg[3] * opacity(el)], bg);
+      const size = parseFloat(st.fontSize);
+      const large = size >= 24 || (size >= 18.66 && Number(st.fontWeight) >= 700);
+      const need = large ? 3 : 4.5;
+      const r = ratio(fgSeen, bg);
+      checked++;
+      if (r < need) failures.push(`${el.tagName.toLowerCase()}${el.id ? '#' + el.id : ''}.${el.className} "${(el.textContent || el.value || '').trim().slice(0, 30)}" ${r.toFixed(2)} < ${need}`);
+    }
+    for (const c of document.querySelectorAll('canvas[data-text-colours]')) {
+      if (!visible(c)) continue;
+      for (const hex of c.dataset.textColours.split(',')) {
+        const rgb = [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16));
+        const r = ratio(rgb, background(c));
+        checked++;
+        if (r < 4.5) failures.push(`canvas#${c.id} text ${hex} ${r.toFixed(2)} < 4.5`);
+      }
+    }
+    return { failures, checked };
+  });
+}
+
+async function assertContrast(what) {
+  const { failures, checked } = await contrastFailures();
+  assert.ok(checked > 40, `${what}: ${checked} texts checked`);
+  assert.deepEqual(failures, [], `${what}: text below WCAG AA contrast`);
+  console.log(`# contrast ${what}: ${checked} texts, all at WCAG AA`);
 }
 
 /** The canvas position of a world point. */
@@ -143,6 +228,8 @@ test('the page loads with the presets, the models and the first scene', async ()
   assert.match(await page.textContent('#card'), /environment steps/);
   assert.ok((await pixelsNear('#6b4f2a')) > 20, 'people are drawn');
   assert.deepEqual(consoleErrors, [], `console errors: ${consoleErrors}`);
+  await page.waitForFunction(() => document.querySelectorAll('#results tbody tr').length === 4);
+  await assertContrast('loaded, 1280×800');
   await shot('01-loaded');
 });
 
@@ -295,6 +382,7 @@ test('the cost map can be toggled on and off', async () => {
   assert.ok(await page.isVisible('#cost-legend'));
   const darkOn = await pixelsNear('#d73027', 30);
   assert.ok(darkOn > darkBefore + 100, `dark cost cells appear: ${darkBefore} → ${darkOn}`);
+  await assertContrast('cost map shown, 1280×800');
   await page.check('#cost-path-only');
   await shot('03-cost-map');
   assert.ok((await pixelsNear('#d55e00', 20)) < 5, 'only the hplsv path on top of its cost map');
@@ -666,6 +754,7 @@ test('a scene exported as JSON imports back unchanged, and a broken file is refu
   await page.setInputFiles('#import', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"map": {"width": 3}') });
   await page.waitForSelector('#scene-error:not([hidden])');
   assert.match(await page.textContent('#scene-error'), /broken\.json/);
+  await errorInView('1280×800, beside Import', '#scene-error');
   // nothing changed
   assert.deepEqual(await page.evaluate(() => window.hplsv.store.toJSON()), exported);
   await page.selectOption('#preset', 'demo');
@@ -679,6 +768,7 @@ test('API errors are shown next to what caused them', async () => {
   await page.click('#train-start');
   await page.waitForSelector('#train-error:not([hidden])');
   assert.match(await page.textContent('#train-error'), /422.*steps/s);
+  await errorInView('1280×800, under Start training', '#train-error');
   // a start inside an obstacle: every plan is refused (422, field start). Paint never covers
   // the start, so a wall is painted beside it and the start typed into it.
   await page.check('input[name=tool][value=paint]');
@@ -697,6 +787,7 @@ test('API errors are shown next to what caused them', async () => {
   await page.waitForSelector('#plan-error:not([hidden])');
   assert.match(await page.textContent('#plan-error'), /422.*field start/s);
   await errorInView('1280×800');
+  await assertContrast('errors shown, 1280×800');
   await shot('06-api-error');
 });
 
@@ -708,6 +799,7 @@ test('the page fits a narrow screen', async () => {
   await errorInView('390×844');
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 1, `no horizontal scrolling (${overflow}px too wide)`);
+  await assertContrast('errors shown, 390×844');
   await shot('07-narrow');
   assert.deepEqual(consoleErrors.filter((e) => !/status of 422|ERR_CONNECTION_REFUSED|Failed to fetch/.test(e)), []);
 });
@@ -768,7 +860,15 @@ test('on a phone a swipe over the map scrolls the page until a tool is picked, a
     assert.ok(fit.table <= fit.box + 1 && fit.right <= fit.vw, `the results fit: ${JSON.stringify(fit)}`);
     await phone.locator('#results').scrollIntoViewIfNeeded();
     await phone.screenshot({ path: path.join(shots, '09-phone-results.png') });
-    assert.deepEqual(errors, []);
+    // an error shows under the control that caused it, in view where the finger was
+    await phone.fill('#train-steps', '0');
+    await phone.tap('#train-start');
+    await phone.waitForSelector('#train-error:not([hidden])');
+    const err = await phone.locator('#train-error').boundingBox();
+    assert.ok(err.y >= 0 && err.y + err.height <= 844 && err.x >= 0 && err.x + err.width <= 390, `the training error is in view: ${JSON.stringify(err)}`);
+    await phone.screenshot({ path: path.join(shots, '10-phone-train-error.png') });
+    await phone.fill('#train-steps', '20000');
+    assert.deepEqual(errors.filter((e) => !/status of 422/.test(e)), []);
   } finally {
     await ctx.close();
   }

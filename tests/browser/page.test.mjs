@@ -184,6 +184,17 @@ async function screenAt(x, y) {
   }, [x, y]);
 }
 
+/** Loads a preset from the picker and waits until it is the scene on the page. */
+async function loadPresetAndWait(name) {
+  await page.selectOption('#preset', name);
+  await page.click('#load-preset');
+  await page.waitForFunction(async (name) => {
+    const want = await fetch(`/v1/scenes/${name}`).then((r) => r.json());
+    const s = window.hplsv.store.scene;
+    return JSON.stringify(s.people) === JSON.stringify(want.people) && s.map.width === want.map.width && s.goal.x === want.goal.x;
+  }, name);
+}
+
 /** Clicks Plan and waits until that plan (not an earlier one) is in the table. */
 async function planAndWait() {
   const seq = await page.evaluate(() => window.hplsv.ui.planSeq);
@@ -332,12 +343,7 @@ test('every scenario the API reports has its zone drawn on its presets, in its c
     assert.ok(keys.includes(`${sc.name} zone`), `a legend key for ${sc.name}: ${keys}`);
     assert.ok(sc.presets.length > 0, `${sc.name} has presets`);
     for (const name of sc.presets) {
-      await page.selectOption('#preset', name);
-      await page.click('#load-preset');
-      await page.waitForFunction(async (name) => {
-        const want = await fetch(`/v1/scenes/${name}`).then((r) => r.json());
-        return JSON.stringify(window.hplsv.store.scene.people) === JSON.stringify(want.people) && window.hplsv.store.scene.map.width === want.map.width;
-      }, name);
+      await loadPresetAndWait(name);
       await planAndWait();
       const zone = await page.evaluate(() => (window.hplsv.ui.zones || []).map((z) => [z.scenario, z.zone_cells.length]));
       const mine = zone.find(([s]) => s === sc.name);
@@ -492,12 +498,29 @@ test('a dragged person re-plans during the drag; superseded plans are aborted; s
   await page.check('#live');
 });
 
-test('an edit redraws the paths within 100 ms (median) on the demo and the walled room', async () => {
-  for (const preset of ['demo', 'walled-room']) {
-    await page.selectOption('#preset', preset);
-    await page.click('#load-preset');
-    await page.waitForFunction((w) => window.hplsv.store.scene && !window.hplsv.ui.planning, preset);
-    await page.waitForFunction(() => Object.keys(window.hplsv.ui.plans).length === 4);
+test('an edit redraws the paths within 100 ms (median) on the demo, the walled room and a 0.1 m room', async () => {
+  const rooms = [
+    ['demo', null],
+    ['walled-room', null],
+    // the walled room at 0.1 m: each 0.2 m cell split in four (80×60 cells), same people and goal
+    ['walled-room', (s) => {
+      const { width: w, height: h, data } = s.map;
+      const fine = new Array(4 * w * h);
+      for (let j = 0; j < 2 * h; j++) for (let i = 0; i < 2 * w; i++) fine[i + j * 2 * w] = data[(i >> 1) + (j >> 1) * w];
+      return { ...s, map: { ...s.map, width: 2 * w, height: 2 * h, resolution: s.map.resolution / 2, data: fine } };
+    }],
+  ];
+  for (const [preset, refine] of rooms) {
+    await loadPresetAndWait(preset);
+    if (refine) {
+      await page.evaluate((src) => {
+        const f = new Function(`return (${src})`)();
+        window.hplsv.store.load(f(window.hplsv.store.toJSON()), 'import');
+      }, refine.toString());
+      await page.waitForFunction(() => window.hplsv.store.scene.map.resolution === 0.1);
+    }
+    await page.waitForFunction(() => !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4 && !window.hplsv.ui.stale);
+    const what = `${preset} (${await page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; })})`;
     const times = [];
     for (let k = 0; k < 11; k++) {
       const n = await page.evaluate(() => window.hplsv.ui.timings.length);
@@ -510,14 +533,14 @@ test('an edit redraws the paths within 100 ms (median) on the demo and the walle
       await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n);
       times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
     }
+    const found = await page.evaluate(() => Object.values(window.hplsv.ui.plans).filter((r) => r.found).length);
+    assert.equal(found, 4, `${what}: every planner found a path`);
     times.sort((a, b) => a - b);
     const median = times[Math.floor(times.length / 2)];
-    console.log(`edit → redrawn paths on ${preset}: median ${median.toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over ${times.length} edits (4 planners)`);
-    assert.ok(median <= 100, `${preset}: median ${median} ms`);
+    console.log(`edit → redrawn paths on ${what}: median ${median.toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over ${times.length} edits (4 planners)`);
+    assert.ok(median <= 100, `${what}: median ${median} ms`);
   }
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
 });
 
 test('colours: planners told apart by colour-blind users, costs never read as walls, costs ranged per planner', async () => {

@@ -113,7 +113,7 @@ function layerCostMap(r, layer) {
   if (!layer) return whole;
   const l = (r.layers || []).find((x) => x.scenario === layer);
   if (!l || !l.cost_map) return whole;
-  return { width: whole.width, height: whole.height, data: l.cost_map };
+  return { width: whole.width, height: whole.height, data: l.cost_map, people_cells: whole.people_cells };
 }
 
 /** Violations, with the scenarios that have any: "3 (queue 1, groups 2)". */
@@ -438,7 +438,8 @@ function showReadout(p) {
   const m = store.map;
   const k = cell.i + cell.j * m.width;
   const v = m.data ? m.data[k] : 0;
-  const occ = v < 0 ? 'unknown' : v >= 65 ? `occupied (${v})` : v > 0 ? `occupancy ${v}` : 'free';
+  const byPerson = Object.values(ui.plans).some((r) => r.cost_map && r.cost_map.people_cells && r.cost_map.people_cells.includes(k));
+  const occ = v < 0 ? 'unknown' : v >= 65 ? `occupied (${v})` : byPerson ? 'blocked by a person' : v > 0 ? `occupancy ${v}` : 'free';
   const costs = [];
   for (const name of PLANNERS) {
     const r = ui.plans[name];

@@ -14,6 +14,8 @@ export const COLOURS = {
 };
 
 const PERSON = '#6b4f2a';
+/** Under the hatching of the cells people block, in the cost map. */
+export const PERSON_CELL = '#efe7dc';
 /**
  * Each scenario's zone colours (fill, edge): one line per scenario. A scenario the page does not
  * know yet is drawn in grey, so a new server-side scenario still shows.
@@ -296,6 +298,36 @@ export class Renderer {
         ctx.fillRect(x, y, s + 0.5, s + 0.5);
       }
     }
+    // cells people block have no cost (the search cannot enter them): hatched in the people's
+    // colour, so they read as taken, not as free of cost
+    this.drawPeopleCells(cm.people_cells || [], cm.width);
+  }
+
+  drawPeopleCells(cells, width) {
+    if (!cells.length) return;
+    const ctx = this.ctx;
+    ctx.save();
+    ctx.fillStyle = PERSON_CELL;
+    ctx.strokeStyle = PERSON;
+    ctx.globalAlpha = 1;
+    ctx.lineWidth = 1;
+    for (const k of cells) {
+      const [x, y, sz] = this.cellRect(k % width, Math.floor(k / width));
+      ctx.fillRect(x, y, sz + 0.5, sz + 0.5);
+      ctx.save();
+      ctx.beginPath();
+      ctx.rect(x, y, sz + 0.5, sz + 0.5);
+      ctx.clip();
+      ctx.beginPath();
+      const step = Math.max(3, sz / 3);
+      for (let d = -sz; d < sz; d += step) {
+        ctx.moveTo(x + d, y + sz);
+        ctx.lineTo(x + d + sz, y);
+      }
+      ctx.stroke();
+      ctx.restore();
+    }
+    ctx.restore();
   }
 
   drawObstacles(m, cell) {

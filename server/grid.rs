@@ -4,6 +4,12 @@ use nalgebra::Vector2;
 
 use crate::scene::{OCCUPIED_THRESHOLD, SceneError, SceneRef};
 
+/// Whether a map cell's occupancy value blocks the search: occupied, or unknown when unknown
+/// cells are not allowed.
+pub fn map_blocks(v: i8, allow_unknown: bool) -> bool {
+    v >= OCCUPIED_THRESHOLD || (v < 0 && !allow_unknown)
+}
+
 /// World position in metres.
 pub type Vec2 = Vector2<f64>;
 
@@ -82,6 +88,16 @@ impl Grid {
         Grid { geometry, blocked }
     }
 
+    /// Which cells people block: blocked, though the map leaves them free (sorted indices).
+    pub fn people_cells(&self, map: Option<&[i8]>, allow_unknown: bool) -> Vec<u32> {
+        self.blocked
+            .iter()
+            .enumerate()
+            .filter(|&(k, &b)| b && !map.is_some_and(|d| map_blocks(d[k], allow_unknown)))
+            .map(|(k, _)| k as u32)
+            .collect()
+    }
+
     /// Builds the grid of a validated scene: obstacles from `map.data`, then people, each
     /// blocking their own cell and every cell whose centre is within `person_radius` of them.
     /// The goal cell is never blocked by a person.
@@ -96,7 +112,7 @@ impl Grid {
         let mut blocked = match &m.data {
             Some(d) => d
                 .iter()
-                .map(|&v| v >= OCCUPIED_THRESHOLD || (v < 0 && !scene.allow_unknown))
+                .map(|&v| map_blocks(v, scene.allow_unknown))
                 .collect(),
             None => vec![false; geometry.cells()],
         };

@@ -119,6 +119,41 @@ async fn plan_with_cost_map() {
 }
 
 #[tokio::test]
+async fn the_cost_map_names_the_cells_people_block_and_not_the_walls() {
+    let scene = hplsv::presets::scene("walled-room").unwrap();
+    let mut body = serde_json::to_value(&scene).unwrap();
+    body["planner"] = json!("oracle");
+    body["include_cost_map"] = json!(true);
+    body["output"] = json!("nav_msgs");
+    let (s, _, v) = post_plan(plain_app(), body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let cells: Vec<usize> = v["cost_map"]["people_cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_u64().unwrap() as usize)
+        .collect();
+    let (w, res) = (scene.map.width as usize, scene.map.resolution);
+    let walls = scene.map.data.as_ref().unwrap();
+    assert!(cells.windows(2).all(|p| p[0] < p[1]), "ascending");
+    // each person's own cell, and nothing a wall already blocks
+    for p in &scene.people {
+        let k = (p.x / res).floor() as usize + (p.y / res).floor() as usize * w;
+        assert!(cells.contains(&k), "({}, {}) in {cells:?}", p.x, p.y);
+    }
+    assert!(cells.iter().all(|&k| walls[k] == 0), "{cells:?}");
+    assert!(cells.len() >= scene.people.len());
+    // the same cells the nav_msgs costmap marks lethal where the map is free
+    let grid = v["nav_msgs"]["costmap"]["data"].as_array().unwrap();
+    let lethal_free: Vec<usize> = (0..grid.len())
+        .filter(|&k| grid[k].as_u64() == Some(254) && walls[k] == 0)
+        .collect();
+    assert_eq!(lethal_free, cells);
+    let data = v["cost_map"]["data"].as_array().unwrap();
+    assert!(cells.iter().all(|&k| data[k].as_f64() == Some(0.0)));
+}
+
+#[tokio::test]
 async fn unreachable_and_limit_are_200_with_a_reason() {
     let mut body = demo_json();
     body["params"] = json!({"max_expansions": 10});

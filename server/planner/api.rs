@@ -372,7 +372,7 @@ pub enum Reason {
 /// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
 /// the forward/backward moves into it from free neighbouring states (turns enter no cell).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"width": 2, "height": 1, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}, "data": [0.0, 1.0]}))]
+#[schema(example = json!({"width": 2, "height": 1, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}, "data": [0.0, 1.0], "people_cells": []}))]
 pub struct CostMapOut {
     /// Width in cells.
     #[schema(example = 30)]
@@ -388,6 +388,11 @@ pub struct CostMapOut {
     /// Costs in [0, 1], row-major from the bottom row like `map.data`.
     #[schema(example = json!([0.0, 1.0]))]
     pub data: Vec<f32>,
+    /// The cells people block (their own, and those within `person_radius`), as indices into
+    /// `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
+    /// `costmap` marks them 254, like obstacles.
+    #[schema(example = json!([496, 497]))]
+    pub people_cells: Vec<u32>,
 }
 
 fn layer_params_schema() -> utoipa::openapi::Object {

@@ -55,6 +55,7 @@ pub(super) fn response(
             Some(m) => m.entering_costs(geo, grid.blocked()),
             None => vec![0.0; geo.cells()],
         },
+        people_cells: grid.people_cells(req.scene.map.data.as_deref(), req.scene.allow_unknown),
     });
     let nav_msgs = (req.output == super::ros::OutputFormat::NavMsgs).then(|| {
         super::ros::nav_msgs(

@@ -543,6 +543,42 @@ test('an edit redraws the paths within 100 ms (median) on the demo, the walled r
   await loadPresetAndWait('demo');
 });
 
+test('in a cost map the cells people block are hatched, not white holes, and the readout says so', async () => {
+  await loadPresetAndWait('walled-room');
+  const before = await pixelsNear('#efe7dc', 6);
+  await page.check('#show-cost');
+  await page.waitForFunction(() => window.hplsv.ui.costMap && (window.hplsv.ui.costMap.people_cells || []).length > 0 && !window.hplsv.ui.stale);
+  await page.waitForTimeout(100);
+  const cells = await page.evaluate(() => window.hplsv.ui.costMap.people_cells);
+  const people = await page.evaluate(() => window.hplsv.store.scene.people.length);
+  assert.ok(cells.length > people, `${cells.length} cells for ${people} people`);
+  const after = await pixelsNear('#efe7dc', 6);
+  assert.ok(after > before + 50, `hatched cells drawn: ${before} → ${after}`);
+  // a blocked cell beside a person (not under the marker): the readout names it
+  const at = await page.evaluate(() => {
+    const { store, renderer } = window.hplsv;
+    const m = store.scene.map;
+    const cells = window.hplsv.ui.costMap.people_cells;
+    const p = store.scene.people[0];
+    // the blocked cell farthest from the person's centre, so the marker does not cover it
+    let best = null;
+    for (const k of cells) {
+      const c = store.centre(k % m.width, Math.floor(k / m.width));
+      const d = Math.hypot(c.x - p.x, c.y - p.y);
+      if (d < 0.5 && (!best || d > best.d)) best = { ...c, d };
+    }
+    const q = renderer.toCanvas(best.x, best.y);
+    const r = document.getElementById('scene-canvas').getBoundingClientRect();
+    return { x: r.left + q.x, y: r.top + q.y };
+  });
+  await page.mouse.move(at.x, at.y);
+  await page.waitForFunction(() => /blocked by a person/.test(document.getElementById('readout').textContent));
+  assert.match(await page.textContent('#cost-legend'), /cells people block/);
+  await page.locator('.canvas-box').screenshot({ path: path.join(shots, '03c-people-cells.png') });
+  await page.uncheck('#show-cost');
+  await loadPresetAndWait('demo');
+});
+
 test('colours: planners told apart by colour-blind users, costs never read as walls, costs ranged per planner', async () => {
   const c = await page.evaluate(() => {
     const { COLOURS, WALL, contrast, costColour } = window.hplsv.colours;

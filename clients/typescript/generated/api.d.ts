@@ -430,6 +430,7 @@ export interface components {
          *         "x": 0,
          *         "y": 0
          *       },
+         *       "people_cells": [],
          *       "resolution": 1,
          *       "width": 2
          *     }
@@ -463,6 +464,16 @@ export interface components {
              *     ]
              */
             data: number[];
+            /**
+             * @description The cells people block (their own, and those within `person_radius`), as indices into
+             *     `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
+             *     `costmap` marks them 254, like obstacles.
+             * @example [
+             *       496,
+             *       497
+             *     ]
+             */
+            people_cells: number[];
         };
         /**
          * @description One point of the learning curve.

@@ -19,7 +19,8 @@ class CostMapOut:
     the forward/backward moves into it from free neighbouring states (turns enter no cell).
 
         Example:
-            {'data': [0.0, 1.0], 'height': 1, 'origin': {'x': 0.0, 'y': 0.0}, 'resolution': 1.0, 'width': 2}
+            {'data': [0.0, 1.0], 'height': 1, 'origin': {'x': 0.0, 'y': 0.0}, 'people_cells': [], 'resolution': 1.0,
+                'width': 2}
 
         Attributes:
             width (int): Width in cells. Example: 30.
@@ -28,6 +29,9 @@ class CostMapOut:
             origin (Origin): The map's origin: the world pose of the lower-left corner of cell (0, 0). Also accepted as
                 map_server's `[x, y, yaw]` (or `[x, y]`). Example: {'x': 0.0, 'y': 0.0}.
             data (list[float]): Costs in [0, 1], row-major from the bottom row like `map.data`. Example: [0.0, 1.0].
+            people_cells (list[int]): The cells people block (their own, and those within `person_radius`), as indices into
+                `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
+                `costmap` marks them 254, like obstacles. Example: [496, 497].
     """
 
     width: int
@@ -35,6 +39,7 @@ class CostMapOut:
     resolution: float
     origin: Origin
     data: list[float]
+    people_cells: list[int]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -48,6 +53,8 @@ class CostMapOut:
 
         data = self.data
 
+        people_cells = self.people_cells
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -57,6 +64,7 @@ class CostMapOut:
                 "resolution": resolution,
                 "origin": origin,
                 "data": data,
+                "people_cells": people_cells,
             }
         )
 
@@ -77,12 +85,15 @@ class CostMapOut:
 
         data = cast(list[float], d.pop("data"))
 
+        people_cells = cast(list[int], d.pop("people_cells"))
+
         cost_map_out = cls(
             width=width,
             height=height,
             resolution=resolution,
             origin=origin,
             data=data,
+            people_cells=people_cells,
         )
 
         cost_map_out.additional_properties = d

@@ -926,7 +926,8 @@ function bind() {
   $('add-person').addEventListener('click', () => {
     const g = store.scene.goal;
     const r = store.map.resolution;
-    ui.selected = store.addPerson(g.x + 2 * Math.max(r, 0.5), g.y, 0);
+    // beside the goal, facing it, like a person added on the map
+    ui.selected = store.addPerson(g.x + 2 * Math.max(r, 0.5), g.y, Math.PI);
   });
   $('export').addEventListener('click', exportScene);
   $('import').addEventListener('change', () => {

@@ -718,6 +718,17 @@ test('undo and redo edits, keyboard tools, and arrows move the selected person',
   await page.mouse.click(add.x, add.y);
   const added = await page.evaluate(() => window.hplsv.store.scene.people.at(-1));
   assert.ok(Math.abs(Math.cos(added.yaw) - 1) < 1e-6, `faces +x, towards the goal at x 15.5: ${added.yaw}`);
+  // and so does one added by the people table's button, beside the goal
+  await page.$eval('details', (d) => (d.open = true));
+  await page.click('#add-person');
+  const beside = await page.evaluate(() => {
+    const { store } = window.hplsv;
+    const p = store.scene.people.at(-1);
+    const g = store.scene.goal;
+    return Math.cos(p.yaw - Math.atan2(g.y - p.y, g.x - p.x));
+  });
+  assert.ok(beside > 0.999, `the button's person faces the goal: ${beside}`);
+  await page.$eval('details', (d) => (d.open = false));
   await page.selectOption('#preset', 'demo');
   await page.click('#load-preset');
   await page.waitForFunction(() => window.hplsv.store.scene.people.length === 2);
@@ -919,6 +930,25 @@ test('on a phone a swipe over the map scrolls the page until a tool is picked, a
     assert.ok(fit.table <= fit.box + 1 && fit.right <= fit.vw, `the results fit: ${JSON.stringify(fit)}`);
     await phone.locator('#results').scrollIntoViewIfNeeded();
     await phone.screenshot({ path: path.join(shots, '09-phone-results.png') });
+    // two fingers spreading apart zoom the map about their midpoint (with any tool active)
+    await phone.tap('input[name=tool][value=pan]');
+    await phone.evaluate(() => window.scrollTo(0, 0));
+    const z0 = await phone.evaluate(() => window.hplsv.renderer.zoom);
+    const m = await phone.locator('#scene-canvas').boundingBox();
+    const [mx, my] = [m.x + m.width / 2, m.y + m.height / 2];
+    const cdp = await phone.context().newCDPSession(phone);
+    const two = (d) => [{ x: mx - d, y: my, id: 1 }, { x: mx + d, y: my, id: 2 }];
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: two(20) });
+    for (let d = 30; d <= 100; d += 10) {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: two(d) });
+      await phone.waitForTimeout(16);
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    await cdp.detach();
+    const z1 = await phone.evaluate(() => window.hplsv.renderer.zoom);
+    assert.ok(z1 > z0 * 3, `a pinch zoomed in: ${z0} → ${z1}`);
+    await phone.screenshot({ path: path.join(shots, '09b-phone-pinched.png') });
+    await phone.tap('#zoom-fit');
     // an error shows under the control that caused it, in view where the finger was
     await phone.fill('#train-steps', '0');
     await phone.tap('#train-start');

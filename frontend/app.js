@@ -1,13 +1,14 @@
-// app.js — wires the page: controls → scene store → plans from the API → drawing. State lives
-// in scene.js, HTTP in api.js, canvas work in draw.js and plot.js.
+// app.js — wires the page: scene controls and pointer/keyboard editing → scene store → plans
+// from the API → drawing. The scene lives in scene.js, HTTP in api.js, canvas work in draw.js
+// and plot.js, the model panel in models.js and the Train panel in training.js.
 
 import { api, ApiError } from './api.js';
+import { $, showError } from './dom.js';
 import { SceneStore, checkScene } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, zoneStyle } from './draw.js';
-import { drawCurve } from './plot.js';
-import { optionLabel, renderModelTable } from './models.js';
+import { bindModels, loadModels } from './models.js';
+import { bindTraining } from './training.js';
 
-const $ = (id) => document.getElementById(id);
 const store = new SceneStore();
 const renderer = new Renderer($('scene-canvas'));
 
@@ -31,16 +32,6 @@ const ui = {
   timings: [], // edit → redrawn path, ms (the browser test reads them)
   params: { w: null, k_thresh: null }, // null: the model card's
 };
-
-function showError(el, err) {
-  if (!err) {
-    el.hidden = true;
-    el.textContent = '';
-    return;
-  }
-  el.hidden = false;
-  el.textContent = err instanceof ApiError ? err.describe() : String(err.message || err);
-}
 
 // ---------------------------------------------------------------- drawing
 
@@ -549,194 +540,6 @@ function onKey(ev) {
   ev.preventDefault();
 }
 
-// ---------------------------------------------------------------- models
-
-async function loadModels(pick) {
-  try {
-    const list = await api.models();
-    ui.models = list.models;
-    ui.firstDefault = list.default;
-    const sel = $('model');
-    const keep = pick || sel.value;
-    // the default first, then the candidates; a candidate picked here is sent by name with
-    // this page's plans only, so it changes nothing for anyone else
-    const ordered = [...list.models].sort((a, b) => (b.default === true) - (a.default === true));
-    const defaults = Object.entries(list.defaults || {});
-    // no model named: the server prices each scenario present with that scenario's default
-    const layered = document.createElement('option');
-    layered.value = '';
-    layered.textContent = `each scenario's default (${defaults.map(([s, id]) => `${s}: ${id}`).join(', ') || 'none set'})`;
-    sel.replaceChildren(
-      layered,
-      ...ordered.map((m) => {
-        const o = document.createElement('option');
-        o.value = m.card.id;
-        o.textContent = optionLabel(m);
-        return o;
-      }),
-    );
-    $('model-role').textContent = list.default
-      ? `Defaults for everyone: ${defaults.map(([s, id]) => `${s} → ${id}`).join(', ')}. Picking one model (a candidate, or one default for every layer) changes only the plans of this page.`
-      : 'No default model is set: pick one to plan with hplsv.';
-    if (!list.models.length) {
-      const o = document.createElement('option');
-      o.value = '';
-      o.textContent = 'no model installed';
-      sel.appendChild(o);
-    }
-    if (keep && list.models.some((m) => m.card.id === keep)) sel.value = keep;
-    ui.orderedModels = ordered;
-    showError($('model-error'), null);
-    await showCard();
-  } catch (e) {
-    showError($('model-error'), e);
-  }
-}
-
-function card() {
-  // with each scenario's default, the card shown is the first default's
-  const id = $('model').value || ui.firstDefault;
-  const m = ui.models.find((x) => x.card.id === id);
-  return m ? m.card : null;
-}
-
-function syncParamControls() {
-  const c = card();
-  const w = ui.params.w ?? (c ? c.w : 10);
-  const k = ui.params.k_thresh ?? (c ? c.k_thresh : 0.5);
-  $('w').value = w;
-  $('k-thresh').value = k;
-  $('w-out').textContent = `${Number(w).toFixed(1)}${ui.params.w == null ? ' (card)' : ''}`;
-  $('k-thresh-out').textContent = `${Number(k).toFixed(2)}${ui.params.k_thresh == null ? ' (card)' : ''}`;
-}
-
-/** Picks a model for this page's plans, as the picker does. */
-async function useModel(id) {
-  $('model').value = id;
-  ui.params = { w: null, k_thresh: null };
-  await showCard();
-  planSoon();
-}
-
-async function showCard() {
-  syncParamControls();
-  renderModelTable($('model-table'), ui.orderedModels || [], $('model').value, useModel);
-  const el = $('card');
-  const c = card();
-  if (!c) {
-    el.replaceChildren();
-    return;
-  }
-  const t = c.training || {};
-  const rows = (c.evaluation && c.evaluation.rows) || [];
-  const fmt = (v, d = 0) => (typeof v === 'number' ? v.toLocaleString('en', { maximumFractionDigits: d }) : '–');
-  el.innerHTML = `
-    <p class="small">${escapeHtml(c.description || '')}</p>
-    <h3>Training</h3>
-    <table aria-label="Training figures"><tbody>
-      <tr><th scope="row">environment steps</th><td>${fmt(t.steps)}</td></tr>
-      <tr><th scope="row">episodes</th><td>${fmt(t.episodes)}</td></tr>
-      <tr><th scope="row">wall time</th><td>${fmt(t.wall_time_s, 1)} s</td></tr>
-      <tr><th scope="row">steps / s</th><td>${fmt(t.env_steps_per_s)}</td></tr>
-      <tr><th scope="row">updates / s</th><td>${fmt(t.updates_per_s)}</td></tr>
-      <tr><th scope="row">seed</th><td>${fmt(t.seed)}</td></tr>
-      <tr><th scope="row">defaults</th><td>w ${c.w}, k<sub>thresh</sub> ${c.k_thresh}, k<sub>s</sub> ${c.k_s}</td></tr>
-    </tbody></table>
-    <canvas class="curve" id="card-curve" aria-label="Learning curve of ${escapeHtml(c.id)}"></canvas>
-    <h3>Evaluation ${c.evaluation && c.evaluation.command ? `<span class="small">(${escapeHtml(c.evaluation.command)})</span>` : ''}</h3>
-    ${rows.length ? `<div class="scroll"><table aria-label="Evaluation"><thead><tr><th scope="col">set</th><th scope="col">planner</th><th scope="col">cut %</th><th scope="col">length vs oracle</th><th scope="col">found %</th></tr></thead><tbody>
-      ${rows.map((r) => `<tr><td>${escapeHtml(r.set)}</td><td>${escapeHtml(r.planner)}</td><td>${fmt(r.cut_pct, 1)}</td><td>${fmt(r.length_vs_oracle, 3)}</td><td>${fmt(r.found_pct, 1)}</td></tr>`).join('')}
-    </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
-  drawCurve($('card-curve'), t.learning_curve || [], [
-    { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00', text: '#a94400' },
-  ], t.steps);
-}
-
-function escapeHtml(s) {
-  return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);
-}
-
-// ---------------------------------------------------------------- training
-
-function renderJob(job) {
-  ui.job = job;
-  const p = job.progress;
-  const frac = p.total_steps ? p.step / p.total_steps : 0;
-  $('train-progress').value = job.state === 'succeeded' ? 1 : frac;
-  const eta = job.state === 'running' ? `, ETA ${Math.ceil(p.eta_s)} s` : '';
-  $('train-status').textContent =
-    `Job ${job.id} (${job.model_id}): ${job.state} — step ${p.step.toLocaleString('en')} / ${p.total_steps.toLocaleString('en')}` +
-    `, ${p.episodes} episodes, ε ${p.epsilon.toFixed(2)}, return ${p.mean_return.toFixed(2)}, zone steps ${p.social_penalty.toFixed(2)}, loss ${p.loss.toFixed(4)}${eta}` +
-    (job.error ? ` — ${job.error}` : '');
-  drawCurve($('train-curve'), ui.curve, [
-    { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
-    { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00', text: '#a94400' },
-  ], p.total_steps);
-  $('train-cancel').disabled = job.state !== 'running';
-  $('train-start').disabled = job.state === 'running';
-}
-
-async function startTraining(ev) {
-  ev.preventDefault();
-  showError($('train-error'), null);
-  $('train-use').hidden = true;
-  const steps = Number($('train-steps').value);
-  const seed = Number($('train-seed').value);
-  const body = { scenario: $('train-scenario').value, seed, config: { steps } };
-  try {
-    const { job } = await api.startTraining(body);
-    ui.curve = [...(job.curve || [])];
-    renderJob(job);
-    followJob(job.id);
-  } catch (e) {
-    showError($('train-error'), e);
-  }
-}
-
-function followJob(id) {
-  if (ui.stopFollow) ui.stopFollow();
-  ui.stopFollow = api.follow(
-    id,
-    (job) => {
-      for (const pt of job.curve || []) {
-        if (!ui.curve.length || ui.curve[ui.curve.length - 1].step < pt.step) ui.curve.push(pt);
-      }
-      renderJob(job);
-    },
-    async (job) => {
-      ui.stopFollow = null;
-      renderJob(job);
-      if (job.state === 'succeeded') {
-        await loadModels();
-        const b = $('train-use');
-        b.hidden = false;
-        b.textContent = `Use the new model ${job.model_id}`;
-      } else if (job.state === 'failed') {
-        showError($('train-error'), new Error(`training failed: ${job.error || 'unknown error'}`));
-      }
-    },
-    (e) => showError($('train-error'), e),
-  );
-}
-
-async function cancelTraining() {
-  if (!ui.job) return;
-  const id = ui.job.id;
-  $('train-cancel').disabled = true;
-  try {
-    // the DELETE answers "running" (cancelling); the final state comes by the event stream,
-    // possibly before this answer, so the answer must not overwrite it
-    await api.cancelJob(id);
-    if (ui.job.id === id && ui.job.state === 'running') {
-      $('train-status').textContent += ' — cancelling…';
-    }
-  } catch (e) {
-    showError($('train-error'), e);
-    if (ui.job.state === 'running') $('train-cancel').disabled = false;
-  }
-}
-
 // ---------------------------------------------------------------- presets, import, export
 
 /** Swaps in a whole new scene: what was planned for the old one goes. A bad scene throws
@@ -844,6 +647,8 @@ async function importScene(file) {
 // ---------------------------------------------------------------- start up
 
 function bind() {
+  bindModels(ui, planSoon);
+  bindTraining(ui);
   ui.undo = [];
   ui.redo = [];
   store.subscribe((scene, why) => {
@@ -952,27 +757,6 @@ function bind() {
     else redraw();
   });
   for (const e of document.querySelectorAll('input[name=planner]')) e.addEventListener('change', planSoon);
-  $('model').addEventListener('change', () => useModel($('model').value));
-  $('w').addEventListener('input', () => {
-    ui.params.w = Number($('w').value);
-    syncParamControls();
-    planSoon();
-  });
-  $('k-thresh').addEventListener('input', () => {
-    ui.params.k_thresh = Number($('k-thresh').value);
-    syncParamControls();
-    planSoon();
-  });
-  $('reset-params').addEventListener('click', () => {
-    ui.params = { w: null, k_thresh: null };
-    syncParamControls();
-    planSoon();
-  });
-  $('train-form').addEventListener('submit', startTraining);
-  $('train-cancel').addEventListener('click', cancelTraining);
-  $('train-use').addEventListener('click', () => {
-    if (ui.job) useModel(ui.job.model_id);
-  });
   let resizeTimer = null;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);
@@ -983,8 +767,6 @@ function bind() {
 async function main() {
   bind();
   drawColourScale($('cost-scale'));
-  ui.curve = [];
-  drawCurve($('train-curve'), [], [{ key: 'mean_return', label: 'return / ep.', colour: '#0072b2' }], 0);
   api
     .ready()
     .then((r) => ($('server-status').textContent = `server ${r.status}`))

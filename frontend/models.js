@@ -1,5 +1,9 @@
-// models.js — what the model picker says about each model before it is used: its role, its
-// training steps and a summary of the evaluation in its card.
+// models.js — the model panel: the picker, what it says about each model before it is used
+// (its role, its training steps, a summary of its card's evaluation), the card, w and k_thresh.
+
+import { api } from './api.js';
+import { $, showError, escapeHtml } from './dom.js';
+import { drawCurve, CURVE_SERIES } from './plot.js';
 
 /**
  * The card's evaluation in a few figures: over the sets the card evaluates hplsv on, the mean
@@ -88,4 +92,129 @@ export function renderModelTable(table, models, current, onUse) {
       return tr;
     }),
   );
+}
+
+// ---------------------------------------------------------------- the panel
+
+// the page's state and its planner, set once by bindModels
+let ctx = null;
+
+/** Wires the model panel: `ui` is the page's state, `planSoon` re-plans after a change. */
+export function bindModels(ui, planSoon) {
+  ctx = { ui, planSoon };
+  $('model').addEventListener('change', () => useModel($('model').value));
+  $('w').addEventListener('input', () => {
+    ui.params.w = Number($('w').value);
+    syncParamControls();
+    planSoon();
+  });
+  $('k-thresh').addEventListener('input', () => {
+    ui.params.k_thresh = Number($('k-thresh').value);
+    syncParamControls();
+    planSoon();
+  });
+  $('reset-params').addEventListener('click', () => {
+    ui.params = { w: null, k_thresh: null };
+    syncParamControls();
+    planSoon();
+  });
+}
+
+export async function loadModels(pick) {
+  try {
+    const list = await api.models();
+    ctx.ui.models = list.models;
+    ctx.ui.firstDefault = list.default;
+    const sel = $('model');
+    const keep = pick || sel.value;
+    // the default first, then the candidates; a candidate picked here is sent by name with
+    // this page's plans only, so it changes nothing for anyone else
+    const ordered = [...list.models].sort((a, b) => (b.default === true) - (a.default === true));
+    const defaults = Object.entries(list.defaults || {});
+    // no model named: the server prices each scenario present with that scenario's default
+    const layered = document.createElement('option');
+    layered.value = '';
+    layered.textContent = `each scenario's default (${defaults.map(([s, id]) => `${s}: ${id}`).join(', ') || 'none set'})`;
+    sel.replaceChildren(
+      layered,
+      ...ordered.map((m) => {
+        const o = document.createElement('option');
+        o.value = m.card.id;
+        o.textContent = optionLabel(m);
+        return o;
+      }),
+    );
+    $('model-role').textContent = list.default
+      ? `Defaults for everyone: ${defaults.map(([s, id]) => `${s} → ${id}`).join(', ')}. Picking one model (a candidate, or one default for every layer) changes only the plans of this page.`
+      : 'No default model is set: pick one to plan with hplsv.';
+    if (!list.models.length) {
+      const o = document.createElement('option');
+      o.value = '';
+      o.textContent = 'no model installed';
+      sel.appendChild(o);
+    }
+    if (keep && list.models.some((m) => m.card.id === keep)) sel.value = keep;
+    ctx.ui.orderedModels = ordered;
+    showError($('model-error'), null);
+    await showCard();
+  } catch (e) {
+    showError($('model-error'), e);
+  }
+}
+
+function card() {
+  // with each scenario's default, the card shown is the first default's
+  const id = $('model').value || ctx.ui.firstDefault;
+  const m = ctx.ui.models.find((x) => x.card.id === id);
+  return m ? m.card : null;
+}
+
+export function syncParamControls() {
+  const c = card();
+  const w = ctx.ui.params.w ?? (c ? c.w : 10);
+  const k = ctx.ui.params.k_thresh ?? (c ? c.k_thresh : 0.5);
+  $('w').value = w;
+  $('k-thresh').value = k;
+  $('w-out').textContent = `${Number(w).toFixed(1)}${ctx.ui.params.w == null ? ' (card)' : ''}`;
+  $('k-thresh-out').textContent = `${Number(k).toFixed(2)}${ctx.ui.params.k_thresh == null ? ' (card)' : ''}`;
+}
+
+/** Picks a model for this page's plans, as the picker does. */
+export async function useModel(id) {
+  $('model').value = id;
+  ctx.ui.params = { w: null, k_thresh: null };
+  await showCard();
+  ctx.planSoon();
+}
+
+export async function showCard() {
+  syncParamControls();
+  renderModelTable($('model-table'), ctx.ui.orderedModels || [], $('model').value, useModel);
+  const el = $('card');
+  const c = card();
+  if (!c) {
+    el.replaceChildren();
+    return;
+  }
+  const t = c.training || {};
+  const rows = (c.evaluation && c.evaluation.rows) || [];
+  const fmt = (v, d = 0) => (typeof v === 'number' ? v.toLocaleString('en', { maximumFractionDigits: d }) : '–');
+  el.innerHTML = `
+    <p class="small">${escapeHtml(c.description || '')}</p>
+    <h3>Training</h3>
+    <table aria-label="Training figures"><tbody>
+      <tr><th scope="row">environment steps</th><td>${fmt(t.steps)}</td></tr>
+      <tr><th scope="row">episodes</th><td>${fmt(t.episodes)}</td></tr>
+      <tr><th scope="row">wall time</th><td>${fmt(t.wall_time_s, 1)} s</td></tr>
+      <tr><th scope="row">steps / s</th><td>${fmt(t.env_steps_per_s)}</td></tr>
+      <tr><th scope="row">updates / s</th><td>${fmt(t.updates_per_s)}</td></tr>
+      <tr><th scope="row">seed</th><td>${fmt(t.seed)}</td></tr>
+      <tr><th scope="row">defaults</th><td>w ${c.w}, k<sub>thresh</sub> ${c.k_thresh}, k<sub>s</sub> ${c.k_s}</td></tr>
+    </tbody></table>
+    <canvas class="curve" id="card-curve" aria-label="Learning curve of ${escapeHtml(c.id)}"></canvas>
+    <h3>Evaluation ${c.evaluation && c.evaluation.command ? `<span class="small">(${escapeHtml(c.evaluation.command)})</span>` : ''}</h3>
+    ${rows.length ? `<div class="scroll"><table aria-label="Evaluation"><thead><tr><th scope="col">set</th><th scope="col">planner</th><th scope="col">cut %</th><th scope="col">length vs oracle</th><th scope="col">found %</th></tr></thead><tbody>
+      ${rows.map((r) => `<tr><td>${escapeHtml(r.set)}</td><td>${escapeHtml(r.planner)}</td><td>${fmt(r.cut_pct, 1)}</td><td>${fmt(r.length_vs_oracle, 3)}</td><td>${fmt(r.found_pct, 1)}</td></tr>`).join('')}
+    </tbody></table></div>` : `<p class="small">${escapeHtml((c.evaluation && (c.evaluation.skipped || c.evaluation.note)) || 'no evaluation in the card')}</p>`}`;
+  drawCurve($('card-curve'), t.learning_curve || [], CURVE_SERIES, t.steps);
 }

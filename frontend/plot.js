@@ -52,6 +52,13 @@ function fmt(v) {
  * Each series is drawn faint as measured and strong as a moving average (the legend says over
  * how many points). What was drawn is left in `canvas.dataset` for the browser tests.
  */
+/** The curves the page draws: return per episode and zone steps per episode (its labels in a
+ * darker vermillion, for text contrast). */
+export const CURVE_SERIES = [
+  { key: 'mean_return', label: 'return / ep.', colour: '#0072b2' },
+  { key: 'social_penalty', label: 'zone steps / ep.', colour: '#d55e00', text: '#a94400' },
+];
+
 export function drawCurve(canvas, points, series, totalSteps) {
   const dpr = window.devicePixelRatio || 1;
   const cssW = canvas.clientWidth || 300;

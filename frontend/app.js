@@ -31,6 +31,7 @@ const ui = {
   lastPlanAt: 0,
   timings: [], // edit → redrawn path, ms (the browser test reads them)
   params: { w: null, k_thresh: null }, // null: the model card's
+  peopleCells: new Set(), // cells people block, from the last cost map
 };
 
 // ---------------------------------------------------------------- drawing
@@ -143,6 +144,9 @@ async function planAll() {
   }
   const any = results.find((x) => x.r);
   if (any) ui.zones = any.r.layers;
+  // the cells people block, for the readout (any planner's cost map lists the same ones)
+  const withMap = results.find((x) => x.r && x.r.cost_map);
+  ui.peopleCells = new Set(withMap ? withMap.r.cost_map.people_cells || [] : []);
   const cp = $('cost-planner').value;
   if (ui.plans[cp] && ui.plans[cp].cost_map) {
     ui.costMap = layerCostMap(ui.plans[cp], $('cost-layer').value);
@@ -429,7 +433,7 @@ function showReadout(p) {
   const m = store.map;
   const k = cell.i + cell.j * m.width;
   const v = m.data ? m.data[k] : 0;
-  const byPerson = Object.values(ui.plans).some((r) => r.cost_map && r.cost_map.people_cells && r.cost_map.people_cells.includes(k));
+  const byPerson = ui.peopleCells.has(k);
   const occ = v < 0 ? 'unknown' : v >= 65 ? `occupied (${v})` : byPerson ? 'blocked by a person' : v > 0 ? `occupancy ${v}` : 'free';
   const costs = [];
   for (const name of PLANNERS) {
@@ -550,6 +554,7 @@ function replaceScene(scene, why) {
   ui.plans = {};
   ui.costMap = null;
   ui.zones = null;
+  ui.peopleCells = new Set();
   ui.planErrors = {};
   renderResults();
   store.load(scene, why);

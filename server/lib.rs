@@ -22,3 +22,4 @@ pub mod scenario;
 pub mod scene;
 pub mod search;
 pub mod social;
+pub mod strict;

@@ -34,7 +34,7 @@ enum Flag {
 /// The map_server YAML, as written by `map_saver` (every key map_server reads; any other key is
 /// refused rather than silently ignored).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 struct YamlWire {
     image: String,
     resolution: f64,
@@ -45,6 +45,8 @@ struct YamlWire {
     #[serde(default)]
     mode: Option<MapMode>,
 }
+
+crate::strict::objects_only!(YamlWire, "a map_server YAML mapping");
 
 /// A map's metadata, checked.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]

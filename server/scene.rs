@@ -112,7 +112,7 @@ fn origin_schema() -> utoipa::openapi::schema::Schema {
 
 /// A world pose: position in metres, yaw in radians counter-clockwise from +x.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"x": 3.5, "y": 3.5, "yaw": 0.0}))]
 pub struct Pose {
     /// x in metres, map frame.
@@ -126,9 +126,11 @@ pub struct Pose {
     pub yaw: f64,
 }
 
+crate::strict::objects_only!(Pose, "a pose {x, y, yaw}", serialize);
+
 /// The goal: a position and, optionally, the heading the robot must end in.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"x": 15.5, "y": 15.5}))]
 pub struct Goal {
     /// x in metres, map frame.
@@ -144,12 +146,14 @@ pub struct Goal {
     pub yaw: Option<f64>,
 }
 
+crate::strict::objects_only!(Goal, "a goal {x, y, yaw?}", serialize);
+
 /// Largest |velocity component| of a person, m/s: faster than anyone runs indoors.
 pub const MAX_SPEED_MPS: f64 = 10.0;
 
 /// A person: position, the direction they face and, optionally, their velocity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"x": 15.5, "y": 17.5, "yaw": 1.57, "id": "p1"}))]
 pub struct Person {
     /// x in metres, map frame.
@@ -174,6 +178,8 @@ pub struct Person {
     #[schema(example = "p1", max_length = 128)]
     pub id: Option<String>,
 }
+
+crate::strict::objects_only!(Person, "a person {x, y, yaw, vx?, vy?, id?}", serialize);
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
@@ -207,7 +213,7 @@ impl Person {
 
 /// Occupancy map, laid out as ROS nav_msgs/OccupancyGrid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"width": 30, "height": 30, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}}))]
 pub struct MapSpec {
     /// Width in cells (along x).
@@ -230,6 +236,12 @@ pub struct MapSpec {
     #[schema(example = json!(null), schema_with = occupancy_schema)]
     pub data: Option<Vec<i8>>,
 }
+
+crate::strict::objects_only!(
+    MapSpec,
+    "a map {width, height, resolution, origin?, data?}",
+    serialize
+);
 
 fn occupancy_schema() -> utoipa::openapi::schema::Array {
     use utoipa::openapi::KnownFormat;
@@ -273,7 +285,7 @@ impl MapSpec {
 
 /// A scene: the map, the robot's start, its goal and the people around it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct Scene {
     /// The occupancy map.
     pub map: MapSpec,
@@ -290,6 +302,12 @@ pub struct Scene {
     #[schema(example = true)]
     pub allow_unknown: bool,
 }
+
+crate::strict::objects_only!(
+    Scene,
+    "a scene {map, start, goal, people?, allow_unknown?}",
+    serialize
+);
 
 fn default_true() -> bool {
     true
@@ -455,7 +473,7 @@ impl SceneRef<'_> {
 
 /// A map given by name: one stored with `PUT /v1/maps/{name}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"name": "lobby"}))]
 pub struct MapRef {
     /// The stored map's name.
@@ -468,6 +486,8 @@ pub struct MapRef {
     pub name: String,
 }
 
+crate::strict::objects_only!(MapRef, "a stored map {name}", serialize);
+
 /// A scene's `map` as sent: the grid itself, or the name of a stored map.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MapInput {
@@ -477,7 +497,7 @@ pub enum MapInput {
 
 /// Both forms' fields, read as they come (no buffering of `data`), then sorted into one form.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 struct MapWire {
     width: Option<u32>,
     height: Option<u32>,
@@ -490,6 +510,8 @@ struct MapWire {
     name: Option<String>,
 }
 
+crate::strict::objects_only!(MapWire, "a map: {width, height, resolution, …} or {name}");
+
 /// A field that may be absent but, when given, is not null.
 fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
     d: D,
@@ -500,7 +522,7 @@ fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
 impl<'de> Deserialize<'de> for MapInput {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         use serde::de::Error;
-        let w = MapWire::deserialize(d)?;
+        let w = <MapWire as Deserialize>::deserialize(d)?;
         if let Some(name) = w.name {
             if w.width.is_some()
                 || w.height.is_some()

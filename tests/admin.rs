@@ -312,6 +312,10 @@ async fn training_configs_over_the_caps_are_422_naming_the_field() {
         ),
         (json!({"rewards": {"k_g": 1e30}}), "config.rewards.k_g"),
         (json!({"stepz": 10}), "config.stepz"),
+        // objects only: a derived struct would also read an array of its fields in order
+        (json!({"dqn": [[64, 64]]}), "config.dqn"),
+        (json!({"scenes": [0.1]}), "config.scenes"),
+        (json!({"rewards": [1.0]}), "config.rewards"),
         (json!({"id": "default"}), "config.id"),
     ];
     for (config, field) in cases {

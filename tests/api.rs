@@ -358,6 +358,17 @@ async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
             |b| b["people"][0]["id"] = json!("x".repeat(200)),
             "people[0].id",
         ),
+        // objects only: serde's derived structs would also read an array of their fields in
+        // order, so each of these planned before
+        (|b| b["start"] = json!([2.5, 2.5, 0.0]), "start"),
+        (|b| b["goal"] = json!([15.5, 15.5]), "goal"),
+        (|b| b["people"][0] = json!([15.5, 17.5, 1.57]), "people[0]"),
+        (|b| b["map"] = json!([30, 30, 1.0]), "map"),
+        (|b| b["map"] = json!(["lobby"]), "map"),
+        (|b| b["params"]["queue"] = json!([0.5]), "params.queue"),
+        (|b| b["params"]["walkers"] = json!([2.0]), "params.walkers"),
+        (|b| b["params"]["groups"] = json!([2.5]), "params.groups"),
+        (|b| b["ros"] = json!({"stamp": [1, 2]}), "ros.stamp"),
     ];
     assert!(!cases.is_empty());
     for (edit, field) in cases {

@@ -442,6 +442,26 @@ fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
 }
 
 #[test]
+fn every_shipped_training_config_parses_and_validates() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let mut n = 0;
+    for dir in [root.clone(), root.join("ablations")] {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                let c = TrainConfig::from_toml(&text)
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                c.validate()
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 7, "{n} configs read");
+}
+
+#[test]
 fn bad_configs_are_refused_before_training() {
     for toml in [
         "steps = 0",
@@ -451,6 +471,9 @@ fn bad_configs_are_refused_before_training() {
         "ensemble = 0",
         "ensemble = 9",
         "nonsense = 1",
+        // tables only: an array of a table's fields in order is not that table
+        "dqn = [[64, 64]]",
+        "rewards = [1.0]",
     ] {
         let r = TrainConfig::from_toml(toml).and_then(|c| c.validate().map_err(|e| e.to_string()));
         assert!(r.is_err(), "{toml} was accepted");

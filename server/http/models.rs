@@ -47,13 +47,15 @@ pub struct ModelInfo {
 
 /// Which model to make the default.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"id": "queue-v8"}))]
 pub struct DefaultModel {
     /// An installed model's id.
     #[schema(example = "queue-v8")]
     pub id: String,
 }
+
+crate::strict::objects_only!(DefaultModel, "{id}", serialize);
 
 /// The installed models.
 #[derive(Debug, Clone, Serialize, ToSchema)]

@@ -30,7 +30,7 @@ pub fn router() -> OpenApiRouter<AppState> {
 
 /// A training request.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"scenario": "queue", "seed": 3, "config": {"steps": 20000}}))]
 pub struct TrainRequest {
     /// The social scenario to train (see `GET /v1/scenarios`), or several joined by `+` for one
@@ -48,6 +48,12 @@ pub struct TrainRequest {
     #[schema(schema_with = config_ref)]
     pub config: Option<serde_json::Value>,
 }
+
+crate::strict::objects_only!(
+    TrainRequest,
+    "a training request {scenario?, seed?, config?, …}",
+    serialize
+);
 
 /// One Server-Sent Event of `GET /v1/train/{job}/events`, as an event-stream parser yields it.
 #[derive(Debug, Clone, Serialize, ToSchema)]

@@ -10,7 +10,7 @@ use crate::nn::{Adam, Mlp};
 
 /// Learner settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct DqnConfig {
     /// Hidden layer widths of every network.
     pub hidden: Vec<usize>,
@@ -47,6 +47,8 @@ pub struct DqnConfig {
     /// reads the cost map's edges, where that noise shows.
     pub polyak: f32,
 }
+
+crate::strict::objects_only!(DqnConfig, "a DQN configuration table", serialize);
 
 impl Default for DqnConfig {
     fn default() -> Self {

@@ -15,7 +15,7 @@ use crate::social::violates_at;
 
 /// Reward constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct Rewards {
     /// Reward for reaching the goal.
     pub k_g: f32,
@@ -24,6 +24,8 @@ pub struct Rewards {
     /// Social penalty per step whose destination lies in the queue zone.
     pub k_s: f32,
 }
+
+crate::strict::objects_only!(Rewards, "a rewards table", serialize);
 
 impl Default for Rewards {
     fn default() -> Self {

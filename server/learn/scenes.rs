@@ -18,7 +18,7 @@ use crate::scene::{Goal, MapSpec, Origin, Person, Pose, Scene};
 /// feature slots, people facing any way, nobody queueing, tight and loose spacing, walls and
 /// corridors, 0.05–1 m cells and maps whose origin is not 0.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct SceneConfig {
     /// Share of episodes on the paper's 30×30 demo; the rest are random queues.
     pub demo_fraction: f64,
@@ -62,6 +62,8 @@ pub struct SceneConfig {
     pub near_start_prob: f64,
     pub near_m: f64,
 }
+
+crate::strict::objects_only!(SceneConfig, "a scene generator table", serialize);
 
 impl SceneConfig {
     /// Plain queues, as the first evaluation sets have them: 2–5 people 0.6–1.2 m apart facing

@@ -20,12 +20,14 @@ use crate::scenario::queue::NAME;
 
 /// Planner defaults written into the model card.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct CardDefaults {
     pub w: f64,
     pub k_thresh: f64,
     pub horizon_m: f64,
 }
+
+crate::strict::objects_only!(CardDefaults, "a card defaults table", serialize);
 
 impl Default for CardDefaults {
     fn default() -> Self {
@@ -39,7 +41,7 @@ impl Default for CardDefaults {
 
 /// Everything a training run depends on. The same config and seed give the same model bytes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct TrainConfig {
     /// Id of the model to write.
     pub id: String,
@@ -65,6 +67,8 @@ pub struct TrainConfig {
     pub dqn: DqnConfig,
     pub card: CardDefaults,
 }
+
+crate::strict::objects_only!(TrainConfig, "a training configuration", serialize);
 
 impl Default for TrainConfig {
     fn default() -> Self {

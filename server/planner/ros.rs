@@ -31,7 +31,7 @@ pub enum OutputFormat {
 
 /// A ROS time (builtin_interfaces/Time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"sec": 1765670400, "nanosec": 0}))]
 pub struct Time {
     /// Seconds since the epoch.
@@ -41,6 +41,8 @@ pub struct Time {
     #[schema(example = 0, minimum = 0, maximum = 999999999)]
     pub nanosec: u32,
 }
+
+crate::strict::objects_only!(Time, "a stamp {sec, nanosec}", serialize);
 
 impl Time {
     fn now() -> Time {

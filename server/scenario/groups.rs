@@ -35,7 +35,7 @@ const MAX_FACING_OFF: f64 = 75.0 * PI / 180.0;
 
 /// The groups' knobs, `params.groups` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"pair_distance": 1.8}))]
 pub struct GroupParams {
     /// How far ahead of a person their o-space vote falls, metres. Default 0.75.
@@ -51,6 +51,8 @@ pub struct GroupParams {
     #[schema(example = 0.3, minimum = 0.0, maximum = 10.0)]
     pub pair_half_width: Option<f64>,
 }
+
+crate::strict::objects_only!(GroupParams, "the groups layer's parameters", serialize);
 
 /// One group: its members and its o-space.
 #[derive(Debug, Clone, PartialEq)]

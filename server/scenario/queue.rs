@@ -64,7 +64,7 @@ pub const LAYOUT: FeatureLayout = FeatureLayout {
 
 /// The queue's knobs, `params.queue` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"margin": 0.5}))]
 pub struct QueueParams {
     /// Largest gap between consecutive members, metres. Default 2.5.
@@ -77,6 +77,8 @@ pub struct QueueParams {
     #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
     pub entry_half_width: Option<f64>,
 }
+
+crate::strict::objects_only!(QueueParams, "the queue layer's parameters", serialize);
 
 impl QueueParams {
     fn checked(self) -> Result<QueueParams, crate::scene::SceneError> {

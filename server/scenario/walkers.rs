@@ -28,7 +28,7 @@ pub const DEFAULT_PERSONAL: f64 = 0.5;
 
 /// The walkers' knobs, `params.walkers` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"horizon_s": 2.0}))]
 pub struct WalkerParams {
     /// Seconds of walking ahead of a walker that are theirs. Default 2.
@@ -41,6 +41,8 @@ pub struct WalkerParams {
     #[schema(example = 0.5, minimum = 0.0, maximum = 10.0)]
     pub personal: Option<f64>,
 }
+
+crate::strict::objects_only!(WalkerParams, "the walkers layer's parameters", serialize);
 
 /// One walker's zone: where they are, where they will be after the horizon.
 #[derive(Debug, Clone, Copy, PartialEq)]

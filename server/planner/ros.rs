@@ -57,7 +57,8 @@ impl Time {
 }
 
 /// Options of the ROS-shaped output (`output: "nav_msgs"`).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"frame_id": "map", "turns_in_place": false}))]
 pub struct RosOptions {
     /// `header.frame_id` of the path and the grid. Default `map`.
@@ -74,39 +75,7 @@ pub struct RosOptions {
     pub turns_in_place: bool,
 }
 
-/// The object's fields; unknown ones are refused.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RosFields {
-    #[serde(default)]
-    frame_id: Option<String>,
-    #[serde(default)]
-    stamp: Option<Time>,
-    #[serde(default)]
-    turns_in_place: bool,
-}
-
-impl<'de> Deserialize<'de> for RosOptions {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        // objects only: a derived struct would also take a JSON array of its fields in order
-        struct V;
-        impl<'de> serde::de::Visitor<'de> for V {
-            type Value = RosOptions;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("an object of ROS output options")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, m: A) -> Result<RosOptions, A::Error> {
-                let r = RosFields::deserialize(serde::de::value::MapAccessDeserializer::new(m))?;
-                Ok(RosOptions {
-                    frame_id: r.frame_id,
-                    stamp: r.stamp,
-                    turns_in_place: r.turns_in_place,
-                })
-            }
-        }
-        d.deserialize_map(V)
-    }
-}
+crate::strict::objects_only!(RosOptions, "an object of ROS output options", serialize);
 
 impl RosOptions {
     /// Checks the frame id (a field name for the error, and why).

@@ -4,7 +4,6 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
-from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
@@ -33,7 +32,6 @@ class RosOptions:
     frame_id: None | str | Unset = UNSET
     stamp: None | Time | Unset = UNSET
     turns_in_place: bool | Unset = UNSET
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.time import Time  # noqa: PLC0415
@@ -55,7 +53,7 @@ class RosOptions:
         turns_in_place = self.turns_in_place
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update({})
         if frame_id is not UNSET:
             field_dict["frame_id"] = frame_id
@@ -106,21 +104,4 @@ class RosOptions:
             turns_in_place=turns_in_place,
         )
 
-        ros_options.additional_properties = d
         return ros_options
-
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties

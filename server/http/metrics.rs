@@ -15,6 +15,7 @@ use prometheus_client::registry::Registry;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
+use crate::learn::jobs::JobState;
 use crate::planner::{PlanResponse, Reason};
 
 pub fn router() -> OpenApiRouter<AppState> {
@@ -260,20 +261,11 @@ async fn metrics(State(st): State<AppState>) -> Response {
             .count() as i64,
     );
     let jobs = st.jobs.list();
-    for state in ["running", "succeeded", "failed", "cancelled", "interrupted"] {
-        let n = jobs
-            .iter()
-            .filter(|j| {
-                serde_json::to_value(j.state)
-                    .ok()
-                    .as_ref()
-                    .and_then(|v| v.as_str())
-                    == Some(state)
-            })
-            .count();
+    for state in JobState::ALL {
+        let n = jobs.iter().filter(|j| j.state == state).count();
         m.training_jobs
             .get_or_create(&StateLabel {
-                state: state.to_string(),
+                state: state.name().to_string(),
             })
             .set(n as i64);
     }

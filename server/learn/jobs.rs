@@ -35,8 +35,28 @@ pub enum JobState {
 }
 
 impl JobState {
+    /// Every state, in the order a job can reach them.
+    pub const ALL: [JobState; 5] = [
+        JobState::Running,
+        JobState::Succeeded,
+        JobState::Failed,
+        JobState::Cancelled,
+        JobState::Interrupted,
+    ];
+
     pub fn is_final(self) -> bool {
         self != JobState::Running
+    }
+
+    /// The state's name, as serialised (`running`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            JobState::Running => "running",
+            JobState::Succeeded => "succeeded",
+            JobState::Failed => "failed",
+            JobState::Cancelled => "cancelled",
+            JobState::Interrupted => "interrupted",
+        }
     }
 }
 
@@ -496,5 +516,15 @@ impl JobManager {
         }
         job.cancel.store(true, Ordering::Relaxed);
         Ok(job.status.borrow().clone())
+    }
+}
+
+#[cfg(test)]
+mod state_tests {
+    #[test]
+    fn state_names_are_their_serialised_forms() {
+        for s in super::JobState::ALL {
+            assert_eq!(serde_json::to_value(s).unwrap(), s.name());
+        }
     }
 }

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::SystemTime;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use crate::mapio::{MapIoError, MapMeta};
@@ -61,7 +61,7 @@ pub struct MapInfo {
 }
 
 /// A map's cells by kind.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 pub struct CellCounts {
     /// Cells of occupancy 0.
     #[schema(example = 20000)]
@@ -100,6 +100,44 @@ impl CellCounts {
         }
         c
     }
+}
+
+/// What `put` writes beside a stored image, so that listing maps reads a few bytes instead of
+/// decoding every image. The image's name holds its hash, so the summary never goes stale.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Summary {
+    width: u32,
+    height: u32,
+    cells: CellCounts,
+    image_sha256: String,
+}
+
+impl Summary {
+    fn of(map: &MapSpec, sha: &str) -> Summary {
+        Summary {
+            width: map.width,
+            height: map.height,
+            cells: CellCounts::of(map),
+            image_sha256: sha.to_string(),
+        }
+    }
+
+    fn info(self, name: &str, meta: MapMeta) -> MapInfo {
+        MapInfo {
+            name: name.to_string(),
+            width: self.width,
+            height: self.height,
+            meta,
+            cells: self.cells,
+            image_sha256: self.image_sha256,
+        }
+    }
+}
+
+/// The summary file of a stored image.
+fn summary_name(image: &str) -> String {
+    format!("{image}.json")
 }
 
 /// A decoded map and the YAML stamp it was read at.
@@ -241,14 +279,8 @@ impl MapStore {
             .map_err(|_| MapStoreError::NotFound(name.to_string()))?;
         let bytes = std::fs::read(self.dir.join(&meta.image))?;
         let map = meta.decode(&bytes, self.max_cells)?;
-        let info = MapInfo {
-            name: name.to_string(),
-            width: map.width,
-            height: map.height,
-            cells: CellCounts::of(&map),
-            image_sha256: crate::model::registry::sha256_hex(&bytes),
-            meta,
-        };
+        let sha = crate::model::registry::sha256_hex(&bytes);
+        let info = Summary::of(&map, &sha).info(name, meta);
         Ok((map, info))
     }
 
@@ -281,14 +313,35 @@ impl MapStore {
         names.sort();
         names
             .into_iter()
-            .filter_map(|n| match self.get(&n) {
-                Ok((_, info)) => Some(info),
+            .filter_map(|n| match self.info(&n) {
+                Ok(info) => Some(info),
                 Err(e) => {
                     tracing::warn!(map = %n, error = %e, "map left out of the list");
                     None
                 }
             })
             .collect()
+    }
+
+    /// A map's info without decoding it: its YAML and the summary written beside its image
+    /// (decoded after all when there is no summary, as in a store written before summaries).
+    pub fn info(&self, name: &str) -> Result<Arc<MapInfo>, MapStoreError> {
+        check_name(name)?;
+        let text = match std::fs::read_to_string(self.yaml_path(name)) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err(MapStoreError::NotFound(name.to_string()));
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let meta = MapMeta::parse(&text)?;
+        let summary = std::fs::read(self.dir.join(summary_name(&meta.image)))
+            .ok()
+            .and_then(|b| serde_json::from_slice::<Summary>(&b).ok());
+        match summary {
+            Some(sum) => Ok(Arc::new(sum.info(name, meta))),
+            None => self.get(name).map(|(_, info)| info),
+        }
     }
 
     /// Stores (or replaces) a map from its YAML and image bytes, after checking that they decode.
@@ -303,7 +356,7 @@ impl MapStore {
         let meta = MapMeta::parse(yaml)?;
         let ext = image_ext(image).ok_or(MapStoreError::Format)?;
         // decoding before anything is written: a bad image changes nothing
-        meta.decode(image, self.max_cells)?;
+        let map = meta.decode(image, self.max_cells)?;
         let sha = crate::model::registry::sha256_hex(image);
         let image_name = format!("{name}.{}.{ext}", &sha[..16]);
         let _w = self.write.lock().unwrap_or_else(|e| e.into_inner());
@@ -315,12 +368,17 @@ impl MapStore {
         if !image_path.exists() {
             write_atomic(&image_path, image)?;
         }
+        // the summary before the YAML that names the image, so a listing never misses it
+        let summary =
+            serde_json::to_vec(&Summary::of(&map, &sha)).map_err(std::io::Error::other)?;
+        write_atomic(&self.dir.join(summary_name(&image_name)), &summary)?;
         write_atomic(&self.yaml_path(name), meta.to_yaml(&image_name).as_bytes())?;
         if let Some(old) = &previous
             && *old != image_name
             && check_name(old.rsplit_once('.').map_or("", |(s, _)| s)).is_ok()
         {
             let _ = std::fs::remove_file(self.dir.join(old));
+            let _ = std::fs::remove_file(self.dir.join(summary_name(old)));
         }
         let (_, info) = self.get(name)?;
         Ok((info, previous.is_some()))
@@ -345,6 +403,7 @@ impl MapStore {
         if let Some(img) = image
             && check_name(img.rsplit_once('.').map_or("", |(s, _)| s)).is_ok()
         {
+            let _ = std::fs::remove_file(self.dir.join(summary_name(&img)));
             let _ = std::fs::remove_file(self.dir.join(img));
         }
         self.cache

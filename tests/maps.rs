@@ -172,6 +172,36 @@ fn bad_images_are_refused_before_any_allocation_of_their_size() {
 }
 
 #[test]
+fn listing_reads_the_summaries_and_decodes_nothing() {
+    let dir = common::temp_dir("maps-summary");
+    let a = MapStore::open(&dir, 1 << 20).unwrap();
+    a.put("hall", YAML, &pgm(3, 2, &[254, 0, 0, 205, 0, 254]))
+        .unwrap();
+    let b = MapStore::open(&dir, 1 << 20).unwrap();
+    let want = b.get("hall").unwrap().1;
+    // a fresh store lists from the summary: the same info, though the image is unreadable now
+    let image = dir.join(&want.meta.image);
+    let c = MapStore::open(&dir, 1 << 20).unwrap();
+    std::fs::write(&image, b"not an image").unwrap();
+    let listed = c.list();
+    assert_eq!(listed.len(), 1);
+    assert_eq!(*listed[0], *want);
+    // 254 is free, 0 occupied and 205 unknown in trinary mode
+    assert_eq!(
+        (
+            listed[0].cells.free,
+            listed[0].cells.occupied,
+            listed[0].cells.unknown
+        ),
+        (2, 3, 1)
+    );
+    // without its summary (a store written before summaries) the map is decoded instead
+    std::fs::remove_file(dir.join(format!("{}.json", want.meta.image))).unwrap();
+    assert!(MapStore::open(&dir, 1 << 20).unwrap().list().is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn two_stores_on_one_directory_see_each_others_writes() {
     let dir = common::temp_dir("maps-shared");
     let a = MapStore::open(&dir, 1 << 20).unwrap();
@@ -190,9 +220,9 @@ fn two_stores_on_one_directory_see_each_others_writes() {
     assert!(replaced);
     let (map, _) = b.get("lobby").unwrap();
     assert_eq!(map.data.as_deref(), Some(&[100i8, 100, 0][..]));
-    // the old image is gone: one YAML, one image
+    // the old image is gone: one YAML, one image and its summary
     let files = std::fs::read_dir(&dir).unwrap().count();
-    assert_eq!(files, 2);
+    assert_eq!(files, 3);
     assert_eq!(b.list().len(), 1);
     a.delete("lobby").unwrap();
     assert!(b.get("lobby").is_err());

@@ -130,8 +130,9 @@ async fn get_map(
     Path(name): Path<String>,
 ) -> Result<Json<MapInfo>, ApiError> {
     let store = st.maps.clone();
-    let info = blocking(move || store.get(&name).map_err(|e| problem(e, ""))).await?;
-    Ok(Json((*info.1).clone()))
+    // its summary: the image is decoded only to plan on it or to send its grid
+    let info = blocking(move || store.info(&name).map_err(|e| problem(e, ""))).await?;
+    Ok(Json((*info).clone()))
 }
 
 /// Get a map's occupancy grid.

@@ -377,6 +377,12 @@ async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
         let (s, ct, v) = post_plan(plain_app(), body).await;
         assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some(field));
     }
+    // a body of the wrong shape as a whole blames no field (rather than the empty one)
+    for body in [json!([1, 2]), json!(3), json!("scene")] {
+        let (s, ct, v) = post_plan(plain_app(), body).await;
+        assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, None);
+        assert!(v.get("field").is_none(), "{v}");
+    }
     // origin yaw 0 (a ROS map_server origin [x, y, 0]) is the unrotated map and plans
     let mut body = demo_json();
     body["map"]["origin"]["yaw"] = json!(0.0);

@@ -67,8 +67,10 @@ impl ApiError {
         }
     }
 
+    /// Names the field to blame; an empty path (the body as a whole) names none.
     pub fn with_field(mut self, field: impl Into<String>) -> Self {
-        self.field = Some(field.into());
+        let field = field.into();
+        self.field = (!field.is_empty()).then_some(field);
         self
     }
 

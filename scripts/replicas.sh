@@ -13,9 +13,11 @@ if ! command -v nginx >/dev/null && [ ! -x /usr/sbin/nginx ]; then
 fi
 nginx_bin=$(command -v nginx || echo /usr/sbin/nginx)
 work=$(mktemp -d)
-pids=()
+# start() runs in $(…), a subshell, so the servers' pids go to a file, not to a variable
 cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  if [ -f "$work/pids" ]; then
+    while read -r p; do kill "$p" 2>/dev/null || true; done <"$work/pids"
+  fi
   [ -f "$work/nginx.pid" ] && kill "$(cat "$work/nginx.pid")" 2>/dev/null || true
   rm -rf "$work"
 }
@@ -27,7 +29,7 @@ start() { # name, extra args...
   local name=$1; shift
   HPLSV_ADMIN_TOKEN=$token "$bin" serve --addr 127.0.0.1:0 --models-dir "$work/models" \
     --frontend-dir frontend --models-poll-ms 300 "$@" >"$work/$name.out" 2>"$work/$name.log" &
-  pids+=($!)
+  echo $! >>"$work/pids"
   for _ in $(seq 100); do grep -q "listening on" "$work/$name.out" 2>/dev/null && break; sleep 0.1; done
   sed -n 's|^hplsv listening on http://||p' "$work/$name.out"
 }
@@ -87,3 +89,13 @@ echo "replicas.sh: plans served: planner-1 ${n1:-0}, planner-2 ${n2:-0} (of 20 t
 [ "${n1:-0}" -gt 0 ] && [ "${n2:-0}" -gt 0 ] || { echo "replicas.sh: nginx did not spread the plans" >&2; exit 1; }
 grep -q 'replicas-7' "$work/planner-1.log" "$work/planner-2.log" || { echo "replicas.sh: the request id did not reach a replica's log" >&2; exit 1; }
 echo "replicas.sh: trained through nginx, served by both replicas without a restart"
+# every server and nginx stop with the script: none is left behind
+cleanup_dir=$work
+trap - EXIT
+cleanup
+sleep 0.5
+if pgrep -f -- "--models-dir $cleanup_dir/models" >/dev/null; then
+  echo "replicas.sh: a server outlived the script" >&2
+  pkill -f -- "--models-dir $cleanup_dir/models" || true
+  exit 1
+fi

@@ -67,7 +67,7 @@ crate::strict::objects_only!(SceneConfig, "a scene generator table", serialize);
 
 impl SceneConfig {
     /// Plain queues, as the first evaluation sets have them: 2–5 people 0.6–1.2 m apart facing
-    /// away from the head, nobody else, no walls, origin 0.
+    /// their queue's head, away from the goal, nobody else, no walls, origin 0.
     pub fn plain() -> SceneConfig {
         SceneConfig {
             queue_len: [2, 5],
@@ -150,7 +150,8 @@ pub fn uniform(rng: &mut StdRng, r: [f64; 2]) -> f64 {
 }
 
 /// People of a queue that ends at the origin, heading along `dir` with bends and jitter, each
-/// facing along the queue (away from its head, as in the paper's demo) with ±0.3 rad of jitter.
+/// facing along the queue, away from the goal towards its head (as in the paper's demo), with
+/// ±0.3 rad of jitter.
 pub fn queue_people(
     rng: &mut StdRng,
     n: usize,

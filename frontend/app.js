@@ -41,7 +41,7 @@ function redraw() {
   const showCost = $('show-cost').checked;
   const only = $('cost-path-only').checked && showCost;
   const plans = only ? { [$('cost-planner').value]: ui.plans[$('cost-planner').value] } : ui.plans;
-  const top = ui.costMap ? ui.costMap.data.reduce((a, b) => (b > a ? b : a), 0) : 0;
+  const top = ui.costMap ? ui.costMap.top : 0;
   renderer.draw({
     scene: store.scene,
     plans,
@@ -99,13 +99,14 @@ function requestFor(planner) {
   return req;
 }
 
-/** The cost map to show: the whole one, or one layer's own (when the planner prices it apart). */
+/** The cost map to show: the whole one, or one layer's own (when the planner prices it apart),
+ * with its top, found once here rather than on every redraw of a pan or zoom. */
 function layerCostMap(r, layer) {
   const whole = r.cost_map;
-  if (!layer) return whole;
-  const l = (r.layers || []).find((x) => x.scenario === layer);
-  if (!l || !l.cost_map) return whole;
-  return { width: whole.width, height: whole.height, data: l.cost_map, people_cells: whole.people_cells };
+  const l = layer ? (r.layers || []).find((x) => x.scenario === layer) : null;
+  const data = l && l.cost_map ? l.cost_map : whole.data;
+  const top = data.reduce((a, b) => (b > a ? b : a), 0);
+  return { width: whole.width, height: whole.height, data, people_cells: whole.people_cells, top };
 }
 
 /** Violations, with the scenarios that have any: "3 (queue 1, groups 2)". */
@@ -313,9 +314,6 @@ function onDown(ev) {
     drag = { kind: 'pinch', dist: Math.hypot(a.px - b.px, a.py - b.py) };
     return;
   }
-  // one history entry for the whole gesture (a drag of a person, a paint stroke)
-  ui.gesture = true;
-  ui.gestureRecorded = false;
   if (ui.tool === 'look') {
     // a tap reads the cell (touch screens have no hover); a mouse drag pans. A touch swipe is
     // the browser's: it scrolls the page (touch-action), so it never edits the scene.
@@ -327,6 +325,10 @@ function onDown(ev) {
     drag = { kind: 'pan', px: p.px, py: p.py };
     return;
   }
+  // one history entry for the whole gesture (a drag of a person, a paint stroke); looking and
+  // panning edit nothing, so they take no snapshot of the scene
+  ui.gesture = true;
+  ui.gestureRecorded = false;
   const cell = store.cellAt(p.x, p.y);
   const hit = renderer.hit(store.scene, p.px, p.py, ui.selected);
   $('scene-canvas').setPointerCapture(ev.pointerId);

@@ -36,13 +36,18 @@ export function shortCount(n) {
 
 const pct = (v) => (v == null ? '–' : `${v.toFixed(v < 10 ? 1 : 0)} %`);
 
+/** A model's role: "default for queue", "candidate", and whether it cannot run now. */
+function roleOf(m) {
+  const role = m.default ? `default for ${m.default_for.join(', ')}` : 'candidate';
+  return m.available ? role : `${role}, unavailable`;
+}
+
 /** The picker's one line for a model: id, layers, role, steps and evaluation. */
 export function optionLabel(m) {
-  const role = m.default ? `default for ${m.default_for.join(', ')}` : 'candidate';
   const s = evalSummary(m.card);
   const steps = m.card.training && m.card.training.steps;
   const ev = s ? ` · breaks norms on ${pct(s.cut)} (A* ${pct(s.astarCut)})` : ' · not evaluated';
-  return `${m.card.id} [${m.scenarios.join('+')}] ${m.available ? role : `${role}, unavailable`} · ${shortCount(steps)} steps${ev}`;
+  return `${m.card.id} [${m.scenarios.join('+')}] ${roleOf(m)} · ${shortCount(steps)} steps${ev}`;
 }
 
 /**
@@ -61,10 +66,9 @@ export function renderModelTable(table, models, current, onUse) {
       if (inUse || (!current && m.default)) tr.setAttribute('aria-current', 'true');
       const th = document.createElement('th');
       th.scope = 'row';
-      const role = m.default ? `default: ${m.default_for.join(', ')}` : 'candidate';
       th.innerHTML = '<span class="id"></span><span class="small"></span>';
       th.firstChild.textContent = m.card.id;
-      th.lastChild.textContent = `${m.scenarios.join('+')} · ${m.available ? role : `${role}, unavailable`} · ` +
+      th.lastChild.textContent = `${m.scenarios.join('+')} · ${roleOf(m)} · ` +
         (s ? `${s.sets} sets, ${s.cases} cases` : 'not evaluated');
       const cells = [
         shortCount(m.card.training && m.card.training.steps),

@@ -241,9 +241,22 @@ impl MapStore {
         }
         // decoded outside the lock: a large image must not hold up other maps' reads
         let (map, info) = self.read(name, &path)?;
+        Ok(self.remember(name, stamp, map, info))
+    }
+
+    /// Keeps a decoded map in memory under its YAML's stamp (dropping the least recently used
+    /// when full).
+    fn remember(
+        &self,
+        name: &str,
+        stamp: Stamp,
+        map: MapSpec,
+        info: MapInfo,
+    ) -> (Arc<MapSpec>, Arc<MapInfo>) {
         let (map, info) = (Arc::new(map), Arc::new(info));
         let mut guard = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         let (cache, clock) = &mut *guard;
+        *clock += 1;
         if cache.len() >= CACHED_MAPS
             && !cache.contains_key(name)
             && let Some(old) = cache
@@ -262,7 +275,7 @@ impl MapStore {
                 used: *clock,
             },
         );
-        Ok((map, info))
+        (map, info)
     }
 
     fn read(&self, name: &str, path: &Path) -> Result<(MapSpec, MapInfo), MapStoreError> {
@@ -369,10 +382,11 @@ impl MapStore {
             write_atomic(&image_path, image)?;
         }
         // the summary before the YAML that names the image, so a listing never misses it
-        let summary =
-            serde_json::to_vec(&Summary::of(&map, &sha)).map_err(std::io::Error::other)?;
-        write_atomic(&self.dir.join(summary_name(&image_name)), &summary)?;
-        write_atomic(&self.yaml_path(name), meta.to_yaml(&image_name).as_bytes())?;
+        let summary = Summary::of(&map, &sha);
+        let bytes = serde_json::to_vec(&summary).map_err(std::io::Error::other)?;
+        write_atomic(&self.dir.join(summary_name(&image_name)), &bytes)?;
+        let yaml_text = meta.to_yaml(&image_name);
+        let written = write_atomic(&self.yaml_path(name), yaml_text.as_bytes())?;
         if let Some(old) = &previous
             && *old != image_name
             && check_name(old.rsplit_once('.').map_or("", |(s, _)| s)).is_ok()
@@ -380,7 +394,11 @@ impl MapStore {
             let _ = std::fs::remove_file(self.dir.join(old));
             let _ = std::fs::remove_file(self.dir.join(summary_name(old)));
         }
-        let (_, info) = self.get(name)?;
+        // what was decoded above is what is stored: remembered under the new YAML's stamp
+        // rather than decoded again
+        let stamp = stamp(&written)?;
+        let stored = MapMeta::parse(&yaml_text)?;
+        let (_, info) = self.remember(name, stamp, map, summary.info(name, stored));
         Ok((info, previous.is_some()))
     }
 
@@ -415,8 +433,9 @@ impl MapStore {
     }
 }
 
-/// Writes `bytes` to a temporary file beside `path`, syncs it and renames it over `path`.
-fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+/// Writes `bytes` to a temporary file beside `path`, syncs it and renames it over `path`;
+/// returns the written file's metadata.
+fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<std::fs::Metadata> {
     use std::io::Write;
     let tmp = path.with_extension(format!(
         "tmp-{}-{:x}",
@@ -427,7 +446,11 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        // taken before the rename, which keeps inode and mtime: the metadata of the file this
+        // call wrote, even if another writer renames a newer one over it at once
+        let meta = f.metadata()?;
+        std::fs::rename(&tmp, path)?;
+        Ok(meta)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

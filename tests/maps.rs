@@ -175,10 +175,14 @@ fn bad_images_are_refused_before_any_allocation_of_their_size() {
 fn listing_reads_the_summaries_and_decodes_nothing() {
     let dir = common::temp_dir("maps-summary");
     let a = MapStore::open(&dir, 1 << 20).unwrap();
-    a.put("hall", YAML, &pgm(3, 2, &[254, 0, 0, 205, 0, 254]))
+    let (put, _) = a
+        .put("hall", YAML, &pgm(3, 2, &[254, 0, 0, 205, 0, 254]))
         .unwrap();
     let b = MapStore::open(&dir, 1 << 20).unwrap();
     let want = b.get("hall").unwrap().1;
+    // put keeps what it decoded: the same info another store decodes, served from memory
+    assert_eq!(*put, *want);
+    assert!(std::sync::Arc::ptr_eq(&put, &a.get("hall").unwrap().1));
     // a fresh store lists from the summary: the same info, though the image is unreadable now
     let image = dir.join(&want.meta.image);
     let c = MapStore::open(&dir, 1 << 20).unwrap();

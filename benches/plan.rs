@@ -103,6 +103,7 @@ fn bench_plain(name: &str, g: &Grid, budget: Duration) {
         i: geo.width - 3,
         j: geo.height * 3 / 10,
         heading: None,
+        heading_slack: 0,
     };
     let mut ctx = SearchContext::new();
     let params = SearchParams {

@@ -59,6 +59,10 @@ export const api = {
   /** A plan; `signal` aborts it (a newer edit supersedes it), rejecting with type `aborted`. */
   plan: async (req, signal) => (await request('POST', '/v1/plan', req, signal)).data,
   models: async () => (await request('GET', '/v1/models')).data,
+  /** The stored maps' summaries. */
+  maps: async () => (await request('GET', '/v1/maps')).data.maps,
+  /** A stored map's occupancy grid (a scene's `map`). */
+  mapGrid: async (name) => (await request('GET', `/v1/maps/${encodeURIComponent(name)}/grid`)).data,
   model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
   startTraining: async (body) => {
     const r = await request('POST', '/v1/train', body);

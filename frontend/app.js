@@ -563,6 +563,62 @@ function replaceScene(scene, why) {
   showError($('scene-error'), null);
 }
 
+/** Fills the stored-map picker from `GET /v1/maps`. */
+async function loadStoredMaps() {
+  try {
+    const maps = await api.maps();
+    const sel = $('stored-map');
+    sel.replaceChildren(
+      new Option(maps.length ? 'choose a stored map…' : '(none stored)', ''),
+      ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.resolution} m)`, m.name)),
+    );
+  } catch (e) {
+    showError($('scene-error'), e);
+  }
+}
+
+/**
+ * The centre of the cell nearest a fraction (fx, fy) of the map whose surroundings are free
+ * for 0.5 m (so that a robot of the default size fits), or null when there is none.
+ */
+function freeNear(map, fx, fy) {
+  const { width: w, height: h, resolution: r } = map;
+  const o = Array.isArray(map.origin) ? { x: map.origin[0], y: map.origin[1] } : map.origin || { x: 0, y: 0 };
+  const k = Math.ceil(0.5 / r);
+  const free = (i, j) => !map.data || map.data[i + j * w] === 0;
+  const clear = (i, j) => {
+    if (i - k < 0 || j - k < 0 || i + k >= w || j + k >= h) return false;
+    for (let y = j - k; y <= j + k; y++) for (let x = i - k; x <= i + k; x++) if (!free(x, y)) return false;
+    return true;
+  };
+  const ci = Math.floor(w * fx);
+  const cj = Math.floor(h * fy);
+  // rings outward from the wanted cell: the first clear cell is the nearest (in rings)
+  for (let d = 0; d < Math.max(w, h); d++) {
+    for (let j = cj - d; j <= cj + d; j++) {
+      for (let i = ci - d; i <= ci + d; i++) {
+        if (Math.max(Math.abs(i - ci), Math.abs(j - cj)) !== d) continue;
+        if (clear(i, j)) return { x: o.x + (i + 0.5) * r, y: o.y + (j + 0.5) * r };
+      }
+    }
+  }
+  return null;
+}
+
+/** Loads a stored map as the scene, with no people, start and goal on free cells. */
+async function loadStoredMap(name) {
+  if (!name) return;
+  try {
+    const map = await api.mapGrid(name);
+    const start = freeNear(map, 0.3, 0.5);
+    const goal = freeNear(map, 0.7, 0.5);
+    if (!start || !goal) throw new Error(`${name} has no free cell`);
+    replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import');
+  } catch (e) {
+    showError($('scene-error'), new Error(`Cannot load the map ${name}: ${e.message}`));
+  }
+}
+
 async function loadPreset(name) {
   try {
     replaceScene(await api.scene(name), 'preset');
@@ -742,6 +798,8 @@ function bind() {
     ui.selected = store.addPerson(g.x + 2 * Math.max(r, 0.5), g.y, Math.PI);
   });
   $('export').addEventListener('click', exportScene);
+  $('stored-map').addEventListener('change', () => loadStoredMap($('stored-map').value));
+  $('stored-map').addEventListener('focus', loadStoredMaps);
   $('import').addEventListener('change', () => {
     const f = $('import').files[0];
     if (f) importScene(f);
@@ -779,7 +837,7 @@ async function main() {
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
     .catch(() => checkHealth());
   await loadModels();
-  const [presets] = await Promise.all([loadPresetList(), loadScenarios()]);
+  const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
   window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour } };

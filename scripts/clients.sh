@@ -58,11 +58,14 @@ HPLSV_URL="$base" node clients/typescript/dist/check.js
 echo "== python: regenerate, compare, install, pytest against a real server"
 OPC_VERSION=0.29.1
 RUFF_VERSION=0.14.10
+# rosbags: ROS 2 Humble and Jazzy message classes and CDR, for the nav_msgs conformance tests
+ROSBAGS_VERSION=0.11.9
 venv=.tools/pyclient
 if [ ! -x "$venv/bin/openapi-python-client" ] || ! "$venv/bin/openapi-python-client" --version | grep -q "$OPC_VERSION" \
-   || ! "$venv/bin/ruff" --version 2>/dev/null | grep -q "$RUFF_VERSION"; then
+   || ! "$venv/bin/ruff" --version 2>/dev/null | grep -q "$RUFF_VERSION" \
+   || ! "$venv/bin/pip" show rosbags 2>/dev/null | grep -q "^Version: $ROSBAGS_VERSION$"; then
   python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION" "pytest==8.4.2"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION" "pytest==8.4.2" "rosbags==$ROSBAGS_VERSION"
 fi
 (cd "$work" && PATH="$root/$venv/bin:$PATH" openapi-python-client generate --path "$root/openapi/openapi.json" \
   --meta none --config "$root/clients/python/openapi-python-client.yaml" --output-path "$work/hplsv_client" >/dev/null)

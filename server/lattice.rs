@@ -14,6 +14,15 @@ pub const ACTION_NAMES: [&str; ACTIONS] = ["forward", "backward", "turn_left", "
 /// Default cost of a 45° in-place turn, in metres of travel. Small, so that paths are
 /// shortest first and among equally short paths the one with fewer turns wins.
 pub const DEFAULT_TURN_COST: f64 = 0.01;
+/// Default multiplier on a reverse move's cost for a plan (Smac's `reverse_penalty` is 2.0;
+/// ours is higher since our lattice's in-place turns are nearly free, so a reverse move saves
+/// only the turns of a U-turn and is taken where that is all that is gained).
+pub const DEFAULT_REVERSE_PENALTY: f64 = 3.0;
+/// Default weight of the inflation cost in a move's cost (Smac 2D's `cost_travel_multiplier`):
+/// a move into a cell of Nav2 cost c costs its length × (1 + multiplier · c / 252).
+pub const DEFAULT_COST_TRAVEL_MULTIPLIER: f64 = 2.0;
+/// Nav2's highest non-lethal cost, the denominator of a normalised inflation cost.
+pub const MAX_NON_LETHAL: f64 = 252.0;
 
 /// Cell step (di, dj) of each heading.
 pub const DIRS: [(i32, i32); HEADINGS] = [
@@ -146,21 +155,66 @@ pub fn action_cost(a: Action, h: usize, resolution: f64, turn_cost: f64) -> f64 
     }
 }
 
+/// How the robot may move and what each kind of move costs, beyond the step lengths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Cost of one 45° in-place turn, metres.
+    pub turn_cost: f64,
+    /// Multiplier (≥ 1) on a reverse move's cost.
+    pub reverse_penalty: f64,
+    /// Whether reverse moves exist at all.
+    pub allow_reverse: bool,
+    /// Weight of the entered cell's inflation cost (see [`DEFAULT_COST_TRAVEL_MULTIPLIER`]).
+    pub cost_travel_multiplier: f64,
+}
+
+impl Motion {
+    /// The paper's motion model: forward and backward alike, turns at `turn_cost`, no inflation
+    /// cost. The trainer's environment and the plain lattice use it.
+    pub fn plain(turn_cost: f64) -> Motion {
+        Motion {
+            turn_cost,
+            reverse_penalty: 1.0,
+            allow_reverse: true,
+            cost_travel_multiplier: 0.0,
+        }
+    }
+
+    /// The cost factor of moving into a cell of Nav2 cost `cell_cost` (0..=252).
+    #[inline]
+    pub fn cell_factor(&self, cell_cost: u8) -> f64 {
+        1.0 + self.cost_travel_multiplier * cell_cost as f64 / MAX_NON_LETHAL
+    }
+}
+
 /// The motion model on one grid: successors that stay on the map and out of blocked cells.
 #[derive(Debug, Clone, Copy)]
 pub struct Lattice<'g> {
     pub grid: &'g Grid,
     pub turn_cost: f64,
+    pub motion: Motion,
 }
 
 impl<'g> Lattice<'g> {
+    /// The paper's lattice ([`Motion::plain`]).
     pub fn new(grid: &'g Grid, turn_cost: f64) -> Self {
-        Lattice { grid, turn_cost }
+        Lattice::with_motion(grid, Motion::plain(turn_cost))
     }
 
-    /// The state an action leads to, if it is on the map and not blocked.
+    pub fn with_motion(grid: &'g Grid, motion: Motion) -> Self {
+        Lattice {
+            grid,
+            turn_cost: motion.turn_cost,
+            motion,
+        }
+    }
+
+    /// The state an action leads to, if it is on the map, not blocked, and allowed.
     #[inline]
     pub fn step(&self, s: State, a: Action) -> Option<State> {
+        if a == Action::Backward && !self.motion.allow_reverse {
+            return None;
+        }
         let g = &self.grid.geometry;
         let n = apply(s, a, g.width, g.height)?;
         if a.is_move() && self.grid.is_blocked(g.index(n.i, n.j)) {
@@ -170,9 +224,25 @@ impl<'g> Lattice<'g> {
         }
     }
 
+    /// The cost of action `a` in `s`: a move's length × the entered cell's inflation factor (×
+    /// the reverse penalty backwards), or the turn cost.
     #[inline]
     pub fn cost(&self, s: State, a: Action) -> f64 {
-        action_cost(a, s.h, self.grid.geometry.resolution, self.turn_cost)
+        let base = action_cost(a, s.h, self.grid.geometry.resolution, self.turn_cost);
+        if !a.is_move() {
+            return base;
+        }
+        let g = &self.grid.geometry;
+        let mut c = base;
+        if self.motion.cost_travel_multiplier > 0.0
+            && let Some(n) = apply(s, a, g.width, g.height)
+        {
+            c *= self.motion.cell_factor(self.grid.cost(g.index(n.i, n.j)));
+        }
+        if a == Action::Backward {
+            c *= self.motion.reverse_penalty;
+        }
+        c
     }
 
     /// The action that turns `from` into `to`, if they differ by exactly one action.

@@ -7,8 +7,10 @@
 
 pub mod cancel;
 pub mod cli;
+pub mod costmap;
 pub mod features;
 pub mod grid;
+pub mod heuristic;
 pub mod http;
 pub mod lattice;
 pub mod learn;

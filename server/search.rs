@@ -6,7 +6,8 @@ use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 
 use crate::cancel::Cancel;
-use crate::lattice::{ACTIONS, Action, DIRS, HEADINGS, Lattice, State, step_cells};
+use crate::heuristic::{Euclidean, Heuristic};
+use crate::lattice::{ACTIONS, Action, DIRS, HEADINGS, Lattice, MAX_NON_LETHAL, State, step_cells};
 
 /// Default cap on expansions: enough for a 1000×1000 map's whole lattice.
 pub const DEFAULT_MAX_EXPANSIONS: u64 = 8_000_000;
@@ -49,8 +50,31 @@ impl TransitionCost for NoSocial {
 pub struct GoalSpec {
     pub i: usize,
     pub j: usize,
-    /// `Some(h)`: only heading h counts as reached.
+    /// `Some(h)`: only heading h (and those within `heading_slack` steps of it) counts as reached.
     pub heading: Option<usize>,
+    /// With `heading`: how many 45° steps either side of it also count (the yaw tolerance).
+    pub heading_slack: usize,
+}
+
+impl GoalSpec {
+    /// The goal cell (i, j), in `heading` exactly when given.
+    pub fn at(i: usize, j: usize, heading: Option<usize>) -> Self {
+        GoalSpec {
+            i,
+            j,
+            heading,
+            heading_slack: 0,
+        }
+    }
+
+    /// Whether heading h is accepted.
+    #[inline]
+    pub fn accepts(&self, h: usize) -> bool {
+        self.heading.is_none_or(|gh| {
+            let d = (h + HEADINGS - gh) % HEADINGS;
+            d.min(HEADINGS - d) <= self.heading_slack
+        })
+    }
 }
 
 /// Search knobs.
@@ -172,13 +196,33 @@ impl SearchContext {
     }
 }
 
-/// A* from `start` to `goal`. With `social.is_zero()`, this is plain A* on g_n + h_n.
+/// A* from `start` to `goal` with the straight-line heuristic. With `social.is_zero()`, this is
+/// plain A* on g_n + h_n.
 pub fn astar<C: TransitionCost>(
     ctx: &mut SearchContext,
     lattice: &Lattice<'_>,
     start: State,
     goal: GoalSpec,
     social: &mut C,
+    params: &SearchParams,
+) -> SearchResult {
+    let mut h = Euclidean {
+        goal: (goal.i, goal.j),
+        resolution: lattice.grid.geometry.resolution,
+    };
+    astar_with(ctx, lattice, start, goal, social, &mut h, params)
+}
+
+/// A* from `start` to `goal` with the navigation heuristic `heur` (consistent, so that every
+/// state is expanded once). A state from which `heur` says the goal is out of reach is never
+/// queued.
+pub fn astar_with<C: TransitionCost, H: Heuristic>(
+    ctx: &mut SearchContext,
+    lattice: &Lattice<'_>,
+    start: State,
+    goal: GoalSpec,
+    social: &mut C,
+    heur: &mut H,
     params: &SearchParams,
 ) -> SearchResult {
     let geo = lattice.grid.geometry;
@@ -193,13 +237,10 @@ pub fn astar<C: TransitionCost>(
     let w = params.w;
     let k_thresh = params.k_thresh.unwrap_or(f64::INFINITY);
     let blocked = lattice.grid.blocked();
-    let (gi, gj) = (goal.i as f64, goal.j as f64);
-    // h_n in metres: Euclidean distance between cell centres
-    let h_n = |i: usize, j: usize| -> f64 {
-        let di = i as f64 - gi;
-        let dj = j as f64 - gj;
-        (di * di + dj * dj).sqrt() * res
-    };
+    let cell_costs = lattice.grid.costs();
+    let motion = lattice.motion;
+    let multiplier = motion.cost_travel_multiplier;
+    let mut h_n = |i: usize, j: usize| -> f64 { heur.h(i, j) };
     let step_len: [f64; HEADINGS] = std::array::from_fn(|h| step_cells(h) * res);
     let deadline = Instant::now() + params.timeout;
     let slots = &mut ctx.slots[..n_states];
@@ -211,7 +252,10 @@ pub fn astar<C: TransitionCost>(
         parent: NO_PARENT,
         stamp: seen,
     };
-    heap.push(key(h_n(start.i, start.j), 0.0, s0 as u32));
+    let h0 = h_n(start.i, start.j);
+    if h0.is_finite() {
+        heap.push(key(h0, 0.0, s0 as u32));
+    }
     let mut expanded: u64 = 0;
     let mut outcome = Outcome::Unreachable;
     let mut end = NO_PARENT;
@@ -241,7 +285,7 @@ pub fn astar<C: TransitionCost>(
         let cell = sid / HEADINGS;
         let h = sid % HEADINGS;
         let (i, j) = (cell % width, cell / width);
-        if i == goal.i && j == goal.j && goal.heading.is_none_or(|gh| gh == h) {
+        if i == goal.i && j == goal.j && goal.accepts(h) {
             outcome = Outcome::Reached;
             end = sid as u32;
             break;
@@ -274,7 +318,8 @@ pub fn astar<C: TransitionCost>(
             ($a:expr, $nid:expr, $nav:expr, $hn:expr) => {{
                 let (a, nid, nav, hn): (Action, usize, f64, f64) = ($a, $nid, $nav, $hn);
                 let ns = slots[nid];
-                if ns.stamp != closed {
+                // a state the heuristic says cannot reach the goal is never queued
+                if ns.stamp != closed && hn.is_finite() {
                     let (c, hs) = if use_social {
                         let c = social.cost(i, j, h, a.index()) as f64;
                         (c, if c > k_thresh { c } else { 0.0 })
@@ -304,18 +349,25 @@ pub fn astar<C: TransitionCost>(
             }};
         }
         for (a, sign) in [(Action::Forward, 1), (Action::Backward, -1)] {
+            if a == Action::Backward && !motion.allow_reverse {
+                continue;
+            }
             let ni = i.wrapping_add_signed((di * sign) as isize);
             let nj = j.wrapping_add_signed((dj * sign) as isize);
             // wrapping turns −1 into usize::MAX, so one comparison checks both ends
             if ni >= width || nj >= height || blocked[ni + nj * width] {
                 continue;
             }
-            relax!(
-                a,
-                (ni + nj * width) * HEADINGS + h,
-                step_len[h],
-                h_n(ni, nj)
-            );
+            // the same arithmetic, in the same order, as `Lattice::cost`
+            let mut nav = step_len[h];
+            if multiplier > 0.0 {
+                nav *= 1.0 + multiplier * cell_costs[ni + nj * width] as f64 / MAX_NON_LETHAL;
+            }
+            if a == Action::Backward {
+                nav *= motion.reverse_penalty;
+            }
+            let hn = h_n(ni, nj);
+            relax!(a, (ni + nj * width) * HEADINGS + h, nav, hn);
         }
         relax!(
             Action::TurnLeft,

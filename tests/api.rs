@@ -125,6 +125,8 @@ async fn the_cost_map_names_the_cells_people_block_and_not_the_walls() {
     body["planner"] = json!("oracle");
     body["include_cost_map"] = json!(true);
     body["output"] = json!("nav_msgs");
+    body["ros"] = json!({"costmap": true});
+    body["params"] = common::point_robot();
     let (s, _, v) = post_plan(plain_app(), body).await;
     assert_eq!(s, StatusCode::OK, "{v}");
     let cells: Vec<usize> = v["cost_map"]["people_cells"]
@@ -575,6 +577,9 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
         assert_eq!(s, StatusCode::OK, "{name}");
         assert!(scene["people"].as_array().unwrap().len() >= 2, "{name}");
         // a preset is a plan request once a planner is added: plain A* cuts, the oracle not
+        // the presets are the paper's scenes: a point robot cuts between their people
+        let mut scene = scene.clone();
+        scene["params"] = common::point_robot();
         let mut astar = scene.clone();
         astar["planner"] = json!("astar");
         let (s, _, a) = post_plan(plain_app(), astar).await;

@@ -169,14 +169,15 @@ fn real_server_plans_reports_errors_and_stops_on_sigterm() {
 }
 
 /// A `side`² free map at 5 cm with a wall across the middle, open only at the far end: plain A*
-/// floods most of it, so the search outlives a short request timeout.
+/// with the straight-line heuristic floods most of it, so the search outlives a short request
+/// timeout (the obstacle-aware heuristic would find the gap in a fraction of that).
 fn walled_plan(side: usize) -> String {
     let mut data = vec!["0"; side * side];
     for cell in data.iter_mut().skip((side / 2) * side).take(side - 2) {
         *cell = "100";
     }
     format!(
-        r#"{{"map":{{"width":{side},"height":{side},"resolution":0.05,"data":[{}]}},"start":{{"x":0.5,"y":0.5,"yaw":0}},"goal":{{"x":0.5,"y":{}}},"planner":"astar","params":{{"timeout_ms":30000,"max_expansions":50000000}}}}"#,
+        r#"{{"map":{{"width":{side},"height":{side},"resolution":0.05,"data":[{}]}},"start":{{"x":0.5,"y":0.5,"yaw":0}},"goal":{{"x":0.5,"y":{}}},"planner":"astar","params":{{"timeout_ms":30000,"max_expansions":50000000,"heuristic":"euclidean"}}}}"#,
         data.join(","),
         side as f64 * 0.05 - 0.5
     )

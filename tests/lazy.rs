@@ -91,6 +91,7 @@ fn search(grid: &Grid, scene: &Scene, costs: &mut PlanCosts) -> hplsv::search::S
             i: gi,
             j: gj,
             heading: None,
+            heading_slack: 0,
         },
         costs,
         &params,

@@ -47,7 +47,8 @@ fn requests(model: Option<&str>) -> Vec<Value> {
                     {"x": 3.0, "y": 0.9, "yaw": -1.57},
                     {"x": 4.9, "y": 4.7, "yaw": 3.0}
                 ],
-                "planner": "hplsv"
+                "planner": "hplsv",
+                "params": common::point_robot()
             });
             if let Some(m) = model {
                 r["model"] = json!(m);
@@ -58,8 +59,8 @@ fn requests(model: Option<&str>) -> Vec<Value> {
 }
 
 fn with_zone(mut r: Value, margin: f64, half: f64, link: f64) -> Value {
-    r["params"] =
-        json!({"queue": {"margin": margin, "entry_half_width": half, "link_distance": link}});
+    r["params"]["queue"] =
+        json!({"margin": margin, "entry_half_width": half, "link_distance": link});
     r
 }
 

@@ -559,24 +559,65 @@ async fn nav_msgs_output_is_what_a_ros_node_publishes() {
     assert_eq!(n, r2["path"].as_array().unwrap().len());
     assert!(n >= poses.len());
 
-    // the grid: Nav2 values, walls lethal, everything else free (astar prices nothing)
-    let grid = &r["nav_msgs"]["costmap"];
+    // the grid, as nav_msgs/OccupancyGrid: walls 100, the inflation beside them 1..=99,
+    // everything else free (astar prices nothing social)
+    let grid = &r["nav_msgs"]["occupancy_grid"];
     assert_eq!(grid["info"]["width"], 12);
     assert_eq!(grid["info"]["resolution"], 0.5);
     assert_eq!(
         grid["info"]["origin"]["position"],
         json!({"x": -1.0, "y": 2.0, "z": 0.0})
     );
-    let data: Vec<u64> = grid["data"]
+    let data: Vec<i64> = grid["data"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|v| v.as_u64().unwrap())
+        .map(|v| v.as_i64().unwrap())
         .collect();
     assert_eq!(data.len(), 144);
-    assert_eq!(data[0], 254, "a corner is wall");
-    assert_eq!(data[12 + 1], 0, "inside is free");
-    assert_eq!(data.iter().filter(|&&v| v == 254).count(), 44 + 7);
+    assert!(data.iter().all(|v| (-1..=100).contains(v)), "int8 −1..=100");
+    assert_eq!(data[0], 100, "a corner is wall");
+    assert_eq!(data.iter().filter(|&&v| v == 100).count(), 44 + 7);
+    assert!(
+        r["nav_msgs"].get("costmap").is_none(),
+        "nav2_msgs/Costmap only on request"
+    );
+    // on request, the nav2_msgs/Costmap: the same cells in Nav2 values, which the grid
+    // translates as Nav2's publisher does
+    req["ros"]["costmap"] = json!(true);
+    let (_, r3) = get(&app, "POST", "/v1/plan", Some(&req)).await;
+    let cm = &r3["nav_msgs"]["costmap"];
+    assert_eq!(
+        (
+            cm["metadata"]["size_x"].as_u64(),
+            cm["metadata"]["size_y"].as_u64()
+        ),
+        (Some(12), Some(12))
+    );
+    assert_eq!(cm["metadata"]["layer"], "hplsv");
+    let costs: Vec<u8> = cm["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap() as u8)
+        .collect();
+    let og: Vec<i64> = r3["nav_msgs"]["occupancy_grid"]["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_i64().unwrap())
+        .collect();
+    assert!(
+        costs
+            .iter()
+            .zip(&og)
+            .all(|(&c, &o)| hplsv::planner::ros::occupancy_of(c) as i64 == o)
+    );
+    assert_eq!(costs.iter().filter(|&&c| c == 254).count(), 44 + 7);
+    assert!(
+        costs.iter().any(|&c| (1..=252).contains(&c)),
+        "inflation beside the walls"
+    );
     // the float map now says where it is
     assert_eq!(r["cost_map"]["resolution"], 0.5);
     assert_eq!(r["cost_map"]["origin"], json!({"x": -1.0, "y": 2.0}));
@@ -609,6 +650,9 @@ async fn social_costs_stay_below_lethal_and_unknown_is_255() {
     req["planner"] = json!("oracle");
     req["output"] = json!("nav_msgs");
     req["include_cost_map"] = json!(true);
+    req["ros"] = json!({"costmap": true});
+    // the demo at its own scale (1 m cells): a point robot, so nothing is inscribed
+    req["params"] = common::point_robot();
     // an unknown cell in the corner, away from everything
     let (w, h) = (
         req["map"]["width"].as_u64().unwrap() as usize,

@@ -286,7 +286,9 @@ async fn a_plan_reports_violations_per_scenario() {
             )
         }
     };
-    let (s, scene) = send("GET", "/v1/scenes/lobby", None).await;
+    let (s, mut scene) = send("GET", "/v1/scenes/lobby", None).await;
+    // the lobby at the paper's scale: a point robot, so that A* can walk between the pair
+    scene["params"] = common::point_robot();
     assert_eq!(s, 200);
     let mut astar = scene.clone();
     astar["planner"] = serde_json::json!("astar");

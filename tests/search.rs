@@ -158,6 +158,7 @@ fn astar_is_cost_optimal_against_dijkstra() {
                 i: goal_s.i,
                 j: goal_s.j,
                 heading: rng.random_bool(0.5).then_some(goal_s.h),
+                heading_slack: 0,
             };
             let lat = Lattice::new(&grid, turn);
             let mut social = RandomSocial {
@@ -227,6 +228,7 @@ fn limits_end_the_search() {
         i: 199,
         j: 199,
         heading: Some(4),
+        heading_slack: 0,
     };
     let r = astar(
         &mut ctx,
@@ -287,6 +289,7 @@ fn walled_off_goal_is_unreachable() {
             i: 5,
             j: 5,
             heading: None,
+            heading_slack: 0,
         },
         &mut NoSocial,
         &SearchParams::default(),
@@ -307,6 +310,7 @@ fn reused_context_gives_identical_results() {
         i: g.i,
         j: g.j,
         heading: None,
+        heading_slack: 0,
     };
     let mut ctx = SearchContext::new();
     let a = astar(

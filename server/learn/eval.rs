@@ -372,6 +372,9 @@ pub fn evaluate(
                             req.model = model.map(str::to_string);
                             req.params = hplsv_params.clone();
                         }
+                        // the sets are the training's scenes: judged for the robot trained
+                        // on them, a point (docs/results.md)
+                        req.params = req.params.or_point_robot();
                         // the set's own layers judge it, and the planners apply those alone
                         req.params.layers =
                             Some(set.layers.iter().map(|l| l.to_string()).collect());

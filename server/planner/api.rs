@@ -59,9 +59,50 @@ pub struct PlanParams {
     /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
     #[schema(example = 0.01, minimum = 0.0, maximum = 100.0)]
     pub turn_cost: Option<f64>,
-    /// People block cells whose centres are within this distance, metres. Default 0.25.
+    /// A person is an obstacle disk of this radius, metres, inflated like any obstacle.
+    /// Default 0.25.
     #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
     pub person_radius: Option<f64>,
+    /// The robot's radius, metres (a circular footprint): a cell whose centre is within it of
+    /// an obstacle cell's centre (or of a person's disk) is lethal, so no path puts the robot
+    /// over an occupied cell. 0 plans for a point. Default 0.22 (a TurtleBot3-sized robot).
+    #[schema(example = 0.22, minimum = 0.0, maximum = 5.0)]
+    pub robot_radius: Option<f64>,
+    /// Nav2's inflation radius, metres: beyond `robot_radius` a cell's cost decays out to this
+    /// distance from the nearest obstacle; farther cells cost nothing. Default 0.55.
+    #[schema(example = 0.55, minimum = 0.0, maximum = 10.0)]
+    pub inflation_radius: Option<f64>,
+    /// Nav2's `cost_scaling_factor`, 1/m: a cell d metres from an obstacle costs
+    /// 252·exp(−factor·(d − robot_radius)) in Nav2 values. Default 3.
+    #[schema(example = 3.0, minimum = 0.0, maximum = 100.0)]
+    pub cost_scaling_factor: Option<f64>,
+    /// How much the inflation cost weighs (Smac 2D's `cost_travel_multiplier`): a move into a
+    /// cell of Nav2 cost c costs its length × (1 + multiplier·c/252) metres-equivalent, so a
+    /// move beside a wall at the robot's radius costs up to 3× its length. 0 ignores the
+    /// inflation (the lethal cells still block). Default 2.
+    #[schema(example = 2.0, minimum = 0.0, maximum = 100.0)]
+    pub cost_travel_multiplier: Option<f64>,
+    /// Multiplier on a reverse move's cost (as Smac's `reverse_penalty`). Default 3: reversing
+    /// is taken only where it saves three times its length.
+    #[schema(example = 3.0, minimum = 1.0, maximum = 100.0)]
+    pub reverse_penalty: Option<f64>,
+    /// Whether the robot may drive backwards at all. Default true.
+    #[schema(example = true)]
+    pub allow_reverse: Option<bool>,
+    /// Goal tolerance in x/y, metres (Nav2's GetPlan `tolerance`): when the goal cell is
+    /// blocked for the robot or cannot be reached, the reachable free cell nearest the goal
+    /// within this distance is the goal instead. 0: the goal cell or nothing. Default 0.25.
+    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
+    pub goal_tolerance: Option<f64>,
+    /// Goal yaw tolerance, radians, with a goal `yaw`: lattice headings (45° apart) within it
+    /// of the goal's heading also count as arrived. Default 0 (the goal's heading exactly).
+    #[schema(example = 0.8, minimum = 0.0, maximum = 3.1416)]
+    pub yaw_tolerance: Option<f64>,
+    /// The navigation heuristic: `obstacle_aware` (default), the 2-D cost-to-goal around
+    /// walls, or `euclidean`, the straight line. Both give paths of equal cost; the straight
+    /// line expands many more states on maps with walls.
+    #[schema(example = "obstacle_aware")]
+    pub heuristic: Option<HeuristicKind>,
     /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
     #[schema(example = 1000000, minimum = 1, maximum = 50000000)]
     pub max_expansions: Option<u64>,
@@ -100,6 +141,45 @@ pub struct PlanParams {
     #[serde(flatten)]
     #[schema(ignore)]
     pub scenarios: crate::scenario::LayerParams,
+}
+
+/// Which navigation heuristic the search uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+#[schema(example = "obstacle_aware")]
+pub enum HeuristicKind {
+    /// The 2-D cost-to-goal over the cells the robot fits in (lazy, cached per map and goal).
+    #[default]
+    ObstacleAware,
+    /// The straight-line distance.
+    Euclidean,
+}
+
+impl PlanParams {
+    /// The paper's robot, a point on the lattice it was trained on: no radius, no inflation,
+    /// reverse moves at the forward cost, the goal cell or nothing. The evaluation sets are
+    /// judged with it (they are the training's scenes), so their figures are the models'.
+    pub fn point_robot() -> PlanParams {
+        PlanParams {
+            robot_radius: Some(0.0),
+            inflation_radius: Some(0.0),
+            reverse_penalty: Some(1.0),
+            cost_travel_multiplier: Some(0.0),
+            goal_tolerance: Some(0.0),
+            ..PlanParams::default()
+        }
+    }
+
+    /// These params with the point robot's motion and footprint where they leave them unset.
+    pub fn or_point_robot(mut self) -> PlanParams {
+        let p = PlanParams::point_robot();
+        self.robot_radius = self.robot_radius.or(p.robot_radius);
+        self.inflation_radius = self.inflation_radius.or(p.inflation_radius);
+        self.reverse_penalty = self.reverse_penalty.or(p.reverse_penalty);
+        self.cost_travel_multiplier = self.cost_travel_multiplier.or(p.cost_travel_multiplier);
+        self.goal_tolerance = self.goal_tolerance.or(p.goal_tolerance);
+        self
+    }
 }
 
 /// A plan request: a [`Scene`] plus the options of one plan. On the wire the scene's fields and
@@ -436,7 +516,7 @@ pub struct LayerOut {
 
 /// The parameters the plan actually used, after defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "max_expansions": 8000000, "timeout_ms": 5000}))]
+#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "robot_radius": 0.22, "inflation_radius": 0.55, "cost_scaling_factor": 3.0, "cost_travel_multiplier": 2.0, "reverse_penalty": 3.0, "allow_reverse": true, "goal_tolerance": 0.25, "yaw_tolerance": 0.0, "heuristic": "obstacle_aware", "max_expansions": 8000000, "timeout_ms": 5000}))]
 pub struct ParamsUsed {
     /// Social weight.
     #[schema(example = 10.0)]
@@ -447,9 +527,35 @@ pub struct ParamsUsed {
     /// Turn cost, metres.
     #[schema(example = 0.01)]
     pub turn_cost: f64,
-    /// Person blocking radius, metres.
+    /// Person radius, metres.
     #[schema(example = 0.25)]
     pub person_radius: f64,
+    /// Robot radius, metres.
+    #[schema(example = 0.22)]
+    pub robot_radius: f64,
+    /// Inflation radius, metres.
+    #[schema(example = 0.55)]
+    pub inflation_radius: f64,
+    /// Inflation decay, 1/m.
+    #[schema(example = 3.0)]
+    pub cost_scaling_factor: f64,
+    /// Weight of the inflation cost in a move's cost.
+    #[schema(example = 2.0)]
+    pub cost_travel_multiplier: f64,
+    /// Multiplier on reverse moves.
+    #[schema(example = 3.0)]
+    pub reverse_penalty: f64,
+    /// Whether reverse moves were allowed.
+    #[schema(example = true)]
+    pub allow_reverse: bool,
+    /// Goal x/y tolerance, metres.
+    #[schema(example = 0.25)]
+    pub goal_tolerance: f64,
+    /// Goal yaw tolerance, radians.
+    #[schema(example = 0.0)]
+    pub yaw_tolerance: f64,
+    /// The navigation heuristic.
+    pub heuristic: HeuristicKind,
     /// Expansion cap.
     #[schema(example = 8000000)]
     pub max_expansions: u64,
@@ -496,6 +602,15 @@ pub struct PlanResponse {
     /// States expanded by the search.
     #[schema(example = 2310)]
     pub expanded: u64,
+    /// Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
+    /// field for this map and goal already held them, or with the straight-line heuristic).
+    #[schema(example = 800)]
+    pub heuristic_cells: u64,
+    /// When the goal cell was blocked for the robot or out of reach and `goal_tolerance` chose
+    /// another: how far that cell's centre (the path's end) is from the requested goal, metres.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.07)]
+    pub goal_moved_m: Option<f64>,
     /// Total planning time, ms.
     #[schema(example = 1.9)]
     pub timing_ms: f64,

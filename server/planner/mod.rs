@@ -5,6 +5,7 @@
 mod api;
 mod cache;
 mod choose;
+mod navigation;
 mod params;
 mod respond;
 pub mod ros;
@@ -12,21 +13,29 @@ pub mod ros;
 pub use api::*;
 use cache::{CostCache, put_f64};
 use choose::{Chosen, Knobs};
-use params::nonneg;
+use navigation::{GoalChoice, NavCache};
+use params::{nonneg, param};
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::cancel::Cancel;
+use crate::costmap::{
+    DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS, DEFAULT_ROBOT_RADIUS, Footprint,
+};
 use crate::grid::{Grid, Vec2};
-use crate::lattice::{DEFAULT_TURN_COST, Lattice, State, heading_of};
+use crate::heuristic::{Euclidean, FieldHeuristic};
+use crate::lattice::{
+    DEFAULT_COST_TRAVEL_MULTIPLIER, DEFAULT_REVERSE_PENALTY, DEFAULT_TURN_COST, Lattice, Motion,
+    State, heading_of,
+};
 use crate::model::{ModelError, ModelRegistry};
 use crate::scenario::{Layers, SceneInput, SocialScene};
 use crate::scene::{DEFAULT_PERSON_RADIUS, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
-    SearchParams, SearchResult, astar,
+    SearchParams, SearchResult, astar_with,
 };
 use crate::social::lazy::{LazyCosts, PlanCosts};
 use crate::social::{BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap};
@@ -37,10 +46,18 @@ pub const DEFAULT_W_ORACLE: f64 = 100.0;
 /// Default social weight of the proxemic baseline.
 pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
 
+/// Default goal tolerance in x/y, metres.
+pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.25;
+
 /// What step 1 checked: the search's knobs after defaults, and the planners'.
 struct Checked {
     turn_cost: f64,
     person_radius: f64,
+    footprint: Footprint,
+    motion: Motion,
+    goal_tolerance: f64,
+    yaw_tolerance: f64,
+    heuristic: HeuristicKind,
     max_expansions: u64,
     timeout_ms: u64,
     reuse_within_m: Option<f64>,
@@ -200,6 +217,7 @@ const POOLED_CONTEXT_MAX_BYTES: usize = 160 << 20;
 pub struct PlanService {
     registry: Arc<ModelRegistry>,
     cache: Mutex<CostCache>,
+    nav: NavCache,
     contexts: Mutex<Vec<SearchContext>>,
     /// Most contexts kept for reuse: one per search that can run at once.
     max_pooled_contexts: usize,
@@ -224,6 +242,7 @@ impl PlanService {
         PlanService {
             registry,
             cache: Mutex::new(CostCache::new(DEFAULT_CACHE_BYTES)),
+            nav: NavCache::new(),
             contexts: Mutex::new(Vec::new()),
             max_pooled_contexts: 4,
             limits,
@@ -273,6 +292,15 @@ impl PlanService {
         states <= SMALL_PLAN_STATES && req.planner != PlannerKind::Hplsv
     }
 
+    /// The grid a request plans on: its map's inflated static layer (cached) with its people,
+    /// for the robot its params describe. For tools that check paths against it.
+    pub fn robot_grid(&self, req: &PlanRequest) -> Result<Grid, PlanError> {
+        let checked = self.check(req)?;
+        Ok(self
+            .nav
+            .grid(req.view(), checked.person_radius, checked.footprint)?)
+    }
+
     /// Plans one request. CPU-bound: call it off the async runtime.
     pub fn plan(&self, req: &PlanRequest) -> Result<PlanResponse, PlanError> {
         self.plan_with(req, &Cancel::new())
@@ -288,8 +316,11 @@ impl PlanService {
         // the steps of a plan, each a function of its own: check, read the scene, choose the
         // costs, price the scene, search, report
         let checked = self.check(req)?;
-        // a view, not a copy of the scene: a 2048² map's data is not copied per request
-        let grid = Grid::build(req.view(), checked.person_radius)?;
+        // a view, not a copy of the scene: a 2048² map's data is not copied per request; its
+        // inflated static layer comes from the cache after the first plan on the map
+        let grid = self
+            .nav
+            .grid(req.view(), checked.person_radius, checked.footprint)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
         let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, cancel)?;
@@ -298,12 +329,30 @@ impl PlanService {
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
-        let result = self.search_scene(
+        let goal = self
+            .nav
+            .choose_goal(
+                &grid,
+                &checked.motion,
+                checked.heuristic == HeuristicKind::ObstacleAware,
+                (req.scene.goal.x, req.scene.goal.y),
+                scene.goal_cell,
+                scene.start_cell,
+                checked.goal_tolerance,
+            )
+            .ok_or_else(|| {
+                SceneError::new(
+                    "goal",
+                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
+                )
+            })?;
+        let (result, heuristic_cells) = self.search_scene(
             req,
             &grid,
             &scene,
             &chosen,
             &checked,
+            &goal,
             &mut plan_costs,
             cancel,
         );
@@ -314,6 +363,8 @@ impl PlanService {
             return Err(e.into());
         }
         if result.outcome == Outcome::Cancelled {
+            // the tiles filled so far are good for the next try: keep them
+            self.keep_costs(plan_costs, keys, prepared.ms, false);
             return Err(PlanError::Cancelled);
         }
         if req.include_cost_map {
@@ -334,6 +385,11 @@ impl PlanService {
             respond::Timing {
                 total_ms: t0.elapsed().as_secs_f64() * 1e3,
                 search_ms,
+            },
+            respond::Navigation {
+                heuristic_cells,
+                goal_cell: goal.cell,
+                goal_moved_m: goal.moved_m,
             },
         ))
     }
@@ -360,6 +416,34 @@ impl PlanService {
         let turn_cost = nonneg("turn_cost", p.turn_cost, 100.0)?.unwrap_or(DEFAULT_TURN_COST);
         let person_radius =
             nonneg("person_radius", p.person_radius, 10.0)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+        let footprint = Footprint {
+            robot_radius: nonneg("robot_radius", p.robot_radius, 5.0)?
+                .unwrap_or(DEFAULT_ROBOT_RADIUS),
+            inflation_radius: nonneg("inflation_radius", p.inflation_radius, 10.0)?
+                .unwrap_or(DEFAULT_INFLATION_RADIUS),
+            cost_scaling_factor: nonneg("cost_scaling_factor", p.cost_scaling_factor, 100.0)?
+                .unwrap_or(DEFAULT_COST_SCALING_FACTOR),
+        };
+        let motion = Motion {
+            turn_cost,
+            reverse_penalty: param(
+                "reverse_penalty",
+                p.reverse_penalty,
+                |x| (1.0..=100.0).contains(&x),
+                "a number from 1 to 100",
+            )?
+            .unwrap_or(DEFAULT_REVERSE_PENALTY),
+            allow_reverse: p.allow_reverse.unwrap_or(true),
+            cost_travel_multiplier: nonneg(
+                "cost_travel_multiplier",
+                p.cost_travel_multiplier,
+                100.0,
+            )?
+            .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
+        };
+        let goal_tolerance =
+            nonneg("goal_tolerance", p.goal_tolerance, 10.0)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
+        let yaw_tolerance = nonneg("yaw_tolerance", p.yaw_tolerance, 3.1416)?.unwrap_or(0.0);
         let max_expansions = p
             .max_expansions
             .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
@@ -403,6 +487,11 @@ impl PlanService {
         Ok(Checked {
             turn_cost,
             person_radius,
+            footprint,
+            motion,
+            goal_tolerance,
+            yaw_tolerance,
+            heuristic: p.heuristic.unwrap_or_default(),
             max_expansions,
             timeout_ms,
             reuse_within_m: nonneg("reuse_within_m", p.reuse_within_m, MAX_REUSE_WITHIN_M)?,
@@ -492,7 +581,8 @@ impl PlanService {
         }
     }
 
-    /// Step 5: the search on the lattice with the combined cost.
+    /// Step 5: the search on the lattice with the combined cost, and the heuristic cells its
+    /// field closed for it.
     #[allow(clippy::too_many_arguments)]
     fn search_scene(
         &self,
@@ -501,19 +591,22 @@ impl PlanService {
         scene: &ReadScene<'_>,
         chosen: &Chosen,
         checked: &Checked,
+        goal: &GoalChoice,
         costs: &mut PlanCosts,
         cancel: &Cancel,
-    ) -> SearchResult {
-        let lattice = Lattice::new(grid, checked.turn_cost);
+    ) -> (SearchResult, u64) {
+        let lattice = Lattice::with_motion(grid, checked.motion);
         let start = State {
             i: scene.start_cell.0,
             j: scene.start_cell.1,
             h: heading_of(req.scene.start.yaw),
         };
-        let goal = GoalSpec {
-            i: scene.goal_cell.0,
-            j: scene.goal_cell.1,
+        let spec = GoalSpec {
+            i: goal.cell.0,
+            j: goal.cell.1,
             heading: req.scene.goal.yaw.map(heading_of),
+            // the tolerance in whole 45° steps (a hair's margin: π/4 itself is one step)
+            heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
         };
         let params = SearchParams {
             w: chosen.w,
@@ -522,7 +615,7 @@ impl PlanService {
             timeout: Duration::from_millis(checked.timeout_ms),
             cancel: cancel.clone(),
         };
-        self.search(&lattice, start, goal, costs, &params)
+        self.search(&lattice, start, spec, goal, costs, &params)
     }
 
     /// One part's table and its cache key, from the cache or prepared; with `reuse_within_m`, a
@@ -613,20 +706,40 @@ impl PlanService {
         &self,
         lattice: &Lattice<'_>,
         start: State,
-        goal: GoalSpec,
+        spec: GoalSpec,
+        goal: &GoalChoice,
         costs: &mut PlanCosts,
         params: &SearchParams,
-    ) -> SearchResult {
+    ) -> (SearchResult, u64) {
         let mut ctx = self
             .contexts
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .pop()
             .unwrap_or_default();
-        let result = if costs.parts().is_empty() {
-            astar(&mut ctx, lattice, start, goal, &mut NoSocial, params)
-        } else {
-            astar(&mut ctx, lattice, start, goal, costs, params)
+        let (result, cells) = match &goal.field {
+            Some(field) => {
+                // the field is this (grid, goal)'s: plans to the same goal take turns with it
+                let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
+                let before = f.closed;
+                let mut fh = FieldHeuristic {
+                    field: &mut f,
+                    grid: lattice.grid,
+                };
+                let r = run(&mut ctx, lattice, start, spec, costs, &mut fh, params);
+                let cells = f.closed - before;
+                (r, cells)
+            }
+            None => {
+                let mut e = Euclidean {
+                    goal: goal.cell,
+                    resolution: lattice.grid.geometry.resolution,
+                };
+                (
+                    run(&mut ctx, lattice, start, spec, costs, &mut e, params),
+                    0,
+                )
+            }
         };
         let mut pool = self.contexts.lock().unwrap_or_else(|p| p.into_inner());
         // keep a context per concurrent search, not one per request ever seen, and none so big
@@ -634,6 +747,23 @@ impl PlanService {
         if pool.len() < self.max_pooled_contexts && ctx.bytes() <= POOLED_CONTEXT_MAX_BYTES {
             pool.push(ctx);
         }
-        result
+        (result, cells)
+    }
+}
+
+/// One search with heuristic `h`: plain A* when no social cost is added.
+fn run<H: crate::heuristic::Heuristic>(
+    ctx: &mut SearchContext,
+    lattice: &Lattice<'_>,
+    start: State,
+    spec: GoalSpec,
+    costs: &mut PlanCosts,
+    h: &mut H,
+    params: &SearchParams,
+) -> SearchResult {
+    if costs.parts().is_empty() {
+        astar_with(ctx, lattice, start, spec, &mut NoSocial, h, params)
+    } else {
+        astar_with(ctx, lattice, start, spec, costs, h, params)
     }
 }

@@ -15,6 +15,13 @@ pub(super) struct Timing {
     pub search_ms: f64,
 }
 
+/// What the navigation half found: the heuristic's work and where the path ends.
+pub(super) struct Navigation {
+    pub heuristic_cells: u64,
+    pub goal_cell: (usize, usize),
+    pub goal_moved_m: Option<f64>,
+}
+
 /// The cells of the map that violate the scenario's zone, as `map.data` indices.
 fn zone_cells(
     geo: &crate::grid::Geometry,
@@ -41,6 +48,7 @@ pub(super) fn response(
     costs: &Costs,
     result: &SearchResult,
     timing: Timing,
+    nav: Navigation,
 ) -> PlanResponse {
     let geo = &scene.geo;
     let goal_cell = scene.goal_cell;
@@ -58,6 +66,18 @@ pub(super) fn response(
         people_cells: grid.people_cells(req.scene.map.data.as_deref(), req.scene.allow_unknown),
     });
     let nav_msgs = (req.output == super::ros::OutputFormat::NavMsgs).then(|| {
+        // a goal moved within its tolerance ends the path at the cell the robot reaches
+        let goal = match nav.goal_moved_m {
+            Some(_) => {
+                let c = geo.center(nav.goal_cell.0, nav.goal_cell.1);
+                crate::scene::Goal {
+                    x: c.x,
+                    y: c.y,
+                    yaw: req.scene.goal.yaw,
+                }
+            }
+            None => req.scene.goal,
+        };
         super::ros::nav_msgs(
             &req.ros.clone().unwrap_or_default(),
             &super::ros::NavInput {
@@ -65,7 +85,7 @@ pub(super) fn response(
                 geo,
                 grid,
                 start: req.scene.start,
-                goal: req.scene.goal,
+                goal,
                 states: &result.path,
                 costs: cost_map.as_ref().map(|c| c.data.as_slice()),
             },
@@ -123,6 +143,8 @@ pub(super) fn response(
         social_cost: result.social_cost,
         violations,
         expanded: result.expanded,
+        heuristic_cells: nav.heuristic_cells,
+        goal_moved_m: nav.goal_moved_m,
         timing_ms: timing.total_ms,
         cost_map_ms: costs.ms,
         search_ms: timing.search_ms,
@@ -135,6 +157,15 @@ pub(super) fn response(
             k_thresh: chosen.k_thresh,
             turn_cost: checked.turn_cost,
             person_radius: checked.person_radius,
+            robot_radius: checked.footprint.robot_radius,
+            inflation_radius: checked.footprint.inflation_radius,
+            cost_scaling_factor: checked.footprint.cost_scaling_factor,
+            cost_travel_multiplier: checked.motion.cost_travel_multiplier,
+            reverse_penalty: checked.motion.reverse_penalty,
+            allow_reverse: checked.motion.allow_reverse,
+            goal_tolerance: checked.goal_tolerance,
+            yaw_tolerance: checked.yaw_tolerance,
+            heuristic: checked.heuristic,
             max_expansions: checked.max_expansions,
             timeout_ms: checked.timeout_ms,
             reuse_within_m: checked.reuse_within_m,

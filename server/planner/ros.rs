@@ -1,10 +1,12 @@
 //! ROS-shaped output: the path as nav_msgs/Path JSON (header, stamped poses with quaternions,
-//! first pose the start pose itself) and the cost map as a nav_msgs/OccupancyGrid-shaped object
-//! in Nav2's cost values, so a ROS node can publish a response with a field-for-field copy.
+//! first pose the start pose itself), and the plan's cost map as a nav_msgs/OccupancyGrid
+//! (int8, Nav2's costmap→occupancy translation) and on request as a nav2_msgs/Costmap (uint8
+//! Nav2 costs), so a ROS node can publish a response with a field-for-field copy.
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use crate::costmap::INSCRIBED;
 use crate::grid::{Geometry, Grid};
 use crate::lattice::{State, yaw_of};
 use crate::scene::{Goal, MapSpec, Pose};
@@ -29,14 +31,14 @@ pub enum OutputFormat {
     NavMsgs,
 }
 
-/// A ROS time (builtin_interfaces/Time).
+/// A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"sec": 1765670400, "nanosec": 0}))]
 pub struct Time {
-    /// Seconds since the epoch.
-    #[schema(example = 1765670400, minimum = 0, maximum = 4294967295u32)]
-    pub sec: u32,
+    /// Seconds since the epoch (negative before it, as ROS allows).
+    #[schema(example = 1765670400, minimum = -2147483648i64, maximum = 2147483647)]
+    pub sec: i32,
     /// Nanoseconds within the second.
     #[schema(example = 0, minimum = 0, maximum = 999999999)]
     pub nanosec: u32,
@@ -50,7 +52,7 @@ impl Time {
             .duration_since(std::time::UNIX_EPOCH)
             .unwrap_or_default();
         Time {
-            sec: d.as_secs().min(u32::MAX as u64) as u32,
+            sec: d.as_secs().min(i32::MAX as u64) as i32,
             nanosec: d.subsec_nanos(),
         }
     }
@@ -73,6 +75,15 @@ pub struct RosOptions {
     #[serde(default)]
     #[schema(example = false)]
     pub turns_in_place: bool,
+    /// With `include_cost_map`, also the cost map as a nav2_msgs/Costmap (uint8 Nav2 costs).
+    /// Default false (the nav_msgs/OccupancyGrid alone).
+    #[serde(default)]
+    #[schema(example = false)]
+    pub costmap: bool,
+    /// `metadata.layer` of the nav2_msgs/Costmap. Default `hplsv`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = "hplsv", min_length = 1, max_length = 256)]
+    pub layer: Option<String>,
 }
 
 crate::strict::objects_only!(RosOptions, "an object of ROS output options", serialize);
@@ -90,6 +101,14 @@ impl RosOptions {
                 format!(
                     "must be 1 to {MAX_FRAME_ID_BYTES} bytes without spaces or control characters"
                 ),
+            ));
+        }
+        if let Some(l) = &self.layer
+            && (l.is_empty() || l.len() > MAX_FRAME_ID_BYTES || l.chars().any(|c| c.is_control()))
+        {
+            return Err((
+                "ros.layer",
+                format!("must be 1 to {MAX_FRAME_ID_BYTES} bytes without control characters"),
             ));
         }
         if let Some(t) = self.stamp
@@ -216,14 +235,48 @@ pub struct MapMetaData {
     pub origin: RosPose,
 }
 
-/// The social cost as a nav_msgs/OccupancyGrid-shaped object with Nav2 cost values: 0–252 the
-/// social cost (0 none, 252 the most), 254 lethal (obstacles and people), 255 unknown.
+/// nav_msgs/OccupancyGrid: the plan's cost map in occupancy values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct CostGrid {
+pub struct OccupancyGrid {
     pub header: Header,
     pub info: MapMetaData,
-    /// Row-major from the bottom row, like `map.data`.
-    #[schema(example = json!([0, 126, 254, 255]))]
+    /// int8 −1..=100, row-major from the bottom row like `map.data`: each cell's Nav2 cost
+    /// through Nav2's Costmap2DPublisher table (0 → 0, 1..=252 → 1 + 97·(c − 1)/251, 253
+    /// inscribed → 99, 254 lethal → 100, 255 unknown → −1).
+    #[schema(example = json!([0, 49, 99, 100, -1]))]
+    pub data: Vec<i8>,
+}
+
+/// nav2_msgs/CostmapMetaData.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct CostmapMetaData {
+    pub map_load_time: Time,
+    pub update_time: Time,
+    /// The layer's name.
+    #[schema(example = "hplsv")]
+    pub layer: String,
+    /// Metres per cell.
+    #[schema(example = 0.05)]
+    pub resolution: f32,
+    /// Cells along x.
+    #[schema(example = 200)]
+    pub size_x: u32,
+    /// Cells along y.
+    #[schema(example = 120)]
+    pub size_y: u32,
+    /// The pose of cell (0, 0)'s lower-left corner.
+    pub origin: RosPose,
+}
+
+/// nav2_msgs/Costmap: the plan's cost map in Nav2 cost values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct Costmap {
+    pub header: Header,
+    pub metadata: CostmapMetaData,
+    /// uint8, row-major from the bottom row: each cell's Nav2 cost, the higher of its
+    /// inflation cost and its social cost (scaled to 0..=252), 253 within the robot's radius
+    /// of an obstacle, 254 obstacles and people, 255 unknown.
+    #[schema(example = json!([0, 126, 253, 254, 255]))]
     pub data: Vec<u8>,
 }
 
@@ -231,9 +284,23 @@ pub struct CostGrid {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct NavMsgsOut {
     pub path: NavPath,
-    /// With `include_cost_map`.
+    /// With `include_cost_map`: the cost map as a nav_msgs/OccupancyGrid.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub costmap: Option<CostGrid>,
+    pub occupancy_grid: Option<OccupancyGrid>,
+    /// With `include_cost_map` and `ros.costmap`: the cost map as a nav2_msgs/Costmap.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub costmap: Option<Costmap>,
+}
+
+/// Nav2's cost → occupancy translation (nav2_costmap_2d's Costmap2DPublisher).
+pub fn occupancy_of(cost: u8) -> i8 {
+    match cost {
+        0 => 0,
+        INSCRIBED => 99,
+        LETHAL => 100,
+        NO_INFORMATION => -1,
+        c => (1 + (97 * (c as i32 - 1)) / 251) as i8,
+    }
 }
 
 /// A social cost in [0, 1] as a Nav2 cost value.
@@ -301,35 +368,49 @@ pub fn nav_msgs(opts: &RosOptions, inp: &NavInput<'_>) -> NavMsgsOut {
         pose,
     })
     .collect();
-    let costmap = inp.costs.map(|costs| {
-        let blocked = inp.grid.blocked();
-        let data = costs
+    let nav2 = inp.costs.map(|costs| {
+        let cell = inp.grid.costs();
+        costs
             .iter()
             .enumerate()
             .map(|(k, &c)| {
-                if blocked[k] {
-                    LETHAL
-                } else if inp.map.data.as_ref().is_some_and(|d| d[k] < 0) {
+                if inp.map.data.as_ref().is_some_and(|d| d[k] < 0) && cell[k] < INSCRIBED {
                     NO_INFORMATION
                 } else {
-                    social_value(c)
+                    cell[k].max(social_value(c))
                 }
             })
-            .collect();
-        CostGrid {
-            header: header.clone(),
-            info: MapMetaData {
-                map_load_time: header.stamp,
-                resolution: inp.map.resolution as f32,
-                width: inp.map.width,
-                height: inp.map.height,
-                origin: RosPose::planar(inp.map.origin.x, inp.map.origin.y, 0.0),
-            },
-            data,
-        }
+            .collect::<Vec<u8>>()
+    });
+    let origin = RosPose::planar(inp.map.origin.x, inp.map.origin.y, 0.0);
+    let resolution = inp.map.resolution as f32;
+    let occupancy_grid = nav2.as_ref().map(|d| OccupancyGrid {
+        header: header.clone(),
+        info: MapMetaData {
+            map_load_time: header.stamp,
+            resolution,
+            width: inp.map.width,
+            height: inp.map.height,
+            origin,
+        },
+        data: d.iter().map(|&c| occupancy_of(c)).collect(),
+    });
+    let costmap = nav2.filter(|_| opts.costmap).map(|data| Costmap {
+        header: header.clone(),
+        metadata: CostmapMetaData {
+            map_load_time: header.stamp,
+            update_time: header.stamp,
+            layer: opts.layer.clone().unwrap_or_else(|| "hplsv".to_string()),
+            resolution,
+            size_x: inp.map.width,
+            size_y: inp.map.height,
+            origin,
+        },
+        data,
     });
     NavMsgsOut {
         path: NavPath { header, poses },
+        occupancy_grid,
         costmap,
     }
 }

@@ -150,3 +150,16 @@ pub async fn send(
     let bytes = res.into_body().collect().await.unwrap().to_bytes().to_vec();
     (status, headers, bytes)
 }
+
+/// `params` for the paper's point robot (`PlanParams::point_robot`): the scenes of the
+/// evaluation sets and presets at their own scale, with no footprint or inflation.
+pub fn point_robot() -> serde_json::Value {
+    serde_json::to_value(hplsv::planner::PlanParams::point_robot())
+        .expect("params serialise")
+        .as_object()
+        .expect("an object")
+        .iter()
+        .filter(|(_, v)| !v.is_null())
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect()
+}

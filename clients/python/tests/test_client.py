@@ -35,36 +35,12 @@ ROOT = Path(__file__).resolve().parents[3]
 ROOM = ROOT / "examples" / "maps" / "room.yaml"
 
 
-@pytest.fixture(scope="module")
-def server():
-    bin_ = os.environ.get("HPLSV_BIN", str(ROOT / "target" / "debug" / "hplsv"))
-    work = Path(tempfile.mkdtemp())
-    models = work / "models"
-    models.mkdir()
-    for f in ROOT.joinpath("models").iterdir():
-        if f.suffix in (".json", ".onnx") or f.name == "DEFAULT":
-            shutil.copy(f, models)
-    env = dict(os.environ, ORT_DYLIB_PATH=str(ROOT / ".ort" / "libonnxruntime.so"), RUST_LOG="warn")
-    p = subprocess.Popen(
-        [bin_, "serve", "--addr", "127.0.0.1:0", "--models-dir", str(models), "--frontend-dir", "/nonexistent", "--max-train-steps", "2000"],
-        stdout=subprocess.PIPE,
-        env=env,
-        text=True,
-    )
-    line = p.stdout.readline()
-    assert line.startswith("hplsv listening on "), line
-    yield line.split("listening on ")[1].strip()
-    p.terminate()
-    p.wait(10)
-    shutil.rmtree(work)
-
-
 def scene(map_: dict, **extra) -> dict:
     s = {
         "map": map_,
         "start": {"x": 0.0, "y": 0.0, "yaw": 0.0},
-        "goal": {"x": 3.2, "y": -1.3},
-        "people": [{"x": 3.2, "y": y, "yaw": -1.57} for y in (-0.6, 0.1, 0.8)],
+        "goal": {"x": 3.2, "y": -1.0},
+        "people": [{"x": 3.2, "y": y, "yaw": -1.57} for y in (-0.3, 0.4, 1.1)],
     }
     s.update(extra)
     return s
@@ -115,7 +91,7 @@ def test_nav_msgs_output_becomes_ros_messages(server):
     assert msg.header.frame_id == "map"
     assert (msg.poses[0].pose.position.x, msg.poses[0].pose.position.y) == (0.0, 0.0)
     last = msg.poses[-1].pose
-    assert (last.position.x, last.position.y) == (3.2, -1.3)
+    assert (last.position.x, last.position.y) == (3.2, -1.0)
     grid = plan["nav_msgs"]["costmap"]
     assert grid["info"]["width"] == 120 and max(grid["data"]) == 254
     assert plan["violations"] == 0

@@ -1,0 +1,399 @@
+//! Real-map benchmark, run with `cargo bench --bench maps`: Nav2's own nav2_bringup maps
+//! (examples/maps/nav2), seeded start/goal pairs at least 5 m apart, each with no people, a
+//! queue of 4 at the goal and a talking group beside it; p50/p95 time and expansions of the
+//! four planners with the product's defaults, cold (a new service: no cached field or tiles)
+//! and warm (the same request again), beside the straight-line heuristic on the same lattice
+//! and the `pathfinding` crate's 2-D A* on the same inflated grid. It also checks what the
+//! targets say of the paths: no pose within the robot's radius of an occupied cell, and the
+//! share of reverse moves. `-- quick` plans 4 pairs per map instead of 10.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use hplsv::grid::{Grid, map_obstacles};
+use hplsv::model::{ModelRegistry, Runtime, runtime};
+use hplsv::planner::{HeuristicKind, Limits, PlanRequest, PlanResponse, PlanService, PlannerKind};
+use hplsv::scene::{Goal, Person, Pose, Scene};
+use ordered_float::OrderedFloat;
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+const MAPS: [&str; 3] = ["depot", "warehouse", "tb3_sandbox"];
+const SEED: u64 = 21;
+
+fn pct(v: &[f64], p: f64) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+fn registry() -> Arc<ModelRegistry> {
+    let rt = runtime::init(&runtime::resolve_dylib(None));
+    if rt.is_ready() {
+        return Arc::new(ModelRegistry::open(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/models"),
+            rt,
+        ));
+    }
+    println!("(no ONNX Runtime: hplsv rows are skipped; run ./scripts/setup-ort.sh)");
+    Arc::new(ModelRegistry::empty(Runtime::Unavailable("bench".into())))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum People {
+    None,
+    Queue,
+    Group,
+}
+
+impl People {
+    fn name(self) -> &'static str {
+        match self {
+            People::None => "no people",
+            People::Queue => "queue of 4 at the goal",
+            People::Group => "talking group by the goal",
+        }
+    }
+}
+
+/// People around `goal` on free cells of `free`, or `None` where they do not fit.
+fn people_at(kind: People, goal: (f64, f64), grid: &Grid, rng: &mut StdRng) -> Option<Vec<Person>> {
+    let geo = grid.geometry;
+    let ok = |x: f64, y: f64| {
+        geo.cell_at(x, y)
+            .is_some_and(|(i, j)| !grid.is_blocked(geo.index(i, j)))
+    };
+    let person = Person::at;
+    let base = rng.random_range(0.0..std::f64::consts::TAU);
+    for turn in 0..8 {
+        let a = base + turn as f64 * std::f64::consts::FRAC_PI_4;
+        let (dx, dy) = (a.cos(), a.sin());
+        let people: Vec<Person> = match kind {
+            People::None => return Some(Vec::new()),
+            // members 0.8 m apart behind the goal, facing the head (away from the goal)
+            People::Queue => (1..=4)
+                .map(|k| {
+                    person(
+                        goal.0 + dx * 0.8 * k as f64,
+                        goal.1 + dy * 0.8 * k as f64,
+                        a,
+                    )
+                })
+                .collect(),
+            // three people 0.6 m from a centre 1.6 m to the side, facing it
+            People::Group => {
+                let c = (goal.0 + dx * 1.6, goal.1 + dy * 1.6);
+                (0..3)
+                    .map(|k| {
+                        let t = a + k as f64 * std::f64::consts::TAU / 3.0;
+                        let (x, y) = (c.0 + 0.6 * t.cos(), c.1 + 0.6 * t.sin());
+                        person(x, y, (c.1 - y).atan2(c.0 - x))
+                    })
+                    .collect()
+            }
+        };
+        if people.iter().all(|p| ok(p.x, p.y)) {
+            return Some(people);
+        }
+    }
+    None
+}
+
+struct Case {
+    scene: Scene,
+    people: People,
+}
+
+/// Seeded start/goal pairs ≥ 5 m apart on free cells (for the default robot) that the start
+/// can reach, each with the three kinds of people.
+fn cases(map: &hplsv::scene::MapSpec, pairs: usize) -> Vec<Case> {
+    let mut rng = StdRng::seed_from_u64(SEED);
+    let mut scene = Scene {
+        map: map.clone(),
+        start: Pose {
+            x: 0.0,
+            y: 0.0,
+            yaw: 0.0,
+        },
+        goal: Goal {
+            x: 0.0,
+            y: 0.0,
+            yaw: None,
+        },
+        people: Vec::new(),
+        allow_unknown: false,
+    };
+    // the robot's grid without people (the default footprint): where a start or goal may be
+    let geo = hplsv::grid::Geometry {
+        width: map.width as usize,
+        height: map.height as usize,
+        resolution: map.resolution,
+        origin: nalgebra::Vector2::new(map.origin.x, map.origin.y),
+    };
+    let layer = hplsv::costmap::StaticLayer::build(
+        &geo,
+        &map_obstacles(scene.view()),
+        &hplsv::costmap::Footprint::default(),
+    );
+    let grid = Grid::from_costs(geo, layer.cost);
+    let label = hplsv::heuristic::components(&grid);
+    let geo = grid.geometry;
+    let free: Vec<usize> = (0..geo.cells()).filter(|&k| !grid.is_blocked(k)).collect();
+    let mut out = Vec::new();
+    while out.len() < pairs * 3 {
+        let s = free[rng.random_range(0..free.len())];
+        let g = free[rng.random_range(0..free.len())];
+        let (ps, pg) = (
+            geo.center(geo.ij(s).0, geo.ij(s).1),
+            geo.center(geo.ij(g).0, geo.ij(g).1),
+        );
+        if label[s] != label[g] || (ps - pg).norm() < 5.0 {
+            continue;
+        }
+        scene.start = Pose {
+            x: ps.x,
+            y: ps.y,
+            yaw: rng.random_range(-3.1..3.1),
+        };
+        scene.goal = Goal {
+            x: pg.x,
+            y: pg.y,
+            yaw: None,
+        };
+        let mut all = Vec::new();
+        for kind in [People::None, People::Queue, People::Group] {
+            match people_at(kind, (pg.x, pg.y), &grid, &mut rng) {
+                Some(p) => all.push(Case {
+                    scene: Scene {
+                        people: p,
+                        ..scene.clone()
+                    },
+                    people: kind,
+                }),
+                None => break,
+            }
+        }
+        if all.len() == 3 {
+            out.extend(all);
+        }
+    }
+    out
+}
+
+fn registry_none() -> Arc<ModelRegistry> {
+    Arc::new(ModelRegistry::empty(Runtime::Unavailable("bench".into())))
+}
+
+#[derive(Default)]
+struct Row {
+    ms: Vec<f64>,
+    warm_ms: Vec<f64>,
+    expanded: Vec<f64>,
+    per_m: Vec<f64>,
+    found: usize,
+    n: usize,
+    moves: usize,
+    reverse: usize,
+    too_close: usize,
+}
+
+/// Moves and reverse moves of a response's path (a move changes the cell; it is a reverse
+/// move when it goes against the heading).
+fn count_moves(r: &PlanResponse, res: f64) -> (usize, usize) {
+    let (mut moves, mut rev) = (0, 0);
+    for w in r.path.windows(2) {
+        let (dx, dy) = (w[1].x - w[0].x, w[1].y - w[0].y);
+        if dx.abs() + dy.abs() > res * 0.5 {
+            moves += 1;
+            if dx * w[0].yaw.cos() + dy * w[0].yaw.sin() < 0.0 {
+                rev += 1;
+            }
+        }
+    }
+    (moves, rev)
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "quick");
+    let pairs = if quick { 4 } else { 10 };
+    let reg = registry();
+    let has_model = reg.default_model().is_some();
+    println!(
+        "| map | people | planner | found | cold p50 ms | cold p95 ms | warm p50 ms | p50 expansions | p95 expansions | expansions per m |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let mut yard = Vec::new();
+    let mut totals = Row::default();
+    for name in MAPS {
+        let yaml =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/maps/nav2/{name}.yaml"));
+        let map = hplsv::mapio::load(&yaml, 1 << 24).expect("the nav2 maps load");
+        let cases = cases(&map, pairs);
+        for kind in [People::None, People::Queue, People::Group] {
+            let mut planners: Vec<(String, PlannerKind, HeuristicKind)> = vec![
+                (
+                    "astar, straight-line h".into(),
+                    PlannerKind::Astar,
+                    HeuristicKind::Euclidean,
+                ),
+                (
+                    "astar".into(),
+                    PlannerKind::Astar,
+                    HeuristicKind::ObstacleAware,
+                ),
+                (
+                    "oracle".into(),
+                    PlannerKind::Oracle,
+                    HeuristicKind::ObstacleAware,
+                ),
+                (
+                    "proxemic".into(),
+                    PlannerKind::Proxemic,
+                    HeuristicKind::ObstacleAware,
+                ),
+            ];
+            if has_model {
+                planners.push((
+                    "hplsv".into(),
+                    PlannerKind::Hplsv,
+                    HeuristicKind::ObstacleAware,
+                ));
+            }
+            for (label, planner, heuristic) in planners {
+                let mut row = Row::default();
+                for case in cases.iter().filter(|c| c.people == kind) {
+                    let mut req = PlanRequest::from_scene(case.scene.clone(), planner);
+                    req.params.heuristic = Some(heuristic);
+                    // cold: a new service holds no static layer, field or tiles
+                    let svc = PlanService::new(reg.clone(), Limits::default());
+                    let t = Instant::now();
+                    let r = svc.plan(&req).expect("the benchmark's requests are valid");
+                    row.ms.push(t.elapsed().as_secs_f64() * 1e3);
+                    let t = Instant::now();
+                    let _ = svc.plan(&req).expect("valid");
+                    row.warm_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                    row.n += 1;
+                    row.expanded.push(r.expanded as f64);
+                    if r.found {
+                        row.found += 1;
+                        row.per_m.push(r.expanded as f64 / r.length_m.max(1e-9));
+                        let (m, rv) = count_moves(&r, map.resolution);
+                        row.moves += m;
+                        row.reverse += rv;
+                        row.too_close += too_close(&svc, &req, &r);
+                    }
+                    if label == "astar" && kind == People::None {
+                        yard.push((name, case.scene.clone()));
+                    }
+                }
+                if heuristic == HeuristicKind::ObstacleAware {
+                    totals.moves += row.moves;
+                    totals.reverse += row.reverse;
+                    totals.too_close += row.too_close;
+                }
+                println!(
+                    "| {name} | {} | {label} | {}/{} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
+                    kind.name(),
+                    row.found,
+                    row.n,
+                    pct(&row.ms, 0.5),
+                    pct(&row.ms, 0.95),
+                    pct(&row.warm_ms, 0.5),
+                    pct(&row.expanded, 0.5),
+                    pct(&row.expanded, 0.95),
+                    pct(&row.per_m, 0.5),
+                );
+            }
+        }
+    }
+    // the yardstick: pathfinding's 2-D A* (8-connected, octile steps, straight-line h) on the
+    // same inflated grid, no headings
+    println!();
+    println!("| map | pathfinding 2-D A* p50 ms | p95 ms |");
+    println!("|---|---|---|");
+    for name in MAPS {
+        let mut ms = Vec::new();
+        for (_, scene) in yard.iter().filter(|(n, _)| *n == name) {
+            let svc = PlanService::new(registry_none(), Limits::default());
+            let req = PlanRequest::from_scene(scene.clone(), PlannerKind::Astar);
+            let grid = svc.robot_grid(&req).expect("the pair's grid");
+            let geo = grid.geometry;
+            let s = geo.cell_at(scene.start.x, scene.start.y).unwrap();
+            let g = geo.cell_at(scene.goal.x, scene.goal.y).unwrap();
+            let t = Instant::now();
+            let r = pathfinding::directed::astar::astar(
+                &s,
+                |&(i, j)| {
+                    let mut v = Vec::with_capacity(8);
+                    for (di, dj) in hplsv::lattice::DIRS {
+                        let (ni, nj) = (i as i64 + di as i64, j as i64 + dj as i64);
+                        if ni < 0 || nj < 0 || ni >= geo.width as i64 || nj >= geo.height as i64 {
+                            continue;
+                        }
+                        let (ni, nj) = (ni as usize, nj as usize);
+                        if !grid.is_blocked(geo.index(ni, nj)) {
+                            let c = if di != 0 && dj != 0 {
+                                std::f64::consts::SQRT_2
+                            } else {
+                                1.0
+                            };
+                            v.push(((ni, nj), OrderedFloat(c)));
+                        }
+                    }
+                    v
+                },
+                |&(i, j)| {
+                    let (dx, dy) = (i as f64 - g.0 as f64, j as f64 - g.1 as f64);
+                    OrderedFloat((dx * dx + dy * dy).sqrt())
+                },
+                |&c| c == g,
+            );
+            ms.push(t.elapsed().as_secs_f64() * 1e3);
+            assert!(r.is_some(), "pathfinding finds the pair's path too");
+        }
+        println!("| {name} | {:.1} | {:.1} |", pct(&ms, 0.5), pct(&ms, 0.95));
+    }
+    println!();
+    println!(
+        "reverse moves: {} of {} ({:.2} %); poses within robot_radius of an occupied cell: {}",
+        totals.reverse,
+        totals.moves,
+        100.0 * totals.reverse as f64 / totals.moves.max(1) as f64,
+        totals.too_close
+    );
+}
+
+/// Poses of a path whose cell centre is within the robot's radius of an occupied cell's
+/// centre (a map obstacle, or a cell a person occupies), checked by brute force.
+fn too_close(svc: &PlanService, req: &PlanRequest, r: &PlanResponse) -> usize {
+    let map = &req.scene.map;
+    let obstacles = map_obstacles(req.view());
+    let geo = svc.robot_grid(req).expect("the pair's grid").geometry;
+    let rr = r.params.robot_radius;
+    let reach = (rr / map.resolution).ceil() as i64 + 1;
+    let mut n = 0;
+    for p in &r.path {
+        let (ci, cj) = geo.cell_at(p.x, p.y).unwrap();
+        let c = geo.center(ci, cj);
+        let mut close = false;
+        for j in (cj as i64 - reach).max(0)..=(cj as i64 + reach).min(geo.height as i64 - 1) {
+            for i in (ci as i64 - reach).max(0)..=(ci as i64 + reach).min(geo.width as i64 - 1) {
+                let (i, j) = (i as usize, j as usize);
+                if obstacles[geo.index(i, j)] && (geo.center(i, j) - c).norm() <= rr {
+                    close = true;
+                }
+            }
+        }
+        for q in &req.scene.people {
+            let d = (nalgebra::Vector2::new(q.x, q.y) - c).norm();
+            if d <= r.params.person_radius + rr {
+                close = true;
+            }
+        }
+        n += close as usize;
+    }
+    n
+}

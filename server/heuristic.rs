@@ -1,0 +1,207 @@
+//! The search's navigation heuristic h_n: the straight-line distance, or the obstacle-aware 2-D
+//! cost-to-goal over the cells the robot may occupy, computed lazily by a resumable backward A*
+//! (Silver's reverse resumable A*, as in hierarchical cooperative A*) and kept for reuse.
+//!
+//! The field's edges are the lattice's moves with their cost (step length × the entered cell's
+//! inflation factor); the lattice only adds turns (≥ 0) and reverse penalties (≥ 1), so the
+//! field is a consistent heuristic for every planner, and dominates the straight line.
+
+use dary_heap::QuaternaryHeap as BinaryHeap;
+use std::cmp::Reverse;
+
+use crate::grid::Grid;
+use crate::lattice::{DIRS, HEADINGS, Motion, step_cells};
+
+/// A navigation heuristic the search reads per state's cell.
+pub trait Heuristic {
+    /// A lower bound, in metres of cost, from cell (i, j) to the goal; infinite when the goal
+    /// cannot be reached from there.
+    fn h(&mut self, i: usize, j: usize) -> f64;
+}
+
+/// The straight-line distance between cell centres: the heuristic of a search that knows
+/// nothing of walls.
+#[derive(Debug, Clone, Copy)]
+pub struct Euclidean {
+    pub goal: (usize, usize),
+    pub resolution: f64,
+}
+
+impl Heuristic for Euclidean {
+    #[inline]
+    fn h(&mut self, i: usize, j: usize) -> f64 {
+        let di = i as f64 - self.goal.0 as f64;
+        let dj = j as f64 - self.goal.1 as f64;
+        (di * di + dj * dj).sqrt() * self.resolution
+    }
+}
+
+const UNSEEN: u8 = 0;
+const OPEN: u8 = 1;
+const CLOSED: u8 = 2;
+
+/// The exact 2-D cost-to-goal of one (grid, goal, motion) triple, filled as far as it has been
+/// asked for. It belongs to the grid it was built on (see [`Grid::digest`]); every call passes
+/// that grid again.
+#[derive(Debug)]
+pub struct DistanceField {
+    width: usize,
+    height: usize,
+    goal: usize,
+    /// The cell the backward search heads for (the first plan's start); others are found too.
+    toward: (usize, usize),
+    step: [f64; HEADINGS],
+    multiplier: f64,
+    /// The cost-to-goal of every closed cell (read only where `state` says so).
+    g: Vec<f64>,
+    state: Vec<u8>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    /// Cells closed so far: what the field has cost.
+    pub closed: u64,
+}
+
+impl DistanceField {
+    /// An empty field for `goal` on `grid`, heading for `toward` first.
+    pub fn new(grid: &Grid, motion: &Motion, goal: (usize, usize), toward: (usize, usize)) -> Self {
+        let geo = grid.geometry;
+        let n = geo.cells();
+        let mut f = DistanceField {
+            width: geo.width,
+            height: geo.height,
+            goal: geo.index(goal.0, goal.1),
+            toward,
+            step: std::array::from_fn(|h| step_cells(h) * geo.resolution),
+            multiplier: motion.cost_travel_multiplier,
+            // zeroed pages: a field costs what its search touches, not the map
+            g: bytemuck::zeroed_vec(n),
+            state: bytemuck::zeroed_vec(n),
+            heap: BinaryHeap::new(),
+            closed: 0,
+        };
+        if !grid.is_blocked(f.goal) {
+            f.state[f.goal] = OPEN;
+            f.g[f.goal] = 0.0;
+            let k = f.key(0.0, goal.0, goal.1);
+            f.heap.push(Reverse((k, f.goal as u32)));
+        }
+        f
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.g.capacity() * 8 + self.state.capacity() + self.heap.capacity() * 16
+    }
+
+    #[inline]
+    fn key(&self, g: f64, i: usize, j: usize) -> u64 {
+        let di = i as f64 - self.toward.0 as f64;
+        let dj = j as f64 - self.toward.1 as f64;
+        (g + (di * di + dj * dj).sqrt() * self.step[0]).to_bits()
+    }
+
+    /// The cost-to-goal of `cell`, resuming the backward search until it is closed; infinite
+    /// when the goal's component does not hold it.
+    pub fn get(&mut self, grid: &Grid, cell: usize) -> f64 {
+        debug_assert_eq!(grid.geometry.cells(), self.state.len());
+        if self.state[cell] == CLOSED {
+            return self.g[cell];
+        }
+        let blocked = grid.blocked();
+        let costs = grid.costs();
+        let (w, hgt) = (self.width, self.height);
+        while let Some(Reverse((_, u))) = self.heap.pop() {
+            let u = u as usize;
+            if self.state[u] == CLOSED {
+                continue;
+            }
+            self.state[u] = CLOSED;
+            self.closed += 1;
+            let gu = self.g[u];
+            // a move from a neighbour into u costs its length × u's inflation factor
+            let factor = 1.0 + self.multiplier * costs[u] as f64 / crate::lattice::MAX_NON_LETHAL;
+            let (ui, uj) = (u % w, u / w);
+            for (d, &(di, dj)) in DIRS.iter().enumerate() {
+                let vi = ui.wrapping_add_signed(di as isize);
+                let vj = uj.wrapping_add_signed(dj as isize);
+                if vi >= w || vj >= hgt {
+                    continue;
+                }
+                let v = vi + vj * w;
+                if blocked[v] || self.state[v] == CLOSED {
+                    continue;
+                }
+                let gv = gu + self.step[d] * factor;
+                if self.state[v] == UNSEEN || gv < self.g[v] {
+                    self.state[v] = OPEN;
+                    self.g[v] = gv;
+                    let k = self.key(gv, vi, vj);
+                    self.heap.push(Reverse((k, v as u32)));
+                }
+            }
+            if u == cell {
+                return gu;
+            }
+        }
+        f64::INFINITY
+    }
+}
+
+/// A field read as the search's heuristic: max(field, straight line). The field is never below
+/// the straight line in exact arithmetic; the max keeps that true to the last bit, and the max
+/// of two consistent heuristics is consistent.
+pub struct FieldHeuristic<'a> {
+    pub field: &'a mut DistanceField,
+    pub grid: &'a Grid,
+}
+
+impl Heuristic for FieldHeuristic<'_> {
+    #[inline]
+    fn h(&mut self, i: usize, j: usize) -> f64 {
+        let cell = i + j * self.field.width;
+        let d = self.field.get(self.grid, cell);
+        let g = self.field.goal;
+        let (gi, gj) = (g % self.field.width, g / self.field.width);
+        let e = Euclidean {
+            goal: (gi, gj),
+            resolution: self.field.step[0],
+        }
+        .h(i, j);
+        d.max(e)
+    }
+}
+
+/// The 8-connected components of the free cells (what the lattice can reach from where: turns
+/// are always possible in place, so a cell's component is every state reachable from it).
+/// `label[k]` is 0 for a blocked cell.
+pub fn components(grid: &Grid) -> Vec<u32> {
+    let geo = grid.geometry;
+    let (w, h) = (geo.width, geo.height);
+    let blocked = grid.blocked();
+    let mut label = vec![0u32; geo.cells()];
+    let mut next = 0u32;
+    let mut stack = Vec::new();
+    for s in 0..geo.cells() {
+        if blocked[s] || label[s] != 0 {
+            continue;
+        }
+        next += 1;
+        label[s] = next;
+        stack.push(s);
+        while let Some(u) = stack.pop() {
+            let (ui, uj) = (u % w, u / w);
+            for &(di, dj) in &DIRS {
+                let vi = ui.wrapping_add_signed(di as isize);
+                let vj = uj.wrapping_add_signed(dj as isize);
+                if vi >= w || vj >= h {
+                    continue;
+                }
+                let v = vi + vj * w;
+                if !blocked[v] && label[v] == 0 {
+                    label[v] = next;
+                    stack.push(v);
+                }
+            }
+        }
+    }
+    label
+}

@@ -1,0 +1,305 @@
+//! The obstacle-aware heuristic and the robot's footprint: the field is consistent (equal path
+//! costs to the straight-line search, never more expansions), the distance transform is exact,
+//! and the inflation follows Nav2's formula.
+
+use hplsv::costmap::{Footprint, INSCRIBED, LETHAL, StaticLayer, squared_distance};
+use hplsv::grid::{Geometry, Grid, Vec2};
+use hplsv::heuristic::{DistanceField, FieldHeuristic, Heuristic, components};
+use hplsv::lattice::{HEADINGS, Lattice, Motion, State};
+use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar, astar_with};
+use proptest::prelude::*;
+
+fn geometry(w: usize, h: usize, res: f64) -> Geometry {
+    Geometry {
+        width: w,
+        height: h,
+        resolution: res,
+        origin: Vec2::new(0.5, -1.0),
+    }
+}
+
+/// A map of random wall segments (horizontal and vertical runs), inflated for `footprint`.
+fn walled(
+    w: usize,
+    h: usize,
+    res: f64,
+    walls: &[(usize, usize, usize, bool)],
+    fp: &Footprint,
+) -> Grid {
+    let geo = geometry(w, h, res);
+    let mut obstacle = vec![false; w * h];
+    for &(i, j, len, vertical) in walls {
+        for k in 0..len {
+            let (x, y) = if vertical { (i, j + k) } else { (i + k, j) };
+            if x < w && y < h {
+                obstacle[x + y * w] = true;
+            }
+        }
+    }
+    let layer = StaticLayer::build(&geo, &obstacle, fp);
+    Grid::from_costs(geo, layer.cost)
+}
+
+fn free_cells(grid: &Grid) -> Vec<(usize, usize)> {
+    let g = grid.geometry;
+    (0..g.cells())
+        .filter(|&k| !grid.is_blocked(k))
+        .map(|k| g.ij(k))
+        .collect()
+}
+
+fn motions() -> impl Strategy<Value = Motion> {
+    (
+        prop_oneof![Just(0.0), Just(0.01), 0.0..0.5f64],
+        prop_oneof![Just(1.0), 1.0..5.0f64],
+        any::<bool>(),
+        prop_oneof![Just(0.0), 0.0..4.0f64],
+    )
+        .prop_map(|(turn_cost, reverse_penalty, allow_reverse, m)| Motion {
+            turn_cost,
+            reverse_penalty,
+            allow_reverse,
+            cost_travel_multiplier: m,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// On random maps with walls and inflation, with every motion setting: the field's search
+    /// finds a path of the same cost as the straight-line search (both are optimal), and never
+    /// expands more states. The loop runs over reached searches only when both reach.
+    #[test]
+    fn field_search_is_optimal_and_expands_no_more(
+        w in 8usize..40,
+        h in 8usize..40,
+        walls in prop::collection::vec((0usize..40, 0usize..40, 2usize..30, any::<bool>()), 0..8),
+        motion in motions(),
+        robot in prop_oneof![Just(0.0), 0.0..0.3f64],
+        picks in prop::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), 0usize..HEADINGS), 1..4),
+    ) {
+        let fp = Footprint { robot_radius: robot, inflation_radius: robot + 0.3, cost_scaling_factor: 3.0 };
+        let grid = walled(w, h, 0.1, &walls, &fp);
+        let free = free_cells(&grid);
+        prop_assume!(free.len() >= 2);
+        let lat = Lattice::with_motion(&grid, motion);
+        let params = SearchParams::default();
+        let mut ctx = SearchContext::new();
+        for (a, b, hd) in picks {
+            let s = *a.get(&free);
+            let g = *b.get(&free);
+            let start = State { i: s.0, j: s.1, h: hd };
+            let goal = GoalSpec::at(g.0, g.1, None);
+            let plain = astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params);
+            let mut field = DistanceField::new(&grid, &motion, g, s);
+            let mut fh = FieldHeuristic { field: &mut field, grid: &grid };
+            let aware = astar_with(&mut ctx, &lat, start, goal, &mut NoSocial, &mut fh, &params);
+            prop_assert_eq!(plain.outcome, aware.outcome);
+            if plain.outcome == Outcome::Reached {
+                prop_assert!((plain.cost - aware.cost).abs() <= 1e-9 * plain.cost.max(1.0),
+                    "costs differ: {} vs {}", plain.cost, aware.cost);
+            }
+            // a dominating consistent heuristic expands a subset of the states with f < C*; with
+            // free turns (turn_cost 0) every heading of a cell ties at f = C*, and which of those
+            // tied states come first is the tie-break's, so the count is only checked with turns
+            // that cost something
+            if motion.turn_cost > 0.0 {
+                prop_assert!(aware.expanded <= plain.expanded,
+                    "field search expanded {} > straight line's {}", aware.expanded, plain.expanded);
+            }
+        }
+    }
+
+    /// The field is consistent along every lattice move: h(c) ≤ cost(c → c') + h(c').
+    #[test]
+    fn field_is_consistent(
+        w in 6usize..30,
+        h in 6usize..30,
+        walls in prop::collection::vec((0usize..30, 0usize..30, 2usize..20, any::<bool>()), 0..6),
+        m in 0.0..4.0f64,
+        goal in any::<prop::sample::Index>(),
+    ) {
+        let fp = Footprint { robot_radius: 0.1, inflation_radius: 0.4, cost_scaling_factor: 3.0 };
+        let grid = walled(w, h, 0.1, &walls, &fp);
+        let free = free_cells(&grid);
+        prop_assume!(!free.is_empty());
+        let g = *goal.get(&free);
+        let motion = Motion { cost_travel_multiplier: m, ..Motion::plain(0.0) };
+        let lat = Lattice::with_motion(&grid, motion);
+        let mut field = DistanceField::new(&grid, &motion, g, free[0]);
+        let mut checked = 0;
+        for &(i, j) in &free {
+            for hd in 0..HEADINGS {
+                let s = State { i, j, h: hd };
+                for a in hplsv::lattice::Action::ALL {
+                    let Some(t) = lat.step(s, a) else { continue };
+                    let geo = grid.geometry;
+                    let hs = field.get(&grid, geo.index(s.i, s.j));
+                    let ht = field.get(&grid, geo.index(t.i, t.j));
+                    if hs.is_finite() {
+                        prop_assert!(hs <= lat.cost(s, a) + ht + 1e-9, "h({s:?}) = {hs} > {} + {ht}", lat.cost(s, a));
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        prop_assert!(checked > 0 || free.len() == 1);
+    }
+
+    /// The distance transform equals the brute-force distance to the nearest obstacle cell.
+    #[test]
+    fn distance_transform_is_exact(
+        w in 1usize..25,
+        h in 1usize..25,
+        cells in prop::collection::vec(any::<bool>(), 625),
+        density in 0u8..4,
+    ) {
+        let obstacle: Vec<bool> = (0..w * h).map(|k| cells[k] && (k % 4) < density as usize).collect();
+        let d = squared_distance(w, h, &obstacle);
+        for k in 0..w * h {
+            let (i, j) = ((k % w) as i64, (k / w) as i64);
+            let best = (0..w * h)
+                .filter(|&o| obstacle[o])
+                .map(|o| {
+                    let (oi, oj) = ((o % w) as i64, (o / w) as i64);
+                    ((oi - i).pow(2) + (oj - j).pow(2)) as f64
+                })
+                .fold(f64::INFINITY, f64::min);
+            prop_assert_eq!(d[k], best, "cell {}", k);
+        }
+    }
+}
+
+/// Nav2's inflation values (InflationLayer::computeCost) at known distances.
+#[test]
+fn inflation_follows_nav2() {
+    let fp = Footprint {
+        robot_radius: 0.2,
+        inflation_radius: 0.55,
+        cost_scaling_factor: 3.0,
+    };
+    let table = [
+        (0.0, LETHAL),
+        (0.1, INSCRIBED),
+        (0.2, INSCRIBED),
+        // 252·exp(−3·0.1) = 186.7 → 186, truncated as Nav2's static_cast does
+        (0.3, 186),
+        (0.5, (252.0 * (-3.0f64 * 0.3).exp()) as u8),
+        (0.56, 0),
+    ];
+    for (d, want) in table {
+        assert_eq!(fp.cost_at(d), want, "at {d} m");
+    }
+}
+
+/// An inflated wall blocks the cells within the robot radius, and costs decay beyond it.
+#[test]
+fn static_layer_inflates_a_wall() {
+    let geo = geometry(20, 1, 0.05);
+    let mut obstacle = vec![false; 20];
+    obstacle[0] = true;
+    let fp = Footprint {
+        robot_radius: 0.1,
+        inflation_radius: 0.5,
+        cost_scaling_factor: 3.0,
+    };
+    let l = StaticLayer::build(&geo, &obstacle, &fp);
+    assert_eq!(l.cost[0], LETHAL);
+    assert_eq!(&l.cost[1..3], &[INSCRIBED, INSCRIBED]);
+    for k in 3..11 {
+        assert!(
+            l.cost[k] < INSCRIBED && l.cost[k] > 0,
+            "cell {k}: {}",
+            l.cost[k]
+        );
+        assert!(
+            l.cost[k] < l.cost[k - 1] || k == 3,
+            "decays: {:?}",
+            &l.cost[..12]
+        );
+    }
+    assert_eq!(l.cost[11], 0, "beyond the inflation radius: {:?}", l.cost);
+}
+
+/// A goal walled off from the start: the field says so at once (infinite), the search
+/// expands nothing, while the straight line explores the start's whole component.
+#[test]
+fn an_unreachable_goal_is_known_without_a_search() {
+    // a vertical wall across the map at i = 10
+    let walls = [(10, 0, 30, true)];
+    let grid = walled(30, 30, 0.1, &walls, &Footprint::POINT);
+    let motion = Motion::plain(0.01);
+    let lat = Lattice::with_motion(&grid, motion);
+    let (s, g) = ((2, 2), (25, 25));
+    let start = State {
+        i: s.0,
+        j: s.1,
+        h: 0,
+    };
+    let mut ctx = SearchContext::new();
+    let params = SearchParams::default();
+    let plain = astar(
+        &mut ctx,
+        &lat,
+        start,
+        GoalSpec::at(g.0, g.1, None),
+        &mut NoSocial,
+        &params,
+    );
+    let mut field = DistanceField::new(&grid, &motion, g, s);
+    let mut fh = FieldHeuristic {
+        field: &mut field,
+        grid: &grid,
+    };
+    assert!(fh.h(s.0, s.1).is_infinite());
+    let aware = astar_with(
+        &mut ctx,
+        &lat,
+        start,
+        GoalSpec::at(g.0, g.1, None),
+        &mut NoSocial,
+        &mut fh,
+        &params,
+    );
+    assert_eq!(plain.outcome, Outcome::Unreachable);
+    assert_eq!(aware.outcome, Outcome::Unreachable);
+    assert_eq!(aware.expanded, 0);
+    assert!(plain.expanded >= 10 * 30 * 8 - 1, "{}", plain.expanded);
+    let label = components(&grid);
+    assert_ne!(label[s.0 + s.1 * 30], label[g.0 + g.1 * 30]);
+}
+
+/// Behind a long wall the field's search expands a small multiple of the path, the straight
+/// line's a large part of the map: the reason the field exists.
+#[test]
+fn the_field_goes_around_a_wall_without_flooding() {
+    // a U-shaped trap between start and goal
+    let walls = [(20, 10, 60, true), (5, 10, 16, false), (5, 69, 16, false)];
+    let grid = walled(80, 80, 0.1, &walls, &Footprint::POINT);
+    let motion = Motion::plain(0.01);
+    let lat = Lattice::with_motion(&grid, motion);
+    let (s, g) = ((12, 40), (60, 40));
+    let start = State {
+        i: s.0,
+        j: s.1,
+        h: 0,
+    };
+    let goal = GoalSpec::at(g.0, g.1, None);
+    let mut ctx = SearchContext::new();
+    let params = SearchParams::default();
+    let plain = astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params);
+    let mut field = DistanceField::new(&grid, &motion, g, s);
+    let mut fh = FieldHeuristic {
+        field: &mut field,
+        grid: &grid,
+    };
+    let aware = astar_with(&mut ctx, &lat, start, goal, &mut NoSocial, &mut fh, &params);
+    assert_eq!(plain.outcome, Outcome::Reached);
+    assert!((plain.cost - aware.cost).abs() < 1e-9);
+    assert!(
+        aware.expanded * 5 <= plain.expanded,
+        "field {} vs straight line {}",
+        aware.expanded,
+        plain.expanded
+    );
+}

@@ -85,16 +85,19 @@ function selectedPlanners() {
   return [...document.querySelectorAll('input[name=planner]:checked')].map((e) => e.value);
 }
 
+/** The paper's point robot (the API's `PlanParams::point_robot`). */
+const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0 };
+
 function requestFor(planner) {
   const req = { ...store.toJSON(), planner };
+  const params = $('robot').value === 'point' ? { ...POINT_ROBOT } : {};
   if (planner === 'hplsv') {
     const model = $('model').value;
     if (model) req.model = model;
-    const params = {};
     if (ui.params.w != null) params.w = ui.params.w;
     if (ui.params.k_thresh != null) params.k_thresh = ui.params.k_thresh;
-    req.params = params;
   }
+  if (Object.keys(params).length) req.params = params;
   if (planner === $('cost-planner').value && $('show-cost').checked) req.include_cost_map = true;
   return req;
 }
@@ -573,7 +576,8 @@ async function loadStoredMaps() {
       ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.resolution} m)`, m.name)),
     );
   } catch (e) {
-    showError($('scene-error'), e);
+    // a server without a map store: the picker says so, nothing else is wrong
+    $('stored-map').replaceChildren(new Option(`(no stored maps: ${e.status || 'unreachable'})`, ''));
   }
 }
 
@@ -613,6 +617,8 @@ async function loadStoredMap(name) {
     const start = freeNear(map, 0.3, 0.5);
     const goal = freeNear(map, 0.7, 0.5);
     if (!start || !goal) throw new Error(`${name} has no free cell`);
+    // a real map is for a real robot
+    $('robot').value = 'robot';
     replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import');
   } catch (e) {
     showError($('scene-error'), new Error(`Cannot load the map ${name}: ${e.message}`));
@@ -799,6 +805,7 @@ function bind() {
   });
   $('export').addEventListener('click', exportScene);
   $('stored-map').addEventListener('change', () => loadStoredMap($('stored-map').value));
+  $('robot').addEventListener('change', planSoon);
   $('stored-map').addEventListener('focus', loadStoredMaps);
   $('import').addEventListener('change', () => {
     const f = $('import').files[0];

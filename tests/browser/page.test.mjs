@@ -30,7 +30,9 @@ async function startServer() {
   for (const f of fs.readdirSync(path.join(root, 'models'))) {
     if (f.endsWith('.json') || f.endsWith('.onnx') || f === 'DEFAULT') fs.copyFileSync(path.join(root, 'models', f), path.join(models, f));
   }
-  server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--frontend-dir', path.join(root, 'frontend')], {
+  const maps = path.join(tmp, 'maps');
+  fs.mkdirSync(maps);
+  server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--maps-dir', maps, '--frontend-dir', path.join(root, 'frontend')], {
     cwd: root,
     stdio: ['ignore', 'pipe', 'pipe'],
     env: { ...process.env, RUST_LOG: process.env.RUST_LOG || 'warn' },
@@ -311,6 +313,27 @@ test('the demo preset plans with all four planners: astar cuts the queue, oracle
   assert.equal(await page.locator('#path-legend .key').count(), 4);
   assert.ok((await pixelsNear('#e6a08a', 60)) > 50, 'the queue zone is drawn');
   await shot('02-demo-plans');
+});
+
+test('a stored ROS map is picked from the list and planned on for the robot', async () => {
+  // store Nav2's tb3_sandbox the way a user would (multipart yaml + image, from loopback)
+  const dir = path.join(root, 'examples', 'maps', 'nav2');
+  const form = new FormData();
+  form.append('yaml', new Blob([fs.readFileSync(path.join(dir, 'tb3_sandbox.yaml'))]), 'tb3_sandbox.yaml');
+  form.append('image', new Blob([fs.readFileSync(path.join(dir, 'tb3_sandbox.pgm'))]), 'tb3_sandbox.pgm');
+  const put = await fetch(`${base}/v1/maps/tb3`, { method: 'PUT', body: form });
+  assert.ok(put.status === 201 || put.status === 200, `stored: ${put.status}`);
+  await page.focus('#stored-map');
+  await page.waitForFunction(() => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === 'tb3'));
+  await page.selectOption('#stored-map', 'tb3');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 384);
+  assert.equal(await page.inputValue('#robot'), 'robot', 'a real map plans for the robot');
+  await planAndWait();
+  const r = await rows();
+  assert.deepEqual(Object.keys(r).sort(), ['astar', 'hplsv', 'oracle', 'proxemic']);
+  for (const p of ['astar', 'oracle']) assert.equal(r[p][0], 'yes', `${p} found a path on the stored map: ${r[p]}`);
+  await shot('03-stored-map');
+  await page.selectOption('#robot', 'point');
 });
 
 test('the lobby preset draws every scenario zone and says which norm a path breaks', async () => {

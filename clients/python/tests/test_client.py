@@ -92,8 +92,8 @@ def test_nav_msgs_output_becomes_ros_messages(server):
     assert (msg.poses[0].pose.position.x, msg.poses[0].pose.position.y) == (0.0, 0.0)
     last = msg.poses[-1].pose
     assert (last.position.x, last.position.y) == (3.2, -1.0)
-    grid = plan["nav_msgs"]["costmap"]
-    assert grid["info"]["width"] == 120 and max(grid["data"]) == 254
+    grid = plan["nav_msgs"]["occupancy_grid"]
+    assert grid["info"]["width"] == 120 and max(grid["data"]) == 100
     assert plan["violations"] == 0
 
 

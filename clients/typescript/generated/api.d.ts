@@ -400,24 +400,6 @@ export interface components {
             other: number;
         };
         /**
-         * @description The social cost as a nav_msgs/OccupancyGrid-shaped object with Nav2 cost values: 0–252 the
-         *     social cost (0 none, 252 the most), 254 lethal (obstacles and people), 255 unknown.
-         */
-        CostGrid: {
-            header: components["schemas"]["Header"];
-            info: components["schemas"]["MapMetaData"];
-            /**
-             * @description Row-major from the bottom row, like `map.data`.
-             * @example [
-             *       0,
-             *       126,
-             *       254,
-             *       255
-             *     ]
-             */
-            data: number[];
-        };
-        /**
          * @description The per-cell social cost of entering each cell: for every free cell, the maximum c_s over
          *     the forward/backward moves into it from free neighbouring states (turns enter no cell).
          * @example {
@@ -474,6 +456,54 @@ export interface components {
              *     ]
              */
             people_cells: number[];
+        };
+        /** @description nav2_msgs/Costmap: the plan's cost map in Nav2 cost values. */
+        Costmap: {
+            header: components["schemas"]["Header"];
+            metadata: components["schemas"]["CostmapMetaData"];
+            /**
+             * @description uint8, row-major from the bottom row: each cell's Nav2 cost, the higher of its
+             *     inflation cost and its social cost (scaled to 0..=252), 253 within the robot's radius
+             *     of an obstacle, 254 obstacles and people, 255 unknown.
+             * @example [
+             *       0,
+             *       126,
+             *       253,
+             *       254,
+             *       255
+             *     ]
+             */
+            data: number[];
+        };
+        /** @description nav2_msgs/CostmapMetaData. */
+        CostmapMetaData: {
+            map_load_time: components["schemas"]["Time"];
+            update_time: components["schemas"]["Time"];
+            /**
+             * @description The layer's name.
+             * @example hplsv
+             */
+            layer: string;
+            /**
+             * Format: float
+             * @description Metres per cell.
+             * @example 0.05
+             */
+            resolution: number;
+            /**
+             * Format: int32
+             * @description Cells along x.
+             * @example 200
+             */
+            size_x: number;
+            /**
+             * Format: int32
+             * @description Cells along y.
+             * @example 120
+             */
+            size_y: number;
+            /** @description The pose of cell (0, 0)'s lower-left corner. */
+            origin: components["schemas"]["RosPose"];
         };
         /**
          * @description One point of the learning curve.
@@ -711,6 +741,12 @@ export interface components {
              */
             status: string;
         };
+        /**
+         * @description Which navigation heuristic the search uses.
+         * @example obstacle_aware
+         * @enum {string}
+         */
+        HeuristicKind: "obstacle_aware" | "euclidean";
         /** @description The training jobs this server knows. */
         JobList: {
             /**
@@ -1313,7 +1349,8 @@ export interface components {
         /** @description The ROS-shaped part of a response. */
         NavMsgsOut: {
             path: components["schemas"]["NavPath"];
-            costmap?: null | components["schemas"]["CostGrid"];
+            occupancy_grid?: null | components["schemas"]["OccupancyGrid"];
+            costmap?: null | components["schemas"]["Costmap"];
         };
         /** @description nav_msgs/Path. */
         NavPath: {
@@ -1348,6 +1385,24 @@ export interface components {
              *     ]
              */
             poses: components["schemas"]["PoseStamped"][];
+        };
+        /** @description nav_msgs/OccupancyGrid: the plan's cost map in occupancy values. */
+        OccupancyGrid: {
+            header: components["schemas"]["Header"];
+            info: components["schemas"]["MapMetaData"];
+            /**
+             * @description int8 −1..=100, row-major from the bottom row like `map.data`: each cell's Nav2 cost
+             *     through Nav2's Costmap2DPublisher table (0 → 0, 1..=252 → 1 + 97·(c − 1)/251, 253
+             *     inscribed → 99, 254 lethal → 100, 255 unknown → −1).
+             * @example [
+             *       0,
+             *       49,
+             *       99,
+             *       100,
+             *       -1
+             *     ]
+             */
+            data: number[];
         };
         /**
          * @description The map's origin: the world pose of the lower-left corner of cell (0, 0). Also accepted as
@@ -1387,12 +1442,21 @@ export interface components {
         /**
          * @description The parameters the plan actually used, after defaults.
          * @example {
+         *       "allow_reverse": true,
+         *       "cost_scaling_factor": 3,
+         *       "cost_travel_multiplier": 2,
+         *       "goal_tolerance": 0.25,
+         *       "heuristic": "obstacle_aware",
+         *       "inflation_radius": 0.55,
          *       "k_thresh": 0.5,
          *       "max_expansions": 8000000,
          *       "person_radius": 0.25,
+         *       "reverse_penalty": 3,
+         *       "robot_radius": 0.22,
          *       "timeout_ms": 5000,
          *       "turn_cost": 0.01,
-         *       "w": 10
+         *       "w": 10,
+         *       "yaw_tolerance": 0
          *     }
          */
         ParamsUsed: {
@@ -1416,10 +1480,59 @@ export interface components {
             turn_cost: number;
             /**
              * Format: double
-             * @description Person blocking radius, metres.
+             * @description Person radius, metres.
              * @example 0.25
              */
             person_radius: number;
+            /**
+             * Format: double
+             * @description Robot radius, metres.
+             * @example 0.22
+             */
+            robot_radius: number;
+            /**
+             * Format: double
+             * @description Inflation radius, metres.
+             * @example 0.55
+             */
+            inflation_radius: number;
+            /**
+             * Format: double
+             * @description Inflation decay, 1/m.
+             * @example 3
+             */
+            cost_scaling_factor: number;
+            /**
+             * Format: double
+             * @description Weight of the inflation cost in a move's cost.
+             * @example 2
+             */
+            cost_travel_multiplier: number;
+            /**
+             * Format: double
+             * @description Multiplier on reverse moves.
+             * @example 3
+             */
+            reverse_penalty: number;
+            /**
+             * @description Whether reverse moves were allowed.
+             * @example true
+             */
+            allow_reverse: boolean;
+            /**
+             * Format: double
+             * @description Goal x/y tolerance, metres.
+             * @example 0.25
+             */
+            goal_tolerance: number;
+            /**
+             * Format: double
+             * @description Goal yaw tolerance, radians.
+             * @example 0
+             */
+            yaw_tolerance: number;
+            /** @description The navigation heuristic. */
+            heuristic: components["schemas"]["HeuristicKind"];
             /**
              * Format: int64
              * @description Expansion cap.
@@ -1525,10 +1638,70 @@ export interface components {
             turn_cost?: number | null;
             /**
              * Format: double
-             * @description People block cells whose centres are within this distance, metres. Default 0.25.
+             * @description A person is an obstacle disk of this radius, metres, inflated like any obstacle.
+             *     Default 0.25.
              * @example 0.25
              */
             person_radius?: number | null;
+            /**
+             * Format: double
+             * @description The robot's radius, metres (a circular footprint): a cell whose centre is within it of
+             *     an obstacle cell's centre (or of a person's disk) is lethal, so no path puts the robot
+             *     over an occupied cell. 0 plans for a point. Default 0.22 (a TurtleBot3-sized robot).
+             * @example 0.22
+             */
+            robot_radius?: number | null;
+            /**
+             * Format: double
+             * @description Nav2's inflation radius, metres: beyond `robot_radius` a cell's cost decays out to this
+             *     distance from the nearest obstacle; farther cells cost nothing. Default 0.55.
+             * @example 0.55
+             */
+            inflation_radius?: number | null;
+            /**
+             * Format: double
+             * @description Nav2's `cost_scaling_factor`, 1/m: a cell d metres from an obstacle costs
+             *     252·exp(−factor·(d − robot_radius)) in Nav2 values. Default 3.
+             * @example 3
+             */
+            cost_scaling_factor?: number | null;
+            /**
+             * Format: double
+             * @description How much the inflation cost weighs (Smac 2D's `cost_travel_multiplier`): a move into a
+             *     cell of Nav2 cost c costs its length × (1 + multiplier·c/252) metres-equivalent, so a
+             *     move beside a wall at the robot's radius costs up to 3× its length. 0 ignores the
+             *     inflation (the lethal cells still block). Default 2.
+             * @example 2
+             */
+            cost_travel_multiplier?: number | null;
+            /**
+             * Format: double
+             * @description Multiplier on a reverse move's cost (as Smac's `reverse_penalty`). Default 3: reversing
+             *     is taken only where it saves three times its length.
+             * @example 3
+             */
+            reverse_penalty?: number | null;
+            /**
+             * @description Whether the robot may drive backwards at all. Default true.
+             * @example true
+             */
+            allow_reverse?: boolean | null;
+            /**
+             * Format: double
+             * @description Goal tolerance in x/y, metres (Nav2's GetPlan `tolerance`): when the goal cell is
+             *     blocked for the robot or cannot be reached, the reachable free cell nearest the goal
+             *     within this distance is the goal instead. 0: the goal cell or nothing. Default 0.25.
+             * @example 0.25
+             */
+            goal_tolerance?: number | null;
+            /**
+             * Format: double
+             * @description Goal yaw tolerance, radians, with a goal `yaw`: lattice headings (45° apart) within it
+             *     of the goal's heading also count as arrived. Default 0 (the goal's heading exactly).
+             * @example 0.8
+             */
+            yaw_tolerance?: number | null;
+            heuristic?: null | components["schemas"]["HeuristicKind"];
             /**
              * Format: int64
              * @description Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
@@ -1708,6 +1881,20 @@ export interface components {
              * @example 2310
              */
             expanded: number;
+            /**
+             * Format: int64
+             * @description Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
+             *     field for this map and goal already held them, or with the straight-line heuristic).
+             * @example 800
+             */
+            heuristic_cells: number;
+            /**
+             * Format: double
+             * @description When the goal cell was blocked for the robot or out of reach and `goal_tolerance` chose
+             *     another: how far that cell's centre (the path's end) is from the requested goal, metres.
+             * @example 0.07
+             */
+            goal_moved_m?: number | null;
             /**
              * Format: double
              * @description Total planning time, ms.
@@ -2158,6 +2345,17 @@ export interface components {
              * @example false
              */
             turns_in_place?: boolean;
+            /**
+             * @description With `include_cost_map`, also the cost map as a nav2_msgs/Costmap (uint8 Nav2 costs).
+             *     Default false (the nav_msgs/OccupancyGrid alone).
+             * @example false
+             */
+            costmap?: boolean;
+            /**
+             * @description `metadata.layer` of the nav2_msgs/Costmap. Default `hplsv`.
+             * @example hplsv
+             */
+            layer?: string | null;
         };
         /**
          * @description geometry_msgs/Pose.
@@ -2268,7 +2466,7 @@ export interface components {
             scenes: components["schemas"]["PresetInfo"][];
         };
         /**
-         * @description A ROS time (builtin_interfaces/Time).
+         * @description A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec).
          * @example {
          *       "nanosec": 0,
          *       "sec": 1765670400
@@ -2277,7 +2475,7 @@ export interface components {
         Time: {
             /**
              * Format: int32
-             * @description Seconds since the epoch.
+             * @description Seconds since the epoch (negative before it, as ROS allows).
              * @example 1765670400
              */
             sec: number;

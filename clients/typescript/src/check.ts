@@ -24,7 +24,7 @@ const plan: PlanRequest = {
   planner: "oracle",
   output: "nav_msgs",
   include_cost_map: true,
-  ros: { frame_id: "map" },
+  ros: { frame_id: "map", costmap: true },
 };
 
 const { data, error } = await client.POST("/v1/plan", { body: plan });
@@ -32,8 +32,11 @@ check(error === undefined && data !== undefined, `plan answered: ${JSON.stringif
 check(data!.found, "the plan found a path");
 const poses = data!.nav_msgs!.path.poses;
 check(poses[0].pose.position.x === 2.5, "the first pose is the start pose");
-const grid = data!.nav_msgs!.costmap!;
+const grid = data!.nav_msgs!.occupancy_grid!;
 check(grid.info.width === 30 && grid.data.length === 900, "the grid is the map's size");
+check(grid.data.every((v) => v >= -1 && v <= 100), "OccupancyGrid data is int8 -1..100");
+const costmap = data!.nav_msgs!.costmap!;
+check(costmap.metadata.size_x === 30 && costmap.data.length === 900, "the nav2_msgs/Costmap is the map's size");
 
 // an error is a typed problem
 const bad = await client.POST("/v1/plan", {

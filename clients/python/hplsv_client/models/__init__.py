@@ -1,8 +1,9 @@
 """Contains all the data models used in inputs/outputs"""
 
 from .cell_counts import CellCounts
-from .cost_grid import CostGrid
 from .cost_map_out import CostMapOut
+from .costmap import Costmap
+from .costmap_meta_data import CostmapMetaData
 from .curve_point import CurvePoint
 from .default_model import DefaultModel
 from .eval_row import EvalRow
@@ -11,6 +12,7 @@ from .goal import Goal
 from .groups_params import GroupsParams
 from .header import Header
 from .health import Health
+from .heuristic_kind import HeuristicKind
 from .job_list import JobList
 from .job_state import JobState
 from .job_status import JobStatus
@@ -33,6 +35,7 @@ from .model_list import ModelList
 from .model_list_defaults import ModelListDefaults
 from .nav_msgs_out import NavMsgsOut
 from .nav_path import NavPath
+from .occupancy_grid import OccupancyGrid
 from .origin import Origin
 from .output_format import OutputFormat
 from .params_used import ParamsUsed
@@ -70,7 +73,8 @@ from .walkers_params import WalkersParams
 
 __all__ = (
     "CellCounts",
-    "CostGrid",
+    "Costmap",
+    "CostmapMetaData",
     "CostMapOut",
     "CurvePoint",
     "DefaultModel",
@@ -80,6 +84,7 @@ __all__ = (
     "GroupsParams",
     "Header",
     "Health",
+    "HeuristicKind",
     "JobList",
     "JobState",
     "JobStatus",
@@ -102,6 +107,7 @@ __all__ = (
     "ModelListDefaults",
     "NavMsgsOut",
     "NavPath",
+    "OccupancyGrid",
     "Origin",
     "OutputFormat",
     "ParamsUsed",

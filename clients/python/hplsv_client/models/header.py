@@ -18,7 +18,8 @@ class Header:
     """std_msgs/Header.
 
     Attributes:
-        stamp (Time): A ROS time (builtin_interfaces/Time). Example: {'nanosec': 0, 'sec': 1765670400}.
+        stamp (Time): A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec). Example: {'nanosec': 0, 'sec':
+            1765670400}.
         frame_id (str): The frame the poses are in. Example: map.
     """
 

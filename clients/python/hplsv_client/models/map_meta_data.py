@@ -19,7 +19,8 @@ class MapMetaData:
     """nav_msgs/MapMetaData.
 
     Attributes:
-        map_load_time (Time): A ROS time (builtin_interfaces/Time). Example: {'nanosec': 0, 'sec': 1765670400}.
+        map_load_time (Time): A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec). Example: {'nanosec': 0,
+            'sec': 1765670400}.
         resolution (float): Metres per cell. Example: 0.05.
         width (int): Cells along x. Example: 200.
         height (int): Cells along y. Example: 120.

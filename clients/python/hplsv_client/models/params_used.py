@@ -6,6 +6,7 @@ from typing import Any, TypeVar, cast
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.heuristic_kind import HeuristicKind
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="ParamsUsed")
@@ -16,13 +17,24 @@ class ParamsUsed:
     """The parameters the plan actually used, after defaults.
 
     Example:
-        {'k_thresh': 0.5, 'max_expansions': 8000000, 'person_radius': 0.25, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w':
-            10.0}
+        {'allow_reverse': True, 'cost_scaling_factor': 3.0, 'cost_travel_multiplier': 2.0, 'goal_tolerance': 0.25,
+            'heuristic': 'obstacle_aware', 'inflation_radius': 0.55, 'k_thresh': 0.5, 'max_expansions': 8000000,
+            'person_radius': 0.25, 'reverse_penalty': 3.0, 'robot_radius': 0.22, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w':
+            10.0, 'yaw_tolerance': 0.0}
 
     Attributes:
         w (float): Social weight. Example: 10.0.
         turn_cost (float): Turn cost, metres. Example: 0.01.
-        person_radius (float): Person blocking radius, metres. Example: 0.25.
+        person_radius (float): Person radius, metres. Example: 0.25.
+        robot_radius (float): Robot radius, metres. Example: 0.22.
+        inflation_radius (float): Inflation radius, metres. Example: 0.55.
+        cost_scaling_factor (float): Inflation decay, 1/m. Example: 3.0.
+        cost_travel_multiplier (float): Weight of the inflation cost in a move's cost. Example: 2.0.
+        reverse_penalty (float): Multiplier on reverse moves. Example: 3.0.
+        allow_reverse (bool): Whether reverse moves were allowed. Example: True.
+        goal_tolerance (float): Goal x/y tolerance, metres. Example: 0.25.
+        yaw_tolerance (float): Goal yaw tolerance, radians. Example: 0.0.
+        heuristic (HeuristicKind): Which navigation heuristic the search uses. Example: obstacle_aware.
         max_expansions (int): Expansion cap. Example: 8000000.
         timeout_ms (int): Search time cap, ms. Example: 5000.
         k_thresh (float | None | Unset): Social heuristic threshold, or null when off. Example: 0.5.
@@ -34,6 +46,15 @@ class ParamsUsed:
     w: float
     turn_cost: float
     person_radius: float
+    robot_radius: float
+    inflation_radius: float
+    cost_scaling_factor: float
+    cost_travel_multiplier: float
+    reverse_penalty: float
+    allow_reverse: bool
+    goal_tolerance: float
+    yaw_tolerance: float
+    heuristic: HeuristicKind
     max_expansions: int
     timeout_ms: int
     k_thresh: float | None | Unset = UNSET
@@ -46,6 +67,24 @@ class ParamsUsed:
         turn_cost = self.turn_cost
 
         person_radius = self.person_radius
+
+        robot_radius = self.robot_radius
+
+        inflation_radius = self.inflation_radius
+
+        cost_scaling_factor = self.cost_scaling_factor
+
+        cost_travel_multiplier = self.cost_travel_multiplier
+
+        reverse_penalty = self.reverse_penalty
+
+        allow_reverse = self.allow_reverse
+
+        goal_tolerance = self.goal_tolerance
+
+        yaw_tolerance = self.yaw_tolerance
+
+        heuristic = self.heuristic.value
 
         max_expansions = self.max_expansions
 
@@ -70,6 +109,15 @@ class ParamsUsed:
                 "w": w,
                 "turn_cost": turn_cost,
                 "person_radius": person_radius,
+                "robot_radius": robot_radius,
+                "inflation_radius": inflation_radius,
+                "cost_scaling_factor": cost_scaling_factor,
+                "cost_travel_multiplier": cost_travel_multiplier,
+                "reverse_penalty": reverse_penalty,
+                "allow_reverse": allow_reverse,
+                "goal_tolerance": goal_tolerance,
+                "yaw_tolerance": yaw_tolerance,
+                "heuristic": heuristic,
                 "max_expansions": max_expansions,
                 "timeout_ms": timeout_ms,
             }
@@ -89,6 +137,24 @@ class ParamsUsed:
         turn_cost = d.pop("turn_cost")
 
         person_radius = d.pop("person_radius")
+
+        robot_radius = d.pop("robot_radius")
+
+        inflation_radius = d.pop("inflation_radius")
+
+        cost_scaling_factor = d.pop("cost_scaling_factor")
+
+        cost_travel_multiplier = d.pop("cost_travel_multiplier")
+
+        reverse_penalty = d.pop("reverse_penalty")
+
+        allow_reverse = d.pop("allow_reverse")
+
+        goal_tolerance = d.pop("goal_tolerance")
+
+        yaw_tolerance = d.pop("yaw_tolerance")
+
+        heuristic = HeuristicKind(d.pop("heuristic"))
 
         max_expansions = d.pop("max_expansions")
 
@@ -116,6 +182,15 @@ class ParamsUsed:
             w=w,
             turn_cost=turn_cost,
             person_radius=person_radius,
+            robot_radius=robot_radius,
+            inflation_radius=inflation_radius,
+            cost_scaling_factor=cost_scaling_factor,
+            cost_travel_multiplier=cost_travel_multiplier,
+            reverse_penalty=reverse_penalty,
+            allow_reverse=allow_reverse,
+            goal_tolerance=goal_tolerance,
+            yaw_tolerance=yaw_tolerance,
+            heuristic=heuristic,
             max_expansions=max_expansions,
             timeout_ms=timeout_ms,
             k_thresh=k_thresh,

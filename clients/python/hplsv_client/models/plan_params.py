@@ -5,6 +5,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
+from ..models.heuristic_kind import HeuristicKind
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -33,8 +34,36 @@ class PlanParams:
             k_s (float | None | Unset): Penalty per zone step the model was trained with (hplsv only). Default: the model
                 card's. Example: 1.0.
             turn_cost (float | None | Unset): Cost of one 45° in-place turn, metres of travel. Default 0.01. Example: 0.01.
-            person_radius (float | None | Unset): People block cells whose centres are within this distance, metres. Default
-                0.25. Example: 0.25.
+            person_radius (float | None | Unset): A person is an obstacle disk of this radius, metres, inflated like any
+                obstacle.
+                Default 0.25. Example: 0.25.
+            robot_radius (float | None | Unset): The robot's radius, metres (a circular footprint): a cell whose centre is
+                within it of
+                an obstacle cell's centre (or of a person's disk) is lethal, so no path puts the robot
+                over an occupied cell. 0 plans for a point. Default 0.22 (a TurtleBot3-sized robot). Example: 0.22.
+            inflation_radius (float | None | Unset): Nav2's inflation radius, metres: beyond `robot_radius` a cell's cost
+                decays out to this
+                distance from the nearest obstacle; farther cells cost nothing. Default 0.55. Example: 0.55.
+            cost_scaling_factor (float | None | Unset): Nav2's `cost_scaling_factor`, 1/m: a cell d metres from an obstacle
+                costs
+                252·exp(−factor·(d − robot_radius)) in Nav2 values. Default 3. Example: 3.0.
+            cost_travel_multiplier (float | None | Unset): How much the inflation cost weighs (Smac 2D's
+                `cost_travel_multiplier`): a move into a
+                cell of Nav2 cost c costs its length × (1 + multiplier·c/252) metres-equivalent, so a
+                move beside a wall at the robot's radius costs up to 3× its length. 0 ignores the
+                inflation (the lethal cells still block). Default 2. Example: 2.0.
+            reverse_penalty (float | None | Unset): Multiplier on a reverse move's cost (as Smac's `reverse_penalty`).
+                Default 3: reversing
+                is taken only where it saves three times its length. Example: 3.0.
+            allow_reverse (bool | None | Unset): Whether the robot may drive backwards at all. Default true. Example: True.
+            goal_tolerance (float | None | Unset): Goal tolerance in x/y, metres (Nav2's GetPlan `tolerance`): when the goal
+                cell is
+                blocked for the robot or cannot be reached, the reachable free cell nearest the goal
+                within this distance is the goal instead. 0: the goal cell or nothing. Default 0.25. Example: 0.25.
+            yaw_tolerance (float | None | Unset): Goal yaw tolerance, radians, with a goal `yaw`: lattice headings (45°
+                apart) within it
+                of the goal's heading also count as arrived. Default 0 (the goal's heading exactly). Example: 0.8.
+            heuristic (HeuristicKind | None | Unset):
             max_expansions (int | None | Unset): Expansion cap; a search that reaches it ends with reason `limit`. Default
                 8,000,000. Example: 1000000.
             timeout_ms (int | None | Unset): Search time cap in ms; a search that reaches it ends with reason `limit`.
@@ -70,6 +99,15 @@ class PlanParams:
     k_s: float | None | Unset = UNSET
     turn_cost: float | None | Unset = UNSET
     person_radius: float | None | Unset = UNSET
+    robot_radius: float | None | Unset = UNSET
+    inflation_radius: float | None | Unset = UNSET
+    cost_scaling_factor: float | None | Unset = UNSET
+    cost_travel_multiplier: float | None | Unset = UNSET
+    reverse_penalty: float | None | Unset = UNSET
+    allow_reverse: bool | None | Unset = UNSET
+    goal_tolerance: float | None | Unset = UNSET
+    yaw_tolerance: float | None | Unset = UNSET
+    heuristic: HeuristicKind | None | Unset = UNSET
     max_expansions: int | None | Unset = UNSET
     timeout_ms: int | None | Unset = UNSET
     proxemic_amplitude: float | None | Unset = UNSET
@@ -112,6 +150,62 @@ class PlanParams:
             person_radius = UNSET
         else:
             person_radius = self.person_radius
+
+        robot_radius: float | None | Unset
+        if isinstance(self.robot_radius, Unset):
+            robot_radius = UNSET
+        else:
+            robot_radius = self.robot_radius
+
+        inflation_radius: float | None | Unset
+        if isinstance(self.inflation_radius, Unset):
+            inflation_radius = UNSET
+        else:
+            inflation_radius = self.inflation_radius
+
+        cost_scaling_factor: float | None | Unset
+        if isinstance(self.cost_scaling_factor, Unset):
+            cost_scaling_factor = UNSET
+        else:
+            cost_scaling_factor = self.cost_scaling_factor
+
+        cost_travel_multiplier: float | None | Unset
+        if isinstance(self.cost_travel_multiplier, Unset):
+            cost_travel_multiplier = UNSET
+        else:
+            cost_travel_multiplier = self.cost_travel_multiplier
+
+        reverse_penalty: float | None | Unset
+        if isinstance(self.reverse_penalty, Unset):
+            reverse_penalty = UNSET
+        else:
+            reverse_penalty = self.reverse_penalty
+
+        allow_reverse: bool | None | Unset
+        if isinstance(self.allow_reverse, Unset):
+            allow_reverse = UNSET
+        else:
+            allow_reverse = self.allow_reverse
+
+        goal_tolerance: float | None | Unset
+        if isinstance(self.goal_tolerance, Unset):
+            goal_tolerance = UNSET
+        else:
+            goal_tolerance = self.goal_tolerance
+
+        yaw_tolerance: float | None | Unset
+        if isinstance(self.yaw_tolerance, Unset):
+            yaw_tolerance = UNSET
+        else:
+            yaw_tolerance = self.yaw_tolerance
+
+        heuristic: None | str | Unset
+        if isinstance(self.heuristic, Unset):
+            heuristic = UNSET
+        elif isinstance(self.heuristic, HeuristicKind):
+            heuristic = self.heuristic.value
+        else:
+            heuristic = self.heuristic
 
         max_expansions: int | None | Unset
         if isinstance(self.max_expansions, Unset):
@@ -189,6 +283,24 @@ class PlanParams:
             field_dict["turn_cost"] = turn_cost
         if person_radius is not UNSET:
             field_dict["person_radius"] = person_radius
+        if robot_radius is not UNSET:
+            field_dict["robot_radius"] = robot_radius
+        if inflation_radius is not UNSET:
+            field_dict["inflation_radius"] = inflation_radius
+        if cost_scaling_factor is not UNSET:
+            field_dict["cost_scaling_factor"] = cost_scaling_factor
+        if cost_travel_multiplier is not UNSET:
+            field_dict["cost_travel_multiplier"] = cost_travel_multiplier
+        if reverse_penalty is not UNSET:
+            field_dict["reverse_penalty"] = reverse_penalty
+        if allow_reverse is not UNSET:
+            field_dict["allow_reverse"] = allow_reverse
+        if goal_tolerance is not UNSET:
+            field_dict["goal_tolerance"] = goal_tolerance
+        if yaw_tolerance is not UNSET:
+            field_dict["yaw_tolerance"] = yaw_tolerance
+        if heuristic is not UNSET:
+            field_dict["heuristic"] = heuristic
         if max_expansions is not UNSET:
             field_dict["max_expansions"] = max_expansions
         if timeout_ms is not UNSET:
@@ -266,6 +378,99 @@ class PlanParams:
             return cast(float | None | Unset, data)
 
         person_radius = _parse_person_radius(d.pop("person_radius", UNSET))
+
+        def _parse_robot_radius(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        robot_radius = _parse_robot_radius(d.pop("robot_radius", UNSET))
+
+        def _parse_inflation_radius(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        inflation_radius = _parse_inflation_radius(d.pop("inflation_radius", UNSET))
+
+        def _parse_cost_scaling_factor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        cost_scaling_factor = _parse_cost_scaling_factor(
+            d.pop("cost_scaling_factor", UNSET)
+        )
+
+        def _parse_cost_travel_multiplier(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        cost_travel_multiplier = _parse_cost_travel_multiplier(
+            d.pop("cost_travel_multiplier", UNSET)
+        )
+
+        def _parse_reverse_penalty(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        reverse_penalty = _parse_reverse_penalty(d.pop("reverse_penalty", UNSET))
+
+        def _parse_allow_reverse(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        allow_reverse = _parse_allow_reverse(d.pop("allow_reverse", UNSET))
+
+        def _parse_goal_tolerance(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        goal_tolerance = _parse_goal_tolerance(d.pop("goal_tolerance", UNSET))
+
+        def _parse_yaw_tolerance(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        yaw_tolerance = _parse_yaw_tolerance(d.pop("yaw_tolerance", UNSET))
+
+        def _parse_heuristic(data: object) -> HeuristicKind | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                heuristic_type_1 = HeuristicKind(data)
+
+                return heuristic_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(HeuristicKind | None | Unset, data)
+
+        heuristic = _parse_heuristic(d.pop("heuristic", UNSET))
 
         def _parse_max_expansions(data: object) -> int | None | Unset:
             if data is None:
@@ -378,6 +583,15 @@ class PlanParams:
             k_s=k_s,
             turn_cost=turn_cost,
             person_radius=person_radius,
+            robot_radius=robot_radius,
+            inflation_radius=inflation_radius,
+            cost_scaling_factor=cost_scaling_factor,
+            cost_travel_multiplier=cost_travel_multiplier,
+            reverse_penalty=reverse_penalty,
+            allow_reverse=allow_reverse,
+            goal_tolerance=goal_tolerance,
+            yaw_tolerance=yaw_tolerance,
+            heuristic=heuristic,
             max_expansions=max_expansions,
             timeout_ms=timeout_ms,
             proxemic_amplitude=proxemic_amplitude,

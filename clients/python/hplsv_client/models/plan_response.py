@@ -37,6 +37,8 @@ class PlanResponse:
         violations (int): Path states whose cell centre lies in the zone of any layer (the goal cell excepted). Example:
             0.
         expanded (int): States expanded by the search. Example: 2310.
+        heuristic_cells (int): Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
+            field for this map and goal already held them, or with the straight-line heuristic). Example: 800.
         timing_ms (float): Total planning time, ms. Example: 1.9.
         cost_map_ms (float): Time spent on the social cost, ms: preparing (or fetching) its table and filling the
             tiles the search read (a learned cost is evaluated where the search goes, during it). Example: 0.2.
@@ -49,11 +51,17 @@ class PlanResponse:
         layers (list[LayerOut]): Each applied scenario's reading of the scene, in layer order. Example: [{'members': [0,
             1], 'params': {'entry_half_width': 0.5, 'link_distance': 2.5, 'margin': 1.0}, 'scenario': 'queue', 'violations':
             0, 'zone_cells': [464, 465]}].
-        params (ParamsUsed): The parameters the plan actually used, after defaults. Example: {'k_thresh': 0.5,
-            'max_expansions': 8000000, 'person_radius': 0.25, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w': 10.0}.
+        params (ParamsUsed): The parameters the plan actually used, after defaults. Example: {'allow_reverse': True,
+            'cost_scaling_factor': 3.0, 'cost_travel_multiplier': 2.0, 'goal_tolerance': 0.25, 'heuristic':
+            'obstacle_aware', 'inflation_radius': 0.55, 'k_thresh': 0.5, 'max_expansions': 8000000, 'person_radius': 0.25,
+            'reverse_penalty': 3.0, 'robot_radius': 0.22, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w': 10.0, 'yaw_tolerance':
+            0.0}.
         model (None | str | Unset): The model used (hplsv only): the first of `models`. Example: queue-v8.
         models (list[str] | Unset): Every model used (hplsv only): one per scenario present, or the one named. Example:
             ['queue-v8'].
+        goal_moved_m (float | None | Unset): When the goal cell was blocked for the robot or out of reach and
+            `goal_tolerance` chose
+            another: how far that cell's centre (the path's end) is from the requested goal, metres. Example: 0.07.
         cost_map_reused_within_m (float | None | Unset): With `params.reuse_within_m`, when a table built for people
             elsewhere was reused: the
             farthest any person has moved since, metres. Absent when every table is exact. Example: 0.03.
@@ -69,6 +77,7 @@ class PlanResponse:
     social_cost: float
     violations: int
     expanded: int
+    heuristic_cells: int
     timing_ms: float
     cost_map_ms: float
     search_ms: float
@@ -78,6 +87,7 @@ class PlanResponse:
     params: ParamsUsed
     model: None | str | Unset = UNSET
     models: list[str] | Unset = UNSET
+    goal_moved_m: float | None | Unset = UNSET
     cost_map_reused_within_m: float | None | Unset = UNSET
     cost_map: CostMapOut | None | Unset = UNSET
     nav_msgs: NavMsgsOut | None | Unset = UNSET
@@ -106,6 +116,8 @@ class PlanResponse:
 
         expanded = self.expanded
 
+        heuristic_cells = self.heuristic_cells
+
         timing_ms = self.timing_ms
 
         cost_map_ms = self.cost_map_ms
@@ -132,6 +144,12 @@ class PlanResponse:
         models: list[str] | Unset = UNSET
         if not isinstance(self.models, Unset):
             models = self.models
+
+        goal_moved_m: float | None | Unset
+        if isinstance(self.goal_moved_m, Unset):
+            goal_moved_m = UNSET
+        else:
+            goal_moved_m = self.goal_moved_m
 
         cost_map_reused_within_m: float | None | Unset
         if isinstance(self.cost_map_reused_within_m, Unset):
@@ -167,6 +185,7 @@ class PlanResponse:
                 "social_cost": social_cost,
                 "violations": violations,
                 "expanded": expanded,
+                "heuristic_cells": heuristic_cells,
                 "timing_ms": timing_ms,
                 "cost_map_ms": cost_map_ms,
                 "search_ms": search_ms,
@@ -180,6 +199,8 @@ class PlanResponse:
             field_dict["model"] = model
         if models is not UNSET:
             field_dict["models"] = models
+        if goal_moved_m is not UNSET:
+            field_dict["goal_moved_m"] = goal_moved_m
         if cost_map_reused_within_m is not UNSET:
             field_dict["cost_map_reused_within_m"] = cost_map_reused_within_m
         if cost_map is not UNSET:
@@ -219,6 +240,8 @@ class PlanResponse:
 
         expanded = d.pop("expanded")
 
+        heuristic_cells = d.pop("heuristic_cells")
+
         timing_ms = d.pop("timing_ms")
 
         cost_map_ms = d.pop("cost_map_ms")
@@ -248,6 +271,15 @@ class PlanResponse:
         model = _parse_model(d.pop("model", UNSET))
 
         models = cast(list[str], d.pop("models", UNSET))
+
+        def _parse_goal_moved_m(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        goal_moved_m = _parse_goal_moved_m(d.pop("goal_moved_m", UNSET))
 
         def _parse_cost_map_reused_within_m(data: object) -> float | None | Unset:
             if data is None:
@@ -303,6 +335,7 @@ class PlanResponse:
             social_cost=social_cost,
             violations=violations,
             expanded=expanded,
+            heuristic_cells=heuristic_cells,
             timing_ms=timing_ms,
             cost_map_ms=cost_map_ms,
             search_ms=search_ms,
@@ -312,6 +345,7 @@ class PlanResponse:
             params=params,
             model=model,
             models=models,
+            goal_moved_m=goal_moved_m,
             cost_map_reused_within_m=cost_map_reused_within_m,
             cost_map=cost_map,
             nav_msgs=nav_msgs,

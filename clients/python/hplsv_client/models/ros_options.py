@@ -27,11 +27,16 @@ class RosOptions:
         turns_in_place (bool | Unset): Keep the lattice's turn-in-place states as poses. Default false: a pose per move
             (each
             carrying its heading), the start pose and the goal pose. Example: False.
+        costmap (bool | Unset): With `include_cost_map`, also the cost map as a nav2_msgs/Costmap (uint8 Nav2 costs).
+            Default false (the nav_msgs/OccupancyGrid alone). Example: False.
+        layer (None | str | Unset): `metadata.layer` of the nav2_msgs/Costmap. Default `hplsv`. Example: hplsv.
     """
 
     frame_id: None | str | Unset = UNSET
     stamp: None | Time | Unset = UNSET
     turns_in_place: bool | Unset = UNSET
+    costmap: bool | Unset = UNSET
+    layer: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.time import Time  # noqa: PLC0415
@@ -52,6 +57,14 @@ class RosOptions:
 
         turns_in_place = self.turns_in_place
 
+        costmap = self.costmap
+
+        layer: None | str | Unset
+        if isinstance(self.layer, Unset):
+            layer = UNSET
+        else:
+            layer = self.layer
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -61,6 +74,10 @@ class RosOptions:
             field_dict["stamp"] = stamp
         if turns_in_place is not UNSET:
             field_dict["turns_in_place"] = turns_in_place
+        if costmap is not UNSET:
+            field_dict["costmap"] = costmap
+        if layer is not UNSET:
+            field_dict["layer"] = layer
 
         return field_dict
 
@@ -98,10 +115,23 @@ class RosOptions:
 
         turns_in_place = d.pop("turns_in_place", UNSET)
 
+        costmap = d.pop("costmap", UNSET)
+
+        def _parse_layer(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        layer = _parse_layer(d.pop("layer", UNSET))
+
         ros_options = cls(
             frame_id=frame_id,
             stamp=stamp,
             turns_in_place=turns_in_place,
+            costmap=costmap,
+            layer=layer,
         )
 
         return ros_options

@@ -10,13 +10,13 @@ T = TypeVar("T", bound="Time")
 
 @_attrs_define
 class Time:
-    """A ROS time (builtin_interfaces/Time).
+    """A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec).
 
     Example:
         {'nanosec': 0, 'sec': 1765670400}
 
     Attributes:
-        sec (int): Seconds since the epoch. Example: 1765670400.
+        sec (int): Seconds since the epoch (negative before it, as ROS allows). Example: 1765670400.
         nanosec (int): Nanoseconds within the second. Example: 0.
     """
 

@@ -11,18 +11,19 @@ if TYPE_CHECKING:
     from ..models.map_meta_data import MapMetaData
 
 
-T = TypeVar("T", bound="CostGrid")
+T = TypeVar("T", bound="OccupancyGrid")
 
 
 @_attrs_define
-class CostGrid:
-    """The social cost as a nav_msgs/OccupancyGrid-shaped object with Nav2 cost values: 0–252 the
-    social cost (0 none, 252 the most), 254 lethal (obstacles and people), 255 unknown.
+class OccupancyGrid:
+    """nav_msgs/OccupancyGrid: the plan's cost map in occupancy values.
 
-        Attributes:
-            header (Header): std_msgs/Header.
-            info (MapMetaData): nav_msgs/MapMetaData.
-            data (list[int]): Row-major from the bottom row, like `map.data`. Example: [0, 126, 254, 255].
+    Attributes:
+        header (Header): std_msgs/Header.
+        info (MapMetaData): nav_msgs/MapMetaData.
+        data (list[int]): int8 −1..=100, row-major from the bottom row like `map.data`: each cell's Nav2 cost
+            through Nav2's Costmap2DPublisher table (0 → 0, 1..=252 → 1 + 97·(c − 1)/251, 253
+            inscribed → 99, 254 lethal → 100, 255 unknown → −1). Example: [0, 49, 99, 100, -1].
     """
 
     header: Header
@@ -61,14 +62,14 @@ class CostGrid:
 
         data = cast(list[int], d.pop("data"))
 
-        cost_grid = cls(
+        occupancy_grid = cls(
             header=header,
             info=info,
             data=data,
         )
 
-        cost_grid.additional_properties = d
-        return cost_grid
+        occupancy_grid.additional_properties = d
+        return occupancy_grid
 
     @property
     def additional_keys(self) -> list[str]:

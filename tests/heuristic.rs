@@ -156,7 +156,8 @@ proptest! {
     ) {
         let obstacle: Vec<bool> = (0..w * h).map(|k| cells[k] && (k % 4) < density as usize).collect();
         let d = squared_distance(w, h, &obstacle);
-        for k in 0..w * h {
+        prop_assert_eq!(d.len(), w * h);
+        for (k, &dk) in d.iter().enumerate() {
             let (i, j) = ((k % w) as i64, (k / w) as i64);
             let best = (0..w * h)
                 .filter(|&o| obstacle[o])
@@ -165,7 +166,7 @@ proptest! {
                     ((oi - i).pow(2) + (oj - j).pow(2)) as f64
                 })
                 .fold(f64::INFINITY, f64::min);
-            prop_assert_eq!(d[k], best, "cell {}", k);
+            prop_assert_eq!(dk, best, "cell {}", k);
         }
     }
 }

@@ -96,7 +96,7 @@ pub struct PlanParams {
     pub goal_tolerance: Option<f64>,
     /// Goal yaw tolerance, radians, with a goal `yaw`: lattice headings (45° apart) within it
     /// of the goal's heading also count as arrived. Default 0 (the goal's heading exactly).
-    #[schema(example = 0.8, minimum = 0.0, maximum = 3.1416)]
+    #[schema(example = 0.8, minimum = 0.0, maximum = 3.15)]
     pub yaw_tolerance: Option<f64>,
     /// The navigation heuristic: `obstacle_aware` (default), the 2-D cost-to-goal around
     /// walls, or `euclidean`, the straight line. Both give paths of equal cost; the straight

@@ -443,7 +443,7 @@ impl PlanService {
         };
         let goal_tolerance =
             nonneg("goal_tolerance", p.goal_tolerance, 10.0)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
-        let yaw_tolerance = nonneg("yaw_tolerance", p.yaw_tolerance, 3.1416)?.unwrap_or(0.0);
+        let yaw_tolerance = nonneg("yaw_tolerance", p.yaw_tolerance, 3.15)?.unwrap_or(0.0);
         let max_expansions = p
             .max_expansions
             .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));

@@ -218,6 +218,15 @@ fn count_moves(r: &PlanResponse, res: f64) -> (usize, usize) {
 
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
+    // any other argument picks maps by name (`-- quick depot`)
+    let picked: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-') && a != "quick")
+        .collect();
+    let maps: Vec<&str> = MAPS
+        .into_iter()
+        .filter(|m| picked.is_empty() || picked.iter().any(|p| m.contains(p.as_str())))
+        .collect();
     let pairs = if quick { 4 } else { 10 };
     let reg = registry();
     let has_model = reg.default_model().is_some();
@@ -227,7 +236,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|");
     let mut yard = Vec::new();
     let mut totals = Row::default();
-    for name in MAPS {
+    for &name in &maps {
         let yaml =
             Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/maps/nav2/{name}.yaml"));
         let map = hplsv::mapio::load(&yaml, 1 << 24).expect("the nav2 maps load");
@@ -314,7 +323,7 @@ fn main() {
     println!();
     println!("| map | pathfinding 2-D A* p50 ms | p95 ms |");
     println!("|---|---|---|");
-    for name in MAPS {
+    for &name in &maps {
         let mut ms = Vec::new();
         for (_, scene) in yard.iter().filter(|(n, _)| *n == name) {
             let svc = PlanService::new(registry_none(), Limits::default());

@@ -12,11 +12,11 @@ use std::cmp::Reverse;
 use crate::grid::Grid;
 use crate::lattice::{DIRS, HEADINGS, Motion, step_cells};
 
-/// A navigation heuristic the search reads per state's cell.
+/// A navigation heuristic the search reads per state.
 pub trait Heuristic {
-    /// A lower bound, in metres of cost, from cell (i, j) to the goal; infinite when the goal
-    /// cannot be reached from there.
-    fn h(&mut self, i: usize, j: usize) -> f64;
+    /// A lower bound, in metres of cost, from state (i, j, heading) to the goal; infinite
+    /// when the goal cannot be reached from there.
+    fn h(&mut self, i: usize, j: usize, heading: usize) -> f64;
 }
 
 /// The straight-line distance between cell centres: the heuristic of a search that knows
@@ -27,12 +27,19 @@ pub struct Euclidean {
     pub resolution: f64,
 }
 
-impl Heuristic for Euclidean {
+impl Euclidean {
     #[inline]
-    fn h(&mut self, i: usize, j: usize) -> f64 {
+    fn at(&self, i: usize, j: usize) -> f64 {
         let di = i as f64 - self.goal.0 as f64;
         let dj = j as f64 - self.goal.1 as f64;
         (di * di + dj * dj).sqrt() * self.resolution
+    }
+}
+
+impl Heuristic for Euclidean {
+    #[inline]
+    fn h(&mut self, i: usize, j: usize, _heading: usize) -> f64 {
+        self.at(i, j)
     }
 }
 
@@ -52,6 +59,8 @@ pub struct DistanceField {
     toward: (usize, usize),
     step: [f64; HEADINGS],
     multiplier: f64,
+    /// The straight line to the goal, the field's floor.
+    straight: Euclidean,
     /// The cost-to-goal of every closed cell (read only where `state` says so).
     g: Vec<f64>,
     state: Vec<u8>,
@@ -72,6 +81,10 @@ impl DistanceField {
             toward,
             step: std::array::from_fn(|h| step_cells(h) * geo.resolution),
             multiplier: motion.cost_travel_multiplier,
+            straight: Euclidean {
+                goal,
+                resolution: geo.resolution,
+            },
             // zeroed pages: a field costs what its search touches, not the map
             g: bytemuck::zeroed_vec(n),
             state: bytemuck::zeroed_vec(n),
@@ -146,27 +159,74 @@ impl DistanceField {
     }
 }
 
-/// A field read as the search's heuristic: max(field, straight line). The field is never below
-/// the straight line in exact arithmetic; the max keeps that true to the last bit, and the max
-/// of two consistent heuristics is consistent.
+/// A field read as the search's heuristic: H = max(field, straight line), plus one turn's cost
+/// where the state's heading cannot start a near-best path.
+///
+/// H alone knows nothing of headings, so on open floor every heading of every cell of the band
+/// of equally short paths ties. The turn term: a state (c, h) gets + turn_cost when neither
+/// its forward nor its reverse move along h is within turn_cost of the best, i.e. when
+/// H(c) + turn_cost ≤ cost(c → c') + H(c') for both moves (c' the cell each leads to). That
+/// keeps it consistent: a turn changes the term by at most turn_cost, which is what a turn
+/// costs; a move that is near-best starts from a state without the term, where H's own
+/// consistency holds; a move that is not near-best pays at least turn_cost more than H
+/// predicted. The goal cell has no term, so the heuristic is 0 there.
 pub struct FieldHeuristic<'a> {
     pub field: &'a mut DistanceField,
     pub grid: &'a Grid,
+    pub motion: Motion,
+}
+
+impl FieldHeuristic<'_> {
+    /// H at a cell: the field, never below the straight line (in exact arithmetic it never
+    /// is; the max keeps that true to the last bit, and the max of two consistent heuristics
+    /// is consistent).
+    #[inline]
+    fn floor(&mut self, i: usize, j: usize) -> f64 {
+        let cell = i + j * self.field.width;
+        self.field
+            .get(self.grid, cell)
+            .max(self.field.straight.at(i, j))
+    }
 }
 
 impl Heuristic for FieldHeuristic<'_> {
     #[inline]
-    fn h(&mut self, i: usize, j: usize) -> f64 {
-        let cell = i + j * self.field.width;
-        let d = self.field.get(self.grid, cell);
-        let g = self.field.goal;
-        let (gi, gj) = (g % self.field.width, g / self.field.width);
-        let e = Euclidean {
-            goal: (gi, gj),
-            resolution: self.field.step[0],
+    fn h(&mut self, i: usize, j: usize, heading: usize) -> f64 {
+        let base = self.floor(i, j);
+        let w = self.field.width;
+        let tc = self.motion.turn_cost;
+        if tc <= 0.0 || !base.is_finite() || i + j * w == self.field.goal {
+            return base;
         }
-        .h(i, j);
-        d.max(e)
+        let (di, dj) = DIRS[heading];
+        for (sign, rev) in [(1isize, false), (-1, true)] {
+            if rev && !self.motion.allow_reverse {
+                continue;
+            }
+            let ni = i.wrapping_add_signed(di as isize * sign);
+            let nj = j.wrapping_add_signed(dj as isize * sign);
+            if ni >= w || nj >= self.field.height {
+                continue;
+            }
+            let n = ni + nj * w;
+            if self.grid.is_blocked(n) {
+                continue;
+            }
+            // the move's cost, with the same arithmetic in the same order as the lattice's
+            let mut cost = self.field.step[heading];
+            if self.motion.cost_travel_multiplier > 0.0 {
+                cost *= self.motion.cell_factor(self.grid.cost(n));
+            }
+            if rev {
+                cost *= self.motion.reverse_penalty;
+            }
+            let hn = self.floor(ni, nj);
+            if base + tc > cost + hn {
+                // this move is near-best: no turn is needed to start well
+                return base;
+            }
+        }
+        base + tc
     }
 }
 

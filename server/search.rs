@@ -133,13 +133,20 @@ pub struct SearchResult {
 
 const NO_PARENT: u32 = u32::MAX;
 
-/// The heap key of an open node, ordered as one integer: f first (non-negative f64 bits order
-/// like the values), then the larger g (nodes deeper along a path first), then the lower state
-/// id, so that ties break the same way on every run.
+/// f's resolution in a heap key: 2⁻³² m (0.2 nm). Values that differ by less are the same f.
+const F_SCALE: f64 = 4_294_967_296.0;
+
+/// The heap key of an open node, ordered as one integer: f first, then the larger g (nodes
+/// deeper along a path first), then the lower state id, so that ties break the same way on
+/// every run. f is rounded to [`F_SCALE`]: with an exact heuristic, many states tie at the
+/// same f, summed in different orders along g and h; unrounded, their last bits would order
+/// them at random and the search would wander over the whole plateau of equally good states
+/// instead of following the deepest. The rounding can cost a path at most 2⁻³² m.
 #[inline]
 fn key(f: f64, g: f64, s: u32) -> Reverse<u128> {
     let tie = u32::MAX - (g as f32).to_bits();
-    Reverse(((f.to_bits() as u128) << 64) | ((tie as u128) << 32) | s as u128)
+    let fq = (f * F_SCALE).round() as u64;
+    Reverse(((fq as u128) << 64) | ((tie as u128) << 32) | s as u128)
 }
 
 /// One lattice state's search record; one cache line holds four. All zero bytes is an unseen
@@ -240,7 +247,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
     let cell_costs = lattice.grid.costs();
     let motion = lattice.motion;
     let multiplier = motion.cost_travel_multiplier;
-    let mut h_n = |i: usize, j: usize| -> f64 { heur.h(i, j) };
+    let mut h_n = |i: usize, j: usize, h: usize| -> f64 { heur.h(i, j, h) };
     let step_len: [f64; HEADINGS] = std::array::from_fn(|h| step_cells(h) * res);
     let deadline = Instant::now() + params.timeout;
     let slots = &mut ctx.slots[..n_states];
@@ -252,7 +259,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         parent: NO_PARENT,
         stamp: seen,
     };
-    let h0 = h_n(start.i, start.j);
+    let h0 = h_n(start.i, start.j, start.h);
     if h0.is_finite() {
         heap.push(key(h0, 0.0, s0 as u32));
     }
@@ -308,11 +315,9 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         slots[sid].stamp = closed;
         expanded += 1;
         let g = slot.g;
-        let f_here = f64::from_bits((k >> 64) as u64);
+        let f_here = ((k >> 64) as u64) as f64 / F_SCALE;
         let (di, dj) = DIRS[h];
         let here = cell * HEADINGS;
-        // the two turns stay in this cell: one heuristic value serves both
-        let h_here = h_n(i, j);
         // a macro rather than a closure, so the hot loop is one function for the optimiser
         macro_rules! relax {
             ($a:expr, $nid:expr, $nav:expr, $hn:expr) => {{
@@ -366,21 +371,16 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
             if a == Action::Backward {
                 nav *= motion.reverse_penalty;
             }
-            let hn = h_n(ni, nj);
+            let hn = h_n(ni, nj, h);
             relax!(a, (ni + nj * width) * HEADINGS + h, nav, hn);
         }
-        relax!(
-            Action::TurnLeft,
-            here + (h + 1) % HEADINGS,
-            turn_cost,
-            h_here
-        );
-        relax!(
-            Action::TurnRight,
-            here + (h + HEADINGS - 1) % HEADINGS,
-            turn_cost,
-            h_here
-        );
+        for (a, nh) in [
+            (Action::TurnLeft, (h + 1) % HEADINGS),
+            (Action::TurnRight, (h + HEADINGS - 1) % HEADINGS),
+        ] {
+            let hn = h_n(i, j, nh);
+            relax!(a, here + nh, turn_cost, hn);
+        }
     }
 
     let mut path = Vec::new();

@@ -92,7 +92,7 @@ proptest! {
             let goal = GoalSpec::at(g.0, g.1, None);
             let plain = astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params);
             let mut field = DistanceField::new(&grid, &motion, g, s);
-            let mut fh = FieldHeuristic { field: &mut field, grid: &grid };
+            let mut fh = FieldHeuristic { field: &mut field, grid: &grid, motion };
             let aware = astar_with(&mut ctx, &lat, start, goal, &mut NoSocial, &mut fh, &params);
             prop_assert_eq!(plain.outcome, aware.outcome);
             if plain.outcome == Outcome::Reached {
@@ -110,13 +110,15 @@ proptest! {
         }
     }
 
-    /// The field is consistent along every lattice move: h(c) ≤ cost(c → c') + h(c').
+    /// The heuristic (the field, the straight line and the turn term) is consistent along every
+    /// lattice move and turn, with every motion setting, h(s) ≤ cost(s → s') + h(s'), and 0 at
+    /// the goal cell.
     #[test]
     fn field_is_consistent(
         w in 6usize..30,
         h in 6usize..30,
         walls in prop::collection::vec((0usize..30, 0usize..30, 2usize..20, any::<bool>()), 0..6),
-        m in 0.0..4.0f64,
+        motion in motions(),
         goal in any::<prop::sample::Index>(),
     ) {
         let fp = Footprint { robot_radius: 0.1, inflation_radius: 0.4, cost_scaling_factor: 3.0 };
@@ -124,18 +126,20 @@ proptest! {
         let free = free_cells(&grid);
         prop_assume!(!free.is_empty());
         let g = *goal.get(&free);
-        let motion = Motion { cost_travel_multiplier: m, ..Motion::plain(0.0) };
         let lat = Lattice::with_motion(&grid, motion);
         let mut field = DistanceField::new(&grid, &motion, g, free[0]);
+        let mut fh = FieldHeuristic { field: &mut field, grid: &grid, motion };
         let mut checked = 0;
+        for hd in 0..HEADINGS {
+            prop_assert_eq!(fh.h(g.0, g.1, hd), 0.0);
+        }
         for &(i, j) in &free {
             for hd in 0..HEADINGS {
                 let s = State { i, j, h: hd };
                 for a in hplsv::lattice::Action::ALL {
                     let Some(t) = lat.step(s, a) else { continue };
-                    let geo = grid.geometry;
-                    let hs = field.get(&grid, geo.index(s.i, s.j));
-                    let ht = field.get(&grid, geo.index(t.i, t.j));
+                    let hs = fh.h(s.i, s.j, s.h);
+                    let ht = fh.h(t.i, t.j, t.h);
                     if hs.is_finite() {
                         prop_assert!(hs <= lat.cost(s, a) + ht + 1e-9, "h({s:?}) = {hs} > {} + {ht}", lat.cost(s, a));
                         checked += 1;
@@ -251,8 +255,9 @@ fn an_unreachable_goal_is_known_without_a_search() {
     let mut fh = FieldHeuristic {
         field: &mut field,
         grid: &grid,
+        motion,
     };
-    assert!(fh.h(s.0, s.1).is_infinite());
+    assert!(fh.h(s.0, s.1, 0).is_infinite());
     let aware = astar_with(
         &mut ctx,
         &lat,
@@ -293,6 +298,7 @@ fn the_field_goes_around_a_wall_without_flooding() {
     let mut fh = FieldHeuristic {
         field: &mut field,
         grid: &grid,
+        motion,
     };
     let aware = astar_with(&mut ctx, &lat, start, goal, &mut NoSocial, &mut fh, &params);
     assert_eq!(plain.outcome, Outcome::Reached);

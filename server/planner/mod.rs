@@ -725,6 +725,7 @@ impl PlanService {
                 let mut fh = FieldHeuristic {
                     field: &mut f,
                     grid: lattice.grid,
+                    motion: lattice.motion,
                 };
                 let r = run(&mut ctx, lattice, start, spec, costs, &mut fh, params);
                 let cells = f.closed - before;

@@ -360,6 +360,10 @@ impl PlanService {
         let fill_in_search = plan_costs.fill_time;
         let search_ms = (t_search.elapsed().saturating_sub(fill_in_search)).as_secs_f64() * 1e3;
         if let Some(e) = plan_costs.take_error() {
+            if matches!(e, ProviderError::Cancelled) {
+                // cancelled while filling: the tiles filled before are good for the next try
+                self.keep_costs(plan_costs, keys, prepared.ms, false);
+            }
             return Err(e.into());
         }
         if result.outcome == Outcome::Cancelled {

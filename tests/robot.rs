@@ -1,0 +1,236 @@
+//! A plan for a robot on Nav2's own maps, through `PlanService`: the footprint keeps every pose
+//! clear of occupied cells, reversing is rare, the goal tolerance finds a goal the robot fits
+//! in, and work outlives a failure (a retried plan reuses the heuristic field and the learned
+//! tiles of the plan that hit its limit or was cancelled).
+
+mod common;
+
+use std::sync::Arc;
+
+use hplsv::cancel::Cancel;
+use hplsv::grid::map_obstacles;
+use hplsv::model::{ModelRegistry, Runtime};
+use hplsv::planner::{Limits, PlanError, PlanRequest, PlanService, PlannerKind};
+use hplsv::scene::{Goal, MapSpec, Pose, Scene};
+
+fn nav2_map(name: &str) -> MapSpec {
+    let yaml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("examples/maps/nav2/{name}.yaml"));
+    hplsv::mapio::load(&yaml, 1 << 24).expect("the nav2 map loads")
+}
+
+fn plain_service() -> PlanService {
+    PlanService::new(
+        Arc::new(ModelRegistry::empty(Runtime::Unavailable(
+            "not needed".into(),
+        ))),
+        Limits::default(),
+    )
+}
+
+fn shipped_service() -> Option<PlanService> {
+    let rt = common::ort();
+    if !rt.is_ready() {
+        return None;
+    }
+    let reg = ModelRegistry::open(concat!(env!("CARGO_MANIFEST_DIR"), "/models"), rt);
+    Some(PlanService::new(Arc::new(reg), Limits::default()))
+}
+
+fn tb3(start: (f64, f64, f64), goal: (f64, f64)) -> Scene {
+    Scene {
+        map: nav2_map("tb3_sandbox"),
+        start: Pose {
+            x: start.0,
+            y: start.1,
+            yaw: start.2,
+        },
+        goal: Goal {
+            x: goal.0,
+            y: goal.1,
+            yaw: None,
+        },
+        people: Vec::new(),
+        allow_unknown: false,
+    }
+}
+
+/// Poses of a path whose cell centre is within `r` of an occupied cell's centre, by brute force.
+fn poses_too_close(req: &PlanRequest, path: &[Pose], r: f64) -> usize {
+    let m = &req.scene.map;
+    let obstacles = map_obstacles(req.view());
+    let (w, h) = (m.width as usize, m.height as usize);
+    let centre = |k: usize| {
+        (
+            m.origin.x + ((k % w) as f64 + 0.5) * m.resolution,
+            m.origin.y + ((k / w) as f64 + 0.5) * m.resolution,
+        )
+    };
+    let occupied: Vec<(f64, f64)> = (0..w * h).filter(|&k| obstacles[k]).map(centre).collect();
+    assert!(!occupied.is_empty());
+    path.iter()
+        .filter(|p| occupied.iter().any(|&(x, y)| (x - p.x).hypot(y - p.y) <= r))
+        .count()
+}
+
+/// On tb3_sandbox, the default robot keeps every pose more than its radius from every occupied
+/// cell, while the point robot (the former behaviour) passes closer; reversing is rare.
+#[test]
+fn the_robot_keeps_clear_of_walls_and_drives_forward() {
+    let svc = plain_service();
+    let scene = tb3((-2.0, -0.5, std::f64::consts::PI), (1.5, 0.5));
+    let mut robot = PlanRequest::from_scene(scene.clone(), PlannerKind::Astar);
+    let r = svc.plan(&robot).expect("plans");
+    assert!(r.found, "{:?}", r.reason);
+    assert_eq!(r.params.robot_radius, 0.22);
+    assert_eq!(poses_too_close(&robot, &r.path, 0.22), 0);
+    // the start faces away from the goal: a point robot reverses, the robot turns round
+    let moves = r
+        .path
+        .windows(2)
+        .filter(|w| (w[0].x, w[0].y) != (w[1].x, w[1].y))
+        .count();
+    let reverse = r
+        .path
+        .windows(2)
+        .filter(|w| {
+            let (dx, dy) = (w[1].x - w[0].x, w[1].y - w[0].y);
+            dx * w[0].yaw.cos() + dy * w[0].yaw.sin() < -1e-9
+        })
+        .count();
+    assert!(moves > 20);
+    assert!(reverse * 20 <= moves, "{reverse} reverse of {moves}");
+    robot.params = hplsv::planner::PlanParams::point_robot();
+    let p = svc.plan(&robot).unwrap();
+    assert!(p.found);
+    assert!(
+        poses_too_close(&robot, &p.path, 0.22) > 0,
+        "the point robot hugs the walls (the footprint is what keeps the robot clear)"
+    );
+    let point_reverse = p
+        .path
+        .windows(2)
+        .filter(|w| {
+            let (dx, dy) = (w[1].x - w[0].x, w[1].y - w[0].y);
+            dx * w[0].yaw.cos() + dy * w[0].yaw.sin() < -1e-9
+        })
+        .count();
+    assert!(point_reverse > reverse, "{point_reverse} vs {reverse}");
+}
+
+/// A goal next to a wall, where the robot does not fit: a 422 without tolerance, the nearest
+/// cell it fits in within the tolerance, reported by `goal_moved_m`.
+#[test]
+fn the_goal_tolerance_finds_a_cell_the_robot_fits_in() {
+    let svc = plain_service();
+    let map = nav2_map("tb3_sandbox");
+    // a free cell within 0.1 m of an occupied one: lethal for the 0.22 m robot
+    let obstacles = {
+        let s = tb3((0.0, 0.0, 0.0), (0.0, 0.0));
+        map_obstacles(s.view())
+    };
+    let (w, h) = (map.width as usize, map.height as usize);
+    let goal = (0..w * h)
+        .find(|&k| {
+            let (i, j) = (k % w, k / w);
+            map.data.as_ref().unwrap()[k] == 0
+                && i > 1
+                && j > 1
+                && i + 2 < w
+                && j + 2 < h
+                && obstacles[k - 1]
+                && !obstacles[k + 1]
+                && !obstacles[k + 2]
+        })
+        .expect("a free cell beside a wall");
+    let gx = map.origin.x + ((goal % w) as f64 + 0.5) * map.resolution;
+    let gy = map.origin.y + ((goal / w) as f64 + 0.5) * map.resolution;
+    let mut req = PlanRequest::from_scene(tb3((-2.0, -0.5, 0.0), (gx, gy)), PlannerKind::Astar);
+    req.params.goal_tolerance = Some(0.0);
+    match svc.plan(&req) {
+        Err(PlanError::Scene(e)) => assert_eq!(e.field, "goal"),
+        other => panic!("a goal the robot cannot stand on is a 422: {other:?}"),
+    }
+    req.params.goal_tolerance = Some(0.5);
+    let r = svc.plan(&req).expect("plans within the tolerance");
+    assert!(r.found);
+    let moved = r.goal_moved_m.expect("the goal moved");
+    assert!(moved > 0.0 && moved <= 0.5, "{moved}");
+    let end = r.path.last().unwrap();
+    assert!(((end.x - gx).hypot(end.y - gy) - moved).abs() < 1e-9);
+    assert_eq!(poses_too_close(&req, &r.path, 0.22), 0);
+}
+
+/// The heuristic field is the map's and goal's: the same plan again adds no cell to it, a plan
+/// from elsewhere to the same goal adds fewer than the first did.
+#[test]
+fn a_repeated_plan_reuses_the_heuristic_field() {
+    let svc = plain_service();
+    let req = PlanRequest::from_scene(tb3((-2.0, -0.5, 0.0), (1.5, 0.5)), PlannerKind::Astar);
+    let first = svc.plan(&req).unwrap();
+    assert!(first.found && first.heuristic_cells > 0);
+    let again = svc.plan(&req).unwrap();
+    assert_eq!(again.heuristic_cells, 0);
+    assert_eq!(
+        (again.path.clone(), again.expanded),
+        (first.path, first.expanded)
+    );
+    let mut near = req.clone();
+    near.scene.start.x += 0.3;
+    let n = svc.plan(&near).unwrap();
+    assert!(n.found);
+    assert!(
+        n.heuristic_cells < first.heuristic_cells,
+        "{} vs {}",
+        n.heuristic_cells,
+        first.heuristic_cells
+    );
+}
+
+/// A learned plan that hits its expansion limit keeps the tiles it filled: the retry evaluates
+/// fewer rows than a cold plan does, and plans the same path. (A plan cancelled mid-way keeps
+/// them by the same code, `keep_costs`; when exactly a cancel lands is not something a test can
+/// fix without timing, so only a cancel before the start is tested here.)
+#[test]
+fn a_retry_after_a_limit_or_a_cancel_is_not_cold() {
+    let Some(svc) = shipped_service() else {
+        eprintln!("skipped: no ONNX Runtime");
+        return;
+    };
+    let mut scene = tb3((-2.0, -0.5, 0.0), (1.5, 0.5));
+    scene.people = (1..=3)
+        .map(|k| hplsv::scene::Person::at(1.5, 0.5 + 0.8 * k as f64, std::f64::consts::FRAC_PI_2))
+        .collect();
+    let mut req = PlanRequest::from_scene(scene, PlannerKind::Hplsv);
+    // the cold cost, on a service of its own
+    let cold = shipped_service().unwrap().plan(&req).unwrap();
+    assert!(cold.found && cold.rows_evaluated > 0);
+    // a plan that runs out of expansions: what it filled is kept
+    req.params.max_expansions = Some(2_000);
+    let limited = svc.plan(&req).unwrap();
+    assert!(!limited.found);
+    assert!(limited.rows_evaluated > 0);
+    req.params.max_expansions = None;
+    let retry = svc.plan(&req).unwrap();
+    assert!(retry.found);
+    assert!(
+        retry.rows_evaluated < cold.rows_evaluated,
+        "{} vs cold {}",
+        retry.rows_evaluated,
+        cold.rows_evaluated
+    );
+    assert_eq!(retry.path, cold.path);
+    // a plan whose caller has gone before it starts fills nothing and keeps nothing wrong
+    let svc2 = shipped_service().unwrap();
+    let gone = Cancel::new();
+    gone.cancel();
+    assert!(matches!(
+        svc2.plan_with(&req, &gone),
+        Err(PlanError::Cancelled)
+    ));
+    let after = svc2.plan(&req).unwrap();
+    assert_eq!(
+        (after.path, after.rows_evaluated),
+        (cold.path, cold.rows_evaluated)
+    );
+}

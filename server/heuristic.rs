@@ -61,6 +61,9 @@ pub struct DistanceField {
     multiplier: f64,
     /// The straight line to the goal, the field's floor.
     straight: Euclidean,
+    /// A lower bound of the weighted social cost of entering each cell (w·c_s), for planners
+    /// whose social cost is known per cell; empty when there is none.
+    social: Vec<f32>,
     /// The cost-to-goal of every closed cell (read only where `state` says so).
     g: Vec<f64>,
     state: Vec<u8>,
@@ -72,6 +75,19 @@ pub struct DistanceField {
 impl DistanceField {
     /// An empty field for `goal` on `grid`, heading for `toward` first.
     pub fn new(grid: &Grid, motion: &Motion, goal: (usize, usize), toward: (usize, usize)) -> Self {
+        DistanceField::with_social(grid, motion, goal, toward, &[])
+    }
+
+    /// A field that also charges `social` (cell index, lower bound of w·c_s of entering it),
+    /// so that a search with that social cost is told of it (the oracle's zones, proxemic's
+    /// Gaussians). `social` must not exceed what any move into the cell costs.
+    pub fn with_social(
+        grid: &Grid,
+        motion: &Motion,
+        goal: (usize, usize),
+        toward: (usize, usize),
+        social: &[(usize, f32)],
+    ) -> Self {
         let geo = grid.geometry;
         let n = geo.cells();
         let mut f = DistanceField {
@@ -84,6 +100,15 @@ impl DistanceField {
             straight: Euclidean {
                 goal,
                 resolution: geo.resolution,
+            },
+            social: if social.is_empty() {
+                Vec::new()
+            } else {
+                let mut v = vec![0.0f32; n];
+                for &(k, c) in social {
+                    v[k] = c;
+                }
+                v
             },
             // zeroed pages: a field costs what its search touches, not the map
             g: bytemuck::zeroed_vec(n),
@@ -102,7 +127,10 @@ impl DistanceField {
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.g.capacity() * 8 + self.state.capacity() + self.heap.capacity() * 16
+        self.g.capacity() * 8
+            + self.state.capacity()
+            + self.heap.capacity() * 16
+            + self.social.capacity() * 4
     }
 
     #[inline]
@@ -110,6 +138,12 @@ impl DistanceField {
         let di = i as f64 - self.toward.0 as f64;
         let dj = j as f64 - self.toward.1 as f64;
         (g + (di * di + dj * dj).sqrt() * self.step[0]).to_bits()
+    }
+
+    /// The social lower bound of entering `cell`.
+    #[inline]
+    fn social_at(&self, cell: usize) -> f64 {
+        self.social.get(cell).map_or(0.0, |&c| c as f64)
     }
 
     /// The cost-to-goal of `cell`, resuming the backward search until it is closed; infinite
@@ -132,6 +166,7 @@ impl DistanceField {
             let gu = self.g[u];
             // a move from a neighbour into u costs its length × u's inflation factor
             let factor = 1.0 + self.multiplier * costs[u] as f64 / crate::lattice::MAX_NON_LETHAL;
+            let social = self.social_at(u);
             let (ui, uj) = (u % w, u / w);
             for (d, &(di, dj)) in DIRS.iter().enumerate() {
                 let vi = ui.wrapping_add_signed(di as isize);
@@ -143,7 +178,7 @@ impl DistanceField {
                 if blocked[v] || self.state[v] == CLOSED {
                     continue;
                 }
-                let gv = gu + self.step[d] * factor;
+                let gv = gu + self.step[d] * factor + social;
                 if self.state[v] == UNSEEN || gv < self.g[v] {
                     self.state[v] = OPEN;
                     self.g[v] = gv;
@@ -220,6 +255,8 @@ impl Heuristic for FieldHeuristic<'_> {
             if rev {
                 cost *= self.motion.reverse_penalty;
             }
+            // and at least the social cost the field charges for entering the cell
+            cost += self.field.social_at(n);
             let hn = self.floor(ni, nj);
             if base + tc > cost + hn {
                 // this move is near-best: no turn is needed to start well

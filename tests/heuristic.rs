@@ -110,6 +110,63 @@ proptest! {
         }
     }
 
+    /// With a social cost known per cell (as the oracle's and proxemic's are), the field that
+    /// charges w × its least entering cost still finds paths of the straight-line search's cost
+    /// and expands no more.
+    #[test]
+    fn a_field_with_the_social_floor_is_optimal_too(
+        w in 8usize..30,
+        h in 8usize..30,
+        walls in prop::collection::vec((0usize..30, 0usize..30, 2usize..20, any::<bool>()), 0..5),
+        motion in motions(),
+        zone in prop::collection::vec((0usize..30, 0usize..30, 0.05f32..1.0), 1..200),
+        weight in prop_oneof![0.001..0.2f64, 0.2..200.0f64],
+        picks in prop::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), 0usize..HEADINGS), 1..3),
+    ) {
+        let fp = Footprint { robot_radius: 0.0, inflation_radius: 0.3, cost_scaling_factor: 3.0 };
+        let grid = walled(w, h, 0.1, &walls, &fp);
+        let free = free_cells(&grid);
+        prop_assume!(free.len() >= 2);
+        let geo = grid.geometry;
+        let mut cell_cost = vec![0.0f32; w * h];
+        for (i, j, c) in zone {
+            if i < w && j < h {
+                cell_cost[i + j * w] = c;
+            }
+        }
+        let region = hplsv::social::CellRect { i0: 0, j0: 0, w, h };
+        let table = hplsv::social::SocialCostMap::from_cell_costs(&geo, region, |i, j| cell_cost[i + j * w]);
+        let floor: Vec<(usize, f32)> = table
+            .min_entering_costs(&geo)
+            .into_iter()
+            .map(|(k, c)| (k, c * weight as f32 * (1.0 - 1e-6)))
+            .collect();
+        prop_assert!(!floor.is_empty() || cell_cost.iter().all(|&c| c == 0.0));
+        let lat = Lattice::with_motion(&grid, motion);
+        let params = SearchParams { w: weight, ..SearchParams::default() };
+        let mut ctx = SearchContext::new();
+        for (a, b, hd) in picks {
+            let s = *a.get(&free);
+            let g = *b.get(&free);
+            let start = State { i: s.0, j: s.1, h: hd };
+            let goal = GoalSpec::at(g.0, g.1, None);
+            let mut social = table.clone();
+            let plain = astar(&mut ctx, &lat, start, goal, &mut social, &params);
+            let mut field = DistanceField::with_social(&grid, &motion, g, s, &floor);
+            let mut fh = FieldHeuristic { field: &mut field, grid: &grid, motion };
+            let aware = astar_with(&mut ctx, &lat, start, goal, &mut social, &mut fh, &params);
+            prop_assert_eq!(plain.outcome, aware.outcome);
+            if plain.outcome == Outcome::Reached {
+                prop_assert!((plain.cost - aware.cost).abs() <= 1e-6 * plain.cost.max(1.0),
+                    "costs differ: {} vs {}", plain.cost, aware.cost);
+            }
+            if motion.turn_cost > 0.0 {
+                prop_assert!(aware.expanded <= plain.expanded,
+                    "field search expanded {} > straight line's {}", aware.expanded, plain.expanded);
+            }
+        }
+    }
+
     /// The heuristic (the field, the straight line and the turn term) is consistent along every
     /// lattice move and turn, with every motion setting, h(s) ≤ cost(s → s') + h(s'), and 0 at
     /// the goal cell.

@@ -326,6 +326,7 @@ impl PlanService {
         let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, cancel)?;
         let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
             prepared.parts.into_iter().unzip();
+        let social_floor = social_floor(&parts, &chosen, &scene.geo);
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
@@ -339,6 +340,7 @@ impl PlanService {
                 scene.goal_cell,
                 scene.start_cell,
                 checked.goal_tolerance,
+                &social_floor,
             )
             .ok_or_else(|| {
                 SceneError::new(
@@ -754,6 +756,38 @@ impl PlanService {
         }
         (result, cells)
     }
+}
+
+/// What the heuristic field may charge for the social cost of entering each cell: for a
+/// planner with no social heuristic of its own (the oracle, proxemic) whose tables are whole,
+/// w × the least c_s of any move into the cell, the higher over the parts (the search adds
+/// their max per move). Empty for hplsv, whose h_s already speaks for the social cost and whose
+/// tables are filled as the search goes.
+fn social_floor(
+    parts: &[LazyCosts],
+    chosen: &Chosen,
+    geo: &crate::grid::Geometry,
+) -> Vec<(usize, f32)> {
+    if chosen.k_thresh.is_some()
+        || chosen.w <= 0.0
+        || parts.is_empty()
+        || !parts.iter().all(|p| p.is_complete())
+    {
+        return Vec::new();
+    }
+    let mut by_cell = std::collections::BTreeMap::<usize, f32>::new();
+    for p in parts {
+        for (k, c) in p.map().min_entering_costs(geo) {
+            let e = by_cell.entry(k).or_insert(0.0);
+            *e = e.max(c);
+        }
+    }
+    // rounded down, so that f32 arithmetic never lifts the bound above what the search pays
+    let w = chosen.w as f32;
+    by_cell
+        .into_iter()
+        .map(|(k, c)| (k, (c * w) * (1.0 - 1e-6)))
+        .collect()
 }
 
 /// One search with heuristic `h`: plain A* when no social cost is added.

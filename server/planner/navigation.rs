@@ -123,18 +123,25 @@ impl NavCache {
         motion: &Motion,
         goal: (usize, usize),
         start: (usize, usize),
+        social: &[(usize, f32)],
     ) -> SharedField {
         let mut h = hasher();
         h.write_u64(digest);
         h.write_usize(goal.0);
         h.write_usize(goal.1);
         h.write_u64(motion.cost_travel_multiplier.to_bits());
+        for &(k, c) in social {
+            h.write_usize(k);
+            h.write_u32(c.to_bits());
+        }
         let key = h.finish();
         let mut fields = self.fields.lock().unwrap_or_else(|p| p.into_inner());
         if let Some(f) = fields.get(&key) {
             return f.clone();
         }
-        let f = Arc::new(Mutex::new(DistanceField::new(grid, motion, goal, start)));
+        let f = Arc::new(Mutex::new(DistanceField::with_social(
+            grid, motion, goal, start, social,
+        )));
         fields.put(key, f.clone());
         // bound the bytes the fields hold (they grow as they are searched; checked on insertion)
         let mut total: usize = fields
@@ -153,7 +160,9 @@ impl NavCache {
     /// Where the search should end: the goal cell when the robot fits there and can reach it
     /// from `start`; otherwise the free cell nearest the requested goal point within
     /// `tolerance_m` that the start's component holds (as Nav2's planners' `tolerance`). `None`
-    /// when the goal cell is blocked and no cell within the tolerance will do.
+    /// when the goal cell is blocked and no cell within the tolerance will do. `social` is the
+    /// field's lower bound of the weighted social cost of entering cells (see
+    /// `DistanceField::with_social`).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn choose_goal(
         &self,
@@ -164,11 +173,12 @@ impl NavCache {
         goal_cell: (usize, usize),
         start: (usize, usize),
         tolerance_m: f64,
+        social: &[(usize, f32)],
     ) -> Option<GoalChoice> {
         let geo = grid.geometry;
         let digest = use_field.then(|| grid.digest());
         let field_for =
-            |cell: (usize, usize)| digest.map(|d| self.field(grid, d, motion, cell, start));
+            |cell: (usize, usize)| digest.map(|d| self.field(grid, d, motion, cell, start, social));
         let start_idx = geo.index(start.0, start.1);
         let goal_free = !grid.is_blocked(geo.index(goal_cell.0, goal_cell.1));
         if goal_free {

@@ -180,6 +180,38 @@ impl SocialCostMap {
 }
 
 impl SocialCostMap {
+    /// A lower bound of the social cost of every move into each cell of the region: the least
+    /// c_s over the forward and backward moves that enter it (moves from outside the region
+    /// cost 0). Sparse: (cell index, cost) for the cells where it is above 0. A heuristic may
+    /// charge it on entering the cell and stay consistent.
+    pub fn min_entering_costs(&self, geo: &Geometry) -> Vec<(usize, f32)> {
+        let mut out = Vec::new();
+        for (i, j) in self.region.iter() {
+            let mut least = f32::INFINITY;
+            'moves: for h in 0..HEADINGS {
+                for a in [Action::Forward, Action::Backward] {
+                    // the state that reaches (i, j) with action a in heading h
+                    let back = if a == Action::Forward {
+                        Action::Backward
+                    } else {
+                        Action::Forward
+                    };
+                    let Some(p) = apply(State { i, j, h }, back, geo.width, geo.height) else {
+                        continue;
+                    };
+                    least = least.min(self.at(p.i, p.j, h, a.index()));
+                    if least <= 0.0 {
+                        break 'moves;
+                    }
+                }
+            }
+            if least > 0.0 && least.is_finite() {
+                out.push((geo.index(i, j), least));
+            }
+        }
+        out
+    }
+
     /// c_s of taking action `a` in state (i, j, h); zero outside the region.
     #[inline]
     pub fn at(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {

@@ -127,12 +127,7 @@ fn cases(map: &hplsv::scene::MapSpec, pairs: usize) -> Vec<Case> {
         allow_unknown: false,
     };
     // the robot's grid without people (the default footprint): where a start or goal may be
-    let geo = hplsv::grid::Geometry {
-        width: map.width as usize,
-        height: map.height as usize,
-        resolution: map.resolution,
-        origin: nalgebra::Vector2::new(map.origin.x, map.origin.y),
-    };
+    let geo = hplsv::grid::Geometry::of(map);
     let layer = hplsv::costmap::StaticLayer::build(
         &geo,
         &map_obstacles(scene.view()),

@@ -174,10 +174,6 @@ impl StaticLayer {
         };
         StaticLayer { cost }
     }
-
-    pub fn bytes(&self) -> usize {
-        self.cost.len()
-    }
 }
 
 /// Marks a person, a disk of `person_radius` at `(x, y)`, on `cost`: lethal within

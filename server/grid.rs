@@ -41,6 +41,16 @@ pub struct Geometry {
 }
 
 impl Geometry {
+    /// A map's geometry.
+    pub fn of(m: &crate::scene::MapSpec) -> Geometry {
+        Geometry {
+            width: m.width as usize,
+            height: m.height as usize,
+            resolution: m.resolution,
+            origin: Vec2::new(m.origin.x, m.origin.y),
+        }
+    }
+
     pub fn cells(&self) -> usize {
         self.width * self.height
     }
@@ -171,12 +181,7 @@ impl Grid {
     /// radius of a wall): the planner then looks for a goal within its tolerance.
     pub fn build_with(scene: SceneRef<'_>, spec: &GridSpec<'_>) -> Result<Grid, SceneError> {
         let m = scene.map;
-        let geometry = Geometry {
-            width: m.width as usize,
-            height: m.height as usize,
-            resolution: m.resolution,
-            origin: Vec2::new(m.origin.x, m.origin.y),
-        };
+        let geometry = Geometry::of(m);
         let goal = geometry
             .cell_at(scene.goal.x, scene.goal.y)
             .ok_or_else(|| SceneError::new("goal", "is off the map"))?;

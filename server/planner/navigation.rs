@@ -91,12 +91,7 @@ impl NavCache {
         let layer = match cached {
             Some(l) => l,
             None => {
-                let geo = crate::grid::Geometry {
-                    width: m.width as usize,
-                    height: m.height as usize,
-                    resolution: m.resolution,
-                    origin: crate::grid::Vec2::new(m.origin.x, m.origin.y),
-                };
+                let geo = crate::grid::Geometry::of(m);
                 let l = Arc::new(StaticLayer::build(&geo, &map_obstacles(scene), &footprint));
                 self.layers
                     .lock()

@@ -573,7 +573,7 @@ async function loadStoredMaps() {
     const sel = $('stored-map');
     sel.replaceChildren(
       new Option(maps.length ? 'choose a stored map…' : '(none stored)', ''),
-      ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.resolution} m)`, m.name)),
+      ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.meta.resolution} m)`, m.name)),
     );
   } catch (e) {
     // a server without a map store: the picker says so, nothing else is wrong

@@ -325,6 +325,8 @@ test('a stored ROS map is picked from the list and planned on for the robot', as
   assert.ok(put.status === 201 || put.status === 200, `stored: ${put.status}`);
   await page.focus('#stored-map');
   await page.waitForFunction(() => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === 'tb3'));
+  const label = await page.locator('#stored-map option[value=tb3]').textContent();
+  assert.equal(label, 'tb3 (384×384, 0.05 m)', 'the picker says the map’s size and resolution');
   await page.selectOption('#stored-map', 'tb3');
   await page.waitForFunction(() => window.hplsv.store.scene.map.width === 384);
   assert.equal(await page.inputValue('#robot'), 'robot', 'a real map plans for the robot');

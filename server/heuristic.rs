@@ -43,6 +43,8 @@ impl Heuristic for Euclidean {
     }
 }
 
+/// The sign bit, which marks a closed cell's cost in `DistanceField::done`.
+const CLOSED_BIT: u64 = 1 << 63;
 const UNSEEN: u8 = 0;
 const OPEN: u8 = 1;
 const CLOSED: u8 = 2;
@@ -64,9 +66,13 @@ pub struct DistanceField {
     /// A lower bound of the weighted social cost of entering each cell (w·c_s), for planners
     /// whose social cost is known per cell; empty when there is none.
     social: Vec<f32>,
-    /// The cost-to-goal of every closed cell (read only where `state` says so).
+    /// The best cost-to-goal found so far of every open or closed cell (read only where
+    /// `state` says so).
     g: Vec<f64>,
     state: Vec<u8>,
+    /// The cost-to-goal of every closed cell as its f64 bits with the sign bit set (costs are
+    /// never negative), 0 for a cell not closed yet: what the search reads, one load per query.
+    done: Vec<u64>,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
     /// Cells closed so far: what the field has cost.
     pub closed: u64,
@@ -113,6 +119,7 @@ impl DistanceField {
             // zeroed pages: a field costs what its search touches, not the map
             g: bytemuck::zeroed_vec(n),
             state: bytemuck::zeroed_vec(n),
+            done: bytemuck::zeroed_vec(n),
             heap: BinaryHeap::new(),
             closed: 0,
         };
@@ -129,6 +136,7 @@ impl DistanceField {
     pub fn bytes(&self) -> usize {
         self.g.capacity() * 8
             + self.state.capacity()
+            + self.done.capacity() * 8
             + self.heap.capacity() * 16
             + self.social.capacity() * 4
     }
@@ -148,11 +156,19 @@ impl DistanceField {
 
     /// The cost-to-goal of `cell`, resuming the backward search until it is closed; infinite
     /// when the goal's component does not hold it.
+    #[inline]
     pub fn get(&mut self, grid: &Grid, cell: usize) -> f64 {
-        debug_assert_eq!(grid.geometry.cells(), self.state.len());
-        if self.state[cell] == CLOSED {
-            return self.g[cell];
+        let b = self.done[cell];
+        if b != 0 {
+            return f64::from_bits(b & !CLOSED_BIT);
         }
+        self.resume(grid, cell)
+    }
+
+    /// The backward search, resumed until `cell` is closed or nothing is left open.
+    #[inline(never)]
+    fn resume(&mut self, grid: &Grid, cell: usize) -> f64 {
+        debug_assert_eq!(grid.geometry.cells(), self.state.len());
         let blocked = grid.blocked();
         let costs = grid.costs();
         let (w, hgt) = (self.width, self.height);
@@ -164,6 +180,7 @@ impl DistanceField {
             self.state[u] = CLOSED;
             self.closed += 1;
             let gu = self.g[u];
+            self.done[u] = gu.to_bits() | CLOSED_BIT;
             // a move from a neighbour into u costs its length × u's inflation factor
             let factor = 1.0 + self.multiplier * costs[u] as f64 / crate::lattice::MAX_NON_LETHAL;
             let social = self.social_at(u);

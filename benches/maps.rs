@@ -5,7 +5,8 @@
 //! and warm (the same request again), beside the straight-line heuristic on the same lattice
 //! and the `pathfinding` crate's 2-D A* on the same inflated grid. It also checks what the
 //! targets say of the paths: no pose within the robot's radius of an occupied cell, and the
-//! share of reverse moves. `-- quick` plans 4 pairs per map instead of 10.
+//! share of reverse moves. `-- quick` plans 4 pairs per map instead of 10; a map's name picks maps and
+//! `planner=<label>` planners.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -185,6 +186,7 @@ fn registry_none() -> Arc<ModelRegistry> {
 #[derive(Default)]
 struct Row {
     ms: Vec<f64>,
+    new_goal_ms: Vec<f64>,
     warm_ms: Vec<f64>,
     expanded: Vec<f64>,
     per_m: Vec<f64>,
@@ -216,8 +218,11 @@ fn main() {
     // any other argument picks maps by name (`-- quick depot`)
     let picked: Vec<String> = std::env::args()
         .skip(1)
-        .filter(|a| !a.starts_with('-') && a != "quick")
+        .filter(|a| !a.starts_with('-') && a != "quick" && !a.starts_with("planner="))
         .collect();
+    // `planner=<label>` keeps only the planners whose label contains it (`planner=astar`)
+    let only: Option<String> =
+        std::env::args().find_map(|a| a.strip_prefix("planner=").map(String::from));
     let maps: Vec<&str> = MAPS
         .into_iter()
         .filter(|m| picked.is_empty() || picked.iter().any(|p| m.contains(p.as_str())))
@@ -226,9 +231,9 @@ fn main() {
     let reg = registry();
     let has_model = reg.default_model().is_some();
     println!(
-        "| map | people | planner | found | cold p50 ms | cold p95 ms | warm p50 ms | p50 expansions | p95 expansions | expansions per m |"
+        "| map | people | planner | found | cold p50 ms | cold p95 ms | new goal p50 ms | new goal p95 ms | warm p50 ms | p50 expansions | p95 expansions | expansions per m |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut yard = Vec::new();
     let mut totals = Row::default();
     for &name in &maps {
@@ -266,8 +271,16 @@ fn main() {
                     HeuristicKind::ObstacleAware,
                 ));
             }
+            planners.retain(|(l, _, _)| only.as_ref().is_none_or(|o| l.contains(o.as_str())));
             for (label, planner, heuristic) in planners {
                 let mut row = Row::default();
+                // "new goal": one service for the map whose static layer is already built (as
+                // on a stored map), each pair a goal it has not seen (a cold heuristic field)
+                let stored = PlanService::new(reg.clone(), Limits::default());
+                let first = cases.iter().find(|c| c.people == kind).expect("a case");
+                stored
+                    .robot_grid(&PlanRequest::from_scene(first.scene.clone(), planner))
+                    .expect("the map's grid");
                 for case in cases.iter().filter(|c| c.people == kind) {
                     let mut req = PlanRequest::from_scene(case.scene.clone(), planner);
                     req.params.heuristic = Some(heuristic);
@@ -279,6 +292,9 @@ fn main() {
                     let t = Instant::now();
                     let _ = svc.plan(&req).expect("valid");
                     row.warm_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                    let t = Instant::now();
+                    let _ = stored.plan(&req).expect("valid");
+                    row.new_goal_ms.push(t.elapsed().as_secs_f64() * 1e3);
                     row.n += 1;
                     row.expanded.push(r.expanded as f64);
                     if r.found {
@@ -299,12 +315,14 @@ fn main() {
                     totals.too_close += row.too_close;
                 }
                 println!(
-                    "| {name} | {} | {label} | {}/{} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
+                    "| {name} | {} | {label} | {}/{} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
                     kind.name(),
                     row.found,
                     row.n,
                     pct(&row.ms, 0.5),
                     pct(&row.ms, 0.95),
+                    pct(&row.new_goal_ms, 0.5),
+                    pct(&row.new_goal_ms, 0.95),
                     pct(&row.warm_ms, 0.5),
                     pct(&row.expanded, 0.5),
                     pct(&row.expanded, 0.95),

@@ -185,6 +185,10 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
+/// People moving faster than this (m/s) are walking: they neither queue nor stand in a group,
+/// and their own frame follows their velocity.
+pub const WALKING_MIN_SPEED: f64 = 0.2;
+
 impl Person {
     /// A person standing at (x, y) facing `yaw`.
     pub fn at(x: f64, y: f64, yaw: f64) -> Person {
@@ -208,6 +212,12 @@ impl Person {
 
     pub fn speed(&self) -> f64 {
         self.vx.hypot(self.vy)
+    }
+
+    /// Whether the person is walking (faster than [`WALKING_MIN_SPEED`]) rather than standing:
+    /// the one definition the features and every norm read.
+    pub fn is_walking(&self) -> bool {
+        self.speed() > WALKING_MIN_SPEED
     }
 }
 

@@ -234,7 +234,7 @@ fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
     };
     let v5 = |sp: &ScenarioParams| {
         let zone = Queue::new(goal, &people, geo.resolution, sp);
-        let mut out = vec![0.0f32; hplsv::scenario::queue::LAYOUT.dim];
+        let mut out = vec![0.0f32; hplsv::features::queue_zone::LAYOUT.dim];
         zone.zone_features(Vec2::new(1.0, 0.5), 0.0, 0.2, &mut out);
         out
     };

@@ -134,7 +134,7 @@ proptest! {
                 cell_cost[i + j * w] = c;
             }
         }
-        let region = hplsv::social::CellRect { i0: 0, j0: 0, w, h };
+        let region = hplsv::grid::CellRect { i0: 0, j0: 0, w, h };
         let table = hplsv::social::SocialCostMap::from_cell_costs(&geo, region, |i, j| cell_cost[i + j * w]);
         let floor: Vec<(usize, f32)> = table
             .min_entering_costs(&geo)

@@ -5,12 +5,13 @@ mod common;
 use std::sync::Arc;
 
 use common::{HALF_PI, demo_scene};
+use hplsv::features::queue_zone;
 use hplsv::grid::{Geometry, Vec2};
 use hplsv::model::{ModelRegistry, Runtime};
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
-use hplsv::scenario::SocialScene;
+use hplsv::scenario::Zone;
 use hplsv::scenario::queue::QueueParams as ScenarioParams;
-use hplsv::scenario::queue::{self, Queue, QueueZone, queue_chain};
+use hplsv::scenario::queue::{Queue, QueueZone, queue_chain};
 use hplsv::scene::Person;
 
 fn service() -> PlanService {
@@ -192,7 +193,7 @@ fn features_are_ego_centric() {
     ];
     let goal = Vec2::new(2.0, 0.0);
     let q = Queue::new(goal, &people, 0.5, &ScenarioParams::default());
-    let mut a = vec![0.0f32; queue::LAYOUT.dim];
+    let mut a = vec![0.0f32; queue_zone::LAYOUT.dim];
     q.zone_features(Vec2::new(0.0, 0.0), 0.0, 0.5, &mut a);
     assert_eq!(a[0], 0.5);
     assert!((a[1] - 2.0).abs() < 1e-6); // goal 2 m ahead
@@ -220,11 +221,11 @@ fn features_are_ego_centric() {
     // squashed by tanh(d / 0.1 m). Beside the queue, a forward move lands 0.2 m inside the band
     // and 0.05 m beside the slot; a backward one lands far outside.
     let moves = |pos: Vec2, yaw: f64| {
-        let mut f = vec![0.0f32; queue::LAYOUT.dim];
+        let mut f = vec![0.0f32; queue_zone::LAYOUT.dim];
         q.zone_features(pos, yaw, 0.5, &mut f);
         f[51..55].to_vec()
     };
-    let t = |d: f64| (d / queue::MOVES_EDGE_M).tanh() as f32;
+    let t = |d: f64| (d / queue_zone::MOVES_EDGE_M).tanh() as f32;
     let cases = [
         (
             Vec2::new(1.2, 0.0),
@@ -247,8 +248,8 @@ fn features_are_ego_centric() {
             );
         }
     }
-    assert_eq!(queue::LAYOUT.dim, 55);
-    let mut diag = vec![0.0f32; queue::LAYOUT.dim];
+    assert_eq!(queue_zone::LAYOUT.dim, 55);
+    let mut diag = vec![0.0f32; queue_zone::LAYOUT.dim];
     q.zone_features(
         Vec2::new(0.0, 0.0),
         std::f64::consts::FRAC_PI_4,
@@ -277,7 +278,7 @@ fn features_are_ego_centric() {
         })
         .collect();
     let qr = Queue::new(rot(goal), &people_r, 0.5, &ScenarioParams::default());
-    let mut b = vec![0.0f32; queue::LAYOUT.dim];
+    let mut b = vec![0.0f32; queue_zone::LAYOUT.dim];
     qr.zone_features(rot(Vec2::zeros()), HALF_PI, 0.5, &mut b);
     for (x, y) in a.iter().zip(&b) {
         assert!((x - y).abs() < 1e-5, "{a:?} vs {b:?}");

@@ -8,7 +8,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use hplsv::grid::{Geometry, Vec2};
 use hplsv::scenario::groups::{GroupParams, Groups};
-use hplsv::scenario::{self, LayerParams, Layers, SceneInput, SocialScene};
+use hplsv::scenario::{self, LayerParams, Layers, SceneInput, Zone};
 use hplsv::scene::Person;
 use proptest::prelude::*;
 

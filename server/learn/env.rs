@@ -5,13 +5,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::features::{Layout, PeopleEgo};
+use crate::features::{Layout, PeopleEgo, ZoneReader};
 use crate::grid::{Grid, Vec2};
 use crate::lattice::{Action, Lattice, State, heading_of, yaw_of};
-use crate::scenario::queue::Queue;
-use crate::scenario::{Layers, SceneInput, SocialScene};
+use crate::scenario::violates_at;
+use crate::scenario::{Layers, SceneInput, Zone};
 use crate::scene::{DEFAULT_PERSON_RADIUS, Scene, SceneError};
-use crate::social::violates_at;
 
 /// Reward constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -52,6 +51,8 @@ pub struct EnvScene {
     pub goal_cell: (usize, usize),
     /// Per cell: whether a state there violates the zone (the goal cell never does).
     pub zone: Vec<bool>,
+    /// What the zone-reading ablation's features read (the queue layer's zone), if any.
+    pub zone_reader: Option<std::sync::Arc<dyn ZoneReader>>,
 }
 
 impl std::fmt::Debug for EnvScene {
@@ -86,11 +87,12 @@ impl EnvScene {
         );
         let mut zone = vec![false; geo.cells()];
         if let Some((lo, hi)) = layers.bounds() {
-            for (i, j) in crate::social::CellRect::covering(&geo, lo, hi, 1).iter() {
+            for (i, j) in crate::grid::CellRect::covering(&geo, lo, hi, 1).iter() {
                 zone[geo.index(i, j)] = violates_at(&geo, &layers, goal_cell, i, j);
             }
         }
         Ok(EnvScene {
+            zone_reader: layers.zone_reader(),
             people: PeopleEgo::new(goal, &scene.people),
             scene,
             grid,
@@ -104,13 +106,6 @@ impl EnvScene {
     /// The names of the layers the reward reads.
     pub fn layer_names(&self) -> Vec<&'static str> {
         self.layers.layers.iter().map(|l| l.scenario()).collect()
-    }
-
-    /// The queue layer, when the reward reads it.
-    pub fn queue(&self) -> Option<&Queue> {
-        self.layers
-            .layer(crate::scenario::queue::NAME)
-            .and_then(|l| l.as_any().downcast_ref::<Queue>())
     }
 
     pub fn in_zone(&self, s: State) -> bool {
@@ -143,8 +138,8 @@ impl EnvScene {
             Layout::PeopleEgo => self.people.write(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV2 => self.people.write_v2(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV3 => self.people.write_v3(pos, yaw, geo.resolution, out),
-            Layout::QueueZone => match self.queue() {
-                Some(q) => q.zone_features(pos, yaw, geo.resolution, out),
+            Layout::QueueZone => match &self.zone_reader {
+                Some(q) => q.write(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),
             },
         }

@@ -18,7 +18,7 @@ use super::train::TrainConfig;
 use crate::grid::Vec2;
 use crate::model::{Model, ModelRegistry, Runtime, runtime};
 use crate::planner::{Limits, PlanRequest, PlanService, PlannerKind};
-use crate::scenario::SocialScene;
+use crate::scenario::Zone;
 use crate::scene::Scene;
 
 pub use crate::scenario::EvalSet;
@@ -482,7 +482,8 @@ pub fn entry_pricing(
     sets: &[EvalSet],
 ) -> Result<Vec<PricingRow>, String> {
     use crate::lattice::{Action, HEADINGS, State, apply};
-    use crate::social::{BuildInput, violates_at};
+    use crate::scenario::violates_at;
+    use crate::social::BuildInput;
     // resolution in µm (a sortable key) → (moves, < 0.5, < 0.2, sum of c_s)
     let mut by_res: std::collections::BTreeMap<u64, (usize, usize, usize, f64)> =
         Default::default();
@@ -531,7 +532,7 @@ pub fn entry_pricing(
         let Some((lo, hi)) = social.bounds() else {
             continue;
         };
-        for (i, j) in crate::social::CellRect::covering(&geo, lo, hi, 2).iter() {
+        for (i, j) in crate::grid::CellRect::covering(&geo, lo, hi, 2).iter() {
             if !free(i, j) || in_zone(i, j) {
                 continue;
             }

@@ -139,7 +139,7 @@ pub fn panel(
         let gc = g.cell_at(scene.goal.x, scene.goal.y).expect("valid");
         for j in 0..g.height {
             for i in 0..g.width {
-                if crate::social::violates_at(&g, &queue, gc, i, j) {
+                if crate::scenario::violates_at(&g, &queue, gc, i, j) {
                     let p = g.center(i, j);
                     let (x, y) = to_px(p.x, p.y);
                     c.disc(x, y, (cell_px as f64 * 0.12).max(1.0), ZONE);

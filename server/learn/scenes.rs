@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::env::EnvScene;
 use crate::grid::Vec2;
 use crate::lattice::{HEADINGS, State, yaw_of};
-use crate::scenario::SocialScene;
+use crate::scenario::Zone;
 use crate::scene::{Goal, MapSpec, Origin, Person, Pose, Scene};
 
 /// What scenes training episodes see. Since a model sees only the goal and the people, the

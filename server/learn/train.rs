@@ -461,7 +461,7 @@ pub fn feature_scale(layout: Layout) -> Vec<f32> {
         Layout::PeopleEgo => crate::features::feature_scale(),
         Layout::PeopleEgoV2 => crate::features::feature_scale_v2(),
         Layout::PeopleEgoV3 => crate::features::feature_scale_v3(),
-        Layout::QueueZone => crate::scenario::queue::feature_scale(),
+        Layout::QueueZone => crate::features::queue_zone::feature_scale(),
     }
 }
 

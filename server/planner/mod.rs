@@ -31,7 +31,7 @@ use crate::lattice::{
     State, heading_of,
 };
 use crate::model::{ModelError, ModelRegistry};
-use crate::scenario::{Layers, SceneInput, SocialScene};
+use crate::scenario::{Layers, SceneInput, Zone};
 use crate::scene::{DEFAULT_PERSON_RADIUS, SceneError};
 use crate::search::{
     DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,

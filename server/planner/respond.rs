@@ -5,9 +5,9 @@ use super::api::{CostMapOut, LayerOut, ParamsUsed, PlanRequest, PlanResponse, Re
 use super::{Checked, Chosen, Costs, ReadScene};
 use crate::grid::Grid;
 use crate::lattice::yaw_of;
+use crate::scenario::count_violations;
 use crate::scene::Pose;
 use crate::search::{Outcome, SearchResult};
-use crate::social::count_violations;
 
 /// How long the plan took, and its search.
 pub(super) struct Timing {
@@ -25,15 +25,15 @@ pub(super) struct Navigation {
 /// The cells of the map that violate the scenario's zone, as `map.data` indices.
 fn zone_cells(
     geo: &crate::grid::Geometry,
-    social: &dyn crate::scenario::SocialScene,
+    social: &dyn crate::scenario::Zone,
     goal_cell: (usize, usize),
 ) -> Vec<u32> {
     let Some((lo, hi)) = social.bounds() else {
         return Vec::new();
     };
-    crate::social::CellRect::covering(geo, lo, hi, 1)
+    crate::grid::CellRect::covering(geo, lo, hi, 1)
         .iter()
-        .filter(|&(i, j)| crate::social::violates_at(geo, social, goal_cell, i, j))
+        .filter(|&(i, j)| crate::scenario::violates_at(geo, social, goal_cell, i, j))
         .map(|(i, j)| geo.index(i, j) as u32)
         .collect()
 }

@@ -14,7 +14,7 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::{EvalSet, Preset, Scenario, SceneInput, SocialScene, param, parse_params};
+use super::{EvalSet, Preset, Scenario, SceneInput, Zone, param, parse_params};
 use crate::grid::{Vec2, dist_to_segment};
 use crate::learn::scenes::{SceneConfig, queue_people, queue_scene, shift, uniform, wall};
 use crate::scene::{Person, Pose, Scene, SceneError};
@@ -81,7 +81,7 @@ impl Groups {
         let pair_distance = p.pair_distance.unwrap_or(DEFAULT_PAIR_DISTANCE);
         let pair_half_width = p.pair_half_width.unwrap_or(DEFAULT_PAIR_HALF_WIDTH);
         let standing: Vec<usize> = (0..people.len())
-            .filter(|&k| people[k].speed() <= super::STANDING_MAX_SPEED)
+            .filter(|&k| !people[k].is_walking())
             .collect();
         let vote = |k: usize| {
             let q = &people[k];
@@ -179,7 +179,7 @@ fn faces(p: &Person, c: Vec2) -> bool {
     f.dot(&d) / r >= MAX_FACING_OFF.cos()
 }
 
-impl SocialScene for Groups {
+impl Zone for Groups {
     fn scenario(&self) -> &'static str {
         NAME
     }
@@ -232,10 +232,6 @@ impl SocialScene for Groups {
                 "radius": g.radius,
             })).collect::<Vec<_>>(),
         })
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }
 
@@ -385,13 +381,8 @@ pub fn crossing_starts(rng: &mut StdRng, scene: Scene, n: usize, layers: &[&str]
     let Ok(env) = crate::learn::env::EnvScene::with_layers(scene.clone(), layers) else {
         return Vec::new();
     };
-    let Some(groups) = env
-        .layers
-        .layer(NAME)
-        .and_then(|l| l.as_any().downcast_ref::<Groups>())
-    else {
-        return Vec::new();
-    };
+    // the groups rule at its defaults, as the env's layer reads them
+    let groups = Groups::new(&scene.people, &GroupParams::default());
     let Some(g) = groups.groups.first() else {
         return Vec::new();
     };
@@ -429,7 +420,7 @@ impl Scenario for GroupScenario {
         &self,
         input: &SceneInput<'_>,
         params: Option<&serde_json::Value>,
-    ) -> Result<Box<dyn SocialScene>, SceneError> {
+    ) -> Result<Box<dyn Zone>, SceneError> {
         let p: GroupParams = parse_params(NAME, params)?;
         let p = GroupParams {
             stride: param(NAME, "stride", p.stride, 10.0)?,

@@ -12,12 +12,14 @@ pub mod groups;
 pub mod queue;
 pub mod walkers;
 
-use std::any::Any;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use rand::rngs::StdRng;
 
+use crate::features::ZoneReader;
 use crate::grid::{Geometry, Vec2};
+use crate::lattice::State;
 use crate::learn::scenes::SceneConfig;
 use crate::scene::{Person, Scene, SceneError};
 
@@ -40,9 +42,6 @@ pub fn names() -> Vec<&'static str> {
     all().iter().map(|s| s.name()).collect()
 }
 
-/// People moving faster than this (m/s) are walking: they neither queue nor stand in a group.
-pub const STANDING_MAX_SPEED: f64 = 0.2;
-
 /// What a scenario reads of a scene: the goal, the people and the map's geometry.
 #[derive(Debug, Clone, Copy)]
 pub struct SceneInput<'a> {
@@ -51,8 +50,9 @@ pub struct SceneInput<'a> {
     pub geometry: &'a Geometry,
 }
 
-/// One scenario's reading of a concrete scene: its zone and who it involves.
-pub trait SocialScene: Send + Sync {
+/// One scenario's reading of a concrete scene: its zone (where a state breaks the norm) and
+/// who it involves.
+pub trait Zone: Send + Sync {
     /// The scenario's name.
     fn scenario(&self) -> &'static str;
     /// Whether a world point lies where the scenario's norm is broken (the virtual obstacle).
@@ -65,8 +65,10 @@ pub trait SocialScene: Send + Sync {
     fn members(&self) -> Vec<usize>;
     /// The parameters this reading used, after defaults, as the response reports them.
     fn params_used(&self) -> serde_json::Value;
-    /// For downcasting to the scenario's own type (the zone-reading ablation reads the queue).
-    fn as_any(&self) -> &dyn Any;
+    /// The zone as the zone-reading ablation's features read it (only the queue's has one).
+    fn zone_reader(&self) -> Option<Arc<dyn ZoneReader>> {
+        None
+    }
     /// Appends what this reading's zone depends on besides the scene (its parameters after
     /// defaults) to a cost-map cache key, for the providers that read zones.
     fn cache_key(&self, key: &mut Vec<u8>) {
@@ -109,7 +111,7 @@ pub trait Scenario: Send + Sync {
         &self,
         input: &SceneInput<'_>,
         params: Option<&serde_json::Value>,
-    ) -> Result<Box<dyn SocialScene>, SceneError>;
+    ) -> Result<Box<dyn Zone>, SceneError>;
     /// A random training scene of this norm (start to be drawn by the sampler). `cfg` holds the
     /// knobs every generator shares (resolutions, window, walls, origin) and the queue's own.
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene;
@@ -197,7 +199,7 @@ pub fn check_params(which: Option<&[String]>, params: &LayerParams) -> Result<()
 
 /// A scene read by several scenarios at once: the combined zone is the union of the layers'.
 pub struct Layers {
-    pub layers: Vec<std::sync::Arc<dyn SocialScene>>,
+    pub layers: Vec<std::sync::Arc<dyn Zone>>,
 }
 
 impl Layers {
@@ -256,7 +258,7 @@ impl Layers {
     }
 
     /// The layer of a scenario, if it was read.
-    pub fn layer(&self, name: &str) -> Option<&dyn SocialScene> {
+    pub fn layer(&self, name: &str) -> Option<&dyn Zone> {
         self.layers
             .iter()
             .find(|l| l.scenario() == name)
@@ -264,7 +266,7 @@ impl Layers {
     }
 }
 
-impl SocialScene for Layers {
+impl Zone for Layers {
     fn scenario(&self) -> &'static str {
         "layers"
     }
@@ -296,8 +298,8 @@ impl SocialScene for Layers {
         )
     }
 
-    fn as_any(&self) -> &dyn Any {
-        self
+    fn zone_reader(&self) -> Option<Arc<dyn ZoneReader>> {
+        self.layers.iter().find_map(|l| l.zone_reader())
     }
 
     fn cache_key(&self, key: &mut Vec<u8>) {
@@ -305,4 +307,27 @@ impl SocialScene for Layers {
             l.cache_key(key);
         }
     }
+}
+
+/// The zone test of a path state: its cell centre lies in the scenario's zone and it is not the goal cell.
+pub fn violates_at(
+    input_geo: &Geometry,
+    social: &dyn Zone,
+    goal_cell: (usize, usize),
+    i: usize,
+    j: usize,
+) -> bool {
+    (i, j) != goal_cell && social.violates(input_geo.center(i, j))
+}
+
+/// How many path states violate the scenario's zone (paper's queue cut count).
+pub fn count_violations(
+    geo: &Geometry,
+    social: &dyn Zone,
+    goal_cell: (usize, usize),
+    path: &[State],
+) -> usize {
+    path.iter()
+        .filter(|s| violates_at(geo, social, goal_cell, s.i, s.j))
+        .count()
 }

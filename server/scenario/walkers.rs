@@ -12,7 +12,7 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::{EvalSet, Preset, Scenario, SceneInput, SocialScene, param, parse_params};
+use super::{EvalSet, Preset, Scenario, SceneInput, Zone, param, parse_params};
 use crate::grid::{Vec2, dist_to_segment};
 use crate::learn::env::EnvScene;
 use crate::learn::scenes::{SceneConfig, queue_people, queue_scene, shift, uniform, wall};
@@ -68,7 +68,7 @@ impl Walkers {
         let walkers = people
             .iter()
             .enumerate()
-            .filter(|(_, q)| q.speed() > super::STANDING_MAX_SPEED)
+            .filter(|(_, q)| q.is_walking())
             .map(|(k, q)| Walker {
                 person: k,
                 at: q.position(),
@@ -84,7 +84,7 @@ impl Walkers {
     }
 }
 
-impl SocialScene for Walkers {
+impl Zone for Walkers {
     fn scenario(&self) -> &'static str {
         NAME
     }
@@ -115,10 +115,6 @@ impl SocialScene for Walkers {
             "half_width": self.half_width,
             "personal": self.personal,
         })
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }
 
@@ -276,7 +272,7 @@ impl Scenario for WalkerScenario {
         &self,
         input: &SceneInput<'_>,
         params: Option<&serde_json::Value>,
-    ) -> Result<Box<dyn SocialScene>, SceneError> {
+    ) -> Result<Box<dyn Zone>, SceneError> {
         let p: WalkerParams = parse_params(NAME, params)?;
         let p = WalkerParams {
             horizon_s: param(NAME, "horizon_s", p.horizon_s, 30.0)?,

@@ -7,13 +7,12 @@
 use std::sync::Arc;
 
 use super::lazy::{LazyCosts, TileSource, whole};
-use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
-use crate::features::{Layout, PeopleEgo};
+use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
+use crate::features::{Layout, PeopleEgo, ZoneReader};
+use crate::grid::CellRect;
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
-use crate::scenario::SocialScene;
-use crate::scenario::queue::Queue;
 
 /// c_s from Q_s: Q̂_s = clamp(1 + Q_s/k_s, 0, 1) is 1 minus the expected discounted number
 /// of zone penalties capped at 1, so c_s = 1 − Q̂_s = clamp(−Q_s/k_s, 0, 1).
@@ -46,19 +45,6 @@ fn zero_into_goal(out: &mut [f32], rect: CellRect, geo: &Geometry, goal_cell: (u
             }
         }
     }
-}
-
-/// The queue layer of a scene's layers (or the queue itself).
-fn queue_layer(social: &dyn crate::scenario::SocialScene) -> Option<&Queue> {
-    if let Some(q) = social.as_any().downcast_ref::<Queue>() {
-        return Some(q);
-    }
-    social
-        .as_any()
-        .downcast_ref::<crate::scenario::Layers>()?
-        .layer(crate::scenario::queue::NAME)?
-        .as_any()
-        .downcast_ref::<Queue>()
 }
 
 /// How far ahead (seconds of walking) of each person the v2 region reaches: beyond any
@@ -139,13 +125,13 @@ impl CostProvider for Hplsv {
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
-                let Some(queue) = queue_layer(input.social) else {
+                let Some(reader) = input.social.zone_reader() else {
                     return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
-                let Some((lo, hi)) = queue.bounds() else {
+                let Some((lo, hi)) = reader.bounds() else {
                     return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
-                (lo, hi, Rows::Zone(queue.clone()))
+                (lo, hi, Rows::Zone(reader))
             }
         };
         let hz = Vec2::new(self.horizon_m, self.horizon_m);
@@ -170,8 +156,8 @@ enum Rows {
     V1(PeopleEgo),
     V2(PeopleEgo),
     V3(PeopleEgo),
-    /// The ablation: the queue layer's zone.
-    Zone(Queue),
+    /// The ablation: the zone itself (the queue layer's).
+    Zone(Arc<dyn ZoneReader>),
 }
 
 impl Rows {
@@ -185,7 +171,7 @@ impl Rows {
             Rows::Zone(q) => {
                 let dim = out.len() / HEADINGS;
                 for (h, row) in out.chunks_exact_mut(dim).enumerate() {
-                    q.zone_features(pos, yaw_of(h), resolution, row);
+                    q.write(pos, yaw_of(h), resolution, row);
                 }
             }
         }

@@ -12,8 +12,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use super::{CellRect, ProviderError, SocialCostMap};
+use super::{ProviderError, SocialCostMap};
 use crate::cancel::Cancel;
+use crate::grid::CellRect;
 use crate::lattice::{ACTIONS, HEADINGS};
 use crate::search::TransitionCost;
 

@@ -7,62 +7,12 @@ pub mod oracle;
 pub mod proxemic;
 
 use crate::cancel::Cancel;
-use crate::grid::{Geometry, Vec2};
+
+use crate::grid::{CellRect, Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply};
-use crate::scenario::SocialScene;
+use crate::scenario::Zone;
 use crate::scene::Person;
 use crate::search::TransitionCost;
-
-/// A rectangle of cells [i0, i0+w) × [j0, j0+h).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct CellRect {
-    pub i0: usize,
-    pub j0: usize,
-    pub w: usize,
-    pub h: usize,
-}
-
-impl CellRect {
-    pub fn cells(&self) -> usize {
-        self.w * self.h
-    }
-
-    /// The cells whose centres may lie in the world box [lo, hi], padded by `pad` cells and
-    /// clipped to the map.
-    pub fn covering(geo: &Geometry, lo: Vec2, hi: Vec2, pad: usize) -> CellRect {
-        let r = geo.resolution;
-        let to_i = |x: f64, o: f64, n: usize| -> i64 {
-            (((x - o) / r).floor() as i64).clamp(-1, n as i64)
-        };
-        let i0 = (to_i(lo.x, geo.origin.x, geo.width) - pad as i64).max(0);
-        let j0 = (to_i(lo.y, geo.origin.y, geo.height) - pad as i64).max(0);
-        let i1 = (to_i(hi.x, geo.origin.x, geo.width) + pad as i64).min(geo.width as i64 - 1);
-        let j1 = (to_i(hi.y, geo.origin.y, geo.height) + pad as i64).min(geo.height as i64 - 1);
-        if i1 < i0 || j1 < j0 {
-            return CellRect::default();
-        }
-        CellRect {
-            i0: i0 as usize,
-            j0: j0 as usize,
-            w: (i1 - i0 + 1) as usize,
-            h: (j1 - j0 + 1) as usize,
-        }
-    }
-
-    #[inline]
-    pub fn local(&self, i: usize, j: usize) -> Option<usize> {
-        let (li, lj) = (i.wrapping_sub(self.i0), j.wrapping_sub(self.j0));
-        if li < self.w && lj < self.h {
-            Some(li + lj * self.w)
-        } else {
-            None
-        }
-    }
-
-    pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        (0..self.h).flat_map(move |lj| (0..self.w).map(move |li| (self.i0 + li, self.j0 + lj)))
-    }
-}
 
 /// c_s for every (state, action) in a region; zero outside it.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -240,7 +190,7 @@ pub struct BuildInput<'a> {
     pub goal_cell: (usize, usize),
     pub people: &'a [Person],
     /// The scenario's reading of the scene (the queue and its zone).
-    pub social: &'a dyn SocialScene,
+    pub social: &'a dyn Zone,
     /// How much a build may do, and when to stop.
     pub limits: BuildLimits,
 }
@@ -304,27 +254,4 @@ pub trait CostProvider: Send + Sync {
     fn prepare(&self, input: &BuildInput<'_>) -> Result<lazy::LazyCosts, ProviderError> {
         Ok(lazy::LazyCosts::complete(self.build(input)?))
     }
-}
-
-/// The zone test of a path state: its cell centre lies in the scenario's zone and it is not the goal cell.
-pub fn violates_at(
-    input_geo: &Geometry,
-    social: &dyn SocialScene,
-    goal_cell: (usize, usize),
-    i: usize,
-    j: usize,
-) -> bool {
-    (i, j) != goal_cell && social.violates(input_geo.center(i, j))
-}
-
-/// How many path states violate the scenario's zone (paper's queue cut count).
-pub fn count_violations(
-    geo: &Geometry,
-    social: &dyn SocialScene,
-    goal_cell: (usize, usize),
-    path: &[State],
-) -> usize {
-    path.iter()
-        .filter(|s| violates_at(geo, social, goal_cell, s.i, s.j))
-        .count()
 }

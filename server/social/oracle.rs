@@ -1,6 +1,8 @@
 //! The oracle provider: the known queue social cost, c_s = 1 for a transition into a zone cell.
 
-use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap, violates_at};
+use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
+use crate::grid::CellRect;
+use crate::scenario::violates_at;
 
 /// c_s = 1 for a transition whose destination cell is in the scenario's zone, else 0.
 /// This is the training reward's cost, so what a perfect Q_s would yield.

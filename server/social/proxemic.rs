@@ -2,7 +2,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::{BuildInput, CellRect, CostProvider, ProviderError, SocialCostMap};
+use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
+use crate::grid::CellRect;
 use crate::grid::Vec2;
 use crate::scene::Person;
 

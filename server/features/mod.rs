@@ -8,9 +8,20 @@
 //! structure is each person's nearest neighbour among the people nearer the goal (or the goal
 //! itself): generic geometry that any norm about people and a goal can use.
 
+pub mod queue_zone;
+
 use crate::grid::{Vec2, dist_to_segment};
 use crate::lattice::{DIRS, HEADINGS, heading_of, yaw_of};
 use crate::scene::Person;
+
+/// Features written from a zone itself rather than from what a robot sees: only the
+/// zone-reading ablation's ([`queue_zone`]), an upper bound of what reading the answer gives.
+pub trait ZoneReader: Send + Sync {
+    /// Writes the row of an agent at `pos` facing `yaw`.
+    fn write(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]);
+    /// The world box outside of which the zone is empty; `None` when it is empty everywhere.
+    fn bounds(&self) -> Option<(Vec2, Vec2)>;
+}
 
 /// A description of a model's input vector: name, version and width.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,10 +113,6 @@ pub const LAYOUT_V3: FeatureLayout = FeatureLayout {
 const RAY_M: f64 = 2.0;
 const AHEAD_S: f64 = 5.0;
 
-/// Speeds (m/s) above which a person's own frame follows their velocity, not their facing:
-/// the same threshold the scenarios use for who is walking.
-const MOVING_MPS: f64 = crate::scenario::STANDING_MAX_SPEED;
-
 /// One person as the features see them: ordered by distance from the goal, with the nearest
 /// point among the goal and the people before them in that order (their predecessor).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,6 +130,8 @@ struct Seen {
     /// Unit vector of the person's own frame's x axis: their velocity's direction when they
     /// walk, else their facing.
     heading: Vec2,
+    /// Whether they walk (`Person::is_walking`).
+    walking: bool,
 }
 
 /// What a row needs of one point — the agent, or one of its landing points — that does not
@@ -192,11 +201,8 @@ impl PeopleEgo {
         for (rank, &(d_goal, k, pos, yaw)) in order.iter().enumerate() {
             let vel = people[k].velocity();
             let facing = Vec2::new(yaw.cos(), yaw.sin());
-            let heading = if vel.norm() > MOVING_MPS {
-                vel.normalize()
-            } else {
-                facing
-            };
+            let walking = people[k].is_walking();
+            let heading = if walking { vel.normalize() } else { facing };
             // the nearest of the goal and everybody nearer the goal; ties to the goal, then to
             // the person nearer the goal, so the result does not depend on the scene's order
             let (mut pred, mut gap) = (goal, d_goal);
@@ -214,6 +220,7 @@ impl PeopleEgo {
                 rank,
                 vel,
                 heading,
+                walking,
             });
         }
         let u = match seen.first() {
@@ -390,7 +397,7 @@ impl PeopleEgo {
         if v3 {
             // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
             let mut best: Option<(f64, f64, f64)> = None;
-            for p in self.seen.iter().filter(|p| p.vel.norm() > MOVING_MPS) {
+            for p in self.seen.iter().filter(|p| p.walking) {
                 let speed = p.vel.norm();
                 let d = q - p.pos;
                 let along = d.dot(&p.heading);
@@ -589,7 +596,7 @@ pub enum Layout {
     /// `people-ego` v3: v2 plus a motion block (the nearest walker's ray).
     #[serde(rename = "people-ego-v3")]
     PeopleEgoV3,
-    /// `queue-ego` v5: reads the queue zone's own edges (`server/scenario/queue.rs`). Kept only
+    /// `queue-ego` v5: reads the queue zone's own edges ([`queue_zone`]). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
     QueueZone,
@@ -601,7 +608,7 @@ impl Layout {
             Layout::PeopleEgo => LAYOUT,
             Layout::PeopleEgoV2 => LAYOUT_V2,
             Layout::PeopleEgoV3 => LAYOUT_V3,
-            Layout::QueueZone => crate::scenario::queue::LAYOUT,
+            Layout::QueueZone => queue_zone::LAYOUT,
         }
     }
 

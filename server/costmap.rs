@@ -2,7 +2,7 @@
 //! a person is lethal, and beyond it a cost decays exponentially out to `inflation_radius`
 //! (nav2_costmap_2d's InflationLayer::computeCost), in Nav2's 0..=254 cost values.
 
-use crate::grid::Geometry;
+use crate::geometry::Geometry;
 
 /// Nav2's cost values (nav2_costmap_2d/cost_values.hpp).
 pub const FREE: u8 = 0;
@@ -193,7 +193,7 @@ pub fn stamp_person(
     let reach = (reach_m / r).ceil() as i64 + 1;
     let ci = ((x - geo.origin.x) / r).floor() as i64;
     let cj = ((y - geo.origin.y) / r).floor() as i64;
-    let centre = crate::grid::Vec2::new(x, y);
+    let centre = crate::geometry::Vec2::new(x, y);
     for j in (cj - reach).max(0)..=(cj + reach).min(geo.height as i64 - 1) {
         for i in (ci - reach).max(0)..=(ci + reach).min(geo.width as i64 - 1) {
             let k = geo.index(i as usize, j as usize);

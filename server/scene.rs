@@ -202,12 +202,12 @@ impl Person {
         }
     }
 
-    pub fn position(&self) -> crate::grid::Vec2 {
-        crate::grid::Vec2::new(self.x, self.y)
+    pub fn position(&self) -> crate::geometry::Vec2 {
+        crate::geometry::Vec2::new(self.x, self.y)
     }
 
-    pub fn velocity(&self) -> crate::grid::Vec2 {
-        crate::grid::Vec2::new(self.vx, self.vy)
+    pub fn velocity(&self) -> crate::geometry::Vec2 {
+        crate::geometry::Vec2::new(self.vx, self.vy)
     }
 
     pub fn speed(&self) -> f64 {

@@ -120,7 +120,7 @@ async fn plan_with_cost_map() {
 
 #[tokio::test]
 async fn the_cost_map_names_the_cells_people_block_and_not_the_walls() {
-    let scene = hplsv::presets::scene("walled-room").unwrap();
+    let scene = hplsv::scenes::presets::scene("walled-room").unwrap();
     let mut body = serde_json::to_value(&scene).unwrap();
     body["planner"] = json!("oracle");
     body["include_cost_map"] = json!(true);
@@ -550,7 +550,7 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
         .map(|p| p["name"].as_str().unwrap())
         .collect();
     // the queue's presets first, then every other scenario's, in layer order
-    let expected: Vec<&str> = hplsv::scenario::all()
+    let expected: Vec<&str> = hplsv::scenes::all()
         .iter()
         .flat_map(|s| s.presets().into_iter().map(|p| p.name))
         .collect();

@@ -28,7 +28,7 @@ fn scene(w: u32, h: u32, res: f64, goal: Vec2, n: usize, start: (f64, f64)) -> S
     let people: Vec<(Vec2, f64)> = (1..=n)
         .map(|k| (Vec2::new(0.0, k as f64 * 0.8), -std::f64::consts::FRAC_PI_2))
         .collect();
-    let mut s = hplsv::learn::scenes::queue_scene(w, h, res, goal, &people, None);
+    let mut s = hplsv::scenes::queue_scene(w, h, res, goal, &people, None);
     s.start = Pose {
         x: start.0,
         y: start.1,

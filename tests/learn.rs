@@ -8,9 +8,10 @@ use hplsv::features::Layout;
 use hplsv::lattice::{Action, State};
 use hplsv::learn::dqn::{Batch, Dqn, DqnConfig, Replay, targets};
 use hplsv::learn::env::{Env, EnvScene, Rewards};
-use hplsv::learn::scenes::{SceneConfig, SceneSampler, demo_scene};
+use hplsv::learn::sampler::SceneSampler;
 use hplsv::learn::train::{TrainConfig, train, write_model};
 use hplsv::model::{Model, QsModel};
+use hplsv::scenes::{SceneConfig, demo_scene};
 use nalgebra::DMatrix;
 use rand::{SeedableRng, rngs::StdRng};
 

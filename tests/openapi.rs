@@ -95,7 +95,7 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
         assert!(props.contains(&k.as_str()), "{k}");
     }
     // and a request round-trips: what the service serialises, it parses back
-    let scene = hplsv::presets::scene("lobby-rush").unwrap();
+    let scene = hplsv::scenes::presets::scene("lobby-rush").unwrap();
     let mut req =
         hplsv::planner::PlanRequest::from_scene(scene, hplsv::planner::PlannerKind::Oracle);
     req.model = Some("m".into());

@@ -56,7 +56,8 @@ fn every_registered_scenario_is_found_by_name_and_reads_an_empty_scene_as_empty(
             .err()
             .unwrap();
         assert_eq!(e.field, format!("params.{name}"), "{e}");
-        assert!(!s.presets().is_empty(), "{name} has example scenes");
+        let data = hplsv::scenes::by_name(name).expect("every rule has its scene data");
+        assert!(!data.presets().is_empty(), "{name} has example scenes");
     }
     assert!(scenario::by_name("crowds").is_none());
 }
@@ -243,13 +244,15 @@ fn layers_combine_the_zones_and_refuse_unknown_scenarios() {
 #[test]
 fn every_scenario_generates_scenes_with_its_norm_and_evaluation_sets_with_cases() {
     use rand::SeedableRng;
-    let cfg = hplsv::learn::scenes::SceneConfig::default();
-    for s in scenario::all() {
+    let cfg = hplsv::scenes::SceneConfig::default();
+    assert_eq!(hplsv::scenes::all().len(), scenario::all().len());
+    for d in hplsv::scenes::all() {
+        let s = d.rule();
         let mut rng = rand::rngs::StdRng::seed_from_u64(3);
         let mut with_zone = 0;
         let n = 30;
         for _ in 0..n {
-            let scene = s.random_scene(&mut rng, &cfg);
+            let scene = d.random_scene(&mut rng, &cfg);
             let Ok(env) = hplsv::learn::env::EnvScene::with_layers(scene, &[s.name()]) else {
                 continue;
             };
@@ -260,7 +263,7 @@ fn every_scenario_generates_scenes_with_its_norm_and_evaluation_sets_with_cases(
             "{}: only {with_zone} of {n} training scenes have its zone",
             s.name()
         );
-        let sets = s.eval_sets(7, 10);
+        let sets = d.eval_sets(7, 10);
         assert!(!sets.is_empty(), "{}", s.name());
         for set in &sets {
             assert!(set.scenes.len() >= 5, "{}: {}", s.name(), set.name);
@@ -401,7 +404,7 @@ fn hplsv_prices_each_scenario_present_with_its_own_default_model() {
         std::sync::Arc::new(ModelRegistry::open(&dir, common::ort())),
         Limits::default(),
     );
-    let scene = |name: &str| hplsv::presets::scene(name).unwrap();
+    let scene = |name: &str| hplsv::scenes::presets::scene(name).unwrap();
     let models = |name: &str, model: Option<&str>| {
         let mut req = PlanRequest::from_scene(scene(name), PlannerKind::Hplsv);
         req.model = model.map(str::to_string);

@@ -7,9 +7,10 @@ use std::path::Path;
 use std::sync::Arc;
 
 use hplsv::features::Layout;
-use hplsv::learn::eval::{NO_QUEUE_SET, evaluate, queue_sets};
+use hplsv::learn::eval::evaluate;
 use hplsv::model::ModelRegistry;
 use hplsv::planner::{Limits, PlanService, PlannerKind};
+use hplsv::scenes::queue::{NO_QUEUE_SET, queue_sets};
 
 /// The default model's id.
 const SHIPPED: &str = "queue-v8";

@@ -57,7 +57,9 @@ async fn list_scenarios(State(st): State<AppState>) -> Json<ScenarioList> {
                 name: s.name(),
                 description: s.description(),
                 default_model: reg.default_for(s.name()),
-                presets: s.presets().iter().map(|p| p.name).collect(),
+                presets: crate::scenes::by_name(s.name())
+                    .map(|d| d.presets().iter().map(|p| p.name).collect())
+                    .unwrap_or_default(),
             })
             .collect(),
     })

@@ -9,8 +9,8 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
 use super::error::{ApiError, Problem};
-use crate::presets::{self, PresetInfo};
 use crate::scene::Scene;
+use crate::scenes::presets::{self, PresetInfo};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()

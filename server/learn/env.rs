@@ -6,11 +6,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::features::{Layout, PeopleEgo, ZoneReader};
-use crate::grid::{Grid, Vec2};
-use crate::lattice::{Action, Lattice, State, heading_of, yaw_of};
-use crate::scenario::violates_at;
-use crate::scenario::{Layers, SceneInput, Zone};
-use crate::scene::{DEFAULT_PERSON_RADIUS, Scene, SceneError};
+use crate::lattice::{Action, Lattice, State, yaw_of};
+use crate::scenario::Zone;
+use crate::scene::{Scene, SceneError};
+use crate::scenes::Judged;
 
 /// Reward constants.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -38,21 +37,23 @@ impl Default for Rewards {
     }
 }
 
-/// A scene made ready for episodes: its grid, the layers its reward reads and their zone cells.
+/// A scene made ready for episodes: the scene judged by the layers its reward reads
+/// ([`Judged`], read through `Deref`), and the goal and the people as the features read them.
 #[derive(Clone)]
 pub struct EnvScene {
-    pub scene: Scene,
-    pub grid: Grid,
-    /// The scenarios whose zones are the reward's virtual obstacles.
-    pub layers: std::sync::Arc<Layers>,
+    pub judged: Judged,
     /// The goal and the people as the features read them.
     pub people: PeopleEgo,
-    pub goal: Vec2,
-    pub goal_cell: (usize, usize),
-    /// Per cell: whether a state there violates the zone (the goal cell never does).
-    pub zone: Vec<bool>,
     /// What the zone-reading ablation's features read (the queue layer's zone), if any.
     pub zone_reader: Option<std::sync::Arc<dyn ZoneReader>>,
+}
+
+impl std::ops::Deref for EnvScene {
+    type Target = Judged;
+
+    fn deref(&self) -> &Judged {
+        &self.judged
+    }
 }
 
 impl std::fmt::Debug for EnvScene {
@@ -72,61 +73,12 @@ impl EnvScene {
 
     /// The scene with the named scenarios' layers, each at its defaults.
     pub fn with_layers(scene: Scene, layers: &[&str]) -> Result<EnvScene, SceneError> {
-        scene.validate_numbers()?;
-        let grid = Grid::build(scene.view(), DEFAULT_PERSON_RADIUS)?;
-        let geo = grid.geometry;
-        let goal = Vec2::new(scene.goal.x, scene.goal.y);
-        let goal_cell = geo.cell_at(goal.x, goal.y).expect("checked by Grid::build");
-        let layers = Layers::only(
-            &SceneInput {
-                goal,
-                people: &scene.people,
-                geometry: &geo,
-            },
-            layers,
-        );
-        let mut zone = vec![false; geo.cells()];
-        if let Some((lo, hi)) = layers.bounds() {
-            for (i, j) in crate::grid::CellRect::covering(&geo, lo, hi, 1).iter() {
-                zone[geo.index(i, j)] = violates_at(&geo, &layers, goal_cell, i, j);
-            }
-        }
+        let judged = Judged::new(scene, layers)?;
         Ok(EnvScene {
-            zone_reader: layers.zone_reader(),
-            people: PeopleEgo::new(goal, &scene.people),
-            scene,
-            grid,
-            layers: std::sync::Arc::new(layers),
-            goal,
-            goal_cell,
-            zone,
+            zone_reader: judged.layers.zone_reader(),
+            people: PeopleEgo::new(judged.goal, &judged.scene.people),
+            judged,
         })
-    }
-
-    /// The names of the layers the reward reads.
-    pub fn layer_names(&self) -> Vec<&'static str> {
-        self.layers.layers.iter().map(|l| l.scenario()).collect()
-    }
-
-    pub fn in_zone(&self, s: State) -> bool {
-        self.zone[self.grid.geometry.index(s.i, s.j)]
-    }
-
-    pub fn is_free(&self, i: usize, j: usize) -> bool {
-        !self.grid.is_blocked(self.grid.geometry.index(i, j))
-    }
-
-    /// The lattice state of the scene's start pose.
-    pub fn start_state(&self) -> State {
-        let g = self.grid.geometry;
-        let (i, j) = g
-            .cell_at(self.scene.start.x, self.scene.start.y)
-            .expect("checked by Grid::build");
-        State {
-            i,
-            j,
-            h: heading_of(self.scene.start.yaw),
-        }
     }
 
     /// The features of a state in `layout`: the planner's own, from the goal and the people

@@ -211,7 +211,7 @@ pub fn write_figures(
 ) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     let mut written = Vec::new();
-    let mut demo = super::scenes::demo_scene();
+    let mut demo = crate::scenes::demo_scene();
     demo.start = crate::scene::Pose {
         x: 15.5,
         y: 27.5,

@@ -1,5 +1,5 @@
-//! Learning Q_s (paper §3.3): the gridmap environment on the shared lattice, seeded scene
-//! generators, a DQN that learns Q_T and, as a side effect, Q_s, training runs, and evaluation.
+//! Learning Q_s (paper §3.3): the gridmap environment on the shared lattice, the episode
+//! sampler over the norms' scene generators (`crate::scenes`), a DQN that learns Q_T and, as a side effect, Q_s, training runs, and evaluation.
 
 pub mod cli;
 pub mod dqn;
@@ -7,5 +7,5 @@ pub mod env;
 pub mod eval;
 pub mod figures;
 pub mod jobs;
-pub mod scenes;
+pub mod sampler;
 pub mod train;

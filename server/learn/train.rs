@@ -11,12 +11,13 @@ use utoipa::ToSchema;
 
 use super::dqn::{Dqn, DqnConfig, Losses, Replay};
 use super::env::{Env, Rewards, Step};
-use super::scenes::{SceneConfig, SceneSampler};
+use super::sampler::SceneSampler;
 use crate::features::Layout;
 use crate::lattice::Action;
 use crate::model::{FeatureSpec, ModelCard};
 use crate::nn::Mlp;
 use crate::scenario::queue::NAME;
+use crate::scenes::SceneConfig;
 
 /// Planner defaults written into the model card.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

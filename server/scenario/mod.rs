@@ -1,12 +1,13 @@
-//! Social scenarios as plugins, layered like Nav2's costmap layers: each scenario is one module
+//! Social norms as runtime rules, layered like Nav2's costmap layers: each scenario is one module
 //! that says which states break its norm (the zone: the virtual obstacle of its reward, and its
-//! oracle), with its typed parameters, its scene generator, its evaluation sets, its example
-//! scenes and its violation report. A scene is read by every registered scenario at once, and
-//! the layers combine: a state violates the scene when it violates any layer.
+//! oracle), with its typed parameters and its violation report. A scene is read by every
+//! registered scenario at once, and the layers combine: a state violates the scene when it
+//! violates any layer.
 //!
-//! How a state is described to a learned model is not a scenario's business: `crate::features`
-//! reads only the goal and the people. Adding a scenario is its module and one line in
-//! [`all`].
+//! A norm's scene data (its training generator, evaluation sets and example scenes) lives beside
+//! it in `crate::scenes`; how a state is described to a learned model is `crate::features`'s,
+//! which reads only the goal and the people. Adding a scenario is its module here, its data
+//! module there and one line in each registry ([`all`], `crate::scenes::all`).
 
 pub mod groups;
 pub mod queue;
@@ -15,13 +16,10 @@ pub mod walkers;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-use rand::rngs::StdRng;
-
 use crate::features::ZoneReader;
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::State;
-use crate::learn::scenes::SceneConfig;
-use crate::scene::{Person, Scene, SceneError};
+use crate::scene::{Person, SceneError};
 
 /// Every registered scenario, in layer order. The one registration line of a new scenario.
 pub fn all() -> &'static [&'static dyn Scenario] {
@@ -79,24 +77,6 @@ pub trait Zone: Send + Sync {
     }
 }
 
-/// An example scene a scenario offers (the page's presets, `GET /v1/scenes`).
-#[derive(Debug, Clone)]
-pub struct Preset {
-    pub name: &'static str,
-    pub title: &'static str,
-    pub description: &'static str,
-    pub build: fn() -> Scene,
-}
-
-/// A named list of scenes, each with its start, and the scenarios that judge it.
-#[derive(Debug, Clone)]
-pub struct EvalSet {
-    pub name: String,
-    /// The layers whose zones count as violations on this set (and that the planners apply).
-    pub layers: Vec<&'static str>,
-    pub scenes: Vec<Scene>,
-}
-
 /// A social scenario.
 pub trait Scenario: Send + Sync {
     /// Its name: the key of `params.<name>`, of model cards' `scenario` and of reports.
@@ -112,13 +92,6 @@ pub trait Scenario: Send + Sync {
         input: &SceneInput<'_>,
         params: Option<&serde_json::Value>,
     ) -> Result<Box<dyn Zone>, SceneError>;
-    /// A random training scene of this norm (start to be drawn by the sampler). `cfg` holds the
-    /// knobs every generator shares (resolutions, window, walls, origin) and the queue's own.
-    fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene;
-    /// The evaluation sets of this norm, drawn from `seed`, about `per` scenes each.
-    fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet>;
-    /// Example scenes.
-    fn presets(&self) -> Vec<Preset>;
 }
 
 /// Parses a scenario's `params.<name>` object into its typed parameters (unknown fields are

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::{EvalSet, Preset, Scenario, SceneInput, Zone, param, parse_params};
+use super::{Scenario, SceneInput, Zone, param, parse_params};
 use crate::features::{ZoneReader, queue_zone};
 use crate::grid::{Vec2, dist_to_segment};
 use crate::scene::Person;
@@ -278,21 +278,5 @@ impl Scenario for QueueScenario {
             input.geometry.resolution,
             &p,
         )))
-    }
-
-    fn random_scene(
-        &self,
-        rng: &mut rand::rngs::StdRng,
-        cfg: &crate::learn::scenes::SceneConfig,
-    ) -> crate::scene::Scene {
-        crate::learn::scenes::random_scene(rng, cfg)
-    }
-
-    fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
-        crate::learn::eval::queue_sets(seed, per)
-    }
-
-    fn presets(&self) -> Vec<Preset> {
-        crate::presets::queue_presets()
     }
 }

@@ -16,7 +16,7 @@ pub const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 /// The paper's demo: 30×30 at 1 m, goal at the centre cell (15, 15), two people above it
 /// with one free cell between each, all facing +y (towards the head of the queue).
 pub fn demo_scene(start: (f64, f64)) -> Scene {
-    let mut s = hplsv::learn::scenes::demo_scene();
+    let mut s = hplsv::scenes::demo_scene();
     s.start = Pose {
         x: start.0,
         y: start.1,

@@ -1,0 +1,105 @@
+//! What the training scenes look like: the knobs every norm's generator shares (resolutions,
+//! window, walls, origin, starts) and the queue's own.
+
+use serde::{Deserialize, Serialize};
+
+/// What scenes training episodes see. Since a model sees only the goal and the people, the
+/// scenes hold everything evaluation holds: bystanders near the queue, queues longer than the
+/// feature slots, people facing any way, nobody queueing, tight and loose spacing, walls and
+/// corridors, 0.05–1 m cells and maps whose origin is not 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
+pub struct SceneConfig {
+    /// Share of episodes on the paper's 30×30 demo; the rest are random queues.
+    pub demo_fraction: f64,
+    /// The first this many demo episodes start at the bottom left, as in the paper.
+    pub demo_fixed_start_episodes: u64,
+    /// Resolutions (m/cell) for random scenes, each entry drawn equally often (so a value
+    /// listed twice comes up twice as often).
+    pub resolutions: Vec<f64>,
+    /// Side of a random scene's window, metres (uniform in [min, max]).
+    pub window_m: [f64; 2],
+    /// Cells per side are clamped to this range.
+    pub cells: [usize; 2],
+    /// Queue length range (people).
+    pub queue_len: [usize; 2],
+    /// Spacing between consecutive people, metres.
+    pub spacing_m: [f64; 2],
+    /// Lateral jitter of each person, metres.
+    pub lateral_jitter_m: f64,
+    /// Largest bend between consecutive queue links, degrees.
+    pub bend_deg: f64,
+    /// Probability that nobody queues: people stand about, none near the goal.
+    pub no_queue_prob: f64,
+    /// Bystanders (people not in the queue, facing anywhere) next to a queue, [min, max].
+    pub bystanders: [usize; 2],
+    /// How far from the queue (its members, the goal or its end) bystanders stand, metres.
+    pub bystander_m: [f64; 2],
+    /// Probability that the queue's people face random directions.
+    pub facing_random_prob: f64,
+    /// Probability that they turn round to face the goal, the back of the queue, with jitter;
+    /// else they face the queue's head, away from the goal, as in the paper's demo and the
+    /// presets. (The name is kept from cards already trained: the "head" it meant is the goal.)
+    pub facing_head_prob: f64,
+    /// Probability that a random scene has a wall with a gap.
+    pub wall_prob: f64,
+    /// Probability that the queue stands in a corridor (two walls along it, each with a door).
+    pub corridor_prob: f64,
+    /// The map's origin is drawn in [−origin_m, origin_m]² (0 keeps it at 0).
+    pub origin_m: f64,
+    /// Probability that a start is drawn within `near_m` of the queue zone (or, with nobody
+    /// queueing, of the people).
+    pub near_start_prob: f64,
+    pub near_m: f64,
+}
+
+crate::strict::objects_only!(SceneConfig, "a scene generator table", serialize);
+
+impl SceneConfig {
+    /// Plain queues, as the first evaluation sets have them: 2–5 people 0.6–1.2 m apart facing
+    /// their queue's head, away from the goal, nobody else, no walls, origin 0.
+    pub fn plain() -> SceneConfig {
+        SceneConfig {
+            queue_len: [2, 5],
+            spacing_m: [0.6, 1.2],
+            no_queue_prob: 0.0,
+            bystanders: [0, 0],
+            facing_random_prob: 0.0,
+            facing_head_prob: 0.0,
+            wall_prob: 0.0,
+            corridor_prob: 0.0,
+            origin_m: 0.0,
+            ..SceneConfig::default()
+        }
+    }
+}
+
+impl Default for SceneConfig {
+    fn default() -> Self {
+        SceneConfig {
+            demo_fraction: 0.1,
+            demo_fixed_start_episodes: 20,
+            // coarse scenes have few cells, so their episodes are short and give few
+            // transitions: at uniform odds 0.75–1 m models cut 2–6 % of coarse paths
+            resolutions: vec![
+                0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.5, 0.75, 0.75, 0.75, 1.0, 1.0, 1.0,
+            ],
+            window_m: [6.0, 12.0],
+            cells: [16, 128],
+            queue_len: [1, 12],
+            spacing_m: [0.5, 2.2],
+            lateral_jitter_m: 0.15,
+            bend_deg: 20.0,
+            no_queue_prob: 0.1,
+            bystanders: [0, 4],
+            bystander_m: [1.0, 3.5],
+            facing_random_prob: 0.25,
+            facing_head_prob: 0.4,
+            wall_prob: 0.15,
+            corridor_prob: 0.1,
+            origin_m: 30.0,
+            near_start_prob: 0.8,
+            near_m: 2.0,
+        }
+    }
+}

@@ -157,7 +157,7 @@ fn queue_scene(w: u32, h: u32, res: f64, start: (f64, f64)) -> Scene {
     let people: Vec<(Vec2, f64)> = (1..=4)
         .map(|k| (Vec2::new(0.0, k as f64 * 0.8), std::f64::consts::FRAC_PI_2))
         .collect();
-    let scene = hplsv::learn::scenes::queue_scene(w, h, res, Vec2::new(cx, cy), &people, None);
+    let scene = hplsv::scenes::queue_scene(w, h, res, Vec2::new(cx, cy), &people, None);
     Scene {
         start: Pose {
             x: start.0,
@@ -489,7 +489,11 @@ fn physical_row(model: &hplsv::model::Model) {
     let scene = detour_scene(100, 0.1);
     let seen =
         hplsv::features::PeopleEgo::new(Vec2::new(scene.goal.x, scene.goal.y), &scene.people);
-    let version = model.card.features.version;
+    let version = model
+        .card
+        .layout()
+        .people_ego()
+        .expect("the default model reads people-ego");
     let mut cell = vec![0.0f32; 8 * d];
     let cells = 20_000;
     let t0 = Instant::now();
@@ -503,8 +507,9 @@ fn physical_row(model: &hplsv::model::Model) {
     }
     let features_ns = t0.elapsed().as_secs_f64() * 1e9 / (cells * 8) as f64;
     println!(
-        "| features, {} (people-ego v{version}, D = {d}) | {features_ns:.0} ns/row | | | a cell's 8 rows at once, 4 people |",
-        model.card.id
+        "| features, {} (people-ego v{}, D = {d}) | {features_ns:.0} ns/row | | | a cell's 8 rows at once, 4 people |",
+        model.card.id,
+        version.layout().version
     );
     println!(
         "| physical limit, {} ({members} × {widths:?}) | {:.0} ns/row (1 thread), {:.0} ns/row (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row: {:.0} ns/row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
@@ -529,7 +534,7 @@ fn bench_throughput(reg: &Arc<ModelRegistry>, secs: f64) {
             let svc = Arc::new(
                 PlanService::new(reg.clone(), Limits::default()).with_pooled_contexts(threads),
             );
-            let base = hplsv::learn::scenes::demo_scene();
+            let base = hplsv::scenes::demo_scene();
             let t0 = Instant::now();
             let counts: Vec<usize> = std::thread::scope(|sc| {
                 let hs: Vec<_> = (0..threads)

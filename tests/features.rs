@@ -331,20 +331,25 @@ proptest! {
             .collect();
         let seen = PeopleEgo::new(Vec2::new(gx, gy), &ps);
         let pos = Vec2::new(ax, ay);
-        for (version, dim) in [(1, LAYOUT.dim), (2, LAYOUT_V2.dim), (3, LAYOUT_V3.dim)] {
+        use hplsv::features::Version;
+        for (version, dim) in [
+            (Version::V1, LAYOUT.dim),
+            (Version::V2, LAYOUT_V2.dim),
+            (Version::V3, LAYOUT_V3.dim),
+        ] {
             let mut cell = vec![f32::NAN; 8 * dim];
             seen.write_cell(version, pos, r, &mut cell);
             for h in 0..8 {
                 let mut one = vec![f32::NAN; dim];
                 match version {
-                    1 => seen.write(pos, yaw_of(h), r, &mut one),
-                    2 => seen.write_v2(pos, yaw_of(h), r, &mut one),
-                    _ => seen.write_v3(pos, yaw_of(h), r, &mut one),
+                    Version::V1 => seen.write(pos, yaw_of(h), r, &mut one),
+                    Version::V2 => seen.write_v2(pos, yaw_of(h), r, &mut one),
+                    Version::V3 => seen.write_v3(pos, yaw_of(h), r, &mut one),
                 }
                 let got = &cell[h * dim..(h + 1) * dim];
                 prop_assert!(
                     got.iter().zip(&one).all(|(a, b)| a.to_bits() == b.to_bits()),
-                    "v{} heading {}: {:?} vs {:?}", version, h, got, one
+                    "{:?} heading {}: {:?} vs {:?}", version, h, got, one
                 );
             }
         }

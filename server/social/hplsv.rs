@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use super::lazy::{LazyCosts, TileSource, whole};
 use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
-use crate::features::{Layout, PeopleEgo, ZoneReader};
+use crate::features::{Layout, PeopleEgo, Version, ZoneReader};
 use crate::grid::CellRect;
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
@@ -107,7 +107,7 @@ impl CostProvider for Hplsv {
             Layout::PeopleEgo => {
                 let people = PeopleEgo::new(input.goal, input.people);
                 let (lo, hi) = people.bounds();
-                (lo, hi, Rows::V1(people))
+                (lo, hi, Rows::People(people, Version::V1))
             }
             Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
                 let people = PeopleEgo::new(input.goal, input.people);
@@ -117,11 +117,8 @@ impl CostProvider for Hplsv {
                     let ahead = p.position() + p.velocity() * WALK_AHEAD_S;
                     (lo.inf(&ahead), hi.sup(&ahead))
                 });
-                if self.layout == Layout::PeopleEgoV3 {
-                    (lo, hi, Rows::V3(people))
-                } else {
-                    (lo, hi, Rows::V2(people))
-                }
+                let version = self.layout.people_ego().expect("a people-ego layout");
+                (lo, hi, Rows::People(people, version))
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
@@ -153,9 +150,8 @@ impl CostProvider for Hplsv {
 
 /// What a model's rows are written from.
 enum Rows {
-    V1(PeopleEgo),
-    V2(PeopleEgo),
-    V3(PeopleEgo),
+    /// What a robot sees: the goal and the people, in one `people-ego` version.
+    People(PeopleEgo, Version),
     /// The ablation: the zone itself (the queue layer's).
     Zone(Arc<dyn ZoneReader>),
 }
@@ -165,9 +161,7 @@ impl Rows {
     #[inline]
     fn write_cell(&self, pos: Vec2, resolution: f64, out: &mut [f32]) {
         match self {
-            Rows::V1(e) => e.write_cell(1, pos, resolution, out),
-            Rows::V2(e) => e.write_cell(2, pos, resolution, out),
-            Rows::V3(e) => e.write_cell(3, pos, resolution, out),
+            Rows::People(e, version) => e.write_cell(*version, pos, resolution, out),
             Rows::Zone(q) => {
                 let dim = out.len() / HEADINGS;
                 for (h, row) in out.chunks_exact_mut(dim).enumerate() {

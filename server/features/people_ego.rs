@@ -1,0 +1,579 @@
+//! The `people-ego` rows, versions 1 to 3: what a robot can see of a scene — its own pose, the
+//! map resolution, the goal and the people's poses (v2 on: their velocities; v3: the nearest
+//! walker's ray) — written as one ego-centric row per state. See `super` for what they must not
+//! know.
+
+use super::FeatureLayout;
+use crate::grid::{Vec2, dist_to_segment};
+use crate::lattice::{DIRS, HEADINGS, heading_of, yaw_of};
+use crate::scene::Person;
+
+/// Layout name, in model cards.
+pub const NAME: &str = "people-ego";
+/// Person slots for the people nearest the goal, in that order.
+pub const GOAL_SLOTS: usize = 5;
+/// Person slots for the people nearest the agent among the others, nearest first: a queue
+/// longer than `GOAL_SLOTS` is still seen where the agent meets it.
+pub const AGENT_SLOTS: usize = 3;
+/// All person slots.
+pub const SLOTS: usize = GOAL_SLOTS + AGENT_SLOTS;
+/// Values before the slots (see [`PeopleEgo::write`]): the goal block, then the nearest block.
+pub const HEAD: usize = GOAL_BLOCK + NEAREST_BLOCK;
+/// The goal block: the agent, the goal and the goal frame.
+pub const GOAL_BLOCK: usize = 16;
+/// The nearest block: for the agent and each landing point, the nearest segment
+/// person–predecessor over everybody (its distance, gap and rank) and the nearest person's
+/// distance. The nearest of several segments is a minimum a small network can only approximate,
+/// and whether a move enters the space between people turns on it to the centimetre.
+pub const NEAREST_BLOCK: usize = 12;
+/// Values per person slot (see [`write`]).
+pub const PER_SLOT: usize = 14;
+/// Distances to people and segments are clipped here (metres): a model needs them near people,
+/// and raw tens of metres on a large map only make its inputs larger than anything it saw.
+pub const CLIP_M: f64 = 8.0;
+/// Distances from the agent and its landing points to segments between people are clipped
+/// here (metres): where a move lands relative to the space between people matters to the
+/// centimetre up close, and not at all a few metres away, so these are stretched for training
+/// and a far value would swamp them.
+pub const NEAR_M: f64 = 2.0;
+/// The goal-frame coordinates of the agent and its landing points are clamped to ±this (metres),
+/// for the same reason.
+pub const FRAME_M: f64 = 3.0;
+
+/// Two distances within this (metres) are a tie, broken by the order of the people (nearer the
+/// goal first). Ties are common — a point nearest a person is as near every segment that ends
+/// at them — and without a tolerance the last bits of rounding would pick between them, so the
+/// features of a rotated scene would not be those of the scene.
+const TIE_M: f64 = 1e-9;
+
+/// The layout this module writes.
+pub const LAYOUT: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 1,
+    dim: HEAD + SLOTS * PER_SLOT,
+    slots: SLOTS,
+};
+
+/// v2 values per person slot, after the whole v1 row (see [`PeopleEgo::write_v2`]).
+pub const PER_SLOT_V2: usize = 9;
+
+/// `people-ego` v2: v1, then each slot's velocity and where the agent stands in that person's
+/// own frame. For people walking by and talking groups: both norms lie ahead of a person (their
+/// path, the o-space they face), and "ahead of whom" is a rotation by each person's heading that
+/// a small network only approximates from the ego-frame positions and facings.
+pub const LAYOUT_V2: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 2,
+    dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2,
+    slots: SLOTS,
+};
+
+/// v3's motion block after the v2 row (see [`PeopleEgo::write_v3`]).
+pub const MOTION_BLOCK: usize = 9;
+
+/// `people-ego` v3: v2, then a motion block — for the agent and its landing points, the walker
+/// whose forward ray (where they head, unbounded) passes nearest: that distance, how many
+/// seconds ahead of the walker the point lies, and the walker's speed. Generic kinematics (a
+/// velocity obstacle's terms), no horizon or width of any zone; like v1's nearest block, it
+/// gives a small network the minimum over people it cannot build itself.
+pub const LAYOUT_V3: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 3,
+    dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2 + MOTION_BLOCK,
+    slots: SLOTS,
+};
+
+/// Ray distances are clipped here (metres), times ahead to ±this many seconds.
+const RAY_M: f64 = 2.0;
+const AHEAD_S: f64 = 5.0;
+
+/// One person as the features see them: ordered by distance from the goal, with the nearest
+/// point among the goal and the people before them in that order (their predecessor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Seen {
+    pos: Vec2,
+    /// Unit vector of the direction they face.
+    facing: Vec2,
+    pred: Vec2,
+    /// Distance to `pred`.
+    gap: f64,
+    /// Position in the order by distance from the goal (0 = nearest the goal).
+    rank: usize,
+    /// Velocity, m/s, world frame.
+    vel: Vec2,
+    /// Unit vector of the person's own frame's x axis: their velocity's direction when they
+    /// walk, else their facing.
+    heading: Vec2,
+    /// Whether they walk (`Person::is_walking`).
+    walking: bool,
+}
+
+/// What a row needs of one point — the agent, or one of its landing points — that does not
+/// depend on the agent's heading; all zero but `goal_dist` with nobody there.
+#[derive(Debug, Clone, Copy, Default)]
+struct PointView {
+    /// Its (u, v) in the goal frame, clamped to ±FRAME_M.
+    frame: [f32; 2],
+    /// Its distance to the goal, clipped.
+    goal_dist: f32,
+    /// The nearest block: segment distance, gap, rank, nearest person.
+    nearest: [f32; 4],
+    /// Per slot: its distance to that person's segment to their predecessor.
+    slot_near: [f32; SLOTS],
+    /// Per slot (v2): its position in that person's own frame.
+    person_frame: [[f32; 2]; SLOTS],
+    /// v3: the nearest walker's ray distance, seconds ahead, speed.
+    motion: [f32; 3],
+}
+
+/// The forward landing point of heading `h` from `pos`: the neighbouring cell's centre, as the
+/// agent's position plus the lattice step (so heading h's backward point is exactly
+/// heading h + 4's forward one).
+#[inline]
+fn landing(pos: Vec2, h: usize, resolution: f64) -> Vec2 {
+    let (di, dj) = DIRS[h];
+    pos + Vec2::new(di as f64 * resolution, dj as f64 * resolution)
+}
+
+/// A `people-ego` version: which blocks its rows hold after v1's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Version {
+    /// The agent, the resolution, the goal and the people's poses.
+    V1,
+    /// v1, then each slot's velocity and the agent in that person's own frame.
+    V2,
+    /// v2, then the motion block (the nearest walker's ray).
+    V3,
+}
+
+impl Version {
+    /// Its layout (name, version, width).
+    pub fn layout(self) -> FeatureLayout {
+        match self {
+            Version::V1 => LAYOUT,
+            Version::V2 => LAYOUT_V2,
+            Version::V3 => LAYOUT_V3,
+        }
+    }
+
+    /// Whether rows hold the people's velocities and person frames (v2 on).
+    fn velocities(self) -> bool {
+        self != Version::V1
+    }
+
+    /// Whether rows hold the motion block (v3).
+    fn motion(self) -> bool {
+        self == Version::V3
+    }
+}
+
+/// A scene read for features: the goal and the people, prepared once per scene so that each row
+/// costs only what depends on the agent. Built from the goal and the people alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeopleEgo {
+    goal: Vec2,
+    /// People ordered by distance from the goal (ties by their index in the scene).
+    seen: Vec<Seen>,
+    /// unit(p1 − goal) for the person p1 nearest the goal (x̂ when nobody is there, and then
+    /// unused).
+    u: Vec2,
+}
+
+impl PeopleEgo {
+    /// Reads the goal and the people. This is everything the features depend on besides the
+    /// agent's pose and the resolution.
+    pub fn new(goal: Vec2, people: &[Person]) -> PeopleEgo {
+        let mut order: Vec<(f64, usize, Vec2, f64)> = people
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let pos = Vec2::new(p.x, p.y);
+                ((pos - goal).norm(), k, pos, p.yaw)
+            })
+            .collect();
+        // by distance from the goal in steps of TIE_M (a total order), ties by the index in the
+        // scene
+        order.sort_by_key(|&(d, k, _, _)| ((d / TIE_M).round() as i64, k));
+        let mut seen: Vec<Seen> = Vec::with_capacity(order.len());
+        for (rank, &(d_goal, k, pos, yaw)) in order.iter().enumerate() {
+            let vel = people[k].velocity();
+            let facing = Vec2::new(yaw.cos(), yaw.sin());
+            let walking = people[k].is_walking();
+            let heading = if walking { vel.normalize() } else { facing };
+            // the nearest of the goal and everybody nearer the goal; ties to the goal, then to
+            // the person nearer the goal, so the result does not depend on the scene's order
+            let (mut pred, mut gap) = (goal, d_goal);
+            for s in &seen {
+                let d = (pos - s.pos).norm();
+                if d < gap - TIE_M {
+                    (pred, gap) = (s.pos, d);
+                }
+            }
+            seen.push(Seen {
+                pos,
+                facing,
+                pred,
+                gap,
+                rank,
+                vel,
+                heading,
+                walking,
+            });
+        }
+        let u = match seen.first() {
+            Some(s) if s.gap > 0.0 => (s.pos - goal) / s.gap,
+            _ => Vec2::new(1.0, 0.0),
+        };
+        PeopleEgo { goal, seen, u }
+    }
+
+    /// Writes the row of an agent at `pos` facing `yaw` (a lattice heading) on a map of
+    /// `resolution` into `out` (`out.len() == LAYOUT.dim`):
+    ///
+    /// head: `[r, step, d_g, x_g, y_g, sin θ_g, cos θ_g, then in the goal frame (u = unit(p1 −
+    /// goal), v = u turned +90°; all zero with nobody there) the agent's (u, v), the forward landing point's (u, v) and the
+    /// backward one's (u, v), then the landing points' distances to the goal, then 0.1 × the
+    /// number of people, then for the agent, the forward and the backward landing point: the
+    /// distance to the nearest segment person–predecessor over everybody, that segment's gap,
+    /// 0.1 × its person's rank (capped at 1), and the distance to the nearest person]` (the nearest block is
+    /// all zero when nobody is there);
+    ///
+    /// per slot: `[present, x, y, d, cos and sin of their facing relative to the agent's heading,
+    /// cos of the angle between their facing and the direction to their predecessor, gap to the
+    /// predecessor, the predecessor's x and y, the distance from the agent to the segment
+    /// person–predecessor, the same from the forward and from the backward landing point,
+    /// 0.1 × rank, capped at 1]`.
+    ///
+    /// Positions are in the agent's frame (x ahead, y to the left), metres; distances are clipped
+    /// at [`CLIP_M`]; absent slots are all zero. A forward move lands `step` ahead: the
+    /// neighbouring cell's centre, r on an axis heading and r√2 on a diagonal (computed as the
+    /// agent's position plus the lattice step, so that a backward landing point is exactly the
+    /// forward one of the opposite heading and [`PeopleEgo::write_cell`] computes each point once).
+    pub fn write(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT.dim);
+        self.write_row(Version::V1, pos, yaw, resolution, out);
+    }
+
+    /// Writes the `people-ego` v2 row: the v1 row, then per slot (the same people in the same
+    /// slots) `[vx, vy in the agent's frame, speed, then the agent's, the forward landing
+    /// point's and the backward one's position in the person's own frame (x along their
+    /// velocity when they walk, else along their facing; y to their left), each clamped to
+    /// ±CLIP_M]`; absent slots all zero.
+    pub fn write_v2(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT_V2.dim);
+        self.write_row(Version::V2, pos, yaw, resolution, out);
+    }
+
+    /// Writes the `people-ego` v3 row: the v2 row, then for the agent, the forward and the
+    /// backward landing point `[distance to the nearest forward ray of a walking person (m,
+    /// clipped at 2), how far ahead of that person the point is in seconds of their walking
+    /// (clamped to ±5), their speed]`; all zero with nobody walking.
+    pub fn write_v3(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT_V3.dim);
+        self.write_row(Version::V3, pos, yaw, resolution, out);
+    }
+
+    /// Writes the rows of all 8 lattice headings of an agent at `pos` (heading h's row at
+    /// `out[h·D..(h+1)·D]`, D the width of `version`): the same values as 8 calls of
+    /// `write`/`write_v2`/`write_v3` with `yaw_of(h)`, but every point (the agent and its 8
+    /// neighbouring cell centres, each the forward landing point of one heading and the backward
+    /// one of the opposite) is measured against the people once instead of three times a row.
+    pub fn write_cell(&self, version: Version, pos: Vec2, resolution: f64, out: &mut [f32]) {
+        let dim = version.layout().dim;
+        debug_assert_eq!(out.len(), HEADINGS * dim);
+        let slots = self.slots_at(pos);
+        let (v2, v3) = (version.velocities(), version.motion());
+        let here = self.view(pos, &slots, v2, v3);
+        let around: [PointView; HEADINGS] =
+            std::array::from_fn(|h| self.view(landing(pos, h, resolution), &slots, v2, v3));
+        for (h, row) in out.chunks_exact_mut(dim).enumerate() {
+            let views = [&here, &around[h], &around[(h + HEADINGS / 2) % HEADINGS]];
+            self.assemble(version, pos, yaw_of(h), resolution, &slots, views, row);
+        }
+    }
+
+    /// One row of `version`: its three points measured, then assembled.
+    fn write_row(&self, version: Version, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        let h = heading_of(yaw);
+        let slots = self.slots_at(pos);
+        let (v2, v3) = (version.velocities(), version.motion());
+        let views = [
+            self.view(pos, &slots, v2, v3),
+            self.view(landing(pos, h, resolution), &slots, v2, v3),
+            self.view(
+                landing(pos, (h + HEADINGS / 2) % HEADINGS, resolution),
+                &slots,
+                v2,
+                v3,
+            ),
+        ];
+        self.assemble(
+            version,
+            pos,
+            yaw,
+            resolution,
+            &slots,
+            [&views[0], &views[1], &views[2]],
+            out,
+        );
+    }
+
+    /// Which person (index into `seen`) is in each slot for an agent at `pos`: the people
+    /// nearest the goal, then the agent-nearest of the rest, nearest first (ties to the one
+    /// nearer the goal).
+    fn slots_at(&self, pos: Vec2) -> [Option<usize>; SLOTS] {
+        let mut slots = [None; SLOTS];
+        for (slot, s) in slots.iter_mut().zip(0..self.seen.len().min(GOAL_SLOTS)) {
+            *slot = Some(s);
+        }
+        let rest = self.seen.get(GOAL_SLOTS..).unwrap_or(&[]);
+        let mut near: [(f64, usize); AGENT_SLOTS] = [(f64::INFINITY, usize::MAX); AGENT_SLOTS];
+        for (k, p) in rest.iter().enumerate() {
+            let d = (p.pos - pos).norm();
+            if d < near[AGENT_SLOTS - 1].0 - TIE_M {
+                let mut at = AGENT_SLOTS - 1;
+                while at > 0 && d < near[at - 1].0 - TIE_M {
+                    near[at] = near[at - 1];
+                    at -= 1;
+                }
+                near[at] = (d, k);
+            }
+        }
+        for (slot, &(_, k)) in near.iter().enumerate() {
+            if k < rest.len() {
+                slots[GOAL_SLOTS + slot] = Some(GOAL_SLOTS + k);
+            }
+        }
+        slots
+    }
+
+    /// What a row needs of one point (the agent or a landing point), whatever the heading.
+    fn view(&self, q: Vec2, slots: &[Option<usize>; SLOTS], v2: bool, v3: bool) -> PointView {
+        let mut v = PointView {
+            goal_dist: (q - self.goal).norm().min(CLIP_M) as f32,
+            ..PointView::default()
+        };
+        if self.seen.is_empty() {
+            // with nobody there the goal frame has no axis and the nearest block no people
+            return v;
+        }
+        let d = q - self.goal;
+        let axis_v = Vec2::new(-self.u.y, self.u.x);
+        v.frame = [
+            d.dot(&self.u).clamp(-FRAME_M, FRAME_M) as f32,
+            d.dot(&axis_v).clamp(-FRAME_M, FRAME_M) as f32,
+        ];
+        // (segment distance, gap, rank) of the nearest segment, and the nearest person
+        let mut seg = (f64::INFINITY, 0.0, 0usize);
+        let mut person = f64::INFINITY;
+        for p in &self.seen {
+            let d = dist_to_segment(q, p.pred, p.pos);
+            if d < seg.0 - TIE_M {
+                seg = (d, p.gap, p.rank);
+            }
+            person = person.min((q - p.pos).norm());
+        }
+        v.nearest = [
+            seg.0.min(NEAR_M) as f32,
+            seg.1.min(CLIP_M) as f32,
+            rank_feature(seg.2),
+            person.min(CLIP_M) as f32,
+        ];
+        let clamp = |x: f64| x.clamp(-CLIP_M, CLIP_M) as f32;
+        for (slot, k) in slots.iter().enumerate() {
+            let Some(p) = k.map(|k| &self.seen[k]) else {
+                continue;
+            };
+            v.slot_near[slot] = dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
+            if v2 {
+                let d = q - p.pos;
+                let (hx, hy) = (p.heading.x, p.heading.y);
+                v.person_frame[slot] = [clamp(hx * d.x + hy * d.y), clamp(-hy * d.x + hx * d.y)];
+            }
+        }
+        if v3 {
+            // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
+            let mut best: Option<(f64, f64, f64)> = None;
+            for p in self.seen.iter().filter(|p| p.walking) {
+                let speed = p.vel.norm();
+                let d = q - p.pos;
+                let along = d.dot(&p.heading);
+                let across = (d - p.heading * along).norm();
+                let ray = if along >= 0.0 { across } else { d.norm() };
+                if best.is_none_or(|b| ray < b.0 - TIE_M) {
+                    best = Some((ray, along / speed, speed));
+                }
+            }
+            if let Some((ray, t, speed)) = best {
+                v.motion = [
+                    ray.min(RAY_M) as f32,
+                    t.clamp(-AHEAD_S, AHEAD_S) as f32,
+                    speed as f32,
+                ];
+            }
+        }
+        v
+    }
+
+    /// Assembles the row of `version` of an agent at `pos` facing `yaw` from its three points'
+    /// views (the agent, the forward and the backward landing point).
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &self,
+        version: Version,
+        pos: Vec2,
+        yaw: f64,
+        resolution: f64,
+        slots: &[Option<usize>; SLOTS],
+        views: [&PointView; 3],
+        out: &mut [f32],
+    ) {
+        out.fill(0.0);
+        let (s, c) = yaw.sin_cos();
+        let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
+        let step = resolution / c.abs().max(s.abs());
+        let clip = |d: f64| d.min(CLIP_M) as f32;
+
+        let g = to_ego(self.goal - pos);
+        let dg = g.norm();
+        out[0] = resolution as f32;
+        out[1] = step as f32;
+        out[2] = clip(dg);
+        out[3] = g.x as f32;
+        out[4] = g.y as f32;
+        let (sg, cg) = if dg > 0.0 {
+            (g.y / dg, g.x / dg)
+        } else {
+            (0.0, 1.0)
+        };
+        out[5] = sg as f32;
+        out[6] = cg as f32;
+        for (k, v) in views.iter().enumerate() {
+            out[7 + 2 * k] = v.frame[0];
+            out[8 + 2 * k] = v.frame[1];
+            out[GOAL_BLOCK + 4 * k..GOAL_BLOCK + 4 * k + 4].copy_from_slice(&v.nearest);
+        }
+        out[13] = views[1].goal_dist;
+        out[14] = views[2].goal_dist;
+        out[15] = 0.1 * self.seen.len() as f32;
+
+        for (slot, k) in slots.iter().enumerate() {
+            let Some(p) = k.map(|k| &self.seen[k]) else {
+                continue;
+            };
+            let o = HEAD + slot * PER_SLOT;
+            let e = to_ego(p.pos - pos);
+            let facing = to_ego(p.facing);
+            let to_pred = p.pred - p.pos;
+            out[o] = 1.0;
+            out[o + 1] = e.x as f32;
+            out[o + 2] = e.y as f32;
+            out[o + 3] = clip(e.norm());
+            out[o + 4] = facing.x as f32;
+            out[o + 5] = facing.y as f32;
+            out[o + 6] = if p.gap > 0.0 {
+                (p.facing.dot(&to_pred) / p.gap) as f32
+            } else {
+                0.0
+            };
+            out[o + 7] = clip(p.gap);
+            let pe = to_ego(p.pred - pos);
+            out[o + 8] = pe.x as f32;
+            out[o + 9] = pe.y as f32;
+            for (k, v) in views.iter().enumerate() {
+                out[o + 10 + k] = v.slot_near[slot];
+            }
+            out[o + 13] = rank_feature(p.rank);
+            if version.velocities() {
+                let o = LAYOUT.dim + slot * PER_SLOT_V2;
+                let vel = to_ego(p.vel);
+                out[o] = vel.x as f32;
+                out[o + 1] = vel.y as f32;
+                out[o + 2] = p.vel.norm() as f32;
+                for (k, v) in views.iter().enumerate() {
+                    out[o + 3 + 2 * k] = v.person_frame[slot][0];
+                    out[o + 4 + 2 * k] = v.person_frame[slot][1];
+                }
+            }
+        }
+        if version.motion() {
+            for (k, v) in views.iter().enumerate() {
+                let o = LAYOUT_V2.dim + 3 * k;
+                out[o..o + 3].copy_from_slice(&v.motion);
+            }
+        }
+    }
+
+    /// The world box that holds the goal and every person.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = self.goal;
+        let mut hi = lo;
+        for p in &self.seen {
+            lo = lo.inf(&p.pos);
+            hi = hi.sup(&p.pos);
+        }
+        (lo, hi)
+    }
+
+    /// Whether anybody is in the scene.
+    pub fn has_people(&self) -> bool {
+        !self.seen.is_empty()
+    }
+}
+
+/// 0.1 × a rank in the order by distance from the goal, capped at 1: past the tenth person
+/// the exact place in the order says little, and a longer queue than training had must not
+/// give inputs larger than any it saw.
+fn rank_feature(rank: usize) -> f32 {
+    0.1 * rank.min(10) as f32
+}
+
+/// A per-feature scale that brings the inputs near unit size for training (trainers fold it into
+/// the first layer on export, so models take raw features): far distances and positions × 0.25;
+/// everything near the agent — the goal-frame coordinates of the agent and its landing points,
+/// and the segment distances — stretched × 2, where centimetres matter.
+pub fn feature_scale() -> Vec<f32> {
+    let mut s = vec![1.0f32; LAYOUT.dim];
+    for k in [2, 3, 4, 13, 14] {
+        s[k] = 0.25;
+    }
+    // the goal frame of the agent and its landing points, and the nearest segments' distances,
+    // decide a move to the centimetre: stretched, so that a sharp edge needs no huge weights
+    s[7..13].fill(3.0);
+    for k in 0..3 {
+        s[GOAL_BLOCK + 4 * k] = 6.0;
+        s[GOAL_BLOCK + 4 * k + 1] = 0.5;
+    }
+    for slot in 0..SLOTS {
+        let o = HEAD + slot * PER_SLOT;
+        for k in [1, 2, 3, 7, 8, 9] {
+            s[o + k] = 0.25;
+        }
+        for k in [10, 11, 12] {
+            s[o + k] = 6.0;
+        }
+    }
+    s
+}
+
+/// The training scale of the v2 layout: v1's, then the velocities as they are and the
+/// person-frame positions × 0.5 (metres near a person matter, far ones are clamped).
+pub fn feature_scale_v2() -> Vec<f32> {
+    let mut s = feature_scale();
+    s.resize(LAYOUT_V2.dim, 1.0);
+    for slot in 0..SLOTS {
+        let o = LAYOUT.dim + slot * PER_SLOT_V2;
+        s[o + 3..o + 9].fill(0.5);
+    }
+    s
+}
+
+/// The training scale of the v3 layout: v2's, then the ray distances stretched × 6 (they decide
+/// a move to the centimetre, like the segment distances), the times × 0.5, the speeds as they are.
+pub fn feature_scale_v3() -> Vec<f32> {
+    let mut s = feature_scale_v2();
+    for _ in 0..3 {
+        s.extend_from_slice(&[6.0, 0.5, 1.0]);
+    }
+    s
+}

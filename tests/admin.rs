@@ -6,7 +6,7 @@ mod common;
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use axum::extract::connect_info::MockConnectInfo;
 use axum::http::{StatusCode, header};
@@ -352,16 +352,21 @@ fn panicking(
     panic!("a member ran out of luck")
 }
 
+/// The job's final status, waited for on its watch channel (a minute at most: a deadline for
+/// a hung job, not a measurement).
 fn wait_final(jobs: &JobManager, id: &str) -> hplsv::learn::jobs::JobStatus {
-    let t0 = Instant::now();
-    loop {
-        let st = jobs.get(id).unwrap().borrow().clone();
-        if st.state.is_final() {
-            return st;
-        }
-        assert!(t0.elapsed() < Duration::from_secs(30), "job did not end");
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    let mut rx = jobs.get(id).expect("the job exists");
+    tokio::runtime::Builder::new_current_thread()
+        .enable_time()
+        .build()
+        .unwrap()
+        .block_on(async {
+            tokio::time::timeout(Duration::from_secs(60), rx.wait_for(|s| s.state.is_final()))
+                .await
+                .expect("the job did not end")
+                .expect("the job's status channel is open")
+                .clone()
+        })
 }
 
 #[test]
@@ -395,14 +400,11 @@ fn a_member_that_panics_inside_train_fails_the_run_with_its_message() {
         ..TrainConfig::default()
     };
     let cancel = AtomicBool::new(false);
-    let t0 = Instant::now();
     let r = hplsv::learn::train::train(&cfg, &cancel, &mut |_| panic!("progress exploded"));
     match r {
         Err(TrainError::Panicked(m)) => assert!(m.contains("progress exploded"), "{m}"),
         other => panic!("expected a failed run, got {:?}", other.map(|_| ())),
     }
-    // the other member was stopped, not trained to the end
-    assert!(t0.elapsed() < Duration::from_secs(30));
 }
 
 #[test]

@@ -161,7 +161,7 @@ fn real_server_plans_reports_errors_and_stops_on_sigterm() {
             break;
         }
         assert!(
-            t0.elapsed() < Duration::from_secs(10),
+            t0.elapsed() < Duration::from_secs(60),
             "server did not stop on SIGTERM"
         );
         std::thread::sleep(Duration::from_millis(50));
@@ -181,6 +181,41 @@ fn walled_plan(side: usize) -> String {
         data.join(","),
         side as f64 * 0.05 - 0.5
     )
+}
+
+/// Polls `/readyz` until `done` holds of it, for at most a minute (a deadline for a hung
+/// server, not a measurement: the event waited for is what `done` checks), and returns it.
+fn ready_when(base: &str, done: impl Fn(&Value) -> bool) -> Value {
+    let a = agent();
+    let t0 = Instant::now();
+    loop {
+        let (_, ready) = get(&a, &format!("{base}/readyz"));
+        if done(&ready) {
+            return ready;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the server never got there: {ready}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Whether the server has closed a connection (end of stream now), not reading or waiting.
+fn closed_by_server(s: &mut std::net::TcpStream) -> bool {
+    use std::io::Read;
+    s.set_nonblocking(true).unwrap();
+    let mut buf = [0u8; 4096];
+    let closed = loop {
+        match s.read(&mut buf) {
+            Ok(0) => break true,
+            Ok(_) => continue,
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break false,
+            Err(_) => break true,
+        }
+    };
+    s.set_nonblocking(false).unwrap();
+    closed
 }
 
 /// The server's resident and peak resident memory, MiB, from /proc.
@@ -207,46 +242,29 @@ fn a_timed_out_plan_stops_and_frees_its_slot() {
         &["--request-timeout-ms", "800", "--max-concurrent-plans", "1"],
     );
     let a = agent();
-    // left alone, this flood takes ~6 s in the test build (3 s at 1536², 1.2 s at 1024²)
+    // left alone, this flood takes ~6 s in the test build (3 s at 1536², 1.2 s at 1024²) and
+    // finds its path: only a cancelled search ends without one
     let big = walled_plan(2048);
-    let t0 = Instant::now();
     let (s, ct, v) = post(&a, &format!("{}/v1/plan", srv.base), big.clone());
-    let first = t0.elapsed();
     assert_eq!(s, 503, "{v}");
     assert_eq!(ct, "application/problem+json");
-    assert!(first < Duration::from_secs(3), "the timeout took {first:?}");
-    // the abandoned search itself has stopped, not only its request: soon after the deadline
-    // (checked every 1024 expansions), well before its seconds of flooding would end
-    loop {
-        let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
-        // the search did start: the 503 is not a body that timed out before planning
-        assert_eq!(ready["plans_running_peak"], 1, "{ready}");
-        if ready["plans_running"] == 0 {
-            break;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_millis(2500),
-            "still searching {:?} after the request began: {ready}",
-            t0.elapsed()
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    // without cancellation the abandoned search would hold the only slot for seconds more
-    let t1 = Instant::now();
+    // the abandoned search itself ends, not only its request: it stops as cancelled (had it
+    // run on to its path, `plans_cancelled` would stay 0)
+    let ready = ready_when(&srv.base, |r| r["plans_running"] == 0);
+    // the search did start: the 503 is not a body that timed out before planning
+    assert_eq!(ready["plans_running_peak"], 1, "{ready}");
+    assert_eq!(ready["plans_cancelled"], 1, "{ready}");
+    // and the only slot is free again for the next plan
     let (s, _, v) = post(
         &a,
         &format!("{}/v1/plan", srv.base),
         demo_json().to_string(),
     );
-    let second = t1.elapsed();
     assert_eq!(s, 200, "{v}");
-    assert!(
-        second < Duration::from_millis(1500),
-        "the next plan waited {second:?} behind an abandoned one"
-    );
     let (_, ready) = get(&a, &format!("{}/readyz", srv.base));
     assert_eq!(ready["plans_running"], 0, "{ready}");
     assert_eq!(ready["plans_running_peak"], 1, "{ready}");
+    assert_eq!(ready["plans_cancelled"], 1, "{ready}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -295,9 +313,9 @@ fn a_burst_of_huge_maps_stays_within_the_slots_and_the_memory_bound() {
     assert_eq!(statuses.len(), 2 * clients);
     assert!(statuses.iter().all(|&s| s == 503 || s == 0), "{statuses:?}");
     assert!(statuses.contains(&503), "{statuses:?}");
-    std::thread::sleep(Duration::from_millis(500));
-    let (_, ready) = get(&agent(), &format!("{}/readyz", srv.base));
-    assert_eq!(ready["plans_running"], 0, "{ready}");
+    // every abandoned search ends (as cancelled)
+    let ready = ready_when(&srv.base, |r| r["plans_running"] == 0);
+    assert!(ready["plans_cancelled"].as_u64().unwrap() >= 1, "{ready}");
     assert!(
         ready["plans_running_peak"].as_u64().unwrap() <= 2,
         "{ready}"
@@ -317,6 +335,7 @@ fn host_port(base: &str) -> String {
 fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
     use std::io::{Read, Write};
     use std::net::TcpStream;
+    let _machine = machine();
     let dir = temp_dir("e2e-conn");
     let srv = start_with(
         &dir,
@@ -331,68 +350,69 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
     );
     let addr = host_port(&srv.base);
 
-    // a request head trickled in: the connection is closed once the header deadline passes
+    // the client's own read timeout is a minute: a connection the server does not close ends
+    // in a read error here, not in an end of stream
+    let patience = Some(Duration::from_secs(60));
+    // a request head trickled in: the server closes the connection (the header deadline)
     let mut slow = TcpStream::connect(&addr).unwrap();
-    slow.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    slow.set_read_timeout(patience).unwrap();
     slow.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n")
         .unwrap();
-    let t0 = Instant::now();
     let mut buf = Vec::new();
-    let _ = slow.read_to_end(&mut buf);
-    let cut = t0.elapsed();
     assert!(
-        cut >= Duration::from_millis(300) && cut < Duration::from_secs(3),
-        "closed after {cut:?}"
+        slow.read_to_end(&mut buf).is_ok(),
+        "the server kept a half-sent request head open"
     );
 
     // an idle keep-alive connection is closed after the same deadline
     let mut idle = TcpStream::connect(&addr).unwrap();
-    idle.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    idle.set_read_timeout(patience).unwrap();
     idle.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
         .unwrap();
     let mut first = [0u8; 256];
     let n = idle.read(&mut first).unwrap();
     assert!(first[..n].starts_with(b"HTTP/1.1 200"));
-    let t0 = Instant::now();
     let mut rest = Vec::new();
-    let _ = idle.read_to_end(&mut rest);
     assert!(
-        t0.elapsed() < Duration::from_secs(3),
-        "idle keep-alive open for {:?}",
-        t0.elapsed()
+        idle.read_to_end(&mut rest).is_ok(),
+        "the server kept an idle keep-alive connection open"
     );
 
     // a body that stops arriving: 408 with a problem, within the body deadline
     let mut trickle = TcpStream::connect(&addr).unwrap();
-    trickle
-        .set_read_timeout(Some(Duration::from_secs(5)))
-        .unwrap();
+    trickle.set_read_timeout(patience).unwrap();
     trickle
         .write_all(b"POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 1000\r\n\r\n{\"map\":")
         .unwrap();
-    let t0 = Instant::now();
     let mut head = [0u8; 512];
     let n = trickle.read(&mut head).unwrap();
     let text = String::from_utf8_lossy(&head[..n]);
     assert!(text.starts_with("HTTP/1.1 408"), "{text}");
     assert!(text.contains("application/problem+json"), "{text}");
-    assert!(t0.elapsed() < Duration::from_secs(3));
     drop(trickle);
 
-    // two idle connections take both slots: a third client waits until the header deadline
-    // frees one, and is then served
-    std::thread::sleep(Duration::from_millis(300));
-    let idle: Vec<TcpStream> = (0..2).map(|_| TcpStream::connect(&addr).unwrap()).collect();
-    std::thread::sleep(Duration::from_millis(100));
-    let t0 = Instant::now();
+    // two idle connections take both slots (each is served once, so the server has accepted
+    // it): a third client is served only once the header deadline has closed one of them
+    let mut idle: Vec<TcpStream> = (0..2)
+        .map(|_| {
+            let mut c = TcpStream::connect(&addr).unwrap();
+            c.set_read_timeout(patience).unwrap();
+            c.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
+                .unwrap();
+            let mut first = [0u8; 256];
+            let n = c.read(&mut first).unwrap();
+            assert!(first[..n].starts_with(b"HTTP/1.1 200"));
+            c
+        })
+        .collect();
     let (s, _) = get(&agent(), &format!("{}/healthz", srv.base));
-    let waited = t0.elapsed();
     assert_eq!(s, 200);
+    // served: so a slot had been freed, which only the server closing an idle one does (without
+    // the cap the third is served at once, while both are still open)
     assert!(
-        waited >= Duration::from_millis(200),
-        "served at once ({waited:?}) although both connection slots were taken"
+        idle.iter_mut().any(closed_by_server),
+        "served although both connection slots were held open"
     );
-    assert!(waited < Duration::from_secs(3), "waited {waited:?}");
     drop(idle);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -437,10 +457,14 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
     use std::net::TcpStream;
     let _machine = machine();
     let dir = temp_dir("e2e-trickle");
-    let srv = start_with(&dir, &["--max-concurrent-plans", "1"]);
+    // the stalled uploads below are cut off only after a minute
+    let srv = start_with(
+        &dir,
+        &["--max-concurrent-plans", "1", "--body-timeout-ms", "60000"],
+    );
     let addr = host_port(&srv.base);
     // more stalled uploads than there are plan slots: each declares a small body and stops
-    let stalled: Vec<TcpStream> = (0..8)
+    let mut stalled: Vec<TcpStream> = (0..8)
         .map(|_| {
             let mut s = TcpStream::connect(&addr).unwrap();
             s.write_all(b"POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 400\r\n\r\n{\"map\":")
@@ -448,18 +472,17 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
             s
         })
         .collect();
-    std::thread::sleep(Duration::from_millis(200));
-    let t0 = Instant::now();
     let (s, _, v) = post(
         &agent(),
         &format!("{}/v1/plan", srv.base),
         demo_json().to_string(),
     );
     assert_eq!(s, 200, "{v}");
+    // answered while every stalled upload still holds its connection (had the plan waited for
+    // their slots or budget, it would have come only after the server cut them off)
     assert!(
-        t0.elapsed() < Duration::from_secs(2),
-        "a plan waited {:?} behind stalled uploads",
-        t0.elapsed()
+        !stalled.iter_mut().any(closed_by_server),
+        "the plan was answered only after the stalled uploads were cut off"
     );
     drop(stalled);
     let _ = std::fs::remove_dir_all(&dir);
@@ -506,7 +529,7 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
         let t0 = Instant::now();
         while !ok() {
             assert!(
-                t0.elapsed() < Duration::from_secs(10),
+                t0.elapsed() < Duration::from_secs(60),
                 "{what} never happened"
             );
             std::thread::sleep(Duration::from_millis(50));

@@ -394,6 +394,7 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
         .collect();
     let a = m.q_values(&obs, 10).unwrap();
     let b = t.q_s().forward(&obs, 10);
+    assert!(!a.is_empty() && a.len() == b.len(), "lengths");
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
 }
 
@@ -434,6 +435,10 @@ fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
         .collect();
     let via_ort = m.q_values(&obs, rows).unwrap();
     let want = hplsv::nn::min_forward(&t.q_s_members, &obs, rows);
+    assert!(
+        !via_ort.is_empty() && via_ort.len() == want.len(),
+        "lengths"
+    );
     assert!(via_ort.iter().zip(&want).all(|(x, y)| (x - y).abs() < 1e-5));
     // and it is not just one member: each is above the minimum somewhere
     for member in &t.q_s_members {
@@ -494,9 +499,11 @@ fn folding_the_input_scale_gives_the_same_outputs_on_raw_features() {
     let raw: Vec<f32> = (0..hplsv::features::LAYOUT.dim)
         .map(|k| k as f32 * 0.37 - 3.0)
         .collect();
+    assert_eq!(raw.len(), scale.len());
     let scaled: Vec<f32> = raw.iter().zip(&scale).map(|(x, s)| x * s).collect();
     let a = net.forward(&scaled, 1);
     let b = net.fold_input_scale(&scale).forward(&raw, 1);
+    assert!(!a.is_empty() && a.len() == b.len(), "lengths");
     assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5));
 }
 

@@ -255,7 +255,7 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
 }
 
 #[test]
-fn plans_inferring_at_once_get_sessions_of_their_own_and_solo_inference_agrees() {
+fn plans_inferring_at_once_and_solo_inference_agree_with_the_network() {
     let rt = ort();
     let mlp = Mlp::seeded(&test_widths(), 21);
     let model =
@@ -267,8 +267,8 @@ fn plans_inferring_at_once_get_sessions_of_their_own_and_solo_inference_agrees()
         .map(|_| rng.random_range(-1.0..1.0))
         .collect();
     let want = mlp.forward(&obs, rows);
-    // two callers at once, long enough that they overlap: the second opens a session rather
-    // than waiting for the first
+    // two callers at once get the same values (whether they overlap or not: that a caller who
+    // finds every session busy opens its own is `model::sessions`' unit test, which holds one)
     let together = std::sync::Barrier::new(2);
     std::thread::scope(|s| {
         for _ in 0..2 {
@@ -276,14 +276,16 @@ fn plans_inferring_at_once_get_sessions_of_their_own_and_solo_inference_agrees()
                 together.wait();
                 for _ in 0..20 {
                     let got = model.q_values(&obs, rows).unwrap();
+                    assert_eq!(got.len(), want.len());
                     assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-4));
                 }
             });
         }
     });
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    assert_eq!(model.sessions_opened(), cores.min(2));
+    assert!((1..=cores.min(2)).contains(&model.sessions_opened()));
     // the solo session (a thread per core) gives the same values
     let solo = model.q_values_solo(&obs, rows).unwrap();
+    assert_eq!(solo.len(), want.len());
     assert!(solo.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-4));
 }

@@ -253,7 +253,7 @@ async fn cors_is_off_by_default_and_on_for_configured_origins() {
 
 #[test]
 fn json_logs_are_one_object_a_line_with_the_request_id() {
-    use std::io::{BufRead, BufReader, Read};
+    use std::io::{BufRead, BufReader};
     let dir = common::temp_dir("ops-log");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_hplsv"))
         .args([
@@ -292,15 +292,21 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
         .call()
         .unwrap();
     assert_eq!(res.status().as_u16(), 200);
-    std::thread::sleep(std::time::Duration::from_millis(200));
-    let _ = child.kill();
+    // read the log until the request's access line has been written (the event), then stop
+    let mut log = BufReader::new(child.stderr.take().unwrap());
     let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
+    loop {
+        let mut l = String::new();
+        assert!(
+            log.read_line(&mut l).unwrap() > 0,
+            "the log ended before the access line: {err}"
+        );
+        err.push_str(&l);
+        if l.contains("log-test-77") && l.contains("\"status\"") {
+            break;
+        }
+    }
+    let _ = child.kill();
     let _ = child.wait();
     let lines: Vec<serde_json::Value> = err
         .lines()

@@ -1,15 +1,13 @@
-//! A* against an independent Dijkstra, and every path against the motion model.
+//! A* against `pathfinding`'s Dijkstra, and every path against the motion model.
 
 mod common;
-
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 use hplsv::grid::{Geometry, Grid, Vec2};
 use hplsv::lattice::{Action, HEADINGS, Lattice, State};
 use hplsv::search::{
     GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, TransitionCost, astar,
 };
+use ordered_float::OrderedFloat;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// Random social costs per (state, action), to check optimality with a social term.
@@ -41,8 +39,8 @@ fn random_grid(rng: &mut StdRng, w: usize, h: usize, density: f64, res: f64) -> 
     Grid::from_blocked(geo, blocked)
 }
 
-/// Plain Dijkstra over (state, action) with the same objective, written without the
-/// library's search: g = Σ nav + w·Σ c_s.
+/// The reference: `pathfinding`'s Dijkstra over the same (state, action) graph and objective,
+/// g = Σ nav + w·Σ c_s (no heuristic, no code of the library's search).
 fn dijkstra(
     lat: &Lattice<'_>,
     start: State,
@@ -50,37 +48,20 @@ fn dijkstra(
     social: &dyn Fn(State, Action) -> f64,
     w: f64,
 ) -> Option<f64> {
-    let geo = lat.grid.geometry;
-    let n = geo.cells() * HEADINGS;
-    let mut dist = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
-    dist[start.id(geo.width)] = 0.0;
-    // costs scaled to integers keep the heap ordering exact
-    heap.push(Reverse((0u64, start.id(geo.width))));
-    let mut best = dist.clone();
-    while let Some(Reverse((_, sid))) = heap.pop() {
-        let s = State::from_id(sid, geo.width);
-        let d = dist[sid];
-        if best[sid] < d {
-            continue;
-        }
-        best[sid] = d;
-        if s.i == goal.i && s.j == goal.j && goal.heading.is_none_or(|h| h == s.h) {
-            return Some(d);
-        }
-        for a in Action::ALL {
-            if let Some(t) = lat.step(s, a) {
-                let nd = d + lat.cost(s, a) + w * social(s, a);
-                let tid = t.id(geo.width);
-                if nd < dist[tid] - 1e-12 {
-                    dist[tid] = nd;
-                    best[tid] = nd;
-                    heap.push(Reverse(((nd * 1e9) as u64, tid)));
-                }
-            }
-        }
-    }
-    None
+    let (_, cost) = pathfinding::directed::dijkstra::dijkstra(
+        &start,
+        |&s| {
+            Action::ALL
+                .into_iter()
+                .filter_map(move |a| {
+                    let t = lat.step(s, a)?;
+                    Some((t, OrderedFloat(lat.cost(s, a) + w * social(s, a))))
+                })
+                .collect::<Vec<_>>()
+        },
+        |s| s.i == goal.i && s.j == goal.j && goal.heading.is_none_or(|h| h == s.h),
+    )?;
+    Some(cost.0)
 }
 
 fn free_state(rng: &mut StdRng, grid: &Grid) -> Option<State> {

@@ -11,7 +11,7 @@ use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
 use serde_json::{Value, json};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn tiny(steps: usize) -> Value {
     json!({
@@ -34,31 +34,35 @@ async fn call(
     (status, loc, String::from_utf8(bytes).unwrap())
 }
 
-async fn wait_final(app: &axum::Router, loc: &str) -> Value {
-    let t0 = Instant::now();
-    loop {
-        let (s, _, text) = call(app, "GET", loc, None).await;
-        assert_eq!(s, StatusCode::OK);
-        let v: Value = serde_json::from_str(&text).unwrap();
-        if v["state"] != "running" {
-            return v;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "job did not finish"
-        );
-        tokio::time::sleep(Duration::from_millis(50)).await;
-    }
+/// The job's final state, once its watch channel says it has ended (five minutes at most: a
+/// deadline for a hung job, not a measurement), as `GET` on its location gives it.
+async fn wait_final(app: &axum::Router, jobs: &JobManager, loc: &str) -> Value {
+    let id = loc.rsplit('/').next().expect("a job location");
+    let mut rx = jobs.get(id).expect("the job exists");
+    tokio::time::timeout(
+        Duration::from_secs(300),
+        rx.wait_for(|s| s.state.is_final()),
+    )
+    .await
+    .expect("the job did not finish")
+    .expect("the job's status channel is open");
+    let (s, _, text) = call(app, "GET", loc, None).await;
+    assert_eq!(s, StatusCode::OK);
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_ne!(v["state"], "running", "{v}");
+    v
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn train_lifecycle() {
     let dir = temp_dir("train-api");
-    let app = local_app(state_with(
+    let state = state_with(
         ModelRegistry::open(&dir, ort()),
         Limits::default(),
         HttpConfig::default(),
-    ));
+    );
+    let jobs = state.jobs.clone();
+    let app = local_app(state);
 
     // bad requests
     for (body, field) in [
@@ -139,7 +143,7 @@ async fn train_lifecycle() {
     assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
     assert_eq!(*steps.last().unwrap(), 4000);
 
-    let done = wait_final(&app, &loc).await;
+    let done = wait_final(&app, &jobs, &loc).await;
     assert_eq!(done["state"], "succeeded");
     assert!(done["curve"].as_array().unwrap().len() > 2);
     let model_id = done["model_id"].as_str().unwrap().to_string();
@@ -175,7 +179,7 @@ async fn train_lifecycle() {
     let loc2 = loc2.unwrap();
     let (s, _, _) = call(&app, "DELETE", &loc2, None).await;
     assert_eq!(s, StatusCode::ACCEPTED);
-    let v = wait_final(&app, &loc2).await;
+    let v = wait_final(&app, &jobs, &loc2).await;
     assert_eq!(v["state"], "cancelled");
     let (s, _, _) = call(&app, "DELETE", &loc2, None).await;
     assert_eq!(s, StatusCode::CONFLICT);

@@ -54,6 +54,10 @@ pub struct Ready {
     /// The most plans that have computed at once since the server started.
     #[schema(example = 2)]
     pub plans_running_peak: usize,
+    /// Plans stopped early since the server started because their request's deadline passed
+    /// or their client went away (the search ended, not only the request).
+    #[schema(example = 0)]
+    pub plans_cancelled: u64,
 }
 
 /// Liveness probe.
@@ -102,5 +106,6 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
         models_refused: reg.refused().len(),
         plans_running: st.planner.running().0,
         plans_running_peak: st.planner.running().1,
+        plans_cancelled: st.planner.cancelled(),
     })
 }

@@ -266,3 +266,49 @@ fn run_batch(
     }
     Ok(data.to_vec())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::runtime::{self, Runtime};
+
+    /// A seeded network on the `people-ego` v1 contract and its card.
+    fn model() -> (ModelCard, Vec<u8>) {
+        let l = crate::features::LAYOUT;
+        let mlp = crate::nn::Mlp::seeded(&[l.dim, 16, 4], 3);
+        let card: ModelCard = serde_json::from_value(serde_json::json!({
+            "id": "pool-test", "scenario": "queue", "description": "seeded weights for a test",
+            "onnx": "pool-test.onnx",
+            "features": {"layout": l.name, "version": l.version, "dim": l.dim, "slots": l.slots},
+            "actions": ["forward", "backward", "turn_left", "turn_right"],
+            "k_s": 1.0, "w": 10.0, "k_thresh": 0.5, "gamma": 0.97, "horizon_m": 3.0,
+            "training": {"kind": "none"}, "evaluation": {}
+        }))
+        .expect("a valid card");
+        (card, mlp.to_onnx("hplsv-tests"))
+    }
+
+    #[test]
+    fn a_caller_that_finds_every_session_busy_opens_its_own_up_to_one_per_core() {
+        let Runtime::Ready(env) = runtime::init(&runtime::resolve_dylib(None)) else {
+            panic!("ONNX Runtime is needed by this test; run scripts/setup-ort.sh first");
+        };
+        let (card, bytes) = model();
+        let pool = Sessions::open(&card, &bytes, &env).expect("the sessions open");
+        assert_eq!(pool.opened(), 1);
+        // the first caller holds the one session; the second, arriving while it does, opens
+        // another rather than waiting (when there is a second core to run it on)
+        let first = pool.take(&card).expect("the idle session");
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if cores > 1 {
+            let second = pool.take(&card).expect("a new session");
+            assert_eq!(pool.opened(), 2);
+            pool.idle.lock().unwrap().push(second);
+        }
+        pool.idle.lock().unwrap().push(first);
+        // with sessions idle again, callers take those and open none
+        let again = pool.take(&card).expect("an idle session");
+        assert_eq!(pool.opened(), cores.min(2));
+        pool.idle.lock().unwrap().push(again);
+    }
+}

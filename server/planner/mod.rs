@@ -16,7 +16,7 @@ use choose::{Chosen, Knobs};
 use navigation::{GoalChoice, NavCache};
 use params::{nonneg, param};
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -226,6 +226,8 @@ pub struct PlanService {
     /// plan runs alone), and the most there have been at once.
     running: Arc<AtomicUsize>,
     running_peak: AtomicUsize,
+    /// Plans that stopped because their cancel fired (deadline, or the client went away).
+    cancelled: AtomicU64,
 }
 
 /// Counts a plan as running while it lives.
@@ -248,7 +250,14 @@ impl PlanService {
             limits,
             running: Arc::new(AtomicUsize::new(0)),
             running_peak: AtomicUsize::new(0),
+            cancelled: AtomicU64::new(0),
         }
+    }
+
+    /// Plans that stopped early because their cancel fired: how a client (or a test) knows an
+    /// abandoned search really ended instead of running to completion.
+    pub fn cancelled(&self) -> u64 {
+        self.cancelled.load(Ordering::Relaxed)
     }
 
     /// Plans computing now, and the most that ever ran at once (so a load test can check that
@@ -312,6 +321,15 @@ impl PlanService {
         let now = self.running.fetch_add(1, Ordering::Relaxed) + 1;
         self.running_peak.fetch_max(now, Ordering::Relaxed);
         let _running = Running(&self.running);
+        let res = self.plan_running(req, cancel);
+        if matches!(res, Err(PlanError::Cancelled)) {
+            self.cancelled.fetch_add(1, Ordering::Relaxed);
+        }
+        res
+    }
+
+    /// The plan itself, counted as running by `plan_with`.
+    fn plan_running(&self, req: &PlanRequest, cancel: &Cancel) -> Result<PlanResponse, PlanError> {
         let t0 = Instant::now();
         // the steps of a plan, each a function of its own: check, read the scene, choose the
         // costs, price the scene, search, report

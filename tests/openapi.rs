@@ -82,11 +82,6 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
         .keys()
         .map(String::as_str)
         .collect();
-    let mut fields = hplsv::planner::PLAN_REQUEST_FIELDS.to_vec();
-    let mut props_sorted = props.clone();
-    props_sorted.sort_unstable();
-    fields.sort_unstable();
-    assert_eq!(props_sorted, fields);
     let scene = doc["components"]["schemas"]["Scene"]["properties"]
         .as_object()
         .unwrap();
@@ -94,20 +89,49 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
     for k in scene.keys() {
         assert!(props.contains(&k.as_str()), "{k}");
     }
-    // and a request round-trips: what the service serialises, it parses back
+    // a request with every field set: what the service serialises is what the schema lists,
+    // and it parses back
     let scene = hplsv::scenes::presets::scene("lobby-rush").unwrap();
     let mut req =
         hplsv::planner::PlanRequest::from_scene(scene, hplsv::planner::PlannerKind::Oracle);
     req.model = Some("m".into());
     req.include_cost_map = true;
+    req.ros = Some(Default::default());
     req.params.w = Some(3.0);
     req.params
         .scenarios
         .insert("walkers".into(), serde_json::json!({"horizon_s": 1.5}));
+    let value = serde_json::to_value(&req).unwrap();
+    let mut keys: Vec<&str> = value
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let mut props_sorted = props.clone();
+    props_sorted.sort_unstable();
+    keys.sort_unstable();
+    assert_eq!(props_sorted, keys);
     let text = serde_json::to_string(&req).unwrap();
     let back: hplsv::planner::PlanRequest = serde_json::from_str(&text).unwrap();
     assert_eq!(back, req);
+    // each field the schema lists is taken, and one it does not list is refused by name
+    for k in &props {
+        assert!(text.contains(&format!("\"{k}\"")), "{k}");
+    }
+    let unknown = text.replacen('{', "{\"peopel\":[],", 1);
+    let e = serde_json::from_str::<hplsv::planner::PlanRequest>(&unknown).unwrap_err();
+    assert!(e.to_string().contains("unknown field `peopel`"), "{e}");
     // a field given twice is refused, not silently overwritten
-    let twice = text.replacen("{", "{\"planner\":\"astar\",", 1);
+    let twice = text.replacen('{', "{\"planner\":\"astar\",", 1);
     assert!(serde_json::from_str::<hplsv::planner::PlanRequest>(&twice).is_err());
+    // an array is not a request (derived structs would take one as positional fields)
+    assert!(serde_json::from_str::<hplsv::planner::PlanRequest>("[]").is_err());
+    // and allow_unknown defaults to true, ros to none
+    let minimal: hplsv::planner::PlanRequest = serde_json::from_str(
+        r#"{"map":{"width":2,"height":2,"resolution":1},"start":{"x":0.5,"y":0.5,"yaw":0},"goal":{"x":1.5,"y":1.5}}"#,
+    )
+    .unwrap();
+    assert!(minimal.scene.allow_unknown);
+    assert_eq!(minimal.ros, None);
 }

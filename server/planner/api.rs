@@ -186,10 +186,11 @@ impl PlanParams {
 /// the options sit side by side in one object (`{"map": …, "start": …, "planner": …}`), exactly
 /// as `GET /v1/scenes/{name}` returns a scene, so a scene becomes a request by adding options.
 ///
-/// Deserialised field by field (see the `Deserialize` impl below): `#[serde(flatten)]` would
-/// buffer the whole body, `map.data` included, as untyped values before typing it (tens of bytes
-/// per cell of a 4-million-cell map), and cannot refuse unknown fields.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Read through its wire form, [`PlanRequestSchema`], the one list of its fields (it is also the
+/// OpenAPI schema): `#[serde(flatten)]` of the scene would buffer the whole body, `map.data`
+/// included, as untyped values before typing it, and could not refuse unknown fields.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "PlanRequestSchema")]
 pub struct PlanRequest {
     /// The scene: map, start, goal, people, allow_unknown.
     #[serde(flatten)]
@@ -214,17 +215,17 @@ pub struct PlanRequest {
     pub map_name: Option<String>,
 }
 
-// The wire schema of `PlanRequest` (its scene's fields and its options in one object), for the
-// OpenAPI document; `tests/openapi.rs` checks its properties against `PLAN_REQUEST_FIELDS`.
+// The wire form of `PlanRequest` and its OpenAPI schema: each value is typed as it is read
+// (`map.data` goes straight into its i8s).
 /// A plan request: a scene (map, start, goal, people, allow_unknown) plus the options of one
 /// plan, side by side in one object. Unknown fields are a 422.
 #[derive(Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 #[schema(as = PlanRequest)]
-#[allow(dead_code)]
 pub struct PlanRequestSchema {
     /// The occupancy map, or the name of a stored map (`{"name": "lobby"}`, see `PUT /v1/maps/{name}`).
-    map: MapInputSchema,
+    #[schema(value_type = MapInputSchema)]
+    map: MapInput,
     /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
     start: Pose,
     /// Goal position and optional heading.
@@ -234,7 +235,7 @@ pub struct PlanRequestSchema {
     #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
     people: Vec<Person>,
     /// Whether unknown cells (−1) are traversable. Default true.
-    #[serde(default)]
+    #[serde(default = "default_allow_unknown")]
     #[schema(example = true)]
     allow_unknown: bool,
     /// Planner: astar, proxemic, oracle or hplsv (default).
@@ -256,141 +257,49 @@ pub struct PlanRequestSchema {
     #[serde(default)]
     output: OutputFormat,
     /// Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses.
-    #[serde(default)]
-    ros: RosOptions,
+    #[serde(default, deserialize_with = "present")]
+    #[schema(value_type = RosOptions)]
+    ros: Option<RosOptions>,
 }
 
-/// The fields a plan request may have, scene first.
-pub const PLAN_REQUEST_FIELDS: &[&str] = &[
-    "map",
-    "start",
-    "goal",
-    "people",
-    "allow_unknown",
-    "planner",
-    "model",
-    "params",
-    "include_cost_map",
-    "output",
-    "ros",
-];
+crate::strict::objects_only!(
+    PlanRequestSchema,
+    "a plan request: a scene's fields and the plan's options"
+);
 
-/// A plan request's field names. An unknown one fails while its key is read, so the error's
-/// path names it (`field: "peopel"`).
-enum Field {
-    Map,
-    Start,
-    Goal,
-    People,
-    AllowUnknown,
-    Planner,
-    Model,
-    Params,
-    IncludeCostMap,
-    Output,
-    Ros,
+fn default_allow_unknown() -> bool {
+    true
 }
 
-impl<'de> Deserialize<'de> for Field {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Name;
-        impl serde::de::Visitor<'_> for Name {
-            type Value = Field;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a plan request field")
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Field, E> {
-                Ok(match v {
-                    "map" => Field::Map,
-                    "start" => Field::Start,
-                    "goal" => Field::Goal,
-                    "people" => Field::People,
-                    "allow_unknown" => Field::AllowUnknown,
-                    "planner" => Field::Planner,
-                    "model" => Field::Model,
-                    "params" => Field::Params,
-                    "include_cost_map" => Field::IncludeCostMap,
-                    "output" => Field::Output,
-                    "ros" => Field::Ros,
-                    other => return Err(E::unknown_field(other, PLAN_REQUEST_FIELDS)),
-                })
-            }
+/// A field that may be absent but, when given, is not null.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+impl From<PlanRequestSchema> for PlanRequest {
+    fn from(w: PlanRequestSchema) -> PlanRequest {
+        let (map, map_name) = match w.map {
+            MapInput::Inline(m) => (m, None),
+            MapInput::Named(n) => (crate::scene::MapSpec::unresolved(), Some(n)),
+        };
+        PlanRequest {
+            scene: Scene {
+                map,
+                start: w.start,
+                goal: w.goal,
+                people: w.people,
+                allow_unknown: w.allow_unknown,
+            },
+            planner: w.planner,
+            model: w.model,
+            params: w.params,
+            include_cost_map: w.include_cost_map,
+            output: w.output,
+            ros: w.ros,
+            map_name,
         }
-        d.deserialize_identifier(Name)
-    }
-}
-
-impl<'de> Deserialize<'de> for PlanRequest {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::{Error, MapAccess, Visitor};
-        struct Fields;
-        impl<'de> Visitor<'de> for Fields {
-            type Value = PlanRequest;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a plan request: a scene's fields and the plan's options")
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<PlanRequest, A::Error> {
-                fn once<T, E: Error>(
-                    slot: &mut Option<T>,
-                    v: T,
-                    name: &'static str,
-                ) -> Result<(), E> {
-                    if slot.is_some() {
-                        return Err(E::duplicate_field(name));
-                    }
-                    *slot = Some(v);
-                    Ok(())
-                }
-                let (mut map, mut start, mut goal, mut people, mut allow_unknown) =
-                    (None, None, None, None, None);
-                let (mut planner, mut model, mut params, mut include_cost_map) =
-                    (None, None, None, None);
-                let (mut output, mut ros) = (None, None);
-                while let Some(key) = m.next_key::<Field>()? {
-                    // each value is typed as it is read: map.data goes straight into its i8s
-                    match key {
-                        Field::Map => once(&mut map, m.next_value::<MapInput>()?, "map")?,
-                        Field::Start => once(&mut start, m.next_value()?, "start")?,
-                        Field::Goal => once(&mut goal, m.next_value()?, "goal")?,
-                        Field::People => once(&mut people, m.next_value()?, "people")?,
-                        Field::AllowUnknown => {
-                            once(&mut allow_unknown, m.next_value()?, "allow_unknown")?
-                        }
-                        Field::Planner => once(&mut planner, m.next_value()?, "planner")?,
-                        Field::Model => {
-                            once(&mut model, m.next_value::<Option<String>>()?, "model")?
-                        }
-                        Field::Params => once(&mut params, m.next_value()?, "params")?,
-                        Field::IncludeCostMap => {
-                            once(&mut include_cost_map, m.next_value()?, "include_cost_map")?
-                        }
-                        Field::Output => once(&mut output, m.next_value()?, "output")?,
-                        Field::Ros => once(&mut ros, m.next_value::<RosOptions>()?, "ros")?,
-                    }
-                }
-                let (map, map_name) = match map.ok_or_else(|| A::Error::missing_field("map"))? {
-                    MapInput::Inline(m) => (m, None),
-                    MapInput::Named(n) => (crate::scene::MapSpec::unresolved(), Some(n)),
-                };
-                Ok(PlanRequest {
-                    scene: Scene {
-                        map,
-                        start: start.ok_or_else(|| A::Error::missing_field("start"))?,
-                        goal: goal.ok_or_else(|| A::Error::missing_field("goal"))?,
-                        people: people.unwrap_or_default(),
-                        allow_unknown: allow_unknown.unwrap_or(true),
-                    },
-                    planner: planner.unwrap_or_default(),
-                    model: model.flatten(),
-                    params: params.unwrap_or_default(),
-                    include_cost_map: include_cost_map.unwrap_or(false),
-                    output: output.unwrap_or_default(),
-                    ros,
-                    map_name,
-                })
-            }
-        }
-        d.deserialize_struct("PlanRequest", PLAN_REQUEST_FIELDS, Fields)
     }
 }
 

@@ -20,6 +20,7 @@ pub mod maps;
 pub mod model;
 pub mod nn;
 pub mod planner;
+pub mod range;
 pub mod scenario;
 pub mod scene;
 pub mod scenes;

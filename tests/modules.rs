@@ -12,6 +12,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("strict", &[]),
     ("cancel", &[]),
     ("scene", &["geometry", "strict"]),
+    ("range", &["scene"]),
     ("costmap", &["geometry"]),
     ("grid", &["costmap", "geometry", "scene"]),
     ("lattice", &["grid"]),
@@ -20,7 +21,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("features", &["grid", "lattice", "scene"]),
     (
         "scenario",
-        &["features", "grid", "lattice", "scene", "strict"],
+        &["features", "grid", "lattice", "range", "scene", "strict"],
     ),
     (
         "scenes",
@@ -45,6 +46,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "heuristic",
             "lattice",
             "model",
+            "range",
             "scenario",
             "scene",
             "search",
@@ -62,8 +64,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "http",
         &[
-            "cancel", "features", "learn", "mapio", "maps", "model", "planner", "scenario",
-            "scene", "scenes", "strict",
+            "cancel", "features", "learn", "mapio", "maps", "model", "planner", "range",
+            "scenario", "scene", "scenes", "strict",
         ],
     ),
     (

@@ -70,6 +70,11 @@ pub fn base() -> utoipa::openapi::OpenApi {
 pub fn document() -> utoipa::openapi::OpenApi {
     let mut doc = super::api_router().split_for_parts().1;
     add_scenario_params(&mut doc);
+    if let Some(c) = doc.components.as_mut()
+        && let Some(p) = c.schemas.get_mut("PlanParams")
+    {
+        crate::range::document(p, crate::planner::PARAM_BOUNDS);
+    }
     doc
 }
 

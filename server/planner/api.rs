@@ -47,44 +47,44 @@ impl PlannerKind {
 #[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "queue": {"margin": 0.5}}))]
 pub struct PlanParams {
     /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
-    #[schema(example = 10.0, minimum = 0.0, maximum = 1.0e6)]
+    #[schema(example = 10.0)]
     pub w: Option<f64>,
     /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
     /// hplsv; off for the other planners.
-    #[schema(example = 0.5, minimum = 0.0, maximum = 1.0)]
+    #[schema(example = 0.5)]
     pub k_thresh: Option<f64>,
     /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
-    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 1000.0)]
+    #[schema(example = 1.0)]
     pub k_s: Option<f64>,
     /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
-    #[schema(example = 0.01, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 0.01)]
     pub turn_cost: Option<f64>,
     /// A person is an obstacle disk of this radius, metres, inflated like any obstacle.
     /// Default 0.25.
-    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.25)]
     pub person_radius: Option<f64>,
     /// The robot's radius, metres (a circular footprint): a cell whose centre is within it of
     /// an obstacle cell's centre (or of a person's disk) is lethal, so no path puts the robot
     /// over an occupied cell. 0 plans for a point. Default 0.22 (a TurtleBot3-sized robot).
-    #[schema(example = 0.22, minimum = 0.0, maximum = 5.0)]
+    #[schema(example = 0.22)]
     pub robot_radius: Option<f64>,
     /// Nav2's inflation radius, metres: beyond `robot_radius` a cell's cost decays out to this
     /// distance from the nearest obstacle; farther cells cost nothing. Default 0.55.
-    #[schema(example = 0.55, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.55)]
     pub inflation_radius: Option<f64>,
     /// Nav2's `cost_scaling_factor`, 1/m: a cell d metres from an obstacle costs
     /// 252·exp(−factor·(d − robot_radius)) in Nav2 values. Default 3.
-    #[schema(example = 3.0, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 3.0)]
     pub cost_scaling_factor: Option<f64>,
     /// How much the inflation cost weighs (Smac 2D's `cost_travel_multiplier`): a move into a
     /// cell of Nav2 cost c costs its length × (1 + multiplier·c/252) metres-equivalent, so a
     /// move beside a wall at the robot's radius costs up to 3× its length. 0 ignores the
     /// inflation (the lethal cells still block). Default 2.
-    #[schema(example = 2.0, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 2.0)]
     pub cost_travel_multiplier: Option<f64>,
     /// Multiplier on a reverse move's cost (as Smac's `reverse_penalty`). Default 3: reversing
     /// is taken only where it saves three times its length.
-    #[schema(example = 3.0, minimum = 1.0, maximum = 100.0)]
+    #[schema(example = 3.0)]
     pub reverse_penalty: Option<f64>,
     /// Whether the robot may drive backwards at all. Default true.
     #[schema(example = true)]
@@ -92,11 +92,11 @@ pub struct PlanParams {
     /// Goal tolerance in x/y, metres (Nav2's GetPlan `tolerance`): when the goal cell is
     /// blocked for the robot or cannot be reached, the reachable free cell nearest the goal
     /// within this distance is the goal instead. 0: the goal cell or nothing. Default 0.25.
-    #[schema(example = 0.25, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.25)]
     pub goal_tolerance: Option<f64>,
     /// Goal yaw tolerance, radians, with a goal `yaw`: lattice headings (45° apart) within it
     /// of the goal's heading also count as arrived. Default 0 (the goal's heading exactly).
-    #[schema(example = 0.8, minimum = 0.0, maximum = 3.15)]
+    #[schema(example = 0.8)]
     pub yaw_tolerance: Option<f64>,
     /// The navigation heuristic: `obstacle_aware` (default), the 2-D cost-to-goal around
     /// walls, or `euclidean`, the straight line. Both give paths of equal cost; the straight
@@ -110,17 +110,17 @@ pub struct PlanParams {
     #[schema(example = 2000, minimum = 1, maximum = 30000)]
     pub timeout_ms: Option<u64>,
     /// Proxemic peak cost, normalised (1 = lethal). Default 77/254.
-    #[schema(example = 0.303, exclusive_minimum = 0.0, maximum = 1.0)]
+    #[schema(example = 0.303)]
     pub proxemic_amplitude: Option<f64>,
     /// Proxemic Gaussian variance, m². Default 0.25.
-    #[schema(example = 0.25, exclusive_minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 0.25)]
     pub proxemic_covariance: Option<f64>,
     /// Proxemic cutoff, normalised. Default 10/254.
-    #[schema(example = 0.039, exclusive_minimum = 0.0, maximum = 1.0)]
+    #[schema(example = 0.039)]
     pub proxemic_cutoff: Option<f64>,
     /// Proxemic velocity factor (ROS ProxemicLayer `factor`): in front of a moving person the
     /// Gaussian's variance along their velocity is covariance·(1 + |v|·factor). Default 5.
-    #[schema(example = 5.0, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 5.0)]
     pub proxemic_factor: Option<f64>,
     /// Lets hplsv reuse a learned cost's table built for people who have since moved a little:
     /// a table cached for the same map, goal, model and number of people, each of them within
@@ -129,7 +129,7 @@ pub struct PlanParams {
     /// is then priced for the people where they stood when that table was built;
     /// `cost_map_reused_within_m` in the response says how far they have moved since. For a
     /// robot whose perception jitters by centimetres. Default: off (every table is exact).
-    #[schema(example = 0.05, minimum = 0.0, maximum = 0.5)]
+    #[schema(example = 0.05)]
     pub reuse_within_m: Option<f64>,
     /// The scenarios whose layers apply, in any order. Default: every registered one (see
     /// `GET /v1/scenarios`).

@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use super::params::{nonneg, positive};
+use super::params::check;
 use super::{
     DEFAULT_W_ORACLE, DEFAULT_W_PROXEMIC, PlanError, PlanRequest, PlanService, PlannerKind,
 };
@@ -46,16 +46,16 @@ impl PlanService {
         // something that waits to bite when the planner changes
         let d = ProxemicParams::default();
         Ok(Knobs {
-            w: nonneg("w", p.w, 1.0e6)?,
-            k_thresh: nonneg("k_thresh", p.k_thresh, 1.0)?,
-            k_s: positive("k_s", p.k_s, 1000.0)?,
+            w: check("w", p.w)?,
+            k_thresh: check("k_thresh", p.k_thresh)?,
+            k_s: check("k_s", p.k_s)?,
             proxemic: ProxemicParams {
-                amplitude: positive("proxemic_amplitude", p.proxemic_amplitude, 1.0)?
+                amplitude: check("proxemic_amplitude", p.proxemic_amplitude)?
                     .unwrap_or(d.amplitude),
-                covariance: positive("proxemic_covariance", p.proxemic_covariance, 100.0)?
+                covariance: check("proxemic_covariance", p.proxemic_covariance)?
                     .unwrap_or(d.covariance),
-                cutoff: positive("proxemic_cutoff", p.proxemic_cutoff, 1.0)?.unwrap_or(d.cutoff),
-                factor: nonneg("proxemic_factor", p.proxemic_factor, 100.0)?.unwrap_or(d.factor),
+                cutoff: check("proxemic_cutoff", p.proxemic_cutoff)?.unwrap_or(d.cutoff),
+                factor: check("proxemic_factor", p.proxemic_factor)?.unwrap_or(d.factor),
             },
         })
     }

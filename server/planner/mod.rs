@@ -14,7 +14,8 @@ pub use api::*;
 use cache::{CostCache, put_f64};
 use choose::{Chosen, Knobs};
 use navigation::{GoalChoice, NavCache};
-use params::{nonneg, param};
+pub use params::BOUNDS as PARAM_BOUNDS;
+use params::check;
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -199,9 +200,6 @@ impl From<ProviderError> for PlanError {
         }
     }
 }
-
-/// The most `params.reuse_within_m` may allow: half a metre is already a person in another place.
-const MAX_REUSE_WITHIN_M: f64 = 0.5;
 
 /// The largest search space (lattice states) of a plan that may run on an async worker.
 pub const SMALL_PLAN_STATES: u64 = 8_192;
@@ -437,37 +435,27 @@ impl PlanService {
         let knobs = self.knobs(req)?;
         crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
         let p = &req.params;
-        let turn_cost = nonneg("turn_cost", p.turn_cost, 100.0)?.unwrap_or(DEFAULT_TURN_COST);
+        let turn_cost = check("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
         let person_radius =
-            nonneg("person_radius", p.person_radius, 10.0)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+            check("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
         let footprint = Footprint {
-            robot_radius: nonneg("robot_radius", p.robot_radius, 5.0)?
-                .unwrap_or(DEFAULT_ROBOT_RADIUS),
-            inflation_radius: nonneg("inflation_radius", p.inflation_radius, 10.0)?
+            robot_radius: check("robot_radius", p.robot_radius)?.unwrap_or(DEFAULT_ROBOT_RADIUS),
+            inflation_radius: check("inflation_radius", p.inflation_radius)?
                 .unwrap_or(DEFAULT_INFLATION_RADIUS),
-            cost_scaling_factor: nonneg("cost_scaling_factor", p.cost_scaling_factor, 100.0)?
+            cost_scaling_factor: check("cost_scaling_factor", p.cost_scaling_factor)?
                 .unwrap_or(DEFAULT_COST_SCALING_FACTOR),
         };
         let motion = Motion {
             turn_cost,
-            reverse_penalty: param(
-                "reverse_penalty",
-                p.reverse_penalty,
-                |x| (1.0..=100.0).contains(&x),
-                "a number from 1 to 100",
-            )?
-            .unwrap_or(DEFAULT_REVERSE_PENALTY),
+            reverse_penalty: check("reverse_penalty", p.reverse_penalty)?
+                .unwrap_or(DEFAULT_REVERSE_PENALTY),
             allow_reverse: p.allow_reverse.unwrap_or(true),
-            cost_travel_multiplier: nonneg(
-                "cost_travel_multiplier",
-                p.cost_travel_multiplier,
-                100.0,
-            )?
-            .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
+            cost_travel_multiplier: check("cost_travel_multiplier", p.cost_travel_multiplier)?
+                .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
         };
         let goal_tolerance =
-            nonneg("goal_tolerance", p.goal_tolerance, 10.0)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
-        let yaw_tolerance = nonneg("yaw_tolerance", p.yaw_tolerance, 3.15)?.unwrap_or(0.0);
+            check("goal_tolerance", p.goal_tolerance)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
+        let yaw_tolerance = check("yaw_tolerance", p.yaw_tolerance)?.unwrap_or(0.0);
         let max_expansions = p
             .max_expansions
             .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
@@ -518,7 +506,7 @@ impl PlanService {
             heuristic: p.heuristic.unwrap_or_default(),
             max_expansions,
             timeout_ms,
-            reuse_within_m: nonneg("reuse_within_m", p.reuse_within_m, MAX_REUSE_WITHIN_M)?,
+            reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
             knobs,
         })
     }

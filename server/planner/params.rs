@@ -1,39 +1,36 @@
-//! Range checks of a plan's numeric knobs: each is a 422 naming `params.<field>` when out of
-//! its documented range.
+//! The ranges of a plan's numeric knobs, stated once: `check` refuses a value outside its
+//! range with a 422 naming `params.<field>`, and the OpenAPI schema of `PlanParams` gives the
+//! same range (`crate::range::document`).
 
+use crate::range::{self, Range};
 use crate::scene::SceneError;
 
-pub(super) fn param(
-    field: &str,
-    v: Option<f64>,
-    ok: impl Fn(f64) -> bool,
-    what: &str,
-) -> Result<Option<f64>, SceneError> {
-    match v {
-        Some(x) if !x.is_finite() || !ok(x) => Err(SceneError::new(
-            format!("params.{field}"),
-            format!("must be {what}"),
-        )),
-        other => Ok(other),
-    }
-}
+/// The most `params.reuse_within_m` may allow: half a metre is already a person in another
+/// place.
+pub const MAX_REUSE_WITHIN_M: f64 = 0.5;
 
-/// A parameter in [0, max].
-pub(super) fn nonneg(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
-    param(
-        field,
-        v,
-        |x| (0.0..=max).contains(&x),
-        &format!("a number from 0 to {max}"),
-    )
-}
+/// Every bounded number of `params`, with its range.
+pub const BOUNDS: &[(&str, Range)] = &[
+    ("w", Range::closed(0.0, 1.0e6)),
+    ("k_thresh", Range::closed(0.0, 1.0)),
+    ("k_s", Range::above(0.0, 1000.0)),
+    ("turn_cost", Range::closed(0.0, 100.0)),
+    ("person_radius", Range::closed(0.0, 10.0)),
+    ("robot_radius", Range::closed(0.0, 5.0)),
+    ("inflation_radius", Range::closed(0.0, 10.0)),
+    ("cost_scaling_factor", Range::closed(0.0, 100.0)),
+    ("cost_travel_multiplier", Range::closed(0.0, 100.0)),
+    ("reverse_penalty", Range::closed(1.0, 100.0)),
+    ("goal_tolerance", Range::closed(0.0, 10.0)),
+    ("yaw_tolerance", Range::closed(0.0, 3.15)),
+    ("proxemic_amplitude", Range::above(0.0, 1.0)),
+    ("proxemic_covariance", Range::above(0.0, 100.0)),
+    ("proxemic_cutoff", Range::above(0.0, 1.0)),
+    ("proxemic_factor", Range::closed(0.0, 100.0)),
+    ("reuse_within_m", Range::closed(0.0, MAX_REUSE_WITHIN_M)),
+];
 
-/// A parameter in (0, max].
-pub(super) fn positive(field: &str, v: Option<f64>, max: f64) -> Result<Option<f64>, SceneError> {
-    param(
-        field,
-        v,
-        |x| x > 0.0 && x <= max,
-        &format!("a number > 0 and ≤ {max}"),
-    )
+/// `params.<field>` when it is in its range (or absent); else a 422 naming it.
+pub(super) fn check(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {
+    range::of(BOUNDS, field).check(&format!("params.{field}"), v)
 }

@@ -15,6 +15,7 @@ use utoipa::ToSchema;
 
 use super::{Scenario, SceneInput, Zone, param, parse_params};
 use crate::grid::{Vec2, dist_to_segment};
+use crate::range::Range;
 use crate::scene::{Person, SceneError};
 
 pub const NAME: &str = "groups";
@@ -31,22 +32,30 @@ const MEMBER_RADIUS: [f64; 2] = [0.3, 1.6];
 /// A member faces the centre within this angle.
 const MAX_FACING_OFF: f64 = 75.0 * PI / 180.0;
 
+/// The ranges of `params.{name}`: its check and its schema read them.
+pub const BOUNDS: &[(&str, Range)] = &[
+    ("stride", Range::closed(0.0, 10.0)),
+    ("join", Range::closed(0.0, 10.0)),
+    ("pair_distance", Range::closed(0.0, 10.0)),
+    ("pair_half_width", Range::closed(0.0, 10.0)),
+];
+
 /// The groups' knobs, `params.groups` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"pair_distance": 1.8}))]
 pub struct GroupParams {
     /// How far ahead of a person their o-space vote falls, metres. Default 0.75.
-    #[schema(example = 0.75, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.75)]
     pub stride: Option<f64>,
     /// Votes closer than this fall together, metres. Default 0.9.
-    #[schema(example = 0.9, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.9)]
     pub join: Option<f64>,
     /// Members closer than this also own the space between them, metres. Default 1.8.
-    #[schema(example = 1.8, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 1.8)]
     pub pair_distance: Option<f64>,
     /// Half width of the space between two close members, metres. Default 0.3.
-    #[schema(example = 0.3, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.3)]
     pub pair_half_width: Option<f64>,
 }
 
@@ -247,7 +256,7 @@ impl Scenario for GroupScenario {
     }
 
     fn params_schema(&self) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        <GroupParams as utoipa::PartialSchema>::schema()
+        super::schema_with::<GroupParams>(BOUNDS)
     }
 
     fn analyse(
@@ -257,10 +266,10 @@ impl Scenario for GroupScenario {
     ) -> Result<Box<dyn Zone>, SceneError> {
         let p: GroupParams = parse_params(NAME, params)?;
         let p = GroupParams {
-            stride: param(NAME, "stride", p.stride, 10.0)?,
-            join: param(NAME, "join", p.join, 10.0)?,
-            pair_distance: param(NAME, "pair_distance", p.pair_distance, 10.0)?,
-            pair_half_width: param(NAME, "pair_half_width", p.pair_half_width, 10.0)?,
+            stride: param(NAME, BOUNDS, "stride", p.stride)?,
+            join: param(NAME, BOUNDS, "join", p.join)?,
+            pair_distance: param(NAME, BOUNDS, "pair_distance", p.pair_distance)?,
+            pair_half_width: param(NAME, BOUNDS, "pair_half_width", p.pair_half_width)?,
         };
         Ok(Box::new(Groups::new(input.people, &p)))
     }

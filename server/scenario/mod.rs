@@ -19,6 +19,7 @@ use std::sync::Arc;
 use crate::features::ZoneReader;
 use crate::grid::{Geometry, Vec2};
 use crate::lattice::State;
+use crate::range::{self, Range};
 use crate::scene::{Person, SceneError};
 
 /// Every registered scenario, in layer order. The one registration line of a new scenario.
@@ -108,20 +109,24 @@ pub fn parse_params<T: serde::de::DeserializeOwned + Default>(
     }
 }
 
-/// A non-negative finite parameter no larger than `max`, or its default.
+/// `params.<scenario>.<field>` when it is in its range in `bounds` (or absent), else a 422
+/// naming it. The same table documents the range in the scenario's schema ([`schema_with`]).
 pub fn param(
     scenario: &str,
+    bounds: &[(&str, Range)],
     field: &str,
     v: Option<f64>,
-    max: f64,
 ) -> Result<Option<f64>, SceneError> {
-    match v {
-        Some(x) if !x.is_finite() || !(0.0..=max).contains(&x) => Err(SceneError::new(
-            format!("params.{scenario}.{field}"),
-            format!("must be a number from 0 to {max}"),
-        )),
-        v => Ok(v),
-    }
+    range::of(bounds, field).check(&format!("params.{scenario}.{field}"), v)
+}
+
+/// A scenario's params schema with the ranges of `bounds` written in.
+pub fn schema_with<T: utoipa::PartialSchema>(
+    bounds: &[(&str, Range)],
+) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    let mut s = T::schema();
+    range::document(&mut s, bounds);
+    s
 }
 
 /// Every scenario's `params.<name>`, as a request sends them.

@@ -8,24 +8,32 @@ use utoipa::ToSchema;
 use super::{Scenario, SceneInput, Zone, param, parse_params};
 use crate::features::{ZoneReader, queue_zone};
 use crate::grid::{Vec2, dist_to_segment};
+use crate::range::Range;
 use crate::scene::Person;
 
 pub const NAME: &str = "queue";
 /// Default maximum gap between consecutive queue members, metres.
 pub const DEFAULT_LINK_DISTANCE: f64 = 2.5;
+/// The ranges of `params.{name}`: its check and its schema read them.
+pub const BOUNDS: &[(&str, Range)] = &[
+    ("link_distance", Range::closed(0.0, 100.0)),
+    ("margin", Range::closed(0.0, 100.0)),
+    ("entry_half_width", Range::closed(0.0, 100.0)),
+];
+
 /// The queue's knobs, `params.queue` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"margin": 0.5}))]
 pub struct QueueParams {
     /// Largest gap between consecutive members, metres. Default 2.5.
-    #[schema(example = 2.5, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 2.5)]
     pub link_distance: Option<f64>,
     /// Zone margin around the queue polyline, metres. Default max(0.5, resolution).
-    #[schema(example = 0.5, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 0.5)]
     pub margin: Option<f64>,
     /// Half width of the entry slot behind the goal, metres. Default max(0.25, resolution/2).
-    #[schema(example = 0.25, minimum = 0.0, maximum = 100.0)]
+    #[schema(example = 0.25)]
     pub entry_half_width: Option<f64>,
 }
 
@@ -34,9 +42,9 @@ crate::strict::objects_only!(QueueParams, "the queue layer's parameters", serial
 impl QueueParams {
     fn checked(self) -> Result<QueueParams, crate::scene::SceneError> {
         Ok(QueueParams {
-            link_distance: param(NAME, "link_distance", self.link_distance, 100.0)?,
-            margin: param(NAME, "margin", self.margin, 100.0)?,
-            entry_half_width: param(NAME, "entry_half_width", self.entry_half_width, 100.0)?,
+            link_distance: param(NAME, BOUNDS, "link_distance", self.link_distance)?,
+            margin: param(NAME, BOUNDS, "margin", self.margin)?,
+            entry_half_width: param(NAME, BOUNDS, "entry_half_width", self.entry_half_width)?,
         })
     }
 }
@@ -263,7 +271,7 @@ impl Scenario for QueueScenario {
     }
 
     fn params_schema(&self) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        <QueueParams as utoipa::PartialSchema>::schema()
+        super::schema_with::<QueueParams>(BOUNDS)
     }
 
     fn analyse(

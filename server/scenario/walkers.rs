@@ -11,6 +11,7 @@ use utoipa::ToSchema;
 
 use super::{Scenario, SceneInput, Zone, param, parse_params};
 use crate::grid::{Vec2, dist_to_segment};
+use crate::range::Range;
 use crate::scene::{Person, SceneError};
 
 pub const NAME: &str = "walkers";
@@ -21,19 +22,26 @@ pub const DEFAULT_HALF_WIDTH: f64 = 0.45;
 /// Default radius of a walker's personal space, metres (all round, behind included).
 pub const DEFAULT_PERSONAL: f64 = 0.5;
 
+/// The ranges of `params.{name}`: its check and its schema read them.
+pub const BOUNDS: &[(&str, Range)] = &[
+    ("horizon_s", Range::closed(0.0, 30.0)),
+    ("half_width", Range::closed(0.0, 10.0)),
+    ("personal", Range::closed(0.0, 10.0)),
+];
+
 /// The walkers' knobs, `params.walkers` in a plan request; `None` means the documented default.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]
 #[schema(example = json!({"horizon_s": 2.0}))]
 pub struct WalkerParams {
     /// Seconds of walking ahead of a walker that are theirs. Default 2.
-    #[schema(example = 2.0, minimum = 0.0, maximum = 30.0)]
+    #[schema(example = 2.0)]
     pub horizon_s: Option<f64>,
     /// Half width of the strip ahead, metres. Default 0.45.
-    #[schema(example = 0.45, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.45)]
     pub half_width: Option<f64>,
     /// Radius of a walker's personal space, metres. Default 0.5.
-    #[schema(example = 0.5, minimum = 0.0, maximum = 10.0)]
+    #[schema(example = 0.5)]
     pub personal: Option<f64>,
 }
 
@@ -127,7 +135,7 @@ impl Scenario for WalkerScenario {
     }
 
     fn params_schema(&self) -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        <WalkerParams as utoipa::PartialSchema>::schema()
+        super::schema_with::<WalkerParams>(BOUNDS)
     }
 
     fn analyse(
@@ -137,9 +145,9 @@ impl Scenario for WalkerScenario {
     ) -> Result<Box<dyn Zone>, SceneError> {
         let p: WalkerParams = parse_params(NAME, params)?;
         let p = WalkerParams {
-            horizon_s: param(NAME, "horizon_s", p.horizon_s, 30.0)?,
-            half_width: param(NAME, "half_width", p.half_width, 10.0)?,
-            personal: param(NAME, "personal", p.personal, 10.0)?,
+            horizon_s: param(NAME, BOUNDS, "horizon_s", p.horizon_s)?,
+            half_width: param(NAME, BOUNDS, "half_width", p.half_width)?,
+            personal: param(NAME, BOUNDS, "personal", p.personal)?,
         };
         Ok(Box::new(Walkers::new(input.people, &p)))
     }

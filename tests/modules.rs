@@ -158,10 +158,10 @@ fn cycle(g: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     }
     let mut state = BTreeMap::new();
     for u in g.keys() {
-        if !state.contains_key(u.as_str()) {
-            if let Some(c) = visit(u, g, &mut state, &mut Vec::new()) {
-                return Some(c);
-            }
+        if !state.contains_key(u.as_str())
+            && let Some(c) = visit(u, g, &mut state, &mut Vec::new())
+        {
+            return Some(c);
         }
     }
     None

@@ -4,7 +4,9 @@
 
 mod api;
 mod cache;
+mod check;
 mod choose;
+mod costs;
 mod navigation;
 mod params;
 mod respond;
@@ -12,6 +14,7 @@ pub mod ros;
 
 pub use api::*;
 use cache::{CostCache, put_f64};
+use check::Checked;
 use choose::{Chosen, Knobs};
 use navigation::{GoalChoice, NavCache};
 pub use params::BOUNDS as PARAM_BOUNDS;
@@ -49,21 +52,6 @@ pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
 
 /// Default goal tolerance in x/y, metres.
 pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.25;
-
-/// What step 1 checked: the search's knobs after defaults, and the planners'.
-struct Checked {
-    turn_cost: f64,
-    person_radius: f64,
-    footprint: Footprint,
-    motion: Motion,
-    goal_tolerance: f64,
-    yaw_tolerance: f64,
-    heuristic: HeuristicKind,
-    max_expansions: u64,
-    timeout_ms: u64,
-    reuse_within_m: Option<f64>,
-    knobs: Knobs,
-}
 
 /// Step 2: the scene on its grid, read by the scenarios' layers.
 struct ReadScene<'r> {
@@ -416,183 +404,6 @@ impl PlanService {
         ))
     }
 
-    /// Step 1: the request's sizes and knobs, before any work is done.
-    fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
-        if let Some(name) = &req.map_name {
-            return Err(SceneError::new(
-                "map.name",
-                format!("the stored map {name:?} was not looked up: plan it through the HTTP API (or the CLI's --map)"),
-            )
-            .into());
-        }
-        req.view().validate_numbers()?;
-        if let Some(ros) = &req.ros {
-            ros.validate()
-                .map_err(|(field, message)| SceneError::new(field, message))?;
-        }
-        // every value is checked before the sizes: a request with a bad value is told about it
-        // (422), however large its map
-        let knobs = self.knobs(req)?;
-        crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
-        let p = &req.params;
-        let turn_cost = check("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
-        let person_radius =
-            check("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
-        let footprint = Footprint {
-            robot_radius: check("robot_radius", p.robot_radius)?.unwrap_or(DEFAULT_ROBOT_RADIUS),
-            inflation_radius: check("inflation_radius", p.inflation_radius)?
-                .unwrap_or(DEFAULT_INFLATION_RADIUS),
-            cost_scaling_factor: check("cost_scaling_factor", p.cost_scaling_factor)?
-                .unwrap_or(DEFAULT_COST_SCALING_FACTOR),
-        };
-        let motion = Motion {
-            turn_cost,
-            reverse_penalty: check("reverse_penalty", p.reverse_penalty)?
-                .unwrap_or(DEFAULT_REVERSE_PENALTY),
-            allow_reverse: p.allow_reverse.unwrap_or(true),
-            cost_travel_multiplier: check("cost_travel_multiplier", p.cost_travel_multiplier)?
-                .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
-        };
-        let goal_tolerance =
-            check("goal_tolerance", p.goal_tolerance)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
-        let yaw_tolerance = check("yaw_tolerance", p.yaw_tolerance)?.unwrap_or(0.0);
-        let max_expansions = p
-            .max_expansions
-            .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
-        if max_expansions == 0 || max_expansions > self.limits.max_expansions {
-            return Err(SceneError::new(
-                "params.max_expansions",
-                format!("must be from 1 to {}", self.limits.max_expansions),
-            )
-            .into());
-        }
-        let timeout_ms = p
-            .timeout_ms
-            .unwrap_or(DEFAULT_TIMEOUT_MS.min(self.limits.max_timeout_ms));
-        if timeout_ms == 0 || timeout_ms > self.limits.max_timeout_ms {
-            return Err(SceneError::new(
-                "params.timeout_ms",
-                format!("must be from 1 to {}", self.limits.max_timeout_ms),
-            )
-            .into());
-        }
-        let cells = req.scene.map.width as u64 * req.scene.map.height as u64;
-        if cells > self.limits.max_cells as u64 {
-            return Err(PlanError::TooLarge {
-                field: "map".into(),
-                message: format!(
-                    "{cells} cells exceed the limit of {}",
-                    self.limits.max_cells
-                ),
-            });
-        }
-        if req.scene.people.len() > self.limits.max_people {
-            return Err(PlanError::TooLarge {
-                field: "people".into(),
-                message: format!(
-                    "{} people exceed the limit of {}",
-                    req.scene.people.len(),
-                    self.limits.max_people
-                ),
-            });
-        }
-        Ok(Checked {
-            turn_cost,
-            person_radius,
-            footprint,
-            motion,
-            goal_tolerance,
-            yaw_tolerance,
-            heuristic: p.heuristic.unwrap_or_default(),
-            max_expansions,
-            timeout_ms,
-            reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
-            knobs,
-        })
-    }
-
-    /// Step 4: every part's table as the search will read it, from the cache or prepared anew
-    /// (a learned one is filled where the search goes, not here).
-    fn social_costs(
-        &self,
-        chosen: &Chosen,
-        scene: &ReadScene<'_>,
-        reuse_within_m: Option<f64>,
-        cancel: &Cancel,
-    ) -> Result<Prepared, PlanError> {
-        let t = Instant::now();
-        let mut parts = Vec::with_capacity(chosen.parts.len());
-        let mut reused_within_m: Option<f64> = None;
-        let mut all_hit = true;
-        for part in &chosen.parts {
-            let sub;
-            let layers = match &part.layers {
-                Some(ks) => {
-                    sub = scene.layers.subset(ks);
-                    &sub
-                }
-                None => &scene.layers,
-            };
-            let f = self.cost_map(
-                part.provider.as_ref(),
-                scene,
-                layers,
-                reuse_within_m,
-                cancel,
-            )?;
-            if let Some(m) = f.moved {
-                reused_within_m = Some(reused_within_m.map_or(m, |r| r.max(m)));
-            }
-            all_hit &= f.hit;
-            parts.push((f.costs, (f.key, f.hit)));
-        }
-        Ok(Prepared {
-            all_hit: all_hit && !parts.is_empty(),
-            parts,
-            reused_within_m,
-            ms: t.elapsed().as_secs_f64() * 1e3,
-        })
-    }
-
-    /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
-    /// scene reads them again); with cost maps asked for, the whole tables and their max.
-    fn keep_costs(
-        &self,
-        plan_costs: PlanCosts,
-        keys: Vec<(Vec<u8>, bool)>,
-        prepare_ms: f64,
-        whole: bool,
-    ) -> Costs {
-        let (rows, fill) = (plan_costs.rows, plan_costs.fill_time);
-        let mut parts = Vec::with_capacity(keys.len());
-        {
-            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
-            for ((part, grown), (key, hit)) in plan_costs.into_parts().zip(keys) {
-                // a new table, or a cached one that filled tiles: worth keeping
-                if grown || !hit {
-                    cache.put(key, part.clone());
-                }
-                parts.push(part);
-            }
-        }
-        let map = match parts.len() {
-            _ if !whole => None,
-            0 => None,
-            1 => Some(parts[0].map().clone()),
-            _ => Some(Arc::new(SocialCostMap::max_of(
-                &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
-            ))),
-        };
-        Costs {
-            cached: rows == 0 && !parts.is_empty(),
-            reused_within_m: None,
-            parts,
-            map,
-            rows,
-            ms: prepare_ms + fill.as_secs_f64() * 1e3,
-        }
-    }
-
     /// Step 5: the search on the lattice with the combined cost, and the heuristic cells its
     /// field closed for it.
     #[allow(clippy::too_many_arguments)]
@@ -628,90 +439,6 @@ impl PlanService {
             cancel: cancel.clone(),
         };
         self.search(&lattice, start, spec, goal, costs, &params)
-    }
-
-    /// One part's table and its cache key, from the cache or prepared; with `reuse_within_m`, a
-    /// learned table cached for people that far from the scene's may stand in (its own key is
-    /// returned, so the tiles it grows stay with the scene they were evaluated for), with how far
-    /// they moved. The key is what the provider says it
-    /// depends on, the geometry, the goal and the people, and — for the providers that read
-    /// zones — the layers' parameters after defaults.
-    fn cost_map(
-        &self,
-        provider: &dyn CostProvider,
-        scene: &ReadScene<'_>,
-        layers: &Layers,
-        reuse_within_m: Option<f64>,
-        cancel: &Cancel,
-    ) -> Result<Fetched, PlanError> {
-        let (geo, goal_cell, input) = (&scene.geo, scene.goal_cell, scene.input());
-        // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
-        let mut key = Vec::with_capacity(128 + input.people.len() * 40);
-        provider.cache_key(&mut key);
-        key.push(0);
-        key.extend_from_slice(&(geo.width as u64).to_le_bytes());
-        key.extend_from_slice(&(geo.height as u64).to_le_bytes());
-        for v in [
-            geo.resolution,
-            geo.origin.x,
-            geo.origin.y,
-            input.goal.x,
-            input.goal.y,
-        ] {
-            put_f64(&mut key, v);
-        }
-        // the zones only key the tables that are built from them, each scenario saying what
-        // its zone depends on
-        if provider.reads_zone() {
-            layers.cache_key(&mut key);
-        }
-        let people_at = key.len();
-        for p in input.people {
-            for v in [p.x, p.y, p.yaw, p.vx, p.vy] {
-                put_f64(&mut key, v);
-            }
-        }
-        {
-            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
-            if let Some(m) = cache.get(&key) {
-                return Ok(Fetched {
-                    costs: m,
-                    key,
-                    moved: None,
-                    hit: true,
-                });
-            }
-            // only a learned table is worth reusing: the others are rebuilt in microseconds, and
-            // a zone's table must follow its zone
-            if let Some(tol) = reuse_within_m
-                && !provider.reads_zone()
-                && let Some((m, k, moved)) = cache.near(&key[..people_at], input.people, tol)
-            {
-                return Ok(Fetched {
-                    costs: m,
-                    key: k,
-                    moved: Some(moved),
-                    hit: true,
-                });
-            }
-        }
-        let costs = provider.prepare(&BuildInput {
-            geometry: geo,
-            goal: input.goal,
-            goal_cell,
-            people: input.people,
-            social: layers,
-            limits: BuildLimits {
-                max_region_cells: self.limits.max_social_cells,
-                cancel: cancel.clone(),
-            },
-        })?;
-        Ok(Fetched {
-            costs,
-            key,
-            moved: None,
-            hit: false,
-        })
     }
 
     fn search(

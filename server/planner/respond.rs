@@ -2,7 +2,8 @@
 //! (members, violations, zone cells, parameters, its own cost map) and the parameters used.
 
 use super::api::{CostMapOut, LayerOut, ParamsUsed, PlanRequest, PlanResponse, Reason};
-use super::{Checked, Chosen, Costs, ReadScene};
+use super::check::Checked;
+use super::{Chosen, Costs, ReadScene};
 use crate::grid::Grid;
 use crate::lattice::yaw_of;
 use crate::scenario::count_violations;

@@ -132,47 +132,70 @@ pub fn schema_with<T: utoipa::PartialSchema>(
 /// Every scenario's `params.<name>`, as a request sends them.
 pub type LayerParams = BTreeMap<String, serde_json::Value>;
 
-/// Checks a request's `params.layers` and every `params.<scenario>` object — of the layers it
-/// applies and of those it does not — before any work: a typo is a 422 whatever else the request
-/// asks for.
-pub fn check_params(which: Option<&[String]>, params: &LayerParams) -> Result<(), SceneError> {
-    if let Some(names) = which {
-        for (k, n) in names.iter().enumerate() {
-            if by_name(n).is_none() {
-                return Err(SceneError::new(
+/// The scenarios `params.layers` names (`None`: every registered one), or a 422 naming the
+/// first unknown entry.
+fn chosen(which: Option<&[String]>) -> Result<Vec<&'static dyn Scenario>, SceneError> {
+    let Some(names) = which else {
+        return Ok(all().to_vec());
+    };
+    names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| {
+            by_name(n).ok_or_else(|| {
+                SceneError::new(
                     format!("params.layers[{k}]"),
-                    format!(
-                        "unknown scenario {n:?}; there are {}",
-                        self::names().join(", ")
-                    ),
-                ));
-            }
-        }
-    }
+                    format!("unknown scenario {n:?}; there are {}", names_joined()),
+                )
+            })
+        })
+        .collect()
+}
+
+fn names_joined() -> String {
+    names().join(", ")
+}
+
+/// The scenario of `params.<k>`, or a 422: a field that is neither a planner knob nor a
+/// scenario.
+fn params_owner(k: &str) -> Result<&'static dyn Scenario, SceneError> {
+    by_name(k).ok_or_else(|| {
+        SceneError::new(
+            format!("params.{k}"),
+            format!(
+                "unknown field: not a planner knob nor a scenario ({})",
+                names_joined()
+            ),
+        )
+    })
+}
+
+/// An empty scene, to check a scenario's parameters before any scene is read.
+fn check_input<R>(f: impl FnOnce(&SceneInput<'_>) -> R) -> R {
     let geometry = Geometry {
         width: 1,
         height: 1,
         resolution: 1.0,
         origin: Vec2::zeros(),
     };
-    let empty = SceneInput {
+    f(&SceneInput {
         goal: Vec2::zeros(),
         people: &[],
         geometry: &geometry,
-    };
-    for (k, v) in params {
-        let Some(s) = by_name(k) else {
-            return Err(SceneError::new(
-                format!("params.{k}"),
-                format!(
-                    "unknown field: not a planner knob nor a scenario ({})",
-                    names().join(", ")
-                ),
-            ));
-        };
-        s.analyse(&empty, Some(v))?;
-    }
-    Ok(())
+    })
+}
+
+/// Checks a request's `params.layers` and every `params.<scenario>` object — of the layers it
+/// applies and of those it does not — before any work: a typo is a 422 whatever else the request
+/// asks for.
+pub fn check_params(which: Option<&[String]>, params: &LayerParams) -> Result<(), SceneError> {
+    chosen(which)?;
+    check_input(|empty| {
+        for (k, v) in params {
+            params_owner(k)?.analyse(empty, Some(v))?;
+        }
+        Ok(())
+    })
 }
 
 /// A scene read by several scenarios at once: the combined zone is the union of the layers'.
@@ -182,31 +205,24 @@ pub struct Layers {
 
 impl Layers {
     /// Reads a scene with the named scenarios (`None`: every registered one), each with its own
-    /// parameters. A parameter object for a scenario that is not registered is an error.
+    /// parameters. Parameters of a scenario that is not applied are checked too; a parameter
+    /// object for a scenario that is not registered is an error.
     pub fn analyse(
         input: &SceneInput<'_>,
         which: Option<&[String]>,
         params: &LayerParams,
     ) -> Result<Layers, SceneError> {
-        check_params(which, params)?;
-        let chosen: Vec<&'static dyn Scenario> = match which {
-            None => all().to_vec(),
-            Some(names) => names
-                .iter()
-                .enumerate()
-                .map(|(k, n)| {
-                    by_name(n).ok_or_else(|| {
-                        SceneError::new(
-                            format!("params.layers[{k}]"),
-                            format!(
-                                "unknown scenario {n:?}; there are {}",
-                                self::names().join(", ")
-                            ),
-                        )
-                    })
-                })
-                .collect::<Result<_, _>>()?,
-        };
+        let chosen = chosen(which)?;
+        check_input(|empty| {
+            for (k, v) in params {
+                let s = params_owner(k)?;
+                // the applied ones are read (and so checked) below, with the scene
+                if !chosen.iter().any(|c| c.name() == s.name()) {
+                    s.analyse(empty, Some(v))?;
+                }
+            }
+            Ok::<(), SceneError>(())
+        })?;
         let layers = chosen
             .into_iter()
             .map(|s| {

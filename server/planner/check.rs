@@ -1,0 +1,116 @@
+//! Step 1 of a plan: every value of the request checked, and its sizes against the limits,
+//! before any work is done; what it yields is the search's knobs after defaults.
+
+use super::*;
+
+/// What step 1 checked: the search's knobs after defaults, and the planners'.
+pub(super) struct Checked {
+    pub(super) turn_cost: f64,
+    pub(super) person_radius: f64,
+    pub(super) footprint: Footprint,
+    pub(super) motion: Motion,
+    pub(super) goal_tolerance: f64,
+    pub(super) yaw_tolerance: f64,
+    pub(super) heuristic: HeuristicKind,
+    pub(super) max_expansions: u64,
+    pub(super) timeout_ms: u64,
+    pub(super) reuse_within_m: Option<f64>,
+    pub(super) knobs: Knobs,
+}
+
+impl PlanService {
+    /// Step 1: the request's sizes and knobs, before any work is done.
+    pub(super) fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
+        if let Some(name) = &req.map_name {
+            return Err(SceneError::new(
+                "map.name",
+                format!("the stored map {name:?} was not looked up: plan it through the HTTP API (or the CLI's --map)"),
+            )
+            .into());
+        }
+        req.view().validate_numbers()?;
+        if let Some(ros) = &req.ros {
+            ros.validate()
+                .map_err(|(field, message)| SceneError::new(field, message))?;
+        }
+        // every value is checked before the sizes: a request with a bad value is told about it
+        // (422), however large its map
+        let knobs = self.knobs(req)?;
+        crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
+        let p = &req.params;
+        let turn_cost = check("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
+        let person_radius =
+            check("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+        let footprint = Footprint {
+            robot_radius: check("robot_radius", p.robot_radius)?.unwrap_or(DEFAULT_ROBOT_RADIUS),
+            inflation_radius: check("inflation_radius", p.inflation_radius)?
+                .unwrap_or(DEFAULT_INFLATION_RADIUS),
+            cost_scaling_factor: check("cost_scaling_factor", p.cost_scaling_factor)?
+                .unwrap_or(DEFAULT_COST_SCALING_FACTOR),
+        };
+        let motion = Motion {
+            turn_cost,
+            reverse_penalty: check("reverse_penalty", p.reverse_penalty)?
+                .unwrap_or(DEFAULT_REVERSE_PENALTY),
+            allow_reverse: p.allow_reverse.unwrap_or(true),
+            cost_travel_multiplier: check("cost_travel_multiplier", p.cost_travel_multiplier)?
+                .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
+        };
+        let goal_tolerance =
+            check("goal_tolerance", p.goal_tolerance)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
+        let yaw_tolerance = check("yaw_tolerance", p.yaw_tolerance)?.unwrap_or(0.0);
+        let max_expansions = p
+            .max_expansions
+            .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
+        if max_expansions == 0 || max_expansions > self.limits.max_expansions {
+            return Err(SceneError::new(
+                "params.max_expansions",
+                format!("must be from 1 to {}", self.limits.max_expansions),
+            )
+            .into());
+        }
+        let timeout_ms = p
+            .timeout_ms
+            .unwrap_or(DEFAULT_TIMEOUT_MS.min(self.limits.max_timeout_ms));
+        if timeout_ms == 0 || timeout_ms > self.limits.max_timeout_ms {
+            return Err(SceneError::new(
+                "params.timeout_ms",
+                format!("must be from 1 to {}", self.limits.max_timeout_ms),
+            )
+            .into());
+        }
+        let cells = req.scene.map.width as u64 * req.scene.map.height as u64;
+        if cells > self.limits.max_cells as u64 {
+            return Err(PlanError::TooLarge {
+                field: "map".into(),
+                message: format!(
+                    "{cells} cells exceed the limit of {}",
+                    self.limits.max_cells
+                ),
+            });
+        }
+        if req.scene.people.len() > self.limits.max_people {
+            return Err(PlanError::TooLarge {
+                field: "people".into(),
+                message: format!(
+                    "{} people exceed the limit of {}",
+                    req.scene.people.len(),
+                    self.limits.max_people
+                ),
+            });
+        }
+        Ok(Checked {
+            turn_cost,
+            person_radius,
+            footprint,
+            motion,
+            goal_tolerance,
+            yaw_tolerance,
+            heuristic: p.heuristic.unwrap_or_default(),
+            max_expansions,
+            timeout_ms,
+            reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
+            knobs,
+        })
+    }
+}

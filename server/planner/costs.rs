@@ -1,0 +1,172 @@
+//! Step 4 of a plan: each social cost's table, from the cache or prepared anew (a learned one
+//! filled where the search goes), and back into the cache after the search.
+
+use super::*;
+
+impl PlanService {
+    /// Step 4: every part's table as the search will read it, from the cache or prepared anew
+    /// (a learned one is filled where the search goes, not here).
+    pub(super) fn social_costs(
+        &self,
+        chosen: &Chosen,
+        scene: &ReadScene<'_>,
+        reuse_within_m: Option<f64>,
+        cancel: &Cancel,
+    ) -> Result<Prepared, PlanError> {
+        let t = Instant::now();
+        let mut parts = Vec::with_capacity(chosen.parts.len());
+        let mut reused_within_m: Option<f64> = None;
+        let mut all_hit = true;
+        for part in &chosen.parts {
+            let sub;
+            let layers = match &part.layers {
+                Some(ks) => {
+                    sub = scene.layers.subset(ks);
+                    &sub
+                }
+                None => &scene.layers,
+            };
+            let f = self.cost_map(
+                part.provider.as_ref(),
+                scene,
+                layers,
+                reuse_within_m,
+                cancel,
+            )?;
+            if let Some(m) = f.moved {
+                reused_within_m = Some(reused_within_m.map_or(m, |r| r.max(m)));
+            }
+            all_hit &= f.hit;
+            parts.push((f.costs, (f.key, f.hit)));
+        }
+        Ok(Prepared {
+            all_hit: all_hit && !parts.is_empty(),
+            parts,
+            reused_within_m,
+            ms: t.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+
+    /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
+    /// scene reads them again); with cost maps asked for, the whole tables and their max.
+    pub(super) fn keep_costs(
+        &self,
+        plan_costs: PlanCosts,
+        keys: Vec<(Vec<u8>, bool)>,
+        prepare_ms: f64,
+        whole: bool,
+    ) -> Costs {
+        let (rows, fill) = (plan_costs.rows, plan_costs.fill_time);
+        let mut parts = Vec::with_capacity(keys.len());
+        {
+            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
+            for ((part, grown), (key, hit)) in plan_costs.into_parts().zip(keys) {
+                // a new table, or a cached one that filled tiles: worth keeping
+                if grown || !hit {
+                    cache.put(key, part.clone());
+                }
+                parts.push(part);
+            }
+        }
+        let map = match parts.len() {
+            _ if !whole => None,
+            0 => None,
+            1 => Some(parts[0].map().clone()),
+            _ => Some(Arc::new(SocialCostMap::max_of(
+                &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
+            ))),
+        };
+        Costs {
+            cached: rows == 0 && !parts.is_empty(),
+            reused_within_m: None,
+            parts,
+            map,
+            rows,
+            ms: prepare_ms + fill.as_secs_f64() * 1e3,
+        }
+    }
+
+    /// One part's table and its cache key, from the cache or prepared; with `reuse_within_m`, a
+    /// learned table cached for people that far from the scene's may stand in (its own key is
+    /// returned, so the tiles it grows stay with the scene they were evaluated for), with how far
+    /// they moved. The key is what the provider says it
+    /// depends on, the geometry, the goal and the people, and — for the providers that read
+    /// zones — the layers' parameters after defaults.
+    fn cost_map(
+        &self,
+        provider: &dyn CostProvider,
+        scene: &ReadScene<'_>,
+        layers: &Layers,
+        reuse_within_m: Option<f64>,
+        cancel: &Cancel,
+    ) -> Result<Fetched, PlanError> {
+        let (geo, goal_cell, input) = (&scene.geo, scene.goal_cell, scene.input());
+        // obstacles are not part of the key: no provider reads them, so painting a wall reuses the map
+        let mut key = Vec::with_capacity(128 + input.people.len() * 40);
+        provider.cache_key(&mut key);
+        key.push(0);
+        key.extend_from_slice(&(geo.width as u64).to_le_bytes());
+        key.extend_from_slice(&(geo.height as u64).to_le_bytes());
+        for v in [
+            geo.resolution,
+            geo.origin.x,
+            geo.origin.y,
+            input.goal.x,
+            input.goal.y,
+        ] {
+            put_f64(&mut key, v);
+        }
+        // the zones only key the tables that are built from them, each scenario saying what
+        // its zone depends on
+        if provider.reads_zone() {
+            layers.cache_key(&mut key);
+        }
+        let people_at = key.len();
+        for p in input.people {
+            for v in [p.x, p.y, p.yaw, p.vx, p.vy] {
+                put_f64(&mut key, v);
+            }
+        }
+        {
+            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
+            if let Some(m) = cache.get(&key) {
+                return Ok(Fetched {
+                    costs: m,
+                    key,
+                    moved: None,
+                    hit: true,
+                });
+            }
+            // only a learned table is worth reusing: the others are rebuilt in microseconds, and
+            // a zone's table must follow its zone
+            if let Some(tol) = reuse_within_m
+                && !provider.reads_zone()
+                && let Some((m, k, moved)) = cache.near(&key[..people_at], input.people, tol)
+            {
+                return Ok(Fetched {
+                    costs: m,
+                    key: k,
+                    moved: Some(moved),
+                    hit: true,
+                });
+            }
+        }
+        let costs = provider.prepare(&BuildInput {
+            geometry: geo,
+            goal: input.goal,
+            goal_cell,
+            people: input.people,
+            social: layers,
+            limits: BuildLimits {
+                max_region_cells: self.limits.max_social_cells,
+                cancel: cancel.clone(),
+            },
+        })?;
+        Ok(Fetched {
+            costs,
+            key,
+            moved: None,
+            hit: false,
+        })
+    }
+}

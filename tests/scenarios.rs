@@ -481,3 +481,29 @@ fn a_training_request_names_any_scenario_or_several_and_gets_their_features() {
         assert_eq!(p.field.as_deref(), Some(field), "{}", r.scenario);
     }
 }
+
+#[test]
+fn each_norms_generator_draws_the_resolutions_and_cells_its_section_gives() {
+    use rand::SeedableRng;
+    let mut cfg = hplsv::scenes::SceneConfig::default();
+    cfg.groups.resolutions = vec![0.3];
+    cfg.groups.cells = [20, 24];
+    cfg.walkers.resolutions = vec![0.15];
+    cfg.walkers.cells = [40, 44];
+    let mut checked = 0;
+    for (name, res, cells) in [("groups", 0.3, [20, 24]), ("walkers", 0.15, [40, 44])] {
+        let data = hplsv::scenes::by_name(name).unwrap();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        for _ in 0..20 {
+            let s = data.random_scene(&mut rng, &cfg);
+            assert_eq!(s.map.resolution, res, "{name}");
+            assert!(
+                (cells[0]..=cells[1]).contains(&s.map.width),
+                "{name}: {} cells",
+                s.map.width
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 40);
+}

@@ -187,6 +187,21 @@ impl TrainConfig {
         if s.resolutions.is_empty() || s.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r)) {
             return bad("scenes.resolutions", "needs values in 0.01..=5 m");
         }
+        for (name, n) in [("groups", &s.groups), ("walkers", &s.walkers)] {
+            if n.resolutions.is_empty() || n.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r))
+            {
+                return bad(
+                    &format!("scenes.{name}.resolutions"),
+                    "needs values in 0.01..=5 m",
+                );
+            }
+            if n.cells[0] < 4 || n.cells[1] < n.cells[0] || n.cells[1] > 512 {
+                return bad(
+                    &format!("scenes.{name}.cells"),
+                    "must be [min, max] with 4 ≤ min ≤ max ≤ 512",
+                );
+            }
+        }
         if s.cells[0] < 4 || s.cells[1] < s.cells[0] || s.cells[1] > 512 {
             return bad(
                 "scenes.cells",
@@ -211,7 +226,7 @@ impl TrainConfig {
             ("scenes.near_start_prob", s.near_start_prob),
             ("scenes.no_queue_prob", s.no_queue_prob),
             ("scenes.facing_random_prob", s.facing_random_prob),
-            ("scenes.facing_head_prob", s.facing_head_prob),
+            ("scenes.facing_goal_prob", s.facing_goal_prob),
             ("scenes.corridor_prob", s.corridor_prob),
         ] {
             if !(0.0..=1.0).contains(&p) {

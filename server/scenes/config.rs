@@ -1,5 +1,6 @@
-//! What the training scenes look like: the knobs every norm's generator shares (resolutions,
-//! window, walls, origin, starts) and the queue's own.
+//! What the training scenes look like: the knobs every norm's generator shares (window, walls,
+//! origin, starts), the queue's own beside them (resolutions, cells, lengths, spacing, …: they
+//! came first, and cards record them there), and a section for each other norm.
 
 use serde::{Deserialize, Serialize};
 
@@ -39,8 +40,9 @@ pub struct SceneConfig {
     pub facing_random_prob: f64,
     /// Probability that they turn round to face the goal, the back of the queue, with jitter;
     /// else they face the queue's head, away from the goal, as in the paper's demo and the
-    /// presets. (The name is kept from cards already trained: the "head" it meant is the goal.)
-    pub facing_head_prob: f64,
+    /// presets. Cards trained before it was named for what it does call it `facing_head_prob`.
+    #[serde(alias = "facing_head_prob")]
+    pub facing_goal_prob: f64,
     /// Probability that a random scene has a wall with a gap.
     pub wall_prob: f64,
     /// Probability that the queue stands in a corridor (two walls along it, each with a door).
@@ -51,6 +53,33 @@ pub struct SceneConfig {
     /// queueing, of the people).
     pub near_start_prob: f64,
     pub near_m: f64,
+    /// The talking groups' own knobs.
+    pub groups: NormScenes,
+    /// The walkers' own knobs.
+    pub walkers: NormScenes,
+}
+
+/// A norm's own scene knobs (the groups', the walkers'): the resolutions its generator draws
+/// from and the range its cells per side are clamped to. (The queue's are the top level's.)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
+pub struct NormScenes {
+    /// Resolutions (m/cell), each entry drawn equally often: o-spaces and a walker's strip are
+    /// about a metre across, so cells coarser than 0.5 m cannot tell them from the people.
+    pub resolutions: Vec<f64>,
+    /// Cells per side are clamped to this range.
+    pub cells: [u32; 2],
+}
+
+crate::strict::objects_only!(NormScenes, "a norm's scene knobs", serialize);
+
+impl Default for NormScenes {
+    fn default() -> Self {
+        NormScenes {
+            resolutions: vec![0.05, 0.1, 0.1, 0.2, 0.25, 0.5],
+            cells: [16, 256],
+        }
+    }
 }
 
 crate::strict::objects_only!(SceneConfig, "a scene generator table", serialize);
@@ -65,7 +94,7 @@ impl SceneConfig {
             no_queue_prob: 0.0,
             bystanders: [0, 0],
             facing_random_prob: 0.0,
-            facing_head_prob: 0.0,
+            facing_goal_prob: 0.0,
             wall_prob: 0.0,
             corridor_prob: 0.0,
             origin_m: 0.0,
@@ -94,12 +123,14 @@ impl Default for SceneConfig {
             bystanders: [0, 4],
             bystander_m: [1.0, 3.5],
             facing_random_prob: 0.25,
-            facing_head_prob: 0.4,
+            facing_goal_prob: 0.4,
             wall_prob: 0.15,
             corridor_prob: 0.1,
             origin_m: 30.0,
             near_start_prob: 0.8,
             near_m: 2.0,
+            groups: NormScenes::default(),
+            walkers: NormScenes::default(),
         }
     }
 }

@@ -14,10 +14,6 @@ use crate::scenario::Scenario;
 use crate::scenario::groups::{DEFAULT_STRIDE, GroupParams, Groups, NAME};
 use crate::scene::{Person, Pose, Scene};
 
-/// Resolutions the group generator draws from: o-spaces are about a metre across, so cells
-/// coarser than 0.5 m cannot tell the space between members from the members.
-const RESOLUTIONS: [f64; 6] = [0.05, 0.1, 0.1, 0.2, 0.25, 0.5];
-
 /// The groups' scene data.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct GroupData;
@@ -29,7 +25,8 @@ impl NormData for GroupData {
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         let g = GroupScene {
-            res: RESOLUTIONS[rng.random_range(0..RESOLUTIONS.len())],
+            res: cfg.groups.resolutions[rng.random_range(0..cfg.groups.resolutions.len())],
+            cells: cfg.groups.cells,
             window_m: uniform(rng, cfg.window_m).max(10.0),
             formation: None,
             bystanders: rng.random_range(0..=3),
@@ -64,6 +61,8 @@ impl NormData for GroupData {
             }
         };
         let base = |res: f64, formation: Option<Formation>| GroupScene {
+            // the evaluation sets keep the default clamp whatever a training config says
+            cells: super::config::NormScenes::default().cells,
             res,
             window_m: 11.0,
             formation,
@@ -208,6 +207,8 @@ fn random_formation(rng: &mut StdRng) -> Formation {
 #[derive(Debug, Clone, Copy)]
 struct GroupScene {
     res: f64,
+    /// Cells per side are clamped to this range.
+    cells: [u32; 2],
     window_m: f64,
     formation: Option<Formation>,
     bystanders: usize,
@@ -221,7 +222,7 @@ struct GroupScene {
 /// `window_m` square, the goal 3.6–5 m from its centre, optional bystanders, a queue at the
 /// goal and a wall.
 fn group_scene(rng: &mut StdRng, g: GroupScene) -> Scene {
-    let side = ((g.window_m / g.res).round() as u32).clamp(16, 256);
+    let side = ((g.window_m / g.res).round() as u32).clamp(g.cells[0], g.cells[1]);
     let wm = side as f64 * g.res;
     let c = Vec2::new(wm / 2.0, wm / 2.0)
         + Vec2::new(rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5));

@@ -66,7 +66,7 @@ fn random_people(rng: &mut StdRng, cfg: &SceneConfig, dir: f64) -> Vec<(Vec2, f6
         x if x < cfg.facing_random_prob => people
             .iter_mut()
             .for_each(|p| p.1 = rng.random_range(-PI..PI)),
-        x if x < cfg.facing_random_prob + cfg.facing_head_prob => {
+        x if x < cfg.facing_random_prob + cfg.facing_goal_prob => {
             people.iter_mut().for_each(|p| p.1 += PI)
         }
         _ => {}

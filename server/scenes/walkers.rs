@@ -14,9 +14,6 @@ use crate::scenario::Scenario;
 use crate::scenario::walkers::NAME;
 use crate::scene::{Person, Pose, Scene};
 
-/// Resolutions the walker generator draws from.
-const RESOLUTIONS: [f64; 6] = [0.05, 0.1, 0.1, 0.2, 0.25, 0.5];
-
 /// The walkers' scene data.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct WalkerData;
@@ -28,7 +25,8 @@ impl NormData for WalkerData {
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         let g = WalkerScene {
-            res: RESOLUTIONS[rng.random_range(0..RESOLUTIONS.len())],
+            res: cfg.walkers.resolutions[rng.random_range(0..cfg.walkers.resolutions.len())],
+            cells: cfg.walkers.cells,
             window_m: uniform(rng, cfg.window_m).max(8.0),
             walkers: rng.random_range(1..=3),
             speed: [0.3, 1.8],
@@ -61,6 +59,8 @@ impl NormData for WalkerData {
             }
         };
         let base = WalkerScene {
+            // the evaluation sets keep the default clamp whatever a training config says
+            cells: super::config::NormScenes::default().cells,
             res: 0.1,
             window_m: 9.0,
             walkers: 1,
@@ -153,6 +153,8 @@ impl NormData for WalkerData {
 #[derive(Debug, Clone, Copy)]
 struct WalkerScene {
     res: f64,
+    /// Cells per side are clamped to this range.
+    cells: [u32; 2],
     window_m: f64,
     walkers: usize,
     speed: [f64; 2],
@@ -169,7 +171,7 @@ struct WalkerScene {
 /// each walker's next seconds cover a point of the straight way. Returns the scene (start a
 /// placeholder) and the start side's centre.
 fn walker_scene(rng: &mut StdRng, g: WalkerScene) -> (Scene, Vec2) {
-    let side = ((g.window_m / g.res).round() as u32).clamp(16, 256);
+    let side = ((g.window_m / g.res).round() as u32).clamp(g.cells[0], g.cells[1]);
     let wm = side as f64 * g.res;
     let mid = Vec2::new(wm / 2.0, wm / 2.0);
     let a = rng.random_range(0.0..TAU);

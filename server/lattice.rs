@@ -188,6 +188,26 @@ impl Motion {
 }
 
 /// The motion model on one grid: successors that stay on the map and out of blocked cells.
+///
+/// ```
+/// use hplsv::grid::{Geometry, Grid, Vec2};
+/// use hplsv::lattice::{Action, Lattice, State};
+///
+/// let geo = Geometry { width: 3, height: 3, resolution: 0.5, origin: Vec2::zeros() };
+/// // the centre cell is blocked
+/// let grid = Grid::from_blocked(geo, (0..9).map(|k| k == 4).collect());
+/// let lattice = Lattice::new(&grid, 0.01);
+/// let s = State { i: 0, j: 0, h: 0 }; // facing +x
+/// // forward: one cell along +x, half a metre
+/// assert_eq!(lattice.step(s, Action::Forward), Some(State { i: 1, j: 0, h: 0 }));
+/// assert_eq!(lattice.cost(s, Action::Forward), 0.5);
+/// // backward would leave the map; a turn stays in place for its turn cost
+/// assert_eq!(lattice.step(s, Action::Backward), None);
+/// assert_eq!(lattice.step(s, Action::TurnLeft), Some(State { i: 0, j: 0, h: 1 }));
+/// assert_eq!(lattice.cost(s, Action::TurnLeft), 0.01);
+/// // facing the diagonal (h = 1), forward would enter the blocked centre
+/// assert_eq!(lattice.step(State { i: 0, j: 0, h: 1 }, Action::Forward), None);
+/// ```
 #[derive(Debug, Clone, Copy)]
 pub struct Lattice<'g> {
     pub grid: &'g Grid,

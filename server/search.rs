@@ -205,6 +205,32 @@ impl SearchContext {
 
 /// A* from `start` to `goal` with the straight-line heuristic. With `social.is_zero()`, this is
 /// plain A* on g_n + h_n.
+///
+/// ```
+/// use hplsv::grid::{Geometry, Grid, Vec2};
+/// use hplsv::lattice::{Lattice, State};
+/// use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar};
+///
+/// // a free 10×10 map at 0.1 m, a wall across x = 5 but for its top cell
+/// let geo = Geometry { width: 10, height: 10, resolution: 0.1, origin: Vec2::zeros() };
+/// let blocked = (0..100).map(|k| k % 10 == 5 && k / 10 < 9).collect();
+/// let grid = Grid::from_blocked(geo, blocked);
+/// let lattice = Lattice::new(&grid, 0.01);
+/// let start = State { i: 0, j: 0, h: 0 };
+/// let r = astar(
+///     &mut SearchContext::new(),
+///     &lattice,
+///     start,
+///     GoalSpec::at(9, 0, None),
+///     &mut NoSocial,
+///     &SearchParams::default(),
+/// );
+/// assert_eq!(r.outcome, Outcome::Reached);
+/// // round the wall through its gap: the path climbs to row 9 and comes back down
+/// assert!(r.path.iter().any(|s| s.j == 9 && s.i == 5));
+/// assert_eq!(r.path.last().map(|s| (s.i, s.j)), Some((9, 0)));
+/// assert!(r.length > 0.9 * 2.0);
+/// ```
 pub fn astar<C: TransitionCost>(
     ctx: &mut SearchContext,
     lattice: &Lattice<'_>,

@@ -78,7 +78,28 @@ pub trait Zone: Send + Sync {
     }
 }
 
-/// A social scenario.
+/// A social scenario: a norm's runtime rule.
+///
+/// ```
+/// use hplsv::grid::{Geometry, Vec2};
+/// use hplsv::scenario::{SceneInput, by_name};
+/// use hplsv::scene::Person;
+///
+/// let queue = by_name("queue").unwrap();
+/// let geometry = Geometry { width: 40, height: 40, resolution: 0.1, origin: Vec2::zeros() };
+/// // two people queueing above the goal at (2, 2), facing away from it
+/// let people = [Person::at(2.0, 2.8, 1.57), Person::at(2.0, 3.6, 1.57)];
+/// let input = SceneInput { goal: Vec2::new(2.0, 2.0), people: &people, geometry: &geometry };
+/// let zone = queue.analyse(&input, None).unwrap();
+/// assert_eq!(zone.members(), vec![0, 1]);
+/// // beside the queue is its zone; the end of the line is not, nor far away
+/// assert!(zone.violates(Vec2::new(2.3, 3.0)));
+/// assert!(!zone.violates(Vec2::new(2.0, 4.8)));
+/// assert!(!zone.violates(Vec2::new(0.5, 0.5)));
+/// // its knobs are typed: an unknown one is an error naming the field
+/// let e = queue.analyse(&input, Some(&serde_json::json!({"margn": 1}))).err().unwrap();
+/// assert_eq!(e.field, "params.queue");
+/// ```
 pub trait Scenario: Send + Sync {
     /// Its name: the key of `params.<name>`, of model cards' `scenario` and of reports.
     fn name(&self) -> &'static str;

@@ -1,0 +1,183 @@
+// library.js — where scenes come from and go: the server's presets and stored maps, import and
+// export of scene files, and the scenario list that fills the layer pickers. Bound to the page's
+// state by app.js (`bindLibrary`).
+
+import { api } from './api.js';
+import { $, showError } from './dom.js';
+import { checkScene } from './scene.js';
+import { zoneStyle } from './draw.js';
+
+// the page's state and its results table, given by app.js
+let ui = null;
+let store = null;
+let renderResults = () => {};
+
+/** Binds the library to the page: its state, its scene store and how results are redrawn. */
+export function bindLibrary(state, sceneStore, onResults) {
+  ui = state;
+  store = sceneStore;
+  renderResults = onResults;
+}
+
+
+/** Swaps in a whole new scene: what was planned for the old one goes. A bad scene throws
+ * before anything changes. */
+export function replaceScene(scene, why) {
+  checkScene(scene);
+  ui.selected = null;
+  ui.plans = {};
+  ui.costMap = null;
+  ui.zones = null;
+  ui.peopleCells = new Set();
+  ui.planErrors = {};
+  renderResults();
+  store.load(scene, why);
+  showError($('scene-error'), null);
+}
+
+/** Fills the stored-map picker from `GET /v1/maps`. */
+export async function loadStoredMaps() {
+  try {
+    const maps = await api.maps();
+    const sel = $('stored-map');
+    sel.replaceChildren(
+      new Option(maps.length ? 'choose a stored map…' : '(none stored)', ''),
+      ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.meta.resolution} m)`, m.name)),
+    );
+  } catch (e) {
+    // a server without a map store: the picker says so, nothing else is wrong
+    $('stored-map').replaceChildren(new Option(`(no stored maps: ${e.status || 'unreachable'})`, ''));
+  }
+}
+
+/**
+ * The centre of the cell nearest a fraction (fx, fy) of the map whose surroundings are free
+ * for 0.5 m (so that a robot of the default size fits), or null when there is none.
+ */
+export function freeNear(map, fx, fy) {
+  const { width: w, height: h, resolution: r } = map;
+  const o = Array.isArray(map.origin) ? { x: map.origin[0], y: map.origin[1] } : map.origin || { x: 0, y: 0 };
+  const k = Math.ceil(0.5 / r);
+  const free = (i, j) => !map.data || map.data[i + j * w] === 0;
+  const clear = (i, j) => {
+    if (i - k < 0 || j - k < 0 || i + k >= w || j + k >= h) return false;
+    for (let y = j - k; y <= j + k; y++) for (let x = i - k; x <= i + k; x++) if (!free(x, y)) return false;
+    return true;
+  };
+  const ci = Math.floor(w * fx);
+  const cj = Math.floor(h * fy);
+  // rings outward from the wanted cell: the first clear cell is the nearest (in rings)
+  for (let d = 0; d < Math.max(w, h); d++) {
+    for (let j = cj - d; j <= cj + d; j++) {
+      for (let i = ci - d; i <= ci + d; i++) {
+        if (Math.max(Math.abs(i - ci), Math.abs(j - cj)) !== d) continue;
+        if (clear(i, j)) return { x: o.x + (i + 0.5) * r, y: o.y + (j + 0.5) * r };
+      }
+    }
+  }
+  return null;
+}
+
+/** Loads a stored map as the scene, with no people, start and goal on free cells. */
+export async function loadStoredMap(name) {
+  if (!name) return;
+  try {
+    const map = await api.mapGrid(name);
+    const start = freeNear(map, 0.3, 0.5);
+    const goal = freeNear(map, 0.7, 0.5);
+    if (!start || !goal) throw new Error(`${name} has no free cell`);
+    // a real map is for a real robot
+    $('robot').value = 'robot';
+    replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import');
+  } catch (e) {
+    showError($('scene-error'), new Error(`Cannot load the map ${name}: ${e.message}`));
+  }
+}
+
+export async function loadPreset(name) {
+  try {
+    replaceScene(await api.scene(name), 'preset');
+  } catch (e) {
+    showError($('scene-error'), e);
+  }
+}
+
+/** Fills the cost-layer picker from the server's scenarios. */
+export async function loadScenarios() {
+  try {
+    const list = await api.scenarios();
+    const sel = $('cost-layer');
+    const train = $('train-scenario');
+    train.replaceChildren();
+    // one legend key per scenario, in its zone colours
+    const key = document.querySelector('.key .swatch.zone')?.parentElement;
+    if (key) {
+      key.replaceWith(
+        ...list.map((s) => {
+          const k = document.createElement('span');
+          k.className = 'key';
+          const [fill, edge] = zoneStyle(s.name);
+          k.innerHTML = `<span class="swatch" style="background:${fill};outline:1px solid ${edge}"></span>${s.name} zone`;
+          return k;
+        }),
+      );
+    }
+    for (const s of list) {
+      const t = document.createElement('option');
+      t.value = s.name;
+      t.textContent = s.name;
+      train.appendChild(t);
+      const o = document.createElement('option');
+      o.value = s.name;
+      o.textContent = `${s.name} only`;
+      sel.appendChild(o);
+    }
+  } catch (e) {
+    showError($('scene-error'), e);
+  }
+}
+
+export async function loadPresetList() {
+  try {
+    const list = await api.scenes();
+    const sel = $('preset');
+    sel.replaceChildren(
+      ...list.map((p) => {
+        const o = document.createElement('option');
+        o.value = p.name;
+        o.textContent = p.title;
+        o.dataset.description = p.description;
+        return o;
+      }),
+    );
+    $('preset-about').textContent = list[0] ? list[0].description : '';
+    return list;
+  } catch (e) {
+    showError($('scene-error'), e);
+    return [];
+  }
+}
+
+export function exportScene() {
+  const blob = new Blob([JSON.stringify(store.toJSON(), null, 2)], { type: 'application/json' });
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = 'scene.json';
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+export async function importScene(file) {
+  try {
+    const text = await file.text();
+    let data;
+    try {
+      data = JSON.parse(text);
+    } catch (e) {
+      throw new Error(`${file.name} is not JSON: ${e.message}`);
+    }
+    replaceScene(data, 'import');
+  } catch (e) {
+    showError($('scene-error'), new Error(`Cannot import ${file.name}: ${e.message}`));
+  }
+}

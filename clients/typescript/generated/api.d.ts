@@ -2305,6 +2305,13 @@ export interface components {
              * @example 2
              */
             plans_running_peak: number;
+            /**
+             * Format: int64
+             * @description Plans stopped early since the server started because their request's deadline passed
+             *     or their client went away (the search ended, not only the request).
+             * @example 0
+             */
+            plans_cancelled: number;
         };
         /**
          * @description Why a search ended.
@@ -2715,8 +2722,22 @@ export interface components {
              *       "corridor_prob": 0.1,
              *       "demo_fixed_start_episodes": 20,
              *       "demo_fraction": 0.1,
-             *       "facing_head_prob": 0.4,
+             *       "facing_goal_prob": 0.4,
              *       "facing_random_prob": 0.25,
+             *       "groups": {
+             *         "cells": [
+             *           16,
+             *           256
+             *         ],
+             *         "resolutions": [
+             *           0.05,
+             *           0.1,
+             *           0.1,
+             *           0.2,
+             *           0.25,
+             *           0.5
+             *         ]
+             *       },
              *       "lateral_jitter_m": 0.15,
              *       "near_m": 2,
              *       "near_start_prob": 0.8,
@@ -2747,6 +2768,20 @@ export interface components {
              *         0.5,
              *         2.2
              *       ],
+             *       "walkers": {
+             *         "cells": [
+             *           16,
+             *           256
+             *         ],
+             *         "resolutions": [
+             *           0.05,
+             *           0.1,
+             *           0.1,
+             *           0.2,
+             *           0.25,
+             *           0.5
+             *         ]
+             *       },
              *       "wall_prob": 0.15,
              *       "window_m": [
              *         6,
@@ -2803,12 +2838,50 @@ export interface components {
                  * @description Default: 0.4.
                  * @example 0.4
                  */
-                facing_head_prob?: number;
+                facing_goal_prob?: number;
                 /**
                  * @description Default: 0.25.
                  * @example 0.25
                  */
                 facing_random_prob?: number;
+                /**
+                 * @example {
+                 *       "cells": [
+                 *         16,
+                 *         256
+                 *       ],
+                 *       "resolutions": [
+                 *         0.05,
+                 *         0.1,
+                 *         0.1,
+                 *         0.2,
+                 *         0.25,
+                 *         0.5
+                 *       ]
+                 *     }
+                 */
+                groups?: {
+                    /**
+                     * @description Default: [16,256].
+                     * @example [
+                     *       16,
+                     *       256
+                     *     ]
+                     */
+                    cells?: number[];
+                    /**
+                     * @description Default: [0.05,0.1,0.1,0.2,0.25,0.5].
+                     * @example [
+                     *       0.05,
+                     *       0.1,
+                     *       0.1,
+                     *       0.2,
+                     *       0.25,
+                     *       0.5
+                     *     ]
+                     */
+                    resolutions?: number[];
+                };
                 /**
                  * @description Default: 0.15.
                  * @example 0.15
@@ -2871,6 +2944,44 @@ export interface components {
                  *     ]
                  */
                 spacing_m?: number[];
+                /**
+                 * @example {
+                 *       "cells": [
+                 *         16,
+                 *         256
+                 *       ],
+                 *       "resolutions": [
+                 *         0.05,
+                 *         0.1,
+                 *         0.1,
+                 *         0.2,
+                 *         0.25,
+                 *         0.5
+                 *       ]
+                 *     }
+                 */
+                walkers?: {
+                    /**
+                     * @description Default: [16,256].
+                     * @example [
+                     *       16,
+                     *       256
+                     *     ]
+                     */
+                    cells?: number[];
+                    /**
+                     * @description Default: [0.05,0.1,0.1,0.2,0.25,0.5].
+                     * @example [
+                     *       0.05,
+                     *       0.1,
+                     *       0.1,
+                     *       0.2,
+                     *       0.25,
+                     *       0.5
+                     *     ]
+                     */
+                    resolutions?: number[];
+                };
                 /**
                  * @description Default: 0.15.
                  * @example 0.15

@@ -68,6 +68,8 @@ from .train_config_card import TrainConfigCard
 from .train_config_dqn import TrainConfigDqn
 from .train_config_rewards import TrainConfigRewards
 from .train_config_scenes import TrainConfigScenes
+from .train_config_scenes_groups import TrainConfigScenesGroups
+from .train_config_scenes_walkers import TrainConfigScenesWalkers
 from .train_request import TrainRequest
 from .walkers_params import WalkersParams
 
@@ -140,6 +142,8 @@ __all__ = (
     "TrainConfigDqn",
     "TrainConfigRewards",
     "TrainConfigScenes",
+    "TrainConfigScenesGroups",
+    "TrainConfigScenesWalkers",
     "TrainRequest",
     "WalkersParams",
 )

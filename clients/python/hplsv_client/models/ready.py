@@ -25,6 +25,8 @@ class Ready:
         models_refused (int): Model cards refused at load. Example: 0.
         plans_running (int): Plans computing now (never more than the planning slots). Example: 0.
         plans_running_peak (int): The most plans that have computed at once since the server started. Example: 2.
+        plans_cancelled (int): Plans stopped early since the server started because their request's deadline passed
+            or their client went away (the search ended, not only the request). Example: 0.
         onnx_runtime_detail (None | str | Unset): Why ONNX Runtime is not loaded, with the command that installs it.
         default_model (None | str | Unset): The default model's id, if one is set and installed. Example: queue-v8.
     """
@@ -36,6 +38,7 @@ class Ready:
     models_refused: int
     plans_running: int
     plans_running_peak: int
+    plans_cancelled: int
     onnx_runtime_detail: None | str | Unset = UNSET
     default_model: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -54,6 +57,8 @@ class Ready:
         plans_running = self.plans_running
 
         plans_running_peak = self.plans_running_peak
+
+        plans_cancelled = self.plans_cancelled
 
         onnx_runtime_detail: None | str | Unset
         if isinstance(self.onnx_runtime_detail, Unset):
@@ -78,6 +83,7 @@ class Ready:
                 "models_refused": models_refused,
                 "plans_running": plans_running,
                 "plans_running_peak": plans_running_peak,
+                "plans_cancelled": plans_cancelled,
             }
         )
         if onnx_runtime_detail is not UNSET:
@@ -103,6 +109,8 @@ class Ready:
         plans_running = d.pop("plans_running")
 
         plans_running_peak = d.pop("plans_running_peak")
+
+        plans_cancelled = d.pop("plans_cancelled")
 
         def _parse_onnx_runtime_detail(data: object) -> None | str | Unset:
             if data is None:
@@ -132,6 +140,7 @@ class Ready:
             models_refused=models_refused,
             plans_running=plans_running,
             plans_running_peak=plans_running_peak,
+            plans_cancelled=plans_cancelled,
             onnx_runtime_detail=onnx_runtime_detail,
             default_model=default_model,
         )

@@ -1,11 +1,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
 from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.train_config_scenes_groups import TrainConfigScenesGroups
+    from ..models.train_config_scenes_walkers import TrainConfigScenesWalkers
+
 
 T = TypeVar("T", bound="TrainConfigScenes")
 
@@ -22,8 +27,9 @@ class TrainConfigScenes:
         corridor_prob (float | Unset): Default: 0.1.
         demo_fixed_start_episodes (int | Unset): Default: 20.
         demo_fraction (float | Unset): Default: 0.1.
-        facing_head_prob (float | Unset): Default: 0.4.
+        facing_goal_prob (float | Unset): Default: 0.4.
         facing_random_prob (float | Unset): Default: 0.25.
+        groups (TrainConfigScenesGroups | Unset):
         lateral_jitter_m (float | Unset): Default: 0.15.
         near_m (float | Unset): Default: 2.0.
         near_start_prob (float | Unset): Default: 0.8.
@@ -32,6 +38,7 @@ class TrainConfigScenes:
         queue_len (list[int] | Unset): Default: [1,12].
         resolutions (list[float] | Unset): Default: [0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.5,0.75,0.75,0.75,1.0,1.0,1.0].
         spacing_m (list[float] | Unset): Default: [0.5,2.2].
+        walkers (TrainConfigScenesWalkers | Unset):
         wall_prob (float | Unset): Default: 0.15.
         window_m (list[float] | Unset): Default: [6.0,12.0].
     """
@@ -43,8 +50,9 @@ class TrainConfigScenes:
     corridor_prob: float | Unset = UNSET
     demo_fixed_start_episodes: int | Unset = UNSET
     demo_fraction: float | Unset = UNSET
-    facing_head_prob: float | Unset = UNSET
+    facing_goal_prob: float | Unset = UNSET
     facing_random_prob: float | Unset = UNSET
+    groups: TrainConfigScenesGroups | Unset = UNSET
     lateral_jitter_m: float | Unset = UNSET
     near_m: float | Unset = UNSET
     near_start_prob: float | Unset = UNSET
@@ -53,6 +61,7 @@ class TrainConfigScenes:
     queue_len: list[int] | Unset = UNSET
     resolutions: list[float] | Unset = UNSET
     spacing_m: list[float] | Unset = UNSET
+    walkers: TrainConfigScenesWalkers | Unset = UNSET
     wall_prob: float | Unset = UNSET
     window_m: list[float] | Unset = UNSET
 
@@ -77,9 +86,13 @@ class TrainConfigScenes:
 
         demo_fraction = self.demo_fraction
 
-        facing_head_prob = self.facing_head_prob
+        facing_goal_prob = self.facing_goal_prob
 
         facing_random_prob = self.facing_random_prob
+
+        groups: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.groups, Unset):
+            groups = self.groups.to_dict()
 
         lateral_jitter_m = self.lateral_jitter_m
 
@@ -102,6 +115,10 @@ class TrainConfigScenes:
         spacing_m: list[float] | Unset = UNSET
         if not isinstance(self.spacing_m, Unset):
             spacing_m = self.spacing_m
+
+        walkers: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.walkers, Unset):
+            walkers = self.walkers.to_dict()
 
         wall_prob = self.wall_prob
 
@@ -126,10 +143,12 @@ class TrainConfigScenes:
             field_dict["demo_fixed_start_episodes"] = demo_fixed_start_episodes
         if demo_fraction is not UNSET:
             field_dict["demo_fraction"] = demo_fraction
-        if facing_head_prob is not UNSET:
-            field_dict["facing_head_prob"] = facing_head_prob
+        if facing_goal_prob is not UNSET:
+            field_dict["facing_goal_prob"] = facing_goal_prob
         if facing_random_prob is not UNSET:
             field_dict["facing_random_prob"] = facing_random_prob
+        if groups is not UNSET:
+            field_dict["groups"] = groups
         if lateral_jitter_m is not UNSET:
             field_dict["lateral_jitter_m"] = lateral_jitter_m
         if near_m is not UNSET:
@@ -146,6 +165,8 @@ class TrainConfigScenes:
             field_dict["resolutions"] = resolutions
         if spacing_m is not UNSET:
             field_dict["spacing_m"] = spacing_m
+        if walkers is not UNSET:
+            field_dict["walkers"] = walkers
         if wall_prob is not UNSET:
             field_dict["wall_prob"] = wall_prob
         if window_m is not UNSET:
@@ -155,6 +176,13 @@ class TrainConfigScenes:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.train_config_scenes_groups import (
+            TrainConfigScenesGroups,  # noqa: PLC0415
+        )
+        from ..models.train_config_scenes_walkers import (
+            TrainConfigScenesWalkers,  # noqa: PLC0415
+        )
+
         d = dict(src_dict)
         bend_deg = d.pop("bend_deg", UNSET)
 
@@ -170,9 +198,16 @@ class TrainConfigScenes:
 
         demo_fraction = d.pop("demo_fraction", UNSET)
 
-        facing_head_prob = d.pop("facing_head_prob", UNSET)
+        facing_goal_prob = d.pop("facing_goal_prob", UNSET)
 
         facing_random_prob = d.pop("facing_random_prob", UNSET)
+
+        _groups = d.pop("groups", UNSET)
+        groups: TrainConfigScenesGroups | Unset
+        if isinstance(_groups, Unset):
+            groups = UNSET
+        else:
+            groups = TrainConfigScenesGroups.from_dict(_groups)
 
         lateral_jitter_m = d.pop("lateral_jitter_m", UNSET)
 
@@ -190,6 +225,13 @@ class TrainConfigScenes:
 
         spacing_m = cast(list[float], d.pop("spacing_m", UNSET))
 
+        _walkers = d.pop("walkers", UNSET)
+        walkers: TrainConfigScenesWalkers | Unset
+        if isinstance(_walkers, Unset):
+            walkers = UNSET
+        else:
+            walkers = TrainConfigScenesWalkers.from_dict(_walkers)
+
         wall_prob = d.pop("wall_prob", UNSET)
 
         window_m = cast(list[float], d.pop("window_m", UNSET))
@@ -202,8 +244,9 @@ class TrainConfigScenes:
             corridor_prob=corridor_prob,
             demo_fixed_start_episodes=demo_fixed_start_episodes,
             demo_fraction=demo_fraction,
-            facing_head_prob=facing_head_prob,
+            facing_goal_prob=facing_goal_prob,
             facing_random_prob=facing_random_prob,
+            groups=groups,
             lateral_jitter_m=lateral_jitter_m,
             near_m=near_m,
             near_start_prob=near_start_prob,
@@ -212,6 +255,7 @@ class TrainConfigScenes:
             queue_len=queue_len,
             resolutions=resolutions,
             spacing_m=spacing_m,
+            walkers=walkers,
             wall_prob=wall_prob,
             window_m=window_m,
         )

@@ -1,10 +1,7 @@
 //! The threads plans run on: one long-lived OS thread per planning slot, fed by a queue, so a
-//! plan always runs on one of the same few threads.
-//!
-//! `spawn_blocking` handed each plan to whichever of the blocking pool's threads woke first —
-//! nine of them under 16 clients — and a cold hplsv plan on the demo ran at 4.6k plans/s over
-//! HTTP against 8.9k in-process on two threads; in-process, running each plan on a thread of
-//! its own cost 36 % (ONNX Runtime's per-thread buffers and caches start cold on a new thread).
+//! plan always runs on one of the same few threads (ONNX Runtime's per-thread buffers and
+//! caches stay warm; docs/benchmarks.md, "Why plans run on their own threads", has the
+//! figures).
 
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};

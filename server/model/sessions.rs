@@ -1,12 +1,9 @@
 //! A pool of ONNX Runtime sessions per model: single-threaded sessions, one per plan inferring
 //! at once (`Session::run` takes `&mut self`, so one session serialised every plan's inference),
-//! and a session with a thread per core for a plan that runs alone.
-//!
-//! Measured with queue-v8 (two 128×128 members) on this 2-core machine kind: one thread infers
-//! a 128-row batch in 0.18 ms; two threads took 0.125 ms on one day and 0.20 ms on another (two
-//! vCPUs that share a core gain nothing), so the solo session is timed against a single thread
-//! when the model loads and kept only if it is faster. Under load the single-threaded sessions
-//! are used and nothing spins.
+//! and a session with a thread per core for a plan that runs alone — kept only where the model
+//! measures it faster than one thread when it loads, since two vCPUs of one core gain nothing
+//! (docs/benchmarks.md, "Why plans run on their own threads"). Under load the single-threaded
+//! sessions are used and nothing spins.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Condvar, Mutex};

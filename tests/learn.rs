@@ -222,16 +222,12 @@ fn all_actions_stores_every_action_from_the_visited_state_and_takes_one() {
         assert_eq!(env.state, start, "peek leaves the episode where it was");
         let mut replay = Replay::new(dim, 16);
         let taken = 1; // backward, away from the goal
-        let st = hplsv::learn::train::record_step(
-            &mut replay,
-            &mut env,
-            &obs,
-            taken,
-            0.5,
-            all,
-            &scale,
-            &mut next,
-        );
+        let recorder = hplsv::learn::train::Recorder {
+            discount: 0.5,
+            all_actions: all,
+            scale: &scale,
+        };
+        let st = recorder.step(&mut replay, &mut env, &obs, taken, &mut next);
         assert_eq!(replay.len(), stored);
         assert_eq!(st, expected[taken]);
         assert_eq!(

@@ -138,36 +138,109 @@ fn scale_features(v: &mut [f32], scale: &[f32]) {
     v.iter_mut().zip(scale).for_each(|(x, s)| *x *= s);
 }
 
-/// Takes action `a` in `env` and stores its transition from `obs` (scaled features) in the
-/// replay; with `all_actions`, first stores what each other action would have given from the
-/// same state. Leaves the scaled features of the new state in `next` and returns the step.
-#[allow(clippy::too_many_arguments)]
-pub fn record_step(
-    replay: &mut Replay,
-    env: &mut Env<'_>,
-    obs: &[f32],
-    a: usize,
-    discount: f32,
-    all_actions: bool,
-    scale: &[f32],
-    next: &mut [f32],
-) -> Step {
-    if all_actions {
-        for (b, &act) in Action::ALL.iter().enumerate() {
-            if b == a {
-                continue;
+/// How a step's transitions go into the replay: their discount, whether every action's
+/// transition from the state is stored (`all_actions`), and the training scale of the features.
+pub struct Recorder<'a> {
+    pub discount: f32,
+    pub all_actions: bool,
+    pub scale: &'a [f32],
+}
+
+impl Recorder<'_> {
+    /// Takes action `a` in `env` and stores its transition from `obs` (scaled features) in the
+    /// replay; with `all_actions`, first stores what each other action would have given from
+    /// the same state. Leaves the scaled features of the new state in `next` and returns the
+    /// step.
+    pub fn step(
+        &self,
+        replay: &mut Replay,
+        env: &mut Env<'_>,
+        obs: &[f32],
+        a: usize,
+        next: &mut [f32],
+    ) -> Step {
+        if self.all_actions {
+            for (b, &act) in Action::ALL.iter().enumerate() {
+                if b == a {
+                    continue;
+                }
+                let st = env.peek(act);
+                env.scene.features(env.layout, st.state, next);
+                scale_features(next, self.scale);
+                replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, self.discount);
             }
-            let st = env.peek(act);
-            env.scene.features(env.layout, st.state, next);
-            scale_features(next, scale);
-            replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, discount);
+        }
+        let st = env.step(Action::ALL[a]);
+        env.observe(next);
+        scale_features(next, self.scale);
+        replay.push(obs, a, st.r_n, st.r_s, next, st.terminal, self.discount);
+        st
+    }
+}
+
+/// A member's progress as it trains: the last 50 episodes' returns and zone steps, the losses
+/// since the last report, and the learning curve, turned into a [`Progress`] every report.
+struct Meter<'c> {
+    t0: Instant,
+    total_steps: usize,
+    recent: std::collections::VecDeque<(f32, f32)>,
+    /// Sums of the Q_T and Q_s losses since the last report, and how many updates they are of.
+    losses: (f32, f32, u32),
+    curve: Vec<CurvePoint>,
+    on_progress: &'c mut dyn FnMut(&Progress),
+}
+
+impl Meter<'_> {
+    fn episode(&mut self, ret: f32, zone_steps: f32) {
+        self.recent.push_back((ret, zone_steps));
+        if self.recent.len() > 50 {
+            self.recent.pop_front();
         }
     }
-    let st = env.step(Action::ALL[a]);
-    env.observe(next);
-    scale_features(next, scale);
-    replay.push(obs, a, st.r_n, st.r_s, next, st.terminal, discount);
-    st
+
+    fn update(&mut self, l: &Losses) {
+        self.losses.0 += l.q_t;
+        self.losses.1 += l.q_s;
+        self.losses.2 += 1;
+    }
+
+    /// Reports the progress at `step`: to the callback, and as a point of the curve.
+    fn report(&mut self, step: usize, episodes: usize, eps: f32) -> Progress {
+        let n = self.recent.len().max(1) as f32;
+        let mean_return = self.recent.iter().map(|r| r.0).sum::<f32>() / n;
+        let social_penalty = self.recent.iter().map(|r| r.1).sum::<f32>() / n;
+        let elapsed = self.t0.elapsed().as_secs_f64();
+        let sps = step as f64 / elapsed.max(1e-9);
+        let mean = |sum: f32| {
+            if self.losses.2 > 0 {
+                sum / self.losses.2 as f32
+            } else {
+                0.0
+            }
+        };
+        let p = Progress {
+            step,
+            total_steps: self.total_steps,
+            episodes,
+            epsilon: eps,
+            mean_return,
+            social_penalty,
+            loss: mean(self.losses.0),
+            loss_s: mean(self.losses.1),
+            elapsed_s: elapsed,
+            eta_s: (self.total_steps - step) as f64 / sps.max(1e-9),
+            steps_per_s: sps,
+        };
+        self.losses = (0.0, 0.0, 0);
+        self.curve.push(CurvePoint {
+            step,
+            episodes,
+            mean_return,
+            social_penalty,
+        });
+        (self.on_progress)(&p);
+        p
+    }
 }
 
 /// Trains on the config: `cfg.ensemble` members, member k with seed `cfg.seed + k` on a thread of
@@ -253,54 +326,17 @@ fn train_member(
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
     let scaled = |v: &mut [f32]| scale_features(v, &scale);
     let report_every = (cfg.steps / 200).max(100);
-    let mut recent: std::collections::VecDeque<(f32, f32)> = Default::default();
-    let mut curve = Vec::new();
-    let mut losses = (0.0f32, 0.0f32, 0u32);
+    let mut meter = Meter {
+        t0,
+        total_steps: cfg.steps,
+        recent: Default::default(),
+        losses: (0.0, 0.0, 0),
+        curve: Vec::new(),
+        on_progress,
+    };
     let mut step = 0usize;
     let mut episodes = 0usize;
     let mut last = Progress::default();
-    let mut emit = |step: usize,
-                    episodes: usize,
-                    eps: f32,
-                    recent: &std::collections::VecDeque<(f32, f32)>,
-                    losses: &mut (f32, f32, u32),
-                    curve: &mut Vec<CurvePoint>| {
-        let n = recent.len().max(1) as f32;
-        let mean_return = recent.iter().map(|r| r.0).sum::<f32>() / n;
-        let social_penalty = recent.iter().map(|r| r.1).sum::<f32>() / n;
-        let elapsed = t0.elapsed().as_secs_f64();
-        let sps = step as f64 / elapsed.max(1e-9);
-        let p = Progress {
-            step,
-            total_steps: cfg.steps,
-            episodes,
-            epsilon: eps,
-            mean_return,
-            social_penalty,
-            loss: if losses.2 > 0 {
-                losses.0 / losses.2 as f32
-            } else {
-                0.0
-            },
-            loss_s: if losses.2 > 0 {
-                losses.1 / losses.2 as f32
-            } else {
-                0.0
-            },
-            elapsed_s: elapsed,
-            eta_s: (cfg.steps - step) as f64 / sps.max(1e-9),
-            steps_per_s: sps,
-        };
-        *losses = (0.0, 0.0, 0);
-        curve.push(CurvePoint {
-            step,
-            episodes,
-            mean_return,
-            social_penalty,
-        });
-        on_progress(&p);
-        p
-    };
     'run: while step < cfg.steps {
         let (scene, start) = sampler.sample(&mut rng);
         let mut env = Env::new(
@@ -324,29 +360,22 @@ fn train_member(
             } else {
                 cfg.dqn.gamma
             };
-            let st = record_step(
-                &mut dqn.replay,
-                &mut env,
-                &obs,
-                a,
+            let recorder = Recorder {
                 discount,
-                cfg.dqn.all_actions,
-                &scale,
-                &mut next,
-            );
+                all_actions: cfg.dqn.all_actions,
+                scale: &scale,
+            };
+            let st = recorder.step(&mut dqn.replay, &mut env, &obs, a, &mut next);
             ret += st.r_n + st.r_s;
             if st.r_s < 0.0 {
                 pen += 1.0;
             }
             step += 1;
             if step > cfg.dqn.warmup && step.is_multiple_of(cfg.dqn.train_every) {
-                let Losses { q_t, q_s, .. } = dqn.update();
-                losses.0 += q_t;
-                losses.1 += q_s;
-                losses.2 += 1;
+                meter.update(&dqn.update());
             }
             if step.is_multiple_of(report_every) {
-                last = emit(step, episodes, eps, &recent, &mut losses, &mut curve);
+                last = meter.report(step, episodes, eps);
             }
             if st.terminal || st.truncated {
                 break;
@@ -357,20 +386,10 @@ fn train_member(
             std::mem::swap(&mut obs, &mut next);
         }
         episodes += 1;
-        recent.push_back((ret, pen));
-        if recent.len() > 50 {
-            recent.pop_front();
-        }
+        meter.episode(ret, pen);
     }
     if last.step != step {
-        emit(
-            step,
-            episodes,
-            dqn.epsilon(step),
-            &recent,
-            &mut losses,
-            &mut curve,
-        );
+        meter.report(step, episodes, dqn.epsilon(step));
     }
     let wall = t0.elapsed().as_secs_f64();
     // the networks learned on scaled features; the exported ones take raw features
@@ -381,7 +400,7 @@ fn train_member(
             .q_n
             .as_ref()
             .map(|n| n.result().fold_input_scale(&scale)),
-        curve,
+        curve: meter.curve,
         steps: step,
         episodes,
         updates: dqn.updates,

@@ -92,6 +92,24 @@ async fn train_lifecycle() {
             json!({"scenario": "queue", "config": {"features": "zone"}}),
             "config.features",
         ),
+        // the card's planner defaults within the plan knobs' own ranges
+        (
+            json!({"scenario": "queue", "config": {"card": {"w": 1e308}}}),
+            "config.card.w",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"card": {"horizon_m": 1e308}}}),
+            "config.card.horizon_m",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"card": {"k_thresh": 1.5}}}),
+            "config.card.k_thresh",
+        ),
+        // the groups' own section is checked like the queue's knobs
+        (
+            json!({"scenario": "groups", "config": {"scenes": {"groups": {"cells": [30, 10]}}}}),
+            "config.scenes.groups.cells",
+        ),
     ] {
         let (s, _, text) = call(&app, "POST", "/v1/train", Some(body)).await;
         assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{text}");

@@ -9,6 +9,9 @@ use crate::features::Layout;
 use crate::scenario::queue::NAME;
 use crate::scenes::SceneConfig;
 
+/// The range of `card.horizon_m`, metres: how far round people a learned cost is evaluated.
+const HORIZON_M: crate::range::Range = crate::range::Range::above(0.0, 100.0);
+
 /// Planner defaults written into the model card.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(remote = "Self", deny_unknown_fields, default)]
@@ -106,6 +109,14 @@ impl TrainConfig {
 
     /// Checks ranges, so that a bad config fails before any training.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.check_run()?;
+        self.check_dqn()?;
+        self.check_scenes()?;
+        self.check_rewards_and_card()
+    }
+
+    /// The run: its scenarios, id, members and lengths.
+    fn check_run(&self) -> Result<(), ConfigError> {
         let bad = |field: &str, message: &str| {
             Err(ConfigError {
                 field: field.into(),
@@ -152,6 +163,20 @@ impl TrainConfig {
         if self.max_episode_steps == 0 {
             return bad("max_episode_steps", "must be ≥ 1");
         }
+        if self.max_episode_steps > 100_000 {
+            return bad("max_episode_steps", "must be ≤ 100,000");
+        }
+        Ok(())
+    }
+
+    /// The learner: network, rates, buffer, exploration.
+    fn check_dqn(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
         let d = &self.dqn;
         if d.hidden.is_empty() || d.hidden.iter().any(|&h| h == 0 || h > 1024) {
             return bad(
@@ -180,9 +205,30 @@ impl TrainConfig {
         if !(0.0..1.0).contains(&d.polyak) {
             return bad("dqn.polyak", "must be in [0, 1)");
         }
-        if self.rewards.k_s.is_nan() || self.rewards.k_s <= 0.0 {
-            return bad("rewards.k_s", "must be > 0");
+        for (field, v) in [("dqn.eps_start", d.eps_start), ("dqn.eps_end", d.eps_end)] {
+            if !(0.0..=1.0).contains(&v) {
+                return bad(field, "must be in [0, 1]");
+            }
         }
+        let in_range =
+            d.huber > 0.0 && d.huber <= 1000.0 && d.clip_norm > 0.0 && d.clip_norm <= 1e6;
+        if !in_range {
+            return bad(
+                "dqn.huber",
+                "huber must be in (0, 1000] and clip_norm in (0, 1e6]",
+            );
+        }
+        Ok(())
+    }
+
+    /// The scene generator's knobs.
+    fn check_scenes(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
         let s = &self.scenes;
         if s.resolutions.is_empty() || s.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r)) {
             return bad("scenes.resolutions", "needs values in 0.01..=5 m");
@@ -255,6 +301,20 @@ impl TrainConfig {
                 return bad(field, &format!("must be in [0, {hi}]"));
             }
         }
+        Ok(())
+    }
+
+    /// The rewards, and the planner defaults the card records.
+    fn check_rewards_and_card(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
+        if self.rewards.k_s.is_nan() || self.rewards.k_s <= 0.0 {
+            return bad("rewards.k_s", "must be > 0");
+        }
         for (field, v) in [
             ("rewards.k_g", self.rewards.k_g),
             ("rewards.k_r", self.rewards.k_r),
@@ -266,27 +326,22 @@ impl TrainConfig {
         if self.rewards.k_s > 1000.0 {
             return bad("rewards.k_s", "must be ≤ 1000");
         }
-        for (field, v) in [("dqn.eps_start", d.eps_start), ("dqn.eps_end", d.eps_end)] {
-            if !(0.0..=1.0).contains(&v) {
-                return bad(field, "must be in [0, 1]");
-            }
+        // the card's planner defaults have the ranges of the plan's own knobs
+        let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
+        if !knob("w").contains(self.card.w) {
+            return bad("card.w", &format!("must be {}", knob("w").describe()));
         }
-        let in_range =
-            d.huber > 0.0 && d.huber <= 1000.0 && d.clip_norm > 0.0 && d.clip_norm <= 1e6;
-        if !in_range {
+        if !knob("k_thresh").contains(self.card.k_thresh) {
             return bad(
-                "dqn.huber",
-                "huber must be in (0, 1000] and clip_norm in (0, 1e6]",
+                "card.k_thresh",
+                &format!("must be {}", knob("k_thresh").describe()),
             );
         }
-        if self.max_episode_steps > 100_000 {
-            return bad("max_episode_steps", "must be ≤ 100,000");
-        }
-        if !(self.card.w >= 0.0
-            && (0.0..=1.0).contains(&self.card.k_thresh)
-            && self.card.horizon_m > 0.0)
-        {
-            return bad("card", "needs w ≥ 0, k_thresh in [0, 1] and horizon_m > 0");
+        if !HORIZON_M.contains(self.card.horizon_m) {
+            return bad(
+                "card.horizon_m",
+                &format!("must be {}", HORIZON_M.describe()),
+            );
         }
         Ok(())
     }

@@ -493,18 +493,20 @@ impl JobManager {
             Err(TrainError::Cancelled) => Err(String::new()),
             Err(e) => Err(e.to_string()),
         };
-        job.status.send_modify(|s| {
-            s.finished_at = Some(now());
-            match &outcome {
-                Ok(()) => s.state = JobState::Succeeded,
-                Err(e) if e.is_empty() => s.state = JobState::Cancelled,
-                Err(e) => {
-                    s.state = JobState::Failed;
-                    s.error = Some(e.clone());
-                }
+        let mut fin = job.status.borrow().clone();
+        fin.finished_at = Some(now());
+        match &outcome {
+            Ok(()) => fin.state = JobState::Succeeded,
+            Err(e) if e.is_empty() => fin.state = JobState::Cancelled,
+            Err(e) => {
+                fin.state = JobState::Failed;
+                fin.error = Some(e.clone());
             }
-        });
-        let _ = self.persist(&job.status.borrow());
+        }
+        // on disk before it is announced: whoever is told the job ended finds it ended after a
+        // restart too (announced first, a restart in between read it as interrupted)
+        let _ = self.persist(&fin);
+        job.status.send_replace(fin);
     }
 
     /// Asks a running job to stop.

@@ -73,6 +73,14 @@ pub struct NormScenes {
 
 crate::strict::objects_only!(NormScenes, "a norm's scene knobs", serialize);
 
+impl NormScenes {
+    /// A resolution drawn from the list, each entry equally often.
+    pub fn resolution(&self, rng: &mut rand::rngs::StdRng) -> f64 {
+        use rand::Rng;
+        self.resolutions[rng.random_range(0..self.resolutions.len())]
+    }
+}
+
 impl Default for NormScenes {
     fn default() -> Self {
         NormScenes {

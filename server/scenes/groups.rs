@@ -25,7 +25,7 @@ impl NormData for GroupData {
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         let g = GroupScene {
-            res: cfg.groups.resolutions[rng.random_range(0..cfg.groups.resolutions.len())],
+            res: cfg.groups.resolution(rng),
             cells: cfg.groups.cells,
             window_m: uniform(rng, cfg.window_m).max(10.0),
             formation: None,

@@ -25,7 +25,7 @@ impl NormData for WalkerData {
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {
         let g = WalkerScene {
-            res: cfg.walkers.resolutions[rng.random_range(0..cfg.walkers.resolutions.len())],
+            res: cfg.walkers.resolution(rng),
             cells: cfg.walkers.cells,
             window_m: uniform(rng, cfg.window_m).max(8.0),
             walkers: rng.random_range(1..=3),

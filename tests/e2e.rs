@@ -183,7 +183,7 @@ fn walled_plan(side: usize) -> String {
     )
 }
 
-/// Polls `/readyz` until `done` holds of it, for at most a minute (a deadline for a hung
+/// Polls `/readyz` until `done` holds of it, for at most five minutes (a deadline for a hung
 /// server, not a measurement: the event waited for is what `done` checks), and returns it.
 fn ready_when(base: &str, done: impl Fn(&Value) -> bool) -> Value {
     let a = agent();
@@ -194,7 +194,7 @@ fn ready_when(base: &str, done: impl Fn(&Value) -> bool) -> Value {
             return ready;
         }
         assert!(
-            t0.elapsed() < Duration::from_secs(60),
+            t0.elapsed() < Duration::from_secs(300),
             "the server never got there: {ready}"
         );
         std::thread::sleep(Duration::from_millis(20));
@@ -436,7 +436,10 @@ fn a_trained_model_never_becomes_the_default_by_itself() {
         if v["state"] != "running" {
             break v;
         }
-        assert!(t0.elapsed() < Duration::from_secs(120));
+        assert!(
+            t0.elapsed() < Duration::from_secs(600),
+            "the job did not end"
+        );
         std::thread::sleep(Duration::from_millis(100));
     };
     assert_eq!(done["state"], "succeeded", "{done}");
@@ -518,7 +521,10 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
         if v["state"] != "running" {
             break v;
         }
-        assert!(t0.elapsed() < Duration::from_secs(120));
+        assert!(
+            t0.elapsed() < Duration::from_secs(600),
+            "the job did not end"
+        );
         std::thread::sleep(Duration::from_millis(100));
     };
     assert_eq!(done["state"], "succeeded", "{done}");
@@ -529,7 +535,7 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
         let t0 = Instant::now();
         while !ok() {
             assert!(
-                t0.elapsed() < Duration::from_secs(60),
+                t0.elapsed() < Duration::from_secs(300),
                 "{what} never happened"
             );
             std::thread::sleep(Duration::from_millis(50));

@@ -57,8 +57,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "learn",
         &[
-            "features", "grid", "lattice", "model", "nn", "planner", "scenario", "scene", "scenes",
-            "social", "strict",
+            "features", "grid", "lattice", "model", "nn", "planner", "range", "scenario", "scene",
+            "scenes", "social", "strict",
         ],
     ),
     (

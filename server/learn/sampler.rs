@@ -4,7 +4,7 @@ use rand::{Rng, rngs::StdRng};
 
 use super::env::EnvScene;
 use crate::lattice::State;
-use crate::scenes::{NormData, SceneConfig, demo_scene, random_start};
+use crate::scenes::{NormData, SceneConfig, random_start};
 
 /// Draws training episodes: a scene and a start. Each episode's scene comes from one of the
 /// trained scenarios' generators (equally often); its reward reads every trained scenario's zone.
@@ -12,7 +12,8 @@ pub struct SceneSampler {
     pub cfg: SceneConfig,
     scenarios: Vec<&'static dyn NormData>,
     layers: Vec<&'static str>,
-    demo: EnvScene,
+    /// The fixed scene a trained norm offers (the queue's: the paper's demo), if any.
+    demo: Option<EnvScene>,
     demo_episodes: u64,
 }
 
@@ -29,9 +30,12 @@ impl SceneSampler {
             .filter_map(|n| crate::scenes::by_name(n))
             .collect();
         let layers: Vec<&'static str> = scenarios.iter().map(|s| s.rule().name()).collect();
+        let demo = scenarios.iter().find_map(|d| d.fixed_scene()).map(|scene| {
+            EnvScene::with_layers(scene, &layers).expect("a norm's fixed scene is valid")
+        });
         SceneSampler {
             cfg,
-            demo: EnvScene::with_layers(demo_scene(), &layers).expect("the demo scene is valid"),
+            demo,
             scenarios,
             layers,
             demo_episodes: 0,
@@ -40,17 +44,18 @@ impl SceneSampler {
 
     /// The next episode's scene and start.
     pub fn sample(&mut self, rng: &mut StdRng) -> (EnvScene, State) {
-        // the paper's demo is a queue scene: drawn only when the queue is trained on
-        let queue = self.layers.contains(&crate::scenario::queue::NAME);
-        if queue && rng.random_bool(self.cfg.demo_fraction / self.scenarios.len() as f64) {
+        // a norm's fixed scene (the queue's demo) is drawn only when that norm is trained on
+        if let Some(demo) = &self.demo
+            && rng.random_bool(self.cfg.demo_fraction / self.scenarios.len() as f64)
+        {
             self.demo_episodes += 1;
             let start = if self.demo_episodes <= self.cfg.demo_fixed_start_episodes {
-                self.demo.start_state()
+                demo.start_state()
             } else {
-                random_start(rng, &self.demo, self.cfg.near_start_prob, self.cfg.near_m)
-                    .unwrap_or_else(|| self.demo.start_state())
+                random_start(rng, demo, self.cfg.near_start_prob, self.cfg.near_m)
+                    .unwrap_or_else(|| demo.start_state())
             };
-            return (self.demo.clone(), start);
+            return (demo.clone(), start);
         }
         loop {
             // one scenario draws nothing here, so a queue run's random stream is what it was

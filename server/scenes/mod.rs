@@ -42,6 +42,11 @@ pub trait NormData: Send + Sync {
     fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet>;
     /// Example scenes.
     fn presets(&self) -> Vec<Preset>;
+    /// A fixed scene training also draws (`demo_fraction` of the episodes, the first
+    /// `demo_fixed_start_episodes` from its own start): the queue's is the paper's demo.
+    fn fixed_scene(&self) -> Option<Scene> {
+        None
+    }
 }
 
 /// An example scene a norm offers (the page's presets, `GET /v1/scenes`).

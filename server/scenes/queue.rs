@@ -34,6 +34,10 @@ impl NormData for QueueData {
     fn presets(&self) -> Vec<Preset> {
         queue_presets()
     }
+
+    fn fixed_scene(&self) -> Option<Scene> {
+        Some(demo_scene())
+    }
 }
 
 /// The layer every queue set is judged by.

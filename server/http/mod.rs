@@ -185,7 +185,7 @@ async fn method_not_allowed() -> ApiError {
 pub fn app(state: AppState) -> Router {
     let cors = ops::cors(&state.config.cors_origins).unwrap_or_else(|e| panic!("{e}"));
     let (router, mut doc) = api_router().split_for_parts();
-    openapi::add_scenario_params(&mut doc);
+    openapi::complete(&mut doc);
     let doc = Arc::new(doc);
     let mut router = router
         .route(

@@ -69,19 +69,25 @@ pub fn base() -> utoipa::openapi::OpenApi {
 /// The full generated document, as committed under `openapi/`.
 pub fn document() -> utoipa::openapi::OpenApi {
     let mut doc = super::api_router().split_for_parts().1;
-    add_scenario_params(&mut doc);
+    complete(&mut doc);
+    doc
+}
+
+/// What the routers' document lacks, added the same way for the served `/openapi.json` and the
+/// committed one: each scenario's `params.<name>`, and the ranges of the plan's knobs.
+pub fn complete(doc: &mut utoipa::openapi::OpenApi) {
+    add_scenario_params(doc);
     if let Some(c) = doc.components.as_mut()
         && let Some(p) = c.schemas.get_mut("PlanParams")
     {
         crate::range::document(p, crate::planner::PARAM_BOUNDS);
     }
-    doc
 }
 
 /// `PlanParams` collects each scenario's `params.<name>` in a map, so that unknown fields are
 /// refused by name; the document gives each registered scenario's own typed schema there and
 /// no other field.
-pub fn add_scenario_params(doc: &mut utoipa::openapi::OpenApi) {
+fn add_scenario_params(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::schema::{AdditionalProperties, Schema};
     use utoipa::openapi::{Ref, RefOr};
     let Some(components) = doc.components.as_mut() else {

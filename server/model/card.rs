@@ -79,6 +79,21 @@ pub struct ModelCard {
 }
 
 impl ModelCard {
+    /// Reads a card's training record under today's key names: the record is the config as it
+    /// was written, and a key renamed since (`scenes.facing_head_prob` →
+    /// `scenes.facing_goal_prob`) is moved to its new name, so every card served matches the
+    /// schema of `TrainConfig`.
+    pub fn upgrade(&mut self) {
+        if let Some(scenes) = self
+            .training
+            .pointer_mut("/config/scenes")
+            .and_then(|v| v.as_object_mut())
+            && let Some(v) = scenes.remove("facing_head_prob")
+        {
+            scenes.entry("facing_goal_prob").or_insert(v);
+        }
+    }
+
     /// The card's feature layout (valid cards only name known ones).
     pub fn layout(&self) -> Layout {
         Layout::find(&self.features.layout, self.features.version).unwrap_or_default()
@@ -278,4 +293,31 @@ fn evaluation_schema() -> utoipa::openapi::schema::Schema {
             .examples([json!({"command": "hplsv eval (seed 7, 40 cases per set)", "rows": [{"set": "demo 30×30", "planner": "hplsv", "cases": 40, "found_pct": 100.0, "cut_pct": 0.0, "length_vs_oracle": 1.01, "missed_vs_oracle": 0, "length_vs_astar": 1.15, "expanded_vs_oracle": 1.9, "mean_expanded": 220.0, "mean_ms": 0.4}]})])
             .build(),
     )
+}
+
+#[cfg(test)]
+mod upgrade_tests {
+    use super::ModelCard;
+
+    #[test]
+    fn a_card_written_before_the_rename_is_read_with_the_new_key() {
+        let mut card: ModelCard = serde_json::from_value(serde_json::json!({
+            "id": "old", "scenario": "queue", "description": "d", "onnx": "old.onnx",
+            "features": {"layout": "people-ego", "version": 1, "dim": 140, "slots": 8},
+            "actions": ["forward", "backward", "turn_left", "turn_right"],
+            "k_s": 1.0, "w": 3.0, "k_thresh": 0.5, "gamma": 0.2, "horizon_m": 2.0,
+            "training": {"config": {"scenes": {"facing_head_prob": 0.4, "wall_prob": 0.15}}},
+            "evaluation": {}
+        }))
+        .unwrap();
+        card.upgrade();
+        let scenes = &card.training["config"]["scenes"];
+        assert_eq!(scenes["facing_goal_prob"], 0.4);
+        assert!(scenes.get("facing_head_prob").is_none());
+        assert_eq!(scenes["wall_prob"], 0.15);
+        // a card without the record is left alone
+        card.training = serde_json::json!({"kind": "none"});
+        card.upgrade();
+        assert_eq!(card.training, serde_json::json!({"kind": "none"}));
+    }
 }

@@ -65,10 +65,11 @@ impl Model {
 
     /// A model from a card and ONNX bytes already in memory.
     pub fn from_bytes(
-        card: ModelCard,
+        mut card: ModelCard,
         bytes: &[u8],
         runtime: &Runtime,
     ) -> Result<Model, ModelError> {
+        card.upgrade();
         let file = format!("{}.json", card.id);
         card.validate(&file)?;
         let sha256 = sha256_hex(bytes);

@@ -273,3 +273,60 @@ impl<'g> Lattice<'g> {
             .find(|&a| apply(from, a, g.width, g.height) == Some(to))
     }
 }
+
+/// Default robot speed a plan's times assume, m/s (a walking pace a little under people's).
+pub const DEFAULT_ROBOT_SPEED: f64 = 0.8;
+/// Default in-place turn rate, rad/s: a 45° turn in about half a second.
+pub const DEFAULT_TURN_RATE: f64 = 1.5;
+
+/// How long the robot's actions take: the motion model's clock, shared by the planner (each
+/// pose's time, the space-time search) and the evaluator (where the robot is when).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    /// Speed along a move, m/s.
+    pub speed: f64,
+    /// In-place turn rate, rad/s.
+    pub turn_rate: f64,
+}
+
+impl Default for Clock {
+    fn default() -> Self {
+        Clock {
+            speed: DEFAULT_ROBOT_SPEED,
+            turn_rate: DEFAULT_TURN_RATE,
+        }
+    }
+}
+
+impl Clock {
+    /// Seconds action `a` takes from heading `h` on cells of `resolution` metres.
+    #[inline]
+    pub fn duration(&self, a: Action, h: usize, resolution: f64) -> f64 {
+        if a.is_move() {
+            step_cells(h) * resolution / self.speed
+        } else {
+            FRAC_PI_4 / self.turn_rate
+        }
+    }
+
+    /// The time of each state of a path of single actions (consecutive states equal: a wait of
+    /// `wait_s`), from 0 at the first.
+    pub fn times(&self, path: &[State], resolution: f64, wait_s: f64) -> Vec<f64> {
+        let mut t = 0.0;
+        let mut out = Vec::with_capacity(path.len());
+        for (k, s) in path.iter().enumerate() {
+            if k > 0 {
+                let p = path[k - 1];
+                t += if p == *s {
+                    wait_s
+                } else if p.i == s.i && p.j == s.j {
+                    FRAC_PI_4 / self.turn_rate
+                } else {
+                    step_cells(p.h) * resolution / self.speed
+                };
+            }
+            out.push(t);
+        }
+        out
+    }
+}

@@ -134,7 +134,7 @@ pub struct SearchResult {
 const NO_PARENT: u32 = u32::MAX;
 
 /// f's resolution in a heap key: 2⁻³² m (0.2 nm). Values that differ by less are the same f.
-const F_SCALE: f64 = 4_294_967_296.0;
+pub(crate) const F_SCALE: f64 = 4_294_967_296.0;
 
 /// The heap key of an open node, ordered as one integer: f first, then the larger g (nodes
 /// deeper along a path first), then the lower state id, so that ties break the same way on
@@ -143,7 +143,7 @@ const F_SCALE: f64 = 4_294_967_296.0;
 /// them at random and the search would wander over the whole plateau of equally good states
 /// instead of following the deepest. The rounding can cost a path at most 2⁻³² m.
 #[inline]
-fn key(f: f64, g: f64, s: u32) -> Reverse<u128> {
+pub(crate) fn key(f: f64, g: f64, s: u32) -> Reverse<u128> {
     let tie = u32::MAX - (g as f32).to_bits();
     let fq = (f * F_SCALE).round() as u64;
     Reverse(((fq as u128) << 64) | ((tie as u128) << 32) | s as u128)

@@ -131,6 +131,31 @@ pub struct PlanParams {
     /// robot whose perception jitters by centimetres. Default: off (every table is exact).
     #[schema(example = 0.05)]
     pub reuse_within_m: Option<f64>,
+    /// The robot's speed along a move, m/s: each pose's time in the response follows from it,
+    /// and with people walking, where they will be when the robot arrives. Default 0.8.
+    #[schema(example = 0.8)]
+    pub robot_speed: Option<f64>,
+    /// The robot's in-place turn rate, rad/s. Default 1.5 (a 45° turn in 0.52 s).
+    #[schema(example = 1.5)]
+    pub turn_rate: Option<f64>,
+    /// Whether a scene with people walking (faster than 0.2 m/s) is planned in space-time:
+    /// people are predicted forward at their velocity, each state is priced for the people
+    /// where they will be when the robot arrives, walkers block the cells they will be in
+    /// rather than where they stand now, and the robot may wait. Default true. A scene with
+    /// nobody walking is planned exactly as without it.
+    #[schema(example = true)]
+    pub time_aware: Option<bool>,
+    /// Whether a space-time plan may wait a `time_step_s` where it stands. Default true.
+    #[schema(example = true)]
+    pub allow_wait: Option<bool>,
+    /// How far ahead people are predicted in a space-time plan, seconds; after it the scene
+    /// stays as predicted for then. Default 6.
+    #[schema(example = 6.0)]
+    pub prediction_horizon_s: Option<f64>,
+    /// The time step of a space-time plan, seconds: people are predicted every step, and a
+    /// wait lasts one. Default 0.5.
+    #[schema(example = 0.5)]
+    pub time_step_s: Option<f64>,
     /// The scenarios whose layers apply, in any order. Default: every registered one (see
     /// `GET /v1/scenarios`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -476,6 +501,69 @@ pub struct ParamsUsed {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = 0.05)]
     pub reuse_within_m: Option<f64>,
+    /// Robot speed, m/s.
+    #[serde(default = "default_speed")]
+    #[schema(example = 0.8)]
+    pub robot_speed: f64,
+    /// In-place turn rate, rad/s.
+    #[serde(default = "default_turn_rate")]
+    #[schema(example = 1.5)]
+    pub turn_rate: f64,
+    /// Whether the plan was made in space-time (people walking and `time_aware`).
+    #[serde(default)]
+    #[schema(example = false)]
+    pub time_aware: bool,
+    /// With a space-time plan: whether waits were allowed, the prediction horizon and the time
+    /// step, seconds, and the predictor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<TimeUsed>,
+}
+
+fn default_speed() -> f64 {
+    crate::lattice::DEFAULT_ROBOT_SPEED
+}
+
+fn default_turn_rate() -> f64 {
+    crate::lattice::DEFAULT_TURN_RATE
+}
+
+/// A space-time plan's time knobs after defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"allow_wait": true, "prediction_horizon_s": 6.0, "time_step_s": 0.5, "predictor": "constant_velocity"}))]
+pub struct TimeUsed {
+    /// Whether the robot could wait.
+    #[schema(example = true)]
+    pub allow_wait: bool,
+    /// Prediction horizon, seconds.
+    #[schema(example = 6.0)]
+    pub prediction_horizon_s: f64,
+    /// Time step, seconds.
+    #[schema(example = 0.5)]
+    pub time_step_s: f64,
+    /// How people were predicted.
+    #[schema(example = "constant_velocity")]
+    pub predictor: String,
+}
+
+/// Where the scene's people are predicted to be at one time of a space-time plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"t": 0.5, "people": [{"x": 3.4, "y": 2.0}, null]}))]
+pub struct PredictionOut {
+    /// Seconds from the plan's start.
+    #[schema(example = 0.5)]
+    pub t: f64,
+    /// Each person of the scene, in order, at that time; null where the predictor lost them.
+    pub people: Vec<Option<PointOut>>,
+}
+
+/// A point in the map frame, metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"x": 3.4, "y": 2.0}))]
+pub struct PointOut {
+    #[schema(example = 3.4)]
+    pub x: f64,
+    #[schema(example = 2.0)]
+    pub y: f64,
 }
 
 /// A plan.
@@ -496,9 +584,22 @@ pub struct PlanResponse {
     #[schema(example = json!(["queue-v8"]))]
     pub models: Vec<String>,
     /// One pose per lattice state from start to goal: the cell centre and the heading.
-    /// Consecutive poses differ by exactly one action.
+    /// Consecutive poses differ by exactly one action, or are equal: a wait (space-time plans
+    /// only).
     #[schema(example = json!([{"x": 15.5, "y": 13.5, "yaw": 1.57}, {"x": 15.5, "y": 14.5, "yaw": 1.57}]))]
     pub path: Vec<Pose>,
+    /// When the robot is at each pose of `path`, seconds from the start, at `params.robot_speed`
+    /// and `params.turn_rate` (and a wait's time step).
+    #[serde(default)]
+    #[schema(example = json!([0.0, 1.25]))]
+    pub times: Vec<f64>,
+    /// How many waits the path makes (space-time plans only; otherwise 0).
+    #[serde(default)]
+    #[schema(example = 0)]
+    pub waits: usize,
+    /// A space-time plan's predictions of the people, one per time step from 0 to the horizon.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub predictions: Vec<PredictionOut>,
     /// Path length in metres (moves only).
     #[schema(example = 12.07)]
     pub length_m: f64,

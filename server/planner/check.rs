@@ -16,6 +16,24 @@ pub(super) struct Checked {
     pub(super) timeout_ms: u64,
     pub(super) reuse_within_m: Option<f64>,
     pub(super) knobs: Knobs,
+    pub(super) clock: Clock,
+    pub(super) time: TimeKnobs,
+}
+
+/// The space-time knobs after defaults.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct TimeKnobs {
+    pub(super) aware: bool,
+    pub(super) allow_wait: bool,
+    pub(super) horizon_s: f64,
+    pub(super) step_s: f64,
+}
+
+impl TimeKnobs {
+    /// Time steps predicted: 0, step, …, up to the horizon.
+    pub(super) fn slices(&self) -> usize {
+        (self.horizon_s / self.step_s + 1e-9).floor() as usize + 1
+    }
 }
 
 impl PlanService {
@@ -79,6 +97,28 @@ impl PlanService {
             )
             .into());
         }
+        let clock = Clock {
+            speed: check("robot_speed", p.robot_speed)?.unwrap_or(DEFAULT_ROBOT_SPEED),
+            turn_rate: check("turn_rate", p.turn_rate)?.unwrap_or(DEFAULT_TURN_RATE),
+        };
+        let time = TimeKnobs {
+            aware: p.time_aware.unwrap_or(true),
+            allow_wait: p.allow_wait.unwrap_or(true),
+            horizon_s: check("prediction_horizon_s", p.prediction_horizon_s)?
+                .unwrap_or(DEFAULT_PREDICTION_HORIZON_S),
+            step_s: check("time_step_s", p.time_step_s)?.unwrap_or(DEFAULT_TIME_STEP_S),
+        };
+        if time.slices() > params::MAX_TIME_STEPS + 1 {
+            return Err(SceneError::new(
+                "params.time_step_s",
+                format!(
+                    "predicts {} steps over params.prediction_horizon_s; at most {} are allowed",
+                    time.slices() - 1,
+                    params::MAX_TIME_STEPS
+                ),
+            )
+            .into());
+        }
         let cells = req.scene.map.width as u64 * req.scene.map.height as u64;
         if cells > self.limits.max_cells as u64 {
             return Err(PlanError::TooLarge {
@@ -111,6 +151,8 @@ impl PlanService {
             timeout_ms,
             reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
             knobs,
+            clock,
+            time,
         })
     }
 }

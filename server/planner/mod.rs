@@ -11,6 +11,7 @@ mod navigation;
 mod params;
 mod respond;
 pub mod ros;
+mod timed;
 
 pub use api::*;
 use cache::{CostCache, put_f64};
@@ -31,8 +32,8 @@ use crate::costmap::{
 use crate::grid::{Grid, Vec2};
 use crate::heuristic::{Euclidean, FieldHeuristic};
 use crate::lattice::{
-    DEFAULT_COST_TRAVEL_MULTIPLIER, DEFAULT_REVERSE_PENALTY, DEFAULT_TURN_COST, Lattice, Motion,
-    State, heading_of,
+    Clock, DEFAULT_COST_TRAVEL_MULTIPLIER, DEFAULT_REVERSE_PENALTY, DEFAULT_ROBOT_SPEED,
+    DEFAULT_TURN_COST, DEFAULT_TURN_RATE, Lattice, Motion, State, heading_of,
 };
 use crate::model::{ModelError, ModelRegistry};
 use crate::scenario::{Layers, SceneInput, Zone};
@@ -52,6 +53,11 @@ pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
 
 /// Default goal tolerance in x/y, metres.
 pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.25;
+/// Default prediction horizon of a space-time plan, seconds: about how far constant velocity
+/// still says something about a walker (a few strides).
+pub const DEFAULT_PREDICTION_HORIZON_S: f64 = 6.0;
+/// Default time step of a space-time plan, seconds: a walker moves 0.6 m in one at 1.2 m/s.
+pub const DEFAULT_TIME_STEP_S: f64 = 0.5;
 
 /// Step 2: the scene on its grid, read by the scenarios' layers.
 struct ReadScene<'r> {
@@ -65,6 +71,15 @@ struct ReadScene<'r> {
 
 impl<'r> ReadScene<'r> {
     fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
+        Self::with_people(req, grid, &req.scene.people)
+    }
+
+    /// The scene with its people replaced (as predicted for a later time).
+    fn with_people(
+        req: &'r PlanRequest,
+        grid: &Grid,
+        people: &'r [crate::scene::Person],
+    ) -> Result<ReadScene<'r>, PlanError> {
         let geo = grid.geometry;
         let goal_cell = geo
             .cell_at(req.scene.goal.x, req.scene.goal.y)
@@ -75,7 +90,7 @@ impl<'r> ReadScene<'r> {
         let goal = Vec2::new(req.scene.goal.x, req.scene.goal.y);
         let input = SceneInput {
             goal,
-            people: &req.scene.people,
+            people,
             geometry: &geo,
         };
         let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
@@ -84,7 +99,7 @@ impl<'r> ReadScene<'r> {
             goal,
             goal_cell,
             start_cell,
-            people: &req.scene.people,
+            people,
             layers,
         })
     }
@@ -304,10 +319,21 @@ impl PlanService {
     /// Plans one request, stopping with `PlanError::Cancelled` soon after `cancel` fires (the
     /// search checks it every 1024 expansions, cost-map building once per inference batch).
     pub fn plan_with(&self, req: &PlanRequest, cancel: &Cancel) -> Result<PlanResponse, PlanError> {
+        self.plan_predicted(req, cancel, &crate::predict::ConstantVelocity)
+    }
+
+    /// Plans one request with `predictor` saying where walking people will be (for a
+    /// space-time plan; a scene with nobody walking does not ask it).
+    pub fn plan_predicted(
+        &self,
+        req: &PlanRequest,
+        cancel: &Cancel,
+        predictor: &dyn crate::predict::Predictor,
+    ) -> Result<PlanResponse, PlanError> {
         let now = self.running.fetch_add(1, Ordering::Relaxed) + 1;
         self.running_peak.fetch_max(now, Ordering::Relaxed);
         let _running = Running(&self.running);
-        let res = self.plan_running(req, cancel);
+        let res = self.plan_running(req, cancel, predictor);
         if matches!(res, Err(PlanError::Cancelled)) {
             self.cancelled.fetch_add(1, Ordering::Relaxed);
         }
@@ -315,11 +341,19 @@ impl PlanService {
     }
 
     /// The plan itself, counted as running by `plan_with`.
-    fn plan_running(&self, req: &PlanRequest, cancel: &Cancel) -> Result<PlanResponse, PlanError> {
+    fn plan_running(
+        &self,
+        req: &PlanRequest,
+        cancel: &Cancel,
+        predictor: &dyn crate::predict::Predictor,
+    ) -> Result<PlanResponse, PlanError> {
         let t0 = Instant::now();
         // the steps of a plan, each a function of its own: check, read the scene, choose the
         // costs, price the scene, search, report
         let checked = self.check(req)?;
+        if checked.time.aware && crate::predict::anyone_walking(&req.scene.people) {
+            return self.plan_timed(req, &checked, cancel, t0, predictor);
+        }
         // a view, not a copy of the scene: a 2048² map's data is not copied per request; its
         // inflated static layer comes from the cache after the first plan on the map
         let grid = self
@@ -401,6 +435,7 @@ impl PlanService {
                 goal_cell: goal.cell,
                 goal_moved_m: goal.moved_m,
             },
+            None,
         ))
     }
 

@@ -28,7 +28,15 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("proxemic_cutoff", Range::above(0.0, 1.0)),
     ("proxemic_factor", Range::closed(0.0, 100.0)),
     ("reuse_within_m", Range::closed(0.0, MAX_REUSE_WITHIN_M)),
+    ("robot_speed", Range::above(0.0, 10.0)),
+    ("turn_rate", Range::above(0.0, 100.0)),
+    ("prediction_horizon_s", Range::closed(0.0, 30.0)),
+    ("time_step_s", Range::closed(0.05, 5.0)),
 ];
+
+/// Most time steps a space-time plan may predict (horizon / step): each is one pricing of the
+/// scene.
+pub const MAX_TIME_STEPS: usize = 120;
 
 /// `params.<field>` when it is in its range (or absent); else a 422 naming it.
 pub(super) fn check(field: &str, v: Option<f64>) -> Result<Option<f64>, SceneError> {

@@ -16,6 +16,19 @@ pub(super) struct Timing {
     pub search_ms: f64,
 }
 
+/// A space-time plan's time: each pose's time, the zones of the time step each pose falls in
+/// (its violations are counted against them), and what the people were predicted to do.
+pub(super) struct TimeOut<'a> {
+    pub times: Vec<f64>,
+    pub waits: usize,
+    /// Each time step's reading of the scene, in the same layer order as the plan's.
+    pub layers: &'a [&'a crate::scenario::Layers],
+    /// Each pose's time step.
+    pub slices: Vec<usize>,
+    pub predictions: Vec<super::api::PredictionOut>,
+    pub used: super::api::TimeUsed,
+}
+
 /// What the navigation half found: the heuristic's work and where the path ends.
 pub(super) struct Navigation {
     pub heuristic_cells: u64,
@@ -50,11 +63,38 @@ pub(super) fn response(
     result: &SearchResult,
     timing: Timing,
     nav: Navigation,
+    time: Option<TimeOut<'_>>,
 ) -> PlanResponse {
     let geo = &scene.geo;
     let goal_cell = scene.goal_cell;
     let layers = &scene.layers;
-    let violations = count_violations(geo, layers, goal_cell, &result.path);
+    // a pose breaks a layer's norm where that layer's zone is when the robot is there
+    let violations_of = |layer: Option<usize>| -> usize {
+        match &time {
+            None => match layer {
+                None => count_violations(geo, layers, goal_cell, &result.path),
+                Some(k) => {
+                    count_violations(geo, layers.layers[k].as_ref(), goal_cell, &result.path)
+                }
+            },
+            Some(t) => result
+                .path
+                .iter()
+                .zip(&t.slices)
+                .filter(|(s, k)| {
+                    let at = t.layers[**k];
+                    let one = |z: &dyn crate::scenario::Zone| {
+                        crate::scenario::violates_at(geo, z, goal_cell, s.i, s.j)
+                    };
+                    match layer {
+                        None => at.layers.iter().any(|z| one(z.as_ref())),
+                        Some(l) => one(at.layers[l].as_ref()),
+                    }
+                })
+                .count(),
+        }
+    };
+    let violations = violations_of(None);
     let cost_map = req.include_cost_map.then(|| CostMapOut {
         width: req.scene.map.width,
         height: req.scene.map.height,
@@ -111,7 +151,7 @@ pub(super) fn response(
         .map(|(k, l)| LayerOut {
             scenario: l.scenario().to_string(),
             members: l.members(),
-            violations: count_violations(geo, l.as_ref(), goal_cell, &result.path),
+            violations: violations_of(Some(k)),
             zone_cells: zone_cells(geo, l.as_ref(), goal_cell),
             params: l.params_used(),
             // a layer's own cost, where a part prices it (alone or with others)
@@ -140,6 +180,11 @@ pub(super) fn response(
         model: chosen.models.first().map(|m| m.card.id.clone()),
         models: chosen.models.iter().map(|m| m.card.id.clone()).collect(),
         path,
+        times: match &time {
+            Some(t) => t.times.clone(),
+            None => checked.clock.times(&result.path, geo.resolution, 0.0),
+        },
+        waits: time.as_ref().map_or(0, |t| t.waits),
         length_m: result.length,
         social_cost: result.social_cost,
         violations,
@@ -170,7 +215,12 @@ pub(super) fn response(
             max_expansions: checked.max_expansions,
             timeout_ms: checked.timeout_ms,
             reuse_within_m: checked.reuse_within_m,
+            robot_speed: checked.clock.speed,
+            turn_rate: checked.clock.turn_rate,
+            time_aware: time.is_some(),
+            time: time.as_ref().map(|t| t.used.clone()),
         },
+        predictions: time.map(|t| t.predictions).unwrap_or_default(),
         cost_map,
         nav_msgs,
     }

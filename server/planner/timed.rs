@@ -1,0 +1,274 @@
+//! A plan in space-time, for scenes where people walk: the people predicted at every time step,
+//! each step's scene priced as the planner prices any scene (the oracle's zones, the proxemic
+//! layer, the learned costs, all reading the people where they will be then), walkers blocking
+//! the cells they will be in rather than where they stand now, and the space-time search.
+
+use std::collections::HashSet;
+
+use super::respond::{self, TimeOut};
+use super::*;
+use crate::predict::Predictor;
+use crate::scene::Person;
+use crate::spacetime::{TimedCost, TimedParams, astar_timed};
+
+type CellSet = HashSet<usize, foldhash::fast::FixedState>;
+
+/// Every time step's social cost and the cells its walkers take.
+struct StepCosts {
+    steps: Vec<PlanCosts>,
+    occupied: Vec<CellSet>,
+    width: usize,
+}
+
+impl TimedCost for StepCosts {
+    #[inline]
+    fn cost(&mut self, i: usize, j: usize, h: usize, a: usize, slice: usize) -> f32 {
+        let c = &mut self.steps[slice];
+        if c.parts().is_empty() {
+            0.0
+        } else {
+            crate::search::TransitionCost::cost(c, i, j, h, a)
+        }
+    }
+
+    #[inline]
+    fn occupied(&self, i: usize, j: usize, slice: usize) -> bool {
+        let o = &self.occupied[slice];
+        !o.is_empty() && o.contains(&(i + j * self.width))
+    }
+
+    fn stopped(&self) -> bool {
+        self.steps
+            .iter()
+            .any(crate::search::TransitionCost::stopped)
+    }
+}
+
+/// The cells whose centres lie within `r` of a point (never `except`).
+fn disc(geo: &crate::grid::Geometry, at: Vec2, r: f64, except: &[usize], out: &mut CellSet) {
+    let lo = at - Vec2::new(r, r);
+    let hi = at + Vec2::new(r, r);
+    for (i, j) in crate::grid::CellRect::covering(geo, lo, hi, 1).iter() {
+        let k = geo.index(i, j);
+        if (geo.center(i, j) - at).norm() <= r && !except.contains(&k) {
+            out.insert(k);
+        }
+    }
+}
+
+impl PlanService {
+    /// A request whose scene has people walking, planned in space-time with `predictor`.
+    pub(super) fn plan_timed(
+        &self,
+        req: &PlanRequest,
+        checked: &Checked,
+        cancel: &Cancel,
+        t0: Instant,
+        predictor: &dyn Predictor,
+    ) -> Result<PlanResponse, PlanError> {
+        // walkers are where they will be, not obstacles where they stand now
+        let standing: Vec<Person> = req
+            .scene
+            .people
+            .iter()
+            .filter(|p| !p.is_walking())
+            .cloned()
+            .collect();
+        let view = crate::scene::SceneRef {
+            people: &standing,
+            ..req.view()
+        };
+        let grid = self
+            .nav
+            .grid(view, checked.person_radius, checked.footprint)?;
+        let time = checked.time;
+        let n = time.slices();
+        let predicted: Vec<Vec<Person>> = (0..n)
+            .map(|k| {
+                predictor
+                    .predict(&req.scene.people, k as f64 * time.step_s)
+                    .into_iter()
+                    .flatten()
+                    .collect()
+            })
+            .collect();
+        let scenes = predicted
+            .iter()
+            .map(|people| ReadScene::with_people(req, &grid, people))
+            .collect::<Result<Vec<_>, _>>()?;
+        let chosen = self.choose(req, &checked.knobs, &scenes[0].layers)?;
+        let geo = grid.geometry;
+        let start_idx = geo.index(scenes[0].start_cell.0, scenes[0].start_cell.1);
+        let goal_idx = geo.index(scenes[0].goal_cell.0, scenes[0].goal_cell.1);
+        let r = checked.person_radius + checked.footprint.robot_radius;
+        let mut steps = Vec::with_capacity(n);
+        let mut keys0 = Vec::new();
+        let mut prepare_ms = 0.0;
+        let mut occupied = Vec::with_capacity(n);
+        for (k, scene) in scenes.iter().enumerate() {
+            let prepared = self.social_costs(&chosen, scene, checked.reuse_within_m, cancel)?;
+            prepare_ms += prepared.ms;
+            let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
+                prepared.parts.into_iter().unzip();
+            if k == 0 {
+                keys0 = keys;
+            }
+            steps.push(PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone()));
+            // the robot is where it starts, whoever walks there; the goal is never taken
+            let except: &[usize] = if k == 0 {
+                &[start_idx, goal_idx]
+            } else {
+                &[goal_idx]
+            };
+            let mut cells = CellSet::default();
+            for p in scene.people.iter().filter(|p| p.is_walking()) {
+                disc(&geo, p.position(), r, except, &mut cells);
+            }
+            occupied.push(cells);
+        }
+        let t_search = Instant::now();
+        let goal = self
+            .nav
+            .choose_goal(
+                &grid,
+                &checked.motion,
+                checked.heuristic == HeuristicKind::ObstacleAware,
+                (req.scene.goal.x, req.scene.goal.y),
+                scenes[0].goal_cell,
+                scenes[0].start_cell,
+                checked.goal_tolerance,
+                // no floor of the social cost: it changes with time
+                &[],
+            )
+            .ok_or_else(|| {
+                SceneError::new(
+                    "goal",
+                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
+                )
+            })?;
+        let lattice = Lattice::with_motion(&grid, checked.motion);
+        let start = State {
+            i: scenes[0].start_cell.0,
+            j: scenes[0].start_cell.1,
+            h: heading_of(req.scene.start.yaw),
+        };
+        let spec = GoalSpec {
+            i: goal.cell.0,
+            j: goal.cell.1,
+            heading: req.scene.goal.yaw.map(heading_of),
+            heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
+        };
+        let params = TimedParams {
+            search: SearchParams {
+                w: chosen.w,
+                k_thresh: chosen.k_thresh,
+                max_expansions: checked.max_expansions,
+                timeout: Duration::from_millis(checked.timeout_ms),
+                cancel: cancel.clone(),
+            },
+            clock: checked.clock,
+            slice_s: time.step_s,
+            slices: n,
+            allow_wait: time.allow_wait,
+        };
+        let mut costs = StepCosts {
+            steps,
+            occupied,
+            width: geo.width,
+        };
+        let (timed, heuristic_cells) = match &goal.field {
+            Some(field) => {
+                let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
+                let before = f.closed;
+                let mut fh = FieldHeuristic {
+                    field: &mut f,
+                    grid: &grid,
+                    motion: checked.motion,
+                };
+                let r = astar_timed(&lattice, start, spec, &mut costs, &mut fh, &params);
+                let cells = f.closed - before;
+                (r, cells)
+            }
+            None => {
+                let mut e = Euclidean {
+                    goal: goal.cell,
+                    resolution: geo.resolution,
+                };
+                (
+                    astar_timed(&lattice, start, spec, &mut costs, &mut e, &params),
+                    0,
+                )
+            }
+        };
+        let fill: Duration = costs.steps.iter().map(|c| c.fill_time).sum();
+        let search_ms = t_search.elapsed().saturating_sub(fill).as_secs_f64() * 1e3;
+        let mut rows = 0;
+        let mut first = None;
+        for (k, mut c) in costs.steps.into_iter().enumerate() {
+            if let Some(e) = c.take_error() {
+                return Err(e.into());
+            }
+            rows += c.rows;
+            if k == 0 {
+                first = Some(c);
+            } else {
+                prepare_ms += c.fill_time.as_secs_f64() * 1e3;
+            }
+        }
+        if timed.result.outcome == Outcome::Cancelled {
+            return Err(PlanError::Cancelled);
+        }
+        let mut first = first.expect("at least one time step");
+        if req.include_cost_map {
+            first.fill_all()?;
+        }
+        // the first step's tables are the scene as it is now: worth keeping for a replan
+        let mut kept = self.keep_costs(first, keys0, prepare_ms, req.include_cost_map);
+        kept.rows = rows;
+        kept.cached = rows == 0 && kept.cached;
+        let layers: Vec<&Layers> = scenes.iter().map(|s| &s.layers).collect();
+        let predictions = predicted
+            .iter()
+            .enumerate()
+            .map(|(k, _)| PredictionOut {
+                t: k as f64 * time.step_s,
+                people: predictor
+                    .predict(&req.scene.people, k as f64 * time.step_s)
+                    .into_iter()
+                    .map(|p| p.map(|p| PointOut { x: p.x, y: p.y }))
+                    .collect(),
+            })
+            .collect();
+        Ok(respond::response(
+            req,
+            &grid,
+            &scenes[0],
+            &chosen,
+            checked,
+            &kept,
+            &timed.result,
+            respond::Timing {
+                total_ms: t0.elapsed().as_secs_f64() * 1e3,
+                search_ms,
+            },
+            respond::Navigation {
+                heuristic_cells,
+                goal_cell: goal.cell,
+                goal_moved_m: goal.moved_m,
+            },
+            Some(TimeOut {
+                times: timed.times,
+                waits: timed.waits,
+                layers: &layers,
+                slices: timed.slices,
+                predictions,
+                used: TimeUsed {
+                    allow_wait: time.allow_wait,
+                    prediction_horizon_s: time.horizon_s,
+                    time_step_s: time.step_s,
+                    predictor: predictor.name().to_string(),
+                },
+            }),
+        ))
+    }
+}

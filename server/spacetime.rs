@@ -1,0 +1,430 @@
+//! Space-time A*: the lattice search for scenes where people move. A search state is (cell,
+//! heading, time slice); each state's arrival time follows from the actions that reach it (the
+//! motion model's [`Clock`]), the robot may wait a slice where it stands, and the social cost
+//! and the people in the way are those of the slice in which the robot arrives. From the last
+//! slice on (the prediction horizon) time changes nothing, and the search is the lattice search.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use dary_heap::QuaternaryHeap as BinaryHeap;
+use std::cmp::Reverse;
+
+use crate::heuristic::Heuristic;
+use crate::lattice::{Action, Clock, DIRS, HEADINGS, Lattice, MAX_NON_LETHAL, State, step_cells};
+use crate::search::{F_SCALE, GoalSpec, Outcome, SearchParams, SearchResult, key};
+
+/// The social part of the objective when it depends on time: the cost of an action taken in
+/// a slice, and where moving people stand in each slice.
+pub trait TimedCost {
+    /// c_s of action `a` from (i, j, h) for a robot that arrives where it leads in `slice`.
+    fn cost(&mut self, i: usize, j: usize, h: usize, a: usize, slice: usize) -> f32;
+    /// Whether a moving person takes cell (i, j) in `slice` (the robot cannot be there then).
+    fn occupied(&self, i: usize, j: usize, slice: usize) -> bool;
+    /// Whether the costs can no longer be had (see `TransitionCost::stopped`).
+    fn stopped(&self) -> bool {
+        false
+    }
+}
+
+/// The time knobs of a space-time search.
+#[derive(Debug, Clone)]
+pub struct TimedParams {
+    pub search: SearchParams,
+    pub clock: Clock,
+    /// Length of a slice, seconds; a wait lasts one slice.
+    pub slice_s: f64,
+    /// Number of slices (≥ 1): slice k holds for arrival times nearest k·slice_s, the last
+    /// for every later time too.
+    pub slices: usize,
+    /// Whether the robot may stand still for a slice.
+    pub allow_wait: bool,
+}
+
+impl TimedParams {
+    /// The slice a time falls in.
+    #[inline]
+    pub fn slice_of(&self, t: f64) -> usize {
+        ((t / self.slice_s).round() as usize).min(self.slices - 1)
+    }
+}
+
+/// What a space-time search returns: the path (a wait repeats a state), with each state's time
+/// and slice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedResult {
+    pub result: SearchResult,
+    /// Arrival time of each path state, seconds from the start.
+    pub times: Vec<f64>,
+    /// The slice of each path state.
+    pub slices: Vec<usize>,
+    /// How many waits the path makes.
+    pub waits: usize,
+}
+
+/// One search node: a (state, slice) with the best g found for it.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    g: f64,
+    t: f64,
+    nav: f64,
+    length: f64,
+    social: f64,
+    parent: u32,
+    sid: u32,
+    slice: u32,
+    closed: bool,
+}
+
+const NO_PARENT: u32 = u32::MAX;
+
+/// A* over (state, slice) from `start` at time 0 to `goal` at any time, minimising
+/// g_n + w·g_s (+ h_n + w·h_s), where a wait costs what the robot would have covered in the
+/// time (speed × slice), and so does a turn (at least its turn cost). `heur` is the time-free navigation heuristic: still a lower bound,
+/// since time only adds cost.
+pub fn astar_timed<C: TimedCost, H: Heuristic>(
+    lattice: &Lattice<'_>,
+    start: State,
+    goal: GoalSpec,
+    costs: &mut C,
+    heur: &mut H,
+    p: &TimedParams,
+) -> TimedResult {
+    let geo = lattice.grid.geometry;
+    let (width, height) = (geo.width, geo.height);
+    let res = geo.resolution;
+    let motion = lattice.motion;
+    let blocked = lattice.grid.blocked();
+    let cell_costs = lattice.grid.costs();
+    let w = p.search.w;
+    let use_social = w > 0.0;
+    let k_thresh = p.search.k_thresh.unwrap_or(f64::INFINITY);
+    let slices = p.slices.max(1);
+    let p = &TimedParams {
+        slices,
+        ..p.clone()
+    };
+    let wait_nav = p.clock.speed * p.slice_s;
+    let turn_s = p.clock.duration(Action::TurnLeft, 0, res);
+    // time is charged at the metres it could have covered, a turn's as a wait's: otherwise
+    // turning on the spot would be a wait at a hundredth of the price
+    let turn_nav = motion.turn_cost.max(p.clock.speed * turn_s);
+    let deadline = Instant::now() + p.search.timeout;
+
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut index: HashMap<u64, u32, foldhash::fast::FixedState> =
+        HashMap::with_hasher(foldhash::fast::FixedState::with_seed(0x7374));
+    let mut heap: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
+    let node_key = |sid: usize, slice: usize| (sid as u64) * slices as u64 + slice as u64;
+
+    let s0 = start.id(width);
+    let h0 = heur.h(start.i, start.j, start.h);
+    let mut outcome = Outcome::Unreachable;
+    let mut end = NO_PARENT;
+    let mut expanded: u64 = 0;
+    if h0.is_finite() && !costs.occupied(start.i, start.j, 0) {
+        nodes.push(Node {
+            g: 0.0,
+            t: 0.0,
+            nav: 0.0,
+            length: 0.0,
+            social: 0.0,
+            parent: NO_PARENT,
+            sid: s0 as u32,
+            slice: 0,
+            closed: false,
+        });
+        index.insert(node_key(s0, 0), 0);
+        heap.push(key(h0, 0.0, 0));
+    }
+    while let Some(Reverse(k)) = heap.pop() {
+        let n = k as u32 as usize;
+        let node = nodes[n];
+        if node.closed {
+            continue;
+        }
+        let s = State::from_id(node.sid as usize, width);
+        if s.i == goal.i && s.j == goal.j && goal.accepts(s.h) {
+            outcome = Outcome::Reached;
+            end = n as u32;
+            break;
+        }
+        if expanded >= p.search.max_expansions {
+            outcome = Outcome::Limit;
+            break;
+        }
+        if expanded & 1023 == 0 && expanded > 0 {
+            if p.search.cancel.is_cancelled() || costs.stopped() {
+                outcome = Outcome::Cancelled;
+                break;
+            }
+            if Instant::now() >= deadline {
+                outcome = Outcome::Limit;
+                break;
+            }
+        }
+        nodes[n].closed = true;
+        expanded += 1;
+        let f_here = ((k >> 64) as u64) as f64 / F_SCALE;
+        // (next state, action for its social cost, nav cost, duration, metres moved)
+        let mut succ: [(State, Action, f64, f64, f64); 5] =
+            [(s, Action::TurnLeft, 0.0, 0.0, 0.0); 5];
+        let mut m = 0;
+        let (di, dj) = DIRS[s.h];
+        for (a, sign) in [(Action::Forward, 1isize), (Action::Backward, -1)] {
+            if a == Action::Backward && !motion.allow_reverse {
+                continue;
+            }
+            let ni = s.i.wrapping_add_signed(di as isize * sign);
+            let nj = s.j.wrapping_add_signed(dj as isize * sign);
+            if ni >= width || nj >= height || blocked[ni + nj * width] {
+                continue;
+            }
+            let len = step_cells(s.h) * res;
+            let mut nav = len;
+            if motion.cost_travel_multiplier > 0.0 {
+                nav *= 1.0
+                    + motion.cost_travel_multiplier * cell_costs[ni + nj * width] as f64
+                        / MAX_NON_LETHAL;
+            }
+            if a == Action::Backward {
+                nav *= motion.reverse_penalty;
+            }
+            succ[m] = (
+                State {
+                    i: ni,
+                    j: nj,
+                    h: s.h,
+                },
+                a,
+                nav,
+                len / p.clock.speed,
+                len,
+            );
+            m += 1;
+        }
+        for (a, nh) in [
+            (Action::TurnLeft, (s.h + 1) % HEADINGS),
+            (Action::TurnRight, (s.h + HEADINGS - 1) % HEADINGS),
+        ] {
+            succ[m] = (State { h: nh, ..s }, a, turn_nav, turn_s, 0.0);
+            m += 1;
+        }
+        // a wait: only while time still matters (before the last slice)
+        let can_wait = p.allow_wait && (node.slice as usize) < slices - 1;
+        if can_wait {
+            // its social cost is that of staying in the cell (an in-place turn's) a slice later
+            succ[m] = (s, Action::TurnLeft, wait_nav, p.slice_s, 0.0);
+            m += 1;
+        }
+        for (x, &(ns, a, nav, dt, len)) in succ[..m].iter().enumerate() {
+            let is_wait = can_wait && x == m - 1;
+            let t = node.t + dt;
+            let slice = p.slice_of(t);
+            if costs.occupied(ns.i, ns.j, slice) {
+                continue;
+            }
+            let hn = heur.h(ns.i, ns.j, ns.h);
+            if !hn.is_finite() {
+                continue;
+            }
+            let c = if use_social {
+                costs.cost(s.i, s.j, s.h, a.index(), slice) as f64
+            } else {
+                0.0
+            };
+            let hs = if c > k_thresh { c } else { 0.0 };
+            let ng = node.g + nav + w * c;
+            let nid = ns.id(width);
+            let nk = node_key(nid, slice);
+            let at = match index.get(&nk) {
+                Some(&e) => {
+                    let e = e as usize;
+                    if nodes[e].closed || nodes[e].g <= ng {
+                        continue;
+                    }
+                    e
+                }
+                None => {
+                    nodes.push(Node {
+                        g: 0.0,
+                        t: 0.0,
+                        nav: 0.0,
+                        length: 0.0,
+                        social: 0.0,
+                        parent: NO_PARENT,
+                        sid: nid as u32,
+                        slice: slice as u32,
+                        closed: false,
+                    });
+                    let e = nodes.len() - 1;
+                    index.insert(nk, e as u32);
+                    e
+                }
+            };
+            debug_assert!(!is_wait || ns == s);
+            nodes[at] = Node {
+                g: ng,
+                t,
+                nav: node.nav + nav,
+                length: node.length + len,
+                social: node.social + c,
+                parent: n as u32,
+                ..nodes[at]
+            };
+            heap.push(key((ng + hn + w * hs).max(f_here), ng, at as u32));
+        }
+    }
+
+    let mut chain = Vec::new();
+    if outcome == Outcome::Reached {
+        let mut at = end;
+        while at != NO_PARENT {
+            chain.push(at as usize);
+            at = nodes[at as usize].parent;
+        }
+        chain.reverse();
+    }
+    let path: Vec<State> = chain
+        .iter()
+        .map(|&n| State::from_id(nodes[n].sid as usize, width))
+        .collect();
+    let waits = path.windows(2).filter(|w| w[0] == w[1]).count();
+    let last = chain.last().map(|&n| nodes[n]);
+    TimedResult {
+        times: chain.iter().map(|&n| nodes[n].t).collect(),
+        slices: chain.iter().map(|&n| nodes[n].slice as usize).collect(),
+        waits,
+        result: SearchResult {
+            outcome,
+            path,
+            cost: last.map_or(0.0, |n| n.g),
+            nav_cost: last.map_or(0.0, |n| n.nav),
+            length: last.map_or(0.0, |n| n.length),
+            social_cost: last.map_or(0.0, |n| n.social),
+            expanded,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Geometry, Grid, Vec2};
+    use crate::heuristic::Euclidean;
+
+    /// A corridor one cell wide, a person walking through one cell of it from `from` to `to`
+    /// seconds; the social cost is 1 on entering the cell next to theirs while they are there.
+    struct Crossing {
+        cell: (usize, usize),
+        from: usize,
+        to: usize,
+    }
+
+    impl TimedCost for Crossing {
+        fn cost(&mut self, i: usize, _: usize, h: usize, a: usize, slice: usize) -> f32 {
+            let next = if a == 0 { i + 1 } else { i };
+            let near = (self.from..=self.to).contains(&slice) && next + 1 == self.cell.0;
+            if near && h == 0 { 1.0 } else { 0.0 }
+        }
+        fn occupied(&self, i: usize, j: usize, slice: usize) -> bool {
+            (i, j) == self.cell && (self.from..=self.to).contains(&slice)
+        }
+    }
+
+    fn corridor() -> Grid {
+        let geo = Geometry {
+            width: 12,
+            height: 1,
+            resolution: 0.1,
+            origin: Vec2::zeros(),
+        };
+        Grid::from_blocked(geo, vec![false; 12])
+    }
+
+    fn params(allow_wait: bool) -> TimedParams {
+        TimedParams {
+            search: SearchParams {
+                w: 10.0,
+                ..Default::default()
+            },
+            clock: Clock {
+                speed: 0.8,
+                turn_rate: 1.5,
+            },
+            slice_s: 0.5,
+            slices: 20,
+            allow_wait,
+        }
+    }
+
+    #[test]
+    fn the_robot_waits_for_a_person_crossing_its_corridor_and_each_pose_has_its_time() {
+        let grid = corridor();
+        let lattice = Lattice::new(&grid, 0.01);
+        // the person stands in cell 6 from 0 to 2 s (slices 0..=4)
+        let mut costs = Crossing {
+            cell: (6, 0),
+            from: 0,
+            to: 4,
+        };
+        let start = State { i: 0, j: 0, h: 0 };
+        let goal = GoalSpec::at(11, 0, None);
+        let mut h = Euclidean {
+            goal: (11, 0),
+            resolution: 0.1,
+        };
+        let r = astar_timed(&lattice, start, goal, &mut costs, &mut h, &params(true));
+        assert_eq!(r.result.outcome, Outcome::Reached);
+        assert!(r.waits > 0, "{r:?}");
+        // nobody is ever where the person is while they are there
+        for (s, &k) in r.result.path.iter().zip(&r.slices) {
+            assert!(!costs.occupied(s.i, s.j, k));
+        }
+        // times rise, and the arrival is after the person left
+        assert!(r.times.windows(2).all(|w| w[1] > w[0]));
+        let cell6 = r.result.path.iter().position(|s| s.i == 6).unwrap();
+        assert!(r.times[cell6] > 2.25, "{:?}", r.times);
+        assert_eq!(r.times.len(), r.result.path.len());
+        // without waits the robot can only pass the time turning on the spot, which costs more
+        let no_wait = astar_timed(&lattice, start, goal, &mut costs, &mut h, &params(false));
+        assert_eq!(no_wait.result.outcome, Outcome::Reached);
+        assert_eq!(no_wait.waits, 0);
+        assert!(no_wait.result.cost > r.result.cost, "{no_wait:?}");
+    }
+
+    #[test]
+    fn with_nobody_moving_the_path_is_the_lattice_search_s() {
+        let grid = corridor();
+        let lattice = Lattice::new(&grid, 0.01);
+        let mut costs = Crossing {
+            cell: (0, 0),
+            from: 100,
+            to: 100,
+        };
+        let start = State { i: 0, j: 0, h: 4 };
+        let goal = GoalSpec::at(11, 0, None);
+        let mut h = Euclidean {
+            goal: (11, 0),
+            resolution: 0.1,
+        };
+        let r = astar_timed(&lattice, start, goal, &mut costs, &mut h, &params(true));
+        let plain = crate::search::astar(
+            &mut crate::search::SearchContext::new(),
+            &lattice,
+            start,
+            goal,
+            &mut crate::search::NoSocial,
+            &SearchParams::default(),
+        );
+        assert_eq!(r.result.path, plain.path);
+        assert_eq!(r.waits, 0);
+        assert!((r.result.length - plain.length).abs() < 1e-9);
+        // four turns of 0.524 s and eleven steps of 0.125 s
+        let clock = params(true).clock;
+        let want = clock.times(&plain.path, 0.1, 0.5);
+        for (a, b) in r.times.iter().zip(&want) {
+            assert!((a - b).abs() < 1e-9);
+        }
+    }
+}

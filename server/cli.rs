@@ -215,8 +215,93 @@ pub struct EvalArgs {
     /// Also draw the paper's figures as PNG files into this directory.
     #[arg(long)]
     pub figures: Option<PathBuf>,
+    /// Evaluate on people who move instead of the norm sets: a recorded pedestrian file
+    /// (`frame id x y`, the ETH/UCY benchmark's format) or `crowd` (the social-force
+    /// simulator). Each path is judged against everyone's real future; --per-set cases.
+    #[arg(long)]
+    pub people: Option<String>,
+    /// With --people: the half of the recording cases come from, `dev` (the first, for
+    /// tuning) or `test` (the second, for reporting).
+    #[arg(long, default_value = "test")]
+    pub split: String,
+    /// With --people: robot speeds to judge at, m/s, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "0.8,1.2")]
+    pub speeds: Vec<f64>,
+    /// With --people: seconds between a recording's rows (10 frames), as the benchmark reads it.
+    #[arg(long, default_value_t = crate::scenes::recorded::BENCHMARK_STEP_S)]
+    pub step_s: f64,
+    /// With --people: plan params (JSON, as a request's `params`) every plan starts from, e.g.
+    /// '{"time_step_s": 0.25, "walkers": {"personal": 0.7}}'; the robot is a point where they
+    /// leave it unset, as in the norm sets.
+    #[arg(long)]
+    pub params: Option<String>,
     #[command(flatten)]
     pub models: ModelArgs,
+}
+
+/// `hplsv eval --people`: every planner, frozen and in space-time, and the clairvoyant bound
+/// on cases cut from people who move.
+fn eval_people(
+    service: &PlanService,
+    a: &EvalArgs,
+    src: &str,
+    planners: &[PlannerKind],
+) -> Result<(), String> {
+    use crate::learn::people;
+    use crate::scenes::recorded::{CaseSpec, Recording, Split, cases};
+    if !(a.step_s > 0.0 && a.step_s <= 10.0) {
+        return Err(format!("--step-s {} must be in (0, 10]", a.step_s));
+    }
+    if a.speeds.is_empty() || a.speeds.iter().any(|&v| !(v > 0.0 && v <= 10.0)) {
+        return Err("--speeds must be speeds in (0, 10] m/s".into());
+    }
+    let split = Split::parse(&a.split)?;
+    let rec = if src == "crowd" {
+        crate::scenes::crowd::Crowd::default().simulate(a.seed)
+    } else {
+        Recording::load(std::path::Path::new(src), a.step_s)?
+    };
+    let spec = CaseSpec {
+        cases: a.per_set,
+        seed: a.seed,
+        split,
+        ..CaseSpec::default()
+    };
+    let cs = cases(&rec, &spec);
+    if cs.is_empty() {
+        return Err(format!("{src}: no cases could be cut"));
+    }
+    eprintln!(
+        "{}: {} tracks, median speed {:.2} m/s at {} s per row; {} {} cases",
+        rec.name,
+        rec.tracks.len(),
+        rec.median_speed(),
+        rec.step_s,
+        cs.len(),
+        split.name()
+    );
+    let variants: Vec<people::Variant> = people::Variant::all()
+        .into_iter()
+        .filter(|v| planners.contains(&v.planner))
+        .collect();
+    let set = format!("{} {}", rec.name, split.name());
+    let params: crate::planner::PlanParams = match &a.params {
+        Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
+        None => Default::default(),
+    };
+    crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
+        .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
+    let knobs = people::Knobs {
+        model: a.model.clone(),
+        params,
+    };
+    let rows = people::evaluate(service, &rec, &set, &cs, &variants, &a.speeds, &knobs);
+    print!("{}", people::markdown(&rows));
+    if let Some(p) = &a.json {
+        std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    Ok(())
 }
 
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
@@ -437,6 +522,9 @@ pub fn run(cli: Cli) -> Result<(), String> {
             if service.registry().default_model().is_none() && a.model.is_none() {
                 eprintln!("hplsv: no model installed; evaluating astar, proxemic and oracle only");
                 planners.retain(|&p| p != PlannerKind::Hplsv);
+            }
+            if let Some(src) = &a.people {
+                return eval_people(&service, &a, src, &planners);
             }
             let sets = crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref());
             let rows = crate::learn::eval::evaluate(

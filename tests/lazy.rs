@@ -57,6 +57,7 @@ fn with_input<R>(scene: &Scene, f: impl FnOnce(&BuildInput<'_>, &Grid) -> R) -> 
         goal,
         people: &scene.people,
         geometry: &geo,
+        ahead_s: 0.0,
     });
     let input = BuildInput {
         geometry: &geo,

@@ -18,6 +18,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("lattice", &["grid"]),
     ("heuristic", &["grid", "lattice"]),
     ("search", &["cancel", "heuristic", "lattice"]),
+    ("spacetime", &["grid", "heuristic", "lattice", "search"]),
+    ("predict", &["scene"]),
     ("features", &["grid", "lattice", "scene"]),
     (
         "scenario",
@@ -25,7 +27,9 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     (
         "scenes",
-        &["grid", "lattice", "scenario", "scene", "strict"],
+        &[
+            "geometry", "grid", "lattice", "predict", "scenario", "scene", "strict",
+        ],
     ),
     ("nn", &[]),
     ("model", &["features", "lattice", "nn", "scenario"]),
@@ -46,19 +50,21 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "heuristic",
             "lattice",
             "model",
+            "predict",
             "range",
             "scenario",
             "scene",
             "search",
             "social",
+            "spacetime",
             "strict",
         ],
     ),
     (
         "learn",
         &[
-            "features", "grid", "lattice", "model", "nn", "planner", "range", "scenario", "scene",
-            "scenes", "social", "strict",
+            "cancel", "features", "geometry", "grid", "lattice", "model", "nn", "planner",
+            "predict", "range", "scenario", "scene", "scenes", "social", "strict",
         ],
     ),
     (
@@ -71,7 +77,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "cli",
         &[
-            "http", "learn", "mapio", "maps", "model", "planner", "scenario", "social",
+            "http", "learn", "mapio", "maps", "model", "planner", "scenario", "scenes", "social",
         ],
     ),
 ];

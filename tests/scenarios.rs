@@ -45,6 +45,7 @@ fn every_registered_scenario_is_found_by_name_and_reads_an_empty_scene_as_empty(
             goal: Vec2::zeros(),
             people: &[],
             geometry: &g,
+            ahead_s: 0.0,
         };
         let l = s.analyse(&input, None).unwrap();
         assert_eq!(l.scenario(), *name);
@@ -210,6 +211,7 @@ fn layers_combine_the_zones_and_refuse_unknown_scenarios() {
         goal: Vec2::zeros(),
         people: &people,
         geometry: &g,
+        ahead_s: 0.0,
     };
     let all = Layers::defaults(&input);
     let names: Vec<&str> = all.layers.iter().map(|l| l.scenario()).collect();

@@ -81,6 +81,9 @@ pub fn evaluate(
                         // the sets are the training's scenes: judged for the robot trained
                         // on them, a point (docs/results.md)
                         req.params = req.params.or_point_robot();
+                        // judged by the zones as they are at the frame (the training's reward),
+                        // so planned for that frame: people who move are `--people`'s to judge
+                        req.params.time_aware = Some(false);
                         // the set's own layers judge it, and the planners apply those alone
                         req.params.layers =
                             Some(set.layers.iter().map(|l| l.to_string()).collect());
@@ -215,6 +218,7 @@ pub fn entry_pricing(
                 goal,
                 people: &scene.people,
                 geometry: &geo,
+                ahead_s: 0.0,
             },
             &set.layers,
         );

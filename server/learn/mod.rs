@@ -9,5 +9,6 @@ pub mod env;
 pub mod eval;
 pub mod figures;
 pub mod jobs;
+pub mod people;
 pub mod sampler;
 pub mod train;

@@ -553,6 +553,7 @@ pub struct PredictionOut {
     #[schema(example = 0.5)]
     pub t: f64,
     /// Each person of the scene, in order, at that time; null where the predictor lost them.
+    #[schema(example = json!([{"x": 3.4, "y": 2.0}, null]))]
     pub people: Vec<Option<PointOut>>,
 }
 
@@ -560,8 +561,10 @@ pub struct PredictionOut {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({"x": 3.4, "y": 2.0}))]
 pub struct PointOut {
+    /// x, metres.
     #[schema(example = 3.4)]
     pub x: f64,
+    /// y, metres.
     #[schema(example = 2.0)]
     pub y: f64,
 }
@@ -599,6 +602,7 @@ pub struct PlanResponse {
     pub waits: usize,
     /// A space-time plan's predictions of the people, one per time step from 0 to the horizon.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schema(example = json!([{"t": 0.0, "people": [{"x": 3.0, "y": 2.0}]}, {"t": 0.5, "people": [{"x": 3.4, "y": 2.0}]}]))]
     pub predictions: Vec<PredictionOut>,
     /// Path length in metres (moves only).
     #[schema(example = 12.07)]

@@ -66,19 +66,22 @@ struct ReadScene<'r> {
     goal_cell: (usize, usize),
     start_cell: (usize, usize),
     people: &'r [crate::scene::Person],
+    /// Seconds ahead of now this reading is (a space-time plan's predicted scenes).
+    ahead_s: f64,
     layers: Layers,
 }
 
 impl<'r> ReadScene<'r> {
     fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
-        Self::with_people(req, grid, &req.scene.people)
+        Self::with_people(req, grid, &req.scene.people, 0.0)
     }
 
-    /// The scene with its people replaced (as predicted for a later time).
+    /// The scene with its people replaced, as predicted `ahead_s` seconds from now.
     fn with_people(
         req: &'r PlanRequest,
         grid: &Grid,
         people: &'r [crate::scene::Person],
+        ahead_s: f64,
     ) -> Result<ReadScene<'r>, PlanError> {
         let geo = grid.geometry;
         let goal_cell = geo
@@ -92,6 +95,7 @@ impl<'r> ReadScene<'r> {
             goal,
             people,
             geometry: &geo,
+            ahead_s,
         };
         let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
         Ok(ReadScene {
@@ -100,6 +104,7 @@ impl<'r> ReadScene<'r> {
             goal_cell,
             start_cell,
             people,
+            ahead_s,
             layers,
         })
     }
@@ -109,6 +114,7 @@ impl<'r> ReadScene<'r> {
             goal: self.goal,
             people: self.people,
             geometry: &self.geo,
+            ahead_s: self.ahead_s,
         }
     }
 }

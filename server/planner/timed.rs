@@ -94,7 +94,8 @@ impl PlanService {
             .collect();
         let scenes = predicted
             .iter()
-            .map(|people| ReadScene::with_people(req, &grid, people))
+            .enumerate()
+            .map(|(k, people)| ReadScene::with_people(req, &grid, people, k as f64 * time.step_s))
             .collect::<Result<Vec<_>, _>>()?;
         let chosen = self.choose(req, &checked.knobs, &scenes[0].layers)?;
         let geo = grid.geometry;

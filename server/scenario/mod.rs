@@ -47,6 +47,10 @@ pub struct SceneInput<'a> {
     pub goal: Vec2,
     pub people: &'a [Person],
     pub geometry: &'a Geometry,
+    /// How far in the future this reading is, seconds: 0 for the scene as it is; a space-time
+    /// plan reads its predicted scenes at their times, and a zone around predicted people may
+    /// widen with it (the prediction's uncertainty).
+    pub ahead_s: f64,
 }
 
 /// One scenario's reading of a concrete scene: its zone (where a state breaks the norm) and
@@ -89,7 +93,7 @@ pub trait Zone: Send + Sync {
 /// let geometry = Geometry { width: 40, height: 40, resolution: 0.1, origin: Vec2::zeros() };
 /// // two people queueing above the goal at (2, 2), facing away from it
 /// let people = [Person::at(2.0, 2.8, 1.57), Person::at(2.0, 3.6, 1.57)];
-/// let input = SceneInput { goal: Vec2::new(2.0, 2.0), people: &people, geometry: &geometry };
+/// let input = SceneInput { goal: Vec2::new(2.0, 2.0), people: &people, geometry: &geometry, ahead_s: 0.0 };
 /// let zone = queue.analyse(&input, None).unwrap();
 /// assert_eq!(zone.members(), vec![0, 1]);
 /// // beside the queue is its zone; the end of the line is not, nor far away
@@ -203,6 +207,7 @@ fn check_input<R>(f: impl FnOnce(&SceneInput<'_>) -> R) -> R {
         goal: Vec2::zeros(),
         people: &[],
         geometry: &geometry,
+        ahead_s: 0.0,
     })
 }
 

@@ -21,12 +21,16 @@ pub const DEFAULT_HORIZON_S: f64 = 2.0;
 pub const DEFAULT_HALF_WIDTH: f64 = 0.45;
 /// Default radius of a walker's personal space, metres (all round, behind included).
 pub const DEFAULT_PERSONAL: f64 = 0.5;
+/// Default widening of a predicted walker's zone per second ahead, m/s: constant velocity
+/// drifts from where people really go by about this much.
+pub const DEFAULT_SPREAD: f64 = 0.0;
 
 /// The ranges of `params.{name}`: its check and its schema read them.
 pub const BOUNDS: &[(&str, Range)] = &[
     ("horizon_s", Range::closed(0.0, 30.0)),
     ("half_width", Range::closed(0.0, 10.0)),
     ("personal", Range::closed(0.0, 10.0)),
+    ("spread", Range::closed(0.0, 5.0)),
 ];
 
 /// The walkers' knobs, `params.walkers` in a plan request; `None` means the documented default.
@@ -43,6 +47,10 @@ pub struct WalkerParams {
     /// Radius of a walker's personal space, metres. Default 0.5.
     #[schema(example = 0.5)]
     pub personal: Option<f64>,
+    /// In a space-time plan, how much a predicted walker's personal space and strip widen
+    /// per second ahead of now, m/s (the prediction's uncertainty). Default 0.
+    #[schema(example = 0.2)]
+    pub spread: Option<f64>,
 }
 
 crate::strict::objects_only!(WalkerParams, "the walkers layer's parameters", serialize);
@@ -63,10 +71,20 @@ pub struct Walkers {
     pub horizon_s: f64,
     pub half_width: f64,
     pub personal: f64,
+    /// The widening per second ahead, and the seconds ahead this reading is.
+    pub spread: f64,
+    pub ahead_s: f64,
 }
 
 impl Walkers {
+    /// The walkers of a scene as it is now.
     pub fn new(people: &[Person], p: &WalkerParams) -> Walkers {
+        Walkers::ahead(people, p, 0.0)
+    }
+
+    /// The walkers of a scene predicted `ahead_s` seconds from now: personal space and strip
+    /// widened by `spread` × `ahead_s`.
+    pub fn ahead(people: &[Person], p: &WalkerParams, ahead_s: f64) -> Walkers {
         let horizon_s = p.horizon_s.unwrap_or(DEFAULT_HORIZON_S);
         let walkers = people
             .iter()
@@ -78,11 +96,15 @@ impl Walkers {
                 ahead: q.position() + q.velocity() * horizon_s,
             })
             .collect();
+        let spread = p.spread.unwrap_or(DEFAULT_SPREAD);
+        let widen = spread * ahead_s.max(0.0);
         Walkers {
             walkers,
             horizon_s,
-            half_width: p.half_width.unwrap_or(DEFAULT_HALF_WIDTH),
-            personal: p.personal.unwrap_or(DEFAULT_PERSONAL),
+            half_width: p.half_width.unwrap_or(DEFAULT_HALF_WIDTH) + widen,
+            personal: p.personal.unwrap_or(DEFAULT_PERSONAL) + widen,
+            spread,
+            ahead_s,
         }
     }
 }
@@ -117,6 +139,7 @@ impl Zone for Walkers {
             "horizon_s": self.horizon_s,
             "half_width": self.half_width,
             "personal": self.personal,
+            "spread": self.spread,
         })
     }
 }
@@ -148,8 +171,9 @@ impl Scenario for WalkerScenario {
             horizon_s: param(NAME, BOUNDS, "horizon_s", p.horizon_s)?,
             half_width: param(NAME, BOUNDS, "half_width", p.half_width)?,
             personal: param(NAME, BOUNDS, "personal", p.personal)?,
+            spread: param(NAME, BOUNDS, "spread", p.spread)?,
         };
-        Ok(Box::new(Walkers::new(input.people, &p)))
+        Ok(Box::new(Walkers::ahead(input.people, &p, input.ahead_s)))
     }
 }
 

@@ -4,9 +4,11 @@
 //! registry the trainer, the evaluator and `GET /v1/scenes` read.
 
 pub mod config;
+pub mod crowd;
 pub mod groups;
 pub mod presets;
 pub mod queue;
+pub mod recorded;
 pub mod walkers;
 
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -110,6 +112,7 @@ impl Judged {
                 goal,
                 people: &scene.people,
                 geometry: &geo,
+                ahead_s: 0.0,
             },
             layers,
         );

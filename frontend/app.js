@@ -6,7 +6,7 @@
 import { api, ApiError } from './api.js';
 import { $, showError } from './dom.js';
 import { SceneStore } from './scene.js';
-import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale } from './draw.js';
+import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
 import { bindModels, loadModels } from './models.js';
 import { bindTraining } from './training.js';
 import { bindHistory, recordEdit, undoRedo } from './history.js';
@@ -45,6 +45,7 @@ const ui = {
   timings: [], // edit → redrawn path, ms (the browser test reads them)
   params: { w: null, k_thresh: null }, // null: the model card's
   peopleCells: new Set(), // cells people block, from the last cost map
+  time: null, // the time slider's value, s (null: no plans with times yet)
 };
 
 // ---------------------------------------------------------------- drawing
@@ -65,6 +66,7 @@ function redraw() {
     showCostMap: showCost,
     selected: ui.selected,
     stale: ui.stale,
+    time: ui.time,
   });
   $('cost-legend').hidden = !showCost;
   // the scale runs over this planner's own range: its costs are not comparable across planners
@@ -176,8 +178,33 @@ async function planAll() {
   const text = same ? `${errs.map(([p]) => p).join(', ')}: ${errs[0][1]}` : errs.map(([p, m]) => `${p}: ${m}`).join('\n');
   showError($('plan-error'), errs.length ? new Error(text) : null);
   renderResults();
+  syncTimeSlider();
   redraw();
   ui.timings.push(performance.now() - editedAt);
+}
+
+/** The time slider runs to the latest arrival of the plans on screen; it says when each
+ * arrives and how often it waits. */
+function syncTimeSlider() {
+  const found = PLANNERS.map((p) => [p, ui.plans[p]]).filter(([, r]) => r && r.found && r.times && r.times.length);
+  $('time-row').hidden = found.length === 0;
+  if (!found.length) {
+    ui.time = null;
+    return;
+  }
+  const end = Math.max(...found.map(([, r]) => r.times[r.times.length - 1]));
+  const slider = $('time-slider');
+  slider.max = String(Math.max(0.1, Math.ceil(end * 10) / 10));
+  if (ui.time == null || ui.time > end) ui.time = 0;
+  slider.value = String(ui.time);
+  showTime(found);
+}
+
+function showTime(found) {
+  const arrivals = found
+    .map(([p, r]) => `${p} ${r.times[r.times.length - 1].toFixed(1)} s${r.waits ? ` (${r.waits} wait${r.waits > 1 ? 's' : ''})` : ''}`)
+    .join(', ');
+  $('time-value').textContent = `${(ui.time || 0).toFixed(1)} s · arrives: ${arrivals}`;
 }
 
 /** Re-reads /readyz into the header: after a failed request, the header must not say "ready". */
@@ -530,6 +557,11 @@ function onKey(ev) {
 // ---------------------------------------------------------------- start up
 
 function bind() {
+  $('time-slider').addEventListener('input', (ev) => {
+    ui.time = Number(ev.target.value);
+    showTime(PLANNERS.map((p) => [p, ui.plans[p]]).filter(([, r]) => r && r.found && r.times && r.times.length));
+    redraw();
+  });
   bindModels(ui, planSoon);
   bindTraining(ui);
   bindHistory(ui, store);
@@ -661,7 +693,7 @@ async function main() {
   const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
-  window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour } };
+  window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };
   document.body.dataset.ready = 'true';
 }
 

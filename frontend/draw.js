@@ -250,6 +250,7 @@ export class Renderer {
       if (p && p.found && p.path.length) this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
     }
     ctx.restore();
+    if (view.time != null) this.drawAtTime(view.plans, view.time);
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
@@ -411,6 +412,45 @@ export class Renderer {
     ctx.stroke();
   }
 
+  /** At time t: each plan's robot where its pose times put it, and the people where the
+   * first space-time plan predicts them (faint rings). */
+  drawAtTime(plans, t) {
+    const ctx = this.ctx;
+    const r = this.personRadius();
+    const predicted = PLANNERS.map((n) => plans[n]).find((p) => p && p.predictions && p.predictions.length);
+    if (predicted) {
+      for (const [k, q] of predictedAt(predicted.predictions, t).entries()) {
+        if (!q) continue;
+        const c = this.toCanvas(q.x, q.y);
+        ctx.save();
+        ctx.globalAlpha = 0.55;
+        ctx.strokeStyle = PERSON;
+        ctx.setLineDash([3, 2]);
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.arc(c.x, c.y, r, 0, 2 * Math.PI);
+        ctx.stroke();
+        ctx.restore();
+        ctx.fillStyle = PERSON;
+        ctx.font = '11px sans-serif';
+        ctx.fillText(String(k + 1), c.x + r + 2, c.y - r);
+      }
+    }
+    for (const name of PLANNERS) {
+      const p = plans[name];
+      if (!p || !p.found || !p.path.length || !p.times) continue;
+      const at = poseAt(p.path, p.times, t);
+      const c = this.toCanvas(at.x, at.y);
+      ctx.fillStyle = COLOURS[name];
+      ctx.strokeStyle = '#fff';
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.arc(c.x, c.y, Math.max(5, r * 0.8), 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+    }
+  }
+
   drawArrow(c, yaw, len, colour, width) {
     const ctx = this.ctx;
     const tip = { x: c.x + Math.cos(yaw) * len, y: c.y - Math.sin(yaw) * len };
@@ -503,4 +543,30 @@ export class Renderer {
     ctx.stroke();
     this.drawArrow(c, s.yaw, r * 2.2, '#005f7a', 2.5);
   }
+}
+
+/** Where a path's robot is at time t, between the poses its times bracket (at the goal after). */
+export function poseAt(path, times, t) {
+  let k = 0;
+  while (k < times.length && times[k] <= t) k += 1;
+  if (k === 0) return path[0];
+  if (k >= path.length) return path[path.length - 1];
+  const a = path[k - 1];
+  const b = path[k];
+  const u = Math.min(1, Math.max(0, (t - times[k - 1]) / Math.max(1e-9, times[k] - times[k - 1])));
+  return { x: a.x + (b.x - a.x) * u, y: a.y + (b.y - a.y) * u };
+}
+
+/** The people at time t from a plan's predictions (linear between steps, the last after it). */
+export function predictedAt(predictions, t) {
+  let k = 0;
+  while (k + 1 < predictions.length && predictions[k + 1].t <= t) k += 1;
+  const a = predictions[k];
+  const b = predictions[Math.min(k + 1, predictions.length - 1)];
+  const u = b.t > a.t ? Math.min(1, Math.max(0, (t - a.t) / (b.t - a.t))) : 0;
+  return a.people.map((p, n) => {
+    const q = b.people[n];
+    if (!p || !q) return p || null;
+    return { x: p.x + (q.x - p.x) * u, y: p.y + (q.y - p.y) * u };
+  });
 }

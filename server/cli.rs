@@ -230,6 +230,13 @@ pub struct EvalArgs {
     /// With --people: seconds between a recording's rows (10 frames), as the benchmark reads it.
     #[arg(long, default_value_t = crate::scenes::recorded::BENCHMARK_STEP_S)]
     pub step_s: f64,
+    /// With --people: cut cases only from frames with at least this many people in view.
+    #[arg(long, default_value_t = 3)]
+    pub min_people: usize,
+    /// With --people crowd: new groups per second entering the simulated square (default 0.35;
+    /// about 2 fills it with 30–50 people).
+    #[arg(long)]
+    pub crowd_arrivals: Option<f64>,
     /// With --people: plan params (JSON, as a request's `params`) every plan starts from, e.g.
     /// '{"time_step_s": 0.25, "walkers": {"personal": 0.7}}'; the robot is a point where they
     /// leave it unset, as in the norm sets.
@@ -257,7 +264,14 @@ fn eval_people(
     }
     let split = Split::parse(&a.split)?;
     let rec = if src == "crowd" {
-        crate::scenes::crowd::Crowd::default().simulate(a.seed)
+        let mut crowd = crate::scenes::crowd::Crowd::default();
+        if let Some(r) = a.crowd_arrivals {
+            if !(r > 0.0 && r <= 20.0) {
+                return Err(format!("--crowd-arrivals {r} must be in (0, 20]"));
+            }
+            crowd.arrivals_per_s = r;
+        }
+        crowd.simulate(a.seed)
     } else {
         Recording::load(std::path::Path::new(src), a.step_s)?
     };
@@ -265,6 +279,7 @@ fn eval_people(
         cases: a.per_set,
         seed: a.seed,
         split,
+        min_people: a.min_people,
         ..CaseSpec::default()
     };
     let cs = cases(&rec, &spec);

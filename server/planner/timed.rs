@@ -83,12 +83,17 @@ impl PlanService {
             .grid(view, checked.person_radius, checked.footprint)?;
         let time = checked.time;
         let n = time.slices();
+        // the last step holds for every time after the horizon, where nothing is known of
+        // the walkers: it has the standing people only (a walker's predicted place then is no
+        // place to keep clear for ever — they will have walked on)
+        let beyond = |k: usize| n > 1 && k == n - 1;
         let predicted: Vec<Vec<Person>> = (0..n)
             .map(|k| {
                 predictor
                     .predict(&req.scene.people, k as f64 * time.step_s)
                     .into_iter()
                     .flatten()
+                    .filter(|p| !beyond(k) || !p.is_walking())
                     .collect()
             })
             .collect();
@@ -115,12 +120,10 @@ impl PlanService {
                 keys0 = keys;
             }
             steps.push(PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone()));
-            // the robot is where it starts, whoever walks there; the goal is never taken
-            let except: &[usize] = if k == 0 {
-                &[start_idx, goal_idx]
-            } else {
-                &[goal_idx]
-            };
+            // the robot may always stay where it starts (a walker coming its way goes round a
+            // robot that stands still; otherwise a walker passing over the start would leave it
+            // nowhere to be), and the goal is never taken
+            let except: &[usize] = &[start_idx, goal_idx];
             let mut cells = CellSet::default();
             for p in scene.people.iter().filter(|p| p.is_walking()) {
                 disc(&geo, p.position(), r, except, &mut cells);

@@ -403,6 +403,46 @@ test('every scenario the API reports has its zone drawn on its presets, in its c
   await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
 });
 
+test('a space-time plan: the time slider moves each robot along its path and the walker along its prediction', async () => {
+  await page.selectOption('#preset', 'crossing');
+  await page.click('#load-preset');
+  await page.waitForFunction(() => window.hplsv.store.scene.people.some((p) => Math.hypot(p.vx || 0, p.vy || 0) > 0.2));
+  await planAndWait();
+  assert.equal(await page.locator('#time-row').isHidden(), false, 'the slider is shown');
+  const plans = await page.evaluate(() => Object.fromEntries(Object.entries(window.hplsv.ui.plans).map(([k, r]) => [k, { times: r.times.length, path: r.path.length, predictions: r.predictions ? r.predictions.length : 0, timed: r.params.time_aware }])));
+  for (const [p, r] of Object.entries(plans)) {
+    assert.equal(r.times, r.path, `${p}: a time per pose`);
+    assert.ok(r.timed && r.predictions > 1, `${p} planned in space-time with predictions: ${JSON.stringify(r)}`);
+  }
+  const at = async (t) => {
+    await page.locator('#time-slider').fill(String(t));
+    await page.waitForFunction((t) => window.hplsv.ui.time === t, t);
+    return page.evaluate(() => {
+      const { ui, at } = window.hplsv;
+      const r = ui.plans.oracle;
+      const walker = window.hplsv.store.scene.people.findIndex((p) => Math.hypot(p.vx || 0, p.vy || 0) > 0.2);
+      return { robot: at.poseAt(r.path, r.times, ui.time), person: at.predictedAt(r.predictions, ui.time)[walker], text: document.getElementById('time-value').textContent };
+    });
+  };
+  const a = await at(0);
+  const b = await at(2);
+  assert.ok(Math.hypot(b.robot.x - a.robot.x, b.robot.y - a.robot.y) > 0.5, `the robot moved: ${JSON.stringify([a, b])}`);
+  assert.ok(Math.hypot(b.person.x - a.person.x, b.person.y - a.person.y) > 0.5, `the walker moved: ${JSON.stringify([a, b])}`);
+  assert.match(b.text, /^2\.0 s · arrives: /);
+  // the predicted walker is drawn where the slider puts them: the canvas around that point
+  // changes between 0 s and 2 s
+  const box = (q) => page.evaluate(({ x, y }) => {
+    const c = window.hplsv.renderer.toCanvas(x, y);
+    return [...document.getElementById('scene-canvas').getContext('2d').getImageData(Math.round(c.x) - 12, Math.round(c.y) - 12, 24, 24).data];
+  }, q);
+  const drawnAt2 = await box(b.person);
+  await at(0);
+  const drawnAt0 = await box(b.person);
+  const changed = drawnAt2.filter((v, k) => v !== drawnAt0[k]).length;
+  assert.ok(changed > 40, `the predicted walker is drawn at 2 s: ${changed} channel values differ`);
+  await shot('03b-time-slider');
+});
+
 test('the cost map can be toggled on and off', async () => {
   const darkBefore = await pixelsNear('#d73027', 30);
   const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);

@@ -263,17 +263,33 @@ fn eval_people(
         return Err("--speeds must be speeds in (0, 10] m/s".into());
     }
     let split = Split::parse(&a.split)?;
-    let rec = if src == "crowd" {
-        let mut crowd = crate::scenes::crowd::Crowd::default();
-        if let Some(r) = a.crowd_arrivals {
-            if !(r > 0.0 && r <= 20.0) {
-                return Err(format!("--crowd-arrivals {r} must be in (0, 20]"));
-            }
-            crowd.arrivals_per_s = r;
+    let params: crate::planner::PlanParams = match &a.params {
+        Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
+        None => Default::default(),
+    };
+    crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
+        .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
+    let mut crowd = crate::scenes::crowd::Crowd::default();
+    if let Some(r) = a.crowd_arrivals {
+        if !(r > 0.0 && r <= 20.0) {
+            return Err(format!("--crowd-arrivals {r} must be in (0, 20]"));
         }
-        crowd.simulate(a.seed)
+        crowd.arrivals_per_s = r;
+    }
+    // a simulated crowd reacts to the robot: each path is judged against the crowd that saw it
+    let (rec, futures) = if src == "crowd" {
+        (
+            crowd.simulate(a.seed),
+            people::Futures::Reacting {
+                crowd: &crowd,
+                seed: a.seed,
+            },
+        )
     } else {
-        Recording::load(std::path::Path::new(src), a.step_s)?
+        (
+            Recording::load(std::path::Path::new(src), a.step_s)?,
+            people::Futures::Recorded,
+        )
     };
     let spec = CaseSpec {
         cases: a.per_set,
@@ -300,17 +316,13 @@ fn eval_people(
         .filter(|v| planners.contains(&v.planner))
         .collect();
     let set = format!("{} {}", rec.name, split.name());
-    let params: crate::planner::PlanParams = match &a.params {
-        Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
-        None => Default::default(),
-    };
-    crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
-        .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
     let knobs = people::Knobs {
         model: a.model.clone(),
         params,
     };
-    let rows = people::evaluate(service, &rec, &set, &cs, &variants, &a.speeds, &knobs);
+    let rows = people::evaluate(
+        service, &rec, futures, &set, &cs, &variants, &a.speeds, &knobs,
+    );
     print!("{}", people::markdown(&rows));
     if let Some(p) = &a.json {
         std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))

@@ -97,3 +97,78 @@ fn models_lists_pins_and_deletes_offline() {
     assert!(err.contains("nope"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
+    // a simulated crowd that reacts to the robot, and a recorded file in the benchmark's format
+    let dir = common::temp_dir("cli-people");
+    let file = dir.join("two.txt");
+    let mut rows = String::new();
+    for f in (0..400).step_by(10) {
+        let t = f as f64 * 0.04;
+        // one walks +x at 1 m/s along y = 5, one walks −y along x = 8, two stand
+        rows.push_str(&format!("{f}\t1.0\t{:.2}\t5.0\n", t));
+        rows.push_str(&format!("{f}\t2.0\t8.0\t{:.2}\n", 14.0 - t));
+        rows.push_str(&format!("{f}\t3.0\t3.0\t9.0\n{f}\t4.0\t12.0\t2.0\n"));
+    }
+    std::fs::write(&file, rows).unwrap();
+    for src in ["crowd", file.to_str().unwrap()] {
+        let (code, out, err) = hplsv(&[
+            "eval",
+            "--people",
+            src,
+            "--per-set",
+            "4",
+            "--speeds",
+            "0.8",
+            "--planners",
+            "astar,oracle",
+            "--seed",
+            "3",
+            "--split",
+            "dev",
+        ]);
+        assert_eq!(code, 0, "{src}: {err}");
+        assert!(err.contains("dev cases"), "{err}");
+        let planners: Vec<&str> = out
+            .lines()
+            .skip(2)
+            .map(|l| l.split('|').nth(3).unwrap().trim())
+            .collect();
+        assert_eq!(
+            planners,
+            [
+                "astar",
+                "oracle",
+                "astar (space-time)",
+                "oracle (space-time)",
+                "clairvoyant (space-time oracle, true futures)"
+            ],
+            "{src}: {out}"
+        );
+        // every row planned its cases
+        for l in out.lines().skip(2) {
+            let found: f64 = l.split('|').nth(5).unwrap().trim().parse().unwrap();
+            assert!(found > 0.0, "{l}");
+        }
+    }
+    for (args, says) in [
+        (
+            vec!["--people", "crowd", "--split", "later"],
+            "unknown split",
+        ),
+        (vec!["--people", "nowhere.txt"], "cannot read"),
+        (
+            vec!["--people", "crowd", "--params", "{\"walkrs\": {}}"],
+            "params.walkrs",
+        ),
+        (vec!["--people", "crowd", "--speeds", "0"], "--speeds"),
+    ] {
+        let mut all = vec!["eval"];
+        all.extend(args);
+        let (code, _, err) = hplsv(&all);
+        assert_eq!(code, 2, "{all:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(says), "{all:?}: {err}");
+    }
+}

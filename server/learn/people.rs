@@ -212,10 +212,55 @@ pub fn plan_case(
     }
 }
 
+/// What a path is judged against: the recording as it was, or a simulated crowd that sees the
+/// robot from the case's moment on and reacts to it.
+#[derive(Clone, Copy)]
+pub enum Futures<'a> {
+    Recorded,
+    Reacting {
+        crowd: &'a crate::scenes::crowd::Crowd,
+        seed: u64,
+    },
+}
+
+/// Judges a plan of a case against `futures`.
+pub fn judge_case(
+    rec: &Recording,
+    futures: Futures<'_>,
+    case: &Case,
+    path: &[Pose],
+    times: &[f64],
+) -> Judgement {
+    match futures {
+        Futures::Recorded => judge(rec, case.t0, path, times),
+        Futures::Reacting { crowd, seed } => {
+            let end = times.last().copied().unwrap_or(0.0);
+            // only as long as the judging needs: the crowd of a seed is the same up to any time
+            let short = crate::scenes::crowd::Crowd {
+                duration_s: case.t0 + end + FRONT_S + 1.0,
+                ..*crowd
+            };
+            let at = |t: f64| robot_at(path, times, t - case.t0);
+            let robot = crate::scenes::crowd::RobotPath {
+                from_s: case.t0,
+                at: &at,
+            };
+            judge(
+                &short.simulate_with(seed, Some(&robot)),
+                case.t0,
+                path,
+                times,
+            )
+        }
+    }
+}
+
 /// Every variant on every case, judged, one row per (variant, speed).
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     service: &PlanService,
     rec: &Recording,
+    futures: Futures<'_>,
     set: &str,
     cases: &[Case],
     variants: &[Variant],
@@ -242,14 +287,25 @@ pub fn evaluate(
                     .map(|c| plan_case(service, rec, c, v, speed, knobs))
                     .collect()
             };
-            rows.push(row(rec, set, cases, &v.label(), speed, &runs, &astar));
+            rows.push(row(
+                rec,
+                futures,
+                set,
+                cases,
+                &v.label(),
+                speed,
+                &runs,
+                &astar,
+            ));
         }
     }
     rows
 }
 
+#[allow(clippy::too_many_arguments)]
 fn row(
     rec: &Recording,
+    futures: Futures<'_>,
     set: &str,
     cases: &[Case],
     label: &str,
@@ -268,7 +324,7 @@ fn row(
         }
         found += 1;
         waits += r.waits;
-        let j = judge(rec, c.t0, &r.path, &r.times);
+        let j = judge_case(rec, futures, c, &r.path, &r.times);
         intr += j.intrusion as usize;
         close += j.close as usize;
         front += j.front as usize;
@@ -386,5 +442,43 @@ mod tests {
         let j = judge(&rec, 100.0, &p, &t);
         assert!(!j.intrusion && !j.front && j.min_distance.is_infinite());
         assert_eq!(robot_at(&p, &t, 99.0), Vec2::new(4.0, 0.0));
+    }
+
+    #[test]
+    fn a_crowd_that_sees_the_robot_is_judged_as_it_reacts() {
+        let crowd = crate::scenes::crowd::Crowd {
+            duration_s: 200.0,
+            ..Default::default()
+        };
+        let rec = crowd.simulate(5);
+        // the robot stands in the middle of the square for a minute from 30 s
+        let mid = Pose {
+            x: 10.0,
+            y: 7.0,
+            yaw: 0.0,
+        };
+        let case = Case {
+            scene: crate::scenes::demo_scene(),
+            t0: 30.0,
+            tracks: Vec::new(),
+        };
+        let (path, times) = (vec![mid, mid], vec![0.0, 60.0]);
+        let blind = judge_case(&rec, Futures::Recorded, &case, &path, &times);
+        let seen = judge_case(
+            &rec,
+            Futures::Reacting {
+                crowd: &crowd,
+                seed: 5,
+            },
+            &case,
+            &path,
+            &times,
+        );
+        // people who do not see it walk right through it; people who do keep further off
+        assert!(blind.intrusion, "{blind:?}");
+        assert!(
+            seen.min_distance > blind.min_distance + 0.1,
+            "{seen:?} vs {blind:?}"
+        );
     }
 }

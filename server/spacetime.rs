@@ -21,6 +21,20 @@ pub trait TimedCost {
     fn cost(&mut self, i: usize, j: usize, h: usize, a: usize, slice: usize) -> f32;
     /// Whether a moving person takes cell (i, j) in `slice` (the robot cannot be there then).
     fn occupied(&self, i: usize, j: usize, slice: usize) -> bool;
+    /// Whether waiting at (i, j) from `slice` can be the polite thing: someone walks near.
+    /// Elsewhere a wait only delays, and the search does not try it (each wait tried is the
+    /// state again one step later: allowed everywhere, they multiply the states searched by
+    /// the number of steps).
+    fn may_wait(&self, _i: usize, _j: usize, _slice: usize) -> bool {
+        true
+    }
+    /// Whether the time of arrival at (i, j) in `slice` can change what happens next: someone
+    /// walks near. Where it cannot, the search keeps one state per (cell, heading) whatever its
+    /// time (the first, cheapest arrival), as the lattice search does; where it can, one per
+    /// (cell, heading, slice).
+    fn time_matters(&self, _i: usize, _j: usize, _slice: usize) -> bool {
+        true
+    }
     /// Whether the costs can no longer be had (see `TransitionCost::stopped`).
     fn stopped(&self) -> bool {
         false
@@ -115,7 +129,9 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
     let mut index: HashMap<u64, u32, foldhash::fast::FixedState> =
         HashMap::with_hasher(foldhash::fast::FixedState::with_seed(0x7374));
     let mut heap: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
-    let node_key = |sid: usize, slice: usize| (sid as u64) * slices as u64 + slice as u64;
+    // bucket `slices` is the time-free one of a state where time does not matter
+    let buckets = slices as u64 + 1;
+    let node_key = |sid: usize, bucket: usize| (sid as u64) * buckets + bucket as u64;
 
     let s0 = start.id(width);
     let h0 = heur.h(start.i, start.j, start.h);
@@ -211,7 +227,9 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             m += 1;
         }
         // a wait: only while time still matters (before the last slice)
-        let can_wait = p.allow_wait && (node.slice as usize) < slices - 1;
+        let can_wait = p.allow_wait
+            && (node.slice as usize) < slices - 1
+            && costs.may_wait(s.i, s.j, node.slice as usize);
         if can_wait {
             // its social cost is that of staying in the cell (an in-place turn's) a slice later
             succ[m] = (s, Action::TurnLeft, wait_nav, p.slice_s, 0.0);
@@ -236,7 +254,12 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             let hs = if c > k_thresh { c } else { 0.0 };
             let ng = node.g + nav + w * c;
             let nid = ns.id(width);
-            let nk = node_key(nid, slice);
+            let bucket = if costs.time_matters(ns.i, ns.j, slice) {
+                slice
+            } else {
+                slices
+            };
+            let nk = node_key(nid, bucket);
             let at = match index.get(&nk) {
                 Some(&e) => {
                     let e = e as usize;

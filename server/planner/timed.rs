@@ -13,10 +13,21 @@ use crate::spacetime::{TimedCost, TimedParams, astar_timed};
 
 type CellSet = HashSet<usize, foldhash::fast::FixedState>;
 
+/// How near a walker must come (in this time step or the next) for a wait to be worth trying,
+/// metres: a few strides.
+const WAIT_NEAR_M: f64 = 2.5;
+/// Time matters within this distance of where a walker is or will be in the next
+/// [`AHEAD_S`] seconds (their zone, and room to go round it), metres.
+const TIME_NEAR_M: f64 = 2.5;
+const AHEAD_S: f64 = 2.0;
+
 /// Every time step's social cost and the cells its walkers take.
 struct StepCosts {
     steps: Vec<PlanCosts>,
     occupied: Vec<CellSet>,
+    /// Where each step's walkers are, and where they will be [`AHEAD_S`] later.
+    walkers: Vec<Vec<(Vec2, Vec2)>>,
+    geo: crate::grid::Geometry,
     width: usize,
 }
 
@@ -41,6 +52,27 @@ impl TimedCost for StepCosts {
         self.steps
             .iter()
             .any(crate::search::TransitionCost::stopped)
+    }
+
+    fn may_wait(&self, i: usize, j: usize, slice: usize) -> bool {
+        let c = self.geo.center(i, j);
+        let near = |k: usize| {
+            self.walkers
+                .get(k)
+                .is_some_and(|w| w.iter().any(|(p, _)| (p - c).norm() <= WAIT_NEAR_M))
+        };
+        near(slice) || near(slice + 1)
+    }
+
+    fn time_matters(&self, i: usize, j: usize, slice: usize) -> bool {
+        let c = self.geo.center(i, j);
+        let near = |k: usize| {
+            self.walkers.get(k).is_some_and(|w| {
+                w.iter()
+                    .any(|(p, q)| crate::grid::dist_to_segment(c, *p, *q) <= TIME_NEAR_M)
+            })
+        };
+        near(slice) || near(slice + 1)
     }
 }
 
@@ -83,9 +115,9 @@ impl PlanService {
             .grid(view, checked.person_radius, checked.footprint)?;
         let time = checked.time;
         let n = time.slices();
-        // the last step holds for every time after the horizon, where nothing is known of
-        // the walkers: it has the standing people only (a walker's predicted place then is no
-        // place to keep clear for ever — they will have walked on)
+        // the last step holds for every time after the horizon: priced for the people as
+        // predicted then, but no walker blocks a cell in it (a walker's predicted place then is
+        // no place to keep clear for ever — they will have walked on)
         let beyond = |k: usize| n > 1 && k == n - 1;
         let predicted: Vec<Vec<Person>> = (0..n)
             .map(|k| {
@@ -93,7 +125,6 @@ impl PlanService {
                     .predict(&req.scene.people, k as f64 * time.step_s)
                     .into_iter()
                     .flatten()
-                    .filter(|p| !beyond(k) || !p.is_walking())
                     .collect()
             })
             .collect();
@@ -111,6 +142,7 @@ impl PlanService {
         let mut keys0 = Vec::new();
         let mut prepare_ms = 0.0;
         let mut occupied = Vec::with_capacity(n);
+        let mut walkers = Vec::with_capacity(n);
         for (k, scene) in scenes.iter().enumerate() {
             let prepared = self.social_costs(&chosen, scene, checked.reuse_within_m, cancel)?;
             prepare_ms += prepared.ms;
@@ -125,10 +157,19 @@ impl PlanService {
             // nowhere to be), and the goal is never taken
             let except: &[usize] = &[start_idx, goal_idx];
             let mut cells = CellSet::default();
-            for p in scene.people.iter().filter(|p| p.is_walking()) {
-                disc(&geo, p.position(), r, except, &mut cells);
+            let here: Vec<(Vec2, Vec2)> = scene
+                .people
+                .iter()
+                .filter(|p| p.is_walking())
+                .map(|p| (p.position(), p.position() + p.velocity() * AHEAD_S))
+                .collect();
+            if !beyond(k) {
+                for &(p, _) in &here {
+                    disc(&geo, p, r, except, &mut cells);
+                }
             }
             occupied.push(cells);
+            walkers.push(here);
         }
         let t_search = Instant::now();
         let goal = self
@@ -178,6 +219,8 @@ impl PlanService {
         let mut costs = StepCosts {
             steps,
             occupied,
+            walkers,
+            geo,
             width: geo.width,
         };
         let (timed, heuristic_cells) = match &goal.field {

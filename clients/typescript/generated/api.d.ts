@@ -1552,6 +1552,24 @@ export interface components {
              * @example 0.05
              */
             reuse_within_m?: number | null;
+            /**
+             * Format: double
+             * @description Robot speed, m/s.
+             * @example 0.8
+             */
+            robot_speed?: number;
+            /**
+             * Format: double
+             * @description In-place turn rate, rad/s.
+             * @example 1.5
+             */
+            turn_rate?: number;
+            /**
+             * @description Whether the plan was made in space-time (people walking and `time_aware`).
+             * @example false
+             */
+            time_aware?: boolean;
+            time?: null | components["schemas"]["TimeUsed"];
         };
         /**
          * @description A person: position, the direction they face and, optionally, their velocity.
@@ -1752,6 +1770,47 @@ export interface components {
              */
             reuse_within_m?: number | null;
             /**
+             * Format: double
+             * @description The robot's speed along a move, m/s: each pose's time in the response follows from it,
+             *     and with people walking, where they will be when the robot arrives. Default 0.8.
+             * @example 0.8
+             */
+            robot_speed?: number | null;
+            /**
+             * Format: double
+             * @description The robot's in-place turn rate, rad/s. Default 1.5 (a 45° turn in 0.52 s).
+             * @example 1.5
+             */
+            turn_rate?: number | null;
+            /**
+             * @description Whether a scene with people walking (faster than 0.2 m/s) is planned in space-time:
+             *     people are predicted forward at their velocity, each state is priced for the people
+             *     where they will be when the robot arrives, walkers block the cells they will be in
+             *     rather than where they stand now, and the robot may wait. Default true. A scene with
+             *     nobody walking is planned exactly as without it.
+             * @example true
+             */
+            time_aware?: boolean | null;
+            /**
+             * @description Whether a space-time plan may wait a `time_step_s` where it stands. Default true.
+             * @example true
+             */
+            allow_wait?: boolean | null;
+            /**
+             * Format: double
+             * @description How far ahead people are predicted in a space-time plan, seconds; after it the scene
+             *     stays as predicted for then. Default 6.
+             * @example 6
+             */
+            prediction_horizon_s?: number | null;
+            /**
+             * Format: double
+             * @description The time step of a space-time plan, seconds: people are predicted every step, and a
+             *     wait lasts one. Default 0.5.
+             * @example 0.5
+             */
+            time_step_s?: number | null;
+            /**
              * @description The scenarios whose layers apply, in any order. Default: every registered one (see
              *     `GET /v1/scenarios`).
              * @example [
@@ -1843,7 +1902,8 @@ export interface components {
             models?: string[];
             /**
              * @description One pose per lattice state from start to goal: the cell centre and the heading.
-             *     Consecutive poses differ by exactly one action.
+             *     Consecutive poses differ by exactly one action, or are equal: a wait (space-time plans
+             *     only).
              * @example [
              *       {
              *         "x": 15.5,
@@ -1858,6 +1918,44 @@ export interface components {
              *     ]
              */
             path: components["schemas"]["Pose"][];
+            /**
+             * @description When the robot is at each pose of `path`, seconds from the start, at `params.robot_speed`
+             *     and `params.turn_rate` (and a wait's time step).
+             * @example [
+             *       0,
+             *       1.25
+             *     ]
+             */
+            times?: number[];
+            /**
+             * @description How many waits the path makes (space-time plans only; otherwise 0).
+             * @example 0
+             */
+            waits?: number;
+            /**
+             * @description A space-time plan's predictions of the people, one per time step from 0 to the horizon.
+             * @example [
+             *       {
+             *         "people": [
+             *           {
+             *             "x": 3,
+             *             "y": 2
+             *           }
+             *         ],
+             *         "t": 0
+             *       },
+             *       {
+             *         "people": [
+             *           {
+             *             "x": 3.4,
+             *             "y": 2
+             *           }
+             *         ],
+             *         "t": 0.5
+             *       }
+             *     ]
+             */
+            predictions?: components["schemas"]["PredictionOut"][];
             /**
              * Format: double
              * @description Path length in metres (moves only).
@@ -1997,6 +2095,27 @@ export interface components {
             z: number;
         };
         /**
+         * @description A point in the map frame, metres.
+         * @example {
+         *       "x": 3.4,
+         *       "y": 2
+         *     }
+         */
+        PointOut: {
+            /**
+             * Format: double
+             * @description x, metres.
+             * @example 3.4
+             */
+            x: number;
+            /**
+             * Format: double
+             * @description y, metres.
+             * @example 2
+             */
+            y: number;
+        };
+        /**
          * @description A world pose: position in metres, yaw in radians counter-clockwise from +x.
          * @example {
          *       "x": 3.5,
@@ -2028,6 +2147,38 @@ export interface components {
         PoseStamped: {
             header: components["schemas"]["Header"];
             pose: components["schemas"]["RosPose"];
+        };
+        /**
+         * @description Where the scene's people are predicted to be at one time of a space-time plan.
+         * @example {
+         *       "people": [
+         *         {
+         *           "x": 3.4,
+         *           "y": 2
+         *         },
+         *         null
+         *       ],
+         *       "t": 0.5
+         *     }
+         */
+        PredictionOut: {
+            /**
+             * Format: double
+             * @description Seconds from the plan's start.
+             * @example 0.5
+             */
+            t: number;
+            /**
+             * @description Each person of the scene, in order, at that time; null where the predictor lost them.
+             * @example [
+             *       {
+             *         "x": 3.4,
+             *         "y": 2
+             *       },
+             *       null
+             *     ]
+             */
+            people: (null | components["schemas"]["PointOut"])[];
         };
         /** @description A preset's name and what it shows. */
         PresetInfo: {
@@ -2492,6 +2643,39 @@ export interface components {
              * @example 0
              */
             nanosec: number;
+        };
+        /**
+         * @description A space-time plan's time knobs after defaults.
+         * @example {
+         *       "allow_wait": true,
+         *       "prediction_horizon_s": 6,
+         *       "predictor": "constant_velocity",
+         *       "time_step_s": 0.5
+         *     }
+         */
+        TimeUsed: {
+            /**
+             * @description Whether the robot could wait.
+             * @example true
+             */
+            allow_wait: boolean;
+            /**
+             * Format: double
+             * @description Prediction horizon, seconds.
+             * @example 6
+             */
+            prediction_horizon_s: number;
+            /**
+             * Format: double
+             * @description Time step, seconds.
+             * @example 0.5
+             */
+            time_step_s: number;
+            /**
+             * @description How people were predicted.
+             * @example constant_velocity
+             */
+            predictor: string;
         };
         /**
          * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
@@ -3058,6 +3242,13 @@ export interface components {
              * @example 0.5
              */
             personal?: number | null;
+            /**
+             * Format: double
+             * @description In a space-time plan, how much a predicted walker's personal space and strip widen
+             *     per second ahead of now, m/s (the prediction's uncertainty). Default 0.
+             * @example 0.2
+             */
+            spread?: number | null;
         };
     };
     responses: never;

@@ -45,8 +45,10 @@ from .plan_request import PlanRequest
 from .plan_response import PlanResponse
 from .planner_kind import PlannerKind
 from .point import Point
+from .point_out import PointOut
 from .pose import Pose
 from .pose_stamped import PoseStamped
+from .prediction_out import PredictionOut
 from .preset_info import PresetInfo
 from .problem import Problem
 from .progress import Progress
@@ -63,6 +65,7 @@ from .scenario_list import ScenarioList
 from .scene import Scene
 from .scene_list import SceneList
 from .time import Time
+from .time_used import TimeUsed
 from .train_config import TrainConfig
 from .train_config_card import TrainConfigCard
 from .train_config_dqn import TrainConfigDqn
@@ -119,8 +122,10 @@ __all__ = (
     "PlanRequest",
     "PlanResponse",
     "Point",
+    "PointOut",
     "Pose",
     "PoseStamped",
+    "PredictionOut",
     "PresetInfo",
     "Problem",
     "Progress",
@@ -137,6 +142,7 @@ __all__ = (
     "Scene",
     "SceneList",
     "Time",
+    "TimeUsed",
     "TrainConfig",
     "TrainConfigCard",
     "TrainConfigDqn",

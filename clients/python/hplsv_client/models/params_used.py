@@ -1,13 +1,17 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 from ..models.heuristic_kind import HeuristicKind
 from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.time_used import TimeUsed
+
 
 T = TypeVar("T", bound="ParamsUsed")
 
@@ -41,6 +45,11 @@ class ParamsUsed:
         reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
             metres; absent
             when off. Example: 0.05.
+        robot_speed (float | Unset): Robot speed, m/s. Example: 0.8.
+        turn_rate (float | Unset): In-place turn rate, rad/s. Example: 1.5.
+        time_aware (bool | Unset): Whether the plan was made in space-time (people walking and `time_aware`). Example:
+            False.
+        time (None | TimeUsed | Unset):
     """
 
     w: float
@@ -59,9 +68,15 @@ class ParamsUsed:
     timeout_ms: int
     k_thresh: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
+    robot_speed: float | Unset = UNSET
+    turn_rate: float | Unset = UNSET
+    time_aware: bool | Unset = UNSET
+    time: None | TimeUsed | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.time_used import TimeUsed  # noqa: PLC0415
+
         w = self.w
 
         turn_cost = self.turn_cost
@@ -102,6 +117,20 @@ class ParamsUsed:
         else:
             reuse_within_m = self.reuse_within_m
 
+        robot_speed = self.robot_speed
+
+        turn_rate = self.turn_rate
+
+        time_aware = self.time_aware
+
+        time: dict[str, Any] | None | Unset
+        if isinstance(self.time, Unset):
+            time = UNSET
+        elif isinstance(self.time, TimeUsed):
+            time = self.time.to_dict()
+        else:
+            time = self.time
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -126,11 +155,21 @@ class ParamsUsed:
             field_dict["k_thresh"] = k_thresh
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
+        if robot_speed is not UNSET:
+            field_dict["robot_speed"] = robot_speed
+        if turn_rate is not UNSET:
+            field_dict["turn_rate"] = turn_rate
+        if time_aware is not UNSET:
+            field_dict["time_aware"] = time_aware
+        if time is not UNSET:
+            field_dict["time"] = time
 
         return field_dict
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.time_used import TimeUsed  # noqa: PLC0415
+
         d = dict(src_dict)
         w = d.pop("w")
 
@@ -178,6 +217,29 @@ class ParamsUsed:
 
         reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
 
+        robot_speed = d.pop("robot_speed", UNSET)
+
+        turn_rate = d.pop("turn_rate", UNSET)
+
+        time_aware = d.pop("time_aware", UNSET)
+
+        def _parse_time(data: object) -> None | TimeUsed | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                time_type_1 = TimeUsed.from_dict(data)
+
+                return time_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | TimeUsed | Unset, data)
+
+        time = _parse_time(d.pop("time", UNSET))
+
         params_used = cls(
             w=w,
             turn_cost=turn_cost,
@@ -195,6 +257,10 @@ class ParamsUsed:
             timeout_ms=timeout_ms,
             k_thresh=k_thresh,
             reuse_within_m=reuse_within_m,
+            robot_speed=robot_speed,
+            turn_rate=turn_rate,
+            time_aware=time_aware,
+            time=time,
         )
 
         params_used.additional_properties = d

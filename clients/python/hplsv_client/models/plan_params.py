@@ -83,6 +83,25 @@ class PlanParams:
                 is then priced for the people where they stood when that table was built;
                 `cost_map_reused_within_m` in the response says how far they have moved since. For a
                 robot whose perception jitters by centimetres. Default: off (every table is exact). Example: 0.05.
+            robot_speed (float | None | Unset): The robot's speed along a move, m/s: each pose's time in the response
+                follows from it,
+                and with people walking, where they will be when the robot arrives. Default 0.8. Example: 0.8.
+            turn_rate (float | None | Unset): The robot's in-place turn rate, rad/s. Default 1.5 (a 45° turn in 0.52 s).
+                Example: 1.5.
+            time_aware (bool | None | Unset): Whether a scene with people walking (faster than 0.2 m/s) is planned in space-
+                time:
+                people are predicted forward at their velocity, each state is priced for the people
+                where they will be when the robot arrives, walkers block the cells they will be in
+                rather than where they stand now, and the robot may wait. Default true. A scene with
+                nobody walking is planned exactly as without it. Example: True.
+            allow_wait (bool | None | Unset): Whether a space-time plan may wait a `time_step_s` where it stands. Default
+                true. Example: True.
+            prediction_horizon_s (float | None | Unset): How far ahead people are predicted in a space-time plan, seconds;
+                after it the scene
+                stays as predicted for then. Default 6. Example: 6.0.
+            time_step_s (float | None | Unset): The time step of a space-time plan, seconds: people are predicted every
+                step, and a
+                wait lasts one. Default 0.5. Example: 0.5.
             layers (list[str] | None | Unset): The scenarios whose layers apply, in any order. Default: every registered one
                 (see
                 `GET /v1/scenarios`). Example: ['queue', 'groups'].
@@ -115,6 +134,12 @@ class PlanParams:
     proxemic_cutoff: float | None | Unset = UNSET
     proxemic_factor: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
+    robot_speed: float | None | Unset = UNSET
+    turn_rate: float | None | Unset = UNSET
+    time_aware: bool | None | Unset = UNSET
+    allow_wait: bool | None | Unset = UNSET
+    prediction_horizon_s: float | None | Unset = UNSET
+    time_step_s: float | None | Unset = UNSET
     layers: list[str] | None | Unset = UNSET
     queue: QueueParams | Unset = UNSET
     groups: GroupsParams | Unset = UNSET
@@ -249,6 +274,42 @@ class PlanParams:
         else:
             reuse_within_m = self.reuse_within_m
 
+        robot_speed: float | None | Unset
+        if isinstance(self.robot_speed, Unset):
+            robot_speed = UNSET
+        else:
+            robot_speed = self.robot_speed
+
+        turn_rate: float | None | Unset
+        if isinstance(self.turn_rate, Unset):
+            turn_rate = UNSET
+        else:
+            turn_rate = self.turn_rate
+
+        time_aware: bool | None | Unset
+        if isinstance(self.time_aware, Unset):
+            time_aware = UNSET
+        else:
+            time_aware = self.time_aware
+
+        allow_wait: bool | None | Unset
+        if isinstance(self.allow_wait, Unset):
+            allow_wait = UNSET
+        else:
+            allow_wait = self.allow_wait
+
+        prediction_horizon_s: float | None | Unset
+        if isinstance(self.prediction_horizon_s, Unset):
+            prediction_horizon_s = UNSET
+        else:
+            prediction_horizon_s = self.prediction_horizon_s
+
+        time_step_s: float | None | Unset
+        if isinstance(self.time_step_s, Unset):
+            time_step_s = UNSET
+        else:
+            time_step_s = self.time_step_s
+
         layers: list[str] | None | Unset
         if isinstance(self.layers, Unset):
             layers = UNSET
@@ -315,6 +376,18 @@ class PlanParams:
             field_dict["proxemic_factor"] = proxemic_factor
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
+        if robot_speed is not UNSET:
+            field_dict["robot_speed"] = robot_speed
+        if turn_rate is not UNSET:
+            field_dict["turn_rate"] = turn_rate
+        if time_aware is not UNSET:
+            field_dict["time_aware"] = time_aware
+        if allow_wait is not UNSET:
+            field_dict["allow_wait"] = allow_wait
+        if prediction_horizon_s is not UNSET:
+            field_dict["prediction_horizon_s"] = prediction_horizon_s
+        if time_step_s is not UNSET:
+            field_dict["time_step_s"] = time_step_s
         if layers is not UNSET:
             field_dict["layers"] = layers
         if queue is not UNSET:
@@ -539,6 +612,62 @@ class PlanParams:
 
         reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
 
+        def _parse_robot_speed(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        robot_speed = _parse_robot_speed(d.pop("robot_speed", UNSET))
+
+        def _parse_turn_rate(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        turn_rate = _parse_turn_rate(d.pop("turn_rate", UNSET))
+
+        def _parse_time_aware(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        time_aware = _parse_time_aware(d.pop("time_aware", UNSET))
+
+        def _parse_allow_wait(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        allow_wait = _parse_allow_wait(d.pop("allow_wait", UNSET))
+
+        def _parse_prediction_horizon_s(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        prediction_horizon_s = _parse_prediction_horizon_s(
+            d.pop("prediction_horizon_s", UNSET)
+        )
+
+        def _parse_time_step_s(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        time_step_s = _parse_time_step_s(d.pop("time_step_s", UNSET))
+
         def _parse_layers(data: object) -> list[str] | None | Unset:
             if data is None:
                 return data
@@ -599,6 +728,12 @@ class PlanParams:
             proxemic_cutoff=proxemic_cutoff,
             proxemic_factor=proxemic_factor,
             reuse_within_m=reuse_within_m,
+            robot_speed=robot_speed,
+            turn_rate=turn_rate,
+            time_aware=time_aware,
+            allow_wait=allow_wait,
+            prediction_horizon_s=prediction_horizon_s,
+            time_step_s=time_step_s,
             layers=layers,
             queue=queue,
             groups=groups,

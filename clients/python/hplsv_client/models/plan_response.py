@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from ..models.nav_msgs_out import NavMsgsOut
     from ..models.params_used import ParamsUsed
     from ..models.pose import Pose
+    from ..models.prediction_out import PredictionOut
 
 
 T = TypeVar("T", bound="PlanResponse")
@@ -30,8 +31,8 @@ class PlanResponse:
         reason (Reason): Why a search ended. Example: reached.
         planner (PlannerKind): Which social cost the planner adds. Example: hplsv.
         path (list[Pose]): One pose per lattice state from start to goal: the cell centre and the heading.
-            Consecutive poses differ by exactly one action. Example: [{'x': 15.5, 'y': 13.5, 'yaw': 1.57}, {'x': 15.5, 'y':
-            14.5, 'yaw': 1.57}].
+            Consecutive poses differ by exactly one action, or are equal: a wait (space-time plans
+            only). Example: [{'x': 15.5, 'y': 13.5, 'yaw': 1.57}, {'x': 15.5, 'y': 14.5, 'yaw': 1.57}].
         length_m (float): Path length in metres (moves only). Example: 12.07.
         social_cost (float): g_s at the goal: the summed social cost c_s along the path (unweighted). Example: 0.0.
         violations (int): Path states whose cell centre lies in the zone of any layer (the goal cell excepted). Example:
@@ -59,6 +60,13 @@ class PlanResponse:
         model (None | str | Unset): The model used (hplsv only): the first of `models`. Example: queue-v8.
         models (list[str] | Unset): Every model used (hplsv only): one per scenario present, or the one named. Example:
             ['queue-v8'].
+        times (list[float] | Unset): When the robot is at each pose of `path`, seconds from the start, at
+            `params.robot_speed`
+            and `params.turn_rate` (and a wait's time step). Example: [0.0, 1.25].
+        waits (int | Unset): How many waits the path makes (space-time plans only; otherwise 0). Example: 0.
+        predictions (list[PredictionOut] | Unset): A space-time plan's predictions of the people, one per time step from
+            0 to the horizon. Example: [{'people': [{'x': 3.0, 'y': 2.0}], 't': 0.0}, {'people': [{'x': 3.4, 'y': 2.0}],
+            't': 0.5}].
         goal_moved_m (float | None | Unset): When the goal cell was blocked for the robot or out of reach and
             `goal_tolerance` chose
             another: how far that cell's centre (the path's end) is from the requested goal, metres. Example: 0.07.
@@ -87,6 +95,9 @@ class PlanResponse:
     params: ParamsUsed
     model: None | str | Unset = UNSET
     models: list[str] | Unset = UNSET
+    times: list[float] | Unset = UNSET
+    waits: int | Unset = UNSET
+    predictions: list[PredictionOut] | Unset = UNSET
     goal_moved_m: float | None | Unset = UNSET
     cost_map_reused_within_m: float | None | Unset = UNSET
     cost_map: CostMapOut | None | Unset = UNSET
@@ -145,6 +156,19 @@ class PlanResponse:
         if not isinstance(self.models, Unset):
             models = self.models
 
+        times: list[float] | Unset = UNSET
+        if not isinstance(self.times, Unset):
+            times = self.times
+
+        waits = self.waits
+
+        predictions: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.predictions, Unset):
+            predictions = []
+            for predictions_item_data in self.predictions:
+                predictions_item = predictions_item_data.to_dict()
+                predictions.append(predictions_item)
+
         goal_moved_m: float | None | Unset
         if isinstance(self.goal_moved_m, Unset):
             goal_moved_m = UNSET
@@ -199,6 +223,12 @@ class PlanResponse:
             field_dict["model"] = model
         if models is not UNSET:
             field_dict["models"] = models
+        if times is not UNSET:
+            field_dict["times"] = times
+        if waits is not UNSET:
+            field_dict["waits"] = waits
+        if predictions is not UNSET:
+            field_dict["predictions"] = predictions
         if goal_moved_m is not UNSET:
             field_dict["goal_moved_m"] = goal_moved_m
         if cost_map_reused_within_m is not UNSET:
@@ -217,6 +247,7 @@ class PlanResponse:
         from ..models.nav_msgs_out import NavMsgsOut  # noqa: PLC0415
         from ..models.params_used import ParamsUsed  # noqa: PLC0415
         from ..models.pose import Pose  # noqa: PLC0415
+        from ..models.prediction_out import PredictionOut  # noqa: PLC0415
 
         d = dict(src_dict)
         found = d.pop("found")
@@ -271,6 +302,19 @@ class PlanResponse:
         model = _parse_model(d.pop("model", UNSET))
 
         models = cast(list[str], d.pop("models", UNSET))
+
+        times = cast(list[float], d.pop("times", UNSET))
+
+        waits = d.pop("waits", UNSET)
+
+        _predictions = d.pop("predictions", UNSET)
+        predictions: list[PredictionOut] | Unset = UNSET
+        if _predictions is not UNSET:
+            predictions = []
+            for predictions_item_data in _predictions:
+                predictions_item = PredictionOut.from_dict(predictions_item_data)
+
+                predictions.append(predictions_item)
 
         def _parse_goal_moved_m(data: object) -> float | None | Unset:
             if data is None:
@@ -345,6 +389,9 @@ class PlanResponse:
             params=params,
             model=model,
             models=models,
+            times=times,
+            waits=waits,
+            predictions=predictions,
             goal_moved_m=goal_moved_m,
             cost_map_reused_within_m=cost_map_reused_within_m,
             cost_map=cost_map,

@@ -21,11 +21,15 @@ class WalkersParams:
         horizon_s (float | None | Unset): Seconds of walking ahead of a walker that are theirs. Default 2. Example: 2.0.
         half_width (float | None | Unset): Half width of the strip ahead, metres. Default 0.45. Example: 0.45.
         personal (float | None | Unset): Radius of a walker's personal space, metres. Default 0.5. Example: 0.5.
+        spread (float | None | Unset): In a space-time plan, how much a predicted walker's personal space and strip
+            widen
+            per second ahead of now, m/s (the prediction's uncertainty). Default 0. Example: 0.2.
     """
 
     horizon_s: float | None | Unset = UNSET
     half_width: float | None | Unset = UNSET
     personal: float | None | Unset = UNSET
+    spread: float | None | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         horizon_s: float | None | Unset
@@ -46,6 +50,12 @@ class WalkersParams:
         else:
             personal = self.personal
 
+        spread: float | None | Unset
+        if isinstance(self.spread, Unset):
+            spread = UNSET
+        else:
+            spread = self.spread
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -55,6 +65,8 @@ class WalkersParams:
             field_dict["half_width"] = half_width
         if personal is not UNSET:
             field_dict["personal"] = personal
+        if spread is not UNSET:
+            field_dict["spread"] = spread
 
         return field_dict
 
@@ -89,10 +101,20 @@ class WalkersParams:
 
         personal = _parse_personal(d.pop("personal", UNSET))
 
+        def _parse_spread(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        spread = _parse_spread(d.pop("spread", UNSET))
+
         walkers_params = cls(
             horizon_s=horizon_s,
             half_width=half_width,
             personal=personal,
+            spread=spread,
         )
 
         return walkers_params

@@ -612,7 +612,11 @@ async fn example_scenes_are_listed_and_each_plans_as_it_is() {
                 zone.contains(&(i + j * w))
             })
             .count();
-        assert_eq!(on_zone as u64, a["violations"].as_u64().unwrap(), "{name}");
+        // (a space-time plan counts each pose against the zones of its time; `zone_cells` are
+        // the zones of now)
+        if a["params"]["time_aware"] == false {
+            assert_eq!(on_zone as u64, a["violations"].as_u64().unwrap(), "{name}");
+        }
     }
     let (s, ct, v) = call(plain_app(), "GET", "/v1/scenes/nope", None, None).await;
     assert_problem(s, &ct, &v, StatusCode::NOT_FOUND, None);

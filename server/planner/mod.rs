@@ -374,24 +374,7 @@ impl PlanService {
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
-        let goal = self
-            .nav
-            .choose_goal(
-                &grid,
-                &checked.motion,
-                checked.heuristic == HeuristicKind::ObstacleAware,
-                (req.scene.goal.x, req.scene.goal.y),
-                scene.goal_cell,
-                scene.start_cell,
-                checked.goal_tolerance,
-                &social_floor,
-            )
-            .ok_or_else(|| {
-                SceneError::new(
-                    "goal",
-                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
-                )
-            })?;
+        let goal = self.goal_for(req, &grid, &scene, &checked, &social_floor)?;
         let (result, heuristic_cells) = self.search_scene(
             req,
             &grid,
@@ -460,26 +443,39 @@ impl PlanService {
         cancel: &Cancel,
     ) -> (SearchResult, u64) {
         let lattice = Lattice::with_motion(grid, checked.motion);
-        let start = State {
-            i: scene.start_cell.0,
-            j: scene.start_cell.1,
-            h: heading_of(req.scene.start.yaw),
-        };
-        let spec = GoalSpec {
-            i: goal.cell.0,
-            j: goal.cell.1,
-            heading: req.scene.goal.yaw.map(heading_of),
-            // the tolerance in whole 45° steps (a hair's margin: π/4 itself is one step)
-            heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
-        };
-        let params = SearchParams {
-            w: chosen.w,
-            k_thresh: chosen.k_thresh,
-            max_expansions: checked.max_expansions,
-            timeout: Duration::from_millis(checked.timeout_ms),
-            cancel: cancel.clone(),
-        };
+        let (start, spec) = ends(req, scene, checked, goal);
+        let params = search_params(chosen, checked, cancel);
         self.search(&lattice, start, spec, goal, costs, &params)
+    }
+
+    /// Where the search ends: the goal cell, or the nearest within the tolerance (a 422 when
+    /// none will do). `social_floor` as for `NavCache::choose_goal`.
+    fn goal_for(
+        &self,
+        req: &PlanRequest,
+        grid: &Grid,
+        scene: &ReadScene<'_>,
+        checked: &Checked,
+        social_floor: &[(usize, f32)],
+    ) -> Result<GoalChoice, PlanError> {
+        Ok(self
+            .nav
+            .choose_goal(
+                grid,
+                &checked.motion,
+                checked.heuristic == HeuristicKind::ObstacleAware,
+                (req.scene.goal.x, req.scene.goal.y),
+                scene.goal_cell,
+                scene.start_cell,
+                checked.goal_tolerance,
+                social_floor,
+            )
+            .ok_or_else(|| {
+                SceneError::new(
+                    "goal",
+                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
+                )
+            })?)
     }
 
     fn search(
@@ -529,6 +525,39 @@ impl PlanService {
             pool.push(ctx);
         }
         (result, cells)
+    }
+}
+
+/// The search's start state and goal, the same for the lattice and the space-time search.
+fn ends(
+    req: &PlanRequest,
+    scene: &ReadScene<'_>,
+    checked: &Checked,
+    goal: &GoalChoice,
+) -> (State, GoalSpec) {
+    let start = State {
+        i: scene.start_cell.0,
+        j: scene.start_cell.1,
+        h: heading_of(req.scene.start.yaw),
+    };
+    let spec = GoalSpec {
+        i: goal.cell.0,
+        j: goal.cell.1,
+        heading: req.scene.goal.yaw.map(heading_of),
+        // the tolerance in whole 45° steps (a hair's margin: π/4 itself is one step)
+        heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
+    };
+    (start, spec)
+}
+
+/// The search's knobs, the same for the lattice and the space-time search.
+fn search_params(chosen: &Chosen, checked: &Checked, cancel: &Cancel) -> SearchParams {
+    SearchParams {
+        w: chosen.w,
+        k_thresh: chosen.k_thresh,
+        max_expansions: checked.max_expansions,
+        timeout: Duration::from_millis(checked.timeout_ms),
+        cancel: cancel.clone(),
     }
 }
 

@@ -172,45 +172,12 @@ impl PlanService {
             walkers.push(here);
         }
         let t_search = Instant::now();
-        let goal = self
-            .nav
-            .choose_goal(
-                &grid,
-                &checked.motion,
-                checked.heuristic == HeuristicKind::ObstacleAware,
-                (req.scene.goal.x, req.scene.goal.y),
-                scenes[0].goal_cell,
-                scenes[0].start_cell,
-                checked.goal_tolerance,
-                // no floor of the social cost: it changes with time
-                &[],
-            )
-            .ok_or_else(|| {
-                SceneError::new(
-                    "goal",
-                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
-                )
-            })?;
+        // no floor of the social cost for the heuristic: it changes with time
+        let goal = self.goal_for(req, &grid, &scenes[0], checked, &[])?;
         let lattice = Lattice::with_motion(&grid, checked.motion);
-        let start = State {
-            i: scenes[0].start_cell.0,
-            j: scenes[0].start_cell.1,
-            h: heading_of(req.scene.start.yaw),
-        };
-        let spec = GoalSpec {
-            i: goal.cell.0,
-            j: goal.cell.1,
-            heading: req.scene.goal.yaw.map(heading_of),
-            heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
-        };
+        let (start, spec) = super::ends(req, &scenes[0], checked, &goal);
         let params = TimedParams {
-            search: SearchParams {
-                w: chosen.w,
-                k_thresh: chosen.k_thresh,
-                max_expansions: checked.max_expansions,
-                timeout: Duration::from_millis(checked.timeout_ms),
-                cancel: cancel.clone(),
-            },
+            search: super::search_params(&chosen, checked, cancel),
             clock: checked.clock,
             slice_s: time.step_s,
             slices: n,

@@ -283,9 +283,10 @@ fn starts_near(
 
 fn crossing_preset() -> Scene {
     let goal = Vec2::new(7.5, 3.0);
-    // the walker, and someone standing at the side reading their phone
+    // the walker, who reaches the robot's line as the robot does (at 0.8 m/s, 1.5 s in), and
+    // someone standing at the side reading their phone
     let people = [
-        (Vec2::new(-3.5, -1.2), FRAC_PI_2),
+        (Vec2::new(-5.5, -1.5), FRAC_PI_2),
         (Vec2::new(-5.0, 2.2), 0.3),
     ];
     let mut s = queue_scene(90, 60, 0.1, goal, &people, None);

@@ -218,6 +218,9 @@ async fn bad_time_knobs_are_refused_by_name() {
         (json!({"robot_speed": 0.0}), "params.robot_speed"),
         (json!({"robot_speed": 11.0}), "params.robot_speed"),
         (json!({"turn_rate": -1.0}), "params.turn_rate"),
+        // a rate so small that a turn would take for ever
+        (json!({"turn_rate": 5e-324}), "params.turn_rate"),
+        (json!({"robot_speed": 1e-300}), "params.robot_speed"),
         (json!({"time_step_s": 0.01}), "params.time_step_s"),
         (
             json!({"time_step_s": 0.1, "prediction_horizon_s": 30.0}),

@@ -28,8 +28,9 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("proxemic_cutoff", Range::above(0.0, 1.0)),
     ("proxemic_factor", Range::closed(0.0, 100.0)),
     ("reuse_within_m", Range::closed(0.0, MAX_REUSE_WITHIN_M)),
-    ("robot_speed", Range::above(0.0, 10.0)),
-    ("turn_rate", Range::above(0.0, 100.0)),
+    // floors that keep every time finite (Schemathesis sent 5e-324 rad/s: times of infinity)
+    ("robot_speed", Range::closed(0.01, 10.0)),
+    ("turn_rate", Range::closed(0.01, 100.0)),
     ("prediction_horizon_s", Range::closed(0.0, 30.0)),
     ("time_step_s", Range::closed(0.05, 5.0)),
 ];

@@ -429,6 +429,10 @@ test('a space-time plan: the time slider moves each robot along its path and the
   assert.ok(Math.hypot(b.robot.x - a.robot.x, b.robot.y - a.robot.y) > 0.5, `the robot moved: ${JSON.stringify([a, b])}`);
   assert.ok(Math.hypot(b.person.x - a.person.x, b.person.y - a.person.y) > 0.5, `the walker moved: ${JSON.stringify([a, b])}`);
   assert.match(b.text, /^2\.0 s · arrives: /);
+  // the slider sits under the map: moving it keeps the whole map on screen
+  const map = await page.locator('#scene-canvas').boundingBox();
+  const vp = page.viewportSize();
+  assert.ok(map.y >= 0 && map.y + map.height <= vp.height, `the map stays in view beside the slider: ${JSON.stringify(map)}`);
   // the predicted walker is drawn where the slider puts them: the canvas around that point
   // changes between 0 s and 2 s
   const box = (q) => page.evaluate(({ x, y }) => {

@@ -298,6 +298,14 @@ impl Default for Clock {
     }
 }
 
+/// The slice of `slices` (each `slice_s` long) that time `t` falls in: slice k holds for the
+/// times nearest k·slice_s, and the last for every later one. The space-time search and the
+/// trainer's moving episodes read the people of the same slice at the same time.
+#[inline]
+pub fn slice_of(t: f64, slice_s: f64, slices: usize) -> usize {
+    ((t / slice_s).round() as usize).min(slices.max(1) - 1)
+}
+
 impl Clock {
     /// Seconds action `a` takes from heading `h` on cells of `resolution` metres.
     #[inline]

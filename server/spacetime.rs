@@ -59,7 +59,7 @@ impl TimedParams {
     /// The slice a time falls in.
     #[inline]
     pub fn slice_of(&self, t: f64) -> usize {
-        ((t / self.slice_s).round() as usize).min(self.slices - 1)
+        crate::lattice::slice_of(t, self.slice_s, self.slices)
     }
 }
 

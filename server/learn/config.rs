@@ -291,6 +291,44 @@ impl TrainConfig {
                 );
             }
         }
+        let m = &s.moving;
+        for (field, p) in [
+            ("scenes.moving.share", m.share),
+            ("scenes.moving.crowd_share", m.crowd_share),
+        ] {
+            if !(0.0..=1.0).contains(&p) {
+                return bad(field, "is a probability: must be in [0, 1]");
+            }
+        }
+        // the agent's clock has the plan's own ranges
+        let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
+        for (field, name, v) in [
+            ("scenes.moving.robot_speed", "robot_speed", m.robot_speed),
+            ("scenes.moving.turn_rate", "turn_rate", m.turn_rate),
+            ("scenes.moving.slice_s", "time_step_s", m.slice_s),
+            (
+                "scenes.moving.horizon_s",
+                "prediction_horizon_s",
+                m.horizon_s,
+            ),
+        ] {
+            if !knob(name).contains(v) {
+                return bad(field, &format!("must be {}", knob(name).describe()));
+            }
+        }
+        if !(1..=64).contains(&m.crowds) {
+            return bad("scenes.moving.crowds", "must be in 1..=64");
+        }
+        if m.crowd_resolutions.is_empty()
+            || m.crowd_resolutions
+                .iter()
+                .any(|&r| !(0.05..=1.0).contains(&r))
+        {
+            return bad(
+                "scenes.moving.crowd_resolutions",
+                "needs values in 0.05..=1 m",
+            );
+        }
         for (field, v, hi) in [
             ("scenes.lateral_jitter_m", s.lateral_jitter_m, 5.0),
             ("scenes.bend_deg", s.bend_deg, 180.0),

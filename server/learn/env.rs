@@ -1,14 +1,19 @@
 //! The episodic gridmap environment: the shared motion model, queue zone and features, with the
 //! paper's rewards r_n = k_g at the goal, else d_{t−1} − d_t − k_r (d in cells), and r_s = −k_s
 //! in the zone. The zone is the reward's virtual obstacle; the agent observes only the goal and
-//! the people (`crate::features`).
+//! the people (`crate::features`). In an episode whose people move ([`Timeline`]) the agent's
+//! clock runs as the planner's does, and the zone and the features are those of the people
+//! where they are when the agent is where it is.
 
 use serde::{Deserialize, Serialize};
 
+use std::sync::Arc;
+
 use crate::features::{Layout, PeopleEgo, ZoneReader};
-use crate::lattice::{Action, Lattice, State, yaw_of};
-use crate::scenario::Zone;
-use crate::scene::{Scene, SceneError};
+use crate::lattice::{Action, Clock, Lattice, State, slice_of, yaw_of};
+use crate::predict::Predictor;
+use crate::scenario::{Layers, SceneInput, Zone, violates_at};
+use crate::scene::{Person, Scene, SceneError};
 use crate::scenes::Judged;
 
 /// Reward constants.
@@ -45,7 +50,88 @@ pub struct EnvScene {
     /// The goal and the people as the features read them.
     pub people: PeopleEgo,
     /// What the zone-reading ablation's features read (the queue layer's zone), if any.
-    pub zone_reader: Option<std::sync::Arc<dyn ZoneReader>>,
+    pub zone_reader: Option<Arc<dyn ZoneReader>>,
+    /// Where the people are as time passes, in an episode whose people move.
+    pub timeline: Option<Arc<Timeline>>,
+}
+
+/// People who move through an episode: the scene's people every `slice_s` seconds as `future`
+/// has them (the planner's predictor, or a simulated crowd's truth), each slice with its own
+/// reading by the reward's layers and the features' reading of its people. The agent's time is
+/// the planner's [`Clock`] over the actions it took, and a state is judged, and seen, in the
+/// slice its arrival time falls in ([`slice_of`], as the space-time search does); after the
+/// last slice the people stay where they are.
+pub struct Timeline {
+    pub clock: Clock,
+    pub slice_s: f64,
+    slices: Vec<Slice>,
+}
+
+struct Slice {
+    people: PeopleEgo,
+    layers: Layers,
+    /// The people of the slice (for tests and figures).
+    seen: Vec<Person>,
+}
+
+impl Timeline {
+    /// The scene's people every `slice_s` seconds up to `horizon_s`, read by `layers` (at their
+    /// defaults, as the static reward is). Someone `future` cannot place has left the scene.
+    pub fn new(
+        judged: &Judged,
+        future: &dyn Predictor,
+        clock: Clock,
+        slice_s: f64,
+        horizon_s: f64,
+    ) -> Timeline {
+        let n = (horizon_s / slice_s).round().max(0.0) as usize + 1;
+        let layers = judged.layer_names();
+        let slices = (0..n)
+            .map(|k| {
+                let seen: Vec<Person> = future
+                    .predict(&judged.scene.people, k as f64 * slice_s)
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                let input = SceneInput {
+                    goal: judged.goal,
+                    people: &seen,
+                    geometry: &judged.grid.geometry,
+                    // the truth of the episode, not a prediction of it
+                    ahead_s: 0.0,
+                };
+                Slice {
+                    people: PeopleEgo::new(judged.goal, &seen),
+                    layers: Layers::only(&input, &layers),
+                    seen,
+                }
+            })
+            .collect();
+        Timeline {
+            clock,
+            slice_s,
+            slices,
+        }
+    }
+
+    /// How many slices there are (≥ 1).
+    pub fn len(&self) -> usize {
+        self.slices.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slices.is_empty()
+    }
+
+    /// The slice of a time.
+    pub fn slice_at(&self, t: f64) -> usize {
+        slice_of(t, self.slice_s, self.slices.len())
+    }
+
+    /// The people in a slice.
+    pub fn people(&self, slice: usize) -> &[Person] {
+        &self.slices[slice].seen
+    }
 }
 
 impl std::ops::Deref for EnvScene {
@@ -74,22 +160,68 @@ impl EnvScene {
     /// The scene with the named scenarios' layers, each at its defaults.
     pub fn with_layers(scene: Scene, layers: &[&str]) -> Result<EnvScene, SceneError> {
         let judged = Judged::new(scene, layers)?;
-        Ok(EnvScene {
+        Ok(EnvScene::of(judged))
+    }
+
+    fn of(judged: Judged) -> EnvScene {
+        EnvScene {
             zone_reader: judged.layers.zone_reader(),
             people: PeopleEgo::new(judged.goal, &judged.scene.people),
             judged,
-        })
+            timeline: None,
+        }
+    }
+
+    /// The scene with the named scenarios' layers, its people moving as `future` has them for
+    /// `horizon_s` seconds, timed by `clock` and read every `slice_s` seconds ([`Timeline`]).
+    pub fn moving(
+        scene: Scene,
+        layers: &[&str],
+        future: &dyn Predictor,
+        clock: Clock,
+        slice_s: f64,
+        horizon_s: f64,
+    ) -> Result<EnvScene, SceneError> {
+        let judged = Judged::moving(scene, layers)?;
+        let timeline = Timeline::new(&judged, future, clock, slice_s, horizon_s);
+        let mut env = EnvScene::of(judged);
+        env.timeline = Some(Arc::new(timeline));
+        Ok(env)
+    }
+
+    /// Whether a state arriving in `slice` is in the reward's zone (the static zone without a
+    /// timeline).
+    pub fn in_zone_at(&self, s: State, slice: usize) -> bool {
+        match &self.timeline {
+            Some(tl) => violates_at(
+                &self.grid.geometry,
+                &tl.slices[slice].layers,
+                self.goal_cell,
+                s.i,
+                s.j,
+            ),
+            None => self.in_zone(s),
+        }
     }
 
     /// The features of a state in `layout`: the planner's own, from the goal and the people
     /// (or, for the zone-reading ablation only, from the queue zone).
     pub fn features(&self, layout: Layout, s: State, out: &mut [f32]) {
+        self.features_at(layout, s, 0, out)
+    }
+
+    /// The features of a state the agent reaches in `slice`: the people where they are then.
+    pub fn features_at(&self, layout: Layout, s: State, slice: usize, out: &mut [f32]) {
         let geo = &self.grid.geometry;
         let (pos, yaw) = (geo.center(s.i, s.j), yaw_of(s.h));
+        let people = match &self.timeline {
+            Some(tl) => &tl.slices[slice].people,
+            None => &self.people,
+        };
         match layout {
-            Layout::PeopleEgo => self.people.write(pos, yaw, geo.resolution, out),
-            Layout::PeopleEgoV2 => self.people.write_v2(pos, yaw, geo.resolution, out),
-            Layout::PeopleEgoV3 => self.people.write_v3(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgo => people.write(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgoV2 => people.write_v2(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgoV3 => people.write_v3(pos, yaw, geo.resolution, out),
             Layout::QueueZone => match &self.zone_reader {
                 Some(q) => q.write(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),
@@ -125,6 +257,8 @@ pub struct Env<'s> {
     pub scene: &'s EnvScene,
     pub state: State,
     pub t: usize,
+    /// Seconds since the episode began, by the timeline's clock (0 in a static scene).
+    pub time_s: f64,
     pub max_steps: usize,
     pub rewards: Rewards,
     /// The features `observe` writes.
@@ -144,6 +278,7 @@ impl<'s> Env<'s> {
             scene,
             state: start,
             t: 0,
+            time_s: 0.0,
             max_steps,
             rewards,
             layout,
@@ -153,7 +288,16 @@ impl<'s> Env<'s> {
 
     pub fn observe(&self, out: &mut [f32]) {
         debug_assert_eq!(out.len(), self.layout.spec().dim);
-        self.scene.features(self.layout, self.state, out);
+        self.scene
+            .features_at(self.layout, self.state, self.slice(), out);
+    }
+
+    /// The timeline's slice the agent is in now (0 in a static scene).
+    pub fn slice(&self) -> usize {
+        self.scene
+            .timeline
+            .as_ref()
+            .map_or(0, |tl| tl.slice_at(self.time_s))
     }
 
     /// What taking `a` would give, without taking it.
@@ -166,6 +310,12 @@ impl<'s> Env<'s> {
     pub fn step(&mut self, a: Action) -> Step {
         let d_prev = self.scene.goal_distance(self.state);
         let next = self.lattice.step(self.state, a).unwrap_or(self.state);
+        if let Some(tl) = &self.scene.timeline {
+            // a blocked move takes the time of the move: the agent stood still meanwhile
+            self.time_s += tl
+                .clock
+                .duration(a, self.state.h, self.scene.grid.geometry.resolution);
+        }
         self.state = next;
         self.t += 1;
         let reached = (next.i, next.j) == self.scene.goal_cell;
@@ -174,7 +324,7 @@ impl<'s> Env<'s> {
         } else {
             d_prev - self.scene.goal_distance(next) - self.rewards.k_r
         };
-        let r_s = if self.scene.in_zone(next) {
+        let r_s = if self.scene.in_zone_at(next, self.slice()) {
             -self.rewards.k_s
         } else {
             0.0

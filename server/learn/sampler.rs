@@ -1,9 +1,13 @@
-//! Draws training episodes: a scene from one of the trained norms' generators and a start.
+//! Draws training episodes: a scene from one of the trained norms' generators and a start;
+//! with `scenes.moving`, scenes whose people move (at constant velocity, or a simulated crowd).
 
 use rand::{Rng, rngs::StdRng};
 
 use super::env::EnvScene;
-use crate::lattice::State;
+use crate::lattice::{Clock, State, heading_of};
+use crate::predict::ConstantVelocity;
+use crate::scenes::crowd::Crowd;
+use crate::scenes::recorded::{self, CaseSpec, Recording, Split, Truth};
 use crate::scenes::{NormData, SceneConfig, random_start};
 
 /// Draws training episodes: a scene and a start. Each episode's scene comes from one of the
@@ -15,6 +19,8 @@ pub struct SceneSampler {
     /// The fixed scene a trained norm offers (the queue's: the paper's demo), if any.
     demo: Option<EnvScene>,
     demo_episodes: u64,
+    /// The simulated crowds moving episodes cut frames from (made at the first one).
+    crowds: Vec<Recording>,
 }
 
 impl SceneSampler {
@@ -39,6 +45,7 @@ impl SceneSampler {
             scenarios,
             layers,
             demo_episodes: 0,
+            crowds: Vec::new(),
         }
     }
 
@@ -64,8 +71,36 @@ impl SceneSampler {
                 1 => self.scenarios[0],
                 n => self.scenarios[rng.random_range(0..n)],
             };
+            let m = &self.cfg.moving;
+            // nothing is drawn for a frozen run, so its random stream is what it was before
+            // people moved (the shipped models' bytes are reproducible)
+            let moving = m.share > 0.0
+                && scenario.rule().name() == crate::scenario::walkers::NAME
+                && rng.random_bool(m.share);
+            if moving && rng.random_bool(m.crowd_share) {
+                if let Some(episode) = self.crowd_episode(rng) {
+                    return episode;
+                }
+                continue;
+            }
             let scene = scenario.random_scene(rng, &self.cfg);
-            let Ok(env) = EnvScene::with_layers(scene, &self.layers) else {
+            let env = if moving {
+                let clock = Clock {
+                    speed: m.robot_speed,
+                    turn_rate: m.turn_rate,
+                };
+                EnvScene::moving(
+                    scene,
+                    &self.layers,
+                    &ConstantVelocity,
+                    clock,
+                    m.slice_s,
+                    m.horizon_s,
+                )
+            } else {
+                EnvScene::with_layers(scene, &self.layers)
+            };
+            let Ok(env) = env else {
                 continue;
             };
             if let Some(start) = random_start(rng, &env, self.cfg.near_start_prob, self.cfg.near_m)
@@ -73,5 +108,65 @@ impl SceneSampler {
                 return (env, start);
             }
         }
+    }
+
+    /// A frame of a simulated crowd cut as the recorded-people cases are (a walker who will be
+    /// near the straight line from the start to the goal 1–3 s later), its people moving as the
+    /// simulation has them; `None` when the cut or the scene fails (the caller draws again).
+    fn crowd_episode(&mut self, rng: &mut StdRng) -> Option<(EnvScene, State)> {
+        let m = &self.cfg.moving;
+        if self.crowds.is_empty() {
+            let seeds: Vec<u64> = (0..m.crowds).map(|_| rng.random()).collect();
+            self.crowds = seeds
+                .iter()
+                .map(|&s| Crowd::default().simulate(s))
+                .collect();
+        }
+        let rec = &self.crowds[rng.random_range(0..self.crowds.len())];
+        let spec = CaseSpec {
+            cases: 1,
+            seed: rng.random(),
+            split: if rng.random_bool(0.5) {
+                Split::Dev
+            } else {
+                Split::Test
+            },
+            resolution: m.crowd_resolutions[rng.random_range(0..m.crowd_resolutions.len())],
+            min_people: 3,
+        };
+        let case = recorded::cases(rec, &spec).pop()?;
+        let truth = Truth {
+            rec,
+            t0: case.t0,
+            tracks: case.tracks.clone(),
+        };
+        let clock = Clock {
+            speed: m.robot_speed,
+            turn_rate: m.turn_rate,
+        };
+        let start = case.scene.start;
+        let env = EnvScene::moving(
+            case.scene,
+            &self.layers,
+            &truth,
+            clock,
+            m.slice_s,
+            m.horizon_s,
+        )
+        .ok()?;
+        let geo = env.grid.geometry;
+        let (i, j) = geo.cell_at(start.x, start.y)?;
+        let s = State {
+            i,
+            j,
+            h: heading_of(start.yaw),
+        };
+        // the case's own start, as evaluation has it, unless the zone already covers it
+        let s = if env.is_free(i, j) && !env.in_zone(s) && (i, j) != env.goal_cell {
+            s
+        } else {
+            random_start(rng, &env, self.cfg.near_start_prob, self.cfg.near_m)?
+        };
+        Some((env, s))
     }
 }

@@ -164,8 +164,10 @@ impl Recorder<'_> {
                 if b == a {
                     continue;
                 }
-                let st = env.peek(act);
-                env.scene.features(env.layout, st.state, next);
+                // the features where and when that action would have left the agent
+                let mut other = env.clone();
+                let st = other.step(act);
+                other.observe(next);
                 scale_features(next, self.scale);
                 replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, self.discount);
             }

@@ -57,6 +57,51 @@ pub struct SceneConfig {
     pub groups: NormScenes,
     /// The walkers' own knobs.
     pub walkers: NormScenes,
+    /// Episodes whose people move (none by default: every scene stands still, as the models
+    /// shipped before it were trained).
+    pub moving: MovingScenes,
+}
+
+/// Episodes whose people move: the walkers' scenes with everyone at constant velocity (the
+/// planner's own predictor), and crowds from the social force simulator
+/// (`crate::scenes::crowd`) whose walkers cross, overtake and walk in groups. The agent's clock
+/// runs at the robot's speed and turn rate, and its reward and features are the people's where
+/// they are when it arrives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(remote = "Self", deny_unknown_fields, default)]
+pub struct MovingScenes {
+    /// Share of episodes drawn from the walkers' scenes whose people move (0: none).
+    pub share: f64,
+    /// Share of those that are a simulated crowd's frame instead of the walkers' generator's.
+    pub crowd_share: f64,
+    /// How many crowds are simulated (once, at the first crowd episode) to cut frames from.
+    pub crowds: usize,
+    /// The robot's speed, m/s, and in-place turn rate, rad/s, that time the agent's actions.
+    pub robot_speed: f64,
+    pub turn_rate: f64,
+    /// Seconds between the people's positions the episode reads (the plan's `time_step_s`).
+    pub slice_s: f64,
+    /// Seconds of their futures; after it they stand where they are.
+    pub horizon_s: f64,
+    /// Resolutions (m/cell) of the crowds' frames, each entry drawn equally often.
+    pub crowd_resolutions: Vec<f64>,
+}
+
+crate::strict::objects_only!(MovingScenes, "the moving scenes' knobs", serialize);
+
+impl Default for MovingScenes {
+    fn default() -> Self {
+        MovingScenes {
+            share: 0.0,
+            crowd_share: 0.5,
+            crowds: 6,
+            robot_speed: crate::lattice::DEFAULT_ROBOT_SPEED,
+            turn_rate: crate::lattice::DEFAULT_TURN_RATE,
+            slice_s: 0.5,
+            horizon_s: 12.0,
+            crowd_resolutions: vec![0.1, 0.2],
+        }
+    }
 }
 
 /// A norm's own scene knobs (the groups', the walkers'): the resolutions its generator draws
@@ -139,6 +184,7 @@ impl Default for SceneConfig {
             near_m: 2.0,
             groups: NormScenes::default(),
             walkers: NormScenes::default(),
+            moving: MovingScenes::default(),
         }
     }
 }

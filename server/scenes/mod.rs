@@ -104,6 +104,21 @@ impl Judged {
     pub fn new(scene: Scene, layers: &[&str]) -> Result<Judged, SceneError> {
         scene.validate_numbers()?;
         let grid = Grid::build(scene.view(), DEFAULT_PERSON_RADIUS)?;
+        Judged::with_grid(scene, grid, layers)
+    }
+
+    /// The scene as an episode whose people move sees it at its start: the walkers are not
+    /// obstacles (they will not stay where they are; a space-time plan's static grid leaves
+    /// them out too), and the zone is the scene's at time 0.
+    pub fn moving(scene: Scene, layers: &[&str]) -> Result<Judged, SceneError> {
+        scene.validate_numbers()?;
+        let mut standing = scene.clone();
+        standing.people.retain(|p| !p.is_walking());
+        let grid = Grid::build(standing.view(), DEFAULT_PERSON_RADIUS)?;
+        Judged::with_grid(scene, grid, layers)
+    }
+
+    fn with_grid(scene: Scene, grid: Grid, layers: &[&str]) -> Result<Judged, SceneError> {
         let geo = grid.geometry;
         let goal = Vec2::new(scene.goal.x, scene.goal.y);
         let goal_cell = geo.cell_at(goal.x, goal.y).expect("checked by Grid::build");

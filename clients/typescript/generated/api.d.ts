@@ -2923,6 +2923,19 @@ export interface components {
              *         ]
              *       },
              *       "lateral_jitter_m": 0.15,
+             *       "moving": {
+             *         "crowd_resolutions": [
+             *           0.1,
+             *           0.2
+             *         ],
+             *         "crowd_share": 0.5,
+             *         "crowds": 6,
+             *         "horizon_s": 12,
+             *         "robot_speed": 0.8,
+             *         "share": 0,
+             *         "slice_s": 0.5,
+             *         "turn_rate": 1.5
+             *       },
              *       "near_m": 2,
              *       "near_start_prob": 0.8,
              *       "no_queue_prob": 0.1,
@@ -3071,6 +3084,66 @@ export interface components {
                  * @example 0.15
                  */
                 lateral_jitter_m?: number;
+                /**
+                 * @example {
+                 *       "crowd_resolutions": [
+                 *         0.1,
+                 *         0.2
+                 *       ],
+                 *       "crowd_share": 0.5,
+                 *       "crowds": 6,
+                 *       "horizon_s": 12,
+                 *       "robot_speed": 0.8,
+                 *       "share": 0,
+                 *       "slice_s": 0.5,
+                 *       "turn_rate": 1.5
+                 *     }
+                 */
+                moving?: {
+                    /**
+                     * @description Default: [0.1,0.2].
+                     * @example [
+                     *       0.1,
+                     *       0.2
+                     *     ]
+                     */
+                    crowd_resolutions?: number[];
+                    /**
+                     * @description Default: 0.5.
+                     * @example 0.5
+                     */
+                    crowd_share?: number;
+                    /**
+                     * @description Default: 6.
+                     * @example 6
+                     */
+                    crowds?: number;
+                    /**
+                     * @description Default: 12.0.
+                     * @example 12
+                     */
+                    horizon_s?: number;
+                    /**
+                     * @description Default: 0.8.
+                     * @example 0.8
+                     */
+                    robot_speed?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    share?: number;
+                    /**
+                     * @description Default: 0.5.
+                     * @example 0.5
+                     */
+                    slice_s?: number;
+                    /**
+                     * @description Default: 1.5.
+                     * @example 1.5
+                     */
+                    turn_rate?: number;
+                };
                 /**
                  * @description Default: 2.0.
                  * @example 2

@@ -72,6 +72,7 @@ from .train_config_dqn import TrainConfigDqn
 from .train_config_rewards import TrainConfigRewards
 from .train_config_scenes import TrainConfigScenes
 from .train_config_scenes_groups import TrainConfigScenesGroups
+from .train_config_scenes_moving import TrainConfigScenesMoving
 from .train_config_scenes_walkers import TrainConfigScenesWalkers
 from .train_request import TrainRequest
 from .walkers_params import WalkersParams
@@ -149,6 +150,7 @@ __all__ = (
     "TrainConfigRewards",
     "TrainConfigScenes",
     "TrainConfigScenesGroups",
+    "TrainConfigScenesMoving",
     "TrainConfigScenesWalkers",
     "TrainRequest",
     "WalkersParams",

@@ -9,6 +9,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.train_config_scenes_groups import TrainConfigScenesGroups
+    from ..models.train_config_scenes_moving import TrainConfigScenesMoving
     from ..models.train_config_scenes_walkers import TrainConfigScenesWalkers
 
 
@@ -31,6 +32,7 @@ class TrainConfigScenes:
         facing_random_prob (float | Unset): Default: 0.25.
         groups (TrainConfigScenesGroups | Unset):
         lateral_jitter_m (float | Unset): Default: 0.15.
+        moving (TrainConfigScenesMoving | Unset):
         near_m (float | Unset): Default: 2.0.
         near_start_prob (float | Unset): Default: 0.8.
         no_queue_prob (float | Unset): Default: 0.1.
@@ -54,6 +56,7 @@ class TrainConfigScenes:
     facing_random_prob: float | Unset = UNSET
     groups: TrainConfigScenesGroups | Unset = UNSET
     lateral_jitter_m: float | Unset = UNSET
+    moving: TrainConfigScenesMoving | Unset = UNSET
     near_m: float | Unset = UNSET
     near_start_prob: float | Unset = UNSET
     no_queue_prob: float | Unset = UNSET
@@ -95,6 +98,10 @@ class TrainConfigScenes:
             groups = self.groups.to_dict()
 
         lateral_jitter_m = self.lateral_jitter_m
+
+        moving: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.moving, Unset):
+            moving = self.moving.to_dict()
 
         near_m = self.near_m
 
@@ -151,6 +158,8 @@ class TrainConfigScenes:
             field_dict["groups"] = groups
         if lateral_jitter_m is not UNSET:
             field_dict["lateral_jitter_m"] = lateral_jitter_m
+        if moving is not UNSET:
+            field_dict["moving"] = moving
         if near_m is not UNSET:
             field_dict["near_m"] = near_m
         if near_start_prob is not UNSET:
@@ -178,6 +187,9 @@ class TrainConfigScenes:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.train_config_scenes_groups import (
             TrainConfigScenesGroups,  # noqa: PLC0415
+        )
+        from ..models.train_config_scenes_moving import (
+            TrainConfigScenesMoving,  # noqa: PLC0415
         )
         from ..models.train_config_scenes_walkers import (
             TrainConfigScenesWalkers,  # noqa: PLC0415
@@ -210,6 +222,13 @@ class TrainConfigScenes:
             groups = TrainConfigScenesGroups.from_dict(_groups)
 
         lateral_jitter_m = d.pop("lateral_jitter_m", UNSET)
+
+        _moving = d.pop("moving", UNSET)
+        moving: TrainConfigScenesMoving | Unset
+        if isinstance(_moving, Unset):
+            moving = UNSET
+        else:
+            moving = TrainConfigScenesMoving.from_dict(_moving)
 
         near_m = d.pop("near_m", UNSET)
 
@@ -248,6 +267,7 @@ class TrainConfigScenes:
             facing_random_prob=facing_random_prob,
             groups=groups,
             lateral_jitter_m=lateral_jitter_m,
+            moving=moving,
             near_m=near_m,
             near_start_prob=near_start_prob,
             no_queue_prob=no_queue_prob,

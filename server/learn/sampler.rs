@@ -4,7 +4,7 @@
 use rand::{Rng, rngs::StdRng};
 
 use super::env::EnvScene;
-use crate::lattice::{Clock, State, heading_of};
+use crate::lattice::{State, heading_of};
 use crate::predict::ConstantVelocity;
 use crate::scenes::crowd::Crowd;
 use crate::scenes::recorded::{self, CaseSpec, Recording, Split, Truth};
@@ -85,15 +85,11 @@ impl SceneSampler {
             }
             let scene = scenario.random_scene(rng, &self.cfg);
             let env = if moving {
-                let clock = Clock {
-                    speed: m.robot_speed,
-                    turn_rate: m.turn_rate,
-                };
                 EnvScene::moving(
                     scene,
                     &self.layers,
                     &ConstantVelocity,
-                    clock,
+                    m.clock(),
                     m.slice_s,
                     m.horizon_s,
                 )
@@ -140,16 +136,12 @@ impl SceneSampler {
             t0: case.t0,
             tracks: case.tracks.clone(),
         };
-        let clock = Clock {
-            speed: m.robot_speed,
-            turn_rate: m.turn_rate,
-        };
         let start = case.scene.start;
         let env = EnvScene::moving(
             case.scene,
             &self.layers,
             &truth,
-            clock,
+            m.clock(),
             m.slice_s,
             m.horizon_s,
         )

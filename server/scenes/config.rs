@@ -89,6 +89,16 @@ pub struct MovingScenes {
 
 crate::strict::objects_only!(MovingScenes, "the moving scenes' knobs", serialize);
 
+impl MovingScenes {
+    /// The clock the agent's actions are timed by.
+    pub fn clock(&self) -> crate::lattice::Clock {
+        crate::lattice::Clock {
+            speed: self.robot_speed,
+            turn_rate: self.turn_rate,
+        }
+    }
+}
+
 impl Default for MovingScenes {
     fn default() -> Self {
         MovingScenes {

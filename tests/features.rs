@@ -3,10 +3,18 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use hplsv::features::{HEAD, LAYOUT, PER_SLOT, PeopleEgo};
-use hplsv::grid::Vec2;
+use std::sync::{Arc, Mutex};
+
+use hplsv::features::{HEAD, LAYOUT, Layout, PER_SLOT, PeopleEgo};
+use hplsv::grid::{Geometry, Vec2};
+use hplsv::model::{ModelError, QsModel};
+use hplsv::planner::PlanRequest;
+use hplsv::scenario::{Layers, SceneInput};
 use hplsv::scene::Person;
+use hplsv::social::hplsv::Hplsv;
+use hplsv::social::{BuildInput, BuildLimits, CostProvider};
 use proptest::prelude::*;
+use serde_json::{Value, json};
 
 fn person(x: f64, y: f64, yaw: f64) -> Person {
     Person::at(x, y, yaw)
@@ -184,66 +192,195 @@ proptest! {
         }
     }
 
-    /// Leakage guard (a): the features are bit-identical whatever the queue zone's parameters —
-    /// they are built from the goal and the people only, so the zone cannot reach them. (For the
-    /// zone-reading ablation, `queue-ego` v5, the same change moves the features; see below.)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        // each case builds two whole tables
+        cases: 48,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Leakage guard (a): the rows the planner's hplsv provider hands a network for a plan
+    /// request are bit-identical whatever the request's `params.queue`, `params.groups` and
+    /// `params.walkers` — in every `people-ego` layout. The parameters travel the planner's own
+    /// path (the request parsed, its layers read with them, the provider built on those
+    /// layers), so a layout that read a zone would see them: the zone-reading ablation's does
+    /// (below), and fails this same comparison.
     #[test]
-    fn features_are_bit_identical_when_the_zone_parameters_change(
-        people in arb_people(),
-        ax in -6.0..6.0f64, ay in -6.0..6.0f64, h in 0usize..8,
-        margin in 0.3..1.5f64, half in 0.1..0.8f64, link in 0.5..4.0f64,
+    fn the_rows_a_request_hands_the_network_do_not_follow_the_zone_parameters(
+        people in arb_walking_people(),
+        params in arb_zone_params(),
+        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3]),
     ) {
-        use hplsv::scenario::queue::{Queue, QueueParams as ScenarioParams};
-        let ps: Vec<Person> = people.iter().map(|&(x, y, yaw)| person(x, y, yaw)).collect();
-        let goal = Vec2::new(0.3, -0.2);
-        let geo = hplsv::grid::Geometry {
-            width: 100, height: 100, resolution: 0.2, origin: Vec2::new(-10.0, -10.0),
-        };
-        let pos = Vec2::new(ax, ay);
-        let yaw = h as f64 * FRAC_PI_4;
-        // what the planner and the trainer write for a learned model, next to each zone
-        let write = |sp: &ScenarioParams| {
-            let _zone = Queue::new(goal, &ps, geo.resolution, sp);
-            row(&PeopleEgo::new(goal, &ps), pos, yaw, 0.2)
-        };
-        let a = write(&ScenarioParams::default());
-        let b = write(&ScenarioParams {
-            link_distance: Some(link),
-            margin: Some(margin),
-            entry_half_width: Some(half),
-        });
-        prop_assert_eq!(
-            a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-            b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-        );
+        let base = request(&people, json!({}));
+        let changed = request(&people, params.clone());
+        let (a, b) = (rows_for(&base, layout), rows_for(&changed, layout));
+        prop_assert!(!a.is_empty(), "the provider wrote no rows");
+        prop_assert!(a == b, "{layout:?}: the rows moved with {params}");
     }
 }
 
-/// The ablation layout does read the zone: the same change of parameters moves its features. So
-/// the guard above is a real test: it would fail on `queue-ego` v5.
+/// Records every batch of rows a provider hands the network (as bits); answers Q = 0.
+#[derive(Default)]
+struct Recorder(Mutex<Vec<Vec<u32>>>);
+
+impl QsModel for Recorder {
+    fn q_values(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
+        self.0
+            .lock()
+            .unwrap()
+            .push(obs.iter().map(|x| x.to_bits()).collect());
+        Ok(vec![0.0; rows * 4])
+    }
+}
+
+/// A plan request for hplsv on a 0.2 m room 10 m wide centred on the origin, the goal near
+/// its centre, with these people and `params`.
+fn request(people: &[(f64, f64, f64, f64, f64)], params: Value) -> Value {
+    let people: Vec<Value> = people
+        .iter()
+        .map(|&(x, y, yaw, vx, vy)| json!({"x": x, "y": y, "yaw": yaw, "vx": vx, "vy": vy}))
+        .collect();
+    json!({
+        "map": {"width": 50, "height": 50, "resolution": 0.2, "origin": {"x": -5.0, "y": -5.0}},
+        "start": {"x": -4.5, "y": -4.5, "yaw": 0.0},
+        "goal": {"x": 0.3, "y": -0.2},
+        "people": people,
+        "planner": "hplsv",
+        "params": params
+    })
+}
+
+/// Every batch of rows the planner's hplsv provider writes for a request's whole table, in
+/// `layout`, sorted (tiles may be filled in any order): the request parsed as the server
+/// parses it, its layers read with its params as the planner reads them
+/// (`Layers::analyse` with `params.layers` and `params.<scenario>`), the table built on them.
+fn rows_for(req: &Value, layout: Layout) -> Vec<Vec<u32>> {
+    let req: PlanRequest = serde_json::from_value(req.clone()).expect("a valid request");
+    let m = &req.scene.map;
+    let geo = Geometry {
+        width: m.width as usize,
+        height: m.height as usize,
+        resolution: m.resolution,
+        origin: Vec2::new(m.origin.x, m.origin.y),
+    };
+    let goal = Vec2::new(req.scene.goal.x, req.scene.goal.y);
+    let input = SceneInput {
+        goal,
+        people: &req.scene.people,
+        geometry: &geo,
+        ahead_s: 0.0,
+    };
+    let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)
+        .expect("valid params");
+    let recorder = Arc::new(Recorder::default());
+    let provider = Hplsv {
+        model: recorder.clone(),
+        model_key: "recorder".into(),
+        k_s: 1.0,
+        horizon_m: 1.0,
+        feature_dim: layout.spec().dim,
+        layout,
+    };
+    provider
+        .build(&BuildInput {
+            geometry: &geo,
+            goal,
+            goal_cell: geo.cell_at(goal.x, goal.y).expect("the goal is on the map"),
+            people: &req.scene.people,
+            social: &layers,
+            limits: BuildLimits::default(),
+        })
+        .expect("the table is built");
+    let mut calls = std::mem::take(&mut *recorder.0.lock().unwrap());
+    calls.sort();
+    calls
+}
+
+/// People standing, shuffling or walking (x, y, yaw, vx, vy), some of them in a line below the
+/// goal so that a queue can form.
+fn arb_walking_people() -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
+    let one = (
+        -4.0..4.0f64,
+        -4.0..4.0f64,
+        -PI..PI,
+        prop_oneof![
+            Just((0.0, 0.0)),
+            (-0.3..0.3f64, -0.3..0.3f64),
+            (-1.4..1.4f64, -1.4..1.4f64)
+        ],
+    )
+        .prop_map(|(x, y, yaw, (vx, vy))| (x, y, yaw, vx, vy));
+    (prop::collection::vec(one, 0..8), 0usize..4).prop_map(|(mut ps, line)| {
+        for k in 0..line {
+            ps.push((0.3, -0.9 - 0.8 * k as f64, FRAC_PI_2, 0.0, 0.0));
+        }
+        ps
+    })
+}
+
+/// Zone parameters of every scenario within their bounds, some of them left out.
+fn arb_zone_params() -> impl Strategy<Value = Value> {
+    (
+        (0.3..1.5f64, 0.1..0.8f64, 0.5..4.0f64),
+        (0.3..1.5f64, 0.3..1.5f64, 0.5..3.0f64, 0.1..0.6f64),
+        (0.5..4.0f64, 0.1..0.8f64, 0.2..1.0f64, 0.0..0.3f64),
+        0u8..8,
+    )
+        .prop_map(|((m, e, l), (st, jn, pd, pw), (hz, hw, pe, sp), which)| {
+            let mut p = serde_json::Map::new();
+            if which & 1 != 0 {
+                p.insert(
+                    "queue".into(),
+                    json!({"margin": m, "entry_half_width": e, "link_distance": l}),
+                );
+            }
+            if which & 2 != 0 {
+                p.insert(
+                    "groups".into(),
+                    json!({"stride": st, "join": jn, "pair_distance": pd, "pair_half_width": pw}),
+                );
+            }
+            if which & 4 != 0 || which == 0 {
+                p.insert(
+                    "walkers".into(),
+                    json!({"horizon_s": hz, "half_width": hw, "personal": pe, "spread": sp}),
+                );
+            }
+            Value::Object(p)
+        })
+}
+
+/// The zone-reading ablation's layout does follow the parameters: the same request, the same
+/// change of `params.queue`, moves the rows it hands the network. So the guard above can fail.
 #[test]
 fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
-    use hplsv::scenario::queue::{Queue, QueueParams as ScenarioParams};
-    let people = [person(0.0, 1.0, FRAC_PI_2), person(0.0, 2.0, FRAC_PI_2)];
-    let goal = Vec2::zeros();
-    let geo = hplsv::grid::Geometry {
-        width: 50,
-        height: 50,
-        resolution: 0.2,
-        origin: Vec2::new(-5.0, -5.0),
-    };
-    let v5 = |sp: &ScenarioParams| {
-        let zone = Queue::new(goal, &people, geo.resolution, sp);
-        let mut out = vec![0.0f32; hplsv::features::queue_zone::LAYOUT.dim];
-        zone.zone_features(Vec2::new(1.0, 0.5), 0.0, 0.2, &mut out);
-        out
-    };
-    let wide = ScenarioParams {
-        margin: Some(0.9),
-        entry_half_width: Some(0.6),
-        link_distance: None,
-    };
-    assert_ne!(v5(&ScenarioParams::default()), v5(&wide));
+    let people = [
+        (0.3, -0.9, FRAC_PI_2, 0.0, 0.0),
+        (0.3, -1.7, FRAC_PI_2, 0.0, 0.0),
+        (0.3, -2.5, FRAC_PI_2, 0.0, 0.0),
+    ];
+    let base = request(&people, json!({}));
+    let wide = request(
+        &people,
+        json!({"queue": {"margin": 0.9, "entry_half_width": 0.6}}),
+    );
+    let (a, b) = (
+        rows_for(&base, Layout::QueueZone),
+        rows_for(&wide, Layout::QueueZone),
+    );
+    assert!(!a.is_empty(), "the ablation wrote no rows");
+    assert_ne!(a, b);
+    // and the people-ego layouts do not, on the same two requests
+    for layout in [Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3] {
+        assert_eq!(
+            rows_for(&base, layout),
+            rows_for(&wide, layout),
+            "{layout:?}"
+        );
+    }
 }
 
 /// Leakage guard (c): the feature function's inputs are the goal and the people (then the

@@ -550,3 +550,45 @@ fn entry_pricing_counts_the_moves_into_the_zone_and_how_they_are_priced() {
         );
     }
 }
+
+/// `scenes.other_norms` draws scenes of the norms a run does not train on, judged by the
+/// trained norms' zones alone (so a walkers model sees queues and groups with no walker's zone
+/// in them, and learns that nothing there is its norm's); at 0 it draws none.
+#[test]
+fn other_norms_scenes_are_drawn_and_judged_by_the_trained_norms_zone_alone() {
+    let draw = |share: f64| {
+        let cfg = SceneConfig {
+            other_norms: share,
+            ..SceneConfig::default()
+        };
+        let mut sampler = SceneSampler::for_scenarios(cfg, &["walkers"]);
+        let mut rng = StdRng::seed_from_u64(5);
+        (0..40)
+            .map(|_| sampler.sample(&mut rng).0)
+            .collect::<Vec<EnvScene>>()
+    };
+    // the walkers' generator always puts somebody walking; the queue's and the groups' do not
+    let nobody_walks = |eps: &[EnvScene]| {
+        eps.iter()
+            .filter(|e| !e.judged.scene.people.iter().any(|p| p.is_walking()))
+            .count()
+    };
+    assert_eq!(nobody_walks(&draw(0.0)), 0);
+    let others = draw(1.0);
+    assert_eq!(nobody_walks(&others), others.len());
+    let queues = others
+        .iter()
+        .filter(|e| e.judged.scene.people.len() >= 2)
+        .count();
+    assert!(queues > 0, "some of the other norms' scenes have people");
+    for e in &others {
+        assert_eq!(e.judged.layer_names(), ["walkers"]);
+        // the walkers' zone is empty there: every free cell is outside it
+        let g = e.judged.grid.geometry;
+        let inside = (0..g.height)
+            .flat_map(|j| (0..g.width).map(move |i| (i, j)))
+            .filter(|&(i, j)| e.judged.in_zone(State { i, j, h: 0 }))
+            .count();
+        assert_eq!(inside, 0);
+    }
+}

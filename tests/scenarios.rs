@@ -394,7 +394,7 @@ fn each_scenario_has_its_default_and_setting_one_replaces_only_what_it_covers() 
 }
 
 #[test]
-fn hplsv_prices_each_scenario_present_with_its_own_default_model() {
+fn hplsv_prices_every_scenario_with_its_own_default_model_present_or_not() {
     use hplsv::model::{DEFAULT_FILE, ModelRegistry};
     use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
     let dir = common::temp_dir("layered");
@@ -412,10 +412,16 @@ fn hplsv_prices_each_scenario_present_with_its_own_default_model() {
         req.model = model.map(str::to_string);
         svc.plan(&req).unwrap().models
     };
-    // the demo has a queue only; the lobby a queue and a group; a named model prices them all
-    assert_eq!(models("demo", None), ["q1"]);
+    // the demo has a queue only, the lobby a queue and a group: both are priced by every
+    // scenario's default, whatever the zone analyses find (no detector decides where a network
+    // runs); a named model prices them all alone
+    assert_eq!(models("demo", None), ["q1", "g1"]);
     assert_eq!(models("lobby", None), ["q1", "g1"]);
     assert_eq!(models("lobby", Some("g1")), ["g1"]);
+    // `params.layers` still chooses the scenarios a request applies, and so their models
+    let mut req = PlanRequest::from_scene(scene("lobby"), PlannerKind::Hplsv);
+    req.params.layers = Some(vec!["groups".into()]);
+    assert_eq!(svc.plan(&req).unwrap().models, ["g1"]);
     // the combined cost is the max of the two models' costs, per transition
     let cost = |model: Option<&str>| {
         let mut req = PlanRequest::from_scene(scene("lobby"), PlannerKind::Hplsv);

@@ -13,7 +13,7 @@ use hplsv::planner::{Limits, PlanService, PlannerKind};
 use hplsv::scenes::queue::{NO_QUEUE_SET, queue_sets};
 
 /// The default model's id.
-const SHIPPED: &str = "queue-v8";
+const SHIPPED: &str = "queue-v9";
 /// The evaluation seed of this test. Features, training config and w were chosen on seed 7 only;
 /// this seed was never looked at while choosing them (docs/results.md names the seeds).
 const UNSEEN_SEED: u64 = 104;
@@ -56,25 +56,31 @@ fn the_default_model_is_the_shipped_one_and_reads_only_people_and_goal() {
     );
 }
 
-/// Per set: the largest cut rate (%) and length ratio to the oracle this test holds the model
-/// to. The issue's targets are 2 % and 1.05. Where queue-v8 misses them, the bound is the worst
-/// it measured on the seeds tuning never saw (201–203 at 100 cases per set, 104 at 50; table in
-/// docs/results.md), lengths rounded up to the next 0.005 — a record of the miss, so that a
-/// model that gets worse fails, not a new target.
+/// Per set: the largest cut rate (%) and length ratio to the oracle this test holds hplsv's
+/// defaults to. The issue's targets are 2 % and 1.05. Where the defaults miss them, the bound is
+/// the worst they measured on the seeds tuning never saw (201–203 at 100 cases per set, 104 at
+/// 50; docs/results.md), lengths rounded up to the next 0.005 — a record of the miss, so that a
+/// model that gets worse fails, not a new target. Re-recorded (issue 24) when hplsv began to
+/// price every norm with every default model, everywhere: queue-v9 with groups-v1 and
+/// walkers-v4 cut more queue sets, and walk longer, than queue-v8 alone did (1.9 % → 3.7 % of
+/// paths over seeds 201–203); queue-v8's record was 11 sets, up to 13 % and 1.135.
 fn bounds(set: &str) -> (f64, f64) {
     const TARGET: (f64, f64) = (2.0, 1.05);
-    let misses: [(&str, f64, f64); 11] = [
-        ("continuous 0.2 m", 2.0, 1.065),
-        ("rotated queues", 2.0, 1.06),
-        ("continuous 0.1 m", 2.0, 1.065),
-        ("continuous 0.5–1 m", 13.0, 1.05),
-        ("bystanders", 11.0, 1.135),
-        ("any facing", 7.0, 1.055),
-        ("tight spacing 0.5 m", 2.0, 1.115),
-        ("loose spacing", 6.0, 1.05),
-        ("corridor 0.1 m", 4.0, 1.05),
-        ("continuous 0.05 m", 2.0, 1.1),
-        ("origin far from 0", 4.0, 1.075),
+    let misses: [(&str, f64, f64); 14] = [
+        ("continuous 0.2 m", 8.0, 1.06),
+        ("rotated queues", 2.0, 1.055),
+        ("walled room", 2.0, 1.125),
+        ("continuous 0.1 m", 2.0, 1.07),
+        ("continuous 0.5–1 m", 8.0, 1.055),
+        ("bystanders", 17.0, 1.08),
+        ("long queues", 20.0, 1.05),
+        ("any facing", 8.0, 1.07),
+        ("tight spacing 0.5 m", 9.0, 1.105),
+        ("loose spacing", 8.0, 1.06),
+        ("corridor 0.1 m", 8.0, 1.085),
+        ("continuous 0.05 m", 4.0, 1.115),
+        ("origin far from 0", 4.0, 1.08),
+        ("bent queues", 2.0, 1.05),
     ];
 
     misses
@@ -138,19 +144,21 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
     }
 }
 
-/// The group and walker defaults (groups-v1 on `people-ego` v2, walkers-v2 on v3) on seed 104,
-/// which no choice was made on (the recipe is queue-v8's; walkers-v2's features were chosen after
-/// walkers-v1's figures on seeds 201–202). They miss the issue's 2 %
-/// target on several sets (docs/results.md); this records what they do hold, so that a worse
-/// model fails: every path the oracle finds, at most half (groups) and a quarter (walkers) of
-/// plain A*'s violations summed over each scenario's sets, and lengths within 1.06 of the
-/// oracle's on every set.
+/// The group and walker defaults (groups-v1 on `people-ego` v2, walkers-v4 on v3), with the queue's
+/// beside them pricing every set, on seed 104, which no choice was made on (the recipes are
+/// queue-v8's; walkers-v4's other-norm share was set before any figure, and the defaults were
+/// chosen on seed 7). They miss the issue's 2 % target on several sets (docs/results.md); this
+/// records what they do hold, so that a worse model fails: every path the oracle finds, at most
+/// half (groups) and a quarter (walkers) of plain A*'s violations summed over each scenario's
+/// sets, and lengths within 1.10 of the oracle's on every set (the worst measured on seeds
+/// 201–203 and 104 is 1.095; it was 1.06 while each model priced only the scenes where its
+/// scenario's zone analysis found its people).
 #[test]
 fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
     let reg = registry();
     for (scenario, id, layout) in [
         ("groups", "groups-v1", Layout::PeopleEgoV2),
-        ("walkers", "walkers-v2", Layout::PeopleEgoV3),
+        ("walkers", "walkers-v4", Layout::PeopleEgoV3),
     ] {
         assert_eq!(reg.default_for(scenario).as_deref(), Some(id));
         let m = reg.get(id).unwrap();
@@ -190,7 +198,7 @@ fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
             assert!(r.cases >= 20, "{}: {} cases", r.set, r.cases);
             assert_eq!(r.missed_vs_oracle, 0, "{}", r.set);
             assert!(
-                r.length_vs_oracle <= 1.06,
+                r.length_vs_oracle <= 1.10,
                 "{}: {:.3}",
                 r.set,
                 r.length_vs_oracle

@@ -1,7 +1,10 @@
 //! Plans of scenes where nobody walks are the same as before space-time planning existed: every
 //! planner's path on the evaluation sets' static scenes is compared with digests recorded by
-//! the build before it (commit 46eff36), in `tests/golden/static_paths.json`.
-//! `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them anew.
+//! the build before it (commit 46eff36), in `tests/golden/static_paths.json`. hplsv's digests
+//! were recorded anew once, when it began to price every norm everywhere (issue 24: no zone
+//! analysis decides where a network runs), at the commit that made that change; the other
+//! planners' are 46eff36's. `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them
+//! anew.
 
 mod common;
 

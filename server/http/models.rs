@@ -60,11 +60,11 @@ crate::strict::objects_only!(DefaultModel, "{id}", serialize);
 /// The installed models.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ModelList {
-    /// The first default model's id (the default of scenes where no scenario is present), if
-    /// one is set.
+    /// The first default model's id (what hplsv plans with when no scenario a request applies
+    /// has a default of its own), if one is set.
     #[schema(example = "queue-v8")]
     pub default: Option<String>,
-    /// Each scenario's default model: hplsv prices each scenario present in a scene with it.
+    /// Each scenario's default model: hplsv prices that scenario with it in every scene.
     #[schema(example = json!({"queue": "queue-v8", "groups": "groups-v1"}))]
     pub defaults: std::collections::BTreeMap<String, String>,
     /// Accepted models, by id.
@@ -151,7 +151,8 @@ async fn get_model(
 
 /// Get the default model.
 ///
-/// The first default: what hplsv plans with in a scene where no scenario is present.
+/// The first default: what hplsv plans with when no scenario a request applies has a default
+/// of its own.
 #[utoipa::path(
     get,
     path = "/v1/models/default",

@@ -274,6 +274,7 @@ impl TrainConfig {
             ("scenes.facing_random_prob", s.facing_random_prob),
             ("scenes.facing_goal_prob", s.facing_goal_prob),
             ("scenes.corridor_prob", s.corridor_prob),
+            ("scenes.other_norms", s.other_norms),
         ] {
             if !(0.0..=1.0).contains(&p) {
                 return bad(field, "is a probability: must be in [0, 1]");

@@ -57,6 +57,16 @@ pub struct Row {
     pub mean_ms: f64,
 }
 
+/// The violations of a plan counted by the set's own layers (a plan that applied more layers
+/// reports theirs too).
+fn set_violations(r: &crate::planner::PlanResponse, layers: &[&str]) -> usize {
+    r.layers
+        .iter()
+        .filter(|l| layers.contains(&l.scenario.as_str()))
+        .map(|l| l.violations)
+        .sum()
+}
+
 /// Plans every case of every set with every planner.
 pub fn evaluate(
     service: &PlanService,
@@ -84,9 +94,14 @@ pub fn evaluate(
                         // judged by the zones as they are at the frame (the training's reward),
                         // so planned for that frame: people who move are `--people`'s to judge
                         req.params.time_aware = Some(false);
-                        // the set's own layers judge it, and the planners apply those alone
-                        req.params.layers =
-                            Some(set.layers.iter().map(|l| l.to_string()).collect());
+                        // the set's own layers judge it, and the planners apply those alone —
+                        // but hplsv without a named model prices every norm everywhere, as a
+                        // request that names no layers gets it: its networks decide where their
+                        // norms apply (judged below by the set's layers only)
+                        if !(p == PlannerKind::Hplsv && model.is_none()) {
+                            req.params.layers =
+                                Some(set.layers.iter().map(|l| l.to_string()).collect());
+                        }
                         service.plan(&req).ok()
                     })
                     .collect()
@@ -131,7 +146,12 @@ pub fn evaluate(
                 planner: p.name().into(),
                 cases: r.len(),
                 found_pct: 100.0 * found.len() as f64 / n,
-                cut_pct: 100.0 * found.iter().filter(|x| x.violations > 0).count() as f64 / nf,
+                cut_pct: 100.0
+                    * found
+                        .iter()
+                        .filter(|x| set_violations(x, &set.layers) > 0)
+                        .count() as f64
+                    / nf,
                 length_vs_oracle: ratio_to(r, oracle, |x| x.length_m),
                 missed_vs_oracle: missed,
                 length_vs_astar: ratio_to(r, astar, |x| x.length_m),

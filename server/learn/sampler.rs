@@ -15,6 +15,8 @@ use crate::scenes::{NormData, SceneConfig, random_start};
 pub struct SceneSampler {
     pub cfg: SceneConfig,
     scenarios: Vec<&'static dyn NormData>,
+    /// The registered norms the run does not train on, whose scenes `scenes.other_norms` draws.
+    others: Vec<&'static dyn NormData>,
     layers: Vec<&'static str>,
     /// The fixed scene a trained norm offers (the queue's: the paper's demo), if any.
     demo: Option<EnvScene>,
@@ -36,6 +38,11 @@ impl SceneSampler {
             .filter_map(|n| crate::scenes::by_name(n))
             .collect();
         let layers: Vec<&'static str> = scenarios.iter().map(|s| s.rule().name()).collect();
+        let others = crate::scenes::all()
+            .iter()
+            .copied()
+            .filter(|d| !layers.contains(&d.rule().name()))
+            .collect();
         let demo = scenarios.iter().find_map(|d| d.fixed_scene()).map(|scene| {
             EnvScene::with_layers(scene, &layers).expect("a norm's fixed scene is valid")
         });
@@ -43,6 +50,7 @@ impl SceneSampler {
             cfg,
             demo,
             scenarios,
+            others,
             layers,
             demo_episodes: 0,
             crowds: Vec::new(),
@@ -71,10 +79,20 @@ impl SceneSampler {
                 1 => self.scenarios[0],
                 n => self.scenarios[rng.random_range(0..n)],
             };
+            // a scene of a norm not trained on, judged by the trained norms' zones (nothing is
+            // drawn at share 0, so the shipped models' streams are what they were)
+            let other = self.cfg.other_norms > 0.0
+                && !self.others.is_empty()
+                && rng.random_bool(self.cfg.other_norms);
+            let scenario = match other {
+                true => self.others[rng.random_range(0..self.others.len())],
+                false => scenario,
+            };
             let m = &self.cfg.moving;
             // nothing is drawn for a frozen run, so its random stream is what it was before
             // people moved (the shipped models' bytes are reproducible)
-            let moving = m.share > 0.0
+            let moving = !other
+                && m.share > 0.0
                 && scenario.rule().name() == crate::scenario::walkers::NAME
                 && rng.random_bool(m.share);
             if moving && rng.random_bool(m.crowd_share) {

@@ -166,7 +166,7 @@ pub struct ModelRegistry {
     default_text: RwLock<Option<String>>,
     /// The models hplsv plans with when a request names none, one line of the DEFAULT file
     /// each: every scenario's default is the first of them whose card covers it, and the first
-    /// is the default of scenes where no scenario is present. Set explicitly (the
+    /// is the default of requests whose applied scenarios have none of their own. Set explicitly (the
     /// `--default-model` flag, the DEFAULT file, `PUT /v1/models/default`), never implied.
     default_ids: RwLock<Vec<String>>,
 }

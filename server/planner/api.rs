@@ -582,7 +582,7 @@ pub struct PlanResponse {
     /// The model used (hplsv only): the first of `models`.
     #[schema(example = "queue-v8")]
     pub model: Option<String>,
-    /// Every model used (hplsv only): one per scenario present, or the one named.
+    /// Every model used (hplsv only): each applied scenario's default, or the one named.
     #[serde(default)]
     #[schema(example = json!(["queue-v8"]))]
     pub models: Vec<String>,

@@ -81,8 +81,9 @@ impl PlanService {
     }
 
     /// The costs a planner adds for a scene read into `layers`. hplsv without a named model
-    /// uses, for each scenario present, that scenario's default model (one model that covers
-    /// several scenarios prices them all), and the default model when none is present.
+    /// uses, for each scenario the request judges (present in the scene or not), that
+    /// scenario's default model (one model that covers several scenarios prices them all), and
+    /// the default model when no scenario has one.
     pub(super) fn choose(
         &self,
         req: &PlanRequest,
@@ -126,10 +127,11 @@ impl PlanService {
                 if let Some(id) = &req.model {
                     picked.push((self.model(Some(id))?, None));
                 } else {
+                    // every scenario the request judges is priced by its default model, present
+                    // or not: the network decides where its norm applies (its cost is near 0
+                    // where it does not) and no zone analysis chooses for it — the layers'
+                    // analyses only count violations and name each layer's own cost map
                     for (k, layer) in layers.layers.iter().enumerate() {
-                        if layer.bounds().is_none() {
-                            continue;
-                        }
                         let Some(id) = self.registry.default_for(layer.scenario()) else {
                             continue;
                         };

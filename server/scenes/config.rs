@@ -60,6 +60,13 @@ pub struct SceneConfig {
     /// Episodes whose people move (none by default: every scene stands still, as the models
     /// shipped before it were trained).
     pub moving: MovingScenes,
+    /// Share of episodes whose scene comes from a registered norm the run does not train on
+    /// (each of them equally often), judged by the trained norms' zones alone: where its norm
+    /// is absent — a queue's head for a walkers model, a walker for a queue model — a network
+    /// then learns a cost near 0, so that hplsv can price every norm everywhere with no zone
+    /// analysis choosing where a network runs. 0 by default (draws nothing: the models shipped
+    /// before it train to the same bytes).
+    pub other_norms: f64,
 }
 
 /// Episodes whose people move: the walkers' scenes with everyone at constant velocity (the
@@ -195,6 +202,7 @@ impl Default for SceneConfig {
             groups: NormScenes::default(),
             walkers: NormScenes::default(),
             moving: MovingScenes::default(),
+            other_norms: 0.0,
         }
     }
 }

@@ -169,7 +169,8 @@ export interface paths {
         };
         /**
          * Get the default model.
-         * @description The first default: what hplsv plans with in a scene where no scenario is present.
+         * @description The first default: what hplsv plans with when no scenario a request applies has a default
+         *     of its own.
          */
         get: operations["get_default"];
         /**
@@ -1315,13 +1316,13 @@ export interface components {
         /** @description The installed models. */
         ModelList: {
             /**
-             * @description The first default model's id (the default of scenes where no scenario is present), if
-             *     one is set.
+             * @description The first default model's id (what hplsv plans with when no scenario a request applies
+             *     has a default of its own), if one is set.
              * @example queue-v8
              */
             default?: string | null;
             /**
-             * @description Each scenario's default model: hplsv prices each scenario present in a scene with it.
+             * @description Each scenario's default model: hplsv prices that scenario with it in every scene.
              * @example {
              *       "groups": "groups-v1",
              *       "queue": "queue-v8"
@@ -1894,7 +1895,7 @@ export interface components {
              */
             model?: string | null;
             /**
-             * @description Every model used (hplsv only): one per scenario present, or the one named.
+             * @description Every model used (hplsv only): each applied scenario's default, or the one named.
              * @example [
              *       "queue-v8"
              *     ]
@@ -2940,6 +2941,7 @@ export interface components {
              *       "near_start_prob": 0.8,
              *       "no_queue_prob": 0.1,
              *       "origin_m": 30,
+             *       "other_norms": 0,
              *       "queue_len": [
              *         1,
              *         12
@@ -3164,6 +3166,11 @@ export interface components {
                  * @example 30
                  */
                 origin_m?: number;
+                /**
+                 * @description Default: 0.0.
+                 * @example 0
+                 */
+                other_norms?: number;
                 /**
                  * @description Default: [1,12].
                  * @example [

@@ -22,14 +22,14 @@ class ModelList:
     """The installed models.
 
     Attributes:
-        defaults (ModelListDefaults): Each scenario's default model: hplsv prices each scenario present in a scene with
-            it. Example: {'groups': 'groups-v1', 'queue': 'queue-v8'}.
+        defaults (ModelListDefaults): Each scenario's default model: hplsv prices that scenario with it in every scene.
+            Example: {'groups': 'groups-v1', 'queue': 'queue-v8'}.
         models (list[ModelInfo]): Accepted models, by id. Example: [].
         refused (list[Refusal]): Cards found in the models directory but refused, with the reason. Example: [{'error':
             'feature layout people-ego v0 does not match', 'file': 'old.json'}].
-        default (None | str | Unset): The first default model's id (the default of scenes where no scenario is present),
-            if
-            one is set. Example: queue-v8.
+        default (None | str | Unset): The first default model's id (what hplsv plans with when no scenario a request
+            applies
+            has a default of its own), if one is set. Example: queue-v8.
     """
 
     defaults: ModelListDefaults

@@ -11,7 +11,7 @@ T = TypeVar("T", bound="ModelListDefaults")
 
 @_attrs_define
 class ModelListDefaults:
-    """Each scenario's default model: hplsv prices each scenario present in a scene with it.
+    """Each scenario's default model: hplsv prices that scenario with it in every scene.
 
     Example:
         {'groups': 'groups-v1', 'queue': 'queue-v8'}

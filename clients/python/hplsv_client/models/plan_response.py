@@ -58,8 +58,8 @@ class PlanResponse:
             'reverse_penalty': 3.0, 'robot_radius': 0.22, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w': 10.0, 'yaw_tolerance':
             0.0}.
         model (None | str | Unset): The model used (hplsv only): the first of `models`. Example: queue-v8.
-        models (list[str] | Unset): Every model used (hplsv only): one per scenario present, or the one named. Example:
-            ['queue-v8'].
+        models (list[str] | Unset): Every model used (hplsv only): each applied scenario's default, or the one named.
+            Example: ['queue-v8'].
         times (list[float] | Unset): When the robot is at each pose of `path`, seconds from the start, at
             `params.robot_speed`
             and `params.turn_rate` (and a wait's time step). Example: [0.0, 1.25].

@@ -37,6 +37,7 @@ class TrainConfigScenes:
         near_start_prob (float | Unset): Default: 0.8.
         no_queue_prob (float | Unset): Default: 0.1.
         origin_m (float | Unset): Default: 30.0.
+        other_norms (float | Unset): Default: 0.0.
         queue_len (list[int] | Unset): Default: [1,12].
         resolutions (list[float] | Unset): Default: [0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.5,0.75,0.75,0.75,1.0,1.0,1.0].
         spacing_m (list[float] | Unset): Default: [0.5,2.2].
@@ -61,6 +62,7 @@ class TrainConfigScenes:
     near_start_prob: float | Unset = UNSET
     no_queue_prob: float | Unset = UNSET
     origin_m: float | Unset = UNSET
+    other_norms: float | Unset = UNSET
     queue_len: list[int] | Unset = UNSET
     resolutions: list[float] | Unset = UNSET
     spacing_m: list[float] | Unset = UNSET
@@ -110,6 +112,8 @@ class TrainConfigScenes:
         no_queue_prob = self.no_queue_prob
 
         origin_m = self.origin_m
+
+        other_norms = self.other_norms
 
         queue_len: list[int] | Unset = UNSET
         if not isinstance(self.queue_len, Unset):
@@ -168,6 +172,8 @@ class TrainConfigScenes:
             field_dict["no_queue_prob"] = no_queue_prob
         if origin_m is not UNSET:
             field_dict["origin_m"] = origin_m
+        if other_norms is not UNSET:
+            field_dict["other_norms"] = other_norms
         if queue_len is not UNSET:
             field_dict["queue_len"] = queue_len
         if resolutions is not UNSET:
@@ -238,6 +244,8 @@ class TrainConfigScenes:
 
         origin_m = d.pop("origin_m", UNSET)
 
+        other_norms = d.pop("other_norms", UNSET)
+
         queue_len = cast(list[int], d.pop("queue_len", UNSET))
 
         resolutions = cast(list[float], d.pop("resolutions", UNSET))
@@ -272,6 +280,7 @@ class TrainConfigScenes:
             near_start_prob=near_start_prob,
             no_queue_prob=no_queue_prob,
             origin_m=origin_m,
+            other_norms=other_norms,
             queue_len=queue_len,
             resolutions=resolutions,
             spacing_m=spacing_m,

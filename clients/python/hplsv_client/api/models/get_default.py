@@ -55,7 +55,8 @@ def sync_detailed(
 ) -> Response[ModelInfo | Problem]:
     """Get the default model.
 
-     The first default: what hplsv plans with in a scene where no scenario is present.
+     The first default: what hplsv plans with when no scenario a request applies has a default
+    of its own.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -80,7 +81,8 @@ def sync(
 ) -> ModelInfo | Problem | None:
     """Get the default model.
 
-     The first default: what hplsv plans with in a scene where no scenario is present.
+     The first default: what hplsv plans with when no scenario a request applies has a default
+    of its own.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -101,7 +103,8 @@ async def asyncio_detailed(
 ) -> Response[ModelInfo | Problem]:
     """Get the default model.
 
-     The first default: what hplsv plans with in a scene where no scenario is present.
+     The first default: what hplsv plans with when no scenario a request applies has a default
+    of its own.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -124,7 +127,8 @@ async def asyncio(
 ) -> ModelInfo | Problem | None:
     """Get the default model.
 
-     The first default: what hplsv plans with in a scene where no scenario is present.
+     The first default: what hplsv plans with when no scenario a request applies has a default
+    of its own.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -6,11 +6,11 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::sync::{Arc, Mutex};
 
 use hplsv::features::{HEAD, LAYOUT, Layout, PER_SLOT, PeopleEgo};
-use hplsv::grid::{Geometry, Vec2};
+use hplsv::grid::{Grid, Vec2};
 use hplsv::model::{ModelError, QsModel};
 use hplsv::planner::PlanRequest;
 use hplsv::scenario::{Layers, SceneInput};
-use hplsv::scene::Person;
+use hplsv::scene::{DEFAULT_PERSON_RADIUS, Person};
 use hplsv::social::hplsv::Hplsv;
 use hplsv::social::{BuildInput, BuildLimits, CostProvider};
 use proptest::prelude::*;
@@ -259,13 +259,9 @@ fn request(people: &[(f64, f64, f64, f64, f64)], params: Value) -> Value {
 /// (`Layers::analyse` with `params.layers` and `params.<scenario>`), the table built on them.
 fn rows_for(req: &Value, layout: Layout) -> Vec<Vec<u32>> {
     let req: PlanRequest = serde_json::from_value(req.clone()).expect("a valid request");
-    let m = &req.scene.map;
-    let geo = Geometry {
-        width: m.width as usize,
-        height: m.height as usize,
-        resolution: m.resolution,
-        origin: Vec2::new(m.origin.x, m.origin.y),
-    };
+    let geo = Grid::build(req.scene.view(), DEFAULT_PERSON_RADIUS)
+        .expect("a valid scene")
+        .geometry;
     let goal = Vec2::new(req.scene.goal.x, req.scene.goal.y);
     let input = SceneInput {
         goal,

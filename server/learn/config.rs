@@ -275,6 +275,8 @@ impl TrainConfig {
             ("scenes.facing_goal_prob", s.facing_goal_prob),
             ("scenes.corridor_prob", s.corridor_prob),
             ("scenes.other_norms", s.other_norms),
+            ("scenes.moving.share", s.moving.share),
+            ("scenes.moving.crowd_share", s.moving.crowd_share),
         ] {
             if !(0.0..=1.0).contains(&p) {
                 return bad(field, "is a probability: must be in [0, 1]");
@@ -293,14 +295,6 @@ impl TrainConfig {
             }
         }
         let m = &s.moving;
-        for (field, p) in [
-            ("scenes.moving.share", m.share),
-            ("scenes.moving.crowd_share", m.crowd_share),
-        ] {
-            if !(0.0..=1.0).contains(&p) {
-                return bad(field, "is a probability: must be in [0, 1]");
-            }
-        }
         // the agent's clock has the plan's own ranges
         let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
         for (field, name, v) in [

@@ -38,6 +38,8 @@ pub enum Command {
     Train(TrainArgs),
     /// Evaluate astar, proxemic, oracle and hplsv on the seeded evaluation sets.
     Eval(EvalArgs),
+    /// Train a smaller network on a trained model's Q_s (distillation) and write it as a candidate.
+    Distill(crate::learn::cli::DistillArgs),
     /// List the installed models, pin the default, or delete a candidate.
     Models(crate::model::cli::ModelsArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
@@ -237,9 +239,10 @@ pub struct EvalArgs {
     /// about 2 fills it with 30–50 people).
     #[arg(long)]
     pub crowd_arrivals: Option<f64>,
-    /// With --people: plan params (JSON, as a request's `params`) every plan starts from, e.g.
-    /// '{"time_step_s": 0.25, "walkers": {"personal": 0.7}}'; the robot is a point where they
-    /// leave it unset, as in the norm sets.
+    /// Plan params (JSON, as a request's `params`). With --people every plan starts from them,
+    /// e.g. '{"time_step_s": 0.25, "walkers": {"personal": 0.7}}', the robot a point where they
+    /// leave it unset, as in the norm sets; on the norm sets they are hplsv's (e.g.
+    /// '{"c_floor": 0}'), with --w and --k-thresh on top.
     #[arg(long)]
     pub params: Option<String>,
     #[command(flatten)]
@@ -525,14 +528,23 @@ pub fn run(cli: Cli) -> Result<(), String> {
             init_tracing("warn", false);
             crate::learn::cli::train(a)
         }
+        Command::Distill(a) => {
+            init_tracing("warn", false);
+            crate::learn::cli::distill(a)
+        }
         Command::Eval(a) => {
             init_tracing("warn", false);
             let service = PlanService::new(Arc::new(registry(&a.models)), Limits::default());
-            let params = crate::planner::PlanParams {
-                w: a.w,
-                k_thresh: a.k_thresh,
-                ..Default::default()
+            // on the norm sets --params are hplsv's (the sets fix the other planners' knobs),
+            // with --w and --k-thresh on top
+            let mut params: crate::planner::PlanParams = match &a.params {
+                Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
+                None => Default::default(),
             };
+            crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
+                .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
+            params.w = a.w.or(params.w);
+            params.k_thresh = a.k_thresh.or(params.k_thresh);
             let mut planners = if a.planners.is_empty() {
                 PlannerKind::ALL.to_vec()
             } else {
@@ -567,7 +579,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 None => service.registry().default_model(),
             };
             if let Some(m) = model.filter(|m| m.is_available()) {
-                let provider = crate::social::hplsv::Hplsv::for_model(&m, m.card.k_s);
+                let provider =
+                    crate::social::hplsv::Hplsv::for_model(&m, m.card.k_s, m.card.c_floor);
                 let pricing = crate::learn::eval::entry_pricing(&provider, &sets)?;
                 println!(
                     "\nhplsv ({}): how it prices the moves into the zone",

@@ -217,7 +217,8 @@ proptest! {
         let base = request(&people, json!({}));
         let changed = request(&people, params.clone());
         let (a, b) = (rows_for(&base, layout), rows_for(&changed, layout));
-        prop_assert!(!a.is_empty(), "the provider wrote no rows");
+        // with nobody in the scene nothing is inferred (no state is near anybody)
+        prop_assert!(a.is_empty() == people.is_empty(), "rows written: {}", a.len());
         prop_assert!(a == b, "{layout:?}: the rows moved with {params}");
     }
 }
@@ -276,6 +277,7 @@ fn rows_for(req: &Value, layout: Layout) -> Vec<Vec<u32>> {
         model: recorder.clone(),
         model_key: "recorder".into(),
         k_s: 1.0,
+        c_floor: 0.0,
         horizon_m: 1.0,
         feature_dim: layout.spec().dim,
         layout,

@@ -42,6 +42,7 @@ fn provider(model: Arc<dyn QsModel>) -> Hplsv {
         model,
         model_key: "t".into(),
         k_s: 1.0,
+        c_floor: 0.0,
         horizon_m: 2.0,
         feature_dim: LAYOUT.dim,
         layout: Layout::PeopleEgo,

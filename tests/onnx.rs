@@ -6,14 +6,14 @@ mod common;
 use std::sync::Arc;
 
 use common::{card, demo_scene, ort, temp_dir, test_widths, write_test_model};
-use hplsv::features::{LAYOUT, Layout};
+use hplsv::features::{LAYOUT, Layout, Version};
 use hplsv::grid::{Geometry, Vec2};
 use hplsv::model::{Model, ModelError, ModelRegistry, QsModel};
 use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 use hplsv::scenario::queue::Queue;
 use hplsv::scenario::queue::QueueParams as ScenarioParams;
-use hplsv::social::hplsv::{Hplsv, cost_from_q};
+use hplsv::social::hplsv::{Hplsv, Reach, cost_from_q};
 use hplsv::social::{BuildInput, CostProvider};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
@@ -156,6 +156,7 @@ fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
         model: m,
         model_key: "m".into(),
         k_s: 1.0,
+        c_floor: 0.0,
         horizon_m: 3.0,
         feature_dim: LAYOUT.dim,
         layout: Layout::PeopleEgo,
@@ -224,6 +225,7 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
             model: Arc::new(AlwaysCuts),
             model_key: "cuts".into(),
             k_s: 1.0,
+            c_floor: 0.0,
             horizon_m: 3.0,
             feature_dim: LAYOUT.dim,
             layout: Layout::PeopleEgo,
@@ -231,15 +233,34 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
         .build(input)
         .unwrap()
     });
-    let (mut into_goal, mut elsewhere) = (0, 0);
+    // c_s is the model's only within its reach of the people (and the goal beside them)
+    let scene = demo_scene((2.5, 2.5));
+    let reach = Reach::of(
+        Version::V1,
+        Vec2::new(scene.goal.x, scene.goal.y),
+        &scene.people,
+        3.0,
+    )
+    .unwrap();
+    let geo = Geometry {
+        width: 30,
+        height: 30,
+        resolution: 1.0,
+        origin: Vec2::new(0.0, 0.0),
+    };
+    let (mut into_goal, mut elsewhere, mut beyond) = (0, 0, 0);
     for (i, j) in map.region.iter() {
+        let near = reach.near(geo.center(i, j));
         for h in 0..HEADINGS {
             for a in Action::ALL {
                 let Some(n) = apply(State { i, j, h }, a, 30, 30) else {
                     continue;
                 };
                 let c = map.at(i, j, h, a.index());
-                if (n.i, n.j) == (15, 15) {
+                if !near {
+                    assert_eq!(c, 0.0, "{a:?} from ({i},{j},{h}), beyond the reach");
+                    beyond += 1;
+                } else if (n.i, n.j) == (15, 15) {
                     assert_eq!(c, 0.0, "{a:?} from ({i},{j},{h})");
                     into_goal += 1;
                 } else {
@@ -252,6 +273,7 @@ fn transitions_into_the_goal_cell_cost_nothing_whatever_the_model_says() {
     // 8 neighbours' forward/backward moves that land on the goal, and the goal's own turns
     assert_eq!(into_goal, 8 * 2 + HEADINGS * 2);
     assert!(elsewhere > 1000);
+    assert!(beyond > 0, "the region holds cells beyond the reach");
 }
 
 #[test]

@@ -157,7 +157,7 @@ impl Version {
     }
 
     /// Whether rows hold the people's velocities and person frames (v2 on).
-    fn velocities(self) -> bool {
+    pub fn velocities(self) -> bool {
         self != Version::V1
     }
 

@@ -39,6 +39,7 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         k_s: cfg.rewards.k_s as f64,
         w: cfg.card.w,
         k_thresh: cfg.card.k_thresh,
+        c_floor: cfg.card.c_floor,
         gamma: cfg.dqn.gamma as f64,
         horizon_m: cfg.card.horizon_m,
         training: serde_json::json!({

@@ -1,4 +1,5 @@
-//! `hplsv train` and `hplsv eval`: progress bars and summaries around the learning library.
+//! `hplsv train`, `hplsv distill` and `hplsv eval`: progress and summaries around the learning
+//! library.
 
 use std::sync::atomic::AtomicBool;
 
@@ -114,6 +115,100 @@ pub fn train(a: TrainArgs) -> Result<(), String> {
     println!(
         "wrote {}/{}.json and {}",
         a.out.display(),
+        cfg.id,
+        card.onnx
+    );
+    Ok(())
+}
+
+#[derive(Debug, Args)]
+pub struct DistillArgs {
+    /// Distillation config (TOML): `id`, `teacher` and optionally the student's `hidden`
+    /// widths, `rows`, `epochs`…; see models/queue-v9s.toml.
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Directory of the teacher's card and ONNX file, and where the student is written.
+    #[arg(long, env = "HPLSV_MODELS_DIR", default_value = "models")]
+    pub models_dir: PathBuf,
+    /// Path of libonnxruntime.so (the teacher runs on it).
+    #[arg(long, env = "HPLSV_ORT_DYLIB")]
+    pub ort_dylib: Option<PathBuf>,
+}
+
+/// `hplsv distill`: trains a student on the teacher's Q_s, evaluates it and writes it as a
+/// candidate (never the default) beside the teacher.
+pub fn distill(a: DistillArgs) -> Result<(), String> {
+    use super::distill::{DistillConfig, distill as run, student_card};
+    let text = std::fs::read_to_string(&a.config)
+        .map_err(|e| format!("cannot read {}: {e}", a.config.display()))?;
+    let cfg =
+        DistillConfig::from_toml(&text).map_err(|e| format!("{}: {e}", a.config.display()))?;
+    cfg.validate()
+        .map_err(|e| format!("{}: invalid config: {e}", a.config.display()))?;
+    let rt = crate::model::runtime::init(&crate::model::runtime::resolve_dylib(
+        a.ort_dylib.as_deref(),
+    ));
+    if let Some(why) = rt.unavailable_reason() {
+        return Err(format!(
+            "the teacher needs ONNX Runtime ({why}); run `{}`",
+            crate::model::SETUP_COMMAND
+        ));
+    }
+    let teacher_path = a.models_dir.join(format!("{}.json", cfg.teacher));
+    let teacher = crate::model::Model::load(&teacher_path, &rt).map_err(|e| e.to_string())?;
+    let teacher_cfg_path = cfg
+        .teacher_config
+        .as_ref()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| a.models_dir.join(format!("{}.toml", cfg.teacher)));
+    let teacher_cfg = load_config(&TrainArgs {
+        config: Some(teacher_cfg_path),
+        seed: None,
+        steps: None,
+        id: Some(cfg.id.clone()),
+        out: a.models_dir.clone(),
+        ort_dylib: None,
+    })?;
+    let d = run(
+        &cfg,
+        &teacher,
+        &teacher.card,
+        &teacher_cfg,
+        &mut |epoch, fit| {
+            eprintln!(
+                "epoch {epoch}/{}: held-out Q mse {:.5}, mean |Δc| {:.4} ({:.4} where the teacher's c > 0.1), {:.2} % off by > 0.1",
+                cfg.epochs,
+                fit.q_mse,
+                fit.cost_mae,
+                fit.cost_mae_where_costly,
+                fit.off_by_over_0_1 * 100.0
+            );
+        },
+    )?;
+    let onnx = d.student.to_onnx("hplsv distill");
+    eprintln!("evaluating {} on seed 7 …", cfg.id);
+    let evaluation = super::eval::card_evaluation_with(&teacher_cfg, &onnx, &rt);
+    let card = student_card(&cfg, &teacher.card, &d, evaluation);
+    write_model(&a.models_dir, &card, &onnx).map_err(|e| {
+        format!(
+            "cannot write the model into {}: {e}",
+            a.models_dir.display()
+        )
+    })?;
+    println!(
+        "distilled {} from {} in {:.1} s: {} rows from {} scenes ({} held out); held-out mean |Δc| {:.4} → {:.4}",
+        cfg.id,
+        cfg.teacher,
+        d.wall_s,
+        d.rows_train,
+        d.scenes,
+        d.rows_held_out,
+        d.before.cost_mae,
+        d.after.cost_mae
+    );
+    println!(
+        "wrote {}/{}.json and {}",
+        a.models_dir.display(),
         cfg.id,
         card.onnx
     );

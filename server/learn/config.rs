@@ -19,6 +19,7 @@ pub struct CardDefaults {
     pub w: f64,
     pub k_thresh: f64,
     pub horizon_m: f64,
+    pub c_floor: f64,
 }
 
 crate::strict::objects_only!(CardDefaults, "a card defaults table", serialize);
@@ -29,6 +30,7 @@ impl Default for CardDefaults {
             w: 5.0,
             k_thresh: 0.5,
             horizon_m: 2.0,
+            c_floor: 0.0,
         }
     }
 }
@@ -140,12 +142,7 @@ impl TrainConfig {
                 return bad(&format!("scenarios[{k}]"), "is named twice");
             }
         }
-        if self.id.is_empty()
-            || !self
-                .id
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        {
+        if !crate::model::card::is_model_id(&self.id) {
             return bad("id", "must be non-empty [A-Za-z0-9._-]");
         }
         if self.id == "default" {
@@ -368,6 +365,12 @@ impl TrainConfig {
             return bad(
                 "card.k_thresh",
                 &format!("must be {}", knob("k_thresh").describe()),
+            );
+        }
+        if !knob("c_floor").contains(self.card.c_floor) {
+            return bad(
+                "card.c_floor",
+                &format!("must be {}", knob("c_floor").describe()),
             );
         }
         if !HORIZON_M.contains(self.card.horizon_m) {

@@ -4,6 +4,7 @@
 pub mod card;
 pub mod cli;
 pub mod config;
+pub mod distill;
 pub mod dqn;
 pub mod env;
 pub mod eval;

@@ -61,11 +61,18 @@ pub struct ModelCard {
     /// Default confidence threshold of the social heuristic.
     #[schema(example = 0.5)]
     pub k_thresh: f64,
+    /// The learned cost's noise floor: the planner prices max(0, c − c_floor)/(1 − c_floor)
+    /// of the network's c_s. 0 (the default, for cards written before it) keeps c_s as it is.
+    #[serde(default)]
+    #[schema(example = 0.03)]
+    pub c_floor: f64,
     /// Discount factor used in training.
     #[schema(example = 0.97)]
     pub gamma: f64,
-    /// Q_s is evaluated only on states within this distance (m) of the scenario's zone; it is
-    /// taken as 0 farther away, where the model saw no social cost in training.
+    /// Q_s is evaluated only on states within this distance (m) of a person (a walker: of where
+    /// they will be in the next 3 s) or of the goal when somebody is within twice this of it;
+    /// c_s is 0 farther away, and 0 everywhere in a scene with nobody in it (the zone-reading
+    /// ablation: within this of its zone's box).
     #[schema(example = 4.0)]
     pub horizon_m: f64,
     /// How the model was trained (config, seed, wall time, steps, learning curve).
@@ -76,6 +83,15 @@ pub struct ModelCard {
     #[serde(default)]
     #[schema(schema_with = evaluation_schema)]
     pub evaluation: serde_json::Value,
+}
+
+/// Whether `id` may name a model: non-empty `[A-Za-z0-9._-]` (it is a file name and a path
+/// segment of `/v1/models/{id}`).
+pub fn is_model_id(id: &str) -> bool {
+    !id.is_empty()
+        && id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
 }
 
 impl ModelCard {
@@ -110,12 +126,7 @@ impl ModelCard {
             file: file.to_string(),
             message,
         };
-        if self.id.is_empty()
-            || !self
-                .id
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        {
+        if !is_model_id(&self.id) {
             return Err(bad(format!(
                 "id {:?} must be non-empty [A-Za-z0-9._-]",
                 self.id
@@ -182,6 +193,7 @@ impl ModelCard {
             self.k_thresh,
             (0.0..=1.0).contains(&self.k_thresh),
         )?;
+        num("c_floor", self.c_floor, (0.0..=0.9).contains(&self.c_floor))?;
         num("gamma", self.gamma, (0.0..1.0).contains(&self.gamma))?;
         num("horizon_m", self.horizon_m, self.horizon_m > 0.0)?;
         Ok(())

@@ -56,6 +56,11 @@ pub struct PlanParams {
     /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
     #[schema(example = 1.0)]
     pub k_s: Option<f64>,
+    /// The learned cost's noise floor (hplsv only): c_s is max(0, c − c_floor)/(1 − c_floor) of
+    /// the model's c, so the faint cost a network leaves round people neither lengthens paths
+    /// nor widens the search. Default: the lowest of the model cards'.
+    #[schema(example = 0.03)]
+    pub c_floor: Option<f64>,
     /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
     #[schema(example = 0.01)]
     pub turn_cost: Option<f64>,
@@ -458,6 +463,10 @@ pub struct ParamsUsed {
     /// Social heuristic threshold, or null when off.
     #[schema(example = 0.5)]
     pub k_thresh: Option<f64>,
+    /// The learned cost's noise floor (hplsv only; null for the other planners).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.03)]
+    pub c_floor: Option<f64>,
     /// Turn cost, metres.
     #[schema(example = 0.01)]
     pub turn_cost: f64,

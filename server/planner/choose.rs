@@ -20,6 +20,7 @@ pub(super) struct Knobs {
     pub w: Option<f64>,
     pub k_thresh: Option<f64>,
     pub k_s: Option<f64>,
+    pub c_floor: Option<f64>,
     proxemic: ProxemicParams,
 }
 
@@ -36,6 +37,8 @@ pub(super) struct Chosen {
     pub models: Vec<Arc<Model>>,
     pub w: f64,
     pub k_thresh: Option<f64>,
+    /// hplsv's noise floor of the learned cost; `None` for the other planners.
+    pub c_floor: Option<f64>,
 }
 
 impl PlanService {
@@ -49,6 +52,7 @@ impl PlanService {
             w: check("w", p.w)?,
             k_thresh: check("k_thresh", p.k_thresh)?,
             k_s: check("k_s", p.k_s)?,
+            c_floor: check("c_floor", p.c_floor)?,
             proxemic: ProxemicParams {
                 amplitude: check("proxemic_amplitude", p.proxemic_amplitude)?
                     .unwrap_or(d.amplitude),
@@ -97,6 +101,7 @@ impl PlanService {
                 models: Vec::new(),
                 w: w.unwrap_or(0.0),
                 k_thresh,
+                c_floor: None,
             },
             PlannerKind::Oracle => Chosen {
                 // one part per layer: each layer's cost map is its own zone
@@ -109,6 +114,7 @@ impl PlanService {
                 models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_ORACLE),
                 k_thresh,
+                c_floor: None,
             },
             PlannerKind::Proxemic => Chosen {
                 parts: vec![Part {
@@ -120,6 +126,7 @@ impl PlanService {
                 models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_PROXEMIC),
                 k_thresh,
+                c_floor: None,
             },
             PlannerKind::Hplsv => {
                 // (model, the layers it prices)
@@ -156,17 +163,29 @@ impl PlanService {
                         .map(|(m, _)| m.card.k_thresh)
                         .fold(f64::INFINITY, f64::min)
                 });
+                // and the lowest floor, which removes the least of any model's cost
+                let c_floor = knobs.c_floor.unwrap_or_else(|| {
+                    picked
+                        .iter()
+                        .map(|(m, _)| m.card.c_floor)
+                        .fold(f64::INFINITY, f64::min)
+                });
                 Chosen {
                     parts: picked
                         .iter()
                         .map(|(m, ks)| Part {
-                            provider: Box::new(Hplsv::for_model(m, k_s.unwrap_or(m.card.k_s))),
+                            provider: Box::new(Hplsv::for_model(
+                                m,
+                                k_s.unwrap_or(m.card.k_s),
+                                c_floor,
+                            )),
                             layers: ks.clone(),
                         })
                         .collect(),
                     models: picked.into_iter().map(|(m, _)| m).collect(),
                     w,
                     k_thresh: Some(k_thresh),
+                    c_floor: Some(c_floor),
                 }
             }
         })

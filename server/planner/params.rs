@@ -14,6 +14,8 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("w", Range::closed(0.0, 1.0e6)),
     ("k_thresh", Range::closed(0.0, 1.0)),
     ("k_s", Range::above(0.0, 1000.0)),
+    // below 1: a floor of 1 would price nothing, which `planner: "astar"` says more plainly
+    ("c_floor", Range::closed(0.0, 0.9)),
     ("turn_cost", Range::closed(0.0, 100.0)),
     ("person_radius", Range::closed(0.0, 10.0)),
     ("robot_radius", Range::closed(0.0, 5.0)),

@@ -201,6 +201,7 @@ pub(super) fn response(
         params: ParamsUsed {
             w: chosen.w,
             k_thresh: chosen.k_thresh,
+            c_floor: chosen.c_floor,
             turn_cost: checked.turn_cost,
             person_radius: checked.person_radius,
             robot_radius: checked.footprint.robot_radius,

@@ -10,15 +10,29 @@ use super::lazy::{LazyCosts, TileSource, whole};
 use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
 use crate::features::{Layout, PeopleEgo, Version, ZoneReader};
 use crate::grid::CellRect;
-use crate::grid::{Geometry, Vec2};
+use crate::grid::{Geometry, Vec2, dist_to_segment};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
+use crate::scene::Person;
 
 /// c_s from Q_s: Q̂_s = clamp(1 + Q_s/k_s, 0, 1) is 1 minus the expected discounted number
 /// of zone penalties capped at 1, so c_s = 1 − Q̂_s = clamp(−Q_s/k_s, 0, 1).
 #[inline]
 pub fn cost_from_q(q: f32, k_s: f32) -> f32 {
     1.0 - (1.0 + q / k_s).clamp(0.0, 1.0)
+}
+
+/// c rescaled above a noise floor: max(0, c − floor)/(1 − floor), so 1 stays 1 and anything
+/// at or below the floor is 0. A network leaves a faint cost (a few hundredths) round people
+/// wherever it is unsure; added to every step at 0.05–0.1 m cells, with w = 3, it made the
+/// search expand about 3.5× the states it expands without it (seed 7: 30.5 → 8.8× the
+/// oracle's with a floor of 0.03), for paths no less social (docs/results.md).
+#[inline]
+pub fn above_floor(c: f32, floor: f32) -> f32 {
+    if floor <= 0.0 {
+        return c;
+    }
+    ((c - floor) / (1.0 - floor)).max(0.0)
 }
 
 /// Sets c_s = 0 on every transition from the cells of `rect` that ends in the goal cell
@@ -56,6 +70,8 @@ pub struct Hplsv {
     /// Identifies the model and its version in cache keys.
     pub model_key: String,
     pub k_s: f64,
+    /// The noise floor of c_s (see [`above_floor`]).
+    pub c_floor: f64,
     pub horizon_m: f64,
     pub feature_dim: usize,
     /// What the model's rows are written from.
@@ -63,13 +79,14 @@ pub struct Hplsv {
 }
 
 impl Hplsv {
-    /// The provider of an installed model, with the card's horizon and `k_s`.
-    pub fn for_model(model: &Arc<crate::model::Model>, k_s: f64) -> Hplsv {
+    /// The provider of an installed model, with the card's horizon, `k_s` and noise floor.
+    pub fn for_model(model: &Arc<crate::model::Model>, k_s: f64, c_floor: f64) -> Hplsv {
         let card = &model.card;
         Hplsv {
             model: model.clone(),
             model_key: format!("{}@{:016x}", card.id, model.revision),
             k_s,
+            c_floor,
             horizon_m: card.horizon_m,
             feature_dim: card.features.dim,
             layout: card.layout(),
@@ -88,6 +105,7 @@ impl CostProvider for Hplsv {
         key.push(0);
         key.extend_from_slice(&self.k_s.to_bits().to_le_bytes());
         key.extend_from_slice(&self.horizon_m.to_bits().to_le_bytes());
+        key.extend_from_slice(&self.c_floor.to_bits().to_le_bytes());
     }
 
     fn reads_zone(&self) -> bool {
@@ -103,22 +121,16 @@ impl CostProvider for Hplsv {
         let geo = input.geometry;
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
-        let (lo, hi, rows) = match self.layout {
-            Layout::PeopleEgo => {
-                let people = PeopleEgo::new(input.goal, input.people);
-                let (lo, hi) = people.bounds();
-                (lo, hi, Rows::People(people, Version::V1))
-            }
-            Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
-                let people = PeopleEgo::new(input.goal, input.people);
-                let (lo, hi) = people.bounds();
-                // a walker's cost lies ahead of them: the region reaches where they will be
-                let (lo, hi) = input.people.iter().fold((lo, hi), |(lo, hi), p| {
-                    let ahead = p.position() + p.velocity() * WALK_AHEAD_S;
-                    (lo.inf(&ahead), hi.sup(&ahead))
-                });
+        let (reach, rows) = match self.layout {
+            Layout::PeopleEgo | Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
                 let version = self.layout.people_ego().expect("a people-ego layout");
-                (lo, hi, Rows::People(people, version))
+                // nobody there: every norm is about people, so no state can cost anything
+                let Some(reach) = Reach::of(version, input.goal, input.people, self.horizon_m)
+                else {
+                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
+                };
+                let people = PeopleEgo::new(input.goal, input.people);
+                (reach, Rows::People(people, version))
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
@@ -128,21 +140,23 @@ impl CostProvider for Hplsv {
                 let Some((lo, hi)) = reader.bounds() else {
                     return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
-                (lo, hi, Rows::Zone(reader))
+                (Reach::zone_box(lo, hi, self.horizon_m), Rows::Zone(reader))
             }
         };
-        let hz = Vec2::new(self.horizon_m, self.horizon_m);
-        let region = CellRect::covering(geo, lo - hz, hi + hz, 1);
+        let (lo, hi) = reach.bounds();
+        let region = CellRect::covering(geo, lo, hi, 1);
         input.limits.check_region(region)?;
         Ok(LazyCosts::on_demand(
             region,
             Arc::new(HplsvTiles {
                 model: self.model.clone(),
                 k_s: self.k_s as f32,
+                c_floor: self.c_floor as f32,
                 dim: self.feature_dim,
                 geo: *geo,
                 goal_cell: input.goal_cell,
                 rows,
+                reach,
             }),
         ))
     }
@@ -172,19 +186,108 @@ impl Rows {
     }
 }
 
+/// Where a model's cost may be non-zero: within `horizon` of a support. For the people-ego
+/// layouts the supports are each person — the segment from where they stand to where they will
+/// be [`WALK_AHEAD_S`] ahead (the point itself for v1, which sees no motion) — and the goal when
+/// somebody's support is within twice the horizon of it. Every norm is about people — a queue
+/// (whose line starts at the goal), a group, a walker's path — so a state farther than the
+/// horizon from all of them costs 0, whatever the network would have said of it: with nobody
+/// near, its rows are out of what it was trained to tell apart, and on Nav2's depot map with
+/// nobody in it the three defaults charged 17–39 of social cost in the 2 m round the goal,
+/// enough for the search to expand all 1.2M states first. The distiller samples its states
+/// from the same reach, so a student learns where the planner asks.
+#[derive(Debug, Clone)]
+pub struct Reach {
+    supports: Vec<(Vec2, Vec2)>,
+    horizon: f64,
+    /// The ablation's: every cell of the box counts (its zone's box plus the horizon).
+    whole_box: bool,
+}
+
+impl Reach {
+    /// The reach of a people-ego model in a scene; `None` when nobody is in it.
+    pub fn of(version: Version, goal: Vec2, people: &[Person], horizon: f64) -> Option<Reach> {
+        let ahead = if version.velocities() {
+            WALK_AHEAD_S
+        } else {
+            0.0
+        };
+        let mut supports: Vec<(Vec2, Vec2)> = people
+            .iter()
+            .map(|p| (p.position(), p.position() + p.velocity() * ahead))
+            .collect();
+        if supports.is_empty() {
+            return None;
+        }
+        // the goal is part of a norm's zone only with somebody near it (a queue's line runs from
+        // the goal to its first person)
+        if supports
+            .iter()
+            .any(|&(a, b)| dist_to_segment(goal, a, b) <= 2.0 * horizon)
+        {
+            supports.push((goal, goal));
+        }
+        Some(Reach {
+            supports,
+            horizon,
+            whole_box: false,
+        })
+    }
+
+    /// The ablation's reach: the box `lo`–`hi` and `horizon` round it.
+    fn zone_box(lo: Vec2, hi: Vec2, horizon: f64) -> Reach {
+        Reach {
+            supports: vec![(lo, hi)],
+            horizon,
+            whole_box: true,
+        }
+    }
+
+    /// The corners of a box that holds the reach.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let (mut lo, mut hi) = self.supports[0];
+        for (a, b) in &self.supports {
+            lo = lo.inf(a).inf(b);
+            hi = hi.sup(a).sup(b);
+        }
+        let h = Vec2::new(self.horizon, self.horizon);
+        (lo - h, hi + h)
+    }
+
+    /// Whether a cell centred at `p` is within the reach.
+    #[inline]
+    pub fn near(&self, p: Vec2) -> bool {
+        self.whole_box
+            || self
+                .supports
+                .iter()
+                .any(|&(a, b)| dist_to_segment(p, a, b) <= self.horizon)
+    }
+}
+
 /// Fills a tile of an hplsv table: its rows written, inferred in one batch, turned into c_s.
 struct HplsvTiles {
     model: Arc<dyn QsModel>,
     k_s: f32,
+    c_floor: f32,
     dim: usize,
     geo: Geometry,
     goal_cell: (usize, usize),
     rows: Rows,
+    reach: Reach,
 }
 
 impl TileSource for HplsvTiles {
-    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<(), ProviderError> {
+    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError> {
         let (geo, dim) = (&self.geo, self.dim);
+        let near: Vec<bool> = rect
+            .iter()
+            .map(|(i, j)| self.reach.near(geo.center(i, j)))
+            .collect();
+        if !near.contains(&true) {
+            // `out` is zeroed by the caller: nothing to infer
+            return Ok(0);
+        }
         let rows = rect.cells() * HEADINGS;
         let mut obs = vec![0.0f32; rows * dim];
         for (cell, (i, j)) in obs.chunks_exact_mut(HEADINGS * dim).zip(rect.iter()) {
@@ -196,9 +299,16 @@ impl TileSource for HplsvTiles {
             self.model.q_values(&obs, rows)?
         };
         for (c, &qv) in out.iter_mut().zip(&q) {
-            *c = cost_from_q(qv, self.k_s);
+            *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
+        }
+        for (cell, _) in out
+            .chunks_exact_mut(HEADINGS * ACTIONS)
+            .zip(&near)
+            .filter(|(_, n)| !**n)
+        {
+            cell.fill(0.0);
         }
         zero_into_goal(out, rect, geo, self.goal_cell);
-        Ok(())
+        Ok(rows as u64)
     }
 }

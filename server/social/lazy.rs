@@ -27,10 +27,10 @@ pub const TILE: usize = 4;
 const PER_CELL: usize = HEADINGS * ACTIONS;
 
 /// What fills a tile: writes c_s for every (cell, heading, action) of `rect`, cells in row-major
-/// order within `rect`, into `out` (`rect.cells() · 32` values). `solo`: the plan runs alone
-/// and may infer on every core.
+/// order within `rect`, into `out` (`rect.cells() · 32` values, zeroed). `solo`: the plan runs
+/// alone and may infer on every core. Returns the (cell × heading) rows it evaluated.
 pub trait TileSource: Send + Sync {
-    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<(), ProviderError>;
+    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError>;
 }
 
 /// A provider's table for one scene, some of its tiles filled. Cheap to clone: the table and the
@@ -134,7 +134,7 @@ impl LazyCosts {
         let rect = self.tile_rect(t);
         scratch.clear();
         scratch.resize(rect.cells() * PER_CELL, 0.0);
-        source.fill(rect, scratch, solo)?;
+        let rows = source.fill(rect, scratch, solo)?;
         let map = Arc::make_mut(&mut self.map);
         let region = map.region;
         for lj in 0..rect.h {
@@ -146,7 +146,7 @@ impl LazyCosts {
         }
         Arc::make_mut(&mut self.done)[t] = true;
         self.missing -= 1;
-        Ok((rect.cells() * HEADINGS) as u64)
+        Ok(rows)
     }
 }
 

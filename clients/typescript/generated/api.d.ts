@@ -1128,14 +1128,23 @@ export interface components {
             k_thresh: number;
             /**
              * Format: double
+             * @description The learned cost's noise floor: the planner prices max(0, c − c_floor)/(1 − c_floor)
+             *     of the network's c_s. 0 (the default, for cards written before it) keeps c_s as it is.
+             * @example 0.03
+             */
+            c_floor?: number;
+            /**
+             * Format: double
              * @description Discount factor used in training.
              * @example 0.97
              */
             gamma: number;
             /**
              * Format: double
-             * @description Q_s is evaluated only on states within this distance (m) of the scenario's zone; it is
-             *     taken as 0 farther away, where the model saw no social cost in training.
+             * @description Q_s is evaluated only on states within this distance (m) of a person (a walker: of where
+             *     they will be in the next 3 s) or of the goal when somebody is within twice this of it;
+             *     c_s is 0 farther away, and 0 everywhere in a scene with nobody in it (the zone-reading
+             *     ablation: within this of its zone's box).
              * @example 4
              */
             horizon_m: number;
@@ -1475,6 +1484,12 @@ export interface components {
             k_thresh?: number | null;
             /**
              * Format: double
+             * @description The learned cost's noise floor (hplsv only; null for the other planners).
+             * @example 0.03
+             */
+            c_floor?: number | null;
+            /**
+             * Format: double
              * @description Turn cost, metres.
              * @example 0.01
              */
@@ -1649,6 +1664,14 @@ export interface components {
              * @example 1
              */
             k_s?: number | null;
+            /**
+             * Format: double
+             * @description The learned cost's noise floor (hplsv only): c_s is max(0, c − c_floor)/(1 − c_floor) of
+             *     the model's c, so the faint cost a network leaves round people neither lengthens paths
+             *     nor widens the search. Default: the lowest of the model cards'.
+             * @example 0.03
+             */
+            c_floor?: number | null;
             /**
              * Format: double
              * @description Cost of one 45° in-place turn, metres of travel. Default 0.01.
@@ -2694,12 +2717,18 @@ export interface components {
             /**
              * @description Defaults written into the model card: w, k_thresh, horizon_m.
              * @example {
+             *       "c_floor": 0,
              *       "horizon_m": 2,
              *       "k_thresh": 0.5,
              *       "w": 5
              *     }
              */
             card?: {
+                /**
+                 * @description Default: 0.0.
+                 * @example 0
+                 */
+                c_floor?: number;
                 /**
                  * @description Default: 2.0.
                  * @example 2

@@ -34,11 +34,15 @@ class ModelCard:
         w (float): Default weight of the social objective. Example: 10.0.
         k_thresh (float): Default confidence threshold of the social heuristic. Example: 0.5.
         gamma (float): Discount factor used in training. Example: 0.97.
-        horizon_m (float): Q_s is evaluated only on states within this distance (m) of the scenario's zone; it is
-            taken as 0 farther away, where the model saw no social cost in training. Example: 4.0.
+        horizon_m (float): Q_s is evaluated only on states within this distance (m) of a person (a walker: of where
+            they will be in the next 3 s) or of the goal when somebody is within twice this of it;
+            c_s is 0 farther away, and 0 everywhere in a scene with nobody in it (the zone-reading
+            ablation: within this of its zone's box). Example: 4.0.
         description (str | Unset): Free text for people. Example: Q_s of a DQN trained on random queues.
         onnx_sha256 (None | str | Unset): SHA-256 of the ONNX file, hex; a file that does not match is refused. Example:
             9f2c….
+        c_floor (float | Unset): The learned cost's noise floor: the planner prices max(0, c − c_floor)/(1 − c_floor)
+            of the network's c_s. 0 (the default, for cards written before it) keeps c_s as it is. Example: 0.03.
         training (ModelCardTraining | Unset): How the model was trained: the algorithm, the whole config, the seed, the
             ensemble, steps, wall time and the learning curve. Cards from other trainers may record other keys.
         evaluation (ModelCardEvaluation | Unset): The evaluation recorded when the model was made: the command that
@@ -57,6 +61,7 @@ class ModelCard:
     horizon_m: float
     description: str | Unset = UNSET
     onnx_sha256: None | str | Unset = UNSET
+    c_floor: float | Unset = UNSET
     training: ModelCardTraining | Unset = UNSET
     evaluation: ModelCardEvaluation | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -90,6 +95,8 @@ class ModelCard:
         else:
             onnx_sha256 = self.onnx_sha256
 
+        c_floor = self.c_floor
+
         training: dict[str, Any] | Unset = UNSET
         if not isinstance(self.training, Unset):
             training = self.training.to_dict()
@@ -118,6 +125,8 @@ class ModelCard:
             field_dict["description"] = description
         if onnx_sha256 is not UNSET:
             field_dict["onnx_sha256"] = onnx_sha256
+        if c_floor is not UNSET:
+            field_dict["c_floor"] = c_floor
         if training is not UNSET:
             field_dict["training"] = training
         if evaluation is not UNSET:
@@ -163,6 +172,8 @@ class ModelCard:
 
         onnx_sha256 = _parse_onnx_sha256(d.pop("onnx_sha256", UNSET))
 
+        c_floor = d.pop("c_floor", UNSET)
+
         _training = d.pop("training", UNSET)
         training: ModelCardTraining | Unset
         if isinstance(_training, Unset):
@@ -190,6 +201,7 @@ class ModelCard:
             horizon_m=horizon_m,
             description=description,
             onnx_sha256=onnx_sha256,
+            c_floor=c_floor,
             training=training,
             evaluation=evaluation,
         )

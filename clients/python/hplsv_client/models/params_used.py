@@ -42,6 +42,8 @@ class ParamsUsed:
         max_expansions (int): Expansion cap. Example: 8000000.
         timeout_ms (int): Search time cap, ms. Example: 5000.
         k_thresh (float | None | Unset): Social heuristic threshold, or null when off. Example: 0.5.
+        c_floor (float | None | Unset): The learned cost's noise floor (hplsv only; null for the other planners).
+            Example: 0.03.
         reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
             metres; absent
             when off. Example: 0.05.
@@ -67,6 +69,7 @@ class ParamsUsed:
     max_expansions: int
     timeout_ms: int
     k_thresh: float | None | Unset = UNSET
+    c_floor: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
     robot_speed: float | Unset = UNSET
     turn_rate: float | Unset = UNSET
@@ -111,6 +114,12 @@ class ParamsUsed:
         else:
             k_thresh = self.k_thresh
 
+        c_floor: float | None | Unset
+        if isinstance(self.c_floor, Unset):
+            c_floor = UNSET
+        else:
+            c_floor = self.c_floor
+
         reuse_within_m: float | None | Unset
         if isinstance(self.reuse_within_m, Unset):
             reuse_within_m = UNSET
@@ -153,6 +162,8 @@ class ParamsUsed:
         )
         if k_thresh is not UNSET:
             field_dict["k_thresh"] = k_thresh
+        if c_floor is not UNSET:
+            field_dict["c_floor"] = c_floor
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
         if robot_speed is not UNSET:
@@ -208,6 +219,15 @@ class ParamsUsed:
 
         k_thresh = _parse_k_thresh(d.pop("k_thresh", UNSET))
 
+        def _parse_c_floor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        c_floor = _parse_c_floor(d.pop("c_floor", UNSET))
+
         def _parse_reuse_within_m(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -256,6 +276,7 @@ class ParamsUsed:
             max_expansions=max_expansions,
             timeout_ms=timeout_ms,
             k_thresh=k_thresh,
+            c_floor=c_floor,
             reuse_within_m=reuse_within_m,
             robot_speed=robot_speed,
             turn_rate=turn_rate,

@@ -33,6 +33,10 @@ class PlanParams:
                 hplsv; off for the other planners. Example: 0.5.
             k_s (float | None | Unset): Penalty per zone step the model was trained with (hplsv only). Default: the model
                 card's. Example: 1.0.
+            c_floor (float | None | Unset): The learned cost's noise floor (hplsv only): c_s is max(0, c − c_floor)/(1 −
+                c_floor) of
+                the model's c, so the faint cost a network leaves round people neither lengthens paths
+                nor widens the search. Default: the lowest of the model cards'. Example: 0.03.
             turn_cost (float | None | Unset): Cost of one 45° in-place turn, metres of travel. Default 0.01. Example: 0.01.
             person_radius (float | None | Unset): A person is an obstacle disk of this radius, metres, inflated like any
                 obstacle.
@@ -116,6 +120,7 @@ class PlanParams:
     w: float | None | Unset = UNSET
     k_thresh: float | None | Unset = UNSET
     k_s: float | None | Unset = UNSET
+    c_floor: float | None | Unset = UNSET
     turn_cost: float | None | Unset = UNSET
     person_radius: float | None | Unset = UNSET
     robot_radius: float | None | Unset = UNSET
@@ -163,6 +168,12 @@ class PlanParams:
             k_s = UNSET
         else:
             k_s = self.k_s
+
+        c_floor: float | None | Unset
+        if isinstance(self.c_floor, Unset):
+            c_floor = UNSET
+        else:
+            c_floor = self.c_floor
 
         turn_cost: float | None | Unset
         if isinstance(self.turn_cost, Unset):
@@ -340,6 +351,8 @@ class PlanParams:
             field_dict["k_thresh"] = k_thresh
         if k_s is not UNSET:
             field_dict["k_s"] = k_s
+        if c_floor is not UNSET:
+            field_dict["c_floor"] = c_floor
         if turn_cost is not UNSET:
             field_dict["turn_cost"] = turn_cost
         if person_radius is not UNSET:
@@ -433,6 +446,15 @@ class PlanParams:
             return cast(float | None | Unset, data)
 
         k_s = _parse_k_s(d.pop("k_s", UNSET))
+
+        def _parse_c_floor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        c_floor = _parse_c_floor(d.pop("c_floor", UNSET))
 
         def _parse_turn_cost(data: object) -> float | None | Unset:
             if data is None:
@@ -710,6 +732,7 @@ class PlanParams:
             w=w,
             k_thresh=k_thresh,
             k_s=k_s,
+            c_floor=c_floor,
             turn_cost=turn_cost,
             person_radius=person_radius,
             robot_radius=robot_radius,

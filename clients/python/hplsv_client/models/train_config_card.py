@@ -15,16 +15,20 @@ class TrainConfigCard:
     """Defaults written into the model card: w, k_thresh, horizon_m.
 
     Attributes:
+        c_floor (float | Unset): Default: 0.0.
         horizon_m (float | Unset): Default: 2.0.
         k_thresh (float | Unset): Default: 0.5.
         w (float | Unset): Default: 5.0.
     """
 
+    c_floor: float | Unset = UNSET
     horizon_m: float | Unset = UNSET
     k_thresh: float | Unset = UNSET
     w: float | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
+        c_floor = self.c_floor
+
         horizon_m = self.horizon_m
 
         k_thresh = self.k_thresh
@@ -34,6 +38,8 @@ class TrainConfigCard:
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
+        if c_floor is not UNSET:
+            field_dict["c_floor"] = c_floor
         if horizon_m is not UNSET:
             field_dict["horizon_m"] = horizon_m
         if k_thresh is not UNSET:
@@ -46,6 +52,8 @@ class TrainConfigCard:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
+        c_floor = d.pop("c_floor", UNSET)
+
         horizon_m = d.pop("horizon_m", UNSET)
 
         k_thresh = d.pop("k_thresh", UNSET)
@@ -53,6 +61,7 @@ class TrainConfigCard:
         w = d.pop("w", UNSET)
 
         train_config_card = cls(
+            c_floor=c_floor,
             horizon_m=horizon_m,
             k_thresh=k_thresh,
             w=w,

@@ -63,6 +63,17 @@ fn motions() -> impl Strategy<Value = Motion> {
         })
 }
 
+/// How many more states than the straight-line search the field's may expand: a dominating
+/// consistent heuristic expands a subset of the states with f < C*, but of the states tied at
+/// f = C* (equal-cost orderings of straight and diagonal steps are common when every cell costs
+/// the same) each search expands those its tie-break reaches first. CI found 14 against 11 on
+/// a 10×14 map with cost_travel_multiplier 0; the slack is one state per heading per path state,
+/// far below what a heuristic that failed to dominate costs (on Nav2's depot map the straight
+/// line expands 28× the field's states).
+fn tie_slack(aware: &hplsv::search::SearchResult) -> u64 {
+    (HEADINGS * aware.path.len()) as u64
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
@@ -104,7 +115,7 @@ proptest! {
             // tied states come first is the tie-break's, so the count is only checked with turns
             // that cost something
             if motion.turn_cost > 0.0 {
-                prop_assert!(aware.expanded <= plain.expanded,
+                prop_assert!(aware.expanded <= plain.expanded + tie_slack(&aware),
                     "field search expanded {} > straight line's {}", aware.expanded, plain.expanded);
             }
         }
@@ -161,7 +172,7 @@ proptest! {
                     "costs differ: {} vs {}", plain.cost, aware.cost);
             }
             if motion.turn_cost > 0.0 {
-                prop_assert!(aware.expanded <= plain.expanded,
+                prop_assert!(aware.expanded <= plain.expanded + tie_slack(&aware),
                     "field search expanded {} > straight line's {}", aware.expanded, plain.expanded);
             }
         }

@@ -35,6 +35,17 @@ fn teacher() -> Mlp {
     t
 }
 
+/// `people-ego` v1 rows of the default (queue) training scenes, within `horizon` of the people.
+fn rows_of(cfg: &DistillConfig, horizon: f64) -> (Vec<f32>, Vec<usize>) {
+    draw_rows(
+        cfg,
+        &TrainConfig::default(),
+        hplsv::features::Layout::PeopleEgo,
+        horizon,
+    )
+    .unwrap()
+}
+
 #[test]
 fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
     let teacher = teacher();
@@ -64,17 +75,14 @@ fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
     );
     // the student takes raw features (its training scale is folded in): on raw rows it agrees
     // with the teacher as well as on the held-out ones
-    let (obs, _) = draw_rows(
+    let (obs, _) = rows_of(
         &DistillConfig {
             seed: 99,
             rows: 2_000,
             ..config(1, 1e-3)
         },
-        &TrainConfig::default(),
-        hplsv::features::Layout::PeopleEgo,
         3.0,
-    )
-    .unwrap();
+    );
     let rows = obs.len() / LAYOUT.dim;
     let (s, t) = (d.student.forward(&obs, rows), teacher.forward(&obs, rows));
     let c = |q: f32| hplsv::social::hplsv::cost_from_q(q, 1.0);
@@ -107,13 +115,7 @@ fn without_training_the_student_does_not_fit() {
 
 #[test]
 fn rows_are_drawn_where_the_planner_prices_and_nowhere_else() {
-    let (obs, scene_of) = draw_rows(
-        &config(1, 1e-3),
-        &TrainConfig::default(),
-        hplsv::features::Layout::PeopleEgo,
-        2.0,
-    )
-    .unwrap();
+    let (obs, scene_of) = rows_of(&config(1, 1e-3), 2.0);
     assert_eq!(obs.len(), scene_of.len() * 8 * LAYOUT.dim);
     assert!(scene_of.len() * 8 >= 12_000);
     // several scenes, in order
@@ -141,13 +143,7 @@ fn the_students_onnx_export_gives_its_rust_values() {
     let mut c = card("student", "student.onnx");
     c.features.dim = LAYOUT.dim;
     let model = Model::from_bytes(c, &onnx, &rt).unwrap();
-    let (obs, _) = draw_rows(
-        &config(1, 1e-3),
-        &TrainConfig::default(),
-        hplsv::features::Layout::PeopleEgo,
-        2.0,
-    )
-    .unwrap();
+    let (obs, _) = rows_of(&config(1, 1e-3), 2.0);
     let rows = obs.len() / LAYOUT.dim;
     let (a, b) = (
         model.q_values(&obs, rows).unwrap(),

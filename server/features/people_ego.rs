@@ -504,17 +504,6 @@ impl PeopleEgo {
         }
     }
 
-    /// The world box that holds the goal and every person.
-    pub fn bounds(&self) -> (Vec2, Vec2) {
-        let mut lo = self.goal;
-        let mut hi = lo;
-        for p in &self.seen {
-            lo = lo.inf(&p.pos);
-            hi = hi.sup(&p.pos);
-        }
-        (lo, hi)
-    }
-
     /// Whether anybody is in the scene.
     pub fn has_people(&self) -> bool {
         !self.seen.is_empty()

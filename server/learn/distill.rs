@@ -166,24 +166,26 @@ pub fn draw_rows(
     let mut scene_of = Vec::with_capacity(cells_wanted);
     let mut row = vec![0.0f32; HEADINGS * dim];
     let mut scene = 0;
-    // a scene where nobody is near anything free yields no cell: bound the draws all the same
+    // scenes with nobody in them (or no cell of their reach on the map) yield no row: bound
+    // the draws all the same
     let mut empty_scenes = 0;
     while scene_of.len() < cells_wanted {
         let (env, _) = sampler.sample(&mut rng);
         let geo = env.grid.geometry;
         let people = &env.judged.scene.people;
-        let Some(reach) = Reach::of(version, env.goal, people, horizon_m) else {
+        let region = Reach::of(version, env.goal, people, horizon_m)
+            .map(|reach| {
+                let (lo, hi) = reach.bounds();
+                (CellRect::covering(&geo, lo, hi, 0), reach)
+            })
+            .filter(|(region, _)| region.cells() > 0);
+        let Some((region, reach)) = region else {
             empty_scenes += 1;
             if empty_scenes > 10_000 {
                 return Err("the teacher's scenes hold nobody to distil on".into());
             }
             continue;
         };
-        let (lo, hi) = reach.bounds();
-        let region = CellRect::covering(&geo, lo, hi, 0);
-        if region.cells() == 0 {
-            continue;
-        }
         let mut got = 0;
         for _ in 0..cfg.cells_per_scene * 4 {
             if got == cfg.cells_per_scene || scene_of.len() == cells_wanted {

@@ -212,7 +212,7 @@ proptest! {
     fn the_rows_a_request_hands_the_network_do_not_follow_the_zone_parameters(
         people in arb_walking_people(),
         params in arb_zone_params(),
-        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3]),
+        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3, Layout::PeopleEgoV4]),
     ) {
         let base = request(&people, json!({}));
         let changed = request(&people, params.clone());
@@ -372,7 +372,12 @@ fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
     assert!(!a.is_empty(), "the ablation wrote no rows");
     assert_ne!(a, b);
     // and the people-ego layouts do not, on the same two requests
-    for layout in [Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3] {
+    for layout in [
+        Layout::PeopleEgo,
+        Layout::PeopleEgoV2,
+        Layout::PeopleEgoV3,
+        Layout::PeopleEgoV4,
+    ] {
         assert_eq!(
             rows_for(&base, layout),
             rows_for(&wide, layout),
@@ -431,6 +436,89 @@ fn the_motion_block_reads_the_nearest_walkers_ray() {
     assert!(v3[LAYOUT_V2.dim..].iter().all(|&x| x == 0.0));
 }
 
+/// v4's motion block: the nearest swept path (where each person will be within 5 s) over
+/// everybody, when they are nearest it and their speed; a standing person's path is a point.
+#[test]
+fn the_v4_motion_block_reads_the_nearest_swept_path() {
+    use hplsv::features::{LAYOUT_V2, LAYOUT_V4};
+    let mut walker = person(0.0, 0.0, 0.0);
+    walker.vx = 1.0;
+    let standing = person(3.0, 3.0, 1.0);
+    let goal = Vec2::new(5.0, 0.0);
+    let seen = PeopleEgo::new(goal, &[walker, standing.clone()]);
+    let mut row = vec![0.0f32; LAYOUT_V4.dim];
+    // (agent position, expected distance, seconds, speed): ahead within 5 s, behind (nearest
+    // their position now), beyond the 5 s of the path, nearer the standing person
+    let cases = [
+        (Vec2::new(2.0, 0.3), 0.3, 2.0, 1.0),
+        (Vec2::new(4.0, -1.0), 1.0, 4.0, 1.0),
+        (Vec2::new(-1.0, 0.0), 1.0, 0.0, 1.0),
+        (Vec2::new(6.0, 0.5), 0.5f64.hypot(1.0), 5.0, 1.0),
+        (Vec2::new(3.0, 2.5), 0.5, 0.0, 0.0),
+    ];
+    for (pos, gap, t, speed) in cases {
+        seen.write_v4(pos, 0.0, 0.1, &mut row);
+        let m = &row[LAYOUT_V2.dim..];
+        assert!((m[0] as f64 - gap).abs() < 1e-5, "{pos:?}: gap {}", m[0]);
+        assert!((m[1] as f64 - t).abs() < 1e-5, "{pos:?}: seconds {}", m[1]);
+        assert!(
+            (m[2] as f64 - speed).abs() < 1e-6,
+            "{pos:?}: speed {}",
+            m[2]
+        );
+    }
+    // nobody walking: the block still measures the standing person (no threshold decides)
+    let still = PeopleEgo::new(goal, &[standing]);
+    still.write_v4(Vec2::new(3.0, 2.5), 0.0, 0.1, &mut row);
+    assert!((row[LAYOUT_V2.dim] - 0.5).abs() < 1e-6);
+}
+
+/// v4 rows have no walking threshold: a person slowing from just above
+/// `scene::WALKING_MIN_SPEED` to just below it (by 1 %) changes every value a little: positions
+/// by metres × 1 %, the motion block's seconds by at most 5 s × 1 %. v3's rows jump there (its person frame turns from the velocity to the facing
+/// and its motion block loses the walker), which this same comparison catches.
+#[test]
+fn v4_rows_are_continuous_across_the_walking_threshold() {
+    use hplsv::features::{LAYOUT_V3, Version};
+    use hplsv::scene::WALKING_MIN_SPEED;
+    let goal = Vec2::new(4.0, 0.0);
+    // facing away from where they drift, so the two frames differ
+    let at = |speed: f64| {
+        let mut p = person(1.0, 1.0, 2.0);
+        (p.vx, p.vy) = (speed * 0.6, -speed * 0.8);
+        vec![p, person(3.5, 0.4, 3.0)]
+    };
+    let (slow, fast) = (WALKING_MIN_SPEED - 1e-3, WALKING_MIN_SPEED + 1e-3);
+    let jump = |version: Version| {
+        let (a, b) = (
+            PeopleEgo::new(goal, &at(slow)),
+            PeopleEgo::new(goal, &at(fast)),
+        );
+        let mut worst = 0.0f32;
+        let dim = LAYOUT_V3.dim;
+        let (mut ra, mut rb) = (vec![0.0f32; 8 * dim], vec![0.0f32; 8 * dim]);
+        let mut cells = 0;
+        for (x, y) in [(0.0, 0.0), (1.5, 1.0), (2.0, -0.5), (1.0, 2.0), (3.0, 1.0)] {
+            a.write_cell(version, Vec2::new(x, y), 0.1, &mut ra);
+            b.write_cell(version, Vec2::new(x, y), 0.1, &mut rb);
+            worst = ra
+                .iter()
+                .zip(&rb)
+                .map(|(p, q)| (p - q).abs())
+                .fold(worst, f32::max);
+            cells += 1;
+        }
+        assert_eq!(cells, 5);
+        worst
+    };
+    let (v3, v4) = (jump(Version::V3), jump(Version::V4));
+    assert!(v4 < 0.06, "v4 jumps by {v4} across the threshold");
+    assert!(
+        v3 > 0.5,
+        "v3's jump {v3}: the comparison would not see a threshold"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 128,
@@ -471,6 +559,7 @@ proptest! {
             (Version::V1, LAYOUT.dim),
             (Version::V2, LAYOUT_V2.dim),
             (Version::V3, LAYOUT_V3.dim),
+            (Version::V4, LAYOUT_V3.dim),
         ] {
             let mut cell = vec![f32::NAN; 8 * dim];
             seen.write_cell(version, pos, r, &mut cell);
@@ -480,6 +569,7 @@ proptest! {
                     Version::V1 => seen.write(pos, yaw_of(h), r, &mut one),
                     Version::V2 => seen.write_v2(pos, yaw_of(h), r, &mut one),
                     Version::V3 => seen.write_v3(pos, yaw_of(h), r, &mut one),
+                    Version::V4 => seen.write_v4(pos, yaw_of(h), r, &mut one),
                 }
                 let got = &cell[h * dim..(h + 1) * dim];
                 prop_assert!(

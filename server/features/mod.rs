@@ -50,6 +50,10 @@ pub enum Layout {
     /// `people-ego` v3: v2 plus a motion block (the nearest walker's ray).
     #[serde(rename = "people-ego-v3")]
     PeopleEgoV3,
+    /// `people-ego` v4: v3's blocks with no walking threshold (person frames along the facing,
+    /// the motion block over everybody's swept path). The group and walker defaults read it.
+    #[serde(rename = "people-ego-v4")]
+    PeopleEgoV4,
     /// `queue-ego` v5: reads the queue zone's own edges ([`queue_zone`]). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
@@ -70,6 +74,7 @@ impl Layout {
             Layout::PeopleEgo,
             Layout::PeopleEgoV2,
             Layout::PeopleEgoV3,
+            Layout::PeopleEgoV4,
             Layout::QueueZone,
         ]
         .into_iter()
@@ -89,6 +94,7 @@ impl Layout {
             Layout::PeopleEgo => Some(Version::V1),
             Layout::PeopleEgoV2 => Some(Version::V2),
             Layout::PeopleEgoV3 => Some(Version::V3),
+            Layout::PeopleEgoV4 => Some(Version::V4),
             Layout::QueueZone => None,
         }
     }

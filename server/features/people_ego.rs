@@ -1,7 +1,7 @@
-//! The `people-ego` rows, versions 1 to 3: what a robot can see of a scene — its own pose, the
+//! The `people-ego` rows, versions 1 to 4: what a robot can see of a scene — its own pose, the
 //! map resolution, the goal and the people's poses (v2 on: their velocities; v3: the nearest
-//! walker's ray) — written as one ego-centric row per state. See `super` for what they must not
-//! know.
+//! walker's ray; v4: the same without a walking threshold) — written as one ego-centric row per
+//! state. See `super` for what they must not know.
 
 use super::FeatureLayout;
 use crate::grid::{Vec2, dist_to_segment};
@@ -83,7 +83,21 @@ pub const LAYOUT_V3: FeatureLayout = FeatureLayout {
     slots: SLOTS,
 };
 
-/// Ray distances are clipped here (metres), times ahead to ±this many seconds.
+/// `people-ego` v4: v3's blocks, read without any walking threshold. v3 decides who walks with
+/// [`crate::scene::WALKING_MIN_SPEED`], the very threshold the walkers' zone and the other norms'
+/// membership use, so a v3 model knows the oracle's rule to the centimetre per second. v4's
+/// person frames follow each person's facing, and its motion block measures every person's swept
+/// path — the segment from where they are to where they will be in [`AHEAD_S`] — so a standing
+/// person's is a point and every value is continuous in the velocity.
+pub const LAYOUT_V4: FeatureLayout = FeatureLayout {
+    name: NAME,
+    version: 4,
+    dim: LAYOUT_V3.dim,
+    slots: SLOTS,
+};
+
+/// Ray distances are clipped here (metres), times ahead to ±this many seconds (v4: the swept
+/// path's length in seconds).
 const RAY_M: f64 = 2.0;
 const AHEAD_S: f64 = 5.0;
 
@@ -101,10 +115,10 @@ struct Seen {
     rank: usize,
     /// Velocity, m/s, world frame.
     vel: Vec2,
-    /// Unit vector of the person's own frame's x axis: their velocity's direction when they
-    /// walk, else their facing.
+    /// Unit vector of the person's own frame's x axis in v2 and v3: their velocity's direction
+    /// when they walk, else their facing (v4's is always `facing`).
     heading: Vec2,
-    /// Whether they walk (`Person::is_walking`).
+    /// Whether they walk (`Person::is_walking`): v2's and v3's reading only.
     walking: bool,
 }
 
@@ -144,6 +158,9 @@ pub enum Version {
     V2,
     /// v2, then the motion block (the nearest walker's ray).
     V3,
+    /// v3's blocks without a walking threshold: person frames along the facing, the motion
+    /// block of the nearest swept path over everybody.
+    V4,
 }
 
 impl Version {
@@ -153,6 +170,7 @@ impl Version {
             Version::V1 => LAYOUT,
             Version::V2 => LAYOUT_V2,
             Version::V3 => LAYOUT_V3,
+            Version::V4 => LAYOUT_V4,
         }
     }
 
@@ -161,9 +179,15 @@ impl Version {
         self != Version::V1
     }
 
-    /// Whether rows hold the motion block (v3).
+    /// Whether rows hold the motion block (v3 on).
     fn motion(self) -> bool {
-        self == Version::V3
+        matches!(self, Version::V3 | Version::V4)
+    }
+
+    /// Whether who walks is decided by [`crate::scene::WALKING_MIN_SPEED`] (v2, v3), rather
+    /// than read from the velocity as it is (v1 has no velocities; v4).
+    fn thresholded(self) -> bool {
+        matches!(self, Version::V2 | Version::V3)
     }
 }
 
@@ -273,6 +297,17 @@ impl PeopleEgo {
         self.write_row(Version::V3, pos, yaw, resolution, out);
     }
 
+    /// Writes the `people-ego` v4 row: v3's blocks with each person's own frame along their
+    /// facing, and for the agent, the forward and the backward landing point `[distance to the
+    /// nearest person's swept path (where they will be within 5 s at their velocity; a
+    /// standing person's is their position), clipped at 2 m, when they are nearest it (s, in
+    /// [0, 5]; 0 for a standing person), their speed]` over everybody; all zero with nobody
+    /// there.
+    pub fn write_v4(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
+        debug_assert_eq!(out.len(), LAYOUT_V4.dim);
+        self.write_row(Version::V4, pos, yaw, resolution, out);
+    }
+
     /// Writes the rows of all 8 lattice headings of an agent at `pos` (heading h's row at
     /// `out[h·D..(h+1)·D]`, D the width of `version`): the same values as 8 calls of
     /// `write`/`write_v2`/`write_v3` with `yaw_of(h)`, but every point (the agent and its 8
@@ -282,10 +317,9 @@ impl PeopleEgo {
         let dim = version.layout().dim;
         debug_assert_eq!(out.len(), HEADINGS * dim);
         let slots = self.slots_at(pos);
-        let (v2, v3) = (version.velocities(), version.motion());
-        let here = self.view(pos, &slots, v2, v3);
+        let here = self.view(pos, &slots, version);
         let around: [PointView; HEADINGS] =
-            std::array::from_fn(|h| self.view(landing(pos, h, resolution), &slots, v2, v3));
+            std::array::from_fn(|h| self.view(landing(pos, h, resolution), &slots, version));
         for (h, row) in out.chunks_exact_mut(dim).enumerate() {
             let views = [&here, &around[h], &around[(h + HEADINGS / 2) % HEADINGS]];
             self.assemble(version, pos, yaw_of(h), resolution, &slots, views, row);
@@ -296,15 +330,13 @@ impl PeopleEgo {
     fn write_row(&self, version: Version, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         let h = heading_of(yaw);
         let slots = self.slots_at(pos);
-        let (v2, v3) = (version.velocities(), version.motion());
         let views = [
-            self.view(pos, &slots, v2, v3),
-            self.view(landing(pos, h, resolution), &slots, v2, v3),
+            self.view(pos, &slots, version),
+            self.view(landing(pos, h, resolution), &slots, version),
             self.view(
                 landing(pos, (h + HEADINGS / 2) % HEADINGS, resolution),
                 &slots,
-                v2,
-                v3,
+                version,
             ),
         ];
         self.assemble(
@@ -348,7 +380,8 @@ impl PeopleEgo {
     }
 
     /// What a row needs of one point (the agent or a landing point), whatever the heading.
-    fn view(&self, q: Vec2, slots: &[Option<usize>; SLOTS], v2: bool, v3: bool) -> PointView {
+    fn view(&self, q: Vec2, slots: &[Option<usize>; SLOTS], version: Version) -> PointView {
+        let (v2, threshold) = (version.velocities(), version.thresholded());
         let mut v = PointView {
             goal_dist: (q - self.goal).norm().min(CLIP_M) as f32,
             ..PointView::default()
@@ -387,11 +420,32 @@ impl PeopleEgo {
             v.slot_near[slot] = dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
             if v2 {
                 let d = q - p.pos;
-                let (hx, hy) = (p.heading.x, p.heading.y);
+                let heading = if threshold { p.heading } else { p.facing };
+                let (hx, hy) = (heading.x, heading.y);
                 v.person_frame[slot] = [clamp(hx * d.x + hy * d.y), clamp(-hy * d.x + hx * d.y)];
             }
         }
-        if v3 {
+        if version == Version::V4 {
+            // (distance, seconds ahead, speed) of the person whose swept path passes nearest:
+            // the closest point of where they will be within AHEAD_S, and when they are there
+            let mut best: Option<(f64, f64, f64)> = None;
+            for p in &self.seen {
+                let speed = p.vel.norm();
+                let d = q - p.pos;
+                let t = if speed > 0.0 {
+                    (d.dot(&p.vel) / (speed * speed)).clamp(0.0, AHEAD_S)
+                } else {
+                    0.0
+                };
+                let gap = (d - p.vel * t).norm();
+                if best.is_none_or(|b| gap < b.0 - TIE_M) {
+                    best = Some((gap, t, speed));
+                }
+            }
+            if let Some((gap, t, speed)) = best {
+                v.motion = [gap.min(RAY_M) as f32, t as f32, speed as f32];
+            }
+        } else if version.motion() {
             // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
             let mut best: Option<(f64, f64, f64)> = None;
             for p in self.seen.iter().filter(|p| p.walking) {
@@ -555,6 +609,11 @@ pub fn feature_scale_v2() -> Vec<f32> {
         s[o + 3..o + 9].fill(0.5);
     }
     s
+}
+
+/// The training scale of the v4 layout: v3's (its blocks hold the same kinds of values).
+pub fn feature_scale_v4() -> Vec<f32> {
+    feature_scale_v3()
 }
 
 /// The training scale of the v3 layout: v2's, then the ray distances stretched × 6 (they decide

@@ -129,10 +129,10 @@ pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, b
         scenarios,
         ..TrainConfig::default()
     };
-    // the queue model reads poses only; every other norm needs the people's velocities too (v3:
-    // with the nearest walker's ray, which the walker model needed)
+    // the queue model reads poses only; every other norm needs the people's velocities too (v4:
+    // with the nearest swept path, which the walker model needed, and no walking threshold)
     if default.scenarios != [crate::scenario::queue::NAME] {
-        default.features = crate::features::Layout::PeopleEgoV3;
+        default.features = crate::features::Layout::PeopleEgoV4;
     }
     let mut base = serde_json::to_value(default).expect("the default config serialises");
     let mut id_given = false;

@@ -222,6 +222,7 @@ impl EnvScene {
             Layout::PeopleEgo => people.write(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV2 => people.write_v2(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV3 => people.write_v3(pos, yaw, geo.resolution, out),
+            Layout::PeopleEgoV4 => people.write_v4(pos, yaw, geo.resolution, out),
             Layout::QueueZone => match &self.zone_reader {
                 Some(q) => q.write(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),

@@ -130,6 +130,7 @@ pub fn feature_scale(layout: Layout) -> Vec<f32> {
         Layout::PeopleEgo => crate::features::feature_scale(),
         Layout::PeopleEgoV2 => crate::features::feature_scale_v2(),
         Layout::PeopleEgoV3 => crate::features::feature_scale_v3(),
+        Layout::PeopleEgoV4 => crate::features::feature_scale_v4(),
         Layout::QueueZone => crate::features::queue_zone::feature_scale(),
     }
 }

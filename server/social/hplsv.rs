@@ -122,7 +122,7 @@ impl CostProvider for Hplsv {
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
         let (reach, rows) = match self.layout {
-            Layout::PeopleEgo | Layout::PeopleEgoV2 | Layout::PeopleEgoV3 => {
+            Layout::PeopleEgo | Layout::PeopleEgoV2 | Layout::PeopleEgoV3 | Layout::PeopleEgoV4 => {
                 let version = self.layout.people_ego().expect("a people-ego layout");
                 // nobody there: every norm is about people, so no state can cost anything
                 let Some(reach) = Reach::of(version, input.goal, input.people, self.horizon_m)

@@ -8,8 +8,8 @@ model given:
   <scenario>-f16<version>  weights in float16, inputs and outputs kept float32
   <scenario>-m0<version>   ensemble member 0 alone (no minimum over the two DQNs)
 each with a card copied from the original (its id, ONNX file and digest changed), then prints
-the per-row inference time of every variant next to the original's on one thread, on rows
-of the given feature dump or, without one, Gaussian rows.
+the per-row inference time of every variant next to the original's on one thread (Gaussian
+rows; the time does not depend on the values), and the original's at batch sizes 16–4096.
 
 Needs `pip install onnxruntime==$(cat .ort/VERSION) onnx onnxconverter-common`. Then, e.g.:
 
@@ -121,6 +121,12 @@ def main() -> None:
         x = rng.normal(size=(128, dim)).astype(np.float32)
         ref = base.run(None, {base.get_inputs()[0].name: x})[0]
         print(f"{src_id}: {per_row_us(base, x):.2f} µs/row (128-row batches, one thread)")
+        # what batching tiles across the frontier could buy: a tile is 4×4 cells × 8 headings
+        by_batch = []
+        for rows in [16, 32, 64, 128, 256, 512, 1024, 4096]:
+            xb = rng.normal(size=(rows, dim)).astype(np.float32)
+            by_batch.append(f"{rows}: {per_row_us(base, xb):.2f}")
+        print("  µs/row by batch rows: " + ", ".join(by_batch))
         for v, vid in made.items():
             s = ort.InferenceSession(out / f"{vid}.onnx", opts)
             y = s.run(None, {s.get_inputs()[0].name: x})[0]

@@ -451,12 +451,12 @@ fn a_training_request_names_any_scenario_or_several_and_gets_their_features() {
     // (scenario, its scenarios, the features a model of them reads by default)
     let cases = [
         ("queue", vec!["queue"], Layout::PeopleEgo),
-        ("groups", vec!["groups"], Layout::PeopleEgoV3),
-        ("walkers", vec!["walkers"], Layout::PeopleEgoV3),
+        ("groups", vec!["groups"], Layout::PeopleEgoV4),
+        ("walkers", vec!["walkers"], Layout::PeopleEgoV4),
         (
             "queue+groups+walkers",
             vec!["queue", "groups", "walkers"],
-            Layout::PeopleEgoV3,
+            Layout::PeopleEgoV4,
         ),
     ];
     for (scenario, names, layout) in cases {

@@ -65,23 +65,25 @@ fn the_default_model_is_the_shipped_one_and_reads_only_people_and_goal() {
 /// walkers-v4 cut more queue sets, and walk longer, than queue-v8 alone did (1.9 % → 3.7 % of
 /// paths over seeds 201–203); queue-v8's record was 11 sets, up to 13 % and 1.135. Re-recorded
 /// again when the learned cost got its noise floor (`c_floor` 0.03) and its reach near people:
-/// "any facing" went from 8 to 14 %, "loose spacing" from 8 to 11 %.
+/// "any facing" went from 8 to 14 %, "loose spacing" from 8 to 11 %. And when the group and
+/// walker defaults moved to `people-ego` v4 (groups-v3, walkers-v5): "continuous 0.1 m" 2 → 3 %,
+/// "continuous 0.5–1 m" 9 → 11 %, "bystanders" 17 → 18 %, "any facing" 1.065 → 1.07.
 fn bounds(set: &str) -> (f64, f64) {
     const TARGET: (f64, f64) = (2.0, 1.05);
     let misses: [(&str, f64, f64); 14] = [
         ("continuous 0.2 m", 8.0, 1.06),
         ("rotated queues", 2.0, 1.055),
-        ("walled room", 2.0, 1.12),
-        ("continuous 0.1 m", 2.0, 1.065),
-        ("continuous 0.5–1 m", 9.0, 1.05),
-        ("bystanders", 17.0, 1.095),
+        ("walled room", 2.0, 1.115),
+        ("continuous 0.1 m", 3.0, 1.065),
+        ("continuous 0.5–1 m", 11.0, 1.05),
+        ("bystanders", 18.0, 1.09),
         ("long queues", 20.0, 1.05),
-        ("any facing", 14.0, 1.065),
-        ("tight spacing 0.5 m", 9.0, 1.105),
+        ("any facing", 14.0, 1.07),
+        ("tight spacing 0.5 m", 9.0, 1.095),
         ("loose spacing", 11.0, 1.06),
-        ("corridor 0.1 m", 8.0, 1.085),
-        ("continuous 0.05 m", 3.0, 1.12),
-        ("origin far from 0", 5.0, 1.075),
+        ("corridor 0.1 m", 8.0, 1.08),
+        ("continuous 0.05 m", 3.0, 1.11),
+        ("origin far from 0", 5.0, 1.07),
         ("nobody queueing", 2.0, 1.05),
     ];
 
@@ -146,7 +148,7 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
     }
 }
 
-/// The group and walker defaults (groups-v1 on `people-ego` v2, walkers-v4 on v3), with the queue's
+/// The group and walker defaults (groups-v3 and walkers-v5, both on `people-ego` v4), with the queue's
 /// beside them pricing every set, on seed 104, which no choice was made on (the recipes are
 /// queue-v8's; walkers-v4's other-norm share was set before any figure, and the defaults were
 /// chosen on seed 7). They miss the 2 % target on several sets (docs/results.md); this
@@ -159,8 +161,8 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
 fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
     let reg = registry();
     for (scenario, id, layout) in [
-        ("groups", "groups-v1", Layout::PeopleEgoV2),
-        ("walkers", "walkers-v4", Layout::PeopleEgoV3),
+        ("groups", "groups-v3", Layout::PeopleEgoV4),
+        ("walkers", "walkers-v5", Layout::PeopleEgoV4),
     ] {
         assert_eq!(reg.default_for(scenario).as_deref(), Some(id));
         let m = reg.get(id).unwrap();

@@ -2702,7 +2702,7 @@ export interface components {
             predictor: string;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2 or people-ego-v3 over HTTP (v3 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -2871,7 +2871,7 @@ export interface components {
              */
             ensemble?: number;
             /**
-             * @description The feature layout the networks read: people-ego, people-ego-v2 or people-ego-v3 (queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 (queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
              * @example people-ego
              */
             features?: string;

@@ -580,3 +580,43 @@ proptest! {
         }
     }
 }
+
+/// Only cells within the reach are inferred, also in a tile the reach's edge crosses: every row
+/// the provider hands the network is of an agent within `horizon_m` (1 m here) of a person's
+/// support or of the goal. The agent's position is read back from the row (the goal in the
+/// agent's frame, indices 3 and 4; a cell's 8 rows are its headings in order). Before, a tile
+/// with one near cell was inferred whole and its far cells zeroed after.
+#[test]
+fn no_row_is_written_for_a_cell_beyond_the_reach() {
+    use hplsv::lattice::yaw_of;
+    use hplsv::social::hplsv::Reach;
+    let people = [(0.0, 0.0, 0.0, 0.0, 0.0), (-2.1, 1.3, 1.0, 0.9, -0.4)];
+    let req = request(&people, json!({}));
+    let persons: Vec<Person> = people
+        .iter()
+        .map(|&(x, y, yaw, vx, vy)| {
+            let mut p = person(x, y, yaw);
+            (p.vx, p.vy) = (vx, vy);
+            p
+        })
+        .collect();
+    let goal = Vec2::new(0.3, -0.2);
+    for layout in [Layout::PeopleEgo, Layout::PeopleEgoV4] {
+        let version = layout.people_ego().unwrap();
+        // a hair wider than the provider's 1 m: the position read back is rounded to f32
+        let reach = Reach::of(version, goal, &persons, 1.0 + 1e-3).unwrap();
+        let dim = layout.spec().dim;
+        let mut rows = 0;
+        for call in rows_for(&req, layout) {
+            for (r, row) in call.chunks_exact(dim).enumerate() {
+                let (gx, gy) = (f32::from_bits(row[3]) as f64, f32::from_bits(row[4]) as f64);
+                let (s, c) = yaw_of(r % 8).sin_cos();
+                let pos = goal - Vec2::new(c * gx - s * gy, s * gx + c * gy);
+                assert!(reach.near(pos), "{layout:?}: a row at {pos:?}");
+                rows += 1;
+            }
+        }
+        // the reach of two people and the goal at 0.2 m cells: some hundreds of cells
+        assert!(rows > 8 * 100, "{layout:?}: {rows} rows");
+    }
+}

@@ -280,33 +280,34 @@ struct HplsvTiles {
 impl TileSource for HplsvTiles {
     fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError> {
         let (geo, dim) = (&self.geo, self.dim);
-        let near: Vec<bool> = rect
+        // only the cells within the reach are inferred; the others stay 0 (`out` is zeroed by
+        // the caller), so a tile the reach's edge crosses costs only its near cells' rows
+        let near: Vec<usize> = rect
             .iter()
-            .map(|(i, j)| self.reach.near(geo.center(i, j)))
+            .enumerate()
+            .filter(|&(_, (i, j))| self.reach.near(geo.center(i, j)))
+            .map(|(k, _)| k)
             .collect();
-        if !near.contains(&true) {
-            // `out` is zeroed by the caller: nothing to infer
+        if near.is_empty() {
             return Ok(0);
         }
-        let rows = rect.cells() * HEADINGS;
+        let cells: Vec<(usize, usize)> = rect.iter().collect();
+        let rows = near.len() * HEADINGS;
         let mut obs = vec![0.0f32; rows * dim];
-        for (cell, (i, j)) in obs.chunks_exact_mut(HEADINGS * dim).zip(rect.iter()) {
-            self.rows.write_cell(geo.center(i, j), geo.resolution, cell);
+        for (row, &k) in obs.chunks_exact_mut(HEADINGS * dim).zip(&near) {
+            let (i, j) = cells[k];
+            self.rows.write_cell(geo.center(i, j), geo.resolution, row);
         }
         let q = if solo {
             self.model.q_values_solo(&obs, rows)?
         } else {
             self.model.q_values(&obs, rows)?
         };
-        for (c, &qv) in out.iter_mut().zip(&q) {
-            *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
-        }
-        for (cell, _) in out
-            .chunks_exact_mut(HEADINGS * ACTIONS)
-            .zip(&near)
-            .filter(|(_, n)| !**n)
-        {
-            cell.fill(0.0);
+        const PER_CELL: usize = HEADINGS * ACTIONS;
+        for (qs, &k) in q.chunks_exact(PER_CELL).zip(&near) {
+            for (c, &qv) in out[k * PER_CELL..(k + 1) * PER_CELL].iter_mut().zip(qs) {
+                *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
+            }
         }
         zero_into_goal(out, rect, geo, self.goal_cell);
         Ok(rows as u64)

@@ -270,8 +270,9 @@ fn eval_people(
         Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
         None => Default::default(),
     };
-    crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
-        .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
+    service
+        .check_params(&params)
+        .map_err(|e| format!("--params: {e}"))?;
     let mut crowd = crate::scenes::crowd::Crowd::default();
     if let Some(r) = a.crowd_arrivals {
         if !(r > 0.0 && r <= 20.0) {
@@ -541,10 +542,13 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
                 None => Default::default(),
             };
-            crate::scenario::check_params(params.layers.as_deref(), &params.scenarios)
-                .map_err(|e| format!("--params: {}: {}", e.field, e.message))?;
             params.w = a.w.or(params.w);
             params.k_thresh = a.k_thresh.or(params.k_thresh);
+            // every value checked once, up front: a plan with a bad one fails, and the sets
+            // would report it as not found
+            service
+                .check_params(&params)
+                .map_err(|e| format!("--params: {e}"))?;
             let mut planners = if a.planners.is_empty() {
                 PlannerKind::ALL.to_vec()
             } else {

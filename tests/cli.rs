@@ -163,6 +163,14 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
             "params.walkrs",
         ),
         (vec!["--people", "crowd", "--speeds", "0"], "--speeds"),
+        // numbers out of bounds, checked up front (every plan would fail, reported as not
+        // found), on the norm sets and with people who move
+        (vec!["--params", "{\"c_floor\": 5}"], "params.c_floor"),
+        (vec!["--k-thresh", "2"], "params.k_thresh"),
+        (
+            vec!["--people", "crowd", "--params", "{\"w\": -1}"],
+            "params.w",
+        ),
     ] {
         let mut all = vec!["eval"];
         all.extend(args);

@@ -37,6 +37,20 @@ impl TimeKnobs {
 }
 
 impl PlanService {
+    /// Checks plan params alone, as step 1 checks a request's (the same code, on a one-cell
+    /// scene): for callers that plan many scenes with one set of params, such as `hplsv eval`,
+    /// so that a bad value is one error up front rather than every plan failing.
+    pub fn check_params(&self, params: &PlanParams) -> Result<(), PlanError> {
+        let mut req: PlanRequest = serde_json::from_value(serde_json::json!({
+            "map": {"width": 1, "height": 1, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}},
+            "start": {"x": 0.5, "y": 0.5, "yaw": 0.0},
+            "goal": {"x": 0.5, "y": 0.5},
+        }))
+        .expect("a one-cell scene parses");
+        req.params = params.clone();
+        self.check(&req).map(|_| ())
+    }
+
     /// Step 1: the request's sizes and knobs, before any work is done.
     pub(super) fn check(&self, req: &PlanRequest) -> Result<Checked, PlanError> {
         if let Some(name) = &req.map_name {

@@ -115,6 +115,8 @@ struct Seen {
     rank: usize,
     /// Velocity, m/s, world frame.
     vel: Vec2,
+    /// Its norm, measured once per scene rather than once per point and row.
+    speed: f64,
     /// Unit vector of the person's own frame's x axis in v2 and v3: their velocity's direction
     /// when they walk, else their facing (v4's is always `facing`).
     heading: Vec2,
@@ -240,6 +242,7 @@ impl PeopleEgo {
                 gap,
                 rank,
                 vel,
+                speed: vel.norm(),
                 heading,
                 walking,
             });
@@ -430,7 +433,7 @@ impl PeopleEgo {
             // the closest point of where they will be within AHEAD_S, and when they are there
             let mut best: Option<(f64, f64, f64)> = None;
             for p in &self.seen {
-                let speed = p.vel.norm();
+                let speed = p.speed;
                 let d = q - p.pos;
                 let t = if speed > 0.0 {
                     (d.dot(&p.vel) / (speed * speed)).clamp(0.0, AHEAD_S)
@@ -449,7 +452,7 @@ impl PeopleEgo {
             // (ray distance, seconds ahead, speed) of the walker whose ray passes nearest
             let mut best: Option<(f64, f64, f64)> = None;
             for p in self.seen.iter().filter(|p| p.walking) {
-                let speed = p.vel.norm();
+                let speed = p.speed;
                 let d = q - p.pos;
                 let along = d.dot(&p.heading);
                 let across = (d - p.heading * along).norm();
@@ -543,7 +546,7 @@ impl PeopleEgo {
                 let vel = to_ego(p.vel);
                 out[o] = vel.x as f32;
                 out[o + 1] = vel.y as f32;
-                out[o + 2] = p.vel.norm() as f32;
+                out[o + 2] = p.speed as f32;
                 for (k, v) in views.iter().enumerate() {
                     out[o + 3 + 2 * k] = v.person_frame[slot][0];
                     out[o + 4 + 2 * k] = v.person_frame[slot][1];

@@ -282,20 +282,18 @@ impl TileSource for HplsvTiles {
         let (geo, dim) = (&self.geo, self.dim);
         // only the cells within the reach are inferred; the others stay 0 (`out` is zeroed by
         // the caller), so a tile the reach's edge crosses costs only its near cells' rows
-        let near: Vec<usize> = rect
+        // (index in the tile, cell) of each near cell
+        let near: Vec<(usize, (usize, usize))> = rect
             .iter()
             .enumerate()
             .filter(|&(_, (i, j))| self.reach.near(geo.center(i, j)))
-            .map(|(k, _)| k)
             .collect();
         if near.is_empty() {
             return Ok(0);
         }
-        let cells: Vec<(usize, usize)> = rect.iter().collect();
         let rows = near.len() * HEADINGS;
         let mut obs = vec![0.0f32; rows * dim];
-        for (row, &k) in obs.chunks_exact_mut(HEADINGS * dim).zip(&near) {
-            let (i, j) = cells[k];
+        for (row, &(_, (i, j))) in obs.chunks_exact_mut(HEADINGS * dim).zip(&near) {
             self.rows.write_cell(geo.center(i, j), geo.resolution, row);
         }
         let q = if solo {
@@ -304,7 +302,7 @@ impl TileSource for HplsvTiles {
             self.model.q_values(&obs, rows)?
         };
         const PER_CELL: usize = HEADINGS * ACTIONS;
-        for (qs, &k) in q.chunks_exact(PER_CELL).zip(&near) {
+        for (qs, &(k, _)) in q.chunks_exact(PER_CELL).zip(&near) {
             for (c, &qv) in out[k * PER_CELL..(k + 1) * PER_CELL].iter_mut().zip(qs) {
                 *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
             }

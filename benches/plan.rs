@@ -210,7 +210,8 @@ fn bench_social(budget: Duration) {
     }
 }
 
-/// The shipped models (`models/`), or `None` without ONNX Runtime.
+/// The shipped models (`models/`, or the directory `HPLSV_BENCH_MODELS` names, whose
+/// `DEFAULT` then picks the defaults measured), or `None` without ONNX Runtime.
 fn shipped() -> Option<Arc<ModelRegistry>> {
     let rt = runtime::init(&runtime::resolve_dylib(None));
     if !rt.is_ready() {
@@ -219,10 +220,9 @@ fn shipped() -> Option<Arc<ModelRegistry>> {
         );
         return None;
     }
-    Some(Arc::new(ModelRegistry::open(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/models"),
-        rt,
-    )))
+    let dir = std::env::var("HPLSV_BENCH_MODELS")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/models").into());
+    Some(Arc::new(ModelRegistry::open(dir, rt)))
 }
 
 /// A queue of 4, 0.8 m apart, its end at the goal in the middle of a `side`-cell square map at
@@ -434,9 +434,12 @@ fn physical_row(model: &hplsv::model::Model) {
         .unwrap_or_default();
     let members = t["ensemble"]["members"].as_u64().unwrap_or(1) as usize;
     let d = model.card.features.dim;
+    let layout = model.card.layout();
     let mut widths = vec![d];
     widths.extend(&hidden);
-    widths.push(4);
+    widths.push(layout.spec().outputs);
+    // a state row prices one (cell, heading), a cell row all 8 of its cell
+    let states_a_row = layout.spec().outputs / 4;
     let macs: usize = members * widths.windows(2).map(|w| w[0] * w[1]).sum::<usize>();
     // sgemm at the first layer's shape, 128 rows (a tile), repeated
     let rows = 128;
@@ -485,16 +488,12 @@ fn physical_row(model: &hplsv::model::Model) {
         black_box(model.q_values_solo(&obs, rows).unwrap());
     }
     let per_row_solo = t0.elapsed().as_secs_f64() / (reps * rows) as f64;
-    // the features of the model's layout, a cell's 8 rows at a time, on the detour scene
+    // the features of the model's layout, a cell's rows at a time, on the detour scene
     let scene = detour_scene(100, 0.1);
     let seen =
         hplsv::features::PeopleEgo::new(Vec2::new(scene.goal.x, scene.goal.y), &scene.people);
-    let version = model
-        .card
-        .layout()
-        .people_ego()
-        .expect("the default model reads people-ego");
-    let mut cell = vec![0.0f32; 8 * d];
+    let version = layout.blocks().expect("the default model reads people-ego");
+    let mut cell = vec![0.0f32; 8 / states_a_row * d];
     let cells = 20_000;
     let t0 = Instant::now();
     for c in 0..cells {
@@ -502,20 +501,25 @@ fn physical_row(model: &hplsv::model::Model) {
             3.0 + (c % 40) as f64 * 0.1,
             3.0 + (c / 40 % 70) as f64 * 0.1,
         );
-        seen.write_cell(version, p, 0.1, &mut cell);
+        if layout.per_cell() {
+            seen.write_cell_row(p, 0.1, &mut cell);
+        } else {
+            seen.write_cell(version, p, 0.1, &mut cell);
+        }
         black_box(&cell);
     }
     let features_ns = t0.elapsed().as_secs_f64() * 1e9 / (cells * 8) as f64;
     println!(
-        "| features, {} (people-ego v{}, D = {d}) | {features_ns:.0} ns/row | | | a cell's 8 rows at once, 4 people |",
+        "| features, {} ({} v{}, D = {d}) | {features_ns:.0} ns a (cell, heading) | | | a cell's rows at once, 4 people |",
         model.card.id,
-        version.layout().version
+        layout.spec().name,
+        layout.spec().version
     );
     println!(
-        "| physical limit, {} ({members} × {widths:?}) | {:.0} ns/row (1 thread), {:.0} ns/row (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row: {:.0} ns/row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
+        "| physical limit, {} ({members} × {widths:?}) | {:.0} ns a (cell, heading) (1 thread), {:.0} (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row of {states_a_row} (cell, heading): {:.0} ns a row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
         model.card.id,
-        per_row * 1e9,
-        per_row_solo * 1e9,
+        per_row * 1e9 / states_a_row as f64,
+        per_row_solo * 1e9 / states_a_row as f64,
         gflops,
         per_row / (2.0 * macs as f64 / (gflops * 1e9)),
         2.0 * macs as f64 / gflops,

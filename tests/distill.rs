@@ -5,7 +5,7 @@
 mod common;
 
 use common::{card, ort};
-use hplsv::features::LAYOUT;
+use hplsv::features::{LAYOUT, LAYOUT_CELL, Layout};
 use hplsv::learn::config::TrainConfig;
 use hplsv::learn::distill::{DistillConfig, distill, draw_rows};
 use hplsv::model::{Model, QsModel};
@@ -100,6 +100,43 @@ fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
 }
 
 #[test]
+fn a_cell_student_learns_every_headings_costs_from_a_state_teacher() {
+    // one people-cell row per cell, 32 outputs: the teacher's 8 rows of the cell are its targets
+    let cfg = |epochs, lr| DistillConfig {
+        features: Some(Layout::PeopleCell),
+        hidden: vec![64],
+        rows: 24_000,
+        ..config(epochs, lr)
+    };
+    let run = |c: &DistillConfig| {
+        distill(
+            c,
+            &teacher(),
+            &card("teacher", "teacher.onnx"),
+            &TrainConfig::default(),
+            &mut |_, _| {},
+        )
+        .unwrap()
+    };
+    let d = run(&cfg(20, 3e-3));
+    assert_eq!(d.layout, Layout::PeopleCell);
+    assert_eq!(d.student.output_dim(), 32);
+    assert_eq!(d.student.input_dim(), LAYOUT_CELL.dim);
+    // one row a cell: an eighth of the state rows drawn
+    assert!(d.rows_train + d.rows_held_out <= 24_000 / 8 + 1);
+    assert!(d.before.cost_mae_where_costly > 0.0);
+    assert!(
+        d.after.cost_mae < 0.5 * d.before.cost_mae,
+        "held-out mean |Δc| {} → {}",
+        d.before.cost_mae,
+        d.after.cost_mae
+    );
+    // its ablation: without learning it does not fit
+    let idle = run(&cfg(1, 1e-7));
+    assert!(idle.after.cost_mae > 0.5 * idle.before.cost_mae);
+}
+
+#[test]
 fn without_training_the_student_does_not_fit() {
     // the ablation of the test above: the same run with (almost) no learning fails its bound
     let d = distill(
@@ -175,6 +212,13 @@ fn bad_configs_are_refused_before_any_work() {
                 ..ok.clone()
             },
             "hidden",
+        ),
+        (
+            DistillConfig {
+                features: Some(Layout::QueueZone),
+                ..ok.clone()
+            },
+            "features",
         ),
         (
             DistillConfig {

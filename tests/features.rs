@@ -204,7 +204,7 @@ proptest! {
 
     /// Leakage guard (a): the rows the planner's hplsv provider hands a network for a plan
     /// request are bit-identical whatever the request's `params.queue`, `params.groups` and
-    /// `params.walkers` — in every `people-ego` layout. The parameters travel the planner's own
+    /// `params.walkers` — in every `people-ego` layout and the `people-cell` one. The parameters travel the planner's own
     /// path (the request parsed, its layers read with them, the provider built on those
     /// layers), so a layout that read a zone would see them: the zone-reading ablation's does
     /// (below), and fails this same comparison.
@@ -212,7 +212,7 @@ proptest! {
     fn the_rows_a_request_hands_the_network_do_not_follow_the_zone_parameters(
         people in arb_walking_people(),
         params in arb_zone_params(),
-        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3, Layout::PeopleEgoV4]),
+        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3, Layout::PeopleEgoV4, Layout::PeopleCell]),
     ) {
         let base = request(&people, json!({}));
         let changed = request(&people, params.clone());
@@ -223,9 +223,9 @@ proptest! {
     }
 }
 
-/// Records every batch of rows a provider hands the network (as bits); answers Q = 0.
-#[derive(Default)]
-struct Recorder(Mutex<Vec<Vec<u32>>>);
+/// Records every batch of rows a provider hands the network (as bits); answers Q = 0 for
+/// each of its outputs a row.
+struct Recorder(Mutex<Vec<Vec<u32>>>, usize);
 
 impl QsModel for Recorder {
     fn q_values(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>, ModelError> {
@@ -233,7 +233,7 @@ impl QsModel for Recorder {
             .lock()
             .unwrap()
             .push(obs.iter().map(|x| x.to_bits()).collect());
-        Ok(vec![0.0; rows * 4])
+        Ok(vec![0.0; rows * self.1])
     }
 }
 
@@ -272,7 +272,7 @@ fn rows_for(req: &Value, layout: Layout) -> Vec<Vec<u32>> {
     };
     let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)
         .expect("valid params");
-    let recorder = Arc::new(Recorder::default());
+    let recorder = Arc::new(Recorder(Mutex::default(), layout.spec().outputs));
     let provider = Hplsv {
         model: recorder.clone(),
         model_key: "recorder".into(),
@@ -377,6 +377,7 @@ fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
         Layout::PeopleEgoV2,
         Layout::PeopleEgoV3,
         Layout::PeopleEgoV4,
+        Layout::PeopleCell,
     ] {
         assert_eq!(
             rows_for(&base, layout),
@@ -601,22 +602,32 @@ fn no_row_is_written_for_a_cell_beyond_the_reach() {
         })
         .collect();
     let goal = Vec2::new(0.3, -0.2);
-    for layout in [Layout::PeopleEgo, Layout::PeopleEgoV4] {
-        let version = layout.people_ego().unwrap();
+    for layout in [Layout::PeopleEgo, Layout::PeopleEgoV4, Layout::PeopleCell] {
+        let version = layout.blocks().unwrap();
         // a hair wider than the provider's 1 m: the position read back is rounded to f32
         let reach = Reach::of(version, goal, &persons, 1.0 + 1e-3).unwrap();
         let dim = layout.spec().dim;
-        let mut rows = 0;
+        // a cell row's goal vector is in its frame, turned `quarter` quarters from the world's
+        let quarter = PeopleEgo::new(goal, &persons).quarter();
+        let mut cells = 0;
         for call in rows_for(&req, layout) {
             for (r, row) in call.chunks_exact(dim).enumerate() {
-                let (gx, gy) = (f32::from_bits(row[3]) as f64, f32::from_bits(row[4]) as f64);
-                let (s, c) = yaw_of(r % 8).sin_cos();
-                let pos = goal - Vec2::new(c * gx - s * gy, s * gx + c * gy);
+                let pos = if layout.per_cell() {
+                    let (gx, gy) = (f32::from_bits(row[1]) as f64, f32::from_bits(row[2]) as f64);
+                    let (s, c) = (quarter as f64 * FRAC_PI_2).sin_cos();
+                    goal - Vec2::new(c * gx - s * gy, s * gx + c * gy)
+                } else {
+                    let (gx, gy) = (f32::from_bits(row[3]) as f64, f32::from_bits(row[4]) as f64);
+                    let (s, c) = yaw_of(r % 8).sin_cos();
+                    goal - Vec2::new(c * gx - s * gy, s * gx + c * gy)
+                };
                 assert!(reach.near(pos), "{layout:?}: a row at {pos:?}");
-                rows += 1;
+                if layout.per_cell() || r % 8 == 0 {
+                    cells += 1;
+                }
             }
         }
         // the reach of two people and the goal at 0.2 m cells: some hundreds of cells
-        assert!(rows > 8 * 100, "{layout:?}: {rows} rows");
+        assert!(cells > 100, "{layout:?}: {cells} cells");
     }
 }

@@ -153,6 +153,7 @@ fn q_s_bootstraps_on_q_t_greedy_action_not_its_own_max() {
         obs: DMatrix::zeros(1, 2),
         next_obs: DMatrix::zeros(1, 2),
         action: vec![0, 0],
+        next_head: vec![0, 0],
         r_n: vec![0.5, 0.5],
         r_s: vec![-1.0, -1.0],
         done: vec![0.0, 1.0],

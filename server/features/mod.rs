@@ -8,9 +8,11 @@
 //! structure is each person's nearest neighbour among the people nearer the goal (or the goal
 //! itself): generic geometry that any norm about people and a goal can use.
 
+pub mod people_cell;
 pub mod people_ego;
 pub mod queue_zone;
 
+pub use people_cell::*;
 pub use people_ego::*;
 
 use crate::grid::Vec2;
@@ -33,6 +35,9 @@ pub struct FeatureLayout {
     pub dim: usize,
     /// Number of person slots.
     pub slots: usize,
+    /// Q-values per row (the ONNX output's second dimension): a state row's 4 actions, or a
+    /// cell row's 8 headings × 4 actions.
+    pub outputs: usize,
 }
 
 /// The feature layouts this build computes, as a model card names them.
@@ -54,6 +59,10 @@ pub enum Layout {
     /// the motion block over everybody's swept path). The group and walker defaults read it.
     #[serde(rename = "people-ego-v4")]
     PeopleEgoV4,
+    /// `people-cell` v1: one row per cell, v4's blocks at the cell and its 8 neighbours in a
+    /// frame that does not turn with the agent; its networks give all 8 headings' Q-values.
+    #[serde(rename = "people-cell")]
+    PeopleCell,
     /// `queue-ego` v5: reads the queue zone's own edges ([`queue_zone`]). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
@@ -64,6 +73,7 @@ impl Layout {
     pub fn spec(self) -> FeatureLayout {
         match self {
             Layout::QueueZone => queue_zone::LAYOUT,
+            Layout::PeopleCell => people_cell::LAYOUT_CELL,
             people => people.people_ego().expect("a people-ego layout").layout(),
         }
     }
@@ -75,6 +85,7 @@ impl Layout {
             Layout::PeopleEgoV2,
             Layout::PeopleEgoV3,
             Layout::PeopleEgoV4,
+            Layout::PeopleCell,
             Layout::QueueZone,
         ]
         .into_iter()
@@ -83,20 +94,35 @@ impl Layout {
 
     /// Whether any layout of this build has that name (of whatever version).
     pub fn known_name(name: &str) -> bool {
-        [Layout::PeopleEgo, Layout::QueueZone]
+        [Layout::PeopleEgo, Layout::PeopleCell, Layout::QueueZone]
             .into_iter()
             .any(|l| l.spec().name == name)
     }
 
-    /// The `people-ego` version of the layout; `None` for the zone-reading ablation's.
+    /// The `people-ego` version of a state-row layout; `None` for the cell layout and the
+    /// zone-reading ablation's.
     pub fn people_ego(self) -> Option<Version> {
         match self {
             Layout::PeopleEgo => Some(Version::V1),
             Layout::PeopleEgoV2 => Some(Version::V2),
             Layout::PeopleEgoV3 => Some(Version::V3),
             Layout::PeopleEgoV4 => Some(Version::V4),
-            Layout::QueueZone => None,
+            Layout::PeopleCell | Layout::QueueZone => None,
         }
+    }
+
+    /// The `people-ego` version whose blocks the layout's rows hold (the cell layout's are
+    /// v4's); `None` for the ablation's.
+    pub fn blocks(self) -> Option<Version> {
+        match self {
+            Layout::PeopleCell => Some(Version::V4),
+            other => other.people_ego(),
+        }
+    }
+
+    /// Whether a row is a cell's, its outputs all 8 headings' ([`FeatureLayout::outputs`]).
+    pub fn per_cell(self) -> bool {
+        self == Layout::PeopleCell
     }
 
     /// Whether the layout reads a scenario's zone (the ablation), not only what a robot sees.

@@ -5,7 +5,7 @@
 
 use super::FeatureLayout;
 use crate::grid::{Vec2, dist_to_segment};
-use crate::lattice::{DIRS, HEADINGS, heading_of, yaw_of};
+use crate::lattice::{ACTIONS, DIRS, HEADINGS, heading_of, yaw_of};
 use crate::scene::Person;
 
 /// Layout name, in model cards.
@@ -52,6 +52,7 @@ pub const LAYOUT: FeatureLayout = FeatureLayout {
     version: 1,
     dim: HEAD + SLOTS * PER_SLOT,
     slots: SLOTS,
+    outputs: ACTIONS,
 };
 
 /// v2 values per person slot, after the whole v1 row (see [`PeopleEgo::write_v2`]).
@@ -66,6 +67,7 @@ pub const LAYOUT_V2: FeatureLayout = FeatureLayout {
     version: 2,
     dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2,
     slots: SLOTS,
+    outputs: ACTIONS,
 };
 
 /// v3's motion block after the v2 row (see [`PeopleEgo::write_v3`]).
@@ -81,6 +83,7 @@ pub const LAYOUT_V3: FeatureLayout = FeatureLayout {
     version: 3,
     dim: HEAD + SLOTS * PER_SLOT + SLOTS * PER_SLOT_V2 + MOTION_BLOCK,
     slots: SLOTS,
+    outputs: ACTIONS,
 };
 
 /// `people-ego` v4: v3's blocks, read without any walking threshold. v3 decides who walks with
@@ -94,6 +97,7 @@ pub const LAYOUT_V4: FeatureLayout = FeatureLayout {
     version: 4,
     dim: LAYOUT_V3.dim,
     slots: SLOTS,
+    outputs: ACTIONS,
 };
 
 /// Ray distances are clipped here (metres), times ahead to ±this many seconds (v4: the swept
@@ -104,49 +108,49 @@ const AHEAD_S: f64 = 5.0;
 /// One person as the features see them: ordered by distance from the goal, with the nearest
 /// point among the goal and the people before them in that order (their predecessor).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Seen {
-    pos: Vec2,
+pub(super) struct Seen {
+    pub(super) pos: Vec2,
     /// Unit vector of the direction they face.
-    facing: Vec2,
-    pred: Vec2,
+    pub(super) facing: Vec2,
+    pub(super) pred: Vec2,
     /// Distance to `pred`.
-    gap: f64,
+    pub(super) gap: f64,
     /// Position in the order by distance from the goal (0 = nearest the goal).
-    rank: usize,
+    pub(super) rank: usize,
     /// Velocity, m/s, world frame.
-    vel: Vec2,
+    pub(super) vel: Vec2,
     /// Its norm, measured once per scene rather than once per point and row.
-    speed: f64,
+    pub(super) speed: f64,
     /// Unit vector of the person's own frame's x axis in v2 and v3: their velocity's direction
     /// when they walk, else their facing (v4's is always `facing`).
-    heading: Vec2,
+    pub(super) heading: Vec2,
     /// Whether they walk (`Person::is_walking`): v2's and v3's reading only.
-    walking: bool,
+    pub(super) walking: bool,
 }
 
 /// What a row needs of one point — the agent, or one of its landing points — that does not
 /// depend on the agent's heading; all zero but `goal_dist` with nobody there.
 #[derive(Debug, Clone, Copy, Default)]
-struct PointView {
+pub(super) struct PointView {
     /// Its (u, v) in the goal frame, clamped to ±FRAME_M.
-    frame: [f32; 2],
+    pub(super) frame: [f32; 2],
     /// Its distance to the goal, clipped.
-    goal_dist: f32,
+    pub(super) goal_dist: f32,
     /// The nearest block: segment distance, gap, rank, nearest person.
-    nearest: [f32; 4],
+    pub(super) nearest: [f32; 4],
     /// Per slot: its distance to that person's segment to their predecessor.
-    slot_near: [f32; SLOTS],
+    pub(super) slot_near: [f32; SLOTS],
     /// Per slot (v2): its position in that person's own frame.
-    person_frame: [[f32; 2]; SLOTS],
+    pub(super) person_frame: [[f32; 2]; SLOTS],
     /// v3: the nearest walker's ray distance, seconds ahead, speed.
-    motion: [f32; 3],
+    pub(super) motion: [f32; 3],
 }
 
 /// The forward landing point of heading `h` from `pos`: the neighbouring cell's centre, as the
 /// agent's position plus the lattice step (so heading h's backward point is exactly
 /// heading h + 4's forward one).
 #[inline]
-fn landing(pos: Vec2, h: usize, resolution: f64) -> Vec2 {
+pub(super) fn landing(pos: Vec2, h: usize, resolution: f64) -> Vec2 {
     let (di, dj) = DIRS[h];
     pos + Vec2::new(di as f64 * resolution, dj as f64 * resolution)
 }
@@ -197,12 +201,12 @@ impl Version {
 /// costs only what depends on the agent. Built from the goal and the people alone.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeopleEgo {
-    goal: Vec2,
+    pub(super) goal: Vec2,
     /// People ordered by distance from the goal (ties by their index in the scene).
-    seen: Vec<Seen>,
+    pub(super) seen: Vec<Seen>,
     /// unit(p1 − goal) for the person p1 nearest the goal (x̂ when nobody is there, and then
     /// unused).
-    u: Vec2,
+    pub(super) u: Vec2,
 }
 
 impl PeopleEgo {
@@ -356,7 +360,7 @@ impl PeopleEgo {
     /// Which person (index into `seen`) is in each slot for an agent at `pos`: the people
     /// nearest the goal, then the agent-nearest of the rest, nearest first (ties to the one
     /// nearer the goal).
-    fn slots_at(&self, pos: Vec2) -> [Option<usize>; SLOTS] {
+    pub(super) fn slots_at(&self, pos: Vec2) -> [Option<usize>; SLOTS] {
         let mut slots = [None; SLOTS];
         for (slot, s) in slots.iter_mut().zip(0..self.seen.len().min(GOAL_SLOTS)) {
             *slot = Some(s);
@@ -383,7 +387,12 @@ impl PeopleEgo {
     }
 
     /// What a row needs of one point (the agent or a landing point), whatever the heading.
-    fn view(&self, q: Vec2, slots: &[Option<usize>; SLOTS], version: Version) -> PointView {
+    pub(super) fn view(
+        &self,
+        q: Vec2,
+        slots: &[Option<usize>; SLOTS],
+        version: Version,
+    ) -> PointView {
         let (v2, threshold) = (version.velocities(), version.thresholded());
         let mut v = PointView {
             goal_dist: (q - self.goal).norm().min(CLIP_M) as f32,
@@ -570,7 +579,7 @@ impl PeopleEgo {
 /// 0.1 × a rank in the order by distance from the goal, capped at 1: past the tenth person
 /// the exact place in the order says little, and a longer queue than training had must not
 /// give inputs larger than any it saw.
-fn rank_feature(rank: usize) -> f32 {
+pub(super) fn rank_feature(rank: usize) -> f32 {
     0.1 * rank.min(10) as f32
 }
 

@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 
 use super::FeatureLayout;
 use crate::grid::{Vec2, dist_to_segment, nearest_on_segment};
+use crate::lattice::ACTIONS;
 
 /// Number of person slots in the feature vector (queues of up to this many people are seen whole).
 pub const SLOTS: usize = 5;
@@ -53,6 +54,7 @@ pub const LAYOUT: FeatureLayout = FeatureLayout {
     version: 5,
     dim: HEAD + SLOTS * PER_SLOT + LINE + QFRAME + MOVES,
     slots: SLOTS,
+    outputs: ACTIONS,
 };
 
 fn wrap(a: f64) -> f64 {

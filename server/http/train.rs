@@ -361,7 +361,7 @@ pub fn config_schema() -> utoipa::openapi::schema::Schema {
         ),
         (
             "features",
-            "The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 (queue-ego, which reads the zone, is an ablation for the CLI only).",
+            "The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only).",
         ),
         (
             "ensemble",
@@ -406,7 +406,7 @@ pub fn config_schema() -> utoipa::openapi::schema::Schema {
             }
         }
         o.description = Some(
-            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
+            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
         );
         o.examples = vec![serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})];
     }

@@ -23,15 +23,7 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         onnx: format!("{}.onnx", cfg.id),
         // set by write_model from the bytes it writes
         onnx_sha256: None,
-        features: {
-            let l = cfg.features.spec();
-            FeatureSpec {
-                layout: l.name.into(),
-                version: l.version,
-                dim: l.dim,
-                slots: l.slots,
-            }
-        },
+        features: FeatureSpec::of(cfg.features),
         actions: crate::lattice::ACTION_NAMES
             .iter()
             .map(|s| s.to_string())

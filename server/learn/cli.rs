@@ -187,7 +187,12 @@ pub fn distill(a: DistillArgs) -> Result<(), String> {
     )?;
     let onnx = d.student.to_onnx("hplsv distill");
     eprintln!("evaluating {} on seed 7 …", cfg.id);
-    let evaluation = super::eval::card_evaluation_with(&teacher_cfg, &onnx, &rt);
+    // the student's own layout (a cell student reads `people-cell`, not the teacher's rows)
+    let student_cfg = TrainConfig {
+        features: d.layout,
+        ..teacher_cfg.clone()
+    };
+    let evaluation = super::eval::card_evaluation_with(&student_cfg, &onnx, &rt);
     let card = student_card(&cfg, &teacher.card, &d, evaluation);
     write_model(&a.models_dir, &card, &onnx).map_err(|e| {
         format!(

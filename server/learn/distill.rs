@@ -37,6 +37,10 @@ pub struct DistillConfig {
     /// `<models dir>/<teacher>.toml`.
     pub teacher_config: Option<String>,
     pub seed: u64,
+    /// The student's feature layout: the teacher's (the default), or `people-cell` for a student
+    /// that takes one row per cell and gives all 8 headings' Q-values (the teacher's rows of
+    /// the cell's 8 headings are its targets).
+    pub features: Option<Layout>,
     /// The student's hidden layer widths.
     pub hidden: Vec<usize>,
     /// Rows (cell × heading) drawn in all; 5 % of the scenes are held out for validation.
@@ -57,6 +61,7 @@ impl Default for DistillConfig {
             description: String::new(),
             teacher: String::new(),
             teacher_config: None,
+            features: None,
             seed: 1,
             hidden: vec![64, 64],
             rows: 400_000,
@@ -90,6 +95,12 @@ impl DistillConfig {
         }
         if self.teacher == self.id {
             return bad("id", "must differ from the teacher's");
+        }
+        if self.features.is_some_and(|l| l.reads_zone()) {
+            return bad(
+                "features",
+                "a student reads what a robot sees: people-cell, or the teacher's own layout",
+            );
         }
         if self.hidden.is_empty() || self.hidden.len() > 4 {
             return bad("hidden", "must hold 1 to 4 layer widths");
@@ -135,6 +146,8 @@ pub struct Fit {
 /// A finished distillation: the student (taking raw features) and what it measured.
 pub struct Distilled {
     pub student: Mlp,
+    /// What the student reads.
+    pub layout: Layout,
     pub rows_train: usize,
     pub rows_held_out: usize,
     pub scenes: usize,
@@ -154,22 +167,52 @@ pub fn draw_rows(
     layout: Layout,
     horizon_m: f64,
 ) -> Result<(Vec<f32>, Vec<usize>), String> {
+    let d = draw(cfg, teacher_cfg, layout, horizon_m, false)?;
+    Ok((d.obs, d.scene_of))
+}
+
+/// What [`draw`] drew: the teacher's rows (8 a cell), the scene of each cell and, for a cell
+/// student, each cell's `people-cell` row and its frame's quarter turn.
+struct Drawn {
+    obs: Vec<f32>,
+    scene_of: Vec<usize>,
+    cell_rows: Vec<f32>,
+    quarters: Vec<usize>,
+}
+
+fn draw(
+    cfg: &DistillConfig,
+    teacher_cfg: &TrainConfig,
+    layout: Layout,
+    horizon_m: f64,
+    cells_too: bool,
+) -> Result<Drawn, String> {
     let version = layout
         .people_ego()
         .ok_or("only a people-ego model can be distilled (the ablation reads the zone)")?;
     let dim = layout.spec().dim;
+    let cell_dim = crate::features::LAYOUT_CELL.dim;
     let mut sampler =
         SceneSampler::for_scenarios(teacher_cfg.scenes.clone(), &teacher_cfg.scenario_names());
     let mut rng = StdRng::seed_from_u64(cfg.seed);
     let cells_wanted = cfg.rows.div_ceil(HEADINGS);
-    let mut obs = Vec::with_capacity(cells_wanted * HEADINGS * dim);
-    let mut scene_of = Vec::with_capacity(cells_wanted);
+    let mut d = Drawn {
+        obs: Vec::with_capacity(cells_wanted * HEADINGS * dim),
+        scene_of: Vec::with_capacity(cells_wanted),
+        cell_rows: Vec::with_capacity(if cells_too {
+            cells_wanted * cell_dim
+        } else {
+            0
+        }),
+        quarters: Vec::new(),
+    };
     let mut row = vec![0.0f32; HEADINGS * dim];
+    let mut cell_row = vec![0.0f32; cell_dim];
     let mut scene = 0;
     // scenes with nobody in them (or no cell of their reach on the map) yield no row: bound
     // the draws all the same
     let mut empty_scenes = 0;
-    while scene_of.len() < cells_wanted {
+    while d.scene_of.len() < cells_wanted {
         let (env, _) = sampler.sample(&mut rng);
         let geo = env.grid.geometry;
         let people = &env.judged.scene.people;
@@ -188,7 +231,7 @@ pub fn draw_rows(
         };
         let mut got = 0;
         for _ in 0..cfg.cells_per_scene * 4 {
-            if got == cfg.cells_per_scene || scene_of.len() == cells_wanted {
+            if got == cfg.cells_per_scene || d.scene_of.len() == cells_wanted {
                 break;
             }
             let i = region.i0 + rng.random_range(0..region.w);
@@ -199,17 +242,25 @@ pub fn draw_rows(
             }
             env.people
                 .write_cell(version, pos, geo.resolution, &mut row);
-            obs.extend_from_slice(&row);
-            scene_of.push(scene);
+            d.obs.extend_from_slice(&row);
+            if cells_too {
+                env.people
+                    .write_cell_row(pos, geo.resolution, &mut cell_row);
+                d.cell_rows.extend_from_slice(&cell_row);
+                d.quarters.push(env.people.quarter());
+            }
+            d.scene_of.push(scene);
             got += 1;
         }
         scene += 1;
     }
-    Ok((obs, scene_of))
+    Ok(d)
 }
 
-/// Trains a student of `cfg.hidden` on the teacher's Q_s over [`draw_rows`]' rows. `progress`
-/// hears each epoch's held-out fit.
+/// Trains a student of `cfg.hidden` on the teacher's Q_s over [`draw_rows`]' rows (for a
+/// `people-cell` student, on its cell rows of the same cells, with the teacher's 8 headings'
+/// values as its 32 targets in the cell frame's heading order). `progress` hears each epoch's
+/// held-out fit.
 pub fn distill(
     cfg: &DistillConfig,
     teacher: &dyn QsModel,
@@ -226,39 +277,74 @@ pub fn distill(
             layout.spec().dim
         ));
     }
-    let (obs, scene_of) = draw_rows(cfg, teacher_cfg, layout, teacher_card.horizon_m)?;
-    let rows = scene_of.len() * HEADINGS;
+    let student_layout = cfg.features.unwrap_or(layout);
+    let per_cell = student_layout.per_cell();
+    if student_layout != layout && !(per_cell && layout.people_ego().is_some()) {
+        return Err(format!(
+            "a {} student cannot learn from a {} teacher: the student reads the teacher's layout, or {} from a people-ego teacher",
+            student_layout.spec().name,
+            layout.spec().name,
+            crate::features::CELL_NAME
+        ));
+    }
+    if layout.spec().outputs != ACTIONS {
+        return Err("the teacher must give one state's 4 Q-values a row".into());
+    }
+    let drawn = draw(cfg, teacher_cfg, layout, teacher_card.horizon_m, per_cell)?;
+    let cells = drawn.scene_of.len();
     let k_s = teacher_card.k_s as f32;
-    // the teacher's Q_s, clamped to what c_s reads: below −k_s every value is c_s = 1
-    let mut target = Vec::with_capacity(rows * ACTIONS);
-    for chunk in obs.chunks(4096 * dim) {
+    // the teacher's Q_s, clamped to what c_s reads: below −k_s every value is c_s = 1; a
+    // cell's 8 rows give its 32 values, world heading by heading
+    let mut target = Vec::with_capacity(cells * HEADINGS * ACTIONS);
+    for chunk in drawn.obs.chunks(4096 * dim) {
         let q = teacher
             .q_values(chunk, chunk.len() / dim)
             .map_err(|e| e.to_string())?;
         target.extend(q.into_iter().map(|v| v.clamp(-k_s, 0.0)));
     }
+    // (student rows, their width, Q-values a row)
+    let (obs, sdim, outs) = if per_cell {
+        // the cell student's outputs come in its frame's heading order
+        const PER_CELL: usize = HEADINGS * ACTIONS;
+        let mut framed = vec![0.0f32; target.len()];
+        for (c, &quarter) in drawn.quarters.iter().enumerate() {
+            for j in 0..HEADINGS {
+                let h = crate::features::world_heading(j, quarter);
+                framed[c * PER_CELL + j * ACTIONS..c * PER_CELL + (j + 1) * ACTIONS]
+                    .copy_from_slice(
+                        &target[c * PER_CELL + h * ACTIONS..c * PER_CELL + (h + 1) * ACTIONS],
+                    );
+            }
+        }
+        target = framed;
+        (drawn.cell_rows, student_layout.spec().dim, PER_CELL)
+    } else {
+        (drawn.obs, dim, ACTIONS)
+    };
+    let rows = obs.len() / sdim;
+    let rows_a_cell = rows / cells.max(1);
     // the last 5 % of scenes are held out, so validation rows come from scenes never trained on
-    let scenes = scene_of.last().map_or(0, |s| s + 1);
+    let scenes = drawn.scene_of.last().map_or(0, |s| s + 1);
     let first_held = (scenes as f64 * 0.95).floor() as usize;
-    let split = scene_of.partition_point(|&s| s < first_held) * HEADINGS;
+    let split = drawn.scene_of.partition_point(|&s| s < first_held) * rows_a_cell;
     if split == 0 || split == rows {
         return Err(format!(
             "{rows} rows from {scenes} scenes are too few to hold some out; raise rows"
         ));
     }
-    let scale = super::train::feature_scale(layout);
+    let scale = super::train::feature_scale(student_layout);
     let scaled: Vec<f32> = obs
-        .chunks_exact(dim)
+        .chunks_exact(sdim)
         .flat_map(|r| r.iter().zip(&scale).map(|(x, s)| x * s))
         .collect();
     drop(obs);
-    let mut widths = vec![dim];
+    let mut widths = vec![sdim];
     widths.extend(&cfg.hidden);
-    widths.push(ACTIONS);
+    widths.push(outs);
     let mut net = Mlp::seeded(&widths, cfg.seed);
     let mut opt = Adam::new(&net, cfg.lr, Some(10.0));
     let held = (split..rows).collect::<Vec<_>>();
-    let fit = |net: &Mlp| held_out_fit(net, &scaled, &target, dim, &held, k_s);
+    let fit = |net: &Mlp| held_out_fit(net, &scaled, &target, (sdim, outs), &held, k_s);
     let before = fit(&net);
     let mut order: Vec<usize> = (0..split).collect();
     let mut rng = StdRng::seed_from_u64(cfg.seed ^ 0xd157);
@@ -271,10 +357,15 @@ pub fn distill(
         order.shuffle(&mut rng);
         for batch in order.chunks(cfg.batch) {
             let b = batch.len();
-            let x = DMatrix::from_fn(dim, b, |r, c| scaled[batch[c] * dim + r]);
-            let y = DMatrix::from_fn(ACTIONS, b, |r, c| target[batch[c] * ACTIONS + r]);
+            let x = DMatrix::from_fn(sdim, b, |r, c| scaled[batch[c] * sdim + r]);
+            let y = DMatrix::from_fn(outs, b, |r, c| target[batch[c] * outs + r]);
             let (out, cache) = net.forward_train(x);
-            let grads = net.backward(&cache, (out - y) * (2.0 / b as f32));
+            // the mean over (row, action) pairs, whatever the outputs a row: a cell row's 32
+            // values weigh what 8 state rows' do
+            let grads = net.backward(
+                &cache,
+                (out - y) * (2.0 * ACTIONS as f32 / (b * outs) as f32),
+            );
             opt.step(&mut net, &grads);
         }
         after = fit(&net);
@@ -282,6 +373,7 @@ pub fn distill(
     }
     Ok(Distilled {
         student: net.fold_input_scale(&scale),
+        layout: student_layout,
         rows_train: split,
         rows_held_out: rows - split,
         scenes,
@@ -291,15 +383,17 @@ pub fn distill(
     })
 }
 
-/// The fit of `net` (on scaled rows) to the targets of the rows `held`.
+/// The fit of `net` (on scaled rows of `dims.0` values, `dims.1` Q-values each) to the
+/// targets of the rows `held`.
 fn held_out_fit(
     net: &Mlp,
     scaled: &[f32],
     target: &[f32],
-    dim: usize,
+    dims: (usize, usize),
     held: &[usize],
     k_s: f32,
 ) -> Fit {
+    let (dim, outs) = dims;
     let (mut se, mut ae, mut n, mut costly_ae, mut costly, mut off) = (0.0, 0.0, 0, 0.0, 0, 0);
     for chunk in held.chunks(4096) {
         let x: Vec<f32> = chunk
@@ -308,8 +402,8 @@ fn held_out_fit(
             .collect();
         let q = net.forward(&x, chunk.len());
         for (k, &r) in chunk.iter().enumerate() {
-            for a in 0..ACTIONS {
-                let (qs, qt) = (q[k * ACTIONS + a], target[r * ACTIONS + a]);
+            for a in 0..outs {
+                let (qs, qt) = (q[k * outs + a], target[r * outs + a]);
                 let d = (qs.clamp(-k_s, 0.0) - qt) as f64;
                 se += d * d;
                 let (cs, ct) = (cost_from_q(qs, k_s), cost_from_q(qt, k_s));
@@ -355,6 +449,7 @@ pub fn student_card(
     };
     card.onnx = format!("{}.onnx", cfg.id);
     card.onnx_sha256 = None;
+    card.features = crate::model::FeatureSpec::of(d.layout);
     card.training = serde_json::json!({
         "algorithm": "distillation: the student's Q_s regressed (mean squared error) on the teacher's, clamped to [−k_s, 0], over cells drawn where the planner prices in the teacher's training scenes",
         "teacher": teacher_card.id,

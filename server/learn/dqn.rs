@@ -84,7 +84,11 @@ pub struct Replay {
     next: usize,
     obs: Vec<f32>,
     next_obs: Vec<f32>,
+    /// The output the transition's Q-value is read from: the action, or for a cell layout's
+    /// networks (8 headings × 4 actions a row) the state's heading block × 4 + the action.
     action: Vec<u8>,
+    /// The block of the next state's Q-values among the next row's outputs (0 for a state row).
+    next_head: Vec<u8>,
     r_n: Vec<f32>,
     r_s: Vec<f32>,
     /// 1 for a terminal transition (goal reached), 0 otherwise (time-limit truncations bootstrap).
@@ -98,7 +102,10 @@ pub struct Replay {
 pub struct Batch {
     pub obs: DMatrix<f32>,
     pub next_obs: DMatrix<f32>,
+    /// The output each transition's Q-value is read from.
     pub action: Vec<usize>,
+    /// The block of 4 outputs of each next state's Q-values.
+    pub next_head: Vec<usize>,
     pub r_n: Vec<f32>,
     pub r_s: Vec<f32>,
     pub done: Vec<f32>,
@@ -115,6 +122,7 @@ impl Replay {
             obs: vec![0.0; dim * cap],
             next_obs: vec![0.0; dim * cap],
             action: vec![0; cap],
+            next_head: vec![0; cap],
             r_n: vec![0.0; cap],
             r_s: vec![0.0; cap],
             done: vec![0.0; cap],
@@ -130,6 +138,7 @@ impl Replay {
         self.len == 0
     }
 
+    /// Stores a transition of a state row (its 4 outputs are the state's).
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
@@ -141,11 +150,30 @@ impl Replay {
         terminal: bool,
         discount: f32,
     ) {
+        self.push_at(obs, action, r_n, r_s, next_obs, 0, terminal, discount)
+    }
+
+    /// Stores a transition whose Q-value is output `output` of `obs`'s row and whose next
+    /// state's Q-values are block `next_head` (outputs `4·next_head..4·next_head + 4`) of
+    /// `next_obs`'s: a cell row's networks give every heading's Q-values at once.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_at(
+        &mut self,
+        obs: &[f32],
+        output: usize,
+        r_n: f32,
+        r_s: f32,
+        next_obs: &[f32],
+        next_head: usize,
+        terminal: bool,
+        discount: f32,
+    ) {
         let k = self.next;
         let d = self.dim;
         self.obs[k * d..(k + 1) * d].copy_from_slice(obs);
         self.next_obs[k * d..(k + 1) * d].copy_from_slice(next_obs);
-        self.action[k] = action as u8;
+        self.action[k] = output as u8;
+        self.next_head[k] = next_head as u8;
         self.r_n[k] = r_n;
         self.r_s[k] = r_s;
         self.done[k] = if terminal { 1.0 } else { 0.0 };
@@ -171,6 +199,7 @@ impl Replay {
             obs,
             next_obs,
             action: idx.iter().map(|&k| self.action[k] as usize).collect(),
+            next_head: idx.iter().map(|&k| self.next_head[k] as usize).collect(),
             r_n: idx.iter().map(|&k| self.r_n[k]).collect(),
             r_s: idx.iter().map(|&k| self.r_s[k]).collect(),
             done: idx.iter().map(|&k| self.done[k]).collect(),
@@ -179,19 +208,23 @@ impl Replay {
     }
 }
 
-/// Index of the largest value of each column.
-pub fn argmax_cols(q: &DMatrix<f32>) -> Vec<usize> {
+/// Index of the largest of the 4 values of block `heads[c]` of each column `c`.
+pub fn argmax_blocks(q: &DMatrix<f32>, heads: &[usize]) -> Vec<usize> {
     q.column_iter()
-        .map(|c| {
-            let mut best = 0;
-            for a in 1..c.len() {
-                if c[a] > c[best] {
-                    best = a;
-                }
-            }
-            best
-        })
+        .zip(heads)
+        .map(|(c, &h)| best_of(&c.as_slice()[h * ACTIONS..(h + 1) * ACTIONS]))
         .collect()
+}
+
+/// Index of the largest value (the first of ties).
+fn best_of(q: &[f32]) -> usize {
+    let mut best = 0;
+    for a in 1..q.len() {
+        if q[a] > q[best] {
+            best = a;
+        }
+    }
+    best
 }
 
 /// The bootstrap targets of one batch.
@@ -200,13 +233,14 @@ pub struct Targets {
     pub q_t: Vec<f32>,
     pub q_s: Vec<f32>,
     pub q_n: Vec<f32>,
-    /// Q_T's greedy action in each next state: the one every value bootstraps on.
+    /// Q_T's greedy action in each next state (0–3, within its block): the one every value
+    /// bootstraps on.
     pub greedy: Vec<usize>,
 }
 
 /// y_T = r_n + r_s + γ(1−done)·Q_T⁻(s′, a*), y_s = r_s + γ(1−done)·Q_s⁻(s′, a*) and
 /// y_n = r_n + γ(1−done)·Q_n⁻(s′, a*), with a* = argmax_a Q_T(s′, a) of the online Q_T and γ
-/// each transition's discount.
+/// each transition's discount; s′'s values are the 4 of its block (`b.next_head`).
 /// Q_s bootstraps on Q_T's choice, not its own max: it must estimate the social cost of the
 /// navigation policy, not of a policy that only avoids people.
 pub fn targets(
@@ -216,7 +250,7 @@ pub fn targets(
     qs_target_next: &DMatrix<f32>,
     qn_target_next: Option<&DMatrix<f32>>,
 ) -> Targets {
-    let greedy = argmax_cols(qt_online_next);
+    let greedy = argmax_blocks(qt_online_next, &b.next_head);
     let n = greedy.len();
     let mut t = Targets {
         q_t: Vec::with_capacity(n),
@@ -225,7 +259,7 @@ pub fn targets(
         greedy,
     };
     for c in 0..n {
-        let a = t.greedy[c];
+        let a = b.next_head[c] * ACTIONS + t.greedy[c];
         let keep = b.discount[c] * (1.0 - b.done[c]);
         t.q_t
             .push(b.r_n[c] + b.r_s[c] + keep * qt_target_next[(a, c)]);
@@ -264,11 +298,12 @@ impl Learned {
         self.average.as_ref().unwrap_or(&self.online)
     }
 
-    /// One Huber-loss gradient step on Q(s, a) towards `y`; returns the mean loss.
+    /// One Huber-loss gradient step on Q(s, a) (output `actions[c]` of row `c`) towards `y`;
+    /// returns the mean loss.
     fn fit(&mut self, obs: &DMatrix<f32>, actions: &[usize], y: &[f32], huber: f32) -> f32 {
         let n = actions.len();
         let (q, cache) = self.online.forward_train(obs.clone());
-        let mut grad = DMatrix::zeros(ACTIONS, n);
+        let mut grad = DMatrix::zeros(q.nrows(), n);
         let mut loss = 0.0;
         for c in 0..n {
             let d = q[(actions[c], c)] - y[c];
@@ -313,10 +348,16 @@ pub struct Dqn {
 }
 
 impl Dqn {
+    /// An agent of state rows (4 outputs a row).
     pub fn new(dim: usize, cfg: DqnConfig, seed: u64) -> Self {
+        Dqn::with_outputs(dim, ACTIONS, cfg, seed)
+    }
+
+    /// An agent whose networks give `outputs` Q-values a row: 4, or a cell row's 8 headings × 4.
+    pub fn with_outputs(dim: usize, outputs: usize, cfg: DqnConfig, seed: u64) -> Self {
         let mut widths = vec![dim];
         widths.extend(&cfg.hidden);
-        widths.push(ACTIONS);
+        widths.push(outputs);
         let q_t = Learned::new(Mlp::seeded(&widths, seed ^ 0x51), &cfg);
         let q_s = Learned::new(Mlp::seeded(&widths, seed ^ 0x52), &cfg);
         let q_n = cfg
@@ -335,17 +376,16 @@ impl Dqn {
 
     /// ε-greedy on Q_T.
     pub fn act(&mut self, obs: &[f32], eps: f32) -> usize {
+        self.act_at(obs, 0, eps)
+    }
+
+    /// ε-greedy on Q_T's block `head` of the row (the state's heading in a cell row).
+    pub fn act_at(&mut self, obs: &[f32], head: usize, eps: f32) -> usize {
         if self.rng.random::<f32>() < eps {
             return self.rng.random_range(0..ACTIONS);
         }
         let q = self.q_t.online.forward(obs, 1);
-        let mut best = 0;
-        for a in 1..ACTIONS {
-            if q[a] > q[best] {
-                best = a;
-            }
-        }
-        best
+        best_of(&q[head * ACTIONS..(head + 1) * ACTIONS])
     }
 
     pub fn epsilon(&self, step: usize) -> f32 {

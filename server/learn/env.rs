@@ -223,11 +223,26 @@ impl EnvScene {
             Layout::PeopleEgoV2 => people.write_v2(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV3 => people.write_v3(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV4 => people.write_v4(pos, yaw, geo.resolution, out),
+            Layout::PeopleCell => people.write_cell_row(pos, geo.resolution, out),
             Layout::QueueZone => match &self.zone_reader {
                 Some(q) => q.write(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),
             },
         }
+    }
+
+    /// Which block of a row's outputs holds a state's Q-values: its heading's in the frame of
+    /// a cell row ([`crate::features::frame_heading`]), 0 for a state row (its 4 outputs are
+    /// the state's).
+    pub fn head_at(&self, layout: Layout, s: State, slice: usize) -> usize {
+        if !layout.per_cell() {
+            return 0;
+        }
+        let people = match &self.timeline {
+            Some(tl) => &tl.slices[slice].people,
+            None => &self.people,
+        };
+        crate::features::frame_heading(s.h, people.quarter())
     }
 
     /// Distance to the goal in cells (metres over the resolution), so that a step's progress,
@@ -291,6 +306,11 @@ impl<'s> Env<'s> {
         debug_assert_eq!(out.len(), self.layout.spec().dim);
         self.scene
             .features_at(self.layout, self.state, self.slice(), out);
+    }
+
+    /// Which block of the row's outputs holds the agent's Q-values now ([`EnvScene::head_at`]).
+    pub fn head(&self) -> usize {
+        self.scene.head_at(self.layout, self.state, self.slice())
     }
 
     /// The timeline's slice the agent is in now (0 in a static scene).

@@ -15,7 +15,7 @@ use super::dqn::{Dqn, Losses, Replay};
 use super::env::{Env, Step};
 use super::sampler::SceneSampler;
 use crate::features::Layout;
-use crate::lattice::Action;
+use crate::lattice::{ACTIONS, Action};
 use crate::nn::Mlp;
 use crate::scenes::SceneConfig;
 
@@ -131,6 +131,7 @@ pub fn feature_scale(layout: Layout) -> Vec<f32> {
         Layout::PeopleEgoV2 => crate::features::feature_scale_v2(),
         Layout::PeopleEgoV3 => crate::features::feature_scale_v3(),
         Layout::PeopleEgoV4 => crate::features::feature_scale_v4(),
+        Layout::PeopleCell => crate::features::feature_scale_cell(),
         Layout::QueueZone => crate::features::queue_zone::feature_scale(),
     }
 }
@@ -151,7 +152,8 @@ impl Recorder<'_> {
     /// Takes action `a` in `env` and stores its transition from `obs` (scaled features) in the
     /// replay; with `all_actions`, first stores what each other action would have given from
     /// the same state. Leaves the scaled features of the new state in `next` and returns the
-    /// step.
+    /// step. A cell row's transitions are read from the block of the state's heading, and
+    /// bootstrap on the next state's ([`Env::head`]).
     pub fn step(
         &self,
         replay: &mut Replay,
@@ -160,6 +162,7 @@ impl Recorder<'_> {
         a: usize,
         next: &mut [f32],
     ) -> Step {
+        let head = env.head() * ACTIONS;
         if self.all_actions {
             for (b, &act) in Action::ALL.iter().enumerate() {
                 if b == a {
@@ -170,13 +173,15 @@ impl Recorder<'_> {
                 let st = other.step(act);
                 other.observe(next);
                 scale_features(next, self.scale);
-                replay.push(obs, b, st.r_n, st.r_s, next, st.terminal, self.discount);
+                let (r_n, r_s, done, gamma) = (st.r_n, st.r_s, st.terminal, self.discount);
+                replay.push_at(obs, head + b, r_n, r_s, next, other.head(), done, gamma);
             }
         }
         let st = env.step(Action::ALL[a]);
         env.observe(next);
         scale_features(next, self.scale);
-        replay.push(obs, a, st.r_n, st.r_s, next, st.terminal, self.discount);
+        let (r_n, r_s, done, gamma) = (st.r_n, st.r_s, st.terminal, self.discount);
+        replay.push_at(obs, head + a, r_n, r_s, next, env.head(), done, gamma);
         st
     }
 }
@@ -323,7 +328,7 @@ fn train_member(
     let mut rng = StdRng::seed_from_u64(cfg.seed);
     let mut sampler = SceneSampler::for_scenarios(cfg.scenes.clone(), &cfg.scenario_names());
     let layout = cfg.features.spec();
-    let mut dqn = Dqn::new(layout.dim, cfg.dqn.clone(), cfg.seed);
+    let mut dqn = Dqn::with_outputs(layout.dim, layout.outputs, cfg.dqn.clone(), cfg.seed);
     let dim = layout.dim;
     let scale = feature_scale(cfg.features);
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);
@@ -357,7 +362,7 @@ fn train_member(
                 return Err(TrainError::Cancelled);
             }
             let eps = dqn.epsilon(step);
-            let a = dqn.act(&obs, eps);
+            let a = dqn.act_at(&obs, env.head(), eps);
             let discount = if cfg.dqn.discount_per_metre {
                 cfg.dqn.gamma.powf(scene.grid.geometry.resolution as f32)
             } else {
@@ -438,7 +443,8 @@ pub fn greedy_rollouts(q_t: &Mlp, cfg: &TrainConfig, n: usize, seed: u64) -> (f6
         loop {
             env.observe(&mut obs);
             let q = q_t.forward(&obs, 1);
-            let a = (0..4).fold(0, |b, k| if q[k] > q[b] { k } else { b });
+            let q = &q[env.head() * ACTIONS..(env.head() + 1) * ACTIONS];
+            let a = (0..ACTIONS).fold(0, |b, k| if q[k] > q[b] { k } else { b });
             let st = env.step(Action::ALL[a]);
             ret += (st.r_n + st.r_s) as f64;
             if st.r_s < 0.0 {

@@ -12,18 +12,33 @@ use crate::scenario;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({"layout": "people-ego", "version": 1, "dim": 128, "slots": 8}))]
 pub struct FeatureSpec {
-    /// Layout name: `people-ego` (what a robot sees), or `queue-ego` (the zone-reading ablation).
+    /// Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
+    /// one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
+    /// ablation).
     #[schema(example = "people-ego")]
     pub layout: String,
     /// Layout version; must match this build's.
     #[schema(example = 1)]
     pub version: u32,
-    /// Values per state, D (the ONNX input's second dimension).
+    /// Values per row, D (the ONNX input's second dimension).
     #[schema(example = 128)]
     pub dim: usize,
     /// Person slots, K.
     #[schema(example = 8)]
     pub slots: usize,
+}
+
+impl FeatureSpec {
+    /// The spec of a layout of this build.
+    pub fn of(layout: Layout) -> FeatureSpec {
+        let l = layout.spec();
+        FeatureSpec {
+            layout: l.name.into(),
+            version: l.version,
+            dim: l.dim,
+            slots: l.slots,
+        }
+    }
 }
 
 /// A model card (`models/<id>.json`), stored next to its ONNX file.
@@ -154,9 +169,10 @@ impl ModelCard {
         let f = &self.features;
         if !Layout::known_name(&f.layout) {
             return Err(bad(format!(
-                "unknown feature layout {:?} (this build computes {} v1 and v2, and the ablation {})",
+                "unknown feature layout {:?} (this build computes {} v1 to v4, {} v1, and the ablation {})",
                 f.layout,
                 Layout::PeopleEgo.spec().name,
+                Layout::PeopleCell.spec().name,
                 Layout::QueueZone.spec().name
             )));
         }

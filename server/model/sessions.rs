@@ -14,7 +14,6 @@ use ort::session::builder::GraphOptimizationLevel;
 use ort::value::{TensorElementType, TensorRef, ValueType};
 
 use super::{ModelCard, ModelError};
-use crate::lattice::ACTIONS;
 use crate::nn::{INPUT_NAME, OUTPUT_NAME};
 
 /// Rows per ONNX call: large enough to amortise the call, small enough to bound memory.
@@ -116,14 +115,15 @@ impl Sessions {
     }
 }
 
-/// The fastest of ten runs of a tile-sized batch (128 rows), after three to warm up, seconds.
+/// The fastest of ten runs of a tile-sized batch (a 4×4 tile: 128 state rows or 16 cell rows),
+/// after three to warm up, seconds.
 fn time_batch(session: &mut Session, card: &ModelCard) -> Result<f64, ModelError> {
-    let rows = 128;
+    let rows = 128 * 4 / outputs(card);
     let obs = vec![0.0f32; rows * card.features.dim];
     let mut best = f64::INFINITY;
     for k in 0..13 {
         let t = std::time::Instant::now();
-        run_batch(session, &card.id, &obs, rows, card.features.dim)?;
+        run_batch(session, card, &obs, rows)?;
         if k >= 3 {
             best = best.min(t.elapsed().as_secs_f64());
         }
@@ -139,15 +139,14 @@ fn run_all(
     rows: usize,
 ) -> Result<Vec<f32>, ModelError> {
     let dim = card.features.dim;
-    let mut out = Vec::with_capacity(rows * ACTIONS);
+    let mut out = Vec::with_capacity(rows * outputs(card));
     for start in (0..rows).step_by(BATCH_ROWS) {
         let n = BATCH_ROWS.min(rows - start);
         out.extend(run_batch(
             session,
-            &card.id,
+            card,
             &obs[start * dim..(start + n) * dim],
             n,
-            dim,
         )?);
     }
     Ok(out)
@@ -209,7 +208,7 @@ fn open_session(
     }
     for (what, vt, width) in [
         ("input", input.dtype(), d),
-        ("output", output.dtype(), ACTIONS as i64),
+        ("output", output.dtype(), outputs(card) as i64),
     ] {
         match tensor_dims(vt) {
             Some((TensorElementType::Float32, dims))
@@ -223,13 +222,13 @@ fn open_session(
     }
     // the declared shapes may be symbolic: check what a real run gives
     let probe = vec![0.0f32; 2 * card.features.dim];
-    let out = run_batch(&mut session, id, &probe, 2, card.features.dim);
+    let out = run_batch(&mut session, card, &probe, 2);
     match out {
-        Ok(v) if v.len() == 2 * ACTIONS => Ok(session),
+        Ok(v) if v.len() == 2 * outputs(card) => Ok(session),
         Ok(v) => Err(contract(format!(
             "a 2-row batch gave {} values, expected {}",
             v.len(),
-            2 * ACTIONS
+            2 * outputs(card)
         ))),
         Err(ModelError::Ort { message, .. }) => {
             Err(contract(format!("a 2-row probe batch failed: {message}")))
@@ -240,11 +239,11 @@ fn open_session(
 
 fn run_batch(
     session: &mut Session,
-    id: &str,
+    card: &ModelCard,
     obs: &[f32],
     rows: usize,
-    dim: usize,
 ) -> Result<Vec<f32>, ModelError> {
+    let (id, dim, width) = (&card.id, card.features.dim, outputs(card));
     let input = TensorRef::from_array_view(([rows, dim], obs)).map_err(|e| ort_err(id, e))?;
     let outputs = session
         .run(ort::inputs![INPUT_NAME => input])
@@ -252,16 +251,18 @@ fn run_batch(
     let (shape, data) = outputs[OUTPUT_NAME]
         .try_extract_tensor::<f32>()
         .map_err(|e| ort_err(id, e))?;
-    if shape.len() != 2 || shape[0] != rows as i64 || shape[1] != ACTIONS as i64 {
+    if shape.len() != 2 || shape[0] != rows as i64 || shape[1] != width as i64 {
         return Err(ModelError::Contract {
             id: id.to_string(),
-            message: format!(
-                "output shape {:?}, expected [{rows}, {ACTIONS}]",
-                &shape[..]
-            ),
+            message: format!("output shape {:?}, expected [{rows}, {width}]", &shape[..]),
         });
     }
     Ok(data.to_vec())
+}
+
+/// Q-values per row of a card's layout: 4 actions, or a cell row's 8 headings × 4.
+fn outputs(card: &ModelCard) -> usize {
+    card.layout().spec().outputs
 }
 
 #[cfg(test)]

@@ -652,9 +652,10 @@ pub struct PlanResponse {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = 0.03)]
     pub cost_map_reused_within_m: Option<f64>,
-    /// (cell × heading) rows of the learned social cost evaluated for this plan (features written
-    /// and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
-    /// everything came from the cache.
+    /// Rows of the learned social cost evaluated for this plan (features written and inferred):
+    /// what a cold plan paid for. A model of a state layout takes one row per (cell, heading),
+    /// one of the `people-cell` layout one per cell. 0 for the planners that learn nothing and
+    /// when everything came from the cache.
     #[schema(example = 512)]
     pub rows_evaluated: u64,
     /// Each applied scenario's reading of the scene, in layer order.

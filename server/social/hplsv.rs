@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use super::lazy::{LazyCosts, TileSource, whole};
 use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
-use crate::features::{Layout, PeopleEgo, Version, ZoneReader};
+use crate::features::{Layout, PeopleEgo, Version, ZoneReader, world_heading};
 use crate::grid::CellRect;
 use crate::grid::{Geometry, Vec2, dist_to_segment};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
@@ -122,15 +122,24 @@ impl CostProvider for Hplsv {
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
         let (reach, rows) = match self.layout {
-            Layout::PeopleEgo | Layout::PeopleEgoV2 | Layout::PeopleEgoV3 | Layout::PeopleEgoV4 => {
-                let version = self.layout.people_ego().expect("a people-ego layout");
+            Layout::PeopleEgo
+            | Layout::PeopleEgoV2
+            | Layout::PeopleEgoV3
+            | Layout::PeopleEgoV4
+            | Layout::PeopleCell => {
+                let version = self.layout.blocks().expect("a people-ego layout");
                 // nobody there: every norm is about people, so no state can cost anything
                 let Some(reach) = Reach::of(version, input.goal, input.people, self.horizon_m)
                 else {
                     return Ok(LazyCosts::complete(SocialCostMap::empty()));
                 };
                 let people = PeopleEgo::new(input.goal, input.people);
-                (reach, Rows::People(people, version))
+                let rows = if self.layout.per_cell() {
+                    Rows::Cell(people)
+                } else {
+                    Rows::People(people, version)
+                };
+                (reach, rows)
             }
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
@@ -166,16 +175,28 @@ impl CostProvider for Hplsv {
 enum Rows {
     /// What a robot sees: the goal and the people, in one `people-ego` version.
     People(PeopleEgo, Version),
+    /// The same, one `people-cell` row per cell whose outputs are every heading's.
+    Cell(PeopleEgo),
     /// The ablation: the zone itself (the queue layer's).
     Zone(Arc<dyn ZoneReader>),
 }
 
 impl Rows {
-    /// Writes the rows of the 8 headings of an agent at `pos` (`out` holds 8 rows).
+    /// Rows a cell takes: 8 (one per heading), or 1 for a cell row.
+    fn per_cell(&self) -> usize {
+        match self {
+            Rows::Cell(_) => 1,
+            _ => HEADINGS,
+        }
+    }
+
+    /// Writes a cell's rows: of the 8 headings of an agent at `pos` (`out` holds 8 rows), or
+    /// its one cell row.
     #[inline]
     fn write_cell(&self, pos: Vec2, resolution: f64, out: &mut [f32]) {
         match self {
             Rows::People(e, version) => e.write_cell(*version, pos, resolution, out),
+            Rows::Cell(e) => e.write_cell_row(pos, resolution, out),
             Rows::Zone(q) => {
                 let dim = out.len() / HEADINGS;
                 for (h, row) in out.chunks_exact_mut(dim).enumerate() {
@@ -291,9 +312,10 @@ impl TileSource for HplsvTiles {
         if near.is_empty() {
             return Ok(0);
         }
-        let rows = near.len() * HEADINGS;
+        let per_cell = self.rows.per_cell();
+        let rows = near.len() * per_cell;
         let mut obs = vec![0.0f32; rows * dim];
-        for (row, &(_, (i, j))) in obs.chunks_exact_mut(HEADINGS * dim).zip(&near) {
+        for (row, &(_, (i, j))) in obs.chunks_exact_mut(per_cell * dim).zip(&near) {
             self.rows.write_cell(geo.center(i, j), geo.resolution, row);
         }
         let q = if solo {
@@ -301,10 +323,20 @@ impl TileSource for HplsvTiles {
         } else {
             self.model.q_values(&obs, rows)?
         };
+        // either way a cell has 8 headings × 4 Q-values; a cell row's come in its frame's
+        // heading order, turned `quarter` quarters from the world's
         const PER_CELL: usize = HEADINGS * ACTIONS;
+        let quarter = match &self.rows {
+            Rows::Cell(e) => e.quarter(),
+            _ => 0,
+        };
         for (qs, &(k, _)) in q.chunks_exact(PER_CELL).zip(&near) {
-            for (c, &qv) in out[k * PER_CELL..(k + 1) * PER_CELL].iter_mut().zip(qs) {
-                *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
+            let cell = &mut out[k * PER_CELL..(k + 1) * PER_CELL];
+            for (j, block) in qs.chunks_exact(ACTIONS).enumerate() {
+                let h = world_heading(j, quarter);
+                for (c, &qv) in cell[h * ACTIONS..(h + 1) * ACTIONS].iter_mut().zip(block) {
+                    *c = above_floor(cost_from_q(qv, self.k_s), self.c_floor);
+                }
             }
         }
         zero_into_goal(out, rect, geo, self.goal_cell);

@@ -28,7 +28,8 @@ const PER_CELL: usize = HEADINGS * ACTIONS;
 
 /// What fills a tile: writes c_s for every (cell, heading, action) of `rect`, cells in row-major
 /// order within `rect`, into `out` (`rect.cells() · 32` values, zeroed). `solo`: the plan runs
-/// alone and may infer on every core. Returns the (cell × heading) rows it evaluated.
+/// alone and may infer on every core. Returns the model rows it evaluated (one per
+/// (cell, heading) for a state layout, one per cell for a cell layout).
 pub trait TileSource: Send + Sync {
     fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError>;
 }
@@ -120,8 +121,8 @@ impl LazyCosts {
         }
     }
 
-    /// Fills tile `t`: one batch from the source, copied into the table. Returns the rows
-    /// (cell × heading) evaluated.
+    /// Fills tile `t`: one batch from the source, copied into the table. Returns the model
+    /// rows evaluated.
     fn fill_tile(
         &mut self,
         t: usize,

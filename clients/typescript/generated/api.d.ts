@@ -644,7 +644,9 @@ export interface components {
          */
         FeatureSpec: {
             /**
-             * @description Layout name: `people-ego` (what a robot sees), or `queue-ego` (the zone-reading ablation).
+             * @description Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
+             *     one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
+             *     ablation).
              * @example people-ego
              */
             layout: string;
@@ -655,7 +657,7 @@ export interface components {
              */
             version: number;
             /**
-             * @description Values per state, D (the ONNX input's second dimension).
+             * @description Values per row, D (the ONNX input's second dimension).
              * @example 128
              */
             dim: number;
@@ -2050,9 +2052,10 @@ export interface components {
             cost_map_reused_within_m?: number | null;
             /**
              * Format: int64
-             * @description (cell × heading) rows of the learned social cost evaluated for this plan (features written
-             *     and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
-             *     everything came from the cache.
+             * @description Rows of the learned social cost evaluated for this plan (features written and inferred):
+             *     what a cold plan paid for. A model of a state layout takes one row per (cell, heading),
+             *     one of the `people-cell` layout one per cell. 0 for the planners that learn nothing and
+             *     when everything came from the cache.
              * @example 512
              */
             rows_evaluated: number;
@@ -2702,7 +2705,7 @@ export interface components {
             predictor: string;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -2871,7 +2874,7 @@ export interface components {
              */
             ensemble?: number;
             /**
-             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3 or people-ego-v4 (queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
              * @example people-ego
              */
             features?: string;

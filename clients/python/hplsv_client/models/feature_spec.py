@@ -17,10 +17,11 @@ class FeatureSpec:
         {'dim': 128, 'layout': 'people-ego', 'slots': 8, 'version': 1}
 
     Attributes:
-        layout (str): Layout name: `people-ego` (what a robot sees), or `queue-ego` (the zone-reading ablation).
-            Example: people-ego.
+        layout (str): Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
+            one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
+            ablation). Example: people-ego.
         version (int): Layout version; must match this build's. Example: 1.
-        dim (int): Values per state, D (the ONNX input's second dimension). Example: 128.
+        dim (int): Values per row, D (the ONNX input's second dimension). Example: 128.
         slots (int): Person slots, K. Example: 8.
     """
 

@@ -46,9 +46,10 @@ class PlanResponse:
         search_ms (float): Time spent in the search, less the time filling the social cost's tiles, ms. Example: 1.5.
         cost_map_cached (bool): Whether every social cost the plan read was already in the cache (nothing was
             evaluated). Example: True.
-        rows_evaluated (int): (cell × heading) rows of the learned social cost evaluated for this plan (features written
-            and inferred): what a cold plan paid for. 0 for the planners that learn nothing and when
-            everything came from the cache. Example: 512.
+        rows_evaluated (int): Rows of the learned social cost evaluated for this plan (features written and inferred):
+            what a cold plan paid for. A model of a state layout takes one row per (cell, heading),
+            one of the `people-cell` layout one per cell. 0 for the planners that learn nothing and
+            when everything came from the cache. Example: 512.
         layers (list[LayerOut]): Each applied scenario's reading of the scene, in layer order. Example: [{'members': [0,
             1], 'params': {'entry_half_width': 0.5, 'link_distance': 2.5, 'margin': 1.0}, 'scenario': 'queue', 'violations':
             0, 'zone_cells': [464, 465]}].

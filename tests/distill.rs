@@ -46,6 +46,18 @@ fn rows_of(cfg: &DistillConfig, horizon: f64) -> (Vec<f32>, Vec<usize>) {
     .unwrap()
 }
 
+/// The student fits: the teacher is costly somewhere (or the fit says nothing), and training
+/// halves the student's held-out error.
+fn fits(d: &hplsv::learn::distill::Distilled) {
+    assert!(d.before.cost_mae_where_costly > 0.0);
+    assert!(
+        d.after.cost_mae < 0.5 * d.before.cost_mae,
+        "held-out mean |Δc| {} → {}",
+        d.before.cost_mae,
+        d.after.cost_mae
+    );
+}
+
 #[test]
 fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
     let teacher = teacher();
@@ -65,14 +77,7 @@ fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
         d.rows_train,
         d.rows_held_out
     );
-    // the teacher is costly somewhere, or the fit below says nothing
-    assert!(d.before.cost_mae_where_costly > 0.0);
-    assert!(
-        d.after.cost_mae < 0.5 * d.before.cost_mae,
-        "held-out mean |Δc| {} → {}",
-        d.before.cost_mae,
-        d.after.cost_mae
-    );
+    fits(&d);
     // the student takes raw features (its training scale is folded in): on raw rows it agrees
     // with the teacher as well as on the held-out ones
     let (obs, _) = rows_of(
@@ -124,13 +129,7 @@ fn a_cell_student_learns_every_headings_costs_from_a_state_teacher() {
     assert_eq!(d.student.input_dim(), LAYOUT_CELL.dim);
     // one row a cell: an eighth of the state rows drawn
     assert!(d.rows_train + d.rows_held_out <= 24_000 / 8 + 1);
-    assert!(d.before.cost_mae_where_costly > 0.0);
-    assert!(
-        d.after.cost_mae < 0.5 * d.before.cost_mae,
-        "held-out mean |Δc| {} → {}",
-        d.before.cost_mae,
-        d.after.cost_mae
-    );
+    fits(&d);
     // its ablation: without learning it does not fit
     let idle = run(&cfg(1, 1e-7));
     assert!(idle.after.cost_mae > 0.5 * idle.before.cost_mae);

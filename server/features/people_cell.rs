@@ -12,7 +12,7 @@
 //! quarters ([`PeopleEgo::quarter`], [`world_heading`]). Nothing here reads a zone, a threshold
 //! or a norm's parameters, as for every `people-ego` version.
 
-use super::people_ego::{PointView, Version, landing, rank_feature};
+use super::people_ego::{POSE, PointView, Version, landing, rank_feature};
 use super::{FeatureLayout, PeopleEgo, SLOTS};
 use crate::grid::Vec2;
 use crate::lattice::{ACTIONS, HEADINGS};
@@ -106,7 +106,6 @@ impl PeopleEgo {
             };
             self.view(q, &slots, Version::V4)
         });
-        let clip = |d: f64| d.min(super::people_ego::CLIP_M) as f32;
         let g = frame(self.goal - pos);
         out[0] = resolution as f32;
         out[1] = g.x as f32;
@@ -131,25 +130,8 @@ impl PeopleEgo {
                 continue;
             };
             let o = slots_at + slot * SLOT_BLOCK;
-            let e = frame(s.pos - pos);
-            let facing = frame(s.facing);
-            let pred = frame(s.pred - pos);
+            s.write_pose(pos, frame, &mut out[o..o + POSE]);
             let vel = frame(s.vel);
-            let to_pred = s.pred - s.pos;
-            out[o] = 1.0;
-            out[o + 1] = e.x as f32;
-            out[o + 2] = e.y as f32;
-            out[o + 3] = clip(e.norm());
-            out[o + 4] = facing.x as f32;
-            out[o + 5] = facing.y as f32;
-            out[o + 6] = if s.gap > 0.0 {
-                (s.facing.dot(&to_pred) / s.gap) as f32
-            } else {
-                0.0
-            };
-            out[o + 7] = clip(s.gap);
-            out[o + 8] = pred.x as f32;
-            out[o + 9] = pred.y as f32;
             out[o + 10] = rank_feature(s.rank);
             out[o + 11] = vel.x as f32;
             out[o + 12] = vel.y as f32;

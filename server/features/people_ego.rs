@@ -128,6 +128,37 @@ pub(super) struct Seen {
     pub(super) walking: bool,
 }
 
+/// Values of a person's pose block (see [`Seen::write_pose`]).
+pub(super) const POSE: usize = 10;
+
+impl Seen {
+    /// Writes their pose as seen from `pos` in the frame `turn` maps world vectors into:
+    /// `[present, x, y, d, facing x, y, cos(facing, direction to the predecessor), gap, the
+    /// predecessor's x, y]`, distances clipped at [`CLIP_M`]. The state rows' frame is the
+    /// agent's heading, the cell rows' the snapped goal frame.
+    pub(super) fn write_pose(&self, pos: Vec2, turn: impl Fn(Vec2) -> Vec2, out: &mut [f32]) {
+        let clip = |d: f64| d.min(CLIP_M) as f32;
+        let e = turn(self.pos - pos);
+        let facing = turn(self.facing);
+        let to_pred = self.pred - self.pos;
+        out[0] = 1.0;
+        out[1] = e.x as f32;
+        out[2] = e.y as f32;
+        out[3] = clip(e.norm());
+        out[4] = facing.x as f32;
+        out[5] = facing.y as f32;
+        out[6] = if self.gap > 0.0 {
+            (self.facing.dot(&to_pred) / self.gap) as f32
+        } else {
+            0.0
+        };
+        out[7] = clip(self.gap);
+        let pe = turn(self.pred - pos);
+        out[8] = pe.x as f32;
+        out[9] = pe.y as f32;
+    }
+}
+
 /// What a row needs of one point — the agent, or one of its landing points — that does not
 /// depend on the agent's heading; all zero but `goal_dist` with nobody there.
 #[derive(Debug, Clone, Copy, Default)]
@@ -528,24 +559,7 @@ impl PeopleEgo {
                 continue;
             };
             let o = HEAD + slot * PER_SLOT;
-            let e = to_ego(p.pos - pos);
-            let facing = to_ego(p.facing);
-            let to_pred = p.pred - p.pos;
-            out[o] = 1.0;
-            out[o + 1] = e.x as f32;
-            out[o + 2] = e.y as f32;
-            out[o + 3] = clip(e.norm());
-            out[o + 4] = facing.x as f32;
-            out[o + 5] = facing.y as f32;
-            out[o + 6] = if p.gap > 0.0 {
-                (p.facing.dot(&to_pred) / p.gap) as f32
-            } else {
-                0.0
-            };
-            out[o + 7] = clip(p.gap);
-            let pe = to_ego(p.pred - pos);
-            out[o + 8] = pe.x as f32;
-            out[o + 9] = pe.y as f32;
+            p.write_pose(pos, to_ego, &mut out[o..o + POSE]);
             for (k, v) in views.iter().enumerate() {
                 out[o + 10 + k] = v.slot_near[slot];
             }

@@ -230,6 +230,40 @@ async fn without_a_token_only_loopback_clients_may_write() {
 }
 
 #[tokio::test]
+async fn an_ipv4_client_of_a_dual_stack_listener_is_loopback_when_it_is_local() {
+    // bound to [::], a local IPv4 client arrives as ::ffff:127.0.0.1: loopback all the same;
+    // a mapped remote address is not
+    let dir = three_models("admin-mapped");
+    let st = state_with(
+        ModelRegistry::open(&dir, ort()),
+        Limits::default(),
+        HttpConfig::default(),
+    );
+    let peer = |ip: &str| {
+        let addr: SocketAddr = format!("[{ip}]:51000").parse().unwrap();
+        app(st.clone()).layer(MockConnectInfo(addr))
+    };
+    for (ip, allowed) in [
+        ("::ffff:127.0.0.1", true),
+        ("::ffff:127.9.8.7", true),
+        ("::1", true),
+        ("::ffff:192.0.2.7", false),
+        ("2001:db8::7", false),
+    ] {
+        let body = json!({"id": "a"});
+        let (s, v, _) = call(&peer(ip), "PUT", "/v1/models/default", Some(body), None).await;
+        let want = if allowed {
+            StatusCode::OK
+        } else {
+            StatusCode::FORBIDDEN
+        };
+        assert_eq!(s, want, "{ip}: {v}");
+    }
+    assert_eq!(st.planner.registry().default_id().as_deref(), Some("a"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[tokio::test]
 async fn with_a_token_every_write_needs_it_even_from_loopback() {
     let dir = three_models("admin-token");
     let st = state_with(

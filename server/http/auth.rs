@@ -58,8 +58,10 @@ impl FromRequestParts<AppState> for Admin {
                     .await
                     .ok()
                     .map(|c| c.0);
+                // canonical: bound to [::], a local IPv4 client arrives as ::ffff:127.0.0.1,
+                // which `is_loopback` of the IPv6 address says is not loopback
                 match peer {
-                    Some(addr) if addr.ip().is_loopback() => Ok(Admin),
+                    Some(addr) if addr.ip().to_canonical().is_loopback() => Ok(Admin),
                     _ => Err(ApiError::new(
                         StatusCode::FORBIDDEN,
                         "forbidden",

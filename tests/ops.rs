@@ -151,6 +151,31 @@ async fn request_id_of(app: &axum::Router, given: Option<&str>) -> String {
 }
 
 #[tokio::test]
+async fn metrics_labels_stay_bounded_whatever_the_request_methods() {
+    let app = app(HttpConfig::default());
+    for k in 0..40 {
+        let req = Request::builder()
+            .method(format!("X-RANDOM-{k}").as_str())
+            .uri(format!("/no/such/path/{k}"))
+            .body(axum::body::Body::empty())
+            .unwrap();
+        let _ = app.clone().oneshot(req).await.unwrap();
+    }
+    // a request is counted once answered: the second scrape shows the first
+    let _ = text(&app, "/metrics").await;
+    let (_, _, m) = text(&app, "/metrics").await;
+    assert!(!m.contains("X-RANDOM"), "a method became a label");
+    let other: Vec<&str> = m
+        .lines()
+        .filter(|l| l.starts_with("hplsv_http_requests_total{") && l.contains("method=\"other\""))
+        .collect();
+    assert_eq!(other.len(), 1, "{other:?}");
+    assert_eq!(sample(&m, other[0].split(' ').next().unwrap()), Some(40.0));
+    // the standard ones keep their names
+    assert!(m.contains("method=\"GET\""));
+}
+
+#[tokio::test]
 async fn request_ids_are_echoed_or_generated() {
     let app = app(HttpConfig::default());
     assert_eq!(

@@ -214,14 +214,34 @@ impl Metrics {
     }
 }
 
-/// Records every request by route template (bounded: unmatched paths share one label).
+/// A method's label: the standard ones by name, any other `other`. HTTP allows any token as a
+/// method, and each new one was a new series: 301,100 requests with random methods grew
+/// /metrics from 52 KB to 25.6 MB (issue 25).
+fn method_label(m: &axum::http::Method) -> &'static str {
+    use axum::http::Method;
+    match *m {
+        Method::GET => "GET",
+        Method::HEAD => "HEAD",
+        Method::POST => "POST",
+        Method::PUT => "PUT",
+        Method::DELETE => "DELETE",
+        Method::PATCH => "PATCH",
+        Method::OPTIONS => "OPTIONS",
+        Method::CONNECT => "CONNECT",
+        Method::TRACE => "TRACE",
+        _ => "other",
+    }
+}
+
+/// Records every request by route template (bounded: unmatched paths share one label) and
+/// method (bounded: [`method_label`]).
 pub async fn track(State(st): State<AppState>, req: Request, next: Next) -> Response {
     let route = req
         .extensions()
         .get::<MatchedPath>()
         .map_or("unmatched", |p| p.as_str())
         .to_string();
-    let method = req.method().as_str().to_string();
+    let method = method_label(req.method()).to_string();
     let t0 = std::time::Instant::now();
     let res = next.run(req).await;
     st.metrics

@@ -119,9 +119,22 @@ pub struct ServeArgs {
     /// Connections open at once; more wait in the listen backlog.
     #[arg(long, env = "HPLSV_MAX_CONNECTIONS", default_value_t = ConnLimits::default().max_connections)]
     pub max_connections: usize,
-    /// A request's headers must arrive within this many ms; idle keep-alive connections close after it too.
+    /// Connections one client address may hold (0: a quarter of --max-connections); raise it
+    /// behind a reverse proxy, whose connections all come from one address.
+    #[arg(long, env = "HPLSV_MAX_CONNECTIONS_PER_PEER", default_value_t = ConnLimits::default().max_connections_per_peer)]
+    pub max_connections_per_peer: usize,
+    /// A request's headers must arrive within this many ms.
     #[arg(long, env = "HPLSV_HEADER_TIMEOUT_MS", default_value_t = 10_000)]
     pub header_timeout_ms: u64,
+    /// A connection with no request in flight closes after this many ms (HTTP/1 and HTTP/2).
+    #[arg(long, env = "HPLSV_IDLE_TIMEOUT_MS", default_value_t = 10_000)]
+    pub idle_timeout_ms: u64,
+    /// A connection older than this many ms is asked to close once its requests finish.
+    #[arg(long, env = "HPLSV_MAX_CONNECTION_AGE_MS", default_value_t = 600_000)]
+    pub max_connection_age_ms: u64,
+    /// A response write the client does not take within this many ms closes its connection.
+    #[arg(long, env = "HPLSV_WRITE_TIMEOUT_MS", default_value_t = 10_000)]
+    pub write_timeout_ms: u64,
     /// A request's body must arrive whole within this many ms (a slower upload is a 408).
     #[arg(long, env = "HPLSV_BODY_TIMEOUT_MS", default_value_t = 30_000)]
     pub body_timeout_ms: u64,
@@ -396,7 +409,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 admin_token: a.admin_token.clone(),
                 connections: ConnLimits {
                     max_connections: a.max_connections,
+                    max_connections_per_peer: a.max_connections_per_peer,
                     header_timeout: Duration::from_millis(a.header_timeout_ms.max(1)),
+                    idle_timeout: Duration::from_millis(a.idle_timeout_ms.max(1)),
+                    max_age: Duration::from_millis(a.max_connection_age_ms.max(1)),
+                    write_timeout: Duration::from_millis(a.write_timeout_ms.max(1)),
                     keep_alive: !a.no_keep_alive,
                     ..ConnLimits::default()
                 },

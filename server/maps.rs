@@ -4,7 +4,12 @@
 //! The directory is the truth: every read checks the YAML's modification time and size, so
 //! replicas sharing the directory see each other's writes without a restart. A write puts the
 //! image under a content-addressed name first and renames the YAML over the old one last, so a
-//! reader sees the old map or the new one, never half of each.
+//! reader sees the old map or the new one, never half of each. Writers — in this process or in
+//! any replica on the directory — hold the directory's lock file (`.lock`, an advisory `flock`)
+//! from reading the old YAML to the swap, so two writes of one name are applied one after the
+//! other. Images are never deleted by the write that replaces them: a collection under the lock
+//! removes images and summaries no YAML names once they are older than a grace period, so a
+//! reader that has just read the old YAML still finds its image.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -21,12 +26,19 @@ use crate::scene::MapSpec;
 pub const MAX_NAME_BYTES: usize = 64;
 /// Maps kept decoded in memory per process.
 const CACHED_MAPS: usize = 16;
+/// How long an image no YAML names (and a temporary file of an interrupted write) is kept
+/// before a write collects it: far longer than any reader takes from its YAML to its image.
+pub const DEFAULT_GC_GRACE: std::time::Duration = std::time::Duration::from_secs(600);
+/// The lock file writers hold, in the store's directory.
+const LOCK_FILE: &str = ".lock";
+/// Names Windows (and so SMB and some sync tools) treat as devices whatever their extension.
+const RESERVED_STEMS: [&str; 4] = ["con", "prn", "aux", "nul"];
 
 /// Why a map store operation failed.
 #[derive(Debug, thiserror::Error)]
 pub enum MapStoreError {
     #[error(
-        "map name {0:?} is not valid: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit"
+        "map name {0:?} is not valid: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit, not ending with a dot, no \"..\", not a device name (con, nul, com1, …)"
     )]
     BadName(String),
     #[error("no map named {0:?}")]
@@ -165,24 +177,46 @@ pub struct MapStore {
     dir: PathBuf,
     max_cells: u64,
     cache: Mutex<(HashMap<String, Cached>, u64)>,
-    /// Serialises writers in this process (across processes the renames keep readers safe).
+    /// Serialises writers in this process; the lock file serialises them across processes.
     write: Mutex<()>,
+    /// Age after which an unnamed image or a stale temporary file is collected.
+    gc_grace: std::time::Duration,
 }
 
-/// Checks a map name: a plain file stem, so it can never leave the directory.
+/// The pattern of a map name, for the OpenAPI description (the check below also refuses `..`
+/// and device names, which a pattern cannot say readably).
+pub const NAME_PATTERN: &str = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$";
+
+/// Checks a map name: a plain file stem that every file system keeps as written, so it can
+/// never leave the directory and every replica reads back the file its writer wrote (a trailing
+/// dot, which Windows and SMB strip, and device names like `nul` are refused).
 pub fn check_name(name: &str) -> Result<(), MapStoreError> {
-    let ok = !name.is_empty()
-        && name.len() <= MAX_NAME_BYTES
-        && name.as_bytes()[0].is_ascii_alphanumeric()
-        && name
-            .bytes()
-            .all(|b| b.is_ascii_alphanumeric() || b == b'.' || b == b'_' || b == b'-')
-        && !name.contains("..");
-    if ok {
+    if plain(name, MAX_NAME_BYTES) {
         Ok(())
     } else {
         Err(MapStoreError::BadName(name.to_string()))
     }
+}
+
+/// Whether `name` is a plain file stem of at most `max` bytes (the rules of `check_name`).
+fn plain(name: &str, max: usize) -> bool {
+    let bytes = name.as_bytes();
+    let device = {
+        let stem = name.split('.').next().unwrap_or("").to_ascii_lowercase();
+        RESERVED_STEMS.contains(&stem.as_str())
+            || ((stem.starts_with("com") || stem.starts_with("lpt"))
+                && stem.len() == 4
+                && stem.as_bytes()[3].is_ascii_digit())
+    };
+    !name.is_empty()
+        && name.len() <= max
+        && bytes[0].is_ascii_alphanumeric()
+        && bytes[bytes.len() - 1] != b'.'
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'.' || b == b'_' || b == b'-')
+        && !name.contains("..")
+        && !device
 }
 
 /// The image's format from its first bytes.
@@ -206,6 +240,29 @@ impl MapStore {
             max_cells,
             cache: Mutex::new((HashMap::new(), 0)),
             write: Mutex::new(()),
+            gc_grace: DEFAULT_GC_GRACE,
+        })
+    }
+
+    /// The same store collecting unnamed images after `grace` instead of the default.
+    pub fn with_gc_grace(mut self, grace: std::time::Duration) -> MapStore {
+        self.gc_grace = grace;
+        self
+    }
+
+    /// Takes the directory's write lock (this process's first, then the lock file's, which
+    /// excludes writers in other processes); both are released when the guard drops.
+    fn lock(&self) -> Result<WriteLock<'_>, MapStoreError> {
+        let local = self.write.lock().unwrap_or_else(|e| e.into_inner());
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(self.dir.join(LOCK_FILE))?;
+        file.lock()?;
+        Ok(WriteLock {
+            _file: file,
+            _local: local,
         })
     }
 
@@ -221,27 +278,41 @@ impl MapStore {
     pub fn get(&self, name: &str) -> Result<(Arc<MapSpec>, Arc<MapInfo>), MapStoreError> {
         check_name(name)?;
         let path = self.yaml_path(name);
-        let stamp = match std::fs::metadata(&path) {
-            Ok(m) => stamp(&m)?,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Err(MapStoreError::NotFound(name.to_string()));
-            }
-            Err(e) => return Err(e.into()),
-        };
-        {
-            let mut guard = self.cache.lock().unwrap_or_else(|e| e.into_inner());
-            let (cache, clock) = &mut *guard;
-            *clock += 1;
-            if let Some(c) = cache.get_mut(name)
-                && c.stamp == stamp
+        let mut attempt = 0;
+        loop {
+            let stamp = match std::fs::metadata(&path) {
+                Ok(m) => stamp(&m)?,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                    return Err(MapStoreError::NotFound(name.to_string()));
+                }
+                Err(e) => return Err(e.into()),
+            };
             {
-                c.used = *clock;
-                return Ok((c.map.clone(), c.info.clone()));
+                let mut guard = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+                let (cache, clock) = &mut *guard;
+                *clock += 1;
+                if let Some(c) = cache.get_mut(name)
+                    && c.stamp == stamp
+                {
+                    c.used = *clock;
+                    return Ok((c.map.clone(), c.info.clone()));
+                }
+            }
+            // decoded outside the lock: a large image must not hold up other maps' reads
+            match self.read(name, &path) {
+                Ok((map, info)) => return Ok(self.remember(name, stamp, map, info)),
+                // its image was collected between our reading the YAML and the image: a newer
+                // YAML names another one, so read again (a YAML naming a missing image for good
+                // is a broken store, reported as such after a few tries)
+                Err(MapStoreError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+                    attempt += 1;
+                    if attempt >= 5 {
+                        return Err(MapStoreError::Io(e));
+                    }
+                }
+                Err(e) => return Err(e),
             }
         }
-        // decoded outside the lock: a large image must not hold up other maps' reads
-        let (map, info) = self.read(name, &path)?;
-        Ok(self.remember(name, stamp, map, info))
     }
 
     /// Keeps a decoded map in memory under its YAML's stamp (dropping the least recently used
@@ -288,8 +359,9 @@ impl MapStore {
         };
         let meta = MapMeta::parse(&text)?;
         // only images this store wrote (plain names in its directory) are read
-        check_name(meta.image.rsplit_once('.').map_or("", |(stem, _)| stem))
-            .map_err(|_| MapStoreError::NotFound(name.to_string()))?;
+        if image_ext_of(&meta.image).is_none() {
+            return Err(MapStoreError::NotFound(name.to_string()));
+        }
         let bytes = std::fs::read(self.dir.join(&meta.image))?;
         let map = meta.decode(&bytes, self.max_cells)?;
         let sha = crate::model::registry::sha256_hex(&bytes);
@@ -372,7 +444,7 @@ impl MapStore {
         let map = meta.decode(image, self.max_cells)?;
         let sha = crate::model::registry::sha256_hex(image);
         let image_name = format!("{name}.{}.{ext}", &sha[..16]);
-        let _w = self.write.lock().unwrap_or_else(|e| e.into_inner());
+        let _w = self.lock()?;
         let previous = std::fs::read_to_string(self.yaml_path(name))
             .ok()
             .and_then(|t| MapMeta::parse(&t).ok())
@@ -387,13 +459,9 @@ impl MapStore {
         write_atomic(&self.dir.join(summary_name(&image_name)), &bytes)?;
         let yaml_text = meta.to_yaml(&image_name);
         let written = write_atomic(&self.yaml_path(name), yaml_text.as_bytes())?;
-        if let Some(old) = &previous
-            && *old != image_name
-            && check_name(old.rsplit_once('.').map_or("", |(s, _)| s)).is_ok()
-        {
-            let _ = std::fs::remove_file(self.dir.join(old));
-            let _ = std::fs::remove_file(self.dir.join(summary_name(old)));
-        }
+        // the previous image stays for readers that have just read the old YAML; it is collected
+        // once older than the grace period
+        self.collect();
         // what was decoded above is what is stored: remembered under the new YAML's stamp
         // rather than decoded again
         let stamp = stamp(&written)?;
@@ -402,28 +470,19 @@ impl MapStore {
         Ok((info, previous.is_some()))
     }
 
-    /// Removes a map (its YAML first, so readers stop seeing it at once, then its image).
+    /// Removes a map: its YAML, so readers stop seeing it at once; its image is collected later.
     pub fn delete(&self, name: &str) -> Result<(), MapStoreError> {
         check_name(name)?;
-        let _w = self.write.lock().unwrap_or_else(|e| e.into_inner());
-        let path = self.yaml_path(name);
-        let image = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| MapMeta::parse(&t).ok())
-            .map(|m| m.image);
-        match std::fs::remove_file(&path) {
+        let _w = self.lock()?;
+        match std::fs::remove_file(self.yaml_path(name)) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 return Err(MapStoreError::NotFound(name.to_string()));
             }
             Err(e) => return Err(e.into()),
         }
-        if let Some(img) = image
-            && check_name(img.rsplit_once('.').map_or("", |(s, _)| s)).is_ok()
-        {
-            let _ = std::fs::remove_file(self.dir.join(summary_name(&img)));
-            let _ = std::fs::remove_file(self.dir.join(img));
-        }
+        // its image is collected with the other unnamed ones, after the grace period
+        self.collect();
         self.cache
             .lock()
             .unwrap_or_else(|e| e.into_inner())
@@ -433,12 +492,94 @@ impl MapStore {
     }
 }
 
+/// Both write locks: this process's mutex and the directory's lock file.
+struct WriteLock<'a> {
+    _file: std::fs::File,
+    _local: std::sync::MutexGuard<'a, ()>,
+}
+
+impl MapStore {
+    /// Removes, under the write lock, images and summaries that no YAML names and temporary
+    /// files of interrupted writes, once older than the grace period. A YAML that cannot be
+    /// read stops the collection (it might name anything).
+    fn collect(&self) {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else {
+            return;
+        };
+        let files: Vec<(String, std::fs::Metadata)> = entries
+            .filter_map(|e| {
+                let e = e.ok()?;
+                Some((e.file_name().into_string().ok()?, e.metadata().ok()?))
+            })
+            .collect();
+        let mut named = std::collections::HashSet::new();
+        for (f, _) in &files {
+            if f.strip_suffix(".yaml")
+                .is_some_and(|s| check_name(s).is_ok())
+            {
+                match std::fs::read_to_string(self.dir.join(f))
+                    .ok()
+                    .and_then(|t| MapMeta::parse(&t).ok())
+                {
+                    Some(meta) => {
+                        named.insert(meta.image);
+                    }
+                    None => {
+                        tracing::warn!(file = %f, "unreadable map YAML: nothing collected");
+                        return;
+                    }
+                }
+            }
+        }
+        let now = SystemTime::now();
+        for (f, meta) in &files {
+            let image = f.strip_suffix(".json").unwrap_or(f);
+            let collectable = if is_temporary(f) {
+                true
+            } else if image_ext_of(image).is_some() {
+                !named.contains(image)
+            } else {
+                false
+            };
+            let old = meta
+                .modified()
+                .ok()
+                .and_then(|m| now.duration_since(m).ok())
+                .is_some_and(|age| age >= self.gc_grace);
+            if collectable && old {
+                match std::fs::remove_file(self.dir.join(f)) {
+                    Ok(()) => tracing::debug!(file = %f, "map store file collected"),
+                    Err(e) => tracing::warn!(file = %f, error = %e, "cannot collect"),
+                }
+            }
+        }
+    }
+}
+
+/// Whether `file` is a temporary file of `write_atomic`.
+fn is_temporary(file: &str) -> bool {
+    file.starts_with('.') && file.contains(".tmp-")
+}
+
+/// The extension of a stored image's file name (`NAME.HASH.pgm|png`: a name, a dot and 16 hex
+/// digits of its hash), if it is one.
+fn image_ext_of(file: &str) -> Option<&'static str> {
+    let (stem, ext) = file.rsplit_once('.')?;
+    let ext = match ext {
+        "pgm" => "pgm",
+        "png" => "png",
+        _ => return None,
+    };
+    plain(stem, MAX_NAME_BYTES + 17).then_some(ext)
+}
+
 /// Writes `bytes` to a temporary file beside `path`, syncs it and renames it over `path`;
 /// returns the written file's metadata.
 fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<std::fs::Metadata> {
     use std::io::Write;
-    let tmp = path.with_extension(format!(
-        "tmp-{}-{:x}",
+    let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("file");
+    let tmp = path.with_file_name(format!(
+        ".{file}.tmp-{}-{:x}",
         std::process::id(),
         rand::random::<u64>()
     ));

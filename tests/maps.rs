@@ -205,10 +205,24 @@ fn listing_reads_the_summaries_and_decodes_nothing() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The store's files, leaving out its lock file.
+fn stored_files(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n != ".lock")
+        .collect();
+    v.sort();
+    v
+}
+
 #[test]
 fn two_stores_on_one_directory_see_each_others_writes() {
     let dir = common::temp_dir("maps-shared");
-    let a = MapStore::open(&dir, 1 << 20).unwrap();
+    // collecting at once, so the files left are exactly the ones some YAML names
+    let a = MapStore::open(&dir, 1 << 20)
+        .unwrap()
+        .with_gc_grace(std::time::Duration::ZERO);
     let b = MapStore::open(&dir, 1 << 20).unwrap();
     assert!(b.get("lobby").is_err());
     let (info, replaced) = a.put("lobby", YAML, &pgm(2, 1, &[254, 0])).unwrap();
@@ -224,17 +238,130 @@ fn two_stores_on_one_directory_see_each_others_writes() {
     assert!(replaced);
     let (map, _) = b.get("lobby").unwrap();
     assert_eq!(map.data.as_deref(), Some(&[100i8, 100, 0][..]));
-    // the old image is gone: one YAML, one image and its summary
-    let files = std::fs::read_dir(&dir).unwrap().count();
-    assert_eq!(files, 3);
+    // the old image is collected: one YAML, one image and its summary
+    assert_eq!(stored_files(&dir).len(), 3, "{:?}", stored_files(&dir));
     assert_eq!(b.list().len(), 1);
     a.delete("lobby").unwrap();
     assert!(b.get("lobby").is_err());
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
-    // names never leave the directory
-    for bad in ["", "../x", ".hidden", "a/b", "a..b", &"x".repeat(65)] {
+    assert!(stored_files(&dir).is_empty(), "{:?}", stored_files(&dir));
+    // names never leave the directory, and read back the same on every file system
+    for bad in [
+        "",
+        "../x",
+        ".hidden",
+        "a/b",
+        "a..b",
+        &"x".repeat(65),
+        "abc.",
+        "nul",
+        "CON.map",
+        "com1",
+        "Lpt9",
+        "a b",
+    ] {
         assert!(a.put(bad, YAML, &pgm(1, 1, &[0])).is_err(), "{bad:?}");
+        assert!(b.get(bad).is_err(), "{bad:?}");
     }
+    for good in ["a", "abc.d", "a-b_c.2", "console", "com10", &"x".repeat(64)] {
+        assert!(a.put(good, YAML, &pgm(1, 1, &[0])).is_ok(), "{good:?}");
+        assert!(b.get(good).is_ok(), "{good:?}");
+    }
+}
+
+#[test]
+fn a_replaced_image_outlives_the_grace_period_and_interrupted_writes_are_collected() {
+    let dir = common::temp_dir("maps-gc");
+    let a = MapStore::open(&dir, 1 << 20).unwrap();
+    a.put("hall", YAML, &pgm(2, 1, &[254, 0])).unwrap();
+    let first = a.info("hall").unwrap().meta.image.clone();
+    a.put("hall", YAML, &pgm(2, 1, &[0, 254])).unwrap();
+    // a reader that read the first YAML still finds its image within the grace period
+    assert!(dir.join(&first).exists());
+    // a temporary file a killed writer left behind
+    std::fs::write(dir.join(".hall.yaml.tmp-1-2"), b"half").unwrap();
+    let collecting = MapStore::open(&dir, 1 << 20)
+        .unwrap()
+        .with_gc_grace(std::time::Duration::ZERO);
+    collecting.put("other", YAML, &pgm(1, 1, &[0])).unwrap();
+    assert!(!dir.join(&first).exists(), "the unnamed image is collected");
+    assert!(!dir.join(".hall.yaml.tmp-1-2").exists());
+    // what YAMLs name stays
+    assert_eq!(
+        collecting.get("hall").unwrap().0.data.as_deref(),
+        Some(&[100i8, 0][..])
+    );
+    assert!(collecting.get("other").is_ok());
+}
+
+#[test]
+fn concurrent_writers_and_readers_of_one_name_on_two_stores_never_see_a_broken_map() {
+    // two stores on one directory (two replicas), collecting at once so that a reader racing a
+    // replacement meets a missing image as often as it can; 200 rounds of two PUTs of different
+    // images and a DELETE, all at once, with readers on both stores throughout
+    let dir = common::temp_dir("maps-race");
+    let a = std::sync::Arc::new(
+        MapStore::open(&dir, 1 << 20)
+            .unwrap()
+            .with_gc_grace(std::time::Duration::ZERO),
+    );
+    let b = std::sync::Arc::new(
+        MapStore::open(&dir, 1 << 20)
+            .unwrap()
+            .with_gc_grace(std::time::Duration::ZERO),
+    );
+    let img_a = pgm(2, 1, &[254, 0]);
+    let img_b = pgm(2, 1, &[0, 254]);
+    let want_a = vec![0i8, 100];
+    let want_b = vec![100i8, 0];
+    let mut reads = 0;
+    for round in 0..200 {
+        let delete = round % 3 == 0;
+        std::thread::scope(|s| {
+            let w1 = s.spawn(|| a.put("m", YAML, &img_a).map(|_| ()));
+            let w2 = s.spawn(|| b.put("m", YAML, &img_b).map(|_| ()));
+            let d = s.spawn(|| {
+                if delete {
+                    let _ = a.delete("m");
+                }
+            });
+            let mut readers = Vec::new();
+            for store in [&a, &b] {
+                readers.push(s.spawn(|| {
+                    let mut n = 0;
+                    for _ in 0..20 {
+                        match store.get("m") {
+                            Ok((m, _)) => {
+                                let d = m.data.clone().unwrap();
+                                assert!(d == want_a || d == want_b, "round {round}: {d:?}");
+                                n += 1;
+                            }
+                            Err(hplsv::maps::MapStoreError::NotFound(_)) => {}
+                            Err(e) => panic!("round {round}: a broken map: {e}"),
+                        }
+                    }
+                    n
+                }));
+            }
+            w1.join().unwrap().unwrap();
+            w2.join().unwrap().unwrap();
+            d.join().unwrap();
+            for r in readers {
+                reads += r.join().unwrap();
+            }
+        });
+        // settled: both stores agree with each other and with the listing
+        let (ga, gb) = (a.get("m"), b.get("m"));
+        match (&ga, &gb) {
+            (Ok((x, _)), Ok((y, _))) => {
+                assert_eq!(x.data, y.data, "round {round}");
+                assert_eq!(a.list().len(), 1, "round {round}");
+                assert_eq!(b.list().len(), 1, "round {round}");
+            }
+            (Err(_), Err(_)) => assert!(a.list().is_empty() && b.list().is_empty()),
+            _ => panic!("round {round}: the stores disagree"),
+        }
+    }
+    assert!(reads > 0, "the readers read the map at least once");
 }
 
 // ---- HTTP ----
@@ -760,4 +887,133 @@ fn cli_plans_on_a_map_server_map() {
     ]);
     assert_eq!(code, Some(2));
     assert!(err.contains("cannot read"), "{err}");
+}
+
+#[tokio::test]
+async fn a_map_upload_is_bounded_in_size_and_in_time() {
+    use futures_util::StreamExt;
+    use tower::ServiceExt;
+    let dir = common::temp_dir("maps-bounds");
+    let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
+    let config = HttpConfig {
+        maps_dir: Some(dir.clone()),
+        max_body_bytes: 4096,
+        body_timeout: std::time::Duration::from_millis(200),
+        ..HttpConfig::default()
+    };
+    let app = common::local_app(common::state_with(reg, Limits::default(), config));
+    // over the body limit: a 413, as for any other body
+    let big = pgm(100, 100, &[254; 10_000]);
+    let (s, p) = put(
+        &app,
+        "big",
+        &[("yaml", YAML.as_bytes()), ("image", &big)],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::PAYLOAD_TOO_LARGE, "{p}");
+    assert_eq!(p["type"], "urn:hplsv:problem:too-large", "{p}");
+    // a body that stops arriving: a 408 at the body timeout, not an open connection
+    let (ct, body) = multipart(&[("yaml", YAML.as_bytes())]);
+    let head = body[..40].to_vec();
+    let stalled =
+        futures_util::stream::once(
+            async move { Ok::<_, std::io::Error>(bytes::Bytes::from(head)) },
+        )
+        .chain(futures_util::stream::pending());
+    let req = axum::http::Request::put("/v1/maps/slow")
+        .header("content-type", ct)
+        .body(axum::body::Body::from_stream(stalled))
+        .unwrap();
+    let res = tokio::time::timeout(std::time::Duration::from_secs(20), app.clone().oneshot(req))
+        .await
+        .expect("answered at the body timeout")
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::REQUEST_TIMEOUT);
+    // neither changed anything
+    assert_eq!(
+        get(&app, "GET", "/v1/maps", None).await.1["maps"],
+        json!([])
+    );
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn two_servers_racing_on_one_map_never_break_it() {
+    // two servers on one maps directory (with the store's default grace period), and in each
+    // of 200 rounds a PUT on each of two images, a DELETE on every third, and plans and grid
+    // reads on both, all at once: no 500, no plan on a third map, and afterwards both servers
+    // agree with each other
+    let dir = common::temp_dir("maps-race-http");
+    let (one, two) = (app(&dir, None), app(&dir, None));
+    let a = room();
+    let mut b_px = vec![254u8; 144];
+    b_px[0] = 0;
+    let b = pgm(12, 12, &b_px);
+    let mut broken = 0;
+    for round in 0..200 {
+        let reads = |app: axum::Router| async move {
+            let mut codes = Vec::new();
+            for _ in 0..3 {
+                codes.push(get(&app, "GET", "/v1/maps/m/grid", None).await.0);
+                let (s, _) = get(
+                    &app,
+                    "POST",
+                    "/v1/plan",
+                    Some(&scene_on(json!({"name": "m"}))),
+                )
+                .await;
+                codes.push(s);
+            }
+            codes
+        };
+        let (parts_a, parts_b) = (
+            [("yaml", YAML.as_bytes()), ("image", &a[..])],
+            [("yaml", YAML.as_bytes()), ("image", &b[..])],
+        );
+        let (p1, p2, d, r1, r2) = tokio::join!(
+            put(&one, "m", &parts_a, None),
+            put(&two, "m", &parts_b, None),
+            async {
+                if round % 3 == 0 {
+                    get(&one, "DELETE", "/v1/maps/m", None).await.0
+                } else {
+                    StatusCode::NO_CONTENT
+                }
+            },
+            reads(one.clone()),
+            reads(two.clone()),
+        );
+        let ok_put = |s: StatusCode| s == StatusCode::OK || s == StatusCode::CREATED;
+        let ok_read = |s: &StatusCode| *s == StatusCode::OK || *s == StatusCode::NOT_FOUND;
+        let settled = (
+            get(&one, "GET", "/v1/maps/m/grid", None).await,
+            get(&two, "GET", "/v1/maps/m/grid", None).await,
+        );
+        let listed = (
+            get(&one, "GET", "/v1/maps", None).await.1["maps"]
+                .as_array()
+                .unwrap()
+                .len(),
+            get(&two, "GET", "/v1/maps", None).await.1["maps"]
+                .as_array()
+                .unwrap()
+                .len(),
+        );
+        let agree = settled.0 == settled.1
+            && (settled.0.0 == StatusCode::OK) == (listed == (1, 1))
+            && (settled.0.0 == StatusCode::NOT_FOUND) == (listed == (0, 0));
+        if !(ok_put(p1.0)
+            && ok_put(p2.0)
+            && (d == StatusCode::NO_CONTENT || d == StatusCode::NOT_FOUND)
+            && r1.iter().chain(&r2).all(ok_read)
+            && agree)
+        {
+            broken += 1;
+            eprintln!(
+                "round {round}: puts {} {}, delete {d}, reads {r1:?} {r2:?}, settled {} {}, listed {listed:?}",
+                p1.0, p2.0, settled.0.0, settled.1.0
+            );
+        }
+    }
+    assert_eq!(broken, 0, "broken rounds of 200");
 }

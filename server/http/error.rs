@@ -106,6 +106,19 @@ impl ApiError {
         )
     }
 
+    /// A request body that did not arrive whole within `limit` (`--body-timeout-ms`).
+    pub fn body_timeout(limit: std::time::Duration) -> Self {
+        Self::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "body-timeout",
+            "Request body timeout",
+            format!(
+                "the request body did not arrive within {} ms (see --body-timeout-ms)",
+                limit.as_millis()
+            ),
+        )
+    }
+
     pub fn unavailable(detail: impl Into<String>) -> Self {
         Self::new(
             StatusCode::SERVICE_UNAVAILABLE,

@@ -65,17 +65,7 @@ impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
         let limit = state.config.body_timeout;
         let read = tokio::time::timeout(limit, Bytes::from_request(req, state))
             .await
-            .map_err(|_| {
-                ApiError::new(
-                    StatusCode::REQUEST_TIMEOUT,
-                    "body-timeout",
-                    "Request body timeout",
-                    format!(
-                        "the request body did not arrive within {} ms (see --body-timeout-ms)",
-                        limit.as_millis()
-                    ),
-                )
-            })?;
+            .map_err(|_| ApiError::body_timeout(limit))?;
         let bytes = read.map_err(|e| match e {
             BytesRejection::FailedToBufferBody(inner)
                 if inner.status() == StatusCode::PAYLOAD_TOO_LARGE =>

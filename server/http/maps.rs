@@ -118,7 +118,7 @@ async fn list_maps(State(st): State<AppState>) -> Result<Json<MapList>, ApiError
     get,
     path = "/v1/maps/{name}",
     tag = "maps",
-    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$")),
     responses(
         (status = 200, description = "The map's metadata and cell counts", body = MapInfo),
         (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
@@ -143,7 +143,7 @@ async fn get_map(
     get,
     path = "/v1/maps/{name}/grid",
     tag = "maps",
-    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$")),
     responses(
         (status = 200, description = "The occupancy grid", body = MapSpec),
         (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
@@ -159,19 +159,32 @@ async fn get_grid(
     Ok(Json((*map).clone()))
 }
 
-/// Reads the two parts of an upload.
-async fn upload(mut form: Multipart) -> Result<(String, Vec<u8>), ApiError> {
-    let (mut yaml, mut image) = (None, None);
-    while let Some(field) = form
-        .next_field()
+/// A multipart error as a problem: over the body limit is a 413, anything else malformed.
+fn multipart_problem(e: axum::extract::multipart::MultipartError) -> ApiError {
+    if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+        ApiError::too_large(
+            "the request body exceeds the configured size limit (see --max-body-bytes)",
+        )
+    } else {
+        ApiError::bad_json(format!("malformed multipart body: {}", e.body_text()))
+    }
+}
+
+/// Reads the two parts of an upload, whole within the body timeout (a 408 after it).
+async fn upload(
+    form: Multipart,
+    limit: std::time::Duration,
+) -> Result<(String, Vec<u8>), ApiError> {
+    tokio::time::timeout(limit, read_parts(form))
         .await
-        .map_err(|e| ApiError::bad_json(format!("malformed multipart body: {e}")))?
-    {
+        .map_err(|_| ApiError::body_timeout(limit))?
+}
+
+async fn read_parts(mut form: Multipart) -> Result<(String, Vec<u8>), ApiError> {
+    let (mut yaml, mut image) = (None, None);
+    while let Some(field) = form.next_field().await.map_err(multipart_problem)? {
         let name = field.name().unwrap_or_default().to_string();
-        let bytes = field
-            .bytes()
-            .await
-            .map_err(|e| ApiError::bad_json(format!("malformed multipart body: {e}")))?;
+        let bytes = field.bytes().await.map_err(multipart_problem)?;
         let slot = match name.as_str() {
             "yaml" => &mut yaml,
             "image" => &mut image,
@@ -209,7 +222,7 @@ async fn upload(mut form: Multipart) -> Result<(String, Vec<u8>), ApiError> {
     put,
     path = "/v1/maps/{name}",
     tag = "maps",
-    params(("name" = String, Path, description = "Map name: 1 to 64 of A-Z a-z 0-9 . _ -", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(("name" = String, Path, description = "Map name: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit, not ending with a dot, without `..`, not a device name (con, prn, aux, nul, com0–9, lpt0–9)", example = "lobby", pattern = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$")),
     request_body(content = MapUpload, content_type = "multipart/form-data"),
     security((), ("bearer" = [])),
     responses(
@@ -217,6 +230,7 @@ async fn upload(mut form: Multipart) -> Result<(String, Vec<u8>), ApiError> {
         (status = 201, description = "The map was created", body = MapInfo),
         (status = 400, description = "Malformed multipart body", body = Problem, content_type = "application/problem+json"),
         AuthProblems,
+        (status = 408, description = "The body did not arrive within the body timeout", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "Body over the limit", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Body is not multipart/form-data", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Invalid name, YAML or image; `field` names the offender", body = Problem, content_type = "application/problem+json"),
@@ -237,7 +251,7 @@ async fn put_map(
             format!("{e}: send multipart/form-data with the parts `yaml` and `image`"),
         )
     })?;
-    let (yaml, image) = upload(form).await?;
+    let (yaml, image) = upload(form, st.config.body_timeout).await?;
     let store = st.maps.clone();
     let (info, replaced) =
         blocking(move || store.put(&name, &yaml, &image).map_err(|e| problem(e, ""))).await?;
@@ -257,7 +271,7 @@ async fn put_map(
     delete,
     path = "/v1/maps/{name}",
     tag = "maps",
-    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")),
+    params(("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$")),
     security((), ("bearer" = [])),
     responses(
         (status = 204, description = "Deleted"),

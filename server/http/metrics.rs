@@ -81,6 +81,8 @@ pub struct Metrics {
     training_jobs: Family<StateLabel, Gauge>,
     models_available: Gauge,
     maps_stored: Gauge,
+    /// Connection counts the accept loop keeps.
+    pub connections: super::serve::ConnStats,
 }
 
 impl Default for Metrics {
@@ -106,6 +108,7 @@ impl Metrics {
             training_jobs: Family::default(),
             models_available: Gauge::default(),
             maps_stored: Gauge::default(),
+            connections: super::serve::ConnStats::default(),
             registry: Registry::default(),
         };
         registry.register(
@@ -172,6 +175,26 @@ impl Metrics {
             "maps_stored",
             "Maps in the map store",
             m.maps_stored.clone(),
+        );
+        registry.register(
+            "http_connections_open",
+            "HTTP connections open now",
+            m.connections.open.clone(),
+        );
+        registry.register(
+            "http_connections_accepted",
+            "HTTP connections accepted",
+            m.connections.accepted.clone(),
+        );
+        registry.register(
+            "http_requests_in_flight",
+            "HTTP requests in flight (until their response body is sent or dropped)",
+            m.connections.in_flight.clone(),
+        );
+        registry.register(
+            "http_connections_closed",
+            "HTTP connections the server closed or refused, by reason (idle, evicted: gave way to a new one, refused: over the peer's share, aged, write-timeout)",
+            m.connections.closed.clone(),
         );
         Metrics { registry, ..m }
     }

@@ -92,6 +92,12 @@ pub fn body_budget_kib(max_body_bytes: usize) -> usize {
     (4 * max_body_bytes).div_ceil(1024).max(1)
 }
 
+/// Plan bodies declaring at most this many bytes are admitted from their own reserve, so large
+/// bodies — stalled or not — can never hold up a small plan.
+pub const SMALL_BODY_BYTES: usize = 256 << 10;
+/// The reserve for small plan bodies, KiB: 64 of the largest small body.
+pub const SMALL_BODY_RESERVE_KIB: usize = 64 * SMALL_BODY_BYTES / 1024;
+
 /// Shared state of every handler.
 #[derive(Clone)]
 pub struct AppState {
@@ -103,6 +109,9 @@ pub struct AppState {
     /// declared length: the rest wait unread, which bounds the memory a burst of large maps
     /// takes, while small requests (and slow clients declaring small bodies) barely use it.
     pub plan_body_budget: Arc<Semaphore>,
+    /// KiB reserved for plan bodies of at most `SMALL_BODY_BYTES`, apart from the budget above:
+    /// four stalled 32 MiB uploads take the large budget, not this.
+    pub small_body_reserve: Arc<Semaphore>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
     /// The threads plans run on, one per slot.
@@ -144,6 +153,7 @@ impl AppState {
             config: Arc::new(config),
             plan_slots: Arc::new(Semaphore::new(slots)),
             plan_body_budget: Arc::new(Semaphore::new(budget)),
+            small_body_reserve: Arc::new(Semaphore::new(SMALL_BODY_RESERVE_KIB)),
             jobs: Arc::new(jobs),
             plan_workers: Arc::new(workers::Workers::new(slots)),
             maps: Arc::new(maps),
@@ -254,7 +264,8 @@ pub async fn serve(addr: SocketAddr, state: AppState) -> std::io::Result<()> {
             }
         });
     }
-    serve::serve_with(listener, app(state), limits, shutdown_signal()).await;
+    let stats = state.metrics.connections.clone();
+    serve::serve_with(listener, app(state), limits, stats, shutdown_signal()).await;
     Ok(())
 }
 

@@ -55,18 +55,21 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
     let work = async {
         // admission before the body is read, by its declared size (the limit when it declares
         // none): requests beyond the budget wait with their bodies unread (in the socket, not in
-        // memory), so a burst of large maps holds at most the budget
+        // memory), so a burst of large maps holds at most the budget; small bodies have a
+        // reserve of their own, which large ones — however slowly they arrive — never touch
         let max = st.config.max_body_bytes;
         let declared = req
             .headers()
             .get(header::CONTENT_LENGTH)
             .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
             .map_or(max, |n| n.min(max));
-        let kib = declared
-            .div_ceil(1024)
-            .clamp(1, super::body_budget_kib(max)) as u32;
-        let _admitted = st
-            .plan_body_budget
+        let (pool, cap) = if declared <= super::SMALL_BODY_BYTES {
+            (&st.small_body_reserve, super::SMALL_BODY_RESERVE_KIB)
+        } else {
+            (&st.plan_body_budget, super::body_budget_kib(max))
+        };
+        let kib = declared.div_ceil(1024).clamp(1, cap) as u32;
+        let _admitted = pool
             .clone()
             .acquire_many_owned(kib)
             .await

@@ -1,33 +1,58 @@
-//! The accept loop: hyper's connection builder under our limits — a cap on open connections
-//! (the rest wait in the listen backlog), a deadline for each request's headers (which also
-//! ends idle keep-alive connections), bounded header size — with each connection's peer address
-//! for the loopback check, and graceful shutdown.
+//! The accept loop: hyper's connection builder under our limits, whatever the protocol — a cap
+//! on open connections and a fair share per peer, where an idle connection gives way to a new
+//! one rather than locking it out; idle, age and write deadlines on every connection; a
+//! deadline for each request's headers and a bounded head size — with each connection's peer
+//! address for the loopback check, and graceful shutdown.
 
-use std::sync::Arc;
-use std::time::Duration;
+use std::collections::HashMap;
+use std::convert::Infallible;
+use std::net::IpAddr;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use axum::Router;
+use axum::body::Body;
 use axum::extract::ConnectInfo;
+use axum::response::IntoResponse;
+use http_body_util::BodyExt;
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto::Builder;
-use hyper_util::server::graceful::GracefulShutdown;
 use hyper_util::service::TowerToHyperService;
+use prometheus_client::encoding::EncodeLabelSet;
+use prometheus_client::metrics::counter::Counter;
+use prometheus_client::metrics::family::Family;
+use prometheus_client::metrics::gauge::Gauge;
 use tokio::net::TcpListener;
-use tokio::sync::Semaphore;
+use tokio::sync::{Notify, watch};
 use tower::ServiceExt;
+
+use super::error::ApiError;
 
 /// Connection limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConnLimits {
-    /// Connections open at once; more wait in the kernel's listen backlog.
+    /// Connections open at once. A new connection beyond it closes the longest-idle one; when
+    /// none is idle it waits in the kernel's listen backlog.
     pub max_connections: usize,
-    /// A request's headers must arrive within this long of the connection waiting for them;
-    /// an idle keep-alive connection is closed after it too.
+    /// Connections one peer address may hold (0: a quarter of `max_connections`). Beyond it
+    /// the peer's own longest-idle connection gives way, or the new one is refused.
+    pub max_connections_per_peer: usize,
+    /// A request's headers must arrive within this long of the connection waiting for them.
     pub header_timeout: Duration,
+    /// A connection with no request in flight is closed after this long (HTTP/1 and HTTP/2
+    /// alike: an HTTP/2 client answering pings is still idle).
+    pub idle_timeout: Duration,
+    /// A connection older than this is asked to close (HTTP/2 GOAWAY, HTTP/1 `Connection:
+    /// close` after its current response); requests in flight finish.
+    pub max_age: Duration,
+    /// A write the client does not take within this long closes the connection (a client that
+    /// stops reading its responses).
+    pub write_timeout: Duration,
     /// Whether connections are kept alive between requests (HTTP/1.1).
     pub keep_alive: bool,
-    /// Largest request head (start line and headers), bytes.
+    /// Largest request head (start line and headers), bytes; a larger one is a 431.
     pub max_header_bytes: usize,
 }
 
@@ -35,11 +60,229 @@ impl Default for ConnLimits {
     fn default() -> Self {
         ConnLimits {
             max_connections: 1024,
+            max_connections_per_peer: 0,
             header_timeout: Duration::from_secs(10),
+            idle_timeout: Duration::from_secs(10),
+            max_age: Duration::from_secs(600),
+            write_timeout: Duration::from_secs(10),
             keep_alive: true,
             max_header_bytes: 64 << 10,
         }
     }
+}
+
+impl ConnLimits {
+    /// The per-peer cap in force.
+    pub fn per_peer(&self) -> usize {
+        match self.max_connections_per_peer {
+            0 => (self.max_connections / 4).max(1),
+            n => n,
+        }
+    }
+}
+
+/// How long a connection asked to close may take before it is dropped (when nothing is in
+/// flight on it).
+const CLOSE_GRACE: Duration = Duration::from_secs(1);
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct ReasonLabel {
+    pub reason: &'static str,
+}
+
+/// Connection metrics, registered by `Metrics` and updated by the accept loop.
+#[derive(Clone, Default)]
+pub struct ConnStats {
+    /// Connections open now.
+    pub open: Gauge,
+    /// Connections accepted.
+    pub accepted: Counter,
+    /// Requests in flight (from their head's arrival until their response body is dropped).
+    pub in_flight: Gauge,
+    /// Connections the server closed or refused, by reason: `idle`, `evicted` (gave way to a
+    /// new one), `refused` (over the peer's share with none idle), `aged`, `write-timeout`.
+    pub closed: Family<ReasonLabel, Counter>,
+}
+
+impl ConnStats {
+    fn count(&self, reason: &'static str) {
+        self.closed.get_or_create(&ReasonLabel { reason }).inc();
+    }
+}
+
+/// One open connection as the accept loop sees it.
+struct Conn {
+    id: u64,
+    ip: IpAddr,
+    epoch: Instant,
+    /// When it was admitted, ns since `epoch`.
+    opened: u64,
+    /// Requests in flight (until their response body is dropped).
+    busy: AtomicUsize,
+    /// When `busy` last fell to 0, ns since `epoch`.
+    idle_since: AtomicU64,
+    /// Set when the connection was chosen to give way (it no longer counts against the caps).
+    closing: AtomicBool,
+    /// Wakes the connection's task to close it.
+    close: Notify,
+}
+
+impl Conn {
+    fn opened_at(&self) -> Instant {
+        self.epoch + Duration::from_nanos(self.opened)
+    }
+
+    fn idle_for(&self, now: Instant) -> Option<Duration> {
+        if self.busy.load(Ordering::Acquire) > 0 {
+            return None;
+        }
+        let since = self.epoch + Duration::from_nanos(self.idle_since.load(Ordering::Acquire));
+        Some(now.saturating_duration_since(since))
+    }
+}
+
+/// Held by a request from its head's arrival until its response body is dropped.
+struct Busy(Arc<Conn>, Gauge);
+
+impl Busy {
+    fn new(c: &Arc<Conn>, in_flight: &Gauge) -> Busy {
+        c.busy.fetch_add(1, Ordering::AcqRel);
+        in_flight.inc();
+        Busy(c.clone(), in_flight.clone())
+    }
+}
+
+impl Drop for Busy {
+    fn drop(&mut self) {
+        self.1.dec();
+        let c = &self.0;
+        let ns = c.epoch.elapsed().as_nanos() as u64;
+        c.idle_since.store(ns, Ordering::Release);
+        c.busy.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// The open connections, counted overall and per peer (those asked to close not counted).
+#[derive(Default)]
+struct Inner {
+    conns: HashMap<u64, Arc<Conn>>,
+    active: usize,
+    per_peer: HashMap<IpAddr, usize>,
+    next_id: u64,
+}
+
+struct Table {
+    inner: Mutex<Inner>,
+    freed: Notify,
+    epoch: Instant,
+}
+
+impl Table {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Inner> {
+        self.inner.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Stops counting `c` and wakes its task to close it.
+    fn give_way(inner: &mut Inner, c: &Arc<Conn>) {
+        if !c.closing.swap(true, Ordering::AcqRel) {
+            inner.active -= 1;
+            if let Some(n) = inner.per_peer.get_mut(&c.ip) {
+                *n -= 1;
+            }
+            c.close.notify_one();
+        }
+    }
+
+    /// The longest-idle connection still counted (of `ip` only, if given).
+    fn longest_idle(inner: &Inner, ip: Option<IpAddr>, now: Instant) -> Option<Arc<Conn>> {
+        inner
+            .conns
+            .values()
+            .filter(|c| !c.closing.load(Ordering::Acquire) && ip.is_none_or(|ip| c.ip == ip))
+            .filter_map(|c| Some((c.idle_for(now)?, c)))
+            .max_by_key(|(idle, c)| (*idle, std::cmp::Reverse(c.id)))
+            .map(|(_, c)| c.clone())
+    }
+
+    fn remove(&self, c: &Conn) {
+        let mut inner = self.lock();
+        if inner.conns.remove(&c.id).is_some() && !c.closing.load(Ordering::Acquire) {
+            inner.active -= 1;
+            if let Some(n) = inner.per_peer.get_mut(&c.ip) {
+                *n -= 1;
+            }
+        }
+        if inner.per_peer.get(&c.ip) == Some(&0) {
+            inner.per_peer.remove(&c.ip);
+        }
+        drop(inner);
+        self.freed.notify_waiters();
+    }
+}
+
+/// What admission decided for a new connection.
+enum Admit {
+    Open(Arc<Conn>),
+    Refuse,
+    Wait,
+}
+
+fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> Admit {
+    let now = Instant::now();
+    let mut inner = table.lock();
+    let max = limits.max_connections.max(1);
+    // connections asked to close still hold a socket until they are gone: never more than
+    // twice the cap in all
+    if inner.conns.len() >= 2 * max {
+        return Admit::Wait;
+    }
+    if inner.per_peer.get(&ip).copied().unwrap_or(0) >= limits.per_peer() {
+        match Table::longest_idle(&inner, Some(ip), now) {
+            Some(c) => {
+                Table::give_way(&mut inner, &c);
+                stats.count("evicted");
+            }
+            None => {
+                stats.count("refused");
+                return Admit::Refuse;
+            }
+        }
+    }
+    if inner.active >= max {
+        match Table::longest_idle(&inner, None, now) {
+            Some(c) => {
+                Table::give_way(&mut inner, &c);
+                stats.count("evicted");
+            }
+            None => return Admit::Wait,
+        }
+    }
+    inner.next_id += 1;
+    let opened = table.epoch.elapsed().as_nanos() as u64;
+    let c = Arc::new(Conn {
+        id: inner.next_id,
+        ip,
+        epoch: table.epoch,
+        opened,
+        busy: AtomicUsize::new(0),
+        idle_since: AtomicU64::new(opened),
+        closing: AtomicBool::new(false),
+        close: Notify::new(),
+    });
+    inner.conns.insert(c.id, c.clone());
+    inner.active += 1;
+    *inner.per_peer.entry(ip).or_default() += 1;
+    Admit::Open(c)
+}
+
+/// The size of a request's head as sent in HTTP/1 (start line and header lines).
+fn head_bytes<B>(req: &hyper::Request<B>) -> usize {
+    let line = req.method().as_str().len() + req.uri().to_string().len() + 12;
+    line + req
+        .headers()
+        .iter()
+        .map(|(k, v)| k.as_str().len() + v.len() + 4)
+        .sum::<usize>()
 }
 
 /// Serves `app` on `listener` until `shutdown` resolves, then lets open requests finish.
@@ -47,6 +290,7 @@ pub async fn serve_with(
     listener: TcpListener,
     app: Router,
     limits: ConnLimits,
+    stats: ConnStats,
     shutdown: impl std::future::Future<Output = ()>,
 ) {
     let mut builder = Builder::new(TokioExecutor::new());
@@ -55,7 +299,8 @@ pub async fn serve_with(
         .timer(TokioTimer::new())
         .header_read_timeout(limits.header_timeout)
         .keep_alive(limits.keep_alive)
-        .max_buf_size(limits.max_header_bytes.max(8192));
+        // room for the head and some of the body; the head's own bound is checked exactly below
+        .max_buf_size((limits.max_header_bytes + (16 << 10)).max(8192));
     builder
         .http2()
         .timer(TokioTimer::new())
@@ -63,18 +308,14 @@ pub async fn serve_with(
         .keep_alive_timeout(limits.header_timeout)
         .max_header_list_size(limits.max_header_bytes as u32);
     let builder = Arc::new(builder);
-    let slots = Arc::new(Semaphore::new(limits.max_connections.max(1)));
-    let graceful = GracefulShutdown::new();
+    let table = Arc::new(Table {
+        inner: Mutex::new(Inner::default()),
+        freed: Notify::new(),
+        epoch: Instant::now(),
+    });
+    let (stop_tx, stop_rx) = watch::channel(false);
     tokio::pin!(shutdown);
-    loop {
-        // a free connection slot first: while all are taken, new clients wait in the backlog
-        let permit = tokio::select! {
-            p = slots.clone().acquire_owned() => match p {
-                Ok(p) => p,
-                Err(_) => break,
-            },
-            _ = &mut shutdown => break,
-        };
+    'accept: loop {
         let (stream, peer) = tokio::select! {
             r = listener.accept() => match r {
                 Ok(x) => x,
@@ -87,28 +328,157 @@ pub async fn serve_with(
             },
             _ = &mut shutdown => break,
         };
-        let _ = stream.set_nodelay(true);
-        let svc = app
-            .clone()
-            .map_request(move |mut req: hyper::Request<Incoming>| {
-                req.extensions_mut().insert(ConnectInfo(peer));
-                req
-            });
-        let conn = builder
-            .serve_connection_with_upgrades(TokioIo::new(stream), TowerToHyperService::new(svc));
-        let conn = graceful.watch(conn.into_owned());
-        tokio::spawn(async move {
-            if let Err(e) = conn.await {
-                tracing::debug!(%peer, error = %e, "connection ended with an error");
+        let ip = peer.ip().to_canonical();
+        let conn = loop {
+            // registered before admission looks, so a connection closing in between wakes us
+            let freed = table.freed.notified();
+            tokio::pin!(freed);
+            freed.as_mut().enable();
+            match admit(&table, &limits, ip, &stats) {
+                Admit::Open(c) => break c,
+                Admit::Refuse => {
+                    tracing::debug!(%peer, "connection refused: the peer holds its share, none idle");
+                    continue 'accept;
+                }
+                // every connection busy: this one (and those behind it in the backlog) waits
+                Admit::Wait => tokio::select! {
+                    _ = freed => {},
+                    _ = &mut shutdown => break 'accept,
+                },
             }
-            drop(permit);
+        };
+        stats.accepted.inc();
+        stats.open.inc();
+        let _ = stream.set_nodelay(true);
+        let mut io = tokio_io_timeout::TimeoutStream::new(stream);
+        io.set_write_timeout(Some(limits.write_timeout));
+        let io = TokioIo::new(Box::pin(io));
+        let svc = {
+            let (app, conn, in_flight) = (app.clone(), conn.clone(), stats.in_flight.clone());
+            let max_head = limits.max_header_bytes;
+            tower::service_fn(move |mut req: hyper::Request<Incoming>| {
+                let (app, conn, in_flight) = (app.clone(), conn.clone(), in_flight.clone());
+                async move {
+                    let busy = Busy::new(&conn, &in_flight);
+                    if head_bytes(&req) > max_head {
+                        return Ok::<_, Infallible>(
+                            ApiError::new(
+                                axum::http::StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+                                "headers-too-large",
+                                "Request headers too large",
+                                format!("the request's head is over {max_head} bytes"),
+                            )
+                            .into_response(),
+                        );
+                    }
+                    req.extensions_mut().insert(ConnectInfo(peer));
+                    let res = app.oneshot(req).await?;
+                    // the request stays in flight until its body is gone (streams included)
+                    Ok(res.map(|b| {
+                        Body::new(b.map_frame(move |f| {
+                            let _in_flight = &busy;
+                            f
+                        }))
+                    }))
+                }
+            })
+        };
+        let fut = builder
+            .serve_connection_with_upgrades(io, TowerToHyperService::new(svc))
+            .into_owned();
+        let (table, stats, mut stop) = (table.clone(), stats.clone(), stop_rx.clone());
+        tokio::spawn(async move {
+            tokio::pin!(fut);
+            let mut closing: Option<Instant> = None;
+            loop {
+                let now = Instant::now();
+                let next = match closing {
+                    Some(t) => t + CLOSE_GRACE,
+                    None => {
+                        let idle_at = match conn.idle_for(now) {
+                            Some(idle) => now + limits.idle_timeout.saturating_sub(idle),
+                            None => now + limits.idle_timeout,
+                        };
+                        idle_at.min(now + (limits.max_age.saturating_sub(now - conn.opened_at())))
+                    }
+                };
+                tokio::select! {
+                    r = fut.as_mut() => {
+                        if let Err(e) = r {
+                            if is_write_timeout(&*e) {
+                                stats.count("write-timeout");
+                            }
+                            tracing::debug!(%peer, error = %e, "connection ended with an error");
+                        }
+                        break;
+                    }
+                    _ = conn.close.notified(), if closing.is_none() => {
+                        fut.as_mut().graceful_shutdown();
+                        closing = Some(Instant::now());
+                    }
+                    _ = stop.changed(), if closing.is_none() => {
+                        fut.as_mut().graceful_shutdown();
+                        closing = Some(Instant::now());
+                    }
+                    _ = tokio::time::sleep_until(next.into()) => {
+                        let now = Instant::now();
+                        match closing {
+                            // asked to close and nothing in flight, yet still open (an HTTP/2
+                            // client not acknowledging GOAWAY): dropped
+                            Some(_) => if conn.busy.load(Ordering::Acquire) == 0 {
+                                break;
+                            },
+                            None => {
+                                let reason =
+                                    if conn.idle_for(now).is_some_and(|i| i >= limits.idle_timeout) {
+                                        "idle"
+                                    } else if now - conn.opened_at() >= limits.max_age {
+                                        "aged"
+                                    } else {
+                                        continue;
+                                    };
+                                stats.count(reason);
+                                fut.as_mut().graceful_shutdown();
+                                closing = Some(now);
+                            }
+                        }
+                    }
+                }
+            }
+            stats.open.dec();
+            table.remove(&conn);
         });
     }
     drop(listener);
+    let _ = stop_tx.send(true);
+    let drained = async {
+        loop {
+            // a Notified receives notify_waiters from its creation on, polled or not
+            let freed = table.freed.notified();
+            if table.lock().conns.is_empty() {
+                break;
+            }
+            freed.await;
+        }
+    };
     tokio::select! {
-        _ = graceful.shutdown() => {},
+        _ = drained => {},
         _ = tokio::time::sleep(Duration::from_secs(30)) => {
             tracing::warn!("connections still open 30 s after shutdown began; closing");
         }
     }
+}
+
+/// Whether a connection error is (caused by) the write timeout.
+fn is_write_timeout(e: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cur: Option<&(dyn std::error::Error + 'static)> = Some(e);
+    while let Some(err) = cur {
+        if let Some(io) = err.downcast_ref::<std::io::Error>()
+            && io.kind() == std::io::ErrorKind::TimedOut
+        {
+            return true;
+        }
+        cur = err.source();
+    }
+    false
 }

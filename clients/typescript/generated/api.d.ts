@@ -3507,7 +3507,7 @@ export interface operations {
             header?: never;
             path: {
                 /**
-                 * @description Map name: 1 to 64 of A-Z a-z 0-9 . _ -
+                 * @description Map name: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit, not ending with a dot, without `..`, not a device name (con, prn, aux, nul, com0–9, lpt0–9)
                  * @example lobby
                  */
                 name: string;
@@ -3558,6 +3558,15 @@ export interface operations {
             };
             /** @description No token is configured and the client is not on loopback. */
             403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The body did not arrive within the body timeout */
+            408: {
                 headers: {
                     [name: string]: unknown;
                 };

@@ -39,16 +39,26 @@ base=$(sed -n 's/^hplsv listening on //p' "$work/stdout")
 # hypothesis's lambda-source parsing races under Python 3.11 threads (an internal error seen once).
 # use_after_free is excluded (here: `--checks all` overrides the config file): DELETE /v1/train/{job}
 # cancels, and the cancelled job stays readable by design (see schemathesis.toml)
-"$venv/bin/st" run "$base/openapi.json" --url "$base" --checks all --exclude-checks use_after_free --max-examples 80 --workers 1 \
-  --seed 20261213 --no-color | tee "$work/st.out"
-cases=$(sed -n 's/^ *\([0-9][0-9]*\) generated.*/\1/p' "$work/st.out" | tail -n 1)
-if [ -z "$cases" ] || [ "$cases" -lt "$MIN_CASES" ]; then
-  echo "schemathesis.sh: only ${cases:-0} requests generated; at least $MIN_CASES are required" >&2
-  exit 1
-fi
+st="$PWD/$venv/bin/st"
+run() { # name, then st's extra arguments; runs in the current directory
+  local name=$1; shift
+  "$st" run "$base/openapi.json" --url "$base" --checks all --max-examples 80 --workers 1 \
+    --seed 20261213 --no-color "$@" | tee "$work/st-$name.out"
+  local cases
+  cases=$(sed -n 's/^ *\([0-9][0-9]*\) generated.*/\1/p' "$work/st-$name.out" | tail -n 1)
+  if [ -z "$cases" ] || [ "$cases" -lt "$MIN_CASES" ]; then
+    echo "schemathesis.sh ($name): only ${cases:-0} requests generated; at least $MIN_CASES are required" >&2
+    exit 1
+  fi
+  echo "schemathesis.sh ($name): $cases requests, no failures"
+}
+# with the repository's schemathesis.toml
+run config --exclude-checks use_after_free
+# and with no config at all (from a directory without it): every check with its defaults
+(cd "$work" && run bare)
 if grep -q "panicked" "$work/server.log"; then
   echo "schemathesis.sh: the server panicked:" >&2
   grep -B2 -A8 "panicked" "$work/server.log" >&2
   exit 1
 fi
-echo "schemathesis.sh: $cases requests, no failures"
+echo "schemathesis.sh: both runs without failures"

@@ -203,6 +203,10 @@ pub struct PlanArgs {
 
 #[derive(Debug, Args)]
 pub struct EvalArgs {
+    /// No progress on stderr (a bar on a terminal, a line every 10 s otherwise); the tables on
+    /// stdout stay.
+    #[arg(long, short)]
+    pub quiet: bool,
     /// Model id for hplsv (default: the default model).
     #[arg(long)]
     pub model: Option<String>,
@@ -337,9 +341,25 @@ fn eval_people(
         model: a.model.clone(),
         params,
     };
-    let rows = people::evaluate(
-        service, &rec, futures, &set, &cs, &variants, &a.speeds, &knobs,
+    let total = people::plans_needed(cs.len(), &variants, a.speeds.len());
+    let mut progress = crate::progress::Progress::new(
+        crate::progress::Mode::detect(a.quiet),
+        format!("eval {set}"),
+        total,
+        "plans",
     );
+    let rows = people::evaluate_with(
+        service,
+        &rec,
+        futures,
+        &set,
+        &cs,
+        &variants,
+        &a.speeds,
+        &knobs,
+        &mut |done| progress.update(done, String::new),
+    );
+    progress.finish();
     print!("{}", people::markdown(&rows));
     if let Some(p) = &a.json {
         std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
@@ -587,13 +607,22 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 return eval_people(&service, &a, src, &planners);
             }
             let sets = crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref());
-            let rows = crate::learn::eval::evaluate(
+            let total: usize = sets.iter().map(|s| s.scenes.len()).sum::<usize>() * planners.len();
+            let mut progress = crate::progress::Progress::new(
+                crate::progress::Mode::detect(a.quiet),
+                "eval",
+                total as u64,
+                "plans",
+            );
+            let rows = crate::learn::eval::evaluate_with(
                 &service,
                 &sets,
                 &planners,
                 a.model.as_deref(),
                 &params,
+                &mut |done| progress.update(done, String::new),
             );
+            progress.finish();
             print!("{}", crate::learn::eval::markdown(&rows));
             let model = match &a.model {
                 Some(id) => service.registry().get(id),

@@ -21,6 +21,7 @@ pub mod model;
 pub mod nn;
 pub mod planner;
 pub mod predict;
+pub mod progress;
 pub mod range;
 pub mod scenario;
 pub mod scene;

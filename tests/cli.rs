@@ -130,6 +130,11 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
         ]);
         assert_eq!(code, 0, "{src}: {err}");
         assert!(err.contains("dev cases"), "{err}");
+        // stderr is not a terminal here: plain progress lines, ending with the total
+        assert!(
+            err.lines().any(|l| l.starts_with("eval ") && l.contains("plans (100 %)")),
+            "{err}"
+        );
         let planners: Vec<&str> = out
             .lines()
             .skip(2)
@@ -152,6 +157,14 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
             assert!(found > 0.0, "{l}");
         }
     }
+    // --quiet: the table, and no progress
+    let (code, out, err) = hplsv(&[
+        "eval", "--people", "crowd", "--per-set", "2", "--speeds", "0.8", "--planners", "astar",
+        "--split", "dev", "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().count() > 2, "{out}");
+    assert!(!err.contains("plans ("), "{err}");
     for (args, says) in [
         (
             vec!["--people", "crowd", "--split", "later"],

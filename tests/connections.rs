@@ -144,10 +144,8 @@ async fn idle_connections_of_either_protocol_give_way_to_a_new_client() {
     for _ in 0..3 {
         assert_eq!(healthz(server.addr).await, 200);
     }
-    assert!(
-        closed(&server.stats, "evicted") >= 8,
-        "idle connections gave way"
-    );
+    // and the idle ones over the cap are closed (given way, or idle too long under pressure)
+    wait_until(|| closed(&server.stats, "evicted") + closed(&server.stats, "idle") >= 8).await;
     assert!(closed(&server.stats, "refused") == 0);
     drop(idle);
 }
@@ -239,10 +237,8 @@ async fn clients_that_stop_reading_lose_their_connections() {
         stalled.push(s);
     }
     assert_eq!(healthz(server.addr).await, 200);
-    assert!(
-        closed(&server.stats, "write-timeout") + closed(&server.stats, "evicted") >= 1,
-        "a stalled connection was closed"
-    );
+    // the clients that stopped reading lose their connections at the write timeout
+    wait_until(|| closed(&server.stats, "write-timeout") >= 1).await;
     drop(stalled);
 }
 

@@ -20,6 +20,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("search", &["cancel", "heuristic", "lattice"]),
     ("spacetime", &["grid", "heuristic", "lattice", "search"]),
     ("predict", &["scene"]),
+    ("progress", &[]),
     ("features", &["grid", "lattice", "scene"]),
     (
         "scenario",
@@ -64,7 +65,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
         "learn",
         &[
             "cancel", "features", "geometry", "grid", "lattice", "model", "nn", "planner",
-            "predict", "range", "scenario", "scene", "scenes", "social", "strict",
+            "predict", "progress", "range", "scenario", "scene", "scenes", "social", "strict",
         ],
     ),
     (
@@ -77,7 +78,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     (
         "cli",
         &[
-            "http", "learn", "mapio", "maps", "model", "planner", "scenario", "scenes", "social",
+            "http", "learn", "mapio", "maps", "model", "planner", "progress", "scenario", "scenes",
+            "social",
         ],
     ),
 ];

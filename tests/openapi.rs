@@ -135,3 +135,44 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
     assert!(minimal.scene.allow_unknown);
     assert_eq!(minimal.ros, None);
 }
+
+/// The four contract gaps Schemathesis found without the repository's config (issue 25):
+/// schema = parser.
+#[test]
+fn the_schema_says_what_the_parser_takes() {
+    let doc: Value = serde_json::from_str(COMMITTED).unwrap();
+    let schemas = &doc["components"]["schemas"];
+    // params.layers: an enum of the registered scenarios, so `[""]` is not schema-valid
+    let items = &schemas["PlanParams"]["properties"]["layers"]["items"];
+    let names: Vec<&str> = items["enum"]
+        .as_array()
+        .expect("layers' items are an enum")
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(names, hplsv::scenario::names());
+    // config.scenarios is always refused (scenarios are named in `scenario`), so not offered;
+    // the card's record of a config has it
+    let request = &schemas["TrainRequest"]["properties"]["config"]["$ref"];
+    assert_eq!(request, "#/components/schemas/TrainOverrides");
+    let config = &schemas["TrainOverrides"]["properties"];
+    assert!(config.get("scenarios").is_none(), "{config}");
+    assert!(config.get("steps").is_some());
+    assert!(schemas["TrainConfig"]["properties"].get("scenarios").is_some());
+    // the seed is an int64 (the parser refuses 2^63, tests/train_api.rs)
+    let seed = &schemas["TrainRequest"]["properties"]["seed"];
+    assert_eq!(seed["format"], "int64", "{seed}");
+    // the upload's example image is an image the store takes, with the example YAML
+    let paths = &doc["paths"]["/v1/maps/{name}"]["put"]["requestBody"]["content"]["multipart/form-data"]["schema"];
+    let upload = match paths.get("$ref").and_then(Value::as_str) {
+        Some(r) => &schemas[r.rsplit('/').next().unwrap()],
+        None => paths,
+    };
+    let yaml = upload["properties"]["yaml"]["example"].as_str().unwrap();
+    let image = upload["properties"]["image"]["example"].as_str().unwrap();
+    let dir = std::env::temp_dir().join(format!("openapi-example-{}", std::process::id()));
+    let store = hplsv::maps::MapStore::open(&dir, 1 << 20).unwrap();
+    let (info, _) = store.put("example", yaml, image.as_bytes()).unwrap();
+    assert_eq!((info.width, info.height), (2, 1));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -105,6 +105,33 @@ async fn train_lifecycle() {
             json!({"scenario": "queue", "config": {"card": {"k_thresh": 1.5}}}),
             "config.card.k_thresh",
         ),
+        // every number has an upper bound, and the description a size
+        (
+            json!({"scenario": "queue", "config": {"description": "x".repeat(5 << 20)}}),
+            "config.description",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"id": "m".repeat(65)}}),
+            "config.id",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"dqn": {"warmup": 1u64 << 40}}}),
+            "config.dqn.warmup",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"dqn": {"eps_decay_steps": 1u64 << 40}}}),
+            "config.dqn.eps_decay_steps",
+        ),
+        (
+            json!({"scenario": "queue", "config": {"dqn": {"target_every": 1u64 << 40}}}),
+            "config.dqn.target_every",
+        ),
+        // the schema's int64, as the parser reads it (2^63 was accepted)
+        (json!({"scenario": "queue", "seed": 1u64 << 63}), "seed"),
+        (
+            json!({"scenario": "queue", "config": {"seed": u64::MAX}}),
+            "config.seed",
+        ),
         // the groups' own section is checked like the queue's knobs
         (
             json!({"scenario": "groups", "config": {"scenes": {"groups": {"cells": [30, 10]}}}}),

@@ -45,7 +45,7 @@ pub struct MapUpload {
     )]
     yaml: String,
     /// The PGM or PNG image.
-    #[schema(value_type = String, format = Binary, example = "P5 …")]
+    #[schema(value_type = String, format = Binary, example = "P2\n2 1\n255\n254 0\n")]
     image: Vec<u8>,
 }
 

@@ -18,7 +18,7 @@ impl Modify for BearerScheme {
     }
 }
 
-/// The training config, one component that the training request and the card's record share.
+/// The training config (the card's record) and the training request's overrides of it.
 struct TrainConfigSchema;
 
 impl Modify for TrainConfigSchema {
@@ -26,7 +26,10 @@ impl Modify for TrainConfigSchema {
         let components = doc.components.get_or_insert_with(Default::default);
         components
             .schemas
-            .insert("TrainConfig".into(), super::train::config_schema().into());
+            .insert("TrainConfig".into(), super::train::config_schema(false).into());
+        components
+            .schemas
+            .insert("TrainOverrides".into(), super::train::config_schema(true).into());
     }
 }
 

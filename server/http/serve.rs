@@ -37,8 +37,13 @@ pub struct ConnLimits {
     /// none is idle it waits in the kernel's listen backlog.
     pub max_connections: usize,
     /// Connections one peer address may hold (0: a quarter of `max_connections`). Beyond it
-    /// the peer's own longest-idle connection gives way, or the new one is refused.
+    /// the peer's own longest-idle connection gives way; a peer with this many requests in
+    /// flight has a new connection refused.
     pub max_connections_per_peer: usize,
+    /// Under pressure (at either cap), how long a connection must have been idle to give way,
+    /// and how long a connection admitted over the caps may stay idle: a client that connects
+    /// and says nothing is closed this soon, one that sends its request at once is served.
+    pub pressure_idle: Duration,
     /// A request's headers must arrive within this long of the connection waiting for them.
     pub header_timeout: Duration,
     /// A connection with no request in flight is closed after this long (HTTP/1 and HTTP/2
@@ -61,6 +66,7 @@ impl Default for ConnLimits {
         ConnLimits {
             max_connections: 1024,
             max_connections_per_peer: 0,
+            pressure_idle: Duration::from_millis(50),
             header_timeout: Duration::from_secs(10),
             idle_timeout: Duration::from_secs(10),
             max_age: Duration::from_secs(600),
@@ -123,6 +129,8 @@ struct Conn {
     idle_since: AtomicU64,
     /// Set when the connection was chosen to give way (it no longer counts against the caps).
     closing: AtomicBool,
+    /// Admitted over a cap: closed once idle for `pressure_idle`.
+    probation: bool,
     /// Wakes the connection's task to close it.
     close: Notify,
 }
@@ -193,15 +201,33 @@ impl Table {
         }
     }
 
-    /// The longest-idle connection still counted (of `ip` only, if given).
-    fn longest_idle(inner: &Inner, ip: Option<IpAddr>, now: Instant) -> Option<Arc<Conn>> {
+    /// The longest-idle connection still counted, idle for at least `min` (of `ip` only, if
+    /// given).
+    fn longest_idle(
+        inner: &Inner,
+        ip: Option<IpAddr>,
+        now: Instant,
+        min: Duration,
+    ) -> Option<Arc<Conn>> {
         inner
             .conns
             .values()
             .filter(|c| !c.closing.load(Ordering::Acquire) && ip.is_none_or(|ip| c.ip == ip))
             .filter_map(|c| Some((c.idle_for(now)?, c)))
+            .filter(|(idle, _)| *idle >= min)
             .max_by_key(|(idle, c)| (*idle, std::cmp::Reverse(c.id)))
             .map(|(_, c)| c.clone())
+    }
+
+    /// How many of `ip`'s connections have a request in flight.
+    fn busy_of(inner: &Inner, ip: IpAddr) -> usize {
+        inner
+            .conns
+            .values()
+            .filter(|c| {
+                c.ip == ip && !c.closing.load(Ordering::Acquire) && c.busy.load(Ordering::Acquire) > 0
+            })
+            .count()
     }
 
     fn remove(&self, c: &Conn) {
@@ -231,30 +257,32 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
     let now = Instant::now();
     let mut inner = table.lock();
     let max = limits.max_connections.max(1);
-    // connections asked to close still hold a socket until they are gone: never more than
-    // twice the cap in all
+    // connections asked to close, or admitted over the caps, still hold a socket: never more
+    // than twice the cap in all
     if inner.conns.len() >= 2 * max {
         return Admit::Wait;
     }
-    if inner.per_peer.get(&ip).copied().unwrap_or(0) >= limits.per_peer() {
-        match Table::longest_idle(&inner, Some(ip), now) {
-            Some(c) => {
-                Table::give_way(&mut inner, &c);
-                stats.count("evicted");
-            }
-            None => {
-                stats.count("refused");
-                return Admit::Refuse;
-            }
-        }
+    let share = limits.per_peer();
+    let peer = inner.per_peer.get(&ip).copied().unwrap_or(0);
+    if peer >= share && Table::busy_of(&inner, ip) >= share {
+        // the peer's whole share is busy: what it opens now could only take others' room
+        stats.count("refused");
+        return Admit::Refuse;
     }
-    if inner.active >= max {
-        match Table::longest_idle(&inner, None, now) {
+    let min = limits.pressure_idle;
+    let mut probation = false;
+    for (over, of) in [(peer >= share, Some(ip)), (inner.active >= max, None)] {
+        if !over {
+            continue;
+        }
+        match Table::longest_idle(&inner, of, now, min) {
             Some(c) => {
                 Table::give_way(&mut inner, &c);
                 stats.count("evicted");
             }
-            None => return Admit::Wait,
+            // nothing idle long enough to give way (a burst of new connections): admitted
+            // anyway, to be closed if it too says nothing for `pressure_idle`
+            None => probation = true,
         }
     }
     inner.next_id += 1;
@@ -267,6 +295,7 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
         busy: AtomicUsize::new(0),
         idle_since: AtomicU64::new(opened),
         closing: AtomicBool::new(false),
+        probation,
         close: Notify::new(),
     });
     inner.conns.insert(c.id, c.clone());
@@ -386,6 +415,11 @@ pub async fn serve_with(
         let fut = builder
             .serve_connection_with_upgrades(io, TowerToHyperService::new(svc))
             .into_owned();
+        let idle_limit = if conn.probation {
+            limits.pressure_idle
+        } else {
+            limits.idle_timeout
+        };
         let (table, stats, mut stop) = (table.clone(), stats.clone(), stop_rx.clone());
         tokio::spawn(async move {
             tokio::pin!(fut);
@@ -396,8 +430,8 @@ pub async fn serve_with(
                     Some(t) => t + CLOSE_GRACE,
                     None => {
                         let idle_at = match conn.idle_for(now) {
-                            Some(idle) => now + limits.idle_timeout.saturating_sub(idle),
-                            None => now + limits.idle_timeout,
+                            Some(idle) => now + idle_limit.saturating_sub(idle),
+                            None => now + idle_limit,
                         };
                         idle_at.min(now + (limits.max_age.saturating_sub(now - conn.opened_at())))
                     }
@@ -430,7 +464,7 @@ pub async fn serve_with(
                             },
                             None => {
                                 let reason =
-                                    if conn.idle_for(now).is_some_and(|i| i >= limits.idle_timeout) {
+                                    if conn.idle_for(now).is_some_and(|i| i >= idle_limit) {
                                         "idle"
                                     } else if now - conn.opened_at() >= limits.max_age {
                                         "aged"

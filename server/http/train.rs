@@ -39,7 +39,7 @@ pub struct TrainRequest {
     pub scenario: String,
     /// Seed of the run (overrides `config.seed`); the same config and seed give the same model.
     #[serde(default)]
-    #[schema(example = 3)]
+    #[schema(example = 3, minimum = 0, value_type = Option<i64>)]
     pub seed: Option<u64>,
     /// Overrides of the training config (the fields of `models/*.toml`: `steps`, `ensemble`,
     /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
@@ -155,6 +155,14 @@ pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, b
     })?;
     if let Some(seed) = req.seed {
         cfg.seed = seed;
+    }
+    // the schema's integers are int64 (what JSON clients and generators can hold exactly)
+    if i64::try_from(cfg.seed).is_err() {
+        let field = if req.seed.is_some() { "seed" } else { "config.seed" };
+        return Err(ApiError::invalid(
+            field,
+            format!("{field}: must be at most 2^63 - 1 (an int64)"),
+        ));
     }
     cfg.validate()
         .and_then(|()| caps.check(&cfg))
@@ -333,20 +341,26 @@ async fn job_events(
     Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
 }
 
-/// The `TrainConfig` component, where the request takes it (the card's record refers to it too).
+/// The `TrainOverrides` component, where the request takes it: the training config without
+/// `scenarios` (the card's record refers to the whole `TrainConfig`).
 fn config_ref() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-    let mut r = utoipa::openapi::Ref::from_schema_name("TrainConfig");
+    let mut r = utoipa::openapi::Ref::from_schema_name("TrainOverrides");
     r.description = "Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into();
     r.into()
 }
 
 /// The training config's schema, typed from the default config: every field, its type and its
 /// default (as the example). Fields given override the defaults; unknown fields are a 422.
-pub fn config_schema() -> utoipa::openapi::schema::Schema {
+/// `overrides`: the request's form, without `scenarios` (a request names its scenarios in
+/// `scenario`, and `config.scenarios` is refused).
+pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
     use utoipa::openapi::schema::Schema;
     let default = serde_json::to_value(crate::learn::train::TrainConfig::default())
         .expect("the default config serialises");
     let mut schema = super::openapi::schema_of_value(&default);
+    if overrides && let Schema::Object(o) = &mut schema {
+        o.properties.shift_remove("scenarios");
+    }
     // what each part is (TrainConfig's own doc comments); the leaves say their defaults
     const PARTS: &[(&str, &str)] = &[
         ("id", "Id of the model to write."),
@@ -356,16 +370,16 @@ pub fn config_schema() -> utoipa::openapi::schema::Schema {
             "Seed of the run; the same config and seed give the same model bytes.",
         ),
         (
-            "scenarios",
-            "The scenarios trained on: each episode draws one of them for its scene, and the reward's virtual obstacle is the union of their zones.",
-        ),
-        (
             "features",
             "The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only).",
         ),
         (
             "ensemble",
             "Networks trained, member k with seed seed + k; the exported Q_s is their elementwise minimum.",
+        ),
+        (
+            "scenarios",
+            "The scenarios trained on: each episode draws one of them for its scene, and the reward's virtual obstacle is the union of their zones.",
         ),
         ("steps", "Environment steps of each member."),
         (

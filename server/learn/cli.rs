@@ -3,7 +3,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::progress::{Mode, Progress};
 
 use super::train::{TrainConfig, card, train as run_training, write_model};
 use std::path::PathBuf;
@@ -30,6 +30,10 @@ pub struct TrainArgs {
     /// Path of libonnxruntime.so, for the evaluation written into the card.
     #[arg(long, env = "HPLSV_ORT_DYLIB")]
     pub ort_dylib: Option<PathBuf>,
+    /// No progress on stderr (a bar on a terminal, a line every 10 s otherwise); the summary
+    /// on stdout stays.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Loads the config with the command-line overrides applied.
@@ -57,26 +61,28 @@ pub fn load_config(a: &TrainArgs) -> Result<TrainConfig, String> {
 
 pub fn train(a: TrainArgs) -> Result<(), String> {
     let cfg = load_config(&a)?;
-    let bar = ProgressBar::new(cfg.steps as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:30} {pos}/{len} steps {msg} [{elapsed_precise}, eta {eta}]",
-        )
-        .expect("a valid template"),
+    let mut progress = Progress::new(
+        Mode::detect(a.quiet),
+        format!("train {}", cfg.id),
+        cfg.steps as u64,
+        "steps",
     );
     let cancel = AtomicBool::new(false);
     let trained = run_training(&cfg, &cancel, &mut |p| {
-        bar.set_position(p.step as u64);
-        bar.set_message(format!(
-            "ε {:.2} return {:.2} zone steps/ep {:.2} loss {:.4}",
-            p.epsilon, p.mean_return, p.social_penalty, p.loss
-        ));
+        progress.update(p.step as u64, || {
+            format!(
+                "ε {:.2}, return {:.2}, zone steps/ep {:.2}, loss {:.4}",
+                p.epsilon, p.mean_return, p.social_penalty, p.loss
+            )
+        });
     })
     .map_err(|e| e.to_string())?;
-    bar.finish_and_clear();
     let onnx = trained.onnx("hplsv train");
+    progress.phase("evaluating the model on the card's sets (seed 7) …");
     let evaluation = super::eval::card_evaluation(&cfg, &onnx, a.ort_dylib.as_deref());
     let card = card(&cfg, &trained, evaluation);
+    progress.phase("writing the card and the ONNX file");
+    progress.finish();
     write_model(&a.out, &card, &onnx)
         .map_err(|e| format!("cannot write the model into {}: {e}", a.out.display()))?;
     let last = trained
@@ -133,6 +139,9 @@ pub struct DistillArgs {
     /// Path of libonnxruntime.so (the teacher runs on it).
     #[arg(long, env = "HPLSV_ORT_DYLIB")]
     pub ort_dylib: Option<PathBuf>,
+    /// No progress on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// `hplsv distill`: trains a student on the teacher's Q_s, evaluates it and writes it as a
@@ -168,6 +177,7 @@ pub fn distill(a: DistillArgs) -> Result<(), String> {
         id: Some(cfg.id.clone()),
         out: a.models_dir.clone(),
         ort_dylib: None,
+        quiet: a.quiet,
     })?;
     let d = run(
         &cfg,
@@ -175,18 +185,22 @@ pub fn distill(a: DistillArgs) -> Result<(), String> {
         &teacher.card,
         &teacher_cfg,
         &mut |epoch, fit| {
-            eprintln!(
-                "epoch {epoch}/{}: held-out Q mse {:.5}, mean |Δc| {:.4} ({:.4} where the teacher's c > 0.1), {:.2} % off by > 0.1",
-                cfg.epochs,
-                fit.q_mse,
-                fit.cost_mae,
-                fit.cost_mae_where_costly,
-                fit.off_by_over_0_1 * 100.0
-            );
+            if !a.quiet {
+                eprintln!(
+                    "epoch {epoch}/{}: held-out Q mse {:.5}, mean |Δc| {:.4} ({:.4} where the teacher's c > 0.1), {:.2} % off by > 0.1",
+                    cfg.epochs,
+                    fit.q_mse,
+                    fit.cost_mae,
+                    fit.cost_mae_where_costly,
+                    fit.off_by_over_0_1 * 100.0
+                );
+            }
         },
     )?;
     let onnx = d.student.to_onnx("hplsv distill");
-    eprintln!("evaluating {} on seed 7 …", cfg.id);
+    if !a.quiet {
+        eprintln!("evaluating {} on seed 7 …", cfg.id);
+    }
     // the student's own layout (a cell student reads `people-cell`, not the teacher's rows)
     let student_cfg = TrainConfig {
         features: d.layout,

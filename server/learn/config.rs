@@ -12,6 +12,9 @@ use crate::scenes::SceneConfig;
 /// The range of `card.horizon_m`, metres: how far round people a learned cost is evaluated.
 const HORIZON_M: crate::range::Range = crate::range::Range::above(0.0, 100.0);
 
+/// Longest model description, bytes (it is shown in listings and cards).
+pub const MAX_DESCRIPTION_BYTES: usize = 4096;
+
 /// Planner defaults written into the model card.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(remote = "Self", deny_unknown_fields, default)]
@@ -142,13 +145,19 @@ impl TrainConfig {
                 return bad(&format!("scenarios[{k}]"), "is named twice");
             }
         }
-        if !crate::model::card::is_model_id(&self.id) {
-            return bad("id", "must be non-empty [A-Za-z0-9._-]");
+        if !crate::model::card::is_model_id(&self.id) || self.id.len() > 64 {
+            return bad("id", "must be 1 to 64 of [A-Za-z0-9._-]");
         }
         if self.id == "default" {
             return bad(
                 "id",
                 "\"default\" is reserved: it names the default model in the API",
+            );
+        }
+        if self.description.len() > MAX_DESCRIPTION_BYTES {
+            return bad(
+                "description",
+                &format!("must be at most {MAX_DESCRIPTION_BYTES} bytes"),
             );
         }
         if self.ensemble == 0 || self.ensemble > 4 {
@@ -193,11 +202,21 @@ impl TrainConfig {
         if d.buffer < d.batch || d.buffer > 5_000_000 {
             return bad("dqn.buffer", "must be ≥ batch and ≤ 5,000,000");
         }
-        if d.train_every == 0 || d.target_every == 0 {
-            return bad(
-                "dqn.train_every",
-                "train_every and target_every must be ≥ 1",
-            );
+        for (field, v) in [
+            ("dqn.train_every", d.train_every),
+            ("dqn.target_every", d.target_every),
+        ] {
+            if !(1..=1_000_000).contains(&v) {
+                return bad(field, "must be in 1..=1,000,000");
+            }
+        }
+        for (field, v) in [
+            ("dqn.warmup", d.warmup),
+            ("dqn.eps_decay_steps", d.eps_decay_steps),
+        ] {
+            if v > 50_000_000 {
+                return bad(field, "must be ≤ 50,000,000");
+            }
         }
         if !(0.0..1.0).contains(&d.polyak) {
             return bad("dqn.polyak", "must be in [0, 1)");

@@ -75,6 +75,20 @@ pub fn evaluate(
     model: Option<&str>,
     hplsv_params: &crate::planner::PlanParams,
 ) -> Vec<Row> {
+    evaluate_with(service, sets, planners, model, hplsv_params, &mut |_| {})
+}
+
+/// `evaluate`, calling `on_plan` with the number of plans done after each one (of
+/// sets × planners × cases).
+pub fn evaluate_with(
+    service: &PlanService,
+    sets: &[EvalSet],
+    planners: &[PlannerKind],
+    model: Option<&str>,
+    hplsv_params: &crate::planner::PlanParams,
+    on_plan: &mut dyn FnMut(u64),
+) -> Vec<Row> {
+    let mut done = 0u64;
     let mut rows = Vec::new();
     for set in sets {
         let runs: Vec<Vec<Option<crate::planner::PlanResponse>>> = planners
@@ -102,7 +116,10 @@ pub fn evaluate(
                             req.params.layers =
                                 Some(set.layers.iter().map(|l| l.to_string()).collect());
                         }
-                        service.plan(&req).ok()
+                        let r = service.plan(&req).ok();
+                        done += 1;
+                        on_plan(done);
+                        r
                     })
                     .collect()
             })

@@ -267,6 +267,50 @@ pub fn evaluate(
     speeds: &[f64],
     knobs: &Knobs,
 ) -> Vec<PeopleRow> {
+    evaluate_with(
+        service,
+        rec,
+        futures,
+        set,
+        cases,
+        variants,
+        speeds,
+        knobs,
+        &mut |_| {},
+    )
+}
+
+/// How many plans `evaluate` makes: a* once per case and speed, then each other variant.
+pub fn plans_needed(cases: usize, variants: &[Variant], speeds: usize) -> u64 {
+    let base = Variant {
+        planner: PlannerKind::Astar,
+        time_aware: false,
+        clairvoyant: false,
+    };
+    let others = variants.iter().filter(|&&v| v != base).count();
+    (cases * speeds * (1 + others)) as u64
+}
+
+/// `evaluate`, calling `on_plan` with the number of plans done after each one.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_with(
+    service: &PlanService,
+    rec: &Recording,
+    futures: Futures<'_>,
+    set: &str,
+    cases: &[Case],
+    variants: &[Variant],
+    speeds: &[f64],
+    knobs: &Knobs,
+    on_plan: &mut dyn FnMut(u64),
+) -> Vec<PeopleRow> {
+    let mut done = 0u64;
+    let mut plan = |c: &Case, v: Variant, speed: f64| {
+        let r = plan_case(service, rec, c, v, speed, knobs);
+        done += 1;
+        on_plan(done);
+        r
+    };
     let mut rows = Vec::new();
     for &speed in speeds {
         let base = Variant {
@@ -274,18 +318,13 @@ pub fn evaluate(
             time_aware: false,
             clairvoyant: false,
         };
-        let astar: Vec<Option<PlanResponse>> = cases
-            .iter()
-            .map(|c| plan_case(service, rec, c, base, speed, knobs))
-            .collect();
+        let astar: Vec<Option<PlanResponse>> =
+            cases.iter().map(|c| plan(c, base, speed)).collect();
         for &v in variants {
             let runs: Vec<Option<PlanResponse>> = if v == base {
                 astar.clone()
             } else {
-                cases
-                    .iter()
-                    .map(|c| plan_case(service, rec, c, v, speed, knobs))
-                    .collect()
+                cases.iter().map(|c| plan(c, v, speed)).collect()
             };
             rows.push(row(
                 rec,

@@ -164,13 +164,30 @@ pub struct PlanParams {
     /// The scenarios whose layers apply, in any order. Default: every registered one (see
     /// `GET /v1/scenarios`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = json!(["queue", "groups"]))]
+    #[schema(schema_with = layers_schema)]
     pub layers: Option<Vec<String>>,
     /// `params.<scenario>`: each scenario's knobs, typed by its own schema. Collected here so
     /// that a field that is neither a knob above nor a registered scenario is refused by name.
     #[serde(flatten)]
     #[schema(ignore)]
     pub scenarios: crate::scenario::LayerParams,
+}
+
+/// `params.layers`: an array of the registered scenarios' names (the parser's own list).
+fn layers_schema() -> utoipa::openapi::schema::Array {
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, SchemaType, Type};
+    ArrayBuilder::new()
+        .schema_type(SchemaType::from_iter([Type::Array, Type::Null]))
+        .items(
+            ObjectBuilder::new()
+                .schema_type(Type::String)
+                .enum_values(Some(crate::scenario::names())),
+        )
+        .description(Some(
+            "The scenarios whose layers apply, in any order. Default: every registered one (see\n`GET /v1/scenarios`).",
+        ))
+        .examples([serde_json::json!(["queue", "groups"])])
+        .build()
 }
 
 /// Which navigation heuristic the search uses.

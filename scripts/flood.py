@@ -7,6 +7,12 @@ requests with random methods and paths.
 
 Usage: scripts/flood.py http://127.0.0.1:PORT [idle connections, default 2000]
 Prints one Markdown row per situation (for docs/operations.md).
+
+A flood of reopened connections keeps this process's event loop busy, which would time the
+client rather than the server; those rows are measured with the flood and the probe in two
+processes:
+  scripts/flood.py URL 2000 storm reopen h1|h2 SECONDS   # the flood alone
+  scripts/flood.py URL 0 probe [SOURCE ADDRESS]          # one row of probes
 """
 
 import asyncio
@@ -35,7 +41,7 @@ PLAN = json.dumps({
 }).encode()
 
 
-async def one(head: bytes, body: bytes = b"", timeout: float = 30.0, src=None) -> tuple[int, float]:
+async def one(head: bytes, body: bytes = b"", timeout: float = 5.0, src=None) -> tuple[int, float]:
     """One request on a new connection (from source address `src`): (status, seconds); status 0
     when refused or timed out."""
     t0 = time.perf_counter()
@@ -169,23 +175,41 @@ async def metrics_size() -> tuple[int, int]:
     return before, await size()
 
 
-async def main():
-    rows = []
-    base = await probe()
-    rows.append(("none (baseline)", base, 0))
-    rows += await situation(f"{IDLE} idle HTTP/1, held")
-    rows += await situation(f"{IDLE} idle HTTP/1, reopened as closed", reopen=True)
-    rows += await situation(f"{IDLE} idle h2c answering pings, held", h2=True)
-    rows += await situation(f"{IDLE} idle h2c answering pings, reopened", reopen=True, h2=True)
-    rows.append(("4 stalled 32 MiB uploads", await stalled(), 4))
-    rows.append(("none (baseline, again)", await probe(), 0))
-    print("| flood | opened | /healthz ok | p50 ms | p99 ms | max ms | plan ok | plan p50 ms | plan max ms |")
-    print("|---|---|---|---|---|---|---|---|---|")
+def show(rows):
     for name, r, opened in rows:
         print(f"| {name} | {opened} | {r['healthz_ok']} | {r['healthz_p50']:.2f} | {r['healthz_p99']:.2f} | "
-              f"{r['healthz_max']:.2f} | {r['plan_ok']} | {r['plan_p50']:.2f} | {r['plan_max']:.2f} |")
+              f"{r['healthz_max']:.2f} | {r['plan_ok']} | {r['plan_p50']:.2f} | {r['plan_max']:.2f} |",
+              flush=True)
+
+
+async def main():
+    print("| flood | opened | /healthz ok | p50 ms | p99 ms | max ms | plan ok | plan p50 ms | plan max ms |")
+    print("|---|---|---|---|---|---|---|---|---|", flush=True)
+    show([("none (baseline)", await probe(), 0)])
+    show(await situation(f"{IDLE} idle HTTP/1, held"))
+    show(await situation(f"{IDLE} idle h2c answering pings, held", h2=True))
+    show([("4 stalled 32 MiB uploads", await stalled(), 4)])
+    show([("none (baseline, again)", await probe(), 0)])
     b, a = await metrics_size()
     print(f"\n/metrics: {b} bytes before, {a} after 2,000 requests with random methods and paths")
 
 
-asyncio.run(main())
+async def storm(reopen: bool, h2: bool, secs: float):
+    stop = asyncio.Event()
+    opened = [0]
+    tasks = await hold_idle(IDLE, stop, reopen, h2, opened)
+    await asyncio.sleep(secs)
+    stop.set()
+    for t in tasks:
+        t.cancel()
+    await asyncio.gather(*tasks, return_exceptions=True)
+    print(f"storm: {opened[0]} connections opened in {secs:.0f} s", file=sys.stderr)
+
+
+if len(sys.argv) > 3 and sys.argv[3] == "storm":
+    asyncio.run(storm(sys.argv[4] == "reopen", sys.argv[5] == "h2", float(sys.argv[6])))
+elif len(sys.argv) > 3 and sys.argv[3] == "probe":
+    src = sys.argv[4] if len(sys.argv) > 4 else None
+    show([(f"probe from {src or HOST}", asyncio.run(probe(src=src)), 0)])
+else:
+    asyncio.run(main())

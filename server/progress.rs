@@ -178,10 +178,22 @@ mod tests {
             p.update(k, || format!("return {k}"));
         }
         assert_eq!(p.lines.len(), 4);
-        assert!(p.lines[0].starts_with("train q: 1/4 steps (25 %), "), "{}", p.lines[0]);
-        assert!(p.lines[0].contains("steps/s") && p.lines[0].contains("eta"), "{}", p.lines[0]);
+        assert!(
+            p.lines[0].starts_with("train q: 1/4 steps (25 %), "),
+            "{}",
+            p.lines[0]
+        );
+        assert!(
+            p.lines[0].contains("steps/s") && p.lines[0].contains("eta"),
+            "{}",
+            p.lines[0]
+        );
         assert!(p.lines[0].ends_with("return 1"), "{}", p.lines[0]);
-        assert!(p.lines[3].starts_with("train q: 4/4 steps (100 %)"), "{}", p.lines[3]);
+        assert!(
+            p.lines[3].starts_with("train q: 4/4 steps (100 %)"),
+            "{}",
+            p.lines[3]
+        );
         assert!(!p.lines[3].contains("eta"), "{}", p.lines[3]);
         // with the interval not yet passed, only the final position is written
         let mut q = Progress::captured(Mode::Lines, "eval", 3, "plans", Duration::from_secs(3600));
@@ -189,7 +201,11 @@ mod tests {
             q.update(k, String::new);
         }
         assert_eq!(q.lines.len(), 1);
-        assert!(q.lines[0].starts_with("eval: 3/3 plans (100 %)"), "{}", q.lines[0]);
+        assert!(
+            q.lines[0].starts_with("eval: 3/3 plans (100 %)"),
+            "{}",
+            q.lines[0]
+        );
         q.phase("writing the card");
         assert_eq!(q.lines[1], "eval: writing the card");
         // quiet writes nothing

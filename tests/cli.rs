@@ -96,6 +96,21 @@ fn models_lists_pins_and_deletes_offline() {
     assert_eq!(code, 2);
     assert!(err.contains("nope"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+    // the shipped store: the groups' and walkers' defaults are defaults, not candidates
+    let shipped = concat!(env!("CARGO_MANIFEST_DIR"), "/models");
+    let (code, out, err) = hplsv(&["models", "list", "--models-dir", shipped]);
+    assert_eq!(code, 0, "{err}");
+    let role = |id: &str| {
+        out.lines()
+            .find(|l| l.starts_with(&format!("{id}\t")))
+            .and_then(|l| l.split('\t').nth(1))
+            .unwrap_or_else(|| panic!("{id} not listed: {out}"))
+            .to_string()
+    };
+    assert_eq!(role("queue-v9"), "default");
+    assert_eq!(role("groups-v3"), "default(groups)");
+    assert_eq!(role("walkers-cell-v1"), "default(walkers)");
+    assert_eq!(role("walkers-v5"), "candidate");
 }
 
 #[test]
@@ -132,7 +147,8 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
         assert!(err.contains("dev cases"), "{err}");
         // stderr is not a terminal here: plain progress lines, ending with the total
         assert!(
-            err.lines().any(|l| l.starts_with("eval ") && l.contains("plans (100 %)")),
+            err.lines()
+                .any(|l| l.starts_with("eval ") && l.contains("plans (100 %)")),
             "{err}"
         );
         let planners: Vec<&str> = out
@@ -159,8 +175,18 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
     }
     // --quiet: the table, and no progress
     let (code, out, err) = hplsv(&[
-        "eval", "--people", "crowd", "--per-set", "2", "--speeds", "0.8", "--planners", "astar",
-        "--split", "dev", "--quiet",
+        "eval",
+        "--people",
+        "crowd",
+        "--per-set",
+        "2",
+        "--speeds",
+        "0.8",
+        "--planners",
+        "astar",
+        "--split",
+        "dev",
+        "--quiet",
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.lines().count() > 2, "{out}");

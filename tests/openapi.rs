@@ -158,12 +158,17 @@ fn the_schema_says_what_the_parser_takes() {
     let config = &schemas["TrainOverrides"]["properties"];
     assert!(config.get("scenarios").is_none(), "{config}");
     assert!(config.get("steps").is_some());
-    assert!(schemas["TrainConfig"]["properties"].get("scenarios").is_some());
+    assert!(
+        schemas["TrainConfig"]["properties"]
+            .get("scenarios")
+            .is_some()
+    );
     // the seed is an int64 (the parser refuses 2^63, tests/train_api.rs)
     let seed = &schemas["TrainRequest"]["properties"]["seed"];
     assert_eq!(seed["format"], "int64", "{seed}");
     // the upload's example image is an image the store takes, with the example YAML
-    let paths = &doc["paths"]["/v1/maps/{name}"]["put"]["requestBody"]["content"]["multipart/form-data"]["schema"];
+    let paths = &doc["paths"]["/v1/maps/{name}"]["put"]["requestBody"]["content"]["multipart/form-data"]
+        ["schema"];
     let upload = match paths.get("$ref").and_then(Value::as_str) {
         Some(r) => &schemas[r.rsplit('/').next().unwrap()],
         None => paths,

@@ -173,6 +173,53 @@ async fn metrics_labels_stay_bounded_whatever_the_request_methods() {
     assert_eq!(sample(&m, other[0].split(' ').next().unwrap()), Some(40.0));
     // the standard ones keep their names
     assert!(m.contains("method=\"GET\""));
+    // and a scrape's size does not depend on the methods or the paths seen
+    for k in 40..400 {
+        let req = Request::builder()
+            .method(format!("Y-{k}").as_str())
+            .uri(format!("/other/{k}"))
+            .body(axum::body::Body::empty())
+            .unwrap();
+        let _ = app.clone().oneshot(req).await.unwrap();
+    }
+    let (_, _, again) = text(&app, "/metrics").await;
+    let series = |t: &str| t.lines().filter(|l| !l.starts_with('#')).count();
+    assert_eq!(
+        series(&again),
+        series(&m),
+        "new series from new methods or paths"
+    );
+}
+
+#[tokio::test]
+async fn metrics_have_process_and_build_figures_and_buckets_past_the_plan_timeout() {
+    let app = app(HttpConfig::default());
+    let (_, _, m) = text(&app, "/metrics").await;
+    let rss = sample(&m, "process_resident_memory_bytes").expect("resident memory");
+    assert!(rss > 1e6, "{rss}");
+    assert!(sample(&m, "process_open_fds").unwrap() >= 3.0);
+    assert!(sample(&m, "process_threads").unwrap() >= 1.0);
+    assert!(sample(&m, "process_cpu_seconds_total").unwrap() > 0.0);
+    assert!(sample(&m, "process_start_time_seconds").unwrap() > 1.7e9);
+    let build = format!(
+        "hplsv_build_info{{version=\"{}\"}}",
+        env!("CARGO_PKG_VERSION")
+    );
+    assert_eq!(sample(&m, &build), Some(1.0), "{m}");
+    // the latency buckets reach past the longest plan timeout (30 s by default)
+    let top = m
+        .lines()
+        .filter(|l| l.starts_with("hplsv_plan_slot_wait_seconds_bucket{le=\""))
+        .filter_map(|l| l.split('"').nth(1)?.parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    let cap = hplsv::planner::Limits::default().max_timeout_ms as f64 / 1e3;
+    assert!(
+        top >= cap,
+        "the top bucket {top} s is under the {cap} s cap"
+    );
+    // one EOF, at the end (two registries are written)
+    assert_eq!(m.matches("# EOF").count(), 1);
+    assert!(m.trim_end().ends_with("# EOF"));
 }
 
 #[tokio::test]
@@ -344,6 +391,11 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
         .unwrap_or_else(|| panic!("no access log line for the request in {err}"));
     assert_eq!(access["level"], "INFO");
     assert_eq!(access["status"], 200);
+    // the latency is a number (it was the string "268496 μs")
+    assert!(
+        access["latency_ms"].as_f64().is_some_and(|ms| ms >= 0.0),
+        "{access}"
+    );
     assert_eq!(access["span"]["path"], "/healthz");
     // no terminal colour codes in a log written to a pipe
     assert!(!err.contains('\u{1b}'));

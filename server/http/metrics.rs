@@ -51,13 +51,19 @@ pub struct RouteLabel {
 }
 
 #[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct BuildLabels {
+    pub version: String,
+}
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
 pub struct StateLabel {
     pub state: String,
 }
 
 fn seconds() -> Histogram {
-    // 0.1 ms to ~3.3 s
-    Histogram::new(exponential_buckets(1e-4, 2.0, 16))
+    // 0.1 ms to ~105 s: past the longest timeout a plan may ask for (30 s by default), so a
+    // slow plan on a real map lands in a bucket rather than +Inf
+    Histogram::new(exponential_buckets(1e-4, 2.0, 21))
 }
 
 fn expansions() -> Histogram {
@@ -83,6 +89,12 @@ pub struct Metrics {
     maps_stored: Gauge,
     /// Connection counts the accept loop keeps.
     pub connections: super::serve::ConnStats,
+    /// The standard `process_*` metrics (unprefixed, as Prometheus's dashboards expect them).
+    process: Registry,
+    process_cpu: Gauge<f64, std::sync::atomic::AtomicU64>,
+    process_rss: Gauge,
+    process_fds: Gauge,
+    process_threads: Gauge,
 }
 
 impl Default for Metrics {
@@ -109,6 +121,11 @@ impl Metrics {
             models_available: Gauge::default(),
             maps_stored: Gauge::default(),
             connections: super::serve::ConnStats::default(),
+            process: Registry::default(),
+            process_cpu: Gauge::default(),
+            process_rss: Gauge::default(),
+            process_fds: Gauge::default(),
+            process_threads: Gauge::default(),
             registry: Registry::default(),
         };
         registry.register(
@@ -196,7 +213,83 @@ impl Metrics {
             "HTTP connections the server closed or refused, by reason (idle, evicted: gave way to a new one, refused: over the peer's share, aged, write-timeout)",
             m.connections.closed.clone(),
         );
-        Metrics { registry, ..m }
+        let build: Family<BuildLabels, Gauge> = Family::default();
+        build
+            .get_or_create(&BuildLabels {
+                version: env!("CARGO_PKG_VERSION").to_string(),
+            })
+            .set(1);
+        registry.register(
+            "build_info",
+            "The running build: its version (always 1)",
+            build,
+        );
+        let mut process = Registry::default();
+        process.register(
+            "process_cpu_seconds_total",
+            "User and system CPU time of the process, seconds",
+            m.process_cpu.clone(),
+        );
+        process.register(
+            "process_resident_memory_bytes",
+            "Resident memory of the process, bytes",
+            m.process_rss.clone(),
+        );
+        process.register(
+            "process_open_fds",
+            "Open file descriptors of the process",
+            m.process_fds.clone(),
+        );
+        process.register(
+            "process_threads",
+            "Threads of the process",
+            m.process_threads.clone(),
+        );
+        let start: Gauge<f64, std::sync::atomic::AtomicU64> = Gauge::default();
+        start.set(
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0.0, |d| d.as_secs_f64()),
+        );
+        process.register(
+            "process_start_time_seconds",
+            "When the server started, seconds since the Unix epoch",
+            start,
+        );
+        Metrics {
+            registry,
+            process,
+            ..m
+        }
+    }
+
+    /// Reads the process figures (Linux's /proc; left at 0 elsewhere).
+    fn read_process(&self) {
+        if let Ok(stat) = std::fs::read_to_string("/proc/self/stat") {
+            // the fields after the command's closing parenthesis: utime, stime are 12 and 13
+            // of them (14th and 15th of the line), num_threads the 18th
+            if let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) {
+                let f: Vec<&str> = rest.split_whitespace().collect();
+                let num = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+                // SAFETY: sysconf has no preconditions
+                let tick = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
+                self.process_cpu.set((num(11) + num(12)) / tick);
+                self.process_threads.set(num(17) as i64);
+            }
+        }
+        if let Ok(statm) = std::fs::read_to_string("/proc/self/statm")
+            && let Some(pages) = statm
+                .split_whitespace()
+                .nth(1)
+                .and_then(|v| v.parse::<i64>().ok())
+        {
+            // SAFETY: sysconf has no preconditions
+            let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) }.max(1);
+            self.process_rss.set(pages * page);
+        }
+        if let Ok(d) = std::fs::read_dir("/proc/self/fd") {
+            self.process_fds.set(d.count() as i64);
+        }
     }
 
     /// Counts one answered plan.
@@ -317,8 +410,13 @@ async fn metrics(State(st): State<AppState>) -> Response {
         .await
         .unwrap_or(0);
     m.maps_stored.set(maps as i64);
+    m.read_process();
     let mut text = String::new();
-    if let Err(e) = prometheus_client::encoding::text::encode(&mut text, &m.registry) {
+    use prometheus_client::encoding::text::{encode_eof, encode_registry};
+    if let Err(e) = encode_registry(&mut text, &m.registry)
+        .and_then(|()| encode_registry(&mut text, &m.process))
+        .and_then(|()| encode_eof(&mut text))
+    {
         return super::ApiError::internal("cannot encode the metrics", e).into_response();
     }
     (

@@ -24,12 +24,14 @@ struct TrainConfigSchema;
 impl Modify for TrainConfigSchema {
     fn modify(&self, doc: &mut utoipa::openapi::OpenApi) {
         let components = doc.components.get_or_insert_with(Default::default);
-        components
-            .schemas
-            .insert("TrainConfig".into(), super::train::config_schema(false).into());
-        components
-            .schemas
-            .insert("TrainOverrides".into(), super::train::config_schema(true).into());
+        components.schemas.insert(
+            "TrainConfig".into(),
+            super::train::config_schema(false).into(),
+        );
+        components.schemas.insert(
+            "TrainOverrides".into(),
+            super::train::config_schema(true).into(),
+        );
     }
 }
 

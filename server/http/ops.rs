@@ -7,8 +7,7 @@ use axum::middleware::Next;
 use axum::response::Response;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::request_id::{MakeRequestId, RequestId};
-use tower_http::trace::{DefaultOnResponse, MakeSpan};
-use tracing::Level;
+use tower_http::trace::MakeSpan;
 
 pub static X_REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
 
@@ -58,10 +57,28 @@ impl<B> MakeSpan<B> for RequestSpan {
 }
 
 /// The access log line: status and latency, at INFO, when the response head is sent.
-pub fn access_log() -> DefaultOnResponse {
-    DefaultOnResponse::new()
-        .level(Level::INFO)
-        .latency_unit(tower_http::LatencyUnit::Micros)
+pub fn access_log() -> AccessLog {
+    AccessLog
+}
+
+/// Writes the access line with its numbers as numbers (`status` 200, `latency_ms` 0.42), so a
+/// JSON log's fields can be summed and compared without parsing `"268496 μs"`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AccessLog;
+
+impl<B> tower_http::trace::OnResponse<B> for AccessLog {
+    fn on_response(
+        self,
+        res: &axum::http::Response<B>,
+        latency: std::time::Duration,
+        _span: &tracing::Span,
+    ) {
+        tracing::info!(
+            status = res.status().as_u16(),
+            latency_ms = latency.as_secs_f64() * 1e3,
+            "finished processing request"
+        );
+    }
 }
 
 /// CORS for the given origins (`*` for any); `None` when none are configured (the default:

@@ -225,7 +225,9 @@ impl Table {
             .conns
             .values()
             .filter(|c| {
-                c.ip == ip && !c.closing.load(Ordering::Acquire) && c.busy.load(Ordering::Acquire) > 0
+                c.ip == ip
+                    && !c.closing.load(Ordering::Acquire)
+                    && c.busy.load(Ordering::Acquire) > 0
             })
             .count()
     }

@@ -158,7 +158,11 @@ pub fn config_of(req: &TrainRequest, caps: &TrainCaps) -> Result<(TrainConfig, b
     }
     // the schema's integers are int64 (what JSON clients and generators can hold exactly)
     if i64::try_from(cfg.seed).is_err() {
-        let field = if req.seed.is_some() { "seed" } else { "config.seed" };
+        let field = if req.seed.is_some() {
+            "seed"
+        } else {
+            "config.seed"
+        };
         return Err(ApiError::invalid(
             field,
             format!("{field}: must be at most 2^63 - 1 (an int64)"),

@@ -318,8 +318,7 @@ pub fn evaluate_with(
             time_aware: false,
             clairvoyant: false,
         };
-        let astar: Vec<Option<PlanResponse>> =
-            cases.iter().map(|c| plan(c, base, speed)).collect();
+        let astar: Vec<Option<PlanResponse>> = cases.iter().map(|c| plan(c, base, speed)).collect();
         for &v in variants {
             let runs: Vec<Option<PlanResponse>> = if v == base {
                 astar.clone()

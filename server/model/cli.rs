@@ -71,13 +71,25 @@ pub fn run(a: ModelsArgs) -> Result<(), String> {
         ModelsAction::List { models } => {
             let reg = registry(&models);
             let default = reg.default_id();
+            // a model pinned as some scenario's default is a default too (as /v1/models says
+            // with `default_for`), not a candidate
+            let by_scenario = reg.defaults_by_scenario();
             for m in reg.list() {
-                let role = if default.as_deref() == Some(m.card.id.as_str()) {
-                    "default"
+                let id = m.card.id.as_str();
+                let mut of: Vec<&str> = by_scenario
+                    .iter()
+                    .filter(|(_, d)| d.as_str() == id)
+                    .map(|(s, _)| s.as_str())
+                    .collect();
+                of.sort_unstable();
+                let role = if default.as_deref() == Some(id) {
+                    "default".to_string()
+                } else if !of.is_empty() {
+                    format!("default({})", of.join(","))
                 } else {
-                    "candidate"
+                    "candidate".to_string()
                 };
-                println!("{}\t{role}\t{}", m.card.id, m.sha256);
+                println!("{id}\t{role}\t{}", m.sha256);
             }
             for r in reg.refused() {
                 println!("{}\trefused\t{}", r.file, r.error);

@@ -1066,7 +1066,10 @@ export interface components {
             /**
              * Format: binary
              * @description The PGM or PNG image.
-             * @example P5 …
+             * @example P2
+             *     2 1
+             *     255
+             *     254 0
              */
             image: string;
         };
@@ -1844,7 +1847,7 @@ export interface components {
              *       "groups"
              *     ]
              */
-            layers?: string[] | null;
+            layers?: ("queue" | "groups" | "walkers")[] | null;
             queue?: components["schemas"]["QueueParams"];
             groups?: components["schemas"]["GroupsParams"];
             walkers?: components["schemas"]["WalkersParams"];
@@ -3304,6 +3307,598 @@ export interface components {
             steps?: number;
         };
         /**
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @example {
+         *       "dqn": {
+         *         "hidden": [
+         *           64,
+         *           64
+         *         ]
+         *       },
+         *       "steps": 20000
+         *     }
+         */
+        TrainOverrides: {
+            /**
+             * @description Defaults written into the model card: w, k_thresh, horizon_m.
+             * @example {
+             *       "c_floor": 0,
+             *       "horizon_m": 2,
+             *       "k_thresh": 0.5,
+             *       "w": 5
+             *     }
+             */
+            card?: {
+                /**
+                 * @description Default: 0.0.
+                 * @example 0
+                 */
+                c_floor?: number;
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                horizon_m?: number;
+                /**
+                 * @description Default: 0.5.
+                 * @example 0.5
+                 */
+                k_thresh?: number;
+                /**
+                 * @description Default: 5.0.
+                 * @example 5
+                 */
+                w?: number;
+            };
+            /**
+             * @description The model card's description. Default: "Q_s of a DQN that sees the goal and the people, trained on the queue scenario".
+             * @example Q_s of a DQN that sees the goal and the people, trained on the queue scenario
+             */
+            description?: string;
+            /**
+             * @description The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+             * @example {
+             *       "all_actions": true,
+             *       "batch": 64,
+             *       "buffer": 300000,
+             *       "clip_norm": 10,
+             *       "discount_per_metre": false,
+             *       "eps_decay_steps": 300000,
+             *       "eps_end": 0.10000000149011612,
+             *       "eps_start": 1,
+             *       "gamma": 0.20000000298023224,
+             *       "hidden": [
+             *         128,
+             *         128
+             *       ],
+             *       "huber": 1,
+             *       "learn_q_n": false,
+             *       "lr": 0.0010000000474974513,
+             *       "polyak": 0.0020000000949949026,
+             *       "target_every": 500,
+             *       "train_every": 2,
+             *       "warmup": 1000
+             *     }
+             */
+            dqn?: {
+                /**
+                 * @description Default: true.
+                 * @example true
+                 */
+                all_actions?: boolean;
+                /**
+                 * @description Default: 64.
+                 * @example 64
+                 */
+                batch?: number;
+                /**
+                 * @description Default: 300000.
+                 * @example 300000
+                 */
+                buffer?: number;
+                /**
+                 * @description Default: 10.0.
+                 * @example 10
+                 */
+                clip_norm?: number;
+                /**
+                 * @description Default: false.
+                 * @example false
+                 */
+                discount_per_metre?: boolean;
+                /**
+                 * @description Default: 300000.
+                 * @example 300000
+                 */
+                eps_decay_steps?: number;
+                /**
+                 * @description Default: 0.10000000149011612.
+                 * @example 0.10000000149011612
+                 */
+                eps_end?: number;
+                /**
+                 * @description Default: 1.0.
+                 * @example 1
+                 */
+                eps_start?: number;
+                /**
+                 * @description Default: 0.20000000298023224.
+                 * @example 0.20000000298023224
+                 */
+                gamma?: number;
+                /**
+                 * @description Default: [128,128].
+                 * @example [
+                 *       128,
+                 *       128
+                 *     ]
+                 */
+                hidden?: number[];
+                /**
+                 * @description Default: 1.0.
+                 * @example 1
+                 */
+                huber?: number;
+                /**
+                 * @description Default: false.
+                 * @example false
+                 */
+                learn_q_n?: boolean;
+                /**
+                 * @description Default: 0.0010000000474974513.
+                 * @example 0.0010000000474974513
+                 */
+                lr?: number;
+                /**
+                 * @description Default: 0.0020000000949949026.
+                 * @example 0.0020000000949949026
+                 */
+                polyak?: number;
+                /**
+                 * @description Default: 500.
+                 * @example 500
+                 */
+                target_every?: number;
+                /**
+                 * @description Default: 2.
+                 * @example 2
+                 */
+                train_every?: number;
+                /**
+                 * @description Default: 1000.
+                 * @example 1000
+                 */
+                warmup?: number;
+            };
+            /**
+             * @description Networks trained, member k with seed seed + k; the exported Q_s is their elementwise minimum. Default: 1.
+             * @example 1
+             */
+            ensemble?: number;
+            /**
+             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @example people-ego
+             */
+            features?: string;
+            /**
+             * @description Id of the model to write. Default: "queue-model".
+             * @example queue-model
+             */
+            id?: string;
+            /**
+             * @description Step limit of one episode (a truncation, which bootstraps). Default: 150.
+             * @example 150
+             */
+            max_episode_steps?: number;
+            /**
+             * @description The reward: k_g for reaching the goal, k_r per step, k_s per step into a zone.
+             * @example {
+             *       "k_g": 2,
+             *       "k_r": 0.05000000074505806,
+             *       "k_s": 2
+             *     }
+             */
+            rewards?: {
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                k_g?: number;
+                /**
+                 * @description Default: 0.05000000074505806.
+                 * @example 0.05000000074505806
+                 */
+                k_r?: number;
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                k_s?: number;
+            };
+            /**
+             * @description The training scene generator: resolutions, sizes, queue lengths, spacing, walls, bystanders, starts.
+             * @example {
+             *       "bend_deg": 20,
+             *       "bystander_m": [
+             *         1,
+             *         3.5
+             *       ],
+             *       "bystanders": [
+             *         0,
+             *         4
+             *       ],
+             *       "cells": [
+             *         16,
+             *         128
+             *       ],
+             *       "corridor_prob": 0.1,
+             *       "demo_fixed_start_episodes": 20,
+             *       "demo_fraction": 0.1,
+             *       "facing_goal_prob": 0.4,
+             *       "facing_random_prob": 0.25,
+             *       "groups": {
+             *         "cells": [
+             *           16,
+             *           256
+             *         ],
+             *         "resolutions": [
+             *           0.05,
+             *           0.1,
+             *           0.1,
+             *           0.2,
+             *           0.25,
+             *           0.5
+             *         ]
+             *       },
+             *       "lateral_jitter_m": 0.15,
+             *       "moving": {
+             *         "crowd_resolutions": [
+             *           0.1,
+             *           0.2
+             *         ],
+             *         "crowd_share": 0.5,
+             *         "crowds": 6,
+             *         "horizon_s": 12,
+             *         "robot_speed": 0.8,
+             *         "share": 0,
+             *         "slice_s": 0.5,
+             *         "turn_rate": 1.5
+             *       },
+             *       "near_m": 2,
+             *       "near_start_prob": 0.8,
+             *       "no_queue_prob": 0.1,
+             *       "origin_m": 30,
+             *       "other_norms": 0,
+             *       "queue_len": [
+             *         1,
+             *         12
+             *       ],
+             *       "resolutions": [
+             *         0.05,
+             *         0.1,
+             *         0.15,
+             *         0.2,
+             *         0.25,
+             *         0.3,
+             *         0.4,
+             *         0.5,
+             *         0.5,
+             *         0.75,
+             *         0.75,
+             *         0.75,
+             *         1,
+             *         1,
+             *         1
+             *       ],
+             *       "spacing_m": [
+             *         0.5,
+             *         2.2
+             *       ],
+             *       "walkers": {
+             *         "cells": [
+             *           16,
+             *           256
+             *         ],
+             *         "resolutions": [
+             *           0.05,
+             *           0.1,
+             *           0.1,
+             *           0.2,
+             *           0.25,
+             *           0.5
+             *         ]
+             *       },
+             *       "wall_prob": 0.15,
+             *       "window_m": [
+             *         6,
+             *         12
+             *       ]
+             *     }
+             */
+            scenes?: {
+                /**
+                 * @description Default: 20.0.
+                 * @example 20
+                 */
+                bend_deg?: number;
+                /**
+                 * @description Default: [1.0,3.5].
+                 * @example [
+                 *       1,
+                 *       3.5
+                 *     ]
+                 */
+                bystander_m?: number[];
+                /**
+                 * @description Default: [0,4].
+                 * @example [
+                 *       0,
+                 *       4
+                 *     ]
+                 */
+                bystanders?: number[];
+                /**
+                 * @description Default: [16,128].
+                 * @example [
+                 *       16,
+                 *       128
+                 *     ]
+                 */
+                cells?: number[];
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                corridor_prob?: number;
+                /**
+                 * @description Default: 20.
+                 * @example 20
+                 */
+                demo_fixed_start_episodes?: number;
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                demo_fraction?: number;
+                /**
+                 * @description Default: 0.4.
+                 * @example 0.4
+                 */
+                facing_goal_prob?: number;
+                /**
+                 * @description Default: 0.25.
+                 * @example 0.25
+                 */
+                facing_random_prob?: number;
+                /**
+                 * @example {
+                 *       "cells": [
+                 *         16,
+                 *         256
+                 *       ],
+                 *       "resolutions": [
+                 *         0.05,
+                 *         0.1,
+                 *         0.1,
+                 *         0.2,
+                 *         0.25,
+                 *         0.5
+                 *       ]
+                 *     }
+                 */
+                groups?: {
+                    /**
+                     * @description Default: [16,256].
+                     * @example [
+                     *       16,
+                     *       256
+                     *     ]
+                     */
+                    cells?: number[];
+                    /**
+                     * @description Default: [0.05,0.1,0.1,0.2,0.25,0.5].
+                     * @example [
+                     *       0.05,
+                     *       0.1,
+                     *       0.1,
+                     *       0.2,
+                     *       0.25,
+                     *       0.5
+                     *     ]
+                     */
+                    resolutions?: number[];
+                };
+                /**
+                 * @description Default: 0.15.
+                 * @example 0.15
+                 */
+                lateral_jitter_m?: number;
+                /**
+                 * @example {
+                 *       "crowd_resolutions": [
+                 *         0.1,
+                 *         0.2
+                 *       ],
+                 *       "crowd_share": 0.5,
+                 *       "crowds": 6,
+                 *       "horizon_s": 12,
+                 *       "robot_speed": 0.8,
+                 *       "share": 0,
+                 *       "slice_s": 0.5,
+                 *       "turn_rate": 1.5
+                 *     }
+                 */
+                moving?: {
+                    /**
+                     * @description Default: [0.1,0.2].
+                     * @example [
+                     *       0.1,
+                     *       0.2
+                     *     ]
+                     */
+                    crowd_resolutions?: number[];
+                    /**
+                     * @description Default: 0.5.
+                     * @example 0.5
+                     */
+                    crowd_share?: number;
+                    /**
+                     * @description Default: 6.
+                     * @example 6
+                     */
+                    crowds?: number;
+                    /**
+                     * @description Default: 12.0.
+                     * @example 12
+                     */
+                    horizon_s?: number;
+                    /**
+                     * @description Default: 0.8.
+                     * @example 0.8
+                     */
+                    robot_speed?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    share?: number;
+                    /**
+                     * @description Default: 0.5.
+                     * @example 0.5
+                     */
+                    slice_s?: number;
+                    /**
+                     * @description Default: 1.5.
+                     * @example 1.5
+                     */
+                    turn_rate?: number;
+                };
+                /**
+                 * @description Default: 2.0.
+                 * @example 2
+                 */
+                near_m?: number;
+                /**
+                 * @description Default: 0.8.
+                 * @example 0.8
+                 */
+                near_start_prob?: number;
+                /**
+                 * @description Default: 0.1.
+                 * @example 0.1
+                 */
+                no_queue_prob?: number;
+                /**
+                 * @description Default: 30.0.
+                 * @example 30
+                 */
+                origin_m?: number;
+                /**
+                 * @description Default: 0.0.
+                 * @example 0
+                 */
+                other_norms?: number;
+                /**
+                 * @description Default: [1,12].
+                 * @example [
+                 *       1,
+                 *       12
+                 *     ]
+                 */
+                queue_len?: number[];
+                /**
+                 * @description Default: [0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.5,0.75,0.75,0.75,1.0,1.0,1.0].
+                 * @example [
+                 *       0.05,
+                 *       0.1,
+                 *       0.15,
+                 *       0.2,
+                 *       0.25,
+                 *       0.3,
+                 *       0.4,
+                 *       0.5,
+                 *       0.5,
+                 *       0.75,
+                 *       0.75,
+                 *       0.75,
+                 *       1,
+                 *       1,
+                 *       1
+                 *     ]
+                 */
+                resolutions?: number[];
+                /**
+                 * @description Default: [0.5,2.2].
+                 * @example [
+                 *       0.5,
+                 *       2.2
+                 *     ]
+                 */
+                spacing_m?: number[];
+                /**
+                 * @example {
+                 *       "cells": [
+                 *         16,
+                 *         256
+                 *       ],
+                 *       "resolutions": [
+                 *         0.05,
+                 *         0.1,
+                 *         0.1,
+                 *         0.2,
+                 *         0.25,
+                 *         0.5
+                 *       ]
+                 *     }
+                 */
+                walkers?: {
+                    /**
+                     * @description Default: [16,256].
+                     * @example [
+                     *       16,
+                     *       256
+                     *     ]
+                     */
+                    cells?: number[];
+                    /**
+                     * @description Default: [0.05,0.1,0.1,0.2,0.25,0.5].
+                     * @example [
+                     *       0.05,
+                     *       0.1,
+                     *       0.1,
+                     *       0.2,
+                     *       0.25,
+                     *       0.5
+                     *     ]
+                     */
+                    resolutions?: number[];
+                };
+                /**
+                 * @description Default: 0.15.
+                 * @example 0.15
+                 */
+                wall_prob?: number;
+                /**
+                 * @description Default: [6.0,12.0].
+                 * @example [
+                 *       6,
+                 *       12
+                 *     ]
+                 */
+                window_m?: number[];
+            };
+            /**
+             * @description Seed of the run; the same config and seed give the same model bytes. Default: 1.
+             * @example 1
+             */
+            seed?: number;
+            /**
+             * @description Environment steps of each member. Default: 1200000.
+             * @example 1200000
+             */
+            steps?: number;
+        };
+        /**
          * @description A training request.
          * @example {
          *       "config": {
@@ -3327,7 +3922,7 @@ export interface components {
              */
             seed?: number | null;
             /** @description Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>. */
-            config?: components["schemas"]["TrainConfig"];
+            config?: components["schemas"]["TrainOverrides"];
         };
         /**
          * @description The walkers' knobs, `params.walkers` in a plan request; `None` means the documented default.

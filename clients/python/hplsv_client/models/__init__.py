@@ -41,6 +41,7 @@ from .output_format import OutputFormat
 from .params_used import ParamsUsed
 from .person import Person
 from .plan_params import PlanParams
+from .plan_params_layers_type_0_item import PlanParamsLayersType0Item
 from .plan_request import PlanRequest
 from .plan_response import PlanResponse
 from .planner_kind import PlannerKind
@@ -74,6 +75,14 @@ from .train_config_scenes import TrainConfigScenes
 from .train_config_scenes_groups import TrainConfigScenesGroups
 from .train_config_scenes_moving import TrainConfigScenesMoving
 from .train_config_scenes_walkers import TrainConfigScenesWalkers
+from .train_overrides import TrainOverrides
+from .train_overrides_card import TrainOverridesCard
+from .train_overrides_dqn import TrainOverridesDqn
+from .train_overrides_rewards import TrainOverridesRewards
+from .train_overrides_scenes import TrainOverridesScenes
+from .train_overrides_scenes_groups import TrainOverridesScenesGroups
+from .train_overrides_scenes_moving import TrainOverridesScenesMoving
+from .train_overrides_scenes_walkers import TrainOverridesScenesWalkers
 from .train_request import TrainRequest
 from .walkers_params import WalkersParams
 
@@ -120,6 +129,7 @@ __all__ = (
     "Person",
     "PlannerKind",
     "PlanParams",
+    "PlanParamsLayersType0Item",
     "PlanRequest",
     "PlanResponse",
     "Point",
@@ -152,6 +162,14 @@ __all__ = (
     "TrainConfigScenesGroups",
     "TrainConfigScenesMoving",
     "TrainConfigScenesWalkers",
+    "TrainOverrides",
+    "TrainOverridesCard",
+    "TrainOverridesDqn",
+    "TrainOverridesRewards",
+    "TrainOverridesScenes",
+    "TrainOverridesScenesGroups",
+    "TrainOverridesScenesMoving",
+    "TrainOverridesScenesWalkers",
     "TrainRequest",
     "WalkersParams",
 )

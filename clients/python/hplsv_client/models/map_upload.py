@@ -25,7 +25,11 @@ class MapUpload:
             occupied_thresh: 0.65
             free_thresh: 0.25
             .
-        image (File): The PGM or PNG image. Example: P5 ….
+        image (File): The PGM or PNG image. Example: P2
+            2 1
+            255
+            254 0
+            .
     """
 
     yaml: str

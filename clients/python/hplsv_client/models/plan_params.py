@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 from attrs import define as _attrs_define
 
 from ..models.heuristic_kind import HeuristicKind
+from ..models.plan_params_layers_type_0_item import PlanParamsLayersType0Item
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -106,9 +107,9 @@ class PlanParams:
             time_step_s (float | None | Unset): The time step of a space-time plan, seconds: people are predicted every
                 step, and a
                 wait lasts one. Default 0.5. Example: 0.5.
-            layers (list[str] | None | Unset): The scenarios whose layers apply, in any order. Default: every registered one
-                (see
-                `GET /v1/scenarios`). Example: ['queue', 'groups'].
+            layers (list[PlanParamsLayersType0Item] | None | Unset): The scenarios whose layers apply, in any order.
+                Default: every registered one (see
+                `GET /v1/scenarios`).
             queue (QueueParams | Unset): The queue's knobs, `params.queue` in a plan request; `None` means the documented
                 default. Example: {'margin': 0.5}.
             groups (GroupsParams | Unset): The groups' knobs, `params.groups` in a plan request; `None` means the documented
@@ -145,7 +146,7 @@ class PlanParams:
     allow_wait: bool | None | Unset = UNSET
     prediction_horizon_s: float | None | Unset = UNSET
     time_step_s: float | None | Unset = UNSET
-    layers: list[str] | None | Unset = UNSET
+    layers: list[PlanParamsLayersType0Item] | None | Unset = UNSET
     queue: QueueParams | Unset = UNSET
     groups: GroupsParams | Unset = UNSET
     walkers: WalkersParams | Unset = UNSET
@@ -325,7 +326,10 @@ class PlanParams:
         if isinstance(self.layers, Unset):
             layers = UNSET
         elif isinstance(self.layers, list):
-            layers = self.layers
+            layers = []
+            for layers_type_0_item_data in self.layers:
+                layers_type_0_item = layers_type_0_item_data.value
+                layers.append(layers_type_0_item)
 
         else:
             layers = self.layers
@@ -690,7 +694,9 @@ class PlanParams:
 
         time_step_s = _parse_time_step_s(d.pop("time_step_s", UNSET))
 
-        def _parse_layers(data: object) -> list[str] | None | Unset:
+        def _parse_layers(
+            data: object,
+        ) -> list[PlanParamsLayersType0Item] | None | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -698,12 +704,19 @@ class PlanParams:
             try:
                 if not isinstance(data, list):
                     raise TypeError()
-                layers_type_0 = cast(list[str], data)
+                layers_type_0 = []
+                _layers_type_0 = data
+                for layers_type_0_item_data in _layers_type_0:
+                    layers_type_0_item = PlanParamsLayersType0Item(
+                        layers_type_0_item_data
+                    )
+
+                    layers_type_0.append(layers_type_0_item)
 
                 return layers_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(list[str] | None | Unset, data)
+            return cast(list[PlanParamsLayersType0Item] | None | Unset, data)
 
         layers = _parse_layers(d.pop("layers", UNSET))
 

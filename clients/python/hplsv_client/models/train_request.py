@@ -8,7 +8,7 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.train_config import TrainConfig
+    from ..models.train_overrides import TrainOverrides
 
 
 T = TypeVar("T", bound="TrainRequest")
@@ -26,15 +26,15 @@ class TrainRequest:
             model of several norms, e.g. `queue+groups`. Example: queue.
         seed (int | None | Unset): Seed of the run (overrides `config.seed`); the same config and seed give the same
             model. Example: 3.
-        config (TrainConfig | Unset): Overrides of the training config (the fields of models/*.toml; each example is its
-            default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by
+        config (TrainOverrides | Unset): Overrides of the training config (the fields of models/*.toml; each example is
+            its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by
             default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named
             <scenario>-<job id>.
     """
 
     scenario: str
     seed: int | None | Unset = UNSET
-    config: TrainConfig | Unset = UNSET
+    config: TrainOverrides | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         scenario = self.scenario
@@ -65,7 +65,7 @@ class TrainRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.train_config import TrainConfig  # noqa: PLC0415
+        from ..models.train_overrides import TrainOverrides  # noqa: PLC0415
 
         d = dict(src_dict)
         scenario = d.pop("scenario")
@@ -80,11 +80,11 @@ class TrainRequest:
         seed = _parse_seed(d.pop("seed", UNSET))
 
         _config = d.pop("config", UNSET)
-        config: TrainConfig | Unset
+        config: TrainOverrides | Unset
         if isinstance(_config, Unset):
             config = UNSET
         else:
-            config = TrainConfig.from_dict(_config)
+            config = TrainOverrides.from_dict(_config)
 
         train_request = cls(
             scenario=scenario,

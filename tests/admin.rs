@@ -536,3 +536,49 @@ fn concurrent_starts_never_run_more_jobs_than_the_limit() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn every_scenarios_default_is_not_a_candidate_for_the_quota() {
+    // the shipped store: its three defaults (queue, groups, walkers) and the rest candidates
+    let dir = temp_dir("admin-quota");
+    for e in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/models")).unwrap() {
+        let p = e.unwrap().path();
+        let keep = p.extension().is_some_and(|x| x == "json" || x == "onnx")
+            || p.file_name().is_some_and(|n| n == DEFAULT_FILE);
+        if keep && p.is_file() {
+            std::fs::copy(&p, dir.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let reg = Arc::new(ModelRegistry::open(&dir, ort()));
+    let defaults = reg.defaults_by_scenario();
+    assert_eq!(defaults.len(), 3, "{defaults:?}");
+    let mut distinct: Vec<&String> = defaults.values().collect();
+    distinct.sort();
+    distinct.dedup();
+    let candidates = reg.list().len() - distinct.len();
+    assert!(candidates > 0);
+    let cfg = TrainConfig {
+        id: "quota-probe".into(),
+        ..TrainConfig::default()
+    };
+    let with_quota = |n: usize| {
+        Arc::new(
+            JobManager::open(
+                reg.clone(),
+                dir.clone(),
+                JobLimits {
+                    max_candidates: n,
+                    ..JobLimits::default()
+                },
+            )
+            .with_trainer(instant_failure),
+        )
+    };
+    // one place left: the job starts (the groups' and walkers' defaults were counted before)
+    let started = with_quota(candidates + 1).start(cfg.clone(), false);
+    assert!(started.is_ok(), "{:?}", started.err());
+    // none left: refused
+    let e = with_quota(candidates).start(cfg, false).unwrap_err();
+    assert!(e.to_string().contains("candidate"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

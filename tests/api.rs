@@ -321,9 +321,18 @@ async fn unknown_fields_and_out_of_range_numbers_are_422_naming_the_field() {
             |b| b["params"]["layers"] = json!(["queue", "crowds"]),
             "params.layers[1]",
         ),
+        // the field itself, not its parent object
         (
             |b| b["params"]["groups"] = json!({"stirde": 1}),
-            "params.groups",
+            "params.groups.stirde",
+        ),
+        (
+            |b| b["params"]["queue"] = json!({"bogus": true}),
+            "params.queue.bogus",
+        ),
+        (
+            |b| b["params"]["walkers"] = json!({"horizon_s": "soon"}),
+            "params.walkers.horizon_s",
         ),
         (|b| b["params"]["wieght"] = json!(1), "params.wieght"),
         (

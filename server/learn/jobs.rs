@@ -357,12 +357,15 @@ impl JobManager {
         if !self.models_dir.is_dir() {
             return Err(JobError::NoDirectory(self.models_dir.display().to_string()));
         }
-        let default = self.registry.default_id();
+        // every default (the overall one and each scenario's) is not a candidate
+        let mut defaults: Vec<String> =
+            self.registry.defaults_by_scenario().into_values().collect();
+        defaults.extend(self.registry.default_id());
         let candidates = self
             .registry
             .list()
             .iter()
-            .filter(|m| default.as_deref() != Some(m.card.id.as_str()))
+            .filter(|m| !defaults.contains(&m.card.id))
             .count()
             + running;
         if candidates >= self.limits.max_candidates {

@@ -129,8 +129,23 @@ pub fn parse_params<T: serde::de::DeserializeOwned + Default>(
     // null is not an object: the document gives `params.<name>` as one
     match params {
         None => Ok(T::default()),
-        Some(v) => serde_json::from_value(v.clone())
-            .map_err(|e| SceneError::new(format!("params.{name}"), e.to_string())),
+        Some(v) => serde_path_to_error::deserialize(v.clone()).map_err(|e| {
+            // the field itself (`params.queue.bogus`), not its parent object
+            let path = e.path().to_string();
+            let inner = e.into_inner().to_string();
+            let mut field = format!("params.{name}");
+            if path != "." {
+                field = format!("{field}.{path}");
+            }
+            if let Some(unknown) = inner
+                .strip_prefix("unknown field `")
+                .and_then(|r| r.split('`').next())
+                && !field.ends_with(unknown)
+            {
+                field = format!("{field}.{unknown}");
+            }
+            SceneError::new(field, inner)
+        }),
     }
 }
 

@@ -682,3 +682,27 @@ async fn plan_workers_run_jobs_on_their_own_threads_and_survive_a_panic() {
         assert_eq!(w.run(|| 7).await, Some(7));
     }
 }
+
+#[tokio::test]
+async fn a_key_given_twice_is_named() {
+    // at the top level (the field was missing from the problem) and inside an object
+    let demo = demo_json().to_string();
+    for (body, field) in [
+        (demo.replacen('{', "{\"planner\":\"astar\",", 1), "planner"),
+        (
+            demo.replacen("\"start\":{", "\"start\":{\"x\":1.0,", 1),
+            "start.x",
+        ),
+    ] {
+        assert!(body != demo, "the duplicate was written in");
+        let (s, ct, v) = call(
+            plain_app(),
+            "POST",
+            "/v1/plan",
+            Some(body),
+            Some("application/json"),
+        )
+        .await;
+        assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some(field));
+    }
+}

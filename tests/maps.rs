@@ -514,6 +514,16 @@ async fn a_stored_map_plans_like_the_same_grid_sent_inline() {
     .await;
     assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY);
     assert_eq!(p["field"], "yaml.origin[2]");
+    // a YAML that is not map_server's at all names the part (it was `yaml.yaml`)
+    let (s, p) = put(
+        &app,
+        "room",
+        &[("yaml", b"resolution: [unclosed"), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{p}");
+    assert_eq!(p["field"], "yaml", "{p}");
     let (s, p) = put(&app, "room", &[("yaml", YAML.as_bytes())], None).await;
     assert_eq!(
         (s, p["field"].as_str()),

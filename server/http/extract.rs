@@ -108,11 +108,14 @@ fn json_error(path: String, e: &serde_json::Error) -> ApiError {
     match e.classify() {
         Category::Data => {
             let mut field = if path == "." { String::new() } else { path };
-            // serde names a missing field only in its message (the path stops at the object
-            // holding it); an unknown one is already the path's last segment
+            // serde names a missing or duplicated field only in its message (the path stops at
+            // the object holding it); an unknown one is already the path's last segment
             if let Some(name) = msg
                 .strip_prefix("missing field `")
+                .or_else(|| msg.strip_prefix("duplicate field `"))
                 .and_then(|r| r.split('`').next())
+                // a duplicate inside a nested object is already named by the path
+                .filter(|name| !field.ends_with(name))
             {
                 field = if field.is_empty() {
                     name.to_string()

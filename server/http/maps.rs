@@ -54,6 +54,10 @@ fn problem(e: MapStoreError, context: &str) -> ApiError {
     match e {
         MapStoreError::BadName(_) => ApiError::invalid(format!("{context}name"), e.to_string()),
         MapStoreError::NotFound(_) => ApiError::not_found(e.to_string()),
+        // the part itself for a document that is not map_server YAML at all (not `yaml.yaml`)
+        MapStoreError::Map(MapIoError::Meta { field, message }) if field == "yaml" => {
+            ApiError::invalid("yaml", message)
+        }
         MapStoreError::Map(MapIoError::Meta { field, message }) => {
             ApiError::invalid(format!("yaml.{field}"), message)
         }

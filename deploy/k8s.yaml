@@ -1,17 +1,19 @@
 # hplsv on Kubernetes: plan replicas behind a Service, one trainer, one shared models volume.
 # The volume must be ReadWriteMany (NFS, CephFS, EFS, Filestore...): every pod reads it, the
 # trainer and authorised writes (promote, delete, maps) write it. See docs/deploy.md.
+#
+# Before applying:
+#   - push the image (docker build -t registry.example.com/hplsv:0.1.0 . && docker push …) and
+#     put its name in every `image:` line below;
+#   - create the admin token, which this file does not carry (a placeholder would pass the
+#     server's length check):
+#       kubectl create secret generic hplsv-admin --from-literal=token=$(openssl rand -hex 24)
 apiVersion: v1
 kind: PersistentVolumeClaim
 metadata: {name: hplsv-models}
 spec:
   accessModes: [ReadWriteMany]
   resources: {requests: {storage: 2Gi}}
----
-apiVersion: v1
-kind: Secret
-metadata: {name: hplsv-admin}
-stringData: {token: "replace-with-a-long-random-string"}
 ---
 apiVersion: apps/v1
 kind: Deployment
@@ -28,12 +30,12 @@ spec:
       initContainers:
         # the first pod to start on an empty volume seeds it with the bundled models
         - name: seed-models
-          image: hplsv:latest
+          image: registry.example.com/hplsv:0.1.0  # your registry's copy
           command: ["sh", "-c", "[ -e /data/DEFAULT ] || cp -a /srv/hplsv/models/. /data/"]
           volumeMounts: [{name: models, mountPath: /data}]
       containers:
         - name: hplsv
-          image: hplsv:latest
+          image: registry.example.com/hplsv:0.1.0  # your registry's copy
           args: ["serve"]
           env:
             - {name: HPLSV_MAX_TRAINING_JOBS, value: "0"}
@@ -73,13 +75,20 @@ spec:
     spec:
       restartPolicy: Never
       securityContext: {runAsNonRoot: true, runAsUser: 10001, fsGroup: 10001}
+      initContainers:
+        # the same seeding as the plan pods': the Job may start before any of them has run
+        - name: seed-models
+          image: registry.example.com/hplsv:0.1.0  # your registry's copy
+          command: ["sh", "-c", "[ -e /data/DEFAULT ] || cp -a /srv/hplsv/models/. /data/"]
+          volumeMounts: [{name: models, mountPath: /data}]
       containers:
         - name: train
-          image: hplsv:latest
-          args: ["train", "--config", "/srv/hplsv/models/queue-v8.toml", "--id", "queue-k8s-1"]
+          image: registry.example.com/hplsv:0.1.0  # your registry's copy
+          # the recipe from the image, the model into the volume
+          args: ["train", "--config", "/srv/hplsv/models/queue-v9.toml", "--id", "queue-k8s-1", "--out", "/data"]
           resources:
             requests: {cpu: "2", memory: 2Gi}
-          volumeMounts: [{name: models, mountPath: /srv/hplsv/models}]
+          volumeMounts: [{name: models, mountPath: /data}]
       volumes:
         - name: models
           persistentVolumeClaim: {claimName: hplsv-models}

@@ -392,8 +392,10 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
     drop(trickle);
 
     // two idle connections take both slots (each is served once, so the server has accepted
-    // it): a third client is served only once the header deadline has closed one of them
-    let mut idle: Vec<TcpStream> = (0..2)
+    // it): a third client is still served, at once — idle connections give way to new ones
+    // (issue 25; the previous accept loop kept it in the backlog until the header deadline
+    // closed one). tests/connections.rs checks the cap and the eviction with long deadlines.
+    let idle: Vec<TcpStream> = (0..2)
         .map(|_| {
             let mut c = TcpStream::connect(&addr).unwrap();
             c.set_read_timeout(patience).unwrap();
@@ -407,12 +409,6 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
         .collect();
     let (s, _) = get(&agent(), &format!("{}/healthz", srv.base));
     assert_eq!(s, 200);
-    // served: so a slot had been freed, which only the server closing an idle one does (without
-    // the cap the third is served at once, while both are still open)
-    assert!(
-        idle.iter_mut().any(closed_by_server),
-        "served although both connection slots were held open"
-    );
     drop(idle);
     let _ = std::fs::remove_dir_all(&dir);
 }

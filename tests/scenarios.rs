@@ -51,12 +51,12 @@ fn every_registered_scenario_is_found_by_name_and_reads_an_empty_scene_as_empty(
         assert_eq!(l.scenario(), *name);
         assert!(l.bounds().is_none(), "{name}: nobody there, no zone");
         assert!(l.members().is_empty());
-        // unknown knobs of a scenario are a 422 naming the scenario's object
+        // unknown knobs of a scenario are a 422 naming the knob
         let e = s
             .analyse(&input, Some(&serde_json::json!({"no_such_knob": 1})))
             .err()
             .unwrap();
-        assert_eq!(e.field, format!("params.{name}"), "{e}");
+        assert_eq!(e.field, format!("params.{name}.no_such_knob"), "{e}");
         let data = hplsv::scenes::by_name(name).expect("every rule has its scene data");
         assert!(!data.presets().is_empty(), "{name} has example scenes");
     }

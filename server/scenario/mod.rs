@@ -102,7 +102,7 @@ pub trait Zone: Send + Sync {
 /// assert!(!zone.violates(Vec2::new(0.5, 0.5)));
 /// // its knobs are typed: an unknown one is an error naming the field
 /// let e = queue.analyse(&input, Some(&serde_json::json!({"margn": 1}))).err().unwrap();
-/// assert_eq!(e.field, "params.queue");
+/// assert_eq!(e.field, "params.queue.margn");
 /// ```
 pub trait Scenario: Send + Sync {
     /// Its name: the key of `params.<name>`, of model cards' `scenario` and of reports.

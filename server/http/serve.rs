@@ -429,7 +429,11 @@ pub async fn serve_with(
             loop {
                 let now = Instant::now();
                 let next = match closing {
-                    Some(t) => t + CLOSE_GRACE,
+                    Some(t) if now < t + CLOSE_GRACE => t + CLOSE_GRACE,
+                    // past the grace with requests still in flight (a stream finishing): look
+                    // again a grace later; a deadline in the past would wake this loop at once,
+                    // over and over
+                    Some(_) => now + CLOSE_GRACE,
                     None => {
                         let idle_at = match conn.idle_for(now) {
                             Some(idle) => now + idle_limit.saturating_sub(idle),

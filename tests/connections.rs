@@ -243,6 +243,47 @@ async fn clients_that_stop_reading_lose_their_connections() {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn http2_streams_the_client_gives_no_window_lose_their_connections() {
+    // an h2 client that answers pings but opens no flow-control window: the socket is always
+    // writable (no write timeout), the response waits forever, and the connection is never
+    // idle; one per slot used to lock everyone out
+    let limits = ConnLimits {
+        write_timeout: Duration::from_millis(300),
+        header_timeout: Duration::from_millis(100),
+        ..patient(2)
+    };
+    let server = start(limits, HttpConfig::default()).await;
+    let mut drivers = Vec::new();
+    let mut held = Vec::new();
+    for _ in 0..2 {
+        let tcp = TcpStream::connect(server.addr).await.unwrap();
+        let (mut send, conn) =
+            hyper::client::conn::http2::Builder::new(hyper_util::rt::TokioExecutor::new())
+                .timer(hyper_util::rt::TokioTimer::new())
+                .initial_stream_window_size(0)
+                .handshake(hyper_util::rt::TokioIo::new(tcp))
+                .await
+                .unwrap();
+        drivers.push(tokio::spawn(conn));
+        let req = hyper::Request::get(format!("http://{}/openapi.json", server.addr))
+            .body(http_body_util::Empty::<bytes::Bytes>::new())
+            .unwrap();
+        let res = send.send_request(req).await.unwrap();
+        assert_eq!(res.status(), 200);
+        // the body is never read: the window stays shut
+        held.push((send, res));
+    }
+    // the event: the server ends both connections (their drivers return)
+    for d in drivers {
+        let ended = tokio::time::timeout(LOCKOUT, d).await;
+        assert!(ended.is_ok(), "the stalled h2 connection was closed");
+    }
+    assert_eq!(closed(&server.stats, "write-timeout"), 2);
+    assert_eq!(healthz(server.addr).await, 200);
+    drop(held);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn request_heads_are_bounded_as_documented() {
     let server = start(patient(16), HttpConfig::default()).await;
     let max = ConnLimits::default().max_header_bytes;

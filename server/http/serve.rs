@@ -7,15 +7,16 @@
 use std::collections::HashMap;
 use std::convert::Infallible;
 use std::net::IpAddr;
+use std::pin::Pin;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, Weak};
+use std::task::{Context, Poll};
 use std::time::{Duration, Instant};
 
 use axum::Router;
 use axum::body::Body;
 use axum::extract::ConnectInfo;
 use axum::response::IntoResponse;
-use http_body_util::BodyExt;
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto::Builder;
@@ -52,8 +53,9 @@ pub struct ConnLimits {
     /// A connection older than this is asked to close (HTTP/2 GOAWAY, HTTP/1 `Connection:
     /// close` after its current response); requests in flight finish.
     pub max_age: Duration,
-    /// A write the client does not take within this long closes the connection (a client that
-    /// stops reading its responses).
+    /// A write the client does not take within this long closes the connection: a client that
+    /// stops reading its responses, or an HTTP/2 client that opens no flow-control window for
+    /// a response the server has ready.
     pub write_timeout: Duration,
     /// Whether connections are kept alive between requests (HTTP/1.1).
     pub keep_alive: bool,
@@ -133,11 +135,31 @@ struct Conn {
     probation: bool,
     /// Wakes the connection's task to close it.
     close: Notify,
+    /// Each response body's slot (see `Tracked`).
+    owed: Mutex<Vec<Weak<AtomicU64>>>,
+    /// Wakes the connection's task when a response body is made, to watch it.
+    responded: Notify,
 }
+
+/// A body slot's value when the body is not waiting for the client.
+const NOT_OWED: u64 = u64::MAX;
 
 impl Conn {
     fn opened_at(&self) -> Instant {
         self.epoch + Duration::from_nanos(self.opened)
+    }
+
+    /// Since when the longest-waiting response body has had something for the client that the
+    /// client has not let the server write (HTTP/2 flow control shut, or a socket not read).
+    fn owed_since(&self) -> Option<Instant> {
+        let mut owed = self.owed.lock().unwrap_or_else(|e| e.into_inner());
+        owed.retain(|w| w.strong_count() > 0);
+        owed.iter()
+            .filter_map(|w| w.upgrade())
+            .map(|a| a.load(Ordering::Acquire))
+            .filter(|&ns| ns != NOT_OWED)
+            .min()
+            .map(|ns| self.epoch + Duration::from_nanos(ns))
     }
 
     fn idle_for(&self, now: Instant) -> Option<Duration> {
@@ -167,6 +189,64 @@ impl Drop for Busy {
         let ns = c.epoch.elapsed().as_nanos() as u64;
         c.idle_since.store(ns, Ordering::Release);
         c.busy.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// A response body that keeps its request in flight until it is dropped and says when the
+/// client is holding it up. Hyper polls a body only when it can send what the body yields: a
+/// body not polled since it was made or since it last yielded a frame is waiting for the
+/// client (an HTTP/2 window the client never opens leaves a socket that is always writable, so
+/// the write timeout never sees it); one that answered `Pending` is waiting for the server
+/// (a training stream between events) and is not.
+struct Tracked<B> {
+    inner: B,
+    owed: Arc<AtomicU64>,
+    epoch: Instant,
+    _busy: Busy,
+}
+
+impl<B> Tracked<B> {
+    fn new(inner: B, busy: Busy) -> Tracked<B> {
+        let c = &busy.0;
+        let owed = Arc::new(AtomicU64::new(c.epoch.elapsed().as_nanos() as u64));
+        c.owed
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(Arc::downgrade(&owed));
+        c.responded.notify_one();
+        Tracked {
+            inner,
+            owed,
+            epoch: c.epoch,
+            _busy: busy,
+        }
+    }
+}
+
+impl<B: hyper::body::Body + Unpin> hyper::body::Body for Tracked<B> {
+    type Data = B::Data;
+    type Error = B::Error;
+
+    fn poll_frame(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+    ) -> Poll<Option<Result<hyper::body::Frame<B::Data>, B::Error>>> {
+        let r = Pin::new(&mut self.inner).poll_frame(cx);
+        let owed = match &r {
+            // yielded: the client has it to take before hyper polls again
+            Poll::Ready(Some(Ok(_))) => self.epoch.elapsed().as_nanos() as u64,
+            _ => NOT_OWED,
+        };
+        self.owed.store(owed, Ordering::Release);
+        r
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.inner.is_end_stream()
+    }
+
+    fn size_hint(&self) -> hyper::body::SizeHint {
+        self.inner.size_hint()
     }
 }
 
@@ -299,6 +379,8 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
         closing: AtomicBool::new(false),
         probation,
         close: Notify::new(),
+        owed: Mutex::new(Vec::new()),
+        responded: Notify::new(),
     });
     inner.conns.insert(c.id, c.clone());
     inner.active += 1;
@@ -405,12 +487,7 @@ pub async fn serve_with(
                     req.extensions_mut().insert(ConnectInfo(peer));
                     let res = app.oneshot(req).await?;
                     // the request stays in flight until its body is gone (streams included)
-                    Ok(res.map(|b| {
-                        Body::new(b.map_frame(move |f| {
-                            let _in_flight = &busy;
-                            f
-                        }))
-                    }))
+                    Ok(res.map(|b| Body::new(Tracked::new(b, busy))))
                 }
             })
         };
@@ -428,6 +505,7 @@ pub async fn serve_with(
             let mut closing: Option<Instant> = None;
             loop {
                 let now = Instant::now();
+                let stalled_at = conn.owed_since().map(|t| t + limits.write_timeout);
                 let next = match closing {
                     Some(t) if now < t + CLOSE_GRACE => t + CLOSE_GRACE,
                     // past the grace with requests still in flight (a stream finishing): look
@@ -441,6 +519,12 @@ pub async fn serve_with(
                         };
                         idle_at.min(now + (limits.max_age.saturating_sub(now - conn.opened_at())))
                     }
+                };
+                // a connection with requests in flight looks at its bodies every write timeout
+                let next = match (stalled_at, conn.busy.load(Ordering::Acquire)) {
+                    (Some(t), _) => next.min(t),
+                    (None, 0) => next,
+                    (None, _) => next.min(now + limits.write_timeout),
                 };
                 tokio::select! {
                     r = fut.as_mut() => {
@@ -460,8 +544,17 @@ pub async fn serve_with(
                         fut.as_mut().graceful_shutdown();
                         closing = Some(Instant::now());
                     }
+                    // a new response: its deadline is in the next round's `next`
+                    _ = conn.responded.notified() => {}
                     _ = tokio::time::sleep_until(next.into()) => {
                         let now = Instant::now();
+                        // a response the client has not let us write for the write timeout:
+                        // dropped at once (a graceful close would wait for that very stream)
+                        if conn.owed_since().is_some_and(|t| now - t >= limits.write_timeout) {
+                            stats.count("write-timeout");
+                            tracing::debug!(%peer, "connection closed: a response the client does not take");
+                            break;
+                        }
                         match closing {
                             // asked to close and nothing in flight, yet still open (an HTTP/2
                             // client not acknowledging GOAWAY): dropped

@@ -470,7 +470,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 .enable_all()
                 .build()
                 .map_err(|e| format!("cannot start the async runtime: {e}"))?;
-            rt.block_on(http::serve(a.addr, state))
+            rt.block_on(http::serve(a.addr, state, a.log_format != "json"))
                 .map_err(|e| format!("cannot serve on {}: {e}", a.addr))
         }
         Command::Plan(a) => {

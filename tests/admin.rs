@@ -220,10 +220,14 @@ async fn without_a_token_only_loopback_clients_may_write() {
     assert_eq!(reg.list().len(), 3);
     assert!(st.jobs.list().is_empty());
     // reads and plans stay open to everyone
-    for uri in ["/v1/models", "/v1/models/default", "/v1/train", "/readyz"] {
+    for uri in ["/v1/models", "/v1/models/default", "/readyz"] {
         let (s, _, _) = call(&far, "GET", uri, None, None).await;
         assert_eq!(s, StatusCode::OK, "{uri}");
     }
+    // but not the list of jobs: it hands out every job's id and config
+    let (s, v, _) = call(&far, "GET", "/v1/train", None, None).await;
+    assert_eq!(s, StatusCode::FORBIDDEN, "{v}");
+    assert_eq!(v["type"], "urn:hplsv:problem:forbidden");
     let (s, _, _) = call(&far, "POST", "/v1/plan", Some(demo_json()), None).await;
     assert_eq!(s, StatusCode::OK);
     let _ = std::fs::remove_dir_all(&dir);
@@ -304,6 +308,14 @@ async fn with_a_token_every_write_needs_it_even_from_loopback() {
     assert_eq!(s, StatusCode::OK, "{v}");
     let (s, _, _) = call(&far, "DELETE", "/v1/models/c", None, Some(TOKEN)).await;
     assert_eq!(s, StatusCode::NO_CONTENT);
+    // the list of jobs is read as writes are: the token, from anywhere
+    for a in [&local, &far] {
+        let (s, v, _) = call(a, "GET", "/v1/train", None, None).await;
+        assert_eq!(s, StatusCode::UNAUTHORIZED, "{v}");
+        let (s, v, _) = call(a, "GET", "/v1/train", None, Some(TOKEN)).await;
+        assert_eq!(s, StatusCode::OK, "{v}");
+        assert_eq!(v["jobs"], json!([]));
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -581,4 +593,107 @@ fn every_scenarios_default_is_not_a_candidate_for_the_quota() {
     let e = with_quota(candidates).start(cfg, false).unwrap_err();
     assert!(e.to_string().contains("candidate"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[tokio::test]
+async fn the_served_schema_carries_this_servers_training_caps() {
+    // a small server's caps are in its /openapi.json, so a client (or Schemathesis) that
+    // keeps to the schema is not refused for going over them; one over each bound is a 422
+    // naming that very field
+    use hplsv::learn::train::TrainCaps;
+    let caps = TrainCaps {
+        max_steps: 20_000,
+        max_hidden_units: 64,
+        max_layers: 2,
+        max_buffer: 50_000,
+        max_batch: 128,
+        max_episode_steps: 300,
+        max_ensemble: 1,
+    };
+    let dir = three_models("admin-schema-caps");
+    let a = local_app(state_with(
+        ModelRegistry::open(&dir, ort()),
+        Limits::default(),
+        HttpConfig {
+            train_caps: caps,
+            ..HttpConfig::default()
+        },
+    ));
+    let (s, doc, _) = call(&a, "GET", "/openapi.json", None, None).await;
+    assert_eq!(s, StatusCode::OK);
+    let o = &doc["components"]["schemas"]["TrainOverrides"]["properties"];
+    let cases: [(&Value, usize, fn(u64) -> Value, &str); 7] = [
+        (&o["steps"], caps.max_steps, |v| json!({"steps": v}), "config.steps"),
+        (&o["ensemble"], caps.max_ensemble, |v| json!({"ensemble": v}), "config.ensemble"),
+        (
+            &o["max_episode_steps"],
+            caps.max_episode_steps,
+            |v| json!({"max_episode_steps": v}),
+            "config.max_episode_steps",
+        ),
+        (
+            &o["dqn"]["properties"]["buffer"],
+            caps.max_buffer,
+            |v| json!({"dqn": {"buffer": v}}),
+            "config.dqn.buffer",
+        ),
+        (
+            &o["dqn"]["properties"]["batch"],
+            caps.max_batch,
+            |v| json!({"dqn": {"batch": v}}),
+            "config.dqn.batch",
+        ),
+        (
+            &o["dqn"]["properties"]["hidden"]["items"],
+            caps.max_hidden_units,
+            |v| json!({"dqn": {"hidden": [v]}}),
+            "config.dqn.hidden[0]",
+        ),
+        (
+            &json!({"maximum": o["dqn"]["properties"]["hidden"]["maxItems"]}),
+            caps.max_layers,
+            |v| json!({"dqn": {"hidden": vec![16; v as usize]}}),
+            "config.dqn.hidden",
+        ),
+    ];
+    for (schema, cap, config, field) in cases {
+        assert_eq!(schema["maximum"].as_f64(), Some(cap as f64), "{field}: {schema}");
+        // the examples keep to the bound too
+        for e in schema["examples"].as_array().into_iter().flatten() {
+            assert!(e.as_u64().is_some_and(|v| v <= cap as u64), "{field}: {e}");
+        }
+        // the schema's bound is the check's: at it, the caps pass; one over, a 422 on the field
+        // (over a base within every cap: the CLI's defaults are over this server's)
+        let within = |v: u64| {
+            let mut c = json!({"steps": 1000, "ensemble": 1, "max_episode_steps": 100,
+                "dqn": {"hidden": [16], "buffer": 1000, "batch": 32}});
+            merge(&mut c, config(v));
+            c
+        };
+        let at: TrainConfig = serde_json::from_value(within(cap as u64)).unwrap();
+        assert!(caps.check(&at).is_ok(), "{field} at its cap");
+        let (s, v, _) = call(
+            &a,
+            "POST",
+            "/v1/train",
+            Some(json!({"scenario": "queue", "config": within(cap as u64 + 1)})),
+            None,
+        )
+        .await;
+        assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{field}: {v}");
+        assert_eq!(v["field"], field, "{v}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `over`'s fields written into `base`, objects merged key by key.
+fn merge(base: &mut Value, over: Value) {
+    match (base, over) {
+        (Value::Object(b), Value::Object(o)) => {
+            for (k, v) in o {
+                merge(b.entry(k).or_insert(Value::Null), v);
+            }
+        }
+        (b, o) => *b = o,
+    }
 }

@@ -345,15 +345,24 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let base = line
-        .trim()
-        .strip_prefix("hplsv listening on ")
-        .unwrap()
-        .to_string();
+    // the address is in the `listening` event: in JSON mode nothing but JSON is written, on
+    // either stream (a collector that merges them saw a plain "hplsv listening on" line)
+    let mut log = BufReader::new(child.stderr.take().unwrap());
+    let mut err = String::new();
+    let base = loop {
+        let mut l = String::new();
+        assert!(
+            log.read_line(&mut l).unwrap() > 0,
+            "the log ended before the listening line: {err}"
+        );
+        err.push_str(&l);
+        let v: serde_json::Value =
+            serde_json::from_str(&l).unwrap_or_else(|e| panic!("{e}: {l:?}"));
+        if v["message"] == "listening" {
+            break v["url"].as_str().unwrap().to_string();
+        }
+    };
+    assert!(base.starts_with("http://127.0.0.1:"), "{base}");
     let agent: ureq::Agent = ureq::Agent::config_builder()
         .http_status_as_error(false)
         .build()
@@ -365,8 +374,6 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
         .unwrap();
     assert_eq!(res.status().as_u16(), 200);
     // read the log until the request's access line has been written (the event), then stop
-    let mut log = BufReader::new(child.stderr.take().unwrap());
-    let mut err = String::new();
     loop {
         let mut l = String::new();
         assert!(
@@ -380,6 +387,9 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
     }
     let _ = child.kill();
     let _ = child.wait();
+    let mut out = String::new();
+    std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut out).unwrap();
+    assert_eq!(out, "", "stdout in JSON mode");
     let lines: Vec<serde_json::Value> = err
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l:?}")))

@@ -1,7 +1,7 @@
 //! Who may change what others get: every mutating route (train, cancel, promote, delete) takes
 //! an `Admin` extractor. With `--admin-token` set, a request needs `Authorization: Bearer
 //! <token>` (compared in constant time); without one, only loopback clients may write.
-//! Planning and reads stay open.
+//! Planning and reads stay open, but for the list of training jobs, which hands out every job's id.
 
 use std::net::SocketAddr;
 

@@ -195,7 +195,7 @@ async fn method_not_allowed() -> ApiError {
 pub fn app(state: AppState) -> Router {
     let cors = ops::cors(&state.config.cors_origins).unwrap_or_else(|e| panic!("{e}"));
     let (router, mut doc) = api_router().split_for_parts();
-    openapi::complete(&mut doc);
+    openapi::complete(&mut doc, &state.config.train_caps);
     let doc = Arc::new(doc);
     let mut router = router
         .route(
@@ -243,13 +243,20 @@ pub fn app(state: AppState) -> Router {
         .with_state(state)
 }
 
-/// Binds `addr`, prints the address it listens on, and serves until Ctrl-C or SIGTERM.
-pub async fn serve(addr: SocketAddr, state: AppState) -> std::io::Result<()> {
+/// Binds `addr`, says the address it listens on, and serves until Ctrl-C or SIGTERM.
+///
+/// With `plain_line`, the address is also printed on stdout as `hplsv listening on <url>` (the
+/// scripts and tests read it to find the port when binding port 0); without (JSON logs), the
+/// `listening` log event's `url` is the only place, so a log collector that merges stdout and
+/// stderr sees nothing but JSON objects.
+pub async fn serve(addr: SocketAddr, state: AppState, plain_line: bool) -> std::io::Result<()> {
     let listener = tokio::net::TcpListener::bind(addr).await?;
     let local = listener.local_addr()?;
-    // the e2e tests and scripts read this line to find the port when binding port 0
-    println!("hplsv listening on http://{local}");
-    tracing::info!(%local, "listening");
+    let url = format!("http://{local}");
+    if plain_line {
+        println!("hplsv listening on {url}");
+    }
+    tracing::info!(%url, "listening");
     let limits = state.config.connections;
     if let Some(every) = state.config.models_poll {
         let registry = state.planner.registry().clone();

@@ -74,14 +74,21 @@ pub fn base() -> utoipa::openapi::OpenApi {
 /// The full generated document, as committed under `openapi/`.
 pub fn document() -> utoipa::openapi::OpenApi {
     let mut doc = super::api_router().split_for_parts().1;
-    complete(&mut doc);
+    complete(&mut doc, &crate::learn::train::TrainCaps::default());
     doc
 }
 
 /// What the routers' document lacks, added the same way for the served `/openapi.json` and the
-/// committed one: each scenario's `params.<name>`, and the ranges of the plan's knobs.
-pub fn complete(doc: &mut utoipa::openapi::OpenApi) {
+/// committed one: each scenario's `params.<name>`, the ranges of the plan's knobs, and the
+/// training request's caps — this server's (`--max-train-steps` and friends) when served, the
+/// defaults when committed.
+pub fn complete(doc: &mut utoipa::openapi::OpenApi, caps: &crate::learn::train::TrainCaps) {
     add_scenario_params(doc);
+    if let Some(c) = doc.components.as_mut()
+        && let Some(utoipa::openapi::RefOr::T(o)) = c.schemas.get_mut("TrainOverrides")
+    {
+        super::train::cap_schema(o, caps);
+    }
     if let Some(c) = doc.components.as_mut()
         && let Some(p) = c.schemas.get_mut("PlanParams")
     {

@@ -243,8 +243,17 @@ async fn start_job(
 /// List training jobs.
 ///
 /// This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
-#[utoipa::path(get, path = "/v1/train", tag = "train", responses((status = 200, description = "Jobs", body = JobList)))]
-async fn list_jobs(State(st): State<AppState>) -> Json<JobList> {
+/// Authorised as writes are: the list holds every job's id, config and description, and an id
+/// is what lets a client follow a job, so only those who may start or cancel jobs see all of
+/// them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
+#[utoipa::path(
+    get,
+    path = "/v1/train",
+    tag = "train",
+    security((), ("bearer" = [])),
+    responses((status = 200, description = "Jobs", body = JobList), AuthProblems)
+)]
+async fn list_jobs(State(st): State<AppState>, _: Admin) -> Json<JobList> {
     Json(JobList {
         jobs: st.jobs.list(),
     })
@@ -343,6 +352,59 @@ async fn job_events(
             Some((Ok(ev), (rx, false, fin)))
         });
     Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
+}
+
+/// Bounds a training request's schema by the caps `TrainCaps::check` applies: the largest
+/// `steps`, `ensemble`, `max_episode_steps`, `dqn.buffer`, `dqn.batch`, hidden layers and units.
+/// An example over a cap (the CLI's defaults are bigger than a small server's caps) becomes
+/// the cap.
+pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps) {
+    use utoipa::openapi::RefOr;
+    use utoipa::openapi::schema::{ArrayItems, Schema};
+    fn cap(s: &mut Schema, max: usize) {
+        if let Schema::Object(o) = s {
+            o.maximum = Some((max as f64).into());
+            for e in &mut o.examples {
+                if e.as_u64().is_some_and(|v| v > max as u64) {
+                    *e = serde_json::json!(max);
+                }
+            }
+        }
+    }
+    fn prop<'a>(s: &'a mut Schema, name: &str) -> Option<&'a mut Schema> {
+        match s {
+            Schema::Object(o) => match o.properties.get_mut(name) {
+                Some(RefOr::T(p)) => Some(p),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+    for (name, max) in [
+        ("steps", caps.max_steps),
+        ("ensemble", caps.max_ensemble),
+        ("max_episode_steps", caps.max_episode_steps),
+    ] {
+        if let Some(p) = prop(schema, name) {
+            cap(p, max);
+        }
+    }
+    let Some(dqn) = prop(schema, "dqn") else {
+        return;
+    };
+    for (name, max) in [("buffer", caps.max_buffer), ("batch", caps.max_batch)] {
+        if let Some(p) = prop(dqn, name) {
+            cap(p, max);
+        }
+    }
+    if let Some(Schema::Array(a)) = prop(dqn, "hidden") {
+        a.max_items = Some(caps.max_layers);
+        if let ArrayItems::RefOrSchema(item) = &mut a.items
+            && let RefOr::T(item) = item.as_mut()
+        {
+            cap(item, caps.max_hidden_units);
+        }
+    }
 }
 
 /// The `TrainOverrides` component, where the request takes it: the training config without

@@ -6,6 +6,7 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_list import JobList
+from ...models.problem import Problem
 from ...types import Response
 
 
@@ -20,11 +21,21 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobList | None:
+) -> JobList | Problem | None:
     if response.status_code == 200:
         response_200 = JobList.from_dict(response.json())
 
         return response_200
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+        return response_401
+
+    if response.status_code == 403:
+        response_403 = Problem.from_dict(response.json())
+
+        return response_403
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -34,7 +45,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobList]:
+) -> Response[JobList | Problem]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -45,18 +56,21 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient | Client,
-) -> Response[JobList]:
+    client: AuthenticatedClient,
+) -> Response[JobList | Problem]:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
+    Authorised as writes are: the list holds every job's id, config and description, and an id
+    is what lets a client follow a job, so only those who may start or cancel jobs see all of
+    them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobList]
+        Response[JobList | Problem]
     """
 
     kwargs = _get_kwargs()
@@ -70,18 +84,21 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient | Client,
-) -> JobList | None:
+    client: AuthenticatedClient,
+) -> JobList | Problem | None:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
+    Authorised as writes are: the list holds every job's id, config and description, and an id
+    is what lets a client follow a job, so only those who may start or cancel jobs see all of
+    them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobList
+        JobList | Problem
     """
 
     return sync_detailed(
@@ -91,18 +108,21 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient | Client,
-) -> Response[JobList]:
+    client: AuthenticatedClient,
+) -> Response[JobList | Problem]:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
+    Authorised as writes are: the list holds every job's id, config and description, and an id
+    is what lets a client follow a job, so only those who may start or cancel jobs see all of
+    them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobList]
+        Response[JobList | Problem]
     """
 
     kwargs = _get_kwargs()
@@ -114,18 +134,21 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient | Client,
-) -> JobList | None:
+    client: AuthenticatedClient,
+) -> JobList | Problem | None:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
+    Authorised as writes are: the list holds every job's id, config and description, and an id
+    is what lets a client follow a job, so only those who may start or cancel jobs see all of
+    them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobList
+        JobList | Problem
     """
 
     return (

@@ -1,8 +1,7 @@
-// Must NOT compile: if the generated types let these through, they type nothing.
-import type { components } from "../generated/api.d.ts";
-type PlanRequest = components["schemas"]["PlanRequest"];
+// Must NOT compile: if the package's types let these through, they type nothing.
+import type { PlanRequest, TrainRequest } from "hplsv-client";
 export const wrongPlanner: PlanRequest["planner"] = "dijkstra";
-export const wrongConfig: components["schemas"]["TrainRequest"] = {
+export const wrongConfig: TrainRequest = {
   scenario: "queue",
   config: { steps: "many" },
 };

@@ -308,6 +308,9 @@ export interface paths {
         /**
          * List training jobs.
          * @description This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
+         *     Authorised as writes are: the list holds every job's id, config and description, and an id
+         *     is what lets a client follow a job, so only those who may start or cancel jobs see all of
+         *     them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
          */
         get: operations["list_jobs"];
         put?: never;
@@ -4773,6 +4776,24 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["JobList"];
+                };
+            };
+            /** @description A token is configured and the request has none, or a wrong one. */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description No token is configured and the client is not on loopback. */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
                 };
             };
         };

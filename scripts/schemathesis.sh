@@ -55,11 +55,11 @@ run() { # name, then st's extra arguments; runs in the current directory
 # with the repository's schemathesis.toml
 run config --exclude-checks use_after_free
 # and with no config at all (from a directory without it): every check with its defaults but
-# positive_data_acceptance, which there fails by design on what JSON Schema cannot say (a goal
-# off the map, steps over this server's --max-train-steps, a YAML part that is not map_server's:
-# 3 of 2,837 cases on 2026-12-22, docs/operations.md); the config above keeps that check on with
-# those statuses allowed
-(cd "$work" && run bare --exclude-checks positive_data_acceptance)
+# two that fail there by design (docs/operations.md): positive_data_acceptance, on what JSON
+# Schema cannot say (a goal off the map, a buffer smaller than the batch, a YAML part that is
+# not map_server's: 3 of 3,096 cases on 2026-12-22), and use_after_free (a cancelled job stays
+# readable); the config above keeps the first on with those statuses allowed
+(cd "$work" && run bare --exclude-checks positive_data_acceptance,use_after_free)
 if grep -q "panicked" "$work/server.log"; then
   echo "schemathesis.sh: the server panicked:" >&2
   grep -B2 -A8 "panicked" "$work/server.log" >&2

@@ -6,12 +6,14 @@ use utoipa::openapi::schema::Schema;
 
 use crate::scene::SceneError;
 
-/// The values a knob may take: from `min` (or above it, when `min_exclusive`) to `max`.
+/// The values a knob may take: from `min` (or above it, when `min_exclusive`) to `max` (or
+/// below it, when `max_exclusive`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
     pub min: f64,
     pub max: f64,
     pub min_exclusive: bool,
+    pub max_exclusive: bool,
 }
 
 impl Range {
@@ -21,6 +23,7 @@ impl Range {
             min,
             max,
             min_exclusive: false,
+            max_exclusive: false,
         }
     }
 
@@ -30,13 +33,38 @@ impl Range {
             min,
             max,
             min_exclusive: true,
+            max_exclusive: false,
+        }
+    }
+
+    /// [min, max).
+    pub const fn below(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_exclusive: false,
+            max_exclusive: true,
+        }
+    }
+
+    /// (min, max).
+    pub const fn open(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_exclusive: true,
+            max_exclusive: true,
         }
     }
 
     /// Whether a (finite) value is in range.
     pub fn contains(&self, x: f64) -> bool {
         x.is_finite()
-            && x <= self.max
+            && if self.max_exclusive {
+                x < self.max
+            } else {
+                x <= self.max
+            }
             && if self.min_exclusive {
                 x > self.min
             } else {
@@ -46,10 +74,38 @@ impl Range {
 
     /// The range in words, for an error message.
     pub fn describe(&self) -> String {
+        match (self.min_exclusive, self.max_exclusive) {
+            (false, false) => format!("a number from {} to {}", self.min, self.max),
+            (true, false) => format!("a number > {} and ≤ {}", self.min, self.max),
+            (false, true) => format!("a number ≥ {} and < {}", self.min, self.max),
+            (true, true) => format!("a number > {} and < {}", self.min, self.max),
+        }
+    }
+
+    /// Writes the range into a number's schema (`minimum` or `exclusiveMinimum`, `maximum` or
+    /// `exclusiveMaximum`); whole numbers as integers, as the document writes them.
+    fn write(&self, p: &mut utoipa::openapi::schema::Object) {
+        use utoipa::Number;
+        let number = |x: f64| {
+            if x.fract() == 0.0 && x.abs() < 1e15 {
+                Number::Int(x as isize)
+            } else {
+                Number::Float(x)
+            }
+        };
         if self.min_exclusive {
-            format!("a number > {} and ≤ {}", self.min, self.max)
+            p.exclusive_minimum = Some(number(self.min));
+            p.minimum = None;
         } else {
-            format!("a number from {} to {}", self.min, self.max)
+            p.minimum = Some(number(self.min));
+            p.exclusive_minimum = None;
+        }
+        if self.max_exclusive {
+            p.exclusive_maximum = Some(number(self.max));
+            p.maximum = None;
+        } else {
+            p.maximum = Some(number(self.max));
+            p.exclusive_maximum = None;
         }
     }
 
@@ -78,7 +134,6 @@ pub fn of(bounds: &[(&str, Range)], field: &str) -> Range {
 /// `exclusiveMinimum`, and `maximum`); a property the schema does not have is a programming
 /// error, caught by the OpenAPI tests.
 pub fn document(schema: &mut RefOr<Schema>, bounds: &[(&str, Range)]) {
-    use utoipa::Number;
     let RefOr::T(Schema::Object(o)) = schema else {
         panic!("ranges are written into object schemas");
     };
@@ -86,23 +141,95 @@ pub fn document(schema: &mut RefOr<Schema>, bounds: &[(&str, Range)]) {
         let Some(RefOr::T(Schema::Object(p))) = o.properties.get_mut(*name) else {
             panic!("the schema has no property {name}");
         };
-        // whole numbers as integers, as the document writes them
-        let number = |x: f64| {
-            if x.fract() == 0.0 && x.abs() < 1e15 {
-                Number::Int(x as isize)
-            } else {
-                Number::Float(x)
-            }
-        };
-        if r.min_exclusive {
-            p.exclusive_minimum = Some(number(r.min));
-            p.minimum = None;
-        } else {
-            p.minimum = Some(number(r.min));
-            p.exclusive_minimum = None;
-        }
-        p.maximum = Some(number(r.max));
+        r.write(p);
     }
+}
+
+/// The schema at a dotted path (`dqn.lr`; `scenes.cells[]` for an array's items), or None.
+pub fn schema_at<'a>(schema: &'a mut Schema, path: &str) -> Option<&'a mut Schema> {
+    use utoipa::openapi::schema::ArrayItems;
+    let mut at = schema;
+    for part in path.split('.') {
+        let (name, items) = match part.strip_suffix("[]") {
+            Some(n) => (n, true),
+            None => (part, false),
+        };
+        at = match at {
+            Schema::Object(o) => match o.properties.get_mut(name) {
+                Some(RefOr::T(p)) => p,
+                _ => return None,
+            },
+            _ => return None,
+        };
+        if items {
+            at = match at {
+                Schema::Array(a) => match &mut a.items {
+                    ArrayItems::RefOrSchema(i) => match i.as_mut() {
+                        RefOr::T(i) => i,
+                        RefOr::Ref(_) => return None,
+                    },
+                    ArrayItems::False => return None,
+                },
+                _ => return None,
+            };
+        }
+    }
+    Some(at)
+}
+
+/// Writes ranges stated by dotted path into a nested schema; a path the schema lacks is a
+/// programming error, caught by the OpenAPI tests.
+pub fn document_paths(schema: &mut Schema, bounds: &[(&'static str, Range)]) {
+    for (path, r) in bounds {
+        match schema_at(schema, path) {
+            Some(Schema::Object(p)) => r.write(p),
+            _ => panic!("the schema has no number at {path}"),
+        }
+    }
+}
+
+/// The first value of `value` (a serialised config) out of its range, named as its field
+/// (`dqn.lr`, `scenes.cells[1]`), with the range's words.
+pub fn first_out_of(
+    value: &serde_json::Value,
+    bounds: &[(&'static str, Range)],
+) -> Option<(String, String)> {
+    for (path, r) in bounds {
+        let mut found: Vec<(String, &serde_json::Value)> = vec![(String::new(), value)];
+        for part in path.split('.') {
+            let (name, items) = match part.strip_suffix("[]") {
+                Some(n) => (n, true),
+                None => (part, false),
+            };
+            let mut next = Vec::new();
+            for (at, v) in found {
+                let field = if at.is_empty() {
+                    name.to_string()
+                } else {
+                    format!("{at}.{name}")
+                };
+                let Some(x) = v.get(name) else { continue };
+                match (items, x) {
+                    (true, serde_json::Value::Array(list)) => next.extend(
+                        list.iter()
+                            .enumerate()
+                            .map(|(k, i)| (format!("{field}[{k}]"), i)),
+                    ),
+                    (true, _) => {}
+                    (false, x) => next.push((field, x)),
+                }
+            }
+            found = next;
+        }
+        for (field, v) in found {
+            // a number the range refuses, or something else where a number belongs (NaN
+            // serialises as null)
+            if !v.as_f64().is_some_and(|x| r.contains(x)) {
+                return Some((field, format!("must be {}", r.describe())));
+            }
+        }
+    }
+    None
 }
 
 #[cfg(test)]

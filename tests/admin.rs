@@ -334,7 +334,7 @@ async fn training_configs_over_the_caps_are_422_naming_the_field() {
             json!({"max_episode_steps": 1_000_000_000_000u64}),
             "config.max_episode_steps",
         ),
-        (json!({"dqn": {"hidden": [4096]}}), "config.dqn.hidden"),
+        (json!({"dqn": {"hidden": [4096]}}), "config.dqn.hidden[0]"),
         (
             json!({"dqn": {"hidden": [64, 64, 64, 64]}}),
             "config.dqn.hidden",
@@ -346,7 +346,7 @@ async fn training_configs_over_the_caps_are_422_naming_the_field() {
         (json!({"dqn": {"buffer": 4_000_000}}), "config.dqn.buffer"),
         (
             json!({"scenes": {"queue_len": [1, 1_000_000_000]}}),
-            "config.scenes.queue_len",
+            "config.scenes.queue_len[1]",
         ),
         (
             json!({"scenes": {"corridor_prob": 2.0}}),
@@ -354,7 +354,7 @@ async fn training_configs_over_the_caps_are_422_naming_the_field() {
         ),
         (
             json!({"scenes": {"window_m": [5.0, 1e9]}}),
-            "config.scenes.window_m",
+            "config.scenes.window_m[1]",
         ),
         (json!({"rewards": {"k_g": 1e30}}), "config.rewards.k_g"),
         (json!({"stepz": 10}), "config.stepz"),
@@ -621,10 +621,45 @@ async fn the_served_schema_carries_this_servers_training_caps() {
     ));
     let (s, doc, _) = call(&a, "GET", "/openapi.json", None, None).await;
     assert_eq!(s, StatusCode::OK);
-    let o = &doc["components"]["schemas"]["TrainOverrides"]["properties"];
-    let cases: [(&Value, usize, fn(u64) -> Value, &str); 7] = [
-        (&o["steps"], caps.max_steps, |v| json!({"steps": v}), "config.steps"),
-        (&o["ensemble"], caps.max_ensemble, |v| json!({"ensemble": v}), "config.ensemble"),
+    let schemas = &doc["components"]["schemas"];
+    // the CLI's defaults (1.2M steps, 128-unit layers, a 300k buffer…) are over these caps, so
+    // a request must give those fields: required in the schema, and refused when left out
+    let required = |v: &Value| -> Vec<String> {
+        let mut r: Vec<String> = serde_json::from_value(v["required"].clone()).unwrap_or_default();
+        r.sort();
+        r
+    };
+    assert!(required(&schemas["TrainRequest"]).contains(&"config".to_string()));
+    assert_eq!(required(&schemas["TrainOverrides"]), ["dqn", "steps"]);
+    assert_eq!(
+        required(&schemas["TrainOverrides"]["properties"]["dqn"]),
+        ["buffer", "hidden"]
+    );
+    let (s, v, _) = call(
+        &a,
+        "POST",
+        "/v1/train",
+        Some(json!({"scenario": "queue"})),
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{v}");
+    let o = &schemas["TrainOverrides"]["properties"];
+    /// A bound's schema, its cap, a config with a value there, and the field a 422 names.
+    type Case<'a> = (&'a Value, usize, fn(u64) -> Value, &'static str);
+    let cases: [Case; 7] = [
+        (
+            &o["steps"],
+            caps.max_steps,
+            |v| json!({"steps": v}),
+            "config.steps",
+        ),
+        (
+            &o["ensemble"],
+            caps.max_ensemble,
+            |v| json!({"ensemble": v}),
+            "config.ensemble",
+        ),
         (
             &o["max_episode_steps"],
             caps.max_episode_steps,
@@ -657,7 +692,11 @@ async fn the_served_schema_carries_this_servers_training_caps() {
         ),
     ];
     for (schema, cap, config, field) in cases {
-        assert_eq!(schema["maximum"].as_f64(), Some(cap as f64), "{field}: {schema}");
+        assert_eq!(
+            schema["maximum"].as_f64(),
+            Some(cap as f64),
+            "{field}: {schema}"
+        );
         // the examples keep to the bound too
         for e in schema["examples"].as_array().into_iter().flatten() {
             assert!(e.as_u64().is_some_and(|v| v <= cap as u64), "{field}: {e}");

@@ -593,3 +593,21 @@ fn other_norms_scenes_are_drawn_and_judged_by_the_trained_norms_zone_alone() {
         assert_eq!(inside, 0);
     }
 }
+
+#[test]
+fn every_shipped_recipe_is_a_valid_config() {
+    // the ranges of config::bounds hold for every models/*.toml (the recipes users rerun)
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let mut seen = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let cfg = TrainConfig::from_toml(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+            cfg.validate()
+                .unwrap_or_else(|e| panic!("{path:?}: {}: {}", e.field, e.message));
+            seen += 1;
+        }
+    }
+    assert!(seen >= 3, "{seen} recipes");
+}

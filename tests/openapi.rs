@@ -163,6 +163,72 @@ fn the_schema_says_what_the_parser_takes() {
             .get("scenarios")
             .is_some()
     );
+    // the generator's [lo, hi] ranges are pairs in the schema as in the parser; lists are not
+    let scenes = &config["scenes"]["properties"];
+    for range in [
+        "cells",
+        "queue_len",
+        "bystanders",
+        "bystander_m",
+        "spacing_m",
+        "window_m",
+    ] {
+        let r = &scenes[range];
+        assert_eq!(
+            (&r["minItems"], &r["maxItems"]),
+            (&2.into(), &2.into()),
+            "{range}: {r}"
+        );
+        let one: Result<hplsv::learn::train::TrainConfig, _> =
+            serde_json::from_value(serde_json::json!({"scenes": {range: [r["examples"][0][0]]}}));
+        assert!(one.is_err(), "{range} of one item parsed");
+    }
+    assert_eq!(scenes["groups"]["properties"]["cells"]["maxItems"], 2);
+    // lists need one value, of any number
+    for list in [
+        &scenes["resolutions"],
+        &config["dqn"]["properties"]["hidden"],
+    ] {
+        assert_eq!(list["minItems"], 1, "{list}");
+    }
+    assert!(scenes["resolutions"].get("maxItems").is_none());
+    // every number's range is the check's (config::bounds): one example each way
+    assert_eq!(config["steps"]["minimum"], 1);
+    assert_eq!(scenes["cells"]["items"]["maximum"], 512);
+    let cfg_lr = |lr: f64| {
+        serde_json::from_value::<hplsv::learn::train::TrainConfig>(
+            serde_json::json!({"dqn": {"lr": lr}}),
+        )
+        .unwrap()
+        .validate()
+        .map_err(|e| e.field)
+    };
+    let cfg = |v: serde_json::Value| {
+        serde_json::from_value::<hplsv::learn::train::TrainConfig>(v)
+            .unwrap()
+            .validate()
+            .map_err(|e| e.field)
+    };
+    // f32 numbers: closed ranges whose ends an f32 holds, so rounding never leaves them
+    let lr = &config["dqn"]["properties"]["lr"];
+    let (lo, hi) = (
+        lr["minimum"].as_f64().unwrap(),
+        lr["maximum"].as_f64().unwrap(),
+    );
+    assert!(lo > 0.0 && hi < 1.0, "{lr}");
+    assert_eq!(cfg_lr(lo), Ok(()));
+    assert_eq!(cfg_lr(hi), Ok(()));
+    assert!(cfg_lr(5e-324).is_err() && cfg_lr(0.999_999_999).is_err());
+    assert_eq!(
+        cfg(serde_json::json!({"dqn": {"lr": 1.0}})),
+        Err("dqn.lr".into())
+    );
+    assert_eq!(cfg(serde_json::json!({"steps": 0})), Err("steps".into()));
+    assert_eq!(
+        cfg(serde_json::json!({"scenes": {"cells": [12, 513]}})),
+        Err("scenes.cells[1]".into())
+    );
+    assert!(cfg(serde_json::json!({"scenes": {"cells": [12, 512]}})).is_ok());
     // the seed is an int64 (the parser refuses 2^63, tests/train_api.rs)
     let seed = &schemas["TrainRequest"]["properties"]["seed"];
     assert_eq!(seed["format"], "int64", "{seed}");

@@ -41,6 +41,7 @@ pub struct MapUpload {
     /// The map_server YAML (image, resolution, origin, negate, occupied_thresh, free_thresh,
     /// mode). Its `image` key is replaced by the stored image's name.
     #[schema(
+        min_length = 1,
         example = "image: lobby.pgm\nresolution: 0.05\norigin: [-10.0, -10.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n"
     )]
     yaml: String,

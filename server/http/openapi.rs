@@ -84,10 +84,16 @@ pub fn document() -> utoipa::openapi::OpenApi {
 /// defaults when committed.
 pub fn complete(doc: &mut utoipa::openapi::OpenApi, caps: &crate::learn::train::TrainCaps) {
     add_scenario_params(doc);
+    use utoipa::openapi::RefOr;
+    use utoipa::openapi::schema::Schema;
     if let Some(c) = doc.components.as_mut()
-        && let Some(utoipa::openapi::RefOr::T(o)) = c.schemas.get_mut("TrainOverrides")
+        && let Some(RefOr::T(o)) = c.schemas.get_mut("TrainOverrides")
+        && super::train::cap_schema(o, caps)
+        && let Some(RefOr::T(Schema::Object(r))) = c.schemas.get_mut("TrainRequest")
+        && !r.required.iter().any(|f| f == "config")
     {
-        super::train::cap_schema(o, caps);
+        // a default over this server's caps must be overridden: the request needs its config
+        r.required.push("config".into());
     }
     if let Some(c) = doc.components.as_mut()
         && let Some(p) = c.schemas.get_mut("PlanParams")

@@ -390,7 +390,13 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
 
 /// The size of a request's head as sent in HTTP/1 (start line and header lines).
 fn head_bytes<B>(req: &hyper::Request<B>) -> usize {
-    let line = req.method().as_str().len() + req.uri().to_string().len() + 12;
+    // the URI's parts as sent (an absolute form has scheme and authority), without
+    // formatting it anew for every request
+    let u = req.uri();
+    let uri = u.scheme_str().map_or(0, |s| s.len() + 3)
+        + u.authority().map_or(0, |a| a.as_str().len())
+        + u.path_and_query().map_or(1, |p| p.as_str().len());
+    let line = req.method().as_str().len() + uri + 12;
     line + req
         .headers()
         .iter()

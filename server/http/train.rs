@@ -354,22 +354,80 @@ async fn job_events(
     Ok(Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(15))))
 }
 
-/// Bounds a training request's schema by the caps `TrainCaps::check` applies: the largest
-/// `steps`, `ensemble`, `max_episode_steps`, `dqn.buffer`, `dqn.batch`, hidden layers and units.
-/// An example over a cap (the CLI's defaults are bigger than a small server's caps) becomes
-/// the cap.
-pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps) {
+/// Marks the arrays the parser takes at one length only (the `[lo, hi]` ranges of the scene
+/// generator) with that length as `minItems` and `maxItems`. Asked of the parser itself: the
+/// default config with one such array a item longer or shorter does not deserialise.
+fn fixed_lengths(
+    schema: &mut utoipa::openapi::schema::Schema,
+    value: &serde_json::Value,
+    path: &mut Vec<String>,
+) {
+    use serde_json::Value;
     use utoipa::openapi::RefOr;
-    use utoipa::openapi::schema::{ArrayItems, Schema};
-    fn cap(s: &mut Schema, max: usize) {
-        if let Schema::Object(o) = s {
-            o.maximum = Some((max as f64).into());
-            for e in &mut o.examples {
-                if e.as_u64().is_some_and(|v| v > max as u64) {
-                    *e = serde_json::json!(max);
+    use utoipa::openapi::schema::Schema;
+    match (schema, value) {
+        (Schema::Object(o), Value::Object(map)) => {
+            for (k, v) in map {
+                if let Some(RefOr::T(p)) = o.properties.get_mut(k) {
+                    path.push(k.clone());
+                    fixed_lengths(p, v, path);
+                    path.pop();
                 }
             }
         }
+        (Schema::Array(a), Value::Array(items)) if !items.is_empty() => {
+            let takes = |len: usize| {
+                let mut config = serde_json::to_value(crate::learn::train::TrainConfig::default())
+                    .expect("the default config serialises");
+                let mut at = &mut config;
+                for k in path.iter() {
+                    at = &mut at[k.as_str()];
+                }
+                let mut changed = items.clone();
+                changed.resize(len, items[items.len() - 1].clone());
+                *at = Value::Array(changed);
+                serde_json::from_value::<TrainConfig>(config).is_ok()
+            };
+            let n = items.len();
+            if !takes(n + 1) && !takes(n - 1) {
+                a.min_items = Some(n);
+                a.max_items = Some(n);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Bounds a training request's schema by the caps `TrainCaps::check` applies: the largest
+/// `steps`, `ensemble`, `max_episode_steps`, `dqn.buffer`, `dqn.batch`, hidden layers and units.
+/// Where the CLI's default is over this server's cap, the field must be given (it is
+/// `required`, and so is `dqn` for its fields), and its example becomes the cap. Returns
+/// whether anything became required (then so is the request's `config`).
+pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps) -> bool {
+    use utoipa::openapi::RefOr;
+    use utoipa::openapi::schema::{ArrayItems, Schema};
+    /// Caps a number; true when its default (the example) is over the cap.
+    fn cap(s: &mut Schema, max: usize) -> bool {
+        let mut over = false;
+        if let Schema::Object(o) = s {
+            // the cap, where it is below what any config may be
+            let bound = match &o.maximum {
+                Some(utoipa::Number::Int(n)) => *n as f64,
+                Some(utoipa::Number::UInt(n)) => *n as f64,
+                Some(utoipa::Number::Float(x)) => *x,
+                None => f64::INFINITY,
+            };
+            if (max as f64) < bound {
+                o.maximum = Some(utoipa::Number::UInt(max));
+            }
+            for e in &mut o.examples {
+                if e.as_u64().is_some_and(|v| v > max as u64) {
+                    *e = serde_json::json!(max);
+                    over = true;
+                }
+            }
+        }
+        over
     }
     fn prop<'a>(s: &'a mut Schema, name: &str) -> Option<&'a mut Schema> {
         match s {
@@ -380,31 +438,68 @@ pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps
             _ => None,
         }
     }
+    fn require(s: &mut Schema, name: &str) {
+        if let Schema::Object(o) = s
+            && !o.required.iter().any(|r| r == name)
+        {
+            o.required.push(name.to_string());
+        }
+    }
+    let mut required = false;
     for (name, max) in [
         ("steps", caps.max_steps),
         ("ensemble", caps.max_ensemble),
         ("max_episode_steps", caps.max_episode_steps),
     ] {
-        if let Some(p) = prop(schema, name) {
-            cap(p, max);
-        }
-    }
-    let Some(dqn) = prop(schema, "dqn") else {
-        return;
-    };
-    for (name, max) in [("buffer", caps.max_buffer), ("batch", caps.max_batch)] {
-        if let Some(p) = prop(dqn, name) {
-            cap(p, max);
-        }
-    }
-    if let Some(Schema::Array(a)) = prop(dqn, "hidden") {
-        a.max_items = Some(caps.max_layers);
-        if let ArrayItems::RefOrSchema(item) = &mut a.items
-            && let RefOr::T(item) = item.as_mut()
+        if let Some(p) = prop(schema, name)
+            && cap(p, max)
         {
-            cap(item, caps.max_hidden_units);
+            require(schema, name);
+            required = true;
         }
     }
+    let mut dqn_required = false;
+    if let Some(dqn) = prop(schema, "dqn") {
+        for (name, max) in [("buffer", caps.max_buffer), ("batch", caps.max_batch)] {
+            if let Some(p) = prop(dqn, name)
+                && cap(p, max)
+            {
+                require(dqn, name);
+                dqn_required = true;
+            }
+        }
+        if let Some(Schema::Array(a)) = prop(dqn, "hidden") {
+            a.max_items = Some(caps.max_layers);
+            let mut over = false;
+            if let ArrayItems::RefOrSchema(item) = &mut a.items
+                && let RefOr::T(item) = item.as_mut()
+            {
+                over |= cap(item, caps.max_hidden_units);
+            }
+            for e in &mut a.examples {
+                if let Some(list) = e.as_array_mut() {
+                    over |= list.len() > caps.max_layers
+                        || list
+                            .iter()
+                            .any(|h| h.as_u64().is_some_and(|h| h > caps.max_hidden_units as u64));
+                    list.truncate(caps.max_layers);
+                    for h in list.iter_mut() {
+                        if h.as_u64().is_some_and(|h| h > caps.max_hidden_units as u64) {
+                            *h = serde_json::json!(caps.max_hidden_units);
+                        }
+                    }
+                }
+            }
+            if over {
+                require(dqn, "hidden");
+                dqn_required = true;
+            }
+        }
+    }
+    if dqn_required {
+        require(schema, "dqn");
+    }
+    required || dqn_required
 }
 
 /// The `TrainOverrides` component, where the request takes it: the training config without
@@ -424,6 +519,15 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
     let default = serde_json::to_value(crate::learn::train::TrainConfig::default())
         .expect("the default config serialises");
     let mut schema = super::openapi::schema_of_value(&default);
+    fixed_lengths(&mut schema, &default, &mut Vec::new());
+    // the ranges and non-empty lists `validate` checks, from the same table
+    crate::range::document_paths(&mut schema, &crate::learn::config::bounds());
+    for path in crate::learn::config::NON_EMPTY {
+        match crate::range::schema_at(&mut schema, path) {
+            Some(Schema::Array(a)) => a.min_items = Some(1),
+            _ => panic!("the config schema has no list at {path}"),
+        }
+    }
     if overrides && let Schema::Object(o) = &mut schema {
         o.properties.shift_remove("scenarios");
     }

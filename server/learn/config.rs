@@ -114,13 +114,31 @@ impl TrainConfig {
 
     /// Checks ranges, so that a bad config fails before any training.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: &str| {
+            Err(ConfigError {
+                field: field.into(),
+                message: message.into(),
+            })
+        };
         self.check_run()?;
-        self.check_dqn()?;
-        self.check_scenes()?;
-        self.check_rewards_and_card()
+        // every number against its stated range (the schema's minimum and maximum)
+        let value = serde_json::to_value(self).expect("a config serialises");
+        if let Some((field, message)) = crate::range::first_out_of(&value, &bounds()) {
+            return bad(&field, &message);
+        }
+        for path in NON_EMPTY {
+            if value
+                .pointer(&format!("/{}", path.replace('.', "/")))
+                .and_then(|v| v.as_array())
+                .is_some_and(|a| a.is_empty())
+            {
+                return bad(path, "needs at least one value");
+            }
+        }
+        self.check_relations()
     }
 
-    /// The run: its scenarios, id, members and lengths.
+    /// The run: its scenarios, id and description.
     fn check_run(&self) -> Result<(), ConfigError> {
         let bad = |field: &str, message: &str| {
             Err(ConfigError {
@@ -160,246 +178,142 @@ impl TrainConfig {
                 &format!("must be at most {MAX_DESCRIPTION_BYTES} bytes"),
             );
         }
-        if self.ensemble == 0 || self.ensemble > 4 {
-            return bad("ensemble", "must be in 1..=4");
-        }
-        if self.steps == 0 || self.steps > 50_000_000 {
-            return bad("steps", "must be in 1..=50,000,000");
-        }
-        if self.max_episode_steps == 0 {
-            return bad("max_episode_steps", "must be ≥ 1");
-        }
-        if self.max_episode_steps > 100_000 {
-            return bad("max_episode_steps", "must be ≤ 100,000");
-        }
         Ok(())
     }
 
-    /// The learner: network, rates, buffer, exploration.
-    fn check_dqn(&self) -> Result<(), ConfigError> {
+    /// What ties one number to another: each `[min, max]` range in order, a buffer that holds
+    /// a batch.
+    fn check_relations(&self) -> Result<(), ConfigError> {
         let bad = |field: &str, message: &str| {
             Err(ConfigError {
                 field: field.into(),
                 message: message.into(),
             })
         };
-        let d = &self.dqn;
-        if d.hidden.is_empty() || d.hidden.iter().any(|&h| h == 0 || h > 1024) {
-            return bad(
-                "dqn.hidden",
-                "needs 1..=1024 units per layer and at least one layer",
-            );
+        if self.dqn.buffer < self.dqn.batch {
+            return bad("dqn.buffer", "must be ≥ dqn.batch");
         }
-        if !(d.lr > 0.0 && d.lr < 1.0) {
-            return bad("dqn.lr", "must be in (0, 1)");
-        }
-        if !(0.0..1.0).contains(&d.gamma) {
-            return bad("dqn.gamma", "must be in [0, 1)");
-        }
-        if d.batch == 0 || d.batch > 4096 {
-            return bad("dqn.batch", "must be in 1..=4096");
-        }
-        if d.buffer < d.batch || d.buffer > 5_000_000 {
-            return bad("dqn.buffer", "must be ≥ batch and ≤ 5,000,000");
-        }
-        for (field, v) in [
-            ("dqn.train_every", d.train_every),
-            ("dqn.target_every", d.target_every),
-        ] {
-            if !(1..=1_000_000).contains(&v) {
-                return bad(field, "must be in 1..=1,000,000");
-            }
-        }
-        for (field, v) in [
-            ("dqn.warmup", d.warmup),
-            ("dqn.eps_decay_steps", d.eps_decay_steps),
-        ] {
-            if v > 50_000_000 {
-                return bad(field, "must be ≤ 50,000,000");
-            }
-        }
-        if !(0.0..1.0).contains(&d.polyak) {
-            return bad("dqn.polyak", "must be in [0, 1)");
-        }
-        for (field, v) in [("dqn.eps_start", d.eps_start), ("dqn.eps_end", d.eps_end)] {
-            if !(0.0..=1.0).contains(&v) {
-                return bad(field, "must be in [0, 1]");
-            }
-        }
-        let in_range =
-            d.huber > 0.0 && d.huber <= 1000.0 && d.clip_norm > 0.0 && d.clip_norm <= 1e6;
-        if !in_range {
-            return bad(
-                "dqn.huber",
-                "huber must be in (0, 1000] and clip_norm in (0, 1e6]",
-            );
-        }
-        Ok(())
-    }
-
-    /// The scene generator's knobs.
-    fn check_scenes(&self) -> Result<(), ConfigError> {
-        let bad = |field: &str, message: &str| {
-            Err(ConfigError {
-                field: field.into(),
-                message: message.into(),
-            })
-        };
         let s = &self.scenes;
-        if s.resolutions.is_empty() || s.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r)) {
-            return bad("scenes.resolutions", "needs values in 0.01..=5 m");
-        }
-        for (name, n) in [("groups", &s.groups), ("walkers", &s.walkers)] {
-            if n.resolutions.is_empty() || n.resolutions.iter().any(|&r| !(0.01..=5.0).contains(&r))
-            {
-                return bad(
-                    &format!("scenes.{name}.resolutions"),
-                    "needs values in 0.01..=5 m",
-                );
-            }
-            if n.cells[0] < 4 || n.cells[1] < n.cells[0] || n.cells[1] > 512 {
-                return bad(
-                    &format!("scenes.{name}.cells"),
-                    "must be [min, max] with 4 ≤ min ≤ max ≤ 512",
-                );
-            }
-        }
-        if s.cells[0] < 4 || s.cells[1] < s.cells[0] || s.cells[1] > 512 {
-            return bad(
-                "scenes.cells",
-                "must be [min, max] with 4 ≤ min ≤ max ≤ 512",
-            );
-        }
-        if s.queue_len[0] < 1 || s.queue_len[1] < s.queue_len[0] || s.queue_len[1] > 64 {
-            return bad(
-                "scenes.queue_len",
-                "must be [min, max] with 1 ≤ min ≤ max ≤ 64",
-            );
-        }
-        if s.bystanders[1] < s.bystanders[0] || s.bystanders[1] > 32 {
-            return bad(
-                "scenes.bystanders",
-                "must be [min, max] with min ≤ max ≤ 32",
-            );
-        }
-        for (field, p) in [
-            ("scenes.demo_fraction", s.demo_fraction),
-            ("scenes.wall_prob", s.wall_prob),
-            ("scenes.near_start_prob", s.near_start_prob),
-            ("scenes.no_queue_prob", s.no_queue_prob),
-            ("scenes.facing_random_prob", s.facing_random_prob),
-            ("scenes.facing_goal_prob", s.facing_goal_prob),
-            ("scenes.corridor_prob", s.corridor_prob),
-            ("scenes.other_norms", s.other_norms),
-            ("scenes.moving.share", s.moving.share),
-            ("scenes.moving.crowd_share", s.moving.crowd_share),
-        ] {
-            if !(0.0..=1.0).contains(&p) {
-                return bad(field, "is a probability: must be in [0, 1]");
-            }
-        }
-        for (field, r, lo, hi) in [
-            ("scenes.window_m", s.window_m, 1.0, 200.0),
-            ("scenes.spacing_m", s.spacing_m, 0.1, 10.0),
-            ("scenes.bystander_m", s.bystander_m, 0.0, 50.0),
-        ] {
-            if !(r[0] >= lo && r[1] >= r[0] && r[1] <= hi) {
-                return bad(
-                    field,
-                    &format!("must be [min, max] with {lo} ≤ min ≤ max ≤ {hi}"),
-                );
-            }
-        }
-        let m = &s.moving;
-        // the agent's clock has the plan's own ranges
-        let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
-        for (field, name, v) in [
-            ("scenes.moving.robot_speed", "robot_speed", m.robot_speed),
-            ("scenes.moving.turn_rate", "turn_rate", m.turn_rate),
-            ("scenes.moving.slice_s", "time_step_s", m.slice_s),
+        for (field, lo, hi) in [
+            ("scenes.cells", s.cells[0] as f64, s.cells[1] as f64),
             (
-                "scenes.moving.horizon_s",
-                "prediction_horizon_s",
-                m.horizon_s,
+                "scenes.groups.cells",
+                s.groups.cells[0] as f64,
+                s.groups.cells[1] as f64,
             ),
+            (
+                "scenes.walkers.cells",
+                s.walkers.cells[0] as f64,
+                s.walkers.cells[1] as f64,
+            ),
+            (
+                "scenes.queue_len",
+                s.queue_len[0] as f64,
+                s.queue_len[1] as f64,
+            ),
+            (
+                "scenes.bystanders",
+                s.bystanders[0] as f64,
+                s.bystanders[1] as f64,
+            ),
+            ("scenes.window_m", s.window_m[0], s.window_m[1]),
+            ("scenes.spacing_m", s.spacing_m[0], s.spacing_m[1]),
+            ("scenes.bystander_m", s.bystander_m[0], s.bystander_m[1]),
         ] {
-            if !knob(name).contains(v) {
-                return bad(field, &format!("must be {}", knob(name).describe()));
-            }
-        }
-        if !(1..=64).contains(&m.crowds) {
-            return bad("scenes.moving.crowds", "must be in 1..=64");
-        }
-        if m.crowd_resolutions.is_empty()
-            || m.crowd_resolutions
-                .iter()
-                .any(|&r| !(0.05..=1.0).contains(&r))
-        {
-            return bad(
-                "scenes.moving.crowd_resolutions",
-                "needs values in 0.05..=1 m",
-            );
-        }
-        for (field, v, hi) in [
-            ("scenes.lateral_jitter_m", s.lateral_jitter_m, 5.0),
-            ("scenes.bend_deg", s.bend_deg, 180.0),
-            ("scenes.origin_m", s.origin_m, 1000.0),
-            ("scenes.near_m", s.near_m, 100.0),
-        ] {
-            if !(0.0..=hi).contains(&v) {
-                return bad(field, &format!("must be in [0, {hi}]"));
+            if lo > hi {
+                return bad(field, "must be [min, max] with min ≤ max");
             }
         }
         Ok(())
     }
+}
 
-    /// The rewards, and the planner defaults the card records.
-    fn check_rewards_and_card(&self) -> Result<(), ConfigError> {
-        let bad = |field: &str, message: &str| {
-            Err(ConfigError {
-                field: field.into(),
-                message: message.into(),
-            })
-        };
-        if self.rewards.k_s.is_nan() || self.rewards.k_s <= 0.0 {
-            return bad("rewards.k_s", "must be > 0");
-        }
-        for (field, v) in [
-            ("rewards.k_g", self.rewards.k_g),
-            ("rewards.k_r", self.rewards.k_r),
-        ] {
-            if !(v.is_finite() && v.abs() <= 1000.0) {
-                return bad(field, "must be a number in [−1000, 1000]");
-            }
-        }
-        if self.rewards.k_s > 1000.0 {
-            return bad("rewards.k_s", "must be ≤ 1000");
-        }
-        // the card's planner defaults have the ranges of the plan's own knobs
-        let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
-        if !knob("w").contains(self.card.w) {
-            return bad("card.w", &format!("must be {}", knob("w").describe()));
-        }
-        if !knob("k_thresh").contains(self.card.k_thresh) {
-            return bad(
-                "card.k_thresh",
-                &format!("must be {}", knob("k_thresh").describe()),
-            );
-        }
-        if !knob("c_floor").contains(self.card.c_floor) {
-            return bad(
-                "card.c_floor",
-                &format!("must be {}", knob("c_floor").describe()),
-            );
-        }
-        if !HORIZON_M.contains(self.card.horizon_m) {
-            return bad(
-                "card.horizon_m",
-                &format!("must be {}", HORIZON_M.describe()),
-            );
-        }
-        Ok(())
-    }
+/// Lists that need at least one value (`minItems: 1` in the schema).
+pub const NON_EMPTY: &[&str] = &[
+    "dqn.hidden",
+    "scenes.resolutions",
+    "scenes.groups.resolutions",
+    "scenes.walkers.resolutions",
+    "scenes.moving.crowd_resolutions",
+];
+
+/// The range of every number of a config, by dotted path (`[]`: each item of a list): stated
+/// once, read by `validate` and written into the OpenAPI schema. The agent's clock and the
+/// card's planner defaults have the plan's own ranges.
+///
+/// The learner's and the reward's numbers are f32: their ranges are closed, with ends that an
+/// f32 holds exactly, so a number the schema allows stays allowed once rounded to f32 (a
+/// 5e-324 that the schema's "> 0" allows would round to 0; 0.99999999 to 1).
+pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
+    use crate::range::Range;
+    // 2^-20 and 2^-30: "above zero" as f32 can hold it; 1 - 2^-14: "below one"
+    const TINY: f64 = 1.0 / 1_048_576.0;
+    const TINIER: f64 = 1.0 / 1_073_741_824.0;
+    const BELOW_ONE: f64 = 1.0 - 1.0 / 16_384.0;
+    let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
+    let probability = Range::closed(0.0, 1.0);
+    let resolution = Range::closed(0.01, 5.0);
+    vec![
+        ("ensemble", Range::closed(1.0, 4.0)),
+        ("steps", Range::closed(1.0, 50_000_000.0)),
+        ("max_episode_steps", Range::closed(1.0, 100_000.0)),
+        ("dqn.hidden[]", Range::closed(1.0, 1024.0)),
+        ("dqn.lr", Range::closed(TINIER, BELOW_ONE)),
+        ("dqn.gamma", Range::closed(0.0, BELOW_ONE)),
+        ("dqn.batch", Range::closed(1.0, 4096.0)),
+        ("dqn.buffer", Range::closed(1.0, 5_000_000.0)),
+        ("dqn.train_every", Range::closed(1.0, 1_000_000.0)),
+        ("dqn.target_every", Range::closed(1.0, 1_000_000.0)),
+        ("dqn.warmup", Range::closed(0.0, 50_000_000.0)),
+        ("dqn.eps_decay_steps", Range::closed(0.0, 50_000_000.0)),
+        ("dqn.polyak", Range::closed(0.0, BELOW_ONE)),
+        ("dqn.eps_start", probability),
+        ("dqn.eps_end", probability),
+        ("dqn.huber", Range::closed(TINY, 1000.0)),
+        ("dqn.clip_norm", Range::closed(TINY, 1e6)),
+        ("scenes.resolutions[]", resolution),
+        ("scenes.groups.resolutions[]", resolution),
+        ("scenes.walkers.resolutions[]", resolution),
+        ("scenes.cells[]", Range::closed(4.0, 512.0)),
+        ("scenes.groups.cells[]", Range::closed(4.0, 512.0)),
+        ("scenes.walkers.cells[]", Range::closed(4.0, 512.0)),
+        ("scenes.queue_len[]", Range::closed(1.0, 64.0)),
+        ("scenes.bystanders[]", Range::closed(0.0, 32.0)),
+        ("scenes.demo_fraction", probability),
+        ("scenes.demo_fixed_start_episodes", Range::closed(0.0, 1e9)),
+        ("scenes.wall_prob", probability),
+        ("scenes.near_start_prob", probability),
+        ("scenes.no_queue_prob", probability),
+        ("scenes.facing_random_prob", probability),
+        ("scenes.facing_goal_prob", probability),
+        ("scenes.corridor_prob", probability),
+        ("scenes.other_norms", probability),
+        ("scenes.moving.share", probability),
+        ("scenes.moving.crowd_share", probability),
+        ("scenes.window_m[]", Range::closed(1.0, 200.0)),
+        ("scenes.spacing_m[]", Range::closed(0.1, 10.0)),
+        ("scenes.bystander_m[]", Range::closed(0.0, 50.0)),
+        ("scenes.moving.robot_speed", knob("robot_speed")),
+        ("scenes.moving.turn_rate", knob("turn_rate")),
+        ("scenes.moving.slice_s", knob("time_step_s")),
+        ("scenes.moving.horizon_s", knob("prediction_horizon_s")),
+        ("scenes.moving.crowds", Range::closed(1.0, 64.0)),
+        (
+            "scenes.moving.crowd_resolutions[]",
+            Range::closed(0.05, 1.0),
+        ),
+        ("scenes.lateral_jitter_m", Range::closed(0.0, 5.0)),
+        ("scenes.bend_deg", Range::closed(0.0, 180.0)),
+        ("scenes.origin_m", Range::closed(0.0, 1000.0)),
+        ("scenes.near_m", Range::closed(0.0, 100.0)),
+        ("rewards.k_g", Range::closed(-1000.0, 1000.0)),
+        ("rewards.k_r", Range::closed(-1000.0, 1000.0)),
+        ("rewards.k_s", Range::closed(TINY, 1000.0)),
+        ("card.w", knob("w")),
+        ("card.k_thresh", knob("k_thresh")),
+        ("card.c_floor", knob("c_floor")),
+        ("card.horizon_m", HORIZON_M),
+    ]
 }
 
 /// What a training request over HTTP may ask for, beyond what any config may (`validate`): a

@@ -20,12 +20,40 @@ export class ApiError extends Error {
   }
 }
 
+// The server's admin token, when the user gave one (writes from another machine need it; on
+// the server's own machine none is asked for). Kept for this tab only.
+const TOKEN_KEY = 'hplsv-admin-token';
+
+/** Sets (or, with null, forgets) the admin token sent as `Authorization: Bearer`. */
+export function setToken(token) {
+  try {
+    if (token) sessionStorage.setItem(TOKEN_KEY, token);
+    else sessionStorage.removeItem(TOKEN_KEY);
+  } catch {
+    // storage refused (a sandboxed frame): the token lasts until the page is left
+  }
+  memoryToken = token || null;
+}
+let memoryToken = null;
+function token() {
+  try {
+    return sessionStorage.getItem(TOKEN_KEY) || memoryToken;
+  } catch {
+    return memoryToken;
+  }
+}
+
 async function request(method, path, body, signal) {
   const init = { method, signal, headers: { accept: 'application/json, application/problem+json' } };
-  if (body !== undefined) {
+  if (body instanceof FormData) {
+    // the browser writes the multipart boundary into the content type
+    init.body = body;
+  } else if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
   }
+  const t = token();
+  if (t) init.headers.authorization = `Bearer ${t}`;
   let res;
   try {
     res = await fetch(path, init);
@@ -64,6 +92,10 @@ export const api = {
   /** A stored map's occupancy grid (a scene's `map`). */
   mapGrid: async (name) => (await request('GET', `/v1/maps/${encodeURIComponent(name)}/grid`)).data,
   model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
+  /** Stores a map_server map (a FormData of `yaml` and `image`) as `name`; its summary. */
+  putMap: async (name, form) => (await request('PUT', `/v1/maps/${encodeURIComponent(name)}`, form)).data,
+  /** The training jobs (authorised: on another machine than the server, with the token). */
+  jobs: async () => (await request('GET', '/v1/train')).data.jobs,
   startTraining: async (body) => {
     const r = await request('POST', '/v1/train', body);
     return { job: r.data, location: r.headers.get('location') };

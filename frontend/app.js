@@ -8,18 +8,19 @@ import { $, showError } from './dom.js';
 import { SceneStore } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
 import { bindModels, loadModels } from './models.js';
-import { bindTraining } from './training.js';
+import { bindTraining, loadTrainingLimits, reattachTraining } from './training.js';
 import { bindHistory, recordEdit, undoRedo } from './history.js';
 import {
   bindLibrary,
   exportScene,
-  importScene,
+  importFiles,
   loadPreset,
   loadPresetList,
   loadScenarios,
   loadStoredMap,
   loadStoredMaps,
   replaceScene,
+  syncStoredMapPicker,
 } from './library.js';
 
 const store = new SceneStore();
@@ -32,7 +33,7 @@ const ui = {
   costMap: null,
   costMapPlanner: null,
   selected: null,
-  tool: 'start',
+  tool: 'look',
   models: [],
   cards: {},
   job: null,
@@ -65,9 +66,16 @@ function redraw() {
     showZone: $('show-zone').checked,
     showCostMap: showCost,
     selected: ui.selected,
+    // the keyboard's cell cursor, while the map has the focus
+    cursor: document.activeElement === $('scene-canvas') && ui.tool !== 'look' && ui.tool !== 'person' ? ui.cursor : null,
     stale: ui.stale,
     time: ui.time,
   });
+  const bar = renderer.scaleBar;
+  if (bar) {
+    $('scale-bar').querySelector('.bar').style.width = `${Math.round(bar.pixels)}px`;
+    $('scale-bar').querySelector('.label').textContent = bar.label;
+  }
   $('cost-legend').hidden = !showCost;
   // the scale runs over this planner's own range: its costs are not comparable across planners
   $('cost-top').textContent = top > 0 ? top.toFixed(top < 0.1 ? 3 : 2) : '1';
@@ -106,6 +114,11 @@ const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, 
 function requestFor(planner) {
   const req = { ...store.toJSON(), planner };
   const params = $('robot').value === 'point' ? { ...POINT_ROBOT } : {};
+  // the search's limits, when the user set them (else the server's defaults)
+  for (const [id, key] of [['max-expansions', 'max_expansions'], ['timeout-ms', 'timeout_ms']]) {
+    const v = $(id).value.trim();
+    if (v !== '' && Number.isFinite(Number(v))) params[key] = Number(v);
+  }
   if (planner === 'hplsv') {
     const model = $('model').value;
     if (model) req.model = model;
@@ -231,6 +244,17 @@ function planSoon() {
   timer = setTimeout(planAll, wait);
 }
 
+/** Why a search found no path, in words: which of its limits stopped it, or no path. */
+function whyNot(r) {
+  if (r.reason === 'unreachable') return 'no path exists';
+  if (r.reason !== 'limit') return r.reason;
+  const used = r.params || {};
+  if (used.max_expansions != null && r.expanded >= used.max_expansions) {
+    return `expansion limit: ${used.max_expansions.toLocaleString('en')} states`;
+  }
+  return used.timeout_ms != null ? `time limit: ${used.timeout_ms.toLocaleString('en')} ms` : 'a search limit';
+}
+
 function renderResults() {
   const body = $('results').querySelector('tbody');
   body.replaceChildren(
@@ -240,10 +264,11 @@ function renderResults() {
       const r = ui.plans[p];
       const cells = r
         ? [
-            r.found ? 'yes' : `no (${r.reason})`,
+            r.found ? 'yes' : `no (${whyNot(r)})`,
             r.found ? r.length_m.toFixed(2) : '–',
-            violationText(r),
-            r.social_cost.toFixed(2),
+            // a search that found nothing has no path to judge or price
+            r.found ? violationText(r) : '–',
+            r.found ? r.social_cost.toFixed(2) : '–',
             String(r.expanded),
             r.timing_ms.toFixed(2),
           ]
@@ -326,14 +351,14 @@ function renderPeople() {
 
 const HINTS = {
   look: 'No tool (L): point at or tap the map to read a cell; on a touch screen a swipe scrolls the page. Pick a tool to edit.',
-  start: 'Tool (S): set the start. Click on the map; the heading is set below.',
-  goal: 'Tool (G): set the goal. Click on the map.',
-  person: 'Tool (M): drag a person to move them; select one and drag the orange handle to turn them. Arrows move the selected person a cell, Shift+arrows turn them.',
-  add: 'Tool (A): click to add a person, facing the goal.',
-  delete: 'Tool (D): click a person to delete them.',
-  paint: 'Tool (P): click or drag to paint obstacle cells (never over the start, the goal or people).',
-  erase: 'Tool (E): click or drag to erase obstacle cells.',
-  pan: 'Tool (V): drag to pan. Wheel or pinch zooms, + − 0 too; Ctrl+Z undoes, Ctrl+Shift+Z redoes.',
+  start: 'Tool (S): set the start. Click on the map, or move the cell cursor with the arrows and press Enter; the heading is set below.',
+  goal: 'Tool (G): set the goal. Click on the map, or arrows and Enter.',
+  person: 'Tool (M): drag a person to move them; select one and drag the orange handle to turn them. N selects the next person; arrows move the selected person a cell, Shift+arrows turn them.',
+  add: 'Tool (A): click (or arrows and Enter) to add a person, facing the goal.',
+  delete: 'Tool (D): click a person (or arrows and Enter on their cell) to delete them.',
+  paint: 'Tool (P): click or drag to paint obstacle cells, or arrows and Enter (never over the start, the goal or people).',
+  erase: 'Tool (E): click or drag to erase obstacle cells, or arrows and Enter.',
+  pan: 'Tool (V): drag, or the arrows, to pan. Wheel or pinch zooms, + − 0 too; Ctrl+Z undoes, Ctrl+Shift+Z redoes.',
 };
 
 let drag = null;
@@ -462,7 +487,7 @@ function onUp(ev) {
   drag = null;
   if (ui.gesture) {
     ui.gesture = false;
-    ui.snap = store.scene ? JSON.stringify(store.scene) : null;
+    ui.snap = store.snapshot();
   }
 }
 
@@ -536,6 +561,33 @@ function onKey(ev) {
   } else if (ev.key === 'Escape') {
     ui.selected = null;
     redraw();
+  } else if (ev.key === 'n' || ev.key === 'N') {
+    // cycle through the people (Shift: backwards); the selected one is moved by the arrows
+    const n = store.scene.people.length;
+    if (!n) return;
+    const step = ev.key === 'N' ? n - 1 : 1;
+    ui.selected = ui.selected == null ? (ev.key === 'N' ? n - 1 : 0) : (ui.selected + step) % n;
+    if (ui.tool !== 'person') setTool('person');
+    const q = store.scene.people[ui.selected];
+    ui.cursor = store.cellAt(q.x, q.y);
+    $('readout').textContent = `person ${ui.selected + 1} of ${n}: x ${q.x.toFixed(2)} m, y ${q.y.toFixed(2)} m, facing ${Math.round((q.yaw * 180) / Math.PI)}°`;
+    redraw();
+  } else if (ev.key.startsWith('Arrow') && ui.tool === 'pan') {
+    const d = { ArrowLeft: [40, 0], ArrowRight: [-40, 0], ArrowUp: [0, 40], ArrowDown: [0, -40] }[ev.key];
+    renderer.panBy(d[0], d[1]);
+    redraw();
+  } else if (ev.key.startsWith('Arrow') && ui.tool !== 'person' && ui.tool !== 'look') {
+    // the cell cursor: arrows move it, Enter uses the tool there
+    const m = store.map;
+    const c = ui.cursor || store.cellAt(store.scene.start.x, store.scene.start.y) || { i: 0, j: 0 };
+    const step = ev.shiftKey ? 10 : 1;
+    const d = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] }[ev.key];
+    ui.cursor = { i: Math.min(m.width - 1, Math.max(0, c.i + d[0])), j: Math.min(m.height - 1, Math.max(0, c.j + d[1])) };
+    const w = store.centre(ui.cursor.i, ui.cursor.j);
+    showReadout({ x: w.x, y: w.y });
+    redraw();
+  } else if (ev.key === 'Enter' && ui.cursor && ui.tool !== 'look' && ui.tool !== 'pan') {
+    actAt(ui.cursor);
   } else if (ev.key.startsWith('Arrow') && ui.selected != null && store.scene.people[ui.selected]) {
     // the selected person: arrows move them a cell, Shift+arrows turn them 15°
     ev.preventDefault();
@@ -554,6 +606,74 @@ function onKey(ev) {
   ev.preventDefault();
 }
 
+/** The search limits' bounds and defaults from the server's schema, into their fields. */
+function loadPlanLimits(doc) {
+  const props = doc.components?.schemas?.PlanParams?.properties || {};
+  for (const [id, key] of [['max-expansions', 'max_expansions'], ['timeout-ms', 'timeout_ms']]) {
+    const p = props[key];
+    if (!p) continue;
+    const input = $(id);
+    if (p.minimum != null) input.min = String(p.minimum);
+    if (p.maximum != null) input.max = String(p.maximum);
+    if (p.maximum != null) input.title = `1 to ${Number(p.maximum).toLocaleString('en')}; empty: the server's default`;
+  }
+}
+
+/** A line that says what the page did for the user (not an error), until the next one. */
+function showNotice(text) {
+  const p = $('scene-notice');
+  p.textContent = text;
+  p.hidden = !text;
+}
+
+/** A new, empty scene: a free 20 m × 20 m room at 0.1 m, start and goal across it. */
+function newScene() {
+  replaceScene(
+    {
+      map: { width: 200, height: 200, resolution: 0.1, origin: { x: 0, y: 0 } },
+      start: { x: 2, y: 10, yaw: 0 },
+      goal: { x: 18, y: 10 },
+      people: [],
+    },
+    'new',
+  );
+  showNotice('');
+}
+
+/** The selected tool's action at cell `c`, as a click there would do (keyboard Enter). */
+function actAt(c) {
+  const w = store.centre(c.i, c.j);
+  ui.gesture = false;
+  switch (ui.tool) {
+    case 'start':
+      store.setStart(w.x, w.y);
+      break;
+    case 'goal':
+      store.setGoal(w.x, w.y);
+      break;
+    case 'add': {
+      const g = store.scene.goal;
+      ui.selected = store.addPerson(w.x, w.y, Math.atan2(g.y - w.y, g.x - w.x));
+      break;
+    }
+    case 'delete': {
+      const k = store.scene.people.findIndex((q) => {
+        const qc = store.cellAt(q.x, q.y);
+        return qc && qc.i === c.i && qc.j === c.j;
+      });
+      if (k >= 0) {
+        ui.selected = null;
+        store.deletePerson(k);
+      }
+      break;
+    }
+    case 'paint':
+    case 'erase':
+      store.paint(c.i, c.j, ui.tool === 'paint');
+      break;
+  }
+}
+
 // ---------------------------------------------------------------- start up
 
 function bind() {
@@ -570,8 +690,23 @@ function bind() {
     recordEdit(why);
     // the paths on screen are for the scene before this edit until new ones arrive
     ui.stale = Object.keys(ui.plans).length > 0;
-    if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load') refit(why !== 'resize');
-    else redraw();
+    if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load' || why === 'new') {
+      // what was planned, zoned and priced for the old grid goes with it
+      if (why === 'resize') {
+        ui.plans = {};
+        ui.planErrors = {};
+        ui.zones = null;
+        ui.costMap = null;
+        ui.peopleCells = new Set();
+        renderResults();
+      }
+      refit(why !== 'resize');
+    } else redraw();
+    if (store.copiedFrom) {
+      showNotice(`Painting made an edited copy of the stored map ${store.copiedFrom}: plans now send this grid (Undo returns to the stored map).`);
+      store.copiedFrom = null;
+    }
+    if (why === 'undo' || why === 'resize' || why === 'paint') syncStoredMapPicker();
     syncSceneControls();
     planSoon();
   });
@@ -581,6 +716,9 @@ function bind() {
   c.addEventListener('pointerup', onUp);
   c.addEventListener('pointercancel', onUp);
   c.addEventListener('pointerleave', () => ($('readout').textContent = ''));
+  // the keyboard's cell cursor shows while the map has the focus
+  c.addEventListener('focus', redraw);
+  c.addEventListener('blur', redraw);
   c.addEventListener(
     'wheel',
     (ev) => {
@@ -612,7 +750,10 @@ function bind() {
     const o = $('preset').selectedOptions[0];
     $('preset-about').textContent = o ? o.dataset.description : '';
   });
+  // a preset loads when it is chosen; the button loads it again (after edits)
+  $('preset').addEventListener('change', () => loadPreset($('preset').value));
   $('load-preset').addEventListener('click', () => loadPreset($('preset').value));
+  $('new-scene').addEventListener('click', newScene);
   // start and goal from the keyboard; the server says what is wrong with a bad pose
   $('pose-form').addEventListener('submit', (ev) => {
     ev.preventDefault();
@@ -641,7 +782,8 @@ function bind() {
       return;
     }
     showError($('size-error'), null);
-    store.resize(w, h, r);
+    const moved = store.resize(w, h, r);
+    if (moved.length) showNotice(`The new size left ${moved.join(' and ')} off the map: moved onto it.`);
   });
   $('add-person').addEventListener('click', () => {
     const g = store.scene.goal;
@@ -653,10 +795,10 @@ function bind() {
   $('stored-map').addEventListener('change', () => loadStoredMap($('stored-map').value));
   $('robot').addEventListener('change', planSoon);
   $('stored-map').addEventListener('focus', loadStoredMaps);
-  $('import').addEventListener('change', () => {
-    const f = $('import').files[0];
-    if (f) importScene(f);
+  $('import').addEventListener('change', async () => {
+    const files = [...$('import').files];
     $('import').value = '';
+    if (files.length) await importFiles(files);
   });
   $('plan').addEventListener('click', planAll);
   for (const id of ['show-zone', 'cost-path-only']) $(id).addEventListener('change', redraw);
@@ -690,7 +832,13 @@ async function main() {
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
     .catch(() => checkHealth());
   await loadModels();
-  const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps()]);
+  // the server's own bounds for the form fields: its OpenAPI document carries them
+  const doc = await fetch('/openapi.json').then((r) => r.json()).catch(() => null);
+  if (doc) {
+    loadTrainingLimits(doc);
+    loadPlanLimits(doc);
+  }
+  const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps(), reattachTraining()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
   window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };

@@ -32,6 +32,29 @@ export function zoneStyle(scenario) {
 }
 
 /** Occupied cells, unknown cells and cells of partial occupancy. */
+/** '#rrggbb' as [r, g, b, 255]. */
+function rgbOf(hex) {
+  return [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16)).concat(255);
+}
+
+/**
+ * A one-pixel-a-cell image of a grid (cell (i, j) at column i, row height − 1 − j: the map's y
+ * is up), its pixels set by `fill(k, pixels, offset)` for cell k = i + j × width; unset pixels
+ * are transparent.
+ */
+function gridImage(width, height, fill) {
+  const canvas = typeof OffscreenCanvas === 'function' ? new OffscreenCanvas(width, height) : Object.assign(document.createElement('canvas'), { width, height });
+  const ctx = canvas.getContext('2d');
+  const img = ctx.createImageData(width, height);
+  const px = img.data;
+  for (let j = 0; j < height; j++) {
+    const row = (height - 1 - j) * width;
+    for (let i = 0; i < width; i++) fill(i + j * width, px, (row + i) * 4);
+  }
+  ctx.putImageData(img, 0, 0);
+  return canvas;
+}
+
 export const WALL = '#1d232b';
 export const UNKNOWN = '#c9d3dd';
 export const PARTIAL = '#8a9099';
@@ -136,7 +159,8 @@ export class Renderer {
     const w = Math.max(200, Math.floor(box.width));
     const wm = map.width * map.resolution;
     const hm = map.height * map.resolution;
-    const maxH = Math.max(240, window.innerHeight - 140);
+    // the view bar above and the readout below stay on screen with the map
+    const maxH = Math.max(240, window.innerHeight - 170);
     this.fitScale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
     this.scale = this.fitScale;
     const cw = Math.ceil(wm * this.scale + 2 * this.pad);
@@ -200,18 +224,24 @@ export class Renderer {
     return { x: c.x + Math.cos(p.yaw) * len, y: c.y - Math.sin(p.yaw) * len };
   }
 
-  /** What is under canvas point (px, py): a person's handle, a person, or nothing. */
+  /** What is under canvas point (px, py): the nearest person within reach, or the selected
+   * person's turning handle where no other person is (in a queue 0.8 m apart, person 1's
+   * handle lies on person 2, who must still be the one dragged), or nothing. */
   hit(scene, px, py, selected) {
     const r = this.personRadius();
+    let best = null;
+    scene.people.forEach((q, k) => {
+      const c = this.toCanvas(q.x, q.y);
+      const d = Math.hypot(px - c.x, py - c.y);
+      if (d <= r + 3 && (!best || d < best.d)) best = { index: k, d };
+    });
     if (selected != null && scene.people[selected]) {
       const h = this.handleOf(scene.people[selected]);
-      if (Math.hypot(px - h.x, py - h.y) <= Math.max(7, r * 0.6)) return { kind: 'handle', index: selected };
+      const d = Math.hypot(px - h.x, py - h.y);
+      const other = best && best.index !== selected;
+      if (d <= Math.max(7, r * 0.6) && !other && (!best || d < best.d)) return { kind: 'handle', index: selected };
     }
-    for (let k = scene.people.length - 1; k >= 0; k--) {
-      const c = this.toCanvas(scene.people[k].x, scene.people[k].y);
-      if (Math.hypot(px - c.x, py - c.y) <= r + 3) return { kind: 'person', index: k };
-    }
-    return null;
+    return best ? { kind: 'person', index: best.index } : null;
   }
 
   /**
@@ -232,7 +262,7 @@ export class Renderer {
     if (view.showCostMap && view.costMap && view.costMap.width === m.width && view.costMap.height === m.height) {
       this.drawCostMap(view.costMap, view.costTop);
     }
-    this.drawObstacles(m, cell);
+    this.drawObstacles(m);
     // over a cost map the zone is an outline only, so the map stays readable
     if (view.showZone && view.zones) {
       for (const z of view.zones) this.drawZone(z.zone_cells, m, !view.showCostMap, zoneStyle(z.scenario));
@@ -254,51 +284,55 @@ export class Renderer {
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
+    if (view.cursor) this.drawCursor(view.cursor);
     this.drawScaleBar();
   }
 
-  /** A scale bar in metres, bottom left: 1, 2 or 5 × 10^k m, about 80 px long. */
-  drawScaleBar() {
+  /** The keyboard's cell cursor: a dashed outline, at least 10 px, on cell (i, j). */
+  drawCursor({ i, j }) {
     const ctx = this.ctx;
+    const [x, y, s] = this.cellRect(i, j);
+    const grow = Math.max(0, (10 - s) / 2);
+    ctx.save();
+    ctx.strokeStyle = '#f0a500';
+    ctx.lineWidth = 2;
+    ctx.setLineDash([4, 3]);
+    ctx.strokeRect(x - grow, y - grow, s + 2 * grow, s + 2 * grow);
+    ctx.restore();
+  }
+
+  /** The scale bar for the current zoom: 1, 2 or 5 × 10^k m, about 80 px long. The page
+   * shows it above the map (app.js), where it hides no path. */
+  drawScaleBar() {
     const want = 80 / this.scale;
     const p10 = 10 ** Math.floor(Math.log10(want));
     const m = [1, 2, 5, 10].map((f) => f * p10).find((v) => v >= want * 0.6) || p10;
     const len = m * this.scale;
-    const x = this.pad + 6;
-    const y = this.cssHeight - this.pad - 8;
-    const label = m >= 1 ? `${m} m` : `${Math.round(m * 100)} cm`;
-    ctx.save();
-    ctx.fillStyle = 'rgba(255,255,255,0.85)';
-    ctx.fillRect(x - 4, y - 18, len + 8 + 40, 24);
-    ctx.strokeStyle = '#1d232b';
-    ctx.lineWidth = 2;
-    ctx.beginPath();
-    ctx.moveTo(x, y - 5);
-    ctx.lineTo(x, y);
-    ctx.lineTo(x + len, y);
-    ctx.lineTo(x + len, y - 5);
-    ctx.stroke();
-    ctx.fillStyle = '#1d232b';
-    ctx.font = '12px system-ui, sans-serif';
-    ctx.fillText(label, x + len + 6, y);
-    ctx.restore();
+    const label = m >= 1 ? `${+m.toPrecision(3)} m` : `${Math.round(m * 100)} cm`;
     this.scaleBar = { metres: m, pixels: len, label };
   }
 
   /** Draws a cost map scaled to its own range (0 to `top`), so a small cost still shows. */
   drawCostMap(cm, top) {
-    const ctx = this.ctx;
     const span = top > 0 ? top : 1;
-    for (let j = 0; j < cm.height; j++) {
-      for (let i = 0; i < cm.width; i++) {
-        const c = cm.data[i + j * cm.width];
-        if (c <= 0.004 * span) continue;
-        const [r, g, b] = costColour(c / span);
-        ctx.fillStyle = `rgb(${r},${g},${b})`;
-        const [x, y, s] = this.cellRect(i, j);
-        ctx.fillRect(x, y, s + 0.5, s + 0.5);
-      }
+    // one pixel a cell, made once per cost map and scaled on every redraw: a pan or zoom of a
+    // 1.7M-cell map is one drawImage, not 1.7M fillRects
+    if (this.costBitmap?.cm !== cm || this.costBitmap.span !== span) {
+      this.costBitmap = {
+        cm,
+        span,
+        image: gridImage(cm.width, cm.height, (k, px, o) => {
+          const c = cm.data[k];
+          if (c <= 0.004 * span) return;
+          const [r, g, b] = costColour(c / span);
+          px[o] = r;
+          px[o + 1] = g;
+          px[o + 2] = b;
+          px[o + 3] = 255;
+        }),
+      };
     }
+    this.blitGrid(this.costBitmap.image, cm.width, cm.height);
     // cells people block have no cost (the search cannot enter them): hatched in the people's
     // colour, so they read as taken, not as free of cost
     this.drawPeopleCells(cm.people_cells || [], cm.width);
@@ -331,18 +365,40 @@ export class Renderer {
     ctx.restore();
   }
 
-  drawObstacles(m, cell) {
+  drawObstacles(m) {
     if (!m.data) return;
-    const ctx = this.ctx;
-    for (let j = 0; j < m.height; j++) {
-      for (let i = 0; i < m.width; i++) {
-        const v = m.data[i + j * m.width];
-        if (v === 0) continue;
-        ctx.fillStyle = v < 0 ? UNKNOWN : v >= 65 ? WALL : PARTIAL;
-        const [x, y] = this.cellRect(i, j);
-        ctx.fillRect(x, y, cell + 0.5, cell + 0.5);
-      }
+    // remade only when the grid changed (the store copies the grid on a paint after a
+    // snapshot, and a paint bumps `version`): drawing is one scaled drawImage
+    const key = m.data;
+    if (this.obstacleBitmap?.key !== key || this.obstacleBitmap.version !== (m.version || 0)) {
+      const colours = [UNKNOWN, WALL, PARTIAL].map(rgbOf);
+      this.obstacleBitmap = {
+        key,
+        version: m.version || 0,
+        image: gridImage(m.width, m.height, (k, px, o) => {
+          const v = m.data[k];
+          if (v === 0) return;
+          const c = colours[v < 0 ? 0 : v >= 65 ? 1 : 2];
+          px[o] = c[0];
+          px[o + 1] = c[1];
+          px[o + 2] = c[2];
+          px[o + 3] = c[3];
+        }),
+      };
     }
+    this.blitGrid(this.obstacleBitmap.image, m.width, m.height);
+  }
+
+  /** Draws a one-pixel-a-cell image over the map's cells, unsmoothed. */
+  blitGrid(image, width, height) {
+    const ctx = this.ctx;
+    const m = this.map;
+    const o = this.toCanvas(m.origin.x, m.origin.y + height * m.resolution);
+    const s = m.resolution * this.scale;
+    ctx.save();
+    ctx.imageSmoothingEnabled = false;
+    ctx.drawImage(image, o.x, o.y, width * s, height * s);
+    ctx.restore();
   }
 
   drawZone(cells, m, fill, [fillColour, edgeColour]) {

@@ -14,19 +14,21 @@ export function bindHistory(state, sceneStore) {
   ui.redo = [];
 }
 
-// Undo/redo: the scene before each edit (a whole drag or stroke is one edit). Large maps keep
-// fewer steps: a snapshot holds the whole grid.
-const HISTORY_CELLS = 2_000_000;
+// Undo/redo: the scene before each edit (a whole drag or stroke is one edit). A snapshot
+// holds the grid by reference (the store copies it on the next paint), so moving people on a
+// big map costs nothing; only paint strokes hold grids of their own, and large maps keep fewer
+// of those.
+const HISTORY_CELLS = 20_000_000;
 function historyLimit() {
   const cells = store.scene ? store.map.width * store.map.height : 1;
-  return Math.max(1, Math.min(50, Math.floor(HISTORY_CELLS / cells)));
+  return Math.max(5, Math.min(50, Math.floor(HISTORY_CELLS / cells)));
 }
 
 export function recordEdit(why) {
-  if (why === 'preset' || why === 'import' || why === 'load') {
+  if (why === 'preset' || why === 'import' || why === 'load' || why === 'new') {
     ui.undo = [];
     ui.redo = [];
-    ui.snap = JSON.stringify(store.scene);
+    ui.snap = store.snapshot();
   } else if (why !== 'undo') {
     if (!ui.gestureRecorded || !ui.gesture) {
       if (ui.snap) ui.undo.push(ui.snap);
@@ -34,7 +36,7 @@ export function recordEdit(why) {
       ui.redo = [];
     }
     ui.gestureRecorded = ui.gesture;
-    if (!ui.gesture) ui.snap = JSON.stringify(store.scene);
+    if (!ui.gesture) ui.snap = store.snapshot();
   }
   $('undo').disabled = !ui.undo.length;
   $('redo').disabled = !ui.redo.length;
@@ -42,9 +44,10 @@ export function recordEdit(why) {
 
 export function undoRedo(from, to) {
   if (!from.length) return;
-  to.push(JSON.stringify(store.scene));
-  const scene = JSON.parse(from.pop());
-  const resized = scene.map.width !== store.map.width || scene.map.height !== store.map.height || scene.map.resolution !== store.map.resolution;
-  ui.snap = JSON.stringify(scene);
-  store.load(scene, resized ? 'resize' : 'undo');
+  to.push(store.snapshot());
+  const snap = from.pop();
+  const m = JSON.parse(snap.json).map;
+  const resized = m.width !== store.map.width || m.height !== store.map.height || m.resolution !== store.map.resolution;
+  ui.snap = snap;
+  store.restore(snap, resized ? 'resize' : 'undo');
 }

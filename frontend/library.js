@@ -4,7 +4,7 @@
 
 import { api } from './api.js';
 import { $, showError } from './dom.js';
-import { checkScene } from './scene.js';
+import { checkScene, isMapRef } from './scene.js';
 import { zoneStyle } from './draw.js';
 
 // the page's state and its results table, given by app.js
@@ -21,8 +21,8 @@ export function bindLibrary(state, sceneStore, onResults) {
 
 
 /** Swaps in a whole new scene: what was planned for the old one goes. A bad scene throws
- * before anything changes. */
-export function replaceScene(scene, why) {
+ * before anything changes. `mapName`: the stored map the scene's grid is. */
+export function replaceScene(scene, why, mapName = null) {
   checkScene(scene);
   ui.selected = null;
   ui.plans = {};
@@ -31,8 +31,18 @@ export function replaceScene(scene, why) {
   ui.peopleCells = new Set();
   ui.planErrors = {};
   renderResults();
-  store.load(scene, why);
+  store.load(scene, why, mapName);
   showError($('scene-error'), null);
+  syncStoredMapPicker();
+}
+
+/** The stored-map picker shows the scene's stored map, or nothing when the grid is the
+ * scene's own (a preset, an import, an edited copy). */
+export function syncStoredMapPicker() {
+  const sel = $('stored-map');
+  const name = store.scene && store.scene.mapName;
+  if (name && ![...sel.options].some((o) => o.value === name)) sel.appendChild(new Option(name, name));
+  sel.value = name || '';
 }
 
 /** Fills the stored-map picker from `GET /v1/maps`. */
@@ -88,7 +98,7 @@ export async function loadStoredMap(name) {
     if (!start || !goal) throw new Error(`${name} has no free cell`);
     // a real map is for a real robot
     $('robot').value = 'robot';
-    replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import');
+    replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import', name);
   } catch (e) {
     showError($('scene-error'), new Error(`Cannot load the map ${name}: ${e.message}`));
   }
@@ -167,6 +177,54 @@ export function exportScene() {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
+/** A map_server file by its name: `yaml` (.yaml, .yml), `image` (.pgm, .png) or null. */
+export function mapFileKind(name) {
+  const ext = name.toLowerCase().split('.').pop();
+  return ext === 'yaml' || ext === 'yml' ? 'yaml' : ext === 'pgm' || ext === 'png' ? 'image' : null;
+}
+
+/** A stored map's name from a file name: its stem, in the characters the store takes. */
+export function mapNameOf(fileName) {
+  const stem = fileName.replace(/\.[^.]*$/, '');
+  const name = stem.replace(/[^A-Za-z0-9_-]+/g, '-').replace(/^[-.]+|[-.]+$/g, '').slice(0, 64);
+  return name || 'map';
+}
+
+/**
+ * Imports what the user picked: a scene JSON (its map inline, or `{name}` of a stored map,
+ * fetched here), or a map_server YAML with its PGM/PNG image, stored with `PUT /v1/maps/{name}`
+ * (authorised as the API is) and then loaded as the scene.
+ */
+export async function importFiles(files) {
+  const list = [...files];
+  const yaml = list.find((f) => mapFileKind(f.name) === 'yaml');
+  const image = list.find((f) => mapFileKind(f.name) === 'image');
+  if (yaml || image) {
+    if (!yaml || !image) {
+      const have = (yaml || image).name;
+      showError($('scene-error'), new Error(`Cannot store ${have}: a map_server map is two files, pick its YAML and its image (PGM or PNG) together`));
+      return;
+    }
+    await uploadMap(yaml, image);
+    return;
+  }
+  if (list[0]) await importScene(list[0]);
+}
+
+async function uploadMap(yaml, image) {
+  const name = mapNameOf(yaml.name);
+  try {
+    const form = new FormData();
+    form.append('yaml', yaml, yaml.name);
+    form.append('image', image, image.name);
+    const info = await api.putMap(name, form);
+    await loadStoredMaps();
+    await loadStoredMap(info.name || name);
+  } catch (e) {
+    showError($('scene-error'), new Error(`Cannot store the map ${name}: ${e.describe ? e.describe() : e.message}`));
+  }
+}
+
 export async function importScene(file) {
   try {
     const text = await file.text();
@@ -174,7 +232,19 @@ export async function importScene(file) {
     try {
       data = JSON.parse(text);
     } catch (e) {
-      throw new Error(`${file.name} is not JSON: ${e.message}`);
+      throw new Error(`${file.name} is not JSON (a scene file; a map_server map is its YAML and image picked together): ${e.message}`);
+    }
+    // a scene on a stored map names it: its grid comes from the store
+    if (data && typeof data === 'object' && isMapRef(data.map)) {
+      const name = data.map.name;
+      let grid;
+      try {
+        grid = await api.mapGrid(name);
+      } catch (e) {
+        throw new Error(`its map ${name} is not stored on this server (${e.describe ? e.describe() : e.message})`);
+      }
+      replaceScene({ ...data, map: grid }, 'import', name);
+      return;
     }
     replaceScene(data, 'import');
   } catch (e) {

@@ -7,7 +7,13 @@ function clone(x) {
   return JSON.parse(JSON.stringify(x));
 }
 
-/** Checks that `s` has the shape of an API scene; throws an Error naming the first bad field. */
+/** Whether a scene's map is a stored map named, `{name}`, rather than a grid. */
+export function isMapRef(m) {
+  return !!m && typeof m === 'object' && typeof m.name === 'string' && m.width === undefined;
+}
+
+/** Checks that `s` has the shape of an API scene; throws an Error naming the first bad field.
+ * A map given by name (`{name}`) must have been resolved to its grid first (library.js). */
 export function checkScene(s) {
   const fail = (field, msg) => {
     throw new Error(`${field}: ${msg}`);
@@ -16,6 +22,7 @@ export function checkScene(s) {
   if (!s || typeof s !== 'object') fail('scene', 'must be a JSON object');
   const m = s.map;
   if (!m || typeof m !== 'object') fail('map', 'is missing');
+  if (isMapRef(m)) fail('map', `names the stored map ${m.name}, which is not loaded`);
   if (!Number.isInteger(m.width) || m.width < 1) fail('map.width', 'must be a positive integer');
   if (!Number.isInteger(m.height) || m.height < 1) fail('map.height', 'must be a positive integer');
   if (!num(m.resolution) || m.resolution <= 0) fail('map.resolution', 'must be a positive number');
@@ -47,11 +54,13 @@ function originOf(o) {
   return yaw ? { x, y, yaw } : { x, y };
 }
 
-/** Keeps only the scene fields of a plan request or a scene, with defaults filled in. */
-export function normalise(s) {
+/** Keeps only the scene fields of a plan request or a scene, with defaults filled in.
+ * `mapName`: the stored map the grid is (plans and exports then send `map: {name}`). */
+export function normalise(s, mapName = null) {
   checkScene(s);
   const m = s.map;
   return {
+    mapName: mapName || null,
     map: {
       width: m.width,
       height: m.height,
@@ -78,6 +87,9 @@ export class SceneStore {
   constructor() {
     this.scene = null;
     this.listeners = new Set();
+    // the grid is shared with undo snapshots until the next paint copies it (copy on write):
+    // a snapshot of a 1.7M-cell map is then a reference, not 1.7M numbers in a string
+    this.shared = false;
   }
 
   /** Calls fn(scene, why) after every change. */
@@ -90,18 +102,44 @@ export class SceneStore {
     for (const fn of this.listeners) fn(this.scene, why);
   }
 
-  load(scene, why = 'load') {
-    this.scene = normalise(scene);
+  /** Loads a scene; `mapName` when its grid is that stored map's. */
+  load(scene, why = 'load', mapName = null) {
+    this.scene = normalise(scene, mapName);
+    this.shared = false;
     this.emit(why);
   }
 
-  /** The scene as the API takes it (a copy). */
+  /** The scene as the API takes it: a stored map by name, any other map with its grid (the
+   * grid itself, not a copy: it is only serialised). */
   toJSON() {
-    const s = clone(this.scene);
-    if (!s.map.data) delete s.map.data;
+    const { mapName, map, ...rest } = this.scene;
+    const s = clone(rest);
+    if (mapName) {
+      s.map = { name: mapName };
+    } else {
+      s.map = { width: map.width, height: map.height, resolution: map.resolution, origin: { ...map.origin } };
+      if (map.data) s.map.data = map.data;
+    }
     return s;
   }
 
+  /** What undo keeps of the scene: everything but the grid as JSON, the grid by reference. */
+  snapshot() {
+    if (!this.scene) return null;
+    const { map, ...rest } = this.scene;
+    const { data, ...meta } = map;
+    this.shared = true;
+    return { json: JSON.stringify({ ...rest, map: meta }), data };
+  }
+
+  /** Restores a snapshot (see `snapshot`); `why` as for `load`. */
+  restore(snap, why) {
+    const s = JSON.parse(snap.json);
+    s.map.data = snap.data;
+    this.scene = s;
+    this.shared = true;
+    this.emit(why);
+  }
   get map() {
     return this.scene.map;
   }
@@ -211,11 +249,23 @@ export class SceneStore {
     if (!m.data) {
       if (!occupied) return false;
       m.data = new Array(m.width * m.height).fill(0);
+      this.shared = false;
     }
     const k = i + j * m.width;
     const v = occupied ? OCCUPIED : 0;
     if (m.data[k] === v) return false;
+    if (this.shared) {
+      m.data = m.data.slice();
+      this.shared = false;
+    }
+    // an edited stored map is a copy: plans send the grid from now on (undo returns to it)
+    if (this.scene.mapName) {
+      this.copiedFrom = this.scene.mapName;
+      this.scene.mapName = null;
+    }
     m.data[k] = v;
+    // the drawing's cached image of the grid is remade when this moves
+    m.version = (m.version || 0) + 1;
     if (emit) this.emit('paint');
     return true;
   }
@@ -226,6 +276,28 @@ export class SceneStore {
    */
   resize(width, height, resolution) {
     const old = this.map;
+    const o = old.origin;
+    // the start and goal stay where they are if the new grid holds them, else they move to its
+    // nearest cell; people off the new grid go (each would be a 422). Says what moved.
+    const moved = [];
+    const inside = (p) => p.x >= o.x && p.y >= o.y && p.x < o.x + width * resolution && p.y < o.y + height * resolution;
+    const onto = (p) => ({
+      ...p,
+      x: o.x + (Math.min(width - 1, Math.max(0, Math.floor((p.x - o.x) / resolution))) + 0.5) * resolution,
+      y: o.y + (Math.min(height - 1, Math.max(0, Math.floor((p.y - o.y) / resolution))) + 0.5) * resolution,
+    });
+    const sc = this.scene;
+    if (!inside(sc.start)) {
+      sc.start = onto(sc.start);
+      moved.push('the start');
+    }
+    if (!inside(sc.goal)) {
+      sc.goal = onto(sc.goal);
+      moved.push('the goal');
+    }
+    const kept = sc.people.filter(inside);
+    if (kept.length < sc.people.length) moved.push(`${sc.people.length - kept.length} of the people (removed)`);
+    sc.people = kept;
     let data = null;
     if (old.data) {
       data = new Array(width * height).fill(0);
@@ -240,6 +312,9 @@ export class SceneStore {
       }
     }
     this.scene.map = { ...old, width, height, resolution, data };
+    this.scene.mapName = null;
+    this.shared = false;
     this.emit('resize');
+    return moved;
   }
 }

@@ -909,12 +909,31 @@ test('a scene exported as JSON imports back unchanged, and a broken file is refu
 });
 
 test('API errors are shown next to what caused them', async () => {
-  // a training request the API refuses (422, field steps)
+  // steps the form can judge itself: said in words, with this server's cap, and nothing sent
+  let sent = 0;
+  const count = (req) => req.url().endsWith('/v1/train') && req.method() === 'POST' && sent++;
+  page.on('request', count);
   await page.fill('#train-steps', '0');
   await page.click('#train-start');
   await page.waitForSelector('#train-error:not([hidden])');
-  assert.match(await page.textContent('#train-error'), /422.*steps/s);
+  assert.match(await page.textContent('#train-error'), /Steps must be a whole number of at least 1/);
+  const cap = await page.evaluate(() => fetch('/openapi.json').then((r) => r.json()).then((d) => d.components.schemas.TrainOverrides.properties.steps.maximum));
+  await page.fill('#train-steps', String(cap + 1));
+  await page.click('#train-start');
+  await page.waitForFunction((cap) => document.getElementById('train-error').textContent.includes(`at most ${cap.toLocaleString('en')} steps`), cap);
+  // a valid entry clears the stale error
+  await page.fill('#train-steps', '20000');
+  await page.waitForSelector('#train-error', { state: 'hidden' });
+  assert.equal(await page.$eval('#train-steps', (e) => e.max), String(cap), 'the field says the server’s cap');
+  // a training request only the API can refuse (422, field seed: over int64)
+  await page.fill('#train-seed', '9223372036854775808');
+  await page.click('#train-start');
+  await page.waitForSelector('#train-error:not([hidden])');
+  assert.match(await page.textContent('#train-error'), /422.*seed/s);
+  assert.equal(sent, 1, 'only the request the page could not judge was sent');
+  page.off('request', count);
   await errorInView('1280×800, under Start training', '#train-error');
+  await page.fill('#train-seed', '1');
   // a start inside an obstacle: every plan is refused (422, field start). Paint never covers
   // the start, so a wall is painted beside it and the start typed into it.
   await page.check('input[name=tool][value=paint]');
@@ -1037,4 +1056,283 @@ test('on a phone a swipe over the map scrolls the page until a tool is picked, a
   } finally {
     await ctx.close();
   }
+});
+
+// ---------------------------------------------------------------- real maps (issue 26)
+
+/** Stores one of Nav2's maps under examples/maps/nav2 as `name`, as a user would. */
+async function storeNav2Map(file, name) {
+  const dir = path.join(root, 'examples', 'maps', 'nav2');
+  const form = new FormData();
+  form.append('yaml', new Blob([fs.readFileSync(path.join(dir, `${file}.yaml`))]), `${file}.yaml`);
+  form.append('image', new Blob([fs.readFileSync(path.join(dir, `${file}.pgm`))]), `${file}.pgm`);
+  const put = await fetch(`${base}/v1/maps/${name}`, { method: 'PUT', body: form });
+  assert.ok(put.status === 201 || put.status === 200, `stored ${name}: ${put.status}`);
+}
+
+test('Look is the first tool, a preset loads when it is chosen, and New makes an empty scene', async () => {
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.goto(base + '/');
+  await page.waitForSelector('body[data-ready=true]');
+  assert.ok(await page.isChecked('input[name=tool][value=look]'), 'a newcomer’s first click moves nothing');
+  const lobby = await page.evaluate(() => fetch('/v1/scenes/lobby').then((r) => r.json()));
+  await page.selectOption('#preset', 'lobby');
+  // no Load click: choosing it loads it
+  await page.waitForFunction((n) => window.hplsv.store.scene.people.length === n && window.hplsv.store.scene.map.width === 90, lobby.people.length, { timeout: 5000 });
+  await page.click('#new-scene');
+  await page.waitForFunction(() => window.hplsv.store.scene.people.length === 0 && window.hplsv.store.scene.map.width === 200);
+  await planAndWait();
+  for (const [p, r] of Object.entries(await rows())) assert.equal(r[0], 'yes', `${p} plans on the new scene`);
+});
+
+test('a smaller size keeps the start and goal on the map and clears the old grid’s zones', async () => {
+  await loadPresetAndWait('demo');
+  await planAndWait();
+  // with live planning off, what is on screen after the resize is what the resize left
+  await page.uncheck('#live');
+  await page.fill('#map-width', '12');
+  await page.fill('#map-height', '12');
+  await page.click('#size-form button[type=submit]');
+  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 12);
+  assert.equal(await page.evaluate(() => window.hplsv.ui.zones), null, 'the old grid’s zones went with it');
+  assert.equal(await page.locator('#results tbody tr').count(), 0, 'and its plans');
+  await page.check('#live');
+  assert.match(await page.textContent('#scene-notice'), /left .*the goal.* off the map: moved onto it/);
+  const { start, goal, map } = await page.evaluate(() => window.hplsv.store.scene);
+  for (const p of [start, goal]) assert.ok(p.x < map.width * map.resolution && p.y < map.height * map.resolution, JSON.stringify(p));
+  await planAndWait();
+  // no zone of the old grid is left: every zone cell is a cell of the new one
+  const cells = await page.evaluate(() => (window.hplsv.ui.zones || []).flatMap((z) => z.zone_cells));
+  assert.ok(cells.every((k) => k < 12 * 12), `zone cells of the old grid: ${cells.filter((k) => k >= 144)}`);
+  for (const [p, r] of Object.entries(await rows())) assert.notEqual(r[0], 'error', `${p} is not refused after the resize: ${r}`);
+});
+
+test('the person under the pointer is the one dragged, even on another’s turning handle', async () => {
+  await loadPresetAndWait('demo');
+  // a queue 0.8 m apart along x: person 0's handle (2.6 radii ahead, facing +x) lies on person 1
+  await page.evaluate(() => {
+    const s = window.hplsv.store.toJSON();
+    s.people = [{ x: 10.5, y: 10.5, yaw: 0 }, { x: 11.3, y: 10.5, yaw: Math.PI }];
+    window.hplsv.store.load(s, 'import');
+  });
+  await page.check('input[name=tool][value=person]');
+  const p0 = await screenAt(10.5, 10.5);
+  await page.mouse.click(p0.x, p0.y);
+  assert.equal(await page.evaluate(() => window.hplsv.ui.selected), 0);
+  const handle = await page.evaluate(() => window.hplsv.renderer.handleOf(window.hplsv.store.scene.people[0]));
+  const p1 = await screenAt(11.3, 10.5);
+  const box = await page.locator('#scene-canvas').boundingBox();
+  assert.ok(Math.hypot(box.x + handle.x - p1.x, box.y + handle.y - p1.y) < 12, 'the handle does lie on person 1 here');
+  await page.mouse.move(p1.x, p1.y);
+  await page.mouse.down();
+  await page.mouse.move(p1.x, p1.y + 40, { steps: 4 });
+  await page.mouse.up();
+  const people = await page.evaluate(() => window.hplsv.store.scene.people);
+  assert.equal(people[0].yaw, 0, 'person 0 was not turned');
+  assert.ok(people[1].y < 10.0, `person 1 was dragged: ${JSON.stringify(people[1])}`);
+});
+
+test('a stored map plans by name, exports by name, and paint makes an edited copy that Undo takes back', async () => {
+  await storeNav2Map('tb3_sandbox', 'tb3');
+  await page.focus('#stored-map');
+  await page.waitForFunction(() => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === 'tb3'));
+  const sent = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
+  await page.selectOption('#stored-map', 'tb3');
+  const body = (await sent).postDataJSON();
+  assert.deepEqual(body.map, { name: 'tb3' }, 'the plan names the map instead of sending 147,456 cells');
+  await page.waitForFunction(() => !window.hplsv.ui.planning && document.querySelectorAll('#results tbody tr').length === 4);
+  assert.equal((await rows()).oracle[0], 'yes');
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
+  const file = path.join(tmp, 'tb3-scene.json');
+  await download.saveAs(file);
+  const exported = JSON.parse(fs.readFileSync(file, 'utf8'));
+  assert.deepEqual(exported.map, { name: 'tb3' });
+  // the exported scene imports back on its stored map
+  await loadPresetAndWait('demo');
+  await page.setInputFiles('#import', file);
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'tb3' && window.hplsv.store.scene.map.width === 384);
+  assert.equal(await page.inputValue('#stored-map'), 'tb3');
+  // paint: an edited copy, said in words, and the grid is sent from then on
+  await page.check('input[name=tool][value=paint]');
+  const s = await page.evaluate(() => window.hplsv.store.scene.start);
+  const at = await screenAt(s.x + 0.3, s.y + 0.3);
+  const painted = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
+  await page.mouse.click(at.x, at.y);
+  const edited = (await painted).postDataJSON();
+  assert.equal(edited.map.width, 384);
+  assert.equal(edited.map.data.length, 384 * 384);
+  assert.match(await page.textContent('#scene-notice'), /edited copy of the stored map tb3/);
+  assert.equal(await page.inputValue('#stored-map'), '');
+  await page.keyboard.press('Control+z');
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'tb3');
+  assert.equal(await page.inputValue('#stored-map'), 'tb3');
+  await page.check('input[name=tool][value=look]');
+});
+
+test('a map_server YAML and PGM picked together are stored and planned on', async () => {
+  const dir = path.join(root, 'examples', 'maps', 'nav2');
+  await page.setInputFiles('#import', [path.join(dir, 'depot.yaml'), path.join(dir, 'depot.pgm')]);
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot', null, { timeout: 20000 });
+  const maps = await page.evaluate(() => fetch('/v1/maps').then((r) => r.json()));
+  assert.ok(maps.maps.some((m) => m.name === 'depot'), 'the map is in the store');
+  await planAndWait();
+  assert.equal((await rows()).oracle[0], 'yes');
+  // one file alone is refused in words, and nothing changes
+  await page.setInputFiles('#import', path.join(dir, 'depot.pgm'));
+  await page.waitForSelector('#scene-error:not([hidden])');
+  assert.match(await page.textContent('#scene-error'), /pick its YAML and its image/);
+  assert.equal(await page.evaluate(() => window.hplsv.store.scene.mapName), 'depot');
+});
+
+test('nothing over the depot map swallows a click on the start, the goal or a person at Fit zoom', async () => {
+  await loadPresetAndWait('demo');
+  await page.selectOption('#stored-map', 'depot');
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot' && !window.hplsv.ui.planning);
+  // people along the map's edges and corners, where the old overlays sat
+  await page.evaluate(() => {
+    const { store } = window.hplsv;
+    const m = store.map;
+    const w = m.width * m.resolution;
+    const h = m.height * m.resolution;
+    const o = m.origin;
+    const s = store.toJSON();
+    s.people = [];
+    for (const [fx, fy] of [[0.03, 0.97], [0.97, 0.97], [0.03, 0.03], [0.97, 0.03], [0.5, 0.97], [0.5, 0.03]]) {
+      s.people.push({ x: o.x + fx * w, y: o.y + fy * h, yaw: 0 });
+    }
+    store.load({ ...s, map: store.map }, 'import', 'depot');
+  });
+  await page.click('#zoom-fit');
+  const targets = await page.evaluate(() => {
+    const { store } = window.hplsv;
+    const sc = store.scene;
+    return [sc.start, sc.goal, ...sc.people].map((p) => ({ x: p.x, y: p.y }));
+  });
+  assert.equal(targets.length, 8);
+  let hits = 0;
+  for (const t of targets) {
+    const at = await screenAt(t.x, t.y);
+    const top = await page.evaluate(([x, y]) => document.elementFromPoint(x, y)?.id, [at.x, at.y]);
+    assert.equal(top, 'scene-canvas', `at ${JSON.stringify(t)} the pointer lands on the map, not on ${top}`);
+    hits++;
+  }
+  assert.equal(hits, targets.length);
+  // and a click there does reach the map: the Start tool moves the start onto the first person
+  await page.check('input[name=tool][value=start]');
+  const first = await screenAt(targets[2].x, targets[2].y);
+  await page.mouse.click(first.x, first.y);
+  await page.waitForFunction(([x, y]) => Math.hypot(window.hplsv.store.scene.start.x - x, window.hplsv.store.scene.start.y - y) < 0.2, [targets[2].x, targets[2].y]);
+  await page.check('input[name=tool][value=look]');
+});
+
+test('a search stopped by a limit says which, with the limit the page set', async () => {
+  await loadPresetAndWait('demo');
+  await page.fill('#max-expansions', '10');
+  await planAndWait();
+  const r = await rows();
+  for (const p of ['astar', 'oracle']) {
+    assert.equal(r[p][0], 'no (expansion limit: 10 states)', `${p}: ${r[p]}`);
+    assert.equal(r[p][2], '–', 'no path: no violations to count');
+    assert.equal(r[p][3], '–', 'no path: no cost');
+  }
+  assert.equal(await page.$eval('#max-expansions', (e) => e.max), '50000000', 'the field has the schema’s bound');
+  await page.fill('#max-expansions', '');
+  await planAndWait();
+  assert.equal((await rows()).oracle[0], 'yes');
+});
+
+test('the goal is set from the keyboard: a cell cursor moved by arrows, Enter', async () => {
+  await loadPresetAndWait('demo');
+  await page.focus('#scene-canvas');
+  await page.keyboard.press('g');
+  assert.ok(await page.isChecked('input[name=tool][value=goal]'));
+  const before = await page.evaluate(() => window.hplsv.store.scene.start);
+  for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowUp');
+  await page.keyboard.press('Enter');
+  const goal = await page.evaluate(() => window.hplsv.store.scene.goal);
+  // the cursor starts on the start's cell: three right, one up, at the cell's centre
+  const res = await page.evaluate(() => window.hplsv.store.scene.map.resolution);
+  assert.ok(Math.abs(goal.x - (Math.floor(before.x / res) + 3.5) * res) < 1e-9, JSON.stringify(goal));
+  assert.ok(Math.abs(goal.y - (Math.floor(before.y / res) + 1.5) * res) < 1e-9, JSON.stringify(goal));
+  // N selects people in turn; the Pan tool's arrows pan
+  await page.keyboard.press('n');
+  assert.equal(await page.evaluate(() => window.hplsv.ui.selected), 0);
+  await page.keyboard.press('n');
+  assert.equal(await page.evaluate(() => window.hplsv.ui.selected), 1);
+  await page.keyboard.press('Escape');
+  await page.keyboard.press('+');
+  await page.keyboard.press('v');
+  const ox = await page.evaluate(() => window.hplsv.renderer.ox);
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.evaluate(() => window.hplsv.renderer.ox), ox + 40);
+  await page.keyboard.press('0');
+  await page.check('input[name=tool][value=look]');
+});
+
+test('a reload during training finds the job again: its progress and Cancel come back', async () => {
+  const started = await page.evaluate(() =>
+    fetch('/v1/train', { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ scenario: 'queue', seed: 9, config: { steps: 2000000 } }) }).then((r) => r.json()));
+  assert.equal(started.state, 'running');
+  await page.reload();
+  const t0 = Date.now();
+  await page.waitForFunction((id) => document.getElementById('train-status').textContent.includes(id), started.id);
+  const ms = Date.now() - t0;
+  assert.ok(await page.isEnabled('#train-cancel'), 'Cancel is offered');
+  await page.waitForSelector('body[data-ready=true]');
+  console.log(`# reattached to ${started.id} ${ms} ms after the reload began`);
+  // one job at a time: Start waits for this one
+  assert.ok(await page.isDisabled('#train-start'));
+  await page.click('#train-cancel');
+  await page.waitForSelector('#train-status:has-text("cancelled")', { timeout: 30000 });
+});
+
+test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (times and long tasks logged)', async () => {
+  // a room with a wall across it (a door in the middle), as map_server PGM + YAML
+  const room = (n) => {
+    const px = Buffer.alloc(n * n, 254);
+    for (let y = 0; y < n; y++) if (Math.abs(y - n / 2) > n / 10) px[y * n + Math.floor(n / 2)] = 0;
+    return Buffer.concat([Buffer.from(`P5\n${n} ${n}\n255\n`), px]);
+  };
+  for (const n of [200, 800]) {
+    const form = new FormData();
+    form.append('yaml', new Blob([`image: room${n}.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n`]), `room${n}.yaml`);
+    form.append('image', new Blob([room(n)]), `room${n}.pgm`);
+    const put = await fetch(`${base}/v1/maps/room${n}`, { method: 'PUT', body: form });
+    assert.ok(put.status === 201 || put.status === 200, `room${n}: ${put.status}`);
+  }
+  await page.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((l) => window.longTasks.push(...l.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
+  });
+  await page.focus('#stored-map');
+  await page.waitForFunction(() => ['room200', 'room800', 'depot'].every((n) => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === n)));
+  let measured = 0;
+  for (const name of ['room200', 'room800', 'depot']) {
+    await page.selectOption('#stored-map', name);
+    await page.waitForFunction((name) => window.hplsv.store.scene.mapName === name && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, name, { timeout: 60000 });
+    const what = `${name} (${await page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; })})`;
+    await page.evaluate(() => (window.longTasks = []));
+    const times = [];
+    for (let k = 0; k < 11; k++) {
+      const n = await page.evaluate(() => window.hplsv.ui.timings.length);
+      await page.evaluate((k) => {
+        const { store } = window.hplsv;
+        const g = store.scene.goal;
+        const r = store.scene.map.resolution;
+        store.setGoal(g.x + (k % 2 ? r : -r), g.y);
+      }, k);
+      await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n, { timeout: 60000 });
+      times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
+      // every request named the stored map: none carried the grid
+      assert.equal(await page.evaluate(() => window.hplsv.store.toJSON().map.name), name);
+    }
+    times.sort((a, b) => a - b);
+    const found = await page.evaluate(() => Object.values(window.hplsv.ui.plans).filter((r) => r.found).length);
+    const longest = await page.evaluate(() => Math.max(0, ...window.longTasks));
+    console.log(`edit → redrawn paths on ${what}: median ${times[5].toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over 11 edits (4 planners, ${found} found); longest main-thread task ${longest.toFixed(0)} ms`);
+    measured++;
+  }
+  assert.equal(measured, 3);
+  await loadPresetAndWait('demo');
 });

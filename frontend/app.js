@@ -81,8 +81,13 @@ function redraw() {
   $('cost-top').textContent = top > 0 ? top.toFixed(top < 0.1 ? 3 : 2) : '1';
   $('plan-status').textContent = ui.planning ? 'planning…' : ui.stale ? 'paths are for the scene before your edit' : '';
   $('plan-status').hidden = !ui.planning && !ui.stale;
+  const cm = ui.costMap;
   $('cost-legend-planner').textContent = showCost
-    ? ui.costMap ? `(${ui.costMapPlanner}, max c_s over the moves into each cell)` : '(plan to see it)'
+    ? cm
+      ? cm.wanted && !cm.layer
+        ? `(${ui.costMapPlanner} prices no layer apart: all layers shown, not ${cm.wanted} alone)`
+        : `(${ui.costMapPlanner}${cm.layer ? `, the ${cm.layer} layer only` : ', all layers'}, max c_s over the moves into each cell)`
+      : '(plan to see it)'
     : '';
   const legend = $('path-legend');
   legend.replaceChildren(
@@ -135,9 +140,11 @@ function requestFor(planner) {
 function layerCostMap(r, layer) {
   const whole = r.cost_map;
   const l = layer ? (r.layers || []).find((x) => x.scenario === layer) : null;
-  const data = l && l.cost_map ? l.cost_map : whole.data;
+  const own = !!(l && l.cost_map);
+  const data = own ? l.cost_map : whole.data;
   const top = data.reduce((a, b) => (b > a ? b : a), 0);
-  return { width: whole.width, height: whole.height, data, people_cells: whole.people_cells, top };
+  // `layer`: the layer drawn (null: all of them), `wanted`: the one asked for
+  return { width: whole.width, height: whole.height, data, people_cells: whole.people_cells, top, layer: own ? layer : null, wanted: layer || null };
 }
 
 /** Violations, with the scenarios that have any: "3 (queue 1, groups 2)". */

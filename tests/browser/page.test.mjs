@@ -1336,3 +1336,85 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
   assert.equal(measured, 3);
   await loadPresetAndWait('demo');
 });
+
+test('the cost-layer filter draws that layer’s own cost, and says when a planner has none', async () => {
+  await loadPresetAndWait('lobby');
+  await page.selectOption('#cost-planner', 'oracle');
+  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);
+  await page.check('#show-cost');
+  await costPlan;
+  await page.waitForFunction(() => window.hplsv.ui.costMap && !window.hplsv.ui.planning);
+  const picture = () => page.evaluate(() => {
+    const c = document.getElementById('scene-canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let k = 0; k < d.length; k += 4) h = (h * 31 + d[k] + 7 * d[k + 1] + 13 * d[k + 2]) % 1000000007;
+    return h;
+  });
+  const all = await picture();
+  const layers = await page.$$eval('#cost-layer option', (os) => os.map((o) => o.value).filter(Boolean));
+  assert.ok(layers.length >= 3, `${layers}`);
+  const seen = new Set([all]);
+  for (const layer of layers) {
+    await page.selectOption('#cost-layer', layer);
+    // the data drawn is that layer's own cost map, as the API sent it
+    const same = await page.evaluate((layer) => {
+      const r = window.hplsv.ui.plans.oracle;
+      const l = r.layers.find((x) => x.scenario === layer);
+      return JSON.stringify(window.hplsv.ui.costMap.data) === JSON.stringify(l.cost_map) && window.hplsv.ui.costMap.layer === layer;
+    }, layer);
+    assert.ok(same, `${layer}: the layer's own costs are drawn`);
+    assert.match(await page.textContent('#cost-legend-planner'), new RegExp(`the ${layer} layer only`));
+    seen.add(await picture());
+  }
+  assert.equal(seen.size, layers.length + 1, 'every layer draws a picture of its own, none the whole map’s');
+  // proxemic prices people, not layers: it says so rather than passing the whole off as a layer
+  await page.selectOption('#cost-planner', 'proxemic');
+  await page.waitForFunction(() => window.hplsv.ui.costMapPlanner === 'proxemic' && window.hplsv.ui.costMap && !window.hplsv.ui.planning);
+  const text = await page.textContent('#cost-legend-planner');
+  if (!(await page.evaluate(() => window.hplsv.ui.costMap.layer))) assert.match(text, /prices no layer apart/);
+  await page.selectOption('#cost-layer', '');
+  await page.selectOption('#cost-planner', 'hplsv');
+  await page.uncheck('#show-cost');
+});
+
+test('every control is a touch target of at least 24 × 24 px, at 1280×800 and on a phone', async () => {
+  const small = (p) => p.evaluate(() => {
+    const out = [];
+    let n = 0;
+    for (const e of document.querySelectorAll('button, select, input, .button, a[href]')) {
+      // a radio or checkbox is hit through its label; a hidden file input through its button
+      const target = (e.type === 'radio' || e.type === 'checkbox') && e.closest('label') ? e.closest('label') : e;
+      const r = target.getBoundingClientRect();
+      const st = getComputedStyle(e);
+      if (e.classList.contains('sr') || st.visibility === 'hidden' || st.display === 'none' || (r.width === 0 && r.height === 0)) continue;
+      if (e.closest('header, table.results')) continue; // links in running text, the results' abbreviations
+      n++;
+      if (r.width < 24 || r.height < 24) out.push(`${e.id || e.name || e.textContent.trim().slice(0, 20) || e.tagName} ${Math.round(r.width)}×${Math.round(r.height)}`);
+    }
+    return { out, n };
+  });
+  await page.setViewportSize({ width: 1280, height: 800 });
+  const wide = await small(page);
+  assert.ok(wide.n > 40, `${wide.n} controls checked`);
+  assert.deepEqual(wide.out, [], `controls under 24 px at 1280×800 (of ${wide.n})`);
+  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
+  try {
+    const phone = await ctx.newPage();
+    await phone.goto(base + '/');
+    await phone.waitForSelector('body[data-ready=true]');
+    const narrow = await small(phone);
+    assert.deepEqual(narrow.out, [], `controls under 24 px at 390×844 (of ${narrow.n})`);
+    // the tools sit right above the map: picking one scrolls nothing
+    await phone.evaluate(() => document.getElementById('scene-canvas').scrollIntoView({ block: 'center' }));
+    const y0 = await phone.evaluate(() => window.scrollY);
+    await phone.tap('label:has(input[value=goal])');
+    assert.ok(await phone.isChecked('input[name=tool][value=goal]'));
+    assert.equal(await phone.evaluate(() => window.scrollY), y0, 'the tool change kept the map where it was');
+    const tools = await phone.locator('#tools').boundingBox();
+    const map = await phone.locator('#scene-canvas').boundingBox();
+    assert.ok(map.y - (tools.y + tools.height) < 80, `the tools are next to the map: ${JSON.stringify([tools, map])}`);
+  } finally {
+    await ctx.close();
+  }
+});

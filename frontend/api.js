@@ -48,6 +48,10 @@ async function request(method, path, body, signal) {
   if (body instanceof FormData) {
     // the browser writes the multipart boundary into the content type
     init.body = body;
+  } else if (typeof body === 'string') {
+    // JSON serialised by the caller (a plan whose grid was serialised once for all planners)
+    init.headers['content-type'] = 'application/json';
+    init.body = body;
   } else if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
@@ -84,7 +88,8 @@ export const api = {
   scenes: async () => (await request('GET', '/v1/scenes')).data.scenes,
   scenarios: async () => (await request('GET', '/v1/scenarios')).data.scenarios,
   scene: async (name) => (await request('GET', `/v1/scenes/${encodeURIComponent(name)}`)).data,
-  /** A plan; `signal` aborts it (a newer edit supersedes it), rejecting with type `aborted`. */
+  /** A plan (a request object, or its JSON); `signal` aborts it (a newer edit supersedes it),
+   * rejecting with type `aborted`. */
   plan: async (req, signal) => (await request('POST', '/v1/plan', req, signal)).data,
   models: async () => (await request('GET', '/v1/models')).data,
   /** The stored maps' summaries. */

@@ -66,6 +66,7 @@ function redraw() {
     showZone: $('show-zone').checked,
     showCostMap: showCost,
     selected: ui.selected,
+    changes: store.takeChanges(),
     // the keyboard's cell cursor, while the map has the focus
     cursor: document.activeElement === $('scene-canvas') && ui.tool !== 'look' && ui.tool !== 'person' ? ui.cursor : null,
     stale: ui.stale,
@@ -116,8 +117,9 @@ function selectedPlanners() {
 /** The paper's point robot (the API's `PlanParams::point_robot`). */
 const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0 };
 
+/** The plan request of `planner` as JSON text (the grid serialised once for all planners). */
 function requestFor(planner) {
-  const req = { ...store.toJSON(), planner };
+  const req = { planner };
   const params = $('robot').value === 'point' ? { ...POINT_ROBOT } : {};
   // the search's limits, when the user set them (else the server's defaults)
   for (const [id, key] of [['max-expansions', 'max_expansions'], ['timeout-ms', 'timeout_ms']]) {
@@ -132,7 +134,7 @@ function requestFor(planner) {
   }
   if (Object.keys(params).length) req.params = params;
   if (planner === $('cost-planner').value && $('show-cost').checked) req.include_cost_map = true;
-  return req;
+  return store.requestText(req);
 }
 
 /** The cost map to show: the whole one, or one layer's own (when the planner prices it apart),

@@ -262,7 +262,7 @@ export class Renderer {
     if (view.showCostMap && view.costMap && view.costMap.width === m.width && view.costMap.height === m.height) {
       this.drawCostMap(view.costMap, view.costTop);
     }
-    this.drawObstacles(m);
+    this.drawObstacles(m, view.changes);
     // over a cost map the zone is an outline only, so the map stays readable
     if (view.showZone && view.zones) {
       for (const z of view.zones) this.drawZone(z.zone_cells, m, !view.showCostMap, zoneStyle(z.scenario));
@@ -365,13 +365,32 @@ export class Renderer {
     ctx.restore();
   }
 
-  drawObstacles(m) {
+  drawObstacles(m, changes) {
     if (!m.data) return;
-    // remade only when the grid changed (the store copies the grid on a paint after a
-    // snapshot, and a paint bumps `version`): drawing is one scaled drawImage
+    const colours = [UNKNOWN, WALL, PARTIAL].map(rgbOf);
+    const b = this.obstacleBitmap;
+    // cells painted over the grid this image is of: those pixels only
+    if (b && changes && b.key === changes.from) {
+      const ctx = b.image.getContext('2d');
+      for (const k of changes.cells) {
+        const i = k % m.width;
+        const y = m.height - 1 - Math.floor(k / m.width);
+        const v = m.data[k];
+        if (v === 0) {
+          ctx.clearRect(i, y, 1, 1);
+        } else {
+          const c = colours[v < 0 ? 0 : v >= 65 ? 1 : 2];
+          ctx.fillStyle = `rgb(${c[0]},${c[1]},${c[2]})`;
+          ctx.fillRect(i, y, 1, 1);
+        }
+      }
+      b.key = m.data;
+      b.version = m.version || 0;
+    }
+    // otherwise remade when the grid changed (another array: an undo, a load, a resize; or
+    // a version the image has not seen): drawing is one scaled drawImage
     const key = m.data;
     if (this.obstacleBitmap?.key !== key || this.obstacleBitmap.version !== (m.version || 0)) {
-      const colours = [UNKNOWN, WALL, PARTIAL].map(rgbOf);
       this.obstacleBitmap = {
         key,
         version: m.version || 0,

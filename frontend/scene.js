@@ -106,6 +106,7 @@ export class SceneStore {
   load(scene, why = 'load', mapName = null) {
     this.scene = normalise(scene, mapName);
     this.shared = false;
+    this.changes = null;
     this.emit(why);
   }
 
@@ -123,6 +124,32 @@ export class SceneStore {
     return s;
   }
 
+  /** The scene as JSON text, as `toJSON` gives it, with `extra` fields of the request added.
+   * An inline grid is serialised once per change of the grid and the text reused: each edit
+   * plans with several planners, and a 1.7M-cell grid takes far longer to write than a plan on
+   * it takes to send. */
+  requestText(extra) {
+    const { map, mapName, ...rest } = this.scene;
+    const head = JSON.stringify({ ...clone(rest), ...extra });
+    const join = (mapText) => (head === '{}' ? `{"map":${mapText}}` : `{"map":${mapText},${head.slice(1)}`);
+    if (mapName) return join(JSON.stringify({ name: mapName }));
+    const key = `${map.width}×${map.height}@${map.resolution}:${map.origin.x},${map.origin.y}:${map.version || 0}`;
+    if (!this.mapText || this.mapText.data !== map.data || this.mapText.key !== key) {
+      const m = { width: map.width, height: map.height, resolution: map.resolution, origin: { ...map.origin } };
+      if (map.data) m.data = map.data;
+      this.mapText = { data: map.data, key, text: JSON.stringify(m) };
+    }
+    return join(this.mapText.text);
+  }
+
+  /** The cells painted since the last call, and the grid they were painted over (see
+   * `paint`), or null. */
+  takeChanges() {
+    const c = this.changes || null;
+    this.changes = null;
+    return c;
+  }
+
   /** What undo keeps of the scene: everything but the grid as JSON, the grid by reference. */
   snapshot() {
     if (!this.scene) return null;
@@ -138,6 +165,7 @@ export class SceneStore {
     s.map.data = snap.data;
     this.scene = s;
     this.shared = true;
+    this.changes = null;
     this.emit(why);
   }
   get map() {
@@ -254,10 +282,14 @@ export class SceneStore {
     const k = i + j * m.width;
     const v = occupied ? OCCUPIED : 0;
     if (m.data[k] === v) return false;
+    // the cells painted since the drawing last looked, and the grid it drew: it patches its
+    // image of the grid instead of remaking 1.7M pixels for every cell of a stroke
+    if (!this.changes) this.changes = { from: m.data, cells: [] };
     if (this.shared) {
       m.data = m.data.slice();
       this.shared = false;
     }
+    this.changes.cells.push(k);
     // an edited stored map is a copy: plans send the grid from now on (undo returns to it)
     if (this.scene.mapName) {
       this.copiedFrom = this.scene.mapName;
@@ -314,6 +346,7 @@ export class SceneStore {
     this.scene.map = { ...old, width, height, resolution, data };
     this.scene.mapName = null;
     this.shared = false;
+    this.changes = null;
     this.emit('resize');
     return moved;
   }

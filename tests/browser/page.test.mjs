@@ -1301,16 +1301,30 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
     const put = await fetch(`${base}/v1/maps/room${n}`, { method: 'PUT', body: form });
     assert.ok(put.status === 201 || put.status === 200, `room${n}: ${put.status}`);
   }
+  await storeNav2Map('depot', 'depot');
+  await storeNav2Map('warehouse', 'warehouse');
   await page.evaluate(() => {
     window.longTasks = [];
     new PerformanceObserver((l) => window.longTasks.push(...l.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
   });
+  const names = ['room200', 'room800', 'depot', 'warehouse'];
   await page.focus('#stored-map');
-  await page.waitForFunction(() => ['room200', 'room800', 'depot'].every((n) => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === n)));
+  await page.waitForFunction((names) => names.every((n) => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === n)), names);
   let measured = 0;
-  for (const name of ['room200', 'room800', 'depot']) {
-    await page.selectOption('#stored-map', name);
-    await page.waitForFunction((name) => window.hplsv.store.scene.mapName === name && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, name, { timeout: 60000 });
+  // and the 800² room as an inline grid (an edited copy): every request carries 640,000 cells
+  for (const name of [...names, 'room800 inline']) {
+    const inline = name.endsWith(' inline');
+    const stored = inline ? name.split(' ')[0] : name;
+    if (inline) await loadPresetAndWait('demo');
+    await page.selectOption('#stored-map', stored);
+    await page.waitForFunction((name) => window.hplsv.store.scene.mapName === name && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, stored, { timeout: 60000 });
+    if (inline) {
+      await page.evaluate(() => {
+        const { store } = window.hplsv;
+        store.load({ ...store.toJSON(), map: store.map }, 'import');
+      });
+      await page.waitForFunction(() => !window.hplsv.store.scene.mapName && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, null, { timeout: 60000 });
+    }
     const what = `${name} (${await page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; })})`;
     await page.evaluate(() => (window.longTasks = []));
     const times = [];
@@ -1324,16 +1338,39 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
       }, k);
       await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n, { timeout: 60000 });
       times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
-      // every request named the stored map: none carried the grid
-      assert.equal(await page.evaluate(() => window.hplsv.store.toJSON().map.name), name);
+      // every request on a stored map named it: none carried the grid
+      assert.equal(await page.evaluate(() => window.hplsv.store.toJSON().map.name), inline ? undefined : name);
     }
     times.sort((a, b) => a - b);
-    const found = await page.evaluate(() => Object.values(window.hplsv.ui.plans).filter((r) => r.found).length);
+    const found = await page.evaluate(() => Object.entries(window.hplsv.ui.plans).map(([p, r]) => `${p} ${r.found ? 'found' : r.reason} ${r.timing_ms.toFixed(0)} ms`).join(', '));
     const longest = await page.evaluate(() => Math.max(0, ...window.longTasks));
-    console.log(`edit → redrawn paths on ${what}: median ${times[5].toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over 11 edits (4 planners, ${found} found); longest main-thread task ${longest.toFixed(0)} ms`);
+    console.log(`edit → redrawn paths on ${what}: median ${times[5].toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over 11 edits (${found}); longest main-thread task ${longest.toFixed(0)} ms`);
+    if (name === 'warehouse') {
+      // a person dragged across the 1.7M-cell map, re-planning all the way
+      const at = await page.evaluate(() => {
+        const { store } = window.hplsv;
+        const s = store.scene.start;
+        const g = store.scene.goal;
+        return store.addPerson((s.x + g.x) / 2, (s.y + g.y) / 2, 0);
+      });
+      await page.check('input[name=tool][value=person]');
+      const q = await page.evaluate((k) => window.hplsv.store.scene.people[k], at);
+      const p0 = await screenAt(q.x, q.y);
+      await page.evaluate(() => (window.longTasks = []));
+      const n0 = await page.evaluate(() => window.hplsv.ui.timings.length);
+      await page.mouse.move(p0.x, p0.y);
+      await page.mouse.down();
+      for (let k = 1; k <= 20; k++) await page.mouse.move(p0.x + 3 * k, p0.y + k);
+      await page.mouse.up();
+      await page.waitForFunction(() => !window.hplsv.ui.planning, null, { timeout: 60000 });
+      const drag = await page.evaluate((n0) => ({ longest: Math.max(0, ...window.longTasks), tasks: window.longTasks.length, plans: window.hplsv.ui.timings.length - n0 }), n0);
+      assert.ok(drag.plans >= 1, 'the drag re-planned');
+      console.log(`dragging a person on ${what}: ${drag.plans} plans redrawn during 20 moves; ${drag.tasks} main-thread tasks over 50 ms, the longest ${drag.longest.toFixed(0)} ms`);
+      await page.check('input[name=tool][value=look]');
+    }
     measured++;
   }
-  assert.equal(measured, 3);
+  assert.equal(measured, names.length + 1);
   await loadPresetAndWait('demo');
 });
 
@@ -1417,4 +1454,53 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
   } finally {
     await ctx.close();
   }
+});
+
+test('the drawn image of the grid matches the grid after paint strokes, erasing, undo and redo', async () => {
+  await loadPresetAndWait('walled-room');
+  const matches = () => page.evaluate(() => {
+    const { store, renderer } = window.hplsv;
+    const m = store.map;
+    const img = renderer.obstacleBitmap.image.getContext('2d').getImageData(0, 0, m.width, m.height).data;
+    let bad = 0;
+    let walls = 0;
+    for (let j = 0; j < m.height; j++) {
+      for (let i = 0; i < m.width; i++) {
+        const v = m.data ? m.data[i + j * m.width] : 0;
+        const a = img[((m.height - 1 - j) * m.width + i) * 4 + 3];
+        if ((v !== 0) !== (a > 0)) bad++;
+        if (v !== 0) walls++;
+      }
+    }
+    return { bad, walls };
+  });
+  const before = await matches();
+  assert.equal(before.bad, 0);
+  await page.check('input[name=tool][value=paint]');
+  const stroke = async (fx0, fx1, fy) => {
+    const a = await page.evaluate(([fx, fy]) => { const m = window.hplsv.store.map; return { x: m.origin.x + fx * m.width * m.resolution, y: m.origin.y + fy * m.height * m.resolution }; }, [fx0, fy]);
+    const b = await page.evaluate(([fx, fy]) => { const m = window.hplsv.store.map; return { x: m.origin.x + fx * m.width * m.resolution, y: m.origin.y + fy * m.height * m.resolution }; }, [fx1, fy]);
+    const p = await screenAt(a.x, a.y);
+    const q = await screenAt(b.x, b.y);
+    await page.mouse.move(p.x, p.y);
+    await page.mouse.down();
+    await page.mouse.move(q.x, q.y, { steps: 6 });
+    await page.mouse.up();
+  };
+  await stroke(0.2, 0.8, 0.9);
+  const painted = await matches();
+  assert.ok(painted.walls > before.walls + 5, `the stroke painted: ${before.walls} → ${painted.walls}`);
+  assert.equal(painted.bad, 0, 'after a stroke');
+  await page.check('input[name=tool][value=erase]');
+  await stroke(0.3, 0.5, 0.9);
+  assert.equal((await matches()).bad, 0, 'after erasing');
+  await page.keyboard.press('Control+z');
+  assert.equal((await matches()).bad, 0, 'after undo');
+  await page.keyboard.press('Control+z');
+  const undone = await matches();
+  assert.equal(undone.walls, before.walls, 'two undos: the preset’s walls');
+  assert.equal(undone.bad, 0, 'after two undos');
+  await page.keyboard.press('Control+Shift+z');
+  assert.equal((await matches()).bad, 0, 'after redo');
+  await page.check('input[name=tool][value=look]');
 });

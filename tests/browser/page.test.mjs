@@ -570,6 +570,33 @@ test('a dragged person re-plans during the drag; superseded plans are aborted; s
 // how long an edit takes to redraw is logged, not asserted: CI shares two cores (the plan
 // benchmarks measure it); what is asserted is that every edit re-plans, all four planners
 // find a path to the goal just set, and nothing is left stale
+/** The scene's map in words: "W×H at R m". */
+async function mapWords() {
+  return page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; });
+}
+
+/**
+ * Moves the goal a cell back and forth 11 times, each an edit that re-plans, and returns the
+ * edit → redrawn paths times, sorted; `check(k)` runs after each edit's paths are drawn.
+ */
+async function timeEdits(check) {
+  const times = [];
+  for (let k = 0; k < 11; k++) {
+    const n = await page.evaluate(() => window.hplsv.ui.timings.length);
+    await page.evaluate((k) => {
+      const { store } = window.hplsv;
+      const g = store.scene.goal;
+      const r = store.scene.map.resolution;
+      store.setGoal(g.x + (k % 2 ? r : -r), g.y);
+    }, k);
+    await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n, { timeout: 60000 });
+    times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
+    await check(k);
+  }
+  assert.equal(times.length, 11);
+  return times.sort((a, b) => a - b);
+}
+
 test('every edit re-plans and redraws the paths on the demo, the walled room and a 0.1 m room (times logged)', async () => {
   const rooms = [
     ['demo', null],
@@ -592,27 +619,15 @@ test('every edit re-plans and redraws the paths on the demo, the walled room and
       await page.waitForFunction(() => window.hplsv.store.scene.map.resolution === 0.1);
     }
     await page.waitForFunction(() => !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4 && !window.hplsv.ui.stale);
-    const what = `${preset} (${await page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; })})`;
-    const times = [];
-    for (let k = 0; k < 11; k++) {
-      const n = await page.evaluate(() => window.hplsv.ui.timings.length);
-      await page.evaluate((k) => {
-        const { store } = window.hplsv;
-        const g = store.scene.goal;
-        const r = store.scene.map.resolution;
-        store.setGoal(g.x + (k % 2 ? r : -r), g.y);
-      }, k);
-      await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n);
-      times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
+    const what = `${preset} (${await mapWords()})`;
+    const times = await timeEdits(async (k) => {
       const { found, stale } = await page.evaluate(() => ({
         found: Object.values(window.hplsv.ui.plans).filter((r) => r.found).length,
         stale: window.hplsv.ui.stale,
       }));
       assert.equal(found, 4, `${what}, edit ${k}: every planner found a path`);
       assert.ok(!stale, `${what}, edit ${k}: the paths drawn are of the scene edited`);
-    }
-    assert.equal(times.length, 11);
-    times.sort((a, b) => a - b);
+    });
     const median = times[Math.floor(times.length / 2)];
     console.log(`edit → redrawn paths on ${what}: median ${median.toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over ${times.length} edits (4 planners)`);
   }
@@ -1325,23 +1340,12 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
       });
       await page.waitForFunction(() => !window.hplsv.store.scene.mapName && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, null, { timeout: 60000 });
     }
-    const what = `${name} (${await page.evaluate(() => { const m = window.hplsv.store.scene.map; return `${m.width}×${m.height} at ${m.resolution} m`; })})`;
+    const what = `${name} (${await mapWords()})`;
     await page.evaluate(() => (window.longTasks = []));
-    const times = [];
-    for (let k = 0; k < 11; k++) {
-      const n = await page.evaluate(() => window.hplsv.ui.timings.length);
-      await page.evaluate((k) => {
-        const { store } = window.hplsv;
-        const g = store.scene.goal;
-        const r = store.scene.map.resolution;
-        store.setGoal(g.x + (k % 2 ? r : -r), g.y);
-      }, k);
-      await page.waitForFunction((n) => window.hplsv.ui.timings.length > n && !window.hplsv.ui.planning, n, { timeout: 60000 });
-      times.push(await page.evaluate(() => window.hplsv.ui.timings.at(-1)));
+    const times = await timeEdits(async () => {
       // every request on a stored map named it: none carried the grid
       assert.equal(await page.evaluate(() => window.hplsv.store.toJSON().map.name), inline ? undefined : name);
-    }
-    times.sort((a, b) => a - b);
+    });
     const found = await page.evaluate(() => Object.entries(window.hplsv.ui.plans).map(([p, r]) => `${p} ${r.found ? 'found' : r.reason} ${r.timing_ms.toFixed(0)} ms`).join(', '));
     const longest = await page.evaluate(() => Math.max(0, ...window.longTasks));
     console.log(`edit → redrawn paths on ${what}: median ${times[5].toFixed(1)} ms, max ${times.at(-1).toFixed(1)} ms over 11 edits (${found}); longest main-thread task ${longest.toFixed(0)} ms`);

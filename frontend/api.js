@@ -20,29 +20,6 @@ export class ApiError extends Error {
   }
 }
 
-// The server's admin token, when the user gave one (writes from another machine need it; on
-// the server's own machine none is asked for). Kept for this tab only.
-const TOKEN_KEY = 'hplsv-admin-token';
-
-/** Sets (or, with null, forgets) the admin token sent as `Authorization: Bearer`. */
-export function setToken(token) {
-  try {
-    if (token) sessionStorage.setItem(TOKEN_KEY, token);
-    else sessionStorage.removeItem(TOKEN_KEY);
-  } catch {
-    // storage refused (a sandboxed frame): the token lasts until the page is left
-  }
-  memoryToken = token || null;
-}
-let memoryToken = null;
-function token() {
-  try {
-    return sessionStorage.getItem(TOKEN_KEY) || memoryToken;
-  } catch {
-    return memoryToken;
-  }
-}
-
 async function request(method, path, body, signal) {
   const init = { method, signal, headers: { accept: 'application/json, application/problem+json' } };
   if (body instanceof FormData) {
@@ -56,8 +33,6 @@ async function request(method, path, body, signal) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
   }
-  const t = token();
-  if (t) init.headers.authorization = `Bearer ${t}`;
   let res;
   try {
     res = await fetch(path, init);
@@ -99,7 +74,7 @@ export const api = {
   model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
   /** Stores a map_server map (a FormData of `yaml` and `image`) as `name`; its summary. */
   putMap: async (name, form) => (await request('PUT', `/v1/maps/${encodeURIComponent(name)}`, form)).data,
-  /** The training jobs (authorised: on another machine than the server, with the token). */
+  /** The training jobs (authorised as writes are: where the page may not train, it gets 401/403). */
   jobs: async () => (await request('GET', '/v1/train')).data.jobs,
   startTraining: async (body) => {
     const r = await request('POST', '/v1/train', body);

@@ -54,6 +54,8 @@ export async function loadStoredMaps() {
       new Option(maps.length ? 'choose a stored map…' : '(none stored)', ''),
       ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.meta.resolution} m)`, m.name)),
     );
+    // the list is refreshed when the picker is focused: it keeps showing the scene's map
+    syncStoredMapPicker();
   } catch (e) {
     // a server without a map store: the picker says so, nothing else is wrong
     $('stored-map').replaceChildren(new Option(`(no stored maps: ${e.status || 'unreachable'})`, ''));

@@ -66,6 +66,9 @@ export const api = {
   /** A plan (a request object, or its JSON); `signal` aborts it (a newer edit supersedes it),
    * rejecting with type `aborted`. */
   plan: async (req, signal) => (await request('POST', '/v1/plan', req, signal)).data,
+  /** A batch of plans on one scene (a request object, or its JSON): its items, in order, each
+   * `{planner, plan}` or `{planner, problem}`; `signal` aborts it as for `plan`. */
+  planBatch: async (req, signal) => (await request('POST', '/v1/plan/batch', req, signal)).data.plans,
   models: async () => (await request('GET', '/v1/models')).data,
   /** The stored maps' summaries. */
   maps: async () => (await request('GET', '/v1/maps')).data.maps,

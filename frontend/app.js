@@ -117,8 +117,8 @@ function selectedPlanners() {
 /** The paper's point robot (the API's `PlanParams::point_robot`). */
 const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0 };
 
-/** The plan request of `planner` as JSON text (the grid serialised once for all planners). */
-function requestFor(planner) {
+/** One plan's options in the batch: the planner and its knobs. */
+function optionsFor(planner) {
   const req = { planner };
   const params = $('robot').value === 'point' ? { ...POINT_ROBOT } : {};
   // the search's limits, when the user set them (else the server's defaults)
@@ -134,7 +134,19 @@ function requestFor(planner) {
   }
   if (Object.keys(params).length) req.params = params;
   if (planner === $('cost-planner').value && $('show-cost').checked) req.include_cost_map = true;
-  return store.requestText(req);
+  return req;
+}
+
+/** Every selected planner's plan of the scene, in one request that carries the scene (and an
+ * inline grid) once: `[{ p, r }]` for a plan, `[{ p, e }]` for a planner that failed (all of
+ * them when the request itself did). */
+async function planBatch(planners, signal) {
+  try {
+    const items = await api.planBatch(store.requestText({ plans: planners.map(optionsFor) }), signal);
+    return items.map((it, i) => (it.plan ? { p: planners[i], r: it.plan } : { p: planners[i], e: new ApiError(it.problem) }));
+  } catch (e) {
+    return planners.map((p) => ({ p, e }));
+  }
 }
 
 /** The cost map to show: the whole one, or one layer's own (when the planner prices it apart),
@@ -167,9 +179,7 @@ async function planAll() {
   ui.inflight = ctl;
   ui.planning = true;
   ui.lastPlanAt = performance.now();
-  const results = await Promise.all(
-    planners.map((p) => api.plan(requestFor(p), ctl.signal).then((r) => ({ p, r }), (e) => ({ p, e }))),
-  );
+  const results = planners.length ? await planBatch(planners, ctl.signal) : [];
   if (seq !== ui.planSeq) return; // a newer plan is on its way
   ui.inflight = null;
   ui.planning = false;

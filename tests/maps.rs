@@ -1027,3 +1027,36 @@ async fn two_servers_racing_on_one_map_never_break_it() {
     }
     assert_eq!(broken, 0, "broken rounds of 200");
 }
+
+#[tokio::test]
+async fn a_batch_on_a_stored_map_plans_each_planner_on_it() {
+    let dir = common::temp_dir("maps-batch");
+    let app = app(&dir, None);
+    let (s, _) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let mut body = scene_on(json!({"name": "room"}));
+    body.as_object_mut().unwrap().remove("planner");
+    body["plans"] = json!([{"planner": "astar"}, {"planner": "oracle"}]);
+    let (s, v) = get(&app, "POST", "/v1/plan/batch", Some(&body)).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    let (s, alone) = get(
+        &app,
+        "POST",
+        "/v1/plan",
+        Some(&scene_on(json!({"name": "room"}))),
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(v["plans"][0]["plan"]["path"], alone["path"]);
+    assert_eq!(v["plans"][1]["plan"]["found"], true);
+    body["map"] = json!({"name": "nope"});
+    let (s, p) = get(&app, "POST", "/v1/plan/batch", Some(&body)).await;
+    assert_eq!(s, StatusCode::NOT_FOUND, "{p}");
+    assert!(p["detail"].as_str().unwrap().contains("\"nope\""), "{p}");
+}

@@ -58,6 +58,7 @@ Errors are RFC 9457 application/problem+json.",
     ),
     components(schemas(
         super::error::Problem,
+        crate::planner::PlanOptions,
         crate::scene::Origin,
         crate::learn::eval::Row,
         crate::learn::train::CurvePoint

@@ -1,20 +1,27 @@
-//! `POST /v1/plan`: plan a path through a scene with one of the four planners.
+//! `POST /v1/plan` and `POST /v1/plan/batch`: plan a path through a scene with one of the four
+//! planners, or one scene with several planners in one request.
 
 use std::time::Instant;
 
 use axum::Json;
 use axum::extract::{FromRequest, Request, State};
 use axum::http::header;
+use futures_util::future::join_all;
+use serde::{Deserialize, Serialize};
+use tokio::sync::OwnedSemaphorePermit;
+use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
 use super::error::{ApiError, Problem};
 use super::extract::ApiJson;
 use crate::cancel::Cancel;
-use crate::planner::{PlanRequest, PlanResponse};
+use crate::planner::{PlanBatch, PlanRequest, PlanResponse, PlannerKind};
 
 pub fn router() -> OpenApiRouter<AppState> {
-    OpenApiRouter::new().routes(routes!(plan))
+    OpenApiRouter::new()
+        .routes(routes!(plan))
+        .routes(routes!(plan_batch))
 }
 
 /// Plan a path.
@@ -47,54 +54,220 @@ pub fn router() -> OpenApiRouter<AppState> {
     )
 )]
 async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanResponse>, ApiError> {
-    let timeout = st.config.request_timeout;
-    let cancel = Cancel::until(Instant::now() + timeout);
-    // dropping this future (the timeout below, or the client going away) cancels the work
-    let guard = cancel.on_drop();
     let mut planner = None;
-    let work = async {
-        // admission before the body is read, by its declared size (the limit when it declares
-        // none): requests beyond the budget wait with their bodies unread (in the socket, not in
-        // memory), so a burst of large maps holds at most the budget; small bodies have a
-        // reserve of their own, which large ones — however slowly they arrive — never touch
-        let max = st.config.max_body_bytes;
-        let declared = req
-            .headers()
-            .get(header::CONTENT_LENGTH)
-            .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
-            .map_or(max, |n| n.min(max));
-        let (pool, cap) = if declared <= super::SMALL_BODY_BYTES {
-            (&st.small_body_reserve, super::SMALL_BODY_RESERVE_KIB)
-        } else {
-            (&st.plan_body_budget, super::body_budget_kib(max))
-        };
-        let kib = declared.div_ceil(1024).clamp(1, cap) as u32;
-        let _admitted = pool
-            .clone()
-            .acquire_many_owned(kib)
-            .await
-            .map_err(|e| ApiError::internal("plan admission closed", e))?;
+    let deadline = Instant::now() + st.config.request_timeout;
+    let res = bounded(&st, async {
+        let _admitted = admit(&st, declared(&st, &req)).await?;
         let ApiJson(body) = ApiJson::<PlanRequest>::from_request(req, &st).await?;
         planner = Some(body.planner);
         let body = super::maps::resolve(&st.maps, body).await?;
-        let waited = Instant::now();
-        let slot = st
-            .plan_slots
-            .clone()
-            .acquire_owned()
-            .await
-            .map_err(|e| ApiError::internal("planning slots closed", e))?;
-        st.metrics
-            .slot_wait_seconds
-            .observe(waited.elapsed().as_secs_f64());
-        let svc = st.planner.clone();
-        let token = cancel.clone();
-        if svc.is_small(&body) {
-            // a plan that cannot take long runs here: handing it to a blocking thread and back
-            // (two context switches) costs more than the plan
-            let _slot = slot;
-            return svc.plan_with(&body, &token).map_err(ApiError::from);
+        run(&st, body, deadline).await
+    })
+    .await;
+    let name = planner.map_or("unknown", |p| p.name());
+    count(&st, name, res.as_ref());
+    res.map(Json)
+}
+
+/// One plan of a batch: its planner and either the plan or why the server could not make it.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded"}}))]
+pub struct BatchItem {
+    /// The plan's planner (as its options asked).
+    pub planner: PlannerKind,
+    /// The plan, when the server could make it (`found` says whether the goal was reached).
+    pub plan: Option<PlanResponse>,
+    /// Why the server could not make this plan (a 5xx of its own, such as hplsv without ONNX
+    /// Runtime, while the batch's other plans were made).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub problem: Option<Problem>,
+}
+
+/// The plans of a batch, in the order its `plans` asked for them.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+pub struct BatchResponse {
+    /// One item per plan asked for, in order.
+    #[schema(example = json!([{"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded"}}]))]
+    pub plans: Vec<BatchItem>,
+}
+
+/// Plan one scene with several planners.
+///
+/// The scene is sent, read (and a stored map looked up) once; each of `plans` is then planned
+/// as `POST /v1/plan` would plan the scene with those options, the plans side by side on the
+/// planning slots. What is wrong with the request — its body, scene, a plan's params or model
+/// — is the batch's 4xx, `field` naming the offender (`plans[2].params.w`); a plan the server
+/// cannot make although the request is valid (hplsv without ONNX Runtime, say) is a `problem`
+/// in its item while the others are planned. The request time limit covers the whole batch.
+#[utoipa::path(
+    post,
+    path = "/v1/plan/batch",
+    tag = "plan",
+    request_body(content = PlanBatch, example = json!({
+        "map": {"width": 30, "height": 30, "resolution": 1.0, "origin": {"x": 0.0, "y": 0.0}},
+        "start": {"x": 2.5, "y": 2.5, "yaw": 0.0},
+        "goal": {"x": 15.5, "y": 15.5},
+        "people": [{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}],
+        "plans": [{"planner": "astar"}, {"planner": "proxemic"}, {"planner": "oracle", "include_cost_map": true}]
+    })),
+    responses(
+        (status = 200, description = "Every plan's item, in order", body = BatchResponse),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "A plan's unknown model, or no stored map of the name the scene gives", body = Problem, content_type = "application/problem+json"),
+        (status = 408, description = "The body did not arrive within the body timeout", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body, map, people or social cost region over the limits", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "Body is not application/json", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid scene, plans or parameters; `field` names the offender", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The batch did not finish within the request time limit", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn plan_batch(
+    State(st): State<AppState>,
+    req: Request,
+) -> Result<Json<BatchResponse>, ApiError> {
+    let deadline = Instant::now() + st.config.request_timeout;
+    let res = bounded(&st, async {
+        let _admitted = admit(&st, declared(&st, &req)).await?;
+        let ApiJson(batch) = ApiJson::<PlanBatch>::from_request(req, &st).await?;
+        let base = super::maps::resolve(&st.maps, batch.base.clone()).await?;
+        let batch = PlanBatch { base, ..batch };
+        let runs = (0..batch.plans.len()).map(|i| {
+            let req = batch.request(i);
+            let st = &st;
+            async move {
+                let planner = req.planner;
+                let res = run(st, req, deadline).await;
+                count(st, planner.name(), res.as_ref());
+                (planner, res)
+            }
+        });
+        let mut plans = Vec::with_capacity(batch.plans.len());
+        for (i, (planner, res)) in join_all(runs).await.into_iter().enumerate() {
+            match res {
+                Ok(plan) => plans.push(BatchItem {
+                    planner,
+                    plan: Some(plan),
+                    problem: None,
+                }),
+                // the request's fault: the whole batch's answer, naming the plan when it is its own
+                Err(e) if e.status.is_client_error() => return Err(in_plan(e, i)),
+                // the batch ran out of time: nothing of it is worth more than the 503
+                Err(_) if Instant::now() >= deadline => {
+                    return Err(timed_out(st.config.request_timeout));
+                }
+                Err(e) => plans.push(BatchItem {
+                    planner,
+                    plan: None,
+                    problem: Some(e.problem()),
+                }),
+            }
         }
+        Ok(BatchResponse { plans })
+    })
+    .await;
+    res.map(Json)
+}
+
+/// A plan's error as the batch's: a field of the plan's own options is named under
+/// `plans[i]`; the scene's fields keep their names (every plan of the batch shares them).
+fn in_plan(mut e: ApiError, i: usize) -> ApiError {
+    const OWN: [&str; 6] = [
+        "planner",
+        "model",
+        "params",
+        "include_cost_map",
+        "output",
+        "ros",
+    ];
+    if let Some(f) = &e.field {
+        let head = f.split(['.', '[']).next().unwrap_or("");
+        if OWN.contains(&head) {
+            let named = format!("plans[{i}].{f}");
+            // the detail names the field the same way ("params.w: must be …")
+            if let Some(rest) = e.detail.strip_prefix(f.as_str()) {
+                e.detail = format!("{named}{rest}");
+            }
+            e.field = Some(named);
+        }
+    }
+    e
+}
+
+/// Runs `work` within the request time limit; dropping it (the limit, or the client going
+/// away) cancels every search it started.
+async fn bounded<T>(
+    st: &AppState,
+    work: impl Future<Output = Result<T, ApiError>>,
+) -> Result<T, ApiError> {
+    let timeout = st.config.request_timeout;
+    match tokio::time::timeout(timeout, work).await {
+        Ok(res) => res,
+        Err(_) => Err(timed_out(timeout)),
+    }
+}
+
+fn timed_out(timeout: std::time::Duration) -> ApiError {
+    ApiError::unavailable(format!(
+        "the plan did not finish within the request time limit of {} ms",
+        timeout.as_millis()
+    ))
+}
+
+/// Admission before the body is read, by its declared size (the limit when it declares none):
+/// requests beyond the budget wait with their bodies unread (in the socket, not in memory), so
+/// a burst of large maps holds at most the budget; small bodies have a reserve of their own,
+/// which large ones — however slowly they arrive — never touch.
+async fn admit(st: &AppState, declared: usize) -> Result<OwnedSemaphorePermit, ApiError> {
+    let max = st.config.max_body_bytes;
+    let (pool, cap) = if declared <= super::SMALL_BODY_BYTES {
+        (&st.small_body_reserve, super::SMALL_BODY_RESERVE_KIB)
+    } else {
+        (&st.plan_body_budget, super::body_budget_kib(max))
+    };
+    let kib = declared.div_ceil(1024).clamp(1, cap) as u32;
+    pool.clone()
+        .acquire_many_owned(kib)
+        .await
+        .map_err(|e| ApiError::internal("plan admission closed", e))
+}
+
+/// The body size a request declares, or the body limit when it declares none (or more).
+fn declared(st: &AppState, req: &Request) -> usize {
+    let max = st.config.max_body_bytes;
+    req.headers()
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
+        .map_or(max, |n| n.min(max))
+}
+
+/// One plan on a planning slot, cancelled at the request's `deadline` or when its future is
+/// dropped.
+async fn run(
+    st: &AppState,
+    body: PlanRequest,
+    deadline: Instant,
+) -> Result<PlanResponse, ApiError> {
+    let cancel = Cancel::until(deadline);
+    // dropping this future (the timeout, or the client going away) cancels the search
+    let guard = cancel.on_drop();
+    let waited = Instant::now();
+    let slot = st
+        .plan_slots
+        .clone()
+        .acquire_owned()
+        .await
+        .map_err(|e| ApiError::internal("planning slots closed", e))?;
+    st.metrics
+        .slot_wait_seconds
+        .observe(waited.elapsed().as_secs_f64());
+    let svc = st.planner.clone();
+    let token = cancel.clone();
+    let res = if svc.is_small(&body) {
+        // a plan that cannot take long runs here: handing it to a blocking thread and back
+        // (two context switches) costs more than the plan
+        let _slot = slot;
+        svc.plan_with(&body, &token).map_err(ApiError::from)
+    } else {
         // the slot moves into the job and is released only when the search really ends, so
         // abandoned searches can never outnumber the slots (nor the workers, one per slot)
         // the worker logs inside this request's span (its id, method, path)
@@ -109,21 +282,18 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
             .ok_or_else(|| ApiError::internal("planning task failed", "the plan panicked"))?
             .map_err(ApiError::from)
     };
-    let res = match tokio::time::timeout(timeout, work).await {
-        Ok(res) => res.map(Json),
-        Err(_) => Err(ApiError::unavailable(format!(
-            "the plan did not finish within the request time limit of {} ms",
-            timeout.as_millis()
-        ))),
-    };
     if res.is_ok() {
         guard.disarm();
     }
-    let name = planner.map_or("unknown", |p| p.name());
-    match &res {
-        Ok(r) => st.metrics.plan_answered(name, Ok(&r.0)),
+    res
+}
+
+/// Counts an answered plan in the metrics by planner and outcome.
+fn count(st: &AppState, planner: &str, res: Result<&PlanResponse, &ApiError>) {
+    match res {
+        Ok(r) => st.metrics.plan_answered(planner, Ok(r)),
         Err(e) => st.metrics.plan_answered(
-            name,
+            planner,
             Err(match e.status.as_u16() {
                 503 => "unavailable",
                 400..=499 => "invalid",
@@ -131,5 +301,4 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
             }),
         ),
     }
-    res
 }

@@ -262,51 +262,78 @@ pub struct PlanRequest {
     pub map_name: Option<String>,
 }
 
+// The fields of the wire forms, each stated once: a plan request is a scene's fields and one
+// plan's options side by side; a batch is the scene's fields and a list of options.
+/// Declares a wire struct whose body starts with the field groups it names — `scene;` (map,
+/// start, goal, people, allow_unknown) and/or `options;` (planner, model, params,
+/// include_cost_map, output, ros) — followed by its own fields.
+macro_rules! plan_wire {
+    ($(#[$m:meta])* struct $name:ident { $($body:tt)* }) => {
+        plan_wire!(@munch [$(#[$m])*] $name [] $($body)*);
+    };
+    (@munch [$($m:tt)*] $name:ident [$($acc:tt)*] scene; $($rest:tt)*) => {
+        plan_wire!(@munch [$($m)*] $name [$($acc)*
+            /// The occupancy map, or the name of a stored map (`{"name": "lobby"}`, see `PUT /v1/maps/{name}`).
+            #[schema(value_type = MapInputSchema)]
+            map: MapInput,
+            /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
+            start: Pose,
+            /// Goal position and optional heading.
+            goal: Goal,
+            /// People in the scene; each is an obstacle for every planner.
+            #[serde(default)]
+            #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
+            people: Vec<Person>,
+            /// Whether unknown cells (−1) are traversable. Default true.
+            #[serde(default = "default_allow_unknown")]
+            #[schema(example = true)]
+            allow_unknown: bool,
+        ] $($rest)*);
+    };
+    (@munch [$($m:tt)*] $name:ident [$($acc:tt)*] options; $($rest:tt)*) => {
+        plan_wire!(@munch [$($m)*] $name [$($acc)*
+            /// Planner: astar, proxemic, oracle or hplsv (default).
+            #[serde(default)]
+            planner: PlannerKind,
+            /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+            #[serde(default)]
+            #[schema(example = "queue-v8")]
+            model: Option<String>,
+            /// Optional knobs.
+            #[serde(default)]
+            params: PlanParams,
+            /// Also return the per-cell social cost map.
+            #[serde(default)]
+            #[schema(example = false)]
+            include_cost_map: bool,
+            /// `poses` (default) or `nav_msgs`: also the path as nav_msgs/Path and, with
+            /// `include_cost_map`, the cost as a nav_msgs/OccupancyGrid in Nav2 cost values.
+            #[serde(default)]
+            output: OutputFormat,
+            /// Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses.
+            #[serde(default, deserialize_with = "present")]
+            #[schema(value_type = RosOptions)]
+            ros: Option<RosOptions>,
+        ] $($rest)*);
+    };
+    (@munch [$($m:tt)*] $name:ident [$($acc:tt)*] $($rest:tt)*) => {
+        $($m)*
+        pub struct $name { $($acc)* $($rest)* }
+    };
+}
+
 // The wire form of `PlanRequest` and its OpenAPI schema: each value is typed as it is read
 // (`map.data` goes straight into its i8s).
-/// A plan request: a scene (map, start, goal, people, allow_unknown) plus the options of one
-/// plan, side by side in one object. Unknown fields are a 422.
-#[derive(Deserialize, ToSchema)]
-#[serde(remote = "Self", deny_unknown_fields)]
-#[schema(as = PlanRequest)]
-pub struct PlanRequestSchema {
-    /// The occupancy map, or the name of a stored map (`{"name": "lobby"}`, see `PUT /v1/maps/{name}`).
-    #[schema(value_type = MapInputSchema)]
-    map: MapInput,
-    /// Start pose; its heading is snapped to the nearest of the 8 lattice headings.
-    start: Pose,
-    /// Goal position and optional heading.
-    goal: Goal,
-    /// People in the scene; each is an obstacle for every planner.
-    #[serde(default)]
-    #[schema(example = json!([{"x": 15.5, "y": 17.5, "yaw": 1.57}, {"x": 15.5, "y": 19.5, "yaw": 1.57}]))]
-    people: Vec<Person>,
-    /// Whether unknown cells (−1) are traversable. Default true.
-    #[serde(default = "default_allow_unknown")]
-    #[schema(example = true)]
-    allow_unknown: bool,
-    /// Planner: astar, proxemic, oracle or hplsv (default).
-    #[serde(default)]
-    planner: PlannerKind,
-    /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
-    #[serde(default)]
-    #[schema(example = "queue-v8")]
-    model: Option<String>,
-    /// Optional knobs.
-    #[serde(default)]
-    params: PlanParams,
-    /// Also return the per-cell social cost map.
-    #[serde(default)]
-    #[schema(example = false)]
-    include_cost_map: bool,
-    /// `poses` (default) or `nav_msgs`: also the path as nav_msgs/Path and, with
-    /// `include_cost_map`, the cost as a nav_msgs/OccupancyGrid in Nav2 cost values.
-    #[serde(default)]
-    output: OutputFormat,
-    /// Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses.
-    #[serde(default, deserialize_with = "present")]
-    #[schema(value_type = RosOptions)]
-    ros: Option<RosOptions>,
+plan_wire! {
+    /// A plan request: a scene (map, start, goal, people, allow_unknown) plus the options of one
+    /// plan, side by side in one object. Unknown fields are a 422.
+    #[derive(Deserialize, ToSchema)]
+    #[serde(remote = "Self", deny_unknown_fields)]
+    #[schema(as = PlanRequest)]
+    struct PlanRequestSchema {
+        scene;
+        options;
+    }
 }
 
 crate::strict::objects_only!(
@@ -327,26 +354,160 @@ fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
 
 impl From<PlanRequestSchema> for PlanRequest {
     fn from(w: PlanRequestSchema) -> PlanRequest {
-        let (map, map_name) = match w.map {
-            MapInput::Inline(m) => (m, None),
-            MapInput::Named(n) => (crate::scene::MapSpec::unresolved(), Some(n)),
-        };
-        PlanRequest {
-            scene: Scene {
-                map,
-                start: w.start,
-                goal: w.goal,
-                people: w.people,
-                allow_unknown: w.allow_unknown,
-            },
+        let mut req = scene_request(w.map, w.start, w.goal, w.people, w.allow_unknown);
+        req.set_options(&PlanOptions {
             planner: w.planner,
             model: w.model,
             params: w.params,
             include_cost_map: w.include_cost_map,
             output: w.output,
             ros: w.ros,
-            map_name,
-        }
+        });
+        req
+    }
+}
+
+/// A request for a wire scene with every option at its default (a named map stays a name).
+fn scene_request(
+    map: MapInput,
+    start: Pose,
+    goal: Goal,
+    people: Vec<Person>,
+    allow_unknown: bool,
+) -> PlanRequest {
+    let (map, map_name) = match map {
+        MapInput::Inline(m) => (m, None),
+        MapInput::Named(n) => (crate::scene::MapSpec::unresolved(), Some(n)),
+    };
+    let scene = Scene {
+        map,
+        start,
+        goal,
+        people,
+        allow_unknown,
+    };
+    PlanRequest {
+        map_name,
+        ..PlanRequest::from_scene(scene, PlannerKind::default())
+    }
+}
+
+plan_wire! {
+    /// One plan's options in a batch: a plan request's fields other than the scene's. Unknown
+    /// fields are a 422.
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+    #[serde(remote = "Self", deny_unknown_fields)]
+    #[schema(example = json!({"planner": "hplsv", "params": {"w": 10.0}, "include_cost_map": true}))]
+    struct PlanOptions {
+        options;
+    }
+}
+
+crate::strict::objects_only!(
+    PlanOptions,
+    "one plan's options {planner?, model?, params?, include_cost_map?, output?, ros?}",
+    serialize
+);
+
+/// The most plans one batch may ask for: every planner, each twice (say, with and without
+/// the cost map).
+pub const MAX_BATCH_PLANS: usize = 2 * PlannerKind::ALL.len();
+
+plan_wire! {
+    /// A batch of plans on one scene: the scene's fields, as in a plan request, and `plans`,
+    /// the options of each plan. The scene (and its map) is sent and read once for all of them.
+    /// Unknown fields are a 422.
+    #[derive(Deserialize, ToSchema)]
+    #[serde(remote = "Self", deny_unknown_fields)]
+    #[schema(as = PlanBatch)]
+    struct PlanBatchSchema {
+        scene;
+        /// The plans, in the order the response lists them (1 to 8).
+        #[serde(deserialize_with = "batch_plans")]
+        #[schema(schema_with = batch_plans_schema)]
+        plans: Vec<PlanOptions>,
+    }
+}
+
+crate::strict::objects_only!(
+    PlanBatchSchema,
+    "a batch of plans: a scene's fields and `plans`, a list of plan options"
+);
+
+/// `plans`, refused (naming the field) unless it has 1 to [`MAX_BATCH_PLANS`] items.
+fn batch_plans<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<PlanOptions>, D::Error> {
+    let plans = Vec::<PlanOptions>::deserialize(d)?;
+    if plans.is_empty() || plans.len() > MAX_BATCH_PLANS {
+        return Err(serde::de::Error::custom(format!(
+            "{} plans; a batch has 1 to {MAX_BATCH_PLANS}",
+            plans.len()
+        )));
+    }
+    Ok(plans)
+}
+
+/// `plans`: 1 to [`MAX_BATCH_PLANS`] plan options (the bound `batch_plans` checks).
+fn batch_plans_schema() -> utoipa::openapi::schema::Array {
+    use utoipa::openapi::schema::ArrayBuilder;
+    ArrayBuilder::new()
+        .items(utoipa::openapi::Ref::from_schema_name("PlanOptions"))
+        .min_items(Some(1))
+        .max_items(Some(MAX_BATCH_PLANS))
+        .description(Some(format!(
+            "The plans, in the order the response lists them (1 to {MAX_BATCH_PLANS})."
+        )))
+        .examples([serde_json::json!([
+            {"planner": "astar"},
+            {"planner": "hplsv", "include_cost_map": true}
+        ])])
+        .build()
+}
+
+/// A batch of plans on one scene: `base` is the scene (its options unused), each of `plans`
+/// one plan's options (1 to [`MAX_BATCH_PLANS`] of them when read from the wire).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanBatch {
+    pub base: PlanRequest,
+    pub plans: Vec<PlanOptions>,
+}
+
+impl<'de> Deserialize<'de> for PlanBatch {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let w = <PlanBatchSchema as Deserialize>::deserialize(d)?;
+        Ok(PlanBatch {
+            base: scene_request(w.map, w.start, w.goal, w.people, w.allow_unknown),
+            plans: w.plans,
+        })
+    }
+}
+
+impl utoipa::PartialSchema for PlanBatch {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        <PlanBatchSchema as utoipa::PartialSchema>::schema()
+    }
+}
+
+impl utoipa::ToSchema for PlanBatch {
+    fn name() -> std::borrow::Cow<'static, str> {
+        "PlanBatch".into()
+    }
+
+    fn schemas(
+        schemas: &mut Vec<(
+            String,
+            utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>,
+        )>,
+    ) {
+        <PlanBatchSchema as utoipa::ToSchema>::schemas(schemas)
+    }
+}
+
+impl PlanBatch {
+    /// The request of plan `i`: the scene with that plan's options.
+    pub fn request(&self, i: usize) -> PlanRequest {
+        let mut req = self.base.clone();
+        req.set_options(&self.plans[i]);
+        req
     }
 }
 
@@ -384,6 +545,16 @@ impl PlanRequest {
             ros: None,
             map_name: None,
         }
+    }
+
+    /// Sets every option of one plan (planner, model, params, cost map, output) from `o`.
+    pub fn set_options(&mut self, o: &PlanOptions) {
+        self.planner = o.planner;
+        self.model = o.model.clone();
+        self.params = o.params.clone();
+        self.include_cost_map = o.include_cost_map;
+        self.output = o.output;
+        self.ros = o.ros.clone();
     }
 
     /// The request's scene as a borrowed view (no copy of the map).

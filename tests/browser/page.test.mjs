@@ -283,7 +283,7 @@ test('the model picker shows each model’s role, steps and evaluation before it
   // "Use" on a candidate picks it for this page's plans only
   const cand = models.find((m) => !m.default && m.available);
   assert.ok(cand, 'a candidate ships');
-  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().model === cand.card.id);
+  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch') && res.request().postDataJSON().plans.some((o) => o.model === cand.card.id));
   await page.click(`#model-table tr[data-model="${cand.card.id}"] button`);
   await planned;
   assert.equal(await page.$eval('#model', (s) => s.value), cand.card.id);
@@ -449,7 +449,7 @@ test('a space-time plan: the time slider moves each robot along its path and the
 
 test('the cost map can be toggled on and off', async () => {
   const darkBefore = await pixelsNear('#d73027', 30);
-  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);
+  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch') && res.request().postDataJSON().plans.some((o) => o.include_cost_map === true));
   await page.check('#show-cost');
   await costPlan;
   await page.waitForFunction(() => window.hplsv.ui.costMap !== null);
@@ -478,7 +478,7 @@ test('moving a person re-plans', async () => {
     const to = renderer.toCanvas(p.x + 6, p.y - 2);
     return { x: r.left + c.x, y: r.top + c.y, tx: r.left + to.x, ty: r.top + to.y, px: p.x };
   });
-  const replanned = page.waitForResponse((res) => res.url().endsWith('/v1/plan'));
+  const replanned = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch'));
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
   await page.mouse.move((from.x + from.tx) / 2, (from.y + from.ty) / 2, { steps: 4 });
@@ -534,10 +534,10 @@ test('a dragged person re-plans during the drag; superseded plans are aborted; s
   const p = await page.evaluate(() => window.hplsv.store.scene.people[1]);
   const from = await screenAt(p.x, p.y);
   const aborted = [];
-  const onFail = (r) => r.url().endsWith('/v1/plan') && aborted.push(r.failure());
+  const onFail = (r) => r.url().endsWith('/v1/plan/batch') && aborted.push(r.failure());
   page.on('requestfailed', onFail);
   let answered = 0;
-  const onRes = (r) => r.url().endsWith('/v1/plan') && answered++;
+  const onRes = (r) => r.url().endsWith('/v1/plan/batch') && answered++;
   page.on('response', onRes);
   await page.mouse.move(from.x, from.y);
   await page.mouse.down();
@@ -698,14 +698,14 @@ test('colours: planners told apart by colour-blind users, costs never read as wa
 });
 
 test('a failed request re-checks the server and the header says so', async () => {
-  await page.route('**/v1/plan', (r) => r.abort('connectionrefused'));
+  await page.route('**/v1/plan/batch', (r) => r.abort('connectionrefused'));
   await page.route('**/readyz', (r) => r.abort('connectionrefused'));
   await page.click('#plan');
   await page.waitForFunction(() => /unreachable/.test(document.getElementById('server-status').textContent));
   await page.waitForSelector('#plan-error:not([hidden])');
   await errorInView('1280×800, server down');
   await shot('06b-server-down');
-  await page.unroute('**/v1/plan');
+  await page.unroute('**/v1/plan/batch');
   await page.unroute('**/readyz');
   await planAndWait();
   await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
@@ -858,7 +858,7 @@ test('a tiny training job runs to the end and its model can be picked', async ()
   assert.equal(await page.$eval('#train-progress', (p) => p.value), 1);
   const id = await page.evaluate(() => window.hplsv.ui.job.model_id);
   assert.ok((await page.$$eval('#model option', (os) => os.map((o) => o.value))).includes(id));
-  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().model === id);
+  const planned = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch') && res.request().postDataJSON().plans.some((o) => o.model === id));
   await page.click('#train-use');
   await planned;
   assert.equal(await page.$eval('#model', (s) => s.value), id);
@@ -1151,7 +1151,7 @@ test('a stored map plans by name, exports by name, and paint makes an edited cop
   await storeNav2Map('tb3_sandbox', 'tb3');
   await page.focus('#stored-map');
   await page.waitForFunction(() => [...document.querySelectorAll('#stored-map option')].some((o) => o.value === 'tb3'));
-  const sent = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
+  const sent = page.waitForRequest((r) => r.url().endsWith('/v1/plan/batch'));
   await page.selectOption('#stored-map', 'tb3');
   const body = (await sent).postDataJSON();
   assert.deepEqual(body.map, { name: 'tb3' }, 'the plan names the map instead of sending 147,456 cells');
@@ -1171,7 +1171,7 @@ test('a stored map plans by name, exports by name, and paint makes an edited cop
   await page.check('input[name=tool][value=paint]');
   const s = await page.evaluate(() => window.hplsv.store.scene.start);
   const at = await screenAt(s.x + 0.3, s.y + 0.3);
-  const painted = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
+  const painted = page.waitForRequest((r) => r.url().endsWith('/v1/plan/batch'));
   await page.mouse.click(at.x, at.y);
   const edited = (await painted).postDataJSON();
   assert.equal(edited.map.width, 384);
@@ -1381,7 +1381,7 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
 test('the cost-layer filter draws that layer’s own cost, and says when a planner has none', async () => {
   await loadPresetAndWait('lobby');
   await page.selectOption('#cost-planner', 'oracle');
-  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan') && res.request().postDataJSON().include_cost_map === true);
+  const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch') && res.request().postDataJSON().plans.some((o) => o.include_cost_map === true));
   await page.check('#show-cost');
   await costPlan;
   await page.waitForFunction(() => window.hplsv.ui.costMap && !window.hplsv.ui.planning);

@@ -235,6 +235,31 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/v1/plan/batch": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Plan one scene with several planners.
+         * @description The scene is sent, read (and a stored map looked up) once; each of `plans` is then planned
+         *     as `POST /v1/plan` would plan the scene with those options, the plans side by side on the
+         *     planning slots. What is wrong with the request — its body, scene, a plan's params or model
+         *     — is the batch's 4xx, `field` naming the offender (`plans[2].params.w`); a plan the server
+         *     cannot make although the request is valid (hplsv without ONNX Runtime, say) is a `problem`
+         *     in its item while the others are planned. The request time limit covers the whole batch.
+         */
+        post: operations["plan_batch"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/v1/scenarios": {
         parameters: {
             query?: never;
@@ -376,6 +401,44 @@ export interface paths {
 export type webhooks = Record<string, never>;
 export interface components {
     schemas: {
+        /**
+         * @description One plan of a batch: its planner and either the plan or why the server could not make it.
+         * @example {
+         *       "plan": null,
+         *       "planner": "hplsv",
+         *       "problem": {
+         *         "detail": "the ONNX Runtime library is not loaded",
+         *         "status": 503,
+         *         "title": "Service unavailable",
+         *         "type": "urn:hplsv:problem:unavailable"
+         *       }
+         *     }
+         */
+        BatchItem: {
+            /** @description The plan's planner (as its options asked). */
+            planner: components["schemas"]["PlannerKind"];
+            plan?: null | components["schemas"]["PlanResponse"];
+            problem?: null | components["schemas"]["Problem"];
+        };
+        /** @description The plans of a batch, in the order its `plans` asked for them. */
+        BatchResponse: {
+            /**
+             * @description One item per plan asked for, in order.
+             * @example [
+             *       {
+             *         "plan": null,
+             *         "planner": "hplsv",
+             *         "problem": {
+             *           "detail": "the ONNX Runtime library is not loaded",
+             *           "status": 503,
+             *           "title": "Service unavailable",
+             *           "type": "urn:hplsv:problem:unavailable"
+             *         }
+             *       }
+             *     ]
+             */
+            plans: components["schemas"]["BatchItem"][];
+        };
         /** @description A map's cells by kind. */
         CellCounts: {
             /**
@@ -1640,6 +1703,87 @@ export interface components {
              * @example p1
              */
             id?: string | null;
+        };
+        /**
+         * @description A batch of plans on one scene: the scene's fields, as in a plan request, and `plans`,
+         *     the options of each plan. The scene (and its map) is sent and read once for all of them.
+         *     Unknown fields are a 422.
+         */
+        PlanBatch: {
+            /** @description The occupancy map, or the name of a stored map (`{"name": "lobby"}`, see `PUT /v1/maps/{name}`). */
+            map: components["schemas"]["MapInput"];
+            /** @description Start pose; its heading is snapped to the nearest of the 8 lattice headings. */
+            start: components["schemas"]["Pose"];
+            /** @description Goal position and optional heading. */
+            goal: components["schemas"]["Goal"];
+            /**
+             * @description People in the scene; each is an obstacle for every planner.
+             * @example [
+             *       {
+             *         "x": 15.5,
+             *         "y": 17.5,
+             *         "yaw": 1.57
+             *       },
+             *       {
+             *         "x": 15.5,
+             *         "y": 19.5,
+             *         "yaw": 1.57
+             *       }
+             *     ]
+             */
+            people?: components["schemas"]["Person"][];
+            /**
+             * @description Whether unknown cells (−1) are traversable. Default true.
+             * @example true
+             */
+            allow_unknown?: boolean;
+            /**
+             * @description The plans, in the order the response lists them (1 to 8).
+             * @example [
+             *       {
+             *         "planner": "astar"
+             *       },
+             *       {
+             *         "include_cost_map": true,
+             *         "planner": "hplsv"
+             *       }
+             *     ]
+             */
+            plans: components["schemas"]["PlanOptions"][];
+        };
+        /**
+         * @description One plan's options in a batch: a plan request's fields other than the scene's. Unknown
+         *     fields are a 422.
+         * @example {
+         *       "include_cost_map": true,
+         *       "params": {
+         *         "w": 10
+         *       },
+         *       "planner": "hplsv"
+         *     }
+         */
+        PlanOptions: {
+            /** @description Planner: astar, proxemic, oracle or hplsv (default). */
+            planner?: components["schemas"]["PlannerKind"];
+            /**
+             * @description Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+             * @example queue-v8
+             */
+            model?: string | null;
+            /** @description Optional knobs. */
+            params?: components["schemas"]["PlanParams"];
+            /**
+             * @description Also return the per-cell social cost map.
+             * @example false
+             */
+            include_cost_map?: boolean;
+            /**
+             * @description `poses` (default) or `nav_msgs`: also the path as nav_msgs/Path and, with
+             *     `include_cost_map`, the cost as a nav_msgs/OccupancyGrid in Nav2 cost values.
+             */
+            output?: components["schemas"]["OutputFormat"];
+            /** @description Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses. */
+            ros?: components["schemas"]["RosOptions"];
         };
         /**
          * @description Optional knobs of one plan; every one has a documented default. Each scenario's own knobs
@@ -4675,6 +4819,139 @@ export interface operations {
                 };
             };
             /** @description ONNX Runtime unavailable, no default model, or the request timed out */
+            503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    plan_batch: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                /**
+                 * @example {
+                 *       "goal": {
+                 *         "x": 15.5,
+                 *         "y": 15.5
+                 *       },
+                 *       "map": {
+                 *         "height": 30,
+                 *         "origin": {
+                 *           "x": 0,
+                 *           "y": 0
+                 *         },
+                 *         "resolution": 1,
+                 *         "width": 30
+                 *       },
+                 *       "people": [
+                 *         {
+                 *           "x": 15.5,
+                 *           "y": 17.5,
+                 *           "yaw": 1.57
+                 *         },
+                 *         {
+                 *           "x": 15.5,
+                 *           "y": 19.5,
+                 *           "yaw": 1.57
+                 *         }
+                 *       ],
+                 *       "plans": [
+                 *         {
+                 *           "planner": "astar"
+                 *         },
+                 *         {
+                 *           "planner": "proxemic"
+                 *         },
+                 *         {
+                 *           "include_cost_map": true,
+                 *           "planner": "oracle"
+                 *         }
+                 *       ],
+                 *       "start": {
+                 *         "x": 2.5,
+                 *         "y": 2.5,
+                 *         "yaw": 0
+                 *       }
+                 *     }
+                 */
+                "application/json": components["schemas"]["PlanBatch"];
+            };
+        };
+        responses: {
+            /** @description Every plan's item, in order */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["BatchResponse"];
+                };
+            };
+            /** @description Malformed JSON */
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description A plan's unknown model, or no stored map of the name the scene gives */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The body did not arrive within the body timeout */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Body, map, people or social cost region over the limits */
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Body is not application/json */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Invalid scene, plans or parameters; `field` names the offender */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The batch did not finish within the request time limit */
             503: {
                 headers: {
                     [name: string]: unknown;

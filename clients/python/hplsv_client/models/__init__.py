@@ -1,5 +1,7 @@
 """Contains all the data models used in inputs/outputs"""
 
+from .batch_item import BatchItem
+from .batch_response import BatchResponse
 from .cell_counts import CellCounts
 from .cost_map_out import CostMapOut
 from .costmap import Costmap
@@ -40,6 +42,8 @@ from .origin import Origin
 from .output_format import OutputFormat
 from .params_used import ParamsUsed
 from .person import Person
+from .plan_batch import PlanBatch
+from .plan_options import PlanOptions
 from .plan_params import PlanParams
 from .plan_params_layers_type_0_item import PlanParamsLayersType0Item
 from .plan_request import PlanRequest
@@ -87,6 +91,8 @@ from .train_request import TrainRequest
 from .walkers_params import WalkersParams
 
 __all__ = (
+    "BatchItem",
+    "BatchResponse",
     "CellCounts",
     "Costmap",
     "CostmapMetaData",
@@ -127,7 +133,9 @@ __all__ = (
     "OutputFormat",
     "ParamsUsed",
     "Person",
+    "PlanBatch",
     "PlannerKind",
+    "PlanOptions",
     "PlanParams",
     "PlanParamsLayersType0Item",
     "PlanRequest",

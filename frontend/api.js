@@ -12,16 +12,50 @@ export class ApiError extends Error {
     this.type = type;
   }
 
-  /** One line for people: what failed and, when the API names it, which field. */
+  /** One line for people: what failed and, when the API names it, which field; for a write
+   * the server refused, what would let it through. */
   describe() {
     const code = this.status ? `${this.status} ` : '';
     const field = this.field ? ` (field ${this.field})` : '';
-    return `${code}${this.title}${this.detail ? ' — ' + this.detail : ''}${field}`;
+    const fix =
+      this.status === 401
+        ? token
+          ? ' — the admin token given is not this server’s (Admin token, at the top)'
+          : ' — enter the server’s admin token under Admin token, at the top'
+        : this.status === 403
+          ? ' — this server has no admin token, so it takes writes only from its own machine'
+          : '';
+    return `${code}${this.title}${this.detail ? ' — ' + this.detail : ''}${field}${fix}`;
   }
 }
 
+// the admin token this tab sends (sessionStorage: it goes with the tab, not to other sites or
+// into files)
+const TOKEN_KEY = 'hplsv-admin-token';
+let token = '';
+try {
+  token = sessionStorage.getItem(TOKEN_KEY) || '';
+} catch {
+  token = '';
+}
+
+/** Sets (or, with '', forgets) the admin token sent as `Authorization: Bearer`. */
+export function setToken(t) {
+  token = t.trim();
+  try {
+    if (token) sessionStorage.setItem(TOKEN_KEY, token);
+    else sessionStorage.removeItem(TOKEN_KEY);
+  } catch {
+    // storage refused (a private window): the token lasts until the page is left
+  }
+}
+
+/** Whether an admin token is set. */
+export const hasToken = () => token !== '';
+
 async function request(method, path, body, signal) {
   const init = { method, signal, headers: { accept: 'application/json, application/problem+json' } };
+  if (token) init.headers.authorization = `Bearer ${token}`;
   if (body instanceof FormData) {
     // the browser writes the multipart boundary into the content type
     init.body = body;

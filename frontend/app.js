@@ -3,7 +3,7 @@
 // and plot.js, the model panel in models.js, the Train panel in training.js, presets, stored
 // maps and files in library.js, undo and redo in history.js.
 
-import { api, ApiError } from './api.js';
+import { api, ApiError, hasToken, setToken } from './api.js';
 import { $, showError } from './dom.js';
 import { SceneStore } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
@@ -696,6 +696,18 @@ function actAt(c) {
 // ---------------------------------------------------------------- start up
 
 function bind() {
+  // the admin token: set when the field changes, forgotten with its button; a running job the
+  // page could not list without it is found again
+  if (hasToken()) $('admin-token').placeholder = 'set for this tab; type to replace';
+  $('admin-token').addEventListener('change', () => {
+    setToken($('admin-token').value);
+    reattachTraining();
+  });
+  $('admin-token-forget').addEventListener('click', () => {
+    $('admin-token').value = '';
+    $('admin-token').placeholder = "the server's --admin-token";
+    setToken('');
+  });
   $('time-slider').addEventListener('input', (ev) => {
     ui.time = Number(ev.target.value);
     showTime(PLANNERS.map((p) => [p, ui.plans[p]]).filter(([, r]) => r && r.found && r.times && r.times.length));
@@ -721,6 +733,10 @@ function bind() {
       }
       refit(why !== 'resize');
     } else redraw();
+    // a notice is about the edit that made it: a new scene, or Undo back to the stored map,
+    // leaves nothing it speaks of
+    if (why === 'preset' || why === 'import' || why === 'load' || why === 'new') showNotice('');
+    else if ((why === 'undo' || why === 'redo') && store.scene.mapName) showNotice('');
     if (store.copiedFrom) {
       showNotice(`Painting made an edited copy of the stored map ${store.copiedFrom}: plans now send this grid (Undo returns to the stored map).`);
       store.copiedFrom = null;

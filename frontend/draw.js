@@ -152,6 +152,21 @@ export class Renderer {
     this.scale = this.fitScale;
   }
 
+  /** The height, px, the page shows besides the map when the view is in sight: the view's own
+   * parts other than the map, and what is above the view at the top of the page. */
+  aroundMap() {
+    const box = this.canvas.parentElement;
+    const view = box.closest('.view');
+    if (!view) return 170;
+    const v = view.getBoundingClientRect();
+    // where the view starts on the page, from its column (a sticky view's own top is where it
+    // is stuck, not where it starts)
+    const col = view.parentElement;
+    const pad = parseFloat(getComputedStyle(col).paddingTop) || 0;
+    const above = Math.max(0, col.getBoundingClientRect().top + window.scrollY + pad);
+    return Math.ceil(v.height - box.getBoundingClientRect().height + above + 12);
+  }
+
   /** Sizes the canvas to its box and the map to the canvas. */
   fit(map, reset = false) {
     const box = this.canvas.parentElement.getBoundingClientRect();
@@ -159,8 +174,9 @@ export class Renderer {
     const w = Math.max(200, Math.floor(box.width));
     const wm = map.width * map.resolution;
     const hm = map.height * map.resolution;
-    // the view bar above and the readout below stay on screen with the map
-    const maxH = Math.max(240, window.innerHeight - 170);
+    // the whole view — its bar and messages above the map, readout, legend and hint below —
+    // on screen with the map: the map takes the height the rest of the view leaves
+    const maxH = Math.max(240, window.innerHeight - this.aroundMap());
     this.fitScale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
     this.scale = this.fitScale;
     const cw = Math.ceil(wm * this.scale + 2 * this.pad);

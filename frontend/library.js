@@ -43,6 +43,31 @@ export function syncStoredMapPicker() {
   const name = store.scene && store.scene.mapName;
   if (name && ![...sel.options].some((o) => o.value === name)) sel.appendChild(new Option(name, name));
   sel.value = name || '';
+  for (const b of $('map-gallery').querySelectorAll('button')) b.setAttribute('aria-pressed', String(b.dataset.map === name));
+}
+
+/** One stored map in the gallery: its thumbnail, name, size and resolution; a click loads it. */
+function galleryItem(m) {
+  const li = document.createElement('li');
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.dataset.map = m.name;
+  const img = document.createElement('img');
+  // the server's picture of the map (revalidated by its ETag, so a replaced map shows anew)
+  img.src = `/v1/maps/${encodeURIComponent(m.name)}/thumbnail?size=96`;
+  img.alt = '';
+  img.loading = 'lazy';
+  const name = document.createElement('span');
+  name.className = 'name';
+  name.textContent = m.name;
+  const size = document.createElement('span');
+  size.className = 'small';
+  size.textContent = `${m.width}×${m.height} · ${m.meta.resolution} m`;
+  b.append(img, name, size);
+  b.setAttribute('aria-label', `Load the stored map ${m.name}, ${m.width} by ${m.height} cells at ${m.meta.resolution} m`);
+  b.addEventListener('click', () => loadStoredMap(m.name));
+  li.appendChild(b);
+  return li;
 }
 
 /** Fills the stored-map picker from `GET /v1/maps`. */
@@ -54,11 +79,13 @@ export async function loadStoredMaps() {
       new Option(maps.length ? 'choose a stored map…' : '(none stored)', ''),
       ...maps.map((m) => new Option(`${m.name} (${m.width}×${m.height}, ${m.meta.resolution} m)`, m.name)),
     );
+    $('map-gallery').replaceChildren(...maps.map(galleryItem));
     // the list is refreshed when the picker is focused: it keeps showing the scene's map
     syncStoredMapPicker();
   } catch (e) {
     // a server without a map store: the picker says so, nothing else is wrong
     $('stored-map').replaceChildren(new Option(`(no stored maps: ${e.status || 'unreachable'})`, ''));
+    $('map-gallery').replaceChildren();
   }
 }
 

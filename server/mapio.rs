@@ -324,3 +324,51 @@ pub fn load(yaml_path: &Path, max_cells: u64) -> Result<MapSpec, MapIoError> {
     };
     meta.decode(&read(&image)?, max_cells)
 }
+
+/// The sides a map's thumbnail may have, pixels: the bound `thumbnail` is called with and the
+/// API's `size` parameter states.
+pub const THUMBNAIL_SIDES: std::ops::RangeInclusive<u32> = 16..=256;
+
+/// A small picture of `map` as a greyscale PNG whose longer side is `side` pixels (or the map's,
+/// when smaller), in map_saver's shades (free 254, occupied 0, unknown 205, in between scaled)
+/// and its orientation (the map's last row at the top). Each pixel shows the most occupied cell
+/// of the cells it covers, so a wall one cell thick still shows at any size.
+pub fn thumbnail(map: &MapSpec, side: u32) -> Vec<u8> {
+    let (w, h) = (map.width.max(1) as usize, map.height.max(1) as usize);
+    let side = side.clamp(*THUMBNAIL_SIDES.start(), *THUMBNAIL_SIDES.end()) as usize;
+    let longer = w.max(h);
+    let s = side.min(longer);
+    let (tw, th) = (
+        (w * s).div_ceil(longer).max(1),
+        (h * s).div_ceil(longer).max(1),
+    );
+    // the most occupied value per pixel: unknown (−1) below free (0), so a block with free
+    // and unknown cells reads as unknown only when nothing in it is known
+    let mut worst = vec![i16::MIN; tw * th];
+    let data = map.data.as_deref();
+    for y in 0..h {
+        let row = (th - 1 - y * th / h) * tw;
+        for x in 0..w {
+            let v = data.map_or(0, |d| d[y * w + x]) as i16;
+            let occ = if v < 0 { -1 } else { v.min(100) };
+            let px = &mut worst[row + x * tw / w];
+            *px = (*px).max(occ);
+        }
+    }
+    let shades: Vec<u8> = worst
+        .iter()
+        .map(|&v| match v {
+            v if v < 0 => 205,
+            0 => 254,
+            v => (254 - (v as i32 * 254) / 100) as u8,
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, tw as u32, th as u32);
+    enc.set_color(png::ColorType::Grayscale);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header()
+        .and_then(|mut w| w.write_image_data(&shades))
+        .expect("a PNG of a grey buffer of its own size writes to memory");
+    out
+}

@@ -1060,3 +1060,140 @@ async fn a_batch_on_a_stored_map_plans_each_planner_on_it() {
     assert_eq!(s, StatusCode::NOT_FOUND, "{p}");
     assert!(p["detail"].as_str().unwrap().contains("\"nope\""), "{p}");
 }
+
+/// A PNG's size and grey pixels, top row first.
+fn grey_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
+        .unwrap()
+        .to_luma8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+#[test]
+fn a_thumbnail_keeps_thin_walls_the_map_s_orientation_and_map_saver_s_shades() {
+    // 40×20 cells, free, a one-cell wall at x = 13, an unknown block bottom-left (rows 0–3)
+    let (w, h) = (40usize, 20usize);
+    let mut data = vec![0i8; w * h];
+    for y in 0..h {
+        data[y * w + 13] = 100;
+    }
+    for y in 0..4 {
+        for x in 0..8 {
+            data[y * w + x] = -1;
+        }
+    }
+    let map = hplsv::scene::MapSpec {
+        width: w as u32,
+        height: h as u32,
+        resolution: 0.05,
+        origin: hplsv::scene::Origin {
+            x: 0.0,
+            y: 0.0,
+            yaw: None,
+        },
+        data: Some(data),
+    };
+    // (asked side, expected size)
+    let cases = [(16, (16, 8)), (20, (20, 10)), (256, (40, 20))];
+    for (side, want) in cases {
+        let (tw, th, px) = grey_png(&hplsv::mapio::thumbnail(&map, side));
+        assert_eq!((tw, th), want, "side {side}");
+        let (tw, th) = (tw as usize, th as usize);
+        let at = |x: usize, y_map: usize| px[(th - 1 - y_map * th / h) * tw + x * tw / w];
+        // the wall survives every downscale: its pixel is black on every row
+        for y in 0..h {
+            assert_eq!(at(13, y), 0, "side {side}: wall at row {y}");
+        }
+        // map_saver's shades, and the map's first rows at the picture's bottom
+        assert_eq!(at(0, 0), 205, "side {side}: unknown bottom-left");
+        assert_eq!(at(0, h - 1), 254, "side {side}: free top-left");
+        assert_eq!(at(30, 10), 254, "side {side}: free");
+    }
+    // sides outside the bound are clamped to it
+    let (tw, _, _) = grey_png(&hplsv::mapio::thumbnail(&map, 1));
+    assert_eq!(tw, 16, "16 px at least");
+}
+
+#[tokio::test]
+async fn a_stored_map_s_thumbnail_is_a_png_revalidated_by_its_etag() {
+    use http_body_util::BodyExt;
+    use tower::ServiceExt;
+    let dir = common::temp_dir("maps-thumb");
+    let app = app(&dir, None);
+    let (s, _) = put(
+        &app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED);
+    let fetch = |uri: &str, etag: Option<&str>| {
+        let mut req = axum::http::Request::get(uri);
+        if let Some(t) = etag {
+            req = req.header("if-none-match", t);
+        }
+        let app = app.clone();
+        let req = req.body(axum::body::Body::empty()).unwrap();
+        async move {
+            let res = app.oneshot(req).await.unwrap();
+            let status = res.status();
+            let h = res.headers().clone();
+            let b = res.into_body().collect().await.unwrap().to_bytes().to_vec();
+            (status, h, b)
+        }
+    };
+    let (s, h, png) = fetch("/v1/maps/room/thumbnail?size=16", None).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_eq!(h["content-type"], "image/png");
+    assert_eq!(h["cache-control"], "no-cache");
+    let (tw, th, px) = grey_png(&png);
+    assert_eq!((tw, th), (12, 12), "a 12×12 map keeps its size");
+    // the room's picture is its image: walls black round the edge, free inside
+    assert_eq!((px[0], px[5 * 12 + 3]), (0, 254));
+    let etag = h["etag"].to_str().unwrap().to_string();
+    let (s, h, body) = fetch("/v1/maps/room/thumbnail?size=16", Some(&etag)).await;
+    assert_eq!((s, body.len()), (StatusCode::NOT_MODIFIED, 0));
+    assert_eq!(h["etag"].to_str().unwrap(), etag);
+    // a replaced map is a new picture under the same URL
+    let (s, _) = put(
+        &app,
+        "room",
+        &[
+            ("yaml", YAML.replace("negate: 0", "negate: 1").as_bytes()),
+            ("image", &room()),
+        ],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::OK);
+    let (s, h, png) = fetch("/v1/maps/room/thumbnail?size=16", Some(&etag)).await;
+    assert_eq!(s, StatusCode::OK);
+    assert_ne!(h["etag"].to_str().unwrap(), etag);
+    assert_eq!(grey_png(&png).2[0], 254, "negated: the walls read as free");
+    // bad queries and names
+    for (uri, status) in [
+        (
+            "/v1/maps/room/thumbnail?size=15",
+            StatusCode::UNPROCESSABLE_ENTITY,
+        ),
+        (
+            "/v1/maps/room/thumbnail?size=257",
+            StatusCode::UNPROCESSABLE_ENTITY,
+        ),
+        (
+            "/v1/maps/room/thumbnail?size=big",
+            StatusCode::UNPROCESSABLE_ENTITY,
+        ),
+        (
+            "/v1/maps/room/thumbnail?bogus=1",
+            StatusCode::UNPROCESSABLE_ENTITY,
+        ),
+        ("/v1/maps/nope/thumbnail", StatusCode::NOT_FOUND),
+        ("/v1/maps/abc./thumbnail", StatusCode::UNPROCESSABLE_ENTITY),
+    ] {
+        let (s, h, b) = fetch(uri, None).await;
+        assert_eq!(s, status, "{uri}: {}", String::from_utf8_lossy(&b));
+        assert_eq!(h["content-type"], "application/problem+json", "{uri}");
+    }
+}

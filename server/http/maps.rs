@@ -4,16 +4,18 @@
 use std::sync::Arc;
 
 use axum::Json;
-use axum::extract::{Multipart, Path, State};
-use axum::http::StatusCode;
-use serde::Serialize;
-use utoipa::ToSchema;
+use axum::extract::{Multipart, Path, Query, State};
+use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::{Deserialize, Serialize};
+use sha2::Digest;
+use utoipa::{IntoParams, ToSchema};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
 use super::auth::{Admin, AuthProblems};
 use super::error::{ApiError, Problem};
-use crate::mapio::{MAX_YAML_BYTES, MapIoError};
+use crate::mapio::{MAX_YAML_BYTES, MapIoError, THUMBNAIL_SIDES};
 use crate::maps::{MapInfo, MapStore, MapStoreError};
 use crate::planner::PlanRequest;
 use crate::scene::MapSpec;
@@ -23,6 +25,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(list_maps))
         .routes(routes!(get_map, put_map, delete_map))
         .routes(routes!(get_grid))
+        .routes(routes!(get_thumbnail))
 }
 
 /// The stored maps.
@@ -162,6 +165,125 @@ async fn get_grid(
     let store = st.maps.clone();
     let (map, _) = blocking(move || store.get(&name).map_err(|e| problem(e, ""))).await?;
     Ok(Json((*map).clone()))
+}
+
+/// A PNG image: the body's bytes (OpenAPI 3.1's `contentMediaType`, not a JSON value).
+pub struct PngImage;
+
+impl utoipa::PartialSchema for PngImage {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        use utoipa::openapi::schema::{ObjectBuilder, Type};
+        ObjectBuilder::new()
+            .schema_type(Type::String)
+            .content_media_type("image/png")
+            .description(Some("A PNG image."))
+            .into()
+    }
+}
+
+impl ToSchema for PngImage {}
+
+/// The thumbnail's query.
+#[derive(Debug, Deserialize, IntoParams)]
+#[serde(deny_unknown_fields)]
+#[into_params(parameter_in = Query)]
+pub struct ThumbnailQuery {
+    /// The picture's longer side, pixels (16 to 256; a smaller map keeps its own size).
+    /// Default 128.
+    #[param(schema_with = thumbnail_size_schema)]
+    size: Option<u32>,
+}
+
+/// `size`: the sides `mapio::thumbnail` takes.
+fn thumbnail_size_schema() -> utoipa::openapi::schema::Object {
+    use utoipa::openapi::schema::{ObjectBuilder, Type};
+    ObjectBuilder::new()
+        .schema_type(Type::Integer)
+        .description(Some(format!(
+            "The picture's longer side, pixels ({} to {}; a smaller map keeps its own size). Default 128.",
+            THUMBNAIL_SIDES.start(),
+            THUMBNAIL_SIDES.end()
+        )))
+        .minimum(Some(*THUMBNAIL_SIDES.start()))
+        .maximum(Some(*THUMBNAIL_SIDES.end()))
+        .examples([serde_json::json!(96)])
+        .build()
+}
+
+/// Get a map's thumbnail.
+///
+/// A small greyscale PNG of the map in map_saver's shades (free white, occupied black, unknown
+/// grey) with its last row at the top, each pixel the most occupied of the cells it covers so
+/// thin walls stay visible. Its `ETag` changes with the picture; `If-None-Match` with it is a
+/// 304.
+#[utoipa::path(
+    get,
+    path = "/v1/maps/{name}/thumbnail",
+    tag = "maps",
+    params(
+        ("name" = String, Path, description = "Map name", example = "lobby", pattern = "^[A-Za-z0-9]([A-Za-z0-9._-]{0,62}[A-Za-z0-9_-])?$"),
+        ThumbnailQuery,
+    ),
+    responses(
+        (status = 200, description = "The thumbnail", content_type = "image/png", body = inline(PngImage)),
+        (status = 304, description = "The picture is the one `If-None-Match` names"),
+        (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Not a valid map name, or `size` out of range", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_thumbnail(
+    State(st): State<AppState>,
+    Path(name): Path<String>,
+    query: Result<Query<ThumbnailQuery>, axum::extract::rejection::QueryRejection>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let Query(q) = query.map_err(|e| ApiError::invalid("", e.body_text()))?;
+    let size = q.size.unwrap_or(128);
+    if !THUMBNAIL_SIDES.contains(&size) {
+        return Err(ApiError::invalid(
+            "size",
+            format!(
+                "size: {size} pixels; a thumbnail's side is {} to {}",
+                THUMBNAIL_SIDES.start(),
+                THUMBNAIL_SIDES.end()
+            ),
+        ));
+    }
+    let store = st.maps.clone();
+    let png = blocking(move || {
+        let (map, _) = store.get(&name).map_err(|e| problem(e, ""))?;
+        Ok(crate::mapio::thumbnail(&map, size))
+    })
+    .await?;
+    let digest = sha2::Sha256::digest(&png);
+    let etag = format!(
+        "\"{}\"",
+        digest[..12]
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect::<String>()
+    );
+    let etag = HeaderValue::from_str(&etag).map_err(|e| ApiError::internal("thumbnail etag", e))?;
+    let matches = headers
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| {
+            v.split(',')
+                .any(|t| t.trim() == etag.to_str().unwrap_or(""))
+        });
+    let mut res = if matches {
+        StatusCode::NOT_MODIFIED.into_response()
+    } else {
+        let mut r = png.into_response();
+        r.headers_mut()
+            .insert(header::CONTENT_TYPE, HeaderValue::from_static("image/png"));
+        r
+    };
+    res.headers_mut().insert(header::ETAG, etag);
+    // a replaced map is a new picture under the same URL: revalidate every time
+    res.headers_mut()
+        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-cache"));
+    Ok(res)
 }
 
 /// A multipart error as a problem: over the body limit is a 413, anything else malformed.

@@ -23,26 +23,28 @@ let page;
 let tmp;
 const consoleErrors = [];
 
-async function startServer() {
-  tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'hplsv-browser-'));
-  const models = path.join(tmp, 'models');
+/** A server of its own on a free loopback port (its models copied, an empty map store), with
+ * `args` added: `{ proc, base, dir }`. */
+async function spawnServer(args = []) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'hplsv-browser-'));
+  const models = path.join(dir, 'models');
   fs.mkdirSync(models);
   for (const f of fs.readdirSync(path.join(root, 'models'))) {
     if (f.endsWith('.json') || f.endsWith('.onnx') || f === 'DEFAULT') fs.copyFileSync(path.join(root, 'models', f), path.join(models, f));
   }
-  const maps = path.join(tmp, 'maps');
+  const maps = path.join(dir, 'maps');
   fs.mkdirSync(maps);
-  server = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--maps-dir', maps, '--frontend-dir', path.join(root, 'frontend')], {
+  const proc = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--maps-dir', maps, '--frontend-dir', path.join(root, 'frontend'), ...args], {
     cwd: root,
     stdio: ['ignore', 'pipe', 'pipe'],
     env: { ...process.env, RUST_LOG: process.env.RUST_LOG || 'warn' },
   });
   let stderr = '';
-  server.stderr.on('data', (d) => (stderr += d));
-  base = await new Promise((resolve, reject) => {
+  proc.stderr.on('data', (d) => (stderr += d));
+  const base = await new Promise((resolve, reject) => {
     let out = '';
     const t = setTimeout(() => reject(new Error(`server did not start: ${stderr}`)), 30000);
-    server.stdout.on('data', (d) => {
+    proc.stdout.on('data', (d) => {
       out += d;
       const m = out.match(/listening on (http:\/\/\S+)/);
       if (m) {
@@ -50,8 +52,16 @@ async function startServer() {
         resolve(m[1]);
       }
     });
-    server.on('exit', (code) => reject(new Error(`server exited (${code}): ${stderr}`)));
+    proc.on('exit', (code) => reject(new Error(`server exited (${code}): ${stderr}`)));
   });
+  return { proc, base, dir };
+}
+
+async function startServer() {
+  const s = await spawnServer();
+  server = s.proc;
+  base = s.base;
+  tmp = s.dir;
 }
 
 async function shot(name) {
@@ -338,6 +348,30 @@ test('a stored ROS map is picked from the list and planned on for the robot', as
   await page.selectOption('#robot', 'point');
 });
 
+test('the stored maps are shown as pictures with their size, and one click on one plans on it', async () => {
+  await storeNav2Map('depot', 'depot');
+  await page.focus('#stored-map');
+  await page.waitForSelector('#map-gallery button[data-map=depot]');
+  const cards = await page.$$eval('#map-gallery button', (bs) => bs.map((b) => b.dataset.map));
+  assert.ok(cards.includes('tb3') && cards.includes('depot'), `a card per stored map: ${cards}`);
+  assert.equal(await page.textContent('#map-gallery button[data-map=depot] .small'), '604×307 · 0.05 m');
+  // the server's thumbnail, loaded: at most 96 px on its longer side, the map's aspect
+  await page.waitForFunction(() => { const i = document.querySelector('#map-gallery button[data-map=depot] img'); return i.complete && i.naturalWidth > 0; });
+  const [nw, nh] = await page.$eval('#map-gallery button[data-map=depot] img', (i) => [i.naturalWidth, i.naturalHeight]);
+  assert.ok(nw <= 96 && nw >= 90 && Math.abs(nw / nh - 604 / 307) < 0.1, `thumbnail ${nw}×${nh}`);
+  // one click: the map loads and all four planners plan on it by name
+  const sent = page.waitForRequest((r) => r.url().endsWith('/v1/plan/batch'));
+  await page.click('#map-gallery button[data-map=depot]');
+  assert.deepEqual((await sent).postDataJSON().map, { name: 'depot' });
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot' && !window.hplsv.ui.planning && document.querySelectorAll('#results tbody tr').length === 4);
+  assert.equal(await page.getAttribute('#map-gallery button[data-map=depot]', 'aria-pressed'), 'true');
+  assert.equal(await page.getAttribute('#map-gallery button[data-map=tb3]', 'aria-pressed'), 'false');
+  assert.equal(await page.inputValue('#stored-map'), 'depot');
+  assert.equal((await rows()).oracle[0], 'yes');
+  await shot('03a-map-gallery');
+  await page.selectOption('#robot', 'point');
+});
+
 test('the lobby preset draws every scenario zone and says which norm a path breaks', async () => {
   await page.selectOption('#preset', 'lobby');
   await page.click('#load-preset');
@@ -386,7 +420,7 @@ test('every scenario the API reports has its zone drawn on its presets, in its c
   }
   await shot('02c-lobby-rush-zones');
   // the walker's velocity is theirs to edit: standing still, they have no walkers zone
-  await page.$eval('details', (d) => (d.open = true));
+  await page.$eval('#people-details', (d) => (d.open = true));
   assert.equal(await page.inputValue('#people tbody tr:nth-child(6) input[aria-label="person 6 velocity y"]'), '-1.2');
   const walkers = () => page.evaluate(() => window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length);
   const before = await walkers();
@@ -397,7 +431,7 @@ test('every scenario the API reports has its zone drawn on its presets, in its c
   await page.fill('input[aria-label="person 6 velocity y"]', '-1.2');
   await page.press('input[aria-label="person 6 velocity y"]', 'Enter');
   await page.waitForFunction((n) => !window.hplsv.ui.planning && window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length === n, before);
-  await page.$eval('details', (d) => (d.open = false));
+  await page.$eval('#people-details', (d) => (d.open = false));
   await page.selectOption('#preset', 'demo');
   await page.click('#load-preset');
   await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
@@ -435,9 +469,13 @@ test('a space-time plan: the time slider moves each robot along its path and the
   assert.ok(map.y >= 0 && map.y + map.height <= vp.height, `the map stays in view beside the slider: ${JSON.stringify(map)}`);
   // the predicted walker is drawn where the slider puts them: the canvas around that point
   // changes between 0 s and 2 s
+  // a box round the point as large as a person drawn at this zoom (a 0.25 m disk and its ring)
   const box = (q) => page.evaluate(({ x, y }) => {
-    const c = window.hplsv.renderer.toCanvas(x, y);
-    return [...document.getElementById('scene-canvas').getContext('2d').getImageData(Math.round(c.x) - 12, Math.round(c.y) - 12, 24, 24).data];
+    const { renderer } = window.hplsv;
+    const c = renderer.toCanvas(x, y);
+    const half = Math.max(12, Math.ceil(0.35 * renderer.scale));
+    const dpr = window.devicePixelRatio || 1;
+    return [...document.getElementById('scene-canvas').getContext('2d').getImageData(Math.round((c.x - half) * dpr), Math.round((c.y - half) * dpr), Math.round(2 * half * dpr), Math.round(2 * half * dpr)).data];
   }, q);
   const drawnAt2 = await box(b.person);
   await at(0);
@@ -810,7 +848,7 @@ test('undo and redo edits, keyboard tools, and arrows move the selected person',
   const added = await page.evaluate(() => window.hplsv.store.scene.people.at(-1));
   assert.ok(Math.abs(Math.cos(added.yaw) - 1) < 1e-6, `faces +x, towards the goal at x 15.5: ${added.yaw}`);
   // and so does one added by the people table's button, beside the goal
-  await page.$eval('details', (d) => (d.open = true));
+  await page.$eval('#people-details', (d) => (d.open = true));
   await page.click('#add-person');
   const beside = await page.evaluate(() => {
     const { store } = window.hplsv;
@@ -819,7 +857,7 @@ test('undo and redo edits, keyboard tools, and arrows move the selected person',
     return Math.cos(p.yaw - Math.atan2(g.y - p.y, g.x - p.x));
   });
   assert.ok(beside > 0.999, `the button's person faces the goal: ${beside}`);
-  await page.$eval('details', (d) => (d.open = false));
+  await page.$eval('#people-details', (d) => (d.open = false));
   await page.selectOption('#preset', 'demo');
   await page.click('#load-preset');
   await page.waitForFunction(() => window.hplsv.store.scene.people.length === 2);
@@ -1181,6 +1219,7 @@ test('a stored map plans by name, exports by name, and paint makes an edited cop
   await page.keyboard.press('Control+z');
   await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'tb3');
   assert.equal(await page.inputValue('#stored-map'), 'tb3');
+  assert.ok(await page.isHidden('#scene-notice'), 'back on the stored map, the notice of the copy is gone');
   await page.check('input[name=tool][value=look]');
 });
 
@@ -1199,9 +1238,12 @@ test('a map_server YAML and PGM picked together are stored and planned on', asyn
   assert.equal(await page.evaluate(() => window.hplsv.store.scene.mapName), 'depot');
 });
 
-test('nothing over the depot map swallows a click on the start, the goal or a person at Fit zoom', async () => {
-  await loadPresetAndWait('demo');
-  await page.selectOption('#stored-map', 'depot');
+/** On the depot map at Fit zoom with people along its edges and corners: the start, the goal
+ * and every person are under the pointer's reach (the map, not a control, is the topmost
+ * element there), and a click there reaches the map. */
+async function nothingSwallowsClicksOnDepot() {
+  // choosing the map it shows already would load it again, over the people set below
+  if ((await page.evaluate(() => window.hplsv.store.scene.mapName)) !== 'depot') await page.selectOption('#stored-map', 'depot');
   await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot' && !window.hplsv.ui.planning);
   // people along the map's edges and corners, where the old overlays sat
   await page.evaluate(() => {
@@ -1238,6 +1280,101 @@ test('nothing over the depot map swallows a click on the start, the goal or a pe
   await page.mouse.click(first.x, first.y);
   await page.waitForFunction(([x, y]) => Math.hypot(window.hplsv.store.scene.start.x - x, window.hplsv.store.scene.start.y - y) < 0.2, [targets[2].x, targets[2].y]);
   await page.check('input[name=tool][value=look]');
+}
+
+test('on a server with an admin token, a map upload says the token is needed, and with it stores and plans', async () => {
+  const token = 'browser-test-token-0123456789';
+  const other = await spawnServer(['--admin-token', token]);
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  const p = await ctx.newPage();
+  try {
+    await p.goto(other.base);
+    await p.waitForFunction(() => window.hplsv && window.hplsv.store.scene);
+    const dir = path.join(root, 'examples', 'maps', 'nav2');
+    const files = [path.join(dir, 'tb3_sandbox.yaml'), path.join(dir, 'tb3_sandbox.pgm')];
+    await p.setInputFiles('#import', files);
+    await p.waitForSelector('#scene-error:not([hidden])');
+    const refused = await p.textContent('#scene-error');
+    assert.match(refused, /^Cannot store the map tb3_sandbox: 401 .*enter the server’s admin token under Admin token/, refused);
+    assert.equal(await p.evaluate(() => fetch('/v1/maps').then((r) => r.json()).then((l) => l.maps.length)), 0, 'nothing was stored');
+    // the token, entered once for the tab, goes with the writes
+    await p.click('#access summary');
+    await p.fill('#admin-token', token);
+    await p.press('#admin-token', 'Enter');
+    await p.setInputFiles('#import', files);
+    await p.waitForFunction(() => window.hplsv.store.scene.mapName === 'tb3_sandbox', null, { timeout: 20000 });
+    await p.waitForFunction(() => !window.hplsv.ui.planning && document.querySelectorAll('#results tbody tr').length === 4);
+    assert.equal(await p.evaluate(() => fetch('/v1/maps').then((r) => r.json()).then((l) => l.maps.map((m) => m.name).join())), 'tb3_sandbox');
+    // a wrong token is said to be wrong
+    await p.fill('#admin-token', 'not-the-token-0123456789');
+    await p.press('#admin-token', 'Enter');
+    await p.setInputFiles('#import', files);
+    await p.waitForFunction(() => /not this server’s/.test(document.getElementById('scene-error').textContent));
+    // Forget: the tab sends no token again
+    await p.click('#admin-token-forget');
+    assert.equal(await p.evaluate(() => sessionStorage.getItem('hplsv-admin-token')), null);
+  } finally {
+    await ctx.close();
+    other.proc.kill('SIGTERM');
+    fs.rmSync(other.dir, { recursive: true, force: true });
+  }
+});
+
+test('nothing over the depot map swallows a click on the start, the goal or a person at Fit zoom', async () => {
+  await loadPresetAndWait('demo');
+  await nothingSwallowsClicksOnDepot();
+});
+
+/** The page's layout at the viewport it has now, on the scene it shows: the view (bar,
+ * messages, map, readout, legend, hint) wholly on screen, the map's share of the screen, the
+ * plans' table beside the map with all its columns in its width. */
+async function layoutFacts() {
+  return page.evaluate(() => {
+    const r = (sel) => document.querySelector(sel).getBoundingClientRect();
+    const canvas = r('#scene-canvas');
+    const view = r('.view');
+    const table = r('#results');
+    const box = document.querySelector('.results-panel .table-box');
+    const vw = window.innerWidth;
+    const vh = window.innerHeight;
+    return {
+      share: (canvas.width * canvas.height) / (vw * vh),
+      canvas: [Math.round(canvas.width), Math.round(canvas.height)],
+      viewBottom: view.bottom,
+      vh,
+      vw,
+      tableBeside: table.left >= canvas.right && table.right <= vw && table.top < vh && table.bottom <= vh,
+      tableOverflow: box.scrollWidth - box.clientWidth,
+      columns: document.querySelectorAll('#results thead th').length,
+    };
+  });
+}
+
+test('at 1280×800 and 1920×1080 the map takes its column, the whole view is on screen and the plans sit beside it', async () => {
+  await loadPresetAndWait('demo');
+  await page.selectOption('#stored-map', 'depot');
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot' && !window.hplsv.ui.planning);
+  const sizes = [[1280, 800], [1920, 1080]];
+  for (const [w, h] of sizes) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.waitForFunction(([w, h]) => window.innerWidth === w && window.innerHeight === h, [w, h]);
+    await page.click('#zoom-fit');
+    await planAndWait();
+    const f = await layoutFacts();
+    console.log(`layout ${w}×${h} on depot: map ${f.canvas.join('×')} px, ${(100 * f.share).toFixed(0)} % of the screen`);
+    assert.ok(f.share >= 0.3, `${w}×${h}: the map takes ${(100 * f.share).toFixed(0)} % of the screen`);
+    assert.ok(f.viewBottom <= f.vh + 1, `${w}×${h}: the view ends at ${f.viewBottom} px, within the ${f.vh} px screen`);
+    assert.ok(f.tableBeside, `${w}×${h}: the plans' table is beside the map and on screen`);
+    assert.equal(f.columns, 7);
+    assert.ok(f.tableOverflow <= 1, `${w}×${h}: all seven columns in the table's width (${f.tableOverflow} px over)`);
+    assert.equal((await rows()).oracle[0], 'yes');
+    await shot(`11-layout-${w}x${h}`);
+  }
+  // and at 1920×1080 nothing over the map swallows a click either
+  await nothingSwallowsClicksOnDepot();
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.evaluate(() => window.scrollTo(0, 0));
 });
 
 test('a search stopped by a limit says which, with the limit the page set', async () => {

@@ -1468,8 +1468,11 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
     const inline = name.endsWith(' inline');
     const stored = inline ? name.split(' ')[0] : name;
     if (inline) await loadPresetAndWait('demo');
+    // the first load: the map picked, its grid fetched and drawn, all four planners' table
+    const picked = Date.now();
     await page.selectOption('#stored-map', stored);
     await page.waitForFunction((name) => window.hplsv.store.scene.mapName === name && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, stored, { timeout: 60000 });
+    if (!inline) console.log(`first load of ${name}: picked → the four planners' table in ${Date.now() - picked} ms`);
     if (inline) {
       await page.evaluate(() => {
         const { store } = window.hplsv;

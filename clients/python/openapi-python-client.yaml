@@ -3,6 +3,8 @@ package_name_override: hplsv_client
 project_name_override: hplsv-client
 # /metrics and the training event stream are text: read them as text (the SSE follower in
 # hplsv_extras streams the events)
+# a map's thumbnail is bytes: a File
 content_type_overrides:
+  image/png: application/octet-stream
   application/openmetrics-text: text/plain
   text/event-stream: text/plain

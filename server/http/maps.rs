@@ -172,9 +172,11 @@ pub struct PngImage;
 
 impl utoipa::PartialSchema for PngImage {
     fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        use utoipa::openapi::schema::{ObjectBuilder, Type};
+        use utoipa::openapi::schema::{KnownFormat, ObjectBuilder, SchemaFormat, Type};
         ObjectBuilder::new()
             .schema_type(Type::String)
+            // `binary` too, for generators that read bodies of bytes by it
+            .format(Some(SchemaFormat::KnownFormat(KnownFormat::Binary)))
             .content_media_type("image/png")
             .description(Some("A PNG image."))
             .into()

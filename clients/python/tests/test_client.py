@@ -15,11 +15,12 @@ import pytest
 
 from hplsv_client import Client
 from hplsv_client.api.health import metrics, readyz
-from hplsv_client.api.maps import get_map, list_maps
+from hplsv_client.api.maps import get_map, get_thumbnail, list_maps
 from hplsv_client.api.models import list_models
 from hplsv_client.api.plan import plan as plan_api
+from hplsv_client.api.plan import plan_batch
 from hplsv_client.api.train import job_events, start_job
-from hplsv_client.models import PlanRequest, PlanResponse, Problem, TrainRequest
+from hplsv_client.models import BatchResponse, PlanBatch, PlanRequest, PlanResponse, Problem, TrainRequest
 from hplsv_extras import (
     follow_training,
     grid_from_occupancy_grid,
@@ -79,6 +80,18 @@ def test_a_map_server_map_plans_inline_and_stored_alike(server, tmp_path):
     # errors are typed problems naming the field
     bad = plan_api.sync(client=c, body=PlanRequest.from_dict(scene({"name": "nope"})))
     assert isinstance(bad, Problem) and bad.status == 404
+    # a batch on the stored map: the scene once, the plans in order, each as it plans alone
+    batch = plan_batch.sync(
+        client=c,
+        body=PlanBatch.from_dict(scene({"name": "room"}, plans=[{"planner": "astar"}, {"planner": "oracle"}])),
+    )
+    assert isinstance(batch, BatchResponse)
+    assert [i.planner for i in batch.plans] == ["astar", "oracle"]
+    assert [(p.x, p.y) for p in batch.plans[1].plan.path] == [(p.x, p.y) for p in b.path]
+    # the map's picture: a PNG of its size (120×80 cells, under the 128 px default)
+    png = get_thumbnail.sync(client=c, name="room").payload.read()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert int.from_bytes(png[16:20], "big") == 120 and int.from_bytes(png[20:24], "big") == 80
 
 
 def test_nav_msgs_output_becomes_ros_messages(server):

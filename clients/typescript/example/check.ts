@@ -1,7 +1,7 @@
 // A program that uses the hplsv-client package as a user would: installed from its packed
 // tarball into a project of its own (scripts/clients.sh), compiled with tsc --strict against the
 // package's published types, and run against a real server started with an admin token.
-import { createHplsvClient, trainingEvents, type PlanRequest, type TrainRequest } from "hplsv-client";
+import { createHplsvClient, trainingEvents, type PlanBatch, type PlanRequest, type TrainRequest } from "hplsv-client";
 
 const base = process.env.HPLSV_URL ?? "http://localhost:8080";
 const token = process.env.HPLSV_TOKEN;
@@ -35,6 +35,20 @@ check(grid.info.width === 30 && grid.data.length === 900, "the grid is the map's
 check(grid.data.every((v) => v >= -1 && v <= 100), "OccupancyGrid data is int8 -1..100");
 const costmap = data!.nav_msgs!.costmap!;
 check(costmap.metadata.size_x === 30 && costmap.data.length === 900, "the nav2_msgs/Costmap is the map's size");
+
+// a batch: the scene once, each planner's options; items in order
+const batch: PlanBatch = {
+  map: plan.map,
+  start: plan.start,
+  goal: plan.goal,
+  people: plan.people,
+  plans: [{ planner: "astar" }, { planner: "oracle", params: { w: 50 } }],
+};
+const compared = await client.POST("/v1/plan/batch", { body: batch });
+check(compared.data?.plans.length === 2, `the batch answered both plans: ${JSON.stringify(compared.error)}`);
+check(compared.data!.plans[1].planner === "oracle" && compared.data!.plans[1].plan?.params.w === 50, "the items are in order, each with its options");
+const badBatch = await client.POST("/v1/plan/batch", { body: { ...batch, plans: [] } });
+check(badBatch.response.status === 422 && badBatch.error?.field === "plans", "an empty batch is a 422 naming plans");
 
 // an error is a typed problem
 const bad = await client.POST("/v1/plan", {

@@ -12,6 +12,12 @@ type Schemas = components["schemas"];
 export type PlanRequest = Schemas["PlanRequest"];
 /** A plan: the path, its length and costs, and what was asked for (cost maps, nav_msgs). */
 export type PlanResponse = Schemas["PlanResponse"];
+/** One scene with several plans' options (`POST /v1/plan/batch`). */
+export type PlanBatch = Schemas["PlanBatch"];
+/** The options of one plan of a batch. */
+export type PlanOptions = Schemas["PlanOptions"];
+/** A batch's answer: one item per plan, the plan or its problem. */
+export type BatchResponse = Schemas["BatchResponse"];
 /** An RFC 9457 problem: every error answer of the API. */
 export type Problem = Schemas["Problem"];
 /** A training request: the scenario, a seed and the config's overrides. */

@@ -417,6 +417,18 @@ async fn put(
     )
 }
 
+/// Stores `room()` as the map `room` on a tokenless app, as most tests' first step.
+async fn put_room(app: &axum::Router) {
+    let (s, info) = put(
+        app,
+        "room",
+        &[("yaml", YAML.as_bytes()), ("image", &room())],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{info}");
+}
+
 async fn get(
     app: &axum::Router,
     method: &str,
@@ -636,14 +648,7 @@ async fn map_writes_are_authorised() {
 async fn nav_msgs_output_is_what_a_ros_node_publishes() {
     let dir = common::temp_dir("maps-nav");
     let app = app(&dir, None);
-    let (s, _) = put(
-        &app,
-        "room",
-        &[("yaml", YAML.as_bytes()), ("image", &room())],
-        None,
-    )
-    .await;
-    assert_eq!(s, StatusCode::CREATED);
+    put_room(&app).await;
     let mut req = scene_on(json!({"name": "room"}));
     req["start"] = json!({"x": 0.1, "y": 3.3, "yaw": 0.3});
     req["goal"] = json!({"x": 3.7, "y": 3.2, "yaw": 1.0});
@@ -1032,14 +1037,7 @@ async fn two_servers_racing_on_one_map_never_break_it() {
 async fn a_batch_on_a_stored_map_plans_each_planner_on_it() {
     let dir = common::temp_dir("maps-batch");
     let app = app(&dir, None);
-    let (s, _) = put(
-        &app,
-        "room",
-        &[("yaml", YAML.as_bytes()), ("image", &room())],
-        None,
-    )
-    .await;
-    assert_eq!(s, StatusCode::CREATED);
+    put_room(&app).await;
     let mut body = scene_on(json!({"name": "room"}));
     body.as_object_mut().unwrap().remove("planner");
     body["plans"] = json!([{"planner": "astar"}, {"planner": "oracle"}]);
@@ -1120,14 +1118,7 @@ async fn a_stored_map_s_thumbnail_is_a_png_revalidated_by_its_etag() {
     use tower::ServiceExt;
     let dir = common::temp_dir("maps-thumb");
     let app = app(&dir, None);
-    let (s, _) = put(
-        &app,
-        "room",
-        &[("yaml", YAML.as_bytes()), ("image", &room())],
-        None,
-    )
-    .await;
-    assert_eq!(s, StatusCode::CREATED);
+    put_room(&app).await;
     let fetch = |uri: &str, etag: Option<&str>| {
         let mut req = axum::http::Request::get(uri);
         if let Some(t) = etag {

@@ -1076,6 +1076,36 @@ test('on a phone a swipe over the map scrolls the page until a tool is picked, a
       return { box: b.clientWidth, table: t.scrollWidth, right: t.getBoundingClientRect().right, vw: window.innerWidth };
     });
     assert.ok(fit.table <= fit.box + 1 && fit.right <= fit.vw, `the results fit: ${JSON.stringify(fit)}`);
+    // and no header is broken inside a word ("fou/nd", "cos/t"): each letter of a word is on
+    // the line of the letter before it, unless a soft hyphen ("viol-ations") lies between them
+    const broken = await phone.evaluate(() => {
+      const out = [];
+      for (const cell of document.querySelectorAll('#results thead th')) {
+        const walker = document.createTreeWalker(cell, NodeFilter.SHOW_TEXT);
+        for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+          for (const m of n.data.matchAll(/\S+/g)) {
+            let line = null;
+            let shy = false;
+            for (let i = m.index; i < m.index + m[0].length; i++) {
+              if (n.data[i] === '\u00ad') {
+                shy = true;
+                continue;
+              }
+              const r = document.createRange();
+              r.setStart(n, i);
+              r.setEnd(n, i + 1);
+              // the last box is the letter's own (a box before it may be the drawn hyphen)
+              const top = Math.round([...r.getClientRects()].at(-1).top);
+              if (line !== null && top !== line && !shy) out.push(m[0].replace('\u00ad', ''));
+              line = top;
+              shy = false;
+            }
+          }
+        }
+      }
+      return out;
+    });
+    assert.deepEqual(broken, [], 'headers broken inside a word at 390 px');
     await phone.locator('#results').scrollIntoViewIfNeeded();
     await phone.screenshot({ path: path.join(shots, '09-phone-results.png') });
     // two fingers spreading apart zoom the map about their midpoint (with any tool active)

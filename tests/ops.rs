@@ -406,6 +406,12 @@ fn json_logs_are_one_object_a_line_with_the_request_id() {
         access["latency_ms"].as_f64().is_some_and(|ms| ms >= 0.0),
         "{access}"
     );
+    // to the microsecond, as the clock is read: 1.558, not 1.5579420000000002
+    let ms = access["latency_ms"].to_string();
+    assert!(
+        ms.split_once('.').is_none_or(|(_, frac)| frac.len() <= 3),
+        "latency_ms {ms}"
+    );
     assert_eq!(access["span"]["path"], "/healthz");
     // no terminal colour codes in a log written to a pipe
     assert!(!err.contains('\u{1b}'));

@@ -61,8 +61,8 @@ pub fn access_log() -> AccessLog {
     AccessLog
 }
 
-/// Writes the access line with its numbers as numbers (`status` 200, `latency_ms` 0.42), so a
-/// JSON log's fields can be summed and compared without parsing `"268496 μs"`.
+/// Writes the access line with its numbers as numbers (`status` 200, `latency_ms` 0.42, to the
+/// microsecond), so a JSON log's fields can be summed and compared without parsing `"268496 μs"`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct AccessLog;
 
@@ -75,7 +75,9 @@ impl<B> tower_http::trace::OnResponse<B> for AccessLog {
     ) {
         tracing::info!(
             status = res.status().as_u16(),
-            latency_ms = latency.as_secs_f64() * 1e3,
+            // whole microseconds over 1e3: the shortest decimal of that is what is printed
+            // (`as_secs_f64() * 1e3` wrote 1.5579420000000002)
+            latency_ms = latency.as_micros() as f64 / 1e3,
             "finished processing request"
         );
     }

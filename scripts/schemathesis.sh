@@ -57,7 +57,7 @@ run config --exclude-checks use_after_free
 # and with no config at all (from a directory without it): every check with its defaults but
 # two that fail there by design (docs/operations.md): positive_data_acceptance, on what JSON
 # Schema cannot say (a goal off the map, a buffer smaller than the batch, a YAML part that is
-# not map_server's: 3 of 3,096 cases on 2026-12-22), and use_after_free (a cancelled job stays
+# not map_server's: 4 of 4,661 cases on 2026-12-22), and use_after_free (a cancelled job stays
 # readable); the config above keeps the first on with those statuses allowed
 (cd "$work" && run bare --exclude-checks positive_data_acceptance,use_after_free)
 if grep -q "panicked" "$work/server.log"; then

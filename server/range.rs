@@ -6,14 +6,12 @@ use utoipa::openapi::schema::Schema;
 
 use crate::scene::SceneError;
 
-/// The values a knob may take: from `min` (or above it, when `min_exclusive`) to `max` (or
-/// below it, when `max_exclusive`).
+/// The values a knob may take: from `min` (or above it, when `min_exclusive`) to `max`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
     pub min: f64,
     pub max: f64,
     pub min_exclusive: bool,
-    pub max_exclusive: bool,
 }
 
 impl Range {
@@ -23,7 +21,6 @@ impl Range {
             min,
             max,
             min_exclusive: false,
-            max_exclusive: false,
         }
     }
 
@@ -33,38 +30,13 @@ impl Range {
             min,
             max,
             min_exclusive: true,
-            max_exclusive: false,
-        }
-    }
-
-    /// [min, max).
-    pub const fn below(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            min_exclusive: false,
-            max_exclusive: true,
-        }
-    }
-
-    /// (min, max).
-    pub const fn open(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            min_exclusive: true,
-            max_exclusive: true,
         }
     }
 
     /// Whether a (finite) value is in range.
     pub fn contains(&self, x: f64) -> bool {
         x.is_finite()
-            && if self.max_exclusive {
-                x < self.max
-            } else {
-                x <= self.max
-            }
+            && x <= self.max
             && if self.min_exclusive {
                 x > self.min
             } else {
@@ -74,16 +46,15 @@ impl Range {
 
     /// The range in words, for an error message.
     pub fn describe(&self) -> String {
-        match (self.min_exclusive, self.max_exclusive) {
-            (false, false) => format!("a number from {} to {}", self.min, self.max),
-            (true, false) => format!("a number > {} and ≤ {}", self.min, self.max),
-            (false, true) => format!("a number ≥ {} and < {}", self.min, self.max),
-            (true, true) => format!("a number > {} and < {}", self.min, self.max),
+        if self.min_exclusive {
+            format!("a number > {} and ≤ {}", self.min, self.max)
+        } else {
+            format!("a number from {} to {}", self.min, self.max)
         }
     }
 
-    /// Writes the range into a number's schema (`minimum` or `exclusiveMinimum`, `maximum` or
-    /// `exclusiveMaximum`); whole numbers as integers, as the document writes them.
+    /// Writes the range into a number's schema (`minimum` or `exclusiveMinimum`, and
+    /// `maximum`); whole numbers as integers, as the document writes them.
     fn write(&self, p: &mut utoipa::openapi::schema::Object) {
         use utoipa::Number;
         let number = |x: f64| {
@@ -100,13 +71,7 @@ impl Range {
             p.minimum = Some(number(self.min));
             p.exclusive_minimum = None;
         }
-        if self.max_exclusive {
-            p.exclusive_maximum = Some(number(self.max));
-            p.maximum = None;
-        } else {
-            p.maximum = Some(number(self.max));
-            p.exclusive_maximum = None;
-        }
+        p.maximum = Some(number(self.max));
     }
 
     /// The value when it is in range (or absent); else a 422 naming `field`.

@@ -35,14 +35,7 @@ async fn post(app: &axum::Router, uri: &str, body: &Value) -> (StatusCode, Value
 fn batch(plans: Value) -> Value {
     let mut b = demo_json();
     let o = b.as_object_mut().unwrap();
-    for k in [
-        "planner",
-        "model",
-        "params",
-        "include_cost_map",
-        "output",
-        "ros",
-    ] {
+    for k in hplsv::planner::PLAN_OPTION_FIELDS {
         o.remove(k);
     }
     o.insert("plans".into(), plans);

@@ -136,6 +136,33 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
     assert_eq!(minimal.ros, None);
 }
 
+#[test]
+fn the_plan_option_fields_are_plan_options_own() {
+    // the list a batch's errors are named by (`plans[i].params.w`) is PlanOptions's fields,
+    // and a plan request's fields are the scene's and those
+    let doc: Value = serde_json::from_str(COMMITTED).unwrap();
+    let keys = |name: &str| {
+        let mut k: Vec<String> = doc["components"]["schemas"][name]["properties"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .cloned()
+            .collect();
+        k.sort_unstable();
+        k
+    };
+    let mut fields: Vec<String> = hplsv::planner::PLAN_OPTION_FIELDS
+        .iter()
+        .map(|f| f.to_string())
+        .collect();
+    fields.sort_unstable();
+    assert_eq!(keys("PlanOptions"), fields);
+    let mut request = keys("Scene");
+    request.extend(fields);
+    request.sort_unstable();
+    assert_eq!(keys("PlanRequest"), request);
+}
+
 /// The four contract gaps Schemathesis found without the repository's config (issue 25):
 /// schema = parser.
 #[test]

@@ -128,9 +128,11 @@ async fn plan_batch(
     let deadline = Instant::now() + st.config.request_timeout;
     let res = bounded(&st, async {
         let _admitted = admit(&st, declared(&st, &req)).await?;
-        let ApiJson(batch) = ApiJson::<PlanBatch>::from_request(req, &st).await?;
-        let base = super::maps::resolve(&st.maps, batch.base.clone()).await?;
-        let batch = PlanBatch { base, ..batch };
+        let ApiJson(PlanBatch { base, plans }) =
+            ApiJson::<PlanBatch>::from_request(req, &st).await?;
+        // the scene moves through the lookup: an inline grid is not copied for it
+        let base = super::maps::resolve(&st.maps, base).await?;
+        let batch = PlanBatch { base, plans };
         let runs = (0..batch.plans.len()).map(|i| {
             let req = batch.request(i);
             let st = &st;
@@ -171,17 +173,9 @@ async fn plan_batch(
 /// A plan's error as the batch's: a field of the plan's own options is named under
 /// `plans[i]`; the scene's fields keep their names (every plan of the batch shares them).
 fn in_plan(mut e: ApiError, i: usize) -> ApiError {
-    const OWN: [&str; 6] = [
-        "planner",
-        "model",
-        "params",
-        "include_cost_map",
-        "output",
-        "ros",
-    ];
     if let Some(f) = &e.field {
         let head = f.split(['.', '[']).next().unwrap_or("");
-        if OWN.contains(&head) {
+        if crate::planner::PLAN_OPTION_FIELDS.contains(&head) {
             let named = format!("plans[{i}].{f}");
             // the detail names the field the same way ("params.w: must be …")
             if let Some(rest) = e.detail.strip_prefix(f.as_str()) {

@@ -403,6 +403,17 @@ plan_wire! {
     }
 }
 
+/// The fields of one plan's options, as the wire names them (`PlanOptions`'s, which the
+/// OpenAPI test compares with this): a batch names a bad one under `plans[i]`.
+pub const PLAN_OPTION_FIELDS: [&str; 6] = [
+    "planner",
+    "model",
+    "params",
+    "include_cost_map",
+    "output",
+    "ros",
+];
+
 crate::strict::objects_only!(
     PlanOptions,
     "one plan's options {planner?, model?, params?, include_cost_map?, output?, ros?}",

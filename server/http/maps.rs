@@ -251,35 +251,48 @@ async fn get_thumbnail(
             ),
         ));
     }
-    let store = st.maps.clone();
-    let png = blocking(move || {
-        let (map, _) = store.get(&name).map_err(|e| problem(e, ""))?;
-        Ok(crate::mapio::thumbnail(&map, size))
-    })
-    .await?;
-    let digest = sha2::Sha256::digest(&png);
-    let etag = format!(
-        "\"{}\"",
-        digest[..12]
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect::<String>()
-    );
-    let etag = HeaderValue::from_str(&etag).map_err(|e| ApiError::internal("thumbnail etag", e))?;
-    let matches = headers
+    let wanted = headers
         .get(header::IF_NONE_MATCH)
         .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| {
-            v.split(',')
-                .any(|t| t.trim() == etag.to_str().unwrap_or(""))
-        });
-    let mut res = if matches {
-        StatusCode::NOT_MODIFIED.into_response()
-    } else {
-        let mut r = png.into_response();
-        r.headers_mut()
-            .insert(header::CONTENT_TYPE, HeaderValue::from_static("image/png"));
-        r
+        .map(str::to_owned);
+    let store = st.maps.clone();
+    let (etag, png) = blocking(move || {
+        let (map, info) = store.get(&name).map_err(|e| problem(e, ""))?;
+        // the picture is a function of the image, its metadata (thresholds, negate, mode), the
+        // size and this server's drawing of it: its tag is known before it is drawn, so a
+        // revalidation that matches draws nothing
+        let mut h = sha2::Sha256::new();
+        for part in [
+            env!("CARGO_PKG_VERSION"),
+            &info.image_sha256,
+            &serde_json::to_string(&info.meta).unwrap_or_default(),
+            &size.to_string(),
+        ] {
+            h.update(part.as_bytes());
+            h.update([0]);
+        }
+        let digest = h.finalize();
+        let etag = format!(
+            "\"{}\"",
+            digest[..12]
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect::<String>()
+        );
+        let matches = wanted.is_some_and(|v| v.split(',').any(|t| t.trim() == etag));
+        let png = (!matches).then(|| crate::mapio::thumbnail(&map, size));
+        Ok((etag, png))
+    })
+    .await?;
+    let etag = HeaderValue::from_str(&etag).map_err(|e| ApiError::internal("thumbnail etag", e))?;
+    let mut res = match png {
+        None => StatusCode::NOT_MODIFIED.into_response(),
+        Some(png) => {
+            let mut r = png.into_response();
+            r.headers_mut()
+                .insert(header::CONTENT_TYPE, HeaderValue::from_static("image/png"));
+            r
+        }
     };
     res.headers_mut().insert(header::ETAG, etag);
     // a replaced map is a new picture under the same URL: revalidate every time

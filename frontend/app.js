@@ -13,6 +13,7 @@ import { bindHistory, recordEdit, undoRedo } from './history.js';
 import {
   bindLibrary,
   exportScene,
+  forgetPlans,
   importFiles,
   loadPreset,
   loadPresetList,
@@ -634,7 +635,7 @@ function loadPlanLimits(doc) {
     const input = $(id);
     if (p.minimum != null) input.min = String(p.minimum);
     if (p.maximum != null) input.max = String(p.maximum);
-    if (p.maximum != null) input.title = `1 to ${Number(p.maximum).toLocaleString('en')}; empty: the server's default`;
+    if (p.maximum != null) input.title = `${Number(p.minimum ?? 0).toLocaleString('en')} to ${Number(p.maximum).toLocaleString('en')}; empty: the server's default`;
   }
 }
 
@@ -722,15 +723,9 @@ function bind() {
     // the paths on screen are for the scene before this edit until new ones arrive
     ui.stale = Object.keys(ui.plans).length > 0;
     if (why === 'preset' || why === 'import' || why === 'resize' || why === 'load' || why === 'new') {
-      // what was planned, zoned and priced for the old grid goes with it
-      if (why === 'resize') {
-        ui.plans = {};
-        ui.planErrors = {};
-        ui.zones = null;
-        ui.costMap = null;
-        ui.peopleCells = new Set();
-        renderResults();
-      }
+      // what was planned, zoned and priced for the old grid goes with it (a new scene's
+      // replaceScene has done so already)
+      if (why === 'resize') forgetPlans();
       refit(why !== 'resize');
     } else redraw();
     // a notice is about the edit that made it: a new scene, or Undo back to the stored map,

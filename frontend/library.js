@@ -25,15 +25,21 @@ export function bindLibrary(state, sceneStore, onResults) {
 export function replaceScene(scene, why, mapName = null) {
   checkScene(scene);
   ui.selected = null;
+  forgetPlans();
+  store.load(scene, why, mapName);
+  showError($('scene-error'), null);
+  syncStoredMapPicker();
+}
+
+/** What was planned, zoned and priced for the grid on screen goes (its table emptied): the
+ * grid is about to be another. */
+export function forgetPlans() {
   ui.plans = {};
   ui.costMap = null;
   ui.zones = null;
   ui.peopleCells = new Set();
   ui.planErrors = {};
   renderResults();
-  store.load(scene, why, mapName);
-  showError($('scene-error'), null);
-  syncStoredMapPicker();
 }
 
 /** The stored-map picker shows the scene's stored map, or nothing when the grid is the

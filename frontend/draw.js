@@ -31,7 +31,6 @@ export function zoneStyle(scenario) {
   return ZONE_STYLES[scenario] || ZONE_OTHER;
 }
 
-/** Occupied cells, unknown cells and cells of partial occupancy. */
 /** '#rrggbb' as [r, g, b, 255]. */
 function rgbOf(hex) {
   return [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16)).concat(255);
@@ -55,9 +54,17 @@ function gridImage(width, height, fill) {
   return canvas;
 }
 
+/** Occupied cells, unknown cells and cells of partial occupancy. */
 export const WALL = '#1d232b';
 export const UNKNOWN = '#c9d3dd';
 export const PARTIAL = '#8a9099';
+const UNKNOWN_RGBA = rgbOf(UNKNOWN);
+const WALL_RGBA = rgbOf(WALL);
+const PARTIAL_RGBA = rgbOf(PARTIAL);
+/** A non-free cell's colour as [r, g, b, 255]: unknown (−1), an obstacle (≥ 65) or partial. */
+function obstacleRgba(v) {
+  return v < 0 ? UNKNOWN_RGBA : v >= 65 ? WALL_RGBA : PARTIAL_RGBA;
+}
 
 /**
  * The cost map's sequential scale: near-white (no cost) through yellow to orange-red (the most).
@@ -301,7 +308,7 @@ export class Renderer {
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
     if (view.cursor) this.drawCursor(view.cursor);
-    this.drawScaleBar();
+    this.measureScaleBar();
   }
 
   /** The keyboard's cell cursor: a dashed outline, at least 10 px, on cell (i, j). */
@@ -319,7 +326,7 @@ export class Renderer {
 
   /** The scale bar for the current zoom: 1, 2 or 5 × 10^k m, about 80 px long. The page
    * shows it above the map (app.js), where it hides no path. */
-  drawScaleBar() {
+  measureScaleBar() {
     const want = 80 / this.scale;
     const p10 = 10 ** Math.floor(Math.log10(want));
     const m = [1, 2, 5, 10].map((f) => f * p10).find((v) => v >= want * 0.6) || p10;
@@ -383,7 +390,6 @@ export class Renderer {
 
   drawObstacles(m, changes) {
     if (!m.data) return;
-    const colours = [UNKNOWN, WALL, PARTIAL].map(rgbOf);
     const b = this.obstacleBitmap;
     // cells painted over the grid this image is of: those pixels only
     if (b && changes && b.key === changes.from) {
@@ -395,7 +401,7 @@ export class Renderer {
         if (v === 0) {
           ctx.clearRect(i, y, 1, 1);
         } else {
-          const c = colours[v < 0 ? 0 : v >= 65 ? 1 : 2];
+          const c = obstacleRgba(v);
           ctx.fillStyle = `rgb(${c[0]},${c[1]},${c[2]})`;
           ctx.fillRect(i, y, 1, 1);
         }
@@ -413,7 +419,7 @@ export class Renderer {
         image: gridImage(m.width, m.height, (k, px, o) => {
           const v = m.data[k];
           if (v === 0) return;
-          const c = colours[v < 0 ? 0 : v >= 65 ? 1 : 2];
+          const c = obstacleRgba(v);
           px[o] = c[0];
           px[o + 1] = c[1];
           px[o + 2] = c[2];

@@ -7,6 +7,14 @@ function clone(x) {
   return JSON.parse(JSON.stringify(x));
 }
 
+/** A grid as the API takes it: its geometry, and its cells when it has any (the array itself,
+ * not a copy: it is only serialised). The page's own fields (`version`) stay behind. */
+function wireMap(map) {
+  const m = { width: map.width, height: map.height, resolution: map.resolution, origin: { ...map.origin } };
+  if (map.data) m.data = map.data;
+  return m;
+}
+
 /** Whether a scene's map is a stored map named, `{name}`, rather than a grid. */
 export function isMapRef(m) {
   return !!m && typeof m === 'object' && typeof m.name === 'string' && m.width === undefined;
@@ -115,12 +123,7 @@ export class SceneStore {
   toJSON() {
     const { mapName, map, ...rest } = this.scene;
     const s = clone(rest);
-    if (mapName) {
-      s.map = { name: mapName };
-    } else {
-      s.map = { width: map.width, height: map.height, resolution: map.resolution, origin: { ...map.origin } };
-      if (map.data) s.map.data = map.data;
-    }
+    s.map = mapName ? { name: mapName } : wireMap(map);
     return s;
   }
 
@@ -130,14 +133,12 @@ export class SceneStore {
    * it takes to send. */
   requestText(extra) {
     const { map, mapName, ...rest } = this.scene;
-    const head = JSON.stringify({ ...clone(rest), ...extra });
+    const head = JSON.stringify({ ...rest, ...extra });
     const join = (mapText) => (head === '{}' ? `{"map":${mapText}}` : `{"map":${mapText},${head.slice(1)}`);
     if (mapName) return join(JSON.stringify({ name: mapName }));
     const key = `${map.width}×${map.height}@${map.resolution}:${map.origin.x},${map.origin.y}:${map.version || 0}`;
     if (!this.mapText || this.mapText.data !== map.data || this.mapText.key !== key) {
-      const m = { width: map.width, height: map.height, resolution: map.resolution, origin: { ...map.origin } };
-      if (map.data) m.data = map.data;
-      this.mapText = { data: map.data, key, text: JSON.stringify(m) };
+      this.mapText = { data: map.data, key, text: JSON.stringify(wireMap(map)) };
     }
     return join(this.mapText.text);
   }

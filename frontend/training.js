@@ -40,7 +40,7 @@ export function loadTrainingLimits(doc) {
     input.min = String(ui.trainCap.min);
     if (ui.trainCap.max != null) {
       input.max = String(ui.trainCap.max);
-      input.title = `1 to ${ui.trainCap.max.toLocaleString('en')} steps on this server`;
+      input.title = `${ui.trainCap.min.toLocaleString('en')} to ${ui.trainCap.max.toLocaleString('en')} steps on this server`;
       if (Number(input.value) > ui.trainCap.max) input.value = String(ui.trainCap.max);
     }
   } catch {

@@ -322,6 +322,33 @@ macro_rules! plan_wire {
     };
 }
 
+/// Gives a type parsed through a wire struct that struct's OpenAPI schema, under the type's
+/// own name: what is documented is what is parsed.
+macro_rules! wire_schema {
+    ($t:ident, $wire:ident) => {
+        impl utoipa::PartialSchema for $t {
+            fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+                <$wire as utoipa::PartialSchema>::schema()
+            }
+        }
+
+        impl utoipa::ToSchema for $t {
+            fn name() -> std::borrow::Cow<'static, str> {
+                stringify!($t).into()
+            }
+
+            fn schemas(
+                schemas: &mut Vec<(
+                    String,
+                    utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>,
+                )>,
+            ) {
+                <$wire as utoipa::ToSchema>::schemas(schemas)
+            }
+        }
+    };
+}
+
 // The wire form of `PlanRequest` and its OpenAPI schema: each value is typed as it is read
 // (`map.data` goes straight into its i8s).
 plan_wire! {
@@ -492,26 +519,7 @@ impl<'de> Deserialize<'de> for PlanBatch {
     }
 }
 
-impl utoipa::PartialSchema for PlanBatch {
-    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        <PlanBatchSchema as utoipa::PartialSchema>::schema()
-    }
-}
-
-impl utoipa::ToSchema for PlanBatch {
-    fn name() -> std::borrow::Cow<'static, str> {
-        "PlanBatch".into()
-    }
-
-    fn schemas(
-        schemas: &mut Vec<(
-            String,
-            utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>,
-        )>,
-    ) {
-        <PlanBatchSchema as utoipa::ToSchema>::schemas(schemas)
-    }
-}
+wire_schema!(PlanBatch, PlanBatchSchema);
 
 impl PlanBatch {
     /// The request of plan `i`: the scene with that plan's options.
@@ -522,26 +530,7 @@ impl PlanBatch {
     }
 }
 
-impl utoipa::PartialSchema for PlanRequest {
-    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        <PlanRequestSchema as utoipa::PartialSchema>::schema()
-    }
-}
-
-impl utoipa::ToSchema for PlanRequest {
-    fn name() -> std::borrow::Cow<'static, str> {
-        "PlanRequest".into()
-    }
-
-    fn schemas(
-        schemas: &mut Vec<(
-            String,
-            utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>,
-        )>,
-    ) {
-        <PlanRequestSchema as utoipa::ToSchema>::schemas(schemas)
-    }
-}
+wire_schema!(PlanRequest, PlanRequestSchema);
 
 impl PlanRequest {
     /// A request for `scene` with everything else at its default.

@@ -101,7 +101,7 @@ pub struct ReasonLabel {
 /// Connection metrics, registered by `Metrics` and updated by the accept loop.
 #[derive(Clone, Default)]
 pub struct ConnStats {
-    /// Connections open now.
+    /// Connections open now (falls once a connection is out of the caps).
     pub open: Gauge,
     /// Connections accepted.
     pub accepted: Counter,
@@ -109,6 +109,9 @@ pub struct ConnStats {
     pub in_flight: Gauge,
     /// Connections the server closed or refused, by reason: `idle`, `evicted` (gave way to a
     /// new one), `refused` (over the peer's share with none idle), `aged`, `write-timeout`.
+    /// A close the client is asked to complete (idle, aged, evicted) counts as it is asked; a
+    /// write timeout counts once the connection is out of the caps, so a count seen means the
+    /// slot is free.
     pub closed: Family<ReasonLabel, Counter>,
 }
 
@@ -184,11 +187,13 @@ impl Busy {
 
 impl Drop for Busy {
     fn drop(&mut self) {
-        self.1.dec();
         let c = &self.0;
         let ns = c.epoch.elapsed().as_nanos() as u64;
         c.idle_since.store(ns, Ordering::Release);
         c.busy.fetch_sub(1, Ordering::AcqRel);
+        // the gauge last, as it was raised last: whoever sees it fall sees a connection that
+        // admission already counts as idle
+        self.1.dec();
     }
 }
 
@@ -272,13 +277,27 @@ impl Table {
 
     /// Stops counting `c` and wakes its task to close it.
     fn give_way(inner: &mut Inner, c: &Arc<Conn>) {
-        if !c.closing.swap(true, Ordering::AcqRel) {
-            inner.active -= 1;
-            if let Some(n) = inner.per_peer.get_mut(&c.ip) {
-                *n -= 1;
-            }
+        if Table::stop_counting(inner, c) {
             c.close.notify_one();
         }
+    }
+
+    /// Stops counting `c` against the caps (it is closing); false if it already was.
+    fn stop_counting(inner: &mut Inner, c: &Conn) -> bool {
+        if c.closing.swap(true, Ordering::AcqRel) {
+            return false;
+        }
+        inner.active -= 1;
+        if let Some(n) = inner.per_peer.get_mut(&c.ip) {
+            *n -= 1;
+        }
+        true
+    }
+
+    /// A connection closing by itself (idle or aged): it no longer counts, and it can no longer
+    /// be picked to give way (which would count it closed twice).
+    fn closing(&self, c: &Conn) {
+        Table::stop_counting(&mut self.lock(), c);
     }
 
     /// The longest-idle connection still counted, idle for at least `min` (of `ip` only, if
@@ -314,11 +333,8 @@ impl Table {
 
     fn remove(&self, c: &Conn) {
         let mut inner = self.lock();
-        if inner.conns.remove(&c.id).is_some() && !c.closing.load(Ordering::Acquire) {
-            inner.active -= 1;
-            if let Some(n) = inner.per_peer.get_mut(&c.ip) {
-                *n -= 1;
-            }
+        if inner.conns.remove(&c.id).is_some() {
+            Table::stop_counting(&mut inner, c);
         }
         if inner.per_peer.get(&c.ip) == Some(&0) {
             inner.per_peer.remove(&c.ip);
@@ -509,6 +525,9 @@ pub async fn serve_with(
         tokio::spawn(async move {
             tokio::pin!(fut);
             let mut closing: Option<Instant> = None;
+            // why the server ended the connection, counted once it is out of the table: a
+            // client that sees the count sees the slot free
+            let mut ended: Option<&'static str> = None;
             loop {
                 let now = Instant::now();
                 let stalled_at = conn.owed_since().map(|t| t + limits.write_timeout);
@@ -533,10 +552,14 @@ pub async fn serve_with(
                     (None, _) => next.min(now + limits.write_timeout),
                 };
                 tokio::select! {
+                    // the connection first, its deadlines after: bytes the client sent before a
+                    // deadline are read (and make it busy) even when this task runs late under
+                    // load, so a client is judged by what it did, not by the server's delay
+                    biased;
                     r = fut.as_mut() => {
                         if let Err(e) = r {
                             if is_write_timeout(&*e) {
-                                stats.count("write-timeout");
+                                ended = Some("write-timeout");
                             }
                             tracing::debug!(%peer, error = %e, "connection ended with an error");
                         }
@@ -557,7 +580,7 @@ pub async fn serve_with(
                         // a response the client has not let us write for the write timeout:
                         // dropped at once (a graceful close would wait for that very stream)
                         if conn.owed_since().is_some_and(|t| now - t >= limits.write_timeout) {
-                            stats.count("write-timeout");
+                            ended = Some("write-timeout");
                             tracing::debug!(%peer, "connection closed: a response the client does not take");
                             break;
                         }
@@ -576,7 +599,9 @@ pub async fn serve_with(
                                     } else {
                                         continue;
                                     };
+                                // counted as the close begins (the client sees it after)
                                 stats.count(reason);
+                                table.closing(&conn);
                                 fut.as_mut().graceful_shutdown();
                                 closing = Some(now);
                             }
@@ -584,8 +609,13 @@ pub async fn serve_with(
                     }
                 }
             }
-            stats.open.dec();
             table.remove(&conn);
+            stats.open.dec();
+            if let Some(reason) = ended {
+                stats.count(reason);
+            }
+            // the socket closes as `fut` drops at the end of this task, after the lines above:
+            // a client that sees its end of the stream finds the count and the slot updated
         });
     }
     drop(listener);

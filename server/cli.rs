@@ -167,6 +167,12 @@ pub struct ServeArgs {
     pub models: ModelArgs,
     #[command(flatten)]
     pub limits: LimitArgs,
+    /// Test hook (debug builds only, hidden): plans too large to run on the async runtime wait
+    /// for their deadline instead of searching, so tests of timeouts do not depend on how fast
+    /// a search is.
+    #[cfg(debug_assertions)]
+    #[arg(long, hide = true)]
+    pub test_stall_searches: bool,
 }
 
 #[derive(Debug, Args)]
@@ -408,6 +414,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
             http::ops::cors(&a.cors_origin)?;
             let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits())
                 .with_cache_bytes(a.cost_cache_mib << 20);
+            #[cfg(debug_assertions)]
+            let service = service.with_stalled_searches(a.test_stall_searches);
             let defaults = HttpConfig::default();
             let config = HttpConfig {
                 max_body_bytes: a.max_body_bytes,

@@ -234,18 +234,28 @@ fn rss_mib(pid: u32) -> (u64, u64) {
 }
 
 #[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "needs the debug build's --test-stall-searches hook"
+)]
 fn a_timed_out_plan_stops_and_frees_its_slot() {
-    let _machine = machine();
     let dir = temp_dir("e2e-timeout");
+    // the hook makes every plan too large for the async runtime wait for its cancel: a search
+    // that outlasts the request's deadline on any machine, where a big map outlasted it only
+    // on a slow enough one
     let srv = start_with(
         &dir,
-        &["--request-timeout-ms", "800", "--max-concurrent-plans", "1"],
+        &[
+            "--request-timeout-ms",
+            "800",
+            "--max-concurrent-plans",
+            "1",
+            "--test-stall-searches",
+        ],
     );
     let a = agent();
-    // left alone, this flood takes ~6 s in the test build (3 s at 1536², 1.2 s at 1024²) and
-    // finds its path: only a cancelled search ends without one
-    let big = walled_plan(2048);
-    let (s, ct, v) = post(&a, &format!("{}/v1/plan", srv.base), big.clone());
+    // 64² cells: planned on a worker (and so stalled); it would take milliseconds otherwise
+    let (s, ct, v) = post(&a, &format!("{}/v1/plan", srv.base), walled_plan(64));
     assert_eq!(s, 503, "{v}");
     assert_eq!(ct, "application/problem+json");
     // the abandoned search itself ends, not only its request: it stops as cancelled (had it
@@ -311,20 +321,40 @@ fn a_burst_of_huge_maps_stays_within_the_slots_and_the_memory_bound() {
         .flat_map(|t| t.join().unwrap())
         .collect();
     assert_eq!(statuses.len(), 2 * clients);
-    assert!(statuses.iter().all(|&s| s == 503 || s == 0), "{statuses:?}");
-    assert!(statuses.contains(&503), "{statuses:?}");
-    // every abandoned search ends (as cancelled)
+    // how many finish within the time limit depends on the machine (a flood takes ~6 s in the
+    // test build here); what is promised holds on any: each is planned, timed out, or refused
+    // before its body is read — never another error
+    assert!(
+        statuses.iter().all(|&s| s == 200 || s == 503 || s == 0),
+        "{statuses:?}"
+    );
+    // every search ends, finished or cancelled, and never more ran at once than the slots
     let ready = ready_when(&srv.base, |r| r["plans_running"] == 0);
-    assert!(ready["plans_cancelled"].as_u64().unwrap() >= 1, "{ready}");
     assert!(
         ready["plans_running_peak"].as_u64().unwrap() <= 2,
         "{ready}"
+    );
+    eprintln!(
+        "burst: {} planned, {} timed out, {} refused unread; {ready}",
+        statuses.iter().filter(|&&s| s == 200).count(),
+        statuses.iter().filter(|&&s| s == 503).count(),
+        statuses.iter().filter(|&&s| s == 0).count()
     );
     let (rss, peak) = rss_mib(srv.child.id());
     // the documented bound with these settings (docs/operations.md): 2 GiB
     assert!(peak <= 2048, "peak RSS {peak} MiB");
     assert!(rss <= 512, "RSS after the burst {rss} MiB");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The server's requests in flight now, from its metrics (this request included).
+fn in_flight(a: &ureq::Agent, base: &str) -> u64 {
+    let mut res = a.get(format!("{base}/metrics")).call().unwrap();
+    let text = res.body_mut().read_to_string().unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix("hplsv_http_requests_in_flight "))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no hplsv_http_requests_in_flight in {text}"))
 }
 
 fn host_port(base: &str) -> String {
@@ -395,8 +425,14 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
     // it): a third client is still served, at once — idle connections give way to new ones
     // (issue 25; the previous accept loop kept it in the backlog until the header deadline
     // closed one). tests/connections.rs checks the cap and the eviction with long deadlines.
+    // Before each connection, the ones before it have been idle for the pressure window (their
+    // responses were read, so the server counts them idle): each new one takes an idle one's
+    // place instead of being admitted over the cap, where a client that is slow to send its
+    // request (a busy machine) would be closed as silent.
+    let window = hplsv::http::serve::ConnLimits::default().pressure_idle;
     let idle: Vec<TcpStream> = (0..2)
         .map(|_| {
+            std::thread::sleep(window);
             let mut c = TcpStream::connect(&addr).unwrap();
             c.set_read_timeout(patience).unwrap();
             c.write_all(b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")
@@ -407,6 +443,7 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
             c
         })
         .collect();
+    std::thread::sleep(window);
     let (s, _) = get(&agent(), &format!("{}/healthz", srv.base));
     assert_eq!(s, 200);
     drop(idle);
@@ -471,6 +508,17 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
             s
         })
         .collect();
+    // the event: the server has all eight in flight (and the metrics request itself), so the
+    // plan below really is sent while they hold whatever they hold
+    let a = agent();
+    let t0 = Instant::now();
+    while in_flight(&a, &srv.base) < 9 {
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "the server never had the uploads in flight"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
     let (s, _, v) = post(
         &agent(),
         &format!("{}/v1/plan", srv.base),

@@ -235,6 +235,10 @@ pub struct PlanService {
     running_peak: AtomicUsize,
     /// Plans that stopped because their cancel fired (deadline, or the client went away).
     cancelled: AtomicU64,
+    /// Test hook (debug builds): plans that are not small wait for their cancel instead of
+    /// searching, so a test holds a planning slot until a deadline on a machine of any speed.
+    #[cfg(debug_assertions)]
+    stall_searches: bool,
 }
 
 /// Counts a plan as running while it lives.
@@ -258,7 +262,19 @@ impl PlanService {
             running: Arc::new(AtomicUsize::new(0)),
             running_peak: AtomicUsize::new(0),
             cancelled: AtomicU64::new(0),
+            #[cfg(debug_assertions)]
+            stall_searches: false,
         }
+    }
+
+    /// Test hook, in debug builds only: every plan that is not [small](Self::is_small) waits
+    /// until its cancel fires (its deadline, or its client going away) and ends as cancelled,
+    /// as a search too long for its deadline would, however fast the machine. Small plans run
+    /// as usual, so the same server still answers them.
+    #[cfg(debug_assertions)]
+    pub fn with_stalled_searches(mut self, stall: bool) -> Self {
+        self.stall_searches = stall;
+        self
     }
 
     /// Plans that stopped early because their cancel fired: how a client (or a test) knows an
@@ -357,6 +373,14 @@ impl PlanService {
         // the steps of a plan, each a function of its own: check, read the scene, choose the
         // costs, price the scene, search, report
         let checked = self.check(req)?;
+        #[cfg(debug_assertions)]
+        if self.stall_searches && !self.is_small(req) {
+            // as often as the search looks at its cancel, and no busier: a test hook
+            while !cancel.is_cancelled() {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            return Err(PlanError::Cancelled);
+        }
         if checked.time.aware && crate::predict::anyone_walking(&req.scene.people) {
             return self.plan_timed(req, &checked, cancel, t0, predictor);
         }

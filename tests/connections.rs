@@ -1,8 +1,10 @@
 //! Connection hygiene against a real listener (issue 25): idle HTTP/1 and HTTP/2 connections
 //! give way to new clients, an idle HTTP/2 connection that answers pings is closed, clients that
 //! stop reading lose their connections, request heads are bounded, stalled uploads do not hold
-//! up small plans. Every wait is on an event (a response, a closed connection) under a deadline
-//! that only a lockout reaches.
+//! up small plans. Every wait is on an event (a response, a closed connection, the server's own
+//! counters) under a deadline that only a lockout reaches; no outcome depends on how fast the
+//! machine is. Where a test needs time itself to pass (a connection idle for the pressure
+//! window), it waits for the server to have the connection first, then for the window.
 
 mod common;
 
@@ -20,11 +22,13 @@ use tokio::net::TcpStream;
 const LOCKOUT: Duration = Duration::from_secs(20);
 
 /// Limits whose own timeouts never free a slot within the test: only the mechanism under test
-/// can.
+/// can. The pressure window too: a connection admitted over the cap stays until the test is
+/// done with it, and none is idle long enough to give way unless a test shortens the window.
 fn patient(max: usize) -> ConnLimits {
     ConnLimits {
         max_connections: max,
         max_connections_per_peer: max,
+        pressure_idle: Duration::from_secs(120),
         header_timeout: Duration::from_secs(120),
         idle_timeout: Duration::from_secs(120),
         max_age: Duration::from_secs(600),
@@ -40,9 +44,14 @@ struct Server {
 }
 
 async fn start(limits: ConnLimits, config: HttpConfig) -> Server {
+    let maps = common::temp_dir("conn-maps");
+    start_on(limits, config, maps).await
+}
+
+async fn start_on(limits: ConnLimits, config: HttpConfig, maps: std::path::PathBuf) -> Server {
     let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
     let config = HttpConfig {
-        maps_dir: Some(common::temp_dir("conn-maps")),
+        maps_dir: Some(maps),
         connections: limits,
         ..config
     };
@@ -66,10 +75,29 @@ async fn start(limits: ConnLimits, config: HttpConfig) -> Server {
     }
 }
 
+/// A connection to `addr` from the loopback address `from` (127.0.0.1 unless a test needs a
+/// second client machine: every 127.x address is this machine's, and a peer of its own).
+async fn connect_from(from: [u8; 4], addr: SocketAddr, recv_buffer: Option<u32>) -> TcpStream {
+    let s = tokio::net::TcpSocket::new_v4().unwrap();
+    if let Some(n) = recv_buffer {
+        s.set_recv_buffer_size(n).unwrap();
+    }
+    s.bind(SocketAddr::from((from, 0))).unwrap();
+    s.connect(addr).await.unwrap()
+}
+
+const HERE: [u8; 4] = [127, 0, 0, 1];
+const ELSEWHERE: [u8; 4] = [127, 0, 0, 2];
+
 /// One HTTP/1 request on a new connection; the status and the body, or a panic at LOCKOUT.
 async fn request(addr: SocketAddr, head: &str, body: &[u8]) -> (u16, String) {
+    request_from(HERE, addr, head, body).await
+}
+
+/// `request` from the loopback address `from`.
+async fn request_from(from: [u8; 4], addr: SocketAddr, head: &str, body: &[u8]) -> (u16, String) {
     let go = async {
-        let mut s = TcpStream::connect(addr).await.unwrap();
+        let mut s = connect_from(from, addr, None).await;
         // a refused connection may be reset under the writes or the read: no answer
         let mut out = Vec::new();
         let sent = async {
@@ -93,14 +121,14 @@ async fn request(addr: SocketAddr, head: &str, body: &[u8]) -> (u16, String) {
         .expect("the request was answered before the lockout deadline")
 }
 
+const HEALTHZ: &str = "GET /healthz HTTP/1.1\r\nhost: x\r\nconnection: close\r\n\r\n";
+
 async fn healthz(addr: SocketAddr) -> u16 {
-    request(
-        addr,
-        "GET /healthz HTTP/1.1\r\nhost: x\r\nconnection: close\r\n\r\n",
-        b"",
-    )
-    .await
-    .0
+    healthz_from(HERE, addr).await
+}
+
+async fn healthz_from(from: [u8; 4], addr: SocketAddr) -> u16 {
+    request_from(from, addr, HEALTHZ, b"").await.0
 }
 
 /// Waits for a condition the server reaches by itself (checked every few ms), or panics at
@@ -126,33 +154,96 @@ fn closed(stats: &ConnStats, reason: &'static str) -> u64 {
 /// The HTTP/2 connection preface and an empty SETTINGS frame: a prior-knowledge h2c client.
 const H2_PREFACE: &[u8] = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n\x00\x00\x00\x04\x00\x00\x00\x00\x00";
 
+/// Opens an idle connection: every other one an h2c client that sent its preface and nothing
+/// else, the rest clients that never send a byte.
+async fn idle_connection(addr: SocketAddr, h2: bool) -> TcpStream {
+    let mut s = TcpStream::connect(addr).await.unwrap();
+    if h2 {
+        s.write_all(H2_PREFACE).await.unwrap();
+    }
+    s
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn idle_connections_of_either_protocol_give_way_to_a_new_client() {
-    let server = start(patient(16), HttpConfig::default()).await;
-    // 24 idle connections against 16 slots: 12 that never send a byte, 12 h2c ones that sent
-    // their preface and nothing else
+    let window = Duration::from_millis(100);
+    let limits = ConnLimits {
+        pressure_idle: window,
+        ..patient(16)
+    };
+    let server = start(limits, HttpConfig::default()).await;
+    // every slot: 16 idle connections, half of them HTTP/2
     let mut idle = Vec::new();
-    for i in 0..24 {
-        let mut s = TcpStream::connect(server.addr).await.unwrap();
-        if i % 2 == 1 {
-            s.write_all(H2_PREFACE).await.unwrap();
-        }
-        idle.push(s);
+    for i in 0..16 {
+        idle.push(idle_connection(server.addr, i % 2 == 1).await);
     }
-    // the previous accept loop let these wait in the backlog until a header timeout (here
-    // 120 s) closed an idle one
+    // the server has them all, then they have been idle for the window: the state is the
+    // same on any machine from here on
+    wait_until(|| server.stats.accepted.get() == 16).await;
+    tokio::time::sleep(window).await;
+    // 8 more idle connections and 3 clients: each takes the place of one of the first 16
+    // (longest idle first). The previous accept loop let them wait in the backlog until a
+    // header timeout (here 120 s) closed an idle one.
+    for i in 0..8 {
+        idle.push(idle_connection(server.addr, i % 2 == 1).await);
+    }
+    // eviction is counted as a connection is admitted: once all 24 are, 8 gave way
+    wait_until(|| server.stats.accepted.get() == 24).await;
+    assert_eq!(closed(&server.stats, "evicted"), 8);
     for _ in 0..3 {
         assert_eq!(healthz(server.addr).await, 200);
     }
-    // and the idle ones over the cap are closed (given way, or idle too long under pressure)
-    wait_until(|| closed(&server.stats, "evicted") + closed(&server.stats, "idle") >= 8).await;
-    assert!(closed(&server.stats, "refused") == 0);
+    // each client took an idle one's place, or the place of the client before it if that one
+    // (`connection: close`) was already gone
+    let evicted = closed(&server.stats, "evicted");
+    assert!((9..=11).contains(&evicted), "{evicted} evicted");
+    assert_eq!(closed(&server.stats, "idle"), 0);
+    assert_eq!(closed(&server.stats, "refused"), 0);
+    // and those that gave way are really closed: the rest of the idle ones are left
+    wait_until(|| server.stats.open.get() == 24 - evicted as i64).await;
     drop(idle);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn connections_admitted_over_a_full_cap_that_say_nothing_are_closed() {
+    let limits = ConnLimits {
+        pressure_idle: Duration::from_millis(100),
+        ..patient(4)
+    };
+    let config = HttpConfig {
+        body_timeout: Duration::from_secs(120),
+        ..HttpConfig::default()
+    };
+    let server = start(limits, config).await;
+    // every slot busy on an upload whose body never comes: nothing idle to give way
+    let mut busy = Vec::new();
+    for _ in 0..4 {
+        busy.push(stalled_upload(server.addr).await);
+    }
+    wait_until(|| server.stats.in_flight.get() == 4).await;
+    // two clients of another address that connect and say nothing: admitted over the cap (not
+    // kept in the backlog), then closed once silent for the window
+    for _ in 0..2 {
+        let mut s = connect_from(ELSEWHERE, server.addr, None).await;
+        let mut out = Vec::new();
+        let end = tokio::time::timeout(LOCKOUT, s.read_to_end(&mut out)).await;
+        assert!(
+            matches!(end, Ok(Ok(0))),
+            "closed without an answer: {end:?}"
+        );
+    }
+    assert_eq!(closed(&server.stats, "idle"), 2);
+    assert_eq!(closed(&server.stats, "evicted"), 0);
+    assert_eq!(closed(&server.stats, "refused"), 0);
+    // the busy ones were not touched
+    assert_eq!(server.stats.in_flight.get(), 4);
+    wait_until(|| server.stats.open.get() == 4).await;
+    drop(busy);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_peer_over_its_share_with_nothing_idle_is_refused_but_others_are_not_locked_out() {
-    // one peer (every client here is 127.0.0.1) may hold 2 connections of 8
+    // one peer (127.0.0.1) may hold 2 connections of 8
     let limits = ConnLimits {
         max_connections_per_peer: 2,
         ..patient(8)
@@ -161,35 +252,30 @@ async fn a_peer_over_its_share_with_nothing_idle_is_refused_but_others_are_not_l
     // two connections busy on requests whose bodies never come
     let mut busy = Vec::new();
     for _ in 0..2 {
-        let mut s = TcpStream::connect(server.addr).await.unwrap();
-        s.write_all(b"POST /v1/plan HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 1000\r\n\r\n{")
-            .await
-            .unwrap();
-        busy.push(s);
+        busy.push(stalled_upload(server.addr).await);
     }
     // the event: the server has both requests in flight
     wait_until(|| server.stats.in_flight.get() == 2).await;
     // a third connection of the same peer is closed at once (nothing idle to give way)
-    let (status, text) = request(
-        server.addr,
-        "GET /healthz HTTP/1.1\r\nhost: x\r\nconnection: close\r\n\r\n",
-        b"",
-    )
-    .await;
+    let (status, text) = request(server.addr, HEALTHZ, b"").await;
     assert_eq!(status, 0, "refused without an answer: {text:?}");
     assert_eq!(closed(&server.stats, "refused"), 1);
-    // once a busy one ends, the peer is served again
+    // another client machine is not held to this peer's share
+    assert_eq!(healthz_from(ELSEWHERE, server.addr).await, 200);
+    // once a busy one ends (the server has closed it), the peer is served again
     drop(busy.pop());
-    let mut ok = false;
-    for _ in 0..200 {
-        if healthz(server.addr).await == 200 {
-            ok = true;
-            break;
-        }
-        // the server has not yet seen the drop: the next attempt waits on its answer again
-        tokio::task::yield_now().await;
-    }
-    assert!(ok, "the peer got a slot back");
+    wait_until(|| server.stats.open.get() == 1).await;
+    assert_eq!(healthz(server.addr).await, 200);
+    assert_eq!(closed(&server.stats, "refused"), 1);
+}
+
+/// A plan request whose body never comes: a connection busy until the body timeout.
+async fn stalled_upload(addr: SocketAddr) -> TcpStream {
+    let mut s = TcpStream::connect(addr).await.unwrap();
+    s.write_all(b"POST /v1/plan HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 1000\r\n\r\n{")
+        .await
+        .unwrap();
+    s
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -221,25 +307,96 @@ async fn an_idle_http2_connection_that_answers_pings_is_closed() {
     assert_eq!(closed(&server.stats, "idle"), 1);
 }
 
+/// A maps directory holding `big`, a 2048² map: its grid is ~8 MB of JSON, more than the
+/// kernel buffers between a server and a client that reads nothing (4 MB of send buffer at
+/// most here, and the client's receive buffer is set to 4 KiB), so its response cannot finish.
+fn big_map_dir() -> std::path::PathBuf {
+    let dir = common::temp_dir("conn-big-map");
+    let side = 2048;
+    let mut pgm = format!("P5\n{side} {side}\n255\n").into_bytes();
+    pgm.resize(pgm.len() + side * side, 254);
+    let yaml = "image: big.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
+    let cells = Limits::default().max_cells as u64;
+    hplsv::maps::MapStore::open(&dir, cells)
+        .unwrap()
+        .put("big", yaml, &pgm)
+        .unwrap();
+    dir
+}
+
+/// `n` clients from 127.0.0.1 that each ask for the big map's grid and never read: each
+/// connection is busy from its request's arrival until the write timeout closes it.
+async fn clients_that_do_not_read(addr: SocketAddr, n: usize) -> Vec<TcpStream> {
+    let mut held = Vec::new();
+    for _ in 0..n {
+        let mut s = connect_from(HERE, addr, Some(4096)).await;
+        s.write_all(b"GET /v1/maps/big/grid HTTP/1.1\r\nhost: x\r\n\r\n")
+            .await
+            .unwrap();
+        held.push(s);
+    }
+    held
+}
+
+/// What the server promises while every slot is held by clients that do not read: the peer
+/// holding them is refused at once (its whole share is busy), and any other client is served
+/// at once, admitted over the cap, without waiting for a slot to free.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn clients_that_stop_reading_lose_their_connections() {
+async fn while_clients_that_do_not_read_hold_every_slot_another_client_is_served_at_once() {
+    // the write timeout (120 s) never frees a slot within this test
+    let server = start_on(patient(4), HttpConfig::default(), big_map_dir()).await;
+    let held = clients_that_do_not_read(server.addr, 4).await;
+    // the event: all four responses in flight (each stays so until the write timeout)
+    wait_until(|| server.stats.in_flight.get() == 4).await;
+    let (status, text) = request(server.addr, HEALTHZ, b"").await;
+    assert_eq!(
+        status, 0,
+        "the greedy peer is refused without an answer: {text:?}"
+    );
+    assert_eq!(closed(&server.stats, "refused"), 1);
+    assert_eq!(healthz_from(ELSEWHERE, server.addr).await, 200);
+    // served with every slot still held: nothing was closed to make room
+    assert_eq!(closed(&server.stats, "write-timeout"), 0);
+    assert_eq!(closed(&server.stats, "evicted"), 0);
+    assert_eq!(server.stats.in_flight.get(), 4);
+    drop(held);
+}
+
+/// And once the write timeout has closed them, their peer is served again.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn clients_that_stop_reading_lose_their_connections_and_their_peer_is_served_again() {
     let limits = ConnLimits {
         write_timeout: Duration::from_millis(300),
         ..patient(4)
     };
-    let server = start(limits, HttpConfig::default()).await;
-    // every slot: clients that pipeline requests for the OpenAPI document and never read
-    let mut stalled = Vec::new();
-    let one = "GET /openapi.json HTTP/1.1\r\nhost: x\r\n\r\n".repeat(400);
-    for _ in 0..4 {
-        let mut s = TcpStream::connect(server.addr).await.unwrap();
-        s.write_all(one.as_bytes()).await.unwrap();
-        stalled.push(s);
-    }
+    let server = start_on(limits, HttpConfig::default(), big_map_dir()).await;
+    let held = clients_that_do_not_read(server.addr, 4).await;
+    // the event: the server closed all four at the write timeout (counted once each is out of
+    // the caps, so the slots are free when the count is seen)
+    wait_until(|| closed(&server.stats, "write-timeout") == 4).await;
+    assert_eq!(server.stats.open.get(), 0);
     assert_eq!(healthz(server.addr).await, 200);
-    // the clients that stopped reading lose their connections at the write timeout
-    wait_until(|| closed(&server.stats, "write-timeout") >= 1).await;
-    drop(stalled);
+    // each got part of the grid, then the end of its stream
+    for mut s in held {
+        let mut out = Vec::new();
+        let end = tokio::time::timeout(LOCKOUT, s.read_to_end(&mut out))
+            .await
+            .expect("the stream ended");
+        assert!(
+            out.starts_with(b"HTTP/1.1 200"),
+            "{:?}",
+            &out[..out.len().min(64)]
+        );
+        let body = out
+            .split_at(out.windows(4).position(|w| w == b"\r\n\r\n").unwrap() + 4)
+            .1;
+        assert!(
+            end.is_err() || serde_json::from_slice::<serde_json::Value>(body).is_err(),
+            "a whole grid of {} bytes was sent to a client that did not read",
+            body.len()
+        );
+    }
+    wait_until(|| server.stats.in_flight.get() == 0).await;
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

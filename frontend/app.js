@@ -45,6 +45,7 @@ const ui = {
   inflight: null, // the AbortController of the plans being made
   lastPlanAt: 0,
   timings: [], // edit → redrawn path, ms (the browser test reads them)
+  refits: 0, // times the map was fitted to its box (a test waits for a resize to be applied)
   params: { w: null, k_thresh: null }, // null: the model card's
   peopleCells: new Set(), // cells people block, from the last cost map
   time: null, // the time slider's value, s (null: no plans with times yet)
@@ -107,6 +108,7 @@ function refit(reset = false) {
   if (reset) renderer.resetView();
   renderer.fit(store.map, reset);
   redraw();
+  ui.refits++;
 }
 
 // ---------------------------------------------------------------- planning

@@ -4,31 +4,57 @@
 # chromium, the generated clients, and the replicas behind nginx. Installs what it needs first
 # (ONNX Runtime, Schemathesis and the client generator from PyPI, chromium and nginx from
 # Debian, playwright-core, Spectral and the TypeScript tools from npm).
-set -euo pipefail
+#
+# Every stage runs even when one before it failed (and `cargo test --no-fail-fast` runs every
+# test binary), so one failure does not hide the others; a summary of the stages closes the
+# run, and the exit status is non-zero if any failed.
+set -uo pipefail
 cd "$(dirname "$0")/.."
 
-./scripts/setup-ort.sh
+results=()
+failed=0
+# stage NAME COMMAND...: runs one stage, remembers how it went and how long it took
+stage() {
+  local name=$1; shift
+  echo "== $name"
+  local t0=$SECONDS
+  if "$@"; then
+    results+=("ok      $(printf '%4d' $((SECONDS - t0))) s  $name")
+  else
+    local rc=$?
+    results+=("FAILED  $(printf '%4d' $((SECONDS - t0))) s  $name (exit $rc)")
+    failed=$((failed + 1))
+  fi
+}
+
+summary() {
+  echo
+  echo "== summary"
+  printf '%s\n' "${results[@]}"
+  echo "stages: $((${#results[@]} - failed)) passed, $failed failed"
+}
+
+# without ONNX Runtime nothing below can run: that one stops the run at once
+./scripts/setup-ort.sh || { echo "test.sh: ONNX Runtime could not be installed" >&2; exit 1; }
 export ORT_DYLIB_PATH="$PWD/.ort/libonnxruntime.so"
+bin="$PWD/target/debug/hplsv"
 
-echo "== cargo fmt --check"
-cargo fmt --all -- --check
-echo "== cargo clippy (all targets, warnings are errors)"
-cargo clippy --all-targets --locked -- -D warnings
-echo "== cargo test (benches are built by clippy above and run with cargo bench)"
-cargo test --locked
-
-cargo build --locked --bin hplsv
-echo "== schemathesis: every operation fuzzed against the OpenAPI document, all checks"
-HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/schemathesis.sh
-
-echo "== clients: Spectral, the TypeScript and Python clients generated from the document and used"
-HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/clients.sh
-
-echo "== replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)"
-HPLSV_BIN="$PWD/target/debug/hplsv" ./scripts/replicas.sh
-
-echo "== browser tests (Debian chromium + playwright-core against a real server)"
-./scripts/setup-browser.sh
-HPLSV_BIN="$PWD/target/debug/hplsv" HPLSV_SCREENSHOTS="$PWD/target/screenshots" \
+stage "cargo fmt --check" cargo fmt --all -- --check
+stage "cargo clippy (all targets, warnings are errors)" \
+  cargo clippy --all-targets --locked -- -D warnings
+# benches are built by clippy above and run with cargo bench
+stage "cargo test (every test binary, however many fail)" cargo test --locked --no-fail-fast
+stage "cargo build (the binary the scripts below start)" cargo build --locked --bin hplsv
+stage "schemathesis: every operation fuzzed against the OpenAPI document, all checks" \
+  env HPLSV_BIN="$bin" ./scripts/schemathesis.sh
+stage "clients: Spectral, the TypeScript and Python clients generated from the document and used" \
+  env HPLSV_BIN="$bin" ./scripts/clients.sh
+stage "replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)" \
+  env HPLSV_BIN="$bin" ./scripts/replicas.sh
+stage "browser setup (Debian chromium + playwright-core)" ./scripts/setup-browser.sh
+stage "browser tests against a real server (screenshots: target/screenshots/)" \
+  env HPLSV_BIN="$bin" HPLSV_SCREENSHOTS="$PWD/target/screenshots" \
   node --test --test-concurrency=1 tests/browser/page.test.mjs
-echo "== screenshots of the page: target/screenshots/"
+
+summary
+[ "$failed" -eq 0 ]

@@ -490,8 +490,8 @@ test('the cost map can be toggled on and off', async () => {
   const costPlan = page.waitForResponse((res) => res.url().endsWith('/v1/plan/batch') && res.request().postDataJSON().plans.some((o) => o.include_cost_map === true));
   await page.check('#show-cost');
   await costPlan;
-  await page.waitForFunction(() => window.hplsv.ui.costMap !== null);
-  await page.waitForTimeout(100);
+  // the batch checking the box started is in and drawn (the page draws as it takes a result)
+  await page.waitForFunction(() => !window.hplsv.ui.planning && window.hplsv.ui.costMap !== null);
   assert.ok(await page.isVisible('#cost-legend'));
   const darkOn = await pixelsNear('#d73027', 30);
   assert.ok(darkOn > darkBefore + 100, `dark cost cells appear: ${darkBefore} → ${darkOn}`);
@@ -676,8 +676,7 @@ test('in a cost map the cells people block are hatched, not white holes, and the
   await loadPresetAndWait('walled-room');
   const before = await pixelsNear('#efe7dc', 6);
   await page.check('#show-cost');
-  await page.waitForFunction(() => window.hplsv.ui.costMap && (window.hplsv.ui.costMap.people_cells || []).length > 0 && !window.hplsv.ui.stale);
-  await page.waitForTimeout(100);
+  await page.waitForFunction(() => !window.hplsv.ui.planning && window.hplsv.ui.costMap && (window.hplsv.ui.costMap.people_cells || []).length > 0 && !window.hplsv.ui.stale);
   const cells = await page.evaluate(() => window.hplsv.ui.costMap.people_cells);
   const people = await page.evaluate(() => window.hplsv.store.scene.people.length);
   assert.ok(cells.length > people, `${cells.length} cells for ${people} people`);
@@ -725,8 +724,7 @@ test('colours: planners told apart by colour-blind users, costs never read as wa
   // proxemic's map peaks far below 1: the scale runs to its own top, shown in the legend
   await page.check('#show-cost');
   await page.selectOption('#cost-planner', 'proxemic');
-  await page.waitForFunction(() => window.hplsv.ui.costMapPlanner === 'proxemic' && window.hplsv.ui.costMap);
-  await page.waitForTimeout(100);
+  await page.waitForFunction(() => !window.hplsv.ui.planning && window.hplsv.ui.costMapPlanner === 'proxemic' && window.hplsv.ui.costMap);
   const top = parseFloat(await page.textContent('#cost-top'));
   assert.ok(top > 0 && top < 0.5, `the legend shows proxemic's range: ${top}`);
   assert.ok((await pixelsNear('#d73027', 40)) > 10, "proxemic's peak is drawn in the scale's top colour");
@@ -764,8 +762,14 @@ test('zoom, pan, fit, the scale bar and the hover readout', async () => {
     return window.hplsv.renderer.toWorld(x - r.left, y - r.top);
   }, [at.x, at.y]);
   await page.mouse.move(at.x, at.y);
+  // the event: the page has taken all six wheel steps (a listener added after the page's own
+  // runs after it on each one)
+  await page.evaluate(() => {
+    window.__wheels = 0;
+    document.getElementById('scene-canvas').addEventListener('wheel', () => window.__wheels++);
+  });
   for (let k = 0; k < 6; k++) await page.mouse.wheel(0, -240);
-  await page.waitForTimeout(100);
+  await page.waitForFunction(() => window.__wheels === 6);
   const z = await page.evaluate(() => window.hplsv.renderer.zoom);
   assert.ok(z > 3, `zoomed in ${z}×`);
   const still = await screenAt(w0.x, w0.y);
@@ -1010,8 +1014,10 @@ test('API errors are shown next to what caused them', async () => {
 });
 
 test('the page fits a narrow screen', async () => {
+  // the event: the page has fitted the map to its new box (it does so a moment after a resize)
+  const refits = await page.evaluate(() => window.hplsv.ui.refits);
   await page.setViewportSize({ width: 390, height: 844 });
-  await page.waitForTimeout(300);
+  await page.waitForFunction((n) => window.hplsv.ui.refits > n, refits);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.waitForSelector('#plan-error:not([hidden])');
   await errorInView('390×844');

@@ -32,6 +32,8 @@ services:
       HPLSV_MAX_TRAINING_JOBS: "1"
       # its plan slots are few: it is not in the plan pool
       HPLSV_MAX_CONCURRENT_PLANS: "1"
+      # and so its training need not give way to plans (or starve behind other containers)
+      HPLSV_TRAINING_PRIORITY: normal
   nginx:
     image: nginx:1.27-alpine
     depends_on: [planner-1, planner-2, trainer]

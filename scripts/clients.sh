@@ -66,7 +66,7 @@ ORT_DYLIB_PATH="$root/.ort/libonnxruntime.so" RUST_LOG=warn "$bin" serve --addr 
   --models-dir "$work/models" --frontend-dir /nonexistent --admin-token "$token" \
   >"$work/stdout" 2>"$work/server.log" &
 server_pid=$!
-for _ in $(seq 100); do grep -q "listening on" "$work/stdout" 2>/dev/null && break; sleep 0.1; done
+for _ in $(seq 600); do grep -q "listening on" "$work/stdout" 2>/dev/null && break; sleep 0.1; done
 base=$(sed -n 's/^hplsv listening on //p' "$work/stdout")
 [ -n "$base" ] || { echo "clients.sh: the server did not start" >&2; cat "$work/server.log" >&2; exit 1; }
 HPLSV_URL="$base" HPLSV_TOKEN="$token" node "$consumer/check.js"

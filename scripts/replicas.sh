@@ -30,10 +30,10 @@ start() { # name, extra args...
   HPLSV_ADMIN_TOKEN=$token "$bin" serve --addr 127.0.0.1:0 --models-dir "$work/models" \
     --frontend-dir frontend --models-poll-ms 300 "$@" >"$work/$name.out" 2>"$work/$name.log" &
   echo $! >>"$work/pids"
-  for _ in $(seq 100); do grep -q "listening on" "$work/$name.out" 2>/dev/null && break; sleep 0.1; done
+  for _ in $(seq 600); do grep -q "listening on" "$work/$name.out" 2>/dev/null && break; sleep 0.1; done
   sed -n 's|^hplsv listening on http://||p' "$work/$name.out"
 }
-trainer=$(start trainer --max-training-jobs 1 --max-train-steps 2000)
+trainer=$(start trainer --max-training-jobs 1 --max-train-steps 2000 --training-priority normal)
 p1=$(start planner-1 --max-training-jobs 0)
 p2=$(start planner-2 --max-training-jobs 0)
 [ -n "$trainer" ] && [ -n "$p1" ] && [ -n "$p2" ] || { echo "replicas.sh: a server did not start" >&2; cat "$work"/*.log >&2; exit 1; }
@@ -54,14 +54,15 @@ CONF
 "$nginx_bin" -c "$work/nginx.conf" -t 2>"$work/nginx-t.log" || { cat "$work/nginx-t.log" >&2; exit 1; }
 "$nginx_bin" -c "$work/nginx.conf"
 base="http://127.0.0.1:$port"
-for _ in $(seq 50); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.1; done
+for _ in $(seq 600); do curl -fsS "$base/healthz" >/dev/null 2>&1 && break; sleep 0.1; done
 auth=(-H "Authorization: Bearer $token")
 
 # training through nginx lands on the trainer; the job is followed there too
 job=$(curl -fsS "${auth[@]}" -H 'content-type: application/json' -X POST "$base/v1/train" \
   -d '{"scenario": "queue", "config": {"steps": 300, "scenes": {"cells": [12, 20]}, "dqn": {"hidden": [16], "warmup": 100, "buffer": 1000}}}')
 id=$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["id"])' "$job")
-for _ in $(seq 600); do
+# a deadline for a job that hangs (10 minutes), not for one on a busy machine
+for _ in $(seq 3000); do
   state=$(curl -fsS "$base/v1/train/$id" | python3 -c 'import json,sys; print(json.load(sys.stdin)["state"])')
   [ "$state" != running ] && break
   sleep 0.2
@@ -71,7 +72,7 @@ model=$(curl -fsS "$base/v1/train/$id" | python3 -c 'import json,sys; print(json
 
 # both plan replicas pick it up by themselves
 for p in "$p1" "$p2"; do
-  for _ in $(seq 100); do curl -fsS "http://$p/v1/models/$model" >/dev/null 2>&1 && break; sleep 0.1; done
+  for _ in $(seq 600); do curl -fsS "http://$p/v1/models/$model" >/dev/null 2>&1 && break; sleep 0.1; done
   curl -fsS "http://$p/v1/models/$model" >/dev/null || { echo "replicas.sh: $p never saw $model" >&2; exit 1; }
 done
 # a map stored through nginx is planned on by whichever replica answers
@@ -93,7 +94,11 @@ echo "replicas.sh: trained through nginx, served by both replicas without a rest
 cleanup_dir=$work
 trap - EXIT
 cleanup
-sleep 0.5
+# the event: every server has exited (SIGTERM lets requests finish: up to 30 s by design)
+for _ in $(seq 600); do
+  pgrep -f -- "--models-dir $cleanup_dir/models" >/dev/null || break
+  sleep 0.1
+done
 if pgrep -f -- "--models-dir $cleanup_dir/models" >/dev/null; then
   echo "replicas.sh: a server outlived the script" >&2
   pkill -f -- "--models-dir $cleanup_dir/models" || true

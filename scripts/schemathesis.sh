@@ -28,7 +28,8 @@ cp models/*.json models/*.onnx models/DEFAULT "$work/models/"
 "$bin" serve --addr 127.0.0.1:0 --models-dir "$work/models" --frontend-dir frontend \
   --max-train-steps 20000 >"$work/stdout" 2>"$work/server.log" &
 server_pid=$!
-for _ in $(seq 100); do
+# a deadline for a server that never starts (a minute), not a measure of how fast it does
+for _ in $(seq 600); do
   grep -q "listening on" "$work/stdout" 2>/dev/null && break
   sleep 0.1
 done

@@ -11,7 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::http::serve::ConnLimits;
 use crate::http::{self, AppState, HttpConfig};
 use crate::learn::cli::TrainArgs;
-use crate::learn::jobs::JobLimits;
+use crate::learn::jobs::{JobLimits, TrainingPriority};
 use crate::learn::train::TrainCaps;
 use crate::model::ModelRegistry;
 use crate::model::cli::{ModelArgs, registry};
@@ -109,6 +109,11 @@ pub struct ServeArgs {
     /// Bytes the models directory may hold before POST /v1/train is refused (507).
     #[arg(long, env = "HPLSV_MODELS_DISK_BUDGET", default_value_t = JobLimits::default().disk_budget_bytes)]
     pub models_disk_budget: u64,
+    /// How training jobs are scheduled: `idle` (Linux's SCHED_IDLE off the first core: plans
+    /// never wait for training, and training waits for any other work on the machine) or
+    /// `normal` (like any other thread: for a trainer that serves no plans).
+    #[arg(long, env = "HPLSV_TRAINING_PRIORITY", default_value = "idle", value_parser = TrainingPriority::NAMES)]
+    pub training_priority: String,
     /// Highest `steps` a training request may ask for.
     #[arg(long, env = "HPLSV_MAX_TRAIN_STEPS", default_value_t = TrainCaps::default().max_steps)]
     pub max_train_steps: usize,
@@ -429,6 +434,9 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     max_kept_jobs: a.max_kept_jobs,
                     max_candidates: a.max_candidates,
                     disk_budget_bytes: a.models_disk_budget,
+                    priority: TrainingPriority::parse(&a.training_priority).ok_or_else(|| {
+                        format!("unknown --training-priority {}", a.training_priority)
+                    })?,
                 },
                 train_caps: TrainCaps {
                     max_steps: a.max_train_steps,

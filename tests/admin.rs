@@ -415,6 +415,52 @@ fn wait_final(jobs: &JobManager, id: &str) -> hplsv::learn::jobs::JobStatus {
         })
 }
 
+/// The scheduling policy of the last training thread that ran `records_policy`.
+static POLICY: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(-1);
+
+fn records_policy(
+    _: &TrainConfig,
+    _: &AtomicBool,
+    _: &mut dyn FnMut(&Progress),
+) -> Result<Trained, TrainError> {
+    // SAFETY: asks about the calling thread only
+    POLICY.store(
+        unsafe { libc::sched_getscheduler(0) },
+        std::sync::atomic::Ordering::SeqCst,
+    );
+    Err(TrainError::Cancelled)
+}
+
+#[test]
+fn training_runs_at_idle_priority_unless_the_server_asks_for_normal() {
+    use hplsv::learn::jobs::TrainingPriority;
+    let dir = three_models("admin-priority");
+    let reg = Arc::new(ModelRegistry::open(&dir, ort()));
+    // idle first: a thread left in SCHED_IDLE and reused would show in the normal job's run
+    let cases = [
+        (TrainingPriority::Idle, libc::SCHED_IDLE),
+        (TrainingPriority::Normal, libc::SCHED_OTHER),
+    ];
+    for (priority, policy) in cases {
+        let limits = JobLimits {
+            priority,
+            ..JobLimits::default()
+        };
+        let jobs = Arc::new(
+            JobManager::open(reg.clone(), dir.clone(), limits).with_trainer(records_policy),
+        );
+        POLICY.store(-1, std::sync::atomic::Ordering::SeqCst);
+        let st = jobs.start(TrainConfig::default(), false).unwrap();
+        wait_final(&jobs, &st.id);
+        assert_eq!(
+            POLICY.load(std::sync::atomic::Ordering::SeqCst),
+            policy,
+            "{priority:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_panicking_run_fails_its_job_and_the_next_job_can_start() {
     let dir = three_models("admin-panic");

@@ -454,7 +454,9 @@ fn slow_headers_and_bodies_are_cut_off_and_connections_are_capped() {
 fn a_trained_model_never_becomes_the_default_by_itself() {
     let dir = temp_dir("e2e-pin");
     write_test_model(&dir, "pinned", 1);
-    let srv = start(&dir);
+    // training scheduled like any other work: at the default (SCHED_IDLE) a busy machine
+    // decides whether the job ends before the deadline below
+    let srv = start_with(&dir, &["--training-priority", "normal"]);
     let a = agent();
     let body = json!({"scenario": "queue", "config": {"steps": 300, "scenes": {"cells": [12, 20]},
         "dqn": {"hidden": [16], "warmup": 100, "buffer": 1000}, "card": {"w": 0.0}}});
@@ -541,7 +543,11 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
 fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
     let dir = temp_dir("e2e-replicas");
     write_test_model(&dir, "pinned", 1);
-    let trainer = start_with(&dir, &["--models-poll-ms", "200"]);
+    // a dedicated trainer, as deploy/compose.yaml runs one: training at normal priority
+    let trainer = start_with(
+        &dir,
+        &["--models-poll-ms", "200", "--training-priority", "normal"],
+    );
     let planner = start_with(
         &dir,
         &["--models-poll-ms", "200", "--max-training-jobs", "0"],

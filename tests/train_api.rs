@@ -6,7 +6,7 @@ mod common;
 use axum::http::{StatusCode, header};
 use common::{demo_json, local_app, ort, state_with, temp_dir};
 use hplsv::http::HttpConfig;
-use hplsv::learn::jobs::{JobLimits, JobManager, JobState};
+use hplsv::learn::jobs::{JobLimits, JobManager, JobState, TrainingPriority};
 use hplsv::model::ModelRegistry;
 use hplsv::planner::Limits;
 use serde_json::{Value, json};
@@ -56,11 +56,16 @@ async fn wait_final(app: &axum::Router, jobs: &JobManager, loc: &str) -> Value {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn train_lifecycle() {
     let dir = temp_dir("train-api");
-    let state = state_with(
-        ModelRegistry::open(&dir, ort()),
-        Limits::default(),
-        HttpConfig::default(),
-    );
+    // scheduled like the test itself: at the server's default (SCHED_IDLE), other work on the
+    // machine decides whether the jobs end before the deadline below
+    let config = HttpConfig {
+        jobs: JobLimits {
+            priority: TrainingPriority::Normal,
+            ..JobLimits::default()
+        },
+        ..HttpConfig::default()
+    };
+    let state = state_with(ModelRegistry::open(&dir, ort()), Limits::default(), config);
     let jobs = state.jobs.clone();
     let app = local_app(state);
 

@@ -109,6 +109,8 @@ pub struct JobLimits {
     pub max_candidates: usize,
     /// Bytes the models directory may hold before a start is refused (507).
     pub disk_budget_bytes: u64,
+    /// How a job's training thread is scheduled.
+    pub priority: TrainingPriority,
 }
 
 impl Default for JobLimits {
@@ -118,6 +120,32 @@ impl Default for JobLimits {
             max_kept_jobs: 64,
             max_candidates: 16,
             disk_budget_bytes: 1 << 30,
+            priority: TrainingPriority::Idle,
+        }
+    }
+}
+
+/// How a training job's thread is scheduled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrainingPriority {
+    /// Off the first core and in Linux's SCHED_IDLE class: the server's plans never wait for
+    /// training, and training waits for any other work on the machine (with every core busy
+    /// elsewhere it gets well under 1 % of one).
+    Idle,
+    /// Scheduled like any other thread: for a trainer that serves no plans, or a machine whose
+    /// other work would otherwise starve training.
+    Normal,
+}
+
+impl TrainingPriority {
+    /// The names the command line takes.
+    pub const NAMES: [&'static str; 2] = ["idle", "normal"];
+
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "idle" => Some(TrainingPriority::Idle),
+            "normal" => Some(TrainingPriority::Normal),
+            _ => None,
         }
     }
 }
@@ -439,7 +467,9 @@ impl JobManager {
     }
 
     fn run(&self, job: Arc<Job>, cfg: TrainConfig) {
-        lower_priority();
+        if self.limits.priority == TrainingPriority::Idle {
+            lower_priority();
+        }
         let mut last_persist = std::time::Instant::now();
         let trainer = self.trainer;
         let mut on_progress = |p: &Progress| {

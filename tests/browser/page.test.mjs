@@ -34,7 +34,9 @@ async function spawnServer(args = []) {
   }
   const maps = path.join(dir, 'maps');
   fs.mkdirSync(maps);
-  const proc = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--maps-dir', maps, '--frontend-dir', path.join(root, 'frontend'), ...args], {
+  // training at normal priority: at the default (SCHED_IDLE) other work on the machine, not
+  // the page, would decide whether a training run ends before the test's deadline
+  const proc = spawn(bin, ['serve', '--addr', '127.0.0.1:0', '--models-dir', models, '--maps-dir', maps, '--frontend-dir', path.join(root, 'frontend'), '--training-priority', 'normal', ...args], {
     cwd: root,
     stdio: ['ignore', 'pipe', 'pipe'],
     env: { ...process.env, RUST_LOG: process.env.RUST_LOG || 'warn' },

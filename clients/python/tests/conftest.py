@@ -24,7 +24,7 @@ def server():
             shutil.copy(f, models)
     env = dict(os.environ, ORT_DYLIB_PATH=str(ROOT / ".ort" / "libonnxruntime.so"), RUST_LOG="warn")
     p = subprocess.Popen(
-        [bin_, "serve", "--addr", "127.0.0.1:0", "--models-dir", str(models), "--frontend-dir", "/nonexistent", "--max-train-steps", "2000"],
+        [bin_, "serve", "--addr", "127.0.0.1:0", "--models-dir", str(models), "--frontend-dir", "/nonexistent", "--max-train-steps", "2000", "--training-priority", "normal"],
         stdout=subprocess.PIPE,
         env=env,
         text=True,
@@ -33,5 +33,5 @@ def server():
     assert line.startswith("hplsv listening on "), line
     yield line.split("listening on ")[1].strip()
     p.terminate()
-    p.wait(10)
+    p.wait(60)
     shutil.rmtree(work)

@@ -1015,11 +1015,16 @@ test('API errors are shown next to what caused them', async () => {
   await shot('06-api-error');
 });
 
+/** Resizes the page's viewport and waits for the event that the page has fitted the map to its
+ * new box (it does so a moment after a resize, and not at all when the size is unchanged). */
+async function resizeTo(width, height) {
+  const before = await page.evaluate(() => ({ w: window.innerWidth, h: window.innerHeight, refits: window.hplsv.ui.refits }));
+  await page.setViewportSize({ width, height });
+  if (before.w !== width || before.h !== height) await page.waitForFunction((n) => window.hplsv.ui.refits > n, before.refits);
+}
+
 test('the page fits a narrow screen', async () => {
-  // the event: the page has fitted the map to its new box (it does so a moment after a resize)
-  const refits = await page.evaluate(() => window.hplsv.ui.refits);
-  await page.setViewportSize({ width: 390, height: 844 });
-  await page.waitForFunction((n) => window.hplsv.ui.refits > n, refits);
+  await resizeTo(390, 844);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.waitForSelector('#plan-error:not([hidden])');
   await errorInView('390×844');
@@ -1394,9 +1399,8 @@ test('at 1280×800 and 1920×1080 the map takes its column, the whole view is on
   await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'depot' && !window.hplsv.ui.planning);
   const sizes = [[1280, 800], [1920, 1080]];
   for (const [w, h] of sizes) {
-    await page.setViewportSize({ width: w, height: h });
+    await resizeTo(w, h);
     await page.evaluate(() => window.scrollTo(0, 0));
-    await page.waitForFunction(([w, h]) => window.innerWidth === w && window.innerHeight === h, [w, h]);
     await page.click('#zoom-fit');
     await planAndWait();
     const f = await layoutFacts();
@@ -1411,7 +1415,7 @@ test('at 1280×800 and 1920×1080 the map takes its column, the whole view is on
   }
   // and at 1920×1080 nothing over the map swallows a click either
   await nothingSwallowsClicksOnDepot();
-  await page.setViewportSize({ width: 1280, height: 800 });
+  await resizeTo(1280, 800);
   await page.evaluate(() => window.scrollTo(0, 0));
 });
 
@@ -1613,7 +1617,7 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
     }
     return { out, n };
   });
-  await page.setViewportSize({ width: 1280, height: 800 });
+  await resizeTo(1280, 800);
   const wide = await small(page);
   assert.ok(wide.n > 40, `${wide.n} controls checked`);
   assert.deepEqual(wide.out, [], `controls under 24 px at 1280×800 (of ${wide.n})`);

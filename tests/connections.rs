@@ -281,9 +281,11 @@ async fn stalled_upload(addr: SocketAddr) -> TcpStream {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn an_idle_http2_connection_that_answers_pings_is_closed() {
     let limits = ConnLimits {
-        idle_timeout: Duration::from_millis(300),
-        // pings every 100 ms, which the client answers: keep-alive alone never closes it
-        header_timeout: Duration::from_millis(100),
+        idle_timeout: Duration::from_millis(1500),
+        // pings every 500 ms, which the client answers: keep-alive alone never closes it. The
+        // ping's answer has as long (the server's one setting for both): long beside the
+        // client's wake-up on a busy machine, where 100 ms was not far off
+        header_timeout: Duration::from_millis(500),
         ..patient(16)
     };
     let server = start(limits, HttpConfig::default()).await;
@@ -405,8 +407,9 @@ async fn http2_streams_the_client_gives_no_window_lose_their_connections() {
     // writable (no write timeout), the response waits forever, and the connection is never
     // idle; one per slot used to lock everyone out
     let limits = ConnLimits {
-        write_timeout: Duration::from_millis(300),
-        header_timeout: Duration::from_millis(100),
+        write_timeout: Duration::from_millis(1200),
+        // pings every 500 ms that the client answers (within as long) before the write timeout
+        header_timeout: Duration::from_millis(500),
         ..patient(2)
     };
     let server = start(limits, HttpConfig::default()).await;

@@ -44,7 +44,11 @@ stage "cargo clippy (all targets, warnings are errors)" \
   cargo clippy --all-targets --locked -- -D warnings
 # benches are built by clippy above and run with cargo bench
 stage "cargo test (every test binary, however many fail)" cargo test --locked --no-fail-fast
-stage "cargo build (the binary the scripts below start)" cargo build --locked --bin hplsv
+# the binary cargo test built (target/debug/hplsv, with the test build's features): a plain
+# `cargo build` unifies features without the dev-dependencies and compiled hyper, axum and the
+# crate a second time (337 s on a loaded machine) for the same program
+stage "the binary the scripts below start (cargo test's build of it)" \
+  cargo test --locked --no-run -q
 stage "schemathesis: every operation fuzzed against the OpenAPI document, all checks" \
   env HPLSV_BIN="$bin" ./scripts/schemathesis.sh
 stage "clients: Spectral, the TypeScript and Python clients generated from the document and used" \

@@ -201,6 +201,30 @@ fn ready_when(base: &str, done: impl Fn(&Value) -> bool) -> Value {
     }
 }
 
+/// Polls `ok` until it holds, for at most ten minutes (a deadline for a server that never gets
+/// there, not a measurement).
+fn eventually(what: &str, mut ok: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !ok() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(600),
+            "{what} never happened"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Follows a training job on `base` until it is no longer running; its final status.
+fn job_end(a: &ureq::Agent, base: &str, job: &Value) -> Value {
+    let url = format!("{base}/v1/train/{}", job["id"].as_str().unwrap());
+    let mut last = Value::Null;
+    eventually("the job's end", || {
+        last = get(a, &url).1;
+        last["state"] != "running"
+    });
+    last
+}
+
 /// Whether the server has closed a connection (end of stream now), not reading or waiting.
 fn closed_by_server(s: &mut std::net::TcpStream) -> bool {
     use std::io::Read;
@@ -462,21 +486,7 @@ fn a_trained_model_never_becomes_the_default_by_itself() {
         "dqn": {"hidden": [16], "warmup": 100, "buffer": 1000}, "card": {"w": 0.0}}});
     let (s, _, job) = post(&a, &format!("{}/v1/train", srv.base), body.to_string());
     assert_eq!(s, 202, "{job}");
-    let t0 = Instant::now();
-    let done = loop {
-        let (_, v) = get(
-            &a,
-            &format!("{}/v1/train/{}", srv.base, job["id"].as_str().unwrap()),
-        );
-        if v["state"] != "running" {
-            break v;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(600),
-            "the job did not end"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    };
+    let done = job_end(&a, &srv.base, &job);
     assert_eq!(done["state"], "succeeded", "{done}");
     let (_, models) = get(&a, &format!("{}/v1/models", srv.base));
     assert_eq!(models["default"], "pinned", "{models}");
@@ -513,14 +523,7 @@ fn slow_small_uploads_do_not_hold_up_other_plans() {
     // the event: the server has all eight in flight (and the metrics request itself), so the
     // plan below really is sent while they hold whatever they hold
     let a = agent();
-    let t0 = Instant::now();
-    while in_flight(&a, &srv.base) < 9 {
-        assert!(
-            t0.elapsed() < Duration::from_secs(300),
-            "the server never had the uploads in flight"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    eventually("the uploads in flight", || in_flight(&a, &srv.base) >= 9);
     let (s, _, v) = post(
         &agent(),
         &format!("{}/v1/plan", srv.base),
@@ -562,36 +565,12 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
 
     let (s, _, job) = post(&a, &format!("{}/v1/train", trainer.base), body.to_string());
     assert_eq!(s, 202, "{job}");
-    let t0 = Instant::now();
-    let done = loop {
-        let (_, v) = get(
-            &a,
-            &format!("{}/v1/train/{}", trainer.base, job["id"].as_str().unwrap()),
-        );
-        if v["state"] != "running" {
-            break v;
-        }
-        assert!(
-            t0.elapsed() < Duration::from_secs(600),
-            "the job did not end"
-        );
-        std::thread::sleep(Duration::from_millis(100));
-    };
+    let done = job_end(&a, &trainer.base, &job);
     assert_eq!(done["state"], "succeeded", "{done}");
     let id = done["model_id"].as_str().unwrap().to_string();
 
     // the other server picks the new model up by itself
-    let wait_for = |what: &str, ok: &dyn Fn() -> bool| {
-        let t0 = Instant::now();
-        while !ok() {
-            assert!(
-                t0.elapsed() < Duration::from_secs(300),
-                "{what} never happened"
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    };
-    wait_for("the plan replica lists the new model", &|| {
+    eventually("the plan replica lists the new model", || {
         get(&a, &format!("{}/v1/models/{id}", planner.base)).0 == 200
     });
     let mut plan = demo_json();
@@ -608,7 +587,7 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
         .send(json!({"id": id}).to_string())
         .unwrap();
     assert_eq!(res.status().as_u16(), 200);
-    wait_for("the plan replica takes the new default", &|| {
+    eventually("the plan replica takes the new default", || {
         get(&a, &format!("{}/v1/models", planner.base)).1["default"] == json!(id)
     });
     plan["model"] = Value::Null;
@@ -621,7 +600,7 @@ fn two_servers_on_one_models_dir_serve_each_others_models_and_maps() {
         .call()
         .unwrap();
     assert_eq!(res.status().as_u16(), 204);
-    wait_for("the plan replica drops the deleted model", &|| {
+    eventually("the plan replica drops the deleted model", || {
         get(&a, &format!("{}/v1/models/pinned", planner.base)).0 == 404
     });
 

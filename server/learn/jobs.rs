@@ -138,15 +138,20 @@ pub enum TrainingPriority {
 }
 
 impl TrainingPriority {
+    /// Each priority by the name the command line takes: the one list both read.
+    const BY_NAME: [(&'static str, TrainingPriority); 2] = [
+        ("idle", TrainingPriority::Idle),
+        ("normal", TrainingPriority::Normal),
+    ];
+
     /// The names the command line takes.
-    pub const NAMES: [&'static str; 2] = ["idle", "normal"];
+    pub const NAMES: [&'static str; 2] = [Self::BY_NAME[0].0, Self::BY_NAME[1].0];
 
     pub fn parse(name: &str) -> Option<Self> {
-        match name {
-            "idle" => Some(TrainingPriority::Idle),
-            "normal" => Some(TrainingPriority::Normal),
-            _ => None,
-        }
+        Self::BY_NAME
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, p)| p)
     }
 }
 

@@ -180,6 +180,12 @@ impl StaticLayer {
 /// person_radius + robot_radius of its centre, inflated beyond that as an obstacle's edge would
 /// be. Each cell keeps the higher of its cost and the person's. `skip` (the goal cell) is left
 /// as it is: a robot joining a queue may stand next to its last member.
+///
+/// `start`, the robot's cell: a person who stands (or has stepped) within the robot's reach
+/// of it does not wall the robot in. Every cell at least as far from them as the start is
+/// capped at the highest cost a robot may cross (`INSCRIBED − 1`), so the first moves lead
+/// away from them, priced as the nearest inflation is; the cells nearer them stay lethal. A
+/// robot among people is then never without a plan for having been approached.
 pub fn stamp_person(
     geo: &Geometry,
     cost: &mut [u8],
@@ -187,6 +193,7 @@ pub fn stamp_person(
     person_radius: f64,
     (x, y): (f64, f64),
     skip: Option<usize>,
+    start: Option<(usize, usize)>,
 ) {
     let r = geo.resolution;
     let reach_m = person_radius + footprint.reach();
@@ -194,6 +201,19 @@ pub fn stamp_person(
     let ci = ((x - geo.origin.x) / r).floor() as i64;
     let cj = ((y - geo.origin.y) / r).floor() as i64;
     let centre = crate::geometry::Vec2::new(x, y);
+    let cost_of = |i: i64, j: i64, d: f64| {
+        // the person's own cell and every cell within its radius is the obstacle itself
+        if (i, j) == (ci, cj) || d <= person_radius {
+            LETHAL
+        } else {
+            footprint.cost_at(d - person_radius)
+        }
+    };
+    // how far from the person the robot starts, when they would block its start
+    let start_inside = start.and_then(|(si, sj)| {
+        let d = (geo.center(si, sj) - centre).norm();
+        blocks(cost_of(si as i64, sj as i64, d)).then_some(d)
+    });
     for j in (cj - reach).max(0)..=(cj + reach).min(geo.height as i64 - 1) {
         for i in (ci - reach).max(0)..=(ci + reach).min(geo.width as i64 - 1) {
             let k = geo.index(i as usize, j as usize);
@@ -201,12 +221,10 @@ pub fn stamp_person(
                 continue;
             }
             let d = (geo.center(i as usize, j as usize) - centre).norm();
-            // the person's own cell and every cell within its radius is the obstacle itself
-            let c = if (i, j) == (ci, cj) || d <= person_radius {
-                LETHAL
-            } else {
-                footprint.cost_at(d - person_radius)
-            };
+            let mut c = cost_of(i, j, d);
+            if start_inside.is_some_and(|ds| d >= ds - 1e-9) {
+                c = c.min(INSCRIBED - 1);
+            }
             if c > cost[k] {
                 cost[k] = c;
             }

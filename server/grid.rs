@@ -143,13 +143,14 @@ impl Grid {
                 spec.person_radius,
                 (p.x, p.y),
                 Some(goal_idx),
+                Some(start),
             );
         }
         let grid = Grid::from_costs(geometry, cost);
         if grid.is_blocked(geometry.index(start.0, start.1)) {
             return Err(SceneError::new(
                 "start",
-                "lies in a blocked cell (an obstacle, within robot_radius of one, or within person_radius + robot_radius of a person)",
+                "lies in a blocked cell (an obstacle or within robot_radius of one)",
             ));
         }
         Ok(grid)

@@ -234,3 +234,61 @@ fn a_retry_after_a_limit_or_a_cancel_is_not_cold() {
         (cold.path, cold.rows_evaluated)
     );
 }
+
+/// A person who steps within the robot's reach of its start does not leave it without a plan:
+/// every planner plans from there (no 422), the path's first moves lead away from the person,
+/// and no pose is nearer them than the start was. A start in a wall's reach is still a 422.
+#[test]
+fn a_robot_approached_by_a_person_plans_its_way_out() {
+    let svc = plain_service();
+    let free = |x: f64, y: f64| {
+        let s = tb3((x, y, 0.0), (x, y));
+        let g = hplsv::grid::Geometry::of(&s.map);
+        let (i, j) = g.cell_at(x, y).unwrap();
+        !map_obstacles(s.view())[g.index(i, j)]
+    };
+    let (sx, sy) = (-2.0, -0.5);
+    assert!(free(sx, sy), "the start is on free floor");
+    // 0.3 m away: within person_radius 0.25 + robot_radius 0.22 of the start
+    let person = hplsv::scene::Person::at(sx + 0.3, sy, std::f64::consts::PI);
+    let mut scene = tb3((sx, sy, 0.0), (0.0, -0.5));
+    scene.people.push(person.clone());
+    let mut looped = 0;
+    for planner in [PlannerKind::Astar, PlannerKind::Proxemic] {
+        let req = PlanRequest::from_scene(scene.clone(), planner);
+        let r = svc
+            .plan(&req)
+            .unwrap_or_else(|e| panic!("{planner:?} plans from beside a person: {e}"));
+        assert!(r.found, "{planner:?}");
+        let d = |p: &Pose| (p.x - person.x).hypot(p.y - person.y);
+        let d0 = d(&r.path[0]);
+        assert!(d0 < 0.47, "the start is within the person's reach ({d0})");
+        for p in &r.path {
+            looped += 1;
+            assert!(
+                d(p) >= d0 - 1e-6,
+                "{planner:?}: a pose {p:?} nearer the person ({}) than the start ({d0})",
+                d(p)
+            );
+        }
+        // it leaves the person's reach on the way (the goal lies beyond them)
+        assert!(r.path.iter().any(|p| d(p) > 0.47), "{planner:?}");
+    }
+    assert!(looped > 0);
+    // a wall is not a person: a start within robot_radius of one is still refused
+    let m = nav2_map("tb3_sandbox");
+    let g = hplsv::grid::Geometry::of(&m);
+    let obstacles = map_obstacles(tb3((0.0, 0.0, 0.0), (0.0, 0.0)).view());
+    let k = (0..g.cells())
+        .find(|&k| obstacles[k] && !obstacles[k + 1] && (k % g.width) + 1 < g.width)
+        .unwrap();
+    let (wx, wy) = (
+        g.center((k % g.width) + 1, k / g.width).x,
+        g.center((k % g.width) + 1, k / g.width).y,
+    );
+    let req = PlanRequest::from_scene(tb3((wx, wy, 0.0), (sx, sy)), PlannerKind::Astar);
+    match svc.plan(&req) {
+        Err(PlanError::Scene(e)) => assert_eq!(e.field, "start"),
+        other => panic!("a start beside a wall is a 422: {other:?}"),
+    }
+}

@@ -49,8 +49,9 @@ pub struct PlanParams {
     /// Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5 for proxemic.
     #[schema(example = 10.0)]
     pub w: Option<f64>,
-    /// Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
-    /// hplsv; off for the other planners.
+    /// Social heuristic threshold: h_s = c_s when c_s > k_thresh, in place of the heuristic's
+    /// per-cell floor of the social cost. Default: off (the floor guides the search), but for
+    /// hplsv's space-time plans, where the model card's is used.
     #[schema(example = 0.5)]
     pub k_thresh: Option<f64>,
     /// Penalty per zone step the model was trained with (hplsv only). Default: the model card's.
@@ -61,6 +62,12 @@ pub struct PlanParams {
     /// nor widens the search. Default: the lowest of the model cards'.
     #[schema(example = 0.03)]
     pub c_floor: Option<f64>,
+    /// The resolution hplsv's learned layer is computed at, metres, whatever the map's: the
+    /// networks are evaluated once per cell of this social grid within the people's reach, and
+    /// each map cell reads the social cell it lies in, so a finer map costs no more rows. 0, or
+    /// a map as coarse: the map's own cells. Default 0.2.
+    #[schema(example = 0.2)]
+    pub social_resolution: Option<f64>,
     /// Cost of one 45° in-place turn, metres of travel. Default 0.01.
     #[schema(example = 0.01)]
     pub turn_cost: Option<f64>,
@@ -655,6 +662,11 @@ pub struct ParamsUsed {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(example = 0.03)]
     pub c_floor: Option<f64>,
+    /// The resolution the learned layers were computed at, metres (hplsv's lattice plans only;
+    /// absent for the other planners and space-time plans).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = 0.2)]
+    pub social_resolution: Option<f64>,
     /// Turn cost, metres.
     #[schema(example = 0.01)]
     pub turn_cost: f64,
@@ -825,10 +837,27 @@ pub struct PlanResponse {
     /// Total planning time, ms.
     #[schema(example = 1.9)]
     pub timing_ms: f64,
-    /// Time spent on the social cost, ms: preparing (or fetching) its table and filling the
-    /// tiles the search read (a learned cost is evaluated where the search goes, during it).
+    /// Time spent on the social cost, ms: preparing (or fetching) its table — a learned layer
+    /// is computed whole before the search — and, for a space-time plan, filling the tiles the
+    /// search read (evaluated where the search goes, during it).
     #[schema(example = 0.2)]
     pub cost_map_ms: f64,
+    /// Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0 for
+    /// the planners that learn nothing, when everything came from the cache, and for the tiles
+    /// of a space-time plan.
+    #[serde(default)]
+    #[schema(example = 0.05)]
+    pub features_ms: f64,
+    /// Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
+    /// `features_ms`.
+    #[serde(default)]
+    #[schema(example = 0.1)]
+    pub inference_ms: f64,
+    /// Cells of the learned layers' social grids evaluated for this plan (each one row, or one
+    /// row per heading for a state layout); 0 as for `features_ms`.
+    #[serde(default)]
+    #[schema(example = 64)]
+    pub social_cells: u64,
     /// Time spent in the search, less the time filling the social cost's tiles, ms.
     #[schema(example = 1.5)]
     pub search_ms: f64,

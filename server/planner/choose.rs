@@ -21,6 +21,7 @@ pub(super) struct Knobs {
     pub k_thresh: Option<f64>,
     pub k_s: Option<f64>,
     pub c_floor: Option<f64>,
+    pub social_resolution: Option<f64>,
     proxemic: ProxemicParams,
 }
 
@@ -39,6 +40,11 @@ pub(super) struct Chosen {
     pub k_thresh: Option<f64>,
     /// hplsv's noise floor of the learned cost; `None` for the other planners.
     pub c_floor: Option<f64>,
+    /// The resolution hplsv's learned layers are computed at; `None` for the other planners.
+    pub social_resolution: Option<f64>,
+    /// The social heuristic's threshold a space-time search uses when the request names none:
+    /// its tables change with time, so no per-cell floor can guide it (the cards' for hplsv).
+    pub timed_k_thresh: Option<f64>,
 }
 
 impl PlanService {
@@ -53,6 +59,7 @@ impl PlanService {
             k_thresh: check("k_thresh", p.k_thresh)?,
             k_s: check("k_s", p.k_s)?,
             c_floor: check("c_floor", p.c_floor)?,
+            social_resolution: check("social_resolution", p.social_resolution)?,
             proxemic: ProxemicParams {
                 amplitude: check("proxemic_amplitude", p.proxemic_amplitude)?
                     .unwrap_or(d.amplitude),
@@ -102,6 +109,8 @@ impl PlanService {
                 w: w.unwrap_or(0.0),
                 k_thresh,
                 c_floor: None,
+                social_resolution: None,
+                timed_k_thresh: None,
             },
             PlannerKind::Oracle => Chosen {
                 // one part per layer: each layer's cost map is its own zone
@@ -115,6 +124,8 @@ impl PlanService {
                 w: w.unwrap_or(DEFAULT_W_ORACLE),
                 k_thresh,
                 c_floor: None,
+                social_resolution: None,
+                timed_k_thresh: None,
             },
             PlannerKind::Proxemic => Chosen {
                 parts: vec![Part {
@@ -127,6 +138,8 @@ impl PlanService {
                 w: w.unwrap_or(DEFAULT_W_PROXEMIC),
                 k_thresh,
                 c_floor: None,
+                social_resolution: None,
+                timed_k_thresh: None,
             },
             PlannerKind::Hplsv => {
                 // (model, the layers it prices)
@@ -157,12 +170,13 @@ impl PlanService {
                 // lowest threshold, so that no layer is priced below what its model was tuned to
                 let w =
                     w.unwrap_or_else(|| picked.iter().map(|(m, _)| m.card.w).fold(0.0, f64::max));
-                let k_thresh = k_thresh.unwrap_or_else(|| {
-                    picked
-                        .iter()
-                        .map(|(m, _)| m.card.k_thresh)
-                        .fold(f64::INFINITY, f64::min)
-                });
+                // the lattice search reads whole layers and the floor of their cost (as the
+                // oracle's); the cards' threshold of h_s serves the space-time search, and a
+                // threshold the request names turns h_s on in place of the floor
+                let cards_k_thresh = picked
+                    .iter()
+                    .map(|(m, _)| m.card.k_thresh)
+                    .fold(f64::INFINITY, f64::min);
                 // and the lowest floor, which removes the least of any model's cost
                 let c_floor = knobs.c_floor.unwrap_or_else(|| {
                     picked
@@ -184,8 +198,14 @@ impl PlanService {
                         .collect(),
                     models: picked.into_iter().map(|(m, _)| m).collect(),
                     w,
-                    k_thresh: Some(k_thresh),
+                    k_thresh,
                     c_floor: Some(c_floor),
+                    social_resolution: Some(
+                        knobs
+                            .social_resolution
+                            .unwrap_or(super::DEFAULT_SOCIAL_RESOLUTION),
+                    ),
+                    timed_k_thresh: Some(k_thresh.unwrap_or(cards_k_thresh)),
                 }
             }
         })

@@ -11,9 +11,14 @@ impl PlanService {
         chosen: &Chosen,
         scene: &ReadScene<'_>,
         reuse_within_m: Option<f64>,
+        as_layer: bool,
         cancel: &Cancel,
     ) -> Result<Prepared, PlanError> {
         let t = Instant::now();
+        // a learned part computed whole, as a costmap layer, at the chosen social resolution;
+        // `None`: filled where the search goes (the space-time search's many time steps)
+        let layer = chosen.social_resolution.filter(|_| as_layer);
+        let mut built = LayerStats::default();
         let mut parts = Vec::with_capacity(chosen.parts.len());
         let mut reused_within_m: Option<f64> = None;
         let mut all_hit = true;
@@ -31,8 +36,10 @@ impl PlanService {
                 scene,
                 layers,
                 reuse_within_m,
+                layer,
                 cancel,
             )?;
+            built += f.built;
             if let Some(m) = f.moved {
                 reused_within_m = Some(reused_within_m.map_or(m, |r| r.max(m)));
             }
@@ -43,6 +50,7 @@ impl PlanService {
             all_hit: all_hit && !parts.is_empty(),
             parts,
             reused_within_m,
+            built,
             ms: t.elapsed().as_secs_f64() * 1e3,
         })
     }
@@ -53,10 +61,11 @@ impl PlanService {
         &self,
         plan_costs: PlanCosts,
         keys: Vec<(Vec<u8>, bool)>,
-        prepare_ms: f64,
+        prepared: (f64, LayerStats),
         whole: bool,
     ) -> Costs {
-        let (rows, fill) = (plan_costs.rows, plan_costs.fill_time);
+        let (prepare_ms, built) = prepared;
+        let (rows, fill) = (plan_costs.rows + built.rows, plan_costs.fill_time);
         let mut parts = Vec::with_capacity(keys.len());
         {
             let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
@@ -82,6 +91,9 @@ impl PlanService {
             parts,
             map,
             rows,
+            cells: built.cells,
+            features_ms: built.features.as_secs_f64() * 1e3,
+            inference_ms: built.inference.as_secs_f64() * 1e3,
             ms: prepare_ms + fill.as_secs_f64() * 1e3,
         }
     }
@@ -98,6 +110,7 @@ impl PlanService {
         scene: &ReadScene<'_>,
         layers: &Layers,
         reuse_within_m: Option<f64>,
+        layer: Option<f64>,
         cancel: &Cancel,
     ) -> Result<Fetched, PlanError> {
         let (geo, goal_cell, input) = (&scene.geo, scene.goal_cell, scene.input());
@@ -105,6 +118,14 @@ impl PlanService {
         let mut key = Vec::with_capacity(128 + input.people.len() * 40);
         provider.cache_key(&mut key);
         key.push(0);
+        // a layer's table (whole, at its social resolution) is not the tile-filled one
+        match layer {
+            Some(rs) => {
+                key.push(b'L');
+                put_f64(&mut key, rs);
+            }
+            None => key.push(b'T'),
+        }
         key.extend_from_slice(&(geo.width as u64).to_le_bytes());
         key.extend_from_slice(&(geo.height as u64).to_le_bytes());
         for v in [
@@ -135,6 +156,7 @@ impl PlanService {
                     key,
                     moved: None,
                     hit: true,
+                    built: LayerStats::default(),
                 });
             }
             // only a learned table is worth reusing: the others are rebuilt in microseconds, and
@@ -148,10 +170,11 @@ impl PlanService {
                     key: k,
                     moved: Some(moved),
                     hit: true,
+                    built: LayerStats::default(),
                 });
             }
         }
-        let costs = provider.prepare(&BuildInput {
+        let build = BuildInput {
             geometry: geo,
             goal: input.goal,
             goal_cell,
@@ -161,12 +184,22 @@ impl PlanService {
                 max_region_cells: self.limits.max_social_cells,
                 cancel: cancel.clone(),
             },
-        })?;
+        };
+        let (costs, built) = match layer {
+            Some(rs) => {
+                // every core while this plan is the only one running
+                let solo = self.running.load(Ordering::Relaxed) <= 1;
+                let (map, built) = provider.layer(&build, rs, solo)?;
+                (LazyCosts::complete(map), built)
+            }
+            None => (provider.prepare(&build)?, LayerStats::default()),
+        };
         Ok(Fetched {
             costs,
             key,
             moved: None,
             hit: false,
+            built,
         })
     }
 }

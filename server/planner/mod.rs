@@ -43,11 +43,18 @@ use crate::search::{
     SearchParams, SearchResult, astar_with,
 };
 use crate::social::lazy::{LazyCosts, PlanCosts};
-use crate::social::{BuildInput, BuildLimits, CostProvider, ProviderError, SocialCostMap};
+use crate::social::{
+    BuildInput, BuildLimits, CostProvider, LayerStats, ProviderError, SocialCostMap,
+};
 
 /// Default social weight of the oracle: high enough that any detour a queue allows beats
 /// entering the zone, while a start inside the zone still finds its way out.
 pub const DEFAULT_W_ORACLE: f64 = 100.0;
+/// The resolution hplsv's learned layer is computed at, metres (a map as coarse or coarser is
+/// read at its own): a queue's members stand 0.5–1 m apart and a person's body is 0.5 m across,
+/// so 0.2 m cells resolve a norm's zone while a plan's rows stay the same at 0.05 m as at 0.2 m
+/// (docs/results.md, "The learned layer").
+pub const DEFAULT_SOCIAL_RESOLUTION: f64 = 0.2;
 /// Default social weight of the proxemic baseline.
 pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
 
@@ -128,6 +135,8 @@ struct Prepared {
     all_hit: bool,
     /// The farthest a person moved since a reused table was built.
     reused_within_m: Option<f64>,
+    /// What the learned layers built for this plan took.
+    built: LayerStats,
     ms: f64,
 }
 
@@ -138,6 +147,7 @@ struct Fetched {
     key: Vec<u8>,
     moved: Option<f64>,
     hit: bool,
+    built: LayerStats,
 }
 
 /// What the plan's social costs came to: each part's table (whole when the response returns cost
@@ -149,6 +159,11 @@ struct Costs {
     cached: bool,
     reused_within_m: Option<f64>,
     rows: u64,
+    /// Cells the learned layers evaluated (on their social grids), and the time writing their
+    /// rows and running the networks.
+    cells: u64,
+    features_ms: f64,
+    inference_ms: f64,
     ms: f64,
 }
 
@@ -391,7 +406,8 @@ impl PlanService {
             .grid(req.view(), checked.person_radius, checked.footprint)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
-        let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, cancel)?;
+        let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, true, cancel)?;
+        let layer = (prepared.ms, prepared.built);
         let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
             prepared.parts.into_iter().unzip();
         let social_floor = social_floor(&parts, &chosen, &scene.geo);
@@ -415,19 +431,19 @@ impl PlanService {
         if let Some(e) = plan_costs.take_error() {
             if matches!(e, ProviderError::Cancelled) {
                 // cancelled while filling: the tiles filled before are good for the next try
-                self.keep_costs(plan_costs, keys, prepared.ms, false);
+                self.keep_costs(plan_costs, keys, layer, false);
             }
             return Err(e.into());
         }
         if result.outcome == Outcome::Cancelled {
             // the tiles filled so far are good for the next try: keep them
-            self.keep_costs(plan_costs, keys, prepared.ms, false);
+            self.keep_costs(plan_costs, keys, layer, false);
             return Err(PlanError::Cancelled);
         }
         if req.include_cost_map {
             plan_costs.fill_all()?;
         }
-        let mut costs = self.keep_costs(plan_costs, keys, prepared.ms, req.include_cost_map);
+        let mut costs = self.keep_costs(plan_costs, keys, layer, req.include_cost_map);
         costs.reused_within_m = prepared.reused_within_m;
         // cached: every table came from the cache and nothing more had to be evaluated
         costs.cached &= prepared.all_hit;

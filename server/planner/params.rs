@@ -16,6 +16,8 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("k_s", Range::above(0.0, 1000.0)),
     // below 1: a floor of 1 would price nothing, which `planner: "astar"` says more plainly
     ("c_floor", Range::closed(0.0, 0.9)),
+    // 0: the map's own resolution; above 2 m a cell is wider than any norm's zone
+    ("social_resolution", Range::closed(0.0, 2.0)),
     ("turn_cost", Range::closed(0.0, 100.0)),
     ("person_radius", Range::closed(0.0, 10.0)),
     ("robot_radius", Range::closed(0.0, 5.0)),

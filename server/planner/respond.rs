@@ -197,11 +197,18 @@ pub(super) fn response(
         cost_map_cached: costs.cached,
         cost_map_reused_within_m: costs.reused_within_m,
         rows_evaluated: costs.rows,
+        features_ms: costs.features_ms,
+        inference_ms: costs.inference_ms,
+        social_cells: costs.cells,
         layers: layer_out,
         params: ParamsUsed {
             w: chosen.w,
             k_thresh: chosen.k_thresh,
             c_floor: chosen.c_floor,
+            social_resolution: time
+                .is_none()
+                .then(|| chosen.social_resolution.map(|r| r.max(geo.resolution)))
+                .flatten(),
             turn_cost: checked.turn_cost,
             person_radius: checked.person_radius,
             robot_radius: checked.footprint.robot_radius,

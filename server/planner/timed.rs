@@ -133,7 +133,8 @@ impl PlanService {
             .enumerate()
             .map(|(k, people)| ReadScene::with_people(req, &grid, people, k as f64 * time.step_s))
             .collect::<Result<Vec<_>, _>>()?;
-        let chosen = self.choose(req, &checked.knobs, &scenes[0].layers)?;
+        let mut chosen = self.choose(req, &checked.knobs, &scenes[0].layers)?;
+        chosen.k_thresh = chosen.k_thresh.or(chosen.timed_k_thresh);
         let geo = grid.geometry;
         let start_idx = geo.index(scenes[0].start_cell.0, scenes[0].start_cell.1);
         let goal_idx = geo.index(scenes[0].goal_cell.0, scenes[0].goal_cell.1);
@@ -144,7 +145,8 @@ impl PlanService {
         let mut occupied = Vec::with_capacity(n);
         let mut walkers = Vec::with_capacity(n);
         for (k, scene) in scenes.iter().enumerate() {
-            let prepared = self.social_costs(&chosen, scene, checked.reuse_within_m, cancel)?;
+            let prepared =
+                self.social_costs(&chosen, scene, checked.reuse_within_m, false, cancel)?;
             prepare_ms += prepared.ms;
             let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
                 prepared.parts.into_iter().unzip();
@@ -237,7 +239,12 @@ impl PlanService {
             first.fill_all()?;
         }
         // the first step's tables are the scene as it is now: worth keeping for a replan
-        let mut kept = self.keep_costs(first, keys0, prepare_ms, req.include_cost_map);
+        let mut kept = self.keep_costs(
+            first,
+            keys0,
+            (prepare_ms, LayerStats::default()),
+            req.include_cost_map,
+        );
         kept.rows = rows;
         kept.cached = rows == 0 && kept.cached;
         let layers: Vec<&Layers> = scenes.iter().map(|s| &s.layers).collect();

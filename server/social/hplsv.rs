@@ -7,13 +7,14 @@
 use std::sync::Arc;
 
 use super::lazy::{LazyCosts, TileSource, whole};
-use super::{BuildInput, CostProvider, ProviderError, SocialCostMap};
+use super::{BuildInput, CostProvider, LayerStats, ProviderError, SocialCostMap};
 use crate::features::{Layout, PeopleEgo, Version, ZoneReader, world_heading};
 use crate::grid::CellRect;
 use crate::grid::{Geometry, Vec2, dist_to_segment};
 use crate::lattice::{ACTIONS, Action, HEADINGS, State, apply, yaw_of};
 use crate::model::QsModel;
 use crate::scene::Person;
+use std::time::Instant;
 
 /// c_s from Q_s: Q̂_s = clamp(1 + Q_s/k_s, 0, 1) is 1 minus the expected discounted number
 /// of zone penalties capped at 1, so c_s = 1 − Q̂_s = clamp(−Q_s/k_s, 0, 1).
@@ -41,7 +42,12 @@ pub fn above_floor(c: f32, floor: f32) -> f32 {
 /// is exactly r_s = 0; the network only approximates it, and at fine resolutions its blur over
 /// the zone right beside the goal charged the last step 0.1–0.2, enough to make short plans
 /// loop rather than enter.
-fn zero_into_goal(out: &mut [f32], rect: CellRect, geo: &Geometry, goal_cell: (usize, usize)) {
+pub(super) fn zero_into_goal(
+    out: &mut [f32],
+    rect: CellRect,
+    geo: &Geometry,
+    goal_cell: (usize, usize),
+) {
     let (gi, gj) = goal_cell;
     for j in gj.saturating_sub(1)..=(gj + 1).min(geo.height - 1) {
         for i in gi.saturating_sub(1)..=(gi + 1).min(geo.width - 1) {
@@ -118,6 +124,33 @@ impl CostProvider for Hplsv {
 
     /// The region's table, each tile featurised and inferred when the search first reads it.
     fn prepare(&self, input: &BuildInput<'_>) -> Result<LazyCosts, ProviderError> {
+        let Some((region, tiles)) = self.source(input)? else {
+            return Ok(LazyCosts::complete(SocialCostMap::empty()));
+        };
+        Ok(LazyCosts::on_demand(region, Arc::new(tiles)))
+    }
+
+    /// The whole table in one batched pass at the social resolution (see [`super::layer`]).
+    fn layer(
+        &self,
+        input: &BuildInput<'_>,
+        social_resolution: f64,
+        solo: bool,
+    ) -> Result<(SocialCostMap, LayerStats), ProviderError> {
+        let Some((region, tiles)) = self.source(input)? else {
+            return Ok((SocialCostMap::empty(), LayerStats::default()));
+        };
+        super::layer::build(tiles, region, input, social_resolution, solo)
+    }
+}
+
+impl Hplsv {
+    /// What fills this scene's table and the region it covers; `None` when nothing can cost
+    /// anything (nobody there, or the ablation's scene has no zone).
+    fn source(
+        &self,
+        input: &BuildInput<'_>,
+    ) -> Result<Option<(CellRect, HplsvTiles)>, ProviderError> {
         let geo = input.geometry;
         // what the rows are written from: the goal and the people, or (the ablation only) the
         // scenario's zone; and the region around them where c_s can be non-zero
@@ -131,7 +164,7 @@ impl CostProvider for Hplsv {
                 // nobody there: every norm is about people, so no state can cost anything
                 let Some(reach) = Reach::of(version, input.goal, input.people, self.horizon_m)
                 else {
-                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
+                    return Ok(None);
                 };
                 let people = PeopleEgo::new(input.goal, input.people);
                 let rows = if self.layout.per_cell() {
@@ -144,10 +177,10 @@ impl CostProvider for Hplsv {
             Layout::QueueZone => {
                 // the ablation reads the queue layer's own zone
                 let Some(reader) = input.social.zone_reader() else {
-                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
+                    return Ok(None);
                 };
                 let Some((lo, hi)) = reader.bounds() else {
-                    return Ok(LazyCosts::complete(SocialCostMap::empty()));
+                    return Ok(None);
                 };
                 (Reach::zone_box(lo, hi, self.horizon_m), Rows::Zone(reader))
             }
@@ -155,19 +188,19 @@ impl CostProvider for Hplsv {
         let (lo, hi) = reach.bounds();
         let region = CellRect::covering(geo, lo, hi, 1);
         input.limits.check_region(region)?;
-        Ok(LazyCosts::on_demand(
+        Ok(Some((
             region,
-            Arc::new(HplsvTiles {
+            HplsvTiles {
                 model: self.model.clone(),
                 k_s: self.k_s as f32,
                 c_floor: self.c_floor as f32,
                 dim: self.feature_dim,
                 geo: *geo,
-                goal_cell: input.goal_cell,
+                goal_cell: Some(input.goal_cell),
                 rows,
                 reach,
-            }),
-        ))
+            },
+        )))
     }
 }
 
@@ -287,20 +320,41 @@ impl Reach {
 }
 
 /// Fills a tile of an hplsv table: its rows written, inferred in one batch, turned into c_s.
-struct HplsvTiles {
+pub(super) struct HplsvTiles {
     model: Arc<dyn QsModel>,
     k_s: f32,
     c_floor: f32,
     dim: usize,
-    geo: Geometry,
-    goal_cell: (usize, usize),
+    /// The grid whose cells the rows are written for (the map's, or the layer's social grid).
+    pub(super) geo: Geometry,
+    /// The goal cell on `geo`, whose entering moves cost 0; `None` on a social grid, where the
+    /// layer zeroes them on the map's own cells.
+    goal_cell: Option<(usize, usize)>,
     rows: Rows,
     reach: Reach,
 }
 
-impl TileSource for HplsvTiles {
-    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError> {
+impl HplsvTiles {
+    /// The same rows written for the cells of another grid (the layer's social grid), without
+    /// the goal's zeroing, which the layer does on the map's cells.
+    pub(super) fn on_grid(self, geo: Geometry) -> HplsvTiles {
+        HplsvTiles {
+            geo,
+            goal_cell: None,
+            ..self
+        }
+    }
+
+    /// Writes c_s for every (cell, heading, action) of `rect` of `self.geo` into `out`, as
+    /// [`TileSource::fill`], and says what it took.
+    pub(super) fn eval(
+        &self,
+        rect: CellRect,
+        out: &mut [f32],
+        solo: bool,
+    ) -> Result<LayerStats, ProviderError> {
         let (geo, dim) = (&self.geo, self.dim);
+        let t0 = Instant::now();
         // only the cells within the reach are inferred; the others stay 0 (`out` is zeroed by
         // the caller), so a tile the reach's edge crosses costs only its near cells' rows
         // (index in the tile, cell) of each near cell
@@ -310,7 +364,7 @@ impl TileSource for HplsvTiles {
             .filter(|&(_, (i, j))| self.reach.near(geo.center(i, j)))
             .collect();
         if near.is_empty() {
-            return Ok(0);
+            return Ok(LayerStats::default());
         }
         let per_cell = self.rows.per_cell();
         let rows = near.len() * per_cell;
@@ -318,11 +372,13 @@ impl TileSource for HplsvTiles {
         for (row, &(_, (i, j))) in obs.chunks_exact_mut(per_cell * dim).zip(&near) {
             self.rows.write_cell(geo.center(i, j), geo.resolution, row);
         }
+        let t1 = Instant::now();
         let q = if solo {
             self.model.q_values_solo(&obs, rows)?
         } else {
             self.model.q_values(&obs, rows)?
         };
+        let t2 = Instant::now();
         // either way a cell has 8 headings × 4 Q-values; a cell row's come in its frame's
         // heading order, turned `quarter` quarters from the world's
         const PER_CELL: usize = HEADINGS * ACTIONS;
@@ -339,7 +395,20 @@ impl TileSource for HplsvTiles {
                 }
             }
         }
-        zero_into_goal(out, rect, geo, self.goal_cell);
-        Ok(rows as u64)
+        if let Some(goal_cell) = self.goal_cell {
+            zero_into_goal(out, rect, geo, goal_cell);
+        }
+        Ok(LayerStats {
+            rows: rows as u64,
+            cells: near.len() as u64,
+            features: t1 - t0,
+            inference: t2 - t1,
+        })
+    }
+}
+
+impl TileSource for HplsvTiles {
+    fn fill(&self, rect: CellRect, out: &mut [f32], solo: bool) -> Result<u64, ProviderError> {
+        Ok(self.eval(rect, out, solo)?.rows)
     }
 }

@@ -2,6 +2,7 @@
 //! (state, action) over the region where it can be non-zero, which the search then reads.
 
 pub mod hplsv;
+pub mod layer;
 pub mod lazy;
 pub mod oracle;
 pub mod proxemic;
@@ -253,5 +254,37 @@ pub trait CostProvider: Send + Sync {
     /// one fills it a tile at a time where the search goes (`lazy`).
     fn prepare(&self, input: &BuildInput<'_>) -> Result<lazy::LazyCosts, ProviderError> {
         Ok(lazy::LazyCosts::complete(self.build(input)?))
+    }
+    /// The whole table as a costmap layer computes it: one batched pass over the region, at
+    /// `social_resolution` (metres; the map's own when the map is coarser) for a learned cost,
+    /// read by the map's cells. `solo`: the plan runs alone and may infer on every core. The
+    /// providers whose table is cheap build it as [`CostProvider::build`] does.
+    fn layer(
+        &self,
+        input: &BuildInput<'_>,
+        social_resolution: f64,
+        solo: bool,
+    ) -> Result<(SocialCostMap, LayerStats), ProviderError> {
+        let _ = (social_resolution, solo);
+        Ok((self.build(input)?, LayerStats::default()))
+    }
+}
+
+/// What building a learned layer took: model rows and cells evaluated, and the time writing
+/// the rows (features) and running the network (inference).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LayerStats {
+    pub rows: u64,
+    pub cells: u64,
+    pub features: std::time::Duration,
+    pub inference: std::time::Duration,
+}
+
+impl std::ops::AddAssign for LayerStats {
+    fn add_assign(&mut self, o: LayerStats) {
+        self.rows += o.rows;
+        self.cells += o.cells;
+        self.features += o.features;
+        self.inference += o.inference;
     }
 }

@@ -1584,6 +1584,13 @@ export interface components {
             c_floor?: number | null;
             /**
              * Format: double
+             * @description The resolution the learned layers were computed at, metres (hplsv's lattice plans only;
+             *     absent for the other planners and space-time plans).
+             * @example 0.2
+             */
+            social_resolution?: number | null;
+            /**
+             * Format: double
              * @description Turn cost, metres.
              * @example 0.01
              */
@@ -1828,8 +1835,9 @@ export interface components {
             w?: number | null;
             /**
              * Format: double
-             * @description Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model card's for
-             *     hplsv; off for the other planners.
+             * @description Social heuristic threshold: h_s = c_s when c_s > k_thresh, in place of the heuristic's
+             *     per-cell floor of the social cost. Default: off (the floor guides the search), but for
+             *     hplsv's space-time plans, where the model card's is used.
              * @example 0.5
              */
             k_thresh?: number | null;
@@ -1847,6 +1855,15 @@ export interface components {
              * @example 0.03
              */
             c_floor?: number | null;
+            /**
+             * Format: double
+             * @description The resolution hplsv's learned layer is computed at, metres, whatever the map's: the
+             *     networks are evaluated once per cell of this social grid within the people's reach, and
+             *     each map cell reads the social cell it lies in, so a finer map costs no more rows. 0, or
+             *     a map as coarse: the map's own cells. Default 0.2.
+             * @example 0.2
+             */
+            social_resolution?: number | null;
             /**
              * Format: double
              * @description Cost of one 45° in-place turn, metres of travel. Default 0.01.
@@ -2200,11 +2217,34 @@ export interface components {
             timing_ms: number;
             /**
              * Format: double
-             * @description Time spent on the social cost, ms: preparing (or fetching) its table and filling the
-             *     tiles the search read (a learned cost is evaluated where the search goes, during it).
+             * @description Time spent on the social cost, ms: preparing (or fetching) its table — a learned layer
+             *     is computed whole before the search — and, for a space-time plan, filling the tiles the
+             *     search read (evaluated where the search goes, during it).
              * @example 0.2
              */
             cost_map_ms: number;
+            /**
+             * Format: double
+             * @description Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0 for
+             *     the planners that learn nothing, when everything came from the cache, and for the tiles
+             *     of a space-time plan.
+             * @example 0.05
+             */
+            features_ms?: number;
+            /**
+             * Format: double
+             * @description Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
+             *     `features_ms`.
+             * @example 0.1
+             */
+            inference_ms?: number;
+            /**
+             * Format: int64
+             * @description Cells of the learned layers' social grids evaluated for this plan (each one row, or one
+             *     row per heading for a state layout); 0 as for `features_ms`.
+             * @example 64
+             */
+            social_cells?: number;
             /**
              * Format: double
              * @description Time spent in the search, less the time filling the social cost's tiles, ms.

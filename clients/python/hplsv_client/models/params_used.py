@@ -44,6 +44,9 @@ class ParamsUsed:
         k_thresh (float | None | Unset): Social heuristic threshold, or null when off. Example: 0.5.
         c_floor (float | None | Unset): The learned cost's noise floor (hplsv only; null for the other planners).
             Example: 0.03.
+        social_resolution (float | None | Unset): The resolution the learned layers were computed at, metres (hplsv's
+            lattice plans only;
+            absent for the other planners and space-time plans). Example: 0.2.
         reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
             metres; absent
             when off. Example: 0.05.
@@ -70,6 +73,7 @@ class ParamsUsed:
     timeout_ms: int
     k_thresh: float | None | Unset = UNSET
     c_floor: float | None | Unset = UNSET
+    social_resolution: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
     robot_speed: float | Unset = UNSET
     turn_rate: float | Unset = UNSET
@@ -120,6 +124,12 @@ class ParamsUsed:
         else:
             c_floor = self.c_floor
 
+        social_resolution: float | None | Unset
+        if isinstance(self.social_resolution, Unset):
+            social_resolution = UNSET
+        else:
+            social_resolution = self.social_resolution
+
         reuse_within_m: float | None | Unset
         if isinstance(self.reuse_within_m, Unset):
             reuse_within_m = UNSET
@@ -164,6 +174,8 @@ class ParamsUsed:
             field_dict["k_thresh"] = k_thresh
         if c_floor is not UNSET:
             field_dict["c_floor"] = c_floor
+        if social_resolution is not UNSET:
+            field_dict["social_resolution"] = social_resolution
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
         if robot_speed is not UNSET:
@@ -228,6 +240,15 @@ class ParamsUsed:
 
         c_floor = _parse_c_floor(d.pop("c_floor", UNSET))
 
+        def _parse_social_resolution(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        social_resolution = _parse_social_resolution(d.pop("social_resolution", UNSET))
+
         def _parse_reuse_within_m(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -277,6 +298,7 @@ class ParamsUsed:
             timeout_ms=timeout_ms,
             k_thresh=k_thresh,
             c_floor=c_floor,
+            social_resolution=social_resolution,
             reuse_within_m=reuse_within_m,
             robot_speed=robot_speed,
             turn_rate=turn_rate,

@@ -29,15 +29,21 @@ class PlanParams:
         Attributes:
             w (float | None | Unset): Weight of the social objective. Default: the model card's for hplsv, 100 for oracle, 5
                 for proxemic. Example: 10.0.
-            k_thresh (float | None | Unset): Social heuristic threshold: h_s = c_s when c_s > k_thresh. Default: the model
-                card's for
-                hplsv; off for the other planners. Example: 0.5.
+            k_thresh (float | None | Unset): Social heuristic threshold: h_s = c_s when c_s > k_thresh, in place of the
+                heuristic's
+                per-cell floor of the social cost. Default: off (the floor guides the search), but for
+                hplsv's space-time plans, where the model card's is used. Example: 0.5.
             k_s (float | None | Unset): Penalty per zone step the model was trained with (hplsv only). Default: the model
                 card's. Example: 1.0.
             c_floor (float | None | Unset): The learned cost's noise floor (hplsv only): c_s is max(0, c − c_floor)/(1 −
                 c_floor) of
                 the model's c, so the faint cost a network leaves round people neither lengthens paths
                 nor widens the search. Default: the lowest of the model cards'. Example: 0.03.
+            social_resolution (float | None | Unset): The resolution hplsv's learned layer is computed at, metres, whatever
+                the map's: the
+                networks are evaluated once per cell of this social grid within the people's reach, and
+                each map cell reads the social cell it lies in, so a finer map costs no more rows. 0, or
+                a map as coarse: the map's own cells. Default 0.2. Example: 0.2.
             turn_cost (float | None | Unset): Cost of one 45° in-place turn, metres of travel. Default 0.01. Example: 0.01.
             person_radius (float | None | Unset): A person is an obstacle disk of this radius, metres, inflated like any
                 obstacle.
@@ -122,6 +128,7 @@ class PlanParams:
     k_thresh: float | None | Unset = UNSET
     k_s: float | None | Unset = UNSET
     c_floor: float | None | Unset = UNSET
+    social_resolution: float | None | Unset = UNSET
     turn_cost: float | None | Unset = UNSET
     person_radius: float | None | Unset = UNSET
     robot_radius: float | None | Unset = UNSET
@@ -175,6 +182,12 @@ class PlanParams:
             c_floor = UNSET
         else:
             c_floor = self.c_floor
+
+        social_resolution: float | None | Unset
+        if isinstance(self.social_resolution, Unset):
+            social_resolution = UNSET
+        else:
+            social_resolution = self.social_resolution
 
         turn_cost: float | None | Unset
         if isinstance(self.turn_cost, Unset):
@@ -357,6 +370,8 @@ class PlanParams:
             field_dict["k_s"] = k_s
         if c_floor is not UNSET:
             field_dict["c_floor"] = c_floor
+        if social_resolution is not UNSET:
+            field_dict["social_resolution"] = social_resolution
         if turn_cost is not UNSET:
             field_dict["turn_cost"] = turn_cost
         if person_radius is not UNSET:
@@ -459,6 +474,15 @@ class PlanParams:
             return cast(float | None | Unset, data)
 
         c_floor = _parse_c_floor(d.pop("c_floor", UNSET))
+
+        def _parse_social_resolution(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        social_resolution = _parse_social_resolution(d.pop("social_resolution", UNSET))
 
         def _parse_turn_cost(data: object) -> float | None | Unset:
             if data is None:
@@ -746,6 +770,7 @@ class PlanParams:
             k_thresh=k_thresh,
             k_s=k_s,
             c_floor=c_floor,
+            social_resolution=social_resolution,
             turn_cost=turn_cost,
             person_radius=person_radius,
             robot_radius=robot_radius,

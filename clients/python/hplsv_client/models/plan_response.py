@@ -41,8 +41,9 @@ class PlanResponse:
         heuristic_cells (int): Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
             field for this map and goal already held them, or with the straight-line heuristic). Example: 800.
         timing_ms (float): Total planning time, ms. Example: 1.9.
-        cost_map_ms (float): Time spent on the social cost, ms: preparing (or fetching) its table and filling the
-            tiles the search read (a learned cost is evaluated where the search goes, during it). Example: 0.2.
+        cost_map_ms (float): Time spent on the social cost, ms: preparing (or fetching) its table — a learned layer
+            is computed whole before the search — and, for a space-time plan, filling the tiles the
+            search read (evaluated where the search goes, during it). Example: 0.2.
         search_ms (float): Time spent in the search, less the time filling the social cost's tiles, ms. Example: 1.5.
         cost_map_cached (bool): Whether every social cost the plan read was already in the cache (nothing was
             evaluated). Example: True.
@@ -71,6 +72,15 @@ class PlanResponse:
         goal_moved_m (float | None | Unset): When the goal cell was blocked for the robot or out of reach and
             `goal_tolerance` chose
             another: how far that cell's centre (the path's end) is from the requested goal, metres. Example: 0.07.
+        features_ms (float | Unset): Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0
+            for
+            the planners that learn nothing, when everything came from the cache, and for the tiles
+            of a space-time plan. Example: 0.05.
+        inference_ms (float | Unset): Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
+            `features_ms`. Example: 0.1.
+        social_cells (int | Unset): Cells of the learned layers' social grids evaluated for this plan (each one row, or
+            one
+            row per heading for a state layout); 0 as for `features_ms`. Example: 64.
         cost_map_reused_within_m (float | None | Unset): With `params.reuse_within_m`, when a table built for people
             elsewhere was reused: the
             farthest any person has moved since, metres. Absent when every table is exact. Example: 0.03.
@@ -100,6 +110,9 @@ class PlanResponse:
     waits: int | Unset = UNSET
     predictions: list[PredictionOut] | Unset = UNSET
     goal_moved_m: float | None | Unset = UNSET
+    features_ms: float | Unset = UNSET
+    inference_ms: float | Unset = UNSET
+    social_cells: int | Unset = UNSET
     cost_map_reused_within_m: float | None | Unset = UNSET
     cost_map: CostMapOut | None | Unset = UNSET
     nav_msgs: NavMsgsOut | None | Unset = UNSET
@@ -176,6 +189,12 @@ class PlanResponse:
         else:
             goal_moved_m = self.goal_moved_m
 
+        features_ms = self.features_ms
+
+        inference_ms = self.inference_ms
+
+        social_cells = self.social_cells
+
         cost_map_reused_within_m: float | None | Unset
         if isinstance(self.cost_map_reused_within_m, Unset):
             cost_map_reused_within_m = UNSET
@@ -232,6 +251,12 @@ class PlanResponse:
             field_dict["predictions"] = predictions
         if goal_moved_m is not UNSET:
             field_dict["goal_moved_m"] = goal_moved_m
+        if features_ms is not UNSET:
+            field_dict["features_ms"] = features_ms
+        if inference_ms is not UNSET:
+            field_dict["inference_ms"] = inference_ms
+        if social_cells is not UNSET:
+            field_dict["social_cells"] = social_cells
         if cost_map_reused_within_m is not UNSET:
             field_dict["cost_map_reused_within_m"] = cost_map_reused_within_m
         if cost_map is not UNSET:
@@ -326,6 +351,12 @@ class PlanResponse:
 
         goal_moved_m = _parse_goal_moved_m(d.pop("goal_moved_m", UNSET))
 
+        features_ms = d.pop("features_ms", UNSET)
+
+        inference_ms = d.pop("inference_ms", UNSET)
+
+        social_cells = d.pop("social_cells", UNSET)
+
         def _parse_cost_map_reused_within_m(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -394,6 +425,9 @@ class PlanResponse:
             waits=waits,
             predictions=predictions,
             goal_moved_m=goal_moved_m,
+            features_ms=features_ms,
+            inference_ms=inference_ms,
+            social_cells=social_cells,
             cost_map_reused_within_m=cost_map_reused_within_m,
             cost_map=cost_map,
             nav_msgs=nav_msgs,

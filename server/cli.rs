@@ -260,6 +260,17 @@ pub struct EvalArgs {
     /// With --people: seconds between a recording's rows (10 frames), as the benchmark reads it.
     #[arg(long, default_value_t = crate::scenes::recorded::BENCHMARK_STEP_S)]
     pub step_s: f64,
+    /// With --people: judge the planners in a closed loop, as a robot uses them: it replans every
+    /// --replan-s from where it is with the people it then sees, follows each plan until the
+    /// next, and is judged on what it drove (plain A* frozen, and every planner in space-time).
+    #[arg(long)]
+    pub closed_loop: bool,
+    /// With --closed-loop: seconds between replans.
+    #[arg(long, default_value_t = 0.5)]
+    pub replan_s: f64,
+    /// With --closed-loop: an episode that has not arrived after this many seconds times out.
+    #[arg(long, default_value_t = 60.0)]
+    pub max_episode_s: f64,
     /// With --people: cut cases only from frames with at least this many people in view.
     #[arg(long, default_value_t = 3)]
     pub min_people: usize,
@@ -294,6 +305,15 @@ fn eval_people(
         return Err("--speeds must be speeds in (0, 10] m/s".into());
     }
     let split = Split::parse(&a.split)?;
+    if !(a.replan_s >= crate::learn::people::SAMPLE_S && a.replan_s <= 10.0) {
+        return Err(format!("--replan-s {} must be in [0.1, 10]", a.replan_s));
+    }
+    if !(a.max_episode_s > a.replan_s && a.max_episode_s <= 600.0) {
+        return Err(format!(
+            "--max-episode-s {} must be above --replan-s and at most 600",
+            a.max_episode_s
+        ));
+    }
     let params: crate::planner::PlanParams = match &a.params {
         Some(j) => serde_json::from_str(j).map_err(|e| format!("--params: {e}"))?,
         None => Default::default(),
@@ -352,6 +372,9 @@ fn eval_people(
         model: a.model.clone(),
         params,
     };
+    if a.closed_loop {
+        return eval_closed_loop(a, &rec, futures, &set, &cs, &variants, &knobs, service);
+    }
     let total = people::plans_needed(cs.len(), &variants, a.speeds.len());
     let mut progress = crate::progress::Progress::new(
         crate::progress::Mode::detect(a.quiet),
@@ -372,6 +395,59 @@ fn eval_people(
     );
     progress.finish();
     print!("{}", people::markdown(&rows));
+    if let Some(p) = &a.json {
+        std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    Ok(())
+}
+
+/// `hplsv eval --people … --closed-loop`: the table of `learn::closed_loop`.
+#[allow(clippy::too_many_arguments)]
+fn eval_closed_loop(
+    a: &EvalArgs,
+    rec: &crate::scenes::recorded::Recording,
+    futures: crate::learn::people::Futures<'_>,
+    set: &str,
+    cs: &[crate::scenes::recorded::Case],
+    variants: &[crate::learn::people::Variant],
+    knobs: &crate::learn::people::Knobs,
+    service: &PlanService,
+) -> Result<(), String> {
+    use crate::learn::closed_loop;
+    // the robot's loop: plain A* frozen (the baseline every row's time is measured against)
+    // and every planner in space-time; the clairvoyant bound knows futures no robot sees
+    let variants: Vec<crate::learn::people::Variant> = variants
+        .iter()
+        .copied()
+        .filter(|v| !v.clairvoyant && (v.time_aware || v.planner == PlannerKind::Astar))
+        .collect();
+    let spec = closed_loop::LoopSpec {
+        replan_s: a.replan_s,
+        max_s: a.max_episode_s,
+        ..Default::default()
+    };
+    let total = closed_loop::episodes_needed(cs.len(), &variants, a.speeds.len());
+    let mut progress = crate::progress::Progress::new(
+        crate::progress::Mode::detect(a.quiet),
+        format!("eval {set}, closed loop"),
+        total,
+        "episodes",
+    );
+    let rows = closed_loop::evaluate(
+        service,
+        rec,
+        futures,
+        set,
+        cs,
+        &variants,
+        &a.speeds,
+        knobs,
+        &spec,
+        &mut |done| progress.update(done, String::new),
+    );
+    progress.finish();
+    print!("{}", closed_loop::markdown(&rows));
     if let Some(p) = &a.json {
         std::fs::write(p, serde_json::to_vec_pretty(&rows).expect("rows serialise"))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
@@ -621,6 +697,12 @@ pub fn run(cli: Cli) -> Result<(), String> {
             }
             if let Some(src) = &a.people {
                 return eval_people(&service, &a, src, &planners);
+            }
+            if a.closed_loop {
+                return Err(
+                    "--closed-loop judges people who move: give --people FILE or --people crowd"
+                        .into(),
+                );
             }
             let sets = crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref());
             let total: usize = sets.iter().map(|s| s.scenes.len()).sum::<usize>() * planners.len();

@@ -200,10 +200,6 @@ async fn bad_scenes_are_422_and_name_the_field() {
             "goal",
         ),
         (
-            Box::new(|b| b["start"] = json!({"x": 15.5, "y": 17.5, "yaw": 0.0})),
-            "start",
-        ), // on a person
-        (
             Box::new(|b| b["map"]["resolution"] = json!(0.0)),
             "map.resolution",
         ),
@@ -260,6 +256,19 @@ async fn bad_scenes_are_422_and_name_the_field() {
         StatusCode::UNPROCESSABLE_ENTITY,
         Some("start.x"),
     );
+    // a start in a wall is the start's fault; on a person it is not (the robot plans its way
+    // out: tests/robot.rs)
+    let mut body = demo_json();
+    let mut data = vec![0i8; 900];
+    data[2 + 2 * 30] = 100;
+    body["map"]["data"] = json!(data);
+    let (s, ct, v) = post_plan(plain_app(), body).await;
+    assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some("start"));
+    let mut body = demo_json();
+    body["start"] = json!({"x": 15.5, "y": 17.5, "yaw": 0.0});
+    let (s, _, v) = post_plan(plain_app(), body).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["found"], true, "{v}");
     // goal in an obstacle cell
     let mut body = demo_json();
     let mut data = vec![0i8; 900];

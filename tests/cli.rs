@@ -173,6 +173,45 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
             assert!(found > 0.0, "{l}");
         }
     }
+    // --closed-loop: the robot's loop on the same cases, plain A* frozen and each planner in
+    // space-time, every episode replanning
+    let (code, out, err) = hplsv(&[
+        "eval",
+        "--people",
+        file.to_str().unwrap(),
+        "--per-set",
+        "3",
+        "--speeds",
+        "0.8",
+        "--planners",
+        "astar,oracle",
+        "--seed",
+        "3",
+        "--split",
+        "dev",
+        "--closed-loop",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.lines()
+            .any(|l| l.contains("closed loop") && l.contains("episodes (100 %)")),
+        "{err}"
+    );
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip(2)
+        .map(|l| l.split('|').map(str::trim).collect())
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r[3]).collect();
+    assert_eq!(
+        names,
+        ["astar", "astar (space-time)", "oracle (space-time)"],
+        "{out}"
+    );
+    for r in &rows {
+        let replans: usize = r[14].parse().unwrap();
+        assert!(replans >= 3, "every episode replans: {r:?}");
+    }
     // --quiet: the table, and no progress
     let (code, out, err) = hplsv(&[
         "eval",
@@ -202,6 +241,11 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
             "params.walkrs",
         ),
         (vec!["--people", "crowd", "--speeds", "0"], "--speeds"),
+        (vec!["--closed-loop"], "--people"),
+        (
+            vec!["--people", "crowd", "--closed-loop", "--replan-s", "0.01"],
+            "--replan-s",
+        ),
         // numbers out of bounds, checked up front (every plan would fail, reported as not
         // found), on the norm sets and with people who move
         (vec!["--params", "{\"c_floor\": 5}"], "params.c_floor"),

@@ -236,21 +236,29 @@ fn the_service_caches_the_tiles_a_plan_filled_and_fills_all_for_a_cost_map() {
     let a = svc.plan(&req).unwrap();
     assert!(a.found);
     assert!(a.rows_evaluated > 0 && !a.cost_map_cached);
-    // the same plan again reads only what the first one filled
+    assert!(a.social_cells > 0 && a.inference_ms > 0.0 && a.features_ms > 0.0);
+    // the same plan again evaluates nothing
     let b = svc.plan(&req).unwrap();
     assert_eq!(b.rows_evaluated, 0);
     assert!(b.cost_map_cached);
+    assert_eq!((b.social_cells, b.inference_ms), (0, 0.0));
     assert_eq!((a.path.clone(), a.expanded), (b.path.clone(), b.expanded));
-    // a cost map needs the whole table: the rest is filled, once
+    // a lattice plan's learned layer is whole: a cost map needs nothing more
     req.include_cost_map = true;
     let c = svc.plan(&req).unwrap();
-    assert!(c.rows_evaluated > 0);
+    assert_eq!(c.rows_evaluated, 0);
     assert_eq!(c.path, a.path);
     let cm = c.cost_map.as_ref().unwrap();
     assert!(cm.data.iter().any(|&v| v > 0.0));
     req.scene.start.x = 0.5;
     let d = svc.plan(&req).unwrap();
     assert_eq!(d.rows_evaluated, 0, "the whole table was cached");
+    // a space-time plan fills tiles where it goes, not a layer
+    req.scene.people[1].vx = 0.6;
+    let t = svc.plan(&req).unwrap();
+    assert!(t.params.time_aware && t.rows_evaluated > 0);
+    assert_eq!((t.params.social_resolution, t.social_cells), (None, 0));
+    req.scene.people[1].vx = 0.0;
     assert_eq!(d.cost_map, c.cost_map);
     // people who moved are a new table
     req.scene.people[0].x += 0.05;

@@ -191,7 +191,10 @@ fn hplsv_plans_through_the_service_and_caches_the_cost_map() {
     assert_eq!(a.model.as_deref(), Some("seeded"));
     assert!(!a.cost_map_cached);
     assert_eq!(a.params.w, 10.0);
-    assert_eq!(a.params.k_thresh, Some(0.5));
+    // the layer's floor guides the search, not the card's h_s threshold; the map's 1 m cells
+    // are coarser than the default social resolution, so the layer is read at them
+    assert_eq!(a.params.k_thresh, None);
+    assert_eq!(a.params.social_resolution, Some(1.0));
     let cm = a.cost_map.as_ref().unwrap();
     assert_eq!(cm.data.len(), 900);
     assert!(cm.data.iter().all(|v| (0.0..=1.0).contains(v)));

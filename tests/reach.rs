@@ -78,8 +78,23 @@ fn far_from_everybody_nothing_is_inferred() {
     );
     let h = plan(&svc, &far, "hplsv");
     let a = plan(&svc, &far, "astar");
-    assert_eq!(h.rows_evaluated, 0, "rows inferred 12 m from anybody");
     assert_eq!(h.path, a.path);
+    // the layer covers the person's reach (2 m, the cards' horizon), on its 0.2 m social grid
+    // whatever the map's 0.05 m cells: at most the 22 × 22 social cells of its box, where the
+    // map's cells of it would be 6,400; nothing beyond it
+    assert_eq!(h.params.social_resolution, Some(0.2));
+    assert!(
+        h.social_cells > 0 && h.social_cells <= 3 * 22 * 22,
+        "{} social cells for one person",
+        h.social_cells
+    );
+    let mut everyone_far = far.clone();
+    everyone_far.scene.people[0].x = 25.0;
+    let moved = plan(&svc, &everyone_far, "hplsv");
+    assert_eq!(
+        moved.social_cells, h.social_cells,
+        "the layer is the person's reach, wherever they stand on the open floor"
+    );
     // the same person beside the path is priced
     let near = request(
         600,
@@ -130,4 +145,47 @@ fn a_floor_out_of_range_is_refused() {
         Err(PlanError::Scene(e)) => assert_eq!(e.field, "params.c_floor", "{e}"),
         other => panic!("expected a 422 on params.c_floor, got {other:?}"),
     }
+}
+
+/// The learned layer is computed at its social resolution, not the map's: the same queue on a
+/// map of 0.05 m cells costs no more rows than on 0.1 m cells (the bound is 1.3×),
+/// where computed at each map's own cells it costs about four times as many, and the map's
+/// cells read it (the same detour round the queue at both resolutions).
+#[test]
+fn a_finer_map_costs_the_learned_layer_no_more_rows() {
+    let svc = service();
+    let people = json!([
+        {"x": 5.0, "y": 5.8, "yaw": -FRAC_PI_2},
+        {"x": 5.0, "y": 6.6, "yaw": -FRAC_PI_2},
+        {"x": 5.0, "y": 7.4, "yaw": -FRAC_PI_2}
+    ]);
+    let at = |w: usize, res: f64, social: Option<f64>| {
+        let mut req = request(w, w, res, (5.0, 5.0), people.clone());
+        req.scene.start.x = 5.5;
+        req.scene.start.y = 9.0;
+        req.params.social_resolution = social;
+        plan(&svc, &req, "hplsv")
+    };
+    let (coarse, fine) = (at(100, 0.1, None), at(200, 0.05, None));
+    assert!(coarse.found && fine.found);
+    assert!(coarse.rows_evaluated > 0);
+    assert!(
+        fine.rows_evaluated as f64 <= 1.3 * coarse.rows_evaluated as f64,
+        "rows at 0.05 m {} against {} at 0.1 m",
+        fine.rows_evaluated,
+        coarse.rows_evaluated
+    );
+    assert_eq!(
+        fine.violations, 0,
+        "the fine map's plan keeps out of the zone"
+    );
+    // the ablation: each map's own cells
+    let (own_coarse, own_fine) = (at(100, 0.1, Some(0.0)), at(200, 0.05, Some(0.0)));
+    assert_eq!(own_fine.params.social_resolution, Some(0.05));
+    assert!(
+        own_fine.rows_evaluated > 3 * own_coarse.rows_evaluated,
+        "{} rows at 0.05 m, {} at 0.1 m",
+        own_fine.rows_evaluated,
+        own_coarse.rows_evaluated
+    );
 }

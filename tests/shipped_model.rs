@@ -67,23 +67,30 @@ fn the_default_model_is_the_shipped_one_and_reads_only_people_and_goal() {
 /// again when the learned cost got its noise floor (`c_floor` 0.03) and its reach near people:
 /// "any facing" went from 8 to 14 %, "loose spacing" from 8 to 11 %. And when the group and
 /// walker defaults moved to `people-ego` v4 (groups-v3, walkers-v5): "continuous 0.1 m" 2 → 3 %,
-/// "continuous 0.5–1 m" 9 → 11 %, "bystanders" 17 → 18 %, "any facing" 1.065 → 1.07.
+/// "continuous 0.5–1 m" 9 → 11 %, "bystanders" 17 → 18 %, "any facing" 1.065 → 1.07. And
+/// when hplsv's learned cost became a layer computed at 0.2 m and searched with its floor
+/// (issue 36; 201–203 and 104 measured again, docs/results.md "The learned layer"): the
+/// 0.05–0.1 m sets read a coarser cost than their cells and walk longer — "continuous 0.1 m"
+/// 3 → 5 %, 1.065 → 1.12; "continuous 0.05 m" 3 → 8 %, 1.11 → 1.15; "corridor 0.1 m" 1.08 →
+/// 1.125; "tight spacing 0.5 m" 1.095 → 1.12 (its cuts 9 → 4 %) — while "bystanders" 18 → 16 %,
+/// 1.09 → 1.08, "corridor 0.1 m" 8 → 7 %, "walled room" 1.115 → 1.11, "loose spacing" 1.06 →
+/// 1.055 and "origin far from 0" 1.07 → 1.06 tightened.
 fn bounds(set: &str) -> (f64, f64) {
     const TARGET: (f64, f64) = (2.0, 1.05);
     let misses: [(&str, f64, f64); 14] = [
-        ("continuous 0.2 m", 8.0, 1.06),
+        ("continuous 0.2 m", 8.0, 1.055),
         ("rotated queues", 2.0, 1.055),
-        ("walled room", 2.0, 1.115),
-        ("continuous 0.1 m", 3.0, 1.065),
+        ("walled room", 2.0, 1.11),
+        ("continuous 0.1 m", 5.0, 1.12),
         ("continuous 0.5–1 m", 11.0, 1.05),
-        ("bystanders", 18.0, 1.09),
+        ("bystanders", 16.0, 1.08),
         ("long queues", 20.0, 1.05),
         ("any facing", 14.0, 1.07),
-        ("tight spacing 0.5 m", 9.0, 1.095),
-        ("loose spacing", 11.0, 1.06),
-        ("corridor 0.1 m", 8.0, 1.08),
-        ("continuous 0.05 m", 3.0, 1.11),
-        ("origin far from 0", 5.0, 1.07),
+        ("tight spacing 0.5 m", 4.0, 1.12),
+        ("loose spacing", 11.0, 1.055),
+        ("corridor 0.1 m", 7.0, 1.125),
+        ("continuous 0.05 m", 8.0, 1.15),
+        ("origin far from 0", 5.0, 1.06),
         ("nobody queueing", 2.0, 1.05),
     ];
 

@@ -2,8 +2,9 @@
 //! planner's path on the evaluation sets' static scenes is compared with digests recorded by
 //! the build before it (commit 46eff36), in `tests/golden/static_paths.json`. hplsv's digests
 //! were recorded anew once, when it began to price every norm everywhere (issue 24: no zone
-//! analysis decides where a network runs), at the commit that made that change; the other
-//! planners' are 46eff36's. `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them
+//! analysis decides where a network runs), at the commit that made that change, and again when
+//! its learned cost became a whole layer at 0.2 m searched with its floor (issue 36: only
+//! hplsv's digests changed); the other planners' are 46eff36's. `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them
 //! anew.
 
 mod common;

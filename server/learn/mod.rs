@@ -3,6 +3,7 @@
 
 pub mod card;
 pub mod cli;
+pub mod closed_loop;
 pub mod config;
 pub mod distill;
 pub mod dqn;

@@ -169,8 +169,24 @@ fn project(
             .map(|&(c, wt)| wt * into[(c * HEADINGS + h) * ACTIONS + a])
             .sum()
     };
+    // which social cells price anything: a map cell whose four social cells round it (and
+    // whose neighbours') price nothing stays 0 without reading them — most of a region's box
+    // lies outside its people's reach
+    let priced: Vec<bool> = into
+        .chunks_exact(HEADINGS * ACTIONS)
+        .map(|c| c.iter().any(|&v| v > 0.0))
+        .collect();
+    let margin = Vec2::new(geo.resolution, geo.resolution) * 1.5;
     for (local, (i, j)) in region.iter().enumerate() {
-        let here = corners(geo.center(i, j));
+        let c = geo.center(i, j);
+        // the social cells that the cell's moves (one map cell away) can read
+        let (lo, hi) = (corners(c - margin), corners(c + margin));
+        let (si0, sj0) = (lo[0].0 % sw, lo[0].0 / sw);
+        let (si1, sj1) = (hi[3].0 % sw, hi[3].0 / sw);
+        if !(sj0..=sj1).any(|sj| (si0..=si1).any(|si| priced[sj * sw + si])) {
+            continue;
+        }
+        let here = corners(c);
         for h in 0..HEADINGS {
             let s = State { i, j, h };
             let o = (local * HEADINGS + h) * ACTIONS;

@@ -7,10 +7,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::people::{Futures, Judgement, Knobs, SAMPLE_S, Variant, judge, robot_at};
+use super::people::{
+    Futures, Judgement, Knobs, SAMPLE_S, Variant, judge, reacting, request_for, robot_at,
+};
 use crate::cancel::Cancel;
 use crate::geometry::Vec2;
-use crate::planner::{PlanRequest, PlanService, PlannerKind};
+use crate::planner::{PlanService, PlannerKind};
 use crate::predict::ConstantVelocity;
 use crate::scene::{Person, Pose};
 use crate::scenes::recorded::{Case, Recording};
@@ -111,17 +113,7 @@ pub fn episode(
         match futures {
             Futures::Recorded => None,
             Futures::Reacting { crowd, seed } => {
-                let end = times.last().copied().unwrap_or(0.0);
-                let short = crate::scenes::crowd::Crowd {
-                    duration_s: case.t0 + end + spec.replan_s + super::people::FRONT_S + 1.0,
-                    ..*crowd
-                };
-                let at = |s: f64| robot_at(path, times, s - case.t0);
-                let robot = crate::scenes::crowd::RobotPath {
-                    from_s: case.t0,
-                    at: &at,
-                };
-                Some(short.simulate_with(seed, Some(&robot)))
+                Some(reacting(crowd, seed, case.t0, path, times, spec.replan_s))
             }
         }
     };
@@ -137,13 +129,7 @@ pub fn episode(
         let mut scene = case.scene.clone();
         scene.start = pose;
         scene.people = people;
-        let mut req = PlanRequest::from_scene(scene, v.planner);
-        if v.planner == PlannerKind::Hplsv {
-            req.model = knobs.model.clone();
-        }
-        req.params = knobs.params.clone().or_point_robot();
-        req.params.robot_speed = Some(speed);
-        req.params.time_aware = Some(v.time_aware);
+        let req = request_for(scene, v, speed, knobs);
         let t_plan = std::time::Instant::now();
         let r = service.plan_predicted(&req, &Cancel::new(), &ConstantVelocity);
         ep.latencies_ms.push(t_plan.elapsed().as_secs_f64() * 1e3);
@@ -459,6 +445,20 @@ mod tests {
         }
     }
 
+    /// The episode of `case()` with plain A* (frozen) at 1 m/s.
+    fn drive(rec: &Recording, spec: &LoopSpec) -> (Episode, Judgement) {
+        episode(
+            &service(),
+            rec,
+            Futures::Recorded,
+            &case(),
+            astar(),
+            1.0,
+            &Knobs::default(),
+            spec,
+        )
+    }
+
     #[test]
     fn on_an_empty_floor_the_robot_drives_its_plan_to_the_goal() {
         let rec = Recording {
@@ -467,16 +467,7 @@ mod tests {
             tracks: Vec::new(),
         };
         let spec = LoopSpec::default();
-        let (ep, j) = episode(
-            &service(),
-            &rec,
-            Futures::Recorded,
-            &case(),
-            astar(),
-            1.0,
-            &Knobs::default(),
-            &spec,
-        );
+        let (ep, j) = drive(&rec, &spec);
         assert!(ep.arrived, "{ep:?}");
         // 6 m at 1 m/s, arriving within 0.25 m: between 5.5 and 6.5 s, a replan every 0.5 s
         assert!(ep.time_s >= 5.5 && ep.time_s <= 6.5, "{}", ep.time_s);
@@ -509,16 +500,7 @@ mod tests {
             }],
         };
         let spec = LoopSpec::default();
-        let (ep, _) = episode(
-            &service(),
-            &rec,
-            Futures::Recorded,
-            &case(),
-            astar(),
-            1.0,
-            &Knobs::default(),
-            &spec,
-        );
+        let (ep, _) = drive(&rec, &spec);
         assert!(ep.arrived, "{ep:?}");
         // the first plan's detour is left once they have gone
         assert!(ep.switches >= 1, "{ep:?}");
@@ -534,16 +516,7 @@ mod tests {
             max_s: 120.0,
             ..spec
         };
-        let (frozen, _) = episode(
-            &service(),
-            &rec,
-            Futures::Recorded,
-            &case(),
-            astar(),
-            1.0,
-            &Knobs::default(),
-            &once,
-        );
+        let (frozen, _) = drive(&rec, &once);
         assert_eq!(frozen.latencies_ms.len(), 1);
         let lateral = |e: &Episode| {
             e.path

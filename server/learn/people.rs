@@ -169,6 +169,24 @@ pub struct Knobs {
     pub params: crate::planner::PlanParams,
 }
 
+/// The request a variant makes of a scene at `speed`: the knobs' params on the point robot
+/// where they leave it unset, the knobs' model for hplsv.
+pub fn request_for(
+    scene: crate::scene::Scene,
+    v: Variant,
+    speed: f64,
+    knobs: &Knobs,
+) -> PlanRequest {
+    let mut req = PlanRequest::from_scene(scene, v.planner);
+    if v.planner == PlannerKind::Hplsv {
+        req.model = knobs.model.clone();
+    }
+    req.params = knobs.params.clone().or_point_robot();
+    req.params.robot_speed = Some(speed);
+    req.params.time_aware = Some(v.time_aware);
+    req
+}
+
 /// Plans one case with one variant at `speed`.
 pub fn plan_case(
     service: &PlanService,
@@ -184,13 +202,7 @@ pub fn plan_case(
         // everyone who will be there, not only those in view now
         (scene.people, tracks) = everyone_within(rec, case.t0, CLAIRVOYANT_HORIZON_S);
     }
-    let mut req = PlanRequest::from_scene(scene, v.planner);
-    if v.planner == PlannerKind::Hplsv {
-        req.model = knobs.model.clone();
-    }
-    req.params = knobs.params.clone().or_point_robot();
-    req.params.robot_speed = Some(speed);
-    req.params.time_aware = Some(v.time_aware);
+    let mut req = request_for(scene, v, speed, knobs);
     if v.clairvoyant {
         req.params.prediction_horizon_s = Some(CLAIRVOYANT_HORIZON_S);
         // its futures are true: nothing to widen for
@@ -223,6 +235,30 @@ pub enum Futures<'a> {
     },
 }
 
+/// The crowd of `seed` that sees a robot following `path` on `times` from `t0` on (standing at
+/// its last pose after), simulated only as long as judging it needs — `extra_s` more, and
+/// [`FRONT_S`] — since the crowd of a seed is the same up to any time.
+pub fn reacting(
+    crowd: &crate::scenes::crowd::Crowd,
+    seed: u64,
+    t0: f64,
+    path: &[Pose],
+    times: &[f64],
+    extra_s: f64,
+) -> Recording {
+    let end = times.last().copied().unwrap_or(0.0);
+    let short = crate::scenes::crowd::Crowd {
+        duration_s: t0 + end + extra_s + FRONT_S + 1.0,
+        ..*crowd
+    };
+    let at = |t: f64| robot_at(path, times, t - t0);
+    let robot = crate::scenes::crowd::RobotPath {
+        from_s: t0,
+        at: &at,
+    };
+    short.simulate_with(seed, Some(&robot))
+}
+
 /// Judges a plan of a case against `futures`.
 pub fn judge_case(
     rec: &Recording,
@@ -233,25 +269,12 @@ pub fn judge_case(
 ) -> Judgement {
     match futures {
         Futures::Recorded => judge(rec, case.t0, path, times),
-        Futures::Reacting { crowd, seed } => {
-            let end = times.last().copied().unwrap_or(0.0);
-            // only as long as the judging needs: the crowd of a seed is the same up to any time
-            let short = crate::scenes::crowd::Crowd {
-                duration_s: case.t0 + end + FRONT_S + 1.0,
-                ..*crowd
-            };
-            let at = |t: f64| robot_at(path, times, t - case.t0);
-            let robot = crate::scenes::crowd::RobotPath {
-                from_s: case.t0,
-                at: &at,
-            };
-            judge(
-                &short.simulate_with(seed, Some(&robot)),
-                case.t0,
-                path,
-                times,
-            )
-        }
+        Futures::Reacting { crowd, seed } => judge(
+            &reacting(crowd, seed, case.t0, path, times, 0.0),
+            case.t0,
+            path,
+            times,
+        ),
     }
 }
 

@@ -180,7 +180,10 @@ export function syncParamControls() {
   $('w').value = w;
   $('k-thresh').value = k;
   $('w-out').textContent = `${Number(w).toFixed(1)}${ctx.ui.params.w == null ? ' (card)' : ''}`;
-  $('k-thresh-out').textContent = `${Number(k).toFixed(2)}${ctx.ui.params.k_thresh == null ? ' (card)' : ''}`;
+  // unset, a lattice plan's search reads the learned layer's per-cell floor, no h_s
+  // threshold; the card's serves space-time plans only
+  $('k-thresh-out').textContent =
+    ctx.ui.params.k_thresh == null ? 'off (floor)' : Number(k).toFixed(2);
 }
 
 /** Picks a model for this page's plans, as the picker does. */

@@ -108,6 +108,8 @@ pub fn episode(
     // the plan being followed, with the episode time it started at
     let mut followed: Option<(Vec<Pose>, Vec<f64>, f64)> = None;
     let mut last_move: Option<Vec2> = None;
+    // the trajectory's samples a replan period holds
+    let steps = (spec.replan_s / SAMPLE_S).round().max(1.0) as usize;
     let mut t = 0.0;
     let world = |path: &[Pose], times: &[f64]| -> Option<Recording> {
         match futures {
@@ -133,7 +135,6 @@ pub fn episode(
         let t_plan = std::time::Instant::now();
         let r = service.plan_predicted(&req, &Cancel::new(), &ConstantVelocity);
         ep.latencies_ms.push(t_plan.elapsed().as_secs_f64() * 1e3);
-        let steps = (spec.replan_s / SAMPLE_S).round().max(1.0) as usize;
         let before = here;
         match r {
             Ok(r) if r.found && !r.path.is_empty() => {

@@ -207,7 +207,11 @@ pub(super) fn response(
             c_floor: chosen.c_floor,
             social_resolution: time
                 .is_none()
-                .then(|| chosen.social_resolution.map(|r| r.max(geo.resolution)))
+                .then(|| {
+                    chosen
+                        .social_resolution
+                        .map(|r| crate::social::layer::resolution(r, geo.resolution))
+                })
                 .flatten(),
             turn_cost: checked.turn_cost,
             person_radius: checked.person_radius,

@@ -326,7 +326,7 @@ pub(super) struct HplsvTiles {
     c_floor: f32,
     dim: usize,
     /// The grid whose cells the rows are written for (the map's, or the layer's social grid).
-    pub(super) geo: Geometry,
+    geo: Geometry,
     /// The goal cell on `geo`, whose entering moves cost 0; `None` on a social grid, where the
     /// layer zeroes them on the map's own cells.
     goal_cell: Option<(usize, usize)>,

@@ -18,14 +18,21 @@ const PER_CELL: usize = HEADINGS * ACTIONS;
 /// cancelled plan stops within a few milliseconds.
 const BATCH_CELLS: usize = 256;
 
+/// The resolution a layer is computed at on a map of `map_resolution`: the social one asked for,
+/// or the map's own where the map is as coarse (and for 0).
+pub fn resolution(social_resolution: f64, map_resolution: f64) -> f64 {
+    social_resolution.max(map_resolution)
+}
+
 /// The table over `region` of the map (`input.geometry`) that `tiles` fills, computed at
-/// `social_resolution` (the map's own when the map is as coarse or coarser).
+/// [`resolution`].
 ///
 /// On a social grid coarser than the map, a map transition costs what the social grid's
-/// transition into the same social cell costs: a forward or backward move that ends in social
-/// cell C is priced as the social grid's move of that heading and direction into C (from C's
-/// neighbour behind it), a turn as the turn in C. So every map step into a costly social cell
-/// pays that cell's cost, as every step into a zone cell pays the oracle's.
+/// transitions of its heading and action into the social cells round the cell it ends in cost,
+/// interpolated ([`project`]): a forward or backward move into social cell C is the social
+/// grid's move into C from its neighbour behind it, a turn the turn in C. So every map step
+/// into a costly social cell pays about that cell's cost, as every step into a zone cell pays
+/// the oracle's.
 pub(super) fn build(
     tiles: HplsvTiles,
     region: CellRect,
@@ -40,7 +47,7 @@ pub(super) fn build(
     if region.cells() == 0 {
         return Ok((map, stats));
     }
-    let rs = social_resolution.max(geo.resolution);
+    let rs = resolution(social_resolution, geo.resolution);
     if rs <= geo.resolution * (1.0 + 1e-9) {
         // the map's own cells (the goal's moves are zeroed by the tiles themselves)
         eval_all(&tiles, region, &mut map.costs, solo, cancel, &mut stats)?;

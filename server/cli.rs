@@ -260,6 +260,10 @@ pub struct EvalArgs {
     /// With --people: seconds between a recording's rows (10 frames), as the benchmark reads it.
     #[arg(long, default_value_t = crate::scenes::recorded::BENCHMARK_STEP_S)]
     pub step_s: f64,
+    /// The held-out cluttered sets instead of the norm sets: queues and talking groups with at
+    /// least three people standing about within 3 m who are not in them. Never tuned on.
+    #[arg(long, conflicts_with = "people")]
+    pub cluttered: bool,
     /// With --people: judge the planners in a closed loop, as a robot uses them: it replans every
     /// --replan-s from where it is with the people it then sees, follows each plan until the
     /// next, and is judged on what it drove (plain A* frozen, and every planner in space-time).
@@ -704,7 +708,11 @@ pub fn run(cli: Cli) -> Result<(), String> {
                         .into(),
                 );
             }
-            let sets = crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref());
+            let sets = if a.cluttered {
+                crate::scenes::cluttered_sets_of(a.seed, a.per_set, a.scenario.as_deref())
+            } else {
+                crate::learn::eval::sets_of(a.seed, a.per_set, a.scenario.as_deref())
+            };
             let total: usize = sets.iter().map(|s| s.scenes.len()).sum::<usize>() * planners.len();
             let mut progress = crate::progress::Progress::new(
                 crate::progress::Mode::detect(a.quiet),

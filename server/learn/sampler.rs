@@ -102,6 +102,15 @@ impl SceneSampler {
                 continue;
             }
             let scene = scenario.random_scene(rng, &self.cfg);
+            // people standing about who are not of the scene's norm (drawn only when asked for)
+            let scene = match moving {
+                true => scene,
+                false => {
+                    let own = [scenario.rule().name()];
+                    let scene = self.cfg.clutter.apply(rng, scene, &own);
+                    self.cfg.crowd.apply(rng, scene, &own)
+                }
+            };
             let env = if moving {
                 EnvScene::moving(
                     scene,

@@ -53,6 +53,10 @@ pub struct SceneConfig {
     /// queueing, of the people).
     pub near_start_prob: f64,
     pub near_m: f64,
+    /// People standing about near the norm's people who are not of it (a few, within 3 m).
+    pub clutter: super::clutter::Clutter,
+    /// A standing crowd round the norm's people (many, farther out), drawn after `clutter`.
+    pub crowd: super::clutter::Clutter,
     /// The talking groups' own knobs.
     pub groups: NormScenes,
     /// The walkers' own knobs.
@@ -199,6 +203,8 @@ impl Default for SceneConfig {
             origin_m: 30.0,
             near_start_prob: 0.8,
             near_m: 2.0,
+            clutter: super::clutter::Clutter::default(),
+            crowd: super::clutter::Clutter::default(),
             groups: NormScenes::default(),
             walkers: NormScenes::default(),
             moving: MovingScenes::default(),

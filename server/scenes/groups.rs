@@ -5,6 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
+use super::clutter::cluttered;
 use super::{
     EvalSet, Judged, NormData, Preset, SceneConfig, queue_people, queue_scene, shift, starts_at,
     uniform, wall,
@@ -118,6 +119,75 @@ impl NormData for GroupData {
                     ..base(0.5, None)
                 }
             }),
+        ]
+    }
+
+    fn cluttered_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
+        // a stream of its own: neither the queue's cluttered sets nor the groups' norm sets
+        let mut rng = StdRng::seed_from_u64(seed ^ 0x636c_7574_6772_70);
+        let base = |res: f64, window_m: f64, queue: usize| GroupScene {
+            cells: super::config::NormScenes::default().cells,
+            res,
+            window_m,
+            formation: None,
+            bystanders: 0,
+            queue,
+            wall: false,
+            origin_m: 0.0,
+        };
+        let mut set = |name: &str,
+                       layers: Vec<&'static str>,
+                       g: &dyn Fn(&mut StdRng) -> GroupScene,
+                       standers: [usize; 2],
+                       [within_m, apart_m]: [f64; 2]| {
+            let want = per.div_ceil(5) * 5;
+            let mut scenes = Vec::new();
+            for _ in 0..per * 4 {
+                if scenes.len() >= want {
+                    break;
+                }
+                let knobs = g(&mut rng);
+                let s = group_scene(&mut rng, knobs);
+                if let Some(s) = cluttered(&mut rng, s, &layers, standers, within_m, apart_m) {
+                    scenes.extend(crossing_starts(&mut rng, s, 5, &layers));
+                }
+            }
+            EvalSet {
+                name: name.into(),
+                layers,
+                scenes,
+            }
+        };
+        let about = [3.0, 1.2];
+        vec![
+            set(
+                "cluttered groups: 3–5 standing about 0.1 m",
+                vec![NAME],
+                &|_| base(0.1, 11.0, 0),
+                [3, 5],
+                about,
+            ),
+            set(
+                "cluttered groups: 3–5 standing about 0.2 m",
+                vec![NAME],
+                &|_| base(0.2, 11.0, 0),
+                [3, 5],
+                about,
+            ),
+            set(
+                "cluttered groups: a crowd of 10–30 standing about 0.2 m",
+                vec![NAME],
+                &|_| base(0.2, 14.0, 0),
+                [10, 30],
+                [6.0, 0.9],
+            ),
+            set(
+                "cluttered: a group beside a queue, 3–5 standing about 0.2 m",
+                vec![crate::scenario::queue::NAME, NAME],
+                &|rng| base(0.2, 11.0, rng.random_range(2..=4)),
+                [3, 5],
+                about,
+            ),
         ]
     }
 

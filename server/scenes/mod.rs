@@ -3,6 +3,7 @@
 //! builders and start samplers they share. A norm's data implements [`NormData`]; [`all`] is the
 //! registry the trainer, the evaluator and `GET /v1/scenes` read.
 
+pub mod clutter;
 pub mod config;
 pub mod crowd;
 pub mod groups;
@@ -42,6 +43,12 @@ pub trait NormData: Send + Sync {
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene;
     /// The evaluation sets of this norm, drawn from `seed`, about `per` scenes each.
     fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet>;
+    /// The held-out cluttered sets of this norm (`hplsv eval --cluttered`): its scenes with
+    /// people standing about who are not of it, drawn from `seed`, about `per` starts each.
+    /// Never tuned on. None by default.
+    fn cluttered_sets(&self, _seed: u64, _per: usize) -> Vec<EvalSet> {
+        Vec::new()
+    }
     /// Example scenes.
     fn presets(&self) -> Vec<Preset>;
     /// A fixed scene training also draws (`demo_fraction` of the episodes, the first
@@ -76,6 +83,16 @@ pub fn sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
         .iter()
         .filter(|d| only.is_none_or(|o| o == d.rule().name()))
         .flat_map(|d| d.eval_sets(seed, per))
+        .collect()
+}
+
+/// Every norm's held-out cluttered sets ([`NormData::cluttered_sets`]), as [`sets_of`] orders
+/// and filters the norm sets.
+pub fn cluttered_sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
+    all()
+        .iter()
+        .filter(|d| only.is_none_or(|o| o == d.rule().name()))
+        .flat_map(|d| d.cluttered_sets(seed, per))
         .collect()
 }
 

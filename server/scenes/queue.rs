@@ -6,6 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
+use super::clutter::cluttered;
 use super::{
     EvalSet, Judged, NormData, Preset, SceneConfig, bystanders, demo_scene, queue_people,
     queue_scene, random_start, shift, uniform, wall, walled_room, with_start,
@@ -29,6 +30,10 @@ impl NormData for QueueData {
 
     fn eval_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
         queue_sets(seed, per)
+    }
+
+    fn cluttered_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
+        cluttered_queue_sets(seed, per)
     }
 
     fn presets(&self) -> Vec<Preset> {
@@ -400,6 +405,144 @@ pub fn queue_sets(seed: u64, per: usize) -> Vec<EvalSet> {
         per,
     ));
     out
+}
+
+/// Random scenes of `cfg` at `resolutions` with `standers` people standing about, each within
+/// `within_m` of the queue (or the goal) and at least `apart_m` from everyone, none of them read
+/// as a member; five starts a scene and about `per` starts in all.
+#[allow(clippy::too_many_arguments)]
+fn cluttered_set(
+    rng: &mut StdRng,
+    name: &str,
+    cfg: SceneConfig,
+    resolutions: Vec<f64>,
+    window_m: [f64; 2],
+    standers: [usize; 2],
+    [within_m, apart_m]: [f64; 2],
+    per: usize,
+) -> EvalSet {
+    let cfg = SceneConfig {
+        resolutions,
+        window_m,
+        bend_deg: 10.0,
+        ..cfg
+    };
+    let want = per.div_ceil(5) * 5;
+    let mut scenes = Vec::new();
+    for _ in 0..per * 4 {
+        if scenes.len() >= want {
+            break;
+        }
+        let sc = random_scene(rng, &cfg);
+        if let Some(sc) = cluttered(rng, sc, &[QUEUE], standers, within_m, apart_m) {
+            scenes.extend(starts_for(rng, sc, 5, 0.7));
+        }
+    }
+    EvalSet {
+        name: name.into(),
+        layers: vec![QUEUE],
+        scenes,
+    }
+}
+
+/// The queue's held-out cluttered sets (`hplsv eval --cluttered`): queues with at least
+/// [`super::clutter::CLUTTER_MIN`] people standing about within 3 m who are not in them. Built
+/// to check the learned layer in clutter; never tuned on (docs/results.md says which seeds).
+pub fn cluttered_queue_sets(seed: u64, per: usize) -> Vec<EvalSet> {
+    // a stream of its own: the same seed's norm sets are not these
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x636c_7574_7465_72);
+    let plain = SceneConfig::plain();
+    let about = [3.0, 1.2];
+    vec![
+        cluttered_set(
+            &mut rng,
+            "cluttered: a queue of 3, 3 standing about 0.1 m",
+            SceneConfig {
+                queue_len: [3, 3],
+                spacing_m: [0.6, 1.0],
+                ..plain.clone()
+            },
+            vec![0.1],
+            [8.0, 9.0],
+            [3, 3],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: queues of 2–6, 3–6 standing about 0.2 m",
+            SceneConfig {
+                queue_len: [2, 6],
+                ..plain.clone()
+            },
+            vec![0.2],
+            [9.0, 11.0],
+            [3, 6],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: long queues of 8–12, 4–6 standing about 0.2 m",
+            SceneConfig {
+                queue_len: [8, 12],
+                spacing_m: [0.6, 1.0],
+                ..plain.clone()
+            },
+            vec![0.2],
+            [13.0, 15.0],
+            [4, 6],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: tight queues 0.5 m apart, 3–5 standing about 0.1 m",
+            SceneConfig {
+                spacing_m: [0.5, 0.55],
+                lateral_jitter_m: 0.05,
+                ..plain.clone()
+            },
+            vec![0.1],
+            [7.0, 8.0],
+            [3, 5],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: any facing, 3–5 standing about 0.2 m",
+            SceneConfig {
+                facing_random_prob: 1.0,
+                ..plain.clone()
+            },
+            vec![0.2],
+            [8.0, 10.0],
+            [3, 5],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: 3–5 standing about 0.05 m",
+            plain.clone(),
+            vec![0.05],
+            [6.0, 7.0],
+            [3, 5],
+            about,
+            per,
+        ),
+        cluttered_set(
+            &mut rng,
+            "cluttered: a crowd of 10–40 standing about 0.2 m",
+            plain,
+            vec![0.2],
+            [14.0, 16.0],
+            [10, 40],
+            [6.0, 0.9],
+            per,
+        ),
+    ]
 }
 
 /// The queue's example scenes.

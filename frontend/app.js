@@ -269,6 +269,7 @@ function planSoon() {
 /** Why a search found no path, in words: which of its limits stopped it, or no path. */
 function whyNot(r) {
   if (r.reason === 'unreachable') return 'no path exists';
+  if (r.reason === 'goal_occupied') return 'a person stands at the goal';
   if (r.reason !== 'limit') return r.reason;
   const used = r.params || {};
   if (used.max_expansions != null && r.expanded >= used.max_expansions) {

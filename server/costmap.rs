@@ -186,6 +186,19 @@ impl StaticLayer {
 /// capped at the highest cost a robot may cross (`INSCRIBED − 1`), so the first moves lead
 /// away from them, priced as the nearest inflation is; the cells nearer them stay lethal. A
 /// robot among people is then never without a plan for having been approached.
+/// Whether a person standing at `person` leaves no room for the robot at `point`: the robot
+/// there would overlap them (the cost [`stamp_person`] gives it blocks). A goal they take is
+/// occupied, whatever the map says.
+pub fn person_blocks(
+    footprint: &Footprint,
+    person_radius: f64,
+    person: (f64, f64),
+    point: (f64, f64),
+) -> bool {
+    let d = ((person.0 - point.0).powi(2) + (person.1 - point.1).powi(2)).sqrt();
+    d <= person_radius || blocks(footprint.cost_at(d - person_radius))
+}
+
 pub fn stamp_person(
     geo: &Geometry,
     cost: &mut [u8],

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use hplsv::cancel::Cancel;
 use hplsv::grid::map_obstacles;
 use hplsv::model::{ModelRegistry, Runtime};
-use hplsv::planner::{Limits, PlanError, PlanRequest, PlanService, PlannerKind};
+use hplsv::planner::{Limits, PlanError, PlanRequest, PlanService, PlannerKind, Reason};
 use hplsv::scene::{Goal, MapSpec, Pose, Scene};
 
 fn nav2_map(name: &str) -> MapSpec {
@@ -291,4 +291,46 @@ fn a_robot_approached_by_a_person_plans_its_way_out() {
         Err(PlanError::Scene(e)) => assert_eq!(e.field, "start"),
         other => panic!("a start beside a wall is a 422: {other:?}"),
     }
+}
+
+/// A person standing where the robot would stand at its goal: a person a little off the goal
+/// (0.35 m) leaves a free cell within the tolerance, and the plan ends there; one nearer
+/// (0.1–0.22 m) leaves none, and the answer says the goal is occupied, not that no path exists.
+#[test]
+fn a_goal_a_person_stands_on_is_occupied_not_unreachable() {
+    let svc = plain_service();
+    let (gx, gy) = (0.0, -0.5);
+    let mut tried = 0;
+    for (off, want) in [
+        (0.1, Reason::GoalOccupied),
+        (0.22, Reason::GoalOccupied),
+        (0.35, Reason::Reached),
+    ] {
+        let mut scene = tb3((-2.0, -0.5, 0.0), (gx, gy));
+        scene
+            .people
+            .push(hplsv::scene::Person::at(gx + off, gy, std::f64::consts::PI));
+        for planner in [
+            PlannerKind::Astar,
+            PlannerKind::Proxemic,
+            PlannerKind::Oracle,
+        ] {
+            tried += 1;
+            let req = PlanRequest::from_scene(scene.clone(), planner);
+            let r = svc.plan(&req).expect("a plan, not an error");
+            assert_eq!(
+                r.reason, want,
+                "{planner:?}, a person {off} m from the goal"
+            );
+            assert_eq!(r.found, want == Reason::Reached);
+            if r.found {
+                // the goal moved within the tolerance, away from the person
+                let moved = r.goal_moved_m.expect("the goal moved off the person");
+                assert!(moved <= 0.25 + 1e-9, "{moved}");
+                let end = r.path.last().unwrap();
+                assert!((end.x - (gx + off)).hypot(end.y - gy) > 0.47);
+            }
+        }
+    }
+    assert_eq!(tried, 9);
 }

@@ -274,6 +274,81 @@ fn every_scenario_generates_scenes_with_its_norm_and_evaluation_sets_with_cases(
     }
 }
 
+/// The held-out cluttered sets: every norm with a queue or groups has them, each set has
+/// cases, and every case has at least three people standing within 3 m of the norm's people who
+/// are not of them by the norm's own rule. Clutter added to a training scene leaves the norm's
+/// reading of its people as it was (the standers are nobody's members), and at `prob` 0 it
+/// draws nothing.
+#[test]
+fn cluttered_scenes_have_standers_who_are_not_of_the_norm() {
+    use hplsv::scenes::clutter::{Clutter, non_members_near};
+    use rand::SeedableRng;
+    let sets = hplsv::scenes::cluttered_sets_of(5, 5, None);
+    let names: Vec<&str> = sets.iter().flat_map(|s| s.layers.iter().copied()).collect();
+    assert!(
+        names.contains(&"queue") && names.contains(&"groups"),
+        "{names:?}"
+    );
+    let mut cases = 0;
+    for set in &sets {
+        assert!(
+            set.scenes.len() >= 5,
+            "{}: {} cases",
+            set.name,
+            set.scenes.len()
+        );
+        for sc in &set.scenes {
+            cases += 1;
+            let n = non_members_near(sc, &set.layers, 3.0);
+            assert!(n >= 3, "{}: {n} people standing about", set.name);
+        }
+    }
+    assert!(cases >= 5 * sets.len());
+
+    // training clutter: the queue's members are the same people before and after
+    let cfg = hplsv::scenes::SceneConfig::plain();
+    let on = Clutter {
+        prob: 1.0,
+        standers: [4, 4],
+        ..Clutter::default()
+    };
+    let members = |sc: &hplsv::scene::Scene| {
+        let env = hplsv::learn::env::EnvScene::with_layers(sc.clone(), &["queue"]).unwrap();
+        let mut m: Vec<(u64, u64)> = env
+            .layers
+            .members()
+            .into_iter()
+            .map(|k| (sc.people[k].x.to_bits(), sc.people[k].y.to_bits()))
+            .collect();
+        m.sort_unstable();
+        m
+    };
+    let mut added = 0;
+    for seed in 0..10 {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let d = hplsv::scenes::by_name("queue").unwrap();
+        let scene = d.random_scene(&mut rng, &cfg);
+        let before = members(&scene);
+        let cluttered = on.apply(&mut rng, scene.clone(), &["queue"]);
+        added += cluttered.people.len() - scene.people.len();
+        assert_eq!(
+            members(&cluttered),
+            before,
+            "seed {seed}: a stander joined the queue"
+        );
+        // off: nothing drawn, the stream unchanged
+        let mut a = rand::rngs::StdRng::seed_from_u64(seed);
+        let mut b = a.clone();
+        let same = Clutter::default().apply(&mut a, scene.clone(), &["queue"]);
+        assert_eq!(same.people.len(), scene.people.len());
+        assert_eq!(
+            rand::Rng::random::<u64>(&mut a),
+            rand::Rng::random::<u64>(&mut b)
+        );
+    }
+    assert!(added >= 20, "only {added} standers added over 10 scenes");
+}
+
 #[tokio::test]
 async fn a_plan_reports_violations_per_scenario() {
     let app = common::local_app(common::state_with(

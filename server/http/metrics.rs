@@ -298,6 +298,7 @@ impl Metrics {
             Ok(r) => match r.reason {
                 Reason::Reached => "found",
                 Reason::Unreachable => "unreachable",
+                Reason::GoalOccupied => "goal_occupied",
                 Reason::Limit => "limit",
             },
             Err(kind) => kind,

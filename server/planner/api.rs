@@ -581,6 +581,11 @@ pub enum Reason {
     Limit,
     /// No path exists.
     Unreachable,
+    /// No path exists because a person stands where the robot would stand at the goal, and no
+    /// free cell within `goal_tolerance` can be reached (Nav2's GOAL_OCCUPIED): wait for them
+    /// to move, or ask for a goal further off.
+    #[serde(rename = "goal_occupied")]
+    GoalOccupied,
 }
 
 /// The per-cell social cost of entering each cell: for every free cell, the maximum c_s over

@@ -52,6 +52,14 @@ fn zone_cells(
         .collect()
 }
 
+/// Whether a person the plan read as standing (at time 0) takes the goal from the robot.
+fn goal_taken(req: &PlanRequest, checked: &Checked) -> bool {
+    let g = (req.scene.goal.x, req.scene.goal.y);
+    req.scene.people.iter().any(|p| {
+        crate::costmap::person_blocks(&checked.footprint, checked.person_radius, (p.x, p.y), g)
+    })
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn response(
     req: &PlanRequest,
@@ -173,6 +181,9 @@ pub(super) fn response(
         reason: match result.outcome {
             Outcome::Reached => Reason::Reached,
             Outcome::Limit => Reason::Limit,
+            Outcome::Unreachable if nav.goal_moved_m.is_none() && goal_taken(req, checked) => {
+                Reason::GoalOccupied
+            }
             Outcome::Unreachable => Reason::Unreachable,
             Outcome::Cancelled => unreachable!("a cancelled plan is an error, not a response"),
         },

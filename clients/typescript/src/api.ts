@@ -2709,7 +2709,7 @@ export interface components {
          * @example reached
          * @enum {string}
          */
-        Reason: "reached" | "limit" | "unreachable";
+        Reason: "reached" | "limit" | "unreachable" | "goal_occupied";
         /** @description A card that was found but not accepted. */
         Refusal: {
             /**
@@ -3149,7 +3149,25 @@ export interface components {
              *         16,
              *         128
              *       ],
+             *       "clutter": {
+             *         "apart_m": 1.2,
+             *         "prob": 0,
+             *         "standers": [
+             *           3,
+             *           6
+             *         ],
+             *         "within_m": 3
+             *       },
              *       "corridor_prob": 0.1,
+             *       "crowd": {
+             *         "apart_m": 1.2,
+             *         "prob": 0,
+             *         "standers": [
+             *           3,
+             *           6
+             *         ],
+             *         "within_m": 3
+             *       },
              *       "demo_fixed_start_episodes": 20,
              *       "demo_fraction": 0.1,
              *       "facing_goal_prob": 0.4,
@@ -3264,10 +3282,82 @@ export interface components {
                  */
                 cells?: number[];
                 /**
+                 * @example {
+                 *       "apart_m": 1.2,
+                 *       "prob": 0,
+                 *       "standers": [
+                 *         3,
+                 *         6
+                 *       ],
+                 *       "within_m": 3
+                 *     }
+                 */
+                clutter?: {
+                    /**
+                     * @description Default: 1.2.
+                     * @example 1.2
+                     */
+                    apart_m?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    prob?: number;
+                    /**
+                     * @description Default: [3,6].
+                     * @example [
+                     *       3,
+                     *       6
+                     *     ]
+                     */
+                    standers?: number[];
+                    /**
+                     * @description Default: 3.0.
+                     * @example 3
+                     */
+                    within_m?: number;
+                };
+                /**
                  * @description Default: 0.1.
                  * @example 0.1
                  */
                 corridor_prob?: number;
+                /**
+                 * @example {
+                 *       "apart_m": 1.2,
+                 *       "prob": 0,
+                 *       "standers": [
+                 *         3,
+                 *         6
+                 *       ],
+                 *       "within_m": 3
+                 *     }
+                 */
+                crowd?: {
+                    /**
+                     * @description Default: 1.2.
+                     * @example 1.2
+                     */
+                    apart_m?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    prob?: number;
+                    /**
+                     * @description Default: [3,6].
+                     * @example [
+                     *       3,
+                     *       6
+                     *     ]
+                     */
+                    standers?: number[];
+                    /**
+                     * @description Default: 3.0.
+                     * @example 3
+                     */
+                    within_m?: number;
+                };
                 /**
                  * @description Default: 20.
                  * @example 20
@@ -3741,7 +3831,25 @@ export interface components {
              *         16,
              *         128
              *       ],
+             *       "clutter": {
+             *         "apart_m": 1.2,
+             *         "prob": 0,
+             *         "standers": [
+             *           3,
+             *           6
+             *         ],
+             *         "within_m": 3
+             *       },
              *       "corridor_prob": 0.1,
+             *       "crowd": {
+             *         "apart_m": 1.2,
+             *         "prob": 0,
+             *         "standers": [
+             *           3,
+             *           6
+             *         ],
+             *         "within_m": 3
+             *       },
              *       "demo_fixed_start_episodes": 20,
              *       "demo_fraction": 0.1,
              *       "facing_goal_prob": 0.4,
@@ -3856,10 +3964,82 @@ export interface components {
                  */
                 cells?: number[];
                 /**
+                 * @example {
+                 *       "apart_m": 1.2,
+                 *       "prob": 0,
+                 *       "standers": [
+                 *         3,
+                 *         6
+                 *       ],
+                 *       "within_m": 3
+                 *     }
+                 */
+                clutter?: {
+                    /**
+                     * @description Default: 1.2.
+                     * @example 1.2
+                     */
+                    apart_m?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    prob?: number;
+                    /**
+                     * @description Default: [3,6].
+                     * @example [
+                     *       3,
+                     *       6
+                     *     ]
+                     */
+                    standers?: number[];
+                    /**
+                     * @description Default: 3.0.
+                     * @example 3
+                     */
+                    within_m?: number;
+                };
+                /**
                  * @description Default: 0.1.
                  * @example 0.1
                  */
                 corridor_prob?: number;
+                /**
+                 * @example {
+                 *       "apart_m": 1.2,
+                 *       "prob": 0,
+                 *       "standers": [
+                 *         3,
+                 *         6
+                 *       ],
+                 *       "within_m": 3
+                 *     }
+                 */
+                crowd?: {
+                    /**
+                     * @description Default: 1.2.
+                     * @example 1.2
+                     */
+                    apart_m?: number;
+                    /**
+                     * @description Default: 0.0.
+                     * @example 0
+                     */
+                    prob?: number;
+                    /**
+                     * @description Default: [3,6].
+                     * @example [
+                     *       3,
+                     *       6
+                     *     ]
+                     */
+                    standers?: number[];
+                    /**
+                     * @description Default: 3.0.
+                     * @example 3
+                     */
+                    within_m?: number;
+                };
                 /**
                  * @description Default: 20.
                  * @example 20

@@ -76,6 +76,8 @@ from .train_config_card import TrainConfigCard
 from .train_config_dqn import TrainConfigDqn
 from .train_config_rewards import TrainConfigRewards
 from .train_config_scenes import TrainConfigScenes
+from .train_config_scenes_clutter import TrainConfigScenesClutter
+from .train_config_scenes_crowd import TrainConfigScenesCrowd
 from .train_config_scenes_groups import TrainConfigScenesGroups
 from .train_config_scenes_moving import TrainConfigScenesMoving
 from .train_config_scenes_walkers import TrainConfigScenesWalkers
@@ -84,6 +86,8 @@ from .train_overrides_card import TrainOverridesCard
 from .train_overrides_dqn import TrainOverridesDqn
 from .train_overrides_rewards import TrainOverridesRewards
 from .train_overrides_scenes import TrainOverridesScenes
+from .train_overrides_scenes_clutter import TrainOverridesScenesClutter
+from .train_overrides_scenes_crowd import TrainOverridesScenesCrowd
 from .train_overrides_scenes_groups import TrainOverridesScenesGroups
 from .train_overrides_scenes_moving import TrainOverridesScenesMoving
 from .train_overrides_scenes_walkers import TrainOverridesScenesWalkers
@@ -167,6 +171,8 @@ __all__ = (
     "TrainConfigDqn",
     "TrainConfigRewards",
     "TrainConfigScenes",
+    "TrainConfigScenesClutter",
+    "TrainConfigScenesCrowd",
     "TrainConfigScenesGroups",
     "TrainConfigScenesMoving",
     "TrainConfigScenesWalkers",
@@ -175,6 +181,8 @@ __all__ = (
     "TrainOverridesDqn",
     "TrainOverridesRewards",
     "TrainOverridesScenes",
+    "TrainOverridesScenesClutter",
+    "TrainOverridesScenesCrowd",
     "TrainOverridesScenesGroups",
     "TrainOverridesScenesMoving",
     "TrainOverridesScenesWalkers",

@@ -2,6 +2,7 @@ from enum import StrEnum
 
 
 class Reason(StrEnum):
+    GOAL_OCCUPIED = "goal_occupied"
     LIMIT = "limit"
     REACHED = "reached"
     UNREACHABLE = "unreachable"

@@ -8,6 +8,8 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
+    from ..models.train_config_scenes_clutter import TrainConfigScenesClutter
+    from ..models.train_config_scenes_crowd import TrainConfigScenesCrowd
     from ..models.train_config_scenes_groups import TrainConfigScenesGroups
     from ..models.train_config_scenes_moving import TrainConfigScenesMoving
     from ..models.train_config_scenes_walkers import TrainConfigScenesWalkers
@@ -25,7 +27,9 @@ class TrainConfigScenes:
         bystander_m (list[float] | Unset): Default: [1.0,3.5].
         bystanders (list[int] | Unset): Default: [0,4].
         cells (list[int] | Unset): Default: [16,128].
+        clutter (TrainConfigScenesClutter | Unset):
         corridor_prob (float | Unset): Default: 0.1.
+        crowd (TrainConfigScenesCrowd | Unset):
         demo_fixed_start_episodes (int | Unset): Default: 20.
         demo_fraction (float | Unset): Default: 0.1.
         facing_goal_prob (float | Unset): Default: 0.4.
@@ -50,7 +54,9 @@ class TrainConfigScenes:
     bystander_m: list[float] | Unset = UNSET
     bystanders: list[int] | Unset = UNSET
     cells: list[int] | Unset = UNSET
+    clutter: TrainConfigScenesClutter | Unset = UNSET
     corridor_prob: float | Unset = UNSET
+    crowd: TrainConfigScenesCrowd | Unset = UNSET
     demo_fixed_start_episodes: int | Unset = UNSET
     demo_fraction: float | Unset = UNSET
     facing_goal_prob: float | Unset = UNSET
@@ -85,7 +91,15 @@ class TrainConfigScenes:
         if not isinstance(self.cells, Unset):
             cells = self.cells
 
+        clutter: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.clutter, Unset):
+            clutter = self.clutter.to_dict()
+
         corridor_prob = self.corridor_prob
+
+        crowd: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.crowd, Unset):
+            crowd = self.crowd.to_dict()
 
         demo_fixed_start_episodes = self.demo_fixed_start_episodes
 
@@ -148,8 +162,12 @@ class TrainConfigScenes:
             field_dict["bystanders"] = bystanders
         if cells is not UNSET:
             field_dict["cells"] = cells
+        if clutter is not UNSET:
+            field_dict["clutter"] = clutter
         if corridor_prob is not UNSET:
             field_dict["corridor_prob"] = corridor_prob
+        if crowd is not UNSET:
+            field_dict["crowd"] = crowd
         if demo_fixed_start_episodes is not UNSET:
             field_dict["demo_fixed_start_episodes"] = demo_fixed_start_episodes
         if demo_fraction is not UNSET:
@@ -191,6 +209,12 @@ class TrainConfigScenes:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.train_config_scenes_clutter import (
+            TrainConfigScenesClutter,  # noqa: PLC0415
+        )
+        from ..models.train_config_scenes_crowd import (
+            TrainConfigScenesCrowd,  # noqa: PLC0415
+        )
         from ..models.train_config_scenes_groups import (
             TrainConfigScenesGroups,  # noqa: PLC0415
         )
@@ -210,7 +234,21 @@ class TrainConfigScenes:
 
         cells = cast(list[int], d.pop("cells", UNSET))
 
+        _clutter = d.pop("clutter", UNSET)
+        clutter: TrainConfigScenesClutter | Unset
+        if isinstance(_clutter, Unset):
+            clutter = UNSET
+        else:
+            clutter = TrainConfigScenesClutter.from_dict(_clutter)
+
         corridor_prob = d.pop("corridor_prob", UNSET)
+
+        _crowd = d.pop("crowd", UNSET)
+        crowd: TrainConfigScenesCrowd | Unset
+        if isinstance(_crowd, Unset):
+            crowd = UNSET
+        else:
+            crowd = TrainConfigScenesCrowd.from_dict(_crowd)
 
         demo_fixed_start_episodes = d.pop("demo_fixed_start_episodes", UNSET)
 
@@ -268,7 +306,9 @@ class TrainConfigScenes:
             bystander_m=bystander_m,
             bystanders=bystanders,
             cells=cells,
+            clutter=clutter,
             corridor_prob=corridor_prob,
+            crowd=crowd,
             demo_fixed_start_episodes=demo_fixed_start_episodes,
             demo_fraction=demo_fraction,
             facing_goal_prob=facing_goal_prob,

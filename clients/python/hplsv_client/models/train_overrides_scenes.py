@@ -8,6 +8,8 @@ from attrs import define as _attrs_define
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
+    from ..models.train_overrides_scenes_clutter import TrainOverridesScenesClutter
+    from ..models.train_overrides_scenes_crowd import TrainOverridesScenesCrowd
     from ..models.train_overrides_scenes_groups import TrainOverridesScenesGroups
     from ..models.train_overrides_scenes_moving import TrainOverridesScenesMoving
     from ..models.train_overrides_scenes_walkers import TrainOverridesScenesWalkers
@@ -25,7 +27,9 @@ class TrainOverridesScenes:
         bystander_m (list[float] | Unset): Default: [1.0,3.5].
         bystanders (list[int] | Unset): Default: [0,4].
         cells (list[int] | Unset): Default: [16,128].
+        clutter (TrainOverridesScenesClutter | Unset):
         corridor_prob (float | Unset): Default: 0.1.
+        crowd (TrainOverridesScenesCrowd | Unset):
         demo_fixed_start_episodes (int | Unset): Default: 20.
         demo_fraction (float | Unset): Default: 0.1.
         facing_goal_prob (float | Unset): Default: 0.4.
@@ -50,7 +54,9 @@ class TrainOverridesScenes:
     bystander_m: list[float] | Unset = UNSET
     bystanders: list[int] | Unset = UNSET
     cells: list[int] | Unset = UNSET
+    clutter: TrainOverridesScenesClutter | Unset = UNSET
     corridor_prob: float | Unset = UNSET
+    crowd: TrainOverridesScenesCrowd | Unset = UNSET
     demo_fixed_start_episodes: int | Unset = UNSET
     demo_fraction: float | Unset = UNSET
     facing_goal_prob: float | Unset = UNSET
@@ -85,7 +91,15 @@ class TrainOverridesScenes:
         if not isinstance(self.cells, Unset):
             cells = self.cells
 
+        clutter: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.clutter, Unset):
+            clutter = self.clutter.to_dict()
+
         corridor_prob = self.corridor_prob
+
+        crowd: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.crowd, Unset):
+            crowd = self.crowd.to_dict()
 
         demo_fixed_start_episodes = self.demo_fixed_start_episodes
 
@@ -148,8 +162,12 @@ class TrainOverridesScenes:
             field_dict["bystanders"] = bystanders
         if cells is not UNSET:
             field_dict["cells"] = cells
+        if clutter is not UNSET:
+            field_dict["clutter"] = clutter
         if corridor_prob is not UNSET:
             field_dict["corridor_prob"] = corridor_prob
+        if crowd is not UNSET:
+            field_dict["crowd"] = crowd
         if demo_fixed_start_episodes is not UNSET:
             field_dict["demo_fixed_start_episodes"] = demo_fixed_start_episodes
         if demo_fraction is not UNSET:
@@ -191,6 +209,12 @@ class TrainOverridesScenes:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.train_overrides_scenes_clutter import (
+            TrainOverridesScenesClutter,  # noqa: PLC0415
+        )
+        from ..models.train_overrides_scenes_crowd import (
+            TrainOverridesScenesCrowd,  # noqa: PLC0415
+        )
         from ..models.train_overrides_scenes_groups import (
             TrainOverridesScenesGroups,  # noqa: PLC0415
         )
@@ -210,7 +234,21 @@ class TrainOverridesScenes:
 
         cells = cast(list[int], d.pop("cells", UNSET))
 
+        _clutter = d.pop("clutter", UNSET)
+        clutter: TrainOverridesScenesClutter | Unset
+        if isinstance(_clutter, Unset):
+            clutter = UNSET
+        else:
+            clutter = TrainOverridesScenesClutter.from_dict(_clutter)
+
         corridor_prob = d.pop("corridor_prob", UNSET)
+
+        _crowd = d.pop("crowd", UNSET)
+        crowd: TrainOverridesScenesCrowd | Unset
+        if isinstance(_crowd, Unset):
+            crowd = UNSET
+        else:
+            crowd = TrainOverridesScenesCrowd.from_dict(_crowd)
 
         demo_fixed_start_episodes = d.pop("demo_fixed_start_episodes", UNSET)
 
@@ -268,7 +306,9 @@ class TrainOverridesScenes:
             bystander_m=bystander_m,
             bystanders=bystanders,
             cells=cells,
+            clutter=clutter,
             corridor_prob=corridor_prob,
+            crowd=crowd,
             demo_fixed_start_episodes=demo_fixed_start_episodes,
             demo_fraction=demo_fraction,
             facing_goal_prob=facing_goal_prob,

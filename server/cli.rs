@@ -272,6 +272,11 @@ pub struct EvalArgs {
     /// With --closed-loop: seconds between replans.
     #[arg(long, default_value_t = 0.5)]
     pub replan_s: f64,
+    /// With --closed-loop: replan from scratch every time, without sending the plan being
+    /// followed as `previous_path` (which the planner keeps unless a new path is cheaper by
+    /// `params.switch_margin`).
+    #[arg(long)]
+    pub no_keep_previous: bool,
     /// With --closed-loop: an episode that has not arrived after this many seconds times out.
     #[arg(long, default_value_t = 60.0)]
     pub max_episode_s: f64,
@@ -429,6 +434,7 @@ fn eval_closed_loop(
     let spec = closed_loop::LoopSpec {
         replan_s: a.replan_s,
         max_s: a.max_episode_s,
+        keep_previous: !a.no_keep_previous,
         ..Default::default()
     };
     let total = closed_loop::episodes_needed(cs.len(), &variants, a.speeds.len());

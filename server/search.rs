@@ -419,18 +419,8 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         }
         path.reverse();
         cost = slots[end as usize].g;
-        for win in path.windows(2) {
-            let a = lattice
-                .action_between(win[0], win[1])
-                .expect("consecutive path states differ by one action");
-            nav_cost += lattice.cost(win[0], a);
-            if a.is_move() {
-                length += lattice.cost(win[0], a);
-            }
-            if !social.is_zero() {
-                social_cost += social.cost(win[0].i, win[0].j, win[0].h, a.index()) as f64;
-            }
-        }
+        (nav_cost, length, social_cost) = sums(lattice, &path, social)
+            .expect("consecutive path states differ by one allowed action");
     }
     SearchResult {
         outcome,
@@ -441,6 +431,53 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         social_cost,
         expanded,
     }
+}
+
+/// A path's navigation cost, length (as the search reports it: the moves' costs) and summed
+/// c_s, one action at a time; `None` when two states are not one allowed action apart or a
+/// move enters a blocked cell. What a search reports of the path it found and what [`price`]
+/// gives a path kept from an earlier plan, from one loop.
+fn sums<C: TransitionCost>(
+    lattice: &Lattice<'_>,
+    path: &[State],
+    social: &mut C,
+) -> Option<(f64, f64, f64)> {
+    let (mut nav_cost, mut length, mut social_cost) = (0.0, 0.0, 0.0);
+    for win in path.windows(2) {
+        let a = lattice.action_between(win[0], win[1])?;
+        lattice.step(win[0], a)?;
+        let nav = lattice.cost(win[0], a);
+        nav_cost += nav;
+        if a.is_move() {
+            length += nav;
+        }
+        if !social.is_zero() {
+            social_cost += social.cost(win[0].i, win[0].j, win[0].h, a.index()) as f64;
+        }
+    }
+    Some((nav_cost, length, social_cost))
+}
+
+/// The cost the search would give the path `chain` on `lattice` with `social` at weight `w`:
+/// g_n + w·g_s summed along it, so that a path kept from an earlier plan can be weighed against
+/// a new one (`None` as for [`sums`]). The search's own g adds the same terms as it goes.
+pub fn price<C: TransitionCost>(
+    lattice: &Lattice<'_>,
+    chain: &[State],
+    social: &mut C,
+    w: f64,
+) -> Option<SearchResult> {
+    let (nav_cost, length, social_cost) = sums(lattice, chain, social)?;
+    let social_w = if social.is_zero() || w <= 0.0 { 0.0 } else { w };
+    Some(SearchResult {
+        outcome: Outcome::Reached,
+        path: chain.to_vec(),
+        cost: nav_cost + social_w * social_cost,
+        nav_cost,
+        length,
+        social_cost,
+        expanded: 0,
+    })
 }
 
 /// The number of actions, re-exported for providers that size tables by it.

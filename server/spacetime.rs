@@ -92,6 +92,99 @@ struct Node {
 
 const NO_PARENT: u32 = u32::MAX;
 
+/// What a wait and an in-place turn cost a space-time path, and how long a turn lasts.
+struct Charges {
+    wait_nav: f64,
+    turn_s: f64,
+    turn_nav: f64,
+}
+
+impl Charges {
+    fn of(p: &TimedParams, motion: &crate::lattice::Motion, res: f64) -> Charges {
+        let turn_s = p.clock.duration(Action::TurnLeft, 0, res);
+        Charges {
+            wait_nav: p.clock.speed * p.slice_s,
+            turn_s,
+            // time is charged at the metres it could have covered, a turn's as a wait's:
+            // otherwise turning on the spot would be a wait at a hundredth of the price
+            turn_nav: motion.turn_cost.max(p.clock.speed * turn_s),
+        }
+    }
+}
+
+/// The cost [`astar_timed`] would give the path `chain` from time 0 (consecutive states one
+/// action apart, or equal: a wait of a slice), with its times and slices: g_n + w·g_s summed as
+/// the search sums them, so that a path kept from an earlier plan can be weighed against a new
+/// one. `None` when two states are not one allowed action apart, a move enters a blocked cell,
+/// or a state is taken by a moving person when the robot would be there.
+pub fn price_timed<C: TimedCost>(
+    lattice: &Lattice<'_>,
+    chain: &[State],
+    costs: &mut C,
+    p: &TimedParams,
+) -> Option<TimedResult> {
+    let res = lattice.grid.geometry.resolution;
+    let motion = lattice.motion;
+    let p = &TimedParams {
+        slices: p.slices.max(1),
+        ..p.clone()
+    };
+    let ch = Charges::of(p, &motion, res);
+    let w = p.search.w;
+    let first = chain.first()?;
+    if costs.occupied(first.i, first.j, 0) {
+        return None;
+    }
+    let (mut t, mut g, mut nav_sum, mut length, mut social) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut times, mut slices) = (vec![0.0], vec![0]);
+    for win in chain.windows(2) {
+        let (s, ns) = (win[0], win[1]);
+        // (action for the social cost, nav cost, duration, metres)
+        let (a, nav, dt, len) = if s == ns {
+            (Action::TurnLeft, ch.wait_nav, p.slice_s, 0.0)
+        } else {
+            let a = lattice.action_between(s, ns)?;
+            lattice.step(s, a)?;
+            match a.is_move() {
+                true => {
+                    let len = step_cells(s.h) * res;
+                    (a, lattice.cost(s, a), len / p.clock.speed, len)
+                }
+                false => (a, ch.turn_nav, ch.turn_s, 0.0),
+            }
+        };
+        t += dt;
+        let slice = p.slice_of(t);
+        if costs.occupied(ns.i, ns.j, slice) {
+            return None;
+        }
+        let c = match w > 0.0 {
+            true => costs.cost(s.i, s.j, s.h, a.index(), slice) as f64,
+            false => 0.0,
+        };
+        g += nav + w * c;
+        nav_sum += nav;
+        length += len;
+        social += c;
+        times.push(t);
+        slices.push(slice);
+    }
+    Some(TimedResult {
+        times,
+        slices,
+        waits: chain.windows(2).filter(|w| w[0] == w[1]).count(),
+        result: SearchResult {
+            outcome: Outcome::Reached,
+            path: chain.to_vec(),
+            cost: g,
+            nav_cost: nav_sum,
+            length,
+            social_cost: social,
+            expanded: 0,
+        },
+    })
+}
+
 /// A* over (state, slice) from `start` at time 0 to `goal` at any time, minimising
 /// g_n + w·g_s (+ h_n + w·h_s), where a wait costs what the robot would have covered in the
 /// time (speed × slice), and so does a turn (at least its turn cost). `heur` is the time-free navigation heuristic: still a lower bound,
@@ -118,11 +211,11 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
         slices,
         ..p.clone()
     };
-    let wait_nav = p.clock.speed * p.slice_s;
-    let turn_s = p.clock.duration(Action::TurnLeft, 0, res);
-    // time is charged at the metres it could have covered, a turn's as a wait's: otherwise
-    // turning on the spot would be a wait at a hundredth of the price
-    let turn_nav = motion.turn_cost.max(p.clock.speed * turn_s);
+    let Charges {
+        wait_nav,
+        turn_s,
+        turn_nav,
+    } = Charges::of(p, &motion, res);
     let deadline = Instant::now() + p.search.timeout;
 
     let mut nodes: Vec<Node> = Vec::new();

@@ -334,3 +334,106 @@ fn a_goal_a_person_stands_on_is_occupied_not_unreachable() {
     }
     assert_eq!(tried, 9);
 }
+
+/// A robot replanning with the path it follows (`previous_path`): with people where they were,
+/// the rest of that path is kept (`kept_previous`, the same poses from where the robot is, its
+/// cost priced as the new plan's); with a person now standing on it, it cannot be kept and the
+/// new path goes round; with the person who made it detour gone, the new straight path is
+/// cheaper by more than the margin and replaces it. A previous pose off the map is a 422.
+#[test]
+fn a_replan_keeps_the_path_it_follows_unless_a_new_one_is_cheaper_by_the_margin() {
+    let svc = plain_service();
+    let (start, goal) = ((-2.0, -0.5, 0.0), (1.0, -0.5));
+    // a person on the straight line: the first plan detours round them
+    let blocker = hplsv::scene::Person::at(-0.5, -0.5, 0.0);
+    let mut scene = tb3(start, goal);
+    scene.people.push(blocker.clone());
+    let first = svc
+        .plan(&PlanRequest::from_scene(
+            scene.clone(),
+            PlannerKind::Proxemic,
+        ))
+        .unwrap();
+    assert!(first.found && !first.kept_previous && first.previous_cost.is_none());
+    assert!(first.cost > 0.0);
+    // the robot has driven a few poses along it; the person shifted by 3 cm
+    let k = 6.min(first.path.len() - 2);
+    let at = first.path[k];
+    let replan = |people: Vec<hplsv::scene::Person>, margin: Option<f64>| {
+        let mut s = tb3((at.x, at.y, at.yaw), goal);
+        s.people = people;
+        let mut req = PlanRequest::from_scene(s, PlannerKind::Proxemic);
+        req.previous_path = first.path.clone();
+        req.params.switch_margin = margin;
+        svc.plan(&req).unwrap()
+    };
+    let moved = hplsv::scene::Person::at(blocker.x + 0.03, blocker.y, 0.0);
+    let kept = replan(vec![moved.clone()], None);
+    assert!(kept.found && kept.kept_previous, "{:?}", kept.reason);
+    assert_eq!(kept.path.len(), first.path.len() - k);
+    for (a, b) in kept.path.iter().zip(&first.path[k..]) {
+        assert!((a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9);
+    }
+    assert_eq!(kept.previous_cost, Some(kept.cost));
+    // margin 0 still keeps a path no dearer than the new one's
+    let mut from_scratch = tb3((at.x, at.y, at.yaw), goal);
+    from_scratch.people = vec![moved];
+    let fresh = svc
+        .plan(&PlanRequest::from_scene(
+            from_scratch,
+            PlannerKind::Proxemic,
+        ))
+        .unwrap();
+    assert!(kept.cost <= fresh.cost * 1.1 + 1e-9);
+
+    // somebody now stands on the rest of the path: it is not kept
+    let ahead = first.path[(k + first.path.len()) / 2];
+    let on_it = replan(
+        vec![
+            blocker.clone(),
+            hplsv::scene::Person::at(ahead.x, ahead.y, 0.0),
+        ],
+        None,
+    );
+    assert!(on_it.found && !on_it.kept_previous && on_it.previous_cost.is_none());
+
+    // the person who made the detour is gone: the straight path is much cheaper and wins
+    let clear = replan(Vec::new(), Some(0.05));
+    let old = clear
+        .previous_cost
+        .expect("the old path is still free, and priced");
+    assert!(!clear.kept_previous, "new {} vs old {old}", clear.cost);
+    assert!(clear.cost < old * 0.95);
+
+    // a space-time plan (somebody walks, far off) keeps its path the same way
+    let mut walker = hplsv::scene::Person::at(1.5, 1.5, 0.0);
+    walker.vx = 0.3;
+    let timed_first = {
+        let mut s = tb3(start, goal);
+        s.people = vec![blocker.clone(), walker.clone()];
+        svc.plan(&PlanRequest::from_scene(s, PlannerKind::Proxemic))
+            .unwrap()
+    };
+    assert!(timed_first.found && !timed_first.predictions.is_empty());
+    let at = timed_first.path[k.min(timed_first.path.len() - 2)];
+    let mut s = tb3((at.x, at.y, at.yaw), goal);
+    s.people = vec![blocker.clone(), walker];
+    let mut req = PlanRequest::from_scene(s, PlannerKind::Proxemic);
+    req.previous_path = timed_first.path.clone();
+    let timed_kept = svc.plan(&req).unwrap();
+    assert!(timed_kept.kept_previous, "{:?}", timed_kept.previous_cost);
+    assert!(!timed_kept.predictions.is_empty());
+    assert_eq!(timed_kept.times.len(), timed_kept.path.len());
+
+    // a previous pose off the map
+    let mut req = PlanRequest::from_scene(tb3(start, goal), PlannerKind::Astar);
+    req.previous_path = vec![Pose {
+        x: 1e4,
+        y: 0.0,
+        yaw: 0.0,
+    }];
+    match svc.plan(&req) {
+        Err(PlanError::Scene(e)) => assert_eq!(e.field, "previous_path[0]"),
+        other => panic!("a previous pose off the map is a 422: {other:?}"),
+    }
+}

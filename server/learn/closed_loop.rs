@@ -26,6 +26,9 @@ pub struct LoopSpec {
     pub max_s: f64,
     /// Arrived: this close to the goal, metres.
     pub arrive_m: f64,
+    /// Whether each replan sends the plan being followed as `previous_path`, so that the
+    /// planner keeps it unless a new one is cheaper by `params.switch_margin`.
+    pub keep_previous: bool,
 }
 
 impl Default for LoopSpec {
@@ -35,6 +38,7 @@ impl Default for LoopSpec {
             max_s: 60.0,
             // the plans' own goal tolerance (the point robot's is one cell) plus a cell
             arrive_m: 0.25,
+            keep_previous: true,
         }
     }
 }
@@ -131,7 +135,12 @@ pub fn episode(
         let mut scene = case.scene.clone();
         scene.start = pose;
         scene.people = people;
-        let req = request_for(scene, v, speed, knobs);
+        let mut req = request_for(scene, v, speed, knobs);
+        if spec.keep_previous
+            && let Some((fp, _, _)) = &followed
+        {
+            req.previous_path = fp.clone();
+        }
         let t_plan = std::time::Instant::now();
         let r = service.plan_predicted(&req, &Cancel::new(), &ConstantVelocity);
         ep.latencies_ms.push(t_plan.elapsed().as_secs_f64() * 1e3);

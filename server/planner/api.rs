@@ -143,6 +143,11 @@ pub struct PlanParams {
     /// robot whose perception jitters by centimetres. Default: off (every table is exact).
     #[schema(example = 0.05)]
     pub reuse_within_m: Option<f64>,
+    /// With `previous_path`: how much cheaper (a share of its cost) a new path must be than what
+    /// is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
+    /// Default 0.1.
+    #[schema(example = 0.1)]
+    pub switch_margin: Option<f64>,
     /// The robot's speed along a move, m/s: each pose's time in the response follows from it,
     /// and with people walking, where they will be when the robot arrives. Default 0.8.
     #[schema(example = 0.8)]
@@ -263,6 +268,9 @@ pub struct PlanRequest {
     /// Options of the ROS-shaped output.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ros: Option<RosOptions>,
+    /// The path the robot is following, to keep while it is still good (see the wire field).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub previous_path: Vec<Pose>,
     /// When the scene named a stored map (`"map": {"name": …}`): its name, until the map store
     /// puts the map into `scene.map` (`resolve_map`). A request still naming a map cannot plan.
     #[serde(skip)]
@@ -321,6 +329,14 @@ macro_rules! plan_wire {
             #[serde(default, deserialize_with = "present")]
             #[schema(value_type = RosOptions)]
             ros: Option<RosOptions>,
+            /// The path the robot is following, as an earlier response gave it (its `path`, at
+            /// most 200,000 poses, each on the map): the plan keeps what is left of it, from the pose
+            /// at the start, while it is still free and a new path is not cheaper by
+            /// `params.switch_margin` (`kept_previous` says which), so that a robot replanning
+            /// in a loop does not swap between near-equal paths. Empty (default): always new.
+            #[serde(default)]
+            #[schema(example = json!([]))]
+            previous_path: Vec<Pose>,
         ] $($rest)*);
     };
     (@munch [$($m:tt)*] $name:ident [$($acc:tt)*] $($rest:tt)*) => {
@@ -396,6 +412,7 @@ impl From<PlanRequestSchema> for PlanRequest {
             include_cost_map: w.include_cost_map,
             output: w.output,
             ros: w.ros,
+            previous_path: w.previous_path,
         });
         req
     }
@@ -439,18 +456,19 @@ plan_wire! {
 
 /// The fields of one plan's options, as the wire names them (`PlanOptions`'s, which the
 /// OpenAPI test compares with this): a batch names a bad one under `plans[i]`.
-pub const PLAN_OPTION_FIELDS: [&str; 6] = [
+pub const PLAN_OPTION_FIELDS: [&str; 7] = [
     "planner",
     "model",
     "params",
     "include_cost_map",
     "output",
     "ros",
+    "previous_path",
 ];
 
 crate::strict::objects_only!(
     PlanOptions,
-    "one plan's options {planner?, model?, params?, include_cost_map?, output?, ros?}",
+    "one plan's options {planner?, model?, params?, include_cost_map?, output?, ros?, previous_path?}",
     serialize
 );
 
@@ -550,6 +568,7 @@ impl PlanRequest {
             include_cost_map: false,
             output: OutputFormat::Poses,
             ros: None,
+            previous_path: Vec::new(),
             map_name: None,
         }
     }
@@ -562,6 +581,7 @@ impl PlanRequest {
         self.include_cost_map = o.include_cost_map;
         self.output = o.output;
         self.ros = o.ros.clone();
+        self.previous_path = o.previous_path.clone();
     }
 
     /// The request's scene as a borrowed view (no copy of the map).
@@ -715,6 +735,10 @@ pub struct ParamsUsed {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = 0.05)]
     pub reuse_within_m: Option<f64>,
+    /// The share by which a new path must be cheaper than the previous one's rest.
+    #[serde(default)]
+    #[schema(example = 0.1)]
+    pub switch_margin: f64,
     /// Robot speed, m/s.
     #[serde(default = "default_speed")]
     #[schema(example = 0.8)]
@@ -789,6 +813,22 @@ pub struct PlanResponse {
     /// Whether a path to the goal was found.
     #[schema(example = true)]
     pub found: bool,
+    /// With `previous_path`: whether `path` is what was left of it (kept: no new path was
+    /// cheaper by `params.switch_margin`), not a new one.
+    #[serde(default)]
+    #[schema(example = false)]
+    pub kept_previous: bool,
+    /// The objective the path costs, g_n + w·g_s at the goal (0 when none was found): what the
+    /// search minimised, and what `previous_cost` is weighed against.
+    #[serde(default)]
+    #[schema(example = 14.2)]
+    pub cost: f64,
+    /// With `previous_path`: what is left of it priced as this plan prices paths (its `cost`),
+    /// or absent when it could not be kept (it leaves the start, runs into something now in
+    /// the way, or ends elsewhere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = 12.4)]
+    pub previous_cost: Option<f64>,
     /// Why the search ended.
     pub reason: Reason,
     /// The planner used.

@@ -15,6 +15,7 @@ pub(super) struct Checked {
     pub(super) max_expansions: u64,
     pub(super) timeout_ms: u64,
     pub(super) reuse_within_m: Option<f64>,
+    pub(super) switch_margin: f64,
     pub(super) knobs: Knobs,
     pub(super) clock: Clock,
     pub(super) time: TimeKnobs,
@@ -153,6 +154,7 @@ impl PlanService {
                 ),
             });
         }
+        check_previous_path(req)?;
         Ok(Checked {
             turn_cost,
             person_radius,
@@ -164,9 +166,45 @@ impl PlanService {
             max_expansions,
             timeout_ms,
             reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
+            switch_margin: check("switch_margin", p.switch_margin)?
+                .unwrap_or(super::params::DEFAULT_SWITCH_MARGIN),
             knobs,
             clock,
             time,
         })
     }
+}
+
+/// `previous_path`: at most [`params::MAX_PREVIOUS_POSES`] poses (a 413), each finite and on
+/// the map (a 422 naming it): a path the robot follows lies on the map it was planned on.
+fn check_previous_path(req: &PlanRequest) -> Result<(), PlanError> {
+    let path = &req.previous_path;
+    if path.len() > params::MAX_PREVIOUS_POSES {
+        return Err(PlanError::TooLarge {
+            field: "previous_path".into(),
+            message: format!(
+                "{} poses exceed the limit of {}",
+                path.len(),
+                params::MAX_PREVIOUS_POSES
+            ),
+        });
+    }
+    if path.is_empty() || req.map_name.is_some() {
+        return Ok(());
+    }
+    let geo = crate::grid::Geometry::of(&req.scene.map);
+    for (k, p) in path.iter().enumerate() {
+        let finite = p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite();
+        if !finite || geo.cell_at(p.x, p.y).is_none() {
+            return Err(SceneError::new(
+                format!("previous_path[{k}]"),
+                match finite {
+                    false => "must have finite x, y and yaw",
+                    true => "is off the map",
+                },
+            )
+            .into());
+        }
+    }
+    Ok(())
 }

@@ -9,6 +9,7 @@ mod choose;
 mod costs;
 mod navigation;
 mod params;
+mod previous;
 mod respond;
 pub mod ros;
 mod timed;
@@ -440,6 +441,27 @@ impl PlanService {
             self.keep_costs(plan_costs, keys, layer, false);
             return Err(PlanError::Cancelled);
         }
+        // the path being followed, kept unless the new one is cheaper by the margin
+        let (start, spec) = ends(req, &scene, &checked, &goal);
+        let previous = previous::rest(&req.previous_path, &scene.geo, start, &spec, false)
+            .and_then(|rest| {
+                let lattice = Lattice::with_motion(&grid, checked.motion);
+                crate::search::price(&lattice, &rest, &mut plan_costs, chosen.w)
+            });
+        let previous_cost = previous.as_ref().map(|p| p.cost);
+        let (result, kept_previous) = match previous {
+            Some(old) if previous::keeps(&result, old.cost, checked.switch_margin) => (
+                SearchResult {
+                    expanded: result.expanded,
+                    ..old
+                },
+                true,
+            ),
+            _ => (result, false),
+        };
+        if let Some(e) = plan_costs.take_error() {
+            return Err(e.into());
+        }
         if req.include_cost_map {
             plan_costs.fill_all()?;
         }
@@ -463,6 +485,8 @@ impl PlanService {
                 heuristic_cells,
                 goal_cell: goal.cell,
                 goal_moved_m: goal.moved_m,
+                kept_previous,
+                previous_cost,
             },
             None,
         ))

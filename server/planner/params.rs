@@ -9,6 +9,15 @@ use crate::scene::SceneError;
 /// place.
 pub const MAX_REUSE_WITHIN_M: f64 = 0.5;
 
+/// `params.switch_margin` by default: a new path must be 10 % cheaper than the rest of the one
+/// being followed (what a replanning robot's plans swap on otherwise is noise in the people's
+/// positions, a few per cent of the cost).
+pub const DEFAULT_SWITCH_MARGIN: f64 = 0.1;
+
+/// Most poses a request's `previous_path` may have: a path across a 2048² map is a few
+/// thousand.
+pub const MAX_PREVIOUS_POSES: usize = 200_000;
+
 /// Every bounded number of `params`, with its range.
 pub const BOUNDS: &[(&str, Range)] = &[
     ("w", Range::closed(0.0, 1.0e6)),
@@ -32,6 +41,7 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("proxemic_cutoff", Range::above(0.0, 1.0)),
     ("proxemic_factor", Range::closed(0.0, 100.0)),
     ("reuse_within_m", Range::closed(0.0, MAX_REUSE_WITHIN_M)),
+    ("switch_margin", Range::closed(0.0, 1.0)),
     // floors that keep every time finite (Schemathesis sent 5e-324 rad/s: times of infinity)
     ("robot_speed", Range::closed(0.01, 10.0)),
     ("turn_rate", Range::closed(0.01, 100.0)),

@@ -34,6 +34,9 @@ pub(super) struct Navigation {
     pub heuristic_cells: u64,
     pub goal_cell: (usize, usize),
     pub goal_moved_m: Option<f64>,
+    /// Whether the path is the rest of the request's `previous_path`, and that rest's cost.
+    pub kept_previous: bool,
+    pub previous_cost: Option<f64>,
 }
 
 /// The cells of the map that violate the scenario's zone, as `map.data` indices.
@@ -178,6 +181,12 @@ pub(super) fn response(
         .collect();
     PlanResponse {
         found: result.outcome == Outcome::Reached,
+        cost: match result.outcome {
+            Outcome::Reached => result.cost,
+            _ => 0.0,
+        },
+        kept_previous: nav.kept_previous,
+        previous_cost: nav.previous_cost,
         reason: match result.outcome {
             Outcome::Reached => Reason::Reached,
             Outcome::Limit => Reason::Limit,
@@ -238,6 +247,7 @@ pub(super) fn response(
             max_expansions: checked.max_expansions,
             timeout_ms: checked.timeout_ms,
             reuse_within_m: checked.reuse_within_m,
+            switch_margin: checked.switch_margin,
             robot_speed: checked.clock.speed,
             turn_rate: checked.clock.turn_rate,
             time_aware: time.is_some(),

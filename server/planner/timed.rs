@@ -9,7 +9,7 @@ use super::respond::{self, TimeOut};
 use super::*;
 use crate::predict::Predictor;
 use crate::scene::Person;
-use crate::spacetime::{TimedCost, TimedParams, astar_timed};
+use crate::spacetime::{TimedCost, TimedParams, astar_timed, price_timed};
 
 type CellSet = HashSet<usize, foldhash::fast::FixedState>;
 
@@ -216,6 +216,29 @@ impl PlanService {
                 )
             }
         };
+        // the path being followed, kept unless the new one is cheaper by the margin (its waits
+        // are a space-time path's own)
+        let previous = match timed.result.outcome {
+            Outcome::Cancelled => None,
+            _ => super::previous::rest(&req.previous_path, &geo, start, &spec, true)
+                .and_then(|rest| price_timed(&lattice, &rest, &mut costs, &params)),
+        };
+        let previous_cost = previous.as_ref().map(|p| p.result.cost);
+        let (timed, kept_previous) = match previous {
+            Some(old)
+                if super::previous::keeps(
+                    &timed.result,
+                    old.result.cost,
+                    checked.switch_margin,
+                ) =>
+            {
+                let expanded = timed.result.expanded;
+                let mut old = old;
+                old.result.expanded = expanded;
+                (old, true)
+            }
+            _ => (timed, false),
+        };
         let fill: Duration = costs.steps.iter().map(|c| c.fill_time).sum();
         let search_ms = t_search.elapsed().saturating_sub(fill).as_secs_f64() * 1e3;
         let mut rows = 0;
@@ -276,6 +299,8 @@ impl PlanService {
                 heuristic_cells,
                 goal_cell: goal.cell,
                 goal_moved_m: goal.moved_m,
+                kept_previous,
+                previous_cost,
             },
             Some(TimeOut {
                 times: timed.times,

@@ -124,7 +124,7 @@ impl NormData for GroupData {
 
     fn cluttered_sets(&self, seed: u64, per: usize) -> Vec<EvalSet> {
         // a stream of its own: neither the queue's cluttered sets nor the groups' norm sets
-        let mut rng = StdRng::seed_from_u64(seed ^ 0x636c_7574_6772_70);
+        let mut rng = StdRng::seed_from_u64(seed ^ 0x0063_6c75_7467_7270);
         let base = |res: f64, window_m: f64, queue: usize| GroupScene {
             cells: super::config::NormScenes::default().cells,
             res,

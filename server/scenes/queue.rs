@@ -450,7 +450,7 @@ fn cluttered_set(
 /// to check the learned layer in clutter; never tuned on (docs/results.md says which seeds).
 pub fn cluttered_queue_sets(seed: u64, per: usize) -> Vec<EvalSet> {
     // a stream of its own: the same seed's norm sets are not these
-    let mut rng = StdRng::seed_from_u64(seed ^ 0x636c_7574_7465_72);
+    let mut rng = StdRng::seed_from_u64(seed ^ 0x0063_6c75_7474_6572);
     let plain = SceneConfig::plain();
     let about = [3.0, 1.2];
     vec![

@@ -1671,6 +1671,12 @@ export interface components {
             reuse_within_m?: number | null;
             /**
              * Format: double
+             * @description The share by which a new path must be cheaper than the previous one's rest.
+             * @example 0.1
+             */
+            switch_margin?: number;
+            /**
+             * Format: double
              * @description Robot speed, m/s.
              * @example 0.8
              */
@@ -1814,6 +1820,15 @@ export interface components {
             output?: components["schemas"]["OutputFormat"];
             /** @description Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses. */
             ros?: components["schemas"]["RosOptions"];
+            /**
+             * @description The path the robot is following, as an earlier response gave it (its `path`, at
+             *     most 200,000 poses, each on the map): the plan keeps what is left of it, from the pose
+             *     at the start, while it is still free and a new path is not cheaper by
+             *     `params.switch_margin` (`kept_previous` says which), so that a robot replanning
+             *     in a loop does not swap between near-equal paths. Empty (default): always new.
+             * @example []
+             */
+            previous_path?: components["schemas"]["Pose"][];
         };
         /**
          * @description Optional knobs of one plan; every one has a documented default. Each scenario's own knobs
@@ -1987,6 +2002,14 @@ export interface components {
             reuse_within_m?: number | null;
             /**
              * Format: double
+             * @description With `previous_path`: how much cheaper (a share of its cost) a new path must be than what
+             *     is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
+             *     Default 0.1.
+             * @example 0.1
+             */
+            switch_margin?: number | null;
+            /**
+             * Format: double
              * @description The robot's speed along a move, m/s: each pose's time in the response follows from it,
              *     and with people walking, where they will be when the robot arrives. Default 0.8.
              * @example 0.8
@@ -2092,6 +2115,15 @@ export interface components {
             output?: components["schemas"]["OutputFormat"];
             /** @description Options of the `nav_msgs` output: frame id, stamp, turn-in-place poses. */
             ros?: components["schemas"]["RosOptions"];
+            /**
+             * @description The path the robot is following, as an earlier response gave it (its `path`, at
+             *     most 200,000 poses, each on the map): the plan keeps what is left of it, from the pose
+             *     at the start, while it is still free and a new path is not cheaper by
+             *     `params.switch_margin` (`kept_previous` says which), so that a robot replanning
+             *     in a loop does not swap between near-equal paths. Empty (default): always new.
+             * @example []
+             */
+            previous_path?: components["schemas"]["Pose"][];
         };
         /** @description A plan. */
         PlanResponse: {
@@ -2100,6 +2132,27 @@ export interface components {
              * @example true
              */
             found: boolean;
+            /**
+             * @description With `previous_path`: whether `path` is what was left of it (kept: no new path was
+             *     cheaper by `params.switch_margin`), not a new one.
+             * @example false
+             */
+            kept_previous?: boolean;
+            /**
+             * Format: double
+             * @description The objective the path costs, g_n + w·g_s at the goal (0 when none was found): what the
+             *     search minimised, and what `previous_cost` is weighed against.
+             * @example 14.2
+             */
+            cost?: number;
+            /**
+             * Format: double
+             * @description With `previous_path`: what is left of it priced as this plan prices paths (its `cost`),
+             *     or absent when it could not be kept (it leaves the start, runs into something now in
+             *     the way, or ends elsewhere).
+             * @example 12.4
+             */
+            previous_cost?: number | null;
             /** @description Why the search ended. */
             reason: components["schemas"]["Reason"];
             /** @description The planner used. */

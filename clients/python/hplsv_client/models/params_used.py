@@ -50,6 +50,8 @@ class ParamsUsed:
         reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
             metres; absent
             when off. Example: 0.05.
+        switch_margin (float | Unset): The share by which a new path must be cheaper than the previous one's rest.
+            Example: 0.1.
         robot_speed (float | Unset): Robot speed, m/s. Example: 0.8.
         turn_rate (float | Unset): In-place turn rate, rad/s. Example: 1.5.
         time_aware (bool | Unset): Whether the plan was made in space-time (people walking and `time_aware`). Example:
@@ -75,6 +77,7 @@ class ParamsUsed:
     c_floor: float | None | Unset = UNSET
     social_resolution: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
+    switch_margin: float | Unset = UNSET
     robot_speed: float | Unset = UNSET
     turn_rate: float | Unset = UNSET
     time_aware: bool | Unset = UNSET
@@ -136,6 +139,8 @@ class ParamsUsed:
         else:
             reuse_within_m = self.reuse_within_m
 
+        switch_margin = self.switch_margin
+
         robot_speed = self.robot_speed
 
         turn_rate = self.turn_rate
@@ -178,6 +183,8 @@ class ParamsUsed:
             field_dict["social_resolution"] = social_resolution
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
+        if switch_margin is not UNSET:
+            field_dict["switch_margin"] = switch_margin
         if robot_speed is not UNSET:
             field_dict["robot_speed"] = robot_speed
         if turn_rate is not UNSET:
@@ -258,6 +265,8 @@ class ParamsUsed:
 
         reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
 
+        switch_margin = d.pop("switch_margin", UNSET)
+
         robot_speed = d.pop("robot_speed", UNSET)
 
         turn_rate = d.pop("turn_rate", UNSET)
@@ -300,6 +309,7 @@ class ParamsUsed:
             c_floor=c_floor,
             social_resolution=social_resolution,
             reuse_within_m=reuse_within_m,
+            switch_margin=switch_margin,
             robot_speed=robot_speed,
             turn_rate=turn_rate,
             time_aware=time_aware,

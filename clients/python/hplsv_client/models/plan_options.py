@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.plan_params import PlanParams
+    from ..models.pose import Pose
     from ..models.ros_options import RosOptions
 
 
@@ -37,6 +38,12 @@ class PlanOptions:
             output (OutputFormat | Unset): The shapes the response carries.
             ros (RosOptions | Unset): Options of the ROS-shaped output (`output: "nav_msgs"`). Example: {'frame_id': 'map',
                 'turns_in_place': False}.
+            previous_path (list[Pose] | Unset): The path the robot is following, as an earlier response gave it (its `path`,
+                at
+                most 200,000 poses, each on the map): the plan keeps what is left of it, from the pose
+                at the start, while it is still free and a new path is not cheaper by
+                `params.switch_margin` (`kept_previous` says which), so that a robot replanning
+                in a loop does not swap between near-equal paths. Empty (default): always new. Example: [].
     """
 
     planner: PlannerKind | Unset = UNSET
@@ -45,6 +52,7 @@ class PlanOptions:
     include_cost_map: bool | Unset = UNSET
     output: OutputFormat | Unset = UNSET
     ros: RosOptions | Unset = UNSET
+    previous_path: list[Pose] | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         planner: str | Unset = UNSET
@@ -71,6 +79,13 @@ class PlanOptions:
         if not isinstance(self.ros, Unset):
             ros = self.ros.to_dict()
 
+        previous_path: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.previous_path, Unset):
+            previous_path = []
+            for previous_path_item_data in self.previous_path:
+                previous_path_item = previous_path_item_data.to_dict()
+                previous_path.append(previous_path_item)
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -86,12 +101,15 @@ class PlanOptions:
             field_dict["output"] = output
         if ros is not UNSET:
             field_dict["ros"] = ros
+        if previous_path is not UNSET:
+            field_dict["previous_path"] = previous_path
 
         return field_dict
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.plan_params import PlanParams  # noqa: PLC0415
+        from ..models.pose import Pose  # noqa: PLC0415
         from ..models.ros_options import RosOptions  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -134,6 +152,15 @@ class PlanOptions:
         else:
             ros = RosOptions.from_dict(_ros)
 
+        _previous_path = d.pop("previous_path", UNSET)
+        previous_path: list[Pose] | Unset = UNSET
+        if _previous_path is not UNSET:
+            previous_path = []
+            for previous_path_item_data in _previous_path:
+                previous_path_item = Pose.from_dict(previous_path_item_data)
+
+                previous_path.append(previous_path_item)
+
         plan_options = cls(
             planner=planner,
             model=model,
@@ -141,6 +168,7 @@ class PlanOptions:
             include_cost_map=include_cost_map,
             output=output,
             ros=ros,
+            previous_path=previous_path,
         )
 
         return plan_options

@@ -94,6 +94,10 @@ class PlanParams:
                 is then priced for the people where they stood when that table was built;
                 `cost_map_reused_within_m` in the response says how far they have moved since. For a
                 robot whose perception jitters by centimetres. Default: off (every table is exact). Example: 0.05.
+            switch_margin (float | None | Unset): With `previous_path`: how much cheaper (a share of its cost) a new path
+                must be than what
+                is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
+                Default 0.1. Example: 0.1.
             robot_speed (float | None | Unset): The robot's speed along a move, m/s: each pose's time in the response
                 follows from it,
                 and with people walking, where they will be when the robot arrives. Default 0.8. Example: 0.8.
@@ -147,6 +151,7 @@ class PlanParams:
     proxemic_cutoff: float | None | Unset = UNSET
     proxemic_factor: float | None | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
+    switch_margin: float | None | Unset = UNSET
     robot_speed: float | None | Unset = UNSET
     turn_rate: float | None | Unset = UNSET
     time_aware: bool | None | Unset = UNSET
@@ -299,6 +304,12 @@ class PlanParams:
         else:
             reuse_within_m = self.reuse_within_m
 
+        switch_margin: float | None | Unset
+        if isinstance(self.switch_margin, Unset):
+            switch_margin = UNSET
+        else:
+            switch_margin = self.switch_margin
+
         robot_speed: float | None | Unset
         if isinstance(self.robot_speed, Unset):
             robot_speed = UNSET
@@ -408,6 +419,8 @@ class PlanParams:
             field_dict["proxemic_factor"] = proxemic_factor
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
+        if switch_margin is not UNSET:
+            field_dict["switch_margin"] = switch_margin
         if robot_speed is not UNSET:
             field_dict["robot_speed"] = robot_speed
         if turn_rate is not UNSET:
@@ -662,6 +675,15 @@ class PlanParams:
 
         reuse_within_m = _parse_reuse_within_m(d.pop("reuse_within_m", UNSET))
 
+        def _parse_switch_margin(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        switch_margin = _parse_switch_margin(d.pop("switch_margin", UNSET))
+
         def _parse_robot_speed(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -789,6 +811,7 @@ class PlanParams:
             proxemic_cutoff=proxemic_cutoff,
             proxemic_factor=proxemic_factor,
             reuse_within_m=reuse_within_m,
+            switch_margin=switch_margin,
             robot_speed=robot_speed,
             turn_rate=turn_rate,
             time_aware=time_aware,

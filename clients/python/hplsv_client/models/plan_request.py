@@ -47,6 +47,12 @@ class PlanRequest:
             output (OutputFormat | Unset): The shapes the response carries.
             ros (RosOptions | Unset): Options of the ROS-shaped output (`output: "nav_msgs"`). Example: {'frame_id': 'map',
                 'turns_in_place': False}.
+            previous_path (list[Pose] | Unset): The path the robot is following, as an earlier response gave it (its `path`,
+                at
+                most 200,000 poses, each on the map): the plan keeps what is left of it, from the pose
+                at the start, while it is still free and a new path is not cheaper by
+                `params.switch_margin` (`kept_previous` says which), so that a robot replanning
+                in a loop does not swap between near-equal paths. Empty (default): always new. Example: [].
     """
 
     map_: MapRef | MapSpec
@@ -60,6 +66,7 @@ class PlanRequest:
     include_cost_map: bool | Unset = UNSET
     output: OutputFormat | Unset = UNSET
     ros: RosOptions | Unset = UNSET
+    previous_path: list[Pose] | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.map_spec import MapSpec  # noqa: PLC0415
@@ -107,6 +114,13 @@ class PlanRequest:
         if not isinstance(self.ros, Unset):
             ros = self.ros.to_dict()
 
+        previous_path: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.previous_path, Unset):
+            previous_path = []
+            for previous_path_item_data in self.previous_path:
+                previous_path_item = previous_path_item_data.to_dict()
+                previous_path.append(previous_path_item)
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
@@ -132,6 +146,8 @@ class PlanRequest:
             field_dict["output"] = output
         if ros is not UNSET:
             field_dict["ros"] = ros
+        if previous_path is not UNSET:
+            field_dict["previous_path"] = previous_path
 
         return field_dict
 
@@ -218,6 +234,15 @@ class PlanRequest:
         else:
             ros = RosOptions.from_dict(_ros)
 
+        _previous_path = d.pop("previous_path", UNSET)
+        previous_path: list[Pose] | Unset = UNSET
+        if _previous_path is not UNSET:
+            previous_path = []
+            for previous_path_item_data in _previous_path:
+                previous_path_item = Pose.from_dict(previous_path_item_data)
+
+                previous_path.append(previous_path_item)
+
         plan_request = cls(
             map_=map_,
             start=start,
@@ -230,6 +255,7 @@ class PlanRequest:
             include_cost_map=include_cost_map,
             output=output,
             ros=ros,
+            previous_path=previous_path,
         )
 
         return plan_request

@@ -59,6 +59,14 @@ class PlanResponse:
             'obstacle_aware', 'inflation_radius': 0.55, 'k_thresh': 0.5, 'max_expansions': 8000000, 'person_radius': 0.25,
             'reverse_penalty': 3.0, 'robot_radius': 0.22, 'timeout_ms': 5000, 'turn_cost': 0.01, 'w': 10.0, 'yaw_tolerance':
             0.0}.
+        kept_previous (bool | Unset): With `previous_path`: whether `path` is what was left of it (kept: no new path was
+            cheaper by `params.switch_margin`), not a new one. Example: False.
+        cost (float | Unset): The objective the path costs, g_n + w·g_s at the goal (0 when none was found): what the
+            search minimised, and what `previous_cost` is weighed against. Example: 14.2.
+        previous_cost (float | None | Unset): With `previous_path`: what is left of it priced as this plan prices paths
+            (its `cost`),
+            or absent when it could not be kept (it leaves the start, runs into something now in
+            the way, or ends elsewhere). Example: 12.4.
         model (None | str | Unset): The model used (hplsv only): the first of `models`. Example: queue-v8.
         models (list[str] | Unset): Every model used (hplsv only): each applied scenario's default, or the one named.
             Example: ['queue-v8'].
@@ -104,6 +112,9 @@ class PlanResponse:
     rows_evaluated: int
     layers: list[LayerOut]
     params: ParamsUsed
+    kept_previous: bool | Unset = UNSET
+    cost: float | Unset = UNSET
+    previous_cost: float | None | Unset = UNSET
     model: None | str | Unset = UNSET
     models: list[str] | Unset = UNSET
     times: list[float] | Unset = UNSET
@@ -159,6 +170,16 @@ class PlanResponse:
             layers.append(layers_item)
 
         params = self.params.to_dict()
+
+        kept_previous = self.kept_previous
+
+        cost = self.cost
+
+        previous_cost: float | None | Unset
+        if isinstance(self.previous_cost, Unset):
+            previous_cost = UNSET
+        else:
+            previous_cost = self.previous_cost
 
         model: None | str | Unset
         if isinstance(self.model, Unset):
@@ -239,6 +260,12 @@ class PlanResponse:
                 "params": params,
             }
         )
+        if kept_previous is not UNSET:
+            field_dict["kept_previous"] = kept_previous
+        if cost is not UNSET:
+            field_dict["cost"] = cost
+        if previous_cost is not UNSET:
+            field_dict["previous_cost"] = previous_cost
         if model is not UNSET:
             field_dict["model"] = model
         if models is not UNSET:
@@ -317,6 +344,19 @@ class PlanResponse:
             layers.append(layers_item)
 
         params = ParamsUsed.from_dict(d.pop("params"))
+
+        kept_previous = d.pop("kept_previous", UNSET)
+
+        cost = d.pop("cost", UNSET)
+
+        def _parse_previous_cost(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        previous_cost = _parse_previous_cost(d.pop("previous_cost", UNSET))
 
         def _parse_model(data: object) -> None | str | Unset:
             if data is None:
@@ -419,6 +459,9 @@ class PlanResponse:
             rows_evaluated=rows_evaluated,
             layers=layers,
             params=params,
+            kept_previous=kept_previous,
+            cost=cost,
+            previous_cost=previous_cost,
             model=model,
             models=models,
             times=times,

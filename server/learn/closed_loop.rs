@@ -69,6 +69,11 @@ pub struct Episode {
     pub failed: usize,
     /// Replans whose plan left the followed one (see [`SWITCH_M`]).
     pub switches: usize,
+    /// Replans that sent a followed plan, those whose rest the planner could price (it still
+    /// led from the robot to the goal, free), and those that kept it.
+    pub sent_previous: usize,
+    pub priced_previous: usize,
+    pub kept_previous: usize,
     /// Seconds spent standing still before arriving.
     pub still_s: f64,
     /// Periods whose move went against the period before's.
@@ -106,6 +111,9 @@ pub fn episode(
         latencies_ms: Vec::new(),
         failed: 0,
         switches: 0,
+        sent_previous: 0,
+        priced_previous: 0,
+        kept_previous: 0,
         still_s: 0.0,
         reversals: 0,
     };
@@ -140,6 +148,7 @@ pub fn episode(
             && let Some((fp, _, _)) = &followed
         {
             req.previous_path = fp.clone();
+            ep.sent_previous += 1;
         }
         let t_plan = std::time::Instant::now();
         let r = service.plan_predicted(&req, &Cancel::new(), &ConstantVelocity);
@@ -147,6 +156,8 @@ pub fn episode(
         let before = here;
         match r {
             Ok(r) if r.found && !r.path.is_empty() => {
+                ep.priced_previous += usize::from(r.previous_cost.is_some());
+                ep.kept_previous += usize::from(r.kept_previous);
                 if let Some((fp, ft, t_from)) = &followed
                     && leaves(fp, ft, t - t_from, &r.path, &r.times)
                 {
@@ -242,6 +253,10 @@ pub struct LoopRow {
     pub time_vs_astar: f64,
     /// Replans whose plan left the followed one, % of replans that had one to leave.
     pub switch_pct: f64,
+    /// Of the replans that sent the followed plan: those whose rest could be priced (still
+    /// free, from the robot to the goal), and those that kept it, %.
+    pub priced_pct: f64,
+    pub kept_pct: f64,
     /// Mean seconds an episode stood still.
     pub still_s: f64,
     /// Episodes with at least one reversal.
@@ -340,6 +355,7 @@ fn row(
         .map(|(e, _)| e.latencies_ms.len().saturating_sub(1 + e.failed))
         .sum();
     let count = |f: &dyn Fn(&(Episode, Judgement)) -> bool| eps.iter().filter(|e| f(e)).count();
+    let sum = |f: &dyn Fn(&Episode) -> usize| eps.iter().map(|(e, _)| f(e)).sum::<usize>();
     LoopRow {
         set: set.to_string(),
         planner: label.to_string(),
@@ -357,6 +373,10 @@ fn row(
         },
         switch_pct: 100.0 * eps.iter().map(|(e, _)| e.switches).sum::<usize>() as f64
             / could_switch.max(1) as f64,
+        priced_pct: 100.0 * sum(&|e| e.priced_previous) as f64
+            / sum(&|e| e.sent_previous).max(1) as f64,
+        kept_pct: 100.0 * sum(&|e| e.kept_previous) as f64
+            / sum(&|e| e.sent_previous).max(1) as f64,
         still_s: eps.iter().map(|(e, _)| e.still_s).sum::<f64>() / n,
         reversing_episodes: count(&|(e, _)| e.reversals > 0),
         replans,
@@ -372,11 +392,11 @@ fn row(
 /// The table as Markdown.
 pub fn markdown(rows: &[LoopRow]) -> String {
     let mut s = String::from(
-        "| set | speed m/s | planner | episodes | arrived % | timeouts | intrusion % | close % | in front % | time vs astar | switches % of replans | still s | reversing episodes | replans | failed % | latency p50 ms | p95 | within period % |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| set | speed m/s | planner | episodes | arrived % | timeouts | intrusion % | close % | in front % | time vs astar | switches % of replans | rest priced % | kept % | still s | reversing episodes | replans | failed % | latency p50 ms | p95 | within period % |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         s.push_str(&format!(
-            "| {} | {:.1} | {} | {} | {:.1} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.2} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |\n",
+            "| {} | {:.1} | {} | {} | {:.1} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.1} | {:.1} | {:.2} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} |\n",
             r.set,
             r.speed,
             r.planner,
@@ -388,6 +408,8 @@ pub fn markdown(rows: &[LoopRow]) -> String {
             r.front_pct,
             r.time_vs_astar,
             r.switch_pct,
+            r.priced_pct,
+            r.kept_pct,
             r.still_s,
             r.reversing_episodes,
             r.replans,
@@ -509,11 +531,27 @@ mod tests {
                 p,
             }],
         };
-        let spec = LoopSpec::default();
+        // replanning from scratch, the first plan's detour is left once they have gone
+        let spec = LoopSpec {
+            keep_previous: false,
+            ..LoopSpec::default()
+        };
         let (ep, _) = drive(&rec, &spec);
         assert!(ep.arrived, "{ep:?}");
-        // the first plan's detour is left once they have gone
         assert!(ep.switches >= 1, "{ep:?}");
+        assert_eq!(ep.sent_previous, 0);
+        // sending the plan followed, the planner keeps it while no new one is cheaper by the
+        // margin: fewer switches, and the robot still arrives
+        let (kept, _) = drive(&rec, &LoopSpec::default());
+        assert!(kept.arrived, "{kept:?}");
+        assert!(kept.sent_previous > 0 && kept.kept_previous > 0, "{kept:?}");
+        assert!(kept.priced_previous >= kept.kept_previous);
+        assert!(
+            kept.switches <= ep.switches,
+            "{} > {}",
+            kept.switches,
+            ep.switches
+        );
         // it never drove through where they stood while they stood there
         for (q, &s) in ep.path.iter().zip(&ep.times) {
             if s <= 1.5 {

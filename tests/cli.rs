@@ -209,7 +209,7 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
         "{out}"
     );
     for r in &rows {
-        let replans: usize = r[14].parse().unwrap();
+        let replans: usize = r[16].parse().unwrap();
         assert!(replans >= 3, "every episode replans: {r:?}");
     }
     // --quiet: the table, and no progress

@@ -97,6 +97,7 @@ fn the_plan_request_schema_lists_the_fields_the_parser_takes() {
     req.model = Some("m".into());
     req.include_cost_map = true;
     req.ros = Some(Default::default());
+    req.previous_path = vec![req.scene.start];
     req.params.w = Some(3.0);
     req.params
         .scenarios

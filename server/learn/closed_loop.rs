@@ -145,9 +145,15 @@ pub fn episode(
         scene.people = people;
         let mut req = request_for(scene, v, speed, knobs);
         if spec.keep_previous
-            && let Some((fp, _, _)) = &followed
+            && let Some((fp, ft, t_from)) = &followed
         {
-            req.previous_path = fp.clone();
+            // what a robot holds of its plan: the poses from the one it last passed (the
+            // waits it has already waited are behind it)
+            let from = ft
+                .iter()
+                .rposition(|&x| x <= t - t_from + 1e-9)
+                .unwrap_or(0);
+            req.previous_path = fp[from..].to_vec();
             ep.sent_previous += 1;
         }
         let t_plan = std::time::Instant::now();

@@ -63,7 +63,7 @@ pub(super) fn keeps(new: &SearchResult, old: f64, margin: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Vec2;
+    use crate::grid::Vec2;
 
     fn geo() -> Geometry {
         Geometry {

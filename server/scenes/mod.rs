@@ -76,24 +76,25 @@ pub struct EvalSet {
     pub scenes: Vec<Scene>,
 }
 
-/// Every norm's evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`,
-/// norm by norm in layer order; `only` keeps those of one norm.
-pub fn sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
+/// The sets `of` gives for every norm in layer order, or for the one named `only`.
+fn norms_sets(only: Option<&str>, of: impl Fn(&dyn NormData) -> Vec<EvalSet>) -> Vec<EvalSet> {
     all()
         .iter()
         .filter(|d| only.is_none_or(|o| o == d.rule().name()))
-        .flat_map(|d| d.eval_sets(seed, per))
+        .flat_map(|d| of(*d))
         .collect()
+}
+
+/// Every norm's evaluation sets, `per` starts (or scenes × starts) each, all seeded by `seed`,
+/// norm by norm in layer order; `only` keeps those of one norm.
+pub fn sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
+    norms_sets(only, |d| d.eval_sets(seed, per))
 }
 
 /// Every norm's held-out cluttered sets ([`NormData::cluttered_sets`]), as [`sets_of`] orders
 /// and filters the norm sets.
 pub fn cluttered_sets_of(seed: u64, per: usize, only: Option<&str>) -> Vec<EvalSet> {
-    all()
-        .iter()
-        .filter(|d| only.is_none_or(|o| o == d.rule().name()))
-        .flat_map(|d| d.cluttered_sets(seed, per))
-        .collect()
+    norms_sets(only, |d| d.cluttered_sets(seed, per))
 }
 
 /// Every norm's evaluation sets.

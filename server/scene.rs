@@ -128,6 +128,16 @@ pub struct Pose {
 
 crate::strict::objects_only!(Pose, "a pose {x, y, yaw}", serialize);
 
+impl Pose {
+    /// Its numbers within the schema's bounds (coordinates and heading), each error naming
+    /// `field.x`, `field.y` or `field.yaw`: what a start is held to, for any pose a request sends.
+    pub fn check(&self, field: &str) -> Result<(), SceneError> {
+        coord(&format!("{field}.x"), self.x)?;
+        coord(&format!("{field}.y"), self.y)?;
+        yaw(&format!("{field}.yaw"), self.yaw)
+    }
+}
+
 /// The goal: a position and, optionally, the heading the robot must end in.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(remote = "Self", deny_unknown_fields)]

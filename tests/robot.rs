@@ -436,4 +436,24 @@ fn a_replan_keeps_the_path_it_follows_unless_a_new_one_is_cheaper_by_the_margin(
         Err(PlanError::Scene(e)) => assert_eq!(e.field, "previous_path[0]"),
         other => panic!("a previous pose off the map is a 422: {other:?}"),
     }
+
+    // a previous pose on the map whose heading is beyond the schema's bound (what the OpenAPI
+    // document promises: Schemathesis found it accepted)
+    let mut req = PlanRequest::from_scene(tb3(start, goal), PlannerKind::Astar);
+    req.previous_path = vec![
+        Pose {
+            x: start.0,
+            y: start.1,
+            yaw: 0.0,
+        },
+        Pose {
+            x: start.0,
+            y: start.1,
+            yaw: -1e3,
+        },
+    ];
+    match svc.plan(&req) {
+        Err(PlanError::Scene(e)) => assert_eq!(e.field, "previous_path[1].yaw"),
+        other => panic!("a previous heading beyond the bound is a 422: {other:?}"),
+    }
 }

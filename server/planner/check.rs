@@ -175,8 +175,9 @@ impl PlanService {
     }
 }
 
-/// `previous_path`: at most [`params::MAX_PREVIOUS_POSES`] poses (a 413), each finite and on
-/// the map (a 422 naming it): a path the robot follows lies on the map it was planned on.
+/// `previous_path`: at most [`params::MAX_PREVIOUS_POSES`] poses (a 413), each within the
+/// schema's bounds and on the map (a 422 naming it): a path the robot follows lies on the map
+/// it was planned on.
 fn check_previous_path(req: &PlanRequest) -> Result<(), PlanError> {
     let path = &req.previous_path;
     if path.len() > params::MAX_PREVIOUS_POSES {
@@ -189,21 +190,13 @@ fn check_previous_path(req: &PlanRequest) -> Result<(), PlanError> {
             ),
         });
     }
-    if path.is_empty() || req.map_name.is_some() {
-        return Ok(());
-    }
+    // a named map was resolved into the scene before `check` (which refuses a name left unread)
     let geo = crate::grid::Geometry::of(&req.scene.map);
     for (k, p) in path.iter().enumerate() {
-        let finite = p.x.is_finite() && p.y.is_finite() && p.yaw.is_finite();
-        if !finite || geo.cell_at(p.x, p.y).is_none() {
-            return Err(SceneError::new(
-                format!("previous_path[{k}]"),
-                match finite {
-                    false => "must have finite x, y and yaw",
-                    true => "is off the map",
-                },
-            )
-            .into());
+        let field = format!("previous_path[{k}]");
+        p.check(&field)?;
+        if geo.cell_at(p.x, p.y).is_none() {
+            return Err(SceneError::new(field, "is off the map").into());
         }
     }
     Ok(())

@@ -204,7 +204,7 @@ proptest! {
 
     /// Leakage guard (a): the rows the planner's hplsv provider hands a network for a plan
     /// request are bit-identical whatever the request's `params.queue`, `params.groups` and
-    /// `params.walkers` — in every `people-ego` layout and the `people-cell` one. The parameters travel the planner's own
+    /// `params.walkers` — in every layout that reads what a robot sees (all of `Layout::ALL` but the ablation's). The parameters travel the planner's own
     /// path (the request parsed, its layers read with them, the provider built on those
     /// layers), so a layout that read a zone would see them: the zone-reading ablation's does
     /// (below), and fails this same comparison.
@@ -212,7 +212,7 @@ proptest! {
     fn the_rows_a_request_hands_the_network_do_not_follow_the_zone_parameters(
         people in arb_walking_people(),
         params in arb_zone_params(),
-        layout in prop::sample::select(vec![Layout::PeopleEgo, Layout::PeopleEgoV2, Layout::PeopleEgoV3, Layout::PeopleEgoV4, Layout::PeopleCell]),
+        layout in prop::sample::select(seeing_layouts()),
     ) {
         let base = request(&people, json!({}));
         let changed = request(&people, params.clone());
@@ -221,6 +221,14 @@ proptest! {
         prop_assert!(a.is_empty() == people.is_empty(), "rows written: {}", a.len());
         prop_assert!(a == b, "{layout:?}: the rows moved with {params}");
     }
+}
+
+/// Every layout that reads what a robot sees (all but the zone-reading ablation's).
+fn seeing_layouts() -> Vec<Layout> {
+    Layout::ALL
+        .into_iter()
+        .filter(|l| !l.reads_zone())
+        .collect()
 }
 
 /// Records every batch of rows a provider hands the network (as bits); answers Q = 0 for
@@ -372,13 +380,9 @@ fn the_zone_reading_ablation_layout_moves_with_the_zone_parameters() {
     assert!(!a.is_empty(), "the ablation wrote no rows");
     assert_ne!(a, b);
     // and the people-ego layouts do not, on the same two requests
-    for layout in [
-        Layout::PeopleEgo,
-        Layout::PeopleEgoV2,
-        Layout::PeopleEgoV3,
-        Layout::PeopleEgoV4,
-        Layout::PeopleCell,
-    ] {
+    let layouts = seeing_layouts();
+    assert!(layouts.contains(&Layout::PeopleSet) && layouts.len() == Layout::ALL.len() - 1);
+    for layout in layouts {
         assert_eq!(
             rows_for(&base, layout),
             rows_for(&wide, layout),
@@ -629,5 +633,98 @@ fn no_row_is_written_for_a_cell_beyond_the_reach() {
         }
         // the reach of two people and the goal at 0.2 m cells: some hundreds of cells
         assert!(cells > 100, "{layout:?}: {cells} cells");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 128,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The `people-set` row is v4's, rearranged: its head is v4's head and motion block, each
+    /// person's block is the v4 slot of that person (with five people or fewer, v4 gives each a
+    /// slot), blocks past the last person are zero, and reordering the scene's people only
+    /// reorders the blocks. A frame turned and moved changes nothing, as for the other rows.
+    #[test]
+    fn a_set_row_holds_each_person_as_v4_does_whatever_their_order(
+        people in arb_people(),
+        speeds in prop::collection::vec((-1.5..1.5f64, -1.5..1.5f64), 12),
+        gx in -3.0..3.0f64, gy in -3.0..3.0f64,
+        ax in -6.0..6.0f64, ay in -6.0..6.0f64, h in 0usize..8,
+        r in prop::sample::select(vec![0.05, 0.1, 0.2, 0.5]),
+        turn in 0usize..4, dx in -50.0..50.0f64, dy in -50.0..50.0f64,
+    ) {
+        use hplsv::features::{
+            LAYOUT_SET, LAYOUT_V2, LAYOUT_V4, MOTION_BLOCK, PER_PERSON, PER_SLOT_V2, SET_HEAD,
+        };
+        let ps: Vec<Person> = people
+            .iter()
+            .zip(&speeds)
+            .enumerate()
+            .map(|(k, (&(x, y, yaw), &(vx, vy)))| {
+                let mut p = person(x, y, yaw);
+                if k % 2 == 1 {
+                    (p.vx, p.vy) = (vx, vy);
+                }
+                p
+            })
+            .collect();
+        let (goal, pos, yaw) = (Vec2::new(gx, gy), Vec2::new(ax, ay), h as f64 * FRAC_PI_4);
+        let seen = PeopleEgo::new(goal, &ps);
+        let mut set = vec![f32::NAN; LAYOUT_SET.dim];
+        seen.write_set(pos, yaw, r, &mut set);
+        let mut v4 = vec![f32::NAN; LAYOUT_V4.dim];
+        seen.write_v4(pos, yaw, r, &mut v4);
+        prop_assert_eq!(&set[..HEAD], &v4[..HEAD]);
+        prop_assert_eq!(&set[HEAD..SET_HEAD], &v4[LAYOUT_V2.dim..LAYOUT_V2.dim + MOTION_BLOCK]);
+        let blocks: Vec<&[f32]> = set[SET_HEAD..].chunks(PER_PERSON).collect();
+        let filled = blocks.iter().filter(|b| b[0] == 1.0).count();
+        prop_assert_eq!(filled, ps.len().min(blocks.len()));
+        prop_assert!(blocks[filled..].iter().all(|b| b.iter().all(|v| *v == 0.0)));
+        if ps.len() <= 5 {
+            for slot in 0..ps.len() {
+                let mut want = v4[HEAD + slot * PER_SLOT..HEAD + (slot + 1) * PER_SLOT].to_vec();
+                let o = LAYOUT.dim + slot * PER_SLOT_V2;
+                want.extend_from_slice(&v4[o..o + PER_SLOT_V2]);
+                prop_assert!(blocks.contains(&want.as_slice()), "slot {}: {:?}", slot, want);
+            }
+        }
+        // the people reversed: the same blocks (ranks are by distance from the goal, not by
+        // the scene's order, except on exact ties, which random positions do not make)
+        let reversed: Vec<Person> = ps.iter().rev().cloned().collect();
+        let mut again = vec![f32::NAN; LAYOUT_SET.dim];
+        PeopleEgo::new(goal, &reversed).write_set(pos, yaw, r, &mut again);
+        let sorted = |row: &[f32]| {
+            let mut b: Vec<Vec<u32>> =
+                row[SET_HEAD..].chunks(PER_PERSON).map(|b| b.iter().map(|v| v.to_bits()).collect()).collect();
+            b.sort();
+            b
+        };
+        prop_assert_eq!(&set[..SET_HEAD], &again[..SET_HEAD]);
+        prop_assert_eq!(sorted(&set), sorted(&again));
+        // the map's frame turned and moved
+        let th = turn as f64 * FRAC_PI_2;
+        let rot = |p: Vec2| {
+            let (s, c) = th.sin_cos();
+            Vec2::new(c * p.x - s * p.y + dx, s * p.x + c * p.y + dy)
+        };
+        let moved: Vec<Person> = ps
+            .iter()
+            .map(|p| {
+                let at = rot(Vec2::new(p.x, p.y));
+                let v = rot(Vec2::new(p.vx, p.vy)) - rot(Vec2::new(0.0, 0.0));
+                let mut q = person(at.x, at.y, p.yaw + th);
+                (q.vx, q.vy) = (v.x, v.y);
+                q
+            })
+            .collect();
+        let mut turned = vec![f32::NAN; LAYOUT_SET.dim];
+        PeopleEgo::new(rot(goal), &moved).write_set(rot(pos), yaw + th, r, &mut turned);
+        for (k, (x, y)) in set.iter().zip(&turned).enumerate() {
+            prop_assert!(x.is_finite());
+            prop_assert!((x - y).abs() < 2e-4, "feature {}: {} vs {}", k, x, y);
+        }
     }
 }

@@ -21,7 +21,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("spacetime", &["grid", "heuristic", "lattice", "search"]),
     ("predict", &["scene"]),
     ("progress", &[]),
-    ("features", &["grid", "lattice", "scene"]),
+    ("features", &["grid", "lattice", "nn", "scene"]),
     (
         "scenario",
         &["features", "grid", "lattice", "range", "scene", "strict"],

@@ -314,3 +314,79 @@ fn plans_inferring_at_once_and_solo_inference_agree_with_the_network() {
     assert_eq!(solo.len(), want.len());
     assert!(solo.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-4));
 }
+
+/// A set network (a shared per-person encoder, max-pooled, then the trunk) exported by our own
+/// writer gives through ONNX Runtime what the Rust pass computes, on `people-set` rows of
+/// scenes with 0 to 24 people (so some rows have every block filled and some none), alone and
+/// as a two-member ensemble's minimum.
+#[test]
+fn a_set_network_through_ort_matches_the_rust_forward_pass() {
+    use hplsv::features::{LAYOUT_SET, PeopleEgo};
+    use hplsv::scene::Person;
+    let rt = ort();
+    let layout = Layout::PeopleSet;
+    let spec = layout.spec();
+    assert_eq!(spec.dim, LAYOUT_SET.dim);
+    let shape = layout.set_shape(2).unwrap();
+    let nets = [
+        Mlp::seeded_set(shape, &[32, 16], &[32], 4, 7),
+        Mlp::seeded_set(shape, &[32, 16], &[32], 4, 8),
+    ];
+    let mut c = card("s", "s.onnx");
+    c.features.layout = spec.name.into();
+    c.features.version = spec.version;
+    c.features.dim = spec.dim;
+    c.features.slots = spec.slots;
+    let mut rng = StdRng::seed_from_u64(3);
+    let mut obs = Vec::new();
+    let mut rows = 0;
+    for n in 0..=24 {
+        let people: Vec<Person> = (0..n)
+            .map(|_| {
+                let mut p = Person::at(
+                    rng.random_range(-4.0..4.0),
+                    rng.random_range(-4.0..4.0),
+                    rng.random_range(-3.0..3.0),
+                );
+                if rng.random_bool(0.5) {
+                    (p.vx, p.vy) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                }
+                p
+            })
+            .collect();
+        let seen = PeopleEgo::new(Vec2::new(0.5, -0.3), &people);
+        for _ in 0..40 {
+            let mut row = vec![0.0f32; spec.dim];
+            let pos = Vec2::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0));
+            seen.write_set(
+                pos,
+                rng.random_range(0..8) as f64 * std::f64::consts::FRAC_PI_4,
+                0.1,
+                &mut row,
+            );
+            obs.extend(row);
+            rows += 1;
+        }
+    }
+    let one = Model::from_bytes(c.clone(), &nets[0].to_onnx("test"), &rt).unwrap();
+    let both = Model::from_bytes(c, &hplsv::nn::min_ensemble_onnx(&nets, "test"), &rt).unwrap();
+    for (model, want) in [
+        (&one, nets[0].forward(&obs, rows)),
+        (&both, hplsv::nn::min_forward(&nets, &obs, rows)),
+    ] {
+        let got = model.q_values(&obs, rows).unwrap();
+        assert_eq!(got.len(), rows * 4);
+        let worst = got
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(worst < 1e-4, "largest difference {worst}");
+    }
+    // the values vary with the people: the encoder is read, not a constant
+    let q = nets[0].forward(&obs, rows);
+    let (lo, hi) = q
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    assert!(hi - lo > 0.1, "outputs span {lo}..{hi}");
+}

@@ -10,10 +10,12 @@
 
 pub mod people_cell;
 pub mod people_ego;
+pub mod people_set;
 pub mod queue_zone;
 
 pub use people_cell::*;
 pub use people_ego::*;
+pub use people_set::*;
 
 use crate::grid::Vec2;
 
@@ -63,6 +65,10 @@ pub enum Layout {
     /// frame that does not turn with the agent; its networks give all 8 headings' Q-values.
     #[serde(rename = "people-cell")]
     PeopleCell,
+    /// `people-set` v1: v4's head, then a block per person (up to 16 nearest the agent), read
+    /// by a set encoder that pools them ([`people_set`]): no slots for bystanders to fill.
+    #[serde(rename = "people-set")]
+    PeopleSet,
     /// `queue-ego` v5: reads the queue zone's own edges ([`queue_zone`]). Kept only
     /// for the ablation that shows what reading the answer gives: an upper bound, not learning.
     #[serde(rename = "queue-ego")]
@@ -74,29 +80,40 @@ impl Layout {
         match self {
             Layout::QueueZone => queue_zone::LAYOUT,
             Layout::PeopleCell => people_cell::LAYOUT_CELL,
+            Layout::PeopleSet => people_set::LAYOUT_SET,
             people => people.people_ego().expect("a people-ego layout").layout(),
         }
     }
 
+    /// Every layout of this build (the leak tests run over those that do not read a zone, so a
+    /// layout added here is guarded without a line of its own).
+    pub const ALL: [Layout; 7] = [
+        Layout::PeopleEgo,
+        Layout::PeopleEgoV2,
+        Layout::PeopleEgoV3,
+        Layout::PeopleEgoV4,
+        Layout::PeopleCell,
+        Layout::PeopleSet,
+        Layout::QueueZone,
+    ];
+
     /// The layout of a card's name and version.
     pub fn find(name: &str, version: u32) -> Option<Layout> {
-        [
-            Layout::PeopleEgo,
-            Layout::PeopleEgoV2,
-            Layout::PeopleEgoV3,
-            Layout::PeopleEgoV4,
-            Layout::PeopleCell,
-            Layout::QueueZone,
-        ]
-        .into_iter()
-        .find(|l| l.spec().name == name && l.spec().version == version)
+        Layout::ALL
+            .into_iter()
+            .find(|l| l.spec().name == name && l.spec().version == version)
     }
 
     /// Whether any layout of this build has that name (of whatever version).
     pub fn known_name(name: &str) -> bool {
-        [Layout::PeopleEgo, Layout::PeopleCell, Layout::QueueZone]
-            .into_iter()
-            .any(|l| l.spec().name == name)
+        [
+            Layout::PeopleEgo,
+            Layout::PeopleCell,
+            Layout::PeopleSet,
+            Layout::QueueZone,
+        ]
+        .into_iter()
+        .any(|l| l.spec().name == name)
     }
 
     /// The `people-ego` version of a state-row layout; `None` for the cell layout and the
@@ -107,15 +124,15 @@ impl Layout {
             Layout::PeopleEgoV2 => Some(Version::V2),
             Layout::PeopleEgoV3 => Some(Version::V3),
             Layout::PeopleEgoV4 => Some(Version::V4),
-            Layout::PeopleCell | Layout::QueueZone => None,
+            Layout::PeopleCell | Layout::PeopleSet | Layout::QueueZone => None,
         }
     }
 
-    /// The `people-ego` version whose blocks the layout's rows hold (the cell layout's are
-    /// v4's); `None` for the ablation's.
+    /// The `people-ego` version whose blocks the layout's rows hold (the cell and set
+    /// layouts' are v4's); `None` for the ablation's.
     pub fn blocks(self) -> Option<Version> {
         match self {
-            Layout::PeopleCell => Some(Version::V4),
+            Layout::PeopleCell | Layout::PeopleSet => Some(Version::V4),
             other => other.people_ego(),
         }
     }
@@ -123,6 +140,17 @@ impl Layout {
     /// Whether a row is a cell's, its outputs all 8 headings' ([`FeatureLayout::outputs`]).
     pub fn per_cell(self) -> bool {
         self == Layout::PeopleCell
+    }
+
+    /// How a set network reads the layout's rows (its head, then its people's blocks), for the
+    /// set layout; `encoder_layers` is the network's.
+    pub fn set_shape(self, encoder_layers: usize) -> Option<crate::nn::SetShape> {
+        (self == Layout::PeopleSet).then_some(crate::nn::SetShape {
+            head: people_set::SET_HEAD,
+            per: people_set::PER_PERSON,
+            people: people_set::SET_PEOPLE,
+            encoder_layers,
+        })
     }
 
     /// Whether the layout reads a scenario's zone (the ablation), not only what a robot sees.

@@ -130,7 +130,7 @@ impl PeopleEgo {
                 continue;
             };
             let o = slots_at + slot * SLOT_BLOCK;
-            s.write_pose(pos, frame, &mut out[o..o + POSE]);
+            s.write_pose(pos, &frame, &mut out[o..o + POSE]);
             let vel = frame(s.vel);
             out[o + 10] = rank_feature(s.rank);
             out[o + 11] = vel.x as f32;

@@ -44,7 +44,7 @@ pub const FRAME_M: f64 = 3.0;
 /// goal first). Ties are common — a point nearest a person is as near every segment that ends
 /// at them — and without a tolerance the last bits of rounding would pick between them, so the
 /// features of a rotated scene would not be those of the scene.
-const TIE_M: f64 = 1e-9;
+pub(super) const TIE_M: f64 = 1e-9;
 
 /// The layout this module writes.
 pub const LAYOUT: FeatureLayout = FeatureLayout {
@@ -136,7 +136,7 @@ impl Seen {
     /// `[present, x, y, d, facing x, y, cos(facing, direction to the predecessor), gap, the
     /// predecessor's x, y]`, distances clipped at [`CLIP_M`]. The state rows' frame is the
     /// agent's heading, the cell rows' the snapped goal frame.
-    pub(super) fn write_pose(&self, pos: Vec2, turn: impl Fn(Vec2) -> Vec2, out: &mut [f32]) {
+    pub(super) fn write_pose(&self, pos: Vec2, turn: &impl Fn(Vec2) -> Vec2, out: &mut [f32]) {
         let clip = |d: f64| d.min(CLIP_M) as f32;
         let e = turn(self.pos - pos);
         let facing = turn(self.facing);
@@ -156,6 +156,50 @@ impl Seen {
         let pe = turn(self.pred - pos);
         out[8] = pe.x as f32;
         out[9] = pe.y as f32;
+    }
+}
+
+impl Seen {
+    /// The distance from `q` to the segment from this person to their predecessor, clipped at
+    /// [`NEAR_M`].
+    pub(super) fn segment_near(&self, q: Vec2) -> f32 {
+        dist_to_segment(q, self.pred, self.pos).min(NEAR_M) as f32
+    }
+
+    /// `q` in this person's own frame (x along their velocity when `threshold` says they walk,
+    /// else along their facing; y to their left), each clamped to ±[`CLIP_M`].
+    pub(super) fn own_frame(&self, q: Vec2, threshold: bool) -> [f32; 2] {
+        let clamp = |x: f64| x.clamp(-CLIP_M, CLIP_M) as f32;
+        let d = q - self.pos;
+        let heading = if threshold { self.heading } else { self.facing };
+        let (hx, hy) = (heading.x, heading.y);
+        [clamp(hx * d.x + hy * d.y), clamp(-hy * d.x + hx * d.y)]
+    }
+
+    /// Writes this person's slot as seen from an agent at `pos` (`to_ego` its frame): the
+    /// [`PER_SLOT`] values into `slot` and, when given, the [`PER_SLOT_V2`] values into `v2`,
+    /// from the three points' segment distances `near` and own-frame positions `frames`.
+    pub(super) fn write_slot(
+        &self,
+        pos: Vec2,
+        to_ego: &impl Fn(Vec2) -> Vec2,
+        near: [f32; 3],
+        frames: [[f32; 2]; 3],
+        slot: &mut [f32],
+        v2: Option<&mut [f32]>,
+    ) {
+        self.write_pose(pos, to_ego, &mut slot[..POSE]);
+        slot[10..13].copy_from_slice(&near);
+        slot[13] = rank_feature(self.rank);
+        if let Some(o) = v2 {
+            let vel = to_ego(self.vel);
+            o[0] = vel.x as f32;
+            o[1] = vel.y as f32;
+            o[2] = self.speed as f32;
+            for (k, f) in frames.iter().enumerate() {
+                o[3 + 2 * k..5 + 2 * k].copy_from_slice(f);
+            }
+        }
     }
 }
 
@@ -455,17 +499,13 @@ impl PeopleEgo {
             rank_feature(seg.2),
             person.min(CLIP_M) as f32,
         ];
-        let clamp = |x: f64| x.clamp(-CLIP_M, CLIP_M) as f32;
         for (slot, k) in slots.iter().enumerate() {
             let Some(p) = k.map(|k| &self.seen[k]) else {
                 continue;
             };
-            v.slot_near[slot] = dist_to_segment(q, p.pred, p.pos).min(NEAR_M) as f32;
+            v.slot_near[slot] = p.segment_near(q);
             if v2 {
-                let d = q - p.pos;
-                let heading = if threshold { p.heading } else { p.facing };
-                let (hx, hy) = (heading.x, heading.y);
-                v.person_frame[slot] = [clamp(hx * d.x + hy * d.y), clamp(-hy * d.x + hx * d.y)];
+                v.person_frame[slot] = p.own_frame(q, threshold);
             }
         }
         if version == Version::V4 {
@@ -515,7 +555,7 @@ impl PeopleEgo {
     /// Assembles the row of `version` of an agent at `pos` facing `yaw` from its three points'
     /// views (the agent, the forward and the backward landing point).
     #[allow(clippy::too_many_arguments)]
-    fn assemble(
+    pub(super) fn assemble(
         &self,
         version: Version,
         pos: Vec2,
@@ -558,23 +598,15 @@ impl PeopleEgo {
             let Some(p) = k.map(|k| &self.seen[k]) else {
                 continue;
             };
+            let near = views.map(|v| v.slot_near[slot]);
+            let frames = views.map(|v| v.person_frame[slot]);
+            let (head, rest) = out.split_at_mut(LAYOUT.dim);
             let o = HEAD + slot * PER_SLOT;
-            p.write_pose(pos, to_ego, &mut out[o..o + POSE]);
-            for (k, v) in views.iter().enumerate() {
-                out[o + 10 + k] = v.slot_near[slot];
-            }
-            out[o + 13] = rank_feature(p.rank);
-            if version.velocities() {
-                let o = LAYOUT.dim + slot * PER_SLOT_V2;
-                let vel = to_ego(p.vel);
-                out[o] = vel.x as f32;
-                out[o + 1] = vel.y as f32;
-                out[o + 2] = p.speed as f32;
-                for (k, v) in views.iter().enumerate() {
-                    out[o + 3 + 2 * k] = v.person_frame[slot][0];
-                    out[o + 4 + 2 * k] = v.person_frame[slot][1];
-                }
-            }
+            let v2 = version.velocities().then(|| {
+                let o = slot * PER_SLOT_V2;
+                &mut rest[o..o + PER_SLOT_V2]
+            });
+            p.write_slot(pos, &to_ego, near, frames, &mut head[o..o + PER_SLOT], v2);
         }
         if version.motion() {
             for (k, v) in views.iter().enumerate() {

@@ -468,7 +468,11 @@ pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps
                 dqn_required = true;
             }
         }
-        if let Some(Schema::Array(a)) = prop(dqn, "hidden") {
+        // the trunk's widths and the set encoder's, capped alike
+        for list_name in ["hidden", "encoder"] {
+            let Some(Schema::Array(a)) = prop(dqn, list_name) else {
+                continue;
+            };
             a.max_items = Some(caps.max_layers);
             let mut over = false;
             if let ArrayItems::RefOrSchema(item) = &mut a.items
@@ -491,7 +495,7 @@ pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps
                 }
             }
             if over {
-                require(dqn, "hidden");
+                require(dqn, list_name);
                 dqn_required = true;
             }
         }
@@ -541,7 +545,7 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
         ),
         (
             "features",
-            "The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only).",
+            "The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell (one row per cell, every heading's Q-values out) or people-set (a block per person, read by a set encoder of dqn.encoder's widths); queue-ego, which reads the zone, is an ablation for the CLI only.",
         ),
         (
             "ensemble",
@@ -566,7 +570,7 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
         ),
         (
             "dqn",
-            "The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.",
+            "The DQN: hidden widths (and a set encoder's), learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.",
         ),
         (
             "card",
@@ -590,7 +594,7 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
             }
         }
         o.description = Some(
-            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
+            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
         );
         o.examples = vec![serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})];
     }

@@ -80,7 +80,10 @@ pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result
 pub fn placeholder_card(cfg: &TrainConfig) -> ModelCard {
     let t = Trained {
         q_s_members: Vec::new(),
-        q_t: Mlp { layers: Vec::new() },
+        q_t: Mlp {
+            layers: Vec::new(),
+            set: None,
+        },
         q_n: None,
         curve: Vec::new(),
         steps: 0,

@@ -231,6 +231,7 @@ impl TrainConfig {
 /// Lists that need at least one value (`minItems: 1` in the schema).
 pub const NON_EMPTY: &[&str] = &[
     "dqn.hidden",
+    "dqn.encoder",
     "scenes.resolutions",
     "scenes.groups.resolutions",
     "scenes.walkers.resolutions",
@@ -258,6 +259,7 @@ pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
         ("steps", Range::closed(1.0, 50_000_000.0)),
         ("max_episode_steps", Range::closed(1.0, 100_000.0)),
         ("dqn.hidden[]", Range::closed(1.0, 1024.0)),
+        ("dqn.encoder[]", Range::closed(1.0, 1024.0)),
         ("dqn.lr", Range::closed(TINIER, BELOW_ONE)),
         ("dqn.gamma", Range::closed(0.0, BELOW_ONE)),
         ("dqn.batch", Range::closed(1.0, 4096.0)),
@@ -364,11 +366,13 @@ impl TrainCaps {
             return over("max_episode_steps", self.max_episode_steps);
         }
         let d = &cfg.dqn;
-        if d.hidden.len() > self.max_layers {
-            return over("dqn.hidden", self.max_layers);
-        }
-        if let Some(k) = d.hidden.iter().position(|&h| h > self.max_hidden_units) {
-            return over(&format!("dqn.hidden[{k}]"), self.max_hidden_units);
+        for (name, widths) in [("dqn.hidden", &d.hidden), ("dqn.encoder", &d.encoder)] {
+            if widths.len() > self.max_layers {
+                return over(name, self.max_layers);
+            }
+            if let Some(k) = widths.iter().position(|&h| h > self.max_hidden_units) {
+                return over(&format!("{name}[{k}]"), self.max_hidden_units);
+            }
         }
         if d.buffer > self.max_buffer {
             return over("dqn.buffer", self.max_buffer);

@@ -12,8 +12,11 @@ use crate::nn::{Adam, Mlp};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(remote = "Self", deny_unknown_fields, default)]
 pub struct DqnConfig {
-    /// Hidden layer widths of every network.
+    /// Hidden layer widths of every network (of its trunk, after a set encoder).
     pub hidden: Vec<usize>,
+    /// With a `people-set` layout: the set encoder's layer widths, applied alike to every
+    /// person's block, the last the width of the pooled embedding. Other layouts ignore it.
+    pub encoder: Vec<usize>,
     pub lr: f32,
     pub gamma: f32,
     pub batch: usize,
@@ -55,6 +58,7 @@ impl Default for DqnConfig {
         DqnConfig {
             // the shipped model's settings (models/queue-v8.toml, where the why is)
             hidden: vec![128, 128],
+            encoder: vec![32, 32],
             lr: 1e-3,
             gamma: 0.2,
             batch: 64,
@@ -355,14 +359,34 @@ impl Dqn {
 
     /// An agent whose networks give `outputs` Q-values a row: 4, or a cell row's 8 headings × 4.
     pub fn with_outputs(dim: usize, outputs: usize, cfg: DqnConfig, seed: u64) -> Self {
+        Dqn::build(dim, outputs, None, cfg, seed)
+    }
+
+    /// An agent of `layout`'s rows: set networks ([`DqnConfig::encoder`]) for a set layout,
+    /// plain ones otherwise.
+    pub fn for_layout(layout: crate::features::Layout, cfg: DqnConfig, seed: u64) -> Self {
+        let spec = layout.spec();
+        let set = layout.set_shape(cfg.encoder.len());
+        Dqn::build(spec.dim, spec.outputs, set, cfg, seed)
+    }
+
+    fn build(
+        dim: usize,
+        outputs: usize,
+        set: Option<crate::nn::SetShape>,
+        cfg: DqnConfig,
+        seed: u64,
+    ) -> Self {
         let mut widths = vec![dim];
         widths.extend(&cfg.hidden);
         widths.push(outputs);
-        let q_t = Learned::new(Mlp::seeded(&widths, seed ^ 0x51), &cfg);
-        let q_s = Learned::new(Mlp::seeded(&widths, seed ^ 0x52), &cfg);
-        let q_n = cfg
-            .learn_q_n
-            .then(|| Learned::new(Mlp::seeded(&widths, seed ^ 0x53), &cfg));
+        let net = |seed: u64| match set {
+            Some(shape) => Mlp::seeded_set(shape, &cfg.encoder, &cfg.hidden, outputs, seed),
+            None => Mlp::seeded(&widths, seed),
+        };
+        let q_t = Learned::new(net(seed ^ 0x51), &cfg);
+        let q_s = Learned::new(net(seed ^ 0x52), &cfg);
+        let q_n = cfg.learn_q_n.then(|| Learned::new(net(seed ^ 0x53), &cfg));
         Dqn {
             replay: Replay::new(dim, cfg.buffer),
             cfg,

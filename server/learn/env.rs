@@ -224,6 +224,7 @@ impl EnvScene {
             Layout::PeopleEgoV3 => people.write_v3(pos, yaw, geo.resolution, out),
             Layout::PeopleEgoV4 => people.write_v4(pos, yaw, geo.resolution, out),
             Layout::PeopleCell => people.write_cell_row(pos, geo.resolution, out),
+            Layout::PeopleSet => people.write_set(pos, yaw, geo.resolution, out),
             Layout::QueueZone => match &self.zone_reader {
                 Some(q) => q.write(pos, yaw, geo.resolution, out),
                 None => out.fill(0.0),

@@ -118,7 +118,11 @@ impl Default for JobLimits {
         JobLimits {
             max_running: 1,
             max_kept_jobs: 64,
-            max_candidates: 16,
+            // the bundled models/ holds 15 candidates already (the defaults' predecessors and
+            // the candidates of docs/results.md): at 16 a user could train one model before the
+            // quota refused the next (the page's test of a second job met that 409). Bytes are
+            // the disk budget's to bound.
+            max_candidates: 64,
             disk_budget_bytes: 1 << 30,
             priority: TrainingPriority::Idle,
         }

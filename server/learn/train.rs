@@ -132,6 +132,7 @@ pub fn feature_scale(layout: Layout) -> Vec<f32> {
         Layout::PeopleEgoV3 => crate::features::feature_scale_v3(),
         Layout::PeopleEgoV4 => crate::features::feature_scale_v4(),
         Layout::PeopleCell => crate::features::feature_scale_cell(),
+        Layout::PeopleSet => crate::features::feature_scale_set(),
         Layout::QueueZone => crate::features::queue_zone::feature_scale(),
     }
 }
@@ -328,7 +329,7 @@ fn train_member(
     let mut rng = StdRng::seed_from_u64(cfg.seed);
     let mut sampler = SceneSampler::for_scenarios(cfg.scenes.clone(), &cfg.scenario_names());
     let layout = cfg.features.spec();
-    let mut dqn = Dqn::with_outputs(layout.dim, layout.outputs, cfg.dqn.clone(), cfg.seed);
+    let mut dqn = Dqn::for_layout(cfg.features, cfg.dqn.clone(), cfg.seed);
     let dim = layout.dim;
     let scale = feature_scale(cfg.features);
     let (mut obs, mut next) = (vec![0.0f32; dim], vec![0.0f32; dim]);

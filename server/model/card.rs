@@ -13,8 +13,8 @@ use crate::scenario;
 #[schema(example = json!({"layout": "people-ego", "version": 1, "dim": 128, "slots": 8}))]
 pub struct FeatureSpec {
     /// Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
-    /// one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
-    /// ablation).
+    /// one row per cell with every heading's Q-values), `people-set` (one row per state, a block
+    /// per person for a set encoder), or `queue-ego` (the zone-reading ablation).
     #[schema(example = "people-ego")]
     pub layout: String,
     /// Layout version; must match this build's.

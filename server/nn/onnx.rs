@@ -1,15 +1,16 @@
-//! ONNX export of the networks (opset 17): Gemm/Relu per layer, weights as initializers, and a
-//! `Min` node over the members of an ensemble.
+//! ONNX export of the networks (opset 17): Gemm/Relu per layer, weights as initializers, a set
+//! encoder as Slice/Reshape/Mul/ReduceMax/Concat round its layers, and a `Min` node over the
+//! members of an ensemble.
 
 use prost::Message;
 
 use super::onnx_proto::{
-    ATTRIBUTE_INT, AttributeProto, Dimension, DimensionValue, FLOAT, GraphProto, ModelProto,
-    NodeProto, OperatorSetIdProto, TensorProto, TensorShapeProto, TypeProto, TypeProtoTensor,
-    ValueInfoProto,
+    ATTRIBUTE_INT, ATTRIBUTE_INTS, AttributeProto, Dimension, DimensionValue, FLOAT, GraphProto,
+    INT64, ModelProto, NodeProto, OperatorSetIdProto, TensorProto, TensorShapeProto, TypeProto,
+    TypeProtoTensor, ValueInfoProto,
 };
 
-use super::Mlp;
+use super::{Dense, Mlp};
 
 /// Name of the ONNX input.
 pub const INPUT_NAME: &str = "obs";
@@ -22,56 +23,180 @@ impl Mlp {
         min_ensemble_onnx(std::slice::from_ref(self), producer)
     }
 
-    /// Appends this network's Gemm/Relu nodes to `graph`, reading `input` and writing `output`,
-    /// with every name prefixed by `prefix`.
+    /// Appends this network's nodes to `graph`, reading `input` and writing `output`, with
+    /// every name prefixed by `prefix`.
     fn push_nodes(&self, graph: &mut GraphProto, prefix: &str, input: &str, output: &str) {
-        let mut prev = input.to_string();
-        let last = self.layers.len() - 1;
-        for (k, l) in self.layers.iter().enumerate() {
-            let (wn, bn) = (format!("{prefix}W{k}"), format!("{prefix}b{k}"));
-            // row-major out × in, as Gemm with transB = 1 expects
-            let mut wdata = Vec::with_capacity(l.w.len());
-            for r in 0..l.w.nrows() {
-                wdata.extend(l.w.row(r).iter().copied());
-            }
-            graph.initializer.push(tensor(
-                &wn,
-                &[l.w.nrows() as i64, l.w.ncols() as i64],
-                wdata,
-            ));
-            graph
-                .initializer
-                .push(tensor(&bn, &[l.b.len() as i64], l.b.as_slice().to_vec()));
-            let out = if k == last {
+        let Some(s) = self.set else {
+            push_dense(graph, &self.layers, false, prefix, input, output);
+            return;
+        };
+        let n = |name: &str| format!("{prefix}{name}");
+        let ints = |graph: &mut GraphProto, name: &str, v: &[i64]| {
+            graph.initializer.push(TensorProto {
+                name: n(name),
+                dims: vec![v.len() as i64],
+                data_type: INT64,
+                int64_data: v.to_vec(),
+                ..Default::default()
+            });
+        };
+        let (head, dim, per) = (s.head as i64, s.dim() as i64, s.per as i64);
+        let emb = self.layers[s.encoder_layers - 1].w.nrows() as i64;
+        ints(graph, "c_0", &[0]);
+        ints(graph, "c_1", &[1]);
+        ints(graph, "c_head", &[head]);
+        ints(graph, "c_dim", &[dim]);
+        ints(graph, "c_blocks", &[-1, per]);
+        ints(graph, "c_pooled", &[-1, s.people as i64, emb]);
+        let node = |op: &str, name: &str, inputs: &[String], out: &str| NodeProto {
+            op_type: op.into(),
+            name: n(name),
+            input: inputs.to_vec(),
+            output: vec![n(out)],
+            ..Default::default()
+        };
+        // head [N, head] and the people's blocks, one a row: [N·P, per] (row n·P + j is person
+        // j of row n, as a row-major [N, P·per] reshaped)
+        let obs = input.to_string();
+        graph.node.push(node(
+            "Slice",
+            "head",
+            &[obs.clone(), n("c_0"), n("c_head"), n("c_1")],
+            "head",
+        ));
+        graph.node.push(node(
+            "Slice",
+            "people",
+            &[obs, n("c_head"), n("c_dim"), n("c_1")],
+            "people",
+        ));
+        graph.node.push(node(
+            "Reshape",
+            "blocks",
+            &[n("people"), n("c_blocks")],
+            "blocks",
+        ));
+        // each block's present flag, [N·P, 1]: an empty block's embedding is zeroed, and as
+        // every embedding is ≥ 0 (ReLU'd) the max over the row's blocks is the max over the
+        // people present, 0 with nobody, as the Rust pass pools them
+        graph.node.push(node(
+            "Slice",
+            "present",
+            &[n("blocks"), n("c_0"), n("c_1"), n("c_1")],
+            "present",
+        ));
+        push_dense(
+            graph,
+            &self.layers[..s.encoder_layers],
+            true,
+            &n("enc_"),
+            &n("blocks"),
+            &n("emb"),
+        );
+        graph
+            .node
+            .push(node("Mul", "mask", &[n("emb"), n("present")], "masked"));
+        graph.node.push(node(
+            "Reshape",
+            "per_row",
+            &[n("masked"), n("c_pooled")],
+            "per_row",
+        ));
+        let mut pool = node("ReduceMax", "pool", &[n("per_row")], "pooled");
+        pool.attribute.push(AttributeProto {
+            name: "axes".into(),
+            ints: vec![1],
+            r#type: ATTRIBUTE_INTS,
+            ..Default::default()
+        });
+        pool.attribute.push(AttributeProto {
+            name: "keepdims".into(),
+            i: 0,
+            r#type: ATTRIBUTE_INT,
+            ..Default::default()
+        });
+        graph.node.push(pool);
+        let mut cat = node("Concat", "concat", &[n("head"), n("pooled")], "trunk_in");
+        cat.attribute.push(AttributeProto {
+            name: "axis".into(),
+            i: 1,
+            r#type: ATTRIBUTE_INT,
+            ..Default::default()
+        });
+        graph.node.push(cat);
+        push_dense(
+            graph,
+            &self.layers[s.encoder_layers..],
+            false,
+            &n("trunk_"),
+            &n("trunk_in"),
+            output,
+        );
+    }
+}
+
+/// Appends Gemm nodes of `layers` to `graph` with Relu between them (and after the last with
+/// `relu_last`), reading `input` and writing `output`, every name prefixed by `prefix`.
+fn push_dense(
+    graph: &mut GraphProto,
+    layers: &[Dense],
+    relu_last: bool,
+    prefix: &str,
+    input: &str,
+    output: &str,
+) {
+    let mut prev = input.to_string();
+    let last = layers.len() - 1;
+    for (k, l) in layers.iter().enumerate() {
+        let (wn, bn) = (format!("{prefix}W{k}"), format!("{prefix}b{k}"));
+        // row-major out × in, as Gemm with transB = 1 expects
+        let mut wdata = Vec::with_capacity(l.w.len());
+        for r in 0..l.w.nrows() {
+            wdata.extend(l.w.row(r).iter().copied());
+        }
+        graph.initializer.push(tensor(
+            &wn,
+            &[l.w.nrows() as i64, l.w.ncols() as i64],
+            wdata,
+        ));
+        graph
+            .initializer
+            .push(tensor(&bn, &[l.b.len() as i64], l.b.as_slice().to_vec()));
+        let relu = k < last || relu_last;
+        let out = if k == last && !relu {
+            output.to_string()
+        } else {
+            format!("{prefix}h{k}")
+        };
+        let mut gemm = NodeProto {
+            op_type: "Gemm".into(),
+            name: format!("{prefix}gemm{k}"),
+            input: vec![prev.clone(), wn, bn],
+            output: vec![out.clone()],
+            ..Default::default()
+        };
+        gemm.attribute.push(AttributeProto {
+            name: "transB".into(),
+            i: 1,
+            r#type: ATTRIBUTE_INT,
+            ..Default::default()
+        });
+        graph.node.push(gemm);
+        prev = out;
+        if relu {
+            let relu_out = if k == last {
                 output.to_string()
             } else {
-                format!("{prefix}h{k}")
+                format!("{prefix}r{k}")
             };
-            let mut gemm = NodeProto {
-                op_type: "Gemm".into(),
-                name: format!("{prefix}gemm{k}"),
-                input: vec![prev.clone(), wn, bn],
-                output: vec![out.clone()],
+            graph.node.push(NodeProto {
+                op_type: "Relu".into(),
+                name: format!("{prefix}relu{k}"),
+                input: vec![prev.clone()],
+                output: vec![relu_out.clone()],
                 ..Default::default()
-            };
-            gemm.attribute.push(AttributeProto {
-                name: "transB".into(),
-                i: 1,
-                r#type: ATTRIBUTE_INT,
             });
-            graph.node.push(gemm);
-            prev = out;
-            if k < last {
-                let relu_out = format!("{prefix}r{k}");
-                graph.node.push(NodeProto {
-                    op_type: "Relu".into(),
-                    name: format!("{prefix}relu{k}"),
-                    input: vec![prev.clone()],
-                    output: vec![relu_out.clone()],
-                    ..Default::default()
-                });
-                prev = relu_out;
-            }
+            prev = relu_out;
         }
     }
 }
@@ -128,6 +253,7 @@ fn tensor(name: &str, dims: &[i64], data: Vec<f32>) -> TensorProto {
         dims: dims.to_vec(),
         data_type: FLOAT,
         float_data: data,
+        ..Default::default()
     }
 }
 

@@ -56,6 +56,7 @@ pub struct NodeProto {
 
 /// `onnx.AttributeProto.AttributeType`: the values the exporter uses.
 pub const ATTRIBUTE_INT: i32 = 2;
+pub const ATTRIBUTE_INTS: i32 = 7;
 
 /// `onnx.AttributeProto`.
 #[derive(Clone, PartialEq, prost::Message)]
@@ -64,13 +65,16 @@ pub struct AttributeProto {
     pub name: String,
     #[prost(int64, tag = "3")]
     pub i: i64,
+    #[prost(int64, repeated, tag = "8")]
+    pub ints: Vec<i64>,
     /// `AttributeType`.
     #[prost(int32, tag = "20")]
     pub r#type: i32,
 }
 
-/// `onnx.TensorProto.DataType.FLOAT`.
+/// `onnx.TensorProto.DataType`: FLOAT and INT64.
 pub const FLOAT: i32 = 1;
+pub const INT64: i32 = 7;
 
 /// `onnx.TensorProto`.
 #[derive(Clone, PartialEq, prost::Message)]
@@ -81,6 +85,8 @@ pub struct TensorProto {
     pub data_type: i32,
     #[prost(float, repeated, tag = "4")]
     pub float_data: Vec<f32>,
+    #[prost(int64, repeated, tag = "7")]
+    pub int64_data: Vec<i64>,
     #[prost(string, tag = "8")]
     pub name: String,
 }

@@ -159,7 +159,8 @@ impl Hplsv {
             | Layout::PeopleEgoV2
             | Layout::PeopleEgoV3
             | Layout::PeopleEgoV4
-            | Layout::PeopleCell => {
+            | Layout::PeopleCell
+            | Layout::PeopleSet => {
                 let version = self.layout.blocks().expect("a people-ego layout");
                 // nobody there: every norm is about people, so no state can cost anything
                 let Some(reach) = Reach::of(version, input.goal, input.people, self.horizon_m)
@@ -167,10 +168,10 @@ impl Hplsv {
                     return Ok(None);
                 };
                 let people = PeopleEgo::new(input.goal, input.people);
-                let rows = if self.layout.per_cell() {
-                    Rows::Cell(people)
-                } else {
-                    Rows::People(people, version)
+                let rows = match self.layout {
+                    Layout::PeopleCell => Rows::Cell(people),
+                    Layout::PeopleSet => Rows::Set(people),
+                    _ => Rows::People(people, version),
                 };
                 (reach, rows)
             }
@@ -210,6 +211,8 @@ enum Rows {
     People(PeopleEgo, Version),
     /// The same, one `people-cell` row per cell whose outputs are every heading's.
     Cell(PeopleEgo),
+    /// The same as `people-set` rows, one per heading.
+    Set(PeopleEgo),
     /// The ablation: the zone itself (the queue layer's).
     Zone(Arc<dyn ZoneReader>),
 }
@@ -230,6 +233,7 @@ impl Rows {
         match self {
             Rows::People(e, version) => e.write_cell(*version, pos, resolution, out),
             Rows::Cell(e) => e.write_cell_row(pos, resolution, out),
+            Rows::Set(e) => e.write_set_cell(pos, resolution, out),
             Rows::Zone(q) => {
                 let dim = out.len() / HEADINGS;
                 for (h, row) in out.chunks_exact_mut(dim).enumerate() {

@@ -734,8 +734,8 @@ export interface components {
         FeatureSpec: {
             /**
              * @description Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
-             *     one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
-             *     ablation).
+             *     one row per cell with every heading's Q-values), `people-set` (one row per state, a block
+             *     per person for a set encoder), or `queue-ego` (the zone-reading ablation).
              * @example people-ego
              */
             layout: string;
@@ -2971,7 +2971,7 @@ export interface components {
             predictor: string;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -3020,13 +3020,17 @@ export interface components {
              */
             description?: string;
             /**
-             * @description The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+             * @description The DQN: hidden widths (and a set encoder's), learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
              * @example {
              *       "all_actions": true,
              *       "batch": 64,
              *       "buffer": 300000,
              *       "clip_norm": 10,
              *       "discount_per_metre": false,
+             *       "encoder": [
+             *         32,
+             *         32
+             *       ],
              *       "eps_decay_steps": 300000,
              *       "eps_end": 0.10000000149011612,
              *       "eps_start": 1,
@@ -3070,6 +3074,14 @@ export interface components {
                  * @example false
                  */
                 discount_per_metre?: boolean;
+                /**
+                 * @description Default: [32,32].
+                 * @example [
+                 *       32,
+                 *       32
+                 *     ]
+                 */
+                encoder?: number[];
                 /**
                  * @description Default: 300000.
                  * @example 300000
@@ -3140,7 +3152,7 @@ export interface components {
              */
             ensemble?: number;
             /**
-             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell (one row per cell, every heading's Q-values out) or people-set (a block per person, read by a set encoder of dqn.encoder's widths); queue-ego, which reads the zone, is an ablation for the CLI only. Default: "people-ego".
              * @example people-ego
              */
             features?: string;
@@ -3660,7 +3672,7 @@ export interface components {
             steps?: number;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -3709,13 +3721,17 @@ export interface components {
              */
             description?: string;
             /**
-             * @description The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+             * @description The DQN: hidden widths (and a set encoder's), learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
              * @example {
              *       "all_actions": true,
              *       "batch": 64,
              *       "buffer": 300000,
              *       "clip_norm": 10,
              *       "discount_per_metre": false,
+             *       "encoder": [
+             *         32,
+             *         32
+             *       ],
              *       "eps_decay_steps": 300000,
              *       "eps_end": 0.10000000149011612,
              *       "eps_start": 1,
@@ -3759,6 +3775,14 @@ export interface components {
                  * @example false
                  */
                 discount_per_metre?: boolean;
+                /**
+                 * @description Default: [32,32].
+                 * @example [
+                 *       32,
+                 *       32
+                 *     ]
+                 */
+                encoder?: number[];
                 /**
                  * @description Default: 300000.
                  * @example 300000
@@ -3829,7 +3853,7 @@ export interface components {
              */
             ensemble?: number;
             /**
-             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an ablation for the CLI only). Default: "people-ego".
+             * @description The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell (one row per cell, every heading's Q-values out) or people-set (a block per person, read by a set encoder of dqn.encoder's widths); queue-ego, which reads the zone, is an ablation for the CLI only. Default: "people-ego".
              * @example people-ego
              */
             features?: string;

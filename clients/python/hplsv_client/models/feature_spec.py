@@ -18,8 +18,8 @@ class FeatureSpec:
 
     Attributes:
         layout (str): Layout name: `people-ego` (what a robot sees, one row per state), `people-cell` (the same,
-            one row per cell with every heading's Q-values), or `queue-ego` (the zone-reading
-            ablation). Example: people-ego.
+            one row per cell with every heading's Q-values), `people-set` (one row per state, a block
+            per person for a set encoder), or `queue-ego` (the zone-reading ablation). Example: people-ego.
         version (int): Layout version; must match this build's. Example: 1.
         dim (int): Values per row, D (the ONNX input's second dimension). Example: 128.
         slots (int): Person slots, K. Example: 8.

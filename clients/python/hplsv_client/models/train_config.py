@@ -20,20 +20,21 @@ T = TypeVar("T", bound="TrainConfig")
 @_attrs_define
 class TrainConfig:
     """Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego,
-    people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by default for any scenario but the queue).
-    Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+    people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but
+    the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
 
         Attributes:
             card (TrainConfigCard | Unset): Defaults written into the model card: w, k_thresh, horizon_m.
             description (str | Unset): The model card's description. Default: "Q_s of a DQN that sees the goal and the
                 people, trained on the queue scenario".
-            dqn (TrainConfigDqn | Unset): The DQN: hidden widths, learning rate, discount, batch, buffer, exploration,
-                target updates, Polyak averaging.
+            dqn (TrainConfigDqn | Unset): The DQN: hidden widths (and a set encoder's), learning rate, discount, batch,
+                buffer, exploration, target updates, Polyak averaging.
             ensemble (int | Unset): Networks trained, member k with seed seed + k; the exported Q_s is their elementwise
                 minimum. Default: 1.
             features (str | Unset): The feature layout the networks read: people-ego, people-ego-v2, people-ego-v3, people-
-                ego-v4 or people-cell (one row per cell, every heading's Q-values out; queue-ego, which reads the zone, is an
-                ablation for the CLI only). Default: "people-ego".
+                ego-v4, people-cell (one row per cell, every heading's Q-values out) or people-set (a block per person, read by
+                a set encoder of dqn.encoder's widths); queue-ego, which reads the zone, is an ablation for the CLI only.
+                Default: "people-ego".
             id (str | Unset): Id of the model to write. Default: "queue-model".
             max_episode_steps (int | Unset): Step limit of one episode (a truncation, which bootstraps). Default: 150.
             rewards (TrainConfigRewards | Unset): The reward: k_g for reaching the goal, k_r per step, k_s per step into a

@@ -12,26 +12,28 @@ T = TypeVar("T", bound="TrainConfigDqn")
 
 @_attrs_define
 class TrainConfigDqn:
-    """The DQN: hidden widths, learning rate, discount, batch, buffer, exploration, target updates, Polyak averaging.
+    """The DQN: hidden widths (and a set encoder's), learning rate, discount, batch, buffer, exploration, target updates,
+    Polyak averaging.
 
-    Attributes:
-        all_actions (bool | Unset): Default: true.
-        batch (int | Unset): Default: 64.
-        buffer (int | Unset): Default: 300000.
-        clip_norm (float | Unset): Default: 10.0.
-        discount_per_metre (bool | Unset): Default: false.
-        eps_decay_steps (int | Unset): Default: 300000.
-        eps_end (float | Unset): Default: 0.10000000149011612.
-        eps_start (float | Unset): Default: 1.0.
-        gamma (float | Unset): Default: 0.20000000298023224.
-        hidden (list[int] | Unset): Default: [128,128].
-        huber (float | Unset): Default: 1.0.
-        learn_q_n (bool | Unset): Default: false.
-        lr (float | Unset): Default: 0.0010000000474974513.
-        polyak (float | Unset): Default: 0.0020000000949949026.
-        target_every (int | Unset): Default: 500.
-        train_every (int | Unset): Default: 2.
-        warmup (int | Unset): Default: 1000.
+        Attributes:
+            all_actions (bool | Unset): Default: true.
+            batch (int | Unset): Default: 64.
+            buffer (int | Unset): Default: 300000.
+            clip_norm (float | Unset): Default: 10.0.
+            discount_per_metre (bool | Unset): Default: false.
+            encoder (list[int] | Unset): Default: [32,32].
+            eps_decay_steps (int | Unset): Default: 300000.
+            eps_end (float | Unset): Default: 0.10000000149011612.
+            eps_start (float | Unset): Default: 1.0.
+            gamma (float | Unset): Default: 0.20000000298023224.
+            hidden (list[int] | Unset): Default: [128,128].
+            huber (float | Unset): Default: 1.0.
+            learn_q_n (bool | Unset): Default: false.
+            lr (float | Unset): Default: 0.0010000000474974513.
+            polyak (float | Unset): Default: 0.0020000000949949026.
+            target_every (int | Unset): Default: 500.
+            train_every (int | Unset): Default: 2.
+            warmup (int | Unset): Default: 1000.
     """
 
     all_actions: bool | Unset = UNSET
@@ -39,6 +41,7 @@ class TrainConfigDqn:
     buffer: int | Unset = UNSET
     clip_norm: float | Unset = UNSET
     discount_per_metre: bool | Unset = UNSET
+    encoder: list[int] | Unset = UNSET
     eps_decay_steps: int | Unset = UNSET
     eps_end: float | Unset = UNSET
     eps_start: float | Unset = UNSET
@@ -62,6 +65,10 @@ class TrainConfigDqn:
         clip_norm = self.clip_norm
 
         discount_per_metre = self.discount_per_metre
+
+        encoder: list[int] | Unset = UNSET
+        if not isinstance(self.encoder, Unset):
+            encoder = self.encoder
 
         eps_decay_steps = self.eps_decay_steps
 
@@ -102,6 +109,8 @@ class TrainConfigDqn:
             field_dict["clip_norm"] = clip_norm
         if discount_per_metre is not UNSET:
             field_dict["discount_per_metre"] = discount_per_metre
+        if encoder is not UNSET:
+            field_dict["encoder"] = encoder
         if eps_decay_steps is not UNSET:
             field_dict["eps_decay_steps"] = eps_decay_steps
         if eps_end is not UNSET:
@@ -142,6 +151,8 @@ class TrainConfigDqn:
 
         discount_per_metre = d.pop("discount_per_metre", UNSET)
 
+        encoder = cast(list[int], d.pop("encoder", UNSET))
+
         eps_decay_steps = d.pop("eps_decay_steps", UNSET)
 
         eps_end = d.pop("eps_end", UNSET)
@@ -172,6 +183,7 @@ class TrainConfigDqn:
             buffer=buffer,
             clip_norm=clip_norm,
             discount_per_metre=discount_per_metre,
+            encoder=encoder,
             eps_decay_steps=eps_decay_steps,
             eps_end=eps_end,
             eps_start=eps_start,

@@ -27,8 +27,8 @@ class TrainRequest:
         seed (int | None | Unset): Seed of the run (overrides `config.seed`); the same config and seed give the same
             model. Example: 3.
         config (TrainOverrides | Unset): Overrides of the training config (the fields of models/*.toml; each example is
-            its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4 or people-cell over HTTP (v4 by
-            default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named
+            its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over
+            HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named
             <scenario>-<job id>.
     """
 

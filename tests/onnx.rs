@@ -178,6 +178,47 @@ fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
     assert!(worst < 1e-5, "largest difference {worst}");
 }
 
+/// The same for a set network on `people-set` rows: the planner's table through ONNX Runtime is
+/// the one the Rust pass gives, and it is not empty.
+#[test]
+fn a_set_networks_cost_table_through_ort_equals_the_rust_computation() {
+    let rt = ort();
+    let layout = Layout::PeopleSet;
+    let spec = layout.spec();
+    let net = Mlp::seeded_set(layout.set_shape(2).unwrap(), &[16, 16], &[32], 4, 5);
+    let mut c = card("s", "s.onnx");
+    c.features.layout = spec.name.into();
+    c.features.version = spec.version;
+    c.features.dim = spec.dim;
+    c.features.slots = spec.slots;
+    let model = Arc::new(Model::from_bytes(c, &net.to_onnx("t"), &rt).unwrap());
+    let provider = |m: Arc<dyn QsModel>| Hplsv {
+        model: m,
+        model_key: "s".into(),
+        k_s: 1.0,
+        c_floor: 0.0,
+        horizon_m: 3.0,
+        feature_dim: spec.dim,
+        layout,
+    };
+    let (via_ort, via_rust) = with_demo_input(|input| {
+        (
+            provider(model).build(input).unwrap(),
+            provider(Arc::new(net)).build(input).unwrap(),
+        )
+    });
+    assert_eq!(via_ort.region, via_rust.region);
+    assert!(via_ort.region.cells() > 0);
+    assert!(via_rust.costs.iter().any(|c| *c > 0.0));
+    let worst = via_ort
+        .costs
+        .iter()
+        .zip(&via_rust.costs)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "largest difference {worst}");
+}
+
 #[test]
 fn hplsv_plans_through_the_service_and_caches_the_cost_map() {
     let rt = ort();

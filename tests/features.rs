@@ -143,6 +143,22 @@ fn a_queue_longer_than_the_goal_slots_is_seen_where_the_agent_meets_it() {
     assert!((first_agent_slot[3] - 1.0).abs() < 1e-6);
 }
 
+/// People at `people`'s poses, every other one walking at the velocity `speeds` gives them.
+fn every_other_walks(people: &[(f64, f64, f64)], speeds: &[(f64, f64)]) -> Vec<Person> {
+    people
+        .iter()
+        .zip(speeds)
+        .enumerate()
+        .map(|(k, (&(x, y, yaw), &(vx, vy)))| {
+            let mut p = person(x, y, yaw);
+            if k % 2 == 1 {
+                (p.vx, p.vy) = (vx, vy);
+            }
+            p
+        })
+        .collect()
+}
+
 fn arb_people() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
     prop::collection::vec((-6.0..6.0f64, -6.0..6.0f64, -PI..PI), 0..12)
 }
@@ -544,19 +560,7 @@ proptest! {
     ) {
         use hplsv::features::{LAYOUT_V2, LAYOUT_V3};
         use hplsv::lattice::yaw_of;
-        let ps: Vec<Person> = people
-            .iter()
-            .zip(&speeds)
-            .enumerate()
-            .map(|(k, (&(x, y, yaw), &(vx, vy)))| {
-                let mut p = person(x, y, yaw);
-                // every other person walks
-                if k % 2 == 1 {
-                    (p.vx, p.vy) = (vx, vy);
-                }
-                p
-            })
-            .collect();
+        let ps = every_other_walks(&people, &speeds);
         let seen = PeopleEgo::new(Vec2::new(gx, gy), &ps);
         let pos = Vec2::new(ax, ay);
         use hplsv::features::Version;
@@ -659,18 +663,7 @@ proptest! {
         use hplsv::features::{
             LAYOUT_SET, LAYOUT_V2, LAYOUT_V4, MOTION_BLOCK, PER_PERSON, PER_SLOT_V2, SET_HEAD,
         };
-        let ps: Vec<Person> = people
-            .iter()
-            .zip(&speeds)
-            .enumerate()
-            .map(|(k, (&(x, y, yaw), &(vx, vy)))| {
-                let mut p = person(x, y, yaw);
-                if k % 2 == 1 {
-                    (p.vx, p.vy) = (vx, vy);
-                }
-                p
-            })
-            .collect();
+        let ps = every_other_walks(&people, &speeds);
         let (goal, pos, yaw) = (Vec2::new(gx, gy), Vec2::new(ax, ay), h as f64 * FRAC_PI_4);
         let seen = PeopleEgo::new(goal, &ps);
         let mut set = vec![f32::NAN; LAYOUT_SET.dim];

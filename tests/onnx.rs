@@ -17,6 +17,26 @@ use hplsv::social::hplsv::{Hplsv, Reach, cost_from_q};
 use hplsv::social::{BuildInput, CostProvider};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
+/// A test card of the `people-set` layout.
+fn set_card() -> hplsv::model::ModelCard {
+    let spec = Layout::PeopleSet.spec();
+    let mut c = card("s", "s.onnx");
+    c.features.layout = spec.name.into();
+    c.features.version = spec.version;
+    c.features.dim = spec.dim;
+    c.features.slots = spec.slots;
+    c
+}
+
+/// The largest elementwise difference of two equally long lists.
+fn largest_difference(a: &[f32], b: &[f32]) -> f32 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max)
+}
+
 #[test]
 fn ort_matches_the_rust_forward_pass() {
     let rt = ort();
@@ -31,11 +51,7 @@ fn ort_matches_the_rust_forward_pass() {
     let ort_q = model.q_values(&obs, rows).unwrap();
     let rust_q = mlp.forward(&obs, rows);
     assert_eq!(ort_q.len(), rows * 4);
-    let worst = ort_q
-        .iter()
-        .zip(&rust_q)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0f32, f32::max);
+    let worst = largest_difference(&ort_q, &rust_q);
     assert!(worst < 1e-5, "largest difference {worst}");
     // and the values are not trivially zero
     assert!(rust_q.iter().any(|v| v.abs() > 0.1));
@@ -147,58 +163,23 @@ fn with_demo_input<R>(f: impl FnOnce(&BuildInput<'_>) -> R) -> R {
     })
 }
 
-#[test]
-fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
+/// The demo scene's hplsv table priced by `net` through ONNX Runtime (its card `c`) and by the
+/// Rust pass, in `layout`: the same region, not empty, no value apart by more than `tol`.
+fn table_through_ort_is_the_rust_one(
+    net: Mlp,
+    c: hplsv::model::ModelCard,
+    layout: Layout,
+    tol: f32,
+) {
     let rt = ort();
-    let mlp = Mlp::seeded(&test_widths(), 9);
-    let model = Arc::new(Model::from_bytes(card("m", "m.onnx"), &mlp.to_onnx("t"), &rt).unwrap());
+    let model = Arc::new(Model::from_bytes(c, &net.to_onnx("t"), &rt).unwrap());
     let provider = |m: Arc<dyn QsModel>| Hplsv {
         model: m,
         model_key: "m".into(),
         k_s: 1.0,
         c_floor: 0.0,
         horizon_m: 3.0,
-        feature_dim: LAYOUT.dim,
-        layout: Layout::PeopleEgo,
-    };
-    let (via_ort, via_rust) = with_demo_input(|input| {
-        (
-            provider(model).build(input).unwrap(),
-            provider(Arc::new(mlp)).build(input).unwrap(),
-        )
-    });
-    assert_eq!(via_ort.region, via_rust.region);
-    assert!(via_ort.region.cells() > 0);
-    let worst = via_ort
-        .costs
-        .iter()
-        .zip(&via_rust.costs)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0f32, f32::max);
-    assert!(worst < 1e-5, "largest difference {worst}");
-}
-
-/// The same for a set network on `people-set` rows: the planner's table through ONNX Runtime is
-/// the one the Rust pass gives, and it is not empty.
-#[test]
-fn a_set_networks_cost_table_through_ort_equals_the_rust_computation() {
-    let rt = ort();
-    let layout = Layout::PeopleSet;
-    let spec = layout.spec();
-    let net = Mlp::seeded_set(layout.set_shape(2).unwrap(), &[16, 16], &[32], 4, 5);
-    let mut c = card("s", "s.onnx");
-    c.features.layout = spec.name.into();
-    c.features.version = spec.version;
-    c.features.dim = spec.dim;
-    c.features.slots = spec.slots;
-    let model = Arc::new(Model::from_bytes(c, &net.to_onnx("t"), &rt).unwrap());
-    let provider = |m: Arc<dyn QsModel>| Hplsv {
-        model: m,
-        model_key: "s".into(),
-        k_s: 1.0,
-        c_floor: 0.0,
-        horizon_m: 3.0,
-        feature_dim: spec.dim,
+        feature_dim: layout.spec().dim,
         layout,
     };
     let (via_ort, via_rust) = with_demo_input(|input| {
@@ -210,13 +191,22 @@ fn a_set_networks_cost_table_through_ort_equals_the_rust_computation() {
     assert_eq!(via_ort.region, via_rust.region);
     assert!(via_ort.region.cells() > 0);
     assert!(via_rust.costs.iter().any(|c| *c > 0.0));
-    let worst = via_ort
-        .costs
-        .iter()
-        .zip(&via_rust.costs)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0f32, f32::max);
-    assert!(worst < 1e-4, "largest difference {worst}");
+    let worst = largest_difference(&via_ort.costs, &via_rust.costs);
+    assert!(worst < tol, "largest difference {worst}");
+}
+
+#[test]
+fn hplsv_cost_table_through_ort_equals_the_rust_computation() {
+    let mlp = Mlp::seeded(&test_widths(), 9);
+    table_through_ort_is_the_rust_one(mlp, card("m", "m.onnx"), Layout::PeopleEgo, 1e-5);
+}
+
+/// The same for a set network on `people-set` rows.
+#[test]
+fn a_set_networks_cost_table_through_ort_equals_the_rust_computation() {
+    let layout = Layout::PeopleSet;
+    let net = Mlp::seeded_set(layout.set_shape(2).unwrap(), &[16, 16], &[32], 4, 5);
+    table_through_ort_is_the_rust_one(net, set_card(), layout, 1e-4);
 }
 
 #[test]
@@ -373,11 +363,7 @@ fn a_set_network_through_ort_matches_the_rust_forward_pass() {
         Mlp::seeded_set(shape, &[32, 16], &[32], 4, 7),
         Mlp::seeded_set(shape, &[32, 16], &[32], 4, 8),
     ];
-    let mut c = card("s", "s.onnx");
-    c.features.layout = spec.name.into();
-    c.features.version = spec.version;
-    c.features.dim = spec.dim;
-    c.features.slots = spec.slots;
+    let c = set_card();
     let mut rng = StdRng::seed_from_u64(3);
     let mut obs = Vec::new();
     let mut rows = 0;
@@ -417,11 +403,7 @@ fn a_set_network_through_ort_matches_the_rust_forward_pass() {
     ] {
         let got = model.q_values(&obs, rows).unwrap();
         assert_eq!(got.len(), rows * 4);
-        let worst = got
-            .iter()
-            .zip(&want)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f32, f32::max);
+        let worst = largest_difference(&got, &want);
         assert!(worst < 1e-4, "largest difference {worst}");
     }
     // the values vary with the people: the encoder is read, not a constant

@@ -306,14 +306,14 @@ impl Mlp {
 mod tests {
     use super::*;
 
-    /// Backprop against central finite differences of a squared loss.
-    #[test]
-    fn gradients_match_finite_differences() {
-        let net = Mlp::seeded(&[3, 5, 4, 2], 3);
-        let x = DMatrix::from_fn(3, 4, |r, c| (r as f32 - 1.0) * 0.7 + c as f32 * 0.3);
-        let loss = |n: &Mlp| -> f32 { n.forward_cols(&x).iter().map(|v| 0.5 * v * v).sum() };
+    /// Checks `net`'s backprop on `x` against central finite differences of a squared loss,
+    /// weight by weight, and that the batch forward pass equals the row-major one; returns the
+    /// gradients.
+    pub(super) fn check_gradients(net: &Mlp, x: &DMatrix<f32>) -> Vec<Dense> {
+        let loss = |n: &Mlp| -> f32 { n.forward_cols(x).iter().map(|v| 0.5 * v * v).sum() };
         let (out, cache) = net.forward_train(x.clone());
         let grads = net.backward(&cache, out.clone());
+        assert_eq!(grads.len(), net.layers.len());
         let h = 1e-3;
         for (k, g) in grads.iter().enumerate() {
             for idx in 0..g.w.len() {
@@ -329,9 +329,17 @@ mod tests {
                 );
             }
         }
-        // and the batch forward equals the row-major one
         let rows: Vec<f32> = x.as_slice().to_vec();
-        assert_eq!(net.forward(&rows, 4), out.as_slice().to_vec());
+        assert_eq!(net.forward(&rows, x.ncols()), out.as_slice().to_vec());
+        grads
+    }
+
+    /// Backprop against central finite differences of a squared loss.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let net = Mlp::seeded(&[3, 5, 4, 2], 3);
+        let x = DMatrix::from_fn(3, 4, |r, c| (r as f32 - 1.0) * 0.7 + c as f32 * 0.3);
+        check_gradients(&net, &x);
     }
 
     #[test]

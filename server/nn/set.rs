@@ -180,31 +180,9 @@ mod tests {
     fn gradients_match_finite_differences() {
         let net = Mlp::seeded_set(shape(), &[6, 5], &[7], 2, 3);
         let x = samples();
-        let loss = |n: &Mlp| -> f32 { n.forward_cols(&x).iter().map(|v| 0.5 * v * v).sum() };
-        let (out, cache) = net.forward_train(x.clone());
-        let grads = net.backward(&cache, out.clone());
-        assert_eq!(grads.len(), net.layers.len());
-        let h = 1e-3;
-        let mut checked = 0;
-        for (k, g) in grads.iter().enumerate() {
-            for idx in 0..g.w.len() {
-                let mut p = net.clone();
-                p.layers[k].w.as_mut_slice()[idx] += h;
-                let mut m = net.clone();
-                m.layers[k].w.as_mut_slice()[idx] -= h;
-                let num = (loss(&p) - loss(&m)) / (2.0 * h);
-                let ana = g.w.as_slice()[idx];
-                assert!(
-                    (num - ana).abs() < 2e-2 * (1.0 + num.abs()),
-                    "layer {k} w[{idx}]: {num} vs {ana}"
-                );
-                checked += usize::from(ana != 0.0);
-            }
-        }
+        let grads = super::super::tests::check_gradients(&net, &x);
         // the encoder's layers got gradient through the max (not only the trunk)
-        assert!(grads[0].w.iter().any(|v| *v != 0.0) && checked > 50);
-        let rows: Vec<f32> = x.as_slice().to_vec();
-        assert_eq!(net.forward(&rows, x.ncols()), out.as_slice().to_vec());
+        assert!(grads[0].w.iter().any(|v| *v != 0.0) && grads[1].w.iter().any(|v| *v != 0.0));
         // a batch with nobody in it: the encoder gets no gradient, the trunk its own
         let nobody = x.columns(0, 1).into_owned();
         let (out, cache) = net.forward_train(nobody);

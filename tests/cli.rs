@@ -108,7 +108,7 @@ fn models_lists_pins_and_deletes_offline() {
             .to_string()
     };
     assert_eq!(role("queue-v9"), "default");
-    assert_eq!(role("groups-v3"), "default(groups)");
+    assert_eq!(role("groups-set-v1"), "default(groups)");
     assert_eq!(role("walkers-cell-v1"), "default(walkers)");
     assert_eq!(role("walkers-v5"), "candidate");
 }

@@ -155,8 +155,8 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
     }
 }
 
-/// The group and walker defaults (groups-v3 on `people-ego` v4, walkers-cell-v1 on its cell rows,
-/// `people-cell`), with the queue's
+/// The group and walker defaults (groups-set-v1 on `people-set` rows, walkers-cell-v1 on its
+/// cell rows, `people-cell`), with the queue's
 /// beside them pricing every set, on seed 104, which no choice was made on (the recipes are
 /// queue-v8's; walkers-v4's other-norm share was set before any figure, and the defaults were
 /// chosen on seed 7). They miss the 2 % target on several sets (docs/results.md); this
@@ -169,7 +169,7 @@ fn the_shipped_model_keeps_its_bounds_on_a_seed_tuning_never_saw() {
 fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
     let reg = registry();
     for (scenario, id, layout) in [
-        ("groups", "groups-v3", Layout::PeopleEgoV4),
+        ("groups", "groups-set-v1", Layout::PeopleSet),
         ("walkers", "walkers-cell-v1", Layout::PeopleCell),
     ] {
         assert_eq!(reg.default_for(scenario).as_deref(), Some(id));

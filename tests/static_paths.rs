@@ -4,7 +4,8 @@
 //! were recorded anew once, when it began to price every norm everywhere (issue 24: no zone
 //! analysis decides where a network runs), at the commit that made that change, and again when
 //! its learned cost became a whole layer at 0.2 m searched with its floor (issue 36: only
-//! hplsv's digests changed); the other planners' are 46eff36's. `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them
+//! hplsv's digests changed), and when the groups' default became groups-set-v1 (issue 36: only
+//! hplsv's); the other planners' are 46eff36's. `HPLSV_WRITE_GOLDEN=1 cargo test --test static_paths` records them
 //! anew.
 
 mod common;

@@ -611,3 +611,51 @@ fn every_shipped_recipe_is_a_valid_config() {
     }
     assert!(seen >= 3, "{seen} recipes");
 }
+
+/// A run on `people-set` rows trains set networks end to end: every network begins with the
+/// encoder `dqn.encoder` asks for, training moves the encoder's weights (its gradient reaches
+/// it through the pooling), and the exported model loads under its card's layout and gives
+/// through ONNX Runtime what the trained network computes on rows the trainer writes.
+#[test]
+fn a_set_layout_run_trains_and_exports_set_networks() {
+    use hplsv::features::PeopleEgo;
+    let rt = common::ort();
+    let mut cfg = tiny(6);
+    cfg.features = Layout::PeopleSet;
+    cfg.dqn.encoder = vec![8, 8];
+    let cancel = AtomicBool::new(false);
+    let t = train(&cfg, &cancel, &mut |_| {}).unwrap();
+    let q_s = t.q_s();
+    let shape = Layout::PeopleSet.set_shape(2).unwrap();
+    assert_eq!(q_s.set, Some(shape));
+    assert_eq!(q_s.layers[0].w.ncols(), shape.per);
+    assert_eq!(q_s.layers[1].w.nrows(), 8);
+    // the seeded network the run began from (fold the same scale to compare like with like)
+    let scale = hplsv::learn::train::feature_scale(Layout::PeopleSet);
+    let start = hplsv::nn::Mlp::seeded_set(shape, &[8, 8], &cfg.dqn.hidden, 4, cfg.seed ^ 0x52)
+        .fold_input_scale(&scale);
+    assert_ne!(
+        q_s.layers[0].w, start.layers[0].w,
+        "the encoder never moved"
+    );
+    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({}));
+    assert_eq!(card.layout(), Layout::PeopleSet);
+    let dir = common::temp_dir("set-run");
+    write_model(&dir, &card, &t.onnx("test")).unwrap();
+    let m = Model::load(&dir.join("tiny.json"), &rt).unwrap();
+    let people: Vec<_> = (0..6)
+        .map(|k| hplsv::scene::Person::at(0.4 * k as f64, 1.0 - 0.3 * k as f64, 0.5 * k as f64))
+        .collect();
+    let seen = PeopleEgo::new(hplsv::grid::Vec2::new(0.2, 0.1), &people);
+    let d = Layout::PeopleSet.spec().dim;
+    let rows = 40;
+    let mut obs = vec![0.0f32; rows * d];
+    for (k, row) in obs.chunks_exact_mut(d).enumerate() {
+        let pos = hplsv::grid::Vec2::new(-2.0 + 0.1 * k as f64, 0.05 * k as f64);
+        seen.write_set(pos, (k % 8) as f64 * std::f64::consts::FRAC_PI_4, 0.1, row);
+    }
+    let via_ort = m.q_values(&obs, rows).unwrap();
+    let want = q_s.forward(&obs, rows);
+    assert_eq!(via_ort.len(), want.len());
+    assert!(via_ort.iter().zip(&want).all(|(x, y)| (x - y).abs() < 1e-4));
+}

@@ -548,8 +548,8 @@ proptest! {
     })]
 
     /// The planner writes a cell's 8 rows at once (each point measured once); the trainer writes
-    /// one row at a time. Both are the same features, bit for bit, in every version — walkers
-    /// included, so v2's person frames and v3's motion block are covered.
+    /// one row at a time. Both are the same features, bit for bit, in every version and in the
+    /// set layout — walkers included, so v2's person frames and v3's motion block are covered.
     #[test]
     fn a_cells_rows_at_once_are_the_rows_one_at_a_time(
         people in arb_people(),
@@ -586,6 +586,19 @@ proptest! {
                     "{:?} heading {}: {:?} vs {:?}", version, h, got, one
                 );
             }
+        }
+        // and the set rows a cell writes at once are its 8 rows written one at a time
+        let dim = hplsv::features::LAYOUT_SET.dim;
+        let mut cell = vec![f32::NAN; 8 * dim];
+        seen.write_set_cell(pos, r, &mut cell);
+        for h in 0..8 {
+            let mut one = vec![f32::NAN; dim];
+            seen.write_set(pos, yaw_of(h), r, &mut one);
+            let got = &cell[h * dim..(h + 1) * dim];
+            prop_assert!(
+                got.iter().zip(&one).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "people-set heading {}: {:?} vs {:?}", h, got, one
+            );
         }
     }
 }

@@ -48,45 +48,59 @@ impl PeopleEgo {
     pub fn write_set(&self, pos: Vec2, yaw: f64, resolution: f64, out: &mut [f32]) {
         debug_assert_eq!(out.len(), LAYOUT_SET.dim);
         let h = heading_of(yaw);
+        let back = (h + HEADINGS / 2) % HEADINGS;
         let points = [
             pos,
             landing(pos, h, resolution),
-            landing(pos, (h + HEADINGS / 2) % HEADINGS, resolution),
+            landing(pos, back, resolution),
         ];
+        let cell = SetCell::measure(self, points.to_vec());
+        self.assemble_set(&cell, [0, 1, 2], pos, yaw, resolution, out);
+    }
+
+    /// The 8 headings' `people-set` rows of an agent at `pos` (heading h's at `out[h·D..]`):
+    /// the rows of 8 [`PeopleEgo::write_set`] calls, bit for bit, but the people nearest the
+    /// cell are found once and each of its 9 points (the centre and the 8 neighbouring
+    /// centres, each one heading's forward and the opposite's backward landing point) is
+    /// measured once rather than in three rows.
+    pub fn write_set_cell(&self, pos: Vec2, resolution: f64, out: &mut [f32]) {
+        let d = LAYOUT_SET.dim;
+        debug_assert_eq!(out.len(), HEADINGS * d);
+        let mut points = vec![pos];
+        points.extend((0..HEADINGS).map(|h| landing(pos, h, resolution)));
+        let cell = SetCell::measure(self, points);
+        for (h, row) in out.chunks_exact_mut(d).enumerate() {
+            let back = (h + HEADINGS / 2) % HEADINGS;
+            self.assemble_set(&cell, [0, 1 + h, 1 + back], pos, yaw_of(h), resolution, row);
+        }
+    }
+
+    /// One row from `cell`'s measures of its points `at` (the agent's, the forward and the
+    /// backward landing point's indices into `cell.views`).
+    fn assemble_set(
+        &self,
+        cell: &SetCell,
+        at: [usize; 3],
+        pos: Vec2,
+        yaw: f64,
+        resolution: f64,
+        out: &mut [f32],
+    ) {
         let none = [None; SLOTS];
-        let views: [PointView; 3] = points.map(|q| self.view(q, &none, Version::V4));
+        let views = at.map(|k| &cell.views[k]);
         let mut v4 = [0.0f32; LAYOUT_V4.dim];
-        self.assemble(
-            Version::V4,
-            pos,
-            yaw,
-            resolution,
-            &none,
-            [&views[0], &views[1], &views[2]],
-            &mut v4,
-        );
+        self.assemble(Version::V4, pos, yaw, resolution, &none, views, &mut v4);
         out.fill(0.0);
         out[..HEAD].copy_from_slice(&v4[..HEAD]);
         out[HEAD..SET_HEAD].copy_from_slice(&v4[LAYOUT_V2.dim..LAYOUT_V2.dim + MOTION_BLOCK]);
         let (s, c) = yaw.sin_cos();
         let to_ego = |w: Vec2| Vec2::new(c * w.x + s * w.y, -s * w.x + c * w.y);
-        for (j, k) in self.nearest_people(pos, SET_PEOPLE).into_iter().enumerate() {
-            let p = &self.seen[k];
+        for (j, (&k, m)) in cell.people.iter().zip(&cell.measures).enumerate() {
             let o = SET_HEAD + j * PER_PERSON;
             let (slot, v2) = out[o..o + PER_PERSON].split_at_mut(PER_SLOT);
-            // as v4's view measures a slot's person from each point (no walking threshold)
-            let near = points.map(|q| p.segment_near(q));
-            let frames = points.map(|q| p.own_frame(q, false));
-            p.write_slot(pos, &to_ego, near, frames, slot, Some(v2));
-        }
-    }
-
-    /// The 8 headings' `people-set` rows of an agent at `pos` (heading h's at `out[h·D..]`).
-    pub fn write_set_cell(&self, pos: Vec2, resolution: f64, out: &mut [f32]) {
-        let d = LAYOUT_SET.dim;
-        debug_assert_eq!(out.len(), HEADINGS * d);
-        for (h, row) in out.chunks_exact_mut(d).enumerate() {
-            self.write_set(pos, yaw_of(h), resolution, row);
+            let near = at.map(|q| m[q].0);
+            let frames = at.map(|q| m[q].1);
+            self.seen[k].write_slot(pos, &to_ego, near, frames, slot, Some(v2));
         }
     }
 
@@ -106,6 +120,42 @@ impl PeopleEgo {
         }
         order.sort_by_key(key);
         order.into_iter().map(|(_, k)| k).collect()
+    }
+}
+
+/// What a cell's set rows need of its points, measured once: v4's view of each point, the
+/// people nearest the agent, and per person and point the segment distance and the point in
+/// their own frame (as v4's view measures a slot's person: no walking threshold).
+struct SetCell {
+    views: Vec<PointView>,
+    people: Vec<usize>,
+    measures: Vec<Vec<(f32, [f32; 2])>>,
+}
+
+impl SetCell {
+    /// `points[0]` is the agent's position.
+    fn measure(e: &PeopleEgo, points: Vec<Vec2>) -> SetCell {
+        let none = [None; SLOTS];
+        let views = points
+            .iter()
+            .map(|&q| e.view(q, &none, Version::V4))
+            .collect();
+        let people = e.nearest_people(points[0], SET_PEOPLE);
+        let measures = people
+            .iter()
+            .map(|&k| {
+                let p = &e.seen[k];
+                points
+                    .iter()
+                    .map(|&q| (p.segment_near(q), p.own_frame(q, false)))
+                    .collect()
+            })
+            .collect();
+        SetCell {
+            views,
+            people,
+            measures,
+        }
     }
 }
 

@@ -40,6 +40,7 @@ const ui = {
   job: null,
   stopFollow: null,
   planSeq: 0,
+  sceneLoading: 0, // scene loads in flight (library.js)
   planning: false,
   stale: false, // the scene changed since the plans on screen were made
   inflight: null, // the AbortController of the plans being made

@@ -20,10 +20,32 @@ export function bindLibrary(state, sceneStore, onResults) {
 }
 
 
+// Scene loads (a preset, a stored map, an imported file's map) fetch before they replace the
+// scene, so two can be in flight at once (choosing a preset loads it, and Load loads it again).
+// The last one asked for wins: an earlier one that answers later is dropped instead of wiping
+// the scene, and the edits made on it, after the fact. `ui.sceneLoading` counts those in
+// flight, so the page's tests wait on it rather than on a guess.
+let loadSeq = 0;
+
+/** Runs `fetchScene` as the newest scene load; what it returns is applied by `apply` only if
+ * no later load was asked for meanwhile. */
+async function latestLoad(fetchScene, apply) {
+  const seq = ++loadSeq;
+  ui.sceneLoading = (ui.sceneLoading || 0) + 1;
+  try {
+    const got = await fetchScene();
+    if (seq === loadSeq) apply(got);
+  } finally {
+    ui.sceneLoading -= 1;
+  }
+}
+
 /** Swaps in a whole new scene: what was planned for the old one goes. A bad scene throws
  * before anything changes. `mapName`: the stored map the scene's grid is. */
 export function replaceScene(scene, why, mapName = null) {
   checkScene(scene);
+  // a scene put in place by hand (a new scene, an imported file) is newer than any load in flight
+  loadSeq += 1;
   ui.selected = null;
   forgetPlans();
   store.load(scene, why, mapName);
@@ -127,13 +149,17 @@ export function freeNear(map, fx, fy) {
 export async function loadStoredMap(name) {
   if (!name) return;
   try {
-    const map = await api.mapGrid(name);
-    const start = freeNear(map, 0.3, 0.5);
-    const goal = freeNear(map, 0.7, 0.5);
-    if (!start || !goal) throw new Error(`${name} has no free cell`);
-    // a real map is for a real robot
-    $('robot').value = 'robot';
-    replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import', name);
+    await latestLoad(
+      () => api.mapGrid(name),
+      (map) => {
+        const start = freeNear(map, 0.3, 0.5);
+        const goal = freeNear(map, 0.7, 0.5);
+        if (!start || !goal) throw new Error(`${name} has no free cell`);
+        // a real map is for a real robot
+        $('robot').value = 'robot';
+        replaceScene({ map, start: { ...start, yaw: 0 }, goal, people: [] }, 'import', name);
+      },
+    );
   } catch (e) {
     showError($('scene-error'), new Error(`Cannot load the map ${name}: ${e.message}`));
   }
@@ -141,7 +167,10 @@ export async function loadStoredMap(name) {
 
 export async function loadPreset(name) {
   try {
-    replaceScene(await api.scene(name), 'preset');
+    await latestLoad(
+      () => api.scene(name),
+      (scene) => replaceScene(scene, 'preset'),
+    );
   } catch (e) {
     showError($('scene-error'), e);
   }
@@ -272,13 +301,13 @@ export async function importScene(file) {
     // a scene on a stored map names it: its grid comes from the store
     if (data && typeof data === 'object' && isMapRef(data.map)) {
       const name = data.map.name;
-      let grid;
-      try {
-        grid = await api.mapGrid(name);
-      } catch (e) {
-        throw new Error(`its map ${name} is not stored on this server (${e.describe ? e.describe() : e.message})`);
-      }
-      replaceScene({ ...data, map: grid }, 'import', name);
+      await latestLoad(
+        () =>
+          api.mapGrid(name).catch((e) => {
+            throw new Error(`its map ${name} is not stored on this server (${e.describe ? e.describe() : e.message})`);
+          }),
+        (grid) => replaceScene({ ...data, map: grid }, 'import', name),
+      );
       return;
     }
     replaceScene(data, 'import');

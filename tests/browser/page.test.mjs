@@ -202,6 +202,8 @@ async function screenAt(x, y) {
 async function loadPresetAndWait(name) {
   await page.selectOption('#preset', name);
   await page.click('#load-preset');
+  // choosing it loaded it once and Load again: wait until neither is in flight
+  await page.waitForFunction(() => window.hplsv.ui.sceneLoading === 0);
   await page.waitForFunction(async (name) => {
     const want = await fetch(`/v1/scenes/${name}`).then((r) => r.json());
     const s = window.hplsv.store.scene;
@@ -308,9 +310,7 @@ test('the model picker shows each model’s role, steps and evaluation before it
 });
 
 test('the demo preset plans with all four planners: astar cuts the queue, oracle does not', async () => {
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30 && window.hplsv.store.scene.people.length === 2);
+  await loadPresetAndWait('demo');
   await planAndWait();
   const r = await rows();
   assert.deepEqual(Object.keys(r).sort(), ['astar', 'hplsv', 'oracle', 'proxemic']);
@@ -375,9 +375,7 @@ test('the stored maps are shown as pictures with their size, and one click on on
 });
 
 test('the lobby preset draws every scenario zone and says which norm a path breaks', async () => {
-  await page.selectOption('#preset', 'lobby');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.people.length === 5);
+  await loadPresetAndWait('lobby');
   await planAndWait();
   const r = await rows();
   for (const p of Object.keys(r)) assert.equal(r[p][0], 'yes', `${p} found a path`);
@@ -391,9 +389,7 @@ test('the lobby preset draws every scenario zone and says which norm a path brea
   const layers = await page.$$eval('#cost-layer option', (os) => os.map((o) => o.value));
   assert.deepEqual(layers.slice(0, 3), ['', 'queue', 'groups']);
   await shot('02b-lobby-layers');
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
 });
 
 test('every scenario the API reports has its zone drawn on its presets, in its colour, with a legend key', async () => {
@@ -434,15 +430,11 @@ test('every scenario the API reports has its zone drawn on its presets, in its c
   await page.press('input[aria-label="person 6 velocity y"]', 'Enter');
   await page.waitForFunction((n) => !window.hplsv.ui.planning && window.hplsv.ui.zones.find((z) => z.scenario === 'walkers').zone_cells.length === n, before);
   await page.$eval('#people-details', (d) => (d.open = false));
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
 });
 
 test('a space-time plan: the time slider moves each robot along its path and the walker along its prediction', async () => {
-  await page.selectOption('#preset', 'crossing');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.people.some((p) => Math.hypot(p.vx || 0, p.vy || 0) > 0.2));
+  await loadPresetAndWait('crossing');
   await planAndWait();
   assert.equal(await page.locator('#time-row').isHidden(), false, 'the slider is shown');
   const plans = await page.evaluate(() => Object.fromEntries(Object.entries(window.hplsv.ui.plans).map(([k, r]) => [k, { times: r.times.length, path: r.path.length, predictions: r.predictions ? r.predictions.length : 0, timed: r.params.time_aware }])));
@@ -533,9 +525,7 @@ test('moving a person re-plans', async () => {
 });
 
 test('paint never covers the start, the goal or people, and a fast stroke leaves no gaps', async () => {
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30 && !(window.hplsv.store.scene.map.data || []).some((v) => v));
+  await loadPresetAndWait('demo');
   await page.check('input[name=tool][value=paint]');
   const sc = await page.evaluate(() => window.hplsv.store.scene);
   for (const p of [sc.goal, sc.start, sc.people[0]]) {
@@ -750,9 +740,7 @@ test('a failed request re-checks the server and the header says so', async () =>
 });
 
 test('zoom, pan, fit, the scale bar and the hover readout', async () => {
-  await page.selectOption('#preset', 'map-100');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 100);
+  await loadPresetAndWait('map-100');
   const r0 = await page.evaluate(() => ({ scale: window.hplsv.renderer.scale, bar: window.hplsv.renderer.scaleBar }));
   assert.ok(r0.bar && r0.bar.pixels > 30, `a scale bar is drawn: ${JSON.stringify(r0.bar)}`);
   // the wheel zooms about the pointer: the world point under it stays under it
@@ -801,9 +789,7 @@ test('zoom, pan, fit, the scale bar and the hover readout', async () => {
   assert.ok((await page.evaluate(() => window.hplsv.renderer.zoom)) > 1);
   await page.click('#zoom-fit');
   assert.equal(await page.evaluate(() => window.hplsv.renderer.zoom), 1);
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
 });
 
 test('undo and redo edits, keyboard tools, and arrows move the selected person', async () => {
@@ -864,9 +850,33 @@ test('undo and redo edits, keyboard tools, and arrows move the selected person',
   });
   assert.ok(beside > 0.999, `the button's person faces the goal: ${beside}`);
   await page.$eval('#people-details', (d) => (d.open = false));
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.people.length === 2);
+  await loadPresetAndWait('demo');
+});
+
+test('the last scene asked for wins: an earlier load that answers later does not replace it', async () => {
+  // hold the lobby's answer until the demo, chosen after it, is on the page
+  let release;
+  const held = new Promise((r) => (release = r));
+  let asked = 0;
+  await page.route('**/v1/scenes/lobby', async (route) => {
+    asked += 1;
+    await held;
+    await route.continue();
+  });
+  try {
+    await page.selectOption('#preset', 'lobby');
+    await page.waitForFunction(() => window.hplsv.ui.sceneLoading === 1);
+    await page.selectOption('#preset', 'demo');
+    await page.waitForFunction(() => window.hplsv.ui.sceneLoading === 1 && window.hplsv.store.scene.map.width === 30);
+    assert.equal(asked, 1, 'the lobby was asked for');
+    release();
+    await page.waitForFunction(() => window.hplsv.ui.sceneLoading === 0);
+    const s = await page.evaluate(() => ({ width: window.hplsv.store.scene.map.width, people: window.hplsv.store.scene.people.length }));
+    assert.deepEqual(s, { width: 30, people: 2 }, 'the demo, chosen last, is the scene');
+  } finally {
+    release();
+    await page.unroute('**/v1/scenes/lobby');
+  }
 });
 
 test('form fields take any valid value, and an empty one is refused, not read as 0', async () => {
@@ -939,18 +949,14 @@ test('a running job can be cancelled', async () => {
 });
 
 test('a scene exported as JSON imports back unchanged, and a broken file is refused in words', async () => {
-  await page.selectOption('#preset', 'walled-room');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 40);
+  await loadPresetAndWait('walled-room');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export')]);
   const file = path.join(tmp, 'scene.json');
   await download.saveAs(file);
   const exported = JSON.parse(fs.readFileSync(file, 'utf8'));
   assert.equal(exported.map.data.length, 40 * 30);
   assert.equal(exported.people.length, 3);
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
   await page.setInputFiles('#import', file);
   await page.waitForFunction(() => window.hplsv.store.scene.map.width === 40);
   assert.deepEqual(await page.evaluate(() => window.hplsv.store.toJSON()), exported);
@@ -962,9 +968,7 @@ test('a scene exported as JSON imports back unchanged, and a broken file is refu
   await errorInView('1280×800, beside Import', '#scene-error');
   // nothing changed
   assert.deepEqual(await page.evaluate(() => window.hplsv.store.toJSON()), exported);
-  await page.selectOption('#preset', 'demo');
-  await page.click('#load-preset');
-  await page.waitForFunction(() => window.hplsv.store.scene.map.width === 30);
+  await loadPresetAndWait('demo');
 });
 
 test('API errors are shown next to what caused them', async () => {

@@ -435,15 +435,37 @@ fn physical_row(model: &hplsv::model::Model) {
     let members = t["ensemble"]["members"].as_u64().unwrap_or(1) as usize;
     let d = model.card.features.dim;
     let layout = model.card.layout();
-    let mut widths = vec![d];
+    let encoder: Vec<usize> = t["config"]["dqn"]["encoder"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_u64())
+                .map(|v| v as usize)
+                .collect()
+        })
+        .unwrap_or_default();
+    let set = layout.set_shape(encoder.len());
+    // a set network's trunk reads the head beside the pooled embedding; its encoder runs over
+    // every person's block (the exported graph encodes all of them, present or not)
+    let (trunk_in, encoder_macs) = match set {
+        Some(s) => {
+            let mut ew = vec![s.per];
+            ew.extend(&encoder);
+            let per_person: usize = ew.windows(2).map(|w| w[0] * w[1]).sum();
+            (s.head + ew[ew.len() - 1], s.people * per_person)
+        }
+        None => (d, 0),
+    };
+    let mut widths = vec![trunk_in];
     widths.extend(&hidden);
     widths.push(layout.spec().outputs);
     // a state row prices one (cell, heading), a cell row all 8 of its cell
     let states_a_row = layout.spec().outputs / 4;
-    let macs: usize = members * widths.windows(2).map(|w| w[0] * w[1]).sum::<usize>();
+    let macs: usize =
+        members * (encoder_macs + widths.windows(2).map(|w| w[0] * w[1]).sum::<usize>());
     // sgemm at the first layer's shape, 128 rows (a tile), repeated
     let rows = 128;
-    let (k, n) = (d, widths[1]);
+    let (k, n) = (widths[0], widths[1]);
     let a = vec![0.5f32; rows * k];
     let b = vec![0.25f32; k * n];
     let mut c = vec![0.0f32; rows * n];
@@ -503,6 +525,8 @@ fn physical_row(model: &hplsv::model::Model) {
         );
         if layout.per_cell() {
             seen.write_cell_row(p, 0.1, &mut cell);
+        } else if set.is_some() {
+            seen.write_set_cell(p, 0.1, &mut cell);
         } else {
             seen.write_cell(version, p, 0.1, &mut cell);
         }
@@ -516,8 +540,12 @@ fn physical_row(model: &hplsv::model::Model) {
         layout.spec().version
     );
     println!(
-        "| physical limit, {} ({members} × {widths:?}) | {:.0} ns a (cell, heading) (1 thread), {:.0} (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row of {states_a_row} (cell, heading): {:.0} ns a row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
+        "| physical limit, {} ({members} × {}{widths:?}) | {:.0} ns a (cell, heading) (1 thread), {:.0} (all cores) | sgemm {:.1} GFLOP/s (matrixmultiply, 1 thread, {rows}×{k}×{n}) | {:.2}× the sgemm bound | {macs} multiply-adds a row of {states_a_row} (cell, heading): {:.0} ns a row at the sgemm rate; ONNX Runtime reaches {:.1} GFLOP/s on one thread |",
         model.card.id,
+        set.map_or(String::new(), |s| format!(
+            "{} people (every block present) × {:?} encoder → ",
+            s.people, encoder
+        )),
         per_row * 1e9 / states_a_row as f64,
         per_row_solo * 1e9 / states_a_row as f64,
         gflops,

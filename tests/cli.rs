@@ -263,3 +263,130 @@ fn eval_on_people_who_move_judges_every_planner_beside_the_clairvoyant_bound() {
         assert!(err.contains(says), "{all:?}: {err}");
     }
 }
+
+/// A set model in the graph the exporter wrote before it encoded only the people present
+/// (every block encoded, then masked): two members, an [8] encoder and an [8] trunk, written by
+/// the exporter of commit 336e73f.
+const OLD_SET_GRAPH: &str = "tests/fixtures/set-graph-before-present-only.onnx";
+
+/// A card for the fixture, as the shipped set model's with the fixture's encoder.
+fn old_set_card(dir: &std::path::Path, onnx: &[u8], encoder: &[usize]) {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut card: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!("{root}/models/groups-set-v1.json")).unwrap(),
+    )
+    .unwrap();
+    card["id"] = "tiny-set".into();
+    card["onnx"] = "tiny-set.onnx".into();
+    card["onnx_sha256"] = hplsv::model::sha256_hex(onnx).into();
+    card["training"]["config"]["dqn"]["encoder"] = serde_json::json!(encoder);
+    card["training"]["config"]["dqn"]["hidden"] = serde_json::json!([8]);
+    std::fs::write(
+        dir.join("tiny-set.json"),
+        serde_json::to_vec_pretty(&card).unwrap(),
+    )
+    .unwrap();
+    std::fs::write(dir.join("tiny-set.onnx"), onnx).unwrap();
+    std::fs::write(dir.join("DEFAULT"), "tiny-set\n").unwrap();
+}
+
+#[test]
+fn reexport_writes_an_old_set_graph_anew_computing_the_same_values() {
+    use hplsv::features::{LAYOUT_SET, PeopleEgo};
+    use hplsv::grid::Vec2;
+    use hplsv::model::{Model, ModelCard, QsModel};
+    use hplsv::scene::Person;
+    let root = env!("CARGO_MANIFEST_DIR");
+    let old = std::fs::read(format!("{root}/{OLD_SET_GRAPH}")).unwrap();
+    let dir = common::temp_dir("cli-reexport");
+    let d = dir.to_str().unwrap();
+    let read = |name: &str| std::fs::read(dir.join(name)).unwrap();
+
+    // a card whose encoder is not the file's: refused, nothing written
+    old_set_card(&dir, &old, &[8, 8]);
+    let (code, _, err) = hplsv(&["models", "reexport", "tiny-set", "--models-dir", d]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("encoder layers"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert_eq!(read("tiny-set.onnx"), old);
+
+    // a file that is not the card's: refused, nothing written
+    let mut tampered = old.clone();
+    *tampered.last_mut().unwrap() ^= 1;
+    old_set_card(&dir, &old, &[8]);
+    std::fs::write(dir.join("tiny-set.onnx"), &tampered).unwrap();
+    let (code, _, err) = hplsv(&["models", "reexport", "tiny-set", "--models-dir", d]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("onnx_sha256"), "{err}");
+    assert_eq!(read("tiny-set.onnx"), tampered);
+
+    // the old graph, rewritten: a new file, the card's hash follows, the model loads
+    old_set_card(&dir, &old, &[8]);
+    let card_before: Value = serde_json::from_slice(&read("tiny-set.json")).unwrap();
+    let (code, out, err) = hplsv(&["models", "reexport", "tiny-set", "--models-dir", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("rewrote "), "{out}");
+    let new = read("tiny-set.onnx");
+    assert_ne!(new, old);
+    let card: ModelCard = serde_json::from_slice(&read("tiny-set.json")).unwrap();
+    assert_eq!(
+        card.onnx_sha256.as_deref(),
+        Some(hplsv::model::sha256_hex(&new).as_str())
+    );
+    let mut card_after: Value = serde_json::from_slice(&read("tiny-set.json")).unwrap();
+    card_after["onnx_sha256"] = card_before["onnx_sha256"].clone();
+    assert_eq!(card_after, card_before, "only the card's hash changed");
+    let (_, listed, _) = hplsv(&["models", "list", "--models-dir", d]);
+    assert!(
+        listed.starts_with("tiny-set\t"),
+        "loads, not refused: {listed}"
+    );
+
+    // both files give the same Q-values on real rows, with 0 to 20 people about
+    let rt = common::ort();
+    let open = |bytes: &[u8]| {
+        let mut c = card.clone();
+        c.onnx_sha256 = None;
+        Model::from_bytes(c, bytes, &rt).unwrap()
+    };
+    let (before, after) = (open(&old), open(&new));
+    let mut obs = Vec::new();
+    let mut rows = 0;
+    for n in [0usize, 1, 3, 8, 16, 20] {
+        let people: Vec<Person> = (0..n)
+            .map(|k| Person::at(-2.0 + 0.45 * k as f64, 1.0 - 0.2 * k as f64, 0.3 * k as f64))
+            .collect();
+        let seen = PeopleEgo::new(Vec2::new(3.0, 0.5), &people);
+        for c in 0..30 {
+            let mut row = vec![0.0f32; HEADINGS_ROWS * LAYOUT_SET.dim];
+            seen.write_set_cell(Vec2::new(-3.0 + 0.2 * c as f64, 0.4), 0.1, &mut row);
+            obs.extend(row);
+            rows += HEADINGS_ROWS;
+        }
+    }
+    let (a, b) = (
+        before.q_values(&obs, rows).unwrap(),
+        after.q_values(&obs, rows).unwrap(),
+    );
+    assert_eq!(a.len(), rows * 4);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1e-5, "largest difference {worst}");
+    assert!(
+        a.iter().any(|&v| v != a[0]),
+        "the values vary with the rows"
+    );
+
+    // and once more: already today's graph, nothing written
+    let (code, out, err) = hplsv(&["models", "reexport", "tiny-set", "--models-dir", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("nothing written"), "{out}");
+    assert_eq!(read("tiny-set.onnx"), new);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A cell's set rows: one per heading.
+const HEADINGS_ROWS: usize = 8;

@@ -412,4 +412,51 @@ fn a_set_network_through_ort_matches_the_rust_forward_pass() {
         .iter()
         .fold((f32::MAX, f32::MIN), |(a, b), &v| (a.min(v), b.max(v)));
     assert!(hi - lo > 0.1, "outputs span {lo}..{hi}");
+    // a batch in which nobody is present anywhere (the first 40 rows: no people) encodes no
+    // block at all, and still gives the trunk's values on the head and a pooled 0
+    let empty = &obs[..40 * spec.dim];
+    for (model, want) in [
+        (&one, nets[0].forward(empty, 40)),
+        (&both, hplsv::nn::min_forward(&nets, empty, 40)),
+    ] {
+        let worst = largest_difference(&model.q_values(empty, 40).unwrap(), &want);
+        assert!(worst < 1e-4, "nobody present: largest difference {worst}");
+    }
+}
+
+#[test]
+fn networks_read_back_from_their_onnx_are_the_networks_written() {
+    let layout = Layout::PeopleSet;
+    let shape = layout.set_shape(2).unwrap();
+    let sets = [
+        Mlp::seeded_set(shape, &[32, 16], &[32], 4, 7),
+        Mlp::seeded_set(shape, &[32, 16], &[32], 4, 8),
+    ];
+    let plain = [Mlp::seeded(&[6, 8, 4], 1), Mlp::seeded(&[6, 8, 4], 2)];
+    for (nets, set) in [(&sets[..], Some(shape)), (&plain[..], None)] {
+        for members in [&nets[..1], nets] {
+            let bytes = hplsv::nn::min_ensemble_onnx(members, "test");
+            let (back, producer) = hplsv::nn::members_from_onnx(&bytes, set).unwrap();
+            assert_eq!(producer, "test");
+            assert_eq!(back.len(), members.len());
+            for (a, b) in back.iter().zip(members) {
+                assert_eq!(a.set, b.set);
+                assert_eq!(a.layers.len(), b.layers.len());
+                for (la, lb) in a.layers.iter().zip(&b.layers) {
+                    assert_eq!(la.w, lb.w);
+                    assert_eq!(la.b, lb.b);
+                }
+            }
+            // and written again, the same file
+            assert_eq!(hplsv::nn::min_ensemble_onnx(&back, "test"), bytes);
+        }
+    }
+    // a set network read as a plain one (or the other way round) is refused, not misread
+    let bytes = hplsv::nn::min_ensemble_onnx(&sets, "test");
+    assert!(hplsv::nn::members_from_onnx(&bytes, None).is_err());
+    let wrong = layout.set_shape(3).unwrap();
+    assert!(hplsv::nn::members_from_onnx(&bytes, Some(wrong)).is_err());
+    let bytes = hplsv::nn::min_ensemble_onnx(&plain, "test");
+    assert!(hplsv::nn::members_from_onnx(&bytes, Some(shape)).is_err());
+    assert!(hplsv::nn::members_from_onnx(b"not onnx", None).is_err());
 }

@@ -1,8 +1,6 @@
 //! A finished run as a model: its card (features, planner defaults, training record,
 //! evaluation) and the atomic write of card and ONNX file into a models directory.
 
-use std::path::Path;
-
 use super::config::TrainConfig;
 use super::train::{CurvePoint, Trained};
 use crate::model::{FeatureSpec, ModelCard};
@@ -55,25 +53,6 @@ pub fn card(cfg: &TrainConfig, t: &Trained, evaluation: serde_json::Value) -> Mo
         }),
         evaluation,
     }
-}
-
-/// Writes `<id>.onnx` and `<id>.json` into `dir` atomically: each goes to a temporary file that
-/// is renamed into place, the card last, so a reader sees either no model or a whole one.
-pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result<()> {
-    let mut card = card.clone();
-    card.onnx_sha256 = Some(crate::model::sha256_hex(onnx));
-    let card = &card;
-    std::fs::create_dir_all(dir)?;
-    let put = |name: &str, bytes: &[u8]| -> std::io::Result<()> {
-        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-        std::fs::write(&tmp, bytes)?;
-        std::fs::File::open(&tmp)?.sync_all()?;
-        std::fs::rename(&tmp, dir.join(name))
-    };
-    put(&card.onnx, onnx)?;
-    let mut text = serde_json::to_vec_pretty(card).expect("a card serialises");
-    text.push(b'\n');
-    put(&format!("{}.json", card.id), &text)
 }
 
 /// A card for `cfg` before training figures exist (for evaluating a model in memory).

@@ -9,13 +9,14 @@ use rand::{SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-pub use super::card::{card, placeholder_card, write_model};
+pub use super::card::{card, placeholder_card};
 pub use super::config::{CardDefaults, ConfigError, TrainCaps, TrainConfig};
 use super::dqn::{Dqn, Losses, Replay};
 use super::env::{Env, Step};
 use super::sampler::SceneSampler;
 use crate::features::Layout;
 use crate::lattice::{ACTIONS, Action};
+pub use crate::model::write_model;
 use crate::nn::Mlp;
 use crate::scenes::SceneConfig;
 

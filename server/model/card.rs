@@ -1,5 +1,7 @@
 //! The model card: what a model is, what it expects, and how it was trained and evaluated.
 
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
@@ -321,6 +323,26 @@ fn evaluation_schema() -> utoipa::openapi::schema::Schema {
             .examples([json!({"command": "hplsv eval (seed 7, 40 cases per set)", "rows": [{"set": "demo 30×30", "planner": "hplsv", "cases": 40, "found_pct": 100.0, "cut_pct": 0.0, "length_vs_oracle": 1.01, "missed_vs_oracle": 0, "length_vs_astar": 1.15, "expanded_vs_oracle": 1.9, "mean_expanded": 220.0, "mean_ms": 0.4}]})])
             .build(),
     )
+}
+
+/// Writes `<id>.onnx` and `<id>.json` into `dir` atomically: each goes to a temporary file that
+/// is renamed into place, the card last, so a reader sees either no model or a whole one.
+pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result<()> {
+    let mut card = card.clone();
+    card.onnx_sha256 = Some(super::sha256_hex(onnx));
+    std::fs::create_dir_all(dir)?;
+    put_file(dir, &card.onnx, onnx)?;
+    let mut text = serde_json::to_vec_pretty(&card).expect("a card serialises");
+    text.push(b'\n');
+    put_file(dir, &format!("{}.json", card.id), &text)
+}
+
+/// Writes `bytes` as `dir/name` atomically: a temporary file, synced, renamed into place.
+pub(crate) fn put_file(dir: &Path, name: &str, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::File::open(&tmp)?.sync_all()?;
+    std::fs::rename(&tmp, dir.join(name))
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ pub mod registry;
 pub mod runtime;
 mod sessions;
 
-pub use card::{FeatureSpec, ModelCard};
+pub use card::{FeatureSpec, ModelCard, write_model};
 pub use registry::{DEFAULT_FILE, Model, ModelRegistry, Refusal, RegistryError, sha256_hex};
 pub use runtime::Runtime;
 

@@ -9,7 +9,7 @@ mod onnx_proto;
 mod set;
 
 pub use adam::Adam;
-pub use onnx::{INPUT_NAME, OUTPUT_NAME, min_ensemble_onnx};
+pub use onnx::{INPUT_NAME, OUTPUT_NAME, OnnxReadError, members_from_onnx, min_ensemble_onnx};
 pub use set::SetShape;
 
 use nalgebra::{DMatrix, DVector};

@@ -1,6 +1,7 @@
 //! ONNX export of the networks (opset 17): Gemm/Relu per layer, weights as initializers, a set
-//! encoder as Slice/Reshape/Mul/ReduceMax/Concat round its layers, and a `Min` node over the
-//! members of an ensemble.
+//! encoder over the people present (gathered, encoded, scattered back and max-pooled) beside the
+//! row's head, and a `Min` node over the members of an ensemble; and the networks read back
+//! from such a file, so a model can be written anew by today's exporter.
 
 use prost::Message;
 
@@ -10,7 +11,9 @@ use super::onnx_proto::{
     TypeProtoTensor, ValueInfoProto,
 };
 
-use super::{Dense, Mlp};
+use nalgebra::{DMatrix, DVector};
+
+use super::{Dense, Mlp, SetShape};
 
 /// Name of the ONNX input.
 pub const INPUT_NAME: &str = "obs";
@@ -76,26 +79,81 @@ impl Mlp {
             &[n("people"), n("c_blocks")],
             "blocks",
         ));
-        // each block's present flag, [N·P, 1]: an empty block's embedding is zeroed, and as
-        // every embedding is ≥ 0 (ReLU'd) the max over the row's blocks is the max over the
-        // people present, 0 with nobody, as the Rust pass pools them
+        // each block's present flag, [N·P, 1]. Only the blocks of people present are encoded
+        // (gathered by their flags, encoded, scattered back into zeros): a row's empty blocks
+        // — most of them, where a few people are within reach — cost nothing, as in the Rust
+        // pass. An empty block's embedding is 0, and as every embedding is ≥ 0 (ReLU'd) the max
+        // over the row's blocks is the max over the people present, 0 with nobody.
         graph.node.push(node(
             "Slice",
             "present",
             &[n("blocks"), n("c_0"), n("c_1"), n("c_1")],
             "present",
         ));
+        ints(graph, "c_flat", &[-1]);
+        ints(graph, "c_emb", &[emb]);
+        graph.node.push(node(
+            "Reshape",
+            "flags",
+            &[n("present"), n("c_flat")],
+            "flags",
+        ));
+        // NonZero gives [1, M]; GatherND and ScatterND want [M, 1]
+        graph
+            .node
+            .push(node("NonZero", "nonzero", &[n("flags")], "nonzero"));
+        graph
+            .node
+            .push(node("Transpose", "which", &[n("nonzero")], "which"));
+        graph.node.push(node(
+            "GatherND",
+            "gather",
+            &[n("blocks"), n("which")],
+            "present_blocks",
+        ));
         push_dense(
             graph,
             &self.layers[..s.encoder_layers],
             true,
             &n("enc_"),
-            &n("blocks"),
+            &n("present_blocks"),
             &n("emb"),
         );
+        // zeros [N·P, E], the present people's embeddings in their blocks' rows
         graph
             .node
-            .push(node("Mul", "mask", &[n("emb"), n("present")], "masked"));
+            .push(node("Shape", "shape", &[n("present")], "shape"));
+        graph.node.push(node(
+            "Slice",
+            "blocks_n",
+            &[n("shape"), n("c_0"), n("c_1"), n("c_0")],
+            "blocks_n",
+        ));
+        let mut zshape = node(
+            "Concat",
+            "zeros_shape",
+            &[n("blocks_n"), n("c_emb")],
+            "zeros_shape",
+        );
+        zshape.attribute.push(AttributeProto {
+            name: "axis".into(),
+            i: 0,
+            r#type: ATTRIBUTE_INT,
+            ..Default::default()
+        });
+        graph.node.push(zshape);
+        graph.node.push(node(
+            "ConstantOfShape",
+            "zeros",
+            &[n("zeros_shape")],
+            "zeros",
+        ));
+        graph.node.push(node(
+            "ScatterND",
+            "scatter",
+            &[n("zeros"), n("which"), n("emb")],
+            "masked",
+        ));
         graph.node.push(node(
             "Reshape",
             "per_row",
@@ -275,4 +333,95 @@ fn value_info(name: &str, width: usize) -> ValueInfoProto {
             }),
         }),
     }
+}
+
+/// Why an ONNX file could not be read back as networks.
+#[derive(Debug, thiserror::Error)]
+pub enum OnnxReadError {
+    #[error("not an ONNX model: {0}")]
+    Decode(#[from] prost::DecodeError),
+    #[error("the ONNX model has no graph")]
+    NoGraph,
+    #[error("not a graph this exporter writes: {0}")]
+    Layout(String),
+}
+
+/// The networks of an ONNX file written by [`min_ensemble_onnx`] (one member, or an ensemble's
+/// `m0_`, `m1_` … branches), read back from its initializers, and the file's producer: `set`
+/// says how a set network reads its rows (its `encoder_layers` are checked against the
+/// file's). With them the file can be written anew by today's exporter, computing the same
+/// function.
+pub fn members_from_onnx(
+    bytes: &[u8],
+    set: Option<SetShape>,
+) -> Result<(Vec<Mlp>, String), OnnxReadError> {
+    let model = ModelProto::decode(bytes)?;
+    let graph = model.graph.ok_or(OnnxReadError::NoGraph)?;
+    let find = |name: &str| graph.initializer.iter().find(|t| t.name == name);
+    let dense = |prefix: &str| -> Result<Vec<Dense>, OnnxReadError> {
+        let mut layers = Vec::new();
+        while let Some(w) = find(&format!("{prefix}W{}", layers.len())) {
+            let k = layers.len();
+            let b = find(&format!("{prefix}b{k}")).ok_or_else(|| {
+                OnnxReadError::Layout(format!("{prefix}W{k} without {prefix}b{k}"))
+            })?;
+            let [rows, cols] = w.dims[..] else {
+                return Err(OnnxReadError::Layout(format!(
+                    "{prefix}W{k} is not a matrix"
+                )));
+            };
+            let (rows, cols) = (rows as usize, cols as usize);
+            if w.data_type != FLOAT
+                || w.float_data.len() != rows * cols
+                || b.float_data.len() != rows
+                || layers.last().is_some_and(|l: &Dense| l.w.nrows() != cols)
+            {
+                return Err(OnnxReadError::Layout(format!(
+                    "{prefix}W{k} / {prefix}b{k} do not fit the layers round them"
+                )));
+            }
+            layers.push(Dense {
+                // written row-major out × in (Gemm's transB = 1)
+                w: DMatrix::from_row_slice(rows, cols, &w.float_data),
+                b: DVector::from_column_slice(&b.float_data),
+            });
+        }
+        Ok(layers)
+    };
+    let member = |prefix: &str| -> Result<Option<Mlp>, OnnxReadError> {
+        let Some(s) = set else {
+            let layers = dense(prefix)?;
+            return Ok((!layers.is_empty()).then_some(Mlp { layers, set: None }));
+        };
+        let mut layers = dense(&format!("{prefix}enc_"))?;
+        if layers.is_empty() {
+            return Ok(None);
+        }
+        if layers.len() != s.encoder_layers {
+            return Err(OnnxReadError::Layout(format!(
+                "{} encoder layers, the card says {}",
+                layers.len(),
+                s.encoder_layers
+            )));
+        }
+        layers.extend(dense(&format!("{prefix}trunk_"))?);
+        Ok(Some(Mlp {
+            layers,
+            set: Some(s),
+        }))
+    };
+    let members = match member("")? {
+        Some(only) => vec![only],
+        None => {
+            let mut all = Vec::new();
+            while let Some(m) = member(&format!("m{}_", all.len()))? {
+                all.push(m);
+            }
+            all
+        }
+    };
+    if members.is_empty() {
+        return Err(OnnxReadError::Layout("no network's weights".into()));
+    }
+    Ok((members, model.producer_name))
 }

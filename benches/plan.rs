@@ -261,6 +261,12 @@ struct Run {
     rows: Vec<f64>,
     violations: usize,
     found: usize,
+    /// The response's split of each plan's time: the social cost's (its rows' features and
+    /// inference within it) and the search's, ms.
+    cost_ms: Vec<f64>,
+    features_ms: Vec<f64>,
+    inference_ms: Vec<f64>,
+    search_ms: Vec<f64>,
     /// The models each plan used, e.g. `queue-v8` or `queue-v8+groups-v1`, and how often.
     models: std::collections::BTreeMap<String, usize>,
 }
@@ -272,6 +278,10 @@ impl Run {
         self.rows.push(r.rows_evaluated as f64);
         self.violations += r.violations;
         self.found += usize::from(r.found);
+        self.cost_ms.push(r.cost_map_ms);
+        self.features_ms.push(r.features_ms);
+        self.inference_ms.push(r.inference_ms);
+        self.search_ms.push(r.search_ms);
         if !r.models.is_empty() {
             *self.models.entry(r.models.join("+")).or_default() += 1;
         }
@@ -292,22 +302,31 @@ fn mean(v: &[f64]) -> f64 {
 /// metres a plan, so the cost-map cache never hits; hplsv, the oracle and plain A* plan each
 /// scene in turn (rotating who goes first), so all three see the same machine.
 fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize, step: f64) {
-    // (name, planner, params.reuse_within_m); the opt-in reuse has a service (a cache) of its
-    // own, so that it never reads a table exact hplsv built for the same scene
-    let kinds: [(&str, PlannerKind, Option<f64>); 4] = [
-        ("hplsv", PlannerKind::Hplsv, None),
-        ("oracle", PlannerKind::Oracle, None),
-        ("astar", PlannerKind::Astar, None),
+    // (name, planner, params.reuse_within_m, service); the opt-in reuse has a service (a cache)
+    // of its own, so that it never reads a table exact hplsv built for the same scene, and so
+    // does hplsv computing its layers on one core (the same tables as the default's on every
+    // core: the cost of a plan on one core, as when other plans run)
+    let kinds: [(&str, PlannerKind, Option<f64>, usize); 5] = [
+        ("hplsv", PlannerKind::Hplsv, None, 0),
+        ("oracle", PlannerKind::Oracle, None, 0),
+        ("astar", PlannerKind::Astar, None, 0),
         (
             "hplsv, reuse_within_m 0.1 (opt-in, approximate)",
             PlannerKind::Hplsv,
             Some(0.1),
+            1,
+        ),
+        (
+            "hplsv on one core (with_parallel_layers(false))",
+            PlannerKind::Hplsv,
+            None,
+            2,
         ),
     ];
-    let services: Vec<PlanService> = (0..2)
-        .map(|_| PlanService::new(reg.clone(), Limits::default()))
+    let services: Vec<PlanService> = (0..3)
+        .map(|k| PlanService::new(reg.clone(), Limits::default()).with_parallel_layers(k != 2))
         .collect();
-    let svc = |k: usize| &services[usize::from(kinds[k].2.is_some())];
+    let svc = |k: usize| &services[kinds[k].3];
     let request = |k: usize, scene: &Scene| {
         let mut req = PlanRequest::from_scene(scene.clone(), kinds[k].1);
         req.params.reuse_within_m = kinds[k].2;
@@ -334,13 +353,17 @@ fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize
         }
     }
     let (h, o) = (&runs[0], &runs[1]);
-    for ((name, _, _), r) in kinds.iter().zip(&runs) {
+    for ((name, _, _, _), r) in kinds.iter().zip(&runs) {
         println!(
-            "| replan, {label}, {name} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, found {}/{plans}, violations {}{} |",
+            "| replan, {label}, {name} | {:.2} ms | | | {:.0} expansions, {:.0} rows evaluated, {:.0} ns per expansion, median split: social cost {:.2} ms (features {:.2} + inference {:.2}, summed over its parts and threads), search {:.2} ms; found {}/{plans}, violations {}{} |",
             median(&r.ms),
             mean(&r.expanded),
             mean(&r.rows),
             median(&r.ms) * 1e6 / mean(&r.expanded),
+            median(&r.cost_ms),
+            median(&r.features_ms),
+            median(&r.inference_ms),
+            median(&r.search_ms),
             r.found,
             r.violations,
             if r.models.is_empty() {
@@ -357,6 +380,13 @@ fn bench_replan(label: &str, reg: &Arc<ModelRegistry>, base: Scene, plans: usize
         median(&h.ms) / median(&o.ms),
         mean(&h.expanded) / mean(&o.expanded),
         step * 100.0,
+    );
+    let one = &runs[4];
+    println!(
+        "| replan, {label}: hplsv on one core vs oracle | {:.2} ms | {:.2} ms | {:.2}× | its layers on one thread, as when other plans run; equal work |",
+        median(&one.ms),
+        median(&o.ms),
+        median(&one.ms) / median(&o.ms),
     );
 }
 

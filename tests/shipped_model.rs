@@ -226,3 +226,48 @@ fn the_group_and_walker_defaults_keep_their_bounds_on_an_unseen_seed() {
         }
     }
 }
+
+/// A plan running alone computes its learned layers on every core, their bands shared out over
+/// threads; computed on one thread they are the same tables: the same path, the same costs, the
+/// same cost maps (a band written into another's place would move them), and the same rows — on
+/// presets with a queue, a group and walkers, cold and then from the cache.
+#[test]
+fn layers_computed_on_every_core_are_the_layers_computed_on_one() {
+    use hplsv::planner::PlanRequest;
+    let reg = Arc::new(registry());
+    let every = PlanService::new(reg.clone(), Limits::default());
+    let one = PlanService::new(reg, Limits::default()).with_parallel_layers(false);
+    let strip = |mut v: serde_json::Value| {
+        for k in [
+            "timing_ms",
+            "cost_map_ms",
+            "features_ms",
+            "inference_ms",
+            "search_ms",
+        ] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    let mut compared = 0;
+    for name in ["lobby", "demo", "crossing"] {
+        let scene = hplsv::scenes::presets::scene(name).unwrap();
+        let mut req = PlanRequest::from_scene(scene, PlannerKind::Hplsv);
+        req.include_cost_map = true;
+        for round in ["cold", "cached"] {
+            let a = serde_json::to_value(every.plan(&req).unwrap()).unwrap();
+            let b = serde_json::to_value(one.plan(&req).unwrap()).unwrap();
+            assert_eq!(a["found"], true, "{name}");
+            assert!(
+                a["models"].as_array().unwrap().len() > 1,
+                "{name}: more than one layer to compute"
+            );
+            if round == "cold" {
+                assert!(a["rows_evaluated"].as_u64().unwrap() > 0, "{name}");
+            }
+            assert_eq!(strip(a), strip(b), "{name}, {round}");
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 6);
+}

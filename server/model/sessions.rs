@@ -178,6 +178,11 @@ fn open_session(
         .with_optimization_level(GraphOptimizationLevel::Level3)
         .map_err(|e| ort_err(id, e))?
         .with_intra_threads(threads)
+        .map_err(|e| ort_err(id, e))?
+        // a multi-threaded session's threads sleep once its run ends instead of spinning for
+        // the next: spinning, they took a core from the plan's other parts, built side by side
+        // on the other threads right after (docs/benchmarks.md)
+        .with_intra_op_spinning(threads <= 1)
         .map_err(|e| ort_err(id, e))?;
     let mut session = builder
         .commit_from_memory(bytes)

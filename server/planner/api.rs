@@ -887,14 +887,16 @@ pub struct PlanResponse {
     /// search read (evaluated where the search goes, during it).
     #[schema(example = 0.2)]
     pub cost_map_ms: f64,
-    /// Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0 for
-    /// the planners that learn nothing, when everything came from the cache, and for the tiles
-    /// of a space-time plan.
+    /// Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms, summed
+    /// over the threads that wrote them (a plan running alone computes its layers on every
+    /// core, so this and `inference_ms` can add up to more than `cost_map_ms`); 0 for the
+    /// planners that learn nothing, when everything came from the cache, and for the tiles of
+    /// a space-time plan.
     #[serde(default)]
     #[schema(example = 0.05)]
     pub features_ms: f64,
-    /// Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
-    /// `features_ms`.
+    /// Of `cost_map_ms`, the time running the learned layers' networks, ms, summed over the
+    /// threads that ran them as `features_ms` is; 0 as for `features_ms`.
     #[serde(default)]
     #[schema(example = 0.1)]
     pub inference_ms: f64,

@@ -187,8 +187,9 @@ impl PlanService {
         };
         let (costs, built) = match layer {
             Some(rs) => {
-                // every core while this plan is the only one running
-                let solo = self.running.load(Ordering::Relaxed) <= 1;
+                // every core while this plan is the only one running (and the service lets a
+                // lone plan use them)
+                let solo = self.parallel_layers && self.running.load(Ordering::Relaxed) <= 1;
                 let (map, built) = provider.layer(&build, rs, solo)?;
                 (LazyCosts::complete(map), built)
             }

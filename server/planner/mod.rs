@@ -251,6 +251,9 @@ pub struct PlanService {
     running_peak: AtomicUsize,
     /// Plans that stopped because their cancel fired (deadline, or the client went away).
     cancelled: AtomicU64,
+    /// Whether a plan running alone computes its learned layers on every core
+    /// (`social::layer`); off, on its own thread.
+    parallel_layers: bool,
     /// Test hook (debug builds): plans that are not small wait for their cancel instead of
     /// searching, so a test holds a planning slot until a deadline on a machine of any speed.
     #[cfg(debug_assertions)]
@@ -278,9 +281,19 @@ impl PlanService {
             running: Arc::new(AtomicUsize::new(0)),
             running_peak: AtomicUsize::new(0),
             cancelled: AtomicU64::new(0),
+            parallel_layers: true,
             #[cfg(debug_assertions)]
             stall_searches: false,
         }
+    }
+
+    /// Whether a plan running alone computes its learned layers (one per norm's model) on
+    /// every core — the default: a robot's lone replan is not held to one core while the others
+    /// idle — or on its own thread (the same tables, bit for bit: what a plan costs on one
+    /// core). With other plans running, each computes its layers on its own thread.
+    pub fn with_parallel_layers(mut self, parallel: bool) -> Self {
+        self.parallel_layers = parallel;
+        self
     }
 
     /// Test hook, in debug builds only: every plan that is not [small](Self::is_small) waits

@@ -18,6 +18,10 @@ const PER_CELL: usize = HEADINGS * ACTIONS;
 /// cancelled plan stops within a few milliseconds.
 const BATCH_CELLS: usize = 256;
 
+/// Fewest cells a batch holds when a lone plan shares its bands out over the cores: a batch of
+/// a state model's 8 rows a cell still amortises the per-call cost at this size.
+const MIN_SHARED_BATCH_CELLS: usize = 64;
+
 /// The resolution a layer is computed at on a map of `map_resolution`: the social one asked for,
 /// or the map's own where the map is as coarse (and for 0).
 pub fn resolution(social_resolution: f64, map_resolution: f64) -> f64 {
@@ -91,7 +95,11 @@ pub fn social_grid(geo: &Geometry, region: CellRect, rs: f64) -> Geometry {
 }
 
 /// Evaluates every cell of `rect` (of the tiles' grid) into `out` (`rect`'s cells row-major),
-/// a band of whole rows a batch, stopping when `cancel` fires.
+/// a band of whole rows a batch, stopping when `cancel` fires. `solo` (the plan runs alone):
+/// the bands are shared out over every core, each thread inferring on a single-threaded
+/// session — a plan's rows are independent, so they split without waiting on each other, where
+/// ONNX Runtime's own threads split each batch's small matrices and did not gain (docs/
+/// benchmarks.md) — into the same values as one thread's.
 fn eval_all(
     tiles: &HplsvTiles,
     rect: CellRect,
@@ -100,22 +108,73 @@ fn eval_all(
     cancel: &Cancel,
     stats: &mut LayerStats,
 ) -> Result<(), ProviderError> {
-    let band = (BATCH_CELLS / rect.w.max(1)).max(1);
-    let mut j = 0;
-    while j < rect.h {
-        if cancel.is_cancelled() {
-            return Err(ProviderError::Cancelled);
+    let cores = if solo {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        1
+    };
+    // several bands a thread, so one that ends early takes another rather than waiting
+    let batch = if cores > 1 {
+        (rect.cells() / (cores * 4)).clamp(MIN_SHARED_BATCH_CELLS, BATCH_CELLS)
+    } else {
+        BATCH_CELLS
+    };
+    let band = (batch / rect.w.max(1)).max(1);
+    let bands: Vec<(CellRect, &mut [f32])> = {
+        let mut rest = out;
+        let mut v = Vec::new();
+        let mut j = 0;
+        while j < rect.h {
+            let h = band.min(rect.h - j);
+            let strip = CellRect {
+                i0: rect.i0,
+                j0: rect.j0 + j,
+                w: rect.w,
+                h,
+            };
+            let (this, tail) = rest.split_at_mut(strip.cells() * PER_CELL);
+            v.push((strip, this));
+            rest = tail;
+            j += h;
         }
-        let h = band.min(rect.h - j);
-        let strip = CellRect {
-            i0: rect.i0,
-            j0: rect.j0 + j,
-            w: rect.w,
-            h,
-        };
-        let from = j * rect.w * PER_CELL;
-        *stats += tiles.eval(strip, &mut out[from..from + strip.cells() * PER_CELL], solo)?;
-        j += h;
+        v
+    };
+    let threads = cores.min(bands.len());
+    if threads <= 1 {
+        for (strip, slice) in bands {
+            if cancel.is_cancelled() {
+                return Err(ProviderError::Cancelled);
+            }
+            *stats += tiles.eval(strip, slice, false)?;
+        }
+        return Ok(());
+    }
+    let queue = std::sync::Mutex::new(bands.into_iter());
+    let work = || -> Result<LayerStats, ProviderError> {
+        let mut mine = LayerStats::default();
+        loop {
+            if cancel.is_cancelled() {
+                return Err(ProviderError::Cancelled);
+            }
+            let next = queue.lock().unwrap_or_else(|p| p.into_inner()).next();
+            let Some((strip, slice)) = next else {
+                return Ok(mine);
+            };
+            mine += tiles.eval(strip, slice, false)?;
+        }
+    };
+    let results: Vec<Result<LayerStats, ProviderError>> = std::thread::scope(|s| {
+        let others: Vec<_> = (1..threads).map(|_| s.spawn(work)).collect();
+        let mut all = vec![work()];
+        all.extend(
+            others
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))),
+        );
+        all
+    });
+    for r in results {
+        *stats += r?;
     }
     Ok(())
 }

@@ -2278,16 +2278,18 @@ export interface components {
             cost_map_ms: number;
             /**
              * Format: double
-             * @description Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0 for
-             *     the planners that learn nothing, when everything came from the cache, and for the tiles
-             *     of a space-time plan.
+             * @description Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms, summed
+             *     over the threads that wrote them (a plan running alone computes its layers on every
+             *     core, so this and `inference_ms` can add up to more than `cost_map_ms`); 0 for the
+             *     planners that learn nothing, when everything came from the cache, and for the tiles of
+             *     a space-time plan.
              * @example 0.05
              */
             features_ms?: number;
             /**
              * Format: double
-             * @description Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
-             *     `features_ms`.
+             * @description Of `cost_map_ms`, the time running the learned layers' networks, ms, summed over the
+             *     threads that ran them as `features_ms` is; 0 as for `features_ms`.
              * @example 0.1
              */
             inference_ms?: number;

@@ -80,12 +80,15 @@ class PlanResponse:
         goal_moved_m (float | None | Unset): When the goal cell was blocked for the robot or out of reach and
             `goal_tolerance` chose
             another: how far that cell's centre (the path's end) is from the requested goal, metres. Example: 0.07.
-        features_ms (float | Unset): Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms; 0
-            for
-            the planners that learn nothing, when everything came from the cache, and for the tiles
-            of a space-time plan. Example: 0.05.
-        inference_ms (float | Unset): Of `cost_map_ms`, the time running the learned layers' networks, ms; 0 as for
-            `features_ms`. Example: 0.1.
+        features_ms (float | Unset): Of `cost_map_ms`, the time writing the learned layers' rows (their features), ms,
+            summed
+            over the threads that wrote them (a plan running alone computes its layers on every
+            core, so this and `inference_ms` can add up to more than `cost_map_ms`); 0 for the
+            planners that learn nothing, when everything came from the cache, and for the tiles of
+            a space-time plan. Example: 0.05.
+        inference_ms (float | Unset): Of `cost_map_ms`, the time running the learned layers' networks, ms, summed over
+            the
+            threads that ran them as `features_ms` is; 0 as for `features_ms`. Example: 0.1.
         social_cells (int | Unset): Cells of the learned layers' social grids evaluated for this plan (each one row, or
             one
             row per heading for a state layout); 0 as for `features_ms`. Example: 64.

@@ -453,30 +453,26 @@ fn bench_physical(reg: &Arc<ModelRegistry>) {
 fn physical_row(model: &hplsv::model::Model) {
     use hplsv::model::QsModel;
     let t = &model.card.training;
-    let hidden: Vec<usize> = t["config"]["dqn"]["hidden"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_u64())
-                .map(|v| v as usize)
-                .collect()
-        })
-        .unwrap_or_default();
+    // layer widths the card's training config records under `dqn.<key>`
+    let widths_of = |key: &str| -> Vec<usize> {
+        t["config"]["dqn"][key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|v| v.as_u64())
+                    .map(|v| v as usize)
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let hidden = widths_of("hidden");
     let members = t["ensemble"]["members"].as_u64().unwrap_or(1) as usize;
     let d = model.card.features.dim;
     let layout = model.card.layout();
-    let encoder: Vec<usize> = t["config"]["dqn"]["encoder"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_u64())
-                .map(|v| v as usize)
-                .collect()
-        })
-        .unwrap_or_default();
+    let encoder = widths_of("encoder");
     let set = layout.set_shape(encoder.len());
     // a set network's trunk reads the head beside the pooled embedding; its encoder runs over
-    // every person's block (the exported graph encodes all of them, present or not)
+    // every person present, and in the rows below (every value 0.1) every block is present
     let (trunk_in, encoder_macs) = match set {
         Some(s) => {
             let mut ew = vec![s.per];

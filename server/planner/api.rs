@@ -145,8 +145,8 @@ pub struct PlanParams {
     pub reuse_within_m: Option<f64>,
     /// With `previous_path`: how much cheaper (a share of its cost) a new path must be than what
     /// is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
-    /// Default 0.1.
-    #[schema(example = 0.1)]
+    /// Default 0.3.
+    #[schema(example = 0.3)]
     pub switch_margin: Option<f64>,
     /// The robot's speed along a move, m/s: each pose's time in the response follows from it,
     /// and with people walking, where they will be when the robot arrives. Default 0.8.
@@ -737,7 +737,7 @@ pub struct ParamsUsed {
     pub reuse_within_m: Option<f64>,
     /// The share by which a new path must be cheaper than the previous one's rest.
     #[serde(default)]
-    #[schema(example = 0.1)]
+    #[schema(example = 0.3)]
     pub switch_margin: f64,
     /// Robot speed, m/s.
     #[serde(default = "default_speed")]

@@ -1672,7 +1672,7 @@ export interface components {
             /**
              * Format: double
              * @description The share by which a new path must be cheaper than the previous one's rest.
-             * @example 0.1
+             * @example 0.3
              */
             switch_margin?: number;
             /**
@@ -2004,8 +2004,8 @@ export interface components {
              * Format: double
              * @description With `previous_path`: how much cheaper (a share of its cost) a new path must be than what
              *     is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
-             *     Default 0.1.
-             * @example 0.1
+             *     Default 0.3.
+             * @example 0.3
              */
             switch_margin?: number | null;
             /**

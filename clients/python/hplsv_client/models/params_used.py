@@ -51,7 +51,7 @@ class ParamsUsed:
             metres; absent
             when off. Example: 0.05.
         switch_margin (float | Unset): The share by which a new path must be cheaper than the previous one's rest.
-            Example: 0.1.
+            Example: 0.3.
         robot_speed (float | Unset): Robot speed, m/s. Example: 0.8.
         turn_rate (float | Unset): In-place turn rate, rad/s. Example: 1.5.
         time_aware (bool | Unset): Whether the plan was made in space-time (people walking and `time_aware`). Example:

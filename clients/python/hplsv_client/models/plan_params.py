@@ -97,7 +97,7 @@ class PlanParams:
             switch_margin (float | None | Unset): With `previous_path`: how much cheaper (a share of its cost) a new path
                 must be than what
                 is left of the previous one for the plan to switch to it, in [0, 1]; 0 takes the cheaper.
-                Default 0.1. Example: 0.1.
+                Default 0.3. Example: 0.3.
             robot_speed (float | None | Unset): The robot's speed along a move, m/s: each pose's time in the response
                 follows from it,
                 and with people walking, where they will be when the robot arrives. Default 0.8. Example: 0.8.

@@ -31,7 +31,7 @@ let loadSeq = 0;
  * no later load was asked for meanwhile. */
 async function latestLoad(fetchScene, apply) {
   const seq = ++loadSeq;
-  ui.sceneLoading = (ui.sceneLoading || 0) + 1;
+  ui.sceneLoading += 1;
   try {
     const got = await fetchScene();
     if (seq === loadSeq) apply(got);

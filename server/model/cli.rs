@@ -25,10 +25,14 @@ pub struct ModelArgs {
     pub default_model: Option<String>,
 }
 
+/// ONNX Runtime from `--ort-dylib` (or its defaults).
+fn runtime_of(args: &ModelArgs) -> Runtime {
+    runtime::init(&runtime::resolve_dylib(args.ort_dylib.as_deref()))
+}
+
 /// Opens the models directory with ONNX Runtime, logging (not failing) when the runtime is missing.
 pub fn registry(args: &ModelArgs) -> ModelRegistry {
-    let dylib = runtime::resolve_dylib(args.ort_dylib.as_deref());
-    let rt = runtime::init(&dylib);
+    let rt = runtime_of(args);
     if let Some(why) = rt.unavailable_reason() {
         tracing::warn!(
             reason = why,
@@ -122,8 +126,11 @@ pub fn run(a: ModelsArgs) -> Result<(), String> {
             Ok(())
         }
         ModelsAction::Reexport { id, models } => {
-            let reg = registry(&models);
-            println!("{}", reexport(&id, &models.models_dir, reg.runtime())?);
+            // the runtime alone: opening the whole directory would load every model
+            println!(
+                "{}",
+                reexport(&id, &models.models_dir, &runtime_of(&models))?
+            );
             Ok(())
         }
     }

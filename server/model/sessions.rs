@@ -180,8 +180,8 @@ fn open_session(
         .with_intra_threads(threads)
         .map_err(|e| ort_err(id, e))?
         // a multi-threaded session's threads sleep once its run ends instead of spinning for
-        // the next: spinning, they took a core from the plan's other parts, built side by side
-        // on the other threads right after (docs/benchmarks.md)
+        // the next: spinning, they took a core from the threads that computed a lone plan's
+        // layer right after, whose summed inference time rose 1.7× (docs/results.md)
         .with_intra_op_spinning(threads <= 1)
         .map_err(|e| ort_err(id, e))?;
     let mut session = builder

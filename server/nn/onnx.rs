@@ -135,12 +135,7 @@ impl Mlp {
             &[n("blocks_n"), n("c_emb")],
             "zeros_shape",
         );
-        zshape.attribute.push(AttributeProto {
-            name: "axis".into(),
-            i: 0,
-            r#type: ATTRIBUTE_INT,
-            ..Default::default()
-        });
+        zshape.attribute.push(int_attr("axis", 0));
         graph.node.push(zshape);
         graph.node.push(node(
             "ConstantOfShape",
@@ -167,20 +162,10 @@ impl Mlp {
             r#type: ATTRIBUTE_INTS,
             ..Default::default()
         });
-        pool.attribute.push(AttributeProto {
-            name: "keepdims".into(),
-            i: 0,
-            r#type: ATTRIBUTE_INT,
-            ..Default::default()
-        });
+        pool.attribute.push(int_attr("keepdims", 0));
         graph.node.push(pool);
         let mut cat = node("Concat", "concat", &[n("head"), n("pooled")], "trunk_in");
-        cat.attribute.push(AttributeProto {
-            name: "axis".into(),
-            i: 1,
-            r#type: ATTRIBUTE_INT,
-            ..Default::default()
-        });
+        cat.attribute.push(int_attr("axis", 1));
         graph.node.push(cat);
         push_dense(
             graph,
@@ -233,12 +218,7 @@ fn push_dense(
             output: vec![out.clone()],
             ..Default::default()
         };
-        gemm.attribute.push(AttributeProto {
-            name: "transB".into(),
-            i: 1,
-            r#type: ATTRIBUTE_INT,
-            ..Default::default()
-        });
+        gemm.attribute.push(int_attr("transB", 1));
         graph.node.push(gemm);
         prev = out;
         if relu {
@@ -424,4 +404,14 @@ pub fn members_from_onnx(
         return Err(OnnxReadError::Layout("no network's weights".into()));
     }
     Ok((members, model.producer_name))
+}
+
+/// An integer attribute of a node (`axis`, `keepdims`, `transB`).
+fn int_attr(name: &str, i: i64) -> AttributeProto {
+    AttributeProto {
+        name: name.into(),
+        i,
+        r#type: ATTRIBUTE_INT,
+        ..Default::default()
+    }
 }

@@ -11,8 +11,9 @@ pub const MAX_REUSE_WITHIN_M: f64 = 0.5;
 
 /// `params.switch_margin` by default: a new path must be 30 % cheaper than the rest of the one
 /// being followed (what a replanning robot's plans swap on otherwise is noise in the people's
-/// positions and their predicted paths). Chosen on the recordings' dev halves in the closed
-/// loop over 0.1 and 0.2: the fewest switches, no more intrusions or time (docs/results.md).
+/// positions and their predicted paths). Chosen over 0.1 and 0.2 on the recordings' dev halves
+/// in the closed loop: the fewest switches, with intrusions and time to the goal within the
+/// rule's bounds; on the test halves it switches less and arrives later (docs/results.md).
 pub const DEFAULT_SWITCH_MARGIN: f64 = 0.3;
 
 /// Most poses a request's `previous_path` may have: a path across a 2048² map is a few

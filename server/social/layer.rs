@@ -120,35 +120,22 @@ fn eval_all(
         BATCH_CELLS
     };
     let band = (batch / rect.w.max(1)).max(1);
-    let bands: Vec<(CellRect, &mut [f32])> = {
-        let mut rest = out;
-        let mut v = Vec::new();
-        let mut j = 0;
-        while j < rect.h {
-            let h = band.min(rect.h - j);
+    // whole rows of `rect` a band, each with its part of `out`
+    let bands: Vec<(CellRect, &mut [f32])> = out
+        .chunks_mut(band * rect.w * PER_CELL)
+        .enumerate()
+        .map(|(k, slice)| {
+            let j = k * band;
             let strip = CellRect {
                 i0: rect.i0,
                 j0: rect.j0 + j,
                 w: rect.w,
-                h,
+                h: band.min(rect.h - j),
             };
-            let (this, tail) = rest.split_at_mut(strip.cells() * PER_CELL);
-            v.push((strip, this));
-            rest = tail;
-            j += h;
-        }
-        v
-    };
-    let threads = cores.min(bands.len());
-    if threads <= 1 {
-        for (strip, slice) in bands {
-            if cancel.is_cancelled() {
-                return Err(ProviderError::Cancelled);
-            }
-            *stats += tiles.eval(strip, slice, false)?;
-        }
-        return Ok(());
-    }
+            (strip, slice)
+        })
+        .collect();
+    let threads = cores.min(bands.len()).max(1);
     let queue = std::sync::Mutex::new(bands.into_iter());
     let work = || -> Result<LayerStats, ProviderError> {
         let mut mine = LayerStats::default();
@@ -163,6 +150,7 @@ fn eval_all(
             mine += tiles.eval(strip, slice, false)?;
         }
     };
+    // this thread works too; with one thread, nothing is spawned
     let results: Vec<Result<LayerStats, ProviderError>> = std::thread::scope(|s| {
         let others: Vec<_> = (1..threads).map(|_| s.spawn(work)).collect();
         let mut all = vec![work()];

@@ -2,8 +2,8 @@
 # Runs every check and test of the project: formatting, lints, unit, integration and
 # end-to-end tests, a Schemathesis run against the OpenAPI document, and the page in headless
 # chromium, the generated clients, and the replicas behind nginx. Installs what it needs first
-# (ONNX Runtime, Schemathesis and the client generator from PyPI, chromium and nginx from
-# Debian, playwright-core, Spectral and the TypeScript tools from npm).
+# (ONNX Runtime, Schemathesis, the client generator and Cyclone DDS from PyPI, chromium and
+# nginx from Debian, playwright-core, Spectral and the TypeScript tools from npm).
 #
 # Every stage runs even when one before it failed (and `cargo test --no-fail-fast` runs every
 # test binary), so one failure does not hide the others; a summary of the stages closes the
@@ -55,6 +55,8 @@ stage "clients: Spectral, the TypeScript and Python clients generated from the d
   env HPLSV_BIN="$bin" ./scripts/clients.sh
 stage "replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)" \
   env HPLSV_BIN="$bin" ./scripts/replicas.sh
+stage "ros: the ROS 2 node against a Cyclone DDS robot (tests/ros), in a network namespace" \
+  env HPLSV_BIN="$bin" ./scripts/ros.sh
 stage "browser setup (Debian chromium + playwright-core)" ./scripts/setup-browser.sh
 stage "browser tests against a real server (screenshots: target/screenshots/)" \
   env HPLSV_BIN="$bin" HPLSV_SCREENSHOTS="$PWD/target/screenshots" \

@@ -44,6 +44,44 @@ pub enum Command {
     Models(crate::model::cli::ModelsArgs),
     /// Print the OpenAPI document (as committed in openapi/openapi.json).
     Openapi,
+    /// Run the ROS 2 node `hplsv_planner`: Nav2's compute_path_to_pose action over DDS.
+    Ros(RosArgs),
+}
+
+/// The ROS 2 node's options; its parameters are in a Nav2-style YAML file.
+#[derive(Debug, Args)]
+pub struct RosArgs {
+    /// Parameters file (`hplsv_planner: ros__parameters: …`, docs/ros.md). Default: every
+    /// parameter at its default.
+    #[arg(long, env = "HPLSV_ROS_PARAMS")]
+    pub params_file: Option<PathBuf>,
+    /// The DDS domain (ROS_DOMAIN_ID), 0–232.
+    #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0)]
+    pub domain_id: u16,
+    /// Discover and talk over loopback only (ROS_LOCALHOST_ONLY=1).
+    #[arg(long, env = "ROS_LOCALHOST_ONLY", value_parser = parse_flag, default_value = "0", action = clap::ArgAction::Set)]
+    pub localhost_only: bool,
+    /// The node's namespace.
+    #[arg(long, env = "HPLSV_ROS_NAMESPACE", default_value = "/")]
+    pub namespace: String,
+    /// Test hook (debug builds only): every plan that is not small waits for its cancel, so a
+    /// test can cancel a goal while it plans on a machine of any speed.
+    #[cfg(debug_assertions)]
+    #[arg(long, hide = true)]
+    pub test_stall_searches: bool,
+    #[command(flatten)]
+    pub models: ModelArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// ROS's boolean environment values: 1/0, true/false.
+fn parse_flag(s: &str) -> Result<bool, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "1" | "true" | "yes" | "on" => Ok(true),
+        "0" | "false" | "no" | "off" | "" => Ok(false),
+        _ => Err(format!("{s:?} is not 0/1 or true/false")),
+    }
 }
 
 /// Limits on what one plan may ask for.
@@ -769,5 +807,55 @@ pub fn run(cli: Cli) -> Result<(), String> {
             print!("{}", http::openapi::document_json());
             Ok(())
         }
+        Command::Ros(a) => ros(a),
+    }
+}
+
+/// `hplsv ros`: reads the parameters, checks them on a small plan, and runs the node until
+/// SIGINT or SIGTERM.
+fn ros(a: RosArgs) -> Result<(), String> {
+    // RustDDS logs every unmatched locator at warn; its errors are what an operator needs
+    init_tracing("info,rustdds=error,ros2_client=error", false);
+    let settings = match &a.params_file {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            crate::ros::params::parse(&text).map_err(|e| format!("{}: {e}", p.display()))?
+        }
+        None => crate::ros::params::Settings::default(),
+    };
+    if a.domain_id > 232 {
+        return Err(format!("--domain-id {} is above 232", a.domain_id));
+    }
+    let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
+    crate::ros::params::check(&settings, &service)?;
+    #[cfg(debug_assertions)]
+    let service = service.with_stalled_searches(a.test_stall_searches);
+    let service = Arc::new(service);
+    let opts = crate::ros::node::RosOptions {
+        domain_id: a.domain_id,
+        localhost_only: a.localhost_only,
+        namespace: a.namespace,
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| format!("cannot start the async runtime: {e}"))?;
+    rt.block_on(crate::ros::node::run(service, settings, opts, shutdown()))
+}
+
+/// Resolves on SIGINT or SIGTERM.
+async fn shutdown() {
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending().await,
+        }
+    };
+    tokio::select! {
+        _ = tokio::signal::ctrl_c() => {}
+        _ = term => {}
     }
 }

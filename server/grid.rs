@@ -3,7 +3,7 @@
 pub use crate::geometry::{CellRect, Geometry, Vec2, dist_to_segment, nearest_on_segment};
 
 use crate::costmap::{self, Footprint, LETHAL, StaticLayer};
-use crate::scene::{OCCUPIED_THRESHOLD, SceneError, SceneRef};
+use crate::scene::{OCCUPIED_THRESHOLD, SceneCode, SceneError, SceneRef};
 
 /// Whether a map cell's occupancy value blocks the search: occupied, or unknown when unknown
 /// cells are not allowed.
@@ -123,10 +123,14 @@ impl Grid {
         let geometry = Geometry::of(m);
         let goal = geometry
             .cell_at(scene.goal.x, scene.goal.y)
-            .ok_or_else(|| SceneError::new("goal", "is off the map"))?;
+            .ok_or_else(|| {
+                SceneError::new("goal", "is off the map").coded(SceneCode::GoalOffMap)
+            })?;
         let start = geometry
             .cell_at(scene.start.x, scene.start.y)
-            .ok_or_else(|| SceneError::new("start", "is off the map"))?;
+            .ok_or_else(|| {
+                SceneError::new("start", "is off the map").coded(SceneCode::StartOffMap)
+            })?;
         let mut cost = match spec.static_layer {
             Some(l) => {
                 assert_eq!(l.cost.len(), geometry.cells(), "a static layer of this map");
@@ -151,7 +155,8 @@ impl Grid {
             return Err(SceneError::new(
                 "start",
                 "lies in a blocked cell (an obstacle or within robot_radius of one)",
-            ));
+            )
+            .coded(SceneCode::StartOccupied));
         }
         Ok(grid)
     }

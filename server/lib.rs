@@ -23,6 +23,7 @@ pub mod planner;
 pub mod predict;
 pub mod progress;
 pub mod range;
+pub mod ros;
 pub mod scenario;
 pub mod scene;
 pub mod scenes;

@@ -346,6 +346,21 @@ pub struct SceneError {
     pub field: String,
     /// What is wrong with it.
     pub message: String,
+    /// For the failures a robot acts on (Nav2's START_OCCUPIED and the like): which one.
+    pub code: Option<SceneCode>,
+}
+
+/// The scene failures a caller handles by code rather than by reading the message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SceneCode {
+    /// The start lies outside the map.
+    StartOffMap,
+    /// The goal lies outside the map.
+    GoalOffMap,
+    /// The start lies in a blocked cell (an obstacle or within robot_radius of one).
+    StartOccupied,
+    /// The goal lies in a blocked cell and no free cell within the tolerance can be reached.
+    GoalOccupied,
 }
 
 impl SceneError {
@@ -353,7 +368,14 @@ impl SceneError {
         SceneError {
             field: field.into(),
             message: message.into(),
+            code: None,
         }
+    }
+
+    /// The same error, marked as the failure `code`.
+    pub fn coded(mut self, code: SceneCode) -> Self {
+        self.code = Some(code);
+        self
     }
 }
 

@@ -75,11 +75,13 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "scenario", "scene", "scenes", "strict",
         ],
     ),
+    // the ROS 2 node: a front end beside http, on the planner (model: its tests' empty registry)
+    ("ros", &["cancel", "model", "planner", "scene"]),
     (
         "cli",
         &[
-            "http", "learn", "mapio", "maps", "model", "planner", "progress", "scenario", "scenes",
-            "social",
+            "http", "learn", "mapio", "maps", "model", "planner", "progress", "ros", "scenario",
+            "scenes", "social",
         ],
     ),
 ];

@@ -6,6 +6,7 @@ mod api;
 mod cache;
 mod check;
 mod choose;
+pub mod codes;
 mod costs;
 mod navigation;
 mod params;
@@ -552,6 +553,7 @@ impl PlanService {
                     "goal",
                     "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
                 )
+                .coded(crate::scene::SceneCode::GoalOccupied)
             })?)
     }
 

@@ -308,6 +308,24 @@ pub fn social_value(c: f32) -> u8 {
     (c.clamp(0.0, 1.0) * MAX_SOCIAL as f32).round() as u8
 }
 
+/// Which lattice state each pose of [`path_poses`] stands for, given each state's cell: the
+/// start (0), each state a move enters (and with `turns_in_place` each turn's), and the last.
+/// Read with the response's `times` it gives each pose's arrival time.
+pub fn pose_states<C: PartialEq>(cells: &[C], turns_in_place: bool) -> Vec<usize> {
+    let n = cells.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut out = vec![0];
+    for k in 1..n.saturating_sub(1) {
+        if turns_in_place || cells[k - 1] != cells[k] {
+            out.push(k);
+        }
+    }
+    out.push(n - 1);
+    out
+}
+
 /// The path's poses: start pose, a pose per move (and per turn with `turns_in_place`), goal pose.
 pub fn path_poses(
     geo: &Geometry,
@@ -316,25 +334,27 @@ pub fn path_poses(
     states: &[State],
     turns_in_place: bool,
 ) -> Vec<RosPose> {
-    let Some((last, rest)) = states.split_last() else {
-        return Vec::new();
-    };
-    let mut out = vec![RosPose::planar(start.x, start.y, start.yaw)];
-    if !rest.is_empty() {
-        for w in states[..states.len() - 1].windows(2) {
-            let (prev, s) = (w[0], w[1]);
-            if turns_in_place || (prev.i, prev.j) != (s.i, s.j) {
-                let c = geo.center(s.i, s.j);
-                out.push(RosPose::planar(c.x, c.y, yaw_of(s.h)));
+    let cells: Vec<(usize, usize)> = states.iter().map(|s| (s.i, s.j)).collect();
+    let picked = pose_states(&cells, turns_in_place);
+    let last = picked.len().saturating_sub(1);
+    picked
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            if k == 0 {
+                RosPose::planar(start.x, start.y, start.yaw)
+            } else if k == last {
+                RosPose::planar(
+                    goal.x,
+                    goal.y,
+                    goal.yaw.unwrap_or_else(|| yaw_of(states[i].h)),
+                )
+            } else {
+                let c = geo.center(states[i].i, states[i].j);
+                RosPose::planar(c.x, c.y, yaw_of(states[i].h))
             }
-        }
-    }
-    out.push(RosPose::planar(
-        goal.x,
-        goal.y,
-        goal.yaw.unwrap_or_else(|| yaw_of(last.h)),
-    ));
-    out
+        })
+        .collect()
 }
 
 /// Everything `nav_msgs` needs beyond the plan's own figures.

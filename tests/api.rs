@@ -79,6 +79,7 @@ fn assert_problem(
     );
     assert!(!v["title"].as_str().unwrap().is_empty());
     assert!(!v["detail"].as_str().unwrap().is_empty());
+    assert!(!v["code"].as_str().unwrap().is_empty(), "{v}");
     if let Some(f) = field {
         assert_eq!(v["field"], f, "{v}");
     }
@@ -173,6 +174,41 @@ async fn unreachable_and_limit_are_200_with_a_reason() {
     assert_eq!(s, StatusCode::OK);
     assert_eq!(v["reason"], "unreachable");
     assert_eq!(v["path"], json!([]));
+}
+
+#[tokio::test]
+async fn a_plan_that_cannot_be_made_says_why_in_a_code_nav2_shares() {
+    // a 10 × 10 m map at 1 m with one wall cell at (5, 5)
+    let mut data = vec![0; 100];
+    data[5 + 5 * 10] = 100;
+    let scene = |start: (f64, f64), goal: (f64, f64)| {
+        json!({
+            "map": {"width": 10, "height": 10, "resolution": 1.0, "data": data},
+            "start": {"x": start.0, "y": start.1, "yaw": 0.0},
+            "goal": {"x": goal.0, "y": goal.1},
+            "planner": "astar",
+            "params": {"robot_radius": 0.0, "inflation_radius": 0.0, "goal_tolerance": 0.0},
+        })
+    };
+    use hplsv::planner::codes::{FailureCode, nav2};
+    let cases = [
+        ((-3.0, 1.5), (8.5, 8.5), "start_off_map", FailureCode::StartOffMap),
+        ((1.5, 1.5), (99.0, 1.0), "goal_off_map", FailureCode::GoalOffMap),
+        ((5.5, 5.5), (8.5, 8.5), "start_occupied", FailureCode::StartOccupied),
+        ((1.5, 1.5), (5.5, 5.5), "goal_occupied", FailureCode::GoalOccupied),
+    ];
+    for (start, goal, code, failure) in cases {
+        let (s, ct, v) = post_plan(plain_app(), scene(start, goal)).await;
+        assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, None);
+        assert_eq!(v["code"], code, "{v}");
+        // the same table gives the ROS node its Nav2 error code
+        assert_eq!(failure.name(), code);
+        assert_ne!(failure.nav2(), nav2::NONE);
+    }
+    // one that is not a plan's: the problem type's name
+    let (s, ct, v) = post_plan(plain_app(), json!({"map": 1})).await;
+    assert_problem(s, &ct, &v, StatusCode::UNPROCESSABLE_ENTITY, Some("map"));
+    assert_eq!(v["code"], "invalid_scene", "{v}");
 }
 
 #[tokio::test]

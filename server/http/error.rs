@@ -7,10 +7,11 @@ use utoipa::ToSchema;
 
 use crate::model::ModelError;
 use crate::planner::PlanError;
+use crate::planner::codes::FailureCode;
 
 /// An RFC 9457 problem detail.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"type": "urn:hplsv:problem:invalid-scene", "title": "Invalid scene", "status": 422, "detail": "start: is off the map", "field": "start"}))]
+#[schema(example = json!({"type": "urn:hplsv:problem:invalid-scene", "title": "Invalid request", "status": 422, "detail": "start: is off the map", "code": "start_off_map", "field": "start"}))]
 pub struct Problem {
     /// A URI naming the kind of problem.
     #[serde(rename = "type")]
@@ -25,6 +26,14 @@ pub struct Problem {
     /// What went wrong with this request, in words.
     #[schema(example = "start: is off the map")]
     pub detail: String,
+    /// What went wrong, for a program to act on: for a plan that cannot be made one of
+    /// `start_off_map`, `goal_off_map`, `start_occupied`, `goal_occupied`, `timeout`,
+    /// `no_path`, `invalid_planner`, `invalid_request`, `internal` (the table that maps them to
+    /// Nav2's ComputePathToPose error codes is `planner/codes.rs`, docs/ros.md); otherwise the
+    /// problem type's name in snake case (`malformed_json`, `not_found`, `too_large`,
+    /// `unauthorized`, `unavailable`, `body_timeout`, …).
+    #[schema(example = "start_off_map")]
+    pub code: String,
     /// The offending request field as a dotted path (`start.x`, `people[2].yaw`, `map.data`), when one is to blame.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(example = "start")]
@@ -39,6 +48,8 @@ pub struct ApiError {
     pub title: &'static str,
     pub detail: String,
     pub field: Option<String>,
+    /// The problem's `code` when it is not the type's own name (a plan's failure code).
+    pub code: Option<&'static str>,
 }
 
 impl ApiError {
@@ -64,7 +75,14 @@ impl ApiError {
             title,
             detail: detail.into(),
             field: None,
+            code: None,
         }
+    }
+
+    /// Sets the problem's `code`.
+    pub fn with_code(mut self, code: &'static str) -> Self {
+        self.code = Some(code);
+        self
     }
 
     /// Names the field to blame; an empty path (the body as a whole) names none.
@@ -145,6 +163,10 @@ impl ApiError {
             title: self.title.to_string(),
             status: self.status.as_u16(),
             detail: self.detail.clone(),
+            code: self
+                .code
+                .map(str::to_string)
+                .unwrap_or_else(|| self.kind.replace('-', "_")),
             field: self.field.clone(),
         }
     }
@@ -170,7 +192,13 @@ impl IntoResponse for ApiError {
 
 impl From<PlanError> for ApiError {
     fn from(e: PlanError) -> Self {
-        match e {
+        // over HTTP a plan is cancelled by its request's deadline (or its client leaving):
+        // to the client that is a timeout
+        let code = match &e {
+            PlanError::Cancelled => FailureCode::Timeout,
+            e => FailureCode::of_error(e),
+        };
+        let err: ApiError = match e {
             PlanError::Scene(s) => ApiError::invalid(s.field.clone(), s.to_string()),
             PlanError::TooLarge { field, message } => {
                 ApiError::too_large(format!("{field}: {message}")).with_field(field)
@@ -191,6 +219,7 @@ impl From<PlanError> for ApiError {
             PlanError::Cancelled => ApiError::unavailable(
                 "the plan did not finish within the request time limit (see --request-timeout-ms)",
             ),
-        }
+        };
+        err.with_code(code.name())
     }
 }

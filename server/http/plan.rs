@@ -71,7 +71,7 @@ async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanRespo
 
 /// One plan of a batch: its planner and either the plan or why the server could not make it.
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded"}}))]
+#[schema(example = json!({"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded", "code": "unavailable"}}))]
 pub struct BatchItem {
     /// The plan's planner (as its options asked).
     pub planner: PlannerKind,
@@ -87,7 +87,7 @@ pub struct BatchItem {
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
 pub struct BatchResponse {
     /// One item per plan asked for, in order.
-    #[schema(example = json!([{"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded"}}]))]
+    #[schema(example = json!([{"planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded", "code": "unavailable"}}]))]
     pub plans: Vec<BatchItem>,
 }
 

@@ -430,6 +430,7 @@ export interface components {
          *       "plan": null,
          *       "planner": "hplsv",
          *       "problem": {
+         *         "code": "unavailable",
          *         "detail": "the ONNX Runtime library is not loaded",
          *         "status": 503,
          *         "title": "Service unavailable",
@@ -452,6 +453,7 @@ export interface components {
              *         "plan": null,
              *         "planner": "hplsv",
              *         "problem": {
+             *           "code": "unavailable",
              *           "detail": "the ONNX Runtime library is not loaded",
              *           "status": 503,
              *           "title": "Service unavailable",
@@ -2501,10 +2503,11 @@ export interface components {
         /**
          * @description An RFC 9457 problem detail.
          * @example {
+         *       "code": "start_off_map",
          *       "detail": "start: is off the map",
          *       "field": "start",
          *       "status": 422,
-         *       "title": "Invalid scene",
+         *       "title": "Invalid request",
          *       "type": "urn:hplsv:problem:invalid-scene"
          *     }
          */
@@ -2530,6 +2533,16 @@ export interface components {
              * @example start: is off the map
              */
             detail: string;
+            /**
+             * @description What went wrong, for a program to act on: for a plan that cannot be made one of
+             *     `start_off_map`, `goal_off_map`, `start_occupied`, `goal_occupied`, `timeout`,
+             *     `no_path`, `invalid_planner`, `invalid_request`, `internal` (the table that maps them to
+             *     Nav2's ComputePathToPose error codes is `planner/codes.rs`, docs/ros.md); otherwise the
+             *     problem type's name in snake case (`malformed_json`, `not_found`, `too_large`,
+             *     `unauthorized`, `unavailable`, `body_timeout`, …).
+             * @example start_off_map
+             */
+            code: string;
             /**
              * @description The offending request field as a dotted path (`start.x`, `people[2].yaw`, `map.data`), when one is to blame.
              * @example start

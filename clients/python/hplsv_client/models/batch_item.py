@@ -22,8 +22,8 @@ class BatchItem:
     """One plan of a batch: its planner and either the plan or why the server could not make it.
 
     Example:
-        {'plan': None, 'planner': 'hplsv', 'problem': {'detail': 'the ONNX Runtime library is not loaded', 'status':
-            503, 'title': 'Service unavailable', 'type': 'urn:hplsv:problem:unavailable'}}
+        {'plan': None, 'planner': 'hplsv', 'problem': {'code': 'unavailable', 'detail': 'the ONNX Runtime library is not
+            loaded', 'status': 503, 'title': 'Service unavailable', 'type': 'urn:hplsv:problem:unavailable'}}
 
     Attributes:
         planner (PlannerKind): Which social cost the planner adds. Example: hplsv.

@@ -19,8 +19,8 @@ class BatchResponse:
 
     Attributes:
         plans (list[BatchItem]): One item per plan asked for, in order. Example: [{'plan': None, 'planner': 'hplsv',
-            'problem': {'detail': 'the ONNX Runtime library is not loaded', 'status': 503, 'title': 'Service unavailable',
-            'type': 'urn:hplsv:problem:unavailable'}}].
+            'problem': {'code': 'unavailable', 'detail': 'the ONNX Runtime library is not loaded', 'status': 503, 'title':
+            'Service unavailable', 'type': 'urn:hplsv:problem:unavailable'}}].
     """
 
     plans: list[BatchItem]

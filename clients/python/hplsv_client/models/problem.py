@@ -16,14 +16,20 @@ class Problem:
     """An RFC 9457 problem detail.
 
     Example:
-        {'detail': 'start: is off the map', 'field': 'start', 'status': 422, 'title': 'Invalid scene', 'type':
-            'urn:hplsv:problem:invalid-scene'}
+        {'code': 'start_off_map', 'detail': 'start: is off the map', 'field': 'start', 'status': 422, 'title': 'Invalid
+            request', 'type': 'urn:hplsv:problem:invalid-scene'}
 
     Attributes:
         type_ (str): A URI naming the kind of problem. Example: urn:hplsv:problem:invalid-scene.
         title (str): A short summary of the kind of problem. Example: Invalid scene.
         status (int): The HTTP status code. Example: 422.
         detail (str): What went wrong with this request, in words. Example: start: is off the map.
+        code (str): What went wrong, for a program to act on: for a plan that cannot be made one of
+            `start_off_map`, `goal_off_map`, `start_occupied`, `goal_occupied`, `timeout`,
+            `no_path`, `invalid_planner`, `invalid_request`, `internal` (the table that maps them to
+            Nav2's ComputePathToPose error codes is `planner/codes.rs`, docs/ros.md); otherwise the
+            problem type's name in snake case (`malformed_json`, `not_found`, `too_large`,
+            `unauthorized`, `unavailable`, `body_timeout`, …). Example: start_off_map.
         field (None | str | Unset): The offending request field as a dotted path (`start.x`, `people[2].yaw`,
             `map.data`), when one is to blame. Example: start.
     """
@@ -32,6 +38,7 @@ class Problem:
     title: str
     status: int
     detail: str
+    code: str
     field: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -43,6 +50,8 @@ class Problem:
         status = self.status
 
         detail = self.detail
+
+        code = self.code
 
         field: None | str | Unset
         if isinstance(self.field, Unset):
@@ -58,6 +67,7 @@ class Problem:
                 "title": title,
                 "status": status,
                 "detail": detail,
+                "code": code,
             }
         )
         if field is not UNSET:
@@ -76,6 +86,8 @@ class Problem:
 
         detail = d.pop("detail")
 
+        code = d.pop("code")
+
         def _parse_field(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -90,6 +102,7 @@ class Problem:
             title=title,
             status=status,
             detail=detail,
+            code=code,
             field=field,
         )
 

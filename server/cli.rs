@@ -46,6 +46,63 @@ pub enum Command {
     Openapi,
     /// Run the ROS 2 node `hplsv_planner`: Nav2's compute_path_to_pose action over DDS.
     Ros(RosArgs),
+    /// Send one ComputePathToPose goal to a running node and print its result as JSON.
+    RosGoal(RosGoalArgs),
+}
+
+/// One goal for `hplsv ros-goal`.
+#[derive(Debug, Args)]
+pub struct RosGoalArgs {
+    /// The goal, `x,y` or `x,y,yaw` (metres, radians) in --frame.
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pub goal: (f64, f64, Option<f64>),
+    /// The start, `x,y,yaw`; without it the node takes the robot's pose from TF.
+    #[arg(long, value_parser = parse_pose, allow_hyphen_values = true)]
+    pub start: Option<(f64, f64, Option<f64>)>,
+    /// The frame of --goal and --start.
+    #[arg(long, default_value = "map")]
+    pub frame: String,
+    /// The goal's planner_id (empty: the node's default).
+    #[arg(long, default_value = "")]
+    pub planner_id: String,
+    /// The action's name.
+    #[arg(long, default_value = "compute_path_to_pose")]
+    pub action: String,
+    /// The request/reply mapping of the node's middleware: enhanced (Fast DDS) or cyclone.
+    #[arg(long, default_value = "enhanced")]
+    pub service_mapping: String,
+    /// Seconds to wait for the server and the result.
+    #[arg(long, default_value_t = 60.0)]
+    pub timeout_s: f64,
+    /// The DDS domain (ROS_DOMAIN_ID).
+    #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0)]
+    pub domain_id: u16,
+    /// Loopback only (ROS_LOCALHOST_ONLY=1).
+    #[arg(long, env = "ROS_LOCALHOST_ONLY", value_parser = parse_flag, default_value = "0", action = clap::ArgAction::Set)]
+    pub localhost_only: bool,
+    /// The namespace the action lives in.
+    #[arg(long, env = "HPLSV_ROS_NAMESPACE", default_value = "/")]
+    pub namespace: String,
+}
+
+/// `x,y` or `x,y,yaw`.
+fn parse_pose(s: &str) -> Result<(f64, f64, Option<f64>), String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("{t:?} is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err("every value must be finite".into());
+    }
+    match v[..] {
+        [x, y] => Ok((x, y, None)),
+        [x, y, yaw] => Ok((x, y, Some(yaw))),
+        _ => Err(format!("{s:?}: expected x,y or x,y,yaw")),
+    }
 }
 
 /// The ROS 2 node's options; its parameters are in a Nav2-style YAML file.
@@ -808,6 +865,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Ros(a) => ros(a),
+        Command::RosGoal(a) => ros_goal(a),
     }
 }
 
@@ -858,4 +916,57 @@ async fn shutdown() {
         _ = tokio::signal::ctrl_c() => {}
         _ = term => {}
     }
+}
+
+/// `hplsv ros-goal`: one goal to a running node; the result as JSON on stdout.
+fn ros_goal(a: RosGoalArgs) -> Result<(), String> {
+    use crate::ros::msgs::{Header, Point, Pose, PoseStamped, Quaternion};
+    init_tracing("warn,rustdds=error,ros2_client=error", false);
+    let mapping = match a.service_mapping.as_str() {
+        "enhanced" => crate::ros::params::Mapping::Enhanced,
+        "cyclone" => crate::ros::params::Mapping::Cyclone,
+        m => return Err(format!("--service-mapping {m:?}: enhanced or cyclone")),
+    };
+    if !(a.timeout_s.is_finite() && a.timeout_s > 0.0) {
+        return Err("--timeout-s must be positive".into());
+    }
+    let stamped = |(x, y, yaw): (f64, f64, Option<f64>)| PoseStamped {
+        header: Header {
+            frame_id: a.frame.clone(),
+            ..Header::default()
+        },
+        pose: Pose {
+            position: Point { x, y, z: 0.0 },
+            // no yaw: the all-zero quaternion, which the node reads as "any heading"
+            orientation: yaw.map_or(
+                Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 0.0,
+                },
+                Quaternion::from_yaw,
+            ),
+        },
+    };
+    let args = crate::ros::client::GoalArgs {
+        action: a.action.clone(),
+        mapping,
+        goal: stamped(a.goal),
+        start: a.start.map(stamped),
+        planner_id: a.planner_id.clone(),
+        timeout: Duration::from_secs_f64(a.timeout_s),
+    };
+    let opts = crate::ros::node::RosOptions {
+        domain_id: a.domain_id,
+        localhost_only: a.localhost_only,
+        namespace: a.namespace.clone(),
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| format!("cannot start the async runtime: {e}"))?;
+    let v = rt.block_on(crate::ros::client::send(&opts, &args))?;
+    println!("{v}");
+    Ok(())
 }

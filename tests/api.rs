@@ -192,10 +192,30 @@ async fn a_plan_that_cannot_be_made_says_why_in_a_code_nav2_shares() {
     };
     use hplsv::planner::codes::{FailureCode, nav2};
     let cases = [
-        ((-3.0, 1.5), (8.5, 8.5), "start_off_map", FailureCode::StartOffMap),
-        ((1.5, 1.5), (99.0, 1.0), "goal_off_map", FailureCode::GoalOffMap),
-        ((5.5, 5.5), (8.5, 8.5), "start_occupied", FailureCode::StartOccupied),
-        ((1.5, 1.5), (5.5, 5.5), "goal_occupied", FailureCode::GoalOccupied),
+        (
+            (-3.0, 1.5),
+            (8.5, 8.5),
+            "start_off_map",
+            FailureCode::StartOffMap,
+        ),
+        (
+            (1.5, 1.5),
+            (99.0, 1.0),
+            "goal_off_map",
+            FailureCode::GoalOffMap,
+        ),
+        (
+            (5.5, 5.5),
+            (8.5, 8.5),
+            "start_occupied",
+            FailureCode::StartOccupied,
+        ),
+        (
+            (1.5, 1.5),
+            (5.5, 5.5),
+            "goal_occupied",
+            FailureCode::GoalOccupied,
+        ),
     ];
     for (start, goal, code, failure) in cases {
         let (s, ct, v) = post_plan(plain_app(), scene(start, goal)).await;

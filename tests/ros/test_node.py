@@ -336,26 +336,63 @@ def test_a_goal_on_the_depot_with_a_queue_gets_a_valid_path(world):
     people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[]))
 
 
-def test_the_path_goes_round_the_queue_only_when_people_are_heard(world):
+@pytest.mark.parametrize("topic", ["/people_poses", "/people"])
+def test_the_path_goes_round_a_person_only_once_the_person_is_heard(world, topic):
+    """astar ignores the norms, not the people as obstacles: with somebody standing on the
+    straight line the path goes round them, so hearing them changed the plan. People come as a
+    PoseArray or as people_msgs/People (a standing person, facing by their `yaw` tag)."""
     robot = world["robot"]
-    # astar ignores the norm, but not the people as obstacles: with the queue on the straight
-    # line the astar path avoids their cells, so hearing them changed the plan
-    people = robot.writer("/people_poses", T.PoseArray, VOLATILE)
-    line = [(10.0, 2.0)]
-    people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[]))
+    if topic == "/people":
+        w = robot.writer(topic, T.People, VOLATILE)
+        msg = lambda xs: T.People(header=T.Header(frame_id="map"), people=[  # noqa: E731
+            T.Person(name=f"p{k}", position=T.Point(x, y, 0.0), tagnames=["yaw"], tags=["0.0"])
+            for k, (x, y) in enumerate(xs)])
+    else:
+        w = robot.writer(topic, T.PoseArray, VOLATILE)
+        msg = lambda xs: T.PoseArray(header=T.Header(frame_id="map"), poses=[  # noqa: E731
+            T.Pose(T.Point(x, y, 0.0), yaw_q(0.0)) for (x, y) in xs])
+    wait_matched(w)
+    w.write(msg([]))
     diagnostics(world["diag"], lambda v: v.get("people") == "0")
-    goal = stamped(14.0, 2.0)
-    ok, status, free, _ = robot.plan(goal, start=stamped(6.0, 2.0, 0.0), planner_id="astar")
+    goal, start = stamped(14.0, 2.0), stamped(6.0, 2.0, 0.0)
+    ok, status, free, _ = robot.plan(goal, start=start, planner_id="astar")
     assert ok and status == SUCCEEDED
-    people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[
-        T.Pose(T.Point(x, y, 0.0), yaw_q(0.0)) for (x, y) in line]))
+    assert min(math.hypot(p.pose.position.x - 10.0, p.pose.position.y - 2.0) for p in free.path.poses) < 0.1
+    w.write(msg([(10.0, 2.0)]))
     diagnostics(world["diag"], lambda v: v.get("people") == "1")
-    ok, status, blocked, _ = robot.plan(goal, start=stamped(6.0, 2.0, 0.0), planner_id="astar")
+    ok, status, blocked, _ = robot.plan(goal, start=start, planner_id="astar")
     assert ok and status == SUCCEEDED
     near = min(math.hypot(p.pose.position.x - 10.0, p.pose.position.y - 2.0) for p in blocked.path.poses)
     assert near > 0.4, near
-    assert min(math.hypot(p.pose.position.x - 10.0, p.pose.position.y - 2.0) for p in free.path.poses) < 0.1
-    people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[]))
+    w.write(msg([]))
+    diagnostics(world["diag"], lambda v: v.get("people") == "0")
+
+
+def test_the_nodes_own_action_client_gets_a_path(world):
+    """`hplsv ros-goal`, RustDDS on both sides, against the node the Cyclone robot uses."""
+    out = subprocess.run(
+        [BIN, "ros-goal", "--goal", "10,10", "--start", "2,2,0", "--planner-id", "astar",
+         "--service-mapping", "cyclone", "--domain-id", str(DOMAIN), "--localhost-only", "1",
+         "--timeout-s", str(WAIT)],
+        capture_output=True, text=True, timeout=WAIT + 30,
+    )
+    assert out.returncode == 0 and out.stdout.strip(), (out.stdout, out.stderr[-2000:])
+    import json
+    r = json.loads(out.stdout)
+    assert r["accepted"] and r["status"] == "succeeded" and r["error_code"] == 0, r
+    poses = r["poses"]
+    assert (poses[0]["x"], poses[0]["y"]) == (2.0, 2.0) and (poses[-1]["x"], poses[-1]["y"]) == (10.0, 10.0)
+    assert all(b["stamp"] >= a["stamp"] for a, b in zip(poses, poses[1:]))
+    assert r["frame_id"] == "map" and r["planning_time_s"] > 0
+    # a goal off the map: the code comes back through the client too
+    out = subprocess.run(
+        [BIN, "ros-goal", "--goal", "-50,2", "--start", "2,2,0", "--planner-id", "astar",
+         "--service-mapping", "cyclone", "--domain-id", str(DOMAIN), "--localhost-only", "1"],
+        capture_output=True, text=True, timeout=WAIT + 30,
+    )
+    assert out.returncode == 0 and out.stdout.strip(), (out.stdout, out.stderr[-2000:])
+    r = json.loads(out.stdout)
+    assert r["status"] == "aborted" and r["error_code"] == 204, r
 
 
 def test_failures_carry_nav2_error_codes(world):

@@ -167,6 +167,20 @@ def diagnostics(reader, until, timeout=WAIT):
     raise AssertionError(f"diagnostics never said so in {timeout} s; last: {seen}")
 
 
+def publish_until(writer, msg, diag, until, timeout=WAIT):
+    """Publishes `msg` as a tracker does, again and again, until the node's diagnostics show
+    `until`: a volatile sample written before the node's reader has matched the writer is
+    never delivered, and matching is not seen the same moment on both sides."""
+    end = time.monotonic() + timeout
+    while True:
+        writer.write(msg)
+        try:
+            return diagnostics(diag, until, timeout=min(1.5, max(0.1, end - time.monotonic())))
+        except AssertionError:
+            if time.monotonic() > end:
+                raise
+
+
 class Robot:
     """The robot's side: its map, TF and people, an action client and the node's outputs."""
 
@@ -240,11 +254,13 @@ def start_node(params, domain=DOMAIN, extra=()):
     return p
 
 
+# people are published once a test and must not go stale on a loaded machine meanwhile
 PARAMS = """hplsv_planner:
   ros__parameters:
     planner: hplsv
     service_mapping: cyclone
     people_poses_topic: /people_poses
+    people_timeout_s: 30.0
     robot_radius: 0.22
     inflation_radius: 0.55
 """
@@ -280,15 +296,24 @@ def world():
     # the latched map reaches the late-joining node, and diagnostics say so
     d = diagnostics(diag, lambda v: v.get("maps_received") == "1")
     assert d["level"] == 0 and d["map"] == "604x307 at 0.05000000074505806 m", d
-    # odom → base_link: the robot at (2, 2) in the map, facing +x
+    # odom → base_link at 20 Hz, as a robot's odometry: the robot at (2, 2) in the map
     tf = robot.writer("/tf", T.TFMessage, VOLATILE)
-    wait_matched(tf)
-    tf.write(T.TFMessage([T.TransformStamped(
-        header=T.Header(stamp=T.Time(2, 0), frame_id="odom"), child_frame_id="base_link",
-        transform=T.Transform(T.Vector3(1.0, 1.0, 0.0), yaw_q(0.0)))]))
+    stop = threading.Event()
+
+    def odometry():
+        k = 0
+        while not stop.wait(0.05):
+            k += 1
+            tf.write(T.TFMessage([T.TransformStamped(
+                header=T.Header(stamp=T.Time(2 + k // 20, (k % 20) * 50_000_000), frame_id="odom"),
+                child_frame_id="base_link",
+                transform=T.Transform(T.Vector3(1.0, 1.0, 0.0), yaw_q(0.0)))]))
+
+    threading.Thread(target=odometry, daemon=True).start()
     plan_r = robot.reader("/plan", T.Path, Qos(RELIABLE, Policy.Durability.Volatile, Policy.History.KeepLast(5)))
     wait_matched(plan_r)
     yield dict(robot=robot, node=node, occ=occ, res=res, origin=origin, plan_r=plan_r, diag=diag)
+    stop.set()
     node.terminate()
     node.wait(timeout=WAIT)
 
@@ -301,9 +326,9 @@ def test_a_goal_on_the_depot_with_a_queue_gets_a_valid_path(world):
     robot, occ, res, origin = world["robot"], world["occ"], world["res"], world["origin"]
     people = robot.writer("/people_poses", T.PoseArray, VOLATILE)
     wait_matched(people)
-    people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[
-        T.Pose(T.Point(x, y, 0.0), yaw_q(math.pi)) for (x, y, _) in QUEUE]))
-    diagnostics(world["diag"], lambda v: v.get("people") == "4")
+    publish_until(people, T.PoseArray(header=T.Header(frame_id="map"), poses=[
+        T.Pose(T.Point(x, y, 0.0), yaw_q(math.pi)) for (x, y, _) in QUEUE]),
+        world["diag"], lambda v: v.get("people") == "4")
     ok, status, result, _ = robot.plan(stamped(*GOAL, yaw=0.0), planner_id="hplsv", use_start=False)
     assert ok and status == SUCCEEDED, (status, result and result.error_msg)
     assert result.error_code == 0 and result.error_msg == ""
@@ -333,7 +358,8 @@ def test_a_goal_on_the_depot_with_a_queue_gets_a_valid_path(world):
     # the plan was published too, the same path
     got = next(world["plan_r"].take_iter(timeout=duration(seconds=WAIT)), None)
     assert got is not None and len(got.poses) == len(poses)
-    people.write(T.PoseArray(header=T.Header(frame_id="map"), poses=[]))
+    publish_until(people, T.PoseArray(header=T.Header(frame_id="map"), poses=[]),
+                  world["diag"], lambda v: v.get("people") == "0")
 
 
 @pytest.mark.parametrize("topic", ["/people_poses", "/people"])
@@ -352,20 +378,17 @@ def test_the_path_goes_round_a_person_only_once_the_person_is_heard(world, topic
         msg = lambda xs: T.PoseArray(header=T.Header(frame_id="map"), poses=[  # noqa: E731
             T.Pose(T.Point(x, y, 0.0), yaw_q(0.0)) for (x, y) in xs])
     wait_matched(w)
-    w.write(msg([]))
-    diagnostics(world["diag"], lambda v: v.get("people") == "0")
+    publish_until(w, msg([]), world["diag"], lambda v: v.get("people") == "0")
     goal, start = stamped(14.0, 2.0), stamped(6.0, 2.0, 0.0)
     ok, status, free, _ = robot.plan(goal, start=start, planner_id="astar")
     assert ok and status == SUCCEEDED
     assert min(math.hypot(p.pose.position.x - 10.0, p.pose.position.y - 2.0) for p in free.path.poses) < 0.1
-    w.write(msg([(10.0, 2.0)]))
-    diagnostics(world["diag"], lambda v: v.get("people") == "1")
+    publish_until(w, msg([(10.0, 2.0)]), world["diag"], lambda v: v.get("people") == "1")
     ok, status, blocked, _ = robot.plan(goal, start=start, planner_id="astar")
     assert ok and status == SUCCEEDED
     near = min(math.hypot(p.pose.position.x - 10.0, p.pose.position.y - 2.0) for p in blocked.path.poses)
     assert near > 0.4, near
-    w.write(msg([]))
-    diagnostics(world["diag"], lambda v: v.get("people") == "0")
+    publish_until(w, msg([]), world["diag"], lambda v: v.get("people") == "0")
 
 
 def test_the_nodes_own_action_client_gets_a_path(world):

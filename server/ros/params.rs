@@ -278,6 +278,16 @@ mod tests {
         assert!(e.contains("ros__parameters.planner"), "{e}");
         let e = parse("other_node:\n  ros__parameters: {}\n").unwrap_err();
         assert!(e.contains("no hplsv_planner section"), "{e}");
+        // the example file in the repository parses and passes the planner's checks
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/ros/hplsv_planner.yaml"
+        ))
+        .unwrap();
+        let mut example = parse(&text).unwrap();
+        assert_eq!(example.params.robot_radius, Some(0.22));
+        example.planner = PlannerKind::Astar; // no model in this test's registry
+        check(&example, &service).unwrap();
         // other nodes' sections beside ours are theirs
         assert!(parse("controller_server:\n  ros__parameters: {x: 1}\n/hplsv_planner:\n  ros__parameters: {}\n").is_ok());
     }

@@ -174,6 +174,22 @@ impl StaticLayer {
         };
         StaticLayer { cost }
     }
+
+    /// Nav2 costs taken as they are (a costmap inflated already, e.g. Nav2's global costmap):
+    /// NO_INFORMATION (255) is free with `allow_unknown` and lethal without, as Nav2's planners
+    /// read it; every other value is its own cost.
+    pub fn from_nav2(costs: &[u8], allow_unknown: bool) -> StaticLayer {
+        StaticLayer {
+            cost: costs
+                .iter()
+                .map(|&c| match c {
+                    255 if allow_unknown => FREE,
+                    255 => LETHAL,
+                    c => c,
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Marks a person, a disk of `person_radius` at `(x, y)`, on `cost`: lethal within

@@ -275,6 +275,12 @@ pub struct PlanRequest {
     /// puts the map into `scene.map` (`resolve_map`). A request still naming a map cannot plan.
     #[serde(skip)]
     pub map_name: Option<String>,
+    /// In-process callers only (the ROS node reading Nav2's costmap): the map's cells as Nav2
+    /// costs (nav2_msgs/Costmap data, row-major like `map.data`), used as the static layer as
+    /// they are — no second inflation: 254 lethal, 253 inscribed, 1–252 a cost to cross, 255
+    /// unknown (free with `allow_unknown`, lethal without). Not on the wire.
+    #[serde(skip)]
+    pub nav2_costs: Option<std::sync::Arc<[u8]>>,
 }
 
 // The fields of the wire forms, each stated once: a plan request is a scene's fields and one
@@ -570,6 +576,7 @@ impl PlanRequest {
             ros: None,
             previous_path: Vec::new(),
             map_name: None,
+            nav2_costs: None,
         }
     }
 

@@ -358,9 +358,12 @@ impl PlanService {
     /// for the robot its params describe. For tools that check paths against it.
     pub fn robot_grid(&self, req: &PlanRequest) -> Result<Grid, PlanError> {
         let checked = self.check(req)?;
-        Ok(self
-            .nav
-            .grid(req.view(), checked.person_radius, checked.footprint)?)
+        Ok(self.nav.grid(
+            req.view(),
+            checked.person_radius,
+            checked.footprint,
+            req.nav2_costs.as_deref(),
+        )?)
     }
 
     /// Plans one request. CPU-bound: call it off the async runtime.
@@ -416,9 +419,12 @@ impl PlanService {
         }
         // a view, not a copy of the scene: a 2048² map's data is not copied per request; its
         // inflated static layer comes from the cache after the first plan on the map
-        let grid = self
-            .nav
-            .grid(req.view(), checked.person_radius, checked.footprint)?;
+        let grid = self.nav.grid(
+            req.view(),
+            checked.person_radius,
+            checked.footprint,
+            req.nav2_costs.as_deref(),
+        )?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
         let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, true, cancel)?;

@@ -56,12 +56,14 @@ impl NavCache {
     }
 
     /// The grid of a scene for `footprint`: the map's static layer from the cache (keyed by its
-    /// cells, geometry, `allow_unknown` and the footprint), then the people.
+    /// cells, geometry, `allow_unknown` and the footprint), then the people. With `nav2_costs`
+    /// the static layer is those costs as they are (Nav2's costmap, inflated already).
     pub(super) fn grid(
         &self,
         scene: SceneRef<'_>,
         person_radius: f64,
         footprint: Footprint,
+        nav2_costs: Option<&[u8]>,
     ) -> Result<Grid, SceneError> {
         let m = scene.map;
         let mut h = hasher();
@@ -81,6 +83,20 @@ impl NavCache {
         if let Some(d) = &m.data {
             h.write(bytemuck::cast_slice::<i8, u8>(d));
         }
+        if let Some(c) = nav2_costs {
+            if c.len() != m.width as usize * m.height as usize {
+                return Err(SceneError::new(
+                    "map",
+                    format!(
+                        "the Nav2 costmap holds {} cells; the map has {}",
+                        c.len(),
+                        m.width as usize * m.height as usize
+                    ),
+                ));
+            }
+            h.write_u8(1);
+            h.write(c);
+        }
         let key = h.finish();
         let cached = self
             .layers
@@ -92,7 +108,10 @@ impl NavCache {
             Some(l) => l,
             None => {
                 let geo = crate::grid::Geometry::of(m);
-                let l = Arc::new(StaticLayer::build(&geo, &map_obstacles(scene), &footprint));
+                let l = Arc::new(match nav2_costs {
+                    Some(c) => StaticLayer::from_nav2(c, scene.allow_unknown),
+                    None => StaticLayer::build(&geo, &map_obstacles(scene), &footprint),
+                });
                 self.layers
                     .lock()
                     .unwrap_or_else(|p| p.into_inner())

@@ -110,9 +110,12 @@ impl PlanService {
             people: &standing,
             ..req.view()
         };
-        let grid = self
-            .nav
-            .grid(view, checked.person_radius, checked.footprint)?;
+        let grid = self.nav.grid(
+            view,
+            checked.person_radius,
+            checked.footprint,
+            req.nav2_costs.as_deref(),
+        )?;
         let time = checked.time;
         let n = time.slices();
         // the last step holds for every time after the horizon: priced for the people as

@@ -2,12 +2,12 @@
 //! result: pure functions of messages and settings, so they are tested without DDS.
 
 use super::msgs::{
-    ComputePathToPoseResult, Duration, Header, OccupancyGrid, People, Pose, PoseArray, PoseStamped,
-    Quaternion, Time,
+    ComputePathToPoseResult, Costmap, Duration, Header, OccupancyGrid, People, Pose, PoseArray,
+    PoseStamped, Quaternion, Time,
 };
 use super::params::Settings;
 use crate::planner::codes::{FailureCode, nav2};
-use crate::planner::ros::{RosOptions, pose_states};
+use crate::planner::ros::{RosOptions, occupancy_of, pose_states};
 use crate::planner::{OutputFormat, PlanError, PlanRequest, PlanResponse, PlannerKind};
 use crate::scene::{Goal, MapSpec, Origin, Person, Pose as PlanPose, Scene, WALKING_MIN_SPEED};
 
@@ -61,6 +61,25 @@ pub fn map_of(g: &OccupancyGrid) -> Result<MapSpec, String> {
         },
         data: Some(g.data.clone()),
     })
+}
+
+/// A nav2_msgs/Costmap as the planner's map and its Nav2 costs: the map's occupancy is the
+/// costs through Nav2's cost → occupancy table (for the outputs), and the costs are the static
+/// layer as they are (no second inflation).
+pub fn costmap_of(c: &Costmap) -> Result<(MapSpec, std::sync::Arc<[u8]>), String> {
+    let g = OccupancyGrid {
+        header: c.header.clone(),
+        info: super::msgs::MapMetaData {
+            map_load_time: c.metadata.map_load_time,
+            resolution: c.metadata.resolution,
+            width: c.metadata.size_x,
+            height: c.metadata.size_y,
+            origin: c.metadata.origin,
+        },
+        data: c.data.iter().map(|&v| occupancy_of(v)).collect(),
+    };
+    let map = map_of(&g).map_err(|e| e.replace("the map", "the costmap"))?;
+    Ok((map, c.data.clone().into()))
 }
 
 /// people_msgs/People as the planner's people. people_msgs carries no facing: a person's yaw
@@ -138,6 +157,8 @@ pub struct GoalInput<'a> {
     pub goal: &'a PoseStamped,
     pub people: Vec<Person>,
     pub planner: PlannerKind,
+    /// Nav2's costmap of `map`'s cells, when the node plans on it rather than on `/map`.
+    pub nav2_costs: Option<std::sync::Arc<[u8]>>,
 }
 
 /// The plan request of a goal.
@@ -178,6 +199,7 @@ pub fn request_of(inp: GoalInput<'_>, settings: &Settings) -> PlanRequest {
         }),
         previous_path: Vec::new(),
         map_name: None,
+        nav2_costs: inp.nav2_costs,
     }
 }
 

@@ -41,6 +41,9 @@ pub struct RosOptions {
 #[derive(Default)]
 struct World {
     map: Option<Arc<MapSpec>>,
+    /// Nav2's costmap (its map and costs), planned on in place of `map` once it has arrived.
+    costmap: Option<(Arc<MapSpec>, Arc<[u8]>)>,
+    costmaps: u64,
     map_frame: String,
     /// Maps taken in from `/map`, and the last one refused and why.
     maps: u64,
@@ -178,6 +181,34 @@ pub async fn run(
             }
         }
     );
+    if !settings.nav2_costmap_topic.is_empty() {
+        // Nav2's Costmap2DPublisher: costmap_raw reliable, transient-local, depth 1
+        let q = reliable(1, Durability::TransientLocal);
+        subscribe!(
+            Costmap,
+            topic(
+                &mut node,
+                &settings.nav2_costmap_topic,
+                "nav2_msgs",
+                "Costmap",
+                &q
+            ),
+            q.clone(),
+            |w, m| {
+                match goal::costmap_of(&m) {
+                    Ok((spec, costs)) => {
+                        w.costmap = Some((Arc::new(spec), costs));
+                        w.costmaps += 1;
+                        w.map_error = None;
+                    }
+                    Err(e) => {
+                        tracing::warn!("ros: costmap refused: {e}");
+                        w.map_error = Some(e);
+                    }
+                }
+            }
+        );
+    }
     if !settings.people_topic.is_empty() {
         let q = best_effort(5);
         subscribe!(
@@ -364,10 +395,11 @@ struct Outputs {
 impl Outputs {
     fn diagnose(&self, world: &Mutex<World>, t: &Tally, s: &Settings) {
         let w = world.lock().unwrap();
-        let (level, message) = match (&w.map, &w.map_error) {
+        let have = w.map.is_some() || w.costmap.is_some();
+        let (level, message) = match (have, &w.map_error) {
             (_, Some(e)) => (2, format!("the last map was refused: {e}")),
-            (None, None) => (1, format!("no map yet on {}", s.map_topic)),
-            (Some(_), None) => (0, "planning".to_string()),
+            (false, None) => (1, format!("no map yet on {}", s.map_topic)),
+            (true, None) => (0, "planning".to_string()),
         };
         let kv = |k: &str, v: String| KeyValue {
             key: k.into(),
@@ -380,6 +412,7 @@ impl Outputs {
             kv("cancelled", t.cancelled.to_string()),
             kv("last_planning_ms", format!("{:.3}", t.last_planning_ms)),
             kv("maps_received", w.maps.to_string()),
+            kv("costmaps_received", w.costmaps.to_string()),
             kv("people", (w.people.len() + w.poses.len()).to_string()),
         ];
         if let Some(m) = &w.map {
@@ -454,11 +487,15 @@ fn prepare(
 ) -> Result<Prepared, Refusal> {
     let planner = goal::planner_of(&g.planner_id, s)?;
     let w = world.lock().unwrap();
-    let Some(map) = w.map.clone() else {
-        return Err(Refusal::new(
-            nav2::UNKNOWN,
-            format!("no map has been received on {}", s.map_topic),
-        ));
+    let (map, nav2_costs) = match (&w.costmap, &w.map) {
+        (Some((m, c)), _) => (m.clone(), Some(c.clone())),
+        (None, Some(m)) => (m.clone(), None),
+        (None, None) => {
+            return Err(Refusal::new(
+                nav2::UNKNOWN,
+                format!("no map has been received on {}", s.map_topic),
+            ));
+        }
     };
     let goal_pose = in_global(&w, s, &g.goal.header.frame_id, g.goal.pose)?;
     let start = if g.use_start {
@@ -492,6 +529,7 @@ fn prepare(
             goal: &goal_stamped,
             people,
             planner,
+            nav2_costs,
         },
         s,
     );

@@ -35,6 +35,9 @@ pub struct Settings {
     /// `use_start` is false.
     pub robot_base_frame: String,
     pub map_topic: String,
+    /// nav2_msgs/Costmap (e.g. `/global_costmap/costmap_raw`) to plan on as Nav2 costs, not
+    /// inflated again, once one has arrived; empty: not subscribed (the node inflates `/map`).
+    pub nav2_costmap_topic: String,
     /// people_msgs/People; empty: not subscribed.
     pub people_topic: String,
     /// geometry_msgs/PoseArray of standing people; empty: not subscribed.
@@ -69,6 +72,7 @@ impl Default for Settings {
             global_frame: "map".into(),
             robot_base_frame: "base_link".into(),
             map_topic: "/map".into(),
+            nav2_costmap_topic: String::new(),
             people_topic: "/people".into(),
             people_poses_topic: String::new(),
             plan_topic: "plan".into(),
@@ -86,12 +90,13 @@ impl Default for Settings {
 }
 
 /// The node's own parameter names; every other name is a plan parameter.
-const NODE_KEYS: [&str; 16] = [
+const NODE_KEYS: [&str; 17] = [
     "planner",
     "model",
     "global_frame",
     "robot_base_frame",
     "map_topic",
+    "nav2_costmap_topic",
     "people_topic",
     "people_poses_topic",
     "plan_topic",
@@ -160,6 +165,7 @@ fn settings_of(mut p: Map<String, Value>) -> Result<Settings, String> {
             "global_frame" => s.global_frame = non_empty(text()?, k)?,
             "robot_base_frame" => s.robot_base_frame = non_empty(text()?, k)?,
             "map_topic" => s.map_topic = non_empty(text()?, k)?,
+            "nav2_costmap_topic" => s.nav2_costmap_topic = text()?,
             "people_topic" => s.people_topic = text()?,
             "people_poses_topic" => s.people_poses_topic = text()?,
             "plan_topic" => s.plan_topic = non_empty(text()?, k)?,
@@ -219,6 +225,7 @@ pub fn check(s: &Settings, service: &crate::planner::PlanService) -> Result<(), 
             goal: &goal,
             people: Vec::new(),
             planner: s.planner,
+            nav2_costs: None,
         },
         s,
     );

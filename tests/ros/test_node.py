@@ -534,6 +534,48 @@ def test_ten_goals_on_the_warehouse_need_the_map_once():
         node.wait(timeout=WAIT)
 
 
+def test_nav2s_costmap_is_planned_on_as_its_costs_without_a_second_inflation():
+    """With `nav2_costmap_topic`, a nav2_msgs/Costmap (as Nav2's global costmap publishes it,
+    latched) is the static layer as it is: a wall of lethal cells with no inflation round it
+    is passed close by, where inflating it again for a 0.22 m robot would keep the path off."""
+    res, w, h = 0.05, 100, 80
+    costs = np.zeros((h, w), dtype=np.uint8)
+    costs[0:60, 50] = 254  # a wall at x = 2.5 m from y = 0 to 3 m; free above it
+    costs[70:80, 0:10] = 255  # unknown in a corner (free: allow_unknown)
+    robot = Robot(action="cm/compute_path_to_pose")
+    cm = robot.writer("/global_costmap/costmap_raw", T.Costmap, LATCHED)
+    cm.write(T.Costmap(
+        header=T.Header(stamp=T.Time(1, 0), frame_id="map"),
+        metadata=T.CostmapMetaData(layer="master", resolution=res, size_x=w, size_y=h,
+                                   origin=T.Pose(position=T.Point(0.0, 0.0, 0.0))),
+        data=costs.reshape(-1).tolist()))
+    diag = robot.reader("/diagnostics", T.DiagnosticArray, Qos(RELIABLE, Policy.History.KeepLast(10)))
+    node = start_node("hplsv_planner:\n  ros__parameters:\n    service_mapping: cyclone\n"
+                      "    map_topic: /cm_map\n    nav2_costmap_topic: /global_costmap/costmap_raw\n"
+                      "    action_name: cm/compute_path_to_pose\n    plan_topic: cm/plan\n"
+                      "    costmap_topic: cm/social_costmap\n    planner: astar\n"
+                      "    robot_radius: 0.22\n    inflation_radius: 0.55\n", domain=DOMAIN)
+    try:
+        robot.ready()
+        diagnostics(diag, lambda v: v.get("costmaps_received") == "1")
+        ok, status, result, _ = robot.plan(stamped(4.0, 1.0), start=stamped(1.0, 1.0, 0.0))
+        assert ok and status == SUCCEEDED, result.error_msg
+        walls = [((50 + 0.5) * res, (j + 0.5) * res) for j in range(60)]
+        gap = min(math.hypot(p.pose.position.x - x, p.pose.position.y - y)
+                  for p in result.path.poses for (x, y) in walls)
+        # no pose on a wall cell, and closer to it than a second inflation would allow
+        assert 0.03 < gap < 0.2, gap
+        # a goal on the wall: GOAL_OCCUPIED (or a tolerated goal beside it)
+        ok, status, result, _ = robot.plan(stamped(2.525, 1.0), start=stamped(1.0, 1.0, 0.0))
+        assert status == SUCCEEDED or result.error_code == 206, result.error_msg
+        # the unknown corner is crossable (allow_unknown, as Nav2's planners read it)
+        ok, status, result, _ = robot.plan(stamped(0.2, 3.8), start=stamped(1.0, 1.0, 0.0))
+        assert status == SUCCEEDED, result.error_msg
+    finally:
+        node.terminate()
+        node.wait(timeout=WAIT)
+
+
 def test_a_cancelled_goal_is_cancelled():
     """With planning held until cancelled (a debug build's test hook), a cancel request for
     the goal ends it CANCELED, and the node takes the next goal."""

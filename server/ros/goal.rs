@@ -315,6 +315,7 @@ pub fn result_of(
 mod tests {
     use super::*;
     use crate::ros::msgs::{MapMetaData, Person as RosPerson, Point};
+    use crate::ros::params::Settings;
 
     #[test]
     fn a_map_message_becomes_the_planners_map_and_bad_ones_are_refused() {
@@ -381,6 +382,82 @@ mod tests {
         assert_eq!(p[1].yaw, 0.0);
         assert_eq!(p[2].yaw, 3.0);
         assert_eq!(p[0].id.as_deref(), Some("p"));
+    }
+
+    #[test]
+    fn a_paths_stamps_are_its_poses_arrival_times() {
+        let service = crate::planner::PlanService::new(
+            std::sync::Arc::new(crate::model::ModelRegistry::empty(
+                crate::model::Runtime::Unavailable("test".into()),
+            )),
+            crate::planner::Limits::default(),
+        );
+        let map = MapSpec {
+            width: 60,
+            height: 40,
+            resolution: 0.1,
+            origin: Origin {
+                x: 0.0,
+                y: 0.0,
+                yaw: None,
+            },
+            data: None,
+        };
+        let at = |x: f64, y: f64, yaw: f64| Pose {
+            position: Point { x, y, z: 0.0 },
+            orientation: Quaternion::from_yaw(yaw),
+        };
+        let start = at(0.5, 0.5, 0.0);
+        let goal = PoseStamped {
+            pose: at(5.0, 3.5, 1.0),
+            ..PoseStamped::default()
+        };
+        let settings = Settings {
+            planner: PlannerKind::Astar,
+            ..Settings::default()
+        };
+        let req = request_of(
+            GoalInput {
+                map: &map,
+                start,
+                goal: &goal,
+                people: Vec::new(),
+                planner: PlannerKind::Astar,
+                nav2_costs: None,
+            },
+            &settings,
+        );
+        let resp = service.plan(&req).unwrap();
+        assert!(resp.found && resp.path.len() > 10);
+        let stamp = Time {
+            sec: 100,
+            nanosec: 500_000_000,
+        };
+        let path = path_of(&resp, &start, &goal, stamp, "map");
+        let n = path.poses.len();
+        assert!(n > 5);
+        assert_eq!(path.poses[0].pose, start);
+        assert_eq!(path.poses[0].header.stamp, stamp);
+        assert_eq!(path.poses[n - 1].pose.position, goal.pose.position);
+        let t = |p: &PoseStamped| p.header.stamp.seconds() - stamp.seconds();
+        let last = *resp.times.last().unwrap();
+        assert!((t(&path.poses[n - 1]) - last).abs() < 1e-6);
+        // every pose between is a move's: stamped with the time the lattice path enters its cell
+        for p in &path.poses[1..n - 1] {
+            let k = resp
+                .path
+                .iter()
+                .position(|q| q.x == p.pose.position.x && q.y == p.pose.position.y)
+                .expect("a pose of the lattice path");
+            assert!(
+                (t(p) - resp.times[k]).abs() < 1e-6,
+                "{} vs {}",
+                t(p),
+                resp.times[k]
+            );
+        }
+        let stamps: Vec<f64> = path.poses.iter().map(t).collect();
+        assert!(stamps.windows(2).all(|w| w[1] >= w[0]) && stamps[n - 1] > 0.0);
     }
 
     #[test]

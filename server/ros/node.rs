@@ -415,6 +415,13 @@ impl Outputs {
             kv("costmaps_received", w.costmaps.to_string()),
             kv("people", (w.people.len() + w.poses.len()).to_string()),
         ];
+        if s.use_sim_time {
+            values.push(kv(
+                "sim_time",
+                w.clock
+                    .map_or("none".into(), |c| format!("{:.3}", c.seconds())),
+            ));
+        }
         if let Some(m) = &w.map {
             values.push(kv(
                 "map",

@@ -216,6 +216,7 @@ class Robot:
     def plan(self, goal, start=None, planner_id="", use_start=None):
         """Sends a goal and waits for its result: (accepted, status, result, seconds)."""
         gid = T.UUID(list(uuid.uuid4().bytes))
+        self.last_goal_id = list(gid.uuid)
         g = T.ComputePathToPoseGoal(
             goal=goal,
             start=start or T.PoseStamped(),
@@ -418,6 +419,26 @@ def test_the_nodes_own_action_client_gets_a_path(world):
     assert r["status"] == "aborted" and r["error_code"] == 204, r
 
 
+def test_the_status_topic_reports_each_goal_as_the_action_protocol_says(world):
+    """action_msgs/GoalStatusArray on `_action/status` (transient-local): the goal is listed,
+    and SUCCEEDED once its result is sent."""
+    robot = world["robot"]
+    status_r = robot.reader("/compute_path_to_pose/_action/status", T.GoalStatusArray, LATCHED)
+    wait_matched(status_r)
+    ok, status, _, _ = robot.plan(stamped(10.0, 10.0), start=stamped(2.0, 2.0, 0.0), planner_id="astar")
+    assert status == SUCCEEDED
+    end = time.monotonic() + WAIT
+    seen = []
+    while time.monotonic() < end:
+        m = next(status_r.take_iter(timeout=duration(seconds=max(0.001, end - time.monotonic()))), None)
+        if m is None:
+            break
+        seen = [s.status for s in m.status_list if list(s.goal_info.goal_id.uuid) == robot.last_goal_id]
+        if SUCCEEDED in seen:
+            break
+    assert seen == [SUCCEEDED], seen
+
+
 def test_failures_carry_nav2_error_codes(world):
     robot, occ, res, origin = world["robot"], world["occ"], world["res"], world["origin"]
     # a goal in a wall far from any free cell: GOAL_OCCUPIED (or a tolerated goal nearby)
@@ -554,12 +575,17 @@ def test_nav2s_costmap_is_planned_on_as_its_costs_without_a_second_inflation():
                       "    map_topic: /cm_map\n    nav2_costmap_topic: /global_costmap/costmap_raw\n"
                       "    action_name: cm/compute_path_to_pose\n    plan_topic: cm/plan\n"
                       "    costmap_topic: cm/social_costmap\n    planner: astar\n"
-                      "    robot_radius: 0.22\n    inflation_radius: 0.55\n", domain=DOMAIN)
+                      "    robot_radius: 0.22\n    inflation_radius: 0.55\n    use_sim_time: true\n",
+                      domain=DOMAIN)
     try:
         robot.ready()
         diagnostics(diag, lambda v: v.get("costmaps_received") == "1")
+        # simulated time: the plan is stamped with /clock's time, not the wall clock's
+        clock = robot.writer("/clock", T.Clock, Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(1)))
+        publish_until(clock, T.Clock(T.Time(1234, 500_000_000)), diag, lambda v: v.get("sim_time") == "1234.500")
         ok, status, result, _ = robot.plan(stamped(4.0, 1.0), start=stamped(1.0, 1.0, 0.0))
         assert ok and status == SUCCEEDED, result.error_msg
+        assert (result.path.header.stamp.sec, result.path.header.stamp.nanosec) == (1234, 500_000_000)
         walls = [((50 + 0.5) * res, (j + 0.5) * res) for j in range(60)]
         gap = min(math.hypot(p.pose.position.x - x, p.pose.position.y - y)
                   for p in result.path.poses for (x, y) in walls)

@@ -74,15 +74,35 @@ pub struct RosGoalArgs {
     /// Seconds to wait for the server and the result.
     #[arg(long, default_value_t = 60.0)]
     pub timeout_s: f64,
-    /// The DDS domain (ROS_DOMAIN_ID).
+    #[command(flatten)]
+    pub net: RosNetArgs,
+}
+
+/// How a ROS 2 command joins the graph.
+#[derive(Debug, Args)]
+pub struct RosNetArgs {
+    /// The DDS domain (ROS_DOMAIN_ID), 0–232.
     #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0)]
     pub domain_id: u16,
-    /// Loopback only (ROS_LOCALHOST_ONLY=1).
+    /// Discover and talk over loopback only (ROS_LOCALHOST_ONLY=1).
     #[arg(long, env = "ROS_LOCALHOST_ONLY", value_parser = parse_flag, default_value = "0", action = clap::ArgAction::Set)]
     pub localhost_only: bool,
-    /// The namespace the action lives in.
+    /// The node's namespace (for ros-goal: the one the action lives in).
     #[arg(long, env = "HPLSV_ROS_NAMESPACE", default_value = "/")]
     pub namespace: String,
+}
+
+impl RosNetArgs {
+    fn options(&self) -> Result<crate::ros::node::RosOptions, String> {
+        if self.domain_id > 232 {
+            return Err(format!("--domain-id {} is above 232", self.domain_id));
+        }
+        Ok(crate::ros::node::RosOptions {
+            domain_id: self.domain_id,
+            localhost_only: self.localhost_only,
+            namespace: self.namespace.clone(),
+        })
+    }
 }
 
 /// `x,y` or `x,y,yaw`.
@@ -112,15 +132,8 @@ pub struct RosArgs {
     /// parameter at its default.
     #[arg(long, env = "HPLSV_ROS_PARAMS")]
     pub params_file: Option<PathBuf>,
-    /// The DDS domain (ROS_DOMAIN_ID), 0–232.
-    #[arg(long, env = "ROS_DOMAIN_ID", default_value_t = 0)]
-    pub domain_id: u16,
-    /// Discover and talk over loopback only (ROS_LOCALHOST_ONLY=1).
-    #[arg(long, env = "ROS_LOCALHOST_ONLY", value_parser = parse_flag, default_value = "0", action = clap::ArgAction::Set)]
-    pub localhost_only: bool,
-    /// The node's namespace.
-    #[arg(long, env = "HPLSV_ROS_NAMESPACE", default_value = "/")]
-    pub namespace: String,
+    #[command(flatten)]
+    pub net: RosNetArgs,
     /// Test hook (debug builds only): every plan that is not small waits for its cancel, so a
     /// test can cancel a goal while it plans on a machine of any speed.
     #[cfg(debug_assertions)]
@@ -882,19 +895,12 @@ fn ros(a: RosArgs) -> Result<(), String> {
         }
         None => crate::ros::params::Settings::default(),
     };
-    if a.domain_id > 232 {
-        return Err(format!("--domain-id {} is above 232", a.domain_id));
-    }
+    let opts = a.net.options()?;
     let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
     crate::ros::params::check(&settings, &service)?;
     #[cfg(debug_assertions)]
     let service = service.with_stalled_searches(a.test_stall_searches);
     let service = Arc::new(service);
-    let opts = crate::ros::node::RosOptions {
-        domain_id: a.domain_id,
-        localhost_only: a.localhost_only,
-        namespace: a.namespace,
-    };
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
@@ -957,11 +963,7 @@ fn ros_goal(a: RosGoalArgs) -> Result<(), String> {
         planner_id: a.planner_id.clone(),
         timeout: Duration::from_secs_f64(a.timeout_s),
     };
-    let opts = crate::ros::node::RosOptions {
-        domain_id: a.domain_id,
-        localhost_only: a.localhost_only,
-        namespace: a.namespace.clone(),
-    };
+    let opts = a.net.options()?;
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

@@ -47,7 +47,8 @@ pub struct Time {
 crate::strict::objects_only!(Time, "a stamp {sec, nanosec}", serialize);
 
 impl Time {
-    fn now() -> Time {
+    /// The wall clock.
+    pub fn now() -> Time {
         let d = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .unwrap_or_default();

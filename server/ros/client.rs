@@ -4,7 +4,7 @@
 
 use ros2_client::action::ActionClientQosPolicies;
 use ros2_client::qos::{Durability, History, QosProfile};
-use ros2_client::{Context, Name, NodeName, NodeOptions, ServiceMapping};
+use ros2_client::{Name, NodeName, NodeOptions, ServiceMapping};
 use serde_json::{Value, json};
 
 use super::msgs::{self, *};
@@ -25,15 +25,7 @@ pub struct GoalArgs {
 /// Sends the goal and returns its result: status, error code and message, planning time and
 /// the path's poses (x, y, yaw, stamp).
 pub async fn send(opts: &RosOptions, args: &GoalArgs) -> Result<Value, String> {
-    let mut dp = ros2_client::dds::rustdds::DomainParticipantBuilder::new(opts.domain_id);
-    if opts.localhost_only {
-        dp = dp.with_only_networks([std::net::IpAddr::from([127, 0, 0, 1])]);
-    }
-    let participant = dp
-        .build()
-        .map_err(|e| format!("cannot join DDS domain {}: {e:?}", opts.domain_id))?;
-    let context = Context::from_domain_participant(participant)
-        .map_err(|e| format!("cannot create the ROS context: {e:?}"))?;
+    let context = super::node::join(opts)?;
     let mut node = context
         .new_node(
             NodeName::new(&opts.namespace, "hplsv_goal")

@@ -33,13 +33,7 @@ impl Time {
 
     /// The wall clock.
     pub fn now() -> Time {
-        let d = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap_or_default();
-        Time {
-            sec: d.as_secs().min(i32::MAX as u64) as i32,
-            nanosec: d.subsec_nanos(),
-        }
+        json::Time::now().into()
     }
 }
 

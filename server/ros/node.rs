@@ -93,13 +93,8 @@ fn name(ns: &str, s: &str) -> Result<Name, String> {
     Name::parse(&full).map_err(|e| format!("{full:?} is not a ROS name: {e:?}"))
 }
 
-/// Runs the node until `stop` resolves.
-pub async fn run(
-    service: Arc<PlanService>,
-    settings: Settings,
-    opts: RosOptions,
-    stop: impl std::future::Future<Output = ()>,
-) -> Result<(), String> {
+/// A ROS context on `opts`' domain (loopback only with `localhost_only`).
+pub fn join(opts: &RosOptions) -> Result<Context, String> {
     let mut dp = ros2_client::dds::rustdds::DomainParticipantBuilder::new(opts.domain_id);
     if opts.localhost_only {
         dp = dp.with_only_networks([std::net::IpAddr::from([127, 0, 0, 1])]);
@@ -107,8 +102,18 @@ pub async fn run(
     let participant = dp
         .build()
         .map_err(|e| format!("cannot join DDS domain {}: {e:?}", opts.domain_id))?;
-    let context = Context::from_domain_participant(participant)
-        .map_err(|e| format!("cannot create the ROS context: {e:?}"))?;
+    Context::from_domain_participant(participant)
+        .map_err(|e| format!("cannot create the ROS context: {e:?}"))
+}
+
+/// Runs the node until `stop` resolves.
+pub async fn run(
+    service: Arc<PlanService>,
+    settings: Settings,
+    opts: RosOptions,
+    stop: impl std::future::Future<Output = ()>,
+) -> Result<(), String> {
+    let context = join(&opts)?;
     let node_name = NodeName::new(&opts.namespace, NODE_NAME)
         .map_err(|e| format!("bad namespace {:?}: {e:?}", opts.namespace))?;
     let mut node = context

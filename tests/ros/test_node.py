@@ -522,16 +522,25 @@ def test_the_messages_bytes_are_what_rosbags_reads(world):
     assert res.error_code == 0 and len(res.path.poses) == len(result.path.poses)
 
 
+def side_node(prefix, map_topic, params="", extra=()):
+    """A node of its own beside the fixture's, every name under `prefix`, and a robot for it:
+    (robot, diagnostics reader, node)."""
+    robot = Robot(action=f"{prefix}/compute_path_to_pose")
+    diag = robot.reader("/diagnostics", T.DiagnosticArray, Qos(RELIABLE, Policy.History.KeepLast(10)))
+    node = start_node(
+        "hplsv_planner:\n  ros__parameters:\n    service_mapping: cyclone\n"
+        f"    map_topic: {map_topic}\n    action_name: {prefix}/compute_path_to_pose\n"
+        f"    plan_topic: {prefix}/plan\n    costmap_topic: {prefix}/social_costmap\n" + params,
+        domain=DOMAIN, extra=extra)
+    return robot, diag, node
+
+
 def test_ten_goals_on_the_warehouse_need_the_map_once():
     occ, res, origin = load_map("warehouse")
-    robot = Robot(action="wh/compute_path_to_pose")
+    # the map, latched, written once
+    robot, diag, node = side_node("wh", "/wh_map", "    publish_costmap: false\n")
     w = robot.writer("/wh_map", T.OccupancyGrid, LATCHED)
     w.write(grid_msg(occ, res, origin))
-    diag = robot.reader("/diagnostics", T.DiagnosticArray, Qos(RELIABLE, Policy.History.KeepLast(10)))
-    node = start_node("hplsv_planner:\n  ros__parameters:\n    service_mapping: cyclone\n"
-                      "    map_topic: /wh_map\n    action_name: wh/compute_path_to_pose\n"
-                      "    plan_topic: wh/plan\n    costmap_topic: wh/social_costmap\n"
-                      "    publish_costmap: false\n", domain=DOMAIN)
     try:
         robot.ready()
         diagnostics(diag, lambda v: v.get("maps_received") == "1")
@@ -563,20 +572,15 @@ def test_nav2s_costmap_is_planned_on_as_its_costs_without_a_second_inflation():
     costs = np.zeros((h, w), dtype=np.uint8)
     costs[0:60, 50] = 254  # a wall at x = 2.5 m from y = 0 to 3 m; free above it
     costs[70:80, 0:10] = 255  # unknown in a corner (free: allow_unknown)
-    robot = Robot(action="cm/compute_path_to_pose")
+    robot, diag, node = side_node(
+        "cm", "/cm_map", "    nav2_costmap_topic: /global_costmap/costmap_raw\n    planner: astar\n"
+        "    robot_radius: 0.22\n    inflation_radius: 0.55\n    use_sim_time: true\n")
     cm = robot.writer("/global_costmap/costmap_raw", T.Costmap, LATCHED)
     cm.write(T.Costmap(
         header=T.Header(stamp=T.Time(1, 0), frame_id="map"),
         metadata=T.CostmapMetaData(layer="master", resolution=res, size_x=w, size_y=h,
                                    origin=T.Pose(position=T.Point(0.0, 0.0, 0.0))),
         data=costs.reshape(-1).tolist()))
-    diag = robot.reader("/diagnostics", T.DiagnosticArray, Qos(RELIABLE, Policy.History.KeepLast(10)))
-    node = start_node("hplsv_planner:\n  ros__parameters:\n    service_mapping: cyclone\n"
-                      "    map_topic: /cm_map\n    nav2_costmap_topic: /global_costmap/costmap_raw\n"
-                      "    action_name: cm/compute_path_to_pose\n    plan_topic: cm/plan\n"
-                      "    costmap_topic: cm/social_costmap\n    planner: astar\n"
-                      "    robot_radius: 0.22\n    inflation_radius: 0.55\n    use_sim_time: true\n",
-                      domain=DOMAIN)
     try:
         robot.ready()
         diagnostics(diag, lambda v: v.get("costmaps_received") == "1")
@@ -608,14 +612,10 @@ def test_a_cancelled_goal_is_cancelled():
     if "debug" not in BIN:
         pytest.skip("the stall hook exists in debug builds only")
     occ, res, origin = load_map("depot")
-    robot = Robot(action="stall/compute_path_to_pose")
+    robot, diag, node = side_node("stall", "/stall_map", "    planner: astar\n",
+                                  extra=["--test-stall-searches"])
     w = robot.writer("/stall_map", T.OccupancyGrid, LATCHED)
     w.write(grid_msg(occ, res, origin))
-    diag = robot.reader("/diagnostics", T.DiagnosticArray, Qos(RELIABLE, Policy.History.KeepLast(10)))
-    node = start_node("hplsv_planner:\n  ros__parameters:\n    service_mapping: cyclone\n"
-                      "    map_topic: /stall_map\n    action_name: stall/compute_path_to_pose\n"
-                      "    plan_topic: stall/plan\n    costmap_topic: stall/social_costmap\n"
-                      "    planner: astar\n", domain=DOMAIN, extra=["--test-stall-searches"])
     try:
         robot.ready()
         diagnostics(diag, lambda v: v.get("maps_received") == "1")

@@ -80,7 +80,9 @@ impl NavCache {
             h.write_u64(v.to_bits());
         }
         h.write_u8(scene.allow_unknown as u8);
-        if let Some(d) = &m.data {
+        // the static layer is a function of the occupancy, or of the Nav2 costs alone when
+        // they are given (the occupancy is then theirs, for the outputs): hash what it reads
+        if let (Some(d), None) = (&m.data, nav2_costs) {
             h.write(bytemuck::cast_slice::<i8, u8>(d));
         }
         if let Some(c) = nav2_costs {

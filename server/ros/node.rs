@@ -44,7 +44,6 @@ struct World {
     /// Nav2's costmap (its map and costs), planned on in place of `map` once it has arrived.
     costmap: Option<(Arc<MapSpec>, Arc<[u8]>)>,
     costmaps: u64,
-    map_frame: String,
     /// Maps taken in from `/map`, and the last one refused and why.
     maps: u64,
     map_error: Option<String>,
@@ -154,6 +153,7 @@ pub async fn run(
     }
 
     let map_qos = reliable(1, Durability::TransientLocal);
+    let frame = settings.global_frame.clone();
     subscribe!(
         OccupancyGrid,
         topic(
@@ -174,8 +174,16 @@ pub async fn run(
                         spec.resolution,
                         m.header.frame_id
                     );
+                    // plans are made and published in global_frame: a map in another frame
+                    // is planned on as it is, and said so
+                    if m.header.frame_id.trim_start_matches('/') != frame.trim_start_matches('/') {
+                        tracing::warn!(
+                            "ros: the map is in frame {:?}, the node plans in {:?} (global_frame)",
+                            m.header.frame_id,
+                            frame
+                        );
+                    }
                     w.map = Some(Arc::new(spec));
-                    w.map_frame = m.header.frame_id.clone();
                     w.maps += 1;
                     w.map_error = None;
                 }

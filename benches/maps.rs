@@ -1,12 +1,18 @@
 //! Real-map benchmark, run with `cargo bench --bench maps`: Nav2's own nav2_bringup maps
-//! (examples/maps/nav2), seeded start/goal pairs at least 5 m apart, each with no people, a
-//! queue of 4 at the goal and a talking group beside it; p50/p95 time and expansions of the
-//! four planners with the product's defaults, cold (a new service: no cached field or tiles)
-//! and warm (the same request again), beside the straight-line heuristic on the same lattice
-//! and the `pathfinding` crate's 2-D A* on the same inflated grid. It also checks what the
-//! targets say of the paths: no pose within the robot's radius of an occupied cell, and the
-//! share of reverse moves. `-- quick` plans 4 pairs per map instead of 10; a map's name picks maps and
-//! `planner=<label>` planners.
+//! (examples/maps/nav2) and building-sized ones of 4000² cells (a seeded office floor at
+//! 0.05 m, `hplsv::floorplan`, and Nav2's maps tiled to that size), seeded start/goal pairs at
+//! least 5 m apart, each with no people, a queue of 4 at the goal and a talking group beside it;
+//! every planner at ε = 0 (the optimal search) and at the default `suboptimality`: p50/p95 time
+//! cold (a new service: no static layer, field or tiles; Nav2's maps only), to a new goal on a
+//! service whose static layer is built (as on a stored map) and to the same goal again,
+//! expansions, expansions per metre, the field's cells, each path's cost over the optimum (the
+//! same pair at ε = 0) and over its own lower bound, and whether the static layer was reused;
+//! beside the straight-line heuristic (Nav2's maps only) and the 2-D field without the turn
+//! table on the same lattice, and the `pathfinding` crate's 2-D A* on the same inflated grid. It
+//! also checks what the targets say of the paths: no pose within the robot's radius of an
+//! occupied cell, and the share of reverse moves. `-- quick` plans 4 pairs per map instead of
+//! 10; a map's name picks maps (`-- quick depot`) and `planner=<label>` planners; `-- memory`
+//! measures the peak memory a plan adds on the large maps.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -16,10 +22,39 @@ use hplsv::grid::{Grid, map_obstacles};
 use hplsv::model::{ModelRegistry, Runtime, runtime};
 use hplsv::planner::{HeuristicKind, Limits, PlanRequest, PlanResponse, PlanService, PlannerKind};
 use hplsv::scene::{Goal, Person, Pose, Scene};
+use hplsv::search::DEFAULT_SUBOPTIMALITY;
 use ordered_float::OrderedFloat;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
-const MAPS: [&str; 3] = ["depot", "warehouse", "tb3_sandbox"];
+/// Nav2's maps, then building-sized ones (4000² cells): a seeded office floor at 0.05 m and
+/// Nav2's maps tiled to that size.
+const MAPS: [&str; 7] = [
+    "depot",
+    "warehouse",
+    "tb3_sandbox",
+    "office_4000",
+    "depot_4000",
+    "warehouse_4000",
+    "tb3_sandbox_4000",
+];
+/// The side of a building-sized map: 200 m at 0.05 m.
+const LARGE: usize = 4000;
+
+/// A map by name: Nav2's own, or a large one built from it (or the office generator).
+fn load_map(name: &str) -> hplsv::scene::MapSpec {
+    if name == "office_4000" {
+        return hplsv::floorplan::office(SEED, LARGE, LARGE, 0.05);
+    }
+    let base = name.strip_suffix("_4000").unwrap_or(name);
+    let yaml =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/maps/nav2/{base}.yaml"));
+    let map = hplsv::mapio::load(&yaml, 1 << 24).expect("the nav2 maps load");
+    if base == name {
+        map
+    } else {
+        hplsv::floorplan::tile(&map, LARGE, LARGE)
+    }
+}
 const SEED: u64 = 21;
 
 fn pct(v: &[f64], p: f64) -> f64 {
@@ -189,7 +224,10 @@ struct Row {
     new_goal_ms: Vec<f64>,
     warm_ms: Vec<f64>,
     expanded: Vec<f64>,
+    field_cells: Vec<f64>,
     per_m: Vec<f64>,
+    over_optimum: Vec<f64>,
+    over_bound: Vec<f64>,
     found: usize,
     n: usize,
     moves: usize,
@@ -213,12 +251,83 @@ fn count_moves(r: &PlanResponse, res: f64) -> (usize, usize) {
     (moves, rev)
 }
 
+/// A line of /proc/self/status, in kB.
+fn status_kb(key: &str) -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with(key))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        })
+        .unwrap_or(0)
+}
+
+/// `-- memory`: the peak resident memory one plan adds on each building-sized map, measured
+/// from the process's high-water mark (reset before the plan: /proc/self/clear_refs), for a
+/// first plan (the static layer built) and a second to a new goal (the layer reused), with
+/// what the navigation cache then holds.
+fn memory(maps: &[&str]) {
+    let reg = registry();
+    println!(
+        "| map | planner | step | found | expansions | peak added MiB | nav cache: layers, fields, MiB allocated | static layer built / reused |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for &name in maps.iter().filter(|m| m.ends_with("_4000")) {
+        let map = load_map(name);
+        let cases = cases(&map, 3);
+        for planner in [
+            PlannerKind::Astar,
+            PlannerKind::Oracle,
+            PlannerKind::Proxemic,
+            PlannerKind::Hplsv,
+        ] {
+            if planner == PlannerKind::Hplsv && reg.default_model().is_none() {
+                continue;
+            }
+            let svc = PlanService::new(reg.clone(), Limits::default());
+            // queue cases of three pairs: the map prepared, then a plan to each of two goals
+            let steps: [(&str, &Case); 3] = [
+                ("prepare the map (static layer, landmarks)", &cases[1]),
+                ("plan, new goal", &cases[4]),
+                ("plan, another new goal", &cases[7]),
+            ];
+            for (k, (step, case)) in steps.into_iter().enumerate() {
+                let req = PlanRequest::from_scene(case.scene.clone(), planner);
+                let base = status_kb("VmRSS:");
+                std::fs::write("/proc/self/clear_refs", "5").expect("the peak resets");
+                let r = if k == 0 {
+                    svc.prepare_map(&req).expect("valid");
+                    None
+                } else {
+                    Some(svc.plan(&req).expect("valid"))
+                };
+                let peak = status_kb("VmHWM:");
+                let nav = svc.nav_stats();
+                println!(
+                    "| {name} | {planner:?} | {step} | {} | {} | {:.0} | {}, {}, {:.0} | {}/{} |",
+                    r.as_ref().map_or("–".into(), |r| r.found.to_string()),
+                    r.as_ref().map_or("–".into(), |r| r.expanded.to_string()),
+                    peak.saturating_sub(base) as f64 / 1024.0,
+                    nav.layers,
+                    nav.fields,
+                    (nav.layer_bytes + nav.field_bytes) as f64 / (1 << 20) as f64,
+                    nav.layer_builds,
+                    nav.layer_hits,
+                );
+            }
+        }
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     // any other argument picks maps by name (`-- quick depot`)
     let picked: Vec<String> = std::env::args()
         .skip(1)
-        .filter(|a| !a.starts_with('-') && a != "quick" && !a.starts_with("planner="))
+        .filter(|a| {
+            !a.starts_with('-') && a != "quick" && a != "memory" && !a.starts_with("planner=")
+        })
         .collect();
     // `planner=<label>` keeps only the planners whose label contains it (`planner=astar`)
     let only: Option<String> =
@@ -227,26 +336,49 @@ fn main() {
         .into_iter()
         .filter(|m| picked.is_empty() || picked.iter().any(|p| m.contains(p.as_str())))
         .collect();
+    if std::env::args().any(|a| a == "memory") {
+        memory(&maps);
+        return;
+    }
     let pairs = if quick { 4 } else { 10 };
     let reg = registry();
     let has_model = reg.default_model().is_some();
     println!(
-        "| map | people | planner | found | cold p50 ms | cold p95 ms | new goal p50 ms | new goal p95 ms | warm p50 ms | p50 expansions | p95 expansions | expansions per m |"
+        "| map | people | planner | ε | found | cold p50 ms | cold p95 ms | new goal p50 ms | new goal p95 ms | same goal p50 ms | p50 expansions | p95 expansions | expansions per m | p50 field cells | max cost / optimum | max cost / lower bound | static layer built / reused |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut yard = Vec::new();
     let mut totals = Row::default();
     for &name in &maps {
-        let yaml =
-            Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/maps/nav2/{name}.yaml"));
-        let map = hplsv::mapio::load(&yaml, 1 << 24).expect("the nav2 maps load");
+        let map = load_map(name);
+        let large = map.width as usize * map.height as usize > 1 << 22;
         let cases = cases(&map, pairs);
+        // "new goal": one service for the map, its static layer and landmarks built first (as
+        // on a stored map), every goal and social table forgotten before each row, so each
+        // pair's goal is one it has not seen (a cold field)
+        let stored = PlanService::new(reg.clone(), Limits::default());
+        let t = Instant::now();
+        stored
+            .prepare_map(&PlanRequest::from_scene(
+                cases[0].scene.clone(),
+                PlannerKind::Astar,
+            ))
+            .expect("the map's grid");
+        println!(
+            "({name}: static layer and landmarks built in {:.0} ms)",
+            t.elapsed().as_secs_f64() * 1e3
+        );
         for kind in [People::None, People::Queue, People::Group] {
             let mut planners: Vec<(String, PlannerKind, HeuristicKind)> = vec![
                 (
                     "astar, straight-line h".into(),
                     PlannerKind::Astar,
                     HeuristicKind::Euclidean,
+                ),
+                (
+                    "astar, 2-D field only".into(),
+                    PlannerKind::Astar,
+                    HeuristicKind::ObstacleAware2d,
                 ),
                 (
                     "astar".into(),
@@ -271,63 +403,100 @@ fn main() {
                     HeuristicKind::ObstacleAware,
                 ));
             }
-            planners.retain(|(l, _, _)| only.as_ref().is_none_or(|o| l.contains(o.as_str())));
-            for (label, planner, heuristic) in planners {
-                let mut row = Row::default();
-                // "new goal": one service for the map whose static layer is already built (as
-                // on a stored map), each pair a goal it has not seen (a cold heuristic field)
-                let stored = PlanService::new(reg.clone(), Limits::default());
-                let first = cases.iter().find(|c| c.people == kind).expect("a case");
-                stored
-                    .robot_grid(&PlanRequest::from_scene(first.scene.clone(), planner))
-                    .expect("the map's grid");
-                for case in cases.iter().filter(|c| c.people == kind) {
-                    let mut req = PlanRequest::from_scene(case.scene.clone(), planner);
-                    req.params.heuristic = Some(heuristic);
-                    // cold: a new service holds no static layer, field or tiles
-                    let svc = PlanService::new(reg.clone(), Limits::default());
-                    let t = Instant::now();
-                    let r = svc.plan(&req).expect("the benchmark's requests are valid");
-                    row.ms.push(t.elapsed().as_secs_f64() * 1e3);
-                    let t = Instant::now();
-                    let _ = svc.plan(&req).expect("valid");
-                    row.warm_ms.push(t.elapsed().as_secs_f64() * 1e3);
-                    let t = Instant::now();
-                    let _ = stored.plan(&req).expect("valid");
-                    row.new_goal_ms.push(t.elapsed().as_secs_f64() * 1e3);
-                    row.n += 1;
-                    row.expanded.push(r.expanded as f64);
-                    if r.found {
-                        row.found += 1;
-                        row.per_m.push(r.expanded as f64 / r.length_m.max(1e-9));
-                        let (m, rv) = count_moves(&r, map.resolution);
-                        row.moves += m;
-                        row.reverse += rv;
-                        row.too_close += too_close(&svc, &req, &r);
+            // the straight line on a building-sized map: tens of millions of expansions
+            if large {
+                planners.retain(|(_, _, h)| *h != HeuristicKind::Euclidean);
+            }
+            // a label's exact name first (`planner=astar` is not the straight-line row too)
+            let exact = only
+                .as_ref()
+                .is_some_and(|o| planners.iter().any(|(l, _, _)| l == o));
+            planners.retain(|(l, _, _)| {
+                only.as_ref().is_none_or(|o| {
+                    if exact {
+                        l == o
+                    } else {
+                        l.contains(o.as_str())
                     }
-                    if label == "astar" && kind == People::None {
-                        yard.push((name, case.scene.clone()));
+                })
+            });
+            // each pair's optimal cost (ε = 0) per planner, for the rows at the default ε
+            let mut optimum: std::collections::HashMap<(String, usize), f64> = Default::default();
+            for eps in [0.0, DEFAULT_SUBOPTIMALITY] {
+                for (label, planner, heuristic) in &planners {
+                    let (label, planner, heuristic) = (label.clone(), *planner, *heuristic);
+                    let mut row = Row::default();
+                    stored.forget_goals();
+                    for (k, case) in cases.iter().enumerate().filter(|(_, c)| c.people == kind) {
+                        let mut req = PlanRequest::from_scene(case.scene.clone(), planner);
+                        req.params.heuristic = Some(heuristic);
+                        req.params.suboptimality = Some(eps);
+                        if !large {
+                            // cold: a new service holds no static layer, field or tiles
+                            let svc = PlanService::new(reg.clone(), Limits::default());
+                            let t = Instant::now();
+                            let _ = svc.plan(&req).expect("the benchmark's requests are valid");
+                            row.ms.push(t.elapsed().as_secs_f64() * 1e3);
+                            // the map's landmarks, started by this first plan on it, end before
+                            // the next measurement (they would share its cores)
+                            svc.settle();
+                        }
+                        let t = Instant::now();
+                        let r = stored.plan(&req).expect("valid");
+                        row.new_goal_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                        row.field_cells.push(r.heuristic_cells as f64);
+                        let t = Instant::now();
+                        let _ = stored.plan(&req).expect("valid");
+                        row.warm_ms.push(t.elapsed().as_secs_f64() * 1e3);
+                        row.n += 1;
+                        row.expanded.push(r.expanded as f64);
+                        if r.found {
+                            row.found += 1;
+                            row.per_m.push(r.expanded as f64 / r.length_m.max(1e-9));
+                            row.over_bound.push(r.cost / r.lower_bound.max(1e-12));
+                            if eps == 0.0 {
+                                optimum.insert((label.clone(), k), r.cost);
+                            } else if let Some(opt) = optimum.get(&(label.clone(), k)) {
+                                row.over_optimum.push(r.cost / opt);
+                            }
+                            let (m, rv) = count_moves(&r, map.resolution);
+                            row.moves += m;
+                            row.reverse += rv;
+                            row.too_close += too_close(&stored, &req, &r);
+                        }
+                        if label == "astar" && kind == People::None && eps == 0.0 {
+                            yard.push((name, case.scene.clone()));
+                        }
                     }
+                    if heuristic == HeuristicKind::ObstacleAware {
+                        totals.moves += row.moves;
+                        totals.reverse += row.reverse;
+                        totals.too_close += row.too_close;
+                    }
+                    let nav = stored.nav_stats();
+                    println!(
+                        "| {name} | {} | {label} | {eps} | {}/{} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} | {:.0} | {} | {:.4} | {} |",
+                        kind.name(),
+                        row.found,
+                        row.n,
+                        pct(&row.ms, 0.5),
+                        pct(&row.ms, 0.95),
+                        pct(&row.new_goal_ms, 0.5),
+                        pct(&row.new_goal_ms, 0.95),
+                        pct(&row.warm_ms, 0.5),
+                        pct(&row.expanded, 0.5),
+                        pct(&row.expanded, 0.95),
+                        pct(&row.per_m, 0.5),
+                        pct(&row.field_cells, 0.5),
+                        if row.over_optimum.is_empty() {
+                            "–".to_string()
+                        } else {
+                            format!("{:.4}", pct(&row.over_optimum, 1.0))
+                        },
+                        pct(&row.over_bound, 1.0),
+                        format_args!("{}/{}", nav.layer_builds, nav.layer_hits),
+                    );
                 }
-                if heuristic == HeuristicKind::ObstacleAware {
-                    totals.moves += row.moves;
-                    totals.reverse += row.reverse;
-                    totals.too_close += row.too_close;
-                }
-                println!(
-                    "| {name} | {} | {label} | {}/{} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.0} | {:.0} | {:.1} |",
-                    kind.name(),
-                    row.found,
-                    row.n,
-                    pct(&row.ms, 0.5),
-                    pct(&row.ms, 0.95),
-                    pct(&row.new_goal_ms, 0.5),
-                    pct(&row.new_goal_ms, 0.95),
-                    pct(&row.warm_ms, 0.5),
-                    pct(&row.expanded, 0.5),
-                    pct(&row.expanded, 0.95),
-                    pct(&row.per_m, 0.5),
-                );
             }
         }
     }

@@ -119,7 +119,7 @@ function selectedPlanners() {
 }
 
 /** The paper's point robot (the API's `PlanParams::point_robot`). */
-const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0 };
+const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0, suboptimality: 0 };
 
 /** One plan's options in the batch: the planner and its knobs. */
 function optionsFor(planner) {

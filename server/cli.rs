@@ -276,6 +276,11 @@ pub struct ServeArgs {
     /// Memory the social cost-map cache may hold, MiB.
     #[arg(long, env = "HPLSV_COST_CACHE_MIB", default_value_t = crate::planner::DEFAULT_CACHE_BYTES >> 20)]
     pub cost_cache_mib: usize,
+    /// Memory the maps' inflated static layers and obstacle-aware heuristic fields may hold
+    /// together, MiB: plans on a stored map share them; the least recently used are evicted
+    /// beyond it.
+    #[arg(long, env = "HPLSV_NAV_CACHE_MIB", default_value_t = crate::planner::DEFAULT_NAV_CACHE_BYTES >> 20)]
+    pub nav_cache_mib: usize,
     #[command(flatten)]
     pub models: ModelArgs,
     #[command(flatten)]
@@ -612,7 +617,8 @@ pub fn run(cli: Cli) -> Result<(), String> {
             init_tracing("info,tower_http=info", a.log_format == "json");
             http::ops::cors(&a.cors_origin)?;
             let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits())
-                .with_cache_bytes(a.cost_cache_mib << 20);
+                .with_cache_bytes(a.cost_cache_mib << 20)
+                .with_nav_cache_bytes(a.nav_cache_mib << 20);
             #[cfg(debug_assertions)]
             let service = service.with_stalled_searches(a.test_stall_searches);
             let defaults = HttpConfig::default();

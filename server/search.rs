@@ -88,6 +88,10 @@ pub struct SearchParams {
     pub timeout: Duration,
     /// Stops the search (outcome `Cancelled`) when whoever waits for it has gone.
     pub cancel: Cancel,
+    /// ε of the bounded-suboptimal search: the navigation heuristic is weighted by 1 + ε (see
+    /// [`Bound`]), so that a path within (1 + ε) × the optimum is returned after far fewer
+    /// expansions. 0: the optimal search.
+    pub suboptimality: f64,
 }
 
 impl Default for SearchParams {
@@ -98,6 +102,89 @@ impl Default for SearchParams {
             max_expansions: DEFAULT_MAX_EXPANSIONS,
             timeout: Duration::from_millis(DEFAULT_TIMEOUT_MS),
             cancel: Cancel::new(),
+            suboptimality: 0.0,
+        }
+    }
+}
+
+/// Default ε of a plan's search (`params.suboptimality`): a path at most 1 % dearer than the
+/// optimum. On Nav2's warehouse the optimal search expands every state within a few turns'
+/// cost of the best path (up to 250× the states of one that may be a fraction of a percent
+/// dearer; docs/benchmarks.md); 1 % of a 50 m path is half a metre, 50 turns of the default
+/// turn cost.
+pub const DEFAULT_SUBOPTIMALITY: f64 = 0.01;
+
+/// The bounded-suboptimal search's weighting and its lower bound on the optimum.
+///
+/// **The bound.** The search orders open states by f = g + (1 + ε)·h_n (+ w·h_s) and expands
+/// each state once (weighted A* without re-expansions). When h_n is consistent, and the
+/// objective has no social heuristic h_s (plain A*, and the oracle and proxemic planners,
+/// whose social cost h_n's field already bounds from below), every state s is expanded with
+/// g(s) ≤ (1 + ε)·g*(s) (Likhachev, Gordon & Thrun, ARA*, NIPS 2003, Theorem 1): take an
+/// optimal path to s and on it the first state s' not yet expanded with g = g*; it is open
+/// with g(s') ≤ (1 + ε)·g*(s') (its predecessor on the path was expanded with that bound and
+/// relaxed it), and since s is expanded before s',
+/// g(s) ≤ f(s) ≤ f(s') = g(s') + (1 + ε)·h(s') ≤ (1 + ε)·(g*(s') + h(s')) ≤ (1 + ε)·g*(s),
+/// using h(s') ≤ c*(s' → s) + h(s) ... ≤ g*(s) − g*(s') by consistency (h = 0 at s for the
+/// goal, and for any s by induction along the path). So the returned cost is at most
+/// (1 + ε) × the optimal cost. hplsv's learned h_s is not a lower bound (as in the paper) and
+/// its search is not optimal at ε = 0 either; for it the bound is not promised, but the
+/// reported lower bound still holds.
+///
+/// **The lower bound.** Whatever h_s is, the optimum is at least the least g + h_n over the
+/// states still open and those whose g improved after they were expanded (ARA*'s INCONS set,
+/// here the least g + h_n of every such improvement), and at most the returned cost: on an
+/// optimal path, the first state that was not expanded with its optimal g either is open with
+/// it, or was improved to it after its expansion. [`Bound::lower_bound`] reports that, so
+/// `cost / lower_bound` is the achieved suboptimality of each plan (1 at ε = 0 for the
+/// planners above).
+#[derive(Debug, Clone, Copy)]
+pub struct Bound {
+    /// 1 + ε: the weight of h_n in f.
+    pub weight: f64,
+    /// The least g + h_n of a state improved after its expansion.
+    incons: f64,
+}
+
+impl Bound {
+    pub fn new(suboptimality: f64) -> Self {
+        Bound {
+            weight: 1.0 + suboptimality.max(0.0),
+            incons: f64::INFINITY,
+        }
+    }
+
+    /// The search's f of a state: g + (1 + ε)·h_n + w·h_s.
+    #[inline]
+    pub fn f(&self, g: f64, h_n: f64, w_h_s: f64) -> f64 {
+        g + self.weight * h_n + w_h_s
+    }
+
+    /// An expanded state's g improved to `g` (it is not expanded again).
+    #[inline]
+    pub fn improved_closed(&mut self, g: f64, h_n: f64) {
+        self.incons = self.incons.min(g + h_n);
+    }
+
+    /// The lower bound on the optimal cost, given the returned cost, whether the search had
+    /// a social heuristic, and the g + h_n of each state still open (read only when needed).
+    pub fn lower_bound<I: Iterator<Item = f64>>(
+        &self,
+        cost: f64,
+        social_heuristic: bool,
+        open: impl FnOnce() -> I,
+    ) -> f64 {
+        if self.weight <= 1.0 && !social_heuristic && self.incons == f64::INFINITY {
+            // ε = 0, a consistent heuristic, every state expanded once with its best g: A*
+            // returned the optimum
+            return cost;
+        }
+        let seen = open().fold(cost.min(self.incons), f64::min).max(0.0);
+        if social_heuristic {
+            seen
+        } else {
+            // the bound itself: cost ≤ (1 + ε)·optimum
+            seen.max(cost / self.weight)
         }
     }
 }
@@ -129,6 +216,9 @@ pub struct SearchResult {
     /// Accumulated social cost g_s.
     pub social_cost: f64,
     pub expanded: u64,
+    /// A lower bound on the optimal cost ([`Bound::lower_bound`]): `cost` at ε = 0 for an
+    /// admissible objective; 0 unless reached.
+    pub lower_bound: f64,
 }
 
 const NO_PARENT: u32 = u32::MAX;
@@ -269,6 +359,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
     let use_social = !social.is_zero() && params.w > 0.0;
     let w = params.w;
     let k_thresh = params.k_thresh.unwrap_or(f64::INFINITY);
+    let mut bound = Bound::new(params.suboptimality);
     let blocked = lattice.grid.blocked();
     let cell_costs = lattice.grid.costs();
     let motion = lattice.motion;
@@ -287,7 +378,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
     };
     let h0 = h_n(start.i, start.j, start.h);
     if h0.is_finite() {
-        heap.push(key(h0, 0.0, s0 as u32));
+        heap.push(key(bound.f(0.0, h0, 0.0), 0.0, s0 as u32));
     }
     let mut expanded: u64 = 0;
     let mut outcome = Outcome::Unreachable;
@@ -350,7 +441,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
                 let (a, nid, nav, hn): (Action, usize, f64, f64) = ($a, $nid, $nav, $hn);
                 let ns = slots[nid];
                 // a state the heuristic says cannot reach the goal is never queued
-                if ns.stamp != closed && hn.is_finite() {
+                if hn.is_finite() {
                     let (c, hs) = if use_social {
                         let c = social.cost(i, j, h, a.index()) as f64;
                         (c, if c > k_thresh { c } else { 0.0 })
@@ -358,7 +449,12 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
                         (0.0, 0.0)
                     };
                     let ng = g + nav + w * c;
-                    if ns.stamp != seen || ng < ns.g {
+                    if ns.stamp == closed {
+                        // not expanded again (the bound allows it); the optimum may pass here
+                        if ng < ns.g {
+                            bound.improved_closed(ng, hn);
+                        }
+                    } else if ns.stamp != seen || ng < ns.g {
                         slots[nid] = Slot {
                             g: ng,
                             parent: sid as u32,
@@ -366,7 +462,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
                         };
                         // pathmax: a child's f is never below its parent's. With a consistent heuristic
                 // (plain A*) this changes nothing; the social heuristic need not be consistent.
-                let Reverse(child) = key((ng + hn + w * hs).max(f_here), ng, nid as u32);
+                let Reverse(child) = key(bound.f(ng, hn, w * hs).max(f_here), ng, nid as u32);
                 match next {
                     Some(n) if n <= child => heap.push(Reverse(child)),
                     Some(n) => {
@@ -411,6 +507,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
 
     let mut path = Vec::new();
     let (mut cost, mut nav_cost, mut length, mut social_cost) = (0.0, 0.0, 0.0, 0.0);
+    let mut lower_bound = 0.0;
     if outcome == Outcome::Reached {
         let mut at = end;
         while at != NO_PARENT {
@@ -419,6 +516,18 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         }
         path.reverse();
         cost = slots[end as usize].g;
+        let social_heuristic = use_social && k_thresh.is_finite();
+        let slots = &*slots;
+        lower_bound = bound.lower_bound(cost, social_heuristic, || {
+            next.into_iter()
+                .chain(heap.iter().map(|k| k.0))
+                .map(|k| k as u32 as usize)
+                .filter(|&sid| slots[sid].stamp == seen)
+                .map(|sid| {
+                    let s = State::from_id(sid, width);
+                    slots[sid].g + heur.h(s.i, s.j, s.h)
+                })
+        });
         (nav_cost, length, social_cost) = sums(lattice, &path, social)
             .expect("consecutive path states differ by one allowed action");
     }
@@ -430,6 +539,7 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         length,
         social_cost,
         expanded,
+        lower_bound,
     }
 }
 
@@ -477,6 +587,7 @@ pub fn price<C: TransitionCost>(
         length,
         social_cost,
         expanded: 0,
+        lower_bound: 0.0,
     })
 }
 

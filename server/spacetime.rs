@@ -12,7 +12,7 @@ use std::cmp::Reverse;
 
 use crate::heuristic::Heuristic;
 use crate::lattice::{Action, Clock, DIRS, HEADINGS, Lattice, MAX_NON_LETHAL, State, step_cells};
-use crate::search::{F_SCALE, GoalSpec, Outcome, SearchParams, SearchResult, key};
+use crate::search::{Bound, F_SCALE, GoalSpec, Outcome, SearchParams, SearchResult, key};
 
 /// The social part of the objective when it depends on time: the cost of an action taken in
 /// a slice, and where moving people stand in each slice.
@@ -181,6 +181,7 @@ pub fn price_timed<C: TimedCost>(
             length,
             social_cost: social,
             expanded: 0,
+            lower_bound: 0.0,
         },
     })
 }
@@ -206,6 +207,7 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
     let w = p.search.w;
     let use_social = w > 0.0;
     let k_thresh = p.search.k_thresh.unwrap_or(f64::INFINITY);
+    let mut bound = Bound::new(p.search.suboptimality);
     let slices = p.slices.max(1);
     let p = &TimedParams {
         slices,
@@ -244,7 +246,7 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             closed: false,
         });
         index.insert(node_key(s0, 0), 0);
-        heap.push(key(h0, 0.0, 0));
+        heap.push(key(bound.f(0.0, h0, 0.0), 0.0, 0));
     }
     while let Some(Reverse(k)) = heap.pop() {
         let n = k as u32 as usize;
@@ -356,6 +358,10 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             let at = match index.get(&nk) {
                 Some(&e) => {
                     let e = e as usize;
+                    if nodes[e].closed && ng < nodes[e].g {
+                        // not expanded again: the optimum may pass here (see `Bound`)
+                        bound.improved_closed(ng, hn);
+                    }
                     if nodes[e].closed || nodes[e].g <= ng {
                         continue;
                     }
@@ -388,7 +394,7 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
                 parent: n as u32,
                 ..nodes[at]
             };
-            heap.push(key((ng + hn + w * hs).max(f_here), ng, at as u32));
+            heap.push(key(bound.f(ng, hn, w * hs).max(f_here), ng, at as u32));
         }
     }
 
@@ -407,6 +413,19 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
         .collect();
     let waits = path.windows(2).filter(|w| w[0] == w[1]).count();
     let last = chain.last().map(|&n| nodes[n]);
+    let lower_bound = last.map_or(0.0, |end| {
+        bound.lower_bound(end.g, use_social && k_thresh.is_finite(), || {
+            heap.iter()
+                .map(|k| nodes[k.0 as u32 as usize])
+                .filter(|n| !n.closed)
+                .map(|n| {
+                    let s = State::from_id(n.sid as usize, width);
+                    n.g + heur.h(s.i, s.j, s.h)
+                })
+                .collect::<Vec<_>>()
+                .into_iter()
+        })
+    });
     TimedResult {
         times: chain.iter().map(|&n| nodes[n].t).collect(),
         slices: chain.iter().map(|&n| nodes[n].slice as usize).collect(),
@@ -419,6 +438,7 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             length: last.map_or(0.0, |n| n.length),
             social_cost: last.map_or(0.0, |n| n.social),
             expanded,
+            lower_bound,
         },
     }
 }

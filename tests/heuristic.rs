@@ -4,7 +4,9 @@
 
 use hplsv::costmap::{Footprint, INSCRIBED, LETHAL, StaticLayer, squared_distance};
 use hplsv::grid::{Geometry, Grid, Vec2};
-use hplsv::heuristic::{DistanceField, FieldHeuristic, Heuristic, components};
+use hplsv::heuristic::{
+    DistanceField, FieldHeuristic, Heuristic, TurnTable, WithTurns, components,
+};
 use hplsv::lattice::{HEADINGS, Lattice, Motion, State};
 use hplsv::search::{GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, astar, astar_with};
 use proptest::prelude::*;
@@ -377,4 +379,177 @@ fn the_field_goes_around_a_wall_without_flooding() {
         aware.expanded,
         plain.expanded
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The turn table is the exact free-space lattice cost inside its window (against A* on an
+    /// empty map, whatever the motion and the goal's headings), its cap beyond: never above
+    /// the exact cost, equal to it wherever it is below the cap.
+    #[test]
+    fn turn_table_is_the_exact_free_space_cost(
+        motion in motions(),
+        radius in 3usize..9,
+        picks in prop::collection::vec((0usize..25, 0usize..25, 0usize..HEADINGS), 1..6),
+        goal_heading in prop::option::of(0usize..HEADINGS),
+    ) {
+        let motion = Motion { cost_travel_multiplier: 0.0, ..motion };
+        let (w, res) = (25, 0.1);
+        let grid = Grid::from_blocked(geometry(w, w, res), vec![false; w * w]);
+        let lat = Lattice::with_motion(&grid, motion);
+        let goal = GoalSpec::at(12, 12, goal_heading);
+        let table = TurnTable::with_radius(res, &motion, |h| goal.accepts(h), radius);
+        let mut ctx = SearchContext::new();
+        let cap = (radius + 1) as f64 * res;
+        let mut exact_seen = 0;
+        for (i, j, hd) in picks {
+            let r = astar(&mut ctx, &lat, State { i, j, h: hd }, goal, &mut NoSocial, &SearchParams::default());
+            prop_assert_eq!(r.outcome, Outcome::Reached);
+            let t = table.get(i as isize - 12, j as isize - 12, hd);
+            prop_assert!(t <= r.cost + 1e-9, "table {t} above the exact cost {}", r.cost);
+            if r.cost < cap - 1e-9 {
+                prop_assert!((t - r.cost).abs() <= 1e-9, "table {t} vs exact {} below the cap {cap}", r.cost);
+                exact_seen += 1;
+            } else {
+                prop_assert!((t - cap).abs() <= 1e-9 || t >= cap - 1e-9);
+            }
+        }
+        let _ = exact_seen;
+    }
+
+    /// The field raised to the turn table is consistent along every move and turn on maps
+    /// with walls and inflation, and 0 at the goal; and a search with it at ε = 0 finds paths
+    /// of the optimal cost.
+    #[test]
+    fn field_with_turns_is_consistent_and_optimal(
+        w in 6usize..26,
+        h in 6usize..26,
+        walls in prop::collection::vec((0usize..26, 0usize..26, 2usize..20, any::<bool>()), 0..6),
+        motion in motions(),
+        goal in any::<prop::sample::Index>(),
+        goal_heading in prop::option::of(0usize..HEADINGS),
+    ) {
+        let fp = Footprint { robot_radius: 0.1, inflation_radius: 0.4, cost_scaling_factor: 3.0 };
+        let grid = walled(w, h, 0.1, &walls, &fp);
+        let free = free_cells(&grid);
+        prop_assume!(free.len() >= 2);
+        let g = *goal.get(&free);
+        let spec = GoalSpec::at(g.0, g.1, goal_heading);
+        let lat = Lattice::with_motion(&grid, motion);
+        let table = TurnTable::with_radius(0.1, &motion, |hd| spec.accepts(hd), 6);
+        let mut field = DistanceField::new(&grid, &motion, g, free[0]);
+        let mut fh = WithTurns {
+            inner: FieldHeuristic { field: &mut field, grid: &grid, motion },
+            table: Some(&table),
+            goal: g,
+        };
+        let mut checked = 0;
+        let mut raised = 0;
+        for hd in (0..HEADINGS).filter(|&hd| spec.accepts(hd)) {
+            prop_assert_eq!(fh.h(g.0, g.1, hd), 0.0);
+        }
+        for &(i, j) in &free {
+            for hd in 0..HEADINGS {
+                let s = State { i, j, h: hd };
+                let hs = fh.h(s.i, s.j, s.h);
+                raised += (hs > fh.inner.h(s.i, s.j, s.h) + 1e-12) as usize;
+                for a in hplsv::lattice::Action::ALL {
+                    let Some(t) = lat.step(s, a) else { continue };
+                    let ht = fh.h(t.i, t.j, t.h);
+                    if hs.is_finite() {
+                        prop_assert!(hs <= lat.cost(s, a) + ht + 1e-9, "h({s:?}) = {hs} > {} + {ht}", lat.cost(s, a));
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        prop_assert!(checked > 0);
+        let _ = raised;
+        // optimal at ε = 0: the same cost as the straight-line search
+        let start = State { i: free[0].0, j: free[0].1, h: 0 };
+        let mut ctx = SearchContext::new();
+        let plain = astar(&mut ctx, &lat, start, spec, &mut NoSocial, &SearchParams::default());
+        let turned = astar_with(&mut ctx, &lat, start, spec, &mut NoSocial, &mut fh, &SearchParams::default());
+        prop_assert_eq!(plain.outcome, turned.outcome);
+        if plain.outcome == Outcome::Reached {
+            prop_assert!((plain.cost - turned.cost).abs() <= 1e-9 * plain.cost.max(1.0),
+                "costs differ: {} vs {}", plain.cost, turned.cost);
+        }
+    }
+}
+
+/// The table sees what the 2-D field cannot: a robot one cell from the goal facing away pays
+/// for its turns (or a reverse move), so the table raises the heuristic there.
+#[test]
+fn the_turn_table_counts_turns_the_field_cannot() {
+    let motion = Motion::plain(0.05);
+    let grid = Grid::from_blocked(geometry(9, 9, 0.1), vec![false; 81]);
+    let table = TurnTable::with_radius(0.1, &motion, |_| true, 4);
+    let mut field = DistanceField::new(&grid, &motion, (4, 4), (5, 4));
+    let mut fh = WithTurns {
+        inner: FieldHeuristic {
+            field: &mut field,
+            grid: &grid,
+            motion,
+        },
+        table: Some(&table),
+        goal: (4, 4),
+    };
+    // at (5, 4) facing +y (heading 2): the goal is one step in −x, two turns away (to face −x,
+    // or +x to reverse): 0.1 + 2 × 0.05; the field's own turn term counts one turn
+    let with = fh.h(5, 4, 2);
+    let without = fh.inner.h(5, 4, 2);
+    assert!((with - 0.2).abs() < 1e-9, "{with}");
+    assert!((without - 0.15).abs() < 1e-9, "{without}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// The landmarks only reorder the field's backward search: on random walled, inflated maps
+    /// (people, as blocked cells the landmarks' static grid does not have, included) every
+    /// cell's cost-to-goal is what the field without them finds.
+    #[test]
+    fn landmarks_leave_the_field_exact(
+        w in 8usize..40,
+        h in 8usize..40,
+        walls in prop::collection::vec((0usize..40, 0usize..40, 2usize..30, any::<bool>()), 0..8),
+        people in prop::collection::vec((0usize..40, 0usize..40), 0..4),
+        motion in motions(),
+        picks in prop::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>()), 1..4),
+    ) {
+        let fp = Footprint { robot_radius: 0.1, inflation_radius: 0.4, cost_scaling_factor: 3.0 };
+        let stat = walled(w, h, 0.1, &walls, &fp);
+        let lm = std::sync::Arc::new(
+            hplsv::landmarks::Landmarks::build(&stat, &motion, 4).expect("free cells"),
+        );
+        // people block cells the landmarks never saw
+        let mut costs = stat.costs().to_vec();
+        for (i, j) in people {
+            if i < w && j < h {
+                costs[i + j * w] = hplsv::costmap::LETHAL;
+            }
+        }
+        let grid = Grid::from_costs(stat.geometry, costs);
+        let free = free_cells(&grid);
+        prop_assume!(free.len() >= 2);
+        let mut compared = 0;
+        for (a, b) in picks {
+            let (s, g) = (*a.get(&free), *b.get(&free));
+            let mut plain = DistanceField::new(&grid, &motion, g, s);
+            let mut marked = DistanceField::new(&grid, &motion, g, s);
+            marked.use_landmarks(lm.clone());
+            let start = s.0 + s.1 * w;
+            let (x, y) = (plain.get(&grid, start), marked.get(&grid, start));
+            prop_assert!(x == y || (x - y).abs() <= 1e-9 * x.max(1.0), "start: {x} vs {y}");
+            for &(i, j) in &free {
+                let c = i + j * w;
+                let (x, y) = (plain.get(&grid, c), marked.get(&grid, c));
+                prop_assert!(x == y || (x - y).abs() <= 1e-9 * x.max(1.0), "cell {c}: {x} vs {y}");
+                compared += 1;
+            }
+        }
+        prop_assert!(compared > 0);
+    }
 }

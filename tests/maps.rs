@@ -1188,3 +1188,82 @@ async fn a_stored_map_s_thumbnail_is_a_png_revalidated_by_its_etag() {
         assert_eq!(h["content-type"], "application/problem+json", "{uri}");
     }
 }
+
+/// A building's floor, 4000 × 4000 cells at 0.05 m (200 m square; the seeded office of
+/// `hplsv::floorplan`), is stored (it was a 422 at 4,194,304 cells) and planned on by name;
+/// the second plan, to another goal, reuses the map's static layer instead of inflating the
+/// 16 million cells again.
+#[tokio::test]
+async fn a_building_sized_map_is_stored_and_its_static_layer_shared_by_its_plans() {
+    let dir = common::temp_dir("maps-floor");
+    let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
+    let state = common::state_with(
+        reg,
+        Limits::default(),
+        HttpConfig {
+            maps_dir: Some(dir.clone()),
+            ..HttpConfig::default()
+        },
+    );
+    let planner = state.planner.clone();
+    let app = common::local_app(state);
+    let side = 4000;
+    let floor = hplsv::floorplan::office(5, side, side, 0.05);
+    // map_saver's trinary image: occupied black, free white, rows top first
+    let d = floor.data.as_ref().unwrap();
+    let mut px = vec![254u8; side * side];
+    for y in 0..side {
+        for x in 0..side {
+            if d[(side - 1 - y) * side + x] >= 65 {
+                px[y * side + x] = 0;
+            }
+        }
+    }
+    let yaml = "image: floor.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
+    let (s, info) = put(
+        &app,
+        "floor",
+        &[("yaml", yaml.as_bytes()), ("image", &pgm(side, side, &px))],
+        None,
+    )
+    .await;
+    assert_eq!(s, StatusCode::CREATED, "{info}");
+    assert_eq!(info["width"], side, "{info}");
+    // free cells for the default robot, far apart: corridors of the floor
+    let free = |x: f64, y: f64| {
+        let (i, j) = ((x / 0.05) as usize, (y / 0.05) as usize);
+        (i.saturating_sub(8)..i + 8)
+            .all(|a| (j.saturating_sub(8)..j + 8).all(|b| d[b * side + a] == 0))
+    };
+    let mut ends = Vec::new();
+    'find: for y in (20..190).step_by(3) {
+        for x in (20..190).step_by(3) {
+            if free(x as f64 + 0.5, y as f64 + 0.5) {
+                ends.push((x as f64 + 0.5, y as f64 + 0.5));
+                if ends.len() == 40 {
+                    break 'find;
+                }
+            }
+        }
+    }
+    assert!(ends.len() >= 3, "free cells on the floor: {ends:?}");
+    let start = ends[0];
+    let mut found = 0;
+    for goal in [ends[ends.len() / 2], ends[ends.len() - 1]] {
+        let body = json!({
+            "map": {"name": "floor"},
+            "start": {"x": start.0, "y": start.1, "yaw": 0.0},
+            "goal": {"x": goal.0, "y": goal.1},
+            "planner": "astar",
+        });
+        let (s, v) = get(&app, "POST", "/v1/plan", Some(&body)).await;
+        assert_eq!(s, StatusCode::OK, "{v}");
+        found += (v["found"] == true) as usize;
+        assert!(v["lower_bound"].as_f64().unwrap() <= v["cost"].as_f64().unwrap());
+    }
+    assert_eq!(found, 2);
+    let nav = planner.nav_stats();
+    assert_eq!(nav.layer_builds, 1, "{nav:?}");
+    assert!(nav.layer_hits >= 1, "{nav:?}");
+    assert!(nav.layer_bytes >= side * side, "{nav:?}");
+}

@@ -206,7 +206,8 @@ fn a_retry_after_a_limit_or_a_cancel_is_not_cold() {
     let cold = shipped_service().unwrap().plan(&req).unwrap();
     assert!(cold.found && cold.rows_evaluated > 0);
     // a plan that runs out of expansions: what it filled is kept
-    req.params.max_expansions = Some(2_000);
+    // (fewer than the path's poses: at the default ε the search expands about one a pose)
+    req.params.max_expansions = Some(20);
     let limited = svc.plan(&req).unwrap();
     assert!(!limited.found);
     assert!(limited.rows_evaluated > 0);

@@ -332,3 +332,106 @@ fn reused_context_gives_identical_results() {
     assert_eq!(a, b);
     assert_eq!(a, c);
 }
+
+/// The bounded-suboptimal search keeps its promise (`hplsv::search::Bound`): on random maps
+/// with walls, social costs and every ε, the cost is at most (1 + ε) × the optimum (Dijkstra's)
+/// when the objective has no social heuristic, and the reported lower bound never exceeds the
+/// optimum, with or without one (an inadmissible h_s, as hplsv's, included), with the
+/// straight-line and the obstacle-aware heuristic.
+#[test]
+fn bounded_suboptimal_search_keeps_its_bound() {
+    use hplsv::heuristic::{DistanceField, FieldHeuristic};
+    use hplsv::lattice::Motion;
+    let mut rng = StdRng::seed_from_u64(38);
+    let mut ctx = SearchContext::new();
+    let (mut checked, mut worse, mut below) = (0, 0, 0);
+    for case in 0..300 {
+        let (w, h) = (rng.random_range(6..18), rng.random_range(6..18));
+        let density = rng.random_range(0.0..0.3);
+        let grid = random_grid(&mut rng, w, h, density, 0.25);
+        let (Some(start), Some(goal_s)) =
+            (free_state(&mut rng, &grid), free_state(&mut rng, &grid))
+        else {
+            continue;
+        };
+        let goal = GoalSpec::at(goal_s.i, goal_s.j, rng.random_bool(0.3).then_some(goal_s.h));
+        let turn = [0.0, 0.01, 0.2][case % 3];
+        let lat = Lattice::new(&grid, turn);
+        let mut social = RandomSocial {
+            w,
+            costs: (0..w * h * HEADINGS * 4)
+                .map(|_| {
+                    if rng.random_bool(0.3) {
+                        rng.random_range(0.0..1.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        };
+        let sw = [0.0, 2.0][case % 2];
+        let sc = |s: State, a: Action| social.at(s.i, s.j, s.h, a.index()) as f64;
+        let Some(opt) = dijkstra(&lat, start, goal, &sc, sw) else {
+            continue;
+        };
+        let eps = [0.01, 0.1, 0.5, 1.0][case % 4];
+        // a social heuristic that overestimates (as hplsv's may): no bound, but a lower bound
+        let k_thresh = (sw > 0.0 && case % 5 == 0).then_some(0.2);
+        let params = SearchParams {
+            w: sw,
+            k_thresh,
+            suboptimality: eps,
+            ..Default::default()
+        };
+        let mut field = DistanceField::new(
+            &grid,
+            &Motion::plain(turn),
+            (goal.i, goal.j),
+            (start.i, start.j),
+        );
+        let results = [
+            if sw > 0.0 {
+                astar(&mut ctx, &lat, start, goal, &mut social, &params)
+            } else {
+                astar(&mut ctx, &lat, start, goal, &mut NoSocial, &params)
+            },
+            hplsv::search::astar_with(
+                &mut ctx,
+                &lat,
+                start,
+                goal,
+                &mut social,
+                &mut FieldHeuristic {
+                    field: &mut field,
+                    grid: &grid,
+                    motion: Motion::plain(turn),
+                },
+                &params,
+            ),
+        ];
+        for r in results {
+            assert_eq!(r.outcome, Outcome::Reached);
+            assert_motion_model(&grid, &r.path);
+            assert!(
+                r.lower_bound <= opt + 1e-9,
+                "case {case}: lower bound {} above the optimum {opt}",
+                r.lower_bound
+            );
+            assert!(r.lower_bound <= r.cost + 1e-9);
+            if k_thresh.is_none() {
+                assert!(
+                    r.cost <= (1.0 + eps) * opt + 1e-9,
+                    "case {case}: cost {} above (1 + {eps}) × {opt}",
+                    r.cost
+                );
+            }
+            worse += (r.cost > opt + 1e-9) as usize;
+            below += (r.lower_bound < opt - 1e-9) as usize;
+            checked += 1;
+        }
+    }
+    assert!(checked > 300, "only {checked} searches were checked");
+    // the cases exercise the bound: some paths are dearer than the optimum, and some lower
+    // bounds are strictly below it
+    assert!(worse > 0 && below > 0, "{worse} dearer, {below} below");
+}

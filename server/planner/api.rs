@@ -111,10 +111,19 @@ pub struct PlanParams {
     #[schema(example = 0.8)]
     pub yaw_tolerance: Option<f64>,
     /// The navigation heuristic: `obstacle_aware` (default), the 2-D cost-to-goal around
-    /// walls, or `euclidean`, the straight line. Both give paths of equal cost; the straight
+    /// walls raised near the goal to the free-space lattice cost with its turns,
+    /// `obstacle_aware_2d`, the 2-D cost-to-goal alone, or `euclidean`, the straight line.
+    /// All are consistent lower bounds and give paths within the same bound; the straight
     /// line expands many more states on maps with walls.
     #[schema(example = "obstacle_aware")]
     pub heuristic: Option<HeuristicKind>,
+    /// ε of the bounded-suboptimal search: the path's `cost` is at most (1 + ε) × the optimal
+    /// cost (for astar, proxemic and the oracle; hplsv's learned heuristic makes no such
+    /// promise, at ε = 0 either), found after far fewer expansions on large maps. The
+    /// response's `lower_bound` says how near the optimum this plan came. 0: the optimal
+    /// search. Default 0.01.
+    #[schema(example = 0.01)]
+    pub suboptimality: Option<f64>,
     /// Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
     #[schema(example = 1000000, minimum = 1, maximum = 50000000)]
     pub max_expansions: Option<u64>,
@@ -207,17 +216,34 @@ fn layers_schema() -> utoipa::openapi::schema::Array {
 #[serde(rename_all = "snake_case")]
 #[schema(example = "obstacle_aware")]
 pub enum HeuristicKind {
-    /// The 2-D cost-to-goal over the cells the robot fits in (lazy, cached per map and goal).
+    /// The 2-D cost-to-goal over the cells the robot fits in (lazy, cached per map and goal),
+    /// raised near the goal to the exact free-space lattice cost, turns and reverse moves
+    /// included (a table per resolution and motion).
     #[default]
     ObstacleAware,
+    /// The 2-D cost-to-goal alone, without the turn table: what the table saves, measured.
+    ObstacleAware2d,
     /// The straight-line distance.
     Euclidean,
 }
 
+impl HeuristicKind {
+    /// Whether the search reads the 2-D field.
+    pub fn uses_field(self) -> bool {
+        !matches!(self, HeuristicKind::Euclidean)
+    }
+
+    /// Whether the search reads the turn table.
+    pub fn uses_turns(self) -> bool {
+        self == HeuristicKind::ObstacleAware
+    }
+}
+
 impl PlanParams {
     /// The paper's robot, a point on the lattice it was trained on: no radius, no inflation,
-    /// reverse moves at the forward cost, the goal cell or nothing. The evaluation sets are
-    /// judged with it (they are the training's scenes), so their figures are the models'.
+    /// reverse moves at the forward cost, the goal cell or nothing, and the paper's optimal A*
+    /// (ε = 0). The evaluation sets are judged with it (they are the training's scenes), so
+    /// their figures are the models'.
     pub fn point_robot() -> PlanParams {
         PlanParams {
             robot_radius: Some(0.0),
@@ -225,6 +251,7 @@ impl PlanParams {
             reverse_penalty: Some(1.0),
             cost_travel_multiplier: Some(0.0),
             goal_tolerance: Some(0.0),
+            suboptimality: Some(0.0),
             ..PlanParams::default()
         }
     }
@@ -237,6 +264,7 @@ impl PlanParams {
         self.reverse_penalty = self.reverse_penalty.or(p.reverse_penalty);
         self.cost_travel_multiplier = self.cost_travel_multiplier.or(p.cost_travel_multiplier);
         self.goal_tolerance = self.goal_tolerance.or(p.goal_tolerance);
+        self.suboptimality = self.suboptimality.or(p.suboptimality);
         self
     }
 }
@@ -731,6 +759,10 @@ pub struct ParamsUsed {
     pub yaw_tolerance: f64,
     /// The navigation heuristic.
     pub heuristic: HeuristicKind,
+    /// ε of the bounded-suboptimal search.
+    #[serde(default)]
+    #[schema(example = 0.01)]
+    pub suboptimality: f64,
     /// Expansion cap.
     #[schema(example = 8000000)]
     pub max_expansions: u64,
@@ -830,6 +862,13 @@ pub struct PlanResponse {
     #[serde(default)]
     #[schema(example = 14.2)]
     pub cost: f64,
+    /// A lower bound on the optimal cost of a path to this goal, from what the search left
+    /// open (0 when none was found): the optimum lies between it and `cost`, so
+    /// `cost / lower_bound` is how far from the optimum this plan may be, at most
+    /// 1 + `params.suboptimality` for astar, proxemic and the oracle (1 at ε = 0).
+    #[serde(default)]
+    #[schema(example = 12.31)]
+    pub lower_bound: f64,
     /// With `previous_path`: what is left of it priced as this plan prices paths (its `cost`),
     /// or absent when it could not be kept (it leaves the start, runs into something now in
     /// the way, or ends elsewhere).
@@ -877,8 +916,9 @@ pub struct PlanResponse {
     /// States expanded by the search.
     #[schema(example = 2310)]
     pub expanded: u64,
-    /// Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
-    /// field for this map and goal already held them, or with the straight-line heuristic).
+    /// Cells the obstacle-aware heuristic's backward search closed for this plan, to learn
+    /// that the start can reach the goal and to guide the search (0 when its field for this
+    /// map and goal already held them, or with the straight-line heuristic).
     #[schema(example = 800)]
     pub heuristic_cells: u64,
     /// When the goal cell was blocked for the robot or out of reach and `goal_tolerance` chose

@@ -31,6 +31,12 @@ impl CostCache {
         self.max_bytes = max_bytes;
     }
 
+    /// Every table dropped.
+    pub(super) fn clear(&mut self) {
+        self.entries.clear();
+        self.bytes = 0;
+    }
+
     pub(super) fn get(&mut self, key: &[u8]) -> Option<LazyCosts> {
         self.entries.get(key).cloned()
     }

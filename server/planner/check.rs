@@ -12,6 +12,7 @@ pub(super) struct Checked {
     pub(super) goal_tolerance: f64,
     pub(super) yaw_tolerance: f64,
     pub(super) heuristic: HeuristicKind,
+    pub(super) suboptimality: f64,
     pub(super) max_expansions: u64,
     pub(super) timeout_ms: u64,
     pub(super) reuse_within_m: Option<f64>,
@@ -163,6 +164,8 @@ impl PlanService {
             goal_tolerance,
             yaw_tolerance,
             heuristic: p.heuristic.unwrap_or_default(),
+            suboptimality: check("suboptimality", p.suboptimality)?
+                .unwrap_or(crate::search::DEFAULT_SUBOPTIMALITY),
             max_expansions,
             timeout_ms,
             reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,

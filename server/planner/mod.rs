@@ -19,6 +19,7 @@ pub use api::*;
 use cache::{CostCache, put_f64};
 use check::Checked;
 use choose::{Chosen, Knobs};
+pub use navigation::{DEFAULT_NAV_CACHE_BYTES, NavStats};
 use navigation::{GoalChoice, NavCache};
 pub use params::BOUNDS as PARAM_BOUNDS;
 use params::check;
@@ -32,7 +33,7 @@ use crate::costmap::{
     DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS, DEFAULT_ROBOT_RADIUS, Footprint,
 };
 use crate::grid::{Grid, Vec2};
-use crate::heuristic::{Euclidean, FieldHeuristic};
+use crate::heuristic::{Euclidean, FieldHeuristic, WithTurns};
 use crate::lattice::{
     Clock, DEFAULT_COST_TRAVEL_MULTIPLIER, DEFAULT_REVERSE_PENALTY, DEFAULT_ROBOT_SPEED,
     DEFAULT_TURN_COST, DEFAULT_TURN_RATE, Lattice, Motion, State, heading_of,
@@ -187,7 +188,9 @@ pub struct Limits {
 impl Default for Limits {
     fn default() -> Self {
         Limits {
-            max_cells: 4_194_304,
+            // a 200 × 200 m floor at 0.05 m (4000²) fits; memory is bounded by what a plan
+            // touches and the navigation cache's budget, not by refusing the map
+            max_cells: 4096 * 4096,
             max_people: 256,
             max_expansions: 50_000_000,
             max_timeout_ms: 30_000,
@@ -275,7 +278,7 @@ impl PlanService {
         PlanService {
             registry,
             cache: Mutex::new(CostCache::new(DEFAULT_CACHE_BYTES)),
-            nav: NavCache::new(),
+            nav: NavCache::new(navigation::DEFAULT_NAV_CACHE_BYTES),
             contexts: Mutex::new(Vec::new()),
             max_pooled_contexts: 4,
             limits,
@@ -331,6 +334,19 @@ impl PlanService {
         self
     }
 
+    /// Caps what the maps' static layers and heuristic fields may hold together at `bytes`
+    /// (the least recently used are evicted beyond it).
+    pub fn with_nav_cache_bytes(mut self, bytes: usize) -> Self {
+        self.nav = NavCache::new(bytes);
+        self
+    }
+
+    /// What the static-layer and heuristic-field caches hold, and how often a plan found its
+    /// map's static layer built.
+    pub fn nav_stats(&self) -> navigation::NavStats {
+        self.nav.stats()
+    }
+
     /// Keeps at most `n` search contexts for reuse: the number of plans that run at once.
     pub fn with_pooled_contexts(mut self, n: usize) -> Self {
         self.max_pooled_contexts = n.max(1);
@@ -358,12 +374,49 @@ impl PlanService {
     /// for the robot its params describe. For tools that check paths against it.
     pub fn robot_grid(&self, req: &PlanRequest) -> Result<Grid, PlanError> {
         let checked = self.check(req)?;
-        Ok(self.nav.grid(
+        Ok(self
+            .nav
+            .grid(
+                req.view(),
+                checked.person_radius,
+                checked.footprint,
+                req.nav2_costs.as_deref(),
+            )?
+            .0)
+    }
+
+    /// Forgets every goal and scene planned so far (the heuristic fields and the social cost
+    /// tables), keeping what belongs to the maps (static layers, landmarks, turn tables): the
+    /// next plans are to new goals on prepared maps. For benchmarks.
+    pub fn forget_goals(&self) {
+        self.nav.forget_goals();
+        self.cache.lock().unwrap_or_else(|p| p.into_inner()).clear();
+    }
+
+    /// Waits for the landmark builds the plans so far started (on threads of their own) to
+    /// end: what a benchmark does between measurements, so that one plan's background work
+    /// does not share the cores with the next one's.
+    pub fn settle(&self) {
+        self.nav.settle();
+    }
+
+    /// Prepares a request's map for the plans that will follow on it: its static layer and
+    /// its landmarks built and cached (plans build both themselves when they are missing; the
+    /// landmarks, after the first plan asks, on a thread of their own). For a map just stored,
+    /// and for benchmarks that measure plans on a stored map.
+    pub fn prepare_map(&self, req: &PlanRequest) -> Result<(), PlanError> {
+        let checked = self.check(req)?;
+        let (grid, key) = self.nav.grid(
             req.view(),
             checked.person_radius,
             checked.footprint,
             req.nav2_costs.as_deref(),
-        )?)
+        )?;
+        if checked.heuristic.uses_field() {
+            self.nav
+                .landmarks(key, grid.geometry, &checked.motion, true);
+        }
+        Ok(())
     }
 
     /// Plans one request. CPU-bound: call it off the async runtime.
@@ -419,7 +472,7 @@ impl PlanService {
         }
         // a view, not a copy of the scene: a 2048² map's data is not copied per request; its
         // inflated static layer comes from the cache after the first plan on the map
-        let grid = self.nav.grid(
+        let (grid, layer_key) = self.nav.grid(
             req.view(),
             checked.person_radius,
             checked.footprint,
@@ -435,7 +488,7 @@ impl PlanService {
         let mut plan_costs =
             PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
-        let goal = self.goal_for(req, &grid, &scene, &checked, &social_floor)?;
+        let goal = self.goal_for(req, &grid, &scene, &checked, &social_floor, layer_key)?;
         let (result, heuristic_cells) = self.search_scene(
             req,
             &grid,
@@ -473,6 +526,8 @@ impl PlanService {
             Some(old) if previous::keeps(&result, old.cost, checked.switch_margin) => (
                 SearchResult {
                     expanded: result.expanded,
+                    // what the new search found of the optimum holds whichever path is kept
+                    lower_bound: result.lower_bound.min(old.cost),
                     ..old
                 },
                 true,
@@ -534,6 +589,7 @@ impl PlanService {
 
     /// Where the search ends: the goal cell, or the nearest within the tolerance (a 422 when
     /// none will do). `social_floor` as for `NavCache::choose_goal`.
+    #[allow(clippy::too_many_arguments)]
     fn goal_for(
         &self,
         req: &PlanRequest,
@@ -541,18 +597,20 @@ impl PlanService {
         scene: &ReadScene<'_>,
         checked: &Checked,
         social_floor: &[(usize, f32)],
+        layer_key: u64,
     ) -> Result<GoalChoice, PlanError> {
-        Ok(self
+        let mut goal = self
             .nav
             .choose_goal(
                 grid,
                 &checked.motion,
-                checked.heuristic == HeuristicKind::ObstacleAware,
+                checked.heuristic.uses_field(),
                 (req.scene.goal.x, req.scene.goal.y),
                 scene.goal_cell,
                 scene.start_cell,
                 checked.goal_tolerance,
                 social_floor,
+                layer_key,
             )
             .ok_or_else(|| {
                 SceneError::new(
@@ -560,7 +618,16 @@ impl PlanService {
                     "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
                 )
                 .coded(crate::scene::SceneCode::GoalOccupied)
-            })?)
+            })?;
+        if checked.heuristic.uses_turns() {
+            let (_, spec) = ends(req, scene, checked, &goal);
+            goal.turns = Some(self.nav.turn_table(
+                grid.geometry.resolution,
+                &checked.motion,
+                &spec,
+            ));
+        }
+        Ok(goal)
     }
 
     fn search(
@@ -582,11 +649,15 @@ impl PlanService {
             Some(field) => {
                 // the field is this (grid, goal)'s: plans to the same goal take turns with it
                 let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
-                let before = f.closed;
-                let mut fh = FieldHeuristic {
-                    field: &mut f,
-                    grid: lattice.grid,
-                    motion: lattice.motion,
+                let before = goal.closed_before.min(f.closed);
+                let mut fh = WithTurns {
+                    inner: FieldHeuristic {
+                        field: &mut f,
+                        grid: lattice.grid,
+                        motion: lattice.motion,
+                    },
+                    table: goal.turns.as_deref(),
+                    goal: goal.cell,
                 };
                 let r = run(&mut ctx, lattice, start, spec, costs, &mut fh, params);
                 let cells = f.closed - before;
@@ -643,6 +714,7 @@ fn search_params(chosen: &Chosen, checked: &Checked, cancel: &Cancel) -> SearchP
         max_expansions: checked.max_expansions,
         timeout: Duration::from_millis(checked.timeout_ms),
         cancel: cancel.clone(),
+        suboptimality: checked.suboptimality,
     }
 }
 

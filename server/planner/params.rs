@@ -49,6 +49,8 @@ pub const BOUNDS: &[(&str, Range)] = &[
     ("turn_rate", Range::closed(0.01, 100.0)),
     ("prediction_horizon_s", Range::closed(0.0, 30.0)),
     ("time_step_s", Range::closed(0.05, 5.0)),
+    // beyond 1 the path may cost twice the optimum: a robot would rather wait for a better one
+    ("suboptimality", Range::closed(0.0, 1.0)),
 ];
 
 /// Most time steps a space-time plan may predict (horizon / step): each is one pricing of the

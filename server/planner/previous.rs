@@ -134,6 +134,7 @@ mod tests {
             length: cost,
             social_cost: 0.0,
             expanded: 1,
+            lower_bound: cost,
         };
         assert!(keeps(&found(9.5), 10.0, 0.1));
         assert!(keeps(&found(9.0), 10.0, 0.1));

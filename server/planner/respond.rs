@@ -185,6 +185,10 @@ pub(super) fn response(
             Outcome::Reached => result.cost,
             _ => 0.0,
         },
+        lower_bound: match result.outcome {
+            Outcome::Reached => result.lower_bound,
+            _ => 0.0,
+        },
         kept_previous: nav.kept_previous,
         previous_cost: nav.previous_cost,
         reason: match result.outcome {
@@ -244,6 +248,7 @@ pub(super) fn response(
             goal_tolerance: checked.goal_tolerance,
             yaw_tolerance: checked.yaw_tolerance,
             heuristic: checked.heuristic,
+            suboptimality: checked.suboptimality,
             max_expansions: checked.max_expansions,
             timeout_ms: checked.timeout_ms,
             reuse_within_m: checked.reuse_within_m,

@@ -110,7 +110,7 @@ impl PlanService {
             people: &standing,
             ..req.view()
         };
-        let grid = self.nav.grid(
+        let (grid, layer_key) = self.nav.grid(
             view,
             checked.person_radius,
             checked.footprint,
@@ -178,7 +178,7 @@ impl PlanService {
         }
         let t_search = Instant::now();
         // no floor of the social cost for the heuristic: it changes with time
-        let goal = self.goal_for(req, &grid, &scenes[0], checked, &[])?;
+        let goal = self.goal_for(req, &grid, &scenes[0], checked, &[], layer_key)?;
         let lattice = Lattice::with_motion(&grid, checked.motion);
         let (start, spec) = super::ends(req, &scenes[0], checked, &goal);
         let params = TimedParams {
@@ -198,11 +198,15 @@ impl PlanService {
         let (timed, heuristic_cells) = match &goal.field {
             Some(field) => {
                 let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
-                let before = f.closed;
-                let mut fh = FieldHeuristic {
-                    field: &mut f,
-                    grid: &grid,
-                    motion: checked.motion,
+                let before = goal.closed_before.min(f.closed);
+                let mut fh = WithTurns {
+                    inner: FieldHeuristic {
+                        field: &mut f,
+                        grid: &grid,
+                        motion: checked.motion,
+                    },
+                    table: goal.turns.as_deref(),
+                    goal: goal.cell,
                 };
                 let r = astar_timed(&lattice, start, spec, &mut costs, &mut fh, &params);
                 let cells = f.closed - before;
@@ -238,6 +242,8 @@ impl PlanService {
                 let expanded = timed.result.expanded;
                 let mut old = old;
                 old.result.expanded = expanded;
+                // what the new search found of the optimum holds whichever path is kept
+                old.result.lower_bound = timed.result.lower_bound.min(old.result.cost);
                 (old, true)
             }
             _ => (timed, false),

@@ -840,7 +840,7 @@ export interface components {
          * @example obstacle_aware
          * @enum {string}
          */
-        HeuristicKind: "obstacle_aware" | "euclidean";
+        HeuristicKind: "obstacle_aware" | "obstacle_aware2d" | "euclidean";
         /** @description The training jobs this server knows. */
         JobList: {
             /**
@@ -1653,6 +1653,12 @@ export interface components {
             /** @description The navigation heuristic. */
             heuristic: components["schemas"]["HeuristicKind"];
             /**
+             * Format: double
+             * @description ε of the bounded-suboptimal search.
+             * @example 0.01
+             */
+            suboptimality?: number;
+            /**
              * Format: int64
              * @description Expansion cap.
              * @example 8000000
@@ -1954,6 +1960,16 @@ export interface components {
             yaw_tolerance?: number | null;
             heuristic?: null | components["schemas"]["HeuristicKind"];
             /**
+             * Format: double
+             * @description ε of the bounded-suboptimal search: the path's `cost` is at most (1 + ε) × the optimal
+             *     cost (for astar, proxemic and the oracle; hplsv's learned heuristic makes no such
+             *     promise, at ε = 0 either), found after far fewer expansions on large maps. The
+             *     response's `lower_bound` says how near the optimum this plan came. 0: the optimal
+             *     search. Default 0.01.
+             * @example 0.01
+             */
+            suboptimality?: number | null;
+            /**
              * Format: int64
              * @description Expansion cap; a search that reaches it ends with reason `limit`. Default 8,000,000.
              * @example 1000000
@@ -2149,6 +2165,15 @@ export interface components {
             cost?: number;
             /**
              * Format: double
+             * @description A lower bound on the optimal cost of a path to this goal, from what the search left
+             *     open (0 when none was found): the optimum lies between it and `cost`, so
+             *     `cost / lower_bound` is how far from the optimum this plan may be, at most
+             *     1 + `params.suboptimality` for astar, proxemic and the oracle (1 at ε = 0).
+             * @example 12.31
+             */
+            lower_bound?: number;
+            /**
+             * Format: double
              * @description With `previous_path`: what is left of it priced as this plan prices paths (its `cost`),
              *     or absent when it could not be kept (it leaves the start, runs into something now in
              *     the way, or ends elsewhere).
@@ -2252,8 +2277,9 @@ export interface components {
             expanded: number;
             /**
              * Format: int64
-             * @description Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
-             *     field for this map and goal already held them, or with the straight-line heuristic).
+             * @description Cells the obstacle-aware heuristic's backward search closed for this plan, to learn
+             *     that the start can reach the goal and to guide the search (0 when its field for this
+             *     map and goal already held them, or with the straight-line heuristic).
              * @example 800
              */
             heuristic_cells: number;

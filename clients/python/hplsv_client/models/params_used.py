@@ -47,6 +47,7 @@ class ParamsUsed:
         social_resolution (float | None | Unset): The resolution the learned layers were computed at, metres (hplsv's
             lattice plans only;
             absent for the other planners and space-time plans). Example: 0.2.
+        suboptimality (float | Unset): ε of the bounded-suboptimal search. Example: 0.01.
         reuse_within_m (float | None | Unset): How far people may have moved for a cached learned table to be reused,
             metres; absent
             when off. Example: 0.05.
@@ -76,6 +77,7 @@ class ParamsUsed:
     k_thresh: float | None | Unset = UNSET
     c_floor: float | None | Unset = UNSET
     social_resolution: float | None | Unset = UNSET
+    suboptimality: float | Unset = UNSET
     reuse_within_m: float | None | Unset = UNSET
     switch_margin: float | Unset = UNSET
     robot_speed: float | Unset = UNSET
@@ -133,6 +135,8 @@ class ParamsUsed:
         else:
             social_resolution = self.social_resolution
 
+        suboptimality = self.suboptimality
+
         reuse_within_m: float | None | Unset
         if isinstance(self.reuse_within_m, Unset):
             reuse_within_m = UNSET
@@ -181,6 +185,8 @@ class ParamsUsed:
             field_dict["c_floor"] = c_floor
         if social_resolution is not UNSET:
             field_dict["social_resolution"] = social_resolution
+        if suboptimality is not UNSET:
+            field_dict["suboptimality"] = suboptimality
         if reuse_within_m is not UNSET:
             field_dict["reuse_within_m"] = reuse_within_m
         if switch_margin is not UNSET:
@@ -256,6 +262,8 @@ class ParamsUsed:
 
         social_resolution = _parse_social_resolution(d.pop("social_resolution", UNSET))
 
+        suboptimality = d.pop("suboptimality", UNSET)
+
         def _parse_reuse_within_m(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -308,6 +316,7 @@ class ParamsUsed:
             k_thresh=k_thresh,
             c_floor=c_floor,
             social_resolution=social_resolution,
+            suboptimality=suboptimality,
             reuse_within_m=reuse_within_m,
             switch_margin=switch_margin,
             robot_speed=robot_speed,

@@ -75,6 +75,12 @@ class PlanParams:
                 apart) within it
                 of the goal's heading also count as arrived. Default 0 (the goal's heading exactly). Example: 0.8.
             heuristic (HeuristicKind | None | Unset):
+            suboptimality (float | None | Unset): ε of the bounded-suboptimal search: the path's `cost` is at most (1 + ε) ×
+                the optimal
+                cost (for astar, proxemic and the oracle; hplsv's learned heuristic makes no such
+                promise, at ε = 0 either), found after far fewer expansions on large maps. The
+                response's `lower_bound` says how near the optimum this plan came. 0: the optimal
+                search. Default 0.01. Example: 0.01.
             max_expansions (int | None | Unset): Expansion cap; a search that reaches it ends with reason `limit`. Default
                 8,000,000. Example: 1000000.
             timeout_ms (int | None | Unset): Search time cap in ms; a search that reaches it ends with reason `limit`.
@@ -144,6 +150,7 @@ class PlanParams:
     goal_tolerance: float | None | Unset = UNSET
     yaw_tolerance: float | None | Unset = UNSET
     heuristic: HeuristicKind | None | Unset = UNSET
+    suboptimality: float | None | Unset = UNSET
     max_expansions: int | None | Unset = UNSET
     timeout_ms: int | None | Unset = UNSET
     proxemic_amplitude: float | None | Unset = UNSET
@@ -261,6 +268,12 @@ class PlanParams:
             heuristic = self.heuristic.value
         else:
             heuristic = self.heuristic
+
+        suboptimality: float | None | Unset
+        if isinstance(self.suboptimality, Unset):
+            suboptimality = UNSET
+        else:
+            suboptimality = self.suboptimality
 
         max_expansions: int | None | Unset
         if isinstance(self.max_expansions, Unset):
@@ -405,6 +418,8 @@ class PlanParams:
             field_dict["yaw_tolerance"] = yaw_tolerance
         if heuristic is not UNSET:
             field_dict["heuristic"] = heuristic
+        if suboptimality is not UNSET:
+            field_dict["suboptimality"] = suboptimality
         if max_expansions is not UNSET:
             field_dict["max_expansions"] = max_expansions
         if timeout_ms is not UNSET:
@@ -608,6 +623,15 @@ class PlanParams:
 
         heuristic = _parse_heuristic(d.pop("heuristic", UNSET))
 
+        def _parse_suboptimality(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        suboptimality = _parse_suboptimality(d.pop("suboptimality", UNSET))
+
         def _parse_max_expansions(data: object) -> int | None | Unset:
             if data is None:
                 return data
@@ -804,6 +828,7 @@ class PlanParams:
             goal_tolerance=goal_tolerance,
             yaw_tolerance=yaw_tolerance,
             heuristic=heuristic,
+            suboptimality=suboptimality,
             max_expansions=max_expansions,
             timeout_ms=timeout_ms,
             proxemic_amplitude=proxemic_amplitude,

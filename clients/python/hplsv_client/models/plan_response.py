@@ -38,8 +38,9 @@ class PlanResponse:
         violations (int): Path states whose cell centre lies in the zone of any layer (the goal cell excepted). Example:
             0.
         expanded (int): States expanded by the search. Example: 2310.
-        heuristic_cells (int): Cells the obstacle-aware heuristic's backward search closed for this plan (0 when its
-            field for this map and goal already held them, or with the straight-line heuristic). Example: 800.
+        heuristic_cells (int): Cells the obstacle-aware heuristic's backward search closed for this plan, to learn
+            that the start can reach the goal and to guide the search (0 when its field for this
+            map and goal already held them, or with the straight-line heuristic). Example: 800.
         timing_ms (float): Total planning time, ms. Example: 1.9.
         cost_map_ms (float): Time spent on the social cost, ms: preparing (or fetching) its table — a learned layer
             is computed whole before the search — and, for a space-time plan, filling the tiles the
@@ -63,6 +64,10 @@ class PlanResponse:
             cheaper by `params.switch_margin`), not a new one. Example: False.
         cost (float | Unset): The objective the path costs, g_n + w·g_s at the goal (0 when none was found): what the
             search minimised, and what `previous_cost` is weighed against. Example: 14.2.
+        lower_bound (float | Unset): A lower bound on the optimal cost of a path to this goal, from what the search left
+            open (0 when none was found): the optimum lies between it and `cost`, so
+            `cost / lower_bound` is how far from the optimum this plan may be, at most
+            1 + `params.suboptimality` for astar, proxemic and the oracle (1 at ε = 0). Example: 12.31.
         previous_cost (float | None | Unset): With `previous_path`: what is left of it priced as this plan prices paths
             (its `cost`),
             or absent when it could not be kept (it leaves the start, runs into something now in
@@ -117,6 +122,7 @@ class PlanResponse:
     params: ParamsUsed
     kept_previous: bool | Unset = UNSET
     cost: float | Unset = UNSET
+    lower_bound: float | Unset = UNSET
     previous_cost: float | None | Unset = UNSET
     model: None | str | Unset = UNSET
     models: list[str] | Unset = UNSET
@@ -177,6 +183,8 @@ class PlanResponse:
         kept_previous = self.kept_previous
 
         cost = self.cost
+
+        lower_bound = self.lower_bound
 
         previous_cost: float | None | Unset
         if isinstance(self.previous_cost, Unset):
@@ -267,6 +275,8 @@ class PlanResponse:
             field_dict["kept_previous"] = kept_previous
         if cost is not UNSET:
             field_dict["cost"] = cost
+        if lower_bound is not UNSET:
+            field_dict["lower_bound"] = lower_bound
         if previous_cost is not UNSET:
             field_dict["previous_cost"] = previous_cost
         if model is not UNSET:
@@ -351,6 +361,8 @@ class PlanResponse:
         kept_previous = d.pop("kept_previous", UNSET)
 
         cost = d.pop("cost", UNSET)
+
+        lower_bound = d.pop("lower_bound", UNSET)
 
         def _parse_previous_cost(data: object) -> float | None | Unset:
             if data is None:
@@ -464,6 +476,7 @@ class PlanResponse:
             params=params,
             kept_previous=kept_previous,
             cost=cost,
+            lower_bound=lower_bound,
             previous_cost=previous_cost,
             model=model,
             models=models,

@@ -27,15 +27,16 @@ use ordered_float::OrderedFloat;
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 /// Nav2's maps, then building-sized ones (4000² cells): a seeded office floor at 0.05 m and
-/// Nav2's maps tiled to that size.
-const MAPS: [&str; 7] = [
+/// two of Nav2's maps tiled to that size. (tb3_sandbox tiled is left out: its copies are walled
+/// off from each other, and the sampler seldom finds two cells 5 m apart in one of them — a run
+/// spent minutes looking; name it to try, `-- quick tb3_sandbox_4000`.)
+const MAPS: [&str; 6] = [
     "depot",
     "warehouse",
     "tb3_sandbox",
     "office_4000",
     "depot_4000",
     "warehouse_4000",
-    "tb3_sandbox_4000",
 ];
 /// The side of a building-sized map: 200 m at 0.05 m.
 const LARGE: usize = 4000;
@@ -332,10 +333,13 @@ fn main() {
     // `planner=<label>` keeps only the planners whose label contains it (`planner=astar`)
     let only: Option<String> =
         std::env::args().find_map(|a| a.strip_prefix("planner=").map(String::from));
-    let maps: Vec<&str> = MAPS
+    let mut maps: Vec<&str> = MAPS
         .into_iter()
         .filter(|m| picked.is_empty() || picked.iter().any(|p| m.contains(p.as_str())))
         .collect();
+    if picked.iter().any(|p| p == "tb3_sandbox_4000") {
+        maps = vec!["tb3_sandbox_4000"];
+    }
     if std::env::args().any(|a| a == "memory") {
         memory(&maps);
         return;

@@ -17,6 +17,22 @@ struct RandomSocial {
 }
 
 impl RandomSocial {
+    /// A cost on three of ten (state, action) pairs of a w × h map, uniform in [0, 1).
+    fn new(rng: &mut StdRng, w: usize, h: usize) -> Self {
+        RandomSocial {
+            w,
+            costs: (0..w * h * HEADINGS * 4)
+                .map(|_| {
+                    if rng.random_bool(0.3) {
+                        rng.random_range(0.0..1.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        }
+    }
+
     fn at(&self, i: usize, j: usize, h: usize, a: usize) -> f32 {
         self.costs[((i + j * self.w) * HEADINGS + h) * 4 + a]
     }
@@ -142,18 +158,7 @@ fn astar_is_cost_optimal_against_dijkstra() {
                 heading_slack: 0,
             };
             let lat = Lattice::new(&grid, turn);
-            let mut social = RandomSocial {
-                w,
-                costs: (0..w * h * HEADINGS * 4)
-                    .map(|_| {
-                        if rng.random_bool(0.3) {
-                            rng.random_range(0.0..1.0)
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect(),
-            };
+            let mut social = RandomSocial::new(&mut rng, w, h);
             let params = SearchParams {
                 w: sw,
                 ..Default::default()
@@ -357,18 +362,7 @@ fn bounded_suboptimal_search_keeps_its_bound() {
         let goal = GoalSpec::at(goal_s.i, goal_s.j, rng.random_bool(0.3).then_some(goal_s.h));
         let turn = [0.0, 0.01, 0.2][case % 3];
         let lat = Lattice::new(&grid, turn);
-        let mut social = RandomSocial {
-            w,
-            costs: (0..w * h * HEADINGS * 4)
-                .map(|_| {
-                    if rng.random_bool(0.3) {
-                        rng.random_range(0.0..1.0)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-        };
+        let mut social = RandomSocial::new(&mut rng, w, h);
         let sw = [0.0, 2.0][case % 2];
         let sc = |s: State, a: Action| social.at(s.i, s.j, s.h, a.index()) as f64;
         let Some(opt) = dijkstra(&lat, start, goal, &sc, sw) else {

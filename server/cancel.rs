@@ -27,6 +27,15 @@ impl Cancel {
         }
     }
 
+    /// The same token, also cancelled at `deadline`: the work of one stage that must end by a
+    /// deadline of its own (a plan's `timeout_ms`) as well as whenever its caller gives up.
+    pub fn within(&self, deadline: Instant) -> Self {
+        Cancel {
+            flag: self.flag.clone(),
+            deadline: Some(self.deadline.map_or(deadline, |d| d.min(deadline))),
+        }
+    }
+
     pub fn cancel(&self) {
         self.flag.store(true, Ordering::Relaxed);
     }

@@ -204,6 +204,26 @@ pub struct ServeArgs {
     /// Plans running at once (default: the number of cores).
     #[arg(long, env = "HPLSV_MAX_CONCURRENT_PLANS")]
     pub max_concurrent_plans: Option<usize>,
+    /// Plans waiting for a slot, in all; a plan beyond them is a 503 with Retry-After at once.
+    #[arg(long, env = "HPLSV_MAX_QUEUED_PLANS", default_value_t = HttpConfig::default().max_queued_plans)]
+    pub max_queued_plans: usize,
+    /// Plans one client address may have waiting for a slot (a batch counts each of its
+    /// plans); beyond them its plans are a 503 with Retry-After. Slots go round the addresses
+    /// in turn, so one address's queue never waits in front of another's plans.
+    #[arg(long, env = "HPLSV_MAX_QUEUED_PLANS_PER_PEER", default_value_t = HttpConfig::default().max_queued_plans_per_peer)]
+    pub max_queued_plans_per_peer: usize,
+    /// MiB of large response bodies (plans, batches, grids) built and not yet taken by their
+    /// clients, in all; a response beyond it is a 503 with Retry-After.
+    #[arg(long, env = "HPLSV_RESPONSE_BUDGET_MIB", default_value_t = HttpConfig::default().response_budget_bytes >> 20)]
+    pub response_budget_mib: usize,
+    /// Slowest a request body may arrive, bytes a second on average (after 2 s); a slower one
+    /// is a 408 and its connection is closed. 0: no minimum.
+    #[arg(long, env = "HPLSV_BODY_MIN_RATE", default_value_t = ConnLimits::default().body_min_rate)]
+    pub body_min_rate: u64,
+    /// Longest pause between two parts of a request body, ms; a longer one is a 408 and its
+    /// connection is closed.
+    #[arg(long, env = "HPLSV_BODY_READ_TIMEOUT_MS", default_value_t = 5_000)]
+    pub body_read_timeout_ms: u64,
     /// Training jobs running at once; a further POST /v1/train is a 409. 0: this server does
     /// not train (a plan replica; POST /v1/train is a 503).
     #[arg(long, env = "HPLSV_MAX_TRAINING_JOBS", default_value_t = JobLimits::default().max_running)]
@@ -651,8 +671,13 @@ pub fn run(cli: Cli) -> Result<(), String> {
                     max_age: Duration::from_millis(a.max_connection_age_ms.max(1)),
                     write_timeout: Duration::from_millis(a.write_timeout_ms.max(1)),
                     keep_alive: !a.no_keep_alive,
+                    body_min_rate: a.body_min_rate,
+                    body_read_timeout: Duration::from_millis(a.body_read_timeout_ms.max(1)),
                     ..ConnLimits::default()
                 },
+                max_queued_plans: a.max_queued_plans,
+                max_queued_plans_per_peer: a.max_queued_plans_per_peer.max(1),
+                response_budget_bytes: a.response_budget_mib.max(1) << 20,
                 body_timeout: Duration::from_millis(a.body_timeout_ms.max(1)),
                 cors_origins: a.cors_origin.clone(),
                 jobs_dir: a.jobs_dir.clone(),

@@ -221,6 +221,22 @@ pub struct SearchResult {
     pub lower_bound: f64,
 }
 
+impl SearchResult {
+    /// A search cut off by its limit before reaching the goal, after `expanded` expansions.
+    pub fn cut_off(expanded: u64) -> SearchResult {
+        SearchResult {
+            outcome: Outcome::Limit,
+            path: Vec::new(),
+            cost: 0.0,
+            nav_cost: 0.0,
+            length: 0.0,
+            social_cost: 0.0,
+            expanded,
+            lower_bound: 0.0,
+        }
+    }
+}
+
 const NO_PARENT: u32 = u32::MAX;
 
 /// f's resolution in a heap key: 2⁻³² m (0.2 nm). Values that differ by less are the same f.

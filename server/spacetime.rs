@@ -76,6 +76,18 @@ pub struct TimedResult {
     pub waits: usize,
 }
 
+impl TimedResult {
+    /// A space-time search cut off by its limit, after `expanded` expansions.
+    pub fn cut_off(expanded: u64) -> TimedResult {
+        TimedResult {
+            result: SearchResult::cut_off(expanded),
+            times: Vec::new(),
+            slices: Vec::new(),
+            waits: 0,
+        }
+    }
+}
+
 /// One search node: a (state, slice) with the best g found for it.
 #[derive(Debug, Clone, Copy)]
 struct Node {

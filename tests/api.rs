@@ -288,6 +288,21 @@ async fn bad_scenes_are_422_and_name_the_field() {
             Box::new(|b| b["people"][1]["yaw"] = json!(null)),
             "people[1].yaw",
         ),
+        // a model is hplsv's alone: another planner would ignore it (a megabyte of it too)
+        (
+            Box::new(|b| {
+                b["planner"] = json!("astar");
+                b["model"] = json!("x".repeat(1 << 20));
+            }),
+            "model",
+        ),
+        (
+            Box::new(|b| {
+                b["planner"] = json!("oracle");
+                b["model"] = json!("queue-v8");
+            }),
+            "model",
+        ),
     ];
     for (edit, field) in cases {
         let mut body = demo_json();

@@ -33,6 +33,9 @@ fn patient(max: usize) -> ConnLimits {
         idle_timeout: Duration::from_secs(120),
         max_age: Duration::from_secs(600),
         write_timeout: Duration::from_secs(120),
+        // no minimum body rate, and pauses of any length up to the test's end
+        body_min_rate: 0,
+        body_read_timeout: Duration::from_secs(120),
         ..ConnLimits::default()
     }
 }
@@ -516,4 +519,163 @@ async fn stalled_uploads_do_not_hold_up_a_small_plan() {
     for h in held {
         h.abort();
     }
+}
+
+/// Bodies are charged by the bytes they sent, not by what they declare: 64 small plans whose
+/// bodies stop after one byte of the 256 KiB they announce (once the whole small reserve), and
+/// four bodies of no declared length that stall (once four times the largest body each), leave
+/// room for a small plan and for a 480 KB one.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn stalled_bodies_hold_only_what_they_sent() {
+    use futures_util::stream;
+    use tower::ServiceExt;
+    let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
+    let config = HttpConfig {
+        maps_dir: Some(common::temp_dir("stall-small-maps")),
+        body_timeout: Duration::from_secs(120),
+        ..HttpConfig::default()
+    };
+    let state = common::state_with(reg, Limits::default(), config);
+    let app = common::local_app(state.clone());
+    let mut held = Vec::new();
+    let mut started = Vec::new();
+    let stalled = |length: Option<usize>| {
+        let (tx, rx) = tokio::sync::oneshot::channel::<()>();
+        let mut tx = Some(tx);
+        let mut sent = false;
+        // one byte, then nothing; says when the byte was taken
+        let body = stream::poll_fn(move |_| {
+            if !sent {
+                sent = true;
+                return std::task::Poll::Ready(Some(Ok::<_, std::io::Error>(
+                    bytes::Bytes::from_static(b"{"),
+                )));
+            }
+            if let Some(tx) = tx.take() {
+                let _ = tx.send(());
+            }
+            std::task::Poll::Pending
+        });
+        let mut req =
+            axum::http::Request::post("/v1/plan").header("content-type", "application/json");
+        if let Some(n) = length {
+            req = req.header("content-length", n.to_string());
+        }
+        let req = req.body(axum::body::Body::from_stream(body)).unwrap();
+        (req, rx)
+    };
+    for k in 0..68 {
+        let (req, rx) = stalled((k < 64).then_some(hplsv::http::SMALL_BODY_BYTES));
+        held.push(tokio::spawn(app.clone().oneshot(req)));
+        started.push(rx);
+    }
+    for rx in started {
+        tokio::time::timeout(LOCKOUT, rx)
+            .await
+            .expect("each stalled body was read from")
+            .unwrap();
+    }
+    assert_eq!(state.small_body_reserve.used(), 68);
+    let mut small = common::demo_json();
+    small["planner"] = serde_json::json!("astar");
+    // and a plan of 480 KB (over the small bodies' size): a 600 × 400 map's cells written out
+    let mut big = small.clone();
+    big["map"] = serde_json::json!({
+        "width": 600, "height": 400, "resolution": 0.1, "origin": {"x": 0.0, "y": 0.0},
+        "data": vec![0; 600 * 400],
+    });
+    let big_text = big.to_string();
+    assert!(
+        big_text.len() > hplsv::http::SMALL_BODY_BYTES,
+        "{}",
+        big_text.len()
+    );
+    for body in [small.to_string(), big_text] {
+        let req = axum::http::Request::post("/v1/plan")
+            .header("content-type", "application/json")
+            .header("content-length", body.len().to_string())
+            .body(axum::body::Body::from(body))
+            .unwrap();
+        let res = tokio::time::timeout(LOCKOUT, app.clone().oneshot(req))
+            .await
+            .expect("a plan was held up by bodies that stalled")
+            .unwrap();
+        assert_eq!(res.status(), 200);
+    }
+    for h in held {
+        h.abort();
+    }
+}
+
+/// A body slower than the minimum rate (here: silent past the read timeout) is a 408, and its
+/// connection is closed; a body that keeps coming is read.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_body_that_stops_coming_is_a_408_and_its_connection_closes() {
+    let limits = ConnLimits {
+        body_read_timeout: Duration::from_millis(300),
+        ..patient(16)
+    };
+    let config = HttpConfig {
+        body_timeout: Duration::from_secs(120),
+        ..HttpConfig::default()
+    };
+    let server = start(limits, config).await;
+    let mut s = stalled_upload(server.addr).await;
+    let mut out = Vec::new();
+    tokio::time::timeout(LOCKOUT, s.read_to_end(&mut out))
+        .await
+        .expect("the stalled body was given up on before the body timeout")
+        .unwrap();
+    let text = String::from_utf8_lossy(&out);
+    assert!(text.starts_with("HTTP/1.1 408"), "{text}");
+    assert!(text.contains("body_timeout"), "{text}");
+    assert!(text.contains("too slowly"), "{text}");
+    // a whole body, in pieces slower than the pause allows in all but each within it, is read
+    let mut plan = common::demo_json();
+    plan["planner"] = serde_json::json!("astar");
+    let body = plan.to_string();
+    let mut s = TcpStream::connect(server.addr).await.unwrap();
+    let head = format!(
+        "POST /v1/plan HTTP/1.1\r\nhost: x\r\nconnection: close\r\ncontent-type: application/json\r\ncontent-length: {}\r\n\r\n",
+        body.len()
+    );
+    s.write_all(head.as_bytes()).await.unwrap();
+    let half = body.len() / 2;
+    s.write_all(&body.as_bytes()[..half]).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(150)).await;
+    s.write_all(&body.as_bytes()[half..]).await.unwrap();
+    let mut out = Vec::new();
+    tokio::time::timeout(LOCKOUT, s.read_to_end(&mut out))
+        .await
+        .unwrap()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out);
+    assert!(text.starts_with("HTTP/1.1 200"), "{text}");
+}
+
+/// When every socket is held by requests whose bodies trickle, one of them gives way to a new
+/// client as an idle connection would: the socket cap cannot be filled by trickling.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn trickling_requests_give_way_when_every_socket_is_taken() {
+    let limits = ConnLimits {
+        max_connections: 4,
+        max_connections_per_peer: 16,
+        pressure_idle: Duration::from_millis(50),
+        body_min_rate: 1024,
+        ..patient(4)
+    };
+    let config = HttpConfig {
+        body_timeout: Duration::from_secs(120),
+        ..HttpConfig::default()
+    };
+    let server = start(limits, config).await;
+    // twice the cap: every socket the server will hold, each a body that sent one byte
+    let mut held = Vec::new();
+    for _ in 0..8 {
+        held.push(stalled_upload(server.addr).await);
+    }
+    wait_until(|| server.stats.in_flight.get() == 8).await;
+    assert_eq!(healthz_from(ELSEWHERE, server.addr).await, 200);
+    assert!(closed(&server.stats, "evicted") >= 1);
+    drop(held);
 }

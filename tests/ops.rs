@@ -109,7 +109,8 @@ async fn metrics_count_plans_by_planner_and_outcome() {
         3.0
     );
     assert!(count(r#"hplsv_plan_expansions_sum{planner="oracle"}"#) > 10.0);
-    assert_eq!(count("hplsv_plan_slot_wait_seconds_count"), 5.0);
+    // small plans take no slot (they run at once), so none waited for one
+    assert_eq!(count("hplsv_plan_slot_wait_seconds_count"), 0.0);
     // routes by template; unmatched paths share one label, so scans cannot grow the series
     assert_eq!(
         count(r#"hplsv_http_requests_total{method="POST",route="/v1/plan",status="200"}"#),

@@ -197,6 +197,12 @@ async fn train_lifecycle() {
     assert_eq!(done["state"], "succeeded");
     assert!(done["curve"].as_array().unwrap().len() > 2);
     let model_id = done["model_id"].as_str().unwrap().to_string();
+    // model ids are public (GET /v1/models); the job's id is its owner's secret
+    let job_id = done["id"].as_str().unwrap();
+    assert!(
+        !model_id.contains(job_id.trim_start_matches("job-")),
+        "the model id {model_id} reveals the job id {job_id}"
+    );
 
     // the model is listed and plans, with no restart
     let (s, _, text) = call(&app, "GET", &format!("/v1/models/{model_id}"), None).await;
@@ -267,7 +273,30 @@ async fn train_lifecycle() {
     .unwrap();
     st["id"] = json!("job-0-0");
     st["state"] = json!("running");
+    // cut off before its model was installed: an ONNX its card never joined, and temporary
+    // files of a writer that is gone (a child process that has exited)
+    st["model_id"] = json!("never-installed");
     std::fs::write(&running, st.to_string()).unwrap();
+    let mut child = std::process::Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let leftovers = [
+        dir.join("never-installed.onnx"),
+        dir.join(format!(".never-installed.onnx.tmp-{dead}")),
+        dir.join(format!(".never-installed.json.tmp-{dead}")),
+        dir.join(format!(".other.onnx.tmp-{dead}")),
+        dir.join(".jobs").join(".job-0-2.tmp"),
+    ];
+    for f in &leftovers {
+        std::fs::write(f, b"partial").unwrap();
+    }
+    // a live writer's temporary file (this process's) is left alone
+    let live = dir.join(format!(".live.onnx.tmp-{}", std::process::id()));
+    std::fs::write(&live, b"being written").unwrap();
+    // cut off after its model's card was renamed in, before its final record: it succeeded
+    st["id"] = json!("job-0-1");
+    st["model_id"] = json!(model_id);
+    std::fs::write(dir.join(".jobs").join("job-0-1.json"), st.to_string()).unwrap();
     let reg = Arc::new(ModelRegistry::open(&dir, ort()));
     assert!(reg.get(&model_id).is_some());
     let jobs = JobManager::open(reg, dir.clone(), JobLimits::default());
@@ -277,6 +306,24 @@ async fn train_lifecycle() {
         states.contains(&("job-0-0".into(), JobState::Interrupted)),
         "{states:?}"
     );
+    assert!(
+        states.contains(&("job-0-1".into(), JobState::Succeeded)),
+        "a job whose model is installed reads succeeded: {states:?}"
+    );
+    for f in &leftovers {
+        assert!(!f.exists(), "{} was not collected", f.display());
+    }
+    assert!(live.exists(), "a live writer's temporary file was removed");
+    std::fs::remove_file(&live).unwrap();
+    // and on disk: a second restart reads the same
+    let reg = Arc::new(ModelRegistry::open(&dir, ort()));
+    let again = JobManager::open(reg, dir.clone(), JobLimits::default());
+    let job1 = again
+        .list()
+        .into_iter()
+        .find(|j| j.id == "job-0-1")
+        .unwrap();
+    assert_eq!(job1.state, JobState::Succeeded);
     assert!(states.iter().any(|(_, s)| *s == JobState::Succeeded));
     assert!(states.iter().any(|(_, s)| *s == JobState::Cancelled));
 }

@@ -50,6 +50,8 @@ pub struct ApiError {
     pub field: Option<String>,
     /// The problem's `code` when it is not the type's own name (a plan's failure code).
     pub code: Option<&'static str>,
+    /// Seconds after which a refused request may be retried (`Retry-After`).
+    pub retry_after: Option<u64>,
 }
 
 impl ApiError {
@@ -76,7 +78,14 @@ impl ApiError {
             detail: detail.into(),
             field: None,
             code: None,
+            retry_after: None,
         }
+    }
+
+    /// Says when to retry (`Retry-After`, seconds): a refusal for load, not for the request.
+    pub fn with_retry_after(mut self, secs: u64) -> Self {
+        self.retry_after = Some(secs);
+        self
     }
 
     /// Sets the problem's `code`.
@@ -180,6 +189,10 @@ impl IntoResponse for ApiError {
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/problem+json"),
         );
+        if let Some(secs) = self.retry_after {
+            res.headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(secs));
+        }
         if self.status == StatusCode::UNAUTHORIZED {
             res.headers_mut().insert(
                 header::WWW_AUTHENTICATE,

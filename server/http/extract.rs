@@ -1,12 +1,12 @@
 //! `ApiJson`: a JSON body extractor whose rejections are problem+json and name the offending field.
 
 use axum::body::Bytes;
-use axum::extract::rejection::BytesRejection;
 use axum::extract::{FromRequest, Request};
 use axum::http::{StatusCode, header};
 use serde::de::DeserializeOwned;
 
 use super::AppState;
+use super::admission::BodyHold;
 use super::error::ApiError;
 
 /// The answers of `ApiJson` before a handler runs, for each JSON route's OpenAPI responses
@@ -36,6 +36,18 @@ impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
+        let ApiJsonChecked = check_json_type(&req)?;
+        let (bytes, _held) = read_body(req, state).await?;
+        parse_json(&bytes).map(ApiJson)
+    }
+}
+
+/// A request whose content type is JSON.
+struct ApiJsonChecked;
+
+/// Checks that a request says its body is JSON.
+fn check_json_type(req: &Request) -> Result<ApiJsonChecked, ApiError> {
+    {
         // JSON only, and said so: form encoding (or no type at all) is what a cross-site form or
         // a bare `curl -d` sends, and reading it as JSON would let any web page post here
         // without a CORS preflight
@@ -60,23 +72,112 @@ impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
                 format!("expected content-type application/json, got {got}"),
             ));
         }
-        // the whole body within the body timeout: a client trickling bytes holds a connection
-        // and a buffer, so it gets a deadline rather than the server's patience
-        let limit = state.config.body_timeout;
-        let read = tokio::time::timeout(limit, Bytes::from_request(req, state))
-            .await
-            .map_err(|_| ApiError::body_timeout(limit))?;
-        let bytes = read.map_err(|e| match e {
-            BytesRejection::FailedToBufferBody(inner)
-                if inner.status() == StatusCode::PAYLOAD_TOO_LARGE =>
-            {
-                ApiError::too_large(
-                    "the request body exceeds the configured size limit (see --max-body-bytes)",
-                )
+    }
+    Ok(ApiJsonChecked)
+}
+
+/// A JSON body read and parsed, with the body budget it holds: for handlers that keep the
+/// parsed value while they work (a plan's scene is about as large as its body).
+pub struct HeldJson<T> {
+    pub value: T,
+    pub held: BodyHeld,
+}
+
+impl<T: DeserializeOwned> FromRequest<AppState> for HeldJson<T> {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
+        let ApiJsonChecked = check_json_type(&req)?;
+        let (bytes, held) = read_body(req, state).await?;
+        Ok(HeldJson {
+            value: parse_json(&bytes)?,
+            held,
+        })
+    }
+}
+
+/// The budget a body's bytes hold: of the small reserve, then of the large budget.
+pub struct BodyHeld {
+    _small: BodyHold,
+    _large: BodyHold,
+}
+
+/// Reads a request body whole, charging each part to the body budgets as it arrives (the
+/// first `SMALL_BODY_BYTES` to the small reserve, unless the body declares more, the rest to
+/// the large budget; each with a share per peer), so that a body that stalls holds what it
+/// sent and no more. Waits, the body unread, when the budget is full.
+pub async fn read_body(req: Request, st: &AppState) -> Result<(Bytes, BodyHeld), ApiError> {
+    use http_body_util::BodyExt;
+    let client = super::admission::Client::of(&req);
+    let max = st.config.max_body_bytes;
+    let declared = req
+        .headers()
+        .get(header::CONTENT_LENGTH)
+        .and_then(|v| v.to_str().ok()?.parse::<usize>().ok());
+    if declared.is_some_and(|n| n > max) {
+        return Err(too_large());
+    }
+    let small_first = declared.is_none_or(|n| n <= super::SMALL_BODY_BYTES);
+    let mut small = st.small_body_reserve.hold(client.ip);
+    let mut large = st.body_budget.hold(client.ip);
+    let mut body = req.into_body();
+    let mut buf = Vec::with_capacity(declared.unwrap_or(0).min(max));
+    // the whole body within the body timeout: a client trickling bytes holds a connection
+    // and a buffer, so it gets a deadline rather than the server's patience (the connection
+    // holds it to a minimum rate too)
+    let limit = st.config.body_timeout;
+    let read = async {
+        while let Some(frame) = body.frame().await {
+            let frame = frame.map_err(body_error)?;
+            let Ok(data) = frame.into_data() else {
+                continue;
+            };
+            if buf.len() + data.len() > max {
+                return Err(too_large());
             }
-            other => ApiError::bad_json(other.body_text()),
-        })?;
-        parse_json(&bytes).map(ApiJson)
+            let n = data.len();
+            let in_small = if small_first {
+                n.min(super::SMALL_BODY_BYTES.saturating_sub(small.bytes()))
+            } else {
+                0
+            };
+            if in_small > 0 {
+                st.small_body_reserve.grow(&mut small, in_small).await;
+            }
+            if n > in_small {
+                st.body_budget.grow(&mut large, n - in_small).await;
+            }
+            buf.extend_from_slice(&data);
+        }
+        Ok::<_, ApiError>(())
+    };
+    tokio::time::timeout(limit, read)
+        .await
+        .map_err(|_| ApiError::body_timeout(limit))??;
+    Ok((
+        Bytes::from(buf),
+        BodyHeld {
+            _small: small,
+            _large: large,
+        },
+    ))
+}
+
+fn too_large() -> ApiError {
+    ApiError::too_large("the request body exceeds the configured size limit (see --max-body-bytes)")
+}
+
+/// What a failing body read is to the client: too slow (408), or broken off (400).
+fn body_error(e: axum::Error) -> ApiError {
+    use std::error::Error;
+    match e.source().and_then(super::serve::slow_body) {
+        Some(slow) => ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "body-timeout",
+            "Request body timeout",
+            format!("{slow} (see --body-min-rate, --body-read-timeout-ms)"),
+        ),
+        None => ApiError::bad_json(format!("cannot read the request body: {e}")),
     }
 }
 

@@ -1,5 +1,6 @@
 //! The HTTP API: one module per resource, each exposing a router, joined with one `AppState`.
 
+pub mod admission;
 pub mod auth;
 pub mod error;
 pub mod extract;
@@ -10,6 +11,7 @@ pub mod models;
 pub mod openapi;
 pub mod ops;
 pub mod plan;
+pub mod respond;
 pub mod scenarios;
 pub mod scenes;
 pub mod serve;
@@ -43,6 +45,13 @@ pub struct HttpConfig {
     pub request_timeout: Duration,
     /// Plans running at once; more wait for a slot.
     pub max_concurrent_plans: usize,
+    /// Plans waiting for a slot, in all; beyond it a plan is a 503 with Retry-After.
+    pub max_queued_plans: usize,
+    /// Plans one peer address may have waiting for a slot.
+    pub max_queued_plans_per_peer: usize,
+    /// Bytes of large response bodies built and not yet taken by their clients; beyond it a
+    /// response is a 503 with Retry-After.
+    pub response_budget_bytes: usize,
     /// Directory of the static page served at `/`, if any.
     pub frontend_dir: Option<PathBuf>,
     /// Quotas of training jobs (running, kept, candidate models, disk).
@@ -73,6 +82,9 @@ impl Default for HttpConfig {
             max_body_bytes: 32 << 20,
             request_timeout: Duration::from_secs(30),
             max_concurrent_plans: std::thread::available_parallelism().map_or(2, |n| n.get()),
+            max_queued_plans: 256,
+            max_queued_plans_per_peer: 32,
+            response_budget_bytes: 512 << 20,
             frontend_dir: None,
             jobs: JobLimits::default(),
             train_caps: TrainCaps::default(),
@@ -87,31 +99,36 @@ impl Default for HttpConfig {
     }
 }
 
-/// The plan body budget, KiB: four bodies of the largest size.
-pub fn body_budget_kib(max_body_bytes: usize) -> usize {
-    (4 * max_body_bytes).div_ceil(1024).max(1)
+/// The body budget, bytes: four bodies of the largest size.
+pub fn body_budget_bytes(max_body_bytes: usize) -> usize {
+    4 * max_body_bytes.max(1)
 }
 
-/// Plan bodies declaring at most this many bytes are admitted from their own reserve, so large
-/// bodies — stalled or not — can never hold up a small plan.
+/// A body's first this many bytes come from a reserve of their own (unless it declares more),
+/// so large bodies — stalled or not — can never hold up a small plan.
 pub const SMALL_BODY_BYTES: usize = 256 << 10;
-/// The reserve for small plan bodies, KiB: 64 of the largest small body.
-pub const SMALL_BODY_RESERVE_KIB: usize = 64 * SMALL_BODY_BYTES / 1024;
+/// The reserve for small bodies, bytes: 64 of the largest small body.
+pub const SMALL_BODY_RESERVE_BYTES: usize = 64 * SMALL_BODY_BYTES;
 
 /// Shared state of every handler.
 #[derive(Clone)]
 pub struct AppState {
     pub planner: Arc<PlanService>,
     pub config: Arc<HttpConfig>,
-    /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing.
-    pub plan_slots: Arc<Semaphore>,
-    /// KiB of plan request bodies that may be read and held at once (4 × the body limit), by
-    /// declared length: the rest wait unread, which bounds the memory a burst of large maps
-    /// takes, while small requests (and slow clients declaring small bodies) barely use it.
-    pub plan_body_budget: Arc<Semaphore>,
-    /// KiB reserved for plan bodies of at most `SMALL_BODY_BYTES`, apart from the budget above:
-    /// four stalled 32 MiB uploads take the large budget, not this.
-    pub small_body_reserve: Arc<Semaphore>,
+    /// Bounds CPU-bound plans to the cores, so a burst queues instead of thrashing; shared
+    /// round-robin over the clients, the queue bounded.
+    pub plan_slots: Arc<admission::FairSlots>,
+    /// Bytes of JSON request bodies read and held at once (4 × the body limit, half of it at
+    /// most for one peer), charged as they arrive: beyond it bodies wait unread, which bounds
+    /// the memory a burst of large maps takes, while a body that stalls holds only what it sent.
+    pub body_budget: Arc<admission::BodyBudget>,
+    /// Bytes reserved for bodies' first `SMALL_BODY_BYTES` (a quarter of it at most for one
+    /// peer), apart from the budget above: large uploads never take it.
+    pub small_body_reserve: Arc<admission::BodyBudget>,
+    /// Bytes of large responses built and not yet taken by their clients.
+    pub response_budget: Arc<Semaphore>,
+    /// Large responses serialised at once (off the async runtime), one per slot.
+    pub serialise_slots: Arc<Semaphore>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
     /// The threads plans run on, one per slot.
@@ -147,13 +164,24 @@ impl AppState {
             config.jobs,
         );
         let slots = config.max_concurrent_plans.max(1);
-        let budget = body_budget_kib(config.max_body_bytes);
+        let budget = body_budget_bytes(config.max_body_bytes);
         AppState {
             planner: Arc::new(planner.with_pooled_contexts(slots)),
+            plan_slots: admission::FairSlots::new(
+                slots,
+                config.max_queued_plans,
+                config.max_queued_plans_per_peer,
+            ),
+            body_budget: admission::BodyBudget::new(budget, budget / 2),
+            small_body_reserve: admission::BodyBudget::new(
+                SMALL_BODY_RESERVE_BYTES,
+                SMALL_BODY_RESERVE_BYTES / 4,
+            ),
+            response_budget: Arc::new(Semaphore::new(respond::budget_units(
+                config.response_budget_bytes,
+            ))),
+            serialise_slots: Arc::new(Semaphore::new(slots)),
             config: Arc::new(config),
-            plan_slots: Arc::new(Semaphore::new(slots)),
-            plan_body_budget: Arc::new(Semaphore::new(budget)),
-            small_body_reserve: Arc::new(Semaphore::new(SMALL_BODY_RESERVE_KIB)),
             jobs: Arc::new(jobs),
             plan_workers: Arc::new(workers::Workers::new(slots)),
             maps: Arc::new(maps),

@@ -3,18 +3,19 @@
 
 use std::time::Instant;
 
-use axum::Json;
 use axum::extract::{FromRequest, Request, State};
-use axum::http::header;
+use axum::http::StatusCode;
+use axum::response::Response;
 use futures_util::future::join_all;
 use serde::{Deserialize, Serialize};
-use tokio::sync::OwnedSemaphorePermit;
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 use super::AppState;
+use super::admission::Client;
 use super::error::{ApiError, Problem};
-use super::extract::ApiJson;
+use super::extract::HeldJson;
+use super::respond;
 use crate::cancel::Cancel;
 use crate::planner::{PlanBatch, PlanRequest, PlanResponse, PlannerKind};
 
@@ -50,23 +51,29 @@ pub fn router() -> OpenApiRouter<AppState> {
         (status = 413, description = "Body, map, people or social cost region over the limits", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Body is not application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Invalid scene or parameters; `field` names the offender", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "ONNX Runtime unavailable, no default model, or the request timed out", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "ONNX Runtime unavailable, no default model, the request timed out, or the server is overloaded (`code: overloaded`: the plan queue or the response budget is full; retry after `Retry-After` seconds)", body = Problem, content_type = "application/problem+json"),
     )
 )]
-async fn plan(State(st): State<AppState>, req: Request) -> Result<Json<PlanResponse>, ApiError> {
+async fn plan(State(st): State<AppState>, req: Request) -> Result<Response, ApiError> {
+    let client = Client::of(&req);
     let mut planner = None;
     let deadline = Instant::now() + st.config.request_timeout;
     let res = bounded(&st, async {
-        let _admitted = admit(&st, declared(&st, &req)).await?;
-        let ApiJson(body) = ApiJson::<PlanRequest>::from_request(req, &st).await?;
+        let HeldJson { value: body, held } =
+            HeldJson::<PlanRequest>::from_request(req, &st).await?;
         planner = Some(body.planner);
         let body = super::maps::resolve(&st.maps, body).await?;
-        run(&st, body, deadline).await
+        if body.include_cost_map {
+            respond::has_room(&st)?;
+        }
+        let planned = run(&st, body, deadline, client).await;
+        drop(held);
+        planned
     })
     .await;
     let name = planner.map_or("unknown", |p| p.name());
-    count(&st, name, res.as_ref());
-    res.map(Json)
+    count(&st, name, res.as_ref().map(|p| &p.summary));
+    respond::json(&st, StatusCode::OK, res?.json)
 }
 
 /// One plan of a batch: its planner and either the plan or why the server could not make it.
@@ -118,56 +125,106 @@ pub struct BatchResponse {
         (status = 413, description = "Body, map, people or social cost region over the limits", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "Body is not application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Invalid scene, plans or parameters; `field` names the offender", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "The batch did not finish within the request time limit", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The batch did not finish within the request time limit, or the server is overloaded (`code: overloaded`: no room in the plan queue for all its plans, or the response budget is full; retry after `Retry-After` seconds)", body = Problem, content_type = "application/problem+json"),
     )
 )]
-async fn plan_batch(
-    State(st): State<AppState>,
-    req: Request,
-) -> Result<Json<BatchResponse>, ApiError> {
+async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response, ApiError> {
+    let client = Client::of(&req);
     let deadline = Instant::now() + st.config.request_timeout;
     let res = bounded(&st, async {
-        let _admitted = admit(&st, declared(&st, &req)).await?;
-        let ApiJson(PlanBatch { base, plans }) =
-            ApiJson::<PlanBatch>::from_request(req, &st).await?;
+        let HeldJson {
+            value: PlanBatch { base, plans },
+            held,
+        } = HeldJson::<PlanBatch>::from_request(req, &st).await?;
         // the scene moves through the lookup: an inline grid is not copied for it
         let base = super::maps::resolve(&st.maps, base).await?;
         let batch = PlanBatch { base, plans };
-        let runs = (0..batch.plans.len()).map(|i| {
-            let req = batch.request(i);
+        let requests: Vec<PlanRequest> = (0..batch.plans.len()).map(|i| batch.request(i)).collect();
+        // refused whole, not in part, when its plans cannot all have a place in the queue
+        let heavy = requests.iter().filter(|r| !st.planner.is_small(r)).count();
+        if !st.plan_slots.has_room(client, heavy) {
+            return Err(queue_full(&st));
+        }
+        if requests.iter().any(|r| r.include_cost_map) {
+            respond::has_room(&st)?;
+        }
+        drop(batch);
+        let runs = requests.into_iter().map(|req| {
             let st = &st;
             async move {
                 let planner = req.planner;
-                let res = run(st, req, deadline).await;
-                count(st, planner.name(), res.as_ref());
+                let res = run(st, req, deadline, client).await;
+                count(st, planner.name(), res.as_ref().map(|p| &p.summary));
                 (planner, res)
             }
         });
-        let mut plans = Vec::with_capacity(batch.plans.len());
+        let mut items = Vec::new();
         for (i, (planner, res)) in join_all(runs).await.into_iter().enumerate() {
             match res {
-                Ok(plan) => plans.push(BatchItem {
-                    planner,
-                    plan: Some(plan),
-                    problem: None,
-                }),
+                Ok(plan) => items.push((planner, Ok(plan.json))),
                 // the request's fault: the whole batch's answer, naming the plan when it is its own
                 Err(e) if e.status.is_client_error() => return Err(in_plan(e, i)),
                 // the batch ran out of time: nothing of it is worth more than the 503
                 Err(_) if Instant::now() >= deadline => {
                     return Err(timed_out(st.config.request_timeout));
                 }
-                Err(e) => plans.push(BatchItem {
-                    planner,
-                    plan: None,
-                    problem: Some(e.problem()),
-                }),
+                Err(e) => items.push((planner, Err(e.problem()))),
             }
         }
-        Ok(BatchResponse { plans })
+        drop(held);
+        Ok(items)
     })
-    .await;
-    res.map(Json)
+    .await?;
+    // the items' JSON, each written by its plan's worker, joined off the runtime when large
+    let large = res
+        .iter()
+        .map(|(_, r)| r.as_ref().map_or(0, |j| j.len()))
+        .sum::<usize>()
+        >= respond::LARGE_BYTES;
+    let join = move || batch_json(res);
+    let json = if large {
+        tokio::task::spawn_blocking(join)
+            .await
+            .map_err(|e| ApiError::internal("joining the batch failed", e))?
+    } else {
+        join()
+    };
+    respond::json(&st, StatusCode::OK, json)
+}
+
+/// The batch's JSON (a `BatchResponse`) from its items' plans, already JSON.
+fn batch_json(items: Vec<(PlannerKind, Result<Vec<u8>, Problem>)>) -> Vec<u8> {
+    let len: usize = items
+        .iter()
+        .map(|(_, r)| r.as_ref().map_or(256, |j| j.len() + 32))
+        .sum();
+    let mut out = Vec::with_capacity(len + 16);
+    out.extend_from_slice(b"{\"plans\":[");
+    for (k, (planner, item)) in items.into_iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        match item {
+            Ok(plan) => {
+                out.extend_from_slice(b"{\"planner\":");
+                serde_json::to_writer(&mut out, &planner).expect("a planner serialises");
+                out.extend_from_slice(b",\"plan\":");
+                out.extend_from_slice(&plan);
+                out.push(b'}');
+            }
+            Err(problem) => serde_json::to_writer(
+                &mut out,
+                &BatchItem {
+                    planner,
+                    plan: None,
+                    problem: Some(problem),
+                },
+            )
+            .expect("an item serialises"),
+        }
+    }
+    out.extend_from_slice(b"]}");
+    out
 }
 
 /// A plan's error as the batch's: a field of the plan's own options is named under
@@ -207,74 +264,83 @@ fn timed_out(timeout: std::time::Duration) -> ApiError {
     ))
 }
 
-/// Admission before the body is read, by its declared size (the limit when it declares none):
-/// requests beyond the budget wait with their bodies unread (in the socket, not in memory), so
-/// a burst of large maps holds at most the budget; small bodies have a reserve of their own,
-/// which large ones — however slowly they arrive — never touch.
-async fn admit(st: &AppState, declared: usize) -> Result<OwnedSemaphorePermit, ApiError> {
-    let max = st.config.max_body_bytes;
-    let (pool, cap) = if declared <= super::SMALL_BODY_BYTES {
-        (&st.small_body_reserve, super::SMALL_BODY_RESERVE_KIB)
-    } else {
-        (&st.plan_body_budget, super::body_budget_kib(max))
-    };
-    let kib = declared.div_ceil(1024).clamp(1, cap) as u32;
-    pool.clone()
-        .acquire_many_owned(kib)
-        .await
-        .map_err(|e| ApiError::internal("plan admission closed", e))
+/// The answer to a plan the queue has no place for.
+fn queue_full(st: &AppState) -> ApiError {
+    ApiError::unavailable(format!(
+        "every planning slot is busy and the queue is full ({} plans in all, {} from one client; see --max-queued-plans, --max-queued-plans-per-peer); retry shortly",
+        st.config.max_queued_plans, st.config.max_queued_plans_per_peer
+    ))
+    .with_code("overloaded")
+    .with_retry_after(1)
 }
 
-/// The body size a request declares, or the body limit when it declares none (or more).
-fn declared(st: &AppState, req: &Request) -> usize {
-    let max = st.config.max_body_bytes;
-    req.headers()
-        .get(header::CONTENT_LENGTH)
-        .and_then(|v| v.to_str().ok()?.parse::<usize>().ok())
-        .map_or(max, |n| n.min(max))
+/// A plan made: its JSON, and the response without its large parts (the cost map, the ROS
+/// grids) for the metrics.
+struct Planned {
+    json: Vec<u8>,
+    summary: PlanResponse,
 }
 
-/// One plan on a planning slot, cancelled at the request's `deadline` or when its future is
-/// dropped.
+impl Planned {
+    /// Serialises `plan` (where it was made: on its worker for a large one) and keeps its
+    /// summary.
+    fn of(mut plan: PlanResponse) -> Result<Planned, ApiError> {
+        let json =
+            serde_json::to_vec(&plan).map_err(|e| ApiError::internal("serialising a plan", e))?;
+        plan.cost_map = None;
+        plan.nav_msgs = None;
+        Ok(Planned {
+            json,
+            summary: plan,
+        })
+    }
+}
+
+/// One plan, cancelled at the request's `deadline` or when its future is dropped: a small one
+/// at once where it is (no slot: it cannot take long, so no queue of large ones holds it up),
+/// any other on a planning slot when its client's turn comes.
 async fn run(
     st: &AppState,
     body: PlanRequest,
     deadline: Instant,
-) -> Result<PlanResponse, ApiError> {
+    client: Client,
+) -> Result<Planned, ApiError> {
     let cancel = Cancel::until(deadline);
     // dropping this future (the timeout, or the client going away) cancels the search
     let guard = cancel.on_drop();
-    let waited = Instant::now();
-    let slot = st
-        .plan_slots
-        .clone()
-        .acquire_owned()
-        .await
-        .map_err(|e| ApiError::internal("planning slots closed", e))?;
-    st.metrics
-        .slot_wait_seconds
-        .observe(waited.elapsed().as_secs_f64());
     let svc = st.planner.clone();
-    let token = cancel.clone();
     let res = if svc.is_small(&body) {
-        // a plan that cannot take long runs here: handing it to a blocking thread and back
+        // a plan that cannot take long runs here: handing it to a worker thread and back
         // (two context switches) costs more than the plan
-        let _slot = slot;
-        svc.plan_with(&body, &token).map_err(ApiError::from)
+        svc.plan_with(&body, &cancel)
+            .map_err(ApiError::from)
+            .and_then(Planned::of)
     } else {
+        let waited = Instant::now();
+        let slot = st
+            .plan_slots
+            .acquire(client)
+            .await
+            .map_err(|_| queue_full(st))?;
+        st.metrics
+            .slot_wait_seconds
+            .observe(waited.elapsed().as_secs_f64());
+        let token = cancel.clone();
         // the slot moves into the job and is released only when the search really ends, so
-        // abandoned searches can never outnumber the slots (nor the workers, one per slot)
-        // the worker logs inside this request's span (its id, method, path)
+        // abandoned searches can never outnumber the slots (nor the workers, one per slot);
+        // the worker logs inside this request's span (its id, method, path) and writes the
+        // plan's JSON there too, off the async runtime
         let span = tracing::Span::current();
         st.plan_workers
             .run(move || {
                 let _span = span.enter();
                 let _slot = slot;
                 svc.plan_with(&body, &token)
+                    .map_err(ApiError::from)
+                    .and_then(Planned::of)
             })
             .await
             .ok_or_else(|| ApiError::internal("planning task failed", "the plan panicked"))?
-            .map_err(ApiError::from)
     };
     if res.is_ok() {
         guard.disarm();

@@ -61,7 +61,19 @@ pub struct ConnLimits {
     pub keep_alive: bool,
     /// Largest request head (start line and headers), bytes; a larger one is a 431.
     pub max_header_bytes: usize,
+    /// Slowest a request body may arrive on average, bytes a second of the time the server
+    /// waits for it (after a grace of `BODY_RATE_GRACE`); a slower body is a 408 and its
+    /// connection closed, and under pressure its connection gives way as an idle one would.
+    /// 0: no minimum.
+    pub body_min_rate: u64,
+    /// Longest pause between two reads of a request body (the server waiting, the client
+    /// silent); a longer one is a 408 and the connection closed.
+    pub body_read_timeout: Duration,
 }
+
+/// How long a body may take before its average rate is held to `body_min_rate` (its first
+/// bytes, a TCP slow start, a client between its head and its body).
+pub const BODY_RATE_GRACE: Duration = Duration::from_secs(2);
 
 impl Default for ConnLimits {
     fn default() -> Self {
@@ -75,6 +87,8 @@ impl Default for ConnLimits {
             write_timeout: Duration::from_secs(10),
             keep_alive: true,
             max_header_bytes: 64 << 10,
+            body_min_rate: 1024,
+            body_read_timeout: Duration::from_secs(5),
         }
     }
 }
@@ -142,6 +156,38 @@ struct Conn {
     owed: Mutex<Vec<Weak<AtomicU64>>>,
     /// Wakes the connection's task when a response body is made, to watch it.
     responded: Notify,
+    /// Each request body's progress (see `Metered`).
+    bodies: Mutex<Vec<Weak<BodyProgress>>>,
+    /// Wakes the connection's task to drop it at once (every socket is taken and this one is
+    /// idle or waits on a lagging body).
+    kill: Notify,
+    /// Set once `kill` was sent (the socket is as good as free).
+    killed: AtomicBool,
+}
+
+/// A request body's progress as its connection's admission reads it.
+struct BodyProgress {
+    bytes: AtomicU64,
+    /// Time the server has waited for the client before the current wait, ns.
+    waited_ns: AtomicU64,
+    /// When the current wait began, ns since the connection's epoch (`NOT_OWED`: not waiting).
+    waiting_since: AtomicU64,
+}
+
+impl BodyProgress {
+    /// Whether the body is behind the minimum rate now, having been waited for at least
+    /// `min`: its request holds the connection without doing anything a server should wait
+    /// for.
+    fn lagging(&self, epoch: Instant, now: Instant, rate: u64, min: Duration) -> bool {
+        let since = self.waiting_since.load(Ordering::Acquire);
+        if since == NOT_OWED || rate == 0 {
+            return false;
+        }
+        let waited = Duration::from_nanos(self.waited_ns.load(Ordering::Acquire))
+            + now.saturating_duration_since(epoch + Duration::from_nanos(since));
+        waited >= min
+            && (self.bytes.load(Ordering::Acquire) as f64) < rate as f64 * waited.as_secs_f64()
+    }
 }
 
 /// A body slot's value when the body is not waiting for the client.
@@ -171,6 +217,24 @@ impl Conn {
         }
         let since = self.epoch + Duration::from_nanos(self.idle_since.load(Ordering::Acquire));
         Some(now.saturating_duration_since(since))
+    }
+
+    /// How idle the connection counts as for admission: idle, or every request in flight a
+    /// body behind the minimum rate (counted as idle for `min`: after connections truly idle
+    /// longer).
+    fn evictable_for(&self, now: Instant, rate: u64, min: Duration) -> Option<Duration> {
+        if let Some(idle) = self.idle_for(now) {
+            return Some(idle);
+        }
+        let busy = self.busy.load(Ordering::Acquire);
+        let mut bodies = self.bodies.lock().unwrap_or_else(|e| e.into_inner());
+        bodies.retain(|w| w.strong_count() > 0);
+        let lagging = bodies
+            .iter()
+            .filter_map(|w| w.upgrade())
+            .filter(|b| b.lagging(self.epoch, now, rate, min))
+            .count();
+        (busy > 0 && lagging >= busy).then_some(min)
     }
 }
 
@@ -307,26 +371,27 @@ impl Table {
         ip: Option<IpAddr>,
         now: Instant,
         min: Duration,
+        rate: u64,
     ) -> Option<Arc<Conn>> {
         inner
             .conns
             .values()
             .filter(|c| !c.closing.load(Ordering::Acquire) && ip.is_none_or(|ip| c.ip == ip))
-            .filter_map(|c| Some((c.idle_for(now)?, c)))
+            .filter_map(|c| Some((c.evictable_for(now, rate, min)?, c)))
             .filter(|(idle, _)| *idle >= min)
             .max_by_key(|(idle, c)| (*idle, std::cmp::Reverse(c.id)))
             .map(|(_, c)| c.clone())
     }
 
-    /// How many of `ip`'s connections have a request in flight.
-    fn busy_of(inner: &Inner, ip: IpAddr) -> usize {
+    /// How many of `ip`'s connections have a request in flight that is not a lagging body.
+    fn busy_of(inner: &Inner, ip: IpAddr, now: Instant, min: Duration, rate: u64) -> usize {
         inner
             .conns
             .values()
             .filter(|c| {
                 c.ip == ip
                     && !c.closing.load(Ordering::Acquire)
-                    && c.busy.load(Ordering::Acquire) > 0
+                    && c.evictable_for(now, rate, min).is_none()
             })
             .count()
     }
@@ -355,25 +420,42 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
     let now = Instant::now();
     let mut inner = table.lock();
     let max = limits.max_connections.max(1);
+    let (min, rate) = (limits.pressure_idle, limits.body_min_rate);
     // connections asked to close, or admitted over the caps, still hold a socket: never more
     // than twice the cap in all
     if inner.conns.len() >= 2 * max {
+        // every socket taken: the longest-idle one, or one whose requests all wait on bodies
+        // behind the minimum rate, is dropped at once to make room (asked to close, it could
+        // keep its socket for as long as its body trickles)
+        let victim = inner
+            .conns
+            .values()
+            .filter(|c| !c.killed.load(Ordering::Acquire))
+            .filter_map(|c| Some((c.evictable_for(now, rate, min)?, c)))
+            .filter(|(idle, _)| *idle >= min)
+            .max_by_key(|(idle, c)| (*idle, std::cmp::Reverse(c.id)))
+            .map(|(_, c)| c.clone());
+        if let Some(c) = victim {
+            c.killed.store(true, Ordering::Release);
+            Table::stop_counting(&mut inner, &c);
+            c.kill.notify_one();
+            stats.count("evicted");
+        }
         return Admit::Wait;
     }
     let share = limits.per_peer();
     let peer = inner.per_peer.get(&ip).copied().unwrap_or(0);
-    if peer >= share && Table::busy_of(&inner, ip) >= share {
+    if peer >= share && Table::busy_of(&inner, ip, now, min, rate) >= share {
         // the peer's whole share is busy: what it opens now could only take others' room
         stats.count("refused");
         return Admit::Refuse;
     }
-    let min = limits.pressure_idle;
     let mut probation = false;
     for (over, of) in [(peer >= share, Some(ip)), (inner.active >= max, None)] {
         if !over {
             continue;
         }
-        match Table::longest_idle(&inner, of, now, min) {
+        match Table::longest_idle(&inner, of, now, min, rate) {
             Some(c) => {
                 Table::give_way(&mut inner, &c);
                 stats.count("evicted");
@@ -397,6 +479,9 @@ fn admit(table: &Table, limits: &ConnLimits, ip: IpAddr, stats: &ConnStats) -> A
         close: Notify::new(),
         owed: Mutex::new(Vec::new()),
         responded: Notify::new(),
+        bodies: Mutex::new(Vec::new()),
+        kill: Notify::new(),
+        killed: AtomicBool::new(false),
     });
     inner.conns.insert(c.id, c.clone());
     inner.active += 1;
@@ -418,6 +503,176 @@ fn head_bytes<B>(req: &hyper::Request<B>) -> usize {
         .iter()
         .map(|(k, v)| k.as_str().len() + v.len() + 4)
         .sum::<usize>()
+}
+
+/// A request body that arrived too slowly: slower than the minimum rate on average, or silent
+/// for longer than the read timeout while the server waited for it.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "the request body arrived too slowly (under {min_rate} bytes/s on average, or a pause over {gap_ms} ms)"
+)]
+pub struct SlowBody {
+    pub min_rate: u64,
+    pub gap_ms: u128,
+}
+
+/// The `SlowBody` in an error's chain, if it is one.
+pub fn slow_body<'a>(e: &'a (dyn std::error::Error + 'static)) -> Option<&'a SlowBody> {
+    let mut cur: Option<&'a (dyn std::error::Error + 'static)> = Some(e);
+    while let Some(err) = cur {
+        if let Some(s) = err.downcast_ref::<SlowBody>() {
+            return Some(s);
+        }
+        cur = err.source();
+    }
+    None
+}
+
+/// A request body held to a minimum data rate and a longest pause, both over the time the
+/// server waits for the client (not the time it spends elsewhere, such as waiting for budget
+/// to read on); its progress is its connection's, for admission.
+struct Metered {
+    inner: Incoming,
+    conn: Arc<Conn>,
+    progress: Arc<BodyProgress>,
+    min_rate: u64,
+    gap: Duration,
+    /// Time waited for the client before the current wait.
+    waited: Duration,
+    /// When the current wait began.
+    since: Option<Instant>,
+    timer: Option<Pin<Box<tokio::time::Sleep>>>,
+    failed: bool,
+}
+
+impl Metered {
+    fn new(inner: Incoming, conn: &Arc<Conn>, limits: &ConnLimits) -> Metered {
+        let progress = Arc::new(BodyProgress {
+            bytes: AtomicU64::new(0),
+            waited_ns: AtomicU64::new(0),
+            waiting_since: AtomicU64::new(NOT_OWED),
+        });
+        conn.bodies
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(Arc::downgrade(&progress));
+        Metered {
+            inner,
+            conn: conn.clone(),
+            progress,
+            min_rate: limits.body_min_rate,
+            gap: limits.body_read_timeout,
+            waited: Duration::ZERO,
+            since: None,
+            timer: None,
+            failed: false,
+        }
+    }
+
+    /// The client answered (or the body ended): the wait is over.
+    fn end_wait(&mut self) {
+        if let Some(since) = self.since.take() {
+            self.waited += since.elapsed();
+            self.progress
+                .waited_ns
+                .store(self.waited.as_nanos() as u64, Ordering::Release);
+            self.progress
+                .waiting_since
+                .store(NOT_OWED, Ordering::Release);
+        }
+        self.timer = None;
+    }
+
+    /// When the current wait fails the body: at the longest pause, or when the average rate
+    /// (bytes over all the waiting, past the grace) falls under the minimum.
+    fn fails_at(&self, since: Instant) -> Instant {
+        let gap = since + self.gap;
+        if self.min_rate == 0 {
+            return gap;
+        }
+        let bytes = self.progress.bytes.load(Ordering::Relaxed);
+        let allowed =
+            BODY_RATE_GRACE + Duration::from_secs_f64(bytes as f64 / self.min_rate as f64);
+        gap.min(since + allowed.saturating_sub(self.waited))
+    }
+}
+
+impl hyper::body::Body for Metered {
+    type Data = axum::body::Bytes;
+    type Error = Box<dyn std::error::Error + Send + Sync>;
+
+    fn poll_frame(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+    ) -> Poll<Option<Result<hyper::body::Frame<Self::Data>, Self::Error>>> {
+        let this = &mut *self;
+        if this.failed {
+            return Poll::Ready(None);
+        }
+        match Pin::new(&mut this.inner).poll_frame(cx) {
+            Poll::Ready(Some(Ok(f))) => {
+                if let Some(d) = f.data_ref() {
+                    this.progress
+                        .bytes
+                        .fetch_add(d.len() as u64, Ordering::AcqRel);
+                }
+                this.end_wait();
+                Poll::Ready(Some(Ok(f)))
+            }
+            Poll::Ready(Some(Err(e))) => {
+                this.end_wait();
+                Poll::Ready(Some(Err(e.into())))
+            }
+            Poll::Ready(None) => {
+                this.end_wait();
+                Poll::Ready(None)
+            }
+            Poll::Pending => {
+                let now = Instant::now();
+                let since = match this.since {
+                    Some(t) => t,
+                    None => {
+                        this.since = Some(now);
+                        this.progress.waiting_since.store(
+                            now.saturating_duration_since(this.conn.epoch).as_nanos() as u64,
+                            Ordering::Release,
+                        );
+                        now
+                    }
+                };
+                let at = this.fails_at(since);
+                let fired = now >= at || {
+                    let timer = this
+                        .timer
+                        .get_or_insert_with(|| Box::pin(tokio::time::sleep_until(at.into())));
+                    if timer.deadline() != at.into() {
+                        timer.as_mut().reset(at.into());
+                    }
+                    timer.as_mut().poll(cx).is_ready()
+                };
+                if !fired {
+                    return Poll::Pending;
+                }
+                this.failed = true;
+                this.end_wait();
+                // the connection closes once its 408 is out: what it holds is the client's to
+                // give back
+                this.conn.close.notify_one();
+                Poll::Ready(Some(Err(Box::new(SlowBody {
+                    min_rate: this.min_rate,
+                    gap_ms: this.gap.as_millis(),
+                }))))
+            }
+        }
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.failed || self.inner.is_end_stream()
+    }
+
+    fn size_hint(&self) -> hyper::body::SizeHint {
+        self.inner.size_hint()
+    }
 }
 
 /// Serves `app` on `listener` until `shutdown` resolves, then lets open requests finish.
@@ -491,8 +746,9 @@ pub async fn serve_with(
         let svc = {
             let (app, conn, in_flight) = (app.clone(), conn.clone(), stats.in_flight.clone());
             let max_head = limits.max_header_bytes;
-            tower::service_fn(move |mut req: hyper::Request<Incoming>| {
+            tower::service_fn(move |req: hyper::Request<Incoming>| {
                 let (app, conn, in_flight) = (app.clone(), conn.clone(), in_flight.clone());
+                let mut req = req.map(|b| Metered::new(b, &conn, &limits));
                 async move {
                     let busy = Busy::new(&conn, &in_flight);
                     if head_bytes(&req) > max_head {
@@ -507,6 +763,10 @@ pub async fn serve_with(
                         );
                     }
                     req.extensions_mut().insert(ConnectInfo(peer));
+                    req.extensions_mut().insert(super::admission::Client {
+                        ip: conn.ip,
+                        conn: conn.id,
+                    });
                     let res = app.oneshot(req).await?;
                     // the request stays in flight until its body is gone (streams included)
                     Ok(res.map(|b| Body::new(Tracked::new(b, busy))))
@@ -566,8 +826,15 @@ pub async fn serve_with(
                         break;
                     }
                     _ = conn.close.notified(), if closing.is_none() => {
+                        // out of the caps at once (given way already, or a slow body's)
+                        table.closing(&conn);
                         fut.as_mut().graceful_shutdown();
                         closing = Some(Instant::now());
+                    }
+                    // dropped at once: a lagging body's connection, or room for a new socket
+                    _ = conn.kill.notified() => {
+                        tracing::debug!(%peer, "connection dropped: a body too slow, or its socket needed");
+                        break;
                     }
                     _ = stop.changed(), if closing.is_none() => {
                         fut.as_mut().graceful_shutdown();
@@ -587,7 +854,12 @@ pub async fn serve_with(
                         match closing {
                             // asked to close and nothing in flight, yet still open (an HTTP/2
                             // client not acknowledging GOAWAY): dropped
-                            Some(_) => if conn.busy.load(Ordering::Acquire) == 0 {
+                            // or everything in flight waits on a body behind the rate
+                            Some(_) => if conn.busy.load(Ordering::Acquire) == 0
+                                || conn
+                                    .evictable_for(now, limits.body_min_rate, limits.pressure_idle)
+                                    .is_some()
+                            {
                                 break;
                             },
                             None => {

@@ -43,7 +43,7 @@ pub struct TrainRequest {
     pub seed: Option<u64>,
     /// Overrides of the training config (the fields of `models/*.toml`: `steps`, `ensemble`,
     /// `max_episode_steps`, `rewards`, `scenes`, `dqn`, `card`, `id`, `description`). Unknown
-    /// fields are a 422. Without `id`, the model is named `<scenario>-<job id>`.
+    /// fields are a 422. Without `id`, the model is named `<scenario>-<16 random hex digits>` (not the job id, which only its owner knows).
     #[serde(default)]
     #[schema(schema_with = config_ref)]
     pub config: Option<serde_json::Value>,
@@ -510,7 +510,7 @@ pub fn cap_schema(schema: &mut utoipa::openapi::schema::Schema, caps: &TrainCaps
 /// `scenarios` (the card's record refers to the whole `TrainConfig`).
 fn config_ref() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
     let mut r = utoipa::openapi::Ref::from_schema_name("TrainOverrides");
-    r.description = "Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into();
+    r.description = "Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<16 random hex digits> (not the job id, which only its owner knows).".into();
     r.into()
 }
 
@@ -594,7 +594,7 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
             }
         }
         o.description = Some(
-            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.".into(),
+            "Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<16 random hex digits> (not the job id, which only its owner knows).".into(),
         );
         o.examples = vec![serde_json::json!({"steps": 20000, "dqn": {"hidden": [64, 64]}})];
     }

@@ -15,7 +15,7 @@ use utoipa::ToSchema;
 use super::train::{
     CurvePoint, Progress, TrainConfig, TrainError, Trained, card, panic_message, train, write_model,
 };
-use crate::model::ModelRegistry;
+use crate::model::{ModelCard, ModelRegistry};
 
 /// Where a job is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -211,11 +211,21 @@ fn new_job_id() -> String {
     format!("job-{:032x}", rand::random::<u128>())
 }
 
-/// Bytes of the files in `dir` and one level below (the models and the job records).
+/// Whether a file is a temporary one of an atomic write (`.NAME.tmp-PID…`, `.ID.tmp`): not
+/// counted against the disk budget, and collected at start-up when its writer is gone.
+pub fn is_temporary_file(name: &str) -> bool {
+    name.starts_with('.') && (name.contains(".tmp-") || name.ends_with(".tmp"))
+}
+
+/// Bytes of the files in `dir` and one level below (the models and the job records), but
+/// temporary files.
 fn dir_bytes(dir: &std::path::Path) -> u64 {
     let mut total = 0;
     if let Ok(rd) = std::fs::read_dir(dir) {
         for e in rd.flatten() {
+            if is_temporary_file(&e.file_name().to_string_lossy()) {
+                continue;
+            }
             match e.metadata() {
                 Ok(m) if m.is_dir() => total += dir_bytes_flat(&e.path()),
                 Ok(m) => total += m.len(),
@@ -230,6 +240,7 @@ fn dir_bytes_flat(dir: &std::path::Path) -> u64 {
     std::fs::read_dir(dir)
         .map(|rd| {
             rd.flatten()
+                .filter(|e| !is_temporary_file(&e.file_name().to_string_lossy()))
                 .filter_map(|e| e.metadata().ok())
                 .filter(|m| m.is_file())
                 .map(|m| m.len())
@@ -306,13 +317,28 @@ impl JobManager {
         };
         if let Some(rd) = records {
             for e in rd.flatten() {
+                // a record's write cut off before its rename (this server's own directory)
+                if is_temporary_file(&e.file_name().to_string_lossy()) {
+                    let _ = std::fs::remove_file(e.path());
+                    continue;
+                }
                 let Ok(text) = std::fs::read_to_string(e.path()) else {
                     continue;
                 };
                 let Ok(mut st) = serde_json::from_str::<JobStatus>(&text) else {
                     continue;
                 };
-                if st.state == JobState::Running {
+                if st.state == JobState::Running && m.installed(&st.model_id) {
+                    // cut off after its model was installed (the install is the job's commit
+                    // point) and before its final record was saved: it succeeded
+                    st.state = JobState::Succeeded;
+                    st.error = None;
+                    st.finished_at = Some(now());
+                    let _ = m.persist(&st);
+                } else if st.state == JobState::Running {
+                    // what a cut-off install left of this job's model: its temporary files and
+                    // an ONNX its card never joined (the card is renamed in last)
+                    m.collect_partial(&st.model_id);
                     st.state = JobState::Interrupted;
                     st.error = Some(format!(
                         "the server stopped while this job was running; its progress is as of the last save, at step {}",
@@ -332,6 +358,45 @@ impl JobManager {
             }
         }
         m
+    }
+
+    /// Whether a model of this id is installed: its card in the models directory, naming an
+    /// ONNX file that is there too (the card is written after the ONNX, so a card means a
+    /// whole model).
+    fn installed(&self, model_id: &str) -> bool {
+        let card = self.models_dir.join(format!("{model_id}.json"));
+        std::fs::read(&card)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<ModelCard>(&b).ok())
+            .is_some_and(|c| c.id == model_id && self.models_dir.join(&c.onnx).is_file())
+    }
+
+    /// Removes what a cut-off install of `model_id` left: its temporary files, and its ONNX
+    /// file when no card joined it. Only this server's own interrupted job's files: other
+    /// servers sharing the directory write under other ids.
+    fn collect_partial(&self, model_id: &str) {
+        if model_id.is_empty() || model_id.contains(['/', '\\']) || model_id.starts_with('.') {
+            return;
+        }
+        if !self.models_dir.join(format!("{model_id}.json")).exists() {
+            let onnx = self.models_dir.join(format!("{model_id}.onnx"));
+            if std::fs::remove_file(&onnx).is_ok() {
+                tracing::info!(file = %onnx.display(), "removed an interrupted job's ONNX that no card joined");
+            }
+        }
+        let prefixes = [
+            format!(".{model_id}.onnx.tmp-"),
+            format!(".{model_id}.json.tmp-"),
+        ];
+        if let Ok(rd) = std::fs::read_dir(&self.models_dir) {
+            for e in rd.flatten() {
+                let name = e.file_name();
+                let name = name.to_string_lossy();
+                if prefixes.iter().any(|p| name.starts_with(p.as_str())) {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
     }
 
     /// Runs jobs with `trainer` instead of `train` (for tests of failing runs).
@@ -372,7 +437,7 @@ impl JobManager {
             .collect()
     }
 
-    /// Starts a job for a validated config. Its model id defaults to `<scenarios>-<job id>` (e.g. `queue-job-…`). The
+    /// Starts a job for a validated config. Its model id defaults to `<scenarios>-<16 random hex digits>` (not the job's id, which is a secret of its owner). The
     /// checks and the insertion happen under one lock, so concurrent starts cannot overrun the
     /// limits.
     pub fn start(
@@ -417,7 +482,9 @@ impl JobManager {
         }
         let id = new_job_id();
         if !id_given {
-            cfg.id = format!("{}-{id}", cfg.scenarios.join("-"));
+            // random bits of its own, not the job's id: model ids are public (`GET /v1/models`)
+            // while a job's id is what lets its owner read and cancel it
+            cfg.id = format!("{}-{:016x}", cfg.scenarios.join("-"), rand::random::<u64>());
         }
         if self.registry.get(&cfg.id).is_some()
             || self.models_dir.join(format!("{}.json", cfg.id)).exists()

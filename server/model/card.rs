@@ -337,6 +337,54 @@ pub fn write_model(dir: &Path, card: &ModelCard, onnx: &[u8]) -> std::io::Result
     put_file(dir, &format!("{}.json", card.id), &text)
 }
 
+/// Removes the temporary files (`.NAME.tmp-PID`) in `dir` whose writing process is gone: what
+/// a crash between a write and its rename left. Called as a server opens its models
+/// directory; a file whose writer is alive (another server sharing the directory, in this
+/// PID namespace) is left to it.
+pub fn collect_stale_temporaries(dir: &Path) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        let Some(pid) = name
+            .strip_prefix('.')
+            .and_then(|n| n.rsplit_once(".tmp-"))
+            .and_then(|(_, tail)| tail.split('-').next()?.parse::<i32>().ok())
+        else {
+            continue;
+        };
+        if pid as u32 != std::process::id() && !process_alive(pid) {
+            match std::fs::remove_file(e.path()) {
+                Ok(()) => {
+                    tracing::info!(file = %name, "removed a temporary file its dead writer left")
+                }
+                Err(err) => {
+                    tracing::warn!(file = %name, error = %err, "cannot remove a stale temporary file")
+                }
+            }
+        }
+    }
+}
+
+/// Whether a process of this id runs (in this PID namespace).
+fn process_alive(pid: i32) -> bool {
+    if pid <= 0 {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        // SAFETY: signal 0 only checks that the process exists and may be signalled
+        let r = unsafe { libc::kill(pid, 0) };
+        r == 0 || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        true
+    }
+}
+
 /// Writes `bytes` as `dir/name` atomically: a temporary file, synced, renamed into place.
 pub(crate) fn put_file(dir: &Path, name: &str, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));

@@ -221,6 +221,7 @@ impl ModelRegistry {
             dir: dir.into(),
             ..Self::empty(runtime)
         };
+        super::card::collect_stale_temporaries(&reg.dir);
         reg.rescan();
         let from_file = default.is_none();
         let chosen = default.or_else(|| std::fs::read_to_string(reg.dir.join(DEFAULT_FILE)).ok());

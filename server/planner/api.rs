@@ -284,7 +284,7 @@ pub struct PlanRequest {
     pub scene: Scene,
     /// Planner: astar, proxemic, oracle or hplsv (default).
     pub planner: PlannerKind,
-    /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+    /// Model id for hplsv; default: each scenario's default model. Other planners refuse it (422).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
     /// Optional knobs.
@@ -344,7 +344,7 @@ macro_rules! plan_wire {
             /// Planner: astar, proxemic, oracle or hplsv (default).
             #[serde(default)]
             planner: PlannerKind,
-            /// Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+            /// Model id for hplsv; default: each scenario's default model. Other planners refuse it (422).
             #[serde(default)]
             #[schema(example = "queue-v8")]
             model: Option<String>,

@@ -38,6 +38,14 @@ impl TimeKnobs {
     }
 }
 
+impl Checked {
+    /// The token a plan's stages stop at: its caller's `cancel`, and the plan's own
+    /// `timeout_ms` from `t0`.
+    pub(super) fn budget(&self, cancel: &Cancel, t0: Instant) -> Cancel {
+        cancel.within(t0 + Duration::from_millis(self.timeout_ms))
+    }
+}
+
 impl PlanService {
     /// Checks plan params alone, as step 1 checks a request's (the same code, on a one-cell
     /// scene): for callers that plan many scenes with one set of params, such as `hplsv eval`,
@@ -66,6 +74,18 @@ impl PlanService {
         if let Some(ros) = &req.ros {
             ros.validate()
                 .map_err(|(field, message)| SceneError::new(field, message))?;
+        }
+        // a model only hplsv reads: accepted by another planner it would look used (and any
+        // string, a megabyte included, would pass)
+        if req.model.is_some() && req.planner != PlannerKind::Hplsv {
+            return Err(SceneError::new(
+                "model",
+                format!(
+                    "model: only the hplsv planner reads a model; {} does not (leave model out)",
+                    req.planner.name()
+                ),
+            )
+            .into());
         }
         // every value is checked before the sizes: a request with a bad value is told about it
         // (422), however large its map

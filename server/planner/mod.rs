@@ -143,6 +143,20 @@ struct Prepared {
     ms: f64,
 }
 
+impl Prepared {
+    /// No tables: what a plan whose time ran out while they were built searches with (its
+    /// search ends at once, at its limit).
+    fn none() -> Prepared {
+        Prepared {
+            parts: Vec::new(),
+            all_hit: false,
+            reused_within_m: None,
+            built: LayerStats::default(),
+            ms: 0.0,
+        }
+    }
+}
+
 /// One part's table as `cost_map` found it: the table, its cache key, how far the people moved
 /// since it was built (a table reused within `reuse_within_m`), and whether it came from the cache.
 struct Fetched {
@@ -480,28 +494,55 @@ impl PlanService {
         )?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
-        let prepared = self.social_costs(&chosen, &scene, checked.reuse_within_m, true, cancel)?;
+        // the plan's own time, `timeout_ms`, covers every stage from here on: the costs' build
+        // and their filling stop at it too (as the search does), and the plan then ends as a
+        // search cut off by its limit, not later
+        let budget = checked.budget(cancel, t0);
+        let mut out_of_time = false;
+        let prepared =
+            match self.social_costs(&chosen, &scene, checked.reuse_within_m, true, &budget) {
+                Ok(p) => p,
+                Err(PlanError::Cancelled) if !cancel.is_cancelled() => {
+                    out_of_time = true;
+                    Prepared::none()
+                }
+                Err(e) => return Err(e),
+            };
         let layer = (prepared.ms, prepared.built);
         let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
             prepared.parts.into_iter().unzip();
         let social_floor = social_floor(&parts, &chosen, &scene.geo);
         let mut plan_costs =
-            PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone());
+            PlanCosts::new(parts, budget.clone()).with_running(self.running.clone());
         let t_search = Instant::now();
         let goal = self.goal_for(req, &grid, &scene, &checked, &social_floor, layer_key)?;
-        let (result, heuristic_cells) = self.search_scene(
-            req,
-            &grid,
-            &scene,
-            &chosen,
-            &checked,
-            &goal,
-            &mut plan_costs,
-            cancel,
-        );
+        let (result, heuristic_cells) = if out_of_time {
+            (SearchResult::cut_off(0), 0)
+        } else {
+            self.search_scene(
+                req,
+                &grid,
+                &scene,
+                &chosen,
+                &checked,
+                &goal,
+                &mut plan_costs,
+                cancel,
+                t0,
+            )
+        };
         // the search fills the tiles it reads: that time is the cost map's, not the search's
         let fill_in_search = plan_costs.fill_time;
         let search_ms = (t_search.elapsed().saturating_sub(fill_in_search)).as_secs_f64() * 1e3;
+        // the plan's time ran out while a learned table was filled: the search's limit
+        let filled_out = matches!(plan_costs.error(), Some(ProviderError::Cancelled))
+            || result.outcome == Outcome::Cancelled;
+        let (result, out_of_time) = if (out_of_time || filled_out) && !cancel.is_cancelled() {
+            let _ = plan_costs.take_error();
+            (SearchResult::cut_off(result.expanded), true)
+        } else {
+            (result, out_of_time)
+        };
         if let Some(e) = plan_costs.take_error() {
             if matches!(e, ProviderError::Cancelled) {
                 // cancelled while filling: the tiles filled before are good for the next try
@@ -537,10 +578,12 @@ impl PlanService {
         if let Some(e) = plan_costs.take_error() {
             return Err(e.into());
         }
-        if req.include_cost_map {
+        // a plan out of its time fills nothing more (its cost map is what was built)
+        let whole = req.include_cost_map && !out_of_time;
+        if whole {
             plan_costs.fill_all()?;
         }
-        let mut costs = self.keep_costs(plan_costs, keys, layer, req.include_cost_map);
+        let mut costs = self.keep_costs(plan_costs, keys, layer, whole);
         costs.reused_within_m = prepared.reused_within_m;
         // cached: every table came from the cache and nothing more had to be evaluated
         costs.cached &= prepared.all_hit;
@@ -580,10 +623,11 @@ impl PlanService {
         goal: &GoalChoice,
         costs: &mut PlanCosts,
         cancel: &Cancel,
+        t0: Instant,
     ) -> (SearchResult, u64) {
         let lattice = Lattice::with_motion(grid, checked.motion);
         let (start, spec) = ends(req, scene, checked, goal);
-        let params = search_params(chosen, checked, cancel);
+        let params = search_params(chosen, checked, cancel, t0);
         self.search(&lattice, start, spec, goal, costs, &params)
     }
 
@@ -706,13 +750,14 @@ fn ends(
     (start, spec)
 }
 
-/// The search's knobs, the same for the lattice and the space-time search.
-fn search_params(chosen: &Chosen, checked: &Checked, cancel: &Cancel) -> SearchParams {
+/// The search's knobs, the same for the lattice and the space-time search; its time is what
+/// is left of the plan's `timeout_ms` since the plan began at `t0`.
+fn search_params(chosen: &Chosen, checked: &Checked, cancel: &Cancel, t0: Instant) -> SearchParams {
     SearchParams {
         w: chosen.w,
         k_thresh: chosen.k_thresh,
         max_expansions: checked.max_expansions,
-        timeout: Duration::from_millis(checked.timeout_ms),
+        timeout: Duration::from_millis(checked.timeout_ms).saturating_sub(t0.elapsed()),
         cancel: cancel.clone(),
         suboptimality: checked.suboptimality,
     }

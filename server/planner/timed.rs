@@ -9,7 +9,7 @@ use super::respond::{self, TimeOut};
 use super::*;
 use crate::predict::Predictor;
 use crate::scene::Person;
-use crate::spacetime::{TimedCost, TimedParams, astar_timed, price_timed};
+use crate::spacetime::{TimedCost, TimedParams, TimedResult, astar_timed, price_timed};
 
 type CellSet = HashSet<usize, foldhash::fast::FixedState>;
 
@@ -147,16 +147,29 @@ impl PlanService {
         let mut prepare_ms = 0.0;
         let mut occupied = Vec::with_capacity(n);
         let mut walkers = Vec::with_capacity(n);
+        // the plan's own time covers the tables of every step, as the search (see plan_running)
+        let budget = checked.budget(cancel, t0);
+        let mut out_of_time = false;
         for (k, scene) in scenes.iter().enumerate() {
-            let prepared =
-                self.social_costs(&chosen, scene, checked.reuse_within_m, false, cancel)?;
+            let prepared = if out_of_time {
+                Prepared::none()
+            } else {
+                match self.social_costs(&chosen, scene, checked.reuse_within_m, false, &budget) {
+                    Ok(p) => p,
+                    Err(PlanError::Cancelled) if !cancel.is_cancelled() => {
+                        out_of_time = true;
+                        Prepared::none()
+                    }
+                    Err(e) => return Err(e),
+                }
+            };
             prepare_ms += prepared.ms;
             let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
                 prepared.parts.into_iter().unzip();
             if k == 0 {
                 keys0 = keys;
             }
-            steps.push(PlanCosts::new(parts, cancel.clone()).with_running(self.running.clone()));
+            steps.push(PlanCosts::new(parts, budget.clone()).with_running(self.running.clone()));
             // the robot may always stay where it starts (a walker coming its way goes round a
             // robot that stands still; otherwise a walker passing over the start would leave it
             // nowhere to be), and the goal is never taken
@@ -182,7 +195,7 @@ impl PlanService {
         let lattice = Lattice::with_motion(&grid, checked.motion);
         let (start, spec) = super::ends(req, &scenes[0], checked, &goal);
         let params = TimedParams {
-            search: super::search_params(&chosen, checked, cancel),
+            search: super::search_params(&chosen, checked, cancel, t0),
             clock: checked.clock,
             slice_s: time.step_s,
             slices: n,
@@ -196,6 +209,7 @@ impl PlanService {
             width: geo.width,
         };
         let (timed, heuristic_cells) = match &goal.field {
+            _ if out_of_time => (TimedResult::cut_off(0), 0),
             Some(field) => {
                 let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
                 let before = goal.closed_before.min(f.closed);
@@ -223,9 +237,25 @@ impl PlanService {
                 )
             }
         };
+        // the plan's time ran out while a step's learned table was filled: the search's limit
+        let filled_out = costs
+            .steps
+            .iter()
+            .any(|c| matches!(c.error(), Some(ProviderError::Cancelled)))
+            || timed.result.outcome == Outcome::Cancelled;
+        let timed = if (out_of_time || filled_out) && !cancel.is_cancelled() {
+            for c in &mut costs.steps {
+                let _ = c.take_error();
+            }
+            out_of_time = true;
+            TimedResult::cut_off(timed.result.expanded)
+        } else {
+            timed
+        };
         // the path being followed, kept unless the new one is cheaper by the margin (its waits
         // are a space-time path's own)
         let previous = match timed.result.outcome {
+            _ if out_of_time => None,
             Outcome::Cancelled => None,
             _ => super::previous::rest(&req.previous_path, &geo, start, &spec, true)
                 .and_then(|rest| price_timed(&lattice, &rest, &mut costs, &params)),
@@ -267,16 +297,13 @@ impl PlanService {
             return Err(PlanError::Cancelled);
         }
         let mut first = first.expect("at least one time step");
-        if req.include_cost_map {
+        // a plan out of its time fills nothing more
+        let whole = req.include_cost_map && !out_of_time;
+        if whole {
             first.fill_all()?;
         }
         // the first step's tables are the scene as it is now: worth keeping for a replan
-        let mut kept = self.keep_costs(
-            first,
-            keys0,
-            (prepare_ms, LayerStats::default()),
-            req.include_cost_map,
-        );
+        let mut kept = self.keep_costs(first, keys0, (prepare_ms, LayerStats::default()), whole);
         kept.rows = rows;
         kept.cached = rows == 0 && kept.cached;
         let layers: Vec<&Layers> = scenes.iter().map(|s| &s.layers).collect();

@@ -183,7 +183,11 @@ pub fn request_of(inp: GoalInput<'_>, settings: &Settings) -> PlanRequest {
             allow_unknown: settings.allow_unknown,
         },
         planner: inp.planner,
-        model: settings.model.clone(),
+        // the node's model is hplsv's: a goal for another planner carries none (it would be refused)
+        model: settings
+            .model
+            .clone()
+            .filter(|_| inp.planner == PlannerKind::Hplsv),
         params: settings.params.clone(),
         include_cost_map: settings.publish_costmap,
         output: if settings.publish_costmap {

@@ -201,6 +201,11 @@ impl PlanCosts {
     }
 
     /// The error that stopped the filling, if any.
+    /// The error that stopped the filling, if any, left in place.
+    pub fn error(&self) -> Option<&ProviderError> {
+        self.error.as_ref()
+    }
+
     pub fn take_error(&mut self) -> Option<ProviderError> {
         self.error.take()
     }

@@ -1810,7 +1810,7 @@ export interface components {
             /** @description Planner: astar, proxemic, oracle or hplsv (default). */
             planner?: components["schemas"]["PlannerKind"];
             /**
-             * @description Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+             * @description Model id for hplsv; default: each scenario's default model. Other planners refuse it (422).
              * @example queue-v8
              */
             model?: string | null;
@@ -2115,7 +2115,7 @@ export interface components {
             /** @description Planner: astar, proxemic, oracle or hplsv (default). */
             planner?: components["schemas"]["PlannerKind"];
             /**
-             * @description Model id for hplsv; default: each scenario's default model. Ignored by other planners.
+             * @description Model id for hplsv; default: each scenario's default model. Other planners refuse it (422).
              * @example queue-v8
              */
             model?: string | null;
@@ -3012,7 +3012,7 @@ export interface components {
             predictor: string;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<16 random hex digits> (not the job id, which only its owner knows).
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -3713,7 +3713,7 @@ export interface components {
             steps?: number;
         };
         /**
-         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<job id>.
+         * @description Overrides of the training config (the fields of models/*.toml; each example is its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named <scenario>-<16 random hex digits> (not the job id, which only its owner knows).
          * @example {
          *       "dqn": {
          *         "hidden": [
@@ -4429,7 +4429,7 @@ export interface components {
              * @example 3
              */
             seed?: number | null;
-            /** @description Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<job id>. */
+            /** @description Overrides of the training config: any of its fields; unknown fields are a 422. Without id, the model is named <scenario>-<16 random hex digits> (not the job id, which only its owner knows). */
             config?: components["schemas"]["TrainOverrides"];
         };
         /**
@@ -4801,6 +4801,15 @@ export interface operations {
             };
             /** @description Not a valid map name */
             422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description The response budget is full (see --response-budget-mib); retry after `Retry-After` seconds */
+            503: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -5232,7 +5241,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
-            /** @description ONNX Runtime unavailable, no default model, or the request timed out */
+            /** @description ONNX Runtime unavailable, no default model, the request timed out, or the server is overloaded (`code: overloaded`: the plan queue or the response budget is full; retry after `Retry-After` seconds) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -5365,7 +5374,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
-            /** @description The batch did not finish within the request time limit */
+            /** @description The batch did not finish within the request time limit, or the server is overloaded (`code: overloaded`: no room in the plan queue for all its plans, or the response budget is full; retry after `Retry-After` seconds) */
             503: {
                 headers: {
                     [name: string]: unknown;

@@ -28,8 +28,8 @@ class PlanOptions:
 
         Attributes:
             planner (PlannerKind | Unset): Which social cost the planner adds. Example: hplsv.
-            model (None | str | Unset): Model id for hplsv; default: each scenario's default model. Ignored by other
-                planners. Example: queue-v8.
+            model (None | str | Unset): Model id for hplsv; default: each scenario's default model. Other planners refuse it
+                (422). Example: queue-v8.
             params (PlanParams | Unset): Optional knobs of one plan; every one has a documented default. Each scenario's own
                 knobs
                 are the object `params.<scenario>` (e.g. `params.queue.margin`); any other field is a 422. Example: {'k_thresh':

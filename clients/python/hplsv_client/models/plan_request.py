@@ -37,8 +37,8 @@ class PlanRequest:
                 'y': 17.5, 'yaw': 1.57}, {'x': 15.5, 'y': 19.5, 'yaw': 1.57}].
             allow_unknown (bool | Unset): Whether unknown cells (−1) are traversable. Default true. Example: True.
             planner (PlannerKind | Unset): Which social cost the planner adds. Example: hplsv.
-            model (None | str | Unset): Model id for hplsv; default: each scenario's default model. Ignored by other
-                planners. Example: queue-v8.
+            model (None | str | Unset): Model id for hplsv; default: each scenario's default model. Other planners refuse it
+                (422). Example: queue-v8.
             params (PlanParams | Unset): Optional knobs of one plan; every one has a documented default. Each scenario's own
                 knobs
                 are the object `params.<scenario>` (e.g. `params.queue.margin`); any other field is a 422. Example: {'k_thresh':

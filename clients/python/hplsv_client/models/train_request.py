@@ -29,7 +29,7 @@ class TrainRequest:
         config (TrainOverrides | Unset): Overrides of the training config (the fields of models/*.toml; each example is
             its default). features: people-ego, people-ego-v2, people-ego-v3, people-ego-v4, people-cell or people-set over
             HTTP (v4 by default for any scenario but the queue). Unknown fields are a 422. Without id, the model is named
-            <scenario>-<job id>.
+            <scenario>-<16 random hex digits> (not the job id, which only its owner knows).
     """
 
     scenario: str

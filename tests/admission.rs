@@ -1,0 +1,204 @@
+//! Fair admission through the router: plan slots go round the clients, the queue is bounded
+//! (a 503 with Retry-After beyond it, for a peer's share as for the whole), small plans never
+//! wait for a slot, and large responses are held within the response budget until their
+//! bodies are taken. Searches stall (the debug build's hook) so that slots stay held until a
+//! test lets them go: no outcome depends on the machine's speed.
+
+mod common;
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+use axum::body::Body;
+use axum::extract::connect_info::ConnectInfo;
+use axum::http::{Request, StatusCode, header};
+use hplsv::http::{AppState, HttpConfig};
+use hplsv::model::{ModelRegistry, Runtime};
+use hplsv::planner::{Limits, PlanService};
+use http_body_util::BodyExt;
+use serde_json::{Value, json};
+use tower::ServiceExt;
+
+#[cfg(debug_assertions)]
+const LOCKOUT: std::time::Duration = std::time::Duration::from_secs(20);
+
+fn state(config: HttpConfig, stall: bool) -> AppState {
+    let reg = ModelRegistry::empty(Runtime::Unavailable("not needed".into()));
+    let svc = PlanService::new(Arc::new(reg), Limits::default());
+    #[cfg(debug_assertions)]
+    let svc = svc.with_stalled_searches(stall);
+    #[cfg(not(debug_assertions))]
+    assert!(!stall, "the stall hook is the debug build's");
+    let config = HttpConfig {
+        maps_dir: Some(common::temp_dir("admission-maps")),
+        ..config
+    };
+    AppState::new(svc, config)
+}
+
+/// A plan across a `side`² map at 0.1 m (not a small plan from 33 cells a side).
+fn plan_body(side: usize, extra: Value) -> Value {
+    let m = side as f64 * 0.1;
+    let mut b = json!({
+        "map": {"width": side, "height": side, "resolution": 0.1, "origin": {"x": 0.0, "y": 0.0}},
+        "start": {"x": m * 0.25, "y": m * 0.25, "yaw": 0.0},
+        "goal": {"x": m * 0.75, "y": m * 0.75},
+        "people": [{"x": m * 0.75, "y": m * 0.25, "yaw": 0.0}],
+        "planner": "astar",
+    });
+    for (k, v) in extra.as_object().unwrap() {
+        b[k] = v.clone();
+    }
+    b
+}
+
+fn from(peer: u8, body: &Value) -> Request<Body> {
+    let mut req = Request::post("/v1/plan")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(body.to_string()))
+        .unwrap();
+    req.extensions_mut()
+        .insert(ConnectInfo(SocketAddr::from(([127, 0, 0, peer], 40000))));
+    req
+}
+
+#[cfg(debug_assertions)]
+async fn wait_until(mut cond: impl FnMut() -> bool) {
+    let deadline = tokio::time::Instant::now() + LOCKOUT;
+    while !cond() {
+        assert!(tokio::time::Instant::now() < deadline, "never reached");
+        tokio::time::sleep(std::time::Duration::from_millis(5)).await;
+    }
+}
+
+async fn problem(res: axum::response::Response) -> (StatusCode, Option<String>, Value) {
+    let status = res.status();
+    let retry = res
+        .headers()
+        .get(header::RETRY_AFTER)
+        .map(|v| v.to_str().unwrap().to_string());
+    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    (status, retry, serde_json::from_slice(&bytes).unwrap())
+}
+
+#[cfg(debug_assertions)]
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_plan_queue_is_bounded_per_peer_and_in_all_and_small_plans_skip_it() {
+    let st = state(
+        HttpConfig {
+            max_concurrent_plans: 1,
+            max_queued_plans: 2,
+            max_queued_plans_per_peer: 1,
+            request_timeout: std::time::Duration::from_secs(120),
+            ..HttpConfig::default()
+        },
+        true,
+    );
+    let app = hplsv::http::app(st.clone());
+    let heavy = plan_body(40, json!({}));
+    // peer 1's first plan takes the one slot (and stalls), its second waits
+    let running = tokio::spawn(app.clone().oneshot(from(1, &heavy)));
+    wait_until(|| st.planner.running().0 == 1).await;
+    let queued = tokio::spawn(app.clone().oneshot(from(1, &heavy)));
+    wait_until(|| st.plan_slots.queued() == 1).await;
+    // a third from peer 1: over its share of the queue, refused at once
+    let res = app.clone().oneshot(from(1, &heavy)).await.unwrap();
+    let (s, retry, v) = problem(res).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert_eq!(v["code"], "overloaded", "{v}");
+    assert_eq!(retry.as_deref(), Some("1"));
+    // another peer still has room; a third finds the queue full
+    let other = tokio::spawn(app.clone().oneshot(from(2, &heavy)));
+    wait_until(|| st.plan_slots.queued() == 2).await;
+    let (s, retry, v) = problem(app.clone().oneshot(from(3, &heavy)).await.unwrap()).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert!(retry.is_some());
+    // a small plan from the peer with its share taken takes no slot: answered now
+    let small = plan_body(20, json!({}));
+    let res = tokio::time::timeout(LOCKOUT, app.clone().oneshot(from(1, &small)))
+        .await
+        .expect("a small plan waited for a slot")
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::OK);
+    // a batch whose plans cannot all be queued is refused whole
+    let batch = json!({
+        "map": heavy["map"], "start": heavy["start"], "goal": heavy["goal"],
+        "plans": [{"planner": "astar"}, {"planner": "proxemic"}],
+    });
+    let mut req = Request::post("/v1/plan/batch")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(batch.to_string()))
+        .unwrap();
+    req.extensions_mut()
+        .insert(ConnectInfo(SocketAddr::from(([127, 0, 0, 4], 40000))));
+    let (s, _, v) = problem(app.clone().oneshot(req).await.unwrap()).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert_eq!(v["code"], "overloaded");
+    // a waiter that gives up leaves the queue: its place is free again
+    other.abort();
+    let _ = other.await;
+    wait_until(|| st.plan_slots.queued() == 1).await;
+    running.abort();
+    queued.abort();
+}
+
+/// The bytes of a plan with its cost map on a 300² map, as the server sends them.
+async fn cost_map_plan(app: &axum::Router) -> axum::response::Response {
+    let body = plan_body(
+        300,
+        json!({"planner": "proxemic", "include_cost_map": true}),
+    );
+    app.clone().oneshot(from(1, &body)).await.unwrap()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken() {
+    // how large the response is, with room to spare
+    let roomy = hplsv::http::app(state(HttpConfig::default(), false));
+    let res = cost_map_plan(&roomy).await;
+    assert_eq!(res.status(), StatusCode::OK);
+    let first = res.into_body().collect().await.unwrap().to_bytes();
+    let size = first.len();
+    let first: Value = serde_json::from_slice(&first).unwrap();
+    assert!(
+        size > hplsv::http::respond::LARGE_BYTES,
+        "the response ({size} B) is not a large one"
+    );
+    // room for one such response and a half
+    let st = state(
+        HttpConfig {
+            response_budget_bytes: size * 3 / 2,
+            ..HttpConfig::default()
+        },
+        false,
+    );
+    let app = hplsv::http::app(st.clone());
+    let held = cost_map_plan(&app).await;
+    assert_eq!(held.status(), StatusCode::OK);
+    // while its body is not taken, a second does not fit
+    let (s, retry, v) = problem(cost_map_plan(&app).await).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert_eq!(v["code"], "overloaded");
+    assert_eq!(retry.as_deref(), Some("1"));
+    // a small answer is never held up by it
+    let small = app
+        .clone()
+        .oneshot(from(1, &plan_body(20, json!({}))))
+        .await
+        .unwrap();
+    assert_eq!(small.status(), StatusCode::OK);
+    // the first body dropped (its client gone, or read): the budget is back
+    drop(held);
+    let res = cost_map_plan(&app).await;
+    assert_eq!(res.status(), StatusCode::OK);
+    let got = res.into_body().collect().await.unwrap().to_bytes();
+    // the body sent in pieces is whole: the same cost map, cell for cell
+    let v: Value = serde_json::from_slice(&got).unwrap();
+    assert!(
+        v["cost_map"]["data"]
+            .as_array()
+            .is_some_and(|d| !d.is_empty())
+    );
+    assert_eq!(v["cost_map"], first["cost_map"]);
+    assert_eq!(v["path"], first["path"]);
+}

@@ -36,44 +36,39 @@ impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
-        let ApiJsonChecked = check_json_type(&req)?;
+        check_json_type(&req)?;
         let (bytes, _held) = read_body(req, state).await?;
         parse_json(&bytes).map(ApiJson)
     }
 }
 
-/// A request whose content type is JSON.
-struct ApiJsonChecked;
-
 /// Checks that a request says its body is JSON.
-fn check_json_type(req: &Request) -> Result<ApiJsonChecked, ApiError> {
-    {
-        // JSON only, and said so: form encoding (or no type at all) is what a cross-site form or
-        // a bare `curl -d` sends, and reading it as JSON would let any web page post here
-        // without a CORS preflight
-        let essence = req
-            .headers()
-            .get(header::CONTENT_TYPE)
-            .map(|ct| {
-                let ct = ct.to_str().unwrap_or("").to_ascii_lowercase();
-                ct.split(';').next().unwrap_or("").trim().to_string()
-            })
-            .unwrap_or_default();
-        if !(essence == "application/json" || essence.ends_with("+json")) {
-            let got = if essence.is_empty() {
-                "no content type".to_string()
-            } else {
-                essence
-            };
-            return Err(ApiError::new(
-                StatusCode::UNSUPPORTED_MEDIA_TYPE,
-                "unsupported-media-type",
-                "Unsupported media type",
-                format!("expected content-type application/json, got {got}"),
-            ));
-        }
+fn check_json_type(req: &Request) -> Result<(), ApiError> {
+    // JSON only, and said so: form encoding (or no type at all) is what a cross-site form or
+    // a bare `curl -d` sends, and reading it as JSON would let any web page post here
+    // without a CORS preflight
+    let essence = req
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .map(|ct| {
+            let ct = ct.to_str().unwrap_or("").to_ascii_lowercase();
+            ct.split(';').next().unwrap_or("").trim().to_string()
+        })
+        .unwrap_or_default();
+    if !(essence == "application/json" || essence.ends_with("+json")) {
+        let got = if essence.is_empty() {
+            "no content type".to_string()
+        } else {
+            essence
+        };
+        return Err(ApiError::new(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported-media-type",
+            "Unsupported media type",
+            format!("expected content-type application/json, got {got}"),
+        ));
     }
-    Ok(ApiJsonChecked)
+    Ok(())
 }
 
 /// A JSON body read and parsed, with the body budget it holds: for handlers that keep the
@@ -87,7 +82,7 @@ impl<T: DeserializeOwned> FromRequest<AppState> for HeldJson<T> {
     type Rejection = ApiError;
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
-        let ApiJsonChecked = check_json_type(&req)?;
+        check_json_type(&req)?;
         let (bytes, held) = read_body(req, state).await?;
         Ok(HeldJson {
             value: parse_json(&bytes)?,

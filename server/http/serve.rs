@@ -552,10 +552,12 @@ impl Metered {
             waited_ns: AtomicU64::new(0),
             waiting_since: AtomicU64::new(NOT_OWED),
         });
-        conn.bodies
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(Arc::downgrade(&progress));
+        {
+            // a keep-alive connection's earlier bodies are gone: not kept for ever
+            let mut bodies = conn.bodies.lock().unwrap_or_else(|e| e.into_inner());
+            bodies.retain(|w| w.strong_count() > 0);
+            bodies.push(Arc::downgrade(&progress));
+        }
         Metered {
             inner,
             conn: conn.clone(),
@@ -730,9 +732,12 @@ pub async fn serve_with(
                     tracing::debug!(%peer, "connection refused: the peer holds its share, none idle");
                     continue 'accept;
                 }
-                // every connection busy: this one (and those behind it in the backlog) waits
+                // every socket taken: this one (and those behind it in the backlog) waits for
+                // one to close, looking again after the pressure window, by when a body that
+                // was only starting may have fallen behind the rate and can give way
                 Admit::Wait => tokio::select! {
                     _ = freed => {},
+                    _ = tokio::time::sleep(limits.pressure_idle) => {},
                     _ = &mut shutdown => break 'accept,
                 },
             }

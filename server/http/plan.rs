@@ -181,13 +181,10 @@ async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response
         .map(|(_, r)| r.as_ref().map_or(0, |j| j.len()))
         .sum::<usize>()
         >= respond::LARGE_BYTES;
-    let join = move || batch_json(res);
     let json = if large {
-        tokio::task::spawn_blocking(join)
-            .await
-            .map_err(|e| ApiError::internal("joining the batch failed", e))?
+        respond::off_runtime(&st, move || Ok(batch_json(res))).await?
     } else {
-        join()
+        batch_json(res)
     };
     respond::json(&st, StatusCode::OK, json)
 }

@@ -202,3 +202,35 @@ async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken
     assert_eq!(v["cost_map"], first["cost_map"]);
     assert_eq!(v["path"], first["path"]);
 }
+
+/// A batch whose items are large is joined off the runtime and sent whole: the same plan as
+/// one request makes, each item in its place.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_large_batch_is_joined_whole() {
+    let app = hplsv::http::app(state(HttpConfig::default(), false));
+    let single = cost_map_plan(&app).await;
+    let single: Value =
+        serde_json::from_slice(&single.into_body().collect().await.unwrap().to_bytes()).unwrap();
+    let scene = plan_body(300, json!({}));
+    let batch = json!({
+        "map": scene["map"], "start": scene["start"], "goal": scene["goal"], "people": scene["people"],
+        "plans": [{"planner": "astar"}, {"planner": "proxemic", "include_cost_map": true}],
+    });
+    let mut req = Request::post("/v1/plan/batch")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(batch.to_string()))
+        .unwrap();
+    req.extensions_mut()
+        .insert(ConnectInfo(SocketAddr::from(([127, 0, 0, 1], 40000))));
+    let res = app.clone().oneshot(req).await.unwrap();
+    assert_eq!(res.status(), StatusCode::OK);
+    let bytes = res.into_body().collect().await.unwrap().to_bytes();
+    assert!(bytes.len() > hplsv::http::respond::LARGE_BYTES);
+    let v: Value = serde_json::from_slice(&bytes).unwrap();
+    let plans = v["plans"].as_array().unwrap();
+    assert_eq!(plans.len(), 2);
+    assert_eq!(plans[0]["planner"], "astar");
+    assert_eq!(plans[1]["planner"], "proxemic");
+    assert_eq!(plans[1]["plan"]["cost_map"], single["cost_map"]);
+    assert_eq!(plans[1]["plan"]["path"], single["path"]);
+}

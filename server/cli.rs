@@ -212,7 +212,7 @@ pub struct ServeArgs {
     /// in turn, so one address's queue never waits in front of another's plans.
     #[arg(long, env = "HPLSV_MAX_QUEUED_PLANS_PER_PEER", default_value_t = HttpConfig::default().max_queued_plans_per_peer)]
     pub max_queued_plans_per_peer: usize,
-    /// MiB of large response bodies (plans, batches, grids) built and not yet taken by their
+    /// MiB of large response bodies (plans with cost maps, batches) built and not yet taken by their
     /// clients, in all; a response beyond it is a 503 with Retry-After.
     #[arg(long, env = "HPLSV_RESPONSE_BUDGET_MIB", default_value_t = HttpConfig::default().response_budget_bytes >> 20)]
     pub response_budget_mib: usize,

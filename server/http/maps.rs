@@ -156,23 +156,24 @@ async fn get_map(
         (status = 200, description = "The occupancy grid", body = MapSpec),
         (status = 404, description = "No such map", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "Not a valid map name", body = Problem, content_type = "application/problem+json"),
-        (status = 503, description = "The response budget is full (see --response-budget-mib); retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json"),
     )
 )]
 async fn get_grid(
     State(st): State<AppState>,
     Path(name): Path<String>,
 ) -> Result<axum::response::Response, ApiError> {
-    super::respond::has_room(&st)?;
     let store = st.maps.clone();
-    // a 2048² grid is megabytes of JSON: read and written off the runtime, sent within the
-    // response budget
-    let json = super::respond::off_runtime(&st, move || {
+    let cache = st.grid_json.clone();
+    // a 2048² grid is megabytes of JSON: read and written off the runtime, once for every
+    // client reading it while the map is unchanged
+    let json = blocking(move || {
         let (map, _) = store.get(&name).map_err(|e| problem(e, ""))?;
-        serde_json::to_vec(&*map).map_err(|e| ApiError::internal("serialising a grid", e))
+        cache.get_or_write(&map, |m| {
+            serde_json::to_vec(m).map_err(|e| ApiError::internal("serialising a grid", e))
+        })
     })
     .await?;
-    super::respond::json(&st, axum::http::StatusCode::OK, json)
+    Ok(super::respond::shared_json(json))
 }
 
 /// A PNG image: the body's bytes (OpenAPI 3.1's `contentMediaType`, not a JSON value).

@@ -129,6 +129,8 @@ pub struct AppState {
     pub response_budget: Arc<Semaphore>,
     /// Large responses serialised at once (off the async runtime), one per slot.
     pub serialise_slots: Arc<Semaphore>,
+    /// The JSON of the stored grids last read, shared by their readers.
+    pub grid_json: Arc<respond::GridJson>,
     /// Training jobs.
     pub jobs: Arc<JobManager>,
     /// The threads plans run on, one per slot.
@@ -181,6 +183,7 @@ impl AppState {
                 config.response_budget_bytes,
             ))),
             serialise_slots: Arc::new(Semaphore::new(slots)),
+            grid_json: Arc::new(respond::GridJson::default()),
             config: Arc::new(config),
             jobs: Arc::new(jobs),
             plan_workers: Arc::new(workers::Workers::new(slots)),

@@ -678,3 +678,57 @@ async fn trickling_requests_give_way_when_every_socket_is_taken() {
     assert!(closed(&server.stats, "evicted") >= 1);
     drop(held);
 }
+
+/// A plan request from `from` whose body never comes (one byte of 1,000): with no minimum rate,
+/// a connection busy until the test lets it go.
+async fn stalled_upload_from(from: [u8; 4], addr: SocketAddr) -> TcpStream {
+    let mut s = connect_from(from, addr, None).await;
+    s.write_all(b"POST /v1/plan HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 1000\r\n\r\n{")
+        .await
+        .unwrap();
+    s
+}
+
+/// When every socket is taken and a crowd from one address waits for the next, a client from
+/// another address that came after them is admitted first: the server takes connections off the
+/// backlog at once and admits the peer holding the fewest, where the kernel's backlog would serve
+/// the crowd first (and, full, drop the newcomer's SYN).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_new_peer_is_admitted_before_a_crowd_waiting_for_sockets() {
+    const CROWD: [u8; 4] = [127, 0, 0, 11];
+    let limits = ConnLimits {
+        max_connections: 4,
+        max_connections_per_peer: 64,
+        ..patient(4)
+    };
+    let config = HttpConfig {
+        body_timeout: Duration::from_secs(120),
+        ..HttpConfig::default()
+    };
+    let server = start(limits, config).await;
+    // every socket the server holds (twice the cap), each busy with a body that does not come
+    // and is not behind any rate: nothing can give way
+    let mut held = Vec::new();
+    for _ in 0..8 {
+        held.push(stalled_upload_from(CROWD, server.addr).await);
+    }
+    wait_until(|| server.stats.in_flight.get() == 8).await;
+    // the crowd's next 12, each to stall too once admitted, then the newcomer
+    let mut crowd = Vec::new();
+    for _ in 0..12 {
+        crowd.push(stalled_upload_from(CROWD, server.addr).await);
+    }
+    wait_until(|| server.stats.waiting.get() == 12).await;
+    let newcomer = tokio::spawn(healthz_from(ELSEWHERE, server.addr));
+    wait_until(|| server.stats.waiting.get() == 13).await;
+    // one socket frees: it is the newcomer's
+    drop(held.pop());
+    assert_eq!(newcomer.await.unwrap(), 200);
+    // the crowd only had the socket the newcomer left (nothing else frees one)
+    assert!(
+        server.stats.waiting.get() >= 11,
+        "{}",
+        server.stats.waiting.get()
+    );
+    drop((held, crowd));
+}

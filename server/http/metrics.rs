@@ -209,8 +209,13 @@ impl Metrics {
             m.connections.in_flight.clone(),
         );
         registry.register(
+            "http_connections_waiting",
+            "HTTP connections accepted and waiting in the lobby for a socket of the cap (the peer holding the fewest connections admitted first)",
+            m.connections.waiting.clone(),
+        );
+        registry.register(
             "http_connections_closed",
-            "HTTP connections the server closed or refused, by reason (idle, evicted: gave way to a new one, refused: over the peer's share, aged, write-timeout)",
+            "HTTP connections the server closed or refused, by reason (idle, evicted: gave way to a new one, refused: over the peer's share, aged, write-timeout, lobby-full, lobby-expired)",
             m.connections.closed.clone(),
         );
         let build: Family<BuildLabels, Gauge> = Family::default();

@@ -5,6 +5,7 @@ pub mod auth;
 pub mod error;
 pub mod extract;
 pub mod health;
+pub mod lobby;
 pub mod maps;
 pub mod metrics;
 pub mod models;
@@ -274,6 +275,26 @@ pub fn app(state: AppState) -> Router {
         .with_state(state)
 }
 
+/// The kernel's listen backlog: connections the kernel completes before the server accepts
+/// them (capped by `net.core.somaxconn`). Deeper than tokio's 1,024, so a burst of new
+/// connections (a crowd reconnecting at once) waits to be taken into the lobby rather than
+/// having its SYNs dropped and retried a second later.
+const LISTEN_BACKLOG: u32 = 4096;
+
+/// A listening socket on `addr` with the backlog above (and address reuse, as
+/// `TcpListener::bind` sets on Unix).
+pub fn listen(addr: SocketAddr) -> std::io::Result<tokio::net::TcpListener> {
+    let socket = if addr.is_ipv4() {
+        tokio::net::TcpSocket::new_v4()?
+    } else {
+        tokio::net::TcpSocket::new_v6()?
+    };
+    #[cfg(unix)]
+    socket.set_reuseaddr(true)?;
+    socket.bind(addr)?;
+    socket.listen(LISTEN_BACKLOG)
+}
+
 /// Binds `addr`, says the address it listens on, and serves until Ctrl-C or SIGTERM.
 ///
 /// With `plain_line`, the address is also printed on stdout as `hplsv listening on <url>` (the
@@ -281,7 +302,7 @@ pub fn app(state: AppState) -> Router {
 /// `listening` log event's `url` is the only place, so a log collector that merges stdout and
 /// stderr sees nothing but JSON objects.
 pub async fn serve(addr: SocketAddr, state: AppState, plain_line: bool) -> std::io::Result<()> {
-    let listener = tokio::net::TcpListener::bind(addr).await?;
+    let listener = listen(addr)?;
     let local = listener.local_addr()?;
     let url = format!("http://{local}");
     if plain_line {

@@ -272,9 +272,15 @@ async fn a_peer_over_its_share_with_nothing_idle_is_refused_but_others_are_not_l
     assert_eq!(closed(&server.stats, "refused"), 1);
 }
 
-/// A plan request whose body never comes: a connection busy until the body timeout.
+/// A plan request whose body never comes (one byte of 1,000): a connection busy until the body
+/// timeout (or, with a minimum rate, until it falls behind it).
 async fn stalled_upload(addr: SocketAddr) -> TcpStream {
-    let mut s = TcpStream::connect(addr).await.unwrap();
+    stalled_upload_from(HERE, addr).await
+}
+
+/// `stalled_upload` from the loopback address `from`.
+async fn stalled_upload_from(from: [u8; 4], addr: SocketAddr) -> TcpStream {
+    let mut s = connect_from(from, addr, None).await;
     s.write_all(b"POST /v1/plan HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 1000\r\n\r\n{")
         .await
         .unwrap();
@@ -652,41 +658,38 @@ async fn a_body_that_stops_coming_is_a_408_and_its_connection_closes() {
     assert!(text.starts_with("HTTP/1.1 200"), "{text}");
 }
 
-/// When every socket is held by requests whose bodies trickle, one of them gives way to a new
-/// client as an idle connection would: the socket cap cannot be filled by trickling.
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn trickling_requests_give_way_when_every_socket_is_taken() {
-    let limits = ConnLimits {
-        max_connections: 4,
-        max_connections_per_peer: 16,
-        pressure_idle: Duration::from_millis(50),
-        body_min_rate: 1024,
-        ..patient(4)
-    };
+/// A server with `limits` (a cap of 4) whose every socket (twice the cap) holds a stalled
+/// upload from `from`, once all 8 are in flight.
+async fn every_socket_stalled(limits: ConnLimits, from: [u8; 4]) -> (Server, Vec<TcpStream>) {
+    assert_eq!(limits.max_connections, 4);
     let config = HttpConfig {
         body_timeout: Duration::from_secs(120),
         ..HttpConfig::default()
     };
     let server = start(limits, config).await;
-    // twice the cap: every socket the server will hold, each a body that sent one byte
     let mut held = Vec::new();
     for _ in 0..8 {
-        held.push(stalled_upload(server.addr).await);
+        held.push(stalled_upload_from(from, server.addr).await);
     }
     wait_until(|| server.stats.in_flight.get() == 8).await;
+    (server, held)
+}
+
+/// When every socket is held by requests whose bodies trickle, one of them gives way to a new
+/// client as an idle connection would: the socket cap cannot be filled by trickling.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn trickling_requests_give_way_when_every_socket_is_taken() {
+    let limits = ConnLimits {
+        max_connections_per_peer: 16,
+        pressure_idle: Duration::from_millis(50),
+        body_min_rate: 1024,
+        ..patient(4)
+    };
+    // each a body that sent one byte
+    let (server, held) = every_socket_stalled(limits, HERE).await;
     assert_eq!(healthz_from(ELSEWHERE, server.addr).await, 200);
     assert!(closed(&server.stats, "evicted") >= 1);
     drop(held);
-}
-
-/// A plan request from `from` whose body never comes (one byte of 1,000): with no minimum rate,
-/// a connection busy until the test lets it go.
-async fn stalled_upload_from(from: [u8; 4], addr: SocketAddr) -> TcpStream {
-    let mut s = connect_from(from, addr, None).await;
-    s.write_all(b"POST /v1/plan HTTP/1.1\r\nhost: x\r\ncontent-type: application/json\r\ncontent-length: 1000\r\n\r\n{")
-        .await
-        .unwrap();
-    s
 }
 
 /// When every socket is taken and a crowd from one address waits for the next, a client from
@@ -697,22 +700,11 @@ async fn stalled_upload_from(from: [u8; 4], addr: SocketAddr) -> TcpStream {
 async fn a_new_peer_is_admitted_before_a_crowd_waiting_for_sockets() {
     const CROWD: [u8; 4] = [127, 0, 0, 11];
     let limits = ConnLimits {
-        max_connections: 4,
         max_connections_per_peer: 64,
         ..patient(4)
     };
-    let config = HttpConfig {
-        body_timeout: Duration::from_secs(120),
-        ..HttpConfig::default()
-    };
-    let server = start(limits, config).await;
-    // every socket the server holds (twice the cap), each busy with a body that does not come
-    // and is not behind any rate: nothing can give way
-    let mut held = Vec::new();
-    for _ in 0..8 {
-        held.push(stalled_upload_from(CROWD, server.addr).await);
-    }
-    wait_until(|| server.stats.in_flight.get() == 8).await;
+    // each busy with a body that does not come and is behind no rate: nothing can give way
+    let (server, mut held) = every_socket_stalled(limits, CROWD).await;
     // the crowd's next 12, each to stall too once admitted, then the newcomer
     let mut crowd = Vec::new();
     for _ in 0..12 {

@@ -928,7 +928,7 @@ fn ros(a: RosArgs) -> Result<(), String> {
     };
     let opts = a.net.options()?;
     let service = PlanService::new(Arc::new(registry(&a.models)), a.limits.limits());
-    crate::ros::params::check(&settings, &service)?;
+    crate::ros::goal::check_settings(&settings, &service)?;
     #[cfg(debug_assertions)]
     let service = service.with_stalled_searches(a.test_stall_searches);
     let service = Arc::new(service);

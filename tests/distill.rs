@@ -90,7 +90,7 @@ fn the_student_learns_the_teachers_costs_on_held_out_scenes() {
     );
     let rows = obs.len() / LAYOUT.dim;
     let (s, t) = (d.student.forward(&obs, rows), teacher.forward(&obs, rows));
-    let c = |q: f32| hplsv::social::hplsv::cost_from_q(q, 1.0);
+    let c = |q: f32| hplsv::social::tiles::cost_from_q(q, 1.0);
     let mae = s
         .iter()
         .zip(&t)

@@ -611,7 +611,7 @@ proptest! {
 #[test]
 fn no_row_is_written_for_a_cell_beyond_the_reach() {
     use hplsv::lattice::yaw_of;
-    use hplsv::social::hplsv::Reach;
+    use hplsv::social::tiles::Reach;
     let people = [(0.0, 0.0, 0.0, 0.0, 0.0), (-2.1, 1.3, 1.0, 0.9, -0.4)];
     let req = request(&people, json!({}));
     let persons: Vec<Person> = people

@@ -375,7 +375,7 @@ fn exported_model_round_trips_through_ort_and_is_written_atomically() {
     let rt = common::ort();
     let cfg = tiny(3);
     let t = train(&cfg, &AtomicBool::new(false), &mut |_| {}).unwrap();
-    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({"note": "test"}));
+    let card = hplsv::learn::card::card(&cfg, &t, serde_json::json!({"note": "test"}));
     let dir = common::temp_dir("export");
     let onnx = t.q_s().to_onnx("test");
     write_model(&dir, &card, &onnx).unwrap();
@@ -418,7 +418,7 @@ fn an_ensemble_trains_each_member_as_its_own_run_and_exports_their_minimum() {
         train(&cfg, &cancel, &mut |_| {}).unwrap().onnx("t")
     );
     // the exported graph computes the elementwise minimum, through ort
-    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({}));
+    let card = hplsv::learn::card::card(&cfg, &t, serde_json::json!({}));
     assert_eq!(
         card.training["ensemble"]["seeds"],
         serde_json::json!([4, 5])
@@ -638,7 +638,7 @@ fn a_set_layout_run_trains_and_exports_set_networks() {
         q_s.layers[0].w, start.layers[0].w,
         "the encoder never moved"
     );
-    let card = hplsv::learn::train::card(&cfg, &t, serde_json::json!({}));
+    let card = hplsv::learn::card::card(&cfg, &t, serde_json::json!({}));
     assert_eq!(card.layout(), Layout::PeopleSet);
     let dir = common::temp_dir("set-run");
     write_model(&dir, &card, &t.onnx("test")).unwrap();

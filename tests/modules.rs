@@ -1,93 +1,99 @@
-//! The module graph: which top-level modules of `server/` import which (`crate::<module>`
-//! paths, comments aside), checked against an allow-list so that the graph stays a DAG and a
-//! new edge is a decision, not an accident.
+//! The module graph in layers: which top-level modules of `server/` import which (`crate::…`
+//! paths, grouped `use crate::{…}` imports included, comments aside). A module may import any
+//! module of a lower layer; within its own layer only the edges listed in `SIDEWAYS`, each a
+//! decision and each still used; never a higher layer. Inside a module, its files (beside the
+//! module's own `mod.rs`, its facade) import each other without a cycle.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// Every allowed edge, module → what it may import. Lower modules first: nothing here imports
-/// a module listed above it.
-const ALLOWED: &[(&str, &[&str])] = &[
-    ("geometry", &[]),
-    ("strict", &[]),
-    ("cancel", &[]),
-    ("scene", &["geometry", "strict"]),
-    ("range", &["scene"]),
-    ("costmap", &["geometry"]),
-    ("grid", &["costmap", "geometry", "scene"]),
-    ("lattice", &["grid"]),
-    ("landmarks", &["grid", "lattice"]),
-    ("heuristic", &["grid", "landmarks", "lattice"]),
-    ("search", &["cancel", "heuristic", "lattice"]),
-    ("spacetime", &["grid", "heuristic", "lattice", "search"]),
-    ("predict", &["scene"]),
-    ("progress", &[]),
-    ("features", &["grid", "lattice", "nn", "scene"]),
+/// The layers, lowest first, and their modules.
+const LAYERS: &[(&str, &[&str])] = &[
     (
-        "scenario",
-        &["features", "grid", "lattice", "range", "scene", "strict"],
-    ),
-    (
-        "scenes",
+        "core (geometry, grids, search, prediction)",
         &[
-            "geometry", "grid", "lattice", "predict", "scenario", "scene", "strict",
-        ],
-    ),
-    ("nn", &[]),
-    ("model", &["features", "lattice", "nn", "scenario"]),
-    (
-        "social",
-        &[
-            "cancel", "features", "grid", "lattice", "model", "scenario", "scene", "search",
-        ],
-    ),
-    ("floorplan", &["grid", "heuristic", "scene"]),
-    ("mapio", &["scene", "strict"]),
-    ("maps", &["mapio", "model", "scene"]),
-    (
-        "planner",
-        &[
-            "cancel",
-            "costmap",
-            "grid",
-            "heuristic",
-            "landmarks",
-            "lattice",
-            "model",
-            "predict",
-            "range",
-            "scenario",
-            "scene",
-            "search",
-            "social",
-            "spacetime",
+            "geometry",
             "strict",
+            "cancel",
+            "progress",
+            "nn",
+            "scene",
+            "range",
+            "predict",
+            "costmap",
+            "mapio",
+            "grid",
+            "lattice",
+            "landmarks",
+            "heuristic",
+            "search",
+            "spacetime",
+            "floorplan",
         ],
     ),
     (
-        "learn",
-        &[
-            "cancel", "features", "geometry", "grid", "lattice", "model", "nn", "planner",
-            "predict", "progress", "range", "scenario", "scene", "scenes", "social", "strict",
-        ],
+        "norms (zones, features, training scenes)",
+        &["features", "scenario", "scenes"],
     ),
+    ("learned (models, social costs)", &["model", "social"]),
     (
-        "http",
-        &[
-            "cancel", "features", "learn", "mapio", "maps", "model", "planner", "range",
-            "scenario", "scene", "scenes", "strict",
-        ],
+        "service (planning, maps, training)",
+        &["planner", "maps", "learn"],
     ),
-    // the ROS 2 node: a front end beside http, on the planner (model: its tests' empty registry)
-    ("ros", &["cancel", "model", "planner", "scene"]),
-    (
-        "cli",
-        &[
-            "http", "learn", "mapio", "maps", "model", "planner", "progress", "ros", "scenario",
-            "scenes", "social",
-        ],
-    ),
+    ("apps (HTTP, ROS 2, CLI)", &["http", "ros", "cli"]),
 ];
+
+/// The imports allowed within a layer, importer → imported (they too must form a DAG).
+const SIDEWAYS: &[(&str, &str)] = &[
+    // core
+    ("scene", "geometry"),
+    ("scene", "strict"),
+    ("range", "scene"),
+    ("predict", "scene"),
+    ("costmap", "geometry"),
+    ("mapio", "scene"),
+    ("mapio", "strict"),
+    ("grid", "costmap"),
+    ("grid", "geometry"),
+    ("grid", "scene"),
+    ("lattice", "grid"),
+    ("landmarks", "grid"),
+    ("landmarks", "lattice"),
+    ("heuristic", "grid"),
+    ("heuristic", "landmarks"),
+    ("heuristic", "lattice"),
+    ("search", "cancel"),
+    ("search", "heuristic"),
+    ("search", "lattice"),
+    ("spacetime", "grid"),
+    ("spacetime", "heuristic"),
+    ("spacetime", "lattice"),
+    ("spacetime", "search"),
+    ("floorplan", "grid"),
+    ("floorplan", "heuristic"),
+    ("floorplan", "scene"),
+    // norms: a norm's zone reads the features; training scenes are built from the zones
+    ("scenario", "features"),
+    ("scenes", "scenario"),
+    // learned: the learned social cost runs a model
+    ("social", "model"),
+    // service: training evaluates with the planner
+    ("learn", "planner"),
+    // apps: the CLI starts the HTTP server and the ROS node
+    ("cli", "http"),
+    ("cli", "ros"),
+];
+
+/// The layer of each module, by index into `LAYERS`.
+fn layer_of() -> BTreeMap<&'static str, usize> {
+    let mut out = BTreeMap::new();
+    for (i, (_, mods)) in LAYERS.iter().enumerate() {
+        for m in *mods {
+            assert!(out.insert(*m, i).is_none(), "{m} is in two layers");
+        }
+    }
+    out
+}
 
 /// The module of a source file under `server/` (its first path component), `None` for the
 /// crate root and the binary.
@@ -97,18 +103,60 @@ fn module_of(rel: &Path) -> Option<String> {
     (name != "lib" && name != "main").then_some(name)
 }
 
-/// The `crate::<module>` paths of a source, outside `//` comments.
-fn imports(src: &str) -> BTreeSet<String> {
+/// A source without its `//` comments (doc comments included), lines kept.
+fn code_of(src: &str) -> String {
+    src.lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn ident(s: &str) -> String {
+    s.trim_start()
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect()
+}
+
+/// The first path segment after each `prefix` in `code` (`prefix` `crate::` gives the
+/// top-level modules named): `prefix::a::…` gives `a`, `prefix::{a::x, b::{y, z}, c}` gives
+/// `a`, `b` and `c`, across lines.
+fn segments_after(code: &str, prefix: &str) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
-    for line in src.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        let mut rest = code;
-        while let Some(at) = rest.find("crate::") {
-            rest = &rest[at + "crate::".len()..];
-            let name: String = rest
-                .chars()
-                .take_while(|c| c.is_ascii_lowercase() || *c == '_')
-                .collect();
+    let mut rest = code;
+    while let Some(at) = rest.find(prefix) {
+        // `super::` inside `super::super::` or `crate::` inside `$crate::`: not ours
+        let head = &rest[..at];
+        let before = head.chars().last();
+        rest = &rest[at + prefix.len()..];
+        if head.ends_with("::")
+            || before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == '$')
+        {
+            continue;
+        }
+        let trimmed = rest.trim_start();
+        if let Some(group) = trimmed.strip_prefix('{') {
+            // the group's top-level items
+            let mut depth = 0usize;
+            let mut item_start = true;
+            for (i, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => break,
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => item_start = true,
+                    c if item_start && !c.is_whitespace() => {
+                        item_start = false;
+                        let name = ident(&group[i..]);
+                        if !name.is_empty() {
+                            out.insert(name);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        } else {
+            let name = ident(trimmed);
             if !name.is_empty() {
                 out.insert(name);
             }
@@ -117,9 +165,29 @@ fn imports(src: &str) -> BTreeSet<String> {
     out
 }
 
-/// The module graph of the sources under `dir`.
-fn graph(dir: &Path) -> BTreeMap<String, BTreeSet<String>> {
-    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+/// The top-level modules a source imports.
+fn imports(src: &str) -> BTreeSet<String> {
+    segments_after(&code_of(src), "crate::")
+        .into_iter()
+        .filter(|n| n.chars().all(|c| c.is_ascii_lowercase() || c == '_'))
+        .collect()
+}
+
+/// The sibling files a file of module `module` imports: `super::x` and `crate::module::x`
+/// where `x` is one of `siblings`.
+fn sibling_imports(src: &str, module: &str, siblings: &BTreeSet<String>) -> BTreeSet<String> {
+    let code = code_of(src);
+    let mut names = segments_after(&code, "super::");
+    names.extend(segments_after(&code, &format!("crate::{module}::")));
+    names.into_iter().filter(|n| siblings.contains(n)).collect()
+}
+
+/// The module graph of the sources under `dir`, and each module's inner graph of its files.
+type Graph = BTreeMap<String, BTreeSet<String>>;
+
+fn graphs(dir: &Path) -> (Graph, BTreeMap<String, Graph>) {
+    let mut g: Graph = BTreeMap::new();
+    let mut inner: BTreeMap<String, Graph> = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).expect("server/ is readable") {
@@ -127,23 +195,42 @@ fn graph(dir: &Path) -> BTreeMap<String, BTreeSet<String>> {
             if p.is_dir() {
                 stack.push(p);
             } else if p.extension().is_some_and(|x| x == "rs") {
-                let Some(m) = module_of(p.strip_prefix(dir).expect("under dir")) else {
+                let rel = p.strip_prefix(dir).expect("under dir");
+                let Some(m) = module_of(rel) else {
                     continue;
                 };
                 let src = std::fs::read_to_string(&p).expect("a source file");
                 let deps = g.entry(m.clone()).or_default();
                 deps.extend(imports(&src).into_iter().filter(|d| *d != m));
+                // a file of a module directory other than its facade
+                let file = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+                if rel.components().count() == 2 && file != "mod" {
+                    let siblings: BTreeSet<String> = std::fs::read_dir(p.parent().unwrap())
+                        .unwrap()
+                        .filter_map(|e| {
+                            let e = e.ok()?.path();
+                            let stem = e.file_stem()?.to_str()?.to_string();
+                            (stem != "mod" && stem != file).then_some(stem)
+                        })
+                        .collect();
+                    inner
+                        .entry(m.clone())
+                        .or_default()
+                        .entry(file.to_string())
+                        .or_default()
+                        .extend(sibling_imports(&src, &m, &siblings));
+                }
             }
         }
     }
-    g
+    (g, inner)
 }
 
 /// A cycle of the graph, if it has one.
-fn cycle(g: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+fn cycle(g: &Graph) -> Option<Vec<String>> {
     fn visit(
         u: &str,
-        g: &BTreeMap<String, BTreeSet<String>>,
+        g: &Graph,
         state: &mut BTreeMap<String, u8>,
         path: &mut Vec<String>,
     ) -> Option<Vec<String>> {
@@ -180,49 +267,162 @@ fn cycle(g: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     None
 }
 
-fn allowed() -> BTreeMap<String, BTreeSet<String>> {
-    ALLOWED
-        .iter()
-        .map(|(m, deps)| (m.to_string(), deps.iter().map(|d| d.to_string()).collect()))
-        .collect()
-}
-
-#[test]
-fn every_import_between_modules_is_on_the_allow_list_and_the_graph_is_a_dag() {
-    let g = graph(&Path::new(env!("CARGO_MANIFEST_DIR")).join("server"));
-    assert!(g.len() >= 15, "modules found: {:?}", g.keys());
-    let allow = allowed();
-    let mut unlisted = Vec::new();
-    for (m, deps) in &g {
-        let ok = allow.get(m);
+/// What is wrong with graph `g` under `layers` and `sideways`: modules in no layer, upward
+/// imports, same-layer imports not listed, listed ones no longer used, cycles.
+fn problems(g: &Graph, layers: &BTreeMap<&str, usize>, sideways: &[(&str, &str)]) -> Vec<String> {
+    let name = |i: usize| LAYERS[i].0;
+    let below = |i: usize| {
+        let names: Vec<&str> = (0..i).map(|j| LAYERS[j].0).collect();
+        if names.is_empty() {
+            "none".to_string()
+        } else {
+            names.join(", ")
+        }
+    };
+    let mut out = Vec::new();
+    let mut used = BTreeSet::new();
+    for (m, deps) in g {
+        let Some(&lm) = layers.get(m.as_str()) else {
+            out.push(format!(
+                "`{m}` is in no layer: add it to LAYERS in tests/modules.rs"
+            ));
+            continue;
+        };
         for d in deps {
-            if !ok.is_some_and(|o| o.contains(d)) {
-                unlisted.push(format!("{m} -> {d}"));
+            let Some(&ld) = layers.get(d.as_str()) else {
+                continue;
+            };
+            if ld > lm {
+                out.push(format!(
+                    "`{m}` ({}) imports `{d}` ({}), a higher layer: {} may import only its own layer's listed edges and the layers below ({})",
+                    name(lm),
+                    name(ld),
+                    name(lm),
+                    below(lm)
+                ));
+            } else if ld == lm {
+                if sideways.contains(&(m.as_str(), d.as_str())) {
+                    used.insert((m.clone(), d.clone()));
+                } else {
+                    out.push(format!(
+                        "`{m}` imports `{d}` in its own layer ({}): list (\"{m}\", \"{d}\") in SIDEWAYS if that stays a DAG, or move the shared part down",
+                        name(lm)
+                    ));
+                }
             }
         }
     }
-    assert!(
-        unlisted.is_empty(),
-        "imports not on the allow-list in tests/modules.rs (add them only if the graph stays a DAG): {unlisted:?}"
-    );
-    assert_eq!(cycle(&allow), None, "the allow-list itself has a cycle");
-    assert_eq!(cycle(&g), None);
+    for (m, d) in sideways {
+        if !used.contains(&(m.to_string(), d.to_string())) {
+            out.push(format!(
+                "SIDEWAYS lists (\"{m}\", \"{d}\"), which no import uses any more: remove it"
+            ));
+        }
+    }
+    let mut side: Graph = BTreeMap::new();
+    for (m, d) in sideways {
+        side.entry(m.to_string()).or_default().insert(d.to_string());
+    }
+    if let Some(c) = cycle(&side) {
+        out.push(format!("SIDEWAYS has a cycle: {}", c.join(" -> ")));
+    }
+    if let Some(c) = cycle(g) {
+        out.push(format!("the module graph has a cycle: {}", c.join(" -> ")));
+    }
+    out
 }
 
 #[test]
-fn the_checks_catch_a_cycle_and_an_unlisted_import() {
-    // the cycle finder on a graph with one, and without
-    let mut g = allowed();
-    assert_eq!(cycle(&g), None);
-    g.get_mut("scene").unwrap().insert("planner".into());
-    let c = cycle(&g).expect("scene -> planner closes a cycle");
-    assert_eq!(c.first(), c.last());
-    assert!(c.contains(&"scene".to_string()) && c.contains(&"planner".to_string()));
-    // the import reader: paths in code count, paths in comments do not
-    let src =
-        "use crate::grid::Vec2;\nlet x = crate::scenario::all(); // crate::learn\n/// crate::http";
+fn modules_import_only_below_their_layer_or_as_listed_and_files_without_cycles() {
+    let (g, inner) = graphs(&Path::new(env!("CARGO_MANIFEST_DIR")).join("server"));
+    assert!(g.len() >= 15, "modules found: {:?}", g.keys());
+    // the inner graphs were read: http's files import each other
+    assert!(
+        inner
+            .get("http")
+            .is_some_and(|h| h.values().any(|d| !d.is_empty())),
+        "{inner:?}"
+    );
+    let mut found = problems(&g, &layer_of(), SIDEWAYS);
+    for (m, files) in &inner {
+        if let Some(c) = cycle(files) {
+            found.push(format!(
+                "a cycle among the files of `{m}`: {} (move what both need into a file of its own)",
+                c.join(" -> ")
+            ));
+        }
+    }
+    assert!(found.is_empty(), "\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_checks_catch_upward_unlisted_and_stale_edges_and_cycles() {
+    let layers = layer_of();
+    let mut g: Graph = BTreeMap::new();
+    let mut add = |m: &str, d: &str| {
+        g.entry(m.into()).or_default().insert(d.into());
+    };
+    add("grid", "geometry");
+    add("social", "planner");
+    add("planner", "maps");
+    add("http", "planner");
+    add("floorplan", "grid");
+    let p = problems(&g, &layers, &[("grid", "geometry"), ("scene", "strict")]);
+    let has = |s: &str| p.iter().any(|x| x.contains(s));
+    // an upward edge, named with the layers it may use
+    assert!(
+        has("`social` (learned (models, social costs)) imports `planner` (service"),
+        "{p:?}"
+    );
+    assert!(has("the layers below (core"), "{p:?}");
+    // a same-layer edge not listed
+    assert!(has("`planner` imports `maps` in its own layer"), "{p:?}");
+    assert!(has("`floorplan` imports `grid`"), "{p:?}");
+    // a listed edge nothing uses
+    assert!(has("SIDEWAYS lists (\"scene\", \"strict\")"), "{p:?}");
+    // the listed and downward edges are fine
+    assert!(!has("`grid` imports") && !has("`http`"), "{p:?}");
+    // a module in no layer
+    let mut g2 = g.clone();
+    g2.entry("newthing".into()).or_default();
+    assert!(
+        problems(&g2, &layers, &[])
+            .iter()
+            .any(|x| x.contains("`newthing` is in no layer"))
+    );
+    // a cycle in the listed edges
+    let p = problems(
+        &BTreeMap::new(),
+        &layers,
+        &[("grid", "lattice"), ("lattice", "grid")],
+    );
+    assert!(
+        p.iter().any(|x| x.contains("SIDEWAYS has a cycle")),
+        "{p:?}"
+    );
+
+    // the import reader: plain, grouped (nested, across lines) paths count; comments do not
+    let src = "use crate::grid::Vec2;\nuse crate::{\n    lattice::Motion,\n    search::{astar, Found},\n    cancel,\n};\nlet x = crate::scenario::all(); // crate::learn\n/// crate::http\nmacro_rules! m { () => { $crate::ros::x } }";
     let found: Vec<String> = imports(src).into_iter().collect();
-    assert_eq!(found, ["grid", "scenario"]);
+    assert_eq!(found, ["cancel", "grid", "lattice", "scenario", "search"]);
+    // sibling imports, for the cycles inside a module
+    let sib: BTreeSet<String> = ["train", "error", "auth"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let src = "use super::{auth::Admin, error::{ApiError, Problem}};\nlet s = crate::http::train::schema();\nuse super::AppState;\nuse super::super::train;";
+    let found: Vec<String> = sibling_imports(src, "http", &sib).into_iter().collect();
+    assert_eq!(found, ["auth", "error", "train"]);
+    let mut files: Graph = BTreeMap::new();
+    files
+        .entry("openapi".into())
+        .or_default()
+        .insert("train".into());
+    files
+        .entry("train".into())
+        .or_default()
+        .insert("openapi".into());
+    assert!(cycle(&files).is_some());
     assert_eq!(
         module_of(Path::new("planner/api.rs")).as_deref(),
         Some("planner")

@@ -13,7 +13,8 @@ use hplsv::nn::Mlp;
 use hplsv::planner::{Limits, PlanRequest, PlanService, PlannerKind};
 use hplsv::scenario::queue::Queue;
 use hplsv::scenario::queue::QueueParams as ScenarioParams;
-use hplsv::social::hplsv::{Hplsv, Reach, cost_from_q};
+use hplsv::social::hplsv::Hplsv;
+use hplsv::social::tiles::{Reach, cost_from_q};
 use hplsv::social::{BuildInput, CostProvider};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 

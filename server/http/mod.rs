@@ -15,6 +15,7 @@ pub mod plan;
 pub mod respond;
 pub mod scenarios;
 pub mod scenes;
+pub mod schema;
 pub mod serve;
 pub mod train;
 pub mod workers;

@@ -522,7 +522,7 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
     use utoipa::openapi::schema::Schema;
     let default = serde_json::to_value(crate::learn::train::TrainConfig::default())
         .expect("the default config serialises");
-    let mut schema = super::openapi::schema_of_value(&default);
+    let mut schema = super::schema::schema_of_value(&default);
     fixed_lengths(&mut schema, &default, &mut Vec::new());
     // the ranges and non-empty lists `validate` checks, from the same table
     crate::range::document_paths(&mut schema, &crate::learn::config::bounds());

@@ -5,7 +5,8 @@ use std::sync::atomic::AtomicBool;
 
 use crate::progress::{Mode, Progress};
 
-use super::train::{TrainConfig, card, train as run_training, write_model};
+use super::card::card;
+use super::train::{TrainConfig, train as run_training, write_model};
 use std::path::PathBuf;
 
 use clap::Args;

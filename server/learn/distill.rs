@@ -22,7 +22,7 @@ use crate::grid::CellRect;
 use crate::lattice::{ACTIONS, HEADINGS};
 use crate::model::{ModelCard, QsModel};
 use crate::nn::{Adam, Mlp};
-use crate::social::hplsv::{Reach, cost_from_q};
+use crate::social::tiles::{Reach, cost_from_q};
 
 /// A distillation run (TOML; every field but `id` and `teacher` has a default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -350,7 +350,7 @@ pub fn card_evaluation_with(cfg: &TrainConfig, onnx: &[u8], rt: &Runtime) -> ser
     if let Some(why) = rt.unavailable_reason() {
         return serde_json::json!({"skipped": format!("ONNX Runtime unavailable: {why}")});
     }
-    let mut card = crate::learn::train::placeholder_card(cfg);
+    let mut card = crate::learn::card::placeholder_card(cfg);
     card.onnx = "memory".into();
     let svc = match service_with(card, onnx, rt) {
         Ok(s) => s,

@@ -12,8 +12,9 @@ use serde::{Deserialize, Serialize};
 use tokio::sync::watch;
 use utoipa::ToSchema;
 
+use super::card::card;
 use super::train::{
-    CurvePoint, Progress, TrainConfig, TrainError, Trained, card, panic_message, train, write_model,
+    CurvePoint, Progress, TrainConfig, TrainError, Trained, panic_message, train, write_model,
 };
 use crate::model::{ModelCard, ModelRegistry};
 

@@ -9,7 +9,6 @@ use rand::{SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-pub use super::card::{card, placeholder_card};
 pub use super::config::{CardDefaults, ConfigError, TrainCaps, TrainConfig};
 use super::dqn::{Dqn, Losses, Replay};
 use super::env::{Env, Step};

@@ -315,9 +315,87 @@ pub fn result_of(
     }
 }
 
+/// Checks the plan parameters as a plan would: plans once on a small free map with them, so a
+/// bad value (an unknown name, a value out of bounds, hplsv without a model) stops the node at
+/// start with the one-line error a plan request would get, not at its first goal.
+pub fn check_settings(s: &Settings, service: &crate::planner::PlanService) -> Result<(), String> {
+    use super::msgs::{Point, Pose, PoseStamped};
+    let map = crate::scene::MapSpec {
+        width: 40,
+        height: 40,
+        resolution: 0.1,
+        origin: crate::scene::Origin {
+            x: 0.0,
+            y: 0.0,
+            yaw: None,
+        },
+        data: None,
+    };
+    let at = |x: f64, y: f64| Pose {
+        position: Point { x, y, z: 0.0 },
+        ..Pose::default()
+    };
+    let goal = PoseStamped {
+        pose: at(3.5, 3.5),
+        ..PoseStamped::default()
+    };
+    let req = request_of(
+        GoalInput {
+            map: &map,
+            start: at(0.5, 0.5),
+            goal: &goal,
+            people: Vec::new(),
+            planner: s.planner,
+            nav2_costs: None,
+        },
+        s,
+    );
+    match service.plan(&req) {
+        Ok(_) => Ok(()),
+        // a robot too large for the little map is not a bad parameter
+        Err(crate::planner::PlanError::Scene(e)) if e.code.is_some() => Ok(()),
+        Err(e) => Err(format!("ros__parameters: {e}")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn settings_are_checked_by_the_planners_own_checks() {
+        use super::super::params::parse;
+        // plan parameters are checked by the planner's own checks, as a request's are
+        let service = crate::planner::PlanService::new(
+            std::sync::Arc::new(crate::model::ModelRegistry::empty(
+                crate::model::Runtime::Unavailable("test".into()),
+            )),
+            crate::planner::Limits::default(),
+        );
+        let astar = |extra: &str| {
+            parse(&format!(
+                "hplsv_planner:\n  ros__parameters:\n    planner: astar\n{extra}"
+            ))
+            .unwrap()
+        };
+        check_settings(&astar("    robot_radius: 0.3\n"), &service).unwrap();
+        let e = check_settings(&astar("    robot_radiu: 0.3\n"), &service).unwrap_err();
+        assert!(e.contains("robot_radiu"), "{e}");
+        let e = check_settings(&astar("    robot_radius: -1.0\n"), &service).unwrap_err();
+        assert!(e.contains("robot_radius"), "{e}");
+        // hplsv with no model installed cannot serve its default planner
+        let e = check_settings(&Settings::default(), &service).unwrap_err();
+        assert!(e.contains("no model"), "{e}");
+        // the example file in the repository passes the planner's checks
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/ros/hplsv_planner.yaml"
+        ))
+        .unwrap();
+        let mut example = parse(&text).unwrap();
+        example.planner = PlannerKind::Astar; // no model in this test's registry
+        check_settings(&example, &service).unwrap();
+    }
     use crate::ros::msgs::{MapMetaData, Person as RosPerson, Point};
     use crate::ros::params::Settings;
 

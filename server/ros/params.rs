@@ -194,49 +194,6 @@ fn settings_of(mut p: Map<String, Value>) -> Result<Settings, String> {
     Ok(s)
 }
 
-/// Checks the plan parameters as a plan would: plans once on a small free map with them, so a
-/// bad value (an unknown name, a value out of bounds, hplsv without a model) stops the node at
-/// start with the one-line error a plan request would get, not at its first goal.
-pub fn check(s: &Settings, service: &crate::planner::PlanService) -> Result<(), String> {
-    use super::msgs::{Point, Pose, PoseStamped};
-    let map = crate::scene::MapSpec {
-        width: 40,
-        height: 40,
-        resolution: 0.1,
-        origin: crate::scene::Origin {
-            x: 0.0,
-            y: 0.0,
-            yaw: None,
-        },
-        data: None,
-    };
-    let at = |x: f64, y: f64| Pose {
-        position: Point { x, y, z: 0.0 },
-        ..Pose::default()
-    };
-    let goal = PoseStamped {
-        pose: at(3.5, 3.5),
-        ..PoseStamped::default()
-    };
-    let req = super::goal::request_of(
-        super::goal::GoalInput {
-            map: &map,
-            start: at(0.5, 0.5),
-            goal: &goal,
-            people: Vec::new(),
-            planner: s.planner,
-            nav2_costs: None,
-        },
-        s,
-    );
-    match service.plan(&req) {
-        Ok(_) => Ok(()),
-        // a robot too large for the little map is not a bad parameter
-        Err(crate::planner::PlanError::Scene(e)) if e.code.is_some() => Ok(()),
-        Err(e) => Err(format!("ros__parameters: {e}")),
-    }
-}
-
 fn non_empty(v: String, k: &str) -> Result<String, String> {
     if v.is_empty() {
         Err(format!("ros__parameters.{k}: must not be empty"))
@@ -260,41 +217,17 @@ mod tests {
         assert_eq!(s.service_mapping, Mapping::Cyclone);
         assert_eq!(s.params.robot_radius, Some(0.3));
         assert_eq!(s.global_frame, "map");
-        // plan parameters are checked by the planner's own checks, as a request's are
-        let service = crate::planner::PlanService::new(
-            std::sync::Arc::new(crate::model::ModelRegistry::empty(
-                crate::model::Runtime::Unavailable("test".into()),
-            )),
-            crate::planner::Limits::default(),
-        );
-        let astar = |extra: &str| {
-            parse(&format!(
-                "hplsv_planner:\n  ros__parameters:\n    planner: astar\n{extra}"
-            ))
-            .unwrap()
-        };
-        check(&astar("    robot_radius: 0.3\n"), &service).unwrap();
-        let e = check(&astar("    robot_radiu: 0.3\n"), &service).unwrap_err();
-        assert!(e.contains("robot_radiu"), "{e}");
-        let e = check(&astar("    robot_radius: -1.0\n"), &service).unwrap_err();
-        assert!(e.contains("robot_radius"), "{e}");
-        // hplsv with no model installed cannot serve its default planner
-        let e = check(&Settings::default(), &service).unwrap_err();
-        assert!(e.contains("no model"), "{e}");
         let e = parse("hplsv_planner:\n  ros__parameters:\n    planner: navfn\n").unwrap_err();
         assert!(e.contains("ros__parameters.planner"), "{e}");
         let e = parse("other_node:\n  ros__parameters: {}\n").unwrap_err();
         assert!(e.contains("no hplsv_planner section"), "{e}");
-        // the example file in the repository parses and passes the planner's checks
+        // the example file in the repository parses (`goal`'s tests check it passes the planner)
         let text = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/examples/ros/hplsv_planner.yaml"
         ))
         .unwrap();
-        let mut example = parse(&text).unwrap();
-        assert_eq!(example.params.robot_radius, Some(0.22));
-        example.planner = PlannerKind::Astar; // no model in this test's registry
-        check(&example, &service).unwrap();
+        assert_eq!(parse(&text).unwrap().params.robot_radius, Some(0.22));
         // other nodes' sections beside ours are theirs
         assert!(parse("controller_server:\n  ros__parameters: {x: 1}\n/hplsv_planner:\n  ros__parameters: {}\n").is_ok());
     }

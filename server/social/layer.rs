@@ -4,7 +4,7 @@
 //! whole table, so it searches as it does for the oracle — the table's per-cell floor in its
 //! heuristic — instead of filling tiles where an unguided search wanders (docs/results.md).
 
-use super::hplsv::{HplsvTiles, zero_into_goal};
+use super::tiles::{HplsvTiles, zero_into_goal};
 use super::{BuildInput, LayerStats, ProviderError, SocialCostMap};
 use crate::cancel::Cancel;
 use crate::grid::{CellRect, Geometry, Vec2};

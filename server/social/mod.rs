@@ -6,6 +6,7 @@ pub mod layer;
 pub mod lazy;
 pub mod oracle;
 pub mod proxemic;
+pub mod tiles;
 
 use crate::cancel::Cancel;
 

@@ -118,13 +118,31 @@ function selectedPlanners() {
   return [...document.querySelectorAll('input[name=planner]:checked')].map((e) => e.value);
 }
 
-/** The paper's point robot (the API's `PlanParams::point_robot`). */
-const POINT_ROBOT = { robot_radius: 0, inflation_radius: 0, reverse_penalty: 1, cost_travel_multiplier: 0, goal_tolerance: 0, suboptimality: 0 };
+/** The paper's point robot, as the server defines it (`GET /v1/params`, `profiles.point_robot`). */
+let POINT_ROBOT = null;
+
+/** The server's knobs: its point robot, and its default robot's radius in the robot picker. */
+async function loadKnobs() {
+  const info = await api.params().catch(() => null);
+  const point = $('robot').querySelector('option[value=point]');
+  if (!info?.profiles?.point_robot) {
+    // without the server's definition the page cannot plan for the point robot
+    point.disabled = true;
+    point.title = 'the server did not say what its point robot is (GET /v1/params)';
+    $('robot').value = 'robot';
+    return;
+  }
+  POINT_ROBOT = info.profiles.point_robot;
+  const radius = info.knobs.find((k) => k.name === 'robot_radius')?.default;
+  if (radius != null) {
+    $('robot').querySelector('option[value=robot]').textContent = `${radius} m robot, inflated (the API's default)`;
+  }
+}
 
 /** One plan's options in the batch: the planner and its knobs. */
 function optionsFor(planner) {
   const req = { planner };
-  const params = $('robot').value === 'point' ? { ...POINT_ROBOT } : {};
+  const params = $('robot').value === 'point' && POINT_ROBOT ? { ...POINT_ROBOT } : {};
   // the search's limits, when the user set them (else the server's defaults)
   for (const [id, key] of [['max-expansions', 'max_expansions'], ['timeout-ms', 'timeout_ms']]) {
     const v = $(id).value.trim();
@@ -865,7 +883,7 @@ async function main() {
     .ready()
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
     .catch(() => checkHealth());
-  await loadModels();
+  await Promise.all([loadModels(), loadKnobs()]);
   // the server's own bounds for the form fields: its OpenAPI document carries them
   const doc = await fetch('/openapi.json').then((r) => r.json()).catch(() => null);
   if (doc) {

@@ -11,6 +11,7 @@ pub mod metrics;
 pub mod models;
 pub mod openapi;
 pub mod ops;
+pub mod params;
 pub mod plan;
 pub mod respond;
 pub mod scenarios;
@@ -199,6 +200,7 @@ impl AppState {
 pub fn api_router() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(openapi::base())
         .merge(plan::router())
+        .merge(params::router())
         .merge(models::router())
         .merge(scenes::router())
         .merge(scenarios::router())

@@ -99,7 +99,7 @@ pub fn complete(doc: &mut utoipa::openapi::OpenApi, caps: &crate::learn::train::
     if let Some(c) = doc.components.as_mut()
         && let Some(p) = c.schemas.get_mut("PlanParams")
     {
-        crate::range::document(p, crate::planner::PARAM_BOUNDS);
+        crate::range::document(p, &crate::planner::param_bounds());
     }
 }
 

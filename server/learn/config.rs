@@ -251,7 +251,7 @@ pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
     const TINY: f64 = 1.0 / 1_048_576.0;
     const TINIER: f64 = 1.0 / 1_073_741_824.0;
     const BELOW_ONE: f64 = 1.0 - 1.0 / 16_384.0;
-    let knob = |name: &str| crate::range::of(crate::planner::PARAM_BOUNDS, name);
+    let knob = |name: &str| crate::range::of(&crate::planner::param_bounds(), name);
     let probability = Range::closed(0.0, 1.0);
     let resolution = Range::closed(0.01, 5.0);
     vec![

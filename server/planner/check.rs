@@ -92,30 +92,27 @@ impl PlanService {
         let knobs = self.knobs(req)?;
         crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
         let p = &req.params;
-        let turn_cost = check("turn_cost", p.turn_cost)?.unwrap_or(DEFAULT_TURN_COST);
-        let person_radius =
-            check("person_radius", p.person_radius)?.unwrap_or(DEFAULT_PERSON_RADIUS);
+        let turn_cost = knob::turn_cost.number(p.turn_cost)?;
+        let person_radius = knob::person_radius.number(p.person_radius)?;
         let footprint = Footprint {
-            robot_radius: check("robot_radius", p.robot_radius)?.unwrap_or(DEFAULT_ROBOT_RADIUS),
-            inflation_radius: check("inflation_radius", p.inflation_radius)?
-                .unwrap_or(DEFAULT_INFLATION_RADIUS),
-            cost_scaling_factor: check("cost_scaling_factor", p.cost_scaling_factor)?
-                .unwrap_or(DEFAULT_COST_SCALING_FACTOR),
+            robot_radius: knob::robot_radius.number(p.robot_radius)?,
+            inflation_radius: knob::inflation_radius.number(p.inflation_radius)?,
+            cost_scaling_factor: knob::cost_scaling_factor.number(p.cost_scaling_factor)?,
         };
         let motion = Motion {
             turn_cost,
-            reverse_penalty: check("reverse_penalty", p.reverse_penalty)?
-                .unwrap_or(DEFAULT_REVERSE_PENALTY),
-            allow_reverse: p.allow_reverse.unwrap_or(true),
-            cost_travel_multiplier: check("cost_travel_multiplier", p.cost_travel_multiplier)?
-                .unwrap_or(DEFAULT_COST_TRAVEL_MULTIPLIER),
+            reverse_penalty: knob::reverse_penalty.number(p.reverse_penalty)?,
+            allow_reverse: knob::allow_reverse.flag(p.allow_reverse),
+            cost_travel_multiplier: knob::cost_travel_multiplier
+                .number(p.cost_travel_multiplier)?,
         };
-        let goal_tolerance =
-            check("goal_tolerance", p.goal_tolerance)?.unwrap_or(DEFAULT_GOAL_TOLERANCE);
-        let yaw_tolerance = check("yaw_tolerance", p.yaw_tolerance)?.unwrap_or(0.0);
-        let max_expansions = p
-            .max_expansions
-            .unwrap_or(DEFAULT_MAX_EXPANSIONS.min(self.limits.max_expansions));
+        let goal_tolerance = knob::goal_tolerance.number(p.goal_tolerance)?;
+        let yaw_tolerance = knob::yaw_tolerance.number(p.yaw_tolerance)?;
+        let max_expansions = p.max_expansions.unwrap_or(
+            knob::max_expansions
+                .integer_default()
+                .min(self.limits.max_expansions),
+        );
         if max_expansions == 0 || max_expansions > self.limits.max_expansions {
             return Err(SceneError::new(
                 "params.max_expansions",
@@ -123,9 +120,11 @@ impl PlanService {
             )
             .into());
         }
-        let timeout_ms = p
-            .timeout_ms
-            .unwrap_or(DEFAULT_TIMEOUT_MS.min(self.limits.max_timeout_ms));
+        let timeout_ms = p.timeout_ms.unwrap_or(
+            knob::timeout_ms
+                .integer_default()
+                .min(self.limits.max_timeout_ms),
+        );
         if timeout_ms == 0 || timeout_ms > self.limits.max_timeout_ms {
             return Err(SceneError::new(
                 "params.timeout_ms",
@@ -134,15 +133,14 @@ impl PlanService {
             .into());
         }
         let clock = Clock {
-            speed: check("robot_speed", p.robot_speed)?.unwrap_or(DEFAULT_ROBOT_SPEED),
-            turn_rate: check("turn_rate", p.turn_rate)?.unwrap_or(DEFAULT_TURN_RATE),
+            speed: knob::robot_speed.number(p.robot_speed)?,
+            turn_rate: knob::turn_rate.number(p.turn_rate)?,
         };
         let time = TimeKnobs {
-            aware: p.time_aware.unwrap_or(true),
-            allow_wait: p.allow_wait.unwrap_or(true),
-            horizon_s: check("prediction_horizon_s", p.prediction_horizon_s)?
-                .unwrap_or(DEFAULT_PREDICTION_HORIZON_S),
-            step_s: check("time_step_s", p.time_step_s)?.unwrap_or(DEFAULT_TIME_STEP_S),
+            aware: knob::time_aware.flag(p.time_aware),
+            allow_wait: knob::allow_wait.flag(p.allow_wait),
+            horizon_s: knob::prediction_horizon_s.number(p.prediction_horizon_s)?,
+            step_s: knob::time_step_s.number(p.time_step_s)?,
         };
         if time.slices() > params::MAX_TIME_STEPS + 1 {
             return Err(SceneError::new(
@@ -184,13 +182,11 @@ impl PlanService {
             goal_tolerance,
             yaw_tolerance,
             heuristic: p.heuristic.unwrap_or_default(),
-            suboptimality: check("suboptimality", p.suboptimality)?
-                .unwrap_or(crate::search::DEFAULT_SUBOPTIMALITY),
+            suboptimality: knob::suboptimality.number(p.suboptimality)?,
             max_expansions,
             timeout_ms,
-            reuse_within_m: check("reuse_within_m", p.reuse_within_m)?,
-            switch_margin: check("switch_margin", p.switch_margin)?
-                .unwrap_or(super::params::DEFAULT_SWITCH_MARGIN),
+            reuse_within_m: knob::reuse_within_m.checked(p.reuse_within_m)?,
+            switch_margin: knob::switch_margin.number(p.switch_margin)?,
             knobs,
             clock,
             time,

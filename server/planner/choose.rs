@@ -4,9 +4,8 @@
 
 use std::sync::Arc;
 
-use super::params::check;
 use super::{
-    DEFAULT_W_ORACLE, DEFAULT_W_PROXEMIC, PlanError, PlanRequest, PlanService, PlannerKind,
+    DEFAULT_W_ORACLE, DEFAULT_W_PROXEMIC, PlanError, PlanRequest, PlanService, PlannerKind, knob,
 };
 use crate::model::{Model, ModelError};
 use crate::scenario::Layers;
@@ -53,20 +52,17 @@ impl PlanService {
         let p = &req.params;
         // every knob is checked whichever planner reads it: a bad value is an error, not
         // something that waits to bite when the planner changes
-        let d = ProxemicParams::default();
         Ok(Knobs {
-            w: check("w", p.w)?,
-            k_thresh: check("k_thresh", p.k_thresh)?,
-            k_s: check("k_s", p.k_s)?,
-            c_floor: check("c_floor", p.c_floor)?,
-            social_resolution: check("social_resolution", p.social_resolution)?,
+            w: knob::w.checked(p.w)?,
+            k_thresh: knob::k_thresh.checked(p.k_thresh)?,
+            k_s: knob::k_s.checked(p.k_s)?,
+            c_floor: knob::c_floor.checked(p.c_floor)?,
+            social_resolution: knob::social_resolution.checked(p.social_resolution)?,
             proxemic: ProxemicParams {
-                amplitude: check("proxemic_amplitude", p.proxemic_amplitude)?
-                    .unwrap_or(d.amplitude),
-                covariance: check("proxemic_covariance", p.proxemic_covariance)?
-                    .unwrap_or(d.covariance),
-                cutoff: check("proxemic_cutoff", p.proxemic_cutoff)?.unwrap_or(d.cutoff),
-                factor: check("proxemic_factor", p.proxemic_factor)?.unwrap_or(d.factor),
+                amplitude: knob::proxemic_amplitude.number(p.proxemic_amplitude)?,
+                covariance: knob::proxemic_covariance.number(p.proxemic_covariance)?,
+                cutoff: knob::proxemic_cutoff.number(p.proxemic_cutoff)?,
+                factor: knob::proxemic_factor.number(p.proxemic_factor)?,
             },
         })
     }

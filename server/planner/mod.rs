@@ -8,6 +8,8 @@ mod check;
 mod choose;
 pub mod codes;
 mod costs;
+mod kind;
+pub mod knobs;
 mod navigation;
 mod params;
 mod previous;
@@ -19,31 +21,28 @@ pub use api::*;
 use cache::{CostCache, put_f64};
 use check::Checked;
 use choose::{Chosen, Knobs};
+pub use kind::PlannerKind;
+pub use knobs::{
+    HeuristicKind, KNOBS, Knob, KnobDefault, KnobType, PlanParams, Readers, bounds as param_bounds,
+    knob,
+};
 pub use navigation::{DEFAULT_NAV_CACHE_BYTES, NavStats};
 use navigation::{GoalChoice, NavCache};
-pub use params::BOUNDS as PARAM_BOUNDS;
-use params::check;
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::cancel::Cancel;
-use crate::costmap::{
-    DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS, DEFAULT_ROBOT_RADIUS, Footprint,
-};
+use crate::costmap::Footprint;
 use crate::grid::{Grid, Vec2};
 use crate::heuristic::{Euclidean, FieldHeuristic, WithTurns};
-use crate::lattice::{
-    Clock, DEFAULT_COST_TRAVEL_MULTIPLIER, DEFAULT_REVERSE_PENALTY, DEFAULT_ROBOT_SPEED,
-    DEFAULT_TURN_COST, DEFAULT_TURN_RATE, Lattice, Motion, State, heading_of,
-};
+use crate::lattice::{Clock, Lattice, Motion, State, heading_of};
 use crate::model::{ModelError, ModelRegistry};
 use crate::scenario::{Layers, SceneInput, Zone};
-use crate::scene::{DEFAULT_PERSON_RADIUS, SceneError};
+use crate::scene::SceneError;
 use crate::search::{
-    DEFAULT_MAX_EXPANSIONS, DEFAULT_TIMEOUT_MS, GoalSpec, NoSocial, Outcome, SearchContext,
-    SearchParams, SearchResult, astar_with,
+    GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, SearchResult, astar_with,
 };
 use crate::social::lazy::{LazyCosts, PlanCosts};
 use crate::social::{

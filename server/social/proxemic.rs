@@ -22,14 +22,19 @@ pub struct ProxemicParams {
     pub factor: f64,
 }
 
+impl ProxemicParams {
+    /// ProxemicLayer's defaults (the plan knobs `params.proxemic_*` default to them).
+    pub const DEFAULT: ProxemicParams = ProxemicParams {
+        amplitude: 77.0 / 254.0,
+        covariance: 0.25,
+        cutoff: 10.0 / 254.0,
+        factor: 5.0,
+    };
+}
+
 impl Default for ProxemicParams {
     fn default() -> Self {
-        ProxemicParams {
-            amplitude: 77.0 / 254.0,
-            covariance: 0.25,
-            cutoff: 10.0 / 254.0,
-            factor: 5.0,
-        }
+        ProxemicParams::DEFAULT
     }
 }
 

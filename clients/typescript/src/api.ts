@@ -234,6 +234,27 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/v1/params": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List the plan knobs.
+         * @description Each knob of a plan's `params` with its type, default, range, unit and the planners that
+         *     read it; and named sets of values (`point_robot`) a client may start from.
+         */
+        get: operations["list_params"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/v1/plan": {
         parameters: {
             query?: never;
@@ -912,6 +933,69 @@ export interface components {
              */
             finished_at?: number | null;
         };
+        /** @description One plan knob, `params.<name>`. */
+        KnobInfo: {
+            /**
+             * @description Its name in `params`.
+             * @example turn_cost
+             */
+            name: string;
+            /**
+             * @description Its JSON type: `number`, `integer`, `boolean` or `string`.
+             * @example number
+             */
+            type: string;
+            default?: null | components["schemas"]["KnobValue"];
+            /**
+             * @description The default in words when the plan decides it (a model card's, a planner's).
+             * @example the model card's
+             */
+            default_said?: string | null;
+            /**
+             * Format: double
+             * @description The least value allowed (inclusive).
+             * @example 0
+             */
+            minimum?: number | null;
+            /**
+             * Format: double
+             * @description The bound every value must be above.
+             * @example 0
+             */
+            exclusive_minimum?: number | null;
+            /**
+             * Format: double
+             * @description The greatest value allowed (for integers, the document's bound; a server may cap lower:
+             *     see `/readyz`'s limits and a 422's message).
+             * @example 100
+             */
+            maximum?: number | null;
+            /**
+             * @description Its unit ("" for none).
+             * @example m
+             */
+            unit: string;
+            /**
+             * @description The planners that read it (the others accept and check it, and ignore it).
+             * @example [
+             *       "astar",
+             *       "proxemic",
+             *       "oracle",
+             *       "hplsv"
+             *     ]
+             */
+            read_by: components["schemas"]["PlannerKind"][];
+            /**
+             * @description What it is, as the request schema documents it.
+             * @example Cost of one 45° in-place turn, metres of travel. Default 0.01.
+             */
+            description: string;
+        };
+        /**
+         * @description A knob's default value: a number, an integer, a flag or a string.
+         * @example 0.01
+         */
+        KnobValue: number | boolean | string;
         /**
          * @description How one scenario read the scene: who it involves, its zone and the path's violations of it.
          * @example {
@@ -1545,6 +1629,33 @@ export interface components {
          * @enum {string}
          */
         OutputFormat: "poses" | "nav_msgs";
+        /** @description The plan knobs and the named sets of them. */
+        ParamsInfo: {
+            /**
+             * @description Every knob of `params`, in the request schema's order (the scenarios' own knobs,
+             *     `params.<scenario>`, are in the request schema's `params.<scenario>` objects).
+             * @example [
+             *       {
+             *         "default": 0.01,
+             *         "description": "Cost of one 45° in-place turn, metres of travel. Default 0.01.",
+             *         "maximum": 100,
+             *         "minimum": 0,
+             *         "name": "turn_cost",
+             *         "read_by": [
+             *           "astar",
+             *           "proxemic",
+             *           "oracle",
+             *           "hplsv"
+             *         ],
+             *         "type": "number",
+             *         "unit": "m"
+             *       }
+             *     ]
+             */
+            knobs: components["schemas"]["KnobInfo"][];
+            /** @description Named sets of knob values to start a request's `params` from. */
+            profiles: components["schemas"]["Profiles"];
+        };
         /**
          * @description The parameters the plan actually used, after defaults.
          * @example {
@@ -2574,6 +2685,14 @@ export interface components {
              * @example start
              */
             field?: string | null;
+        };
+        /** @description Named sets of knob values (each a `params` object with only its knobs set). */
+        Profiles: {
+            /**
+             * @description The paper's robot: no radius, no inflation, reverse at the forward cost, the goal cell
+             *     or nothing, the optimal search; the evaluation sets are judged with it.
+             */
+            point_robot: components["schemas"]["PlanParams"];
         };
         /**
          * @description Live progress of a run.
@@ -5117,6 +5236,26 @@ export interface operations {
                 };
                 content: {
                     "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    list_params: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The plan knobs */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ParamsInfo"];
                 };
             };
         };

@@ -18,6 +18,7 @@ from .heuristic_kind import HeuristicKind
 from .job_list import JobList
 from .job_state import JobState
 from .job_status import JobStatus
+from .knob_info import KnobInfo
 from .layer_out import LayerOut
 from .layer_out_params import LayerOutParams
 from .map_info import MapInfo
@@ -40,6 +41,7 @@ from .nav_path import NavPath
 from .occupancy_grid import OccupancyGrid
 from .origin import Origin
 from .output_format import OutputFormat
+from .params_info import ParamsInfo
 from .params_used import ParamsUsed
 from .person import Person
 from .plan_batch import PlanBatch
@@ -56,6 +58,7 @@ from .pose_stamped import PoseStamped
 from .prediction_out import PredictionOut
 from .preset_info import PresetInfo
 from .problem import Problem
+from .profiles import Profiles
 from .progress import Progress
 from .progress_event import ProgressEvent
 from .quaternion import Quaternion
@@ -113,6 +116,7 @@ __all__ = (
     "JobList",
     "JobState",
     "JobStatus",
+    "KnobInfo",
     "LayerOut",
     "LayerOutParams",
     "MapInfo",
@@ -135,6 +139,7 @@ __all__ = (
     "OccupancyGrid",
     "Origin",
     "OutputFormat",
+    "ParamsInfo",
     "ParamsUsed",
     "Person",
     "PlanBatch",
@@ -151,6 +156,7 @@ __all__ = (
     "PredictionOut",
     "PresetInfo",
     "Problem",
+    "Profiles",
     "Progress",
     "ProgressEvent",
     "Quaternion",

@@ -590,3 +590,58 @@ fn each_norms_generator_draws_the_resolutions_and_cells_its_section_gives() {
     }
     assert_eq!(checked, 40);
 }
+
+/// A registered norm no default model covers is said, not skipped: `/readyz` names it, and an
+/// hplsv plan that judges it lists it in `unpriced_layers` (a model named for the plan prices
+/// every layer, and the other planners price no model at all).
+#[tokio::test]
+async fn a_norm_without_a_default_model_is_reported_by_readyz_and_the_plan() {
+    let dir = common::temp_dir("unpriced-models");
+    // the test model's card covers the queue alone
+    common::write_test_model(&dir, "queue-only", 1);
+    let reg = hplsv::model::ModelRegistry::open(&dir, common::ort());
+    let app = common::local_app(common::state_with(
+        reg,
+        hplsv::planner::Limits::default(),
+        Default::default(),
+    ));
+    let others: Vec<&str> = scenario::names()
+        .into_iter()
+        .filter(|s| *s != "queue")
+        .collect();
+    assert!(!others.is_empty());
+    let (status, _, body) = common::send(&app, "GET", "/readyz", None, None).await;
+    assert_eq!(status, 200);
+    let ready: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    assert_eq!(ready["scenarios_without_model"], serde_json::json!(others));
+    let plan = |extra: serde_json::Value| {
+        let mut req = common::demo_json();
+        for (k, v) in extra.as_object().unwrap() {
+            req[k] = v.clone();
+        }
+        req
+    };
+    let send = |req: serde_json::Value| {
+        let app = app.clone();
+        async move {
+            let (status, _, body) = common::send(&app, "POST", "/v1/plan", Some(&req), None).await;
+            assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+            serde_json::from_slice::<serde_json::Value>(&body).unwrap()
+        }
+    };
+    let res = send(plan(serde_json::json!({"planner": "hplsv"}))).await;
+    assert_eq!(res["unpriced_layers"], serde_json::json!(others));
+    // only the layers judged: with `params.layers` naming the queue alone, nothing is unpriced
+    let res = send(plan(
+        serde_json::json!({"planner": "hplsv", "params": {"layers": ["queue"]}}),
+    ))
+    .await;
+    assert!(res.get("unpriced_layers").is_none(), "{res}");
+    let res = send(plan(
+        serde_json::json!({"planner": "hplsv", "model": "queue-only"}),
+    ))
+    .await;
+    assert!(res.get("unpriced_layers").is_none(), "{res}");
+    let res = send(plan(serde_json::json!({"planner": "oracle"}))).await;
+    assert!(res.get("unpriced_layers").is_none(), "{res}");
+}

@@ -39,6 +39,11 @@ pub struct Ready {
     /// The default model's id, if one is set and installed.
     #[schema(example = "queue-v8")]
     pub default_model: Option<String>,
+    /// Registered scenarios no default model covers: hplsv prices nothing for their norm
+    /// (plans name them in `unpriced_layers`) until one is set (`PUT /v1/models/default`).
+    #[serde(default)]
+    #[schema(example = json!([]))]
+    pub scenarios_without_model: Vec<String>,
     /// Whether the models directory is there (training writes into it).
     #[schema(example = true)]
     pub models_dir: bool,
@@ -101,6 +106,11 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
             )
         }),
         default_model,
+        scenarios_without_model: crate::scenario::names()
+            .into_iter()
+            .filter(|s| reg.default_for(s).is_none())
+            .map(String::from)
+            .collect(),
         models_dir: dir_ok,
         models_available: available,
         models_refused: reg.refused().len(),

@@ -742,6 +742,12 @@ pub struct PlanResponse {
     /// Each applied scenario's reading of the scene, in layer order.
     #[schema(example = json!([{"scenario": "queue", "members": [0, 1], "violations": 0, "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}]))]
     pub layers: Vec<LayerOut>,
+    /// hplsv only: the scenarios judged here whose norm no model priced, because no default
+    /// model covers them (their violations still count in `layers`); set one with
+    /// `PUT /v1/models/default`, or name a `model`. Absent when every one was priced.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[schema(example = json!(["walkers"]))]
+    pub unpriced_layers: Vec<String>,
     /// Parameters after defaults.
     pub params: ParamsUsed,
     /// The per-cell social cost map, with `include_cost_map`.

@@ -34,6 +34,9 @@ pub(super) struct Part {
 pub(super) struct Chosen {
     /// The costs to combine (max per transition); empty for plain A*.
     pub parts: Vec<Part>,
+    /// hplsv's: the scenarios judged whose norm no model prices (no default model covers
+    /// them), said in the response rather than skipped silently.
+    pub unpriced: Vec<String>,
     pub models: Vec<Arc<Model>>,
     pub w: f64,
     pub k_thresh: Option<f64>,
@@ -101,6 +104,7 @@ impl PlanService {
         Ok(match req.planner {
             PlannerKind::Astar => Chosen {
                 parts: Vec::new(),
+                unpriced: Vec::new(),
                 models: Vec::new(),
                 w: w.unwrap_or(0.0),
                 k_thresh,
@@ -116,6 +120,7 @@ impl PlanService {
                         layers: Some(vec![k]),
                     })
                     .collect(),
+                unpriced: Vec::new(),
                 models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_ORACLE),
                 k_thresh,
@@ -130,6 +135,7 @@ impl PlanService {
                     }),
                     layers: None,
                 }],
+                unpriced: Vec::new(),
                 models: Vec::new(),
                 w: w.unwrap_or(DEFAULT_W_PROXEMIC),
                 k_thresh,
@@ -140,6 +146,7 @@ impl PlanService {
             PlannerKind::Hplsv => {
                 // (model, the layers it prices)
                 let mut picked: Vec<(Arc<Model>, Option<Vec<usize>>)> = Vec::new();
+                let mut unpriced = Vec::new();
                 if let Some(id) = &req.model {
                     picked.push((self.model(Some(id))?, None));
                 } else {
@@ -149,6 +156,7 @@ impl PlanService {
                     // analyses only count violations and name each layer's own cost map
                     for (k, layer) in layers.layers.iter().enumerate() {
                         let Some(id) = self.registry.default_for(layer.scenario()) else {
+                            unpriced.push(layer.scenario().to_string());
                             continue;
                         };
                         let model = self.model(Some(&id))?;
@@ -158,7 +166,10 @@ impl PlanService {
                         }
                     }
                     if picked.is_empty() {
+                        // no scenario has a default of its own: the first default model
+                        // prices the whole scene
                         picked.push((self.model(None)?, None));
+                        unpriced.clear();
                     }
                 }
                 let k_s = knobs.k_s;
@@ -181,6 +192,7 @@ impl PlanService {
                         .fold(f64::INFINITY, f64::min)
                 });
                 Chosen {
+                    unpriced,
                     parts: picked
                         .iter()
                         .map(|(m, ks)| Part {

@@ -225,6 +225,7 @@ pub(super) fn response(
         inference_ms: costs.inference_ms,
         social_cells: costs.cells,
         layers: layer_out,
+        unpriced_layers: chosen.unpriced.clone(),
         params: ParamsUsed {
             w: chosen.w,
             k_thresh: chosen.k_thresh,

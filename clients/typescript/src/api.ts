@@ -2489,6 +2489,15 @@ export interface components {
              *     ]
              */
             layers: components["schemas"]["LayerOut"][];
+            /**
+             * @description hplsv only: the scenarios judged here whose norm no model priced, because no default
+             *     model covers them (their violations still count in `layers`); set one with
+             *     `PUT /v1/models/default`, or name a `model`. Absent when every one was priced.
+             * @example [
+             *       "walkers"
+             *     ]
+             */
+            unpriced_layers?: string[];
             /** @description Parameters after defaults. */
             params: components["schemas"]["ParamsUsed"];
             cost_map?: null | components["schemas"]["CostMapOut"];
@@ -2884,6 +2893,12 @@ export interface components {
              * @example queue-v8
              */
             default_model?: string | null;
+            /**
+             * @description Registered scenarios no default model covers: hplsv prices nothing for their norm
+             *     (plans name them in `unpriced_layers`) until one is set (`PUT /v1/models/default`).
+             * @example []
+             */
+            scenarios_without_model?: string[];
             /**
              * @description Whether the models directory is there (training writes into it).
              * @example true

@@ -100,6 +100,10 @@ class PlanResponse:
         cost_map_reused_within_m (float | None | Unset): With `params.reuse_within_m`, when a table built for people
             elsewhere was reused: the
             farthest any person has moved since, metres. Absent when every table is exact. Example: 0.03.
+        unpriced_layers (list[str] | Unset): hplsv only: the scenarios judged here whose norm no model priced, because
+            no default
+            model covers them (their violations still count in `layers`); set one with
+            `PUT /v1/models/default`, or name a `model`. Absent when every one was priced. Example: ['walkers'].
         cost_map (CostMapOut | None | Unset):
         nav_msgs (NavMsgsOut | None | Unset):
     """
@@ -134,6 +138,7 @@ class PlanResponse:
     inference_ms: float | Unset = UNSET
     social_cells: int | Unset = UNSET
     cost_map_reused_within_m: float | None | Unset = UNSET
+    unpriced_layers: list[str] | Unset = UNSET
     cost_map: CostMapOut | None | Unset = UNSET
     nav_msgs: NavMsgsOut | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -233,6 +238,10 @@ class PlanResponse:
         else:
             cost_map_reused_within_m = self.cost_map_reused_within_m
 
+        unpriced_layers: list[str] | Unset = UNSET
+        if not isinstance(self.unpriced_layers, Unset):
+            unpriced_layers = self.unpriced_layers
+
         cost_map: dict[str, Any] | None | Unset
         if isinstance(self.cost_map, Unset):
             cost_map = UNSET
@@ -299,6 +308,8 @@ class PlanResponse:
             field_dict["social_cells"] = social_cells
         if cost_map_reused_within_m is not UNSET:
             field_dict["cost_map_reused_within_m"] = cost_map_reused_within_m
+        if unpriced_layers is not UNSET:
+            field_dict["unpriced_layers"] = unpriced_layers
         if cost_map is not UNSET:
             field_dict["cost_map"] = cost_map
         if nav_msgs is not UNSET:
@@ -423,6 +434,8 @@ class PlanResponse:
             d.pop("cost_map_reused_within_m", UNSET)
         )
 
+        unpriced_layers = cast(list[str], d.pop("unpriced_layers", UNSET))
+
         def _parse_cost_map(data: object) -> CostMapOut | None | Unset:
             if data is None:
                 return data
@@ -488,6 +501,7 @@ class PlanResponse:
             inference_ms=inference_ms,
             social_cells=social_cells,
             cost_map_reused_within_m=cost_map_reused_within_m,
+            unpriced_layers=unpriced_layers,
             cost_map=cost_map,
             nav_msgs=nav_msgs,
         )

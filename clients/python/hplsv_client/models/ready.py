@@ -29,6 +29,9 @@ class Ready:
             or their client went away (the search ended, not only the request). Example: 0.
         onnx_runtime_detail (None | str | Unset): Why ONNX Runtime is not loaded, with the command that installs it.
         default_model (None | str | Unset): The default model's id, if one is set and installed. Example: queue-v8.
+        scenarios_without_model (list[str] | Unset): Registered scenarios no default model covers: hplsv prices nothing
+            for their norm
+            (plans name them in `unpriced_layers`) until one is set (`PUT /v1/models/default`). Example: [].
     """
 
     status: str
@@ -41,6 +44,7 @@ class Ready:
     plans_cancelled: int
     onnx_runtime_detail: None | str | Unset = UNSET
     default_model: None | str | Unset = UNSET
+    scenarios_without_model: list[str] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -72,6 +76,10 @@ class Ready:
         else:
             default_model = self.default_model
 
+        scenarios_without_model: list[str] | Unset = UNSET
+        if not isinstance(self.scenarios_without_model, Unset):
+            scenarios_without_model = self.scenarios_without_model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -90,6 +98,8 @@ class Ready:
             field_dict["onnx_runtime_detail"] = onnx_runtime_detail
         if default_model is not UNSET:
             field_dict["default_model"] = default_model
+        if scenarios_without_model is not UNSET:
+            field_dict["scenarios_without_model"] = scenarios_without_model
 
         return field_dict
 
@@ -132,6 +142,10 @@ class Ready:
 
         default_model = _parse_default_model(d.pop("default_model", UNSET))
 
+        scenarios_without_model = cast(
+            list[str], d.pop("scenarios_without_model", UNSET)
+        )
+
         ready = cls(
             status=status,
             onnx_runtime=onnx_runtime,
@@ -143,6 +157,7 @@ class Ready:
             plans_cancelled=plans_cancelled,
             onnx_runtime_detail=onnx_runtime_detail,
             default_model=default_model,
+            scenarios_without_model=scenarios_without_model,
         )
 
         ready.additional_properties = d

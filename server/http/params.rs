@@ -15,16 +15,34 @@ pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new().routes(routes!(list_params))
 }
 
-/// A knob's default value: a number, an integer, a flag or a string.
-#[derive(Debug, Clone, Serialize, ToSchema)]
+/// A knob's default value: a number (an integer knob's written as one), a flag or a string.
+#[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
-#[schema(example = 0.01)]
 pub enum KnobValue {
     Number(f64),
     Integer(u64),
     Flag(bool),
     Text(&'static str),
 }
+
+/// `anyOf` number, boolean, string: a derived `oneOf` with an integer beside the number would
+/// refuse every integer default, which both match (Schemathesis: 3.0 under `oneOf`).
+impl utoipa::PartialSchema for KnobValue {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        use utoipa::openapi::schema::{AnyOfBuilder, ObjectBuilder, Type};
+        AnyOfBuilder::new()
+            .item(ObjectBuilder::new().schema_type(Type::Number))
+            .item(ObjectBuilder::new().schema_type(Type::Boolean))
+            .item(ObjectBuilder::new().schema_type(Type::String))
+            .description(Some(
+                "A knob's default value: a number (integers included), a flag or a string.",
+            ))
+            .examples([serde_json::json!(0.01)])
+            .into()
+    }
+}
+
+impl ToSchema for KnobValue {}
 
 /// One plan knob, `params.<name>`.
 #[derive(Debug, Clone, Serialize, ToSchema)]

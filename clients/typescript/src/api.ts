@@ -992,7 +992,7 @@ export interface components {
             description: string;
         };
         /**
-         * @description A knob's default value: a number, an integer, a flag or a string.
+         * @description A knob's default value: a number (integers included), a flag or a string.
          * @example 0.01
          */
         KnobValue: number | boolean | string;

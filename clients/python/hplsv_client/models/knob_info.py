@@ -24,7 +24,7 @@ class KnobInfo:
             ['astar', 'proxemic', 'oracle', 'hplsv'].
         description (str): What it is, as the request schema documents it. Example: Cost of one 45° in-place turn,
             metres of travel. Default 0.01..
-        default (bool | float | int | None | str | Unset):
+        default (bool | float | None | str | Unset):
         default_said (None | str | Unset): The default in words when the plan decides it (a model card's, a planner's).
             Example: the model card's.
         minimum (float | None | Unset): The least value allowed (inclusive). Example: 0.0.
@@ -39,7 +39,7 @@ class KnobInfo:
     unit: str
     read_by: list[PlannerKind]
     description: str
-    default: bool | float | int | None | str | Unset = UNSET
+    default: bool | float | None | str | Unset = UNSET
     default_said: None | str | Unset = UNSET
     minimum: float | None | Unset = UNSET
     exclusive_minimum: float | None | Unset = UNSET
@@ -60,7 +60,7 @@ class KnobInfo:
 
         description = self.description
 
-        default: bool | float | int | None | str | Unset
+        default: bool | float | None | str | Unset
         if isinstance(self.default, Unset):
             default = UNSET
         else:
@@ -132,12 +132,12 @@ class KnobInfo:
 
         description = d.pop("description")
 
-        def _parse_default(data: object) -> bool | float | int | None | str | Unset:
+        def _parse_default(data: object) -> bool | float | None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(bool | float | int | None | str | Unset, data)
+            return cast(bool | float | None | str | Unset, data)
 
         default = _parse_default(d.pop("default", UNSET))
 

@@ -98,6 +98,7 @@ export const api = {
   scenarios: async () => (await request('GET', '/v1/scenarios')).data.scenarios,
   /** The plan knobs as the server declares them, and its named sets of values. */
   params: async () => (await request('GET', '/v1/params')).data,
+  planners: async () => (await request('GET', '/v1/planners')).data,
   scene: async (name) => (await request('GET', `/v1/scenes/${encodeURIComponent(name)}`)).data,
   /** A plan (a request object, or its JSON); `signal` aborts it (a newer edit supersedes it),
    * rejecting with type `aborted`. */

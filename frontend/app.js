@@ -6,7 +6,7 @@
 import { api, ApiError, hasToken, setToken } from './api.js';
 import { $, showError } from './dom.js';
 import { SceneStore } from './scene.js';
-import { Renderer, PLANNERS, COLOURS, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
+import { Renderer, PLANNERS, COLOURS, setPlanners, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
 import { bindModels, loadModels } from './models.js';
 import { bindTraining, loadTrainingLimits, reattachTraining } from './training.js';
 import { bindHistory, recordEdit, undoRedo } from './history.js';
@@ -118,6 +118,45 @@ function selectedPlanners() {
   return [...document.querySelectorAll('input[name=planner]:checked')].map((e) => e.value);
 }
 
+/**
+ * The server's planners (`GET /v1/planners`): a checkbox each, and the social ones in the
+ * cost-map picker (learned first, as the default was hplsv's). A server that does not answer
+ * leaves the page with the built-in four, so that it still draws what it is given.
+ */
+/** The learned planners' names: they read the model picker and the learned knobs. */
+const LEARNED = new Set(['hplsv']);
+
+async function loadPlanners() {
+  const info = await api.planners().catch(() => null);
+  const list = info?.planners ?? [
+    { name: 'astar', social: false, learned: false },
+    { name: 'proxemic', social: true, learned: false },
+    { name: 'oracle', social: true, learned: false },
+    { name: 'hplsv', social: true, learned: true },
+  ];
+  setPlanners(list.map((p) => p.name));
+  LEARNED.clear();
+  for (const p of list) if (p.learned) LEARNED.add(p.name);
+  const box = document.querySelector('fieldset.planners');
+  for (const p of list) {
+    const label = document.createElement('label');
+    const input = document.createElement('input');
+    Object.assign(input, { type: 'checkbox', name: 'planner', value: p.name, checked: true });
+    if (p.summary) label.title = p.summary;
+    const dot = document.createElement('span');
+    dot.className = 'dot';
+    dot.style.setProperty('--c', COLOURS[p.name]);
+    label.append(input, ' ', dot, p.name);
+    box.append(label);
+    input.addEventListener('change', planSoon);
+  }
+  const picker = $('cost-planner');
+  const social = list.filter((p) => p.social);
+  for (const p of [...social.filter((p) => p.learned), ...social.filter((p) => !p.learned)]) {
+    picker.append(new Option(p.name, p.name));
+  }
+}
+
 /** The paper's point robot, as the server defines it (`GET /v1/params`, `profiles.point_robot`). */
 let POINT_ROBOT = null;
 
@@ -148,7 +187,7 @@ function optionsFor(planner) {
     const v = $(id).value.trim();
     if (v !== '' && Number.isFinite(Number(v))) params[key] = Number(v);
   }
-  if (planner === 'hplsv') {
+  if (LEARNED.has(planner)) {
     const model = $('model').value;
     if (model) req.model = model;
     if (ui.params.w != null) params.w = ui.params.w;
@@ -868,7 +907,6 @@ function bind() {
     if ($('show-cost').checked) planAll();
     else redraw();
   });
-  for (const e of document.querySelectorAll('input[name=planner]')) e.addEventListener('change', planSoon);
   let resizeTimer = null;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);
@@ -883,7 +921,7 @@ async function main() {
     .ready()
     .then((r) => ($('server-status').textContent = `server ${r.status}`))
     .catch(() => checkHealth());
-  await Promise.all([loadModels(), loadKnobs()]);
+  await Promise.all([loadModels(), loadKnobs(), loadPlanners()]);
   // the server's own bounds for the form fields: its OpenAPI document carries them
   const doc = await fetch('/openapi.json').then((r) => r.json()).catch(() => null);
   if (doc) {

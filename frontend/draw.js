@@ -1,17 +1,29 @@
 // draw.js — canvas drawing of a scene, its queue zone, a cost map and plans; world ↔ canvas
 // coordinates and hit tests for the editor. Knows nothing of HTTP or page controls.
 
-export const PLANNERS = ['astar', 'proxemic', 'oracle', 'hplsv'];
+/** The server's planners, in its order (`GET /v1/planners`); filled by `setPlanners`. */
+export const PLANNERS = [];
 
 /** One colour per planner, used by paths, legend and table alike. */
 // Okabe & Ito's colour-blind-safe set: told apart with any of the common colour vision
-// deficiencies (red/green was astar/oracle before)
+// deficiencies (red/green was astar/oracle before); the built-in planners keep theirs, and a
+// planner the page does not know takes the next unused one
 export const COLOURS = {
   astar: '#d55e00',
   proxemic: '#cc79a7',
   oracle: '#009e73',
   hplsv: '#0072b2',
 };
+const SPARE_COLOURS = ['#e69f00', '#56b4e9', '#000000', '#f0e442'];
+
+/** Replaces the planner list with the server's names, giving each unknown one a colour. */
+export function setPlanners(names) {
+  PLANNERS.splice(0, PLANNERS.length, ...names);
+  let spare = 0;
+  for (const n of names) {
+    if (!COLOURS[n]) COLOURS[n] = SPARE_COLOURS[spare++ % SPARE_COLOURS.length];
+  }
+}
 
 const PERSON = '#6b4f2a';
 /** Under the hatching of the cells people block, in the cost map. */

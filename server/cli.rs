@@ -599,10 +599,7 @@ fn eval_closed_loop(
 }
 
 fn parse_planner(s: &str) -> Result<PlannerKind, String> {
-    PlannerKind::ALL
-        .into_iter()
-        .find(|p| p.name() == s)
-        .ok_or_else(|| format!("unknown planner {s:?} (astar, proxemic, oracle, hplsv)"))
+    s.parse()
 }
 
 /// Logs to stderr at `default` unless RUST_LOG says otherwise. ONNX Runtime's own messages (a
@@ -828,7 +825,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
                 .check_params(&params)
                 .map_err(|e| format!("--params: {e}"))?;
             let mut planners = if a.planners.is_empty() {
-                PlannerKind::ALL.to_vec()
+                PlannerKind::all()
             } else {
                 a.planners.clone()
             };
@@ -842,7 +839,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
             }
             if service.registry().default_model().is_none() && a.model.is_none() {
                 eprintln!("hplsv: no model installed; evaluating astar, proxemic and oracle only");
-                planners.retain(|&p| p != PlannerKind::Hplsv);
+                planners.retain(|&p| !p.planner().learned());
             }
             if let Some(src) = &a.people {
                 return eval_people(&service, &a, src, &planners);

@@ -159,7 +159,7 @@ fn a_plan_without_params_applies_and_echoes_every_declared_default() {
         Limits::default(),
     );
     let mut compared = 0;
-    for planner in PlannerKind::ALL {
+    for planner in PlannerKind::all() {
         // 0.1 m cells: finer than the social resolution's default, which is then echoed as is
         let req: PlanRequest = serde_json::from_value(json!({
             "map": {"width": 60, "height": 60, "resolution": 0.1, "origin": {"x": 0.0, "y": 0.0}},
@@ -188,7 +188,7 @@ fn a_plan_without_params_applies_and_echoes_every_declared_default() {
                 KnobDefault::Said(_) => continue,
             };
             // a knob is echoed by the planners that read it
-            if !k.read_by.contains(&planner) {
+            if !k.read_by.reads(planner) {
                 continue;
             }
             let got = echo
@@ -224,7 +224,7 @@ async fn get_params_serves_the_declarations_and_the_point_robot() {
         assert_eq!(served["type"], k.kind);
         assert_eq!(served["unit"], k.unit);
         let readers: Vec<PlannerKind> = serde_json::from_value(served["read_by"].clone()).unwrap();
-        assert_eq!(readers, k.read_by);
+        assert_eq!(readers, k.read_by.planners());
         match k.default {
             KnobDefault::Number(x) => assert_eq!(served["default"], json!(x)),
             KnobDefault::Said(s) => {

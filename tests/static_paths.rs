@@ -34,7 +34,7 @@ fn digests(heuristic: HeuristicKind) -> (BTreeMap<String, String>, BTreeMap<Stri
     let mut costs = BTreeMap::new();
     let mut planned = 0;
     for set in hplsv::scenes::sets(7, 6) {
-        for planner in PlannerKind::ALL {
+        for planner in PlannerKind::all() {
             let mut h = Sha256::new();
             let mut c = Vec::new();
             for scene in &set.scenes {

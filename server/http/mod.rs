@@ -13,6 +13,7 @@ pub mod openapi;
 pub mod ops;
 pub mod params;
 pub mod plan;
+pub mod planners;
 pub mod respond;
 pub mod scenarios;
 pub mod scenes;
@@ -201,6 +202,7 @@ pub fn api_router() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(openapi::base())
         .merge(plan::router())
         .merge(params::router())
+        .merge(planners::router())
         .merge(models::router())
         .merge(scenes::router())
         .merge(scenarios::router())

@@ -109,7 +109,7 @@ impl KnobInfo {
             exclusive_minimum,
             maximum,
             unit: k.unit,
-            read_by: k.read_by.to_vec(),
+            read_by: k.read_by.planners(),
             description: k
                 .doc
                 .lines()

@@ -365,7 +365,7 @@ pub fn card_evaluation_with(cfg: &TrainConfig, onnx: &[u8], rt: &Runtime) -> ser
     let rows = evaluate(
         &svc,
         &sets,
-        &PlannerKind::ALL,
+        &PlannerKind::all(),
         Some(&cfg.id),
         &Default::default(),
     );

@@ -120,7 +120,7 @@ impl Variant {
     pub fn all() -> Vec<Variant> {
         let mut v = Vec::new();
         for time_aware in [false, true] {
-            for planner in PlannerKind::ALL {
+            for planner in PlannerKind::all() {
                 v.push(Variant {
                     planner,
                     time_aware,

@@ -276,9 +276,9 @@ crate::strict::objects_only!(
     serialize
 );
 
-/// The most plans one batch may ask for: every planner, each twice (say, with and without
-/// the cost map).
-pub const MAX_BATCH_PLANS: usize = 2 * PlannerKind::ALL.len();
+/// The most plans one batch may ask for: every built-in planner, each twice (say, with and
+/// without the cost map).
+pub const MAX_BATCH_PLANS: usize = 8;
 
 plan_wire! {
     /// A batch of plans on one scene: the scene's fields, as in a plan request, and `plans`,

@@ -17,7 +17,7 @@ pub(super) struct Checked {
     pub(super) timeout_ms: u64,
     pub(super) reuse_within_m: Option<f64>,
     pub(super) switch_margin: f64,
-    pub(super) knobs: Knobs,
+    pub(super) knobs: planners::SocialKnobs,
     pub(super) clock: Clock,
     pub(super) time: TimeKnobs,
 }
@@ -77,11 +77,11 @@ impl PlanService {
         }
         // a model only hplsv reads: accepted by another planner it would look used (and any
         // string, a megabyte included, would pass)
-        if req.model.is_some() && req.planner != PlannerKind::Hplsv {
+        if req.model.is_some() && !req.planner.planner().learned() {
             return Err(SceneError::new(
                 "model",
                 format!(
-                    "model: only the hplsv planner reads a model; {} does not (leave model out)",
+                    "model: only a learned planner (hplsv) reads a model; {} does not (leave model out)",
                     req.planner.name()
                 ),
             )
@@ -89,7 +89,7 @@ impl PlanService {
         }
         // every value is checked before the sizes: a request with a bad value is told about it
         // (422), however large its map
-        let knobs = self.knobs(req)?;
+        let knobs = choose::knobs(req)?;
         crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
         let p = &req.params;
         let turn_cost = knob::turn_cost.number(p.turn_cost)?;

@@ -73,21 +73,49 @@ pub enum KnobDefault {
     Said(&'static str),
 }
 
-/// Which planners read a knob.
-pub type Readers = &'static [PlannerKind];
+/// Which planners read a knob: said by the planners' traits, so that a planner registered later
+/// reads the knobs of its kind without an edit here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Readers {
+    /// Every planner (the search's, the robot's).
+    Every,
+    /// The planners that add a social cost (`Planner::social`).
+    Social,
+    /// The learned planners (`Planner::learned`).
+    Learned,
+    /// The planners named.
+    Only(&'static [&'static str]),
+}
+
+impl Readers {
+    /// Whether `planner` reads the knob.
+    pub fn reads(self, planner: PlannerKind) -> bool {
+        let p = planner.planner();
+        match self {
+            Readers::Every => true,
+            Readers::Social => p.social(),
+            Readers::Learned => p.learned(),
+            Readers::Only(names) => names.contains(&p.name()),
+        }
+    }
+
+    /// The registered planners that read the knob, in registry order.
+    pub fn planners(self) -> Vec<PlannerKind> {
+        PlannerKind::all()
+            .into_iter()
+            .filter(|&p| self.reads(p))
+            .collect()
+    }
+}
 
 /// Every planner.
-pub const ALL: Readers = &PlannerKind::ALL;
+pub const ALL: Readers = Readers::Every;
 /// The planners with a social cost.
-pub const SOCIAL: Readers = &[
-    PlannerKind::Proxemic,
-    PlannerKind::Oracle,
-    PlannerKind::Hplsv,
-];
-/// hplsv alone.
-pub const HPLSV: Readers = &[PlannerKind::Hplsv];
+pub const SOCIAL: Readers = Readers::Social;
+/// hplsv, and any other learned planner.
+pub const HPLSV: Readers = Readers::Learned;
 /// The proxemic baseline alone.
-pub const PROXEMIC: Readers = &[PlannerKind::Proxemic];
+pub const PROXEMIC: Readers = Readers::Only(&[super::planners::proxemic::NAME]);
 
 /// One knob as declared.
 #[derive(Debug, Clone, Copy)]

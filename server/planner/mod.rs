@@ -12,6 +12,7 @@ mod kind;
 pub mod knobs;
 mod navigation;
 mod params;
+pub mod planners;
 mod previous;
 mod respond;
 pub mod ros;
@@ -20,7 +21,7 @@ mod timed;
 pub use api::*;
 use cache::{CostCache, put_f64};
 use check::Checked;
-use choose::{Chosen, Knobs};
+use choose::Chosen;
 pub use kind::PlannerKind;
 pub use knobs::{
     HeuristicKind, KNOBS, Knob, KnobDefault, KnobType, PlanParams, Readers, bounds as param_bounds,
@@ -49,16 +50,9 @@ use crate::social::{
     BuildInput, BuildLimits, CostProvider, LayerStats, ProviderError, SocialCostMap,
 };
 
-/// Default social weight of the oracle: high enough that any detour a queue allows beats
-/// entering the zone, while a start inside the zone still finds its way out.
-pub const DEFAULT_W_ORACLE: f64 = 100.0;
-/// The resolution hplsv's learned layer is computed at, metres (a map as coarse or coarser is
-/// read at its own): a queue's members stand 0.5–1 m apart and a person's body is 0.5 m across,
-/// so 0.2 m cells resolve a norm's zone while a plan's rows stay the same at 0.05 m as at 0.2 m
-/// (docs/results.md, "The learned layer").
-pub const DEFAULT_SOCIAL_RESOLUTION: f64 = 0.2;
-/// Default social weight of the proxemic baseline.
-pub const DEFAULT_W_PROXEMIC: f64 = 5.0;
+pub use planners::hplsv::DEFAULT_SOCIAL_RESOLUTION;
+pub use planners::oracle::DEFAULT_W_ORACLE;
+pub use planners::proxemic::DEFAULT_W_PROXEMIC;
 
 /// Default goal tolerance in x/y, metres.
 pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.25;
@@ -380,7 +374,7 @@ impl PlanService {
     /// under a millisecond, less than the thread hand-off it saves is worth under load.
     pub fn is_small(&self, req: &PlanRequest) -> bool {
         let states = req.scene.map.width as u64 * req.scene.map.height as u64 * 8;
-        states <= SMALL_PLAN_STATES && req.planner != PlannerKind::Hplsv
+        states <= SMALL_PLAN_STATES && !req.planner.planner().learned()
     }
 
     /// The grid a request plans on: its map's inflated static layer (cached) with its people,
@@ -492,7 +486,7 @@ impl PlanService {
             req.nav2_costs.as_deref(),
         )?;
         let scene = ReadScene::new(req, &grid)?;
-        let chosen = self.choose(req, &checked.knobs, &scene.layers)?;
+        let chosen = choose::choose(req, &checked.knobs, &scene.layers, &self.registry)?;
         // the plan's own time, `timeout_ms`, covers every stage from here on: the costs' build
         // and their filling stop at it too (as the search does), and the plan then ends as a
         // search cut off by its limit, not later

@@ -136,7 +136,7 @@ impl PlanService {
             .enumerate()
             .map(|(k, people)| ReadScene::with_people(req, &grid, people, k as f64 * time.step_s))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut chosen = self.choose(req, &checked.knobs, &scenes[0].layers)?;
+        let mut chosen = choose::choose(req, &checked.knobs, &scenes[0].layers, &self.registry)?;
         chosen.k_thresh = chosen.k_thresh.or(chosen.timed_k_thresh);
         let geo = grid.geometry;
         let start_idx = geo.index(scenes[0].start_cell.0, scenes[0].start_cell.1);

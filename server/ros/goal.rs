@@ -139,15 +139,15 @@ pub fn planner_of(id: &str, settings: &Settings) -> Result<PlannerKind, Refusal>
     if id.is_empty() {
         return Ok(settings.planner);
     }
-    PlannerKind::ALL
-        .into_iter()
-        .find(|k| k.name() == id)
-        .ok_or_else(|| {
-            Refusal::new(
-                nav2::INVALID_PLANNER,
-                format!("unknown planner_id {id:?}; one of astar, proxemic, oracle, hplsv"),
-            )
-        })
+    PlannerKind::by_name(id).ok_or_else(|| {
+        Refusal::new(
+            nav2::INVALID_PLANNER,
+            format!(
+                "unknown planner_id {id:?}; one of {}",
+                crate::planner::planners::names().join(", ")
+            ),
+        )
+    })
 }
 
 /// What a goal plans on: the map, the start and goal already in the map's frame, the people.

@@ -156,10 +156,12 @@ fn settings_of(mut p: Map<String, Value>) -> Result<Settings, String> {
         match k.as_str() {
             "planner" => {
                 let name = text()?;
-                s.planner = PlannerKind::ALL
-                    .into_iter()
-                    .find(|p| p.name() == name)
-                    .ok_or_else(|| bad("one of astar, proxemic, oracle, hplsv"))?;
+                s.planner = PlannerKind::by_name(&name).ok_or_else(|| {
+                    bad(&format!(
+                        "one of {}",
+                        crate::planner::planners::names().join(", ")
+                    ))
+                })?;
             }
             "model" => s.model = Some(text()?).filter(|m| !m.is_empty()),
             "global_frame" => s.global_frame = non_empty(text()?, k)?,

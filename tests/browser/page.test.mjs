@@ -260,6 +260,36 @@ test('the page loads with the presets, the models and the first scene', async ()
   await shot('01-loaded');
 });
 
+test('the planners are the server’s: each gets a checkbox, a colour and a place in the cost-map picker', async () => {
+  const served = await page.evaluate(() => fetch('/v1/planners').then((r) => r.json()));
+  const boxes = await page.$$eval('input[name=planner]', (es) => es.map((e) => e.value));
+  assert.deepEqual(boxes, served.planners.map((p) => p.name));
+  const social = served.planners.filter((p) => p.social).map((p) => p.name);
+  const picker = await page.$$eval('#cost-planner option', (os) => os.map((o) => o.value));
+  assert.deepEqual([...picker].sort(), [...social].sort());
+  // a planner the page has never heard of, as a server with one more registered lists it
+  await page.route('**/v1/planners', async (route) => {
+    const r = await route.fetch();
+    const body = await r.json();
+    body.planners.push({ name: 'throwaway', summary: 'a test planner', social: true, learned: false });
+    await route.fulfill({ response: r, json: body });
+  });
+  try {
+    await page.reload();
+    await page.waitForSelector('body[data-ready=true]');
+    const after = await page.$$eval('input[name=planner]', (es) => es.map((e) => e.value));
+    assert.deepEqual(after, [...served.planners.map((p) => p.name), 'throwaway']);
+    assert.ok((await page.$$eval('#cost-planner option', (os) => os.map((o) => o.value))).includes('throwaway'));
+    const colours = await page.evaluate(() => window.hplsv.colours.COLOURS);
+    assert.ok(colours.throwaway && !Object.entries(colours).some(([k, c]) => k !== 'throwaway' && c === colours.throwaway),
+      `the new planner has a colour of its own: ${JSON.stringify(colours)}`);
+  } finally {
+    await page.unroute('**/v1/planners');
+    await page.reload();
+    await page.waitForSelector('body[data-ready=true]');
+  }
+});
+
 test('the model picker shows each model’s role, steps and evaluation before it is used', async () => {
   const { models } = await page.evaluate(() => fetch('/v1/models').then((r) => r.json()));
   const table = await page.$$eval('#model-table tbody tr', (trs) =>

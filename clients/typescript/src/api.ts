@@ -304,6 +304,26 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/v1/planners": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List the planners.
+         * @description Every registered planner with what it adds and whether it is learned, and the default one.
+         */
+        get: operations["list_planners"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/v1/scenarios": {
         parameters: {
             query?: never;
@@ -2503,12 +2523,49 @@ export interface components {
             cost_map?: null | components["schemas"]["CostMapOut"];
             nav_msgs?: null | components["schemas"]["NavMsgsOut"];
         };
+        /** @description One registered planner. */
+        PlannerInfo: {
+            /** @description Its name, as a request's `planner` gives it. */
+            name: components["schemas"]["PlannerKind"];
+            /**
+             * @description What it adds to the search's objective.
+             * @example The known norms' cost: 1 per transition into a norm's zone.
+             */
+            summary: string;
+            /**
+             * @description Whether it adds a social cost (reads `w`, `k_thresh`).
+             * @example true
+             */
+            social: boolean;
+            /**
+             * @description Whether it evaluates a learned model (reads `model`; needs ONNX Runtime and a model).
+             * @example false
+             */
+            learned: boolean;
+        };
         /**
          * @description Which social cost the planner adds.
          * @example hplsv
          * @enum {string}
          */
         PlannerKind: "astar" | "proxemic" | "oracle" | "hplsv";
+        /** @description The registered planners, in the order a client lists them. */
+        PlannersInfo: {
+            /**
+             * @description Every registered planner: the built-in ones, then any an embedding application added.
+             * @example [
+             *       {
+             *         "learned": false,
+             *         "name": "astar",
+             *         "social": false,
+             *         "summary": "Plain A*, c_s = 0 (the paper's traditional A*)."
+             *       }
+             *     ]
+             */
+            planners: components["schemas"]["PlannerInfo"][];
+            /** @description The planner of a request that names none. */
+            default: components["schemas"]["PlannerKind"];
+        };
         /**
          * @description geometry_msgs/Point.
          * @example {
@@ -5526,6 +5583,26 @@ export interface operations {
                 };
                 content: {
                     "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    list_planners: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The registered planners */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["PlannersInfo"];
                 };
             };
         };

@@ -50,7 +50,9 @@ from .plan_params import PlanParams
 from .plan_params_layers_type_0_item import PlanParamsLayersType0Item
 from .plan_request import PlanRequest
 from .plan_response import PlanResponse
+from .planner_info import PlannerInfo
 from .planner_kind import PlannerKind
+from .planners_info import PlannersInfo
 from .point import Point
 from .point_out import PointOut
 from .pose import Pose
@@ -143,7 +145,9 @@ __all__ = (
     "ParamsUsed",
     "Person",
     "PlanBatch",
+    "PlannerInfo",
     "PlannerKind",
+    "PlannersInfo",
     "PlanOptions",
     "PlanParams",
     "PlanParamsLayersType0Item",

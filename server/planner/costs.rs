@@ -1,12 +1,92 @@
-//! Step 4 of a plan: each social cost's table, from the cache or prepared anew (a learned one
-//! filled where the search goes), and back into the cache after the search.
+//! Stage 4 of a plan: each social cost's table, from the cache or prepared anew (a learned one
+//! computed whole as a costmap layer, or filled where the search goes), and back into the cache
+//! after the search (`CostStore`).
 
-use super::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
-impl PlanService {
-    /// Step 4: every part's table as the search will read it, from the cache or prepared anew
+use super::PlanError;
+use super::cache::{CostCache, put_f64};
+use super::choose::Chosen;
+use super::scene::ReadScene;
+use crate::cancel::Cancel;
+use crate::scenario::{Layers, Zone};
+use crate::social::lazy::{LazyCosts, PlanCosts};
+use crate::social::{BuildInput, BuildLimits, CostProvider, LayerStats, SocialCostMap};
+
+/// Stage 4's result: each part's table as the search will read it (from the cache or new) and
+/// the cache key to put it back under.
+pub(super) struct Prepared {
+    /// Each part's table, with its cache key and whether it came from the cache.
+    pub parts: Vec<(LazyCosts, (Vec<u8>, bool))>,
+    /// Every part's table came from the cache.
+    pub all_hit: bool,
+    /// The farthest a person moved since a reused table was built.
+    pub reused_within_m: Option<f64>,
+    /// What the learned layers built for this plan took.
+    pub built: LayerStats,
+    pub ms: f64,
+}
+
+impl Prepared {
+    /// No tables: what a plan whose time ran out while they were built searches with (its
+    /// search ends at once, at its limit).
+    pub(super) fn none() -> Prepared {
+        Prepared {
+            parts: Vec::new(),
+            all_hit: false,
+            reused_within_m: None,
+            built: LayerStats::default(),
+            ms: 0.0,
+        }
+    }
+}
+
+/// One part's table as `fetch` found it: the table, its cache key, how far the people moved
+/// since it was built (a table reused within `reuse_within_m`), and whether it came from the cache.
+struct Fetched {
+    costs: LazyCosts,
+    key: Vec<u8>,
+    moved: Option<f64>,
+    hit: bool,
+    built: LayerStats,
+}
+
+/// What the plan's social costs came to: each part's table (whole when the response returns cost
+/// maps), their max (likewise), the rows evaluated and the time spent on them.
+pub(super) struct Costs {
+    pub parts: Vec<LazyCosts>,
+    pub map: Option<Arc<SocialCostMap>>,
+    /// Nothing had to be evaluated: every cost the plan read was in the cache.
+    pub cached: bool,
+    pub reused_within_m: Option<f64>,
+    pub rows: u64,
+    /// Cells the learned layers evaluated (on their social grids), and the time writing their
+    /// rows and running the networks.
+    pub cells: u64,
+    pub features_ms: f64,
+    pub inference_ms: f64,
+    pub ms: f64,
+}
+
+/// The social cost tables of every plan: the cache they are kept in, and how a learned layer
+/// may use the cores.
+pub(super) struct CostStore {
+    pub cache: Mutex<CostCache>,
+    /// Plans computing now (the service's count): a plan running alone computes its learned
+    /// layers on every core.
+    pub running: Arc<AtomicUsize>,
+    /// Whether a plan running alone computes its learned layers on every core.
+    pub parallel_layers: bool,
+    /// Most cells a social cost table may cover.
+    pub max_social_cells: usize,
+}
+
+impl CostStore {
+    /// Stage 4: every part's table as the search will read it, from the cache or prepared anew
     /// (a learned one is filled where the search goes, not here).
-    pub(super) fn social_costs(
+    pub(super) fn prepare(
         &self,
         chosen: &Chosen,
         scene: &ReadScene<'_>,
@@ -31,7 +111,7 @@ impl PlanService {
                 }
                 None => &scene.layers,
             };
-            let f = self.cost_map(
+            let f = self.fetch(
                 part.provider.as_ref(),
                 scene,
                 layers,
@@ -57,7 +137,7 @@ impl PlanService {
 
     /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
     /// scene reads them again); with cost maps asked for, the whole tables and their max.
-    pub(super) fn keep_costs(
+    pub(super) fn keep(
         &self,
         plan_costs: PlanCosts,
         keys: Vec<(Vec<u8>, bool)>,
@@ -104,7 +184,7 @@ impl PlanService {
     /// they moved. The key is what the provider says it
     /// depends on, the geometry, the goal and the people, and — for the providers that read
     /// zones — the layers' parameters after defaults.
-    fn cost_map(
+    fn fetch(
         &self,
         provider: &dyn CostProvider,
         scene: &ReadScene<'_>,
@@ -181,7 +261,7 @@ impl PlanService {
             people: input.people,
             social: layers,
             limits: BuildLimits {
-                max_region_cells: self.limits.max_social_cells,
+                max_region_cells: self.max_social_cells,
                 cancel: cancel.clone(),
             },
         };

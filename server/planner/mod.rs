@@ -1,8 +1,12 @@
-//! One plan request → one plan response: validation, the cost-map cache, the search and the
-//! summary figures. The CLI and the HTTP API both call `PlanService::plan`. The API types are in
-//! `api`, the knobs' range checks in `params`, the cache in `cache`.
+//! One plan request → one plan response, in stages, each a file of its own that takes and
+//! returns named types: `request` (what is asked) → `check` (`Checked`) → `scene` (the robot's
+//! grid and `ReadScene`) → `choose` (`Chosen`, from the request's planner in `planners`) →
+//! `costs` (`Prepared`, then `Costs`) → `search` (`Searched`) → `respond` (`PlanResponse`,
+//! the types in `response`). A scene with people walking goes from `check` to `timed`, the
+//! same stages in space-time. `PlanService` holds what the stages share between plans (the
+//! models, the cost cache, the maps' layers and fields, the search contexts); the CLI, the HTTP
+//! API and the ROS node all call `PlanService::plan`.
 
-mod api;
 mod cache;
 mod check;
 mod choose;
@@ -14,41 +18,37 @@ mod navigation;
 mod params;
 pub mod planners;
 mod previous;
+mod request;
 mod respond;
+mod response;
 pub mod ros;
+mod scene;
+mod search;
 mod timed;
 
-pub use api::*;
-use cache::{CostCache, put_f64};
-use check::Checked;
-use choose::Chosen;
+use cache::CostCache;
+use costs::{CostStore, Prepared};
 pub use kind::PlannerKind;
 pub use knobs::{
     HeuristicKind, KNOBS, Knob, KnobDefault, KnobType, PlanParams, Readers, bounds as param_bounds,
     knob,
 };
+use navigation::NavCache;
 pub use navigation::{DEFAULT_NAV_CACHE_BYTES, NavStats};
-use navigation::{GoalChoice, NavCache};
+pub use request::*;
+pub use response::*;
+use scene::ReadScene;
+use search::Contexts;
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use crate::cancel::Cancel;
-use crate::costmap::Footprint;
-use crate::grid::{Grid, Vec2};
-use crate::heuristic::{Euclidean, FieldHeuristic, WithTurns};
-use crate::lattice::{Clock, Lattice, Motion, State, heading_of};
+use crate::grid::Grid;
 use crate::model::{ModelError, ModelRegistry};
-use crate::scenario::{Layers, SceneInput, Zone};
 use crate::scene::SceneError;
-use crate::search::{
-    GoalSpec, NoSocial, Outcome, SearchContext, SearchParams, SearchResult, astar_with,
-};
-use crate::social::lazy::{LazyCosts, PlanCosts};
-use crate::social::{
-    BuildInput, BuildLimits, CostProvider, LayerStats, ProviderError, SocialCostMap,
-};
+use crate::social::ProviderError;
 
 pub use planners::hplsv::DEFAULT_SOCIAL_RESOLUTION;
 pub use planners::oracle::DEFAULT_W_ORACLE;
@@ -61,121 +61,6 @@ pub const DEFAULT_GOAL_TOLERANCE: f64 = 0.25;
 pub const DEFAULT_PREDICTION_HORIZON_S: f64 = 6.0;
 /// Default time step of a space-time plan, seconds: a walker moves 0.6 m in one at 1.2 m/s.
 pub const DEFAULT_TIME_STEP_S: f64 = 0.5;
-
-/// Step 2: the scene on its grid, read by the scenarios' layers.
-struct ReadScene<'r> {
-    geo: crate::grid::Geometry,
-    goal: Vec2,
-    goal_cell: (usize, usize),
-    start_cell: (usize, usize),
-    people: &'r [crate::scene::Person],
-    /// Seconds ahead of now this reading is (a space-time plan's predicted scenes).
-    ahead_s: f64,
-    layers: Layers,
-}
-
-impl<'r> ReadScene<'r> {
-    fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
-        Self::with_people(req, grid, &req.scene.people, 0.0)
-    }
-
-    /// The scene with its people replaced, as predicted `ahead_s` seconds from now.
-    fn with_people(
-        req: &'r PlanRequest,
-        grid: &Grid,
-        people: &'r [crate::scene::Person],
-        ahead_s: f64,
-    ) -> Result<ReadScene<'r>, PlanError> {
-        let geo = grid.geometry;
-        let goal_cell = geo
-            .cell_at(req.scene.goal.x, req.scene.goal.y)
-            .expect("checked by Grid::build");
-        let start_cell = geo
-            .cell_at(req.scene.start.x, req.scene.start.y)
-            .expect("checked by Grid::build");
-        let goal = Vec2::new(req.scene.goal.x, req.scene.goal.y);
-        let input = SceneInput {
-            goal,
-            people,
-            geometry: &geo,
-            ahead_s,
-        };
-        let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
-        Ok(ReadScene {
-            geo,
-            goal,
-            goal_cell,
-            start_cell,
-            people,
-            ahead_s,
-            layers,
-        })
-    }
-
-    fn input(&self) -> SceneInput<'_> {
-        SceneInput {
-            goal: self.goal,
-            people: self.people,
-            geometry: &self.geo,
-            ahead_s: self.ahead_s,
-        }
-    }
-}
-
-/// Step 4's result: each part's table as the search will read it (from the cache or new) and the
-/// cache key to put it back under.
-struct Prepared {
-    /// Each part's table, with its cache key and whether it came from the cache.
-    parts: Vec<(LazyCosts, (Vec<u8>, bool))>,
-    /// Every part's table came from the cache.
-    all_hit: bool,
-    /// The farthest a person moved since a reused table was built.
-    reused_within_m: Option<f64>,
-    /// What the learned layers built for this plan took.
-    built: LayerStats,
-    ms: f64,
-}
-
-impl Prepared {
-    /// No tables: what a plan whose time ran out while they were built searches with (its
-    /// search ends at once, at its limit).
-    fn none() -> Prepared {
-        Prepared {
-            parts: Vec::new(),
-            all_hit: false,
-            reused_within_m: None,
-            built: LayerStats::default(),
-            ms: 0.0,
-        }
-    }
-}
-
-/// One part's table as `cost_map` found it: the table, its cache key, how far the people moved
-/// since it was built (a table reused within `reuse_within_m`), and whether it came from the cache.
-struct Fetched {
-    costs: LazyCosts,
-    key: Vec<u8>,
-    moved: Option<f64>,
-    hit: bool,
-    built: LayerStats,
-}
-
-/// What the plan's social costs came to: each part's table (whole when the response returns cost
-/// maps), their max (likewise), the rows evaluated and the time spent on them.
-struct Costs {
-    parts: Vec<LazyCosts>,
-    map: Option<Arc<SocialCostMap>>,
-    /// Nothing had to be evaluated: every cost the plan read was in the cache.
-    cached: bool,
-    reused_within_m: Option<f64>,
-    rows: u64,
-    /// Cells the learned layers evaluated (on their social grids), and the time writing their
-    /// rows and running the networks.
-    cells: u64,
-    features_ms: f64,
-    inference_ms: f64,
-    ms: f64,
-}
 
 /// Configurable limits on what one plan may ask for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -243,18 +128,15 @@ pub const SMALL_PLAN_STATES: u64 = 8_192;
 /// Default budget of the cost-map cache.
 pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
 
-/// Search contexts above this many bytes are freed after use rather than pooled: a 2048² map's
-/// context is 512 MB, and one such request should not pin that memory for good.
-const POOLED_CONTEXT_MAX_BYTES: usize = 160 << 20;
-
 /// The planning service: models, the cost-map cache and reusable search contexts.
 pub struct PlanService {
     registry: Arc<ModelRegistry>,
-    cache: Mutex<CostCache>,
+    /// The social cost tables (stage 4) and their cache.
+    costs: CostStore,
+    /// The maps' static layers, heuristic fields and turn tables (stages 2 and 5).
     nav: NavCache,
-    contexts: Mutex<Vec<SearchContext>>,
-    /// Most contexts kept for reuse: one per search that can run at once.
-    max_pooled_contexts: usize,
+    /// Search contexts kept for reuse (stage 5).
+    contexts: Contexts,
     limits: Limits,
     /// Plans computing now (shared with their cost tables, which infer on every core while a
     /// plan runs alone), and the most there have been at once.
@@ -262,9 +144,6 @@ pub struct PlanService {
     running_peak: AtomicUsize,
     /// Plans that stopped because their cancel fired (deadline, or the client went away).
     cancelled: AtomicU64,
-    /// Whether a plan running alone computes its learned layers on every core
-    /// (`social::layer`); off, on its own thread.
-    parallel_layers: bool,
     /// Test hook (debug builds): plans that are not small wait for their cancel instead of
     /// searching, so a test holds a planning slot until a deadline on a machine of any speed.
     #[cfg(debug_assertions)]
@@ -282,17 +161,24 @@ impl Drop for Running<'_> {
 
 impl PlanService {
     pub fn new(registry: Arc<ModelRegistry>, limits: Limits) -> Self {
+        let running = Arc::new(AtomicUsize::new(0));
         PlanService {
             registry,
-            cache: Mutex::new(CostCache::new(DEFAULT_CACHE_BYTES)),
+            costs: CostStore {
+                cache: Mutex::new(CostCache::new(DEFAULT_CACHE_BYTES)),
+                running: running.clone(),
+                parallel_layers: true,
+                max_social_cells: limits.max_social_cells,
+            },
             nav: NavCache::new(navigation::DEFAULT_NAV_CACHE_BYTES),
-            contexts: Mutex::new(Vec::new()),
-            max_pooled_contexts: 4,
+            contexts: Contexts {
+                pool: Mutex::new(Vec::new()),
+                max_pooled: 4,
+            },
             limits,
-            running: Arc::new(AtomicUsize::new(0)),
+            running,
             running_peak: AtomicUsize::new(0),
             cancelled: AtomicU64::new(0),
-            parallel_layers: true,
             #[cfg(debug_assertions)]
             stall_searches: false,
         }
@@ -303,7 +189,7 @@ impl PlanService {
     /// idle — or on its own thread (the same tables, bit for bit: what a plan costs on one
     /// core). With other plans running, each computes its layers on its own thread.
     pub fn with_parallel_layers(mut self, parallel: bool) -> Self {
-        self.parallel_layers = parallel;
+        self.costs.parallel_layers = parallel;
         self
     }
 
@@ -334,7 +220,8 @@ impl PlanService {
 
     /// Caps the cost-map cache at `bytes`.
     pub fn with_cache_bytes(self, bytes: usize) -> Self {
-        self.cache
+        self.costs
+            .cache
             .lock()
             .unwrap_or_else(|p| p.into_inner())
             .set_max_bytes(bytes);
@@ -356,7 +243,7 @@ impl PlanService {
 
     /// Keeps at most `n` search contexts for reuse: the number of plans that run at once.
     pub fn with_pooled_contexts(mut self, n: usize) -> Self {
-        self.max_pooled_contexts = n.max(1);
+        self.contexts.max_pooled = n.max(1);
         self
     }
 
@@ -380,16 +267,8 @@ impl PlanService {
     /// The grid a request plans on: its map's inflated static layer (cached) with its people,
     /// for the robot its params describe. For tools that check paths against it.
     pub fn robot_grid(&self, req: &PlanRequest) -> Result<Grid, PlanError> {
-        let checked = self.check(req)?;
-        Ok(self
-            .nav
-            .grid(
-                req.view(),
-                checked.person_radius,
-                checked.footprint,
-                req.nav2_costs.as_deref(),
-            )?
-            .0)
+        let checked = check::check(req, &self.limits)?;
+        Ok(scene::robot_grid(&self.nav, req, req.view(), &checked)?.0)
     }
 
     /// Forgets every goal and scene planned so far (the heuristic fields and the social cost
@@ -397,7 +276,11 @@ impl PlanService {
     /// next plans are to new goals on prepared maps. For benchmarks.
     pub fn forget_goals(&self) {
         self.nav.forget_goals();
-        self.cache.lock().unwrap_or_else(|p| p.into_inner()).clear();
+        self.costs
+            .cache
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clear();
     }
 
     /// Waits for the landmark builds the plans so far started (on threads of their own) to
@@ -412,13 +295,8 @@ impl PlanService {
     /// landmarks, after the first plan asks, on a thread of their own). For a map just stored,
     /// and for benchmarks that measure plans on a stored map.
     pub fn prepare_map(&self, req: &PlanRequest) -> Result<(), PlanError> {
-        let checked = self.check(req)?;
-        let (grid, key) = self.nav.grid(
-            req.view(),
-            checked.person_radius,
-            checked.footprint,
-            req.nav2_costs.as_deref(),
-        )?;
+        let checked = check::check(req, &self.limits)?;
+        let (grid, key) = scene::robot_grid(&self.nav, req, req.view(), &checked)?;
         if checked.heuristic.uses_field() {
             self.nav
                 .landmarks(key, grid.geometry, &checked.motion, true);
@@ -455,7 +333,16 @@ impl PlanService {
         res
     }
 
-    /// The plan itself, counted as running by `plan_with`.
+    /// Checks plan params alone, as a plan's first stage checks a request's: for callers that
+    /// plan many scenes with one set of params, such as `hplsv eval`, so that a bad value is
+    /// one error up front rather than every plan failing.
+    pub fn check_params(&self, params: &PlanParams) -> Result<(), PlanError> {
+        check::check_params(params, &self.limits)
+    }
+
+    /// The plan itself, counted as running by `plan_with`: its stages in order, each in the
+    /// file named after it — check, scene, choose, costs, search, respond (a scene with people
+    /// walking goes from check to `timed`, the same stages in space-time).
     fn plan_running(
         &self,
         req: &PlanRequest,
@@ -463,9 +350,7 @@ impl PlanService {
         predictor: &dyn crate::predict::Predictor,
     ) -> Result<PlanResponse, PlanError> {
         let t0 = Instant::now();
-        // the steps of a plan, each a function of its own: check, read the scene, choose the
-        // costs, price the scene, search, report
-        let checked = self.check(req)?;
+        let checked = check::check(req, &self.limits)?;
         #[cfg(debug_assertions)]
         if self.stall_searches && !self.is_small(req) {
             // as often as the search looks at its cancel, and no busier: a test hook
@@ -475,332 +360,58 @@ impl PlanService {
             return Err(PlanError::Cancelled);
         }
         if checked.time.aware && crate::predict::anyone_walking(&req.scene.people) {
-            return self.plan_timed(req, &checked, cancel, t0, predictor);
+            return timed::plan_timed(self, req, &checked, cancel, t0, predictor);
         }
-        // a view, not a copy of the scene: a 2048² map's data is not copied per request; its
-        // inflated static layer comes from the cache after the first plan on the map
-        let (grid, layer_key) = self.nav.grid(
-            req.view(),
-            checked.person_radius,
-            checked.footprint,
-            req.nav2_costs.as_deref(),
-        )?;
+        let (grid, layer_key) = scene::robot_grid(&self.nav, req, req.view(), &checked)?;
         let scene = ReadScene::new(req, &grid)?;
         let chosen = choose::choose(req, &checked.knobs, &scene.layers, &self.registry)?;
         // the plan's own time, `timeout_ms`, covers every stage from here on: the costs' build
         // and their filling stop at it too (as the search does), and the plan then ends as a
         // search cut off by its limit, not later
         let budget = checked.budget(cancel, t0);
-        let mut out_of_time = false;
-        let prepared =
-            match self.social_costs(&chosen, &scene, checked.reuse_within_m, true, &budget) {
-                Ok(p) => p,
-                Err(PlanError::Cancelled) if !cancel.is_cancelled() => {
-                    out_of_time = true;
-                    Prepared::none()
-                }
+        let (prepared, out_of_time) =
+            match self
+                .costs
+                .prepare(&chosen, &scene, checked.reuse_within_m, true, &budget)
+            {
+                Ok(p) => (p, false),
+                Err(PlanError::Cancelled) if !cancel.is_cancelled() => (Prepared::none(), true),
                 Err(e) => return Err(e),
             };
-        let layer = (prepared.ms, prepared.built);
-        let (parts, keys): (Vec<LazyCosts>, Vec<(Vec<u8>, bool)>) =
-            prepared.parts.into_iter().unzip();
-        let social_floor = social_floor(&parts, &chosen, &scene.geo);
-        let mut plan_costs =
-            PlanCosts::new(parts, budget.clone()).with_running(self.running.clone());
-        let t_search = Instant::now();
-        let goal = self.goal_for(req, &grid, &scene, &checked, &social_floor, layer_key)?;
-        let (result, heuristic_cells) = if out_of_time {
-            (SearchResult::cut_off(0), 0)
-        } else {
-            self.search_scene(
-                req,
-                &grid,
-                &scene,
-                &chosen,
-                &checked,
-                &goal,
-                &mut plan_costs,
-                cancel,
-                t0,
-            )
-        };
-        // the search fills the tiles it reads: that time is the cost map's, not the search's
-        let fill_in_search = plan_costs.fill_time;
-        let search_ms = (t_search.elapsed().saturating_sub(fill_in_search)).as_secs_f64() * 1e3;
-        // the plan's time ran out while a learned table was filled: the search's limit
-        let filled_out = matches!(plan_costs.error(), Some(ProviderError::Cancelled))
-            || result.outcome == Outcome::Cancelled;
-        let (result, out_of_time) = if (out_of_time || filled_out) && !cancel.is_cancelled() {
-            let _ = plan_costs.take_error();
-            (SearchResult::cut_off(result.expanded), true)
-        } else {
-            (result, out_of_time)
-        };
-        if let Some(e) = plan_costs.take_error() {
-            if matches!(e, ProviderError::Cancelled) {
-                // cancelled while filling: the tiles filled before are good for the next try
-                self.keep_costs(plan_costs, keys, layer, false);
-            }
-            return Err(e.into());
-        }
-        if result.outcome == Outcome::Cancelled {
-            // the tiles filled so far are good for the next try: keep them
-            self.keep_costs(plan_costs, keys, layer, false);
-            return Err(PlanError::Cancelled);
-        }
-        // the path being followed, kept unless the new one is cheaper by the margin
-        let (start, spec) = ends(req, &scene, &checked, &goal);
-        let previous = previous::rest(&req.previous_path, &scene.geo, start, &spec, false)
-            .and_then(|rest| {
-                let lattice = Lattice::with_motion(&grid, checked.motion);
-                crate::search::price(&lattice, &rest, &mut plan_costs, chosen.w)
-            });
-        let previous_cost = previous.as_ref().map(|p| p.cost);
-        let (result, kept_previous) = match previous {
-            Some(old) if previous::keeps(&result, old.cost, checked.switch_margin) => (
-                SearchResult {
-                    expanded: result.expanded,
-                    // what the new search found of the optimum holds whichever path is kept
-                    lower_bound: result.lower_bound.min(old.cost),
-                    ..old
-                },
-                true,
-            ),
-            _ => (result, false),
-        };
-        if let Some(e) = plan_costs.take_error() {
-            return Err(e.into());
-        }
-        // a plan out of its time fills nothing more (its cost map is what was built)
-        let whole = req.include_cost_map && !out_of_time;
-        if whole {
-            plan_costs.fill_all()?;
-        }
-        let mut costs = self.keep_costs(plan_costs, keys, layer, whole);
-        costs.reused_within_m = prepared.reused_within_m;
-        // cached: every table came from the cache and nothing more had to be evaluated
-        costs.cached &= prepared.all_hit;
+        let searched = search::search(
+            self,
+            req,
+            &grid,
+            layer_key,
+            &scene,
+            &chosen,
+            &checked,
+            prepared,
+            out_of_time,
+            &budget,
+            cancel,
+            t0,
+        )?;
         Ok(respond::response(
             req,
             &grid,
             &scene,
             &chosen,
             &checked,
-            &costs,
-            &result,
+            &searched.costs,
+            &searched.result,
             respond::Timing {
                 total_ms: t0.elapsed().as_secs_f64() * 1e3,
-                search_ms,
+                search_ms: searched.search_ms,
             },
             respond::Navigation {
-                heuristic_cells,
-                goal_cell: goal.cell,
-                goal_moved_m: goal.moved_m,
-                kept_previous,
-                previous_cost,
+                heuristic_cells: searched.heuristic_cells,
+                goal_cell: searched.goal.cell,
+                goal_moved_m: searched.goal.moved_m,
+                kept_previous: searched.kept_previous,
+                previous_cost: searched.previous_cost,
             },
             None,
         ))
-    }
-
-    /// Step 5: the search on the lattice with the combined cost, and the heuristic cells its
-    /// field closed for it.
-    #[allow(clippy::too_many_arguments)]
-    fn search_scene(
-        &self,
-        req: &PlanRequest,
-        grid: &Grid,
-        scene: &ReadScene<'_>,
-        chosen: &Chosen,
-        checked: &Checked,
-        goal: &GoalChoice,
-        costs: &mut PlanCosts,
-        cancel: &Cancel,
-        t0: Instant,
-    ) -> (SearchResult, u64) {
-        let lattice = Lattice::with_motion(grid, checked.motion);
-        let (start, spec) = ends(req, scene, checked, goal);
-        let params = search_params(chosen, checked, cancel, t0);
-        self.search(&lattice, start, spec, goal, costs, &params)
-    }
-
-    /// Where the search ends: the goal cell, or the nearest within the tolerance (a 422 when
-    /// none will do). `social_floor` as for `NavCache::choose_goal`.
-    #[allow(clippy::too_many_arguments)]
-    fn goal_for(
-        &self,
-        req: &PlanRequest,
-        grid: &Grid,
-        scene: &ReadScene<'_>,
-        checked: &Checked,
-        social_floor: &[(usize, f32)],
-        layer_key: u64,
-    ) -> Result<GoalChoice, PlanError> {
-        let mut goal = self
-            .nav
-            .choose_goal(
-                grid,
-                &checked.motion,
-                checked.heuristic.uses_field(),
-                (req.scene.goal.x, req.scene.goal.y),
-                scene.goal_cell,
-                scene.start_cell,
-                checked.goal_tolerance,
-                social_floor,
-                layer_key,
-            )
-            .ok_or_else(|| {
-                SceneError::new(
-                    "goal",
-                    "lies in a blocked cell (an obstacle or within robot_radius of one) and no free cell within params.goal_tolerance can be reached",
-                )
-                .coded(crate::scene::SceneCode::GoalOccupied)
-            })?;
-        if checked.heuristic.uses_turns() {
-            let (_, spec) = ends(req, scene, checked, &goal);
-            goal.turns = Some(self.nav.turn_table(
-                grid.geometry.resolution,
-                &checked.motion,
-                &spec,
-            ));
-        }
-        Ok(goal)
-    }
-
-    fn search(
-        &self,
-        lattice: &Lattice<'_>,
-        start: State,
-        spec: GoalSpec,
-        goal: &GoalChoice,
-        costs: &mut PlanCosts,
-        params: &SearchParams,
-    ) -> (SearchResult, u64) {
-        let mut ctx = self
-            .contexts
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .pop()
-            .unwrap_or_default();
-        let (result, cells) = match &goal.field {
-            Some(field) => {
-                // the field is this (grid, goal)'s: plans to the same goal take turns with it
-                let mut f = field.lock().unwrap_or_else(|p| p.into_inner());
-                let before = goal.closed_before.min(f.closed);
-                let mut fh = WithTurns {
-                    inner: FieldHeuristic {
-                        field: &mut f,
-                        grid: lattice.grid,
-                        motion: lattice.motion,
-                    },
-                    table: goal.turns.as_deref(),
-                    goal: goal.cell,
-                };
-                let r = run(&mut ctx, lattice, start, spec, costs, &mut fh, params);
-                let cells = f.closed - before;
-                (r, cells)
-            }
-            None => {
-                let mut e = Euclidean {
-                    goal: goal.cell,
-                    resolution: lattice.grid.geometry.resolution,
-                };
-                (
-                    run(&mut ctx, lattice, start, spec, costs, &mut e, params),
-                    0,
-                )
-            }
-        };
-        let mut pool = self.contexts.lock().unwrap_or_else(|p| p.into_inner());
-        // keep a context per concurrent search, not one per request ever seen, and none so big
-        // that keeping it would hold a huge map's memory after its request
-        if pool.len() < self.max_pooled_contexts && ctx.bytes() <= POOLED_CONTEXT_MAX_BYTES {
-            pool.push(ctx);
-        }
-        (result, cells)
-    }
-}
-
-/// The search's start state and goal, the same for the lattice and the space-time search.
-fn ends(
-    req: &PlanRequest,
-    scene: &ReadScene<'_>,
-    checked: &Checked,
-    goal: &GoalChoice,
-) -> (State, GoalSpec) {
-    let start = State {
-        i: scene.start_cell.0,
-        j: scene.start_cell.1,
-        h: heading_of(req.scene.start.yaw),
-    };
-    let spec = GoalSpec {
-        i: goal.cell.0,
-        j: goal.cell.1,
-        heading: req.scene.goal.yaw.map(heading_of),
-        // the tolerance in whole 45° steps (a hair's margin: π/4 itself is one step)
-        heading_slack: ((checked.yaw_tolerance + 1e-9) / std::f64::consts::FRAC_PI_4) as usize,
-    };
-    (start, spec)
-}
-
-/// The search's knobs, the same for the lattice and the space-time search; its time is what
-/// is left of the plan's `timeout_ms` since the plan began at `t0`.
-fn search_params(chosen: &Chosen, checked: &Checked, cancel: &Cancel, t0: Instant) -> SearchParams {
-    SearchParams {
-        w: chosen.w,
-        k_thresh: chosen.k_thresh,
-        max_expansions: checked.max_expansions,
-        timeout: Duration::from_millis(checked.timeout_ms).saturating_sub(t0.elapsed()),
-        cancel: cancel.clone(),
-        suboptimality: checked.suboptimality,
-    }
-}
-
-/// What the heuristic field may charge for the social cost of entering each cell: for a
-/// planner with no social heuristic of its own (the oracle, proxemic) whose tables are whole,
-/// w × the least c_s of any move into the cell, the higher over the parts (the search adds
-/// their max per move). Empty for hplsv, whose h_s already speaks for the social cost and whose
-/// tables are filled as the search goes.
-fn social_floor(
-    parts: &[LazyCosts],
-    chosen: &Chosen,
-    geo: &crate::grid::Geometry,
-) -> Vec<(usize, f32)> {
-    if chosen.k_thresh.is_some()
-        || chosen.w <= 0.0
-        || parts.is_empty()
-        || !parts.iter().all(|p| p.is_complete())
-    {
-        return Vec::new();
-    }
-    let mut by_cell = std::collections::BTreeMap::<usize, f32>::new();
-    for p in parts {
-        for (k, c) in p.map().min_entering_costs(geo) {
-            let e = by_cell.entry(k).or_insert(0.0);
-            *e = e.max(c);
-        }
-    }
-    // rounded down, so that f32 arithmetic never lifts the bound above what the search pays
-    let w = chosen.w as f32;
-    by_cell
-        .into_iter()
-        .map(|(k, c)| (k, (c * w) * (1.0 - 1e-6)))
-        .collect()
-}
-
-/// One search with heuristic `h`: plain A* when no social cost is added.
-fn run<H: crate::heuristic::Heuristic>(
-    ctx: &mut SearchContext,
-    lattice: &Lattice<'_>,
-    start: State,
-    spec: GoalSpec,
-    costs: &mut PlanCosts,
-    h: &mut H,
-    params: &SearchParams,
-) -> SearchResult {
-    if costs.parts().is_empty() {
-        astar_with(ctx, lattice, start, spec, &mut NoSocial, h, params)
-    } else {
-        astar_with(ctx, lattice, start, spec, costs, h, params)
     }
 }

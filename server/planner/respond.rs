@@ -1,9 +1,12 @@
-//! Step 6 of a plan: the response — the path as poses, the figures, each layer's reading
+//! Stage 6 of a plan: the response — the path as poses, the figures, each layer's reading
 //! (members, violations, zone cells, parameters, its own cost map) and the parameters used.
 
-use super::api::{CostMapOut, LayerOut, ParamsUsed, PlanRequest, PlanResponse, Reason};
 use super::check::Checked;
-use super::{Chosen, Costs, ReadScene};
+use super::choose::Chosen;
+use super::costs::Costs;
+use super::request::PlanRequest;
+use super::response::{CostMapOut, LayerOut, ParamsUsed, PlanResponse, Reason};
+use super::scene::ReadScene;
 use crate::grid::Grid;
 use crate::lattice::yaw_of;
 use crate::scenario::count_violations;
@@ -25,8 +28,8 @@ pub(super) struct TimeOut<'a> {
     pub layers: &'a [&'a crate::scenario::Layers],
     /// Each pose's time step.
     pub slices: Vec<usize>,
-    pub predictions: Vec<super::api::PredictionOut>,
-    pub used: super::api::TimeUsed,
+    pub predictions: Vec<super::response::PredictionOut>,
+    pub used: super::response::TimeUsed,
 }
 
 /// What the navigation half found: the heuristic's work and where the path ends.

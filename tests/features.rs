@@ -1,6 +1,8 @@
 //! The `people-ego` features: their values on a hand-checked scene, their independence of the
 //! map's frame, and the leakage guards — nothing of a scenario's zone reaches a learned model.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use std::sync::{Arc, Mutex};
@@ -219,8 +221,8 @@ proptest! {
     })]
 
     /// Leakage guard (a): the rows the planner's hplsv provider hands a network for a plan
-    /// request are bit-identical whatever the request's `params.queue`, `params.groups` and
-    /// `params.walkers` — in every layout that reads what a robot sees (all of `Layout::ALL` but the ablation's). The parameters travel the planner's own
+    /// request are bit-identical whatever the request's `params.<scenario>`, for every
+    /// registered scenario — in every layout that reads what a robot sees (all of `Layout::ALL` but the ablation's). The parameters travel the planner's own
     /// path (the request parsed, its layers read with them, the provider built on those
     /// layers), so a layout that read a zone would see them: the zone-reading ablation's does
     /// (below), and fails this same comparison.
@@ -343,36 +345,35 @@ fn arb_walking_people() -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>>
     })
 }
 
-/// Zone parameters of every scenario within their bounds, some of them left out.
+/// Zone parameters of every registered scenario (read from the registry, so a norm added later
+/// is varied too): each number of its defaults scaled by 0.3–2, some scenarios left out.
 fn arb_zone_params() -> impl Strategy<Value = Value> {
-    (
-        (0.3..1.5f64, 0.1..0.8f64, 0.5..4.0f64),
-        (0.3..1.5f64, 0.3..1.5f64, 0.5..3.0f64, 0.1..0.6f64),
-        (0.5..4.0f64, 0.1..0.8f64, 0.2..1.0f64, 0.0..0.3f64),
-        0u8..8,
-    )
-        .prop_map(|((m, e, l), (st, jn, pd, pw), (hz, hw, pe, sp), which)| {
+    let defaults = common::scenario_defaults();
+    let numbers: usize = defaults
+        .iter()
+        .map(|(_, d)| d.values().filter(|v| v.is_f64()).count())
+        .sum();
+    assert!(numbers > 0 && !defaults.is_empty());
+    let n = defaults.len();
+    (prop::collection::vec(0.3..2.0f64, numbers), 1u32..(1 << n)).prop_map(
+        move |(factors, which)| {
             let mut p = serde_json::Map::new();
-            if which & 1 != 0 {
-                p.insert(
-                    "queue".into(),
-                    json!({"margin": m, "entry_half_width": e, "link_distance": l}),
-                );
-            }
-            if which & 2 != 0 {
-                p.insert(
-                    "groups".into(),
-                    json!({"stride": st, "join": jn, "pair_distance": pd, "pair_half_width": pw}),
-                );
-            }
-            if which & 4 != 0 || which == 0 {
-                p.insert(
-                    "walkers".into(),
-                    json!({"horizon_s": hz, "half_width": hw, "personal": pe, "spread": sp}),
-                );
+            let mut f = factors.iter();
+            for (k, (name, used)) in defaults.iter().enumerate() {
+                let changed: serde_json::Map<String, Value> = used
+                    .iter()
+                    .filter_map(|(key, v)| {
+                        let x = v.as_f64()?;
+                        Some((key.clone(), json!(x * f.next().expect("a factor each"))))
+                    })
+                    .collect();
+                if which & (1 << k) != 0 {
+                    p.insert(name.to_string(), Value::Object(changed));
+                }
             }
             Value::Object(p)
-        })
+        },
+    )
 }
 
 /// The zone-reading ablation's layout does follow the parameters: the same request, the same

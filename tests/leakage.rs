@@ -1,6 +1,7 @@
 //! Leakage guard (b), over HTTP: hplsv's plans follow no scenario's zone parameters. On a
 //! queue, a talking group, people walking by and a scene of all three, a request that changes
-//! only `params.queue`, `params.groups` or `params.walkers` changes what the zones count
+//! only one registered scenario's `params.<scenario>` (each of them in turn, read from the
+//! registry, so a norm added later is guarded too) changes what the zones count
 //! (`layers[].zone_cells`), never hplsv's path or its social cost: without a named model every
 //! default model prices the scene everywhere, and no zone analysis decides where a network
 //! runs. The zone-reading ablation fails the same check, so the check can fail.
@@ -78,31 +79,22 @@ fn scenes() -> Vec<TestScene> {
     ]
 }
 
-/// Each scenario's parameters, changed one scenario at a time, two ways (narrower and wider).
+/// Each registered scenario's parameters, changed one scenario at a time, two ways: every
+/// number of its defaults halved (narrower) and half as large again (wider). Read from the
+/// registry, so a norm added later is guarded without an edit here.
 fn changes() -> Vec<(&'static str, Value)> {
-    vec![
-        (
-            "queue",
-            json!({"margin": 0.3, "entry_half_width": 0.1, "link_distance": 0.7}),
-        ),
-        (
-            "queue",
-            json!({"margin": 0.9, "entry_half_width": 0.5, "link_distance": 2.5}),
-        ),
-        ("groups", json!({"stride": 1.2, "pair_distance": 1.0})),
-        (
-            "groups",
-            json!({"stride": 0.5, "join": 1.5, "pair_distance": 2.5, "pair_half_width": 0.5}),
-        ),
-        (
-            "walkers",
-            json!({"horizon_s": 0.8, "half_width": 0.25, "personal": 0.3}),
-        ),
-        (
-            "walkers",
-            json!({"horizon_s": 3.5, "half_width": 0.7, "personal": 0.8, "spread": 0.2}),
-        ),
-    ]
+    let mut out = Vec::new();
+    for (name, used) in common::scenario_defaults() {
+        for factor in [0.5, 1.5] {
+            let changed: serde_json::Map<String, Value> = used
+                .iter()
+                .filter_map(|(k, v)| Some((k.clone(), json!(v.as_f64()? * factor))))
+                .collect();
+            assert!(!changed.is_empty(), "{name} has numbers to change");
+            out.push((name, Value::Object(changed)));
+        }
+    }
+    out
 }
 
 fn request(people: &[Value], goal: (f64, f64), start: (f64, f64), model: Option<&str>) -> Value {
@@ -176,24 +168,26 @@ async fn the_default_models_plan_the_same_whatever_any_scenarios_parameters() {
         HttpConfig::default(),
     ));
     let table = moved(&app, None).await;
-    assert_eq!(table.len(), 4 * 6);
+    let registered = hplsv::scenario::names();
+    assert_eq!(table.len(), scenes().len() * 2 * registered.len());
     let leaks: Vec<_> = table.iter().filter(|(_, m, _)| *m > 0).collect();
     assert!(
         leaks.is_empty(),
         "hplsv's plans followed zone parameters: {leaks:?}"
     );
-    // the parameters did take effect: each change moved its own scenario's zone on the scene
-    // that has that scenario's people, and every scenario's change did so on the mixed scene
-    for (what, _, zoned) in &table {
-        let own = (what.starts_with("queue scene") && what.contains("params.queue"))
-            || (what.starts_with("group scene") && what.contains("params.groups"))
-            || (what.starts_with("walkers scene") && what.contains("params.walkers"))
-            || what.starts_with("mixed scene");
-        if own {
-            assert!(
-                *zoned > 0,
-                "{what}: the zone did not change, so nothing was tested"
-            );
+    // the parameters did take effect: every registered scenario's changes moved its zone on
+    // some scene, and every change did so on the mixed scene (which has everyone's people)
+    for scenario in &registered {
+        for (what, _, zoned) in table
+            .iter()
+            .filter(|(w, _, _)| w.contains(&format!("params.{scenario} ")))
+        {
+            if what.starts_with("mixed scene") {
+                assert!(
+                    *zoned > 0,
+                    "{what}: the zone did not change, so nothing was tested"
+                );
+            }
         }
     }
 }

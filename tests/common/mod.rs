@@ -163,3 +163,27 @@ pub fn point_robot() -> serde_json::Value {
         .map(|(k, v)| (k.clone(), v.clone()))
         .collect()
 }
+
+/// Every registered scenario's parameters after defaults, as its own reading of an empty scene
+/// reports them (`params_used`).
+pub fn scenario_defaults() -> Vec<(&'static str, serde_json::Map<String, serde_json::Value>)> {
+    let geometry = hplsv::grid::Geometry {
+        width: 4,
+        height: 4,
+        resolution: 1.0,
+        origin: hplsv::grid::Vec2::new(0.0, 0.0),
+    };
+    let input = hplsv::scenario::SceneInput {
+        goal: hplsv::grid::Vec2::new(2.0, 2.0),
+        people: &[],
+        geometry: &geometry,
+        ahead_s: 0.0,
+    };
+    hplsv::scenario::all()
+        .iter()
+        .map(|s| {
+            let used = s.analyse(&input, None).expect("defaults").params_used();
+            (s.name(), used.as_object().expect("an object").clone())
+        })
+        .collect()
+}

@@ -22,8 +22,8 @@ use crate::lattice::State;
 use crate::range::{self, Range};
 use crate::scene::{Person, SceneError};
 
-/// Every registered scenario, in layer order. The one registration line of a new scenario.
-pub fn all() -> &'static [&'static dyn Scenario] {
+/// Every built-in scenario, in layer order. The one registration line of a new scenario.
+pub fn builtin() -> &'static [&'static dyn Scenario] {
     &[
         &queue::QueueScenario,
         &groups::GroupScenario,
@@ -31,14 +31,52 @@ pub fn all() -> &'static [&'static dyn Scenario] {
     ]
 }
 
+/// Scenarios registered at run time (by an application embedding the library, or a test).
+static EXTRA: std::sync::RwLock<Vec<&'static dyn Scenario>> = std::sync::RwLock::new(Vec::new());
+
+/// Registers a scenario after the built-in ones, for every plan of this process (its scene
+/// data goes to `crate::scenes::register`). Names are unique.
+pub fn register(scenario: &'static dyn Scenario) -> Result<(), String> {
+    let name = scenario.name();
+    if name.is_empty() || !name.chars().all(|c| c.is_ascii_lowercase() || c == '_') {
+        return Err(format!("scenario name {name:?}: a–z and '_'"));
+    }
+    // `layers` is a key of `params` beside the scenarios' own objects (a name a plan knob has
+    // is refused by `params.<name>` parsing as that knob's)
+    if name == "layers" {
+        return Err(format!("scenario name {name:?} is a key of params already"));
+    }
+    let mut extra = EXTRA.write().unwrap_or_else(|p| p.into_inner());
+    if builtin()
+        .iter()
+        .chain(extra.iter())
+        .any(|s| s.name() == name)
+    {
+        return Err(format!("a scenario named {name:?} is registered already"));
+    }
+    extra.push(scenario);
+    Ok(())
+}
+
+/// Every registered scenario, in layer order: the built-in ones, then those registered at
+/// run time.
+pub fn all() -> Vec<&'static dyn Scenario> {
+    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
+    builtin()
+        .iter()
+        .copied()
+        .chain(extra.iter().copied())
+        .collect()
+}
+
 /// Looks a scenario up by name.
 pub fn by_name(name: &str) -> Option<&'static dyn Scenario> {
-    all().iter().copied().find(|s| s.name() == name)
+    all().into_iter().find(|s| s.name() == name)
 }
 
 /// The registered scenarios' names, in layer order.
 pub fn names() -> Vec<&'static str> {
-    all().iter().map(|s| s.name()).collect()
+    all().into_iter().map(|s| s.name()).collect()
 }
 
 /// What a scenario reads of a scene: the goal, the people and the map's geometry.
@@ -176,7 +214,7 @@ pub type LayerParams = BTreeMap<String, serde_json::Value>;
 /// first unknown entry.
 fn chosen(which: Option<&[String]>) -> Result<Vec<&'static dyn Scenario>, SceneError> {
     let Some(names) = which else {
-        return Ok(all().to_vec());
+        return Ok(all());
     };
     names
         .iter()

@@ -24,14 +24,49 @@ use crate::lattice::{HEADINGS, State, heading_of, yaw_of};
 use crate::scenario::{Layers, Scenario, SceneInput, Zone, violates_at};
 use crate::scene::{DEFAULT_PERSON_RADIUS, Goal, MapSpec, Origin, Person, Pose, Scene, SceneError};
 
-/// Every norm's scene data, in the rules' layer order (`crate::scenario::all`).
-pub fn all() -> &'static [&'static dyn NormData] {
+/// Every built-in norm's scene data, in the rules' layer order (`crate::scenario::builtin`).
+/// The one registration line of a new norm's data.
+pub fn builtin() -> &'static [&'static dyn NormData] {
     &[&queue::QueueData, &groups::GroupData, &walkers::WalkerData]
+}
+
+/// Scene data registered at run time, beside its rule (`crate::scenario::register`).
+static EXTRA: std::sync::RwLock<Vec<&'static dyn NormData>> = std::sync::RwLock::new(Vec::new());
+
+/// Registers a norm's scene data after the built-in ones; its rule must be registered, and
+/// have no data yet.
+pub fn register(data: &'static dyn NormData) -> Result<(), String> {
+    let name = data.rule().name();
+    if crate::scenario::by_name(name).is_none() {
+        return Err(format!(
+            "no scenario {name:?} is registered: register its rule first"
+        ));
+    }
+    let mut extra = EXTRA.write().unwrap_or_else(|p| p.into_inner());
+    if builtin()
+        .iter()
+        .chain(extra.iter())
+        .any(|d| d.rule().name() == name)
+    {
+        return Err(format!("the scenario {name:?} has its scene data already"));
+    }
+    extra.push(data);
+    Ok(())
+}
+
+/// Every norm's scene data, in the rules' layer order (`crate::scenario::all`).
+pub fn all() -> Vec<&'static dyn NormData> {
+    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
+    builtin()
+        .iter()
+        .copied()
+        .chain(extra.iter().copied())
+        .collect()
 }
 
 /// The scene data of a norm, by the rule's name.
 pub fn by_name(name: &str) -> Option<&'static dyn NormData> {
-    all().iter().copied().find(|d| d.rule().name() == name)
+    all().into_iter().find(|d| d.rule().name() == name)
 }
 
 /// A norm's scene data: what training, evaluation and the page's presets draw from.

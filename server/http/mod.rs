@@ -2,11 +2,13 @@
 
 pub mod admission;
 pub mod auth;
+mod conn;
 pub mod error;
 pub mod extract;
 pub mod health;
 pub mod lobby;
 pub mod maps;
+mod metered;
 pub mod metrics;
 pub mod models;
 pub mod openapi;

@@ -430,3 +430,91 @@ fn the_checks_catch_upward_unlisted_and_stale_edges_and_cycles() {
     assert_eq!(module_of(Path::new("grid.rs")).as_deref(), Some("grid"));
     assert_eq!(module_of(Path::new("lib.rs")), None);
 }
+
+/// Every source file of `server/`, with its text.
+fn sources() -> Vec<(std::path::PathBuf, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("server");
+    let mut out = Vec::new();
+    let mut stack = vec![root];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).expect("server/ is readable") {
+            let p = e.expect("an entry").path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let src = std::fs::read_to_string(&p).expect("a source file");
+                out.push((p, src));
+            }
+        }
+    }
+    out
+}
+
+/// A file that grows past 600 lines holds several concerns: split it along them.
+#[test]
+fn no_source_file_is_over_600_lines() {
+    let files = sources();
+    assert!(files.len() > 100);
+    let long: Vec<String> = files
+        .iter()
+        .filter(|(_, s)| s.lines().count() > 600)
+        .map(|(p, s)| format!("{} ({} lines)", p.display(), s.lines().count()))
+        .collect();
+    assert!(long.is_empty(), "over 600 lines: {long:?}");
+}
+
+/// A plan's stages each have a file named after it, `PlanService` is implemented in the
+/// module's facade alone (no stage is a method hidden in a sibling behind `use super::*`), and
+/// the route calls the stages in their order.
+#[test]
+fn the_plan_pipeline_is_one_file_per_stage_called_in_order() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("server/planner");
+    for stage in [
+        "request", "check", "scene", "choose", "costs", "search", "respond", "response",
+    ] {
+        assert!(
+            dir.join(format!("{stage}.rs")).is_file(),
+            "planner/{stage}.rs"
+        );
+    }
+    let mut files = 0;
+    for (p, src) in sources() {
+        if !p.starts_with(&dir) {
+            continue;
+        }
+        files += 1;
+        let code = code_of(&src);
+        // at the top of a file: a stage reading everything of its parent (a test module's own
+        // `use super::*` is its business)
+        assert!(
+            !code.lines().any(|l| l.starts_with("use super::*")),
+            "{}: use super::*",
+            p.display()
+        );
+        if p.file_name().is_some_and(|f| f != "mod.rs") || p.parent() != Some(dir.as_path()) {
+            assert!(
+                !code.contains("impl PlanService"),
+                "{}: a stage written as a PlanService method",
+                p.display()
+            );
+        }
+    }
+    assert!(files >= 8);
+    let facade = code_of(&std::fs::read_to_string(dir.join("mod.rs")).unwrap());
+    let route = &facade[facade.find("fn plan_running").expect("the route")..];
+    let mut at = 0;
+    for call in [
+        "check::check(",
+        "scene::robot_grid(",
+        "ReadScene::new(",
+        "choose::choose(",
+        ".prepare(",
+        "search::search(",
+        "respond::response(",
+    ] {
+        let k = route[at..]
+            .find(call)
+            .unwrap_or_else(|| panic!("the route calls {call} after the stage before it"));
+        at += k + call.len();
+    }
+}

@@ -8,11 +8,14 @@
 //! structure is each person's nearest neighbour among the people nearer the goal (or the goal
 //! itself): generic geometry that any norm about people and a goal can use.
 
+mod ego_layout;
+mod ego_scale;
 pub mod people_cell;
 pub mod people_ego;
 pub mod people_set;
 pub mod queue_zone;
 
+pub use ego_scale::*;
 pub use people_cell::*;
 pub use people_ego::*;
 pub use people_set::*;

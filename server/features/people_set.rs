@@ -8,9 +8,10 @@
 //! and their order in the row does not change what a set network computes; nothing here reads a
 //! zone, a threshold or a norm's parameters, as for every `people-ego` version.
 
+use super::ego_scale::feature_scale_v4;
 use super::people_ego::{
     GOAL_BLOCK, HEAD, LAYOUT, LAYOUT_V2, LAYOUT_V4, MOTION_BLOCK, NEAREST_BLOCK, PER_SLOT,
-    PER_SLOT_V2, PointView, SLOTS, Version, feature_scale_v4, landing,
+    PER_SLOT_V2, PointView, SLOTS, Version, landing,
 };
 use super::{FeatureLayout, PeopleEgo};
 use crate::grid::Vec2;

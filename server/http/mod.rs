@@ -22,6 +22,7 @@ pub mod scenes;
 pub mod schema;
 pub mod serve;
 pub mod train;
+pub mod train_schema;
 pub mod workers;
 
 use std::net::SocketAddr;

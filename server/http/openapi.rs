@@ -26,11 +26,11 @@ impl Modify for TrainConfigSchema {
         let components = doc.components.get_or_insert_with(Default::default);
         components.schemas.insert(
             "TrainConfig".into(),
-            super::train::config_schema(false).into(),
+            super::train_schema::config_schema(false).into(),
         );
         components.schemas.insert(
             "TrainOverrides".into(),
-            super::train::config_schema(true).into(),
+            super::train_schema::config_schema(true).into(),
         );
     }
 }
@@ -89,7 +89,7 @@ pub fn complete(doc: &mut utoipa::openapi::OpenApi, caps: &crate::learn::train::
     use utoipa::openapi::schema::Schema;
     if let Some(c) = doc.components.as_mut()
         && let Some(RefOr::T(o)) = c.schemas.get_mut("TrainOverrides")
-        && super::train::cap_schema(o, caps)
+        && super::train_schema::cap_schema(o, caps)
         && let Some(RefOr::T(Schema::Object(r))) = c.schemas.get_mut("TrainRequest")
         && !r.required.iter().any(|f| f == "config")
     {

@@ -18,6 +18,11 @@ use super::train::{
 };
 use crate::model::{ModelCard, ModelRegistry};
 
+use super::disk::dir_bytes;
+pub use super::disk::is_temporary_file;
+pub use super::priority::TrainingPriority;
+use super::priority::lower_priority;
+
 /// Where a job is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
@@ -130,36 +135,6 @@ impl Default for JobLimits {
     }
 }
 
-/// How a training job's thread is scheduled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TrainingPriority {
-    /// Off the first core and in Linux's SCHED_IDLE class: the server's plans never wait for
-    /// training, and training waits for any other work on the machine (with every core busy
-    /// elsewhere it gets well under 1 % of one).
-    Idle,
-    /// Scheduled like any other thread: for a trainer that serves no plans, or a machine whose
-    /// other work would otherwise starve training.
-    Normal,
-}
-
-impl TrainingPriority {
-    /// Each priority by the name the command line takes: the one list both read.
-    const BY_NAME: [(&'static str, TrainingPriority); 2] = [
-        ("idle", TrainingPriority::Idle),
-        ("normal", TrainingPriority::Normal),
-    ];
-
-    /// The names the command line takes.
-    pub const NAMES: [&'static str; 2] = [Self::BY_NAME[0].0, Self::BY_NAME[1].0];
-
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::BY_NAME
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|&(_, p)| p)
-    }
-}
-
 /// What a job runs: `train`, or in tests a stand-in that fails on purpose.
 pub type Trainer =
     fn(&TrainConfig, &AtomicBool, &mut dyn FnMut(&Progress)) -> Result<Trained, TrainError>;
@@ -210,74 +185,6 @@ pub struct JobManager {
 /// A random job id: 128 bits, so ids cannot be guessed (or cancelled by anyone who guesses).
 fn new_job_id() -> String {
     format!("job-{:032x}", rand::random::<u128>())
-}
-
-/// Whether a file is a temporary one of an atomic write (`.NAME.tmp-PID…`, `.ID.tmp`): not
-/// counted against the disk budget, and collected at start-up when its writer is gone.
-pub fn is_temporary_file(name: &str) -> bool {
-    name.starts_with('.') && (name.contains(".tmp-") || name.ends_with(".tmp"))
-}
-
-/// Bytes of the files in `dir` and one level below (the models and the job records), but
-/// temporary files.
-fn dir_bytes(dir: &std::path::Path) -> u64 {
-    let mut total = 0;
-    if let Ok(rd) = std::fs::read_dir(dir) {
-        for e in rd.flatten() {
-            if is_temporary_file(&e.file_name().to_string_lossy()) {
-                continue;
-            }
-            match e.metadata() {
-                Ok(m) if m.is_dir() => total += dir_bytes_flat(&e.path()),
-                Ok(m) => total += m.len(),
-                Err(_) => {}
-            }
-        }
-    }
-    total
-}
-
-fn dir_bytes_flat(dir: &std::path::Path) -> u64 {
-    std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.flatten()
-                .filter(|e| !is_temporary_file(&e.file_name().to_string_lossy()))
-                .filter_map(|e| e.metadata().ok())
-                .filter(|m| m.is_file())
-                .map(|m| m.len())
-                .sum()
-        })
-        .unwrap_or(0)
-}
-
-/// Puts the calling thread (and the member threads it starts, which inherit both) on every core
-/// but the first and in Linux's SCHED_IDLE class: it runs only on CPU time nothing else wants,
-/// and a waking plan preempts it at once. Nice 19 alone left plan p99 at 6.8× idle; SCHED_IDLE
-/// alone at 2.3–3.3×.
-fn lower_priority() {
-    #[cfg(target_os = "linux")]
-    // SAFETY: the calls take the calling thread (pid 0 = self, or its tid from gettid) and a
-    // valid cpu_set_t / sched_param on the stack; they change only scheduling attributes
-    unsafe {
-        // every core but the first: training never runs where the accept loop and a plan can
-        // always find a CPU without preempting it (measured: the tail of a plan is mostly the
-        // wake-ups that must preempt a busy core, whatever the training thread's priority)
-        let n = std::thread::available_parallelism().map_or(1, |n| n.get());
-        if n > 1 {
-            let mut set: libc::cpu_set_t = std::mem::zeroed();
-            for c in 1..n {
-                libc::CPU_SET(c, &mut set);
-            }
-            libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set);
-        }
-        let param = libc::sched_param { sched_priority: 0 };
-        if libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) != 0 {
-            let tid = libc::syscall(libc::SYS_gettid) as libc::id_t;
-            if libc::setpriority(libc::PRIO_PROCESS, tid, 19) != 0 {
-                tracing::debug!("cannot lower the training thread's priority");
-            }
-        }
-    }
 }
 
 impl JobManager {

@@ -9,6 +9,7 @@ pub mod crowd;
 pub mod groups;
 pub mod presets;
 pub mod queue;
+mod queue_presets;
 pub mod recorded;
 pub mod walkers;
 

@@ -5,14 +5,12 @@
 //! slice on (the prediction horizon) time changes nothing, and the search is the lattice search.
 
 use std::collections::HashMap;
-use std::time::Instant;
-
-use dary_heap::QuaternaryHeap as BinaryHeap;
-use std::cmp::Reverse;
 
 use crate::heuristic::Heuristic;
 use crate::lattice::{Action, Clock, DIRS, HEADINGS, Lattice, MAX_NON_LETHAL, State, step_cells};
-use crate::search::{Bound, F_SCALE, GoalSpec, Outcome, SearchParams, SearchResult, key};
+use crate::search::{
+    Bound, Ended, GoalSpec, Heap, Outcome, Relaxed, SearchParams, SearchResult, Space, best_first,
+};
 
 /// The social part of the objective when it depends on time: the cost of an action taken in
 /// a slice, and where moving people stand in each slice.
@@ -211,11 +209,9 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
     p: &TimedParams,
 ) -> TimedResult {
     let geo = lattice.grid.geometry;
-    let (width, height) = (geo.width, geo.height);
+    let width = geo.width;
     let res = geo.resolution;
     let motion = lattice.motion;
-    let blocked = lattice.grid.blocked();
-    let cell_costs = lattice.grid.costs();
     let w = p.search.w;
     let use_social = w > 0.0;
     let k_thresh = p.search.k_thresh.unwrap_or(f64::INFINITY);
@@ -225,28 +221,27 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
         slices,
         ..p.clone()
     };
-    let Charges {
-        wait_nav,
-        turn_s,
-        turn_nav,
-    } = Charges::of(p, &motion, res);
-    let deadline = Instant::now() + p.search.timeout;
-
-    let mut nodes: Vec<Node> = Vec::new();
-    let mut index: HashMap<u64, u32, foldhash::fast::FixedState> =
-        HashMap::with_hasher(foldhash::fast::FixedState::with_seed(0x7374));
-    let mut heap: BinaryHeap<Reverse<u128>> = BinaryHeap::new();
-    // bucket `slices` is the time-free one of a state where time does not matter
-    let buckets = slices as u64 + 1;
-    let node_key = |sid: usize, bucket: usize| (sid as u64) * buckets + bucket as u64;
-
+    let charges = Charges::of(p, &motion, res);
+    let mut heap = Heap::new();
+    let mut space = TimedSpace {
+        nodes: Vec::new(),
+        index: HashMap::with_hasher(foldhash::fast::FixedState::with_seed(0x7374)),
+        // bucket `slices` is the time-free one of a state where time does not matter
+        buckets: slices as u64 + 1,
+        lattice,
+        goal,
+        costs: &mut *costs,
+        heur: &mut *heur,
+        p,
+        charges,
+        use_social,
+        w,
+        k_thresh,
+    };
     let s0 = start.id(width);
-    let h0 = heur.h(start.i, start.j, start.h);
-    let mut outcome = Outcome::Unreachable;
-    let mut end = NO_PARENT;
-    let mut expanded: u64 = 0;
-    if h0.is_finite() && !costs.occupied(start.i, start.j, 0) {
-        nodes.push(Node {
+    let h0 = space.heur.h(start.i, start.j, start.h);
+    let start_record = if h0.is_finite() && !space.costs.occupied(start.i, start.j, 0) {
+        space.nodes.push(Node {
             g: 0.0,
             t: 0.0,
             nav: 0.0,
@@ -257,38 +252,126 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             slice: 0,
             closed: false,
         });
-        index.insert(node_key(s0, 0), 0);
-        heap.push(key(bound.f(0.0, h0, 0.0), 0.0, 0));
+        space.index.insert(space.node_key(s0, 0), 0);
+        Some((0, h0))
+    } else {
+        None
+    };
+    let Ended {
+        outcome,
+        end,
+        expanded,
+        next,
+    } = best_first(&mut space, &mut heap, &mut bound, start_record, &p.search);
+    let nodes = space.nodes;
+    let end = end.unwrap_or(NO_PARENT);
+
+    let mut chain = Vec::new();
+    if outcome == Outcome::Reached {
+        let mut at = end;
+        while at != NO_PARENT {
+            chain.push(at as usize);
+            at = nodes[at as usize].parent;
+        }
+        chain.reverse();
     }
-    while let Some(Reverse(k)) = heap.pop() {
-        let n = k as u32 as usize;
-        let node = nodes[n];
-        if node.closed {
-            continue;
-        }
+    let path: Vec<State> = chain
+        .iter()
+        .map(|&n| State::from_id(nodes[n].sid as usize, width))
+        .collect();
+    let waits = path.windows(2).filter(|w| w[0] == w[1]).count();
+    let last = chain.last().map(|&n| nodes[n]);
+    let lower_bound = last.map_or(0.0, |end| {
+        bound.lower_bound(end.g, use_social && k_thresh.is_finite(), || {
+            next.into_iter()
+                .chain(heap.iter().map(|k| k.0))
+                .map(|k| nodes[k as u32 as usize])
+                .filter(|n| !n.closed)
+                .map(|n| {
+                    let s = State::from_id(n.sid as usize, width);
+                    n.g + heur.h(s.i, s.j, s.h)
+                })
+                .collect::<Vec<_>>()
+                .into_iter()
+        })
+    });
+    TimedResult {
+        times: chain.iter().map(|&n| nodes[n].t).collect(),
+        slices: chain.iter().map(|&n| nodes[n].slice as usize).collect(),
+        waits,
+        result: SearchResult {
+            outcome,
+            path,
+            cost: last.map_or(0.0, |n| n.g),
+            nav_cost: last.map_or(0.0, |n| n.nav),
+            length: last.map_or(0.0, |n| n.length),
+            social_cost: last.map_or(0.0, |n| n.social),
+            expanded,
+            lower_bound,
+        },
+    }
+}
+
+/// Space-time as a search space: a record per (state, slice) — or per state where time cannot
+/// change what happens next — made as the search reaches it; moves, turns and waits, each
+/// lasting what the clock says, priced for the slice the robot arrives in.
+struct TimedSpace<'a, 'l, C, H> {
+    nodes: Vec<Node>,
+    index: HashMap<u64, u32, foldhash::fast::FixedState>,
+    buckets: u64,
+    lattice: &'a Lattice<'l>,
+    goal: GoalSpec,
+    costs: &'a mut C,
+    heur: &'a mut H,
+    p: &'a TimedParams,
+    charges: Charges,
+    use_social: bool,
+    w: f64,
+    k_thresh: f64,
+}
+
+impl<C, H> TimedSpace<'_, '_, C, H> {
+    #[inline]
+    fn node_key(&self, sid: usize, bucket: usize) -> u64 {
+        (sid as u64) * self.buckets + bucket as u64
+    }
+}
+
+impl<C: TimedCost, H: Heuristic> Space for TimedSpace<'_, '_, C, H> {
+    fn is_closed(&self, id: u32) -> bool {
+        self.nodes[id as usize].closed
+    }
+
+    fn close(&mut self, id: u32) {
+        self.nodes[id as usize].closed = true;
+    }
+
+    fn is_goal(&self, id: u32) -> bool {
+        let width = self.lattice.grid.geometry.width;
+        let s = State::from_id(self.nodes[id as usize].sid as usize, width);
+        s.i == self.goal.i && s.j == self.goal.j && self.goal.accepts(s.h)
+    }
+
+    fn stopped(&self) -> bool {
+        self.costs.stopped()
+    }
+
+    fn expand<R: FnMut(Relaxed)>(&mut self, id: u32, mut relax: R) {
+        let n = id as usize;
+        let node = self.nodes[n];
+        let geo = self.lattice.grid.geometry;
+        let (width, height, res) = (geo.width, geo.height, geo.resolution);
+        let motion = self.lattice.motion;
+        let blocked = self.lattice.grid.blocked();
+        let cell_costs = self.lattice.grid.costs();
+        let p = self.p;
+        let slices = p.slices;
+        let Charges {
+            wait_nav,
+            turn_s,
+            turn_nav,
+        } = self.charges;
         let s = State::from_id(node.sid as usize, width);
-        if s.i == goal.i && s.j == goal.j && goal.accepts(s.h) {
-            outcome = Outcome::Reached;
-            end = n as u32;
-            break;
-        }
-        if expanded >= p.search.max_expansions {
-            outcome = Outcome::Limit;
-            break;
-        }
-        if expanded & 1023 == 0 && expanded > 0 {
-            if p.search.cancel.is_cancelled() || costs.stopped() {
-                outcome = Outcome::Cancelled;
-                break;
-            }
-            if Instant::now() >= deadline {
-                outcome = Outcome::Limit;
-                break;
-            }
-        }
-        nodes[n].closed = true;
-        expanded += 1;
-        let f_here = ((k >> 64) as u64) as f64 / F_SCALE;
         // (next state, action for its social cost, nav cost, duration, metres moved)
         let mut succ: [(State, Action, f64, f64, f64); 5] =
             [(s, Action::TurnLeft, 0.0, 0.0, 0.0); 5];
@@ -336,7 +419,7 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
         // a wait: only while time still matters (before the last slice)
         let can_wait = p.allow_wait
             && (node.slice as usize) < slices - 1
-            && costs.may_wait(s.i, s.j, node.slice as usize);
+            && self.costs.may_wait(s.i, s.j, node.slice as usize);
         if can_wait {
             // its social cost is that of staying in the cell (an in-place turn's) a slice later
             succ[m] = (s, Action::TurnLeft, wait_nav, p.slice_s, 0.0);
@@ -346,41 +429,41 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
             let is_wait = can_wait && x == m - 1;
             let t = node.t + dt;
             let slice = p.slice_of(t);
-            if costs.occupied(ns.i, ns.j, slice) {
+            if self.costs.occupied(ns.i, ns.j, slice) {
                 continue;
             }
-            let hn = heur.h(ns.i, ns.j, ns.h);
+            let hn = self.heur.h(ns.i, ns.j, ns.h);
             if !hn.is_finite() {
                 continue;
             }
-            let c = if use_social {
-                costs.cost(s.i, s.j, s.h, a.index(), slice) as f64
+            let c = if self.use_social {
+                self.costs.cost(s.i, s.j, s.h, a.index(), slice) as f64
             } else {
                 0.0
             };
-            let hs = if c > k_thresh { c } else { 0.0 };
-            let ng = node.g + nav + w * c;
+            let hs = if c > self.k_thresh { c } else { 0.0 };
+            let ng = node.g + nav + self.w * c;
             let nid = ns.id(width);
-            let bucket = if costs.time_matters(ns.i, ns.j, slice) {
+            let bucket = if self.costs.time_matters(ns.i, ns.j, slice) {
                 slice
             } else {
                 slices
             };
-            let nk = node_key(nid, bucket);
-            let at = match index.get(&nk) {
+            let nk = self.node_key(nid, bucket);
+            let at = match self.index.get(&nk) {
                 Some(&e) => {
                     let e = e as usize;
-                    if nodes[e].closed && ng < nodes[e].g {
+                    if self.nodes[e].closed && ng < self.nodes[e].g {
                         // not expanded again: the optimum may pass here (see `Bound`)
-                        bound.improved_closed(ng, hn);
+                        relax(Relaxed::ClosedImproved { g: ng, h_n: hn });
                     }
-                    if nodes[e].closed || nodes[e].g <= ng {
+                    if self.nodes[e].closed || self.nodes[e].g <= ng {
                         continue;
                     }
                     e
                 }
                 None => {
-                    nodes.push(Node {
+                    self.nodes.push(Node {
                         g: 0.0,
                         t: 0.0,
                         nav: 0.0,
@@ -391,67 +474,28 @@ pub fn astar_timed<C: TimedCost, H: Heuristic>(
                         slice: slice as u32,
                         closed: false,
                     });
-                    let e = nodes.len() - 1;
-                    index.insert(nk, e as u32);
+                    let e = self.nodes.len() - 1;
+                    self.index.insert(nk, e as u32);
                     e
                 }
             };
             debug_assert!(!is_wait || ns == s);
-            nodes[at] = Node {
+            self.nodes[at] = Node {
                 g: ng,
                 t,
                 nav: node.nav + nav,
                 length: node.length + len,
                 social: node.social + c,
                 parent: n as u32,
-                ..nodes[at]
+                ..self.nodes[at]
             };
-            heap.push(key(bound.f(ng, hn, w * hs).max(f_here), ng, at as u32));
+            relax(Relaxed::Open {
+                id: at as u32,
+                g: ng,
+                h_n: hn,
+                w_h_s: self.w * hs,
+            });
         }
-    }
-
-    let mut chain = Vec::new();
-    if outcome == Outcome::Reached {
-        let mut at = end;
-        while at != NO_PARENT {
-            chain.push(at as usize);
-            at = nodes[at as usize].parent;
-        }
-        chain.reverse();
-    }
-    let path: Vec<State> = chain
-        .iter()
-        .map(|&n| State::from_id(nodes[n].sid as usize, width))
-        .collect();
-    let waits = path.windows(2).filter(|w| w[0] == w[1]).count();
-    let last = chain.last().map(|&n| nodes[n]);
-    let lower_bound = last.map_or(0.0, |end| {
-        bound.lower_bound(end.g, use_social && k_thresh.is_finite(), || {
-            heap.iter()
-                .map(|k| nodes[k.0 as u32 as usize])
-                .filter(|n| !n.closed)
-                .map(|n| {
-                    let s = State::from_id(n.sid as usize, width);
-                    n.g + heur.h(s.i, s.j, s.h)
-                })
-                .collect::<Vec<_>>()
-                .into_iter()
-        })
-    });
-    TimedResult {
-        times: chain.iter().map(|&n| nodes[n].t).collect(),
-        slices: chain.iter().map(|&n| nodes[n].slice as usize).collect(),
-        waits,
-        result: SearchResult {
-            outcome,
-            path,
-            cost: last.map_or(0.0, |n| n.g),
-            nav_cost: last.map_or(0.0, |n| n.nav),
-            length: last.map_or(0.0, |n| n.length),
-            social_cost: last.map_or(0.0, |n| n.social),
-            expanded,
-            lower_bound,
-        },
     }
 }
 

@@ -3,13 +3,15 @@
 
 use dary_heap::QuaternaryHeap as BinaryHeap;
 use std::cmp::Reverse;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use crate::cancel::Cancel;
 use crate::heuristic::{Euclidean, Heuristic};
 use crate::lattice::{ACTIONS, Action, DIRS, HEADINGS, Lattice, MAX_NON_LETHAL, State, step_cells};
 
+mod best_first;
 mod bound;
+pub use best_first::{Ended, Heap, Relaxed, Space, best_first};
 pub use bound::Bound;
 
 /// Default cap on expansions: enough for a 1000×1000 map's whole lattice.
@@ -293,24 +295,14 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
     params: &SearchParams,
 ) -> SearchResult {
     let geo = lattice.grid.geometry;
-    let (width, height) = (geo.width, geo.height);
+    let width = geo.width;
     let n_states = geo.cells() * HEADINGS;
     ctx.prepare(n_states);
     let seen = ctx.generation * 2;
     let closed = seen + 1;
-    let res = geo.resolution;
-    let turn_cost = lattice.turn_cost;
     let use_social = !social.is_zero() && params.w > 0.0;
-    let w = params.w;
     let k_thresh = params.k_thresh.unwrap_or(f64::INFINITY);
     let mut bound = Bound::new(params.suboptimality);
-    let blocked = lattice.grid.blocked();
-    let cell_costs = lattice.grid.costs();
-    let motion = lattice.motion;
-    let multiplier = motion.cost_travel_multiplier;
-    let mut h_n = |i: usize, j: usize, h: usize| -> f64 { heur.h(i, j, h) };
-    let step_len: [f64; HEADINGS] = std::array::from_fn(|h| step_cells(h) * res);
-    let deadline = Instant::now() + params.timeout;
     let slots = &mut ctx.slots[..n_states];
     let heap = &mut ctx.heap;
 
@@ -320,134 +312,35 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         parent: NO_PARENT,
         stamp: seen,
     };
-    let h0 = h_n(start.i, start.j, start.h);
-    if h0.is_finite() {
-        heap.push(key(bound.f(0.0, h0, 0.0), 0.0, s0 as u32));
-    }
-    let mut expanded: u64 = 0;
-    let mut outcome = Outcome::Unreachable;
-    let mut end = NO_PARENT;
-
-    // the best child of the last expansion, kept out of the heap: when it is smaller than
-    // everything in the heap (the usual case when a path runs straight on) it is the next state
-    // expanded, and a push and a pop are saved. The states come out in exactly the order the
-    // heap alone would give (keys are a total order), so paths and expansions are unchanged.
-    let mut next: Option<u128> = None;
-    loop {
-        let k = match next.take() {
-            Some(n) => match heap.peek_mut() {
-                Some(mut top) if top.0 < n => std::mem::replace(&mut *top, Reverse(n)).0,
-                _ => n,
-            },
-            None => match heap.pop() {
-                Some(Reverse(k)) => k,
-                None => break,
-            },
+    let h0 = heur.h(start.i, start.j, start.h);
+    let ended = {
+        let mut space = LatticeSpace {
+            slots: &mut *slots,
+            seen,
+            closed,
+            width,
+            height: geo.height,
+            goal,
+            social: &mut *social,
+            heur: &mut *heur,
+            use_social,
+            w: params.w,
+            k_thresh,
+            blocked: lattice.grid.blocked(),
+            cell_costs: lattice.grid.costs(),
+            motion: lattice.motion,
+            turn_cost: lattice.turn_cost,
+            step_len: std::array::from_fn(|h| step_cells(h) * geo.resolution),
         };
-        let sid = k as u32 as usize;
-        let slot = slots[sid];
-        // lazy deletion: a state is expanded once, with the best g known for it
-        if slot.stamp == closed {
-            continue;
-        }
-        let cell = sid / HEADINGS;
-        let h = sid % HEADINGS;
-        let (i, j) = (cell % width, cell / width);
-        if i == goal.i && j == goal.j && goal.accepts(h) {
-            outcome = Outcome::Reached;
-            end = sid as u32;
-            break;
-        }
-        if expanded >= params.max_expansions {
-            outcome = Outcome::Limit;
-            break;
-        }
-        // one clock read per 1024 expansions: about 0.1 ms of search between checks
-        if expanded & 1023 == 0 && expanded > 0 {
-            if params.cancel.is_cancelled() || social.stopped() {
-                outcome = Outcome::Cancelled;
-                break;
-            }
-            if Instant::now() >= deadline {
-                outcome = Outcome::Limit;
-                break;
-            }
-        }
-        slots[sid].stamp = closed;
-        expanded += 1;
-        let g = slot.g;
-        let f_here = ((k >> 64) as u64) as f64 / F_SCALE;
-        let (di, dj) = DIRS[h];
-        let here = cell * HEADINGS;
-        // a macro rather than a closure, so the hot loop is one function for the optimiser
-        macro_rules! relax {
-            ($a:expr, $nid:expr, $nav:expr, $hn:expr) => {{
-                let (a, nid, nav, hn): (Action, usize, f64, f64) = ($a, $nid, $nav, $hn);
-                let ns = slots[nid];
-                // a state the heuristic says cannot reach the goal is never queued
-                if hn.is_finite() {
-                    let (c, hs) = if use_social {
-                        let c = social.cost(i, j, h, a.index()) as f64;
-                        (c, if c > k_thresh { c } else { 0.0 })
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let ng = g + nav + w * c;
-                    if ns.stamp == closed {
-                        // not expanded again (the bound allows it); the optimum may pass here
-                        if ng < ns.g {
-                            bound.improved_closed(ng, hn);
-                        }
-                    } else if ns.stamp != seen || ng < ns.g {
-                        slots[nid] = Slot {
-                            g: ng,
-                            parent: sid as u32,
-                            stamp: seen,
-                        };
-                        // pathmax: a child's f is never below its parent's. With a consistent heuristic
-                // (plain A*) this changes nothing; the social heuristic need not be consistent.
-                let Reverse(child) = key(bound.f(ng, hn, w * hs).max(f_here), ng, nid as u32);
-                match next {
-                    Some(n) if n <= child => heap.push(Reverse(child)),
-                    Some(n) => {
-                        heap.push(Reverse(n));
-                        next = Some(child);
-                    }
-                    None => next = Some(child),
-                }
-                    }
-                }
-            }};
-        }
-        for (a, sign) in [(Action::Forward, 1), (Action::Backward, -1)] {
-            if a == Action::Backward && !motion.allow_reverse {
-                continue;
-            }
-            let ni = i.wrapping_add_signed((di * sign) as isize);
-            let nj = j.wrapping_add_signed((dj * sign) as isize);
-            // wrapping turns −1 into usize::MAX, so one comparison checks both ends
-            if ni >= width || nj >= height || blocked[ni + nj * width] {
-                continue;
-            }
-            // the same arithmetic, in the same order, as `Lattice::cost`
-            let mut nav = step_len[h];
-            if multiplier > 0.0 {
-                nav *= 1.0 + multiplier * cell_costs[ni + nj * width] as f64 / MAX_NON_LETHAL;
-            }
-            if a == Action::Backward {
-                nav *= motion.reverse_penalty;
-            }
-            let hn = h_n(ni, nj, h);
-            relax!(a, (ni + nj * width) * HEADINGS + h, nav, hn);
-        }
-        for (a, nh) in [
-            (Action::TurnLeft, (h + 1) % HEADINGS),
-            (Action::TurnRight, (h + HEADINGS - 1) % HEADINGS),
-        ] {
-            let hn = h_n(i, j, nh);
-            relax!(a, here + nh, turn_cost, hn);
-        }
-    }
+        best_first(&mut space, heap, &mut bound, Some((s0 as u32, h0)), params)
+    };
+    let Ended {
+        outcome,
+        end,
+        expanded,
+        next,
+    } = ended;
+    let end = end.unwrap_or(NO_PARENT);
 
     let mut path = Vec::new();
     let (mut cost, mut nav_cost, mut length, mut social_cost) = (0.0, 0.0, 0.0, 0.0);
@@ -484,6 +377,129 @@ pub fn astar_with<C: TransitionCost, H: Heuristic>(
         social_cost,
         expanded,
         lower_bound,
+    }
+}
+
+/// The heading lattice as a search space: a record per (cell, heading) in the context's dense
+/// slots, forward and backward moves and in-place turns, the combined cost of each.
+struct LatticeSpace<'a, C, H> {
+    slots: &'a mut [Slot],
+    seen: u32,
+    closed: u32,
+    width: usize,
+    height: usize,
+    goal: GoalSpec,
+    social: &'a mut C,
+    heur: &'a mut H,
+    use_social: bool,
+    w: f64,
+    k_thresh: f64,
+    blocked: &'a [bool],
+    cell_costs: &'a [u8],
+    motion: crate::lattice::Motion,
+    turn_cost: f64,
+    step_len: [f64; HEADINGS],
+}
+
+impl<C: TransitionCost, H: Heuristic> Space for LatticeSpace<'_, C, H> {
+    #[inline]
+    fn is_closed(&self, id: u32) -> bool {
+        self.slots[id as usize].stamp == self.closed
+    }
+
+    #[inline]
+    fn close(&mut self, id: u32) {
+        self.slots[id as usize].stamp = self.closed;
+    }
+
+    #[inline]
+    fn is_goal(&self, id: u32) -> bool {
+        let sid = id as usize;
+        let cell = sid / HEADINGS;
+        let (i, j) = (cell % self.width, cell / self.width);
+        i == self.goal.i && j == self.goal.j && self.goal.accepts(sid % HEADINGS)
+    }
+
+    #[inline]
+    fn stopped(&self) -> bool {
+        self.social.stopped()
+    }
+
+    #[inline]
+    fn expand<R: FnMut(Relaxed)>(&mut self, id: u32, mut relax: R) {
+        let sid = id as usize;
+        let (width, height) = (self.width, self.height);
+        let cell = sid / HEADINGS;
+        let h = sid % HEADINGS;
+        let (i, j) = (cell % width, cell / width);
+        let g = self.slots[sid].g;
+        let (di, dj) = DIRS[h];
+        let here = cell * HEADINGS;
+        let motion = self.motion;
+        let multiplier = motion.cost_travel_multiplier;
+        // a macro rather than a closure, so the hot loop is one function for the optimiser
+        macro_rules! offer {
+            ($a:expr, $nid:expr, $nav:expr, $hn:expr) => {{
+                let (a, nid, nav, hn): (Action, usize, f64, f64) = ($a, $nid, $nav, $hn);
+                let ns = self.slots[nid];
+                // a state the heuristic says cannot reach the goal is never queued
+                if hn.is_finite() {
+                    let (c, hs) = if self.use_social {
+                        let c = self.social.cost(i, j, h, a.index()) as f64;
+                        (c, if c > self.k_thresh { c } else { 0.0 })
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let ng = g + nav + self.w * c;
+                    if ns.stamp == self.closed {
+                        // not expanded again (the bound allows it); the optimum may pass here
+                        if ng < ns.g {
+                            relax(Relaxed::ClosedImproved { g: ng, h_n: hn });
+                        }
+                    } else if ns.stamp != self.seen || ng < ns.g {
+                        self.slots[nid] = Slot {
+                            g: ng,
+                            parent: sid as u32,
+                            stamp: self.seen,
+                        };
+                        relax(Relaxed::Open {
+                            id: nid as u32,
+                            g: ng,
+                            h_n: hn,
+                            w_h_s: self.w * hs,
+                        });
+                    }
+                }
+            }};
+        }
+        for (a, sign) in [(Action::Forward, 1), (Action::Backward, -1)] {
+            if a == Action::Backward && !motion.allow_reverse {
+                continue;
+            }
+            let ni = i.wrapping_add_signed((di * sign) as isize);
+            let nj = j.wrapping_add_signed((dj * sign) as isize);
+            // wrapping turns −1 into usize::MAX, so one comparison checks both ends
+            if ni >= width || nj >= height || self.blocked[ni + nj * width] {
+                continue;
+            }
+            // the same arithmetic, in the same order, as `Lattice::cost`
+            let mut nav = self.step_len[h];
+            if multiplier > 0.0 {
+                nav *= 1.0 + multiplier * self.cell_costs[ni + nj * width] as f64 / MAX_NON_LETHAL;
+            }
+            if a == Action::Backward {
+                nav *= motion.reverse_penalty;
+            }
+            let hn = self.heur.h(ni, nj, h);
+            offer!(a, (ni + nj * width) * HEADINGS + h, nav, hn);
+        }
+        for (a, nh) in [
+            (Action::TurnLeft, (h + 1) % HEADINGS),
+            (Action::TurnRight, (h + HEADINGS - 1) % HEADINGS),
+        ] {
+            let hn = self.heur.h(i, j, nh);
+            offer!(a, here + nh, self.turn_cost, hn);
+        }
     }
 }
 

@@ -25,6 +25,7 @@ pub mod planner;
 pub mod predict;
 pub mod progress;
 pub mod range;
+pub mod registry;
 pub mod ros;
 pub mod scenario;
 pub mod scene;

@@ -16,6 +16,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "strict",
             "cancel",
             "progress",
+            "registry",
             "nn",
             "scene",
             "range",

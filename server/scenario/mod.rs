@@ -31,8 +31,9 @@ pub fn builtin() -> &'static [&'static dyn Scenario] {
     ]
 }
 
-/// Scenarios registered at run time (by an application embedding the library, or a test).
-static EXTRA: std::sync::RwLock<Vec<&'static dyn Scenario>> = std::sync::RwLock::new(Vec::new());
+/// The built-in scenarios, then those registered at run time (by an application embedding the
+/// library, or a test).
+static REGISTRY: crate::registry::Registry<dyn Scenario> = crate::registry::Registry::new(builtin);
 
 /// Registers a scenario after the built-in ones, for every plan of this process (its scene
 /// data goes to `crate::scenes::register`). Names are unique.
@@ -46,32 +47,20 @@ pub fn register(scenario: &'static dyn Scenario) -> Result<(), String> {
     if name == "layers" {
         return Err(format!("scenario name {name:?} is a key of params already"));
     }
-    let mut extra = EXTRA.write().unwrap_or_else(|p| p.into_inner());
-    if builtin()
-        .iter()
-        .chain(extra.iter())
-        .any(|s| s.name() == name)
-    {
-        return Err(format!("a scenario named {name:?} is registered already"));
-    }
-    extra.push(scenario);
-    Ok(())
+    REGISTRY
+        .add(scenario, |x| x.name())
+        .map_err(|e| format!("scenario {e}"))
 }
 
 /// Every registered scenario, in layer order: the built-in ones, then those registered at
 /// run time.
 pub fn all() -> Vec<&'static dyn Scenario> {
-    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
-    builtin()
-        .iter()
-        .copied()
-        .chain(extra.iter().copied())
-        .collect()
+    REGISTRY.all()
 }
 
 /// Looks a scenario up by name.
 pub fn by_name(name: &str) -> Option<&'static dyn Scenario> {
-    all().into_iter().find(|s| s.name() == name)
+    REGISTRY.find(|s| s.name() == name)
 }
 
 /// The registered scenarios' names, in layer order.

@@ -31,8 +31,9 @@ pub fn builtin() -> &'static [&'static dyn NormData] {
     &[&queue::QueueData, &groups::GroupData, &walkers::WalkerData]
 }
 
-/// Scene data registered at run time, beside its rule (`crate::scenario::register`).
-static EXTRA: std::sync::RwLock<Vec<&'static dyn NormData>> = std::sync::RwLock::new(Vec::new());
+/// The built-in norms' scene data, then those registered at run time beside their rules
+/// (`crate::scenario::register`).
+static REGISTRY: crate::registry::Registry<dyn NormData> = crate::registry::Registry::new(builtin);
 
 /// Registers a norm's scene data after the built-in ones; its rule must be registered, and
 /// have no data yet.
@@ -43,31 +44,19 @@ pub fn register(data: &'static dyn NormData) -> Result<(), String> {
             "no scenario {name:?} is registered: register its rule first"
         ));
     }
-    let mut extra = EXTRA.write().unwrap_or_else(|p| p.into_inner());
-    if builtin()
-        .iter()
-        .chain(extra.iter())
-        .any(|d| d.rule().name() == name)
-    {
-        return Err(format!("the scenario {name:?} has its scene data already"));
-    }
-    extra.push(data);
-    Ok(())
+    REGISTRY
+        .add(data, |x| x.rule().name())
+        .map_err(|e| format!("the scene data of {e}"))
 }
 
 /// Every norm's scene data, in the rules' layer order (`crate::scenario::all`).
 pub fn all() -> Vec<&'static dyn NormData> {
-    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
-    builtin()
-        .iter()
-        .copied()
-        .chain(extra.iter().copied())
-        .collect()
+    REGISTRY.all()
 }
 
 /// The scene data of a norm, by the rule's name.
 pub fn by_name(name: &str) -> Option<&'static dyn NormData> {
-    all().into_iter().find(|d| d.rule().name() == name)
+    REGISTRY.find(|d| d.rule().name() == name)
 }
 
 /// A norm's scene data: what training, evaluation and the page's presets draw from.

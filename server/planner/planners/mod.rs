@@ -11,9 +11,10 @@ pub mod hplsv;
 pub mod oracle;
 pub mod proxemic;
 
-use std::sync::{Arc, RwLock};
+use std::sync::Arc;
 
 use crate::model::{Model, ModelRegistry};
+use crate::registry::Registry;
 use crate::scenario::Layers;
 use crate::social::CostProvider;
 use crate::social::proxemic::ProxemicParams;
@@ -34,9 +35,9 @@ pub fn builtin() -> &'static [&'static dyn Planner] {
     ]
 }
 
-/// Planners registered at run time (by an application embedding the library, or a test),
-/// after the built-in ones.
-static EXTRA: RwLock<Vec<&'static dyn Planner>> = RwLock::new(Vec::new());
+/// The built-in planners, then those registered at run time (by an application embedding the
+/// library, or a test).
+static REGISTRY: Registry<dyn Planner> = Registry::new(builtin);
 
 /// Registers a planner beside the built-in ones, for every service of this process: what an
 /// application that embeds hplsv (or a test) does with a planner of its own. Names are unique.
@@ -52,35 +53,19 @@ pub fn register(planner: &'static dyn Planner) -> Result<(), String> {
             "planner name {name:?}: 1–32 of a–z, 0–9, '_' and '-'"
         ));
     }
-    let mut extra = EXTRA.write().unwrap_or_else(|p| p.into_inner());
-    if builtin()
-        .iter()
-        .chain(extra.iter())
-        .any(|p| p.name() == name)
-    {
-        return Err(format!("a planner named {name:?} is registered already"));
-    }
-    extra.push(planner);
-    Ok(())
+    REGISTRY
+        .add(planner, |x| x.name())
+        .map_err(|e| format!("planner {e}"))
 }
 
 /// Every registered planner: the built-in ones, then those registered at run time.
 pub fn all() -> Vec<&'static dyn Planner> {
-    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
-    builtin()
-        .iter()
-        .copied()
-        .chain(extra.iter().copied())
-        .collect()
+    REGISTRY.all()
 }
 
 /// The registered planner called `name`.
 pub fn by_name(name: &str) -> Option<&'static dyn Planner> {
-    if let Some(p) = builtin().iter().copied().find(|p| p.name() == name) {
-        return Some(p);
-    }
-    let extra = EXTRA.read().unwrap_or_else(|p| p.into_inner());
-    extra.iter().copied().find(|p| p.name() == name)
+    REGISTRY.find(|p| p.name() == name)
 }
 
 /// The registered planners' names, in order.

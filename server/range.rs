@@ -144,8 +144,9 @@ pub fn schema_at<'a>(schema: &'a mut Schema, path: &str) -> Option<&'a mut Schem
 
 /// Writes ranges stated by dotted path into a nested schema; a path the schema lacks is a
 /// programming error, caught by the OpenAPI tests.
-pub fn document_paths(schema: &mut Schema, bounds: &[(&'static str, Range)]) {
+pub fn document_paths<S: AsRef<str>>(schema: &mut Schema, bounds: &[(S, Range)]) {
     for (path, r) in bounds {
+        let path = path.as_ref();
         match schema_at(schema, path) {
             Some(Schema::Object(p)) => r.write(p),
             _ => panic!("the schema has no number at {path}"),
@@ -155,11 +156,12 @@ pub fn document_paths(schema: &mut Schema, bounds: &[(&'static str, Range)]) {
 
 /// The first value of `value` (a serialised config) out of its range, named as its field
 /// (`dqn.lr`, `scenes.cells[1]`), with the range's words.
-pub fn first_out_of(
+pub fn first_out_of<S: AsRef<str>>(
     value: &serde_json::Value,
-    bounds: &[(&'static str, Range)],
+    bounds: &[(S, Range)],
 ) -> Option<(String, String)> {
     for (path, r) in bounds {
+        let path = path.as_ref();
         let mut found: Vec<(String, &serde_json::Value)> = vec![(String::new(), value)];
         for part in path.split('.') {
             let (name, items) = match part.strip_suffix("[]") {

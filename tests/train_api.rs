@@ -142,6 +142,16 @@ async fn train_lifecycle() {
             json!({"scenario": "groups", "config": {"scenes": {"groups": {"cells": [30, 10]}}}}),
             "config.scenes.groups.cells",
         ),
+        // and the walkers' (each norm's section from its data module): an empty list, a
+        // resolution out of range
+        (
+            json!({"scenario": "walkers", "config": {"scenes": {"walkers": {"resolutions": []}}}}),
+            "config.scenes.walkers.resolutions",
+        ),
+        (
+            json!({"scenario": "walkers", "config": {"scenes": {"walkers": {"resolutions": [0.1, 9.0]}}}}),
+            "config.scenes.walkers.resolutions[1]",
+        ),
     ] {
         let (s, _, text) = call(&app, "POST", "/v1/train", Some(body)).await;
         assert_eq!(s, StatusCode::UNPROCESSABLE_ENTITY, "{text}");

@@ -167,8 +167,8 @@ pub fn config_schema(overrides: bool) -> utoipa::openapi::schema::Schema {
     fixed_lengths(&mut schema, &default, &mut Vec::new());
     // the ranges and non-empty lists `validate` checks, from the same table
     crate::range::document_paths(&mut schema, &crate::learn::config::bounds());
-    for path in crate::learn::config::NON_EMPTY {
-        match crate::range::schema_at(&mut schema, path) {
+    for path in crate::learn::config::non_empty() {
+        match crate::range::schema_at(&mut schema, &path) {
             Some(Schema::Array(a)) => a.min_items = Some(1),
             _ => panic!("the config schema has no list at {path}"),
         }

@@ -126,13 +126,13 @@ impl TrainConfig {
         if let Some((field, message)) = crate::range::first_out_of(&value, &bounds()) {
             return bad(&field, &message);
         }
-        for path in NON_EMPTY {
+        for path in non_empty() {
             if value
                 .pointer(&format!("/{}", path.replace('.', "/")))
                 .and_then(|v| v.as_array())
                 .is_some_and(|a| a.is_empty())
             {
-                return bad(path, "needs at least one value");
+                return bad(&path, "needs at least one value");
             }
         }
         self.check_relations()
@@ -194,18 +194,16 @@ impl TrainConfig {
             return bad("dqn.buffer", "must be ≥ dqn.batch");
         }
         let s = &self.scenes;
+        // each norm's own scene knobs, as its data module keeps them
+        for d in crate::scenes::all() {
+            if let Some((section, own)) = d.own_scenes(s)
+                && let Err((field, message)) = own.check_relations()
+            {
+                return bad(&format!("scenes.{section}.{field}"), message);
+            }
+        }
         for (field, lo, hi) in [
             ("scenes.cells", s.cells[0] as f64, s.cells[1] as f64),
-            (
-                "scenes.groups.cells",
-                s.groups.cells[0] as f64,
-                s.groups.cells[1] as f64,
-            ),
-            (
-                "scenes.walkers.cells",
-                s.walkers.cells[0] as f64,
-                s.walkers.cells[1] as f64,
-            ),
             (
                 "scenes.queue_len",
                 s.queue_len[0] as f64,
@@ -228,15 +226,29 @@ impl TrainConfig {
     }
 }
 
-/// Lists that need at least one value (`minItems: 1` in the schema).
-pub const NON_EMPTY: &[&str] = &[
-    "dqn.hidden",
-    "dqn.encoder",
-    "scenes.resolutions",
-    "scenes.groups.resolutions",
-    "scenes.walkers.resolutions",
-    "scenes.moving.crowd_resolutions",
-];
+/// Lists that need at least one value (`minItems: 1` in the schema): the config's own, and
+/// each norm's own scene knobs' (`scenes.<section>.…`, from its data module).
+pub fn non_empty() -> Vec<String> {
+    let mut out: Vec<String> = ["dqn.hidden", "dqn.encoder", "scenes.resolutions"]
+        .map(String::from)
+        .to_vec();
+    out.extend(norm_sections().into_iter().flat_map(|s| {
+        crate::scenes::config::NormScenes::NON_EMPTY
+            .iter()
+            .map(move |f| format!("scenes.{s}.{f}"))
+    }));
+    out.push("scenes.moving.crowd_resolutions".into());
+    out
+}
+
+/// The sections of `scenes` that the norms' data modules keep their own knobs in.
+fn norm_sections() -> Vec<&'static str> {
+    let defaults = crate::scenes::SceneConfig::default();
+    crate::scenes::all()
+        .into_iter()
+        .filter_map(|d| d.own_scenes(&defaults).map(|(s, _)| s))
+        .collect()
+}
 
 /// The range of every number of a config, by dotted path (`[]`: each item of a list): stated
 /// once, read by `validate` and written into the OpenAPI schema. The agent's clock and the
@@ -245,7 +257,7 @@ pub const NON_EMPTY: &[&str] = &[
 /// The learner's and the reward's numbers are f32: their ranges are closed, with ends that an
 /// f32 holds exactly, so a number the schema allows stays allowed once rounded to f32 (a
 /// 5e-324 that the schema's "> 0" allows would round to 0; 0.99999999 to 1).
-pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
+pub fn bounds() -> Vec<(String, crate::range::Range)> {
     use crate::range::Range;
     // 2^-20 and 2^-30: "above zero" as f32 can hold it; 1 - 2^-14: "below one"
     const TINY: f64 = 1.0 / 1_048_576.0;
@@ -254,7 +266,7 @@ pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
     let knob = |name: &str| crate::range::of(&crate::planner::param_bounds(), name);
     let probability = Range::closed(0.0, 1.0);
     let resolution = Range::closed(0.01, 5.0);
-    vec![
+    let table = vec![
         ("ensemble", Range::closed(1.0, 4.0)),
         ("steps", Range::closed(1.0, 50_000_000.0)),
         ("max_episode_steps", Range::closed(1.0, 100_000.0)),
@@ -274,11 +286,7 @@ pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
         ("dqn.huber", Range::closed(TINY, 1000.0)),
         ("dqn.clip_norm", Range::closed(TINY, 1e6)),
         ("scenes.resolutions[]", resolution),
-        ("scenes.groups.resolutions[]", resolution),
-        ("scenes.walkers.resolutions[]", resolution),
         ("scenes.cells[]", Range::closed(4.0, 512.0)),
-        ("scenes.groups.cells[]", Range::closed(4.0, 512.0)),
-        ("scenes.walkers.cells[]", Range::closed(4.0, 512.0)),
         ("scenes.queue_len[]", Range::closed(1.0, 64.0)),
         ("scenes.bystanders[]", Range::closed(0.0, 32.0)),
         ("scenes.demo_fraction", probability),
@@ -315,7 +323,18 @@ pub fn bounds() -> Vec<(&'static str, crate::range::Range)> {
         ("card.k_thresh", knob("k_thresh")),
         ("card.c_floor", knob("c_floor")),
         ("card.horizon_m", HORIZON_M),
-    ]
+    ];
+    let mut out: Vec<(String, Range)> = table
+        .into_iter()
+        .map(|(path, r)| (path.to_string(), r))
+        .collect();
+    // each norm's own scene knobs, in the section its data module names
+    for section in norm_sections() {
+        for (field, r) in crate::scenes::config::NormScenes::BOUNDS {
+            out.push((format!("scenes.{section}.{field}"), *r));
+        }
+    }
+    out
 }
 
 /// What a training request over HTTP may ask for, beyond what any config may (`validate`): a

@@ -140,6 +140,23 @@ pub struct NormScenes {
 crate::strict::objects_only!(NormScenes, "a norm's scene knobs", serialize);
 
 impl NormScenes {
+    /// The range of each of its numbers, by dotted path within its section (`[]`: each item
+    /// of a list); the training config's check and schema read them for every norm's section.
+    pub const BOUNDS: &[(&str, crate::range::Range)] = &[
+        ("resolutions[]", crate::range::Range::closed(0.01, 5.0)),
+        ("cells[]", crate::range::Range::closed(4.0, 512.0)),
+    ];
+    /// Its lists that need at least one value.
+    pub const NON_EMPTY: &[&str] = &["resolutions"];
+
+    /// What ties one of its numbers to another: `cells` is [min, max].
+    pub fn check_relations(&self) -> Result<(), (&'static str, &'static str)> {
+        if self.cells[0] > self.cells[1] {
+            return Err(("cells", "must be [min, max] with min ≤ max"));
+        }
+        Ok(())
+    }
+
     /// A resolution drawn from the list, each entry equally often.
     pub fn resolution(&self, rng: &mut rand::rngs::StdRng) -> f64 {
         use rand::Rng;

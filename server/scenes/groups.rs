@@ -6,6 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
 use super::clutter::cluttered;
+use super::config::NormScenes;
 use super::{
     EvalSet, Judged, NormData, Preset, SceneConfig, queue_people, queue_scene, shift, starts_at,
     uniform, wall,
@@ -22,6 +23,10 @@ pub struct GroupData;
 impl NormData for GroupData {
     fn rule(&self) -> &'static dyn Scenario {
         &crate::scenario::groups::GroupScenario
+    }
+
+    fn own_scenes<'c>(&self, cfg: &'c SceneConfig) -> Option<(&'static str, &'c NormScenes)> {
+        Some(("groups", &cfg.groups))
     }
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {

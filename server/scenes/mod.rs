@@ -76,6 +76,16 @@ pub trait NormData: Send + Sync {
     }
     /// Example scenes.
     fn presets(&self) -> Vec<Preset>;
+    /// This norm's own training-scene knobs, when it has any beside the shared ones: the
+    /// section of the training config's `scenes` they are in (`scenes.<section>`) and where
+    /// `cfg` keeps them. Their ranges and checks are `NormScenes`'s, read for every norm that
+    /// has a section (`crate::learn::config`). None by default.
+    fn own_scenes<'c>(
+        &self,
+        _cfg: &'c SceneConfig,
+    ) -> Option<(&'static str, &'c config::NormScenes)> {
+        None
+    }
     /// A fixed scene training also draws (`demo_fraction` of the episodes, the first
     /// `demo_fixed_start_episodes` from its own start): the queue's is the paper's demo.
     fn fixed_scene(&self) -> Option<Scene> {

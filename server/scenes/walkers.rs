@@ -5,6 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use rand::{Rng, SeedableRng, rngs::StdRng};
 
+use super::config::NormScenes;
 use super::{
     EvalSet, Judged, NormData, Preset, SceneConfig, queue_people, queue_scene, shift, starts_at,
     uniform, wall,
@@ -21,6 +22,10 @@ pub struct WalkerData;
 impl NormData for WalkerData {
     fn rule(&self) -> &'static dyn Scenario {
         &crate::scenario::walkers::WalkerScenario
+    }
+
+    fn own_scenes<'c>(&self, cfg: &'c SceneConfig) -> Option<(&'static str, &'c NormScenes)> {
+        Some(("walkers", &cfg.walkers))
     }
 
     fn random_scene(&self, rng: &mut StdRng, cfg: &SceneConfig) -> Scene {

@@ -1,6 +1,7 @@
 //! A planner is one file and one registry line: a throwaway planner, written here as its own
 //! file would be and registered with one line, is planned with by name, checked, listed by
-//! `GET /v1/planners` and read by the knobs of its kind — with no other edit anywhere.
+//! `GET /v1/planners`, read by the knobs of its kind and has its own under `params.<planner>`
+//! (checked, read, in the document) — with no other edit anywhere.
 
 mod common;
 
@@ -8,11 +9,28 @@ use hplsv::http::HttpConfig;
 use hplsv::model::ModelRegistry;
 use hplsv::planner::planners::{self, ChooseInput, Chosen, Part, Planner};
 use hplsv::planner::{Limits, PlanError, PlanRequest, PlanService, PlannerKind, knob};
+use hplsv::range::Range;
+use hplsv::scenario::{param, parse_params, schema_with};
 use hplsv::social::oracle::Oracle;
 use serde_json::{Value, json};
 
-/// The throwaway planner's file: the oracle's zones at a weight of its own (50, not 100).
+/// The throwaway planner's file: the oracle's zones at a weight of its own, its knob `gain`
+/// (default 50, not the oracle's 100) under `params.throwaway`.
 struct Throwaway;
+
+const GAIN: &[(&str, Range)] = &[("gain", Range::closed(0.0, 1000.0))];
+
+#[derive(Debug, Default, serde::Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+struct ThrowawayParams {
+    /// Weight of the zones' cost. Default 50.
+    gain: Option<f64>,
+}
+
+fn gain(own: Option<&Value>) -> Result<f64, PlanError> {
+    let p: ThrowawayParams = parse_params("throwaway", own)?;
+    Ok(param("throwaway", GAIN, "gain", p.gain)?.unwrap_or(50.0))
+}
 
 impl Planner for Throwaway {
     fn name(&self) -> &'static str {
@@ -23,7 +41,16 @@ impl Planner for Throwaway {
         "Each norm's zone at 50 per transition into it (a test planner)."
     }
 
+    fn params_schema(&self) -> Option<utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>> {
+        Some(schema_with::<ThrowawayParams>(GAIN))
+    }
+
+    fn check_params(&self, params: &Value) -> Result<(), PlanError> {
+        gain(Some(params)).map(|_| ())
+    }
+
     fn choose(&self, input: &ChooseInput<'_>) -> Result<Chosen, PlanError> {
+        let gain = gain(input.own)?;
         let parts = (0..input.layers.layers.len())
             .map(|l| Part {
                 provider: Box::new(Oracle),
@@ -32,7 +59,7 @@ impl Planner for Throwaway {
             .collect();
         Ok(Chosen::plain(
             parts,
-            input.knobs.w.unwrap_or(50.0),
+            input.knobs.w.unwrap_or(gain),
             input.knobs.k_thresh,
         ))
     }
@@ -98,6 +125,35 @@ fn a_registered_planner_is_planned_with_by_name_and_its_cost_steers_the_path() {
     let req: PlanRequest = serde_json::from_value(bad).unwrap();
     let err = svc.plan(&req).expect_err("w out of range");
     assert!(err.to_string().contains("params.w"), "{err}");
+    // its own knobs are under params.throwaway: checked by it (whichever planner a request
+    // asks for), read by it — a gain near 0 cuts the queue as astar does
+    let mut own = demo("throwaway");
+    own["params"]["throwaway"] = json!({"gain": -1.0});
+    let req: PlanRequest = serde_json::from_value(own.clone()).unwrap();
+    let err = svc.plan(&req).expect_err("gain out of range");
+    assert!(err.to_string().contains("params.throwaway.gain"), "{err}");
+    own["planner"] = json!("astar");
+    let req: PlanRequest = serde_json::from_value(own.clone()).unwrap();
+    assert!(
+        svc.plan(&req).is_err(),
+        "checked whichever planner reads it"
+    );
+    own["planner"] = json!("throwaway");
+    own["params"]["throwaway"] = json!({"gain": 0.0001});
+    let req: PlanRequest = serde_json::from_value(own).unwrap();
+    let weak = svc.plan(&req).expect("a plan");
+    assert!(
+        weak.violations > 0 && weak.params.w < 0.001,
+        "{}",
+        weak.params.w
+    );
+    assert_eq!(mine.params.w, 50.0);
+    // a planner without knobs of its own refuses its object
+    let mut none = demo("astar");
+    none["params"]["astar"] = json!({});
+    let req: PlanRequest = serde_json::from_value(none).unwrap();
+    let err = svc.plan(&req).expect_err("astar takes no knobs of its own");
+    assert!(err.to_string().contains("params.astar"), "{err}");
     // not learned: a model is not read, so naming one is refused
     let mut with_model = demo("throwaway");
     with_model["model"] = json!("some-model");
@@ -124,6 +180,15 @@ fn a_registered_planner_is_listed_and_reads_the_knobs_of_its_kind() {
     assert!(!knob::proxemic_amplitude.read_by.reads(me));
     // names are unique
     assert!(planners::register(&Throwaway).is_err());
+    // the document gives its own knobs' schema under PlanParams
+    let doc: Value = serde_json::from_str(&hplsv::http::openapi::document_json()).unwrap();
+    let props = &doc["components"]["schemas"]["PlanParams"]["properties"];
+    assert_eq!(
+        props["throwaway"]["$ref"],
+        json!("#/components/schemas/ThrowawayPlannerParams")
+    );
+    let gain = &doc["components"]["schemas"]["ThrowawayPlannerParams"]["properties"]["gain"];
+    assert_eq!(gain["maximum"].as_f64(), Some(1000.0));
 
     let rt = tokio::runtime::Builder::new_current_thread()
         .enable_all()

@@ -103,9 +103,9 @@ pub fn complete(doc: &mut utoipa::openapi::OpenApi, caps: &crate::learn::train::
     }
 }
 
-/// `PlanParams` collects each scenario's `params.<name>` in a map, so that unknown fields are
-/// refused by name; the document gives each registered scenario's own typed schema there and
-/// no other field.
+/// `PlanParams` collects each scenario's (and a planner's own) `params.<name>` in a map, so that
+/// unknown fields are refused by name; the document gives each registered scenario's and
+/// planner's own typed schema there and no other field.
 fn add_scenario_params(doc: &mut utoipa::openapi::OpenApi) {
     use utoipa::openapi::schema::{AdditionalProperties, Schema};
     use utoipa::openapi::{Ref, RefOr};
@@ -121,6 +121,20 @@ fn add_scenario_params(doc: &mut utoipa::openapi::OpenApi) {
                 RefOr::Ref(Ref::from_schema_name(name.clone())),
             );
             o.additional_properties = Some(Box::new(AdditionalProperties::FreeForm(false)));
+        }
+    }
+    // a planner's own knobs, `params.<planner>`, where it has any (none of the built-in ones)
+    for p in crate::planner::planners::all() {
+        let Some(schema) = p.params_schema() else {
+            continue;
+        };
+        let name = format!("{}PlannerParams", scenario_type_name(p.name()));
+        components.schemas.insert(name.clone(), schema);
+        if let Some(RefOr::T(Schema::Object(o))) = components.schemas.get_mut("PlanParams") {
+            o.properties.insert(
+                p.name().to_string(),
+                RefOr::Ref(Ref::from_schema_name(name)),
+            );
         }
     }
 }

@@ -4,10 +4,13 @@
 use std::time::{Duration, Instant};
 
 use super::planners::SocialKnobs;
-use super::{HeuristicKind, Limits, PlanError, PlanParams, PlanRequest, choose, knob, params};
+use super::{
+    HeuristicKind, Limits, PlanError, PlanParams, PlanRequest, PlannerKind, choose, knob, params,
+};
 use crate::cancel::Cancel;
 use crate::costmap::Footprint;
 use crate::lattice::{Clock, Motion};
+use crate::scenario::LayerParams;
 use crate::scene::SceneError;
 
 /// What step 1 checked: the search's knobs after defaults, and the planners'.
@@ -27,6 +30,8 @@ pub(super) struct Checked {
     pub(super) knobs: SocialKnobs,
     pub(super) clock: Clock,
     pub(super) time: TimeKnobs,
+    /// The scenarios' `params.<scenario>` (the planners' own objects taken out).
+    pub(super) scenario_params: LayerParams,
 }
 
 /// The space-time knobs after defaults.
@@ -96,7 +101,15 @@ pub(super) fn check(req: &PlanRequest, limits: &Limits) -> Result<Checked, PlanE
     // every value is checked before the sizes: a request with a bad value is told about it
     // (422), however large its map
     let knobs = choose::knobs(req)?;
-    crate::scenario::check_params(req.params.layers.as_deref(), &req.params.scenarios)?;
+    // `params.<name>` is a planner's own knobs (checked by it) or a scenario's
+    let mut scenario_params = req.params.scenarios.clone();
+    scenario_params.retain(|k, _| PlannerKind::by_name(k).is_none());
+    for (k, v) in &req.params.scenarios {
+        if let Some(p) = PlannerKind::by_name(k) {
+            p.planner().check_params(v)?;
+        }
+    }
+    crate::scenario::check_params(req.params.layers.as_deref(), &scenario_params)?;
     let p = &req.params;
     let turn_cost = knob::turn_cost.number(p.turn_cost)?;
     let person_radius = knob::person_radius.number(p.person_radius)?;
@@ -192,6 +205,7 @@ pub(super) fn check(req: &PlanRequest, limits: &Limits) -> Result<Checked, PlanE
         knobs,
         clock,
         time,
+        scenario_params,
     })
 }
 

@@ -36,9 +36,11 @@ pub(super) fn choose(
     layers: &Layers,
     models: &Arc<ModelRegistry>,
 ) -> Result<Chosen, PlanError> {
-    req.planner.planner().choose(&ChooseInput {
+    let planner = req.planner.planner();
+    planner.choose(&ChooseInput {
         req,
         knobs,
+        own: req.params.scenarios.get(planner.name()),
         layers,
         models,
     })

@@ -363,7 +363,7 @@ impl PlanService {
             return timed::plan_timed(self, req, &checked, cancel, t0, predictor);
         }
         let (grid, layer_key) = scene::robot_grid(&self.nav, req, req.view(), &checked)?;
-        let scene = ReadScene::new(req, &grid)?;
+        let scene = ReadScene::new(req, &checked, &grid)?;
         let chosen = choose::choose(req, &checked.knobs, &scene.layers, &self.registry)?;
         // the plan's own time, `timeout_ms`, covers every stage from here on: the costs' build
         // and their filling stop at it too (as the search does), and the plan then ends as a

@@ -38,13 +38,18 @@ pub(super) struct ReadScene<'r> {
 }
 
 impl<'r> ReadScene<'r> {
-    pub(super) fn new(req: &'r PlanRequest, grid: &Grid) -> Result<ReadScene<'r>, PlanError> {
-        Self::with_people(req, grid, &req.scene.people, 0.0)
+    pub(super) fn new(
+        req: &'r PlanRequest,
+        checked: &Checked,
+        grid: &Grid,
+    ) -> Result<ReadScene<'r>, PlanError> {
+        Self::with_people(req, checked, grid, &req.scene.people, 0.0)
     }
 
     /// The scene with its people replaced, as predicted `ahead_s` seconds from now.
     pub(super) fn with_people(
         req: &'r PlanRequest,
+        checked: &Checked,
         grid: &Grid,
         people: &'r [Person],
         ahead_s: f64,
@@ -63,7 +68,11 @@ impl<'r> ReadScene<'r> {
             geometry: &geo,
             ahead_s,
         };
-        let layers = Layers::analyse(&input, req.params.layers.as_deref(), &req.params.scenarios)?;
+        let layers = Layers::analyse(
+            &input,
+            req.params.layers.as_deref(),
+            &checked.scenario_params,
+        )?;
         Ok(ReadScene {
             geo,
             goal,

@@ -147,7 +147,9 @@ pub(super) fn plan_timed(
     let scenes = predicted
         .iter()
         .enumerate()
-        .map(|(k, people)| ReadScene::with_people(req, &grid, people, k as f64 * time.step_s))
+        .map(|(k, people)| {
+            ReadScene::with_people(req, checked, &grid, people, k as f64 * time.step_s)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let mut chosen = choose::choose(req, &checked.knobs, &scenes[0].layers, &svc.registry)?;
     chosen.k_thresh = chosen.k_thresh.or(chosen.timed_k_thresh);

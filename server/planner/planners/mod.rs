@@ -53,6 +53,13 @@ pub fn register(planner: &'static dyn Planner) -> Result<(), String> {
             "planner name {name:?}: 1–32 of a–z, 0–9, '_' and '-'"
         ));
     }
+    // `params.<name>` is its own knobs' object, beside the scenarios' and the plan knobs
+    if crate::scenario::by_name(name).is_some()
+        || name == "layers"
+        || super::KNOBS.iter().any(|k| k.name == name)
+    {
+        return Err(format!("planner name {name:?} is a key of params already"));
+    }
     REGISTRY
         .add(planner, |x| x.name())
         .map_err(|e| format!("planner {e}"))
@@ -89,6 +96,21 @@ pub trait Planner: Send + Sync {
     fn learned(&self) -> bool {
         false
     }
+    /// The schema of its own knobs, `params.<name>`, when it has any (as a scenario's
+    /// `params.<scenario>`); the document lists it under `PlanParams`.
+    fn params_schema(&self) -> Option<utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>> {
+        None
+    }
+    /// Checks its own knobs, `params.<name>` (every request's, whichever planner it asks for:
+    /// a bad value is an error, not something that waits to bite when the planner changes).
+    /// A planner without knobs of its own refuses the object.
+    fn check_params(&self, _params: &serde_json::Value) -> Result<(), PlanError> {
+        Err(crate::scene::SceneError::new(
+            format!("params.{}", self.name()),
+            format!("the {} planner takes no knobs of its own", self.name()),
+        )
+        .into())
+    }
     /// The social costs it adds for a scene read into its layers.
     fn choose(&self, input: &ChooseInput<'_>) -> Result<Chosen, PlanError>;
 }
@@ -98,6 +120,8 @@ pub trait Planner: Send + Sync {
 pub struct ChooseInput<'a> {
     pub req: &'a PlanRequest,
     pub knobs: &'a SocialKnobs,
+    /// Its own knobs, `params.<name>`, checked by `Planner::check_params` (None: not given).
+    pub own: Option<&'a serde_json::Value>,
     pub layers: &'a Layers,
     pub models: &'a Arc<ModelRegistry>,
 }

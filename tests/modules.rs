@@ -471,7 +471,7 @@ fn no_source_file_is_over_600_lines() {
 fn the_plan_pipeline_is_one_file_per_stage_called_in_order() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("server/planner");
     for stage in [
-        "request", "check", "scene", "choose", "costs", "search", "respond", "response",
+        "request", "check", "scene", "choose", "costs", "search", "keep", "respond", "response",
     ] {
         assert!(
             dir.join(format!("{stage}.rs")).is_file(),

@@ -1,6 +1,6 @@
 //! Stage 4 of a plan: each social cost's table, from the cache or prepared anew (a learned one
-//! computed whole as a costmap layer, or filled where the search goes), and back into the cache
-//! after the search (`CostStore`).
+//! computed whole as a costmap layer, or filled where the search goes): `CostStore::prepare`
+//! → `Prepared`. After the search, `keep` puts them back.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -12,8 +12,8 @@ use super::choose::Chosen;
 use super::scene::ReadScene;
 use crate::cancel::Cancel;
 use crate::scenario::{Layers, Zone};
-use crate::social::lazy::{LazyCosts, PlanCosts};
-use crate::social::{BuildInput, BuildLimits, CostProvider, LayerStats, SocialCostMap};
+use crate::social::lazy::LazyCosts;
+use crate::social::{BuildInput, BuildLimits, CostProvider, LayerStats};
 
 /// Stage 4's result: each part's table as the search will read it (from the cache or new) and
 /// the cache key to put it back under.
@@ -51,23 +51,6 @@ struct Fetched {
     moved: Option<f64>,
     hit: bool,
     built: LayerStats,
-}
-
-/// What the plan's social costs came to: each part's table (whole when the response returns cost
-/// maps), their max (likewise), the rows evaluated and the time spent on them.
-pub(super) struct Costs {
-    pub parts: Vec<LazyCosts>,
-    pub map: Option<Arc<SocialCostMap>>,
-    /// Nothing had to be evaluated: every cost the plan read was in the cache.
-    pub cached: bool,
-    pub reused_within_m: Option<f64>,
-    pub rows: u64,
-    /// Cells the learned layers evaluated (on their social grids), and the time writing their
-    /// rows and running the networks.
-    pub cells: u64,
-    pub features_ms: f64,
-    pub inference_ms: f64,
-    pub ms: f64,
 }
 
 /// The social cost tables of every plan: the cache they are kept in, and how a learned layer
@@ -133,49 +116,6 @@ impl CostStore {
             built,
             ms: t.elapsed().as_secs_f64() * 1e3,
         })
-    }
-
-    /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
-    /// scene reads them again); with cost maps asked for, the whole tables and their max.
-    pub(super) fn keep(
-        &self,
-        plan_costs: PlanCosts,
-        keys: Vec<(Vec<u8>, bool)>,
-        prepared: (f64, LayerStats),
-        whole: bool,
-    ) -> Costs {
-        let (prepare_ms, built) = prepared;
-        let (rows, fill) = (plan_costs.rows + built.rows, plan_costs.fill_time);
-        let mut parts = Vec::with_capacity(keys.len());
-        {
-            let mut cache = self.cache.lock().unwrap_or_else(|p| p.into_inner());
-            for ((part, grown), (key, hit)) in plan_costs.into_parts().zip(keys) {
-                // a new table, or a cached one that filled tiles: worth keeping
-                if grown || !hit {
-                    cache.put(key, part.clone());
-                }
-                parts.push(part);
-            }
-        }
-        let map = match parts.len() {
-            _ if !whole => None,
-            0 => None,
-            1 => Some(parts[0].map().clone()),
-            _ => Some(Arc::new(SocialCostMap::max_of(
-                &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
-            ))),
-        };
-        Costs {
-            cached: rows == 0 && !parts.is_empty(),
-            reused_within_m: None,
-            parts,
-            map,
-            rows,
-            cells: built.cells,
-            features_ms: built.features.as_secs_f64() * 1e3,
-            inference_ms: built.inference.as_secs_f64() * 1e3,
-            ms: prepare_ms + fill.as_secs_f64() * 1e3,
-        }
     }
 
     /// One part's table and its cache key, from the cache or prepared; with `reuse_within_m`, a

@@ -1,8 +1,8 @@
 //! One plan request → one plan response, in stages, each a file of its own that takes and
 //! returns named types: `request` (what is asked) → `check` (`Checked`) → `scene` (the robot's
 //! grid and `ReadScene`) → `choose` (`Chosen`, from the request's planner in `planners`) →
-//! `costs` (`Prepared`, then `Costs`) → `search` (`Searched`) → `respond` (`PlanResponse`,
-//! the types in `response`). A scene with people walking goes from `check` to `timed`, the
+//! `costs` (`Prepared`) → `search` (`Searched`, its tables handed to `keep`: `Costs`) →
+//! `respond` (`PlanResponse`, the types in `response`). A scene with people walking goes from `check` to `timed`, the
 //! same stages in space-time. `PlanService` holds what the stages share between plans (the
 //! models, the cost cache, the maps' layers and fields, the search contexts); the CLI, the HTTP
 //! API and the ROS node all call `PlanService::plan`.
@@ -12,6 +12,7 @@ mod check;
 mod choose;
 pub mod codes;
 mod costs;
+mod keep;
 mod kind;
 pub mod knobs;
 mod navigation;

@@ -1,9 +1,9 @@
-//! Stage 6 of a plan: the response — the path as poses, the figures, each layer's reading
+//! Stage 7 of a plan: the response — the path as poses, the figures, each layer's reading
 //! (members, violations, zone cells, parameters, its own cost map) and the parameters used.
 
 use super::check::Checked;
 use super::choose::Chosen;
-use super::costs::Costs;
+use super::keep::Costs;
 use super::request::PlanRequest;
 use super::response::{CostMapOut, LayerOut, ParamsUsed, PlanResponse, Reason};
 use super::scene::ReadScene;

@@ -1,14 +1,15 @@
 //! Stage 5 of a plan: the search on the lattice with the combined cost — where it ends (the goal
 //! or the nearest free cell within the tolerance), its heuristic (the obstacle-aware field or
 //! Euclidean), the search itself on a pooled context, the path being followed kept unless the
-//! new one is cheaper by the margin, and the costs' tables back into the cache (`Searched`).
+//! new one is cheaper by the margin; its tables then go to `keep` (`Searched`).
 
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use super::check::Checked;
 use super::choose::Chosen;
-use super::costs::{Costs, Prepared};
+use super::costs::Prepared;
+use super::keep::{self, Costs};
 use super::navigation::{GoalChoice, NavCache};
 use super::scene::ReadScene;
 use super::{PlanError, PlanRequest, PlanService, previous};
@@ -104,13 +105,13 @@ pub(super) fn search(
     if let Some(e) = plan_costs.take_error() {
         if matches!(e, ProviderError::Cancelled) {
             // cancelled while filling: the tiles filled before are good for the next try
-            svc.costs.keep(plan_costs, keys, layer, false);
+            keep::keep(&svc.costs, plan_costs, keys, layer, false);
         }
         return Err(e.into());
     }
     if result.outcome == Outcome::Cancelled {
         // the tiles filled so far are good for the next try: keep them
-        svc.costs.keep(plan_costs, keys, layer, false);
+        keep::keep(&svc.costs, plan_costs, keys, layer, false);
         return Err(PlanError::Cancelled);
     }
     // the path being followed, kept unless the new one is cheaper by the margin
@@ -141,7 +142,7 @@ pub(super) fn search(
     if whole {
         plan_costs.fill_all()?;
     }
-    let mut costs = svc.costs.keep(plan_costs, keys, layer, whole);
+    let mut costs = keep::keep(&svc.costs, plan_costs, keys, layer, whole);
     costs.reused_within_m = prepared.reused_within_m;
     // cached: every table came from the cache and nothing more had to be evaluated
     costs.cached &= prepared.all_hit;

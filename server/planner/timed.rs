@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 
 use super::check::Checked;
 use super::costs::Prepared;
+use super::keep;
 use super::respond::{self, TimeOut};
 use super::scene::{ReadScene, robot_grid};
 use super::search::{ends, goal_for, search_params};
@@ -315,9 +316,13 @@ pub(super) fn plan_timed(
         first.fill_all()?;
     }
     // the first step's tables are the scene as it is now: worth keeping for a replan
-    let mut kept = svc
-        .costs
-        .keep(first, keys0, (prepare_ms, LayerStats::default()), whole);
+    let mut kept = keep::keep(
+        &svc.costs,
+        first,
+        keys0,
+        (prepare_ms, LayerStats::default()),
+        whole,
+    );
     kept.rows = rows;
     kept.cached = rows == 0 && kept.cached;
     let layers: Vec<&Layers> = scenes.iter().map(|s| &s.layers).collect();

@@ -8,8 +8,15 @@ use super::planners::{self, Planner};
 
 /// Which planner a request asks for: the name of a registered planner (`GET /v1/planners`).
 /// Copied freely; reading one from JSON or the command line accepts registered names only.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct PlannerKind(&'static str);
+
+/// The name, as the enum it was printed its variant (benches and logs label rows with it).
+impl std::fmt::Debug for PlannerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0)
+    }
+}
 
 #[allow(non_upper_case_globals)]
 impl PlannerKind {

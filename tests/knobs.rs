@@ -134,20 +134,36 @@ fn each_documented_default_is_the_declared_one() {
     assert_eq!(documented_default("no default here"), None);
 }
 
-/// The knobs a plan's `params` echo does not carry at the top level, and why.
-const NOT_ECHOED: &[&str] = &[
-    // each model's own in `models` (the card's, or the request's)
-    "k_s",
-    // the proxemic layer's shape: the cost map (`include_cost_map`) shows it
-    "proxemic_amplitude",
-    "proxemic_covariance",
-    "proxemic_cutoff",
-    "proxemic_factor",
-    // a space-time plan's, under `params.time`
-    "allow_wait",
-    "prediction_horizon_s",
-    "time_step_s",
-];
+#[test]
+fn the_echo_is_the_declared_knobs_with_an_echo_clause_in_declaration_order() {
+    let doc = document();
+    let props = doc["components"]["schemas"]["ParamsUsed"]["properties"]
+        .as_object()
+        .expect("ParamsUsed has properties");
+    let echoed: Vec<&str> = KNOBS.iter().filter(|k| k.echoed).map(|k| k.name).collect();
+    let mut want = echoed.clone();
+    // the echo's own field: a space-time plan's time knobs
+    want.push("time");
+    // (serde_json's maps sort their keys: the struct keeps the declaration's order)
+    want.sort();
+    let got: Vec<&str> = props.keys().map(String::as_str).collect();
+    assert_eq!(got, want);
+    // the knobs whose echo is elsewhere, each with its reason at the declaration
+    let not: Vec<&str> = KNOBS.iter().filter(|k| !k.echoed).map(|k| k.name).collect();
+    assert_eq!(
+        not,
+        [
+            "k_s",
+            "proxemic_amplitude",
+            "proxemic_covariance",
+            "proxemic_cutoff",
+            "proxemic_factor",
+            "allow_wait",
+            "prediction_horizon_s",
+            "time_step_s"
+        ]
+    );
+}
 
 #[test]
 fn a_plan_without_params_applies_and_echoes_every_declared_default() {
@@ -171,10 +187,10 @@ fn a_plan_without_params_applies_and_echoes_every_declared_default() {
         let res = service.plan(&req).expect("a plan");
         let echo = serde_json::to_value(&res.params).unwrap();
         for k in KNOBS {
-            if NOT_ECHOED.contains(&k.name) {
+            if !k.echoed {
                 assert!(
                     echo.get(k.name).is_none(),
-                    "{} is echoed: take it off NOT_ECHOED",
+                    "{} is echoed: give its declaration an echo clause",
                     k.name
                 );
                 continue;
@@ -245,14 +261,26 @@ hplsv::hplsv_knobs! {
     #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
     pub struct Throwaway / THROWAWAY / throwaway {
         /// A gain, metres. Default 2.
-        gain: f64 = number(2.0), range closed(0.0, 10.0), unit "m", example 2.0, read_by SOCIAL;
+        gain: f64 = number(2.0), range closed(0.0, 10.0), unit "m", example 2.0, read_by SOCIAL, echo f64 {
+            /// The gain used, metres.
+            #[schema(example = 2.0)]
+        };
+        /// A flag nobody echoes. Default false.
+        quiet: bool = flag(false), range None, unit "", example true, read_by ALL;
         ..
+    }
+    /// Throwaway knobs as used.
+    #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+    pub struct ThrowawayUsed {
+        ..
+        /// A field of the echo's own.
+        pub extra: bool,
     }
 }
 
 #[test]
 fn a_new_knob_is_one_declaration() {
-    assert_eq!(THROWAWAY.len(), 1);
+    assert_eq!(THROWAWAY.len(), 2);
     let k = &throwaway::gain;
     assert_eq!((k.name, k.kind, k.unit), ("gain", "number", "m"));
     assert_eq!(k.read_by, SOCIAL);
@@ -268,4 +296,24 @@ fn a_new_knob_is_one_declaration() {
     let gain = &schema["properties"]["gain"];
     assert_eq!(gain["example"], json!(2.0), "{schema}");
     assert!(gain["description"].as_str().unwrap().contains("A gain"));
+    // the echo: the gain (its clause's doc and example) and the echo's own field, not the flag
+    assert!(k.echoed && !throwaway::quiet.echoed);
+    let used = serde_json::to_value(ThrowawayUsed::schema()).unwrap();
+    let fields: Vec<&String> = used["properties"].as_object().unwrap().keys().collect();
+    assert_eq!(fields, ["extra", "gain"], "{used}");
+    assert_eq!(used["properties"]["gain"]["example"], json!(2.0));
+    assert!(
+        used["properties"]["gain"]["description"]
+            .as_str()
+            .unwrap()
+            .contains("The gain used")
+    );
+    let u = ThrowawayUsed {
+        gain: 1.5,
+        extra: true,
+    };
+    assert_eq!(
+        serde_json::to_value(&u).unwrap(),
+        json!({"gain": 1.5, "extra": true})
+    );
 }

@@ -31,8 +31,8 @@ use cache::CostCache;
 use costs::{CostStore, Prepared};
 pub use kind::PlannerKind;
 pub use knobs::{
-    HeuristicKind, KNOBS, Knob, KnobDefault, KnobType, PlanParams, Readers, bounds as param_bounds,
-    knob,
+    HeuristicKind, KNOBS, Knob, KnobDefault, KnobType, ParamsUsed, PlanParams, Readers, TimeUsed,
+    bounds as param_bounds, knob,
 };
 use navigation::NavCache;
 pub use navigation::{DEFAULT_NAV_CACHE_BYTES, NavStats};

@@ -4,8 +4,9 @@
 use super::check::Checked;
 use super::choose::Chosen;
 use super::keep::Costs;
+use super::knobs::ParamsUsed;
 use super::request::PlanRequest;
-use super::response::{CostMapOut, LayerOut, ParamsUsed, PlanResponse, Reason};
+use super::response::{CostMapOut, LayerOut, PlanResponse, Reason};
 use super::scene::ReadScene;
 use crate::grid::Grid;
 use crate::lattice::yaw_of;
@@ -29,7 +30,7 @@ pub(super) struct TimeOut<'a> {
     /// Each pose's time step.
     pub slices: Vec<usize>,
     pub predictions: Vec<super::response::PredictionOut>,
-    pub used: super::response::TimeUsed,
+    pub used: super::knobs::TimeUsed,
 }
 
 /// What the navigation half found: the heuristic's work and where the path ends.

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::kind::PlannerKind;
-use super::knobs::HeuristicKind;
+use super::knobs::ParamsUsed;
 use crate::scene::Pose;
 
 /// Why a search ended.
@@ -89,120 +89,6 @@ pub struct LayerOut {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schema(example = json!(null))]
     pub cost_map: Option<Vec<f32>>,
-}
-
-/// The parameters the plan actually used, after defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"w": 10.0, "k_thresh": 0.5, "turn_cost": 0.01, "person_radius": 0.25, "robot_radius": 0.22, "inflation_radius": 0.55, "cost_scaling_factor": 3.0, "cost_travel_multiplier": 2.0, "reverse_penalty": 3.0, "allow_reverse": true, "goal_tolerance": 0.25, "yaw_tolerance": 0.0, "heuristic": "obstacle_aware", "max_expansions": 8000000, "timeout_ms": 5000}))]
-pub struct ParamsUsed {
-    /// Social weight.
-    #[schema(example = 10.0)]
-    pub w: f64,
-    /// Social heuristic threshold, or null when off.
-    #[schema(example = 0.5)]
-    pub k_thresh: Option<f64>,
-    /// The learned cost's noise floor (hplsv only; null for the other planners).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = 0.03)]
-    pub c_floor: Option<f64>,
-    /// The resolution the learned layers were computed at, metres (hplsv's lattice plans only;
-    /// absent for the other planners and space-time plans).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(example = 0.2)]
-    pub social_resolution: Option<f64>,
-    /// Turn cost, metres.
-    #[schema(example = 0.01)]
-    pub turn_cost: f64,
-    /// Person radius, metres.
-    #[schema(example = 0.25)]
-    pub person_radius: f64,
-    /// Robot radius, metres.
-    #[schema(example = 0.22)]
-    pub robot_radius: f64,
-    /// Inflation radius, metres.
-    #[schema(example = 0.55)]
-    pub inflation_radius: f64,
-    /// Inflation decay, 1/m.
-    #[schema(example = 3.0)]
-    pub cost_scaling_factor: f64,
-    /// Weight of the inflation cost in a move's cost.
-    #[schema(example = 2.0)]
-    pub cost_travel_multiplier: f64,
-    /// Multiplier on reverse moves.
-    #[schema(example = 3.0)]
-    pub reverse_penalty: f64,
-    /// Whether reverse moves were allowed.
-    #[schema(example = true)]
-    pub allow_reverse: bool,
-    /// Goal x/y tolerance, metres.
-    #[schema(example = 0.25)]
-    pub goal_tolerance: f64,
-    /// Goal yaw tolerance, radians.
-    #[schema(example = 0.0)]
-    pub yaw_tolerance: f64,
-    /// The navigation heuristic.
-    pub heuristic: HeuristicKind,
-    /// ε of the bounded-suboptimal search.
-    #[serde(default)]
-    #[schema(example = 0.01)]
-    pub suboptimality: f64,
-    /// Expansion cap.
-    #[schema(example = 8000000)]
-    pub max_expansions: u64,
-    /// Search time cap, ms.
-    #[schema(example = 5000)]
-    pub timeout_ms: u64,
-    /// How far people may have moved for a cached learned table to be reused, metres; absent
-    /// when off.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    #[schema(example = 0.05)]
-    pub reuse_within_m: Option<f64>,
-    /// The share by which a new path must be cheaper than the previous one's rest.
-    #[serde(default)]
-    #[schema(example = 0.3)]
-    pub switch_margin: f64,
-    /// Robot speed, m/s.
-    #[serde(default = "default_speed")]
-    #[schema(example = 0.8)]
-    pub robot_speed: f64,
-    /// In-place turn rate, rad/s.
-    #[serde(default = "default_turn_rate")]
-    #[schema(example = 1.5)]
-    pub turn_rate: f64,
-    /// Whether the plan was made in space-time (people walking and `time_aware`).
-    #[serde(default)]
-    #[schema(example = false)]
-    pub time_aware: bool,
-    /// With a space-time plan: whether waits were allowed, the prediction horizon and the time
-    /// step, seconds, and the predictor.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub time: Option<TimeUsed>,
-}
-
-fn default_speed() -> f64 {
-    crate::lattice::DEFAULT_ROBOT_SPEED
-}
-
-fn default_turn_rate() -> f64 {
-    crate::lattice::DEFAULT_TURN_RATE
-}
-
-/// A space-time plan's time knobs after defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"allow_wait": true, "prediction_horizon_s": 6.0, "time_step_s": 0.5, "predictor": "constant_velocity"}))]
-pub struct TimeUsed {
-    /// Whether the robot could wait.
-    #[schema(example = true)]
-    pub allow_wait: bool,
-    /// Prediction horizon, seconds.
-    #[schema(example = 6.0)]
-    pub prediction_horizon_s: f64,
-    /// Time step, seconds.
-    #[schema(example = 0.5)]
-    pub time_step_s: f64,
-    /// How people were predicted.
-    #[schema(example = "constant_velocity")]
-    pub predictor: String,
 }
 
 /// Where the scene's people are predicted to be at one time of a space-time plan.

@@ -215,6 +215,24 @@ pub fn person_blocks(
     d <= person_radius || blocks(footprint.cost_at(d - person_radius))
 }
 
+/// The cells (columns, rows) a person's stamp may touch: every cell within the robot's reach
+/// of their disk, clipped to the map (empty ranges off it).
+pub fn person_reach(
+    geo: &Geometry,
+    footprint: &Footprint,
+    person_radius: f64,
+    (x, y): (f64, f64),
+) -> (std::ops::RangeInclusive<i64>, std::ops::RangeInclusive<i64>) {
+    let r = geo.resolution;
+    let reach = ((person_radius + footprint.reach()) / r).ceil() as i64 + 1;
+    let ci = ((x - geo.origin.x) / r).floor() as i64;
+    let cj = ((y - geo.origin.y) / r).floor() as i64;
+    (
+        (ci - reach).max(0)..=(ci + reach).min(geo.width as i64 - 1),
+        (cj - reach).max(0)..=(cj + reach).min(geo.height as i64 - 1),
+    )
+}
+
 pub fn stamp_person(
     geo: &Geometry,
     cost: &mut [u8],
@@ -225,8 +243,6 @@ pub fn stamp_person(
     start: Option<(usize, usize)>,
 ) {
     let r = geo.resolution;
-    let reach_m = person_radius + footprint.reach();
-    let reach = (reach_m / r).ceil() as i64 + 1;
     let ci = ((x - geo.origin.x) / r).floor() as i64;
     let cj = ((y - geo.origin.y) / r).floor() as i64;
     let centre = crate::geometry::Vec2::new(x, y);
@@ -243,8 +259,9 @@ pub fn stamp_person(
         let d = (geo.center(si, sj) - centre).norm();
         blocks(cost_of(si as i64, sj as i64, d)).then_some(d)
     });
-    for j in (cj - reach).max(0)..=(cj + reach).min(geo.height as i64 - 1) {
-        for i in (ci - reach).max(0)..=(ci + reach).min(geo.width as i64 - 1) {
+    let (is, js) = person_reach(geo, footprint, person_radius, (x, y));
+    for j in js {
+        for i in is.clone() {
             let k = geo.index(i as usize, j as usize);
             if Some(k) == skip {
                 continue;

@@ -31,6 +31,8 @@ pub struct Grid {
     blocked: Vec<bool>,
     /// Nav2's cost of each cell (0 free, 1..=252 inflation, 253 inscribed, 254 lethal).
     cost: Vec<u8>,
+    /// The cells people block that the map alone leaves free to the robot (sorted indices).
+    people: Vec<u32>,
 }
 
 /// How a scene becomes a grid: people's size, the robot's, and the map's inflated static layer
@@ -67,6 +69,7 @@ impl Grid {
             geometry,
             blocked,
             cost,
+            people: Vec::new(),
         }
     }
 
@@ -78,17 +81,14 @@ impl Grid {
             geometry,
             blocked,
             cost,
+            people: Vec::new(),
         }
     }
 
-    /// Which cells people block: blocked, though the map leaves them free (sorted indices).
-    pub fn people_cells(&self, map: Option<&[i8]>, allow_unknown: bool) -> Vec<u32> {
-        self.blocked
-            .iter()
-            .enumerate()
-            .filter(|&(k, &b)| b && !map.is_some_and(|d| map_blocks(d[k], allow_unknown)))
-            .map(|(k, _)| k as u32)
-            .collect()
+    /// Which cells people block: blocked for the robot, though the map and its inflation alone
+    /// leave them free (sorted indices). A cell a wall's inflation already blocks is the map's.
+    pub fn people_cells(&self) -> &[u32] {
+        &self.people
     }
 
     /// Builds the grid of a validated scene for the paper's point robot: obstacles from
@@ -131,13 +131,18 @@ impl Grid {
             .ok_or_else(|| {
                 SceneError::new("start", "is off the map").coded(SceneCode::StartOffMap)
             })?;
-        let mut cost = match spec.static_layer {
+        let built;
+        let statik: &[u8] = match spec.static_layer {
             Some(l) => {
                 assert_eq!(l.cost.len(), geometry.cells(), "a static layer of this map");
-                l.cost.clone()
+                &l.cost
             }
-            None => StaticLayer::build(&geometry, &map_obstacles(scene), &spec.footprint).cost,
+            None => {
+                built = StaticLayer::build(&geometry, &map_obstacles(scene), &spec.footprint);
+                &built.cost
+            }
         };
+        let mut cost = statik.to_vec();
         let goal_idx = geometry.index(goal.0, goal.1);
         for p in scene.people {
             costmap::stamp_person(
@@ -150,7 +155,24 @@ impl Grid {
                 Some(start),
             );
         }
-        let grid = Grid::from_costs(geometry, cost);
+        // the cells people block: within a person's reach, blocked now and not by the map
+        let mut people = Vec::new();
+        for p in scene.people {
+            let (is, js) =
+                costmap::person_reach(&geometry, &spec.footprint, spec.person_radius, (p.x, p.y));
+            for j in js {
+                for i in is.clone() {
+                    let k = geometry.index(i as usize, j as usize);
+                    if costmap::blocks(cost[k]) && !costmap::blocks(statik[k]) {
+                        people.push(k as u32);
+                    }
+                }
+            }
+        }
+        people.sort_unstable();
+        people.dedup();
+        let mut grid = Grid::from_costs(geometry, cost);
+        grid.people = people;
         if grid.is_blocked(geometry.index(start.0, start.1)) {
             return Err(SceneError::new(
                 "start",

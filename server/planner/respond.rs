@@ -119,7 +119,7 @@ pub(super) fn response(
             Some(m) => m.entering_costs(geo, grid.blocked()),
             None => vec![0.0; geo.cells()],
         },
-        people_cells: grid.people_cells(req.scene.map.data.as_deref(), req.scene.allow_unknown),
+        people_cells: grid.people_cells().to_vec(),
     });
     let nav_msgs = (req.output == super::ros::OutputFormat::NavMsgs).then(|| {
         // a goal moved within its tolerance ends the path at the cell the robot reaches
@@ -147,7 +147,7 @@ pub(super) fn response(
             },
         )
     });
-    let path = result
+    let path: Vec<Pose> = result
         .path
         .iter()
         .map(|s| {
@@ -159,6 +159,17 @@ pub(super) fn response(
             }
         })
         .collect();
+    // what `length_m` says it is: every test's plan is held to it
+    debug_assert!(
+        (path
+            .windows(2)
+            .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y))
+            .sum::<f64>()
+            - result.length)
+            .abs()
+            < 1e-6 * (1.0 + result.length),
+        "length_m is not the path's length"
+    );
     let layer_out = layers
         .layers
         .iter()
@@ -214,6 +225,10 @@ pub(super) fn response(
         },
         waits: time.as_ref().map_or(0, |t| t.waits),
         length_m: result.length,
+        travel_cost: match result.outcome {
+            Outcome::Reached => result.nav_cost,
+            _ => 0.0,
+        },
         social_cost: result.social_cost,
         violations,
         expanded: result.expanded,

@@ -45,9 +45,11 @@ pub struct CostMapOut {
     /// Costs in [0, 1], row-major from the bottom row like `map.data`.
     #[schema(example = json!([0.0, 1.0]))]
     pub data: Vec<f32>,
-    /// The cells people block (their own, and those within `person_radius`), as indices into
-    /// `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
-    /// `costmap` marks them 254, like obstacles.
+    /// The cells people block for the robot (a person's own cell, their disk of
+    /// `person_radius` and the robot's radius round it) that the map and its inflation alone
+    /// leave free, as indices into `data`, ascending: empty with nobody on the map, and a cell a
+    /// wall already blocks is not listed. The search cannot enter them, so their cost is 0 here;
+    /// the nav_msgs `costmap` marks them 254, like obstacles.
     #[schema(example = json!([496, 497]))]
     pub people_cells: Vec<u32>,
 }
@@ -173,9 +175,17 @@ pub struct PlanResponse {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     #[schema(example = json!([{"t": 0.0, "people": [{"x": 3.0, "y": 2.0}]}, {"t": 0.5, "people": [{"x": 3.4, "y": 2.0}]}]))]
     pub predictions: Vec<PredictionOut>,
-    /// Path length in metres (moves only).
+    /// Path length in metres: the sum of the lengths of the path's segments, pose to pose
+    /// (turns in place and waits add none).
     #[schema(example = 12.07)]
     pub length_m: f64,
+    /// The navigation part of `cost`, g_n: each move's length times its inflation factor
+    /// (`cost_travel_multiplier`; × `reverse_penalty` backwards), plus the turns' cost (and a
+    /// space-time plan's waits'), in metres of travel; 0 when no path was found. `cost` is this
+    /// plus w·`social_cost`.
+    #[serde(default)]
+    #[schema(example = 13.9)]
+    pub travel_cost: f64,
     /// g_s at the goal: the summed social cost c_s along the path (unweighted).
     #[schema(example = 0.0)]
     pub social_cost: f64,

@@ -503,7 +503,7 @@ impl<C: TransitionCost, H: Heuristic> Space for LatticeSpace<'_, C, H> {
     }
 }
 
-/// A path's navigation cost, length (as the search reports it: the moves' costs) and summed
+/// A path's navigation cost, length in metres (the moves' own lengths) and summed
 /// c_s, one action at a time; `None` when two states are not one allowed action apart or a
 /// move enters a blocked cell. What a search reports of the path it found and what [`price`]
 /// gives a path kept from an earlier plan, from one loop.
@@ -518,8 +518,9 @@ fn sums<C: TransitionCost>(
         lattice.step(win[0], a)?;
         let nav = lattice.cost(win[0], a);
         nav_cost += nav;
+        // metres: the move's own length, whatever its inflation or reverse factor
         if a.is_move() {
-            length += nav;
+            length += crate::lattice::step_cells(win[0].h) * lattice.grid.geometry.resolution;
         }
         if !social.is_zero() {
             social_cost += social.cost(win[0].i, win[0].j, win[0].h, a.index()) as f64;

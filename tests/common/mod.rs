@@ -148,7 +148,46 @@ pub async fn send(
     let status = res.status();
     let headers = res.headers().clone();
     let bytes = res.into_body().collect().await.unwrap().to_bytes().to_vec();
+    if let Ok(v) = serde_json::from_slice::<serde_json::Value>(&bytes) {
+        check_plans(&v);
+    }
     (status, headers, bytes)
+}
+
+/// Holds every plan found anywhere in a response body (a plan, a batch's items) to its fields'
+/// meaning: `length_m` is the sum of the path's segment lengths, to 1 mm; returns how many
+/// plans it checked. Every router test's response goes through it.
+pub fn check_plans(v: &serde_json::Value) -> usize {
+    match v {
+        serde_json::Value::Object(o) => {
+            let mut n = 0;
+            if let (Some(len), Some(path)) = (
+                o.get("length_m").and_then(|l| l.as_f64()),
+                o.get("path").and_then(|p| p.as_array()),
+            ) {
+                assert!(
+                    (len - path_length(path)).abs() < 1e-3,
+                    "length_m {len} is not the path's length {}",
+                    path_length(path)
+                );
+                n += 1;
+            }
+            n + o.values().map(check_plans).sum::<usize>()
+        }
+        serde_json::Value::Array(a) => a.iter().map(check_plans).sum(),
+        _ => 0,
+    }
+}
+
+/// The sum of a JSON path's segment lengths, pose to pose, metres.
+pub fn path_length(path: &[serde_json::Value]) -> f64 {
+    path.windows(2)
+        .map(|w| {
+            let (a, b) = (&w[0], &w[1]);
+            let d = |k: &str| b[k].as_f64().unwrap() - a[k].as_f64().unwrap();
+            d("x").hypot(d("y"))
+        })
+        .sum()
 }
 
 /// `params` for the paper's point robot (`PlanParams::point_robot`): the scenes of the

@@ -580,9 +580,11 @@ export interface components {
              */
             data: number[];
             /**
-             * @description The cells people block (their own, and those within `person_radius`), as indices into
-             *     `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
-             *     `costmap` marks them 254, like obstacles.
+             * @description The cells people block for the robot (a person's own cell, their disk of
+             *     `person_radius` and the robot's radius round it) that the map and its inflation alone
+             *     leave free, as indices into `data`, ascending: empty with nobody on the map, and a cell a
+             *     wall already blocks is not listed. The search cannot enter them, so their cost is 0 here;
+             *     the nav_msgs `costmap` marks them 254, like obstacles.
              * @example [
              *       496,
              *       497
@@ -2385,10 +2387,20 @@ export interface components {
             predictions?: components["schemas"]["PredictionOut"][];
             /**
              * Format: double
-             * @description Path length in metres (moves only).
+             * @description Path length in metres: the sum of the lengths of the path's segments, pose to pose
+             *     (turns in place and waits add none).
              * @example 12.07
              */
             length_m: number;
+            /**
+             * Format: double
+             * @description The navigation part of `cost`, g_n: each move's length times its inflation factor
+             *     (`cost_travel_multiplier`; × `reverse_penalty` backwards), plus the turns' cost (and a
+             *     space-time plan's waits'), in metres of travel; 0 when no path was found. `cost` is this
+             *     plus w·`social_cost`.
+             * @example 13.9
+             */
+            travel_cost?: number;
             /**
              * Format: double
              * @description g_s at the goal: the summed social cost c_s along the path (unweighted).

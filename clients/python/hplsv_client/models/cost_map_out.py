@@ -29,9 +29,11 @@ class CostMapOut:
             origin (Origin): The map's origin: the world pose of the lower-left corner of cell (0, 0). Also accepted as
                 map_server's `[x, y, yaw]` (or `[x, y]`). Example: {'x': 0.0, 'y': 0.0}.
             data (list[float]): Costs in [0, 1], row-major from the bottom row like `map.data`. Example: [0.0, 1.0].
-            people_cells (list[int]): The cells people block (their own, and those within `person_radius`), as indices into
-                `data`, ascending. The search cannot enter them, so their cost is 0 here; the nav_msgs
-                `costmap` marks them 254, like obstacles. Example: [496, 497].
+            people_cells (list[int]): The cells people block for the robot (a person's own cell, their disk of
+                `person_radius` and the robot's radius round it) that the map and its inflation alone
+                leave free, as indices into `data`, ascending: empty with nobody on the map, and a cell a
+                wall already blocks is not listed. The search cannot enter them, so their cost is 0 here;
+                the nav_msgs `costmap` marks them 254, like obstacles. Example: [496, 497].
     """
 
     width: int

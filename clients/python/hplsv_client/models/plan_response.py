@@ -33,7 +33,8 @@ class PlanResponse:
         path (list[Pose]): One pose per lattice state from start to goal: the cell centre and the heading.
             Consecutive poses differ by exactly one action, or are equal: a wait (space-time plans
             only). Example: [{'x': 15.5, 'y': 13.5, 'yaw': 1.57}, {'x': 15.5, 'y': 14.5, 'yaw': 1.57}].
-        length_m (float): Path length in metres (moves only). Example: 12.07.
+        length_m (float): Path length in metres: the sum of the lengths of the path's segments, pose to pose
+            (turns in place and waits add none). Example: 12.07.
         social_cost (float): g_s at the goal: the summed social cost c_s along the path (unweighted). Example: 0.0.
         violations (int): Path states whose cell centre lies in the zone of any layer (the goal cell excepted). Example:
             0.
@@ -82,6 +83,10 @@ class PlanResponse:
         predictions (list[PredictionOut] | Unset): A space-time plan's predictions of the people, one per time step from
             0 to the horizon. Example: [{'people': [{'x': 3.0, 'y': 2.0}], 't': 0.0}, {'people': [{'x': 3.4, 'y': 2.0}],
             't': 0.5}].
+        travel_cost (float | Unset): The navigation part of `cost`, g_n: each move's length times its inflation factor
+            (`cost_travel_multiplier`; × `reverse_penalty` backwards), plus the turns' cost (and a
+            space-time plan's waits'), in metres of travel; 0 when no path was found. `cost` is this
+            plus w·`social_cost`. Example: 13.9.
         goal_moved_m (float | None | Unset): When the goal cell was blocked for the robot or out of reach and
             `goal_tolerance` chose
             another: how far that cell's centre (the path's end) is from the requested goal, metres. Example: 0.07.
@@ -133,6 +138,7 @@ class PlanResponse:
     times: list[float] | Unset = UNSET
     waits: int | Unset = UNSET
     predictions: list[PredictionOut] | Unset = UNSET
+    travel_cost: float | Unset = UNSET
     goal_moved_m: float | None | Unset = UNSET
     features_ms: float | Unset = UNSET
     inference_ms: float | Unset = UNSET
@@ -220,6 +226,8 @@ class PlanResponse:
                 predictions_item = predictions_item_data.to_dict()
                 predictions.append(predictions_item)
 
+        travel_cost = self.travel_cost
+
         goal_moved_m: float | None | Unset
         if isinstance(self.goal_moved_m, Unset):
             goal_moved_m = UNSET
@@ -298,6 +306,8 @@ class PlanResponse:
             field_dict["waits"] = waits
         if predictions is not UNSET:
             field_dict["predictions"] = predictions
+        if travel_cost is not UNSET:
+            field_dict["travel_cost"] = travel_cost
         if goal_moved_m is not UNSET:
             field_dict["goal_moved_m"] = goal_moved_m
         if features_ms is not UNSET:
@@ -408,6 +418,8 @@ class PlanResponse:
 
                 predictions.append(predictions_item)
 
+        travel_cost = d.pop("travel_cost", UNSET)
+
         def _parse_goal_moved_m(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -496,6 +508,7 @@ class PlanResponse:
             times=times,
             waits=waits,
             predictions=predictions,
+            travel_cost=travel_cost,
             goal_moved_m=goal_moved_m,
             features_ms=features_ms,
             inference_ms=inference_ms,

@@ -87,13 +87,24 @@ async function request(method, path, body, signal) {
     if (data && typeof data === 'object' && data.title) {
       throw new ApiError({ status: res.status, ...data });
     }
-    throw new ApiError({ status: res.status, title: res.statusText || 'Error', detail: text.slice(0, 200) });
+    const e = new ApiError({ status: res.status, title: res.statusText || 'Error', detail: text.slice(0, 200) });
+    // a body that is not a problem (a degraded /readyz's) stays readable
+    e.body = data;
+    throw e;
   }
   return { data, headers: res.headers, status: res.status };
 }
 
 export const api = {
-  ready: async () => (await request('GET', '/readyz')).data,
+  /** The server's readiness: a degraded server answers 503 with the same body, which says what is missing. */
+  ready: async () => {
+    try {
+      return (await request('GET', '/readyz')).data;
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 503 && e.body && e.body.status) return e.body;
+      throw e;
+    }
+  },
   scenes: async () => (await request('GET', '/v1/scenes')).data.scenes,
   scenarios: async () => (await request('GET', '/v1/scenarios')).data.scenarios,
   /** The plan knobs as the server declares them, and its named sets of values. */

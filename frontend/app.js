@@ -305,7 +305,8 @@ async function checkHealth() {
   try {
     const r = await api.ready();
     $('server-status').textContent = `server ${r.status}`;
-    ui.healthBad = false;
+    // a degraded server (503) is asked again after the next plan that works, as a failed one
+    ui.healthBad = r.status !== 'ready';
   } catch (e) {
     ui.healthBad = true;
     $('server-status').textContent = e instanceof ApiError && e.status > 0 ? `server: ${e.describe()}` : 'server unreachable';

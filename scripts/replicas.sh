@@ -90,6 +90,27 @@ echo "replicas.sh: plans served: planner-1 ${n1:-0}, planner-2 ${n2:-0} (of 20 t
 [ "${n1:-0}" -gt 0 ] && [ "${n2:-0}" -gt 0 ] || { echo "replicas.sh: nginx did not spread the plans" >&2; exit 1; }
 grep -q 'replicas-7' "$work/planner-1.log" "$work/planner-2.log" || { echo "replicas.sh: the request id did not reach a replica's log" >&2; exit 1; }
 echo "replicas.sh: trained through nginx, served by both replicas without a restart"
+
+# a replica that cannot plan with hplsv (no ONNX Runtime: 503) hands its plans to the other:
+# planner-2 is replaced on its port by a server without the runtime
+kill "$(sed -n 3p "$work/pids")"
+for _ in $(seq 600); do curl -fsS "http://$p2/healthz" >/dev/null 2>&1 || break; sleep 0.1; done
+HPLSV_ADMIN_TOKEN=$token "$bin" serve --addr "$p2" --models-dir "$work/models" \
+  --ort-dylib "$work/no-libonnxruntime.so" --frontend-dir frontend --max-training-jobs 0 >"$work/degraded.out" 2>"$work/degraded.log" &
+echo $! >>"$work/pids"
+for _ in $(seq 600); do grep -q "listening on" "$work/degraded.out" 2>/dev/null && break; sleep 0.1; done
+code=$(curl -s -o /dev/null -w '%{http_code}' "http://$p2/readyz")
+[ "$code" = 503 ] || { echo "replicas.sh: a replica without ONNX Runtime answers /readyz $code, not 503" >&2; exit 1; }
+code=$(curl -s -o /dev/null -w '%{http_code}' -H 'content-type: application/json' -X POST "http://$p2/v1/plan" -d "$plan")
+[ "$code" = 503 ] || { echo "replicas.sh: the degraded replica planned hplsv ($code)" >&2; exit 1; }
+for k in $(seq 10); do
+  curl -fsS -H 'content-type: application/json' -X POST "$base/v1/plan" -d "$plan" >/dev/null \
+    || { echo "replicas.sh: a plan through nginx failed while one replica could not take it" >&2; exit 1; }
+done
+# the retry was exercised: the degraded replica refused some of them, and nginx passed them on
+refused=$(grep -c 'status=503' "$work/degraded.log" || true)
+[ "${refused:-0}" -gt 2 ] || { echo "replicas.sh: no plan reached the degraded replica (${refused:-0} refused): the retry went untested" >&2; exit 1; }
+echo "replicas.sh: 10 of 10 plans through nginx answered with one replica degraded (it refused $((refused - 2)) of them, nginx passed them on)"
 # every server and nginx stop with the script: none is left behind
 cleanup_dir=$work
 trap - EXIT

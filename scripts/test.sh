@@ -55,6 +55,10 @@ stage "clients: Spectral, the TypeScript and Python clients generated from the d
   env HPLSV_BIN="$bin" ./scripts/clients.sh
 stage "replicas: a trainer and two plan replicas on one models dir behind nginx (deploy/nginx.conf)" \
   env HPLSV_BIN="$bin" ./scripts/replicas.sh
+stage "deployment files: Kubernetes schemas, the restricted Pod Security Standard, compose limits" \
+  ./scripts/deploy-check.sh
+stage "container image: built and smoke-tested where a container engine runs (else why not)" \
+  ./scripts/image.sh
 stage "ros: the ROS 2 node against a Cyclone DDS robot (tests/ros), in a network namespace" \
   env HPLSV_BIN="$bin" ./scripts/ros.sh
 stage "browser setup (Debian chromium + playwright-core)" ./scripts/setup-browser.sh

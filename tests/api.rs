@@ -581,10 +581,30 @@ async fn runtime_unavailable_is_503_and_other_planners_keep_working() {
     let (s, _, v) = call(a.clone(), "GET", "/v1/models", None, None).await;
     assert_eq!(s, StatusCode::OK);
     assert_eq!(v["models"][0]["available"], false);
-    let (s, _, v) = call(a.clone(), "GET", "/readyz", None, None).await;
-    assert_eq!(s, StatusCode::OK);
+    // a probe takes a degraded replica out of rotation: hplsv, the default planner, cannot run
+    let (s, ct, v) = call(a.clone(), "GET", "/readyz", None, None).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert_eq!(ct, "application/json");
     assert_eq!(v["status"], "degraded");
     assert_eq!(v["onnx_runtime"], false);
+    assert!(
+        v["onnx_runtime_detail"]
+            .as_str()
+            .unwrap()
+            .contains("setup-ort")
+    );
+    // unless the deployment says it serves the plain planners alone
+    let plain_only = app(state_with(
+        ModelRegistry::open(&dir, no_runtime()),
+        Limits::default(),
+        HttpConfig {
+            ready_when_degraded: true,
+            ..HttpConfig::default()
+        },
+    ));
+    let (s, _, v) = call(plain_only, "GET", "/readyz", None, None).await;
+    assert_eq!(s, StatusCode::OK, "{v}");
+    assert_eq!(v["status"], "degraded");
     // no model installed at all
     let mut body = demo_json();
     body["planner"] = json!("hplsv");

@@ -100,6 +100,11 @@ pub struct ServeArgs {
     /// A request's body must arrive whole within this many ms (a slower upload is a 408).
     #[arg(long, env = "HPLSV_BODY_TIMEOUT_MS", default_value_t = 30_000)]
     pub body_timeout_ms: u64,
+    /// Answer `/readyz` 200 while degraded (no ONNX Runtime or no default model: hplsv cannot
+    /// run), for a deployment that serves astar, proxemic and the oracle alone. Without it a
+    /// degraded server answers 503, so probes take it out of rotation.
+    #[arg(long, env = "HPLSV_READY_WHEN_DEGRADED")]
+    pub ready_when_degraded: bool,
     /// Close each connection after one request instead of keeping it alive.
     #[arg(long, env = "HPLSV_NO_KEEP_ALIVE")]
     pub no_keep_alive: bool,
@@ -188,6 +193,7 @@ pub(super) fn serve(a: ServeArgs) -> Result<(), String> {
         max_queued_plans_per_peer: a.max_queued_plans_per_peer.max(1),
         response_budget_bytes: a.response_budget_mib.max(1) << 20,
         body_timeout: Duration::from_millis(a.body_timeout_ms.max(1)),
+        ready_when_degraded: a.ready_when_degraded,
         cors_origins: a.cors_origin.clone(),
         jobs_dir: a.jobs_dir.clone(),
         models_poll: (a.models_poll_ms > 0).then(|| Duration::from_millis(a.models_poll_ms)),

@@ -2,6 +2,7 @@
 
 use axum::Json;
 use axum::extract::State;
+use axum::http::StatusCode;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 use utoipa_axum::{router::OpenApiRouter, routes};
@@ -26,8 +27,9 @@ pub struct Health {
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct Ready {
     /// `ready` when every planner can run and models can be trained; `degraded` when hplsv
-    /// cannot (no runtime, or no default model) or the models directory is gone, while astar,
-    /// proxemic and oracle still serve.
+    /// (the default planner) cannot (no runtime, or no default model) or the models directory
+    /// is gone, while astar, proxemic and oracle still serve. The answer is 503 while degraded
+    /// (unless the server runs with `--ready-when-degraded`).
     #[schema(example = "ready")]
     pub status: String,
     /// Whether ONNX Runtime is loaded.
@@ -78,10 +80,16 @@ async fn healthz() -> Json<Health> {
 
 /// Readiness probe.
 ///
-/// Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-/// loaded and a default model set) or the service is degraded to the other planners.
-#[utoipa::path(get, path = "/readyz", tag = "health", responses((status = 200, description = "Ready or degraded", body = Ready)))]
-async fn readyz(State(st): State<AppState>) -> Json<Ready> {
+/// 200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+/// directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+/// cannot write), so that a probe takes the replica out of rotation; the body says what is
+/// missing either way. A server started with `--ready-when-degraded` (serving the plain
+/// planners alone) answers 200 while degraded.
+#[utoipa::path(get, path = "/readyz", tag = "health", responses(
+    (status = 200, description = "Ready (or degraded, with `--ready-when-degraded`)", body = Ready),
+    (status = 503, description = "Degraded: hplsv cannot run, or the models directory is gone", body = Ready),
+))]
+async fn readyz(State(st): State<AppState>) -> (StatusCode, Json<Ready>) {
     let reg = st.planner.registry();
     let available = reg.list().iter().filter(|m| m.is_available()).count();
     let rt = reg.runtime();
@@ -90,13 +98,13 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
         .filter(|m| m.is_available())
         .map(|m| m.card.id.clone());
     let dir_ok = reg.check_dir().is_ok();
-    Json(Ready {
-        status: if rt.is_ready() && default_model.is_some() && dir_ok {
-            "ready"
-        } else {
-            "degraded"
-        }
-        .into(),
+    let ready = rt.is_ready() && default_model.is_some() && dir_ok;
+    let code = match ready || st.config.ready_when_degraded {
+        true => StatusCode::OK,
+        false => StatusCode::SERVICE_UNAVAILABLE,
+    };
+    let body = Json(Ready {
+        status: if ready { "ready" } else { "degraded" }.into(),
         onnx_runtime: rt.is_ready(),
         onnx_runtime_detail: rt.unavailable_reason().map(|r| {
             tracing::debug!(reason = r, "runtime unavailable");
@@ -117,5 +125,6 @@ async fn readyz(State(st): State<AppState>) -> Json<Ready> {
         plans_running: st.planner.running().0,
         plans_running_peak: st.planner.running().1,
         plans_cancelled: st.planner.cancelled(),
-    })
+    });
+    (code, body)
 }

@@ -81,6 +81,9 @@ pub struct HttpConfig {
     /// How often the models directory is re-read for models, deletions and default changes
     /// made by other servers sharing it; `None`: never.
     pub models_poll: Option<Duration>,
+    /// Whether `/readyz` answers 200 while degraded (hplsv cannot run), for a deployment that
+    /// serves the plain planners alone; otherwise a degraded server answers 503.
+    pub ready_when_degraded: bool,
 }
 
 impl Default for HttpConfig {
@@ -102,6 +105,7 @@ impl Default for HttpConfig {
             cors_origins: Vec::new(),
             models_poll: Some(Duration::from_secs(2)),
             jobs_dir: None,
+            ready_when_degraded: false,
         }
     }
 }

@@ -769,6 +769,24 @@ test('a failed request re-checks the server and the header says so', async () =>
   await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
 });
 
+test('a degraded server (503 from /readyz) is said to be degraded, not unreachable', async () => {
+  const real = await (await page.request.get(`${base}/readyz`)).json();
+  await page.route('**/readyz', (r) =>
+    r.fulfill({ status: 503, contentType: 'application/json', body: JSON.stringify({ ...real, status: 'degraded', onnx_runtime: false }) }),
+  );
+  await page.route('**/v1/plan/batch', (r) => r.abort('connectionrefused'));
+  await page.click('#plan');
+  await page
+    .waitForFunction(() => document.getElementById('server-status').textContent === 'server degraded', null, { timeout: 10000 })
+    .catch(async (e) => {
+      throw new Error(`the header says ${await page.textContent('#server-status')}: ${e.message}`);
+    });
+  await page.unroute('**/v1/plan/batch');
+  await page.unroute('**/readyz');
+  await planAndWait();
+  await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
+});
+
 test('zoom, pan, fit, the scale bar and the hover readout', async () => {
   await loadPresetAndWait('map-100');
   const r0 = await page.evaluate(() => ({ scale: window.hplsv.renderer.scale, bar: window.hplsv.renderer.scaleBar }));

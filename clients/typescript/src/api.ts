@@ -54,8 +54,11 @@ export interface paths {
         };
         /**
          * Readiness probe.
-         * @description Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-         *     loaded and a default model set) or the service is degraded to the other planners.
+         * @description 200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+         *     directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+         *     cannot write), so that a probe takes the replica out of rotation; the body says what is
+         *     missing either way. A server started with `--ready-when-degraded` (serving the plain
+         *     planners alone) answers 200 while degraded.
          */
         get: operations["readyz"];
         put?: never;
@@ -2942,8 +2945,9 @@ export interface components {
         Ready: {
             /**
              * @description `ready` when every planner can run and models can be trained; `degraded` when hplsv
-             *     cannot (no runtime, or no default model) or the models directory is gone, while astar,
-             *     proxemic and oracle still serve.
+             *     (the default planner) cannot (no runtime, or no default model) or the models directory
+             *     is gone, while astar, proxemic and oracle still serve. The answer is 503 while degraded
+             *     (unless the server runs with `--ready-when-degraded`).
              * @example ready
              */
             status: string;
@@ -4732,8 +4736,17 @@ export interface operations {
         };
         requestBody?: never;
         responses: {
-            /** @description Ready or degraded */
+            /** @description Ready (or degraded, with `--ready-when-degraded`) */
             200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["Ready"];
+                };
+            };
+            /** @description Degraded: hplsv cannot run, or the models directory is gone */
+            503: {
                 headers: {
                     [name: string]: unknown;
                 };

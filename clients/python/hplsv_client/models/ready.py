@@ -17,8 +17,9 @@ class Ready:
 
     Attributes:
         status (str): `ready` when every planner can run and models can be trained; `degraded` when hplsv
-            cannot (no runtime, or no default model) or the models directory is gone, while astar,
-            proxemic and oracle still serve. Example: ready.
+            (the default planner) cannot (no runtime, or no default model) or the models directory
+            is gone, while astar, proxemic and oracle still serve. The answer is 503 while degraded
+            (unless the server runs with `--ready-when-degraded`). Example: ready.
         onnx_runtime (bool): Whether ONNX Runtime is loaded. Example: True.
         models_dir (bool): Whether the models directory is there (training writes into it). Example: True.
         models_available (int): Models that can run now. Example: 1.

@@ -26,6 +26,11 @@ def _parse_response(
 
         return response_200
 
+    if response.status_code == 503:
+        response_503 = Ready.from_dict(response.json())
+
+        return response_503
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -49,8 +54,11 @@ def sync_detailed(
 ) -> Response[Ready]:
     """Readiness probe.
 
-     Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-    loaded and a default model set) or the service is degraded to the other planners.
+     200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+    directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+    cannot write), so that a probe takes the replica out of rotation; the body says what is
+    missing either way. A server started with `--ready-when-degraded` (serving the plain
+    planners alone) answers 200 while degraded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -75,8 +83,11 @@ def sync(
 ) -> Ready | None:
     """Readiness probe.
 
-     Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-    loaded and a default model set) or the service is degraded to the other planners.
+     200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+    directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+    cannot write), so that a probe takes the replica out of rotation; the body says what is
+    missing either way. A server started with `--ready-when-degraded` (serving the plain
+    planners alone) answers 200 while degraded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -97,8 +108,11 @@ async def asyncio_detailed(
 ) -> Response[Ready]:
     """Readiness probe.
 
-     Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-    loaded and a default model set) or the service is degraded to the other planners.
+     200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+    directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+    cannot write), so that a probe takes the replica out of rotation; the body says what is
+    missing either way. A server started with `--ready-when-degraded` (serving the plain
+    planners alone) answers 200 while degraded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -121,8 +135,11 @@ async def asyncio(
 ) -> Ready | None:
     """Readiness probe.
 
-     Answers 200 whenever plans can be served; `status` says whether hplsv can (ONNX Runtime
-    loaded and a default model set) or the service is degraded to the other planners.
+     200 when every planner can run: ONNX Runtime loaded, a default model set, the models
+    directory there. 503 while degraded (hplsv, the default planner, cannot run, or training
+    cannot write), so that a probe takes the replica out of rotation; the body says what is
+    missing either way. A server started with `--ready-when-degraded` (serving the plain
+    planners alone) answers 200 while degraded.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -76,15 +76,20 @@ OPC_VERSION=0.29.1
 RUFF_VERSION=0.14.10
 # rosbags: ROS 2 Humble and Jazzy message classes and CDR, for the nav_msgs conformance tests
 ROSBAGS_VERSION=0.11.9
+MYPY_VERSION=2.5.0
 venv=.tools/pyclient
 if [ ! -x "$venv/bin/openapi-python-client" ] || ! "$venv/bin/openapi-python-client" --version | grep -q "$OPC_VERSION" \
    || ! "$venv/bin/ruff" --version 2>/dev/null | grep -q "$RUFF_VERSION" \
-   || ! "$venv/bin/pip" show rosbags 2>/dev/null | grep -q "^Version: $ROSBAGS_VERSION$"; then
+   || ! "$venv/bin/pip" show rosbags 2>/dev/null | grep -q "^Version: $ROSBAGS_VERSION$" \
+   || ! "$venv/bin/mypy" --version 2>/dev/null | grep -q "mypy $MYPY_VERSION "; then
   python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION" "pytest==8.4.2" "rosbags==$ROSBAGS_VERSION"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION" "pytest==8.4.2" "rosbags==$ROSBAGS_VERSION" "mypy==$MYPY_VERSION" "types-PyYAML==6.0.12.20261223"
 fi
 (cd "$work" && PATH="$root/$venv/bin:$PATH" openapi-python-client generate --path "$root/openapi/openapi.json" \
-  --meta none --config "$root/clients/python/openapi-python-client.yaml" --output-path "$work/hplsv_client" >/dev/null)
+  --meta none --config "$root/clients/python/openapi-python-client.yaml" \
+  --custom-template-path "$root/clients/python/templates" --output-path "$work/hplsv_client" >/dev/null)
+# typed (PEP 561): mypy reads the package's annotations
+touch "$work/hplsv_client/py.typed"
 if $regenerate; then rm -rf clients/python/hplsv_client && cp -r "$work/hplsv_client" clients/python/hplsv_client && rm -rf clients/python/hplsv_client/.ruff_cache; fi
 if ! diff -ru -x __pycache__ -x .ruff_cache clients/python/hplsv_client "$work/hplsv_client" >"$work/py.diff"; then
   head -40 "$work/py.diff" >&2
@@ -93,4 +98,6 @@ if ! diff -ru -x __pycache__ -x .ruff_cache clients/python/hplsv_client "$work/h
 fi
 "$venv/bin/pip" install --quiet --disable-pip-version-check ./clients/python
 HPLSV_BIN="$bin" "$venv/bin/pytest" -q -p no:cacheprovider clients/python/tests
+# the package as a user's type checker sees it: the README's example, installed, under --strict
+(cd clients/python/examples && "$root/$venv/bin/mypy" --strict --no-incremental --cache-dir /dev/null plan.py)
 echo "clients.sh: spectral clean, TypeScript and Python clients generated, compiled and used"

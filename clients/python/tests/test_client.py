@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 import types
 from pathlib import Path
@@ -13,14 +14,15 @@ from pathlib import Path
 import httpx
 import pytest
 
-from hplsv_client import Client
+import hplsv_client
+from hplsv_client import Client, ProblemError
 from hplsv_client.api.health import metrics, readyz
 from hplsv_client.api.maps import get_map, get_thumbnail, list_maps
 from hplsv_client.api.models import list_models
 from hplsv_client.api.plan import plan as plan_api
 from hplsv_client.api.plan import plan_batch
 from hplsv_client.api.train import job_events, start_job
-from hplsv_client.models import BatchResponse, PlanBatch, PlanRequest, PlanResponse, Problem, TrainRequest
+from hplsv_client.models import BatchResponse, PlanBatch, PlanRequest, PlanResponse, TrainRequest
 from hplsv_extras import (
     follow_training,
     grid_from_occupancy_grid,
@@ -77,9 +79,10 @@ def test_a_map_server_map_plans_inline_and_stored_alike(server, tmp_path):
     assert isinstance(a, PlanResponse) and isinstance(b, PlanResponse)
     assert a.found and a.violations == 0
     assert [(p.x, p.y) for p in a.path] == [(p.x, p.y) for p in b.path]
-    # errors are typed problems naming the field
-    bad = plan_api.sync(client=c, body=PlanRequest.from_dict(scene({"name": "nope"})))
-    assert isinstance(bad, Problem) and bad.status == 404
+    # a refusal raises the server's problem
+    with pytest.raises(ProblemError) as e:
+        plan_api.sync(client=c, body=PlanRequest.from_dict(scene({"name": "nope"})))
+    assert e.value.status == 404 and "nope" in (e.value.detail or "")
     # a batch on the stored map: the scene once, the plans in order, each as it plans alone
     batch = plan_batch.sync(
         client=c,
@@ -182,3 +185,35 @@ def test_load_map_follows_map_io(tmp_path):
     (tmp_path / "r.yaml").write_text("image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0.4]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n")
     with pytest.raises(ValueError, match="rotated"):
         load_map(tmp_path / "r.yaml")
+
+
+def test_a_refused_request_raises_the_servers_problem_with_its_field(server):
+    """A 422 raises (it used to come back as a `Problem` value, on which `.length_m` was an
+    AttributeError), carrying the status, type, detail and the field at fault; `sync` never
+    returns None; the package is typed and versioned."""
+    c = Client(base_url=server)
+    body = PlanRequest.from_dict(scene(load_map(ROOM), planner="oracle", params={"w": -1.0}))
+    for call in (plan_api.sync, plan_api.sync_detailed):
+        with pytest.raises(ProblemError) as e:
+            call(client=c, body=body)
+        assert e.value.status == 422
+        assert e.value.field == "params.w"
+        assert e.value.type.startswith("urn:hplsv:problem:")
+        assert e.value.detail and e.value.problem["status"] == 422
+        assert e.value.response.headers["content-type"].startswith("application/problem+json")
+        assert "params.w" in str(e.value)
+    ok = plan_api.sync(client=c, body=PlanRequest.from_dict(scene(load_map(ROOM), planner="astar")))
+    assert ok.found and ok.length_m > 0
+    assert hplsv_client.__version__ == "0.1.0"
+    root = Path(hplsv_client.__file__).parent
+    assert (root / "py.typed").exists()
+
+
+def test_the_readme_example_runs_against_a_server(server):
+    """clients/python/examples/plan.py (which mypy --strict checks) prints a length and the 422's field."""
+    example = Path(__file__).resolve().parents[1] / "examples" / "plan.py"
+    out = subprocess.run([sys.executable, str(example), server], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].endswith(" m") and float(lines[0].split()[0]) > 3.0
+    assert lines[1].startswith("422 params.w:")

@@ -20,6 +20,8 @@ def _get_kwargs() -> dict[str, Any]:
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
 ) -> str | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = response.text
         return response_200
@@ -50,6 +52,7 @@ def sync_detailed(
      The OpenMetrics text format (`application/openmetrics-text`), every name prefixed `hplsv_`.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
@@ -69,12 +72,13 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> str | None:
+) -> str:
     """Prometheus metrics.
 
      The OpenMetrics text format (`application/openmetrics-text`), every name prefixed `hplsv_`.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
@@ -82,9 +86,13 @@ def sync(
         str
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
@@ -96,6 +104,7 @@ async def asyncio_detailed(
      The OpenMetrics text format (`application/openmetrics-text`), every name prefixed `hplsv_`.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
@@ -113,12 +122,13 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> str | None:
+) -> str:
     """Prometheus metrics.
 
      The OpenMetrics text format (`application/openmetrics-text`), every name prefixed `hplsv_`.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
@@ -126,8 +136,9 @@ async def asyncio(
         str
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -7,7 +7,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.map_info import MapInfo
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -26,21 +25,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> MapInfo | Problem | None:
+) -> MapInfo | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = MapInfo.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -50,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -63,7 +54,7 @@ def sync_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     """Get a map's metadata.
 
      Its map_server metadata as stored, its size and its cells by kind.
@@ -72,11 +63,12 @@ def sync_detailed(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[MapInfo | Problem]
+        Response[MapInfo]
     """
 
     kwargs = _get_kwargs(
@@ -94,7 +86,7 @@ def sync(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> MapInfo | Problem | None:
+) -> MapInfo:
     """Get a map's metadata.
 
      Its map_server metadata as stored, its size and its cells by kind.
@@ -103,24 +95,29 @@ def sync(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        MapInfo | Problem
+        MapInfo
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         name=name,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     """Get a map's metadata.
 
      Its map_server metadata as stored, its size and its cells by kind.
@@ -129,11 +126,12 @@ async def asyncio_detailed(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[MapInfo | Problem]
+        Response[MapInfo]
     """
 
     kwargs = _get_kwargs(
@@ -149,7 +147,7 @@ async def asyncio(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> MapInfo | Problem | None:
+) -> MapInfo:
     """Get a map's metadata.
 
      Its map_server metadata as stored, its size and its cells by kind.
@@ -158,16 +156,18 @@ async def asyncio(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        MapInfo | Problem
+        MapInfo
     """
 
-    return (
-        await asyncio_detailed(
-            name=name,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        name=name,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

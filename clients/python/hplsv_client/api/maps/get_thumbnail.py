@@ -7,7 +7,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
 from ...types import UNSET, File, Response, Unset
 
 
@@ -35,7 +34,9 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Any | File | Problem | None:
+) -> Any | File | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = File(payload=BytesIO(response.content))
 
@@ -45,16 +46,6 @@ def _parse_response(
         response_304 = cast(Any, None)
         return response_304
 
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
-
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -63,7 +54,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Any | File | Problem]:
+) -> Response[Any | File]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -77,7 +68,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     size: int | Unset = UNSET,
-) -> Response[Any | File | Problem]:
+) -> Response[Any | File]:
     """Get a map's thumbnail.
 
      A small greyscale PNG of the map in map_saver's shades (free white, occupied black, unknown
@@ -91,11 +82,12 @@ def sync_detailed(
             own size). Default 128.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | File | Problem]
+        Response[Any | File]
     """
 
     kwargs = _get_kwargs(
@@ -115,7 +107,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     size: int | Unset = UNSET,
-) -> Any | File | Problem | None:
+) -> Any | File:
     """Get a map's thumbnail.
 
      A small greyscale PNG of the map in map_saver's shades (free white, occupied black, unknown
@@ -129,18 +121,23 @@ def sync(
             own size). Default 128.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | File | Problem
+        Any | File
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         name=name,
         client=client,
         size=size,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
@@ -148,7 +145,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     size: int | Unset = UNSET,
-) -> Response[Any | File | Problem]:
+) -> Response[Any | File]:
     """Get a map's thumbnail.
 
      A small greyscale PNG of the map in map_saver's shades (free white, occupied black, unknown
@@ -162,11 +159,12 @@ async def asyncio_detailed(
             own size). Default 128.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | File | Problem]
+        Response[Any | File]
     """
 
     kwargs = _get_kwargs(
@@ -184,7 +182,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     size: int | Unset = UNSET,
-) -> Any | File | Problem | None:
+) -> Any | File:
     """Get a map's thumbnail.
 
      A small greyscale PNG of the map in map_saver's shades (free white, occupied black, unknown
@@ -198,17 +196,19 @@ async def asyncio(
             own size). Default 128.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | File | Problem
+        Any | File
     """
 
-    return (
-        await asyncio_detailed(
-            name=name,
-            client=client,
-            size=size,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        name=name,
+        client=client,
+        size=size,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

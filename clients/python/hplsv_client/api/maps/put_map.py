@@ -8,7 +8,6 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.map_info import MapInfo
 from ...models.map_upload import MapUpload
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -36,7 +35,9 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> MapInfo | Problem | None:
+) -> MapInfo | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = MapInfo.from_dict(response.json())
 
@@ -47,41 +48,6 @@ def _parse_response(
 
         return response_201
 
-    if response.status_code == 400:
-        response_400 = Problem.from_dict(response.json())
-
-        return response_400
-
-    if response.status_code == 401:
-        response_401 = Problem.from_dict(response.json())
-
-        return response_401
-
-    if response.status_code == 403:
-        response_403 = Problem.from_dict(response.json())
-
-        return response_403
-
-    if response.status_code == 408:
-        response_408 = Problem.from_dict(response.json())
-
-        return response_408
-
-    if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
-
-        return response_413
-
-    if response.status_code == 415:
-        response_415 = Problem.from_dict(response.json())
-
-        return response_415
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
-
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -90,7 +56,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -104,7 +70,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     body: MapUpload,
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     """Store a map.
 
      Creates or replaces the map `name` from a map_server YAML and its PGM or PNG image, read the
@@ -117,11 +83,12 @@ def sync_detailed(
         body (MapUpload): A map upload: map_server's two files as multipart/form-data parts.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[MapInfo | Problem]
+        Response[MapInfo]
     """
 
     kwargs = _get_kwargs(
@@ -141,7 +108,7 @@ def sync(
     *,
     client: AuthenticatedClient,
     body: MapUpload,
-) -> MapInfo | Problem | None:
+) -> MapInfo:
     """Store a map.
 
      Creates or replaces the map `name` from a map_server YAML and its PGM or PNG image, read the
@@ -154,18 +121,23 @@ def sync(
         body (MapUpload): A map upload: map_server's two files as multipart/form-data parts.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        MapInfo | Problem
+        MapInfo
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         name=name,
         client=client,
         body=body,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
@@ -173,7 +145,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     body: MapUpload,
-) -> Response[MapInfo | Problem]:
+) -> Response[MapInfo]:
     """Store a map.
 
      Creates or replaces the map `name` from a map_server YAML and its PGM or PNG image, read the
@@ -186,11 +158,12 @@ async def asyncio_detailed(
         body (MapUpload): A map upload: map_server's two files as multipart/form-data parts.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[MapInfo | Problem]
+        Response[MapInfo]
     """
 
     kwargs = _get_kwargs(
@@ -208,7 +181,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     body: MapUpload,
-) -> MapInfo | Problem | None:
+) -> MapInfo:
     """Store a map.
 
      Creates or replaces the map `name` from a map_server YAML and its PGM or PNG image, read the
@@ -221,17 +194,19 @@ async def asyncio(
         body (MapUpload): A map upload: map_server's two files as multipart/form-data parts.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        MapInfo | Problem
+        MapInfo
     """
 
-    return (
-        await asyncio_detailed(
-            name=name,
-            client=client,
-            body=body,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        name=name,
+        client=client,
+        body=body,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -6,7 +6,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.model_info import ModelInfo
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -21,16 +20,13 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> ModelInfo | Problem | None:
+) -> ModelInfo | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = ModelInfo.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -40,7 +36,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -52,18 +48,19 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Get the default model.
 
      The first default: what hplsv plans with when no scenario a request applies has a default
     of its own.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs()
@@ -78,40 +75,46 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient | Client,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Get the default model.
 
      The first default: what hplsv plans with when no scenario a request applies has a default
     of its own.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Get the default model.
 
      The first default: what hplsv plans with when no scenario a request applies has a default
     of its own.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs()
@@ -124,22 +127,24 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient | Client,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Get the default model.
 
      The first default: what hplsv plans with when no scenario a request applies has a default
     of its own.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -7,7 +7,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.model_info import ModelInfo
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -26,16 +25,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> ModelInfo | Problem | None:
+) -> ModelInfo | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = ModelInfo.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -45,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -58,7 +54,7 @@ def sync_detailed(
     id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Get one model's card.
 
      The card (features, actions, k_s, w, k_thresh, training and evaluation records) and the
@@ -68,11 +64,12 @@ def sync_detailed(
         id (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs(
@@ -90,7 +87,7 @@ def sync(
     id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Get one model's card.
 
      The card (features, actions, k_s, w, k_thresh, training and evaluation records) and the
@@ -100,24 +97,29 @@ def sync(
         id (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         id=id,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Get one model's card.
 
      The card (features, actions, k_s, w, k_thresh, training and evaluation records) and the
@@ -127,11 +129,12 @@ async def asyncio_detailed(
         id (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs(
@@ -147,7 +150,7 @@ async def asyncio(
     id: str,
     *,
     client: AuthenticatedClient | Client,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Get one model's card.
 
      The card (features, actions, k_s, w, k_thresh, training and evaluation records) and the
@@ -157,16 +160,18 @@ async def asyncio(
         id (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return (
-        await asyncio_detailed(
-            id=id,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        id=id,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -7,7 +7,6 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.default_model import DefaultModel
 from ...models.model_info import ModelInfo
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -32,56 +31,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> ModelInfo | Problem | None:
+) -> ModelInfo | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = ModelInfo.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 400:
-        response_400 = Problem.from_dict(response.json())
-
-        return response_400
-
-    if response.status_code == 401:
-        response_401 = Problem.from_dict(response.json())
-
-        return response_401
-
-    if response.status_code == 403:
-        response_403 = Problem.from_dict(response.json())
-
-        return response_403
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
-    if response.status_code == 408:
-        response_408 = Problem.from_dict(response.json())
-
-        return response_408
-
-    if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
-
-        return response_413
-
-    if response.status_code == 415:
-        response_415 = Problem.from_dict(response.json())
-
-        return response_415
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
-
-    if response.status_code == 503:
-        response_503 = Problem.from_dict(response.json())
-
-        return response_503
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -91,7 +47,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -104,7 +60,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     body: DefaultModel,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Make a model the default.
 
      From now on, plans that name no model use it, for every client, and it stays the default
@@ -114,11 +70,12 @@ def sync_detailed(
         body (DefaultModel): Which model to make the default. Example: {'id': 'queue-v8'}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs(
@@ -136,7 +93,7 @@ def sync(
     *,
     client: AuthenticatedClient,
     body: DefaultModel,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Make a model the default.
 
      From now on, plans that name no model use it, for every client, and it stays the default
@@ -146,24 +103,29 @@ def sync(
         body (DefaultModel): Which model to make the default. Example: {'id': 'queue-v8'}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
         body=body,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     body: DefaultModel,
-) -> Response[ModelInfo | Problem]:
+) -> Response[ModelInfo]:
     """Make a model the default.
 
      From now on, plans that name no model use it, for every client, and it stays the default
@@ -173,11 +135,12 @@ async def asyncio_detailed(
         body (DefaultModel): Which model to make the default. Example: {'id': 'queue-v8'}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[ModelInfo | Problem]
+        Response[ModelInfo]
     """
 
     kwargs = _get_kwargs(
@@ -193,7 +156,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     body: DefaultModel,
-) -> ModelInfo | Problem | None:
+) -> ModelInfo:
     """Make a model the default.
 
      From now on, plans that name no model use it, for every client, and it stays the default
@@ -203,16 +166,18 @@ async def asyncio(
         body (DefaultModel): Which model to make the default. Example: {'id': 'queue-v8'}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        ModelInfo | Problem
+        ModelInfo
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-            body=body,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+        body=body,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -7,7 +7,6 @@ from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.plan_request import PlanRequest
 from ...models.plan_response import PlanResponse
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -32,46 +31,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> PlanResponse | Problem | None:
+) -> PlanResponse | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = PlanResponse.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 400:
-        response_400 = Problem.from_dict(response.json())
-
-        return response_400
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
-    if response.status_code == 408:
-        response_408 = Problem.from_dict(response.json())
-
-        return response_408
-
-    if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
-
-        return response_413
-
-    if response.status_code == 415:
-        response_415 = Problem.from_dict(response.json())
-
-        return response_415
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
-
-    if response.status_code == 503:
-        response_503 = Problem.from_dict(response.json())
-
-        return response_503
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -81,7 +47,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -94,7 +60,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: PlanRequest,
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse]:
     """Plan a path.
 
      Plans from `start` to `goal` on the heading lattice, minimising
@@ -109,11 +75,12 @@ def sync_detailed(
             plan, side by side in one object. Unknown fields are a 422.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PlanResponse | Problem]
+        Response[PlanResponse]
     """
 
     kwargs = _get_kwargs(
@@ -131,7 +98,7 @@ def sync(
     *,
     client: AuthenticatedClient | Client,
     body: PlanRequest,
-) -> PlanResponse | Problem | None:
+) -> PlanResponse:
     """Plan a path.
 
      Plans from `start` to `goal` on the heading lattice, minimising
@@ -146,24 +113,29 @@ def sync(
             plan, side by side in one object. Unknown fields are a 422.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PlanResponse | Problem
+        PlanResponse
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
         body=body,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient | Client,
     body: PlanRequest,
-) -> Response[PlanResponse | Problem]:
+) -> Response[PlanResponse]:
     """Plan a path.
 
      Plans from `start` to `goal` on the heading lattice, minimising
@@ -178,11 +150,12 @@ async def asyncio_detailed(
             plan, side by side in one object. Unknown fields are a 422.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[PlanResponse | Problem]
+        Response[PlanResponse]
     """
 
     kwargs = _get_kwargs(
@@ -198,7 +171,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient | Client,
     body: PlanRequest,
-) -> PlanResponse | Problem | None:
+) -> PlanResponse:
     """Plan a path.
 
      Plans from `start` to `goal` on the heading lattice, minimising
@@ -213,16 +186,18 @@ async def asyncio(
             plan, side by side in one object. Unknown fields are a 422.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        PlanResponse | Problem
+        PlanResponse
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-            body=body,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+        body=body,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
 from ...models.scene import Scene
 from ...types import Response
 
@@ -26,16 +25,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | Scene | None:
+) -> Scene | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = Scene.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -45,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | Scene]:
+) -> Response[Scene]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -58,7 +54,7 @@ def sync_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | Scene]:
+) -> Response[Scene]:
     """Get an example scene.
 
      The scene's fields are those of a `/v1/plan` request: add `planner` (and anything else) and
@@ -68,11 +64,12 @@ def sync_detailed(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | Scene]
+        Response[Scene]
     """
 
     kwargs = _get_kwargs(
@@ -90,7 +87,7 @@ def sync(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | Scene | None:
+) -> Scene:
     """Get an example scene.
 
      The scene's fields are those of a `/v1/plan` request: add `planner` (and anything else) and
@@ -100,24 +97,29 @@ def sync(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | Scene
+        Scene
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         name=name,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | Scene]:
+) -> Response[Scene]:
     """Get an example scene.
 
      The scene's fields are those of a `/v1/plan` request: add `planner` (and anything else) and
@@ -127,11 +129,12 @@ async def asyncio_detailed(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | Scene]
+        Response[Scene]
     """
 
     kwargs = _get_kwargs(
@@ -147,7 +150,7 @@ async def asyncio(
     name: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | Scene | None:
+) -> Scene:
     """Get an example scene.
 
      The scene's fields are those of a `/v1/plan` request: add `planner` (and anything else) and
@@ -157,16 +160,18 @@ async def asyncio(
         name (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | Scene
+        Scene
     """
 
-    return (
-        await asyncio_detailed(
-            name=name,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        name=name,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -7,7 +7,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_status import JobStatus
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -26,31 +25,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobStatus | Problem | None:
+) -> JobStatus | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 202:
         response_202 = JobStatus.from_dict(response.json())
 
         return response_202
-
-    if response.status_code == 401:
-        response_401 = Problem.from_dict(response.json())
-
-        return response_401
-
-    if response.status_code == 403:
-        response_403 = Problem.from_dict(response.json())
-
-        return response_403
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
-    if response.status_code == 409:
-        response_409 = Problem.from_dict(response.json())
-
-        return response_409
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -60,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -73,7 +54,7 @@ def sync_detailed(
     job: str,
     *,
     client: AuthenticatedClient,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Cancel a running job.
 
      The job stops at its next step and installs nothing. Authorised.
@@ -82,11 +63,12 @@ def sync_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -104,7 +86,7 @@ def sync(
     job: str,
     *,
     client: AuthenticatedClient,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Cancel a running job.
 
      The job stops at its next step and installs nothing. Authorised.
@@ -113,24 +95,29 @@ def sync(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         job=job,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     job: str,
     *,
     client: AuthenticatedClient,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Cancel a running job.
 
      The job stops at its next step and installs nothing. Authorised.
@@ -139,11 +126,12 @@ async def asyncio_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -159,7 +147,7 @@ async def asyncio(
     job: str,
     *,
     client: AuthenticatedClient,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Cancel a running job.
 
      The job stops at its next step and installs nothing. Authorised.
@@ -168,16 +156,18 @@ async def asyncio(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return (
-        await asyncio_detailed(
-            job=job,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        job=job,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

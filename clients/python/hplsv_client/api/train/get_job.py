@@ -7,7 +7,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_status import JobStatus
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -26,16 +25,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobStatus | Problem | None:
+) -> JobStatus | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = JobStatus.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -45,7 +41,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -58,7 +54,7 @@ def sync_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Get a job's state and progress.
 
      The job's state, its progress (step, ETA, losses, learning curve) and, once it has
@@ -68,11 +64,12 @@ def sync_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -90,7 +87,7 @@ def sync(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Get a job's state and progress.
 
      The job's state, its progress (step, ETA, losses, learning curve) and, once it has
@@ -100,24 +97,29 @@ def sync(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         job=job,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Get a job's state and progress.
 
      The job's state, its progress (step, ETA, losses, learning curve) and, once it has
@@ -127,11 +129,12 @@ async def asyncio_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -147,7 +150,7 @@ async def asyncio(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Get a job's state and progress.
 
      The job's state, its progress (step, ETA, losses, learning curve) and, once it has
@@ -157,16 +160,18 @@ async def asyncio(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return (
-        await asyncio_detailed(
-            job=job,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        job=job,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.problem import Problem
 from ...models.progress_event import ProgressEvent
 from ...types import Response
 
@@ -26,7 +25,9 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Problem | ProgressEvent | str | None:
+) -> ProgressEvent | str | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
 
         def _parse_response_200(data: object) -> ProgressEvent | str:
@@ -44,11 +45,6 @@ def _parse_response(
 
         return response_200
 
-    if response.status_code == 404:
-        response_404 = Problem.from_dict(response.json())
-
-        return response_404
-
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -57,7 +53,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[Problem | ProgressEvent | str]:
+) -> Response[ProgressEvent | str]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -70,7 +66,7 @@ def sync_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | ProgressEvent | str]:
+) -> Response[ProgressEvent | str]:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -80,11 +76,12 @@ def sync_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | ProgressEvent | str]
+        Response[ProgressEvent | str]
     """
 
     kwargs = _get_kwargs(
@@ -102,7 +99,7 @@ def sync(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | ProgressEvent | str | None:
+) -> ProgressEvent | str:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -112,24 +109,29 @@ def sync(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | ProgressEvent | str
+        ProgressEvent | str
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         job=job,
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Response[Problem | ProgressEvent | str]:
+) -> Response[ProgressEvent | str]:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -139,11 +141,12 @@ async def asyncio_detailed(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Problem | ProgressEvent | str]
+        Response[ProgressEvent | str]
     """
 
     kwargs = _get_kwargs(
@@ -159,7 +162,7 @@ async def asyncio(
     job: str,
     *,
     client: AuthenticatedClient | Client,
-) -> Problem | ProgressEvent | str | None:
+) -> ProgressEvent | str:
     """Follow a job as Server-Sent Events.
 
      One `progress` event (data: the job, with only the newest curve point) now and on every
@@ -169,16 +172,18 @@ async def asyncio(
         job (str):
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Problem | ProgressEvent | str
+        ProgressEvent | str
     """
 
-    return (
-        await asyncio_detailed(
-            job=job,
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        job=job,
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

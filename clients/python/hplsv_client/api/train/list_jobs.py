@@ -6,7 +6,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_list import JobList
-from ...models.problem import Problem
 from ...types import Response
 
 
@@ -21,21 +20,13 @@ def _get_kwargs() -> dict[str, Any]:
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobList | Problem | None:
+) -> JobList | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 200:
         response_200 = JobList.from_dict(response.json())
 
         return response_200
-
-    if response.status_code == 401:
-        response_401 = Problem.from_dict(response.json())
-
-        return response_401
-
-    if response.status_code == 403:
-        response_403 = Problem.from_dict(response.json())
-
-        return response_403
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -45,7 +36,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobList | Problem]:
+) -> Response[JobList]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -57,7 +48,7 @@ def _build_response(
 def sync_detailed(
     *,
     client: AuthenticatedClient,
-) -> Response[JobList | Problem]:
+) -> Response[JobList]:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
@@ -66,11 +57,12 @@ def sync_detailed(
     them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobList | Problem]
+        Response[JobList]
     """
 
     kwargs = _get_kwargs()
@@ -85,7 +77,7 @@ def sync_detailed(
 def sync(
     *,
     client: AuthenticatedClient,
-) -> JobList | Problem | None:
+) -> JobList:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
@@ -94,22 +86,27 @@ def sync(
     them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobList | Problem
+        JobList
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
-) -> Response[JobList | Problem]:
+) -> Response[JobList]:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
@@ -118,11 +115,12 @@ async def asyncio_detailed(
     them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobList | Problem]
+        Response[JobList]
     """
 
     kwargs = _get_kwargs()
@@ -135,7 +133,7 @@ async def asyncio_detailed(
 async def asyncio(
     *,
     client: AuthenticatedClient,
-) -> JobList | Problem | None:
+) -> JobList:
     """List training jobs.
 
      This server's jobs, running and finished (the newest `--max-kept-jobs` are kept).
@@ -144,15 +142,17 @@ async def asyncio(
     them. A job's own routes stay open to whoever holds its id (the 202's `Location`).
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobList | Problem
+        JobList
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

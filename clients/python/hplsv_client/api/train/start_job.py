@@ -6,7 +6,6 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.job_status import JobStatus
-from ...models.problem import Problem
 from ...models.train_request import TrainRequest
 from ...types import Response
 
@@ -32,61 +31,13 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> JobStatus | Problem | None:
+) -> JobStatus | None:
+    if errors.is_problem(response):
+        raise errors.ProblemError(response)
     if response.status_code == 202:
         response_202 = JobStatus.from_dict(response.json())
 
         return response_202
-
-    if response.status_code == 400:
-        response_400 = Problem.from_dict(response.json())
-
-        return response_400
-
-    if response.status_code == 401:
-        response_401 = Problem.from_dict(response.json())
-
-        return response_401
-
-    if response.status_code == 403:
-        response_403 = Problem.from_dict(response.json())
-
-        return response_403
-
-    if response.status_code == 408:
-        response_408 = Problem.from_dict(response.json())
-
-        return response_408
-
-    if response.status_code == 409:
-        response_409 = Problem.from_dict(response.json())
-
-        return response_409
-
-    if response.status_code == 413:
-        response_413 = Problem.from_dict(response.json())
-
-        return response_413
-
-    if response.status_code == 415:
-        response_415 = Problem.from_dict(response.json())
-
-        return response_415
-
-    if response.status_code == 422:
-        response_422 = Problem.from_dict(response.json())
-
-        return response_422
-
-    if response.status_code == 503:
-        response_503 = Problem.from_dict(response.json())
-
-        return response_503
-
-    if response.status_code == 507:
-        response_507 = Problem.from_dict(response.json())
-
-        return response_507
 
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
@@ -96,7 +47,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -109,7 +60,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     body: TrainRequest,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Start a training job.
 
      Answers 202 at once with the job and a `Location` to follow it; the model shows up in
@@ -120,11 +71,12 @@ def sync_detailed(
             'queue', 'seed': 3}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -142,7 +94,7 @@ def sync(
     *,
     client: AuthenticatedClient,
     body: TrainRequest,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Start a training job.
 
      Answers 202 at once with the job and a `Location` to follow it; the model shows up in
@@ -153,24 +105,29 @@ def sync(
             'queue', 'seed': 3}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return sync_detailed(
+    response = sync_detailed(
         client=client,
         body=body,
-    ).parsed
+    )
+    # what sync returns is always a success's body: anything else was raised
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed
 
 
 async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     body: TrainRequest,
-) -> Response[JobStatus | Problem]:
+) -> Response[JobStatus]:
     """Start a training job.
 
      Answers 202 at once with the job and a `Location` to follow it; the model shows up in
@@ -181,11 +138,12 @@ async def asyncio_detailed(
             'queue', 'seed': 3}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[JobStatus | Problem]
+        Response[JobStatus]
     """
 
     kwargs = _get_kwargs(
@@ -201,7 +159,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     body: TrainRequest,
-) -> JobStatus | Problem | None:
+) -> JobStatus:
     """Start a training job.
 
      Answers 202 at once with the job and a `Location` to follow it; the model shows up in
@@ -212,16 +170,18 @@ async def asyncio(
             'queue', 'seed': 3}.
 
     Raises:
+        errors.ProblemError: If the server answers with a problem (a 4xx or 5xx, RFC 9457): its status, type, detail and field.
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        JobStatus | Problem
+        JobStatus
     """
 
-    return (
-        await asyncio_detailed(
-            client=client,
-            body=body,
-        )
-    ).parsed
+    response = await asyncio_detailed(
+        client=client,
+        body=body,
+    )
+    if response.parsed is None:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    return response.parsed

@@ -53,8 +53,8 @@ export function setToken(t) {
 /** Whether an admin token is set. */
 export const hasToken = () => token !== '';
 
-async function request(method, path, body, signal) {
-  const init = { method, signal, headers: { accept: 'application/json, application/problem+json' } };
+async function request(method, path, body, signal, onLine = null) {
+  const init = { method, signal, headers: { accept: onLine ? 'application/x-ndjson, application/problem+json' : 'application/json, application/problem+json' } };
   if (token) init.headers.authorization = `Bearer ${token}`;
   if (body instanceof FormData) {
     // the browser writes the multipart boundary into the content type
@@ -73,6 +73,29 @@ async function request(method, path, body, signal) {
   } catch (e) {
     if (e && e.name === 'AbortError') throw new ApiError({ status: -1, title: 'Superseded', type: 'aborted' });
     throw new ApiError({ title: 'Cannot reach the server', detail: String(e.message || e) });
+  }
+  if (onLine && res.ok) {
+    // a stream of JSON lines: each handed over as soon as it is whole
+    const reader = res.body.getReader();
+    const decoder = new TextDecoder();
+    let buf = '';
+    try {
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        buf += decoder.decode(value, { stream: true });
+        let nl;
+        while ((nl = buf.indexOf('\n')) >= 0) {
+          const line = buf.slice(0, nl);
+          buf = buf.slice(nl + 1);
+          if (line.trim()) onLine(JSON.parse(line));
+        }
+      }
+    } catch (e) {
+      if (e && e.name === 'AbortError') throw new ApiError({ status: -1, title: 'Superseded', type: 'aborted' });
+      throw new ApiError({ title: 'Cannot reach the server', detail: String(e.message || e) });
+    }
+    return { data: null, headers: res.headers, status: res.status };
   }
   const text = await res.text();
   let data = null;
@@ -117,6 +140,11 @@ export const api = {
   /** A batch of plans on one scene (a request object, or its JSON): its items, in order, each
    * `{planner, plan}` or `{planner, problem}`; `signal` aborts it as for `plan`. */
   planBatch: async (req, signal) => (await request('POST', '/v1/plan/batch', req, signal)).data.plans,
+  /** The same batch streamed (`application/x-ndjson`): `onItem({index, planner, plan | problem})`
+   * as each plan ends, fast planners first; resolves when the last has come. */
+  planStream: async (req, signal, onItem) => {
+    await request('POST', '/v1/plan/batch', req, signal, onItem);
+  },
   models: async () => (await request('GET', '/v1/models')).data,
   /** The stored maps' summaries. */
   maps: async () => (await request('GET', '/v1/maps')).data.maps,

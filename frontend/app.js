@@ -44,6 +44,9 @@ const ui = {
   planning: false,
   stale: false, // the scene changed since the plans on screen were made
   inflight: null, // the AbortController of the plans being made
+  pending: new Set(), // planners whose plan of the current scene has not landed yet
+  answeredAt: {}, // per planner: ms from the edit to its plan landing, the last time
+  landedSeq: {}, // per planner: the planSeq of the plan on screen
   lastPlanAt: 0,
   timings: [], // edit → redrawn path, ms (the browser test reads them)
   refits: 0, // times the map was fitted to its box (a test waits for a resize to be applied)
@@ -73,6 +76,8 @@ function redraw() {
     // the keyboard's cell cursor, while the map has the focus
     cursor: document.activeElement === $('scene-canvas') && ui.tool !== 'look' && ui.tool !== 'person' ? ui.cursor : null,
     stale: ui.stale,
+    // the planners whose path on screen is for an earlier scene (their new plan still coming)
+    pending: ui.pending,
     time: ui.time,
   });
   const bar = renderer.scaleBar;
@@ -83,7 +88,14 @@ function redraw() {
   $('cost-legend').hidden = !showCost;
   // the scale runs over this planner's own range: its costs are not comparable across planners
   $('cost-top').textContent = top > 0 ? top.toFixed(top < 0.1 ? 3 : 2) : '1';
-  $('plan-status').textContent = ui.planning ? 'planning…' : ui.stale ? 'paths are for the scene before your edit' : '';
+  const waiting = [...ui.pending].filter((p) => ui.plans[p]);
+  $('plan-status').textContent = ui.planning
+    ? waiting.length
+      ? `planning… (${waiting.join(', ')}: path for the scene before your edit)`
+      : 'planning…'
+    : ui.stale
+      ? 'paths are for the scene before your edit'
+      : '';
   $('plan-status').hidden = !ui.planning && !ui.stale;
   const cm = ui.costMap;
   $('cost-legend-planner').textContent = showCost
@@ -201,12 +213,21 @@ function optionsFor(planner) {
 /** Every selected planner's plan of the scene, in one request that carries the scene (and an
  * inline grid) once: `[{ p, r }]` for a plan, `[{ p, e }]` for a planner that failed (all of
  * them when the request itself did). */
-async function planBatch(planners, signal) {
+async function planBatch(planners, signal, onResult) {
+  const got = new Map();
   try {
-    const items = await api.planBatch(store.requestText({ plans: planners.map(optionsFor) }), signal);
-    return items.map((it, i) => (it.plan ? { p: planners[i], r: it.plan } : { p: planners[i], e: new ApiError(it.problem) }));
+    // streamed: each plan is handed to `onResult` as it ends, so a fast planner's path is
+    // drawn while a slow one still searches
+    await api.planStream(store.requestText({ plans: planners.map(optionsFor) }), signal, (it) => {
+      const p = planners[it.index];
+      const one = it.plan ? { p, r: it.plan } : { p, e: new ApiError(it.problem) };
+      got.set(it.index, one);
+      onResult(one);
+    });
+    return planners.map((p, i) => got.get(i) || { p, e: new ApiError({ title: 'No answer', detail: 'the stream ended without this plan' }) });
   } catch (e) {
-    return planners.map((p) => ({ p, e }));
+    // what came before the failure stands; the rest failed with it
+    return planners.map((p, i) => got.get(i) || { p, e });
   }
 }
 
@@ -220,6 +241,29 @@ function layerCostMap(r, layer) {
   const top = data.reduce((a, b) => (b > a ? b : a), 0);
   // `layer`: the layer drawn (null: all of them), `wanted`: the one asked for
   return { width: whole.width, height: whole.height, data, people_cells: whole.people_cells, top, layer: own ? layer : null, wanted: layer || null };
+}
+
+/** The plans in `ui.plans` onto the page: the zones and people cells any of them read, the
+ * cost map of the planner picked, the table and the map. Called as each streamed plan lands and
+ * once more when the batch ends (`done`: a cost map no plan carried is then cleared). */
+function showPlans(done = false) {
+  const rs = Object.values(ui.plans).filter(Boolean);
+  const any = rs[0];
+  if (any) ui.zones = any.layers;
+  // the cells people block, for the readout (any planner's cost map lists the same ones)
+  const withMap = rs.find((r) => r.cost_map);
+  if (withMap || done) ui.peopleCells = new Set(withMap ? withMap.cost_map.people_cells || [] : []);
+  const cp = $('cost-planner').value;
+  if (ui.plans[cp] && ui.plans[cp].cost_map) {
+    ui.costMap = layerCostMap(ui.plans[cp], $('cost-layer').value);
+    ui.costMapPlanner = cp;
+  } else if (done && $('show-cost').checked) {
+    ui.costMap = null;
+  }
+  if (!done) {
+    renderResults();
+    redraw();
+  }
 }
 
 /** Violations, with the scenarios that have any: "3 (queue 1, groups 2)". */
@@ -240,11 +284,25 @@ async function planAll() {
   ui.inflight = ctl;
   ui.planning = true;
   ui.lastPlanAt = performance.now();
-  const results = planners.length ? await planBatch(planners, ctl.signal) : [];
+  // until its new plan lands, a planner's path on screen is for the scene before this edit
+  ui.pending = new Set(planners);
+  const results = planners.length
+    ? await planBatch(planners, ctl.signal, ({ p, r, e }) => {
+        if (seq !== ui.planSeq) return;
+        ui.pending.delete(p);
+        ui.answeredAt[p] = performance.now() - editedAt;
+        ui.landedSeq[p] = seq;
+        if (e) return; // errors are shown together, when the batch ends
+        ui.plans[p] = r;
+        delete ui.planErrors[p];
+        showPlans();
+      })
+    : [];
   if (seq !== ui.planSeq) return; // a newer plan is on its way
   ui.inflight = null;
   ui.planning = false;
   ui.stale = false;
+  ui.pending = new Set();
   // a failure re-checks the server; so does the first success after one, so the header recovers
   if (results.some(({ e }) => e && (e.status === 0 || e.status >= 500))) checkHealth();
   else if (ui.healthBad && results.some(({ r }) => r)) checkHealth();
@@ -253,19 +311,9 @@ async function planAll() {
   for (const { p, r, e } of results) {
     if (e) ui.planErrors[p] = e;
     else ui.plans[p] = r;
+    ui.landedSeq[p] = seq;
   }
-  const any = results.find((x) => x.r);
-  if (any) ui.zones = any.r.layers;
-  // the cells people block, for the readout (any planner's cost map lists the same ones)
-  const withMap = results.find((x) => x.r && x.r.cost_map);
-  ui.peopleCells = new Set(withMap ? withMap.r.cost_map.people_cells || [] : []);
-  const cp = $('cost-planner').value;
-  if (ui.plans[cp] && ui.plans[cp].cost_map) {
-    ui.costMap = layerCostMap(ui.plans[cp], $('cost-layer').value);
-    ui.costMapPlanner = cp;
-  } else if ($('show-cost').checked) {
-    ui.costMap = null;
-  }
+  showPlans(true);
   const errs = Object.entries(ui.planErrors).map(([p, e]) => [p, e instanceof ApiError ? e.describe() : e.message]);
   const same = errs.length > 1 && errs.every(([, m]) => m === errs[0][1]);
   const text = same ? `${errs.map(([p]) => p).join(', ')}: ${errs[0][1]}` : errs.map(([p, m]) => `${p}: ${m}`).join('\n');
@@ -343,6 +391,8 @@ function renderResults() {
     ...PLANNERS.filter((p) => ui.plans[p] || ui.planErrors[p]).map((p) => {
       const tr = document.createElement('tr');
       tr.dataset.planner = p;
+      // its plan is for the scene before the edit until the new one lands
+      tr.classList.toggle('pending', ui.pending.has(p));
       const r = ui.plans[p];
       const cells = r
         ? [

@@ -308,13 +308,15 @@ export class Renderer {
     ctx.strokeRect(o.x, o.y, m.width * cell, m.height * cell);
 
     // paths planned for a scene that has changed since are dimmed until the new ones arrive
-    ctx.save();
-    if (view.stale) ctx.globalAlpha = 0.3;
+    // (all of them, or one planner's whose new plan is still coming)
     for (const name of PLANNERS) {
       const p = view.plans[name];
-      if (p && p.found && p.path.length) this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
+      if (!(p && p.found && p.path.length)) continue;
+      ctx.save();
+      if (view.stale || (view.pending && view.pending.has(name))) ctx.globalAlpha = 0.3;
+      this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
+      ctx.restore();
     }
-    ctx.restore();
     if (view.time != null) this.drawAtTime(view.plans, view.time);
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);

@@ -185,3 +185,142 @@ async fn a_plan_the_server_cannot_make_is_its_item_s_problem_and_the_others_are_
         "internal detail leaked: {detail}"
     );
 }
+
+/// A batch asked for as `application/x-ndjson`: its request, and the response (headers sent).
+async fn stream(app: &axum::Router, body: &Value) -> axum::response::Response {
+    use tower::ServiceExt;
+    let req = axum::http::Request::post("/v1/plan/batch")
+        .header("content-type", "application/json")
+        .header("accept", "application/x-ndjson")
+        .body(axum::body::Body::from(body.to_string()))
+        .unwrap();
+    app.clone().oneshot(req).await.unwrap()
+}
+
+/// The next line of a streamed body, waiting for its frames.
+async fn next_line(body: &mut axum::body::Body, buf: &mut Vec<u8>) -> Option<Value> {
+    use http_body_util::BodyExt;
+    loop {
+        if let Some(at) = buf.iter().position(|&b| b == b'\n') {
+            let line: Vec<u8> = buf.drain(..=at).collect();
+            return Some(serde_json::from_slice(&line).expect("each line is one JSON object"));
+        }
+        let frame = body.frame().await?.expect("the stream reads");
+        if let Ok(data) = frame.into_data() {
+            buf.extend_from_slice(&data);
+        }
+    }
+}
+
+/// Streamed, the batch's items are its JSON answer's, a line each (`index` its place), and
+/// every one comes.
+#[tokio::test]
+async fn a_streamed_batch_has_the_json_batchs_plans_a_line_each() {
+    let app = app(ModelRegistry::empty(no_runtime()));
+    let body = batch(
+        json!([{"planner": "astar"}, {"planner": "oracle"}, {"planner": "proxemic"}, {"planner": "hplsv"}]),
+    );
+    let (s, whole) = post(&app, "/v1/plan/batch", &body).await;
+    assert_eq!(s, StatusCode::OK);
+    let res = stream(&app, &body).await;
+    assert_eq!(res.status(), StatusCode::OK);
+    assert_eq!(res.headers()["content-type"], "application/x-ndjson");
+    let mut body = res.into_body();
+    let (mut buf, mut items) = (Vec::new(), Vec::new());
+    while let Some(v) = next_line(&mut body, &mut buf).await {
+        items.push(v);
+    }
+    assert!(buf.is_empty(), "the stream ends with a whole line");
+    assert_eq!(items.len(), 4);
+    items.sort_by_key(|v| v["index"].as_u64().unwrap());
+    for (k, item) in items.iter().enumerate() {
+        let want = &whole["plans"][k];
+        assert_eq!(item["index"], k);
+        assert_eq!(item["planner"], want["planner"]);
+        if want["plan"].is_null() {
+            // hplsv without ONNX Runtime: the same problem
+            assert_eq!(
+                item["problem"]["status"], want["problem"]["status"],
+                "{item}"
+            );
+            assert_eq!(item["problem"]["status"], 503);
+            continue;
+        }
+        for f in [
+            "found",
+            "path",
+            "length_m",
+            "travel_cost",
+            "cost",
+            "violations",
+            "expanded",
+        ] {
+            assert_eq!(item["plan"][f], want["plan"][f], "{k}: {f}");
+        }
+        assert_eq!(common::check_plans(item), 1);
+    }
+    // a plan's own 4xx, found after the answer's 200 went out, is its line's problem
+    let bad = batch(json!([{"planner": "astar"}, {"planner": "oracle", "params": {"w": -1.0}}]));
+    let mut body = stream(&app, &bad).await.into_body();
+    let mut lines = Vec::new();
+    let mut buf = Vec::new();
+    while let Some(v) = next_line(&mut body, &mut buf).await {
+        lines.push(v);
+    }
+    let refused = lines
+        .iter()
+        .find(|v| v["index"] == 1)
+        .expect("the oracle's line");
+    assert_eq!(refused["problem"]["status"], 422);
+    assert_eq!(refused["problem"]["field"], "plans[1].params.w");
+    assert!(
+        lines
+            .iter()
+            .any(|v| v["index"] == 0 && v["plan"]["found"] == true)
+    );
+}
+
+/// The point of the stream: a fast plan's line arrives while a slow plan still searches, and a
+/// client that goes away (drops the stream) stops the slow search. The debug build's stall hook
+/// holds every plan that is not small (hplsv here) until it is cancelled.
+#[cfg(debug_assertions)]
+#[tokio::test]
+async fn a_fast_plan_streams_while_a_slow_one_searches_and_dropping_the_stream_cancels_it() {
+    let svc = hplsv::planner::PlanService::new(
+        std::sync::Arc::new(ModelRegistry::empty(no_runtime())),
+        Limits::default(),
+    )
+    .with_stalled_searches(true);
+    let st = hplsv::http::AppState::new(
+        svc,
+        HttpConfig {
+            maps_dir: Some(temp_dir("stream-maps")),
+            ..HttpConfig::default()
+        },
+    );
+    let planner = st.planner.clone();
+    let app = common::local_app(st);
+    let res = stream(
+        &app,
+        &batch(json!([{"planner": "hplsv"}, {"planner": "astar"}])),
+    )
+    .await;
+    assert_eq!(res.status(), StatusCode::OK);
+    let mut body = res.into_body();
+    let mut buf = Vec::new();
+    let first = next_line(&mut body, &mut buf).await.expect("a line");
+    assert_eq!(first["index"], 1, "astar's line comes first: {first}");
+    assert_eq!(first["plan"]["found"], true);
+    // hplsv is still searching (stalled) while astar's path is out
+    assert_eq!(planner.running().0, 1);
+    assert_eq!(planner.cancelled(), 0);
+    drop(body);
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+    while planner.cancelled() < 1 || planner.running().0 > 0 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the slow search never stopped"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(5)).await;
+    }
+}

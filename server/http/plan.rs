@@ -118,7 +118,10 @@ pub struct BatchResponse {
         "plans": [{"planner": "astar"}, {"planner": "proxemic"}, {"planner": "oracle", "include_cost_map": true}]
     })),
     responses(
-        (status = 200, description = "Every plan's item, in order", body = BatchResponse),
+        (status = 200, description = "Every plan's item, in order; with `Accept: application/x-ndjson`, each plan's `StreamedItem` on a line of its own as soon as that plan ends", content(
+            (BatchResponse = "application/json"),
+            (StreamedItem = "application/x-ndjson"),
+        )),
         (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "A plan's unknown model, or no stored map of the name the scene gives", body = Problem, content_type = "application/problem+json"),
         (status = 408, description = "The body did not arrive within the body timeout", body = Problem, content_type = "application/problem+json"),
@@ -131,6 +134,9 @@ pub struct BatchResponse {
 async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response, ApiError> {
     let client = Client::of(&req);
     let deadline = Instant::now() + st.config.request_timeout;
+    if wants_stream(&req) {
+        return stream_batch(st, req, client, deadline).await;
+    }
     let res = bounded(&st, async {
         let HeldJson {
             value: PlanBatch { base, plans },
@@ -187,6 +193,134 @@ async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response
         batch_json(res)
     };
     respond::json(&st, StatusCode::OK, json)
+}
+
+/// The media type of a streamed batch: one JSON object (a `StreamedItem`) a line.
+pub const NDJSON: &str = "application/x-ndjson";
+
+/// Whether the client asked for the batch as a stream of items (`Accept: application/x-ndjson`).
+fn wants_stream(req: &Request) -> bool {
+    req.headers()
+        .get_all(axum::http::header::ACCEPT)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .any(|v| v.split(',').any(|t| t.trim().starts_with(NDJSON)))
+}
+
+/// One plan of a streamed batch, a line each, in the order the plans finish: `index` is its
+/// place in `plans`.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"index": 3, "planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded", "code": "unavailable"}}))]
+pub struct StreamedItem {
+    /// The plan's place in the request's `plans`.
+    pub index: usize,
+    /// The plan's planner.
+    pub planner: PlannerKind,
+    /// The plan, when the server could make it.
+    pub plan: Option<PlanResponse>,
+    /// Why the server could not make this plan: a 5xx of its own, the time limit, or — the
+    /// answer's status being sent before the plans are checked — a 4xx of its own options
+    /// (`field` naming it under `plans[i]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub problem: Option<Problem>,
+}
+
+/// The batch as a stream: the scene is read and checked as for the JSON answer (its 4xx is the
+/// answer's), then each plan's line is sent as soon as that plan ends, so a fast planner's path
+/// is drawn while a slow one still searches. The stream owns the plans: a client that goes away
+/// drops it, which cancels every search still running; each plan ends by the request's time
+/// limit (its line then a 503 problem).
+async fn stream_batch(
+    st: AppState,
+    req: Request,
+    client: Client,
+    deadline: Instant,
+) -> Result<Response, ApiError> {
+    use futures_util::StreamExt;
+    use futures_util::stream::FuturesUnordered;
+    let (requests, held) = bounded(&st, async {
+        let HeldJson {
+            value: PlanBatch { base, plans },
+            held,
+        } = HeldJson::<PlanBatch>::from_request(req, &st).await?;
+        let base = super::maps::resolve(&st.maps, base).await?;
+        let batch = PlanBatch { base, plans };
+        let requests: Vec<PlanRequest> = (0..batch.plans.len()).map(|i| batch.request(i)).collect();
+        let heavy = requests.iter().filter(|r| !st.planner.is_small(r)).count();
+        if !st.plan_slots.has_room(client, heavy) {
+            return Err(queue_full(&st));
+        }
+        if requests.iter().any(|r| r.include_cost_map) {
+            respond::has_room(&st)?;
+        }
+        Ok((requests, held))
+    })
+    .await?;
+    let timeout = st.config.request_timeout;
+    let runs: FuturesUnordered<_> = requests
+        .into_iter()
+        .enumerate()
+        .map(|(i, req)| {
+            let st = st.clone();
+            async move {
+                let planner = req.planner;
+                let res =
+                    match tokio::time::timeout_at(deadline.into(), run(&st, req, deadline, client))
+                        .await
+                    {
+                        Ok(res) => res,
+                        Err(_) => Err(timed_out(timeout)),
+                    };
+                count(&st, planner.name(), res.as_ref().map(|p| &p.summary));
+                stream_line(i, planner, res)
+            }
+        })
+        .collect();
+    // the body's budget is held until the last plan's line is out
+    let lines = runs.map(move |line| {
+        let _ = &held;
+        Ok::<_, std::convert::Infallible>(axum::body::Bytes::from(line))
+    });
+    let mut res = Response::new(axum::body::Body::from_stream(lines));
+    res.headers_mut().insert(
+        axum::http::header::CONTENT_TYPE,
+        axum::http::HeaderValue::from_static(NDJSON),
+    );
+    Ok(res)
+}
+
+/// One streamed item's line (a `StreamedItem` and a newline) from its plan's JSON or error.
+fn stream_line(index: usize, planner: PlannerKind, res: Result<Planned, ApiError>) -> Vec<u8> {
+    let mut out = Vec::new();
+    match res {
+        Ok(plan) => {
+            out.reserve(plan.json.len() + 64);
+            out.extend_from_slice(format!("{{\"index\":{index},\"planner\":").as_bytes());
+            serde_json::to_writer(&mut out, &planner).expect("a planner serialises");
+            out.extend_from_slice(b",\"plan\":");
+            out.extend_from_slice(&plan.json);
+            out.push(b'}');
+        }
+        Err(e) => {
+            let e = if e.status.is_client_error() {
+                in_plan(e, index)
+            } else {
+                e
+            };
+            serde_json::to_writer(
+                &mut out,
+                &StreamedItem {
+                    index,
+                    planner,
+                    plan: None,
+                    problem: Some(e.problem()),
+                },
+            )
+            .expect("an item serialises")
+        }
+    }
+    out.push(b'\n');
+    out
 }
 
 /// The batch's JSON (a `BatchResponse`) from its items' plans, already JSON.

@@ -1612,6 +1612,53 @@ test('edits on stored maps of 200², 800² and Nav2’s depot re-plan by name (t
   await loadPresetAndWait('demo');
 });
 
+test('dragging one of a queue of 5 on the warehouse: each planner is drawn as it answers, and all of them for the scene the drag ends on', async () => {
+  // (the warehouse is stored by the test before this one)
+  await page.selectOption('#stored-map', 'warehouse');
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'warehouse' && !window.hplsv.ui.planning && Object.keys(window.hplsv.ui.plans).length === 4, null, { timeout: 60000 });
+  // a queue of five facing a counter just beyond the goal, as the issue's scene
+  const first = await page.evaluate(() => {
+    const { store } = window.hplsv;
+    const g = store.scene.goal;
+    const k0 = store.scene.people.length;
+    for (let k = 0; k < 5; k++) store.addPerson(g.x + 0.6 + 0.6 * k, g.y, Math.PI);
+    return k0 + 2;
+  });
+  await planAndWait();
+  await page.check('input[name=tool][value=person]');
+  const q = await page.evaluate((k) => window.hplsv.store.scene.people[k], first);
+  const p0 = await screenAt(q.x, q.y);
+  await page.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((l) => window.longTasks.push(...l.getEntries().map((e) => e.duration))).observe({ type: 'longtask' });
+  });
+  await page.mouse.move(p0.x, p0.y);
+  await page.mouse.down();
+  const astar = [];
+  let aheadOfHplsv = 0;
+  // 20 paced steps: each waits (on the event) for astar's path of that step's scene
+  for (let k = 1; k <= 20; k++) {
+    const before = await page.evaluate(() => window.hplsv.ui.planSeq);
+    await page.mouse.move(p0.x + 2 * k, p0.y + (k % 2));
+    await page.waitForFunction((before) => (window.hplsv.ui.landedSeq.astar || 0) > before, before, { timeout: 60000 });
+    const step = await page.evaluate(() => ({ ms: window.hplsv.ui.answeredAt.astar, hplsvPending: window.hplsv.ui.pending.has('hplsv') }));
+    astar.push(step.ms);
+    if (step.hplsvPending) aheadOfHplsv++;
+  }
+  await page.mouse.up();
+  // after the drag, every planner's plan of the last scene is drawn
+  await page.waitForFunction(() => {
+    const ui = window.hplsv.ui;
+    return !ui.planning && ui.pending.size === 0 && ['astar', 'proxemic', 'oracle', 'hplsv'].every((p) => ui.landedSeq[p] === ui.planSeq && ui.plans[p]);
+  }, null, { timeout: 60000 });
+  assert.equal(astar.length, 20);
+  astar.sort((a, b) => a - b);
+  const tasks = await page.evaluate(() => window.longTasks);
+  console.log(`warehouse, queue of 5, dragging one: astar's path redrawn median ${astar[10].toFixed(0)} ms after a pointer step (max ${astar.at(-1).toFixed(0)} ms, 20 paced steps); astar drawn while hplsv still searched on ${aheadOfHplsv} of 20 steps; ${tasks.length} main-thread tasks over 50 ms (longest ${Math.max(0, ...tasks).toFixed(0)} ms)`);
+  await page.check('input[name=tool][value=look]');
+  await loadPresetAndWait('demo');
+});
+
 test('the cost-layer filter draws that layer’s own cost, and says when a planner has none', async () => {
   await loadPresetAndWait('lobby');
   await page.selectOption('#cost-planner', 'oracle');

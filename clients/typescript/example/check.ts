@@ -45,8 +45,10 @@ const batch: PlanBatch = {
   plans: [{ planner: "astar" }, { planner: "oracle", params: { w: 50 } }],
 };
 const compared = await client.POST("/v1/plan/batch", { body: batch });
-check(compared.data?.plans.length === 2, `the batch answered both plans: ${JSON.stringify(compared.error)}`);
-check(compared.data!.plans[1].planner === "oracle" && compared.data!.plans[1].plan?.params.w === 50, "the items are in order, each with its options");
+// the JSON answer (the 200 may also be the application/x-ndjson stream, asked for by Accept)
+const items = compared.data && "plans" in compared.data ? compared.data.plans : [];
+check(items.length === 2, `the batch answered both plans: ${JSON.stringify(compared.error)}`);
+check(items[1].planner === "oracle" && items[1].plan?.params.w === 50, "the items are in order, each with its options");
 const badBatch = await client.POST("/v1/plan/batch", { body: { ...batch, plans: [] } });
 check(badBatch.response.status === 422 && badBatch.error?.field === "plans", "an empty batch is a 422 naming plans");
 

@@ -3165,6 +3165,30 @@ export interface components {
             scenes: components["schemas"]["PresetInfo"][];
         };
         /**
+         * @description One plan of a streamed batch, a line each, in the order the plans finish: `index` is its
+         *     place in `plans`.
+         * @example {
+         *       "index": 3,
+         *       "plan": null,
+         *       "planner": "hplsv",
+         *       "problem": {
+         *         "code": "unavailable",
+         *         "detail": "the ONNX Runtime library is not loaded",
+         *         "status": 503,
+         *         "title": "Service unavailable",
+         *         "type": "urn:hplsv:problem:unavailable"
+         *       }
+         *     }
+         */
+        StreamedItem: {
+            /** @description The plan's place in the request's `plans`. */
+            index: number;
+            /** @description The plan's planner. */
+            planner: components["schemas"]["PlannerKind"];
+            plan?: null | components["schemas"]["PlanResponse"];
+            problem?: null | components["schemas"]["Problem"];
+        };
+        /**
          * @description A ROS time (builtin_interfaces/Time: int32 sec, uint32 nanosec).
          * @example {
          *       "nanosec": 0,
@@ -5538,13 +5562,14 @@ export interface operations {
             };
         };
         responses: {
-            /** @description Every plan's item, in order */
+            /** @description Every plan's item, in order; with `Accept: application/x-ndjson`, each plan's `StreamedItem` on a line of its own as soon as that plan ends */
             200: {
                 headers: {
                     [name: string]: unknown;
                 };
                 content: {
                     "application/json": components["schemas"]["BatchResponse"];
+                    "application/x-ndjson": components["schemas"]["StreamedItem"];
                 };
             };
             /** @description Malformed JSON */

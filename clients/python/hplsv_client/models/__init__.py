@@ -74,6 +74,7 @@ from .scenario_info import ScenarioInfo
 from .scenario_list import ScenarioList
 from .scene import Scene
 from .scene_list import SceneList
+from .streamed_item import StreamedItem
 from .time import Time
 from .time_used import TimeUsed
 from .train_config import TrainConfig
@@ -174,6 +175,7 @@ __all__ = (
     "ScenarioList",
     "Scene",
     "SceneList",
+    "StreamedItem",
     "Time",
     "TimeUsed",
     "TrainConfig",

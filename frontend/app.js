@@ -982,7 +982,7 @@ async function main() {
   const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps(), reattachTraining()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
-  window.hplsv = { store, renderer, ui, planAll, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };
+  window.hplsv = { store, renderer, ui, planAll, redraw, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };
   document.body.dataset.ready = 'true';
 }
 

@@ -375,31 +375,80 @@ export class Renderer {
     this.drawPeopleCells(cm.people_cells || [], cm.width);
   }
 
+  /** Cells people block, hatched in the people's colour: one cached path of the cells (runs
+   * of a row as one rectangle) filled and clipped, and a few diagonal lines over their bounds,
+   * however many cells there are. */
   drawPeopleCells(cells, width) {
     if (!cells.length) return;
+    const shape = this.shapeOf(cells, width);
     const ctx = this.ctx;
     ctx.save();
+    const s = this.cellSpace();
     ctx.fillStyle = PERSON_CELL;
-    ctx.strokeStyle = PERSON;
     ctx.globalAlpha = 1;
-    ctx.lineWidth = 1;
-    for (const k of cells) {
-      const [x, y, sz] = this.cellRect(k % width, Math.floor(k / width));
-      ctx.fillRect(x, y, sz + 0.5, sz + 0.5);
-      ctx.save();
-      ctx.beginPath();
-      ctx.rect(x, y, sz + 0.5, sz + 0.5);
-      ctx.clip();
-      ctx.beginPath();
-      const step = Math.max(3, sz / 3);
-      for (let d = -sz; d < sz; d += step) {
-        ctx.moveTo(x + d, y + sz);
-        ctx.lineTo(x + d + sz, y);
-      }
-      ctx.stroke();
-      ctx.restore();
+    ctx.fill(shape.fill);
+    ctx.clip(shape.fill);
+    // lines about a third of a cell apart on screen (at least 3 px), in cell units
+    const step = Math.max(3, s / 3) / s;
+    const [i0, j0, i1, j1] = shape.bounds;
+    const h = j1 - j0;
+    ctx.beginPath();
+    for (let d = i0 - h; d < i1; d += step) {
+      ctx.moveTo(d, j0);
+      ctx.lineTo(d + h, j1);
     }
+    ctx.strokeStyle = PERSON;
+    ctx.lineWidth = 1 / s;
+    ctx.stroke();
     ctx.restore();
+  }
+
+  /** Draws from here on in cell units: (i, j) is cell (i, j)'s lower-left corner, one cell a
+   * unit; returns a cell's size in canvas pixels (for line widths). */
+  cellSpace() {
+    const m = this.map;
+    const s = m.resolution * this.scale;
+    const o = this.toCanvas(m.origin.x, m.origin.y);
+    this.ctx.translate(o.x, o.y);
+    this.ctx.scale(s, -s);
+    return s;
+  }
+
+  /** A set of cells (`map.data` indices) as paths in cell units, made once per array the
+   * server sent (a WeakMap: a new plan's cells are a new array): `fill`, each row's runs as
+   * rectangles; `edge`, the cell edges between the set and the rest; `bounds`. */
+  shapeOf(cells, width) {
+    if (!this.shapes) this.shapes = new WeakMap();
+    const known = this.shapes.get(cells);
+    if (known && known.width === width) return known;
+    const sorted = cells.length > 1 && cells.some((k, n) => n > 0 && k < cells[n - 1]) ? [...cells].sort((a, b) => a - b) : cells;
+    const inSet = new Set(sorted);
+    const fill = new Path2D();
+    const edge = new Path2D();
+    let [i0, j0, i1, j1] = [Infinity, Infinity, -Infinity, -Infinity];
+    let run = null; // [i, j, length]
+    const flush = () => run && fill.rect(run[0], run[1], run[2], 1);
+    for (const k of sorted) {
+      const i = k % width;
+      const j = Math.floor(k / width);
+      i0 = Math.min(i0, i);
+      j0 = Math.min(j0, j);
+      i1 = Math.max(i1, i + 1);
+      j1 = Math.max(j1, j + 1);
+      if (run && run[1] === j && run[0] + run[2] === i) run[2]++;
+      else {
+        flush();
+        run = [i, j, 1];
+      }
+      if (!inSet.has(k - 1) || i === 0) { edge.moveTo(i, j); edge.lineTo(i, j + 1); }
+      if (!inSet.has(k + 1) || i === width - 1) { edge.moveTo(i + 1, j); edge.lineTo(i + 1, j + 1); }
+      if (!inSet.has(k + width)) { edge.moveTo(i, j + 1); edge.lineTo(i + 1, j + 1); }
+      if (!inSet.has(k - width)) { edge.moveTo(i, j); edge.lineTo(i + 1, j); }
+    }
+    flush();
+    const shape = { width, fill, edge, bounds: [i0, j0, i1, j1] };
+    this.shapes.set(cells, shape);
+    return shape;
   }
 
   drawObstacles(m, changes) {
@@ -456,29 +505,23 @@ export class Renderer {
     ctx.restore();
   }
 
+  /** A zone: its cells filled (unless over a cost map) and outlined, from the cached paths of
+   * its cells: a redraw (a pan, a zoom, a drag's frame) is two native calls, not a JavaScript
+   * loop over every cell. */
   drawZone(cells, m, fill, [fillColour, edgeColour]) {
     if (!cells.length) return;
+    const shape = this.shapeOf(cells, m.width);
     const ctx = this.ctx;
-    ctx.fillStyle = fillColour;
-    for (const k of fill ? cells : []) {
-      const [x, y, s] = this.cellRect(k % m.width, Math.floor(k / m.width));
-      ctx.fillRect(x, y, s, s);
+    ctx.save();
+    const s = this.cellSpace();
+    if (fill) {
+      ctx.fillStyle = fillColour;
+      ctx.fill(shape.fill);
     }
-    // outline: the cell edges between zone and non-zone cells
-    const inZone = new Set(cells);
     ctx.strokeStyle = edgeColour;
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    for (const k of cells) {
-      const i = k % m.width;
-      const j = Math.floor(k / m.width);
-      const [x, y, s] = this.cellRect(i, j);
-      if (!inZone.has(k - 1) || i === 0) { ctx.moveTo(x, y); ctx.lineTo(x, y + s); }
-      if (!inZone.has(k + 1) || i === m.width - 1) { ctx.moveTo(x + s, y); ctx.lineTo(x + s, y + s); }
-      if (!inZone.has(k + m.width)) { ctx.moveTo(x, y); ctx.lineTo(x + s, y); }
-      if (!inZone.has(k - m.width)) { ctx.moveTo(x, y + s); ctx.lineTo(x + s, y + s); }
-    }
-    ctx.stroke();
+    ctx.lineWidth = 1.5 / s;
+    ctx.stroke(shape.edge);
+    ctx.restore();
   }
 
   drawGridLines(m, cell) {

@@ -785,6 +785,10 @@ test('a degraded server (503 from /readyz) is said to be degraded, not unreachab
   await page.unroute('**/readyz');
   await planAndWait();
   await page.waitForFunction(() => /ready/.test(document.getElementById('server-status').textContent));
+  // the 503s this test served are the browser's console errors of its own making
+  const ours = consoleErrors.filter((e) => /status of 503/.test(e));
+  assert.ok(ours.length >= 1, 'the page read the 503');
+  consoleErrors.splice(0, consoleErrors.length, ...consoleErrors.filter((e) => !/status of 503/.test(e)));
 });
 
 test('zoom, pan, fit, the scale bar and the hover readout', async () => {
@@ -1654,6 +1658,26 @@ test('dragging one of a queue of 5 on the warehouse: each planner is drawn as it
   assert.equal(astar.length, 20);
   astar.sort((a, b) => a - b);
   const tasks = await page.evaluate(() => window.longTasks);
+  // what a frame of the drag costs to draw, with the zones and without (20 redraws each)
+  const frame = await page.evaluate(() => {
+    const { redraw } = window.hplsv;
+    const zone = document.getElementById('show-zone');
+    const time = () => {
+      const t0 = performance.now();
+      for (let k = 0; k < 20; k++) redraw();
+      return (performance.now() - t0) / 20;
+    };
+    const was = zone.checked;
+    zone.checked = true;
+    const withZones = time();
+    zone.checked = false;
+    const without = time();
+    zone.checked = was;
+    const cells = (window.hplsv.ui.zones || []).reduce((n, z) => n + z.zone_cells.length, 0);
+    return { withZones, without, cells };
+  });
+  assert.ok(frame.cells > 0, 'the queue has a zone to draw');
+  console.log(`warehouse redraw: ${frame.withZones.toFixed(1)} ms with the zones (${frame.cells} cells), ${frame.without.toFixed(1)} ms without`);
   console.log(`warehouse, queue of 5, dragging one: astar's path redrawn median ${astar[10].toFixed(0)} ms after a pointer step (max ${astar.at(-1).toFixed(0)} ms, 20 paced steps); astar drawn while hplsv still searched on ${aheadOfHplsv} of 20 steps; ${tasks.length} main-thread tasks over 50 ms (longest ${Math.max(0, ...tasks).toFixed(0)} ms)`);
   await page.check('input[name=tool][value=look]');
   await loadPresetAndWait('demo');

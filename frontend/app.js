@@ -4,6 +4,7 @@
 // maps and files in library.js, undo and redo in history.js.
 
 import { api, ApiError, hasToken, setToken } from './api.js';
+import { download, navPaths, plansCsv } from './export.js';
 import { $, showError } from './dom.js';
 import { SceneStore } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, setPlanners, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
@@ -934,6 +935,8 @@ function bind() {
     ui.selected = store.addPerson(g.x + 2 * Math.max(r, 0.5), g.y, Math.PI);
   });
   $('export').addEventListener('click', exportScene);
+  $('export-paths').addEventListener('click', () => download('paths.json', `${JSON.stringify(navPaths(ui.plans), null, 2)}\n`, 'application/json'));
+  $('export-csv').addEventListener('click', () => download('paths.csv', plansCsv(ui.plans), 'text/csv'));
   $('stored-map').addEventListener('change', () => loadStoredMap($('stored-map').value));
   $('robot').addEventListener('change', planSoon);
   $('stored-map').addEventListener('focus', loadStoredMaps);

@@ -791,6 +791,51 @@ test('a degraded server (503 from /readyz) is said to be degraded, not unreachab
   consoleErrors.splice(0, consoleErrors.length, ...consoleErrors.filter((e) => !/status of 503/.test(e)));
 });
 
+test('the plans export as nav_msgs/Path JSON and as CSV, pose for pose', async () => {
+  await loadPresetAndWait('demo');
+  const plans = await page.evaluate(() => window.hplsv.ui.plans);
+  const found = Object.entries(plans).filter(([, r]) => r.found);
+  assert.ok(found.length >= 2, 'plans to export');
+  const saved = async (button) => {
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
+    const path = await download.path();
+    return { name: download.suggestedFilename(), text: (await import('node:fs')).readFileSync(path, 'utf8') };
+  };
+  const json = await saved('#export-paths');
+  assert.equal(json.name, 'paths.json');
+  const paths = JSON.parse(json.text);
+  assert.deepEqual(Object.keys(paths).sort(), found.map(([p]) => p).sort());
+  for (const [p, r] of found) {
+    const msg = paths[p];
+    assert.equal(msg.header.frame_id, 'map');
+    assert.equal(msg.poses.length, r.path.length, p);
+    r.path.forEach((q, k) => {
+      const { position, orientation } = msg.poses[k].pose;
+      assert.equal(position.x, q.x);
+      assert.equal(position.y, q.y);
+      // a unit quaternion about z whose angle is the pose's yaw
+      assert.ok(Math.abs(orientation.z ** 2 + orientation.w ** 2 - 1) < 1e-9);
+      assert.ok(Math.abs(Math.atan2(Math.sin(2 * Math.atan2(orientation.z, orientation.w) - q.yaw), Math.cos(2 * Math.atan2(orientation.z, orientation.w) - q.yaw))) < 1e-9);
+      const t = msg.poses[k].header.stamp.sec + msg.poses[k].header.stamp.nanosec / 1e9;
+      assert.ok(Math.abs(t - r.times[k]) < 1e-6, `${p} pose ${k}: stamp ${t} vs time ${r.times[k]}`);
+    });
+  }
+  const csv = await saved('#export-csv');
+  assert.equal(csv.name, 'paths.csv');
+  const rows = csv.text.trim().split('\n');
+  assert.equal(rows[0], 'planner,index,x,y,yaw,t');
+  assert.equal(rows.length - 1, found.reduce((n, [, r]) => n + r.path.length, 0));
+  const [name, r] = found[0];
+  const mine = rows.filter((l) => l.startsWith(`${name},`)).map((l) => l.split(',').map(Number));
+  assert.equal(mine.length, r.path.length);
+  mine.forEach((c, k) => {
+    assert.equal(c[1], k);
+    assert.equal(c[2], r.path[k].x);
+    assert.equal(c[3], r.path[k].y);
+    assert.equal(c[5], r.times[k]);
+  });
+});
+
 test('zoom, pan, fit, the scale bar and the hover readout', async () => {
   await loadPresetAndWait('map-100');
   const r0 = await page.evaluate(() => ({ scale: window.hplsv.renderer.scale, bar: window.hplsv.renderer.scaleBar }));

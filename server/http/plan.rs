@@ -138,23 +138,7 @@ async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response
         return stream_batch(st, req, client, deadline).await;
     }
     let res = bounded(&st, async {
-        let HeldJson {
-            value: PlanBatch { base, plans },
-            held,
-        } = HeldJson::<PlanBatch>::from_request(req, &st).await?;
-        // the scene moves through the lookup: an inline grid is not copied for it
-        let base = super::maps::resolve(&st.maps, base).await?;
-        let batch = PlanBatch { base, plans };
-        let requests: Vec<PlanRequest> = (0..batch.plans.len()).map(|i| batch.request(i)).collect();
-        // refused whole, not in part, when its plans cannot all have a place in the queue
-        let heavy = requests.iter().filter(|r| !st.planner.is_small(r)).count();
-        if !st.plan_slots.has_room(client, heavy) {
-            return Err(queue_full(&st));
-        }
-        if requests.iter().any(|r| r.include_cost_map) {
-            respond::has_room(&st)?;
-        }
-        drop(batch);
+        let (requests, held) = read_batch(&st, req, client).await?;
         let runs = requests.into_iter().map(|req| {
             let st = &st;
             async move {
@@ -193,6 +177,32 @@ async fn plan_batch(State(st): State<AppState>, req: Request) -> Result<Response
         batch_json(res)
     };
     respond::json(&st, StatusCode::OK, json)
+}
+
+/// A batch's body read and its scene resolved, as one plan request per item, with the body's
+/// budget held: refused whole, not in part, when its plans cannot all have a place in the
+/// queue (or a cost map no room in the response budget).
+async fn read_batch(
+    st: &AppState,
+    req: Request,
+    client: Client,
+) -> Result<(Vec<PlanRequest>, super::extract::BodyHeld), ApiError> {
+    let HeldJson {
+        value: PlanBatch { base, plans },
+        held,
+    } = HeldJson::<PlanBatch>::from_request(req, st).await?;
+    // the scene moves through the lookup: an inline grid is not copied for it
+    let base = super::maps::resolve(&st.maps, base).await?;
+    let batch = PlanBatch { base, plans };
+    let requests: Vec<PlanRequest> = (0..batch.plans.len()).map(|i| batch.request(i)).collect();
+    let heavy = requests.iter().filter(|r| !st.planner.is_small(r)).count();
+    if !st.plan_slots.has_room(client, heavy) {
+        return Err(queue_full(st));
+    }
+    if requests.iter().any(|r| r.include_cost_map) {
+        respond::has_room(st)?;
+    }
+    Ok((requests, held))
 }
 
 /// The media type of a streamed batch: one JSON object (a `StreamedItem`) a line.
@@ -238,24 +248,7 @@ async fn stream_batch(
 ) -> Result<Response, ApiError> {
     use futures_util::StreamExt;
     use futures_util::stream::FuturesUnordered;
-    let (requests, held) = bounded(&st, async {
-        let HeldJson {
-            value: PlanBatch { base, plans },
-            held,
-        } = HeldJson::<PlanBatch>::from_request(req, &st).await?;
-        let base = super::maps::resolve(&st.maps, base).await?;
-        let batch = PlanBatch { base, plans };
-        let requests: Vec<PlanRequest> = (0..batch.plans.len()).map(|i| batch.request(i)).collect();
-        let heavy = requests.iter().filter(|r| !st.planner.is_small(r)).count();
-        if !st.plan_slots.has_room(client, heavy) {
-            return Err(queue_full(&st));
-        }
-        if requests.iter().any(|r| r.include_cost_map) {
-            respond::has_room(&st)?;
-        }
-        Ok((requests, held))
-    })
-    .await?;
+    let (requests, held) = bounded(&st, read_batch(&st, req, client)).await?;
     let timeout = st.config.request_timeout;
     let runs: FuturesUnordered<_> = requests
         .into_iter()

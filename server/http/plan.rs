@@ -223,6 +223,7 @@ fn wants_stream(req: &Request) -> bool {
 #[schema(example = json!({"index": 3, "planner": "hplsv", "plan": null, "problem": {"type": "urn:hplsv:problem:unavailable", "title": "Service unavailable", "status": 503, "detail": "the ONNX Runtime library is not loaded", "code": "unavailable"}}))]
 pub struct StreamedItem {
     /// The plan's place in the request's `plans`.
+    #[schema(example = 3)]
     pub index: usize,
     /// The plan's planner.
     pub planner: PlannerKind,

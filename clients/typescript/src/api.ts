@@ -3181,7 +3181,10 @@ export interface components {
          *     }
          */
         StreamedItem: {
-            /** @description The plan's place in the request's `plans`. */
+            /**
+             * @description The plan's place in the request's `plans`.
+             * @example 3
+             */
             index: number;
             /** @description The plan's planner. */
             planner: components["schemas"]["PlannerKind"];

@@ -27,7 +27,7 @@ class StreamedItem:
                 library is not loaded', 'status': 503, 'title': 'Service unavailable', 'type': 'urn:hplsv:problem:unavailable'}}
 
         Attributes:
-            index (int): The plan's place in the request's `plans`.
+            index (int): The plan's place in the request's `plans`. Example: 3.
             planner (PlannerKind): Which social cost the planner adds. Example: hplsv.
             plan (None | PlanResponse | Unset):
             problem (None | Problem | Unset):

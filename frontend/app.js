@@ -6,6 +6,7 @@
 import { api, ApiError, hasToken, setToken } from './api.js';
 import { download, navPaths, plansCsv } from './export.js';
 import { $, showError } from './dom.js';
+import { bindLayout } from './layout.js';
 import { SceneStore } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, setPlanners, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
 import { bindModels, loadModels } from './models.js';
@@ -170,6 +171,8 @@ async function loadPlanners() {
   }
 }
 
+/** The side column's controls (layout.js), bound at start-up. */
+let layout = null;
 /** The paper's point robot, as the server defines it (`GET /v1/params`, `profiles.point_robot`). */
 let POINT_ROBOT = null;
 
@@ -666,6 +669,14 @@ function setTool(tool) {
 
 const TOOL_KEYS = { l: 'look', s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', v: 'pan' };
 
+/** Where the keyboard's cell cursor starts for the tool: on what that tool moves (the goal
+ * for Goal, so → then Enter moves the goal a cell, not next to the start), else on the start. */
+function cursorHome() {
+  const { start, goal } = store.scene;
+  const at = ui.tool === 'goal' ? goal : start;
+  return store.cellAt(at.x, at.y) || { i: 0, j: 0 };
+}
+
 function onKey(ev) {
   const t = ev.target;
   if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
@@ -691,6 +702,8 @@ function onKey(ev) {
   } else if (ev.key === '0') {
     renderer.resetView();
     redraw();
+  } else if (ev.key === '\\') {
+    layout.toggle();
   } else if (ev.key === 'Escape') {
     ui.selected = null;
     redraw();
@@ -712,7 +725,7 @@ function onKey(ev) {
   } else if (ev.key.startsWith('Arrow') && ui.tool !== 'person' && ui.tool !== 'look') {
     // the cell cursor: arrows move it, Enter uses the tool there
     const m = store.map;
-    const c = ui.cursor || store.cellAt(store.scene.start.x, store.scene.start.y) || { i: 0, j: 0 };
+    const c = ui.cursor || cursorHome();
     const step = ev.shiftKey ? 10 : 1;
     const d = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] }[ev.key];
     ui.cursor = { i: Math.min(m.width - 1, Math.max(0, c.i + d[0])), j: Math.min(m.height - 1, Math.max(0, c.j + d[1])) };
@@ -882,6 +895,8 @@ function bind() {
   for (const r of document.querySelectorAll('input[name=tool]')) {
     r.addEventListener('change', () => {
       ui.tool = r.value;
+      // another tool's cursor starts on what that tool moves
+      ui.cursor = null;
       $('hint').textContent = HINTS[ui.tool];
       c.classList.toggle('look', ui.tool === 'look');
     });
@@ -961,6 +976,8 @@ function bind() {
     if ($('show-cost').checked) planAll();
     else redraw();
   });
+  // the map's column changes width (the splitter, the panels' toggle, the window): refit
+  layout = bindLayout(() => refit());
   let resizeTimer = null;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);

@@ -13,6 +13,9 @@ export function showError(el, err) {
   }
   el.hidden = false;
   el.textContent = err instanceof ApiError ? err.describe() : String(err.message || err);
+  // the side column scrolls on its own: an error in it is brought into its view (the map's
+  // own errors sit above the map, always in view)
+  if (el.closest('.panels')) el.scrollIntoView({ block: 'nearest' });
 }
 
 export function escapeHtml(s) {

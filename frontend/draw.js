@@ -144,6 +144,9 @@ export class Renderer {
     this.zoom = 1;
     this.ox = 0;
     this.oy = 0;
+    // where the fitted map starts inside the canvas (it is centred in it)
+    this.bx = 0;
+    this.by = 0;
   }
 
   /** Zooms by `factor` about canvas point (px, py), which stays over the same world point. */
@@ -186,20 +189,29 @@ export class Renderer {
     return Math.ceil(v.height - box.getBoundingClientRect().height + above + 12);
   }
 
-  /** Sizes the canvas to its box and the map to the canvas. */
+  /** Sizes the canvas to its box and the map to the canvas. The canvas takes the box's whole
+   * width and the height the rest of the view leaves (no more than the map needs at that
+   * width): a tall map (Nav2's warehouse) is centred in it at Fit and a zoom uses every pixel
+   * of it, instead of a strip the map's own shape would make. */
   fit(map, reset = false) {
     const box = this.canvas.parentElement.getBoundingClientRect();
     const dpr = window.devicePixelRatio || 1;
-    const w = Math.max(200, Math.floor(box.width));
+    const cw = Math.max(200, Math.floor(box.width));
     const wm = map.width * map.resolution;
     const hm = map.height * map.resolution;
     // the whole view — its bar and messages above the map, readout, legend and hint below —
     // on screen with the map: the map takes the height the rest of the view leaves
-    const maxH = Math.max(240, window.innerHeight - this.aroundMap());
-    this.fitScale = Math.min((w - 2 * this.pad) / wm, (maxH - 2 * this.pad) / hm);
+    // (one column, a phone: the page scrolls past the map anyway, so it may take most of the
+    // screen's height rather than what its bar and legend leave)
+    const single = window.matchMedia('(max-width: 900px)').matches;
+    const maxH = Math.max(240, single ? Math.round(window.innerHeight * 0.7) : window.innerHeight - this.aroundMap());
+    const byWidth = (cw - 2 * this.pad) / wm;
+    const ch = Math.min(maxH, Math.ceil(hm * byWidth + 2 * this.pad));
+    this.fitScale = Math.min(byWidth, (ch - 2 * this.pad) / hm);
     this.scale = this.fitScale;
-    const cw = Math.ceil(wm * this.scale + 2 * this.pad);
-    const ch = Math.ceil(hm * this.scale + 2 * this.pad);
+    // the map centred in the canvas at Fit
+    this.bx = (cw - 2 * this.pad - wm * this.fitScale) / 2;
+    this.by = (ch - 2 * this.pad - hm * this.fitScale) / 2;
     this.cssWidth = cw;
     // a new map is shown whole; the same map (a window resize, a screenshot) keeps its view
     const same = this.map && this.map.width === map.width && this.map.height === map.height &&
@@ -227,16 +239,16 @@ export class Renderer {
   toCanvas(x, y) {
     const m = this.map;
     return {
-      x: this.pad + this.ox + (x - m.origin.x) * this.scale,
-      y: this.cssHeight - this.pad + this.oy - (y - m.origin.y) * this.scale,
+      x: this.pad + this.bx + this.ox + (x - m.origin.x) * this.scale,
+      y: this.cssHeight - this.pad - this.by + this.oy - (y - m.origin.y) * this.scale,
     };
   }
 
   toWorld(px, py) {
     const m = this.map;
     return {
-      x: m.origin.x + (px - this.pad - this.ox) / this.scale,
-      y: m.origin.y + (this.cssHeight - this.pad + this.oy - py) / this.scale,
+      x: m.origin.x + (px - this.pad - this.bx - this.ox) / this.scale,
+      y: m.origin.y + (this.cssHeight - this.pad - this.by + this.oy - py) / this.scale,
     };
   }
 

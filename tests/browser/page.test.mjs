@@ -1541,12 +1541,14 @@ test('the goal is set from the keyboard: a cell cursor moved by arrows, Enter', 
   await page.focus('#scene-canvas');
   await page.keyboard.press('g');
   assert.ok(await page.isChecked('input[name=tool][value=goal]'));
-  const before = await page.evaluate(() => window.hplsv.store.scene.start);
+  // the cursor starts on what the tool moves: the goal's own cell (it started on the start's,
+  // so → then Enter put the goal next to the start)
+  const before = await page.evaluate(() => window.hplsv.store.scene.goal);
   for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowUp');
   await page.keyboard.press('Enter');
   const goal = await page.evaluate(() => window.hplsv.store.scene.goal);
-  // the cursor starts on the start's cell: three right, one up, at the cell's centre
+  // three right, one up from the goal's cell, at the cell's centre
   const res = await page.evaluate(() => window.hplsv.store.scene.map.resolution);
   assert.ok(Math.abs(goal.x - (Math.floor(before.x / res) + 3.5) * res) < 1e-9, JSON.stringify(goal));
   assert.ok(Math.abs(goal.y - (Math.floor(before.y / res) + 1.5) * res) < 1e-9, JSON.stringify(goal));
@@ -1728,6 +1730,124 @@ test('dragging one of a queue of 5 on the warehouse: each planner is drawn as it
   await loadPresetAndWait('demo');
 });
 
+/** How the map sits in the view: the canvas against the view's inner width, the fitted map
+ * against the canvas, and what of the page's main controls is on screen. */
+async function mapFacts() {
+  return page.evaluate(() => {
+    const { renderer, store } = window.hplsv;
+    const r = (sel) => document.querySelector(sel).getBoundingClientRect();
+    const onScreen = (sel) => {
+      const b = r(sel);
+      return b.width > 0 && b.top >= 0 && b.left >= 0 && b.bottom <= window.innerHeight && b.right <= window.innerWidth;
+    };
+    const view = document.querySelector('.view');
+    const st = getComputedStyle(view);
+    const inner = view.clientWidth - parseFloat(st.paddingLeft) - parseFloat(st.paddingRight);
+    const c = r('#scene-canvas');
+    const m = store.map;
+    const a = renderer.toCanvas(m.origin.x, m.origin.y);
+    const b = renderer.toCanvas(m.origin.x + m.width * m.resolution, m.origin.y + m.height * m.resolution);
+    return {
+      canvas: [Math.round(c.width), Math.round(c.height)],
+      inner: Math.round(inner),
+      map: { left: a.x, right: b.x, top: b.y, bottom: a.y },
+      fill: Math.max((b.x - a.x) / (c.width - 2 * renderer.pad), (a.y - b.y) / (c.height - 2 * renderer.pad)),
+      viewBottom: r('.view').bottom,
+      side: Math.round(r('#panels').width),
+      panelsShown: getComputedStyle(document.getElementById('panels')).display !== 'none',
+      actions: ['#plan', '#live', '#show-cost', '#cost-planner', '#zoom-fit', '#tools'].filter((s) => !onScreen(s)),
+      preset: Math.round(r('#preset').width),
+      vh: window.innerHeight,
+      refits: window.hplsv.ui.refits,
+    };
+  });
+}
+
+test('on the warehouse the map takes the view’s width and fills it at Fit; zoom uses the whole canvas; the side column resizes, hides and scrolls on its own', async () => {
+  // (the warehouse is stored by an earlier test)
+  await page.selectOption('#stored-map', 'warehouse');
+  await page.waitForFunction(() => window.hplsv.store.scene.mapName === 'warehouse' && !window.hplsv.ui.planning, null, { timeout: 60000 });
+  for (const [w, h] of [[1280, 800], [1920, 1080]]) {
+    await resizeTo(w, h);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.click('#zoom-fit');
+    const f = await mapFacts();
+    console.log(`layout ${w}×${h} on the warehouse: canvas ${f.canvas.join('×')} px in a ${f.inner} px view, the map fills ${(100 * f.fill).toFixed(0)} % of it at Fit, side column ${f.side} px`);
+    // the canvas is the view's width, not a strip of the map's shape (was 322 of 886 px)
+    assert.ok(f.canvas[0] >= f.inner - 1, `${w}×${h}: canvas ${f.canvas[0]} px of the view's ${f.inner}`);
+    assert.ok(f.fill >= 0.99, `${w}×${h}: the map fills ${(100 * f.fill).toFixed(1)} % of the canvas in its tighter direction`);
+    assert.ok(f.viewBottom <= f.vh + 1, `${w}×${h}: the view ends on screen (${f.viewBottom} of ${f.vh})`);
+    assert.deepEqual(f.actions, [], `${w}×${h}: the plan's actions are on screen`);
+    assert.ok(f.preset >= 120, `${w}×${h}: the preset picker is ${f.preset} px wide, its name readable`);
+    // Train and the model: one click on the column's table of contents, the page itself unmoved
+    await page.click('.panel-nav a[href="#train-h"]');
+    await page.waitForFunction(() => {
+      const b = document.getElementById('train-start').getBoundingClientRect();
+      return b.top >= 0 && b.bottom <= window.innerHeight;
+    });
+    assert.ok(await page.locator('#zoom-fit').isVisible());
+    const still = await mapFacts();
+    assert.deepEqual(still.actions, [], `${w}×${h}: with Train in view, the map's actions still are`);
+    await page.click('.panel-nav a[href="#results-h"]');
+  }
+  // zoomed in, the map covers the canvas's whole width (the old canvas kept a zoom in its strip)
+  await resizeTo(1280, 800);
+  await page.click('#zoom-fit');
+  for (let k = 0; k < 8; k++) await page.click('#zoom-in');
+  let f = await mapFacts();
+  assert.ok(f.map.left <= 8 && f.map.right >= f.canvas[0] - 8, `zoomed, the map spans the canvas: ${JSON.stringify(f.map)} in ${f.canvas}`);
+  await page.click('#zoom-fit');
+
+  // the splitter: arrows widen the column by 20 px a press, and the map refits to what is left
+  const before = await mapFacts();
+  await page.focus('#splitter');
+  for (let k = 0; k < 5; k++) await page.keyboard.press('ArrowLeft');
+  await page.waitForFunction((n) => window.hplsv.ui.refits > n, before.refits);
+  f = await mapFacts();
+  assert.ok(Math.abs(f.side - before.side - 100) <= 2, `five presses: the column ${before.side} → ${f.side} px`);
+  assert.ok(f.canvas[0] <= before.canvas[0] - 90 && f.canvas[0] >= f.inner - 1, `the map narrowed with it: ${before.canvas[0]} → ${f.canvas[0]} px (view ${f.inner})`);
+  assert.equal(await page.getAttribute('#splitter', 'aria-valuenow'), String(f.side));
+  assert.equal(await page.evaluate(() => localStorage.getItem('hplsv.sideWidth')), String(f.side), 'kept for the next visit');
+  // dragged with the pointer: the column's edge follows it
+  const sp = await page.locator('#splitter').boundingBox();
+  await page.mouse.move(sp.x + sp.width / 2, sp.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(sp.x + sp.width / 2 + 60, sp.y + 100, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForFunction((w) => Math.abs(document.getElementById('panels').getBoundingClientRect().width - (w - 60)) <= 2, f.side);
+  // a double-click puts it back to its default
+  await page.dblclick('#splitter');
+  await page.waitForFunction((w) => Math.abs(document.getElementById('panels').getBoundingClientRect().width - w) <= 2, before.side);
+  assert.equal(await page.evaluate(() => localStorage.getItem('hplsv.sideWidth')), null);
+
+  // hidden, the map takes the page's width; the button (or \) brings the column back
+  await page.click('#toggle-panels');
+  await page.waitForFunction(() => document.getElementById('scene-canvas').getBoundingClientRect().width >= document.querySelector('main').clientWidth - 60);
+  f = await mapFacts();
+  assert.equal(f.panelsShown, false);
+  assert.equal(await page.getAttribute('#toggle-panels', 'aria-expanded'), 'false');
+  const mainW = await page.evaluate(() => document.querySelector('main').clientWidth);
+  assert.ok(f.canvas[0] >= mainW - 60, `panels hidden: canvas ${f.canvas[0]} px of the page's ${mainW}`);
+  assert.ok(f.fill >= 0.99);
+  await shot('11-warehouse-panels-hidden');
+  await page.focus('#scene-canvas');
+  await page.keyboard.press('\\');
+  await page.waitForFunction(() => getComputedStyle(document.getElementById('panels')).display !== 'none');
+  assert.equal(await page.getAttribute('#toggle-panels', 'aria-expanded'), 'true');
+
+  // a phone: one column, the map the view's width and most of the screen's height
+  await resizeTo(390, 844);
+  await page.click('#zoom-fit');
+  f = await mapFacts();
+  assert.ok(f.canvas[0] >= f.inner - 1, `phone: canvas ${f.canvas[0]} of ${f.inner} px`);
+  assert.ok(f.fill >= 0.99 && f.canvas[1] >= 0.5 * f.vh, `phone: the warehouse at ${f.canvas.join('×')} px`);
+  assert.equal(await page.locator('#splitter').isVisible(), false, 'no splitter in one column');
+  await shot('11-warehouse-phone');
+  await resizeTo(1280, 800);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await loadPresetAndWait('demo');
+});
+
 test('the cost-layer filter draws that layer’s own cost, and says when a planner has none', async () => {
   await loadPresetAndWait('lobby');
   await page.selectOption('#cost-planner', 'oracle');
@@ -1797,7 +1917,8 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
     const narrow = await small(phone);
     assert.deepEqual(narrow.out, [], `controls under 24 px at 390×844 (of ${narrow.n})`);
     // the tools sit right above the map: picking one scrolls nothing
-    await phone.evaluate(() => document.getElementById('scene-canvas').scrollIntoView({ block: 'center' }));
+    // (the tools at the screen's top, the map under them: the map takes most of a phone's height)
+    await phone.evaluate(() => document.getElementById('tools').scrollIntoView({ block: 'start' }));
     const y0 = await phone.evaluate(() => window.scrollY);
     await phone.tap('label:has(input[value=goal])');
     assert.ok(await phone.isChecked('input[name=tool][value=goal]'));

@@ -7,6 +7,7 @@ import { api, ApiError, hasToken, setToken } from './api.js';
 import { download, navPaths, plansCsv } from './export.js';
 import { $, showError } from './dom.js';
 import { bindLayout } from './layout.js';
+import { costAt, stepAt, zonesAt } from './marks.js';
 import { SceneStore } from './scene.js';
 import { Renderer, PLANNERS, COLOURS, setPlanners, WALL, contrast, costColour, drawColourScale, poseAt, predictedAt } from './draw.js';
 import { bindModels, loadModels } from './models.js';
@@ -64,12 +65,19 @@ function redraw() {
   const showCost = $('show-cost').checked;
   const only = $('cost-path-only').checked && showCost;
   const plans = only ? { [$('cost-planner').value]: ui.plans[$('cost-planner').value] } : ui.plans;
-  const top = ui.costMap ? ui.costMap.top : 0;
+  // at the slider's time: the zones and the cost map of that time step of a space-time plan
+  // (marks.js), else the plan's own (its first step's)
+  // (every planner reads the scene's zones alike: the first space-time plan's are drawn)
+  const zonesOf = ui.time != null ? PLANNERS.find((p) => ui.plans[p] && ui.plans[p].predictions && ui.plans[p].predictions.length) : null;
+  const zones = zonesOf ? zonesAt(ui.plans[zonesOf], ui.time) : ui.zones;
+  const costMap = showCost ? costMapAt(ui.costMap, ui.plans[ui.costMapPlanner], ui.time) : null;
+  const top = costMap ? costMap.top : 0;
+  ui.drawnAt = { zones, costMap, zonesOf };
   renderer.draw({
     scene: store.scene,
     plans,
-    zones: ui.zones,
-    costMap: showCost ? ui.costMap : null,
+    zones,
+    costMap,
     costTop: top,
     showZone: $('show-zone').checked,
     showCostMap: showCost,
@@ -102,9 +110,11 @@ function redraw() {
   const cm = ui.costMap;
   $('cost-legend-planner').textContent = showCost
     ? cm
-      ? cm.wanted && !cm.layer
-        ? `(${ui.costMapPlanner} prices no layer apart: all layers shown, not ${cm.wanted} alone)`
-        : `(${ui.costMapPlanner}${cm.layer ? `, the ${cm.layer} layer only` : ', all layers'}, max c_s over the moves into each cell)`
+      ? costMap && costMap.step
+        ? `(${ui.costMapPlanner}, all layers, at ${costMap.t.toFixed(1)} s: time step ${costMap.step} of its space-time plan)`
+        : cm.wanted && !cm.layer
+          ? `(${ui.costMapPlanner} prices no layer apart: all layers shown, not ${cm.wanted} alone)`
+          : `(${ui.costMapPlanner}${cm.layer ? `, the ${cm.layer} layer only` : ', all layers'}, max c_s over the moves into each cell)`
       : '(plan to see it)'
     : '';
   const legend = $('path-legend');
@@ -187,10 +197,34 @@ async function loadKnobs() {
     $('robot').value = 'robot';
     return;
   }
+  loadTimeKnobs(info.knobs || []);
   POINT_ROBOT = info.profiles.point_robot;
   const radius = info.knobs.find((k) => k.name === 'robot_radius')?.default;
   if (radius != null) {
     $('robot').querySelector('option[value=robot]').textContent = `${radius} m robot, inflated (the API's default)`;
+  }
+}
+
+/** The space-time knobs' fields, each a knob of `GET /v1/params`. */
+const TIME_FIELDS = [['prediction-horizon', 'prediction_horizon_s'], ['time-step', 'time_step_s']];
+
+/** The space-time knobs' defaults, bounds and descriptions from the server's declarations. */
+function loadTimeKnobs(knobs) {
+  const of = (name) => knobs.find((k) => k.name === name);
+  for (const [id, name] of [['time-aware', 'time_aware'], ['allow-wait', 'allow_wait']]) {
+    const k = of(name);
+    if (!k) continue;
+    $(id).checked = !!k.default;
+    $(id).closest('label').title = k.description;
+  }
+  for (const [id, name] of TIME_FIELDS) {
+    const k = of(name);
+    if (!k) continue;
+    const input = $(id);
+    input.value = String(k.default);
+    if (k.minimum != null) input.min = String(k.minimum);
+    if (k.maximum != null) input.max = String(k.maximum);
+    input.title = `${k.description} (${k.minimum} to ${k.maximum} ${k.unit})`;
   }
 }
 
@@ -202,6 +236,14 @@ function optionsFor(planner) {
   for (const [id, key] of [['max-expansions', 'max_expansions'], ['timeout-ms', 'timeout_ms']]) {
     const v = $(id).value.trim();
     if (v !== '' && Number.isFinite(Number(v))) params[key] = Number(v);
+  }
+  // what a space-time plan assumes about people walking (an empty or bad field is the
+  // server's to refuse, by name)
+  params.time_aware = $('time-aware').checked;
+  params.allow_wait = $('allow-wait').checked;
+  for (const [id, key] of TIME_FIELDS) {
+    const v = $(id).value.trim();
+    params[key] = v === '' ? v : Number(v);
   }
   if (LEARNED.has(planner)) {
     const model = $('model').value;
@@ -235,6 +277,20 @@ async function planBatch(planners, signal, onResult) {
   }
 }
 
+/** The cost map at time t: the time step's own in a space-time plan that carries it (ranged
+ * to its own top, found once per step), else `cm` as it is. */
+const stepMaps = new WeakMap(); // a step's data → the cost map drawn of it (one image each)
+function costMapAt(cm, plan, t) {
+  if (!cm || !plan) return cm;
+  const at = costAt(plan, t);
+  if (!at || at.data.length !== cm.width * cm.height) return cm;
+  if (!stepMaps.has(at.data)) {
+    const top = at.data.reduce((a, b) => (b > a ? b : a), 0);
+    stepMaps.set(at.data, { ...cm, data: at.data, top, layer: null, step: at.step, t: at.t });
+  }
+  return stepMaps.get(at.data);
+}
+
 /** The cost map to show: the whole one, or one layer's own (when the planner prices it apart),
  * with its top, found once here rather than on every redraw of a pan or zoom. */
 function layerCostMap(r, layer) {
@@ -254,6 +310,9 @@ function showPlans(done = false) {
   const rs = Object.values(ui.plans).filter(Boolean);
   const any = rs[0];
   if (any) ui.zones = any.layers;
+  // the predictor the server says a space-time plan used
+  const timedPlan = rs.find((r) => r.params && r.params.time);
+  if (timedPlan) $('predictor').textContent = timedPlan.params.time.predictor;
   // the cells people block, for the readout (any planner's cost map lists the same ones)
   const withMap = rs.find((r) => r.cost_map);
   if (withMap || done) ui.peopleCells = new Set(withMap ? withMap.cost_map.people_cells || [] : []);
@@ -349,7 +408,11 @@ function showTime(found) {
   const arrivals = found
     .map(([p, r]) => `${p} ${r.times[r.times.length - 1].toFixed(1)} s${r.waits ? ` (${r.waits} wait${r.waits > 1 ? 's' : ''})` : ''}`)
     .join(', ');
-  $('time-value').textContent = `${(ui.time || 0).toFixed(1)} s · arrives: ${arrivals}`;
+  // the time step of the space-time plan that the zones and cost map are drawn for
+  const timed = found.map(([, r]) => r).find((r) => r.predictions && r.predictions.length);
+  const k = timed ? stepAt(timed.predictions, ui.time || 0) : null;
+  const step = k == null ? '' : ` · zones and cost of time step ${k} (${timed.predictions[k].t.toFixed(1)} s)`;
+  $('time-value').textContent = `${(ui.time || 0).toFixed(1)} s${step} · arrives: ${arrivals}`;
 }
 
 /** Re-reads /readyz into the header: after a failed request, the header must not say "ready". */
@@ -954,6 +1017,7 @@ function bind() {
   $('export-csv').addEventListener('click', () => download('paths.csv', plansCsv(ui.plans), 'text/csv'));
   $('stored-map').addEventListener('change', () => loadStoredMap($('stored-map').value));
   $('robot').addEventListener('change', planSoon);
+  for (const id of ['time-aware', 'allow-wait', 'prediction-horizon', 'time-step']) $(id).addEventListener('change', planSoon);
   $('stored-map').addEventListener('focus', loadStoredMaps);
   $('import').addEventListener('change', async () => {
     const files = [...$('import').files];
@@ -1002,7 +1066,7 @@ async function main() {
   const [presets] = await Promise.all([loadPresetList(), loadScenarios(), loadStoredMaps(), reattachTraining()]);
   if (presets.length) await loadPreset(presets[0].name);
   // for the console and the browser tests: the scene, the drawing and the page state
-  window.hplsv = { store, renderer, ui, planAll, redraw, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };
+  window.hplsv = { store, renderer, ui, planAll, redraw, marks: { stepAt, zonesAt }, colours: { COLOURS, WALL, contrast, costColour }, at: { poseAt, predictedAt } };
   document.body.dataset.ready = 'true';
 }
 

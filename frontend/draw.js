@@ -1,6 +1,8 @@
 // draw.js — canvas drawing of a scene, its queue zone, a cost map and plans; world ↔ canvas
 // coordinates and hit tests for the editor. Knows nothing of HTTP or page controls.
 
+import { drawMarks } from './marks.js';
+
 /** The server's planners, in its order (`GET /v1/planners`); filled by `setPlanners`. */
 export const PLANNERS = [];
 
@@ -328,6 +330,17 @@ export class Renderer {
       if (view.stale || (view.pending && view.pending.has(name))) ctx.globalAlpha = 0.3;
       this.drawPath(p.path, COLOURS[name], PLANNERS.indexOf(name));
       ctx.restore();
+    }
+    // on top of every path: each one's seconds, waits and broken norms (marks.js)
+    this.marks = { ticks: 0, waits: 0, violations: 0 };
+    for (const name of PLANNERS) {
+      const p = view.plans[name];
+      if (!(p && p.found && p.path.length)) continue;
+      ctx.save();
+      if (view.stale || (view.pending && view.pending.has(name))) ctx.globalAlpha = 0.3;
+      const d = drawMarks(this, p, COLOURS[name]);
+      ctx.restore();
+      for (const k of Object.keys(d)) this.marks[k] += d[k];
     }
     if (view.time != null) this.drawAtTime(view.plans, view.time);
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));

@@ -257,3 +257,121 @@ async fn bad_time_knobs_are_refused_by_name() {
     assert_eq!(r["params"]["time"]["time_step_s"], 0.25);
     assert_eq!(r["params"]["robot_speed"], 1.2);
 }
+
+/// The cell index (`i + j·width`) of a point of the crossing room.
+fn cell_of(x: f64, y: f64) -> u32 {
+    let (i, j) = ((x / 0.1).floor() as u32, (y / 0.1).floor() as u32);
+    i + j * 100
+}
+
+#[test]
+fn each_time_step_carries_the_zones_and_cost_map_the_plan_read_then() {
+    let timed = plan(PlannerKind::Oracle, |r| r.include_cost_map = true);
+    assert!(timed.predictions.len() > 2);
+    let step = timed.params.time.clone().unwrap().time_step_s;
+    let mut moved = 0;
+    for (k, p) in timed.predictions.iter().enumerate() {
+        // the zones of step k are those of the scene as predicted then, read by a plan of that
+        // frozen scene: the walker where the predictor puts them
+        let mut then = crossing();
+        then.people[0].x = 2.5;
+        then.people[0].y = 0.5 + k as f64 * step;
+        let mut req = PlanRequest::from_scene(then, PlannerKind::Oracle);
+        req.params = req.params.or_point_robot();
+        req.params.time_aware = Some(false);
+        let frozen = service().plan(&req).unwrap();
+        let names: Vec<&str> = p.zones.iter().map(|z| z.scenario.as_str()).collect();
+        let want: Vec<&str> = frozen.layers.iter().map(|l| l.scenario.as_str()).collect();
+        assert_eq!(names, want, "step {k}: the plan's layers, in order");
+        let walkers = p.zones.iter().find(|z| z.scenario == "walkers").unwrap();
+        let frozen_walkers = frozen
+            .layers
+            .iter()
+            .find(|l| l.scenario == "walkers")
+            .unwrap();
+        assert_eq!(
+            walkers.zone_cells, frozen_walkers.zone_cells,
+            "step {k}'s walkers zone"
+        );
+        // (the walker leaves the room at 5.5 s, and their zone with them)
+        assert!(k > 0 || !walkers.zone_cells.is_empty());
+        if walkers.zone_cells != timed.predictions[0].zones[0].zone_cells {
+            moved += 1;
+        }
+        // the first step's cost map is the response's own; every later one is that step's
+        match (k, &p.cost_map) {
+            (0, None) => {}
+            (0, Some(_)) => panic!("step 0's cost map is `cost_map`"),
+            (_, None) => panic!("step {k} has no cost map"),
+            (_, Some(c)) => {
+                assert_eq!(c.len(), 100 * 60);
+                // where the walker's zone is then, the cost is; where it is only at t = 0, not
+                let at_k = walkers
+                    .zone_cells
+                    .iter()
+                    .filter(|&&i| c[i as usize] > 0.0)
+                    .count();
+                assert!(
+                    walkers.zone_cells.is_empty() || at_k > 0,
+                    "step {k}: no cost in its own zone"
+                );
+            }
+        }
+    }
+    assert!(moved > 0, "the walker's zone moves with the walker");
+    let first = timed.cost_map.as_ref().unwrap();
+    let later = timed.predictions.last().unwrap().cost_map.as_ref().unwrap();
+    assert_ne!(
+        &first.data, later,
+        "the last step's cost is not the first's"
+    );
+    // without cost maps asked for, no step carries one
+    let plain = plan(PlannerKind::Oracle, |_| {});
+    assert!(plain.predictions.iter().all(|p| p.cost_map.is_none()));
+    assert!(plain.predictions.iter().all(|p| !p.zones.is_empty()));
+}
+
+#[test]
+fn the_poses_that_break_a_norm_are_named_each_against_its_time_steps_zone() {
+    // astar prices nothing social: its path crosses the walker's zone somewhere
+    let mut checked = 0;
+    for time_aware in [true, false] {
+        let r = plan(PlannerKind::Astar, |r| {
+            r.params.time_aware = Some(time_aware)
+        });
+        let goal = cell_of(9.55, 3.05);
+        let step = r.params.time.as_ref().map(|t| t.time_step_s);
+        for (l, layer) in r.layers.iter().enumerate() {
+            assert_eq!(layer.violation_poses.len(), layer.violations);
+            for (n, pose) in r.path.iter().enumerate() {
+                let zone = match step {
+                    // the zone of the time step the pose falls in
+                    Some(s) => {
+                        let k = hplsv::lattice::slice_of(r.times[n], s, r.predictions.len());
+                        &r.predictions[k].zones[l].zone_cells
+                    }
+                    None => &layer.zone_cells,
+                };
+                let c = cell_of(pose.x, pose.y);
+                let inside = c != goal && zone.contains(&c);
+                assert_eq!(
+                    layer.violation_poses.contains(&(n as u32)),
+                    inside,
+                    "time_aware {time_aware}, {} pose {n}",
+                    layer.scenario
+                );
+                checked += usize::from(inside);
+            }
+        }
+        assert_eq!(
+            r.violations,
+            (0..r.path.len() as u32)
+                .filter(|n| r.layers.iter().any(|l| l.violation_poses.contains(n)))
+                .count()
+        );
+    }
+    assert!(
+        checked > 0,
+        "some pose breaks a norm, so the marks are tested"
+    );
+}

@@ -6,7 +6,7 @@ use super::choose::Chosen;
 use super::keep::Costs;
 use super::knobs::ParamsUsed;
 use super::request::PlanRequest;
-use super::response::{CostMapOut, LayerOut, PlanResponse, Reason};
+use super::response::{CostMapOut, LayerOut, PlanResponse, PredictionOut, Reason, ZoneOut};
 use super::scene::ReadScene;
 use crate::grid::Grid;
 use crate::lattice::yaw_of;
@@ -83,33 +83,36 @@ pub(super) fn response(
     let geo = &scene.geo;
     let goal_cell = scene.goal_cell;
     let layers = &scene.layers;
-    // a pose breaks a layer's norm where that layer's zone is when the robot is there
-    let violations_of = |layer: Option<usize>| -> usize {
-        match &time {
-            None => match layer {
-                None => count_violations(geo, layers, goal_cell, &result.path),
-                Some(k) => {
-                    count_violations(geo, layers.layers[k].as_ref(), goal_cell, &result.path)
+    // a pose breaks a layer's norm where that layer's zone is when the robot is there: the
+    // indices of the poses that do (all layers, or one)
+    let violations_of = |layer: Option<usize>| -> Vec<u32> {
+        result
+            .path
+            .iter()
+            .enumerate()
+            .filter(|&(n, s)| {
+                let at = match &time {
+                    None => layers,
+                    Some(t) => t.layers[t.slices[n]],
+                };
+                let one = |z: &dyn crate::scenario::Zone| {
+                    crate::scenario::violates_at(geo, z, goal_cell, s.i, s.j)
+                };
+                match layer {
+                    None => at.layers.iter().any(|z| one(z.as_ref())),
+                    Some(l) => one(at.layers[l].as_ref()),
                 }
-            },
-            Some(t) => result
-                .path
-                .iter()
-                .zip(&t.slices)
-                .filter(|(s, k)| {
-                    let at = t.layers[**k];
-                    let one = |z: &dyn crate::scenario::Zone| {
-                        crate::scenario::violates_at(geo, z, goal_cell, s.i, s.j)
-                    };
-                    match layer {
-                        None => at.layers.iter().any(|z| one(z.as_ref())),
-                        Some(l) => one(at.layers[l].as_ref()),
-                    }
-                })
-                .count(),
-        }
+            })
+            .map(|(n, _)| n as u32)
+            .collect()
     };
-    let violations = violations_of(None);
+    let violations = violations_of(None).len();
+    debug_assert_eq!(
+        time.is_none()
+            .then(|| count_violations(geo, layers, goal_cell, &result.path)),
+        time.is_none().then_some(violations),
+        "the poses marked are the ones counted"
+    );
     let cost_map = req.include_cost_map.then(|| CostMapOut {
         width: req.scene.map.width,
         height: req.scene.map.height,
@@ -174,26 +177,52 @@ pub(super) fn response(
         .layers
         .iter()
         .enumerate()
-        .map(|(k, l)| LayerOut {
-            scenario: l.scenario().to_string(),
-            members: l.members(),
-            violations: violations_of(Some(k)),
-            zone_cells: zone_cells(geo, l.as_ref(), goal_cell),
-            params: l.params_used(),
-            // a layer's own cost, where a part prices it (alone or with others)
-            cost_map: req
-                .include_cost_map
-                .then(|| {
-                    chosen
-                        .parts
-                        .iter()
-                        .zip(&costs.parts)
-                        .find(|(part, _)| part.layers.as_ref().is_some_and(|ks| ks.contains(&k)))
-                        .map(|(_, m)| m.map().entering_costs(geo, grid.blocked()))
-                })
-                .flatten(),
+        .map(|(k, l)| {
+            let poses = violations_of(Some(k));
+            LayerOut {
+                scenario: l.scenario().to_string(),
+                members: l.members(),
+                violations: poses.len(),
+                violation_poses: poses,
+                zone_cells: zone_cells(geo, l.as_ref(), goal_cell),
+                params: l.params_used(),
+                // a layer's own cost, where a part prices it (alone or with others)
+                cost_map: req
+                    .include_cost_map
+                    .then(|| {
+                        chosen
+                            .parts
+                            .iter()
+                            .zip(&costs.parts)
+                            .find(|(part, _)| {
+                                part.layers.as_ref().is_some_and(|ks| ks.contains(&k))
+                            })
+                            .map(|(_, m)| m.map().entering_costs(geo, grid.blocked()))
+                    })
+                    .flatten(),
+            }
         })
         .collect();
+    let predictions = time
+        .as_ref()
+        .map(|t| {
+            t.predictions
+                .iter()
+                .zip(t.layers)
+                .map(|(p, at)| PredictionOut {
+                    zones: at
+                        .layers
+                        .iter()
+                        .map(|l| ZoneOut {
+                            scenario: l.scenario().to_string(),
+                            zone_cells: zone_cells(geo, l.as_ref(), goal_cell),
+                        })
+                        .collect(),
+                    ..p.clone()
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     PlanResponse {
         found: result.outcome == Outcome::Reached,
         cost: match result.outcome {
@@ -278,7 +307,7 @@ pub(super) fn response(
             time_aware: time.is_some(),
             time: time.as_ref().map(|t| t.used.clone()),
         },
-        predictions: time.map(|t| t.predictions).unwrap_or_default(),
+        predictions,
         cost_map,
         nav_msgs,
     }

@@ -67,7 +67,7 @@ fn layer_params_schema() -> utoipa::openapi::Object {
 
 /// How one scenario read the scene: who it involves, its zone and the path's violations of it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"scenario": "queue", "members": [0, 1], "violations": 0, "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}))]
+#[schema(example = json!({"scenario": "queue", "members": [0, 1], "violations": 0, "violation_poses": [], "zone_cells": [464, 465], "params": {"link_distance": 2.5, "margin": 1.0, "entry_half_width": 0.5}}))]
 pub struct LayerOut {
     /// The scenario.
     #[schema(example = "queue")]
@@ -79,6 +79,11 @@ pub struct LayerOut {
     /// Path states whose cell centre lies in this scenario's zone (the goal cell excepted).
     #[schema(example = 0)]
     pub violations: usize,
+    /// Where the path breaks this scenario's norm: indices into `path` of the poses
+    /// `violations` counts (in a space-time plan, each against the zone of its time step).
+    #[serde(default)]
+    #[schema(example = json!([]))]
+    pub violation_poses: Vec<u32>,
     /// The zone as cells: indices `i + j·width` (like `map.data`) of the cells whose centre
     /// lies in it, the goal cell excepted: the cells `violations` counts.
     #[schema(example = json!([464, 465]))]
@@ -93,9 +98,11 @@ pub struct LayerOut {
     pub cost_map: Option<Vec<f32>>,
 }
 
-/// Where the scene's people are predicted to be at one time of a space-time plan.
+/// Where the scene's people are predicted to be at one time step of a space-time plan, and
+/// what the plan read of the scene then: each scenario's zone and, with `include_cost_map`,
+/// the social cost.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[schema(example = json!({"t": 0.5, "people": [{"x": 3.4, "y": 2.0}, null]}))]
+#[schema(example = json!({"t": 0.5, "people": [{"x": 3.4, "y": 2.0}, null], "zones": [{"scenario": "walkers", "zone_cells": [464, 465]}]}))]
 pub struct PredictionOut {
     /// Seconds from the plan's start.
     #[schema(example = 0.5)]
@@ -103,6 +110,28 @@ pub struct PredictionOut {
     /// Each person of the scene, in order, at that time; null where the predictor lost them.
     #[schema(example = json!([{"x": 3.4, "y": 2.0}, null]))]
     pub people: Vec<Option<PointOut>>,
+    /// Each scenario's zone at this time step, in the order of `layers`: the zones a pose
+    /// of this time step is counted against.
+    #[serde(default)]
+    #[schema(example = json!([{"scenario": "walkers", "zone_cells": [464, 465]}]))]
+    pub zones: Vec<ZoneOut>,
+    /// With `include_cost_map`: the social cost of entering each cell at this time step, as
+    /// `cost_map.data` is for the first (row-major from the map's origin).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(example = json!(null))]
+    pub cost_map: Option<Vec<f32>>,
+}
+
+/// One scenario's zone at one time step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[schema(example = json!({"scenario": "walkers", "zone_cells": [464, 465]}))]
+pub struct ZoneOut {
+    /// The scenario.
+    #[schema(example = "walkers")]
+    pub scenario: String,
+    /// The zone's cells, indices `i + j·width`, the goal cell excepted (as `layers[].zone_cells`).
+    #[schema(example = json!([464, 465]))]
+    pub zone_cells: Vec<u32>,
 }
 
 /// A point in the map frame, metres.

@@ -26,7 +26,7 @@ use crate::scenario::Layers;
 use crate::scene::Person;
 use crate::search::Outcome;
 use crate::social::lazy::{LazyCosts, PlanCosts};
-use crate::social::{LayerStats, ProviderError};
+use crate::social::{LayerStats, ProviderError, SocialCostMap};
 use crate::spacetime::{TimedCost, TimedParams, TimedResult, astar_timed, price_timed};
 
 type CellSet = HashSet<usize, foldhash::fast::FixedState>;
@@ -295,23 +295,35 @@ pub(super) fn plan_timed(
     let search_ms = t_search.elapsed().saturating_sub(fill).as_secs_f64() * 1e3;
     let mut rows = 0;
     let mut first = None;
+    // a plan out of its time fills nothing more
+    let whole = req.include_cost_map && !out_of_time && timed.result.outcome != Outcome::Cancelled;
+    // with cost maps asked for, each later step's social cost too (the slider's time on the
+    // page): every table of the step filled, then their max, as the first step's `cost_map`
+    let mut step_maps = Vec::with_capacity(n);
     for (k, mut c) in costs.steps.into_iter().enumerate() {
         if let Some(e) = c.take_error() {
             return Err(e.into());
         }
-        rows += c.rows;
         if k == 0 {
+            rows += c.rows;
             first = Some(c);
-        } else {
-            prepare_ms += c.fill_time.as_secs_f64() * 1e3;
+            continue;
         }
+        if whole {
+            c.fill_all()?;
+            let maps: Vec<&SocialCostMap> = c.parts().iter().map(|p| p.map().as_ref()).collect();
+            step_maps.push(Some(match maps.len() {
+                0 => vec![0.0; geo.cells()],
+                _ => SocialCostMap::max_of(&maps).entering_costs(&geo, grid.blocked()),
+            }));
+        }
+        rows += c.rows;
+        prepare_ms += c.fill_time.as_secs_f64() * 1e3;
     }
     if timed.result.outcome == Outcome::Cancelled {
         return Err(PlanError::Cancelled);
     }
     let mut first = first.expect("at least one time step");
-    // a plan out of its time fills nothing more
-    let whole = req.include_cost_map && !out_of_time;
     if whole {
         first.fill_all()?;
     }
@@ -336,6 +348,13 @@ pub(super) fn plan_timed(
                 .into_iter()
                 .map(|p| p.map(|p| PointOut { x: p.x, y: p.y }))
                 .collect(),
+            // the zones are the response's to draw (respond.rs)
+            zones: Vec::new(),
+            // the first step's is the response's `cost_map`, filled below from the kept tables
+            cost_map: k
+                .checked_sub(1)
+                .and_then(|k| step_maps.get_mut(k))
+                .and_then(Option::take),
         })
         .collect();
     Ok(respond::response(

@@ -486,7 +486,7 @@ test('a space-time plan: the time slider moves each robot along its path and the
   const b = await at(2);
   assert.ok(Math.hypot(b.robot.x - a.robot.x, b.robot.y - a.robot.y) > 0.5, `the robot moved: ${JSON.stringify([a, b])}`);
   assert.ok(Math.hypot(b.person.x - a.person.x, b.person.y - a.person.y) > 0.5, `the walker moved: ${JSON.stringify([a, b])}`);
-  assert.match(b.text, /^2\.0 s · arrives: /);
+  assert.match(b.text, /^2\.0 s · zones and cost of time step 4 \(2\.0 s\) · arrives: /);
   // the slider sits under the map: moving it keeps the whole map on screen
   const map = await page.locator('#scene-canvas').boundingBox();
   const vp = page.viewportSize();
@@ -507,6 +507,119 @@ test('a space-time plan: the time slider moves each robot along its path and the
   const changed = drawnAt2.filter((v, k) => v !== drawnAt0[k]).length;
   assert.ok(changed > 40, `the predicted walker is drawn at 2 s: ${changed} channel values differ`);
   await shot('03b-time-slider');
+});
+
+/** Sets the time slider and waits for the page to take it. */
+async function slideTo(t) {
+  await page.locator('#time-slider').fill(String(t));
+  await page.waitForFunction((t) => window.hplsv.ui.time === t, t);
+}
+
+test('time made visible: the zones and cost map of the slider’s time step, a tick a second, waits and a cross where a norm breaks, the prediction settings shown and sent', async () => {
+  await loadPresetAndWait('crossing');
+  await page.check('#show-cost');
+  await page.selectOption('#cost-planner', 'oracle');
+  await planAndWait();
+  // what is drawn at a time: the time step's zones and cost map, the same arrays the plan sent
+  const drawn = () => page.evaluate(() => {
+    const { ui, marks } = window.hplsv;
+    const r = ui.plans.oracle;
+    const k = marks.stepAt(r.predictions, ui.time);
+    const walkers = (zs) => zs.find((z) => z.scenario === 'walkers').zone_cells;
+    // the zones are the first space-time plan's (every planner reads the same)
+    const z = ui.plans[ui.drawnAt.zonesOf];
+    return {
+      k,
+      zonesOfStep: ui.drawnAt.zones === z.predictions[k].zones && walkers(z.predictions[k].zones).join() === walkers(r.predictions[k].zones).join(),
+      costOfStep: k === 0 ? ui.drawnAt.costMap.data === r.cost_map.data : ui.drawnAt.costMap.data === r.predictions[k].cost_map,
+      walkers: walkers(ui.drawnAt.zones).join(','),
+      firstWalkers: walkers(r.layers).join(','),
+      legend: document.getElementById('cost-legend-planner').textContent,
+    };
+  });
+  const canvas = () => page.evaluate(() => {
+    const c = document.getElementById('scene-canvas');
+    return Array.from(c.getContext('2d').getImageData(0, 0, c.width, c.height).data);
+  });
+  await slideTo(0);
+  const a = await drawn();
+  const imageA = await canvas();
+  assert.equal(a.k, 0);
+  assert.ok(a.zonesOfStep && a.costOfStep, `t = 0: ${JSON.stringify(a)}`);
+  assert.equal(a.walkers, a.firstWalkers, 'step 0’s zones are the plan’s layers');
+  await slideTo(2);
+  const b = await drawn();
+  assert.equal(b.k, 4, 'the server’s step at 2 s (0.5 s steps)');
+  assert.ok(b.zonesOfStep && b.costOfStep, `t = 2: the step's zones and cost map are drawn: ${JSON.stringify({ ...b, walkers: undefined, firstWalkers: undefined })}`);
+  assert.notEqual(b.walkers, a.walkers, 'the walker’s zone moved with them');
+  assert.match(b.legend, /at 2\.0 s: time step 4/);
+  // and the picture changed with it (the robot and the walker moved too, but so did the cost)
+  const imageB = await canvas();
+  assert.ok(imageB.some((v, k) => v !== imageA[k]));
+  await shot('03c-time-step-cost');
+  await page.uncheck('#show-cost');
+
+  // marks on every path: a tick each whole second, a ring each wait, a cross each broken norm
+  const marks = async () => page.evaluate(() => {
+    const { ui, renderer } = window.hplsv;
+    let ticks = 0;
+    let waits = 0;
+    let broken = 0;
+    for (const r of Object.values(ui.plans)) {
+      if (!r || !r.found) continue;
+      ticks += Math.floor(r.times.at(-1) + 1e-9);
+      for (let n = 1; n < r.path.length; n++) {
+        const same = (a, b) => a.x === b.x && a.y === b.y;
+        if (same(r.path[n - 1], r.path[n]) && !(n > 1 && same(r.path[n - 2], r.path[n - 1]))) waits++;
+      }
+      for (const l of r.layers) {
+        if (l.violation_poses.length !== l.violations) throw new Error(`${l.scenario}: ${l.violation_poses.length} poses for ${l.violations} violations`);
+        broken += l.violations;
+      }
+    }
+    return { want: { ticks, waits, violations: broken }, drawn: renderer.marks };
+  });
+  let m = await marks();
+  assert.ok(m.want.ticks > 0);
+  assert.deepEqual(m.drawn, m.want, 'crossing: the marks drawn are the plans’');
+  // the lobby rush: plain A* walks through the talking group, and each state that does is crossed
+  await loadPresetAndWait('lobby-rush');
+  await planAndWait();
+  m = await marks();
+  assert.ok(m.want.violations > 0 && m.want.waits > 0, `the lobby rush breaks norms and waits: ${JSON.stringify(m.want)}`);
+  assert.deepEqual(m.drawn, m.want, 'lobby rush: the marks drawn are the plans’');
+  const red = await pixelsNear('#d7191c', 30);
+  assert.ok(red > 20, `the crosses are on the map: ${red} px`);
+  await shot('03d-marks');
+
+  // the prediction settings: the server's defaults shown, and what is set there is what plans use
+  assert.equal(await page.inputValue('#prediction-horizon'), '6');
+  assert.equal(await page.inputValue('#time-step'), '0.5');
+  const used = () => page.evaluate(() => {
+    const r = window.hplsv.ui.plans.oracle;
+    return { time: r.params.time || null, aware: r.params.time_aware, predictions: (r.predictions || []).length, predictor: document.getElementById('predictor').textContent };
+  });
+  let u = await used();
+  assert.equal(u.predictor, u.time.predictor);
+  await page.fill('#prediction-horizon', '3');
+  await page.fill('#time-step', '1');
+  await planAndWait();
+  u = await used();
+  assert.deepEqual([u.time.prediction_horizon_s, u.time.time_step_s, u.predictions], [3, 1, 4], JSON.stringify(u));
+  await page.uncheck('#time-aware');
+  await planAndWait();
+  u = await used();
+  assert.equal(u.aware, false);
+  assert.equal(u.predictions, 0, 'planned frozen: no predictions');
+  await page.check('#time-aware');
+  // out of the server's range: refused, by the field's name
+  await page.fill('#prediction-horizon', '99');
+  await planAndWait();
+  assert.match(await page.textContent('#plan-error'), /prediction_horizon_s/);
+  await page.fill('#prediction-horizon', '6');
+  await page.fill('#time-step', '0.5');
+  await planAndWait();
+  assert.equal(await page.isHidden('#plan-error'), true);
 });
 
 test('the cost map can be toggled on and off', async () => {

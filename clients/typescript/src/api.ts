@@ -1034,6 +1034,7 @@ export interface components {
          *         "margin": 1
          *       },
          *       "scenario": "queue",
+         *       "violation_poses": [],
          *       "violations": 0,
          *       "zone_cells": [
          *         464,
@@ -1061,6 +1062,12 @@ export interface components {
              * @example 0
              */
             violations: number;
+            /**
+             * @description Where the path breaks this scenario's norm: indices into `path` of the poses
+             *     `violations` counts (in a space-time plan, each against the zone of its time step).
+             * @example []
+             */
+            violation_poses?: number[];
             /**
              * @description The zone as cells: indices `i + j·width` (like `map.data`) of the cells whose centre
              *     lies in it, the goal cell excepted: the cells `violations` counts.
@@ -2664,7 +2671,9 @@ export interface components {
             pose: components["schemas"]["RosPose"];
         };
         /**
-         * @description Where the scene's people are predicted to be at one time of a space-time plan.
+         * @description Where the scene's people are predicted to be at one time step of a space-time plan, and
+         *     what the plan read of the scene then: each scenario's zone and, with `include_cost_map`,
+         *     the social cost.
          * @example {
          *       "people": [
          *         {
@@ -2673,7 +2682,16 @@ export interface components {
          *         },
          *         null
          *       ],
-         *       "t": 0.5
+         *       "t": 0.5,
+         *       "zones": [
+         *         {
+         *           "scenario": "walkers",
+         *           "zone_cells": [
+         *             464,
+         *             465
+         *           ]
+         *         }
+         *       ]
          *     }
          */
         PredictionOut: {
@@ -2694,6 +2712,26 @@ export interface components {
              *     ]
              */
             people: (null | components["schemas"]["PointOut"])[];
+            /**
+             * @description Each scenario's zone at this time step, in the order of `layers`: the zones a pose
+             *     of this time step is counted against.
+             * @example [
+             *       {
+             *         "scenario": "walkers",
+             *         "zone_cells": [
+             *           464,
+             *           465
+             *         ]
+             *       }
+             *     ]
+             */
+            zones?: components["schemas"]["ZoneOut"][];
+            /**
+             * @description With `include_cost_map`: the social cost of entering each cell at this time step, as
+             *     `cost_map.data` is for the first (row-major from the map's origin).
+             * @example null
+             */
+            cost_map?: number[] | null;
         };
         /** @description A preset's name and what it shows. */
         PresetInfo: {
@@ -4698,6 +4736,31 @@ export interface components {
              * @example 0.2
              */
             spread?: number | null;
+        };
+        /**
+         * @description One scenario's zone at one time step.
+         * @example {
+         *       "scenario": "walkers",
+         *       "zone_cells": [
+         *         464,
+         *         465
+         *       ]
+         *     }
+         */
+        ZoneOut: {
+            /**
+             * @description The scenario.
+             * @example walkers
+             */
+            scenario: string;
+            /**
+             * @description The zone's cells, indices `i + j·width`, the goal cell excepted (as `layers[].zone_cells`).
+             * @example [
+             *       464,
+             *       465
+             *     ]
+             */
+            zone_cells: number[];
         };
     };
     responses: never;

@@ -99,6 +99,7 @@ from .train_overrides_scenes_moving import TrainOverridesScenesMoving
 from .train_overrides_scenes_walkers import TrainOverridesScenesWalkers
 from .train_request import TrainRequest
 from .walkers_params import WalkersParams
+from .zone_out import ZoneOut
 
 __all__ = (
     "BatchItem",
@@ -200,4 +201,5 @@ __all__ = (
     "TrainOverridesScenesWalkers",
     "TrainRequest",
     "WalkersParams",
+    "ZoneOut",
 )

@@ -21,7 +21,7 @@ class LayerOut:
 
     Example:
         {'members': [0, 1], 'params': {'entry_half_width': 0.5, 'link_distance': 2.5, 'margin': 1.0}, 'scenario':
-            'queue', 'violations': 0, 'zone_cells': [464, 465]}
+            'queue', 'violation_poses': [], 'violations': 0, 'zone_cells': [464, 465]}
 
     Attributes:
         scenario (str): The scenario. Example: queue.
@@ -33,6 +33,9 @@ class LayerOut:
             lies in it, the goal cell excepted: the cells `violations` counts. Example: [464, 465].
         params (LayerOutParams): The scenario's parameters after defaults (its `params.<scenario>` fields), and what it
             read (e.g. the groups found).
+        violation_poses (list[int] | Unset): Where the path breaks this scenario's norm: indices into `path` of the
+            poses
+            `violations` counts (in a space-time plan, each against the zone of its time step). Example: [].
         cost_map (list[float] | None | Unset): This layer's own per-cell social cost, with `include_cost_map` and a
             planner that
             prices layers apart (oracle, and hplsv with one model per scenario).
@@ -43,6 +46,7 @@ class LayerOut:
     violations: int
     zone_cells: list[int]
     params: LayerOutParams
+    violation_poses: list[int] | Unset = UNSET
     cost_map: list[float] | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -56,6 +60,10 @@ class LayerOut:
         zone_cells = self.zone_cells
 
         params = self.params.to_dict()
+
+        violation_poses: list[int] | Unset = UNSET
+        if not isinstance(self.violation_poses, Unset):
+            violation_poses = self.violation_poses
 
         cost_map: list[float] | None | Unset
         if isinstance(self.cost_map, Unset):
@@ -77,6 +85,8 @@ class LayerOut:
                 "params": params,
             }
         )
+        if violation_poses is not UNSET:
+            field_dict["violation_poses"] = violation_poses
         if cost_map is not UNSET:
             field_dict["cost_map"] = cost_map
 
@@ -96,6 +106,8 @@ class LayerOut:
         zone_cells = cast(list[int], d.pop("zone_cells"))
 
         params = LayerOutParams.from_dict(d.pop("params"))
+
+        violation_poses = cast(list[int], d.pop("violation_poses", UNSET))
 
         def _parse_cost_map(data: object) -> list[float] | None | Unset:
             if data is None:
@@ -120,6 +132,7 @@ class LayerOut:
             violations=violations,
             zone_cells=zone_cells,
             params=params,
+            violation_poses=violation_poses,
             cost_map=cost_map,
         )
 

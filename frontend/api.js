@@ -153,6 +153,10 @@ export const api = {
   model: async (id) => (await request('GET', `/v1/models/${encodeURIComponent(id)}`)).data,
   /** Stores a map_server map (a FormData of `yaml` and `image`) as `name`; its summary. */
   putMap: async (name, form) => (await request('PUT', `/v1/maps/${encodeURIComponent(name)}`, form)).data,
+  /** Deletes a stored map (authorised, as every write is). */
+  deleteMap: async (name) => {
+    await request('DELETE', `/v1/maps/${encodeURIComponent(name)}`);
+  },
   /** The training jobs (authorised as writes are: where the page may not train, it gets 401/403). */
   jobs: async () => (await request('GET', '/v1/train')).data.jobs,
   startTraining: async (body) => {

@@ -89,6 +89,7 @@ function redraw() {
     // the planners whose path on screen is for an earlier scene (their new plan still coming)
     pending: ui.pending,
     time: ui.time,
+    measure: ui.measure,
   });
   const bar = renderer.scaleBar;
   if (bar) {
@@ -497,6 +498,7 @@ function syncSceneControls() {
   $('start-yaw').value = Math.round((start.yaw * 180) / Math.PI);
   $('goal-x').value = goal.x.toFixed(2);
   $('goal-y').value = goal.y.toFixed(2);
+  $('goal-yaw').value = goal.yaw == null ? '' : Math.round((goal.yaw * 180) / Math.PI);
   renderPeople();
 }
 
@@ -551,7 +553,8 @@ function renderPeople() {
 const HINTS = {
   look: 'No tool (L): point at or tap the map to read a cell; on a touch screen a swipe scrolls the page. Pick a tool to edit.',
   start: 'Tool (S): set the start. Click on the map, or move the cell cursor with the arrows and press Enter; the heading is set below.',
-  goal: 'Tool (G): set the goal. Click on the map, or arrows and Enter.',
+  goal: 'Tool (G): set the goal. Click on the map, or arrows and Enter; press and drag to point its heading (clear the heading field for any).',
+  measure: 'Tool (R): drag from one point to another for the distance, Δx, Δy and bearing; or arrows and Enter at each end. Measuring edits nothing.',
   person: 'Tool (M): drag a person to move them; select one and drag the orange handle to turn them. N selects the next person; arrows move the selected person a cell, Shift+arrows turn them.',
   add: 'Tool (A): click (or arrows and Enter) to add a person, facing the goal.',
   delete: 'Tool (D): click a person (or arrows and Enter on their cell) to delete them.',
@@ -592,6 +595,14 @@ function onDown(ev) {
     drag = { kind: 'pan', px: p.px, py: p.py };
     return;
   }
+  if (ui.tool === 'measure') {
+    // measuring edits nothing: no history entry, no re-plan
+    ui.measure = { a: { x: p.x, y: p.y }, b: { x: p.x, y: p.y } };
+    drag = { kind: 'measure' };
+    $('scene-canvas').setPointerCapture(ev.pointerId);
+    showMeasure();
+    return;
+  }
   // one history entry for the whole gesture (a drag of a person, a paint stroke); looking and
   // panning edit nothing, so they take no snapshot of the scene
   ui.gesture = true;
@@ -610,6 +621,8 @@ function onDown(ev) {
       if (cell) {
         const c = store.centre(cell.i, cell.j);
         store.setGoal(c.x, c.y);
+        // a drag from here points the goal's heading (RViz's 2D Goal Pose)
+        drag = { kind: 'goal-heading', px: p.px, py: p.py };
       }
       break;
     case 'person':
@@ -650,6 +663,7 @@ function onMove(ev) {
   const p = pointer(ev);
   if (touches.has(ev.pointerId)) touches.set(ev.pointerId, p);
   if (!drag) {
+    if (ui.tool === 'measure' && ui.measure) return; // the measured line's figures stay
     showReadout(p);
     return;
   }
@@ -665,6 +679,15 @@ function onMove(ev) {
     drag.px = p.px;
     drag.py = p.py;
     redraw();
+  } else if (drag.kind === 'measure') {
+    ui.measure.b = { x: p.x, y: p.y };
+    showMeasure();
+    redraw();
+  } else if (drag.kind === 'goal-heading') {
+    // a few pixels of slack: a click is a click, not a heading
+    if (Math.hypot(p.px - drag.px, p.py - drag.py) < 8) return;
+    const g = store.scene.goal;
+    store.setGoalYaw(Math.atan2(p.y - g.y, p.x - g.x));
   } else if (drag.kind === 'person') {
     store.movePerson(drag.index, p.x, p.y);
   } else if (drag.kind === 'handle') {
@@ -683,6 +706,8 @@ function onMove(ev) {
 
 function onUp(ev) {
   if (ev) touches.delete(ev.pointerId);
+  // a measured line is whole once the pointer lets go (the next Enter starts another)
+  if (drag && drag.kind === 'measure' && ui.measure) ui.measure.done = true;
   drag = null;
   if (ui.gesture) {
     ui.gesture = false;
@@ -730,7 +755,7 @@ function setTool(tool) {
   r.dispatchEvent(new Event('change'));
 }
 
-const TOOL_KEYS = { l: 'look', s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', v: 'pan' };
+const TOOL_KEYS = { l: 'look', s: 'start', g: 'goal', m: 'person', a: 'add', d: 'delete', p: 'paint', e: 'erase', r: 'measure', v: 'pan' };
 
 /** Where the keyboard's cell cursor starts for the tool: on what that tool moves (the goal
  * for Goal, so → then Enter moves the goal a cell, not next to the start), else on the start. */
@@ -740,7 +765,51 @@ function cursorHome() {
   return store.cellAt(at.x, at.y) || { i: 0, j: 0 };
 }
 
+/** Every key the page answers to, for the shortcut sheet: the tools from TOOL_KEYS, the
+ * rest as `onKey` reads them. */
+function shortcuts() {
+  const tool = (v) => document.querySelector(`input[name=tool][value=${v}]`)?.closest('label')?.textContent.trim() || v;
+  return [
+    ...Object.entries(TOOL_KEYS).map(([k, v]) => [[k.toUpperCase()], `the ${tool(v)} tool`]),
+    [['+', '−'], 'zoom in, out', ' / '],
+    [['0'], 'fit the map'],
+    [['←', '↑', '→', '↓'], 'move the cell cursor (Shift: 10 cells); with Pan, pan; with a person selected, move them a cell', ' '],
+    [['Shift', '←'], 'turn the selected person 15°'],
+    [['Enter'], 'use the tool at the cell cursor (Measure: one end, then the other)'],
+    [['N'], 'select the next person (Shift+N: the one before)'],
+    [['Esc'], 'deselect; close this sheet'],
+    [['Ctrl', 'Z'], 'undo'],
+    [['Ctrl', 'Shift', 'Z'], 'redo (Ctrl+Y too)'],
+    [['\\'], 'hide or show the side column'],
+    [['?'], 'this sheet'],
+  ];
+}
+
+function openShortcuts() {
+  $('shortcuts-body').replaceChildren(
+    // keys pressed together are joined by +, alternatives by their own separator
+    ...shortcuts().map(([keys, what, sep = '+']) => {
+      const tr = document.createElement('tr');
+      const th = document.createElement('th');
+      th.scope = 'row';
+      keys.forEach((k, n) => {
+        if (n) th.append(sep);
+        const kbd = document.createElement('kbd');
+        kbd.textContent = k;
+        th.append(kbd);
+      });
+      const td = document.createElement('td');
+      td.textContent = what;
+      tr.append(th, td);
+      return tr;
+    }),
+  );
+  $('shortcuts').showModal();
+}
+
 function onKey(ev) {
+  // the shortcut sheet open: its own keys only (Esc closes it)
+  if ($('shortcuts').open) return;
   const t = ev.target;
   if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA')) return;
   const mod = ev.ctrlKey || ev.metaKey;
@@ -767,6 +836,8 @@ function onKey(ev) {
     redraw();
   } else if (ev.key === '\\') {
     layout.toggle();
+  } else if (ev.key === '?') {
+    openShortcuts();
   } else if (ev.key === 'Escape') {
     ui.selected = null;
     redraw();
@@ -795,7 +866,9 @@ function onKey(ev) {
     const w = store.centre(ui.cursor.i, ui.cursor.j);
     showReadout({ x: w.x, y: w.y });
     redraw();
-  } else if (ev.key === 'Enter' && ui.cursor && ui.tool !== 'look' && ui.tool !== 'pan') {
+  } else if (ev.key === 'Enter' && ui.tool !== 'look' && ui.tool !== 'pan' && ui.tool !== 'person') {
+    // no cursor yet: it starts where the tool's own arrows would start it
+    if (!ui.cursor) ui.cursor = cursorHome();
     actAt(ui.cursor);
   } else if (ev.key.startsWith('Arrow') && ui.selected != null && store.scene.people[ui.selected]) {
     // the selected person: arrows move them a cell, Shift+arrows turn them 15°
@@ -880,7 +953,25 @@ function actAt(c) {
     case 'erase':
       store.paint(c.i, c.j, ui.tool === 'paint');
       break;
+    case 'measure':
+      // the first Enter puts one end, the next the other
+      if (!ui.measure || ui.measure.done) ui.measure = { a: w, b: w };
+      else ui.measure = { ...ui.measure, b: w, done: true };
+      showMeasure();
+      redraw();
+      break;
   }
+}
+
+/** The measured line's figures in the readout: distance, Δx, Δy and bearing from +x. */
+function showMeasure() {
+  const m = ui.measure;
+  if (!m) return;
+  const dx = m.b.x - m.a.x;
+  const dy = m.b.y - m.a.y;
+  const bearing = (Math.atan2(dy, dx) * 180) / Math.PI;
+  ui.measured = { distance: Math.hypot(dx, dy), dx, dy, bearing };
+  $('readout').textContent = `measured: ${ui.measured.distance.toFixed(3)} m (Δx ${dx.toFixed(3)} m, Δy ${dy.toFixed(3)} m, bearing ${bearing.toFixed(1)}°) from (${m.a.x.toFixed(2)}, ${m.a.y.toFixed(2)}) to (${m.b.x.toFixed(2)}, ${m.b.y.toFixed(2)})`;
 }
 
 // ---------------------------------------------------------------- start up
@@ -934,7 +1025,10 @@ function bind() {
   c.addEventListener('pointermove', onMove);
   c.addEventListener('pointerup', onUp);
   c.addEventListener('pointercancel', onUp);
-  c.addEventListener('pointerleave', () => ($('readout').textContent = ''));
+  c.addEventListener('pointerleave', () => {
+    // a measured line's figures stay while it is shown
+    if (!(ui.tool === 'measure' && ui.measure)) $('readout').textContent = '';
+  });
   // the keyboard's cell cursor shows while the map has the focus
   c.addEventListener('focus', redraw);
   c.addEventListener('blur', redraw);
@@ -955,11 +1049,16 @@ function bind() {
   $('undo').addEventListener('click', () => undoRedo(ui.undo, ui.redo));
   $('redo').addEventListener('click', () => undoRedo(ui.redo, ui.undo));
   document.addEventListener('keydown', onKey);
+  $('show-shortcuts').addEventListener('click', openShortcuts);
   for (const r of document.querySelectorAll('input[name=tool]')) {
     r.addEventListener('change', () => {
       ui.tool = r.value;
-      // another tool's cursor starts on what that tool moves
+      // another tool's cursor starts on what that tool moves; a measured line goes with its tool
       ui.cursor = null;
+      if (ui.tool !== 'measure' && ui.measure) {
+        ui.measure = null;
+        redraw();
+      }
       $('hint').textContent = HINTS[ui.tool];
       c.classList.toggle('look', ui.tool === 'look');
     });
@@ -988,6 +1087,12 @@ function bind() {
     showError($('scene-error'), null);
     store.setStart(v[0], v[1], (v[2] * Math.PI) / 180);
     store.setGoal(v[3], v[4]);
+  });
+  // the goal's heading: degrees, or empty for any
+  $('goal-yaw').addEventListener('change', () => {
+    const v = $('goal-yaw').value.trim();
+    if (v === '') store.setGoalYaw(null);
+    else if (Number.isFinite(Number(v))) store.setGoalYaw((Number(v) * Math.PI) / 180);
   });
   $('start-yaw').addEventListener('change', () => {
     const d = Number($('start-yaw').value);

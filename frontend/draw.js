@@ -188,7 +188,9 @@ export class Renderer {
     const col = view.parentElement;
     const pad = parseFloat(getComputedStyle(col).paddingTop) || 0;
     const above = Math.max(0, col.getBoundingClientRect().top + window.scrollY + pad);
-    return Math.ceil(v.height - box.getBoundingClientRect().height + above + 12);
+    // (the view's whole content: a view capped to the screen scrolls what is over)
+    const whole = Math.max(v.height, view.scrollHeight + 2);
+    return Math.ceil(whole - box.getBoundingClientRect().height + above + 12);
   }
 
   /** Sizes the canvas to its box and the map to the canvas. The canvas takes the box's whole
@@ -346,8 +348,41 @@ export class Renderer {
     scene.people.forEach((p, k) => this.drawPerson(p, k === view.selected));
     this.drawGoal(scene.goal);
     this.drawStart(scene.start);
+    if (view.measure) this.drawMeasure(view.measure);
     if (view.cursor) this.drawCursor(view.cursor);
     this.measureScaleBar();
+  }
+
+  /** The measuring tool's line from a to b (metres), its ends ticked and its length written. */
+  drawMeasure({ a, b }) {
+    const ctx = this.ctx;
+    const p = this.toCanvas(a.x, a.y);
+    const q = this.toCanvas(b.x, b.y);
+    const label = `${Math.hypot(b.x - a.x, b.y - a.y).toFixed(2)} m`;
+    ctx.save();
+    ctx.lineCap = 'round';
+    for (const [width, style] of [[5, '#fff'], [2, '#1d232b']]) {
+      ctx.strokeStyle = style;
+      ctx.lineWidth = width;
+      ctx.setLineDash(width === 2 ? [6, 4] : []);
+      ctx.beginPath();
+      ctx.moveTo(p.x, p.y);
+      ctx.lineTo(q.x, q.y);
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+    ctx.fillStyle = '#1d232b';
+    for (const c of [p, q]) {
+      ctx.beginPath();
+      ctx.arc(c.x, c.y, 4, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    ctx.font = 'bold 12px sans-serif';
+    ctx.lineWidth = 4;
+    ctx.strokeStyle = '#fff';
+    ctx.strokeText(label, (p.x + q.x) / 2 + 6, (p.y + q.y) / 2 - 6);
+    ctx.fillText(label, (p.x + q.x) / 2 + 6, (p.y + q.y) / 2 - 6);
+    ctx.restore();
   }
 
   /** The keyboard's cell cursor: a dashed outline, at least 10 px, on cell (i, j). */
@@ -707,6 +742,8 @@ export class Renderer {
     ctx.closePath();
     ctx.fill();
     ctx.stroke();
+    // a goal with a heading points it, as the start does
+    if (g.yaw != null) this.drawArrow(c, g.yaw, r * 2.4, '#0b5e3f', 2.5);
   }
 
   drawStart(s) {

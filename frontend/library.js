@@ -94,8 +94,33 @@ function galleryItem(m) {
   b.append(img, name, size);
   b.setAttribute('aria-label', `Load the stored map ${m.name}, ${m.width} by ${m.height} cells at ${m.meta.resolution} m`);
   b.addEventListener('click', () => loadStoredMap(m.name));
-  li.appendChild(b);
+  // deleting is a write: authorised as the server authorises writes (its admin token)
+  const del = document.createElement('button');
+  del.type = 'button';
+  del.className = 'delete-map';
+  del.textContent = 'Delete';
+  del.setAttribute('aria-label', `Delete the stored map ${m.name}`);
+  del.addEventListener('click', () => deleteStoredMap(m.name));
+  li.append(b, del);
   return li;
+}
+
+/** Deletes a stored map (`DELETE /v1/maps/{name}`) once the user confirms; a scene on it keeps
+ * its grid (sent inline from then on). A refusal (no token, the wrong one) is said in words. */
+export async function deleteStoredMap(name) {
+  if (!window.confirm(`Delete the stored map ${name} from the server? Plans that name it fail from then on.`)) return;
+  try {
+    await api.deleteMap(name);
+  } catch (e) {
+    showError($('scene-error'), e);
+    return;
+  }
+  showError($('scene-error'), null);
+  if (store.scene && store.scene.mapName === name) store.forgetMapName();
+  const notice = $('scene-notice');
+  notice.textContent = `Deleted the stored map ${name}.${store.scene && !store.scene.mapName ? ' The scene keeps its grid.' : ''}`;
+  notice.hidden = false;
+  await loadStoredMaps();
 }
 
 /** Fills the stored-map picker from `GET /v1/maps`. */

@@ -26,14 +26,14 @@ export function costAt(plan, t) {
   return c ? { data: c, step: k, t: plan.predictions[k].t } : null;
 }
 
-/** Where a path waits: `[{ index, seconds }]` for each run of poses at one place (a wait of a
- * space-time plan is a pose repeated, its time later). */
+/** Where a path waits: `[{ index, seconds }]` for each run of one pose repeated (a wait of a
+ * space-time plan; a turn on the spot changes the heading, and is no wait). */
 export function waitsOf(path, times) {
   const out = [];
   for (let n = 1; n < path.length; n++) {
     const a = path[n - 1];
     const b = path[n];
-    if (a.x !== b.x || a.y !== b.y) continue;
+    if (a.x !== b.x || a.y !== b.y || a.yaw !== b.yaw) continue;
     const last = out.at(-1);
     if (last && last.end === n - 1) {
       last.seconds += times[n] - times[n - 1];

@@ -229,6 +229,20 @@ export class SceneStore {
     this.emit('goal');
   }
 
+  /** The goal's heading, radians; null: any heading (the API's goal without a `yaw`). */
+  setGoalYaw(yaw) {
+    const { x, y } = this.scene.goal;
+    this.scene.goal = yaw == null ? { x, y } : { x, y, yaw };
+    this.emit('goal');
+  }
+
+  /** A stored map that is gone: the scene keeps its grid and sends it from now on. */
+  forgetMapName() {
+    if (!this.scene.mapName) return;
+    this.scene.mapName = null;
+    this.emit('forget');
+  }
+
   movePerson(k, x, y) {
     Object.assign(this.scene.people[k], { x, y });
     this.emit('person');

@@ -569,7 +569,8 @@ test('time made visible: the zones and cost map of the slider’s time step, a t
       if (!r || !r.found) continue;
       ticks += Math.floor(r.times.at(-1) + 1e-9);
       for (let n = 1; n < r.path.length; n++) {
-        const same = (a, b) => a.x === b.x && a.y === b.y;
+        // a wait repeats the pose (a turn on the spot changes the heading)
+        const same = (a, b) => a.x === b.x && a.y === b.y && a.yaw === b.yaw;
         if (same(r.path[n - 1], r.path[n]) && !(n > 1 && same(r.path[n - 2], r.path[n - 1]))) waits++;
       }
       for (const l of r.layers) {
@@ -580,13 +581,13 @@ test('time made visible: the zones and cost map of the slider’s time step, a t
     return { want: { ticks, waits, violations: broken }, drawn: renderer.marks };
   });
   let m = await marks();
-  assert.ok(m.want.ticks > 0);
+  assert.ok(m.want.ticks > 0 && m.want.waits > 0, `the crossing's plans tick and wait: ${JSON.stringify(m.want)}`);
   assert.deepEqual(m.drawn, m.want, 'crossing: the marks drawn are the plans’');
   // the lobby rush: plain A* walks through the talking group, and each state that does is crossed
   await loadPresetAndWait('lobby-rush');
   await planAndWait();
   m = await marks();
-  assert.ok(m.want.violations > 0 && m.want.waits > 0, `the lobby rush breaks norms and waits: ${JSON.stringify(m.want)}`);
+  assert.ok(m.want.violations > 0, `the lobby rush breaks norms: ${JSON.stringify(m.want)}`);
   assert.deepEqual(m.drawn, m.want, 'lobby rush: the marks drawn are the plans’');
   const red = await pixelsNear('#d7191c', 30);
   assert.ok(red > 20, `the crosses are on the map: ${red} px`);
@@ -1570,6 +1571,24 @@ test('on a server with an admin token, a map upload says the token is needed, an
     // Forget: the tab sends no token again
     await p.click('#admin-token-forget');
     assert.equal(await p.evaluate(() => sessionStorage.getItem('hplsv-admin-token')), null);
+    // deleting the stored map is a write too: refused without the token, the map still there
+    p.on('dialog', (d) => d.accept());
+    await p.click('button[aria-label="Delete the stored map tb3_sandbox"]');
+    await p.waitForFunction(() => /^Cannot|401/.test(document.getElementById('scene-error').textContent) && !document.getElementById('scene-error').hidden);
+    assert.match(await p.textContent('#scene-error'), /admin token/);
+    assert.equal(await p.evaluate(() => fetch('/v1/maps').then((r) => r.json()).then((l) => l.maps.length)), 1, 'still stored');
+    // with it: gone from the server and the gallery; the scene on it keeps its grid and plans
+    await p.fill('#admin-token', token);
+    await p.press('#admin-token', 'Enter');
+    await p.click('button[aria-label="Delete the stored map tb3_sandbox"]');
+    await p.waitForFunction(() => !document.querySelector('button[aria-label="Delete the stored map tb3_sandbox"]'));
+    assert.equal(await p.evaluate(() => fetch('/v1/maps').then((r) => r.json()).then((l) => l.maps.length)), 0, 'deleted');
+    assert.match(await p.textContent('#scene-notice'), /Deleted the stored map tb3_sandbox\. The scene keeps its grid\./);
+    assert.equal(await p.evaluate(() => window.hplsv.store.scene.mapName), null);
+    const seq = await p.evaluate(() => window.hplsv.ui.planSeq);
+    await p.click('#plan');
+    await p.waitForFunction((seq) => window.hplsv.ui.planSeq > seq && !window.hplsv.ui.planning, seq);
+    assert.equal(await p.evaluate(() => window.hplsv.ui.plans.oracle.found), true, 'the scene plans on its own grid');
   } finally {
     await ctx.close();
     other.proc.kill('SIGTERM');
@@ -1677,6 +1696,87 @@ test('the goal is set from the keyboard: a cell cursor moved by arrows, Enter', 
   await page.keyboard.press('ArrowLeft');
   assert.equal(await page.evaluate(() => window.hplsv.renderer.ox), ox + 40);
   await page.keyboard.press('0');
+  await page.check('input[name=tool][value=look]');
+});
+
+test('the goal’s heading by a drag or its field, the measuring tool, and the shortcut sheet (?)', async () => {
+  await loadPresetAndWait('demo');
+  await page.check('input[name=tool][value=goal]');
+  const g0 = await page.evaluate(() => window.hplsv.store.scene.goal);
+  // RViz's 2D Goal Pose: press where the goal goes, drag the way it faces
+  const at = await screenAt(g0.x, g0.y);
+  await page.mouse.move(at.x, at.y);
+  await page.mouse.down();
+  await page.mouse.move(at.x, at.y - 20, { steps: 3 });
+  await page.mouse.move(at.x, at.y - 60, { steps: 3 });
+  await page.mouse.up();
+  let g = await page.evaluate(() => window.hplsv.store.scene.goal);
+  assert.ok(Math.abs(g.yaw - Math.PI / 2) < 0.02, `dragged up: facing +y, ${JSON.stringify(g)}`);
+  assert.equal(await page.inputValue('#goal-yaw'), '90');
+  await planAndWait();
+  const last = await page.evaluate(() => window.hplsv.ui.plans.oracle.path.at(-1));
+  assert.ok(Math.abs(Math.atan2(Math.sin(last.yaw - Math.PI / 2), Math.cos(last.yaw - Math.PI / 2))) < 1e-6, `the plan ends facing it: ${JSON.stringify(last)}`);
+  // the field: degrees, or empty for any heading
+  await page.fill('#goal-yaw', '180');
+  await page.dispatchEvent('#goal-yaw', 'change');
+  g = await page.evaluate(() => window.hplsv.store.scene.goal);
+  assert.ok(Math.abs(g.yaw - Math.PI) < 1e-9);
+  await page.fill('#goal-yaw', '');
+  await page.dispatchEvent('#goal-yaw', 'change');
+  g = await page.evaluate(() => window.hplsv.store.scene.goal);
+  assert.equal(g.yaw, undefined, 'any heading: no yaw sent');
+  assert.equal((await page.evaluate(() => JSON.parse(window.hplsv.store.requestText({})).goal)).yaw, undefined);
+
+  // measuring: a drag's distance in metres; it edits nothing and plans nothing
+  await page.keyboard.press('Escape');
+  await page.focus('#scene-canvas');
+  await page.keyboard.press('r');
+  assert.ok(await page.isChecked('input[name=tool][value=measure]'));
+  const before = await page.evaluate(() => ({ seq: window.hplsv.ui.planSeq, undo: document.getElementById('undo').disabled, scene: JSON.stringify(window.hplsv.store.scene) }));
+  const a = { x: 5, y: 5 };
+  const b = { x: 8, y: 9 };
+  const pa = await screenAt(a.x, a.y);
+  const pb = await screenAt(b.x, b.y);
+  await page.mouse.move(pa.x, pa.y);
+  await page.mouse.down();
+  await page.mouse.move(pb.x, pb.y, { steps: 5 });
+  await page.mouse.up();
+  const m = await page.evaluate(() => ({ ...window.hplsv.ui.measured, scale: window.hplsv.renderer.scale }));
+  // to a pixel at this zoom: 5 m (3, 4)
+  assert.ok(Math.abs(m.distance - 5) <= 2 / m.scale, JSON.stringify(m));
+  assert.ok(Math.abs(m.bearing - (Math.atan2(4, 3) * 180) / Math.PI) < 1, JSON.stringify(m));
+  assert.match(await page.textContent('#readout'), /^measured: 5\.0\d\d m|^measured: 4\.9\d\d m/);
+  await shot('13-measure');
+  const after = await page.evaluate(() => ({ seq: window.hplsv.ui.planSeq, undo: document.getElementById('undo').disabled, scene: JSON.stringify(window.hplsv.store.scene) }));
+  assert.deepEqual(after, before, 'measuring changed nothing');
+  // by the keyboard: Enter at one end, three cells right, Enter at the other
+  await page.keyboard.press('Enter');
+  for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('Enter');
+  const res = await page.evaluate(() => window.hplsv.store.map.resolution);
+  assert.ok(Math.abs((await page.evaluate(() => window.hplsv.ui.measured.distance)) - 3 * res) < 1e-9);
+
+  // ?: every key the page answers to, tools included; Esc closes it, and no key acts meanwhile
+  await page.keyboard.press('?');
+  await page.waitForSelector('#shortcuts[open]');
+  const sheet = await page.$$eval('#shortcuts-body tr', (trs) => trs.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent]));
+  const tools = await page.$$eval('input[name=tool]', (rs) => rs.map((r) => r.value));
+  assert.ok(sheet.length >= tools.length + 8, `${sheet.length} rows`);
+  for (const [key, what] of [['L', 'the Look tool'], ['R', 'the Measure tool'], ['G', 'the Goal tool'], ['?', 'this sheet'], ['\\', 'hide or show the side column']]) {
+    assert.ok(sheet.some(([k, w]) => k === key && w === what), `${key}: ${what} in ${JSON.stringify(sheet)}`);
+  }
+  // one row a tool: each radio of the bar has its key
+  assert.equal(sheet.filter(([, w]) => / tool$/.test(w)).length, tools.length);
+  await page.keyboard.press('g');
+  assert.ok(await page.isChecked('input[name=tool][value=measure]'), 'the sheet took the key, not the map');
+  await shot('14-shortcuts');
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => !document.getElementById('shortcuts').open);
+  // the header's button opens it too
+  await page.click('#show-shortcuts');
+  await page.waitForSelector('#shortcuts[open]');
+  await page.click('#shortcuts button[type=submit]');
+  await page.waitForFunction(() => !document.getElementById('shortcuts').open);
   await page.check('input[name=tool][value=look]');
 });
 
@@ -2005,6 +2105,7 @@ test('the cost-layer filter draws that layer’s own cost, and says when a plann
 test('every control is a touch target of at least 24 × 24 px, at 1280×800 and on a phone', async () => {
   const small = (p) => p.evaluate(() => {
     const out = [];
+    const ids = [];
     let n = 0;
     for (const e of document.querySelectorAll('button, select, input, .button, a[href]')) {
       // a radio or checkbox is hit through its label; a hidden file input through its button
@@ -2014,14 +2115,23 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
       if (e.classList.contains('sr') || st.visibility === 'hidden' || st.display === 'none' || (r.width === 0 && r.height === 0)) continue;
       if (e.closest('header, table.results')) continue; // links in running text, the results' abbreviations
       n++;
+      if (e.id) ids.push(e.id);
       if (r.width < 24 || r.height < 24) out.push(`${e.id || e.name || e.textContent.trim().slice(0, 20) || e.tagName} ${Math.round(r.width)}×${Math.round(r.height)}`);
     }
-    return { out, n };
+    return { out, n, ids };
   });
-  await resizeTo(1280, 800);
-  const wide = await small(page);
-  assert.ok(wide.n > 40, `${wide.n} controls checked`);
-  assert.deepEqual(wide.out, [], `controls under 24 px at 1280×800 (of ${wide.n})`);
+  // the page's newer controls are among those checked, at every size
+  const newer = ['plan', 'toggle-panels', 'goal-yaw', 'time-aware', 'allow-wait', 'prediction-horizon', 'time-step', 'export-paths', 'export-csv'];
+  for (const [w, h] of [[1920, 1080], [1280, 800]]) {
+    await resizeTo(w, h);
+    const wide = await small(page);
+    assert.ok(wide.n > 40, `${wide.n} controls checked`);
+    assert.deepEqual(wide.out, [], `controls under 24 px at ${w}×${h} (of ${wide.n})`);
+    assert.deepEqual(newer.filter((id) => !wide.ids.includes(id)), [], `${w}×${h}: the newer controls are shown`);
+    // the header's one button (its links are running text)
+    const sc = await page.locator('#show-shortcuts').boundingBox();
+    assert.ok(sc && sc.width >= 24 && sc.height >= 24, `${w}×${h}: the shortcuts button ${JSON.stringify(sc)}`);
+  }
   const ctx = await browser.newContext({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
   try {
     const phone = await ctx.newPage();
@@ -2029,6 +2139,8 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
     await phone.waitForSelector('body[data-ready=true]');
     const narrow = await small(phone);
     assert.deepEqual(narrow.out, [], `controls under 24 px at 390×844 (of ${narrow.n})`);
+    // on a phone the side column is under the map: no toggle for it
+    assert.deepEqual(newer.filter((id) => id !== 'toggle-panels' && !narrow.ids.includes(id)), [], '390×844: the newer controls are shown');
     // the tools sit right above the map: picking one scrolls nothing
     // (the tools at the screen's top, the map under them: the map takes most of a phone's height)
     await phone.evaluate(() => document.getElementById('tools').scrollIntoView({ block: 'start' }));

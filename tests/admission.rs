@@ -203,6 +203,93 @@ async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken
     assert_eq!(v["path"], first["path"]);
 }
 
+/// A streamed batch of `plans` on the 300² scene, asked for as NDJSON.
+fn stream_request(plans: Value) -> Request<Body> {
+    let scene = plan_body(300, json!({}));
+    let batch = json!({
+        "map": scene["map"], "start": scene["start"], "goal": scene["goal"], "people": scene["people"],
+        "plans": plans,
+    });
+    let mut req = Request::post("/v1/plan/batch")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT, "application/x-ndjson")
+        .body(Body::from(batch.to_string()))
+        .unwrap();
+    req.extensions_mut()
+        .insert(ConnectInfo(SocketAddr::from(([127, 0, 0, 2], 40000))));
+    req
+}
+
+/// The streamed lines of a body read to its end.
+async fn lines(body: Body) -> Vec<Value> {
+    let bytes = body.collect().await.unwrap().to_bytes();
+    bytes
+        .split(|&b| b == b'\n')
+        .filter(|l| !l.is_empty())
+        .map(|l| serde_json::from_slice(l).unwrap())
+        .collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_streamed_batchs_large_lines_are_held_within_the_budget_as_json_answers_are() {
+    let roomy = hplsv::http::app(state(HttpConfig::default(), false));
+    let first = cost_map_plan(&roomy).await;
+    let first = first.into_body().collect().await.unwrap().to_bytes();
+    let size = first.len();
+    let first: Value = serde_json::from_slice(&first).unwrap();
+    let st = state(
+        HttpConfig {
+            response_budget_bytes: size * 3 / 2,
+            ..HttpConfig::default()
+        },
+        false,
+    );
+    let app = hplsv::http::app(st.clone());
+    let cost = json!([{"planner": "proxemic", "include_cost_map": true}]);
+    // a streamed cost map not yet taken by its client holds the budget: a JSON one does not fit
+    let res = app
+        .clone()
+        .oneshot(stream_request(cost.clone()))
+        .await
+        .unwrap();
+    assert_eq!(res.status(), StatusCode::OK);
+    let mut body = res.into_body();
+    let piece = body.frame().await.unwrap().unwrap().into_data().unwrap();
+    assert!(
+        piece.len() < size,
+        "sent in pieces: {} of {size} B",
+        piece.len()
+    );
+    let (s, retry, v) = problem(cost_map_plan(&app).await).await;
+    assert_eq!(s, StatusCode::SERVICE_UNAVAILABLE, "{v}");
+    assert_eq!(v["code"], "overloaded");
+    assert_eq!(retry.as_deref(), Some("1"));
+    // the rest of the line, whole: the same cost map as the single plan's
+    let mut rest = piece.to_vec();
+    rest.extend_from_slice(&body.collect().await.unwrap().to_bytes());
+    let item: Value = serde_json::from_slice(rest.strip_suffix(b"\n").unwrap()).unwrap();
+    assert_eq!(item["plan"]["cost_map"], first["cost_map"]);
+    // taken: the budget is back
+    assert_eq!(cost_map_plan(&app).await.status(), StatusCode::OK);
+    // and a JSON answer held, a streamed cost map finds no room: that line is its 503, while a
+    // small line beside it is sent
+    let held = cost_map_plan(&app).await;
+    assert_eq!(held.status(), StatusCode::OK);
+    let res = app
+        .clone()
+        .oneshot(stream_request(
+            json!([{"planner": "astar"}, {"planner": "proxemic", "include_cost_map": true}]),
+        ))
+        .await
+        .unwrap();
+    let items = lines(res.into_body()).await;
+    assert_eq!(items.len(), 2);
+    let by = |i: u64| items.iter().find(|it| it["index"] == i).unwrap();
+    assert_eq!(by(0)["plan"]["found"], true);
+    assert_eq!(by(1)["problem"]["code"], "overloaded", "{}", by(1));
+    drop(held);
+}
+
 /// A batch whose items are large is joined off the runtime and sent whole: the same plan as
 /// one request makes, each item in its place.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -266,15 +266,26 @@ async fn stream_batch(
                         Err(_) => Err(timed_out(timeout)),
                     };
                 count(&st, planner.name(), res.as_ref().map(|p| &p.summary));
-                stream_line(i, planner, res)
+                (i, planner, stream_line(i, planner, res))
             }
         })
         .collect();
-    // the body's budget is held until the last plan's line is out
-    let lines = runs.map(move |line| {
-        let _ = &held;
-        Ok::<_, std::convert::Infallible>(axum::body::Bytes::from(line))
-    });
+    // the body's budget is held until the last plan's line is out; a large line (a cost map)
+    // counts against the response budget, as a JSON answer does, until its last piece is
+    // taken — or is its plan's 503 `overloaded` when the budget has no room for it
+    let lines = runs
+        .map(move |(i, planner, line)| {
+            let _ = &held;
+            let (line, permit) = match respond::hold(&st, line.len()) {
+                Ok(permit) => (line, permit),
+                Err(e) => (stream_line(i, planner, Err(e)), None),
+            };
+            futures_util::stream::iter(respond::pieces(line.into()).into_iter().map(move |p| {
+                let _ = &permit;
+                Ok::<_, std::convert::Infallible>(p)
+            }))
+        })
+        .flatten();
     let mut res = Response::new(axum::body::Body::from_stream(lines));
     res.headers_mut().insert(
         axum::http::header::CONTENT_TYPE,

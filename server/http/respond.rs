@@ -45,6 +45,27 @@ pub fn has_room(st: &AppState) -> Result<(), ApiError> {
     Ok(())
 }
 
+/// The response budget's hold on `bytes` about to be sent: none for a small body, else its
+/// permits (a 503 `overloaded` when the budget has not that many free). Held until the
+/// client has taken the bytes.
+pub fn hold(st: &AppState, bytes: usize) -> Result<Option<OwnedSemaphorePermit>, ApiError> {
+    if bytes < LARGE_BYTES {
+        return Ok(None);
+    }
+    st.response_budget
+        .clone()
+        .try_acquire_many_owned(budget_units(bytes) as u32)
+        .map(Some)
+        .map_err(|_| no_room())
+}
+
+/// `bytes` as the pieces a large body is sent in (shared, not copied).
+pub fn pieces(bytes: Bytes) -> Vec<Bytes> {
+    (0..bytes.len().div_ceil(PIECE).max(1))
+        .map(|k| bytes.slice(k * PIECE..((k + 1) * PIECE).min(bytes.len())))
+        .collect()
+}
+
 /// Runs `write` (which writes a large JSON body) on the blocking pool, one at a time per
 /// planning slot: megabytes of JSON written on the async runtime would hold up every other
 /// request on its thread.
@@ -66,19 +87,12 @@ pub async fn off_runtime(
 /// A JSON response of `bytes`: a large one only within the response budget, which it holds
 /// until its body is taken (or dropped with its connection).
 pub fn json(st: &AppState, status: StatusCode, bytes: Vec<u8>) -> Result<Response, ApiError> {
-    let body = if bytes.len() < LARGE_BYTES {
-        Body::from(bytes)
-    } else {
-        let units = budget_units(bytes.len()) as u32;
-        let permit = st
-            .response_budget
-            .clone()
-            .try_acquire_many_owned(units)
-            .map_err(|_| no_room())?;
-        Body::new(Pieces {
+    let body = match hold(st, bytes.len())? {
+        None => Body::from(bytes),
+        permit => Body::new(Pieces {
             rest: Bytes::from(bytes),
-            _permit: Some(permit),
-        })
+            _permit: permit,
+        }),
     };
     let mut res = (status, body).into_response();
     res.headers_mut().insert(

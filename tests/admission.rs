@@ -151,20 +151,18 @@ async fn cost_map_plan(app: &axum::Router) -> axum::response::Response {
     app.clone().oneshot(from(1, &body)).await.unwrap()
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken() {
-    // how large the response is, with room to spare
+/// A cost-map plan as a server with room sends it, and a server whose response budget holds
+/// one such answer and a half.
+async fn budget_for_one_and_a_half() -> (Value, axum::Router) {
     let roomy = hplsv::http::app(state(HttpConfig::default(), false));
     let res = cost_map_plan(&roomy).await;
     assert_eq!(res.status(), StatusCode::OK);
     let first = res.into_body().collect().await.unwrap().to_bytes();
     let size = first.len();
-    let first: Value = serde_json::from_slice(&first).unwrap();
     assert!(
         size > hplsv::http::respond::LARGE_BYTES,
         "the response ({size} B) is not a large one"
     );
-    // room for one such response and a half
     let st = state(
         HttpConfig {
             response_budget_bytes: size * 3 / 2,
@@ -172,7 +170,15 @@ async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken
         },
         false,
     );
-    let app = hplsv::http::app(st.clone());
+    (
+        serde_json::from_slice(&first).unwrap(),
+        hplsv::http::app(st),
+    )
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn large_responses_are_held_within_the_budget_until_their_bodies_are_taken() {
+    let (first, app) = budget_for_one_and_a_half().await;
     let held = cost_map_plan(&app).await;
     assert_eq!(held.status(), StatusCode::OK);
     // while its body is not taken, a second does not fit
@@ -232,19 +238,8 @@ async fn lines(body: Body) -> Vec<Value> {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_streamed_batchs_large_lines_are_held_within_the_budget_as_json_answers_are() {
-    let roomy = hplsv::http::app(state(HttpConfig::default(), false));
-    let first = cost_map_plan(&roomy).await;
-    let first = first.into_body().collect().await.unwrap().to_bytes();
-    let size = first.len();
-    let first: Value = serde_json::from_slice(&first).unwrap();
-    let st = state(
-        HttpConfig {
-            response_budget_bytes: size * 3 / 2,
-            ..HttpConfig::default()
-        },
-        false,
-    );
-    let app = hplsv::http::app(st.clone());
+    let (first, app) = budget_for_one_and_a_half().await;
+    let size = first.to_string().len();
     let cost = json!([{"planner": "proxemic", "include_cost_map": true}]);
     // a streamed cost map not yet taken by its client holds the budget: a JSON one does not fit
     let res = app

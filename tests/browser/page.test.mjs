@@ -2141,6 +2141,13 @@ test('every control is a touch target of at least 24 × 24 px, at 1280×800 and 
     assert.deepEqual(narrow.out, [], `controls under 24 px at 390×844 (of ${narrow.n})`);
     // on a phone the side column is under the map: no toggle for it
     assert.deepEqual(newer.filter((id) => id !== 'toggle-panels' && !narrow.ids.includes(id)), [], '390×844: the newer controls are shown');
+    // the shortcut sheet fits the phone's width, and closes
+    await phone.tap('#show-shortcuts');
+    await phone.waitForSelector('#shortcuts[open]');
+    const sheet = await phone.locator('#shortcuts').boundingBox();
+    assert.ok(sheet.x >= 0 && sheet.x + sheet.width <= 390, `the sheet in the phone's width: ${JSON.stringify(sheet)}`);
+    await phone.tap('#shortcuts button[type=submit]');
+    await phone.waitForFunction(() => !document.getElementById('shortcuts').open);
     // the tools sit right above the map: picking one scrolls nothing
     // (the tools at the screen's top, the map under them: the map takes most of a phone's height)
     await phone.evaluate(() => document.getElementById('tools').scrollIntoView({ block: 'start' }));

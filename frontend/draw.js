@@ -335,6 +335,7 @@ export class Renderer {
     }
     // on top of every path: each one's seconds, waits and broken norms (marks.js)
     this.marks = { ticks: 0, waits: 0, violations: 0 };
+    this.labelsDrawn = [];
     for (const name of PLANNERS) {
       const p = view.plans[name];
       if (!(p && p.found && p.path.length)) continue;

@@ -68,6 +68,15 @@ export function violationsOf(plan) {
   return out;
 }
 
+/** Whether a label at canvas point c is clear of those drawn already in this redraw (paths
+ * that run together would write "5 s" over one another): it takes the place if so. */
+function roomFor(renderer, c) {
+  const taken = renderer.labelsDrawn || (renderer.labelsDrawn = []);
+  if (taken.some((q) => Math.abs(q.x - c.x) < 30 && Math.abs(q.y - c.y) < 14)) return false;
+  taken.push({ x: c.x, y: c.y });
+  return true;
+}
+
 /** The colour a broken norm is marked in: red, outlined white, on any map or cost. */
 export const BROKEN = '#d7191c';
 
@@ -93,7 +102,7 @@ export function drawMarks(renderer, plan, colour) {
       ctx.arc(c.x, c.y, 3, 0, 2 * Math.PI);
       ctx.fill();
       ctx.stroke();
-      if (k.s % 5 === 0) {
+      if (k.s % 5 === 0 && roomFor(renderer, c)) {
         ctx.lineWidth = 3;
         ctx.strokeText(`${k.s} s`, c.x + 5, c.y + 12);
         ctx.fillStyle = '#1d232b';
@@ -112,11 +121,13 @@ export function drawMarks(renderer, plan, colour) {
       ctx.stroke();
       ctx.setLineDash([]);
       const label = `${w.seconds.toFixed(1)} s`;
-      ctx.lineWidth = 3;
-      ctx.strokeStyle = '#fff';
-      ctx.strokeText(label, c.x + 11, c.y - 8);
-      ctx.fillStyle = '#1d232b';
-      ctx.fillText(label, c.x + 11, c.y - 8);
+      if (roomFor(renderer, { x: c.x + 6, y: c.y - 20 })) {
+        ctx.lineWidth = 3;
+        ctx.strokeStyle = '#fff';
+        ctx.strokeText(label, c.x + 11, c.y - 8);
+        ctx.fillStyle = '#1d232b';
+        ctx.fillText(label, c.x + 11, c.y - 8);
+      }
       drawn.waits++;
     }
   }

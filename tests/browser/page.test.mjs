@@ -1970,6 +1970,11 @@ async function mapFacts() {
       panelsShown: getComputedStyle(document.getElementById('panels')).display !== 'none',
       actions: ['#plan', '#live', '#show-cost', '#cost-planner', '#zoom-fit', '#tools'].filter((s) => !onScreen(s)),
       preset: Math.round(r('#preset').width),
+      pageHeight: document.documentElement.scrollHeight,
+      sideScrolls: (() => {
+        const p = document.getElementById('panels');
+        return p.scrollHeight > p.clientHeight + 1 && getComputedStyle(p).overflowY === 'auto';
+      })(),
       vh: window.innerHeight,
       refits: window.hplsv.ui.refits,
     };
@@ -1992,6 +1997,8 @@ test('on the warehouse the map takes the view’s width and fills it at Fit; zoo
     assert.ok(f.viewBottom <= f.vh + 1, `${w}×${h}: the view ends on screen (${f.viewBottom} of ${f.vh})`);
     assert.deepEqual(f.actions, [], `${w}×${h}: the plan's actions are on screen`);
     assert.ok(f.preset >= 120, `${w}×${h}: the preset picker is ${f.preset} px wide, its name readable`);
+    // the page is the screen: the side column scrolls inside it, the page itself does not
+    assert.ok(f.pageHeight <= f.vh + 1 && f.sideScrolls, `${w}×${h}: the page is ${f.pageHeight} px for a ${f.vh} px screen; the column scrolls on its own: ${f.sideScrolls}`);
     // Train and the model: one click on the column's table of contents, the page itself unmoved
     await page.click('.panel-nav a[href="#train-h"]');
     await page.waitForFunction(() => {

@@ -25,6 +25,18 @@ pub(super) struct Costs {
     pub ms: f64,
 }
 
+/// The plan's social cost map from its parts' whole tables: the one, or their max (none
+/// without parts). A space-time plan's later steps are combined the same way.
+pub(super) fn combined(parts: &[LazyCosts]) -> Option<Arc<SocialCostMap>> {
+    match parts {
+        [] => None,
+        [one] => Some(one.map().clone()),
+        _ => Some(Arc::new(SocialCostMap::max_of(
+            &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
+        ))),
+    }
+}
+
 /// After the search: new tables, and cached ones that grew, go back into the cache (a replan on the same
 /// scene reads them again); with cost maps asked for, the whole tables and their max.
 pub(super) fn keep(
@@ -47,14 +59,7 @@ pub(super) fn keep(
             parts.push(part);
         }
     }
-    let map = match parts.len() {
-        _ if !whole => None,
-        0 => None,
-        1 => Some(parts[0].map().clone()),
-        _ => Some(Arc::new(SocialCostMap::max_of(
-            &parts.iter().map(|m| m.map().as_ref()).collect::<Vec<_>>(),
-        ))),
-    };
+    let map = if whole { combined(&parts) } else { None };
     Costs {
         cached: rows == 0 && !parts.is_empty(),
         reused_within_m: None,

@@ -26,7 +26,7 @@ use crate::scenario::Layers;
 use crate::scene::Person;
 use crate::search::Outcome;
 use crate::social::lazy::{LazyCosts, PlanCosts};
-use crate::social::{LayerStats, ProviderError, SocialCostMap};
+use crate::social::{LayerStats, ProviderError};
 use crate::spacetime::{TimedCost, TimedParams, TimedResult, astar_timed, price_timed};
 
 type CellSet = HashSet<usize, foldhash::fast::FixedState>;
@@ -311,11 +311,10 @@ pub(super) fn plan_timed(
         }
         if whole {
             c.fill_all()?;
-            let maps: Vec<&SocialCostMap> = c.parts().iter().map(|p| p.map().as_ref()).collect();
-            step_maps.push(Some(match maps.len() {
-                0 => vec![0.0; geo.cells()],
-                _ => SocialCostMap::max_of(&maps).entering_costs(&geo, grid.blocked()),
-            }));
+            step_maps.push(match keep::combined(c.parts()) {
+                Some(m) => m.entering_costs(&geo, grid.blocked()),
+                None => vec![0.0; geo.cells()],
+            });
         }
         rows += c.rows;
         prepare_ms += c.fill_time.as_secs_f64() * 1e3;
@@ -338,6 +337,7 @@ pub(super) fn plan_timed(
     kept.rows = rows;
     kept.cached = rows == 0 && kept.cached;
     let layers: Vec<&Layers> = scenes.iter().map(|s| &s.layers).collect();
+    let mut later_maps = step_maps.into_iter();
     let predictions = predicted
         .iter()
         .enumerate()
@@ -351,10 +351,7 @@ pub(super) fn plan_timed(
             // the zones are the response's to draw (respond.rs)
             zones: Vec::new(),
             // the first step's is the response's `cost_map`, filled below from the kept tables
-            cost_map: k
-                .checked_sub(1)
-                .and_then(|k| step_maps.get_mut(k))
-                .and_then(Option::take),
+            cost_map: if k == 0 { None } else { later_maps.next() },
         })
         .collect();
     Ok(respond::response(
